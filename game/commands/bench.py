@@ -1,0 +1,25 @@
+"""`swingball bench physics|lights|shadows`: each prints and writes a speed-against-error table."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+
+SUITES = {
+    "physics": "game.commands.bench_physics",
+    "lights": "game.commands.bench_lights",
+    "shadows": "game.commands.bench_shadows",
+}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("suite", choices=sorted(SUITES), help="which benchmark to run")
+    parser.add_argument("--out-dir", default="bench", metavar="DIR",
+                        help="where the CSV, markdown and plot files go (default: bench)")
+    parser.add_argument("--quick", action="store_true",
+                        help="fewer settings and shorter runs (for smoke tests)")
+
+
+def run(args: argparse.Namespace) -> int:
+    module = importlib.import_module(SUITES[args.suite])
+    return int(module.run(args) or 0)

@@ -1,0 +1,221 @@
+"""A checked view of one TOML table: every read names its key path in any error.
+
+Reading a key marks it used; `finish()` rejects the keys nobody read, with a did-you-mean.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from game.errors import ConfigError
+
+_MISSING = object()
+
+
+class Table:
+    """One table of a TOML document, addressed by its key path (e.g. `swing[2].material`)."""
+
+    def __init__(self, data: dict[str, Any], file: Path, path: str = "") -> None:
+        self.data = data
+        self.file = file
+        self.path = path
+        self._used: set[str] = set()
+
+    # -- plumbing -----------------------------------------------------------------------
+    def key(self, name: str) -> str:
+        return f"{self.path}.{name}" if self.path else name
+
+    def error(self, name: str, found: object, expected: str) -> ConfigError:
+        return ConfigError(self.file, self.key(name), found, expected)
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def _get(self, name: str, default: Any) -> Any:
+        self._used.add(name)
+        if name in self.data:
+            return self.data[name]
+        if default is _MISSING:
+            raise ConfigError(self.file, self.key(name), "nothing (the key is missing)",
+                              "this required key")
+        return default
+
+    def finish(self) -> None:
+        """Reject keys that were never read, suggesting the closest known one."""
+        for name in self.data:
+            if name not in self._used:
+                close = difflib.get_close_matches(name, sorted(self._used), n=1)
+                hint = f"; did you mean '{close[0]}'?" if close else ""
+                known = ", ".join(sorted(self._used)) or "none"
+                raise ConfigError(self.file, self.key(name), "an unknown key",
+                                  f"one of: {known}{hint}")
+
+    # -- scalars ------------------------------------------------------------------------
+    def number(self, name: str, default: Any = _MISSING, *, minimum: float | None = None,
+               maximum: float | None = None, positive: bool = False,
+               unit: str = "") -> float:
+        """A finite real number, optionally bounded."""
+        value = self._get(name, default)
+        return self._check_number(name, value, minimum, maximum, positive, unit)
+
+    def _check_number(self, name: str, value: Any, minimum: float | None,
+                      maximum: float | None, positive: bool, unit: str) -> float:
+        what = _describe(minimum, maximum, positive, unit)
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.error(name, value, what)
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.error(name, value, what)
+        if positive and value <= 0:
+            raise self.error(name, value, what)
+        if minimum is not None and value < minimum:
+            raise self.error(name, value, what)
+        if maximum is not None and value > maximum:
+            raise self.error(name, value, what)
+        return value
+
+    def integer(self, name: str, default: Any = _MISSING, *, minimum: int | None = None,
+                maximum: int | None = None, choices: tuple[int, ...] | None = None) -> int:
+        value = self._get(name, default)
+        if choices is not None:
+            expected = "one of " + ", ".join(str(c) for c in choices)
+        else:
+            expected = _describe(minimum, maximum, False, "").replace("a finite number",
+                                                                      "a whole number")
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise self.error(name, value, expected)
+        if choices is not None and value not in choices:
+            raise self.error(name, value, expected)
+        if (minimum is not None and value < minimum) or (maximum is not None and value > maximum):
+            raise self.error(name, value, expected)
+        return value
+
+    def boolean(self, name: str, default: Any = _MISSING) -> bool:
+        value = self._get(name, default)
+        if not isinstance(value, bool):
+            raise self.error(name, value, "true or false")
+        return value
+
+    def choice(self, name: str, choices: tuple[str, ...], default: Any = _MISSING) -> str:
+        value = self._get(name, default)
+        expected = "one of " + ", ".join(f'"{c}"' for c in choices)
+        if not isinstance(value, str) or value not in choices:
+            if isinstance(value, str):
+                close = difflib.get_close_matches(value, choices, n=1)
+                if close:
+                    expected += f' (did you mean "{close[0]}"?)'
+            raise self.error(name, value, expected)
+        return value
+
+    def string(self, name: str, default: Any = _MISSING) -> str:
+        value = self._get(name, default)
+        if not isinstance(value, str):
+            raise self.error(name, value, "a string")
+        return value
+
+    # -- vectors ------------------------------------------------------------------------
+    def vector(self, name: str, size: int, default: Any = _MISSING, *,
+               nonzero: bool = False, positive: bool = False, unit: str = "",
+               minimum: float | None = None, maximum: float | None = None,
+               ) -> tuple[float, ...]:
+        """A list of `size` finite numbers; `nonzero` rejects the zero vector."""
+        value = self._get(name, default)
+        parts = []
+        if positive:
+            parts.append("positive")
+        if minimum is not None and maximum is not None:
+            parts.append(f"in {minimum:g}..{maximum:g}")
+        expected = f"a list of {size} finite {' '.join(parts)} numbers".replace("  ", " ")
+        if unit:
+            expected += f" ({unit})"
+        if nonzero:
+            expected += ", not all zero"
+        if not isinstance(value, list | tuple) or len(value) != size:
+            raise self.error(name, value, expected)
+        out = []
+        for item in value:
+            if isinstance(item, bool) or not isinstance(item, int | float):
+                raise self.error(name, value, expected)
+            item = float(item)
+            if (not math.isfinite(item) or (positive and item <= 0)
+                    or (minimum is not None and item < minimum)
+                    or (maximum is not None and item > maximum)):
+                raise self.error(name, value, expected)
+            out.append(item)
+        if nonzero and math.hypot(*out) < 1e-9:
+            raise self.error(name, value, expected)
+        return tuple(out)
+
+    def color(self, name: str, default: Any = _MISSING) -> tuple[float, float, float]:
+        value = self.vector(name, 3, default, minimum=0.0, maximum=1.0, unit="r, g, b")
+        return (value[0], value[1], value[2])
+
+    # -- files --------------------------------------------------------------------------
+    def file_path(self, name: str, default: Any = _MISSING, *,
+                  suffixes: tuple[str, ...] = ()) -> Path | None:
+        """A path relative to the scene file's folder; it must name an existing file."""
+        value = self._get(name, default)
+        if value is None:
+            return None
+        kinds = "/".join(suffixes) if suffixes else "a"
+        expected = f"a path to an existing {kinds} file (relative to {self.file.parent})"
+        if not isinstance(value, str) or not value.strip():
+            raise self.error(name, value, expected)
+        path = Path(value).expanduser()
+        if not path.is_absolute():
+            path = (self.file.parent / path).resolve()
+        if not path.is_file():
+            raise self.error(name, value, expected + f"; {path} does not exist")
+        if suffixes and path.suffix.lower() not in suffixes:
+            raise self.error(name, value, expected)
+        return path
+
+    # -- nesting ------------------------------------------------------------------------
+    def table(self, name: str, *, required: bool = False) -> Table | None:
+        value = self._get(name, _MISSING if required else None)
+        if value is None:
+            return None
+        if not isinstance(value, dict):
+            raise self.error(name, value, "a table")
+        return Table(value, self.file, self.key(name))
+
+    def tables(self, name: str, *, label: str | None = None,
+               max_count: int | None = None) -> Iterator[Table]:
+        """An array of tables (`[[name]]`); errors name items as `label[i]`."""
+        value = self._get(name, [])
+        expected = f"an array of tables ([[{name}]])"
+        if max_count is not None:
+            expected += f", at most {max_count}"
+        if not isinstance(value, list) or (max_count is not None and len(value) > max_count):
+            raise self.error(name, _summarise(value), expected)
+        label = label or name
+        prefix = f"{self.path}." if self.path else ""
+        for index, item in enumerate(value):
+            if not isinstance(item, dict):
+                raise ConfigError(self.file, f"{prefix}{label}[{index}]", item, "a table")
+            yield Table(item, self.file, f"{prefix}{label}[{index}]")
+
+
+def _describe(minimum: float | None, maximum: float | None, positive: bool, unit: str) -> str:
+    text = "a finite number"
+    if positive:
+        text = "a finite number > 0"
+    if minimum is not None and maximum is not None:
+        text += f" in {minimum:g}..{maximum:g}"
+    elif minimum is not None:
+        text += f" >= {minimum:g}"
+    elif maximum is not None:
+        text += f" <= {maximum:g}"
+    if unit:
+        text += f" ({unit})"
+    return text
+
+
+def _summarise(value: object) -> object:
+    if isinstance(value, list) and len(value) > 3:
+        return f"a list of {len(value)} items"
+    return value

@@ -1,0 +1,35 @@
+"""User-facing errors: each names the file, the key and what was expected."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+
+class UserError(Exception):
+    """An error caused by user input; the CLI prints it in one paragraph and exits 2."""
+
+
+class ConfigError(UserError):
+    """A scene or key-binding file that does not validate."""
+
+    def __init__(self, file: Path | str, key: str, found: object, expected: str) -> None:
+        self.file = str(file)
+        self.key = key
+        self.found = found
+        self.expected = expected
+        where = f"{self.file}: {key}" if key else self.file
+        super().__init__(f"{where}: found {_show(found)}, expected {expected}")
+
+
+class AssetError(UserError):
+    """A mesh or image file that cannot be used."""
+
+    def __init__(self, file: Path | str, problem: str) -> None:
+        self.file = str(file)
+        self.problem = problem
+        super().__init__(f"{self.file}: {problem}")
+
+
+def _show(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."

@@ -1,0 +1,181 @@
+"""Build a world of entities from a validated scene, and turn a world back into a scene."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+from game import ASSETS_DIR
+from game.config.schema import (
+    BallConfig,
+    CameraConfig,
+    FloorConfig,
+    LightConfig,
+    MaterialConfig,
+    RenderConfig,
+    SceneConfig,
+    SceneSettings,
+    SimulationConfig,
+    SwingConfig,
+)
+from game.world.components import (
+    BallBody,
+    Camera,
+    DirectionalLight,
+    Entity,
+    EntityKind,
+    Material,
+    MeshRef,
+    Pose,
+    RenderSettings,
+    SimulationSettings,
+    SwingBody,
+    Transform,
+)
+from game.world.world import World
+
+MESHES_DIR = ASSETS_DIR / "meshes"
+BALL_MESH = MESHES_DIR / "ball.obj"
+BOARD_MESH = MESHES_DIR / "board.obj"
+FLOOR_MESH = MESHES_DIR / "floor.obj"
+FLOOR_THICKNESS = 0.04
+
+
+def material_from(cfg: MaterialConfig) -> Material:
+    return Material(color=cfg.color, texture=cfg.texture, ka=cfg.ka, kd=cfg.kd, ks=cfg.ks,
+                    shininess=cfg.shininess)
+
+
+def material_to(m: Material) -> MaterialConfig:
+    return MaterialConfig(color=tuple(m.color), texture=m.texture, ka=m.ka, kd=m.kd,  # type: ignore[arg-type]
+                          ks=m.ks, shininess=m.shininess)
+
+
+def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
+    pose = Pose(cfg.position[0], cfg.position[1], 0.0)
+    d = 2 * cfg.radius
+    return Entity(
+        id=entity_id, name="ball", kind=EntityKind.BALL,
+        transform=Transform(pose.copy(), pose.copy()),
+        material=material_from(cfg.material),
+        mesh=MeshRef(cfg.mesh or BALL_MESH, (d, d, d)),
+        ball=BallBody(radius=cfg.radius, mass=cfg.mass, friction=cfg.friction,
+                      elasticity=cfg.elasticity, spawn_position=cfg.position,
+                      spawn_velocity=cfg.velocity, velocity=cfg.velocity),
+    )
+
+
+def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
+    angle = math.radians(cfg.angle)
+    body = SwingBody(
+        kind=cfg.kind, board=cfg.board, corner_radius=cfg.corner_radius,
+        tilt=math.radians(cfg.tilt), mass=cfg.mass, friction=cfg.friction,
+        elasticity=cfg.elasticity, mount=cfg.mount, rod_length=cfg.rod_length,
+        damping=cfg.damping, drive=math.radians(cfg.drive), center=cfg.center,
+        initial_angle=angle, angle=angle,
+    )
+    pose = body.board_pose()
+    return Entity(
+        id=entity_id, name=f"swing {index}", kind=EntityKind.SWING,
+        transform=Transform(pose.copy(), pose.copy()),
+        material=material_from(cfg.material),
+        mesh=MeshRef(cfg.mesh or BOARD_MESH, cfg.board),
+        swing=body,
+    )
+
+
+def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
+    pose = Pose(center_x, cfg.y - FLOOR_THICKNESS / 2, 0.0)
+    return Entity(
+        id=entity_id, name="floor", kind=EntityKind.FLOOR,
+        transform=Transform(pose.copy(), pose.copy()),
+        material=material_from(cfg.material),
+        mesh=MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1])),
+    )
+
+
+def chain_center_x(cfg: SceneConfig) -> float:
+    """The x the floor is centred on: the middle of the swings' (and ball's) extent."""
+    xs = [s.mount[0] if s.kind == "pendulum" else s.center[0] for s in cfg.swings]
+    if cfg.ball is not None:
+        xs.append(cfg.ball.position[0])
+    return (min(xs) + max(xs)) / 2 if xs else 0.0
+
+
+def build_world(cfg: SceneConfig) -> World:
+    """A fresh world in the scene's initial state."""
+    entities: list[Entity] = []
+    if cfg.floor is not None:
+        entities.append(floor_entity(len(entities) + 1, cfg.floor, chain_center_x(cfg)))
+    for index, swing in enumerate(cfg.swings):
+        entities.append(swing_entity(len(entities) + 1, index, swing))
+    if cfg.ball is not None:
+        entities.append(ball_entity(len(entities) + 1, cfg.ball))
+    s, r = cfg.simulation, cfg.render
+    return World(
+        entities=entities,
+        lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
+        camera=Camera(cfg.camera.position, cfg.camera.target, cfg.camera.fov_y),
+        render=RenderSettings(
+            shading=r.shading, shadows=r.shadows, shadow_map_size=r.shadow_map_size, pcf=r.pcf,
+            render_scale=r.render_scale, auto_scale=r.auto_scale, target_fps=r.target_fps,
+            gizmos=r.gizmos, background=cfg.scene.background, ambient=cfg.scene.ambient),
+        simulation=SimulationSettings(
+            gravity=s.gravity, step_hz=s.step_hz, max_substeps=s.max_substeps,
+            iterations=s.iterations, time_scale=s.time_scale, stall_speed=s.stall_speed,
+            stall_seconds=s.stall_seconds, speed_safety=s.speed_safety),
+        config=cfg,
+    )
+
+
+def _mesh_path(entity: Entity, default: Path) -> Path | None:
+    if entity.mesh is None or entity.mesh.path == default:
+        return None
+    return entity.mesh.path
+
+
+def world_to_config(world: World) -> SceneConfig:
+    """The scene a user would save: the initial layout with everything they edited.
+
+    Physical layout (mounts, boards, spawn) comes from the config the world was built from;
+    what the user can change live (materials, colours, textures, lights, camera, speeds,
+    render settings) comes from the world.
+    """
+    cfg = world.config
+    ball = None
+    ball_entity_ = world.ball
+    if cfg.ball is not None and ball_entity_ is not None:
+        b = cfg.ball
+        vx, vy = b.velocity
+        ball = replace(b, velocity=(vx * world.ball_speed, vy * world.ball_speed),
+                       material=material_to(ball_entity_.material),
+                       mesh=_mesh_path(ball_entity_, BALL_MESH))
+    swings = tuple(
+        replace(sc, material=material_to(e.material), mesh=_mesh_path(e, BOARD_MESH))
+        for sc, e in zip(cfg.swings, world.swings, strict=True)
+    )
+    floor = None
+    floor_e = world.floor
+    if cfg.floor is not None and floor_e is not None:
+        floor = replace(cfg.floor, material=material_to(floor_e.material))
+    s, r = world.simulation, world.render
+    return SceneConfig(
+        source=cfg.source,
+        simulation=SimulationConfig(
+            gravity=s.gravity, step_hz=s.step_hz, max_substeps=s.max_substeps,
+            iterations=s.iterations, time_scale=s.time_scale, stall_speed=s.stall_speed,
+            stall_seconds=s.stall_seconds, speed_safety=s.speed_safety),
+        ball=ball,
+        swings=swings,
+        lights=tuple(LightConfig(tuple(lt.direction), lt.power, tuple(lt.color))  # type: ignore[arg-type]
+                     for lt in world.lights),
+        camera=CameraConfig(tuple(world.camera.position), tuple(world.camera.target),  # type: ignore[arg-type]
+                            world.camera.fov_y),
+        floor=floor,
+        scene=SceneSettings(background=tuple(r.background), ambient=r.ambient),  # type: ignore[arg-type]
+        render=RenderConfig(shading=r.shading, shadows=r.shadows,  # type: ignore[arg-type]
+                            shadow_map_size=r.shadow_map_size, pcf=r.pcf,
+                            render_scale=r.render_scale, auto_scale=r.auto_scale,
+                            target_fps=r.target_fps, gizmos=r.gizmos),
+    )

@@ -1,0 +1,252 @@
+"""Components: plain data that systems read and write. No behaviour beyond small helpers.
+
+Angles here are radians (the config's degrees are converted when the world is built).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+
+Vec2 = tuple[float, float]
+Vec3 = tuple[float, float, float]
+Color = tuple[float, float, float]
+
+
+class EntityKind(Enum):
+    BALL = "ball"
+    SWING = "swing"
+    FLOOR = "floor"
+
+
+@dataclass
+class Pose:
+    """A planar pose in the physics plane (x right, y up, angle counter-clockwise)."""
+
+    x: float = 0.0
+    y: float = 0.0
+    angle: float = 0.0
+
+    def copy(self) -> Pose:
+        return Pose(self.x, self.y, self.angle)
+
+    def lerp(self, other: Pose, alpha: float) -> Pose:
+        """The pose a fraction `alpha` of the way from self to other."""
+        return Pose(self.x + (other.x - self.x) * alpha,
+                    self.y + (other.y - self.y) * alpha,
+                    self.angle + (other.angle - self.angle) * alpha)
+
+
+@dataclass
+class Transform:
+    """Where an entity is now and where it was one physics step ago (for interpolation)."""
+
+    pose: Pose = field(default_factory=Pose)
+    previous: Pose = field(default_factory=Pose)
+    #: Depth of the entity's centre plane; the physics plane is z = 0.
+    z: float = 0.0
+
+    def at(self, alpha: float) -> Pose:
+        """The pose interpolated between the previous step (0) and the current one (1)."""
+        return self.previous.lerp(self.pose, alpha)
+
+    def teleport(self, pose: Pose) -> None:
+        """Move without interpolating across the jump (respawn, reset)."""
+        self.pose = pose.copy()
+        self.previous = pose.copy()
+
+
+@dataclass
+class Material:
+    color: Color
+    texture: Path | None
+    ka: float
+    kd: float
+    ks: float
+    shininess: float
+
+
+@dataclass
+class MeshRef:
+    """A mesh file and the extents (metres, x/y/z) it is scaled to fit."""
+
+    path: Path
+    size: Vec3
+
+
+@dataclass
+class BallBody:
+    """The ball's physical parameters and state (state written by physics)."""
+
+    radius: float
+    mass: float
+    friction: float
+    elasticity: float
+    spawn_position: Vec2
+    spawn_velocity: Vec2
+    velocity: Vec2 = (0.0, 0.0)
+    omega: float = 0.0
+
+    @property
+    def speed(self) -> float:
+        return math.hypot(*self.velocity)
+
+    @property
+    def moment(self) -> float:
+        """Moment of inertia of a solid sphere, 2/5 m r^2."""
+        return 0.4 * self.mass * self.radius ** 2
+
+
+@dataclass
+class SwingBody:
+    """A board: a pendulum hanging from `mount` on a rigid massless rod, or a fixed board.
+
+    For a pendulum the board's centre sits `rod_length` from the mount along the rod;
+    `angle` is the rod's angle from hanging straight down (counter-clockwise positive) and
+    the board is turned a further `tilt` relative to the rod's normal.
+    """
+
+    kind: str
+    board: Vec3
+    corner_radius: float
+    tilt: float
+    mass: float
+    friction: float
+    elasticity: float
+    mount: Vec2 = (0.0, 0.0)
+    rod_length: float = 0.0
+    damping: float = 0.0
+    drive: float = 0.0
+    center: Vec2 = (0.0, 0.0)
+    initial_angle: float = 0.0
+    angle: float = 0.0
+    omega: float = 0.0
+
+    @property
+    def is_pendulum(self) -> bool:
+        return self.kind == "pendulum"
+
+    def board_pose(self, angle: float | None = None) -> Pose:
+        """The board's centre and rotation for a given rod angle (default: current)."""
+        if not self.is_pendulum:
+            return Pose(self.center[0], self.center[1], self.tilt)
+        phi = self.angle if angle is None else angle
+        return Pose(self.mount[0] + self.rod_length * math.sin(phi),
+                    self.mount[1] - self.rod_length * math.cos(phi),
+                    phi + self.tilt)
+
+    @property
+    def pivot_moment(self) -> float:
+        """Moment of inertia of the board about the mount (parallel-axis theorem)."""
+        length, thickness, _ = self.board
+        centre = self.mass * (length ** 2 + thickness ** 2) / 12.0
+        return centre + self.mass * self.rod_length ** 2
+
+
+@dataclass
+class Entity:
+    """Something in the scene. Which components it has says what it is."""
+
+    id: int
+    name: str
+    kind: EntityKind
+    transform: Transform
+    material: Material
+    mesh: MeshRef | None = None
+    ball: BallBody | None = None
+    swing: SwingBody | None = None
+
+
+@dataclass
+class DirectionalLight:
+    """`direction` is the unit vector the light travels along."""
+
+    direction: Vec3
+    power: float
+    color: Color
+
+
+@dataclass
+class Camera:
+    position: Vec3
+    target: Vec3
+    fov_y: float  # degrees
+    up: Vec3 = (0.0, 1.0, 0.0)
+
+
+@dataclass
+class RenderSettings:
+    shading: str
+    shadows: bool
+    shadow_map_size: int
+    pcf: int
+    render_scale: float
+    auto_scale: bool
+    target_fps: float
+    gizmos: bool
+    background: Color
+    ambient: float
+    shadow_debug: bool = False
+    physics_debug: bool = False
+
+
+@dataclass
+class SimulationSettings:
+    gravity: float
+    step_hz: float
+    max_substeps: int
+    iterations: int
+    time_scale: float
+    stall_speed: float
+    stall_seconds: float
+    speed_safety: float
+
+    @property
+    def dt(self) -> float:
+        return 1.0 / self.step_hz
+
+
+@dataclass
+class Clock:
+    """Simulation time bookkeeping, written by the physics system."""
+
+    time: float = 0.0
+    paused: bool = False
+    #: Fraction of a step the renderer should interpolate by (0..1).
+    alpha: float = 1.0
+    #: Wall time dropped by the substep cap, in simulated seconds.
+    dropped_time: float = 0.0
+    steps: int = 0
+
+
+@dataclass
+class RunStats:
+    """Counts of the ball's runs along the chain, written by the physics system."""
+
+    runs_started: int = 0
+    runs_finished: int = 0
+    respawns: int = 0
+    max_ball_speed: float = 0.0
+    last_event: str = ""
+
+
+@dataclass
+class Message:
+    text: str
+    #: Wall-clock time (s, monotonic) until which the HUD shows it.
+    until: float
+
+
+@dataclass
+class UiState:
+    """What the user is editing and looking at; written by input, read by HUD and render."""
+
+    #: "ball", "swings" (all), "swing:N", "background", "floor" or "light".
+    selected: str = "ball"
+    light_index: int = 0
+    show_help: bool = False
+    show_panel: bool = False
+    show_hud: bool = True
+    messages: list[Message] = field(default_factory=list)

@@ -1,0 +1,69 @@
+"""The world: every entity and the scene-wide state the systems share."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from game.config.schema import SceneConfig
+from game.world.components import (
+    Camera,
+    Clock,
+    DirectionalLight,
+    Entity,
+    EntityKind,
+    RenderSettings,
+    RunStats,
+    SimulationSettings,
+    UiState,
+)
+
+
+@dataclass
+class World:
+    """Plain data shared by the systems; no system reaches another except through this."""
+
+    entities: list[Entity]
+    lights: list[DirectionalLight]
+    camera: Camera
+    render: RenderSettings
+    simulation: SimulationSettings
+    #: The validated config the world was built from (for reset and for relative paths).
+    config: SceneConfig
+    clock: Clock = field(default_factory=Clock)
+    stats: RunStats = field(default_factory=RunStats)
+    ui: UiState = field(default_factory=UiState)
+    #: Multiplier the user sets on the ball's speed (launch and live pushes).
+    ball_speed: float = 1.0
+    #: Incremented whenever entities or lights are added, removed or reset, so systems
+    #: holding per-entity resources know to rebuild them.
+    revision: int = 0
+
+    @property
+    def source(self) -> Path | None:
+        return self.config.source
+
+    @property
+    def ball(self) -> Entity | None:
+        for entity in self.entities:
+            if entity.kind is EntityKind.BALL:
+                return entity
+        return None
+
+    @property
+    def swings(self) -> list[Entity]:
+        """Swings in travel order."""
+        return [e for e in self.entities if e.kind is EntityKind.SWING]
+
+    @property
+    def floor(self) -> Entity | None:
+        for entity in self.entities:
+            if entity.kind is EntityKind.FLOOR:
+                return entity
+        return None
+
+    def entity(self, entity_id: int) -> Entity:
+        for entity in self.entities:
+            if entity.id == entity_id:
+                return entity
+        raise KeyError(entity_id)
