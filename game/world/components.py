@@ -250,3 +250,18 @@ class UiState:
     show_panel: bool = False
     show_hud: bool = True
     messages: list[Message] = field(default_factory=list)
+
+
+@dataclass
+class Requests:
+    """One-shot requests from input to the systems; whoever serves one clears it.
+
+    Physics serves `reset` and `steps`; the app serves `screenshot`, `save` and `quit`.
+    """
+
+    reset: bool = False
+    #: Single physics steps to run (used while paused).
+    steps: int = 0
+    screenshot: Path | None = None
+    save: Path | None = None
+    quit: bool = False

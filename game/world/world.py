@@ -13,6 +13,7 @@ from game.world.components import (
     Entity,
     EntityKind,
     RenderSettings,
+    Requests,
     RunStats,
     SimulationSettings,
     UiState,
@@ -33,6 +34,7 @@ class World:
     clock: Clock = field(default_factory=Clock)
     stats: RunStats = field(default_factory=RunStats)
     ui: UiState = field(default_factory=UiState)
+    requests: Requests = field(default_factory=Requests)
     #: Multiplier the user sets on the ball's speed (launch and live pushes).
     ball_speed: float = 1.0
     #: Incremented whenever entities or lights are added, removed or reset, so systems
