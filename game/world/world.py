@@ -40,6 +40,9 @@ class World:
     #: Incremented whenever entities or lights are added, removed or reset, so systems
     #: holding per-entity resources know to rebuild them.
     revision: int = 0
+    #: Contact points (x, y, normal_x, normal_y) from the last physics step, for the debug
+    #: overlay; physics fills it only while `render.physics_debug` is on.
+    contacts: list[tuple[float, float, float, float]] = field(default_factory=list)
 
     @property
     def source(self) -> Path | None:
