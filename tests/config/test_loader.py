@@ -1,0 +1,134 @@
+"""Scene loading: the shipped scene is valid, and every rejected case gives its own message."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from game.config import load_scene
+from game.config.schema import MAX_LIGHTS, SceneConfig
+from game.errors import ConfigError
+from game.world import build_world, world_to_config
+
+MINIMAL_SWING = """
+[[swing]]
+kind = "pendulum"
+mount = [0.0, 2.0]
+rod_length = 1.0
+board = [1.0, 0.05, 0.3]
+"""
+
+
+def test_default_scene_loads_into_typed_config(default_scene: Path) -> None:
+    cfg = load_scene(default_scene)
+    assert isinstance(cfg, SceneConfig)
+    assert cfg.ball is not None and cfg.ball.radius > 0
+    assert len(cfg.swings) >= 3
+    assert cfg.swings[0].kind == "fixed"
+    assert all(math.isclose(math.dist(light.direction, (0, 0, 0)), 1.0) for light in cfg.lights)
+
+
+def test_empty_file_is_a_valid_empty_scene(write_scene) -> None:
+    cfg = load_scene(write_scene(""))
+    assert cfg.ball is None and cfg.swings == () and cfg.lights == () and cfg.floor is None
+    assert cfg.simulation.step_hz == 240 and cfg.simulation.gravity == pytest.approx(9.81)
+
+
+def test_scene_of_swings_alone_is_valid(write_scene) -> None:
+    cfg = load_scene(write_scene(MINIMAL_SWING))
+    assert cfg.ball is None and len(cfg.swings) == 1
+
+
+def test_relative_paths_resolve_against_the_scene_folder(tmp_path: Path) -> None:
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "tex.png").write_bytes(b"not checked here")
+    scene = tmp_path / "sub" / "scene.toml"
+    scene.write_text('[ball]\n[ball.material]\ntexture = "tex.png"\n', encoding="utf-8")
+    cfg = load_scene(scene)
+    assert cfg.ball is not None
+    assert cfg.ball.material.texture == (tmp_path / "sub" / "tex.png").resolve()
+
+
+def test_sixteen_lights_allowed_seventeen_rejected(write_scene) -> None:
+    light = "[[light]]\ndirection = [0, -1, 0]\n"
+    assert len(load_scene(write_scene(light * MAX_LIGHTS)).lights) == MAX_LIGHTS
+    with pytest.raises(ConfigError, match=r"light: .*at most 16"):
+        load_scene(write_scene(light * (MAX_LIGHTS + 1)))
+
+
+def test_world_round_trips_to_the_same_config(default_scene: Path) -> None:
+    cfg = load_scene(default_scene)
+    assert world_to_config(build_world(cfg)) == cfg
+
+
+# Each case: TOML text, then a regex the message must match (key path and expectation).
+REJECTED = {
+    "nan": ("[ball]\nradius = nan\n", r"ball\.radius: found nan, expected a finite number > 0"),
+    "inf": ("[simulation]\ngravity = inf\n", r"simulation\.gravity: found inf, expected a finite"),
+    "negative size": (MINIMAL_SWING.replace("1.0, 0.05", "-1.0, 0.05"),
+                      r"swing\[0\]\.board: found \[-1\.0, 0\.05, 0\.3\], expected .*positive"),
+    "zero size": ("[ball]\nradius = 0\n", r"ball\.radius: found 0\.0, expected .*> 0"),
+    "zero mass": ("[ball]\nmass = 0.0\n", r"ball\.mass: found 0\.0, expected .*> 0"),
+    "negative mass": (MINIMAL_SWING + "mass = -2\n", r"swing\[0\]\.mass: found -2\.0"),
+    "negative rod": (MINIMAL_SWING.replace("rod_length = 1.0", "rod_length = -1"),
+                     r"swing\[0\]\.rod_length: found -1\.0, expected .*> 0"),
+    "zero direction": ("[[light]]\ndirection = [0, 0, 0]\n",
+                       r"light\[0\]\.direction: .*not all zero"),
+    "colour above 1": ("[[light]]\ncolor = [1.2, 0, 0]\n",
+                       r"light\[0\]\.color: found \[1\.2, 0, 0\], expected .*in 0\.\.1"),
+    "colour below 0": ("[scene]\nbackground = [0, -0.1, 0]\n", r"scene\.background: .*in 0\.\.1"),
+    "short colour": ("[ball]\n[ball.material]\ncolor = [1, 0]\n",
+                     r"ball\.material\.color: .*a list of 3"),
+    "missing mesh": ('[ball]\nmesh = "nope.obj"\n',
+                     r"ball\.mesh: found 'nope\.obj', expected a path to an existing "
+                     r".*does not exist"),
+    "missing texture": (MINIMAL_SWING + '[swing.material]\ntexture = "wood.png"\n',
+                        r"swing\[0\]\.material\.texture: .*does not exist"),
+    "unknown key": ("[ball]\nradious = 0.1\n",
+                    r"ball\.radious: found 'an unknown key', .*did you mean 'radius'\?"),
+    "unknown table": ("[baal]\n", r"baal: .*did you mean 'ball'\?"),
+    "wrong type": ("[simulation]\nstep_hz = \"fast\"\n", r"simulation\.step_hz: found 'fast'"),
+    "bool as number": ("[ball]\nmass = true\n", r"ball\.mass: found True"),
+    "bad kind": (MINIMAL_SWING.replace('"pendulum"', '"pendulumn"'),
+                 r'swing\[0\]\.kind: .*did you mean "pendulum"'),
+    "fixed with rod": ('[[swing]]\nkind = "fixed"\nrod_length = 1.0\n',
+                       r"swing\[0\]\.rod_length: .*no such key on a fixed board"),
+    "pendulum with center": (MINIMAL_SWING + "center = [0, 0]\n", r"swing\[0\]\.center: "),
+    "corner too round": (MINIMAL_SWING + "corner_radius = 0.1\n",
+                         r"swing\[0\]\.corner_radius: .*at most half the board thickness"),
+    "step rate too low": ("[simulation]\nstep_hz = 10\n", r"simulation\.step_hz: .*30\.\.4000"),
+    "zero substeps": ("[simulation]\nmax_substeps = 0\n", r"simulation\.max_substeps: "),
+    "bad shading": ('[render]\nshading = "phongg"\n', r'render\.shading: .*did you mean "phong"'),
+    "bad map size": ("[render]\nshadow_map_size = 1000\n", r"render\.shadow_map_size: .*1024"),
+    "camera on target": ("[camera]\nposition = [1, 1, 1]\ntarget = [1, 1, 1]\n",
+                         r"camera\.target: .*different from camera\.position"),
+    "swing not a table": ("swing = [1, 2]\n", r"swing\[0\]: found 1, expected a table"),
+    "syntax": ("[ball\n", r"invalid TOML"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(REJECTED))
+def test_rejected_case_names_file_key_and_expectation(case: str, write_scene) -> None:
+    text, pattern = REJECTED[case]
+    path = write_scene(text)
+    with pytest.raises(ConfigError) as info:
+        load_scene(path)
+    message = str(info.value)
+    assert message.startswith(str(path)), message
+    assert "expected" in message
+    assert re.search(pattern, message), message
+
+
+def test_non_utf8_bytes_are_reported(tmp_path: Path) -> None:
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(b"[ball]\n# caf\xe9\n")
+    with pytest.raises(ConfigError, match=r"not UTF-8 at offset 12"):
+        load_scene(path)
+
+
+def test_missing_file_is_reported(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match=r"no such file"):
+        load_scene(tmp_path / "absent.toml")
