@@ -36,6 +36,9 @@ MAX_SWINGS = 64
 #: Largest length (m) and mass (kg) accepted anywhere: a generous bound on the scene's scale.
 MAX_LENGTH = 100.0
 MAX_MASS = 1.0e4
+#: Largest coordinate (m) and speed (m/s) accepted for positions and velocities.
+MAX_COORD = 1000.0
+MAX_SPEED = 100.0
 
 
 def read_toml(path: Path) -> dict[str, Any]:
@@ -129,8 +132,10 @@ def _ball(t: Table) -> BallConfig:
         mass=t.number("mass", d.mass, positive=True, maximum=MAX_MASS, unit="kg"),
         friction=t.number("friction", d.friction, minimum=0.0, maximum=10.0),
         elasticity=t.number("elasticity", d.elasticity, minimum=0.0, maximum=1.0),
-        position=_vec2(t.vector("position", 2, d.position, unit="x, y in m")),
-        velocity=_vec2(t.vector("velocity", 2, d.velocity, unit="vx, vy in m/s")),
+        position=_vec2(t.vector("position", 2, d.position, unit="x, y in m",
+                                     minimum=-MAX_COORD, maximum=MAX_COORD)),
+        velocity=_vec2(t.vector("velocity", 2, d.velocity, unit="vx, vy in m/s",
+                                     minimum=-MAX_SPEED, maximum=MAX_SPEED)),
         mesh=t.file_path("mesh", None, suffixes=MESH_SUFFIXES),
         material=_material(t.table("material"), BALL_MATERIAL),
     )
@@ -144,8 +149,10 @@ def _swing(t: Table) -> SwingConfig:
     pendulum = kind == "pendulum"
     cfg = SwingConfig(
         kind=kind,  # type: ignore[arg-type]
-        mount=_vec2(t.vector("mount", 2, d.mount, unit="x, y in m")) if pendulum else d.mount,
-        center=_vec2(t.vector("center", 2, d.center, unit="x, y in m")) if not pendulum
+        mount=_vec2(t.vector("mount", 2, d.mount, unit="x, y in m",
+                                  minimum=-MAX_COORD, maximum=MAX_COORD)) if pendulum else d.mount,
+        center=_vec2(t.vector("center", 2, d.center, unit="x, y in m",
+                                   minimum=-MAX_COORD, maximum=MAX_COORD)) if not pendulum
         else d.center,
         rod_length=t.number("rod_length", d.rod_length, positive=True, maximum=MAX_LENGTH,
                             unit="m") if pendulum else d.rod_length,
@@ -199,8 +206,10 @@ def _camera(t: Table | None) -> CameraConfig:
     if t is None:
         return CameraConfig()
     d = CameraConfig()
-    position = _vec3(t.vector("position", 3, d.position, unit="m"))
-    target = _vec3(t.vector("target", 3, d.target, unit="m"))
+    position = _vec3(t.vector("position", 3, d.position, unit="m",
+                                  minimum=-MAX_COORD, maximum=MAX_COORD))
+    target = _vec3(t.vector("target", 3, d.target, unit="m",
+                                minimum=-MAX_COORD, maximum=MAX_COORD))
     if math.dist(position, target) < 1e-6:
         raise t.error("target", list(target), "a point different from camera.position")
     cfg = CameraConfig(

@@ -124,12 +124,10 @@ class Table:
                ) -> tuple[float, ...]:
         """A list of `size` finite numbers; `nonzero` rejects the zero vector."""
         value = self._get(name, default)
-        parts = []
-        if positive:
-            parts.append("positive")
+        adjective = " positive" if positive else ""
+        expected = f"a list of {size} finite{adjective} numbers"
         if minimum is not None and maximum is not None:
-            parts.append(f"in {minimum:g}..{maximum:g}")
-        expected = f"a list of {size} finite {' '.join(parts)} numbers".replace("  ", " ")
+            expected += f" in {minimum:g}..{maximum:g}"
         if unit:
             expected += f" ({unit})"
         if nonzero:
