@@ -16,11 +16,11 @@ run: $(STAMP)
 	$(BIN)/swingball play
 
 test: $(STAMP)
-	$(BIN)/ruff check game tests tools
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check game tests tools
+	$(BIN)/ruff check .
 
 bench: $(STAMP)
 	$(BIN)/swingball bench physics
