@@ -193,6 +193,8 @@ def _light(t: Table) -> LightConfig:
     d = LightConfig()
     direction = t.vector("direction", 3, d.direction, nonzero=True, unit="x, y, z")
     norm = math.sqrt(sum(c * c for c in direction))
+    if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
+        norm = 1.0
     cfg = LightConfig(
         direction=_vec3(tuple(c / norm for c in direction)),
         power=t.number("power", d.power, minimum=0.0, maximum=100.0),
