@@ -1,0 +1,126 @@
+"""Load a PNG/JPEG (or any Pillow format) as RGBA8 rows laid out for OpenGL texture upload.
+
+Row 0 of `ImageData.rgba` is the image's BOTTOM row (OpenGL's texture origin), so UV (0, 0)
+samples the picture's bottom-left corner and `ctx.texture((w, h), 4, img.rgba.tobytes())`
+shows the image upright. Every failure becomes `AssetError(file, problem)`.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections import OrderedDict
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from game.errors import AssetError
+
+#: Images above this many pixels are refused before decoding (a 16k x 16k image).
+MAX_PIXELS = 16384 * 16384
+CACHE_ENTRIES = 32
+
+
+@dataclass(frozen=True, eq=False)
+class ImageData:
+    """RGBA8 pixels, (height, width, 4) uint8, C-contiguous, read-only, row 0 = bottom."""
+
+    rgba: np.ndarray
+    width: int
+    height: int
+    path: Path
+    #: Set when the image was changed on the way in (e.g. downscaled to max_size).
+    note: str | None = None
+
+
+_CACHE: OrderedDict[tuple, ImageData] = OrderedDict()
+
+
+def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
+    """Decode `path` to RGBA8; an image wider or taller than `max_size` is downscaled
+    (aspect kept, Lanczos) to fit, and `note` says so. Grey, grey+alpha, 16-bit, paletted,
+    CMYK, RGB and RGBA inputs are all converted; JPEG EXIF orientation is applied."""
+    file = Path(path).expanduser()
+    if max_size < 1:
+        raise AssetError(file, f"max_size must be at least 1, got {max_size}")
+    try:
+        resolved = file.resolve()
+        info = resolved.stat()
+    except FileNotFoundError:
+        raise AssetError(file, "file not found") from None
+    except OSError as exc:
+        raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
+    if resolved.is_dir():
+        raise AssetError(file, "is a folder, expected an image file (.png, .jpg)")
+    if info.st_size == 0:
+        raise AssetError(file, "file is empty (0 bytes)")
+    key = (str(resolved), info.st_mtime_ns, info.st_size, max_size)
+    hit = _CACHE.get(key)
+    if hit is not None:
+        _CACHE.move_to_end(key)
+        return hit
+    rgba, note = _decode(file, max_size)
+    rgba = np.ascontiguousarray(rgba[::-1])
+    rgba.setflags(write=False)
+    result = ImageData(rgba, rgba.shape[1], rgba.shape[0], file, note)
+    _CACHE[key] = result
+    while len(_CACHE) > CACHE_ENTRIES:
+        _CACHE.popitem(last=False)
+    return result
+
+
+def clear_cache() -> None:
+    _CACHE.clear()
+
+
+def _decode(file: Path, max_size: int) -> tuple[np.ndarray, str | None]:
+    from PIL import Image, ImageOps, UnidentifiedImageError
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", Image.DecompressionBombWarning)
+            with Image.open(file) as im:
+                w, h = im.size
+                if w < 1 or h < 1:
+                    raise AssetError(file, f"image has no pixels ({w}x{h})")
+                if w * h > MAX_PIXELS:
+                    raise AssetError(file, f"image is {w}x{h}, more than the "
+                                           f"{MAX_PIXELS:,} pixels allowed")
+                im.load()
+                im = ImageOps.exif_transpose(im)
+                rgba = _to_rgba(im)
+    except AssetError:
+        raise
+    except UnidentifiedImageError:
+        raise AssetError(file, "not an image Pillow can read (expected PNG or JPEG)") from None
+    except (Image.DecompressionBombError, Image.DecompressionBombWarning):
+        raise AssetError(file, "image is too large (decompression bomb guard)") from None
+    except MemoryError:
+        raise AssetError(file, "image is too large to load into memory") from None
+    except Exception as exc:  # truncated or corrupt data: Pillow raises OSError/ValueError/...
+        raise AssetError(file, f"corrupt or truncated image: {type(exc).__name__}: {exc}"
+                         ) from None
+    note = None
+    h, w = rgba.shape[:2]
+    if max(w, h) > max_size:
+        f = max_size / max(w, h)
+        nw, nh = max(1, round(w * f)), max(1, round(h * f))
+        rgba = np.asarray(Image.fromarray(rgba, "RGBA").resize((nw, nh),
+                                                                 Image.Resampling.LANCZOS))
+        note = f"downscaled from {w}x{h} to {nw}x{nh} (max_size {max_size})"
+    return rgba, note
+
+
+def _to_rgba(im: object) -> np.ndarray:
+    """Any Pillow mode to (H, W, 4) uint8; high-bit-depth grey is scaled, not clipped."""
+    mode = im.mode  # type: ignore[attr-defined]
+    if mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F"):
+        a = np.asarray(im, dtype=np.float64)
+        peak = 1.0 if mode == "F" and a.max(initial=0) <= 1.0 else (
+            255.0 if mode in ("I", "F") and a.max(initial=0) <= 255 else 65535.0)
+        grey = np.clip(np.round(a / peak * 255.0), 0, 255).astype(np.uint8)
+        out = np.empty(grey.shape + (4,), dtype=np.uint8)
+        out[..., :3] = grey[..., None]
+        out[..., 3] = 255
+        return out
+    return np.asarray(im.convert("RGBA"), dtype=np.uint8)  # type: ignore[attr-defined]

@@ -1,0 +1,346 @@
+"""Procedural meshes for the shipped assets (ball, board, floor, rod, mount, arrow) and casters.
+
+All shapes are built with numpy as indexed triangles with per-vertex normals and UVs;
+`tools/make_assets.py` writes them as OBJ files. Conventions: y is up; faces wind
+counter-clockwise seen from outside (so normals and winding agree); v runs upward in the
+texture (OpenGL's convention, matching `load_image`).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from game.assets import meshops
+
+
+class Geometry(NamedTuple):
+    positions: np.ndarray  # (N, 3) float64
+    normals: np.ndarray  # (N, 3) float64, unit
+    uvs: np.ndarray  # (N, 2) float64
+    faces: np.ndarray  # (M, 3) int64
+
+    @property
+    def triangle_count(self) -> int:
+        return len(self.faces)
+
+
+# Board design values: the default scene's board, so the shipped file is exact at that size.
+BOARD_DESIGN_SIZE = (1.0, 0.06, 0.4)
+BOARD_CORNER_RADIUS = 0.02
+BOARD_EDGE_RADIUS = 0.012
+#: The mount's natural size (metres) and its pivot (the axle's axis) relative to its centre.
+MOUNT_SIZE = (0.24, 0.08, 0.16)
+MOUNT_PIVOT = (0.0, -0.02, 0.0)
+#: The arrow's natural extents: head diameter 0.25, length 1, pointing along -z.
+ARROW_SIZE = (0.25, 0.25, 1.0)
+#: How many times the floor texture repeats across the top face (x, z).
+FLOOR_UV_TILES = (10.0, 4.0)
+
+
+def uv_sphere(segments: int = 48, rings: int = 24, radius: float = 0.5) -> Geometry:
+    """Latitude-longitude sphere, poles on +-y; u = longitude / 2 pi, v = 1 at the +y pole."""
+    theta = np.linspace(0.0, math.pi, rings + 1)
+    u = np.linspace(0.0, 1.0, segments + 1)
+    phi = 2 * math.pi * u
+    t, p = np.meshgrid(theta, phi, indexing="ij")
+    normals = np.stack([np.sin(t) * np.sin(p), np.cos(t), np.sin(t) * np.cos(p)], axis=-1)
+    uu, vv = np.meshgrid(u, 1.0 - theta / math.pi, indexing="xy")
+    uv = np.stack([uu, vv], axis=-1)
+    # A pole vertex per column sits under the middle of its triangle: no texture swirl.
+    uv[0, 1:, 0] -= 0.5 / segments
+    uv[-1, :-1, 0] += 0.5 / segments
+    idx = np.arange((rings + 1) * (segments + 1)).reshape(rings + 1, segments + 1)
+    faces = []
+    for i in range(rings):
+        a, b = idx[i, :-1], idx[i + 1, :-1]
+        c, d = idx[i + 1, 1:], idx[i, 1:]
+        if i > 0:
+            faces.append(np.stack([a, b, d], axis=1))
+        if i < rings - 1:
+            faces.append(np.stack([d, b, c], axis=1))
+    g = Geometry(normals.reshape(-1, 3) * radius, normals.reshape(-1, 3),
+                 uv.reshape(-1, 2), np.concatenate(faces))
+    return _compact(_orient(g))
+
+
+def icosphere(subdivisions: int = 2, radius: float = 0.5) -> Geometry:
+    """Geodesic sphere: 20 * 4**subdivisions triangles of nearly equal size."""
+    g = (1 + math.sqrt(5)) / 2
+    v = np.array([[-1, g, 0], [1, g, 0], [-1, -g, 0], [1, -g, 0], [0, -1, g], [0, 1, g],
+                  [0, -1, -g], [0, 1, -g], [g, 0, -1], [g, 0, 1], [-g, 0, -1], [-g, 0, 1]],
+                 dtype=np.float64)
+    f = np.array([[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9],
+                  [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2],
+                  [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10],
+                  [8, 6, 7], [9, 8, 1]], dtype=np.int64)
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    for _ in range(subdivisions):
+        edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
+        unique, inverse = np.unique(edges, axis=0, return_inverse=True)
+        mid = v[unique[:, 0]] + v[unique[:, 1]]
+        mid /= np.linalg.norm(mid, axis=1, keepdims=True)
+        m = inverse.reshape(3, -1).T + len(v)
+        v = np.vstack([v, mid])
+        f = np.concatenate([np.stack([f[:, 0], m[:, 0], m[:, 2]], 1),
+                            np.stack([f[:, 1], m[:, 1], m[:, 0]], 1),
+                            np.stack([f[:, 2], m[:, 2], m[:, 1]], 1), m])
+    uv = np.stack([0.5 + np.arctan2(v[:, 0], v[:, 2]) / (2 * math.pi),
+                   0.5 + np.arcsin(np.clip(v[:, 1], -1, 1)) / math.pi], axis=1)
+    return _orient(Geometry(v * radius, v.copy(), uv, f))
+
+
+def rounded_box(size: tuple[float, float, float], corner_radius: float, edge_radius: float,
+                corner_segments: int = 6, edge_segments: int = 4) -> Geometry:
+    """A box whose vertical corners are rounded by `corner_radius` (seen from above) and
+    whose edges all round by `edge_radius`: the Minkowski sum of a rounded rectangle slab
+    and a ball. UVs are box-projected per axis over the full size (u along x on the top,
+    bottom and long sides, so wood grain runs along the length)."""
+    length, thickness, depth = size
+    re = min(edge_radius, thickness / 2 * 0.999, corner_radius)
+    rc = max(corner_radius - re, 0.0)
+    ax, az = length / 2 - re, depth / 2 - re
+    h = thickness / 2 - re
+    outline, outward = _rounded_rect(ax, az, rc, corner_segments)
+    profile = ([(math.pi / 2 * (1 - k / edge_segments), h) for k in range(edge_segments + 1)]
+               + [(-math.pi / 2 * k / edge_segments, -h) for k in range(edge_segments + 1)])
+    n_out = len(outline)
+    pos, nor = [], []
+    for phi, yc in profile:
+        c, s = math.cos(phi), math.sin(phi)
+        n = np.column_stack([c * outward[:, 0], np.full(n_out, s), c * outward[:, 1]])
+        p = np.column_stack([outline[:, 0], np.full(n_out, yc), outline[:, 1]]) + re * n
+        pos.append(p)
+        nor.append(n)
+    pos_a, nor_a = np.vstack(pos), np.vstack(nor)
+    ring = np.arange(n_out)
+    nxt = (ring + 1) % n_out
+    faces = []
+    for k in range(len(profile) - 1):
+        a, b = k * n_out + ring, k * n_out + nxt
+        c, d = (k + 1) * n_out + nxt, (k + 1) * n_out + ring
+        faces += [np.stack([a, b, c], 1), np.stack([a, c, d], 1)]
+    caps_pos, caps_nor, caps_faces = [], [], []
+    base = len(pos_a)
+    for y, sign in ((thickness / 2, 1.0), (-thickness / 2, -1.0)):
+        centre = base
+        ring_pts = np.column_stack([outline[:, 0], np.full(n_out, y), outline[:, 1]])
+        caps_pos += [np.array([[0.0, y, 0.0]]), ring_pts]
+        caps_nor.append(np.tile([0.0, sign, 0.0], (n_out + 1, 1)))
+        caps_faces.append(np.stack([np.full(n_out, centre), centre + 1 + ring,
+                                    centre + 1 + nxt], 1))
+        base += n_out + 1
+    positions = np.vstack([pos_a, *caps_pos])
+    normals = np.vstack([nor_a, *caps_nor])
+    all_faces = np.concatenate(faces + caps_faces)
+    g = _orient(Geometry(positions, normals, np.zeros((len(positions), 2)), all_faces))
+    return _box_uv(g, np.asarray(size, dtype=np.float64))
+
+
+def board(corner_segments: int = 6, edge_segments: int = 4) -> Geometry:
+    """The shipped board: designed at the default scene's size, then scaled to unit extents
+    so any requested size only stretches the (small) roundings."""
+    g = rounded_box(BOARD_DESIGN_SIZE, BOARD_CORNER_RADIUS, BOARD_EDGE_RADIUS,
+                    corner_segments, edge_segments)
+    return scaled(g, 1.0 / np.asarray(BOARD_DESIGN_SIZE))
+
+
+def board_caster() -> Geometry:
+    """Shadow-pass board: the same outline with one segment per rounding (64 triangles)."""
+    return board(corner_segments=1, edge_segments=1)
+
+
+def ball_caster() -> Geometry:
+    """Shadow-pass ball: an icosphere (320 triangles) of unit diameter."""
+    return icosphere(2)
+
+
+def box(size: tuple[float, float, float], top_tiles: tuple[float, float] = (1.0, 1.0)
+        ) -> Geometry:
+    """An axis-aligned box with hard edges; the top face's UVs repeat `top_tiles` times."""
+    half = np.asarray(size, dtype=np.float64) / 2
+    pos, nor, uv, faces = [], [], [], []
+    for axis in range(3):
+        for sign in (1.0, -1.0):
+            n = np.zeros(3)
+            n[axis] = sign
+            a, b = [i for i in range(3) if i != axis]
+            corners = []
+            for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                p = n * half
+                p[a] += su * half[a]
+                p[b] += sv * half[b]
+                corners.append(p)
+            base = len(pos)
+            pos += corners
+            nor += [n] * 4
+            tiles = top_tiles if (axis == 1 and sign > 0) else (1.0, 1.0)
+            uv += [((su + 1) / 2 * tiles[0], (sv + 1) / 2 * tiles[1])
+                   for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+            faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
+    return _orient(Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces)))
+
+
+def floor() -> Geometry:
+    """The floor: a unit slab; its top face's UVs span FLOOR_UV_TILES (use REPEAT wrap)."""
+    g = box((1.0, 1.0, 1.0), FLOOR_UV_TILES)
+    # Top-face v grows toward -z: the texture's top edge lies on the far side of the floor.
+    top = g.normals[:, 1] > 0.5
+    uvs = g.uvs.copy()
+    uvs[top, 1] = (0.5 - g.positions[top, 2]) * FLOOR_UV_TILES[1]
+    uvs[top, 0] = (g.positions[top, 0] + 0.5) * FLOOR_UV_TILES[0]
+    return Geometry(g.positions, g.normals, uvs, g.faces)
+
+
+def lathe(profile: list[tuple[float, float]], segments: int) -> Geometry:
+    """Revolve a (radius, y) polyline about the y axis; each profile segment is its own
+    band, so profile corners stay hard while the surface is smooth around the axis.
+
+    The profile should run from the axis at the bottom, round the outside, to the axis at
+    the top; u = angle / 2 pi, v = distance along the profile / its length.
+    """
+    pts = np.asarray(profile, dtype=np.float64)
+    seg_len = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    along = np.concatenate([[0.0], np.cumsum(seg_len)]) / max(seg_len.sum(), 1e-12)
+    angle = np.linspace(0.0, 2 * math.pi, segments + 1)
+    ca, sa = np.sin(angle), np.cos(angle)
+    pos, nor, uv, faces = [], [], [], []
+    for k in range(len(pts) - 1):
+        (r0, y0), (r1, y1) = pts[k], pts[k + 1]
+        dr, dy = r1 - r0, y1 - y0
+        length = math.hypot(dr, dy)
+        if length == 0:
+            continue
+        nr, ny = dy / length, -dr / length
+        base = len(pos)
+        for r, y, v in ((r0, y0, along[k]), (r1, y1, along[k + 1])):
+            for j in range(segments + 1):
+                pos.append((r * ca[j], y, r * sa[j]))
+                nor.append((nr * ca[j], ny, nr * sa[j]))
+                uv.append((j / segments, v))
+        for j in range(segments):
+            a, b = base + j, base + j + 1
+            c, d = base + segments + 1 + j + 1, base + segments + 1 + j
+            if r0 > 0:
+                faces.append((a, b, c))
+            if r1 > 0:
+                faces.append((a, c, d))
+    return _compact(_orient(Geometry(np.array(pos), np.array(nor), np.array(uv),
+                                     np.array(faces, dtype=np.int64))))
+
+
+def cylinder(segments: int = 24, radius: float = 0.5, height: float = 1.0) -> Geometry:
+    """A closed cylinder along y, centred on the origin, with flat caps."""
+    h = height / 2
+    return lathe([(0.0, -h), (radius, -h), (radius, h), (0.0, h)], segments)
+
+
+def rod() -> Geometry:
+    """The swing rod: a unit cylinder (diameter 1, height 1) along y."""
+    return cylinder(16)
+
+
+def rod_caster() -> Geometry:
+    """Shadow-pass rod: an 8-sided prism."""
+    return cylinder(8)
+
+
+def mount() -> Geometry:
+    """A ceiling bracket: a plate, a web under it and an axle along z through the pivot.
+
+    Natural size MOUNT_SIZE; the axle's axis lies at MOUNT_PIVOT from the bounding-box centre.
+    """
+    sx, sy, sz = MOUNT_SIZE
+    plate = translated(box((sx, 0.04, 0.12)), (0.0, 0.04, 0.0))
+    web = translated(box((0.03, 0.03, 0.08)), (0.0, 0.01, 0.0))
+    axle = rotated_x(cylinder(16, radius=0.02, height=sz))
+    g = merge([plate, web, axle])
+    lo, hi = g.positions.min(axis=0), g.positions.max(axis=0)
+    return translated(g, tuple(-(lo + hi) / 2))
+
+
+def arrow(segments: int = 16) -> Geometry:
+    """A light-gizmo arrow along -z: shaft from z=+0.5, cone head to the tip at z=-0.5."""
+    head_r = ARROW_SIZE[0] / 2
+    shaft_r = 0.04
+    shaft = [(0.0, -0.5), (shaft_r, -0.5), (shaft_r, 0.2), (head_r, 0.2), (0.0, 0.5)]
+    g = lathe(shaft, segments)  # along +y: tail at y=-0.5, tip at y=+0.5
+    return rotated_x(g, sign=-1.0)
+
+
+def merge(parts: list[Geometry]) -> Geometry:
+    """Concatenate several geometries into one (parts may overlap)."""
+    offsets = np.cumsum([0] + [len(p.positions) for p in parts[:-1]])
+    return Geometry(np.vstack([p.positions for p in parts]),
+                    np.vstack([p.normals for p in parts]),
+                    np.vstack([p.uvs for p in parts]),
+                    np.concatenate([p.faces + o for p, o in zip(parts, offsets, strict=True)]))
+
+
+def translated(g: Geometry, offset: tuple[float, float, float]) -> Geometry:
+    return Geometry(g.positions + np.asarray(offset), g.normals, g.uvs, g.faces)
+
+
+def scaled(g: Geometry, factor: np.ndarray) -> Geometry:
+    """Scale per axis; normals follow the inverse transpose."""
+    n = g.normals / factor
+    return Geometry(g.positions * factor, n / np.linalg.norm(n, axis=1, keepdims=True),
+                    g.uvs, g.faces)
+
+
+def rotated_x(g: Geometry, sign: float = 1.0) -> Geometry:
+    """Turn +y onto +z (sign 1) or onto -z (sign -1): a proper rotation, winding kept."""
+    def rot(a: np.ndarray) -> np.ndarray:
+        return np.column_stack([a[:, 0], -sign * a[:, 2], sign * a[:, 1]])
+    return Geometry(rot(g.positions), rot(g.normals), g.uvs, g.faces)
+
+
+def write_obj(g: Geometry, path: Path, comment: str) -> None:
+    """Write positions, UVs and normals (one index per vertex for all three) as Wavefront OBJ."""
+    lines = [f"# {line}" for line in comment.splitlines()]
+    lines.append(f"# {len(g.positions)} vertices, {len(g.faces)} triangles")
+    lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in g.positions]
+    lines += [f"vt {u:.6f} {v:.6f}" for u, v in g.uvs]
+    lines += [f"vn {x:.6f} {y:.6f} {z:.6f}" for x, y, z in g.normals]
+    lines += ["f " + " ".join(f"{i}/{i}/{i}" for i in tri) for tri in (g.faces + 1)]
+    path.write_text("\n".join(lines) + "\n", encoding="ascii")
+
+
+def _rounded_rect(ax: float, az: float, r: float, segments: int
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Outline (x, z) points and outward unit normals of a rounded rectangle, CCW from +x."""
+    points, normals = [], []
+    for cx, cz, start in ((ax - r, az - r, 0.0), (-(ax - r), az - r, 0.5),
+                          (-(ax - r), -(az - r), 1.0), (ax - r, -(az - r), 1.5)):
+        for k in range(segments + 1):
+            a = math.pi * (start + 0.5 * k / segments)
+            d = (math.cos(a), math.sin(a))
+            points.append((cx + r * d[0], cz + r * d[1]))
+            normals.append(d)
+    return np.array(points), np.array(normals)
+
+
+def _orient(g: Geometry) -> Geometry:
+    """Flip any triangle whose winding disagrees with its vertices' normals."""
+    fn, _ = meshops.face_normals(g.positions, g.faces)
+    vn = g.normals[g.faces].sum(axis=1)
+    flip = np.einsum("ij,ij->i", fn, vn) < 0
+    faces = g.faces.copy()
+    faces[flip] = faces[flip][:, [0, 2, 1]]
+    return Geometry(g.positions, g.normals, g.uvs, faces)
+
+
+def _compact(g: Geometry) -> Geometry:
+    """Drop zero-area triangles and vertices no triangle uses."""
+    _, area = meshops.face_normals(g.positions, g.faces)
+    faces = g.faces[area > 1e-14]
+    used, remap = np.unique(faces.reshape(-1), return_inverse=True)
+    return Geometry(g.positions[used], g.normals[used], g.uvs[used], remap.reshape(-1, 3))
+
+
+def _box_uv(g: Geometry, extents: np.ndarray) -> Geometry:
+    pos, nor, uv, faces = meshops.box_uvs(g.positions, g.normals, g.faces, extents)
+    return _compact(Geometry(pos, nor, uv, faces))

@@ -1,0 +1,179 @@
+"""Pure numpy operations on indexed triangle meshes: welding, normals, UVs, closedness.
+
+Everything here works on plain arrays so the loader, the procedural generator and the
+decimator share one implementation and none of them needs scipy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Positions closer than this fraction of the bounding-box diagonal count as one point.
+WELD_TOLERANCE = 1e-6
+
+
+def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.ndarray:
+    """Map each vertex to the id of the first vertex at (almost) the same position.
+
+    Files split vertices at UV seams and hard edges; topology questions (closed? which faces
+    meet at a corner?) must ignore those splits.
+    """
+    if len(positions) == 0:
+        return np.zeros(0, dtype=np.int64)
+    lo = positions.min(axis=0)
+    diag = float(np.linalg.norm(positions.max(axis=0) - lo)) or 1.0
+    keys = np.round((positions - lo) / (diag * tolerance)).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return first[inverse.reshape(-1)]
+
+
+def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit face normals (counter-clockwise winding faces outward) and face areas."""
+    tri = positions[faces]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    length = np.linalg.norm(cross, axis=1)
+    unit = cross / np.where(length > 0, length, 1.0)[:, None]
+    return unit, 0.5 * length
+
+
+def corner_angles(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The interior angle at each corner of each triangle, (M, 3) radians."""
+    tri = positions[faces]
+    angles = np.empty(faces.shape, dtype=np.float64)
+    for k in range(3):
+        a = tri[:, (k + 1) % 3] - tri[:, k]
+        b = tri[:, (k + 2) % 3] - tri[:, k]
+        na = np.linalg.norm(a, axis=1)
+        nb = np.linalg.norm(b, axis=1)
+        cos = np.einsum("ij,ij->i", a, b) / np.maximum(na * nb, 1e-300)
+        angles[:, k] = np.arccos(np.clip(cos, -1.0, 1.0))
+    return angles
+
+
+def smooth_normals(positions: np.ndarray, faces: np.ndarray,
+                   crease_degrees: float | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Angle-weighted vertex normals, blended across vertices at the same position.
+
+    Weighting each face by its corner angle (Thürmer & Wüthrich 1998) keeps a normal
+    independent of how a flat region is triangulated. With `crease_degrees`, faces meeting at
+    a corner at a sharper angle than that do not blend, so a cube stays a cube; such corners
+    get one vertex per distinct normal. Returns (positions, normals, faces, source), where
+    source[i] is the input vertex that output vertex i copies.
+    """
+    fn, _ = face_normals(positions, faces)
+    welded = weld_ids(positions)
+    corner_group = welded[faces.reshape(-1)]
+    corner_face = np.repeat(np.arange(len(faces)), 3)
+    contribution = fn[corner_face] * corner_angles(positions, faces).reshape(-1)[:, None]
+    if crease_degrees is None:
+        summed = np.zeros((len(positions), 3))
+        np.add.at(summed, corner_group, contribution)
+        fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
+        fallback[faces.reshape(-1)] = fn[corner_face]
+        return positions, _unit_or(summed[welded], fallback), faces, np.arange(len(positions))
+    pairs = _group_pairs(corner_group, max_pairs=50_000_000)
+    if pairs is None:
+        return smooth_normals(positions, faces, None)
+    a, b = pairs
+    agree = np.einsum("ij,ij->i", fn[corner_face[a]], fn[corner_face[b]]) >= np.cos(
+        np.radians(crease_degrees))
+    summed = np.zeros((len(corner_group), 3))
+    np.add.at(summed, a[agree], contribution[b[agree]])
+    normals = _unit_or(summed, fn[corner_face])
+    corner_positions = positions[faces.reshape(-1)]
+    return (corner_positions, normals, np.arange(len(corner_group)).reshape(-1, 3),
+            faces.reshape(-1))
+
+
+def _group_pairs(group: np.ndarray, max_pairs: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """All (i, j) index pairs with group[i] == group[j] (i == j included), or None if huge."""
+    order = np.argsort(group, kind="stable")
+    _, starts, sizes = np.unique(group[order], return_index=True, return_counts=True)
+    if int((sizes.astype(np.int64) ** 2).sum()) > max_pairs:
+        return None
+    size_of = np.repeat(sizes, sizes)
+    start_of = np.repeat(starts, sizes)
+    a_sorted = np.repeat(np.arange(len(order)), size_of)
+    block_start = np.repeat(np.cumsum(size_of) - size_of, size_of)
+    b_sorted = np.repeat(start_of, size_of) + (np.arange(len(a_sorted)) - block_start)
+    return order[a_sorted], order[b_sorted]
+
+
+def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(vectors, axis=1)
+    good = length > 1e-12
+    out = fallback.astype(np.float64).copy()
+    out[good] = vectors[good] / length[good, None]
+    return out
+
+
+def dedupe_vertices(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
+                    faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Merge vertices whose position, normal and UV are all identical; drop unused ones."""
+    used = np.unique(faces.reshape(-1))
+    rows = np.hstack([positions[used], normals[used], uvs[used]])
+    _, first, inverse = np.unique(np.round(rows, 7), axis=0, return_index=True,
+                                  return_inverse=True)
+    keep = used[first]
+    remap = np.full(len(positions), -1, dtype=np.int64)
+    remap[used] = inverse.reshape(-1)
+    # Keep the file's vertex order as far as possible (stable, cache-friendly output).
+    order = np.argsort(keep, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    new_faces = rank[remap[faces]]
+    kept = keep[order]
+    return positions[kept], normals[kept], uvs[kept], new_faces
+
+
+def box_uvs(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray,
+            extents: np.ndarray | None = None
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Box (cube) projection: each face is projected along the axis its normal is closest to.
+
+    +-y faces map (x, z), +-z faces map (x, y), +-x faces map (z, y), so a texture's u runs
+    along x wherever it can (wood grain along a board's length). Coordinates are divided by
+    the largest extent (or per axis by `extents` when given), so texels stay square. Vertices
+    whose faces pick different axes are split (seams); normals are copied, shading stays
+    smooth. Returns (positions, normals, uvs, faces).
+    """
+    lo = positions.min(axis=0)
+    span = positions.max(axis=0) - lo
+    scale = np.full(3, float(span.max()) or 1.0) if extents is None else np.where(
+        extents > 0, extents, 1.0)
+    fn, _ = face_normals(positions, faces)
+    axis = np.argmax(np.abs(fn), axis=1)
+    corner_vertex = faces.reshape(-1)
+    corner_axis = np.repeat(axis, 3)
+    key = corner_vertex * 3 + corner_axis
+    unique_key, inverse = np.unique(key, return_inverse=True)
+    vert = unique_key // 3
+    ax = unique_key % 3
+    local = (positions[vert] - lo) / scale
+    uv_axes = np.array([[2, 1], [0, 2], [0, 1]])[ax]
+    uvs = np.take_along_axis(local, uv_axes, axis=1)
+    new_faces = inverse.reshape(-1, 3)
+    return positions[vert], normals[vert], uvs, new_faces
+
+
+def is_closed(positions: np.ndarray, faces: np.ndarray) -> bool:
+    """True when, ignoring seams, every edge is shared by exactly two consistently wound faces."""
+    if len(faces) == 0:
+        return False
+    w = weld_ids(positions)[faces]
+    directed = np.concatenate([w[:, [0, 1]], w[:, [1, 2]], w[:, [2, 0]]])
+    if np.any(directed[:, 0] == directed[:, 1]):
+        return False
+    unique_directed = np.unique(directed, axis=0)
+    if len(unique_directed) != len(directed):
+        return False  # an edge used twice in the same direction: inconsistent winding
+    undirected = np.sort(directed, axis=1)
+    _, counts = np.unique(undirected, axis=0, return_counts=True)
+    return bool(np.all(counts == 2))
+
+
+def signed_volume(positions: np.ndarray, faces: np.ndarray) -> float:
+    """Volume enclosed by a closed mesh; positive when faces wind counter-clockwise outward."""
+    tri = positions[faces].astype(np.float64)
+    return float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6.0)
