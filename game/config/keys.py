@@ -1,0 +1,163 @@
+"""Load and validate a key-binding TOML file: `[keys]` action = chords, `[mouse]` = gestures.
+
+A chord is `"KEY"` or `"MOD+...+KEY"` with MOD one of SHIFT, CTRL, ALT; modifiers must match
+exactly when the key is pressed. Mouse gestures are `LEFT_DRAG`, `RIGHT_DRAG`,
+`MIDDLE_DRAG`, `LEFT_CLICK`, `RIGHT_CLICK`, `MIDDLE_CLICK` or `WHEEL`, with the same
+modifiers. A user file given with `--keys` is laid over the defaults: the actions it names
+take its chords, and a chord it uses is taken away from any default action that had it.
+Errors are `ConfigError`s naming the file, the key path, what was found and what was expected.
+
+This module knows nothing of pyglet: key names are checked against `KEY_NAMES`, and the input
+system turns them into pyglet symbols.
+"""
+
+from __future__ import annotations
+
+import difflib
+import string
+from collections.abc import Collection, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from game.config.loader import read_toml
+from game.config.reader import Table
+from game.errors import ConfigError
+
+MODIFIERS: tuple[str, ...] = ("SHIFT", "CTRL", "ALT")
+_NAMED_KEYS = (
+    "ESCAPE", "SPACE", "TAB", "RETURN", "ENTER", "BACKSPACE", "DELETE", "INSERT", "HOME", "END",
+    "PAGEUP", "PAGEDOWN", "LEFT", "RIGHT", "UP", "DOWN", "MINUS", "EQUAL", "PLUS",
+    "BRACKETLEFT", "BRACKETRIGHT", "COMMA", "PERIOD", "SLASH", "BACKSLASH", "SEMICOLON",
+    "APOSTROPHE", "GRAVE", "NUM_ADD", "NUM_SUBTRACT", "NUM_MULTIPLY", "NUM_DIVIDE",
+    "NUM_DECIMAL", "NUM_ENTER",
+)
+#: Key names a chord may end with (pyglet's names; digits are written without underscore).
+KEY_NAMES: tuple[str, ...] = (
+    tuple(string.ascii_uppercase) + tuple(string.digits)
+    + tuple(f"F{i}" for i in range(1, 13)) + tuple(f"NUM_{i}" for i in range(10)) + _NAMED_KEYS
+)
+GESTURES: tuple[str, ...] = ("LEFT_DRAG", "RIGHT_DRAG", "MIDDLE_DRAG", "LEFT_CLICK",
+                             "RIGHT_CLICK", "MIDDLE_CLICK", "WHEEL")
+
+
+@dataclass(frozen=True)
+class Chord:
+    """A key (or mouse gesture) and the exact set of modifiers held with it."""
+
+    key: str
+    modifiers: frozenset[str] = frozenset()
+
+    def __str__(self) -> str:
+        mods = [m for m in MODIFIERS if m in self.modifiers]
+        return "+".join([*mods, self.key])
+
+
+@dataclass(frozen=True)
+class Bindings:
+    """Which chords fire which action; `keys` and `mouse` keep the catalogue's order."""
+
+    keys: dict[str, tuple[Chord, ...]]
+    mouse: dict[str, tuple[Chord, ...]]
+    sources: tuple[Path, ...]
+
+    def key_chords(self) -> dict[Chord, str]:
+        return {chord: action for action, chords in self.keys.items() for chord in chords}
+
+    def mouse_chords(self) -> dict[Chord, str]:
+        return {chord: action for action, chords in self.mouse.items() for chord in chords}
+
+
+def parse_chord(text: str, names: Collection[str]) -> Chord | None:
+    """`"CTRL+S"` -> Chord("S", {"CTRL"}); None when the text is not a valid chord."""
+    parts = [p.strip().upper() for p in text.split("+")]
+    if len(parts) > 1 and parts[-1] == "" and parts[-2] == "":
+        parts = [*parts[:-2], "PLUS"]  # "CTRL++" means CTRL+PLUS
+    *mods, key = parts
+    if key not in names or len(set(mods)) != len(mods) or any(m not in MODIFIERS for m in mods):
+        return None
+    return Chord(key, frozenset(mods))
+
+
+def load_bindings(path: Path | str, key_actions: Iterable[str], mouse_actions: Iterable[str], *,
+                  drag: Collection[str] = (), click: Collection[str] = (),
+                  wheel: Collection[str] = (), base: Bindings | None = None) -> Bindings:
+    """Read one binding file; with `base`, lay it over those bindings.
+
+    `drag`, `click` and `wheel` name the mouse actions that need that kind of gesture.
+    """
+    path = Path(path).expanduser().resolve()
+    root = Table(read_toml(path), path)
+    key_names, mouse_names = tuple(key_actions), tuple(mouse_actions)
+    keys = _section(root.table("keys"), key_names, KEY_NAMES, _key_expected())
+    kinds = {**{a: "_DRAG" for a in drag}, **{a: "_CLICK" for a in click},
+             **{a: "WHEEL" for a in wheel}}
+    mouse = _section(root.table("mouse"), mouse_names, GESTURES, _gesture_expected(), kinds)
+    root.finish()
+    if base is None:
+        return Bindings({a: keys.get(a, ()) for a in key_names},
+                        {a: mouse.get(a, ()) for a in mouse_names}, (path,))
+    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse),
+                    (*base.sources, path))
+
+
+def _section(t: Table | None, actions: tuple[str, ...], names: Collection[str], expected: str,
+             kinds: dict[str, str] | None = None) -> dict[str, tuple[Chord, ...]]:
+    if t is None:
+        return {}
+    out: dict[str, tuple[Chord, ...]] = {}
+    owner: dict[Chord, str] = {}
+    for name in t.data:
+        if name not in actions:
+            close = difflib.get_close_matches(name, actions, n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            raise t.error(name, "an unknown action", f"one of: {', '.join(actions)}{hint}")
+    for action in actions:
+        if not t.has(action):
+            continue
+        value = t.data[action]
+        items = [value] if isinstance(value, str) else value
+        if not isinstance(items, list) or not all(isinstance(i, str) for i in items):
+            raise t.error(action, value, expected)
+        chords = []
+        for item in items:
+            chord = parse_chord(item, names)
+            if chord is None:
+                raise t.error(action, value, expected)
+            need = (kinds or {}).get(action)
+            if need and not chord.key.endswith(need):
+                raise t.error(action, value, f"a gesture ending in {need} for '{action}'")
+            if chord in owner and owner[chord] != action:
+                raise t.error(action, value, f"a chord not already bound ({chord} is bound to "
+                              f"'{owner[chord]}' in this file)")
+            owner[chord] = action
+            if chord not in chords:
+                chords.append(chord)
+        out[action] = tuple(chords)
+    return out
+
+
+def _overlay(base: dict[str, tuple[Chord, ...]],
+             user: dict[str, tuple[Chord, ...]]) -> dict[str, tuple[Chord, ...]]:
+    taken = {chord for chords in user.values() for chord in chords}
+    return {action: user[action] if action in user
+            else tuple(c for c in chords if c not in taken)
+            for action, chords in base.items()}
+
+
+def _key_expected() -> str:
+    return ('a chord or list of chords like "P" or "CTRL+S" (modifiers SHIFT, CTRL, ALT; keys '
+            "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(_NAMED_KEYS[:12]) + ", ...)")
+
+
+def _gesture_expected() -> str:
+    return ('a gesture or list of gestures like "LEFT_DRAG" or "CTRL+WHEEL" (one of '
+            + ", ".join(GESTURES) + "; modifiers SHIFT, CTRL, ALT)")
+
+
+def check_complete(bindings: Bindings, file: Path) -> None:
+    """Reject a default binding file that leaves an action with no way to fire it."""
+    for section, table in (("keys", bindings.keys), ("mouse", bindings.mouse)):
+        for action, chords in table.items():
+            if not chords:
+                raise ConfigError(file, f"{section}.{action}", "nothing (the action is unbound)",
+                                  "at least one chord for every action in the default bindings")

@@ -1,0 +1,26 @@
+"""The app's bindings: the shipped `config/keys.toml`, optionally overlaid by a user file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from game import DEFAULT_KEYS
+from game.config.keys import Bindings, check_complete, load_bindings
+from game.systems.input.catalogue import (
+    CLICK_ACTIONS,
+    DRAG_ACTIONS,
+    KEY_ACTION_NAMES,
+    MOUSE_ACTION_NAMES,
+    WHEEL_ACTIONS,
+)
+
+
+def load_key_bindings(user: Path | str | None = None,
+                      default: Path | str = DEFAULT_KEYS) -> Bindings:
+    """The default bindings (every action bound), with `user`'s laid over them if given."""
+    kinds = {"drag": DRAG_ACTIONS, "click": CLICK_ACTIONS, "wheel": WHEEL_ACTIONS}
+    base = load_bindings(default, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, **kinds)
+    check_complete(base, Path(default))
+    if user is None or Path(user).resolve() == Path(default).resolve():
+        return base
+    return load_bindings(user, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, base=base, **kinds)
