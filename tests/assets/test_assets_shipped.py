@@ -1,0 +1,175 @@
+"""The shipped meshes and textures: present, well-formed, outward-facing, and sized on demand."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from game import assets
+from game.assets import meshgen, meshops
+from game.assets.image import load_image
+from game.assets.mesh import MeshData, caster_mesh, load_mesh
+from game.world import build
+
+
+def _f64(m: MeshData) -> tuple[np.ndarray, np.ndarray]:
+    return m.positions.astype(np.float64), m.indices.astype(np.int64)
+
+
+def test_world_builder_names_the_same_files() -> None:
+    assert build.BALL_MESH == assets.BALL_MESH
+    assert build.BOARD_MESH == assets.BOARD_MESH
+    assert build.FLOOR_MESH == assets.FLOOR_MESH
+
+
+@pytest.mark.parametrize("path", assets.SHIPPED_MESHES, ids=lambda p: p.name)
+def test_shipped_mesh_is_closed_outward_and_well_formed(path) -> None:
+    m = load_mesh(path)
+    assert m.positions.dtype == np.float32 and m.positions.shape[1] == 3
+    assert m.normals.shape == m.positions.shape and m.uvs.shape == (m.vertex_count, 2)
+    assert m.indices.dtype == np.uint32 and m.indices.max() < m.vertex_count
+    assert m.positions.flags.c_contiguous and not m.positions.flags.writeable
+    np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-5)
+    assert m.closed, "shipped meshes are watertight so the renderer may cull back faces"
+    pos, faces = _f64(m)
+    assert meshops.signed_volume(pos, faces) > 0
+    # Winding agrees with the normals on every triangle (both face outward).
+    fn, _ = meshops.face_normals(pos, faces)
+    agree = np.einsum("ij,ij->i", fn, m.normals[faces].sum(axis=1))
+    assert np.all(agree > 0)
+    # Centred on the bounding box.
+    np.testing.assert_allclose(m.bounds[0] + m.bounds[1], 0.0, atol=1e-6)
+    assert m.notes == (), "shipped files need no repair"
+
+
+@pytest.mark.parametrize("path", assets.SHIPPED_MESHES, ids=lambda p: p.name)
+def test_requested_size_is_met_exactly(path) -> None:
+    size = (0.3, 1.7, 2.5)
+    m = load_mesh(path, size)
+    extent = m.positions.max(axis=0) - m.positions.min(axis=0)
+    np.testing.assert_allclose(extent, size, rtol=1e-6)
+    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], size, rtol=1e-6)
+    np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-5)
+
+
+def test_ball_is_a_unit_sphere_with_radial_normals_and_poles_on_y() -> None:
+    m = load_mesh(assets.BALL_MESH)
+    r = np.linalg.norm(m.positions, axis=1)
+    np.testing.assert_allclose(r, 0.5, atol=1e-6)
+    np.testing.assert_allclose(m.normals, m.positions / r[:, None], atol=1e-5)
+    assert m.triangle_count <= 2500
+    pos, faces = _f64(m)
+    # A 48x24 UV sphere holds a known fraction of the ball's volume (analytic polyhedron bound).
+    assert 0.985 < meshops.signed_volume(pos, faces) / (math.pi / 6) < 1.0
+    pole = m.positions[np.argmax(m.positions[:, 1])]
+    np.testing.assert_allclose(pole, [0, 0.5, 0], atol=1e-6)
+    # v is 1 at the +y pole and 0 at the -y pole; u covers the full turn.
+    top = m.positions[:, 1] > 0.4999
+    assert np.all(m.uvs[top, 1] > 0.999) and np.all(m.uvs[m.positions[:, 1] < -0.4999, 1] < 1e-3)
+    assert m.uvs[:, 0].min() == pytest.approx(0, abs=1e-6)
+    assert m.uvs[:, 0].max() == pytest.approx(1, abs=1e-6)
+
+
+def test_board_is_a_rounded_box_with_grain_along_x() -> None:
+    size = meshgen.BOARD_DESIGN_SIZE
+    m = load_mesh(assets.BOARD_MESH, size)
+    assert m.closed and m.triangle_count <= 1500
+    pos, faces = _f64(m)
+    box_volume = size[0] * size[1] * size[2]
+    r, e = meshgen.BOARD_CORNER_RADIUS, meshgen.BOARD_EDGE_RADIUS
+    volume = meshops.signed_volume(pos, faces)
+    # Rounding removes material: less than the box, more than the box minus its corner and
+    # edge-rounding allowances (each bounded by the square-minus-quarter-circle area).
+    assert volume < box_volume
+    cut = (4 - math.pi) * (r * r * size[1] + 2 * e * e * (size[0] + size[2]))
+    assert volume > box_volume - cut
+    # Corners are rounded: no vertex sits at a sharp corner of the bounding box.
+    corner = np.abs(m.positions) / (np.asarray(size) / 2)
+    assert not np.any(np.all(corner > 0.999, axis=1))
+    # Top face: u follows x and v follows z, so a texture's u-aligned grain runs along x.
+    top = m.normals[:, 1] > 0.999
+    x, z, uv = m.positions[top, 0], m.positions[top, 2], m.uvs[top]
+    assert np.corrcoef(x, uv[:, 0])[0, 1] > 0.999
+    assert abs(np.corrcoef(z, uv[:, 1])[0, 1]) > 0.999
+
+
+def test_casters_are_low_poly_with_the_same_bounds() -> None:
+    for path, size in ((assets.BALL_MESH, (0.12, 0.12, 0.12)),
+                       (assets.BOARD_MESH, (1.0, 0.06, 0.4)),
+                       (assets.ROD_MESH, (0.01, 1.2, 0.01))):
+        full, low = load_mesh(path, size), caster_mesh(path, size)
+        assert low.lod == "caster" and low.closed
+        assert low.triangle_count <= full.triangle_count // 2
+        np.testing.assert_allclose(low.bounds[0], full.bounds[0], atol=1e-6)
+        np.testing.assert_allclose(low.bounds[1], full.bounds[1], atol=1e-6)
+    assert caster_mesh(assets.BALL_MESH).triangle_count == 320
+    assert load_mesh(assets.BALL_MESH, lod="caster").triangle_count == 320
+    small = caster_mesh(assets.MOUNT_MESH)
+    assert small.triangle_count == load_mesh(assets.MOUNT_MESH).triangle_count
+
+
+def test_loads_are_cached_per_path_and_size() -> None:
+    a = load_mesh(assets.BOARD_MESH, (1.0, 0.06, 0.4))
+    assert load_mesh(assets.BOARD_MESH, (1.0, 0.06, 0.4)) is a
+    assert load_mesh(assets.BOARD_MESH, (2.0, 0.06, 0.4)) is not a
+
+
+def test_interleaved_buffer_layout() -> None:
+    m = load_mesh(assets.FLOOR_MESH, (10.0, 0.04, 4.0))
+    buf = m.interleaved()
+    assert buf.shape == (m.vertex_count, 8) and buf.dtype == np.float32
+    np.testing.assert_array_equal(buf[:, :3], m.positions)
+    np.testing.assert_array_equal(buf[:, 6:], m.uvs)
+
+
+def test_floor_top_uvs_repeat_the_documented_number_of_times() -> None:
+    m = load_mesh(assets.FLOOR_MESH, (10.0, 0.04, 4.0))
+    top = m.normals[:, 1] > 0.999
+    span = m.uvs[top].max(axis=0) - m.uvs[top].min(axis=0)
+    np.testing.assert_allclose(span, meshgen.FLOOR_UV_TILES)
+
+
+def test_arrow_points_along_minus_z() -> None:
+    m = load_mesh(assets.ARROW_MESH)
+    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], meshgen.ARROW_SIZE, atol=1e-6)
+    tip = m.positions[np.argmin(m.positions[:, 2])]
+    np.testing.assert_allclose(tip[:2], 0.0, atol=1e-6)  # a single point on the axis
+    wide = m.positions[np.abs(m.positions[:, 0]) > 0.1]
+    assert wide[:, 2].max() < 0  # the head's wide rim is on the -z half
+
+
+def test_mount_axle_is_at_the_documented_pivot() -> None:
+    m = load_mesh(assets.MOUNT_MESH)
+    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], meshgen.MOUNT_SIZE, atol=1e-6)
+    lowest = m.positions[:, 1].min()
+    # The axle (radius 0.02) is the lowest part: its axis sits 0.02 above the bottom.
+    assert lowest + 0.02 == pytest.approx(meshgen.MOUNT_PIVOT[1], abs=1e-6)
+
+
+@pytest.mark.parametrize("path", assets.SHIPPED_TEXTURES, ids=lambda p: p.name)
+def test_shipped_textures_load(path) -> None:
+    img = load_image(path)
+    assert img.width in (256, 512) and img.height in (256, 512)
+    assert path.stat().st_size < 200 * 1024
+    assert img.rgba[..., :3].std() > 5, "a texture, not a flat colour"
+
+
+def test_shipped_files_match_the_generator(tmp_path) -> None:
+    """The committed files are what tools/make_assets.py writes today."""
+    for path, (make, comment) in _generators().items():
+        out = tmp_path / path.name
+        meshgen.write_obj(make(), out, comment + "\nGenerated by tools/make_assets.py")
+        assert out.read_bytes() == path.read_bytes(), f"{path.name}: run `make assets`"
+
+
+def _generators() -> dict:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_assets",
+                                                  assets.ASSETS_DIR.parent / "tools" /
+                                                  "make_assets.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.MESHES
