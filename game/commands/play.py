@@ -1,15 +1,167 @@
-"""Placeholder until its issue lands."""
+"""`swingball play`: the interactive window; `--headless --frames N` for smoke runs.
+
+With no display at all (no DISPLAY / WAYLAND_DISPLAY) and no `--headless`, it says so in one
+line and renders a short video headless instead.
+"""
 
 from __future__ import annotations
 
 import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
 
 from game.errors import UserError
 
+DEFAULT_SIZE = (1280, 720)
+HEADLESS_FRAMES = 120
+FALLBACK_SECONDS = 5.0
+
+
+def _size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT like 1280x720, got {text!r}"
+                                         ) from None
+    if not (16 <= w <= 8192 and 16 <= h <= 8192):
+        raise argparse.ArgumentTypeError(f"size {w}x{h}: each side must be 16..8192 pixels")
+    return w, h
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    pass
+    parser.add_argument("--keys", metavar="PATH", default=None,
+                        help="key bindings laid over config/keys.toml")
+    parser.add_argument("--save", metavar="PATH", default="saved_scene.toml",
+                        help="where the save key writes the scene (default: %(default)s in "
+                             "the current folder)")
+    parser.add_argument("--screenshots", metavar="DIR", default=".",
+                        help="folder for screenshots taken with the screenshot key")
+    parser.add_argument("--size", type=_size, default=DEFAULT_SIZE, metavar="WxH",
+                        help="window size (default 1280x720)")
+    parser.add_argument("--no-vsync", action="store_true", help="do not wait for vsync")
+    parser.add_argument("--headless", action="store_true",
+                        help="no display: run the same loop offscreen for --frames frames")
+    parser.add_argument("--frames", type=int, default=None, metavar="N",
+                        help=f"stop after N frames (headless default {HEADLESS_FRAMES})")
+    parser.add_argument("--screenshot", metavar="PATH", default=None,
+                        help="save a PNG of the last frame (with HUD and panel)")
+    parser.add_argument("--panel", action="store_true", help="open the editing panel")
+    parser.add_argument("--show-help", action="store_true", help="open the help overlay")
+    parser.add_argument("--no-panel-support", action="store_true",
+                        help="run without Dear ImGui (no editing panel)")
+    parser.add_argument("--list-keys", action="store_true",
+                        help="print the key table (Markdown) and exit")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("'play' is not built yet")
+    from game.systems.input.bindings import load_key_bindings
+
+    bindings = load_key_bindings(args.keys)
+    if args.list_keys:
+        from game.systems.hud.text import help_rows
+
+        print("| keys | action |\n|---|---|")
+        for keys, text in help_rows(bindings):
+            print(f"| {keys.replace('|', '/')} | {text} |")
+        return 0
+    if args.frames is not None and args.frames < 1:
+        raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
+    from game.app.window import has_display
+
+    if not args.headless and not has_display():
+        return _fallback(args)
+    return _play(args, bindings)
+
+
+def _world(args: argparse.Namespace):
+    from game.config.loader import load_scene
+    from game.world.build import build_world
+
+    return build_world(load_scene(args.config))
+
+
+def _play(args: argparse.Namespace, bindings) -> int:
+    from game.app.loop import App, AppOptions
+    from game.app.window import open_window
+
+    world = _world(args)
+    world.ui.show_panel = bool(args.panel)
+    world.ui.show_help = bool(args.show_help)
+    save_path = Path(args.save).expanduser().resolve()
+    help_keys = ", ".join(str(c) for c in bindings.keys.get("help", ()))
+    options = AppOptions(save_path=save_path, screenshot_dir=Path(args.screenshots),
+                         fixed_dt=1.0 / 60.0 if args.headless else None,
+                         panel=not args.no_panel_support,
+                         messages=[f"{help_keys}: help", f"save goes to {save_path}"])
+    gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
+    app = App(gl, world, bindings, options)
+    if args.headless:
+        return _headless_loop(app, args)
+    import pyglet
+
+    if args.frames is not None:
+        def stop_after(_dt: float) -> None:
+            if app.frames >= args.frames:
+                if args.screenshot:
+                    app.screenshot(Path(args.screenshot))
+                app.close()
+        pyglet.clock.schedule_interval(stop_after, 1 / 120)
+    pyglet.app.run(interval=1 / 240 if args.no_vsync else 1 / 60)
+    return 0
+
+
+def _headless_loop(app, args: argparse.Namespace) -> int:
+    frames = args.frames or HEADLESS_FRAMES
+    window = app.window
+    times = []
+    for i in range(frames):
+        window.switch_to()
+        window.dispatch_events()
+        if app.closing:
+            break
+        if i == frames - 1 and args.screenshot:
+            app.world.requests.screenshot = Path(args.screenshot)
+        start = time.perf_counter()
+        app.frame()
+        times.append(time.perf_counter() - start)
+        window.flip()
+    t = app.times
+    ms = 1000.0
+    median = statistics.median(times) * ms if times else 0.0
+    print(f"swingball: {len(times)} headless frames at {window.get_framebuffer_size()[0]}x"
+          f"{window.get_framebuffer_size()[1]}: median frame {median:.1f} ms (smoothed: "
+          f"physics {t.physics * ms:.2f}, render {t.render * ms:.1f}, hud {t.hud * ms:.2f}, "
+          f"panel {t.panel * ms:.2f} ms)"
+          + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else ""))
+    app.release()
+    window.close()
+    return 0
+
+
+def _fallback(args: argparse.Namespace) -> int:
+    """No display: one line saying so, then a short headless video (or a still)."""
+    out = Path("swingball.mp4").resolve()
+    try:
+        from game.commands import render as render_command
+        video = getattr(render_command, "render_video", None)
+    except ImportError:
+        video = None
+    if video is None:
+        still = Path(args.screenshot or "swingball.png").resolve()
+        print(f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset); rendering "
+              f"{HEADLESS_FRAMES} frames headless instead: {still}")
+        sys.stdout.flush()
+        args.headless, args.frames, args.screenshot = True, HEADLESS_FRAMES, str(still)
+        import io
+        from contextlib import redirect_stdout
+
+        from game.systems.input.bindings import load_key_bindings
+
+        with redirect_stdout(io.StringIO()):
+            return _play(args, load_key_bindings(args.keys))
+    print(f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset); rendering a "
+          f"{FALLBACK_SECONDS:g} s video headless instead: {out}")
+    sys.stdout.flush()
+    return int(video(args.config, out, FALLBACK_SECONDS) or 0)

@@ -1,0 +1,291 @@
+"""The app: one frame = input already applied, physics, render, HUD, panel, requests served.
+
+Physics advances by wall time from its own fixed-step accumulator (decoupled from the frame
+rate) and the renderer interpolates by `world.clock.alpha`. The same `frame` runs under
+`pyglet.app.run` (interactive) and in a plain loop of N frames (headless smoke runs).
+Closing is always deferred with `pyglet.clock.schedule_once`, and nothing draws once the
+window is closing, so a close from any handler is safe.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from game.config.keys import Bindings
+from game.config.writer import save_scene
+from game.errors import UserError
+from game.systems.hud.overlay import Hud
+from game.systems.hud.text import FrameTimes
+from game.systems.input.actions import Env
+from game.systems.input.system import InputSystem
+from game.world.build import world_to_config
+from game.world.world import World
+
+#: A frame longer than this (a stall, a debugger) is taken as this long.
+MAX_FRAME_DT = 0.25
+
+
+@dataclass
+class AppOptions:
+    save_path: Path = Path("saved_scene.toml")
+    screenshot_dir: Path = Path(".")
+    #: Fixed frame time for physics (headless runs); None = measured wall time.
+    fixed_dt: float | None = None
+    panel: bool = True
+    messages: list[str] = field(default_factory=list)
+
+
+def _image_check(path: Path) -> object:
+    from game.assets.image import load_image
+
+    return load_image(path)
+
+
+def _shipped_textures() -> list[Path]:
+    try:
+        from game.assets import SHIPPED_TEXTURES
+    except ImportError:
+        return []
+    return [p for p in SHIPPED_TEXTURES if p.is_file()]
+
+
+class App:
+    """Wires window events to input/panel and runs the systems each frame."""
+
+    def __init__(self, gl_window, world: World, bindings: Bindings,
+                 options: AppOptions | None = None,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        from game.systems.physics import PhysicsSystem
+        from game.systems.render import RenderSystem
+
+        self.options = options or AppOptions()
+        self.gl = gl_window
+        self.window = gl_window.window
+        self.ctx: moderngl.Context = gl_window.ctx
+        self.clock = clock
+        self._physics_cls = PhysicsSystem
+        self.world = world
+        self.physics = PhysicsSystem(world)
+        self.render = RenderSystem(self.ctx)
+        self.bindings = bindings
+        self._shots = 0
+        env = Env(textures=_shipped_textures(), check_image=_image_check,
+                  screenshot_path=self._next_screenshot, save_path=self.options.save_path)
+        self.input = InputSystem(bindings, env, clock=clock)
+        self.hud = Hud(bindings)
+        self.panel = None
+        if self.options.panel:
+            from game.systems.hud.panel import Panel
+
+            self.panel = Panel(self.ctx)
+        self.times = FrameTimes()
+        self.closing = False
+        self.frames = 0
+        self.last_report = None
+        self.saved: list[Path] = []
+        self.screenshots: list[Path] = []
+        self._last = time.perf_counter()
+        for text in self.options.messages:
+            self.input.say(world, text)
+        self.window.push_handlers(self)
+
+    # -- world ---------------------------------------------------------------------------
+    def set_world(self, world: World) -> None:
+        """Swap in another world (tests, reload): physics is rebuilt for it."""
+        self.world = world
+        self.physics = self._physics_cls(world)
+
+    def _next_screenshot(self) -> Path:
+        self._shots += 1
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        return self.options.screenshot_dir / f"swingball-{stamp}-{self._shots}.png"
+
+    # -- sizes ---------------------------------------------------------------------------
+    def window_size(self) -> tuple[int, int]:
+        return tuple(self.window.get_size())  # type: ignore[return-value]
+
+    def framebuffer_size(self) -> tuple[int, int]:
+        return tuple(self.window.get_framebuffer_size())  # type: ignore[return-value]
+
+    # -- pyglet events -------------------------------------------------------------------
+    def on_key_press(self, symbol: int, modifiers: int) -> bool:
+        if self.panel is not None and self.world.ui.show_panel and \
+                self.panel.feed_key(symbol, modifiers, True):
+            return True
+        self.input.on_key_press(self.world, symbol, modifiers)
+        return True  # keep pyglet's default (Escape closes) out: quit is a binding
+
+    def on_key_release(self, symbol: int, modifiers: int) -> None:
+        if self.panel is not None:
+            self.panel.feed_key(symbol, modifiers, False)
+        self.input.on_key_release(self.world, symbol, modifiers)
+
+    def on_text(self, text: str) -> None:
+        if self.panel is not None and self.world.ui.show_panel:
+            self.panel.feed_text(text)
+
+    def _panel_mouse(self) -> bool:
+        return self.panel is not None and self.world.ui.show_panel
+
+    def on_mouse_motion(self, x: float, y: float, dx: float, dy: float) -> None:
+        if self._panel_mouse():
+            self.panel.feed_motion(x, y)
+
+    def on_mouse_press(self, x: float, y: float, button: int, modifiers: int) -> None:
+        if self._panel_mouse() and self.panel.feed_button(x, y, button, True):
+            return
+        self.input.set_modifiers(modifiers)
+        self.input.on_mouse_press(self.world, x, y, button, modifiers)
+
+    def on_mouse_release(self, x: float, y: float, button: int, modifiers: int) -> None:
+        if self._panel_mouse():
+            self.panel.feed_button(x, y, button, False)
+        self.input.on_mouse_release(self.world, x, y, button, modifiers, self.window_size())
+
+    def on_mouse_drag(self, x: float, y: float, dx: float, dy: float, buttons: int,
+                      modifiers: int) -> None:
+        if self._panel_mouse():
+            self.panel.feed_motion(x, y)
+        self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers,
+                                 self.window_size())
+
+    def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
+        if self._panel_mouse() and self.panel.feed_scroll(x, y, scroll_x, scroll_y):
+            return
+        self.input.on_mouse_scroll(self.world, x, y, scroll_x, scroll_y)
+
+    def on_file_drop(self, x: float, y: float, paths: list[str]) -> None:
+        self.input.on_file_drop(self.world, paths)
+
+    def on_draw(self) -> None:
+        if not self.closing:
+            self.frame()
+
+    def on_close(self) -> bool:
+        self.close()
+        return True
+
+    # -- the frame -----------------------------------------------------------------------
+    def frame(self, dt: float | None = None) -> None:
+        """Advance physics by one frame's time and draw everything."""
+        if self.closing or self.window.context is None:
+            return
+        now = time.perf_counter()
+        wall = now - self._last
+        self._last = now
+        if dt is None:
+            dt = self.options.fixed_dt if self.options.fixed_dt is not None else wall
+        dt = min(max(dt, 0.0), MAX_FRAME_DT)
+        world = self.world
+        t0 = time.perf_counter()
+        self.last_report = self.physics.update(world, dt)
+        self.input.update(world)
+        t1 = time.perf_counter()
+        fw, fh = self.framebuffer_size()
+        ww, wh = self.window_size()
+        ctx = self.ctx
+        if fw <= 0 or fh <= 0 or ww <= 0 or wh <= 0:  # minimised
+            self.times.add(wall, t1 - t0, 0.0, 0.0, 0.0)
+            self._serve_requests(drawn=False)
+            return
+        screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
+        self.render.update(world, screen, (0, 0, fw, fh))
+        t2 = time.perf_counter()
+        screen.use()
+        ctx.viewport = (0, 0, fw, fh)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        self.hud.update(world, self.times, self.clock(), (ww, wh))
+        self.hud.draw(world)
+        t3 = time.perf_counter()
+        if self.panel is not None:
+            if world.ui.show_panel:
+                self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
+                self.panel.draw((fw, fh))
+            else:
+                self.panel.hide()
+        ctx.enable(moderngl.BLEND)  # pyglet leaves blending off behind moderngl's back
+        t4 = time.perf_counter()
+        self.times.add(wall, t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+        self.frames += 1
+        self._serve_requests(drawn=True)
+
+    # -- requests ------------------------------------------------------------------------
+    def _serve_requests(self, drawn: bool) -> None:
+        req = self.world.requests
+        if req.screenshot is not None and drawn:
+            path, req.screenshot = req.screenshot, None
+            try:
+                self.screenshot(path)
+                self.input.say(self.world, f"screenshot {path}")
+            except (OSError, UserError) as exc:
+                self.input.say(self.world, f"screenshot failed: {exc}")
+        if req.save is not None:
+            path, req.save = req.save, None
+            try:
+                saved = save_scene(world_to_config(self.world), path)
+                self.saved.append(saved)
+                self.input.say(self.world, f"saved scene to {saved}")
+            except UserError as exc:
+                self.input.say(self.world, str(exc))
+        if req.quit:
+            req.quit = False
+            self.close()
+
+    def read_screen(self) -> np.ndarray:
+        """The current back buffer as an (H, W, 3) uint8 array, row 0 at the top."""
+        fw, fh = self.framebuffer_size()
+        ctx = self.ctx
+        raw = ctx.screen.read(viewport=(0, 0, fw, fh), components=3, alignment=1)
+        _ = ctx.error  # reading the default framebuffer queues an error pyglet would raise
+        return np.frombuffer(raw, np.uint8).reshape(fh, fw, 3)[::-1].copy()
+
+    def screenshot(self, path: Path) -> Path:
+        from PIL import Image
+
+        path = Path(path).expanduser()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(self.read_screen()).save(path, compress_level=1)
+        self.screenshots.append(path)
+        return path
+
+    def gl_object_count(self) -> int:
+        count = self.render.gl_object_count()
+        if self.panel is not None:
+            count += 4 + len(self.panel.renderer.textures)
+        return count
+
+    # -- closing -------------------------------------------------------------------------
+    def close(self) -> None:
+        """Close after the current event; safe from any handler."""
+        if self.closing:
+            return
+        self.closing = True
+        import pyglet
+
+        pyglet.clock.schedule_once(self._close_now, 0)
+
+    def _close_now(self, _dt: float = 0.0) -> None:
+        self.release()
+        self.window.close()
+        import pyglet
+
+        if pyglet.app.event_loop.is_running:
+            pyglet.app.exit()
+
+    def release(self) -> None:
+        if getattr(self, "_released", False):
+            return
+        self._released = True
+        self.window.switch_to()
+        if self.panel is not None:
+            self.panel.release()
+        self.hud.release()
+        self.render.release()

@@ -1,0 +1,60 @@
+"""A pyglet window that owns a moderngl context (headless or on a display).
+
+pyglet must be told it is headless before any of its window modules load, so `import pyglet`
+of the window layer happens inside `open_window`. Per the stack notes: ask for an 8/8/8/8
+double-buffered config with 24-bit depth (headless defaults to RGB565 single-buffered), and
+attach moderngl with `init_context()` + `get_context()`, which survives a second window.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import moderngl
+
+from game.errors import UserError
+
+
+def has_display() -> bool:
+    """Whether an X11 or Wayland display is named in the environment."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+@dataclass
+class GlWindow:
+    window: Any  # pyglet.window.Window
+    ctx: moderngl.Context
+    headless: bool
+
+
+def open_window(size: tuple[int, int], *, headless: bool, vsync: bool = True,
+                resizable: bool = True, visible: bool = True,
+                caption: str = "SwingBall") -> GlWindow:
+    """Open the window and its GL context; UserError (one line) when that cannot be done."""
+    import pyglet
+
+    if headless:
+        pyglet.options["headless"] = True
+    try:
+        import pyglet.window  # noqa: F401 - creates pyglet's shadow window on import
+        config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
+                                  depth_size=24, double_buffer=True)
+        kwargs: dict[str, Any] = {"width": size[0], "height": size[1], "config": config,
+                                  "caption": caption, "vsync": vsync}
+        if not headless:
+            kwargs.update(resizable=resizable, visible=visible, file_drops=True)
+        window = pyglet.window.Window(**kwargs)
+    except Exception as exc:  # pyglet raises many kinds (no display, no config, ...)
+        raise UserError(f"cannot open a {'headless ' if headless else ''}OpenGL window: "
+                        f"{exc}") from None
+    window.switch_to()
+    try:
+        moderngl.init_context()
+        ctx = moderngl.get_context()
+    except Exception as exc:
+        window.close()
+        raise UserError(f"cannot attach moderngl to the window's OpenGL context: {exc}"
+                        ) from None
+    return GlWindow(window, ctx, headless)

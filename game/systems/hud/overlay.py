@@ -1,0 +1,101 @@
+"""Draw the HUD text and the help overlay with pyglet labels over the finished 3D frame.
+
+Labels are re-laid-out only when their text changes. `draw` expects the default framebuffer
+bound with depth test and culling off (the app does that, per the stack notes).
+"""
+
+from __future__ import annotations
+
+import pyglet
+
+from game.config.keys import Bindings
+from game.systems.hud.text import (
+    FrameTimes,
+    help_rows,
+    light_lines,
+    message_lines,
+    status_lines,
+)
+from game.world.world import World
+
+FONT_SIZE = 10
+LINE = 15
+TEXT = (235, 235, 235, 255)
+MESSAGE = (255, 220, 120, 255)
+HELP_KEY = (140, 200, 255, 255)
+HELP_KEY_WIDTH = 190
+
+
+class Hud:
+    """The status text (top left), the light list under it, messages, and the help overlay."""
+
+    def __init__(self, bindings: Bindings) -> None:
+        self.bindings = bindings
+        self.status = self._label(TEXT)
+        self.lights = self._label(TEXT)
+        self.messages = self._label(MESSAGE)
+        self.help_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(10, 12, 18, 215))
+        rows = help_rows(bindings)
+        half = (len(rows) + 1) // 2
+        self._help_rows = half
+        self.help_labels: list[tuple[pyglet.text.Label, pyglet.text.Label]] = []
+        for part in (rows[:half], rows[half:]):
+            keys, text = self._label(HELP_KEY), self._label(TEXT)
+            keys.text = "\n".join(k for k, _ in part)
+            text.text = "\n".join(t for _, t in part)
+            self.help_labels.append((keys, text))
+        self.texts: dict[str, str] = {}
+
+    @staticmethod
+    def _label(color: tuple[int, int, int, int]) -> pyglet.text.Label:
+        return pyglet.text.Label("", font_size=FONT_SIZE, color=color, multiline=True,
+                                 width=2000, anchor_y="top")
+
+    def _set(self, label: pyglet.text.Label, name: str, text: str) -> None:
+        if self.texts.get(name) != text:
+            self.texts[name] = text
+            label.text = text
+
+    def update(self, world: World, times: FrameTimes, now: float,
+               size: tuple[int, int]) -> None:
+        """Refresh label texts and positions for a window of `size` (window units)."""
+        w, h = size
+        status = status_lines(world, times)
+        self._set(self.status, "status", "\n".join(status))
+        self._set(self.lights, "lights", "\n".join(light_lines(world)))
+        self._set(self.messages, "messages", "\n".join(message_lines(world, now)))
+        self.status.position = (8, h - 6, 0)
+        self.lights.position = (8, h - 6 - LINE * len(status) - 6, 0)
+        count = len(self.texts["messages"].splitlines())
+        self.messages.position = (8, 8 + LINE * count, 0)
+        rows = self._help_rows
+        top = min(h - 10, h // 2 + rows * LINE // 2)
+        self.help_back.position = (10, max(top - rows * LINE - 10, 0))
+        self.help_back.width, self.help_back.height = max(w - 20, 1), min(rows * LINE + 20, h)
+        for column, (keys, text) in enumerate(self.help_labels):
+            x = 20 + column * max(w // 2, 1)
+            keys.position = (x, top, 0)
+            text.position = (x + HELP_KEY_WIDTH, top, 0)
+
+    def draw(self, world: World) -> None:
+        if world.ui.show_help:
+            self.help_back.draw()
+            for keys, text in self.help_labels:
+                keys.draw()
+                text.draw()
+            self.messages.draw()
+            return
+        if world.ui.show_hud:
+            self.status.draw()
+            self.lights.draw()
+        self.messages.draw()
+
+    def help_text_full(self) -> str:
+        """Everything the help overlay lists, one 'keys  what' per line (for tests)."""
+        return "\n".join(f"{k}  {t}" for k, t in help_rows(self.bindings))
+
+    def release(self) -> None:
+        for label in (self.status, self.lights, self.messages,
+                      *(lb for pair in self.help_labels for lb in pair)):
+            label.delete()
+        self.help_back.delete()

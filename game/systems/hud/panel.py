@@ -1,0 +1,302 @@
+"""The editing panel: Dear ImGui widgets bound to the world, fed from pyglet events.
+
+`Panel.feed_*` take pyglet events (window coordinates, y up) and report whether ImGui
+wants them, so the app can keep captured input from moving the camera or firing hotkeys.
+`Panel.frame` builds the widgets (changing the world directly) and `Panel.draw` renders them
+with `ImGuiRenderer`. Item rectangles are recorded by name so tests can click them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+from imgui_bundle import imgui
+
+from game.config.schema import MAX_LIGHTS, SHADING_MODES
+from game.systems.hud.imgui_renderer import ImGuiRenderer
+from game.systems.input import actions
+from game.systems.input.selection import Refused, describe, selected_materials
+from game.world.world import World
+
+PANEL_WIDTH = 300
+#: pyglet mouse button bits -> ImGui button index.
+_BUTTONS = {1: 0, 4: 1, 2: 2}
+
+
+def _key_map() -> dict[int, int]:
+    from pyglet.window import key
+
+    k = imgui.Key
+    table = {key.TAB: k.tab, key.LEFT: k.left_arrow, key.RIGHT: k.right_arrow,
+             key.UP: k.up_arrow, key.DOWN: k.down_arrow, key.HOME: k.home, key.END: k.end,
+             key.DELETE: k.delete, key.BACKSPACE: k.backspace, key.RETURN: k.enter,
+             key.ENTER: k.keypad_enter, key.ESCAPE: k.escape, key.SPACE: k.space,
+             key.LSHIFT: k.left_shift, key.RSHIFT: k.right_shift, key.LCTRL: k.left_ctrl,
+             key.RCTRL: k.right_ctrl, key.LALT: k.left_alt, key.RALT: k.right_alt,
+             key.PERIOD: k.period, key.MINUS: k.minus}
+    for letter in "ACVXYZ":
+        table[getattr(key, letter)] = getattr(k, letter.lower())
+    return table
+
+
+class Panel:
+    """ImGui context, renderer and the widgets of the editing panel."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.context = imgui.create_context()
+        imgui.set_current_context(self.context)
+        io = imgui.get_io()
+        io.set_ini_filename("")  # no imgui.ini files left in the user's folder
+        io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
+        imgui.style_colors_dark()
+        self.renderer = ImGuiRenderer(ctx)
+        self.rects: dict[str, tuple[float, float, float, float]] = {}
+        self._keys = _key_map()
+        self._height = 1
+        self._drawn = False
+        self.last_ms = 0.0
+
+    # -- capture -------------------------------------------------------------------------
+    @property
+    def wants_mouse(self) -> bool:
+        imgui.set_current_context(self.context)
+        return self._drawn and imgui.get_io().want_capture_mouse
+
+    @property
+    def wants_keyboard(self) -> bool:
+        imgui.set_current_context(self.context)
+        return self._drawn and (imgui.get_io().want_capture_keyboard
+                                or imgui.get_io().want_text_input)
+
+    # -- events (pyglet coordinates: y up from the bottom) --------------------------------
+    def feed_motion(self, x: float, y: float) -> bool:
+        imgui.set_current_context(self.context)
+        imgui.get_io().add_mouse_pos_event(x, self._height - y)
+        return self.wants_mouse
+
+    def feed_button(self, x: float, y: float, button: int, down: bool) -> bool:
+        wanted = self.wants_mouse
+        self.feed_motion(x, y)
+        if button in _BUTTONS:
+            imgui.get_io().add_mouse_button_event(_BUTTONS[button], down)
+        return wanted
+
+    def feed_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> bool:
+        imgui.set_current_context(self.context)
+        imgui.get_io().add_mouse_wheel_event(scroll_x, scroll_y)
+        return self.wants_mouse
+
+    def feed_key(self, symbol: int, modifiers: int, down: bool) -> bool:
+        imgui.set_current_context(self.context)
+        io = imgui.get_io()
+        io.add_key_event(imgui.Key.mod_shift, bool(modifiers & 1))
+        io.add_key_event(imgui.Key.mod_ctrl, bool(modifiers & 2))
+        io.add_key_event(imgui.Key.mod_alt, bool(modifiers & 4))
+        if symbol in self._keys:
+            io.add_key_event(self._keys[symbol], down)
+        return self.wants_keyboard
+
+    def feed_text(self, text: str) -> bool:
+        imgui.set_current_context(self.context)
+        for ch in text:
+            imgui.get_io().add_input_character(ord(ch))
+        return self.wants_keyboard
+
+    # -- frame ---------------------------------------------------------------------------
+    def frame(self, world: World, dt: float, window_size: tuple[int, int],
+              framebuffer_size: tuple[int, int]) -> None:
+        """Build this frame's widgets; values the user changes go straight into the world."""
+        imgui.set_current_context(self.context)
+        io = imgui.get_io()
+        w, h = max(window_size[0], 1), max(window_size[1], 1)
+        self._height = h
+        io.display_size = imgui.ImVec2(w, h)
+        io.display_framebuffer_scale = imgui.ImVec2(framebuffer_size[0] / w,
+                                                    framebuffer_size[1] / h)
+        io.delta_time = max(dt, 1e-4)
+        imgui.new_frame()
+        self.rects.clear()
+        imgui.set_next_window_pos(imgui.ImVec2(w - PANEL_WIDTH - 6, 6), imgui.Cond_.always)
+        imgui.set_next_window_size(imgui.ImVec2(PANEL_WIDTH, h - 12), imgui.Cond_.always)
+        flags = imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_move
+        imgui.begin("Edit", None, flags)
+        self._rect("window")
+        self._selection(world)
+        self._material(world)
+        self._colours(world)
+        self._simulation(world)
+        self._lights(world)
+        self._render(world)
+        imgui.end()
+        imgui.render()
+        self._drawn = True
+
+    def draw(self, framebuffer_size: tuple[int, int]) -> None:
+        imgui.set_current_context(self.context)
+        self.renderer.render(imgui.get_draw_data(), framebuffer_size)
+
+    def hide(self) -> None:
+        """Stop capturing input while the panel is not shown."""
+        self._drawn = False
+
+    def release(self) -> None:
+        imgui.set_current_context(self.context)
+        self.renderer.release()
+        imgui.destroy_context(self.context)
+
+    # -- widgets -------------------------------------------------------------------------
+    def _rect(self, name: str) -> None:
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        self.rects[name] = (lo.x, lo.y, hi.x, hi.y)
+
+    def _selection(self, world: World) -> None:
+        imgui.text(f"Editing: {describe(world)}")
+        options = [("ball", "ball"), ("swings", "swings"), ("floor", "floor"),
+                   ("background", "bg")]
+        for i, (sel, label) in enumerate(options):
+            if i:
+                imgui.same_line()
+            if imgui.radio_button(label, world.ui.selected == sel):
+                world.ui.selected = sel
+            self._rect(f"select:{sel}")
+        count = len(world.swings)
+        if count:
+            index = int(world.ui.selected.split(":")[1]) if world.ui.selected.startswith(
+                "swing:") else -1
+            changed, value = imgui.slider_int("one swing", max(index, 0), 0, count - 1)
+            self._rect("swing")
+            if changed:
+                world.ui.selected = f"swing:{value}"
+
+    def _material(self, world: World) -> None:
+        if not imgui.collapsing_header("Material", imgui.TreeNodeFlags_.default_open):
+            return
+        try:
+            materials = selected_materials(world)
+        except Refused as refusal:
+            imgui.text_disabled(refusal.message)
+            return
+        m = materials[0]
+        for field, lo, hi, flags in (("ka", 0.0, 1.0, 0), ("kd", 0.0, 1.0, 0),
+                                     ("ks", 0.0, 1.0, 0),
+                                     ("shininess", 1.0, 1000.0,
+                                      imgui.SliderFlags_.logarithmic)):
+            changed, value = imgui.slider_float(field, getattr(m, field), lo, hi,
+                                                "%.1f" if field == "shininess" else "%.2f",
+                                                flags)
+            self._rect(field)
+            if changed:
+                value = min(max(value, lo), hi)
+                for each in materials:
+                    setattr(each, field, value)
+        imgui.text(f"texture: {m.texture.name if m.texture else 'none'}")
+
+    def _colour(self, label: str, holders: list[tuple[object, str]]) -> None:
+        if not holders:
+            return
+        obj, attr = holders[0]
+        changed, value = imgui.color_edit3(label, list(getattr(obj, attr)),
+                                           imgui.ColorEditFlags_.no_inputs)
+        self._rect(f"colour:{label}")
+        if changed:
+            rgb = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
+            for o, a in holders:
+                setattr(o, a, rgb)
+
+    def _colours(self, world: World) -> None:
+        if not imgui.collapsing_header("Colours", imgui.TreeNodeFlags_.default_open):
+            return
+        if world.ball is not None:
+            self._colour("ball", [(world.ball.material, "color")])
+            imgui.same_line()
+        self._colour("swings", [(s.material, "color") for s in world.swings])
+        if world.floor is not None:
+            self._colour("floor", [(world.floor.material, "color")])
+            imgui.same_line()
+        self._colour("background", [(world.render, "background")])
+
+    def _simulation(self, world: World) -> None:
+        if not imgui.collapsing_header("Simulation", imgui.TreeNodeFlags_.default_open):
+            return
+        lo, hi = actions.BALL_SPEED_RANGE
+        changed, value = imgui.slider_float("ball speed", world.ball_speed, lo, hi, "x%.2f",
+                                            imgui.SliderFlags_.logarithmic)
+        self._rect("ball_speed")
+        if changed:
+            world.ball_speed = min(max(value, lo), hi)
+        lo, hi = actions.TIME_SCALE_RANGE
+        changed, value = imgui.slider_float("time scale", world.simulation.time_scale, lo, hi,
+                                            "x%.3f", imgui.SliderFlags_.logarithmic)
+        self._rect("time_scale")
+        if changed:
+            world.simulation.time_scale = min(max(value, lo), hi)
+        changed, paused = imgui.checkbox("paused", world.clock.paused)
+        self._rect("paused")
+        if changed:
+            world.clock.paused = paused
+        imgui.same_line()
+        if imgui.button("step"):
+            actions.perform(world, "step", actions.Env())
+        self._rect("step")
+        imgui.same_line()
+        if imgui.button("reset"):
+            world.requests.reset = True
+        self._rect("reset")
+
+    def _lights(self, world: World) -> None:
+        if not imgui.collapsing_header("Lights", imgui.TreeNodeFlags_.default_open):
+            return
+        remove = None
+        for i, light in enumerate(world.lights):
+            imgui.push_id(i)
+            if imgui.radio_button(f"{i}", world.ui.light_index == i):
+                world.ui.light_index = i
+            self._rect(f"light:{i}:select")
+            imgui.same_line()
+            changed, value = imgui.color_edit3("##c", list(light.color),
+                                               imgui.ColorEditFlags_.no_inputs)
+            self._rect(f"light:{i}:colour")
+            if changed:
+                light.color = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
+            imgui.same_line()
+            imgui.set_next_item_width(110)
+            lo, hi = 0.0, 5.0
+            changed, power = imgui.slider_float("##p", light.power, lo, hi, "%.2f")
+            self._rect(f"light:{i}:power")
+            if changed:
+                light.power = min(max(power, lo), hi)
+            imgui.same_line()
+            az, el = actions.light_angles(light.direction)
+            imgui.text(f"{math.degrees(az):.0f}/{math.degrees(el):.0f}")
+            imgui.same_line()
+            if imgui.small_button("x"):
+                remove = i
+            self._rect(f"light:{i}:remove")
+            imgui.pop_id()
+        if remove is not None:
+            world.ui.light_index = remove
+            actions.remove_light(world)
+        imgui.begin_disabled(len(world.lights) >= MAX_LIGHTS)
+        if imgui.button(f"add light ({len(world.lights)}/{MAX_LIGHTS})"):
+            actions.add_light(world)
+        self._rect("light_add")
+        imgui.end_disabled()
+
+    def _render(self, world: World) -> None:
+        if not imgui.collapsing_header("Render"):
+            return
+        r = world.render
+        modes = list(SHADING_MODES)
+        changed, index = imgui.combo("shading", modes.index(r.shading)
+                                     if r.shading in modes else 0, modes)
+        self._rect("shading")
+        if changed:
+            r.shading = modes[index]
+        for attr, label in (("shadows", "shadows"), ("gizmos", "light gizmos"),
+                            ("shadow_debug", "shadow maps"),
+                            ("physics_debug", "physics overlay")):
+            changed, value = imgui.checkbox(label, getattr(r, attr))
+            self._rect(attr)
+            if changed:
+                setattr(r, attr, value)

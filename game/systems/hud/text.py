@@ -1,0 +1,111 @@
+"""What the HUD says: plain strings built from the world and the frame timings (no pyglet)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from game.config.keys import Bindings
+from game.systems.input.actions import light_angles
+from game.systems.input.catalogue import KEY_ACTIONS, MOUSE_ACTIONS
+from game.systems.input.selection import Refused, describe, selected_materials
+from game.world.world import World
+
+
+@dataclass
+class FrameTimes:
+    """Smoothed per-frame wall times in seconds (exponential moving averages)."""
+
+    frame: float = 0.0
+    physics: float = 0.0
+    render: float = 0.0
+    hud: float = 0.0
+    panel: float = 0.0
+    smoothing: float = 0.1
+
+    def add(self, frame: float, physics: float, render: float, hud: float,
+            panel: float) -> None:
+        k = self.smoothing if self.frame > 0 else 1.0
+        self.frame += k * (frame - self.frame)
+        self.physics += k * (physics - self.physics)
+        self.render += k * (render - self.render)
+        self.hud += k * (hud - self.hud)
+        self.panel += k * (panel - self.panel)
+
+    @property
+    def fps(self) -> float:
+        return 1.0 / self.frame if self.frame > 0 else 0.0
+
+
+def _rgb(c: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{v:.2f}" for v in c) + ")"
+
+
+def status_lines(world: World, times: FrameTimes) -> list[str]:
+    """fps and timings, simulation state, the selection and its material."""
+    ms = 1000.0
+    c, r = world.clock, world.render
+    ball = world.ball
+    speed = ball.ball.speed if ball is not None and ball.ball is not None else 0.0
+    lines = [
+        f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
+        f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
+        f"{(times.hud + times.panel) * ms:4.1f} ms",
+        f"{'PAUSED' if c.paused else 'running'}   time x{world.simulation.time_scale:g}   "
+        f"t {c.time:7.2f} s   ball speed x{world.ball_speed:.2f} ({speed:.2f} m/s)",
+        f"runs {world.stats.runs_started}  finished {world.stats.runs_finished}  "
+        f"respawns {world.stats.respawns}   {r.shading}   shadows "
+        + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows else "off"),
+        f"editing {describe(world)}: " + _selection_values(world),
+    ]
+    return lines
+
+
+def _selection_values(world: World) -> str:
+    sel = world.ui.selected
+    if sel == "background":
+        return f"colour {_rgb(world.render.background)}"
+    if sel == "light":
+        if not world.lights:
+            return "no lights"
+        light = world.lights[min(world.ui.light_index, len(world.lights) - 1)]
+        return f"colour {_rgb(light.color)}  power {light.power:.2f}"
+    try:
+        m = selected_materials(world)[0]
+    except Refused as refusal:
+        return refusal.message
+    texture = m.texture.name if m.texture is not None else "none"
+    return (f"ka {m.ka:.2f}  kd {m.kd:.2f}  ks {m.ks:.2f}  shininess {m.shininess:.1f}  "
+            f"colour {_rgb(m.color)}  texture {texture}")
+
+
+def light_lines(world: World) -> list[str]:
+    """One line per light: direction (azimuth/elevation), power, colour; '>' marks the selected."""
+    from game.config.schema import MAX_LIGHTS
+
+    lines = [f"lights {len(world.lights)}/{MAX_LIGHTS}"]
+    for i, light in enumerate(world.lights):
+        az, el = light_angles(light.direction)
+        mark = ">" if i == world.ui.light_index else " "
+        d = light.direction
+        lines.append(f"{mark} {i:2d}  dir ({d[0]:+.2f}, {d[1]:+.2f}, {d[2]:+.2f}) "
+                     f"az {math.degrees(az):4.0f} el {math.degrees(el):3.0f}  "
+                     f"power {light.power:.2f}  colour {_rgb(light.color)}")
+    return lines
+
+
+def message_lines(world: World, now: float) -> list[str]:
+    return [m.text for m in world.ui.messages if m.until > now]
+
+
+def help_rows(bindings: Bindings) -> list[tuple[str, str]]:
+    """(chords, what it does) for every action, in catalogue order, keys then mouse."""
+    rows = []
+    for info in KEY_ACTIONS:
+        chords = bindings.keys.get(info.name, ())
+        rows.append((", ".join(str(c) for c in chords) or "(unbound)", info.help))
+    for info in MOUSE_ACTIONS:
+        chords = bindings.mouse.get(info.name, ())
+        rows.append((", ".join(str(c) for c in chords) or "(unbound)", info.help))
+    return rows
