@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from game.assets.meshops import pack_rows
+
 
 def cluster_decimate(positions: np.ndarray, faces: np.ndarray,
                      max_triangles: int) -> tuple[np.ndarray, np.ndarray]:
@@ -36,11 +38,11 @@ def _cluster(positions: np.ndarray, faces: np.ndarray, lo: np.ndarray, span: np.
     """One clustering pass with `cells` cells along the longest axis (square cells)."""
     cell = span.max() / cells
     key = np.floor((positions - lo) / cell).astype(np.int64)
-    _, cluster = np.unique(key, axis=0, return_inverse=True)
+    _, cluster = np.unique(pack_rows(key), return_inverse=True)
     cluster = cluster.reshape(-1)
-    count = cluster.max() + 1
-    sums = np.zeros((count, 3))
-    np.add.at(sums, cluster, positions)
+    count = int(cluster.max()) + 1
+    sums = np.column_stack([np.bincount(cluster, weights=positions[:, k], minlength=count)
+                            for k in range(3)])
     centres = sums / np.bincount(cluster, minlength=count)[:, None]
     tri = cluster[faces]
     keep = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])
@@ -49,7 +51,7 @@ def _cluster(positions: np.ndarray, faces: np.ndarray, lo: np.ndarray, span: np.
     if len(tri):
         idx = np.arange(3)[None, :] + np.argmin(tri, axis=1)[:, None]
         rolled = np.take_along_axis(tri, idx % 3, axis=1)
-        _, first = np.unique(rolled, axis=0, return_index=True)
+        _, first = np.unique(pack_rows(rolled), return_index=True)
         tri = tri[np.sort(first)]
     used, remap = np.unique(tri.reshape(-1), return_inverse=True)
     return centres[used], remap.reshape(-1, 3)

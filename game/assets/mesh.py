@@ -119,6 +119,36 @@ def caster_mesh(path: Path | str, size: Size | None = None) -> MeshData:
     return load_mesh(path, size, lod="caster")
 
 
+def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshData:
+    """A board generated for this exact size and corner radius, instead of stretching the
+    shipped board.obj (whose roundings are right only at the default 1.0 x 0.06 x 0.4 m).
+
+    Edges round by min(0.6 corner_radius, 0.4 thickness); corner_radius 0 gives a plain box.
+    Same conventions as `load_mesh` (length x, thickness y, depth z, centred).
+    """
+    source = Path(f"<rounded board r={corner_radius:g}>")
+    scale = _check_size(source, size)
+    if not (math.isfinite(corner_radius) and corner_radius >= 0):
+        raise AssetError(source, "corner_radius must be a finite number >= 0")
+    key = ("board", scale, float(corner_radius), lod)
+    hit = _RESULTS.get(key)
+    if hit is not None:
+        _RESULTS.move_to_end(key)
+        return hit
+    assert scale is not None
+    r = min(corner_radius, 0.499 * min(scale[0], scale[2]))
+    segments = (6, 4) if lod == "full" else (1, 1)
+    if r <= 0:
+        g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
+    else:
+        g = meshgen.rounded_box(scale, r, min(0.6 * r, 0.4 * scale[1]), *segments)
+    prepared = _Prepared(g.positions, g.normals, g.uvs, g.faces,
+                         meshops.is_closed(g.positions, g.faces), ())
+    result = _finish(prepared, source, scale, lod)
+    _remember(_RESULTS, key, result)
+    return result
+
+
 def clear_cache() -> None:
     """Forget every cached mesh (tests; a file edited within the clock's resolution)."""
     _RESULTS.clear()
@@ -371,8 +401,7 @@ def _check_obj_tail(file: Path) -> None:
         return
     bad = len(tokens) < need
     if tokens[0] == "f":
-        bad = bad or any(t.endswith("/") or not t.replace("/", "").lstrip("-").isdigit()
-                         for t in tokens[1:])
+        bad = bad or not all(_face_ref(t) for t in tokens[1:])
     else:
         try:
             [float(t) for t in tokens[1:]]
@@ -380,6 +409,14 @@ def _check_obj_tail(file: Path) -> None:
             bad = True
     if bad:
         raise AssetError(file, f"truncated: the last line {lines[-1][:40]!r} is incomplete")
+
+
+def _face_ref(token: str) -> bool:
+    """One OBJ face corner: v, v/vt, v//vn or v/vt/vn, each index a (possibly negative) int."""
+    parts = token.split("/")
+    if len(parts) > 3 or not parts[0] or (len(parts) > 1 and not parts[-1]):
+        return False
+    return all(p == "" or p.lstrip("-").isdigit() for p in parts)
 
 
 # --- cleaning -----------------------------------------------------------------------------

@@ -137,7 +137,7 @@ def rounded_box(size: tuple[float, float, float], corner_radius: float, edge_rad
     normals = np.vstack([nor_a, *caps_nor])
     all_faces = np.concatenate(faces + caps_faces)
     g = _orient(Geometry(positions, normals, np.zeros((len(positions), 2)), all_faces))
-    return _box_uv(g, np.asarray(size, dtype=np.float64))
+    return box_projected(g, np.asarray(size, dtype=np.float64))
 
 
 def board(corner_segments: int = 6, edge_segments: int = 4) -> Geometry:
@@ -341,6 +341,7 @@ def _compact(g: Geometry) -> Geometry:
     return Geometry(g.positions[used], g.normals[used], g.uvs[used], remap.reshape(-1, 3))
 
 
-def _box_uv(g: Geometry, extents: np.ndarray) -> Geometry:
+def box_projected(g: Geometry, extents: np.ndarray) -> Geometry:
+    """Replace UVs by a per-axis box projection over `extents` (see meshops.box_uvs)."""
     pos, nor, uv, faces = meshops.box_uvs(g.positions, g.normals, g.faces, extents)
     return _compact(Geometry(pos, nor, uv, faces))

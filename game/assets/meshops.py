@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 #: Positions closer than this fraction of the bounding-box diagonal count as one point.
-WELD_TOLERANCE = 1e-6
+WELD_TOLERANCE = 1e-5
 
 
 def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.ndarray:
@@ -22,9 +22,40 @@ def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.nda
         return np.zeros(0, dtype=np.int64)
     lo = positions.min(axis=0)
     diag = float(np.linalg.norm(positions.max(axis=0) - lo)) or 1.0
-    keys = np.round((positions - lo) / (diag * tolerance)).astype(np.int64)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    keys = pack_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
     return first[inverse.reshape(-1)]
+
+
+def pack_rows(cols: np.ndarray) -> np.ndarray:
+    """One int64 per row of an (n, k) integer array, equal exactly where rows are equal.
+
+    1-D `np.unique` is many times faster than `np.unique(axis=0)`; mixed-radix packing makes
+    row questions 1-D, compressing columns first when their product would overflow.
+    """
+    cols = cols - cols.min(axis=0)
+    ranges = cols.max(axis=0).astype(np.float64) + 1
+    if float(np.prod(ranges)) < 2.0 ** 62:
+        key = np.zeros(len(cols), dtype=np.int64)
+        for j in range(cols.shape[1]):
+            key = key * int(ranges[j]) + cols[:, j]
+        return key
+    # Too wide to pack: hash the rows (FNV-1a style, wrapping uint64), then check that rows
+    # sharing a hash are truly equal, falling back to exact compression if any collide.
+    h = np.full(len(cols), 0xCBF29CE484222325, dtype=np.uint64)
+    for j in range(cols.shape[1]):
+        h = (h ^ cols[:, j].astype(np.uint64)) * np.uint64(0x100000001B3)
+    key = h.view(np.int64)
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    if np.array_equal(cols[first[inverse.reshape(-1)]], cols):
+        return key
+    key = np.zeros(len(cols), dtype=np.int64)
+    for j in range(cols.shape[1]):
+        _, col = np.unique(cols[:, j], return_inverse=True)
+        key = key * (int(col.max()) + 1) + col.reshape(-1)
+        _, key = np.unique(key, return_inverse=True)
+        key = key.reshape(-1).astype(np.int64)
+    return key
 
 
 def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -67,19 +98,27 @@ def smooth_normals(positions: np.ndarray, faces: np.ndarray,
     corner_face = np.repeat(np.arange(len(faces)), 3)
     contribution = fn[corner_face] * corner_angles(positions, faces).reshape(-1)[:, None]
     if crease_degrees is None:
-        summed = np.zeros((len(positions), 3))
-        np.add.at(summed, corner_group, contribution)
+        summed = _sum_rows(corner_group, contribution, len(positions))
         fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
         fallback[faces.reshape(-1)] = fn[corner_face]
         return positions, _unit_or(summed[welded], fallback), faces, np.arange(len(positions))
-    pairs = _group_pairs(corner_group, max_pairs=50_000_000)
-    if pairs is None:
-        return smooth_normals(positions, faces, None)
-    a, b = pairs
-    agree = np.einsum("ij,ij->i", fn[corner_face[a]], fn[corner_face[b]]) >= np.cos(
-        np.radians(crease_degrees))
-    summed = np.zeros((len(corner_group), 3))
-    np.add.at(summed, a[agree], contribution[b[agree]])
+    # A corner whose faces all lie within half the crease angle of one direction needs no
+    # pairwise test (any two of them are within the crease angle): sum the whole group.
+    group_sum = _sum_rows(corner_group, contribution, len(positions))
+    centre = _unit_or(group_sum, np.tile([0.0, 1.0, 0.0], (len(positions), 1)))
+    near = np.einsum("ij,ij->i", fn[corner_face], centre[corner_group]) >= np.cos(
+        np.radians(crease_degrees / 2))
+    sharp_group = np.bincount(corner_group[~near], minlength=len(positions)) > 0
+    summed = group_sum[corner_group]
+    sharp = np.flatnonzero(sharp_group[corner_group])
+    if len(sharp):
+        pairs = _group_pairs(corner_group[sharp], max_pairs=50_000_000)
+        if pairs is None:
+            return smooth_normals(positions, faces, None)
+        a, b = sharp[pairs[0]], sharp[pairs[1]]
+        agree = np.einsum("ij,ij->i", fn[a // 3], fn[b // 3]) >= np.cos(
+            np.radians(crease_degrees))
+        summed[sharp] = _sum_rows(a[agree], contribution[b[agree]], len(corner_group))[sharp]
     normals = _unit_or(summed, fn[corner_face])
     corner_positions = positions[faces.reshape(-1)]
     return (corner_positions, normals, np.arange(len(corner_group)).reshape(-1, 3),
@@ -100,6 +139,12 @@ def _group_pairs(group: np.ndarray, max_pairs: int) -> tuple[np.ndarray, np.ndar
     return order[a_sorted], order[b_sorted]
 
 
+def _sum_rows(index: np.ndarray, rows: np.ndarray, count: int) -> np.ndarray:
+    """out[i] = sum of rows[index == i] (np.add.at, but bincount is ~10x faster)."""
+    return np.column_stack([np.bincount(index, weights=rows[:, k], minlength=count)
+                            for k in range(rows.shape[1])])
+
+
 def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(vectors, axis=1)
     good = length > 1e-12
@@ -113,8 +158,8 @@ def dedupe_vertices(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
     """Merge vertices whose position, normal and UV are all identical; drop unused ones."""
     used = np.unique(faces.reshape(-1))
     rows = np.hstack([positions[used], normals[used], uvs[used]])
-    _, first, inverse = np.unique(np.round(rows, 7), axis=0, return_index=True,
-                                  return_inverse=True)
+    key = pack_rows(np.round(rows * 1e7).astype(np.int64))
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
     keep = used[first]
     remap = np.full(len(positions), -1, dtype=np.int64)
     remap[used] = inverse.reshape(-1)
@@ -165,11 +210,11 @@ def is_closed(positions: np.ndarray, faces: np.ndarray) -> bool:
     directed = np.concatenate([w[:, [0, 1]], w[:, [1, 2]], w[:, [2, 0]]])
     if np.any(directed[:, 0] == directed[:, 1]):
         return False
-    unique_directed = np.unique(directed, axis=0)
-    if len(unique_directed) != len(directed):
+    n = np.int64(len(positions))
+    if len(np.unique(directed[:, 0] * n + directed[:, 1])) != len(directed):
         return False  # an edge used twice in the same direction: inconsistent winding
     undirected = np.sort(directed, axis=1)
-    _, counts = np.unique(undirected, axis=0, return_counts=True)
+    _, counts = np.unique(undirected[:, 0] * n + undirected[:, 1], return_counts=True)
     return bool(np.all(counts == 2))
 
 

@@ -1,0 +1,50 @@
+"""Turn what a user typed (a shipped asset's name, or a path) into an existing file's path.
+
+"wood" means assets/textures/wood.png and "ball" assets/meshes/ball.obj (or the ball
+texture, for `find_texture`); anything with a suffix or a folder in it is a path, taken
+relative to `base` (e.g. the scene file's folder) when not absolute.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from game.assets import SHIPPED_MESHES, SHIPPED_TEXTURES
+from game.errors import AssetError
+
+MESH_NAMES: dict[str, Path] = {p.stem: p for p in SHIPPED_MESHES}
+TEXTURE_NAMES: dict[str, Path] = {p.stem: p for p in SHIPPED_TEXTURES}
+
+
+def find_mesh(name_or_path: str | Path, base: Path | None = None) -> Path:
+    """A shipped mesh by name (ball, board, floor, rod, mount, arrow) or a mesh file path."""
+    return _find(name_or_path, base, MESH_NAMES, "mesh")
+
+
+def find_texture(name_or_path: str | Path, base: Path | None = None) -> Path:
+    """A shipped texture by name (wood, ball, floor, marble, metal) or an image file path."""
+    return _find(name_or_path, base, TEXTURE_NAMES, "texture")
+
+
+def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: str) -> Path:
+    text = str(value).strip()
+    if not text:
+        raise AssetError(text, f"empty {kind} name, expected one of {_choices(names)} "
+                               "or a file path")
+    path = Path(text).expanduser()
+    if isinstance(value, str) and path.suffix == "" and len(path.parts) == 1:
+        shipped = names.get(text.lower())
+        if shipped is None:
+            raise AssetError(text, f"no shipped {kind} of that name, expected one of "
+                                   f"{_choices(names)} or a file path")
+        return shipped
+    if not path.is_absolute() and base is not None:
+        path = base / path
+    if not path.is_file():
+        problem = "is a folder, expected a file" if path.is_dir() else "file not found"
+        raise AssetError(path, problem)
+    return path.resolve()
+
+
+def _choices(names: dict[str, Path]) -> str:
+    return ", ".join(sorted(names))

@@ -1,0 +1,85 @@
+"""Mesh helpers against hand-checkable cases: row packing, welding, closedness, decimation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from game.assets import finders, meshgen, meshops
+from game.assets.decimate import cluster_decimate
+from game.assets.mesh import caster_mesh, load_mesh, rounded_board
+
+
+def test_pack_rows_is_exact_for_narrow_and_wide_rows() -> None:
+    rng = np.random.default_rng(3)
+    for high in (10, 10**9):  # packs directly / must hash (8 columns of 30 bits overflow)
+        rows = rng.integers(0, high, (2000, 8))
+        rows[1000:] = rows[:1000]
+        key = meshops.pack_rows(rows)
+        _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+        np.testing.assert_array_equal(rows[first[inverse]], rows)
+        assert len(first) == len(np.unique(rows, axis=0))
+
+
+def test_weld_merges_only_near_coincident_points() -> None:
+    p = np.array([[0, 0, 0], [1, 0, 0], [1 + 1e-9, 0, 0], [0, 1, 0], [1, 0.001, 0]], float)
+    ids = meshops.weld_ids(p)
+    assert ids[1] == ids[2]
+    assert len(set(ids.tolist())) == 4
+
+
+def test_closedness_needs_every_edge_twice_and_consistent_winding() -> None:
+    g = meshgen.icosphere(1)
+    assert meshops.is_closed(g.positions, g.faces)
+    assert not meshops.is_closed(g.positions, g.faces[1:]), "a hole"
+    flipped = g.faces.copy()
+    flipped[0] = flipped[0, [0, 2, 1]]
+    assert not meshops.is_closed(g.positions, flipped), "one face wound the other way"
+
+
+def test_signed_volume_of_a_unit_cube_is_one() -> None:
+    g = meshgen.box((1.0, 2.0, 3.0))
+    assert meshops.signed_volume(g.positions, g.faces) == 6.0
+
+
+def test_vertex_clustering_keeps_the_shape(shared_models) -> None:
+    full = load_mesh(shared_models / "suzanne.obj")
+    pos, faces = cluster_decimate(full.positions.astype(float), full.indices.astype(np.int64),
+                                  1000)
+    assert 100 < len(faces) <= 1000
+    # A cluster centre is the mean of its cell's vertices, so it lies near one of them.
+    span = float((full.bounds[1] - full.bounds[0]).max())
+    d = np.linalg.norm(pos[:, None, :] - full.positions[None, :, :], axis=2).min(axis=1)
+    assert d.max() < span / 10
+
+
+def test_large_user_mesh_caster_is_decimated_to_the_limit(shared_models) -> None:
+    full = load_mesh(shared_models / "suzanne.obj", (1.0, 1.0, 1.0))
+    low = caster_mesh(shared_models / "suzanne.obj", (1.0, 1.0, 1.0))
+    assert full.triangle_count == 3936 and low.triangle_count <= 2000
+    np.testing.assert_allclose(low.bounds[0], full.bounds[0], atol=1e-6)
+    np.testing.assert_allclose(low.bounds[1], full.bounds[1], atol=1e-6)
+    assert any("vertex clustering" in n for n in low.notes)
+
+
+def test_rounded_board_matches_its_size_and_stays_closed() -> None:
+    for r in (0.0, 0.02, 0.3):
+        m = rounded_board((1.2, 0.05, 0.3), r)
+        assert m.closed
+        np.testing.assert_allclose(m.bounds[1] - m.bounds[0], (1.2, 0.05, 0.3), rtol=1e-6)
+    assert rounded_board((1.0, 0.06, 0.4), 0.02, "caster").triangle_count == 64
+
+
+def test_finders_resolve_names_and_paths(tmp_path) -> None:
+    from game import assets
+
+    assert finders.find_texture("wood") == assets.WOOD_TEXTURE
+    assert finders.find_mesh("ball") == assets.BALL_MESH
+    (tmp_path / "mine.png").write_bytes(b"x")
+    assert finders.find_texture("mine.png", base=tmp_path) == (tmp_path / "mine.png").resolve()
+    for bad, problem in (("oak", "no shipped texture"), ("nope.png", "file not found")):
+        try:
+            finders.find_texture(bad, base=tmp_path)
+        except finders.AssetError as exc:
+            assert problem in exc.problem
+        else:
+            raise AssertionError(bad)
