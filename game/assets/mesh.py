@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
@@ -87,12 +88,18 @@ class _Prepared:
 
 _RESULTS: OrderedDict[tuple, MeshData] = OrderedDict()
 _PREPARED: OrderedDict[tuple, _Prepared] = OrderedDict()
+#: (path as given, size as given, lod) -> (mtime_ns, bytes, result): skips resolve().
+_QUICK: OrderedDict[tuple, tuple[int, int, MeshData]] = OrderedDict()
 
 
 def load_mesh(path: Path | str, size: Size | None = None, lod: Lod = "full") -> MeshData:
     """Load `path`, centre it on its bounding box and, if `size` is given, scale each axis so
     the extents are exactly `size` (x, y, z). `lod="caster"` gives a low-poly variant for
-    shadow passes (see `caster_mesh`)."""
+    shadow passes (see `caster_mesh`). A repeated call costs one `stat` (a few microseconds)
+    and returns the same object until the file changes."""
+    quick = _quick_hit(path, size, lod)
+    if quick is not None:
+        return quick
     file = Path(path).expanduser()
     scale = _check_size(file, size)
     if lod not in ("full", "caster"):
@@ -100,13 +107,28 @@ def load_mesh(path: Path | str, size: Size | None = None, lod: Lod = "full") -> 
     stamp = _stamp(file)
     key = (stamp, scale, lod)
     hit = _RESULTS.get(key)
-    if hit is not None:
+    if hit is None:
+        prepared = _prepared(file, stamp) if lod == "full" else _caster(file, stamp)
+        hit = _finish(prepared, file, scale, lod)
+        _remember(_RESULTS, key, hit)
+    else:
         _RESULTS.move_to_end(key)
-        return hit
-    prepared = _prepared(file, stamp) if lod == "full" else _caster(file, stamp)
-    result = _finish(prepared, file, scale, lod)
-    _remember(_RESULTS, key, result)
-    return result
+    with suppress(TypeError):  # a size given as a list is unhashable: no quick path
+        _remember(_QUICK, (os.fspath(path), size, lod), (stamp[1], stamp[2], hit))
+    return hit
+
+
+def _quick_hit(path: Path | str, size: object, lod: str) -> MeshData | None:
+    """The last result for exactly these arguments, if the file's stamp is unchanged."""
+    try:
+        entry = _QUICK.get((os.fspath(path), size, lod))
+        if entry is None:
+            return None
+        info = os.stat(path)
+    except (OSError, TypeError):  # unhashable size, missing file: take the slow path
+        return None
+    mtime, length, result = entry
+    return result if (info.st_mtime_ns, info.st_size) == (mtime, length) else None
 
 
 def caster_mesh(path: Path | str, size: Size | None = None) -> MeshData:
@@ -153,6 +175,7 @@ def clear_cache() -> None:
     """Forget every cached mesh (tests; a file edited within the clock's resolution)."""
     _RESULTS.clear()
     _PREPARED.clear()
+    _QUICK.clear()
 
 
 def _check_size(file: Path, size: Size | None) -> Size | None:

@@ -116,6 +116,20 @@ def test_loads_are_cached_per_path_and_size() -> None:
     assert load_mesh(assets.BOARD_MESH, (2.0, 0.06, 0.4)) is not a
 
 
+def test_an_edited_file_is_reloaded(tmp_path) -> None:
+    import os
+
+    path = tmp_path / "tri.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    first = load_mesh(path, [1.0, 1.0, 1.0])  # a list works too (no quick cache)
+    assert load_mesh(path) is load_mesh(path)
+    path.write_text("v 0 0 0\nv 2 0 0\nv 0 1 0\nv 2 1 0\nf 1 2 3\nf 2 4 3\n")
+    os.utime(path, ns=(1, 10**18))  # a new mtime even on coarse-clock file systems
+    again = load_mesh(path)
+    assert again.triangle_count == 2 and first.triangle_count == 1
+    np.testing.assert_allclose(again.bounds[1] - again.bounds[0], (2, 1, 0))
+
+
 def test_interleaved_buffer_layout() -> None:
     m = load_mesh(assets.FLOOR_MESH, (10.0, 0.04, 4.0))
     buf = m.interleaved()
@@ -173,3 +187,18 @@ def _generators() -> dict:
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module.MESHES
+
+
+def test_shipped_textures_match_the_generator() -> None:
+    """Decoded pixels of the committed PNGs equal a fresh generation (after the palette)."""
+    from PIL import Image
+
+    from game.assets import texgen
+
+    for path, make in texgen.TEXTURES.items():
+        fresh = make()
+        with Image.open(path) as im:
+            stored = np.asarray(im.convert("RGB"), dtype=np.int16)
+        assert stored.shape == fresh.shape, path.name
+        # A 96-colour palette rounds each pixel to its nearest entry: small mean error.
+        assert np.abs(stored - fresh).mean() < 4, f"{path.name}: run `make assets`"
