@@ -1,15 +1,150 @@
-"""Placeholder until its issue lands."""
+"""`swingball simulate`: run the physics alone (no GL) and write a sampled time series.
+
+JSON is one object {"step_hz", "samples": [...], "summary": {...}}; CSV has one flat row per
+sample. The run is T simulated seconds at the scene's step rate regardless of time_scale.
+"""
 
 from __future__ import annotations
 
 import argparse
+import csv
+import io
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
 
+from game.config import load_scene
 from game.errors import UserError
+from game.systems.physics import PhysicsSystem
+from game.world import World, build_world
+
+#: Longest run accepted (simulated seconds): a day.
+MAX_SECONDS = 86400.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    pass
+    parser.add_argument("--seconds", type=float, required=True, metavar="T",
+                        help="simulated seconds to run")
+    parser.add_argument("--sample-hz", type=float, default=60.0, metavar="H",
+                        help="samples per simulated second (default 60, at most step_hz)")
+    parser.add_argument("--format", choices=("json", "csv"), default="json",
+                        help="output format (default json)")
+    parser.add_argument("--out", default="-", metavar="FILE",
+                        help="output file (default: standard output)")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("'simulate' is not built yet")
+    seconds, sample_hz = float(args.seconds), float(args.sample_hz)
+    if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_SECONDS):
+        raise UserError(f"--seconds: found {seconds:g}, expected a number of seconds in "
+                        f"(0, {MAX_SECONDS:g}]")
+    if not (math.isfinite(sample_hz) and sample_hz > 0.0):
+        raise UserError(f"--sample-hz: found {sample_hz:g}, expected a positive rate in Hz")
+    out = None if args.out == "-" else Path(args.out)
+    if out is not None and not out.parent.is_dir():
+        raise UserError(f"--out: found {args.out}, expected a file in an existing folder")
+    world = build_world(load_scene(args.config))
+    step_hz = world.simulation.step_hz
+    if sample_hz > step_hz:
+        raise UserError(f"--sample-hz: found {args.sample_hz:g}, expected at most the scene's "
+                        f"step_hz ({step_hz:g})")
+    physics = PhysicsSystem(world)
+    samples, summary = simulate(world, physics, seconds, sample_hz)
+    text = to_json(step_hz, samples, summary) if args.format == "json" else to_csv(samples)
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        try:
+            out.write_text(text, encoding="utf-8")
+        except OSError as exc:
+            raise UserError(f"--out: cannot write {out} ({exc.strerror})") from None
+    return 0
+
+
+def simulate(world: World, physics: PhysicsSystem, seconds: float,
+             sample_hz: float) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+    """Step `seconds` of simulated time, sampling at (about) `sample_hz`, from t = 0."""
+    step_hz = world.simulation.step_hz
+    total = round(seconds * step_hz)
+    samples = [sample(world, physics)]
+    done, index = 0, 1
+    while done < total:
+        # The sample instant index / sample_hz, rounded to the nearest step.
+        target = min(total, max(done + 1, round(index * step_hz / sample_hz)))
+        physics.advance(world, target - done)
+        done = target
+        index += 1
+        samples.append(sample(world, physics))
+    return samples, summary_of(world, physics)
+
+
+def sample(world: World, physics: PhysicsSystem) -> dict[str, Any]:
+    """One sample: time, the ball (or None), every swing's angle and omega, energy.
+
+    Angles are degrees (a swing's from hanging straight down, a fixed board's its tilt),
+    angular velocities rad/s, lengths m, energy J.
+    """
+    ball = None
+    entity = world.ball
+    if entity is not None and entity.ball is not None:
+        pose, b = entity.transform.pose, entity.ball
+        ball = {"x": pose.x, "y": pose.y, "angle": math.degrees(pose.angle), "vx": b.velocity[0],
+                "vy": b.velocity[1], "omega": b.omega}
+    swings = []
+    for e in world.swings:
+        s = e.swing
+        assert s is not None
+        if s.is_pendulum:
+            swings.append({"angle": math.degrees(s.angle), "omega": s.omega})
+        else:
+            swings.append({"angle": math.degrees(s.tilt), "omega": 0.0})
+    return {"t": world.clock.time, "ball": ball, "swings": swings,
+            "energy": physics.energy(world)}
+
+
+def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
+    """Run counts and limits at the end of a simulation."""
+    stats = world.stats
+    ended = stats.runs_started - (0 if physics.run_finished else 1)
+    return {
+        "runs_started": stats.runs_started,
+        "runs_finished": stats.runs_finished,
+        "respawns": stats.respawns,
+        "arrival_rate": stats.runs_finished / ended if ended > 0 else None,
+        "respawn_reasons": physics.respawn_reasons,
+        "max_ball_speed": stats.max_ball_speed,
+        "speed_limit": physics.speed_limit if math.isfinite(physics.speed_limit) else None,
+        "dropped_time": world.clock.dropped_time,
+        "steps": world.clock.steps,
+        "time": world.clock.time,
+    }
+
+
+def to_json(step_hz: float, samples: list[dict[str, Any]], summary: dict[str, Any]) -> str:
+    return json.dumps({"step_hz": step_hz, "samples": samples, "summary": summary},
+                      allow_nan=False) + "\n"
+
+
+BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
+
+
+def to_csv(samples: list[dict[str, Any]]) -> str:
+    """Flat columns: t, ball_*, swing<i>_angle, swing<i>_omega, energy (empty: no ball)."""
+    n_swings = len(samples[0]["swings"]) if samples else 0
+    header = (["t"] + [f"ball_{k}" for k in BALL_KEYS]
+              + [f"swing{i}_{k}" for i in range(n_swings) for k in ("angle", "omega")]
+              + ["energy"])
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(header)
+    for s in samples:
+        ball = s["ball"]
+        row: list[Any] = [repr(s["t"])]
+        row += [repr(ball[k]) if ball is not None else "" for k in BALL_KEYS]
+        for sw in s["swings"]:
+            row += [repr(sw["angle"]), repr(sw["omega"])]
+        row.append(repr(s["energy"]))
+        writer.writerow(row)
+    return buffer.getvalue()

@@ -1,0 +1,40 @@
+"""Total mechanical energy of the world (J), from the state physics writes into it.
+
+Potential energy is m g y with y = 0 of the physics plane as the reference (the default
+floor's height). Fixed boards never move and contribute nothing.
+"""
+
+from __future__ import annotations
+
+import math
+
+from game.world.world import World
+
+
+def ball_energy(world: World) -> float:
+    """Translational + rotational kinetic energy plus potential energy of the ball."""
+    entity = world.ball
+    if entity is None or entity.ball is None:
+        return 0.0
+    b = entity.ball
+    vx, vy = b.velocity
+    kinetic = 0.5 * b.mass * (vx * vx + vy * vy) + 0.5 * b.moment * b.omega * b.omega
+    return kinetic + b.mass * world.simulation.gravity * entity.transform.pose.y
+
+
+def swing_energy(world: World) -> float:
+    """Rotational kinetic energy about the mount plus potential energy of every pendulum."""
+    g = world.simulation.gravity
+    total = 0.0
+    for entity in world.swings:
+        s = entity.swing
+        if s is None or not s.is_pendulum:
+            continue
+        centre_y = s.mount[1] - s.rod_length * math.cos(s.angle)
+        total += 0.5 * s.pivot_moment * s.omega * s.omega + s.mass * g * centre_y
+    return total
+
+
+def total_energy(world: World) -> float:
+    """Ball plus swings, J."""
+    return ball_energy(world) + swing_energy(world)

@@ -1,0 +1,122 @@
+"""Run tracking: when the ball's trip along the chain ends, and how far it got.
+
+A run starts at the spawn point. It has *finished* once the ball touches the last swing.
+It ends (and the ball respawns) when the ball leaves the chain's box, falls to the floor,
+stalls (slower than `stall_speed` for `stall_seconds`), or makes no progress - touches no
+new board - for PROGRESS_FACTOR x `stall_seconds` (a ball rocking in a trough never stalls).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from game.world.components import RunStats
+from game.world.world import World
+
+#: How far (m) beyond the chain's boards (and the spawn point) the ball may go sideways/up.
+SIDE_MARGIN = 1.0
+TOP_MARGIN = 3.0
+#: Without a floor, the ball has fallen this far (m) below the lowest board.
+FALL_DEPTH = 1.0
+PROGRESS_FACTOR = 5.0
+
+
+@dataclass(frozen=True)
+class ChainBounds:
+    """The box the ball's centre must stay in (m)."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def contains(self, x: float, y: float) -> bool:
+        return self.x_min <= x <= self.x_max and self.y_min <= y <= self.y_max
+
+
+def chain_bounds(world: World) -> ChainBounds:
+    """The chain's box: boards at rest (a pendulum's reach) and the spawn, plus margins."""
+    xs: list[float] = []
+    ys: list[float] = []
+    for entity in world.swings:
+        s = entity.swing
+        assert s is not None
+        half = s.board[0] / 2
+        if s.is_pendulum:
+            reach = s.rod_length + half
+            xs += [s.mount[0] - reach, s.mount[0] + reach]
+            ys += [s.mount[1] - reach, s.mount[1]]
+        else:
+            xs += [s.center[0] - half, s.center[0] + half]
+            ys += [s.center[1] - half, s.center[1] + half]
+    ball = world.ball
+    radius = 0.0
+    if ball is not None and ball.ball is not None:
+        radius = ball.ball.radius
+        xs.append(ball.ball.spawn_position[0])
+        ys.append(ball.ball.spawn_position[1])
+    if not xs:
+        xs, ys = [0.0], [0.0]
+    lowest = min(ys)
+    y_min = lowest - FALL_DEPTH
+    if world.config.floor is not None and world.config.floor.y + radius < lowest:
+        y_min = world.config.floor.y + radius
+    return ChainBounds(min(xs) - SIDE_MARGIN, max(xs) + SIDE_MARGIN, y_min,
+                       max(ys) + TOP_MARGIN)
+
+
+@dataclass
+class RunTracker:
+    """The current run's progress, and when it must end."""
+
+    bounds: ChainBounds
+    last_swing: int
+    stall_speed: float
+    stall_seconds: float
+    furthest: int = -1
+    finished: bool = False
+    stall_time: float = 0.0
+    since_progress: float = 0.0
+    reasons: dict[str, int] = field(default_factory=dict)
+
+    def start(self, stats: RunStats) -> None:
+        """A new run begins at the spawn point."""
+        stats.runs_started += 1
+        self.furthest = -1
+        self.finished = False
+        self.stall_time = 0.0
+        self.since_progress = 0.0
+
+    def touched(self, index: int, stats: RunStats) -> None:
+        """The ball began touching swing `index`."""
+        if index > self.furthest:
+            self.furthest = index
+            self.since_progress = 0.0
+        if index == self.last_swing and not self.finished:
+            self.finished = True
+            stats.runs_finished += 1
+
+    def check(self, x: float, y: float, speed: float, dt: float) -> str | None:
+        """Advance the run's clocks by one step; the reason it must end now, if any."""
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(speed)):
+            return "invalid"
+        if not self.bounds.contains(x, y):
+            return "fell" if y < self.bounds.y_min else "left"
+        if speed < self.stall_speed:
+            self.stall_time += dt
+            if self.stall_time >= self.stall_seconds:
+                return "stalled"
+        else:
+            self.stall_time = 0.0
+        if not self.finished:
+            self.since_progress += dt
+            if self.since_progress >= PROGRESS_FACTOR * self.stall_seconds:
+                return "no progress"
+        return None
+
+    def end(self, reason: str, stats: RunStats) -> None:
+        """Count the end of a run and why."""
+        self.reasons[reason] = self.reasons.get(reason, 0) + 1
+        stats.respawns += 1
+        stats.last_event = reason

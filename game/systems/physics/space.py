@@ -1,0 +1,69 @@
+"""Build the pymunk space for a world: settings scaled to the scene, ball and board colliders."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pymunk
+
+from game.systems.physics.ball import build_ball
+from game.systems.physics.swing import SwingModel, build_swing
+from game.world.world import World
+
+BALL_TYPE = 1
+BOARD_TYPE = 2
+#: Boards share a group so they never collide with each other, only with the ball.
+BOARD_GROUP = 1
+#: Allowed overlap, as a fraction of the smallest length that collides (ball radius, board
+#: thickness): about 1 mm for the default scene; pymunk's default 0.1 assumes pixels.
+SLOP_FRACTION = 0.02
+
+
+@dataclass
+class PhysicsScene:
+    """The space and handles to the bodies the system reads and writes."""
+
+    space: pymunk.Space
+    ball: pymunk.Body | None
+    ball_shape: pymunk.Circle | None
+    swings: list[SwingModel]
+    #: The thinnest board collider (m), which sets the pass-through speed.
+    collider_thickness: float
+
+
+def scene_slop(world: World) -> float:
+    """collision_slop in metres for this scene."""
+    sizes = [e.swing.board[1] for e in world.swings if e.swing is not None]
+    ball = world.ball
+    if ball is not None and ball.ball is not None:
+        sizes.append(ball.ball.radius)
+    return SLOP_FRACTION * min(sizes) if sizes else 0.001
+
+
+def build_space(world: World) -> PhysicsScene:
+    """A space holding the world's ball and swings in their current state."""
+    sim = world.simulation
+    space = pymunk.Space()
+    space.gravity = (0.0, -sim.gravity)
+    space.iterations = sim.iterations
+    space.collision_slop = scene_slop(world)
+    board_filter = pymunk.ShapeFilter(group=BOARD_GROUP)
+    swings: list[SwingModel] = []
+    for entity in world.swings:
+        assert entity.swing is not None
+        model = build_swing(entity.swing, space.static_body, sim.gravity)
+        model.shape.friction = entity.swing.friction
+        model.shape.elasticity = entity.swing.elasticity
+        model.shape.collision_type = BOARD_TYPE
+        model.shape.filter = board_filter
+        space.add(*model.objects)
+        swings.append(model)
+    ball_body = ball_shape = None
+    entity = world.ball
+    if entity is not None and entity.ball is not None:
+        ball_body, ball_shape = build_ball(entity.ball, entity.transform.pose)
+        ball_shape.collision_type = BALL_TYPE
+        space.add(ball_body, ball_shape)
+    thickness = min((e.swing.board[1] for e in world.swings if e.swing is not None),
+                    default=float("inf"))
+    return PhysicsScene(space, ball_body, ball_shape, swings, thickness)

@@ -1,0 +1,150 @@
+"""Swings as reduced-coordinate pendulums (and fixed boards as static rounded boxes).
+
+A pendulum's body sits at its mount, pinned there, with the board's moment about the pivot;
+the board shape hangs `rod_length` down the rod. Gravity acts only as the torque
+-m g R sin(phi) inside the body's velocity function, so the single degree of freedom is
+integrated symplectically and a free swing keeps its energy (the textbook body-at-the-board
+plus PivotJoint leaks it, see STACK-NOTES.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import pymunk
+
+from game.world.components import SwingBody
+
+#: The pinned body's mass is this multiple of the board's: the pin joint then carries all the
+#: linear load and contact impulses only turn the board, as for a real rigid pendulum.
+PIN_MASS_FACTOR = 1.0e6
+
+
+@dataclass
+class SwingParams:
+    """What the velocity function reads each step; `set_gravity` refreshes the derived terms."""
+
+    mass: float
+    rod_length: float
+    pivot_moment: float
+    damping: float
+    drive: float
+    gravity: float = 0.0
+    #: m g R / I: the angular acceleration per unit sin(phi).
+    torque_per_sin: float = 0.0
+    #: m g R: the potential energy per unit (1 - cos(phi)).
+    weight_moment: float = 0.0
+    #: Pendulum energy (J, rest = 0) of a swing at amplitude `drive`.
+    target_energy: float = 0.0
+
+    def set_gravity(self, gravity: float) -> None:
+        self.gravity = gravity
+        self.weight_moment = self.mass * gravity * self.rod_length
+        self.torque_per_sin = self.weight_moment / self.pivot_moment
+        self.target_energy = self.weight_moment * (1.0 - math.cos(self.drive))
+
+
+def board_vertices(length: float, thickness: float, corner_radius: float,
+                   center: tuple[float, float], rotation: float) -> tuple[list[tuple[float, float]],
+                                                                          float]:
+    """The inner box of a rounded board and its corner radius, in body coordinates.
+
+    pymunk grows a Poly by its radius, so the box is shrunk by it to keep the outer size.
+    """
+    radius = min(corner_radius, 0.49 * thickness, 0.49 * length)
+    hx, hy = length / 2 - radius, thickness / 2 - radius
+    c, s = math.cos(rotation), math.sin(rotation)
+    corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+    return [(center[0] + x * c - y * s, center[1] + x * s + y * c) for x, y in corners], radius
+
+
+def make_velocity_func(params: SwingParams):
+    """The swing's integrator: gravity torque, per-swing damping and the drive pump.
+
+    Damping and pump act as one exponential rate on omega: -damping when undriven; with a
+    drive, damping * clamp((E* - E)/E*, -1, 1), an energy-shaping feedback that relaxes
+    the swing's energy E to that of the drive amplitude E* at about the damping rate.
+    """
+
+    sin, cos, exp = math.sin, math.cos, math.exp
+
+    def velocity_func(body: pymunk.Body, gravity, damping, dt: float) -> None:
+        phi = body.angle
+        omega = body.angular_velocity - params.torque_per_sin * sin(phi) * dt
+        if params.damping > 0.0:
+            rate = -params.damping
+            target = params.target_energy
+            if target > 0.0:
+                energy = (0.5 * params.pivot_moment * omega * omega
+                          + params.weight_moment * (1.0 - cos(phi)))
+                rate = params.damping * max(-1.0, min(1.0, (target - energy) / target))
+            omega *= exp(rate * dt)
+        body.angular_velocity = omega
+
+    return velocity_func
+
+
+@dataclass
+class SwingModel:
+    """One swing's pymunk objects."""
+
+    body: pymunk.Body
+    shape: pymunk.Poly
+    params: SwingParams | None
+    joint: pymunk.PivotJoint | None
+
+    @property
+    def objects(self) -> list[object]:
+        items: list[object] = [self.body, self.shape]
+        if self.joint is not None:
+            items.append(self.joint)
+        return items
+
+
+def build_swing(swing: SwingBody, static_body: pymunk.Body, gravity: float) -> SwingModel:
+    """pymunk body, board shape (and pin) for one swing, in its current state."""
+    length, thickness, _ = swing.board
+    if not swing.is_pendulum:
+        body = pymunk.Body(body_type=pymunk.Body.STATIC)
+        body.position = swing.center
+        body.angle = swing.tilt
+        vertices, radius = board_vertices(length, thickness, swing.corner_radius, (0.0, 0.0),
+                                          0.0)
+        shape = pymunk.Poly(body, vertices, radius=radius)
+        return SwingModel(body, shape, None, None)
+    params = SwingParams(mass=swing.mass, rod_length=swing.rod_length,
+                         pivot_moment=swing.pivot_moment, damping=swing.damping,
+                         drive=swing.drive)
+    params.set_gravity(gravity)
+    body = pymunk.Body(swing.mass * PIN_MASS_FACTOR, swing.pivot_moment)
+    body.position = swing.mount
+    body.angle = swing.angle
+    body.angular_velocity = swing.omega
+    body.velocity_func = make_velocity_func(params)
+    vertices, radius = board_vertices(length, thickness, swing.corner_radius,
+                                      (0.0, -swing.rod_length), swing.tilt)
+    shape = pymunk.Poly(body, vertices, radius=radius)
+    joint = pymunk.PivotJoint(static_body, body, swing.mount)
+    joint.collide_bodies = False
+    return SwingModel(body, shape, params, joint)
+
+
+def agm(a: float, b: float) -> float:
+    """Arithmetic-geometric mean (converges quadratically)."""
+    for _ in range(64):
+        if abs(a - b) <= 1e-15 * a:
+            break
+        a, b = (a + b) / 2, math.sqrt(a * b)
+    return (a + b) / 2
+
+
+def exact_period(swing: SwingBody, gravity: float, amplitude: float) -> float:
+    """Exact period (s) of the swing as a physical pendulum released at `amplitude` (rad).
+
+    T = 4 K(k) sqrt(I / (m g R)) with k = sin(amplitude / 2) and the complete elliptic
+    integral K(k) = pi / (2 AGM(1, sqrt(1 - k^2))).
+    """
+    k = math.sin(abs(amplitude) / 2)
+    big_k = math.pi / (2 * agm(1.0, math.sqrt(1.0 - k * k)))
+    return 4 * big_k * math.sqrt(swing.pivot_moment / (swing.mass * gravity * swing.rod_length))

@@ -1,0 +1,356 @@
+"""PhysicsSystem: steps the pymunk space at a fixed rate and mirrors its state into the world.
+
+The world is the only interface: the system reads settings, requests and the user's speed
+multiplier from it and writes poses, velocities, the clock, run statistics and (when the
+physics debug overlay is on) contact points back. It never imports GL or windowing code.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import pymunk
+
+from game.systems.physics.ball import clamp_velocity, pass_through_speed
+from game.systems.physics.energy import total_energy
+from game.systems.physics.runs import RunTracker, chain_bounds
+from game.systems.physics.space import BALL_TYPE, BOARD_TYPE, PhysicsScene, build_space
+from game.systems.physics.stepper import FixedStepper
+from game.world.components import Pose
+from game.world.world import World
+
+TIME_SCALE_RANGE = (0.01, 10.0)
+BALL_SPEED_RANGE = (0.05, 20.0)
+
+
+@dataclass
+class StepReport:
+    """What one `update` did."""
+
+    steps: int = 0
+    #: Simulated seconds dropped by the substep cap during this update.
+    dropped_time: float = 0.0
+    #: Wall-clock seconds the update took.
+    wall_seconds: float = 0.0
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """The simulation settings the space was configured with (to notice live changes)."""
+
+    step_hz: float
+    iterations: int
+    gravity: float
+    speed_safety: float
+    stall_speed: float
+    stall_seconds: float
+
+
+def _clamp(value: float, bounds: tuple[float, float]) -> float:
+    return min(bounds[1], max(bounds[0], value))
+
+
+class PhysicsSystem:
+    """Fixed-step pymunk simulation of the world's ball and swings."""
+
+    def __init__(self, world: World) -> None:
+        self._stepper = FixedStepper()
+        self._ball_speed = world.ball_speed
+        self._reasons: dict[str, int] = {}
+        self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
+        self._build(world)
+        if self._scene.ball is not None:
+            self._launch(world)
+            self._tracker.start(world.stats)
+            self._write_world(world, snapshot=None)
+
+    # ----------------------------------------------------------------- public operations
+
+    def update(self, world: World, frame_dt: float) -> StepReport:
+        """Advance by a frame's wall time (x time_scale), serving requests first."""
+        start = time.perf_counter()
+        self._sync(world)
+        report = StepReport()
+        if world.requests.reset:
+            world.requests.reset = False
+            self.reset(world)
+        requested = max(0, int(world.requests.steps))
+        world.requests.steps = 0
+        steps = requested
+        if not world.clock.paused:
+            scaled = frame_dt * _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
+            taken, dropped = self._stepper.take(scaled, self._dt,
+                                                world.simulation.max_substeps)
+            steps += taken
+            report.dropped_time = dropped
+            world.clock.dropped_time += dropped
+        self._run(world, steps)
+        report.steps = steps
+        world.clock.alpha = self._stepper.alpha(self._dt)
+        report.wall_seconds = time.perf_counter() - start
+        return report
+
+    def step(self, world: World) -> None:
+        """Exactly one fixed step, paused or not."""
+        self.advance(world, 1)
+
+    def advance(self, world: World, steps: int) -> None:
+        """Exactly `steps` fixed steps, paused or not (offline runs: simulate, tests)."""
+        self._sync(world)
+        self._run(world, steps)
+
+    def reset(self, world: World) -> None:
+        """Put every entity back in the scene's initial state and start a fresh run."""
+        for entity in world.swings:
+            s = entity.swing
+            assert s is not None
+            s.angle, s.omega = s.initial_angle, 0.0
+            entity.transform.teleport(s.board_pose())
+        ball = world.ball
+        if ball is not None and ball.ball is not None:
+            ball.transform.teleport(Pose(*ball.ball.spawn_position, 0.0))
+            ball.ball.omega = 0.0
+        clock, stats = world.clock, world.stats
+        clock.time, clock.steps, clock.alpha, clock.dropped_time = 0.0, 0, 1.0, 0.0
+        stats.runs_started = stats.runs_finished = stats.respawns = 0
+        stats.max_ball_speed, stats.last_event = 0.0, "reset"
+        world.contacts = []
+        self._reasons = {}
+        self._stepper.clear()
+        self._ball_speed = world.ball_speed
+        self._build(world)
+        if self._scene.ball is not None:
+            self._launch(world)
+            self._tracker.start(world.stats)
+        self._write_world(world, snapshot=None)
+
+    def scale_ball_speed(self, world: World, factor: float) -> None:
+        """Multiply the user's ball-speed setting (and the ball's motion now) by `factor`."""
+        if math.isfinite(factor) and factor > 0.0:
+            world.ball_speed = _clamp(world.ball_speed * factor, BALL_SPEED_RANGE)
+            self._apply_ball_speed(world)
+
+    def set_time_scale(self, world: World, value: float) -> None:
+        """Set the simulated seconds per wall second, clamped to 0.01..10."""
+        if math.isfinite(value):
+            world.simulation.time_scale = _clamp(value, TIME_SCALE_RANGE)
+
+    def energy(self, world: World) -> float:
+        """Total mechanical energy (J), potential measured from y = 0."""
+        return total_energy(world)
+
+    @property
+    def speed_limit(self) -> float:
+        """The ball's speed cap (m/s): speed_safety x the pass-through speed."""
+        return self._speed_limit
+
+    @property
+    def respawn_reasons(self) -> dict[str, int]:
+        """How many runs ended for each reason ("fell", "left", "stalled", ...)."""
+        return dict(self._tracker.reasons)
+
+    @property
+    def run_finished(self) -> bool:
+        """Whether the current run has reached the last board."""
+        return self._tracker.finished
+
+    # ------------------------------------------------------------------------- building
+
+    def _build(self, world: World) -> None:
+        self._scene: PhysicsScene = build_space(world)
+        self._revision = world.revision
+        self._settings = self._read_settings(world)
+        self._configure(world)
+        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1,
+                                   world.simulation.stall_speed,
+                                   world.simulation.stall_seconds, reasons=self._reasons)
+        self._index_of = {m.shape: i for i, m in enumerate(self._scene.swings)}
+        self._world = world
+        self._scene.space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
+
+    @staticmethod
+    def _read_settings(world: World) -> _Settings:
+        s = world.simulation
+        return _Settings(s.step_hz, s.iterations, s.gravity, s.speed_safety, s.stall_speed,
+                         s.stall_seconds)
+
+    def _configure(self, world: World) -> None:
+        """Apply the simulation settings to the space and derived limits."""
+        s = world.simulation
+        self._dt = 1.0 / s.step_hz
+        space = self._scene.space
+        space.iterations = s.iterations
+        space.gravity = (0.0, -s.gravity)
+        for model in self._scene.swings:
+            if model.params is not None:
+                model.params.set_gravity(s.gravity)
+        ball = world.ball
+        if ball is not None and ball.ball is not None:
+            self._speed_limit = s.speed_safety * pass_through_speed(
+                ball.ball.radius, self._scene.collider_thickness, self._dt)
+        else:
+            self._speed_limit = math.inf
+
+    def _sync(self, world: World) -> None:
+        """Notice live changes: entities, settings, the user's ball-speed multiplier."""
+        if world.revision != self._revision:
+            self._build(world)
+        settings = self._read_settings(world)
+        if settings != self._settings:
+            self._settings = settings
+            self._configure(world)
+            self._tracker.stall_speed = settings.stall_speed
+            self._tracker.stall_seconds = settings.stall_seconds
+            self._clamp_ball()
+        if world.ball_speed != self._ball_speed:
+            self._apply_ball_speed(world)
+
+    # ------------------------------------------------------------------------ the ball
+
+    def _apply_ball_speed(self, world: World) -> None:
+        """Scale the ball's motion by new/old multiplier, then hold it under the cap."""
+        new, old = world.ball_speed, self._ball_speed
+        self._ball_speed = new
+        ball = self._scene.ball
+        if ball is None or not (old > 0.0 and math.isfinite(new) and new > 0.0):
+            return
+        ratio = new / old
+        vx, vy = ball.velocity
+        ball.velocity = (vx * ratio, vy * ratio)
+        ball.angular_velocity = ball.angular_velocity * ratio
+        self._clamp_ball()
+        self._write_ball(world)
+
+    def _clamp_ball(self) -> None:
+        ball = self._scene.ball
+        if ball is None:
+            return
+        vx, vy = ball.velocity
+        cx, cy, factor = clamp_velocity(vx, vy, self._speed_limit)
+        if factor < 1.0:
+            ball.velocity = (cx, cy)
+            ball.angular_velocity = ball.angular_velocity * factor
+
+    def _launch(self, world: World) -> None:
+        """Put the ball at its spawn point with the spawn velocity x the user multiplier."""
+        ball = self._scene.ball
+        entity = world.ball
+        assert ball is not None and entity is not None and entity.ball is not None
+        spec = entity.ball
+        speed = world.ball_speed if math.isfinite(world.ball_speed) else 1.0
+        ball.position = spec.spawn_position
+        ball.angle = 0.0
+        ball.velocity = (spec.spawn_velocity[0] * speed, spec.spawn_velocity[1] * speed)
+        ball.angular_velocity = 0.0
+        self._clamp_ball()
+        self._scene.space.reindex_shapes_for_body(ball)
+
+    def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        index = self._index_of.get(arbiter.shapes[1])
+        if index is not None:
+            self._tracker.touched(index, self._world.stats)
+
+    # ----------------------------------------------------------------------- stepping
+
+    def _run(self, world: World, steps: int) -> None:
+        """Run `steps` fixed steps and write the result into the world."""
+        if steps <= 0:
+            return
+        self._world = world
+        scene = self._scene
+        space, ball, dt = scene.space, scene.ball, self._dt
+        tracker, stats, clock = self._tracker, world.stats, world.clock
+        limit = self._speed_limit
+        snapshot: _Snapshot | None = None
+        teleported = False
+        if clock.steps == 0 or dt != self._time_dt:
+            self._time_origin, self._steps_origin, self._time_dt = clock.time, clock.steps, dt
+        for i in range(steps):
+            if i == steps - 1:
+                snapshot = self._snapshot()
+            space.step(dt)
+            if ball is None:
+                continue
+            vx, vy = ball.velocity
+            speed = math.sqrt(vx * vx + vy * vy)
+            if speed > stats.max_ball_speed:
+                stats.max_ball_speed = speed
+            if speed > limit:
+                factor = limit / speed
+                ball.velocity = (vx * factor, vy * factor)
+                ball.angular_velocity = ball.angular_velocity * factor
+            x, y = ball.position
+            reason = tracker.check(x, y, speed, dt)
+            if reason is not None:
+                tracker.end(reason, stats)
+                self._launch(world)
+                tracker.start(stats)
+                teleported = i == steps - 1
+        clock.steps += steps
+        # Time from a step count, not a running sum, so t = n dt exactly while dt holds.
+        clock.time = self._time_origin + (clock.steps - self._steps_origin) * dt
+        if teleported and snapshot is not None:
+            snapshot.ball = None
+        self._write_world(world, snapshot)
+
+    # ------------------------------------------------------------------ world mirroring
+
+    def _snapshot(self) -> _Snapshot:
+        ball = self._scene.ball
+        pose = None
+        if ball is not None:
+            pose = Pose(ball.position.x, ball.position.y, ball.angle)
+        return _Snapshot(pose, [m.body.angle for m in self._scene.swings])
+
+    def _write_ball(self, world: World) -> None:
+        ball, entity = self._scene.ball, world.ball
+        if ball is None or entity is None or entity.ball is None:
+            return
+        entity.transform.pose = Pose(ball.position.x, ball.position.y, ball.angle)
+        entity.ball.velocity = (ball.velocity.x, ball.velocity.y)
+        entity.ball.omega = ball.angular_velocity
+
+    def _write_world(self, world: World, snapshot: _Snapshot | None) -> None:
+        """Poses after the last step (previous = before it), velocities, contacts."""
+        self._write_ball(world)
+        entity = world.ball
+        if entity is not None:
+            if snapshot is not None and snapshot.ball is not None:
+                entity.transform.previous = snapshot.ball
+            else:
+                entity.transform.previous = entity.transform.pose.copy()
+        for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings,
+                                                    strict=True)):
+            s = entity.swing
+            assert s is not None
+            if not s.is_pendulum:
+                continue
+            s.angle, s.omega = model.body.angle, model.body.angular_velocity
+            entity.transform.pose = s.board_pose()
+            entity.transform.previous = (s.board_pose(snapshot.swings[index])
+                                         if snapshot is not None else s.board_pose())
+        world.contacts = self._contacts() if world.render.physics_debug else []
+
+    def _contacts(self) -> list[tuple[float, float, float, float]]:
+        ball = self._scene.ball
+        found: list[tuple[float, float, float, float]] = []
+        if ball is None:
+            return found
+
+        def collect(arbiter: pymunk.Arbiter) -> None:
+            points = arbiter.contact_point_set
+            for p in points.points:
+                found.append((p.point_a.x, p.point_a.y, points.normal.x, points.normal.y))
+
+        ball.each_arbiter(collect)
+        return found
+
+
+@dataclass
+class _Snapshot:
+    """Poses before the last step of an update (the renderer interpolates from them)."""
+
+    ball: Pose | None
+    swings: list[float]

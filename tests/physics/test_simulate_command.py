@@ -1,0 +1,112 @@
+"""`swingball simulate`: JSON and CSV time series, a ball-less scene, argument errors."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+
+import pytest
+
+from game import DEFAULT_SCENE
+from game.cli import main
+
+SWINGS_ONLY = """
+[simulation]
+step_hz = 240
+[[swing]]
+kind = "fixed"
+center = [0.0, 1.0]
+tilt = -10
+board = [1.0, 0.05, 0.3]
+[[swing]]
+kind = "pendulum"
+mount = [2.0, 3.0]
+rod_length = 1.0
+angle = 30
+board = [1.0, 0.05, 0.3]
+"""
+
+
+def run_cli(capsys, *args: str) -> tuple[int, str, str]:
+    code = main(["simulate", *args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_json_time_series_of_the_default_scene(capsys):
+    code, out, _ = run_cli(capsys, "--config", str(DEFAULT_SCENE), "--seconds", "4",
+                           "--sample-hz", "10")
+    assert code == 0
+    data = json.loads(out)
+    assert data["step_hz"] == 240
+    samples = data["samples"]
+    assert len(samples) == 41
+    assert [s["t"] for s in samples] == pytest.approx([k / 10 for k in range(41)], abs=1e-12)
+    first = samples[0]
+    assert set(first["ball"]) == {"x", "y", "angle", "vx", "vy", "omega"}
+    assert (first["ball"]["x"], first["ball"]["y"]) == (-2.65, 3.2)
+    assert first["swings"][0] == {"angle": -14.0, "omega": 0.0}  # the ramp: its tilt
+    assert first["swings"][1]["angle"] == pytest.approx(5.0)
+    assert all(math.isfinite(s["energy"]) for s in samples)
+    summary = data["summary"]
+    for key in ("runs_started", "runs_finished", "respawns", "max_ball_speed", "dropped_time"):
+        assert key in summary
+    assert summary["runs_started"] >= 1 and summary["dropped_time"] == 0.0
+    assert summary["max_ball_speed"] > 1.0
+
+
+def test_csv_has_flat_columns_and_the_same_numbers(capsys, tmp_path):
+    target = tmp_path / "run.csv"
+    code, out, _ = run_cli(capsys, "--seconds", "1", "--sample-hz", "4", "--format", "csv",
+                           "--out", str(target))
+    assert code == 0 and out == ""
+    rows = list(csv.DictReader(io.StringIO(target.read_text())))
+    assert len(rows) == 5
+    assert list(rows[0])[:7] == ["t", "ball_x", "ball_y", "ball_angle", "ball_vx", "ball_vy",
+                                 "ball_omega"]
+    assert "swing4_omega" in rows[0] and list(rows[0])[-1] == "energy"
+    _, out, _ = run_cli(capsys, "--seconds", "1", "--sample-hz", "4")
+    last = json.loads(out)["samples"][-1]
+    assert float(rows[-1]["ball_x"]) == last["ball"]["x"]  # full precision, same run
+    assert float(rows[-1]["swing2_angle"]) == last["swings"][2]["angle"]
+
+
+def test_output_is_bit_for_bit_repeatable(capsys):
+    outs = [run_cli(capsys, "--seconds", "3", "--sample-hz", "30")[1] for _ in range(2)]
+    assert outs[0] == outs[1]
+
+
+def test_ball_less_scene(capsys, write_scene):
+    path = write_scene(SWINGS_ONLY)
+    code, out, _ = run_cli(capsys, "--config", str(path), "--seconds", "2", "--sample-hz", "5")
+    assert code == 0
+    data = json.loads(out)
+    assert all(s["ball"] is None for s in data["samples"])
+    assert data["samples"][-1]["swings"][1]["angle"] != 30.0
+    assert data["summary"]["runs_started"] == 0
+    code, out, _ = run_cli(capsys, "--config", str(path), "--seconds", "1", "--format", "csv")
+    row = out.splitlines()[1].split(",")
+    assert row[1:7] == [""] * 6
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--seconds", "0"], "--seconds: found 0"),
+    (["--seconds", "-3"], "--seconds: found -3"),
+    (["--seconds", "nan"], "--seconds: found nan"),
+    (["--seconds", "1e9"], "--seconds: found 1e+09"),
+    (["--seconds", "1", "--sample-hz", "0"], "--sample-hz: found 0"),
+    (["--seconds", "1", "--sample-hz", "1000"], "at most the scene's step_hz (240)"),
+    (["--seconds", "1", "--out", "/no/such/folder/x.json"], "an existing folder"),
+])
+def test_bad_arguments_are_clear_errors(capsys, args, message):
+    code, out, err = run_cli(capsys, *args)
+    assert code == 2 and out == ""
+    assert message in err and "Traceback" not in err
+
+
+def test_bad_config_is_a_config_error(capsys, write_scene):
+    path = write_scene("[ball]\nradius = -1\n")
+    code, _, err = run_cli(capsys, "--config", str(path), "--seconds", "1")
+    assert code == 2 and "ball.radius" in err
