@@ -128,3 +128,11 @@ def test_truncated_png_and_jpeg(tmp_path) -> None:
 def test_missing_image(tmp_path) -> None:
     with pytest.raises(AssetError, match="file not found"):
         load_image(tmp_path / "missing.png")
+
+
+def test_cmyk_jpeg(tmp_path) -> None:
+    path = tmp_path / "print.jpg"
+    Image.new("CMYK", (8, 8), (0, 255, 255, 0)).save(path, quality=95)  # pure red in CMYK
+    img = load_image(path)
+    r, g, b, a = (int(c) for c in img.rgba[4, 4])
+    assert r > 230 and g < 25 and b < 25 and a == 255
