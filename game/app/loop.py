@@ -97,9 +97,10 @@ class App:
 
     # -- world ---------------------------------------------------------------------------
     def set_world(self, world: World) -> None:
-        """Swap in another world (tests, reload): physics is rebuilt for it."""
+        """Swap in another world (tests, reload): physics and input state start afresh."""
         self.world = world
         self.physics = self._physics_cls(world)
+        self.input = InputSystem(self.bindings, self.input.env, clock=self.clock)
 
     def _next_screenshot(self) -> Path:
         self._shots += 1
@@ -138,14 +139,14 @@ class App:
             self.panel.feed_motion(x, y)
 
     def on_mouse_press(self, x: float, y: float, button: int, modifiers: int) -> None:
-        if self._panel_mouse() and self.panel.feed_button(x, y, button, True):
+        if self._panel_mouse() and self.panel.feed_button(x, y, button, True, modifiers):
             return
         self.input.set_modifiers(modifiers)
         self.input.on_mouse_press(self.world, x, y, button, modifiers)
 
     def on_mouse_release(self, x: float, y: float, button: int, modifiers: int) -> None:
         if self._panel_mouse():
-            self.panel.feed_button(x, y, button, False)
+            self.panel.feed_button(x, y, button, False, modifiers)
         self.input.on_mouse_release(self.world, x, y, button, modifiers, self.window_size())
 
     def on_mouse_drag(self, x: float, y: float, dx: float, dy: float, buttons: int,
@@ -176,6 +177,7 @@ class App:
         """Advance physics by one frame's time and draw everything."""
         if self.closing or self.window.context is None:
             return
+        self.window.switch_to()
         now = time.perf_counter()
         wall = now - self._last
         self._last = now

@@ -48,14 +48,15 @@ class Panel:
         imgui.set_current_context(self.context)
         io = imgui.get_io()
         io.set_ini_filename("")  # no imgui.ini files left in the user's folder
-        io.config_flags |= imgui.ConfigFlags_.nav_enable_keyboard
+        # No keyboard navigation: with it ImGui claims the keyboard whenever its window has
+        # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
         self.rects: dict[str, tuple[float, float, float, float]] = {}
         self._keys = _key_map()
         self._height = 1
         self._drawn = False
-        self.last_ms = 0.0
+        self._item_width = 0.0
 
     # -- capture -------------------------------------------------------------------------
     @property
@@ -75,8 +76,10 @@ class Panel:
         imgui.get_io().add_mouse_pos_event(x, self._height - y)
         return self.wants_mouse
 
-    def feed_button(self, x: float, y: float, button: int, down: bool) -> bool:
+    def feed_button(self, x: float, y: float, button: int, down: bool,
+                    modifiers: int = 0) -> bool:
         wanted = self.wants_mouse
+        self._feed_modifiers(modifiers)
         self.feed_motion(x, y)
         if button in _BUTTONS:
             imgui.get_io().add_mouse_button_event(_BUTTONS[button], down)
@@ -90,12 +93,16 @@ class Panel:
     def feed_key(self, symbol: int, modifiers: int, down: bool) -> bool:
         imgui.set_current_context(self.context)
         io = imgui.get_io()
-        io.add_key_event(imgui.Key.mod_shift, bool(modifiers & 1))
-        io.add_key_event(imgui.Key.mod_ctrl, bool(modifiers & 2))
-        io.add_key_event(imgui.Key.mod_alt, bool(modifiers & 4))
+        self._feed_modifiers(modifiers)
         if symbol in self._keys:
             io.add_key_event(self._keys[symbol], down)
         return self.wants_keyboard
+
+    def _feed_modifiers(self, modifiers: int) -> None:
+        io = imgui.get_io()
+        io.add_key_event(imgui.Key.mod_shift, bool(modifiers & 1))
+        io.add_key_event(imgui.Key.mod_ctrl, bool(modifiers & 2))
+        io.add_key_event(imgui.Key.mod_alt, bool(modifiers & 4))
 
     def feed_text(self, text: str) -> bool:
         imgui.set_current_context(self.context)
@@ -121,7 +128,8 @@ class Panel:
         imgui.set_next_window_size(imgui.ImVec2(PANEL_WIDTH, h - 12), imgui.Cond_.always)
         flags = imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_move
         imgui.begin("Edit", None, flags)
-        self._rect("window")
+        pos, size = imgui.get_window_pos(), imgui.get_window_size()
+        self.rects["window"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
         self._selection(world)
         self._material(world)
         self._colours(world)
@@ -146,9 +154,23 @@ class Panel:
         imgui.destroy_context(self.context)
 
     # -- widgets -------------------------------------------------------------------------
-    def _rect(self, name: str) -> None:
+    def _rect(self, name: str, frame_only: bool = False, square: bool = False) -> None:
+        """Record the last item's rectangle without the label on its right: `frame_only` for a
+        slider (its item width), `square` for a colour swatch."""
         lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-        self.rects[name] = (lo.x, lo.y, hi.x, hi.y)
+        right = hi.x
+        if frame_only:
+            right = lo.x + self._item_width
+        elif square:
+            right = lo.x + (hi.y - lo.y)
+        self.rects[name] = (lo.x, lo.y, right, hi.y)
+
+    def _slider(self, name: str, label: str, value: float, lo: float, hi: float, fmt: str,
+                flags: int = 0) -> tuple[bool, float]:
+        self._item_width = imgui.calc_item_width()
+        changed, value = imgui.slider_float(label, value, lo, hi, fmt, flags)
+        self._rect(name, frame_only=True)
+        return changed, min(max(value, lo), hi)
 
     def _selection(self, world: World) -> None:
         imgui.text(f"Editing: {describe(world)}")
@@ -182,12 +204,9 @@ class Panel:
                                      ("ks", 0.0, 1.0, 0),
                                      ("shininess", 1.0, 1000.0,
                                       imgui.SliderFlags_.logarithmic)):
-            changed, value = imgui.slider_float(field, getattr(m, field), lo, hi,
-                                                "%.1f" if field == "shininess" else "%.2f",
-                                                flags)
-            self._rect(field)
+            changed, value = self._slider(field, field, getattr(m, field), lo, hi,
+                                          "%.1f" if field == "shininess" else "%.2f", flags)
             if changed:
-                value = min(max(value, lo), hi)
                 for each in materials:
                     setattr(each, field, value)
         imgui.text(f"texture: {m.texture.name if m.texture else 'none'}")
@@ -196,13 +215,25 @@ class Panel:
         if not holders:
             return
         obj, attr = holders[0]
-        changed, value = imgui.color_edit3(label, list(getattr(obj, attr)),
-                                           imgui.ColorEditFlags_.no_inputs)
-        self._rect(f"colour:{label}")
-        if changed:
-            rgb = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
-            for o, a in holders:
-                setattr(o, a, rgb)
+        color = getattr(obj, attr)
+        name = f"colour:{label}"
+        if imgui.color_button(f"##{name}", imgui.ImVec4(*color, 1.0)):
+            imgui.open_popup(name)
+        self._rect(name, square=True)
+        if not label.startswith("#"):
+            imgui.same_line()
+            imgui.text(label)
+        if imgui.begin_popup(name):
+            imgui.text(label.lstrip("#"))
+            self._item_width = 0.0
+            changed, value = imgui.color_picker3(f"##{name}:picker", list(color),
+                                                 imgui.ColorEditFlags_.no_side_preview)
+            self._rect(f"{name}:picker")
+            imgui.end_popup()
+            if changed:
+                rgb = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
+                for o, a in holders:
+                    setattr(o, a, rgb)
 
     def _colours(self, world: World) -> None:
         if not imgui.collapsing_header("Colours", imgui.TreeNodeFlags_.default_open):
@@ -220,17 +251,15 @@ class Panel:
         if not imgui.collapsing_header("Simulation", imgui.TreeNodeFlags_.default_open):
             return
         lo, hi = actions.BALL_SPEED_RANGE
-        changed, value = imgui.slider_float("ball speed", world.ball_speed, lo, hi, "x%.2f",
-                                            imgui.SliderFlags_.logarithmic)
-        self._rect("ball_speed")
+        changed, value = self._slider("ball_speed", "ball speed", world.ball_speed, lo, hi,
+                                      "x%.2f", imgui.SliderFlags_.logarithmic)
         if changed:
-            world.ball_speed = min(max(value, lo), hi)
+            world.ball_speed = value
         lo, hi = actions.TIME_SCALE_RANGE
-        changed, value = imgui.slider_float("time scale", world.simulation.time_scale, lo, hi,
-                                            "x%.3f", imgui.SliderFlags_.logarithmic)
-        self._rect("time_scale")
+        changed, value = self._slider("time_scale", "time scale", world.simulation.time_scale,
+                                      lo, hi, "x%.3f", imgui.SliderFlags_.logarithmic)
         if changed:
-            world.simulation.time_scale = min(max(value, lo), hi)
+            world.simulation.time_scale = value
         changed, paused = imgui.checkbox("paused", world.clock.paused)
         self._rect("paused")
         if changed:
@@ -254,18 +283,14 @@ class Panel:
                 world.ui.light_index = i
             self._rect(f"light:{i}:select")
             imgui.same_line()
-            changed, value = imgui.color_edit3("##c", list(light.color),
-                                               imgui.ColorEditFlags_.no_inputs)
-            self._rect(f"light:{i}:colour")
-            if changed:
-                light.color = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
+            self._colour(f"#light {i}", [(light, "color")])
             imgui.same_line()
             imgui.set_next_item_width(110)
             lo, hi = 0.0, 5.0
-            changed, power = imgui.slider_float("##p", light.power, lo, hi, "%.2f")
-            self._rect(f"light:{i}:power")
+            changed, power = self._slider(f"light:{i}:power", "##p", light.power, lo, hi,
+                                          "%.2f")
             if changed:
-                light.power = min(max(power, lo), hi)
+                light.power = power
             imgui.same_line()
             az, el = actions.light_angles(light.direction)
             imgui.text(f"{math.degrees(az):.0f}/{math.degrees(el):.0f}")

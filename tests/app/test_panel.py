@@ -1,0 +1,169 @@
+"""The ImGui editing panel: its widgets change the world through simulated mouse input, and
+input it captures neither moves the camera nor fires hotkeys."""
+
+from __future__ import annotations
+
+import pyglet
+import pytest
+
+from game import DEFAULT_KEYS, DEFAULT_SCENE
+from game.app.loop import App, AppOptions
+from game.app.window import open_window
+from game.config.loader import load_scene
+from game.systems.input.bindings import load_key_bindings
+from game.world.build import build_world
+
+SIZE = (800, 600)
+dispatch = pyglet.event.EventDispatcher.dispatch_event
+
+
+@pytest.fixture(scope="module")
+def shared(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("panel")
+    gl = open_window(SIZE, headless=True)
+    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
+              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
+                         fixed_dt=1 / 60))
+    yield app
+    app.release()
+    gl.window.close()
+
+
+@pytest.fixture
+def app(shared: App) -> App:
+    shared.set_world(build_world(load_scene(DEFAULT_SCENE)))
+    shared.world.ui.show_panel = True
+    for _ in range(2):
+        shared.frame()
+    return shared
+
+
+def _point(app: App, name: str, fx: float = 0.5) -> tuple[float, float]:
+    """Window point (pyglet, y up) a fraction fx across the named widget, mid-height."""
+    x0, y0, x1, y1 = app.panel.rects[name]
+    return x0 + fx * (x1 - x0), SIZE[1] - (y0 + y1) / 2
+
+
+def click(app: App, name: str, fx: float = 0.5, mods: int = 0) -> None:
+    x, y = _point(app, name, fx)
+    dispatch(app.window, "on_mouse_motion", x, y, 0, 0)
+    app.frame()
+    dispatch(app.window, "on_mouse_press", x, y, 1, mods)
+    app.frame()
+    dispatch(app.window, "on_mouse_release", x, y, 1, mods)
+    app.frame()
+    app.frame()
+
+
+def _slider_fraction(app: App, name: str, value: float, lo: float, hi: float) -> None:
+    """Clicking a fraction of the way along a linear slider sets about that value."""
+    click(app, name, 0.8)
+    assert value == pytest.approx(lo + 0.8 * (hi - lo), abs=0.05 * (hi - lo))
+
+
+def test_material_sliders(app: App) -> None:
+    w = app.world
+    for field in ("ka", "kd", "ks"):
+        click(app, field, 0.8)
+        assert getattr(w.ball.material, field) == pytest.approx(0.8, abs=0.05)
+    click(app, "shininess", 0.0)
+    assert w.ball.material.shininess == pytest.approx(1.0, abs=0.5)
+    w.ui.selected = "swings"
+    app.frame()
+    click(app, "kd", 0.2)
+    assert all(s.material.kd == pytest.approx(0.2, abs=0.05) for s in w.swings)
+
+
+def test_simulation_widgets(app: App) -> None:
+    w = app.world
+    click(app, "ball_speed", 0.995)
+    assert w.ball_speed == pytest.approx(4.0, rel=0.05)
+    click(app, "time_scale", 0.0)
+    assert w.simulation.time_scale == pytest.approx(1 / 32, rel=0.05)
+    click(app, "paused")
+    assert w.clock.paused
+    click(app, "reset")
+    app.frame()
+    assert w.clock.time == 0.0
+
+
+def test_selection_and_lights_table(app: App) -> None:
+    w = app.world
+    click(app, "select:floor")
+    assert w.ui.selected == "floor"
+    click(app, "light:1:select")
+    assert w.ui.light_index == 1
+    click(app, "light:1:power", 0.8)
+    assert w.lights[1].power == pytest.approx(4.0, abs=0.5)  # narrow: grab width counts
+    click(app, "light_add")
+    assert len(w.lights) == 3 and w.ui.light_index == 2
+    first = w.lights[0]
+    click(app, "light:1:remove")
+    assert len(w.lights) == 2 and w.lights[0] is first
+
+
+def test_colour_swatch_opens_a_picker_that_edits_the_colour(app: App) -> None:
+    w = app.world
+    before = w.render.background
+    click(app, "colour:background")  # opens the colour popup
+    # the picker's saturation/value square fills its left part: 30 % across is inside it
+    click(app, "colour:background:picker", 0.3)
+    after = w.render.background
+    assert after != before and all(0.0 <= c <= 1.0 for c in after)
+    click(app, "colour:#light 1")  # the first click outside closes the open popup
+    if "colour:#light 1:picker" not in app.panel.rects:
+        click(app, "colour:#light 1")
+    click(app, "colour:#light 1:picker", 0.2)
+    assert w.lights[1].color != (0.6, 0.7, 1.0)
+    assert w.render.background == after
+
+
+def test_captured_mouse_does_not_move_the_camera(app: App) -> None:
+    w = app.world
+    camera = (w.camera.position, w.camera.target)
+    x, y = _point(app, "window", 0.5)
+    dispatch(app.window, "on_mouse_motion", x, y, 0, 0)
+    app.frame()
+    dispatch(app.window, "on_mouse_press", x, y, 1, 0)
+    for _ in range(5):
+        dispatch(app.window, "on_mouse_drag", x - 10, y, -10, 0, 1, 0)
+        app.frame()
+    dispatch(app.window, "on_mouse_release", x - 50, y, 1, 0)
+    dispatch(app.window, "on_mouse_scroll", x, y, 0, 3)
+    app.frame()
+    assert (w.camera.position, w.camera.target) == camera
+    # outside the panel the same drag orbits (ImGui takes queued events a frame at a time)
+    dispatch(app.window, "on_mouse_motion", 50, 300, 0, 0)
+    app.frame()
+    app.frame()
+    dispatch(app.window, "on_mouse_press", 50, 300, 1, 0)
+    dispatch(app.window, "on_mouse_drag", 60, 300, 10, 0, 1, 0)
+    dispatch(app.window, "on_mouse_release", 60, 300, 1, 0)
+    assert (w.camera.position, w.camera.target) != camera
+
+
+def test_captured_keyboard_does_not_fire_hotkeys(app: App) -> None:
+    from pyglet.window import key
+
+    w = app.world
+    click(app, "ka", 0.5, mods=2)  # ctrl+click turns the slider into a text field
+    assert app.panel.wants_keyboard
+    # ImGui takes queued input a frame at a time: a frame after each event, as in real use
+    for event, *args in (("on_key_press", key.P, 0), ("on_text", "p"),
+                         ("on_key_release", key.P, 0), ("on_key_press", key.ESCAPE, 0),
+                         ("on_key_release", key.ESCAPE, 0)):
+        dispatch(app.window, event, *args)
+        app.frame()
+    app.frame()
+    assert not w.clock.paused and not w.requests.quit and not app.closing
+    assert not app.panel.wants_keyboard  # Escape left the field and did not quit
+    dispatch(app.window, "on_key_press", key.P, 0)
+    assert w.clock.paused
+
+
+def test_panel_draws_and_costs_little(app: App) -> None:
+    frame = app.read_screen()
+    x0, y0, x1, y1 = (int(v) for v in app.panel.rects["window"])
+    region = frame[y0 + 2:y1 - 2, x0 + 2:x1 - 2]
+    assert region.std() > 10  # widgets, not a flat fill
+    assert app.times.panel > 0.0

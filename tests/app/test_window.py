@@ -1,0 +1,236 @@
+"""The app in a headless window, driven by synchronous event dispatch.
+
+Events go through `pyglet.event.EventDispatcher.dispatch_event(window, ...)`, which delivers
+at once (the window's own `dispatch_event` queues until the loop runs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import pyglet
+import pytest
+from app_expect import EXPECT, snapshot
+
+from game import DEFAULT_KEYS, DEFAULT_SCENE
+from game.app.loop import App, AppOptions
+from game.app.window import open_window
+from game.config.loader import load_scene
+from game.systems.input import camera as cam
+from game.systems.input.actions import light_angles
+from game.systems.input.bindings import load_key_bindings
+from game.systems.input.catalogue import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
+from game.systems.input.keymap import MOD_BITS, symbol_of
+from game.world.build import build_world, world_to_config
+
+SIZE = (320, 240)
+dispatch = pyglet.event.EventDispatcher.dispatch_event
+
+
+@pytest.fixture(scope="module")
+def shared_app(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("app")
+    gl = open_window(SIZE, headless=True)
+    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
+              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
+                         fixed_dt=1 / 60))
+    yield app
+    app.release()
+    gl.window.close()
+
+
+@pytest.fixture
+def app(shared_app: App) -> App:
+    shared_app.set_world(build_world(load_scene(DEFAULT_SCENE)))
+    shared_app.frame()
+    return shared_app
+
+
+def mask(mods) -> int:
+    out = 0
+    for m in mods:
+        out |= MOD_BITS[m]
+    return out
+
+
+def press(app: App, chord) -> None:
+    symbol, mods = symbol_of(chord.key), mask(chord.modifiers)
+    dispatch(app.window, "on_key_press", symbol, mods)
+    dispatch(app.window, "on_key_release", symbol, mods)
+
+
+def _key_cases():
+    bindings = load_key_bindings(DEFAULT_KEYS)
+    return [pytest.param(action, chord, id=f"{action}-{chord}")
+            for action in KEY_ACTION_NAMES for chord in bindings.keys[action]]
+
+
+@pytest.mark.parametrize(("action", "chord"), _key_cases())
+def test_every_key_binding_does_what_its_help_line_says(app: App, action, chord) -> None:
+    setup, check = EXPECT[action]
+    if setup is not None:
+        setup(app.world)
+    before = snapshot(app.world)
+    press(app, chord)
+    check(before, app.world, app.input.env)
+    req = app.world.requests
+    req.quit, req.save, req.screenshot = False, None, None
+    app.frame()
+    assert app.ctx.error == "GL_NO_ERROR"
+
+
+def _drag(app: App, button: int, mods: int, start, moves) -> None:
+    x, y = start
+    dispatch(app.window, "on_mouse_press", x, y, button, mods)
+    for dx, dy in moves:
+        x, y = x + dx, y + dy
+        dispatch(app.window, "on_mouse_drag", x, y, dx, dy, button, mods)
+    dispatch(app.window, "on_mouse_release", x, y, button, mods)
+
+
+BUTTON = {"LEFT": 1, "MIDDLE": 2, "RIGHT": 4}
+
+
+def _mouse_cases():
+    bindings = load_key_bindings(DEFAULT_KEYS)
+    return [pytest.param(action, chord, id=f"{action}-{chord}")
+            for action in MOUSE_ACTION_NAMES for chord in bindings.mouse[action]]
+
+
+@pytest.mark.parametrize(("action", "chord"), _mouse_cases())
+def test_every_mouse_binding(app: App, action, chord) -> None:
+    w = app.world
+    mods = mask(chord.modifiers)
+    before = snapshot(w)
+    if chord.key.endswith("_DRAG"):
+        _drag(app, BUTTON[chord.key.split("_")[0]], mods, (100, 100), [(6, 3)] * 5)
+    elif chord.key.endswith("_CLICK"):
+        b = w.ball.transform.at(w.clock.alpha)
+        x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
+        w.ui.selected = "floor"
+        _drag(app, BUTTON[chord.key.split("_")[0]], mods, (x, y), [])
+    else:
+        for name in chord.modifiers:
+            dispatch(app.window, "on_key_press", symbol_of(f"L{name}"), mods)
+        dispatch(app.window, "on_mouse_scroll", 160, 120, 0, 1)
+        for name in chord.modifiers:
+            dispatch(app.window, "on_key_release", symbol_of(f"L{name}"), 0)
+    if action == "orbit":
+        assert cam.spherical(w.camera)[1] < cam.spherical(before.camera)[1]
+        assert w.camera.target == before.camera.target
+    elif action == "pan":
+        moved = cam.sub(w.camera.target, before.camera.target)
+        assert cam.length(moved) > 0.01
+        assert cam.sub(w.camera.position, before.camera.position) == pytest.approx(moved)
+    elif action == "zoom":
+        assert cam.spherical(w.camera)[0] == pytest.approx(0.9 * cam.spherical(before.camera)[0])
+    elif action == "pick":
+        assert w.ui.selected == "ball"
+    elif action == "turn_light":
+        az0 = light_angles(before.lights[0].direction)[0]
+        assert light_angles(w.lights[0].direction)[0] > az0
+        assert w.camera == before.camera  # the drag turned the light, not the view
+    else:
+        field = action
+        step = 0.05 if field != "shininess" else None
+        value, was = getattr(w.ball.material, field), getattr(before.ball.material, field)
+        assert value == pytest.approx(was + step if step else was * 1.25)
+        assert w.camera == before.camera  # the wheel edited, it did not zoom
+    app.frame()
+
+
+def test_hud_shows_values(app: App) -> None:
+    w = app.world
+    press(app, app.bindings.keys["ka_up"][0])
+    press(app, app.bindings.keys["ball_faster"][0])
+    press(app, app.bindings.keys["pause"][0])
+    app.frame()
+    status = app.hud.texts["status"]
+    m = w.ball.material
+    assert f"ka {m.ka:.2f}" in status and "ka 0.20" in status
+    assert "ball speed x1.25" in status and "PAUSED" in status
+    assert "editing the ball" in status and "fps" in status and "physics" in status
+    lights = app.hud.texts["lights"].splitlines()
+    assert lights[0] == "lights 2/16"
+    assert lights[1].startswith(">  0") and lights[2].startswith("   1")
+    d = w.lights[1].direction
+    assert f"({d[0]:+.2f}, {d[1]:+.2f}, {d[2]:+.2f})" in lights[2]
+    assert f"power {w.lights[1].power:.2f}" in lights[2]
+
+
+def test_help_overlay_lists_every_binding(app: App) -> None:
+    text = app.hud.help_text_full()
+    for action, chords in app.bindings.keys.items():
+        for chord in chords:
+            assert str(chord) in text, action
+    for label in app.hud.help_labels:
+        for lb in label:
+            assert lb.text
+    press(app, app.bindings.keys["help"][0])
+    app.frame()
+    shown = app.read_screen()
+    press(app, app.bindings.keys["help"][0])
+    app.frame()
+    hidden = app.read_screen()
+    assert abs(shown.astype(int) - hidden.astype(int)).mean() > 5  # the overlay is drawn
+
+
+def test_failing_action_changes_nothing_and_says_why(app: App) -> None:
+    w = app.world
+    w.lights.clear()
+    before = replace(world_to_config(w), source=None)
+    press(app, app.bindings.keys["light_remove"][0])
+    app.frame()
+    assert replace(world_to_config(w), source=None) == before
+    assert "no light to remove" in app.hud.texts["messages"]
+
+
+def test_save_then_load_gives_the_same_scene(app: App) -> None:
+    for action in ("light_add", "light_left", "ka_up", "texture_next", "select_swings",
+                   "color_next", "time_slower"):
+        press(app, app.bindings.keys[action][0])
+    press(app, app.bindings.keys["save"][0])
+    app.frame()  # serves the request after drawing; the next frame shows its message
+    app.frame()
+    path = app.saved[-1]
+    assert f"saved scene to {path}" in app.hud.texts["messages"]
+    assert replace(load_scene(path), source=None) == replace(world_to_config(app.world),
+                                                             source=None)
+
+
+def test_screenshot_key_writes_a_png(app: App) -> None:
+    from PIL import Image
+
+    press(app, app.bindings.keys["screenshot"][0])
+    app.frame()
+    with Image.open(app.screenshots[-1]) as im:
+        assert im.size == SIZE
+
+
+def test_dropped_files(app: App, tmp_path: Path, textures) -> None:
+    w = app.world
+    w.ui.selected = "floor"
+    dispatch(app.window, "on_file_drop", 10, 10, [str(textures[0])])
+    assert w.floor.material.texture == textures[0]
+    bad = tmp_path / "bad.jpg"
+    bad.write_bytes(b"\xff\xd8 broken")
+    before = replace(world_to_config(w), source=None)
+    dispatch(app.window, "on_file_drop", 10, 10, [str(bad)])
+    app.frame()
+    assert replace(world_to_config(w), source=None) == before
+    assert "cannot use bad.jpg" in app.hud.texts["messages"]
+
+
+def test_zero_height_frame_survives(app: App, monkeypatch) -> None:
+    dispatch(app.window, "on_resize", SIZE[0], 0)
+    monkeypatch.setattr(app, "framebuffer_size", lambda: (SIZE[0], 0))
+    monkeypatch.setattr(app, "window_size", lambda: (SIZE[0], 0))
+    steps = app.world.clock.steps
+    for _ in range(3):
+        app.frame()
+    assert app.world.clock.steps > steps  # physics kept going while nothing was drawn
+    monkeypatch.undo()
+    dispatch(app.window, "on_resize", *SIZE)
+    app.frame()
+    assert app.ctx.error == "GL_NO_ERROR"
