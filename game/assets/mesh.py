@@ -35,6 +35,8 @@ MAX_FILE_BYTES = 512 * 1024 * 1024
 CASTER_MAX_TRIANGLES = 2_000
 #: Faces meeting at a sharper angle than this keep a hard edge when normals are computed.
 CREASE_DEGREES = 60.0
+#: Board roundings smaller than this fraction of the longest side are left sharp.
+SHARP_FRACTION = 2e-3
 #: Results kept in the in-memory cache (least recently used dropped first).
 CACHE_ENTRIES = 128
 
@@ -145,7 +147,8 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     """A board generated for this exact size and corner radius, instead of stretching the
     shipped board.obj (whose roundings are right only at the default 1.0 x 0.06 x 0.4 m).
 
-    Edges round by min(0.6 corner_radius, 0.4 thickness); corner_radius 0 gives a plain box.
+    Edges round by min(0.6 corner_radius, 0.4 thickness); a corner radius under 0.2 % of the
+    longest side (0 included) gives a plain box.
     Same conventions as `load_mesh` (length x, thickness y, depth z, centred).
     """
     source = Path(f"<rounded board r={corner_radius:g}>")
@@ -160,7 +163,7 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     assert scale is not None
     r = min(corner_radius, 0.499 * min(scale[0], scale[2]))
     segments = (6, 4) if lod == "full" else (1, 1)
-    if r <= 0:
+    if r < SHARP_FRACTION * max(scale):  # too small to see, and below the weld tolerance
         g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
     else:
         g = meshgen.rounded_box(scale, r, min(0.6 * r, 0.4 * scale[1]), *segments)
