@@ -1,15 +1,246 @@
-"""Placeholder until its issue lands."""
+"""`swingball bench physics`: cost against error over step rates and solver iterations.
+
+For each (step_hz, iterations) it measures, in one run, side by side:
+- cost: wall seconds per simulated second of the scene (--config, default scene), with the
+  ball's speed cap at that rate and the top speed it reached;
+- rolling: relative error of a ball's acceleration down a 10 deg fixed board vs 5/7 g sin;
+- period / amplitude / energy: a free swing released at 170 deg, over 600 s (60 s with
+  --quick), against the exact elliptic-integral period; energy relative to the swing's
+  energy above its lowest point: the error at the end (symplectic Euler's O(dt) wobble, at
+  whatever phase the run stops) and the drift of its mean over the first vs last 5 periods;
+- arrival: when the scene's ball first touches the last board, vs a 3840 Hz reference.
+It prints the table and writes physics.csv and physics.md into --out-dir. No asserts.
+"""
 
 from __future__ import annotations
 
 import argparse
+import csv
+import math
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
 
+from game.config import SceneConfig, load_scene
+from game.config.schema import BallConfig, SimulationConfig, SwingConfig
 from game.errors import UserError
+from game.systems.physics import PhysicsSystem
+from game.systems.physics.swing import exact_period
+from game.world import World, build_world
+
+RATES = (60, 120, 240, 480, 960)
+ITERATIONS = (5, 10, 20)
+DEFAULT = (240, 10)
+REFERENCE_HZ = 3840
+RELEASE_DEG = 170.0
+ROLL_DEG = 10.0
+G = 9.81
+COST_REPEATS = 3
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    pass
+@dataclass
+class Row:
+    step_hz: int
+    iterations: int
+    cost: float
+    speed_cap: float
+    max_ball_speed: float
+    rolling_error: float
+    period_error: float
+    amplitude_error_deg: float
+    energy_error: float
+    energy_drift: float
+    arrival: float | None
+    arrival_error: float | None
+
+    @property
+    def is_default(self) -> bool:
+        return (self.step_hz, self.iterations) == DEFAULT
+
+
+def with_rate(cfg: SceneConfig, step_hz: float, iterations: int) -> SceneConfig:
+    sim = replace(cfg.simulation, step_hz=float(step_hz), iterations=iterations)
+    return replace(cfg, simulation=sim)
+
+
+def measure_cost(cfg: SceneConfig, seconds: float) -> tuple[float, float, float]:
+    """(wall seconds per simulated second, the ball's speed cap, its top speed) for the scene.
+
+    Times the stepping alone (the app mirrors the world into entities once per frame); the
+    best of COST_REPEATS runs, since this host's speed drifts by tens of percent.
+    """
+    best = math.inf
+    for _ in range(COST_REPEATS):
+        world = build_world(cfg)
+        physics = PhysicsSystem(world)
+        start = time.perf_counter()
+        physics.advance(world, round(seconds * world.simulation.step_hz))
+        best = min(best, (time.perf_counter() - start) / seconds)
+    return best, physics.speed_limit, world.stats.max_ball_speed
+
+
+def rolling_scene(step_hz: float, iterations: int) -> SceneConfig:
+    """A ball touching a long 10 deg board thick enough that the speed clamp never acts."""
+    th, r, t = math.radians(ROLL_DEG), 0.05, 0.25
+    lift = r + t / 2
+    ball = BallConfig(radius=r, mass=0.2, friction=0.9, elasticity=0.0,
+                      position=(-1.5 * math.cos(th) + lift * math.sin(th),
+                                1.0 + 1.5 * math.sin(th) + lift * math.cos(th)))
+    board = SwingConfig(kind="fixed", center=(0.0, 1.0), board=(4.0, t, 0.3),
+                        corner_radius=0.0, tilt=-ROLL_DEG, friction=0.9, elasticity=0.0)
+    sim = SimulationConfig(step_hz=float(step_hz), iterations=iterations, stall_seconds=3600.0)
+    return SceneConfig(simulation=sim, ball=ball, swings=(board,), floor=None)
+
+
+def measure_rolling(step_hz: float, iterations: int) -> float:
+    """Relative error of the measured acceleration (second difference over 2 x 0.25 s)."""
+    world = build_world(rolling_scene(step_hz, iterations))
+    physics = PhysicsSystem(world)
+    th = math.radians(ROLL_DEG)
+
+    def along() -> float:
+        p = world.ball.transform.pose  # type: ignore[union-attr]
+        return p.x * math.cos(th) - (p.y - 1.0) * math.sin(th)
+
+    physics.advance(world, round(step_hz / 2))
+    n = round(step_hz / 4)
+    s1 = along()
+    physics.advance(world, n)
+    s2 = along()
+    physics.advance(world, n)
+    s3 = along()
+    a = (s3 - 2 * s2 + s1) / (n / step_hz) ** 2
+    exact = 5 / 7 * G * math.sin(th)
+    return abs(a / exact - 1)
+
+
+def swing_scene(step_hz: float) -> SceneConfig:
+    swing = SwingConfig(kind="pendulum", mount=(0.0, 3.0), rod_length=1.0, angle=RELEASE_DEG,
+                        board=(1.0, 0.05, 0.3), tilt=0.0, mass=2.0)
+    return SceneConfig(simulation=SimulationConfig(step_hz=float(step_hz)), swings=(swing,),
+                       floor=None)
+
+
+def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, float]:
+    """Relative period error, worst amplitude error (deg), relative energy error at the end,
+    and relative drift of the energy averaged over the first vs the last five periods."""
+    world = build_world(swing_scene(step_hz))
+    physics = PhysicsSystem(world)
+    swing = world.swings[0].swing
+    assert swing is not None
+    dt = 1.0 / step_hz
+
+    def pendulum_energy(angle: float, omega: float) -> float:
+        return (0.5 * swing.pivot_moment * omega ** 2
+                + swing.mass * G * swing.rod_length * (1 - math.cos(angle)))
+
+    angles, energies = [], []
+    for _ in range(round(seconds * step_hz)):
+        physics.step(world)
+        angles.append(swing.angle)
+        energies.append(pendulum_energy(swing.angle, swing.omega))
+    ups = [k for k, (a0, a1) in enumerate(zip(angles, angles[1:], strict=False), start=1)
+           if a0 < 0.0 <= a1]
+    crossings = [(k + angles[k - 1] / (angles[k - 1] - angles[k])) * dt for k in ups]
+    period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
+    exact = exact_period(swing, G, math.radians(RELEASE_DEG))
+    tops = []
+    for y0, y1, y2 in zip(angles, angles[1:], angles[2:], strict=False):
+        if y1 >= y0 and y1 > y2:
+            tops.append(y1 - (y0 - y2) ** 2 / (8 * (y0 - 2 * y1 + y2)))
+    amplitude_error = max(abs(math.degrees(t) - RELEASE_DEG) for t in tops)
+    start = pendulum_energy(math.radians(RELEASE_DEG), 0.0)
+    energy_error = abs(energies[-1] / start - 1)
+    first, last = energies[ups[0]:ups[5]], energies[ups[-6]:ups[-1]]
+    drift = abs((sum(last) / len(last)) / (sum(first) / len(first)) - 1)
+    return abs(period / exact - 1), amplitude_error, energy_error, drift
+
+
+def measure_arrival(cfg: SceneConfig, limit: float = 60.0) -> float | None:
+    """Simulated time at which the ball first touches the last board (None: not in `limit`)."""
+    world: World = build_world(cfg)
+    if world.ball is None or not world.swings:
+        return None
+    physics = PhysicsSystem(world)
+    for _ in range(round(limit * world.simulation.step_hz)):
+        physics.step(world)
+        if world.stats.runs_finished:
+            return world.clock.time
+    return None
+
+
+def run_bench(cfg: SceneConfig, quick: bool) -> list[Row]:
+    cost_seconds = 10.0 if quick else 60.0
+    swing_seconds = 60.0 if quick else 600.0
+    reference = measure_arrival(with_rate(cfg, REFERENCE_HZ, 20))
+    swings = {hz: measure_swing(hz, swing_seconds) for hz in RATES}  # no contacts: iteration-free
+    rows = []
+    for hz in RATES:
+        for it in ITERATIONS:
+            scene = with_rate(cfg, hz, it)
+            arrival = measure_arrival(scene)
+            period, amplitude, energy, drift = swings[hz]
+            cost, cap, top = measure_cost(scene, cost_seconds)
+            rows.append(Row(
+                step_hz=hz, iterations=it, cost=cost, speed_cap=cap, max_ball_speed=top,
+                rolling_error=measure_rolling(hz, it), period_error=period,
+                amplitude_error_deg=amplitude, energy_error=energy, energy_drift=drift,
+                arrival=arrival,
+                arrival_error=(abs(arrival - reference) if arrival is not None
+                               and reference is not None else None)))
+    return rows
+
+
+HEADER = ("step_hz", "iterations", "default", "wall_s_per_sim_s", "speed_cap_m_s",
+          "max_ball_speed_m_s", "rolling_accel_rel_err", "period_rel_err", "amplitude_err_deg",
+          "energy_rel_err_end", "energy_drift_rel", "arrival_s", "arrival_err_s")
+
+
+def _opt(value: float | None, spec: str) -> str:
+    return "-" if value is None else format(value, spec)
+
+
+def as_cells(row: Row) -> list[str]:
+    return [str(row.step_hz), str(row.iterations), "yes" if row.is_default else "",
+            f"{row.cost:.4f}", f"{row.speed_cap:.2f}", f"{row.max_ball_speed:.2f}",
+            f"{row.rolling_error:.1e}", f"{row.period_error:.1e}",
+            f"{row.amplitude_error_deg:.1e}", f"{row.energy_error:.1e}",
+            f"{row.energy_drift:.1e}",
+            _opt(row.arrival, ".4f"), _opt(row.arrival_error, ".4f")]
+
+
+def markdown(rows: list[Row], note: str) -> str:
+    lines = [note, "", "| " + " | ".join(HEADER) + " |",
+             "|" + "---|" * len(HEADER)]
+    for row in rows:
+        cells = as_cells(row)
+        if row.is_default:
+            cells = [f"**{c}**" if c else c for c in cells]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("'bench_physics' is not built yet")
+    out_dir = Path(args.out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"--out-dir: cannot create {out_dir} ({exc.strerror})") from None
+    cfg = load_scene(args.config)
+    started = time.perf_counter()
+    rows = run_bench(cfg, bool(args.quick))
+    swing_s = 60 if args.quick else 600
+    note = (f"Physics bench{' (quick)' if args.quick else ''}: scene {Path(args.config).name}; "
+            f"cost = wall s per simulated s of that scene (best of {COST_REPEATS}); rolling at "
+            f"{ROLL_DEG:g} deg; free swing released at {RELEASE_DEG:g} deg for {swing_s} s "
+            f"(iteration-free: no contacts); arrival at the last board vs {REFERENCE_HZ} Hz / "
+            f"20 it reference. "
+            f"Took {time.perf_counter() - started:.0f} s.")
+    with (out_dir / "physics.csv").open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(HEADER)
+        writer.writerows(as_cells(row) for row in rows)
+    table = markdown(rows, note)
+    (out_dir / "physics.md").write_text(table, encoding="utf-8")
+    print(table, end="")
+    return 0

@@ -110,3 +110,19 @@ def test_bad_config_is_a_config_error(capsys, write_scene):
     path = write_scene("[ball]\nradius = -1\n")
     code, _, err = run_cli(capsys, "--config", str(path), "--seconds", "1")
     assert code == 2 and "ball.radius" in err
+
+
+def test_bench_physics_writes_its_table(tmp_path, monkeypatch, capsys):
+    from game.commands import bench_physics
+
+    monkeypatch.setattr(bench_physics, "RATES", (60, 240))
+    monkeypatch.setattr(bench_physics, "ITERATIONS", (10,))
+    assert main(["bench", "physics", "--quick", "--out-dir", str(tmp_path)]) == 0
+    rows = list(csv.DictReader((tmp_path / "physics.csv").open()))
+    assert [(r["step_hz"], r["iterations"], r["default"]) for r in rows] == [
+        ("60", "10", ""), ("240", "10", "yes")]
+    assert float(rows[1]["period_rel_err"]) < 1e-4
+    assert float(rows[1]["amplitude_err_deg"]) < 0.01
+    md = (tmp_path / "physics.md").read_text()
+    assert "| **240** | **10** | **yes** |" in md
+    assert md in capsys.readouterr().out
