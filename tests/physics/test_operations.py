@@ -114,14 +114,24 @@ def test_set_time_scale_clamps(rolling, value, expected):
     assert world.simulation.time_scale == expected
 
 
-@pytest.mark.parametrize("scale", [0.01, 0.5, 10.0])
-def test_time_scale_multiplies_frame_time(world_from, scale):
-    world = world_from(ROLLING.replace("max_substeps = 8", "max_substeps = 1000"))
-    physics = PhysicsSystem(world)
+@pytest.mark.parametrize("scale", [0.01, 0.5, 3.0, 10.0])
+def test_time_scale_multiplies_frame_time(rolling, scale):
+    # At 240 Hz a 1/60 s frame is 4 steps; the cap of 8 grows with the scale (10x: 80), so
+    # fast-forward is real and nothing is dropped.
+    world, physics = rolling
     physics.set_time_scale(world, scale)
     for _ in range(120):
         physics.update(world, 1 / 60)
     assert world.clock.time == pytest.approx(2.0 * scale, abs=world.simulation.dt)
+    assert world.clock.dropped_time == 0.0
+
+
+def test_fast_forward_hitch_is_still_capped(rolling):
+    world, physics = rolling
+    physics.set_time_scale(world, 10.0)
+    report = physics.update(world, 0.5)
+    assert report.steps == 80
+    assert report.dropped_time == pytest.approx(5.0 - 80 * world.simulation.dt)
 
 
 def test_paused_clock_stops_time_but_requested_steps_run(rolling):

@@ -80,9 +80,11 @@ class PhysicsSystem:
         world.requests.steps = 0
         steps = requested
         if not world.clock.paused:
-            scaled = frame_dt * _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
-            taken, dropped = self._stepper.take(scaled, self._dt,
-                                                world.simulation.max_substeps)
+            scale = _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
+            # The cap is per frame at real time; fast-forward gets proportionally more, so
+            # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
+            cap = world.simulation.max_substeps * max(1, math.ceil(scale))
+            taken, dropped = self._stepper.take(frame_dt * scale, self._dt, cap)
             steps += taken
             report.dropped_time = dropped
             world.clock.dropped_time += dropped
