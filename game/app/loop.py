@@ -116,19 +116,23 @@ class App:
 
     # -- pyglet events -------------------------------------------------------------------
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
-        if self.panel is not None and self.world.ui.show_panel and \
-                self.panel.feed_key(symbol, modifiers, True):
+        """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
+        (and ImGui never sees it, so it cannot also act on it); other keys go to ImGui."""
+        shown = self.panel is not None and self.world.ui.show_panel
+        if shown and self.panel.wants_keyboard:
+            self.panel.feed_key(symbol, modifiers, True)
             return True
-        self.input.on_key_press(self.world, symbol, modifiers)
+        if not self.input.on_key_press(self.world, symbol, modifiers) and shown:
+            self.panel.feed_key(symbol, modifiers, True)
         return True  # keep pyglet's default (Escape closes) out: quit is a binding
 
     def on_key_release(self, symbol: int, modifiers: int) -> None:
         if self.panel is not None:
-            self.panel.feed_key(symbol, modifiers, False)
+            self.panel.release_key(symbol, modifiers)
         self.input.on_key_release(self.world, symbol, modifiers)
 
     def on_text(self, text: str) -> None:
-        if self.panel is not None and self.world.ui.show_panel:
+        if self.panel is not None and self.world.ui.show_panel and self.panel.wants_keyboard:
             self.panel.feed_text(text)
 
     def _panel_mouse(self) -> bool:

@@ -167,3 +167,17 @@ def test_panel_draws_and_costs_little(app: App) -> None:
     region = frame[y0 + 2:y1 - 2, x0 + 2:x1 - 2]
     assert region.std() > 10  # widgets, not a flat fill
     assert app.times.panel > 0.0
+
+
+def test_hotkeys_never_reach_imgui(app: App) -> None:
+    """Tab toggles the panel; ImGui must not also take it (it would focus a text field)."""
+    from pyglet.window import key
+
+    for _ in range(3):
+        for shown in (False, True):
+            dispatch(app.window, "on_key_press", key.TAB, 0)
+            app.frame()
+            dispatch(app.window, "on_key_release", key.TAB, 0)
+            app.frame()
+            assert app.world.ui.show_panel is shown
+            assert not app.panel.wants_keyboard

@@ -14,7 +14,8 @@ from game.systems.hud.text import (
     help_rows,
     light_lines,
     message_lines,
-    status_lines,
+    state_lines,
+    timing_line,
 )
 from game.world.world import World
 
@@ -24,6 +25,8 @@ TEXT = (235, 235, 235, 255)
 MESSAGE = (255, 220, 120, 255)
 HELP_KEY = (140, 200, 255, 255)
 HELP_KEY_WIDTH = 190
+#: The timing line changes every frame; re-laying it out costs ~1 ms, so 4 times a second.
+TIMING_PERIOD = 0.25
 
 
 class Hud:
@@ -45,6 +48,9 @@ class Hud:
             text.text = "\n".join(t for _, t in part)
             self.help_labels.append((keys, text))
         self.texts: dict[str, str] = {}
+        self._back: tuple[int, int, int, int] | None = None
+        self._timing = ""
+        self._timed_at = 0.0
 
     @staticmethod
     def _label(color: tuple[int, int, int, int]) -> pyglet.text.Label:
@@ -56,26 +62,39 @@ class Hud:
             self.texts[name] = text
             label.text = text
 
+    @staticmethod
+    def _place(label: pyglet.text.Label, x: float, y: float) -> None:
+        """Move a label only when it moves: setting `position` re-translates every glyph."""
+        if (label.x, label.y) != (x, y):
+            label.position = (x, y, 0)
+
     def update(self, world: World, times: FrameTimes, now: float,
                size: tuple[int, int]) -> None:
         """Refresh label texts and positions for a window of `size` (window units)."""
         w, h = size
-        status = status_lines(world, times)
+        if now - self._timed_at >= TIMING_PERIOD or not self._timing:
+            self._timed_at, self._timing = now, timing_line(world, times)
+        status = [self._timing, *state_lines(world)]
         self._set(self.status, "status", "\n".join(status))
         self._set(self.lights, "lights", "\n".join(light_lines(world)))
         self._set(self.messages, "messages", "\n".join(message_lines(world, now)))
-        self.status.position = (8, h - 6, 0)
-        self.lights.position = (8, h - 6 - LINE * len(status) - 6, 0)
+        self._place(self.status, 8, h - 6)
+        self._place(self.lights, 8, h - 6 - LINE * len(status) - 6)
         count = len(self.texts["messages"].splitlines())
-        self.messages.position = (8, 8 + LINE * count, 0)
+        self._place(self.messages, 8, 8 + LINE * count)
+        if not world.ui.show_help:
+            return
         rows = self._help_rows
         top = min(h - 10, h // 2 + rows * LINE // 2)
-        self.help_back.position = (10, max(top - rows * LINE - 10, 0))
-        self.help_back.width, self.help_back.height = max(w - 20, 1), min(rows * LINE + 20, h)
+        back = (10, max(top - rows * LINE - 10, 0), max(w - 20, 1), min(rows * LINE + 20, h))
+        if self._back != back:
+            self._back = back
+            self.help_back.position = back[:2]
+            self.help_back.width, self.help_back.height = back[2:]
         for column, (keys, text) in enumerate(self.help_labels):
             x = 20 + column * max(w // 2, 1)
-            keys.position = (x, top, 0)
-            text.position = (x + HELP_KEY_WIDTH, top, 0)
+            self._place(keys, x, top)
+            self._place(text, x + HELP_KEY_WIDTH, top)
 
     def draw(self, world: World) -> None:
         if world.ui.show_help:

@@ -57,6 +57,7 @@ class Panel:
         self._height = 1
         self._drawn = False
         self._item_width = 0.0
+        self._down: set[int] = set()
 
     # -- capture -------------------------------------------------------------------------
     @property
@@ -96,7 +97,16 @@ class Panel:
         self._feed_modifiers(modifiers)
         if symbol in self._keys:
             io.add_key_event(self._keys[symbol], down)
+            if down:
+                self._down.add(symbol)
+            else:
+                self._down.discard(symbol)
         return self.wants_keyboard
+
+    def release_key(self, symbol: int, modifiers: int) -> None:
+        """Pass a key release on only if ImGui saw the press."""
+        if symbol in self._down:
+            self.feed_key(symbol, modifiers, False)
 
     def _feed_modifiers(self, modifiers: int) -> None:
         io = imgui.get_io()
@@ -145,7 +155,12 @@ class Panel:
         self.renderer.render(imgui.get_draw_data(), framebuffer_size)
 
     def hide(self) -> None:
-        """Stop capturing input while the panel is not shown."""
+        """Stop capturing input while the panel is not shown, and forget held keys."""
+        if self._drawn:
+            imgui.set_current_context(self.context)
+            imgui.get_io().clear_events_queue()
+            imgui.get_io().clear_input_keys()
+            self._down.clear()
         self._drawn = False
 
     def release(self) -> None:

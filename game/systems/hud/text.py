@@ -42,24 +42,36 @@ def _rgb(c: Sequence[float]) -> str:
     return "(" + ", ".join(f"{v:.2f}" for v in c) + ")"
 
 
-def status_lines(world: World, times: FrameTimes) -> list[str]:
-    """fps and timings, simulation state, the selection and its material."""
+def timing_line(world: World, times: FrameTimes) -> str:
+    """fps, the frame's time split into physics / render / HUD+panel, and simulated time."""
     ms = 1000.0
-    c, r = world.clock, world.render
     ball = world.ball
     speed = ball.ball.speed if ball is not None and ball.ball is not None else 0.0
-    lines = [
-        f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
-        f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
-        f"{(times.hud + times.panel) * ms:4.1f} ms",
+    return (f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
+            f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
+            f"{(times.hud + times.panel) * ms:4.1f} ms   t {world.clock.time:6.1f} s   ball "
+            f"{speed:4.2f} m/s")
+
+
+def state_lines(world: World) -> list[str]:
+    """Simulation state, render settings, the selection and its material."""
+    c, r = world.clock, world.render
+    return [
         f"{'PAUSED' if c.paused else 'running'}   time x{world.simulation.time_scale:g}   "
-        f"t {c.time:7.2f} s   ball speed x{world.ball_speed:.2f} ({speed:.2f} m/s)",
-        f"runs {world.stats.runs_started}  finished {world.stats.runs_finished}  "
-        f"respawns {world.stats.respawns}   {r.shading}   shadows "
-        + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows else "off"),
+        f"ball speed x{world.ball_speed:.2f}   runs "
+        f"{world.stats.runs_started}  finished {world.stats.runs_finished}  respawns "
+        f"{world.stats.respawns}",
+        f"{r.shading}   shadows " + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows
+                                     else "off")
+        + ("   gizmos" if r.gizmos else "") + ("   physics overlay" if r.physics_debug else "")
+        + ("   shadow maps" if r.shadow_debug else ""),
         f"editing {describe(world)}: " + _selection_values(world),
     ]
-    return lines
+
+
+def status_lines(world: World, times: FrameTimes) -> list[str]:
+    """Everything the HUD's status block says, timing line first."""
+    return [timing_line(world, times), *state_lines(world)]
 
 
 def _selection_values(world: World) -> str:

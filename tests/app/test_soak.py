@@ -1,0 +1,79 @@
+"""600 scripted frames: lights come and go, materials, textures, camera moves, pause, step,
+reset, panel on and off. No GL error on any frame, and the live GL object count is the same
+at the end of every 100-frame cycle (each cycle returns the scene to the same shape)."""
+
+from __future__ import annotations
+
+import pyglet
+
+from game import DEFAULT_KEYS, DEFAULT_SCENE
+from game.app.loop import App, AppOptions
+from game.app.window import open_window
+from game.config.loader import load_scene
+from game.systems.input.bindings import load_key_bindings
+from game.systems.input.keymap import chord_for
+from game.world.build import build_world
+
+dispatch = pyglet.event.EventDispatcher.dispatch_event
+SIZE = (320, 240)
+
+#: frame within a 100-frame cycle -> key actions fired on it. Every cycle adds and removes
+#: the same lights and walks the texture list back to "none", so it ends where it began.
+SCRIPT: dict[int, tuple[str, ...]] = {
+    2: ("light_add", "light_add"),
+    8: ("light_left", "light_up", "light_brighter", "light_color"),
+    14: ("ka_up", "kd_down", "ks_up", "shininess_up", "hue_up"),
+    20: ("texture_next",),
+    26: ("select_swings", "texture_next", "color_next"),
+    32: ("select_floor", "texture_next"),
+    38: ("pause",),
+    40: ("step", "step"),
+    44: ("pause",),
+    50: ("shading", "shadow_quality", "gizmos", "physics_debug", "shadow_debug"),
+    53: ("shading", "shading", "shadow_quality", "shadow_quality", "gizmos", "physics_debug",
+         "shadow_debug"),
+    56: ("panel",),
+    59: ("panel", "help"),
+    62: ("help", "light_remove", "light_remove"),
+    70: ("select_swings", "texture_prev", "select_floor", "texture_prev", "select_ball",
+         "texture_prev"),
+    76: ("ball_faster", "time_slower"),
+    82: ("reset", "ball_slower", "time_normal", "view_reset"),
+}
+
+
+def test_600_scripted_frames(tmp_path) -> None:
+    bindings = load_key_bindings(DEFAULT_KEYS)
+    gl = open_window(SIZE, headless=True)
+    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), bindings,
+              AppOptions(save_path=tmp_path / "s.toml", screenshot_dir=tmp_path,
+                         fixed_dt=1 / 60))
+    win = app.window
+    counts = []
+    try:
+        for frame in range(600):
+            phase = frame % 100
+            for action in SCRIPT.get(phase, ()):
+                dispatch(win, "on_key_press", *chord_for(action, bindings))
+            if 84 <= phase < 90:  # orbit then pan by mouse
+                button = 1 if phase < 87 else 4
+                dispatch(win, "on_mouse_press", 100, 100, button, 0)
+                dispatch(win, "on_mouse_drag", 110, 104, 10, 4, button, 0)
+                dispatch(win, "on_mouse_release", 110, 104, button, 0)
+            if phase == 92:
+                dispatch(win, "on_mouse_scroll", 100, 100, 0, 2)
+            if phase == 95:
+                dispatch(win, "on_key_press", *chord_for("view_reset", bindings))
+            app.frame()
+            assert app.ctx.error == "GL_NO_ERROR", f"frame {frame}"
+            if phase == 99:
+                counts.append(app.gl_object_count())
+        w = app.world
+        assert len(w.lights) == 2
+        assert [e.material.texture for e in w.entities] == [None] * len(w.entities)
+        assert w.clock.steps > 0 and not w.clock.paused
+    finally:
+        app.release()
+        win.close()
+    assert counts[1:] == [counts[1]] * (len(counts) - 1), counts
+    assert counts[0] <= counts[1] + 2, counts  # the first cycle may only warm caches
