@@ -207,3 +207,28 @@ def test_ball_less_scene_steps_swings(world_from):
     assert world.ball is None and world.clock.steps == 8
     assert world.swings[1].swing.angle < math.radians(20)
     assert physics.energy(world) > 0.0
+
+
+def test_revision_bump_without_physical_change_keeps_the_space(rolling, world_from):
+    # Adding a light bumps world.revision; the trajectory must not notice.
+    world, physics = rolling
+    twin = world_from(ROLLING)
+    other = PhysicsSystem(twin)
+    physics.advance(world, 50)
+    other.advance(twin, 50)
+    world.revision += 1
+    physics.advance(world, 50)
+    other.advance(twin, 50)
+    assert world.ball.transform.pose == twin.ball.transform.pose
+
+
+def test_removing_the_ball_rebuilds_a_ball_less_space(rolling):
+    world, physics = rolling
+    physics.advance(world, 50)
+    angle = world.swings[1].swing.angle
+    world.entities = [e for e in world.entities if e.ball is None]
+    world.revision += 1
+    physics.advance(world, 1)
+    assert physics._scene.ball is None
+    assert world.swings[1].swing.angle != angle  # swings carry on from where they were
+    assert abs(world.swings[1].swing.angle - angle) < 0.01

@@ -48,6 +48,21 @@ class _Settings:
     stall_seconds: float
 
 
+def physical_signature(world: World) -> tuple:
+    """Everything about the entities that shapes the space (not materials or meshes)."""
+    parts: list[tuple] = []
+    for e in world.entities:
+        if e.ball is not None:
+            b = e.ball
+            parts.append((e.id, "ball", b.radius, b.mass, b.friction, b.elasticity,
+                          b.spawn_position, b.spawn_velocity))
+        if e.swing is not None:
+            s = e.swing
+            parts.append((e.id, s.kind, s.board, s.corner_radius, s.tilt, s.mass, s.friction,
+                          s.elasticity, s.mount, s.rod_length, s.damping, s.drive, s.center))
+    return tuple(parts)
+
+
 def _clamp(value: float, bounds: tuple[float, float]) -> float:
     return min(bounds[1], max(bounds[0], value))
 
@@ -163,6 +178,7 @@ class PhysicsSystem:
     def _build(self, world: World) -> None:
         self._scene: PhysicsScene = build_space(world)
         self._revision = world.revision
+        self._signature = physical_signature(world)
         self._settings = self._read_settings(world)
         self._configure(world)
         self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1,
@@ -171,6 +187,17 @@ class PhysicsSystem:
         self._index_of = {m.shape: i for i, m in enumerate(self._scene.swings)}
         self._world = world
         self._scene.space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
+
+    def _rebuild(self, world: World) -> None:
+        """New space for changed entities, from their current state; the run goes on."""
+        old = self._tracker
+        self._build(world)
+        tracker = self._tracker
+        tracker.furthest, tracker.finished = old.furthest, old.finished
+        tracker.stall_time, tracker.since_progress = old.stall_time, old.since_progress
+        if self._scene.ball is not None and world.ball is not None:
+            self._clamp_ball()
+            self._write_world(world, snapshot=None)
 
     @staticmethod
     def _read_settings(world: World) -> _Settings:
@@ -198,7 +225,9 @@ class PhysicsSystem:
     def _sync(self, world: World) -> None:
         """Notice live changes: entities, settings, the user's ball-speed multiplier."""
         if world.revision != self._revision:
-            self._build(world)
+            self._revision = world.revision
+            if physical_signature(world) != self._signature:
+                self._rebuild(world)
         settings = self._read_settings(world)
         if settings != self._settings:
             self._settings = settings
