@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
 from pathlib import Path
 
@@ -17,6 +16,8 @@ from game.errors import UserError
 DEFAULT_SIZE = (1280, 720)
 HEADLESS_FRAMES = 120
 FALLBACK_SECONDS = 5.0
+FALLBACK_VIDEO = "swingball.mp4"
+FALLBACK_SIZE = "1280x720"
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -141,27 +142,20 @@ def _headless_loop(app, args: argparse.Namespace) -> int:
 
 
 def _fallback(args: argparse.Namespace) -> int:
-    """No display: one line saying so, then a short headless video (or a still)."""
-    out = Path("swingball.mp4").resolve()
-    try:
-        from game.commands import render as render_command
-        video = getattr(render_command, "render_video", None)
-    except ImportError:
-        video = None
-    if video is None:
-        still = Path(args.screenshot or "swingball.png").resolve()
-        print(f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset); rendering "
-              f"{HEADLESS_FRAMES} frames headless instead: {still}")
-        sys.stdout.flush()
-        args.headless, args.frames, args.screenshot = True, HEADLESS_FRAMES, str(still)
-        import io
-        from contextlib import redirect_stdout
+    """No display: one line saying so, then a short video rendered headless by `render`."""
+    import contextlib
+    import io
 
-        from game.systems.input.bindings import load_key_bindings
+    from game.commands import render as render_command
 
-        with redirect_stdout(io.StringIO()):
-            return _play(args, load_key_bindings(args.keys))
-    print(f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset); rendering a "
-          f"{FALLBACK_SECONDS:g} s video headless instead: {out}")
-    sys.stdout.flush()
-    return int(video(args.config, out, FALLBACK_SECONDS) or 0)
+    out = Path(FALLBACK_VIDEO).resolve()
+    print(f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset), so instead of a "
+          f"window: a {FALLBACK_SECONDS:g} s video rendered headless to {out}", flush=True)
+    parser = argparse.ArgumentParser(prog="swingball render")
+    parser.add_argument("--config")
+    render_command.add_arguments(parser)
+    render_args = parser.parse_args(["--config", str(args.config), "--video", str(out),
+                                     "--seconds", f"{FALLBACK_SECONDS:g}",
+                                     "--size", FALLBACK_SIZE])
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        return int(render_command.run(render_args) or 0)

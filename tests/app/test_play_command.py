@@ -1,0 +1,68 @@
+"""`swingball play` from the command line: headless runs, the key list, the no-display
+fallback and bad input, each in a fresh process as a user would start it."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from game import DEFAULT_KEYS
+from game.systems.input.bindings import load_key_bindings
+
+
+def _run(args: list[str], cwd: Path, display: bool = False,
+         timeout: float = 120) -> subprocess.CompletedProcess:
+    env = dict(os.environ)
+    if not display:
+        env.pop("DISPLAY", None)
+        env.pop("WAYLAND_DISPLAY", None)
+    return subprocess.run([sys.executable, "-m", "game", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_headless_play_runs_n_frames_and_saves_a_screenshot(tmp_path: Path) -> None:
+    from PIL import Image
+
+    proc = _run(["play", "--headless", "--frames", "6", "--size", "200x150", "--panel",
+                 "--screenshot", "shot.png"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert len(lines) == 1 and "6 headless frames at 200x150" in lines[0]
+    with Image.open(tmp_path / "shot.png") as im:
+        assert im.size == (200, 150)
+
+
+def test_no_display_says_so_in_one_line_and_renders_a_video(tmp_path: Path) -> None:
+    proc = _run([], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    video = tmp_path / "swingball.mp4"
+    assert len(lines) == 1 and "no display" in lines[0] and str(video) in lines[0]
+    assert video.stat().st_size > 10_000
+
+
+def test_list_keys_prints_every_binding(tmp_path: Path) -> None:
+    proc = _run(["play", "--list-keys"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    bindings = load_key_bindings(DEFAULT_KEYS)
+    rows = proc.stdout.splitlines()[2:]
+    assert len(rows) == len(bindings.keys) + len(bindings.mouse)
+    for chords in [*bindings.keys.values(), *bindings.mouse.values()]:
+        for chord in chords:
+            assert str(chord) in proc.stdout
+
+
+def test_bad_keys_file_is_one_clear_line(tmp_path: Path) -> None:
+    keys = tmp_path / "keys.toml"
+    keys.write_text('[keys]\npause = ["CTRL+NOPE"]\n', encoding="utf-8")
+    proc = _run(["play", "--headless", "--keys", str(keys)], tmp_path)
+    assert proc.returncode == 2
+    err = proc.stderr.strip().splitlines()
+    assert len(err) == 1 and "keys.toml: keys.pause" in err[0] and "Traceback" not in err[0]
+
+
+def test_bad_frame_count(tmp_path: Path) -> None:
+    proc = _run(["play", "--headless", "--frames", "0"], tmp_path)
+    assert proc.returncode == 2 and "--frames 0" in proc.stderr
