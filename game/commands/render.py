@@ -1,15 +1,202 @@
-"""Placeholder until its issue lands."""
+"""`swingball render`: a still PNG or a video of the scene at simulated time T, headless (EGL).
+
+This command is the one place that wires physics to the renderer offline: it steps the
+physics to each frame's time, then draws the world (the renderer itself never imports
+physics). Videos go to MP4 through imageio-ffmpeg's bundled encoder, or to an animated
+GIF / WebP through Pillow (also the fallback when ffmpeg cannot run).
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import re
+import sys
+import time
+from pathlib import Path
 
+import numpy as np
+
+from game.config.loader import load_scene
 from game.errors import UserError
+from game.world.build import build_world
+from game.world.world import World
+
+MAX_SIDE = 8192
+ANIMATED_SUFFIXES = (".gif", ".webp")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    pass
+    parser.add_argument("--time", type=float, default=0.0, metavar="T",
+                        help="simulated time in seconds of the (first) frame (default 0)")
+    parser.add_argument("--size", default="1280x720", metavar="WxH",
+                        help="image size in pixels (default 1280x720)")
+    parser.add_argument("--out", default=None, metavar="FILE",
+                        help="still image to write (PNG); default frame.png unless --video")
+    parser.add_argument("--video", default=None, metavar="FILE",
+                        help="record an animation instead: .mp4 (ffmpeg), .gif or .webp")
+    parser.add_argument("--seconds", type=float, default=5.0, metavar="S",
+                        help="video length in simulated seconds (default 5)")
+    parser.add_argument("--fps", type=float, default=30.0, metavar="N",
+                        help="video frames per second (default 30)")
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text or "")
+    if not m:
+        raise UserError(f"--size: found {text!r}, expected WIDTHxHEIGHT such as 1280x720")
+    w, h = int(m.group(1)), int(m.group(2))
+    if not (1 <= w <= MAX_SIDE and 1 <= h <= MAX_SIDE):
+        raise UserError(f"--size: found {w}x{h}, expected each side between 1 and {MAX_SIDE}")
+    return w, h
+
+
+def _check(args: argparse.Namespace) -> None:
+    for name in ("time", "seconds", "fps"):
+        value = getattr(args, name)
+        if not math.isfinite(value) or value < 0:
+            raise UserError(f"--{name}: found {value}, expected a finite number >= 0")
+    if args.video is not None and (args.fps <= 0 or args.seconds <= 0):
+        raise UserError("--video needs --fps and --seconds greater than 0")
+
+
+class Clockwork:
+    """Advances the world's physics to arbitrary times, interpolating between steps."""
+
+    def __init__(self, world: World) -> None:
+        from game.systems.physics import PhysicsSystem
+
+        self.world = world
+        self.physics = PhysicsSystem(world)
+        self.steps = 0
+
+    def seek(self, t: float) -> None:
+        """Run whole steps until the step after t, and set alpha to land exactly on t."""
+        dt = self.world.simulation.dt
+        target = math.ceil(t / dt - 1e-9)
+        if target > self.steps:
+            self.physics.advance(self.world, target - self.steps)
+            self.steps = target
+        alpha = 1.0 - (target * dt - t) / dt if target > 0 else 1.0
+        self.world.clock.alpha = min(1.0, max(0.0, alpha))
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("'render' is not built yet")
+    _check(args)
+    size = parse_size(args.size)
+    world = build_world(load_scene(Path(args.config)))
+    clock = Clockwork(world)
+    from game.systems.render import RenderSystem, create_headless, read_pixels
+
+    ctx, fbo = create_headless(size)
+    renderer = RenderSystem(ctx)
+    viewport = (0, 0, *size)
+
+    def frame(t: float) -> np.ndarray:
+        clock.seek(t)
+        renderer.update(world, fbo, viewport)
+        return read_pixels(fbo, viewport)
+
+    try:
+        if args.video is None:
+            out = Path(args.out or "frame.png")
+            save_png(frame(args.time), out)
+            print(f"wrote {out} ({size[0]}x{size[1]}, t = {args.time:g} s)")
+            return 0
+        out = Path(args.video)
+        count = max(1, round(args.seconds * args.fps))
+        times = [args.time + k / args.fps for k in range(count)]
+        written = write_video((frame(t) for t in times), out, size, args.fps, count)
+        print(f"wrote {written} ({count} frames, {size[0]}x{size[1]}, {args.fps:g} fps)")
+        return 0
+    finally:
+        renderer.release()
+        fbo.release()
+        ctx.release()
+
+
+def save_png(image: np.ndarray, path: Path) -> None:
+    from PIL import Image
+
+    _parent(path)
+    try:
+        Image.fromarray(image).save(path, format="PNG", compress_level=1)
+    except OSError as exc:
+        raise UserError(f"{path}: cannot write the image ({exc.strerror or exc})") from None
+
+
+def _parent(path: Path) -> None:
+    if not path.parent.exists():
+        raise UserError(f"{path}: folder {path.parent} does not exist")
+
+
+class Progress:
+    """A one-line progress bar on stderr for renders longer than a few dozen frames."""
+
+    def __init__(self, total: int, min_total: int = 30) -> None:
+        self.total = total
+        self.on = total >= min_total
+        self.start = time.perf_counter()
+        self.tty = sys.stderr.isatty()
+        self._shown = -1
+
+    def step(self, done: int) -> None:
+        if not self.on:
+            return
+        pct = int(100 * done / self.total)
+        if not self.tty and pct // 10 == self._shown // 10 and done != self.total:
+            return
+        self._shown = pct
+        elapsed = time.perf_counter() - self.start
+        eta = elapsed / max(done, 1) * (self.total - done)
+        bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
+        end = "\r" if self.tty and done < self.total else "\n"
+        sys.stderr.write(f"[{bar}] {done}/{self.total} frames  {elapsed:5.1f} s  "
+                         f"eta {eta:5.1f} s{end}")
+        sys.stderr.flush()
+
+
+def write_video(frames, out: Path, size: tuple[int, int], fps: float, count: int) -> Path:
+    """Encode frames to `out`; an MP4 falls back to a GIF beside it if ffmpeg fails."""
+    _parent(out)
+    progress = Progress(count)
+    suffix = out.suffix.lower()
+    if suffix in ANIMATED_SUFFIXES:
+        return _write_animated(frames, out, fps, progress)
+    if suffix != ".mp4":
+        raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
+    try:
+        import imageio_ffmpeg
+
+        writer = imageio_ffmpeg.write_frames(str(out), size, fps=fps, codec="libx264",
+                                             pix_fmt_out="yuv420p", macro_block_size=2,
+                                             quality=7, ffmpeg_log_level="error")
+        writer.send(None)
+    except Exception as exc:  # no bundled binary for this platform, or it cannot start
+        fallback = out.with_suffix(".gif")
+        print(f"swingball: ffmpeg unavailable ({exc}); writing {fallback} instead",
+              file=sys.stderr)
+        return _write_animated(frames, fallback, fps, progress)
+    try:
+        for k, image in enumerate(frames, 1):
+            writer.send(np.ascontiguousarray(image))
+            progress.step(k)
+    finally:
+        writer.close()
+    return out
+
+
+def _write_animated(frames, out: Path, fps: float, progress: Progress) -> Path:
+    from PIL import Image
+
+    images = []
+    for k, image in enumerate(frames, 1):
+        images.append(Image.fromarray(image))
+        progress.step(k)
+    duration = max(1, round(1000.0 / fps))
+    try:
+        images[0].save(out, save_all=True, append_images=images[1:], duration=duration,
+                       loop=0)
+    except OSError as exc:
+        raise UserError(f"{out}: cannot write the animation ({exc.strerror or exc})") from None
+    return out

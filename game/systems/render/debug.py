@@ -1,0 +1,127 @@
+"""Debug views: one light's shadow map (and its floor mask) on screen, and the physics
+overlay (collision outlines and contact points drawn over the picture)."""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+import numpy as np
+
+from game.systems.render.camera import gl_bytes
+from game.systems.render.frame import ScreenQuad
+from game.systems.render.programs import Programs
+from game.systems.render.resources import Resources
+from game.systems.render.shadows import FloorMasks, ShadowMaps
+from game.world.components import EntityKind
+from game.world.world import World
+
+#: Height of each debug panel as a fraction of the viewport height.
+PANEL = 0.3
+BALL_COLOR = (1.0, 0.9, 0.2)
+BOARD_COLOR = (0.2, 1.0, 0.4)
+CONTACT_COLOR = (1.0, 0.2, 0.9)
+
+
+def draw_shadow_debug(ctx: moderngl.Context, quad: ScreenQuad, shadows: ShadowMaps,
+                      masks: FloorMasks, index: int, viewport: tuple[int, int, int, int]
+                      ) -> None:
+    """Light `index`'s depth map (bottom right) and its floor mask channel beside it."""
+    if not shadows.lights:
+        return
+    index = max(0, min(index, len(shadows.lights) - 1))
+    w, h = viewport[2], viewport[3]
+    ph = 2 * PANEL
+    pw = ph * h / max(w, 1)
+    tex = shadows.lights[index].texture
+    tex.compare_func = ""  # read raw depth, not comparisons
+    quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0)
+    tex.compare_func = "<="
+    group = index // 4
+    if group < len(masks.groups):
+        quad.draw(masks.groups[group].texture, (1.0 - 2 * pw - 0.01, -1.0, pw, ph),
+                  channel=index % 4)
+
+
+def _circle(cx: float, cy: float, r: float, n: int = 32) -> list[tuple[float, float]]:
+    return [(cx + r * math.cos(2 * math.pi * k / n), cy + r * math.sin(2 * math.pi * k / n))
+            for k in range(n)]
+
+
+def rounded_rect(length: float, thickness: float, radius: float, x: float, y: float,
+                 angle: float, n: int = 6) -> list[tuple[float, float]]:
+    """Outline of a rounded rectangle centred at (x, y) turned by `angle` (radians)."""
+    r = max(0.0, min(radius, length / 2, thickness / 2))
+    hx, hy = length / 2 - r, thickness / 2 - r
+    pts = []
+    for cx, cy, start in ((hx, hy, 0.0), (-hx, hy, 90.0), (-hx, -hy, 180.0), (hx, -hy, 270.0)):
+        for k in range(n + 1):
+            a = math.radians(start + 90.0 * k / n)
+            pts.append((cx + r * math.cos(a), cy + r * math.sin(a)))
+    c, s = math.cos(angle), math.sin(angle)
+    return [(x + c * px - s * py, y + s * px + c * py) for px, py in pts]
+
+
+def overlay_lines(world: World) -> np.ndarray:
+    """(N, 6) float32 line-list vertices (xyz, rgb) of collision shapes and contacts."""
+    alpha = world.clock.alpha
+    segs: list[tuple[float, ...]] = []
+
+    def loop(pts: list[tuple[float, float]], z: float, color: tuple[float, float, float]
+             ) -> None:
+        for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
+            segs.append((a[0], a[1], z, *color))
+            segs.append((b[0], b[1], z, *color))
+
+    for e in world.entities:
+        pose = e.transform.at(alpha)
+        if e.kind is EntityKind.BALL and e.ball is not None:
+            loop(_circle(pose.x, pose.y, e.ball.radius), 0.0, BALL_COLOR)
+            segs.append((pose.x, pose.y, 0.0, *BALL_COLOR))
+            segs.append((pose.x + e.ball.radius * math.cos(pose.angle),
+                         pose.y + e.ball.radius * math.sin(pose.angle), 0.0, *BALL_COLOR))
+        elif e.kind is EntityKind.SWING and e.swing is not None:
+            length, thickness, _ = e.swing.board
+            loop(rounded_rect(length, thickness, e.swing.corner_radius, pose.x, pose.y,
+                              pose.angle), 0.0, BOARD_COLOR)
+    for x, y, nx, ny in world.contacts:
+        d = 0.02
+        segs += [(x - d, y - d, 0.0, *CONTACT_COLOR), (x + d, y + d, 0.0, *CONTACT_COLOR),
+                 (x - d, y + d, 0.0, *CONTACT_COLOR), (x + d, y - d, 0.0, *CONTACT_COLOR),
+                 (x, y, 0.0, *CONTACT_COLOR), (x + nx * 0.08, y + ny * 0.08, 0.0, *CONTACT_COLOR)]
+    return np.asarray(segs, dtype="f4").reshape(-1, 6)
+
+
+class PhysicsOverlay:
+    """Draws `overlay_lines` without depth test, through a reused dynamic buffer."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._prog = programs.get("lines")
+        self._vbo: moderngl.Buffer | None = None
+        self._vao: moderngl.VertexArray | None = None
+        self._cap = 0
+
+    def draw(self, world: World, view_proj: np.ndarray) -> int:
+        lines = overlay_lines(world)
+        if not len(lines):
+            return 0
+        data = lines.tobytes()
+        if len(data) > self._cap:
+            self.release()
+            self._cap = max(len(data) * 2, 4096)
+            self._vbo = self._res.buffer(reserve=self._cap, dynamic=True)
+            self._vao = self._res.vertex_array(
+                self._prog, [(self._vbo, "3f 3f", "in_position", "in_color")])
+        assert self._vbo is not None and self._vao is not None
+        self._vbo.write(data)
+        self._prog["u_view_proj"].write(gl_bytes(view_proj))
+        self._res.ctx.disable(moderngl.DEPTH_TEST)
+        self._vao.render(moderngl.LINES, vertices=len(lines))
+        return 1
+
+    def release(self) -> None:
+        self._res.release(self._vao)
+        self._res.release(self._vbo)
+        self._vao = self._vbo = None
+        self._cap = 0

@@ -1,0 +1,118 @@
+"""GPU copies of meshes from game.assets, cached by (path, size, level of detail).
+
+A mesh keeps its CPU arrays (the shadow-caster batch transforms them each frame) and one
+vertex array per program it has been drawn with. Meshes no entity used for a while are freed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from game.systems.render.resources import Resources
+
+Size = tuple[float, float, float]
+#: (path, size, lod) -> an object with positions, normals, uvs, indices, closed (MeshData).
+MeshLoader = Callable[[Path, Size, str], object]
+ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
+
+
+def default_loader(path: Path, size: Size, lod: str) -> object:
+    from game.assets.mesh import load_mesh  # the assets package loads lazily (trimesh)
+
+    return load_mesh(path, size, lod=lod)  # type: ignore[arg-type]
+
+
+@dataclass
+class GpuMesh:
+    """One mesh on the GPU: interleaved vertices (pos, normal, uv) and triangle indices."""
+
+    positions: np.ndarray
+    indices: np.ndarray
+    closed: bool
+    vbo: moderngl.Buffer
+    ibo: moderngl.Buffer
+    vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
+    last_used: int = 0
+
+    @cached_property
+    def corners(self) -> np.ndarray:
+        """The 8 corners of the mesh's bounding box (model space)."""
+        lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
+        return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                         for z in (lo[2], hi[2])])
+
+    @property
+    def triangles(self) -> int:
+        return int(self.indices.shape[0])
+
+    def vao(self, res: Resources, prog: moderngl.Program) -> moderngl.VertexArray:
+        """The vertex array for `prog`, skipping attributes the compiler removed."""
+        vao = self.vaos.get(prog.glo)
+        if vao is None:
+            fmt, names = [], []
+            for name, n in ATTRIBUTES:
+                if prog.get(name, None) is not None:
+                    fmt.append(f"{n}f")
+                    names.append(name)
+                else:
+                    fmt.append(f"{4 * n}x")
+            vao = res.vertex_array(prog, [(self.vbo, " ".join(fmt), *names)], self.ibo)
+            self.vaos[prog.glo] = vao
+        return vao
+
+
+class MeshCache:
+    """Loads meshes through `loader` on first use and keeps them while they are in use."""
+
+    def __init__(self, resources: Resources, loader: MeshLoader = default_loader,
+                 keep_frames: int = 120) -> None:
+        self._res = resources
+        self._loader = loader
+        self._keep = keep_frames
+        self._meshes: dict[tuple, GpuMesh] = {}
+        self._frame = 0
+
+    def get(self, path: Path, size: Size, lod: str = "full") -> GpuMesh:
+        key = (Path(path), tuple(float(s) for s in size), lod)
+        mesh = self._meshes.get(key)
+        if mesh is None:
+            data = self._loader(Path(path), key[1], lod)
+            verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
+            idx = np.ascontiguousarray(data.indices, dtype="u4")
+            mesh = GpuMesh(np.asarray(data.positions, dtype=np.float64), idx,
+                           bool(data.closed), self._res.buffer(verts.tobytes()),
+                           self._res.buffer(idx.tobytes()))
+            self._meshes[key] = mesh
+        mesh.last_used = self._frame
+        return mesh
+
+    def end_frame(self) -> None:
+        """Free meshes unused for `keep_frames` frames (their VAOs with them)."""
+        self._frame += 1
+        stale = [k for k, m in self._meshes.items() if self._frame - m.last_used > self._keep]
+        for key in stale:
+            self._free(self._meshes.pop(key))
+
+    def forget_program(self, prog: moderngl.Program) -> None:
+        for mesh in self._meshes.values():
+            self._res.release(mesh.vaos.pop(prog.glo, None))
+
+    def _free(self, mesh: GpuMesh) -> None:
+        for vao in mesh.vaos.values():
+            self._res.release(vao)
+        self._res.release(mesh.vbo)
+        self._res.release(mesh.ibo)
+
+    def __len__(self) -> int:
+        return len(self._meshes)
+
+    def release(self) -> None:
+        for mesh in self._meshes.values():
+            self._free(mesh)
+        self._meshes.clear()

@@ -1,0 +1,325 @@
+"""Shadow maps: one depth texture per directional light, plus floor-space shadow masks.
+
+Depth maps: the casters (low-poly variants, in world space in one batch) are drawn from
+each light through an orthographic projection fitted tightly to the casters' extent in
+light space, with a margin of a few texels so the map's border is always empty (lit).
+Back faces only (front faces culled) where casters are closed, a slope-scaled polygon
+offset, and a normal offset applied to receivers in the main pass keep acne away.
+
+Floor masks: the floor is a plane, so a floor point is in a light's shadow exactly when a
+caster covers it once projected along the light onto that plane. Those projections are
+rasterized into floor-space RGBA8 textures, four lights per texture, so floor fragments
+(most of the picture) read all their lights' visibility with one fetch per PCF tap.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import moderngl
+import numpy as np
+
+from game.systems.render.camera import NDC_TO_UNIT, look_at, ortho, transform_points
+from game.systems.render.items import FloorPlane
+from game.systems.render.programs import Programs
+from game.systems.render.resources import Resources
+from game.world.components import DirectionalLight
+
+#: Texels kept empty around each map's fitted extent (PCF reaches 1.5 texels out).
+MARGIN_TEXELS = 3
+#: glPolygonOffset(factor, units) in the shadow pass: slope-scaled plus a constant.
+POLYGON_OFFSET = (1.5, 2.0)
+#: Receivers move this many shadow texels along their normal (scaled by 1 - N.L).
+NORMAL_OFFSET_TEXELS = 1.0
+#: Lights travelling more horizontally than this do not light the floor enough to matter.
+MIN_DOWNWARD = 0.02
+
+
+def light_direction(light: DirectionalLight) -> np.ndarray:
+    d = np.asarray(light.direction, dtype=np.float64)
+    n = float(np.linalg.norm(d))
+    return d / n if n > 0 else np.array([0.0, -1.0, 0.0])
+
+
+@dataclass
+class CasterBatch:
+    """All casters' triangles in world space in one vertex buffer (rebuilt each frame)."""
+
+    positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    #: World-space corners of each caster's bounding box (what light frusta are fitted to).
+    corners: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    closed: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
+    open: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
+
+    @classmethod
+    def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]
+              ) -> CasterBatch:
+        """From (world positions, triangle indices, closed, world box corners) per caster."""
+        pos, closed, open_, corners = [], [], [], []
+        base = 0
+        for p, idx, is_closed, box in parts:
+            pos.append(p)
+            corners.append(box)
+            (closed if is_closed else open_).append(idx + base)
+            base += len(p)
+        def cat(xs: list, shape: tuple[int, int]) -> np.ndarray:
+            return np.concatenate(xs) if xs else np.zeros(shape)
+
+        return cls(cat(pos, (0, 3)), cat(corners, (0, 3)), cat(closed, (0, 3)).astype("u4"),
+                   cat(open_, (0, 3)).astype("u4"))
+
+    @property
+    def empty(self) -> bool:
+        return len(self.closed) + len(self.open) == 0
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.corners.min(axis=0), self.corners.max(axis=0)
+
+
+def fit_light(direction: np.ndarray, points: np.ndarray, size: int
+              ) -> tuple[np.ndarray, float, tuple[int, int]]:
+    """Fit a light's orthographic projection to `points` with square texels.
+
+    Returns the view-projection (world -> NDC), the texel size in metres and the viewport
+    (w, h) within the size x size map that the fitted extent fills: the shorter axis uses
+    fewer texels instead of finer ones, so no rasterizer work buys unneeded resolution.
+    """
+    view = look_at(tuple(-direction), (0.0, 0.0, 0.0))
+    v = transform_points(view, points)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    span = np.maximum(hi[:2] - lo[:2], 1e-3)
+    texel = float(span.max()) / max(size - 2 * MARGIN_TEXELS, 1)
+    texels = np.minimum(np.ceil(span / texel) + 2 * MARGIN_TEXELS, size).astype(int)
+    pad = (texels * texel - span) / 2
+    depth_pad = 1e-3 + 0.01 * float(hi[2] - lo[2])
+    proj = ortho(lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1],
+                 -hi[2] - depth_pad, -lo[2] + depth_pad)
+    return proj @ view, texel, (int(texels[0]), int(texels[1]))
+
+
+def sub_rect(viewport: tuple[int, int], size: int) -> np.ndarray:
+    """NDC -> (u, v, depth) in 0..1 for a fitted viewport in the map's lower-left corner."""
+    return np.diag([viewport[0] / size, viewport[1] / size, 1.0, 1.0]) @ NDC_TO_UNIT
+
+
+class GpuBatch:
+    """The caster batch's GPU buffers and its vertex arrays for the depth and mask passes."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        self._cap_v = 0
+        self._cap_i = 0
+        self.vbo: moderngl.Buffer | None = None
+        self.ibo: moderngl.Buffer | None = None
+        self._vaos: dict[int, moderngl.VertexArray] = {}
+        self.n_closed = 0
+        self.n_open = 0
+
+    def upload(self, batch: CasterBatch) -> None:
+        verts = np.ascontiguousarray(batch.positions, dtype="f4")
+        idx = np.ascontiguousarray(np.concatenate([batch.closed, batch.open]), dtype="u4")
+        if verts.nbytes > self._cap_v or idx.nbytes > self._cap_i or self.vbo is None:
+            self._free()
+            self._cap_v = max(verts.nbytes * 2, 4096)
+            self._cap_i = max(idx.nbytes * 2, 4096)
+            self.vbo = self._res.buffer(reserve=self._cap_v, dynamic=True)
+            self.ibo = self._res.buffer(reserve=self._cap_i, dynamic=True)
+        assert self.vbo is not None and self.ibo is not None
+        if verts.nbytes:
+            self.vbo.write(verts.tobytes())
+        if idx.nbytes:
+            self.ibo.write(idx.tobytes())
+        self.n_closed = len(batch.closed)
+        self.n_open = len(batch.open)
+
+    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
+        vao = self._vaos.get(prog.glo)
+        if vao is None:
+            vao = self._res.vertex_array(prog, [(self.vbo, "3f", "in_position")], self.ibo)
+            self._vaos[prog.glo] = vao
+        return vao
+
+    def _free(self) -> None:
+        for vao in self._vaos.values():
+            self._res.release(vao)
+        self._vaos.clear()
+        self._res.release(self.vbo)
+        self._res.release(self.ibo)
+        self.vbo = self.ibo = None
+
+    def release(self) -> None:
+        self._free()
+
+
+@dataclass
+class LightShadow:
+    """One light's map and the matrices the main pass needs."""
+
+    texture: moderngl.Texture
+    fbo: moderngl.Framebuffer
+    #: world -> (u, v, depth) in 0..1
+    matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
+    texel: float = 0.0
+
+
+class ShadowMaps:
+    """Per-light depth textures (allocated per light, freed when lights go or size changes)."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        self.size = 0
+        self.lights: list[LightShadow] = []
+
+    def _ensure(self, count: int, size: int) -> None:
+        if size != self.size:
+            self._resize(0)
+            self.size = size
+        self._resize(count)
+
+    def _resize(self, count: int) -> None:
+        while len(self.lights) > count:
+            ls = self.lights.pop()
+            self._res.release(ls.fbo)
+            self._res.release(ls.texture)
+        while len(self.lights) < count:
+            tex = self._res.depth_texture((self.size, self.size))
+            tex.compare_func = "<="
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = False
+            self.lights.append(LightShadow(tex, self._res.framebuffer(depth_attachment=tex)))
+
+    def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
+               size: int) -> None:
+        """Fit each light to the casters and render its depth map."""
+        ctx = self._res.ctx
+        self._ensure(len(lights), size)
+        prog = self._programs.get("shadow_depth")
+        vao = gpu.vao(prog) if not batch.empty else None
+        ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
+        ctx.depth_func = "<"
+        ctx.polygon_offset = POLYGON_OFFSET
+        for light, ls in zip(lights, self.lights, strict=True):
+            ls.fbo.use()
+            ls.fbo.clear(depth=1.0)
+            if vao is None:
+                continue
+            vp, ls.texel, used = fit_light(light_direction(light), batch.corners, size)
+            ls.matrix = sub_rect(used, size) @ vp
+            ctx.viewport = (0, 0, *used)
+            prog["u_light_view_proj"].write(np.ascontiguousarray(vp.T, dtype="f4").tobytes())
+            if gpu.n_closed:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = "front"
+                vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3)
+            if gpu.n_open:
+                ctx.disable(moderngl.CULL_FACE)
+                vao.render(moderngl.TRIANGLES, vertices=gpu.n_open * 3, first=gpu.n_closed * 3)
+        ctx.polygon_offset = (0.0, 0.0)
+        ctx.cull_face = "back"
+
+    def release(self) -> None:
+        self._resize(0)
+
+
+@dataclass
+class MaskGroup:
+    texture: moderngl.Texture
+    fbo: moderngl.Framebuffer
+    #: x0, z0, 1/width, 1/depth of the floor area covered
+    rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
+
+
+def footprint(direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
+              ) -> tuple[float, float, float, float] | None:
+    """The (x0, z0, x1, z1) the box lo..hi covers on the floor, projected along `direction`."""
+    if direction[1] > -MIN_DOWNWARD:
+        return None
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                        for z in (lo[2], hi[2])])
+    t = np.maximum(corners[:, 1] - floor_y, 0.0) / -direction[1]
+    q = corners + t[:, None] * direction
+    return float(q[:, 0].min()), float(q[:, 2].min()), float(q[:, 0].max()), float(q[:, 2].max())
+
+
+class FloorMasks:
+    """Floor-space visibility for up to four lights per RGBA8 texture."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        self.size = 0
+        self.groups: list[MaskGroup] = []
+
+    def _ensure(self, count: int, size: int) -> None:
+        if size != self.size:
+            self._resize(0)
+            self.size = size
+        self._resize(count)
+
+    def _resize(self, count: int) -> None:
+        while len(self.groups) > count:
+            g = self.groups.pop()
+            self._res.release(g.fbo)
+            self._res.release(g.texture)
+        while len(self.groups) < count:
+            tex = self._res.texture((self.size, self.size), 4)
+            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+            tex.repeat_x = tex.repeat_y = False
+            self.groups.append(MaskGroup(tex, self._res.framebuffer([tex])))
+
+    def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
+               floor: FloorPlane, size: int) -> None:
+        ctx = self._res.ctx
+        self._ensure((len(lights) + 3) // 4, size)
+        prog = self._programs.get("floor_mask")
+        ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
+        ctx.enable(moderngl.BLEND)
+        ctx.blend_equation = moderngl.MIN
+        lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
+        for gi, group in enumerate(self.groups):
+            dirs = [light_direction(lt) for lt in lights[gi * 4: gi * 4 + 4]]
+            group.rect = self._rect(dirs, lo, hi, floor)
+            group.fbo.use()
+            group.fbo.clear(1.0, 1.0, 1.0, 1.0)
+            if batch.empty:
+                continue
+            # The shader drops lights that travel upward or grazing (see floor_mask.vert).
+            safe = list(dirs)
+            while len(safe) < 4:
+                safe.append(np.array([0.0, 1.0, 0.0]))
+            prog["u_dirs"].write(np.asarray(safe, dtype="f4").tobytes())
+            prog["u_floor_y"].value = floor.y
+            prog["u_rect"].value = group.rect
+            # A closed caster's front faces alone cover its whole projection: cull the rest.
+            vao = gpu.vao(prog)
+            if gpu.n_closed:
+                ctx.enable(moderngl.CULL_FACE)
+                vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3, instances=len(dirs))
+                ctx.disable(moderngl.CULL_FACE)
+            if gpu.n_open:
+                vao.render(moderngl.TRIANGLES, vertices=gpu.n_open * 3, first=gpu.n_closed * 3,
+                           instances=len(dirs))
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.disable(moderngl.BLEND)
+
+    def _rect(self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray,
+              floor: FloorPlane) -> tuple[float, float, float, float]:
+        """The floor area the group's footprints cover, with square texels (see fit_light)."""
+        boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
+        if boxes:
+            x0 = max(min(b[0] for b in boxes), floor.x0)
+            z0 = max(min(b[1] for b in boxes), floor.z0)
+            x1 = min(max(b[2] for b in boxes), floor.x1)
+            z1 = min(max(b[3] for b in boxes), floor.z1)
+        else:
+            x0, z0, x1, z1 = floor.x0, floor.z0, floor.x1, floor.z1
+        w = max(x1 - x0, 1e-3)
+        d = max(z1 - z0, 1e-3)
+        texel = max(w, d) / max(self.size - 2 * MARGIN_TEXELS, 1)
+        pad = MARGIN_TEXELS * texel
+        return (x0 - pad, z0 - pad, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
+
+    def release(self) -> None:
+        self._resize(0)

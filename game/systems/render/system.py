@@ -1,0 +1,284 @@
+"""RenderSystem: draws the world (shadow passes, main pass, gizmos, debug views) each frame.
+
+It reads only plain world data (entities, lights, camera, render settings) and never
+imports physics. State left behind after `update` (the app draws its HUD next): `target`
+bound with `viewport`, depth test, face culling and blending disabled, blend equation
+FUNC_ADD, polygon offset zero, texture unit 0 bound to some renderer texture. No uniform
+blocks are used, so pyglet's binding 0 is untouched.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from game.config.schema import MAX_LIGHTS
+from game.systems.render.camera import gl_bytes, look_at, normal_matrix, perspective
+from game.systems.render.context import check_capabilities, max_anisotropy
+from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
+from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
+from game.systems.render.gizmos import draw_gizmos
+from game.systems.render.items import DrawItem, FloorPlane, build_items
+from game.systems.render.meshes import MeshCache, MeshLoader, default_loader
+from game.systems.render.programs import Programs, SceneKey, set_uniform
+from game.systems.render.resources import Resources
+from game.systems.render.scale import AutoScale
+from game.systems.render.shadows import (
+    NORMAL_OFFSET_TEXELS,
+    CasterBatch,
+    FloorMasks,
+    GpuBatch,
+    ShadowMaps,
+    light_direction,
+)
+from game.systems.render.textures import ImageLoader, TextureCache
+from game.systems.render.textures import default_loader as default_image_loader
+from game.world.world import World
+
+NEAR = 0.05
+FAR = 200.0
+SHADOW_UNIT = 1   # shadow maps use units 1..16
+MASK_UNIT = 17    # floor masks use units 17..20
+
+
+@dataclass
+class FrameStats:
+    """What one `update` did; `cpu_ms` is the time spent issuing it (GPU work may lag)."""
+
+    cpu_ms: float
+    draws: int
+    triangles: int
+    lights: int
+    shadow_maps: int
+    scale: float
+    size: tuple[int, int]
+
+
+class RenderSystem:
+    """Owns every GL object it creates; `release()` frees them all."""
+
+    def __init__(self, ctx: moderngl.Context, mesh_loader: MeshLoader = default_loader,
+                 image_loader: ImageLoader = default_image_loader,
+                 floor_masks: bool = True) -> None:
+        check_capabilities(ctx)
+        self.ctx = ctx
+        self.res = Resources(ctx)
+        self.programs = Programs(self.res)
+        self.meshes = MeshCache(self.res, mesh_loader)
+        self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
+        self.shadows = ShadowMaps(self.res, self.programs)
+        self.masks = FloorMasks(self.res, self.programs)
+        self.batch = GpuBatch(self.res, self.programs)
+        self.quad = ScreenQuad(self.res, self.programs)
+        self.scaled = ScaledTarget(self.res)
+        self.overlay = PhysicsOverlay(self.res, self.programs)
+        self.auto = AutoScale()
+        #: Floor shadows from floor-space masks (fast) or from the depth maps like the rest.
+        self.floor_masks = floor_masks
+        self._last_start: float | None = None
+        self.view_proj = np.eye(4)
+
+    # Public API ------------------------------------------------------------------------
+    def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport
+               ) -> FrameStats:
+        """Draw one frame of `world` into `target` within `viewport` (x, y, w, h)."""
+        start = time.perf_counter()
+        self._observe_interval(start, world)
+        ctx = self.ctx
+        rs = world.render
+        vx, vy, vw, vh = (int(v) for v in viewport)
+        vw, vh = max(vw, 1), max(vh, 1)
+        scale = self.auto.current(rs.render_scale, rs.auto_scale)
+        items, floor = build_items(world)
+        lights = list(world.lights[:MAX_LIGHTS])
+        shadows = bool(rs.shadows and lights)
+        use_masks = shadows and self.floor_masks and floor is not None
+        if shadows:
+            self._shadow_pass(items, floor, lights, rs.shadow_map_size, use_masks)
+        else:
+            self.shadows.release()
+            self.masks.release()
+
+        scaled = scale < 0.999
+        if scaled:
+            size = self.auto.scaled_size((vw, vh), scale)
+            draw_to = self.scaled.ensure(size)
+            dvp = (0, 0, *size)
+        else:
+            self.scaled.release()
+            draw_to, dvp = target, (vx, vy, vw, vh)
+        draw_to.use()
+        ctx.viewport = dvp
+        bg = tuple(float(c) for c in rs.background)
+        draw_to.clear(*bg, 1.0, depth=1.0, viewport=dvp)
+
+        cam = world.camera
+        view = look_at(cam.position, cam.target, cam.up)
+        proj = perspective(cam.fov_y, dvp[2] / dvp[3], NEAR, FAR)
+        self.view_proj = proj @ view
+        eye = np.asarray(cam.position, dtype=np.float64)
+        draws, tris = self._main_pass(items, lights, world, eye, shadows, use_masks)
+
+        if rs.gizmos:
+            anchor = self._gizmo_anchor(items, floor)
+            view_dir = -(np.asarray(cam.target) - eye)
+            view_dir /= max(np.linalg.norm(view_dir), 1e-9)
+            draws += draw_gizmos(ctx, self.programs, self.meshes, lights, anchor,
+                                 self.view_proj, view_dir)
+        if rs.physics_debug:
+            draws += self.overlay.draw(world, self.view_proj)
+
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        if scaled:
+            target.use()
+            ctx.viewport = (vx, vy, vw, vh)
+            assert self.scaled.color is not None
+            self.quad.draw(self.scaled.color)
+            draws += 1
+        if rs.shadow_debug and shadows:
+            target.use()
+            ctx.viewport = (vx, vy, vw, vh)
+            draw_shadow_debug(ctx, self.quad, self.shadows, self.masks,
+                              world.ui.light_index, (vx, vy, vw, vh))
+        target.use()
+        ctx.viewport = (vx, vy, vw, vh)
+        self.meshes.end_frame()
+        self.textures.end_frame()
+        return FrameStats(cpu_ms=(time.perf_counter() - start) * 1000.0, draws=draws,
+                          triangles=tris, lights=len(lights),
+                          shadow_maps=len(self.shadows.lights) if shadows else 0,
+                          scale=scale, size=(dvp[2], dvp[3]))
+
+    def gl_object_count(self) -> int:
+        """Live GL objects this renderer created (programs, buffers, VAOs, textures, FBOs)."""
+        return self.res.count()
+
+    def release(self) -> None:
+        """Free every GL object this renderer made. If one of its framebuffers is bound,
+        the default framebuffer (where there is one) is bound instead."""
+        if self.ctx.screen is not None and self.res.owns(self.ctx.fbo):
+            self.ctx.screen.use()
+        self.res.release_all()
+
+    # Passes -----------------------------------------------------------------------------
+    def _shadow_pass(self, items: list[DrawItem], floor: FloorPlane | None,
+                     lights: list, size: int, use_masks: bool) -> None:
+        parts = []
+        for item in items:
+            if not item.caster:
+                continue
+            mesh = self.meshes.get(item.mesh, item.size, "caster")
+            world_pos = mesh.positions @ item.model[:3, :3].T + item.model[:3, 3]
+            box = mesh.corners @ item.model[:3, :3].T + item.model[:3, 3]
+            parts.append((world_pos, mesh.indices, mesh.closed, box))
+        batch = CasterBatch.build(parts)
+        if not batch.empty:
+            self.batch.upload(batch)
+        self.shadows.update(batch, self.batch, lights, size)
+        if use_masks:
+            assert floor is not None
+            self.masks.update(batch, self.batch, lights, floor, size)
+        else:
+            self.masks.release()
+
+    def _main_pass(self, items: list[DrawItem], lights: list, world: World, eye: np.ndarray,
+                   shadows: bool, use_masks: bool) -> tuple[int, int]:
+        ctx = self.ctx
+        rs = world.render
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        n = len(lights)
+        to_light = np.array([-light_direction(lt) for lt in lights], dtype="f4").reshape(-1, 3)
+        radiance = np.array([np.asarray(lt.color) * lt.power for lt in lights],
+                            dtype="f4").reshape(-1, 3)
+        if shadows:
+            for i, ls in enumerate(self.shadows.lights):
+                ls.texture.use(SHADOW_UNIT + i)
+            if use_masks:
+                for g, group in enumerate(self.masks.groups):
+                    group.texture.use(MASK_UNIT + g)
+        prepared: set[int] = set()
+        draws = tris = 0
+        for item in items:
+            floor_prog = item.floor and use_masks
+            key = SceneKey(n, rs.shading, shadows, rs.pcf, floor_mask=floor_prog)
+            prog = self.programs.scene(key)
+            if prog.glo not in prepared:
+                self._frame_uniforms(prog, key, world, eye, to_light, radiance)
+                prepared.add(prog.glo)
+            mesh = self.meshes.get(item.mesh, item.size)
+            mat = item.material
+            self.textures.get(mat.texture).use(0)
+            set_uniform(prog, "u_model", gl_bytes(item.model))
+            set_uniform(prog, "u_normal_matrix",
+                        np.ascontiguousarray(normal_matrix(item.model).T, dtype="f4").tobytes())
+            set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
+            set_uniform(prog, "u_ka", float(mat.ka))
+            set_uniform(prog, "u_kd", float(mat.kd))
+            set_uniform(prog, "u_ks", float(mat.ks))
+            set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
+            if mesh.closed:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = "back"
+            else:
+                ctx.disable(moderngl.CULL_FACE)
+            mesh.vao(self.res, prog).render(moderngl.TRIANGLES)
+            draws += 1
+            tris += mesh.triangles
+        return draws, tris
+
+    def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
+                        eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
+        set_uniform(prog, "u_view_proj", gl_bytes(self.view_proj))
+        set_uniform(prog, "u_eye", tuple(float(v) for v in eye))
+        set_uniform(prog, "u_ambient", float(world.render.ambient))
+        set_uniform(prog, "u_albedo", 0)
+        if key.lights == 0:
+            return
+        set_uniform(prog, "u_to_light", to_light.tobytes())
+        set_uniform(prog, "u_radiance", radiance.tobytes())
+        if not key.shadows:
+            return
+        if key.floor_mask:
+            groups = self.masks.groups
+            set_uniform(prog, "u_mask", (np.arange(len(groups), dtype="i4") + MASK_UNIT).tobytes())
+            set_uniform(prog, "u_mask_rect",
+                        np.array([g.rect for g in groups], dtype="f4").tobytes())
+            texel = 1.0 / max(self.masks.size, 1)
+            set_uniform(prog, "u_mask_texel", (texel, texel))
+        else:
+            maps = self.shadows.lights
+            units = np.arange(len(maps), dtype="i4") + SHADOW_UNIT
+            set_uniform(prog, "u_shadow", units.tobytes())
+            set_uniform(prog, "u_shadow_matrix", b"".join(
+                np.ascontiguousarray(ls.matrix.T, dtype="f4").tobytes() for ls in maps))
+            set_uniform(prog, "u_normal_offset",
+                        np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps],
+                                 dtype="f4").tobytes())
+            set_uniform(prog, "u_shadow_texel", 1.0 / max(self.shadows.size, 1))
+
+    # Helpers ------------------------------------------------------------------------------
+    def _gizmo_anchor(self, items: list[DrawItem], floor: FloorPlane | None) -> np.ndarray:
+        """Above the middle of the casters, a little higher than the highest one."""
+        pts = [it.model[:3, 3] for it in items if it.caster]
+        if not pts:
+            return np.array([0.0, 1.0, 0.0])
+        p = np.asarray(pts)
+        return np.array([float(p[:, 0].mean()), float(p[:, 1].max()) + 0.6, 0.0])
+
+    def _observe_interval(self, now: float, world: World) -> None:
+        """Auto scale watches the wall time between frames (it includes GPU work)."""
+        last, self._last_start = self._last_start, now
+        if last is None or not world.render.auto_scale:
+            return
+        ms = (now - last) * 1000.0
+        if ms < 1000.0:
+            self.auto.observe(ms, world.render.target_fps)
+
+    def observe_frame_time(self, ms: float, target_fps: float) -> float:
+        """Feed an externally measured frame time to the auto scale (e.g. with finish())."""
+        return self.auto.observe(ms, target_fps) if math.isfinite(ms) else self.auto.scale

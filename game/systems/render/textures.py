@@ -1,0 +1,73 @@
+"""GPU textures from image files: mipmapped, anisotropic where available, cached by path.
+
+Untextured materials bind a 1x1 white texture, so one shader multiplies colour by texture.
+Textures no entity used for a while are freed, so swapping textures at run time cannot leak.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from game.systems.render.resources import Resources
+
+#: path -> an object with `rgba`, an (H, W, 4) uint8 array with row 0 at the bottom.
+ImageLoader = Callable[[Path], object]
+
+
+def default_loader(path: Path) -> object:
+    from game.assets.image import load_image
+
+    return load_image(path)
+
+
+class TextureCache:
+    def __init__(self, resources: Resources, anisotropy: float = 1.0,
+                 loader: ImageLoader = default_loader, keep_frames: int = 120) -> None:
+        self._res = resources
+        self._loader = loader
+        self._anisotropy = max(1.0, min(anisotropy, 16.0))
+        self._keep = keep_frames
+        self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
+        self._frame = 0
+        self.white = resources.texture((1, 1), 4, bytes([255, 255, 255, 255]))
+
+    def get(self, path: Path | None) -> moderngl.Texture:
+        """The texture for `path` (loading it on first use), or white for None."""
+        if path is None:
+            return self.white
+        key = Path(path)
+        hit = self._textures.get(key)
+        if hit is None:
+            tex = self.upload(np.asarray(self._loader(key).rgba, dtype=np.uint8))
+        else:
+            tex = hit[0]
+        self._textures[key] = (tex, self._frame)
+        return tex
+
+    def upload(self, rgba: np.ndarray) -> moderngl.Texture:
+        """An RGBA8 texture with a full mip chain and trilinear + anisotropic filtering."""
+        h, w = rgba.shape[:2]
+        tex = self._res.texture((w, h), 4, np.ascontiguousarray(rgba).tobytes())
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        tex.anisotropy = self._anisotropy
+        return tex
+
+    def end_frame(self) -> None:
+        self._frame += 1
+        stale = [p for p, (_, used) in self._textures.items() if self._frame - used > self._keep]
+        for path in stale:
+            self._res.release(self._textures.pop(path)[0])
+
+    def __len__(self) -> int:
+        return len(self._textures)
+
+    def release(self) -> None:
+        for tex, _ in self._textures.values():
+            self._res.release(tex)
+        self._textures.clear()
+        self._res.release(self.white)

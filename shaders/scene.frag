@@ -1,0 +1,118 @@
+// Main pass, fragment stage. The lighting formula is written out in scene.vert's header.
+// Shadows: one sampler2DShadow per light (hardware depth compare, LINEAR = 2x2 bilinear PCF
+// per tap), PCF_TAPS taps on a regular grid one texel apart. With FLOOR_MASK the floor
+// instead reads floor-space shadow masks (4 lights per RGBA texture, see floor_mask.vert):
+// a floor point's visibility is exactly whether casters cover it projected along the light.
+
+in vec3 v_world;
+in vec3 v_normal;
+in vec2 v_uv;
+
+uniform sampler2D u_albedo;
+uniform vec3 u_color;
+uniform float u_ka;
+uniform float u_kd;
+uniform float u_ks;
+uniform float u_shininess;
+uniform float u_ambient;
+uniform vec3 u_eye;
+
+#if NUM_LIGHTS > 0
+uniform vec3 u_to_light[NUM_LIGHTS];
+uniform vec3 u_radiance[NUM_LIGHTS];
+#ifdef SHADING_GOURAUD
+in vec2 v_terms[NUM_LIGHTS];
+#endif
+#if SHADOWS && FLOOR_MASK
+#define NUM_GROUPS ((NUM_LIGHTS + 3) / 4)
+uniform sampler2D u_mask[NUM_GROUPS];
+uniform vec4 u_mask_rect[NUM_GROUPS];
+uniform vec2 u_mask_texel;
+#elif SHADOWS
+in vec3 v_ls[NUM_LIGHTS];
+uniform sampler2DShadow u_shadow[NUM_LIGHTS];
+uniform float u_shadow_texel;
+#endif
+#endif
+
+out vec4 f_color;
+
+#if NUM_LIGHTS > 0 && SHADOWS && !FLOOR_MASK
+float shadow_pcf(sampler2DShadow map, vec3 p) {
+#if PCF_TAPS == 1
+    return texture(map, p);
+#elif PCF_TAPS == 4
+    float h = 0.5 * u_shadow_texel;
+    return 0.25 * (texture(map, vec3(p.xy + vec2(-h, -h), p.z))
+                 + texture(map, vec3(p.xy + vec2( h, -h), p.z))
+                 + texture(map, vec3(p.xy + vec2(-h,  h), p.z))
+                 + texture(map, vec3(p.xy + vec2( h,  h), p.z)));
+#else
+    const int K = PCF_TAPS == 9 ? 3 : 4;
+    float start = -0.5 * float(K - 1);
+    float sum = 0.0;
+    for (int y = 0; y < K; ++y)
+        for (int x = 0; x < K; ++x)
+            sum += texture(map, vec3(p.xy + (vec2(x, y) + start) * u_shadow_texel, p.z));
+    return sum / float(K * K);
+#endif
+}
+#endif
+
+#if NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
+vec4 mask_pcf(sampler2D mask, vec2 uv) {
+#if PCF_TAPS == 1
+    return texture(mask, uv);
+#elif PCF_TAPS == 4
+    vec2 h = 0.5 * u_mask_texel;
+    return 0.25 * (texture(mask, uv + vec2(-h.x, -h.y)) + texture(mask, uv + vec2(h.x, -h.y))
+                 + texture(mask, uv + vec2(-h.x, h.y)) + texture(mask, uv + vec2(h.x, h.y)));
+#else
+    const int K = PCF_TAPS == 9 ? 3 : 4;
+    float start = -0.5 * float(K - 1);
+    vec4 sum = vec4(0.0);
+    for (int y = 0; y < K; ++y)
+        for (int x = 0; x < K; ++x)
+            sum += texture(mask, uv + (vec2(x, y) + start) * u_mask_texel);
+    return sum / float(K * K);
+#endif
+}
+#define MASK_GROUP(g) vis_g[g] = mask_pcf(u_mask[g], (v_world.xz - u_mask_rect[g].xy) * u_mask_rect[g].zw);
+#endif
+
+#if NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
+#define VIS(i) vis_g[(i) / 4][(i) % 4]
+#elif NUM_LIGHTS > 0 && SHADOWS
+#define VIS(i) shadow_pcf(u_shadow[i], v_ls[i])
+#else
+#define VIS(i) 1.0
+#endif
+
+#ifdef SHADING_GOURAUD
+#define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * v_terms[i].x * albedo + u_ks * v_terms[i].y);
+#else
+#define ADD_LIGHT(i) { \
+    float d_ = max(dot(n, u_to_light[i]), 0.0); \
+    float s_ = d_ > 0.0 ? pow(max(dot(reflect(-u_to_light[i], n), v), 0.0), u_shininess) : 0.0; \
+    color += VIS(i) * u_radiance[i] * (u_kd * d_ * albedo + u_ks * s_); }
+#endif
+
+void main() {
+    vec3 albedo = u_color * texture(u_albedo, v_uv).rgb;
+    vec3 color = u_ambient * u_ka * albedo;
+#if NUM_LIGHTS > 0
+#ifdef SHADING_FLAT
+    vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
+#else
+    vec3 n = normalize(v_normal);
+    if (!gl_FrontFacing) n = -n;
+#endif
+    vec3 v = normalize(u_eye - v_world);
+#if SHADOWS && FLOOR_MASK
+    vec4 vis_g[NUM_GROUPS];
+    FOR_EACH_GROUP(MASK_GROUP)
+#endif
+    FOR_EACH_LIGHT(ADD_LIGHT)
+#endif
+    f_color = vec4(color, 1.0);
+}

@@ -1,0 +1,3 @@
+// Depth only; the colour output is unused (the framebuffer has no colour attachment).
+void main() {
+}

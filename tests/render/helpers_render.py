@@ -1,0 +1,160 @@
+"""Test scenes built directly from world components, and the truths they are checked against:
+the Phong formula in numpy (as written in shaders/scene.vert) and pixel unprojection."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
+from game.config.schema import SceneConfig
+from game.systems.render.camera import look_at, perspective
+from game.systems.render.system import FAR, NEAR
+from game.world.components import (
+    BallBody,
+    Camera,
+    DirectionalLight,
+    Entity,
+    EntityKind,
+    Material,
+    MeshRef,
+    Pose,
+    RenderSettings,
+    SimulationSettings,
+    SwingBody,
+    Transform,
+)
+from game.world.world import World
+
+FLOOR_THICKNESS = 0.04
+
+
+def settings(**kw: object) -> RenderSettings:
+    base = dict(shading="phong", shadows=True, shadow_map_size=512, pcf=4, render_scale=1.0,
+                auto_scale=False, target_fps=30.0, gizmos=False,
+                background=(0.1, 0.2, 0.3), ambient=1.0)
+    base.update(kw)
+    return RenderSettings(**base)  # type: ignore[arg-type]
+
+
+def material(color=(0.6, 0.5, 0.4), texture: Path | None = None, ka=0.2, kd=0.7, ks=0.5,
+             shininess=8.0) -> Material:
+    return Material(color=color, texture=texture, ka=ka, kd=kd, ks=ks, shininess=shininess)
+
+
+def floor_entity(eid: int, size=(4.0, 4.0), y: float = 0.0, mat: Material | None = None
+                 ) -> Entity:
+    pose = Pose(0.0, y - FLOOR_THICKNESS / 2, 0.0)
+    return Entity(eid, "floor", EntityKind.FLOOR, Transform(pose.copy(), pose.copy()),
+                  mat or material(), MeshRef(FLOOR_MESH, (size[0], FLOOR_THICKNESS, size[1])))
+
+
+def board_entity(eid: int, center=(0.0, 1.0), board=(1.0, 0.06, 0.6), tilt: float = 0.0,
+                 mat: Material | None = None) -> Entity:
+    body = SwingBody(kind="fixed", board=board, corner_radius=0.01, tilt=tilt, mass=1.0,
+                     friction=0.9, elasticity=0.1, center=center)
+    pose = body.board_pose()
+    return Entity(eid, "board", EntityKind.SWING, Transform(pose.copy(), pose.copy()),
+                  mat or material(), MeshRef(BOARD_MESH, board), swing=body)
+
+
+def ball_entity(eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0,
+                mat: Material | None = None) -> Entity:
+    pose = Pose(pos[0], pos[1], 0.0)
+    body = BallBody(radius=radius, mass=1.0, friction=0.9, elasticity=0.1,
+                    spawn_position=pos, spawn_velocity=(0.0, 0.0))
+    return Entity(eid, "ball", EntityKind.BALL, Transform(pose.copy(), pose.copy(), z),
+                  mat or material(color=(0.8, 0.2, 0.1)),
+                  MeshRef(BALL_MESH, (2 * radius,) * 3), ball=body)
+
+
+def make_world(entities: list[Entity], lights: list[DirectionalLight], camera: Camera,
+               **render: object) -> World:
+    sim = SimulationSettings(gravity=9.81, step_hz=240, max_substeps=8, iterations=10,
+                             time_scale=1.0, stall_speed=0.02, stall_seconds=3.0,
+                             speed_safety=0.5)
+    return World(entities=entities, lights=lights, camera=camera, render=settings(**render),
+                 simulation=sim, config=SceneConfig())
+
+
+def free_target(ctx, fbo) -> None:
+    """Bind the session's spare framebuffer, then free `fbo` (see conftest.py)."""
+    ctx.extra["home"].use()
+    fbo.release()
+
+
+def unit(v) -> np.ndarray:
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+@dataclass
+class Rays:
+    """Per-pixel camera rays for an image (row 0 at the top, as read_pixels returns)."""
+
+    origin: np.ndarray
+    dirs: np.ndarray  # (H, W, 3) unit
+
+
+def pixel_rays(camera: Camera, size: tuple[int, int]) -> Rays:
+    w, h = size
+    inv = np.linalg.inv(perspective(camera.fov_y, w / h, NEAR, FAR)
+                        @ look_at(camera.position, camera.target, camera.up))
+    cols = (np.arange(w) + 0.5) / w * 2 - 1
+    rows = 1 - (np.arange(h) + 0.5) / h * 2  # row 0 is the top
+    x, y = np.meshgrid(cols, rows)
+    ndc = np.stack([x, y, np.ones_like(x), np.ones_like(x)], axis=-1)
+    far = ndc @ inv.T
+    far = far[..., :3] / far[..., 3:]
+    eye = np.asarray(camera.position, dtype=np.float64)
+    return Rays(eye, unit(far - eye))
+
+
+def hit_plane_y(rays: Rays, y: float) -> tuple[np.ndarray, np.ndarray]:
+    """World points where each ray meets the plane at height y, and a mask of valid hits."""
+    t = (y - rays.origin[1]) / np.where(np.abs(rays.dirs[..., 1]) > 1e-12, rays.dirs[..., 1],
+                                        1e-12)
+    return rays.origin + rays.dirs * t[..., None], t > 0
+
+
+def phong_terms(n: np.ndarray, v: np.ndarray, to_light: np.ndarray, shininess: float
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """max(N.L, 0) and the specular term max(R.V, 0)^m (0 where N.L <= 0)."""
+    ndl = np.sum(n * to_light, axis=-1)
+    d = np.maximum(ndl, 0.0)
+    r = 2 * ndl[..., None] * n - to_light  # reflect(-L, N)
+    s = np.where(d > 0, np.maximum(np.sum(r * v, axis=-1), 0.0) ** shininess, 0.0)
+    return d, s
+
+
+def phong(albedo, ka, kd, ks, ambient, lights: list[DirectionalLight], d_terms, s_terms,
+          vis=None) -> np.ndarray:
+    """I = ambient*ka*albedo + sum_l vis_l*power_l*color_l*(kd*d_l*albedo + ks*s_l)."""
+    albedo = np.asarray(albedo, dtype=np.float64)
+    out = ambient * ka * albedo * np.ones(np.shape(d_terms[0]) + (3,)) if lights else (
+        ambient * ka * albedo)
+    for i, light in enumerate(lights):
+        rad = np.asarray(light.color) * light.power
+        vi = 1.0 if vis is None else vis[i][..., None]
+        out = out + vi * rad * (kd * d_terms[i][..., None] * albedo + ks * s_terms[i][..., None])
+    return np.clip(out, 0.0, 1.0)
+
+
+def to_light(light: DirectionalLight) -> np.ndarray:
+    return -unit(light.direction)
+
+
+def top_down_camera(height: float = 4.0, fov: float = 50.0, x: float = 0.0) -> Camera:
+    return Camera((x, height, 0.001), (x, 0.0, 0.0), fov, (0.0, 0.0, -1.0))
+
+
+def oblique_camera() -> Camera:
+    return Camera((0.3, 2.5, 3.0), (0.0, 0.0, 0.0), 45.0)
+
+
+def angle_of(light_dir) -> float:
+    d = unit(light_dir)
+    return math.degrees(math.acos(-d[1]))

@@ -1,0 +1,51 @@
+"""`swingball render`: a still PNG and tiny videos, headless; bad input is one clear line."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from game.cli import main
+
+
+def test_still_png(tmp_path, capsys):
+    out = tmp_path / "frame.png"
+    assert main(["render", "--time", "0.5", "--size", "160x90", "--out", str(out)]) == 0
+    img = np.asarray(Image.open(out))
+    assert img.shape == (90, 160, 3)
+    # Not a blank frame: background, floor, boards and shadows give many colours.
+    assert len(np.unique(img.reshape(-1, 3), axis=0)) > 50
+    assert "wrote" in capsys.readouterr().out
+
+
+def test_time_moves_the_scene(tmp_path):
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    main(["render", "--time", "0", "--size", "96x64", "--out", str(a)])
+    main(["render", "--time", "1.5", "--size", "96x64", "--out", str(b)])
+    assert not np.array_equal(np.asarray(Image.open(a)), np.asarray(Image.open(b)))
+
+
+@pytest.mark.parametrize("suffix", [".mp4", ".gif"])
+def test_tiny_video(tmp_path, suffix):
+    out = tmp_path / f"clip{suffix}"
+    assert main(["render", "--size", "64x48", "--video", str(out), "--seconds", "0.3",
+                 "--fps", "10"]) == 0
+    assert out.stat().st_size > 500
+    if suffix == ".gif":
+        with Image.open(out) as im:
+            assert im.n_frames == 3
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--size", "12by4"], "WIDTHxHEIGHT"),
+    (["--size", "0x10"], "between 1 and"),
+    (["--time", "-1"], "--time"),
+    (["--video", "x.avi"], ".mp4, .gif or .webp"),
+])
+def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
+    if "--video" in args:
+        args = ["--video", str(tmp_path / "x.avi"), "--seconds", "0.1", "--size", "32x32"]
+    assert main(["render", "--out", str(tmp_path / "f.png"), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and len(err.splitlines()) == 1

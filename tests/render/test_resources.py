@@ -1,0 +1,78 @@
+"""Resources: adding/removing lights and swapping textures 1,000 times leaves the number of
+live GL objects and the process memory flat, with no GL error."""
+
+from __future__ import annotations
+
+import numpy as np
+from helpers_render import (
+    ball_entity,
+    board_entity,
+    floor_entity,
+    free_target,
+    make_world,
+    oblique_camera,
+)
+from PIL import Image
+
+from game.systems.render import RenderSystem
+from game.systems.render.context import offscreen_framebuffer
+from game.world.components import DirectionalLight
+
+SIZE = (64, 48)
+
+
+def _rss_bytes() -> int:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * 4096
+
+
+def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path):
+    textures = []
+    for k, colour in enumerate([(200, 30, 30), (30, 200, 30), (30, 30, 200)]):
+        path = tmp_path / f"t{k}.png"
+        Image.fromarray(np.full((32, 32, 3), colour, dtype=np.uint8)).save(path)
+        textures.append(path)
+    world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
+                       [DirectionalLight((0.2, -1.0, -0.3), 0.8, (1.0, 1.0, 1.0))],
+                       oblique_camera(), shadow_map_size=256)
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    counts, rss = [], []
+    try:
+        for i in range(1000):
+            wanted = 1 + abs(i % 8 - 4)  # 5, 4, 3, 2, 1, 2, 3, 4, 5, ... lights
+            while len(world.lights) < wanted:
+                world.lights.append(DirectionalLight((0.1 * (i % 7), -1.0, 0.2), 0.3,
+                                                     (1.0, 0.5, 0.2)))
+            while len(world.lights) > wanted:
+                world.lights.pop(0)
+            world.entities[2].material.texture = textures[i % 3]
+            world.entities[1].material.texture = textures[(i + 1) % 3] if i % 5 else None
+            rs.update(world, fbo, (0, 0, *SIZE))
+            if i in (200, 992):  # same phase of the add/remove cycle
+                ctx.finish()
+                counts.append(rs.gl_object_count())
+                rss.append(_rss_bytes())
+        assert ctx.error == "GL_NO_ERROR"
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    assert counts[1] <= counts[0], f"GL objects grew from {counts[0]} to {counts[1]}"
+    # Memory: allow allocator noise, not growth per iteration (a leaked 256^2 depth map
+    # per light added would be 200 MB here).
+    assert rss[1] - rss[0] < 16 * 2**20, f"RSS grew by {(rss[1] - rss[0]) / 2**20:.1f} MB"
+    assert rs.gl_object_count() == 0
+
+
+def test_release_frees_everything(ctx):
+    world = make_world([floor_entity(1), ball_entity(2)],
+                       [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
+                       oblique_camera(), gizmos=True, shadow_debug=True, physics_debug=True,
+                       render_scale=0.5)
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    rs.update(world, fbo, (0, 0, *SIZE))
+    assert rs.gl_object_count() > 10
+    rs.release()
+    assert rs.gl_object_count() == 0
+    free_target(ctx, fbo)

@@ -1,0 +1,172 @@
+"""Shadow truth: shadowed pixels match a ray-cast ground truth (trimesh ray queries from each
+pixel's surface point toward the light), outside a one-texel penumbra band, below 1 %."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from helpers_render import (
+    ball_entity,
+    board_entity,
+    floor_entity,
+    free_target,
+    make_world,
+    material,
+    phong,
+    phong_terms,
+    to_light,
+    unit,
+)
+
+from game.assets.mesh import load_mesh
+from game.systems.render import RenderSystem, read_pixels
+from game.systems.render.camera import look_at, perspective
+from game.systems.render.context import offscreen_framebuffer
+from game.systems.render.items import build_items
+from game.systems.render.system import FAR, NEAR
+from game.world.components import Camera, DirectionalLight
+
+SIZE = (256, 256)
+LIGHT = DirectionalLight((0.9, -1.0, 0.45), 1.0, (1.0, 1.0, 1.0))
+MAT = material(color=(0.6, 0.6, 0.6), ka=0.3, kd=0.7, ks=0.0)
+
+
+def _scene():
+    entities = [floor_entity(1, size=(4.0, 4.0), mat=MAT),
+                board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
+                ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT)]
+    cam = Camera((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0)
+    return entities, cam
+
+
+def _world_meshes(world):
+    """Full-detail world-space trimesh per entity id (what the truth is cast against)."""
+    out: dict[int, list[trimesh.Trimesh]] = {}
+    items, _ = build_items(world)
+    for it in items:
+        data = load_mesh(it.mesh, it.size)
+        pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
+        out.setdefault(it.entity_id, []).append(
+            trimesh.Trimesh(pos, data.indices, process=False))
+    return {k: trimesh.util.concatenate(v) for k, v in out.items()}
+
+
+def _truth(casters: trimesh.Trimesh, points: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Whether the ray from each point toward the light meets a caster."""
+    origin = points + normals * 1e-4
+    dirs = np.ascontiguousarray(np.broadcast_to(to_light(LIGHT), points.shape))
+    return casters.ray.intersects_any(origin, dirs)
+
+
+def _unproject(depth: np.ndarray, cam: Camera) -> np.ndarray:
+    """World points of each pixel from the depth buffer (row 0 at the top)."""
+    w, h = SIZE
+    inv = np.linalg.inv(perspective(cam.fov_y, w / h, NEAR, FAR)
+                        @ look_at(cam.position, cam.target, cam.up))
+    x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, 1 - (np.arange(h) + 0.5) / h * 2)
+    ndc = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1)
+    p = ndc @ inv.T
+    return p[..., :3] / p[..., 3:]
+
+
+def _near_edges(truth: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """Pixels with a differently-classified valid neighbour (where a band can lie)."""
+    out = np.zeros_like(truth)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            t = np.roll(np.roll(truth, dy, 0), dx, 1)
+            v = np.roll(np.roll(valid, dy, 0), dx, 1)
+            out |= v & (t != truth)
+    return out & valid
+
+
+@pytest.mark.parametrize("receiver,floor_masks", [("floor", True), ("floor", False),
+                                                  ("board", True)])
+def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor_masks):
+    entities, cam = _scene()
+    world = make_world(entities, [LIGHT], cam, shading="flat", shadow_map_size=1024, pcf=4,
+                       ambient=1.0)
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx, floor_masks=floor_masks)
+    try:
+        rs.update(world, fbo, (0, 0, *SIZE))
+        img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
+        raw = fbo.read(viewport=(0, 0, *SIZE), components=1, attachment=-1, dtype="f4")
+        depth = np.frombuffer(raw, dtype="f4").reshape(SIZE[1], SIZE[0])[::-1].astype(float)
+        if receiver == "floor" and floor_masks:
+            texel = 1.0 / (rs.masks.size * rs.masks.groups[0].rect[2])
+        else:
+            texel = rs.shadows.lights[0].texel
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+
+    pts = _unproject(depth, cam)
+    if receiver == "floor":
+        normal = np.array([0.0, 1.0, 0.0])
+        valid = (np.abs(pts[..., 1]) < 2e-3) & (np.abs(pts[..., 0]) < 1.95) & (
+            np.abs(pts[..., 2]) < 1.95)
+    else:
+        board = entities[1].swing
+        tilt = board.tilt
+        normal = np.array([-np.sin(tilt), np.cos(tilt), 0.0])
+        centre = np.array([*board.center, 0.0]) + normal * board.board[1] / 2
+        rel = pts - centre
+        along = rel @ np.array([np.cos(tilt), np.sin(tilt), 0.0])
+        # On the top face, away from the rounded edges.
+        valid = (np.abs(rel @ normal) < 2e-3) & (np.abs(along) < 0.62) & (
+            np.abs(rel[..., 2]) < 0.33)
+    assert valid.sum() > 3000
+
+    casters = trimesh.util.concatenate([m for k, m in _world_meshes(world).items() if k != 1])
+    truth = np.zeros(valid.shape, dtype=bool)
+    truth[valid] = _truth(casters, pts[valid], np.broadcast_to(normal, pts[valid].shape))
+
+    v = unit(np.asarray(cam.position) - pts[valid])
+    n = np.broadcast_to(normal, v.shape)
+    d, s = phong_terms(n, v, to_light(LIGHT), MAT.shininess)
+    lit = phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s]) * 255
+    dark = phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s],
+                 vis=[np.zeros(len(d))]) * 255
+    shadowed = np.zeros(valid.shape, dtype=bool)
+    shadowed[valid] = ((img[valid] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1) < 0.5
+
+    # The penumbra band: points whose truth changes within one shadow texel. Texels are
+    # smaller than pixels here, so only pixels next to a truth edge can be in it.
+    band = np.zeros(valid.shape, dtype=bool)
+    edge = _near_edges(truth, valid)
+    p_e = pts[edge]
+    n_e = np.broadcast_to(normal, p_e.shape)
+    t_e = truth[edge]
+    b = np.zeros(len(p_e), dtype=bool)
+    for off in ([1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]):
+        b |= _truth(casters, p_e + np.asarray(off) * texel, n_e) != t_e
+    band[edge] = b
+    outside = valid & ~band
+    mismatch = (shadowed != truth) & outside
+    assert truth[valid].mean() > 0.03, "the test scene must cast a real shadow on the receiver"
+    assert mismatch.sum() / outside.sum() < 0.01, (
+        f"{mismatch.sum()} of {outside.sum()} pixels disagree with the ray-cast truth")
+
+
+def test_ball_shadow_falls_on_board_and_floor(ctx):
+    """Default-scene-like check: the ball darkens both the board under it and the floor."""
+    entities, cam = _scene()
+    world = make_world(entities, [LIGHT], cam, shading="phong")
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    try:
+        rs.update(world, fbo, (0, 0, *SIZE))
+        with_ball = read_pixels(fbo, (0, 0, *SIZE)).astype(int)
+        world.entities[2].transform.pose.x += 5.0  # move the ball away (off the floor)
+        world.entities[2].transform.previous.x += 5.0
+        rs.update(world, fbo, (0, 0, *SIZE))
+        without = read_pixels(fbo, (0, 0, *SIZE)).astype(int)
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    darker = (without - with_ball).sum(axis=2) > 30
+    # Ball shadow pixels: darker with the ball, and not the ball itself (ball is reddish...
+    # here grey): the ball covers far fewer pixels than its shadows on board + floor.
+    assert darker.sum() > 300
