@@ -28,6 +28,10 @@ in vec2 v_terms[NUM_LIGHTS];
 uniform sampler2D u_mask[NUM_GROUPS];
 uniform vec4 u_mask_rect[NUM_GROUPS];
 uniform vec2 u_mask_texel;
+#elif SHADOWS && ORIGINAL
+uniform sampler2D u_packed[NUM_LIGHTS];
+uniform mat4 u_shadow_matrix[NUM_LIGHTS];
+uniform float u_shadow_texel;
 #elif SHADOWS
 in vec3 v_ls[NUM_LIGHTS];
 uniform sampler2DShadow u_shadow[NUM_LIGHTS];
@@ -37,7 +41,7 @@ uniform float u_shadow_texel;
 
 out vec4 f_color;
 
-#if NUM_LIGHTS > 0 && SHADOWS && !FLOOR_MASK
+#if NUM_LIGHTS > 0 && SHADOWS && !FLOOR_MASK && !ORIGINAL
 float shadow_pcf(sampler2DShadow map, vec3 p) {
 #if PCF_TAPS == 1
     return texture(map, p);
@@ -80,7 +84,35 @@ vec4 mask_pcf(sampler2D mask, vec2 uv) {
 #define MASK_GROUP(g) vis_g[g] = mask_pcf(u_mask[g], (v_world.xz - u_mask_rect[g].xy) * u_mask_rect[g].zw);
 #endif
 
-#if NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
+#if NUM_LIGHTS > 0 && SHADOWS && ORIGINAL
+// The original design's method: depth packed into an RGBA8 colour map per light and a
+// hand-written bilinear PCF: 2x2 taps, each comparing 4 texels and blending them
+// bilinearly (16 fetches a light), light-space position computed per fragment.
+float unpack_depth(vec4 c) {
+    return dot(c, vec4(1.0, 1.0 / 255.0, 1.0 / 65025.0, 1.0 / 16581375.0));
+}
+float lit_texel(sampler2D map, ivec2 t, float ref) {
+    return ref - 0.0015 <= unpack_depth(texelFetch(map, t, 0)) ? 1.0 : 0.0;
+}
+float bilinear_tap(sampler2D map, vec2 uv, float ref) {
+    vec2 st = uv * vec2(textureSize(map, 0)) - 0.5;
+    ivec2 i = ivec2(floor(st));
+    vec2 f = fract(st);
+    float a = lit_texel(map, i, ref), b = lit_texel(map, i + ivec2(1, 0), ref);
+    float c = lit_texel(map, i + ivec2(0, 1), ref), d = lit_texel(map, i + ivec2(1, 1), ref);
+    return mix(mix(a, b, f.x), mix(c, d, f.x), f.y);
+}
+float original_pcf(sampler2D map, mat4 m) {
+    vec3 p = (m * vec4(v_world, 1.0)).xyz;
+    if (p.x < 0.0 || p.x > 1.0 || p.y < 0.0 || p.y > 1.0 || p.z > 1.0) return 1.0;
+    float h = 0.5 * u_shadow_texel;
+    return 0.25 * (bilinear_tap(map, p.xy + vec2(-h, -h), p.z)
+                 + bilinear_tap(map, p.xy + vec2( h, -h), p.z)
+                 + bilinear_tap(map, p.xy + vec2(-h,  h), p.z)
+                 + bilinear_tap(map, p.xy + vec2( h,  h), p.z));
+}
+#define VIS(i) original_pcf(u_packed[i], u_shadow_matrix[i])
+#elif NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
 #define VIS(i) vis_g[(i) / 4][(i) % 4]
 #elif NUM_LIGHTS > 0 && SHADOWS
 #define VIS(i) shadow_pcf(u_shadow[i], v_ls[i])

@@ -1,5 +1,6 @@
 // Main pass, vertex stage. Prepended by programs.py: #version, NUM_LIGHTS, SHADING_FLAT |
-// SHADING_GOURAUD | SHADING_PHONG, SHADOWS (0/1), FLOOR_MASK (0/1), PCF_TAPS,
+// SHADING_GOURAUD | SHADING_PHONG, SHADOWS (0/1), FLOOR_MASK (0/1), ORIGINAL (0/1: the
+// original design's shadows, for the benchmark), PCF_TAPS,
 // FOR_EACH_LIGHT(X) (expands X(0) X(1) ... one per light, so arrays are indexed by constants).
 //
 // Lighting model (the original's Phong model, directional lights, no distance term):
@@ -24,7 +25,7 @@ uniform float u_shininess;
 
 #if NUM_LIGHTS > 0
 uniform vec3 u_to_light[NUM_LIGHTS];
-#if SHADOWS && !FLOOR_MASK
+#if SHADOWS && !FLOOR_MASK && !ORIGINAL
 uniform mat4 u_shadow_matrix[NUM_LIGHTS];
 uniform float u_normal_offset[NUM_LIGHTS];
 out vec3 v_ls[NUM_LIGHTS];
@@ -55,7 +56,7 @@ void main() {
     v_normal = n;
     v_uv = in_uv;
 #if NUM_LIGHTS > 0
-#if SHADOWS && !FLOOR_MASK
+#if SHADOWS && !FLOOR_MASK && !ORIGINAL
     FOR_EACH_LIGHT(LIGHT_SPACE)
 #endif
 #ifdef SHADING_GOURAUD

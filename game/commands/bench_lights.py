@@ -1,15 +1,210 @@
-"""Placeholder until its issue lands."""
+"""`swingball bench lights`: frame time against light count, ours vs the original's method.
+
+The default scene, offscreen at 1280x720, 1..16 lights (the scene's own, then more spread
+over the sky). Frames of both renderers are timed in rotation in one run, each with
+ctx.finish() inside the timing so the rasterizer's work is counted; medians are reported.
+"""
 
 from __future__ import annotations
 
 import argparse
+import csv
+import math
+import statistics
+import time
+from collections.abc import Callable
+from pathlib import Path
 
-from game.errors import UserError
+import numpy as np
+
+from game.config.loader import load_scene
+from game.world.build import build_world
+from game.world.components import DirectionalLight
+from game.world.world import World
+
+SIZE = (1280, 720)
+LIGHTS = list(range(1, 17))
+QUICK_LIGHTS = [1, 2, 4]
+FRAMES = 11
+QUICK_FRAMES = 3
+SLOPE_RANGE = (1, 10)
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    pass
+def bench_lights(base: list[DirectionalLight], n: int) -> list[DirectionalLight]:
+    """The scene's lights first, then lights on a golden-angle spiral 40-75 deg up."""
+    out = [DirectionalLight(tuple(lt.direction), lt.power, tuple(lt.color)) for lt in base[:n]]
+    for k in range(len(out), n):
+        az = k * 2.399963
+        el = math.radians(40 + 35 * ((k * 0.618034) % 1))
+        d = (-math.cos(el) * math.cos(az), -math.sin(el), -math.cos(el) * math.sin(az))
+        tint = (1.0, 0.85 + 0.15 * math.cos(k), 0.8 + 0.2 * math.sin(k))
+        out.append(DirectionalLight(d, 0.25, tint))
+    return out
+
+
+def time_frames(ctx, renderers: dict[str, Callable[[], object]], frames: int
+                ) -> dict[str, list[float]]:
+    """Each renderer's frame times (ms), in rotation, after one warm-up frame each."""
+    for draw in renderers.values():
+        draw()
+        ctx.finish()
+    times: dict[str, list[float]] = {name: [] for name in renderers}
+    for _ in range(frames):
+        for name, draw in renderers.items():
+            t0 = time.perf_counter()
+            draw()
+            ctx.finish()
+            times[name].append((time.perf_counter() - t0) * 1000.0)
+    return times
+
+
+def slope(xs: list[float], ys: list[float]) -> float:
+    """Least-squares slope of ys against xs."""
+    return float(np.polyfit(np.asarray(xs, float), np.asarray(ys, float), 1)[0])
+
+
+def default_world(config: str | Path) -> World:
+    return build_world(load_scene(Path(config)))
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("'bench_lights' is not built yet")
+    from game.systems.render import RenderSystem, create_headless
+    from game.systems.render.original import OriginalRenderer
+
+    counts = QUICK_LIGHTS if args.quick else LIGHTS
+    frames = QUICK_FRAMES if args.quick else FRAMES
+    world = default_world(args.config)
+    base = list(world.lights)
+    ctx, fbo = create_headless(SIZE)
+    ours, original = RenderSystem(ctx), OriginalRenderer(ctx)
+    vp = (0, 0, *SIZE)
+    rows = []
+    for n in counts:
+        world.lights = bench_lights(base, n)
+        times = time_frames(ctx, {"ours": lambda: ours.update(world, fbo, vp),
+                                  "original": lambda: original.update(world, fbo, vp)}, frames)
+        row = {"lights": n,
+               "ours_ms": statistics.median(times["ours"]),
+               "original_ms": statistics.median(times["original"]),
+               "ours_min_ms": min(times["ours"]), "original_min_ms": min(times["original"])}
+        row["speedup"] = row["original_ms"] / row["ours_ms"]
+        rows.append(row)
+        print(f"{n:2d} lights: ours {row['ours_ms']:7.1f} ms   original "
+              f"{row['original_ms']:7.1f} ms   x{row['speedup']:.1f}", flush=True)
+    info = {"renderer": ctx.info.get("GL_RENDERER", "?"), "size": SIZE, "frames": frames,
+            "shading": world.render.shading, "pcf": world.render.pcf,
+            "map": world.render.shadow_map_size}
+    ours.release()
+    original.release()
+    summary = summarise(rows)
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_csv(rows, out / "lights.csv")
+    (out / "lights.md").write_text(markdown(rows, summary, info), encoding="utf-8")
+    plot(rows, out / "lights.png", info)
+    for line in summary_lines(summary):
+        print(line)
+    print(f"wrote {out / 'lights.csv'}, {out / 'lights.md'}, {out / 'lights.png'}")
+    return 0
+
+
+def summarise(rows: list[dict]) -> dict[str, float]:
+    by_n = {r["lights"]: r for r in rows}
+    lo, hi = SLOPE_RANGE
+    sel = [r for r in rows if lo <= r["lights"] <= hi]
+    out: dict[str, float] = {}
+    if len(sel) >= 2:
+        for m in ("ours", "original"):
+            out[f"{m}_slope"] = slope([r["lights"] for r in sel], [r[f"{m}_ms"] for r in sel])
+    top = max(n for n in by_n if n <= hi)
+    if 1 in by_n:
+        for m in ("ours", "original"):
+            out[f"{m}_ratio"] = by_n[top][f"{m}_ms"] / by_n[1][f"{m}_ms"]
+    out["top"] = top
+    out["speedup_top"] = by_n[top]["speedup"]
+    return out
+
+
+def summary_lines(s: dict[str, float]) -> list[str]:
+    top = int(s["top"])
+    lines = []
+    if "ours_slope" in s:
+        lines.append(f"per-light slope (least squares, 1..{top}): ours {s['ours_slope']:.2f} ms, "
+                     f"original {s['original_slope']:.2f} ms")
+    if "ours_ratio" in s:
+        lines.append(f"{top}-light / 1-light time: ours {s['ours_ratio']:.1f}x, original "
+                     f"{s['original_ratio']:.1f}x")
+    lines.append(f"original / ours at {top} lights: {s['speedup_top']:.1f}x")
+    return lines
+
+
+def write_csv(rows: list[dict], path: Path) -> None:
+    with path.open("w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        keys = ["lights", "ours_ms", "original_ms", "speedup", "ours_min_ms", "original_min_ms"]
+        w.writerow(keys)
+        for r in rows:
+            w.writerow([r["lights"]] + [f"{r[k]:.2f}" for k in keys[1:]])
+
+
+def markdown(rows: list[dict], s: dict[str, float], info: dict) -> str:
+    lines = [f"Frame time against lights: {info['renderer']}, {info['size'][0]}x{info['size'][1]}"
+             f" offscreen, default scene, shading {info['shading']}, {info['pcf']}-tap PCF, "
+             f"{info['map']}^2 maps; median of {info['frames']} frames each, both renderers "
+             "timed in rotation, ctx.finish() inside the timing.", "",
+             "| lights | ours ms | original ms | original / ours |", "|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['lights']} | {r['ours_ms']:.1f} | {r['original_ms']:.1f} | "
+                     f"{r['speedup']:.1f}x |")
+    lines.append("")
+    lines += [f"- {x}" for x in summary_lines(s)]
+    return "\n".join(lines) + "\n"
+
+
+def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760, 460)) -> None:
+    """A line chart of both renderers' frame time against lights, drawn with Pillow."""
+    from PIL import Image, ImageDraw
+
+    w, h = size
+    left, right, top, bottom = 70, 20, 40, 55
+    img = Image.new("RGB", size, (255, 255, 255))
+    dr = ImageDraw.Draw(img)
+    xs = [r["lights"] for r in rows]
+    ymax = max(max(r["original_ms"], r["ours_ms"]) for r in rows) * 1.08
+    xmin, xmax = min(xs), max(max(xs), min(xs) + 1)
+
+    def pt(x: float, y: float) -> tuple[float, float]:
+        return (left + (x - xmin) / (xmax - xmin) * (w - left - right),
+                h - bottom - y / ymax * (h - top - bottom))
+
+    step = _nice_step(ymax)
+    y = 0.0
+    while y <= ymax:
+        a, b = pt(xmin, y), pt(xmax, y)
+        dr.line([a, b], fill=(225, 225, 225))
+        dr.text((8, a[1] - 6), f"{y:g}", fill=(60, 60, 60))
+        y += step
+    for x in xs:
+        p = pt(x, 0)
+        dr.text((p[0] - 4, h - bottom + 6), str(x), fill=(60, 60, 60))
+    dr.line([pt(xmin, 0), pt(xmax, 0)], fill=(0, 0, 0))
+    dr.line([pt(xmin, 0), pt(xmin, ymax)], fill=(0, 0, 0))
+    for key, colour, label in (("original_ms", (200, 60, 40), "original method"),
+                               ("ours_ms", (30, 100, 200), "this renderer")):
+        pts = [pt(r["lights"], r[key]) for r in rows]
+        dr.line(pts, fill=colour, width=3)
+        for p in pts:
+            dr.ellipse([p[0] - 3, p[1] - 3, p[0] + 3, p[1] + 3], fill=colour)
+        ly = top + (0 if key == "original_ms" else 18)
+        dr.line([(left + 20, ly + 6), (left + 50, ly + 6)], fill=colour, width=3)
+        dr.text((left + 58, ly), label, fill=(0, 0, 0))
+    dr.text((left, 10), f"frame time (ms, median) vs lights - {info['renderer']}, "
+            f"{info['size'][0]}x{info['size'][1]}", fill=(0, 0, 0))
+    dr.text((w // 2 - 30, h - 22), "lights", fill=(0, 0, 0))
+    img.save(path, compress_level=6)
+
+
+def _nice_step(span: float) -> float:
+    raw = span / 6
+    mag = 10 ** math.floor(math.log10(raw))
+    return next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw)

@@ -28,6 +28,8 @@ class SceneKey:
     shadows: bool
     pcf: int
     floor_mask: bool = False
+    #: The original design's packed-depth shadows (benchmark baseline, original.py).
+    original: bool = False
 
 
 def scene_defines(key: SceneKey) -> dict[str, str]:
@@ -37,6 +39,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         SHADING_DEFINES[key.shading]: "1",
         "SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
         "FLOOR_MASK": "1" if key.floor_mask else "0",
+        "ORIGINAL": "1" if key.original else "0",
         "PCF_TAPS": str(key.pcf),
         "FOR_EACH_LIGHT(X)": " ".join(f"X({i})" for i in range(key.lights)),
         "FOR_EACH_GROUP(X)": " ".join(f"X({g})" for g in range(groups)),

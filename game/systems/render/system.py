@@ -204,8 +204,7 @@ class RenderSystem:
         prepared: set[int] = set()
         draws = tris = 0
         for item in items:
-            floor_prog = item.floor and use_masks
-            key = SceneKey(n, rs.shading, shadows, rs.pcf, floor_mask=floor_prog)
+            key = self._scene_key(item, n, rs.shading, shadows, rs.pcf, use_masks)
             prog = self.programs.scene(key)
             if prog.glo not in prepared:
                 self._frame_uniforms(prog, key, world, eye, to_light, radiance)
@@ -230,6 +229,10 @@ class RenderSystem:
             draws += 1
             tris += mesh.triangles
         return draws, tris
+
+    def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
+                   use_masks: bool) -> SceneKey:
+        return SceneKey(lights, shading, shadows, pcf, floor_mask=item.floor and use_masks)
 
     def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
                         eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
