@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pyglet
 import pytest
+from app_expect import collect_gl_garbage
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
@@ -27,6 +28,7 @@ def shared(tmp_path_factory):
     yield app
     app.release()
     gl.window.close()
+    collect_gl_garbage()
 
 
 @pytest.fixture

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pyglet
 import pytest
-from app_expect import EXPECT, snapshot
+from app_expect import EXPECT, collect_gl_garbage, snapshot
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
@@ -38,6 +38,7 @@ def shared_app(tmp_path_factory):
     yield app
     app.release()
     gl.window.close()
+    collect_gl_garbage()
 
 
 @pytest.fixture
