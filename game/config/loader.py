@@ -36,6 +36,9 @@ MAX_SWINGS = 64
 #: Largest length (m) and mass (kg) accepted anywhere: a generous bound on the scene's scale.
 MAX_LENGTH = 100.0
 MAX_MASS = 1.0e4
+#: Smallest body size (m) and mass (kg): below them moments underflow to zero in pymunk.
+MIN_LENGTH = 1.0e-3
+MIN_MASS = 1.0e-3
 #: Largest coordinate (m) and speed (m/s) accepted for positions and velocities.
 MAX_COORD = 1000.0
 MAX_SPEED = 100.0
@@ -128,8 +131,10 @@ FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.0
 def _ball(t: Table) -> BallConfig:
     d = BallConfig()
     cfg = BallConfig(
-        radius=t.number("radius", d.radius, positive=True, maximum=MAX_LENGTH, unit="m"),
-        mass=t.number("mass", d.mass, positive=True, maximum=MAX_MASS, unit="kg"),
+        radius=t.number("radius", d.radius, positive=True, minimum=MIN_LENGTH,
+                        maximum=MAX_LENGTH, unit="m"),
+        mass=t.number("mass", d.mass, positive=True, minimum=MIN_MASS, maximum=MAX_MASS,
+                      unit="kg"),
         friction=t.number("friction", d.friction, minimum=0.0, maximum=10.0),
         elasticity=t.number("elasticity", d.elasticity, minimum=0.0, maximum=1.0),
         position=_vec2(t.vector("position", 2, d.position, unit="x, y in m",
@@ -154,20 +159,21 @@ def _swing(t: Table) -> SwingConfig:
         center=_vec2(t.vector("center", 2, d.center, unit="x, y in m",
                                    minimum=-MAX_COORD, maximum=MAX_COORD)) if not pendulum
         else d.center,
-        rod_length=t.number("rod_length", d.rod_length, positive=True, maximum=MAX_LENGTH,
-                            unit="m") if pendulum else d.rod_length,
+        rod_length=t.number("rod_length", d.rod_length, positive=True, minimum=MIN_LENGTH,
+                            maximum=MAX_LENGTH, unit="m") if pendulum else d.rod_length,
         angle=t.number("angle", d.angle, minimum=-179.0, maximum=179.0, unit="degrees")
         if pendulum else d.angle,
         damping=t.number("damping", d.damping, minimum=0.0, maximum=100.0, unit="1/s")
         if pendulum else d.damping,
         drive=t.number("drive", d.drive, minimum=0.0, maximum=90.0, unit="degrees")
         if pendulum else d.drive,
-        board=_vec3(t.vector("board", 3, d.board, positive=True, maximum=MAX_LENGTH,
-                             unit="length, thickness, depth in m")),
+        board=_vec3(t.vector("board", 3, d.board, positive=True, minimum=MIN_LENGTH,
+                             maximum=MAX_LENGTH, unit="length, thickness, depth in m")),
         corner_radius=t.number("corner_radius", d.corner_radius, minimum=0.0,
                                maximum=MAX_LENGTH, unit="m"),
         tilt=t.number("tilt", d.tilt, minimum=-89.0, maximum=89.0, unit="degrees"),
-        mass=t.number("mass", d.mass, positive=True, maximum=MAX_MASS, unit="kg"),
+        mass=t.number("mass", d.mass, positive=True, minimum=MIN_MASS, maximum=MAX_MASS,
+                      unit="kg"),
         friction=t.number("friction", d.friction, minimum=0.0, maximum=10.0),
         elasticity=t.number("elasticity", d.elasticity, minimum=0.0, maximum=1.0),
         mesh=t.file_path("mesh", None, suffixes=MESH_SUFFIXES),
