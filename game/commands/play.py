@@ -61,11 +61,13 @@ def run(args: argparse.Namespace) -> int:
 
     bindings = load_key_bindings(args.keys)
     if args.list_keys:
-        from game.systems.hud.text import help_rows
+        from game.systems.input.catalogue import KEY_ACTIONS, MOUSE_ACTIONS
 
         print("| keys | action |\n|---|---|")
-        for keys, text in help_rows(bindings):
-            print(f"| {keys.replace('|', '/')} | {text} |")
+        for infos, table in ((KEY_ACTIONS, bindings.keys), (MOUSE_ACTIONS, bindings.mouse)):
+            for info in infos:
+                keys = ", ".join(f"`{c.pretty()}`" for c in table[info.name]) or "(unbound)"
+                print(f"| {_cell(keys)} | {_cell(info.help)} |")
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
@@ -74,6 +76,11 @@ def run(args: argparse.Namespace) -> int:
     if not args.headless and not has_display():
         return _fallback(args)
     return _play(args, bindings)
+
+
+def _cell(text: str) -> str:
+    """Markdown table cell text: pipes escaped."""
+    return text.replace("|", "\\|")
 
 
 def _world(args: argparse.Namespace):
@@ -91,7 +98,7 @@ def _play(args: argparse.Namespace, bindings) -> int:
     world.ui.show_panel = bool(args.panel)
     world.ui.show_help = bool(args.show_help)
     save_path = Path(args.save).expanduser().resolve()
-    help_keys = ", ".join(str(c) for c in bindings.keys.get("help", ()))
+    help_keys = ", ".join(c.pretty() for c in bindings.keys.get("help", ()))
     options = AppOptions(save_path=save_path, screenshot_dir=Path(args.screenshots),
                          fixed_dt=1.0 / 60.0 if args.headless else None,
                          panel=not args.no_panel_support,

@@ -36,6 +36,17 @@ KEY_NAMES: tuple[str, ...] = (
     tuple(string.ascii_uppercase) + tuple(string.digits)
     + tuple(f"F{i}" for i in range(1, 13)) + tuple(f"NUM_{i}" for i in range(10)) + _NAMED_KEYS
 )
+_PRETTY = {
+    "BRACKETRIGHT": "]", "BRACKETLEFT": "[", "PERIOD": ".", "COMMA": ",", "SLASH": "/",
+    "BACKSLASH": "\\", "SEMICOLON": ";", "APOSTROPHE": "'", "GRAVE": "`", "EQUAL": "=",
+    "MINUS": "-", "PLUS": "+", "NUM_ADD": "Num+", "NUM_SUBTRACT": "Num-",
+    "NUM_MULTIPLY": "Num*", "NUM_DIVIDE": "Num/", "ESCAPE": "Esc", "PAGEUP": "PgUp",
+    "PAGEDOWN": "PgDn", "DELETE": "Del", "INSERT": "Ins", "SPACE": "Space", "HOME": "Home",
+    "END": "End", "TAB": "Tab", "RETURN": "Enter", "BACKSPACE": "Backspace", "LEFT": "Left",
+    "RIGHT": "Right", "UP": "Up", "DOWN": "Down", "LEFT_DRAG": "left drag",
+    "RIGHT_DRAG": "right drag", "MIDDLE_DRAG": "middle drag", "LEFT_CLICK": "left click",
+    "RIGHT_CLICK": "right click", "MIDDLE_CLICK": "middle click", "WHEEL": "wheel",
+}
 GESTURES: tuple[str, ...] = ("LEFT_DRAG", "RIGHT_DRAG", "MIDDLE_DRAG", "LEFT_CLICK",
                              "RIGHT_CLICK", "MIDDLE_CLICK", "WHEEL")
 
@@ -50,6 +61,12 @@ class Chord:
     def __str__(self) -> str:
         mods = [m for m in MODIFIERS if m in self.modifiers]
         return "+".join([*mods, self.key])
+
+    def pretty(self) -> str:
+        """How the help overlay writes it: "Ctrl+S", "]", "Shift+left drag"."""
+        mods = [m.capitalize() for m in MODIFIERS if m in self.modifiers]
+        key = _PRETTY.get(self.key, self.key)
+        return "+".join([*mods, key])
 
 
 @dataclass(frozen=True)

@@ -51,7 +51,7 @@ def test_list_keys_prints_every_binding(tmp_path: Path) -> None:
     assert len(rows) == len(bindings.keys) + len(bindings.mouse)
     for chords in [*bindings.keys.values(), *bindings.mouse.values()]:
         for chord in chords:
-            assert str(chord) in proc.stdout
+            assert chord.pretty() in proc.stdout
 
 
 def test_bad_keys_file_is_one_clear_line(tmp_path: Path) -> None:

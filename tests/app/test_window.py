@@ -164,7 +164,7 @@ def test_help_overlay_lists_every_binding(app: App) -> None:
     text = app.hud.help_text_full()
     for action, chords in app.bindings.keys.items():
         for chord in chords:
-            assert str(chord) in text, action
+            assert chord.pretty() in text, action
     for label in app.hud.help_labels:
         for lb in label:
             assert lb.text

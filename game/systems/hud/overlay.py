@@ -24,7 +24,6 @@ LINE = 15
 TEXT = (235, 235, 235, 255)
 MESSAGE = (255, 220, 120, 255)
 HELP_KEY = (140, 200, 255, 255)
-HELP_KEY_WIDTH = 190
 #: The timing line changes every frame; re-laying it out costs ~1 ms, so 4 times a second.
 TIMING_PERIOD = 0.25
 
@@ -40,7 +39,6 @@ class Hud:
         self.help_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(10, 12, 18, 215))
         rows = help_rows(bindings)
         half = (len(rows) + 1) // 2
-        self._help_rows = half
         self.help_labels: list[tuple[pyglet.text.Label, pyglet.text.Label]] = []
         for part in (rows[:half], rows[half:]):
             keys, text = self._label(HELP_KEY), self._label(TEXT)
@@ -84,17 +82,20 @@ class Hud:
         self._place(self.messages, 8, 8 + LINE * count)
         if not world.ui.show_help:
             return
-        rows = self._help_rows
-        top = min(h - 10, h // 2 + rows * LINE // 2)
-        back = (10, max(top - rows * LINE - 10, 0), max(w - 20, 1), min(rows * LINE + 20, h))
+        keys_w = max(k.content_width for k, _ in self.help_labels)
+        text_w = max(t.content_width for _, t in self.help_labels)
+        height = max(k.content_height for k, _ in self.help_labels)
+        top = min(h - 10, (h + height) // 2)
+        back = (10, max(top - height - 10, 0), max(w - 20, 1), min(height + 20, h))
         if self._back != back:
             self._back = back
             self.help_back.position = back[:2]
             self.help_back.width, self.help_back.height = back[2:]
+        column_w = max(keys_w + text_w + 40, w // 2)
         for column, (keys, text) in enumerate(self.help_labels):
-            x = 20 + column * max(w // 2, 1)
+            x = 20 + column * column_w
             self._place(keys, x, top)
-            self._place(text, x + HELP_KEY_WIDTH, top)
+            self._place(text, x + keys_w + 16, top)
 
     def draw(self, world: World) -> None:
         if world.ui.show_help:

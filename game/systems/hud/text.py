@@ -116,8 +116,8 @@ def help_rows(bindings: Bindings) -> list[tuple[str, str]]:
     rows = []
     for info in KEY_ACTIONS:
         chords = bindings.keys.get(info.name, ())
-        rows.append((", ".join(str(c) for c in chords) or "(unbound)", info.help))
+        rows.append((", ".join(c.pretty() for c in chords) or "(unbound)", info.help))
     for info in MOUSE_ACTIONS:
         chords = bindings.mouse.get(info.name, ())
-        rows.append((", ".join(str(c) for c in chords) or "(unbound)", info.help))
+        rows.append((", ".join(c.pretty() for c in chords) or "(unbound)", info.help))
     return rows

@@ -59,7 +59,7 @@ KEY_ACTIONS: tuple[ActionInfo, ...] = (
     ActionInfo("light_remove", "lights", "remove the selected light"),
     ActionInfo("light_next", "lights", "select the next light"),
     ActionInfo("light_prev", "lights", "select the previous light"),
-    ActionInfo("light_left", "lights", "turn the selected light 5 degrees left (about vertical)"),
+    ActionInfo("light_left", "lights", "turn the selected light 5 degrees left"),
     ActionInfo("light_right", "lights", "turn the selected light 5 degrees right"),
     ActionInfo("light_up", "lights", "raise the selected light 5 degrees (steeper)"),
     ActionInfo("light_down", "lights", "lower the selected light 5 degrees (flatter)"),

@@ -18,20 +18,38 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _unit(a):
+    n = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    return (a[0] / n, a[1] / n, a[2] / n) if n > 0 else a
+
+
 def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
-    """World -> view: the camera at `eye` looking at `target`, view space -z forward."""
-    e = np.asarray(eye, dtype=np.float64)
-    f = normalize(np.asarray(target, dtype=np.float64) - e)
-    u0 = np.asarray(up, dtype=np.float64)
-    if abs(float(np.dot(f, normalize(u0)))) > 0.999:
+    """World -> view: the camera at `eye` looking at `target`, view space -z forward.
+
+    Plain float arithmetic: it runs once per light per frame, where numpy's call overhead
+    would dominate.
+    """
+    e = tuple(float(v) for v in eye)
+    f = _unit(_sub(tuple(float(v) for v in target), e))
+    u0 = _unit(tuple(float(v) for v in up))
+    if abs(f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2]) > 0.999:
         # Looking straight along `up`: any perpendicular up works.
-        u0 = np.array([0.0, 0.0, -1.0]) if abs(f[1]) > 0.5 else np.array([0.0, 1.0, 0.0])
-    s = normalize(np.cross(f, u0))
-    u = np.cross(s, f)
-    m = np.eye(4)
-    m[0, :3], m[1, :3], m[2, :3] = s, u, -f
-    m[:3, 3] = -m[:3, :3] @ e
-    return m
+        u0 = (0.0, 0.0, -1.0) if abs(f[1]) > 0.5 else (0.0, 1.0, 0.0)
+    s = _unit(_cross(f, u0))
+    u = _cross(s, f)
+    return np.array([
+        [s[0], s[1], s[2], -(s[0] * e[0] + s[1] * e[1] + s[2] * e[2])],
+        [u[0], u[1], u[2], -(u[0] * e[0] + u[1] * e[1] + u[2] * e[2])],
+        [-f[0], -f[1], -f[2], f[0] * e[0] + f[1] * e[1] + f[2] * e[2]],
+        [0.0, 0.0, 0.0, 1.0]])
 
 
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:

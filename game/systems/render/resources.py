@@ -64,8 +64,9 @@ class Resources:
     def depth_texture(self, size: tuple[int, int]) -> moderngl.Texture:
         return self.track(self.ctx.depth_texture(size))
 
-    def renderbuffer(self, size: tuple[int, int], components: int = 4) -> moderngl.Renderbuffer:
-        return self.track(self.ctx.renderbuffer(size, components))
+    def renderbuffer(self, size: tuple[int, int], components: int = 4, samples: int = 0
+                     ) -> moderngl.Renderbuffer:
+        return self.track(self.ctx.renderbuffer(size, components, samples=samples))
 
     def depth_renderbuffer(self, size: tuple[int, int]) -> moderngl.Renderbuffer:
         return self.track(self.ctx.depth_renderbuffer(size))
