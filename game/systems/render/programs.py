@@ -30,8 +30,6 @@ class SceneKey:
     floor_mask: bool = False
     #: The original design's packed-depth shadows (benchmark baseline, original.py).
     original: bool = False
-    #: Floor-mask fetches per group (0: the PCF taps; 1 when masks are pre-filtered).
-    mask_taps: int = 0
 
 
 def scene_defines(key: SceneKey) -> dict[str, str]:
@@ -43,7 +41,6 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         "FLOOR_MASK": "1" if key.floor_mask else "0",
         "ORIGINAL": "1" if key.original else "0",
         "PCF_TAPS": str(key.pcf),
-        "MASK_TAPS": str(key.mask_taps or key.pcf),
         "FOR_EACH_LIGHT(X)": " ".join(f"X({i})" for i in range(key.lights)),
         "FOR_EACH_GROUP(X)": " ".join(f"X({g})" for g in range(groups)),
     }

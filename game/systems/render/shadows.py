@@ -227,9 +227,6 @@ class ShadowMaps:
 class MaskGroup:
     texture: moderngl.Texture
     fbo: moderngl.Framebuffer
-    #: Multisampled target drawn into and resolved to `texture` (None without MSAA).
-    msaa: moderngl.Renderbuffer | None = None
-    msaa_fbo: moderngl.Framebuffer | None = None
     #: x0, z0, 1/width, 1/depth of the floor area covered
     rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
@@ -249,16 +246,12 @@ def footprint(direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: fl
 class FloorMasks:
     """Floor-space visibility for up to four lights per RGBA8 texture."""
 
-    def __init__(self, res: Resources, programs: Programs, scale: float = 1.0,
-                 samples: int = 0) -> None:
+    def __init__(self, res: Resources, programs: Programs, scale: float = 1.0) -> None:
         self._res = res
         self._programs = programs
         self.size = 0
         #: Mask texels per shadow-map texel along the longer side of the masked floor area.
         self.scale = scale
-        #: Coverage samples per mask texel (0: none). Resolved, a texel holds the fraction of
-        #: it in shadow, so one bilinear fetch gives a PCF-filtered result (see scene.frag).
-        self.samples = samples
         self.groups: list[MaskGroup] = []
 
     def _ensure(self, count: int, size: int) -> None:
@@ -270,17 +263,13 @@ class FloorMasks:
     def _resize(self, count: int) -> None:
         while len(self.groups) > count:
             g = self.groups.pop()
-            for obj in (g.msaa_fbo, g.msaa, g.fbo, g.texture):
-                self._res.release(obj)
+            self._res.release(g.fbo)
+            self._res.release(g.texture)
         while len(self.groups) < count:
             tex = self._res.texture((self.size, self.size), 4)
             tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
             tex.repeat_x = tex.repeat_y = False
-            group = MaskGroup(tex, self._res.framebuffer([tex]))
-            if self.samples:
-                group.msaa = self._res.renderbuffer((self.size, self.size), 4, self.samples)
-                group.msaa_fbo = self._res.framebuffer([group.msaa])
-            self.groups.append(group)
+            self.groups.append(MaskGroup(tex, self._res.framebuffer([tex])))
 
     def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
                floor: FloorPlane, size: int) -> None:
@@ -294,11 +283,9 @@ class FloorMasks:
         for gi, group in enumerate(self.groups):
             dirs = [light_direction(lt) for lt in lights[gi * 4: gi * 4 + 4]]
             group.rect = self._rect(dirs, lo, hi, floor)
-            target = group.msaa_fbo or group.fbo
-            target.use()
-            target.clear(1.0, 1.0, 1.0, 1.0)
+            group.fbo.use()
+            group.fbo.clear(1.0, 1.0, 1.0, 1.0)
             if batch.empty:
-                self._resolve(group)
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
             safe = list(dirs)
@@ -316,13 +303,8 @@ class FloorMasks:
             if gpu.n_open:
                 vao.render(moderngl.TRIANGLES, vertices=gpu.n_open * 3, first=gpu.n_closed * 3,
                            instances=len(dirs))
-            self._resolve(group)
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.disable(moderngl.BLEND)
-
-    def _resolve(self, group: MaskGroup) -> None:
-        if group.msaa_fbo is not None:
-            self._res.ctx.copy_framebuffer(group.fbo, group.msaa_fbo)
 
     def _rect(self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray,
               floor: FloorPlane) -> tuple[float, float, float, float]:

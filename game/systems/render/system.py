@@ -232,9 +232,7 @@ class RenderSystem:
 
     def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
                    use_masks: bool) -> SceneKey:
-        floor = item.floor and use_masks
-        return SceneKey(lights, shading, shadows, pcf, floor_mask=floor,
-                        mask_taps=1 if floor and self.masks.samples else 0)
+        return SceneKey(lights, shading, shadows, pcf, floor_mask=item.floor and use_masks)
 
     def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
                         eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
