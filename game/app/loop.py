@@ -85,6 +85,8 @@ class App:
 
             self.panel = Panel(self.ctx)
         self.times = FrameTimes()
+        #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
+        self.samples: list[tuple[float, ...]] | None = None
         self.closing = False
         self.frames = 0
         self.last_report = None
@@ -210,16 +212,19 @@ class App:
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self.hud.update(world, self.times, self.clock(), (ww, wh))
         self.hud.draw(world)
-        t3 = time.perf_counter()
+        t3 = t35 = time.perf_counter()
         if self.panel is not None:
             if world.ui.show_panel:
                 self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
+                t35 = time.perf_counter()
                 self.panel.draw((fw, fh))
             else:
                 self.panel.hide()
         ctx.enable(moderngl.BLEND)  # pyglet leaves blending off behind moderngl's back
         t4 = time.perf_counter()
         self.times.add(wall, t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+        if self.samples is not None:
+            self.samples.append((wall, t1 - t0, t2 - t1, t3 - t2, t35 - t3, t4 - t35))
         self.frames += 1
         self._serve_requests(drawn=True)
 

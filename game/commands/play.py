@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import time
 from pathlib import Path
 
 from game.errors import UserError
@@ -121,9 +120,10 @@ def _play(args: argparse.Namespace, bindings) -> int:
 
 
 def _headless_loop(app, args: argparse.Namespace) -> int:
+    """N frames of the same loop, then one line of medians (ms) of each part of a frame."""
     frames = args.frames or HEADLESS_FRAMES
     window = app.window
-    times = []
+    app.samples = []
     for i in range(frames):
         window.switch_to()
         window.dispatch_events()
@@ -131,17 +131,15 @@ def _headless_loop(app, args: argparse.Namespace) -> int:
             break
         if i == frames - 1 and args.screenshot:
             app.world.requests.screenshot = Path(args.screenshot)
-        start = time.perf_counter()
         app.frame()
-        times.append(time.perf_counter() - start)
         window.flip()
-    t = app.times
-    ms = 1000.0
-    median = statistics.median(times) * ms if times else 0.0
-    print(f"swingball: {len(times)} headless frames at {window.get_framebuffer_size()[0]}x"
-          f"{window.get_framebuffer_size()[1]}: median frame {median:.1f} ms (smoothed: "
-          f"physics {t.physics * ms:.2f}, render {t.render * ms:.1f}, hud {t.hud * ms:.2f}, "
-          f"panel {t.panel * ms:.2f} ms)"
+    samples = app.samples[1:] or app.samples  # the first frame compiles shaders
+    med = [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)] \
+        if samples else [0.0] * 6
+    fw, fh = window.get_framebuffer_size()
+    print(f"swingball: {len(app.samples)} headless frames at {fw}x{fh}, median ms: frame "
+          f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
+          f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
           + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else ""))
     app.release()
     window.close()

@@ -29,7 +29,7 @@ def test_headless_play_runs_n_frames_and_saves_a_screenshot(tmp_path: Path) -> N
                  "--screenshot", "shot.png"], tmp_path)
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.strip().splitlines()
-    assert len(lines) == 1 and "6 headless frames at 200x150" in lines[0]
+    assert len(lines) == 1 and "6 headless frames at 200x150, median ms" in lines[0]
     with Image.open(tmp_path / "shot.png") as im:
         assert im.size == (200, 150)
 
@@ -66,3 +66,12 @@ def test_bad_keys_file_is_one_clear_line(tmp_path: Path) -> None:
 def test_bad_frame_count(tmp_path: Path) -> None:
     proc = _run(["play", "--headless", "--frames", "0"], tmp_path)
     assert proc.returncode == 2 and "--frames 0" in proc.stderr
+
+
+def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
+    from game import ROOT
+
+    proc = _run(["play", "--list-keys"], tmp_path)
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = readme[readme.index("<!-- BEGIN:app -->"):readme.index("<!-- END:app -->")]
+    assert proc.stdout.strip() in section  # regenerate with `swingball play --list-keys`
