@@ -17,7 +17,13 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.systems.render.camera import gl_bytes, look_at, normal_matrix, perspective
+from game.systems.render.camera import (
+    gl_bytes,
+    look_at,
+    normal_matrix,
+    perspective,
+    transform_points,
+)
 from game.systems.render.context import check_capabilities, max_anisotropy
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
 from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
@@ -43,6 +49,7 @@ NEAR = 0.05
 FAR = 200.0
 SHADOW_UNIT = 1   # shadow maps use units 1..16
 MASK_UNIT = 17    # floor masks use units 17..20
+LOD_PIXELS = 48.0
 
 
 @dataclass
@@ -79,6 +86,10 @@ class RenderSystem:
         self.auto = AutoScale()
         #: Floor shadows from floor-space masks (fast) or from the depth maps like the rest.
         self.floor_masks = floor_masks
+        #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
+        #: low-poly variant in the main pass; 0 disables it.
+        self.lod_pixels = LOD_PIXELS
+        self._pixels_per_radian = 1.0
         self._last_start: float | None = None
         self.view_proj = np.eye(4)
 
@@ -120,6 +131,7 @@ class RenderSystem:
         view = look_at(cam.position, cam.target, cam.up)
         proj = perspective(cam.fov_y, dvp[2] / dvp[3], NEAR, FAR)
         self.view_proj = proj @ view
+        self._pixels_per_radian = dvp[3] / 2 / math.tan(math.radians(cam.fov_y) / 2)
         eye = np.asarray(cam.position, dtype=np.float64)
         draws, tris = self._main_pass(items, lights, world, eye, shadows, use_masks)
 
@@ -209,7 +221,7 @@ class RenderSystem:
             if prog.glo not in prepared:
                 self._frame_uniforms(prog, key, world, eye, to_light, radiance)
                 prepared.add(prog.glo)
-            mesh = self.meshes.get(item.mesh, item.size)
+            mesh = self._lod_mesh(item, eye)
             mat = item.material
             self.textures.get(mat.texture).use(0)
             set_uniform(prog, "u_model", gl_bytes(item.model))
@@ -265,6 +277,21 @@ class RenderSystem:
             set_uniform(prog, "u_shadow_texel", 1.0 / max(self.shadows.size, 1))
 
     # Helpers ------------------------------------------------------------------------------
+    def _lod_mesh(self, item: DrawItem, eye: np.ndarray):
+        """The full mesh, or its low-poly variant for an untextured object that covers few
+        pixels: on a CPU rasterizer every triangle costs at least a 4x4 block of fragment
+        shading, so a 2,000-triangle ball 30 pixels wide shades ~30x its pixel count."""
+        full = self.meshes.get(item.mesh, item.size)
+        if item.floor or item.material.texture is not None or self.lod_pixels <= 0:
+            return full
+        box = transform_points(item.model, full.corners)
+        centre = box.mean(axis=0)
+        radius = float(np.linalg.norm(box.max(axis=0) - box.min(axis=0))) / 2
+        dist = max(float(np.linalg.norm(centre - eye)) - radius, 1e-3)
+        if radius / dist * self._pixels_per_radian < self.lod_pixels:
+            return self.meshes.get(item.mesh, item.size, "caster")
+        return full
+
     def _gizmo_anchor(self, items: list[DrawItem], floor: FloorPlane | None) -> np.ndarray:
         """Above the middle of the casters, a little higher than the highest one."""
         pts = [it.model[:3, 3] for it in items if it.caster]
