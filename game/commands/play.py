@@ -115,7 +115,9 @@ def _play(args: argparse.Namespace, bindings) -> int:
                     app.screenshot(Path(args.screenshot))
                 app.close()
         pyglet.clock.schedule_interval(stop_after, 1 / 120)
-    pyglet.app.run(interval=1 / 240 if args.no_vsync else 1 / 60)
+    # With vsync the flip paces frames at the display's rate; the interval only caps a driver
+    # that ignores vsync (Xvfb, some VMs) at 240 fps.
+    pyglet.app.run(interval=0 if args.no_vsync else 1 / 240)
     return 0
 
 

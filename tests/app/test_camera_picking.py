@@ -79,3 +79,18 @@ def test_clicks_select_ball_swings_floor_background(world: World) -> None:
     assert _click(world, (0.0, 0.0, 1.5)) == "floor"
     origin, direction = cam.ray(world.camera, 2, H - 2, W, H)  # top-left corner: sky
     assert pick(world, origin, direction) == "background"
+
+
+def test_projection_matches_the_renderers_matrices(world: World) -> None:
+    """Picking's camera model is the one the picture is drawn with (look_at + perspective)."""
+    import numpy as np
+
+    from game.systems.render.camera import look_at, perspective
+
+    c = Camera((1.5, 2.5, 6.0), (0.2, 1.4, 0.1), 50.0)
+    view_proj = perspective(c.fov_y, W / H, 0.05, 200.0) @ look_at(c.position, c.target, c.up)
+    for point in [(0.0, 1.0, 0.0), (-2.0, 2.5, 0.3), (1.2, 0.1, -0.4)]:
+        clip = view_proj @ np.array([*point, 1.0])
+        ndc = clip[:3] / clip[3]
+        expected = ((ndc[0] + 1) * W / 2, (ndc[1] + 1) * H / 2)
+        assert cam.project(c, point, W, H) == pytest.approx(expected, abs=1e-6)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import colorsys
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 from game.config.schema import MAX_LIGHTS, SHADING_MODES
@@ -64,7 +64,6 @@ class Env:
     check_image: Callable[[Path], object] = lambda path: None
     screenshot_path: Callable[[], Path] = lambda: Path("screenshot.png")
     save_path: Path = Path("saved_scene.toml")
-    viewport: tuple[int, int] = field(default=(1280, 720))
 
 
 def clamp(value: float, lo: float, hi: float) -> float:
