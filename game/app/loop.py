@@ -167,6 +167,9 @@ class App:
             return
         self.input.on_mouse_scroll(self.world, x, y, scroll_x, scroll_y)
 
+    def on_deactivate(self) -> None:
+        self.input.release_all()  # key releases are not delivered to an unfocused window
+
     def on_file_drop(self, x: float, y: float, paths: list[str]) -> None:
         self.input.on_file_drop(self.world, paths)
 

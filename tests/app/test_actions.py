@@ -129,3 +129,34 @@ def test_refusal_raises_before_any_change(world: World, env: Env) -> None:
     world.lights.clear()
     with pytest.raises(Refused):
         perform(world, "light_up", env)
+
+
+def test_held_keys_repeat_until_released(world: World, bindings) -> None:
+    from game.systems.input.keymap import chord_for
+    from game.systems.input.system import REPEAT_DELAY, REPEAT_RATE
+
+    now = [100.0]
+    inp = InputSystem(bindings, clock=lambda: now[0])
+    symbol, mods = chord_for("light_brighter", bindings)
+    power = world.lights[0].power
+    inp.on_key_press(world, symbol, mods)
+    assert world.lights[0].power == pytest.approx(power + 0.1)
+    now[0] += REPEAT_DELAY - 0.01
+    inp.update(world)
+    assert world.lights[0].power == pytest.approx(power + 0.1)  # not yet
+    now[0] += 0.01
+    for _ in range(60):  # one second of 60 Hz frames
+        now[0] += 1 / 60
+        inp.update(world)
+    repeats = round((world.lights[0].power - power) / 0.1) - 1
+    assert repeats in (int(REPEAT_RATE), int(REPEAT_RATE) + 1)  # 15 a second, +1 at t = 0
+    inp.on_key_release(world, symbol, mods)
+    now[0] += 1.0
+    inp.update(world)
+    assert world.lights[0].power == pytest.approx(power + 0.1 * (1 + repeats))
+    # toggles never repeat
+    symbol, mods = chord_for("pause", bindings)
+    inp.on_key_press(world, symbol, mods)
+    now[0] += 2.0
+    inp.update(world)
+    assert world.clock.paused

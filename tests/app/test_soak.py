@@ -56,6 +56,7 @@ def test_600_scripted_frames(tmp_path) -> None:
             phase = frame % 100
             for action in SCRIPT.get(phase, ()):
                 dispatch(win, "on_key_press", *chord_for(action, bindings))
+                dispatch(win, "on_key_release", *chord_for(action, bindings))
             if 84 <= phase < 90:  # orbit then pan by mouse
                 button = 1 if phase < 87 else 4
                 dispatch(win, "on_mouse_press", 100, 100, button, 0)
@@ -65,6 +66,7 @@ def test_600_scripted_frames(tmp_path) -> None:
                 dispatch(win, "on_mouse_scroll", 100, 100, 0, 2)
             if phase == 95:
                 dispatch(win, "on_key_press", *chord_for("view_reset", bindings))
+                dispatch(win, "on_key_release", *chord_for("view_reset", bindings))
             app.frame()
             assert app.ctx.error == "GL_NO_ERROR", f"frame {frame}"
             if phase == 99:

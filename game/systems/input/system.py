@@ -28,6 +28,15 @@ CLICK_SLOP = 4.0
 #: Mouse-wheel material steps per wheel click.
 WHEEL_STEPS = 1.0
 BUTTONS = {1: "LEFT", 2: "MIDDLE", 4: "RIGHT"}  # pyglet.window.mouse bits
+#: Held keys of these actions repeat: after REPEAT_DELAY seconds, REPEAT_RATE times a second.
+REPEATING = frozenset({
+    "light_left", "light_right", "light_up", "light_down", "light_brighter", "light_dimmer",
+    "ka_up", "ka_down", "kd_up", "kd_down", "ks_up", "ks_down", "shininess_up",
+    "shininess_down", "hue_up", "hue_down", "saturation_up", "saturation_down", "value_up",
+    "value_down", "ball_faster", "ball_slower", "zoom_in", "zoom_out", "step",
+})
+REPEAT_DELAY = 0.4
+REPEAT_RATE = 15.0
 
 
 @dataclass
@@ -51,6 +60,8 @@ class InputSystem:
         self._mouse = bindings.mouse_chords()
         self._press: _Press | None = None
         self._held: set[str] = set()
+        #: symbol -> (action, time of the next repeat) for held repeating keys.
+        self._repeat: dict[int, tuple[str, float]] = {}
         self._modifier_symbols = {symbol_of(n): m for n, m in (
             ("LSHIFT", "SHIFT"), ("RSHIFT", "SHIFT"), ("LCTRL", "CTRL"), ("RCTRL", "CTRL"),
             ("LALT", "ALT"), ("RALT", "ALT"))}
@@ -64,7 +75,14 @@ class InputSystem:
         del world.ui.messages[:-MAX_MESSAGES]
 
     def update(self, world: World) -> None:
+        """Once a frame: repeat held keys, drop expired messages."""
         now = self.clock()
+        for symbol, (action, due) in list(self._repeat.items()):
+            if now >= due:
+                count = min(int((now - due) * REPEAT_RATE) + 1, 10)
+                for _ in range(count):
+                    self.fire(world, action)
+                self._repeat[symbol] = (action, due + count / REPEAT_RATE)
         world.ui.messages[:] = [m for m in world.ui.messages if m.until > now]
 
     # -- actions -------------------------------------------------------------------------
@@ -85,11 +103,15 @@ class InputSystem:
         if action is None:
             return False
         self.fire(world, action)
+        if action in REPEATING:
+            self._repeat[symbol] = (action, self.clock() + REPEAT_DELAY)
         return True
 
     def on_key_release(self, world: World, symbol: int, modifiers: int) -> None:
+        self._repeat.pop(symbol, None)
         if symbol in self._modifier_symbols:
             self._held.discard(self._modifier_symbols[symbol])
+            self._repeat.clear()  # the chord changed: stop repeating it
 
     # -- mouse ---------------------------------------------------------------------------
     def on_mouse_press(self, world: World, x: float, y: float, button: int,
@@ -145,6 +167,12 @@ class InputSystem:
             self.say(world, actions.material_step(world, action, scroll_y * WHEEL_STEPS))
         except Refused as refusal:
             self.say(world, refusal.message)
+
+    def release_all(self) -> None:
+        """Forget held keys and buttons (the window lost focus)."""
+        self._repeat.clear()
+        self._held.clear()
+        self._press = None
 
     def set_modifiers(self, modifiers: int) -> None:
         """Take the held modifiers from an event that reports them (for the wheel)."""
