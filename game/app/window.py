@@ -47,8 +47,13 @@ def open_window(size: tuple[int, int], *, headless: bool, vsync: bool = True,
             kwargs.update(resizable=resizable, visible=visible, file_drops=True)
         window = pyglet.window.Window(**kwargs)
     except Exception as exc:  # pyglet raises many kinds (no display, no config, ...)
-        raise UserError(f"cannot open a {'headless ' if headless else ''}OpenGL window: "
-                        f"{exc}") from None
+        if headless:
+            where = "headless (EGL)"
+        else:
+            shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            where = f"on display {shown!r}"
+        raise UserError(f"cannot open an OpenGL window {where}: {exc} (try --headless)"
+                        ) from None
     window.switch_to()
     try:
         moderngl.init_context()
