@@ -1,0 +1,1 @@
+"""HUD text (pyglet labels), the help overlay and the Dear ImGui editing panel."""

@@ -1,0 +1,1 @@
+"""Input: window events -> world edits through the key-binding table (no physics, no GL)."""
