@@ -1,15 +1,268 @@
-"""Placeholder until its issue lands."""
+"""`swingball bench shadows`: frame time beside shadow error, for each map size and PCF setting.
+
+Time: the default scene at 1280x720 with its own lights, every setting timed in rotation
+(ctx.finish() inside). Error: the scene lit by its first light alone (flat shading, so a
+planar receiver's normal is exact), each floor and board-top pixel unprojected through the
+depth buffer and classified as shadowed from its colour (the Phong formula gives its lit and
+its unlit value); the truth casts a ray from the point toward the light against the
+full-detail meshes (trimesh). Reported: mismatched pixels over all receiver pixels, and over
+those outside a one-texel penumbra band (points whose truth changes within one texel).
+"""
 
 from __future__ import annotations
 
 import argparse
+import csv
+import statistics
+from dataclasses import dataclass, replace
+from pathlib import Path
 
-from game.errors import UserError
+import numpy as np
+
+from game.commands.bench_lights import time_frames
+from game.config.loader import load_scene
+from game.world.build import build_world
+from game.world.components import EntityKind
+from game.world.world import World
+
+SIZE = (1280, 720)
+SIM_TIME = 1.2
+SIZES = [512, 1024, 2048, 4096]
+QUICK_SIZES = [512]
+PCF = [1, 4, 9, 16]
+QUICK_PCF = [1, 4]
+FRAMES = 9
+QUICK_FRAMES = 2
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    pass
+@dataclass(frozen=True)
+class Setting:
+    size: int
+    pcf: int
+    floor_masks: bool = True
+
+    @property
+    def label(self) -> str:
+        return f"{self.size} / {self.pcf}" + ("" if self.floor_masks else " (maps on floor)")
+
+
+def settings(quick: bool) -> list[Setting]:
+    out = [Setting(s, p) for s in (QUICK_SIZES if quick else SIZES)
+           for p in (QUICK_PCF if quick else PCF)]
+    if not quick:
+        out += [Setting(512, 4, False), Setting(1024, 4, False)]
+    return out
+
+
+def scene_at(config: Path, t: float) -> World:
+    from game.commands.render import Clockwork
+
+    world = build_world(load_scene(config))
+    Clockwork(world).seek(t)
+    return world
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UserError("'bench_shadows' is not built yet")
+    from game.systems.render import RenderSystem, create_headless
+
+    world = scene_at(Path(args.config), SIM_TIME)
+    ctx, fbo = create_headless(SIZE)
+    vp = (0, 0, *SIZE)
+    cases = settings(args.quick)
+    renderers = {c: RenderSystem(ctx, floor_masks=c.floor_masks) for c in cases}
+
+    def draw(c: Setting):
+        def go() -> None:
+            world.render.shadow_map_size, world.render.pcf = c.size, c.pcf
+            renderers[c].update(world, fbo, vp)
+        return go
+
+    times = time_frames(ctx, {c.label: draw(c) for c in cases},
+                        QUICK_FRAMES if args.quick else FRAMES)
+    probe = ErrorProbe(world, ctx, fbo)
+    rows = []
+    for c in cases:
+        err = probe.measure(renderers[c], c)
+        rows.append({"setting": c.label, "map": c.size, "pcf": c.pcf,
+                     "floor_masks": c.floor_masks, "ms": statistics.median(times[c.label]),
+                     **err})
+        print(f"{c.label:28s} {rows[-1]['ms']:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
+              f"(outside band {err['outside_band_pct']:.2f} %)", flush=True)
+        renderers[c].release()
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    _write(rows, out, ctx.info.get("GL_RENDERER", "?"))
+    print(f"wrote {out / 'shadows.csv'}, {out / 'shadows.md'}")
+    return 0
+
+
+class ErrorProbe:
+    """Shadow error of a renderer against the ray-cast truth (see the module docstring)."""
+
+    def __init__(self, world: World, ctx, fbo) -> None:
+        import trimesh
+
+        from game.assets.mesh import load_mesh
+        from game.systems.render.items import build_items
+
+        self.ctx, self.fbo = ctx, fbo
+        light = replace(world.lights[0], power=1.0)
+        self.light = light
+        self.world = world
+        self.lights_backup = list(world.lights)
+        items, floor = build_items(world)
+        meshes = []
+        for it in items:
+            if it.caster:
+                data = load_mesh(it.mesh, it.size)
+                pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
+                meshes.append(trimesh.Trimesh(pos, data.indices, process=False))
+        self.casters = trimesh.util.concatenate(meshes)
+        self.floor_y = floor.y if floor else 0.0
+        self._truth_cache: tuple | None = None
+
+    def _render(self, renderer, setting: Setting):
+        from game.systems.render import read_pixels
+
+        w = self.world
+        saved = (w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights)
+        w.render.shading, w.render.shadow_map_size, w.render.pcf = "flat", setting.size, \
+            setting.pcf
+        w.lights = [self.light]
+        try:
+            renderer.update(w, self.fbo, (0, 0, *SIZE))
+            img = read_pixels(self.fbo, (0, 0, *SIZE)).astype(np.float64)
+            raw = self.fbo.read(viewport=(0, 0, *SIZE), components=1, attachment=-1,
+                                dtype="f4")
+        finally:
+            w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights = saved
+        depth = np.frombuffer(raw, dtype="f4").reshape(SIZE[1], SIZE[0])[::-1]
+        return img, depth.astype(np.float64)
+
+    def _receivers(self, depth: np.ndarray):
+        """World points, normals, materials of floor and board-top pixels."""
+        from game.systems.render.camera import look_at, perspective
+        from game.systems.render.system import FAR, NEAR
+
+        cam = self.world.camera
+        w, h = SIZE
+        inv = np.linalg.inv(perspective(cam.fov_y, w / h, NEAR, FAR)
+                            @ look_at(cam.position, cam.target, cam.up))
+        x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, 1 - (np.arange(h) + 0.5) / h * 2)
+        p = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1) @ inv.T
+        pts = p[..., :3] / p[..., 3:]
+        normals = np.zeros_like(pts)
+        mat_idx = np.full(depth.shape, -1)
+        mats = []
+        for e in self.world.entities:
+            pose = e.transform.at(self.world.clock.alpha)
+            if e.kind is EntityKind.FLOOR:
+                sel = (np.abs(pts[..., 1] - self.floor_y) < 2e-3) & (depth < 1)
+                n = np.array([0.0, 1.0, 0.0])
+            elif e.kind is EntityKind.SWING and e.swing is not None:
+                length, thick, deep = e.swing.board
+                n = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
+                t = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
+                rel = pts - (np.array([pose.x, pose.y, e.transform.z]) + n * thick / 2)
+                sel = (np.abs(rel @ n) < 2e-3) & (np.abs(rel @ t) < length / 2 - 0.03) & (
+                    np.abs(rel[..., 2]) < deep / 2 - 0.03)
+            else:
+                continue
+            mat_idx[sel] = len(mats)
+            normals[sel] = n
+            mats.append(e.material)
+        valid = mat_idx >= 0
+        return pts, normals, mat_idx, mats, valid
+
+    def _truth(self, pts: np.ndarray, normals: np.ndarray) -> np.ndarray:
+        d = np.asarray(self.light.direction, dtype=np.float64)
+        to_light = -d / np.linalg.norm(d)
+        dirs = np.ascontiguousarray(np.broadcast_to(to_light, pts.shape))
+        return self.casters.ray.intersects_any(pts + normals * 1e-4, dirs)
+
+    def measure(self, renderer, setting: Setting) -> dict[str, float]:
+        img, depth = self._render(renderer, setting)
+        pts, normals, mat_idx, mats, valid = self._receivers(depth)
+        if self._truth_cache is None:
+            truth = np.zeros(valid.shape, dtype=bool)
+            truth[valid] = self._truth(pts[valid], normals[valid])
+            self._truth_cache = (valid, truth)
+        valid0, truth = self._truth_cache
+        valid = valid & valid0
+        shadowed = self._classify(img, pts, normals, mat_idx, mats, valid)
+        texel = self._texel(renderer, setting)
+        band = self._band(pts, normals, truth, valid, texel)
+        mism = (shadowed != truth) & valid
+        outside = valid & ~band
+        return {"pixels": int(valid.sum()), "shadowed_pct": 100.0 * truth[valid].mean(),
+                "mismatch_pct": 100.0 * mism.sum() / max(valid.sum(), 1),
+                "outside_band_pct": 100.0 * (mism & outside).sum() / max(outside.sum(), 1),
+                "texel_mm": 1000.0 * texel}
+
+    def _classify(self, img, pts, normals, mat_idx, mats, valid) -> np.ndarray:
+        d = np.asarray(self.light.direction, dtype=np.float64)
+        lvec = -d / np.linalg.norm(d)
+        eye = np.asarray(self.world.camera.position, dtype=np.float64)
+        out = np.zeros(valid.shape, dtype=bool)
+        rad = np.asarray(self.light.color) * self.light.power
+        amb = self.world.render.ambient
+        for k, m in enumerate(mats):
+            sel = valid & (mat_idx == k)
+            if not sel.any():
+                continue
+            n = normals[sel]
+            v = eye - pts[sel]
+            v /= np.linalg.norm(v, axis=1, keepdims=True)
+            ndl = n @ lvec
+            r = 2 * ndl[:, None] * n - lvec
+            spec = np.where(ndl > 0, np.maximum(np.sum(r * v, 1), 0) ** m.shininess, 0.0)
+            albedo = np.asarray(m.color)
+            dark = amb * m.ka * albedo * np.ones((len(n), 3))
+            lit = dark + rad * (m.kd * np.maximum(ndl, 0)[:, None] * albedo
+                                + m.ks * spec[:, None])
+            lit, dark = np.clip(lit, 0, 1) * 255, np.clip(dark, 0, 1) * 255
+            vis = ((img[sel] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
+            out[sel] = vis < 0.5
+        return out
+
+    def _texel(self, renderer, setting: Setting) -> float:
+        if setting.floor_masks and renderer.masks.groups:
+            return 1.0 / (renderer.masks.size * renderer.masks.groups[0].rect[2])
+        return renderer.shadows.lights[0].texel if renderer.shadows.lights else 0.0
+
+    def _band(self, pts, normals, truth, valid, texel) -> np.ndarray:
+        edge = np.zeros_like(truth)
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                t = np.roll(np.roll(truth, dy, 0), dx, 1)
+                v = np.roll(np.roll(valid, dy, 0), dx, 1)
+                edge |= v & (t != truth)
+        edge &= valid
+        band = np.zeros_like(truth)
+        p, n, t0 = pts[edge], normals[edge], truth[edge]
+        b = np.zeros(len(p), dtype=bool)
+        for off in ([1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]):
+            b |= self._truth(p + np.asarray(off) * texel, n) != t0
+        band[edge] = b
+        return band
+
+
+def _write(rows: list[dict], out: Path, renderer: str) -> None:
+    keys = ["setting", "map", "pcf", "floor_masks", "ms", "mismatch_pct", "outside_band_pct",
+            "shadowed_pct", "texel_mm", "pixels"]
+    with (out / "shadows.csv").open("w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(keys)
+        for r in rows:
+            w.writerow([f"{r[k]:.3f}" if isinstance(r[k], float) else r[k] for k in keys])
+    lines = [f"Shadow quality against speed: {renderer}, {SIZE[0]}x{SIZE[1]}, default scene at "
+             f"t = {SIM_TIME} s. Time: median frame with the scene's lights, all settings "
+             "timed in rotation. Error: floor and board-top pixels lit by the first light, "
+             "classified shadowed or not and compared with a ray cast to the light "
+             f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed).",
+             "", "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | "
+             "texel mm |", "|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['setting']} | {r['ms']:.1f} | {r['mismatch_pct']:.2f} | "
+                     f"{r['outside_band_pct']:.2f} | {r['texel_mm']:.1f} |")
+    (out / "shadows.md").write_text("\n".join(lines) + "\n", encoding="utf-8")

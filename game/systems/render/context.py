@@ -2,9 +2,16 @@
 
 Everything the renderer uses is core GL 3.3 except anisotropic filtering, which is used only
 where present. A context that lacks something gives one `RenderError` naming it.
+Extra requirements (a GL version such as "4.6", or extension names) can be asked for in the
+SWINGBALL_GL_REQUIRE environment variable, comma-separated: to check a driver before relying
+on it, and to test that a missing feature stops the app at start with its name.
 """
 
 from __future__ import annotations
+
+import os
+import re
+from collections.abc import Sequence
 
 import moderngl
 
@@ -15,14 +22,39 @@ MIN_TEXTURE_UNITS = 21
 MIN_TEXTURE_SIZE = 4096
 #: Varying components at 16 lights: 16 light-space positions, 16 Gouraud terms, the rest.
 MIN_VARYINGS = 96
+#: Environment variable naming extra required features, comma-separated.
+REQUIRE_ENV = "SWINGBALL_GL_REQUIRE"
 
 
 class RenderError(UserError):
     """The GL context cannot run this renderer (names the missing capability)."""
 
 
-def check_capabilities(ctx: moderngl.Context) -> None:
-    """Raise RenderError naming the first missing feature; return quietly when all is there."""
+def required_features() -> tuple[str, ...]:
+    """Extra features asked for in SWINGBALL_GL_REQUIRE ("4.6,GL_ARB_bindless_texture")."""
+    text = os.environ.get(REQUIRE_ENV, "")
+    return tuple(item.strip() for item in text.split(",") if item.strip())
+
+
+def check_required(ctx: moderngl.Context, features: Sequence[str]) -> None:
+    """RenderError naming the first of `features` (GL versions or extensions) ctx lacks."""
+    have = f"{ctx.version_code // 100}.{ctx.version_code // 10 % 10}"
+    renderer = ctx.info.get("GL_RENDERER", "unknown renderer")
+    for feature in features:
+        version = re.fullmatch(r"(\d+)\.(\d)", feature)
+        if version is not None:
+            if ctx.version_code < int(version[1]) * 100 + int(version[2]) * 10:
+                raise RenderError(f"OpenGL {feature} is required ({REQUIRE_ENV}), this context "
+                                  f"offers {have} ({renderer})")
+        elif feature not in ctx.extensions:
+            raise RenderError(f"the OpenGL extension {feature} is required ({REQUIRE_ENV}); "
+                              f"this OpenGL {have} context ({renderer}) does not offer it")
+
+
+def check_capabilities(ctx: moderngl.Context, required: Sequence[str] | None = None) -> None:
+    """Raise RenderError naming the first missing feature; return quietly when all is there.
+
+    `required` adds GL versions or extension names (default: SWINGBALL_GL_REQUIRE)."""
     if ctx.version_code < 330:
         raise RenderError(
             f"OpenGL 3.3 core is required, this context offers {ctx.version_code // 100}."
@@ -37,6 +69,7 @@ def check_capabilities(ctx: moderngl.Context) -> None:
         if have is not None and int(have) < need:
             raise RenderError(f"the GL context has {have} {what} ({key}); the renderer needs "
                               f"{need} ({ctx.info.get('GL_RENDERER', '?')})")
+    check_required(ctx, required_features() if required is None else required)
 
 
 def max_anisotropy(ctx: moderngl.Context) -> float:

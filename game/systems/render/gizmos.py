@@ -10,9 +10,12 @@ from game.systems.render.meshes import MeshCache
 from game.systems.render.programs import Programs
 from game.world.components import DirectionalLight
 
-ARROW_LENGTH = 0.45
-ARROW_WIDTH = 0.11
-SPACING = 0.55
+#: Arrow size and spacing as fractions of the visible height at the row's distance.
+ARROW_LENGTH = 0.12
+SPACING = 0.14
+#: The row sits this far in front of the camera, this far up (fraction of half-height).
+DISTANCE = 4.0
+HEIGHT = 0.72
 
 
 def arrow_rotation(direction: np.ndarray) -> np.ndarray:
@@ -24,23 +27,31 @@ def arrow_rotation(direction: np.ndarray) -> np.ndarray:
     return np.column_stack([x, y, -f])
 
 
-def arrow_models(lights: list[DirectionalLight], anchor: np.ndarray) -> list[np.ndarray]:
-    """Model matrices of a row of arrows centred on `anchor`, one per light."""
-    out = []
+def arrow_models(lights: list[DirectionalLight], view: np.ndarray, fov_y: float,
+                 aspect: float) -> list[np.ndarray]:
+    """Model matrices of a row of arrows across the top of the view, one per light, so
+    they stay in sight wherever the camera looks."""
+    inv = np.linalg.inv(view)
+    eye, right, up, back = inv[:3, 3], inv[:3, 0], inv[:3, 1], inv[:3, 2]
+    height = 2 * DISTANCE * np.tan(np.radians(fov_y) / 2)
     n = len(lights)
+    spacing = min(SPACING * height, 0.9 * height * aspect / max(n, 1))
+    size = min(1.0, spacing / (SPACING * height))
+    anchor = eye - back * DISTANCE + up * (HEIGHT * height / 2)
+    out = []
     for i, light in enumerate(lights):
         m = np.eye(4)
-        m[:3, :3] = arrow_rotation(np.asarray(light.direction)) @ np.diag(
-            [ARROW_WIDTH, ARROW_WIDTH, ARROW_LENGTH])
-        m[:3, 3] = anchor + np.array([(i - (n - 1) / 2) * SPACING, 0.0, 0.0])
+        # The mesh is 0.25 x 0.25 x 1: scale it uniformly.
+        m[:3, :3] = arrow_rotation(np.asarray(light.direction)) * (ARROW_LENGTH * height * size)
+        m[:3, 3] = anchor + right * ((i - (n - 1) / 2) * spacing)
         out.append(m)
     return out
 
 
 def draw_gizmos(ctx: moderngl.Context, programs: Programs, meshes: MeshCache,
-                lights: list[DirectionalLight], anchor: np.ndarray, view_proj: np.ndarray,
-                view_dir: np.ndarray) -> int:
-    """Draw the arrows (depth-tested, so they sit in the scene); returns the draw count."""
+                lights: list[DirectionalLight], view: np.ndarray, proj: np.ndarray,
+                fov_y: float, aspect: float) -> int:
+    """Draw the arrows over the picture (depth test off); returns the draw count."""
     from game.assets import ARROW_MESH
 
     if not lights:
@@ -48,10 +59,10 @@ def draw_gizmos(ctx: moderngl.Context, programs: Programs, meshes: MeshCache,
     prog = programs.get("unlit")
     mesh = meshes.get(ARROW_MESH, (0.25, 0.25, 1.0))
     vao = mesh.vao(meshes._res, prog)  # noqa: SLF001 - same resources owner
-    prog["u_view_proj"].write(gl_bytes(view_proj))
-    prog["u_view_dir"].value = tuple(float(v) for v in view_dir)
-    ctx.disable(moderngl.CULL_FACE)
-    for light, model in zip(lights, arrow_models(lights, anchor), strict=True):
+    prog["u_view_proj"].write(gl_bytes(proj @ view))
+    prog["u_view_dir"].value = tuple(float(v) for v in np.linalg.inv(view)[:3, 2])
+    ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
+    for light, model in zip(lights, arrow_models(lights, view, fov_y, aspect), strict=True):
         prog["u_model"].write(gl_bytes(model))
         prog["u_color"].value = tuple(float(c) for c in light.color)
         vao.render(moderngl.TRIANGLES)

@@ -136,11 +136,8 @@ class RenderSystem:
         draws, tris = self._main_pass(items, lights, world, eye, shadows, use_masks)
 
         if rs.gizmos:
-            anchor = self._gizmo_anchor(items, floor)
-            view_dir = -(np.asarray(cam.target) - eye)
-            view_dir /= max(np.linalg.norm(view_dir), 1e-9)
-            draws += draw_gizmos(ctx, self.programs, self.meshes, lights, anchor,
-                                 self.view_proj, view_dir)
+            draws += draw_gizmos(ctx, self.programs, self.meshes, lights, view, proj,
+                                 cam.fov_y, dvp[2] / dvp[3])
         if rs.physics_debug:
             draws += self.overlay.draw(world, self.view_proj)
 
@@ -291,14 +288,6 @@ class RenderSystem:
         if radius / dist * self._pixels_per_radian < self.lod_pixels:
             return self.meshes.get(item.mesh, item.size, "caster")
         return full
-
-    def _gizmo_anchor(self, items: list[DrawItem], floor: FloorPlane | None) -> np.ndarray:
-        """Above the middle of the casters, a little higher than the highest one."""
-        pts = [it.model[:3, 3] for it in items if it.caster]
-        if not pts:
-            return np.array([0.0, 1.0, 0.0])
-        p = np.asarray(pts)
-        return np.array([float(p[:, 0].mean()), float(p[:, 1].max()) + 0.6, 0.0])
 
     def _observe_interval(self, now: float, world: World) -> None:
         """Auto scale watches the wall time between frames (it includes GPU work)."""
