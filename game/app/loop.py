@@ -81,9 +81,12 @@ class App:
         self.hud = Hud(bindings)
         self.panel = None
         if self.options.panel:
-            from game.systems.hud.panel import Panel
-
-            self.panel = Panel(self.ctx)
+            try:
+                from game.systems.hud.panel import Panel
+            except ImportError as exc:  # imgui-bundle has no wheel for this platform
+                self.options.messages.append(f"no editing panel: {exc}")
+            else:
+                self.panel = Panel(self.ctx)
         self.times = FrameTimes()
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
         self.samples: list[tuple[float, ...]] | None = None
