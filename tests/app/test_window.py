@@ -235,3 +235,26 @@ def test_zero_height_frame_survives(app: App, monkeypatch) -> None:
     dispatch(app.window, "on_resize", *SIZE)
     app.frame()
     assert app.ctx.error == "GL_NO_ERROR"
+
+
+def test_hidpi_uses_framebuffer_pixels_for_gl_and_window_units_for_input(app: App,
+                                                                          monkeypatch) -> None:
+    from imgui_bundle import imgui
+
+    monkeypatch.setattr(app, "framebuffer_size", lambda: (2 * SIZE[0], 2 * SIZE[1]))
+    app.world.ui.show_panel = True
+    app.frame()
+    assert app.ctx.viewport == (0, 0, 2 * SIZE[0], 2 * SIZE[1])
+    imgui.set_current_context(app.panel.context)
+    scale = imgui.get_io().display_framebuffer_scale
+    assert (scale.x, scale.y) == (2.0, 2.0)
+    assert app.panel.rects["window"][2] <= SIZE[0]  # widgets laid out in window units
+    w = app.world
+    w.ui.show_panel = False
+    app.frame()
+    b = w.ball.transform.at(w.clock.alpha)
+    x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)  # window units, as pyglet sends
+    w.ui.selected = "floor"
+    _drag(app, 1, 0, (x, y), [])
+    assert w.ui.selected == "ball"
+    assert app.ctx.error == "GL_NO_ERROR"
