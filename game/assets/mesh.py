@@ -31,6 +31,8 @@ Size = tuple[float, float, float]
 MAX_TRIANGLES = 2_000_000
 #: Larger files are refused before parsing (a 2M-triangle OBJ with UVs is about 150 MB).
 MAX_FILE_BYTES = 512 * 1024 * 1024
+#: OBJ files at least this large have their face lines counted before parsing.
+PRECOUNT_BYTES = 16 * 2**20
 #: Shadow-caster meshes above this many triangles are decimated.
 CASTER_MAX_TRIANGLES = 2_000
 #: Faces meeting at a sharper angle than this keep a hard edge when normals are computed.
@@ -338,6 +340,7 @@ def _read(file: Path) -> _Raw:
                                f"expected one of {known}")
     if suffix == "obj":
         _check_obj_tail(file)
+        _check_obj_face_count(file)
     try:
         with _quiet():
             loaded = trimesh.load(str(file), force=None, process=False)
@@ -437,6 +440,25 @@ def _check_obj_tail(file: Path) -> None:
         raise AssetError(file, f"truncated: the last line {lines[-1][:40]!r} is incomplete")
 
 
+def _check_obj_face_count(file: Path) -> None:
+    """Refuse an OBJ with more face lines than MAX_TRIANGLES before trimesh parses it: a
+    scan for "f " lines costs milliseconds, parsing millions of faces costs seconds. Files
+    under PRECOUNT_BYTES parse in well under a second: they are left to the exact count."""
+    count, tail = 0, b"\n"
+    try:
+        if file.stat().st_size < PRECOUNT_BYTES:
+            return
+        with file.open("rb") as fh:
+            while chunk := fh.read(1 << 24):
+                count += (tail + chunk).count(b"\nf ")
+                tail = chunk[-2:]
+    except OSError as exc:
+        raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
+    if count > MAX_TRIANGLES:
+        raise AssetError(file, f"at least {count:,} triangles, more than the "
+                               f"{MAX_TRIANGLES:,} allowed: simplify it in your modelling program")
+
+
 def _face_ref(token: str) -> bool:
     """One OBJ face corner: v, v/vt, v//vn or v/vt/vn, each index a (possibly negative) int."""
     parts = token.split("/")
@@ -493,7 +515,7 @@ def _normals(raw: _Raw, positions: np.ndarray, faces: np.ndarray, notes: list[st
         n = raw.normals
         length = np.linalg.norm(n, axis=1)
         usable = np.isfinite(length) & (length > 1e-6)
-        if np.all(usable[np.unique(faces)]):
+        if np.all(usable[meshops.unique1d(faces)]):
             return positions, n / np.where(usable, length, 1.0)[:, None], faces, identity
         notes.append("some file normals were zero or NaN: recomputed all")
     else:

@@ -12,6 +12,36 @@ import numpy as np
 WELD_TOLERANCE = 1e-5
 
 
+def unique1d(a: np.ndarray, return_index: bool = False, return_inverse: bool = False,
+             return_counts: bool = False):
+    """`np.unique` of a 1-D array by sorting, same results (first-occurrence indices).
+
+    numpy 2.3+ answers a plain `np.unique` with a hash table that is ~30x slower than a sort
+    on millions of integers (1.5 s against 0.05 s for 3M here), and its sort path for
+    index/inverse is slower than one stable argsort.
+    """
+    a = np.asarray(a).reshape(-1)
+    extra = return_index or return_inverse or return_counts
+    order = np.argsort(a, kind="stable") if extra else None
+    s = a[order] if order is not None else np.sort(a)
+    flag = np.empty(len(s), dtype=bool)
+    flag[:1] = True
+    np.not_equal(s[1:], s[:-1], out=flag[1:])
+    out = s[flag]
+    if not extra:
+        return out
+    result = [out]
+    if return_index:
+        result.append(order[flag])
+    if return_inverse:
+        inverse = np.empty(len(a), dtype=np.int64)
+        inverse[order] = np.cumsum(flag) - 1
+        result.append(inverse)
+    if return_counts:
+        result.append(np.diff(np.append(np.flatnonzero(flag), len(s))))
+    return tuple(result)
+
+
 def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.ndarray:
     """Map each vertex to the id of the first vertex at (almost) the same position.
 
@@ -23,7 +53,7 @@ def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.nda
     lo = positions.min(axis=0)
     diag = float(np.linalg.norm(positions.max(axis=0) - lo)) or 1.0
     keys = pack_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
-    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    _, first, inverse = unique1d(keys, return_index=True, return_inverse=True)
     return first[inverse.reshape(-1)]
 
 
@@ -46,7 +76,7 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
     for j in range(cols.shape[1]):
         h = (h ^ cols[:, j].astype(np.uint64)) * np.uint64(0x100000001B3)
     key = h.view(np.int64)
-    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
     if np.array_equal(cols[first[inverse.reshape(-1)]], cols):
         return key
     key = np.zeros(len(cols), dtype=np.int64)
@@ -128,7 +158,7 @@ def smooth_normals(positions: np.ndarray, faces: np.ndarray,
 def _group_pairs(group: np.ndarray, max_pairs: int) -> tuple[np.ndarray, np.ndarray] | None:
     """All (i, j) index pairs with group[i] == group[j] (i == j included), or None if huge."""
     order = np.argsort(group, kind="stable")
-    _, starts, sizes = np.unique(group[order], return_index=True, return_counts=True)
+    _, starts, sizes = unique1d(group[order], return_index=True, return_counts=True)
     if int((sizes.astype(np.int64) ** 2).sum()) > max_pairs:
         return None
     size_of = np.repeat(sizes, sizes)
@@ -156,10 +186,10 @@ def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
 def dedupe_vertices(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
                     faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Merge vertices whose position, normal and UV are all identical; drop unused ones."""
-    used = np.unique(faces.reshape(-1))
+    used = unique1d(faces)
     rows = np.hstack([positions[used], normals[used], uvs[used]])
     key = pack_rows(np.round(rows * 1e7).astype(np.int64))
-    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
+    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
     keep = used[first]
     remap = np.full(len(positions), -1, dtype=np.int64)
     remap[used] = inverse.reshape(-1)
@@ -192,7 +222,7 @@ def box_uvs(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray,
     corner_vertex = faces.reshape(-1)
     corner_axis = np.repeat(axis, 3)
     key = corner_vertex * 3 + corner_axis
-    unique_key, inverse = np.unique(key, return_inverse=True)
+    unique_key, inverse = unique1d(key, return_inverse=True)
     vert = unique_key // 3
     ax = unique_key % 3
     local = (positions[vert] - lo) / scale
@@ -211,10 +241,10 @@ def is_closed(positions: np.ndarray, faces: np.ndarray) -> bool:
     if np.any(directed[:, 0] == directed[:, 1]):
         return False
     n = np.int64(len(positions))
-    if len(np.unique(directed[:, 0] * n + directed[:, 1])) != len(directed):
+    if len(unique1d(directed[:, 0] * n + directed[:, 1])) != len(directed):
         return False  # an edge used twice in the same direction: inconsistent winding
     undirected = np.sort(directed, axis=1)
-    _, counts = np.unique(undirected[:, 0] * n + undirected[:, 1], return_counts=True)
+    _, counts = unique1d(undirected[:, 0] * n + undirected[:, 1], return_counts=True)
     return bool(np.all(counts == 2))
 
 

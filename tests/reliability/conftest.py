@@ -41,18 +41,19 @@ def run_in_process(argv: Sequence[str]) -> Outcome:
     return Outcome(int(code), out.getvalue(), err.getvalue())
 
 
-def cli_env() -> dict[str, str]:
-    """The environment a subprocess runs in: no display, the project importable."""
+def cli_env(**extra: str) -> dict[str, str]:
+    """The environment a subprocess runs in: no display, the project importable, `extra`."""
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
+    env.update(extra)
     return env
 
 
-def start_cli(argv: Sequence[str], cwd: Path, code: str | None = None) -> subprocess.Popen:
-    """`python -m game ARGV` (or `python -c CODE ARGV`) started in `cwd`, pipes captured."""
-    head = ["-c", code] if code is not None else ["-m", "game"]
-    return subprocess.Popen([sys.executable, *head, *argv], cwd=cwd, env=cli_env(),
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+def start_cli(argv: Sequence[str], cwd: Path, **extra_env: str) -> subprocess.Popen:
+    """`python -m game ARGV` started in `cwd` with `extra_env`, pipes captured."""
+    return subprocess.Popen([sys.executable, "-m", "game", *argv], cwd=cwd,
+                            env=cli_env(**extra_env), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
 
 
 def finish(proc: subprocess.Popen, timeout: float = SUBPROCESS_TIMEOUT) -> Outcome:
