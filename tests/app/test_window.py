@@ -258,3 +258,18 @@ def test_hidpi_uses_framebuffer_pixels_for_gl_and_window_units_for_input(app: Ap
     _drag(app, 1, 0, (x, y), [])
     assert w.ui.selected == "ball"
     assert app.ctx.error == "GL_NO_ERROR"
+
+
+def test_selection_is_framed_on_screen(app: App) -> None:
+    w = app.world
+    b = w.ball.transform.at(w.clock.alpha)
+    app.frame()
+    (x0, y0, x1, y1), = app.hud.marker.rects
+    x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
+    assert x0 < x < x1 and y0 < y < y1  # the frame is around the ball
+    press(app, app.bindings.keys["select_swings"][0])
+    app.frame()
+    assert len(app.hud.marker.rects) == len(w.swings)
+    press(app, app.bindings.keys["select_background"][0])
+    app.frame()
+    assert app.hud.marker.rects == []

@@ -9,6 +9,7 @@ from __future__ import annotations
 import pyglet
 
 from game.config.keys import Bindings
+from game.systems.hud.marker import SelectionMarker
 from game.systems.hud.text import (
     FrameTimes,
     help_rows,
@@ -45,6 +46,7 @@ class Hud:
             keys.text = "\n".join(k for k, _ in part)
             text.text = "\n".join(t for _, t in part)
             self.help_labels.append((keys, text))
+        self.marker = SelectionMarker()
         self.texts: dict[str, str] = {}
         self._back: tuple[int, int, int, int] | None = None
         self._timing = ""
@@ -80,6 +82,8 @@ class Hud:
         self._place(self.lights, 8, h - 6 - LINE * len(status) - 6)
         count = len(self.texts["messages"].splitlines())
         self._place(self.messages, 8, 8 + LINE * count)
+        if world.ui.show_hud:
+            self.marker.update(world, size)
         if not world.ui.show_help:
             return
         keys_w = max(k.content_width for k, _ in self.help_labels)
@@ -106,6 +110,7 @@ class Hud:
             self.messages.draw()
             return
         if world.ui.show_hud:
+            self.marker.draw()
             self.status.draw()
             self.lights.draw()
         self.messages.draw()
@@ -119,3 +124,4 @@ class Hud:
                       *(lb for pair in self.help_labels for lb in pair)):
             label.delete()
         self.help_back.delete()
+        self.marker.release()

@@ -1,0 +1,74 @@
+"""A thin frame around each selected object on screen, so the user sees what keys will edit.
+
+The frame is the screen-space bounding rectangle of the object's bounds (sphere or turned
+box) projected with the same camera model picking uses; objects behind the camera get none.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import pyglet
+
+from game.systems.input import camera as cam
+from game.systems.input.selection import selected_entities
+from game.world.components import Entity, EntityKind
+from game.world.world import World
+
+COLOR = (255, 210, 90, 220)
+PAD = 4.0
+
+
+def screen_rect(entity: Entity, world: World, size: tuple[int, int]
+                ) -> tuple[float, float, float, float] | None:
+    """(x0, y0, x1, y1) in window units around the drawn object, or None if not in front."""
+    pose = entity.transform.at(world.clock.alpha)
+    z = entity.transform.z
+    if entity.kind is EntityKind.BALL and entity.ball is not None:
+        r = entity.ball.radius
+        corners = [(pose.x + sx * r, pose.y + sy * r, z + sz * r)
+                   for sx, sy, sz in itertools.product((-1, 1), repeat=3)]
+    elif entity.mesh is not None:
+        hx, hy, hz = (s / 2 for s in entity.mesh.size)
+        c, s = math.cos(pose.angle), math.sin(pose.angle)
+        corners = [(pose.x + c * ax - s * ay, pose.y + s * ax + c * ay, z + az)
+                   for ax, ay, az in itertools.product((-hx, hx), (-hy, hy), (-hz, hz))]
+    else:
+        return None
+    forward, _, _ = cam.basis(world.camera)
+    if any(cam.dot(cam.sub(p, world.camera.position), forward) <= 0.05 for p in corners):
+        return None
+    points = [cam.project(world.camera, p, *size) for p in corners]
+    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    return min(xs) - PAD, min(ys) - PAD, max(xs) + PAD, max(ys) + PAD
+
+
+class SelectionMarker:
+    """Reusable outline boxes, one per selected entity."""
+
+    def __init__(self) -> None:
+        self.boxes: list[pyglet.shapes.Box] = []
+        self.rects: list[tuple[float, float, float, float]] = []
+
+    def update(self, world: World, size: tuple[int, int]) -> None:
+        if world.ui.selected == "floor":  # the floor fills the view; a frame says nothing
+            self.rects = []
+            return
+        rects = [screen_rect(e, world, size) for e in selected_entities(world)]
+        self.rects = [r for r in rects if r is not None]
+        while len(self.boxes) < len(self.rects):
+            self.boxes.append(pyglet.shapes.Box(0, 0, 1, 1, thickness=1.5, color=COLOR))
+        for box, (x0, y0, x1, y1) in zip(self.boxes, self.rects, strict=False):
+            if (box.x, box.y, box.width, box.height) != (x0, y0, x1 - x0, y1 - y0):
+                box.position = (x0, y0)
+                box.width, box.height = x1 - x0, y1 - y0
+
+    def draw(self) -> None:
+        for box in self.boxes[:len(self.rects)]:
+            box.draw()
+
+    def release(self) -> None:
+        for box in self.boxes:
+            box.delete()
+        self.boxes.clear()
