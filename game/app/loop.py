@@ -86,7 +86,7 @@ class App:
             except ImportError as exc:  # imgui-bundle has no wheel for this platform
                 self.options.messages.append(f"no editing panel: {exc}")
             else:
-                self.panel = Panel(self.ctx)
+                self.panel = Panel(self.ctx, env)
         self.times = FrameTimes()
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
         self.samples: list[tuple[float, ...]] | None = None
@@ -222,6 +222,9 @@ class App:
         if self.panel is not None:
             if world.ui.show_panel:
                 self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
+                for text in self.panel.messages:
+                    self.input.say(world, text)
+                self.panel.messages.clear()
                 t35 = time.perf_counter()
                 self.panel.draw((fw, fh))
             else:

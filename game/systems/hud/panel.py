@@ -43,7 +43,7 @@ def _key_map() -> dict[int, int]:
 class Panel:
     """ImGui context, renderer and the widgets of the editing panel."""
 
-    def __init__(self, ctx: moderngl.Context) -> None:
+    def __init__(self, ctx: moderngl.Context, env: actions.Env | None = None) -> None:
         self.context = imgui.create_context()
         imgui.set_current_context(self.context)
         io = imgui.get_io()
@@ -52,6 +52,9 @@ class Panel:
         # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
+        self.env = env or actions.Env()
+        #: Messages from panel actions (refusals) for the app to show in the HUD.
+        self.messages: list[str] = []
         self.rects: dict[str, tuple[float, float, float, float]] = {}
         self._keys = _key_map()
         self._height = 1
@@ -188,6 +191,13 @@ class Panel:
         return changed, min(max(value, lo), hi)
 
     def _selection(self, world: World) -> None:
+        if imgui.button("save scene"):
+            world.requests.save = self.env.save_path
+        self._rect("save")
+        imgui.same_line()
+        if imgui.button("screenshot"):
+            world.requests.screenshot = self.env.screenshot_path()
+        self._rect("screenshot")
         imgui.text(f"Editing: {describe(world)}")
         options = [("ball", "ball"), ("swings", "swings"), ("floor", "floor"),
                    ("background", "bg")]
@@ -224,7 +234,27 @@ class Panel:
             if changed:
                 for each in materials:
                     setattr(each, field, value)
-        imgui.text(f"texture: {m.texture.name if m.texture else 'none'}")
+        options = [None, *self.env.textures]
+        names = ["none", *(p.name for p in self.env.textures)]
+        current = options.index(m.texture) if m.texture in options else -1
+        if current < 0:  # a dropped file: show it as an extra entry
+            options.append(m.texture)
+            names.append(m.texture.name)
+            current = len(options) - 1
+        chosen = None
+        opened = imgui.begin_combo("texture", names[current])
+        self._rect("texture")
+        if opened:
+            for index, name in enumerate(names):
+                if imgui.selectable(name, index == current)[0] and index != current:
+                    chosen = index
+                self._rect(f"texture:{name}")
+            imgui.end_combo()
+        if chosen is not None:
+            try:
+                self.messages.append(actions.apply_texture(world, options[chosen], self.env))
+            except Refused as refusal:
+                self.messages.append(refusal.message)
 
     def _colour(self, label: str, holders: list[tuple[object, str]]) -> None:
         if not holders:
