@@ -187,12 +187,14 @@ class RenderSystem:
         batch = CasterBatch.build(parts)
         if not batch.empty:
             self.batch.upload(batch)
-        self.shadows.update(batch, self.batch, lights, size)
+        # Masks first: the floor, drawn first in the main pass, then waits only for them
+        # while the depth maps are still being rasterized.
         if use_masks:
             assert floor is not None
             self.masks.update(batch, self.batch, lights, floor, size)
         else:
             self.masks.release()
+        self.shadows.update(batch, self.batch, lights, size)
 
     def _main_pass(self, items: list[DrawItem], lights: list, world: World, eye: np.ndarray,
                    shadows: bool, use_masks: bool) -> tuple[int, int]:
