@@ -138,8 +138,11 @@ class Panel:
         imgui.new_frame()
         self.rects.clear()
         imgui.set_next_window_pos(imgui.ImVec2(w - PANEL_WIDTH - 6, 6), imgui.Cond_.always)
-        imgui.set_next_window_size(imgui.ImVec2(PANEL_WIDTH, h - 12), imgui.Cond_.always)
-        flags = imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_move
+        # As tall as its contents, at most the window: the scene stays visible below it.
+        imgui.set_next_window_size_constraints(imgui.ImVec2(PANEL_WIDTH, 0),
+                                               imgui.ImVec2(PANEL_WIDTH, max(h - 12, 1)))
+        flags = (imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_move
+                 | imgui.WindowFlags_.always_auto_resize)
         imgui.begin("Edit", None, flags)
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.rects["window"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
