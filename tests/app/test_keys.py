@@ -86,3 +86,18 @@ def test_default_file_must_bind_everything(tmp_path: Path) -> None:
 def test_missing_user_file(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match="no such file"):
         load_key_bindings(tmp_path / "nope.toml")
+
+
+def test_input_system_imports_neither_physics_nor_gl() -> None:
+    import subprocess
+    import sys
+
+    code = ("import sys, game.systems.input.system, game.systems.input.bindings, "
+            "game.systems.hud.text, game.config.writer\n"
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('pymunk', 'moderngl') "
+            "or m.startswith(('game.systems.physics', 'game.systems.render', 'pyglet.window'))]\n"
+            "print(bad)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
