@@ -109,16 +109,33 @@ def _play(args: argparse.Namespace, bindings) -> int:
     import pyglet
 
     if args.frames is not None:
+        app.samples = []
+        asked = [False]
+
         def stop_after(_dt: float) -> None:
-            if app.frames >= args.frames:
-                if args.screenshot:
-                    app.screenshot(Path(args.screenshot))
+            if args.screenshot and not asked[0] and app.frames >= args.frames - 1:
+                asked[0] = True  # taken inside the next frame, before its flip
+                app.world.requests.screenshot = Path(args.screenshot)
+            elif app.frames >= args.frames:
+                print(_summary(app, "frames in a window"))
                 app.close()
-        pyglet.clock.schedule_interval(stop_after, 1 / 120)
+        pyglet.clock.schedule_interval(stop_after, 1 / 240)
     # With vsync the flip paces frames at the display's rate; the interval only caps a driver
     # that ignores vsync (Xvfb, some VMs) at 240 fps.
     pyglet.app.run(interval=0 if args.no_vsync else 1 / 240)
     return 0
+
+
+def _summary(app, what: str) -> str:
+    """One line: frames run, size, and the median ms of each part of a frame."""
+    samples = app.samples[1:] or app.samples  # the first frame compiles shaders
+    med = [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)] \
+        if samples else [0.0] * 6
+    fw, fh = app.window.get_framebuffer_size()
+    return (f"swingball: {len(app.samples)} {what} at {fw}x{fh}, median ms: frame "
+            f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
+            f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
+            + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else ""))
 
 
 def _headless_loop(app, args: argparse.Namespace) -> int:
@@ -135,14 +152,7 @@ def _headless_loop(app, args: argparse.Namespace) -> int:
             app.world.requests.screenshot = Path(args.screenshot)
         app.frame()
         window.flip()
-    samples = app.samples[1:] or app.samples  # the first frame compiles shaders
-    med = [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)] \
-        if samples else [0.0] * 6
-    fw, fh = window.get_framebuffer_size()
-    print(f"swingball: {len(app.samples)} headless frames at {fw}x{fh}, median ms: frame "
-          f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
-          f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
-          + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else ""))
+    print(_summary(app, "headless frames"))
     app.release()
     window.close()
     return 0
