@@ -273,3 +273,23 @@ def test_selection_is_framed_on_screen(app: App) -> None:
     press(app, app.bindings.keys["select_background"][0])
     app.frame()
     assert app.hud.marker.rects == []
+
+
+def test_physics_is_decoupled_from_the_frame_rate(app: App) -> None:
+    """One simulated second in 30 frames or in 120 frames: same steps, same ball state."""
+    ends = []
+    for frames in (30, 120):
+        app.set_world(build_world(load_scene(DEFAULT_SCENE)))
+        for _ in range(frames):
+            app.frame(1.0 / frames)
+        w = app.world
+        ends.append((w.clock.steps, w.ball.transform.pose, w.clock.time))
+    (steps_a, pose_a, t_a), (steps_b, pose_b, t_b) = ends
+    assert steps_a == steps_b == round(app.world.simulation.step_hz)  # 1 s of fixed steps
+    assert pose_a == pose_b and t_a == pytest.approx(1.0, abs=1e-9)
+    # slow motion: the same wall second advances half a simulated second
+    app.set_world(build_world(load_scene(DEFAULT_SCENE)))
+    app.world.simulation.time_scale = 0.5
+    for _ in range(60):
+        app.frame(1.0 / 60)
+    assert app.world.clock.time == pytest.approx(0.5, abs=app.world.simulation.dt)
