@@ -20,6 +20,7 @@ from game.systems.input.selection import Refused, describe, selected_materials
 from game.world.world import World
 
 PANEL_WIDTH = 300
+ITEM_WIDTH = 175
 #: pyglet mouse button bits -> ImGui button index.
 _BUTTONS = {1: 0, 4: 1, 2: 2}
 
@@ -144,6 +145,7 @@ class Panel:
         flags = (imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_move
                  | imgui.WindowFlags_.always_auto_resize)
         imgui.begin("Edit", None, flags)
+        imgui.push_item_width(ITEM_WIDTH)  # leaves room for labels even beside a scroll bar
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.rects["window"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
         self._selection(world)
@@ -152,6 +154,7 @@ class Panel:
         self._simulation(world)
         self._lights(world)
         self._render(world)
+        imgui.pop_item_width()
         imgui.end()
         imgui.render()
         self._drawn = True
