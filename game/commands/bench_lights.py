@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import csv
 import math
+import os
 import statistics
 import time
 from collections.abc import Callable
@@ -42,9 +43,9 @@ def bench_lights(base: list[DirectionalLight], n: int) -> list[DirectionalLight]
     return out
 
 
-def time_frames(ctx, renderers: dict[str, Callable[[], object]], frames: int
-                ) -> dict[str, list[float]]:
-    """Each renderer's frame times (ms), in rotation, after one warm-up frame each."""
+def time_frames(ctx, renderers: dict, frames: int) -> dict:
+    """Each renderer's frame times (ms): `frames` rounds, each drawing one frame with every
+    renderer in turn, after one warm-up frame each."""
     for draw in renderers.values():
         draw()
         ctx.finish()
@@ -71,31 +72,43 @@ def run(args: argparse.Namespace) -> int:
     from game.systems.render import RenderSystem, create_headless
     from game.systems.render.original import OriginalRenderer
 
+    load_before = os.getloadavg()[0]
     counts = QUICK_LIGHTS if args.quick else LIGHTS
     frames = QUICK_FRAMES if args.quick else FRAMES
     world = default_world(args.config)
     base = list(world.lights)
     ctx, fbo = create_headless(SIZE)
-    ours, original = RenderSystem(ctx), OriginalRenderer(ctx)
     vp = (0, 0, *SIZE)
+    light_sets = {n: bench_lights(base, n) for n in counts}
+    # One renderer of each kind per light count, so every round can visit every count
+    # without reallocating shadow maps: slow drifts of the host's speed then hit all
+    # counts and both methods alike instead of biasing the slope.
+    renderers = {(n, kind): (RenderSystem(ctx) if kind == "ours" else OriginalRenderer(ctx))
+                 for n in counts for kind in ("ours", "original")}
+
+    def draw(n: int, kind: str) -> Callable[[], object]:
+        def go() -> object:
+            world.lights = light_sets[n]
+            return renderers[(n, kind)].update(world, fbo, vp)
+        return go
+
+    times = time_frames(ctx, {(n, kind): draw(n, kind) for (n, kind) in renderers}, frames)
     rows = []
     for n in counts:
-        world.lights = bench_lights(base, n)
-        times = time_frames(ctx, {"ours": lambda: ours.update(world, fbo, vp),
-                                  "original": lambda: original.update(world, fbo, vp)}, frames)
-        row = {"lights": n,
-               "ours_ms": statistics.median(times["ours"]),
-               "original_ms": statistics.median(times["original"]),
-               "ours_min_ms": min(times["ours"]), "original_min_ms": min(times["original"])}
+        ours_t, orig_t = times[(n, "ours")], times[(n, "original")]
+        row = {"lights": n, "ours_ms": statistics.median(ours_t),
+               "original_ms": statistics.median(orig_t),
+               "ours_min_ms": min(ours_t), "original_min_ms": min(orig_t)}
         row["speedup"] = row["original_ms"] / row["ours_ms"]
         rows.append(row)
         print(f"{n:2d} lights: ours {row['ours_ms']:7.1f} ms   original "
               f"{row['original_ms']:7.1f} ms   x{row['speedup']:.1f}", flush=True)
+    for r in renderers.values():
+        r.release()
     info = {"renderer": ctx.info.get("GL_RENDERER", "?"), "size": SIZE, "frames": frames,
             "shading": world.render.shading, "pcf": world.render.pcf,
-            "map": world.render.shadow_map_size}
-    ours.release()
-    original.release()
+            "map": world.render.shadow_map_size,
+            "load": (load_before, os.getloadavg()[0]), "cpus": os.cpu_count()}
     summary = summarise(rows)
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -150,8 +163,11 @@ def write_csv(rows: list[dict], path: Path) -> None:
 def markdown(rows: list[dict], s: dict[str, float], info: dict) -> str:
     lines = [f"Frame time against lights: {info['renderer']}, {info['size'][0]}x{info['size'][1]}"
              f" offscreen, default scene, shading {info['shading']}, {info['pcf']}-tap PCF, "
-             f"{info['map']}^2 maps; median of {info['frames']} frames each, both renderers "
-             "timed in rotation, ctx.finish() inside the timing.", "",
+             f"{info['map']}^2 maps; median of {info['frames']} rounds, each round one frame "
+             "of every light count with both renderers, ctx.finish() inside the timing. "
+             f"{info['cpus']} CPUs; 1-minute load average {info['load'][0]:.1f} at the start, "
+             f"{info['load'][1]:.1f} at the end (other work on the machine slows both "
+             "renderers alike; the ratio is the robust figure).", "",
              "| lights | ours ms | original ms | original / ours |", "|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['lights']} | {r['ours_ms']:.1f} | {r['original_ms']:.1f} | "

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import os
 import statistics
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -65,6 +66,7 @@ def scene_at(config: Path, t: float) -> World:
 def run(args: argparse.Namespace) -> int:
     from game.systems.render import RenderSystem, create_headless
 
+    load = os.getloadavg()[0]
     world = scene_at(Path(args.config), SIM_TIME)
     ctx, fbo = create_headless(SIZE)
     vp = (0, 0, *SIZE)
@@ -91,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
         renderers[c].release()
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    _write(rows, out, ctx.info.get("GL_RENDERER", "?"))
+    _write(rows, out, ctx.info.get("GL_RENDERER", "?"), (load, os.getloadavg()[0]))
     print(f"wrote {out / 'shadows.csv'}, {out / 'shadows.md'}")
     return 0
 
@@ -247,7 +249,7 @@ class ErrorProbe:
         return band
 
 
-def _write(rows: list[dict], out: Path, renderer: str) -> None:
+def _write(rows: list[dict], out: Path, renderer: str, load: tuple[float, float]) -> None:
     keys = ["setting", "map", "pcf", "floor_masks", "ms", "mismatch_pct", "outside_band_pct",
             "shadowed_pct", "texel_mm", "pixels"]
     with (out / "shadows.csv").open("w", newline="", encoding="utf-8") as f:
@@ -259,7 +261,8 @@ def _write(rows: list[dict], out: Path, renderer: str) -> None:
              f"t = {SIM_TIME} s. Time: median frame with the scene's lights, all settings "
              "timed in rotation. Error: floor and board-top pixels lit by the first light, "
              "classified shadowed or not and compared with a ray cast to the light "
-             f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed).",
+             f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed). "
+             f"{os.cpu_count()} CPUs, load average {load[0]:.1f} -> {load[1]:.1f}.",
              "", "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | "
              "texel mm |", "|---|---|---|---|---|"]
     for r in rows:
