@@ -122,6 +122,9 @@ float original_pcf(sampler2D map, mat4 m) {
 
 #ifdef SHADING_GOURAUD
 #define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * v_terms[i].x * albedo + u_ks * v_terms[i].y);
+#elif NO_SPECULAR
+// ks = 0: the specular term is exactly zero, so it is not computed.
+#define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * max(dot(n, u_to_light[i]), 0.0) * albedo);
 #else
 #define ADD_LIGHT(i) { \
     float d_ = max(dot(n, u_to_light[i]), 0.0); \

@@ -90,10 +90,11 @@ def _gouraud_expected(mesh, model_y: float, points: np.ndarray, eye: np.ndarray,
     return d_out.reshape(len(lights), *shape), s_out.reshape(len(lights), *shape)
 
 
+@pytest.mark.parametrize("ks", [0.5, 0.0])  # ks = 0 compiles the specular term out
 @pytest.mark.parametrize("receiver", ["floor", "board"])
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
-def test_lit_colour_matches_phong_formula(ctx, shading, receiver):
-    mat = material(color=(0.7, 0.55, 0.4), ka=0.3, kd=0.6, ks=0.5, shininess=6.0)
+def test_lit_colour_matches_phong_formula(ctx, shading, receiver, ks):
+    mat = material(color=(0.7, 0.55, 0.4), ka=0.3, kd=0.6, ks=ks, shininess=6.0)
     cam = oblique_camera()
     if receiver == "floor":
         entity = floor_entity(1, size=(6.0, 6.0), mat=mat)
@@ -123,8 +124,9 @@ def test_lit_colour_matches_phong_formula(ctx, shading, receiver):
                     * 255)
     err = np.abs(img - want)[on]
     assert err.max() <= TOL, f"max error {err.max()} levels at {shading}/{receiver}"
-    # The highlight must actually vary across the plane, or the test proves little.
-    assert np.ptp(want[on], axis=0).max() > 20
+    if ks > 0:
+        # The highlight must actually vary across the plane, or the test proves little.
+        assert np.ptp(want[on], axis=0).max() > 20
 
 
 def test_shading_modes_differ_where_they_should(ctx):

@@ -30,6 +30,8 @@ class SceneKey:
     floor_mask: bool = False
     #: The original design's packed-depth shadows (benchmark baseline, original.py).
     original: bool = False
+    #: The material has ks = 0: the specular term is skipped (exactly zero anyway).
+    no_specular: bool = False
 
 
 def scene_defines(key: SceneKey) -> dict[str, str]:
@@ -40,6 +42,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         "SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
         "FLOOR_MASK": "1" if key.floor_mask else "0",
         "ORIGINAL": "1" if key.original else "0",
+        "NO_SPECULAR": "1" if key.no_specular else "0",
         "PCF_TAPS": str(key.pcf),
         "FOR_EACH_LIGHT(X)": " ".join(f"X({i})" for i in range(key.lights)),
         "FOR_EACH_GROUP(X)": " ".join(f"X({g})" for g in range(groups)),

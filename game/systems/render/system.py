@@ -243,7 +243,8 @@ class RenderSystem:
 
     def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
                    use_masks: bool) -> SceneKey:
-        return SceneKey(lights, shading, shadows, pcf, floor_mask=item.floor and use_masks)
+        return SceneKey(lights, shading, shadows, pcf, floor_mask=item.floor and use_masks,
+                        no_specular=item.material.ks <= 0.0)
 
     def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
                         eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
