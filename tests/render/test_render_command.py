@@ -49,3 +49,17 @@ def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
     assert main(["render", "--out", str(tmp_path / "f.png"), *args]) == 2
     err = capsys.readouterr().err.strip()
     assert needle in err and len(err.splitlines()) == 1
+
+
+def test_mp4_falls_back_to_gif_when_ffmpeg_cannot_start(tmp_path, monkeypatch, capsys):
+    import imageio_ffmpeg
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("no ffmpeg binary")
+
+    monkeypatch.setattr(imageio_ffmpeg, "write_frames", broken)
+    out = tmp_path / "clip.mp4"
+    assert main(["render", "--size", "48x32", "--video", str(out), "--seconds", "0.2",
+                 "--fps", "10"]) == 0
+    assert not out.exists() and (tmp_path / "clip.gif").stat().st_size > 100
+    assert "clip.gif instead" in capsys.readouterr().err
