@@ -56,8 +56,11 @@ def main(argv: list[str] | None = None) -> int:
           f"({_kinds(last)}; vertex-array bound {last.vao_bound})")
     print(f"resident memory: {first.rss_mb:.1f} MiB after the first cycle, {last.rss_mb:.1f} "
           f"MiB after the last (min {min(rss):.1f}, max {max(rss):.1f})")
-    print(f"median frame time: first {window} frames {r.median_ms(0, window):.2f} ms, last "
-          f"{window} frames {r.median_ms(r.frames - window, r.frames):.2f} ms")
+    tail = r.frames - window
+    print(f"median frame time (wall / CPU): first {window} frames "
+          f"{r.median_ms(0, window):.2f} / {r.median_ms(0, window, cpu=True):.2f} ms, last "
+          f"{window} frames {r.median_ms(tail, r.frames):.2f} / "
+          f"{r.median_ms(tail, r.frames, cpu=True):.2f} ms")
     print(f"GL errors: {len(r.gl_errors)}" + (f" (first: {r.gl_errors[0]})" if r.gl_errors
                                                 else ""))
     ok = not r.gl_errors and not grew and vao_ok

@@ -139,16 +139,18 @@ def smooth_normals(positions: np.ndarray, faces: np.ndarray,
     near = np.einsum("ij,ij->i", fn[corner_face], centre[corner_group]) >= np.cos(
         np.radians(crease_degrees / 2))
     sharp_group = np.bincount(corner_group[~near], minlength=len(positions)) > 0
-    summed = group_sum[corner_group]
     sharp = np.flatnonzero(sharp_group[corner_group])
-    if len(sharp):
-        pairs = _group_pairs(corner_group[sharp], max_pairs=50_000_000)
-        if pairs is None:
-            return smooth_normals(positions, faces, None)
-        a, b = sharp[pairs[0]], sharp[pairs[1]]
-        agree = np.einsum("ij,ij->i", fn[a // 3], fn[b // 3]) >= np.cos(
-            np.radians(crease_degrees))
-        summed[sharp] = _sum_rows(a[agree], contribution[b[agree]], len(corner_group))[sharp]
+    if not len(sharp):  # no crease anywhere: one normal per vertex, no per-corner copies
+        fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
+        fallback[faces.reshape(-1)] = fn[corner_face]
+        return positions, _unit_or(group_sum[welded], fallback), faces, np.arange(len(positions))
+    summed = group_sum[corner_group]
+    pairs = _group_pairs(corner_group[sharp], max_pairs=50_000_000)
+    if pairs is None:
+        return smooth_normals(positions, faces, None)
+    a, b = sharp[pairs[0]], sharp[pairs[1]]
+    agree = np.einsum("ij,ij->i", fn[a // 3], fn[b // 3]) >= np.cos(np.radians(crease_degrees))
+    summed[sharp] = _sum_rows(a[agree], contribution[b[agree]], len(corner_group))[sharp]
     normals = _unit_or(summed, fn[corner_face])
     corner_positions = positions[faces.reshape(-1)]
     return (corner_positions, normals, np.arange(len(corner_group)).reshape(-1, 3),

@@ -76,12 +76,18 @@ class SoakResult:
     frames: int = 0
     checkpoints: list[Checkpoint] = field(default_factory=list)
     frame_ms: list[float] = field(default_factory=list)
+    #: CPU time of this process (all threads, llvmpipe's included) per frame: unlike wall
+    #: time it hardly moves when other processes load the machine.
+    cpu_ms: list[float] = field(default_factory=list)
     gl_errors: list[str] = field(default_factory=list)
     max_lights: int = 0
     wall: float = 0.0
 
-    def median_ms(self, start: int, stop: int) -> float:
-        drawn = [t for t in self.frame_ms[start:stop] if t > 0.0]
+    def median_ms(self, start: int, stop: int, cpu: bool = False) -> float:
+        """Median wall (or CPU) ms of the drawn frames in [start, stop)."""
+        times = self.cpu_ms if cpu else self.frame_ms
+        drawn = [t for t, w in zip(times[start:stop], self.frame_ms[start:stop], strict=True)
+                 if w > 0.0]
         return statistics.median(drawn) if drawn else 0.0
 
 
@@ -140,12 +146,13 @@ def run_soak(frames: int, folder: Path, progress=None) -> SoakResult:
     try:
         for frame in range(frames):
             _script(app, sizer, frame)
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             drawn = app.frames
             app.frame()
             app.ctx.finish()
             elapsed = (time.perf_counter() - t0) * 1000.0
             result.frame_ms.append(elapsed if app.frames > drawn else 0.0)
+            result.cpu_ms.append((time.process_time() - c0) * 1000.0)
             error = app.ctx.error
             if error != "GL_NO_ERROR":
                 result.gl_errors.append(f"frame {frame}: {error}")

@@ -13,9 +13,10 @@ CI_FRAMES = 5 * CYCLE
 #: Resident memory may move this much (MiB) between the second and the last cycle: allocator
 #: noise is ~5 MiB here; one leaked 320x240 RGBA frame a frame would be 350 MiB by the end.
 RSS_SLACK_MB = 16.0
-#: The last cycle's median frame may be at most this times the second's: the host's speed
-#: drifts ~30 % (STACK-NOTES), a per-frame leak in the loop grows without bound.
-CREEP_FACTOR = 2.0
+#: The last cycle's median frame CPU time may be at most this times the second's. CPU time,
+#: not wall time: other processes on the 2 cores made wall-time medians swing over 2x here.
+#: The host's own speed drifts ~30 % (STACK-NOTES); work that grows per frame has no bound.
+CREEP_FACTOR = 1.6
 
 
 def test_soak_stays_flat(tmp_path: Path) -> None:
@@ -31,5 +32,6 @@ def test_soak_stays_flat(tmp_path: Path) -> None:
             c.frame, c.by_kind, cps[0].by_kind)
         assert c.by_kind.get("VertexArray", 0) <= c.vao_bound
     assert cps[-1].rss_mb - cps[1].rss_mb < RSS_SLACK_MB, [c.rss_mb for c in cps]
-    second, last = result.median_ms(CYCLE, 2 * CYCLE), result.median_ms(4 * CYCLE, 5 * CYCLE)
+    second = result.median_ms(CYCLE, 2 * CYCLE, cpu=True)
+    last = result.median_ms(4 * CYCLE, 5 * CYCLE, cpu=True)
     assert last < CREEP_FACTOR * second, (second, last)

@@ -17,9 +17,12 @@ from game.config import load_scene
 from game.errors import ConfigError
 
 #: Simulated seconds per case in CI: two minutes, except where a second of simulation costs
-#: more wall time (4000 Hz: 17x the steps; time scale 0.01: 100 frames per step).
+#: more wall time (4000 Hz: 17x the steps; time scale 0.01: 100 frames per step), and the
+#: 200 kg ball, run past t = 124.7 s where at the configured 10 solver iterations it sank
+#: through swing 2 (the physics now raises the iterations for such a ball).
 CI_SECONDS = {name: 120.0 for name in BY_NAME} | {"step rate 4000 Hz": 20.0,
-                                                  "time scale 0.01": 20.0}
+                                                  "time scale 0.01": 20.0,
+                                                  "ball 100x its board (200 kg)": 160.0}
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
@@ -31,6 +34,16 @@ def test_extreme_config_runs_clean(case: Case, tmp_path: Path) -> None:
     if case.hitch:
         # Each hitch frame runs at most max_substeps steps; the rest is dropped and counted.
         assert result.dropped_time > 0.0
+
+
+def test_a_heavy_ball_gets_more_solver_iterations(tmp_path: Path) -> None:
+    from game.systems.physics.space import solver_iterations
+    from game.world import build_world
+
+    for name, expected in (("shipped scene", 10), ("ball 100x heavier (25 kg)", 10),
+                           ("ball 100x its board (200 kg)", 20)):
+        world = build_world(load_scene(write_case(BY_NAME[name], tmp_path)))
+        assert solver_iterations(world) == expected, name
 
 
 def test_a_hitch_is_never_one_long_step(tmp_path: Path) -> None:

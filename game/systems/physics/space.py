@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import pymunk
@@ -17,6 +18,11 @@ BOARD_GROUP = 1
 #: Allowed overlap, as a fraction of the smallest length that collides (ball radius, board
 #: thickness): about 1 mm for the default scene; pymunk's default 0.1 assumes pixels.
 SLOP_FRACTION = 0.02
+#: The contact solver needs about one iteration per this much ball-to-board mass ratio: at
+#: 10 iterations a ball 100x its 2 kg board sank through it twice in an hour simulated,
+#: at 20 or more never (tools/soak_physics.py); 50x was clean at 10.
+MASS_RATIO_PER_ITERATION = 5.0
+MAX_ITERATIONS = 1000
 
 
 @dataclass
@@ -40,12 +46,23 @@ def scene_slop(world: World) -> float:
     return SLOP_FRACTION * min(sizes) if sizes else 0.001
 
 
+def solver_iterations(world: World) -> int:
+    """The configured iterations, raised for a ball much heavier than the lightest board."""
+    iterations = world.simulation.iterations
+    ball = world.ball
+    masses = [e.swing.mass for e in world.swings if e.swing is not None]
+    if ball is not None and ball.ball is not None and masses:
+        ratio = ball.ball.mass / min(masses)
+        iterations = max(iterations, math.ceil(ratio / MASS_RATIO_PER_ITERATION))
+    return min(iterations, MAX_ITERATIONS)
+
+
 def build_space(world: World) -> PhysicsScene:
     """A space holding the world's ball and swings in their current state."""
     sim = world.simulation
     space = pymunk.Space()
     space.gravity = (0.0, -sim.gravity)
-    space.iterations = sim.iterations
+    space.iterations = solver_iterations(world)
     space.collision_slop = scene_slop(world)
     board_filter = pymunk.ShapeFilter(group=BOARD_GROUP)
     swings: list[SwingModel] = []

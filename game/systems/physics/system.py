@@ -16,7 +16,13 @@ import pymunk
 from game.systems.physics.ball import clamp_velocity, pass_through_speed
 from game.systems.physics.energy import total_energy
 from game.systems.physics.runs import RunTracker, chain_bounds
-from game.systems.physics.space import BALL_TYPE, BOARD_TYPE, PhysicsScene, build_space
+from game.systems.physics.space import (
+    BALL_TYPE,
+    BOARD_TYPE,
+    PhysicsScene,
+    build_space,
+    solver_iterations,
+)
 from game.systems.physics.stepper import FixedStepper
 from game.world.components import Pose
 from game.world.world import World
@@ -210,7 +216,7 @@ class PhysicsSystem:
         s = world.simulation
         self._dt = 1.0 / s.step_hz
         space = self._scene.space
-        space.iterations = s.iterations
+        space.iterations = solver_iterations(world)
         space.gravity = (0.0, -s.gravity)
         for model in self._scene.swings:
             if model.params is not None:
