@@ -95,6 +95,9 @@ def run(args: argparse.Namespace) -> int:
     def frame(t: float) -> np.ndarray:
         clock.seek(t)
         renderer.update(world, fbo, viewport)
+        problems = renderer.problems()
+        if problems:
+            raise UserError("; ".join(problems))
         return read_pixels(fbo, viewport)
 
     try:

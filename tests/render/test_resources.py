@@ -14,7 +14,7 @@ from helpers_render import (
 )
 from PIL import Image
 
-from game.systems.render import RenderSystem
+from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.world.components import DirectionalLight
 
@@ -76,3 +76,42 @@ def test_release_frees_everything(ctx):
     rs.release()
     assert rs.gl_object_count() == 0
     free_target(ctx, fbo)
+
+
+def test_unusable_texture_or_mesh_is_reported_not_fatal(ctx, tmp_path):
+    bad = tmp_path / "broken.png"
+    bad.write_bytes(b"not a png")
+    world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
+                       [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
+                       oblique_camera())
+    world.entities[1].material.texture = bad
+    world.entities[2].mesh.path = tmp_path / "missing.obj"
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    try:
+        stats = rs.update(world, fbo, (0, 0, *SIZE))
+        problems = rs.problems()
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    assert stats.draws == 2  # the floor and the board (drawn in its colour), not the ball
+    assert any("broken.png" in p for p in problems)
+    assert any("missing.obj" in p for p in problems)
+
+
+def test_sixteen_lights_from_every_side_render_cleanly(ctx):
+    dirs = [(0, 1, 0), (1, 0, 0), (0, -1, 0), (0.3, -0.01, 0.2)] + [
+        (np.cos(k), -0.5 - 0.04 * k, np.sin(k)) for k in range(13)]
+    world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
+                       [DirectionalLight(d, 0.1, (1.0, 1.0, 1.0)) for d in dirs],
+                       oblique_camera())
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    try:
+        stats = rs.update(world, fbo, (0, 0, *SIZE))
+        img = read_pixels(fbo)
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    assert stats.lights == 16 and stats.shadow_maps == 16  # 17 given, 16 used
+    assert np.isfinite(img).all() and img.max() > 0

@@ -14,6 +14,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.errors import AssetError
 from game.systems.render.resources import Resources
 
 Size = tuple[float, float, float]
@@ -77,12 +78,19 @@ class MeshCache:
         self._keep = keep_frames
         self._meshes: dict[tuple, GpuMesh] = {}
         self._frame = 0
+        #: Meshes that could not be loaded: path -> the AssetError's message (not drawn).
+        self.failed: dict[Path, str] = {}
 
     def get(self, path: Path, size: Size, lod: str = "full") -> GpuMesh:
+        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file."""
         key = (Path(path), tuple(float(s) for s in size), lod)
         mesh = self._meshes.get(key)
         if mesh is None:
-            data = self._loader(Path(path), key[1], lod)
+            try:
+                data = self._loader(Path(path), key[1], lod)
+            except AssetError as exc:
+                self.failed[Path(path)] = str(exc)
+                raise
             verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
             idx = np.ascontiguousarray(data.indices, dtype="u4")
             mesh = GpuMesh(np.asarray(data.positions, dtype=np.float64), idx,

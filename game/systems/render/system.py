@@ -12,11 +12,13 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
+from game.errors import AssetError
 from game.systems.render.camera import (
     gl_bytes,
     look_at,
@@ -104,7 +106,7 @@ class RenderSystem:
         vx, vy, vw, vh = (int(v) for v in viewport)
         vw, vh = max(vw, 1), max(vh, 1)
         scale = self.auto.current(rs.render_scale, rs.auto_scale)
-        items, floor = build_items(world)
+        items, floor = self._loadable(build_items(world))
         lights = list(world.lights[:MAX_LIGHTS])
         shadows = bool(rs.shadows and lights)
         use_masks = shadows and self.floor_masks and floor is not None
@@ -161,6 +163,11 @@ class RenderSystem:
                           triangles=tris, lights=len(lights),
                           shadow_maps=len(self.shadows.lights) if shadows else 0,
                           scale=scale, size=(dvp[2], dvp[3]))
+
+    def problems(self) -> list[str]:
+        """Messages for mesh and texture files that could not be used (meshes so named are
+        not drawn, textures draw as their colour); the app can show them, `render` fails."""
+        return sorted({*self.meshes.failed.values(), *self.textures.failed.values()})
 
     def gl_object_count(self) -> int:
         """Live GL objects this renderer created (programs, buffers, VAOs, textures, FBOs)."""
@@ -277,6 +284,21 @@ class RenderSystem:
             set_uniform(prog, "u_shadow_texel", 1.0 / max(self.shadows.size, 1))
 
     # Helpers ------------------------------------------------------------------------------
+    def _loadable(self, built: tuple[list[DrawItem], FloorPlane | None]
+                  ) -> tuple[list[DrawItem], FloorPlane | None]:
+        """Drop items whose mesh file cannot be loaded (recorded in `problems()`)."""
+        items, floor = built
+        keep = []
+        for item in items:
+            if Path(item.mesh) in self.meshes.failed:
+                continue
+            try:
+                self.meshes.get(item.mesh, item.size)
+            except AssetError:
+                continue
+            keep.append(item)
+        return keep, floor
+
     def _lod_mesh(self, item: DrawItem, eye: np.ndarray):
         """The full mesh, or its low-poly variant for an untextured object that covers few
         pixels: on a CPU rasterizer every triangle costs at least a 4x4 block of fragment

@@ -12,6 +12,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.errors import AssetError
 from game.systems.render.resources import Resources
 
 #: path -> an object with `rgba`, an (H, W, 4) uint8 array with row 0 at the bottom.
@@ -33,6 +34,8 @@ class TextureCache:
         self._keep = keep_frames
         self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
         self._frame = 0
+        #: Files that could not be used: path -> the AssetError's message (drawn white).
+        self.failed: dict[Path, str] = {}
         self.white = resources.texture((1, 1), 4, bytes([255, 255, 255, 255]))
 
     def get(self, path: Path | None) -> moderngl.Texture:
@@ -42,7 +45,14 @@ class TextureCache:
         key = Path(path)
         hit = self._textures.get(key)
         if hit is None:
-            tex = self.upload(np.asarray(self._loader(key).rgba, dtype=np.uint8))
+            if key in self.failed:
+                return self.white
+            try:
+                tex = self.upload(np.asarray(self._loader(key).rgba, dtype=np.uint8))
+            except AssetError as exc:
+                # A bad file picked at run time must not stop the frame: draw the colour.
+                self.failed[key] = str(exc)
+                return self.white
         else:
             tex = hit[0]
         self._textures[key] = (tex, self._frame)
