@@ -91,6 +91,7 @@ class App:
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
         self.samples: list[tuple[float, ...]] | None = None
         self.closing = False
+        self._problems: set[str] = set()
         self.frames = 0
         self.last_report = None
         self.saved: list[Path] = []
@@ -235,7 +236,28 @@ class App:
         if self.samples is not None:
             self.samples.append((wall, t1 - t0, t2 - t1, t3 - t2, t35 - t3, t4 - t35))
         self.frames += 1
+        self._report_new_problems()
         self._serve_requests(drawn=True)
+
+    def start(self) -> None:
+        """Draw the first frame; UserError (one line, exit 2) if a scene file is unusable.
+
+        The renderer reports mesh and texture files it could not use instead of stopping
+        the frame; at start that means the scene names a bad file, which the user must fix.
+        """
+        self.frame()
+        problems = self.render.problems()
+        if problems:
+            self.release()
+            self.window.close()
+            raise UserError("; ".join(problems))
+        self._problems = set(problems)
+
+    def _report_new_problems(self) -> None:
+        problems = set(self.render.problems())
+        for text in sorted(problems - self._problems):
+            self.input.say(self.world, text)
+        self._problems = problems
 
     # -- requests ------------------------------------------------------------------------
     def _serve_requests(self, drawn: bool) -> None:

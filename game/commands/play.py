@@ -104,6 +104,7 @@ def _play(args: argparse.Namespace, bindings) -> int:
                          messages=[f"{help_keys}: help", f"save goes to {save_path}"])
     gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)
+    app.start()
     if args.headless:
         return _headless_loop(app, args)
     import pyglet

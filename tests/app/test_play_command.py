@@ -84,3 +84,17 @@ def test_unreachable_display_is_one_clear_line(tmp_path: Path) -> None:
     assert proc.returncode == 2
     err = proc.stderr.strip().splitlines()
     assert len(err) == 1 and "cannot open an OpenGL window on display ':4242'" in err[0]
+
+
+def test_a_scene_naming_an_unusable_texture_stops_at_start(tmp_path: Path) -> None:
+    from game import DEFAULT_SCENE
+
+    (tmp_path / "broken.png").write_bytes(b"\x89PNG\r\n\x1a\n not really")
+    text = DEFAULT_SCENE.read_text(encoding="utf-8").replace(
+        "[ball.material]", '[ball.material]\ntexture = "broken.png"', 1)
+    scene = tmp_path / "scene.toml"
+    scene.write_text(text, encoding="utf-8")
+    proc = _run(["play", "--headless", "--frames", "3", "--config", str(scene)], tmp_path)
+    assert proc.returncode == 2
+    err = proc.stderr.strip().splitlines()
+    assert len(err) == 1 and "broken.png" in err[0] and "Traceback" not in proc.stderr
