@@ -4,6 +4,7 @@ live GL objects and the process memory flat, with no GL error."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from helpers_render import (
     ball_entity,
     board_entity,
@@ -14,6 +15,7 @@ from helpers_render import (
 )
 from PIL import Image
 
+from game.errors import UserError
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.world.components import DirectionalLight
@@ -78,17 +80,31 @@ def test_release_frees_everything(ctx):
     free_target(ctx, fbo)
 
 
-def test_unusable_texture_or_mesh_is_reported_not_fatal(ctx, tmp_path):
+def test_bad_files_stop_the_first_frame(ctx, tmp_path):
+    world = make_world([floor_entity(1), ball_entity(2)], [], oblique_camera())
+    world.entities[1].mesh.path = tmp_path / "missing.obj"
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    try:
+        with pytest.raises(UserError, match="missing.obj"):
+            rs.update(world, fbo, (0, 0, *SIZE))
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+
+
+def test_unusable_texture_or_mesh_at_run_time_is_reported_not_fatal(ctx, tmp_path):
     bad = tmp_path / "broken.png"
     bad.write_bytes(b"not a png")
     world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
                        [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
                        oblique_camera())
-    world.entities[1].material.texture = bad
-    world.entities[2].mesh.path = tmp_path / "missing.obj"
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
     try:
+        rs.update(world, fbo, (0, 0, *SIZE))
+        world.entities[1].material.texture = bad
+        world.entities[2].mesh.path = tmp_path / "missing.obj"
         stats = rs.update(world, fbo, (0, 0, *SIZE))
         problems = rs.problems()
     finally:

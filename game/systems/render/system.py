@@ -18,7 +18,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.errors import AssetError
+from game.errors import AssetError, UserError
 from game.systems.render.camera import (
     gl_bytes,
     look_at,
@@ -91,6 +91,7 @@ class RenderSystem:
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables it.
         self.lod_pixels = LOD_PIXELS
+        self._frames = 0
         self._pixels_per_radian = 1.0
         self._last_start: float | None = None
         self.view_proj = np.eye(4)
@@ -159,6 +160,11 @@ class RenderSystem:
         ctx.viewport = (vx, vy, vw, vh)
         self.meshes.end_frame()
         self.textures.end_frame()
+        self._frames += 1
+        if self._frames == 1 and self.problems():
+            # At start a bad file is the user's scene: stop with its message. Later (a
+            # texture picked at run time) the frame goes on and problems() reports it.
+            raise UserError("; ".join(self.problems()))
         return FrameStats(cpu_ms=(time.perf_counter() - start) * 1000.0, draws=draws,
                           triangles=tris, lights=len(lights),
                           shadow_maps=len(self.shadows.lights) if shadows else 0,
@@ -166,7 +172,9 @@ class RenderSystem:
 
     def problems(self) -> list[str]:
         """Messages for mesh and texture files that could not be used (meshes so named are
-        not drawn, textures draw as their colour); the app can show them, `render` fails."""
+        not drawn, textures draw as their colour). The first `update` raises UserError with
+        them; after that they are only reported here, so a bad pick at run time is shown,
+        not fatal."""
         return sorted({*self.meshes.failed.values(), *self.textures.failed.values()})
 
     def gl_object_count(self) -> int:
