@@ -14,7 +14,7 @@ Vec3 = tuple[float, float, float]
 
 
 def normalize(v: np.ndarray) -> np.ndarray:
-    n = float(np.linalg.norm(v))
+    n = math.sqrt(float(np.dot(v, v)))
     return v / n if n > 0 else v
 
 

@@ -14,6 +14,7 @@ rasterized into floor-space RGBA8 textures, four lights per texture, so floor fr
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import moderngl
@@ -36,9 +37,11 @@ MIN_DOWNWARD = 0.02
 
 
 def light_direction(light: DirectionalLight) -> np.ndarray:
-    d = np.asarray(light.direction, dtype=np.float64)
-    n = float(np.linalg.norm(d))
-    return d / n if n > 0 else np.array([0.0, -1.0, 0.0])
+    """The unit travel direction (plain float maths: numpy.linalg calls in the frame loop
+    measured ~0.5 ms each while the rasterizer threads were busy)."""
+    x, y, z = (float(c) for c in light.direction)
+    n = math.sqrt(x * x + y * y + z * z)
+    return np.array([x / n, y / n, z / n]) if n > 0 else np.array([0.0, -1.0, 0.0])
 
 
 @dataclass

@@ -316,8 +316,10 @@ class RenderSystem:
             return full
         box = transform_points(item.model, full.corners)
         centre = box.mean(axis=0)
-        radius = float(np.linalg.norm(box.max(axis=0) - box.min(axis=0))) / 2
-        dist = max(float(np.linalg.norm(centre - eye)) - radius, 1e-3)
+        ext = box.max(axis=0) - box.min(axis=0)
+        radius = math.sqrt(float(ext @ ext)) / 2
+        off = centre - eye
+        dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
         if radius / dist * self._pixels_per_radian < self.lod_pixels:
             return self.meshes.get(item.mesh, item.size, "caster")
         return full
