@@ -203,6 +203,12 @@ def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760,
     for x in xs:
         p = pt(x, 0)
         dr.text((p[0] - 4, h - bottom + 6), str(x), fill=(60, 60, 60))
+    for ms, label in ((1000 / 60, "60 fps"), (1000 / 30, "30 fps")):
+        if ms < ymax:
+            a, b = pt(xmin, ms), pt(xmax, ms)
+            for x0 in range(int(a[0]), int(b[0]), 12):
+                dr.line([(x0, a[1]), (min(x0 + 6, b[0]), a[1])], fill=(120, 160, 120))
+            dr.text((b[0] - 44, a[1] - 14), label, fill=(80, 130, 80))
     dr.line([pt(xmin, 0), pt(xmax, 0)], fill=(0, 0, 0))
     dr.line([pt(xmin, 0), pt(xmin, ymax)], fill=(0, 0, 0))
     for key, colour, label in (("original_ms", (200, 60, 40), "original method"),
