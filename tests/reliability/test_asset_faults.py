@@ -332,3 +332,19 @@ def test_the_loaders_sort_based_unique_matches_numpy(values: list[int], flags) -
     assert len(ours) == len(theirs)
     for x, y in zip(ours, theirs, strict=True):
         assert np.array_equal(np.asarray(x).reshape(-1), np.asarray(y).reshape(-1))
+
+
+def test_a_texture_that_breaks_after_it_was_applied_is_a_message_not_a_crash(
+        fresh_app, tmp_path: Path) -> None:
+    """The image is checked when applied, but loaded by the renderer at the next frame; if it
+    was overwritten in between (or deleted, or changed after the texture cache evicted it),
+    the frame goes on and the HUD names the file and the problem."""
+    path = tmp_path / "soon-broken.png"
+    Image.new("RGB", (4, 4), (1, 2, 3)).save(path)
+    _drop(fresh_app, path)
+    path.write_bytes(b"garbage")
+    fresh_app.frame()
+    fresh_app.frame()
+    texts = [m.text for m in fresh_app.world.ui.messages]
+    assert any("soon-broken.png" in t and "not an image" in t for t in texts), texts
+    assert fresh_app.ctx.error == "GL_NO_ERROR" and not fresh_app.closing
