@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from game import CONFIG_DIR, DEFAULT_KEYS, DEFAULT_SCENE
 from game.config import load_scene
 from game.config.schema import MAX_LIGHTS, SceneConfig
 from game.errors import ConfigError
@@ -59,8 +60,16 @@ def test_sixteen_lights_allowed_seventeen_rejected(write_scene) -> None:
         load_scene(write_scene(light * (MAX_LIGHTS + 1)))
 
 
-def test_world_round_trips_to_the_same_config(default_scene: Path) -> None:
-    cfg = load_scene(default_scene)
+SHIPPED_SCENES = sorted(p for p in CONFIG_DIR.glob("*.toml") if p != DEFAULT_KEYS)
+
+
+def test_the_shipped_scenes_are_found() -> None:
+    assert DEFAULT_SCENE in SHIPPED_SCENES and len(SHIPPED_SCENES) >= 2
+
+
+@pytest.mark.parametrize("scene", SHIPPED_SCENES, ids=lambda p: p.name)
+def test_every_shipped_scene_round_trips_through_the_world(scene: Path) -> None:
+    cfg = load_scene(scene)
     assert world_to_config(build_world(cfg)) == cfg
 
 
