@@ -11,6 +11,7 @@ from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
 from game.config.loader import load_scene
+from game.systems.input.actions import SHADOW_QUALITY
 from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import chord_for
 from game.world.build import build_world
@@ -31,8 +32,8 @@ SCRIPT: dict[int, tuple[str, ...]] = {
     40: ("step", "step"),
     44: ("pause",),
     50: ("shading", "shadow_quality", "gizmos", "physics_debug", "shadow_debug"),
-    53: ("shading", "shading", "shadow_quality", "shadow_quality", "gizmos", "physics_debug",
-         "shadow_debug"),
+    53: ("shading", "shading", *("shadow_quality",) * (len(SHADOW_QUALITY) - 1), "gizmos",
+         "physics_debug", "shadow_debug"),
     56: ("panel",),
     59: ("panel", "help"),
     62: ("help", "light_remove", "light_remove"),

@@ -38,8 +38,9 @@ LIGHT_ELEVATION_RANGE = (math.radians(-89.0), math.radians(89.0))
 HUE_STEP = 15.0 / 360.0
 SV_STEP = 0.05
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
-#: (shadow map size, PCF taps) from cheapest to finest.
-SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (1024, 4), (2048, 9))
+#: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the default scene's
+#: setting. Costs and errors of each: bench/shadows.md.
+SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (512, 4), (1024, 4), (2048, 9))
 PRESETS: tuple[tuple[str, Color], ...] = (
     ("red", (0.85, 0.18, 0.12)), ("orange", (0.95, 0.55, 0.1)), ("yellow", (0.95, 0.85, 0.2)),
     ("green", (0.25, 0.7, 0.3)), ("teal", (0.1, 0.6, 0.6)), ("blue", (0.2, 0.4, 0.9)),
