@@ -17,11 +17,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests" / "reliability"))
 
+import os  # noqa: E402
+import subprocess  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+
 import pyglet  # noqa: E402
 
-pyglet.options["headless"] = True
-
-import tempfile  # noqa: E402
+REAL = os.environ.get("SWINGBALL_SOAK_REAL") == "1"
+pyglet.options["headless"] = not REAL
 
 from app_soak import CYCLE, WINDOW, Checkpoint, run_soak  # noqa: E402
 
@@ -33,7 +37,11 @@ def _kinds(c: Checkpoint) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=20_000)
+    parser.add_argument("--xvfb", action="store_true",
+                        help="run in a real window on a private Xvfb, really resized")
     args = parser.parse_args(argv)
+    if args.xvfb:
+        return _under_xvfb(argv or sys.argv[1:])
 
     def progress(c: Checkpoint) -> None:
         if c.frame % (10 * CYCLE) == 0:
@@ -41,14 +49,15 @@ def main(argv: list[str] | None = None) -> int:
                   flush=True)
 
     with tempfile.TemporaryDirectory() as folder:
-        r = run_soak(args.frames, Path(folder), progress)
+        r = run_soak(args.frames, Path(folder), progress, real_window=REAL)
     first, last = r.checkpoints[0], r.checkpoints[-1]
     window = min(1000, r.frames // 2)
     grew = {k: (first.by_kind.get(k, 0), v) for k, v in last.by_kind.items()
             if k != "VertexArray" and v != first.by_kind.get(k, 0)}
     vao_ok = all(c.by_kind.get("VertexArray", 0) <= c.vao_bound for c in r.checkpoints)
     rss = [c.rss_mb for c in r.checkpoints]
-    print(f"frames: {r.frames} at {WINDOW[0]}x{WINDOW[1]} headless in {r.wall:.0f} s "
+    kind = "in a real window on Xvfb" if REAL else "headless"
+    print(f"frames: {r.frames} at {WINDOW[0]}x{WINDOW[1]} {kind} in {r.wall:.0f} s "
           f"(cycle {CYCLE} frames, up to {r.max_lights} lights)")
     print(f"live GL objects after the first cycle (frame {first.frame}): {first.gl_objects} "
           f"({_kinds(first)})")
@@ -61,12 +70,35 @@ def main(argv: list[str] | None = None) -> int:
           f"{r.median_ms(0, window):.2f} / {r.median_ms(0, window, cpu=True):.2f} ms, last "
           f"{window} frames {r.median_ms(tail, r.frames):.2f} / "
           f"{r.median_ms(tail, r.frames, cpu=True):.2f} ms")
+    sizes = ", ".join(f"{w}x{h}" for w, h in sorted(r.sizes))
+    print(f"drawn at framebuffer sizes: {sizes}")
     print(f"GL errors: {len(r.gl_errors)}" + (f" (first: {r.gl_errors[0]})" if r.gl_errors
                                                 else ""))
     ok = not r.gl_errors and not grew and vao_ok
     if grew:
         print(f"grew: {grew}")
     return 0 if ok else 1
+
+
+def _under_xvfb(argv: list[str]) -> int:
+    """Start a private Xvfb, rerun this script on it with a real window, stop the server."""
+    number = next(n for n in range(150, 200) if not Path(f"/tmp/.X{n}-lock").exists())
+    server = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1024x768x24",
+                               "-nolisten", "tcp"], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 10
+        while not Path(f"/tmp/.X11-unix/X{number}").exists():
+            if server.poll() is not None or time.monotonic() > deadline:
+                print("soak_app: Xvfb did not start", file=sys.stderr)
+                return 1
+            time.sleep(0.05)
+        env = dict(os.environ, DISPLAY=f":{number}", SWINGBALL_SOAK_REAL="1")
+        rest = [a for a in argv if a != "--xvfb"]
+        return subprocess.call([sys.executable, __file__, *rest], env=env)
+    finally:
+        server.terminate()
+        server.wait(timeout=10)
 
 
 if __name__ == "__main__":

@@ -81,6 +81,8 @@ class SoakResult:
     cpu_ms: list[float] = field(default_factory=list)
     gl_errors: list[str] = field(default_factory=list)
     max_lights: int = 0
+    #: Framebuffer sizes frames were drawn at.
+    sizes: set[tuple[int, int]] = field(default_factory=set)
     wall: float = 0.0
 
     def median_ms(self, start: int, stop: int, cpu: bool = False) -> float:
@@ -92,16 +94,24 @@ class SoakResult:
 
 
 class _Sizer:
-    """Stands in for the window's size queries while the script "resizes" it."""
+    """Resizes the window: really, under an X server (`real`); headless, by calling the
+    app's resize handler and answering its size queries with the new size."""
 
-    def __init__(self, app: App) -> None:
-        self.app, self.size = app, WINDOW
-        app.framebuffer_size = lambda: self.size  # type: ignore[method-assign]
-        app.window_size = lambda: self.size  # type: ignore[method-assign]
+    def __init__(self, app: App, real: bool = False) -> None:
+        self.app, self.size, self.real = app, WINDOW, real
+        if not real:
+            app.framebuffer_size = lambda: self.size  # type: ignore[method-assign]
+            app.window_size = lambda: self.size  # type: ignore[method-assign]
 
     def resize(self, size: tuple[int, int]) -> None:
         self.size = size
-        dispatch(self.app.window, "on_resize", *size)
+        if self.real and size[1] > 0:
+            self.app.window.set_size(*size)
+            self.app.window.dispatch_events()
+        elif self.real:  # a minimise: what pyglet delivers, then the real size again later
+            dispatch(self.app.window, "on_resize", size[0], 0)
+        else:
+            dispatch(self.app.window, "on_resize", *size)
 
 
 def _press(app: App, action: str) -> None:
@@ -134,13 +144,15 @@ def _script(app: App, sizer: _Sizer, frame: int) -> None:
         dispatch(app.window, "on_mouse_scroll", 100, 100, 0, 1 if phase < half else -1)
 
 
-def run_soak(frames: int, folder: Path, progress=None) -> SoakResult:
-    """Run `frames` scripted frames in a headless window (see the module docstring)."""
-    gl = open_window(WINDOW, headless=True)
+def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False
+             ) -> SoakResult:
+    """Run `frames` scripted frames (see the module docstring) in a headless window, or in
+    a real one (`real_window`: needs DISPLAY, e.g. an Xvfb) that is really resized."""
+    gl = open_window(WINDOW, headless=not real_window, vsync=False)
     app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
               AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
                          fixed_dt=1 / 60, panel=False))
-    sizer = _Sizer(app)
+    sizer = _Sizer(app, real=real_window)
     result = SoakResult()
     start = time.perf_counter()
     try:
@@ -152,6 +164,8 @@ def run_soak(frames: int, folder: Path, progress=None) -> SoakResult:
             app.ctx.finish()
             elapsed = (time.perf_counter() - t0) * 1000.0
             result.frame_ms.append(elapsed if app.frames > drawn else 0.0)
+            if app.frames > drawn:
+                result.sizes.add(tuple(app.framebuffer_size()))
             result.cpu_ms.append((time.process_time() - c0) * 1000.0)
             error = app.ctx.error
             if error != "GL_NO_ERROR":

@@ -24,6 +24,7 @@ def test_soak_stays_flat(tmp_path: Path) -> None:
     assert result.frames == CI_FRAMES
     assert result.gl_errors == []
     assert result.max_lights == 5
+    assert result.sizes == {(320, 240), (200, 150), (240, 180)}  # and 320x0 skipped drawing
     cps = result.checkpoints
     assert [c.lights for c in cps] == [2] * 5
     for c in cps:
