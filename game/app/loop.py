@@ -17,6 +17,8 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.assets import SHIPPED_TEXTURES
+from game.assets.image import load_image
 from game.config.keys import Bindings
 from game.config.writer import save_scene
 from game.errors import UserError
@@ -24,6 +26,8 @@ from game.systems.hud.overlay import Hud
 from game.systems.hud.text import FrameTimes
 from game.systems.input.actions import Env
 from game.systems.input.system import InputSystem
+from game.systems.physics import PhysicsSystem
+from game.systems.render import RenderSystem
 from game.world.build import world_to_config
 from game.world.world import World
 
@@ -41,41 +45,23 @@ class AppOptions:
     messages: list[str] = field(default_factory=list)
 
 
-def _image_check(path: Path) -> object:
-    from game.assets.image import load_image
-
-    return load_image(path)
-
-
-def _shipped_textures() -> list[Path]:
-    try:
-        from game.assets import SHIPPED_TEXTURES
-    except ImportError:
-        return []
-    return [p for p in SHIPPED_TEXTURES if p.is_file()]
-
-
 class App:
     """Wires window events to input/panel and runs the systems each frame."""
 
     def __init__(self, gl_window, world: World, bindings: Bindings,
                  options: AppOptions | None = None,
                  clock: Callable[[], float] = time.monotonic) -> None:
-        from game.systems.physics import PhysicsSystem
-        from game.systems.render import RenderSystem
-
         self.options = options or AppOptions()
         self.gl = gl_window
         self.window = gl_window.window
         self.ctx: moderngl.Context = gl_window.ctx
         self.clock = clock
-        self._physics_cls = PhysicsSystem
         self.world = world
         self.physics = PhysicsSystem(world)
         self.render = RenderSystem(self.ctx)
         self.bindings = bindings
         self._shots = 0
-        env = Env(textures=_shipped_textures(), check_image=_image_check,
+        env = Env(textures=list(SHIPPED_TEXTURES), check_image=load_image,
                   screenshot_path=self._next_screenshot, save_path=self.options.save_path)
         self.input = InputSystem(bindings, env, clock=clock)
         self.hud = Hud(bindings)
@@ -105,7 +91,7 @@ class App:
     def set_world(self, world: World) -> None:
         """Swap in another world (tests, reload): physics and input state start afresh."""
         self.world = world
-        self.physics = self._physics_cls(world)
+        self.physics = PhysicsSystem(world)
         self.input = InputSystem(self.bindings, self.input.env, clock=self.clock)
 
     def _next_screenshot(self) -> Path:

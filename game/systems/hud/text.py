@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from game.config.keys import Bindings
+from game.config.schema import MAX_LIGHTS
 from game.systems.input.actions import light_angles
 from game.systems.input.catalogue import KEY_ACTIONS, MOUSE_ACTIONS
 from game.systems.input.selection import Refused, describe, selected_materials
@@ -94,8 +95,6 @@ def _selection_values(world: World) -> str:
 
 def light_lines(world: World) -> list[str]:
     """One line per light: direction (azimuth/elevation), power, colour; '>' marks the selected."""
-    from game.config.schema import MAX_LIGHTS
-
     lines = [f"lights {len(world.lights)}/{MAX_LIGHTS}"]
     for i, light in enumerate(world.lights):
         az, el = light_angles(light.direction)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from game.config.schema import MAX_LIGHTS, SHADING_MODES
+from game.errors import AssetError, UserError
 from game.systems.input import camera as cam
 from game.systems.input.selection import (
     Refused,
@@ -202,7 +203,6 @@ def apply_texture(world: World, path: Path | None, env: Env) -> str:
     materials = selected_materials(world)
     if path is not None:
         path = Path(path).expanduser().resolve()
-        from game.errors import AssetError, UserError
         try:
             if not path.is_file():
                 raise AssetError(path, "no such file")

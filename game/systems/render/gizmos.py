@@ -5,6 +5,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from game.assets import ARROW_MESH
 from game.systems.render.camera import gl_bytes, normalize
 from game.systems.render.meshes import MeshCache
 from game.systems.render.programs import Programs
@@ -52,8 +53,6 @@ def draw_gizmos(ctx: moderngl.Context, programs: Programs, meshes: MeshCache,
                 lights: list[DirectionalLight], view: np.ndarray, proj: np.ndarray,
                 fov_y: float, aspect: float) -> int:
     """Draw the arrows over the picture (depth test off); returns the draw count."""
-    from game.assets import ARROW_MESH
-
     if not lights:
         return 0
     prog = programs.get("unlit")

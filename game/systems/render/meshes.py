@@ -14,6 +14,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.assets.mesh import load_mesh
 from game.errors import AssetError
 from game.systems.render.resources import Resources
 
@@ -24,8 +25,6 @@ ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 
 
 def default_loader(path: Path, size: Size, lod: str) -> object:
-    from game.assets.mesh import load_mesh  # the assets package loads lazily (trimesh)
-
     return load_mesh(path, size, lod=lod)  # type: ignore[arg-type]
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.assets.image import load_image
 from game.errors import AssetError
 from game.systems.render.resources import Resources
 
@@ -20,8 +21,6 @@ ImageLoader = Callable[[Path], object]
 
 
 def default_loader(path: Path) -> object:
-    from game.assets.image import load_image
-
     return load_image(path)
 
 
