@@ -24,11 +24,11 @@ from game.config.writer import save_scene
 from game.errors import UserError
 from game.systems.hud.overlay import Hud
 from game.systems.hud.text import FrameTimes
-from game.systems.input.actions import Env
 from game.systems.input.system import InputSystem
 from game.systems.physics import PhysicsSystem
 from game.systems.render import RenderSystem
 from game.world.build import world_to_config
+from game.world.edits import Env
 from game.world.world import World
 
 #: A frame longer than this (a stall, a debugger) is taken as this long.

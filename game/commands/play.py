@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
 
     bindings = load_key_bindings(args.keys)
     if args.list_keys:
-        from game.systems.input.catalogue import KEY_ACTIONS, MOUSE_ACTIONS
+        from game.config.actions import KEY_ACTIONS, MOUSE_ACTIONS
 
         print("| keys | action |\n|---|---|")
         for infos, table in ((KEY_ACTIONS, bindings.keys), (MOUSE_ACTIONS, bindings.mouse)):

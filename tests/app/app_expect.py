@@ -13,15 +13,15 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-from game.systems.input import camera as cam
-from game.systems.input.actions import (
+from game.world import view as cam
+from game.world.components import Camera
+from game.world.edits import (
     LIGHT_PRESETS,
     PRESETS,
     SHADOW_QUALITY,
     Env,
     light_angles,
 )
-from game.world.components import Camera
 from game.world.world import World
 
 Check = Callable[[World, World, Env], None]

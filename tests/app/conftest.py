@@ -14,9 +14,9 @@ from PIL import Image  # noqa: E402
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE  # noqa: E402
 from game.config.loader import load_scene  # noqa: E402
-from game.systems.input.actions import Env  # noqa: E402
 from game.systems.input.bindings import load_key_bindings  # noqa: E402
 from game.world.build import build_world  # noqa: E402
+from game.world.edits import Env  # noqa: E402
 from game.world.world import World  # noqa: E402
 
 

@@ -8,12 +8,12 @@ from pathlib import Path
 import pytest
 from app_expect import EXPECT, snapshot
 
+from game.config.actions import KEY_ACTION_NAMES
 from game.config.schema import MAX_LIGHTS
-from game.systems.input.actions import Env, perform
-from game.systems.input.catalogue import KEY_ACTION_NAMES
-from game.systems.input.selection import Refused
 from game.systems.input.system import InputSystem
 from game.world.build import world_to_config
+from game.world.edits import Env, perform
+from game.world.selection import Refused
 from game.world.world import World
 
 

@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from game.systems.input import camera as cam
 from game.systems.input.picking import pick, ray_box, ray_sphere
+from game.world import view as cam
 from game.world.components import Camera
 from game.world.world import World
 

@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 
 from game import DEFAULT_KEYS
+from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.config.keys import KEY_NAMES, Chord, parse_chord
 from game.errors import ConfigError
 from game.systems.input.bindings import load_key_bindings
-from game.systems.input.catalogue import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.systems.input.keymap import key_table, symbol_of
 
 

@@ -16,13 +16,13 @@ from app_expect import EXPECT, collect_gl_garbage, snapshot
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
+from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.config.loader import load_scene
-from game.systems.input import camera as cam
-from game.systems.input.actions import light_angles
 from game.systems.input.bindings import load_key_bindings
-from game.systems.input.catalogue import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.systems.input.keymap import MOD_BITS, symbol_of
+from game.world import view as cam
 from game.world.build import build_world, world_to_config
+from game.world.edits import light_angles
 
 SIZE = (320, 240)
 dispatch = pyglet.event.EventDispatcher.dispatch_event

@@ -11,9 +11,9 @@ import pytest
 from game.config.loader import load_scene
 from game.config.writer import save_scene, scene_to_toml
 from game.errors import UserError
-from game.systems.input import camera as cam
-from game.systems.input.actions import Env, perform
+from game.world import view as cam
 from game.world.build import build_world, world_to_config
+from game.world.edits import Env, perform
 from game.world.world import World
 
 

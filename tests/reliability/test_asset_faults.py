@@ -287,7 +287,7 @@ def test_an_unusual_dropped_image_is_applied_and_drawn(fresh_app, tmp_path: Path
 
 def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
         fresh_app, tmp_path: Path) -> None:
-    from game.systems.input.actions import perform
+    from game.world.edits import perform
 
     broken, good = tmp_path / "broken.png", tmp_path / "good.png"
     BAD_IMAGES["corrupt"][1](broken)
@@ -307,7 +307,7 @@ def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
 
 def perform_safely(perform, app, env) -> str:
     """`texture_next` as the input system runs it: a refusal becomes its message."""
-    from game.systems.input.actions import Refused
+    from game.world.edits import Refused
 
     try:
         return perform(app.world, "texture_next", env)

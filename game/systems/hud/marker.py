@@ -11,9 +11,9 @@ import math
 
 import pyglet
 
-from game.systems.input import camera as cam
-from game.systems.input.selection import selected_entities
+from game.world import view as cam
 from game.world.components import Entity, EntityKind
+from game.world.selection import selected_entities
 from game.world.world import World
 
 COLOR = (255, 210, 90, 220)

@@ -15,8 +15,8 @@ from imgui_bundle import imgui
 
 from game.config.schema import MAX_LIGHTS, SHADING_MODES
 from game.systems.hud.imgui_renderer import ImGuiRenderer
-from game.systems.input import actions
-from game.systems.input.selection import Refused, describe, selected_materials
+from game.world import edits as actions
+from game.world.selection import Refused, describe, selected_materials
 from game.world.world import World
 
 PANEL_WIDTH = 300

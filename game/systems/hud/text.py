@@ -6,11 +6,11 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from game.config.actions import KEY_ACTIONS, MOUSE_ACTIONS
 from game.config.keys import Bindings
 from game.config.schema import MAX_LIGHTS
-from game.systems.input.actions import light_angles
-from game.systems.input.catalogue import KEY_ACTIONS, MOUSE_ACTIONS
-from game.systems.input.selection import Refused, describe, selected_materials
+from game.world.edits import light_angles
+from game.world.selection import Refused, describe, selected_materials
 from game.world.world import World
 
 

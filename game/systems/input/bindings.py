@@ -5,14 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from game import DEFAULT_KEYS
-from game.config.keys import Bindings, check_complete, load_bindings
-from game.systems.input.catalogue import (
+from game.config.actions import (
     CLICK_ACTIONS,
     DRAG_ACTIONS,
     KEY_ACTION_NAMES,
     MOUSE_ACTION_NAMES,
     WHEEL_ACTIONS,
 )
+from game.config.keys import Bindings, check_complete, load_bindings
 
 
 def load_key_bindings(user: Path | str | None = None,

@@ -13,12 +13,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from game.config.keys import Bindings, Chord
-from game.systems.input import actions, camera
-from game.systems.input.actions import Env
 from game.systems.input.keymap import key_table, modifier_names, symbol_of
 from game.systems.input.picking import pick
-from game.systems.input.selection import Refused, describe
+from game.world import edits as actions
+from game.world import view as camera
 from game.world.components import Message
+from game.world.edits import Env
+from game.world.selection import Refused, describe
 from game.world.world import World
 
 MESSAGE_SECONDS = 3.0

@@ -14,15 +14,15 @@ from pathlib import Path
 
 from game.config.schema import MAX_LIGHTS, SHADING_MODES
 from game.errors import AssetError, UserError
-from game.systems.input import camera as cam
-from game.systems.input.selection import (
+from game.world import view as cam
+from game.world.components import Camera, Color, DirectionalLight, Vec3
+from game.world.selection import (
     Refused,
     color_holders,
     describe,
     selected_light_index,
     selected_materials,
 )
-from game.world.components import Camera, Color, DirectionalLight, Vec3
 from game.world.world import World
 
 MATERIAL_STEP = 0.05
