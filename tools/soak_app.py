@@ -34,6 +34,16 @@ def _kinds(c: Checkpoint) -> str:
     return ", ".join(f"{k} {v}" for k, v in sorted(c.by_kind.items()))
 
 
+def _trend(points: list[Checkpoint]) -> float:
+    """Least-squares slope of resident memory, MiB per 10,000 frames."""
+    frames = [c.frame for c in points]
+    rss = [c.rss_mb for c in points]
+    mean_f, mean_r = sum(frames) / len(frames), sum(rss) / len(rss)
+    var = sum((f - mean_f) ** 2 for f in frames) or 1.0
+    return 10_000 * sum((f - mean_f) * (m - mean_r) for f, m in zip(frames, rss, strict=True)
+                        ) / var
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=20_000)
@@ -63,8 +73,11 @@ def main(argv: list[str] | None = None) -> int:
           f"({_kinds(first)})")
     print(f"live GL objects after the last cycle (frame {last.frame}): {last.gl_objects} "
           f"({_kinds(last)}; vertex-array bound {last.vao_bound})")
+    half = r.checkpoints[len(r.checkpoints) // 2:]
     print(f"resident memory: {first.rss_mb:.1f} MiB after the first cycle, {last.rss_mb:.1f} "
-          f"MiB after the last (min {min(rss):.1f}, max {max(rss):.1f})")
+          f"MiB after the last (min {min(rss):.1f}, max {max(rss):.1f} over {len(rss)} cycle "
+          f"ends); least-squares trend per 10,000 frames: {_trend(r.checkpoints):+.2f} MiB "
+          f"over the run, {_trend(half):+.2f} MiB over its second half")
     tail = r.frames - window
     print(f"median frame time (wall / CPU): first {window} frames "
           f"{r.median_ms(0, window):.2f} / {r.median_ms(0, window, cpu=True):.2f} ms, last "
