@@ -108,7 +108,7 @@ def _fail_with(exc: BaseException):
     return fail
 
 
-#: Each step of a save, made to fail in turn: (name, how to break it, does the new file land).
+#: Each step of a save, made to fail in turn (how: see the test), and Ctrl+C mid-save.
 STEPS = ["mkstemp", "write-half", "write-nothing", "flush", "fsync", "replace", "interrupt"]
 
 
