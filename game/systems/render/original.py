@@ -105,6 +105,5 @@ class OriginalRenderer(RenderSystem):
             return
         units = np.arange(len(self.maps), dtype="i4") + SHADOW_UNIT
         set_uniform(prog, "u_packed", units.tobytes())
-        set_uniform(prog, "u_shadow_matrix", b"".join(
-            np.ascontiguousarray(m.matrix.T, dtype="f4").tobytes() for m in self.maps))
+        set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(m.matrix) for m in self.maps))
         set_uniform(prog, "u_shadow_texel", 1.0 / max(self.map_size, 1))

@@ -20,7 +20,13 @@ from dataclasses import dataclass, field
 import moderngl
 import numpy as np
 
-from game.systems.render.camera import NDC_TO_UNIT, look_at, ortho, transform_points
+from game.systems.render.camera import (
+    NDC_TO_UNIT,
+    gl_bytes,
+    look_at,
+    ortho,
+    transform_points,
+)
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs
 from game.systems.render.resources import Resources
@@ -211,7 +217,7 @@ class ShadowMaps:
             vp, ls.texel, used = fit_light(light_direction(light), batch.corners, size)
             ls.matrix = sub_rect(used, size) @ vp
             ctx.viewport = (0, 0, *used)
-            prog["u_light_view_proj"].write(np.ascontiguousarray(vp.T, dtype="f4").tobytes())
+            prog["u_light_view_proj"].write(gl_bytes(vp))
             if gpu.n_closed:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = "front"

@@ -196,9 +196,8 @@ class RenderSystem:
             if not item.caster:
                 continue
             mesh = self.meshes.get(item.mesh, item.size, "caster")
-            world_pos = mesh.positions @ item.model[:3, :3].T + item.model[:3, 3]
-            box = mesh.corners @ item.model[:3, :3].T + item.model[:3, 3]
-            parts.append((world_pos, mesh.indices, mesh.closed, box))
+            parts.append((transform_points(item.model, mesh.positions), mesh.indices,
+                          mesh.closed, transform_points(item.model, mesh.corners)))
         batch = CasterBatch.build(parts)
         if not batch.empty:
             self.batch.upload(batch)
@@ -239,8 +238,7 @@ class RenderSystem:
             mat = item.material
             self.textures.get(mat.texture).use(0)
             set_uniform(prog, "u_model", gl_bytes(item.model))
-            set_uniform(prog, "u_normal_matrix",
-                        np.ascontiguousarray(normal_matrix(item.model).T, dtype="f4").tobytes())
+            set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
             set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
             set_uniform(prog, "u_ka", float(mat.ka))
             set_uniform(prog, "u_kd", float(mat.kd))
@@ -284,8 +282,7 @@ class RenderSystem:
             maps = self.shadows.lights
             units = np.arange(len(maps), dtype="i4") + SHADOW_UNIT
             set_uniform(prog, "u_shadow", units.tobytes())
-            set_uniform(prog, "u_shadow_matrix", b"".join(
-                np.ascontiguousarray(ls.matrix.T, dtype="f4").tobytes() for ls in maps))
+            set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(ls.matrix) for ls in maps))
             set_uniform(prog, "u_normal_offset",
                         np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps],
                                  dtype="f4").tobytes())
