@@ -95,12 +95,9 @@ class OriginalRenderer(RenderSystem):
         if key.shadows and key.lights:
             for i, m in enumerate(self.maps):
                 m.color.use(SHADOW_UNIT + i)
-        saved, self.shadows.lights = self.shadows.lights, []
-        try:
-            super()._frame_uniforms(prog, SceneKey(key.lights, key.shading, False, key.pcf),
-                                    world, eye, to_light, radiance)
-        finally:
-            self.shadows.lights = saved
+        # shadows=False: the base sets the common uniforms and stops before its own maps.
+        super()._frame_uniforms(prog, SceneKey(key.lights, key.shading, False, key.pcf),
+                                world, eye, to_light, radiance)
         if not (key.shadows and key.lights):
             return
         units = np.arange(len(self.maps), dtype="i4") + SHADOW_UNIT
