@@ -302,7 +302,7 @@ class App:
 
     def _close_now(self, _dt: float = 0.0) -> None:
         self.release()
-        self.window.close()
+        self.gl.close()
         import pyglet
 
         if pyglet.app.event_loop.is_running:

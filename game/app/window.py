@@ -8,6 +8,7 @@ attach moderngl with `init_context()` + `get_context()`, which survives a second
 
 from __future__ import annotations
 
+import gc
 import os
 from dataclasses import dataclass
 from typing import Any
@@ -27,6 +28,15 @@ class GlWindow:
     window: Any  # pyglet.window.Window
     ctx: moderngl.Context
     headless: bool
+
+    def close(self) -> None:
+        """Close the window and collect pyglet's GL objects at once.
+
+        Collected later, their __del__ would call glDeleteProgram in whatever context is
+        current by then (pyglet cannot see EGL contexts made current by moderngl).
+        """
+        self.window.close()
+        gc.collect()
 
 
 def open_window(size: tuple[int, int], *, headless: bool, vsync: bool = True,

@@ -155,7 +155,7 @@ def _headless_loop(app, args: argparse.Namespace) -> int:
         window.flip()
     print(_summary(app, "headless frames"))
     app.release()
-    window.close()
+    app.gl.close()
     return 0
 
 

@@ -195,14 +195,3 @@ def _assert(condition: bool) -> None:
 def snapshot(world: World) -> World:
     """A deep copy to compare against after an action."""
     return copy.deepcopy(world)
-
-
-def collect_gl_garbage() -> None:
-    """Collect pyglet's GL objects now, while its shadow context is current.
-
-    Collected later, their __del__ would call glDeleteProgram in whatever context another
-    test has made current (pyglet cannot see EGL contexts made current by moderngl).
-    """
-    import gc
-
-    gc.collect()

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import pyglet
 import pytest
-from app_expect import collect_gl_garbage
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
@@ -27,8 +26,7 @@ def shared(tmp_path_factory):
                          fixed_dt=1 / 60))
     yield app
     app.release()
-    gl.window.close()
-    collect_gl_garbage()
+    gl.close()
 
 
 @pytest.fixture

@@ -5,7 +5,6 @@ at the end of every 100-frame cycle (each cycle returns the scene to the same sh
 from __future__ import annotations
 
 import pyglet
-from app_expect import collect_gl_garbage
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
@@ -78,7 +77,6 @@ def test_600_scripted_frames(tmp_path) -> None:
         assert w.clock.steps > 0 and not w.clock.paused
     finally:
         app.release()
-        win.close()
-        collect_gl_garbage()
+        gl.close()
     assert counts[1:] == [counts[1]] * (len(counts) - 1), counts
     assert counts[0] <= counts[1] + 2, counts  # the first cycle may only warm caches

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pyglet
 import pytest
-from app_expect import EXPECT, collect_gl_garbage, snapshot
+from app_expect import EXPECT, snapshot
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
@@ -37,8 +37,7 @@ def shared_app(tmp_path_factory):
                          fixed_dt=1 / 60))
     yield app
     app.release()
-    gl.window.close()
-    collect_gl_garbage()
+    gl.close()
 
 
 @pytest.fixture

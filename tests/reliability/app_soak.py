@@ -182,5 +182,5 @@ def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False
     finally:
         result.wall = time.perf_counter() - start
         app.release()
-        gl.window.close()
+        gl.close()
     return result

@@ -220,7 +220,7 @@ def app(tmp_path_factory):
                          fixed_dt=1 / 60, panel=False))
     yield app
     app.release()
-    gl.window.close()
+    gl.close()
 
 
 @pytest.fixture

@@ -266,5 +266,5 @@ def test_the_app_reports_a_failed_save_in_the_hud_and_keeps_running(tmp_path: Pa
         assert not app.closing and app.ctx.error == "GL_NO_ERROR"
     finally:
         app.release()
-        gl.window.close()
+        gl.close()
 
