@@ -10,10 +10,17 @@ from __future__ import annotations
 import colorsys
 import copy
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
+from game import DEFAULT_KEYS, DEFAULT_SCENE
+from game.app.loop import App, AppOptions
+from game.app.window import open_window
+from game.config.loader import load_scene
+from game.systems.input.bindings import load_key_bindings
 from game.world import view as cam
+from game.world.build import build_world
 from game.world.components import Camera
 from game.world.edits import (
     LIGHT_PRESETS,
@@ -195,3 +202,17 @@ def _assert(condition: bool) -> None:
 def snapshot(world: World) -> World:
     """A deep copy to compare against after an action."""
     return copy.deepcopy(world)
+
+
+@contextmanager
+def headless_app(size: tuple[int, int], folder: Path) -> Iterator[App]:
+    """The app on the default scene in a headless window, saving and shooting into folder."""
+    gl = open_window(size, headless=True)
+    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
+              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
+                         fixed_dt=1 / 60))
+    try:
+        yield app
+    finally:
+        app.release()
+        gl.close()

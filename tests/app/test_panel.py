@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import pyglet
 import pytest
+from app_expect import headless_app
 
-from game import DEFAULT_KEYS, DEFAULT_SCENE
-from game.app.loop import App, AppOptions
-from game.app.window import open_window
+from game import DEFAULT_SCENE
+from game.app.loop import App
 from game.config.loader import load_scene
-from game.systems.input.bindings import load_key_bindings
 from game.world.build import build_world
 
 SIZE = (800, 600)
@@ -19,14 +18,8 @@ dispatch = pyglet.event.EventDispatcher.dispatch_event
 
 @pytest.fixture(scope="module")
 def shared(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("panel")
-    gl = open_window(SIZE, headless=True)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
-              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
-                         fixed_dt=1 / 60))
-    yield app
-    app.release()
-    gl.close()
+    with headless_app(SIZE, tmp_path_factory.mktemp("panel")) as app:
+        yield app
 
 
 @pytest.fixture

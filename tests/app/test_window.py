@@ -11,11 +11,10 @@ from pathlib import Path
 
 import pyglet
 import pytest
-from app_expect import EXPECT, snapshot
+from app_expect import EXPECT, headless_app, snapshot
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
-from game.app.loop import App, AppOptions
-from game.app.window import open_window
+from game.app.loop import App
 from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.config.loader import load_scene
 from game.systems.input.bindings import load_key_bindings
@@ -30,14 +29,8 @@ dispatch = pyglet.event.EventDispatcher.dispatch_event
 
 @pytest.fixture(scope="module")
 def shared_app(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("app")
-    gl = open_window(SIZE, headless=True)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
-              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
-                         fixed_dt=1 / 60))
-    yield app
-    app.release()
-    gl.close()
+    with headless_app(SIZE, tmp_path_factory.mktemp("app")) as app:
+        yield app
 
 
 @pytest.fixture
