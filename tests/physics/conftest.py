@@ -10,8 +10,6 @@ import pytest
 from game.config import load_scene
 from game.world import World, build_world
 
-G = 9.81
-
 
 @pytest.fixture
 def world_from(write_scene) -> Callable[[str], World]:

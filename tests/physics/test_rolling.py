@@ -5,10 +5,12 @@ from __future__ import annotations
 import math
 
 import pytest
-from conftest import G
 
+from game.config.schema import SimulationConfig
 from game.systems.physics import PhysicsSystem
 
+#: The scenes here leave gravity at the schema's default (m/s²).
+G = SimulationConfig.gravity
 
 def along_slope(world, theta: float) -> float:
     pose = world.ball.transform.pose

@@ -6,11 +6,13 @@ import math
 from itertools import pairwise
 
 import pytest
-from conftest import G
 
+from game.config.schema import SimulationConfig
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.swing import agm, exact_period
 
+#: The scenes here leave gravity at the schema's default (m/s²).
+G = SimulationConfig.gravity
 
 def record(world, physics: PhysicsSystem, seconds: float) -> tuple[list[float], list[float]]:
     """The first swing's angle and the world's energy after every step."""
