@@ -18,6 +18,7 @@ import numpy as np
 from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, ortho, transform_points
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.programs import SceneKey, set_uniform
+from game.systems.render.resources import TargetSet
 from game.systems.render.shadows import light_direction
 from game.systems.render.system import SHADOW_UNIT, RenderSystem
 from game.world.world import World
@@ -36,32 +37,24 @@ class OriginalRenderer(RenderSystem):
 
     def __init__(self, ctx: moderngl.Context, **kw: object) -> None:
         super().__init__(ctx, floor_masks=False, **kw)  # type: ignore[arg-type]
-        self.maps: list[PackedMap] = []
-        self.map_size = 0
+        self._packed = TargetSet(self.res, self._new_map)
 
-    def _ensure(self, count: int, size: int) -> None:
-        if size != self.map_size:
-            self._resize(0)
-            self.map_size = size
-        self._resize(count)
+    @property
+    def maps(self) -> list[PackedMap]:
+        return self._packed.items
 
-    def _resize(self, count: int) -> None:
-        while len(self.maps) > count:
-            m = self.maps.pop()
-            for obj in (m.fbo, m.color, m.depth):
-                self.res.release(obj)
-        while len(self.maps) < count:
-            color = self.res.texture((self.map_size, self.map_size), 4)
-            color.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            color.repeat_x = color.repeat_y = False
-            depth = self.res.depth_renderbuffer((self.map_size, self.map_size))
-            self.maps.append(PackedMap(color, depth, self.res.framebuffer([color], depth),
-                                       np.eye(4)))
+    def _new_map(self, size: int) -> tuple[PackedMap, tuple]:
+        color = self.res.texture((size, size), 4)
+        color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        color.repeat_x = color.repeat_y = False
+        depth = self.res.depth_renderbuffer((size, size))
+        fbo = self.res.framebuffer([color], depth)
+        return PackedMap(color, depth, fbo, np.eye(4)), (fbo, color, depth)
 
     def _shadow_pass(self, items: list[DrawItem], floor: FloorPlane | None,
                      lights: list, size: int, use_masks: bool) -> None:
         ctx = self.ctx
-        self._ensure(len(lights), size)
+        self._packed.ensure(len(lights), size)
         prog = self.programs.get("original_depth")
         corners = []
         for item in items:
@@ -103,4 +96,4 @@ class OriginalRenderer(RenderSystem):
         units = np.arange(len(self.maps), dtype="i4") + SHADOW_UNIT
         set_uniform(prog, "u_packed", units.tobytes())
         set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(m.matrix) for m in self.maps))
-        set_uniform(prog, "u_shadow_texel", 1.0 / max(self.map_size, 1))
+        set_uniform(prog, "u_shadow_texel", 1.0 / max(self._packed.size, 1))

@@ -5,7 +5,8 @@
 
 from __future__ import annotations
 
-from typing import Any, TypeVar
+from collections.abc import Callable
+from typing import Any, Generic, TypeVar
 
 import moderngl
 
@@ -75,3 +76,34 @@ class Resources:
                     depth_attachment: Any = None) -> moderngl.Framebuffer:
         return self.track(self.ctx.framebuffer(color_attachments=color_attachments or [],
                                                depth_attachment=depth_attachment))
+
+
+class TargetSet(Generic[T]):
+    """Same-size render targets (one per light or light group), grown and shrunk to a count.
+
+    `make(size)` builds one target and returns it with the GL objects to free, in order.
+    A new size frees them all first, so every target always has `size`.
+    """
+
+    def __init__(self, res: Resources, make: Callable[[int], tuple[T, tuple]]) -> None:
+        self._res = res
+        self._make = make
+        self.size = 0
+        self.items: list[T] = []
+        self._objects: list[tuple] = []
+
+    def ensure(self, count: int, size: int) -> None:
+        if size != self.size:
+            self.resize(0)
+            self.size = size
+        self.resize(count)
+
+    def resize(self, count: int) -> None:
+        while len(self.items) > count:
+            self.items.pop()
+            for obj in self._objects.pop():
+                self._res.release(obj)
+        while len(self.items) < count:
+            item, objects = self._make(self.size)
+            self.items.append(item)
+            self._objects.append(objects)

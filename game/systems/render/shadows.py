@@ -29,7 +29,7 @@ from game.systems.render.camera import (
 )
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs
-from game.systems.render.resources import Resources
+from game.systems.render.resources import Resources, TargetSet
 from game.world.components import DirectionalLight
 
 #: Texels kept empty around each map's fitted extent (PCF reaches 1.5 texels out).
@@ -178,32 +178,29 @@ class ShadowMaps:
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        self.size = 0
-        self.lights: list[LightShadow] = []
+        self._maps = TargetSet(res, self._new_map)
 
-    def _ensure(self, count: int, size: int) -> None:
-        if size != self.size:
-            self._resize(0)
-            self.size = size
-        self._resize(count)
+    @property
+    def size(self) -> int:
+        return self._maps.size
 
-    def _resize(self, count: int) -> None:
-        while len(self.lights) > count:
-            ls = self.lights.pop()
-            self._res.release(ls.fbo)
-            self._res.release(ls.texture)
-        while len(self.lights) < count:
-            tex = self._res.depth_texture((self.size, self.size))
-            tex.compare_func = "<="
-            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            tex.repeat_x = tex.repeat_y = False
-            self.lights.append(LightShadow(tex, self._res.framebuffer(depth_attachment=tex)))
+    @property
+    def lights(self) -> list[LightShadow]:
+        return self._maps.items
+
+    def _new_map(self, size: int) -> tuple[LightShadow, tuple]:
+        tex = self._res.depth_texture((size, size))
+        tex.compare_func = "<="
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        tex.repeat_x = tex.repeat_y = False
+        fbo = self._res.framebuffer(depth_attachment=tex)
+        return LightShadow(tex, fbo), (fbo, tex)
 
     def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
                size: int) -> None:
         """Fit each light to the casters and render its depth map."""
         ctx = self._res.ctx
-        self._ensure(len(lights), size)
+        self._maps.ensure(len(lights), size)
         prog = self._programs.get("shadow_depth")
         vao = gpu.vao(prog) if not batch.empty else None
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
@@ -229,7 +226,7 @@ class ShadowMaps:
         ctx.cull_face = "back"
 
     def release(self) -> None:
-        self._resize(0)
+        self._maps.resize(0)
 
 
 @dataclass
@@ -258,32 +255,29 @@ class FloorMasks:
     def __init__(self, res: Resources, programs: Programs, scale: float = 1.0) -> None:
         self._res = res
         self._programs = programs
-        self.size = 0
         #: Mask texels per shadow-map texel along the longer side of the masked floor area.
         self.scale = scale
-        self.groups: list[MaskGroup] = []
+        self._groups = TargetSet(res, self._new_group)
 
-    def _ensure(self, count: int, size: int) -> None:
-        if size != self.size:
-            self._resize(0)
-            self.size = size
-        self._resize(count)
+    @property
+    def size(self) -> int:
+        return self._groups.size
 
-    def _resize(self, count: int) -> None:
-        while len(self.groups) > count:
-            g = self.groups.pop()
-            self._res.release(g.fbo)
-            self._res.release(g.texture)
-        while len(self.groups) < count:
-            tex = self._res.texture((self.size, self.size), 4)
-            tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            tex.repeat_x = tex.repeat_y = False
-            self.groups.append(MaskGroup(tex, self._res.framebuffer([tex])))
+    @property
+    def groups(self) -> list[MaskGroup]:
+        return self._groups.items
+
+    def _new_group(self, size: int) -> tuple[MaskGroup, tuple]:
+        tex = self._res.texture((size, size), 4)
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        tex.repeat_x = tex.repeat_y = False
+        fbo = self._res.framebuffer([tex])
+        return MaskGroup(tex, fbo), (fbo, tex)
 
     def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
                floor: FloorPlane, size: int) -> None:
         ctx = self._res.ctx
-        self._ensure((len(lights) + 3) // 4, min(int(size * self.scale), 4096))
+        self._groups.ensure((len(lights) + 3) // 4, min(int(size * self.scale), 4096))
         prog = self._programs.get("floor_mask")
         ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
         ctx.enable(moderngl.BLEND)
@@ -333,4 +327,4 @@ class FloorMasks:
         return (x0 - pad, z0 - pad, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
 
     def release(self) -> None:
-        self._resize(0)
+        self._groups.resize(0)
