@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from game.assets.filecache import file_stamp, remember
 from game.errors import AssetError
 
 #: Images above this many pixels are refused before decoding (a 16k x 16k image).
@@ -43,18 +44,10 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     file = Path(path).expanduser()
     if max_size < 1:
         raise AssetError(file, f"max_size must be at least 1, got {max_size}")
-    try:
-        resolved = file.resolve()
-        info = resolved.stat()
-    except FileNotFoundError:
-        raise AssetError(file, "file not found") from None
-    except OSError as exc:
-        raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
-    if resolved.is_dir():
-        raise AssetError(file, "is a folder, expected an image file (.png, .jpg)")
-    if info.st_size == 0:
+    stamp = file_stamp(file, "an image file (.png, .jpg)")
+    if stamp[2] == 0:
         raise AssetError(file, "file is empty (0 bytes)")
-    key = (str(resolved), info.st_mtime_ns, info.st_size, max_size)
+    key = (*stamp, max_size)
     hit = _CACHE.get(key)
     if hit is not None:
         _CACHE.move_to_end(key)
@@ -63,9 +56,7 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     rgba = np.ascontiguousarray(rgba[::-1])
     rgba.setflags(write=False)
     result = ImageData(rgba, rgba.shape[1], rgba.shape[0], file, note)
-    _CACHE[key] = result
-    while len(_CACHE) > CACHE_ENTRIES:
-        _CACHE.popitem(last=False)
+    remember(_CACHE, key, result, CACHE_ENTRIES)
     return result
 
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH, ROD_MESH, meshgen, meshops
 from game.assets.decimate import cluster_decimate
+from game.assets.filecache import file_stamp, remember
 from game.errors import AssetError
 
 Lod = Literal["full", "caster"]
@@ -41,6 +42,8 @@ CREASE_DEGREES = 60.0
 SHARP_FRACTION = 2e-3
 #: Results kept in the in-memory cache (least recently used dropped first).
 CACHE_ENTRIES = 128
+#: What a folder given as a mesh file is told to be instead.
+MESH_FILES = "a mesh file (.obj, .stl, .ply, .glb, .off)"
 
 
 @dataclass(frozen=True, eq=False)
@@ -108,17 +111,18 @@ def load_mesh(path: Path | str, size: Size | None = None, lod: Lod = "full") -> 
     scale = _check_size(file, size)
     if lod not in ("full", "caster"):
         raise AssetError(file, f"unknown level of detail {lod!r}, expected 'full' or 'caster'")
-    stamp = _stamp(file)
+    stamp = file_stamp(file, MESH_FILES)
     key = (stamp, scale, lod)
     hit = _RESULTS.get(key)
     if hit is None:
         prepared = _prepared(file, stamp) if lod == "full" else _caster(file, stamp)
         hit = _finish(prepared, file, scale, lod)
-        _remember(_RESULTS, key, hit)
+        remember(_RESULTS, key, hit, CACHE_ENTRIES)
     else:
         _RESULTS.move_to_end(key)
     with suppress(TypeError):  # a size given as a list is unhashable: no quick path
-        _remember(_QUICK, (os.fspath(path), size, lod), (stamp[1], stamp[2], hit))
+        remember(_QUICK, (os.fspath(path), size, lod), (stamp[1], stamp[2], hit),
+                 CACHE_ENTRIES)
     return hit
 
 
@@ -172,7 +176,7 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     prepared = _Prepared(g.positions, g.normals, g.uvs, g.faces,
                          meshops.is_closed(g.positions, g.faces), ())
     result = _finish(prepared, source, scale, lod)
-    _remember(_RESULTS, key, result)
+    remember(_RESULTS, key, result, CACHE_ENTRIES)
     return result
 
 
@@ -195,30 +199,11 @@ def _check_size(file: Path, size: Size | None) -> Size | None:
     return values  # type: ignore[return-value]
 
 
-def _stamp(file: Path) -> tuple[str, int, int]:
-    try:
-        resolved = file.resolve()
-        info = resolved.stat()
-    except FileNotFoundError:
-        raise AssetError(file, "file not found") from None
-    except OSError as exc:
-        raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
-    if resolved.is_dir():
-        raise AssetError(file, "is a folder, expected a mesh file (.obj, .stl, .ply, .glb, .off)")
-    return str(resolved), info.st_mtime_ns, info.st_size
-
-
-def _remember(cache: OrderedDict, key: tuple, value: object) -> None:
-    cache[key] = value
-    while len(cache) > CACHE_ENTRIES:
-        cache.popitem(last=False)
-
-
 def _prepared(file: Path, stamp: tuple[str, int, int]) -> _Prepared:
     hit = _PREPARED.get(stamp)
     if hit is None:
         hit = _prepare(file, stamp[2])
-        _remember(_PREPARED, stamp, hit)
+        remember(_PREPARED, stamp, hit, CACHE_ENTRIES)
     return hit
 
 

@@ -1,0 +1,33 @@
+"""What the mesh and image loaders share: a file's cache stamp and a bounded LRU insert."""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from pathlib import Path
+
+from game.errors import AssetError
+
+
+def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
+    """(resolved path, mtime_ns, bytes): a cache key that changes when the file does.
+
+    A missing, unreadable or folder path raises AssetError naming `file`; `expected` is what
+    a folder is told it should have been (e.g. "an image file (.png, .jpg)").
+    """
+    try:
+        resolved = file.resolve()
+        info = resolved.stat()
+    except FileNotFoundError:
+        raise AssetError(file, "file not found") from None
+    except OSError as exc:
+        raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
+    if resolved.is_dir():
+        raise AssetError(file, f"is a folder, expected {expected}")
+    return str(resolved), info.st_mtime_ns, info.st_size
+
+
+def remember(cache: OrderedDict, key: tuple, value: object, limit: int) -> None:
+    """Insert as most recent, dropping the least recent entries beyond `limit`."""
+    cache[key] = value
+    while len(cache) > limit:
+        cache.popitem(last=False)
