@@ -1,8 +1,6 @@
-"""The ball: a solid sphere as a pymunk circle, and the speed clamp that prevents tunnelling."""
+"""The ball: a solid sphere as a pymunk circle, and the speed at which it could tunnel."""
 
 from __future__ import annotations
-
-import math
 
 import pymunk
 
@@ -31,11 +29,3 @@ def pass_through_speed(radius: float, collider_thickness: float, dt: float) -> f
     """
     return (radius + collider_thickness / 2) / dt
 
-
-def clamp_velocity(vx: float, vy: float, limit: float) -> tuple[float, float, float]:
-    """(vx, vy) scaled down to at most `limit` in length, and the factor used (<= 1)."""
-    speed = math.hypot(vx, vy)
-    if speed <= limit or speed == 0.0:
-        return vx, vy, 1.0
-    factor = limit / speed
-    return vx * factor, vy * factor, factor

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import pymunk
 
-from game.systems.physics.ball import clamp_velocity, pass_through_speed
+from game.systems.physics.ball import pass_through_speed
 from game.systems.physics.energy import total_energy
 from game.systems.physics.runs import RunTracker, chain_bounds
 from game.systems.physics.space import (
@@ -260,15 +260,19 @@ class PhysicsSystem:
         self._clamp_ball()
         self._write_ball(world)
 
-    def _clamp_ball(self) -> None:
+    def _clamp_ball(self) -> float:
+        """Hold the ball under the speed cap, spin scaled alike; its speed before (m/s)."""
         ball = self._scene.ball
         if ball is None:
-            return
+            return 0.0
         vx, vy = ball.velocity
-        cx, cy, factor = clamp_velocity(vx, vy, self._speed_limit)
-        if factor < 1.0:
-            ball.velocity = (cx, cy)
+        speed = math.sqrt(vx * vx + vy * vy)
+        limit = self._speed_limit
+        if speed > limit:
+            factor = limit / speed
+            ball.velocity = (vx * factor, vy * factor)
             ball.angular_velocity = ball.angular_velocity * factor
+        return speed
 
     def _launch(self, world: World) -> None:
         """Put the ball at its spawn point with the spawn velocity x the user multiplier."""
@@ -299,7 +303,6 @@ class PhysicsSystem:
         scene = self._scene
         space, ball, dt = scene.space, scene.ball, self._dt
         tracker, stats, clock = self._tracker, world.stats, world.clock
-        limit = self._speed_limit
         snapshot: _Snapshot | None = None
         teleported = False
         if clock.steps == 0 or dt != self._time_dt:
@@ -310,14 +313,9 @@ class PhysicsSystem:
             space.step(dt)
             if ball is None:
                 continue
-            vx, vy = ball.velocity
-            speed = math.sqrt(vx * vx + vy * vy)
+            speed = self._clamp_ball()
             if speed > stats.max_ball_speed:
                 stats.max_ball_speed = speed
-            if speed > limit:
-                factor = limit / speed
-                ball.velocity = (vx * factor, vy * factor)
-                ball.angular_velocity = ball.angular_velocity * factor
             x, y = ball.position
             reason = tracker.check(x, y, speed, dt)
             if reason is not None:
