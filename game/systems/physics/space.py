@@ -57,20 +57,25 @@ def solver_iterations(world: World) -> int:
     return min(iterations, MAX_ITERATIONS)
 
 
-def build_space(world: World) -> PhysicsScene:
-    """A space holding the world's ball and swings in their current state."""
-    sim = world.simulation
-    space = pymunk.Space()
-    space.gravity = (0.0, -sim.gravity)
+def configure_space(scene: PhysicsScene, world: World) -> None:
+    """Apply the world's simulation settings (gravity, solver iterations) to the space."""
+    space, sim = scene.space, world.simulation
     space.iterations = solver_iterations(world)
+    space.gravity = (0.0, -sim.gravity)
+    for model in scene.swings:
+        if model.params is not None:
+            model.params.set_gravity(sim.gravity)
+
+
+def build_space(world: World) -> PhysicsScene:
+    """A space holding the world's ball and swings in their current state, configured."""
+    space = pymunk.Space()
     space.collision_slop = scene_slop(world)
     board_filter = pymunk.ShapeFilter(group=BOARD_GROUP)
     swings: list[SwingModel] = []
     for entity in world.swings:
         assert entity.swing is not None
-        model = build_swing(entity.swing, space.static_body, sim.gravity)
-        model.shape.friction = entity.swing.friction
-        model.shape.elasticity = entity.swing.elasticity
+        model = build_swing(entity.swing, space.static_body)
         model.shape.collision_type = BOARD_TYPE
         model.shape.filter = board_filter
         space.add(*model.objects)
@@ -83,4 +88,6 @@ def build_space(world: World) -> PhysicsScene:
         space.add(ball_body, ball_shape)
     thickness = min((e.swing.board[1] for e in world.swings if e.swing is not None),
                     default=float("inf"))
-    return PhysicsScene(space, ball_body, ball_shape, swings, thickness)
+    scene = PhysicsScene(space, ball_body, ball_shape, swings, thickness)
+    configure_space(scene, world)
+    return scene

@@ -102,8 +102,20 @@ class SwingModel:
         return items
 
 
-def build_swing(swing: SwingBody, static_body: pymunk.Body, gravity: float) -> SwingModel:
-    """pymunk body, board shape (and pin) for one swing, in its current state."""
+def _board_shape(body: pymunk.Body, vertices: list[tuple[float, float]], radius: float,
+                 swing: SwingBody) -> pymunk.Poly:
+    shape = pymunk.Poly(body, vertices, radius=radius)
+    shape.friction = swing.friction
+    shape.elasticity = swing.elasticity
+    return shape
+
+
+def build_swing(swing: SwingBody, static_body: pymunk.Body) -> SwingModel:
+    """pymunk body, board shape (and pin) for one swing, in its current state.
+
+    A pendulum's params hold no gravity yet: `SwingParams.set_gravity` must be called
+    before the first step (space.configure_space does).
+    """
     length, thickness, _ = swing.board
     if not swing.is_pendulum:
         body = pymunk.Body(body_type=pymunk.Body.STATIC)
@@ -111,12 +123,11 @@ def build_swing(swing: SwingBody, static_body: pymunk.Body, gravity: float) -> S
         body.angle = swing.tilt
         vertices, radius = board_vertices(length, thickness, swing.corner_radius, (0.0, 0.0),
                                           0.0)
-        shape = pymunk.Poly(body, vertices, radius=radius)
+        shape = _board_shape(body, vertices, radius, swing)
         return SwingModel(body, shape, None, None)
     params = SwingParams(mass=swing.mass, rod_length=swing.rod_length,
                          pivot_moment=swing.pivot_moment, damping=swing.damping,
                          drive=swing.drive)
-    params.set_gravity(gravity)
     body = pymunk.Body(swing.mass * PIN_MASS_FACTOR, swing.pivot_moment)
     body.position = swing.mount
     body.angle = swing.angle
@@ -124,7 +135,7 @@ def build_swing(swing: SwingBody, static_body: pymunk.Body, gravity: float) -> S
     body.velocity_func = make_velocity_func(params)
     vertices, radius = board_vertices(length, thickness, swing.corner_radius,
                                       (0.0, -swing.rod_length), swing.tilt)
-    shape = pymunk.Poly(body, vertices, radius=radius)
+    shape = _board_shape(body, vertices, radius, swing)
     joint = pymunk.PivotJoint(static_body, body, swing.mount)
     joint.collide_bodies = False
     return SwingModel(body, shape, params, joint)

@@ -21,7 +21,7 @@ from game.systems.physics.space import (
     BOARD_TYPE,
     PhysicsScene,
     build_space,
-    solver_iterations,
+    configure_space,
 )
 from game.systems.physics.stepper import FixedStepper
 from game.world.components import Pose
@@ -186,7 +186,7 @@ class PhysicsSystem:
         self._revision = world.revision
         self._signature = physical_signature(world)
         self._settings = self._read_settings(world)
-        self._configure(world)
+        self._derive_limits(world)
         self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1,
                                    world.simulation.stall_speed,
                                    world.simulation.stall_seconds, reasons=self._reasons)
@@ -211,16 +211,10 @@ class PhysicsSystem:
         return _Settings(s.step_hz, s.iterations, s.gravity, s.speed_safety, s.stall_speed,
                          s.stall_seconds)
 
-    def _configure(self, world: World) -> None:
-        """Apply the simulation settings to the space and derived limits."""
+    def _derive_limits(self, world: World) -> None:
+        """The step and the ball's speed cap from the simulation settings."""
         s = world.simulation
         self._dt = 1.0 / s.step_hz
-        space = self._scene.space
-        space.iterations = solver_iterations(world)
-        space.gravity = (0.0, -s.gravity)
-        for model in self._scene.swings:
-            if model.params is not None:
-                model.params.set_gravity(s.gravity)
         ball = world.ball
         if ball is not None and ball.ball is not None:
             self._speed_limit = s.speed_safety * pass_through_speed(
@@ -237,7 +231,8 @@ class PhysicsSystem:
         settings = self._read_settings(world)
         if settings != self._settings:
             self._settings = settings
-            self._configure(world)
+            configure_space(self._scene, world)
+            self._derive_limits(world)
             self._tracker.stall_speed = settings.stall_speed
             self._tracker.stall_seconds = settings.stall_seconds
             self._clamp_ball()
