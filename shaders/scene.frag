@@ -41,45 +41,29 @@ uniform float u_shadow_texel;
 
 out vec4 f_color;
 
+#if NUM_LIGHTS > 0 && SHADOWS && !ORIGINAL
+// PCF_TAPS (1, 4, 9 or 16) taps on a K x K grid one texel apart, centred on the point.
+#define PCF_K (PCF_TAPS == 1 ? 1 : PCF_TAPS == 4 ? 2 : PCF_TAPS == 9 ? 3 : 4)
+#define PCF_OFFSET(x, y) (vec2(x, y) - 0.5 * float(PCF_K - 1))
+#endif
+
 #if NUM_LIGHTS > 0 && SHADOWS && !FLOOR_MASK && !ORIGINAL
 float shadow_pcf(sampler2DShadow map, vec3 p) {
-#if PCF_TAPS == 1
-    return texture(map, p);
-#elif PCF_TAPS == 4
-    float h = 0.5 * u_shadow_texel;
-    return 0.25 * (texture(map, vec3(p.xy + vec2(-h, -h), p.z))
-                 + texture(map, vec3(p.xy + vec2( h, -h), p.z))
-                 + texture(map, vec3(p.xy + vec2(-h,  h), p.z))
-                 + texture(map, vec3(p.xy + vec2( h,  h), p.z)));
-#else
-    const int K = PCF_TAPS == 9 ? 3 : 4;
-    float start = -0.5 * float(K - 1);
     float sum = 0.0;
-    for (int y = 0; y < K; ++y)
-        for (int x = 0; x < K; ++x)
-            sum += texture(map, vec3(p.xy + (vec2(x, y) + start) * u_shadow_texel, p.z));
-    return sum / float(K * K);
-#endif
+    for (int y = 0; y < PCF_K; ++y)
+        for (int x = 0; x < PCF_K; ++x)
+            sum += texture(map, vec3(p.xy + PCF_OFFSET(x, y) * u_shadow_texel, p.z));
+    return sum / float(PCF_K * PCF_K);
 }
 #endif
 
 #if NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
 vec4 mask_pcf(sampler2D mask, vec2 uv) {
-#if PCF_TAPS == 1
-    return texture(mask, uv);
-#elif PCF_TAPS == 4
-    vec2 h = 0.5 * u_mask_texel;
-    return 0.25 * (texture(mask, uv + vec2(-h.x, -h.y)) + texture(mask, uv + vec2(h.x, -h.y))
-                 + texture(mask, uv + vec2(-h.x, h.y)) + texture(mask, uv + vec2(h.x, h.y)));
-#else
-    const int K = PCF_TAPS == 9 ? 3 : 4;
-    float start = -0.5 * float(K - 1);
     vec4 sum = vec4(0.0);
-    for (int y = 0; y < K; ++y)
-        for (int x = 0; x < K; ++x)
-            sum += texture(mask, uv + (vec2(x, y) + start) * u_mask_texel);
-    return sum / float(K * K);
-#endif
+    for (int y = 0; y < PCF_K; ++y)
+        for (int x = 0; x < PCF_K; ++x)
+            sum += texture(mask, uv + PCF_OFFSET(x, y) * u_mask_texel);
+    return sum / float(PCF_K * PCF_K);
 }
 #define MASK_GROUP(g) vis_g[g] = mask_pcf(u_mask[g], (v_world.xz - u_mask_rect[g].xy) * u_mask_rect[g].zw);
 #endif
