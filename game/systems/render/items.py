@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from game.assets import MOUNT_MESH, ROD_MESH
 from game.systems.render.camera import model_matrix
 from game.world.components import Entity, EntityKind, Material
 from game.world.world import World
@@ -50,12 +51,6 @@ class FloorPlane:
     x1: float
     z0: float
     z1: float
-
-
-def shipped(name: str) -> Path:
-    from game import assets
-
-    return getattr(assets, name)
 
 
 def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
@@ -101,12 +96,12 @@ def _hardware(entity: Entity, x: float, y: float, angle: float, z: float) -> lis
         cx, cy = (mx + ax) / 2, (my + ay) / 2
         for side in (-1.0, 1.0):
             rz = z + side * (depth / 2 - ROD_INSET)
-            out.append(DrawItem(shipped("ROD_MESH"), (1.0, 1.0, 1.0),
+            out.append(DrawItem(ROD_MESH, (1.0, 1.0, 1.0),
                                 model_matrix(cx, cy, rz, theta,
                                              (ROD_DIAMETER, length, ROD_DIAMETER)),
                                 HARDWARE, caster=True, entity_id=entity.id))
     mount = (MOUNT_SIZE[0], MOUNT_SIZE[1], depth + MOUNT_OVERHANG)
-    out.append(DrawItem(shipped("MOUNT_MESH"), mount,
+    out.append(DrawItem(MOUNT_MESH, mount,
                         model_matrix(mx, my + MOUNT_SIZE[1] / 2 - 0.01, z, 0.0),
                         HARDWARE, caster=True, entity_id=entity.id))
     return out
