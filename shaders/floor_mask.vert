@@ -2,6 +2,7 @@
 // direction d onto the floor plane y = u_floor_y, q = p + d * (p.y - floor_y) / (-d.y),
 // and rasterized in floor coordinates (x, z). One instance per light of a group of four;
 // the fragment writes 0 into that light's channel, and MIN blending keeps the others.
+// Prepended by programs.py: #version, MIN_DOWNWARD (shadows.py).
 in vec3 in_position;
 
 uniform vec3 u_dirs[4];
@@ -17,7 +18,7 @@ void main() {
     vec2 uv = (q.xz - u_rect.xy) * u_rect.zw;
     v_channel = gl_InstanceID;
     // Points below the floor project backwards, and lights that travel upward or nearly
-    // horizontally (-d.y < 0.02) light the floor too little to matter: clip them away.
-    bool drop = t < 0.0 || -d.y < 0.02;
+    // horizontally (-d.y < MIN_DOWNWARD) light the floor too little to matter: clip them.
+    bool drop = t < 0.0 || -d.y < MIN_DOWNWARD;
     gl_Position = vec4(uv * 2.0 - 1.0, drop ? 2.0 : 0.0, 1.0);
 }

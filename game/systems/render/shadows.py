@@ -278,7 +278,7 @@ class FloorMasks:
                floor: FloorPlane, size: int) -> None:
         ctx = self._res.ctx
         self._groups.ensure((len(lights) + 3) // 4, min(int(size * self.scale), 4096))
-        prog = self._programs.get("floor_mask")
+        prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
         ctx.enable(moderngl.BLEND)
         ctx.blend_equation = moderngl.MIN
