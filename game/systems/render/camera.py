@@ -106,3 +106,9 @@ def gl_bytes(m: np.ndarray) -> bytes:
 def transform_points(m: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Apply an affine 4x4 to (N, 3) points."""
     return points @ m[:3, :3].T + m[:3, 3]
+
+
+def box_corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """The 8 corners (8, 3) of the axis-aligned box lo..hi."""
+    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                     for z in (lo[2], hi[2])])

@@ -16,6 +16,7 @@ import numpy as np
 
 from game.assets.mesh import load_mesh
 from game.errors import AssetError
+from game.systems.render.camera import box_corners
 from game.systems.render.resources import Resources
 
 Size = tuple[float, float, float]
@@ -43,9 +44,7 @@ class GpuMesh:
     @cached_property
     def corners(self) -> np.ndarray:
         """The 8 corners of the mesh's bounding box (model space)."""
-        lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
-        return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                         for z in (lo[2], hi[2])])
+        return box_corners(self.positions.min(axis=0), self.positions.max(axis=0))
 
     @property
     def triangles(self) -> int:

@@ -22,6 +22,7 @@ import numpy as np
 
 from game.systems.render.camera import (
     NDC_TO_UNIT,
+    box_corners,
     gl_bytes,
     look_at,
     ortho,
@@ -242,8 +243,7 @@ def footprint(direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: fl
     """The (x0, z0, x1, z1) the box lo..hi covers on the floor, projected along `direction`."""
     if direction[1] > -MIN_DOWNWARD:
         return None
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                        for z in (lo[2], hi[2])])
+    corners = box_corners(lo, hi)
     t = np.maximum(corners[:, 1] - floor_y, 0.0) / -direction[1]
     q = corners + t[:, None] * direction
     return float(q[:, 0].min()), float(q[:, 2].min()), float(q[:, 0].max()), float(q[:, 2].max())
