@@ -81,11 +81,7 @@ class PhysicsSystem:
         self._ball_speed = world.ball_speed
         self._reasons: dict[str, int] = {}
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
-        self._build(world)
-        if self._scene.ball is not None:
-            self._launch(world)
-            self._tracker.start(world.stats)
-            self._write_world(world, snapshot=None)
+        self._start(world)
 
     # ----------------------------------------------------------------- public operations
 
@@ -143,11 +139,7 @@ class PhysicsSystem:
         self._reasons = {}
         self._stepper.clear()
         self._ball_speed = world.ball_speed
-        self._build(world)
-        if self._scene.ball is not None:
-            self._launch(world)
-            self._tracker.start(world.stats)
-        self._write_world(world, snapshot=None)
+        self._start(world)
 
     def scale_ball_speed(self, world: World, factor: float) -> None:
         """Multiply the user's ball-speed setting (and the ball's motion now) by `factor`."""
@@ -193,6 +185,14 @@ class PhysicsSystem:
         self._index_of = {m.shape: i for i, m in enumerate(self._scene.swings)}
         self._world = world
         self._scene.space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
+
+    def _start(self, world: World) -> None:
+        """A space from the world's current state and a fresh run from the spawn point."""
+        self._build(world)
+        if self._scene.ball is not None:
+            self._launch(world)
+            self._tracker.start(world.stats)
+        self._write_world(world, snapshot=None)
 
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
