@@ -112,6 +112,7 @@ def mangle(raw: bytes, choose: Choose) -> bytes:
 # -- writing ---------------------------------------------------------------------------------
 
 def value_text(value: Any) -> str:
+    """One TOML value (inline tables too), NaN and infinities spelled as TOML does."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, int):

@@ -11,7 +11,6 @@ example, and `simulate`, `render` and `play --headless` as subprocesses for a fe
 from __future__ import annotations
 
 import json
-import math
 import random
 from pathlib import Path
 
@@ -25,7 +24,7 @@ from conftest import (
 )
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from scene_mutations import default_scene, mangle, mutate, to_toml
+from scene_mutations import default_scene, mangle, mutate, to_toml, value_text
 
 from game.config import load_scene
 from game.config.schema import SceneConfig
@@ -49,25 +48,6 @@ NUMBERS = st.one_of(
     st.integers(min_value=-(2**63), max_value=2**63 - 1),
 )
 
-
-def _toml_value(value: object) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, list):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(value)
-
-
 VALUES = st.one_of(
     NUMBERS,
     st.booleans(),
@@ -87,7 +67,7 @@ def scene_text(draw: st.DrawFn) -> bytes:
         keys = KNOWN_KEYS.get(table, ["whatever"])
         for _ in range(draw(st.integers(0, 6))):
             key = draw(st.one_of(st.sampled_from(keys), st.sampled_from(["radious", "colr"])))
-            lines.append(f"{key} = {_toml_value(draw(VALUES))}")
+            lines.append(f"{key} = {value_text(draw(VALUES))}")
     data = "\n".join(lines).encode("utf-8")
     mangle = draw(st.sampled_from(["none", "none", "truncate", "bytes"]))
     if mangle == "truncate" and data:
