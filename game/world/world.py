@@ -48,12 +48,12 @@ class World:
     def source(self) -> Path | None:
         return self.config.source
 
+    def _first(self, kind: EntityKind) -> Entity | None:
+        return next((e for e in self.entities if e.kind is kind), None)
+
     @property
     def ball(self) -> Entity | None:
-        for entity in self.entities:
-            if entity.kind is EntityKind.BALL:
-                return entity
-        return None
+        return self._first(EntityKind.BALL)
 
     @property
     def swings(self) -> list[Entity]:
@@ -62,10 +62,7 @@ class World:
 
     @property
     def floor(self) -> Entity | None:
-        for entity in self.entities:
-            if entity.kind is EntityKind.FLOOR:
-                return entity
-        return None
+        return self._first(EntityKind.FLOOR)
 
     def entity(self, entity_id: int) -> Entity:
         for entity in self.entities:
