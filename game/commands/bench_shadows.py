@@ -144,15 +144,12 @@ class ErrorProbe:
     def _receivers(self, depth: np.ndarray):
         """World points, normals, materials of floor and board-top pixels."""
         from game.systems.render.camera import look_at, perspective
+        from game.systems.render.shadow_truth import unproject
         from game.systems.render.system import FAR, NEAR
 
         cam = self.world.camera
-        w, h = SIZE
-        inv = np.linalg.inv(perspective(cam.fov_y, w / h, NEAR, FAR)
-                            @ look_at(cam.position, cam.target, cam.up))
-        x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, 1 - (np.arange(h) + 0.5) / h * 2)
-        p = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1) @ inv.T
-        pts = p[..., :3] / p[..., 3:]
+        pts = unproject(depth, perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+                        @ look_at(cam.position, cam.target, cam.up))
         normals = np.zeros_like(pts)
         mat_idx = np.full(depth.shape, -1)
         mats = []
@@ -233,20 +230,9 @@ class ErrorProbe:
         return renderer.shadows.lights[0].texel if renderer.shadows.lights else 0.0
 
     def _band(self, pts, normals, truth, valid, texel) -> np.ndarray:
-        edge = np.zeros_like(truth)
-        for dy in (-1, 0, 1):
-            for dx in (-1, 0, 1):
-                t = np.roll(np.roll(truth, dy, 0), dx, 1)
-                v = np.roll(np.roll(valid, dy, 0), dx, 1)
-                edge |= v & (t != truth)
-        edge &= valid
-        band = np.zeros_like(truth)
-        p, n, t0 = pts[edge], normals[edge], truth[edge]
-        b = np.zeros(len(p), dtype=bool)
-        for off in ([1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]):
-            b |= self._truth(p + np.asarray(off) * texel, n) != t0
-        band[edge] = b
-        return band
+        from game.systems.render.shadow_truth import penumbra_band
+
+        return penumbra_band(pts, normals, truth, valid, texel, self._truth)
 
 
 def _write(rows: list[dict], out: Path, renderer: str, load: tuple[float, float]) -> None:

@@ -24,6 +24,7 @@ from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items
+from game.systems.render.shadow_truth import penumbra_band, unproject
 from game.systems.render.system import FAR, NEAR
 from game.world.components import Camera, DirectionalLight
 
@@ -59,28 +60,6 @@ def _truth(casters: trimesh.Trimesh, points: np.ndarray, normals: np.ndarray) ->
     return casters.ray.intersects_any(origin, dirs)
 
 
-def _unproject(depth: np.ndarray, cam: Camera) -> np.ndarray:
-    """World points of each pixel from the depth buffer (row 0 at the top)."""
-    w, h = SIZE
-    inv = np.linalg.inv(perspective(cam.fov_y, w / h, NEAR, FAR)
-                        @ look_at(cam.position, cam.target, cam.up))
-    x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, 1 - (np.arange(h) + 0.5) / h * 2)
-    ndc = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1)
-    p = ndc @ inv.T
-    return p[..., :3] / p[..., 3:]
-
-
-def _near_edges(truth: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    """Pixels with a differently-classified valid neighbour (where a band can lie)."""
-    out = np.zeros_like(truth)
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            t = np.roll(np.roll(truth, dy, 0), dx, 1)
-            v = np.roll(np.roll(valid, dy, 0), dx, 1)
-            out |= v & (t != truth)
-    return out & valid
-
-
 @pytest.mark.parametrize("receiver,floor_masks", [("floor", True), ("floor", False),
                                                   ("board", True)])
 def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor_masks):
@@ -102,7 +81,8 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor_masks):
         rs.release()
         free_target(ctx, fbo)
 
-    pts = _unproject(depth, cam)
+    pts = unproject(depth, perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+                    @ look_at(cam.position, cam.target, cam.up))
     if receiver == "floor":
         normal = np.array([0.0, 1.0, 0.0])
         valid = (np.abs(pts[..., 1]) < 2e-3) & (np.abs(pts[..., 0]) < 1.95) & (
@@ -134,15 +114,8 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor_masks):
 
     # The penumbra band: points whose truth changes within one shadow texel. Texels are
     # smaller than pixels here, so only pixels next to a truth edge can be in it.
-    band = np.zeros(valid.shape, dtype=bool)
-    edge = _near_edges(truth, valid)
-    p_e = pts[edge]
-    n_e = np.broadcast_to(normal, p_e.shape)
-    t_e = truth[edge]
-    b = np.zeros(len(p_e), dtype=bool)
-    for off in ([1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]):
-        b |= _truth(casters, p_e + np.asarray(off) * texel, n_e) != t_e
-    band[edge] = b
+    band = penumbra_band(pts, np.broadcast_to(normal, pts.shape), truth, valid, texel,
+                         lambda p, n: _truth(casters, p, n))
     outside = valid & ~band
     mismatch = (shadowed != truth) & outside
     assert truth[valid].mean() > 0.03, "the test scene must cast a real shadow on the receiver"

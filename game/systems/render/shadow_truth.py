@@ -1,0 +1,46 @@
+"""Checking rendered shadows against a ray-cast truth (`bench shadows` and the shadow tests).
+
+Both unproject the depth buffer to world points, classify those points with rays toward the
+light, and leave out the penumbra band: points whose truth changes within one shadow texel.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+#: (points (N, 3), normals (N, 3)) -> whether each point's ray toward the light is blocked.
+Caster = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+def unproject(depth: np.ndarray, view_proj: np.ndarray) -> np.ndarray:
+    """World points (h, w, 3) of a (h, w) depth buffer in 0..1, row 0 at the top."""
+    h, w = depth.shape
+    inv = np.linalg.inv(view_proj)
+    x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, 1 - (np.arange(h) + 0.5) / h * 2)
+    p = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1) @ inv.T
+    return p[..., :3] / p[..., 3:]
+
+
+def penumbra_band(pts: np.ndarray, normals: np.ndarray, truth: np.ndarray, valid: np.ndarray,
+                  texel: float, cast: Caster) -> np.ndarray:
+    """Valid pixels whose truth changes within one texel (along x or z) of their point.
+
+    Only pixels with a differently-classified valid neighbour are tested, which finds the
+    whole band where a texel is no wider than a pixel's footprint.
+    """
+    edge = np.zeros_like(truth)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            t = np.roll(np.roll(truth, dy, 0), dx, 1)
+            v = np.roll(np.roll(valid, dy, 0), dx, 1)
+            edge |= v & (t != truth)
+    edge &= valid
+    p, n, t0 = pts[edge], normals[edge], truth[edge]
+    changed = np.zeros(len(p), dtype=bool)
+    for off in ([1, 0, 0], [-1, 0, 0], [0, 0, 1], [0, 0, -1]):
+        changed |= cast(p + np.asarray(off) * texel, n) != t0
+    band = np.zeros_like(truth)
+    band[edge] = changed
+    return band
