@@ -1,5 +1,5 @@
-"""Reliability fixtures: pyglet in headless mode (before any window module loads), and
-helpers that run the command line in-process or as a subprocess and check how it failed."""
+"""Reliability helpers: run the command line in-process or as a subprocess and check how it
+failed (pyglet is headless by then: conftest.py sets it before any window module loads)."""
 
 from __future__ import annotations
 
@@ -12,12 +12,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import pyglet
-
-pyglet.options["headless"] = True
-
-from game import ROOT  # noqa: E402
-from game.cli import main  # noqa: E402
+from game import ROOT
+from game.cli import main
 
 #: Generous: a command that has not finished in this time is taken as hung.
 SUBPROCESS_TIMEOUT = 120.0

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import assert_clean_failure, finish, run_in_process, start_cli
+from cli_runs import assert_clean_failure, finish, run_in_process, start_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image

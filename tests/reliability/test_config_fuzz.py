@@ -15,7 +15,7 @@ import random
 from pathlib import Path
 
 import pytest
-from conftest import (
+from cli_runs import (
     assert_clean_failure,
     assert_ran_or_failed_cleanly,
     finish,

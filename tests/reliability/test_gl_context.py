@@ -9,7 +9,7 @@ from pathlib import Path
 
 import moderngl
 import pytest
-from conftest import assert_clean_failure, finish, start_cli
+from cli_runs import assert_clean_failure, finish, start_cli
 
 from game.systems.render import context as gl_context
 from game.systems.render.context import REQUIRE_ENV, RenderError, check_capabilities

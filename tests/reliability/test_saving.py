@@ -19,7 +19,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from conftest import cli_env
+from cli_runs import cli_env
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scene_mutations import default_scene, mutate, to_toml
