@@ -70,6 +70,8 @@ class Programs:
         self._res = resources
         self._folder = folder
         self._cache: dict[tuple, moderngl.Program] = {}
+        #: SceneKey -> program, so the per-item lookup skips building and sorting defines.
+        self._scenes: dict[SceneKey, moderngl.Program] = {}
 
     def get(self, name: str, defines: dict[str, str] | None = None) -> moderngl.Program:
         key = (name, tuple(sorted((defines or {}).items())))
@@ -86,7 +88,10 @@ class Programs:
         return prog
 
     def scene(self, key: SceneKey) -> moderngl.Program:
-        return self.get("scene", scene_defines(key))
+        prog = self._scenes.get(key)
+        if prog is None:
+            prog = self._scenes[key] = self.get("scene", scene_defines(key))
+        return prog
 
     def __len__(self) -> int:
         return len(self._cache)
@@ -95,6 +100,7 @@ class Programs:
         for prog in self._cache.values():
             self._res.release(prog)
         self._cache.clear()
+        self._scenes.clear()
 
 
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:
