@@ -105,10 +105,6 @@ class MeshCache:
         for key in stale:
             self._free(self._meshes.pop(key))
 
-    def forget_program(self, prog: moderngl.Program) -> None:
-        for mesh in self._meshes.values():
-            self._res.release(mesh.vaos.pop(prog.glo, None))
-
     def _free(self, mesh: GpuMesh) -> None:
         for vao in mesh.vaos.values():
             self._res.release(vao)
