@@ -9,6 +9,7 @@ from game.assets import ARROW_MESH
 from game.systems.render.camera import gl_bytes, normalize
 from game.systems.render.meshes import MeshCache
 from game.systems.render.programs import Programs
+from game.systems.render.resources import Resources
 from game.world.components import DirectionalLight
 
 #: Arrow size and spacing as fractions of the visible height at the row's distance.
@@ -28,11 +29,10 @@ def arrow_rotation(direction: np.ndarray) -> np.ndarray:
     return np.column_stack([x, y, -f])
 
 
-def arrow_models(lights: list[DirectionalLight], view: np.ndarray, fov_y: float,
+def arrow_models(lights: list[DirectionalLight], inv: np.ndarray, fov_y: float,
                  aspect: float) -> list[np.ndarray]:
     """Model matrices of a row of arrows across the top of the view, one per light, so
-    they stay in sight wherever the camera looks."""
-    inv = np.linalg.inv(view)
+    they stay in sight wherever the camera looks; `inv` is the inverse view (view -> world)."""
     eye, right, up, back = inv[:3, 3], inv[:3, 0], inv[:3, 1], inv[:3, 2]
     height = 2 * DISTANCE * np.tan(np.radians(fov_y) / 2)
     n = len(lights)
@@ -49,7 +49,7 @@ def arrow_models(lights: list[DirectionalLight], view: np.ndarray, fov_y: float,
     return out
 
 
-def draw_gizmos(ctx: moderngl.Context, programs: Programs, meshes: MeshCache,
+def draw_gizmos(res: Resources, programs: Programs, meshes: MeshCache,
                 lights: list[DirectionalLight], view: np.ndarray, proj: np.ndarray,
                 fov_y: float, aspect: float) -> int:
     """Draw the arrows over the picture (depth test off); returns the draw count."""
@@ -57,11 +57,12 @@ def draw_gizmos(ctx: moderngl.Context, programs: Programs, meshes: MeshCache,
         return 0
     prog = programs.get("unlit")
     mesh = meshes.get(ARROW_MESH, (0.25, 0.25, 1.0))
-    vao = mesh.vao(meshes._res, prog)  # noqa: SLF001 - same resources owner
+    vao = mesh.vao(res, prog)
+    inv = np.linalg.inv(view)
     prog["u_view_proj"].write(gl_bytes(proj @ view))
-    prog["u_view_dir"].value = tuple(float(v) for v in np.linalg.inv(view)[:3, 2])
-    ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
-    for light, model in zip(lights, arrow_models(lights, view, fov_y, aspect), strict=True):
+    prog["u_view_dir"].value = tuple(float(v) for v in inv[:3, 2])
+    res.ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
+    for light, model in zip(lights, arrow_models(lights, inv, fov_y, aspect), strict=True):
         prog["u_model"].write(gl_bytes(model))
         prog["u_color"].value = tuple(float(c) for c in light.color)
         vao.render(moderngl.TRIANGLES)

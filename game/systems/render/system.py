@@ -139,7 +139,7 @@ class RenderSystem:
         draws, tris = self._main_pass(items, lights, world, eye, shadows, use_masks)
 
         if rs.gizmos:
-            draws += draw_gizmos(ctx, self.programs, self.meshes, lights, view, proj,
+            draws += draw_gizmos(self.res, self.programs, self.meshes, lights, view, proj,
                                  cam.fov_y, dvp[2] / dvp[3])
         if rs.physics_debug:
             draws += self.overlay.draw(world, self.view_proj)
