@@ -1,8 +1,9 @@
 """Render scale: a fixed fraction of the output resolution, or one adjusted to hold a frame rate.
 
-The automatic mode measures each frame's render time and nudges the scale so the time
-stays under the target frame period, with a dead band so it does not oscillate. Frame cost
-on a fill-bound rasterizer grows with the pixel count, i.e. with scale squared.
+The automatic mode is fed a time per frame (RenderSystem feeds the wall time between frame
+starts, which includes GPU work) and nudges the scale so it stays under the target period,
+with a dead band so it does not oscillate. Frame cost on a fill-bound rasterizer grows with
+the pixel count, i.e. with scale squared.
 """
 
 from __future__ import annotations
