@@ -1,7 +1,8 @@
 // Main pass, vertex stage. Prepended by programs.py: #version, NUM_LIGHTS, SHADING_FLAT |
 // SHADING_GOURAUD | SHADING_PHONG, SHADOWS (0/1), FLOOR_MASK (0/1), ORIGINAL (0/1: the
-// original design's shadows, for the benchmark), PCF_TAPS,
-// FOR_EACH_LIGHT(X) (expands X(0) X(1) ... one per light, so arrays are indexed by constants).
+// original design's shadows, for the benchmark), NO_SPECULAR (0/1: ks = 0), PCF_TAPS,
+// FOR_EACH_LIGHT(X) (expands X(0) X(1) ... one per light, so arrays are indexed by constants)
+// and FOR_EACH_GROUP(X) (the same per group of four lights, for the floor masks).
 //
 // Lighting model (the original's Phong model, directional lights, no distance term):
 //   I = ambient*ka*albedo
