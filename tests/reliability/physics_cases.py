@@ -230,8 +230,9 @@ class Watcher:
 def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float,
                    y1: float) -> bool:
     """Whether the move (x0, y0) -> (x1, y1) crosses the board's mid-line, end to end."""
-    cx, cy, angle = _board_pose(swing, body)
-    c, s = math.cos(angle), math.sin(angle)
+    pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
+    cx, cy = pose.x, pose.y
+    c, s = math.cos(pose.angle), math.sin(pose.angle)
     ly0 = -(x0 - cx) * s + (y0 - cy) * c
     ly1 = -(x1 - cx) * s + (y1 - cy) * c
     if ly0 * ly1 >= 0.0:
@@ -240,15 +241,6 @@ def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float,
     lx1 = (x1 - cx) * c + (y1 - cy) * s
     at = lx0 + (lx1 - lx0) * ly0 / (ly0 - ly1)
     return abs(at) < swing.board[0] / 2
-
-
-def _board_pose(swing, body: pymunk.Body) -> tuple[float, float, float]:
-    if not swing.is_pendulum:
-        return swing.center[0], swing.center[1], swing.tilt
-    phi = body.angle
-    mx, my = body.position
-    return (mx + swing.rod_length * math.sin(phi), my - swing.rod_length * math.cos(phi),
-            phi + swing.tilt)
 
 
 def run_case(case: Case, seconds: float, folder: Path, max_failures: int = 5,
