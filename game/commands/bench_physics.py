@@ -34,7 +34,6 @@ DEFAULT = (240, 10)
 REFERENCE_HZ = 3840
 RELEASE_DEG = 170.0
 ROLL_DEG = 10.0
-G = 9.81
 COST_REPEATS = 3
 
 
@@ -110,7 +109,7 @@ def measure_rolling(step_hz: float, iterations: int) -> float:
     physics.advance(world, n)
     s3 = along()
     a = (s3 - 2 * s2 + s1) / (n / step_hz) ** 2
-    exact = 5 / 7 * G * math.sin(th)
+    exact = 5 / 7 * world.simulation.gravity * math.sin(th)
     return abs(a / exact - 1)
 
 
@@ -128,11 +127,11 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
     physics = PhysicsSystem(world)
     swing = world.swings[0].swing
     assert swing is not None
-    dt = 1.0 / step_hz
+    dt, g = 1.0 / step_hz, world.simulation.gravity
 
     def pendulum_energy(angle: float, omega: float) -> float:
         return (0.5 * swing.pivot_moment * omega ** 2
-                + swing.mass * G * swing.rod_length * (1 - math.cos(angle)))
+                + swing.mass * g * swing.rod_length * (1 - math.cos(angle)))
 
     angles, energies = [], []
     for _ in range(round(seconds * step_hz)):
@@ -143,7 +142,7 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
            if a0 < 0.0 <= a1]
     crossings = [(k + angles[k - 1] / (angles[k - 1] - angles[k])) * dt for k in ups]
     period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
-    exact = exact_period(swing, G, math.radians(RELEASE_DEG))
+    exact = exact_period(swing, g, math.radians(RELEASE_DEG))
     tops = []
     for y0, y1, y2 in zip(angles, angles[1:], angles[2:], strict=False):
         if y1 >= y0 and y1 > y2:
