@@ -79,7 +79,6 @@ class PhysicsSystem:
     def __init__(self, world: World) -> None:
         self._stepper = FixedStepper()
         self._ball_speed = world.ball_speed
-        self._reasons: dict[str, int] = {}
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
         self._start(world)
 
@@ -136,7 +135,6 @@ class PhysicsSystem:
         stats.runs_started = stats.runs_finished = stats.respawns = 0
         stats.max_ball_speed, stats.last_event = 0.0, "reset"
         world.contacts = []
-        self._reasons = {}
         self._stepper.clear()
         self._ball_speed = world.ball_speed
         self._start(world)
@@ -179,9 +177,6 @@ class PhysicsSystem:
         self._signature = physical_signature(world)
         self._settings = self._read_settings(world)
         self._derive_limits(world)
-        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1,
-                                   world.simulation.stall_speed,
-                                   world.simulation.stall_seconds, reasons=self._reasons)
         self._index_of = {m.shape: i for i, m in enumerate(self._scene.swings)}
         self._world = world
         self._scene.space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
@@ -189,6 +184,9 @@ class PhysicsSystem:
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point."""
         self._build(world)
+        sim = world.simulation
+        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1,
+                                   sim.stall_speed, sim.stall_seconds)
         if self._scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
@@ -196,11 +194,10 @@ class PhysicsSystem:
 
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
-        old = self._tracker
         self._build(world)
-        tracker = self._tracker
-        tracker.furthest, tracker.finished = old.furthest, old.finished
-        tracker.stall_time, tracker.since_progress = old.stall_time, old.since_progress
+        tracker, sim = self._tracker, world.simulation
+        tracker.bounds, tracker.last_swing = chain_bounds(world), len(self._scene.swings) - 1
+        tracker.stall_speed, tracker.stall_seconds = sim.stall_speed, sim.stall_seconds
         if self._scene.ball is not None and world.ball is not None:
             self._clamp_ball()
             self._write_world(world, snapshot=None)
