@@ -17,7 +17,8 @@ from game.world.world import World
 #: How far (m) beyond the chain's boards (and the spawn point) the ball may go sideways/up.
 SIDE_MARGIN = 1.0
 TOP_MARGIN = 3.0
-#: Without a floor, the ball has fallen this far (m) below the lowest board.
+#: Without a floor below the lowest board (ball resting on it), the ball has fallen once
+#: this far (m) below that board.
 FALL_DEPTH = 1.0
 PROGRESS_FACTOR = 5.0
 
