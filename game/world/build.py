@@ -6,7 +6,7 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
-from game import ASSETS_DIR
+from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
     BallConfig,
     CameraConfig,
@@ -35,10 +35,6 @@ from game.world.components import (
 )
 from game.world.world import World
 
-MESHES_DIR = ASSETS_DIR / "meshes"
-BALL_MESH = MESHES_DIR / "ball.obj"
-BOARD_MESH = MESHES_DIR / "board.obj"
-FLOOR_MESH = MESHES_DIR / "floor.obj"
 FLOOR_THICKNESS = 0.04
 
 
