@@ -13,6 +13,7 @@ from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import SceneConfig
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.system import FAR, NEAR
+from game.world.build import FLOOR_THICKNESS
 from game.world.components import (
     BallBody,
     Camera,
@@ -28,8 +29,6 @@ from game.world.components import (
     Transform,
 )
 from game.world.world import World
-
-FLOOR_THICKNESS = 0.04
 
 
 def settings(**kw: object) -> RenderSettings:
