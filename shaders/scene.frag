@@ -3,6 +3,8 @@
 // per tap), PCF_TAPS taps on a regular grid one texel apart. With FLOOR_MASK the floor
 // instead reads floor-space shadow masks (4 lights per RGBA texture, see floor_mask.vert):
 // a floor point's visibility is exactly whether casters cover it projected along the light.
+// With FLOOR_LIGHT the floor's top face (ks = 0) reads its shadowed diffuse irradiance from
+// all lights at once from the floor light map (floor_light.vert), and loops over no light.
 
 in vec3 v_world;
 in vec3 v_normal;
@@ -23,7 +25,12 @@ uniform vec3 u_radiance[NUM_LIGHTS];
 #ifdef SHADING_GOURAUD
 in vec2 v_terms[NUM_LIGHTS];
 #endif
-#if SHADOWS && FLOOR_MASK
+#if SHADOWS && FLOOR_LIGHT
+uniform sampler2D u_floor_light;
+uniform vec4 u_floor_rect;
+uniform vec2 u_floor_texel;
+uniform vec2 u_floor_uv_max;
+#elif SHADOWS && FLOOR_MASK
 #define NUM_GROUPS ((NUM_LIGHTS + 3) / 4)
 uniform sampler2D u_mask[NUM_GROUPS];
 uniform vec4 u_mask_rect[NUM_GROUPS];
@@ -47,7 +54,7 @@ out vec4 f_color;
 #define PCF_OFFSET(x, y) (vec2(x, y) - 0.5 * float(PCF_K - 1))
 #endif
 
-#if NUM_LIGHTS > 0 && SHADOWS && !FLOOR_MASK && !ORIGINAL
+#if NUM_LIGHTS > 0 && SHADOWS && !FLOOR_MASK && !FLOOR_LIGHT && !ORIGINAL
 float shadow_pcf(sampler2DShadow map, vec3 p) {
     float sum = 0.0;
     for (int y = 0; y < PCF_K; ++y)
@@ -57,14 +64,19 @@ float shadow_pcf(sampler2DShadow map, vec3 p) {
 }
 #endif
 
-#if NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
-vec4 mask_pcf(sampler2D mask, vec2 uv) {
+#if NUM_LIGHTS > 0 && SHADOWS && (FLOOR_MASK || FLOOR_LIGHT)
+// The same taps over a floor-space texture (masks: visibility; light map: irradiance).
+vec4 floor_pcf(sampler2D map, vec2 uv, vec2 texel) {
     vec4 sum = vec4(0.0);
     for (int y = 0; y < PCF_K; ++y)
         for (int x = 0; x < PCF_K; ++x)
-            sum += texture(mask, uv + PCF_OFFSET(x, y) * u_mask_texel);
+            sum += texture(map, uv + PCF_OFFSET(x, y) * texel);
     return sum / float(PCF_K * PCF_K);
 }
+#endif
+
+#if NUM_LIGHTS > 0 && SHADOWS && FLOOR_MASK
+#define mask_pcf(mask, uv) floor_pcf(mask, uv, u_mask_texel)
 #define MASK_GROUP(g) vis_g[g] = mask_pcf(u_mask[g], (v_world.xz - u_mask_rect[g].xy) * u_mask_rect[g].zw);
 #endif
 
@@ -127,11 +139,16 @@ void main() {
     if (!gl_FrontFacing) n = -n;
 #endif
     vec3 v = normalize(u_eye - v_world);
+#if SHADOWS && FLOOR_LIGHT
+    vec2 uv = min((v_world.xz - u_floor_rect.xy) * u_floor_rect.zw, u_floor_uv_max);
+    color += u_kd * albedo * max(floor_pcf(u_floor_light, uv, u_floor_texel).rgb, 0.0);
+#else
 #if SHADOWS && FLOOR_MASK
     vec4 vis_g[NUM_GROUPS];
     FOR_EACH_GROUP(MASK_GROUP)
 #endif
     FOR_EACH_LIGHT(ADD_LIGHT)
+#endif
 #endif
     f_color = vec4(color, 1.0);
 }

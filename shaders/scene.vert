@@ -1,6 +1,7 @@
 // Main pass, vertex stage. Prepended by programs.py: #version, NUM_LIGHTS, SHADING_FLAT |
 // SHADING_GOURAUD | SHADING_PHONG, SHADOWS (0/1), FLOOR_MASK (0/1), ORIGINAL (0/1: the
-// original design's shadows, for the benchmark), NO_SPECULAR (0/1: ks = 0), PCF_TAPS,
+// original design's shadows, for the benchmark), FLOOR_LIGHT (0/1: the floor's top face
+// from the floor light map), NO_SPECULAR (0/1: ks = 0), PCF_TAPS,
 // FOR_EACH_LIGHT(X) (expands X(0) X(1) ... one per light, so arrays are indexed by constants)
 // and FOR_EACH_GROUP(X) (the same per group of four lights, for the floor masks).
 //
@@ -26,7 +27,7 @@ uniform float u_shininess;
 
 #if NUM_LIGHTS > 0
 uniform vec3 u_to_light[NUM_LIGHTS];
-#if SHADOWS && !FLOOR_MASK && !ORIGINAL
+#if SHADOWS && !FLOOR_MASK && !FLOOR_LIGHT && !ORIGINAL
 uniform mat4 u_shadow_matrix[NUM_LIGHTS];
 uniform float u_normal_offset[NUM_LIGHTS];
 out vec3 v_ls[NUM_LIGHTS];
@@ -57,7 +58,7 @@ void main() {
     v_normal = n;
     v_uv = in_uv;
 #if NUM_LIGHTS > 0
-#if SHADOWS && !FLOOR_MASK && !ORIGINAL
+#if SHADOWS && !FLOOR_MASK && !FLOOR_LIGHT && !ORIGINAL
     FOR_EACH_LIGHT(LIGHT_SPACE)
 #endif
 #ifdef SHADING_GOURAUD

@@ -40,18 +40,20 @@ QUICK_FRAMES = 2
 class Setting:
     size: int
     pcf: int
-    floor_masks: bool = True
+    #: RenderSystem's floor_shadows: "auto" (the floor light map here), "masks", "maps".
+    floor: str = "auto"
 
     @property
     def label(self) -> str:
-        return f"{self.size} / {self.pcf}" + ("" if self.floor_masks else " (maps on floor)")
+        return f"{self.size} / {self.pcf}" + ("" if self.floor == "auto" else
+                                              f" ({self.floor} on floor)")
 
 
 def settings(quick: bool) -> list[Setting]:
     out = [Setting(s, p) for s in (QUICK_SIZES if quick else SIZES)
            for p in (QUICK_PCF if quick else PCF)]
     if not quick:
-        out += [Setting(512, 4, False), Setting(1024, 4, False)]
+        out += [Setting(s, 4, f) for f in ("masks", "maps") for s in (512, 1024)]
     return out
 
 
@@ -71,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     ctx, fbo = create_headless(SIZE)
     vp = (0, 0, *SIZE)
     cases = settings(args.quick)
-    renderers = {c: RenderSystem(ctx, floor_masks=c.floor_masks) for c in cases}
+    renderers = {c: RenderSystem(ctx, floor_shadows=c.floor) for c in cases}
 
     def draw(c: Setting):
         def go() -> None:
@@ -86,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     for c in cases:
         err = probe.measure(renderers[c], c)
         rows.append({"setting": c.label, "map": c.size, "pcf": c.pcf,
-                     "floor_masks": c.floor_masks, "ms": statistics.median(times[c.label]),
+                     "floor": c.floor, "ms": statistics.median(times[c.label]),
                      **err})
         print(f"{c.label:28s} {rows[-1]['ms']:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
               f"(outside band {err['outside_band_pct']:.2f} %)", flush=True)
@@ -225,7 +227,9 @@ class ErrorProbe:
         return out
 
     def _texel(self, renderer, setting: Setting) -> float:
-        if setting.floor_masks and renderer.masks.groups:
+        if setting.floor == "auto" and renderer.light_map.texture is not None:
+            return renderer.light_map.texel
+        if setting.floor == "masks" and renderer.masks.groups:
             return 1.0 / (renderer.masks.size * renderer.masks.groups[0].rect[2])
         return renderer.shadows.lights[0].texel if renderer.shadows.lights else 0.0
 
@@ -236,7 +240,7 @@ class ErrorProbe:
 
 
 def _write(rows: list[dict], out: Path, renderer: str, load: tuple[float, float]) -> None:
-    keys = ["setting", "map", "pcf", "floor_masks", "ms", "mismatch_pct", "outside_band_pct",
+    keys = ["setting", "map", "pcf", "floor", "ms", "mismatch_pct", "outside_band_pct",
             "shadowed_pct", "texel_mm", "pixels"]
     with (out / "shadows.csv").open("w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)

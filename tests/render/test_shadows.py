@@ -60,20 +60,23 @@ def _truth(casters: trimesh.Trimesh, points: np.ndarray, normals: np.ndarray) ->
     return casters.ray.intersects_any(origin, dirs)
 
 
-@pytest.mark.parametrize("receiver,floor_masks", [("floor", True), ("floor", False),
-                                                  ("board", True)])
-def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor_masks):
+@pytest.mark.parametrize("receiver,floor", [("floor", "auto"), ("floor", "masks"),
+                                            ("floor", "maps"), ("board", "auto")])
+def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     entities, cam = _scene()
     world = make_world(entities, [LIGHT], cam, shading="flat", shadow_map_size=1024, pcf=4,
                        ambient=1.0)
     fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx, floor_masks=floor_masks)
+    rs = RenderSystem(ctx, floor_shadows=floor)
     try:
         rs.update(world, fbo, (0, 0, *SIZE))
         img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
         raw = fbo.read(viewport=(0, 0, *SIZE), components=1, attachment=-1, dtype="f4")
         depth = np.frombuffer(raw, dtype="f4").reshape(SIZE[1], SIZE[0])[::-1].astype(float)
-        if receiver == "floor" and floor_masks:
+        if receiver == "floor" and floor == "auto":
+            assert rs.light_map.texture is not None and not rs.masks.groups
+            texel = rs.light_map.texel
+        elif receiver == "floor" and floor == "masks":
             texel = 1.0 / (rs.masks.size * rs.masks.groups[0].rect[2])
         else:
             texel = rs.shadows.lights[0].texel

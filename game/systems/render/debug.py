@@ -9,6 +9,7 @@ import moderngl
 import numpy as np
 
 from game.systems.render.camera import gl_bytes
+from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScreenQuad
 from game.systems.render.programs import Programs
 from game.systems.render.resources import Resources
@@ -24,9 +25,10 @@ CONTACT_COLOR = (1.0, 0.2, 0.9)
 
 
 def draw_shadow_debug(ctx: moderngl.Context, quad: ScreenQuad, shadows: ShadowMaps,
-                      masks: FloorMasks, index: int, viewport: tuple[int, int, int, int]
-                      ) -> None:
-    """Light `index`'s depth map (bottom right) and its floor mask channel beside it."""
+                      masks: FloorMasks, floor_light: FloorLight, index: int,
+                      viewport: tuple[int, int, int, int]) -> None:
+    """Light `index`'s depth map (bottom right) and beside it its floor mask channel, or
+    the floor light map (all lights' shadowed floor irradiance) when that is in use."""
     if not shadows.lights:
         return
     index = max(0, min(index, len(shadows.lights) - 1))
@@ -38,9 +40,11 @@ def draw_shadow_debug(ctx: moderngl.Context, quad: ScreenQuad, shadows: ShadowMa
     quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0)
     tex.compare_func = "<="
     group = index // 4
+    beside = (1.0 - 2 * pw - 0.01, -1.0, pw, ph)
     if group < len(masks.groups):
-        quad.draw(masks.groups[group].texture, (1.0 - 2 * pw - 0.01, -1.0, pw, ph),
-                  channel=index % 4)
+        quad.draw(masks.groups[group].texture, beside, channel=index % 4)
+    elif floor_light.texture is not None:
+        quad.draw(floor_light.texture, beside)
 
 
 def _circle(cx: float, cy: float, r: float, n: int = 32) -> list[tuple[float, float]]:

@@ -40,6 +40,8 @@ class GpuMesh:
     ibo: moderngl.Buffer
     vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
     last_used: int = 0
+    #: The "floor" variant: how many leading triangles form the top face (+y, highest y).
+    top_triangles: int = 0
 
     @cached_property
     def corners(self) -> np.ndarray:
@@ -66,6 +68,19 @@ class GpuMesh:
         return vao
 
 
+def top_face_first(positions: np.ndarray, indices: np.ndarray) -> tuple[np.ndarray, int]:
+    """Triangles reordered so those facing +y at the mesh's highest y come first, and
+    their count: the floor's top face, which the floor light map shades."""
+    tri = positions[indices]
+    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    length = np.linalg.norm(normal, axis=1)
+    extent = float(np.ptp(positions[:, 1])) + float(np.ptp(positions[:, [0, 2]]))
+    top = ((normal[:, 1] > 0.9999 * np.maximum(length, 1e-30))
+           & (tri[:, :, 1].min(axis=1) >= positions[:, 1].max() - 1e-6 * max(extent, 1.0)))
+    order = np.argsort(~top, kind="stable")
+    return np.ascontiguousarray(indices[order], dtype="u4"), int(top.sum())
+
+
 class MeshCache:
     """Loads meshes through `loader` on first use and keeps them while they are in use."""
 
@@ -80,20 +95,26 @@ class MeshCache:
         self.failed: dict[Path, str] = {}
 
     def get(self, path: Path, size: Size, lod: str = "full") -> GpuMesh:
-        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file."""
+        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file.
+
+        `lod` is a level of detail the loader knows ("full", "caster"), or "floor": the
+        full mesh with its top-face triangles first (see `top_face_first`)."""
         key = (Path(path), tuple(float(s) for s in size), lod)
         mesh = self._meshes.get(key)
         if mesh is None:
             try:
-                data = self._loader(Path(path), key[1], lod)
+                data = self._loader(Path(path), key[1], "full" if lod == "floor" else lod)
             except AssetError as exc:
                 self.failed[Path(path)] = str(exc)
                 raise
             verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
             idx = np.ascontiguousarray(data.indices, dtype="u4")
+            top = 0
+            if lod == "floor":
+                idx, top = top_face_first(np.asarray(data.positions, dtype=np.float64), idx)
             mesh = GpuMesh(np.asarray(data.positions, dtype=np.float64), idx,
                            bool(data.closed), self._res.buffer(verts.tobytes()),
-                           self._res.buffer(idx.tobytes()))
+                           self._res.buffer(idx.tobytes()), top_triangles=top)
             self._meshes[key] = mesh
         mesh.last_used = self._frame
         return mesh

@@ -36,7 +36,7 @@ class OriginalRenderer(RenderSystem):
     """Same frame structure and lighting as RenderSystem, the original's shadow method."""
 
     def __init__(self, ctx: moderngl.Context, **kw: object) -> None:
-        super().__init__(ctx, floor_masks=False, **kw)  # type: ignore[arg-type]
+        super().__init__(ctx, floor_shadows="maps", **kw)  # type: ignore[arg-type]
         self._packed = TargetSet(self.res, self._new_map)
 
     @property
@@ -52,7 +52,7 @@ class OriginalRenderer(RenderSystem):
         return PackedMap(color, depth, fbo, np.eye(4)), (fbo, color, depth)
 
     def _shadow_pass(self, items: list[DrawItem], floor: FloorPlane | None,
-                     lights: list, size: int, use_masks: bool) -> None:
+                     lights: list, size: int, floor_mode: str) -> None:
         ctx = self.ctx
         self._packed.ensure(len(lights), size)
         prog = self.programs.get("original_depth")
@@ -79,7 +79,7 @@ class OriginalRenderer(RenderSystem):
                 mesh.vao(self.res, prog).render(moderngl.TRIANGLES)
 
     def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
-                   use_masks: bool) -> SceneKey:
+                   part: str) -> SceneKey:
         return SceneKey(lights, shading, shadows, 4, original=True,
                         no_specular=item.material.ks <= 0.0)
 

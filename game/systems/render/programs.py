@@ -28,6 +28,8 @@ class SceneKey:
     shadows: bool
     pcf: int
     floor_mask: bool = False
+    #: The floor's top face, shaded from the floor light map (ks = 0; floor_light.py).
+    floor_light: bool = False
     #: The original design's packed-depth shadows (benchmark baseline, original.py).
     original: bool = False
     #: The material has ks = 0: the specular term is skipped (exactly zero anyway).
@@ -41,6 +43,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         SHADING_DEFINES[key.shading]: "1",
         "SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
         "FLOOR_MASK": "1" if key.floor_mask else "0",
+        "FLOOR_LIGHT": "1" if key.floor_light else "0",
         "ORIGINAL": "1" if key.original else "0",
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "PCF_TAPS": str(key.pcf),

@@ -28,6 +28,7 @@ from game.systems.render.camera import (
 )
 from game.systems.render.context import check_capabilities, max_anisotropy
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
+from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
 from game.systems.render.gizmos import draw_gizmos
 from game.systems.render.items import DrawItem, FloorPlane, build_items
@@ -50,8 +51,9 @@ from game.world.world import World
 NEAR = 0.05
 FAR = 200.0
 SHADOW_UNIT = 1   # shadow maps use units 1..16
-MASK_UNIT = 17    # floor masks use units 17..20
+MASK_UNIT = 17    # floor masks use units 17..20, the floor light map unit 17
 LOD_PIXELS = 48.0
+FLOOR_SHADOWS = ("auto", "masks", "maps")
 
 
 @dataclass
@@ -72,7 +74,7 @@ class RenderSystem:
 
     def __init__(self, ctx: moderngl.Context, mesh_loader: MeshLoader = default_loader,
                  image_loader: ImageLoader = default_image_loader,
-                 floor_masks: bool = True) -> None:
+                 floor_shadows: str = "auto") -> None:
         check_capabilities(ctx)
         self.ctx = ctx
         self.res = Resources(ctx)
@@ -81,13 +83,18 @@ class RenderSystem:
         self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
         self.shadows = ShadowMaps(self.res, self.programs)
         self.masks = FloorMasks(self.res, self.programs)
+        self.light_map = FloorLight(self.res, self.programs)
         self.batch = GpuBatch(self.res, self.programs)
         self.quad = ScreenQuad(self.res, self.programs)
         self.scaled = ScaledTarget(self.res)
         self.overlay = PhysicsOverlay(self.res, self.programs)
         self.auto = AutoScale()
-        #: Floor shadows from floor-space masks (fast) or from the depth maps like the rest.
-        self.floor_masks = floor_masks
+        if floor_shadows not in FLOOR_SHADOWS:
+            raise ValueError(f"floor_shadows must be one of {FLOOR_SHADOWS}, not "
+                             f"{floor_shadows!r}")
+        #: How the floor gets its shadows: "auto" (the light map, or masks where the floor
+        #: is shiny), "masks" or "maps" (the depth maps, like every other receiver).
+        self.floor_shadows = floor_shadows
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables it.
         self.lod_pixels = LOD_PIXELS
@@ -110,12 +117,13 @@ class RenderSystem:
         items, floor = self._loadable(build_items(world))
         lights = list(world.lights[:MAX_LIGHTS])
         shadows = bool(rs.shadows and lights)
-        use_masks = shadows and self.floor_masks and floor is not None
+        floor_mode = self._floor_mode(items, floor, shadows)
         if shadows:
-            self._shadow_pass(items, floor, lights, rs.shadow_map_size, use_masks)
+            self._shadow_pass(items, floor, lights, rs.shadow_map_size, floor_mode)
         else:
             self.shadows.release()
             self.masks.release()
+            self.light_map.release()
 
         scaled = scale < 0.999
         if scaled:
@@ -136,7 +144,7 @@ class RenderSystem:
         self.view_proj = proj @ view
         self._pixels_per_radian = dvp[3] / 2 / math.tan(math.radians(cam.fov_y) / 2)
         eye = np.asarray(cam.position, dtype=np.float64)
-        draws, tris = self._main_pass(items, lights, world, eye, shadows, use_masks)
+        draws, tris = self._main_pass(items, lights, world, eye, shadows, floor_mode)
 
         if rs.gizmos:
             draws += draw_gizmos(self.res, self.programs, self.meshes, lights, view, proj,
@@ -154,7 +162,7 @@ class RenderSystem:
         if rs.shadow_debug and shadows:
             target.use()
             ctx.viewport = (vx, vy, vw, vh)
-            draw_shadow_debug(ctx, self.quad, self.shadows, self.masks,
+            draw_shadow_debug(ctx, self.quad, self.shadows, self.masks, self.light_map,
                               world.ui.light_index, (vx, vy, vw, vh))
         target.use()
         ctx.viewport = (vx, vy, vw, vh)
@@ -189,8 +197,17 @@ class RenderSystem:
         self.res.release_all()
 
     # Passes -----------------------------------------------------------------------------
+    def _floor_mode(self, items: list[DrawItem], floor: FloorPlane | None, shadows: bool
+                    ) -> str:
+        """This frame's floor shadows: "light" (the floor light map: ks = 0 only), "mask"
+        (per-light floor masks) or "" (the depth maps, like everything else)."""
+        if not (shadows and floor is not None) or self.floor_shadows == "maps":
+            return ""
+        shiny = any(item.floor and item.material.ks > 0.0 for item in items)
+        return "mask" if shiny or self.floor_shadows == "masks" else "light"
+
     def _shadow_pass(self, items: list[DrawItem], floor: FloorPlane | None,
-                     lights: list, size: int, use_masks: bool) -> None:
+                     lights: list, size: int, floor_mode: str) -> None:
         parts = []
         for item in items:
             if not item.caster:
@@ -201,17 +218,22 @@ class RenderSystem:
         batch = CasterBatch.build(parts)
         if not batch.empty:
             self.batch.upload(batch)
-        # Masks first: the floor, drawn first in the main pass, then waits only for them
-        # while the depth maps are still being rasterized.
-        if use_masks:
+        # The floor's map first: the floor, drawn first in the main pass, then waits only
+        # for it while the depth maps are still being rasterized.
+        if floor_mode == "mask":
             assert floor is not None
             self.masks.update(batch, self.batch, lights, floor, size)
         else:
             self.masks.release()
+        if floor_mode == "light":
+            assert floor is not None
+            self.light_map.update(batch, self.batch, lights, floor, size)
+        else:
+            self.light_map.release()
         self.shadows.update(batch, self.batch, lights, size)
 
     def _main_pass(self, items: list[DrawItem], lights: list, world: World, eye: np.ndarray,
-                   shadows: bool, use_masks: bool) -> tuple[int, int]:
+                   shadows: bool, floor_mode: str) -> tuple[int, int]:
         ctx = self.ctx
         rs = world.render
         ctx.enable(moderngl.DEPTH_TEST)
@@ -223,41 +245,59 @@ class RenderSystem:
         if shadows:
             for i, ls in enumerate(self.shadows.lights):
                 ls.texture.use(SHADOW_UNIT + i)
-            if use_masks:
+            if floor_mode == "mask":
                 for g, group in enumerate(self.masks.groups):
                     group.texture.use(MASK_UNIT + g)
+            elif floor_mode == "light" and self.light_map.texture is not None:
+                self.light_map.texture.use(MASK_UNIT)
         prepared: set[int] = set()
         draws = tris = 0
         for item in items:
-            key = self._scene_key(item, n, rs.shading, shadows, rs.pcf, use_masks)
-            prog = self.programs.scene(key)
-            if prog.glo not in prepared:
-                self._frame_uniforms(prog, key, world, eye, to_light, radiance)
-                prepared.add(prog.glo)
-            mesh = self._lod_mesh(item, eye)
-            mat = item.material
-            self.textures.get(mat.texture).use(0)
-            set_uniform(prog, "u_model", gl_bytes(item.model))
-            set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
-            set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
-            set_uniform(prog, "u_ka", float(mat.ka))
-            set_uniform(prog, "u_kd", float(mat.kd))
-            set_uniform(prog, "u_ks", float(mat.ks))
-            set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
-            if mesh.closed:
-                ctx.enable(moderngl.CULL_FACE)
-                ctx.cull_face = "back"
-            else:
-                ctx.disable(moderngl.CULL_FACE)
-            mesh.vao(self.res, prog).render(moderngl.TRIANGLES)
-            draws += 1
-            tris += mesh.triangles
+            for part, mesh, first, count in self._parts(item, eye, floor_mode):
+                key = self._scene_key(item, n, rs.shading, shadows, rs.pcf, part)
+                prog = self.programs.scene(key)
+                if prog.glo not in prepared:
+                    self._frame_uniforms(prog, key, world, eye, to_light, radiance)
+                    prepared.add(prog.glo)
+                mat = item.material
+                self.textures.get(mat.texture).use(0)
+                set_uniform(prog, "u_model", gl_bytes(item.model))
+                set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
+                set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
+                set_uniform(prog, "u_ka", float(mat.ka))
+                set_uniform(prog, "u_kd", float(mat.kd))
+                set_uniform(prog, "u_ks", float(mat.ks))
+                set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
+                if mesh.closed:
+                    ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = "back"
+                else:
+                    ctx.disable(moderngl.CULL_FACE)
+                mesh.vao(self.res, prog).render(moderngl.TRIANGLES, vertices=count * 3,
+                                                first=first * 3)
+                draws += 1
+                tris += count
         return draws, tris
 
+    def _parts(self, item: DrawItem, eye: np.ndarray, floor_mode: str
+               ) -> list[tuple[str, object, int, int]]:
+        """(floor part, mesh, first triangle, triangles) to draw for `item`: the floor's
+        top face apart from its sides when the light map shades it."""
+        if not item.floor:
+            mesh = self._lod_mesh(item, eye)
+            return [("", mesh, 0, mesh.triangles)]
+        if floor_mode != "light":
+            mesh = self.meshes.get(item.mesh, item.size)
+            return [(floor_mode, mesh, 0, mesh.triangles)]
+        mesh = self.meshes.get(item.mesh, item.size, "floor")
+        top = mesh.top_triangles
+        parts = [("light", mesh, 0, top), ("", mesh, top, mesh.triangles - top)]
+        return [p for p in parts if p[3] > 0]
+
     def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
-                   use_masks: bool) -> SceneKey:
-        return SceneKey(lights, shading, shadows, pcf, floor_mask=item.floor and use_masks,
-                        no_specular=item.material.ks <= 0.0)
+                   part: str) -> SceneKey:
+        return SceneKey(lights, shading, shadows, pcf, floor_mask=part == "mask",
+                        floor_light=part == "light", no_specular=item.material.ks <= 0.0)
 
     def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
                         eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
@@ -271,7 +311,14 @@ class RenderSystem:
         set_uniform(prog, "u_radiance", radiance.tobytes())
         if not key.shadows:
             return
-        if key.floor_mask:
+        if key.floor_light:
+            fl = self.light_map
+            set_uniform(prog, "u_floor_light", MASK_UNIT)
+            set_uniform(prog, "u_floor_rect", fl.rect)
+            set_uniform(prog, "u_floor_uv_max", fl.uv_max)
+            set_uniform(prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1),
+                                                1.0 / max(fl.capacity[1], 1)))
+        elif key.floor_mask:
             groups = self.masks.groups
             set_uniform(prog, "u_mask", (np.arange(len(groups), dtype="i4") + MASK_UNIT).tobytes())
             set_uniform(prog, "u_mask_rect",

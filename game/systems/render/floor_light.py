@@ -1,0 +1,158 @@
+"""Floor light map: the floor's shadowed diffuse irradiance from every light in one texture.
+
+On the floor plane N is constant, so a point's diffuse light sum_l vis_l * radiance_l *
+max(N.L_l, 0) varies only through the visibilities. The map is cleared to the unshadowed
+sum and each light's casters, projected along it onto the floor (as for FloorMasks),
+subtract that light's term once (floor_light.vert says how "once" is kept). PCF is
+linear, so filtering this map equals filtering every light's visibility and summing the
+weighted results: the floor's shading reads one texture per tap whatever the light count.
+
+Only for a floor without specular (ks = 0), whose light does not depend on the viewer;
+a shiny floor keeps the per-light FloorMasks.
+"""
+
+from __future__ import annotations
+
+import math
+
+import moderngl
+import numpy as np
+
+from game.systems.render.items import FloorPlane
+from game.systems.render.programs import Programs
+from game.systems.render.resources import Resources
+from game.systems.render.shadows import (
+    MARGIN_TEXELS,
+    MIN_DOWNWARD,
+    CasterBatch,
+    GpuBatch,
+    footprint,
+    light_direction,
+)
+from game.world.components import DirectionalLight
+
+#: Largest light map side in texels (the texel grows when the lit area would need more).
+MAX_TEXELS = 2048
+#: Texture sides grow in steps of this many texels, so small changes reuse the texture.
+GRANULE = 128
+
+
+class FloorLight:
+    """One RGBA16F map of the floor's shadowed irradiance (rgb), for up to 16 lights."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        self.texture: moderngl.Texture | None = None
+        self._depth: moderngl.Renderbuffer | None = None
+        self._fbo: moderngl.Framebuffer | None = None
+        self.capacity = (0, 0)
+        #: Texels the current frame uses, from the texture's corner.
+        self.used = (0, 0)
+        #: x0, z0, 1/width, 1/depth: floor (x, z) -> texture uv (the used part and beyond).
+        self.rect = (0.0, 0.0, 1.0, 1.0)
+        #: Texel size in metres.
+        self.texel = 0.0
+        #: Unshadowed irradiance (what the map holds where no caster falls).
+        self.unshadowed = (0.0, 0.0, 0.0)
+
+    @property
+    def uv_max(self) -> tuple[float, float]:
+        """Lookups clamp here: the last texels of the used part are lit margin."""
+        cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
+        return ((self.used[0] - 1.5) / cw, (self.used[1] - 1.5) / ch)
+
+    def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
+               floor: FloorPlane, size: int) -> None:
+        """Fit the map to the lights' caster footprints on the floor and render it."""
+        ctx = self._res.ctx
+        dirs = [light_direction(lt) for lt in lights]
+        terms = np.array([np.asarray(lt.color, float) * lt.power * max(-d[1], 0.0)
+                          for lt, d in zip(lights, dirs, strict=True)], dtype="f4")
+        self.unshadowed = tuple(float(v) for v in terms.sum(axis=0))
+        lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
+        self._fit(dirs, lo, hi, floor, size)
+        assert self._fbo is not None
+        self._fbo.use()
+        ctx.viewport = (0, 0, *self.used)
+        self._fbo.clear(*self.unshadowed, 0.0, depth=1.0, viewport=(0, 0, *self.used))
+        if batch.empty:
+            return
+        prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
+        pad = np.zeros((16, 3), dtype="f4")
+        pad[:len(dirs)] = np.asarray(dirs, dtype="f4")
+        prog["u_dirs"].write(pad.tobytes())
+        pad = np.zeros((16, 3), dtype="f4")
+        pad[:len(terms)] = terms
+        prog["u_terms"].write(pad.tobytes())
+        prog["u_lights"].value = len(lights)
+        prog["u_floor_y"].value = floor.y
+        prog["u_rect"].value = self._viewport_rect()
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        ctx.depth_func = "<"
+        ctx.blend_equation = moderngl.FUNC_REVERSE_SUBTRACT
+        ctx.blend_func = moderngl.ONE, moderngl.ONE
+        vao = gpu.vao(prog)
+        if gpu.n_open:
+            # One draw keeps each texel's fragments in light order (see floor_light.vert);
+            # open casters need both faces, so none are culled.
+            ctx.disable(moderngl.CULL_FACE)
+            vao.render(moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3,
+                       instances=len(dirs))
+        else:
+            # A closed caster's faces of one orientation alone cover its whole projection.
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = "back"
+            vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3, instances=len(dirs))
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+
+    def _fit(self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane,
+             size: int) -> None:
+        """The floor area all footprints cover, `size` texels along its longer side (as a
+        light's depth map and the masks of a group of lights), square texels."""
+        boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
+        boxes = [(max(b[0], floor.x0), max(b[1], floor.z0), min(b[2], floor.x1),
+                  min(b[3], floor.z1)) for b in boxes]
+        boxes = [b for b in boxes if b[2] > b[0] and b[3] > b[1]]
+        if not boxes:
+            boxes = [(floor.x0, floor.z0, floor.x1, floor.z1)]
+        x0, z0 = min(b[0] for b in boxes), min(b[1] for b in boxes)
+        w = max(max(b[2] for b in boxes) - x0, 1e-3)
+        d = max(max(b[3] for b in boxes) - z0, 1e-3)
+        texel = max(w, d) / max(min(size, MAX_TEXELS) - 2 * MARGIN_TEXELS, 1)
+        used = (min(math.ceil(w / texel) + 2 * MARGIN_TEXELS, MAX_TEXELS),
+                min(math.ceil(d / texel) + 2 * MARGIN_TEXELS, MAX_TEXELS))
+        self._ensure(used)
+        self.used = used
+        self.texel = texel
+        pad = MARGIN_TEXELS * texel
+        cw, ch = self.capacity
+        self.rect = (x0 - pad, z0 - pad, 1.0 / (cw * texel), 1.0 / (ch * texel))
+
+    def _viewport_rect(self) -> tuple[float, float, float, float]:
+        """`rect` for the used viewport (the vertex shader maps into it, not the texture)."""
+        x0, z0, sx, sz = self.rect
+        cw, ch = self.capacity
+        return (x0, z0, sx * cw / self.used[0], sz * ch / self.used[1])
+
+    def _ensure(self, used: tuple[int, int]) -> None:
+        cw, ch = self.capacity
+        if self.texture is not None and used[0] <= cw and used[1] <= ch \
+                and used[0] * used[1] * 4 > cw * ch:
+            return
+        size = tuple(min(-(-u // GRANULE) * GRANULE, MAX_TEXELS) for u in used)
+        self.release()
+        self.texture = self._res.texture(size, 4, dtype="f2")
+        self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.texture.repeat_x = self.texture.repeat_y = False
+        self._depth = self._res.depth_renderbuffer(size)
+        self._fbo = self._res.framebuffer([self.texture], self._depth)
+        self.capacity = size  # type: ignore[assignment]
+
+    def release(self) -> None:
+        for obj in (self._fbo, self.texture, self._depth):
+            self._res.release(obj)
+        self._fbo = self.texture = self._depth = None
+        self.capacity = (0, 0)

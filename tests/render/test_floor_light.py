@@ -1,0 +1,158 @@
+"""The floor light map: all lights' shadowed floor irradiance in one texture.
+
+Checked against the ray-cast truth per light (several lights, shadows that overlap within
+one light and across lights: each light's term must be removed exactly once), against the
+per-light masks it replaces, and for when it is (not) used.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from helpers_render import (
+    ball_entity,
+    board_entity,
+    floor_entity,
+    free_target,
+    make_world,
+    material,
+    to_light,
+)
+
+from game.assets.mesh import load_mesh
+from game.systems.render import RenderSystem, read_pixels
+from game.systems.render.camera import look_at, perspective
+from game.systems.render.context import offscreen_framebuffer
+from game.systems.render.items import build_items
+from game.systems.render.meshes import top_face_first
+from game.systems.render.shadow_truth import penumbra_band, unproject
+from game.systems.render.system import FAR, NEAR
+from game.world.components import Camera, DirectionalLight
+
+SIZE = (256, 256)
+MAT = material(color=(0.7, 0.6, 0.5), ka=0.3, kd=0.8, ks=0.0)
+LIGHTS = [DirectionalLight((0.9, -1.0, 0.45), 0.5, (1.0, 0.9, 0.8)),
+          DirectionalLight((-0.5, -1.0, 0.2), 0.4, (0.6, 0.8, 1.0)),
+          DirectionalLight((0.1, -1.0, -0.6), 0.3, (1.0, 1.0, 1.0))]
+
+
+def _world(mat=MAT, lights=LIGHTS):
+    entities = [floor_entity(1, size=(4.0, 4.0), mat=mat),
+                board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
+                ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT)]
+    cam = Camera((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0)
+    return make_world(entities, list(lights), cam, shading="phong", shadow_map_size=1024,
+                      pcf=4, ambient=1.0)
+
+
+def _render(ctx, world, floor_shadows="auto"):
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx, floor_shadows=floor_shadows)
+    try:
+        rs.update(world, fbo, (0, 0, *SIZE))
+        img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
+        raw = fbo.read(viewport=(0, 0, *SIZE), components=1, attachment=-1, dtype="f4")
+        depth = np.frombuffer(raw, dtype="f4").reshape(SIZE[1], SIZE[0])[::-1].astype(float)
+        info = {"texel": rs.light_map.texel, "map": rs.light_map.texture is not None,
+                "masks": len(rs.masks.groups)}
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    return img, depth, info
+
+
+def _casters(world) -> trimesh.Trimesh:
+    parts = []
+    for it in build_items(world)[0]:
+        if it.floor:
+            continue
+        data = load_mesh(it.mesh, it.size)
+        parts.append(trimesh.Trimesh(data.positions @ it.model[:3, :3].T + it.model[:3, 3],
+                                     data.indices, process=False))
+    return trimesh.util.concatenate(parts)
+
+
+def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
+    world = _world()
+    img, depth, info = _render(ctx, world)
+    assert info["map"] and info["masks"] == 0
+    cam = world.camera
+    pts = unproject(depth, perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+                    @ look_at(cam.position, cam.target, cam.up))
+    valid = (np.abs(pts[..., 1]) < 2e-3) & (np.abs(pts[..., 0]) < 1.95) & (
+        np.abs(pts[..., 2]) < 1.95)
+    assert valid.sum() > 20000
+    casters = _casters(world)
+    up = np.array([0.0, 1.0, 0.0])
+
+    expected = np.full((int(valid.sum()), 3), 1.0 * MAT.ka)  # ambient 1.0
+    band = np.zeros(valid.shape, dtype=bool)
+    shadowed_by = []
+    for light in LIGHTS:
+        lvec = to_light(light)
+
+        def cast(p, n, lvec=lvec):
+            dirs = np.ascontiguousarray(np.broadcast_to(lvec, p.shape))
+            return casters.ray.intersects_any(p + n * 1e-4, dirs)
+
+        truth = np.zeros(valid.shape, dtype=bool)
+        truth[valid] = cast(pts[valid], np.broadcast_to(up, pts[valid].shape))
+        shadowed_by.append(truth)
+        band |= penumbra_band(pts, np.broadcast_to(up, pts.shape), truth, valid,
+                              info["texel"], cast)
+        term = np.asarray(light.color) * light.power * max(float(lvec[1]), 0.0)
+        expected += MAT.kd * np.where(truth[valid][:, None], 0.0, term)
+    expected = np.clip(expected * np.asarray(MAT.color), 0, 1) * 255
+
+    # The scene must test what can go wrong: one light's shadows overlapping each other
+    # (board and ball) and shadows of different lights overlapping.
+    two = (np.sum(shadowed_by, axis=0) >= 2) & valid
+    assert two.sum() > 200, "shadows of different lights must overlap"
+
+    outside = valid & ~band
+    err = np.abs(img[valid] - expected).max(axis=1)[outside[valid]]
+    assert (err > 3).mean() < 0.005, f"{(err > 3).sum()} of {len(err)} floor pixels differ"
+    assert np.median(err) <= 1.0
+
+
+def test_light_map_matches_the_masks_it_replaces(ctx):
+    """Same picture as the per-light masks, up to their different texel grids."""
+    world = _world()
+    with_map, _, info = _render(ctx, world, "auto")
+    with_masks, _, masks_info = _render(ctx, world, "masks")
+    assert info["map"] and masks_info["masks"] == 1 and not masks_info["map"]
+    diff = np.abs(with_map - with_masks).max(axis=2)
+    assert (diff > 3).mean() < 0.01
+    assert np.median(diff) == 0
+
+
+def test_shiny_floor_uses_masks_and_no_shadows_use_neither(ctx):
+    shiny = material(color=(0.7, 0.6, 0.5), ka=0.3, kd=0.8, ks=0.4)
+    _, _, info = _render(ctx, _world(mat=shiny))
+    assert not info["map"] and info["masks"] == 1
+    world = _world()
+    world.render.shadows = False
+    _, _, info = _render(ctx, world)
+    assert not info["map"] and info["masks"] == 0
+
+
+@pytest.mark.parametrize("count", [1, 16])
+def test_light_map_holds_one_to_sixteen_lights(ctx, count):
+    """Up to 16 lights (each a depth layer in the map's pass); light below the horizon
+    and grazing light are never subtracted."""
+    lights = [DirectionalLight((np.cos(k), -1.0 + 0.05 * k, np.sin(k)), 0.05, (1.0, 1.0, 1.0))
+              for k in range(count - 1)]
+    lights.append(DirectionalLight((0.0, 1.0, 0.0), 0.5, (1.0, 1.0, 1.0)))  # from below
+    img, _, info = _render(ctx, _world(lights=lights))
+    assert info["map"]
+    assert np.isfinite(img).all() and img.max() > 0
+
+
+def test_top_face_first_splits_a_box():
+    data = load_mesh(floor_entity(1).mesh.path, (4.0, 0.1, 4.0))
+    idx, top = top_face_first(data.positions, data.indices)
+    assert top == 2 and len(idx) == len(data.indices)
+    tri = data.positions[idx[:top]]
+    assert np.allclose(tri[..., 1], data.positions[:, 1].max())
+    assert not np.allclose(data.positions[idx[top:]][..., 1], data.positions[:, 1].max())
