@@ -20,7 +20,7 @@ from typing import Literal
 
 import numpy as np
 
-from game.assets import BALL_MESH, BOARD_MESH, ROD_MESH, meshgen, meshops
+from game.assets import BALL_MESH, BOARD_MESH, MOUNT_MESH, ROD_MESH, meshgen, meshops
 from game.assets.decimate import cluster_decimate
 from game.assets.filecache import file_stamp, remember
 from game.errors import AssetError
@@ -243,6 +243,7 @@ _SHIPPED_CASTERS: dict[Path, Callable[[], meshgen.Geometry]] = {
     BALL_MESH.resolve(): meshgen.ball_caster,
     BOARD_MESH.resolve(): meshgen.board_caster,
     ROD_MESH.resolve(): meshgen.rod_caster,
+    MOUNT_MESH.resolve(): meshgen.mount_caster,
 }
 
 

@@ -244,11 +244,11 @@ def rod() -> Geometry:
 
 
 def rod_caster() -> Geometry:
-    """Shadow-pass rod: an 8-sided prism."""
-    return cylinder(8)
+    """Shadow-pass rod: a 6-sided prism (a rod is about one shadow texel wide)."""
+    return cylinder(6)
 
 
-def mount() -> Geometry:
+def mount(axle_segments: int = 16) -> Geometry:
     """A ceiling bracket: a plate, a web under it and an axle along z through the pivot.
 
     Natural size MOUNT_SIZE; the axle's axis lies at MOUNT_PIVOT from the bounding-box centre.
@@ -256,10 +256,15 @@ def mount() -> Geometry:
     sx, sy, sz = MOUNT_SIZE
     plate = translated(box((sx, 0.04, 0.12)), (0.0, 0.04, 0.0))
     web = translated(box((0.03, 0.03, 0.08)), (0.0, 0.01, 0.0))
-    axle = rotated_x(cylinder(16, radius=0.02, height=sz))
+    axle = rotated_x(cylinder(axle_segments, radius=0.02, height=sz))
     g = merge([plate, web, axle])
     lo, hi = g.positions.min(axis=0), g.positions.max(axis=0)
     return translated(g, tuple(-(lo + hi) / 2))
+
+
+def mount_caster() -> Geometry:
+    """Shadow-pass mount: a 6-sided axle (48 triangles, not 88)."""
+    return mount(axle_segments=6)
 
 
 def arrow(segments: int = 16) -> Geometry:

@@ -106,8 +106,9 @@ def test_casters_are_low_poly_with_the_same_bounds() -> None:
         np.testing.assert_allclose(low.bounds[1], full.bounds[1], atol=1e-6)
     assert caster_mesh(assets.BALL_MESH).triangle_count == 320
     assert load_mesh(assets.BALL_MESH, lod="caster").triangle_count == 320
-    small = caster_mesh(assets.MOUNT_MESH)
-    assert small.triangle_count == load_mesh(assets.MOUNT_MESH).triangle_count
+    mount = caster_mesh(assets.MOUNT_MESH)
+    assert mount.closed and mount.triangle_count == 48 < load_mesh(assets.MOUNT_MESH).triangle_count
+    np.testing.assert_allclose(mount.bounds[1], load_mesh(assets.MOUNT_MESH).bounds[1], atol=1e-6)
 
 
 def test_loads_are_cached_per_path_and_size() -> None:

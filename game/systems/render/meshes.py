@@ -99,13 +99,17 @@ class MeshCache:
 
         `lod` is a level of detail the loader knows ("full", "caster"), or "floor": the
         full mesh with its top-face triangles first (see `top_face_first`)."""
-        key = (Path(path), tuple(float(s) for s in size), lod)
+        # Items carry Path objects and float tuples already; rebuilding them (Path() parses
+        # its text) cost more than the rest of a frame's cache lookups together.
+        path = path if isinstance(path, Path) else Path(path)
+        key = (path, size if type(size) is tuple else tuple(float(s) for s in size), lod)
         mesh = self._meshes.get(key)
         if mesh is None:
+            key = (path, tuple(float(s) for s in size), lod)
             try:
-                data = self._loader(Path(path), key[1], "full" if lod == "floor" else lod)
+                data = self._loader(path, key[1], "full" if lod == "floor" else lod)
             except AssetError as exc:
-                self.failed[Path(path)] = str(exc)
+                self.failed[path] = str(exc)
                 raise
             verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
             idx = np.ascontiguousarray(data.indices, dtype="u4")

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -342,7 +341,7 @@ class RenderSystem:
         items, floor = built
         keep = []
         for item in items:
-            if Path(item.mesh) in self.meshes.failed:
+            if item.mesh in self.meshes.failed:
                 continue
             try:
                 self.meshes.get(item.mesh, item.size)

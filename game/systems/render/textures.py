@@ -41,7 +41,7 @@ class TextureCache:
         """The texture for `path` (loading it on first use), or white for None."""
         if path is None:
             return self.white
-        key = Path(path)
+        key = path if isinstance(path, Path) else Path(path)
         hit = self._textures.get(key)
         if hit is None:
             if key in self.failed:
