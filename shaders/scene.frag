@@ -26,7 +26,8 @@ uniform vec3 u_radiance[NUM_LIGHTS];
 in vec2 v_terms[NUM_LIGHTS];
 #endif
 #if SHADOWS && FLOOR_LIGHT
-uniform sampler2D u_floor_light;
+uniform sampler2D u_floor_light;  // shadowed irradiance / u_floor_unshadowed
+uniform vec3 u_floor_unshadowed;
 uniform vec4 u_floor_rect;
 uniform vec2 u_floor_texel;
 uniform vec2 u_floor_uv_max;
@@ -141,7 +142,7 @@ void main() {
     vec3 v = normalize(u_eye - v_world);
 #if SHADOWS && FLOOR_LIGHT
     vec2 uv = min((v_world.xz - u_floor_rect.xy) * u_floor_rect.zw, u_floor_uv_max);
-    color += u_kd * albedo * max(floor_pcf(u_floor_light, uv, u_floor_texel).rgb, 0.0);
+    color += u_kd * albedo * u_floor_unshadowed * floor_pcf(u_floor_light, uv, u_floor_texel).rgb;
 #else
 #if SHADOWS && FLOOR_MASK
     vec4 vis_g[NUM_GROUPS];

@@ -1,11 +1,13 @@
 """Floor light map: the floor's shadowed diffuse irradiance from every light in one texture.
 
 On the floor plane N is constant, so a point's diffuse light sum_l vis_l * radiance_l *
-max(N.L_l, 0) varies only through the visibilities. The map is cleared to the unshadowed
-sum and each light's casters, projected along it onto the floor (as for FloorMasks),
-subtract that light's term once (floor_light.vert says how "once" is kept). PCF is
-linear, so filtering this map equals filtering every light's visibility and summing the
-weighted results: the floor's shading reads one texture per tap whatever the light count.
+max(N.L_l, 0) varies only through the visibilities. The map holds that sum divided by its
+unshadowed value E0 (per channel, so RGBA8 holds it: llvmpipe filters 8-bit textures on a
+fast path, half floats cost the floor ~2 core-ms more a frame). It is cleared to 1 and each
+light's casters, projected along it onto the floor (as for FloorMasks), subtract that
+light's share once (floor_light.vert says how "once" is kept). PCF is linear, so filtering
+this map equals filtering every light's visibility and summing the weighted results: the
+floor's shading reads one texture per tap whatever the light count.
 
 Only for a floor without specular (ks = 0), whose light does not depend on the viewer;
 a shiny floor keeps the per-light FloorMasks.
@@ -38,7 +40,7 @@ GRANULE = 128
 
 
 class FloorLight:
-    """One RGBA16F map of the floor's shadowed irradiance (rgb), for up to 16 lights."""
+    """One RGBA8 map of the floor's shadowed irradiance / `unshadowed` (rgb), <= 16 lights."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
@@ -53,7 +55,7 @@ class FloorLight:
         self.rect = (0.0, 0.0, 1.0, 1.0)
         #: Texel size in metres.
         self.texel = 0.0
-        #: Unshadowed irradiance (what the map holds where no caster falls).
+        #: Unshadowed irradiance E0 (rgb): the map's 1.0, where no caster falls.
         self.unshadowed = (0.0, 0.0, 0.0)
 
     @property
@@ -75,7 +77,7 @@ class FloorLight:
         assert self._fbo is not None
         self._fbo.use()
         ctx.viewport = (0, 0, *self.used)
-        self._fbo.clear(*self.unshadowed, 0.0, depth=1.0, viewport=(0, 0, *self.used))
+        self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0, viewport=(0, 0, *self.used))
         if batch.empty:
             return
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
@@ -83,7 +85,7 @@ class FloorLight:
         pad[:len(dirs)] = np.asarray(dirs, dtype="f4")
         prog["u_dirs"].write(pad.tobytes())
         pad = np.zeros((16, 3), dtype="f4")
-        pad[:len(terms)] = terms
+        pad[:len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
         prog["u_terms"].write(pad.tobytes())
         prog["u_lights"].value = len(lights)
         prog["u_floor_y"].value = floor.y
@@ -144,7 +146,7 @@ class FloorLight:
             return
         size = tuple(min(-(-u // GRANULE) * GRANULE, MAX_TEXELS) for u in used)
         self.release()
-        self.texture = self._res.texture(size, 4, dtype="f2")
+        self.texture = self._res.texture(size, 4)
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.texture.repeat_x = self.texture.repeat_y = False
         self._depth = self._res.depth_renderbuffer(size)

@@ -315,6 +315,7 @@ class RenderSystem:
             set_uniform(prog, "u_floor_light", MASK_UNIT)
             set_uniform(prog, "u_floor_rect", fl.rect)
             set_uniform(prog, "u_floor_uv_max", fl.uv_max)
+            set_uniform(prog, "u_floor_unshadowed", fl.unshadowed)
             set_uniform(prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1),
                                                 1.0 / max(fl.capacity[1], 1)))
         elif key.floor_mask:
