@@ -33,8 +33,8 @@ from game.systems.render.shadows import (
 )
 from game.world.components import DirectionalLight
 
-#: Largest light map side in texels (the texel grows when the lit area would need more).
-MAX_TEXELS = 2048
+#: Largest light map side in texels (as for the masks; the texel grows beyond it).
+MAX_TEXELS = 4096
 #: Texture sides grow in steps of this many texels, so small changes reuse the texture.
 GRANULE = 128
 
