@@ -42,11 +42,22 @@ class GpuMesh:
     last_used: int = 0
     #: The "floor" variant: how many leading triangles form the top face (+y, highest y).
     top_triangles: int = 0
+    _edges: dict[tuple[float, float, float], float] = field(default_factory=dict)
 
     @cached_property
     def corners(self) -> np.ndarray:
         """The 8 corners of the mesh's bounding box (model space)."""
         return box_corners(self.positions.min(axis=0), self.positions.max(axis=0))
+
+    def typical_edge(self, scale: tuple[float, float, float]) -> float:
+        """The median over triangles of the shortest edge, after scaling by `scale` (a
+        model matrix's column norms: rotations keep lengths, so it is cached by scale)."""
+        hit = self._edges.get(scale)
+        if hit is None:
+            tri = self.positions[self.indices] * np.asarray(scale)
+            edges = np.linalg.norm(tri[:, [1, 2, 0]] - tri, axis=2).min(axis=1)
+            hit = self._edges[scale] = float(np.median(edges)) if len(edges) else 0.0
+        return hit
 
     @property
     def triangles(self) -> int:

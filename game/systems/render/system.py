@@ -52,6 +52,8 @@ FAR = 200.0
 SHADOW_UNIT = 1   # shadow maps use units 1..16
 MASK_UNIT = 17    # floor masks use units 17..20, the floor light map unit 17
 LOD_PIXELS = 48.0
+#: ... or whose typical triangle (median shortest edge) is narrower than this on screen.
+LOD_EDGE_PIXELS = 2.0
 FLOOR_SHADOWS = ("auto", "masks", "maps")
 
 
@@ -353,8 +355,10 @@ class RenderSystem:
 
     def _lod_mesh(self, item: DrawItem, eye: np.ndarray):
         """The full mesh, or its low-poly variant for an untextured object that covers few
-        pixels: on a CPU rasterizer every triangle costs at least a 4x4 block of fragment
-        shading, so a 2,000-triangle ball 30 pixels wide shades ~30x its pixel count."""
+        pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
+        rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
+        2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
+        rounded edges (millimetre strips a few metres away) shade its outline many times."""
         full = self.meshes.get(item.mesh, item.size)
         if item.floor or item.material.texture is not None or self.lod_pixels <= 0:
             return full
@@ -364,7 +368,9 @@ class RenderSystem:
         radius = math.sqrt(float(ext @ ext)) / 2
         off = centre - eye
         dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
-        if radius / dist * self._pixels_per_radian < self.lod_pixels:
+        scale = tuple(float(math.hypot(*item.model[:3, k])) for k in range(3))
+        if (radius / dist * self._pixels_per_radian < self.lod_pixels
+                or full.typical_edge(scale) / dist * self._pixels_per_radian < LOD_EDGE_PIXELS):
             return self.meshes.get(item.mesh, item.size, "caster")
         return full
 
