@@ -156,3 +156,47 @@ def test_top_face_first_splits_a_box():
     tri = data.positions[idx[:top]]
     assert np.allclose(tri[..., 1], data.positions[:, 1].max())
     assert not np.allclose(data.positions[idx[top:]][..., 1], data.positions[:, 1].max())
+
+
+def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
+    """A ball beyond the floor's front edge shadows the front face (the light comes from
+    the front): then the sides are shadowed as with depth maps everywhere; with every
+    caster over the floor they cannot be and are drawn without shadow taps."""
+    from game.systems.render.meshes import on_box_faces
+
+    light = DirectionalLight((0.0, -0.5, -1.0), 1.0, (1.0, 1.0, 1.0))
+    cam = Camera((0.3, 0.25, 3.2), (0.0, -0.05, 2.0), 40.0)
+    mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
+
+    def render(ball_z: float, floor_shadows: str = "auto"):
+        entities = [floor_entity(1, size=(4.0, 4.0), mat=mat),
+                    ball_entity(2, pos=(0.0, 0.1), radius=0.08, z=ball_z, mat=mat)]
+        world = make_world(entities, [light], cam, shading="phong", shadow_map_size=1024,
+                           pcf=4, ambient=1.0)
+        fbo = offscreen_framebuffer(ctx, SIZE)
+        rs = RenderSystem(ctx, floor_shadows=floor_shadows)
+        try:
+            rs.update(world, fbo, (0, 0, *SIZE))
+            floor = next(i for i in build_items(world)[0] if i.floor)
+            skipped = rs._sides_unshadowable(floor, rs.meshes.get(floor.mesh, floor.size,
+                                                                   "floor"))
+            return read_pixels(fbo, (0, 0, *SIZE)).astype(int), skipped
+        finally:
+            rs.release()
+            free_target(ctx, fbo)
+
+    beyond, skipped = render(2.3)
+    maps, _ = render(2.3, "maps")
+    away, _ = render(-5.0)
+    assert not skipped
+    darker = (away - beyond).max(axis=2) > 40
+    assert darker.sum() > 50, "the ball must shadow the floor's front face"
+    assert (np.abs(beyond - maps).max(axis=2)[darker] <= 3).mean() > 0.97
+    _, skipped = render(0.0)
+    assert skipped
+
+    box = load_mesh(floor_entity(1).mesh.path, (4.0, 0.1, 4.0))
+    idx, top = top_face_first(box.positions, box.indices)
+    assert on_box_faces(box.positions, idx[top:])
+    step = np.vstack([box.positions, [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]]])
+    assert not on_box_faces(step, np.array([[len(step) - 3, len(step) - 2, len(step) - 1]]))

@@ -40,8 +40,10 @@ class GpuMesh:
     ibo: moderngl.Buffer
     vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
     last_used: int = 0
-    #: The "floor" variant: how many leading triangles form the top face (+y, highest y).
+    #: The "floor" variant: how many leading triangles form the top face (+y, highest y),
+    #: and whether all the others lie in the faces of the mesh's bounding box.
     top_triangles: int = 0
+    sides_on_box: bool = False
     _edges: dict[tuple[float, float, float], float] = field(default_factory=dict)
 
     @cached_property
@@ -92,6 +94,18 @@ def top_face_first(positions: np.ndarray, indices: np.ndarray) -> tuple[np.ndarr
     return np.ascontiguousarray(indices[order], dtype="u4"), int(top.sum())
 
 
+def on_box_faces(positions: np.ndarray, indices: np.ndarray) -> bool:
+    """Whether every triangle lies in one face plane of the positions' bounding box."""
+    lo, hi = positions.min(axis=0), positions.max(axis=0)
+    tol = 1e-6 * max(float(np.ptp(positions, axis=0).max()), 1.0)
+    tri = positions[indices]
+    flat = np.zeros(len(tri), dtype=bool)
+    for axis in range(3):
+        for bound in (lo[axis], hi[axis]):
+            flat |= (np.abs(tri[:, :, axis] - bound) <= tol).all(axis=1)
+    return bool(flat.all())
+
+
 class MeshCache:
     """Loads meshes through `loader` on first use and keeps them while they are in use."""
 
@@ -124,12 +138,15 @@ class MeshCache:
                 raise
             verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
             idx = np.ascontiguousarray(data.indices, dtype="u4")
-            top = 0
+            top, boxed = 0, False
             if lod == "floor":
-                idx, top = top_face_first(np.asarray(data.positions, dtype=np.float64), idx)
+                pos = np.asarray(data.positions, dtype=np.float64)
+                idx, top = top_face_first(pos, idx)
+                boxed = on_box_faces(pos, idx[top:])
             mesh = GpuMesh(np.asarray(data.positions, dtype=np.float64), idx,
                            bool(data.closed), self._res.buffer(verts.tobytes()),
-                           self._res.buffer(idx.tobytes()), top_triangles=top)
+                           self._res.buffer(idx.tobytes()), top_triangles=top,
+                           sides_on_box=boxed)
             self._meshes[key] = mesh
         mesh.last_used = self._frame
         return mesh

@@ -31,7 +31,7 @@ from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
 from game.systems.render.gizmos import draw_gizmos
 from game.systems.render.items import DrawItem, FloorPlane, build_items
-from game.systems.render.meshes import MeshCache, MeshLoader, default_loader
+from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
 from game.systems.render.programs import Programs, SceneKey, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale
@@ -103,6 +103,8 @@ class RenderSystem:
         self._pixels_per_radian = 1.0
         self._last_start: float | None = None
         self.view_proj = np.eye(4)
+        #: The casters' world box this frame (lo, hi), or None when there are none.
+        self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
 
     # Public API ------------------------------------------------------------------------
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport
@@ -217,6 +219,7 @@ class RenderSystem:
             parts.append((transform_points(item.model, mesh.positions), mesh.indices,
                           mesh.closed, transform_points(item.model, mesh.corners)))
         batch = CasterBatch.build(parts)
+        self._caster_box = None if batch.empty else batch.bounds()
         if not batch.empty:
             self.batch.upload(batch)
         # The floor's map first: the floor, drawn first in the main pass, then waits only
@@ -292,12 +295,31 @@ class RenderSystem:
             return [(floor_mode, mesh, 0, mesh.triangles)]
         mesh = self.meshes.get(item.mesh, item.size, "floor")
         top = mesh.top_triangles
-        parts = [("light", mesh, 0, top), ("", mesh, top, mesh.triangles - top)]
+        sides = "unshadowed" if self._sides_unshadowable(item, mesh) else ""
+        parts = [("light", mesh, 0, top), (sides, mesh, top, mesh.triangles - top)]
         return [p for p in parts if p[3] > 0]
+
+    def _sides_unshadowable(self, item: DrawItem, mesh: GpuMesh) -> bool:
+        """No light can shadow the floor's sides: they lie in its box's faces, and every
+        caster is inside the box's footprint and above its bottom. A ray from a side toward
+        a light that lights it (N.L > 0) only moves outward through that face's plane, so
+        only something beyond the plane could block it (lights with N.L <= 0 add nothing
+        there anyway). Saves the sides' per-light depth-map taps: a thin strip across the
+        picture, ~2 ms at 10 lights in the default scene."""
+        if not mesh.sides_on_box:
+            return False
+        if self._caster_box is None:
+            return True
+        box = transform_points(item.model, mesh.corners)
+        lo, hi = box.min(axis=0), box.max(axis=0)
+        clo, chi = self._caster_box
+        return bool(clo[0] >= lo[0] and clo[2] >= lo[2] and chi[0] <= hi[0]
+                    and chi[2] <= hi[2] and clo[1] >= lo[1])
 
     def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
                    part: str) -> SceneKey:
-        return SceneKey(lights, shading, shadows, pcf, floor_mask=part == "mask",
+        return SceneKey(lights, shading, shadows and part != "unshadowed", pcf,
+                        floor_mask=part == "mask",
                         floor_light=part == "light", no_specular=item.material.ks <= 0.0)
 
     def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
