@@ -26,7 +26,7 @@ from game.world.world import World
 SIZE = (1280, 720)
 LIGHTS = list(range(1, 17))
 QUICK_LIGHTS = [1, 2, 4]
-FRAMES = 11
+FRAMES = 21
 QUICK_FRAMES = 3
 SLOPE_RANGE = (1, 10)
 
@@ -127,8 +127,11 @@ def summarise(rows: list[dict]) -> dict[str, float]:
     sel = [r for r in rows if lo <= r["lights"] <= hi]
     out: dict[str, float] = {}
     if len(sel) >= 2:
+        xs = [r["lights"] for r in sel]
         for m in ("ours", "original"):
-            out[f"{m}_slope"] = slope([r["lights"] for r in sel], [r[f"{m}_ms"] for r in sel])
+            ys = [r[f"{m}_ms"] for r in sel]
+            out[f"{m}_slope"] = slope(xs, ys)
+            out[f"{m}_fit_top"] = float(np.polyval(np.polyfit(xs, ys, 1), max(xs)))
     top = max(n for n in by_n if n <= hi)
     if 1 in by_n:
         for m in ("ours", "original"):
@@ -148,6 +151,9 @@ def summary_lines(s: dict[str, float]) -> list[str]:
         lines.append(f"{top}-light / 1-light time: ours {s['ours_ratio']:.1f}x, original "
                      f"{s['original_ratio']:.1f}x")
     lines.append(f"original / ours at {top} lights: {s['speedup_top']:.1f}x")
+    if "ours_fit_top" in s:
+        lines.append(f"original / ours at {top} lights from the least-squares lines (less "
+                     f"noisy than one row): {s['original_fit_top'] / s['ours_fit_top']:.1f}x")
     return lines
 
 
