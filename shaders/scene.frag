@@ -123,10 +123,10 @@ float original_pcf(sampler2D map, mat4 m) {
 // ks = 0: the specular term is exactly zero, so it is not computed.
 #define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * max(dot(n, u_to_light[i]), 0.0) * albedo);
 #else
+#include "phong_terms.glsl"
 #define ADD_LIGHT(i) { \
-    float d_ = max(dot(n, u_to_light[i]), 0.0); \
-    float s_ = d_ > 0.0 ? pow(max(dot(reflect(-u_to_light[i], n), v), 0.0), u_shininess) : 0.0; \
-    color += VIS(i) * u_radiance[i] * (u_kd * d_ * albedo + u_ks * s_); }
+    vec2 t_ = phong_terms(n, u_to_light[i], v, u_shininess); \
+    color += VIS(i) * u_radiance[i] * (u_kd * t_.x * albedo + u_ks * t_.y); }
 #endif
 
 void main() {

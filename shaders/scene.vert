@@ -46,10 +46,8 @@ out vec2 v_uv;
     vec3 p_ = world.xyz + n * (u_normal_offset[i] * (1.0 - ndl_)); \
     v_ls[i] = (u_shadow_matrix[i] * vec4(p_, 1.0)).xyz; }
 
-#define GOURAUD_TERMS(i) { \
-    float d_ = max(dot(n, u_to_light[i]), 0.0); \
-    float s_ = d_ > 0.0 ? pow(max(dot(reflect(-u_to_light[i], n), v), 0.0), u_shininess) : 0.0; \
-    v_terms[i] = vec2(d_, s_); }
+#include "phong_terms.glsl"
+#define GOURAUD_TERMS(i) v_terms[i] = phong_terms(n, u_to_light[i], v, u_shininess);
 
 void main() {
     vec4 world = u_model * vec4(in_position, 1.0);

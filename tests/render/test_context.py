@@ -25,3 +25,24 @@ def test_too_few_texture_units_is_named():
 
 def test_a_capable_context_passes(ctx):
     check_capabilities(ctx)
+
+
+def test_shader_includes_expand_in_place_and_refuse_loops(tmp_path):
+    """`#include "file"` (GLSL has none) pastes a file from the shader folder; line numbers
+    after it stay the including file's, and files that include each other are refused."""
+    from game.systems.render.programs import source
+
+    (tmp_path / "lib.glsl").write_text("float twice(float x) { return 2.0 * x; }\n")
+    (tmp_path / "a.frag").write_text('// a\n#include "lib.glsl"\nvoid main() {}\n')
+    text = source("a.frag", {"N": "3"}, tmp_path)
+    lines = text.splitlines()
+    assert lines[:3] == ["#version 330 core", "#define N 3", "#line 1"]
+    assert "float twice(float x) { return 2.0 * x; }" in lines
+    assert lines[lines.index("void main() {}") - 1] == "#line 3"
+    (tmp_path / "b.glsl").write_text('#include "c.glsl"\n')
+    (tmp_path / "c.glsl").write_text('#include "b.glsl"\n')
+    with pytest.raises(RenderError, match="include each other"):
+        source("b.glsl", None, tmp_path)
+    with pytest.raises(RenderError, match="cannot be read"):
+        (tmp_path / "d.frag").write_text('#include "missing.glsl"\n')
+        source("d.frag", None, tmp_path)

@@ -7,6 +7,7 @@ fragment pays for lights that are not there. Programs are cached by their key.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from game import SHADERS_DIR
 from game.systems.render.context import RenderError
 from game.systems.render.resources import Resources
 
+INCLUDE = re.compile(r'^\s*#include\s+"([^"/\\]+)"\s*$')
 SHADING_DEFINES = {"flat": "SHADING_FLAT", "gouraud": "SHADING_GOURAUD", "phong": "SHADING_PHONG"}
 
 
@@ -54,16 +56,34 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
 
 def source(name: str, defines: dict[str, str] | None = None,
            folder: Path = SHADERS_DIR) -> str:
-    """A shader file's text with `#version 330 core` and the defines in front."""
-    path = folder / name
-    try:
-        body = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise RenderError(f"{path}: shader file cannot be read ({exc.strerror or exc})") from None
+    """A shader file's text with `#version 330 core` and the defines in front, and each
+    `#include "file"` line replaced by that file from the same folder (GLSL has none)."""
     lines = ["#version 330 core"]
     lines += [f"#define {k} {v}" for k, v in (defines or {}).items()]
     lines.append("#line 1")
-    return "\n".join(lines) + "\n" + body
+    return "\n".join(lines) + "\n" + _expand(folder / name, folder, ())
+
+
+def _read(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise RenderError(f"{path}: shader file cannot be read ({exc.strerror or exc})") from None
+
+
+def _expand(path: Path, folder: Path, seen: tuple[Path, ...]) -> str:
+    if path in seen:
+        raise RenderError(f"{path}: shader files include each other ({seen[0].name})")
+    out = []
+    for number, line in enumerate(_read(path).splitlines(), start=1):
+        match = INCLUDE.match(line)
+        if match is None:
+            out.append(line)
+            continue
+        out.append("#line 1")
+        out.append(_expand(folder / match.group(1), folder, (*seen, path)))
+        out.append(f"#line {number + 1}")  # keep compiler messages on this file's lines
+    return "\n".join(out) + "\n"
 
 
 class Programs:
