@@ -25,6 +25,7 @@ from game.config import SceneConfig, load_scene
 from game.config.schema import BallConfig, SimulationConfig, SwingConfig
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem
+from game.systems.physics.energy import pendulum_energy
 from game.systems.physics.swing import exact_period
 from game.world import World, build_world
 
@@ -129,15 +130,11 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
     assert swing is not None
     dt, g = 1.0 / step_hz, world.simulation.gravity
 
-    def pendulum_energy(angle: float, omega: float) -> float:
-        return (0.5 * swing.pivot_moment * omega ** 2
-                + swing.mass * g * swing.rod_length * (1 - math.cos(angle)))
-
     angles, energies = [], []
     for _ in range(round(seconds * step_hz)):
         physics.step(world)
         angles.append(swing.angle)
-        energies.append(pendulum_energy(swing.angle, swing.omega))
+        energies.append(pendulum_energy(swing, g, swing.angle, swing.omega))
     ups = [k for k, (a0, a1) in enumerate(zip(angles, angles[1:], strict=False), start=1)
            if a0 < 0.0 <= a1]
     crossings = [(k + angles[k - 1] / (angles[k - 1] - angles[k])) * dt for k in ups]
@@ -148,7 +145,7 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
         if y1 >= y0 and y1 > y2:
             tops.append(y1 - (y0 - y2) ** 2 / (8 * (y0 - 2 * y1 + y2)))
     amplitude_error = max(abs(math.degrees(t) - RELEASE_DEG) for t in tops)
-    start = pendulum_energy(math.radians(RELEASE_DEG), 0.0)
+    start = pendulum_energy(swing, g, math.radians(RELEASE_DEG), 0.0)
     energy_error = abs(energies[-1] / start - 1)
     first, last = energies[ups[0]:ups[5]], energies[ups[-6]:ups[-1]]
     drift = abs((sum(last) / len(last)) / (sum(first) / len(first)) - 1)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+from game.world.components import SwingBody
 from game.world.world import World
 
 
@@ -22,6 +23,13 @@ def ball_energy(world: World) -> float:
     return kinetic + b.mass * world.simulation.gravity * entity.transform.pose.y
 
 
+def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float:
+    """A pendulum swing's energy at (angle, omega): rotational kinetic energy about the
+    mount plus potential energy above its lowest point (J)."""
+    kinetic = 0.5 * s.pivot_moment * omega * omega
+    return kinetic + s.mass * g * s.rod_length * (1.0 - math.cos(angle))
+
+
 def swing_energy(world: World) -> float:
     """Rotational kinetic energy about the mount plus potential energy of every pendulum."""
     g = world.simulation.gravity
@@ -30,8 +38,8 @@ def swing_energy(world: World) -> float:
         s = entity.swing
         if s is None or not s.is_pendulum:
             continue
-        centre_y = s.mount[1] - s.rod_length * math.cos(s.angle)
-        total += 0.5 * s.pivot_moment * s.omega * s.omega + s.mass * g * centre_y
+        lowest_y = s.mount[1] - s.rod_length
+        total += pendulum_energy(s, g, s.angle, s.omega) + s.mass * g * lowest_y
     return total
 
 
