@@ -61,8 +61,11 @@ def chain_bounds(world: World) -> ChainBounds:
         xs, ys = [0.0], [0.0]
     lowest = min(ys)
     y_min = lowest - FALL_DEPTH
-    if world.config.floor is not None and world.config.floor.y + radius < lowest:
-        y_min = world.config.floor.y + radius
+    floor = world.floor
+    if floor is not None and floor.mesh is not None:
+        top = floor.transform.pose.y + floor.mesh.size[1] / 2  # the floor entity's top face
+        if top + radius < lowest:
+            y_min = top + radius
     return ChainBounds(min(xs) - SIDE_MARGIN, max(xs) + SIDE_MARGIN, y_min,
                        max(ys) + TOP_MARGIN)
 
