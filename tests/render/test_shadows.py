@@ -146,3 +146,40 @@ def test_ball_shadow_falls_on_board_and_floor(ctx):
     # Ball shadow pixels: darker with the ball, and not the ball itself (ball is reddish...
     # here grey): the ball covers far fewer pixels than its shadows on board + floor.
     assert darker.sum() > 300
+
+
+@pytest.mark.parametrize("floor", ["auto", "maps"])
+def test_shadow_edges_stay_put_while_other_casters_move(ctx, floor):
+    """Moving one board changes every light's fitted extent. The texel grid is snapped, so
+    the other board and its shadow keep exactly their pixels from frame to frame, except
+    in the rare frames where a fitted texel size steps (by 6 %)."""
+    cam = Camera((0.0, 3.0, 2.5), (0.0, 0.0, 0.0), 60.0)
+    light = DirectionalLight((0.3, -1.0, 0.2), 1.0, (1.0, 1.0, 1.0))
+    mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
+    entities = [floor_entity(1, size=(6.0, 4.0), mat=mat),
+                board_entity(2, center=(-1.2, 0.8), board=(1.0, 0.05, 0.6), tilt=0.3, mat=mat),
+                board_entity(3, center=(1.3, 0.9), board=(1.0, 0.05, 0.6), mat=mat)]
+    world = make_world(entities, [light], cam, shading="phong", shadow_map_size=512, pcf=4,
+                       ambient=1.0)
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx, floor_shadows=floor)
+    left = slice(0, SIZE[0] // 2 - 20)  # board 2 and its shadow; board 3 is on the right
+    frames = []
+    try:
+        for k in range(24):
+            pose = world.entities[2].transform
+            pose.pose.y = pose.previous.y = 0.9 + 0.004 * k
+            rs.update(world, fbo, (0, 0, *SIZE))
+            texels = (rs.shadows.lights[0].texel, rs.light_map.texel)
+            frames.append((read_pixels(fbo, (0, 0, *SIZE))[:, left].astype(int), texels))
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    moved = steps = 0
+    for (a, ta), (b, tb) in zip(frames, frames[1:], strict=False):
+        if ta != tb:
+            steps += 1
+            continue
+        moved += int((np.abs(a - b).max(axis=2) > 0).sum() > 0)
+    assert moved == 0, f"{moved} frames changed the unmoved board's pixels at a steady texel"
+    assert steps <= 3, "the texel size should step rarely"

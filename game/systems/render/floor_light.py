@@ -15,8 +15,6 @@ a shiny floor keeps the per-light FloorMasks.
 
 from __future__ import annotations
 
-import math
-
 import moderngl
 import numpy as np
 
@@ -24,12 +22,13 @@ from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
-    MARGIN_TEXELS,
     MIN_DOWNWARD,
     CasterBatch,
     GpuBatch,
+    fitted_texel,
     footprint,
     light_direction,
+    snap_extent,
 )
 from game.world.components import DirectionalLight
 
@@ -121,17 +120,18 @@ class FloorLight:
         if not boxes:
             boxes = [(floor.x0, floor.z0, floor.x1, floor.z1)]
         x0, z0 = min(b[0] for b in boxes), min(b[1] for b in boxes)
-        w = max(max(b[2] for b in boxes) - x0, 1e-3)
-        d = max(max(b[3] for b in boxes) - z0, 1e-3)
-        texel = max(w, d) / max(min(size, MAX_TEXELS) - 2 * MARGIN_TEXELS, 1)
-        used = (min(math.ceil(w / texel) + 2 * MARGIN_TEXELS, MAX_TEXELS),
-                min(math.ceil(d / texel) + 2 * MARGIN_TEXELS, MAX_TEXELS))
+        x1, z1 = max(b[2] for b in boxes), max(b[3] for b in boxes)
+        span = max(x1 - x0, z1 - z0, 1e-3)
+        limit = min(size, MAX_TEXELS)
+        texel = fitted_texel(span, limit)
+        left, nx = snap_extent(x0, x1, texel)
+        near, nz = snap_extent(z0, z1, texel)
+        used = (min(nx, limit), min(nz, limit))
         self._ensure(used)
         self.used = used
         self.texel = texel
-        pad = MARGIN_TEXELS * texel
         cw, ch = self.capacity
-        self.rect = (x0 - pad, z0 - pad, 1.0 / (cw * texel), 1.0 / (ch * texel))
+        self.rect = (left, near, 1.0 / (cw * texel), 1.0 / (ch * texel))
 
     def _viewport_rect(self) -> tuple[float, float, float, float]:
         """`rect` for the used viewport (the vertex shader maps into it, not the texture)."""

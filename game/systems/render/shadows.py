@@ -41,6 +41,28 @@ POLYGON_OFFSET = (1.5, 2.0)
 NORMAL_OFFSET_TEXELS = 1.0
 #: Lights travelling more horizontally than this do not light the floor enough to matter.
 MIN_DOWNWARD = 0.02
+#: Fitted texels are rounded up to a power of this, and fitted extents start on a whole
+#: texel: while the casters move a little the texel grid stays where it was, so shadow
+#: edges do not crawl from frame to frame (the grid moves only when the size steps, 6 %).
+TEXEL_STEP = 2.0 ** (1.0 / 12.0)
+
+
+def snap_texel(texel: float) -> float:
+    """The smallest power of TEXEL_STEP at least `texel` (a stable texel size)."""
+    return TEXEL_STEP ** math.ceil(math.log(max(texel, 1e-9), TEXEL_STEP) - 1e-9)
+
+
+def fitted_texel(span: float, texels: int) -> float:
+    """A stable texel for `span` metres in a map `texels` wide, leaving room for the margins
+    and for the up-to-one texel that starting on a whole texel adds."""
+    return snap_texel(span / max(texels - 2 * MARGIN_TEXELS - 1, 1))
+
+
+def snap_extent(lo: float, hi: float, texel: float) -> tuple[float, int]:
+    """The extent lo..hi started on a whole texel and padded by MARGIN_TEXELS each side:
+    (first edge, texels across)."""
+    start = math.floor(lo / texel) * texel
+    return start - MARGIN_TEXELS * texel, math.ceil((hi - start) / texel) + 2 * MARGIN_TEXELS
 
 
 def light_direction(light: DirectionalLight) -> np.ndarray:
@@ -97,14 +119,15 @@ def fit_light(direction: np.ndarray, points: np.ndarray, size: int
     view = look_at(tuple(-direction), (0.0, 0.0, 0.0))
     v = transform_points(view, points)
     lo, hi = v.min(axis=0), v.max(axis=0)
-    span = np.maximum(hi[:2] - lo[:2], 1e-3)
-    texel = float(span.max()) / max(size - 2 * MARGIN_TEXELS, 1)
-    texels = np.minimum(np.ceil(span / texel) + 2 * MARGIN_TEXELS, size).astype(int)
-    pad = (texels * texel - span) / 2
+    span = float(np.max(np.maximum(hi[:2] - lo[:2], 1e-3)))
+    texel = fitted_texel(span, size)
+    x0, nx = snap_extent(float(lo[0]), float(hi[0]), texel)
+    y0, ny = snap_extent(float(lo[1]), float(hi[1]), texel)
+    nx, ny = min(nx, size), min(ny, size)
     depth_pad = 1e-3 + 0.01 * float(hi[2] - lo[2])
-    proj = ortho(lo[0] - pad[0], hi[0] + pad[0], lo[1] - pad[1], hi[1] + pad[1],
-                 -hi[2] - depth_pad, -lo[2] + depth_pad)
-    return proj @ view, texel, (int(texels[0]), int(texels[1]))
+    proj = ortho(x0, x0 + nx * texel, y0, y0 + ny * texel, -hi[2] - depth_pad,
+                 -lo[2] + depth_pad)
+    return proj @ view, texel, (nx, ny)
 
 
 def sub_rect(viewport: tuple[int, int], size: int) -> np.ndarray:
@@ -320,11 +343,11 @@ class FloorMasks:
             z1 = min(max(b[3] for b in boxes), floor.z1)
         else:
             x0, z0, x1, z1 = floor.x0, floor.z0, floor.x1, floor.z1
-        w = max(x1 - x0, 1e-3)
-        d = max(z1 - z0, 1e-3)
-        texel = max(w, d) / max(self.size - 2 * MARGIN_TEXELS, 1)
-        pad = MARGIN_TEXELS * texel
-        return (x0 - pad, z0 - pad, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
+        span = max(x1 - x0, z1 - z0, 1e-3)
+        texel = fitted_texel(span, self.size)
+        left, _ = snap_extent(x0, x1, texel)
+        near, _ = snap_extent(z0, z1, texel)
+        return (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
 
     def release(self) -> None:
         self._groups.resize(0)
