@@ -44,7 +44,11 @@ def draw_shadow_debug(ctx: moderngl.Context, quad: ScreenQuad, shadows: ShadowMa
     if group < len(masks.groups):
         quad.draw(masks.groups[group].texture, beside, channel=index % 4)
     elif floor_light.texture is not None:
-        quad.draw(floor_light.texture, beside)
+        # The part in use, its aspect kept within the panel (white: all light arrives).
+        (cw, ch), (uw, uh) = floor_light.capacity, floor_light.used
+        fx, fz = uw / max(uw, uh, 1), uh / max(uw, uh, 1)
+        quad.draw(floor_light.texture, (beside[0] + pw * (1 - fx), -1.0, pw * fx, ph * fz),
+                  uv_rect=(0.0, 0.0, uw / cw, uh / ch))
 
 
 def _circle(cx: float, cy: float, r: float, n: int = 32) -> list[tuple[float, float]]:

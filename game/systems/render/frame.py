@@ -30,10 +30,12 @@ class ScreenQuad:
 
     def draw(self, texture: moderngl.Texture, rect: tuple[float, float, float, float] =
              (-1.0, -1.0, 2.0, 2.0), channel: int = -1,
-             value_range: tuple[float, float] = (0.0, 1.0)) -> None:
+             value_range: tuple[float, float] = (0.0, 1.0),
+             uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)) -> None:
         texture.use(0)
         self.prog["u_image"].value = 0
         self.prog["u_rect"].value = rect
+        self.prog["u_uv_rect"].value = uv_rect
         self.prog["u_channel"].value = channel
         self.prog["u_range"].value = value_range
         self.vao.render(moderngl.TRIANGLE_STRIP)
