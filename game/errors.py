@@ -9,6 +9,10 @@ class UserError(Exception):
     """An error caused by user input; the CLI prints it in one paragraph and exits 2."""
 
 
+#: `found` for a key the table does not know (reads "unknown key", not a value).
+UNKNOWN_KEY = object()
+
+
 class ConfigError(UserError):
     """A scene or key-binding file that does not validate."""
 
@@ -18,7 +22,8 @@ class ConfigError(UserError):
         self.found = found
         self.expected = expected
         where = f"{self.file}: {key}" if key else self.file
-        super().__init__(f"{where}: found {_show(found)}, expected {expected}")
+        what = "unknown key" if found is UNKNOWN_KEY else f"found {_show(found)}"
+        super().__init__(f"{where}: {what}, expected {expected}")
 
 
 class AssetError(UserError):

@@ -11,7 +11,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from game.errors import ConfigError
+from game.errors import UNKNOWN_KEY, ConfigError
 
 _MISSING = object()
 
@@ -51,7 +51,7 @@ class Table:
                 close = difflib.get_close_matches(name, sorted(self._used), n=1)
                 hint = f"; did you mean '{close[0]}'?" if close else ""
                 known = ", ".join(sorted(self._used)) or "none"
-                raise ConfigError(self.file, self.key(name), "an unknown key",
+                raise ConfigError(self.file, self.key(name), UNKNOWN_KEY,
                                   f"one of: {known}{hint}")
 
     # -- scalars ------------------------------------------------------------------------

@@ -97,7 +97,7 @@ REJECTED = {
     "missing texture": (MINIMAL_SWING + '[swing.material]\ntexture = "wood.png"\n',
                         r"swing\[0\]\.material\.texture: .*does not exist"),
     "unknown key": ("[ball]\nradious = 0.1\n",
-                    r"ball\.radious: found 'an unknown key', .*did you mean 'radius'\?"),
+                    r"ball\.radious: unknown key, expected one of: .*did you mean 'radius'\?"),
     "unknown table": ("[baal]\n", r"baal: .*did you mean 'ball'\?"),
     "wrong type": ("[simulation]\nstep_hz = \"fast\"\n", r"simulation\.step_hz: found 'fast'"),
     "bool as number": ("[ball]\nmass = true\n", r"ball\.mass: found True"),
