@@ -126,7 +126,7 @@ class ErrorProbe:
         self._truth_cache: tuple | None = None
 
     def _render(self, renderer, setting: Setting):
-        from game.systems.render import read_pixels
+        from game.systems.render import read_depth, read_pixels
 
         w = self.world
         saved = (w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights)
@@ -136,12 +136,10 @@ class ErrorProbe:
         try:
             renderer.update(w, self.fbo, (0, 0, *SIZE))
             img = read_pixels(self.fbo, (0, 0, *SIZE)).astype(np.float64)
-            raw = self.fbo.read(viewport=(0, 0, *SIZE), components=1, attachment=-1,
-                                dtype="f4")
+            depth = read_depth(self.fbo, (0, 0, *SIZE))
         finally:
             w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights = saved
-        depth = np.frombuffer(raw, dtype="f4").reshape(SIZE[1], SIZE[0])[::-1]
-        return img, depth.astype(np.float64)
+        return img, depth
 
     def _receivers(self, depth: np.ndarray):
         """World points, normals, materials of floor and board-top pixels."""

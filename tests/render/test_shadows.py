@@ -20,7 +20,7 @@ from helpers_render import (
 )
 
 from game.assets.mesh import load_mesh
-from game.systems.render import RenderSystem, read_pixels
+from game.systems.render import RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items
@@ -71,8 +71,7 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     try:
         rs.update(world, fbo, (0, 0, *SIZE))
         img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
-        raw = fbo.read(viewport=(0, 0, *SIZE), components=1, attachment=-1, dtype="f4")
-        depth = np.frombuffer(raw, dtype="f4").reshape(SIZE[1], SIZE[0])[::-1].astype(float)
+        depth = read_depth(fbo, (0, 0, *SIZE))
         if receiver == "floor" and floor == "auto":
             assert rs.light_map.texture is not None and not rs.masks.groups
             texel = rs.light_map.texel

@@ -20,6 +20,14 @@ def read_pixels(fbo: moderngl.Framebuffer, viewport: Viewport | None = None,
     return np.ascontiguousarray(img[::-1])
 
 
+def read_depth(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
+    """The depth buffer as an (H, W) float64 array of window depths in 0..1, row 0 at the
+    top (to unproject pixels into world points, as the shadow checks do)."""
+    vp = viewport or (0, 0, *fbo.size)
+    raw = fbo.read(viewport=vp, components=1, attachment=-1, dtype="f4")
+    return np.frombuffer(raw, dtype="f4").reshape(vp[3], vp[2])[::-1].astype(np.float64)
+
+
 class ScreenQuad:
     """A unit quad drawn through shaders/screen.* into a rectangle of the bound viewport."""
 
