@@ -26,7 +26,7 @@ from game.systems.render.shadows import (
     CasterBatch,
     GpuBatch,
     fitted_texel,
-    footprint,
+    floor_area,
     light_direction,
     snap_extent,
 )
@@ -113,14 +113,7 @@ class FloorLight:
              size: int) -> None:
         """The floor area all footprints cover, `size` texels along its longer side (as a
         light's depth map and the masks of a group of lights), square texels."""
-        boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
-        boxes = [(max(b[0], floor.x0), max(b[1], floor.z0), min(b[2], floor.x1),
-                  min(b[3], floor.z1)) for b in boxes]
-        boxes = [b for b in boxes if b[2] > b[0] and b[3] > b[1]]
-        if not boxes:
-            boxes = [(floor.x0, floor.z0, floor.x1, floor.z1)]
-        x0, z0 = min(b[0] for b in boxes), min(b[1] for b in boxes)
-        x1, z1 = max(b[2] for b in boxes), max(b[3] for b in boxes)
+        x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
         span = max(x1 - x0, z1 - z0, 1e-3)
         limit = min(size, MAX_TEXELS)
         texel = fitted_texel(span, limit)

@@ -272,6 +272,20 @@ def footprint(direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: fl
     return float(q[:, 0].min()), float(q[:, 2].min()), float(q[:, 0].max()), float(q[:, 2].max())
 
 
+def floor_area(dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
+               ) -> tuple[float, float, float, float]:
+    """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
+    the floor, clipped to it; the whole floor when none does."""
+    boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
+    boxes = [(max(b[0], floor.x0), max(b[1], floor.z0), min(b[2], floor.x1),
+              min(b[3], floor.z1)) for b in boxes]
+    boxes = [b for b in boxes if b[2] > b[0] and b[3] > b[1]]
+    if not boxes:
+        return floor.x0, floor.z0, floor.x1, floor.z1
+    return (min(b[0] for b in boxes), min(b[1] for b in boxes), max(b[2] for b in boxes),
+            max(b[3] for b in boxes))
+
+
 class FloorMasks:
     """Floor-space visibility for up to four lights per RGBA8 texture."""
 
@@ -335,14 +349,7 @@ class FloorMasks:
     def _rect(self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray,
               floor: FloorPlane) -> tuple[float, float, float, float]:
         """The floor area the group's footprints cover, with square texels (see fit_light)."""
-        boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
-        if boxes:
-            x0 = max(min(b[0] for b in boxes), floor.x0)
-            z0 = max(min(b[1] for b in boxes), floor.z0)
-            x1 = min(max(b[2] for b in boxes), floor.x1)
-            z1 = min(max(b[3] for b in boxes), floor.z1)
-        else:
-            x0, z0, x1, z1 = floor.x0, floor.z0, floor.x1, floor.z1
+        x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
         span = max(x1 - x0, z1 - z0, 1e-3)
         texel = fitted_texel(span, self.size)
         left, _ = snap_extent(x0, x1, texel)

@@ -284,7 +284,7 @@ class RenderSystem:
         return draws, tris
 
     def _parts(self, item: DrawItem, eye: np.ndarray, floor_mode: str
-               ) -> list[tuple[str, object, int, int]]:
+               ) -> list[tuple[str, GpuMesh, int, int]]:
         """(floor part, mesh, first triangle, triangles) to draw for `item`: the floor's
         top face apart from its sides when the light map shades it."""
         if not item.floor:
