@@ -30,8 +30,12 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module_name, help_text) in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
-        p.add_argument("--config", default=str(DEFAULT_SCENE), metavar="PATH",
-                       help=f"scene TOML file (default: {DEFAULT_SCENE.name})")
+        p.add_argument(
+            "--config",
+            default=str(DEFAULT_SCENE),
+            metavar="PATH",
+            help=f"scene TOML file (default: {DEFAULT_SCENE.name})",
+        )
         module = importlib.import_module(module_name)
         module.add_arguments(p)
         p.set_defaults(_module=module)

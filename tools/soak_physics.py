@@ -18,25 +18,38 @@ sys.path.insert(0, str(ROOT / "tests" / "reliability"))
 
 from physics_cases import BY_NAME, CASES, Result, run_case  # noqa: E402
 
-HEADER = ("| case | simulated s | steps | wall s | runs finished / started | max ball speed "
-          "(limit) m/s | energy J: first minute max / run max | dropped s | tunnels | "
-          "outcome |\n|---|---|---|---|---|---|---|---|---|---|")
+HEADER = (
+    "| case | simulated s | steps | wall s | runs finished / started | max ball speed "
+    "(limit) m/s | energy J: first minute max / run max | dropped s | tunnels | "
+    "outcome |\n|---|---|---|---|---|---|---|---|---|---|"
+)
 
 
 def row(r: Result) -> str:
     outcome = "ok" if r.ok else "FAIL: " + "; ".join(r.failures[:2])
-    return (f"| {r.case} | {r.simulated:.0f} | {r.steps:,} | {r.wall:.0f} | "
-            f"{r.runs_finished} / {r.runs_started} | {r.max_ball_speed:.2f} "
-            f"({r.speed_limit:.1f}) | {r.energy_reference:.2f} / {r.energy_max:.2f} | "
-            f"{r.dropped_time:.0f} | {r.tunnels} | {outcome} |")
+    return (
+        f"| {r.case} | {r.simulated:.0f} | {r.steps:,} | {r.wall:.0f} | "
+        f"{r.runs_finished} / {r.runs_started} | {r.max_ball_speed:.2f} "
+        f"({r.speed_limit:.1f}) | {r.energy_reference:.2f} / {r.energy_max:.2f} | "
+        f"{r.dropped_time:.0f} | {r.tunnels} | {outcome} |"
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seconds", type=float, default=3600.0,
-                        help="simulated seconds per case (default: an hour)")
-    parser.add_argument("--case", action="append", choices=sorted(BY_NAME), default=None,
-                        help="run only this case (repeatable)")
+    parser.add_argument(
+        "--seconds",
+        type=float,
+        default=3600.0,
+        help="simulated seconds per case (default: an hour)",
+    )
+    parser.add_argument(
+        "--case",
+        action="append",
+        choices=sorted(BY_NAME),
+        default=None,
+        help="run only this case (repeatable)",
+    )
     args = parser.parse_args(argv)
     cases = [BY_NAME[n] for n in args.case] if args.case else CASES
     print(HEADER, flush=True)
@@ -46,8 +59,10 @@ def main(argv: list[str] | None = None) -> int:
             result = run_case(case, args.seconds, Path(folder))
             failed += not result.ok
             print(row(result), flush=True)
-    print(f"{len(cases) - failed} of {len(cases)} cases ran {args.seconds:g} s simulated "
-          "without NaN, explosion, leaving the scene or tunnelling")
+    print(
+        f"{len(cases) - failed} of {len(cases)} cases ran {args.seconds:g} s simulated "
+        "without NaN, explosion, leaving the scene or tunnelling"
+    )
     return 1 if failed else 0
 
 

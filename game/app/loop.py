@@ -48,9 +48,14 @@ class AppOptions:
 class App:
     """Wires window events to input/panel and runs the systems each frame."""
 
-    def __init__(self, gl_window, world: World, bindings: Bindings,
-                 options: AppOptions | None = None,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(
+        self,
+        gl_window,
+        world: World,
+        bindings: Bindings,
+        options: AppOptions | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         self.options = options or AppOptions()
         self.gl = gl_window
         self.window = gl_window.window
@@ -61,8 +66,12 @@ class App:
         self.render = RenderSystem(self.ctx)
         self.bindings = bindings
         self._shots = 0
-        env = Env(textures=list(SHIPPED_TEXTURES), check_image=load_image,
-                  screenshot_path=self._next_screenshot, save_path=self.options.save_path)
+        env = Env(
+            textures=list(SHIPPED_TEXTURES),
+            check_image=load_image,
+            screenshot_path=self._next_screenshot,
+            save_path=self.options.save_path,
+        )
         self.input = InputSystem(bindings, env, clock=clock)
         self.hud = Hud(bindings)
         self.panel = None
@@ -145,12 +154,12 @@ class App:
             self.panel.feed_button(x, y, button, False, modifiers)
         self.input.on_mouse_release(self.world, x, y, button, modifiers, self.window_size())
 
-    def on_mouse_drag(self, x: float, y: float, dx: float, dy: float, buttons: int,
-                      modifiers: int) -> None:
+    def on_mouse_drag(
+        self, x: float, y: float, dx: float, dy: float, buttons: int, modifiers: int
+    ) -> None:
         if self._panel_mouse():
             self.panel.feed_motion(x, y)
-        self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers,
-                                 self.window_size())
+        self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers, self.window_size())
 
     def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
         if self._panel_mouse() and self.panel.feed_scroll(x, y, scroll_x, scroll_y):

@@ -39,9 +39,15 @@ class GlWindow:
         gc.collect()
 
 
-def open_window(size: tuple[int, int], *, headless: bool, vsync: bool = True,
-                resizable: bool = True, visible: bool = True,
-                caption: str = "SwingBall") -> GlWindow:
+def open_window(
+    size: tuple[int, int],
+    *,
+    headless: bool,
+    vsync: bool = True,
+    resizable: bool = True,
+    visible: bool = True,
+    caption: str = "SwingBall",
+) -> GlWindow:
     """Open the window and its GL context; UserError (one line) when that cannot be done."""
     import pyglet
 
@@ -49,10 +55,17 @@ def open_window(size: tuple[int, int], *, headless: bool, vsync: bool = True,
         pyglet.options["headless"] = True
     try:
         import pyglet.window  # noqa: F401 - creates pyglet's shadow window on import
-        config = pyglet.gl.Config(red_size=8, green_size=8, blue_size=8, alpha_size=8,
-                                  depth_size=24, double_buffer=True)
-        kwargs: dict[str, Any] = {"width": size[0], "height": size[1], "config": config,
-                                  "caption": caption, "vsync": vsync}
+
+        config = pyglet.gl.Config(
+            red_size=8, green_size=8, blue_size=8, alpha_size=8, depth_size=24, double_buffer=True
+        )
+        kwargs: dict[str, Any] = {
+            "width": size[0],
+            "height": size[1],
+            "config": config,
+            "caption": caption,
+            "vsync": vsync,
+        }
         if not headless:
             kwargs.update(resizable=resizable, visible=visible, file_drops=True)
         window = pyglet.window.Window(**kwargs)
@@ -62,14 +75,12 @@ def open_window(size: tuple[int, int], *, headless: bool, vsync: bool = True,
         else:
             shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
             where = f"on display {shown!r}"
-        raise UserError(f"cannot open an OpenGL window {where}: {exc} (try --headless)"
-                        ) from None
+        raise UserError(f"cannot open an OpenGL window {where}: {exc} (try --headless)") from None
     window.switch_to()
     try:
         moderngl.init_context()
         ctx = moderngl.get_context()
     except Exception as exc:
         window.close()
-        raise UserError(f"cannot attach moderngl to the window's OpenGL context: {exc}"
-                        ) from None
+        raise UserError(f"cannot attach moderngl to the window's OpenGL context: {exc}") from None
     return GlWindow(window, ctx, headless)

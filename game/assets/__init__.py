@@ -26,8 +26,7 @@ MOUNT_MESH = MESHES_DIR / "mount.obj"
 #: Arrow for light gizmos, pointing along -z; extents 0.25 x 0.25 x 1.
 ARROW_MESH = MESHES_DIR / "arrow.obj"
 
-SHIPPED_MESHES: list[Path] = [BALL_MESH, BOARD_MESH, FLOOR_MESH, ROD_MESH, MOUNT_MESH,
-                              ARROW_MESH]
+SHIPPED_MESHES: list[Path] = [BALL_MESH, BOARD_MESH, FLOOR_MESH, ROD_MESH, MOUNT_MESH, ARROW_MESH]
 
 WOOD_TEXTURE = TEXTURES_DIR / "wood.png"
 BALL_TEXTURE = TEXTURES_DIR / "ball.png"
@@ -35,5 +34,10 @@ FLOOR_TEXTURE = TEXTURES_DIR / "floor.png"
 MARBLE_TEXTURE = TEXTURES_DIR / "marble.png"
 METAL_TEXTURE = TEXTURES_DIR / "metal.png"
 
-SHIPPED_TEXTURES: list[Path] = [WOOD_TEXTURE, BALL_TEXTURE, FLOOR_TEXTURE, MARBLE_TEXTURE,
-                                METAL_TEXTURE]
+SHIPPED_TEXTURES: list[Path] = [
+    WOOD_TEXTURE,
+    BALL_TEXTURE,
+    FLOOR_TEXTURE,
+    MARBLE_TEXTURE,
+    METAL_TEXTURE,
+]

@@ -11,8 +11,9 @@ import numpy as np
 from game.assets.meshops import pack_rows
 
 
-def cluster_decimate(positions: np.ndarray, faces: np.ndarray,
-                     max_triangles: int) -> tuple[np.ndarray, np.ndarray]:
+def cluster_decimate(
+    positions: np.ndarray, faces: np.ndarray, max_triangles: int
+) -> tuple[np.ndarray, np.ndarray]:
     """Cluster vertices on ever coarser grids until at most `max_triangles` remain.
 
     Returns (positions, faces); the input is returned as is when already small enough.
@@ -33,16 +34,18 @@ def cluster_decimate(positions: np.ndarray, faces: np.ndarray,
     return best
 
 
-def _cluster(positions: np.ndarray, faces: np.ndarray, lo: np.ndarray, span: np.ndarray,
-             cells: int) -> tuple[np.ndarray, np.ndarray]:
+def _cluster(
+    positions: np.ndarray, faces: np.ndarray, lo: np.ndarray, span: np.ndarray, cells: int
+) -> tuple[np.ndarray, np.ndarray]:
     """One clustering pass with `cells` cells along the longest axis (square cells)."""
     cell = span.max() / cells
     key = np.floor((positions - lo) / cell).astype(np.int64)
     _, cluster = np.unique(pack_rows(key), return_inverse=True)
     cluster = cluster.reshape(-1)
     count = int(cluster.max()) + 1
-    sums = np.column_stack([np.bincount(cluster, weights=positions[:, k], minlength=count)
-                            for k in range(3)])
+    sums = np.column_stack(
+        [np.bincount(cluster, weights=positions[:, k], minlength=count) for k in range(3)]
+    )
     centres = sums / np.bincount(cluster, minlength=count)[:, None]
     tri = cluster[faces]
     keep = (tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])

@@ -29,14 +29,17 @@ def find_texture(name_or_path: str | Path, base: Path | None = None) -> Path:
 def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: str) -> Path:
     text = str(value).strip()
     if not text:
-        raise AssetError(text, f"empty {kind} name, expected one of {_choices(names)} "
-                               "or a file path")
+        raise AssetError(
+            text, f"empty {kind} name, expected one of {_choices(names)} or a file path"
+        )
     path = Path(text).expanduser()
     if isinstance(value, str) and path.suffix == "" and len(path.parts) == 1:
         shipped = names.get(text.lower())
         if shipped is None:
-            raise AssetError(text, f"no shipped {kind} of that name, expected one of "
-                                   f"{_choices(names)} or a file path")
+            raise AssetError(
+                text,
+                f"no shipped {kind} of that name, expected one of {_choices(names)} or a file path",
+            )
         return shipped
     if not path.is_absolute() and base is not None:
         path = base / path

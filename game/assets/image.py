@@ -75,8 +75,9 @@ def _decode(file: Path, max_size: int) -> tuple[np.ndarray, str | None]:
                 if w < 1 or h < 1:
                     raise AssetError(file, f"image has no pixels ({w}x{h})")
                 if w * h > MAX_PIXELS:
-                    raise AssetError(file, f"image is {w}x{h}, more than the "
-                                           f"{MAX_PIXELS:,} pixels allowed")
+                    raise AssetError(
+                        file, f"image is {w}x{h}, more than the {MAX_PIXELS:,} pixels allowed"
+                    )
                 im.load()
                 im = ImageOps.exif_transpose(im)
                 rgba = _to_rgba(im)
@@ -89,15 +90,13 @@ def _decode(file: Path, max_size: int) -> tuple[np.ndarray, str | None]:
     except MemoryError:
         raise AssetError(file, "image is too large to load into memory") from None
     except Exception as exc:  # truncated or corrupt data: Pillow raises OSError/ValueError/...
-        raise AssetError(file, f"corrupt or truncated image: {type(exc).__name__}: {exc}"
-                         ) from None
+        raise AssetError(file, f"corrupt or truncated image: {type(exc).__name__}: {exc}") from None
     note = None
     h, w = rgba.shape[:2]
     if max(w, h) > max_size:
         f = max_size / max(w, h)
         nw, nh = max(1, round(w * f)), max(1, round(h * f))
-        rgba = np.asarray(Image.fromarray(rgba, "RGBA").resize((nw, nh),
-                                                                 Image.Resampling.LANCZOS))
+        rgba = np.asarray(Image.fromarray(rgba, "RGBA").resize((nw, nh), Image.Resampling.LANCZOS))
         note = f"downscaled from {w}x{h} to {nw}x{nh} (max_size {max_size})"
     return rgba, note
 
@@ -107,8 +106,11 @@ def _to_rgba(im: object) -> np.ndarray:
     mode = im.mode  # type: ignore[attr-defined]
     if mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F"):
         a = np.asarray(im, dtype=np.float64)
-        peak = 1.0 if mode == "F" and a.max(initial=0) <= 1.0 else (
-            255.0 if mode in ("I", "F") and a.max(initial=0) <= 255 else 65535.0)
+        peak = (
+            1.0
+            if mode == "F" and a.max(initial=0) <= 1.0
+            else (255.0 if mode in ("I", "F") and a.max(initial=0) <= 255 else 65535.0)
+        )
         grey = np.clip(np.round(a / peak * 255.0), 0, 255).astype(np.uint8)
         out = np.empty(grey.shape + (4,), dtype=np.uint8)
         out[..., :3] = grey[..., None]

@@ -77,8 +77,9 @@ class MeshData:
 
     def interleaved(self) -> np.ndarray:
         """(N, 8) float32 rows of position xyz, normal xyz, uv: one buffer, stride 32 bytes."""
-        return np.ascontiguousarray(np.hstack([self.positions, self.normals, self.uvs]),
-                                    dtype=np.float32)
+        return np.ascontiguousarray(
+            np.hstack([self.positions, self.normals, self.uvs]), dtype=np.float32
+        )
 
 
 @dataclass
@@ -121,8 +122,7 @@ def load_mesh(path: Path | str, size: Size | None = None, lod: Lod = "full") -> 
     else:
         _RESULTS.move_to_end(key)
     with suppress(TypeError):  # a size given as a list is unhashable: no quick path
-        remember(_QUICK, (os.fspath(path), size, lod), (stamp[1], stamp[2], hit),
-                 CACHE_ENTRIES)
+        remember(_QUICK, (os.fspath(path), size, lod), (stamp[1], stamp[2], hit), CACHE_ENTRIES)
     return hit
 
 
@@ -173,8 +173,9 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
         g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
     else:
         g = meshgen.rounded_box(scale, r, min(0.6 * r, 0.4 * scale[1]), *segments)
-    prepared = _Prepared(g.positions, g.normals, g.uvs, g.faces,
-                         meshops.is_closed(g.positions, g.faces), ())
+    prepared = _Prepared(
+        g.positions, g.normals, g.uvs, g.faces, meshops.is_closed(g.positions, g.faces), ()
+    )
     result = _finish(prepared, source, scale, lod)
     remember(_RESULTS, key, result, CACHE_ENTRIES)
     return result
@@ -223,20 +224,22 @@ def _caster(file: Path, stamp: tuple[str, int, int]) -> _Prepared:
         pos, normals, uvs, faces = meshops.dedupe_vertices(pos, normals, uvs, faces)
         note = f"caster: {len(full.faces)} -> {len(faces)} triangles by vertex clustering"
     pos, normals = _fit_box(pos, normals, full.positions)
-    return _Prepared(pos, normals, uvs, faces, meshops.is_closed(pos, faces),
-                     (*full.notes, note))
+    return _Prepared(pos, normals, uvs, faces, meshops.is_closed(pos, faces), (*full.notes, note))
 
 
-def _fit_box(pos: np.ndarray, normals: np.ndarray, target: np.ndarray
-             ) -> tuple[np.ndarray, np.ndarray]:
+def _fit_box(
+    pos: np.ndarray, normals: np.ndarray, target: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Map a stand-in's bounding box onto the full mesh's, so both share bounds exactly."""
     lo, hi = pos.min(axis=0), pos.max(axis=0)
     t_lo, t_hi = target.min(axis=0), target.max(axis=0)
     span = hi - lo
     factor = np.where(span > 0, (t_hi - t_lo) / np.where(span > 0, span, 1.0), 1.0)
     n = normals / np.where(factor > 0, factor, 1.0)
-    return ((pos - (lo + hi) / 2) * factor + (t_lo + t_hi) / 2,
-            n / np.linalg.norm(n, axis=1, keepdims=True))
+    return (
+        (pos - (lo + hi) / 2) * factor + (t_lo + t_hi) / 2,
+        n / np.linalg.norm(n, axis=1, keepdims=True),
+    )
 
 
 _SHIPPED_CASTERS: dict[Path, Callable[[], meshgen.Geometry]] = {
@@ -259,8 +262,10 @@ def _finish(p: _Prepared, file: Path, size: Size | None, lod: Lod) -> MeshData:
     positions = (p.positions - centre) * scale
     normals = p.normals / scale  # inverse-transpose of a diagonal scale
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    bounds = (_frozen((lo - centre) * scale, np.float32), _frozen((hi - centre) * scale,
-                                                                    np.float32))
+    bounds = (
+        _frozen((lo - centre) * scale, np.float32),
+        _frozen((hi - centre) * scale, np.float32),
+    )
     return MeshData(
         positions=_frozen(positions, np.float32),
         normals=_frozen(normals, np.float32),
@@ -282,6 +287,7 @@ def _frozen(a: np.ndarray, dtype: type) -> np.ndarray:
 
 # --- reading ------------------------------------------------------------------------------
 
+
 @dataclass
 class _Raw:
     positions: np.ndarray
@@ -294,8 +300,11 @@ def _prepare(file: Path, file_bytes: int) -> _Prepared:
     if file_bytes == 0:
         raise AssetError(file, "file is empty (0 bytes)")
     if file_bytes > MAX_FILE_BYTES:
-        raise AssetError(file, f"file is {file_bytes / 2**20:.0f} MB, more than the "
-                               f"{MAX_FILE_BYTES // 2**20} MB a mesh may have")
+        raise AssetError(
+            file,
+            f"file is {file_bytes / 2**20:.0f} MB, more than the "
+            f"{MAX_FILE_BYTES // 2**20} MB a mesh may have",
+        )
     raw = _read(file)
     return _clean(file, raw)
 
@@ -320,10 +329,13 @@ def _read(file: Path) -> _Raw:
     suffix = file.suffix.lower().lstrip(".")
     formats = set(trimesh.available_formats())
     if suffix not in formats:
-        known = ", ".join("." + f for f in sorted({"obj", "stl", "ply", "off", "glb", "gltf"}
-                                                  & formats))
-        raise AssetError(file, f"unsupported mesh format {file.suffix or '(no extension)'!r}, "
-                               f"expected one of {known}")
+        known = ", ".join(
+            "." + f for f in sorted({"obj", "stl", "ply", "off", "glb", "gltf"} & formats)
+        )
+        raise AssetError(
+            file,
+            f"unsupported mesh format {file.suffix or '(no extension)'!r}, expected one of {known}",
+        )
     if suffix == "obj":
         _check_obj_tail(file)
         _check_obj_face_count(file)
@@ -339,14 +351,14 @@ def _read(file: Path) -> _Raw:
     except MemoryError:
         raise AssetError(file, "too large to load into memory") from None
     except Exception as exc:  # trimesh raises many types for bad files; report one message
-        raise AssetError(file, f"cannot be read as a mesh (corrupt or truncated?): "
-                               f"{type(exc).__name__}: {exc}") from None
+        raise AssetError(
+            file, f"cannot be read as a mesh (corrupt or truncated?): {type(exc).__name__}: {exc}"
+        ) from None
 
 
 def _parts(loaded: object, trimesh: object) -> list[_Raw]:
     if isinstance(loaded, trimesh.Scene):  # type: ignore[attr-defined]
-        meshes = [g for g in loaded.dump(concatenate=False)
-                  if isinstance(g, trimesh.Trimesh)]  # type: ignore[attr-defined]
+        meshes = [g for g in loaded.dump(concatenate=False) if isinstance(g, trimesh.Trimesh)]  # type: ignore[attr-defined]
     elif isinstance(loaded, trimesh.Trimesh):  # type: ignore[attr-defined]
         meshes = [loaded]
     else:
@@ -382,10 +394,16 @@ def _concatenate(parts: list[_Raw]) -> _Raw:
     offsets = np.cumsum([0] + [len(p.positions) for p in parts[:-1]])
     positions = np.concatenate([p.positions for p in parts])
     faces = np.concatenate([p.faces + o for p, o in zip(parts, offsets, strict=True)])
-    normals = (np.concatenate([p.normals for p in parts])  # type: ignore[misc]
-               if all(p.normals is not None for p in parts) else None)
-    uvs = (np.concatenate([p.uvs for p in parts])  # type: ignore[misc]
-           if all(p.uvs is not None for p in parts) else None)
+    normals = (
+        np.concatenate([p.normals for p in parts])  # type: ignore[misc]
+        if all(p.normals is not None for p in parts)
+        else None
+    )
+    uvs = (
+        np.concatenate([p.uvs for p in parts])  # type: ignore[misc]
+        if all(p.uvs is not None for p in parts)
+        else None
+    )
     return _Raw(positions, faces, normals, uvs)
 
 
@@ -441,8 +459,11 @@ def _check_obj_face_count(file: Path) -> None:
     except OSError as exc:
         raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
     if count > MAX_TRIANGLES:
-        raise AssetError(file, f"at least {count:,} triangles, more than the "
-                               f"{MAX_TRIANGLES:,} allowed: simplify it in your modelling program")
+        raise AssetError(
+            file,
+            f"at least {count:,} triangles, more than the "
+            f"{MAX_TRIANGLES:,} allowed: simplify it in your modelling program",
+        )
 
 
 def _face_ref(token: str) -> bool:
@@ -455,19 +476,24 @@ def _face_ref(token: str) -> bool:
 
 # --- cleaning -----------------------------------------------------------------------------
 
+
 def _clean(file: Path, raw: _Raw) -> _Prepared:
     positions, faces = raw.positions, raw.faces
     if not np.all(np.isfinite(positions)):
         first = int(np.argwhere(~np.all(np.isfinite(positions), axis=1))[0, 0])
         raise AssetError(file, f"vertex {first + 1} has a NaN or infinite coordinate")
     if len(faces) > MAX_TRIANGLES:
-        raise AssetError(file, f"{len(faces):,} triangles, more than the {MAX_TRIANGLES:,} "
-                               "allowed: simplify it in your modelling program")
+        raise AssetError(
+            file,
+            f"{len(faces):,} triangles, more than the {MAX_TRIANGLES:,} "
+            "allowed: simplify it in your modelling program",
+        )
     notes: list[str] = []
     diag = float(np.linalg.norm(positions.max(axis=0) - positions.min(axis=0)))
     _, area = meshops.face_normals(positions, faces)
-    repeated = ((faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2])
-                | (faces[:, 0] == faces[:, 2]))
+    repeated = (
+        (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 0] == faces[:, 2])
+    )
     good = ~repeated & (area > 1e-12 * diag * diag)
     if not np.any(good):
         raise AssetError(file, f"all {len(faces)} triangles are degenerate (zero area)")
@@ -489,8 +515,9 @@ def _clean(file: Path, raw: _Raw) -> _Prepared:
     return _Prepared(positions, normals, uvs, faces, closed, tuple(notes))
 
 
-def _normals(raw: _Raw, positions: np.ndarray, faces: np.ndarray, notes: list[str]
-             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _normals(
+    raw: _Raw, positions: np.ndarray, faces: np.ndarray, notes: list[str]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The file's normals made unit, or computed (creased smooth) where absent or unusable.
 
     Returns (positions, normals, faces, source) where source[i] is the input vertex that

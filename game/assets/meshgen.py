@@ -62,21 +62,60 @@ def uv_sphere(segments: int = 48, rings: int = 24, radius: float = 0.5) -> Geome
             faces.append(np.stack([a, b, d], axis=1))
         if i < rings - 1:
             faces.append(np.stack([d, b, c], axis=1))
-    g = Geometry(normals.reshape(-1, 3) * radius, normals.reshape(-1, 3),
-                 uv.reshape(-1, 2), np.concatenate(faces))
+    g = Geometry(
+        normals.reshape(-1, 3) * radius,
+        normals.reshape(-1, 3),
+        uv.reshape(-1, 2),
+        np.concatenate(faces),
+    )
     return _compact(_orient(g))
 
 
 def icosphere(subdivisions: int = 2, radius: float = 0.5) -> Geometry:
     """Geodesic sphere: 20 * 4**subdivisions triangles of nearly equal size."""
     g = (1 + math.sqrt(5)) / 2
-    v = np.array([[-1, g, 0], [1, g, 0], [-1, -g, 0], [1, -g, 0], [0, -1, g], [0, 1, g],
-                  [0, -1, -g], [0, 1, -g], [g, 0, -1], [g, 0, 1], [-g, 0, -1], [-g, 0, 1]],
-                 dtype=np.float64)
-    f = np.array([[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9],
-                  [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2],
-                  [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10],
-                  [8, 6, 7], [9, 8, 1]], dtype=np.int64)
+    v = np.array(
+        [
+            [-1, g, 0],
+            [1, g, 0],
+            [-1, -g, 0],
+            [1, -g, 0],
+            [0, -1, g],
+            [0, 1, g],
+            [0, -1, -g],
+            [0, 1, -g],
+            [g, 0, -1],
+            [g, 0, 1],
+            [-g, 0, -1],
+            [-g, 0, 1],
+        ],
+        dtype=np.float64,
+    )
+    f = np.array(
+        [
+            [0, 11, 5],
+            [0, 5, 1],
+            [0, 1, 7],
+            [0, 7, 10],
+            [0, 10, 11],
+            [1, 5, 9],
+            [5, 11, 4],
+            [11, 10, 2],
+            [10, 7, 6],
+            [7, 1, 8],
+            [3, 9, 4],
+            [3, 4, 2],
+            [3, 2, 6],
+            [3, 6, 8],
+            [3, 8, 9],
+            [4, 9, 5],
+            [2, 4, 11],
+            [6, 2, 10],
+            [8, 6, 7],
+            [9, 8, 1],
+        ],
+        dtype=np.int64,
+    )
     v /= np.linalg.norm(v, axis=1, keepdims=True)
     for _ in range(subdivisions):
         edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)
@@ -85,16 +124,31 @@ def icosphere(subdivisions: int = 2, radius: float = 0.5) -> Geometry:
         mid /= np.linalg.norm(mid, axis=1, keepdims=True)
         m = inverse.reshape(3, -1).T + len(v)
         v = np.vstack([v, mid])
-        f = np.concatenate([np.stack([f[:, 0], m[:, 0], m[:, 2]], 1),
-                            np.stack([f[:, 1], m[:, 1], m[:, 0]], 1),
-                            np.stack([f[:, 2], m[:, 2], m[:, 1]], 1), m])
-    uv = np.stack([0.5 + np.arctan2(v[:, 0], v[:, 2]) / (2 * math.pi),
-                   0.5 + np.arcsin(np.clip(v[:, 1], -1, 1)) / math.pi], axis=1)
+        f = np.concatenate(
+            [
+                np.stack([f[:, 0], m[:, 0], m[:, 2]], 1),
+                np.stack([f[:, 1], m[:, 1], m[:, 0]], 1),
+                np.stack([f[:, 2], m[:, 2], m[:, 1]], 1),
+                m,
+            ]
+        )
+    uv = np.stack(
+        [
+            0.5 + np.arctan2(v[:, 0], v[:, 2]) / (2 * math.pi),
+            0.5 + np.arcsin(np.clip(v[:, 1], -1, 1)) / math.pi,
+        ],
+        axis=1,
+    )
     return _orient(Geometry(v * radius, v.copy(), uv, f))
 
 
-def rounded_box(size: tuple[float, float, float], corner_radius: float, edge_radius: float,
-                corner_segments: int = 6, edge_segments: int = 4) -> Geometry:
+def rounded_box(
+    size: tuple[float, float, float],
+    corner_radius: float,
+    edge_radius: float,
+    corner_segments: int = 6,
+    edge_segments: int = 4,
+) -> Geometry:
     """A box whose vertical corners are rounded by `corner_radius` (seen from above) and
     whose edges all round by `edge_radius`: the Minkowski sum of a rounded rectangle slab
     and a ball. UVs are box-projected per axis over the full size (u along x on the top,
@@ -105,8 +159,9 @@ def rounded_box(size: tuple[float, float, float], corner_radius: float, edge_rad
     ax, az = length / 2 - re, depth / 2 - re
     h = thickness / 2 - re
     outline, outward = _rounded_rect(ax, az, rc, corner_segments)
-    profile = ([(math.pi / 2 * (1 - k / edge_segments), h) for k in range(edge_segments + 1)]
-               + [(-math.pi / 2 * k / edge_segments, -h) for k in range(edge_segments + 1)])
+    profile = [(math.pi / 2 * (1 - k / edge_segments), h) for k in range(edge_segments + 1)] + [
+        (-math.pi / 2 * k / edge_segments, -h) for k in range(edge_segments + 1)
+    ]
     n_out = len(outline)
     pos, nor = [], []
     for phi, yc in profile:
@@ -130,8 +185,9 @@ def rounded_box(size: tuple[float, float, float], corner_radius: float, edge_rad
         ring_pts = np.column_stack([outline[:, 0], np.full(n_out, y), outline[:, 1]])
         caps_pos += [np.array([[0.0, y, 0.0]]), ring_pts]
         caps_nor.append(np.tile([0.0, sign, 0.0], (n_out + 1, 1)))
-        caps_faces.append(np.stack([np.full(n_out, centre), centre + 1 + ring,
-                                    centre + 1 + nxt], 1))
+        caps_faces.append(
+            np.stack([np.full(n_out, centre), centre + 1 + ring, centre + 1 + nxt], 1)
+        )
         base += n_out + 1
     positions = np.vstack([pos_a, *caps_pos])
     normals = np.vstack([nor_a, *caps_nor])
@@ -143,8 +199,9 @@ def rounded_box(size: tuple[float, float, float], corner_radius: float, edge_rad
 def board(corner_segments: int = 6, edge_segments: int = 4) -> Geometry:
     """The shipped board: designed at the default scene's size, then scaled to unit extents
     so any requested size only stretches the (small) roundings."""
-    g = rounded_box(BOARD_DESIGN_SIZE, BOARD_CORNER_RADIUS, BOARD_EDGE_RADIUS,
-                    corner_segments, edge_segments)
+    g = rounded_box(
+        BOARD_DESIGN_SIZE, BOARD_CORNER_RADIUS, BOARD_EDGE_RADIUS, corner_segments, edge_segments
+    )
     return scaled(g, 1.0 / np.asarray(BOARD_DESIGN_SIZE))
 
 
@@ -158,8 +215,7 @@ def ball_caster() -> Geometry:
     return icosphere(2)
 
 
-def box(size: tuple[float, float, float], top_tiles: tuple[float, float] = (1.0, 1.0)
-        ) -> Geometry:
+def box(size: tuple[float, float, float], top_tiles: tuple[float, float] = (1.0, 1.0)) -> Geometry:
     """An axis-aligned box with hard edges; the top face's UVs repeat `top_tiles` times."""
     half = np.asarray(size, dtype=np.float64) / 2
     pos, nor, uv, faces = [], [], [], []
@@ -178,8 +234,10 @@ def box(size: tuple[float, float, float], top_tiles: tuple[float, float] = (1.0,
             pos += corners
             nor += [n] * 4
             tiles = top_tiles if (axis == 1 and sign > 0) else (1.0, 1.0)
-            uv += [((su + 1) / 2 * tiles[0], (sv + 1) / 2 * tiles[1])
-                   for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+            uv += [
+                ((su + 1) / 2 * tiles[0], (sv + 1) / 2 * tiles[1])
+                for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))
+            ]
             faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
     return _orient(Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces)))
 
@@ -228,8 +286,11 @@ def lathe(profile: list[tuple[float, float]], segments: int) -> Geometry:
                 faces.append((a, b, c))
             if r1 > 0:
                 faces.append((a, c, d))
-    return _compact(_orient(Geometry(np.array(pos), np.array(nor), np.array(uv),
-                                     np.array(faces, dtype=np.int64))))
+    return _compact(
+        _orient(
+            Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces, dtype=np.int64))
+        )
+    )
 
 
 def cylinder(segments: int = 24, radius: float = 0.5, height: float = 1.0) -> Geometry:
@@ -279,10 +340,12 @@ def arrow(segments: int = 16) -> Geometry:
 def merge(parts: list[Geometry]) -> Geometry:
     """Concatenate several geometries into one (parts may overlap)."""
     offsets = np.cumsum([0] + [len(p.positions) for p in parts[:-1]])
-    return Geometry(np.vstack([p.positions for p in parts]),
-                    np.vstack([p.normals for p in parts]),
-                    np.vstack([p.uvs for p in parts]),
-                    np.concatenate([p.faces + o for p, o in zip(parts, offsets, strict=True)]))
+    return Geometry(
+        np.vstack([p.positions for p in parts]),
+        np.vstack([p.normals for p in parts]),
+        np.vstack([p.uvs for p in parts]),
+        np.concatenate([p.faces + o for p, o in zip(parts, offsets, strict=True)]),
+    )
 
 
 def translated(g: Geometry, offset: tuple[float, float, float]) -> Geometry:
@@ -292,14 +355,17 @@ def translated(g: Geometry, offset: tuple[float, float, float]) -> Geometry:
 def scaled(g: Geometry, factor: np.ndarray) -> Geometry:
     """Scale per axis; normals follow the inverse transpose."""
     n = g.normals / factor
-    return Geometry(g.positions * factor, n / np.linalg.norm(n, axis=1, keepdims=True),
-                    g.uvs, g.faces)
+    return Geometry(
+        g.positions * factor, n / np.linalg.norm(n, axis=1, keepdims=True), g.uvs, g.faces
+    )
 
 
 def rotated_x(g: Geometry, sign: float = 1.0) -> Geometry:
     """Turn +y onto +z (sign 1) or onto -z (sign -1): a proper rotation, winding kept."""
+
     def rot(a: np.ndarray) -> np.ndarray:
         return np.column_stack([a[:, 0], -sign * a[:, 2], sign * a[:, 1]])
+
     return Geometry(rot(g.positions), rot(g.normals), g.uvs, g.faces)
 
 
@@ -314,12 +380,15 @@ def write_obj(g: Geometry, path: Path, comment: str) -> None:
     path.write_text("\n".join(lines) + "\n", encoding="ascii")
 
 
-def _rounded_rect(ax: float, az: float, r: float, segments: int
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def _rounded_rect(ax: float, az: float, r: float, segments: int) -> tuple[np.ndarray, np.ndarray]:
     """Outline (x, z) points and outward unit normals of a rounded rectangle, CCW from +x."""
     points, normals = [], []
-    for cx, cz, start in ((ax - r, az - r, 0.0), (-(ax - r), az - r, 0.5),
-                          (-(ax - r), -(az - r), 1.0), (ax - r, -(az - r), 1.5)):
+    for cx, cz, start in (
+        (ax - r, az - r, 0.0),
+        (-(ax - r), az - r, 0.5),
+        (-(ax - r), -(az - r), 1.0),
+        (ax - r, -(az - r), 1.5),
+    ):
         for k in range(segments + 1):
             a = math.pi * (start + 0.5 * k / segments)
             d = (math.cos(a), math.sin(a))

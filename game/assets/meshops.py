@@ -12,8 +12,12 @@ import numpy as np
 WELD_TOLERANCE = 1e-5
 
 
-def unique1d(a: np.ndarray, return_index: bool = False, return_inverse: bool = False,
-             return_counts: bool = False):
+def unique1d(
+    a: np.ndarray,
+    return_index: bool = False,
+    return_inverse: bool = False,
+    return_counts: bool = False,
+):
     """`np.unique` of a 1-D array by sorting, same results (first-occurrence indices).
 
     numpy 2.3+ answers a plain `np.unique` with a hash table that is ~30x slower than a sort
@@ -65,7 +69,7 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
     """
     cols = cols - cols.min(axis=0)
     ranges = cols.max(axis=0).astype(np.float64) + 1
-    if float(np.prod(ranges)) < 2.0 ** 62:
+    if float(np.prod(ranges)) < 2.0**62:
         key = np.zeros(len(cols), dtype=np.int64)
         for j in range(cols.shape[1]):
             key = key * int(ranges[j]) + cols[:, j]
@@ -111,9 +115,9 @@ def corner_angles(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return angles
 
 
-def smooth_normals(positions: np.ndarray, faces: np.ndarray,
-                   crease_degrees: float | None = None
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def smooth_normals(
+    positions: np.ndarray, faces: np.ndarray, crease_degrees: float | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Angle-weighted vertex normals, blended across vertices at the same position.
 
     Weighting each face by its corner angle (Thürmer & Wüthrich 1998) keeps a normal
@@ -137,7 +141,8 @@ def smooth_normals(positions: np.ndarray, faces: np.ndarray,
     group_sum = _sum_rows(corner_group, contribution, len(positions))
     centre = _unit_or(group_sum, np.tile([0.0, 1.0, 0.0], (len(positions), 1)))
     near = np.einsum("ij,ij->i", fn[corner_face], centre[corner_group]) >= np.cos(
-        np.radians(crease_degrees / 2))
+        np.radians(crease_degrees / 2)
+    )
     sharp_group = np.bincount(corner_group[~near], minlength=len(positions)) > 0
     sharp = np.flatnonzero(sharp_group[corner_group])
     if not len(sharp):  # no crease anywhere: one normal per vertex, no per-corner copies
@@ -153,8 +158,12 @@ def smooth_normals(positions: np.ndarray, faces: np.ndarray,
     summed[sharp] = _sum_rows(a[agree], contribution[b[agree]], len(corner_group))[sharp]
     normals = _unit_or(summed, fn[corner_face])
     corner_positions = positions[faces.reshape(-1)]
-    return (corner_positions, normals, np.arange(len(corner_group)).reshape(-1, 3),
-            faces.reshape(-1))
+    return (
+        corner_positions,
+        normals,
+        np.arange(len(corner_group)).reshape(-1, 3),
+        faces.reshape(-1),
+    )
 
 
 def _group_pairs(group: np.ndarray, max_pairs: int) -> tuple[np.ndarray, np.ndarray] | None:
@@ -173,8 +182,9 @@ def _group_pairs(group: np.ndarray, max_pairs: int) -> tuple[np.ndarray, np.ndar
 
 def _sum_rows(index: np.ndarray, rows: np.ndarray, count: int) -> np.ndarray:
     """out[i] = sum of rows[index == i] (np.add.at, but bincount is ~10x faster)."""
-    return np.column_stack([np.bincount(index, weights=rows[:, k], minlength=count)
-                            for k in range(rows.shape[1])])
+    return np.column_stack(
+        [np.bincount(index, weights=rows[:, k], minlength=count) for k in range(rows.shape[1])]
+    )
 
 
 def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
@@ -185,8 +195,9 @@ def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
     return out
 
 
-def dedupe_vertices(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
-                    faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def dedupe_vertices(
+    positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, faces: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Merge vertices whose position, normal and UV are all identical; drop unused ones."""
     used = unique1d(faces)
     rows = np.hstack([positions[used], normals[used], uvs[used]])
@@ -204,9 +215,9 @@ def dedupe_vertices(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
     return positions[kept], normals[kept], uvs[kept], new_faces
 
 
-def box_uvs(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray,
-            extents: np.ndarray | None = None
-            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def box_uvs(
+    positions: np.ndarray, normals: np.ndarray, faces: np.ndarray, extents: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Box (cube) projection: each face is projected along the axis its normal is closest to.
 
     +-y faces map (x, z), +-z faces map (x, y), +-x faces map (z, y), so a texture's u runs
@@ -217,8 +228,11 @@ def box_uvs(positions: np.ndarray, normals: np.ndarray, faces: np.ndarray,
     """
     lo = positions.min(axis=0)
     span = positions.max(axis=0) - lo
-    scale = np.full(3, float(span.max()) or 1.0) if extents is None else np.where(
-        extents > 0, extents, 1.0)
+    scale = (
+        np.full(3, float(span.max()) or 1.0)
+        if extents is None
+        else np.where(extents > 0, extents, 1.0)
+    )
     fn, _ = face_normals(positions, faces)
     axis = np.argmax(np.abs(fn), axis=1)
     corner_vertex = faces.reshape(-1)

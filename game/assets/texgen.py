@@ -36,14 +36,15 @@ def periodic_noise(shape: tuple[int, int], cells: tuple[int, int], seed: int) ->
     return top * (1 - fy)[:, None] + bottom * fy[:, None]
 
 
-def fractal_noise(shape: tuple[int, int], cells: tuple[int, int], octaves: int,
-                  seed: int) -> np.ndarray:
+def fractal_noise(
+    shape: tuple[int, int], cells: tuple[int, int], octaves: int, seed: int
+) -> np.ndarray:
     """Sum of octaves of periodic noise (each twice as fine, half as strong), in [0, 1]."""
     total = np.zeros(shape)
     weight = 0.0
     for k in range(octaves):
-        amp = 0.5 ** k
-        total += amp * periodic_noise(shape, (cells[0] * 2 ** k, cells[1] * 2 ** k), seed + k)
+        amp = 0.5**k
+        total += amp * periodic_noise(shape, (cells[0] * 2**k, cells[1] * 2**k), seed + k)
         weight += amp
     return total / weight
 
@@ -69,8 +70,16 @@ def ball(size: int = 512) -> np.ndarray:
     n = size * ss
     u = (np.arange(n) + 0.5) / n
     v = (np.arange(n) + 0.5) / n
-    colours = np.array([[0.86, 0.16, 0.12], [0.96, 0.96, 0.94], [0.13, 0.36, 0.80],
-                        [0.96, 0.96, 0.94], [0.98, 0.80, 0.12], [0.96, 0.96, 0.94]])
+    colours = np.array(
+        [
+            [0.86, 0.16, 0.12],
+            [0.96, 0.96, 0.94],
+            [0.13, 0.36, 0.80],
+            [0.96, 0.96, 0.94],
+            [0.98, 0.80, 0.12],
+            [0.96, 0.96, 0.94],
+        ]
+    )
     gore = np.floor(u * 6).astype(int) % 6
     img = np.broadcast_to(colours[gore][None, :, :], (n, n, 3)).copy()
     latitude = np.abs(v - 0.5) * 2  # 0 at the equator, 1 at the poles
@@ -130,8 +139,9 @@ def save_png(rgb: np.ndarray, path: Path, colours: int = 96) -> None:
     """Save as a paletted PNG (`colours` entries): about 4x smaller than RGB for these."""
     from PIL import Image
 
-    img = Image.fromarray(rgb, "RGB").quantize(colours, method=Image.Quantize.MEDIANCUT,
-                                               dither=Image.Dither.NONE)
+    img = Image.fromarray(rgb, "RGB").quantize(
+        colours, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
+    )
     img.save(path, optimize=True)
 
 

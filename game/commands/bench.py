@@ -14,10 +14,15 @@ SUITES = {
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("suite", choices=sorted(SUITES), help="which benchmark to run")
-    parser.add_argument("--out-dir", default="bench", metavar="DIR",
-                        help="where the CSV, markdown and plot files go (default: bench)")
-    parser.add_argument("--quick", action="store_true",
-                        help="fewer settings and shorter runs (for smoke tests)")
+    parser.add_argument(
+        "--out-dir",
+        default="bench",
+        metavar="DIR",
+        help="where the CSV, markdown and plot files go (default: bench)",
+    )
+    parser.add_argument(
+        "--quick", action="store_true", help="fewer settings and shorter runs (for smoke tests)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:

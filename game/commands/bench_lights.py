@@ -83,32 +83,49 @@ def run(args: argparse.Namespace) -> int:
     # One renderer of each kind per light count, so every round can visit every count
     # without reallocating shadow maps: slow drifts of the host's speed then hit all
     # counts and both methods alike instead of biasing the slope.
-    renderers = {(n, kind): (RenderSystem(ctx) if kind == "ours" else OriginalRenderer(ctx))
-                 for n in counts for kind in ("ours", "original")}
+    renderers = {
+        (n, kind): (RenderSystem(ctx) if kind == "ours" else OriginalRenderer(ctx))
+        for n in counts
+        for kind in ("ours", "original")
+    }
 
     def draw(n: int, kind: str) -> Callable[[], object]:
         def go() -> object:
             world.lights = light_sets[n]
             return renderers[(n, kind)].update(world, fbo, vp)
+
         return go
 
     times = time_frames(ctx, {(n, kind): draw(n, kind) for (n, kind) in renderers}, frames)
     rows = []
     for n in counts:
         ours_t, orig_t = times[(n, "ours")], times[(n, "original")]
-        row = {"lights": n, "ours_ms": statistics.median(ours_t),
-               "original_ms": statistics.median(orig_t),
-               "ours_min_ms": min(ours_t), "original_min_ms": min(orig_t)}
+        row = {
+            "lights": n,
+            "ours_ms": statistics.median(ours_t),
+            "original_ms": statistics.median(orig_t),
+            "ours_min_ms": min(ours_t),
+            "original_min_ms": min(orig_t),
+        }
         row["speedup"] = row["original_ms"] / row["ours_ms"]
         rows.append(row)
-        print(f"{n:2d} lights: ours {row['ours_ms']:7.1f} ms   original "
-              f"{row['original_ms']:7.1f} ms   x{row['speedup']:.1f}", flush=True)
+        print(
+            f"{n:2d} lights: ours {row['ours_ms']:7.1f} ms   original "
+            f"{row['original_ms']:7.1f} ms   x{row['speedup']:.1f}",
+            flush=True,
+        )
     for r in renderers.values():
         r.release()
-    info = {"renderer": ctx.info.get("GL_RENDERER", "?"), "size": SIZE, "frames": frames,
-            "shading": world.render.shading, "pcf": world.render.pcf,
-            "map": world.render.shadow_map_size,
-            "load": (load_before, os.getloadavg()[0]), "cpus": os.cpu_count()}
+    info = {
+        "renderer": ctx.info.get("GL_RENDERER", "?"),
+        "size": SIZE,
+        "frames": frames,
+        "shading": world.render.shading,
+        "pcf": world.render.pcf,
+        "map": world.render.shadow_map_size,
+        "load": (load_before, os.getloadavg()[0]),
+        "cpus": os.cpu_count(),
+    }
     summary = summarise(rows)
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -145,15 +162,21 @@ def summary_lines(s: dict[str, float]) -> list[str]:
     top = int(s["top"])
     lines = []
     if "ours_slope" in s:
-        lines.append(f"per-light slope (least squares, 1..{top}): ours {s['ours_slope']:.2f} ms, "
-                     f"original {s['original_slope']:.2f} ms")
+        lines.append(
+            f"per-light slope (least squares, 1..{top}): ours {s['ours_slope']:.2f} ms, "
+            f"original {s['original_slope']:.2f} ms"
+        )
     if "ours_ratio" in s:
-        lines.append(f"{top}-light / 1-light time: ours {s['ours_ratio']:.1f}x, original "
-                     f"{s['original_ratio']:.1f}x")
+        lines.append(
+            f"{top}-light / 1-light time: ours {s['ours_ratio']:.1f}x, original "
+            f"{s['original_ratio']:.1f}x"
+        )
     lines.append(f"original / ours at {top} lights: {s['speedup_top']:.1f}x")
     if "ours_fit_top" in s:
-        lines.append(f"original / ours at {top} lights from the least-squares lines (less "
-                     f"noisy than one row): {s['original_fit_top'] / s['ours_fit_top']:.1f}x")
+        lines.append(
+            f"original / ours at {top} lights from the least-squares lines (less "
+            f"noisy than one row): {s['original_fit_top'] / s['ours_fit_top']:.1f}x"
+        )
     return lines
 
 
@@ -167,17 +190,22 @@ def write_csv(rows: list[dict], path: Path) -> None:
 
 
 def markdown(rows: list[dict], s: dict[str, float], info: dict) -> str:
-    lines = [f"Frame time against lights: {info['renderer']}, {info['size'][0]}x{info['size'][1]}"
-             f" offscreen, default scene, shading {info['shading']}, {info['pcf']}-tap PCF, "
-             f"{info['map']}^2 maps; median of {info['frames']} rounds, each round one frame "
-             "of every light count with both renderers, ctx.finish() inside the timing. "
-             f"{info['cpus']} CPUs; 1-minute load average {info['load'][0]:.1f} at the start, "
-             f"{info['load'][1]:.1f} at the end (other work on the machine slows both "
-             "renderers alike; the ratio is the robust figure).", "",
-             "| lights | ours ms | original ms | original / ours |", "|---|---|---|---|"]
+    lines = [
+        f"Frame time against lights: {info['renderer']}, {info['size'][0]}x{info['size'][1]}"
+        f" offscreen, default scene, shading {info['shading']}, {info['pcf']}-tap PCF, "
+        f"{info['map']}^2 maps; median of {info['frames']} rounds, each round one frame "
+        "of every light count with both renderers, ctx.finish() inside the timing. "
+        f"{info['cpus']} CPUs; 1-minute load average {info['load'][0]:.1f} at the start, "
+        f"{info['load'][1]:.1f} at the end (other work on the machine slows both "
+        "renderers alike; the ratio is the robust figure).",
+        "",
+        "| lights | ours ms | original ms | original / ours |",
+        "|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['lights']} | {r['ours_ms']:.1f} | {r['original_ms']:.1f} | "
-                     f"{r['speedup']:.1f}x |")
+        lines.append(
+            f"| {r['lights']} | {r['ours_ms']:.1f} | {r['original_ms']:.1f} | {r['speedup']:.1f}x |"
+        )
     lines.append("")
     lines += [f"- {x}" for x in summary_lines(s)]
     return "\n".join(lines) + "\n"
@@ -196,8 +224,10 @@ def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760,
     xmin, xmax = min(xs), max(max(xs), min(xs) + 1)
 
     def pt(x: float, y: float) -> tuple[float, float]:
-        return (left + (x - xmin) / (xmax - xmin) * (w - left - right),
-                h - bottom - y / ymax * (h - top - bottom))
+        return (
+            left + (x - xmin) / (xmax - xmin) * (w - left - right),
+            h - bottom - y / ymax * (h - top - bottom),
+        )
 
     step = _nice_step(ymax)
     y = 0.0
@@ -217,8 +247,10 @@ def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760,
             dr.text((b[0] - 44, a[1] - 14), label, fill=(80, 130, 80))
     dr.line([pt(xmin, 0), pt(xmax, 0)], fill=(0, 0, 0))
     dr.line([pt(xmin, 0), pt(xmin, ymax)], fill=(0, 0, 0))
-    for key, colour, label in (("original_ms", (200, 60, 40), "original method"),
-                               ("ours_ms", (30, 100, 200), "this renderer")):
+    for key, colour, label in (
+        ("original_ms", (200, 60, 40), "original method"),
+        ("ours_ms", (30, 100, 200), "this renderer"),
+    ):
         pts = [pt(r["lights"], r[key]) for r in rows]
         dr.line(pts, fill=colour, width=3)
         for p in pts:
@@ -226,8 +258,12 @@ def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760,
         ly = top + (0 if key == "original_ms" else 18)
         dr.line([(left + 20, ly + 6), (left + 50, ly + 6)], fill=colour, width=3)
         dr.text((left + 58, ly), label, fill=(0, 0, 0))
-    dr.text((left, 10), f"frame time (ms, median) vs lights - {info['renderer']}, "
-            f"{info['size'][0]}x{info['size'][1]}", fill=(0, 0, 0))
+    dr.text(
+        (left, 10),
+        f"frame time (ms, median) vs lights - {info['renderer']}, "
+        f"{info['size'][0]}x{info['size'][1]}",
+        fill=(0, 0, 0),
+    )
     dr.text((w // 2 - 30, h - 22), "lights", fill=(0, 0, 0))
     img.save(path, compress_level=6)
 

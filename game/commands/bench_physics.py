@@ -83,11 +83,25 @@ def rolling_scene(step_hz: float, iterations: int) -> SceneConfig:
     """A ball touching a long 10 deg board thick enough that the speed clamp never acts."""
     th, r, t = math.radians(ROLL_DEG), 0.05, 0.25
     lift = r + t / 2
-    ball = BallConfig(radius=r, mass=0.2, friction=0.9, elasticity=0.0,
-                      position=(-1.5 * math.cos(th) + lift * math.sin(th),
-                                1.0 + 1.5 * math.sin(th) + lift * math.cos(th)))
-    board = SwingConfig(kind="fixed", center=(0.0, 1.0), board=(4.0, t, 0.3),
-                        corner_radius=0.0, tilt=-ROLL_DEG, friction=0.9, elasticity=0.0)
+    ball = BallConfig(
+        radius=r,
+        mass=0.2,
+        friction=0.9,
+        elasticity=0.0,
+        position=(
+            -1.5 * math.cos(th) + lift * math.sin(th),
+            1.0 + 1.5 * math.sin(th) + lift * math.cos(th),
+        ),
+    )
+    board = SwingConfig(
+        kind="fixed",
+        center=(0.0, 1.0),
+        board=(4.0, t, 0.3),
+        corner_radius=0.0,
+        tilt=-ROLL_DEG,
+        friction=0.9,
+        elasticity=0.0,
+    )
     sim = SimulationConfig(step_hz=float(step_hz), iterations=iterations, stall_seconds=3600.0)
     return SceneConfig(simulation=sim, ball=ball, swings=(board,), floor=None)
 
@@ -115,10 +129,18 @@ def measure_rolling(step_hz: float, iterations: int) -> float:
 
 
 def swing_scene(step_hz: float) -> SceneConfig:
-    swing = SwingConfig(kind="pendulum", mount=(0.0, 3.0), rod_length=1.0, angle=RELEASE_DEG,
-                        board=(1.0, 0.05, 0.3), tilt=0.0, mass=2.0)
-    return SceneConfig(simulation=SimulationConfig(step_hz=float(step_hz)), swings=(swing,),
-                       floor=None)
+    swing = SwingConfig(
+        kind="pendulum",
+        mount=(0.0, 3.0),
+        rod_length=1.0,
+        angle=RELEASE_DEG,
+        board=(1.0, 0.05, 0.3),
+        tilt=0.0,
+        mass=2.0,
+    )
+    return SceneConfig(
+        simulation=SimulationConfig(step_hz=float(step_hz)), swings=(swing,), floor=None
+    )
 
 
 def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, float]:
@@ -135,8 +157,11 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
         physics.step(world)
         angles.append(swing.angle)
         energies.append(pendulum_energy(swing, g, swing.angle, swing.omega))
-    ups = [k for k, (a0, a1) in enumerate(zip(angles, angles[1:], strict=False), start=1)
-           if a0 < 0.0 <= a1]
+    ups = [
+        k
+        for k, (a0, a1) in enumerate(zip(angles, angles[1:], strict=False), start=1)
+        if a0 < 0.0 <= a1
+    ]
     crossings = [(k + angles[k - 1] / (angles[k - 1] - angles[k])) * dt for k in ups]
     period = (crossings[-1] - crossings[0]) / (len(crossings) - 1)
     exact = exact_period(swing, g, math.radians(RELEASE_DEG))
@@ -147,7 +172,7 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
     amplitude_error = max(abs(math.degrees(t) - RELEASE_DEG) for t in tops)
     start = pendulum_energy(swing, g, math.radians(RELEASE_DEG), 0.0)
     energy_error = abs(energies[-1] / start - 1)
-    first, last = energies[ups[0]:ups[5]], energies[ups[-6]:ups[-1]]
+    first, last = energies[ups[0] : ups[5]], energies[ups[-6] : ups[-1]]
     drift = abs((sum(last) / len(last)) / (sum(first) / len(first)) - 1)
     return abs(period / exact - 1), amplitude_error, energy_error, drift
 
@@ -177,19 +202,44 @@ def run_bench(cfg: SceneConfig, quick: bool) -> list[Row]:
             arrival = measure_arrival(scene)
             period, amplitude, energy, drift = swings[hz]
             cost, cap, top = measure_cost(scene, cost_seconds)
-            rows.append(Row(
-                step_hz=hz, iterations=it, cost=cost, speed_cap=cap, max_ball_speed=top,
-                rolling_error=measure_rolling(hz, it), period_error=period,
-                amplitude_error_deg=amplitude, energy_error=energy, energy_drift=drift,
-                arrival=arrival,
-                arrival_error=(abs(arrival - reference) if arrival is not None
-                               and reference is not None else None)))
+            rows.append(
+                Row(
+                    step_hz=hz,
+                    iterations=it,
+                    cost=cost,
+                    speed_cap=cap,
+                    max_ball_speed=top,
+                    rolling_error=measure_rolling(hz, it),
+                    period_error=period,
+                    amplitude_error_deg=amplitude,
+                    energy_error=energy,
+                    energy_drift=drift,
+                    arrival=arrival,
+                    arrival_error=(
+                        abs(arrival - reference)
+                        if arrival is not None and reference is not None
+                        else None
+                    ),
+                )
+            )
     return rows
 
 
-HEADER = ("step_hz", "iterations", "default", "wall_s_per_sim_s", "speed_cap_m_s",
-          "max_ball_speed_m_s", "rolling_accel_rel_err", "period_rel_err", "amplitude_err_deg",
-          "energy_rel_err_end", "energy_drift_rel", "arrival_s", "arrival_err_s")
+HEADER = (
+    "step_hz",
+    "iterations",
+    "default",
+    "wall_s_per_sim_s",
+    "speed_cap_m_s",
+    "max_ball_speed_m_s",
+    "rolling_accel_rel_err",
+    "period_rel_err",
+    "amplitude_err_deg",
+    "energy_rel_err_end",
+    "energy_drift_rel",
+    "arrival_s",
+    "arrival_err_s",
+)
 
 
 def _opt(value: float | None, spec: str) -> str:
@@ -197,17 +247,25 @@ def _opt(value: float | None, spec: str) -> str:
 
 
 def as_cells(row: Row) -> list[str]:
-    return [str(row.step_hz), str(row.iterations), "yes" if row.is_default else "",
-            f"{row.cost:.4f}", f"{row.speed_cap:.2f}", f"{row.max_ball_speed:.2f}",
-            f"{row.rolling_error:.1e}", f"{row.period_error:.1e}",
-            f"{row.amplitude_error_deg:.1e}", f"{row.energy_error:.1e}",
-            f"{row.energy_drift:.1e}",
-            _opt(row.arrival, ".4f"), _opt(row.arrival_error, ".4f")]
+    return [
+        str(row.step_hz),
+        str(row.iterations),
+        "yes" if row.is_default else "",
+        f"{row.cost:.4f}",
+        f"{row.speed_cap:.2f}",
+        f"{row.max_ball_speed:.2f}",
+        f"{row.rolling_error:.1e}",
+        f"{row.period_error:.1e}",
+        f"{row.amplitude_error_deg:.1e}",
+        f"{row.energy_error:.1e}",
+        f"{row.energy_drift:.1e}",
+        _opt(row.arrival, ".4f"),
+        _opt(row.arrival_error, ".4f"),
+    ]
 
 
 def markdown(rows: list[Row], note: str) -> str:
-    lines = [note, "", "| " + " | ".join(HEADER) + " |",
-             "|" + "---|" * len(HEADER)]
+    lines = [note, "", "| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
     for row in rows:
         cells = as_cells(row)
         if row.is_default:
@@ -226,12 +284,14 @@ def run(args: argparse.Namespace) -> int:
     started = time.perf_counter()
     rows = run_bench(cfg, bool(args.quick))
     swing_s = 60 if args.quick else 600
-    note = (f"Physics bench{' (quick)' if args.quick else ''}: scene {Path(args.config).name}; "
-            f"cost = wall s per simulated s of that scene (best of {COST_REPEATS}); rolling at "
-            f"{ROLL_DEG:g} deg; free swing released at {RELEASE_DEG:g} deg for {swing_s} s "
-            f"(iteration-free: no contacts); arrival at the last board vs {REFERENCE_HZ} Hz / "
-            f"20 it reference. "
-            f"Took {time.perf_counter() - started:.0f} s.")
+    note = (
+        f"Physics bench{' (quick)' if args.quick else ''}: scene {Path(args.config).name}; "
+        f"cost = wall s per simulated s of that scene (best of {COST_REPEATS}); rolling at "
+        f"{ROLL_DEG:g} deg; free swing released at {RELEASE_DEG:g} deg for {swing_s} s "
+        f"(iteration-free: no contacts); arrival at the last board vs {REFERENCE_HZ} Hz / "
+        f"20 it reference. "
+        f"Took {time.perf_counter() - started:.0f} s."
+    )
     with (out_dir / "physics.csv").open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(HEADER)

@@ -45,13 +45,17 @@ class Setting:
 
     @property
     def label(self) -> str:
-        return f"{self.size} / {self.pcf}" + ("" if self.floor == "auto" else
-                                              f" ({self.floor} on floor)")
+        return f"{self.size} / {self.pcf}" + (
+            "" if self.floor == "auto" else f" ({self.floor} on floor)"
+        )
 
 
 def settings(quick: bool) -> list[Setting]:
-    out = [Setting(s, p) for s in (QUICK_SIZES if quick else SIZES)
-           for p in (QUICK_PCF if quick else PCF)]
+    out = [
+        Setting(s, p)
+        for s in (QUICK_SIZES if quick else SIZES)
+        for p in (QUICK_PCF if quick else PCF)
+    ]
     if not quick:
         out += [Setting(s, 4, f) for f in ("masks", "maps") for s in (512, 1024)]
     return out
@@ -79,19 +83,31 @@ def run(args: argparse.Namespace) -> int:
         def go() -> None:
             world.render.shadow_map_size, world.render.pcf = c.size, c.pcf
             renderers[c].update(world, fbo, vp)
+
         return go
 
-    times = time_frames(ctx, {c.label: draw(c) for c in cases},
-                        QUICK_FRAMES if args.quick else FRAMES)
+    times = time_frames(
+        ctx, {c.label: draw(c) for c in cases}, QUICK_FRAMES if args.quick else FRAMES
+    )
     probe = ErrorProbe(world, ctx, fbo)
     rows = []
     for c in cases:
         err = probe.measure(renderers[c], c)
-        rows.append({"setting": c.label, "map": c.size, "pcf": c.pcf,
-                     "floor": c.floor, "ms": statistics.median(times[c.label]),
-                     **err})
-        print(f"{c.label:28s} {rows[-1]['ms']:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
-              f"(outside band {err['outside_band_pct']:.2f} %)", flush=True)
+        rows.append(
+            {
+                "setting": c.label,
+                "map": c.size,
+                "pcf": c.pcf,
+                "floor": c.floor,
+                "ms": statistics.median(times[c.label]),
+                **err,
+            }
+        )
+        print(
+            f"{c.label:28s} {rows[-1]['ms']:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
+            f"(outside band {err['outside_band_pct']:.2f} %)",
+            flush=True,
+        )
         renderers[c].release()
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -130,8 +146,7 @@ class ErrorProbe:
 
         w = self.world
         saved = (w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights)
-        w.render.shading, w.render.shadow_map_size, w.render.pcf = "flat", setting.size, \
-            setting.pcf
+        w.render.shading, w.render.shadow_map_size, w.render.pcf = "flat", setting.size, setting.pcf
         w.lights = [self.light]
         try:
             renderer.update(w, self.fbo, (0, 0, *SIZE))
@@ -148,8 +163,11 @@ class ErrorProbe:
         from game.systems.render.system import FAR, NEAR
 
         cam = self.world.camera
-        pts = unproject(depth, perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
-                        @ look_at(cam.position, cam.target, cam.up))
+        pts = unproject(
+            depth,
+            perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+            @ look_at(cam.position, cam.target, cam.up),
+        )
         normals = np.zeros_like(pts)
         mat_idx = np.full(depth.shape, -1)
         mats = []
@@ -163,8 +181,11 @@ class ErrorProbe:
                 n = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
                 t = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
                 rel = pts - (np.array([pose.x, pose.y, e.transform.z]) + n * thick / 2)
-                sel = (np.abs(rel @ n) < 2e-3) & (np.abs(rel @ t) < length / 2 - 0.03) & (
-                    np.abs(rel[..., 2]) < deep / 2 - 0.03)
+                sel = (
+                    (np.abs(rel @ n) < 2e-3)
+                    & (np.abs(rel @ t) < length / 2 - 0.03)
+                    & (np.abs(rel[..., 2]) < deep / 2 - 0.03)
+                )
             else:
                 continue
             mat_idx[sel] = len(mats)
@@ -193,10 +214,13 @@ class ErrorProbe:
         band = self._band(pts, normals, truth, valid, texel)
         mism = (shadowed != truth) & valid
         outside = valid & ~band
-        return {"pixels": int(valid.sum()), "shadowed_pct": 100.0 * truth[valid].mean(),
-                "mismatch_pct": 100.0 * mism.sum() / max(valid.sum(), 1),
-                "outside_band_pct": 100.0 * (mism & outside).sum() / max(outside.sum(), 1),
-                "texel_mm": 1000.0 * texel}
+        return {
+            "pixels": int(valid.sum()),
+            "shadowed_pct": 100.0 * truth[valid].mean(),
+            "mismatch_pct": 100.0 * mism.sum() / max(valid.sum(), 1),
+            "outside_band_pct": 100.0 * (mism & outside).sum() / max(outside.sum(), 1),
+            "texel_mm": 1000.0 * texel,
+        }
 
     def _classify(self, img, pts, normals, mat_idx, mats, valid) -> np.ndarray:
         d = np.asarray(self.light.direction, dtype=np.float64)
@@ -217,8 +241,7 @@ class ErrorProbe:
             spec = np.where(ndl > 0, np.maximum(np.sum(r * v, 1), 0) ** m.shininess, 0.0)
             albedo = np.asarray(m.color)
             dark = amb * m.ka * albedo * np.ones((len(n), 3))
-            lit = dark + rad * (m.kd * np.maximum(ndl, 0)[:, None] * albedo
-                                + m.ks * spec[:, None])
+            lit = dark + rad * (m.kd * np.maximum(ndl, 0)[:, None] * albedo + m.ks * spec[:, None])
             lit, dark = np.clip(lit, 0, 1) * 255, np.clip(dark, 0, 1) * 255
             vis = ((img[sel] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
             out[sel] = vis < 0.5
@@ -238,22 +261,37 @@ class ErrorProbe:
 
 
 def _write(rows: list[dict], out: Path, renderer: str, load: tuple[float, float]) -> None:
-    keys = ["setting", "map", "pcf", "floor", "ms", "mismatch_pct", "outside_band_pct",
-            "shadowed_pct", "texel_mm", "pixels"]
+    keys = [
+        "setting",
+        "map",
+        "pcf",
+        "floor",
+        "ms",
+        "mismatch_pct",
+        "outside_band_pct",
+        "shadowed_pct",
+        "texel_mm",
+        "pixels",
+    ]
     with (out / "shadows.csv").open("w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(keys)
         for r in rows:
             w.writerow([f"{r[k]:.3f}" if isinstance(r[k], float) else r[k] for k in keys])
-    lines = [f"Shadow quality against speed: {renderer}, {SIZE[0]}x{SIZE[1]}, default scene at "
-             f"t = {SIM_TIME} s. Time: median frame with the scene's lights, all settings "
-             "timed in rotation. Error: floor and board-top pixels lit by the first light, "
-             "classified shadowed or not and compared with a ray cast to the light "
-             f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed). "
-             f"{os.cpu_count()} CPUs, load average {load[0]:.1f} -> {load[1]:.1f}.",
-             "", "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | "
-             "texel mm |", "|---|---|---|---|---|"]
+    lines = [
+        f"Shadow quality against speed: {renderer}, {SIZE[0]}x{SIZE[1]}, default scene at "
+        f"t = {SIM_TIME} s. Time: median frame with the scene's lights, all settings "
+        "timed in rotation. Error: floor and board-top pixels lit by the first light, "
+        "classified shadowed or not and compared with a ray cast to the light "
+        f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed). "
+        f"{os.cpu_count()} CPUs, load average {load[0]:.1f} -> {load[1]:.1f}.",
+        "",
+        "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | texel mm |",
+        "|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['setting']} | {r['ms']:.1f} | {r['mismatch_pct']:.2f} | "
-                     f"{r['outside_band_pct']:.2f} | {r['texel_mm']:.1f} |")
+        lines.append(
+            f"| {r['setting']} | {r['ms']:.1f} | {r['mismatch_pct']:.2f} | "
+            f"{r['outside_band_pct']:.2f} | {r['texel_mm']:.1f} |"
+        )
     (out / "shadows.md").write_text("\n".join(lines) + "\n", encoding="utf-8")

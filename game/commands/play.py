@@ -23,36 +23,64 @@ def _size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT like 1280x720, got {text!r}"
-                                         ) from None
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT like 1280x720, got {text!r}"
+        ) from None
     if not (16 <= w <= 8192 and 16 <= h <= 8192):
         raise argparse.ArgumentTypeError(f"size {w}x{h}: each side must be 16..8192 pixels")
     return w, h
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--keys", metavar="PATH", default=None,
-                        help="key bindings laid over config/keys.toml")
-    parser.add_argument("--save", metavar="PATH", default="saved_scene.toml",
-                        help="where the save key writes the scene (default: %(default)s in "
-                             "the current folder)")
-    parser.add_argument("--screenshots", metavar="DIR", default=".",
-                        help="folder for screenshots taken with the screenshot key")
-    parser.add_argument("--size", type=_size, default=DEFAULT_SIZE, metavar="WxH",
-                        help="window size (default 1280x720)")
+    parser.add_argument(
+        "--keys", metavar="PATH", default=None, help="key bindings laid over config/keys.toml"
+    )
+    parser.add_argument(
+        "--save",
+        metavar="PATH",
+        default="saved_scene.toml",
+        help="where the save key writes the scene (default: %(default)s in the current folder)",
+    )
+    parser.add_argument(
+        "--screenshots",
+        metavar="DIR",
+        default=".",
+        help="folder for screenshots taken with the screenshot key",
+    )
+    parser.add_argument(
+        "--size",
+        type=_size,
+        default=DEFAULT_SIZE,
+        metavar="WxH",
+        help="window size (default 1280x720)",
+    )
     parser.add_argument("--no-vsync", action="store_true", help="do not wait for vsync")
-    parser.add_argument("--headless", action="store_true",
-                        help="no display: run the same loop offscreen for --frames frames")
-    parser.add_argument("--frames", type=int, default=None, metavar="N",
-                        help=f"stop after N frames (headless default {HEADLESS_FRAMES})")
-    parser.add_argument("--screenshot", metavar="PATH", default=None,
-                        help="save a PNG of the last frame (with HUD and panel)")
+    parser.add_argument(
+        "--headless",
+        action="store_true",
+        help="no display: run the same loop offscreen for --frames frames",
+    )
+    parser.add_argument(
+        "--frames",
+        type=int,
+        default=None,
+        metavar="N",
+        help=f"stop after N frames (headless default {HEADLESS_FRAMES})",
+    )
+    parser.add_argument(
+        "--screenshot",
+        metavar="PATH",
+        default=None,
+        help="save a PNG of the last frame (with HUD and panel)",
+    )
     parser.add_argument("--panel", action="store_true", help="open the editing panel")
     parser.add_argument("--show-help", action="store_true", help="open the help overlay")
-    parser.add_argument("--no-panel-support", action="store_true",
-                        help="run without Dear ImGui (no editing panel)")
-    parser.add_argument("--list-keys", action="store_true",
-                        help="print the key table (Markdown) and exit")
+    parser.add_argument(
+        "--no-panel-support", action="store_true", help="run without Dear ImGui (no editing panel)"
+    )
+    parser.add_argument(
+        "--list-keys", action="store_true", help="print the key table (Markdown) and exit"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -98,10 +126,13 @@ def _play(args: argparse.Namespace, bindings) -> int:
     world.ui.show_help = bool(args.show_help)
     save_path = Path(args.save).expanduser().resolve()
     help_keys = ", ".join(c.pretty() for c in bindings.keys.get("help", ()))
-    options = AppOptions(save_path=save_path, screenshot_dir=Path(args.screenshots),
-                         fixed_dt=1.0 / 60.0 if args.headless else None,
-                         panel=not args.no_panel_support,
-                         messages=[f"{help_keys}: help", f"save goes to {save_path}"])
+    options = AppOptions(
+        save_path=save_path,
+        screenshot_dir=Path(args.screenshots),
+        fixed_dt=1.0 / 60.0 if args.headless else None,
+        panel=not args.no_panel_support,
+        messages=[f"{help_keys}: help", f"save goes to {save_path}"],
+    )
     gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)
     app.start()
@@ -120,6 +151,7 @@ def _play(args: argparse.Namespace, bindings) -> int:
             elif app.frames >= args.frames:
                 print(_summary(app, "frames in a window"))
                 app.close()
+
         pyglet.clock.schedule_interval(stop_after, 1 / 240)
     # With vsync the flip paces frames at the display's rate; the interval only caps a driver
     # that ignores vsync (Xvfb, some VMs) at 240 fps.
@@ -130,13 +162,18 @@ def _play(args: argparse.Namespace, bindings) -> int:
 def _summary(app, what: str) -> str:
     """One line: frames run, size, and the median ms of each part of a frame."""
     samples = app.samples[1:] or app.samples  # the first frame compiles shaders
-    med = [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)] \
-        if samples else [0.0] * 6
+    med = (
+        [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)]
+        if samples
+        else [0.0] * 6
+    )
     fw, fh = app.window.get_framebuffer_size()
-    return (f"swingball: {len(app.samples)} {what} at {fw}x{fh}, median ms: frame "
-            f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
-            f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
-            + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else ""))
+    return (
+        f"swingball: {len(app.samples)} {what} at {fw}x{fh}, median ms: frame "
+        f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
+        f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
+        + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else "")
+    )
 
 
 def _headless_loop(app, args: argparse.Namespace) -> int:
@@ -167,13 +204,25 @@ def _fallback(args: argparse.Namespace) -> int:
     from game.commands import render as render_command
 
     out = Path(FALLBACK_VIDEO).resolve()
-    print(f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset), so instead of a "
-          f"window: a {FALLBACK_SECONDS:g} s video rendered headless to {out}", flush=True)
+    print(
+        f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset), so instead of a "
+        f"window: a {FALLBACK_SECONDS:g} s video rendered headless to {out}",
+        flush=True,
+    )
     parser = argparse.ArgumentParser(prog="swingball render")
     parser.add_argument("--config")
     render_command.add_arguments(parser)
-    render_args = parser.parse_args(["--config", str(args.config), "--video", str(out),
-                                     "--seconds", f"{FALLBACK_SECONDS:g}",
-                                     "--size", FALLBACK_SIZE])
+    render_args = parser.parse_args(
+        [
+            "--config",
+            str(args.config),
+            "--video",
+            str(out),
+            "--seconds",
+            f"{FALLBACK_SECONDS:g}",
+            "--size",
+            FALLBACK_SIZE,
+        ]
+    )
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         return int(render_command.run(render_args) or 0)

@@ -27,18 +27,38 @@ ANIMATED_SUFFIXES = (".gif", ".webp")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--time", type=float, default=0.0, metavar="T",
-                        help="simulated time in seconds of the (first) frame (default 0)")
-    parser.add_argument("--size", default="1280x720", metavar="WxH",
-                        help="image size in pixels (default 1280x720)")
-    parser.add_argument("--out", default=None, metavar="FILE",
-                        help="still image to write (PNG); default frame.png unless --video")
-    parser.add_argument("--video", default=None, metavar="FILE",
-                        help="record an animation instead: .mp4 (ffmpeg), .gif or .webp")
-    parser.add_argument("--seconds", type=float, default=5.0, metavar="S",
-                        help="video length in simulated seconds (default 5)")
-    parser.add_argument("--fps", type=float, default=30.0, metavar="N",
-                        help="video frames per second (default 30)")
+    parser.add_argument(
+        "--time",
+        type=float,
+        default=0.0,
+        metavar="T",
+        help="simulated time in seconds of the (first) frame (default 0)",
+    )
+    parser.add_argument(
+        "--size", default="1280x720", metavar="WxH", help="image size in pixels (default 1280x720)"
+    )
+    parser.add_argument(
+        "--out",
+        default=None,
+        metavar="FILE",
+        help="still image to write (PNG); default frame.png unless --video",
+    )
+    parser.add_argument(
+        "--video",
+        default=None,
+        metavar="FILE",
+        help="record an animation instead: .mp4 (ffmpeg), .gif or .webp",
+    )
+    parser.add_argument(
+        "--seconds",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="video length in simulated seconds (default 5)",
+    )
+    parser.add_argument(
+        "--fps", type=float, default=30.0, metavar="N", help="video frames per second (default 30)"
+    )
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -154,8 +174,9 @@ class Progress:
         eta = elapsed / max(done, 1) * (self.total - done)
         bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
         end = "\r" if self.tty and done < self.total else "\n"
-        sys.stderr.write(f"[{bar}] {done}/{self.total} frames  {elapsed:5.1f} s  "
-                         f"eta {eta:5.1f} s{end}")
+        sys.stderr.write(
+            f"[{bar}] {done}/{self.total} frames  {elapsed:5.1f} s  eta {eta:5.1f} s{end}"
+        )
         sys.stderr.flush()
 
 
@@ -171,14 +192,20 @@ def write_video(frames, out: Path, size: tuple[int, int], fps: float, count: int
     try:
         import imageio_ffmpeg
 
-        writer = imageio_ffmpeg.write_frames(str(out), size, fps=fps, codec="libx264",
-                                             pix_fmt_out="yuv420p", macro_block_size=2,
-                                             quality=7, ffmpeg_log_level="error")
+        writer = imageio_ffmpeg.write_frames(
+            str(out),
+            size,
+            fps=fps,
+            codec="libx264",
+            pix_fmt_out="yuv420p",
+            macro_block_size=2,
+            quality=7,
+            ffmpeg_log_level="error",
+        )
         writer.send(None)
     except Exception as exc:  # no bundled binary for this platform, or it cannot start
         fallback = out.with_suffix(".gif")
-        print(f"swingball: ffmpeg unavailable ({exc}); writing {fallback} instead",
-              file=sys.stderr)
+        print(f"swingball: ffmpeg unavailable ({exc}); writing {fallback} instead", file=sys.stderr)
         return _write_animated(frames, fallback, fps, progress)
     try:
         for k, image in enumerate(frames, 1):
@@ -198,8 +225,7 @@ def _write_animated(frames, out: Path, fps: float, progress: Progress) -> Path:
         progress.step(k)
     duration = max(1, round(1000.0 / fps))
     try:
-        images[0].save(out, save_all=True, append_images=images[1:], duration=duration,
-                       loop=0)
+        images[0].save(out, save_all=True, append_images=images[1:], duration=duration, loop=0)
     except OSError as exc:
         raise UserError(f"{out}: cannot write the animation ({exc.strerror or exc})") from None
     return out

@@ -25,21 +25,30 @@ MAX_SECONDS = 86400.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--seconds", type=float, required=True, metavar="T",
-                        help="simulated seconds to run")
-    parser.add_argument("--sample-hz", type=float, default=60.0, metavar="H",
-                        help="samples per simulated second (default 60, at most step_hz)")
-    parser.add_argument("--format", choices=("json", "csv"), default="json",
-                        help="output format (default json)")
-    parser.add_argument("--out", default="-", metavar="FILE",
-                        help="output file (default: standard output)")
+    parser.add_argument(
+        "--seconds", type=float, required=True, metavar="T", help="simulated seconds to run"
+    )
+    parser.add_argument(
+        "--sample-hz",
+        type=float,
+        default=60.0,
+        metavar="H",
+        help="samples per simulated second (default 60, at most step_hz)",
+    )
+    parser.add_argument(
+        "--format", choices=("json", "csv"), default="json", help="output format (default json)"
+    )
+    parser.add_argument(
+        "--out", default="-", metavar="FILE", help="output file (default: standard output)"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     seconds, sample_hz = float(args.seconds), float(args.sample_hz)
     if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_SECONDS):
-        raise UserError(f"--seconds: found {seconds:g}, expected a number of seconds in "
-                        f"(0, {MAX_SECONDS:g}]")
+        raise UserError(
+            f"--seconds: found {seconds:g}, expected a number of seconds in (0, {MAX_SECONDS:g}]"
+        )
     if not (math.isfinite(sample_hz) and sample_hz > 0.0):
         raise UserError(f"--sample-hz: found {sample_hz:g}, expected a positive rate in Hz")
     out = None if args.out == "-" else Path(args.out)
@@ -48,8 +57,10 @@ def run(args: argparse.Namespace) -> int:
     world = build_world(load_scene(args.config))
     step_hz = world.simulation.step_hz
     if sample_hz > step_hz:
-        raise UserError(f"--sample-hz: found {args.sample_hz:g}, expected at most the scene's "
-                        f"step_hz ({step_hz:g})")
+        raise UserError(
+            f"--sample-hz: found {args.sample_hz:g}, expected at most the scene's "
+            f"step_hz ({step_hz:g})"
+        )
     physics = PhysicsSystem(world)
     samples, summary = simulate(world, physics, seconds, sample_hz)
     text = to_json(step_hz, samples, summary) if args.format == "json" else to_csv(samples)
@@ -63,8 +74,9 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def simulate(world: World, physics: PhysicsSystem, seconds: float,
-             sample_hz: float) -> tuple[list[dict[str, Any]], dict[str, Any]]:
+def simulate(
+    world: World, physics: PhysicsSystem, seconds: float, sample_hz: float
+) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """Step `seconds` of simulated time, sampling at (about) `sample_hz`, from t = 0."""
     step_hz = world.simulation.step_hz
     total = round(seconds * step_hz)
@@ -90,8 +102,14 @@ def sample(world: World, physics: PhysicsSystem) -> dict[str, Any]:
     entity = world.ball
     if entity is not None and entity.ball is not None:
         pose, b = entity.transform.pose, entity.ball
-        ball = {"x": pose.x, "y": pose.y, "angle": math.degrees(pose.angle), "vx": b.velocity[0],
-                "vy": b.velocity[1], "omega": b.omega}
+        ball = {
+            "x": pose.x,
+            "y": pose.y,
+            "angle": math.degrees(pose.angle),
+            "vx": b.velocity[0],
+            "vy": b.velocity[1],
+            "omega": b.omega,
+        }
     swings = []
     for e in world.swings:
         s = e.swing
@@ -100,8 +118,7 @@ def sample(world: World, physics: PhysicsSystem) -> dict[str, Any]:
             swings.append({"angle": math.degrees(s.angle), "omega": s.omega})
         else:
             swings.append({"angle": math.degrees(s.tilt), "omega": 0.0})
-    return {"t": world.clock.time, "ball": ball, "swings": swings,
-            "energy": physics.energy(world)}
+    return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": physics.energy(world)}
 
 
 def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
@@ -123,8 +140,10 @@ def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
 
 
 def to_json(step_hz: float, samples: list[dict[str, Any]], summary: dict[str, Any]) -> str:
-    return json.dumps({"step_hz": step_hz, "samples": samples, "summary": summary},
-                      allow_nan=False) + "\n"
+    return (
+        json.dumps({"step_hz": step_hz, "samples": samples, "summary": summary}, allow_nan=False)
+        + "\n"
+    )
 
 
 BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
@@ -133,9 +152,12 @@ BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 def to_csv(samples: list[dict[str, Any]]) -> str:
     """Flat columns: t, ball_*, swing<i>_angle, swing<i>_omega, energy (empty: no ball)."""
     n_swings = len(samples[0]["swings"]) if samples else 0
-    header = (["t"] + [f"ball_{k}" for k in BALL_KEYS]
-              + [f"swing{i}_{k}" for i in range(n_swings) for k in ("angle", "omega")]
-              + ["energy"])
+    header = (
+        ["t"]
+        + [f"ball_{k}" for k in BALL_KEYS]
+        + [f"swing{i}_{k}" for i in range(n_swings) for k in ("angle", "omega")]
+        + ["energy"]
+    )
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(header)

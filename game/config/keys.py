@@ -25,30 +25,98 @@ from game.errors import ConfigError
 
 MODIFIERS: tuple[str, ...] = ("SHIFT", "CTRL", "ALT")
 _NAMED_KEYS = (
-    "ESCAPE", "SPACE", "TAB", "RETURN", "ENTER", "BACKSPACE", "DELETE", "INSERT", "HOME", "END",
-    "PAGEUP", "PAGEDOWN", "LEFT", "RIGHT", "UP", "DOWN", "MINUS", "EQUAL", "PLUS",
-    "BRACKETLEFT", "BRACKETRIGHT", "COMMA", "PERIOD", "SLASH", "BACKSLASH", "SEMICOLON",
-    "APOSTROPHE", "GRAVE", "NUM_ADD", "NUM_SUBTRACT", "NUM_MULTIPLY", "NUM_DIVIDE",
-    "NUM_DECIMAL", "NUM_ENTER",
+    "ESCAPE",
+    "SPACE",
+    "TAB",
+    "RETURN",
+    "ENTER",
+    "BACKSPACE",
+    "DELETE",
+    "INSERT",
+    "HOME",
+    "END",
+    "PAGEUP",
+    "PAGEDOWN",
+    "LEFT",
+    "RIGHT",
+    "UP",
+    "DOWN",
+    "MINUS",
+    "EQUAL",
+    "PLUS",
+    "BRACKETLEFT",
+    "BRACKETRIGHT",
+    "COMMA",
+    "PERIOD",
+    "SLASH",
+    "BACKSLASH",
+    "SEMICOLON",
+    "APOSTROPHE",
+    "GRAVE",
+    "NUM_ADD",
+    "NUM_SUBTRACT",
+    "NUM_MULTIPLY",
+    "NUM_DIVIDE",
+    "NUM_DECIMAL",
+    "NUM_ENTER",
 )
 #: Key names a chord may end with (pyglet's names; digits are written without underscore).
 KEY_NAMES: tuple[str, ...] = (
-    tuple(string.ascii_uppercase) + tuple(string.digits)
-    + tuple(f"F{i}" for i in range(1, 13)) + tuple(f"NUM_{i}" for i in range(10)) + _NAMED_KEYS
+    tuple(string.ascii_uppercase)
+    + tuple(string.digits)
+    + tuple(f"F{i}" for i in range(1, 13))
+    + tuple(f"NUM_{i}" for i in range(10))
+    + _NAMED_KEYS
 )
 _PRETTY = {
-    "BRACKETRIGHT": "]", "BRACKETLEFT": "[", "PERIOD": ".", "COMMA": ",", "SLASH": "/",
-    "BACKSLASH": "\\", "SEMICOLON": ";", "APOSTROPHE": "'", "GRAVE": "`", "EQUAL": "=",
-    "MINUS": "-", "PLUS": "+", "NUM_ADD": "Num+", "NUM_SUBTRACT": "Num-",
-    "NUM_MULTIPLY": "Num*", "NUM_DIVIDE": "Num/", "ESCAPE": "Esc", "PAGEUP": "PgUp",
-    "PAGEDOWN": "PgDn", "DELETE": "Del", "INSERT": "Ins", "SPACE": "Space", "HOME": "Home",
-    "END": "End", "TAB": "Tab", "RETURN": "Enter", "BACKSPACE": "Backspace", "LEFT": "Left",
-    "RIGHT": "Right", "UP": "Up", "DOWN": "Down", "LEFT_DRAG": "left drag",
-    "RIGHT_DRAG": "right drag", "MIDDLE_DRAG": "middle drag", "LEFT_CLICK": "left click",
-    "RIGHT_CLICK": "right click", "MIDDLE_CLICK": "middle click", "WHEEL": "wheel",
+    "BRACKETRIGHT": "]",
+    "BRACKETLEFT": "[",
+    "PERIOD": ".",
+    "COMMA": ",",
+    "SLASH": "/",
+    "BACKSLASH": "\\",
+    "SEMICOLON": ";",
+    "APOSTROPHE": "'",
+    "GRAVE": "`",
+    "EQUAL": "=",
+    "MINUS": "-",
+    "PLUS": "+",
+    "NUM_ADD": "Num+",
+    "NUM_SUBTRACT": "Num-",
+    "NUM_MULTIPLY": "Num*",
+    "NUM_DIVIDE": "Num/",
+    "ESCAPE": "Esc",
+    "PAGEUP": "PgUp",
+    "PAGEDOWN": "PgDn",
+    "DELETE": "Del",
+    "INSERT": "Ins",
+    "SPACE": "Space",
+    "HOME": "Home",
+    "END": "End",
+    "TAB": "Tab",
+    "RETURN": "Enter",
+    "BACKSPACE": "Backspace",
+    "LEFT": "Left",
+    "RIGHT": "Right",
+    "UP": "Up",
+    "DOWN": "Down",
+    "LEFT_DRAG": "left drag",
+    "RIGHT_DRAG": "right drag",
+    "MIDDLE_DRAG": "middle drag",
+    "LEFT_CLICK": "left click",
+    "RIGHT_CLICK": "right click",
+    "MIDDLE_CLICK": "middle click",
+    "WHEEL": "wheel",
 }
-GESTURES: tuple[str, ...] = ("LEFT_DRAG", "RIGHT_DRAG", "MIDDLE_DRAG", "LEFT_CLICK",
-                             "RIGHT_CLICK", "MIDDLE_CLICK", "WHEEL")
+GESTURES: tuple[str, ...] = (
+    "LEFT_DRAG",
+    "RIGHT_DRAG",
+    "MIDDLE_DRAG",
+    "LEFT_CLICK",
+    "RIGHT_CLICK",
+    "MIDDLE_CLICK",
+    "WHEEL",
+)
 
 
 @dataclass(frozen=True)
@@ -95,9 +163,16 @@ def parse_chord(text: str, names: Collection[str]) -> Chord | None:
     return Chord(key, frozenset(mods))
 
 
-def load_bindings(path: Path | str, key_actions: Iterable[str], mouse_actions: Iterable[str], *,
-                  drag: Collection[str] = (), click: Collection[str] = (),
-                  wheel: Collection[str] = (), base: Bindings | None = None) -> Bindings:
+def load_bindings(
+    path: Path | str,
+    key_actions: Iterable[str],
+    mouse_actions: Iterable[str],
+    *,
+    drag: Collection[str] = (),
+    click: Collection[str] = (),
+    wheel: Collection[str] = (),
+    base: Bindings | None = None,
+) -> Bindings:
     """Read one binding file; with `base`, lay it over those bindings.
 
     `drag`, `click` and `wheel` name the mouse actions that need that kind of gesture.
@@ -106,19 +181,29 @@ def load_bindings(path: Path | str, key_actions: Iterable[str], mouse_actions: I
     root = Table(read_toml(path), path)
     key_names, mouse_names = tuple(key_actions), tuple(mouse_actions)
     keys = _section(root.table("keys"), key_names, KEY_NAMES, _key_expected())
-    kinds = {**{a: "_DRAG" for a in drag}, **{a: "_CLICK" for a in click},
-             **{a: "WHEEL" for a in wheel}}
+    kinds = {
+        **{a: "_DRAG" for a in drag},
+        **{a: "_CLICK" for a in click},
+        **{a: "WHEEL" for a in wheel},
+    }
     mouse = _section(root.table("mouse"), mouse_names, GESTURES, _gesture_expected(), kinds)
     root.finish()
     if base is None:
-        return Bindings({a: keys.get(a, ()) for a in key_names},
-                        {a: mouse.get(a, ()) for a in mouse_names}, (path,))
-    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse),
-                    (*base.sources, path))
+        return Bindings(
+            {a: keys.get(a, ()) for a in key_names},
+            {a: mouse.get(a, ()) for a in mouse_names},
+            (path,),
+        )
+    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse), (*base.sources, path))
 
 
-def _section(t: Table | None, actions: tuple[str, ...], names: Collection[str], expected: str,
-             kinds: dict[str, str] | None = None) -> dict[str, tuple[Chord, ...]]:
+def _section(
+    t: Table | None,
+    actions: tuple[str, ...],
+    names: Collection[str],
+    expected: str,
+    kinds: dict[str, str] | None = None,
+) -> dict[str, tuple[Chord, ...]]:
     if t is None:
         return {}
     out: dict[str, tuple[Chord, ...]] = {}
@@ -144,8 +229,12 @@ def _section(t: Table | None, actions: tuple[str, ...], names: Collection[str], 
             if need and not chord.key.endswith(need):
                 raise t.error(action, value, f"a gesture ending in {need} for '{action}'")
             if chord in owner and owner[chord] != action:
-                raise t.error(action, value, f"a chord not already bound ({chord} is bound to "
-                              f"'{owner[chord]}' in this file)")
+                raise t.error(
+                    action,
+                    value,
+                    f"a chord not already bound ({chord} is bound to "
+                    f"'{owner[chord]}' in this file)",
+                )
             owner[chord] = action
             if chord not in chords:
                 chords.append(chord)
@@ -153,22 +242,29 @@ def _section(t: Table | None, actions: tuple[str, ...], names: Collection[str], 
     return out
 
 
-def _overlay(base: dict[str, tuple[Chord, ...]],
-             user: dict[str, tuple[Chord, ...]]) -> dict[str, tuple[Chord, ...]]:
+def _overlay(
+    base: dict[str, tuple[Chord, ...]], user: dict[str, tuple[Chord, ...]]
+) -> dict[str, tuple[Chord, ...]]:
     taken = {chord for chords in user.values() for chord in chords}
-    return {action: user[action] if action in user
-            else tuple(c for c in chords if c not in taken)
-            for action, chords in base.items()}
+    return {
+        action: user[action] if action in user else tuple(c for c in chords if c not in taken)
+        for action, chords in base.items()
+    }
 
 
 def _key_expected() -> str:
-    return ('a chord or list of chords like "P" or "CTRL+S" (modifiers SHIFT, CTRL, ALT; keys '
-            "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(_NAMED_KEYS[:12]) + ", ...)")
+    return (
+        'a chord or list of chords like "P" or "CTRL+S" (modifiers SHIFT, CTRL, ALT; keys '
+        "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(_NAMED_KEYS[:12]) + ", ...)"
+    )
 
 
 def _gesture_expected() -> str:
-    return ('a gesture or list of gestures like "LEFT_DRAG" or "CTRL+WHEEL" (one of '
-            + ", ".join(GESTURES) + "; modifiers SHIFT, CTRL, ALT)")
+    return (
+        'a gesture or list of gestures like "LEFT_DRAG" or "CTRL+WHEEL" (one of '
+        + ", ".join(GESTURES)
+        + "; modifiers SHIFT, CTRL, ALT)"
+    )
 
 
 def check_complete(bindings: Bindings, file: Path) -> None:
@@ -176,5 +272,9 @@ def check_complete(bindings: Bindings, file: Path) -> None:
     for section, table in (("keys", bindings.keys), ("mouse", bindings.mouse)):
         for action, chords in table.items():
             if not chords:
-                raise ConfigError(file, f"{section}.{action}", "nothing (the action is unbound)",
-                                  "at least one chord for every action in the default bindings")
+                raise ConfigError(
+                    file,
+                    f"{section}.{action}",
+                    "nothing (the action is unbound)",
+                    "at least one chord for every action in the default bindings",
+                )

@@ -51,13 +51,15 @@ def read_toml(path: Path) -> dict[str, Any]:
     except FileNotFoundError:
         raise ConfigError(path, "", "no such file", "a readable TOML file") from None
     except OSError as exc:
-        raise ConfigError(path, "", f"an unreadable file ({exc.strerror})",
-                          "a readable TOML file") from None
+        raise ConfigError(
+            path, "", f"an unreadable file ({exc.strerror})", "a readable TOML file"
+        ) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ConfigError(path, "", f"bytes that are not UTF-8 at offset {exc.start}",
-                          "a UTF-8 TOML file") from None
+        raise ConfigError(
+            path, "", f"bytes that are not UTF-8 at offset {exc.start}", "a UTF-8 TOML file"
+        ) from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -81,8 +83,17 @@ def load_scene(path: Path | str) -> SceneConfig:
     scene = _scene_settings(root.table("scene"))
     render = _render(root.table("render"))
     root.finish()
-    return SceneConfig(source=path, simulation=simulation, ball=ball, swings=swings,
-                       lights=lights, camera=camera, floor=floor, scene=scene, render=render)
+    return SceneConfig(
+        source=path,
+        simulation=simulation,
+        ball=ball,
+        swings=swings,
+        lights=lights,
+        camera=camera,
+        floor=floor,
+        scene=scene,
+        render=render,
+    )
 
 
 def _simulation(t: Table | None) -> SimulationConfig:
@@ -95,10 +106,10 @@ def _simulation(t: Table | None) -> SimulationConfig:
         max_substeps=t.integer("max_substeps", d.max_substeps, minimum=1, maximum=1000),
         iterations=t.integer("iterations", d.iterations, minimum=1, maximum=1000),
         time_scale=t.number("time_scale", d.time_scale, minimum=0.01, maximum=10.0),
-        stall_speed=t.number("stall_speed", d.stall_speed, minimum=0.0, maximum=10.0,
-                             unit="m/s"),
-        stall_seconds=t.number("stall_seconds", d.stall_seconds, positive=True,
-                               maximum=3600.0, unit="s"),
+        stall_speed=t.number("stall_speed", d.stall_speed, minimum=0.0, maximum=10.0, unit="m/s"),
+        stall_seconds=t.number(
+            "stall_seconds", d.stall_seconds, positive=True, maximum=3600.0, unit="s"
+        ),
         speed_safety=t.number("speed_safety", d.speed_safety, positive=True, maximum=0.9),
     )
     t.finish()
@@ -120,27 +131,35 @@ def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
     return cfg
 
 
-BALL_MATERIAL = MaterialConfig(color=(0.85, 0.2, 0.15), ka=0.15, kd=0.75, ks=0.6,
-                               shininess=64.0)
-SWING_MATERIAL = MaterialConfig(color=(0.72, 0.52, 0.32), ka=0.2, kd=0.75, ks=0.15,
-                                shininess=16.0)
-FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.05,
-                                shininess=8.0)
+BALL_MATERIAL = MaterialConfig(color=(0.85, 0.2, 0.15), ka=0.15, kd=0.75, ks=0.6, shininess=64.0)
+SWING_MATERIAL = MaterialConfig(color=(0.72, 0.52, 0.32), ka=0.2, kd=0.75, ks=0.15, shininess=16.0)
+FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.05, shininess=8.0)
 
 
 def _ball(t: Table) -> BallConfig:
     d = BallConfig()
     cfg = BallConfig(
-        radius=t.number("radius", d.radius, positive=True, minimum=MIN_LENGTH,
-                        maximum=MAX_LENGTH, unit="m"),
-        mass=t.number("mass", d.mass, positive=True, minimum=MIN_MASS, maximum=MAX_MASS,
-                      unit="kg"),
+        radius=t.number(
+            "radius", d.radius, positive=True, minimum=MIN_LENGTH, maximum=MAX_LENGTH, unit="m"
+        ),
+        mass=t.number("mass", d.mass, positive=True, minimum=MIN_MASS, maximum=MAX_MASS, unit="kg"),
         friction=t.number("friction", d.friction, minimum=0.0, maximum=10.0),
         elasticity=t.number("elasticity", d.elasticity, minimum=0.0, maximum=1.0),
-        position=_vec2(t.vector("position", 2, d.position, unit="x, y in m",
-                                     minimum=-MAX_COORD, maximum=MAX_COORD)),
-        velocity=_vec2(t.vector("velocity", 2, d.velocity, unit="vx, vy in m/s",
-                                     minimum=-MAX_SPEED, maximum=MAX_SPEED)),
+        position=_vec2(
+            t.vector(
+                "position", 2, d.position, unit="x, y in m", minimum=-MAX_COORD, maximum=MAX_COORD
+            )
+        ),
+        velocity=_vec2(
+            t.vector(
+                "velocity",
+                2,
+                d.velocity,
+                unit="vx, vy in m/s",
+                minimum=-MAX_SPEED,
+                maximum=MAX_SPEED,
+            )
+        ),
         mesh=t.file_path("mesh", None, suffixes=MESH_SUFFIXES),
         material=_material(t.table("material"), BALL_MATERIAL),
     )
@@ -154,26 +173,51 @@ def _swing(t: Table) -> SwingConfig:
     pendulum = kind == "pendulum"
     cfg = SwingConfig(
         kind=kind,  # type: ignore[arg-type]
-        mount=_vec2(t.vector("mount", 2, d.mount, unit="x, y in m",
-                                  minimum=-MAX_COORD, maximum=MAX_COORD)) if pendulum else d.mount,
-        center=_vec2(t.vector("center", 2, d.center, unit="x, y in m",
-                                   minimum=-MAX_COORD, maximum=MAX_COORD)) if not pendulum
+        mount=_vec2(
+            t.vector("mount", 2, d.mount, unit="x, y in m", minimum=-MAX_COORD, maximum=MAX_COORD)
+        )
+        if pendulum
+        else d.mount,
+        center=_vec2(
+            t.vector("center", 2, d.center, unit="x, y in m", minimum=-MAX_COORD, maximum=MAX_COORD)
+        )
+        if not pendulum
         else d.center,
-        rod_length=t.number("rod_length", d.rod_length, positive=True, minimum=MIN_LENGTH,
-                            maximum=MAX_LENGTH, unit="m") if pendulum else d.rod_length,
+        rod_length=t.number(
+            "rod_length",
+            d.rod_length,
+            positive=True,
+            minimum=MIN_LENGTH,
+            maximum=MAX_LENGTH,
+            unit="m",
+        )
+        if pendulum
+        else d.rod_length,
         angle=t.number("angle", d.angle, minimum=-179.0, maximum=179.0, unit="degrees")
-        if pendulum else d.angle,
+        if pendulum
+        else d.angle,
         damping=t.number("damping", d.damping, minimum=0.0, maximum=100.0, unit="1/s")
-        if pendulum else d.damping,
+        if pendulum
+        else d.damping,
         drive=t.number("drive", d.drive, minimum=0.0, maximum=90.0, unit="degrees")
-        if pendulum else d.drive,
-        board=_vec3(t.vector("board", 3, d.board, positive=True, minimum=MIN_LENGTH,
-                             maximum=MAX_LENGTH, unit="length, thickness, depth in m")),
-        corner_radius=t.number("corner_radius", d.corner_radius, minimum=0.0,
-                               maximum=MAX_LENGTH, unit="m"),
+        if pendulum
+        else d.drive,
+        board=_vec3(
+            t.vector(
+                "board",
+                3,
+                d.board,
+                positive=True,
+                minimum=MIN_LENGTH,
+                maximum=MAX_LENGTH,
+                unit="length, thickness, depth in m",
+            )
+        ),
+        corner_radius=t.number(
+            "corner_radius", d.corner_radius, minimum=0.0, maximum=MAX_LENGTH, unit="m"
+        ),
         tilt=t.number("tilt", d.tilt, minimum=-89.0, maximum=89.0, unit="degrees"),
-        mass=t.number("mass", d.mass, positive=True, minimum=MIN_MASS, maximum=MAX_MASS,
-                      unit="kg"),
+        mass=t.number("mass", d.mass, positive=True, minimum=MIN_MASS, maximum=MAX_MASS, unit="kg"),
         friction=t.number("friction", d.friction, minimum=0.0, maximum=10.0),
         elasticity=t.number("elasticity", d.elasticity, minimum=0.0, maximum=1.0),
         mesh=t.file_path("mesh", None, suffixes=MESH_SUFFIXES),
@@ -182,15 +226,24 @@ def _swing(t: Table) -> SwingConfig:
     if not pendulum:
         for key in ("mount", "rod_length", "angle", "damping", "drive"):
             if t.has(key):
-                raise t.error(key, t.data[key], 'no such key on a fixed board (kind = "fixed" '
-                              'takes center, board, tilt, ...)')
+                raise t.error(
+                    key,
+                    t.data[key],
+                    'no such key on a fixed board (kind = "fixed" takes center, board, tilt, ...)',
+                )
     elif t.has("center"):
-        raise t.error("center", t.data["center"], 'no "center" on a pendulum: it hangs from '
-                      "mount by rod_length")
+        raise t.error(
+            "center",
+            t.data["center"],
+            'no "center" on a pendulum: it hangs from mount by rod_length',
+        )
     half_thickness = cfg.board[1] / 2
     if cfg.corner_radius > half_thickness:
-        raise t.error("corner_radius", cfg.corner_radius,
-                      f"at most half the board thickness ({half_thickness:g} m)")
+        raise t.error(
+            "corner_radius",
+            cfg.corner_radius,
+            f"at most half the board thickness ({half_thickness:g} m)",
+        )
     t.finish()
     return cfg
 
@@ -214,10 +267,10 @@ def _camera(t: Table | None) -> CameraConfig:
     if t is None:
         return CameraConfig()
     d = CameraConfig()
-    position = _vec3(t.vector("position", 3, d.position, unit="m",
-                                  minimum=-MAX_COORD, maximum=MAX_COORD))
-    target = _vec3(t.vector("target", 3, d.target, unit="m",
-                                minimum=-MAX_COORD, maximum=MAX_COORD))
+    position = _vec3(
+        t.vector("position", 3, d.position, unit="m", minimum=-MAX_COORD, maximum=MAX_COORD)
+    )
+    target = _vec3(t.vector("target", 3, d.target, unit="m", minimum=-MAX_COORD, maximum=MAX_COORD))
     if math.dist(position, target) < 1e-6:
         raise t.error("target", list(target), "a point different from camera.position")
     cfg = CameraConfig(
@@ -261,13 +314,15 @@ def _render(t: Table | None) -> RenderConfig:
     cfg = RenderConfig(
         shading=t.choice("shading", SHADING_MODES, d.shading),  # type: ignore[arg-type]
         shadows=t.boolean("shadows", d.shadows),
-        shadow_map_size=t.integer("shadow_map_size", d.shadow_map_size,
-                                  choices=(256, 512, 1024, 2048, 4096)),
+        shadow_map_size=t.integer(
+            "shadow_map_size", d.shadow_map_size, choices=(256, 512, 1024, 2048, 4096)
+        ),
         pcf=t.integer("pcf", d.pcf, choices=PCF_TAPS),
         render_scale=t.number("render_scale", d.render_scale, minimum=0.5, maximum=1.0),
         auto_scale=t.boolean("auto_scale", d.auto_scale),
-        target_fps=t.number("target_fps", d.target_fps, minimum=5.0, maximum=240.0,
-                            unit="frames/s"),
+        target_fps=t.number(
+            "target_fps", d.target_fps, minimum=5.0, maximum=240.0, unit="frames/s"
+        ),
         gizmos=t.boolean("gizmos", d.gizmos),
     )
     t.finish()

@@ -40,8 +40,9 @@ class Table:
         if name in self.data:
             return self.data[name]
         if default is _MISSING:
-            raise ConfigError(self.file, self.key(name), "nothing (the key is missing)",
-                              "this required key")
+            raise ConfigError(
+                self.file, self.key(name), "nothing (the key is missing)", "this required key"
+            )
         return default
 
     def finish(self) -> None:
@@ -51,19 +52,32 @@ class Table:
                 close = difflib.get_close_matches(name, sorted(self._used), n=1)
                 hint = f"; did you mean '{close[0]}'?" if close else ""
                 known = ", ".join(sorted(self._used)) or "none"
-                raise ConfigError(self.file, self.key(name), UNKNOWN_KEY,
-                                  f"one of: {known}{hint}")
+                raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, f"one of: {known}{hint}")
 
     # -- scalars ------------------------------------------------------------------------
-    def number(self, name: str, default: Any = _MISSING, *, minimum: float | None = None,
-               maximum: float | None = None, positive: bool = False,
-               unit: str = "") -> float:
+    def number(
+        self,
+        name: str,
+        default: Any = _MISSING,
+        *,
+        minimum: float | None = None,
+        maximum: float | None = None,
+        positive: bool = False,
+        unit: str = "",
+    ) -> float:
         """A finite real number, optionally bounded."""
         value = self._get(name, default)
         return self._check_number(name, value, minimum, maximum, positive, unit)
 
-    def _check_number(self, name: str, value: Any, minimum: float | None,
-                      maximum: float | None, positive: bool, unit: str) -> float:
+    def _check_number(
+        self,
+        name: str,
+        value: Any,
+        minimum: float | None,
+        maximum: float | None,
+        positive: bool,
+        unit: str,
+    ) -> float:
         what = _describe(minimum, maximum, positive, unit)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.error(name, value, what)
@@ -78,14 +92,22 @@ class Table:
             raise self.error(name, value, what)
         return value
 
-    def integer(self, name: str, default: Any = _MISSING, *, minimum: int | None = None,
-                maximum: int | None = None, choices: tuple[int, ...] | None = None) -> int:
+    def integer(
+        self,
+        name: str,
+        default: Any = _MISSING,
+        *,
+        minimum: int | None = None,
+        maximum: int | None = None,
+        choices: tuple[int, ...] | None = None,
+    ) -> int:
         value = self._get(name, default)
         if choices is not None:
             expected = "one of " + ", ".join(str(c) for c in choices)
         else:
-            expected = _describe(minimum, maximum, False, "").replace("a finite number",
-                                                                      "a whole number")
+            expected = _describe(minimum, maximum, False, "").replace(
+                "a finite number", "a whole number"
+            )
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.error(name, value, expected)
         if choices is not None and value not in choices:
@@ -118,10 +140,18 @@ class Table:
         return value
 
     # -- vectors ------------------------------------------------------------------------
-    def vector(self, name: str, size: int, default: Any = _MISSING, *,
-               nonzero: bool = False, positive: bool = False, unit: str = "",
-               minimum: float | None = None, maximum: float | None = None,
-               ) -> tuple[float, ...]:
+    def vector(
+        self,
+        name: str,
+        size: int,
+        default: Any = _MISSING,
+        *,
+        nonzero: bool = False,
+        positive: bool = False,
+        unit: str = "",
+        minimum: float | None = None,
+        maximum: float | None = None,
+    ) -> tuple[float, ...]:
         """A list of `size` finite numbers; `nonzero` rejects the zero vector."""
         value = self._get(name, default)
         adjective = " positive" if positive else ""
@@ -139,9 +169,12 @@ class Table:
             if isinstance(item, bool) or not isinstance(item, int | float):
                 raise self.error(name, value, expected)
             item = float(item)
-            if (not math.isfinite(item) or (positive and item <= 0)
-                    or (minimum is not None and item < minimum)
-                    or (maximum is not None and item > maximum)):
+            if (
+                not math.isfinite(item)
+                or (positive and item <= 0)
+                or (minimum is not None and item < minimum)
+                or (maximum is not None and item > maximum)
+            ):
                 raise self.error(name, value, expected)
             out.append(item)
         if nonzero and math.hypot(*out) < 1e-9:
@@ -153,8 +186,9 @@ class Table:
         return (value[0], value[1], value[2])
 
     # -- files --------------------------------------------------------------------------
-    def file_path(self, name: str, default: Any = _MISSING, *,
-                  suffixes: tuple[str, ...] = ()) -> Path | None:
+    def file_path(
+        self, name: str, default: Any = _MISSING, *, suffixes: tuple[str, ...] = ()
+    ) -> Path | None:
         """A path relative to the scene file's folder; it must name an existing file."""
         value = self._get(name, default)
         if value is None:
@@ -181,8 +215,9 @@ class Table:
             raise self.error(name, value, "a table")
         return Table(value, self.file, self.key(name))
 
-    def tables(self, name: str, *, label: str | None = None,
-               max_count: int | None = None) -> Iterator[Table]:
+    def tables(
+        self, name: str, *, label: str | None = None, max_count: int | None = None
+    ) -> Iterator[Table]:
         """An array of tables (`[[name]]`); errors name items as `label[i]`."""
         value = self._get(name, [])
         expected = f"an array of tables ([[{name}]])"

@@ -39,41 +39,72 @@ FLOOR_THICKNESS = 0.04
 
 
 def material_from(cfg: MaterialConfig) -> Material:
-    return Material(color=cfg.color, texture=cfg.texture, ka=cfg.ka, kd=cfg.kd, ks=cfg.ks,
-                    shininess=cfg.shininess)
+    return Material(
+        color=cfg.color,
+        texture=cfg.texture,
+        ka=cfg.ka,
+        kd=cfg.kd,
+        ks=cfg.ks,
+        shininess=cfg.shininess,
+    )
 
 
 def material_to(m: Material) -> MaterialConfig:
-    return MaterialConfig(color=tuple(m.color), texture=m.texture, ka=m.ka, kd=m.kd,  # type: ignore[arg-type]
-                          ks=m.ks, shininess=m.shininess)
+    return MaterialConfig(
+        color=tuple(m.color),
+        texture=m.texture,
+        ka=m.ka,
+        kd=m.kd,  # type: ignore[arg-type]
+        ks=m.ks,
+        shininess=m.shininess,
+    )
 
 
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     pose = Pose(cfg.position[0], cfg.position[1], 0.0)
     d = 2 * cfg.radius
     return Entity(
-        id=entity_id, name="ball", kind=EntityKind.BALL,
+        id=entity_id,
+        name="ball",
+        kind=EntityKind.BALL,
         transform=Transform(pose.copy(), pose.copy()),
         material=material_from(cfg.material),
         mesh=MeshRef(cfg.mesh or BALL_MESH, (d, d, d)),
-        ball=BallBody(radius=cfg.radius, mass=cfg.mass, friction=cfg.friction,
-                      elasticity=cfg.elasticity, spawn_position=cfg.position,
-                      spawn_velocity=cfg.velocity, velocity=cfg.velocity),
+        ball=BallBody(
+            radius=cfg.radius,
+            mass=cfg.mass,
+            friction=cfg.friction,
+            elasticity=cfg.elasticity,
+            spawn_position=cfg.position,
+            spawn_velocity=cfg.velocity,
+            velocity=cfg.velocity,
+        ),
     )
 
 
 def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
     angle = math.radians(cfg.angle)
     body = SwingBody(
-        kind=cfg.kind, board=cfg.board, corner_radius=cfg.corner_radius,
-        tilt=math.radians(cfg.tilt), mass=cfg.mass, friction=cfg.friction,
-        elasticity=cfg.elasticity, mount=cfg.mount, rod_length=cfg.rod_length,
-        damping=cfg.damping, drive=math.radians(cfg.drive), center=cfg.center,
-        initial_angle=angle, angle=angle,
+        kind=cfg.kind,
+        board=cfg.board,
+        corner_radius=cfg.corner_radius,
+        tilt=math.radians(cfg.tilt),
+        mass=cfg.mass,
+        friction=cfg.friction,
+        elasticity=cfg.elasticity,
+        mount=cfg.mount,
+        rod_length=cfg.rod_length,
+        damping=cfg.damping,
+        drive=math.radians(cfg.drive),
+        center=cfg.center,
+        initial_angle=angle,
+        angle=angle,
     )
     pose = body.board_pose()
     return Entity(
-        id=entity_id, name=f"swing {index}", kind=EntityKind.SWING,
+        id=entity_id,
+        name=f"swing {index}",
+        kind=EntityKind.SWING,
         transform=Transform(pose.copy(), pose.copy()),
         material=material_from(cfg.material),
         mesh=MeshRef(cfg.mesh or BOARD_MESH, cfg.board),
@@ -84,7 +115,9 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     pose = Pose(center_x, cfg.y - FLOOR_THICKNESS / 2, 0.0)
     return Entity(
-        id=entity_id, name="floor", kind=EntityKind.FLOOR,
+        id=entity_id,
+        name="floor",
+        kind=EntityKind.FLOOR,
         transform=Transform(pose.copy(), pose.copy()),
         material=material_from(cfg.material),
         mesh=MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1])),
@@ -114,13 +147,27 @@ def build_world(cfg: SceneConfig) -> World:
         lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
         camera=Camera(cfg.camera.position, cfg.camera.target, cfg.camera.fov_y),
         render=RenderSettings(
-            shading=r.shading, shadows=r.shadows, shadow_map_size=r.shadow_map_size, pcf=r.pcf,
-            render_scale=r.render_scale, auto_scale=r.auto_scale, target_fps=r.target_fps,
-            gizmos=r.gizmos, background=cfg.scene.background, ambient=cfg.scene.ambient),
+            shading=r.shading,
+            shadows=r.shadows,
+            shadow_map_size=r.shadow_map_size,
+            pcf=r.pcf,
+            render_scale=r.render_scale,
+            auto_scale=r.auto_scale,
+            target_fps=r.target_fps,
+            gizmos=r.gizmos,
+            background=cfg.scene.background,
+            ambient=cfg.scene.ambient,
+        ),
         simulation=SimulationSettings(
-            gravity=s.gravity, step_hz=s.step_hz, max_substeps=s.max_substeps,
-            iterations=s.iterations, time_scale=s.time_scale, stall_speed=s.stall_speed,
-            stall_seconds=s.stall_seconds, speed_safety=s.speed_safety),
+            gravity=s.gravity,
+            step_hz=s.step_hz,
+            max_substeps=s.max_substeps,
+            iterations=s.iterations,
+            time_scale=s.time_scale,
+            stall_speed=s.stall_speed,
+            stall_seconds=s.stall_seconds,
+            speed_safety=s.speed_safety,
+        ),
         config=cfg,
     )
 
@@ -144,9 +191,12 @@ def world_to_config(world: World) -> SceneConfig:
     if cfg.ball is not None and ball_entity_ is not None:
         b = cfg.ball
         vx, vy = b.velocity
-        ball = replace(b, velocity=(vx * world.ball_speed, vy * world.ball_speed),
-                       material=material_to(ball_entity_.material),
-                       mesh=_mesh_path(ball_entity_, BALL_MESH))
+        ball = replace(
+            b,
+            velocity=(vx * world.ball_speed, vy * world.ball_speed),
+            material=material_to(ball_entity_.material),
+            mesh=_mesh_path(ball_entity_, BALL_MESH),
+        )
     swings = tuple(
         replace(sc, material=material_to(e.material), mesh=_mesh_path(e, BOARD_MESH))
         for sc, e in zip(cfg.swings, world.swings, strict=True)
@@ -159,19 +209,36 @@ def world_to_config(world: World) -> SceneConfig:
     return SceneConfig(
         source=cfg.source,
         simulation=SimulationConfig(
-            gravity=s.gravity, step_hz=s.step_hz, max_substeps=s.max_substeps,
-            iterations=s.iterations, time_scale=s.time_scale, stall_speed=s.stall_speed,
-            stall_seconds=s.stall_seconds, speed_safety=s.speed_safety),
+            gravity=s.gravity,
+            step_hz=s.step_hz,
+            max_substeps=s.max_substeps,
+            iterations=s.iterations,
+            time_scale=s.time_scale,
+            stall_speed=s.stall_speed,
+            stall_seconds=s.stall_seconds,
+            speed_safety=s.speed_safety,
+        ),
         ball=ball,
         swings=swings,
-        lights=tuple(LightConfig(tuple(lt.direction), lt.power, tuple(lt.color))  # type: ignore[arg-type]
-                     for lt in world.lights),
-        camera=CameraConfig(tuple(world.camera.position), tuple(world.camera.target),  # type: ignore[arg-type]
-                            world.camera.fov_y),
+        lights=tuple(
+            LightConfig(tuple(lt.direction), lt.power, tuple(lt.color))  # type: ignore[arg-type]
+            for lt in world.lights
+        ),
+        camera=CameraConfig(
+            tuple(world.camera.position),
+            tuple(world.camera.target),  # type: ignore[arg-type]
+            world.camera.fov_y,
+        ),
         floor=floor,
         scene=SceneSettings(background=tuple(r.background), ambient=r.ambient),  # type: ignore[arg-type]
-        render=RenderConfig(shading=r.shading, shadows=r.shadows,  # type: ignore[arg-type]
-                            shadow_map_size=r.shadow_map_size, pcf=r.pcf,
-                            render_scale=r.render_scale, auto_scale=r.auto_scale,
-                            target_fps=r.target_fps, gizmos=r.gizmos),
+        render=RenderConfig(
+            shading=r.shading,
+            shadows=r.shadows,  # type: ignore[arg-type]
+            shadow_map_size=r.shadow_map_size,
+            pcf=r.pcf,
+            render_scale=r.render_scale,
+            auto_scale=r.auto_scale,
+            target_fps=r.target_fps,
+            gizmos=r.gizmos,
+        ),
     )

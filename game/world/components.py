@@ -34,9 +34,11 @@ class Pose:
 
     def lerp(self, other: Pose, alpha: float) -> Pose:
         """The pose a fraction `alpha` of the way from self to other."""
-        return Pose(self.x + (other.x - self.x) * alpha,
-                    self.y + (other.y - self.y) * alpha,
-                    self.angle + (other.angle - self.angle) * alpha)
+        return Pose(
+            self.x + (other.x - self.x) * alpha,
+            self.y + (other.y - self.y) * alpha,
+            self.angle + (other.angle - self.angle) * alpha,
+        )
 
 
 @dataclass
@@ -96,7 +98,7 @@ class BallBody:
     @property
     def moment(self) -> float:
         """Moment of inertia of a solid sphere, 2/5 m r^2."""
-        return 0.4 * self.mass * self.radius ** 2
+        return 0.4 * self.mass * self.radius**2
 
 
 @dataclass
@@ -133,16 +135,18 @@ class SwingBody:
         if not self.is_pendulum:
             return Pose(self.center[0], self.center[1], self.tilt)
         phi = self.angle if angle is None else angle
-        return Pose(self.mount[0] + self.rod_length * math.sin(phi),
-                    self.mount[1] - self.rod_length * math.cos(phi),
-                    phi + self.tilt)
+        return Pose(
+            self.mount[0] + self.rod_length * math.sin(phi),
+            self.mount[1] - self.rod_length * math.cos(phi),
+            phi + self.tilt,
+        )
 
     @property
     def pivot_moment(self) -> float:
         """Moment of inertia of the board about the mount (parallel-axis theorem)."""
         length, thickness, _ = self.board
-        centre = self.mass * (length ** 2 + thickness ** 2) / 12.0
-        return centre + self.mass * self.rod_length ** 2
+        centre = self.mass * (length**2 + thickness**2) / 12.0
+        return centre + self.mass * self.rod_length**2
 
 
 @dataclass

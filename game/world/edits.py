@@ -43,15 +43,28 @@ GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
 #: setting. Costs and errors of each: bench/shadows.md.
 SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (512, 4), (1024, 4), (2048, 9))
 PRESETS: tuple[tuple[str, Color], ...] = (
-    ("red", (0.85, 0.18, 0.12)), ("orange", (0.95, 0.55, 0.1)), ("yellow", (0.95, 0.85, 0.2)),
-    ("green", (0.25, 0.7, 0.3)), ("teal", (0.1, 0.6, 0.6)), ("blue", (0.2, 0.4, 0.9)),
-    ("purple", (0.55, 0.3, 0.8)), ("wood", (0.72, 0.52, 0.32)), ("white", (0.95, 0.95, 0.95)),
-    ("grey", (0.5, 0.52, 0.55)), ("charcoal", (0.08, 0.09, 0.12)), ("sky", (0.55, 0.7, 0.9)),
+    ("red", (0.85, 0.18, 0.12)),
+    ("orange", (0.95, 0.55, 0.1)),
+    ("yellow", (0.95, 0.85, 0.2)),
+    ("green", (0.25, 0.7, 0.3)),
+    ("teal", (0.1, 0.6, 0.6)),
+    ("blue", (0.2, 0.4, 0.9)),
+    ("purple", (0.55, 0.3, 0.8)),
+    ("wood", (0.72, 0.52, 0.32)),
+    ("white", (0.95, 0.95, 0.95)),
+    ("grey", (0.5, 0.52, 0.55)),
+    ("charcoal", (0.08, 0.09, 0.12)),
+    ("sky", (0.55, 0.7, 0.9)),
 )
 LIGHT_PRESETS: tuple[tuple[str, Color], ...] = (
-    ("white", (1.0, 1.0, 1.0)), ("warm", (1.0, 0.85, 0.6)), ("cool", (0.6, 0.75, 1.0)),
-    ("red", (1.0, 0.3, 0.25)), ("green", (0.35, 1.0, 0.4)), ("blue", (0.3, 0.45, 1.0)),
-    ("amber", (1.0, 0.65, 0.2)), ("magenta", (1.0, 0.35, 0.9)),
+    ("white", (1.0, 1.0, 1.0)),
+    ("warm", (1.0, 0.85, 0.6)),
+    ("cool", (0.6, 0.75, 1.0)),
+    ("red", (1.0, 0.3, 0.25)),
+    ("green", (0.35, 1.0, 0.4)),
+    ("blue", (0.3, 0.45, 1.0)),
+    ("amber", (1.0, 0.65, 0.2)),
+    ("magenta", (1.0, 0.35, 0.9)),
 )
 
 
@@ -101,8 +114,10 @@ def turn_light(world: World, d_azimuth: float, d_elevation: float) -> str:
     elevation = clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
     light.direction = light_direction(azimuth + d_azimuth, elevation)
     az, el = light_angles(light.direction)
-    return f"light {world.ui.light_index}: azimuth {math.degrees(az):.0f}, " \
-           f"elevation {math.degrees(el):.0f} degrees"
+    return (
+        f"light {world.ui.light_index}: azimuth {math.degrees(az):.0f}, "
+        f"elevation {math.degrees(el):.0f} degrees"
+    )
 
 
 def new_light(index: int) -> DirectionalLight:
@@ -110,8 +125,9 @@ def new_light(index: int) -> DirectionalLight:
     azimuth = index * GOLDEN_ANGLE
     hue = (index * 0.618034) % 1.0
     r, g, b = colorsys.hsv_to_rgb(hue, 0.35, 1.0)
-    return DirectionalLight(light_direction(azimuth, math.radians(50.0)), 0.5,
-                            (round(r, 4), round(g, 4), round(b, 4)))
+    return DirectionalLight(
+        light_direction(azimuth, math.radians(50.0)), 0.5, (round(r, 4), round(g, 4), round(b, 4))
+    )
 
 
 def add_light(world: World) -> str:
@@ -152,11 +168,14 @@ def light_color(world: World) -> str:
 
 
 # -- colours -----------------------------------------------------------------------------
-def _next_preset(current: Color, presets: Sequence[tuple[str, Color]],
-                 step: int) -> tuple[str, Color]:
-    here = [i for i, (_, c) in enumerate(presets) if max(abs(a - b) for a, b in zip(c, current,
-                                                                                  strict=True))
-            < 1e-6]
+def _next_preset(
+    current: Color, presets: Sequence[tuple[str, Color]], step: int
+) -> tuple[str, Color]:
+    here = [
+        i
+        for i, (_, c) in enumerate(presets)
+        if max(abs(a - b) for a, b in zip(c, current, strict=True)) < 1e-6
+    ]
     index = (here[0] + step) % len(presets) if here else (0 if step > 0 else len(presets) - 1)
     return presets[index]
 
@@ -175,8 +194,9 @@ def hsv_step(world: World, channel: int, step: float) -> str:
     holders = color_holders(world)
     for obj, attr in holders:
         hsv = list(colorsys.rgb_to_hsv(*getattr(obj, attr)))
-        hsv[channel] = (hsv[channel] + step) % 1.0 if channel == 0 else clamp(
-            hsv[channel] + step, 0.0, 1.0)
+        hsv[channel] = (
+            (hsv[channel] + step) % 1.0 if channel == 0 else clamp(hsv[channel] + step, 0.0, 1.0)
+        )
         rgb = colorsys.hsv_to_rgb(*hsv)
         setattr(obj, attr, tuple(round(clamp(c, 0.0, 1.0), 6) for c in rgb))
     h, s, v = colorsys.rgb_to_hsv(*getattr(*holders[0]))
@@ -189,7 +209,7 @@ def material_step(world: World, field_name: str, steps: float) -> str:
     materials = selected_materials(world)
     for m in materials:
         if field_name == "shininess":
-            value = clamp(m.shininess * SHININESS_FACTOR ** steps, *SHININESS_RANGE)
+            value = clamp(m.shininess * SHININESS_FACTOR**steps, *SHININESS_RANGE)
             m.shininess = round(value, 3)
         else:
             value = clamp(getattr(m, field_name) + MATERIAL_STEP * steps, 0.0, 1.0)
@@ -310,8 +330,9 @@ def _zoom(world: World, clicks: float) -> str:
 def _shading(world: World) -> str:
     modes = SHADING_MODES
     current = world.render.shading
-    world.render.shading = modes[(modes.index(current) + 1) % len(modes)] if current in modes \
-        else modes[0]
+    world.render.shading = (
+        modes[(modes.index(current) + 1) % len(modes)] if current in modes else modes[0]
+    )
     return f"shading {world.render.shading}"
 
 

@@ -67,8 +67,11 @@ def spherical(camera: Camera) -> tuple[float, float, float]:
 
 def place(camera: Camera, r: float, yaw: float, pitch: float) -> None:
     """Put the camera at spherical (r, yaw, pitch) about its target."""
-    offset = (r * math.cos(pitch) * math.sin(yaw), r * math.sin(pitch),
-              r * math.cos(pitch) * math.cos(yaw))
+    offset = (
+        r * math.cos(pitch) * math.sin(yaw),
+        r * math.sin(pitch),
+        r * math.cos(pitch) * math.cos(yaw),
+    )
     camera.position = add(camera.target, offset)
 
 
@@ -84,8 +87,9 @@ def pan(camera: Camera, dx: float, dy: float, viewport_height: float) -> None:
     """Slide camera and target so the point under the cursor follows a drag of (dx, dy) px."""
     _, right, up = basis(camera)
     r = length(sub(camera.position, camera.target))
-    metres_per_pixel = 2.0 * r * math.tan(math.radians(camera.fov_y) / 2) / max(viewport_height,
-                                                                              1.0)
+    metres_per_pixel = (
+        2.0 * r * math.tan(math.radians(camera.fov_y) / 2) / max(viewport_height, 1.0)
+    )
     move = add(scale(right, -dx * metres_per_pixel), scale(up, -dy * metres_per_pixel))
     camera.position = add(camera.position, move)
     camera.target = add(camera.target, move)
@@ -94,7 +98,7 @@ def pan(camera: Camera, dx: float, dy: float, viewport_height: float) -> None:
 def zoom(camera: Camera, clicks: float) -> None:
     """Each click forward brings the camera 10 % closer to its target."""
     r, yaw, pitch = spherical(camera)
-    r = max(MIN_DISTANCE, min(MAX_DISTANCE, r * ZOOM_PER_CLICK ** clicks))
+    r = max(MIN_DISTANCE, min(MAX_DISTANCE, r * ZOOM_PER_CLICK**clicks))
     place(camera, r, yaw, pitch)
 
 

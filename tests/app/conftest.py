@@ -50,9 +50,12 @@ def pil_check(path: Path) -> None:
 @pytest.fixture
 def env(tmp_path: Path, textures: list[Path]) -> Env:
     shots = iter(range(1000))
-    return Env(textures=textures, check_image=pil_check,
-               screenshot_path=lambda: tmp_path / f"shot{next(shots)}.png",
-               save_path=tmp_path / "saved_scene.toml")
+    return Env(
+        textures=textures,
+        check_image=pil_check,
+        screenshot_path=lambda: tmp_path / f"shot{next(shots)}.png",
+        save_path=tmp_path / "saved_scene.toml",
+    )
 
 
 @pytest.fixture

@@ -64,8 +64,9 @@ def test_background_has_no_material(world: World, env: Env, action: str) -> None
     _refused(world, env, action, "has no material")
 
 
-@pytest.mark.parametrize("action", ["light_left", "light_brighter", "light_color",
-                                    "light_next", "select_light"])
+@pytest.mark.parametrize(
+    "action", ["light_left", "light_brighter", "light_color", "light_next", "select_light"]
+)
 def test_light_actions_without_lights_are_refused(world: World, env: Env, action: str) -> None:
     world.lights.clear()
     _refused(world, env, action, "no lights")

@@ -59,8 +59,9 @@ def test_ray_sphere_and_box_analytic() -> None:
     assert ray_sphere((0, 0, 5), (0, 0, -1), (0, 0, 0), 1.0) == pytest.approx(4.0)
     assert ray_sphere((0, 2, 5), (0, 0, -1), (0, 0, 0), 1.0) is None
     # a 2 x 0.2 x 1 board turned 90 degrees stands upright: a ray at y = 0.9 hits it
-    assert ray_box((0, 0.9, 5), (0, 0, -1), (0, 0, 0), (1.0, 0.1, 0.5),
-                   math.pi / 2) == pytest.approx(4.5)
+    assert ray_box(
+        (0, 0.9, 5), (0, 0, -1), (0, 0, 0), (1.0, 0.1, 0.5), math.pi / 2
+    ) == pytest.approx(4.5)
     assert ray_box((0, 0.9, 5), (0, 0, -1), (0, 0, 0), (1.0, 0.1, 0.5), 0.0) is None
     assert ray_box((0, 0, 0), (0, 0, -1), (0, 0, 0), (1, 1, 1), 0.0) == pytest.approx(1.0)
 

@@ -45,8 +45,9 @@ def _user(tmp_path: Path, text: str) -> Path:
 
 
 def test_user_file_overlays_defaults(tmp_path: Path) -> None:
-    b = load_key_bindings(_user(tmp_path, '[keys]\nreset = ["P"]\nhelp = []\n'
-                                          '[mouse]\npan = "CTRL+RIGHT_DRAG"\n'))
+    b = load_key_bindings(
+        _user(tmp_path, '[keys]\nreset = ["P"]\nhelp = []\n[mouse]\npan = "CTRL+RIGHT_DRAG"\n')
+    )
     assert b.keys["reset"] == (Chord("P"),)
     assert b.keys["help"] == ()
     assert Chord("P") not in b.keys["pause"] and Chord("SPACE") in b.keys["pause"]
@@ -54,20 +55,24 @@ def test_user_file_overlays_defaults(tmp_path: Path) -> None:
     assert b.mouse["orbit"] == load_key_bindings().mouse["orbit"]
 
 
-@pytest.mark.parametrize(("text", "key", "words"), [
-    ('[keys]\npuase = ["P"]\n', "keys.puase", "did you mean 'pause'"),
-    ('[keys]\npause = ["CTRL+"]\n', "keys.pause", 'like "P" or "CTRL+S"'),
-    ('[keys]\npause = [1]\n', "keys.pause", "a chord or list of chords"),
-    ('[keys]\npause = "P"\nreset = "P"\n', "keys.reset", "bound to 'pause'"),
-    ('[mouse]\norbit = "WHEEL"\n', "mouse.orbit", "ending in _DRAG"),
-    ('[mouse]\nzoom = "LEFT_DRAG"\n', "mouse.zoom", "ending in WHEEL"),
-    ('[mouse]\norbit = "LEFT_SWIPE"\n', "mouse.orbit", "LEFT_DRAG"),
-    ('[keyz]\n', "keyz", "did you mean 'keys'"),
-    ('keys = 3\n', "keys", "a table"),
-    ('[keys\n', "", "valid TOML"),
-])
-def test_bad_files_name_file_key_and_expectation(tmp_path: Path, text: str, key: str,
-                                                 words: str) -> None:
+@pytest.mark.parametrize(
+    ("text", "key", "words"),
+    [
+        ('[keys]\npuase = ["P"]\n', "keys.puase", "did you mean 'pause'"),
+        ('[keys]\npause = ["CTRL+"]\n', "keys.pause", 'like "P" or "CTRL+S"'),
+        ("[keys]\npause = [1]\n", "keys.pause", "a chord or list of chords"),
+        ('[keys]\npause = "P"\nreset = "P"\n', "keys.reset", "bound to 'pause'"),
+        ('[mouse]\norbit = "WHEEL"\n', "mouse.orbit", "ending in _DRAG"),
+        ('[mouse]\nzoom = "LEFT_DRAG"\n', "mouse.zoom", "ending in WHEEL"),
+        ('[mouse]\norbit = "LEFT_SWIPE"\n', "mouse.orbit", "LEFT_DRAG"),
+        ("[keyz]\n", "keyz", "did you mean 'keys'"),
+        ("keys = 3\n", "keys", "a table"),
+        ("[keys\n", "", "valid TOML"),
+    ],
+)
+def test_bad_files_name_file_key_and_expectation(
+    tmp_path: Path, text: str, key: str, words: str
+) -> None:
     path = _user(tmp_path, text)
     with pytest.raises(ConfigError) as err:
         load_key_bindings(path)
@@ -92,12 +97,13 @@ def test_input_system_imports_neither_physics_nor_gl() -> None:
     import subprocess
     import sys
 
-    code = ("import sys, game.systems.input.system, game.systems.input.bindings, "
-            "game.systems.hud.text, game.config.writer\n"
-            "bad = [m for m in sys.modules if m.split('.')[0] in ('pymunk', 'moderngl') "
-            "or m.startswith(('game.systems.physics', 'game.systems.render', 'pyglet.window'))]\n"
-            "print(bad)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=60)
+    code = (
+        "import sys, game.systems.input.system, game.systems.input.bindings, "
+        "game.systems.hud.text, game.config.writer\n"
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('pymunk', 'moderngl') "
+        "or m.startswith(('game.systems.physics', 'game.systems.render', 'pyglet.window'))]\n"
+        "print(bad)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"

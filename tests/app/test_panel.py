@@ -142,9 +142,13 @@ def test_captured_keyboard_does_not_fire_hotkeys(app: App) -> None:
     click(app, "ka", 0.5, mods=2)  # ctrl+click turns the slider into a text field
     assert app.panel.wants_keyboard
     # ImGui takes queued input a frame at a time: a frame after each event, as in real use
-    for event, *args in (("on_key_press", key.P, 0), ("on_text", "p"),
-                         ("on_key_release", key.P, 0), ("on_key_press", key.ESCAPE, 0),
-                         ("on_key_release", key.ESCAPE, 0)):
+    for event, *args in (
+        ("on_key_press", key.P, 0),
+        ("on_text", "p"),
+        ("on_key_release", key.P, 0),
+        ("on_key_press", key.ESCAPE, 0),
+        ("on_key_release", key.ESCAPE, 0),
+    ):
         dispatch(app.window, event, *args)
         app.frame()
     app.frame()
@@ -157,7 +161,7 @@ def test_captured_keyboard_does_not_fire_hotkeys(app: App) -> None:
 def test_panel_draws_and_costs_little(app: App) -> None:
     frame = app.read_screen()
     x0, y0, x1, y1 = (int(v) for v in app.panel.rects["window"])
-    region = frame[y0 + 2:y1 - 2, x0 + 2:x1 - 2]
+    region = frame[y0 + 2 : y1 - 2, x0 + 2 : x1 - 2]
     assert region.std() > 10  # widgets, not a flat fill
     assert app.times.panel > 0.0
 

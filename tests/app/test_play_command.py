@@ -12,21 +12,40 @@ from game import DEFAULT_KEYS
 from game.systems.input.bindings import load_key_bindings
 
 
-def _run(args: list[str], cwd: Path, display: bool = False,
-         timeout: float = 120) -> subprocess.CompletedProcess:
+def _run(
+    args: list[str], cwd: Path, display: bool = False, timeout: float = 120
+) -> subprocess.CompletedProcess:
     env = dict(os.environ)
     if not display:
         env.pop("DISPLAY", None)
         env.pop("WAYLAND_DISPLAY", None)
-    return subprocess.run([sys.executable, "-m", "game", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "game", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 def test_headless_play_runs_n_frames_and_saves_a_screenshot(tmp_path: Path) -> None:
     from PIL import Image
 
-    proc = _run(["play", "--headless", "--frames", "6", "--size", "200x150", "--panel",
-                 "--screenshot", "shot.png"], tmp_path)
+    proc = _run(
+        [
+            "play",
+            "--headless",
+            "--frames",
+            "6",
+            "--size",
+            "200x150",
+            "--panel",
+            "--screenshot",
+            "shot.png",
+        ],
+        tmp_path,
+    )
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.strip().splitlines()
     assert len(lines) == 1 and "6 headless frames at 200x150, median ms" in lines[0]
@@ -73,14 +92,20 @@ def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
 
     proc = _run(["play", "--list-keys"], tmp_path)
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = readme[readme.index("<!-- BEGIN:app -->"):readme.index("<!-- END:app -->")]
+    section = readme[readme.index("<!-- BEGIN:app -->") : readme.index("<!-- END:app -->")]
     assert proc.stdout.strip() in section  # regenerate with `swingball play --list-keys`
 
 
 def test_unreachable_display_is_one_clear_line(tmp_path: Path) -> None:
     env = dict(os.environ, DISPLAY=":4242")
-    proc = subprocess.run([sys.executable, "-m", "game", "play", "--frames", "2"], cwd=tmp_path,
-                          env=env, capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", "game", "play", "--frames", "2"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert proc.returncode == 2
     err = proc.stderr.strip().splitlines()
     assert len(err) == 1 and "cannot open an OpenGL window on display ':4242'" in err[0]
@@ -91,7 +116,8 @@ def test_a_scene_naming_an_unusable_texture_stops_at_start(tmp_path: Path) -> No
 
     (tmp_path / "broken.png").write_bytes(b"\x89PNG\r\n\x1a\n not really")
     text = DEFAULT_SCENE.read_text(encoding="utf-8").replace(
-        "[ball.material]", '[ball.material]\ntexture = "broken.png"', 1)
+        "[ball.material]", '[ball.material]\ntexture = "broken.png"', 1
+    )
     scene = tmp_path / "scene.toml"
     scene.write_text(text, encoding="utf-8")
     proc = _run(["play", "--headless", "--frames", "3", "--config", str(scene)], tmp_path)

@@ -31,13 +31,25 @@ SCRIPT: dict[int, tuple[str, ...]] = {
     40: ("step", "step"),
     44: ("pause",),
     50: ("shading", "shadow_quality", "gizmos", "physics_debug", "shadow_debug"),
-    53: ("shading", "shading", *("shadow_quality",) * (len(SHADOW_QUALITY) - 1), "gizmos",
-         "physics_debug", "shadow_debug"),
+    53: (
+        "shading",
+        "shading",
+        *("shadow_quality",) * (len(SHADOW_QUALITY) - 1),
+        "gizmos",
+        "physics_debug",
+        "shadow_debug",
+    ),
     56: ("panel",),
     59: ("panel", "help"),
     62: ("help", "light_remove", "light_remove"),
-    70: ("select_swings", "texture_prev", "select_floor", "texture_prev", "select_ball",
-         "texture_prev"),
+    70: (
+        "select_swings",
+        "texture_prev",
+        "select_floor",
+        "texture_prev",
+        "select_ball",
+        "texture_prev",
+    ),
     76: ("ball_faster", "time_slower"),
     82: ("reset", "ball_slower", "time_normal", "view_reset"),
 }
@@ -46,9 +58,12 @@ SCRIPT: dict[int, tuple[str, ...]] = {
 def test_600_scripted_frames(tmp_path) -> None:
     bindings = load_key_bindings(DEFAULT_KEYS)
     gl = open_window(SIZE, headless=True)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), bindings,
-              AppOptions(save_path=tmp_path / "s.toml", screenshot_dir=tmp_path,
-                         fixed_dt=1 / 60))
+    app = App(
+        gl,
+        build_world(load_scene(DEFAULT_SCENE)),
+        bindings,
+        AppOptions(save_path=tmp_path / "s.toml", screenshot_dir=tmp_path, fixed_dt=1 / 60),
+    )
     win = app.window
     counts = []
     try:

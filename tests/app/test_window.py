@@ -55,8 +55,11 @@ def press(app: App, chord) -> None:
 
 def _key_cases():
     bindings = load_key_bindings(DEFAULT_KEYS)
-    return [pytest.param(action, chord, id=f"{action}-{chord}")
-            for action in KEY_ACTION_NAMES for chord in bindings.keys[action]]
+    return [
+        pytest.param(action, chord, id=f"{action}-{chord}")
+        for action in KEY_ACTION_NAMES
+        for chord in bindings.keys[action]
+    ]
 
 
 @pytest.mark.parametrize(("action", "chord"), _key_cases())
@@ -87,8 +90,11 @@ BUTTON = {"LEFT": 1, "MIDDLE": 2, "RIGHT": 4}
 
 def _mouse_cases():
     bindings = load_key_bindings(DEFAULT_KEYS)
-    return [pytest.param(action, chord, id=f"{action}-{chord}")
-            for action in MOUSE_ACTION_NAMES for chord in bindings.mouse[action]]
+    return [
+        pytest.param(action, chord, id=f"{action}-{chord}")
+        for action in MOUSE_ACTION_NAMES
+        for chord in bindings.mouse[action]
+    ]
 
 
 @pytest.mark.parametrize(("action", "chord"), _mouse_cases())
@@ -180,16 +186,24 @@ def test_failing_action_changes_nothing_and_says_why(app: App) -> None:
 
 
 def test_save_then_load_gives_the_same_scene(app: App) -> None:
-    for action in ("light_add", "light_left", "ka_up", "texture_next", "select_swings",
-                   "color_next", "time_slower"):
+    for action in (
+        "light_add",
+        "light_left",
+        "ka_up",
+        "texture_next",
+        "select_swings",
+        "color_next",
+        "time_slower",
+    ):
         press(app, app.bindings.keys[action][0])
     press(app, app.bindings.keys["save"][0])
     app.frame()  # serves the request after drawing; the next frame shows its message
     app.frame()
     path = app.saved[-1]
     assert f"saved scene to {path}" in app.hud.texts["messages"]
-    assert replace(load_scene(path), source=None) == replace(world_to_config(app.world),
-                                                             source=None)
+    assert replace(load_scene(path), source=None) == replace(
+        world_to_config(app.world), source=None
+    )
 
 
 def test_screenshot_key_writes_a_png(app: App) -> None:
@@ -229,8 +243,9 @@ def test_zero_height_frame_survives(app: App, monkeypatch) -> None:
     assert app.ctx.error == "GL_NO_ERROR"
 
 
-def test_hidpi_uses_framebuffer_pixels_for_gl_and_window_units_for_input(app: App,
-                                                                          monkeypatch) -> None:
+def test_hidpi_uses_framebuffer_pixels_for_gl_and_window_units_for_input(
+    app: App, monkeypatch
+) -> None:
     from imgui_bundle import imgui
 
     monkeypatch.setattr(app, "framebuffer_size", lambda: (2 * SIZE[0], 2 * SIZE[1]))
@@ -256,7 +271,7 @@ def test_selection_is_framed_on_screen(app: App) -> None:
     w = app.world
     b = w.ball.transform.at(w.clock.alpha)
     app.frame()
-    (x0, y0, x1, y1), = app.hud.marker.rects
+    ((x0, y0, x1, y1),) = app.hud.marker.rects
     x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
     assert x0 < x < x1 and y0 < y < y1  # the frame is around the ball
     press(app, app.bindings.keys["select_swings"][0])

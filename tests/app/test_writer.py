@@ -27,12 +27,32 @@ def test_shipped_scene_round_trips(world: World, tmp_path: Path) -> None:
 
 
 def test_edited_scene_round_trips(world: World, env: Env, tmp_path: Path) -> None:
-    for action in ("light_add", "light_add", "light_left", "light_up", "light_brighter",
-                   "light_color", "ka_up", "shininess_up", "hue_up", "texture_next",
-                   "select_swings", "kd_down", "color_next", "texture_prev",
-                   "select_floor", "value_down", "select_background", "saturation_up",
-                   "ball_faster", "time_slower", "shading", "shadows", "shadow_quality",
-                   "gizmos"):
+    for action in (
+        "light_add",
+        "light_add",
+        "light_left",
+        "light_up",
+        "light_brighter",
+        "light_color",
+        "ka_up",
+        "shininess_up",
+        "hue_up",
+        "texture_next",
+        "select_swings",
+        "kd_down",
+        "color_next",
+        "texture_prev",
+        "select_floor",
+        "value_down",
+        "select_background",
+        "saturation_up",
+        "ball_faster",
+        "time_slower",
+        "shading",
+        "shadows",
+        "shadow_quality",
+        "gizmos",
+    ):
         perform(world, action, env)
     cam.orbit(world.camera, 37.0, -11.0)
     cam.pan(world.camera, 5.0, 3.0, 240)

@@ -17,19 +17,24 @@ import pytest
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 
-pytestmark = pytest.mark.skipif(shutil.which("Xvfb") is None,
-                                reason="Xvfb is not installed (apt-get install xvfb)")
+pytestmark = pytest.mark.skipif(
+    shutil.which("Xvfb") is None, reason="Xvfb is not installed (apt-get install xvfb)"
+)
 
 
 @pytest.fixture(scope="module")
 def display():
     for number in range(90, 140):
-        if not Path(f"/tmp/.X11-unix/X{number}").exists() and \
-                not Path(f"/tmp/.X{number}-lock").exists():
+        if (
+            not Path(f"/tmp/.X11-unix/X{number}").exists()
+            and not Path(f"/tmp/.X{number}-lock").exists()
+        ):
             break
-    proc = subprocess.Popen(["Xvfb", f":{number}", "-screen", "0", "1024x768x24",
-                             "-nolisten", "tcp"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        ["Xvfb", f":{number}", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     socket = Path(f"/tmp/.X11-unix/X{number}")
     deadline = time.monotonic() + 10
     while not socket.exists():
@@ -52,9 +57,26 @@ def _env(display: str) -> dict[str, str]:
 def test_interactive_play_runs_and_exits(display: str, tmp_path: Path) -> None:
     shot = tmp_path / "play.png"
     proc = subprocess.run(
-        [sys.executable, "-m", "game", "play", "--frames", "20", "--size", "320x240",
-         "--no-vsync", "--panel", "--screenshot", str(shot)],
-        env=_env(display), cwd=tmp_path, capture_output=True, text=True, timeout=120)
+        [
+            sys.executable,
+            "-m",
+            "game",
+            "play",
+            "--frames",
+            "20",
+            "--size",
+            "320x240",
+            "--no-vsync",
+            "--panel",
+            "--screenshot",
+            str(shot),
+        ],
+        env=_env(display),
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     from PIL import Image
 
@@ -69,9 +91,14 @@ def test_resize_minimise_drop_and_close(display: str, tmp_path: Path) -> None:
 
     texture = tmp_path / "t.png"
     Image.new("RGB", (4, 4), (9, 99, 199)).save(texture)
-    proc = subprocess.run([sys.executable, str(HERE / "xvfb_session.py"), str(tmp_path),
-                           str(texture)], env=_env(display), cwd=ROOT, capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, str(HERE / "xvfb_session.py"), str(tmp_path), str(texture)],
+        env=_env(display),
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     result = json.loads((tmp_path / "result.json").read_text())

@@ -24,8 +24,12 @@ dispatch = pyglet.event.EventDispatcher.dispatch_event
 
 def main(out: Path, texture: str) -> None:
     gl = open_window((320, 240), headless=False, vsync=False)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(),
-              AppOptions(save_path=out / "saved.toml", screenshot_dir=out))
+    app = App(
+        gl,
+        build_world(load_scene(DEFAULT_SCENE)),
+        load_key_bindings(),
+        AppOptions(save_path=out / "saved.toml", screenshot_dir=out),
+    )
     app.world.ui.show_panel = True
     win = app.window
     result: dict[str, object] = {"errors": []}
@@ -73,8 +77,15 @@ def main(out: Path, texture: str) -> None:
         result["closing_after_key"] = app.closing and win.context is not None
         app.frame()  # drawing while closing must be a no-op, not an error
 
-    steps = [(0.3, resize), (0.6, after_resize), (0.8, minimise), (1.1, restore),
-             (1.4, after_restore), (1.5, drop), (1.7, close_from_key_handler)]
+    steps = [
+        (0.3, resize),
+        (0.6, after_resize),
+        (0.8, minimise),
+        (1.1, restore),
+        (1.4, after_restore),
+        (1.5, drop),
+        (1.7, close_from_key_handler),
+    ]
     for delay, fn in steps:
         pyglet.clock.schedule_once(fn, delay)
     pyglet.clock.schedule_once(lambda dt: pyglet.app.exit(), 10.0)  # safety net

@@ -9,14 +9,26 @@ from hypothesis import strategies as st
 from game.assets.mesh import MeshData, clear_cache, load_mesh, rounded_board
 from game.errors import AssetError
 
-SETTINGS = settings(max_examples=60, deadline=None, derandomize=True,
-                    suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = settings(
+    max_examples=60,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 
-_number = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=32).map(str),
-                    st.integers(-5, 5).map(str), st.just("x"), st.just(""))
-_index = st.one_of(st.integers(-6, 8).map(str),
-                   st.tuples(st.integers(-3, 8), st.integers(-3, 8)).map("{0[0]}/{0[1]}".format),
-                   st.integers(1, 6).map(lambda i: f"{i}//{i}"), st.just("1/"), st.just("//"))
+_number = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=32).map(str),
+    st.integers(-5, 5).map(str),
+    st.just("x"),
+    st.just(""),
+)
+_index = st.one_of(
+    st.integers(-6, 8).map(str),
+    st.tuples(st.integers(-3, 8), st.integers(-3, 8)).map("{0[0]}/{0[1]}".format),
+    st.integers(1, 6).map(lambda i: f"{i}//{i}"),
+    st.just("1/"),
+    st.just("//"),
+)
 _line = st.one_of(
     st.lists(_number, min_size=0, max_size=4).map(lambda xs: "v " + " ".join(xs)),
     st.lists(_number, min_size=0, max_size=3).map(lambda xs: "vt " + " ".join(xs)),
@@ -45,8 +57,9 @@ def test_any_obj_text_loads_or_raises_asset_error(tmp_path, lines) -> None:
 
 
 @SETTINGS
-@given(data=st.binary(max_size=300), suffix=st.sampled_from([".obj", ".stl", ".ply", ".glb",
-                                                              ".off"]))
+@given(
+    data=st.binary(max_size=300), suffix=st.sampled_from([".obj", ".stl", ".ply", ".glb", ".off"])
+)
 def test_any_bytes_load_or_raise_asset_error(tmp_path, data, suffix) -> None:
     clear_cache()
     path = tmp_path / f"fuzz{suffix}"
@@ -58,11 +71,14 @@ def test_any_bytes_load_or_raise_asset_error(tmp_path, data, suffix) -> None:
 
 
 @SETTINGS
-@given(length=st.floats(0.05, 5), thickness=st.floats(0.005, 0.5), depth=st.floats(0.05, 3),
-       radius=st.floats(0, 1))
+@given(
+    length=st.floats(0.05, 5),
+    thickness=st.floats(0.005, 0.5),
+    depth=st.floats(0.05, 3),
+    radius=st.floats(0, 1),
+)
 def test_any_board_size_is_closed_and_exact(length, thickness, depth, radius) -> None:
     size = (length, thickness, depth)
     m = rounded_board(size, radius)
     assert m.closed
-    np.testing.assert_allclose(m.positions.max(axis=0) - m.positions.min(axis=0), size,
-                               rtol=1e-5)
+    np.testing.assert_allclose(m.positions.max(axis=0) - m.positions.min(axis=0), size, rtol=1e-5)

@@ -84,8 +84,7 @@ def test_one_by_one(tmp_path) -> None:
 
 def test_jpeg(tmp_path) -> None:
     path = tmp_path / "photo.jpg"
-    Image.fromarray(np.repeat(_rgb(), 8, axis=0).repeat(8, axis=1), "RGB").save(path,
-                                                                                quality=95)
+    Image.fromarray(np.repeat(_rgb(), 8, axis=0).repeat(8, axis=1), "RGB").save(path, quality=95)
     img = load_image(path)
     assert (img.width, img.height) == (16, 24)
     # Lossy, so compare the centres of the top and bottom bands within JPEG error.
@@ -102,10 +101,13 @@ def test_large_images_are_downscaled_with_a_note(tmp_path) -> None:
     assert tuple(img.rgba[4, 16]) == (9, 9, 9, 255)
 
 
-@pytest.mark.parametrize(("name", "data", "problem"), [
-    ("empty.png", b"", "file is empty"),
-    ("garbage.png", b"this is not an image at all" * 10, "not an image"),
-])
+@pytest.mark.parametrize(
+    ("name", "data", "problem"),
+    [
+        ("empty.png", b"", "file is empty"),
+        ("garbage.png", b"this is not an image at all" * 10, "not an image"),
+    ],
+)
 def test_bad_image_files(tmp_path, name, data, problem) -> None:
     path = tmp_path / name
     path.write_bytes(data)

@@ -43,8 +43,7 @@ def test_signed_volume_of_a_unit_cube_is_one() -> None:
 
 def test_vertex_clustering_keeps_the_shape(shared_models) -> None:
     full = load_mesh(shared_models / "suzanne.obj")
-    pos, faces = cluster_decimate(full.positions.astype(float), full.indices.astype(np.int64),
-                                  1000)
+    pos, faces = cluster_decimate(full.positions.astype(float), full.indices.astype(np.int64), 1000)
     assert 100 < len(faces) <= 1000
     # A cluster centre is the mean of its cell's vertices, so it lies near one of them.
     span = float((full.bounds[1] - full.bounds[0]).max())

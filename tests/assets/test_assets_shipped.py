@@ -96,9 +96,11 @@ def test_board_is_a_rounded_box_with_grain_along_x() -> None:
 
 
 def test_casters_are_low_poly_with_the_same_bounds() -> None:
-    for path, size in ((assets.BALL_MESH, (0.12, 0.12, 0.12)),
-                       (assets.BOARD_MESH, (1.0, 0.06, 0.4)),
-                       (assets.ROD_MESH, (0.01, 1.2, 0.01))):
+    for path, size in (
+        (assets.BALL_MESH, (0.12, 0.12, 0.12)),
+        (assets.BOARD_MESH, (1.0, 0.06, 0.4)),
+        (assets.ROD_MESH, (0.01, 1.2, 0.01)),
+    ):
         full, low = load_mesh(path, size), caster_mesh(path, size)
         assert low.lod == "caster" and low.closed
         assert low.triangle_count <= full.triangle_count // 2
@@ -182,9 +184,9 @@ def test_shipped_files_match_the_generator(tmp_path) -> None:
 def _generators() -> dict:
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("make_assets",
-                                                  assets.ASSETS_DIR.parent / "tools" /
-                                                  "make_assets.py")
+    spec = importlib.util.spec_from_file_location(
+        "make_assets", assets.ASSETS_DIR.parent / "tools" / "make_assets.py"
+    )
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module.MESHES

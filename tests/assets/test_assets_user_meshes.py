@@ -97,18 +97,22 @@ def test_a_scene_with_several_objects_is_concatenated(tmp_path) -> None:
 
 # --- bad input --------------------------------------------------------------------------
 
-@pytest.mark.parametrize(("name", "content", "problem"), [
-    ("empty.obj", "", "file is empty"),
-    ("text.obj", "hello world\nthis is a shopping list, not a mesh\n", "not a mesh"),
-    ("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"),
-    ("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 2 has a NaN or infinite"),
-    ("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n", "vertex 3 has a NaN or infinite"),
-    ("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n", "all 2 triangles are degen"),
-    ("dangling.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n", "corrupt or truncated"),
-    ("cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nv 0.5 0.", "truncated"),
-    ("cut_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4", "truncated"),
-    ("notes.txt", "v 0 0 0\n", "unsupported mesh format '.txt'"),
-])
+
+@pytest.mark.parametrize(
+    ("name", "content", "problem"),
+    [
+        ("empty.obj", "", "file is empty"),
+        ("text.obj", "hello world\nthis is a shopping list, not a mesh\n", "not a mesh"),
+        ("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"),
+        ("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "vertex 2 has a NaN or infinite"),
+        ("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n", "vertex 3 has a NaN or infinite"),
+        ("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n", "all 2 triangles are degen"),
+        ("dangling.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 7\n", "corrupt or truncated"),
+        ("cut.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nv 0.5 0.", "truncated"),
+        ("cut_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4", "truncated"),
+        ("notes.txt", "v 0 0 0\n", "unsupported mesh format '.txt'"),
+    ],
+)
 def test_bad_mesh_files_raise_asset_error(tmp_path, name, content, problem) -> None:
     path = tmp_path / name
     path.write_text(content)
@@ -157,11 +161,21 @@ def test_bad_requested_size(size) -> None:
         load_mesh(assets.BOARD_MESH, size)
 
 
-def _box_obj(sx: float, sy: float, sz: float, flip: bool = False,
-             offset: tuple[float, float, float] = (0.0, 0.0, 0.0), first_index: int = 1) -> str:
+def _box_obj(
+    sx: float,
+    sy: float,
+    sz: float,
+    flip: bool = False,
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    first_index: int = 1,
+) -> str:
     """An OBJ box of the given extents centred at `offset`: quads, no normals, no UVs."""
-    corners = [(x * sx / 2 + offset[0], y * sy / 2 + offset[1], z * sz / 2 + offset[2])
-               for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]
+    corners = [
+        (x * sx / 2 + offset[0], y * sy / 2 + offset[1], z * sz / 2 + offset[2])
+        for x in (-1, 1)
+        for y in (-1, 1)
+        for z in (-1, 1)
+    ]
     quads = [(1, 2, 4, 3), (5, 7, 8, 6), (1, 5, 6, 2), (3, 4, 8, 7), (1, 3, 7, 5), (2, 6, 8, 4)]
     lines = [f"v {x} {y} {z}" for x, y, z in corners]
     for q in quads:

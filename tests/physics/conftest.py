@@ -21,10 +21,19 @@ def world_from(write_scene) -> Callable[[str], World]:
     return build
 
 
-def ball_on_board_toml(theta_deg: float, *, mu_ball: float = 0.9, mu_board: float = 0.9,
-                       step_hz: float = 240, iterations: int = 10, radius: float = 0.05,
-                       thickness: float = 0.05, start: float = -1.5, length: float = 4.0,
-                       velocity: tuple[float, float] = (0.0, 0.0)) -> str:
+def ball_on_board_toml(
+    theta_deg: float,
+    *,
+    mu_ball: float = 0.9,
+    mu_board: float = 0.9,
+    step_hz: float = 240,
+    iterations: int = 10,
+    radius: float = 0.05,
+    thickness: float = 0.05,
+    start: float = -1.5,
+    length: float = 4.0,
+    velocity: tuple[float, float] = (0.0, 0.0),
+) -> str:
     """A ball touching a long fixed board whose right end is `theta_deg` lower."""
     th = math.radians(theta_deg)
     lift = radius + thickness / 2
@@ -53,8 +62,15 @@ elasticity = 0.0
 """
 
 
-def swing_toml(amplitude_deg: float, *, step_hz: float = 240, rod_length: float = 1.0,
-               damping: float = 0.0, drive: float = 0.0, tilt: float = 10.0) -> str:
+def swing_toml(
+    amplitude_deg: float,
+    *,
+    step_hz: float = 240,
+    rod_length: float = 1.0,
+    damping: float = 0.0,
+    drive: float = 0.0,
+    tilt: float = 10.0,
+) -> str:
     """One pendulum swing, no ball, released at rest at `amplitude_deg`."""
     return f"""
 [simulation]

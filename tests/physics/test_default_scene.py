@@ -14,9 +14,12 @@ from game.world import World, build_world
 
 def state(world: World) -> tuple:
     ball = world.ball
-    return ((ball.transform.pose, ball.ball.velocity, ball.ball.omega),
-            tuple((s.swing.angle, s.swing.omega) for s in world.swings),
-            world.stats.runs_started, world.stats.runs_finished)
+    return (
+        (ball.transform.pose, ball.ball.velocity, ball.ball.omega),
+        tuple((s.swing.angle, s.swing.omega) for s in world.swings),
+        world.stats.runs_started,
+        world.stats.runs_finished,
+    )
 
 
 def test_same_config_gives_the_same_trajectory_bit_for_bit():
@@ -57,9 +60,12 @@ def test_hour_soak_keeps_the_ball_travelling_the_chain():
     assert ended >= 500  # about one run every 3 s
     assert stats.runs_finished / ended >= 0.99
     ball = world.ball.ball
-    limit = pass_through_speed(ball.radius, min(s.swing.board[1] for s in world.swings),
-                               world.simulation.dt)
+    limit = pass_through_speed(
+        ball.radius, min(s.swing.board[1] for s in world.swings), world.simulation.dt
+    )
     assert stats.max_ball_speed < limit
-    print(f"soak: {stats.runs_finished}/{ended} runs reached the last board, "
-          f"{physics.respawn_reasons}, max speed {stats.max_ball_speed:.2f} m/s, "
-          f"wall {wall:.1f} s")
+    print(
+        f"soak: {stats.runs_finished}/{ended} runs reached the last board, "
+        f"{physics.respawn_reasons}, max speed {stats.max_ball_speed:.2f} m/s, "
+        f"wall {wall:.1f} s"
+    )

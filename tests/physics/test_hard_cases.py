@@ -15,9 +15,15 @@ from game.world import build_world
 
 def with_rods(cfg: SceneConfig, rod: float) -> SceneConfig:
     """Same boards at the same rest positions, hung on rods of length `rod`."""
-    return replace(cfg, swings=tuple(
-        replace(s, mount=(s.mount[0], s.mount[1] - s.rod_length + rod), rod_length=rod)
-        if s.kind == "pendulum" else s for s in cfg.swings))
+    return replace(
+        cfg,
+        swings=tuple(
+            replace(s, mount=(s.mount[0], s.mount[1] - s.rod_length + rod), rod_length=rod)
+            if s.kind == "pendulum"
+            else s
+            for s in cfg.swings
+        ),
+    )
 
 
 def variant(name: str) -> SceneConfig:
@@ -25,8 +31,11 @@ def variant(name: str) -> SceneConfig:
     sim = cfg.simulation
     return {
         "ball 100x heavy": replace(cfg, ball=replace(cfg.ball, mass=cfg.ball.mass * 100)),
-        "ball 100x heavy, 30 Hz": replace(cfg, ball=replace(cfg.ball, mass=cfg.ball.mass * 100),
-                                          simulation=replace(sim, step_hz=30.0)),
+        "ball 100x heavy, 30 Hz": replace(
+            cfg,
+            ball=replace(cfg.ball, mass=cfg.ball.mass * 100),
+            simulation=replace(sim, step_hz=30.0),
+        ),
         "rods 5 cm": with_rods(cfg, 0.05),
         "rods 20 m": with_rods(cfg, 20.0),
         "30 Hz": replace(cfg, simulation=replace(sim, step_hz=30.0)),
@@ -47,8 +56,10 @@ def assert_sane(world, physics: PhysicsSystem) -> None:
             assert math.dist(model.body.position, entity.swing.mount) < 1e-6
 
 
-@pytest.mark.parametrize("name", ["ball 100x heavy", "ball 100x heavy, 30 Hz", "rods 5 cm",
-                                  "rods 20 m", "30 Hz", "4000 Hz"])
+@pytest.mark.parametrize(
+    "name",
+    ["ball 100x heavy", "ball 100x heavy, 30 Hz", "rods 5 cm", "rods 20 m", "30 Hz", "4000 Hz"],
+)
 def test_extreme_scenes_stay_finite_and_in_the_scene(name):
     world = build_world(variant(name))
     physics = PhysicsSystem(world)

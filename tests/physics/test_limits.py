@@ -10,8 +10,9 @@ from game.systems.physics import PhysicsSystem
 from game.systems.physics.ball import pass_through_speed
 
 
-def drop_scene(step_hz: float = 240, vy: float = -100.0, max_substeps: int = 8,
-               height: float = 2.0) -> str:
+def drop_scene(
+    step_hz: float = 240, vy: float = -100.0, max_substeps: int = 8, height: float = 2.0
+) -> str:
     """A ball thrown down at a thin flat board (top surface at y = 1.025)."""
     return f"""
 [simulation]

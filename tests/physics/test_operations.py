@@ -106,8 +106,9 @@ def test_ball_speed_is_clamped_below_the_tunnelling_limit(rolling):
     assert world.ball_speed == 20.0
 
 
-@pytest.mark.parametrize(("value", "expected"), [(0.5, 0.5), (0.0, 0.01), (1e-9, 0.01),
-                                                 (10.0, 10.0), (50.0, 10.0)])
+@pytest.mark.parametrize(
+    ("value", "expected"), [(0.5, 0.5), (0.0, 0.01), (1e-9, 0.01), (10.0, 10.0), (50.0, 10.0)]
+)
 def test_set_time_scale_clamps(rolling, value, expected):
     world, physics = rolling
     physics.set_time_scale(world, value)
@@ -192,8 +193,11 @@ def test_contacts_are_reported_only_with_the_debug_overlay(rolling):
 
 
 def test_run_finishes_on_touching_the_last_swing(world_from):
-    world = world_from(ROLLING.replace("velocity = [1.0, 0.0]", "velocity = [0.0, 0.0]")
-                       .replace("position = [-1.0, 1.075]", "position = [4.34, 2.5]"))
+    world = world_from(
+        ROLLING.replace("velocity = [1.0, 0.0]", "velocity = [0.0, 0.0]").replace(
+            "position = [-1.0, 1.075]", "position = [4.34, 2.5]"
+        )
+    )
     physics = PhysicsSystem(world)
     assert world.stats.runs_finished == 0
     physics.advance(world, 240)
@@ -201,7 +205,7 @@ def test_run_finishes_on_touching_the_last_swing(world_from):
 
 
 def test_ball_less_scene_steps_swings(world_from):
-    world = world_from(ROLLING[:ROLLING.index("[ball]")] + ROLLING[ROLLING.index("[[swing]]"):])
+    world = world_from(ROLLING[: ROLLING.index("[ball]")] + ROLLING[ROLLING.index("[[swing]]") :])
     physics = PhysicsSystem(world)
     physics.update(world, 0.25)
     assert world.ball is None and world.clock.steps == 8

@@ -12,6 +12,7 @@ from game.systems.physics import PhysicsSystem
 #: The scenes here leave gravity at the schema's default (m/s²).
 G = SimulationConfig.gravity
 
+
 def along_slope(world, theta: float) -> float:
     pose = world.ball.transform.pose
     return pose.x * math.cos(theta) - (pose.y - 1.0) * math.sin(theta)
@@ -52,7 +53,7 @@ def test_ball_body_has_solid_sphere_moment(ball_board):
     world = ball_board(10.0)
     physics = PhysicsSystem(world)
     ball = world.ball.ball
-    assert physics._scene.ball.moment == pytest.approx(0.4 * ball.mass * ball.radius ** 2)
+    assert physics._scene.ball.moment == pytest.approx(0.4 * ball.mass * ball.radius**2)
 
 
 @pytest.mark.parametrize("theta_deg", [15.0, 19.0, 20.0, 25.0])

@@ -36,8 +36,9 @@ def run_cli(capsys, *args: str) -> tuple[int, str, str]:
 
 
 def test_json_time_series_of_the_default_scene(capsys):
-    code, out, _ = run_cli(capsys, "--config", str(DEFAULT_SCENE), "--seconds", "4",
-                           "--sample-hz", "10")
+    code, out, _ = run_cli(
+        capsys, "--config", str(DEFAULT_SCENE), "--seconds", "4", "--sample-hz", "10"
+    )
     assert code == 0
     data = json.loads(out)
     assert data["step_hz"] == 240
@@ -59,13 +60,21 @@ def test_json_time_series_of_the_default_scene(capsys):
 
 def test_csv_has_flat_columns_and_the_same_numbers(capsys, tmp_path):
     target = tmp_path / "run.csv"
-    code, out, _ = run_cli(capsys, "--seconds", "1", "--sample-hz", "4", "--format", "csv",
-                           "--out", str(target))
+    code, out, _ = run_cli(
+        capsys, "--seconds", "1", "--sample-hz", "4", "--format", "csv", "--out", str(target)
+    )
     assert code == 0 and out == ""
     rows = list(csv.DictReader(io.StringIO(target.read_text())))
     assert len(rows) == 5
-    assert list(rows[0])[:7] == ["t", "ball_x", "ball_y", "ball_angle", "ball_vx", "ball_vy",
-                                 "ball_omega"]
+    assert list(rows[0])[:7] == [
+        "t",
+        "ball_x",
+        "ball_y",
+        "ball_angle",
+        "ball_vx",
+        "ball_vy",
+        "ball_omega",
+    ]
     assert "swing4_omega" in rows[0] and list(rows[0])[-1] == "energy"
     _, out, _ = run_cli(capsys, "--seconds", "1", "--sample-hz", "4")
     last = json.loads(out)["samples"][-1]
@@ -91,15 +100,18 @@ def test_ball_less_scene(capsys, write_scene):
     assert row[1:7] == [""] * 6
 
 
-@pytest.mark.parametrize(("args", "message"), [
-    (["--seconds", "0"], "--seconds: found 0"),
-    (["--seconds", "-3"], "--seconds: found -3"),
-    (["--seconds", "nan"], "--seconds: found nan"),
-    (["--seconds", "1e9"], "--seconds: found 1e+09"),
-    (["--seconds", "1", "--sample-hz", "0"], "--sample-hz: found 0"),
-    (["--seconds", "1", "--sample-hz", "1000"], "at most the scene's step_hz (240)"),
-    (["--seconds", "1", "--out", "/no/such/folder/x.json"], "an existing folder"),
-])
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--seconds", "0"], "--seconds: found 0"),
+        (["--seconds", "-3"], "--seconds: found -3"),
+        (["--seconds", "nan"], "--seconds: found nan"),
+        (["--seconds", "1e9"], "--seconds: found 1e+09"),
+        (["--seconds", "1", "--sample-hz", "0"], "--sample-hz: found 0"),
+        (["--seconds", "1", "--sample-hz", "1000"], "at most the scene's step_hz (240)"),
+        (["--seconds", "1", "--out", "/no/such/folder/x.json"], "an existing folder"),
+    ],
+)
 def test_bad_arguments_are_clear_errors(capsys, args, message):
     code, out, err = run_cli(capsys, *args)
     assert code == 2 and out == ""
@@ -120,7 +132,9 @@ def test_bench_physics_writes_its_table(tmp_path, monkeypatch, capsys):
     assert main(["bench", "physics", "--quick", "--out-dir", str(tmp_path)]) == 0
     rows = list(csv.DictReader((tmp_path / "physics.csv").open()))
     assert [(r["step_hz"], r["iterations"], r["default"]) for r in rows] == [
-        ("60", "10", ""), ("240", "10", "yes")]
+        ("60", "10", ""),
+        ("240", "10", "yes"),
+    ]
     assert float(rows[1]["period_rel_err"]) < 1e-4
     assert float(rows[1]["amplitude_err_deg"]) < 0.01
     md = (tmp_path / "physics.md").read_text()

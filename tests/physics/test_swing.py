@@ -14,6 +14,7 @@ from game.systems.physics.swing import agm, exact_period
 #: The scenes here leave gravity at the schema's default (m/s²).
 G = SimulationConfig.gravity
 
+
 def record(world, physics: PhysicsSystem, seconds: float) -> tuple[list[float], list[float]]:
     """The first swing's angle and the world's energy after every step."""
     swing = world.swings[0].swing
@@ -27,9 +28,11 @@ def record(world, physics: PhysicsSystem, seconds: float) -> tuple[list[float], 
 
 def mean_period(angles: list[float], dt: float) -> float:
     """Mean time between upward zero crossings, each located by linear interpolation."""
-    crossings = [(k - 1 + -a0 / (a1 - a0)) * dt
-                 for k, (a0, a1) in enumerate(pairwise(angles), start=1)
-                 if a0 < 0.0 <= a1]
+    crossings = [
+        (k - 1 + -a0 / (a1 - a0)) * dt
+        for k, (a0, a1) in enumerate(pairwise(angles), start=1)
+        if a0 < 0.0 <= a1
+    ]
     return (crossings[-1] - crossings[0]) / (len(crossings) - 1)
 
 
@@ -50,7 +53,7 @@ def test_agm_elliptic_period_matches_known_values(swing_world):
     assert exact_period(swing, G, 1e-6) == pytest.approx(small, rel=1e-12)
     # Series T/T0 = 1 + k^2/4 + 9 k^4/64 + ... with k = sin(amplitude / 2), at 20 deg.
     k2 = math.sin(math.radians(10)) ** 2
-    series = 1 + k2 / 4 + 9 * k2 ** 2 / 64 + 25 * k2 ** 3 / 256 + 1225 * k2 ** 4 / 16384
+    series = 1 + k2 / 4 + 9 * k2**2 / 64 + 25 * k2**3 / 256 + 1225 * k2**4 / 16384
     assert exact_period(swing, G, math.radians(20)) / small == pytest.approx(series, rel=1e-7)
 
 
@@ -69,8 +72,8 @@ def test_free_swing_keeps_exact_period_and_amplitude_for_600_s(swing_world, ampl
     # No drift: symplectic Euler's energy error is an O(dt) wobble within each swing, so the
     # mean energy over the first ten whole periods and over the last ten agree closely.
     ups = [k for k, (a0, a1) in enumerate(pairwise(angles)) if a0 < 0.0 <= a1]
-    first = energies[ups[0]:ups[10]]
-    last = energies[ups[-11]:ups[-1]]
+    first = energies[ups[0] : ups[10]]
+    last = energies[ups[-11] : ups[-1]]
     scale = 2.0 * G * 1.0  # m g R: the swing's potential energy per unit (1 - cos)
     assert abs(sum(last) / len(last) - sum(first) / len(first)) < 1e-6 * scale
     assert max(abs(e - energies[0]) for e in energies) < 0.01 * scale
@@ -85,8 +88,12 @@ def test_board_stays_pinned_at_its_mount(swing_world):
     swing = world.swings[0].swing
     pose = world.swings[0].transform.pose
     assert (pose.x, pose.y, pose.angle) == pytest.approx(
-        (swing.rod_length * math.sin(swing.angle), 3.0 - swing.rod_length * math.cos(swing.angle),
-         swing.angle + swing.tilt))
+        (
+            swing.rod_length * math.sin(swing.angle),
+            3.0 - swing.rod_length * math.cos(swing.angle),
+            swing.angle + swing.tilt,
+        )
+    )
 
 
 def test_damping_decays_amplitude_at_half_the_rate(swing_world):
@@ -107,5 +114,5 @@ def test_drive_pumps_swing_to_its_amplitude(swing_world, start_deg):
     world = swing_world(start_deg, damping=1.0, drive=10.0)
     physics = PhysicsSystem(world)
     angles, _ = record(world, physics, 40.0)
-    tops = [math.degrees(p) for p in peaks(angles[-round(5 / world.simulation.dt):])]
+    tops = [math.degrees(p) for p in peaks(angles[-round(5 / world.simulation.dt) :])]
     assert tops and all(top == pytest.approx(10.0, abs=0.1) for top in tops)

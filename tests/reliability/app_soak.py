@@ -88,8 +88,9 @@ class SoakResult:
     def median_ms(self, start: int, stop: int, cpu: bool = False) -> float:
         """Median wall (or CPU) ms of the drawn frames in [start, stop)."""
         times = self.cpu_ms if cpu else self.frame_ms
-        drawn = [t for t, w in zip(times[start:stop], self.frame_ms[start:stop], strict=True)
-                 if w > 0.0]
+        drawn = [
+            t for t, w in zip(times[start:stop], self.frame_ms[start:stop], strict=True) if w > 0.0
+        ]
         return statistics.median(drawn) if drawn else 0.0
 
 
@@ -144,14 +145,18 @@ def _script(app: App, sizer: _Sizer, frame: int) -> None:
         dispatch(app.window, "on_mouse_scroll", 100, 100, 0, 1 if phase < half else -1)
 
 
-def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False
-             ) -> SoakResult:
+def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False) -> SoakResult:
     """Run `frames` scripted frames (see the module docstring) in a headless window, or in
     a real one (`real_window`: needs DISPLAY, e.g. an Xvfb) that is really resized."""
     gl = open_window(WINDOW, headless=not real_window, vsync=False)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
-              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
-                         fixed_dt=1 / 60, panel=False))
+    app = App(
+        gl,
+        build_world(load_scene(DEFAULT_SCENE)),
+        load_key_bindings(DEFAULT_KEYS),
+        AppOptions(
+            save_path=folder / "saved.toml", screenshot_dir=folder, fixed_dt=1 / 60, panel=False
+        ),
+    )
     sizer = _Sizer(app, real=real_window)
     result = SoakResult()
     start = time.perf_counter()
@@ -173,9 +178,16 @@ def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False
             result.max_lights = max(result.max_lights, len(app.world.lights))
             if frame % CYCLE == CYCLE - 1:
                 kinds, bound = census(app)
-                result.checkpoints.append(Checkpoint(frame + 1, app.gl_object_count(),
-                                                     rss_mb(), len(app.world.lights), kinds,
-                                                     bound))
+                result.checkpoints.append(
+                    Checkpoint(
+                        frame + 1,
+                        app.gl_object_count(),
+                        rss_mb(),
+                        len(app.world.lights),
+                        kinds,
+                        bound,
+                    )
+                )
                 if progress is not None:
                     progress(result.checkpoints[-1])
             result.frames = frame + 1

@@ -47,9 +47,14 @@ def cli_env(**extra: str) -> dict[str, str]:
 
 def start_cli(argv: Sequence[str], cwd: Path, **extra_env: str) -> subprocess.Popen:
     """`python -m game ARGV` started in `cwd` with `extra_env`, pipes captured."""
-    return subprocess.Popen([sys.executable, "-m", "game", *argv], cwd=cwd,
-                            env=cli_env(**extra_env), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "game", *argv],
+        cwd=cwd,
+        env=cli_env(**extra_env),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
 
 
 def finish(proc: subprocess.Popen, timeout: float = SUBPROCESS_TIMEOUT) -> Outcome:

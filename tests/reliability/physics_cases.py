@@ -55,11 +55,13 @@ def _pendulums(scene: dict[str, Any]) -> list[dict[str, Any]]:
 
 def _rods(length: float) -> Callable[[dict[str, Any]], None]:
     """Every rod `length` long, each mount moved so the boards hang where they did."""
+
     def edit(scene: dict[str, Any]) -> None:
         for s in _pendulums(scene):
             mx, my = s["mount"]
             s["mount"] = [mx, my - s["rod_length"] + length]
             s["rod_length"] = length
+
     return edit
 
 
@@ -89,6 +91,7 @@ def _nearly_touching(scene: dict[str, Any]) -> None:
 def _set(table: str, key: str, value: Any) -> Callable[[dict[str, Any]], None]:
     def edit(scene: dict[str, Any]) -> None:
         scene.setdefault(table, {})[key] = value
+
     return edit
 
 
@@ -157,8 +160,9 @@ class Watcher:
     def __init__(self, world: World, physics: PhysicsSystem) -> None:
         self.world, self.physics = world, physics
         self.bounds = chain_bounds(world)
-        self.boards = [(e.swing, m.body) for e, m in zip(world.swings, physics._scene.swings,
-                                                          strict=True)]
+        self.boards = [
+            (e.swing, m.body) for e, m in zip(world.swings, physics._scene.swings, strict=True)
+        ]
         self.tunnels: list[str] = []
         self.floor = self._floor_energy()
         ball = physics._scene.ball
@@ -189,8 +193,10 @@ class Watcher:
         x1, y1 = body.position
         for i, (swing, board_body) in enumerate(self.boards):
             if _crosses_board(swing, board_body, x0, y0, x1, y1):
-                self.tunnels.append(f"t={self.world.clock.time:.3f} s: through swing {i} "
-                                    f"from ({x0:.3f}, {y0:.3f}) to ({x1:.3f}, {y1:.3f})")
+                self.tunnels.append(
+                    f"t={self.world.clock.time:.3f} s: through swing {i} "
+                    f"from ({x0:.3f}, {y0:.3f}) to ({x1:.3f}, {y1:.3f})"
+                )
 
     def check(self, result: Result, reference_seconds: float) -> None:
         """World-level checks after a batch of steps; appends failures to `result`."""
@@ -202,10 +208,13 @@ class Watcher:
             values += [p.x, p.y, p.angle, *ball.ball.velocity, ball.ball.omega]
             margin = 1.5 * self.physics.speed_limit * w.simulation.dt + self.radius
             b = self.bounds
-            if not (b.x_min - margin <= p.x <= b.x_max + margin
-                    and b.y_min - margin <= p.y <= b.y_max + margin):
-                result.failures.append(f"t={w.clock.time:.3f} s: ball at ({p.x:.3f}, "
-                                       f"{p.y:.3f}) outside the scene {b}")
+            if not (
+                b.x_min - margin <= p.x <= b.x_max + margin
+                and b.y_min - margin <= p.y <= b.y_max + margin
+            ):
+                result.failures.append(
+                    f"t={w.clock.time:.3f} s: ball at ({p.x:.3f}, {p.y:.3f}) outside the scene {b}"
+                )
         for entity in w.swings:
             s = entity.swing
             if s is not None:
@@ -219,16 +228,18 @@ class Watcher:
             result.energy_reference = max(result.energy_reference, energy)
         result.energy_max = max(result.energy_max, energy)
         if energy > ENERGY_FACTOR * result.energy_reference and w.clock.time > reference_seconds:
-            result.failures.append(f"t={w.clock.time:.3f} s: energy {energy:.3f} J above "
-                                   f"{ENERGY_FACTOR:g} x the first {reference_seconds:g} s' "
-                                   f"largest, {result.energy_reference:.3f} J")
+            result.failures.append(
+                f"t={w.clock.time:.3f} s: energy {energy:.3f} J above "
+                f"{ENERGY_FACTOR:g} x the first {reference_seconds:g} s' "
+                f"largest, {result.energy_reference:.3f} J"
+            )
         if energy < -1e-6 * max(1.0, abs(self.floor)):
-            result.failures.append(f"t={w.clock.time:.3f} s: energy {energy:.3f} J below "
-                                   "the lowest state")
+            result.failures.append(
+                f"t={w.clock.time:.3f} s: energy {energy:.3f} J below the lowest state"
+            )
 
 
-def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float,
-                   y1: float) -> bool:
+def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float, y1: float) -> bool:
     """Whether the move (x0, y0) -> (x1, y1) crosses the board's mid-line, end to end."""
     pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
     cx, cy = pose.x, pose.y
@@ -243,8 +254,13 @@ def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float,
     return abs(at) < swing.board[0] / 2
 
 
-def run_case(case: Case, seconds: float, folder: Path, max_failures: int = 5,
-             prepare: Callable[[World, PhysicsSystem], None] | None = None) -> Result:
+def run_case(
+    case: Case,
+    seconds: float,
+    folder: Path,
+    max_failures: int = 5,
+    prepare: Callable[[World, PhysicsSystem], None] | None = None,
+) -> Result:
     """Simulate `seconds` of the case, checking as described above. `prepare` may alter the
     world and physics before the run (tests use it to prove the watcher can fail)."""
     world = build_world(load_scene(write_case(case, folder)))

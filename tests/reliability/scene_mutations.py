@@ -21,15 +21,64 @@ INF = float("inf")
 
 #: Replacement values: in range, at the bounds, just past them, wrong types, huge lists.
 EDGE_VALUES: list[Any] = [
-    1, 0.5, 0, -1, 0.01, 10, 30, 4000, 179, -179, 89, 1e-300, 1e300, -1e300, NAN, INF, -INF,
-    2**63 - 1, -(2**63), 240, 4096, 3.0, 100.0, 1000.0, True, "", "pendulum", "fixed",
-    "x.obj", "../../etc/passwd", [], [1, 2], [1, 2, 3], [0, 0, 0], [NAN, 0, 0], [1e300, 0],
-    ["a", "b"], [0.0] * 5000, {}, {"x": 1}, [{}],
+    1,
+    0.5,
+    0,
+    -1,
+    0.01,
+    10,
+    30,
+    4000,
+    179,
+    -179,
+    89,
+    1e-300,
+    1e300,
+    -1e300,
+    NAN,
+    INF,
+    -INF,
+    2**63 - 1,
+    -(2**63),
+    240,
+    4096,
+    3.0,
+    100.0,
+    1000.0,
+    True,
+    "",
+    "pendulum",
+    "fixed",
+    "x.obj",
+    "../../etc/passwd",
+    [],
+    [1, 2],
+    [1, 2, 3],
+    [0, 0, 0],
+    [NAN, 0, 0],
+    [1e300, 0],
+    ["a", "b"],
+    [0.0] * 5000,
+    {},
+    {"x": 1},
+    [{}],
 ]
 
 #: Values that are valid for most keys they land on, to push scenes to the edge and run them.
-NEAR_VALUES: list[Any] = [0.05, 0.0, 1.0, 20.0, 0.01, 10.0, 1e-6, 99.0, [0.0, 0.0],
-                          [0.01, 0.01, 0.01], [1.0, 1.0, 1.0], [-0.0, 50.0]]
+NEAR_VALUES: list[Any] = [
+    0.05,
+    0.0,
+    1.0,
+    20.0,
+    0.01,
+    10.0,
+    1e-6,
+    99.0,
+    [0.0, 0.0],
+    [0.01, 0.01, 0.01],
+    [1.0, 1.0, 1.0],
+    [-0.0, 50.0],
+]
 
 UNKNOWN_KEYS = ["radious", "colr", "mass2", "material_", "Ball"]
 
@@ -110,6 +159,7 @@ def mangle(raw: bytes, choose: Choose) -> bytes:
 
 
 # -- writing ---------------------------------------------------------------------------------
+
 
 def value_text(value: Any) -> str:
     """One TOML value (inline tables too), NaN and infinities spelled as TOML does."""

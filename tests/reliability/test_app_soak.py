@@ -30,7 +30,10 @@ def test_soak_stays_flat(tmp_path: Path) -> None:
     for c in cps:
         kinds = {k: v for k, v in c.by_kind.items() if k != "VertexArray"}
         assert kinds == {k: v for k, v in cps[0].by_kind.items() if k != "VertexArray"}, (
-            c.frame, c.by_kind, cps[0].by_kind)
+            c.frame,
+            c.by_kind,
+            cps[0].by_kind,
+        )
         assert c.by_kind.get("VertexArray", 0) <= c.vao_bound
     assert cps[-1].rss_mb - cps[1].rss_mb < RSS_SLACK_MB, [c.rss_mb for c in cps]
     second = result.median_ms(CYCLE, 2 * CYCLE, cpu=True)

@@ -45,60 +45,94 @@ def _png_bytes(image: Image.Image, **params) -> bytes:
 
 def _png_header_only(width: int, height: int) -> bytes:
     """A PNG whose header claims `width` x `height` with a few bytes of pixel data."""
+
     def chunk(kind: bytes, data: bytes) -> bytes:
-        return (struct.pack(">I", len(data)) + kind + data
-                + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
+        return (
+            struct.pack(">I", len(data))
+            + kind
+            + data
+            + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+        )
+
     ihdr = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(b"\0" * 64))
-            + chunk(b"IEND", b""))
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", ihdr)
+        + chunk(b"IDAT", zlib.compress(b"\0" * 64))
+        + chunk(b"IEND", b"")
+    )
 
 
 #: name -> (file name, how to write it, words the error must contain)
 BAD_MESHES: dict[str, tuple[str, Callable[[Path], None], str]] = {
     "empty": ("empty.obj", lambda p: p.write_bytes(b""), "empty"),
     "truncated": ("cut.obj", _truncated_obj, "truncated"),
-    "not a mesh (PNG bytes)": ("picture.obj",
-                               lambda p: p.write_bytes(_png_bytes(Image.new("RGB", (4, 4)))),
-                               "mesh"),
-    "not a mesh (prose)": ("notes.obj", lambda p: p.write_text("Dear diary,\ntoday I...\n"),
-                           "not a mesh"),
-    "no faces": ("points.obj", lambda p: p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
-                 "no faces"),
-    "degenerate triangles": ("flat.obj",
-                             lambda p: p.write_text("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"),
-                             "degenerate"),
-    "NaN vertex": ("nan.obj",
-                   lambda p: p.write_text("v 0 0 0\nv nan 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 4\n"
-                                          "f 2 3 4\n"),
-                   "NaN"),
-    "over 2M triangles": ("huge.obj",
-                          lambda p: p.write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\n"
-                                                  + b"f 1 2 3\n" * 2_000_001),
-                          "more than the 2,000,000"),
+    "not a mesh (PNG bytes)": (
+        "picture.obj",
+        lambda p: p.write_bytes(_png_bytes(Image.new("RGB", (4, 4)))),
+        "mesh",
+    ),
+    "not a mesh (prose)": (
+        "notes.obj",
+        lambda p: p.write_text("Dear diary,\ntoday I...\n"),
+        "not a mesh",
+    ),
+    "no faces": ("points.obj", lambda p: p.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "no faces"),
+    "degenerate triangles": (
+        "flat.obj",
+        lambda p: p.write_text("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"),
+        "degenerate",
+    ),
+    "NaN vertex": (
+        "nan.obj",
+        lambda p: p.write_text("v 0 0 0\nv nan 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 4\nf 2 3 4\n"),
+        "NaN",
+    ),
+    "over 2M triangles": (
+        "huge.obj",
+        lambda p: p.write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\n" + b"f 1 2 3\n" * 2_000_001),
+        "more than the 2,000,000",
+    ),
 }
 
 BAD_IMAGES: dict[str, tuple[str, Callable[[Path], None], str]] = {
     "empty": ("empty.png", lambda p: p.write_bytes(b""), "empty"),
-    "corrupt": ("corrupt.png", lambda p: p.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\x00" * 200),
-                "image"),
-    "truncated": ("cut.png", lambda p: p.write_bytes(_png_bytes(
-        Image.fromarray(np.random.default_rng(0).integers(0, 255, (64, 64, 3), np.uint8)),
-        compress_level=0)[:3000]), "truncated"),
+    "corrupt": (
+        "corrupt.png",
+        lambda p: p.write_bytes(b"\x89PNG\r\n\x1a\n" + b"\x00" * 200),
+        "image",
+    ),
+    "truncated": (
+        "cut.png",
+        lambda p: p.write_bytes(
+            _png_bytes(
+                Image.fromarray(np.random.default_rng(0).integers(0, 255, (64, 64, 3), np.uint8)),
+                compress_level=0,
+            )[:3000]
+        ),
+        "truncated",
+    ),
     "not an image": ("text.png", lambda p: p.write_text("hello"), "not an image"),
-    "20000 x 20000 header": ("bomb.png", lambda p: p.write_bytes(_png_header_only(20000, 20000)),
-                             "too large"),
+    "20000 x 20000 header": (
+        "bomb.png",
+        lambda p: p.write_bytes(_png_header_only(20000, 20000)),
+        "too large",
+    ),
 }
 
 #: Unusual but valid images: each must render (converted to RGBA8, downscaled if too wide).
 ODD_IMAGES: dict[str, Callable[[Path], None]] = {
     "1x1": lambda p: Image.new("RGB", (1, 1), (200, 10, 10)).save(p),
     "grey-scale": lambda p: Image.new("L", (16, 8), 128).save(p),
-    "16-bit grey": lambda p: Image.fromarray(
-        np.full((8, 16), 40000, np.uint16)).save(p),
-    "paletted": lambda p: Image.new("RGB", (16, 16), (10, 200, 30)).convert(
-        "P", palette=Image.Palette.ADAPTIVE, colors=4).save(p),
+    "16-bit grey": lambda p: Image.fromarray(np.full((8, 16), 40000, np.uint16)).save(p),
+    "paletted": lambda p: (
+        Image.new("RGB", (16, 16), (10, 200, 30))
+        .convert("P", palette=Image.Palette.ADAPTIVE, colors=4)
+        .save(p)
+    ),
     "wider than GL_MAX_TEXTURE_SIZE (16385 x 2)": lambda p: Image.new(
-        "RGB", (16385, 2), (90, 90, 200)).save(p),
+        "RGB", (16385, 2), (90, 90, 200)
+    ).save(p),
 }
 
 
@@ -115,13 +149,15 @@ def _scene_with(tmp_path: Path, key: str, file: Path) -> Path:
 
 
 def _render(scene: Path, tmp_path: Path):
-    return run_in_process(["render", "--config", str(scene), "--size", "32x24",
-                           "--out", str(tmp_path / "frame.png")])
+    return run_in_process(
+        ["render", "--config", str(scene), "--size", "32x24", "--out", str(tmp_path / "frame.png")]
+    )
 
 
 @pytest.mark.parametrize("name", list(BAD_MESHES))
-def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(tmp_path: Path,
-                                                                   name: str) -> None:
+def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(
+    tmp_path: Path, name: str
+) -> None:
     file_name, write, words = BAD_MESHES[name]
     mesh = tmp_path / file_name
     write(mesh)
@@ -133,8 +169,9 @@ def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(tmp_path: Pat
 
 
 @pytest.mark.parametrize("name", list(BAD_IMAGES))
-def test_a_bad_texture_loads_as_a_scene_and_fails_to_render_naming_it(tmp_path: Path,
-                                                                      name: str) -> None:
+def test_a_bad_texture_loads_as_a_scene_and_fails_to_render_naming_it(
+    tmp_path: Path, name: str
+) -> None:
     file_name, write, words = BAD_IMAGES[name]
     image = tmp_path / file_name
     write(image)
@@ -169,9 +206,26 @@ def test_the_window_command_stops_at_start_on_a_bad_mesh_or_texture(tmp_path: Pa
     image.parent.mkdir()
     BAD_MESHES["NaN vertex"][1](mesh)
     BAD_IMAGES["corrupt"][1](image)
-    procs = [(start_cli(["play", "--headless", "--frames", "2", "--size", "48x32", "--config",
-                         str(_scene_with(file.parent, key, file))], tmp_path), file, words)
-             for key, file, words in (("mesh", mesh, "NaN"), ("texture", image, "image"))]
+    procs = [
+        (
+            start_cli(
+                [
+                    "play",
+                    "--headless",
+                    "--frames",
+                    "2",
+                    "--size",
+                    "48x32",
+                    "--config",
+                    str(_scene_with(file.parent, key, file)),
+                ],
+                tmp_path,
+            ),
+            file,
+            words,
+        )
+        for key, file, words in (("mesh", mesh, "NaN"), ("texture", image, "image"))
+    ]
     for proc, file, words in procs:
         assert_clean_failure(finish(proc), str(file), words)
 
@@ -215,9 +269,14 @@ def app(tmp_path_factory):
 
     folder = tmp_path_factory.mktemp("app")
     gl = open_window((96, 64), headless=True)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
-              AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder,
-                         fixed_dt=1 / 60, panel=False))
+    app = App(
+        gl,
+        build_world(load_scene(DEFAULT_SCENE)),
+        load_key_bindings(DEFAULT_KEYS),
+        AppOptions(
+            save_path=folder / "saved.toml", screenshot_dir=folder, fixed_dt=1 / 60, panel=False
+        ),
+    )
     yield app
     app.release()
     gl.close()
@@ -244,14 +303,16 @@ def _drop(app, path: Path) -> None:
     pyglet.event.EventDispatcher.dispatch_event(app.window, "on_file_drop", 5, 5, [str(path)])
 
 
-RUNTIME_BAD = {**{f"image {k}": v for k, v in BAD_IMAGES.items()},
-               "a mesh file": ("ball.obj", lambda p: p.write_bytes(BALL_MESH.read_bytes()),
-                               "ball.obj")}
+RUNTIME_BAD = {
+    **{f"image {k}": v for k, v in BAD_IMAGES.items()},
+    "a mesh file": ("ball.obj", lambda p: p.write_bytes(BALL_MESH.read_bytes()), "ball.obj"),
+}
 
 
 @pytest.mark.parametrize("name", list(RUNTIME_BAD))
-def test_a_bad_dropped_file_is_a_hud_message_and_changes_nothing(fresh_app, tmp_path: Path,
-                                                                 name: str) -> None:
+def test_a_bad_dropped_file_is_a_hud_message_and_changes_nothing(
+    fresh_app, tmp_path: Path, name: str
+) -> None:
     file_name, write, _ = RUNTIME_BAD[name]
     path = tmp_path / file_name
     write(path)
@@ -269,14 +330,16 @@ def test_dropping_a_missing_file_or_a_folder_changes_nothing(fresh_app, tmp_path
     for path in (tmp_path / "missing.png", tmp_path):
         _drop(fresh_app, path)
         fresh_app.frame()
-        assert any(m.text.startswith(f"cannot use {path.name}")
-                   for m in fresh_app.world.ui.messages)
+        assert any(
+            m.text.startswith(f"cannot use {path.name}") for m in fresh_app.world.ui.messages
+        )
     assert _state(fresh_app) == before
 
 
 @pytest.mark.parametrize("name", list(ODD_IMAGES))
-def test_an_unusual_dropped_image_is_applied_and_drawn(fresh_app, tmp_path: Path,
-                                                       name: str) -> None:
+def test_an_unusual_dropped_image_is_applied_and_drawn(
+    fresh_app, tmp_path: Path, name: str
+) -> None:
     path = tmp_path / "odd.png"
     ODD_IMAGES[name](path)
     _drop(fresh_app, path)
@@ -286,7 +349,8 @@ def test_an_unusual_dropped_image_is_applied_and_drawn(fresh_app, tmp_path: Path
 
 
 def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
-        fresh_app, tmp_path: Path) -> None:
+    fresh_app, tmp_path: Path
+) -> None:
     from game.world.edits import perform
 
     broken, good = tmp_path / "broken.png", tmp_path / "good.png"
@@ -315,10 +379,11 @@ def perform_safely(perform, app, env) -> str:
         return refusal.message
 
 
-
 @settings(max_examples=80, deadline=None, derandomize=True)
-@given(values=st.lists(st.integers(-4, 4) | st.integers(-(2**62), 2**62), max_size=40),
-       flags=st.tuples(st.booleans(), st.booleans(), st.booleans()))
+@given(
+    values=st.lists(st.integers(-4, 4) | st.integers(-(2**62), 2**62), max_size=40),
+    flags=st.tuples(st.booleans(), st.booleans(), st.booleans()),
+)
 def test_the_loaders_sort_based_unique_matches_numpy(values: list[int], flags) -> None:
     """meshops.unique1d replaces np.unique in the mesh loader (numpy 2.3+'s hash-based
     unique made a 1M-triangle load 2x slower); its results must be np.unique's exactly."""
@@ -335,7 +400,8 @@ def test_the_loaders_sort_based_unique_matches_numpy(values: list[int], flags) -
 
 
 def test_a_texture_that_breaks_after_it_was_applied_is_a_message_not_a_crash(
-        fresh_app, tmp_path: Path) -> None:
+    fresh_app, tmp_path: Path
+) -> None:
     """The image is checked when applied, but loaded by the renderer at the next frame; if it
     was overwritten in between (or deleted, or changed after the texture cache evicted it),
     the frame goes on and the HUD names the file and the problem."""

@@ -33,8 +33,21 @@ from game.errors import ConfigError
 KNOWN_KEYS = {
     "simulation": ["gravity", "step_hz", "max_substeps", "iterations", "time_scale"],
     "ball": ["radius", "mass", "friction", "elasticity", "position", "velocity"],
-    "swing": ["kind", "mount", "rod_length", "angle", "damping", "drive", "board",
-              "corner_radius", "tilt", "mass", "friction", "elasticity", "center"],
+    "swing": [
+        "kind",
+        "mount",
+        "rod_length",
+        "angle",
+        "damping",
+        "drive",
+        "board",
+        "corner_radius",
+        "tilt",
+        "mass",
+        "friction",
+        "elasticity",
+        "center",
+    ],
     "light": ["direction", "power", "color"],
     "camera": ["position", "target", "fov_y"],
     "floor": ["y", "size"],
@@ -77,8 +90,12 @@ def scene_text(draw: st.DrawFn) -> bytes:
     return data
 
 
-@settings(max_examples=300, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=300,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(data=scene_text())
 def test_any_scene_loads_or_fails_with_a_specific_message(tmp_path: Path, data: bytes) -> None:
     path = tmp_path / "fuzz.toml"
@@ -111,8 +128,9 @@ def mutated_scene(draw: st.DrawFn) -> bytes:
 def check_simulate(path: Path, out: Path) -> bool:
     """Run `simulate --seconds 0.05` in-process; True when it ran (and wrote finite JSON)."""
     out.unlink(missing_ok=True)
-    outcome = run_in_process(["simulate", "--config", str(path), "--seconds", "0.05",
-                              "--out", str(out)])
+    outcome = run_in_process(
+        ["simulate", "--config", str(path), "--seconds", "0.05", "--out", str(out)]
+    )
     if outcome.code == 0:
         data = json.loads(out.read_text(encoding="utf-8"))  # allow_nan=False when written
         assert data["samples"] and data["summary"]["steps"] == round(0.05 * data["step_hz"])
@@ -122,8 +140,12 @@ def check_simulate(path: Path, out: Path) -> bool:
     return False
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=150,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(data=st.one_of(scene_text(), mutated_scene()))
 def test_simulate_runs_or_exits_2_naming_the_file(tmp_path: Path, data: bytes) -> None:
     path = tmp_path / "fuzz.toml"
@@ -156,8 +178,9 @@ COMMANDS = {
 def test_commands_as_subprocesses_run_or_exit_2(tmp_path: Path, seed: int) -> None:
     path = tmp_path / "scene.toml"
     path.write_bytes(mutant(random.Random(seed).randrange))
-    procs = {name: start_cli([*argv, "--config", str(path)], tmp_path)
-             for name, argv in COMMANDS.items()}
+    procs = {
+        name: start_cli([*argv, "--config", str(path)], tmp_path) for name, argv in COMMANDS.items()
+    }
     outcomes = {name: finish(proc) for name, proc in procs.items()}
     for outcome in outcomes.values():
         assert_ran_or_failed_cleanly(outcome, str(path))

@@ -26,14 +26,14 @@ def ctx():
     ctx.release()
 
 
-def test_missing_version_or_extension_stops_both_commands_naming_it(tmp_path: Path,
-                                                                    ctx) -> None:
+def test_missing_version_or_extension_stops_both_commands_naming_it(tmp_path: Path, ctx) -> None:
     have = f"{ctx.version_code // 100}.{ctx.version_code // 10 % 10}"
     present = sorted(ctx.extensions)[0]
     runs = {
         ("play", "4.6"): start_cli(PLAY, tmp_path, **{REQUIRE_ENV: "4.6"}),
-        ("play", MISSING_EXTENSION): start_cli(PLAY, tmp_path,
-                                               **{REQUIRE_ENV: f"3.3, {MISSING_EXTENSION}"}),
+        ("play", MISSING_EXTENSION): start_cli(
+            PLAY, tmp_path, **{REQUIRE_ENV: f"3.3, {MISSING_EXTENSION}"}
+        ),
         ("render", "9.0"): start_cli(RENDER, tmp_path, **{REQUIRE_ENV: "9.0"}),
         ("play", "present"): start_cli(PLAY, tmp_path, **{REQUIRE_ENV: f"{have},{present}"}),
     }
@@ -60,6 +60,9 @@ def test_check_names_the_first_missing_feature(ctx) -> None:
 def test_a_limit_below_the_renderers_need_is_named(ctx, monkeypatch) -> None:
     have = int(ctx.info["GL_MAX_TEXTURE_SIZE"])
     monkeypatch.setattr(gl_context, "MIN_TEXTURE_SIZE", have * 2)
-    with pytest.raises(RenderError, match=rf"has {have} texture size \(GL_MAX_TEXTURE_SIZE\); "
-                                          rf"the renderer needs {have * 2}"):
+    with pytest.raises(
+        RenderError,
+        match=rf"has {have} texture size \(GL_MAX_TEXTURE_SIZE\); "
+        rf"the renderer needs {have * 2}",
+    ):
         check_capabilities(ctx, required=())

@@ -20,9 +20,11 @@ from game.errors import ConfigError
 #: more wall time (4000 Hz: 17x the steps; time scale 0.01: 100 frames per step), and the
 #: 200 kg ball, run past t = 124.7 s where at the configured 10 solver iterations it sank
 #: through swing 2 (the physics now raises the iterations for such a ball).
-CI_SECONDS = {name: 120.0 for name in BY_NAME} | {"step rate 4000 Hz": 20.0,
-                                                  "time scale 0.01": 20.0,
-                                                  "ball 100x its board (200 kg)": 160.0}
+CI_SECONDS = {name: 120.0 for name in BY_NAME} | {
+    "step rate 4000 Hz": 20.0,
+    "time scale 0.01": 20.0,
+    "ball 100x its board (200 kg)": 160.0,
+}
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
@@ -40,8 +42,11 @@ def test_a_heavy_ball_gets_more_solver_iterations(tmp_path: Path) -> None:
     from game.systems.physics.space import solver_iterations
     from game.world import build_world
 
-    for name, expected in (("shipped scene", 10), ("ball 100x heavier (25 kg)", 10),
-                           ("ball 100x its board (200 kg)", 20)):
+    for name, expected in (
+        ("shipped scene", 10),
+        ("ball 100x heavier (25 kg)", 10),
+        ("ball 100x its board (200 kg)", 20),
+    ):
         world = build_world(load_scene(write_case(BY_NAME[name], tmp_path)))
         assert solver_iterations(world) == expected, name
 
@@ -55,8 +60,12 @@ def test_a_hitch_is_never_one_long_step(tmp_path: Path) -> None:
     for hitch in (0.5, 5.0, 3600.0):
         report = physics.update(world, hitch)
         assert report.steps == world.simulation.max_substeps
-        assert math.isclose(report.dropped_time, hitch - report.steps * world.simulation.dt,
-                            rel_tol=1e-9, abs_tol=world.simulation.dt)
+        assert math.isclose(
+            report.dropped_time,
+            hitch - report.steps * world.simulation.dt,
+            rel_tol=1e-9,
+            abs_tol=world.simulation.dt,
+        )
 
 
 def _falling_ball(scene: dict) -> None:
@@ -79,8 +88,9 @@ def test_the_watcher_catches_a_real_tunnel(tmp_path: Path) -> None:
     case = Case("unclamped falling ball", _falling_ball)
     result = run_case(case, 2.0, tmp_path, prepare=unclamp)
     assert result.tunnels >= 1, result
-    assert any("through swing 0 from (-2.200, 6.388) to (-2.200, 2.978)" in f
-               for f in result.failures), result.failures
+    assert any(
+        "through swing 0 from (-2.200, 6.388) to (-2.200, 2.978)" in f for f in result.failures
+    ), result.failures
     clamped = run_case(case, 2.0, tmp_path)
     assert clamped.ok, clamped.failures
 

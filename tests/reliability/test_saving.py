@@ -49,7 +49,8 @@ def _files(folder: Path) -> list[str]:
 
 
 def test_save_goes_through_a_synced_temporary_file_in_the_same_folder(
-        old_and_new, monkeypatch) -> None:
+    old_and_new, monkeypatch
+) -> None:
     path, _, new = old_and_new
     calls: list[tuple] = []
     real_fsync, real_replace = os.fsync, os.replace
@@ -105,6 +106,7 @@ class _FailingFile:
 def _fail_with(exc: BaseException):
     def fail(*args, **kwargs):
         raise exc
+
     return fail
 
 
@@ -114,20 +116,24 @@ STEPS = ["mkstemp", "write-half", "write-nothing", "flush", "fsync", "replace", 
 
 @pytest.mark.parametrize("step", STEPS)
 def test_a_save_interrupted_at_any_step_leaves_the_previous_file(
-        old_and_new, monkeypatch, step: str) -> None:
+    old_and_new, monkeypatch, step: str
+) -> None:
     path, old_text, new = old_and_new
     real_fdopen = os.fdopen
     error: type[BaseException] = UserError
     if step == "mkstemp":
-        monkeypatch.setattr(tempfile, "mkstemp", _fail_with(OSError(errno.EROFS,
-                                                                    "Read-only file system")))
+        monkeypatch.setattr(
+            tempfile, "mkstemp", _fail_with(OSError(errno.EROFS, "Read-only file system"))
+        )
     elif step.startswith("write"):
         keep = 0 if step == "write-nothing" else len(old_text) // 2
-        monkeypatch.setattr(os, "fdopen", lambda *a, **k: _FailingFile(real_fdopen(*a, **k),
-                                                                        keep, "write"))
+        monkeypatch.setattr(
+            os, "fdopen", lambda *a, **k: _FailingFile(real_fdopen(*a, **k), keep, "write")
+        )
     elif step == "flush":
-        monkeypatch.setattr(os, "fdopen", lambda *a, **k: _FailingFile(real_fdopen(*a, **k),
-                                                                        10**9, "flush"))
+        monkeypatch.setattr(
+            os, "fdopen", lambda *a, **k: _FailingFile(real_fdopen(*a, **k), 10**9, "flush")
+        )
     elif step == "fsync":
         monkeypatch.setattr(os, "fsync", _fail_with(OSError(errno.EIO, "Input/output error")))
     elif step == "replace":
@@ -145,8 +151,9 @@ def test_a_save_interrupted_at_any_step_leaves_the_previous_file(
     assert _files(path.parent) == ["scene.toml"]  # no temporary file left behind
 
 
-def test_a_failing_folder_sync_after_the_rename_keeps_the_new_file(old_and_new,
-                                                                   monkeypatch) -> None:
+def test_a_failing_folder_sync_after_the_rename_keeps_the_new_file(
+    old_and_new, monkeypatch
+) -> None:
     """Past the rename the new file is complete; syncing the folder is best effort."""
     path, _, new = old_and_new
     real_open = os.open
@@ -188,8 +195,13 @@ def test_killing_a_process_mid_save_leaves_a_whole_file(tmp_path: Path) -> None:
     b = replace(a, lights=a.lights[:1])
     rng = random.Random(5)
     for _ in range(4):
-        proc = subprocess.Popen([sys.executable, "-c", SAVER, str(path)], cwd=ROOT,
-                                env=cli_env(), stdout=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(
+            [sys.executable, "-c", SAVER, str(path)],
+            cwd=ROOT,
+            env=cli_env(),
+            stdout=subprocess.PIPE,
+            text=True,
+        )
         try:
             assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
             time.sleep(rng.uniform(0.01, 0.2))
@@ -205,11 +217,14 @@ def test_killing_a_process_mid_save_leaves_a_whole_file(tmp_path: Path) -> None:
 BASE = default_scene()
 
 
-@settings(max_examples=60, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=60,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(choices=st.lists(st.integers(0, 10**6), min_size=12, max_size=12))
-def test_any_loadable_scene_saves_and_reloads_equal(tmp_path: Path,
-                                                    choices: list[int]) -> None:
+def test_any_loadable_scene_saves_and_reloads_equal(tmp_path: Path, choices: list[int]) -> None:
     """Load a mutant of the shipped scene; if it loads, what is saved reloads equal."""
     it = iter(choices * 4)
     source = tmp_path / "in.toml"
@@ -226,15 +241,19 @@ def test_unwritable_destinations_give_one_line_not_a_crash(tmp_path: Path) -> No
     cfg = load_scene(DEFAULT_SCENE)
     blocker = tmp_path / "a-file"
     blocker.write_text("x")
-    for path in (blocker / "scene.toml", Path("/proc/swingball-no-such/scene.toml"),
-                 tmp_path / "folder-named-like-the-file"):
+    for path in (
+        blocker / "scene.toml",
+        Path("/proc/swingball-no-such/scene.toml"),
+        tmp_path / "folder-named-like-the-file",
+    ):
         if path.name.startswith("folder"):
             path.mkdir()
         with pytest.raises(UserError) as caught:
             save_scene(cfg, path)
         message = str(caught.value)
-        assert message.startswith(f"{path.resolve()}: cannot save the scene") and \
-            "\n" not in message, message
+        assert (
+            message.startswith(f"{path.resolve()}: cannot save the scene") and "\n" not in message
+        ), message
 
 
 def test_a_missing_folder_is_created(tmp_path: Path) -> None:
@@ -253,8 +272,12 @@ def test_the_app_reports_a_failed_save_in_the_hud_and_keeps_running(tmp_path: Pa
     blocker = tmp_path / "a-file"
     blocker.write_text("x")
     gl = open_window((64, 48), headless=True)
-    app = App(gl, build_world(load_scene(DEFAULT_SCENE)), load_key_bindings(DEFAULT_KEYS),
-              AppOptions(save_path=blocker / "scene.toml", fixed_dt=1 / 60, panel=False))
+    app = App(
+        gl,
+        build_world(load_scene(DEFAULT_SCENE)),
+        load_key_bindings(DEFAULT_KEYS),
+        AppOptions(save_path=blocker / "scene.toml", fixed_dt=1 / 60, panel=False),
+    )
     try:
         before = replace(world_to_config(app.world), source=None)
         app.world.requests.save = blocker / "scene.toml"
@@ -267,4 +290,3 @@ def test_the_app_reports_a_failed_save_in_the_hud_and_keeps_running(tmp_path: Pa
     finally:
         app.release()
         gl.close()
-

@@ -32,51 +32,113 @@ from game.world.world import World
 
 
 def settings(**kw: object) -> RenderSettings:
-    base = dict(shading="phong", shadows=True, shadow_map_size=512, pcf=4, render_scale=1.0,
-                auto_scale=False, target_fps=30.0, gizmos=False,
-                background=(0.1, 0.2, 0.3), ambient=1.0)
+    base = dict(
+        shading="phong",
+        shadows=True,
+        shadow_map_size=512,
+        pcf=4,
+        render_scale=1.0,
+        auto_scale=False,
+        target_fps=30.0,
+        gizmos=False,
+        background=(0.1, 0.2, 0.3),
+        ambient=1.0,
+    )
     base.update(kw)
     return RenderSettings(**base)  # type: ignore[arg-type]
 
 
-def material(color=(0.6, 0.5, 0.4), texture: Path | None = None, ka=0.2, kd=0.7, ks=0.5,
-             shininess=8.0) -> Material:
+def material(
+    color=(0.6, 0.5, 0.4), texture: Path | None = None, ka=0.2, kd=0.7, ks=0.5, shininess=8.0
+) -> Material:
     return Material(color=color, texture=texture, ka=ka, kd=kd, ks=ks, shininess=shininess)
 
 
-def floor_entity(eid: int, size=(4.0, 4.0), y: float = 0.0, mat: Material | None = None
-                 ) -> Entity:
+def floor_entity(eid: int, size=(4.0, 4.0), y: float = 0.0, mat: Material | None = None) -> Entity:
     pose = Pose(0.0, y - FLOOR_THICKNESS / 2, 0.0)
-    return Entity(eid, "floor", EntityKind.FLOOR, Transform(pose.copy(), pose.copy()),
-                  mat or material(), MeshRef(FLOOR_MESH, (size[0], FLOOR_THICKNESS, size[1])))
+    return Entity(
+        eid,
+        "floor",
+        EntityKind.FLOOR,
+        Transform(pose.copy(), pose.copy()),
+        mat or material(),
+        MeshRef(FLOOR_MESH, (size[0], FLOOR_THICKNESS, size[1])),
+    )
 
 
-def board_entity(eid: int, center=(0.0, 1.0), board=(1.0, 0.06, 0.6), tilt: float = 0.0,
-                 mat: Material | None = None) -> Entity:
-    body = SwingBody(kind="fixed", board=board, corner_radius=0.01, tilt=tilt, mass=1.0,
-                     friction=0.9, elasticity=0.1, center=center)
+def board_entity(
+    eid: int,
+    center=(0.0, 1.0),
+    board=(1.0, 0.06, 0.6),
+    tilt: float = 0.0,
+    mat: Material | None = None,
+) -> Entity:
+    body = SwingBody(
+        kind="fixed",
+        board=board,
+        corner_radius=0.01,
+        tilt=tilt,
+        mass=1.0,
+        friction=0.9,
+        elasticity=0.1,
+        center=center,
+    )
     pose = body.board_pose()
-    return Entity(eid, "board", EntityKind.SWING, Transform(pose.copy(), pose.copy()),
-                  mat or material(), MeshRef(BOARD_MESH, board), swing=body)
+    return Entity(
+        eid,
+        "board",
+        EntityKind.SWING,
+        Transform(pose.copy(), pose.copy()),
+        mat or material(),
+        MeshRef(BOARD_MESH, board),
+        swing=body,
+    )
 
 
-def ball_entity(eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0,
-                mat: Material | None = None) -> Entity:
+def ball_entity(
+    eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0, mat: Material | None = None
+) -> Entity:
     pose = Pose(pos[0], pos[1], 0.0)
-    body = BallBody(radius=radius, mass=1.0, friction=0.9, elasticity=0.1,
-                    spawn_position=pos, spawn_velocity=(0.0, 0.0))
-    return Entity(eid, "ball", EntityKind.BALL, Transform(pose.copy(), pose.copy(), z),
-                  mat or material(color=(0.8, 0.2, 0.1)),
-                  MeshRef(BALL_MESH, (2 * radius,) * 3), ball=body)
+    body = BallBody(
+        radius=radius,
+        mass=1.0,
+        friction=0.9,
+        elasticity=0.1,
+        spawn_position=pos,
+        spawn_velocity=(0.0, 0.0),
+    )
+    return Entity(
+        eid,
+        "ball",
+        EntityKind.BALL,
+        Transform(pose.copy(), pose.copy(), z),
+        mat or material(color=(0.8, 0.2, 0.1)),
+        MeshRef(BALL_MESH, (2 * radius,) * 3),
+        ball=body,
+    )
 
 
-def make_world(entities: list[Entity], lights: list[DirectionalLight], camera: Camera,
-               **render: object) -> World:
-    sim = SimulationSettings(gravity=9.81, step_hz=240, max_substeps=8, iterations=10,
-                             time_scale=1.0, stall_speed=0.02, stall_seconds=3.0,
-                             speed_safety=0.5)
-    return World(entities=entities, lights=lights, camera=camera, render=settings(**render),
-                 simulation=sim, config=SceneConfig())
+def make_world(
+    entities: list[Entity], lights: list[DirectionalLight], camera: Camera, **render: object
+) -> World:
+    sim = SimulationSettings(
+        gravity=9.81,
+        step_hz=240,
+        max_substeps=8,
+        iterations=10,
+        time_scale=1.0,
+        stall_speed=0.02,
+        stall_seconds=3.0,
+        speed_safety=0.5,
+    )
+    return World(
+        entities=entities,
+        lights=lights,
+        camera=camera,
+        render=settings(**render),
+        simulation=sim,
+        config=SceneConfig(),
+    )
 
 
 def free_target(ctx, fbo) -> None:
@@ -100,8 +162,10 @@ class Rays:
 
 def pixel_rays(camera: Camera, size: tuple[int, int]) -> Rays:
     w, h = size
-    inv = np.linalg.inv(perspective(camera.fov_y, w / h, NEAR, FAR)
-                        @ look_at(camera.position, camera.target, camera.up))
+    inv = np.linalg.inv(
+        perspective(camera.fov_y, w / h, NEAR, FAR)
+        @ look_at(camera.position, camera.target, camera.up)
+    )
     cols = (np.arange(w) + 0.5) / w * 2 - 1
     rows = 1 - (np.arange(h) + 0.5) / h * 2  # row 0 is the top
     x, y = np.meshgrid(cols, rows)
@@ -114,13 +178,13 @@ def pixel_rays(camera: Camera, size: tuple[int, int]) -> Rays:
 
 def hit_plane_y(rays: Rays, y: float) -> tuple[np.ndarray, np.ndarray]:
     """World points where each ray meets the plane at height y, and a mask of valid hits."""
-    t = (y - rays.origin[1]) / np.where(np.abs(rays.dirs[..., 1]) > 1e-12, rays.dirs[..., 1],
-                                        1e-12)
+    t = (y - rays.origin[1]) / np.where(np.abs(rays.dirs[..., 1]) > 1e-12, rays.dirs[..., 1], 1e-12)
     return rays.origin + rays.dirs * t[..., None], t > 0
 
 
-def phong_terms(n: np.ndarray, v: np.ndarray, to_light: np.ndarray, shininess: float
-                ) -> tuple[np.ndarray, np.ndarray]:
+def phong_terms(
+    n: np.ndarray, v: np.ndarray, to_light: np.ndarray, shininess: float
+) -> tuple[np.ndarray, np.ndarray]:
     """max(N.L, 0) and the specular term max(R.V, 0)^m (0 where N.L <= 0)."""
     ndl = np.sum(n * to_light, axis=-1)
     d = np.maximum(ndl, 0.0)
@@ -129,12 +193,16 @@ def phong_terms(n: np.ndarray, v: np.ndarray, to_light: np.ndarray, shininess: f
     return d, s
 
 
-def phong(albedo, ka, kd, ks, ambient, lights: list[DirectionalLight], d_terms, s_terms,
-          vis=None) -> np.ndarray:
+def phong(
+    albedo, ka, kd, ks, ambient, lights: list[DirectionalLight], d_terms, s_terms, vis=None
+) -> np.ndarray:
     """I = ambient*ka*albedo + sum_l vis_l*power_l*color_l*(kd*d_l*albedo + ks*s_l)."""
     albedo = np.asarray(albedo, dtype=np.float64)
-    out = ambient * ka * albedo * np.ones(np.shape(d_terms[0]) + (3,)) if lights else (
-        ambient * ka * albedo)
+    out = (
+        ambient * ka * albedo * np.ones(np.shape(d_terms[0]) + (3,))
+        if lights
+        else (ambient * ka * albedo)
+    )
     for i, light in enumerate(lights):
         rad = np.asarray(light.color) * light.power
         vi = 1.0 if vis is None else vis[i][..., None]

@@ -32,18 +32,23 @@ from game.world.components import Camera, DirectionalLight
 
 SIZE = (256, 256)
 MAT = material(color=(0.7, 0.6, 0.5), ka=0.3, kd=0.8, ks=0.0)
-LIGHTS = [DirectionalLight((0.9, -1.0, 0.45), 0.5, (1.0, 0.9, 0.8)),
-          DirectionalLight((-0.5, -1.0, 0.2), 0.4, (0.6, 0.8, 1.0)),
-          DirectionalLight((0.1, -1.0, -0.6), 0.3, (1.0, 1.0, 1.0))]
+LIGHTS = [
+    DirectionalLight((0.9, -1.0, 0.45), 0.5, (1.0, 0.9, 0.8)),
+    DirectionalLight((-0.5, -1.0, 0.2), 0.4, (0.6, 0.8, 1.0)),
+    DirectionalLight((0.1, -1.0, -0.6), 0.3, (1.0, 1.0, 1.0)),
+]
 
 
 def _world(mat=MAT, lights=LIGHTS):
-    entities = [floor_entity(1, size=(4.0, 4.0), mat=mat),
-                board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
-                ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT)]
+    entities = [
+        floor_entity(1, size=(4.0, 4.0), mat=mat),
+        board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
+        ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT),
+    ]
     cam = Camera((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0)
-    return make_world(entities, list(lights), cam, shading="phong", shadow_map_size=1024,
-                      pcf=4, ambient=1.0)
+    return make_world(
+        entities, list(lights), cam, shading="phong", shadow_map_size=1024, pcf=4, ambient=1.0
+    )
 
 
 def _render(ctx, world, floor_shadows="auto"):
@@ -53,8 +58,11 @@ def _render(ctx, world, floor_shadows="auto"):
         rs.update(world, fbo, (0, 0, *SIZE))
         img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
         depth = read_depth(fbo, (0, 0, *SIZE))
-        info = {"texel": rs.light_map.texel, "map": rs.light_map.texture is not None,
-                "masks": len(rs.masks.groups)}
+        info = {
+            "texel": rs.light_map.texel,
+            "map": rs.light_map.texture is not None,
+            "masks": len(rs.masks.groups),
+        }
     finally:
         rs.release()
         free_target(ctx, fbo)
@@ -67,8 +75,11 @@ def _casters(world) -> trimesh.Trimesh:
         if it.floor:
             continue
         data = load_mesh(it.mesh, it.size)
-        parts.append(trimesh.Trimesh(data.positions @ it.model[:3, :3].T + it.model[:3, 3],
-                                     data.indices, process=False))
+        parts.append(
+            trimesh.Trimesh(
+                data.positions @ it.model[:3, :3].T + it.model[:3, 3], data.indices, process=False
+            )
+        )
     return trimesh.util.concatenate(parts)
 
 
@@ -77,10 +88,14 @@ def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
     img, depth, info = _render(ctx, world)
     assert info["map"] and info["masks"] == 0
     cam = world.camera
-    pts = unproject(depth, perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
-                    @ look_at(cam.position, cam.target, cam.up))
-    valid = (np.abs(pts[..., 1]) < 2e-3) & (np.abs(pts[..., 0]) < 1.95) & (
-        np.abs(pts[..., 2]) < 1.95)
+    pts = unproject(
+        depth,
+        perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+        @ look_at(cam.position, cam.target, cam.up),
+    )
+    valid = (
+        (np.abs(pts[..., 1]) < 2e-3) & (np.abs(pts[..., 0]) < 1.95) & (np.abs(pts[..., 2]) < 1.95)
+    )
     assert valid.sum() > 20000
     casters = _casters(world)
     up = np.array([0.0, 1.0, 0.0])
@@ -98,8 +113,9 @@ def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
         truth = np.zeros(valid.shape, dtype=bool)
         truth[valid] = cast(pts[valid], np.broadcast_to(up, pts[valid].shape))
         shadowed_by.append(truth)
-        band |= penumbra_band(pts, np.broadcast_to(up, pts.shape), truth, valid,
-                              info["texel"], cast)
+        band |= penumbra_band(
+            pts, np.broadcast_to(up, pts.shape), truth, valid, info["texel"], cast
+        )
         term = np.asarray(light.color) * light.power * max(float(lvec[1]), 0.0)
         expected += MAT.kd * np.where(truth[valid][:, None], 0.0, term)
     expected = np.clip(expected * np.asarray(MAT.color), 0, 1) * 255
@@ -140,8 +156,10 @@ def test_shiny_floor_uses_masks_and_no_shadows_use_neither(ctx):
 def test_light_map_holds_one_to_sixteen_lights(ctx, count):
     """Up to 16 lights (each a depth layer in the map's pass); light below the horizon
     and grazing light are never subtracted."""
-    lights = [DirectionalLight((np.cos(k), -1.0 + 0.05 * k, np.sin(k)), 0.05, (1.0, 1.0, 1.0))
-              for k in range(count - 1)]
+    lights = [
+        DirectionalLight((np.cos(k), -1.0 + 0.05 * k, np.sin(k)), 0.05, (1.0, 1.0, 1.0))
+        for k in range(count - 1)
+    ]
     lights.append(DirectionalLight((0.0, 1.0, 0.0), 0.5, (1.0, 1.0, 1.0)))  # from below
     img, _, info = _render(ctx, _world(lights=lights))
     assert info["map"]
@@ -168,17 +186,19 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
     mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
 
     def render(ball_z: float, floor_shadows: str = "auto"):
-        entities = [floor_entity(1, size=(4.0, 4.0), mat=mat),
-                    ball_entity(2, pos=(0.0, 0.1), radius=0.08, z=ball_z, mat=mat)]
-        world = make_world(entities, [light], cam, shading="phong", shadow_map_size=1024,
-                           pcf=4, ambient=1.0)
+        entities = [
+            floor_entity(1, size=(4.0, 4.0), mat=mat),
+            ball_entity(2, pos=(0.0, 0.1), radius=0.08, z=ball_z, mat=mat),
+        ]
+        world = make_world(
+            entities, [light], cam, shading="phong", shadow_map_size=1024, pcf=4, ambient=1.0
+        )
         fbo = offscreen_framebuffer(ctx, SIZE)
         rs = RenderSystem(ctx, floor_shadows=floor_shadows)
         try:
             rs.update(world, fbo, (0, 0, *SIZE))
             floor = next(i for i in build_items(world)[0] if i.floor)
-            skipped = rs._sides_unshadowable(floor, rs.meshes.get(floor.mesh, floor.size,
-                                                                   "floor"))
+            skipped = rs._sides_unshadowable(floor, rs.meshes.get(floor.mesh, floor.size, "floor"))
             return read_pixels(fbo, (0, 0, *SIZE)).astype(int), skipped
         finally:
             rs.release()

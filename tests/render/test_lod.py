@@ -62,10 +62,10 @@ def test_textured_objects_keep_their_full_mesh(ctx, tmp_path):
 
     tex = tmp_path / "t.png"
     Image.new("RGB", (4, 4), (200, 100, 50)).save(tex)
-    board = board_entity(1, center=(0.0, 1.0), board=(1.4, 0.05, 0.8),
-                         mat=material(texture=tex))
+    board = board_entity(1, center=(0.0, 1.0), board=(1.4, 0.05, 0.8), mat=material(texture=tex))
     assert _triangles(ctx, board, _camera_at(12.0)) == _triangles(
-        ctx, board, _camera_at(12.0), lod=False)
+        ctx, board, _camera_at(12.0), lod=False
+    )
 
 
 def test_lod_leaves_the_default_scene_picture_alone(ctx):

@@ -44,8 +44,10 @@ def _render(ctx, world, **kw):
         free_target(ctx, fbo)
 
 
-LIGHTS = [DirectionalLight((0.3, -1.0, -0.4), 0.8, (1.0, 0.9, 0.8)),
-          DirectionalLight((-0.6, -0.7, 0.2), 0.5, (0.4, 0.6, 1.0))]
+LIGHTS = [
+    DirectionalLight((0.3, -1.0, -0.4), 0.8, (1.0, 0.9, 0.8)),
+    DirectionalLight((-0.6, -0.7, 0.2), 0.5, (0.4, 0.6, 1.0)),
+]
 
 
 def _interior(mask: np.ndarray, margin: int = 2) -> np.ndarray:
@@ -57,8 +59,9 @@ def _interior(mask: np.ndarray, margin: int = 2) -> np.ndarray:
     return out
 
 
-def _gouraud_expected(mesh, model_y: float, points: np.ndarray, eye: np.ndarray, mat, lights
-                      ) -> tuple[np.ndarray, np.ndarray]:
+def _gouraud_expected(
+    mesh, model_y: float, points: np.ndarray, eye: np.ndarray, mat, lights
+) -> tuple[np.ndarray, np.ndarray]:
     """Per-vertex (d, s) terms interpolated with the point's barycentrics in its triangle
     of the top face (world-space barycentrics are the perspective-correct weights)."""
     pos = mesh.positions.astype(np.float64) + np.array([0.0, model_y, 0.0])
@@ -120,8 +123,7 @@ def test_lit_colour_matches_phong_formula(ctx, shading, receiver, ks):
     else:
         terms = [phong_terms(n, v, to_light(lt), mat.shininess) for lt in LIGHTS]
         d_terms, s_terms = [t[0] for t in terms], [t[1] for t in terms]
-    want = np.round(phong(mat.color, mat.ka, mat.kd, mat.ks, 0.9, LIGHTS, d_terms, s_terms)
-                    * 255)
+    want = np.round(phong(mat.color, mat.ka, mat.kd, mat.ks, 0.9, LIGHTS, d_terms, s_terms) * 255)
     err = np.abs(img - want)[on]
     assert err.max() <= TOL, f"max error {err.max()} levels at {shading}/{receiver}"
     if ks > 0:
@@ -137,16 +139,16 @@ def test_shading_modes_differ_where_they_should(ctx):
     light = DirectionalLight((0.0, -0.8, 0.9), 1.0, (1.0, 1.0, 1.0))
     imgs = {}
     for shading in ("gouraud", "phong"):
-        world = make_world([floor_entity(1, size=(6.0, 6.0), mat=mat)], [light], cam,
-                           shading=shading)
+        world = make_world(
+            [floor_entity(1, size=(6.0, 6.0), mat=mat)], [light], cam, shading=shading
+        )
         imgs[shading] = _render(ctx, world)
     assert np.abs(imgs["gouraud"] - imgs["phong"]).max() > 10
 
 
 def test_background_is_exact(ctx):
     bg = (0.13, 0.5, 0.91)
-    world = make_world([floor_entity(1, size=(1.0, 1.0))], LIGHTS, oblique_camera(),
-                       background=bg)
+    world = make_world([floor_entity(1, size=(1.0, 1.0))], LIGHTS, oblique_camera(), background=bg)
     img = _render(ctx, world)
     want = np.round(np.array(bg) * 255)
     assert (img[0, 0] == want).all() and (img[0, -1] == want).all()

@@ -29,20 +29,25 @@ def test_time_moves_the_scene(tmp_path):
 @pytest.mark.parametrize("suffix", [".mp4", ".gif"])
 def test_tiny_video(tmp_path, suffix):
     out = tmp_path / f"clip{suffix}"
-    assert main(["render", "--size", "64x48", "--video", str(out), "--seconds", "0.3",
-                 "--fps", "10"]) == 0
+    assert (
+        main(["render", "--size", "64x48", "--video", str(out), "--seconds", "0.3", "--fps", "10"])
+        == 0
+    )
     assert out.stat().st_size > 500
     if suffix == ".gif":
         with Image.open(out) as im:
             assert im.n_frames == 3
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["--size", "12by4"], "WIDTHxHEIGHT"),
-    (["--size", "0x10"], "between 1 and"),
-    (["--time", "-1"], "--time"),
-    (["--video", "x.avi"], ".mp4, .gif or .webp"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--size", "12by4"], "WIDTHxHEIGHT"),
+        (["--size", "0x10"], "between 1 and"),
+        (["--time", "-1"], "--time"),
+        (["--video", "x.avi"], ".mp4, .gif or .webp"),
+    ],
+)
 def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
     if "--video" in args:
         args = ["--video", str(tmp_path / "x.avi"), "--seconds", "0.1", "--size", "32x32"]
@@ -59,7 +64,9 @@ def test_mp4_falls_back_to_gif_when_ffmpeg_cannot_start(tmp_path, monkeypatch, c
 
     monkeypatch.setattr(imageio_ffmpeg, "write_frames", broken)
     out = tmp_path / "clip.mp4"
-    assert main(["render", "--size", "48x32", "--video", str(out), "--seconds", "0.2",
-                 "--fps", "10"]) == 0
+    assert (
+        main(["render", "--size", "48x32", "--video", str(out), "--seconds", "0.2", "--fps", "10"])
+        == 0
+    )
     assert not out.exists() and (tmp_path / "clip.gif").stat().st_size > 100
     assert "clip.gif instead" in capsys.readouterr().err

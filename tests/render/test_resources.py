@@ -34,9 +34,12 @@ def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path)
         path = tmp_path / f"t{k}.png"
         Image.fromarray(np.full((32, 32, 3), colour, dtype=np.uint8)).save(path)
         textures.append(path)
-    world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
-                       [DirectionalLight((0.2, -1.0, -0.3), 0.8, (1.0, 1.0, 1.0))],
-                       oblique_camera(), shadow_map_size=256)
+    world = make_world(
+        [floor_entity(1), board_entity(2), ball_entity(3)],
+        [DirectionalLight((0.2, -1.0, -0.3), 0.8, (1.0, 1.0, 1.0))],
+        oblique_camera(),
+        shadow_map_size=256,
+    )
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
     counts, rss = [], []
@@ -44,8 +47,9 @@ def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path)
         for i in range(1000):
             wanted = 1 + abs(i % 8 - 4)  # 5, 4, 3, 2, 1, 2, 3, 4, 5, ... lights
             while len(world.lights) < wanted:
-                world.lights.append(DirectionalLight((0.1 * (i % 7), -1.0, 0.2), 0.3,
-                                                     (1.0, 0.5, 0.2)))
+                world.lights.append(
+                    DirectionalLight((0.1 * (i % 7), -1.0, 0.2), 0.3, (1.0, 0.5, 0.2))
+                )
             while len(world.lights) > wanted:
                 world.lights.pop(0)
             world.entities[2].material.texture = textures[i % 3]
@@ -67,10 +71,15 @@ def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path)
 
 
 def test_release_frees_everything(ctx):
-    world = make_world([floor_entity(1), ball_entity(2)],
-                       [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
-                       oblique_camera(), gizmos=True, shadow_debug=True, physics_debug=True,
-                       render_scale=0.5)
+    world = make_world(
+        [floor_entity(1), ball_entity(2)],
+        [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
+        oblique_camera(),
+        gizmos=True,
+        shadow_debug=True,
+        physics_debug=True,
+        render_scale=0.5,
+    )
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
     rs.update(world, fbo, (0, 0, *SIZE))
@@ -96,9 +105,11 @@ def test_bad_files_stop_the_first_frame(ctx, tmp_path):
 def test_unusable_texture_or_mesh_at_run_time_is_reported_not_fatal(ctx, tmp_path):
     bad = tmp_path / "broken.png"
     bad.write_bytes(b"not a png")
-    world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
-                       [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
-                       oblique_camera())
+    world = make_world(
+        [floor_entity(1), board_entity(2), ball_entity(3)],
+        [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
+        oblique_camera(),
+    )
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
     try:
@@ -117,10 +128,13 @@ def test_unusable_texture_or_mesh_at_run_time_is_reported_not_fatal(ctx, tmp_pat
 
 def test_sixteen_lights_from_every_side_render_cleanly(ctx):
     dirs = [(0, 1, 0), (1, 0, 0), (0, -1, 0), (0.3, -0.01, 0.2)] + [
-        (np.cos(k), -0.5 - 0.04 * k, np.sin(k)) for k in range(13)]
-    world = make_world([floor_entity(1), board_entity(2), ball_entity(3)],
-                       [DirectionalLight(d, 0.1, (1.0, 1.0, 1.0)) for d in dirs],
-                       oblique_camera())
+        (np.cos(k), -0.5 - 0.04 * k, np.sin(k)) for k in range(13)
+    ]
+    world = make_world(
+        [floor_entity(1), board_entity(2), ball_entity(3)],
+        [DirectionalLight(d, 0.1, (1.0, 1.0, 1.0)) for d in dirs],
+        oblique_camera(),
+    )
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
     try:

@@ -34,9 +34,11 @@ MAT = material(color=(0.6, 0.6, 0.6), ka=0.3, kd=0.7, ks=0.0)
 
 
 def _scene():
-    entities = [floor_entity(1, size=(4.0, 4.0), mat=MAT),
-                board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
-                ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT)]
+    entities = [
+        floor_entity(1, size=(4.0, 4.0), mat=MAT),
+        board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
+        ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT),
+    ]
     cam = Camera((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0)
     return entities, cam
 
@@ -48,8 +50,7 @@ def _world_meshes(world):
     for it in items:
         data = load_mesh(it.mesh, it.size)
         pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
-        out.setdefault(it.entity_id, []).append(
-            trimesh.Trimesh(pos, data.indices, process=False))
+        out.setdefault(it.entity_id, []).append(trimesh.Trimesh(pos, data.indices, process=False))
     return {k: trimesh.util.concatenate(v) for k, v in out.items()}
 
 
@@ -60,12 +61,14 @@ def _truth(casters: trimesh.Trimesh, points: np.ndarray, normals: np.ndarray) ->
     return casters.ray.intersects_any(origin, dirs)
 
 
-@pytest.mark.parametrize("receiver,floor", [("floor", "auto"), ("floor", "masks"),
-                                            ("floor", "maps"), ("board", "auto")])
+@pytest.mark.parametrize(
+    "receiver,floor", [("floor", "auto"), ("floor", "masks"), ("floor", "maps"), ("board", "auto")]
+)
 def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     entities, cam = _scene()
-    world = make_world(entities, [LIGHT], cam, shading="flat", shadow_map_size=1024, pcf=4,
-                       ambient=1.0)
+    world = make_world(
+        entities, [LIGHT], cam, shading="flat", shadow_map_size=1024, pcf=4, ambient=1.0
+    )
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx, floor_shadows=floor)
     try:
@@ -83,12 +86,18 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
         rs.release()
         free_target(ctx, fbo)
 
-    pts = unproject(depth, perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
-                    @ look_at(cam.position, cam.target, cam.up))
+    pts = unproject(
+        depth,
+        perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+        @ look_at(cam.position, cam.target, cam.up),
+    )
     if receiver == "floor":
         normal = np.array([0.0, 1.0, 0.0])
-        valid = (np.abs(pts[..., 1]) < 2e-3) & (np.abs(pts[..., 0]) < 1.95) & (
-            np.abs(pts[..., 2]) < 1.95)
+        valid = (
+            (np.abs(pts[..., 1]) < 2e-3)
+            & (np.abs(pts[..., 0]) < 1.95)
+            & (np.abs(pts[..., 2]) < 1.95)
+        )
     else:
         board = entities[1].swing
         tilt = board.tilt
@@ -97,8 +106,9 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
         rel = pts - centre
         along = rel @ np.array([np.cos(tilt), np.sin(tilt), 0.0])
         # On the top face, away from the rounded edges.
-        valid = (np.abs(rel @ normal) < 2e-3) & (np.abs(along) < 0.62) & (
-            np.abs(rel[..., 2]) < 0.33)
+        valid = (
+            (np.abs(rel @ normal) < 2e-3) & (np.abs(along) < 0.62) & (np.abs(rel[..., 2]) < 0.33)
+        )
     assert valid.sum() > 3000
 
     casters = trimesh.util.concatenate([m for k, m in _world_meshes(world).items() if k != 1])
@@ -109,20 +119,29 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     n = np.broadcast_to(normal, v.shape)
     d, s = phong_terms(n, v, to_light(LIGHT), MAT.shininess)
     lit = phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s]) * 255
-    dark = phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s],
-                 vis=[np.zeros(len(d))]) * 255
+    dark = (
+        phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s], vis=[np.zeros(len(d))])
+        * 255
+    )
     shadowed = np.zeros(valid.shape, dtype=bool)
     shadowed[valid] = ((img[valid] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1) < 0.5
 
     # The penumbra band: points whose truth changes within one shadow texel. Texels are
     # smaller than pixels here, so only pixels next to a truth edge can be in it.
-    band = penumbra_band(pts, np.broadcast_to(normal, pts.shape), truth, valid, texel,
-                         lambda p, n: _truth(casters, p, n))
+    band = penumbra_band(
+        pts,
+        np.broadcast_to(normal, pts.shape),
+        truth,
+        valid,
+        texel,
+        lambda p, n: _truth(casters, p, n),
+    )
     outside = valid & ~band
     mismatch = (shadowed != truth) & outside
     assert truth[valid].mean() > 0.03, "the test scene must cast a real shadow on the receiver"
     assert mismatch.sum() / outside.sum() < 0.01, (
-        f"{mismatch.sum()} of {outside.sum()} pixels disagree with the ray-cast truth")
+        f"{mismatch.sum()} of {outside.sum()} pixels disagree with the ray-cast truth"
+    )
 
 
 def test_ball_shadow_falls_on_board_and_floor(ctx):
@@ -155,11 +174,14 @@ def test_shadow_edges_stay_put_while_other_casters_move(ctx, floor):
     cam = Camera((0.0, 3.0, 2.5), (0.0, 0.0, 0.0), 60.0)
     light = DirectionalLight((0.3, -1.0, 0.2), 1.0, (1.0, 1.0, 1.0))
     mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
-    entities = [floor_entity(1, size=(6.0, 4.0), mat=mat),
-                board_entity(2, center=(-1.2, 0.8), board=(1.0, 0.05, 0.6), tilt=0.3, mat=mat),
-                board_entity(3, center=(1.3, 0.9), board=(1.0, 0.05, 0.6), mat=mat)]
-    world = make_world(entities, [light], cam, shading="phong", shadow_map_size=512, pcf=4,
-                       ambient=1.0)
+    entities = [
+        floor_entity(1, size=(6.0, 4.0), mat=mat),
+        board_entity(2, center=(-1.2, 0.8), board=(1.0, 0.05, 0.6), tilt=0.3, mat=mat),
+        board_entity(3, center=(1.3, 0.9), board=(1.0, 0.05, 0.6), mat=mat),
+    ]
+    world = make_world(
+        entities, [light], cam, shading="phong", shadow_map_size=512, pcf=4, ambient=1.0
+    )
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx, floor_shadows=floor)
     left = slice(0, SIZE[0] // 2 - 20)  # board 2 and its shadow; board 3 is on the right

@@ -18,8 +18,10 @@ from game.systems.render.scale import MAX_SCALE, MIN_SCALE, AutoScale
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)
-LIGHTS = [DirectionalLight((0.3, -1.0, -0.2), 0.9, (1.0, 0.2, 0.2)),
-          DirectionalLight((-0.4, -1.0, 0.1), 0.5, (0.2, 0.3, 1.0))]
+LIGHTS = [
+    DirectionalLight((0.3, -1.0, -0.2), 0.9, (1.0, 0.2, 0.2)),
+    DirectionalLight((-0.4, -1.0, 0.1), 0.5, (0.2, 0.3, 1.0)),
+]
 
 
 def _frames(ctx, worlds_or_edits):
@@ -37,8 +39,12 @@ def _frames(ctx, worlds_or_edits):
 
 
 def _world(**kw):
-    return make_world([floor_entity(1), board_entity(2), ball_entity(3, pos=(0.1, 1.3))],
-                      list(LIGHTS), oblique_camera(), **kw)
+    return make_world(
+        [floor_entity(1), board_entity(2), ball_entity(3, pos=(0.1, 1.3))],
+        list(LIGHTS),
+        oblique_camera(),
+        **kw,
+    )
 
 
 def test_render_scale_renders_fewer_pixels_and_fills_the_target(ctx):

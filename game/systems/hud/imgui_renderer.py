@@ -50,8 +50,11 @@ class ImGuiRenderer:
         self._vbo = ctx.buffer(reserve=1 << 16, dynamic=True)
         self._ibo = ctx.buffer(reserve=1 << 15, dynamic=True)
         self.vao = ctx.vertex_array(
-            self.program, [(self._vbo, "2f 2f 4f1", "in_pos", "in_uv", "in_color")],
-            index_buffer=self._ibo, index_element_size=imgui.INDEX_SIZE)
+            self.program,
+            [(self._vbo, "2f 2f 4f1", "in_pos", "in_uv", "in_color")],
+            index_buffer=self._ibo,
+            index_element_size=imgui.INDEX_SIZE,
+        )
         self.textures: dict[int, moderngl.Texture] = {}
         io = imgui.get_io()
         io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
@@ -65,8 +68,9 @@ class ImGuiRenderer:
         for tex in imgui.get_platform_io().textures:
             status = tex.status
             if status == imgui.ImTextureStatus.want_create:
-                texture = self.ctx.texture((tex.width, tex.height), 4,
-                                           bytes(tex.get_pixels_array()))
+                texture = self.ctx.texture(
+                    (tex.width, tex.height), 4, bytes(tex.get_pixels_array())
+                )
                 texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
                 texture.repeat_x = texture.repeat_y = False
                 self.textures[texture.glo] = texture
@@ -76,7 +80,7 @@ class ImGuiRenderer:
                 texture = self.textures[tex.tex_id]
                 pixels = np.asarray(tex.get_pixels_array()).reshape(tex.height, tex.width, 4)
                 for r in tex.updates:
-                    block = np.ascontiguousarray(pixels[r.y:r.y + r.h, r.x:r.x + r.w])
+                    block = np.ascontiguousarray(pixels[r.y : r.y + r.h, r.x : r.x + r.w])
                     texture.write(block.tobytes(), viewport=(r.x, r.y, r.w, r.h))
                 tex.status = imgui.ImTextureStatus.ok
             elif status == imgui.ImTextureStatus.want_destroy and tex.unused_frames > 0:
@@ -98,16 +102,23 @@ class ImGuiRenderer:
         ctx = self.ctx
         ctx.viewport = (0, 0, fb_w, fb_h)
         ctx.enable_only(moderngl.BLEND)
-        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, \
-            moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA
+        ctx.blend_func = (
+            moderngl.SRC_ALPHA,
+            moderngl.ONE_MINUS_SRC_ALPHA,
+            moderngl.ONE,
+            moderngl.ONE_MINUS_SRC_ALPHA,
+        )
         ctx.blend_equation = moderngl.FUNC_ADD
         left, right, top, bottom = ox, ox + dw, oy, oy + dh
-        projection = np.array([
-            [2 / (right - left), 0, 0, 0],
-            [0, 2 / (top - bottom), 0, 0],
-            [0, 0, -1, 0],
-            [(right + left) / (left - right), (top + bottom) / (bottom - top), 0, 1],
-        ], dtype="f4")
+        projection = np.array(
+            [
+                [2 / (right - left), 0, 0, 0],
+                [0, 2 / (top - bottom), 0, 0],
+                [0, 0, -1, 0],
+                [(right + left) / (left - right), (top + bottom) / (bottom - top), 0, 1],
+            ],
+            dtype="f4",
+        )
         self.program["projection"].write(projection.tobytes())
         for commands in draw_data.cmd_lists:
             vtx_bytes = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
@@ -115,8 +126,7 @@ class ImGuiRenderer:
             self._write(self._vbo, commands.vtx_buffer.data_address(), vtx_bytes)
             self._write(self._ibo, commands.idx_buffer.data_address(), idx_bytes)
             for cmd in commands.cmd_buffer:
-                x0, y0, x1, y1 = cmd.clip_rect.x, cmd.clip_rect.y, cmd.clip_rect.z, \
-                    cmd.clip_rect.w
+                x0, y0, x1, y1 = cmd.clip_rect.x, cmd.clip_rect.y, cmd.clip_rect.z, cmd.clip_rect.w
                 cx0, cy0 = max((x0 - ox) * sx, 0), max((y0 - oy) * sy, 0)
                 cx1, cy1 = min((x1 - ox) * sx, fb_w), min((y1 - oy) * sy, fb_h)
                 if cx1 <= cx0 or cy1 <= cy0:
@@ -125,8 +135,7 @@ class ImGuiRenderer:
                 if texture is not None:
                     texture.use(0)
                 ctx.scissor = (int(cx0), int(fb_h - cy1), int(cx1 - cx0), int(cy1 - cy0))
-                self.vao.render(moderngl.TRIANGLES, vertices=cmd.elem_count,
-                                first=cmd.idx_offset)
+                self.vao.render(moderngl.TRIANGLES, vertices=cmd.elem_count, first=cmd.idx_offset)
         ctx.scissor = None
 
     def _write(self, buffer: moderngl.Buffer, address: int, size: int) -> None:

@@ -20,20 +20,25 @@ COLOR = (255, 210, 90, 220)
 PAD = 4.0
 
 
-def screen_rect(entity: Entity, world: World, size: tuple[int, int]
-                ) -> tuple[float, float, float, float] | None:
+def screen_rect(
+    entity: Entity, world: World, size: tuple[int, int]
+) -> tuple[float, float, float, float] | None:
     """(x0, y0, x1, y1) in window units around the drawn object, or None if not in front."""
     pose = entity.transform.at(world.clock.alpha)
     z = entity.transform.z
     if entity.kind is EntityKind.BALL and entity.ball is not None:
         r = entity.ball.radius
-        corners = [(pose.x + sx * r, pose.y + sy * r, z + sz * r)
-                   for sx, sy, sz in itertools.product((-1, 1), repeat=3)]
+        corners = [
+            (pose.x + sx * r, pose.y + sy * r, z + sz * r)
+            for sx, sy, sz in itertools.product((-1, 1), repeat=3)
+        ]
     elif entity.mesh is not None:
         hx, hy, hz = (s / 2 for s in entity.mesh.size)
         c, s = math.cos(pose.angle), math.sin(pose.angle)
-        corners = [(pose.x + c * ax - s * ay, pose.y + s * ax + c * ay, z + az)
-                   for ax, ay, az in itertools.product((-hx, hx), (-hy, hy), (-hz, hz))]
+        corners = [
+            (pose.x + c * ax - s * ay, pose.y + s * ax + c * ay, z + az)
+            for ax, ay, az in itertools.product((-hx, hx), (-hy, hy), (-hz, hz))
+        ]
     else:
         return None
     forward, _, _ = cam.basis(world.camera)
@@ -65,7 +70,7 @@ class SelectionMarker:
                 box.width, box.height = x1 - x0, y1 - y0
 
     def draw(self) -> None:
-        for box in self.boxes[:len(self.rects)]:
+        for box in self.boxes[: len(self.rects)]:
             box.draw()
 
     def release(self) -> None:

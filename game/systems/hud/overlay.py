@@ -54,8 +54,9 @@ class Hud:
 
     @staticmethod
     def _label(color: tuple[int, int, int, int]) -> pyglet.text.Label:
-        return pyglet.text.Label("", font_size=FONT_SIZE, color=color, multiline=True,
-                                 width=2000, anchor_y="top")
+        return pyglet.text.Label(
+            "", font_size=FONT_SIZE, color=color, multiline=True, width=2000, anchor_y="top"
+        )
 
     def _set(self, label: pyglet.text.Label, name: str, text: str) -> None:
         if self.texts.get(name) != text:
@@ -68,8 +69,7 @@ class Hud:
         if (label.x, label.y) != (x, y):
             label.position = (x, y, 0)
 
-    def update(self, world: World, times: FrameTimes, now: float,
-               size: tuple[int, int]) -> None:
+    def update(self, world: World, times: FrameTimes, now: float, size: tuple[int, int]) -> None:
         """Refresh label texts and positions for a window of `size` (window units)."""
         w, h = size
         if now - self._timed_at >= TIMING_PERIOD or not self._timing:
@@ -120,8 +120,12 @@ class Hud:
         return "\n".join(f"{k}  {t}" for k, t in help_rows(self.bindings))
 
     def release(self) -> None:
-        for label in (self.status, self.lights, self.messages,
-                      *(lb for pair in self.help_labels for lb in pair)):
+        for label in (
+            self.status,
+            self.lights,
+            self.messages,
+            *(lb for pair in self.help_labels for lb in pair),
+        ):
             label.delete()
         self.help_back.delete()
         self.marker.release()

@@ -29,13 +29,29 @@ def _key_map() -> dict[int, int]:
     from pyglet.window import key
 
     k = imgui.Key
-    table = {key.TAB: k.tab, key.LEFT: k.left_arrow, key.RIGHT: k.right_arrow,
-             key.UP: k.up_arrow, key.DOWN: k.down_arrow, key.HOME: k.home, key.END: k.end,
-             key.DELETE: k.delete, key.BACKSPACE: k.backspace, key.RETURN: k.enter,
-             key.ENTER: k.keypad_enter, key.ESCAPE: k.escape, key.SPACE: k.space,
-             key.LSHIFT: k.left_shift, key.RSHIFT: k.right_shift, key.LCTRL: k.left_ctrl,
-             key.RCTRL: k.right_ctrl, key.LALT: k.left_alt, key.RALT: k.right_alt,
-             key.PERIOD: k.period, key.MINUS: k.minus}
+    table = {
+        key.TAB: k.tab,
+        key.LEFT: k.left_arrow,
+        key.RIGHT: k.right_arrow,
+        key.UP: k.up_arrow,
+        key.DOWN: k.down_arrow,
+        key.HOME: k.home,
+        key.END: k.end,
+        key.DELETE: k.delete,
+        key.BACKSPACE: k.backspace,
+        key.RETURN: k.enter,
+        key.ENTER: k.keypad_enter,
+        key.ESCAPE: k.escape,
+        key.SPACE: k.space,
+        key.LSHIFT: k.left_shift,
+        key.RSHIFT: k.right_shift,
+        key.LCTRL: k.left_ctrl,
+        key.RCTRL: k.right_ctrl,
+        key.LALT: k.left_alt,
+        key.RALT: k.right_alt,
+        key.PERIOD: k.period,
+        key.MINUS: k.minus,
+    }
     for letter in "ACVXYZ":
         table[getattr(key, letter)] = getattr(k, letter.lower())
     return table
@@ -72,8 +88,9 @@ class Panel:
     @property
     def wants_keyboard(self) -> bool:
         imgui.set_current_context(self.context)
-        return self._drawn and (imgui.get_io().want_capture_keyboard
-                                or imgui.get_io().want_text_input)
+        return self._drawn and (
+            imgui.get_io().want_capture_keyboard or imgui.get_io().want_text_input
+        )
 
     # -- events (pyglet coordinates: y up from the bottom) --------------------------------
     def feed_motion(self, x: float, y: float) -> bool:
@@ -81,8 +98,7 @@ class Panel:
         imgui.get_io().add_mouse_pos_event(x, self._height - y)
         return self.wants_mouse
 
-    def feed_button(self, x: float, y: float, button: int, down: bool,
-                    modifiers: int = 0) -> bool:
+    def feed_button(self, x: float, y: float, button: int, down: bool, modifiers: int = 0) -> bool:
         wanted = self.wants_mouse
         self._feed_modifiers(modifiers)
         self.feed_motion(x, y)
@@ -125,25 +141,35 @@ class Panel:
         return self.wants_keyboard
 
     # -- frame ---------------------------------------------------------------------------
-    def frame(self, world: World, dt: float, window_size: tuple[int, int],
-              framebuffer_size: tuple[int, int]) -> None:
+    def frame(
+        self,
+        world: World,
+        dt: float,
+        window_size: tuple[int, int],
+        framebuffer_size: tuple[int, int],
+    ) -> None:
         """Build this frame's widgets; values the user changes go straight into the world."""
         imgui.set_current_context(self.context)
         io = imgui.get_io()
         w, h = max(window_size[0], 1), max(window_size[1], 1)
         self._height = h
         io.display_size = imgui.ImVec2(w, h)
-        io.display_framebuffer_scale = imgui.ImVec2(framebuffer_size[0] / w,
-                                                    framebuffer_size[1] / h)
+        io.display_framebuffer_scale = imgui.ImVec2(
+            framebuffer_size[0] / w, framebuffer_size[1] / h
+        )
         io.delta_time = max(dt, 1e-4)
         imgui.new_frame()
         self.rects.clear()
         imgui.set_next_window_pos(imgui.ImVec2(w - PANEL_WIDTH - 6, 6), imgui.Cond_.always)
         # As tall as its contents, at most the window: the scene stays visible below it.
-        imgui.set_next_window_size_constraints(imgui.ImVec2(PANEL_WIDTH, 0),
-                                               imgui.ImVec2(PANEL_WIDTH, max(h - 12, 1)))
-        flags = (imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_move
-                 | imgui.WindowFlags_.always_auto_resize)
+        imgui.set_next_window_size_constraints(
+            imgui.ImVec2(PANEL_WIDTH, 0), imgui.ImVec2(PANEL_WIDTH, max(h - 12, 1))
+        )
+        flags = (
+            imgui.WindowFlags_.no_collapse
+            | imgui.WindowFlags_.no_move
+            | imgui.WindowFlags_.always_auto_resize
+        )
         imgui.begin("Edit", None, flags)
         imgui.push_item_width(ITEM_WIDTH)  # leaves room for labels even beside a scroll bar
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
@@ -189,8 +215,9 @@ class Panel:
             right = lo.x + (hi.y - lo.y)
         self.rects[name] = (lo.x, lo.y, right, hi.y)
 
-    def _slider(self, name: str, label: str, value: float, lo: float, hi: float, fmt: str,
-                flags: int = 0) -> tuple[bool, float]:
+    def _slider(
+        self, name: str, label: str, value: float, lo: float, hi: float, fmt: str, flags: int = 0
+    ) -> tuple[bool, float]:
         self._item_width = imgui.calc_item_width()
         changed, value = imgui.slider_float(label, value, lo, hi, fmt, flags)
         self._rect(name, frame_only=True)
@@ -205,8 +232,7 @@ class Panel:
             world.requests.screenshot = self.env.screenshot_path()
         self._rect("screenshot")
         imgui.text(f"Editing: {describe(world)}")
-        options = [("ball", "ball"), ("swings", "swings"), ("floor", "floor"),
-                   ("background", "bg")]
+        options = [("ball", "ball"), ("swings", "swings"), ("floor", "floor"), ("background", "bg")]
         for i, (sel, label) in enumerate(options):
             if i:
                 imgui.same_line()
@@ -215,8 +241,11 @@ class Panel:
             self._rect(f"select:{sel}")
         count = len(world.swings)
         if count:
-            index = int(world.ui.selected.split(":")[1]) if world.ui.selected.startswith(
-                "swing:") else -1
+            index = (
+                int(world.ui.selected.split(":")[1])
+                if world.ui.selected.startswith("swing:")
+                else -1
+            )
             changed, value = imgui.slider_int("one swing", max(index, 0), 0, count - 1)
             self._rect("swing")
             if changed:
@@ -231,12 +260,21 @@ class Panel:
             imgui.text_disabled(refusal.message)
             return
         m = materials[0]
-        for field, lo, hi, flags in (("ka", 0.0, 1.0, 0), ("kd", 0.0, 1.0, 0),
-                                     ("ks", 0.0, 1.0, 0),
-                                     ("shininess", 1.0, 1000.0,
-                                      imgui.SliderFlags_.logarithmic)):
-            changed, value = self._slider(field, field, getattr(m, field), lo, hi,
-                                          "%.1f" if field == "shininess" else "%.2f", flags)
+        for field, lo, hi, flags in (
+            ("ka", 0.0, 1.0, 0),
+            ("kd", 0.0, 1.0, 0),
+            ("ks", 0.0, 1.0, 0),
+            ("shininess", 1.0, 1000.0, imgui.SliderFlags_.logarithmic),
+        ):
+            changed, value = self._slider(
+                field,
+                field,
+                getattr(m, field),
+                lo,
+                hi,
+                "%.1f" if field == "shininess" else "%.2f",
+                flags,
+            )
             if changed:
                 for each in materials:
                     setattr(each, field, value)
@@ -277,8 +315,9 @@ class Panel:
         if imgui.begin_popup(name):
             imgui.text(label.lstrip("#"))
             self._item_width = 0.0
-            changed, value = imgui.color_picker3(f"##{name}:picker", list(color),
-                                                 imgui.ColorEditFlags_.no_side_preview)
+            changed, value = imgui.color_picker3(
+                f"##{name}:picker", list(color), imgui.ColorEditFlags_.no_side_preview
+            )
             self._rect(f"{name}:picker")
             imgui.end_popup()
             if changed:
@@ -302,13 +341,27 @@ class Panel:
         if not imgui.collapsing_header("Simulation", imgui.TreeNodeFlags_.default_open):
             return
         lo, hi = actions.BALL_SPEED_RANGE
-        changed, value = self._slider("ball_speed", "ball speed", world.ball_speed, lo, hi,
-                                      "x%.2f", imgui.SliderFlags_.logarithmic)
+        changed, value = self._slider(
+            "ball_speed",
+            "ball speed",
+            world.ball_speed,
+            lo,
+            hi,
+            "x%.2f",
+            imgui.SliderFlags_.logarithmic,
+        )
         if changed:
             world.ball_speed = value
         lo, hi = actions.TIME_SCALE_RANGE
-        changed, value = self._slider("time_scale", "time scale", world.simulation.time_scale,
-                                      lo, hi, "x%.3f", imgui.SliderFlags_.logarithmic)
+        changed, value = self._slider(
+            "time_scale",
+            "time scale",
+            world.simulation.time_scale,
+            lo,
+            hi,
+            "x%.3f",
+            imgui.SliderFlags_.logarithmic,
+        )
         if changed:
             world.simulation.time_scale = value
         changed, paused = imgui.checkbox("paused", world.clock.paused)
@@ -338,8 +391,7 @@ class Panel:
             imgui.same_line()
             imgui.set_next_item_width(110)
             lo, hi = 0.0, 5.0
-            changed, power = self._slider(f"light:{i}:power", "##p", light.power, lo, hi,
-                                          "%.2f")
+            changed, power = self._slider(f"light:{i}:power", "##p", light.power, lo, hi, "%.2f")
             if changed:
                 light.power = power
             imgui.same_line()
@@ -364,14 +416,18 @@ class Panel:
             return
         r = world.render
         modes = list(SHADING_MODES)
-        changed, index = imgui.combo("shading", modes.index(r.shading)
-                                     if r.shading in modes else 0, modes)
+        changed, index = imgui.combo(
+            "shading", modes.index(r.shading) if r.shading in modes else 0, modes
+        )
         self._rect("shading")
         if changed:
             r.shading = modes[index]
-        for attr, label in (("shadows", "shadows"), ("gizmos", "light gizmos"),
-                            ("shadow_debug", "shadow maps"),
-                            ("physics_debug", "physics overlay")):
+        for attr, label in (
+            ("shadows", "shadows"),
+            ("gizmos", "light gizmos"),
+            ("shadow_debug", "shadow maps"),
+            ("physics_debug", "physics overlay"),
+        ):
             changed, value = imgui.checkbox(label, getattr(r, attr))
             self._rect(attr)
             if changed:

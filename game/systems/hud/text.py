@@ -25,8 +25,7 @@ class FrameTimes:
     panel: float = 0.0
     smoothing: float = 0.1
 
-    def add(self, frame: float, physics: float, render: float, hud: float,
-            panel: float) -> None:
+    def add(self, frame: float, physics: float, render: float, hud: float, panel: float) -> None:
         k = self.smoothing if self.frame > 0 else 1.0
         self.frame += k * (frame - self.frame)
         self.physics += k * (physics - self.physics)
@@ -48,10 +47,12 @@ def timing_line(world: World, times: FrameTimes) -> str:
     ms = 1000.0
     ball = world.ball
     speed = ball.ball.speed if ball is not None and ball.ball is not None else 0.0
-    return (f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
-            f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
-            f"{(times.hud + times.panel) * ms:4.1f} ms   t {world.clock.time:6.1f} s   ball "
-            f"{speed:4.2f} m/s")
+    return (
+        f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
+        f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
+        f"{(times.hud + times.panel) * ms:4.1f} ms   t {world.clock.time:6.1f} s   ball "
+        f"{speed:4.2f} m/s"
+    )
 
 
 def state_lines(world: World) -> list[str]:
@@ -62,9 +63,10 @@ def state_lines(world: World) -> list[str]:
         f"ball speed x{world.ball_speed:.2f}   runs "
         f"{world.stats.runs_started}  finished {world.stats.runs_finished}  respawns "
         f"{world.stats.respawns}",
-        f"{r.shading}   shadows " + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows
-                                     else "off")
-        + ("   gizmos" if r.gizmos else "") + ("   physics overlay" if r.physics_debug else "")
+        f"{r.shading}   shadows "
+        + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows else "off")
+        + ("   gizmos" if r.gizmos else "")
+        + ("   physics overlay" if r.physics_debug else "")
         + ("   shadow maps" if r.shadow_debug else ""),
         f"editing {describe(world)}: " + _selection_values(world),
     ]
@@ -89,8 +91,10 @@ def _selection_values(world: World) -> str:
     except Refused as refusal:
         return refusal.message
     texture = m.texture.name if m.texture is not None else "none"
-    return (f"ka {m.ka:.2f}  kd {m.kd:.2f}  ks {m.ks:.2f}  shininess {m.shininess:.1f}  "
-            f"colour {_rgb(m.color)}  texture {texture}")
+    return (
+        f"ka {m.ka:.2f}  kd {m.kd:.2f}  ks {m.ks:.2f}  shininess {m.shininess:.1f}  "
+        f"colour {_rgb(m.color)}  texture {texture}"
+    )
 
 
 def light_lines(world: World) -> list[str]:
@@ -100,9 +104,11 @@ def light_lines(world: World) -> list[str]:
         az, el = light_angles(light.direction)
         mark = ">" if i == world.ui.light_index else " "
         d = light.direction
-        lines.append(f"{mark} {i:2d}  dir ({d[0]:+.2f}, {d[1]:+.2f}, {d[2]:+.2f}) "
-                     f"az {math.degrees(az):4.0f} el {math.degrees(el):3.0f}  "
-                     f"power {light.power:.2f}  colour {_rgb(light.color)}")
+        lines.append(
+            f"{mark} {i:2d}  dir ({d[0]:+.2f}, {d[1]:+.2f}, {d[2]:+.2f}) "
+            f"az {math.degrees(az):4.0f} el {math.degrees(el):3.0f}  "
+            f"power {light.power:.2f}  colour {_rgb(light.color)}"
+        )
     return lines
 
 

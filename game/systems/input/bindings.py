@@ -15,8 +15,9 @@ from game.config.actions import (
 from game.config.keys import Bindings, check_complete, load_bindings
 
 
-def load_key_bindings(user: Path | str | None = None,
-                      default: Path | str = DEFAULT_KEYS) -> Bindings:
+def load_key_bindings(
+    user: Path | str | None = None, default: Path | str = DEFAULT_KEYS
+) -> Bindings:
     """The default bindings (every action bound), with `user`'s laid over them if given."""
     kinds = {"drag": DRAG_ACTIONS, "click": CLICK_ACTIONS, "wheel": WHEEL_ACTIONS}
     base = load_bindings(default, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, **kinds)

@@ -23,8 +23,10 @@ def symbol_of(name: str) -> int:
 
 def key_table(bindings: Bindings) -> dict[tuple[int, frozenset[str]], str]:
     """(symbol, modifier names) -> action, for every key chord."""
-    return {(symbol_of(chord.key), chord.modifiers): action
-            for chord, action in bindings.key_chords().items()}
+    return {
+        (symbol_of(chord.key), chord.modifiers): action
+        for chord, action in bindings.key_chords().items()
+    }
 
 
 def chord_for(action: str, bindings: Bindings) -> tuple[int, int]:

@@ -27,8 +27,7 @@ def ray_sphere(origin: Vec3, direction: Vec3, center: Vec3, radius: float) -> fl
     return None
 
 
-def ray_box(origin: Vec3, direction: Vec3, center: Vec3, half: Vec3,
-            angle: float) -> float | None:
+def ray_box(origin: Vec3, direction: Vec3, center: Vec3, half: Vec3, angle: float) -> float | None:
     """Distance to the first hit on a box turned `angle` about z around its centre, or None."""
     c, s = math.cos(-angle), math.sin(-angle)
     ox, oy, oz = (origin[0] - center[0], origin[1] - center[1], origin[2] - center[2])

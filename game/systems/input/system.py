@@ -30,12 +30,35 @@ CLICK_SLOP = 4.0
 WHEEL_STEPS = 1.0
 BUTTONS = {1: "LEFT", 2: "MIDDLE", 4: "RIGHT"}  # pyglet.window.mouse bits
 #: Held keys of these actions repeat: after REPEAT_DELAY seconds, REPEAT_RATE times a second.
-REPEATING = frozenset({
-    "light_left", "light_right", "light_up", "light_down", "light_brighter", "light_dimmer",
-    "ka_up", "ka_down", "kd_up", "kd_down", "ks_up", "ks_down", "shininess_up",
-    "shininess_down", "hue_up", "hue_down", "saturation_up", "saturation_down", "value_up",
-    "value_down", "ball_faster", "ball_slower", "zoom_in", "zoom_out", "step",
-})
+REPEATING = frozenset(
+    {
+        "light_left",
+        "light_right",
+        "light_up",
+        "light_down",
+        "light_brighter",
+        "light_dimmer",
+        "ka_up",
+        "ka_down",
+        "kd_up",
+        "kd_down",
+        "ks_up",
+        "ks_down",
+        "shininess_up",
+        "shininess_down",
+        "hue_up",
+        "hue_down",
+        "saturation_up",
+        "saturation_down",
+        "value_up",
+        "value_down",
+        "ball_faster",
+        "ball_slower",
+        "zoom_in",
+        "zoom_out",
+        "step",
+    }
+)
 REPEAT_DELAY = 0.4
 REPEAT_RATE = 15.0
 
@@ -52,8 +75,12 @@ class _Press:
 class InputSystem:
     """Turns key presses, drags, clicks, wheel turns and file drops into world changes."""
 
-    def __init__(self, bindings: Bindings, env: Env | None = None,
-                 clock: Callable[[], float] = time.monotonic) -> None:
+    def __init__(
+        self,
+        bindings: Bindings,
+        env: Env | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         self.bindings = bindings
         self.env = env or Env()
         self.clock = clock
@@ -63,9 +90,17 @@ class InputSystem:
         self._held: set[str] = set()
         #: symbol -> (action, time of the next repeat) for held repeating keys.
         self._repeat: dict[int, tuple[str, float]] = {}
-        self._modifier_symbols = {symbol_of(n): m for n, m in (
-            ("LSHIFT", "SHIFT"), ("RSHIFT", "SHIFT"), ("LCTRL", "CTRL"), ("RCTRL", "CTRL"),
-            ("LALT", "ALT"), ("RALT", "ALT"))}
+        self._modifier_symbols = {
+            symbol_of(n): m
+            for n, m in (
+                ("LSHIFT", "SHIFT"),
+                ("RSHIFT", "SHIFT"),
+                ("LCTRL", "CTRL"),
+                ("RCTRL", "CTRL"),
+                ("LALT", "ALT"),
+                ("RALT", "ALT"),
+            )
+        }
 
     # -- messages ------------------------------------------------------------------------
     def say(self, world: World, text: str) -> None:
@@ -115,14 +150,22 @@ class InputSystem:
             self._repeat.clear()  # the chord changed: stop repeating it
 
     # -- mouse ---------------------------------------------------------------------------
-    def on_mouse_press(self, world: World, x: float, y: float, button: int,
-                       modifiers: int) -> None:
+    def on_mouse_press(self, world: World, x: float, y: float, button: int, modifiers: int) -> None:
         name = BUTTONS.get(button)
         if name is not None:
             self._press = _Press(name, x, y, modifier_names(modifiers))
 
-    def on_mouse_drag(self, world: World, x: float, y: float, dx: float, dy: float,
-                      buttons: int, modifiers: int, viewport: tuple[int, int]) -> None:
+    def on_mouse_drag(
+        self,
+        world: World,
+        x: float,
+        y: float,
+        dx: float,
+        dy: float,
+        buttons: int,
+        modifiers: int,
+        viewport: tuple[int, int],
+    ) -> None:
         press = self._press
         if press is None:
             return
@@ -134,14 +177,22 @@ class InputSystem:
             camera.pan(world.camera, dx, dy, viewport[1])
         elif action == "turn_light":
             try:
-                actions.turn_light(world, dx * camera.ORBIT_RADIANS_PER_PIXEL,
-                                   dy * camera.ORBIT_RADIANS_PER_PIXEL)
+                actions.turn_light(
+                    world, dx * camera.ORBIT_RADIANS_PER_PIXEL, dy * camera.ORBIT_RADIANS_PER_PIXEL
+                )
             except Refused as refusal:
                 if press.travelled <= abs(dx) + abs(dy):  # say it once per drag
                     self.say(world, refusal.message)
 
-    def on_mouse_release(self, world: World, x: float, y: float, button: int, modifiers: int,
-                         viewport: tuple[int, int]) -> None:
+    def on_mouse_release(
+        self,
+        world: World,
+        x: float,
+        y: float,
+        button: int,
+        modifiers: int,
+        viewport: tuple[int, int],
+    ) -> None:
         press, self._press = self._press, None
         if press is None or press.travelled > CLICK_SLOP:
             return
@@ -156,8 +207,9 @@ class InputSystem:
         self.say(world, f"editing {describe(world)}")
         return world.ui.selected
 
-    def on_mouse_scroll(self, world: World, x: float, y: float, scroll_x: float,
-                        scroll_y: float) -> None:
+    def on_mouse_scroll(
+        self, world: World, x: float, y: float, scroll_x: float, scroll_y: float
+    ) -> None:
         action = self._mouse.get(Chord("WHEEL", frozenset(self._held)))
         if action is None or scroll_y == 0:
             return

@@ -28,4 +28,3 @@ def pass_through_speed(radius: float, collider_thickness: float, dt: float) -> f
     through the far side.
     """
     return (radius + collider_thickness / 2) / dt
-

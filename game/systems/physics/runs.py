@@ -66,8 +66,7 @@ def chain_bounds(world: World) -> ChainBounds:
         top = floor.transform.pose.y + floor.mesh.size[1] / 2  # the floor entity's top face
         if top + radius < lowest:
             y_min = top + radius
-    return ChainBounds(min(xs) - SIDE_MARGIN, max(xs) + SIDE_MARGIN, y_min,
-                       max(ys) + TOP_MARGIN)
+    return ChainBounds(min(xs) - SIDE_MARGIN, max(xs) + SIDE_MARGIN, y_min, max(ys) + TOP_MARGIN)
 
 
 @dataclass

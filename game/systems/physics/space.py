@@ -86,8 +86,9 @@ def build_space(world: World) -> PhysicsScene:
         ball_body, ball_shape = build_ball(entity.ball, entity.transform.pose)
         ball_shape.collision_type = BALL_TYPE
         space.add(ball_body, ball_shape)
-    thickness = min((e.swing.board[1] for e in world.swings if e.swing is not None),
-                    default=float("inf"))
+    thickness = min(
+        (e.swing.board[1] for e in world.swings if e.swing is not None), default=float("inf")
+    )
     scene = PhysicsScene(space, ball_body, ball_shape, swings, thickness)
     configure_space(scene, world)
     return scene

@@ -45,9 +45,13 @@ class SwingParams:
         self.target_energy = self.weight_moment * (1.0 - math.cos(self.drive))
 
 
-def board_vertices(length: float, thickness: float, corner_radius: float,
-                   center: tuple[float, float], rotation: float) -> tuple[list[tuple[float, float]],
-                                                                          float]:
+def board_vertices(
+    length: float,
+    thickness: float,
+    corner_radius: float,
+    center: tuple[float, float],
+    rotation: float,
+) -> tuple[list[tuple[float, float]], float]:
     """The inner box of a rounded board and its corner radius, in body coordinates.
 
     pymunk grows a Poly by its radius, so the box is shrunk by it to keep the outer size.
@@ -76,8 +80,9 @@ def make_velocity_func(params: SwingParams):
             rate = -params.damping
             target = params.target_energy
             if target > 0.0:
-                energy = (0.5 * params.pivot_moment * omega * omega
-                          + params.weight_moment * (1.0 - cos(phi)))
+                energy = 0.5 * params.pivot_moment * omega * omega + params.weight_moment * (
+                    1.0 - cos(phi)
+                )
                 rate = params.damping * max(-1.0, min(1.0, (target - energy) / target))
             omega *= exp(rate * dt)
         body.angular_velocity = omega
@@ -102,8 +107,9 @@ class SwingModel:
         return items
 
 
-def _board_shape(body: pymunk.Body, vertices: list[tuple[float, float]], radius: float,
-                 swing: SwingBody) -> pymunk.Poly:
+def _board_shape(
+    body: pymunk.Body, vertices: list[tuple[float, float]], radius: float, swing: SwingBody
+) -> pymunk.Poly:
     shape = pymunk.Poly(body, vertices, radius=radius)
     shape.friction = swing.friction
     shape.elasticity = swing.elasticity
@@ -121,20 +127,24 @@ def build_swing(swing: SwingBody, static_body: pymunk.Body) -> SwingModel:
         body = pymunk.Body(body_type=pymunk.Body.STATIC)
         body.position = swing.center
         body.angle = swing.tilt
-        vertices, radius = board_vertices(length, thickness, swing.corner_radius, (0.0, 0.0),
-                                          0.0)
+        vertices, radius = board_vertices(length, thickness, swing.corner_radius, (0.0, 0.0), 0.0)
         shape = _board_shape(body, vertices, radius, swing)
         return SwingModel(body, shape, None, None)
-    params = SwingParams(mass=swing.mass, rod_length=swing.rod_length,
-                         pivot_moment=swing.pivot_moment, damping=swing.damping,
-                         drive=swing.drive)
+    params = SwingParams(
+        mass=swing.mass,
+        rod_length=swing.rod_length,
+        pivot_moment=swing.pivot_moment,
+        damping=swing.damping,
+        drive=swing.drive,
+    )
     body = pymunk.Body(swing.mass * PIN_MASS_FACTOR, swing.pivot_moment)
     body.position = swing.mount
     body.angle = swing.angle
     body.angular_velocity = swing.omega
     body.velocity_func = make_velocity_func(params)
-    vertices, radius = board_vertices(length, thickness, swing.corner_radius,
-                                      (0.0, -swing.rod_length), swing.tilt)
+    vertices, radius = board_vertices(
+        length, thickness, swing.corner_radius, (0.0, -swing.rod_length), swing.tilt
+    )
     shape = _board_shape(body, vertices, radius, swing)
     joint = pymunk.PivotJoint(static_body, body, swing.mount)
     joint.collide_bodies = False

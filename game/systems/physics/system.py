@@ -60,12 +60,37 @@ def physical_signature(world: World) -> tuple:
     for e in world.entities:
         if e.ball is not None:
             b = e.ball
-            parts.append((e.id, "ball", b.radius, b.mass, b.friction, b.elasticity,
-                          b.spawn_position, b.spawn_velocity))
+            parts.append(
+                (
+                    e.id,
+                    "ball",
+                    b.radius,
+                    b.mass,
+                    b.friction,
+                    b.elasticity,
+                    b.spawn_position,
+                    b.spawn_velocity,
+                )
+            )
         if e.swing is not None:
             s = e.swing
-            parts.append((e.id, s.kind, s.board, s.corner_radius, s.tilt, s.mass, s.friction,
-                          s.elasticity, s.mount, s.rod_length, s.damping, s.drive, s.center))
+            parts.append(
+                (
+                    e.id,
+                    s.kind,
+                    s.board,
+                    s.corner_radius,
+                    s.tilt,
+                    s.mass,
+                    s.friction,
+                    s.elasticity,
+                    s.mount,
+                    s.rod_length,
+                    s.damping,
+                    s.drive,
+                    s.center,
+                )
+            )
     return tuple(parts)
 
 
@@ -185,8 +210,9 @@ class PhysicsSystem:
         """A space from the world's current state and a fresh run from the spawn point."""
         self._build(world)
         sim = world.simulation
-        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1,
-                                   sim.stall_speed, sim.stall_seconds)
+        self._tracker = RunTracker(
+            chain_bounds(world), len(self._scene.swings) - 1, sim.stall_speed, sim.stall_seconds
+        )
         if self._scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
@@ -205,8 +231,9 @@ class PhysicsSystem:
     @staticmethod
     def _read_settings(world: World) -> _Settings:
         s = world.simulation
-        return _Settings(s.step_hz, s.iterations, s.gravity, s.speed_safety, s.stall_speed,
-                         s.stall_seconds)
+        return _Settings(
+            s.step_hz, s.iterations, s.gravity, s.speed_safety, s.stall_speed, s.stall_seconds
+        )
 
     def _derive_limits(self, world: World) -> None:
         """The step and the ball's speed cap from the simulation settings."""
@@ -215,7 +242,8 @@ class PhysicsSystem:
         ball = world.ball
         if ball is not None and ball.ball is not None:
             self._speed_limit = s.speed_safety * pass_through_speed(
-                ball.ball.radius, self._scene.collider_thickness, self._dt)
+                ball.ball.radius, self._scene.collider_thickness, self._dt
+            )
         else:
             self._speed_limit = math.inf
 
@@ -348,16 +376,16 @@ class PhysicsSystem:
                 entity.transform.previous = snapshot.ball
             else:
                 entity.transform.previous = entity.transform.pose.copy()
-        for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings,
-                                                    strict=True)):
+        for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings, strict=True)):
             s = entity.swing
             assert s is not None
             if not s.is_pendulum:
                 continue
             s.angle, s.omega = model.body.angle, model.body.angular_velocity
             entity.transform.pose = s.board_pose()
-            entity.transform.previous = (s.board_pose(snapshot.swings[index])
-                                         if snapshot is not None else s.board_pose())
+            entity.transform.previous = (
+                s.board_pose(snapshot.swings[index]) if snapshot is not None else s.board_pose()
+            )
         world.contacts = self._contacts() if world.render.physics_debug else []
 
     def _contacts(self) -> list[tuple[float, float, float, float]]:

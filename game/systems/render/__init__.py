@@ -7,5 +7,11 @@ from game.systems.render.context import RenderError, create_headless
 from game.systems.render.frame import read_depth, read_pixels
 from game.systems.render.system import FrameStats, RenderSystem
 
-__all__ = ["FrameStats", "RenderError", "RenderSystem", "create_headless", "read_depth",
-           "read_pixels"]
+__all__ = [
+    "FrameStats",
+    "RenderError",
+    "RenderSystem",
+    "create_headless",
+    "read_depth",
+    "read_pixels",
+]

@@ -45,11 +45,14 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
         u0 = (0.0, 0.0, -1.0) if abs(f[1]) > 0.5 else (0.0, 1.0, 0.0)
     s = _unit(_cross(f, u0))
     u = _cross(s, f)
-    return np.array([
-        [s[0], s[1], s[2], -(s[0] * e[0] + s[1] * e[1] + s[2] * e[2])],
-        [u[0], u[1], u[2], -(u[0] * e[0] + u[1] * e[1] + u[2] * e[2])],
-        [-f[0], -f[1], -f[2], f[0] * e[0] + f[1] * e[1] + f[2] * e[2]],
-        [0.0, 0.0, 0.0, 1.0]])
+    return np.array(
+        [
+            [s[0], s[1], s[2], -(s[0] * e[0] + s[1] * e[1] + s[2] * e[2])],
+            [u[0], u[1], u[2], -(u[0] * e[0] + u[1] * e[1] + u[2] * e[2])],
+            [-f[0], -f[1], -f[2], f[0] * e[0] + f[1] * e[1] + f[2] * e[2]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
@@ -65,8 +68,9 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.
     return m
 
 
-def ortho(left: float, right: float, bottom: float, top: float,
-          near: float, far: float) -> np.ndarray:
+def ortho(
+    left: float, right: float, bottom: float, top: float, near: float, far: float
+) -> np.ndarray:
     """OpenGL orthographic projection: view-space box -> NDC cube."""
     m = np.eye(4)
     m[0, 0] = 2 / (right - left)
@@ -78,8 +82,9 @@ def ortho(left: float, right: float, bottom: float, top: float,
     return m
 
 
-def model_matrix(x: float, y: float, z: float, angle: float,
-                 scale: Vec3 = (1.0, 1.0, 1.0)) -> np.ndarray:
+def model_matrix(
+    x: float, y: float, z: float, angle: float, scale: Vec3 = (1.0, 1.0, 1.0)
+) -> np.ndarray:
     """Translate(x, y, z) * RotateZ(angle) * Scale: a planar pose placed at depth z."""
     c, s = math.cos(angle), math.sin(angle)
     m = np.eye(4)
@@ -110,5 +115,6 @@ def transform_points(m: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 def box_corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """The 8 corners (8, 3) of the axis-aligned box lo..hi."""
-    return np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                     for z in (lo[2], hi[2])])
+    return np.array(
+        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    )

@@ -44,11 +44,15 @@ def check_required(ctx: moderngl.Context, features: Sequence[str]) -> None:
         version = re.fullmatch(r"(\d+)\.(\d)", feature)
         if version is not None:
             if ctx.version_code < int(version[1]) * 100 + int(version[2]) * 10:
-                raise RenderError(f"OpenGL {feature} is required ({REQUIRE_ENV}), this context "
-                                  f"offers {have} ({renderer})")
+                raise RenderError(
+                    f"OpenGL {feature} is required ({REQUIRE_ENV}), this context "
+                    f"offers {have} ({renderer})"
+                )
         elif feature not in ctx.extensions:
-            raise RenderError(f"the OpenGL extension {feature} is required ({REQUIRE_ENV}); "
-                              f"this OpenGL {have} context ({renderer}) does not offer it")
+            raise RenderError(
+                f"the OpenGL extension {feature} is required ({REQUIRE_ENV}); "
+                f"this OpenGL {have} context ({renderer}) does not offer it"
+            )
 
 
 def check_capabilities(ctx: moderngl.Context, required: Sequence[str] | None = None) -> None:
@@ -58,7 +62,8 @@ def check_capabilities(ctx: moderngl.Context, required: Sequence[str] | None = N
     if ctx.version_code < 330:
         raise RenderError(
             f"OpenGL 3.3 core is required, this context offers {ctx.version_code // 100}."
-            f"{ctx.version_code // 10 % 10} ({ctx.info.get('GL_RENDERER', 'unknown renderer')})")
+            f"{ctx.version_code // 10 % 10} ({ctx.info.get('GL_RENDERER', 'unknown renderer')})"
+        )
     checks = [
         ("GL_MAX_TEXTURE_IMAGE_UNITS", MIN_TEXTURE_UNITS, "fragment texture units"),
         ("GL_MAX_TEXTURE_SIZE", MIN_TEXTURE_SIZE, "texture size"),
@@ -67,8 +72,10 @@ def check_capabilities(ctx: moderngl.Context, required: Sequence[str] | None = N
     for key, need, what in checks:
         have = ctx.info.get(key)
         if have is not None and int(have) < need:
-            raise RenderError(f"the GL context has {have} {what} ({key}); the renderer needs "
-                              f"{need} ({ctx.info.get('GL_RENDERER', '?')})")
+            raise RenderError(
+                f"the GL context has {have} {what} ({key}); the renderer needs "
+                f"{need} ({ctx.info.get('GL_RENDERER', '?')})"
+            )
     check_required(ctx, required_features() if required is None else required)
 
 
@@ -80,20 +87,23 @@ def max_anisotropy(ctx: moderngl.Context) -> float:
     return float(getattr(ctx, "max_anisotropy", 1.0) or 1.0)
 
 
-def create_headless(size: tuple[int, int], samples: int = 0
-                    ) -> tuple[moderngl.Context, moderngl.Framebuffer]:
+def create_headless(
+    size: tuple[int, int], samples: int = 0
+) -> tuple[moderngl.Context, moderngl.Framebuffer]:
     """A standalone EGL context (no display needed) and an RGBA8 + depth framebuffer."""
     try:
         ctx = moderngl.create_standalone_context(backend="egl", require=330)
     except Exception as exc:  # moderngl raises bare Exception subclasses per backend
-        raise RenderError(f"cannot create a headless OpenGL 3.3 context through EGL: {exc}"
-                          ) from None
+        raise RenderError(
+            f"cannot create a headless OpenGL 3.3 context through EGL: {exc}"
+        ) from None
     check_capabilities(ctx)
     return ctx, offscreen_framebuffer(ctx, size, samples)
 
 
-def offscreen_framebuffer(ctx: moderngl.Context, size: tuple[int, int],
-                          samples: int = 0) -> moderngl.Framebuffer:
+def offscreen_framebuffer(
+    ctx: moderngl.Context, size: tuple[int, int], samples: int = 0
+) -> moderngl.Framebuffer:
     """An RGBA8 colour + 24-bit depth framebuffer of `size` (width, height)."""
     w, h = int(size[0]), int(size[1])
     if w < 1 or h < 1:

@@ -24,9 +24,15 @@ BOARD_COLOR = (0.2, 1.0, 0.4)
 CONTACT_COLOR = (1.0, 0.2, 0.9)
 
 
-def draw_shadow_debug(ctx: moderngl.Context, quad: ScreenQuad, shadows: ShadowMaps,
-                      masks: FloorMasks, floor_light: FloorLight, index: int,
-                      viewport: tuple[int, int, int, int]) -> None:
+def draw_shadow_debug(
+    ctx: moderngl.Context,
+    quad: ScreenQuad,
+    shadows: ShadowMaps,
+    masks: FloorMasks,
+    floor_light: FloorLight,
+    index: int,
+    viewport: tuple[int, int, int, int],
+) -> None:
     """Light `index`'s depth map (bottom right) and beside it its floor mask channel, or
     the floor light map (all lights' shadowed floor irradiance) when that is in use."""
     if not shadows.lights:
@@ -47,17 +53,23 @@ def draw_shadow_debug(ctx: moderngl.Context, quad: ScreenQuad, shadows: ShadowMa
         # The part in use, its aspect kept within the panel (white: all light arrives).
         (cw, ch), (uw, uh) = floor_light.capacity, floor_light.used
         fx, fz = uw / max(uw, uh, 1), uh / max(uw, uh, 1)
-        quad.draw(floor_light.texture, (beside[0] + pw * (1 - fx), -1.0, pw * fx, ph * fz),
-                  uv_rect=(0.0, 0.0, uw / cw, uh / ch))
+        quad.draw(
+            floor_light.texture,
+            (beside[0] + pw * (1 - fx), -1.0, pw * fx, ph * fz),
+            uv_rect=(0.0, 0.0, uw / cw, uh / ch),
+        )
 
 
 def _circle(cx: float, cy: float, r: float, n: int = 32) -> list[tuple[float, float]]:
-    return [(cx + r * math.cos(2 * math.pi * k / n), cy + r * math.sin(2 * math.pi * k / n))
-            for k in range(n)]
+    return [
+        (cx + r * math.cos(2 * math.pi * k / n), cy + r * math.sin(2 * math.pi * k / n))
+        for k in range(n)
+    ]
 
 
-def rounded_rect(length: float, thickness: float, radius: float, x: float, y: float,
-                 angle: float, n: int = 6) -> list[tuple[float, float]]:
+def rounded_rect(
+    length: float, thickness: float, radius: float, x: float, y: float, angle: float, n: int = 6
+) -> list[tuple[float, float]]:
     """Outline of a rounded rectangle centred at (x, y) turned by `angle` (radians)."""
     r = max(0.0, min(radius, length / 2, thickness / 2))
     hx, hy = length / 2 - r, thickness / 2 - r
@@ -75,8 +87,7 @@ def overlay_lines(world: World) -> np.ndarray:
     alpha = world.clock.alpha
     segs: list[tuple[float, ...]] = []
 
-    def loop(pts: list[tuple[float, float]], z: float, color: tuple[float, float, float]
-             ) -> None:
+    def loop(pts: list[tuple[float, float]], z: float, color: tuple[float, float, float]) -> None:
         for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
             segs.append((a[0], a[1], z, *color))
             segs.append((b[0], b[1], z, *color))
@@ -86,17 +97,31 @@ def overlay_lines(world: World) -> np.ndarray:
         if e.kind is EntityKind.BALL and e.ball is not None:
             loop(_circle(pose.x, pose.y, e.ball.radius), 0.0, BALL_COLOR)
             segs.append((pose.x, pose.y, 0.0, *BALL_COLOR))
-            segs.append((pose.x + e.ball.radius * math.cos(pose.angle),
-                         pose.y + e.ball.radius * math.sin(pose.angle), 0.0, *BALL_COLOR))
+            segs.append(
+                (
+                    pose.x + e.ball.radius * math.cos(pose.angle),
+                    pose.y + e.ball.radius * math.sin(pose.angle),
+                    0.0,
+                    *BALL_COLOR,
+                )
+            )
         elif e.kind is EntityKind.SWING and e.swing is not None:
             length, thickness, _ = e.swing.board
-            loop(rounded_rect(length, thickness, e.swing.corner_radius, pose.x, pose.y,
-                              pose.angle), 0.0, BOARD_COLOR)
+            loop(
+                rounded_rect(length, thickness, e.swing.corner_radius, pose.x, pose.y, pose.angle),
+                0.0,
+                BOARD_COLOR,
+            )
     for x, y, nx, ny in world.contacts:
         d = 0.02
-        segs += [(x - d, y - d, 0.0, *CONTACT_COLOR), (x + d, y + d, 0.0, *CONTACT_COLOR),
-                 (x - d, y + d, 0.0, *CONTACT_COLOR), (x + d, y - d, 0.0, *CONTACT_COLOR),
-                 (x, y, 0.0, *CONTACT_COLOR), (x + nx * 0.08, y + ny * 0.08, 0.0, *CONTACT_COLOR)]
+        segs += [
+            (x - d, y - d, 0.0, *CONTACT_COLOR),
+            (x + d, y + d, 0.0, *CONTACT_COLOR),
+            (x - d, y + d, 0.0, *CONTACT_COLOR),
+            (x + d, y - d, 0.0, *CONTACT_COLOR),
+            (x, y, 0.0, *CONTACT_COLOR),
+            (x + nx * 0.08, y + ny * 0.08, 0.0, *CONTACT_COLOR),
+        ]
     return np.asarray(segs, dtype="f4").reshape(-1, 6)
 
 
@@ -120,7 +145,8 @@ class PhysicsOverlay:
             self._cap = max(len(data) * 2, 4096)
             self._vbo = self._res.buffer(reserve=self._cap, dynamic=True)
             self._vao = self._res.vertex_array(
-                self._prog, [(self._vbo, "3f 3f", "in_position", "in_color")])
+                self._prog, [(self._vbo, "3f 3f", "in_position", "in_color")]
+            )
         assert self._vbo is not None and self._vao is not None
         self._vbo.write(data)
         self._prog["u_view_proj"].write(gl_bytes(view_proj))

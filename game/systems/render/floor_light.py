@@ -63,13 +63,24 @@ class FloorLight:
         cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
         return ((self.used[0] - 1.5) / cw, (self.used[1] - 1.5) / ch)
 
-    def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
-               floor: FloorPlane, size: int) -> None:
+    def update(
+        self,
+        batch: CasterBatch,
+        gpu: GpuBatch,
+        lights: list[DirectionalLight],
+        floor: FloorPlane,
+        size: int,
+    ) -> None:
         """Fit the map to the lights' caster footprints on the floor and render it."""
         ctx = self._res.ctx
         dirs = [light_direction(lt) for lt in lights]
-        terms = np.array([np.asarray(lt.color, float) * lt.power * max(-d[1], 0.0)
-                          for lt, d in zip(lights, dirs, strict=True)], dtype="f4")
+        terms = np.array(
+            [
+                np.asarray(lt.color, float) * lt.power * max(-d[1], 0.0)
+                for lt, d in zip(lights, dirs, strict=True)
+            ],
+            dtype="f4",
+        )
         self.unshadowed = tuple(float(v) for v in terms.sum(axis=0))
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
         self._fit(dirs, lo, hi, floor, size)
@@ -81,10 +92,10 @@ class FloorLight:
             return
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         pad = np.zeros((16, 3), dtype="f4")
-        pad[:len(dirs)] = np.asarray(dirs, dtype="f4")
+        pad[: len(dirs)] = np.asarray(dirs, dtype="f4")
         prog["u_dirs"].write(pad.tobytes())
         pad = np.zeros((16, 3), dtype="f4")
-        pad[:len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
+        pad[: len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
         prog["u_terms"].write(pad.tobytes())
         prog["u_lights"].value = len(lights)
         prog["u_floor_y"].value = floor.y
@@ -98,8 +109,9 @@ class FloorLight:
             # One draw keeps each texel's fragments in light order (see floor_light.vert);
             # open casters need both faces, so none are culled.
             ctx.disable(moderngl.CULL_FACE)
-            vao.render(moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3,
-                       instances=len(dirs))
+            vao.render(
+                moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3, instances=len(dirs)
+            )
         else:
             # A closed caster's faces of one orientation alone cover its whole projection.
             ctx.enable(moderngl.CULL_FACE)
@@ -109,8 +121,9 @@ class FloorLight:
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
 
-    def _fit(self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane,
-             size: int) -> None:
+    def _fit(
+        self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
+    ) -> None:
         """The floor area all footprints cover, `size` texels along its longer side (as a
         light's depth map and the masks of a group of lights), square texels."""
         x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
@@ -134,8 +147,12 @@ class FloorLight:
 
     def _ensure(self, used: tuple[int, int]) -> None:
         cw, ch = self.capacity
-        if self.texture is not None and used[0] <= cw and used[1] <= ch \
-                and used[0] * used[1] * 4 > cw * ch:
+        if (
+            self.texture is not None
+            and used[0] <= cw
+            and used[1] <= ch
+            and used[0] * used[1] * 4 > cw * ch
+        ):
             return
         size = tuple(min(-(-u // GRANULE) * GRANULE, MAX_TEXELS) for u in used)
         self.release()

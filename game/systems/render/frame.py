@@ -11,8 +11,9 @@ from game.systems.render.resources import Resources
 Viewport = tuple[int, int, int, int]
 
 
-def read_pixels(fbo: moderngl.Framebuffer, viewport: Viewport | None = None,
-                components: int = 3) -> np.ndarray:
+def read_pixels(
+    fbo: moderngl.Framebuffer, viewport: Viewport | None = None, components: int = 3
+) -> np.ndarray:
     """The framebuffer's pixels as an (H, W, components) uint8 array, row 0 at the top."""
     vp = viewport or (0, 0, *fbo.size)
     raw = fbo.read(viewport=vp, components=components, alignment=1)
@@ -36,10 +37,14 @@ class ScreenQuad:
         self._vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
         self.vao = res.vertex_array(self.prog, [(self._vbo, "2f", "in_position")])
 
-    def draw(self, texture: moderngl.Texture, rect: tuple[float, float, float, float] =
-             (-1.0, -1.0, 2.0, 2.0), channel: int = -1,
-             value_range: tuple[float, float] = (0.0, 1.0),
-             uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)) -> None:
+    def draw(
+        self,
+        texture: moderngl.Texture,
+        rect: tuple[float, float, float, float] = (-1.0, -1.0, 2.0, 2.0),
+        channel: int = -1,
+        value_range: tuple[float, float] = (0.0, 1.0),
+        uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
+    ) -> None:
         texture.use(0)
         self.prog["u_image"].value = 0
         self.prog["u_rect"].value = rect

@@ -29,8 +29,9 @@ def arrow_rotation(direction: np.ndarray) -> np.ndarray:
     return np.column_stack([x, y, -f])
 
 
-def arrow_models(lights: list[DirectionalLight], inv: np.ndarray, fov_y: float,
-                 aspect: float) -> list[np.ndarray]:
+def arrow_models(
+    lights: list[DirectionalLight], inv: np.ndarray, fov_y: float, aspect: float
+) -> list[np.ndarray]:
     """Model matrices of a row of arrows across the top of the view, one per light, so
     they stay in sight wherever the camera looks; `inv` is the inverse view (view -> world)."""
     eye, right, up, back = inv[:3, 3], inv[:3, 0], inv[:3, 1], inv[:3, 2]
@@ -49,9 +50,16 @@ def arrow_models(lights: list[DirectionalLight], inv: np.ndarray, fov_y: float,
     return out
 
 
-def draw_gizmos(res: Resources, programs: Programs, meshes: MeshCache,
-                lights: list[DirectionalLight], view: np.ndarray, proj: np.ndarray,
-                fov_y: float, aspect: float) -> int:
+def draw_gizmos(
+    res: Resources,
+    programs: Programs,
+    meshes: MeshCache,
+    lights: list[DirectionalLight],
+    view: np.ndarray,
+    proj: np.ndarray,
+    fov_y: float,
+    aspect: float,
+) -> int:
     """Draw the arrows over the picture (depth test off); returns the draw count."""
     if not lights:
         return 0

@@ -25,8 +25,7 @@ ROD_DIAMETER = 0.016
 ROD_INSET = 0.035
 MOUNT_SIZE = (0.12, 0.07, 0.0)  # z is the board depth plus MOUNT_OVERHANG
 MOUNT_OVERHANG = 0.08
-HARDWARE = Material(color=(0.62, 0.63, 0.66), texture=None, ka=0.2, kd=0.6, ks=0.6,
-                    shininess=48.0)
+HARDWARE = Material(color=(0.62, 0.63, 0.66), texture=None, ka=0.2, kd=0.6, ks=0.6, shininess=48.0)
 
 
 @dataclass
@@ -65,15 +64,35 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
         z = entity.transform.z
         size = tuple(float(s) for s in entity.mesh.size)
         if entity.kind is EntityKind.FLOOR:
-            items.append(DrawItem(entity.mesh.path, size, model_matrix(pose.x, pose.y, z, 0.0),
-                                  entity.material, caster=False, floor=True,
-                                  entity_id=entity.id))
-            floor = FloorPlane(pose.y + size[1] / 2, pose.x - size[0] / 2, pose.x + size[0] / 2,
-                               z - size[2] / 2, z + size[2] / 2)
+            items.append(
+                DrawItem(
+                    entity.mesh.path,
+                    size,
+                    model_matrix(pose.x, pose.y, z, 0.0),
+                    entity.material,
+                    caster=False,
+                    floor=True,
+                    entity_id=entity.id,
+                )
+            )
+            floor = FloorPlane(
+                pose.y + size[1] / 2,
+                pose.x - size[0] / 2,
+                pose.x + size[0] / 2,
+                z - size[2] / 2,
+                z + size[2] / 2,
+            )
             continue
-        items.append(DrawItem(entity.mesh.path, size,  # type: ignore[arg-type]
-                              model_matrix(pose.x, pose.y, z, pose.angle), entity.material,
-                              caster=True, entity_id=entity.id))
+        items.append(
+            DrawItem(
+                entity.mesh.path,
+                size,  # type: ignore[arg-type]
+                model_matrix(pose.x, pose.y, z, pose.angle),
+                entity.material,
+                caster=True,
+                entity_id=entity.id,
+            )
+        )
         if entity.swing is not None and entity.swing.is_pendulum:
             items.extend(_hardware(entity, pose.x, pose.y, pose.angle, z))
     return items, floor
@@ -96,12 +115,25 @@ def _hardware(entity: Entity, x: float, y: float, angle: float, z: float) -> lis
         cx, cy = (mx + ax) / 2, (my + ay) / 2
         for side in (-1.0, 1.0):
             rz = z + side * (depth / 2 - ROD_INSET)
-            out.append(DrawItem(ROD_MESH, (1.0, 1.0, 1.0),
-                                model_matrix(cx, cy, rz, theta,
-                                             (ROD_DIAMETER, length, ROD_DIAMETER)),
-                                HARDWARE, caster=True, entity_id=entity.id))
+            out.append(
+                DrawItem(
+                    ROD_MESH,
+                    (1.0, 1.0, 1.0),
+                    model_matrix(cx, cy, rz, theta, (ROD_DIAMETER, length, ROD_DIAMETER)),
+                    HARDWARE,
+                    caster=True,
+                    entity_id=entity.id,
+                )
+            )
     mount = (MOUNT_SIZE[0], MOUNT_SIZE[1], depth + MOUNT_OVERHANG)
-    out.append(DrawItem(MOUNT_MESH, mount,
-                        model_matrix(mx, my + MOUNT_SIZE[1] / 2 - 0.01, z, 0.0),
-                        HARDWARE, caster=True, entity_id=entity.id))
+    out.append(
+        DrawItem(
+            MOUNT_MESH,
+            mount,
+            model_matrix(mx, my + MOUNT_SIZE[1] / 2 - 0.01, z, 0.0),
+            HARDWARE,
+            caster=True,
+            entity_id=entity.id,
+        )
+    )
     return out

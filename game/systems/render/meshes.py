@@ -88,8 +88,9 @@ def top_face_first(positions: np.ndarray, indices: np.ndarray) -> tuple[np.ndarr
     normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     length = np.linalg.norm(normal, axis=1)
     extent = float(np.ptp(positions[:, 1])) + float(np.ptp(positions[:, [0, 2]]))
-    top = ((normal[:, 1] > 0.9999 * np.maximum(length, 1e-30))
-           & (tri[:, :, 1].min(axis=1) >= positions[:, 1].max() - 1e-6 * max(extent, 1.0)))
+    top = (normal[:, 1] > 0.9999 * np.maximum(length, 1e-30)) & (
+        tri[:, :, 1].min(axis=1) >= positions[:, 1].max() - 1e-6 * max(extent, 1.0)
+    )
     order = np.argsort(~top, kind="stable")
     return np.ascontiguousarray(indices[order], dtype="u4"), int(top.sum())
 
@@ -109,8 +110,9 @@ def on_box_faces(positions: np.ndarray, indices: np.ndarray) -> bool:
 class MeshCache:
     """Loads meshes through `loader` on first use and keeps them while they are in use."""
 
-    def __init__(self, resources: Resources, loader: MeshLoader = default_loader,
-                 keep_frames: int = 120) -> None:
+    def __init__(
+        self, resources: Resources, loader: MeshLoader = default_loader, keep_frames: int = 120
+    ) -> None:
         self._res = resources
         self._loader = loader
         self._keep = keep_frames
@@ -143,10 +145,15 @@ class MeshCache:
                 pos = np.asarray(data.positions, dtype=np.float64)
                 idx, top = top_face_first(pos, idx)
                 boxed = on_box_faces(pos, idx[top:])
-            mesh = GpuMesh(np.asarray(data.positions, dtype=np.float64), idx,
-                           bool(data.closed), self._res.buffer(verts.tobytes()),
-                           self._res.buffer(idx.tobytes()), top_triangles=top,
-                           sides_on_box=boxed)
+            mesh = GpuMesh(
+                np.asarray(data.positions, dtype=np.float64),
+                idx,
+                bool(data.closed),
+                self._res.buffer(verts.tobytes()),
+                self._res.buffer(idx.tobytes()),
+                top_triangles=top,
+                sides_on_box=boxed,
+            )
             self._meshes[key] = mesh
         mesh.last_used = self._frame
         return mesh

@@ -51,8 +51,14 @@ class OriginalRenderer(RenderSystem):
         fbo = self.res.framebuffer([color], depth)
         return PackedMap(color, depth, fbo, np.eye(4)), (fbo, color, depth)
 
-    def _shadow_pass(self, items: list[DrawItem], floor: FloorPlane | None,
-                     lights: list, size: int, floor_mode: str) -> None:
+    def _shadow_pass(
+        self,
+        items: list[DrawItem],
+        floor: FloorPlane | None,
+        lights: list,
+        size: int,
+        floor_mode: str,
+    ) -> None:
         ctx = self.ctx
         self._packed.ensure(len(lights), size)
         prog = self.programs.get("original_depth")
@@ -78,19 +84,29 @@ class OriginalRenderer(RenderSystem):
                 prog["u_model"].write(gl_bytes(item.model))
                 mesh.vao(self.res, prog).render(moderngl.TRIANGLES)
 
-    def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
-                   part: str) -> SceneKey:
-        return SceneKey(lights, shading, shadows, 4, original=True,
-                        no_specular=item.material.ks <= 0.0)
+    def _scene_key(
+        self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int, part: str
+    ) -> SceneKey:
+        return SceneKey(
+            lights, shading, shadows, 4, original=True, no_specular=item.material.ks <= 0.0
+        )
 
-    def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
-                        eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
+    def _frame_uniforms(
+        self,
+        prog: moderngl.Program,
+        key: SceneKey,
+        world: World,
+        eye: np.ndarray,
+        to_light: np.ndarray,
+        radiance: np.ndarray,
+    ) -> None:
         if key.shadows and key.lights:
             for i, m in enumerate(self.maps):
                 m.color.use(SHADOW_UNIT + i)
         # shadows=False: the base sets the common uniforms and stops before its own maps.
-        super()._frame_uniforms(prog, SceneKey(key.lights, key.shading, False, key.pcf),
-                                world, eye, to_light, radiance)
+        super()._frame_uniforms(
+            prog, SceneKey(key.lights, key.shading, False, key.pcf), world, eye, to_light, radiance
+        )
         if not (key.shadows and key.lights):
             return
         units = np.arange(len(self.maps), dtype="i4") + SHADOW_UNIT

@@ -54,8 +54,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
     }
 
 
-def source(name: str, defines: dict[str, str] | None = None,
-           folder: Path = SHADERS_DIR) -> str:
+def source(name: str, defines: dict[str, str] | None = None, folder: Path = SHADERS_DIR) -> str:
     """A shader file's text with `#version 330 core` and the defines in front, and each
     `#include "file"` line replaced by that file from the same folder (GLSL has none)."""
     lines = ["#version 330 core"]
@@ -105,8 +104,9 @@ class Programs:
             try:
                 prog = self._res.program(vs, fs)
             except moderngl.Error as exc:
-                raise RenderError(f"shader {name} failed to compile with {defines}: {exc}"
-                                  ) from None
+                raise RenderError(
+                    f"shader {name} failed to compile with {defines}: {exc}"
+                ) from None
             self._cache[key] = prog
         return prog
 

@@ -45,37 +45,47 @@ class Resources:
             obj.release()
 
     # Thin creators -------------------------------------------------------------------
-    def buffer(self, data: bytes | None = None, reserve: int = 0, dynamic: bool = False
-               ) -> moderngl.Buffer:
+    def buffer(
+        self, data: bytes | None = None, reserve: int = 0, dynamic: bool = False
+    ) -> moderngl.Buffer:
         return self.track(self.ctx.buffer(data, reserve=reserve, dynamic=dynamic))
 
     def program(self, vertex_shader: str, fragment_shader: str) -> moderngl.Program:
-        return self.track(self.ctx.program(vertex_shader=vertex_shader,
-                                           fragment_shader=fragment_shader))
+        return self.track(
+            self.ctx.program(vertex_shader=vertex_shader, fragment_shader=fragment_shader)
+        )
 
-    def vertex_array(self, program: moderngl.Program, content: list,
-                     index_buffer: moderngl.Buffer | None = None) -> moderngl.VertexArray:
-        return self.track(self.ctx.vertex_array(program, content, index_buffer,
-                                                index_element_size=4))
+    def vertex_array(
+        self, program: moderngl.Program, content: list, index_buffer: moderngl.Buffer | None = None
+    ) -> moderngl.VertexArray:
+        return self.track(
+            self.ctx.vertex_array(program, content, index_buffer, index_element_size=4)
+        )
 
-    def texture(self, size: tuple[int, int], components: int, data: bytes | None = None,
-                dtype: str = "f1") -> moderngl.Texture:
+    def texture(
+        self, size: tuple[int, int], components: int, data: bytes | None = None, dtype: str = "f1"
+    ) -> moderngl.Texture:
         return self.track(self.ctx.texture(size, components, data, dtype=dtype))
 
     def depth_texture(self, size: tuple[int, int]) -> moderngl.Texture:
         return self.track(self.ctx.depth_texture(size))
 
-    def renderbuffer(self, size: tuple[int, int], components: int = 4, samples: int = 0
-                     ) -> moderngl.Renderbuffer:
+    def renderbuffer(
+        self, size: tuple[int, int], components: int = 4, samples: int = 0
+    ) -> moderngl.Renderbuffer:
         return self.track(self.ctx.renderbuffer(size, components, samples=samples))
 
     def depth_renderbuffer(self, size: tuple[int, int]) -> moderngl.Renderbuffer:
         return self.track(self.ctx.depth_renderbuffer(size))
 
-    def framebuffer(self, color_attachments: list | None = None,
-                    depth_attachment: Any = None) -> moderngl.Framebuffer:
-        return self.track(self.ctx.framebuffer(color_attachments=color_attachments or [],
-                                               depth_attachment=depth_attachment))
+    def framebuffer(
+        self, color_attachments: list | None = None, depth_attachment: Any = None
+    ) -> moderngl.Framebuffer:
+        return self.track(
+            self.ctx.framebuffer(
+                color_attachments=color_attachments or [], depth_attachment=depth_attachment
+            )
+        )
 
 
 class TargetSet(Generic[T]):

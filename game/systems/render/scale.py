@@ -39,8 +39,11 @@ class AutoScale:
         """Feed the last frame's time; returns the scale to use next."""
         if not math.isfinite(frame_ms) or target_fps <= 0:
             return self.scale
-        self.smoothed_ms = frame_ms if self.smoothed_ms is None else (
-            (1 - SMOOTHING) * self.smoothed_ms + SMOOTHING * frame_ms)
+        self.smoothed_ms = (
+            frame_ms
+            if self.smoothed_ms is None
+            else ((1 - SMOOTHING) * self.smoothed_ms + SMOOTHING * frame_ms)
+        )
         budget = 1000.0 / target_fps * HEADROOM
         ratio = self.smoothed_ms / budget
         if ratio > 1 + BAND or ratio < 1 - BAND:

@@ -23,8 +23,14 @@ def unproject(depth: np.ndarray, view_proj: np.ndarray) -> np.ndarray:
     return p[..., :3] / p[..., 3:]
 
 
-def penumbra_band(pts: np.ndarray, normals: np.ndarray, truth: np.ndarray, valid: np.ndarray,
-                  texel: float, cast: Caster) -> np.ndarray:
+def penumbra_band(
+    pts: np.ndarray,
+    normals: np.ndarray,
+    truth: np.ndarray,
+    valid: np.ndarray,
+    texel: float,
+    cast: Caster,
+) -> np.ndarray:
     """Valid pixels whose truth changes within one texel (along x or z) of their point.
 
     Only pixels with a differently-classified valid neighbour are tested, which finds the

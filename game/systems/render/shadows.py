@@ -84,8 +84,7 @@ class CasterBatch:
     open: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
 
     @classmethod
-    def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]
-              ) -> CasterBatch:
+    def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]) -> CasterBatch:
         """From (world positions, triangle indices, closed, world box corners) per caster."""
         pos, closed, open_, corners = [], [], [], []
         base = 0
@@ -94,11 +93,16 @@ class CasterBatch:
             corners.append(box)
             (closed if is_closed else open_).append(idx + base)
             base += len(p)
+
         def cat(xs: list, shape: tuple[int, int]) -> np.ndarray:
             return np.concatenate(xs) if xs else np.zeros(shape)
 
-        return cls(cat(pos, (0, 3)), cat(corners, (0, 3)), cat(closed, (0, 3)).astype("u4"),
-                   cat(open_, (0, 3)).astype("u4"))
+        return cls(
+            cat(pos, (0, 3)),
+            cat(corners, (0, 3)),
+            cat(closed, (0, 3)).astype("u4"),
+            cat(open_, (0, 3)).astype("u4"),
+        )
 
     @property
     def empty(self) -> bool:
@@ -108,8 +112,9 @@ class CasterBatch:
         return self.corners.min(axis=0), self.corners.max(axis=0)
 
 
-def fit_light(direction: np.ndarray, points: np.ndarray, size: int
-              ) -> tuple[np.ndarray, float, tuple[int, int]]:
+def fit_light(
+    direction: np.ndarray, points: np.ndarray, size: int
+) -> tuple[np.ndarray, float, tuple[int, int]]:
     """Fit a light's orthographic projection to `points` with square texels.
 
     Returns the view-projection (world -> NDC), the texel size in metres and the viewport
@@ -125,8 +130,7 @@ def fit_light(direction: np.ndarray, points: np.ndarray, size: int
     y0, ny = snap_extent(float(lo[1]), float(hi[1]), texel)
     nx, ny = min(nx, size), min(ny, size)
     depth_pad = 1e-3 + 0.01 * float(hi[2] - lo[2])
-    proj = ortho(x0, x0 + nx * texel, y0, y0 + ny * texel, -hi[2] - depth_pad,
-                 -lo[2] + depth_pad)
+    proj = ortho(x0, x0 + nx * texel, y0, y0 + ny * texel, -hi[2] - depth_pad, -lo[2] + depth_pad)
     return proj @ view, texel, (nx, ny)
 
 
@@ -220,8 +224,9 @@ class ShadowMaps:
         fbo = self._res.framebuffer(depth_attachment=tex)
         return LightShadow(tex, fbo), (fbo, tex)
 
-    def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
-               size: int) -> None:
+    def update(
+        self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight], size: int
+    ) -> None:
         """Fit each light to the casters and render its depth map."""
         ctx = self._res.ctx
         self._maps.ensure(len(lights), size)
@@ -261,8 +266,9 @@ class MaskGroup:
     rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
-def footprint(direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
-              ) -> tuple[float, float, float, float] | None:
+def footprint(
+    direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
+) -> tuple[float, float, float, float] | None:
     """The (x0, z0, x1, z1) the box lo..hi covers on the floor, projected along `direction`."""
     if direction[1] > -MIN_DOWNWARD:
         return None
@@ -272,18 +278,25 @@ def footprint(direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: fl
     return float(q[:, 0].min()), float(q[:, 2].min()), float(q[:, 0].max()), float(q[:, 2].max())
 
 
-def floor_area(dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
-               ) -> tuple[float, float, float, float]:
+def floor_area(
+    dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
+) -> tuple[float, float, float, float]:
     """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
     the floor, clipped to it; the whole floor when none does."""
     boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
-    boxes = [(max(b[0], floor.x0), max(b[1], floor.z0), min(b[2], floor.x1),
-              min(b[3], floor.z1)) for b in boxes]
+    boxes = [
+        (max(b[0], floor.x0), max(b[1], floor.z0), min(b[2], floor.x1), min(b[3], floor.z1))
+        for b in boxes
+    ]
     boxes = [b for b in boxes if b[2] > b[0] and b[3] > b[1]]
     if not boxes:
         return floor.x0, floor.z0, floor.x1, floor.z1
-    return (min(b[0] for b in boxes), min(b[1] for b in boxes), max(b[2] for b in boxes),
-            max(b[3] for b in boxes))
+    return (
+        min(b[0] for b in boxes),
+        min(b[1] for b in boxes),
+        max(b[2] for b in boxes),
+        max(b[3] for b in boxes),
+    )
 
 
 class FloorMasks:
@@ -311,8 +324,14 @@ class FloorMasks:
         fbo = self._res.framebuffer([tex])
         return MaskGroup(tex, fbo), (fbo, tex)
 
-    def update(self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight],
-               floor: FloorPlane, size: int) -> None:
+    def update(
+        self,
+        batch: CasterBatch,
+        gpu: GpuBatch,
+        lights: list[DirectionalLight],
+        floor: FloorPlane,
+        size: int,
+    ) -> None:
         ctx = self._res.ctx
         self._groups.ensure((len(lights) + 3) // 4, min(int(size * self.scale), 4096))
         prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
@@ -321,7 +340,7 @@ class FloorMasks:
         ctx.blend_equation = moderngl.MIN
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
         for gi, group in enumerate(self.groups):
-            dirs = [light_direction(lt) for lt in lights[gi * 4: gi * 4 + 4]]
+            dirs = [light_direction(lt) for lt in lights[gi * 4 : gi * 4 + 4]]
             group.rect = self._rect(dirs, lo, hi, floor)
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
@@ -341,13 +360,18 @@ class FloorMasks:
                 vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3, instances=len(dirs))
                 ctx.disable(moderngl.CULL_FACE)
             if gpu.n_open:
-                vao.render(moderngl.TRIANGLES, vertices=gpu.n_open * 3, first=gpu.n_closed * 3,
-                           instances=len(dirs))
+                vao.render(
+                    moderngl.TRIANGLES,
+                    vertices=gpu.n_open * 3,
+                    first=gpu.n_closed * 3,
+                    instances=len(dirs),
+                )
         ctx.blend_equation = moderngl.FUNC_ADD
         ctx.disable(moderngl.BLEND)
 
-    def _rect(self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray,
-              floor: FloorPlane) -> tuple[float, float, float, float]:
+    def _rect(
+        self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
+    ) -> tuple[float, float, float, float]:
         """The floor area the group's footprints cover, with square texels (see fit_light)."""
         x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
         span = max(x1 - x0, z1 - z0, 1e-3)

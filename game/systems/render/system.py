@@ -49,8 +49,8 @@ from game.world.world import World
 
 NEAR = 0.05
 FAR = 200.0
-SHADOW_UNIT = 1   # shadow maps use units 1..16
-MASK_UNIT = 17    # floor masks use units 17..20, the floor light map unit 17
+SHADOW_UNIT = 1  # shadow maps use units 1..16
+MASK_UNIT = 17  # floor masks use units 17..20, the floor light map unit 17
 LOD_PIXELS = 48.0
 #: ... or whose typical triangle (median shortest edge) is narrower than this on screen.
 LOD_EDGE_PIXELS = 2.0
@@ -73,9 +73,13 @@ class FrameStats:
 class RenderSystem:
     """Owns every GL object it creates; `release()` frees them all."""
 
-    def __init__(self, ctx: moderngl.Context, mesh_loader: MeshLoader = default_loader,
-                 image_loader: ImageLoader = default_image_loader,
-                 floor_shadows: str = "auto") -> None:
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        mesh_loader: MeshLoader = default_loader,
+        image_loader: ImageLoader = default_image_loader,
+        floor_shadows: str = "auto",
+    ) -> None:
         check_capabilities(ctx)
         self.ctx = ctx
         self.res = Resources(ctx)
@@ -91,8 +95,7 @@ class RenderSystem:
         self.overlay = PhysicsOverlay(self.res, self.programs)
         self.auto = AutoScale()
         if floor_shadows not in FLOOR_SHADOWS:
-            raise ValueError(f"floor_shadows must be one of {FLOOR_SHADOWS}, not "
-                             f"{floor_shadows!r}")
+            raise ValueError(f"floor_shadows must be one of {FLOOR_SHADOWS}, not {floor_shadows!r}")
         #: How the floor gets its shadows: "auto" (the light map, or masks where the floor
         #: is shiny), "masks" or "maps" (the depth maps, like every other receiver).
         self.floor_shadows = floor_shadows
@@ -107,8 +110,7 @@ class RenderSystem:
         self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
 
     # Public API ------------------------------------------------------------------------
-    def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport
-               ) -> FrameStats:
+    def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
         """Draw one frame of `world` into `target` within `viewport` (x, y, w, h)."""
         start = time.perf_counter()
         self._observe_interval(start, world)
@@ -150,8 +152,9 @@ class RenderSystem:
         draws, tris = self._main_pass(items, lights, world, eye, shadows, floor_mode)
 
         if rs.gizmos:
-            draws += draw_gizmos(self.res, self.programs, self.meshes, lights, view, proj,
-                                 cam.fov_y, dvp[2] / dvp[3])
+            draws += draw_gizmos(
+                self.res, self.programs, self.meshes, lights, view, proj, cam.fov_y, dvp[2] / dvp[3]
+            )
         if rs.physics_debug:
             draws += self.overlay.draw(world, self.view_proj)
 
@@ -165,8 +168,15 @@ class RenderSystem:
         if rs.shadow_debug and shadows:
             target.use()
             ctx.viewport = (vx, vy, vw, vh)
-            draw_shadow_debug(ctx, self.quad, self.shadows, self.masks, self.light_map,
-                              world.ui.light_index, (vx, vy, vw, vh))
+            draw_shadow_debug(
+                ctx,
+                self.quad,
+                self.shadows,
+                self.masks,
+                self.light_map,
+                world.ui.light_index,
+                (vx, vy, vw, vh),
+            )
         target.use()
         ctx.viewport = (vx, vy, vw, vh)
         self.meshes.end_frame()
@@ -176,10 +186,15 @@ class RenderSystem:
             # At start a bad file is the user's scene: stop with its message. Later (a
             # texture picked at run time) the frame goes on and problems() reports it.
             raise UserError("; ".join(self.problems()))
-        return FrameStats(cpu_ms=(time.perf_counter() - start) * 1000.0, draws=draws,
-                          triangles=tris, lights=len(lights),
-                          shadow_maps=len(self.shadows.lights) if shadows else 0,
-                          scale=scale, size=(dvp[2], dvp[3]))
+        return FrameStats(
+            cpu_ms=(time.perf_counter() - start) * 1000.0,
+            draws=draws,
+            triangles=tris,
+            lights=len(lights),
+            shadow_maps=len(self.shadows.lights) if shadows else 0,
+            scale=scale,
+            size=(dvp[2], dvp[3]),
+        )
 
     def problems(self) -> list[str]:
         """Messages for mesh and texture files that could not be used (meshes so named are
@@ -200,8 +215,7 @@ class RenderSystem:
         self.res.release_all()
 
     # Passes -----------------------------------------------------------------------------
-    def _floor_mode(self, items: list[DrawItem], floor: FloorPlane | None, shadows: bool
-                    ) -> str:
+    def _floor_mode(self, items: list[DrawItem], floor: FloorPlane | None, shadows: bool) -> str:
         """This frame's floor shadows: "light" (the floor light map: ks = 0 only), "mask"
         (per-light floor masks) or "" (the depth maps, like everything else)."""
         if not (shadows and floor is not None) or self.floor_shadows == "maps":
@@ -209,15 +223,27 @@ class RenderSystem:
         shiny = any(item.floor and item.material.ks > 0.0 for item in items)
         return "mask" if shiny or self.floor_shadows == "masks" else "light"
 
-    def _shadow_pass(self, items: list[DrawItem], floor: FloorPlane | None,
-                     lights: list, size: int, floor_mode: str) -> None:
+    def _shadow_pass(
+        self,
+        items: list[DrawItem],
+        floor: FloorPlane | None,
+        lights: list,
+        size: int,
+        floor_mode: str,
+    ) -> None:
         parts = []
         for item in items:
             if not item.caster:
                 continue
             mesh = self.meshes.get(item.mesh, item.size, "caster")
-            parts.append((transform_points(item.model, mesh.positions), mesh.indices,
-                          mesh.closed, transform_points(item.model, mesh.corners)))
+            parts.append(
+                (
+                    transform_points(item.model, mesh.positions),
+                    mesh.indices,
+                    mesh.closed,
+                    transform_points(item.model, mesh.corners),
+                )
+            )
         batch = CasterBatch.build(parts)
         self._caster_box = None if batch.empty else batch.bounds()
         if not batch.empty:
@@ -236,16 +262,24 @@ class RenderSystem:
             self.light_map.release()
         self.shadows.update(batch, self.batch, lights, size)
 
-    def _main_pass(self, items: list[DrawItem], lights: list, world: World, eye: np.ndarray,
-                   shadows: bool, floor_mode: str) -> tuple[int, int]:
+    def _main_pass(
+        self,
+        items: list[DrawItem],
+        lights: list,
+        world: World,
+        eye: np.ndarray,
+        shadows: bool,
+        floor_mode: str,
+    ) -> tuple[int, int]:
         ctx = self.ctx
         rs = world.render
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         n = len(lights)
         to_light = np.array([-light_direction(lt) for lt in lights], dtype="f4").reshape(-1, 3)
-        radiance = np.array([np.asarray(lt.color) * lt.power for lt in lights],
-                            dtype="f4").reshape(-1, 3)
+        radiance = np.array([np.asarray(lt.color) * lt.power for lt in lights], dtype="f4").reshape(
+            -1, 3
+        )
         if shadows:
             for i, ls in enumerate(self.shadows.lights):
                 ls.texture.use(SHADOW_UNIT + i)
@@ -277,14 +311,16 @@ class RenderSystem:
                     ctx.cull_face = "back"
                 else:
                     ctx.disable(moderngl.CULL_FACE)
-                mesh.vao(self.res, prog).render(moderngl.TRIANGLES, vertices=count * 3,
-                                                first=first * 3)
+                mesh.vao(self.res, prog).render(
+                    moderngl.TRIANGLES, vertices=count * 3, first=first * 3
+                )
                 draws += 1
                 tris += count
         return draws, tris
 
-    def _parts(self, item: DrawItem, eye: np.ndarray, floor_mode: str
-               ) -> list[tuple[str, GpuMesh, int, int]]:
+    def _parts(
+        self, item: DrawItem, eye: np.ndarray, floor_mode: str
+    ) -> list[tuple[str, GpuMesh, int, int]]:
         """(floor part, mesh, first triangle, triangles) to draw for `item`: the floor's
         top face apart from its sides when the light map shades it."""
         if not item.floor:
@@ -313,17 +349,36 @@ class RenderSystem:
         box = transform_points(item.model, mesh.corners)
         lo, hi = box.min(axis=0), box.max(axis=0)
         clo, chi = self._caster_box
-        return bool(clo[0] >= lo[0] and clo[2] >= lo[2] and chi[0] <= hi[0]
-                    and chi[2] <= hi[2] and clo[1] >= lo[1])
+        return bool(
+            clo[0] >= lo[0]
+            and clo[2] >= lo[2]
+            and chi[0] <= hi[0]
+            and chi[2] <= hi[2]
+            and clo[1] >= lo[1]
+        )
 
-    def _scene_key(self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int,
-                   part: str) -> SceneKey:
-        return SceneKey(lights, shading, shadows and part != "unshadowed", pcf,
-                        floor_mask=part == "mask",
-                        floor_light=part == "light", no_specular=item.material.ks <= 0.0)
+    def _scene_key(
+        self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int, part: str
+    ) -> SceneKey:
+        return SceneKey(
+            lights,
+            shading,
+            shadows and part != "unshadowed",
+            pcf,
+            floor_mask=part == "mask",
+            floor_light=part == "light",
+            no_specular=item.material.ks <= 0.0,
+        )
 
-    def _frame_uniforms(self, prog: moderngl.Program, key: SceneKey, world: World,
-                        eye: np.ndarray, to_light: np.ndarray, radiance: np.ndarray) -> None:
+    def _frame_uniforms(
+        self,
+        prog: moderngl.Program,
+        key: SceneKey,
+        world: World,
+        eye: np.ndarray,
+        to_light: np.ndarray,
+        radiance: np.ndarray,
+    ) -> None:
         set_uniform(prog, "u_view_proj", gl_bytes(self.view_proj))
         set_uniform(prog, "u_eye", tuple(float(v) for v in eye))
         set_uniform(prog, "u_ambient", float(world.render.ambient))
@@ -340,13 +395,15 @@ class RenderSystem:
             set_uniform(prog, "u_floor_rect", fl.rect)
             set_uniform(prog, "u_floor_uv_max", fl.uv_max)
             set_uniform(prog, "u_floor_unshadowed", fl.unshadowed)
-            set_uniform(prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1),
-                                                1.0 / max(fl.capacity[1], 1)))
+            set_uniform(
+                prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1), 1.0 / max(fl.capacity[1], 1))
+            )
         elif key.floor_mask:
             groups = self.masks.groups
             set_uniform(prog, "u_mask", (np.arange(len(groups), dtype="i4") + MASK_UNIT).tobytes())
-            set_uniform(prog, "u_mask_rect",
-                        np.array([g.rect for g in groups], dtype="f4").tobytes())
+            set_uniform(
+                prog, "u_mask_rect", np.array([g.rect for g in groups], dtype="f4").tobytes()
+            )
             texel = 1.0 / max(self.masks.size, 1)
             set_uniform(prog, "u_mask_texel", (texel, texel))
         else:
@@ -354,14 +411,17 @@ class RenderSystem:
             units = np.arange(len(maps), dtype="i4") + SHADOW_UNIT
             set_uniform(prog, "u_shadow", units.tobytes())
             set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(ls.matrix) for ls in maps))
-            set_uniform(prog, "u_normal_offset",
-                        np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps],
-                                 dtype="f4").tobytes())
+            set_uniform(
+                prog,
+                "u_normal_offset",
+                np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps], dtype="f4").tobytes(),
+            )
             set_uniform(prog, "u_shadow_texel", 1.0 / max(self.shadows.size, 1))
 
     # Helpers ------------------------------------------------------------------------------
-    def _loadable(self, built: tuple[list[DrawItem], FloorPlane | None]
-                  ) -> tuple[list[DrawItem], FloorPlane | None]:
+    def _loadable(
+        self, built: tuple[list[DrawItem], FloorPlane | None]
+    ) -> tuple[list[DrawItem], FloorPlane | None]:
         """Drop items whose mesh file cannot be loaded (recorded in `problems()`)."""
         items, floor = built
         keep = []
@@ -391,8 +451,10 @@ class RenderSystem:
         off = centre - eye
         dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
         scale = tuple(float(math.hypot(*item.model[:3, k])) for k in range(3))
-        if (radius / dist * self._pixels_per_radian < self.lod_pixels
-                or full.typical_edge(scale) / dist * self._pixels_per_radian < LOD_EDGE_PIXELS):
+        if (
+            radius / dist * self._pixels_per_radian < self.lod_pixels
+            or full.typical_edge(scale) / dist * self._pixels_per_radian < LOD_EDGE_PIXELS
+        ):
             return self.meshes.get(item.mesh, item.size, "caster")
         return full
 

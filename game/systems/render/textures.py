@@ -25,8 +25,13 @@ def default_loader(path: Path) -> object:
 
 
 class TextureCache:
-    def __init__(self, resources: Resources, anisotropy: float = 1.0,
-                 loader: ImageLoader = default_loader, keep_frames: int = 120) -> None:
+    def __init__(
+        self,
+        resources: Resources,
+        anisotropy: float = 1.0,
+        loader: ImageLoader = default_loader,
+        keep_frames: int = 120,
+    ) -> None:
         self._res = resources
         self._loader = loader
         self._anisotropy = max(1.0, min(anisotropy, 16.0))
