@@ -92,7 +92,7 @@ def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
 
     proc = _run(["play", "--list-keys"], tmp_path)
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = readme[readme.index("<!-- BEGIN:app -->") : readme.index("<!-- END:app -->")]
+    section = readme[readme.index("<!-- BEGIN:keys -->") : readme.index("<!-- END:keys -->")]
     assert proc.stdout.strip() in section  # regenerate with `swingball play --list-keys`
 
 
