@@ -13,6 +13,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
@@ -25,11 +26,14 @@ from game.errors import UserError
 from game.systems.hud.overlay import Hud
 from game.systems.hud.text import FrameTimes
 from game.systems.input.system import InputSystem
-from game.systems.physics import PhysicsSystem
+from game.systems.physics import PhysicsSystem, StepReport
 from game.systems.render import RenderSystem
 from game.world.build import world_to_config
-from game.world.edits import Env
+from game.world.edits import Editor, Env
 from game.world.world import World
+
+if TYPE_CHECKING:
+    from game.systems.hud.panel import Panel
 
 #: A frame longer than this (a stall, a debugger) is taken as this long.
 MAX_FRAME_DT = 0.25
@@ -72,23 +76,25 @@ class App:
             screenshot_path=self._next_screenshot,
             save_path=self.options.save_path,
         )
-        self.input = InputSystem(bindings, env, clock=clock)
+        #: Every edit (keys, mouse, panel, drops) goes through this one editor.
+        self.editor = Editor(env)
+        self.input = InputSystem(bindings, self.editor, clock=clock)
         self.hud = Hud(bindings)
-        self.panel = None
+        self.panel: Panel | None = None
         if self.options.panel:
             try:
                 from game.systems.hud.panel import Panel
             except ImportError as exc:  # imgui-bundle has no wheel for this platform
                 self.options.messages.append(f"no editing panel: {exc}")
             else:
-                self.panel = Panel(self.ctx, env)
+                self.panel = Panel(self.ctx, self.editor)
         self.times = FrameTimes()
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
         self.samples: list[tuple[float, ...]] | None = None
         self.closing = False
         self._problems: set[str] = set()
         self.frames = 0
-        self.last_report = None
+        self.last_report: StepReport | None = None
         self.saved: list[Path] = []
         self.screenshots: list[Path] = []
         self._last = time.perf_counter()
@@ -101,7 +107,7 @@ class App:
         """Swap in another world (tests, reload): physics and input state start afresh."""
         self.world = world
         self.physics = PhysicsSystem(world)
-        self.input = InputSystem(self.bindings, self.input.env, clock=self.clock)
+        self.input = InputSystem(self.bindings, self.editor, clock=self.clock)
 
     def _next_screenshot(self) -> Path:
         self._shots += 1
@@ -110,21 +116,23 @@ class App:
 
     # -- sizes ---------------------------------------------------------------------------
     def window_size(self) -> tuple[int, int]:
-        return tuple(self.window.get_size())  # type: ignore[return-value]
+        w, h = self.window.get_size()
+        return int(w), int(h)
 
     def framebuffer_size(self) -> tuple[int, int]:
-        return tuple(self.window.get_framebuffer_size())  # type: ignore[return-value]
+        w, h = self.window.get_framebuffer_size()
+        return int(w), int(h)
 
     # -- pyglet events -------------------------------------------------------------------
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
         """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
         (and ImGui never sees it, so it cannot also act on it); other keys go to ImGui."""
-        shown = self.panel is not None and self.world.ui.show_panel
-        if shown and self.panel.wants_keyboard:
-            self.panel.feed_key(symbol, modifiers, True)
+        panel = self._shown_panel()
+        if panel is not None and panel.wants_keyboard:
+            panel.feed_key(symbol, modifiers, True)
             return True
-        if not self.input.on_key_press(self.world, symbol, modifiers) and shown:
-            self.panel.feed_key(symbol, modifiers, True)
+        if not self.input.on_key_press(self.world, symbol, modifiers) and panel is not None:
+            panel.feed_key(symbol, modifiers, True)
         return True  # keep pyglet's default (Escape closes) out: quit is a binding
 
     def on_key_release(self, symbol: int, modifiers: int) -> None:
@@ -133,36 +141,43 @@ class App:
         self.input.on_key_release(self.world, symbol, modifiers)
 
     def on_text(self, text: str) -> None:
-        if self.panel is not None and self.world.ui.show_panel and self.panel.wants_keyboard:
-            self.panel.feed_text(text)
+        panel = self._shown_panel()
+        if panel is not None and panel.wants_keyboard:
+            panel.feed_text(text)
 
-    def _panel_mouse(self) -> bool:
-        return self.panel is not None and self.world.ui.show_panel
+    def _shown_panel(self) -> Panel | None:
+        """The panel while it is shown (it gets input first), else None."""
+        return self.panel if self.panel is not None and self.world.ui.show_panel else None
 
     def on_mouse_motion(self, x: float, y: float, dx: float, dy: float) -> None:
-        if self._panel_mouse():
-            self.panel.feed_motion(x, y)
+        panel = self._shown_panel()
+        if panel is not None:
+            panel.feed_motion(x, y)
 
     def on_mouse_press(self, x: float, y: float, button: int, modifiers: int) -> None:
-        if self._panel_mouse() and self.panel.feed_button(x, y, button, True, modifiers):
+        panel = self._shown_panel()
+        if panel is not None and panel.feed_button(x, y, button, True, modifiers):
             return
         self.input.set_modifiers(modifiers)
         self.input.on_mouse_press(self.world, x, y, button, modifiers)
 
     def on_mouse_release(self, x: float, y: float, button: int, modifiers: int) -> None:
-        if self._panel_mouse():
-            self.panel.feed_button(x, y, button, False, modifiers)
+        panel = self._shown_panel()
+        if panel is not None:
+            panel.feed_button(x, y, button, False, modifiers)
         self.input.on_mouse_release(self.world, x, y, button, modifiers, self.window_size())
 
     def on_mouse_drag(
         self, x: float, y: float, dx: float, dy: float, buttons: int, modifiers: int
     ) -> None:
-        if self._panel_mouse():
-            self.panel.feed_motion(x, y)
+        panel = self._shown_panel()
+        if panel is not None:
+            panel.feed_motion(x, y)
         self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers, self.window_size())
 
     def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
-        if self._panel_mouse() and self.panel.feed_scroll(x, y, scroll_x, scroll_y):
+        panel = self._shown_panel()
+        if panel is not None and panel.feed_scroll(x, y, scroll_x, scroll_y):
             return
         self.input.on_mouse_scroll(self.world, x, y, scroll_x, scroll_y)
 

@@ -2,7 +2,9 @@
 
 "wood" means assets/textures/wood.png and "ball" assets/meshes/ball.obj (or the ball
 texture, for `find_texture`); anything with a suffix or a folder in it is a path, taken
-relative to `base` (e.g. the scene file's folder) when not absolute.
+relative to `base` (e.g. the scene file's folder) when not absolute. The scene loader reads
+`mesh` and `texture` keys through these, and the writer writes shipped files back by name
+(`asset_name`), so a saved scene does not depend on where the program is installed.
 """
 
 from __future__ import annotations
@@ -24,6 +26,15 @@ def find_mesh(name_or_path: str | Path, base: Path | None = None) -> Path:
 def find_texture(name_or_path: str | Path, base: Path | None = None) -> Path:
     """A shipped texture by name (wood, ball, floor, marble, metal) or an image file path."""
     return _find(name_or_path, base, TEXTURE_NAMES, "texture")
+
+
+def asset_name(path: Path) -> str | None:
+    """The name a shipped mesh or texture is known by ("wood"), or None for other files."""
+    for names in (MESH_NAMES, TEXTURE_NAMES):
+        for name, shipped in names.items():
+            if shipped == path:
+                return name
+    return None
 
 
 def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: str) -> Path:

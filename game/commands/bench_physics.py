@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from game.config import SceneConfig, load_scene
-from game.config.schema import BallConfig, SimulationConfig, SwingConfig
+from game.config.schema import BallConfig, SimulationConfig, SwingConfig, SwingKind
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.energy import pendulum_energy
@@ -94,7 +94,7 @@ def rolling_scene(step_hz: float, iterations: int) -> SceneConfig:
         ),
     )
     board = SwingConfig(
-        kind="fixed",
+        kind=SwingKind.FIXED,
         center=(0.0, 1.0),
         board=(4.0, t, 0.3),
         corner_radius=0.0,
@@ -130,7 +130,7 @@ def measure_rolling(step_hz: float, iterations: int) -> float:
 
 def swing_scene(step_hz: float) -> SceneConfig:
     swing = SwingConfig(
-        kind="pendulum",
+        kind=SwingKind.PENDULUM,
         mount=(0.0, 3.0),
         rod_length=1.0,
         angle=RELEASE_DEG,

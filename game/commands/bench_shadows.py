@@ -22,6 +22,7 @@ import numpy as np
 
 from game.commands.bench_lights import time_frames
 from game.config.loader import load_scene
+from game.config.schema import ShadingMode
 from game.world.build import build_world
 from game.world.components import EntityKind
 from game.world.world import World
@@ -146,7 +147,11 @@ class ErrorProbe:
 
         w = self.world
         saved = (w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights)
-        w.render.shading, w.render.shadow_map_size, w.render.pcf = "flat", setting.size, setting.pcf
+        w.render.shading, w.render.shadow_map_size, w.render.pcf = (
+            ShadingMode.FLAT,
+            setting.size,
+            setting.pcf,
+        )
         w.lights = [self.light]
         try:
             renderer.update(w, self.fbo, (0, 0, *SIZE))

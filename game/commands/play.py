@@ -88,13 +88,9 @@ def run(args: argparse.Namespace) -> int:
 
     bindings = load_key_bindings(args.keys)
     if args.list_keys:
-        from game.config.actions import KEY_ACTIONS, MOUSE_ACTIONS
+        from game.config.keyhelp import markdown_table
 
-        print("| keys | action |\n|---|---|")
-        for infos, table in ((KEY_ACTIONS, bindings.keys), (MOUSE_ACTIONS, bindings.mouse)):
-            for info in infos:
-                keys = ", ".join(f"`{c.pretty()}`" for c in table[info.name]) or "(unbound)"
-                print(f"| {_cell(keys)} | {_cell(info.help)} |")
+        print(markdown_table(bindings), end="")
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
@@ -103,11 +99,6 @@ def run(args: argparse.Namespace) -> int:
     if not args.headless and not has_display():
         return _fallback(args)
     return _play(args, bindings)
-
-
-def _cell(text: str) -> str:
-    """Markdown table cell text: pipes escaped."""
-    return text.replace("|", "\\|")
 
 
 def _world(args: argparse.Namespace):

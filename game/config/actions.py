@@ -1,104 +1,225 @@
-"""Every user action the app offers, with the line the help overlay shows for it.
+"""Every user action: what fires it, what it edits, how far one firing moves it, its help.
 
-The order here is the order of the help overlay and of the README's key table. Key actions
-are bound in `config/keys.toml` under `[keys]`, mouse gestures under `[mouse]`.
+This is the one catalogue of actions. Chords live in `config/keys.toml` (the user's file
+overrides them) under `[keys]` for KEY actions and `[mouse]` for DRAG, CLICK and WHEEL
+actions; VALUE actions are fired by the panel and by file drops with a value and have no
+chord. A stepping action names the parameter it steps (`param`, a path of
+`game.config.schema.PARAMS`) and how many of that parameter's steps one firing takes, so its
+help line, the edit and the parameter's range come from the same declaration.
+
+The order here is the order of the help overlay and of the README's key table.
+`game.world.edits.Editor.perform(world, name, value)` runs any of them.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import Enum
+
+from game.config.schema import PARAMS
+
+
+class Gesture(Enum):
+    """How an action is fired, and so what value `perform` gets with it."""
+
+    #: A key chord; no value.
+    KEY = "key"
+    #: A mouse drag; value (dx, dy) in window pixels (pan: (dx, dy, viewport height)).
+    DRAG = "drag"
+    #: A mouse click; value: what is under the pointer (a `Selection`).
+    CLICK = "click"
+    #: The wheel; value: wheel clicks (float).
+    WHEEL = "wheel"
+    #: The panel or a file drop; value as `Action.value` says.
+    VALUE = "value"
 
 
 @dataclass(frozen=True)
-class ActionInfo:
+class Action:
     name: str
     group: str
-    help: str
+    #: Help line; `{step}` is the parameter's signed step ("+0.05", "x1.25"), `{amount}`
+    #: the unsigned one with its unit ("5 degrees"), `{label}` the parameter's name.
+    text: str = "{label} {step}"
+    gesture: Gesture = Gesture.KEY
+    #: The parameter a stepping action moves (declaring path, e.g. "material.ka").
+    param: str | None = None
+    #: Edit steps of `param` per firing (+1 / -1), or the action's own amount when it has
+    #: no parameter (hue degrees, zoom clicks, ...).
+    steps: float = 0.0
+    #: A held key repeats it (after `REPEAT_DELAY`, `REPEAT_RATE` times a second).
+    repeat: bool = False
+    #: What `perform`'s value is, for actions that take one.
+    value: str = ""
+
+    @property
+    def help(self) -> str:
+        """The line the help overlay and the README show."""
+        if self.param is None:
+            return self.text.format(amount=self.steps)
+        p = PARAMS[self.param]
+        amount = ""
+        if p.step is not None:
+            amount = f"{abs(p.step * self.steps):g}" + (f" {p.unit}" if p.unit else "")
+        step = p.step_text(self.steps) if self.steps else ""
+        return self.text.format(label=p.name, step=step, amount=amount, default=p.default)
 
 
-KEY_ACTIONS: tuple[ActionInfo, ...] = (
-    ActionInfo("help", "app", "show / hide this help"),
-    ActionInfo("panel", "app", "show / hide the editing panel"),
-    ActionInfo("hud", "app", "show / hide the HUD text"),
-    ActionInfo("screenshot", "app", "save a PNG screenshot"),
-    ActionInfo("save", "app", "save the scene to TOML (loads back with --config)"),
-    ActionInfo("quit", "app", "quit"),
-    ActionInfo("pause", "simulation", "pause / resume the simulation"),
-    ActionInfo("step", "simulation", "pause and advance one physics step"),
-    ActionInfo("reset", "simulation", "reset the scene to its start"),
-    ActionInfo("ball_faster", "simulation", "ball speed x1.25"),
-    ActionInfo("ball_slower", "simulation", "ball speed /1.25"),
-    ActionInfo("time_faster", "simulation", "time scale x2 (fast forward)"),
-    ActionInfo("time_slower", "simulation", "time scale /2 (slow motion)"),
-    ActionInfo("time_normal", "simulation", "time scale back to 1"),
-    ActionInfo("select_ball", "select", "edit the ball"),
-    ActionInfo("select_swings", "select", "edit all swings"),
-    ActionInfo("select_swing", "select", "edit one swing (press again for the next)"),
-    ActionInfo("select_background", "select", "edit the background"),
-    ActionInfo("select_floor", "select", "edit the floor"),
-    ActionInfo("select_light", "select", "edit the selected light's colour"),
-    ActionInfo("color_next", "colour", "next colour preset for the selection"),
-    ActionInfo("color_prev", "colour", "previous colour preset for the selection"),
-    ActionInfo("hue_up", "colour", "hue +15 degrees"),
-    ActionInfo("hue_down", "colour", "hue -15 degrees"),
-    ActionInfo("saturation_up", "colour", "saturation +0.05"),
-    ActionInfo("saturation_down", "colour", "saturation -0.05"),
-    ActionInfo("value_up", "colour", "value (brightness) +0.05"),
-    ActionInfo("value_down", "colour", "value (brightness) -0.05"),
-    ActionInfo("ka_up", "material", "ambient ka +0.05"),
-    ActionInfo("ka_down", "material", "ambient ka -0.05"),
-    ActionInfo("kd_up", "material", "diffuse kd +0.05"),
-    ActionInfo("kd_down", "material", "diffuse kd -0.05"),
-    ActionInfo("ks_up", "material", "specular ks +0.05"),
-    ActionInfo("ks_down", "material", "specular ks -0.05"),
-    ActionInfo("shininess_up", "material", "shininess x1.25"),
-    ActionInfo("shininess_down", "material", "shininess /1.25"),
-    ActionInfo("texture_next", "material", "next shipped texture (or none)"),
-    ActionInfo("texture_prev", "material", "previous shipped texture (or none)"),
-    ActionInfo("light_add", "lights", "add a light (new direction and colour)"),
-    ActionInfo("light_remove", "lights", "remove the selected light"),
-    ActionInfo("light_next", "lights", "select the next light"),
-    ActionInfo("light_prev", "lights", "select the previous light"),
-    ActionInfo("light_left", "lights", "turn the selected light 5 degrees left"),
-    ActionInfo("light_right", "lights", "turn the selected light 5 degrees right"),
-    ActionInfo("light_up", "lights", "raise the selected light 5 degrees (steeper)"),
-    ActionInfo("light_down", "lights", "lower the selected light 5 degrees (flatter)"),
-    ActionInfo("light_brighter", "lights", "selected light's power +0.1"),
-    ActionInfo("light_dimmer", "lights", "selected light's power -0.1"),
-    ActionInfo("light_color", "lights", "next colour preset for the selected light"),
-    ActionInfo("shading", "render", "next shading mode (flat / gouraud / phong)"),
-    ActionInfo("shadows", "render", "shadows on / off"),
-    ActionInfo("shadow_quality", "render", "next shadow quality (map size and PCF taps)"),
-    ActionInfo("gizmos", "render", "light gizmos on / off"),
-    ActionInfo("shadow_debug", "render", "shadow-map debug view on / off"),
-    ActionInfo("physics_debug", "render", "2D physics debug overlay on / off"),
-    ActionInfo("view_reset", "camera", "reset the camera to the scene's view"),
-    ActionInfo("zoom_in", "camera", "zoom in"),
-    ActionInfo("zoom_out", "camera", "zoom out"),
+def _pair(
+    up: str, down: str, group: str, param: str, text: str = "{label} {step}", repeat: bool = True
+) -> tuple[Action, Action]:
+    """An action that steps `param` up by one step and its twin that steps it down."""
+    return (
+        Action(up, group, text, param=param, steps=1.0, repeat=repeat),
+        Action(down, group, text, param=param, steps=-1.0, repeat=repeat),
+    )
+
+
+_KEY = Gesture.KEY
+ALL_ACTIONS: tuple[Action, ...] = (
+    Action("help", "app", "show / hide this help"),
+    Action("panel", "app", "show / hide the editing panel"),
+    Action("hud", "app", "show / hide the HUD text"),
+    Action("screenshot", "app", "save a PNG screenshot"),
+    Action("save", "app", "save the scene to TOML (loads back with --config)"),
+    Action("quit", "app", "quit"),
+    Action("pause", "simulation", "pause / resume the simulation"),
+    Action("step", "simulation", "pause and advance one physics step", repeat=True),
+    Action("reset", "simulation", "reset the scene to its start"),
+    *_pair("ball_faster", "ball_slower", "simulation", "simulation.ball_speed"),
+    Action(
+        "time_faster",
+        "simulation",
+        "{label} {step} (fast forward)",
+        param="simulation.time_scale",
+        steps=1.0,
+    ),
+    Action(
+        "time_slower",
+        "simulation",
+        "{label} {step} (slow motion)",
+        param="simulation.time_scale",
+        steps=-1.0,
+    ),
+    Action(
+        "time_normal", "simulation", "{label} back to {default:g}", param="simulation.time_scale"
+    ),
+    Action("select_ball", "select", "edit the ball"),
+    Action("select_swings", "select", "edit all swings"),
+    Action("select_swing", "select", "edit one swing (press again for the next)"),
+    Action("select_background", "select", "edit the background"),
+    Action("select_floor", "select", "edit the floor"),
+    Action("select_light", "select", "edit the selected light's colour"),
+    Action("color_next", "colour", "next colour preset for the selection", steps=1),
+    Action("color_prev", "colour", "previous colour preset for the selection", steps=-1),
+    Action("hue_up", "colour", "hue {amount:+g} degrees", steps=15.0, repeat=True),
+    Action("hue_down", "colour", "hue {amount:+g} degrees", steps=-15.0, repeat=True),
+    Action("saturation_up", "colour", "saturation {amount:+g}", steps=0.05, repeat=True),
+    Action("saturation_down", "colour", "saturation {amount:+g}", steps=-0.05, repeat=True),
+    Action("value_up", "colour", "value (brightness) {amount:+g}", steps=0.05, repeat=True),
+    Action("value_down", "colour", "value (brightness) {amount:+g}", steps=-0.05, repeat=True),
+    *_pair("ka_up", "ka_down", "material", "material.ka"),
+    *_pair("kd_up", "kd_down", "material", "material.kd"),
+    *_pair("ks_up", "ks_down", "material", "material.ks"),
+    *_pair("shininess_up", "shininess_down", "material", "material.shininess"),
+    Action("texture_next", "material", "next shipped texture (or none)", steps=1),
+    Action("texture_prev", "material", "previous shipped texture (or none)", steps=-1),
+    Action("light_add", "lights", "add a light (new direction and colour)"),
+    Action(
+        "light_remove",
+        "lights",
+        "remove the selected light",
+        value="None for the selected light, or a light's index (the panel)",
+    ),
+    Action("light_next", "lights", "select the next light", steps=1),
+    Action("light_prev", "lights", "select the previous light", steps=-1),
+    Action(
+        "light_left",
+        "lights",
+        "turn the selected light {amount} left",
+        param="light.direction",
+        steps=-1.0,
+        repeat=True,
+    ),
+    Action(
+        "light_right",
+        "lights",
+        "turn the selected light {amount} right",
+        param="light.direction",
+        steps=1.0,
+        repeat=True,
+    ),
+    Action(
+        "light_up",
+        "lights",
+        "raise the selected light {amount} (steeper)",
+        param="light.direction",
+        steps=1.0,
+        repeat=True,
+    ),
+    Action(
+        "light_down",
+        "lights",
+        "lower the selected light {amount} (flatter)",
+        param="light.direction",
+        steps=-1.0,
+        repeat=True,
+    ),
+    *_pair(
+        "light_brighter", "light_dimmer", "lights", "light.power", "selected light's power {step}"
+    ),
+    Action("light_color", "lights", "next colour preset for the selected light", steps=1),
+    Action("shading", "render", "next shading mode (flat / gouraud / phong)"),
+    Action("shadows", "render", "shadows on / off"),
+    Action("shadow_quality", "render", "next shadow quality (map size and PCF taps)"),
+    Action("gizmos", "render", "light gizmos on / off"),
+    Action("shadow_debug", "render", "shadow-map debug view on / off"),
+    Action("physics_debug", "render", "2D physics debug overlay on / off"),
+    Action("view_reset", "camera", "reset the camera to the scene's view"),
+    Action("zoom_in", "camera", "zoom in", steps=1.0, repeat=True),
+    Action("zoom_out", "camera", "zoom out", steps=-1.0, repeat=True),
+    # -- the mouse -------------------------------------------------------------------------
+    Action("orbit", "camera", "orbit the camera around its target", Gesture.DRAG),
+    Action("pan", "camera", "pan the camera", Gesture.DRAG),
+    Action("zoom", "camera", "zoom the camera", Gesture.WHEEL),
+    Action("pick", "select", "select the object under the pointer", Gesture.CLICK),
+    Action("turn_light", "lights", "turn the selected light", Gesture.DRAG),
+    Action("ka", "material", "ambient ka of the selection", Gesture.WHEEL, "material.ka"),
+    Action("kd", "material", "diffuse kd of the selection", Gesture.WHEEL, "material.kd"),
+    Action("ks", "material", "specular ks of the selection", Gesture.WHEEL, "material.ks"),
+    Action(
+        "shininess", "material", "shininess of the selection", Gesture.WHEEL, "material.shininess"
+    ),
+    # -- the panel and file drops ----------------------------------------------------------
+    Action("select", "select", "edit this", Gesture.VALUE, value="a Selection"),
+    Action("light_select", "lights", "select this light", Gesture.VALUE, value="a light index"),
+    Action(
+        "set",
+        "edit",
+        "set parameters to a value",
+        Gesture.VALUE,
+        value="an Assign: concrete paths and the value, held in the parameter's range",
+    ),
+    Action(
+        "texture",
+        "material",
+        "texture the selection with this image",
+        Gesture.VALUE,
+        value="an image path, or None for no texture",
+    ),
 )
 
-MOUSE_ACTIONS: tuple[ActionInfo, ...] = (
-    ActionInfo("orbit", "camera", "orbit the camera around its target"),
-    ActionInfo("pan", "camera", "pan the camera"),
-    ActionInfo("zoom", "camera", "zoom the camera"),
-    ActionInfo("pick", "select", "select the object under the pointer"),
-    ActionInfo("turn_light", "lights", "turn the selected light"),
-    ActionInfo("ka", "material", "ambient ka of the selection"),
-    ActionInfo("kd", "material", "diffuse kd of the selection"),
-    ActionInfo("ks", "material", "specular ks of the selection"),
-    ActionInfo("shininess", "material", "shininess of the selection"),
+#: Every action by name.
+ACTIONS: dict[str, Action] = {a.name: a for a in ALL_ACTIONS}
+KEY_ACTIONS: tuple[Action, ...] = tuple(a for a in ALL_ACTIONS if a.gesture is _KEY)
+MOUSE_ACTIONS: tuple[Action, ...] = tuple(
+    a for a in ALL_ACTIONS if a.gesture in (Gesture.DRAG, Gesture.CLICK, Gesture.WHEEL)
 )
-
 KEY_ACTION_NAMES: tuple[str, ...] = tuple(a.name for a in KEY_ACTIONS)
 MOUSE_ACTION_NAMES: tuple[str, ...] = tuple(a.name for a in MOUSE_ACTIONS)
 #: Mouse actions driven by a drag, a click and the wheel respectively.
-DRAG_ACTIONS = frozenset({"orbit", "pan", "turn_light"})
-CLICK_ACTIONS = frozenset({"pick"})
-WHEEL_ACTIONS = frozenset({"zoom", "ka", "kd", "ks", "shininess"})
-
-
-def help_of(name: str) -> str:
-    for info in KEY_ACTIONS + MOUSE_ACTIONS:
-        if info.name == name:
-            return info.help
-    raise KeyError(name)
+DRAG_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.DRAG)
+CLICK_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.CLICK)
+WHEEL_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.WHEEL)
+#: Key actions a held key repeats.
+REPEATING = frozenset(a.name for a in KEY_ACTIONS if a.repeat)

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-from game.errors import UNKNOWN_KEY, ConfigError
+from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
 _MISSING = object()
 
@@ -81,16 +81,16 @@ class Table:
         what = _describe(minimum, maximum, positive, unit)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.error(name, value, what)
-        value = float(value)
-        if not math.isfinite(value):
-            raise self.error(name, value, what)
-        if positive and value <= 0:
-            raise self.error(name, value, what)
-        if minimum is not None and value < minimum:
-            raise self.error(name, value, what)
-        if maximum is not None and value > maximum:
-            raise self.error(name, value, what)
-        return value
+        number = float(value)
+        if not math.isfinite(number):
+            raise self.error(name, number, what)
+        if positive and number <= 0:
+            raise self.error(name, number, what)
+        if minimum is not None and number < minimum:
+            raise self.error(name, number, what)
+        if maximum is not None and number > maximum:
+            raise self.error(name, number, what)
+        return number
 
     def integer(
         self,
@@ -158,6 +158,10 @@ class Table:
         expected = f"a list of {size} finite{adjective} numbers"
         if minimum is not None and maximum is not None:
             expected += f" in {minimum:g}..{maximum:g}"
+        elif maximum is not None:
+            expected += f" at most {maximum:g}"
+        elif minimum is not None:
+            expected += f" at least {minimum:g}"
         if unit:
             expected += f" ({unit})"
         if nonzero:
@@ -181,28 +185,35 @@ class Table:
             raise self.error(name, value, expected)
         return tuple(out)
 
-    def color(self, name: str, default: Any = _MISSING) -> tuple[float, float, float]:
-        value = self.vector(name, 3, default, minimum=0.0, maximum=1.0, unit="r, g, b")
-        return (value[0], value[1], value[2])
-
-    # -- files --------------------------------------------------------------------------
-    def file_path(
-        self, name: str, default: Any = _MISSING, *, suffixes: tuple[str, ...] = ()
+    # -- files ------------------------------------------------------------------------
+    def asset(
+        self,
+        name: str,
+        default: Any = _MISSING,
+        *,
+        suffixes: tuple[str, ...],
+        kind: str,
+        names: Sequence[str],
+        find: Callable[[str, Path], Path],
     ) -> Path | None:
-        """A path relative to the scene file's folder; it must name an existing file."""
+        """A shipped asset's name (one of `names`) or a path relative to the file's folder.
+
+        `find(text, folder)` resolves either and raises `AssetError` when it cannot.
+        """
         value = self._get(name, default)
         if value is None:
             return None
-        kinds = "/".join(suffixes) if suffixes else "a"
-        expected = f"a path to an existing {kinds} file (relative to {self.file.parent})"
+        expected = (
+            f"a shipped {kind} ({', '.join(names)}) or a path to an existing "
+            f"{'/'.join(suffixes)} file (relative to {self.file.parent})"
+        )
         if not isinstance(value, str) or not value.strip():
             raise self.error(name, value, expected)
-        path = Path(value).expanduser()
-        if not path.is_absolute():
-            path = (self.file.parent / path).resolve()
-        if not path.is_file():
-            raise self.error(name, value, expected + f"; {path} does not exist")
-        if suffixes and path.suffix.lower() not in suffixes:
+        try:
+            path = find(value, self.file.parent)
+        except AssetError as exc:
+            raise self.error(name, value, f"{expected}; {exc}") from None
+        if path.suffix.lower() not in suffixes:
             raise self.error(name, value, expected)
         return path
 

@@ -1,4 +1,8 @@
-"""Typed scene description: what a validated scene file becomes.
+"""Typed scene description, and the one declaration of every scene key.
+
+Each field made with `param(...)` declares its key's type, range, unit, default, help, edit
+step and panel widget (see `game.config.params`). The loader, the writer, the edits, the
+panel and the HUD read these declarations through `PARAMS`.
 
 Units are SI. The physics plane is x (right), y (up); z is depth toward the camera.
 Angles are stored in degrees here, exactly as the file says; the world converts them.
@@ -7,119 +11,329 @@ Angles are stored in degrees here, exactly as the file says; the world converts 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import StrEnum
 from pathlib import Path
-from typing import Literal
+from typing import TypeVar
+
+from game.config.params import Kind, Param, Widget, param, params_of, table_path
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 Color = tuple[float, float, float]
+T = TypeVar("T")
 
-SwingKind = Literal["pendulum", "fixed"]
-ShadingMode = Literal["flat", "gouraud", "phong"]
 
-SHADING_MODES: tuple[str, ...] = ("flat", "gouraud", "phong")
-SWING_KINDS: tuple[str, ...] = ("pendulum", "fixed")
+class SwingKind(StrEnum):
+    """A board on a rod that swings from a mount, or a board fixed in place."""
+
+    PENDULUM = "pendulum"
+    FIXED = "fixed"
+
+
+class ShadingMode(StrEnum):
+    """Per-face, per-vertex or per-pixel lighting."""
+
+    FLAT = "flat"
+    GOURAUD = "gouraud"
+    PHONG = "phong"
+
+
 PCF_TAPS: tuple[int, ...] = (1, 4, 9, 16)
+SHADOW_MAP_SIZES: tuple[int, ...] = (256, 512, 1024, 2048, 4096)
 #: The renderer keeps one shadow map per light; this is how many lights it accepts.
 MAX_LIGHTS = 16
+MAX_SWINGS = 64
+#: Largest length (m) and mass (kg) accepted anywhere: a generous bound on the scene's scale.
+MAX_LENGTH = 100.0
+MAX_MASS = 1.0e4
+#: Smallest body size (m) and mass (kg): below them moments underflow to zero in pymunk.
+MIN_LENGTH = 1.0e-3
+MIN_MASS = 1.0e-3
+#: Largest coordinate (m) and speed (m/s) accepted for positions and velocities.
+MAX_COORD = 1000.0
+MAX_SPEED = 100.0
+
+_PENDULUM = SwingKind.PENDULUM.value
+_FIXED = SwingKind.FIXED.value
+
+
+def _unit_interval(default: float, label: str, help: str) -> float:
+    """A Phong coefficient: 0..1 in steps of 0.05, a linear slider."""
+    return param(
+        default,
+        lo=0.0,
+        hi=1.0,
+        step=0.05,
+        decimals=6,
+        label=label,
+        help=help,
+        fmt="%.2f",
+        widget=Widget.SLIDER,
+    )
+
+
+def _color(default: Color, label: str, help: str) -> Color:
+    """r, g, b, each 0..1, with a colour picker."""
+    return param(
+        default,
+        Kind.COLOR,
+        lo=0.0,
+        hi=1.0,
+        unit="r, g, b",
+        label=label,
+        help=help,
+        widget=Widget.COLOR,
+    )
+
+
+def _length(default: float, help: str) -> float:
+    return param(default, lo=MIN_LENGTH, hi=MAX_LENGTH, positive=True, unit="m", help=help)
+
+
+def _mass(default: float) -> float:
+    return param(default, lo=MIN_MASS, hi=MAX_MASS, positive=True, unit="kg", help="mass")
+
+
+def _friction(default: float) -> float:
+    return param(default, lo=0.0, hi=10.0, help="Coulomb friction coefficient")
+
+
+def _elasticity(default: float) -> float:
+    return param(default, lo=0.0, hi=1.0, help="restitution: 0 = no bounce, 1 = no loss")
+
+
+def _point(default: T, size: int, help: str) -> T:
+    """A position: `size` coordinates within +-MAX_COORD."""
+    unit = "x, y in m" if size == 2 else "m"
+    return param(default, Kind.VECTOR, size=size, lo=-MAX_COORD, hi=MAX_COORD, unit=unit, help=help)
 
 
 @dataclass(frozen=True)
 class MaterialConfig:
     """Surface colour or texture plus the original's Phong coefficients."""
 
-    color: Color = (0.8, 0.8, 0.8)
-    texture: Path | None = None
-    ka: float = 0.2
-    kd: float = 0.7
-    ks: float = 0.3
-    shininess: float = 32.0
+    color: Color = _color((0.8, 0.8, 0.8), "colour", "colour")
+    texture: Path | None = param(
+        None, Kind.ASSET, asset="texture", help="a shipped texture's name or an image file"
+    )
+    ka: float = _unit_interval(0.2, "ambient ka", "ambient coefficient")
+    kd: float = _unit_interval(0.7, "diffuse kd", "diffuse coefficient")
+    ks: float = _unit_interval(0.3, "specular ks", "specular coefficient")
+    shininess: float = param(
+        32.0,
+        lo=1.0,
+        hi=1000.0,
+        factor=1.25,
+        decimals=3,
+        help="Phong exponent",
+        fmt="%.1f",
+        widget=Widget.LOG_SLIDER,
+    )
+
+
+BALL_MATERIAL = MaterialConfig(color=(0.85, 0.2, 0.15), ka=0.15, kd=0.75, ks=0.6, shininess=64.0)
+SWING_MATERIAL = MaterialConfig(color=(0.72, 0.52, 0.32), ka=0.2, kd=0.75, ks=0.15, shininess=16.0)
+FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.05, shininess=8.0)
 
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    gravity: float = 9.81
-    step_hz: float = 240.0
-    max_substeps: int = 8
-    iterations: int = 10
-    time_scale: float = 1.0
+    gravity: float = param(9.81, lo=0.0, hi=100.0, unit="m/s²", help="downward acceleration")
+    step_hz: float = param(240.0, lo=30.0, hi=4000.0, unit="Hz", help="physics steps a second")
+    max_substeps: int = param(8, lo=1, hi=1000, help="physics steps per frame at most")
+    iterations: int = param(10, lo=1, hi=1000, help="pymunk solver iterations")
+    #: Multiplier on the ball's launch velocity and live motion, set by the user.
+    ball_speed: float = param(
+        1.0,
+        lo=0.05,
+        hi=20.0,
+        factor=1.25,
+        decimals=6,
+        label="ball speed",
+        help="multiplier on the ball's launch velocity",
+        fmt="x%.2f",
+        widget=Widget.LOG_SLIDER,
+    )
+    time_scale: float = param(
+        1.0,
+        lo=0.01,
+        hi=10.0,
+        factor=2.0,
+        label="time scale",
+        help="simulated seconds per wall second",
+        fmt="x%.4g",
+        widget=Widget.LOG_SLIDER,
+    )
     #: A ball slower than this (m/s) for `stall_seconds` counts as stalled and respawns.
-    stall_speed: float = 0.02
-    stall_seconds: float = 3.0
+    stall_speed: float = param(0.02, lo=0.0, hi=10.0, unit="m/s", help="stall speed")
+    stall_seconds: float = param(
+        3.0, hi=3600.0, positive=True, unit="s", help="time below stall speed before a respawn"
+    )
     #: Fraction of the pass-through limit (r + collider/2)/dt the ball's speed is held under.
-    speed_safety: float = 0.5
+    speed_safety: float = param(
+        0.5, hi=0.9, positive=True, help="fraction of the tunnelling limit the ball is held under"
+    )
 
 
 @dataclass(frozen=True)
 class BallConfig:
-    radius: float = 0.05
-    mass: float = 0.2
-    friction: float = 0.9
-    elasticity: float = 0.1
-    position: Vec2 = (0.0, 1.0)
-    velocity: Vec2 = (0.0, 0.0)
-    mesh: Path | None = None
-    material: MaterialConfig = field(default_factory=MaterialConfig)
+    radius: float = _length(0.05, "radius")
+    mass: float = _mass(0.2)
+    friction: float = _friction(0.9)
+    elasticity: float = _elasticity(0.1)
+    position: Vec2 = _point((0.0, 1.0), 2, "spawn point")
+    velocity: Vec2 = param(
+        (0.0, 0.0),
+        Kind.VECTOR,
+        size=2,
+        lo=-MAX_SPEED,
+        hi=MAX_SPEED,
+        unit="vx, vy in m/s",
+        help="launch velocity",
+    )
+    mesh: Path | None = param(
+        None, Kind.ASSET, asset="mesh", help="a shipped mesh's name or a mesh file"
+    )
+    material: MaterialConfig = BALL_MATERIAL
 
 
 @dataclass(frozen=True)
 class SwingConfig:
-    kind: SwingKind = "pendulum"
-    mount: Vec2 = (0.0, 2.0)
-    center: Vec2 = (0.0, 1.0)
-    rod_length: float = 1.0
-    angle: float = 0.0
-    damping: float = 0.0
-    drive: float = 0.0
-    board: Vec3 = (1.0, 0.05, 0.3)
-    corner_radius: float = 0.01
-    tilt: float = 0.0
-    mass: float = 1.0
-    friction: float = 0.9
-    elasticity: float = 0.1
-    mesh: Path | None = None
-    material: MaterialConfig = field(default_factory=MaterialConfig)
+    kind: SwingKind = param(SwingKind.PENDULUM, help="pendulum or fixed")
+    mount: Vec2 = param(
+        (0.0, 2.0),
+        Kind.VECTOR,
+        size=2,
+        lo=-MAX_COORD,
+        hi=MAX_COORD,
+        unit="x, y in m",
+        help="where the rod hangs from",
+        only=_PENDULUM,
+    )
+    center: Vec2 = param(
+        (0.0, 1.0),
+        Kind.VECTOR,
+        size=2,
+        lo=-MAX_COORD,
+        hi=MAX_COORD,
+        unit="x, y in m",
+        help="the fixed board's centre",
+        only=_FIXED,
+    )
+    rod_length: float = param(
+        1.0,
+        lo=MIN_LENGTH,
+        hi=MAX_LENGTH,
+        positive=True,
+        unit="m",
+        help="mount to board centre",
+        only=_PENDULUM,
+    )
+    angle: float = param(
+        0.0, lo=-179.0, hi=179.0, unit="degrees", help="start angle from vertical", only=_PENDULUM
+    )
+    damping: float = param(
+        0.0, lo=0.0, hi=100.0, unit="1/s", help="angular damping", only=_PENDULUM
+    )
+    drive: float = param(
+        0.0,
+        lo=0.0,
+        hi=90.0,
+        unit="degrees",
+        help="amplitude kept up by a drive (0 = free)",
+        only=_PENDULUM,
+    )
+    board: Vec3 = param(
+        (1.0, 0.05, 0.3),
+        Kind.VECTOR,
+        size=3,
+        lo=MIN_LENGTH,
+        hi=MAX_LENGTH,
+        positive=True,
+        unit="length, thickness, depth in m",
+        help="board size",
+    )
+    #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2.
+    corner_radius: float = param(
+        0.01, lo=0.0, hi=MAX_LENGTH / 2, unit="m", help="rounding of the board's edges"
+    )
+    tilt: float = param(0.0, lo=-89.0, hi=89.0, unit="degrees", help="board turned from the rod")
+    mass: float = _mass(1.0)
+    friction: float = _friction(0.9)
+    elasticity: float = _elasticity(0.1)
+    mesh: Path | None = param(
+        None, Kind.ASSET, asset="mesh", help="a shipped mesh's name or a mesh file"
+    )
+    material: MaterialConfig = SWING_MATERIAL
 
 
 @dataclass(frozen=True)
 class LightConfig:
     """A directional light; `direction` is the way the light travels (normalised at load)."""
 
-    direction: Vec3 = (0.0, -1.0, 0.0)
-    power: float = 1.0
-    color: Color = (1.0, 1.0, 1.0)
+    direction: Vec3 = param(
+        (0.0, -1.0, 0.0),
+        Kind.DIRECTION,
+        step=5.0,
+        unit="degrees",
+        label="direction",
+        help="the way the light travels; edits turn it within 89 degrees of the horizon",
+    )
+    power: float = param(
+        1.0,
+        lo=0.0,
+        hi=100.0,
+        step=0.1,
+        decimals=6,
+        help="scale of the light's colour",
+        fmt="%.2f",
+        widget=Widget.LOG_SLIDER,
+    )
+    color: Color = _color((1.0, 1.0, 1.0), "colour", "colour")
 
 
 @dataclass(frozen=True)
 class CameraConfig:
-    position: Vec3 = (0.0, 1.0, 5.0)
-    target: Vec3 = (0.0, 1.0, 0.0)
-    fov_y: float = 45.0
+    position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
+    target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
+    fov_y: float = param(45.0, lo=5.0, hi=150.0, unit="degrees", help="vertical field of view")
 
 
 @dataclass(frozen=True)
 class FloorConfig:
-    y: float = 0.0
-    size: Vec2 = (12.0, 6.0)
-    material: MaterialConfig = field(default_factory=MaterialConfig)
+    y: float = param(0.0, lo=-MAX_LENGTH, hi=MAX_LENGTH, unit="m", help="height of the top")
+    size: Vec2 = param(
+        (12.0, 6.0),
+        Kind.VECTOR,
+        size=2,
+        hi=10 * MAX_LENGTH,
+        positive=True,
+        unit="width, depth in m",
+        help="extent",
+    )
+    material: MaterialConfig = FLOOR_MATERIAL
 
 
 @dataclass(frozen=True)
 class SceneSettings:
-    background: Color = (0.08, 0.09, 0.12)
-    ambient: float = 1.0
+    background: Color = _color((0.08, 0.09, 0.12), "background", "clear colour")
+    ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
 
 
 @dataclass(frozen=True)
 class RenderConfig:
-    shading: ShadingMode = "phong"
-    shadows: bool = True
-    shadow_map_size: int = 1024
-    pcf: int = 4
-    render_scale: float = 1.0
-    auto_scale: bool = False
-    target_fps: float = 30.0
-    gizmos: bool = False
+    shading: ShadingMode = param(
+        ShadingMode.PHONG, help="flat, gouraud or phong", widget=Widget.COMBO
+    )
+    shadows: bool = param(True, help="shadow maps on", widget=Widget.CHECKBOX)
+    shadow_map_size: int = param(1024, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
+    pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
+    render_scale: float = param(1.0, lo=0.5, hi=1.0, help="fraction of the window drawn")
+    auto_scale: bool = param(False, help="lower render_scale to keep target_fps")
+    target_fps: float = param(30.0, lo=5.0, hi=240.0, unit="frames/s", help="for auto_scale")
+    gizmos: bool = param(
+        False, label="light gizmos", help="draw light arrows", widget=Widget.CHECKBOX
+    )
 
 
 @dataclass(frozen=True)
@@ -135,3 +349,68 @@ class SceneConfig:
     floor: FloorConfig | None = field(default_factory=FloorConfig)
     scene: SceneSettings = field(default_factory=SceneSettings)
     render: RenderConfig = field(default_factory=RenderConfig)
+
+
+#: The scene file's tables and the dataclass each is read into.
+SECTIONS: dict[str, type] = {
+    "simulation": SimulationConfig,
+    "ball": BallConfig,
+    "swing": SwingConfig,
+    "light": LightConfig,
+    "camera": CameraConfig,
+    "floor": FloorConfig,
+    "scene": SceneSettings,
+    "render": RenderConfig,
+    "material": MaterialConfig,
+}
+
+#: Values the app edits that scene files do not hold: view state, saved nowhere.
+VIEW_PARAMS: tuple[Param, ...] = (
+    Param(
+        Kind.BOOL,
+        False,
+        label="shadow-map view",
+        help="shadow-map debug view",
+        widget=Widget.CHECKBOX,
+        saved=False,
+        section="render",
+        key="shadow_debug",
+    ),
+    Param(
+        Kind.BOOL,
+        False,
+        label="physics overlay",
+        help="2D physics debug overlay",
+        widget=Widget.CHECKBOX,
+        saved=False,
+        section="render",
+        key="physics_debug",
+    ),
+    Param(
+        Kind.BOOL,
+        False,
+        help="simulation paused",
+        widget=Widget.CHECKBOX,
+        saved=False,
+        section="clock",
+        key="paused",
+    ),
+)
+
+#: Every parameter by its declaring path ("simulation.time_scale", "material.ka").
+PARAMS: dict[str, Param] = {
+    p.path: p for section, cls in SECTIONS.items() for p in params_of(cls, section)
+} | {p.path: p for p in VIEW_PARAMS}
+
+
+def param_at(path: str) -> Param:
+    """The declaration of a concrete path: "swing[2].material.ka" -> PARAMS["material.ka"]."""
+    return PARAMS[table_path(path)]
+
+
+def section_params(section: str) -> tuple[Param, ...]:
+    """The keys of one scene-file table, in file order (view state left out)."""
+    return _SECTION_PARAMS[section]
+
+
+_SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}

@@ -2,7 +2,8 @@
 
 Atomic: the text goes to a temporary file in the target's folder, is flushed and fsynced,
 then `os.replace`d over the target, so a crash leaves the old file or the new one, never half.
-File paths are written relative to the saved file's folder (posix separators).
+Keys are written in their declaration order (`game.config.schema`); shipped meshes and
+textures by their name, other files relative to the saved file's folder (posix separators).
 """
 
 from __future__ import annotations
@@ -11,9 +12,13 @@ import json
 import math
 import os
 import tempfile
+from enum import Enum
 from pathlib import Path
+from typing import Any
 
-from game.config.schema import MaterialConfig, SceneConfig, SwingConfig
+from game.assets import finders
+from game.config.params import Kind, Param
+from game.config.schema import SceneConfig, section_params
 from game.errors import UserError
 
 
@@ -36,120 +41,64 @@ def _str(text: str) -> str:
 
 
 def _path(path: Path, folder: Path) -> str:
+    """A shipped asset by its name; another file relative to the saved file's folder."""
+    name = finders.asset_name(path)
+    if name is not None:
+        return _str(name)
     try:
         return _str(Path(os.path.relpath(path, folder)).as_posix())
     except ValueError:  # another drive on Windows
         return _str(path.as_posix())
 
 
-def _material(lines: list[str], name: str, m: MaterialConfig, folder: Path) -> None:
-    lines += ["", f"[{name}]", f"color = {_vec(m.color)}"]
-    if m.texture is not None:
-        lines.append(f"texture = {_path(m.texture, folder)}")
-    lines += [
-        f"ka = {_num(m.ka)}",
-        f"kd = {_num(m.kd)}",
-        f"ks = {_num(m.ks)}",
-        f"shininess = {_num(m.shininess)}",
-    ]
+def value_text(p: Param, value: Any, folder: Path) -> str:
+    """The TOML text of one value of parameter `p`."""
+    if p.kind is Kind.CHOICE:
+        return _str(str(value.value if isinstance(value, Enum) else value))
+    if p.kind is Kind.ASSET:
+        return _path(value, folder)
+    if p.kind in (Kind.VECTOR, Kind.COLOR, Kind.DIRECTION):
+        return _vec(tuple(value))
+    if p.kind is Kind.NUMBER:
+        return _num(float(value))
+    return _num(value)
 
 
-def _swing(lines: list[str], s: SwingConfig, index: int, folder: Path) -> None:
-    lines += ["", "[[swing]]", f"kind = {_str(s.kind)}"]
-    if s.kind == "pendulum":
-        lines += [
-            f"mount = {_vec(s.mount)}",
-            f"rod_length = {_num(s.rod_length)}",
-            f"angle = {_num(s.angle)}",
-            f"damping = {_num(s.damping)}",
-            f"drive = {_num(s.drive)}",
-        ]
-    else:
-        lines.append(f"center = {_vec(s.center)}")
-    lines += [
-        f"board = {_vec(s.board)}",
-        f"corner_radius = {_num(s.corner_radius)}",
-        f"tilt = {_num(s.tilt)}",
-        f"mass = {_num(s.mass)}",
-        f"friction = {_num(s.friction)}",
-        f"elasticity = {_num(s.elasticity)}",
-    ]
-    if s.mesh is not None:
-        lines.append(f"mesh = {_path(s.mesh, folder)}")
-    _material(lines, "swing.material", s.material, folder)
+def _fields(lines: list[str], section: str, cfg: object, folder: Path, kind: str = "") -> None:
+    """`key = value` for every declared key of `section` (unset optional files left out)."""
+    for p in section_params(section):
+        value = getattr(cfg, p.key)
+        if (p.only is not None and p.only != kind) or (p.kind is Kind.ASSET and value is None):
+            continue
+        lines.append(f"{p.key} = {value_text(p, value, folder)}")
+
+
+def _table(
+    lines: list[str], header: str, section: str, cfg: object, folder: Path, kind: str = ""
+) -> None:
+    lines += ["", header]
+    _fields(lines, section, cfg, folder, kind)
 
 
 def scene_to_toml(cfg: SceneConfig, folder: Path) -> str:
     """The TOML text of a scene; paths are made relative to `folder`."""
     folder = Path(folder).resolve()
-    s = cfg.simulation
-    lines = [
-        "# SwingBall scene, saved by the app. Units: metres, kilograms, seconds, degrees.",
-        "",
-        "[simulation]",
-        f"gravity = {_num(s.gravity)}",
-        f"step_hz = {_num(s.step_hz)}",
-        f"max_substeps = {_num(s.max_substeps)}",
-        f"iterations = {_num(s.iterations)}",
-        f"time_scale = {_num(s.time_scale)}",
-        f"stall_speed = {_num(s.stall_speed)}",
-        f"stall_seconds = {_num(s.stall_seconds)}",
-        f"speed_safety = {_num(s.speed_safety)}",
-    ]
+    lines = ["# SwingBall scene, saved by the app. Units: metres, kilograms, seconds, degrees."]
+    _table(lines, "[simulation]", "simulation", cfg.simulation, folder)
     if cfg.ball is not None:
-        b = cfg.ball
-        lines += [
-            "",
-            "[ball]",
-            f"radius = {_num(b.radius)}",
-            f"mass = {_num(b.mass)}",
-            f"friction = {_num(b.friction)}",
-            f"elasticity = {_num(b.elasticity)}",
-            f"position = {_vec(b.position)}",
-            f"velocity = {_vec(b.velocity)}",
-        ]
-        if b.mesh is not None:
-            lines.append(f"mesh = {_path(b.mesh, folder)}")
-        _material(lines, "ball.material", b.material, folder)
-    for index, swing in enumerate(cfg.swings):
-        _swing(lines, swing, index, folder)
+        _table(lines, "[ball]", "ball", cfg.ball, folder)
+        _table(lines, "[ball.material]", "material", cfg.ball.material, folder)
+    for swing in cfg.swings:
+        _table(lines, "[[swing]]", "swing", swing, folder, kind=swing.kind)
+        _table(lines, "[swing.material]", "material", swing.material, folder)
     for light in cfg.lights:
-        lines += [
-            "",
-            "[[light]]",
-            f"direction = {_vec(light.direction)}",
-            f"power = {_num(light.power)}",
-            f"color = {_vec(light.color)}",
-        ]
-    c = cfg.camera
-    lines += [
-        "",
-        "[camera]",
-        f"position = {_vec(c.position)}",
-        f"target = {_vec(c.target)}",
-        f"fov_y = {_num(c.fov_y)}",
-    ]
+        _table(lines, "[[light]]", "light", light, folder)
+    _table(lines, "[camera]", "camera", cfg.camera, folder)
     if cfg.floor is not None:
-        f = cfg.floor
-        lines += ["", "[floor]", f"y = {_num(f.y)}", f"size = {_vec(f.size)}"]
-        _material(lines, "floor.material", f.material, folder)
-    r = cfg.render
-    lines += [
-        "",
-        "[scene]",
-        f"background = {_vec(cfg.scene.background)}",
-        f"ambient = {_num(cfg.scene.ambient)}",
-        "",
-        "[render]",
-        f"shading = {_str(r.shading)}",
-        f"shadows = {_num(r.shadows)}",
-        f"shadow_map_size = {_num(r.shadow_map_size)}",
-        f"pcf = {_num(r.pcf)}",
-        f"render_scale = {_num(r.render_scale)}",
-        f"auto_scale = {_num(r.auto_scale)}",
-        f"target_fps = {_num(r.target_fps)}",
-        f"gizmos = {_num(r.gizmos)}",
-    ]
+        _table(lines, "[floor]", "floor", cfg.floor, folder)
+        _table(lines, "[floor.material]", "material", cfg.floor.material, folder)
+    _table(lines, "[scene]", "scene", cfg.scene, folder)
+    _table(lines, "[render]", "render", cfg.render, folder)
     return "\n".join(lines) + "\n"
 
 

@@ -16,8 +16,10 @@ from game.config.schema import (
     RenderConfig,
     SceneConfig,
     SceneSettings,
+    ShadingMode,
     SimulationConfig,
     SwingConfig,
+    SwingKind,
 )
 from game.world.components import (
     BallBody,
@@ -51,12 +53,7 @@ def material_from(cfg: MaterialConfig) -> Material:
 
 def material_to(m: Material) -> MaterialConfig:
     return MaterialConfig(
-        color=tuple(m.color),
-        texture=m.texture,
-        ka=m.ka,
-        kd=m.kd,  # type: ignore[arg-type]
-        ks=m.ks,
-        shininess=m.shininess,
+        color=m.color, texture=m.texture, ka=m.ka, kd=m.kd, ks=m.ks, shininess=m.shininess
     )
 
 
@@ -85,7 +82,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
 def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
     angle = math.radians(cfg.angle)
     body = SwingBody(
-        kind=cfg.kind,
+        kind=SwingKind(cfg.kind),
         board=cfg.board,
         corner_radius=cfg.corner_radius,
         tilt=math.radians(cfg.tilt),
@@ -126,7 +123,7 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
 
 def chain_center_x(cfg: SceneConfig) -> float:
     """The x the floor is centred on: the middle of the swings' (and ball's) extent."""
-    xs = [s.mount[0] if s.kind == "pendulum" else s.center[0] for s in cfg.swings]
+    xs = [s.mount[0] if s.kind == SwingKind.PENDULUM else s.center[0] for s in cfg.swings]
     if cfg.ball is not None:
         xs.append(cfg.ball.position[0])
     return (min(xs) + max(xs)) / 2 if xs else 0.0
@@ -147,7 +144,7 @@ def build_world(cfg: SceneConfig) -> World:
         lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
         camera=Camera(cfg.camera.position, cfg.camera.target, cfg.camera.fov_y),
         render=RenderSettings(
-            shading=r.shading,
+            shading=ShadingMode(r.shading),
             shadows=r.shadows,
             shadow_map_size=r.shadow_map_size,
             pcf=r.pcf,
@@ -169,6 +166,7 @@ def build_world(cfg: SceneConfig) -> World:
             speed_safety=s.speed_safety,
         ),
         config=cfg,
+        ball_speed=s.ball_speed,
     )
 
 
@@ -189,11 +187,8 @@ def world_to_config(world: World) -> SceneConfig:
     ball = None
     ball_entity_ = world.ball
     if cfg.ball is not None and ball_entity_ is not None:
-        b = cfg.ball
-        vx, vy = b.velocity
         ball = replace(
-            b,
-            velocity=(vx * world.ball_speed, vy * world.ball_speed),
+            cfg.ball,
             material=material_to(ball_entity_.material),
             mesh=_mesh_path(ball_entity_, BALL_MESH),
         )
@@ -217,23 +212,17 @@ def world_to_config(world: World) -> SceneConfig:
             stall_speed=s.stall_speed,
             stall_seconds=s.stall_seconds,
             speed_safety=s.speed_safety,
+            ball_speed=world.ball_speed,
         ),
         ball=ball,
         swings=swings,
-        lights=tuple(
-            LightConfig(tuple(lt.direction), lt.power, tuple(lt.color))  # type: ignore[arg-type]
-            for lt in world.lights
-        ),
-        camera=CameraConfig(
-            tuple(world.camera.position),
-            tuple(world.camera.target),  # type: ignore[arg-type]
-            world.camera.fov_y,
-        ),
+        lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
+        camera=CameraConfig(world.camera.position, world.camera.target, world.camera.fov_y),
         floor=floor,
-        scene=SceneSettings(background=tuple(r.background), ambient=r.ambient),  # type: ignore[arg-type]
+        scene=SceneSettings(background=r.background, ambient=r.ambient),
         render=RenderConfig(
             shading=r.shading,
-            shadows=r.shadows,  # type: ignore[arg-type]
+            shadows=r.shadows,
             shadow_map_size=r.shadow_map_size,
             pcf=r.pcf,
             render_scale=r.render_scale,

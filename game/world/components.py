@@ -10,6 +10,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
+from game.config.schema import ShadingMode, SwingKind
+
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 Color = tuple[float, float, float]
@@ -110,7 +112,7 @@ class SwingBody:
     the board is turned a further `tilt` relative to the rod's normal.
     """
 
-    kind: str
+    kind: SwingKind
     board: Vec3
     corner_radius: float
     tilt: float
@@ -128,7 +130,7 @@ class SwingBody:
 
     @property
     def is_pendulum(self) -> bool:
-        return self.kind == "pendulum"
+        return self.kind == SwingKind.PENDULUM
 
     def board_pose(self, angle: float | None = None) -> Pose:
         """The board's centre and rotation for a given rod angle (default: current)."""
@@ -182,7 +184,7 @@ class Camera:
 
 @dataclass
 class RenderSettings:
-    shading: str
+    shading: ShadingMode
     shadows: bool
     shadow_map_size: int
     pcf: int
@@ -243,12 +245,43 @@ class Message:
     until: float
 
 
+class Target(Enum):
+    """What kind of thing the user's selection is."""
+
+    BALL = "ball"
+    #: Every swing at once.
+    SWINGS = "swings"
+    #: One swing: `Selection.index` says which (in travel order).
+    SWING = "swing"
+    BACKGROUND = "background"
+    FLOOR = "floor"
+    #: The selected light (`UiState.light_index`).
+    LIGHT = "light"
+
+
+@dataclass(frozen=True)
+class Selection:
+    """What colour, material and texture edits act on."""
+
+    target: Target
+    #: Which swing, for `Target.SWING`; 0 otherwise.
+    index: int = 0
+
+    @staticmethod
+    def swing(index: int) -> Selection:
+        return Selection(Target.SWING, index)
+
+    def __str__(self) -> str:
+        if self.target is Target.SWING:
+            return f"swing {self.index}"
+        return str(self.target.value)
+
+
 @dataclass
 class UiState:
     """What the user is editing and looking at; written by input, read by HUD and render."""
 
-    #: "ball", "swings" (all), "swing:N", "background", "floor" or "light".
-    selected: str = "ball"
+    selected: Selection = Selection(Target.BALL)
     light_index: int = 0
     show_help: bool = False
     show_panel: bool = False

@@ -1,7 +1,14 @@
-"""What each user action does to the world. Pure data edits: no pyglet, no GL, no physics.
+"""Every edit of the world goes through `Editor.perform(world, action, value)`.
 
-`perform(world, name, env)` applies one action and returns a short message for the HUD
-(may be empty); an action that cannot be done raises `Refused` before changing anything.
+Keys, the wheel, drags, clicks, panel widgets and file drops all call it with an action of
+`game.config.actions.ACTIONS` and, for actions that take one, a value. It returns an
+`Outcome`: the HUD message and the `Change`s (path, old value, new value) the edit made,
+found by snapshotting the world's editable values before and after (`game.world.state`).
+An action that cannot be done raises `Refused` and leaves the world as it was. Listeners
+registered on the editor see every outcome: that is where undo/redo and recording hook in.
+
+Pure data edits: no pyglet, no GL, no physics. Ranges and steps come from the parameter
+declarations (`game.config.schema.PARAMS`), the same ones the loader checks files against.
 """
 
 from __future__ import annotations
@@ -9,35 +16,37 @@ from __future__ import annotations
 import colorsys
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from game.config.schema import MAX_LIGHTS, SHADING_MODES
+from game.config.actions import ACTIONS, Gesture
+from game.config.params import Kind, Param
+from game.config.schema import MAX_LIGHTS, PARAMS, ShadingMode, param_at
 from game.errors import AssetError, UserError
+from game.world import state
 from game.world import view as cam
-from game.world.components import Camera, Color, DirectionalLight, Vec3
+from game.world.components import Camera, Color, DirectionalLight, Selection, Target, Vec3
 from game.world.selection import (
+    BACKGROUND,
+    BALL,
+    FLOOR,
+    LIGHT,
+    SWINGS,
     Refused,
-    color_holders,
+    color_paths,
     describe,
+    material_paths,
     selected_light_index,
-    selected_materials,
 )
+from game.world.state import Change
 from game.world.world import World
 
-MATERIAL_STEP = 0.05
-SHININESS_FACTOR = 1.25
-SHININESS_RANGE = (1.0, 1000.0)
-BALL_SPEED_FACTOR = 1.25
-BALL_SPEED_RANGE = (0.1, 4.0)
-TIME_SCALE_RANGE = (1.0 / 32.0, 8.0)
-LIGHT_TURN = math.radians(5.0)
-LIGHT_POWER_STEP = 0.1
-LIGHT_POWER_RANGE = (0.0, 100.0)
-#: Elevation of a light's travel below the horizon, kept off the poles so azimuth stays defined.
+__all__ = ["Assign", "Change", "Editor", "Env", "Outcome", "Refused"]
+
+#: Elevation of a light's travel below the horizon, kept off the poles so azimuth stays
+#: defined (a loaded light may point straight down; the first turn moves it off the pole).
 LIGHT_ELEVATION_RANGE = (math.radians(-89.0), math.radians(89.0))
-HUE_STEP = 15.0 / 360.0
-SV_STEP = 0.05
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
 #: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the default scene's
 #: setting. Costs and errors of each: bench/shadows.md.
@@ -68,6 +77,14 @@ LIGHT_PRESETS: tuple[tuple[str, Color], ...] = (
 )
 
 
+def _no_check(path: Path) -> object:
+    return None
+
+
+def _default_screenshot() -> Path:
+    return Path("screenshot.png")
+
+
 @dataclass
 class Env:
     """What actions need from outside the world: shipped textures, an image check, file names.
@@ -76,13 +93,60 @@ class Env:
     """
 
     textures: Sequence[Path] = ()
-    check_image: Callable[[Path], object] = lambda path: None
-    screenshot_path: Callable[[], Path] = lambda: Path("screenshot.png")
+    check_image: Callable[[Path], object] = _no_check
+    screenshot_path: Callable[[], Path] = _default_screenshot
     save_path: Path = Path("saved_scene.toml")
 
 
-def clamp(value: float, lo: float, hi: float) -> float:
-    return lo if value < lo else hi if value > hi else value
+@dataclass(frozen=True)
+class Assign:
+    """The value of the "set" action: these concrete paths all take `value`."""
+
+    paths: tuple[str, ...]
+    value: Any
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What one `perform` did: the message for the HUD and every value it changed."""
+
+    action: str
+    value: Any
+    message: str
+    changes: tuple[Change, ...]
+
+    @property
+    def changed(self) -> bool:
+        return bool(self.changes)
+
+
+Listener = Callable[[World, Outcome], None]
+Handler = Callable[[World, Any, Env], str]
+
+
+@dataclass
+class Editor:
+    """The one entry point for edits; shared by the input system and the panel."""
+
+    env: Env = field(default_factory=Env)
+    #: Called after every edit that was done (not after refusals).
+    listeners: list[Listener] = field(default_factory=list)
+
+    def perform(self, world: World, action: str, value: Any = None) -> Outcome:
+        """Run `action` (a name of `ACTIONS`) with `value`; Refused leaves the world as it was."""
+        handler = _HANDLERS.get(action)
+        if handler is None:
+            raise ValueError(f"no action named {action!r}")
+        before = state.snapshot(world)
+        try:
+            message = handler(world, value, self.env)
+        except Exception:  # a refusal, or a bad value: either way nothing stays changed
+            state.restore(world, before)
+            raise
+        outcome = Outcome(action, value, message, state.diff(before, state.snapshot(world)))
+        for listener in self.listeners:
+            listener(world, outcome)
+        return outcome
 
 
 def stable_unit(v: Vec3) -> Vec3:
@@ -96,11 +160,61 @@ def stable_unit(v: Vec3) -> Vec3:
     return v
 
 
-# -- lights ------------------------------------------------------------------------------
+def _clamp(value: float, lo: float, hi: float) -> float:
+    return lo if value < lo else hi if value > hi else value
+
+
+# -- parameters ----------------------------------------------------------------------------
+def _step(world: World, param: Param, paths: Sequence[str], steps: float) -> float:
+    """Move each path's value by `steps` of the parameter's steps; the first's new value."""
+    for path in paths:
+        state.put(world, path, param.stepped(state.get(world, path), steps))
+    return float(state.get(world, paths[0]))
+
+
+def _stepping(world: World, name: str) -> str:
+    """A stepping action on a value the world holds once (ball speed, time scale)."""
+    action = ACTIONS[name]
+    assert action.param is not None
+    param = PARAMS[action.param]
+    value = _step(world, param, [action.param], action.steps)
+    return f"{param.name} {param.format(value)}"
+
+
+def _checked(param: Param, value: Any) -> Any:
+    """A value for `param` as the loader would accept it (numbers held in range)."""
+    kind = param.kind
+    if kind is Kind.NUMBER:
+        return param.clamp(float(value))
+    if kind is Kind.BOOL:
+        return bool(value)
+    if kind is Kind.CHOICE:
+        assert param.enum is not None
+        return param.enum(value)
+    if kind is Kind.COLOR:
+        lo, hi = param.bounds
+        return tuple(_clamp(float(c), lo, hi) for c in value[:3])
+    if kind is Kind.INTEGER and param.choices and value not in param.choices:
+        raise ValueError(f"{param.path}: {value!r} is not one of {param.choices}")
+    if kind is Kind.INTEGER:
+        bounded = param.lo is not None and param.hi is not None
+        return int(param.clamp(int(value))) if bounded else int(value)
+    raise ValueError(f"{param.path} cannot be set directly")
+
+
+def _set(world: World, value: Any, env: Env) -> str:
+    if not isinstance(value, Assign):
+        raise TypeError(f"set takes an Assign, not {value!r}")
+    for path in value.paths:
+        state.put(world, path, _checked(param_at(path), value.value))
+    return ""
+
+
+# -- lights --------------------------------------------------------------------------------
 def light_angles(direction: Vec3) -> tuple[float, float]:
     """(azimuth about +y, elevation below the horizon) of a light's travel direction."""
     x, y, z = direction
-    return math.atan2(x, z), math.asin(clamp(-y, -1.0, 1.0))
+    return math.atan2(x, z), math.asin(_clamp(-y, -1.0, 1.0))
 
 
 def light_direction(azimuth: float, elevation: float) -> Vec3:
@@ -108,16 +222,31 @@ def light_direction(azimuth: float, elevation: float) -> Vec3:
     return stable_unit((c * math.sin(azimuth), -math.sin(elevation), c * math.cos(azimuth)))
 
 
-def turn_light(world: World, d_azimuth: float, d_elevation: float) -> str:
+def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
     light = world.lights[selected_light_index(world)]
     azimuth, elevation = light_angles(light.direction)
-    elevation = clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
+    elevation = _clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
     light.direction = light_direction(azimuth + d_azimuth, elevation)
     az, el = light_angles(light.direction)
     return (
         f"light {world.ui.light_index}: azimuth {math.degrees(az):.0f}, "
         f"elevation {math.degrees(el):.0f} degrees"
     )
+
+
+def _turn_key(world: World, name: str) -> str:
+    action = ACTIONS[name]
+    step = PARAMS["light.direction"].step
+    assert step is not None
+    angle = math.radians(step) * action.steps
+    vertical = name in ("light_up", "light_down")
+    return _turn(world, 0.0 if vertical else angle, angle if vertical else 0.0)
+
+
+def _turn_drag(world: World, value: Any, env: Env) -> str:
+    dx, dy = value[0], value[1]
+    per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
+    return _turn(world, dx * per_pixel, dy * per_pixel)
 
 
 def new_light(index: int) -> DirectionalLight:
@@ -130,44 +259,55 @@ def new_light(index: int) -> DirectionalLight:
     )
 
 
-def add_light(world: World) -> str:
+def _add_light(world: World, value: Any, env: Env) -> str:
     if len(world.lights) >= MAX_LIGHTS:
         raise Refused(f"at most {MAX_LIGHTS} lights")
-    world.lights.append(new_light(len(world.lights)))
+    world.add_light(new_light(len(world.lights)))
     world.ui.light_index = len(world.lights) - 1
-    world.revision += 1
     return f"added light {world.ui.light_index}"
 
 
-def remove_light(world: World) -> str:
+def _remove_light(world: World, value: Any, env: Env) -> str:
     if not world.lights:
         raise Refused("no light to remove")
-    index = selected_light_index(world)
-    del world.lights[index]
+    index = selected_light_index(world) if value is None else int(value)
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    world.remove_light(index)
     world.ui.light_index = min(index, max(len(world.lights) - 1, 0))
-    world.revision += 1
     return f"removed light {index}"
 
 
-def cycle_light(world: World, step: int) -> str:
+def _cycle_light(world: World, step: int) -> str:
     index = selected_light_index(world)
     world.ui.light_index = (index + step) % len(world.lights)
     return f"light {world.ui.light_index} selected"
 
 
-def light_power(world: World, step: float) -> str:
-    light = world.lights[selected_light_index(world)]
-    light.power = round(clamp(light.power + step, *LIGHT_POWER_RANGE), 6)
-    return f"light {world.ui.light_index} power {light.power:.2f}"
+def _select_light(world: World, value: Any, env: Env) -> str:
+    index = int(value)
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    world.ui.light_index = index
+    return ""
 
 
-def light_color(world: World) -> str:
-    light = world.lights[selected_light_index(world)]
-    name, light.color = _next_preset(light.color, LIGHT_PRESETS, 1)
-    return f"light {world.ui.light_index} colour {name}"
+def _light_power(world: World, name: str) -> str:
+    index = selected_light_index(world)
+    param = PARAMS["light.power"]
+    power = _step(world, param, [f"light[{index}].power"], ACTIONS[name].steps)
+    return f"light {index} {param.name} {param.format(power)}"
 
 
-# -- colours -----------------------------------------------------------------------------
+def _light_color(world: World) -> str:
+    index = selected_light_index(world)
+    path = f"light[{index}].color"
+    name, color = _next_preset(state.get(world, path), LIGHT_PRESETS, 1)
+    state.put(world, path, color)
+    return f"light {index} colour {name}"
+
+
+# -- colours -------------------------------------------------------------------------------
 def _next_preset(
     current: Color, presets: Sequence[tuple[str, Color]], step: int
 ) -> tuple[str, Color]:
@@ -180,49 +320,43 @@ def _next_preset(
     return presets[index]
 
 
-def preset_color(world: World, step: int) -> str:
-    holders = color_holders(world)
-    presets = LIGHT_PRESETS if world.ui.selected == "light" else PRESETS
-    name, color = _next_preset(getattr(*holders[0]), presets, step)
-    for obj, attr in holders:
-        setattr(obj, attr, color)
+def _preset_color(world: World, step: int) -> str:
+    paths = color_paths(world)
+    presets = LIGHT_PRESETS if world.ui.selected.target is Target.LIGHT else PRESETS
+    name, color = _next_preset(state.get(world, paths[0]), presets, step)
+    for path in paths:
+        state.put(world, path, color)
     return f"{describe(world)}: {name}"
 
 
-def hsv_step(world: World, channel: int, step: float) -> str:
+def _hsv_step(world: World, channel: int, name: str) -> str:
     """Change hue (channel 0, wrapping), saturation (1) or value (2) of the selection's colour."""
-    holders = color_holders(world)
-    for obj, attr in holders:
-        hsv = list(colorsys.rgb_to_hsv(*getattr(obj, attr)))
+    step = ACTIONS[name].steps / (360.0 if channel == 0 else 1.0)
+    paths = color_paths(world)
+    for path in paths:
+        hsv = list(colorsys.rgb_to_hsv(*state.get(world, path)))
         hsv[channel] = (
-            (hsv[channel] + step) % 1.0 if channel == 0 else clamp(hsv[channel] + step, 0.0, 1.0)
+            (hsv[channel] + step) % 1.0 if channel == 0 else _clamp(hsv[channel] + step, 0.0, 1.0)
         )
         rgb = colorsys.hsv_to_rgb(*hsv)
-        setattr(obj, attr, tuple(round(clamp(c, 0.0, 1.0), 6) for c in rgb))
-    h, s, v = colorsys.rgb_to_hsv(*getattr(*holders[0]))
+        state.put(world, path, tuple(round(_clamp(c, 0.0, 1.0), 6) for c in rgb))
+    h, s, v = colorsys.rgb_to_hsv(*state.get(world, paths[0]))
     return f"{describe(world)}: hue {h * 360:.0f}, saturation {s:.2f}, value {v:.2f}"
 
 
-# -- materials ---------------------------------------------------------------------------
-def material_step(world: World, field_name: str, steps: float) -> str:
-    """Move ka/kd/ks by 0.05 per step (0..1), shininess by x1.25 per step (1..1000)."""
-    materials = selected_materials(world)
-    for m in materials:
-        if field_name == "shininess":
-            value = clamp(m.shininess * SHININESS_FACTOR**steps, *SHININESS_RANGE)
-            m.shininess = round(value, 3)
-        else:
-            value = clamp(getattr(m, field_name) + MATERIAL_STEP * steps, 0.0, 1.0)
-            setattr(m, field_name, round(value, 6))
-    value = getattr(materials[0], field_name)
-    return f"{describe(world)}: {field_name} {value:.{1 if field_name == 'shininess' else 2}f}"
+# -- materials -----------------------------------------------------------------------------
+def _material_step(world: World, key: str, steps: float) -> str:
+    """Move ka/kd/ks or shininess of the selection by `steps` of the parameter's step."""
+    param = PARAMS[f"material.{key}"]
+    value = _step(world, param, material_paths(world, key), steps)
+    return f"{describe(world)}: {key} {param.format(value)}"
 
 
-def apply_texture(world: World, path: Path | None, env: Env) -> str:
+def _apply_texture(world: World, value: Any, env: Env) -> str:
     """Set the selection's texture after checking the image loads; Refused otherwise."""
-    materials = selected_materials(world)
+    paths = material_paths(world, "texture")
+    path = None if value is None else Path(value).expanduser().resolve()
     if path is not None:
-        path = Path(path).expanduser().resolve()
         try:
             if not path.is_file():
                 raise AssetError(path, "no such file")
@@ -231,17 +365,17 @@ def apply_texture(world: World, path: Path | None, env: Env) -> str:
             raise Refused(f"cannot use {path.name} as a texture: {_short(exc)}") from None
         except Exception as exc:  # noqa: BLE001 - a broken file must never crash the app
             raise Refused(f"cannot use {path.name} as a texture: {exc}") from None
-    for m in materials:
-        m.texture = path
+    for each in paths:
+        state.put(world, each, path)
     return f"{describe(world)}: texture {path.name if path else 'none'}"
 
 
-def cycle_texture(world: World, step: int, env: Env) -> str:
-    materials = selected_materials(world)
+def _cycle_texture(world: World, step: int, env: Env) -> str:
+    paths = material_paths(world, "texture")
     options: list[Path | None] = [None, *[Path(p).resolve() for p in env.textures]]
-    current = materials[0].texture
+    current = state.get(world, paths[0])
     index = options.index(current) if current in options else 0
-    return apply_texture(world, options[(index + step) % len(options)], env)
+    return _apply_texture(world, options[(index + step) % len(options)], env)
 
 
 def _short(exc: Exception) -> str:
@@ -249,18 +383,14 @@ def _short(exc: Exception) -> str:
     return str(problem if problem else exc)[:80]
 
 
-# -- simulation and render ---------------------------------------------------------------
-def ball_speed(world: World, factor: float) -> str:
-    world.ball_speed = round(clamp(world.ball_speed * factor, *BALL_SPEED_RANGE), 6)
-    return f"ball speed x{world.ball_speed:.2f}"
+# -- simulation, render, selection ---------------------------------------------------------
+def _time_normal(world: World) -> str:
+    param = PARAMS["simulation.time_scale"]
+    world.simulation.time_scale = param.default
+    return f"{param.name} {param.format(param.default)}"
 
 
-def time_scale(world: World, value: float) -> str:
-    world.simulation.time_scale = clamp(value, *TIME_SCALE_RANGE)
-    return f"time scale x{world.simulation.time_scale:g}"
-
-
-def shadow_quality(world: World) -> str:
+def _shadow_quality(world: World) -> str:
     r = world.render
     here = [i for i, q in enumerate(SHADOW_QUALITY) if q == (r.shadow_map_size, r.pcf)]
     index = (here[0] + 1) % len(SHADOW_QUALITY) if here else 0
@@ -268,48 +398,90 @@ def shadow_quality(world: World) -> str:
     return f"shadows {r.shadow_map_size}px, {r.pcf} taps"
 
 
-def _toggle(world: World, attr: str, label: str) -> str:
-    value = not getattr(world.render, attr)
-    setattr(world.render, attr, value)
-    return f"{label} {'on' if value else 'off'}"
+def _toggle(world: World, path: str) -> str:
+    value = not state.get(world, path)
+    state.put(world, path, value)
+    return f"{PARAMS[path].name} {'on' if value else 'off'}"
 
 
-def _select(world: World, selection: str) -> str:
-    if selection == "light" and not world.lights:
+def _shading(world: World) -> str:
+    modes = list(ShadingMode)
+    current = world.render.shading
+    world.render.shading = modes[(modes.index(current) + 1) % len(modes)]
+    return f"shading {world.render.shading}"
+
+
+def _select(world: World, selection: Any, env: Env | None = None) -> str:
+    if not isinstance(selection, Selection):
+        raise TypeError(f"select takes a Selection, not {selection!r}")
+    target = selection.target
+    if target is Target.LIGHT and not world.lights:
         raise Refused("there are no lights")
-    if selection == "ball" and world.ball is None:
+    if target is Target.BALL and world.ball is None:
         raise Refused("this scene has no ball")
-    if selection == "floor" and world.floor is None:
+    if target is Target.FLOOR and world.floor is None:
         raise Refused("this scene has no floor")
+    if target is Target.SWING and not 0 <= selection.index < len(world.swings):
+        raise Refused(f"this scene has no swing {selection.index}")
     world.ui.selected = selection
     return f"editing {describe(world)}"
 
 
-def select_next_swing(world: World) -> str:
+def _select_next_swing(world: World) -> str:
     count = len(world.swings)
     if count == 0:
         raise Refused("this scene has no swings")
     sel = world.ui.selected
-    index = int(sel.split(":")[1]) + 1 if sel.startswith("swing:") else 0
-    return _select(world, f"swing:{index % count}")
+    index = sel.index + 1 if sel.target is Target.SWING else 0
+    return _select(world, Selection.swing(index % count))
 
 
-def reset_view(world: World) -> str:
+# -- the camera ----------------------------------------------------------------------------
+def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
+    """Move the camera; a move that would leave the range scene files accept is not made."""
+    camera = world.camera
+    before = (camera.position, camera.target)
+    move(camera)
+    lo, hi = PARAMS["camera.position"].bounds
+    if not all(lo <= c <= hi for c in (*camera.position, *camera.target)):
+        camera.position, camera.target = before
+    return ""
+
+
+def _reset_view(world: World) -> str:
     c = world.config.camera
-    world.camera = Camera(tuple(c.position), tuple(c.target), c.fov_y)  # type: ignore[arg-type]
+    world.camera = Camera(c.position, c.target, c.fov_y)
     return "view reset"
 
 
-# -- the table ---------------------------------------------------------------------------
+def _orbit(world: World, value: Any, env: Env) -> str:
+    return _camera_move(world, lambda c: cam.orbit(c, value[0], value[1]))
+
+
+def _pan(world: World, value: Any, env: Env) -> str:
+    return _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
+
+
+def _zoom(world: World, clicks: float) -> str:
+    return _camera_move(world, lambda c: cam.zoom(c, clicks))
+
+
+# -- the table -----------------------------------------------------------------------------
 def _pause(world: World) -> str:
     world.clock.paused = not world.clock.paused
     return "paused" if world.clock.paused else "running"
 
 
-def _step(world: World) -> str:
+def _step_once(world: World) -> str:
     world.clock.paused = True
     world.requests.steps += 1
     return "step"
+
+
+def _reset(world: World) -> str:
+    world.requests.reset = True
+    world.revision += 1
+    return "reset"
 
 
 def _toggle_ui(world: World, attr: str) -> str:
@@ -317,89 +489,104 @@ def _toggle_ui(world: World, attr: str) -> str:
     return ""
 
 
-def _set_request(world: World, attr: str, value: object) -> str:
-    setattr(world.requests, attr, value)
+def _screenshot(world: World, env: Env) -> str:
+    world.requests.screenshot = env.screenshot_path()
     return ""
 
 
-def _zoom(world: World, clicks: float) -> str:
-    cam.zoom(world.camera, clicks)
+def _save(world: World, env: Env) -> str:
+    world.requests.save = env.save_path
     return ""
 
 
-def _shading(world: World) -> str:
-    modes = SHADING_MODES
-    current = world.render.shading
-    world.render.shading = (
-        modes[(modes.index(current) + 1) % len(modes)] if current in modes else modes[0]
-    )
-    return f"shading {world.render.shading}"
+def _quit(world: World) -> str:
+    world.requests.quit = True
+    return ""
 
 
-Handler = Callable[[World, Env], str]
+def _key(run: Callable[[World], str]) -> Handler:
+    """A handler for an action that takes no value."""
+    return lambda w, v, e: run(w)
 
-ACTIONS: dict[str, Handler] = {
-    "help": lambda w, e: _toggle_ui(w, "show_help"),
-    "panel": lambda w, e: _toggle_ui(w, "show_panel"),
-    "hud": lambda w, e: _toggle_ui(w, "show_hud"),
-    "screenshot": lambda w, e: _set_request(w, "screenshot", e.screenshot_path()),
-    "save": lambda w, e: _set_request(w, "save", e.save_path),
-    "quit": lambda w, e: _set_request(w, "quit", True),
-    "pause": lambda w, e: _pause(w),
-    "step": lambda w, e: _step(w),
-    "reset": lambda w, e: _set_request(w, "reset", True) or "reset",
-    "ball_faster": lambda w, e: ball_speed(w, BALL_SPEED_FACTOR),
-    "ball_slower": lambda w, e: ball_speed(w, 1.0 / BALL_SPEED_FACTOR),
-    "time_faster": lambda w, e: time_scale(w, w.simulation.time_scale * 2.0),
-    "time_slower": lambda w, e: time_scale(w, w.simulation.time_scale / 2.0),
-    "time_normal": lambda w, e: time_scale(w, 1.0),
-    "select_ball": lambda w, e: _select(w, "ball"),
-    "select_swings": lambda w, e: _select(w, "swings"),
-    "select_swing": lambda w, e: select_next_swing(w),
-    "select_background": lambda w, e: _select(w, "background"),
-    "select_floor": lambda w, e: _select(w, "floor"),
-    "select_light": lambda w, e: _select(w, "light"),
-    "color_next": lambda w, e: preset_color(w, 1),
-    "color_prev": lambda w, e: preset_color(w, -1),
-    "hue_up": lambda w, e: hsv_step(w, 0, HUE_STEP),
-    "hue_down": lambda w, e: hsv_step(w, 0, -HUE_STEP),
-    "saturation_up": lambda w, e: hsv_step(w, 1, SV_STEP),
-    "saturation_down": lambda w, e: hsv_step(w, 1, -SV_STEP),
-    "value_up": lambda w, e: hsv_step(w, 2, SV_STEP),
-    "value_down": lambda w, e: hsv_step(w, 2, -SV_STEP),
-    "ka_up": lambda w, e: material_step(w, "ka", 1),
-    "ka_down": lambda w, e: material_step(w, "ka", -1),
-    "kd_up": lambda w, e: material_step(w, "kd", 1),
-    "kd_down": lambda w, e: material_step(w, "kd", -1),
-    "ks_up": lambda w, e: material_step(w, "ks", 1),
-    "ks_down": lambda w, e: material_step(w, "ks", -1),
-    "shininess_up": lambda w, e: material_step(w, "shininess", 1),
-    "shininess_down": lambda w, e: material_step(w, "shininess", -1),
-    "texture_next": lambda w, e: cycle_texture(w, 1, e),
-    "texture_prev": lambda w, e: cycle_texture(w, -1, e),
-    "light_add": lambda w, e: add_light(w),
-    "light_remove": lambda w, e: remove_light(w),
-    "light_next": lambda w, e: cycle_light(w, 1),
-    "light_prev": lambda w, e: cycle_light(w, -1),
-    "light_left": lambda w, e: turn_light(w, -LIGHT_TURN, 0.0),
-    "light_right": lambda w, e: turn_light(w, LIGHT_TURN, 0.0),
-    "light_up": lambda w, e: turn_light(w, 0.0, LIGHT_TURN),
-    "light_down": lambda w, e: turn_light(w, 0.0, -LIGHT_TURN),
-    "light_brighter": lambda w, e: light_power(w, LIGHT_POWER_STEP),
-    "light_dimmer": lambda w, e: light_power(w, -LIGHT_POWER_STEP),
-    "light_color": lambda w, e: light_color(w),
-    "shading": lambda w, e: _shading(w),
-    "shadows": lambda w, e: _toggle(w, "shadows", "shadows"),
-    "shadow_quality": lambda w, e: shadow_quality(w),
-    "gizmos": lambda w, e: _toggle(w, "gizmos", "light gizmos"),
-    "shadow_debug": lambda w, e: _toggle(w, "shadow_debug", "shadow-map view"),
-    "physics_debug": lambda w, e: _toggle(w, "physics_debug", "physics overlay"),
-    "view_reset": lambda w, e: reset_view(w),
-    "zoom_in": lambda w, e: _zoom(w, 1.0),
-    "zoom_out": lambda w, e: _zoom(w, -1.0),
+
+_HANDLERS: dict[str, Handler] = {
+    "help": _key(lambda w: _toggle_ui(w, "show_help")),
+    "panel": _key(lambda w: _toggle_ui(w, "show_panel")),
+    "hud": _key(lambda w: _toggle_ui(w, "show_hud")),
+    "screenshot": lambda w, v, e: _screenshot(w, e),
+    "save": lambda w, v, e: _save(w, e),
+    "quit": _key(_quit),
+    "pause": _key(_pause),
+    "step": _key(_step_once),
+    "reset": _key(_reset),
+    "ball_faster": _key(lambda w: _stepping(w, "ball_faster")),
+    "ball_slower": _key(lambda w: _stepping(w, "ball_slower")),
+    "time_faster": _key(lambda w: _stepping(w, "time_faster")),
+    "time_slower": _key(lambda w: _stepping(w, "time_slower")),
+    "time_normal": _key(_time_normal),
+    "select_ball": _key(lambda w: _select(w, BALL)),
+    "select_swings": _key(lambda w: _select(w, SWINGS)),
+    "select_swing": _key(_select_next_swing),
+    "select_background": _key(lambda w: _select(w, BACKGROUND)),
+    "select_floor": _key(lambda w: _select(w, FLOOR)),
+    "select_light": _key(lambda w: _select(w, LIGHT)),
+    "color_next": _key(lambda w: _preset_color(w, 1)),
+    "color_prev": _key(lambda w: _preset_color(w, -1)),
+    "hue_up": _key(lambda w: _hsv_step(w, 0, "hue_up")),
+    "hue_down": _key(lambda w: _hsv_step(w, 0, "hue_down")),
+    "saturation_up": _key(lambda w: _hsv_step(w, 1, "saturation_up")),
+    "saturation_down": _key(lambda w: _hsv_step(w, 1, "saturation_down")),
+    "value_up": _key(lambda w: _hsv_step(w, 2, "value_up")),
+    "value_down": _key(lambda w: _hsv_step(w, 2, "value_down")),
+    "texture_next": lambda w, v, e: _cycle_texture(w, 1, e),
+    "texture_prev": lambda w, v, e: _cycle_texture(w, -1, e),
+    "light_add": _add_light,
+    "light_remove": _remove_light,
+    "light_next": _key(lambda w: _cycle_light(w, 1)),
+    "light_prev": _key(lambda w: _cycle_light(w, -1)),
+    "light_left": _key(lambda w: _turn_key(w, "light_left")),
+    "light_right": _key(lambda w: _turn_key(w, "light_right")),
+    "light_up": _key(lambda w: _turn_key(w, "light_up")),
+    "light_down": _key(lambda w: _turn_key(w, "light_down")),
+    "light_brighter": _key(lambda w: _light_power(w, "light_brighter")),
+    "light_dimmer": _key(lambda w: _light_power(w, "light_dimmer")),
+    "light_color": _key(_light_color),
+    "shading": _key(_shading),
+    "shadows": _key(lambda w: _toggle(w, "render.shadows")),
+    "shadow_quality": _key(_shadow_quality),
+    "gizmos": _key(lambda w: _toggle(w, "render.gizmos")),
+    "shadow_debug": _key(lambda w: _toggle(w, "render.shadow_debug")),
+    "physics_debug": _key(lambda w: _toggle(w, "render.physics_debug")),
+    "view_reset": _key(_reset_view),
+    "zoom_in": _key(lambda w: _zoom(w, ACTIONS["zoom_in"].steps)),
+    "zoom_out": _key(lambda w: _zoom(w, ACTIONS["zoom_out"].steps)),
+    # the mouse
+    "orbit": _orbit,
+    "pan": _pan,
+    "zoom": lambda w, v, e: _zoom(w, float(v)),
+    "pick": _select,
+    "turn_light": _turn_drag,
+    # the panel and file drops
+    "select": _select,
+    "light_select": _select_light,
+    "set": _set,
+    "texture": _apply_texture,
 }
 
 
-def perform(world: World, name: str, env: Env) -> str:
-    """Apply key action `name`; returns the HUD message, raises Refused if it cannot be done."""
-    return ACTIONS[name](world, env)
+def _material_handler(name: str) -> Handler:
+    """Keys step the selection's material by the action's steps, the wheel by its clicks."""
+    action = ACTIONS[name]
+    assert action.param is not None
+    key = action.param.removeprefix("material.")
+    if action.gesture is Gesture.WHEEL:
+        return lambda w, v, e: _material_step(w, key, float(v))
+    return lambda w, v, e: _material_step(w, key, action.steps)
+
+
+for _action in ACTIONS.values():
+    if _action.param is not None and _action.param.startswith("material."):
+        _HANDLERS[_action.name] = _material_handler(_action.name)
+
+if set(_HANDLERS) != set(ACTIONS):  # every declared action is done here, and nothing else
+    raise AssertionError(sorted(set(_HANDLERS) ^ set(ACTIONS)))

@@ -1,12 +1,19 @@
-"""What the user's selection (`world.ui.selected`) refers to: materials, a colour, a name."""
+"""What the user's selection (`world.ui.selected`, a `Selection`) refers to.
+
+Materials, colour holders and names of the selection, and the scene-key paths of what it
+holds (`swing[2].material.ka`), which is how edits address the values they change.
+"""
 
 from __future__ import annotations
 
-from game.world.components import Entity, Material
+from game.world.components import Entity, Material, Selection, Target
 from game.world.world import World
 
-#: Selections that are not a single swing.
-SELECTIONS: tuple[str, ...] = ("ball", "swings", "background", "floor", "light")
+BALL = Selection(Target.BALL)
+SWINGS = Selection(Target.SWINGS)
+BACKGROUND = Selection(Target.BACKGROUND)
+FLOOR = Selection(Target.FLOOR)
+LIGHT = Selection(Target.LIGHT)
 
 
 class Refused(Exception):  # noqa: N818 - a refusal, not a programming error
@@ -17,29 +24,32 @@ class Refused(Exception):  # noqa: N818 - a refusal, not a programming error
         self.message = message
 
 
-def swing_index(selected: str) -> int | None:
-    """N for "swing:N", else None."""
-    if selected.startswith("swing:"):
-        try:
-            return int(selected.split(":", 1)[1])
-        except ValueError:
-            return None
-    return None
-
-
 def selected_entities(world: World) -> list[Entity]:
     """The entities the selection names (empty for background and light)."""
     sel = world.ui.selected
-    if sel == "ball":
+    if sel.target is Target.BALL:
         return [world.ball] if world.ball is not None else []
-    if sel == "swings":
+    if sel.target is Target.SWINGS:
         return world.swings
-    if sel == "floor":
+    if sel.target is Target.FLOOR:
         return [world.floor] if world.floor is not None else []
-    index = swing_index(sel)
-    swings = world.swings
-    if index is not None and 0 <= index < len(swings):
-        return [swings[index]]
+    if sel.target is Target.SWING:
+        swings = world.swings
+        return [swings[sel.index]] if 0 <= sel.index < len(swings) else []
+    return []
+
+
+def material_owners(world: World) -> list[str]:
+    """Scene-key paths of the selection's entities: "ball", "swing[2]", "floor"."""
+    sel = world.ui.selected
+    if sel.target is Target.BALL:
+        return ["ball"] if world.ball is not None else []
+    if sel.target is Target.SWINGS:
+        return [f"swing[{i}]" for i in range(len(world.swings))]
+    if sel.target is Target.FLOOR:
+        return ["floor"] if world.floor is not None else []
+    if sel.target is Target.SWING and 0 <= sel.index < len(world.swings):
+        return [f"swing[{sel.index}]"]
     return []
 
 
@@ -51,6 +61,15 @@ def selected_materials(world: World) -> list[Material]:
     return [e.material for e in entities]
 
 
+def material_paths(world: World, key: str) -> list[str]:
+    """Paths of one material key of the selection ("swing[0].material.kd", ...); Refused
+    when the selection has no material."""
+    owners = material_owners(world)
+    if not owners:
+        raise Refused(f"{describe(world)} has no material")
+    return [f"{owner}.material.{key}" for owner in owners]
+
+
 def selected_light_index(world: World) -> int:
     """The selected light's index; Refused when there are no lights."""
     if not world.lights:
@@ -58,24 +77,23 @@ def selected_light_index(world: World) -> int:
     return min(max(world.ui.light_index, 0), len(world.lights) - 1)
 
 
-def color_holders(world: World) -> list[tuple[object, str]]:
-    """(object, attribute) pairs holding the selection's colour."""
-    sel = world.ui.selected
-    if sel == "background":
-        return [(world.render, "background")]
-    if sel == "light":
-        return [(world.lights[selected_light_index(world)], "color")]
-    return [(m, "color") for m in selected_materials(world)]
+def color_paths(world: World) -> list[str]:
+    """Paths of the colour(s) the selection holds."""
+    target = world.ui.selected.target
+    if target is Target.BACKGROUND:
+        return ["scene.background"]
+    if target is Target.LIGHT:
+        return [f"light[{selected_light_index(world)}].color"]
+    return material_paths(world, "color")
 
 
 def describe(world: World) -> str:
     """A short human name for the selection: "the ball", "swing 2", "light 1"."""
     sel = world.ui.selected
-    index = swing_index(sel)
-    if index is not None:
-        return f"swing {index}"
-    if sel == "light":
+    if sel.target is Target.SWING:
+        return f"swing {sel.index}"
+    if sel.target is Target.LIGHT:
         return f"light {world.ui.light_index}" if world.lights else "the light (none)"
-    if sel == "swings":
+    if sel.target is Target.SWINGS:
         return "all swings"
-    return f"the {sel}"
+    return f"the {sel.target.value}"

@@ -37,8 +37,9 @@ class World:
     requests: Requests = field(default_factory=Requests)
     #: Multiplier the user sets on the ball's speed (launch and live pushes).
     ball_speed: float = 1.0
-    #: Incremented whenever entities or lights are added, removed or reset, so systems
-    #: holding per-entity resources know to rebuild them.
+    #: Incremented whenever entities or lights are added or removed (the methods below) and
+    #: when a reset is requested, so systems holding per-entity or per-light resources know
+    #: to look again. Editing a value in place (a material, a light's power) leaves it.
     revision: int = 0
     #: Contact points (x, y, normal_x, normal_y) from the last physics step, for the debug
     #: overlay; physics fills it only while `render.physics_debug` is on.
@@ -63,6 +64,32 @@ class World:
     @property
     def floor(self) -> Entity | None:
         return self._first(EntityKind.FLOOR)
+
+    # -- structure: every change here bumps `revision` ---------------------------------
+    def add_entity(self, entity: Entity) -> None:
+        self.entities.append(entity)
+        self.revision += 1
+
+    def remove_entity(self, entity_id: int) -> Entity:
+        entity = self.entity(entity_id)
+        self.entities.remove(entity)
+        self.revision += 1
+        return entity
+
+    def add_light(self, light: DirectionalLight) -> None:
+        self.lights.append(light)
+        self.revision += 1
+
+    def remove_light(self, index: int) -> DirectionalLight:
+        light = self.lights.pop(index)
+        self.revision += 1
+        return light
+
+    def replace_lights(self, lights: list[DirectionalLight]) -> None:
+        """Swap in a whole light list (undo of an add or remove); the selection stays valid."""
+        self.lights[:] = lights
+        self.ui.light_index = min(self.ui.light_index, max(len(lights) - 1, 0))
+        self.revision += 1
 
     def entity(self, entity_id: int) -> Entity:
         for entity in self.entities:

@@ -21,7 +21,7 @@ from game.config.loader import load_scene
 from game.systems.input.bindings import load_key_bindings
 from game.world import view as cam
 from game.world.build import build_world
-from game.world.components import Camera
+from game.world.components import Camera, Selection
 from game.world.edits import (
     LIGHT_PRESETS,
     PRESETS,
@@ -29,6 +29,7 @@ from game.world.edits import (
     Env,
     light_angles,
 )
+from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS
 from game.world.world import World
 
 Check = Callable[[World, World, Env], None]
@@ -79,7 +80,7 @@ def _light_angle(index: int, delta_deg: float) -> Check:
     return check
 
 
-def _select(sel: str) -> Check:
+def _select(sel: Selection) -> Check:
     def check(b: World, a: World, env: Env) -> None:
         assert b.ui.selected != sel and a.ui.selected == sel
 
@@ -110,11 +111,118 @@ def _setup_camera_moved(w: World) -> None:
     w.camera = Camera((3.0, 4.0, 2.0), (1.0, 0.0, 0.0), 60.0)
 
 
-def _setup_select(sel: str) -> Callable[[World], None]:
+def _setup_select(sel: Selection) -> Callable[[World], None]:
     def setup(w: World) -> None:
         w.ui.selected = sel
 
     return setup
+
+
+def _check_screenshot(b: World, a: World, e: Env) -> None:
+    assert a.requests.screenshot is not None and a.requests.screenshot.suffix == ".png"
+
+
+def _check_save(b: World, a: World, e: Env) -> None:
+    assert a.requests.save == e.save_path
+
+
+def _check_quit(b: World, a: World, e: Env) -> None:
+    assert a.requests.quit and (not b.requests.quit)
+
+
+def _check_step(b: World, a: World, e: Env) -> None:
+    assert a.clock.paused and a.requests.steps == b.requests.steps + 1
+
+
+def _check_reset(b: World, a: World, e: Env) -> None:
+    assert a.requests.reset and (not b.requests.reset)
+
+
+def _check_ball_faster(b: World, a: World, e: Env) -> None:
+    assert close(a.ball_speed, b.ball_speed * 1.25)
+
+
+def _check_ball_slower(b: World, a: World, e: Env) -> None:
+    assert close(a.ball_speed, b.ball_speed / 1.25)
+
+
+def _check_time_faster(b: World, a: World, e: Env) -> None:
+    assert close(a.simulation.time_scale, 2 * b.simulation.time_scale)
+
+
+def _check_time_slower(b: World, a: World, e: Env) -> None:
+    assert close(a.simulation.time_scale, b.simulation.time_scale / 2)
+
+
+def _check_time_normal(b: World, a: World, e: Env) -> None:
+    assert a.simulation.time_scale == 1.0
+
+
+def _check_color_next(b: World, a: World, e: Env) -> None:
+    assert a.ball.material.color != b.ball.material.color and a.ball.material.color in [
+        c for _, c in PRESETS
+    ]
+
+
+def _check_color_prev(b: World, a: World, e: Env) -> None:
+    assert a.ball.material.color != b.ball.material.color and a.ball.material.color in [
+        c for _, c in PRESETS
+    ]
+
+
+def _check_texture_next(b: World, a: World, e: Env) -> None:
+    assert b.ball.material.texture is None and a.ball.material.texture == Path(e.textures[0])
+
+
+def _check_texture_prev(b: World, a: World, e: Env) -> None:
+    assert b.ball.material.texture is None and a.ball.material.texture == Path(e.textures[-1])
+
+
+def _check_light_next(b: World, a: World, e: Env) -> None:
+    assert a.ui.light_index == 1
+
+
+def _check_light_prev(b: World, a: World, e: Env) -> None:
+    assert a.ui.light_index == len(a.lights) - 1
+
+
+def _check_light_brighter(b: World, a: World, e: Env) -> None:
+    assert close(a.lights[0].power, b.lights[0].power + 0.1)
+
+
+def _check_light_dimmer(b: World, a: World, e: Env) -> None:
+    assert close(a.lights[0].power, b.lights[0].power - 0.1)
+
+
+def _check_light_color(b: World, a: World, e: Env) -> None:
+    assert a.lights[0].color != b.lights[0].color and a.lights[0].color in [
+        c for _, c in LIGHT_PRESETS
+    ]
+
+
+def _check_shading(b: World, a: World, e: Env) -> None:
+    assert b.render.shading == "phong" and a.render.shading == "flat"
+
+
+def _check_shadow_quality(b: World, a: World, e: Env) -> None:
+    assert (a.render.shadow_map_size, a.render.pcf) in SHADOW_QUALITY and (
+        a.render.shadow_map_size,
+        a.render.pcf,
+    ) != (b.render.shadow_map_size, b.render.pcf)
+
+
+def _check_view_reset(b: World, a: World, e: Env) -> None:
+    assert (
+        a.camera.position == a.config.camera.position and a.camera.target == a.config.camera.target
+    )
+
+
+def _check_zoom_in(b: World, a: World, e: Env) -> None:
+    assert close(_distance(a), 0.9 * _distance(b), 1e-09)
+
+
+def _check_zoom_out(b: World, a: World, e: Env) -> None:
+    assert close(_distance(a), _distance(b) / 0.9, 1e-09)
 
 
 #: action -> (setup or None, check). The default world is the shipped scene with the ball
@@ -125,48 +233,40 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "hud": (None, _toggled("ui.show_hud")),
     "screenshot": (
         None,
-        lambda b, a, e: _assert(
-            a.requests.screenshot is not None and a.requests.screenshot.suffix == ".png"
-        ),
+        _check_screenshot,
     ),
-    "save": (None, lambda b, a, e: _assert(a.requests.save == e.save_path)),
-    "quit": (None, lambda b, a, e: _assert(a.requests.quit and not b.requests.quit)),
+    "save": (None, _check_save),
+    "quit": (None, _check_quit),
     "pause": (None, _toggled("clock.paused")),
     "step": (
         None,
-        lambda b, a, e: _assert(a.clock.paused and a.requests.steps == b.requests.steps + 1),
+        _check_step,
     ),
-    "reset": (None, lambda b, a, e: _assert(a.requests.reset and not b.requests.reset)),
-    "ball_faster": (None, lambda b, a, e: _assert(close(a.ball_speed, b.ball_speed * 1.25))),
-    "ball_slower": (None, lambda b, a, e: _assert(close(a.ball_speed, b.ball_speed / 1.25))),
+    "reset": (None, _check_reset),
+    "ball_faster": (None, _check_ball_faster),
+    "ball_slower": (None, _check_ball_slower),
     "time_faster": (
         None,
-        lambda b, a, e: _assert(close(a.simulation.time_scale, 2 * b.simulation.time_scale)),
+        _check_time_faster,
     ),
     "time_slower": (
         None,
-        lambda b, a, e: _assert(close(a.simulation.time_scale, b.simulation.time_scale / 2)),
+        _check_time_slower,
     ),
-    "time_normal": (_setup_time_half, lambda b, a, e: _assert(a.simulation.time_scale == 1.0)),
-    "select_ball": (_setup_select("floor"), _select("ball")),
-    "select_swings": (None, _select("swings")),
-    "select_swing": (None, _select("swing:0")),
-    "select_background": (None, _select("background")),
-    "select_floor": (None, _select("floor")),
-    "select_light": (None, _select("light")),
+    "time_normal": (_setup_time_half, _check_time_normal),
+    "select_ball": (_setup_select(FLOOR), _select(BALL)),
+    "select_swings": (None, _select(SWINGS)),
+    "select_swing": (None, _select(Selection.swing(0))),
+    "select_background": (None, _select(BACKGROUND)),
+    "select_floor": (None, _select(FLOOR)),
+    "select_light": (None, _select(LIGHT)),
     "color_next": (
         None,
-        lambda b, a, e: _assert(
-            a.ball.material.color != b.ball.material.color
-            and a.ball.material.color in [c for _, c in PRESETS]
-        ),
+        _check_color_next,
     ),
     "color_prev": (
         None,
-        lambda b, a, e: _assert(
-            a.ball.material.color != b.ball.material.color
-            and a.ball.material.color in [c for _, c in PRESETS]
-        ),
+        _check_color_prev,
     ),
     "hue_up": (None, _hsv(0, 15 / 360)),
     "hue_down": (None, _hsv(0, -15 / 360)),
@@ -184,68 +284,51 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "shininess_down": (None, _material("shininess", factor=1 / 1.25)),
     "texture_next": (
         None,
-        lambda b, a, e: _assert(
-            b.ball.material.texture is None and a.ball.material.texture == Path(e.textures[0])
-        ),
+        _check_texture_next,
     ),
     "texture_prev": (
         None,
-        lambda b, a, e: _assert(
-            b.ball.material.texture is None and a.ball.material.texture == Path(e.textures[-1])
-        ),
+        _check_texture_prev,
     ),
     "light_add": (None, _check_light_added),
     "light_remove": (None, _check_light_removed),
-    "light_next": (None, lambda b, a, e: _assert(a.ui.light_index == 1)),
-    "light_prev": (None, lambda b, a, e: _assert(a.ui.light_index == len(a.lights) - 1)),
+    "light_next": (None, _check_light_next),
+    "light_prev": (None, _check_light_prev),
     "light_left": (None, _light_angle(0, -5.0)),
     "light_right": (None, _light_angle(0, 5.0)),
     "light_up": (None, _light_angle(1, 5.0)),
     "light_down": (None, _light_angle(1, -5.0)),
     "light_brighter": (
         None,
-        lambda b, a, e: _assert(close(a.lights[0].power, b.lights[0].power + 0.1)),
+        _check_light_brighter,
     ),
     "light_dimmer": (
         None,
-        lambda b, a, e: _assert(close(a.lights[0].power, b.lights[0].power - 0.1)),
+        _check_light_dimmer,
     ),
     "light_color": (
         None,
-        lambda b, a, e: _assert(
-            a.lights[0].color != b.lights[0].color
-            and a.lights[0].color in [c for _, c in LIGHT_PRESETS]
-        ),
+        _check_light_color,
     ),
     "shading": (
         None,
-        lambda b, a, e: _assert(b.render.shading == "phong" and a.render.shading == "flat"),
+        _check_shading,
     ),
     "shadows": (None, _toggled("render.shadows")),
     "shadow_quality": (
         None,
-        lambda b, a, e: _assert(
-            (a.render.shadow_map_size, a.render.pcf) in SHADOW_QUALITY
-            and (a.render.shadow_map_size, a.render.pcf) != (b.render.shadow_map_size, b.render.pcf)
-        ),
+        _check_shadow_quality,
     ),
     "gizmos": (None, _toggled("render.gizmos")),
     "shadow_debug": (None, _toggled("render.shadow_debug")),
     "physics_debug": (None, _toggled("render.physics_debug")),
     "view_reset": (
         _setup_camera_moved,
-        lambda b, a, e: _assert(
-            a.camera.position == a.config.camera.position
-            and a.camera.target == a.config.camera.target
-        ),
+        _check_view_reset,
     ),
-    "zoom_in": (None, lambda b, a, e: _assert(close(_distance(a), 0.9 * _distance(b), 1e-9))),
-    "zoom_out": (None, lambda b, a, e: _assert(close(_distance(a), _distance(b) / 0.9, 1e-9))),
+    "zoom_in": (None, _check_zoom_in),
+    "zoom_out": (None, _check_zoom_out),
 }
-
-
-def _assert(condition: bool) -> None:
-    assert condition
 
 
 def snapshot(world: World) -> World:

@@ -16,7 +16,7 @@ from game import DEFAULT_KEYS, DEFAULT_SCENE  # noqa: E402
 from game.config.loader import load_scene  # noqa: E402
 from game.systems.input.bindings import load_key_bindings  # noqa: E402
 from game.world.build import build_world  # noqa: E402
-from game.world.edits import Env  # noqa: E402
+from game.world.edits import Editor, Env  # noqa: E402
 from game.world.world import World  # noqa: E402
 
 
@@ -56,6 +56,11 @@ def env(tmp_path: Path, textures: list[Path]) -> Env:
         screenshot_path=lambda: tmp_path / f"shot{next(shots)}.png",
         save_path=tmp_path / "saved_scene.toml",
     )
+
+
+@pytest.fixture
+def editor(env: Env) -> Editor:
+    return Editor(env)
 
 
 @pytest.fixture

@@ -12,8 +12,9 @@ from game.config.actions import KEY_ACTION_NAMES
 from game.config.schema import MAX_LIGHTS
 from game.systems.input.system import InputSystem
 from game.world.build import world_to_config
-from game.world.edits import Env, perform
-from game.world.selection import Refused
+from game.world.components import Selection
+from game.world.edits import Editor, Env
+from game.world.selection import BACKGROUND, SWINGS, Refused
 from game.world.world import World
 
 
@@ -22,12 +23,12 @@ def test_every_catalogued_action_has_an_expectation() -> None:
 
 
 @pytest.mark.parametrize("action", KEY_ACTION_NAMES)
-def test_action_does_what_help_says(action: str, world: World, env: Env) -> None:
+def test_action_does_what_help_says(action: str, world: World, editor: Editor, env: Env) -> None:
     setup, check = EXPECT[action]
     if setup is not None:
         setup(world)
     before = snapshot(world)
-    perform(world, action, env)
+    editor.perform(world, action)
     check(before, world, env)
 
 
@@ -35,101 +36,106 @@ def _scene(world: World):
     return replace(world_to_config(world), source=None)
 
 
-def _refused(world: World, env: Env, action: str, words: str) -> None:
-    inp = InputSystem.__new__(InputSystem)  # messages only; no bindings needed
-    inp.env, inp.clock = env, lambda: 0.0
+def _input(bindings, editor: Editor) -> InputSystem:
+    return InputSystem(bindings, editor, clock=lambda: 0.0)
+
+
+def _refused(world: World, inp: InputSystem, action: str, words: str) -> None:
     before = _scene(world)
     ui_before = (world.ui.selected, world.ui.light_index)
-    assert not InputSystem.fire(inp, world, action)
+    assert not inp.fire(world, action)
     assert _scene(world) == before
     assert (world.ui.selected, world.ui.light_index) == ui_before
     assert words in world.ui.messages[-1].text
 
 
-def test_remove_without_lights_is_refused(world: World, env: Env) -> None:
+def test_remove_without_lights_is_refused(world: World, bindings, editor: Editor) -> None:
     world.lights.clear()
-    _refused(world, env, "light_remove", "no light to remove")
+    _refused(world, _input(bindings, editor), "light_remove", "no light to remove")
 
 
-def test_add_past_the_maximum_is_refused(world: World, env: Env) -> None:
+def test_add_past_the_maximum_is_refused(world: World, bindings, editor: Editor) -> None:
     while len(world.lights) < MAX_LIGHTS:
-        perform(world, "light_add", env)
-    _refused(world, env, "light_add", f"at most {MAX_LIGHTS}")
+        editor.perform(world, "light_add")
+    _refused(world, _input(bindings, editor), "light_add", f"at most {MAX_LIGHTS}")
     assert len(world.lights) == MAX_LIGHTS
 
 
 @pytest.mark.parametrize("action", ["ka_up", "shininess_down", "texture_next"])
-def test_background_has_no_material(world: World, env: Env, action: str) -> None:
-    world.ui.selected = "background"
-    _refused(world, env, action, "has no material")
+def test_background_has_no_material(world: World, bindings, editor: Editor, action: str) -> None:
+    world.ui.selected = BACKGROUND
+    _refused(world, _input(bindings, editor), action, "has no material")
 
 
 @pytest.mark.parametrize(
     "action", ["light_left", "light_brighter", "light_color", "light_next", "select_light"]
 )
-def test_light_actions_without_lights_are_refused(world: World, env: Env, action: str) -> None:
+def test_light_actions_without_lights_are_refused(
+    world: World, bindings, editor: Editor, action: str
+) -> None:
     world.lights.clear()
-    _refused(world, env, action, "no lights")
+    _refused(world, _input(bindings, editor), action, "no lights")
 
 
-def test_unreadable_texture_is_refused(world: World, env: Env, tmp_path: Path) -> None:
+def test_unreadable_texture_is_refused(
+    world: World, bindings, editor: Editor, tmp_path: Path
+) -> None:
     bad = tmp_path / "broken.png"
     bad.write_bytes(b"not a png at all")
-    inp = InputSystem.__new__(InputSystem)
-    inp.env, inp.clock = env, lambda: 0.0
+    inp = _input(bindings, editor)
     before = _scene(world)
-    assert not InputSystem.on_file_drop(inp, world, [str(bad)])
+    assert not inp.on_file_drop(world, [str(bad)])
     assert _scene(world) == before
     assert "broken.png" in world.ui.messages[-1].text
-    assert not InputSystem.on_file_drop(inp, world, [str(tmp_path / "missing.png")])
+    assert not inp.on_file_drop(world, [str(tmp_path / "missing.png")])
     assert "no such file" in world.ui.messages[-1].text
     assert _scene(world) == before
 
 
-def test_dropped_image_textures_the_selection(world: World, env: Env) -> None:
-    world.ui.selected = "swing:2"
-    inp = InputSystem.__new__(InputSystem)
-    inp.env, inp.clock = env, lambda: 0.0
-    assert InputSystem.on_file_drop(inp, world, [str(env.textures[1])])
+def test_dropped_image_textures_the_selection(
+    world: World, bindings, editor: Editor, env: Env
+) -> None:
+    world.ui.selected = Selection.swing(2)
+    assert _input(bindings, editor).on_file_drop(world, [str(env.textures[1])])
     assert world.swings[2].material.texture == env.textures[1]
     assert all(s.material.texture is None for i, s in enumerate(world.swings) if i != 2)
 
 
-def test_swings_selection_edits_every_swing(world: World, env: Env) -> None:
-    world.ui.selected = "swings"
+def test_swings_selection_edits_every_swing(world: World, editor: Editor) -> None:
+    world.ui.selected = SWINGS
     before = [s.material.kd for s in world.swings]
-    perform(world, "kd_down", env)
+    editor.perform(world, "kd_down")
     assert [s.material.kd for s in world.swings] == pytest.approx([k - 0.05 for k in before])
 
 
-def test_select_swing_cycles_and_wraps(world: World, env: Env) -> None:
+def test_select_swing_cycles_and_wraps(world: World, editor: Editor) -> None:
     seen = []
     for _ in range(len(world.swings) + 1):
-        perform(world, "select_swing", env)
+        editor.perform(world, "select_swing")
         seen.append(world.ui.selected)
-    assert seen == [f"swing:{i}" for i in range(len(world.swings))] + ["swing:0"]
+    assert seen == [Selection.swing(i) for i in range(len(world.swings))] + [Selection.swing(0)]
 
 
-def test_material_values_stay_in_bounds(world: World, env: Env) -> None:
+def test_material_values_stay_in_bounds(world: World, editor: Editor) -> None:
     for _ in range(40):
-        perform(world, "ka_up", env)
-        perform(world, "shininess_down", env)
+        editor.perform(world, "ka_up")
+        editor.perform(world, "shininess_down")
     m = world.ball.material
     assert m.ka == 1.0 and m.shininess == 1.0
 
 
-def test_removing_the_last_light_keeps_index_valid(world: World, env: Env) -> None:
+def test_removing_the_last_light_keeps_index_valid(world: World, editor: Editor) -> None:
     world.ui.light_index = 1
-    perform(world, "light_remove", env)
+    editor.perform(world, "light_remove")
     assert world.ui.light_index == 0 and len(world.lights) == 1
-    perform(world, "light_remove", env)
+    editor.perform(world, "light_remove")
     assert world.lights == [] and world.ui.light_index == 0
 
 
-def test_refusal_raises_before_any_change(world: World, env: Env) -> None:
+def test_refusal_raises_before_any_change(world: World, editor: Editor) -> None:
     world.lights.clear()
     with pytest.raises(Refused):
-        perform(world, "light_up", env)
+        editor.perform(world, "light_up")
 
 
 def test_held_keys_repeat_until_released(world: World, bindings) -> None:

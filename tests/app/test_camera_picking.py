@@ -8,7 +8,8 @@ import pytest
 
 from game.systems.input.picking import pick, ray_box, ray_sphere
 from game.world import view as cam
-from game.world.components import Camera
+from game.world.components import Camera, Selection
+from game.world.selection import BACKGROUND, BALL, FLOOR
 from game.world.world import World
 
 W, H = 320, 240
@@ -66,20 +67,20 @@ def test_ray_sphere_and_box_analytic() -> None:
     assert ray_box((0, 0, 0), (0, 0, -1), (0, 0, 0), (1, 1, 1), 0.0) == pytest.approx(1.0)
 
 
-def _click(world: World, point) -> str:
+def _click(world: World, point) -> Selection:
     x, y = cam.project(world.camera, point, W, H)
     return pick(world, *cam.ray(world.camera, x, y, W, H))
 
 
 def test_clicks_select_ball_swings_floor_background(world: World) -> None:
     b = world.ball.transform.pose
-    assert _click(world, (b.x, b.y, 0.0)) == "ball"
+    assert _click(world, (b.x, b.y, 0.0)) == BALL
     for i, swing in enumerate(world.swings):
         p = swing.transform.pose
-        assert _click(world, (p.x, p.y, 0.0)) == f"swing:{i}"
-    assert _click(world, (0.0, 0.0, 1.5)) == "floor"
+        assert _click(world, (p.x, p.y, 0.0)) == Selection.swing(i)
+    assert _click(world, (0.0, 0.0, 1.5)) == FLOOR
     origin, direction = cam.ray(world.camera, 2, H - 2, W, H)  # top-left corner: sky
-    assert pick(world, origin, direction) == "background"
+    assert pick(world, origin, direction) == BACKGROUND
 
 
 def test_projection_matches_the_renderers_matrices(world: World) -> None:

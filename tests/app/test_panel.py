@@ -3,6 +3,8 @@ input it captures neither moves the camera nor fires hotkeys."""
 
 from __future__ import annotations
 
+import math
+
 import pyglet
 import pytest
 from app_expect import headless_app
@@ -10,7 +12,9 @@ from app_expect import headless_app
 from game import DEFAULT_SCENE
 from game.app.loop import App
 from game.config.loader import load_scene
+from game.config.schema import PARAMS
 from game.world.build import build_world
+from game.world.selection import FLOOR, SWINGS
 
 SIZE = (800, 600)
 dispatch = pyglet.event.EventDispatcher.dispatch_event
@@ -61,18 +65,26 @@ def test_material_sliders(app: App) -> None:
         assert getattr(w.ball.material, field) == pytest.approx(0.8, abs=0.05)
     click(app, "shininess", 0.0)
     assert w.ball.material.shininess == pytest.approx(1.0, abs=0.5)
-    w.ui.selected = "swings"
+    w.ui.selected = SWINGS
     app.frame()
     click(app, "kd", 0.2)
     assert all(s.material.kd == pytest.approx(0.2, abs=0.05) for s in w.swings)
 
 
 def test_simulation_widgets(app: App) -> None:
+    """The sliders span the declared ranges: their ends are the values the loader accepts."""
     w = app.world
-    click(app, "ball_speed", 0.995)
-    assert w.ball_speed == pytest.approx(4.0, rel=0.05)
-    click(app, "time_scale", 0.0)
-    assert w.simulation.time_scale == pytest.approx(1 / 32, rel=0.05)
+    for name, value in (
+        ("ball_speed", lambda: w.ball_speed),
+        ("time_scale", lambda: w.simulation.time_scale),
+    ):
+        lo, hi = PARAMS[f"simulation.{name}"].bounds
+        click(app, name, 0.999)
+        assert value() == pytest.approx(hi, rel=0.05)
+        click(app, name, 0.0)
+        assert value() == pytest.approx(lo, rel=0.05)
+        click(app, name, 0.5)  # logarithmic: the middle is the geometric mean of the ends
+        assert math.sqrt(lo * hi) / 1.5 < value() < math.sqrt(lo * hi) * 1.5
     click(app, "paused")
     assert w.clock.paused
     click(app, "reset")
@@ -83,16 +95,34 @@ def test_simulation_widgets(app: App) -> None:
 def test_selection_and_lights_table(app: App) -> None:
     w = app.world
     click(app, "select:floor")
-    assert w.ui.selected == "floor"
+    assert w.ui.selected == FLOOR
     click(app, "light:1:select")
     assert w.ui.light_index == 1
-    click(app, "light:1:power", 0.8)
-    assert w.lights[1].power == pytest.approx(4.0, abs=0.5)  # narrow: grab width counts
+    lo, hi = PARAMS["light.power"].bounds  # a logarithmic slider over the whole range
+    click(app, "light:1:power", 0.999)
+    assert w.lights[1].power == pytest.approx(hi, rel=0.1)
+    click(app, "light:1:power", 0.0)
+    assert w.lights[1].power == lo
+    click(app, "light:1:power", 0.5)  # log scale: the middle is the geometric mean of 0.01..100
+    assert 0.3 < w.lights[1].power < 3.0
     click(app, "light_add")
     assert len(w.lights) == 3 and w.ui.light_index == 2
     first = w.lights[0]
     click(app, "light:1:remove")
     assert len(w.lights) == 2 and w.lights[0] is first
+
+
+def test_panel_widgets_edit_through_the_editor(app: App) -> None:
+    seen = []
+    app.editor.listeners.append(lambda world, outcome: seen.append(outcome))
+    try:
+        click(app, "kd", 0.8)
+        click(app, "light_add")
+    finally:
+        app.editor.listeners.clear()
+    assert [o.action for o in seen] == ["set", "light_add"]
+    assert seen[0].value.paths == ("ball.material.kd",)
+    assert seen[0].changes[0].path == "ball.material.kd"
 
 
 def test_colour_swatch_opens_a_picker_that_edits_the_colour(app: App) -> None:

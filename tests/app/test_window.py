@@ -22,6 +22,7 @@ from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.edits import light_angles
+from game.world.selection import BALL, FLOOR
 
 SIZE = (320, 240)
 dispatch = pyglet.event.EventDispatcher.dispatch_event
@@ -107,7 +108,7 @@ def test_every_mouse_binding(app: App, action, chord) -> None:
     elif chord.key.endswith("_CLICK"):
         b = w.ball.transform.at(w.clock.alpha)
         x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
-        w.ui.selected = "floor"
+        w.ui.selected = FLOOR
         _drag(app, BUTTON[chord.key.split("_")[0]], mods, (x, y), [])
     else:
         for name in chord.modifiers:
@@ -125,7 +126,7 @@ def test_every_mouse_binding(app: App, action, chord) -> None:
     elif action == "zoom":
         assert cam.spherical(w.camera)[0] == pytest.approx(0.9 * cam.spherical(before.camera)[0])
     elif action == "pick":
-        assert w.ui.selected == "ball"
+        assert w.ui.selected == BALL
     elif action == "turn_light":
         az0 = light_angles(before.lights[0].direction)[0]
         assert light_angles(w.lights[0].direction)[0] > az0
@@ -217,7 +218,7 @@ def test_screenshot_key_writes_a_png(app: App) -> None:
 
 def test_dropped_files(app: App, tmp_path: Path, textures) -> None:
     w = app.world
-    w.ui.selected = "floor"
+    w.ui.selected = FLOOR
     dispatch(app.window, "on_file_drop", 10, 10, [str(textures[0])])
     assert w.floor.material.texture == textures[0]
     bad = tmp_path / "bad.jpg"
@@ -261,9 +262,9 @@ def test_hidpi_uses_framebuffer_pixels_for_gl_and_window_units_for_input(
     app.frame()
     b = w.ball.transform.at(w.clock.alpha)
     x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)  # window units, as pyglet sends
-    w.ui.selected = "floor"
+    w.ui.selected = FLOOR
     _drag(app, 1, 0, (x, y), [])
-    assert w.ui.selected == "ball"
+    assert w.ui.selected == BALL
     assert app.ctx.error == "GL_NO_ERROR"
 
 
@@ -300,3 +301,21 @@ def test_physics_is_decoupled_from_the_frame_rate(app: App) -> None:
     for _ in range(60):
         app.frame(1.0 / 60)
     assert app.world.clock.time == pytest.approx(0.5, abs=app.world.simulation.dt)
+
+
+def test_every_gesture_goes_through_the_one_editor(app: App, textures) -> None:
+    """Keys, wheel, drags, clicks and file drops all reach `Editor.perform` (listeners see
+    each), so undo/redo wrapping the editor sees every edit."""
+    seen: list[str] = []
+    app.editor.listeners.append(lambda world, outcome: seen.append(outcome.action))
+    try:
+        press(app, app.bindings.keys["ka_up"][0])
+        dispatch(app.window, "on_mouse_scroll", 160, 120, 0, 1)
+        _drag(app, 1, 0, (100, 100), [(6, 3)] * 2)
+        w = app.world
+        b = w.ball.transform.at(w.clock.alpha)
+        _drag(app, 1, 0, cam.project(w.camera, (b.x, b.y, 0.0), *SIZE), [])
+        dispatch(app.window, "on_file_drop", 10, 10, [str(textures[0])])
+    finally:
+        app.editor.listeners.clear()
+    assert seen == ["ka_up", "zoom", "orbit", "orbit", "pick", "texture"]

@@ -13,7 +13,7 @@ from game.config.writer import save_scene, scene_to_toml
 from game.errors import UserError
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
-from game.world.edits import Env, perform
+from game.world.edits import Editor, Env
 from game.world.world import World
 
 
@@ -26,7 +26,7 @@ def test_shipped_scene_round_trips(world: World, tmp_path: Path) -> None:
     assert _same(load_scene(save_scene(cfg, tmp_path / "a.toml")), cfg)
 
 
-def test_edited_scene_round_trips(world: World, env: Env, tmp_path: Path) -> None:
+def test_edited_scene_round_trips(world: World, editor: Editor, tmp_path: Path) -> None:
     for action in (
         "light_add",
         "light_add",
@@ -53,7 +53,7 @@ def test_edited_scene_round_trips(world: World, env: Env, tmp_path: Path) -> Non
         "shadow_quality",
         "gizmos",
     ):
-        perform(world, action, env)
+        editor.perform(world, action)
     cam.orbit(world.camera, 37.0, -11.0)
     cam.pan(world.camera, 5.0, 3.0, 240)
     cfg = world_to_config(world)
@@ -64,11 +64,23 @@ def test_edited_scene_round_trips(world: World, env: Env, tmp_path: Path) -> Non
     assert _same(world_to_config(build_world(back)), cfg)
 
 
-def test_paths_are_written_relative(world: World, env: Env, tmp_path: Path) -> None:
-    perform(world, "texture_next", env)
+def test_paths_are_written_relative(world: World, editor: Editor, tmp_path: Path) -> None:
+    editor.perform(world, "texture_next")
     text = scene_to_toml(world_to_config(world), tmp_path)
     assert 'texture = "tex/red.png"' in text
     assert str(tmp_path) not in text
+
+
+def test_shipped_assets_are_written_by_name(world: World, tmp_path: Path) -> None:
+    from game import assets
+
+    editor = Editor(Env(textures=[assets.MARBLE_TEXTURE]))
+    editor.perform(world, "texture_next")
+    cfg = world_to_config(world)
+    text = scene_to_toml(cfg, tmp_path)
+    assert 'texture = "marble"' in text and "assets/" not in text
+    moved = tmp_path / "far" / "away" / "scene.toml"
+    assert _same(load_scene(save_scene(cfg, moved)), cfg)
 
 
 def test_failed_write_keeps_the_old_file(world: World, tmp_path: Path, monkeypatch) -> None:

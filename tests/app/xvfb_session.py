@@ -18,6 +18,7 @@ from game.app.window import open_window
 from game.config.loader import load_scene
 from game.systems.input.bindings import load_key_bindings
 from game.world.build import build_world
+from game.world.selection import BALL
 
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 
@@ -65,7 +66,7 @@ def main(out: Path, texture: str) -> None:
         result["frames_after_restore"] = app.frames
 
     def drop(_dt):
-        app.world.ui.selected = "ball"
+        app.world.ui.selected = BALL
         dispatch(win, "on_file_drop", 5, 5, [texture])
         result["dropped"] = str(app.world.ball.material.texture)
 

@@ -53,6 +53,27 @@ def test_relative_paths_resolve_against_the_scene_folder(tmp_path: Path) -> None
     assert cfg.ball.material.texture == (tmp_path / "sub" / "tex.png").resolve()
 
 
+def test_shipped_assets_are_named_without_a_path(write_scene) -> None:
+    from game import assets
+
+    cfg = load_scene(
+        write_scene(
+            '[ball]\nmesh = "board"\n[ball.material]\ntexture = "wood"\n'
+            '[floor]\n[floor.material]\ntexture = "marble"\n'
+        )
+    )
+    assert cfg.ball is not None and cfg.floor is not None
+    assert cfg.ball.mesh == assets.BOARD_MESH and cfg.ball.material.texture == assets.WOOD_TEXTURE
+    assert cfg.floor.material.texture == assets.MARBLE_TEXTURE
+
+
+def test_an_existing_file_of_the_wrong_kind_is_rejected(write_scene) -> None:
+    write_scene("v 0 0 0\n", "board.obj")
+    path = write_scene('[ball]\n[ball.material]\ntexture = "board.obj"\n')
+    with pytest.raises(ConfigError, match=r"ball\.material\.texture: .*\.png/\.jpg"):
+        load_scene(path)
+
+
 def test_sixteen_lights_allowed_seventeen_rejected(write_scene) -> None:
     light = "[[light]]\ndirection = [0, -1, 0]\n"
     assert len(load_scene(write_scene(light * MAX_LIGHTS)).lights) == MAX_LIGHTS
@@ -103,12 +124,17 @@ REJECTED = {
     ),
     "missing mesh": (
         '[ball]\nmesh = "nope.obj"\n',
-        r"ball\.mesh: found 'nope\.obj', expected a path to an existing "
-        r".*does not exist",
+        r"ball\.mesh: found 'nope\.obj', expected a shipped mesh \(arrow, ball, board, floor, "
+        r"mount, rod\) or a path to an existing \.obj/.*nope\.obj: file not found",
     ),
     "missing texture": (
         MINIMAL_SWING + '[swing.material]\ntexture = "wood.png"\n',
-        r"swing\[0\]\.material\.texture: .*does not exist",
+        r"swing\[0\]\.material\.texture: .*wood\.png: file not found",
+    ),
+    "unknown shipped texture": (
+        MINIMAL_SWING + '[swing.material]\ntexture = "oak"\n',
+        r"swing\[0\]\.material\.texture: found 'oak', expected a shipped texture \(ball, "
+        r"floor, marble, metal, wood\) or a path .*no shipped texture of that name",
     ),
     "unknown key": (
         "[ball]\nradious = 0.1\n",

@@ -351,8 +351,6 @@ def test_an_unusual_dropped_image_is_applied_and_drawn(
 def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
     fresh_app, tmp_path: Path
 ) -> None:
-    from game.world.edits import perform
-
     broken, good = tmp_path / "broken.png", tmp_path / "good.png"
     BAD_IMAGES["corrupt"][1](broken)
     Image.new("RGB", (4, 4), (1, 2, 3)).save(good)
@@ -361,22 +359,12 @@ def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
     env.textures = [broken, good]
     try:
         before = _state(fresh_app)
-        fresh_app.input.say(fresh_app.world, perform_safely(perform, fresh_app, env))
+        fresh_app.input.fire(fresh_app.world, "texture_next")  # a refusal becomes a message
         fresh_app.frame()
         assert _state(fresh_app) == before
         assert any("cannot use broken.png" in m.text for m in fresh_app.world.ui.messages)
     finally:
         env.textures = saved
-
-
-def perform_safely(perform, app, env) -> str:
-    """`texture_next` as the input system runs it: a refusal becomes its message."""
-    from game.world.edits import Refused
-
-    try:
-        return perform(app.world, "texture_next", env)
-    except Refused as refusal:
-        return refusal.message
 
 
 @settings(max_examples=80, deadline=None, derandomize=True)

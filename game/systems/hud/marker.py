@@ -12,7 +12,7 @@ import math
 import pyglet
 
 from game.world import view as cam
-from game.world.components import Entity, EntityKind
+from game.world.components import Entity, EntityKind, Target
 from game.world.selection import selected_entities
 from game.world.world import World
 
@@ -57,7 +57,7 @@ class SelectionMarker:
         self.rects: list[tuple[float, float, float, float]] = []
 
     def update(self, world: World, size: tuple[int, int]) -> None:
-        if world.ui.selected == "floor":  # the floor fills the view; a frame says nothing
+        if world.ui.selected.target is Target.FLOOR:  # the floor fills the view: no frame
             self.rects = []
             return
         rects = [screen_rect(e, world, size) for e in selected_entities(world)]

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import pyglet
 
+from game.config.keyhelp import help_rows
 from game.config.keys import Bindings
 from game.systems.hud.marker import SelectionMarker
 from game.systems.hud.text import (
     FrameTimes,
-    help_rows,
     light_lines,
     message_lines,
     state_lines,

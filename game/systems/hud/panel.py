@@ -2,30 +2,55 @@
 
 `Panel.feed_*` take pyglet events (window coordinates, y up) and report whether ImGui
 wants them, so the app can keep captured input from moving the camera or firing hotkeys.
-`Panel.frame` builds the widgets (changing the world directly) and `Panel.draw` renders them
-with `ImGuiRenderer`. Item rectangles are recorded by name so tests can click them.
+`Panel.frame` builds the widgets and `Panel.draw` renders them with `ImGuiRenderer`. Sliders,
+checkboxes and combos are the widgets the parameters declare (`game.config.schema.PARAMS`),
+over their declared range; every change goes through `Editor.perform`. Item rectangles are
+recorded by name so tests can click them.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
 
 import moderngl
 from imgui_bundle import imgui
 
-from game.config.schema import MAX_LIGHTS, SHADING_MODES
+from game.config.params import Param, Widget
+from game.config.schema import MAX_LIGHTS, PARAMS, section_params
 from game.systems.hud.imgui_renderer import ImGuiRenderer
-from game.world import edits as actions
-from game.world.selection import Refused, describe, selected_materials
+from game.world import state
+from game.world.components import Selection, Target
+from game.world.edits import Assign, Editor, light_angles
+from game.world.selection import (
+    BACKGROUND,
+    BALL,
+    FLOOR,
+    SWINGS,
+    Refused,
+    describe,
+    material_paths,
+    selected_materials,
+)
 from game.world.world import World
 
 PANEL_WIDTH = 300
 ITEM_WIDTH = 175
+_SLIDERS = (Widget.SLIDER, Widget.LOG_SLIDER)
+_MATERIAL_SLIDERS = tuple(p for p in section_params("material") if p.widget in _SLIDERS)
+_SIMULATION_SLIDERS = tuple(p for p in section_params("simulation") if p.widget in _SLIDERS)
+_RENDER_WIDGETS = tuple(
+    p for p in PARAMS.values() if p.section == "render" and p.widget is not Widget.NONE
+)
+_PAUSED = PARAMS["clock.paused"]
+_POWER = PARAMS["light.power"]
 #: pyglet mouse button bits -> ImGui button index.
 _BUTTONS = {1: 0, 4: 1, 2: 2}
 
 
-def _key_map() -> dict[int, int]:
+def _key_map() -> dict[int, imgui.Key]:
     from pyglet.window import key
 
     k = imgui.Key
@@ -60,7 +85,7 @@ def _key_map() -> dict[int, int]:
 class Panel:
     """ImGui context, renderer and the widgets of the editing panel."""
 
-    def __init__(self, ctx: moderngl.Context, env: actions.Env | None = None) -> None:
+    def __init__(self, ctx: moderngl.Context, editor: Editor | None = None) -> None:
         self.context = imgui.create_context()
         imgui.set_current_context(self.context)
         io = imgui.get_io()
@@ -69,7 +94,7 @@ class Panel:
         # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
-        self.env = env or actions.Env()
+        self.editor = editor or Editor()
         #: Messages from panel actions (refusals) for the app to show in the HUD.
         self.messages: list[str] = []
         self.rects: dict[str, tuple[float, float, float, float]] = {}
@@ -148,7 +173,7 @@ class Panel:
         window_size: tuple[int, int],
         framebuffer_size: tuple[int, int],
     ) -> None:
-        """Build this frame's widgets; values the user changes go straight into the world."""
+        """Build this frame's widgets; values the user changes are performed as edits."""
         imgui.set_current_context(self.context)
         io = imgui.get_io()
         w, h = max(window_size[0], 1), max(window_size[1], 1)
@@ -223,33 +248,65 @@ class Panel:
         self._rect(name, frame_only=True)
         return changed, min(max(value, lo), hi)
 
+    def _do(self, world: World, action: str, value: Any = None, say: bool = False) -> None:
+        """Perform an edit; refusals (and, with `say`, the outcome's message) go to the HUD."""
+        try:
+            outcome = self.editor.perform(world, action, value)
+        except Refused as refusal:
+            self.messages.append(refusal.message)
+            return
+        if say and outcome.message:
+            self.messages.append(outcome.message)
+
+    def _widget(
+        self, world: World, p: Param, paths: Sequence[str], name: str, label: str | None = None
+    ) -> None:
+        """The parameter's declared widget, editing every path in `paths` at once."""
+        label = p.name if label is None else label
+        value = state.get(world, paths[0])
+        changed, new = False, value
+        if p.widget in (Widget.SLIDER, Widget.LOG_SLIDER):
+            lo, hi = p.bounds
+            flags = imgui.SliderFlags_.logarithmic if p.widget is Widget.LOG_SLIDER else 0
+            changed, new = self._slider(name, label, value, lo, hi, p.fmt, flags)
+        elif p.widget is Widget.CHECKBOX:
+            changed, new = imgui.checkbox(label, value)
+            self._rect(name)
+        elif p.widget is Widget.COMBO:
+            assert p.enum is not None
+            members = list(p.enum)
+            changed, index = imgui.combo(
+                label, members.index(value), [str(m.value) for m in members]
+            )
+            self._rect(name)
+            new = members[index]
+        if changed:
+            self._do(world, "set", Assign(tuple(paths), new))
+
     def _selection(self, world: World) -> None:
         if imgui.button("save scene"):
-            world.requests.save = self.env.save_path
+            self._do(world, "save")
         self._rect("save")
         imgui.same_line()
         if imgui.button("screenshot"):
-            world.requests.screenshot = self.env.screenshot_path()
+            self._do(world, "screenshot")
         self._rect("screenshot")
         imgui.text(f"Editing: {describe(world)}")
-        options = [("ball", "ball"), ("swings", "swings"), ("floor", "floor"), ("background", "bg")]
+        options = [(BALL, "ball"), (SWINGS, "swings"), (FLOOR, "floor"), (BACKGROUND, "bg")]
         for i, (sel, label) in enumerate(options):
             if i:
                 imgui.same_line()
             if imgui.radio_button(label, world.ui.selected == sel):
-                world.ui.selected = sel
-            self._rect(f"select:{sel}")
+                self._do(world, "select", sel)
+            self._rect(f"select:{sel.target.value}")
         count = len(world.swings)
         if count:
-            index = (
-                int(world.ui.selected.split(":")[1])
-                if world.ui.selected.startswith("swing:")
-                else -1
-            )
-            changed, value = imgui.slider_int("one swing", max(index, 0), 0, count - 1)
+            selected = world.ui.selected
+            index = selected.index if selected.target is Target.SWING else 0
+            changed, value = imgui.slider_int("one swing", index, 0, count - 1)
             self._rect("swing")
             if changed:
-                world.ui.selected = f"swing:{value}"
+                self._do(world, "select", Selection.swing(value))
 
     def _material(self, world: World) -> None:
         if not imgui.collapsing_header("Material", imgui.TreeNodeFlags_.default_open):
@@ -259,29 +316,13 @@ class Panel:
         except Refused as refusal:
             imgui.text_disabled(refusal.message)
             return
+        for p in _MATERIAL_SLIDERS:
+            self._widget(world, p, material_paths(world, p.key), p.key, p.key)
         m = materials[0]
-        for field, lo, hi, flags in (
-            ("ka", 0.0, 1.0, 0),
-            ("kd", 0.0, 1.0, 0),
-            ("ks", 0.0, 1.0, 0),
-            ("shininess", 1.0, 1000.0, imgui.SliderFlags_.logarithmic),
-        ):
-            changed, value = self._slider(
-                field,
-                field,
-                getattr(m, field),
-                lo,
-                hi,
-                "%.1f" if field == "shininess" else "%.2f",
-                flags,
-            )
-            if changed:
-                for each in materials:
-                    setattr(each, field, value)
-        options = [None, *self.env.textures]
-        names = ["none", *(p.name for p in self.env.textures)]
+        options: list[Path | None] = [None, *self.editor.env.textures]
+        names = ["none", *(p.name for p in self.editor.env.textures)]
         current = options.index(m.texture) if m.texture in options else -1
-        if current < 0:  # a dropped file: show it as an extra entry
+        if current < 0 and m.texture is not None:  # a dropped file: show it as an extra entry
             options.append(m.texture)
             names.append(m.texture.name)
             current = len(options) - 1
@@ -295,18 +336,14 @@ class Panel:
                 self._rect(f"texture:{name}")
             imgui.end_combo()
         if chosen is not None:
-            try:
-                self.messages.append(actions.apply_texture(world, options[chosen], self.env))
-            except Refused as refusal:
-                self.messages.append(refusal.message)
+            self._do(world, "texture", options[chosen], say=True)
 
-    def _colour(self, label: str, holders: list[tuple[object, str]]) -> None:
-        if not holders:
+    def _colour(self, world: World, label: str, paths: Sequence[str]) -> None:
+        if not paths:
             return
-        obj, attr = holders[0]
-        color = getattr(obj, attr)
+        color = state.get(world, paths[0])
         name = f"colour:{label}"
-        if imgui.color_button(f"##{name}", imgui.ImVec4(*color, 1.0)):
+        if imgui.color_button(f"##{name}", imgui.ImVec4(color[0], color[1], color[2], 1.0)):
             imgui.open_popup(name)
         self._rect(name, square=True)
         if not label.startswith("#"):
@@ -322,59 +359,34 @@ class Panel:
             imgui.end_popup()
             if changed:
                 rgb = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
-                for o, a in holders:
-                    setattr(o, a, rgb)
+                self._do(world, "set", Assign(tuple(paths), rgb))
 
     def _colours(self, world: World) -> None:
         if not imgui.collapsing_header("Colours", imgui.TreeNodeFlags_.default_open):
             return
         if world.ball is not None:
-            self._colour("ball", [(world.ball.material, "color")])
+            self._colour(world, "ball", ["ball.material.color"])
             imgui.same_line()
-        self._colour("swings", [(s.material, "color") for s in world.swings])
+        swings = [f"swing[{i}].material.color" for i in range(len(world.swings))]
+        self._colour(world, "swings", swings)
         if world.floor is not None:
-            self._colour("floor", [(world.floor.material, "color")])
+            self._colour(world, "floor", ["floor.material.color"])
             imgui.same_line()
-        self._colour("background", [(world.render, "background")])
+        self._colour(world, "background", ["scene.background"])
 
     def _simulation(self, world: World) -> None:
         if not imgui.collapsing_header("Simulation", imgui.TreeNodeFlags_.default_open):
             return
-        lo, hi = actions.BALL_SPEED_RANGE
-        changed, value = self._slider(
-            "ball_speed",
-            "ball speed",
-            world.ball_speed,
-            lo,
-            hi,
-            "x%.2f",
-            imgui.SliderFlags_.logarithmic,
-        )
-        if changed:
-            world.ball_speed = value
-        lo, hi = actions.TIME_SCALE_RANGE
-        changed, value = self._slider(
-            "time_scale",
-            "time scale",
-            world.simulation.time_scale,
-            lo,
-            hi,
-            "x%.3f",
-            imgui.SliderFlags_.logarithmic,
-        )
-        if changed:
-            world.simulation.time_scale = value
-        changed, paused = imgui.checkbox("paused", world.clock.paused)
-        self._rect("paused")
-        if changed:
-            world.clock.paused = paused
+        for p in _SIMULATION_SLIDERS:
+            self._widget(world, p, [p.path], p.key)
+        self._widget(world, _PAUSED, [_PAUSED.path], "paused")
         imgui.same_line()
         if imgui.button("step"):
-            actions.perform(world, "step", actions.Env())
+            self._do(world, "step")
         self._rect("step")
         imgui.same_line()
         if imgui.button("reset"):
-            world.requests.reset = True
+            self._do(world, "reset")
         self._rect("reset")
 
     def _lights(self, world: World) -> None:
@@ -384,18 +396,15 @@ class Panel:
         for i, light in enumerate(world.lights):
             imgui.push_id(i)
             if imgui.radio_button(f"{i}", world.ui.light_index == i):
-                world.ui.light_index = i
+                self._do(world, "light_select", i)
             self._rect(f"light:{i}:select")
             imgui.same_line()
-            self._colour(f"#light {i}", [(light, "color")])
+            self._colour(world, f"#light {i}", [f"light[{i}].color"])
             imgui.same_line()
             imgui.set_next_item_width(110)
-            lo, hi = 0.0, 5.0
-            changed, power = self._slider(f"light:{i}:power", "##p", light.power, lo, hi, "%.2f")
-            if changed:
-                light.power = power
+            self._widget(world, _POWER, [f"light[{i}].power"], f"light:{i}:power", "##p")
             imgui.same_line()
-            az, el = actions.light_angles(light.direction)
+            az, el = light_angles(light.direction)
             imgui.text(f"{math.degrees(az):.0f}/{math.degrees(el):.0f}")
             imgui.same_line()
             if imgui.small_button("x"):
@@ -403,32 +412,15 @@ class Panel:
             self._rect(f"light:{i}:remove")
             imgui.pop_id()
         if remove is not None:
-            world.ui.light_index = remove
-            actions.remove_light(world)
+            self._do(world, "light_remove", remove)
         imgui.begin_disabled(len(world.lights) >= MAX_LIGHTS)
         if imgui.button(f"add light ({len(world.lights)}/{MAX_LIGHTS})"):
-            actions.add_light(world)
+            self._do(world, "light_add")
         self._rect("light_add")
         imgui.end_disabled()
 
     def _render(self, world: World) -> None:
         if not imgui.collapsing_header("Render"):
             return
-        r = world.render
-        modes = list(SHADING_MODES)
-        changed, index = imgui.combo(
-            "shading", modes.index(r.shading) if r.shading in modes else 0, modes
-        )
-        self._rect("shading")
-        if changed:
-            r.shading = modes[index]
-        for attr, label in (
-            ("shadows", "shadows"),
-            ("gizmos", "light gizmos"),
-            ("shadow_debug", "shadow maps"),
-            ("physics_debug", "physics overlay"),
-        ):
-            changed, value = imgui.checkbox(label, getattr(r, attr))
-            self._rect(attr)
-            if changed:
-                setattr(r, attr, value)
+        for p in _RENDER_WIDGETS:
+            self._widget(world, p, [p.path], p.key)

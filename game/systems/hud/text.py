@@ -1,4 +1,8 @@
-"""What the HUD says: plain strings built from the world and the frame timings (no pyglet)."""
+"""What the HUD says: plain strings built from the world and the frame timings (no pyglet).
+
+Values are written with their parameter's name and format (`game.config.schema.PARAMS`), the
+same ones the edits' messages and the panel use.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +10,18 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from game.config.actions import KEY_ACTIONS, MOUSE_ACTIONS
-from game.config.keys import Bindings
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, PARAMS, section_params
+from game.world.components import Target
 from game.world.edits import light_angles
 from game.world.selection import Refused, describe, selected_materials
 from game.world.world import World
+
+_TIME = PARAMS["simulation.time_scale"]
+_BALL_SPEED = PARAMS["simulation.ball_speed"]
+#: The render switches the status line names when they are on.
+_SWITCHES = tuple(PARAMS[f"render.{k}"] for k in ("gizmos", "physics_debug", "shadow_debug"))
+_MATERIAL = tuple(p for p in section_params("material") if p.key in ("ka", "kd", "ks", "shininess"))
+_POWER = PARAMS["light.power"]
 
 
 @dataclass
@@ -58,43 +68,36 @@ def timing_line(world: World, times: FrameTimes) -> str:
 def state_lines(world: World) -> list[str]:
     """Simulation state, render settings, the selection and its material."""
     c, r = world.clock, world.render
+    switches = "".join(f"   {p.name}" for p in _SWITCHES if getattr(r, p.key))
     return [
-        f"{'PAUSED' if c.paused else 'running'}   time x{world.simulation.time_scale:g}   "
-        f"ball speed x{world.ball_speed:.2f}   runs "
+        f"{'PAUSED' if c.paused else 'running'}   time "
+        f"{_TIME.format(world.simulation.time_scale)}   {_BALL_SPEED.name} "
+        f"{_BALL_SPEED.format(world.ball_speed)}   runs "
         f"{world.stats.runs_started}  finished {world.stats.runs_finished}  respawns "
         f"{world.stats.respawns}",
         f"{r.shading}   shadows "
         + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows else "off")
-        + ("   gizmos" if r.gizmos else "")
-        + ("   physics overlay" if r.physics_debug else "")
-        + ("   shadow maps" if r.shadow_debug else ""),
+        + switches,
         f"editing {describe(world)}: " + _selection_values(world),
     ]
 
 
-def status_lines(world: World, times: FrameTimes) -> list[str]:
-    """Everything the HUD's status block says, timing line first."""
-    return [timing_line(world, times), *state_lines(world)]
-
-
 def _selection_values(world: World) -> str:
-    sel = world.ui.selected
-    if sel == "background":
+    target = world.ui.selected.target
+    if target is Target.BACKGROUND:
         return f"colour {_rgb(world.render.background)}"
-    if sel == "light":
+    if target is Target.LIGHT:
         if not world.lights:
             return "no lights"
         light = world.lights[min(world.ui.light_index, len(world.lights) - 1)]
-        return f"colour {_rgb(light.color)}  power {light.power:.2f}"
+        return f"colour {_rgb(light.color)}  {_POWER.name} {_POWER.format(light.power)}"
     try:
         m = selected_materials(world)[0]
     except Refused as refusal:
         return refusal.message
     texture = m.texture.name if m.texture is not None else "none"
-    return (
-        f"ka {m.ka:.2f}  kd {m.kd:.2f}  ks {m.ks:.2f}  shininess {m.shininess:.1f}  "
-        f"colour {_rgb(m.color)}  texture {texture}"
-    )
+    values = "  ".join(f"{p.key} {p.format(getattr(m, p.key))}" for p in _MATERIAL)
+    return f"{values}  colour {_rgb(m.color)}  texture {texture}"
 
 
 def light_lines(world: World) -> list[str]:
@@ -107,22 +110,10 @@ def light_lines(world: World) -> list[str]:
         lines.append(
             f"{mark} {i:2d}  dir ({d[0]:+.2f}, {d[1]:+.2f}, {d[2]:+.2f}) "
             f"az {math.degrees(az):4.0f} el {math.degrees(el):3.0f}  "
-            f"power {light.power:.2f}  colour {_rgb(light.color)}"
+            f"{_POWER.name} {_POWER.format(light.power)}  colour {_rgb(light.color)}"
         )
     return lines
 
 
 def message_lines(world: World, now: float) -> list[str]:
     return [m.text for m in world.ui.messages if m.until > now]
-
-
-def help_rows(bindings: Bindings) -> list[tuple[str, str]]:
-    """(chords, what it does) for every action, in catalogue order, keys then mouse."""
-    rows = []
-    for info in KEY_ACTIONS:
-        chords = bindings.keys.get(info.name, ())
-        rows.append((", ".join(c.pretty() for c in chords) or "(unbound)", info.help))
-    for info in MOUSE_ACTIONS:
-        chords = bindings.mouse.get(info.name, ())
-        rows.append((", ".join(c.pretty() for c in chords) or "(unbound)", info.help))
-    return rows

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from game.world.components import Entity, EntityKind, Vec3
+from game.world.components import Entity, EntityKind, Selection, Target, Vec3
 from game.world.world import World
 
 
@@ -59,9 +59,10 @@ def hit_distance(entity: Entity, origin: Vec3, direction: Vec3, alpha: float) ->
     return ray_box(origin, direction, center, (sx / 2, sy / 2, sz / 2), pose.angle)
 
 
-def pick(world: World, origin: Vec3, direction: Vec3) -> str:
-    """The selection a click along this ray makes: "ball", "swing:N", "floor" or "background"."""
-    best, choice = math.inf, "background"
+def pick(world: World, origin: Vec3, direction: Vec3) -> Selection:
+    """The selection a click along this ray makes: the ball, a swing, the floor or else the
+    background."""
+    best, choice = math.inf, Selection(Target.BACKGROUND)
     swings = {id(e): i for i, e in enumerate(world.swings)}
     for entity in world.entities:
         t = hit_distance(entity, origin, direction, world.clock.alpha)
@@ -69,9 +70,9 @@ def pick(world: World, origin: Vec3, direction: Vec3) -> str:
             continue
         best = t
         if entity.kind is EntityKind.BALL:
-            choice = "ball"
+            choice = Selection(Target.BALL)
         elif entity.kind is EntityKind.SWING:
-            choice = f"swing:{swings[id(entity)]}"
+            choice = Selection.swing(swings[id(entity)])
         else:
-            choice = "floor"
+            choice = Selection(Target.FLOOR)
     return choice

@@ -1,8 +1,9 @@
 """The input system: window events in, world edits out, through the bindings table.
 
-It never imports physics or render: it edits world data and sets `world.requests`. The app
-feeds it events (after the editing panel has had the chance to capture them) and calls
-`update` once a frame to drop expired HUD messages.
+It never imports physics or render: every change goes through `Editor.perform`, which edits
+world data and sets `world.requests`. The app feeds it events (after the editing panel has
+had the chance to capture them) and calls `update` once a frame to repeat held keys and drop
+expired HUD messages.
 """
 
 from __future__ import annotations
@@ -11,15 +12,16 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
+from game.config.actions import REPEATING
 from game.config.keys import Bindings, Chord
 from game.systems.input.keymap import key_table, modifier_names, symbol_of
 from game.systems.input.picking import pick
-from game.world import edits as actions
 from game.world import view as camera
-from game.world.components import Message
-from game.world.edits import Env
-from game.world.selection import Refused, describe
+from game.world.components import Message, Selection
+from game.world.edits import Editor, Env, Outcome
+from game.world.selection import Refused
 from game.world.world import World
 
 MESSAGE_SECONDS = 3.0
@@ -29,36 +31,8 @@ CLICK_SLOP = 4.0
 #: Mouse-wheel material steps per wheel click.
 WHEEL_STEPS = 1.0
 BUTTONS = {1: "LEFT", 2: "MIDDLE", 4: "RIGHT"}  # pyglet.window.mouse bits
-#: Held keys of these actions repeat: after REPEAT_DELAY seconds, REPEAT_RATE times a second.
-REPEATING = frozenset(
-    {
-        "light_left",
-        "light_right",
-        "light_up",
-        "light_down",
-        "light_brighter",
-        "light_dimmer",
-        "ka_up",
-        "ka_down",
-        "kd_up",
-        "kd_down",
-        "ks_up",
-        "ks_down",
-        "shininess_up",
-        "shininess_down",
-        "hue_up",
-        "hue_down",
-        "saturation_up",
-        "saturation_down",
-        "value_up",
-        "value_down",
-        "ball_faster",
-        "ball_slower",
-        "zoom_in",
-        "zoom_out",
-        "step",
-    }
-)
+#: Held keys of the actions declared `repeat` repeat: after REPEAT_DELAY seconds,
+#: REPEAT_RATE times a second.
 REPEAT_DELAY = 0.4
 REPEAT_RATE = 15.0
 
@@ -78,11 +52,11 @@ class InputSystem:
     def __init__(
         self,
         bindings: Bindings,
-        env: Env | None = None,
+        editor: Editor | None = None,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
         self.bindings = bindings
-        self.env = env or Env()
+        self.editor = editor or Editor()
         self.clock = clock
         self._keys = key_table(bindings)
         self._mouse = bindings.mouse_chords()
@@ -121,15 +95,28 @@ class InputSystem:
                 self._repeat[symbol] = (action, due + count / REPEAT_RATE)
         world.ui.messages[:] = [m for m in world.ui.messages if m.until > now]
 
+    @property
+    def env(self) -> Env:
+        return self.editor.env
+
     # -- actions -------------------------------------------------------------------------
-    def fire(self, world: World, action: str) -> bool:
-        """Run one key action; a refusal becomes a HUD message. True if it changed the world."""
+    def fire(self, world: World, action: str, value: Any = None, quiet: bool = False) -> bool:
+        """Perform one action; a refusal becomes a HUD message, and so does the outcome's
+        message unless `quiet`. True if the action was done (not refused)."""
+        outcome = self.perform(world, action, value)
+        if outcome is None:
+            return False
+        if not quiet:
+            self.say(world, outcome.message)
+        return True
+
+    def perform(self, world: World, action: str, value: Any = None) -> Outcome | None:
+        """`Editor.perform`, with a refusal said in the HUD (then None)."""
         try:
-            self.say(world, actions.perform(world, action, self.env))
+            return self.editor.perform(world, action, value)
         except Refused as refusal:
             self.say(world, refusal.message)
-            return False
-        return True
+            return None
 
     def on_key_press(self, world: World, symbol: int, modifiers: int) -> bool:
         """Fire the action bound to this chord; True if one was bound."""
@@ -169,20 +156,17 @@ class InputSystem:
         press = self._press
         if press is None:
             return
+        first = press.travelled == 0.0
         press.travelled += abs(dx) + abs(dy)
         action = self._mouse.get(Chord(f"{press.button}_DRAG", press.modifiers))
-        if action == "orbit":
-            camera.orbit(world.camera, dx, dy)
-        elif action == "pan":
-            camera.pan(world.camera, dx, dy, viewport[1])
-        elif action == "turn_light":
-            try:
-                actions.turn_light(
-                    world, dx * camera.ORBIT_RADIANS_PER_PIXEL, dy * camera.ORBIT_RADIANS_PER_PIXEL
-                )
-            except Refused as refusal:
-                if press.travelled <= abs(dx) + abs(dy):  # say it once per drag
-                    self.say(world, refusal.message)
+        if action is None:
+            return
+        value = (dx, dy, viewport[1]) if action == "pan" else (dx, dy)
+        try:
+            self.editor.perform(world, action, value)
+        except Refused as refusal:
+            if first:  # say it once per drag
+                self.say(world, refusal.message)
 
     def on_mouse_release(
         self,
@@ -200,11 +184,10 @@ class InputSystem:
         if action == "pick":
             self.pick(world, x, y, viewport)
 
-    def pick(self, world: World, x: float, y: float, viewport: tuple[int, int]) -> str:
+    def pick(self, world: World, x: float, y: float, viewport: tuple[int, int]) -> Selection:
         """Select what is under window point (x, y) of a window of size `viewport`."""
         origin, direction = camera.ray(world.camera, x, y, *viewport)
-        world.ui.selected = pick(world, origin, direction)
-        self.say(world, f"editing {describe(world)}")
+        self.fire(world, "pick", pick(world, origin, direction))
         return world.ui.selected
 
     def on_mouse_scroll(
@@ -213,13 +196,7 @@ class InputSystem:
         action = self._mouse.get(Chord("WHEEL", frozenset(self._held)))
         if action is None or scroll_y == 0:
             return
-        if action == "zoom":
-            camera.zoom(world.camera, scroll_y)
-            return
-        try:
-            self.say(world, actions.material_step(world, action, scroll_y * WHEEL_STEPS))
-        except Refused as refusal:
-            self.say(world, refusal.message)
+        self.fire(world, action, scroll_y if action == "zoom" else scroll_y * WHEEL_STEPS)
 
     def release_all(self) -> None:
         """Forget held keys and buttons (the window lost focus)."""
@@ -236,9 +213,4 @@ class InputSystem:
         """Apply the first dropped file as the selection's texture, if it is a usable image."""
         if not paths:
             return False
-        try:
-            self.say(world, actions.apply_texture(world, Path(paths[0]), self.env))
-        except Refused as refusal:
-            self.say(world, refusal.message)
-            return False
-        return True
+        return self.fire(world, "texture", Path(paths[0]))

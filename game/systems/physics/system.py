@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import pymunk
 
+from game.config.schema import PARAMS
 from game.systems.physics.ball import pass_through_speed
 from game.systems.physics.energy import total_energy
 from game.systems.physics.runs import RunTracker, chain_bounds
@@ -27,8 +28,9 @@ from game.systems.physics.stepper import FixedStepper
 from game.world.components import Pose
 from game.world.world import World
 
-TIME_SCALE_RANGE = (0.01, 10.0)
-BALL_SPEED_RANGE = (0.05, 20.0)
+#: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
+TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
+BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
 
 
 @dataclass
@@ -171,7 +173,7 @@ class PhysicsSystem:
             self._apply_ball_speed(world)
 
     def set_time_scale(self, world: World, value: float) -> None:
-        """Set the simulated seconds per wall second, clamped to 0.01..10."""
+        """Set the simulated seconds per wall second, clamped to TIME_SCALE_RANGE."""
         if math.isfinite(value):
             world.simulation.time_scale = _clamp(value, TIME_SCALE_RANGE)
 

@@ -1,0 +1,57 @@
+"""What each bound chord does, as rows: the help overlay, `--list-keys` and the README.
+
+One function makes the rows from the action catalogue and the bindings, so the window's
+help, the command line and the README's key table (checked by a test) say the same.
+"""
+
+from __future__ import annotations
+
+from game.config.actions import KEY_ACTIONS, MOUSE_ACTIONS
+from game.config.keys import Bindings, Chord
+
+#: The README's key table sits between these two lines.
+README_BEGIN = "<!-- BEGIN:keys -->"
+README_END = "<!-- END:keys -->"
+
+
+def _chords(chords: tuple[Chord, ...], quote: str = "") -> str:
+    return ", ".join(f"{quote}{c.pretty()}{quote}" for c in chords) or "(unbound)"
+
+
+def help_rows(bindings: Bindings) -> list[tuple[str, str]]:
+    """(chords, what it does) for every action, in catalogue order, keys then mouse."""
+    rows = [(_chords(bindings.keys.get(a.name, ())), a.help) for a in KEY_ACTIONS]
+    rows += [(_chords(bindings.mouse.get(a.name, ())), a.help) for a in MOUSE_ACTIONS]
+    return rows
+
+
+def markdown_table(bindings: Bindings) -> str:
+    """The key and mouse table as Markdown (chords in backticks, pipes escaped)."""
+    lines = ["| keys | action |", "|---|---|"]
+    for table, actions in ((bindings.keys, KEY_ACTIONS), (bindings.mouse, MOUSE_ACTIONS)):
+        for a in actions:
+            keys = _chords(table.get(a.name, ()), "`")
+            lines.append(f"| {_cell(keys)} | {_cell(a.help)} |")
+    return "\n".join(lines) + "\n"
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+def replace_readme_table(readme: str, table: str) -> str:
+    """`readme` with the text between the key-table markers replaced by `table`."""
+    head, begin, rest = readme.partition(README_BEGIN)
+    body, end, tail = rest.partition(README_END)
+    if not begin or not end:
+        raise ValueError(f"the README has no {README_BEGIN} ... {README_END} section")
+    return f"{head}{begin}\n{table}{end}{tail}"
+
+
+def readme_table(readme: str) -> str:
+    """The text between the key-table markers (without the newline after the first)."""
+    _, begin, rest = readme.partition(README_BEGIN)
+    body, end, _ = rest.partition(README_END)
+    if not begin or not end:
+        raise ValueError(f"the README has no {README_BEGIN} ... {README_END} section")
+    return body.removeprefix("\n")

@@ -1,0 +1,188 @@
+"""What a parameter is: its type, range, step, unit, default, help and panel widget.
+
+Every scene key is declared once, as a dataclass field of `game.config.schema` made with
+`param(...)`; `game.config.schema.PARAMS` collects them by path ("simulation.time_scale",
+"material.ka"). The loader's bounds, the writer, the edits, the panel and the HUD all read
+these records, so a range cannot disagree between them.
+
+Formats are printf-style ("x%.2f") because one string serves Python's `%` (HUD, messages)
+and Dear ImGui's sliders.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import Field, dataclass, field, fields, replace
+from enum import Enum
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+_META = "swingball.param"
+
+
+class Kind(Enum):
+    """How a value is written in TOML and checked by the loader."""
+
+    NUMBER = "number"
+    INTEGER = "integer"
+    BOOL = "bool"
+    #: One member of `Param.enum`, written as its value.
+    CHOICE = "choice"
+    #: A list of `Param.size` numbers, each within `lo..hi`.
+    VECTOR = "vector"
+    #: r, g, b in 0..1.
+    COLOR = "color"
+    #: A non-zero x, y, z, normalised at load.
+    DIRECTION = "direction"
+    #: A shipped mesh or texture by name, or a file path (`Param.asset` says which).
+    ASSET = "asset"
+
+
+class Widget(Enum):
+    """The editing panel's control for a parameter (NONE: not in the panel)."""
+
+    NONE = "none"
+    SLIDER = "slider"
+    LOG_SLIDER = "log_slider"
+    CHECKBOX = "checkbox"
+    COMBO = "combo"
+    COLOR = "color"
+
+
+@dataclass(frozen=True)
+class Param:
+    """One editable value. `section.key` is its path; numbers are checked against lo..hi."""
+
+    kind: Kind
+    default: Any
+    lo: float | None = None
+    hi: float | None = None
+    #: Strictly above zero (said as "> 0" in errors), on top of lo.
+    positive: bool = False
+    #: One edit step: added (`step`) or multiplied by (`factor`).
+    step: float | None = None
+    factor: float | None = None
+    #: Digits an edited value is rounded to, so saved files stay short.
+    decimals: int | None = None
+    unit: str = ""
+    label: str = ""
+    help: str = ""
+    fmt: str = "%g"
+    widget: Widget = Widget.NONE
+    #: CHOICE: the Enum type; INTEGER: the values allowed (empty: any in lo..hi).
+    enum: type[Enum] | None = None
+    choices: tuple[int, ...] = ()
+    #: VECTOR: how many numbers.
+    size: int = 0
+    #: ASSET: "mesh" or "texture".
+    asset: str = ""
+    #: Only on swings of this kind ("pendulum" or "fixed").
+    only: str | None = None
+    #: Written to scene files; False for view state (debug overlays, pause).
+    saved: bool = True
+    section: str = ""
+    key: str = ""
+
+    @property
+    def path(self) -> str:
+        return f"{self.section}.{self.key}"
+
+    @property
+    def name(self) -> str:
+        """What the HUD and panel call it: the label, else the key."""
+        return self.label or self.key
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        if self.lo is None or self.hi is None:
+            raise ValueError(f"{self.path} has no range")
+        return self.lo, self.hi
+
+    def clamp(self, value: float) -> float:
+        lo, hi = self.bounds
+        return lo if value < lo else hi if value > hi else value
+
+    def stepped(self, value: float, steps: float) -> float:
+        """`value` moved by `steps` edit steps, held in range and rounded to `decimals`."""
+        if self.factor is not None:
+            moved = value * self.factor**steps
+        elif self.step is not None:
+            moved = value + self.step * steps
+        else:
+            raise ValueError(f"{self.path} has no edit step")
+        return self.settle(moved)
+
+    def settle(self, value: float) -> float:
+        """A value as an edit stores it: clamped to the range and rounded."""
+        value = self.clamp(value)
+        if self.decimals is not None:
+            value = self.clamp(round(value, self.decimals))
+        return value
+
+    def format(self, value: object) -> str:
+        return self.fmt % value
+
+    def step_text(self, steps: float) -> str:
+        """How one edit step reads in help: "+0.05", "x1.25", "/2"."""
+        if self.factor is not None:
+            return f"x{self.factor:g}" if steps > 0 else f"/{self.factor:g}"
+        if self.step is None:
+            raise ValueError(f"{self.path} has no edit step")
+        unit = f" {self.unit}" if self.unit == "degrees" else ""
+        return f"{self.step * steps:+g}{unit}"
+
+
+def param(default: T, kind: Kind | None = None, **spec: Any) -> T:
+    """A dataclass field with this default, declaring the key it is read from and written to.
+
+    The kind is inferred from the default for numbers, whole numbers, booleans and enums.
+    """
+    if kind is None:
+        kind = _infer(default)
+    if kind is Kind.CHOICE and "enum" not in spec:
+        spec["enum"] = type(default)
+    record = Param(kind=kind, default=default, **spec)
+    return field(default=default, metadata={_META: record})
+
+
+def _infer(default: object) -> Kind:
+    if isinstance(default, bool):
+        return Kind.BOOL
+    if isinstance(default, Enum):
+        return Kind.CHOICE
+    if isinstance(default, int):
+        return Kind.INTEGER
+    if isinstance(default, float):
+        return Kind.NUMBER
+    raise TypeError(f"give the kind of a parameter defaulting to {default!r}")
+
+
+def params_of(cls: type, section: str) -> tuple[Param, ...]:
+    """The declared parameters of a config dataclass, in field order, with their paths."""
+    out = []
+    for f in fields(cls):
+        record = _record(f)
+        if record is not None:
+            out.append(replace(record, section=section, key=f.name))
+    return tuple(out)
+
+
+def _record(f: Field[Any]) -> Param | None:
+    record = f.metadata.get(_META)
+    return record if isinstance(record, Param) else None
+
+
+_INDEX = re.compile(r"\[\d+\]")
+
+
+def table_path(path: str) -> str:
+    """The declaring path of a concrete one: "swing[2].material.ka" -> "material.ka"."""
+    plain = _INDEX.sub("", path)
+    if ".material." in plain:
+        return "material." + plain.rsplit(".", 1)[1]
+    return plain
+
+
+def is_finite(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
