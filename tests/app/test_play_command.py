@@ -88,12 +88,11 @@ def test_bad_frame_count(tmp_path: Path) -> None:
 
 
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
-    from game import ROOT
+    from game.config.keyhelp import readme_table
 
     proc = _run(["play", "--list-keys"], tmp_path)
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = readme[readme.index("<!-- BEGIN:keys -->") : readme.index("<!-- END:keys -->")]
-    assert proc.stdout.strip() in section  # regenerate with `swingball play --list-keys`
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    assert readme_table(readme) == proc.stdout  # regenerate with tools/keys_table.py
 
 
 def test_unreachable_display_is_one_clear_line(tmp_path: Path) -> None:
