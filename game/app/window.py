@@ -56,7 +56,8 @@ def open_window(
     try:
         import pyglet.window  # noqa: F401 - creates pyglet's shadow window on import
 
-        config = pyglet.gl.Config(
+        template: Any = pyglet.gl.Config  # abstract to type checkers; a template at run time
+        config = template(
             red_size=8, green_size=8, blue_size=8, alpha_size=8, depth_size=24, double_buffer=True
         )
         kwargs: dict[str, Any] = {

@@ -8,6 +8,7 @@ protocol). Each draw command is one `render` call with its scissor rectangle.
 from __future__ import annotations
 
 import ctypes
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -40,13 +41,20 @@ void main() {
 """
 
 
+def _uniform(program: moderngl.Program, name: str) -> moderngl.Uniform:
+    member = program[name]
+    if not isinstance(member, moderngl.Uniform):
+        raise TypeError(f"{name} is not a uniform of the ImGui program")
+    return member
+
+
 class ImGuiRenderer:
     """Renders `imgui.get_draw_data()` into the currently bound framebuffer."""
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.program = ctx.program(vertex_shader=_VERTEX, fragment_shader=_FRAGMENT)
-        self.program["atlas"].value = 0
+        _uniform(self.program, "atlas").value = 0
         self._vbo = ctx.buffer(reserve=1 << 16, dynamic=True)
         self._ibo = ctx.buffer(reserve=1 << 15, dynamic=True)
         self.vao = ctx.vertex_array(
@@ -84,9 +92,9 @@ class ImGuiRenderer:
                     texture.write(block.tobytes(), viewport=(r.x, r.y, r.w, r.h))
                 tex.status = imgui.ImTextureStatus.ok
             elif status == imgui.ImTextureStatus.want_destroy and tex.unused_frames > 0:
-                texture = self.textures.pop(tex.tex_id, None)
-                if texture is not None:
-                    texture.release()
+                gone = self.textures.pop(tex.tex_id, None)
+                if gone is not None:
+                    gone.release()
                 tex.set_tex_id(0)
                 tex.status = imgui.ImTextureStatus.destroyed
 
@@ -102,13 +110,15 @@ class ImGuiRenderer:
         ctx = self.ctx
         ctx.viewport = (0, 0, fb_w, fb_h)
         ctx.enable_only(moderngl.BLEND)
-        ctx.blend_func = (
+        # Separate colour and alpha factors; moderngl takes four, its type stub knows two.
+        separate: Any = (
             moderngl.SRC_ALPHA,
             moderngl.ONE_MINUS_SRC_ALPHA,
             moderngl.ONE,
             moderngl.ONE_MINUS_SRC_ALPHA,
         )
-        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_func = separate
+        ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         left, right, top, bottom = ox, ox + dw, oy, oy + dh
         projection = np.array(
             [
@@ -119,7 +129,7 @@ class ImGuiRenderer:
             ],
             dtype="f4",
         )
-        self.program["projection"].write(projection.tobytes())
+        _uniform(self.program, "projection").write(projection.tobytes())
         for commands in draw_data.cmd_lists:
             vtx_bytes = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
             idx_bytes = commands.idx_buffer.size() * imgui.INDEX_SIZE

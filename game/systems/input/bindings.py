@@ -19,9 +19,20 @@ def load_key_bindings(
     user: Path | str | None = None, default: Path | str = DEFAULT_KEYS
 ) -> Bindings:
     """The default bindings (every action bound), with `user`'s laid over them if given."""
-    kinds = {"drag": DRAG_ACTIONS, "click": CLICK_ACTIONS, "wheel": WHEEL_ACTIONS}
-    base = load_bindings(default, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, **kinds)
+
+    def load(path: Path | str, base: Bindings | None) -> Bindings:
+        return load_bindings(
+            path,
+            KEY_ACTION_NAMES,
+            MOUSE_ACTION_NAMES,
+            drag=DRAG_ACTIONS,
+            click=CLICK_ACTIONS,
+            wheel=WHEEL_ACTIONS,
+            base=base,
+        )
+
+    base = load(default, None)
     check_complete(base, Path(default))
     if user is None or Path(user).resolve() == Path(default).resolve():
         return base
-    return load_bindings(user, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, base=base, **kinds)
+    return load(user, base)
