@@ -31,8 +31,8 @@ from game.config.schema import SceneConfig
 from game.errors import ConfigError
 
 KNOWN_KEYS = {
-    "simulation": ["gravity", "step_hz", "max_substeps", "iterations", "time_scale"],
-    "ball": ["radius", "mass", "friction", "elasticity", "position", "velocity"],
+    "simulation": ["gravity", "step_hz", "max_substeps", "iterations", "time_scale", "ball_speed"],
+    "ball": ["radius", "mass", "friction", "elasticity", "position", "velocity", "mesh"],
     "swing": [
         "kind",
         "mount",
@@ -64,7 +64,9 @@ NUMBERS = st.one_of(
 VALUES = st.one_of(
     NUMBERS,
     st.booleans(),
-    st.sampled_from(["pendulum", "fixed", "phong", "flat", "gouraud", "", "x.obj", "nope"]),
+    st.sampled_from(
+        ["pendulum", "fixed", "phong", "flat", "gouraud", "", "x.obj", "nope", "ball", "wood"]
+    ),
     st.lists(NUMBERS, min_size=0, max_size=5),
     st.lists(st.booleans(), min_size=2, max_size=3),
     st.just([0.0] * 5000),
