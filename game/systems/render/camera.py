@@ -18,15 +18,19 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
-def _sub(a, b):
+def _floats(a: Vec3) -> Vec3:
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def _sub(a: Vec3, b: Vec3) -> Vec3:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-def _cross(a, b):
+def _cross(a: Vec3, b: Vec3) -> Vec3:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _unit(a):
+def _unit(a: Vec3) -> Vec3:
     n = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
     return (a[0] / n, a[1] / n, a[2] / n) if n > 0 else a
 
@@ -37,9 +41,9 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     Plain float arithmetic: it runs once per light per frame, where numpy's call overhead
     would dominate.
     """
-    e = tuple(float(v) for v in eye)
-    f = _unit(_sub(tuple(float(v) for v in target), e))
-    u0 = _unit(tuple(float(v) for v in up))
+    e = _floats(eye)
+    f = _unit(_sub(_floats(target), e))
+    u0 = _unit(_floats(up))
     if abs(f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2]) > 0.999:
         # Looking straight along `up`: any perpendicular up works.
         u0 = (0.0, 0.0, -1.0) if abs(f[1]) > 0.5 else (0.0, 1.0, 0.0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from game.systems.render.programs import Programs
+from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 
 Viewport = tuple[int, int, int, int]
@@ -46,11 +46,11 @@ class ScreenQuad:
         uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
     ) -> None:
         texture.use(0)
-        self.prog["u_image"].value = 0
-        self.prog["u_rect"].value = rect
-        self.prog["u_uv_rect"].value = uv_rect
-        self.prog["u_channel"].value = channel
-        self.prog["u_range"].value = value_range
+        set_uniform(self.prog, "u_image", 0)
+        set_uniform(self.prog, "u_rect", rect)
+        set_uniform(self.prog, "u_uv_rect", uv_rect)
+        set_uniform(self.prog, "u_channel", channel)
+        set_uniform(self.prog, "u_range", value_range)
         self.vao.render(moderngl.TRIANGLE_STRIP)
 
 

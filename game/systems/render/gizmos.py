@@ -8,7 +8,7 @@ import numpy as np
 from game.assets import ARROW_MESH
 from game.systems.render.camera import gl_bytes, normalize
 from game.systems.render.meshes import MeshCache
-from game.systems.render.programs import Programs
+from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.world.components import DirectionalLight
 
@@ -67,11 +67,11 @@ def draw_gizmos(
     mesh = meshes.get(ARROW_MESH, (0.25, 0.25, 1.0))
     vao = mesh.vao(res, prog)
     inv = np.linalg.inv(view)
-    prog["u_view_proj"].write(gl_bytes(proj @ view))
-    prog["u_view_dir"].value = tuple(float(v) for v in inv[:3, 2])
+    set_uniform(prog, "u_view_proj", gl_bytes(proj @ view))
+    set_uniform(prog, "u_view_dir", tuple(float(v) for v in inv[:3, 2]))
     res.ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
     for light, model in zip(lights, arrow_models(lights, inv, fov_y, aspect), strict=True):
-        prog["u_model"].write(gl_bytes(model))
-        prog["u_color"].value = tuple(float(c) for c in light.color)
+        set_uniform(prog, "u_model", gl_bytes(model))
+        set_uniform(prog, "u_color", tuple(float(c) for c in light.color))
         vao.render(moderngl.TRIANGLES)
     return len(lights)

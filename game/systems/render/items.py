@@ -62,7 +62,8 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
             continue
         pose = entity.transform.at(alpha)
         z = entity.transform.z
-        size = tuple(float(s) for s in entity.mesh.size)
+        mesh_size = entity.mesh.size
+        size = (float(mesh_size[0]), float(mesh_size[1]), float(mesh_size[2]))
         if entity.kind is EntityKind.FLOOR:
             items.append(
                 DrawItem(
@@ -86,7 +87,7 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
         items.append(
             DrawItem(
                 entity.mesh.path,
-                size,  # type: ignore[arg-type]
+                size,
                 model_matrix(pose.x, pose.y, z, pose.angle),
                 entity.material,
                 caster=True,

@@ -37,6 +37,14 @@ class Resources:
     def count(self) -> int:
         return len(self._live)
 
+    def count_by_kind(self) -> dict[str, int]:
+        """Live objects by moderngl type name ("Program", "VertexArray", ...)."""
+        kinds: dict[str, int] = {}
+        for obj in self._live.values():
+            name = type(obj).__name__
+            kinds[name] = kinds.get(name, 0) + 1
+        return kinds
+
     def release_all(self) -> None:
         # Vertex arrays first: they reference buffers and programs.
         items = sorted(self._live.values(), key=lambda o: not isinstance(o, moderngl.VertexArray))
@@ -56,7 +64,10 @@ class Resources:
         )
 
     def vertex_array(
-        self, program: moderngl.Program, content: list, index_buffer: moderngl.Buffer | None = None
+        self,
+        program: moderngl.Program,
+        content: list[tuple[Any, ...]],
+        index_buffer: moderngl.Buffer | None = None,
     ) -> moderngl.VertexArray:
         return self.track(
             self.ctx.vertex_array(program, content, index_buffer, index_element_size=4)
@@ -79,7 +90,9 @@ class Resources:
         return self.track(self.ctx.depth_renderbuffer(size))
 
     def framebuffer(
-        self, color_attachments: list | None = None, depth_attachment: Any = None
+        self,
+        color_attachments: list[moderngl.Texture | moderngl.Renderbuffer] | None = None,
+        depth_attachment: moderngl.Texture | moderngl.Renderbuffer | None = None,
     ) -> moderngl.Framebuffer:
         return self.track(
             self.ctx.framebuffer(
@@ -95,12 +108,12 @@ class TargetSet(Generic[T]):
     A new size frees them all first, so every target always has `size`.
     """
 
-    def __init__(self, res: Resources, make: Callable[[int], tuple[T, tuple]]) -> None:
+    def __init__(self, res: Resources, make: Callable[[int], tuple[T, tuple[Any, ...]]]) -> None:
         self._res = res
         self._make = make
         self.size = 0
         self.items: list[T] = []
-        self._objects: list[tuple] = []
+        self._objects: list[tuple[Any, ...]] = []
 
     def ensure(self, count: int, size: int) -> None:
         if size != self.size:

@@ -12,15 +12,16 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from game.assets.image import load_image
+from game.assets.image import ImageData, load_image
 from game.errors import AssetError
 from game.systems.render.resources import Resources
 
-#: path -> an object with `rgba`, an (H, W, 4) uint8 array with row 0 at the bottom.
-ImageLoader = Callable[[Path], object]
+#: path -> the image, `rgba` an (H, W, 4) uint8 array with row 0 at the bottom (raises
+#: AssetError for a file that cannot be used).
+ImageLoader = Callable[[Path], ImageData]
 
 
-def default_loader(path: Path) -> object:
+def default_loader(path: Path) -> ImageData:
     return load_image(path)
 
 
