@@ -4,12 +4,14 @@
 // share of the unshadowed floor irradiance (REVERSE_SUBTRACT blending) from the cleared 1.
 // Instance i is drawn at a depth that falls with i and the depth test is LESS, so a texel
 // covered by several of one light's triangles loses that light's term once, while later
-// lights (nearer depths) still pass. Prepended by programs.py: #version, MIN_DOWNWARD.
+// lights (nearer depths) still pass. Prepended by programs.py: #version, MAX_LIGHTS,
+// MIN_DOWNWARD.
 in vec3 in_position;
 
-uniform vec3 u_dirs[16];
-uniform vec3 u_terms[16];  // radiance * max(N.L, 0) per light / the sum over lights
-                           // (N the floor's up normal): the map holds 1 where all light
+uniform vec3 u_dirs[MAX_LIGHTS];
+// radiance * max(N.L, 0) per light / the sum over lights (N the floor's up normal): the
+// map holds 1 where all light arrives
+uniform vec3 u_terms[MAX_LIGHTS];
 uniform int u_lights;
 uniform float u_floor_y;
 uniform vec4 u_rect;  // x0, z0, 1/width, 1/depth of the floor area the viewport covers

@@ -1,11 +1,12 @@
 // Floor shadow masks: caster triangles (world space) projected along each light's travel
 // direction d onto the floor plane y = u_floor_y, q = p + d * (p.y - floor_y) / (-d.y),
-// and rasterized in floor coordinates (x, z). One instance per light of a group of four;
-// the fragment writes 0 into that light's channel, and MIN blending keeps the others.
-// Prepended by programs.py: #version, MIN_DOWNWARD (shadows.py).
+// and rasterized in floor coordinates (x, z). One instance per light of a group of
+// LIGHTS_PER_MASK (one per RGBA channel); the fragment writes 0 into that light's channel,
+// and MIN blending keeps the others.
+// Prepended by programs.py: #version, LIGHTS_PER_MASK, MIN_DOWNWARD (shadows.py).
 in vec3 in_position;
 
-uniform vec3 u_dirs[4];
+uniform vec3 u_dirs[LIGHTS_PER_MASK];
 uniform float u_floor_y;
 uniform vec4 u_rect;  // x0, z0, 1/width, 1/depth of the floor area this mask covers
 

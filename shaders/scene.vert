@@ -1,9 +1,11 @@
-// Main pass, vertex stage. Prepended by programs.py: #version, NUM_LIGHTS, SHADING_FLAT |
-// SHADING_GOURAUD | SHADING_PHONG, SHADOWS (0/1), FLOOR_MASK (0/1), ORIGINAL (0/1: the
-// original design's shadows, for the benchmark), FLOOR_LIGHT (0/1: the floor's top face
-// from the floor light map), NO_SPECULAR (0/1: ks = 0), PCF_TAPS,
-// FOR_EACH_LIGHT(X) (expands X(0) X(1) ... one per light, so arrays are indexed by constants)
-// and FOR_EACH_GROUP(X) (the same per group of four lights, for the floor masks).
+// Main pass, vertex stage (also the benchmark baseline's, shaders/baseline/). Prepended by
+// programs.py: #version, the shared constants (MAX_LIGHTS, LIGHTS_PER_MASK, SHADOW_PATH_*),
+// NUM_LIGHTS, SHADING_FLAT | SHADING_GOURAUD | SHADING_PHONG, SHADOW_PATH (one of
+// SHADOW_PATH_NONE, _DEPTH_MAPS, _FLOOR_MASKS, _FLOOR_LIGHT: ShadowPath in modes.py),
+// NO_SPECULAR (0/1: ks = 0), PCF_TAPS, MAPS_PER_TEXTURE and SHADOW_TEXTURES (depth maps
+// sharing a texture as tiles, and the textures), FOR_EACH_LIGHT(X) (expands X(0) X(1) ...
+// one per light, so arrays are indexed by constants) and FOR_EACH_GROUP(X) (the same per
+// group of LIGHTS_PER_MASK lights, for the floor masks).
 //
 // Lighting model (the original's Phong model, directional lights, no distance term):
 //   I = ambient*ka*albedo
@@ -27,7 +29,7 @@ uniform float u_shininess;
 
 #if NUM_LIGHTS > 0
 uniform vec3 u_to_light[NUM_LIGHTS];
-#if SHADOWS && !FLOOR_MASK && !FLOOR_LIGHT && !ORIGINAL
+#if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
 uniform mat4 u_shadow_matrix[NUM_LIGHTS];
 uniform float u_normal_offset[NUM_LIGHTS];
 out vec3 v_ls[NUM_LIGHTS];
@@ -56,7 +58,7 @@ void main() {
     v_normal = n;
     v_uv = in_uv;
 #if NUM_LIGHTS > 0
-#if SHADOWS && !FLOOR_MASK && !FLOOR_LIGHT && !ORIGINAL
+#if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
     FOR_EACH_LIGHT(LIGHT_SPACE)
 #endif
 #ifdef SHADING_GOURAUD

@@ -261,10 +261,10 @@ class App:
             self.release()
             self.window.close()
             raise UserError("; ".join(problems))
-        self._problems = set(problems)
+        self._problems = set(problems) | set(self.render.notices())
 
     def _report_new_problems(self) -> None:
-        problems = set(self.render.problems())
+        problems = set(self.render.problems()) | set(self.render.notices())
         for text in sorted(problems - self._problems):
             self.input.say(self.world, text)
         self._problems = problems

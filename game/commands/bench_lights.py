@@ -13,9 +13,13 @@ import math
 import os
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
+from dataclasses import dataclass
+from enum import Enum
 from pathlib import Path
+from typing import TypeVar
 
+import moderngl
 import numpy as np
 
 from game.config.loader import load_scene
@@ -30,10 +34,51 @@ FRAMES = 21
 QUICK_FRAMES = 3
 SLOPE_RANGE = (1, 10)
 
+Name = TypeVar("Name", bound=Hashable)
+
+
+class Method(Enum):
+    """The two renderers compared."""
+
+    OURS = "ours"
+    ORIGINAL = "original"
+
+
+@dataclass(frozen=True)
+class Row:
+    """One light count's medians (and minima) for both methods, in ms."""
+
+    lights: int
+    ours_ms: float
+    original_ms: float
+    ours_min_ms: float
+    original_min_ms: float
+
+    @property
+    def speedup(self) -> float:
+        return self.original_ms / self.ours_ms
+
+    def ms(self, method: Method) -> float:
+        return self.ours_ms if method is Method.OURS else self.original_ms
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """What the tables' captions say about the run."""
+
+    renderer: str
+    size: tuple[int, int]
+    frames: int
+    shading: str
+    pcf: int
+    map_size: int
+    load: tuple[float, float]
+    cpus: int
+
 
 def bench_lights(base: list[DirectionalLight], n: int) -> list[DirectionalLight]:
     """The scene's lights first, then lights on a golden-angle spiral 40-75 deg up."""
-    out = [DirectionalLight(tuple(lt.direction), lt.power, tuple(lt.color)) for lt in base[:n]]
+    out = [DirectionalLight(_vec3(lt.direction), lt.power, _vec3(lt.color)) for lt in base[:n]]
     for k in range(len(out), n):
         az = k * 2.399963
         el = math.radians(40 + 35 * ((k * 0.618034) % 1))
@@ -43,13 +88,19 @@ def bench_lights(base: list[DirectionalLight], n: int) -> list[DirectionalLight]
     return out
 
 
-def time_frames(ctx, renderers: dict, frames: int) -> dict:
+def _vec3(v: tuple[float, float, float]) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+def time_frames(
+    ctx: moderngl.Context, renderers: dict[Name, Callable[[], object]], frames: int
+) -> dict[Name, list[float]]:
     """Each renderer's frame times (ms): `frames` rounds, each drawing one frame with every
     renderer in turn, after one warm-up frame each."""
     for draw in renderers.values():
         draw()
         ctx.finish()
-    times: dict[str, list[float]] = {name: [] for name in renderers}
+    times: dict[Name, list[float]] = {name: [] for name in renderers}
     for _ in range(frames):
         for name, draw in renderers.items():
             t0 = time.perf_counter()
@@ -69,63 +120,60 @@ def default_world(config: str | Path) -> World:
 
 
 def run(args: argparse.Namespace) -> int:
-    from game.systems.render import RenderSystem, create_headless
-    from game.systems.render.original import OriginalRenderer
+    from game.systems.render import RenderSystem, create_headless, read_limits
+    from game.systems.render.baseline import OriginalRenderer
+    from game.systems.render.baseline.original import max_lights
 
     load_before = os.getloadavg()[0]
-    counts = QUICK_LIGHTS if args.quick else LIGHTS
     frames = QUICK_FRAMES if args.quick else FRAMES
     world = default_world(args.config)
     base = list(world.lights)
     ctx, fbo = create_headless(SIZE)
     vp = (0, 0, *SIZE)
+    most = max_lights(read_limits(ctx))
+    counts = [n for n in (QUICK_LIGHTS if args.quick else LIGHTS) if n <= most]
+    if most < max(LIGHTS):
+        print(f"the original's method needs a texture unit per light: up to {most} lights here")
     light_sets = {n: bench_lights(base, n) for n in counts}
     # One renderer of each kind per light count, so every round can visit every count
     # without reallocating shadow maps: slow drifts of the host's speed then hit all
     # counts and both methods alike instead of biasing the slope.
-    renderers = {
-        (n, kind): (RenderSystem(ctx) if kind == "ours" else OriginalRenderer(ctx))
+    renderers: dict[tuple[int, Method], RenderSystem | OriginalRenderer] = {
+        (n, method): (RenderSystem(ctx) if method is Method.OURS else OriginalRenderer(ctx))
         for n in counts
-        for kind in ("ours", "original")
+        for method in Method
     }
 
-    def draw(n: int, kind: str) -> Callable[[], object]:
+    def draw(n: int, method: Method) -> Callable[[], object]:
         def go() -> object:
             world.lights = light_sets[n]
-            return renderers[(n, kind)].update(world, fbo, vp)
+            return renderers[(n, method)].update(world, fbo, vp)
 
         return go
 
-    times = time_frames(ctx, {(n, kind): draw(n, kind) for (n, kind) in renderers}, frames)
+    times = time_frames(ctx, {key: draw(*key) for key in renderers}, frames)
     rows = []
     for n in counts:
-        ours_t, orig_t = times[(n, "ours")], times[(n, "original")]
-        row = {
-            "lights": n,
-            "ours_ms": statistics.median(ours_t),
-            "original_ms": statistics.median(orig_t),
-            "ours_min_ms": min(ours_t),
-            "original_min_ms": min(orig_t),
-        }
-        row["speedup"] = row["original_ms"] / row["ours_ms"]
+        ours_t, orig_t = times[(n, Method.OURS)], times[(n, Method.ORIGINAL)]
+        row = Row(n, statistics.median(ours_t), statistics.median(orig_t), min(ours_t), min(orig_t))
         rows.append(row)
         print(
-            f"{n:2d} lights: ours {row['ours_ms']:7.1f} ms   original "
-            f"{row['original_ms']:7.1f} ms   x{row['speedup']:.1f}",
+            f"{n:2d} lights: ours {row.ours_ms:7.1f} ms   original "
+            f"{row.original_ms:7.1f} ms   x{row.speedup:.1f}",
             flush=True,
         )
     for r in renderers.values():
         r.release()
-    info = {
-        "renderer": ctx.info.get("GL_RENDERER", "?"),
-        "size": SIZE,
-        "frames": frames,
-        "shading": world.render.shading,
-        "pcf": world.render.pcf,
-        "map": world.render.shadow_map_size,
-        "load": (load_before, os.getloadavg()[0]),
-        "cpus": os.cpu_count(),
-    }
+    info = RunInfo(
+        renderer=str(ctx.info.get("GL_RENDERER", "?")),
+        size=SIZE,
+        frames=frames,
+        shading=world.render.shading,
+        pcf=world.render.pcf,
+        map_size=world.render.shadow_map_size,
+        load=(load_before, os.getloadavg()[0]),
+        cpus=os.cpu_count() or 1,
+    )
     summary = summarise(rows)
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -138,23 +186,23 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def summarise(rows: list[dict]) -> dict[str, float]:
-    by_n = {r["lights"]: r for r in rows}
+def summarise(rows: list[Row]) -> dict[str, float]:
+    by_n = {r.lights: r for r in rows}
     lo, hi = SLOPE_RANGE
-    sel = [r for r in rows if lo <= r["lights"] <= hi]
+    sel = [r for r in rows if lo <= r.lights <= hi]
     out: dict[str, float] = {}
     if len(sel) >= 2:
-        xs = [r["lights"] for r in sel]
-        for m in ("ours", "original"):
-            ys = [r[f"{m}_ms"] for r in sel]
-            out[f"{m}_slope"] = slope(xs, ys)
-            out[f"{m}_fit_top"] = float(np.polyval(np.polyfit(xs, ys, 1), max(xs)))
+        xs = [float(r.lights) for r in sel]
+        for m in Method:
+            ys = [r.ms(m) for r in sel]
+            out[f"{m.value}_slope"] = slope(xs, ys)
+            out[f"{m.value}_fit_top"] = float(np.polyval(np.polyfit(xs, ys, 1), max(xs)))
     top = max(n for n in by_n if n <= hi)
     if 1 in by_n:
-        for m in ("ours", "original"):
-            out[f"{m}_ratio"] = by_n[top][f"{m}_ms"] / by_n[1][f"{m}_ms"]
+        for m in Method:
+            out[f"{m.value}_ratio"] = by_n[top].ms(m) / by_n[1].ms(m)
     out["top"] = top
-    out["speedup_top"] = by_n[top]["speedup"]
+    out["speedup_top"] = by_n[top].speedup
     return out
 
 
@@ -180,38 +228,38 @@ def summary_lines(s: dict[str, float]) -> list[str]:
     return lines
 
 
-def write_csv(rows: list[dict], path: Path) -> None:
+def write_csv(rows: list[Row], path: Path) -> None:
     with path.open("w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
-        keys = ["lights", "ours_ms", "original_ms", "speedup", "ours_min_ms", "original_min_ms"]
-        w.writerow(keys)
+        w.writerow(
+            ["lights", "ours_ms", "original_ms", "speedup", "ours_min_ms", "original_min_ms"]
+        )
         for r in rows:
-            w.writerow([r["lights"]] + [f"{r[k]:.2f}" for k in keys[1:]])
+            values = (r.ours_ms, r.original_ms, r.speedup, r.ours_min_ms, r.original_min_ms)
+            w.writerow([r.lights] + [f"{v:.2f}" for v in values])
 
 
-def markdown(rows: list[dict], s: dict[str, float], info: dict) -> str:
+def markdown(rows: list[Row], s: dict[str, float], info: RunInfo) -> str:
     lines = [
-        f"Frame time against lights: {info['renderer']}, {info['size'][0]}x{info['size'][1]}"
-        f" offscreen, default scene, shading {info['shading']}, {info['pcf']}-tap PCF, "
-        f"{info['map']}^2 maps; median of {info['frames']} rounds, each round one frame "
+        f"Frame time against lights: {info.renderer}, {info.size[0]}x{info.size[1]}"
+        f" offscreen, default scene, shading {info.shading}, {info.pcf}-tap PCF, "
+        f"{info.map_size}^2 maps; median of {info.frames} rounds, each round one frame "
         "of every light count with both renderers, ctx.finish() inside the timing. "
-        f"{info['cpus']} CPUs; 1-minute load average {info['load'][0]:.1f} at the start, "
-        f"{info['load'][1]:.1f} at the end (other work on the machine slows both "
+        f"{info.cpus} CPUs; 1-minute load average {info.load[0]:.1f} at the start, "
+        f"{info.load[1]:.1f} at the end (other work on the machine slows both "
         "renderers alike; the ratio is the robust figure).",
         "",
         "| lights | ours ms | original ms | original / ours |",
         "|---|---|---|---|",
     ]
     for r in rows:
-        lines.append(
-            f"| {r['lights']} | {r['ours_ms']:.1f} | {r['original_ms']:.1f} | {r['speedup']:.1f}x |"
-        )
+        lines.append(f"| {r.lights} | {r.ours_ms:.1f} | {r.original_ms:.1f} | {r.speedup:.1f}x |")
     lines.append("")
     lines += [f"- {x}" for x in summary_lines(s)]
     return "\n".join(lines) + "\n"
 
 
-def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760, 460)) -> None:
+def plot(rows: list[Row], path: Path, info: RunInfo, size: tuple[int, int] = (760, 460)) -> None:
     """A line chart of both renderers' frame time against lights, drawn with Pillow."""
     from PIL import Image, ImageDraw
 
@@ -219,8 +267,8 @@ def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760,
     left, right, top, bottom = 70, 20, 40, 55
     img = Image.new("RGB", size, (255, 255, 255))
     dr = ImageDraw.Draw(img)
-    xs = [r["lights"] for r in rows]
-    ymax = max(max(r["original_ms"], r["ours_ms"]) for r in rows) * 1.08
+    xs = [r.lights for r in rows]
+    ymax = max(max(r.original_ms, r.ours_ms) for r in rows) * 1.08
     xmin, xmax = min(xs), max(max(xs), min(xs) + 1)
 
     def pt(x: float, y: float) -> tuple[float, float]:
@@ -247,21 +295,20 @@ def plot(rows: list[dict], path: Path, info: dict, size: tuple[int, int] = (760,
             dr.text((b[0] - 44, a[1] - 14), label, fill=(80, 130, 80))
     dr.line([pt(xmin, 0), pt(xmax, 0)], fill=(0, 0, 0))
     dr.line([pt(xmin, 0), pt(xmin, ymax)], fill=(0, 0, 0))
-    for key, colour, label in (
-        ("original_ms", (200, 60, 40), "original method"),
-        ("ours_ms", (30, 100, 200), "this renderer"),
+    for method, colour, label in (
+        (Method.ORIGINAL, (200, 60, 40), "original method"),
+        (Method.OURS, (30, 100, 200), "this renderer"),
     ):
-        pts = [pt(r["lights"], r[key]) for r in rows]
+        pts = [pt(r.lights, r.ms(method)) for r in rows]
         dr.line(pts, fill=colour, width=3)
         for p in pts:
             dr.ellipse([p[0] - 3, p[1] - 3, p[0] + 3, p[1] + 3], fill=colour)
-        ly = top + (0 if key == "original_ms" else 18)
+        ly = top + (0 if method is Method.ORIGINAL else 18)
         dr.line([(left + 20, ly + 6), (left + 50, ly + 6)], fill=colour, width=3)
         dr.text((left + 58, ly), label, fill=(0, 0, 0))
     dr.text(
         (left, 10),
-        f"frame time (ms, median) vs lights - {info['renderer']}, "
-        f"{info['size'][0]}x{info['size'][1]}",
+        f"frame time (ms, median) vs lights - {info.renderer}, {info.size[0]}x{info.size[1]}",
         fill=(0, 0, 0),
     )
     dr.text((w // 2 - 30, h - 22), "lights", fill=(0, 0, 0))

@@ -15,17 +15,27 @@ import argparse
 import csv
 import os
 import statistics
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+import moderngl
 import numpy as np
 
 from game.commands.bench_lights import time_frames
 from game.config.loader import load_scene
 from game.config.schema import ShadingMode
+from game.systems.render.modes import FloorShadows
 from game.world.build import build_world
-from game.world.components import EntityKind
+from game.world.components import EntityKind, Material
 from game.world.world import World
+
+if TYPE_CHECKING:
+    from game.systems.render import RenderSystem
+
+#: One table row: the setting, its frame time and its shadow error figures.
+Row = dict[str, str | int | float]
 
 SIZE = (1280, 720)
 SIM_TIME = 1.2
@@ -41,13 +51,13 @@ QUICK_FRAMES = 2
 class Setting:
     size: int
     pcf: int
-    #: RenderSystem's floor_shadows: "auto" (the floor light map here), "masks", "maps".
-    floor: str = "auto"
+    #: How the floor gets its shadows (AUTO: the floor light map in this scene).
+    floor: FloorShadows = FloorShadows.AUTO
 
     @property
     def label(self) -> str:
         return f"{self.size} / {self.pcf}" + (
-            "" if self.floor == "auto" else f" ({self.floor} on floor)"
+            "" if self.floor is FloorShadows.AUTO else f" ({self.floor.value} on floor)"
         )
 
 
@@ -58,7 +68,9 @@ def settings(quick: bool) -> list[Setting]:
         for p in (QUICK_PCF if quick else PCF)
     ]
     if not quick:
-        out += [Setting(s, 4, f) for f in ("masks", "maps") for s in (512, 1024)]
+        out += [
+            Setting(s, 4, f) for f in (FloorShadows.MASKS, FloorShadows.MAPS) for s in (512, 1024)
+        ]
     return out
 
 
@@ -80,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     cases = settings(args.quick)
     renderers = {c: RenderSystem(ctx, floor_shadows=c.floor) for c in cases}
 
-    def draw(c: Setting):
+    def draw(c: Setting) -> Callable[[], None]:
         def go() -> None:
             world.render.shadow_map_size, world.render.pcf = c.size, c.pcf
             renderers[c].update(world, fbo, vp)
@@ -91,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
         ctx, {c.label: draw(c) for c in cases}, QUICK_FRAMES if args.quick else FRAMES
     )
     probe = ErrorProbe(world, ctx, fbo)
-    rows = []
+    rows: list[Row] = []
     for c in cases:
         err = probe.measure(renderers[c], c)
         rows.append(
@@ -99,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
                 "setting": c.label,
                 "map": c.size,
                 "pcf": c.pcf,
-                "floor": c.floor,
+                "floor": c.floor.value,
                 "ms": statistics.median(times[c.label]),
                 **err,
             }
@@ -112,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
         renderers[c].release()
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    _write(rows, out, ctx.info.get("GL_RENDERER", "?"), (load, os.getloadavg()[0]))
+    _write(rows, out, str(ctx.info.get("GL_RENDERER", "?")), (load, os.getloadavg()[0]))
     print(f"wrote {out / 'shadows.csv'}, {out / 'shadows.md'}")
     return 0
 
@@ -120,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
 class ErrorProbe:
     """Shadow error of a renderer against the ray-cast truth (see the module docstring)."""
 
-    def __init__(self, world: World, ctx, fbo) -> None:
+    def __init__(self, world: World, ctx: moderngl.Context, fbo: moderngl.Framebuffer) -> None:
         import trimesh
 
         from game.assets.mesh import load_mesh
@@ -138,11 +150,13 @@ class ErrorProbe:
                 data = load_mesh(it.mesh, it.size)
                 pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
                 meshes.append(trimesh.Trimesh(pos, data.indices, process=False))
-        self.casters = trimesh.util.concatenate(meshes)
+        casters = trimesh.util.concatenate(meshes)
+        assert isinstance(casters, trimesh.Trimesh)
+        self.casters = casters
         self.floor_y = floor.y if floor else 0.0
-        self._truth_cache: tuple | None = None
+        self._truth_cache: tuple[np.ndarray, np.ndarray] | None = None
 
-    def _render(self, renderer, setting: Setting):
+    def _render(self, renderer: RenderSystem, setting: Setting) -> tuple[np.ndarray, np.ndarray]:
         from game.systems.render import read_depth, read_pixels
 
         w = self.world
@@ -161,11 +175,13 @@ class ErrorProbe:
             w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights = saved
         return img, depth
 
-    def _receivers(self, depth: np.ndarray):
+    def _receivers(
+        self, depth: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[Material], np.ndarray]:
         """World points, normals, materials of floor and board-top pixels."""
         from game.systems.render.camera import look_at, perspective
+        from game.systems.render.scene import FAR, NEAR
         from game.systems.render.shadow_truth import unproject
-        from game.systems.render.system import FAR, NEAR
 
         cam = self.world.camera
         pts = unproject(
@@ -175,7 +191,7 @@ class ErrorProbe:
         )
         normals = np.zeros_like(pts)
         mat_idx = np.full(depth.shape, -1)
-        mats = []
+        mats: list[Material] = []
         for e in self.world.entities:
             pose = e.transform.at(self.world.clock.alpha)
             if e.kind is EntityKind.FLOOR:
@@ -205,7 +221,7 @@ class ErrorProbe:
         dirs = np.ascontiguousarray(np.broadcast_to(to_light, pts.shape))
         return self.casters.ray.intersects_any(pts + normals * 1e-4, dirs)
 
-    def measure(self, renderer, setting: Setting) -> dict[str, float]:
+    def measure(self, renderer: RenderSystem, setting: Setting) -> dict[str, float]:
         img, depth = self._render(renderer, setting)
         pts, normals, mat_idx, mats, valid = self._receivers(depth)
         if self._truth_cache is None:
@@ -227,7 +243,15 @@ class ErrorProbe:
             "texel_mm": 1000.0 * texel,
         }
 
-    def _classify(self, img, pts, normals, mat_idx, mats, valid) -> np.ndarray:
+    def _classify(
+        self,
+        img: np.ndarray,
+        pts: np.ndarray,
+        normals: np.ndarray,
+        mat_idx: np.ndarray,
+        mats: list[Material],
+        valid: np.ndarray,
+    ) -> np.ndarray:
         d = np.asarray(self.light.direction, dtype=np.float64)
         lvec = -d / np.linalg.norm(d)
         eye = np.asarray(self.world.camera.position, dtype=np.float64)
@@ -252,20 +276,27 @@ class ErrorProbe:
             out[sel] = vis < 0.5
         return out
 
-    def _texel(self, renderer, setting: Setting) -> float:
-        if setting.floor == "auto" and renderer.light_map.texture is not None:
+    def _texel(self, renderer: RenderSystem, setting: Setting) -> float:
+        if setting.floor is FloorShadows.AUTO and renderer.light_map.texture is not None:
             return renderer.light_map.texel
-        if setting.floor == "masks" and renderer.masks.groups:
+        if setting.floor is FloorShadows.MASKS and renderer.masks.groups:
             return 1.0 / (renderer.masks.size * renderer.masks.groups[0].rect[2])
         return renderer.shadows.lights[0].texel if renderer.shadows.lights else 0.0
 
-    def _band(self, pts, normals, truth, valid, texel) -> np.ndarray:
+    def _band(
+        self,
+        pts: np.ndarray,
+        normals: np.ndarray,
+        truth: np.ndarray,
+        valid: np.ndarray,
+        texel: float,
+    ) -> np.ndarray:
         from game.systems.render.shadow_truth import penumbra_band
 
         return penumbra_band(pts, normals, truth, valid, texel, self._truth)
 
 
-def _write(rows: list[dict], out: Path, renderer: str, load: tuple[float, float]) -> None:
+def _write(rows: list[Row], out: Path, renderer: str, load: tuple[float, float]) -> None:
     keys = [
         "setting",
         "map",

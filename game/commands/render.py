@@ -13,6 +13,7 @@ import math
 import re
 import sys
 import time
+from collections.abc import Iterable
 from pathlib import Path
 
 import numpy as np
@@ -112,12 +113,18 @@ def run(args: argparse.Namespace) -> int:
     renderer = RenderSystem(ctx)
     viewport = (0, 0, *size)
 
+    said: set[str] = set()
+
     def frame(t: float) -> np.ndarray:
         clock.seek(t)
         renderer.update(world, fbo, viewport)
         problems = renderer.problems()
         if problems:
             raise UserError("; ".join(problems))
+        for note in renderer.notices():  # what the GL context's limits left out
+            if note not in said:
+                said.add(note)
+                print(f"swingball: {note}", file=sys.stderr)
         return read_pixels(fbo, viewport)
 
     try:
@@ -180,7 +187,9 @@ class Progress:
         sys.stderr.flush()
 
 
-def write_video(frames, out: Path, size: tuple[int, int], fps: float, count: int) -> Path:
+def write_video(
+    frames: Iterable[np.ndarray], out: Path, size: tuple[int, int], fps: float, count: int
+) -> Path:
     """Encode frames to `out`; an MP4 falls back to a GIF beside it if ffmpeg fails."""
     _parent(out)
     progress = Progress(count)
@@ -190,7 +199,7 @@ def write_video(frames, out: Path, size: tuple[int, int], fps: float, count: int
     if suffix != ".mp4":
         raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
     try:
-        import imageio_ffmpeg
+        import imageio_ffmpeg  # type: ignore[import-untyped]  # no type information
 
         writer = imageio_ffmpeg.write_frames(
             str(out),
@@ -216,7 +225,9 @@ def write_video(frames, out: Path, size: tuple[int, int], fps: float, count: int
     return out
 
 
-def _write_animated(frames, out: Path, fps: float, progress: Progress) -> Path:
+def _write_animated(
+    frames: Iterable[np.ndarray], out: Path, fps: float, progress: Progress
+) -> Path:
     from PIL import Image
 
     images = []

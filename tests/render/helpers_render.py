@@ -12,7 +12,7 @@ import numpy as np
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import SceneConfig
 from game.systems.render.camera import look_at, perspective
-from game.systems.render.system import FAR, NEAR
+from game.systems.render.scene import FAR, NEAR
 from game.world.build import FLOOR_THICKNESS
 from game.world.components import (
     BallBody,

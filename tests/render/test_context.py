@@ -6,11 +6,19 @@ import pytest
 
 from game.systems.render.context import RenderError, check_capabilities
 
+#: What a minimal GL 3.3 context reports, but for a texture size the renderer can use.
+GL33 = {
+    "GL_MAX_TEXTURE_IMAGE_UNITS": 16,
+    "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS": 48,
+    "GL_MAX_TEXTURE_SIZE": 4096,
+    "GL_MAX_FRAGMENT_INPUT_COMPONENTS": 128,
+}
+
 
 class FakeContext:
     def __init__(self, version: int, **info: int) -> None:
         self.version_code = version
-        self.info = {"GL_RENDERER": "FakeGL", **info}
+        self.info = {"GL_RENDERER": "FakeGL", **GL33, **info}
 
 
 def test_gl_below_3_3_is_named():
@@ -18,9 +26,23 @@ def test_gl_below_3_3_is_named():
         check_capabilities(FakeContext(320))
 
 
-def test_too_few_texture_units_is_named():
-    with pytest.raises(RenderError, match="16 fragment texture units.*needs 21"):
-        check_capabilities(FakeContext(450, GL_MAX_TEXTURE_IMAGE_UNITS=16))
+def test_gl_3_3s_sixteen_texture_units_are_enough():
+    check_capabilities(FakeContext(330), required=())
+
+
+@pytest.mark.parametrize(
+    "key,have,needs",
+    [
+        # The albedo and the four floor masks of 16 lights (depth maps can share one).
+        ("GL_MAX_TEXTURE_IMAGE_UNITS", 4, r"4 fragment texture units.*needs 5"),
+        # Bound at once: albedo, 15 depth-map textures, 4 floor masks.
+        ("GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", 19, r"19 combined texture units.*needs 20"),
+        ("GL_MAX_FRAGMENT_INPUT_COMPONENTS", 64, r"64 fragment input components.*needs 88"),
+    ],
+)
+def test_a_limit_below_the_renderers_need_is_named(key, have, needs):
+    with pytest.raises(RenderError, match=rf"{needs} \(FakeGL\)"):
+        check_capabilities(FakeContext(450, **{key: have}), required=())
 
 
 def test_a_capable_context_passes(ctx):

@@ -21,13 +21,13 @@ from helpers_render import (
 )
 
 from game.assets.mesh import load_mesh
-from game.systems.render import RenderSystem, read_depth, read_pixels
+from game.systems.render import FloorShadows, RenderSystem, ShadowPath, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items
 from game.systems.render.meshes import top_face_first
+from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadow_truth import penumbra_band, unproject
-from game.systems.render.system import FAR, NEAR
 from game.world.components import Camera, DirectionalLight
 
 SIZE = (256, 256)
@@ -51,7 +51,7 @@ def _world(mat=MAT, lights=LIGHTS):
     )
 
 
-def _render(ctx, world, floor_shadows="auto"):
+def _render(ctx, world, floor_shadows=FloorShadows.AUTO):
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx, floor_shadows=floor_shadows)
     try:
@@ -134,8 +134,8 @@ def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
 def test_light_map_matches_the_masks_it_replaces(ctx):
     """Same picture as the per-light masks, up to their different texel grids."""
     world = _world()
-    with_map, _, info = _render(ctx, world, "auto")
-    with_masks, _, masks_info = _render(ctx, world, "masks")
+    with_map, _, info = _render(ctx, world, FloorShadows.AUTO)
+    with_masks, _, masks_info = _render(ctx, world, FloorShadows.MASKS)
     assert info["map"] and masks_info["masks"] == 1 and not masks_info["map"]
     diff = np.abs(with_map - with_masks).max(axis=2)
     assert (diff > 3).mean() < 0.01
@@ -185,7 +185,7 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
     cam = Camera((0.3, 0.25, 3.2), (0.0, -0.05, 2.0), 40.0)
     mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
 
-    def render(ball_z: float, floor_shadows: str = "auto"):
+    def render(ball_z: float, floor_shadows: FloorShadows = FloorShadows.AUTO):
         entities = [
             floor_entity(1, size=(4.0, 4.0), mat=mat),
             ball_entity(2, pos=(0.0, 0.1), radius=0.08, z=ball_z, mat=mat),
@@ -196,16 +196,20 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
         fbo = offscreen_framebuffer(ctx, SIZE)
         rs = RenderSystem(ctx, floor_shadows=floor_shadows)
         try:
-            rs.update(world, fbo, (0, 0, *SIZE))
-            floor = next(i for i in build_items(world)[0] if i.floor)
-            skipped = rs._sides_unshadowable(floor, rs.meshes.get(floor.mesh, floor.size, "floor"))
+            paths = rs.update(world, fbo, (0, 0, *SIZE)).shadow_paths
+            # With the light map the floor's top face reads it and its sides the depth maps
+            # or nothing; the ball always reads the depth maps.
+            skipped = paths.get(ShadowPath.NONE, 0) == 1
+            if floor_shadows is FloorShadows.AUTO:
+                assert paths[ShadowPath.FLOOR_LIGHT] == 1
+                assert paths[ShadowPath.DEPTH_MAPS] == (1 if skipped else 2)
             return read_pixels(fbo, (0, 0, *SIZE)).astype(int), skipped
         finally:
             rs.release()
             free_target(ctx, fbo)
 
     beyond, skipped = render(2.3)
-    maps, _ = render(2.3, "maps")
+    maps, _ = render(2.3, FloorShadows.MAPS)
     away, _ = render(-5.0)
     assert not skipped
     darker = (away - beyond).max(axis=2) > 40

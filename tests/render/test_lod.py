@@ -41,14 +41,14 @@ def _camera_at(distance: float) -> Camera:
 def test_a_board_whose_rounded_edges_are_below_a_pixel_is_drawn_low_poly(ctx, monkeypatch):
     """At 5 m in 1280x720 the board spans ~165 px (the size rule keeps it full) but its
     rounded edges' millimetre strips are ~1 px: low-poly. At 1 m they are several pixels."""
-    from game.systems.render import system
+    from game.systems.render import scene
 
     board = board_entity(1, center=(0.0, 1.0), board=(1.4, 0.05, 0.8), mat=material())
     hd = (1280, 720)
     full = _triangles(ctx, board, _camera_at(5.0), hd, lod=False)
     assert _triangles(ctx, board, _camera_at(1.0), hd) == full
     assert _triangles(ctx, board, _camera_at(5.0), hd) < full / 4
-    monkeypatch.setattr(system, "LOD_EDGE_PIXELS", -1.0)
+    monkeypatch.setattr(scene, "LOD_EDGE_PIXELS", -1.0)
     assert _triangles(ctx, board, _camera_at(5.0), hd) == full
 
 

@@ -20,12 +20,12 @@ from helpers_render import (
 )
 
 from game.assets.mesh import load_mesh
-from game.systems.render import RenderSystem, read_depth, read_pixels
+from game.systems.render import FloorShadows, RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items
+from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadow_truth import penumbra_band, unproject
-from game.systems.render.system import FAR, NEAR
 from game.world.components import Camera, DirectionalLight
 
 SIZE = (256, 256)
@@ -62,7 +62,13 @@ def _truth(casters: trimesh.Trimesh, points: np.ndarray, normals: np.ndarray) ->
 
 
 @pytest.mark.parametrize(
-    "receiver,floor", [("floor", "auto"), ("floor", "masks"), ("floor", "maps"), ("board", "auto")]
+    "receiver,floor",
+    [
+        ("floor", FloorShadows.AUTO),
+        ("floor", FloorShadows.MASKS),
+        ("floor", FloorShadows.MAPS),
+        ("board", FloorShadows.AUTO),
+    ],
 )
 def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     entities, cam = _scene()
@@ -75,10 +81,10 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
         rs.update(world, fbo, (0, 0, *SIZE))
         img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
         depth = read_depth(fbo, (0, 0, *SIZE))
-        if receiver == "floor" and floor == "auto":
+        if receiver == "floor" and floor is FloorShadows.AUTO:
             assert rs.light_map.texture is not None and not rs.masks.groups
             texel = rs.light_map.texel
-        elif receiver == "floor" and floor == "masks":
+        elif receiver == "floor" and floor is FloorShadows.MASKS:
             texel = 1.0 / (rs.masks.size * rs.masks.groups[0].rect[2])
         else:
             texel = rs.shadows.lights[0].texel
@@ -166,7 +172,7 @@ def test_ball_shadow_falls_on_board_and_floor(ctx):
     assert darker.sum() > 300
 
 
-@pytest.mark.parametrize("floor", ["auto", "maps"])
+@pytest.mark.parametrize("floor", [FloorShadows.AUTO, FloorShadows.MAPS])
 def test_shadow_edges_stay_put_while_other_casters_move(ctx, floor):
     """Moving one board changes every light's fitted extent. The texel grid is snapped, so
     the other board and its shadow keep exactly their pixels from frame to frame, except

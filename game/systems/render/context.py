@@ -1,7 +1,8 @@
 """GL context creation and the capability check the renderer needs at start.
 
 Everything the renderer uses is core GL 3.3 except anisotropic filtering, which is used only
-where present. A context that lacks something gives one `RenderError` naming it.
+where present. A context that lacks something gives one `RenderError` naming it; the limits
+it is checked against (texture units, sizes, varyings) are read through limits.read_limits.
 Extra requirements (a GL version such as "4.6", or extension names) can be asked for in the
 SWINGBALL_GL_REQUIRE environment variable, comma-separated: to check a driver before relying
 on it, and to test that a missing feature stops the app at start with its name.
@@ -12,16 +13,23 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Sequence
+from typing import Any
 
 import moderngl
 
+from game.config.schema import MAX_LIGHTS
 from game.errors import UserError
+from game.systems.render.limits import (
+    MIN_TEXTURE_UNITS,
+    GlLimits,
+    combined_units_needed,
+    read_limits,
+)
 
-#: Texture units the renderer needs at 16 lights: albedo, 16 shadow maps, 4 floor masks.
-MIN_TEXTURE_UNITS = 21
 MIN_TEXTURE_SIZE = 4096
-#: Varying components at 16 lights: 16 light-space positions, 16 Gouraud terms, the rest.
-MIN_VARYINGS = 96
+#: Varying components at MAX_LIGHTS lights: a light-space position (3) and Gouraud terms (2)
+#: per light, plus the world position, normal and uv.
+MIN_VARYINGS = MAX_LIGHTS * (3 + 2) + 3 + 3 + 2
 #: Environment variable naming extra required features, comma-separated.
 REQUIRE_ENV = "SWINGBALL_GL_REQUIRE"
 
@@ -55,28 +63,51 @@ def check_required(ctx: moderngl.Context, features: Sequence[str]) -> None:
             )
 
 
-def check_capabilities(ctx: moderngl.Context, required: Sequence[str] | None = None) -> None:
+def check_capabilities(
+    ctx: moderngl.Context, required: Sequence[str] | None = None, limits: GlLimits | None = None
+) -> None:
     """Raise RenderError naming the first missing feature; return quietly when all is there.
 
-    `required` adds GL versions or extension names (default: SWINGBALL_GL_REQUIRE)."""
+    `required` adds GL versions or extension names (default: SWINGBALL_GL_REQUIRE);
+    `limits` replaces the context's own (default: `read_limits(ctx)`)."""
     if ctx.version_code < 330:
         raise RenderError(
             f"OpenGL 3.3 core is required, this context offers {ctx.version_code // 100}."
             f"{ctx.version_code // 10 % 10} ({ctx.info.get('GL_RENDERER', 'unknown renderer')})"
         )
+    check_limits(read_limits(ctx) if limits is None else limits)
+    check_required(ctx, required_features() if required is None else required)
+
+
+def check_limits(limits: GlLimits) -> None:
+    """RenderError naming the first limit below what the renderer needs."""
     checks = [
-        ("GL_MAX_TEXTURE_IMAGE_UNITS", MIN_TEXTURE_UNITS, "fragment texture units"),
-        ("GL_MAX_TEXTURE_SIZE", MIN_TEXTURE_SIZE, "texture size"),
-        ("GL_MAX_FRAGMENT_INPUT_COMPONENTS", MIN_VARYINGS, "fragment input components"),
+        (
+            "GL_MAX_TEXTURE_IMAGE_UNITS",
+            limits.texture_units,
+            MIN_TEXTURE_UNITS,
+            "fragment texture units",
+        ),
+        (
+            "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS",
+            limits.combined_texture_units,
+            combined_units_needed(limits),
+            "combined texture units",
+        ),
+        ("GL_MAX_TEXTURE_SIZE", limits.max_texture_size, MIN_TEXTURE_SIZE, "texture size"),
+        (
+            "GL_MAX_FRAGMENT_INPUT_COMPONENTS",
+            limits.fragment_inputs,
+            MIN_VARYINGS,
+            "fragment input components",
+        ),
     ]
-    for key, need, what in checks:
-        have = ctx.info.get(key)
-        if have is not None and int(have) < need:
+    for key, have, need, what in checks:
+        if have < need:
             raise RenderError(
                 f"the GL context has {have} {what} ({key}); the renderer needs "
-                f"{need} ({ctx.info.get('GL_RENDERER', '?')})"
+                f"{need} ({limits.renderer})"
             )
-    check_required(ctx, required_features() if required is None else required)
 
 
 def max_anisotropy(ctx: moderngl.Context) -> float:
@@ -92,7 +123,8 @@ def create_headless(
 ) -> tuple[moderngl.Context, moderngl.Framebuffer]:
     """A standalone EGL context (no display needed) and an RGBA8 + depth framebuffer."""
     try:
-        ctx = moderngl.create_standalone_context(backend="egl", require=330)
+        settings: dict[str, Any] = {"backend": "egl"}
+        ctx = moderngl.create_standalone_context(require=330, **settings)
     except Exception as exc:  # moderngl raises bare Exception subclasses per backend
         raise RenderError(
             f"cannot create a headless OpenGL 3.3 context through EGL: {exc}"

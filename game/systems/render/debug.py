@@ -11,7 +11,8 @@ import numpy as np
 from game.systems.render.camera import gl_bytes
 from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScreenQuad
-from game.systems.render.programs import Programs
+from game.systems.render.limits import LIGHTS_PER_MASK
+from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import FloorMasks, ShadowMaps
 from game.world.components import EntityKind
@@ -41,14 +42,15 @@ def draw_shadow_debug(
     w, h = viewport[2], viewport[3]
     ph = 2 * PANEL
     pw = ph * h / max(w, 1)
-    tex = shadows.lights[index].texture
+    light = shadows.lights[index]
+    tex = light.texture
     tex.compare_func = ""  # read raw depth, not comparisons
-    quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0)
+    quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0, uv_rect=light.uv_rect)
     tex.compare_func = "<="
-    group = index // 4
+    group, channel = divmod(index, LIGHTS_PER_MASK)
     beside = (1.0 - 2 * pw - 0.01, -1.0, pw, ph)
     if group < len(masks.groups):
-        quad.draw(masks.groups[group].texture, beside, channel=index % 4)
+        quad.draw(masks.groups[group].texture, beside, channel=channel)
     elif floor_light.texture is not None:
         # The part in use, its aspect kept within the panel (white: all light arrives).
         (cw, ch), (uw, uh) = floor_light.capacity, floor_light.used
@@ -149,7 +151,7 @@ class PhysicsOverlay:
             )
         assert self._vbo is not None and self._vao is not None
         self._vbo.write(data)
-        self._prog["u_view_proj"].write(gl_bytes(view_proj))
+        set_uniform(self._prog, "u_view_proj", gl_bytes(view_proj))
         self._res.ctx.disable(moderngl.DEPTH_TEST)
         self._vao.render(moderngl.LINES, vertices=len(lines))
         return 1

@@ -18,8 +18,9 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
+from game.config.schema import MAX_LIGHTS
 from game.systems.render.items import FloorPlane
-from game.systems.render.programs import Programs
+from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
     MIN_DOWNWARD,
@@ -39,7 +40,8 @@ GRANULE = 128
 
 
 class FloorLight:
-    """One RGBA8 map of the floor's shadowed irradiance / `unshadowed` (rgb), <= 16 lights."""
+    """One RGBA8 map of the floor's shadowed irradiance / `unshadowed` (rgb), up to
+    MAX_LIGHTS lights (each a depth layer of its pass: see floor_light.vert)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
@@ -47,15 +49,16 @@ class FloorLight:
         self.texture: moderngl.Texture | None = None
         self._depth: moderngl.Renderbuffer | None = None
         self._fbo: moderngl.Framebuffer | None = None
-        self.capacity = (0, 0)
+        #: The texture's size in texels (it is reused while the used part fits).
+        self.capacity: tuple[int, int] = (0, 0)
         #: Texels the current frame uses, from the texture's corner.
-        self.used = (0, 0)
+        self.used: tuple[int, int] = (0, 0)
         #: x0, z0, 1/width, 1/depth: floor (x, z) -> texture uv (the used part and beyond).
-        self.rect = (0.0, 0.0, 1.0, 1.0)
+        self.rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
         #: Texel size in metres.
         self.texel = 0.0
         #: Unshadowed irradiance E0 (rgb): the map's 1.0, where no caster falls.
-        self.unshadowed = (0.0, 0.0, 0.0)
+        self.unshadowed: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
     def uv_max(self) -> tuple[float, float]:
@@ -81,7 +84,8 @@ class FloorLight:
             ],
             dtype="f4",
         )
-        self.unshadowed = tuple(float(v) for v in terms.sum(axis=0))
+        total = terms.sum(axis=0)
+        self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
         self._fit(dirs, lo, hi, floor, size)
         assert self._fbo is not None
@@ -91,18 +95,18 @@ class FloorLight:
         if batch.empty:
             return
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
-        pad = np.zeros((16, 3), dtype="f4")
+        pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
         pad[: len(dirs)] = np.asarray(dirs, dtype="f4")
-        prog["u_dirs"].write(pad.tobytes())
-        pad = np.zeros((16, 3), dtype="f4")
+        set_uniform(prog, "u_dirs", pad.tobytes())
+        pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
         pad[: len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
-        prog["u_terms"].write(pad.tobytes())
-        prog["u_lights"].value = len(lights)
-        prog["u_floor_y"].value = floor.y
-        prog["u_rect"].value = self._viewport_rect()
+        set_uniform(prog, "u_terms", pad.tobytes())
+        set_uniform(prog, "u_lights", len(lights))
+        set_uniform(prog, "u_floor_y", floor.y)
+        set_uniform(prog, "u_rect", self._viewport_rect())
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.depth_func = "<"
-        ctx.blend_equation = moderngl.FUNC_REVERSE_SUBTRACT
+        ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
         vao = gpu.vao(prog)
         if gpu.n_open:
@@ -118,7 +122,7 @@ class FloorLight:
             ctx.cull_face = "back"
             vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3, instances=len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
-        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
 
     def _fit(
@@ -154,17 +158,22 @@ class FloorLight:
             and used[0] * used[1] * 4 > cw * ch
         ):
             return
-        size = tuple(min(-(-u // GRANULE) * GRANULE, MAX_TEXELS) for u in used)
+        size = (_granular(used[0]), _granular(used[1]))
         self.release()
         self.texture = self._res.texture(size, 4)
         self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
         self.texture.repeat_x = self.texture.repeat_y = False
         self._depth = self._res.depth_renderbuffer(size)
         self._fbo = self._res.framebuffer([self.texture], self._depth)
-        self.capacity = size  # type: ignore[assignment]
+        self.capacity = size
 
     def release(self) -> None:
         for obj in (self._fbo, self.texture, self._depth):
             self._res.release(obj)
         self._fbo = self.texture = self._depth = None
         self.capacity = (0, 0)
+
+
+def _granular(texels: int) -> int:
+    """`texels` rounded up to a whole GRANULE, at most MAX_TEXELS."""
+    return min(-(-texels // GRANULE) * GRANULE, MAX_TEXELS)

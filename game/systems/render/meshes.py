@@ -1,4 +1,4 @@
-"""GPU copies of meshes from game.assets, cached by (path, size, level of detail).
+"""GPU copies of meshes from game.assets, cached by (path, size, level of detail, layout).
 
 A mesh keeps its CPU arrays (the shadow-caster batch transforms them each frame) and one
 vertex array per program it has been drawn with. Meshes no entity used for a while are freed.
@@ -14,19 +14,25 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from game.assets.mesh import load_mesh
+from game.assets.mesh import Lod, MeshData, load_mesh
 from game.errors import AssetError
 from game.systems.render.camera import box_corners
+from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
 
 Size = tuple[float, float, float]
-#: (path, size, lod) -> an object with positions, normals, uvs, indices, closed (MeshData).
-MeshLoader = Callable[[Path, Size, str], object]
+#: (path, size, detail) -> the mesh (raises AssetError for a file that cannot be used).
+MeshLoader = Callable[[Path, Size, MeshDetail], MeshData]
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
+#: game.assets.mesh's name for each level of detail.
+ASSET_LOD: dict[MeshDetail, Lod] = {MeshDetail.FULL: "full", MeshDetail.CASTER: "caster"}
+#: A cached mesh: path, size, level of detail, and whether the top face comes first.
+CacheKey = tuple[Path, Size, MeshDetail, bool]
 
 
-def default_loader(path: Path, size: Size, lod: str) -> object:
-    return load_mesh(path, size, lod=lod)  # type: ignore[arg-type]
+def default_loader(path: Path, size: Size, detail: MeshDetail) -> MeshData:
+    """Loads through game.assets.mesh (which caches parsed files itself)."""
+    return load_mesh(path, size, lod=ASSET_LOD[detail])
 
 
 @dataclass
@@ -40,8 +46,8 @@ class GpuMesh:
     ibo: moderngl.Buffer
     vaos: dict[int, moderngl.VertexArray] = field(default_factory=dict)
     last_used: int = 0
-    #: The "floor" variant: how many leading triangles form the top face (+y, highest y),
-    #: and whether all the others lie in the faces of the mesh's bounding box.
+    #: Meshes from `MeshCache.floor`: how many leading triangles form the top face (+y,
+    #: highest y), and whether all the others lie in the faces of the mesh's bounding box.
     top_triangles: int = 0
     sides_on_box: bool = False
     _edges: dict[tuple[float, float, float], float] = field(default_factory=dict)
@@ -116,47 +122,55 @@ class MeshCache:
         self._res = resources
         self._loader = loader
         self._keep = keep_frames
-        self._meshes: dict[tuple, GpuMesh] = {}
+        self._meshes: dict[CacheKey, GpuMesh] = {}
         self._frame = 0
         #: Meshes that could not be loaded: path -> the AssetError's message (not drawn).
         self.failed: dict[Path, str] = {}
 
-    def get(self, path: Path, size: Size, lod: str = "full") -> GpuMesh:
-        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file.
+    def get(self, path: Path, size: Size, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
+        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file."""
+        return self._get(path, size, detail, False)
 
-        `lod` is a level of detail the loader knows ("full", "caster"), or "floor": the
-        full mesh with its top-face triangles first (see `top_face_first`)."""
+    def floor(self, path: Path, size: Size) -> GpuMesh:
+        """The full mesh with its top face's triangles first (`top_face_first`), and
+        `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
+        return self._get(path, size, MeshDetail.FULL, True)
+
+    def _get(self, path: Path, size: Size, detail: MeshDetail, top_first: bool) -> GpuMesh:
         # Items carry Path objects and float tuples already; rebuilding them (Path() parses
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
-        key = (path, size if type(size) is tuple else tuple(float(s) for s in size), lod)
-        mesh = self._meshes.get(key)
+        sized = size if type(size) is tuple else _floats(size)
+        mesh = self._meshes.get((path, sized, detail, top_first))
         if mesh is None:
-            key = (path, tuple(float(s) for s in size), lod)
+            sized = _floats(size)
             try:
-                data = self._loader(path, key[1], "full" if lod == "floor" else lod)
+                data = self._loader(path, sized, detail)
             except AssetError as exc:
                 self.failed[path] = str(exc)
                 raise
-            verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
-            idx = np.ascontiguousarray(data.indices, dtype="u4")
-            top, boxed = 0, False
-            if lod == "floor":
-                pos = np.asarray(data.positions, dtype=np.float64)
-                idx, top = top_face_first(pos, idx)
-                boxed = on_box_faces(pos, idx[top:])
-            mesh = GpuMesh(
-                np.asarray(data.positions, dtype=np.float64),
-                idx,
-                bool(data.closed),
-                self._res.buffer(verts.tobytes()),
-                self._res.buffer(idx.tobytes()),
-                top_triangles=top,
-                sides_on_box=boxed,
-            )
-            self._meshes[key] = mesh
+            mesh = self._upload(data, top_first)
+            self._meshes[(path, sized, detail, top_first)] = mesh
         mesh.last_used = self._frame
         return mesh
+
+    def _upload(self, data: MeshData, top_first: bool) -> GpuMesh:
+        verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
+        idx = np.ascontiguousarray(data.indices, dtype="u4")
+        positions = np.asarray(data.positions, dtype=np.float64)
+        top, boxed = 0, False
+        if top_first:
+            idx, top = top_face_first(positions, idx)
+            boxed = on_box_faces(positions, idx[top:])
+        return GpuMesh(
+            positions,
+            idx,
+            bool(data.closed),
+            self._res.buffer(verts.tobytes()),
+            self._res.buffer(idx.tobytes()),
+            top_triangles=top,
+            sides_on_box=boxed,
+        )
 
     def end_frame(self) -> None:
         """Free meshes unused for `keep_frames` frames (their VAOs with them)."""
@@ -178,3 +192,7 @@ class MeshCache:
         for mesh in self._meshes.values():
             self._free(mesh)
         self._meshes.clear()
+
+
+def _floats(size: Size) -> Size:
+    return (float(size[0]), float(size[1]), float(size[2]))

@@ -1,24 +1,50 @@
 """Shader programs loaded from shaders/ by name, specialised with prepended #defines.
 
-The main pass is compiled per light count, shading mode, shadow setting and PCF taps so
-the per-light code is unrolled with constant indices (sampler arrays need them) and no
-fragment pays for lights that are not there. Programs are cached by their key.
+The main pass is compiled per light count, shading mode, shadow path and PCF taps so the
+per-light code is unrolled with constant indices (sampler arrays need them) and no fragment
+pays for lights that are not there. Programs are cached by their key. Every program also
+gets the constants Python and GLSL share (`shared_defines`): MAX_LIGHTS, LIGHTS_PER_MASK
+and the ShadowPath numbers, so no shader writes them out.
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import moderngl
 
 from game import SHADERS_DIR
+from game.config.schema import MAX_LIGHTS
 from game.systems.render.context import RenderError
+from game.systems.render.limits import LIGHTS_PER_MASK, mask_groups
+from game.systems.render.modes import ShadowPath, shadow_path_defines
 from game.systems.render.resources import Resources
 
 INCLUDE = re.compile(r'^\s*#include\s+"([^"/\\]+)"\s*$')
+#: Shading mode (the scene's `render.shading`) -> the define that selects it.
 SHADING_DEFINES = {"flat": "SHADING_FLAT", "gouraud": "SHADING_GOURAUD", "phong": "SHADING_PHONG"}
+
+
+def shared_defines() -> dict[str, str]:
+    """The constants every shader is compiled with."""
+    return {
+        "MAX_LIGHTS": str(MAX_LIGHTS),
+        "LIGHTS_PER_MASK": str(LIGHTS_PER_MASK),
+        **shadow_path_defines(),
+    }
+
+
+def shading_define(shading: object) -> str:
+    """The define selecting a shading mode (the config's name for it, or an enum of them)."""
+    return SHADING_DEFINES[str(getattr(shading, "value", shading))]
+
+
+def for_each(count: int) -> str:
+    """`X(0) X(1) ... X(count - 1)`: a macro body that unrolls a loop with constant indices."""
+    return " ".join(f"X({i})" for i in range(count))
 
 
 @dataclass(frozen=True)
@@ -27,36 +53,34 @@ class SceneKey:
 
     lights: int
     shading: str
-    shadows: bool
+    shadow_path: ShadowPath
     pcf: int
-    floor_mask: bool = False
-    #: The floor's top face, shaded from the floor light map (ks = 0; floor_light.py).
-    floor_light: bool = False
-    #: The original design's packed-depth shadows (benchmark baseline, original.py).
-    original: bool = False
     #: The material has ks = 0: the specular term is skipped (exactly zero anyway).
     no_specular: bool = False
+    #: Depth maps sharing one texture as tiles (1: a texture per light; limits.py).
+    maps_per_texture: int = 1
 
 
 def scene_defines(key: SceneKey) -> dict[str, str]:
-    groups = (key.lights + 3) // 4
+    path = key.shadow_path if key.lights > 0 else ShadowPath.NONE
+    per = max(key.maps_per_texture, 1)
     return {
         "NUM_LIGHTS": str(key.lights),
-        SHADING_DEFINES[key.shading]: "1",
-        "SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
-        "FLOOR_MASK": "1" if key.floor_mask else "0",
-        "FLOOR_LIGHT": "1" if key.floor_light else "0",
-        "ORIGINAL": "1" if key.original else "0",
+        shading_define(key.shading): "1",
+        "SHADOW_PATH": f"SHADOW_PATH_{path.name}",
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "PCF_TAPS": str(key.pcf),
-        "FOR_EACH_LIGHT(X)": " ".join(f"X({i})" for i in range(key.lights)),
-        "FOR_EACH_GROUP(X)": " ".join(f"X({g})" for g in range(groups)),
+        "MAPS_PER_TEXTURE": str(per),
+        "SHADOW_TEXTURES": str(-(-key.lights // per)),
+        "FOR_EACH_LIGHT(X)": for_each(key.lights),
+        "FOR_EACH_GROUP(X)": for_each(mask_groups(key.lights)),
     }
 
 
-def source(name: str, defines: dict[str, str] | None = None, folder: Path = SHADERS_DIR) -> str:
+def source(name: str, defines: Mapping[str, str] | None = None, folder: Path = SHADERS_DIR) -> str:
     """A shader file's text with `#version 330 core` and the defines in front, and each
-    `#include "file"` line replaced by that file from the same folder (GLSL has none)."""
+    `#include "file"` line replaced by that file (GLSL has none): from the including file's
+    folder if it is there, else from `folder` (so shaders/baseline/ shares shaders/'s)."""
     lines = ["#version 330 core"]
     lines += [f"#define {k} {v}" for k, v in (defines or {}).items()]
     lines.append("#line 1")
@@ -79,42 +103,55 @@ def _expand(path: Path, folder: Path, seen: tuple[Path, ...]) -> str:
         if match is None:
             out.append(line)
             continue
+        beside = path.parent / match.group(1)
+        included = beside if beside.is_file() else folder / match.group(1)
         out.append("#line 1")
-        out.append(_expand(folder / match.group(1), folder, (*seen, path)))
+        out.append(_expand(included, folder, (*seen, path)))
         out.append(f"#line {number + 1}")  # keep compiler messages on this file's lines
     return "\n".join(out) + "\n"
 
 
 class Programs:
-    """Compiles and caches programs; `get(name, defines)` uses name.vert + name.frag."""
+    """Compiles and caches programs: `get(name, defines)` uses name.vert + name.frag."""
 
     def __init__(self, resources: Resources, folder: Path = SHADERS_DIR) -> None:
         self._res = resources
         self._folder = folder
-        self._cache: dict[tuple, moderngl.Program] = {}
+        self._cache: dict[tuple[str, str, tuple[tuple[str, str], ...]], moderngl.Program] = {}
         #: SceneKey -> program, so the per-item lookup skips building and sorting defines.
         self._scenes: dict[SceneKey, moderngl.Program] = {}
 
-    def get(self, name: str, defines: dict[str, str] | None = None) -> moderngl.Program:
-        key = (name, tuple(sorted((defines or {}).items())))
+    def get(
+        self, name: str, defines: Mapping[str, str] | None = None, vertex: str | None = None
+    ) -> moderngl.Program:
+        """The program of `name`.frag and `vertex`.vert (default `name`.vert), compiled
+        with `defines` after the shared ones (`shared_defines`)."""
+        vertex = vertex or name
+        key = (vertex, name, tuple(sorted((defines or {}).items())))
         prog = self._cache.get(key)
         if prog is None:
-            vs = source(f"{name}.vert", defines, self._folder)
-            fs = source(f"{name}.frag", defines, self._folder)
+            full = {**shared_defines(), **(defines or {})}
+            vs = source(f"{vertex}.vert", full, self._folder)
+            fs = source(f"{name}.frag", full, self._folder)
             try:
                 prog = self._res.program(vs, fs)
             except moderngl.Error as exc:
                 raise RenderError(
-                    f"shader {name} failed to compile with {defines}: {exc}"
+                    f"shader {name} failed to compile with {dict(defines or {})}: {exc}"
                 ) from None
             self._cache[key] = prog
         return prog
 
     def scene(self, key: SceneKey) -> moderngl.Program:
+        """The main pass's program for `key` (shaders/scene.*)."""
         prog = self._scenes.get(key)
         if prog is None:
             prog = self._scenes[key] = self.get("scene", scene_defines(key))
         return prog
+
+    def compiled(self) -> list[moderngl.Program]:
+        """Every program compiled so far."""
+        return list(self._cache.values())
 
     def __len__(self) -> int:
         return len(self._cache)
@@ -126,10 +163,25 @@ class Programs:
         self._scenes.clear()
 
 
+#: GL type codes of the sampler uniforms the shaders declare (sampler2D, sampler2DShadow).
+SAMPLER_TYPES = {0x8B5E, 0x8B62}
+
+
+def samplers(prog: moderngl.Program) -> int:
+    """Texture units the program's fragment stage samples (array elements counted)."""
+    count = 0
+    for name in prog:
+        member = prog[name]
+        # gl_type is a Uniform attribute moderngl's type stubs do not list.
+        if isinstance(member, moderngl.Uniform) and getattr(member, "gl_type", 0) in SAMPLER_TYPES:
+            count += max(member.array_length, 1)
+    return count
+
+
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:
     """Set a uniform if the compiler kept it (unused uniforms are optimised away)."""
     member = prog.get(name, None)
-    if member is None:
+    if not isinstance(member, moderngl.Uniform):
         return
     if isinstance(value, bytes):
         member.write(value)

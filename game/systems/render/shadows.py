@@ -1,15 +1,17 @@
-"""Shadow maps: one depth texture per directional light, plus floor-space shadow masks.
+"""Shadow maps: one depth map per directional light, plus floor-space shadow masks.
 
 Depth maps: the casters (low-poly variants, in world space in one batch) are drawn from
 each light through an orthographic projection fitted tightly to the casters' extent in
 light space, with a margin of a few texels so the map's border is always empty (lit).
 Back faces only (front faces culled) where casters are closed, a slope-scaled polygon
-offset, and a normal offset applied to receivers in the main pass keep acne away.
+offset, and a normal offset applied to receivers in the main pass keep acne away. Each map
+is a depth texture of its own, or, where the context has too few texture units for one a
+light, a tile of a texture shared with others (`limits.shadow_layout`).
 
 Floor masks: the floor is a plane, so a floor point is in a light's shadow exactly when a
 caster covers it once projected along the light onto that plane. Those projections are
-rasterized into floor-space RGBA8 textures, four lights per texture, so floor fragments
-(most of the picture) read all their lights' visibility with one fetch per PCF tap.
+rasterized into floor-space RGBA8 textures, LIGHTS_PER_MASK lights per texture, so floor
+fragments (most of the picture) read all their lights' visibility with one fetch per tap.
 """
 
 from __future__ import annotations
@@ -29,16 +31,22 @@ from game.systems.render.camera import (
     transform_points,
 )
 from game.systems.render.items import FloorPlane
-from game.systems.render.programs import Programs
+from game.systems.render.limits import LIGHTS_PER_MASK, ShadowLayout, mask_groups
+from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, TargetSet
 from game.world.components import DirectionalLight
 
 #: Texels kept empty around each map's fitted extent (PCF reaches 1.5 texels out).
 MARGIN_TEXELS = 3
+#: How far a look-up reaches from its point: 16-tap PCF's outer taps (1.5 texels) plus
+#: their bilinear footprint (0.5). Tiled look-ups are clamped this far inside the margin.
+PCF_REACH_TEXELS = 2.0
 #: glPolygonOffset(factor, units) in the shadow pass: slope-scaled plus a constant.
 POLYGON_OFFSET = (1.5, 2.0)
 #: Receivers move this many shadow texels along their normal (scaled by 1 - N.L).
 NORMAL_OFFSET_TEXELS = 1.0
+#: Largest floor mask side in texels (beyond it the texel grows).
+MAX_TEXELS = 4096
 #: Lights travelling more horizontally than this do not light the floor enough to matter.
 MIN_DOWNWARD = 0.02
 #: Fitted texels are rounded up to a power of this, and fitted extents start on a whole
@@ -86,7 +94,10 @@ class CasterBatch:
     @classmethod
     def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]) -> CasterBatch:
         """From (world positions, triangle indices, closed, world box corners) per caster."""
-        pos, closed, open_, corners = [], [], [], []
+        pos: list[np.ndarray] = []
+        closed: list[np.ndarray] = []
+        open_: list[np.ndarray] = []
+        corners: list[np.ndarray] = []
         base = 0
         for p, idx, is_closed, box in parts:
             pos.append(p)
@@ -94,7 +105,7 @@ class CasterBatch:
             (closed if is_closed else open_).append(idx + base)
             base += len(p)
 
-        def cat(xs: list, shape: tuple[int, int]) -> np.ndarray:
+        def cat(xs: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
             return np.concatenate(xs) if xs else np.zeros(shape)
 
         return cls(
@@ -191,59 +202,109 @@ class GpuBatch:
 
 @dataclass
 class LightShadow:
-    """One light's map and the matrices the main pass needs."""
+    """One light's depth map: the texture it is in, and what the main pass needs."""
+
+    texture: moderngl.Texture
+    #: world -> (u, v, depth) in 0..1 of the texture
+    matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
+    #: Texel size in metres.
+    texel: float = 0.0
+    #: The light's part of the texture as (u, v, width, height) in 0..1.
+    uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
+    #: (u0, v0, u1, v1): where look-ups are clamped in a shared texture (its tile's
+    #: fitted extent less PCF_REACH_TEXELS, so they never read a neighbouring tile).
+    clamp: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
+
+
+@dataclass
+class ShadowTexture:
+    """A depth texture (with its framebuffer) holding one light's map or several as tiles."""
 
     texture: moderngl.Texture
     fbo: moderngl.Framebuffer
-    #: world -> (u, v, depth) in 0..1
-    matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
-    texel: float = 0.0
 
 
 class ShadowMaps:
-    """Per-light depth textures (allocated per light, freed when lights go or size changes)."""
+    """Depth maps for the lights, laid out by a ShadowLayout (textures allocated as needed,
+    freed when lights go or the size or layout changes)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        self._maps = TargetSet(res, self._new_map)
+        self.layout = ShadowLayout(0, 1, 1, 1)
+        self._textures = TargetSet(res, self._new_texture)
+        #: One per light drawn with shadows, in light order.
+        self.lights: list[LightShadow] = []
 
     @property
     def size(self) -> int:
-        return self._maps.size
+        """A map's side in texels (a shared texture is `layout.cols` maps wide)."""
+        return self._textures.size
 
     @property
-    def lights(self) -> list[LightShadow]:
-        return self._maps.items
+    def textures(self) -> list[moderngl.Texture]:
+        """The depth textures in the order the main pass binds them."""
+        return [t.texture for t in self._textures.items]
 
-    def _new_map(self, size: int) -> tuple[LightShadow, tuple]:
-        tex = self._res.depth_texture((size, size))
+    @property
+    def texel_uv(self) -> tuple[float, float]:
+        """One texel of a shadow texture in texture coordinates (u, v)."""
+        size = max(self.size, 1)
+        return (1.0 / (size * self.layout.cols), 1.0 / (size * self.layout.rows))
+
+    def _new_texture(self, size: int) -> tuple[ShadowTexture, tuple[object, ...]]:
+        tex = self._res.depth_texture((size * self.layout.cols, size * self.layout.rows))
         tex.compare_func = "<="
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         tex.repeat_x = tex.repeat_y = False
         fbo = self._res.framebuffer(depth_attachment=tex)
-        return LightShadow(tex, fbo), (fbo, tex)
+        return ShadowTexture(tex, fbo), (fbo, tex)
 
     def update(
-        self, batch: CasterBatch, gpu: GpuBatch, lights: list[DirectionalLight], size: int
+        self,
+        batch: CasterBatch,
+        gpu: GpuBatch,
+        lights: list[DirectionalLight],
+        size: int,
+        layout: ShadowLayout,
     ) -> None:
-        """Fit each light to the casters and render its depth map."""
+        """Fit each light to the casters and render its depth map (`layout` holds them all:
+        `lights` has at most `layout.lights` lights)."""
         ctx = self._res.ctx
-        self._maps.ensure(len(lights), size)
+        if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
+            self._textures.resize(0)
+        self.layout = layout
+        self._textures.ensure(layout.textures, size)
+        targets = self._textures.items
         prog = self._programs.get("shadow_depth")
         vao = gpu.vao(prog) if not batch.empty else None
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
         ctx.depth_func = "<"
         ctx.polygon_offset = POLYGON_OFFSET
-        for light, ls in zip(lights, self.lights, strict=True):
-            ls.fbo.use()
-            ls.fbo.clear(depth=1.0)
+        for target in targets:
+            target.fbo.use()
+            target.fbo.clear(depth=1.0)
+        self.lights = self.lights[: len(lights)]
+        tiled = layout.per_texture > 1
+        cols, rows = layout.cols, layout.rows
+        for i, light in enumerate(lights):
+            index, col, row = layout.tile(i)
+            target = targets[index]
+            if i == len(self.lights):
+                self.lights.append(LightShadow(target.texture))
+            ls = self.lights[i]
+            ls.texture = target.texture
+            ls.uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
             if vao is None:
                 continue
             vp, ls.texel, used = fit_light(light_direction(light), batch.corners, size)
             ls.matrix = sub_rect(used, size) @ vp
-            ctx.viewport = (0, 0, *used)
-            prog["u_light_view_proj"].write(gl_bytes(vp))
+            if tiled:
+                ls.matrix = tile_matrix(col, row, cols, rows) @ ls.matrix
+                ls.clamp = tile_clamp(col, row, used, size, cols, rows)
+            target.fbo.use()
+            ctx.viewport = (col * size, row * size, *used)
+            set_uniform(prog, "u_light_view_proj", gl_bytes(vp))
             if gpu.n_closed:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = "front"
@@ -255,7 +316,27 @@ class ShadowMaps:
         ctx.cull_face = "back"
 
     def release(self) -> None:
-        self._maps.resize(0)
+        self._textures.resize(0)
+        self.lights = []
+
+
+def tile_matrix(col: int, row: int, cols: int, rows: int) -> np.ndarray:
+    """A tile's (u, v) in 0..1 -> the shared texture's, for tile (col, row) of cols x rows."""
+    m = np.eye(4)
+    m[0, 0], m[1, 1] = 1.0 / cols, 1.0 / rows
+    m[0, 3], m[1, 3] = col / cols, row / rows
+    return m
+
+
+def tile_clamp(
+    col: int, row: int, used: tuple[int, int], size: int, cols: int, rows: int
+) -> tuple[float, float, float, float]:
+    """(u0, v0, u1, v1) in the shared texture: the tile's fitted viewport `used` (from its
+    lower-left corner) less PCF_REACH_TEXELS, so clamped look-ups read only its margin."""
+    w, h = size * cols, size * rows
+    x0, y0 = col * size, row * size
+    r = PCF_REACH_TEXELS
+    return ((x0 + r) / w, (y0 + r) / h, (x0 + used[0] - r) / w, (y0 + used[1] - r) / h)
 
 
 @dataclass
@@ -300,7 +381,7 @@ def floor_area(
 
 
 class FloorMasks:
-    """Floor-space visibility for up to four lights per RGBA8 texture."""
+    """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture."""
 
     def __init__(self, res: Resources, programs: Programs, scale: float = 1.0) -> None:
         self._res = res
@@ -317,7 +398,7 @@ class FloorMasks:
     def groups(self) -> list[MaskGroup]:
         return self._groups.items
 
-    def _new_group(self, size: int) -> tuple[MaskGroup, tuple]:
+    def _new_group(self, size: int) -> tuple[MaskGroup, tuple[object, ...]]:
         tex = self._res.texture((size, size), 4)
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         tex.repeat_x = tex.repeat_y = False
@@ -333,14 +414,15 @@ class FloorMasks:
         size: int,
     ) -> None:
         ctx = self._res.ctx
-        self._groups.ensure((len(lights) + 3) // 4, min(int(size * self.scale), 4096))
+        self._groups.ensure(mask_groups(len(lights)), min(int(size * self.scale), MAX_TEXELS))
         prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
         ctx.enable(moderngl.BLEND)
-        ctx.blend_equation = moderngl.MIN
+        ctx.blend_equation = (moderngl.MIN, moderngl.MIN)
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
         for gi, group in enumerate(self.groups):
-            dirs = [light_direction(lt) for lt in lights[gi * 4 : gi * 4 + 4]]
+            first = gi * LIGHTS_PER_MASK
+            dirs = [light_direction(lt) for lt in lights[first : first + LIGHTS_PER_MASK]]
             group.rect = self._rect(dirs, lo, hi, floor)
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
@@ -348,11 +430,11 @@ class FloorMasks:
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
             safe = list(dirs)
-            while len(safe) < 4:
+            while len(safe) < LIGHTS_PER_MASK:
                 safe.append(np.array([0.0, 1.0, 0.0]))
-            prog["u_dirs"].write(np.asarray(safe, dtype="f4").tobytes())
-            prog["u_floor_y"].value = floor.y
-            prog["u_rect"].value = group.rect
+            set_uniform(prog, "u_dirs", np.asarray(safe, dtype="f4").tobytes())
+            set_uniform(prog, "u_floor_y", floor.y)
+            set_uniform(prog, "u_rect", group.rect)
             # A closed caster's front faces alone cover its whole projection: cull the rest.
             vao = gpu.vao(prog)
             if gpu.n_closed:
@@ -366,7 +448,7 @@ class FloorMasks:
                     first=gpu.n_closed * 3,
                     instances=len(dirs),
                 )
-        ctx.blend_equation = moderngl.FUNC_ADD
+        ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
 
     def _rect(

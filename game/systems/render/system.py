@@ -4,57 +4,53 @@ It reads only plain world data (entities, lights, camera, render settings) and n
 imports physics. State left behind after `update` (the app draws its HUD next): `target`
 bound with `viewport`, depth test, face culling and blending disabled, blend equation
 FUNC_ADD, polygon offset zero, texture unit 0 bound to some renderer texture. No uniform
-blocks are used, so pyglet's binding 0 is untouched.
+blocks are used, so pyglet's binding 0 is untouched. Texture units: limits.py assigns them
+(albedo 0, depth maps from 1, the floor's after them), all within the context's limits.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from collections import Counter
+from dataclasses import dataclass, field
 
 import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.errors import AssetError, UserError
-from game.systems.render.camera import (
-    gl_bytes,
-    look_at,
-    normal_matrix,
-    perspective,
-    transform_points,
-)
-from game.systems.render.context import check_capabilities, max_anisotropy
+from game.systems.render.camera import gl_bytes, transform_points
+from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
 from game.systems.render.gizmos import draw_gizmos
-from game.systems.render.items import DrawItem, FloorPlane, build_items
+from game.systems.render.items import DrawItem, FloorPlane
+from game.systems.render.limits import (
+    SHADOW_UNIT,
+    GlLimits,
+    ShadowLayout,
+    floor_unit,
+    read_limits,
+    shadow_layout,
+)
 from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
-from game.systems.render.programs import Programs, SceneKey, set_uniform
+from game.systems.render.modes import FloorShadows, MeshDetail, ShadowPath
+from game.systems.render.programs import SceneKey, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale
+from game.systems.render.scene import LightTerms, Part, SceneDrawer, View
 from game.systems.render.shadows import (
     NORMAL_OFFSET_TEXELS,
     CasterBatch,
     FloorMasks,
     GpuBatch,
     ShadowMaps,
-    light_direction,
 )
-from game.systems.render.textures import ImageLoader, TextureCache
+from game.systems.render.textures import ImageLoader
 from game.systems.render.textures import default_loader as default_image_loader
+from game.world.components import DirectionalLight
 from game.world.world import World
-
-NEAR = 0.05
-FAR = 200.0
-SHADOW_UNIT = 1  # shadow maps use units 1..16
-MASK_UNIT = 17  # floor masks use units 17..20, the floor light map unit 17
-LOD_PIXELS = 48.0
-#: ... or whose typical triangle (median shortest edge) is narrower than this on screen.
-LOD_EDGE_PIXELS = 2.0
-FLOOR_SHADOWS = ("auto", "masks", "maps")
 
 
 @dataclass
@@ -68,46 +64,66 @@ class FrameStats:
     shadow_maps: int
     scale: float
     size: tuple[int, int]
+    #: Main-pass draws by how they read their shadows.
+    shadow_paths: dict[ShadowPath, int] = field(default_factory=dict)
 
 
 class RenderSystem:
-    """Owns every GL object it creates; `release()` frees them all."""
+    """Owns every GL object it creates; `release()` frees them all.
+
+    `floor_shadows` picks how the floor gets its shadows (FloorShadows); `limits` replaces
+    the context's own limits (`limits.read_limits`), e.g. to run as on a smaller context."""
 
     def __init__(
         self,
         ctx: moderngl.Context,
         mesh_loader: MeshLoader = default_loader,
         image_loader: ImageLoader = default_image_loader,
-        floor_shadows: str = "auto",
+        floor_shadows: FloorShadows = FloorShadows.AUTO,
+        limits: GlLimits | None = None,
     ) -> None:
-        check_capabilities(ctx)
+        if not isinstance(floor_shadows, FloorShadows):
+            raise TypeError(f"floor_shadows must be a FloorShadows, not {floor_shadows!r}")
+        self.limits = read_limits(ctx) if limits is None else limits
+        check_capabilities(ctx, limits=self.limits)
         self.ctx = ctx
-        self.res = Resources(ctx)
-        self.programs = Programs(self.res)
-        self.meshes = MeshCache(self.res, mesh_loader)
-        self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
-        self.shadows = ShadowMaps(self.res, self.programs)
-        self.masks = FloorMasks(self.res, self.programs)
-        self.light_map = FloorLight(self.res, self.programs)
-        self.batch = GpuBatch(self.res, self.programs)
-        self.quad = ScreenQuad(self.res, self.programs)
+        self.scene = SceneDrawer(ctx, mesh_loader, image_loader)
+        programs = self.scene.programs
+        self.shadows = ShadowMaps(self.res, programs)
+        self.masks = FloorMasks(self.res, programs)
+        self.light_map = FloorLight(self.res, programs)
+        self.batch = GpuBatch(self.res, programs)
+        self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
-        self.overlay = PhysicsOverlay(self.res, self.programs)
+        self.overlay = PhysicsOverlay(self.res, programs)
         self.auto = AutoScale()
-        if floor_shadows not in FLOOR_SHADOWS:
-            raise ValueError(f"floor_shadows must be one of {FLOOR_SHADOWS}, not {floor_shadows!r}")
-        #: How the floor gets its shadows: "auto" (the light map, or masks where the floor
-        #: is shiny), "masks" or "maps" (the depth maps, like every other receiver).
         self.floor_shadows = floor_shadows
-        #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
-        #: low-poly variant in the main pass; 0 disables it.
-        self.lod_pixels = LOD_PIXELS
-        self._frames = 0
-        self._pixels_per_radian = 1.0
+        #: The floor's texture unit(s): after the most depth-map textures a shader takes.
+        self.floor_unit = floor_unit(self.limits)
         self._last_start: float | None = None
-        self.view_proj = np.eye(4)
         #: The casters' world box this frame (lo, hi), or None when there are none.
         self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
+        #: Why the last frame drew fewer lights than the world has ("" when it drew all).
+        self._light_note = ""
+
+    @property
+    def res(self) -> Resources:
+        """The registry every GL object of this renderer goes through."""
+        return self.scene.res
+
+    @property
+    def meshes(self) -> MeshCache:
+        return self.scene.meshes
+
+    @property
+    def lod_pixels(self) -> float:
+        """Objects whose bounding sphere spans fewer pixels (radius) than this use their
+        low-poly variant in the main pass; 0 disables it."""
+        return self.scene.lod_pixels
+
+    @lod_pixels.setter
+    def lod_pixels(self, pixels: float) -> None:
+        self.scene.lod_pixels = pixels
 
     # Public API ------------------------------------------------------------------------
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
@@ -119,12 +135,17 @@ class RenderSystem:
         vx, vy, vw, vh = (int(v) for v in viewport)
         vw, vh = max(vw, 1), max(vh, 1)
         scale = self.auto.current(rs.render_scale, rs.auto_scale)
-        items, floor = self._loadable(build_items(world))
+        items, floor = self.scene.items(world)
         lights = list(world.lights[:MAX_LIGHTS])
         shadows = bool(rs.shadows and lights)
-        floor_mode = self._floor_mode(items, floor, shadows)
+        layout = ShadowLayout(0, 1, 1, 1)
         if shadows:
-            self._shadow_pass(items, floor, lights, rs.shadow_map_size, floor_mode)
+            layout = shadow_layout(len(lights), rs.shadow_map_size, self.limits)
+            lights = lights[: layout.lights]
+        self._light_note = layout.note
+        floor_path = self._floor_path(items, floor, shadows)
+        if shadows:
+            self._shadow_pass(items, floor, lights, rs.shadow_map_size, floor_path, layout)
         else:
             self.shadows.release()
             self.masks.release()
@@ -140,23 +161,33 @@ class RenderSystem:
             draw_to, dvp = target, (vx, vy, vw, vh)
         draw_to.use()
         ctx.viewport = dvp
-        bg = tuple(float(c) for c in rs.background)
-        draw_to.clear(*bg, 1.0, depth=1.0, viewport=dvp)
+        bg = rs.background
+        draw_to.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0, viewport=dvp)
 
         cam = world.camera
-        view = look_at(cam.position, cam.target, cam.up)
-        proj = perspective(cam.fov_y, dvp[2] / dvp[3], NEAR, FAR)
-        self.view_proj = proj @ view
-        self._pixels_per_radian = dvp[3] / 2 / math.tan(math.radians(cam.fov_y) / 2)
-        eye = np.asarray(cam.position, dtype=np.float64)
-        draws, tris = self._main_pass(items, lights, world, eye, shadows, floor_mode)
+        view = self.scene.view(cam, dvp)
+        parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
+        self._bind_shadow_textures(shadows, floor_path)
+        terms = LightTerms.of(lights)
+
+        def prepare(prog: moderngl.Program, key: SceneKey) -> None:
+            self._frame_uniforms(prog, key, view, world, terms)
+
+        draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
 
         if rs.gizmos:
             draws += draw_gizmos(
-                self.res, self.programs, self.meshes, lights, view, proj, cam.fov_y, dvp[2] / dvp[3]
+                self.res,
+                self.scene.programs,
+                self.meshes,
+                lights,
+                view.view,
+                view.proj,
+                cam.fov_y,
+                dvp[2] / dvp[3],
             )
         if rs.physics_debug:
-            draws += self.overlay.draw(world, self.view_proj)
+            draws += self.overlay.draw(world, view.view_proj)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         if scaled:
@@ -179,13 +210,7 @@ class RenderSystem:
             )
         target.use()
         ctx.viewport = (vx, vy, vw, vh)
-        self.meshes.end_frame()
-        self.textures.end_frame()
-        self._frames += 1
-        if self._frames == 1 and self.problems():
-            # At start a bad file is the user's scene: stop with its message. Later (a
-            # texture picked at run time) the frame goes on and problems() reports it.
-            raise UserError("; ".join(self.problems()))
+        self.scene.end_frame()
         return FrameStats(
             cpu_ms=(time.perf_counter() - start) * 1000.0,
             draws=draws,
@@ -194,6 +219,7 @@ class RenderSystem:
             shadow_maps=len(self.shadows.lights) if shadows else 0,
             scale=scale,
             size=(dvp[2], dvp[3]),
+            shadow_paths=dict(Counter(part.key.shadow_path for part in parts)),
         )
 
     def problems(self) -> list[str]:
@@ -201,41 +227,55 @@ class RenderSystem:
         not drawn, textures draw as their colour). The first `update` raises UserError with
         them; after that they are only reported here, so a bad pick at run time is shown,
         not fatal."""
-        return sorted({*self.meshes.failed.values(), *self.textures.failed.values()})
+        return self.scene.problems()
+
+    def notices(self) -> list[str]:
+        """What the last frame left out because of the GL context's limits (lights beyond
+        what its texture units and texture size can give shadow maps), naming the limits."""
+        return [self._light_note] if self._light_note else []
 
     def gl_object_count(self) -> int:
         """Live GL objects this renderer created (programs, buffers, VAOs, textures, FBOs)."""
         return self.res.count()
 
+    def gl_objects_by_kind(self) -> dict[str, int]:
+        """Live GL objects by moderngl type name ("Program", "VertexArray", ...)."""
+        return self.res.count_by_kind()
+
     def release(self) -> None:
         """Free every GL object this renderer made. If one of its framebuffers is bound,
         the default framebuffer (where there is one) is bound instead."""
-        if self.ctx.screen is not None and self.res.owns(self.ctx.fbo):
-            self.ctx.screen.use()
-        self.res.release_all()
+        self.scene.release()
 
     # Passes -----------------------------------------------------------------------------
-    def _floor_mode(self, items: list[DrawItem], floor: FloorPlane | None, shadows: bool) -> str:
-        """This frame's floor shadows: "light" (the floor light map: ks = 0 only), "mask"
-        (per-light floor masks) or "" (the depth maps, like everything else)."""
-        if not (shadows and floor is not None) or self.floor_shadows == "maps":
-            return ""
+    def _floor_path(
+        self, items: list[DrawItem], floor: FloorPlane | None, shadows: bool
+    ) -> ShadowPath:
+        """How the floor reads its shadows this frame: the floor light map (ks = 0 only),
+        per-light floor masks, or the depth maps like everything else."""
+        if not shadows:
+            return ShadowPath.NONE
+        if floor is None or self.floor_shadows is FloorShadows.MAPS:
+            return ShadowPath.DEPTH_MAPS
         shiny = any(item.floor and item.material.ks > 0.0 for item in items)
-        return "mask" if shiny or self.floor_shadows == "masks" else "light"
+        if shiny or self.floor_shadows is FloorShadows.MASKS:
+            return ShadowPath.FLOOR_MASKS
+        return ShadowPath.FLOOR_LIGHT
 
     def _shadow_pass(
         self,
         items: list[DrawItem],
         floor: FloorPlane | None,
-        lights: list,
+        lights: list[DirectionalLight],
         size: int,
-        floor_mode: str,
+        floor_path: ShadowPath,
+        layout: ShadowLayout,
     ) -> None:
         parts = []
         for item in items:
             if not item.caster:
                 continue
-            mesh = self.meshes.get(item.mesh, item.size, "caster")
+            mesh = self.meshes.get(item.mesh, item.size, MeshDetail.CASTER)
             parts.append(
                 (
                     transform_points(item.model, mesh.positions),
@@ -250,90 +290,61 @@ class RenderSystem:
             self.batch.upload(batch)
         # The floor's map first: the floor, drawn first in the main pass, then waits only
         # for it while the depth maps are still being rasterized.
-        if floor_mode == "mask":
+        if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
             self.masks.update(batch, self.batch, lights, floor, size)
         else:
             self.masks.release()
-        if floor_mode == "light":
+        if floor_path is ShadowPath.FLOOR_LIGHT:
             assert floor is not None
             self.light_map.update(batch, self.batch, lights, floor, size)
         else:
             self.light_map.release()
-        self.shadows.update(batch, self.batch, lights, size)
+        self.shadows.update(batch, self.batch, lights, size, layout)
 
-    def _main_pass(
+    def _main_parts(
         self,
         items: list[DrawItem],
-        lights: list,
+        view: View,
         world: World,
-        eye: np.ndarray,
+        lights: list[DirectionalLight],
         shadows: bool,
-        floor_mode: str,
-    ) -> tuple[int, int]:
-        ctx = self.ctx
+        floor_path: ShadowPath,
+        layout: ShadowLayout,
+    ) -> list[Part[SceneKey]]:
+        """What the main pass draws, with each part's program: the floor's top face apart
+        from its sides when the floor light map shades it."""
         rs = world.render
-        ctx.enable(moderngl.DEPTH_TEST)
-        ctx.depth_func = "<"
         n = len(lights)
-        to_light = np.array([-light_direction(lt) for lt in lights], dtype="f4").reshape(-1, 3)
-        radiance = np.array([np.asarray(lt.color) * lt.power for lt in lights], dtype="f4").reshape(
-            -1, 3
-        )
-        if shadows:
-            for i, ls in enumerate(self.shadows.lights):
-                ls.texture.use(SHADOW_UNIT + i)
-            if floor_mode == "mask":
-                for g, group in enumerate(self.masks.groups):
-                    group.texture.use(MASK_UNIT + g)
-            elif floor_mode == "light" and self.light_map.texture is not None:
-                self.light_map.texture.use(MASK_UNIT)
-        prepared: set[int] = set()
-        draws = tris = 0
-        for item in items:
-            for part, mesh, first, count in self._parts(item, eye, floor_mode):
-                key = self._scene_key(item, n, rs.shading, shadows, rs.pcf, part)
-                prog = self.programs.scene(key)
-                if prog.glo not in prepared:
-                    self._frame_uniforms(prog, key, world, eye, to_light, radiance)
-                    prepared.add(prog.glo)
-                mat = item.material
-                self.textures.get(mat.texture).use(0)
-                set_uniform(prog, "u_model", gl_bytes(item.model))
-                set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
-                set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
-                set_uniform(prog, "u_ka", float(mat.ka))
-                set_uniform(prog, "u_kd", float(mat.kd))
-                set_uniform(prog, "u_ks", float(mat.ks))
-                set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
-                if mesh.closed:
-                    ctx.enable(moderngl.CULL_FACE)
-                    ctx.cull_face = "back"
-                else:
-                    ctx.disable(moderngl.CULL_FACE)
-                mesh.vao(self.res, prog).render(
-                    moderngl.TRIANGLES, vertices=count * 3, first=first * 3
-                )
-                draws += 1
-                tris += count
-        return draws, tris
+        objects = ShadowPath.DEPTH_MAPS if shadows else ShadowPath.NONE
 
-    def _parts(
-        self, item: DrawItem, eye: np.ndarray, floor_mode: str
-    ) -> list[tuple[str, GpuMesh, int, int]]:
-        """(floor part, mesh, first triangle, triangles) to draw for `item`: the floor's
-        top face apart from its sides when the light map shades it."""
-        if not item.floor:
-            mesh = self._lod_mesh(item, eye)
-            return [("", mesh, 0, mesh.triangles)]
-        if floor_mode != "light":
-            mesh = self.meshes.get(item.mesh, item.size)
-            return [(floor_mode, mesh, 0, mesh.triangles)]
-        mesh = self.meshes.get(item.mesh, item.size, "floor")
-        top = mesh.top_triangles
-        sides = "unshadowed" if self._sides_unshadowable(item, mesh) else ""
-        parts = [("light", mesh, 0, top), (sides, mesh, top, mesh.triangles - top)]
-        return [p for p in parts if p[3] > 0]
+        def key(item: DrawItem, path: ShadowPath) -> SceneKey:
+            per = layout.per_texture if path is ShadowPath.DEPTH_MAPS else 1
+            return SceneKey(n, rs.shading, path, rs.pcf, item.material.ks <= 0.0, per)
+
+        parts: list[Part[SceneKey]] = []
+        for item in items:
+            if not item.floor:
+                mesh = self.scene.lod_mesh(item, view)
+                parts.append(Part(item, mesh, 0, mesh.triangles, key(item, objects)))
+            elif floor_path is not ShadowPath.FLOOR_LIGHT:
+                mesh = self.meshes.get(item.mesh, item.size)
+                parts.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
+            else:
+                mesh = self.meshes.floor(item.mesh, item.size)
+                top = mesh.top_triangles
+                sides = (
+                    ShadowPath.NONE
+                    if self._sides_unshadowable(item, mesh)
+                    else ShadowPath.DEPTH_MAPS
+                )
+                for first, count, path in (
+                    (0, top, ShadowPath.FLOOR_LIGHT),
+                    (top, mesh.triangles - top, sides),
+                ):
+                    if count > 0:
+                        parts.append(Part(item, mesh, first, count, key(item, path)))
+        return parts
 
     def _sides_unshadowable(self, item: DrawItem, mesh: GpuMesh) -> bool:
         """No light can shadow the floor's sides: they lie in its box's faces, and every
@@ -357,58 +368,44 @@ class RenderSystem:
             and clo[1] >= lo[1]
         )
 
-    def _scene_key(
-        self, item: DrawItem, lights: int, shading: str, shadows: bool, pcf: int, part: str
-    ) -> SceneKey:
-        return SceneKey(
-            lights,
-            shading,
-            shadows and part != "unshadowed",
-            pcf,
-            floor_mask=part == "mask",
-            floor_light=part == "light",
-            no_specular=item.material.ks <= 0.0,
-        )
+    def _bind_shadow_textures(self, shadows: bool, floor_path: ShadowPath) -> None:
+        if not shadows:
+            return
+        for i, texture in enumerate(self.shadows.textures):
+            texture.use(SHADOW_UNIT + i)
+        if floor_path is ShadowPath.FLOOR_MASKS:
+            for g, group in enumerate(self.masks.groups):
+                group.texture.use(self.floor_unit + g)
+        elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.texture is not None:
+            self.light_map.texture.use(self.floor_unit)
 
     def _frame_uniforms(
-        self,
-        prog: moderngl.Program,
-        key: SceneKey,
-        world: World,
-        eye: np.ndarray,
-        to_light: np.ndarray,
-        radiance: np.ndarray,
+        self, prog: moderngl.Program, key: SceneKey, view: View, world: World, terms: LightTerms
     ) -> None:
-        set_uniform(prog, "u_view_proj", gl_bytes(self.view_proj))
-        set_uniform(prog, "u_eye", tuple(float(v) for v in eye))
-        set_uniform(prog, "u_ambient", float(world.render.ambient))
-        set_uniform(prog, "u_albedo", 0)
+        self.scene.set_frame_uniforms(prog, view, world, terms)
         if key.lights == 0:
             return
-        set_uniform(prog, "u_to_light", to_light.tobytes())
-        set_uniform(prog, "u_radiance", radiance.tobytes())
-        if not key.shadows:
-            return
-        if key.floor_light:
+        if key.shadow_path is ShadowPath.FLOOR_LIGHT:
             fl = self.light_map
-            set_uniform(prog, "u_floor_light", MASK_UNIT)
+            set_uniform(prog, "u_floor_light", self.floor_unit)
             set_uniform(prog, "u_floor_rect", fl.rect)
             set_uniform(prog, "u_floor_uv_max", fl.uv_max)
             set_uniform(prog, "u_floor_unshadowed", fl.unshadowed)
             set_uniform(
                 prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1), 1.0 / max(fl.capacity[1], 1))
             )
-        elif key.floor_mask:
+        elif key.shadow_path is ShadowPath.FLOOR_MASKS:
             groups = self.masks.groups
-            set_uniform(prog, "u_mask", (np.arange(len(groups), dtype="i4") + MASK_UNIT).tobytes())
+            units = np.arange(len(groups), dtype="i4") + self.floor_unit
+            set_uniform(prog, "u_mask", units.tobytes())
             set_uniform(
                 prog, "u_mask_rect", np.array([g.rect for g in groups], dtype="f4").tobytes()
             )
             texel = 1.0 / max(self.masks.size, 1)
             set_uniform(prog, "u_mask_texel", (texel, texel))
-        else:
+        elif key.shadow_path is ShadowPath.DEPTH_MAPS:
             maps = self.shadows.lights
-            units = np.arange(len(maps), dtype="i4") + SHADOW_UNIT
+            units = np.arange(len(self.shadows.textures), dtype="i4") + SHADOW_UNIT
             set_uniform(prog, "u_shadow", units.tobytes())
             set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(ls.matrix) for ls in maps))
             set_uniform(
@@ -416,48 +413,12 @@ class RenderSystem:
                 "u_normal_offset",
                 np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps], dtype="f4").tobytes(),
             )
-            set_uniform(prog, "u_shadow_texel", 1.0 / max(self.shadows.size, 1))
+            set_uniform(prog, "u_shadow_texel", self.shadows.texel_uv)
+            if key.maps_per_texture > 1:
+                clamps = np.array([ls.clamp for ls in maps], dtype="f4")
+                set_uniform(prog, "u_shadow_clamp", clamps.tobytes())
 
     # Helpers ------------------------------------------------------------------------------
-    def _loadable(
-        self, built: tuple[list[DrawItem], FloorPlane | None]
-    ) -> tuple[list[DrawItem], FloorPlane | None]:
-        """Drop items whose mesh file cannot be loaded (recorded in `problems()`)."""
-        items, floor = built
-        keep = []
-        for item in items:
-            if item.mesh in self.meshes.failed:
-                continue
-            try:
-                self.meshes.get(item.mesh, item.size)
-            except AssetError:
-                continue
-            keep.append(item)
-        return keep, floor
-
-    def _lod_mesh(self, item: DrawItem, eye: np.ndarray):
-        """The full mesh, or its low-poly variant for an untextured object that covers few
-        pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
-        rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
-        2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
-        rounded edges (millimetre strips a few metres away) shade its outline many times."""
-        full = self.meshes.get(item.mesh, item.size)
-        if item.floor or item.material.texture is not None or self.lod_pixels <= 0:
-            return full
-        box = transform_points(item.model, full.corners)
-        centre = box.mean(axis=0)
-        ext = box.max(axis=0) - box.min(axis=0)
-        radius = math.sqrt(float(ext @ ext)) / 2
-        off = centre - eye
-        dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
-        scale = tuple(float(math.hypot(*item.model[:3, k])) for k in range(3))
-        if (
-            radius / dist * self._pixels_per_radian < self.lod_pixels
-            or full.typical_edge(scale) / dist * self._pixels_per_radian < LOD_EDGE_PIXELS
-        ):
-            return self.meshes.get(item.mesh, item.size, "caster")
-        return full
-
     def _observe_interval(self, now: float, world: World) -> None:
         """Auto scale watches the wall time between frames (it includes GPU work)."""
         last, self._last_start = self._last_start, now

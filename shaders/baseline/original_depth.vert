@@ -1,4 +1,5 @@
-// The original design's shadow pass: every object, full detail, into a packed-depth map.
+// The benchmark baseline's shadow pass (the original design's): every object, full detail,
+// into a packed-depth map.
 in vec3 in_position;
 uniform mat4 u_light_view_proj;
 uniform mat4 u_model;

@@ -1,0 +1,10 @@
+"""Benchmark baselines: other renderers measured against this one, kept beside the product.
+
+`OriginalRenderer` is the original course design's shadow method (`swingball bench lights`).
+Baselines compose the renderer's shared scene drawing (render/scene.py) and have their own
+shaders in shaders/baseline/; the product's shaders carry nothing of theirs.
+"""
+
+from game.systems.render.baseline.original import OriginalRenderer
+
+__all__ = ["OriginalRenderer"]

@@ -1,0 +1,211 @@
+"""The original design's renderer, re-implemented faithfully as the benchmark's baseline.
+
+Per light: an RGBA8 colour target holding depth packed into four 8-bit digits (plus a depth
+renderbuffer for the z-test), rendered from every object at full detail, no face culling,
+with an orthographic projection fitted to the whole scene's bounds. The main pass tests
+every fragment against every map with a hand-written bilinear 2x2 PCF (16 texel fetches
+a light, light-space position per fragment; shaders/baseline/). Everything else is the
+same code as this renderer's (scene.SceneDrawer: meshes, level of detail, the draw loop,
+the lighting shader), so the comparison measures the shadow method alone. It draws the
+scene only: no render scale, gizmos or debug views.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from game.config.schema import MAX_LIGHTS
+from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, ortho, transform_points
+from game.systems.render.context import check_capabilities
+from game.systems.render.frame import Viewport
+from game.systems.render.items import DrawItem
+from game.systems.render.limits import SHADOW_UNIT, GlLimits, read_limits
+from game.systems.render.meshes import MeshLoader, default_loader
+from game.systems.render.modes import ShadowPath
+from game.systems.render.programs import for_each, set_uniform, shading_define
+from game.systems.render.resources import TargetSet
+from game.systems.render.scene import LightTerms, Part, SceneDrawer, View
+from game.systems.render.shadows import light_direction
+from game.systems.render.system import FrameStats
+from game.world.components import DirectionalLight
+from game.world.world import World
+
+#: The baseline's shaders, in shaders/baseline/ (the vertex stage is this renderer's).
+SCENE_SHADER = "baseline/original_scene"
+DEPTH_SHADER = "baseline/original_depth"
+
+
+@dataclass
+class PackedMap:
+    """One light's packed-depth map: colour target, depth renderbuffer, world -> map."""
+
+    color: moderngl.Texture
+    depth: moderngl.Renderbuffer
+    fbo: moderngl.Framebuffer
+    matrix: np.ndarray
+
+
+@dataclass(frozen=True)
+class OriginalKey:
+    """Everything that changes the baseline's main-pass shader source."""
+
+    lights: int
+    shading: str
+    shadows: bool
+    no_specular: bool
+
+
+def original_defines(key: OriginalKey) -> dict[str, str]:
+    return {
+        "NUM_LIGHTS": str(key.lights),
+        shading_define(key.shading): "1",
+        # scene.vert computes no light-space positions: the baseline does, per fragment.
+        "SHADOW_PATH": f"SHADOW_PATH_{ShadowPath.NONE.name}",
+        "PACKED_SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
+        "NO_SPECULAR": "1" if key.no_specular else "0",
+        "FOR_EACH_LIGHT(X)": for_each(key.lights),
+    }
+
+
+def max_lights(limits: GlLimits) -> int:
+    """Most lights the baseline can shadow: its shader samples the albedo and every map."""
+    return max(0, min(MAX_LIGHTS, limits.texture_units - 1))
+
+
+class OriginalRenderer:
+    """The original's shadow method on this renderer's scene drawing; `release()` frees
+    every GL object it made."""
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        mesh_loader: MeshLoader = default_loader,
+        limits: GlLimits | None = None,
+    ) -> None:
+        self.limits = read_limits(ctx) if limits is None else limits
+        check_capabilities(ctx, limits=self.limits)
+        self.ctx = ctx
+        self.scene = SceneDrawer(ctx, mesh_loader)
+        self._packed = TargetSet(self.scene.res, self._new_map)
+        self._programs: dict[OriginalKey, moderngl.Program] = {}
+
+    @property
+    def maps(self) -> list[PackedMap]:
+        return self._packed.items
+
+    def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
+        """Draw one frame of `world` into `target` within `viewport` (x, y, w, h)."""
+        start = time.perf_counter()
+        ctx = self.ctx
+        rs = world.render
+        vx, vy, vw, vh = (int(v) for v in viewport)
+        vp = (vx, vy, max(vw, 1), max(vh, 1))
+        items, _ = self.scene.items(world)
+        lights = list(world.lights[: max_lights(self.limits)])
+        shadows = bool(rs.shadows and lights)
+        if shadows:
+            self._shadow_pass(items, lights, rs.shadow_map_size)
+        target.use()
+        ctx.viewport = vp
+        bg = rs.background
+        target.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0, viewport=vp)
+        view = self.scene.view(world.camera, vp)
+        parts = []
+        for item in items:
+            mesh = self.scene.lod_mesh(item, view)
+            key = OriginalKey(len(lights), rs.shading, shadows, item.material.ks <= 0.0)
+            parts.append(Part(item, mesh, 0, mesh.triangles, key))
+        if shadows:
+            for i, m in enumerate(self.maps):
+                m.color.use(SHADOW_UNIT + i)
+        terms = LightTerms.of(lights)
+
+        def prepare(prog: moderngl.Program, key: OriginalKey) -> None:
+            self._frame_uniforms(prog, key, view, world, terms)
+
+        draws, tris = self.scene.draw(parts, self._program, prepare)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        self.scene.end_frame()
+        return FrameStats(
+            cpu_ms=(time.perf_counter() - start) * 1000.0,
+            draws=draws,
+            triangles=tris,
+            lights=len(lights),
+            shadow_maps=len(self.maps) if shadows else 0,
+            scale=1.0,
+            size=(vp[2], vp[3]),
+        )
+
+    def problems(self) -> list[str]:
+        return self.scene.problems()
+
+    def gl_object_count(self) -> int:
+        return self.scene.res.count()
+
+    def release(self) -> None:
+        self.scene.release()
+        self._programs.clear()
+
+    # ------------------------------------------------------------------------------------
+    def _new_map(self, size: int) -> tuple[PackedMap, tuple[object, ...]]:
+        res = self.scene.res
+        color = res.texture((size, size), 4)
+        color.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        color.repeat_x = color.repeat_y = False
+        depth = res.depth_renderbuffer((size, size))
+        fbo = res.framebuffer([color], depth)
+        return PackedMap(color, depth, fbo, np.eye(4)), (fbo, color, depth)
+
+    def _program(self, key: OriginalKey) -> moderngl.Program:
+        prog = self._programs.get(key)
+        if prog is None:
+            prog = self._programs[key] = self.scene.programs.get(
+                SCENE_SHADER, original_defines(key), vertex="scene"
+            )
+        return prog
+
+    def _shadow_pass(
+        self, items: list[DrawItem], lights: list[DirectionalLight], size: int
+    ) -> None:
+        """Every object at full detail into every light's packed map, the projection
+        fitted to the whole scene's bounds."""
+        ctx = self.ctx
+        meshes = self.scene.meshes
+        self._packed.ensure(len(lights), size)
+        prog = self.scene.programs.get(DEPTH_SHADER)
+        corners = []
+        for item in items:
+            mesh = meshes.get(item.mesh, item.size)
+            corners.append(transform_points(item.model, mesh.corners))
+        pts = np.concatenate(corners)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        for light, m in zip(lights, self.maps, strict=True):
+            d = light_direction(light)
+            view = look_at((float(-d[0]), float(-d[1]), float(-d[2])), (0.0, 0.0, 0.0))
+            v = transform_points(view, pts)
+            lo, hi = v.min(axis=0), v.max(axis=0)
+            vp = ortho(lo[0], hi[0], lo[1], hi[1], -hi[2] - 0.01, -lo[2] + 0.01) @ view
+            m.matrix = NDC_TO_UNIT @ vp
+            m.fbo.use()
+            m.fbo.clear(1.0, 1.0, 1.0, 1.0, depth=1.0)
+            set_uniform(prog, "u_light_view_proj", gl_bytes(vp))
+            for item in items:
+                mesh = meshes.get(item.mesh, item.size)
+                set_uniform(prog, "u_model", gl_bytes(item.model))
+                mesh.vao(self.scene.res, prog).render(moderngl.TRIANGLES)
+
+    def _frame_uniforms(
+        self, prog: moderngl.Program, key: OriginalKey, view: View, world: World, terms: LightTerms
+    ) -> None:
+        self.scene.set_frame_uniforms(prog, view, world, terms)
+        if not (key.shadows and key.lights):
+            return
+        units = np.arange(len(self.maps), dtype="i4") + SHADOW_UNIT
+        set_uniform(prog, "u_packed", units.tobytes())
+        set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(m.matrix) for m in self.maps))
+        set_uniform(prog, "u_shadow_texel", 1.0 / max(self._packed.size, 1))

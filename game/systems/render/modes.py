@@ -1,0 +1,46 @@
+"""The renderer's modes as enums: how the floor gets its shadows, how one draw reads its
+shadows (the shaders' SHADOW_PATH), and which level of detail a mesh is drawn at."""
+
+from __future__ import annotations
+
+from enum import Enum, IntEnum
+
+
+class FloorShadows(Enum):
+    """How the floor gets its shadows (a RenderSystem option)."""
+
+    #: The floor light map for a matte floor (ks = 0), floor masks for a shiny one.
+    AUTO = "auto"
+    #: Per-light floor masks (four lights per texture) whatever the floor's material.
+    MASKS = "masks"
+    #: The depth maps, like every other receiver.
+    MAPS = "maps"
+
+
+class ShadowPath(IntEnum):
+    """How one draw reads its shadows; the value is the shaders' SHADOW_PATH.
+
+    programs.py defines SHADOW_PATH_<NAME> for each member in every shader, so the GLSL
+    compares against names (`#if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS`), not numbers."""
+
+    #: No shadow look-ups: shadows off, no lights, or surfaces no caster can reach.
+    NONE = 0
+    #: One depth map per light (sampler2DShadow, hardware compare).
+    DEPTH_MAPS = 1
+    #: The floor's per-light floor-space visibility masks (shadows.FloorMasks).
+    FLOOR_MASKS = 2
+    #: The floor's top face from the floor light map (floor_light.FloorLight).
+    FLOOR_LIGHT = 3
+
+
+class MeshDetail(Enum):
+    """A mesh's level of detail; the values are game.assets.mesh's `lod` names."""
+
+    FULL = "full"
+    #: The low-poly variant: the shadow casters, and small or distant objects.
+    CASTER = "caster"
+
+
+def shadow_path_defines() -> dict[str, str]:
+    """`SHADOW_PATH_<NAME>` -> its number, for every ShadowPath member."""
+    return {f"SHADOW_PATH_{path.name}": str(int(path)) for path in ShadowPath}

@@ -1,0 +1,240 @@
+"""What both renderers draw the scene with: this renderer (system.py) and the benchmark
+baseline (baseline/original.py) each compose a SceneDrawer and add their own shadows.
+
+It holds the GL object registry, the shader programs, the mesh and texture caches; turns the
+world into draw items (dropping those whose mesh cannot be loaded) and picks each item's
+level of detail; and runs the main pass's draw loop, in which each renderer's own program
+choice and shadow uniforms come in as arguments.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Hashable, Sequence
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
+import moderngl
+import numpy as np
+
+from game.errors import AssetError, UserError
+from game.systems.render.camera import (
+    gl_bytes,
+    look_at,
+    normal_matrix,
+    perspective,
+    transform_points,
+)
+from game.systems.render.context import max_anisotropy
+from game.systems.render.frame import Viewport
+from game.systems.render.items import DrawItem, FloorPlane, build_items
+from game.systems.render.limits import ALBEDO_UNIT
+from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
+from game.systems.render.modes import MeshDetail
+from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.resources import Resources
+from game.systems.render.shadows import light_direction
+from game.systems.render.textures import ImageLoader, TextureCache
+from game.systems.render.textures import default_loader as default_image_loader
+from game.world.components import Camera, DirectionalLight
+from game.world.world import World
+
+NEAR = 0.05
+FAR = 200.0
+#: Objects whose bounding sphere spans fewer pixels (radius) than this use their low-poly
+#: variant in the main pass ...
+LOD_PIXELS = 48.0
+#: ... or whose typical triangle (median shortest edge) is narrower than this on screen.
+LOD_EDGE_PIXELS = 2.0
+
+Key = TypeVar("Key", bound=Hashable)
+
+
+@dataclass(frozen=True)
+class View:
+    """This frame's camera: matrices, eye, and pixels per radian (for level of detail)."""
+
+    view: np.ndarray
+    proj: np.ndarray
+    view_proj: np.ndarray
+    eye: np.ndarray
+    pixels_per_radian: float
+
+
+@dataclass(frozen=True)
+class LightTerms:
+    """The lights as the scene shaders take them: toward-light unit vectors and radiance."""
+
+    to_light: np.ndarray
+    radiance: np.ndarray
+
+    @classmethod
+    def of(cls, lights: Sequence[DirectionalLight]) -> LightTerms:
+        to_light = np.array([-light_direction(lt) for lt in lights], dtype="f4").reshape(-1, 3)
+        radiance = np.array([np.asarray(lt.color) * lt.power for lt in lights], dtype="f4")
+        return cls(to_light, radiance.reshape(-1, 3))
+
+
+@dataclass(frozen=True)
+class Part(Generic[Key]):
+    """Triangles first..first+count of `mesh`, drawn for `item` with program `key`."""
+
+    item: DrawItem
+    mesh: GpuMesh
+    first: int
+    count: int
+    key: Key
+
+
+class SceneDrawer:
+    """The scene-drawing parts both renderers share (module docstring); `release()` frees
+    every GL object either renderer made through `res`."""
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        mesh_loader: MeshLoader = default_loader,
+        image_loader: ImageLoader = default_image_loader,
+    ) -> None:
+        self.ctx = ctx
+        self.res = Resources(ctx)
+        self.programs = Programs(self.res)
+        self.meshes = MeshCache(self.res, mesh_loader)
+        self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
+        #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
+        #: low-poly variant in the main pass; 0 disables level of detail.
+        self.lod_pixels = LOD_PIXELS
+        #: Frames finished (`end_frame`).
+        self.frames = 0
+
+    def items(self, world: World) -> tuple[list[DrawItem], FloorPlane | None]:
+        """The world's draw items, less those whose mesh file cannot be loaded (recorded
+        in `problems()`), and the floor plane."""
+        items, floor = build_items(world)
+        keep = []
+        for item in items:
+            if item.mesh in self.meshes.failed:
+                continue
+            try:
+                self.meshes.get(item.mesh, item.size)
+            except AssetError:
+                continue
+            keep.append(item)
+        return keep, floor
+
+    def view(self, camera: Camera, viewport: Viewport) -> View:
+        """The camera's matrices for a viewport (x, y, w, h)."""
+        view = look_at(camera.position, camera.target, camera.up)
+        proj = perspective(camera.fov_y, viewport[2] / viewport[3], NEAR, FAR)
+        return View(
+            view,
+            proj,
+            proj @ view,
+            np.asarray(camera.position, dtype=np.float64),
+            viewport[3] / 2 / math.tan(math.radians(camera.fov_y) / 2),
+        )
+
+    def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:
+        """The full mesh, or its low-poly variant for an untextured object that covers few
+        pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
+        rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
+        2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
+        rounded edges (millimetre strips a few metres away) shade its outline many times."""
+        full = self.meshes.get(item.mesh, item.size)
+        if item.floor or item.material.texture is not None or self.lod_pixels <= 0:
+            return full
+        box = transform_points(item.model, full.corners)
+        centre = box.mean(axis=0)
+        ext = box.max(axis=0) - box.min(axis=0)
+        radius = math.sqrt(float(ext @ ext)) / 2
+        off = centre - view.eye
+        dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
+        m = item.model
+        scale = (
+            math.hypot(m[0, 0], m[1, 0], m[2, 0]),
+            math.hypot(m[0, 1], m[1, 1], m[2, 1]),
+            math.hypot(m[0, 2], m[1, 2], m[2, 2]),
+        )
+        if (
+            radius / dist * view.pixels_per_radian < self.lod_pixels
+            or full.typical_edge(scale) / dist * view.pixels_per_radian < LOD_EDGE_PIXELS
+        ):
+            return self.meshes.get(item.mesh, item.size, MeshDetail.CASTER)
+        return full
+
+    def set_frame_uniforms(
+        self, prog: moderngl.Program, view: View, world: World, lights: LightTerms
+    ) -> None:
+        """The uniforms every scene program takes once a frame: camera, ambient, lights."""
+        set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
+        set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
+        set_uniform(prog, "u_ambient", float(world.render.ambient))
+        set_uniform(prog, "u_albedo", ALBEDO_UNIT)
+        if len(lights.to_light) == 0:
+            return
+        set_uniform(prog, "u_to_light", lights.to_light.tobytes())
+        set_uniform(prog, "u_radiance", lights.radiance.tobytes())
+
+    def draw(
+        self,
+        parts: Sequence[Part[Key]],
+        program: Callable[[Key], moderngl.Program],
+        prepare: Callable[[moderngl.Program, Key], None],
+    ) -> tuple[int, int]:
+        """Draw `parts` with depth test: `program(key)` gives each part's program and
+        `prepare(prog, key)` sets its per-frame uniforms before its first part. Returns
+        (draws, triangles)."""
+        ctx = self.ctx
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<"
+        prepared: set[int] = set()
+        draws = tris = 0
+        for part in parts:
+            prog = program(part.key)
+            if prog.glo not in prepared:
+                prepare(prog, part.key)
+                prepared.add(prog.glo)
+            item, mesh = part.item, part.mesh
+            mat = item.material
+            self.textures.get(mat.texture).use(ALBEDO_UNIT)
+            set_uniform(prog, "u_model", gl_bytes(item.model))
+            set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
+            set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
+            set_uniform(prog, "u_ka", float(mat.ka))
+            set_uniform(prog, "u_kd", float(mat.kd))
+            set_uniform(prog, "u_ks", float(mat.ks))
+            set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
+            if mesh.closed:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = "back"
+            else:
+                ctx.disable(moderngl.CULL_FACE)
+            mesh.vao(self.res, prog).render(
+                moderngl.TRIANGLES, vertices=part.count * 3, first=part.first * 3
+            )
+            draws += 1
+            tris += part.count
+        return draws, tris
+
+    def end_frame(self) -> None:
+        """Let the caches free what went unused, count the frame, and after the first one
+        raise UserError for files that could not be used: at start a bad file is the
+        user's scene, so stop with its message. Later (a texture picked at run time) the
+        frame goes on and `problems()` reports it."""
+        self.meshes.end_frame()
+        self.textures.end_frame()
+        self.frames += 1
+        if self.frames == 1 and self.problems():
+            raise UserError("; ".join(self.problems()))
+
+    def problems(self) -> list[str]:
+        """Messages for mesh and texture files that could not be used (meshes so named are
+        not drawn, textures draw as their colour)."""
+        return sorted({*self.meshes.failed.values(), *self.textures.failed.values()})
+
+    def release(self) -> None:
+        """Free every GL object made through `res`. If one of its framebuffers is bound,
+        the default framebuffer (where there is one) is bound instead."""
+        if self.ctx.screen is not None and self.res.owns(self.ctx.fbo):
+            self.ctx.screen.use()
+        self.res.release_all()

@@ -1,0 +1,50 @@
+// The lighting both main-pass fragment shaders share: this renderer's scene.frag and the
+// benchmark baseline's (baseline/original_scene.frag). Inputs from scene.vert, the material
+// and light uniforms, surface_normal(), and ADD_LIGHT(i): adds light i's term (scene.vert's
+// header has the formula) weighted by VIS(i), its shadow visibility, which the including
+// shader defines before main() expands ADD_LIGHT there with `albedo`, `color`, `n`, `v`.
+
+in vec3 v_world;
+in vec3 v_normal;
+in vec2 v_uv;
+
+uniform sampler2D u_albedo;
+uniform vec3 u_color;
+uniform float u_ka;
+uniform float u_kd;
+uniform float u_ks;
+uniform float u_shininess;
+uniform float u_ambient;
+uniform vec3 u_eye;
+
+#if NUM_LIGHTS > 0
+uniform vec3 u_to_light[NUM_LIGHTS];
+uniform vec3 u_radiance[NUM_LIGHTS];
+#ifdef SHADING_GOURAUD
+in vec2 v_terms[NUM_LIGHTS];
+#endif
+
+// Flat: the face normal from screen-space derivatives; else the interpolated normal,
+// turned toward the viewer on back faces (open meshes are drawn from both sides).
+vec3 surface_normal() {
+#ifdef SHADING_FLAT
+    return normalize(cross(dFdx(v_world), dFdy(v_world)));
+#else
+    vec3 n = normalize(v_normal);
+    if (!gl_FrontFacing) n = -n;
+    return n;
+#endif
+}
+
+#ifdef SHADING_GOURAUD
+#define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * v_terms[i].x * albedo + u_ks * v_terms[i].y);
+#elif NO_SPECULAR
+// ks = 0: the specular term is exactly zero, so it is not computed.
+#define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * max(dot(n, u_to_light[i]), 0.0) * albedo);
+#else
+#include "phong_terms.glsl"
+#define ADD_LIGHT(i) { \
+    vec2 t_ = phong_terms(n, u_to_light[i], v, u_shininess); \
+    color += VIS(i) * u_radiance[i] * (u_kd * t_.x * albedo + u_ks * t_.y); }
+#endif
+#endif
