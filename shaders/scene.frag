@@ -44,6 +44,18 @@ out vec4 f_color;
 #define PCF_OFFSET(x, y) (vec2(x, y) - 0.5 * float(PCF_K - 1))
 #endif
 
+#if NUM_LIGHTS > 0 && (SHADOW_PATH == SHADOW_PATH_FLOOR_MASKS || SHADOW_PATH == SHADOW_PATH_FLOOR_LIGHT)
+// The same taps over a floor-space texture (masks: visibility; light map: irradiance).
+vec4 floor_pcf(sampler2D map, vec2 uv, vec2 texel) {
+    vec4 sum = vec4(0.0);
+    for (int y = 0; y < PCF_K; ++y)
+        for (int x = 0; x < PCF_K; ++x)
+            sum += texture(map, uv + PCF_OFFSET(x, y) * texel);
+    return sum / float(PCF_K * PCF_K);
+}
+#endif
+
+// VIS(i): light i's visibility, as each path reads it.
 #if NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
 float shadow_pcf(sampler2DShadow map, vec3 p) {
     float sum = 0.0;
@@ -59,24 +71,12 @@ float shadow_pcf(sampler2DShadow map, vec3 p) {
 #else
 #define VIS(i) shadow_pcf(u_shadow[i], v_ls[i])
 #endif
-#endif
-
-#if NUM_LIGHTS > 0 && (SHADOW_PATH == SHADOW_PATH_FLOOR_MASKS || SHADOW_PATH == SHADOW_PATH_FLOOR_LIGHT)
-// The same taps over a floor-space texture (masks: visibility; light map: irradiance).
-vec4 floor_pcf(sampler2D map, vec2 uv, vec2 texel) {
-    vec4 sum = vec4(0.0);
-    for (int y = 0; y < PCF_K; ++y)
-        for (int x = 0; x < PCF_K; ++x)
-            sum += texture(map, uv + PCF_OFFSET(x, y) * texel);
-    return sum / float(PCF_K * PCF_K);
-}
-#endif
-
-#if NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_FLOOR_MASKS
+#elif NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_FLOOR_MASKS
 #define mask_pcf(mask, uv) floor_pcf(mask, uv, u_mask_texel)
 #define MASK_GROUP(g) vis_g[g] = mask_pcf(u_mask[g], (v_world.xz - u_mask_rect[g].xy) * u_mask_rect[g].zw);
 #define VIS(i) vis_g[(i) / LIGHTS_PER_MASK][(i) % LIGHTS_PER_MASK]
-#elif !(NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS)
+#else
+// NONE; FLOOR_LIGHT shades from the light map without a per-light loop.
 #define VIS(i) 1.0
 #endif
 

@@ -188,11 +188,6 @@ class MeshCache:
     def __len__(self) -> int:
         return len(self._meshes)
 
-    def release(self) -> None:
-        for mesh in self._meshes.values():
-            self._free(mesh)
-        self._meshes.clear()
-
 
 def _floats(size: Size) -> Size:
     return (float(size[0]), float(size[1]), float(size[2]))

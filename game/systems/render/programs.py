@@ -153,15 +153,6 @@ class Programs:
         """Every program compiled so far."""
         return list(self._cache.values())
 
-    def __len__(self) -> int:
-        return len(self._cache)
-
-    def release(self) -> None:
-        for prog in self._cache.values():
-            self._res.release(prog)
-        self._cache.clear()
-        self._scenes.clear()
-
 
 #: GL type codes of the sampler uniforms the shaders declare (sampler2D, sampler2DShadow).
 SAMPLER_TYPES = {0x8B5E, 0x8B62}

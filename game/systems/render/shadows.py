@@ -196,9 +196,6 @@ class GpuBatch:
         self._res.release(self.ibo)
         self.vbo = self.ibo = None
 
-    def release(self) -> None:
-        self._free()
-
 
 @dataclass
 class LightShadow:

@@ -92,11 +92,11 @@ class RenderSystem:
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
-        self.batch = GpuBatch(self.res, programs)
+        self.caster_batch = GpuBatch(self.res, programs)
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
         self.overlay = PhysicsOverlay(self.res, programs)
-        self.auto = AutoScale()
+        self.auto_scale = AutoScale()
         self.floor_shadows = floor_shadows
         #: The floor's texture unit(s): after the most depth-map textures a shader takes.
         self.floor_unit = floor_unit(self.limits)
@@ -134,7 +134,7 @@ class RenderSystem:
         rs = world.render
         vx, vy, vw, vh = (int(v) for v in viewport)
         vw, vh = max(vw, 1), max(vh, 1)
-        scale = self.auto.current(rs.render_scale, rs.auto_scale)
+        scale = self.auto_scale.current(rs.render_scale, rs.auto_scale)
         items, floor = self.scene.items(world)
         lights = list(world.lights[:MAX_LIGHTS])
         shadows = bool(rs.shadows and lights)
@@ -153,7 +153,7 @@ class RenderSystem:
 
         scaled = scale < 0.999
         if scaled:
-            size = self.auto.scaled_size((vw, vh), scale)
+            size = self.auto_scale.scaled_size((vw, vh), scale)
             draw_to = self.scaled.ensure(size)
             dvp = (0, 0, *size)
         else:
@@ -287,20 +287,20 @@ class RenderSystem:
         batch = CasterBatch.build(parts)
         self._caster_box = None if batch.empty else batch.bounds()
         if not batch.empty:
-            self.batch.upload(batch)
+            self.caster_batch.upload(batch)
         # The floor's map first: the floor, drawn first in the main pass, then waits only
         # for it while the depth maps are still being rasterized.
         if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
-            self.masks.update(batch, self.batch, lights, floor, size)
+            self.masks.update(batch, self.caster_batch, lights, floor, size)
         else:
             self.masks.release()
         if floor_path is ShadowPath.FLOOR_LIGHT:
             assert floor is not None
-            self.light_map.update(batch, self.batch, lights, floor, size)
+            self.light_map.update(batch, self.caster_batch, lights, floor, size)
         else:
             self.light_map.release()
-        self.shadows.update(batch, self.batch, lights, size, layout)
+        self.shadows.update(batch, self.caster_batch, lights, size, layout)
 
     def _main_parts(
         self,
@@ -426,8 +426,10 @@ class RenderSystem:
             return
         ms = (now - last) * 1000.0
         if ms < 1000.0:
-            self.auto.observe(ms, world.render.target_fps)
+            self.auto_scale.observe(ms, world.render.target_fps)
 
     def observe_frame_time(self, ms: float, target_fps: float) -> float:
         """Feed an externally measured frame time to the auto scale (e.g. with finish())."""
-        return self.auto.observe(ms, target_fps) if math.isfinite(ms) else self.auto.scale
+        return (
+            self.auto_scale.observe(ms, target_fps) if math.isfinite(ms) else self.auto_scale.scale
+        )

@@ -16,6 +16,8 @@ from game.assets.image import ImageData, load_image
 from game.errors import AssetError
 from game.systems.render.resources import Resources
 
+#: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
+MAX_ANISOTROPY = 16.0
 #: path -> the image, `rgba` an (H, W, 4) uint8 array with row 0 at the bottom (raises
 #: AssetError for a file that cannot be used).
 ImageLoader = Callable[[Path], ImageData]
@@ -35,7 +37,7 @@ class TextureCache:
     ) -> None:
         self._res = resources
         self._loader = loader
-        self._anisotropy = max(1.0, min(anisotropy, 16.0))
+        self._anisotropy = max(1.0, min(anisotropy, MAX_ANISOTROPY))
         self._keep = keep_frames
         self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
         self._frame = 0
@@ -77,12 +79,3 @@ class TextureCache:
         stale = [p for p, (_, used) in self._textures.items() if self._frame - used > self._keep]
         for path in stale:
             self._res.release(self._textures.pop(path)[0])
-
-    def __len__(self) -> int:
-        return len(self._textures)
-
-    def release(self) -> None:
-        for tex, _ in self._textures.values():
-            self._res.release(tex)
-        self._textures.clear()
-        self._res.release(self.white)
