@@ -1,6 +1,6 @@
 """`swingball bench lights`: frame time against light count, ours vs the original's method.
 
-The default scene, offscreen at 1280x720, 1..16 lights (the scene's own, then more spread
+The default scene, offscreen at 1280x720, 1..MAX_LIGHTS lights (the scene's own, then more spread
 over the sky). Frames of both renderers are timed in rotation in one run, each with
 ctx.finish() inside the timing so the rasterizer's work is counted; medians are reported.
 """
@@ -23,12 +23,13 @@ import moderngl
 import numpy as np
 
 from game.config.loader import load_scene
+from game.config.schema import MAX_LIGHTS
 from game.world.build import build_world
 from game.world.components import DirectionalLight
 from game.world.world import World
 
 SIZE = (1280, 720)
-LIGHTS = list(range(1, 17))
+LIGHTS = list(range(1, MAX_LIGHTS + 1))
 QUICK_LIGHTS = [1, 2, 4]
 FRAMES = 21
 QUICK_FRAMES = 3

@@ -21,6 +21,7 @@ from helpers_render import (
 )
 
 from game.assets.mesh import load_mesh
+from game.config.schema import MAX_LIGHTS
 from game.systems.render import FloorShadows, RenderSystem, ShadowPath, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
@@ -152,9 +153,9 @@ def test_shiny_floor_uses_masks_and_no_shadows_use_neither(ctx):
     assert not info["map"] and info["masks"] == 0
 
 
-@pytest.mark.parametrize("count", [1, 16])
-def test_light_map_holds_one_to_sixteen_lights(ctx, count):
-    """Up to 16 lights (each a depth layer in the map's pass); light below the horizon
+@pytest.mark.parametrize("count", [1, MAX_LIGHTS])
+def test_light_map_holds_one_to_max_lights(ctx, count):
+    """Up to MAX_LIGHTS lights (each a depth layer in the map's pass); light below the horizon
     and grazing light are never subtracted."""
     lights = [
         DirectionalLight((np.cos(k), -1.0 + 0.05 * k, np.sin(k)), 0.05, (1.0, 1.0, 1.0))

@@ -15,6 +15,7 @@ from helpers_render import (
 )
 from PIL import Image
 
+from game.config.schema import MAX_LIGHTS
 from game.errors import UserError
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
@@ -126,9 +127,10 @@ def test_unusable_texture_or_mesh_at_run_time_is_reported_not_fatal(ctx, tmp_pat
     assert any("missing.obj" in p for p in problems)
 
 
-def test_sixteen_lights_from_every_side_render_cleanly(ctx):
+def test_max_lights_from_every_side_render_cleanly(ctx):
+    """MAX_LIGHTS + 1 lights, some from below or grazing: the first MAX_LIGHTS are drawn."""
     dirs = [(0, 1, 0), (1, 0, 0), (0, -1, 0), (0.3, -0.01, 0.2)] + [
-        (np.cos(k), -0.5 - 0.04 * k, np.sin(k)) for k in range(13)
+        (np.cos(k), -0.5 - 0.04 * k, np.sin(k)) for k in range(MAX_LIGHTS + 1 - 4)
     ]
     world = make_world(
         [floor_entity(1), board_entity(2), ball_entity(3)],
@@ -143,5 +145,5 @@ def test_sixteen_lights_from_every_side_render_cleanly(ctx):
     finally:
         rs.release()
         free_target(ctx, fbo)
-    assert stats.lights == 16 and stats.shadow_maps == 16  # 17 given, 16 used
+    assert stats.lights == stats.shadow_maps == MAX_LIGHTS  # the first MAX_LIGHTS are used
     assert np.isfinite(img).all() and img.max() > 0
