@@ -199,7 +199,7 @@ def write_video(
     if suffix != ".mp4":
         raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
     try:
-        import imageio_ffmpeg  # type: ignore[import-untyped]  # no type information
+        import imageio_ffmpeg
 
         writer = imageio_ffmpeg.write_frames(
             str(out),

@@ -63,7 +63,10 @@ def census(app: App) -> tuple[dict[str, int], int]:
     Reads the renderer's resource registry (render/resources.py), which every GL object it
     makes goes through. Vertex arrays are made lazily, one per mesh and program the mesh is
     first drawn with, so their number may rise until every pair has met, never beyond."""
-    kinds = app.render.gl_objects_by_kind()
+    kinds: dict[str, int] = {}
+    for obj in app.render.res._live.values():
+        name = type(obj).__name__
+        kinds[name] = kinds.get(name, 0) + 1
     bound = len(app.render.meshes) * kinds.get("Program", 0)
     return kinds, bound
 

@@ -37,13 +37,13 @@ class Resources:
     def count(self) -> int:
         return len(self._live)
 
-    def count_by_kind(self) -> dict[str, int]:
-        """Live objects by moderngl type name ("Program", "VertexArray", ...)."""
-        kinds: dict[str, int] = {}
+    def kinds(self) -> dict[str, int]:
+        """Live objects by moderngl type name ("Buffer", "Program", ...), for leak checks."""
+        counts: dict[str, int] = {}
         for obj in self._live.values():
             name = type(obj).__name__
-            kinds[name] = kinds.get(name, 0) + 1
-        return kinds
+            counts[name] = counts.get(name, 0) + 1
+        return counts
 
     def release_all(self) -> None:
         # Vertex arrays first: they reference buffers and programs.

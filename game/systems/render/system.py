@@ -238,10 +238,6 @@ class RenderSystem:
         """Live GL objects this renderer created (programs, buffers, VAOs, textures, FBOs)."""
         return self.res.count()
 
-    def gl_objects_by_kind(self) -> dict[str, int]:
-        """Live GL objects by moderngl type name ("Program", "VertexArray", ...)."""
-        return self.res.count_by_kind()
-
     def release(self) -> None:
         """Free every GL object this renderer made. If one of its framebuffers is bound,
         the default framebuffer (where there is one) is bound instead."""
