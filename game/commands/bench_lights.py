@@ -23,7 +23,7 @@ import moderngl
 import numpy as np
 
 from game.config.loader import load_scene
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, ShadingMode
 from game.world.build import build_world
 from game.world.components import DirectionalLight
 from game.world.world import World
@@ -70,7 +70,7 @@ class RunInfo:
     renderer: str
     size: tuple[int, int]
     frames: int
-    shading: str
+    shading: ShadingMode
     pcf: int
     map_size: int
     load: tuple[float, float]

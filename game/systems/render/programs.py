@@ -17,15 +17,19 @@ from pathlib import Path
 import moderngl
 
 from game import SHADERS_DIR
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, ShadingMode
 from game.systems.render.context import RenderError
 from game.systems.render.limits import LIGHTS_PER_MASK, mask_groups
 from game.systems.render.modes import ShadowPath, shadow_path_defines
 from game.systems.render.resources import Resources
 
 INCLUDE = re.compile(r'^\s*#include\s+"([^"/\\]+)"\s*$')
-#: Shading mode (the scene's `render.shading`) -> the define that selects it.
-SHADING_DEFINES = {"flat": "SHADING_FLAT", "gouraud": "SHADING_GOURAUD", "phong": "SHADING_PHONG"}
+#: Shading mode -> the define that selects it.
+SHADING_DEFINES = {
+    ShadingMode.FLAT: "SHADING_FLAT",
+    ShadingMode.GOURAUD: "SHADING_GOURAUD",
+    ShadingMode.PHONG: "SHADING_PHONG",
+}
 
 
 def shared_defines() -> dict[str, str]:
@@ -37,9 +41,9 @@ def shared_defines() -> dict[str, str]:
     }
 
 
-def shading_define(shading: object) -> str:
-    """The define selecting a shading mode (the config's name for it, or an enum of them)."""
-    return SHADING_DEFINES[str(getattr(shading, "value", shading))]
+def shading_define(shading: ShadingMode) -> str:
+    """The define selecting a shading mode."""
+    return SHADING_DEFINES[ShadingMode(shading)]
 
 
 def for_each(count: int) -> str:
@@ -52,7 +56,7 @@ class SceneKey:
     """Everything that changes the main-pass shader's source."""
 
     lights: int
-    shading: str
+    shading: ShadingMode
     shadow_path: ShadowPath
     pcf: int
     #: The material has ks = 0: the specular term is skipped (exactly zero anyway).

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, ShadingMode
 from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, ortho, transform_points
 from game.systems.render.context import check_capabilities
 from game.systems.render.frame import Viewport
@@ -54,7 +54,7 @@ class OriginalKey:
     """Everything that changes the baseline's main-pass shader source."""
 
     lights: int
-    shading: str
+    shading: ShadingMode
     shadows: bool
     no_specular: bool
 
