@@ -50,8 +50,8 @@ def main() -> int:
             f"{path.relative_to(assets.ASSETS_DIR.parent)}: {g.triangle_count} triangles, "
             f"{path.stat().st_size / 1024:.0f} KiB"
         )
-    for path, make in texgen.TEXTURES.items():
-        texgen.save_png(make(), path)
+    for path, paint in texgen.TEXTURES.items():
+        texgen.save_png(paint(), path)
         print(f"{path.relative_to(assets.ASSETS_DIR.parent)}: {path.stat().st_size / 1024:.0f} KiB")
     return 0
 

@@ -53,11 +53,35 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
         _CACHE.move_to_end(key)
         return hit
     rgba, note = _decode(file, max_size)
-    rgba = np.ascontiguousarray(rgba[::-1])
-    rgba.setflags(write=False)
-    result = ImageData(rgba, rgba.shape[1], rgba.shape[0], file, note)
+    result = _image_data(rgba, file, note)
     remember(_CACHE, key, result, CACHE_ENTRIES)
     return result
+
+
+def image_from_pil(im: object, source: Path, max_size: int = 8192) -> ImageData:
+    """An already opened Pillow image (a texture embedded in a GLB) as `load_image` gives
+    it; `source` names it in errors and notes. Raises AssetError naming `source` when the
+    pixels cannot be decoded."""
+    try:
+        im.load()  # type: ignore[attr-defined]
+        w, h = im.size  # type: ignore[attr-defined]
+        if w < 1 or h < 1 or w * h > MAX_PIXELS:
+            raise AssetError(source, f"image is {w}x{h}, expected 1 to {MAX_PIXELS:,} pixels")
+        rgba = _to_rgba(im)
+    except AssetError:
+        raise
+    except MemoryError:
+        raise AssetError(source, "image is too large to load into memory") from None
+    except Exception:  # Pillow raises OSError/ValueError/... on corrupt data
+        raise AssetError(source, "corrupt or truncated image") from None
+    rgba, note = _fit(rgba, max_size)
+    return _image_data(rgba, source, note)
+
+
+def _image_data(rgba: np.ndarray, file: Path, note: str | None) -> ImageData:
+    rgba = np.ascontiguousarray(rgba[::-1])
+    rgba.setflags(write=False)
+    return ImageData(rgba, rgba.shape[1], rgba.shape[0], file, note)
 
 
 def clear_cache() -> None:
@@ -79,8 +103,7 @@ def _decode(file: Path, max_size: int) -> tuple[np.ndarray, str | None]:
                         file, f"image is {w}x{h}, more than the {MAX_PIXELS:,} pixels allowed"
                     )
                 im.load()
-                im = ImageOps.exif_transpose(im)
-                rgba = _to_rgba(im)
+                rgba = _to_rgba(ImageOps.exif_transpose(im))
     except AssetError:
         raise
     except UnidentifiedImageError:
@@ -91,14 +114,20 @@ def _decode(file: Path, max_size: int) -> tuple[np.ndarray, str | None]:
         raise AssetError(file, "image is too large to load into memory") from None
     except Exception as exc:  # truncated or corrupt data: Pillow raises OSError/ValueError/...
         raise AssetError(file, f"corrupt or truncated image: {type(exc).__name__}: {exc}") from None
-    note = None
+    return _fit(rgba, max_size)
+
+
+def _fit(rgba: np.ndarray, max_size: int) -> tuple[np.ndarray, str | None]:
+    """Downscale (aspect kept, Lanczos) so neither side exceeds `max_size`."""
+    from PIL import Image
+
     h, w = rgba.shape[:2]
-    if max(w, h) > max_size:
-        f = max_size / max(w, h)
-        nw, nh = max(1, round(w * f)), max(1, round(h * f))
-        rgba = np.asarray(Image.fromarray(rgba, "RGBA").resize((nw, nh), Image.Resampling.LANCZOS))
-        note = f"downscaled from {w}x{h} to {nw}x{nh} (max_size {max_size})"
-    return rgba, note
+    if max(w, h) <= max_size:
+        return rgba, None
+    f = max_size / max(w, h)
+    nw, nh = max(1, round(w * f)), max(1, round(h * f))
+    rgba = np.asarray(Image.fromarray(rgba, "RGBA").resize((nw, nh), Image.Resampling.LANCZOS))
+    return rgba, f"downscaled from {w}x{h} to {nw}x{nh} (max_size {max_size})"
 
 
 def _to_rgba(im: object) -> np.ndarray:

@@ -176,8 +176,8 @@ def rounded_box(
     faces = []
     for k in range(len(profile) - 1):
         a, b = k * n_out + ring, k * n_out + nxt
-        c, d = (k + 1) * n_out + nxt, (k + 1) * n_out + ring
-        faces += [np.stack([a, b, c], 1), np.stack([a, c, d], 1)]
+        c2, d2 = (k + 1) * n_out + nxt, (k + 1) * n_out + ring
+        faces += [np.stack([a, b, c2], 1), np.stack([a, c2, d2], 1)]
     caps_pos, caps_nor, caps_faces = [], [], []
     base = len(pos_a)
     for y, sign in ((thickness / 2, 1.0), (-thickness / 2, -1.0)):
@@ -218,7 +218,10 @@ def ball_caster() -> Geometry:
 def box(size: tuple[float, float, float], top_tiles: tuple[float, float] = (1.0, 1.0)) -> Geometry:
     """An axis-aligned box with hard edges; the top face's UVs repeat `top_tiles` times."""
     half = np.asarray(size, dtype=np.float64) / 2
-    pos, nor, uv, faces = [], [], [], []
+    pos: list[np.ndarray] = []
+    nor: list[np.ndarray] = []
+    uv: list[tuple[float, float]] = []
+    faces: list[list[int]] = []
     for axis in range(3):
         for sign in (1.0, -1.0):
             n = np.zeros(3)
@@ -265,7 +268,10 @@ def lathe(profile: list[tuple[float, float]], segments: int) -> Geometry:
     along = np.concatenate([[0.0], np.cumsum(seg_len)]) / max(seg_len.sum(), 1e-12)
     angle = np.linspace(0.0, 2 * math.pi, segments + 1)
     ca, sa = np.sin(angle), np.cos(angle)
-    pos, nor, uv, faces = [], [], [], []
+    pos: list[tuple[float, float, float]] = []
+    nor: list[tuple[float, float, float]] = []
+    uv: list[tuple[float, float]] = []
+    faces: list[tuple[int, int, int]] = []
     for k in range(len(pts) - 1):
         (r0, y0), (r1, y1) = pts[k], pts[k + 1]
         dr, dy = r1 - r0, y1 - y0

@@ -35,6 +35,7 @@ def unique1d(
     if not extra:
         return out
     result = [out]
+    assert order is not None
     if return_index:
         result.append(order[flag])
     if return_inverse:
@@ -103,20 +104,25 @@ def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, 
 
 def corner_angles(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """The interior angle at each corner of each triangle, (M, 3) radians."""
-    tri = positions[faces]
+    p0, p1, p2 = positions[faces[:, 0]], positions[faces[:, 1]], positions[faces[:, 2]]
+    # Edge k runs from corner k to corner k + 1; corner k lies between edge k and the
+    # reversed edge k - 1. Each edge's length is computed once.
+    edges = (p1 - p0, p2 - p1, p0 - p2)
+    length = [np.sqrt(np.einsum("ij,ij->i", e, e)) for e in edges]
     angles = np.empty(faces.shape, dtype=np.float64)
     for k in range(3):
-        a = tri[:, (k + 1) % 3] - tri[:, k]
-        b = tri[:, (k + 2) % 3] - tri[:, k]
-        na = np.linalg.norm(a, axis=1)
-        nb = np.linalg.norm(b, axis=1)
-        cos = np.einsum("ij,ij->i", a, b) / np.maximum(na * nb, 1e-300)
+        cos = -np.einsum("ij,ij->i", edges[k], edges[k - 1])
+        cos /= np.maximum(length[k] * length[k - 1], 1e-300)
         angles[:, k] = np.arccos(np.clip(cos, -1.0, 1.0))
     return angles
 
 
 def smooth_normals(
-    positions: np.ndarray, faces: np.ndarray, crease_degrees: float | None = None
+    positions: np.ndarray,
+    faces: np.ndarray,
+    crease_degrees: float | None = None,
+    welded: np.ndarray | None = None,
+    fn: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Angle-weighted vertex normals, blended across vertices at the same position.
 
@@ -124,39 +130,44 @@ def smooth_normals(
     independent of how a flat region is triangulated. With `crease_degrees`, faces meeting at
     a corner at a sharper angle than that do not blend, so a cube stays a cube; such corners
     get one vertex per distinct normal. Returns (positions, normals, faces, source), where
-    source[i] is the input vertex that output vertex i copies.
+    source[i] is the input vertex that output vertex i copies. `welded` (`weld_ids`) and
+    `fn` (unit face normals) may be passed when the caller has them already.
     """
-    fn, _ = face_normals(positions, faces)
-    welded = weld_ids(positions)
+    if fn is None:
+        fn, _ = face_normals(positions, faces)
+    if welded is None:
+        welded = weld_ids(positions)
     corner_group = welded[faces.reshape(-1)]
-    corner_face = np.repeat(np.arange(len(faces)), 3)
-    contribution = fn[corner_face] * corner_angles(positions, faces).reshape(-1)[:, None]
-    if crease_degrees is None:
-        summed = _sum_rows(corner_group, contribution, len(positions))
-        fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
-        fallback[faces.reshape(-1)] = fn[corner_face]
-        return positions, _unit_or(summed[welded], fallback), faces, np.arange(len(positions))
-    # A corner whose faces all lie within half the crease angle of one direction needs no
-    # pairwise test (any two of them are within the crease angle): sum the whole group.
+    corner_fn = np.repeat(fn, 3, axis=0)  # each corner's face normal
+    contribution = corner_fn * corner_angles(positions, faces).reshape(-1)[:, None]
     group_sum = _sum_rows(corner_group, contribution, len(positions))
-    centre = _unit_or(group_sum, np.tile([0.0, 1.0, 0.0], (len(positions), 1)))
-    near = np.einsum("ij,ij->i", fn[corner_face], centre[corner_group]) >= np.cos(
-        np.radians(crease_degrees / 2)
-    )
-    sharp_group = np.bincount(corner_group[~near], minlength=len(positions)) > 0
-    sharp = np.flatnonzero(sharp_group[corner_group])
-    if not len(sharp):  # no crease anywhere: one normal per vertex, no per-corner copies
-        fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
-        fallback[faces.reshape(-1)] = fn[corner_face]
-        return positions, _unit_or(group_sum[welded], fallback), faces, np.arange(len(positions))
+    if crease_degrees is not None:
+        # A corner whose faces all lie within half the crease angle of one direction needs
+        # no pairwise test (any two of them are within the crease angle): sum the group.
+        centre = _unit_or(group_sum, np.tile([0.0, 1.0, 0.0], (len(positions), 1)))
+        near = np.einsum("ij,ij->i", corner_fn, centre[corner_group]) >= np.cos(
+            np.radians(crease_degrees / 2)
+        )
+        sharp_group = np.bincount(corner_group[~near], minlength=len(positions)) > 0
+        sharp = np.flatnonzero(sharp_group[corner_group])
+    if crease_degrees is None or not len(sharp):  # one normal per vertex, no corner copies
+        summed = group_sum[welded]
+        length = np.linalg.norm(summed, axis=1)
+        if np.all(length > 1e-12):
+            normals = summed / length[:, None]
+        else:  # unused vertices, or faces that cancel: their own face's normal, or +y
+            fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
+            fallback[faces.reshape(-1)] = corner_fn
+            normals = _unit_or(summed, fallback)
+        return positions, normals, faces, np.arange(len(positions))
     summed = group_sum[corner_group]
     pairs = _group_pairs(corner_group[sharp], max_pairs=50_000_000)
     if pairs is None:
-        return smooth_normals(positions, faces, None)
+        return smooth_normals(positions, faces, None, welded, fn)
     a, b = sharp[pairs[0]], sharp[pairs[1]]
     agree = np.einsum("ij,ij->i", fn[a // 3], fn[b // 3]) >= np.cos(np.radians(crease_degrees))
     summed[sharp] = _sum_rows(a[agree], contribution[b[agree]], len(corner_group))[sharp]
-    normals = _unit_or(summed, fn[corner_face])
+    normals = _unit_or(summed, corner_fn)
     corner_positions = positions[faces.reshape(-1)]
     return (
         corner_positions,
@@ -216,7 +227,11 @@ def dedupe_vertices(
 
 
 def box_uvs(
-    positions: np.ndarray, normals: np.ndarray, faces: np.ndarray, extents: np.ndarray | None = None
+    positions: np.ndarray,
+    normals: np.ndarray,
+    faces: np.ndarray,
+    extents: np.ndarray | None = None,
+    fn: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Box (cube) projection: each face is projected along the axis its normal is closest to.
 
@@ -224,7 +239,8 @@ def box_uvs(
     along x wherever it can (wood grain along a board's length). Coordinates are divided by
     the largest extent (or per axis by `extents` when given), so texels stay square. Vertices
     whose faces pick different axes are split (seams); normals are copied, shading stays
-    smooth. Returns (positions, normals, uvs, faces).
+    smooth. Returns (positions, normals, uvs, faces). `fn`: the unit face normals, when the
+    caller has them.
     """
     lo = positions.min(axis=0)
     span = positions.max(axis=0) - lo
@@ -233,7 +249,8 @@ def box_uvs(
         if extents is None
         else np.where(extents > 0, extents, 1.0)
     )
-    fn, _ = face_normals(positions, faces)
+    if fn is None:
+        fn, _ = face_normals(positions, faces)
     axis = np.argmax(np.abs(fn), axis=1)
     corner_vertex = faces.reshape(-1)
     corner_axis = np.repeat(axis, 3)

@@ -1,17 +1,19 @@
-"""Fixtures for asset tests: the shared real-world models and a fresh loader cache."""
+"""Fixtures for asset tests: the mesh corpus in the repo and a fresh loader cache."""
 
 from __future__ import annotations
 
+import importlib.util
 from collections.abc import Iterator
 from pathlib import Path
+from types import ModuleType
 
 import pytest
 
 from game import ROOT
 from game.assets import image, mesh
 
-#: Real OBJ files from users' tools; CI gets a copy of shared/ beside the clone.
-SHARED_MODELS = (ROOT / ".." / "shared" / "models").resolve()
+#: Files shaped like the ones users bring, written by tools/make_test_meshes.py.
+CORPUS = ROOT / "tests" / "data" / "meshes"
 
 
 @pytest.fixture(autouse=True)
@@ -24,5 +26,17 @@ def fresh_caches() -> Iterator[None]:
 
 
 @pytest.fixture
-def shared_models() -> Path:
-    return SHARED_MODELS
+def corpus() -> Path:
+    return CORPUS
+
+
+@pytest.fixture(scope="session")
+def make_test_meshes() -> ModuleType:
+    """tools/make_test_meshes.py as a module (it is a script, not part of the package)."""
+    spec = importlib.util.spec_from_file_location(
+        "make_test_meshes", ROOT / "tools" / "make_test_meshes.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from game.assets import finders, meshgen, meshops
-from game.assets.decimate import cluster_decimate
+from game.assets.decimate import decimate
 from game.assets.mesh import caster_mesh, load_mesh, rounded_board
 
 
@@ -41,23 +41,24 @@ def test_signed_volume_of_a_unit_cube_is_one() -> None:
     assert meshops.signed_volume(g.positions, g.faces) == 6.0
 
 
-def test_vertex_clustering_keeps_the_shape(shared_models) -> None:
-    full = load_mesh(shared_models / "suzanne.obj")
-    pos, faces = cluster_decimate(full.positions.astype(float), full.indices.astype(np.int64), 1000)
-    assert 100 < len(faces) <= 1000
-    # A cluster centre is the mean of its cell's vertices, so it lies near one of them.
+def test_decimation_keeps_the_shape(corpus) -> None:
+    full = load_mesh(corpus / "monkey.obj")
+    pos, faces = decimate(full.positions.astype(float), full.indices.astype(np.int64), 1000)
+    assert 900 < len(faces) <= 1000
+    # Edge collapse moves vertices to quadric-optimal points on the surface: every kept
+    # vertex stays near one of the original ones.
     span = float((full.bounds[1] - full.bounds[0]).max())
     d = np.linalg.norm(pos[:, None, :] - full.positions[None, :, :], axis=2).min(axis=1)
-    assert d.max() < span / 10
+    assert d.max() < span / 20
 
 
-def test_large_user_mesh_caster_is_decimated_to_the_limit(shared_models) -> None:
-    full = load_mesh(shared_models / "suzanne.obj", (1.0, 1.0, 1.0))
-    low = caster_mesh(shared_models / "suzanne.obj", (1.0, 1.0, 1.0))
+def test_large_user_mesh_caster_is_decimated_to_the_limit(corpus) -> None:
+    full = load_mesh(corpus / "monkey.obj", (1.0, 1.0, 1.0))
+    low = caster_mesh(corpus / "monkey.obj", (1.0, 1.0, 1.0))
     assert full.triangle_count == 3936 and low.triangle_count <= 2000
     np.testing.assert_allclose(low.bounds[0], full.bounds[0], atol=1e-6)
     np.testing.assert_allclose(low.bounds[1], full.bounds[1], atol=1e-6)
-    assert any("vertex clustering" in n for n in low.notes)
+    assert any("quadric decimation" in n for n in low.notes)
 
 
 def test_rounded_board_matches_its_size_and_stays_closed() -> None:

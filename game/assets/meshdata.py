@@ -1,0 +1,71 @@
+"""The loader's result: render-ready arrays, and the parts (materials) they are made of."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from game.assets.materials import Material
+
+Lod = Literal["full", "caster"]
+
+
+@dataclass(frozen=True, eq=False)
+class MeshPart:
+    """A run of triangles with one material: `indices[first : first + count]`.
+
+    `material` is the file's own look (None when the file names none, or the material could
+    not be found); `file_uvs` is False where the part had no UVs and got box-projected ones.
+    """
+
+    first: int
+    count: int
+    material: Material | None = None
+    name: str = ""
+    file_uvs: bool = True
+
+
+@dataclass(frozen=True, eq=False)
+class MeshData:
+    """A triangle mesh ready for a vertex buffer; arrays are read-only and C-contiguous.
+
+    positions (N,3) float32 metres, centred on the bounding-box centre; normals (N,3) float32
+    unit length, outward for closed meshes and agreeing with the winding; uvs (N,2) float32
+    (v up: (0,0) is the image's bottom-left as `load_image` lays it out); indices (M,3)
+    uint32, counter-clockwise seen from the front. `closed` is True when the surface is
+    watertight and consistently wound, so back faces can be culled. `bounds` is (min, max)
+    after centring and scaling. `parts` cover the indices in order, one per material.
+    """
+
+    positions: np.ndarray
+    normals: np.ndarray
+    uvs: np.ndarray
+    indices: np.ndarray
+    closed: bool
+    bounds: tuple[np.ndarray, np.ndarray]
+    source: Path
+    lod: Lod = "full"
+    notes: tuple[str, ...] = field(default=())
+    parts: tuple[MeshPart, ...] = field(default=())
+
+    @property
+    def vertex_count(self) -> int:
+        return int(self.positions.shape[0])
+
+    @property
+    def triangle_count(self) -> int:
+        return int(self.indices.shape[0])
+
+    @property
+    def materials(self) -> tuple[Material | None, ...]:
+        """Each part's own material, in part order."""
+        return tuple(p.material for p in self.parts)
+
+    def interleaved(self) -> np.ndarray:
+        """(N, 8) float32 rows of position xyz, normal xyz, uv: one buffer, stride 32 bytes."""
+        return np.ascontiguousarray(
+            np.hstack([self.positions, self.normals, self.uvs]), dtype=np.float32
+        )

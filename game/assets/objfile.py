@@ -1,0 +1,488 @@
+"""Wavefront OBJ reader: bytes to parts (one per material), numbers parsed by numpy in bulk.
+
+Written for the files people have: any text encoding (keywords and numbers are ASCII, names
+fall back to Latin-1), a UTF-8 byte-order mark, CRLF or CR line ends, tabs, `\\` line
+continuations, relative (negative) indices, polygons of any shape (see `polygons`), parts
+with and without UVs or normals in one file, and `mtllib`/`usemtl` materials. Bad lines are
+reported by line number. Parsing 600k triangles takes a fraction of a second, where
+trimesh's reader takes seconds.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from game.assets import polygons
+from game.assets.materials import Material, read_mtl
+from game.assets.meshops import pack_rows, unique1d
+from game.assets.rawmesh import RawMesh, RawPart
+from game.assets.textfile import clean_bytes, decode_name
+from game.errors import AssetError
+
+#: Bytes a face line may hold on the fast path (digits, '-', '/', space, newline).
+_FACE_BYTES = np.zeros(256, dtype=bool)
+_FACE_BYTES[[ord(c) for c in "0123456789-/ \n"]] = True
+_KINDS = {b"v": "v", b"vt": "vt", b"vn": "vn", b"f": "f"}
+#: Files at least this large have their face records counted against the limit before
+#: parsing: a 2M-face file would take a second and a gigabyte to refuse afterwards.
+PRECOUNT_BYTES = 16 * 2**20
+
+
+@dataclass
+class _Records:
+    """All records of one kind, '\n'-joined with the keyword blanked out, and their lines."""
+
+    blob: bytes
+    lines: np.ndarray  # 1-based line number of each record
+
+    @property
+    def count(self) -> int:
+        return len(self.lines)
+
+    def rows(self) -> list[bytes]:
+        return self.blob.split(b"\n") if self.count else []
+
+
+@dataclass
+class _Lines:
+    v: _Records
+    vt: _Records
+    vn: _Records
+    f: _Records
+    #: (face records before it, material name) for each `usemtl`.
+    usemtl: list[tuple[int, str]] = field(default_factory=list)
+    mtllib: list[str] = field(default_factory=list)
+
+
+@dataclass
+class _Corners:
+    """Face corners: raw 1-based (or negative) indices, 0 where a corner has none."""
+
+    counts: np.ndarray  # corners per face record
+    v: np.ndarray
+    vt: np.ndarray
+    vn: np.ndarray
+
+
+def read_obj(file: Path, data: bytes, max_faces: int) -> RawMesh:
+    """Parse OBJ bytes; raises AssetError naming `file` and, for bad records, the line."""
+    data = clean_bytes(data)
+    _check_tail(file, data)
+    face_records = data.count(b"\nf ") if len(data) >= PRECOUNT_BYTES else 0
+    if face_records > max_faces:
+        raise AssetError(
+            file,
+            f"at least {face_records:,} faces, more than the {max_faces:,} triangles "
+            "allowed: simplify it in your modelling program",
+        )
+    if b"\\\n" in data:
+        data = data.replace(b"\\\n", b" ")
+    if data.startswith(b" ") or b"\n " in data:  # indented records
+        data = re.sub(rb"(?m)^ +", b"", data)
+    lines = _classify(data)
+    notes: list[str] = []
+    if not lines.f.count:
+        if lines.v.count:
+            raise AssetError(file, f"no faces: {lines.v.count} vertices but no triangles")
+        raise AssetError(file, "not a mesh: no vertices or faces found")
+    v = _numbers(file, lines.v, "v", 3, 3)
+    vt = _numbers(file, lines.vt, "vt", 1, 2)
+    vn = _numbers(file, lines.vn, "vn", 3, 3)
+    corners = _faces(file, lines.f)
+    materials = _materials(file, lines.mtllib, notes)
+    parts = _parts(file, v, vt, vn, corners, lines, materials, notes)
+    return RawMesh(parts, notes)
+
+
+# --- records -------------------------------------------------------------------------------
+
+
+def _classify(data: bytes) -> _Lines:
+    """Records by keyword, found with numpy: runs of same-kind lines are sliced out whole,
+    only the few other lines (usemtl, mtllib, o, g, s, ...) are looked at one by one."""
+    a = np.frombuffer(data + b"\0\0\0", np.uint8)
+    ends = np.flatnonzero(a[: len(data)] == 10)
+    starts = np.concatenate([[0], ends + 1])
+    ends = np.concatenate([ends, [len(data)]])
+    c0, c1, c2 = a[starts], a[starts + 1], a[starts + 2]
+    space2 = (c2 == 32) | (starts + 2 >= ends)  # "vt" then a space or the end of the line
+    kinds = {
+        "v": (c0 == 118) & ((c1 == 32) | (starts + 1 >= ends)),
+        "vt": (c0 == 118) & (c1 == 116) & space2,
+        "vn": (c0 == 118) & (c1 == 110) & space2,
+        "f": (c0 == 102) & ((c1 == 32) | (starts + 1 >= ends)),
+    }
+    records = {k: _records(data, starts, ends, mask, len(k)) for k, mask in kinds.items()}
+    out = _Lines(records["v"], records["vt"], records["vn"], records["f"])
+    known = kinds["v"] | kinds["vt"] | kinds["vn"] | kinds["f"]
+    other = np.flatnonzero(~known & (ends > starts) & (c0 != 35))  # 35: '#'
+    faces_before = np.cumsum(kinds["f"]) - kinds["f"]
+    for i in other:
+        words = data[starts[i] : ends[i]].split(None, 1)
+        if not words:
+            continue
+        rest = words[1] if len(words) > 1 else b""
+        if words[0] == b"usemtl":
+            out.usemtl.append((int(faces_before[i]), decode_name(rest)))
+        elif words[0] == b"mtllib":
+            out.mtllib.append(decode_name(rest))
+    return out
+
+
+def _records(
+    data: bytes, starts: np.ndarray, ends: np.ndarray, mask: np.ndarray, keyword: int
+) -> _Records:
+    index = np.flatnonzero(mask)
+    if not len(index):
+        return _Records(b"", index + 1)
+    cut = np.flatnonzero(np.diff(index) != 1)
+    first = np.concatenate([[index[0]], index[cut + 1]])
+    last = np.concatenate([index[cut], [index[-1]]])
+    blob = b"\n".join(data[starts[i] : ends[j]] for i, j in zip(first, last, strict=True))
+    arr = np.frombuffer(blob, np.uint8).copy()
+    # Blank each record's keyword: record k starts after the k-th newline.
+    head = np.concatenate([[0], np.flatnonzero(arr == 10) + 1])
+    for k in range(keyword):
+        at = head + k
+        arr[at[at < len(arr)]] = 32
+    return _Records(arr.tobytes(), index + 1)
+
+
+def _numbers(file: Path, rec: _Records, kind: str, need: int, keep: int) -> np.ndarray:
+    """(records, keep) floats; records need `need` values, missing ones after that are 0."""
+    if not rec.count:
+        return np.zeros((0, keep))
+    counts = _words_per_line(np.frombuffer(rec.blob, np.uint8), rec.count)
+    values = _parse(rec.blob, np.float64)
+    if values is None or len(values) != int(counts.sum()):
+        return _numbers_slowly(file, rec, kind, need, keep)
+    if np.all(counts == keep):
+        return values.reshape(-1, keep)
+    short = np.flatnonzero(counts < need)
+    if len(short):
+        raise AssetError(file, _short(kind, int(rec.lines[short[0]]), need))
+    start = np.cumsum(counts) - counts
+    take = np.minimum(np.arange(keep)[None, :], counts[:, None] - 1)
+    out = values[start[:, None] + take]
+    out[np.arange(keep)[None, :] >= counts[:, None]] = 0.0
+    return out
+
+
+def _parse(blob: bytes, dtype: type) -> np.ndarray | None:
+    """Whitespace-separated numbers, or None if anything is not a number."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return np.fromstring(blob, dtype=dtype, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
+
+
+def _numbers_slowly(file: Path, rec: _Records, kind: str, need: int, keep: int) -> np.ndarray:
+    """One record at a time, to name the line that is wrong (trailing comments allowed)."""
+    out = np.zeros((rec.count, keep))
+    for i, row in enumerate(rec.rows()):
+        words = row.split(b"#", 1)[0].split()
+        try:
+            values = [float(w) for w in words[:keep]]
+        except ValueError:
+            bad = next(w for w in words if not _is_float(w))
+            raise AssetError(
+                file, f"line {rec.lines[i]}: {decode_name(bad)[:20]!r} is not a number"
+            ) from None
+        if len(words) < need:
+            raise AssetError(file, _short(kind, int(rec.lines[i]), need))
+        out[i, : len(values)] = values
+    return out
+
+
+def _is_float(word: bytes) -> bool:
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
+
+
+def _short(kind: str, line: int, need: int) -> str:
+    what = {"v": "a vertex", "vt": "a texture coordinate", "vn": "a normal"}[kind]
+    wants = "u (and v)" if kind == "vt" else "x y z"
+    return f"line {line}: {what} needs {wants}, at least {need} number{'s' * (need > 1)}"
+
+
+def _word_starts(a: np.ndarray) -> np.ndarray:
+    """True at the first byte of each space-separated word ('\n' also separates)."""
+    sep = (a == 32) | (a == 10)
+    first = ~sep
+    first[1:] &= sep[:-1]
+    return first
+
+
+def _per_line(flags: np.ndarray, a: np.ndarray, rows: int) -> np.ndarray:
+    """How many set `flags` each '\n'-separated line of `a` holds."""
+    cuts = np.concatenate([[0], np.flatnonzero(a == 10) + 1, [len(a)]])
+    return np.diff(np.searchsorted(np.flatnonzero(flags), cuts))[:rows]
+
+
+def _words_per_line(a: np.ndarray, rows: int) -> np.ndarray:
+    return _per_line(_word_starts(a), a, rows)
+
+
+# --- faces ---------------------------------------------------------------------------------
+
+
+def _faces(file: Path, rec: _Records) -> _Corners:
+    a = np.frombuffer(rec.blob, np.uint8)
+    fast = _faces_fast(a, rec.blob, rec.count) if _FACE_BYTES[a].all() else None
+    return fast if fast is not None else _faces_slowly(file, rec)
+
+
+def _faces_fast(a: np.ndarray, blob: bytes, rows: int) -> _Corners | None:
+    """All corners at once; None when any corner is malformed (the slow path names it)."""
+    first = _word_starts(a)
+    counts = _per_line(first, a, rows)
+    if not (a == 47).any():  # v only: the common case for files without UVs or normals
+        ints = _parse(blob, np.int64)
+        if ints is None or len(ints) != int(counts.sum()) or not _minus_ok(a):
+            return None
+        zero = np.zeros(len(ints), dtype=np.int64)
+        return _Corners(counts, ints, zero, zero)
+    starts = np.flatnonzero(first)
+    slash = np.flatnonzero(a == 47)
+    token = np.searchsorted(starts, slash, side="right") - 1
+    slashes = np.bincount(token, minlength=len(starts))
+    double = np.zeros(len(starts), dtype=bool)
+    pair = slash[:-1][np.diff(slash) == 1]
+    double[np.searchsorted(starts, pair, side="right") - 1] = True
+    if not _minus_ok(a) or np.any(slashes > 2) or np.any(double & (slashes != 2)):
+        return None
+    has_vt = (slashes >= 1) & ~double
+    has_vn = slashes == 2
+    per = 1 + has_vt + has_vn
+    ints = _parse(blob.replace(b"/", b" "), np.int64)
+    if ints is None or len(ints) != int(per.sum()):
+        return None
+    at = np.cumsum(per) - per
+    vt = np.where(has_vt, ints[np.minimum(at + 1, len(ints) - 1)], 0)
+    vn = np.where(has_vn, ints[at + per - 1], 0)
+    return _Corners(counts, ints[at], vt, vn)
+
+
+def _minus_ok(a: np.ndarray) -> bool:
+    """Every '-' starts a number: after a separator or '/', before a digit."""
+    minus = np.flatnonzero(a == 45)
+    if not len(minus):
+        return True
+    before = np.where(minus > 0, a[np.maximum(minus - 1, 0)], 32)
+    after = a[np.minimum(minus + 1, len(a) - 1)]
+    return bool(np.all(np.isin(before, (32, 10, 47))) and np.all((after >= 48) & (after <= 57)))
+
+
+def _faces_slowly(file: Path, rec: _Records) -> _Corners:
+    counts, vs, vts, vns = [], [], [], []
+    for i, row in enumerate(rec.rows()):
+        words = row.split(b"#", 1)[0].split()
+        counts.append(len(words))
+        for word in words:
+            fields = word.split(b"/")
+            try:
+                if len(fields) > 3 or not fields[0] or (len(fields) > 1 and not fields[-1]):
+                    raise ValueError
+                vs.append(int(fields[0]))
+                vts.append(int(fields[1]) if len(fields) > 1 and fields[1] else 0)
+                vns.append(int(fields[2]) if len(fields) > 2 else 0)
+            except ValueError:
+                raise AssetError(
+                    file,
+                    f"line {rec.lines[i]}: face corner {decode_name(word)[:20]!r} is "
+                    "not v, v/vt, v//vn or v/vt/vn (whole numbers)",
+                ) from None
+    return _Corners(
+        np.asarray(counts, dtype=np.int64),
+        np.asarray(vs, dtype=np.int64),
+        np.asarray(vts, dtype=np.int64),
+        np.asarray(vns, dtype=np.int64),
+    )
+
+
+def _resolve(
+    file: Path,
+    raw: np.ndarray,
+    present: np.ndarray,
+    of: _Records,
+    kind: str,
+    counts: np.ndarray,
+    faces: _Records,
+) -> np.ndarray:
+    """0-based indices from OBJ's 1-based or negative (relative) ones; checked in range.
+    `counts` are the corners per face record (to find a corner's record and line)."""
+    if not present.any():
+        return np.full(len(raw), -1, dtype=np.int64)
+    total = of.count
+    idx = raw - 1
+    negative = present & (raw < 0)
+    if np.any(negative):
+        record = np.repeat(np.arange(len(counts)), counts)
+        before = np.searchsorted(of.lines, faces.lines[record[negative]])
+        idx[negative] = before + raw[negative]
+    bad = present & ((raw == 0) | (idx < 0) | (idx >= total))
+    if np.any(bad):
+        k = int(np.flatnonzero(bad)[0])
+        record = np.repeat(np.arange(len(counts)), counts)
+        name = {"v": "vertex", "vt": "texture coordinate", "vn": "normal"}[kind]
+        plural = {"vertex": "vertices"}.get(name, name + "s") if total != 1 else name
+        raise AssetError(
+            file,
+            f"line {faces.lines[record[k]]}: a face refers to {name} {int(raw[k])}, "
+            f"but the file has {total} {plural}",
+        )
+    return np.where(present, idx, -1)
+
+
+# --- parts ---------------------------------------------------------------------------------
+
+
+def _materials(file: Path, libraries: list[str], notes: list[str]) -> dict[str, Material]:
+    found: dict[str, Material] = {}
+    for name in libraries:
+        path = file.parent / name
+        if not path.is_file() and " " in name:  # "mtllib a.mtl b.mtl"
+            for each in name.split():
+                found |= read_mtl(file.parent / each, notes)
+            continue
+        found |= read_mtl(path, notes)
+    return found
+
+
+def _parts(
+    file: Path,
+    v: np.ndarray,
+    vt: np.ndarray,
+    vn: np.ndarray,
+    c: _Corners,
+    lines: _Lines,
+    materials: dict[str, Material],
+    notes: list[str],
+) -> list[RawPart]:
+    single = not lines.usemtl or (len(lines.usemtl) == 1 and lines.usemtl[0][0] == 0)
+    if (
+        single
+        and np.all(c.counts == 3)
+        and not (c.vt.any() or c.vn.any())
+        and len(c.v)
+        and c.v.min() > 0
+        and c.v.max() <= len(v)
+    ):  # triangles of plain vertices, in range: nothing to resolve, group or triangulate
+        name = lines.usemtl[0][1] if lines.usemtl else ""
+        material = _material(name, materials, notes)
+        return [RawPart(v, c.v.reshape(-1, 3) - 1, material=material, name=name)]
+    vi = _resolve(file, c.v, np.ones(len(c.v), dtype=bool), lines.v, "v", c.counts, lines.f)
+    ti = _resolve(file, c.vt, c.vt != 0, lines.vt, "vt", c.counts, lines.f)
+    ni = _resolve(file, c.vn, c.vn != 0, lines.vn, "vn", c.counts, lines.f)
+    ok = c.counts >= 3
+    if not np.all(ok):
+        notes.append(f"skipped {int((~ok).sum())} faces with fewer than 3 corners")
+        keep = np.repeat(ok, c.counts)
+        vi, ti, ni = vi[keep], ti[keep], ni[keep]
+    counts = c.counts[ok]
+    if not len(counts):
+        raise AssetError(file, f"no faces: {len(v)} vertices but no triangles")
+    faces = np.flatnonzero(ok)
+    starts = np.cumsum(counts) - counts
+    has_uv = np.minimum.reduceat(ti >= 0, starts)
+    has_n = np.minimum.reduceat(ni >= 0, starts)
+    mtl_at = np.asarray([at for at, _ in lines.usemtl], dtype=np.int64)
+    mtl_of = np.searchsorted(mtl_at, faces, side="right") - 1  # -1: before any usemtl
+    names = [name for _, name in lines.usemtl]
+    tri, owner = polygons.triangulate(v, vi, counts)
+    flags = np.column_stack([mtl_of + 1, has_uv, has_n])
+    if np.all(flags == flags[0]):  # one part: no grouping needed
+        first, which = np.zeros(1, dtype=np.int64), np.zeros(len(tri), dtype=np.int64)
+    else:
+        _, first, which = unique1d(pack_rows(flags[owner]), return_index=True, return_inverse=True)
+    parts = []
+    for g in np.argsort(first, kind="stable"):
+        corners = tri[which == g]
+        name = names[mtl_of[owner[first[g]]]] if mtl_of[owner[first[g]]] >= 0 else ""
+        material = _material(name, materials, notes)
+        uv, normal = bool(has_uv[owner[first[g]]]), bool(has_n[owner[first[g]]])
+        parts.append(_part(v, vt, vn, vi, ti, ni, corners, uv, normal, material, name))
+    return parts
+
+
+def _material(name: str, materials: dict[str, Material], notes: list[str]) -> Material | None:
+    material = materials.get(name) if name else None
+    if name and material is None and materials:
+        note = f"material {name!r} is not in the material library"
+        if note not in notes:
+            notes.append(note)
+    return material
+
+
+def _part(
+    v: np.ndarray,
+    vt: np.ndarray,
+    vn: np.ndarray,
+    vi: np.ndarray,
+    ti: np.ndarray,
+    ni: np.ndarray,
+    corners: np.ndarray,
+    has_uv: bool,
+    has_normals: bool,
+    material: Material | None,
+    name: str,
+) -> RawPart:
+    """Vertices for one part: one per distinct (position, uv, normal) index triple, in
+    the file's vertex order. UVs and normals only when every corner of the part has them."""
+    flat = corners.reshape(-1)
+    if not (has_uv or has_normals):  # one vertex per position used: no sort needed
+        used = np.zeros(len(v), dtype=bool)
+        used[vi[flat]] = True
+        rank = np.cumsum(used) - 1
+        return RawPart(v[used], rank[vi[flat]].reshape(-1, 3), material=material, name=name)
+    columns = [vi[flat]]
+    if has_uv:
+        columns.append(ti[flat])
+    if has_normals:
+        columns.append(ni[flat])
+    key = pack_rows(np.column_stack(columns))
+    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
+    source = flat[first]
+    return RawPart(
+        positions=v[vi[source]],
+        faces=inverse.reshape(-1, 3),
+        normals=vn[ni[source]] if has_normals else None,
+        uvs=vt[ti[source]] if has_uv else None,
+        material=material,
+        name=name,
+    )
+
+
+def _check_tail(file: Path, data: bytes) -> None:
+    """A file cut off mid-record leaves a partial last record: say so, not 'bad face'."""
+    tail = data[-4096:].rstrip(b" \n")
+    last = tail.rsplit(b"\n", 1)[-1].split()
+    need = {b"v": 4, b"vn": 4, b"vt": 2, b"f": 4}.get(last[0] if last else b"")
+    if need is None:
+        return
+    bad = len(last) < need
+    if last[0] == b"f":
+        bad = bad or not all(_corner(t) for t in last[1:])
+    else:
+        bad = bad or not all(_is_float(t) for t in last[1:])
+    if bad:
+        text = decode_name(b" ".join(last))[:40]
+        raise AssetError(file, f"truncated: the last line {text!r} is incomplete")
+
+
+def _corner(token: bytes) -> bool:
+    """One OBJ face corner: v, v/vt, v//vn or v/vt/vn, each a (possibly negative) integer."""
+    fields = token.split(b"/")
+    if len(fields) > 3 or not fields[0] or (len(fields) > 1 and not fields[-1]):
+        return False
+    return all(f == b"" or f.lstrip(b"-").isdigit() for f in fields)

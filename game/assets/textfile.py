@@ -1,0 +1,54 @@
+"""Text in mesh files as users' tools write it: any encoding, BOMs, CRLF or CR line ends.
+
+Keywords and numbers in OBJ, OFF, MTL and ASCII STL/PLY are ASCII, so only names and
+comments can hold other bytes. Decoding here, before a parser sees the text, keeps one odd
+byte (a Latin-1 comment) from failing the whole file, and means trimesh never falls back to
+guessing the encoding with a package that is not installed.
+"""
+
+from __future__ import annotations
+
+BOM = b"\xef\xbb\xbf"
+
+
+def decode_text(data: bytes) -> tuple[str, str | None]:
+    """(text with '\\n' line ends and no BOM, a note when it was not UTF-8)."""
+    if data.startswith(BOM):
+        data = data[len(BOM) :]
+    try:
+        text, note = data.decode("utf-8"), None
+    except UnicodeDecodeError:
+        # Latin-1 maps every byte to a character: names may read oddly, numbers never do.
+        text, note = data.decode("latin-1"), "not UTF-8: names and comments read as Latin-1"
+    return normalise_newlines(text), note
+
+
+def normalise_newlines(text: str) -> str:
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    return text
+
+
+def clean_bytes(data: bytes) -> bytes:
+    """ASCII-compatible bytes with the BOM removed, '\\n' line ends and tabs as spaces."""
+    if data.startswith(BOM):
+        data = data[len(BOM) :]
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    if b"\t" in data:
+        data = data.replace(b"\t", b" ")
+    return data
+
+
+def decode_name(raw: bytes) -> str:
+    """A name (material, object, file) from an ASCII-compatible file in any encoding."""
+    try:
+        return raw.decode("utf-8").strip()
+    except UnicodeDecodeError:
+        return raw.decode("latin-1").strip()
+
+
+def as_utf8(data: bytes) -> bytes:
+    """The bytes re-encoded as clean UTF-8 text (for parsers that insist on UTF-8)."""
+    text, _ = decode_text(data)
+    return text.encode("utf-8")
