@@ -54,16 +54,21 @@ def monkey_head(segments: int = 48, rings: int = 41) -> tuple[np.ndarray, np.nda
 
 
 def eared_blob() -> tuple[np.ndarray, np.ndarray]:
-    """A closed blob with two long thin ears (5,120 triangles): a grid decimator welds an
-    ear's sides into non-manifold fans; an edge-collapse one must keep it watertight."""
-    g = meshgen.icosphere(4, radius=1.0)
-    d = g.positions / np.linalg.norm(g.positions, axis=1, keepdims=True)
-    r = np.ones(len(d))
-    for axis in ([0.35, 0.9, 0.2], [-0.35, 0.9, 0.2]):
-        a = np.asarray(axis) / np.linalg.norm(axis)
-        angle = np.arccos(np.clip(d @ a, -1.0, 1.0))
-        r += 1.4 * np.exp(-((angle / 0.11) ** 2))
-    return d * r[:, None], g.faces
+    """A head with two long, thin, flat ears modelled as separate closed parts that pierce
+    it (7,680 triangles): a grid decimator welds an ear's two sides into non-manifold fans
+    that show as holes; an edge-collapse one must keep every part watertight."""
+    head = meshgen.icosphere(4, radius=1.0)
+    parts = [(head.positions, head.faces)]
+    for side in (-1.0, 1.0):
+        ear = meshgen.icosphere(3, radius=1.0)
+        c, s = math.cos(0.35 * side), math.sin(0.35 * side)
+        turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        p = (ear.positions * (0.3, 0.8, 0.01)) @ turn.T + (0.55 * side, 1.35, 0.0)
+        parts.append((p, ear.faces))
+    base = np.cumsum([0] + [len(p) for p, _ in parts[:-1]])
+    pos = np.vstack([p for p, _ in parts])
+    faces = np.vstack([f + b for (_, f), b in zip(parts, base, strict=True)])
+    return pos, faces
 
 
 def tower_z_up(segments: int = 32) -> meshgen.Geometry:
@@ -193,8 +198,8 @@ def bom_crlf() -> bytes:
     """A triangular prism from a Windows tool: UTF-8 byte-order mark and CRLF line ends.
     Its first vertex is the only one at x = -1: lose it and every index shifts."""
     v = [(-1, 0, 0), (1, 0, 0), (1, 1, 0), (-1, 0, 1), (1, 0, 1), (1, 1, 1)]
-    lines = ["# prism — written with a BOM"] + [f"v {x} {y} {z}" for x, y, z in v]
-    lines += ["f 1 3 2", "f 4 5 6", "f 1 2 5 4", "f 2 3 6 5", "f 3 1 4 6"]
+    lines = [f"v {x} {y} {z}" for x, y, z in v]  # the BOM sits right before "v"
+    lines += ["f 1 3 2", "f 4 5 6", "f 1 2 5 4", "f 2 3 6 5", "f 3 1 4 6", "# prism — with a BOM"]
     return b"\xef\xbb\xbf" + ("\r\n".join(lines) + "\r\n").encode("utf-8")
 
 

@@ -2,9 +2,11 @@
 
 Vertex clustering on a grid snaps thin features (a bunny's ear) into non-manifold fans that
 show as holes; quadric decimation (Garland & Heckbert 1997) collapses one edge at a time and
-keeps a closed surface closed. Boundaries of open meshes are kept in place, so their outline
-does not shrink. Seams (vertices split for UVs or hard edges) are welded first, or the
-decimator would tear the surface apart along them.
+keeps a closed surface closed; where a very thin part still folds, a gentler pass is tried.
+Boundaries of open meshes are kept in place, so their outline does not shrink, unless the
+border alone has more edges than the budget (a big open grid): then it is simplified too.
+Seams (vertices split for UVs or hard edges) are welded first, or the decimator would tear
+the surface apart along them.
 """
 
 from __future__ import annotations
@@ -12,6 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 from game.assets.meshops import unique1d, weld_ids
+from game.assets.orient import topology
+
+#: fast-simplification's aggressiveness, tried in turn until the result adds no
+#: non-manifold or boundary edges (a sheet thinner than the collapsed edges can fold at 7).
+AGGRESSION = (7.0, 5.0, 3.0)
 
 
 def decimate(
@@ -28,12 +35,36 @@ def decimate(
     tri = tri[(tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])]
     if len(tri) <= max_triangles:
         return pos, tri
-    out_pos, out_tri = fast_simplification.simplify(
-        np.ascontiguousarray(pos, dtype=np.float64),
-        np.ascontiguousarray(tri, dtype=np.int32),
-        target_count=max_triangles,
-        preserve_border=True,
-    )
-    out_tri = np.asarray(out_tri, dtype=np.int64)
+    before = _defects(tri)
+    best: tuple[tuple[bool, bool, tuple[int, int]], np.ndarray, np.ndarray] | None = None
+    for keep_border in (True, False):
+        for aggression in AGGRESSION:
+            out_pos, out_tri = fast_simplification.simplify(
+                np.ascontiguousarray(pos, dtype=np.float64),
+                np.ascontiguousarray(tri, dtype=np.int32),
+                target_count=max_triangles,
+                agg=aggression,
+                preserve_border=keep_border,
+            )
+            out_tri = np.asarray(out_tri, dtype=np.int64)
+            over = len(out_tri) > max_triangles
+            defects = _defects(out_tri)
+            worse = defects[0] > before[0] or defects[1] > before[1]
+            score = (over, worse, defects)
+            if best is None or score < best[0]:
+                best = (score, out_pos, out_tri)
+            if over:  # a gentler pass removes less: only freeing the border can help
+                break
+            if not worse:
+                used, remap = unique1d(out_tri.reshape(-1), return_inverse=True)
+                return np.asarray(out_pos, dtype=np.float64)[used], remap.reshape(-1, 3)
+    assert best is not None
+    _, out_pos, out_tri = best
     used, remap = unique1d(out_tri.reshape(-1), return_inverse=True)
     return np.asarray(out_pos, dtype=np.float64)[used], remap.reshape(-1, 3)
+
+
+def _defects(faces: np.ndarray) -> tuple[int, int]:
+    """(non-manifold edges, boundary edges): what a stand-in must not add."""
+    topo = topology(faces)
+    return topo.nonmanifold_edges, topo.boundary_edges

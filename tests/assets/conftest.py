@@ -8,12 +8,10 @@ from pathlib import Path
 from types import ModuleType
 
 import pytest
+from meshcheck import CORPUS
 
 from game import ROOT
 from game.assets import image, mesh
-
-#: Files shaped like the ones users bring, written by tools/make_test_meshes.py.
-CORPUS = ROOT / "tests" / "data" / "meshes"
 
 
 @pytest.fixture(autouse=True)

@@ -24,12 +24,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
 
-from game import DEFAULT_KEYS, DEFAULT_SCENE
+from game import DEFAULT_KEYS, DEFAULT_SCENE, ROOT
 from game.assets import BALL_MESH
 from game.config import load_scene
 from game.errors import ConfigError
 
 # -- bad files ---------------------------------------------------------------------------------
+
+MESH_CORPUS = ROOT / "tests" / "data" / "meshes"
 
 
 def _truncated_obj(path: Path) -> None:
@@ -93,7 +95,25 @@ BAD_MESHES: dict[str, tuple[str, Callable[[Path], None], str]] = {
         lambda p: p.write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\n" + b"f 1 2 3\n" * 2_000_001),
         "more than the 2,000,000",
     ),
+    "face past the vertex list (PLY)": (
+        "dangling.ply",
+        lambda p: p.write_bytes((MESH_CORPUS / "dangling.ply").read_bytes()),
+        "a face refers to vertex 9, but the file has 4 vertices",
+    ),
+    "truncated GLB": (
+        "cut.glb",
+        lambda p: p.write_bytes((MESH_CORPUS / "two_parts.glb").read_bytes()[:1500]),
+        "truncated: the GLB",
+    ),
+    "random bytes (STL)": (
+        "noise.stl",
+        lambda p: p.write_bytes(np.random.default_rng(3).bytes(777)),
+        "truncated or not an STL file",
+    ),
 }
+
+#: Valid files of kinds that used to be refused: each must render.
+GOOD_MESHES = ["latin1.obj", "bom_crlf.obj", "strips.ply", "zero_count.stl", "two_parts.glb"]
 
 BAD_IMAGES: dict[str, tuple[str, Callable[[Path], None], str]] = {
     "empty": ("empty.png", lambda p: p.write_bytes(b""), "empty"),
@@ -166,6 +186,14 @@ def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(
     message = assert_clean_failure(_render(scene, tmp_path), str(mesh), words)
     assert not (tmp_path / "frame.png").exists()
     assert "\n" not in message
+
+
+@pytest.mark.parametrize("name", GOOD_MESHES)
+def test_a_valid_mesh_of_a_once_refused_kind_renders(tmp_path: Path, name: str) -> None:
+    outcome = _render(_scene_with(tmp_path, "mesh", MESH_CORPUS / name), tmp_path)
+    assert outcome.code == 0, outcome.stderr
+    with Image.open(tmp_path / "frame.png") as im:
+        assert im.size == (32, 24)
 
 
 @pytest.mark.parametrize("name", list(BAD_IMAGES))
