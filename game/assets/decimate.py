@@ -37,7 +37,8 @@ def decimate(
         return pos, tri
     before = _defects(tri)
     best: tuple[tuple[bool, bool, tuple[int, int]], np.ndarray, np.ndarray] | None = None
-    for keep_border in (True, False):
+    # A border with more edges than the budget cannot be kept: do not try.
+    for keep_border in (True, False) if before[1] < max_triangles // 2 else (False,):
         for aggression in AGGRESSION:
             out_pos, out_tri = fast_simplification.simplify(
                 np.ascontiguousarray(pos, dtype=np.float64),

@@ -26,6 +26,10 @@ def unique1d(
     """
     a = np.asarray(a).reshape(-1)
     extra = return_index or return_inverse or return_counts
+    if extra and a.dtype.kind in "iu" and len(a) >= 1024:
+        lo, hi = int(a.min()), int(a.max())
+        if hi - lo < 4 * len(a):  # dense keys (vertex ids, labels): count, do not sort
+            return _unique_dense(a, lo, hi - lo + 1, return_index, return_inverse, return_counts)
     order = np.argsort(a, kind="stable") if extra else None
     s = a[order] if order is not None else np.sort(a)
     flag = np.empty(len(s), dtype=bool)
@@ -45,6 +49,42 @@ def unique1d(
     if return_counts:
         result.append(np.diff(np.append(np.flatnonzero(flag), len(s))))
     return tuple(result)
+
+
+def _unique_dense(
+    a: np.ndarray, lo: int, span: int, want_index: bool, want_inverse: bool, want_counts: bool
+) -> tuple:
+    """`unique1d` for integers in a range not much wider than their count: O(n), no sort."""
+    rel = (a - lo).astype(np.intp)
+    counts = np.bincount(rel, minlength=span)
+    present = counts > 0
+    result: list[np.ndarray] = [(np.flatnonzero(present) + lo).astype(a.dtype)]
+    if want_index:
+        first = np.full(span, len(a), dtype=np.intp)
+        np.minimum.at(first, rel, np.arange(len(a), dtype=np.intp))
+        result.append(first[present])
+    if want_inverse:
+        result.append((np.cumsum(present) - 1)[rel])
+    if want_counts:
+        result.append(counts[present])
+    return tuple(result)
+
+
+def group_rows(cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(first, inverse) over equal rows of an (n, k) integer array, as `unique1d` gives them
+    for a key that is equal exactly where rows are: one sort where `pack_rows` then
+    `unique1d` would take two."""
+    shifted = cols - cols.min(axis=0)
+    ranges = shifted.max(axis=0).astype(np.float64) + 1
+    if float(np.prod(ranges)) >= 2.0**62:
+        h = np.full(len(cols), 0xCBF29CE484222325, dtype=np.uint64)
+        for j in range(cols.shape[1]):
+            h = (h ^ shifted[:, j].astype(np.uint64)) * np.uint64(0x100000001B3)
+        _, first, inverse = unique1d(h.view(np.int64), return_index=True, return_inverse=True)
+        if np.array_equal(cols[first[inverse]], cols):
+            return first, inverse
+    _, first, inverse = unique1d(pack_rows(cols), return_index=True, return_inverse=True)
+    return first, inverse
 
 
 def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.ndarray:
@@ -212,8 +252,7 @@ def dedupe_vertices(
     """Merge vertices whose position, normal and UV are all identical; drop unused ones."""
     used = unique1d(faces)
     rows = np.hstack([positions[used], normals[used], uvs[used]])
-    key = pack_rows(np.round(rows * 1e7).astype(np.int64))
-    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
+    first, inverse = group_rows(np.round(rows * 1e7).astype(np.int64))
     keep = used[first]
     remap = np.full(len(positions), -1, dtype=np.int64)
     remap[used] = inverse.reshape(-1)

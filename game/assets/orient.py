@@ -99,7 +99,7 @@ def orient(positions: np.ndarray, faces: np.ndarray, topo: Topology) -> Orientat
         flipped = np.bincount(component, weights=flip)
         flip ^= (2 * flipped > size)[component]
         rewound = int(flip.sum())
-    _, component = unique1d(component, return_inverse=True)
+        _, component = unique1d(component, return_inverse=True)  # labels 0..k-1
     k = int(component.max(initial=-1)) + 1
     closed = np.bincount(component, weights=topo.rim | ~orientable, minlength=k) == 0
     inward = np.zeros(k, dtype=bool)

@@ -83,3 +83,36 @@ def test_finders_resolve_names_and_paths(tmp_path) -> None:
             assert problem in exc.problem
         else:
             raise AssertionError(bad)
+
+
+def test_unique1d_counting_path_matches_numpy() -> None:
+    """Dense integer keys (vertex ids, labels) take a counting path with no sort; sparse
+    ones the sorting path. Both must give np.unique's results exactly."""
+    rng = np.random.default_rng(11)
+    cases = [
+        rng.integers(0, 3000, 5000),  # dense
+        rng.integers(-70, 70, 4000),  # dense, negative
+        rng.integers(0, 10**12, 5000),  # sparse
+        np.repeat(np.arange(1500), 2)[::-1].copy(),  # dense, every key twice, descending
+    ]
+    for a in cases:
+        for flags in [(True, False, False), (False, True, False), (False, False, True)] + [
+            (True, True, True)
+        ]:
+            kwargs = dict(
+                zip(("return_index", "return_inverse", "return_counts"), flags, strict=True)
+            )
+            ours, theirs = meshops.unique1d(a, **kwargs), np.unique(a, **kwargs)
+            for x, y in zip(ours, theirs, strict=True):
+                np.testing.assert_array_equal(np.asarray(x).reshape(-1), np.asarray(y).reshape(-1))
+
+
+def test_group_rows_groups_exactly_equal_rows() -> None:
+    rng = np.random.default_rng(5)
+    for high in (7, 10**9):  # packs / hashes
+        rows = rng.integers(0, high, (3000, 8))
+        rows[1500:] = rows[:1500]
+        first, inverse = meshops.group_rows(rows)
+        np.testing.assert_array_equal(rows[first[inverse]], rows)
+        assert len(first) == len(np.unique(rows, axis=0))
+        assert np.all(first[inverse[first]] == first), "first is each group's first row"
