@@ -249,20 +249,19 @@ def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
 def dedupe_vertices(
     positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, faces: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Merge vertices whose position, normal and UV are all identical; drop unused ones."""
+    """Merge vertices whose position, normal and UV are all identical; drop unused ones.
+    Vertices keep the input's order (the first of each merged group stands for it)."""
     used = unique1d(faces)
     rows = np.hstack([positions[used], normals[used], uvs[used]])
     first, inverse = group_rows(np.round(rows * 1e7).astype(np.int64))
-    keep = used[first]
+    # Number the groups by where their first vertex is: the input's order, no sort.
+    lead = np.zeros(len(used), dtype=bool)
+    lead[first] = True
+    rank = np.cumsum(lead) - 1
     remap = np.full(len(positions), -1, dtype=np.int64)
-    remap[used] = inverse.reshape(-1)
-    # Keep the file's vertex order as far as possible (stable, cache-friendly output).
-    order = np.argsort(keep, kind="stable")
-    rank = np.empty_like(order)
-    rank[order] = np.arange(len(order))
-    new_faces = rank[remap[faces]]
-    kept = keep[order]
-    return positions[kept], normals[kept], uvs[kept], new_faces
+    remap[used] = rank[first][inverse]
+    kept = used[lead]
+    return positions[kept], normals[kept], uvs[kept], remap[faces]
 
 
 def box_uvs(
