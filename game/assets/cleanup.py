@@ -39,7 +39,7 @@ class Prepared:
 
 
 def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
-    parts = [p for p in raw.parts if len(p.faces)]
+    parts = [_shared(p) for p in raw.parts if len(p.faces)]
     if not parts:
         vertices = sum(len(p.positions) for p in raw.parts)
         if vertices:
@@ -99,6 +99,24 @@ def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
     )
     closed = bool(np.all(o.closed)) and len(o.closed) > 0
     return Prepared(pos, normals, uvs, faces, closed, tuple(notes), ranges)
+
+
+def _shared(p: RawPart) -> RawPart:
+    """A triangle soup (STL: three vertices of its own per triangle) with its equal positions
+    made one vertex: the same mesh, a third of the vertices for every step after this."""
+    if p.normals is not None or p.uvs is not None or len(p.positions) < 2 * len(p.faces):
+        return p
+    bits = np.ascontiguousarray(p.positions, dtype=np.float64).view(np.int64)
+    if len(bits) == 0 or not np.all(np.isfinite(p.positions)):
+        return p  # NaNs are refused later, with their vertex number
+    first, inverse = meshops.group_rows(bits)
+    faces = np.asarray(p.faces, dtype=np.int64)
+    if faces.min(initial=0) < 0 or faces.max(initial=0) >= len(inverse):
+        return p  # refused later, naming the bad index
+    lead = np.zeros(len(bits), dtype=bool)
+    lead[first] = True
+    rank = (np.cumsum(lead) - 1)[first][inverse]
+    return RawPart(p.positions[lead], rank[faces], None, None, p.material, p.name)
 
 
 def _concatenate(file: Path, parts: list[RawPart]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

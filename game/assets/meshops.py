@@ -74,13 +74,8 @@ def group_rows(cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(first, inverse) over equal rows of an (n, k) integer array, as `unique1d` gives them
     for a key that is equal exactly where rows are: one sort where `pack_rows` then
     `unique1d` would take two."""
-    shifted = cols - cols.min(axis=0)
-    ranges = shifted.max(axis=0).astype(np.float64) + 1
-    if float(np.prod(ranges)) >= 2.0**62:
-        h = np.full(len(cols), 0xCBF29CE484222325, dtype=np.uint64)
-        for j in range(cols.shape[1]):
-            h = (h ^ shifted[:, j].astype(np.uint64)) * np.uint64(0x100000001B3)
-        _, first, inverse = unique1d(h.view(np.int64), return_index=True, return_inverse=True)
+    if float(np.prod(_spans(cols))) >= 2.0**62:
+        _, first, inverse = unique1d(_row_hash(cols), return_index=True, return_inverse=True)
         if np.array_equal(cols[first[inverse]], cols):
             return first, inverse
     _, first, inverse = unique1d(pack_rows(cols), return_index=True, return_inverse=True)
@@ -108,19 +103,16 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
     1-D `np.unique` is many times faster than `np.unique(axis=0)`; mixed-radix packing makes
     row questions 1-D, compressing columns first when their product would overflow.
     """
-    cols = cols - cols.min(axis=0)
-    ranges = cols.max(axis=0).astype(np.float64) + 1
+    ranges = _spans(cols)
+    cols = cols - cols.min(axis=0)  # may wrap for huge values: the hash path handles them
     if float(np.prod(ranges)) < 2.0**62:
         key = np.zeros(len(cols), dtype=np.int64)
         for j in range(cols.shape[1]):
             key = key * int(ranges[j]) + cols[:, j]
         return key
-    # Too wide to pack: hash the rows (FNV-1a style, wrapping uint64), then check that rows
-    # sharing a hash are truly equal, falling back to exact compression if any collide.
-    h = np.full(len(cols), 0xCBF29CE484222325, dtype=np.uint64)
-    for j in range(cols.shape[1]):
-        h = (h ^ cols[:, j].astype(np.uint64)) * np.uint64(0x100000001B3)
-    key = h.view(np.int64)
+    # Too wide to pack: hash the rows, then check that rows sharing a hash are truly equal,
+    # falling back to exact compression if any collide.
+    key = _row_hash(cols)
     _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
     if np.array_equal(cols[first[inverse.reshape(-1)]], cols):
         return key
@@ -131,6 +123,25 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
         _, key = np.unique(key, return_inverse=True)
         key = key.reshape(-1).astype(np.int64)
     return key
+
+
+def _row_hash(cols: np.ndarray) -> np.ndarray:
+    """A 64-bit hash per row: each column mixed with splitmix64's finaliser (so values that
+    differ only in their high bits, like float bit patterns, spread over all 64), then
+    combined FNV-style. Wrapping arithmetic is intended."""
+    h = np.full(len(cols), 0xCBF29CE484222325, dtype=np.uint64)
+    with np.errstate(over="ignore"):
+        for j in range(cols.shape[1]):
+            x = cols[:, j].astype(np.int64).view(np.uint64)
+            x = (x ^ (x >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+            x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+            h = (h ^ (x ^ (x >> np.uint64(31)))) * np.uint64(0x100000001B3)
+    return h.view(np.int64)
+
+
+def _spans(cols: np.ndarray) -> np.ndarray:
+    """max - min + 1 per column, in floating point (no integer overflow)."""
+    return cols.max(axis=0).astype(np.float64) - cols.min(axis=0).astype(np.float64) + 1
 
 
 def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

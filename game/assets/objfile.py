@@ -25,8 +25,7 @@ from game.assets.textfile import clean_bytes, decode_name
 from game.errors import AssetError
 
 #: Bytes a face line may hold on the fast path (digits, '-', '/', space, newline).
-_FACE_BYTES = np.zeros(256, dtype=bool)
-_FACE_BYTES[[ord(c) for c in "0123456789-/ \n"]] = True
+_FACE_BYTES = b"0123456789-/ \n"
 _KINDS = {b"v": "v", b"vt": "vt", b"vn": "vn", b"f": "f"}
 #: Files at least this large have their face records counted against the limit before
 #: parsing: a 2M-face file would take a second and a gigabyte to refuse afterwards.
@@ -238,7 +237,8 @@ def _words_per_line(a: np.ndarray, rows: int) -> np.ndarray:
 
 def _faces(file: Path, rec: _Records) -> _Corners:
     a = np.frombuffer(rec.blob, np.uint8)
-    fast = _faces_fast(a, rec.blob, rec.count) if _FACE_BYTES[a].all() else None
+    plain = not rec.blob.translate(None, _FACE_BYTES)  # digits, '-', '/' and spaces only
+    fast = _faces_fast(a, rec.blob, rec.count) if plain else None
     return fast if fast is not None else _faces_slowly(file, rec)
 
 
@@ -246,20 +246,23 @@ def _faces_fast(a: np.ndarray, blob: bytes, rows: int) -> _Corners | None:
     """All corners at once; None when any corner is malformed (the slow path names it)."""
     first = _word_starts(a)
     counts = _per_line(first, a, rows)
-    if not (a == 47).any():  # v only: the common case for files without UVs or normals
+    if b"/" not in blob:  # v only: the common case for files without UVs or normals
         ints = _parse(blob, np.int64)
-        if ints is None or len(ints) != int(counts.sum()) or not _minus_ok(a):
+        if ints is None or len(ints) != int(counts.sum()) or (b"-" in blob and not _minus_ok(a)):
             return None
         zero = np.zeros(len(ints), dtype=np.int64)
         return _Corners(counts, ints, zero, zero)
     starts = np.flatnonzero(first)
     slash = np.flatnonzero(a == 47)
-    token = np.searchsorted(starts, slash, side="right") - 1
+    token = np.searchsorted(starts, slash, side="right") - 1  # the word each '/' is in
     slashes = np.bincount(token, minlength=len(starts))
     double = np.zeros(len(starts), dtype=bool)
-    pair = slash[:-1][np.diff(slash) == 1]
-    double[np.searchsorted(starts, pair, side="right") - 1] = True
-    if not _minus_ok(a) or np.any(slashes > 2) or np.any(double & (slashes != 2)):
+    double[token[:-1][np.diff(slash) == 1]] = True
+    if (
+        (b"-" in blob and not _minus_ok(a))
+        or np.any(slashes > 2)
+        or np.any(double & (slashes != 2))
+    ):
         return None
     has_vt = (slashes >= 1) & ~double
     has_vn = slashes == 2

@@ -109,8 +109,9 @@ def test_unique1d_counting_path_matches_numpy() -> None:
 
 def test_group_rows_groups_exactly_equal_rows() -> None:
     rng = np.random.default_rng(5)
-    for high in (7, 10**9):  # packs / hashes
-        rows = rng.integers(0, high, (3000, 8))
+    floats = rng.normal(size=(3000, 3)).view(np.int64)  # bit patterns: spans overflow int64
+    for rows in [rng.integers(0, 7, (3000, 8)), rng.integers(0, 10**9, (3000, 8)), floats]:
+        rows = rows.copy()
         rows[1500:] = rows[:1500]
         first, inverse = meshops.group_rows(rows)
         np.testing.assert_array_equal(rows[first[inverse]], rows)
