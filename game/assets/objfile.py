@@ -116,7 +116,7 @@ def _classify(data: bytes) -> _Lines:
         "vn": (c0 == 118) & (c1 == 110) & space2,
         "f": (c0 == 102) & ((c1 == 32) | (starts + 1 >= ends)),
     }
-    records = {k: _records(data, starts, ends, mask, len(k)) for k, mask in kinds.items()}
+    records = {k: _records(data, starts, ends, m, k.encode()) for k, m in kinds.items()}
     out = _Lines(records["v"], records["vt"], records["vn"], records["f"])
     known = kinds["v"] | kinds["vt"] | kinds["vn"] | kinds["f"]
     other = np.flatnonzero(~known & (ends > starts) & (c0 != 35))  # 35: '#'
@@ -134,7 +134,7 @@ def _classify(data: bytes) -> _Lines:
 
 
 def _records(
-    data: bytes, starts: np.ndarray, ends: np.ndarray, mask: np.ndarray, keyword: int
+    data: bytes, starts: np.ndarray, ends: np.ndarray, mask: np.ndarray, keyword: bytes
 ) -> _Records:
     index = np.flatnonzero(mask)
     if not len(index):
@@ -143,13 +143,9 @@ def _records(
     first = np.concatenate([[index[0]], index[cut + 1]])
     last = np.concatenate([index[cut], [index[-1]]])
     blob = b"\n".join(data[starts[i] : ends[j]] for i, j in zip(first, last, strict=True))
-    arr = np.frombuffer(blob, np.uint8).copy()
-    # Blank each record's keyword: record k starts after the k-th newline.
-    head = np.concatenate([[0], np.flatnonzero(arr == 10) + 1])
-    for k in range(keyword):
-        at = head + k
-        arr[at[at < len(arr)]] = 32
-    return _Records(arr.tobytes(), index + 1)
+    # Blank the keywords: numbers hold no 'v' or 'f', so only keywords match. A record that
+    # is the bare keyword keeps it, and fails to parse with its line number.
+    return _Records(blob.replace(keyword + b" ", b" " * (len(keyword) + 1)), index + 1)
 
 
 def _numbers(file: Path, rec: _Records, kind: str, need: int, keep: int) -> np.ndarray:
@@ -448,13 +444,14 @@ def _part(
         used[vi[flat]] = True
         rank = np.cumsum(used) - 1
         return RawPart(v[used], rank[vi[flat]].reshape(-1, 3), material=material, name=name)
-    columns = [vi[flat]]
-    if has_uv:
-        columns.append(ti[flat])
-    if has_normals:
-        columns.append(ni[flat])
-    key = pack_rows(np.column_stack(columns))
-    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
+    corner_v = vi[flat]
+    others = [a[flat] for a, wanted in ((ti, has_uv), (ni, has_normals)) if wanted]
+    # Files that give each position one UV and one normal (i/i/i, most exporters but
+    # Blender): the position index alone is the key, and dense ids need no sort.
+    _, first, inverse = unique1d(corner_v, return_index=True, return_inverse=True)
+    if not all(np.array_equal(o, o[first][inverse]) for o in others):
+        key = pack_rows(np.column_stack([corner_v, *others]))
+        _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
     source = flat[first]
     return RawPart(
         positions=v[vi[source]],
