@@ -8,16 +8,24 @@ from dataclasses import dataclass
 import pymunk
 
 from game.systems.physics.ball import build_ball
+from game.systems.physics.contact import Ball, ContactHold, Face
 from game.systems.physics.swing import SwingModel, build_swing
 from game.world.world import World
 
 BALL_TYPE = 1
+#: Fixed boards, and swinging ones (whose contacts with the ball contact.py corrects).
 BOARD_TYPE = 2
+SWING_TYPE = 3
 #: Boards share a group so they never collide with each other, only with the ball.
 BOARD_GROUP = 1
 #: Allowed overlap, as a fraction of the smallest length that collides (ball radius, board
-#: thickness): about 1 mm for the default scene; pymunk's default 0.1 assumes pixels.
-SLOP_FRACTION = 0.02
+#: thickness): 6 um for the default scene (pymunk's default 0.1 assumes pixels). The ball
+#: rests and rolls this deep in a board (see contact.py and docs/physics.md).
+SLOP_FRACTION = 1e-4
+#: pymunk's collision_bias: the fraction of an overlap left after one second. 0 pushes all
+#: of the overlap beyond the slop out in the next step (through pseudo-velocities, which add
+#: no kinetic energy); pymunk's default (0.9^60) leaves 97 % of it per step at 240 Hz.
+COLLISION_BIAS = 0.0
 #: The contact solver needs about one iteration per this much ball-to-board mass ratio: at
 #: 10 iterations a ball 100x its 2 kg board sank through it twice in an hour simulated,
 #: at 20 or more never (tools/soak_physics.py); 50x was clean at 10.
@@ -35,6 +43,8 @@ class PhysicsScene:
     swings: list[SwingModel]
     #: The thinnest board collider (m), which sets the pass-through speed.
     collider_thickness: float
+    #: The post-solve correction of the ball's contacts with swinging boards.
+    hold: ContactHold
 
 
 def scene_slop(world: World) -> float:
@@ -62,6 +72,7 @@ def configure_space(scene: PhysicsScene, world: World) -> None:
     space, sim = scene.space, world.simulation
     space.iterations = solver_iterations(world)
     space.gravity = (0.0, -sim.gravity)
+    scene.hold.gravity = sim.gravity
     for model in scene.swings:
         if model.params is not None:
             model.params.set_gravity(sim.gravity)
@@ -71,24 +82,59 @@ def build_space(world: World) -> PhysicsScene:
     """A space holding the world's ball and swings in their current state, configured."""
     space = pymunk.Space()
     space.collision_slop = scene_slop(world)
+    space.collision_bias = COLLISION_BIAS
     board_filter = pymunk.ShapeFilter(group=BOARD_GROUP)
     swings: list[SwingModel] = []
     for entity in world.swings:
         assert entity.swing is not None
         model = build_swing(entity.swing, space.static_body)
-        model.shape.collision_type = BOARD_TYPE
+        model.shape.collision_type = SWING_TYPE if entity.swing.is_pendulum else BOARD_TYPE
         model.shape.filter = board_filter
         space.add(*model.objects)
         swings.append(model)
     ball_body = ball_shape = None
-    entity = world.ball
-    if entity is not None and entity.ball is not None:
-        ball_body, ball_shape = build_ball(entity.ball, entity.transform.pose)
+    ball_entity = world.ball
+    if ball_entity is not None and ball_entity.ball is not None:
+        ball_body, ball_shape = build_ball(ball_entity.ball, ball_entity.transform.pose)
         ball_shape.collision_type = BALL_TYPE
         space.add(ball_body, ball_shape)
     thickness = min(
         (e.swing.board[1] for e in world.swings if e.swing is not None), default=float("inf")
     )
-    scene = PhysicsScene(space, ball_body, ball_shape, swings, thickness)
+    hold = ContactHold(space.collision_slop, _hold_ball(world), _faces(world, swings))
+    scene = PhysicsScene(space, ball_body, ball_shape, swings, thickness, hold)
     configure_space(scene, world)
     return scene
+
+
+def _hold_ball(world: World) -> Ball:
+    entity = world.ball
+    if entity is None or entity.ball is None:
+        return Ball(1.0, 1.0, 1.0)  # no ball, no contacts
+    b = entity.ball
+    return Ball(b.radius, b.mass, b.moment)
+
+
+def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
+    """The contact correction's view of every swinging board's collider."""
+    faces: dict[pymunk.Shape, Face] = {}
+    for entity, model in zip(world.swings, swings, strict=True):
+        s = entity.swing
+        if s is None or not s.is_pendulum:
+            continue
+        length, thickness, _ = s.board
+        faces[model.shape] = Face(
+            tilt=s.tilt,
+            centre=(0.0, -s.rod_length),
+            half_thickness=thickness / 2,
+            flat=length / 2 - model.shape.radius,
+            friction=model.shape.friction * _ball_friction(world),
+            mass=model.body.mass,
+            moment=model.body.moment,
+        )
+    return faces
+
+
+def _ball_friction(world: World) -> float:
+    entity = world.ball
+    return entity.ball.friction if entity is not None and entity.ball is not None else 0.0

@@ -100,8 +100,8 @@ class SwingModel:
     joint: pymunk.PivotJoint | None
 
     @property
-    def objects(self) -> list[object]:
-        items: list[object] = [self.body, self.shape]
+    def objects(self) -> list[pymunk.Body | pymunk.Shape | pymunk.Constraint]:
+        items: list[pymunk.Body | pymunk.Shape | pymunk.Constraint] = [self.body, self.shape]
         if self.joint is not None:
             items.append(self.joint)
         return items

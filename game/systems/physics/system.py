@@ -20,6 +20,7 @@ from game.systems.physics.runs import RunTracker, chain_bounds
 from game.systems.physics.space import (
     BALL_TYPE,
     BOARD_TYPE,
+    SWING_TYPE,
     PhysicsScene,
     build_space,
     configure_space,
@@ -204,9 +205,15 @@ class PhysicsSystem:
         self._signature = physical_signature(world)
         self._settings = self._read_settings(world)
         self._derive_limits(world)
-        self._index_of = {m.shape: i for i, m in enumerate(self._scene.swings)}
+        self._index_of: dict[pymunk.Shape, int] = {
+            m.shape: i for i, m in enumerate(self._scene.swings)
+        }
         self._world = world
-        self._scene.space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
+        space = self._scene.space
+        space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
+        space.on_collision(
+            BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=self._scene.hold.post_solve
+        )
 
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point."""
