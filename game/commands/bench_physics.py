@@ -9,7 +9,18 @@ For each (step_hz, iterations) it measures, in one run, side by side:
   energy above its lowest point: the error at the end (symplectic Euler's O(dt) wobble, at
   whatever phase the run stops) and the drift of its mean over the first vs last 5 periods;
 - arrival: when the scene's ball first touches the last board, vs a 3840 Hz reference.
-It prints the table and writes physics.csv and physics.md into --out-dir. No asserts.
+And for each step rate and each coupled case (a ball rolling on a swinging board, released
+at rest; game/systems/physics/reference.py), against that reference over the time the ball
+stays on the board's flat top:
+- cost: wall seconds per simulated second of the case (best of COST_REPEATS);
+- position along the board and swing angle: worst error, beside the same errors of a
+  positions-first stepper with exact contact (`reference.first_order`), and the errors
+  against the reference half a step earlier (what is left past the stepper's lag);
+- energy: worst drift over the first second, as a share of the release energy, with each
+  step's rates averaged with the previous step's (removing symplectic Euler's O(dt) wobble);
+- sink: how deep the ball went into the board, against the slop.
+It prints the tables and writes physics.csv, physics_coupled.csv and physics.md into
+--out-dir. No asserts.
 """
 
 from __future__ import annotations
@@ -26,6 +37,14 @@ from game.config.schema import BallConfig, SimulationConfig, SwingConfig, SwingK
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.energy import pendulum_energy
+from game.systems.physics.reference import (
+    COUPLED_CASES,
+    CoupledCase,
+    State,
+    first_order,
+    integrate,
+)
+from game.systems.physics.space import scene_slop
 from game.systems.physics.swing import exact_period
 from game.world import World, build_world
 
@@ -190,6 +209,165 @@ def measure_arrival(cfg: SceneConfig, limit: float = 60.0) -> float | None:
     return None
 
 
+@dataclass
+class CoupledRow:
+    case: str
+    step_hz: int
+    cost: float
+    #: Simulated seconds compared: while the ball's contact is on the board's flat top.
+    window: float
+    position_mm: float
+    stepper_position_mm: float
+    lagless_position_mm: float
+    angle_deg: float
+    stepper_angle_deg: float
+    lagless_angle_deg: float
+    energy_drift: float
+    sink_um: float
+    slop_um: float
+
+    @property
+    def is_default(self) -> bool:
+        return self.step_hz == DEFAULT[0]
+
+
+#: The coupled cases' mount; the board hangs a rod length below it.
+MOUNT_HEIGHT = 1.0
+
+
+def coupled_scene(case: CoupledCase, step_hz: float, depth: float) -> SceneConfig:
+    """The case as a scene: undamped, undriven, elasticity 0, friction 1, the ball `depth`
+    into the board (the contact holds it at half the slop)."""
+    model = case.model()
+    phi, s, _, _ = case.initial()
+    x, y = model.ball_centre(phi, s)
+    th = phi + model.tilt
+    mount = (0.0, case.rod_length + MOUNT_HEIGHT)
+    ball = BallConfig(
+        radius=case.ball_radius,
+        mass=case.ball_mass,
+        friction=1.0,
+        elasticity=0.0,
+        position=(mount[0] + x + depth * math.sin(th), mount[1] + y - depth * math.cos(th)),
+    )
+    swing = SwingConfig(
+        kind="pendulum",
+        mount=mount,
+        rod_length=case.rod_length,
+        angle=case.release,
+        board=case.board,
+        corner_radius=case.corner_radius,
+        tilt=case.tilt,
+        mass=case.board_mass,
+        friction=1.0,
+        elasticity=0.0,
+    )
+    sim = SimulationConfig(
+        gravity=case.gravity, step_hz=float(step_hz), stall_speed=0.0, stall_seconds=3600.0
+    )
+    return SceneConfig(simulation=sim, ball=ball, swings=(swing,), floor=None)
+
+
+def coupled_world(case: CoupledCase, step_hz: float) -> World:
+    slop = scene_slop(build_world(coupled_scene(case, step_hz, 0.0)))
+    return build_world(coupled_scene(case, step_hz, slop / 2))
+
+
+def coupled_reference(case: CoupledCase, finest_hz: int) -> list[State]:
+    """The reference every half step of `finest_hz` (every rate here divides it)."""
+    n = round(case.seconds * finest_hz)
+    grid = [k / (2 * finest_hz) for k in range(2 * n + 1)]
+    return integrate(case.model(), case.initial(), grid)
+
+
+def measure_coupled(
+    case: CoupledCase, step_hz: int, reference: list[State], finest_hz: int
+) -> CoupledRow:
+    """One case at one rate against the reference (sampled on `finest_hz`'s half steps)."""
+    model = case.model()
+    n = round(case.seconds * step_hz)
+    stride = finest_hz // step_hz
+
+    def truth(half_steps: int) -> State:
+        return reference[half_steps * stride]
+
+    best = math.inf
+    for _ in range(COST_REPEATS):
+        world = coupled_world(case, step_hz)
+        physics = PhysicsSystem(world)
+        start = time.perf_counter()
+        physics.advance(world, n)
+        best = min(best, (time.perf_counter() - start) / case.seconds)
+    world = coupled_world(case, step_hz)
+    physics = PhysicsSystem(world)
+    slop = scene_slop(world)
+    ball, swing = world.ball, world.swings[0].swing
+    assert ball is not None and ball.ball is not None and swing is not None
+    mx, my = swing.mount
+
+    def bodies() -> tuple[tuple[float, float, float, float, float], float, float]:
+        p, b = ball.transform.pose, ball.ball
+        assert b is not None and swing is not None
+        return (p.x - mx, p.y - my, b.velocity[0], b.velocity[1], b.omega), swing.angle, swing.omega
+
+    def energy(before, after) -> float:
+        (x, y, *_), phi, _ = after
+        rates = [(before[0][i] + after[0][i]) / 2 for i in (2, 3, 4)]
+        omega = (before[2] + after[2]) / 2
+        return model.body_energy((x, y, *rates), phi, omega)
+
+    stepper = first_order(model, case.initial(), 1.0 / step_hz, n)
+    previous = bodies()
+    e0 = model.body_energy(previous[0], previous[1], previous[2])
+    release = model.release_energy(math.radians(case.release), case.start)
+    pos = step_pos = lag_pos = ang = step_ang = lag_ang = drift = sink = 0.0
+    window = n
+    for k in range(1, n + 1):
+        if abs(truth(2 * k)[1]) >= case.flat:
+            window = k - 1
+            break
+        physics.step(world)
+        now = bodies()
+        (x, y, *_), phi, _ = now
+        s, height = model.on_board(phi, x, y)
+        exact, half = truth(2 * k), truth(2 * k - 1)
+        pos = max(pos, abs(s - exact[1]))
+        ang = max(ang, abs(phi - exact[0]))
+        lag_pos = max(lag_pos, abs(s - half[1]))
+        lag_ang = max(lag_ang, abs(phi - half[0]))
+        step_pos = max(step_pos, abs(stepper[k - 1][1] - exact[1]))
+        step_ang = max(step_ang, abs(stepper[k - 1][0] - exact[0]))
+        sink = max(sink, model.lift - height)
+        if k <= step_hz:
+            drift = max(drift, abs(energy(previous, now) - e0) / release)
+        previous = now
+    return CoupledRow(
+        case=case.name,
+        step_hz=step_hz,
+        cost=best,
+        window=window / step_hz,
+        position_mm=pos * 1e3,
+        stepper_position_mm=step_pos * 1e3,
+        lagless_position_mm=lag_pos * 1e3,
+        angle_deg=math.degrees(ang),
+        stepper_angle_deg=math.degrees(step_ang),
+        lagless_angle_deg=math.degrees(lag_ang),
+        energy_drift=drift,
+        sink_um=sink * 1e6,
+        slop_um=slop * 1e6,
+    )
+
+
+def run_coupled(quick: bool) -> list[CoupledRow]:
+    cases = [replace(c, seconds=min(c.seconds, 1.0)) if quick else c for c in COUPLED_CASES]
+    finest = math.lcm(*RATES)
+    rows = []
+    for case in cases:
+        reference = coupled_reference(case, finest)
+        rows += [measure_coupled(case, hz, reference, finest) for hz in RATES]
+    return rows
+
+
 def run_bench(cfg: SceneConfig, quick: bool) -> list[Row]:
     cost_seconds = 10.0 if quick else 60.0
     swing_seconds = 60.0 if quick else 600.0
@@ -264,13 +442,92 @@ def as_cells(row: Row) -> list[str]:
     ]
 
 
-def markdown(rows: list[Row], note: str) -> str:
-    lines = [note, "", "| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
-    for row in rows:
-        cells = as_cells(row)
-        if row.is_default:
+COUPLED_HEADER = (
+    "case",
+    "step_hz",
+    "wall_s_per_sim_s",
+    "window_s",
+    "position_err_mm",
+    "exact_contact_stepper_position_err_mm",
+    "lagless_position_err_mm",
+    "angle_err_deg",
+    "exact_contact_stepper_angle_err_deg",
+    "lagless_angle_err_deg",
+    "energy_drift_1s_pct",
+    "sink_um",
+    "slop_um",
+)
+
+
+def coupled_cells(row: CoupledRow) -> list[str]:
+    return [
+        row.case,
+        str(row.step_hz),
+        f"{row.cost:.4f}",
+        f"{row.window:.2f}",
+        f"{row.position_mm:.3f}",
+        f"{row.stepper_position_mm:.3f}",
+        f"{row.lagless_position_mm:.4f}",
+        f"{row.angle_deg:.4f}",
+        f"{row.stepper_angle_deg:.4f}",
+        f"{row.lagless_angle_deg:.5f}",
+        f"{100 * row.energy_drift:.4f}",
+        f"{row.sink_um:.2f}",
+        f"{row.slop_um:.2f}",
+    ]
+
+
+SUMMARY_HEADER = (
+    "step_hz",
+    "wall_s_per_sim_s (mean)",
+    "position_err_mm (worst)",
+    "position_err / exact-contact stepper's (worst)",
+    "lagless_position_err_mm (worst)",
+    "angle_err_deg (worst)",
+    "lagless_angle_err_deg (worst)",
+    "energy_drift_1s_pct (worst)",
+    "sink_um (worst)",
+)
+
+
+def summary_cells(rows: list[CoupledRow], step_hz: int) -> list[str]:
+    at = [r for r in rows if r.step_hz == step_hz]
+    return [
+        str(step_hz),
+        f"{sum(r.cost for r in at) / len(at):.4f}",
+        f"{max(r.position_mm for r in at):.3f}",
+        f"{max(r.position_mm / r.stepper_position_mm for r in at):.2f}",
+        f"{max(r.lagless_position_mm for r in at):.4f}",
+        f"{max(r.angle_deg for r in at):.4f}",
+        f"{max(r.lagless_angle_deg for r in at):.5f}",
+        f"{max(100 * r.energy_drift for r in at):.4f}",
+        f"{max(r.sink_um for r in at):.2f}",
+    ]
+
+
+def _table(header: tuple[str, ...], lines: list[tuple[list[str], bool]]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for cells, bold in lines:
+        if bold:
             cells = [f"**{c}**" if c else c for c in cells]
-        lines.append("| " + " | ".join(cells) + " |")
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def markdown(
+    rows: list[Row], note: str, coupled: list[CoupledRow] | None = None, coupled_note: str = ""
+) -> str:
+    lines = [note, ""]
+    lines += _table(HEADER, [(as_cells(row), row.is_default) for row in rows])
+    if coupled:
+        rates = sorted({r.step_hz for r in coupled})
+        lines += ["", coupled_note, ""]
+        lines += _table(
+            SUMMARY_HEADER,
+            [(summary_cells(coupled, hz), hz == DEFAULT[0]) for hz in rates],
+        )
+        lines += [""]
+        lines += _table(COUPLED_HEADER, [(coupled_cells(r), r.is_default) for r in coupled])
     return "\n".join(lines) + "\n"
 
 
@@ -283,6 +540,9 @@ def run(args: argparse.Namespace) -> int:
     cfg = load_scene(args.config)
     started = time.perf_counter()
     rows = run_bench(cfg, bool(args.quick))
+    coupled_started = time.perf_counter()
+    coupled = run_coupled(bool(args.quick))
+    coupled_took = time.perf_counter() - coupled_started
     swing_s = 60 if args.quick else 600
     note = (
         f"Physics bench{' (quick)' if args.quick else ''}: scene {Path(args.config).name}; "
@@ -292,11 +552,23 @@ def run(args: argparse.Namespace) -> int:
         f"20 it reference. "
         f"Took {time.perf_counter() - started:.0f} s."
     )
+    coupled_note = (
+        f"Coupled cases{' (quick: 1 s each)' if args.quick else ''}: a ball released at rest "
+        "on a pendulum board released at rest (undamped, undriven, elasticity 0), against the "
+        "Lagrangian reference over the time its contact stays on the board's flat top; the "
+        "positions-first stepper has exact contact; lagless = against the reference half a "
+        "step earlier; energy drift over the first second as % of the release energy; cost "
+        f"best of {COST_REPEATS}. Took {coupled_took:.0f} s."
+    )
     with (out_dir / "physics.csv").open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(HEADER)
         writer.writerows(as_cells(row) for row in rows)
-    table = markdown(rows, note)
+    with (out_dir / "physics_coupled.csv").open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(COUPLED_HEADER)
+        writer.writerows(coupled_cells(row) for row in coupled)
+    table = markdown(rows, note, coupled, coupled_note)
     (out_dir / "physics.md").write_text(table, encoding="utf-8")
     print(table, end="")
     return 0
