@@ -140,3 +140,12 @@ def test_bench_physics_writes_its_table(tmp_path, monkeypatch, capsys):
     md = (tmp_path / "physics.md").read_text()
     assert "| **240** | **10** | **yes** |" in md
     assert md in capsys.readouterr().out
+    # The coupled cases: every case at each rate; at 240 Hz inside the contact's bars.
+    coupled = list(csv.DictReader((tmp_path / "physics_coupled.csv").open()))
+    assert len(coupled) == 12 and {r["step_hz"] for r in coupled} == {"60", "240"}
+    for r in coupled:
+        if r["step_hz"] == "240":
+            assert float(r["sink_um"]) <= float(r["slop_um"]) == 6.0
+            assert float(r["energy_drift_1s_pct"]) < 0.5
+            assert float(r["angle_err_deg"]) < 0.2
+    assert "| **240** |" in md.split("Coupled cases")[1]
