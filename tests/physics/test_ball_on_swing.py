@@ -1,10 +1,11 @@
 """A ball rolling on a swinging board against the independent reference.
 
-The reference (game/systems/physics/reference.py, checked by test_reference.py) is the
-two-degree-of-freedom Lagrangian of a solid sphere rolling without slip on a pendulum board,
-integrated to about 1e-13 a step. Each case is written as a scene file, loaded by the real
-loader and run by `simulate` with every step sampled. Ball and board start at rest, the ball
-at the depth the contact holds it (half the slop, 3 um), undamped, undriven, elasticity 0.
+The reference (game/systems/physics/reference.py, checked by
+test_ball_on_swing_reference.py) is the two-degree-of-freedom Lagrangian of a solid sphere
+rolling without slip on a pendulum board, integrated to about 1e-13 a step. Each case is
+written as a scene file, loaded by the real loader and run by `simulate` with every step
+sampled. Ball and board start at rest, the ball at the depth the contact holds it (half the
+slop, 3 um), undamped, undriven, elasticity 0.
 
 At the default 240 Hz, over the time the ball's contact stays on the board's flat top:
 - sink: deeper than 0 (never off the board) and never deeper than the slop;
