@@ -251,7 +251,7 @@ def coupled_scene(case: CoupledCase, step_hz: float, depth: float) -> SceneConfi
         position=(mount[0] + x + depth * math.sin(th), mount[1] + y - depth * math.cos(th)),
     )
     swing = SwingConfig(
-        kind="pendulum",
+        kind=SwingKind.PENDULUM,
         mount=mount,
         rod_length=case.rod_length,
         angle=case.release,

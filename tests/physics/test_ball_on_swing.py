@@ -348,10 +348,11 @@ def test_a_ball_at_rest_on_a_hanging_swing_stays_put() -> None:
     case = CoupledCase("at rest", release=0.0)
     world = case_world(case, 240)
     physics = PhysicsSystem(world)
-    pose = world.ball.transform.pose
-    start = (pose.x, pose.y)
+    ball, swing = world.ball, world.swings[0].swing
+    assert ball is not None and swing is not None
+    start = (ball.transform.pose.x, ball.transform.pose.y)
     physics.advance(world, 2400)
-    pose = world.ball.transform.pose
+    pose = ball.transform.pose
     assert math.dist(start, (pose.x, pose.y)) < 1e-6
-    assert abs(world.swings[0].swing.angle) < 1e-9
+    assert abs(swing.angle) < 1e-9
     assert physics._scene.hold.applied >= 2400
