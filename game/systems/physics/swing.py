@@ -4,7 +4,7 @@ A pendulum's body sits at its mount, pinned there, with the board's moment about
 the board shape hangs `rod_length` down the rod. Gravity acts only as the torque
 -m g R sin(phi) inside the body's velocity function, so the single degree of freedom is
 integrated symplectically and a free swing keeps its energy (the textbook body-at-the-board
-plus PivotJoint leaks it, see STACK-NOTES.md).
+plus PivotJoint leaks 30-98 % of it in 600 s, docs/physics.md).
 """
 
 from __future__ import annotations
