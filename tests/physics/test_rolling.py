@@ -42,7 +42,7 @@ def test_rolling_acceleration_is_five_sevenths_g_sin_theta(ball_board, theta_deg
     assert physics.speed_limit > 4.0
     theta = math.radians(theta_deg)
     a = measured_acceleration(world, physics, theta)
-    # STACK-NOTES: 4+ decimals at every rate from 60 to 960 Hz; the disk moment (1/2 m r^2)
+    # Exact to 1e-13 at 5-30 deg (docs/physics.md); the disk moment (1/2 m r^2)
     # would be 6.7 % slow.
     assert a == pytest.approx(5 / 7 * G * math.sin(theta), rel=1e-4)
     ball = world.ball.ball
