@@ -4,11 +4,14 @@ Physics advances by wall time from its own fixed-step accumulator (decoupled fro
 rate) and the renderer interpolates by `world.clock.alpha`. The same `frame` runs under
 `pyglet.app.run` (interactive) and in a plain loop of N frames (headless smoke runs).
 Closing is always deferred with `pyglet.clock.schedule_once`, and nothing draws once the
-window is closing, so a close from any handler is safe.
+window is closing, so a close from any handler is safe. The scene's file, unsaved edits and
+the quit guard are `game.app.document.Document`'s; a window destroyed under the app ends it
+at once (exit status 0, nothing saved).
 """
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -18,18 +21,22 @@ from typing import TYPE_CHECKING
 import moderngl
 import numpy as np
 
+from game.app.document import Document
+from game.app.recording import Recorder
+from game.app.window import on_window_lost, window_exists
 from game.assets import SHIPPED_TEXTURES
 from game.assets.image import load_image
 from game.config.keys import Bindings
-from game.config.writer import save_scene
 from game.errors import UserError
 from game.systems.hud.overlay import Hud
+from game.systems.hud.prompt import PromptView
 from game.systems.hud.text import FrameTimes
 from game.systems.input.system import InputSystem
 from game.systems.physics import PhysicsSystem, StepReport
 from game.systems.render import RenderSystem
-from game.world.build import world_to_config
+from game.world.components import Prompt
 from game.world.edits import Editor, Env
+from game.world.history import History
 from game.world.world import World
 
 if TYPE_CHECKING:
@@ -47,6 +54,10 @@ class AppOptions:
     fixed_dt: float | None = None
     panel: bool = True
     messages: list[str] = field(default_factory=list)
+    #: Record the session to this file (`swingball replay` plays it back).
+    record: Path | None = None
+    #: Reload the scene file whenever it changes on disk.
+    watch: bool = False
 
 
 class App:
@@ -70,14 +81,20 @@ class App:
         self.render = RenderSystem(self.ctx)
         self.bindings = bindings
         self._shots = 0
+        self.history = History()
         env = Env(
             textures=list(SHIPPED_TEXTURES),
             check_image=load_image,
             screenshot_path=self._next_screenshot,
             save_path=self.options.save_path,
+            history=self.history,
         )
         #: Every edit (keys, mouse, panel, drops) goes through this one editor.
         self.editor = Editor(env)
+        self.editor.listeners.append(self.history.record)
+        self.recorder = _recorder(self.options.record, world, clock)
+        if self.recorder is not None:
+            self.editor.listeners.append(self.recorder.on_outcome)
         self.input = InputSystem(bindings, self.editor, clock=clock)
         self.hud = Hud(bindings)
         self.panel: Panel | None = None
@@ -92,15 +109,32 @@ class App:
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
         self.samples: list[tuple[float, ...]] | None = None
         self.closing = False
+        #: The window was destroyed under the app.
+        self.lost = False
         self._problems: set[str] = set()
         self.frames = 0
         self.last_report: StepReport | None = None
-        self.saved: list[Path] = []
         self.screenshots: list[Path] = []
         self._last = time.perf_counter()
+        self.document = Document(
+            world.source,
+            self.history,
+            lambda: self.world,
+            self.set_world,
+            lambda text: self.input.say(self.world, text),
+            self.close,
+            lambda: self.editor.env.save_path,
+            self.recorder,
+        )
+        self.saved = self.document.saved
+        self.prompt = PromptView()
+        self._title = ""
+        world.ui.watch = world.ui.watch or self.options.watch
+        self.history.clear(world)
         for text in self.options.messages:
             self.input.say(world, text)
         self.window.push_handlers(self)
+        on_window_lost(self.window, self.window_lost, self._disconnected)
 
     # -- world ---------------------------------------------------------------------------
     def set_world(self, world: World) -> None:
@@ -108,6 +142,7 @@ class App:
         self.world = world
         self.physics = PhysicsSystem(world)
         self.input = InputSystem(self.bindings, self.editor, clock=self.clock)
+        self.history.clear(world)
 
     def _next_screenshot(self) -> Path:
         self._shots += 1
@@ -128,9 +163,13 @@ class App:
         """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
         (and ImGui never sees it, so it cannot also act on it); other keys go to ImGui."""
         panel = self._shown_panel()
+        if self.document.on_key(_key_name(symbol), self._fire, typing=self.panel is None):
+            return True  # an open question takes every key
         if panel is not None and panel.wants_keyboard:
             panel.feed_key(symbol, modifiers, True)
             return True
+        if self.input.action_for(symbol, modifiers) == "back" and panel and panel.close_popups():
+            return True  # Esc closes a popup before anything else
         if not self.input.on_key_press(self.world, symbol, modifiers) and panel is not None:
             panel.feed_key(symbol, modifiers, True)
         return True  # keep pyglet's default (Escape closes) out: quit is a binding
@@ -141,13 +180,20 @@ class App:
         self.input.on_key_release(self.world, symbol, modifiers)
 
     def on_text(self, text: str) -> None:
+        if self.document.on_text(text, typing=self.panel is None):
+            return
         panel = self._shown_panel()
         if panel is not None and panel.wants_keyboard:
             panel.feed_text(text)
 
     def _shown_panel(self) -> Panel | None:
-        """The panel while it is shown (it gets input first), else None."""
-        return self.panel if self.panel is not None and self.world.ui.show_panel else None
+        """The panel while it is shown, or shows a question (it gets input first), else None."""
+        ui = self.world.ui
+        shown = ui.show_panel or ui.prompt is Prompt.UNSAVED
+        return self.panel if self.panel is not None and shown else None
+
+    def _fire(self, action: str, value: object = None) -> object:
+        return self.input.fire(self.world, action, value)
 
     def on_mouse_motion(self, x: float, y: float, dx: float, dy: float) -> None:
         panel = self._shown_panel()
@@ -188,11 +234,18 @@ class App:
         self.input.on_file_drop(self.world, paths)
 
     def on_draw(self) -> None:
-        if not self.closing:
+        if self.closing:
+            return
+        try:
             self.frame()
+        except Exception:
+            if window_exists(self.window):
+                raise
+            self.window_lost()  # destroyed before its DestroyNotify arrived
 
     def on_close(self) -> bool:
-        self.close()
+        """The window's close button: quit, asking first if there are unsaved edits."""
+        self.document.ask_to_quit()
         return True
 
     # -- the frame -----------------------------------------------------------------------
@@ -210,6 +263,8 @@ class App:
         world = self.world
         t0 = time.perf_counter()
         self.last_report = self.physics.update(world, dt)
+        if self.recorder is not None:
+            self.recorder.ran(self.last_report.steps)
         self.input.update(world)
         t1 = time.perf_counter()
         fw, fh = self.framebuffer_size()
@@ -229,9 +284,15 @@ class App:
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         self.hud.update(world, self.times, self.clock(), (ww, wh))
         self.hud.draw(world)
+        self.prompt.update(self._prompt_lines(), (ww, wh))
+        self.prompt.draw()
         t3 = t35 = time.perf_counter()
         if self.panel is not None:
-            if world.ui.show_panel:
+            if world.ui.prompt is Prompt.OPEN:
+                world.ui.show_panel = True  # the panel's path field takes the typing
+            if self._shown_panel() is not None:
+                self.panel.scene_path = self.document.path
+                self.panel.question = self.document.prompt_lines()
                 self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
                 for text in self.panel.messages:
                     self.input.say(world, text)
@@ -269,6 +330,10 @@ class App:
             self.input.say(self.world, text)
         self._problems = problems
 
+    def _prompt_lines(self) -> list[str]:
+        """The HUD prompt's lines: the question when the panel cannot show it."""
+        return self.document.prompt_lines() if self.panel is None else []
+
     # -- requests ------------------------------------------------------------------------
     def _serve_requests(self, drawn: bool) -> None:
         req = self.world.requests
@@ -279,17 +344,11 @@ class App:
                 self.input.say(self.world, f"screenshot {path}")
             except (OSError, UserError) as exc:
                 self.input.say(self.world, f"screenshot failed: {exc}")
-        if req.save is not None:
-            path, req.save = req.save, None
-            try:
-                saved = save_scene(world_to_config(self.world), path)
-                self.saved.append(saved)
-                self.input.say(self.world, f"saved scene to {saved}")
-            except UserError as exc:
-                self.input.say(self.world, str(exc))
-        if req.quit:
-            req.quit = False
-            self.close()
+        self.document.serve()
+        self.document.update(self.clock())
+        if self.document.title != self._title:
+            self._title = self.document.title
+            self.window.set_caption(self._title)
 
     def read_screen(self) -> np.ndarray:
         """The current back buffer as an (H, W, 3) uint8 array, row 0 at the top."""
@@ -332,12 +391,60 @@ class App:
         if pyglet.app.event_loop.is_running:
             pyglet.app.exit()
 
+    def window_lost(self) -> None:
+        """The window was destroyed under the app: stop now, save nothing, exit status 0."""
+        if self.lost:
+            return
+        self._disconnected()
+        self.closing = True
+        import pyglet
+
+        if pyglet.app.event_loop.is_running:
+            pyglet.app.exit()
+
+    def _disconnected(self) -> None:
+        """Last words when the window or the display connection is gone (no GL, no X)."""
+        self.lost = True
+        self._released = True  # the GL context went with the window: nothing to release
+        self._finish_recording()
+        unsaved = "; unsaved edits were not saved" if self.document.dirty else ""
+        print(f"swingball: the window was closed by the system{unsaved}", file=sys.stderr)
+
+    def _finish_recording(self) -> None:
+        recorder = self.recorder
+        if recorder is None or recorder.finished:
+            return
+        try:
+            path = recorder.finish(self.world)
+        except UserError as exc:
+            print(f"swingball: {exc}", file=sys.stderr)
+        else:
+            print(f"swingball: recorded the session to {path}", flush=True)
+
     def release(self) -> None:
+        self._finish_recording()
         if getattr(self, "_released", False):
             return
         self._released = True
         self.window.switch_to()
         if self.panel is not None:
             self.panel.release()
+        self.prompt.release()
         self.hud.release()
         self.render.release()
+
+
+def _key_name(symbol: int) -> str:
+    from pyglet.window import key
+
+    return str(key.symbol_string(symbol))
+
+
+def _recorder(path: Path | None, world: World, clock: Callable[[], float]) -> Recorder | None:
+    """A recorder of this session into `path` (None: not recording); the scene's bytes are
+    read now, so the recording names exactly the scene the world was built from."""
+    if path is None:
+        return None
+    source = world.source
+    data = source.read_bytes() if source is not None else b""
+    return Recorder(path, source or Path(""), data, clock=clock)

@@ -8,8 +8,11 @@ attach moderngl with `init_context()` + `get_context()`, which survives a second
 
 from __future__ import annotations
 
+import ctypes
 import gc
 import os
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -85,3 +88,55 @@ def open_window(
         window.close()
         raise UserError(f"cannot attach moderngl to the window's OpenGL context: {exc}") from None
     return GlWindow(window, ctx, headless)
+
+
+def on_window_lost(
+    window: Any, destroyed: Callable[[], None], disconnected: Callable[[], None]
+) -> None:
+    """Call `destroyed` when the system destroys the window under the app, `disconnected`
+    when the display connection is closed (a force-close such as xkill); X11 only.
+
+    pyglet ignores X11's DestroyNotify, so a handler is registered for it on the window; a
+    closed connection is Xlib's fatal I/O error, whose handler must not return (Xlib would
+    exit with status 1): `disconnected` is called, then the process exits with status 0.
+    """
+    handlers = getattr(window, "_event_handlers", None)
+    x_window = getattr(window, "_window", None)
+    if handlers is None or not x_window or getattr(window, "_x_display", None) is None:
+        return  # not an X11 window (headless, another platform)
+    from pyglet.libs.x11 import xlib
+
+    def on_destroy(event: Any) -> None:
+        if event.xdestroywindow.window == x_window:
+            destroyed()
+
+    handlers[xlib.DestroyNotify] = on_destroy
+
+    def on_io_error(_display: Any) -> int:
+        try:
+            disconnected()
+        finally:
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(0)
+
+    global _IO_HANDLER
+    _IO_HANDLER = xlib.XIOErrorHandler(on_io_error)  # kept alive: Xlib holds a raw pointer
+    xlib.XSetIOErrorHandler(_IO_HANDLER)
+
+
+_IO_HANDLER: Any = None
+
+
+def window_exists(window: Any) -> bool:
+    """Whether the window still exists on its display (X11; elsewhere always True)."""
+    x_window = getattr(window, "_window", None)
+    display = getattr(window, "_x_display", None)
+    if display is None:
+        return True
+    if not x_window:
+        return False
+    from pyglet.libs.x11 import xlib
+
+    attributes = xlib.XWindowAttributes()
+    return bool(xlib.XGetWindowAttributes(display, x_window, ctypes.byref(attributes)))

@@ -41,16 +41,25 @@ MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
 
 
-def read_toml(path: Path) -> dict[str, Any]:
-    """Parse a TOML file, turning I/O, encoding and syntax problems into ConfigErrors."""
+def read_bytes(path: Path) -> bytes:
+    """A file's bytes, with I/O problems as ConfigErrors."""
     try:
-        raw = path.read_bytes()
+        return path.read_bytes()
     except FileNotFoundError:
         raise ConfigError(path, "", "no such file", "a readable TOML file") from None
+    except IsADirectoryError:
+        raise ConfigError(path, "", "a folder", "a readable TOML file") from None
     except OSError as exc:
         raise ConfigError(
             path, "", f"an unreadable file ({exc.strerror})", "a readable TOML file"
         ) from None
+
+
+def read_toml(path: Path, raw: bytes | None = None) -> dict[str, Any]:
+    """Parse a TOML file (or `raw`, its bytes as already read), turning I/O, encoding and
+    syntax problems into ConfigErrors."""
+    if raw is None:
+        raw = read_bytes(path)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -65,10 +74,11 @@ def read_toml(path: Path) -> dict[str, Any]:
         raise ConfigError(path, "", "nesting too deep to parse", "valid TOML syntax") from None
 
 
-def load_scene(path: Path | str) -> SceneConfig:
-    """Read, validate and type one scene file."""
+def load_scene(path: Path | str, raw: bytes | None = None) -> SceneConfig:
+    """Read, validate and type one scene file; `raw`: its bytes, already read (a replay, or a
+    reload that must hash exactly what it loads)."""
     path = Path(path).expanduser().resolve()
-    root = Table(read_toml(path), path)
+    root = Table(read_toml(path, raw), path)
     simulation = _section(root.table("simulation"), "simulation", SimulationConfig())
     ball_table = root.table("ball")
     ball = _ball(ball_table) if ball_table is not None else None

@@ -277,6 +277,23 @@ class Selection:
         return str(self.target.value)
 
 
+class Prompt(Enum):
+    """A question the app is asking: it takes the keyboard until answered or closed (Esc)."""
+
+    #: The path of a scene to open is being typed (the panel's field, or the HUD's line).
+    OPEN = "open"
+    #: Unsaved edits would be lost (quit, open, reload): save, discard or cancel.
+    UNSAVED = "unsaved"
+
+
+class Answer(Enum):
+    """What the user answered to `Prompt.UNSAVED`."""
+
+    SAVE = "save"
+    DISCARD = "discard"
+    CANCEL = "cancel"
+
+
 @dataclass
 class UiState:
     """What the user is editing and looking at; written by input, read by HUD and render."""
@@ -286,6 +303,12 @@ class UiState:
     show_help: bool = False
     show_panel: bool = False
     show_hud: bool = True
+    #: The open question, if any (Esc closes it first).
+    prompt: Prompt | None = None
+    #: What has been typed into the HUD's open line (without the panel).
+    prompt_text: str = ""
+    #: Reload the scene file when it changes on disk.
+    watch: bool = False
     messages: list[Message] = field(default_factory=list)
 
 
@@ -293,7 +316,7 @@ class UiState:
 class Requests:
     """One-shot requests from input to the systems; whoever serves one clears it.
 
-    Physics serves `reset` and `steps`; the app serves `screenshot`, `save` and `quit`.
+    Physics serves `reset` and `steps`; the app serves the rest (files, quitting, answers).
     """
 
     reset: bool = False
@@ -302,3 +325,8 @@ class Requests:
     screenshot: Path | None = None
     save: Path | None = None
     quit: bool = False
+    #: A scene file to open in place of the running scene.
+    open: Path | None = None
+    #: Load the current scene file again.
+    reload: bool = False
+    answer: Answer | None = None

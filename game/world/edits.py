@@ -18,7 +18,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from game.config.actions import ACTIONS, Gesture
 from game.config.params import Kind, Param
@@ -26,7 +26,16 @@ from game.config.schema import MAX_LIGHTS, PARAMS, ShadingMode, param_at
 from game.errors import AssetError, UserError
 from game.world import state
 from game.world import view as cam
-from game.world.components import Camera, Color, DirectionalLight, Selection, Target, Vec3
+from game.world.components import (
+    Answer,
+    Camera,
+    Color,
+    DirectionalLight,
+    Prompt,
+    Selection,
+    Target,
+    Vec3,
+)
 from game.world.selection import (
     BACKGROUND,
     BALL,
@@ -42,7 +51,7 @@ from game.world.selection import (
 from game.world.state import Change
 from game.world.world import World
 
-__all__ = ["Assign", "Change", "Editor", "Env", "Outcome", "Refused"]
+__all__ = ["Assign", "Change", "Editor", "Env", "HistoryHooks", "Outcome", "Refused"]
 
 #: Elevation of a light's travel below the horizon, kept off the poles so azimuth stays
 #: defined (a loaded light may point straight down; the first turn moves it off the pole).
@@ -85,9 +94,24 @@ def _default_screenshot() -> Path:
     return Path("screenshot.png")
 
 
+class HistoryHooks(Protocol):
+    """What the undo, redo and record_view actions ask of the undo history
+    (`game.world.history.History`); each returns the HUD message or raises Refused."""
+
+    def undo(self, world: World, count: int) -> str: ...
+
+    def redo(self, world: World, count: int) -> str: ...
+
+    def record_view(self, world: World) -> str: ...
+
+    def seal(self) -> None:
+        """The gesture ended: the next edit starts a new entry."""
+
+
 @dataclass
 class Env:
-    """What actions need from outside the world: shipped textures, an image check, file names.
+    """What actions need from outside the world: shipped textures, an image check, file names,
+    and the undo history (None: undo and redo are refused).
 
     `check_image` raises `game.errors.AssetError` for a file that cannot be used as a texture.
     """
@@ -96,6 +120,7 @@ class Env:
     check_image: Callable[[Path], object] = _no_check
     screenshot_path: Callable[[], Path] = _default_screenshot
     save_path: Path = Path("saved_scene.toml")
+    history: HistoryHooks | None = None
 
 
 @dataclass(frozen=True)
@@ -185,7 +210,7 @@ def _checked(param: Param, value: Any) -> Any:
     """A value for `param` as the loader would accept it (numbers held in range)."""
     kind = param.kind
     if kind is Kind.NUMBER:
-        return param.clamp(float(value))
+        return param.settle(float(value))
     if kind is Kind.BOOL:
         return bool(value)
     if kind is Kind.CHOICE:
@@ -504,6 +529,80 @@ def _quit(world: World) -> str:
     return ""
 
 
+def _back(world: World) -> str:
+    """Close the innermost open thing: a question, the help, the panel; else ask to quit.
+    (The app closes the panel's popups before this is fired.)"""
+    ui = world.ui
+    if ui.prompt is not None:
+        ui.prompt, ui.prompt_text = None, ""
+        return "cancelled"
+    if ui.show_help:
+        ui.show_help = False
+    elif ui.show_panel:
+        ui.show_panel = False
+    else:
+        world.requests.quit = True
+    return ""
+
+
+# -- files and history ---------------------------------------------------------------------
+def _history(env: Env) -> HistoryHooks:
+    if env.history is None:
+        raise Refused("there is no undo history here")
+    return env.history
+
+
+def _count(value: Any) -> int:
+    """How many steps an undo or redo takes: None means one."""
+    count = 1 if value is None else int(value)
+    if count < 1:
+        raise ValueError(f"undo and redo take a count >= 1, not {value!r}")
+    return count
+
+
+def _scene_path(value: Any) -> Path:
+    text = "" if value is None else str(value).strip()
+    if not text:
+        raise Refused("no file name given")
+    return Path(text).expanduser().resolve()
+
+
+def _open(world: World) -> str:
+    world.ui.prompt, world.ui.prompt_text = Prompt.OPEN, ""
+    return ""
+
+
+def _open_file(world: World, value: Any, env: Env) -> str:
+    world.ui.prompt, world.ui.prompt_text = None, ""
+    world.requests.open = _scene_path(value)
+    return ""
+
+
+def _reload(world: World) -> str:
+    world.requests.reload = True
+    return ""
+
+
+def _save_as(world: World, value: Any, env: Env) -> str:
+    world.requests.save = _scene_path(value)
+    return ""
+
+
+def _watch(world: World, value: Any, env: Env) -> str:
+    world.ui.watch = bool(value)
+    return "watching the scene file" if world.ui.watch else "not watching the scene file"
+
+
+def _answer(world: World, value: Any, env: Env) -> str:
+    """Save, discard or cancel: the app serves the first two and then does what was asked."""
+    answer = Answer(value)
+    if answer is Answer.CANCEL:
+        world.ui.prompt = None
+        return "cancelled"
+    world.requests.answer = answer
+    return ""
+
+
 def _key(run: Callable[[World], str]) -> Handler:
     """A handler for an action that takes no value."""
     return lambda w, v, e: run(w)
@@ -516,6 +615,16 @@ _HANDLERS: dict[str, Handler] = {
     "screenshot": lambda w, v, e: _screenshot(w, e),
     "save": lambda w, v, e: _save(w, e),
     "quit": _key(_quit),
+    "back": _key(_back),
+    "open": _key(_open),
+    "reload": _key(_reload),
+    "undo": lambda w, v, e: _history(e).undo(w, _count(v)),
+    "redo": lambda w, v, e: _history(e).redo(w, _count(v)),
+    "record_view": lambda w, v, e: _history(e).record_view(w),
+    "open_file": _open_file,
+    "save_as": _save_as,
+    "watch": _watch,
+    "answer": _answer,
     "pause": _key(_pause),
     "step": _key(_step_once),
     "reset": _key(_reset),

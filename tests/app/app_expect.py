@@ -21,14 +21,16 @@ from game.config.loader import load_scene
 from game.systems.input.bindings import load_key_bindings
 from game.world import view as cam
 from game.world.build import build_world
-from game.world.components import Camera, Selection
+from game.world.components import Camera, Prompt, Selection
 from game.world.edits import (
     LIGHT_PRESETS,
     PRESETS,
     SHADOW_QUALITY,
+    Editor,
     Env,
     light_angles,
 )
+from game.world.history import History
 from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS
 from game.world.world import World
 
@@ -225,6 +227,58 @@ def _check_zoom_out(b: World, a: World, e: Env) -> None:
     assert close(_distance(a), _distance(b) / 0.9, 1e-09)
 
 
+def _check_undo(b: World, a: World, e: Env) -> None:
+    assert close(a.ball.material.ka, b.ball.material.ka - 0.05, 1e-9)  # the ka_up undone
+
+
+def _check_redo(b: World, a: World, e: Env) -> None:
+    assert close(a.ball.material.ka, b.ball.material.ka + 0.05, 1e-9)  # the ka_up redone
+
+
+def _check_record_view(b: World, a: World, e: Env) -> None:
+    assert isinstance(e.history, History)
+    entry = e.history.entries[-1]
+    assert entry.label == "camera view" and a.camera == b.camera
+    assert {c.path for c in entry.changes} == {"camera.position", "camera.target", "camera.fov_y"}
+
+
+def _check_back(b: World, a: World, e: Env) -> None:
+    assert a.requests.quit and not b.requests.quit  # nothing was open: it asks to quit
+
+
+def _check_open(b: World, a: World, e: Env) -> None:
+    assert a.ui.prompt is Prompt.OPEN and b.ui.prompt is None
+
+
+def _check_reload(b: World, a: World, e: Env) -> None:
+    assert a.requests.reload and not b.requests.reload
+
+
+def _prepare_undo(w: World, editor: Editor) -> None:
+    editor.perform(w, "ka_up")
+
+
+def _prepare_redo(w: World, editor: Editor) -> None:
+    editor.perform(w, "ka_up")
+    editor.perform(w, "undo")
+
+
+#: Setups that need the editor (an edit in the history to undo or redo).
+PREPARE: dict[str, Callable[[World, Editor], None]] = {
+    "undo": _prepare_undo,
+    "redo": _prepare_redo,
+}
+
+
+def prepare(action: str, world: World, editor: Editor) -> None:
+    """Set the world up for `action` (EXPECT's setup, then any that needs the editor)."""
+    setup = EXPECT[action][0]
+    if setup is not None:
+        setup(world)
+    if action in PREPARE:
+        PREPARE[action](world, editor)
+
+
 #: action -> (setup or None, check). The default world is the shipped scene with the ball
 #: selected and light 0 selected.
 EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
@@ -237,6 +291,11 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     ),
     "save": (None, _check_save),
     "quit": (None, _check_quit),
+    "back": (None, _check_back),
+    "open": (None, _check_open),
+    "reload": (None, _check_reload),
+    "undo": (None, _check_undo),
+    "redo": (None, _check_redo),
     "pause": (None, _toggled("clock.paused")),
     "step": (
         None,
@@ -326,6 +385,7 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
         _setup_camera_moved,
         _check_view_reset,
     ),
+    "record_view": (_setup_camera_moved, _check_record_view),
     "zoom_in": (None, _check_zoom_in),
     "zoom_out": (None, _check_zoom_out),
 }

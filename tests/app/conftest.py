@@ -17,6 +17,7 @@ from game.config.loader import load_scene  # noqa: E402
 from game.systems.input.bindings import load_key_bindings  # noqa: E402
 from game.world.build import build_world  # noqa: E402
 from game.world.edits import Editor, Env  # noqa: E402
+from game.world.history import History  # noqa: E402
 from game.world.world import World  # noqa: E402
 
 
@@ -59,8 +60,14 @@ def env(tmp_path: Path, textures: list[Path]) -> Env:
 
 
 @pytest.fixture
-def editor(env: Env) -> Editor:
-    return Editor(env)
+def editor(env: Env, world: World) -> Editor:
+    """The editor on `world`, with an undo history listening as the app's does."""
+    history = History()
+    history.clear(world)
+    env.history = history
+    editor = Editor(env)
+    editor.listeners.append(history.record)
+    return editor
 
 
 @pytest.fixture

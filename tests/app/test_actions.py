@@ -6,7 +6,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from app_expect import EXPECT, snapshot
+from app_expect import EXPECT, prepare, snapshot
 
 from game.config.actions import KEY_ACTION_NAMES
 from game.config.schema import MAX_LIGHTS
@@ -24,9 +24,8 @@ def test_every_catalogued_action_has_an_expectation() -> None:
 
 @pytest.mark.parametrize("action", KEY_ACTION_NAMES)
 def test_action_does_what_help_says(action: str, world: World, editor: Editor, env: Env) -> None:
-    setup, check = EXPECT[action]
-    if setup is not None:
-        setup(world)
+    check = EXPECT[action][1]
+    prepare(action, world, editor)
     before = snapshot(world)
     editor.perform(world, action)
     check(before, world, env)

@@ -11,7 +11,7 @@ import pytest
 from game.config.actions import ACTIONS, KEY_ACTION_NAMES
 from game.world import state
 from game.world.build import world_to_config
-from game.world.components import Selection
+from game.world.components import Answer, Selection
 from game.world.edits import Assign, Editor, Outcome, Refused
 from game.world.selection import BALL, SWINGS
 from game.world.state import Change
@@ -55,6 +55,8 @@ def test_putting_back_the_old_values_undoes_any_key_action(
 ) -> None:
     world.ui.selected = Selection.swing(1)
     editor.perform(world, "light_add")  # three lights, so removing one leaves some
+    if action == "redo":
+        editor.perform(world, "undo")  # something to redo
     before_scene, before = _scene(world), state.snapshot(world)
     outcome = editor.perform(world, action)
     after = state.snapshot(world)
@@ -125,9 +127,16 @@ def test_every_declared_action_is_performed(world: World, editor: Editor) -> Non
         "kd": -1.0,
         "ks": 1.0,
         "shininess": 1.0,
+        "open_file": "other.toml",
+        "save_as": "elsewhere.toml",
+        "watch": True,
+        "answer": Answer.CANCEL,
     }
+    before = {"undo": ["ka_up"], "redo": ["ka_up", "undo"]}  # something to undo, to redo
     for name, action in ACTIONS.items():
         value = samples.get(name)
         assert value is not None or action.gesture.value in ("key", "value"), name
         world.ui.selected = BALL
+        for first in before.get(name, ()):
+            editor.perform(world, first)
         editor.perform(world, name, value)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pyglet
 import pytest
-from app_expect import EXPECT, headless_app, snapshot
+from app_expect import EXPECT, headless_app, prepare, snapshot
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App
@@ -65,9 +65,8 @@ def _key_cases():
 
 @pytest.mark.parametrize(("action", "chord"), _key_cases())
 def test_every_key_binding_does_what_its_help_line_says(app: App, action, chord) -> None:
-    setup, check = EXPECT[action]
-    if setup is not None:
-        setup(app.world)
+    check = EXPECT[action][1]
+    prepare(action, app.world, app.editor)
     before = snapshot(app.world)
     press(app, chord)
     check(before, app.world, app.input.env)

@@ -108,6 +108,8 @@ def test_resize_minimise_drop_and_close(display: str, tmp_path: Path) -> None:
     assert result["restored_fb"] == [360, 200]
     assert result["frames_after_restore"] > result["frames_before_min"]
     assert result["dropped"] == str(texture.resolve())
+    assert result["panel_closed_first"] is True
     assert result["quit_requested"] is True
+    assert result["asked"] is True
     assert result["closing_after_key"] is True
     assert result["closed"] is True

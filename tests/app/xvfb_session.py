@@ -71,10 +71,17 @@ def main(out: Path, texture: str) -> None:
         result["dropped"] = str(app.world.ball.material.texture)
 
     def close_from_key_handler(_dt):
-        # Escape is the quit binding: the handler only asks; the close happens after it.
+        # Escape first closes the panel, then asks to quit; the drop left an unsaved edit,
+        # so quitting asks (save / discard / cancel) and D discards. Each handler only asks:
+        # the close happens after it.
+        dispatch(win, "on_key_press", pyglet.window.key.ESCAPE, 0)
+        result["panel_closed_first"] = not app.world.ui.show_panel
         dispatch(win, "on_key_press", pyglet.window.key.ESCAPE, 0)
         result["quit_requested"] = app.world.requests.quit
-        app.frame()  # serves the request: the close is scheduled, not done inside the frame
+        app.frame()  # serves the request: unsaved edits, so it asks
+        result["asked"] = app.world.ui.prompt is not None and not app.closing
+        dispatch(win, "on_key_press", pyglet.window.key.D, 0)
+        app.frame()  # serves the answer: the close is scheduled, not done inside the frame
         result["closing_after_key"] = app.closing and win.context is not None
         app.frame()  # drawing while closing must be a no-op, not an error
 

@@ -16,11 +16,14 @@ from pathlib import Path
 from typing import Any
 
 import moderngl
+import numpy as np
 from imgui_bundle import imgui
 
 from game.config.params import Param, Widget
 from game.config.schema import MAX_LIGHTS, PARAMS, section_params
 from game.systems.hud.imgui_renderer import ImGuiRenderer
+from game.systems.hud.panel_file import FileSection
+from game.systems.hud.panel_history import HistorySection
 from game.world import state
 from game.world.components import Selection, Target
 from game.world.edits import Assign, Editor, light_angles
@@ -48,6 +51,12 @@ _PAUSED = PARAMS["clock.paused"]
 _POWER = PARAMS["light.power"]
 #: pyglet mouse button bits -> ImGui button index.
 _BUTTONS = {1: 0, 4: 1, 2: 2}
+
+
+def edited(value: float) -> float:
+    """A value as ImGui edited it: the shortest decimal of its single-precision float, so a
+    slider's 0.89 is saved as 0.89, not 0.8899999856948853."""
+    return float(str(np.float32(value)))
 
 
 def _key_map() -> dict[int, imgui.Key]:
@@ -103,6 +112,12 @@ class Panel:
         self._drawn = False
         self._item_width = 0.0
         self._down: set[int] = set()
+        #: The scene's file and the open question's lines, set by the app each frame.
+        self.scene_path: Path | None = None
+        self.question: list[str] = []
+        self.file = FileSection()
+        self.history_view = HistorySection()
+        self._close_popups = False
 
     # -- capture -------------------------------------------------------------------------
     @property
@@ -185,6 +200,14 @@ class Panel:
         io.delta_time = max(dt, 1e-4)
         imgui.new_frame()
         self.rects.clear()
+        if world.ui.show_panel:  # else only the unsaved-edits question is drawn
+            self._edit_window(world, w, h)
+        self.file.modal(self, world)
+        self._close_popups = False
+        imgui.render()
+        self._drawn = True
+
+    def _edit_window(self, world: World, w: int, h: int) -> None:
         imgui.set_next_window_pos(imgui.ImVec2(w - PANEL_WIDTH - 6, 6), imgui.Cond_.always)
         # As tall as its contents, at most the window: the scene stays visible below it.
         imgui.set_next_window_size_constraints(
@@ -205,10 +228,26 @@ class Panel:
         self._simulation(world)
         self._lights(world)
         self._render(world)
+        self.file.draw(self, world)
+        self.history_view.draw(self, world)
         imgui.pop_item_width()
         imgui.end()
-        imgui.render()
-        self._drawn = True
+
+    def close_popups(self) -> bool:
+        """Close the open popup (colour picker, texture list) on the next frame; False if
+        none is open. Esc does this before it closes anything else."""
+        imgui.set_current_context(self.context)
+        flags = imgui.PopupFlags_.any_popup_id | imgui.PopupFlags_.any_popup_level
+        if not self._drawn or not imgui.is_popup_open("", flags):
+            return False
+        self._close_popups = True
+        return True
+
+    def _seal(self) -> None:
+        """A slider or picker was let go: the next edit is a new history entry."""
+        history = self.editor.env.history
+        if history is not None:
+            history.seal()
 
     def draw(self, framebuffer_size: tuple[int, int]) -> None:
         imgui.set_current_context(self.context)
@@ -269,6 +308,7 @@ class Panel:
             lo, hi = p.bounds
             flags = imgui.SliderFlags_.logarithmic if p.widget is Widget.LOG_SLIDER else 0
             changed, new = self._slider(name, label, value, lo, hi, p.fmt, flags)
+            new = p.settle(edited(new))
         elif p.widget is Widget.CHECKBOX:
             changed, new = imgui.checkbox(label, value)
             self._rect(name)
@@ -280,6 +320,8 @@ class Panel:
             )
             self._rect(name)
             new = members[index]
+        if imgui.is_item_deactivated():
+            self._seal()
         if changed:
             self._do(world, "set", Assign(tuple(paths), new))
 
@@ -334,6 +376,8 @@ class Panel:
                 if imgui.selectable(name, index == current)[0] and index != current:
                     chosen = index
                 self._rect(f"texture:{name}")
+            if self._close_popups:
+                imgui.close_current_popup()
             imgui.end_combo()
         if chosen is not None:
             self._do(world, "texture", options[chosen], say=True)
@@ -356,9 +400,13 @@ class Panel:
                 f"##{name}:picker", list(color), imgui.ColorEditFlags_.no_side_preview
             )
             self._rect(f"{name}:picker")
+            if imgui.is_item_deactivated():
+                self._seal()
+            if self._close_popups:
+                imgui.close_current_popup()
             imgui.end_popup()
             if changed:
-                rgb = tuple(min(max(float(c), 0.0), 1.0) for c in value[:3])
+                rgb = tuple(min(max(edited(c), 0.0), 1.0) for c in value[:3])
                 self._do(world, "set", Assign(tuple(paths), rgb))
 
     def _colours(self, world: World) -> None:

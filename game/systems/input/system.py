@@ -35,6 +35,8 @@ BUTTONS = {1: "LEFT", 2: "MIDDLE", 4: "RIGHT"}  # pyglet.window.mouse bits
 #: REPEAT_RATE times a second.
 REPEAT_DELAY = 0.4
 REPEAT_RATE = 15.0
+#: A dropped file with this suffix is opened as a scene.
+SCENE_SUFFIX = ".toml"
 
 
 @dataclass
@@ -117,6 +119,10 @@ class InputSystem:
         except Refused as refusal:
             self.say(world, refusal.message)
             return None
+
+    def action_for(self, symbol: int, modifiers: int) -> str | None:
+        """The key action bound to this chord, if any."""
+        return self._keys.get((symbol, modifier_names(modifiers)))
 
     def on_key_press(self, world: World, symbol: int, modifiers: int) -> bool:
         """Fire the action bound to this chord; True if one was bound."""
@@ -210,7 +216,11 @@ class InputSystem:
 
     # -- files ---------------------------------------------------------------------------
     def on_file_drop(self, world: World, paths: Sequence[str | Path]) -> bool:
-        """Apply the first dropped file as the selection's texture, if it is a usable image."""
+        """Open the first dropped file if it is a scene (.toml), else apply it as the
+        selection's texture if it is a usable image."""
         if not paths:
             return False
-        return self.fire(world, "texture", Path(paths[0]))
+        path = Path(paths[0])
+        if path.suffix.lower() == SCENE_SUFFIX:
+            return self.fire(world, "open_file", path)
+        return self.fire(world, "texture", path)

@@ -1,0 +1,302 @@
+"""The scene as a document: its file, unsaved edits, opening, reloading, watching, the guard.
+
+The app serves `world.requests` (save, open, reload, quit, answers) through `Document.serve`.
+"Dirty" is the undo history's position against the last save or load
+(`game.world.history.History.dirty`); the window title shows the file's name and `*` while
+dirty. Quitting, opening and reloading with unsaved edits first ask (save / discard /
+cancel): the app shows the question as an ImGui modal, or without the panel as a HUD prompt
+answered with keys. Watching polls the file's modification time and size twice a second;
+a change reloads the scene unless it has unsaved edits (then the HUD says so). A file that
+does not load leaves the running scene as it is and puts the loader's one-line error in the
+HUD.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import Enum
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from game.config.loader import load_scene, read_bytes
+from game.config.writer import save_scene
+from game.errors import UserError
+from game.world.build import build_world, world_to_config
+from game.world.components import Answer, Prompt
+from game.world.history import History
+from game.world.world import World
+
+if TYPE_CHECKING:
+    from game.app.recording import Recorder
+
+#: How often a watched file is looked at (seconds).
+WATCH_PERIOD = 0.5
+APP_NAME = "SwingBall"
+#: Keys of the HUD prompts (fixed: they only mean this while a question is open).
+SAVE_KEYS = ("S", "RETURN", "ENTER")
+DISCARD_KEYS = ("D",)
+CANCEL_KEYS = ("C",)
+
+
+class Pending(Enum):
+    """What waits for the answer to the unsaved-edits question."""
+
+    QUIT = "quit"
+    OPEN = "open"
+    RELOAD = "reload"
+
+
+def title(path: Path | None, dirty: bool) -> str:
+    """The window title: the scene file's name, `*` while there are unsaved edits."""
+    name = path.name if path is not None else "untitled"
+    return f"{name}{' *' if dirty else ''} - {APP_NAME}"
+
+
+Stamp = tuple[int, int, int] | None
+
+
+def stamp(path: Path) -> Stamp:
+    """(mtime ns, size, inode) of a file, None if it is not there: cheap to poll."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return (st.st_mtime_ns, st.st_size, st.st_ino)
+
+
+@dataclass
+class FileWatch:
+    """Notices a file changing on disk by polling `stamp`, at most every `period` seconds."""
+
+    path: Path
+    period: float = WATCH_PERIOD
+    last: Stamp = None
+    due: float = 0.0
+
+    def remember(self) -> None:
+        """The file is as the app last read or wrote it."""
+        self.last = stamp(self.path)
+
+    def changed(self, now: float) -> bool:
+        if now < self.due:
+            return False
+        self.due = now + self.period
+        current = stamp(self.path)
+        if current == self.last:
+            return False
+        self.last = current
+        return True
+
+
+class Document:
+    """The running scene's file and history, and the requests that concern them."""
+
+    def __init__(
+        self,
+        path: Path | None,
+        history: History,
+        get_world: Callable[[], World],
+        set_world: Callable[[World], None],
+        say: Callable[[str], None],
+        close: Callable[[], None],
+        save_path: Callable[[], Path],
+        recorder: Recorder | None = None,
+    ) -> None:
+        self.path = path
+        self.history = history
+        self._world, self._set_world, self._say, self._close = get_world, set_world, say, close
+        self._save_path = save_path
+        self.recorder = recorder
+        self.watch = FileWatch(path) if path is not None else None
+        if self.watch is not None:
+            self.watch.remember()
+        self.pending: tuple[Pending, Path | None] | None = None
+        self.saved: list[Path] = []
+        self._gone_said = False
+
+    @property
+    def dirty(self) -> bool:
+        return self.history.dirty
+
+    @property
+    def title(self) -> str:
+        return title(self.path, self.dirty)
+
+    # -- requests --------------------------------------------------------------------------
+    def serve(self) -> None:
+        """Serve the file requests of `world.requests` (after the frame was drawn)."""
+        world = self._world()
+        req = world.requests
+        if req.save is not None:
+            path, req.save = req.save, None
+            self.save(path)
+        if req.answer is not None:
+            answer, req.answer = req.answer, None
+            self._answer(answer)
+        if req.open is not None:
+            path, req.open = req.open, None
+            self._guarded(Pending.OPEN, path)
+        if req.reload:
+            req.reload = False
+            if self.path is None:
+                self._say("no scene file to reload")
+            else:
+                self._guarded(Pending.RELOAD, None)
+        if req.quit:
+            req.quit = False
+            self.ask_to_quit()
+
+    def ask_to_quit(self) -> None:
+        """Quit now, or ask first if there are unsaved edits."""
+        self._guarded(Pending.QUIT, None)
+
+    def _guarded(self, what: Pending, path: Path | None) -> None:
+        if self.dirty:
+            self.pending = (what, path)
+            self._world().ui.prompt = Prompt.UNSAVED
+        else:
+            self._go(what, path)
+
+    def _go(self, what: Pending, path: Path | None) -> None:
+        self.pending = None
+        if what is Pending.QUIT:
+            self._close()
+        elif what is Pending.RELOAD and self.path is not None:
+            self.load(self.path, "reloaded")  # the file as it is now (a save may have moved it)
+        elif path is not None:
+            self.load(path, "opened")
+
+    def _answer(self, answer: Answer) -> None:
+        world = self._world()
+        pending, self.pending = self.pending, None
+        world.ui.prompt = None
+        if pending is None or answer is Answer.CANCEL:
+            return
+        if answer is Answer.SAVE and not self.save(self._save_path()):
+            return  # the save failed (said in the HUD): stay
+        self._go(*pending)
+
+    # -- files -----------------------------------------------------------------------------
+    def save(self, path: Path) -> bool:
+        """Save the scene to `path`; it becomes the document's file. False if it failed."""
+        world = self._world()
+        try:
+            saved = save_scene(world_to_config(world), path)
+        except UserError as exc:
+            self._say(str(exc))
+            return False
+        self.saved.append(saved)
+        self.history.mark_saved()
+        self._follow(saved)
+        self._say(f"saved scene to {saved}")
+        return True
+
+    def load(self, path: Path, verb: str = "opened") -> bool:
+        """Replace the running scene by the one in `path`; on any problem keep the running
+        scene and say why (the loader's one-line error). False if it was not loaded."""
+        path = Path(path).expanduser().resolve()
+        try:
+            data = read_bytes(path)
+            world = build_world(load_scene(path, data))
+        except UserError as exc:
+            self._say(str(exc))
+            return False
+        except Exception as exc:  # noqa: BLE001 - a running app never crashes on a file
+            self._say(f"{path}: cannot open the scene ({type(exc).__name__}: {exc})")
+            return False
+        old = self._world()
+        ui, keep = world.ui, old.ui
+        ui.show_panel, ui.show_help, ui.show_hud, ui.watch = (
+            keep.show_panel,
+            keep.show_help,
+            keep.show_hud,
+            keep.watch,
+        )
+        ui.messages = keep.messages
+        self._set_world(world)
+        self.history.clear(world)
+        self._follow(path)
+        if self.recorder is not None:
+            self.recorder.loaded(path, data)
+        self._say(f"{verb} {path.name}")
+        return True
+
+    def _follow(self, path: Path) -> None:
+        """`path` is now the document's file (title, reload, watch)."""
+        self.path = path
+        if self.watch is None or self.watch.path != path:
+            self.watch = FileWatch(path)
+        self.watch.remember()
+        self._gone_said = False
+
+    # -- each frame ------------------------------------------------------------------------
+    def update(self, now: float) -> None:
+        """Drop a question that was closed (Esc), and poll a watched file."""
+        world = self._world()
+        if self.pending is not None and world.ui.prompt is not Prompt.UNSAVED:
+            self.pending = None
+        watch = self.watch
+        if not world.ui.watch or watch is None or not watch.changed(now):
+            return
+        if watch.last is None:
+            if not self._gone_said:
+                self._say(f"{watch.path.name} is gone from {watch.path.parent}")
+            self._gone_said = True
+            return
+        self._gone_said = False
+        if self.dirty:
+            self._say(
+                f"{watch.path.name} changed on disk; reload (Ctrl+R) to take it "
+                "and drop the unsaved edits here"
+            )
+            return
+        self.load(watch.path, "reloaded")
+
+    # -- prompts ---------------------------------------------------------------------------
+    def prompt_lines(self) -> list[str]:
+        """What the HUD prompt shows for the open question (empty: none)."""
+        ui = self._world().ui
+        if ui.prompt is Prompt.UNSAVED:
+            name = self.path.name if self.path is not None else "the scene"
+            what = {Pending.QUIT: "quitting", Pending.OPEN: "opening", Pending.RELOAD: "reloading"}
+            doing = what[self.pending[0]] if self.pending is not None else "going on"
+            return [
+                f"{name} has unsaved edits ({doing} drops them).",
+                f"S: save to {self._save_path().name}   D: discard   Esc: cancel",
+            ]
+        if ui.prompt is Prompt.OPEN:
+            return [f"open scene: {ui.prompt_text}_", "Enter: open   Esc: cancel"]
+        return []
+
+    def on_key(self, key: str, fire: Callable[[str, Any], object], typing: bool) -> bool:
+        """A key (pyglet's name for it) while a question is open; True if it was taken: all
+        keys are, so none fires its binding behind the question. `typing`: the HUD's open
+        line takes the keys (there is no panel field to type into)."""
+        ui = self._world().ui
+        if ui.prompt is Prompt.UNSAVED:
+            if key in SAVE_KEYS:
+                fire("answer", Answer.SAVE)
+            elif key in DISCARD_KEYS:
+                fire("answer", Answer.DISCARD)
+            elif key == "ESCAPE" or key in CANCEL_KEYS:
+                fire("back", None)
+            return True
+        if ui.prompt is Prompt.OPEN and typing:
+            if key in ("RETURN", "ENTER"):
+                fire("open_file", ui.prompt_text)
+            elif key == "ESCAPE":
+                fire("back", None)
+            elif key == "BACKSPACE":
+                ui.prompt_text = ui.prompt_text[:-1]
+            return True
+        return False
+
+    def on_text(self, text: str, typing: bool) -> bool:
+        """Typed text while the HUD's open line is shown goes into it."""
+        ui = self._world().ui
+        if ui.prompt is Prompt.OPEN and typing:
+            ui.prompt_text += "".join(ch for ch in text if ch.isprintable())
+            return True
+        return ui.prompt is Prompt.UNSAVED
