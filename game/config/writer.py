@@ -1,7 +1,8 @@
 """Write a `SceneConfig` back as TOML that `load_scene` reads to the same config, atomically.
 
 Atomic: the text goes to a temporary file in the target's folder, is flushed and fsynced,
-then `os.replace`d over the target, so a crash leaves the old file or the new one, never half.
+then `os.replace`d over the target, so a crash leaves the old file or the new one, never half;
+the file keeps the old one's permissions (a new one gets the umask's, as `open()` would).
 Keys are written in their declaration order (`game.config.schema`); shipped meshes and
 textures by their name, other files relative to the saved file's folder (posix separators).
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 import tempfile
 from enum import Enum
 from pathlib import Path
@@ -102,12 +104,42 @@ def scene_to_toml(cfg: SceneConfig, folder: Path) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _umask() -> int:
+    """The process's umask: from /proc on Linux, else by setting it and putting it back
+    (which another thread could see for an instant)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def file_mode(path: Path) -> int:
+    """The permissions a rewrite of `path` keeps: the old file's, or for a new file what
+    `open()` would give one (0o666 less the umask: 0o644 with the usual 022)."""
+    try:
+        return stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        return 0o666 & ~_umask()
+
+
 def atomic_write(path: Path, text: str) -> None:
-    """Replace `path` with `text` so that readers see the old or the new file, never part."""
+    """Replace `path` with `text` so that readers see the old or the new file, never part.
+
+    The temporary file is made private (mkstemp's 0o600) and given the target's mode
+    (`file_mode`) before it replaces it, so the result is a normal user file.
+    """
     path = Path(path)
+    mode = file_mode(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            os.chmod(tmp, mode)
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
