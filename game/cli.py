@@ -1,4 +1,4 @@
-"""Command line: `swingball [play|simulate|render|bench] ...`.
+"""Command line: `swingball [play|simulate|render|replay|bench] ...`.
 
 Each subcommand lives in `game/commands/<name>.py` with `add_arguments(parser)` and
 `run(args) -> int`; they are imported only when chosen, so `simulate` never loads GL.
@@ -18,6 +18,7 @@ COMMANDS = {
     "play": ("game.commands.play", "open the interactive window (the default)"),
     "simulate": ("game.commands.simulate", "run the physics alone and export a trajectory"),
     "render": ("game.commands.render", "render a still image or a video headless"),
+    "replay": ("game.commands.replay", "play a recorded session back and check its end state"),
     "bench": ("game.commands.bench", "benchmarks: speed against error"),
 }
 

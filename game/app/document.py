@@ -55,6 +55,8 @@ def title(path: Path | None, dirty: bool) -> str:
 
 
 Stamp = tuple[int, int, int] | None
+#: A scene read from a file: its path, the world built from it, the bytes it was read from.
+Loaded = tuple[Path, World, bytes]
 
 
 def stamp(path: Path) -> Stamp:
@@ -112,7 +114,7 @@ class Document:
         self.watch = FileWatch(path) if path is not None else None
         if self.watch is not None:
             self.watch.remember()
-        self.pending: tuple[Pending, Path | None] | None = None
+        self.pending: tuple[Pending, Loaded | None] | None = None
         self.saved: list[Path] = []
         self._gone_said = False
 
@@ -140,10 +142,7 @@ class Document:
             self._guarded(Pending.OPEN, path)
         if req.reload:
             req.reload = False
-            if self.path is None:
-                self._say("no scene file to reload")
-            else:
-                self._guarded(Pending.RELOAD, None)
+            self._guarded(Pending.RELOAD, None)
         if req.quit:
             req.quit = False
             self.ask_to_quit()
@@ -153,20 +152,25 @@ class Document:
         self._guarded(Pending.QUIT, None)
 
     def _guarded(self, what: Pending, path: Path | None) -> None:
+        """Do `what`, asking first over unsaved edits. A scene to open or reload is read
+        first: a file that does not load is said at once, with no question."""
+        target: Loaded | None = None
+        if what is not Pending.QUIT:
+            target = self._read(self.path if what is Pending.RELOAD else path)
+            if target is None:
+                return
         if self.dirty:
-            self.pending = (what, path)
+            self.pending = (what, target)
             self._world().ui.prompt = Prompt.UNSAVED
         else:
-            self._go(what, path)
+            self._go(what, target)
 
-    def _go(self, what: Pending, path: Path | None) -> None:
+    def _go(self, what: Pending, target: Loaded | None) -> None:
         self.pending = None
         if what is Pending.QUIT:
             self._close()
-        elif what is Pending.RELOAD and self.path is not None:
-            self.load(self.path, "reloaded")  # the file as it is now (a save may have moved it)
-        elif path is not None:
-            self.load(path, "opened")
+        elif target is not None:
+            self._install(target, "reloaded" if what is Pending.RELOAD else "opened")
 
     def _answer(self, answer: Answer) -> None:
         world = self._world()
@@ -174,8 +178,12 @@ class Document:
         world.ui.prompt = None
         if pending is None or answer is Answer.CANCEL:
             return
-        if answer is Answer.SAVE and not self.save(self._save_path()):
-            return  # the save failed (said in the HUD): stay
+        if answer is Answer.SAVE:
+            if not self.save(self._save_path()):
+                return  # the save failed (said in the HUD): stay
+            if pending[0] is Pending.RELOAD and self.path is not None:
+                self.load(self.path, "reloaded")  # the file as it is after the save
+                return
         self._go(*pending)
 
     # -- files -----------------------------------------------------------------------------
@@ -196,16 +204,31 @@ class Document:
     def load(self, path: Path, verb: str = "opened") -> bool:
         """Replace the running scene by the one in `path`; on any problem keep the running
         scene and say why (the loader's one-line error). False if it was not loaded."""
+        target = self._read(path)
+        if target is None:
+            return False
+        self._install(target, verb)
+        return True
+
+    def _read(self, path: Path | None) -> Loaded | None:
+        """The scene in `path` as a fresh world (and the bytes it was built from), or None
+        after saying why it cannot be used."""
+        if path is None:
+            self._say("no scene file to reload")
+            return None
         path = Path(path).expanduser().resolve()
         try:
             data = read_bytes(path)
-            world = build_world(load_scene(path, data))
+            return path, build_world(load_scene(path, data)), data
         except UserError as exc:
             self._say(str(exc))
-            return False
         except Exception as exc:  # noqa: BLE001 - a running app never crashes on a file
             self._say(f"{path}: cannot open the scene ({type(exc).__name__}: {exc})")
-            return False
+        return None
+
+    def _install(self, target: Loaded, verb: str) -> None:
+        """Swap the loaded world in, keeping what the user was looking at (panel, help)."""
+        path, world, data = target
         old = self._world()
         ui, keep = world.ui, old.ui
         ui.show_panel, ui.show_help, ui.show_hud, ui.watch = (
@@ -221,7 +244,6 @@ class Document:
         if self.recorder is not None:
             self.recorder.loaded(path, data)
         self._say(f"{verb} {path.name}")
-        return True
 
     def _follow(self, path: Path) -> None:
         """`path` is now the document's file (title, reload, watch)."""

@@ -128,7 +128,8 @@ class App:
         )
         self.saved = self.document.saved
         self.prompt = PromptView()
-        self._title = ""
+        #: The window title (the scene file's name, `*` with unsaved edits).
+        self.title = ""
         world.ui.watch = world.ui.watch or self.options.watch
         self.history.clear(world)
         for text in self.options.messages:
@@ -346,9 +347,9 @@ class App:
                 self.input.say(self.world, f"screenshot failed: {exc}")
         self.document.serve()
         self.document.update(self.clock())
-        if self.document.title != self._title:
-            self._title = self.document.title
-            self.window.set_caption(self._title)
+        if self.document.title != self.title:
+            self.title = self.document.title
+            self.window.set_caption(self.title)
 
     def read_screen(self) -> np.ndarray:
         """The current back buffer as an (H, W, 3) uint8 array, row 0 at the top."""

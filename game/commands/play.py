@@ -81,6 +81,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--list-keys", action="store_true", help="print the key table (Markdown) and exit"
     )
+    parser.add_argument(
+        "--record",
+        metavar="RUN.swb",
+        default=None,
+        help="record the session (edits between physics steps) for `swingball replay`",
+    )
+    parser.add_argument(
+        "--watch", action="store_true", help="reload the scene file whenever it changes on disk"
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -123,6 +132,8 @@ def _play(args: argparse.Namespace, bindings) -> int:
         fixed_dt=1.0 / 60.0 if args.headless else None,
         panel=not args.no_panel_support,
         messages=[f"{help_keys}: help", f"save goes to {save_path}"],
+        record=Path(args.record) if args.record else None,
+        watch=bool(args.watch),
     )
     gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)

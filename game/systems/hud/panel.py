@@ -228,8 +228,8 @@ class Panel:
         self._simulation(world)
         self._lights(world)
         self._render(world)
-        self.file.draw(self, world)
         self.history_view.draw(self, world)
+        self.file.draw(self, world)
         imgui.pop_item_width()
         imgui.end()
 

@@ -3,7 +3,8 @@ and the unsaved-edits modal.
 
 Every button goes through `Editor.perform` like the rest of the panel ("open_file",
 "save_as", "reload", "watch", "answer"); the app serves the requests they make. Ctrl+O
-(`Prompt.OPEN`) opens this section and puts the keyboard in the path field.
+(`Prompt.OPEN`) opens this section (closed at first, to keep the panel short) and puts the
+keyboard in the path field.
 """
 
 from __future__ import annotations
@@ -37,7 +38,9 @@ class FileSection:
         focus = world.ui.prompt is Prompt.OPEN
         if focus:
             imgui.set_next_item_open(True)
-        if not imgui.collapsing_header("File", imgui.TreeNodeFlags_.default_open):
+        shown = imgui.collapsing_header("File")
+        panel._rect("file")
+        if not shown:
             return
         history = panel.editor.env.history
         dirty = isinstance(history, History) and history.dirty
@@ -46,12 +49,13 @@ class FileSection:
         panel._rect("file:name")
         if focus:
             imgui.set_keyboard_focus_here()
-            world.ui.prompt = None  # the field has the keyboard now; Esc leaves it
         imgui.set_next_item_width(-1)
         entered, self.path_text = imgui.input_text(
             "##scene path", self.path_text, imgui.InputTextFlags_.enter_returns_true
         )
         panel._rect("file:path")
+        if focus and imgui.is_item_active():
+            world.ui.prompt = None  # the field has the keyboard (Esc leaves it)
         if entered:
             panel._do(world, "open_file", self.path_text)
         if imgui.button("open"):

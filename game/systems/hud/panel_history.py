@@ -17,7 +17,7 @@ if TYPE_CHECKING:
     from game.systems.hud.panel import Panel
 
 #: Rows of the list shown before it scrolls.
-ROWS = 6
+ROWS = 5
 
 
 class HistorySection:
@@ -59,7 +59,8 @@ class HistorySection:
             here = i == history.position
             if imgui.selectable(f"{label}##{i}", here)[0] and not here:
                 target = i
-            panel._rect(f"history:{i}")
+            if imgui.is_item_visible():  # rows scrolled out of the list have no rectangle
+                panel._rect(f"history:{i}")
             if here and moved:
                 imgui.set_scroll_here_y()
         imgui.end_child()

@@ -1,0 +1,168 @@
+"""`swingball replay RUN.swb`: play a recorded session back and check it ends the same.
+
+By default headless and as fast as the physics goes (no GL at all); `--video OUT.mp4`
+renders it offscreen at the recorded pace, `--window` shows it in a window at the recorded
+pace. Each ends with one line: the final state's hash matches the recording's (exit 0) or
+not (exit 1). A recording made by another program version, or whose scene file changed,
+is refused with one line (exit 2).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from game import DEFAULT_SCENE
+from game.errors import UserError
+
+WINDOW_SIZE = (1280, 720)
+#: How long the window stays on the last frame before it closes (seconds).
+LINGER = 1.0
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("recording", metavar="RUN.swb", help="a recording from play --record")
+    parser.add_argument(
+        "--scene",
+        metavar="PATH",
+        default=None,
+        help="the scene file, if not at its recorded path (its content must be the same)",
+    )
+    parser.add_argument(
+        "--video", metavar="OUT.mp4", default=None, help="render the replay to a video"
+    )
+    parser.add_argument("--window", action="store_true", help="show the replay in a window")
+    parser.add_argument(
+        "--fps", type=float, default=30.0, metavar="N", help="video frames a second (default 30)"
+    )
+    parser.add_argument(
+        "--size", default=None, metavar="WxH", help="video or window size (default 1280x720)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    from game.app.replay import Replay, read_recording, scene_for
+    from game.commands.render import parse_size
+
+    rec = read_recording(args.recording)
+    scene = args.scene
+    if scene is None and args.config != str(DEFAULT_SCENE):
+        scene = args.config  # `--config` names the scene too, as on every command
+    path, data = scene_for(rec, scene)
+    if args.video is not None and args.window:
+        raise UserError("--video and --window: choose one")
+    if not math.isfinite(args.fps) or args.fps <= 0:
+        raise UserError(f"--fps: found {args.fps}, expected a number > 0")
+    size = parse_size(args.size) if args.size else WINDOW_SIZE
+    replay = Replay(rec, path, data)
+    start = time.perf_counter()
+    note = ""
+    if args.video is not None:
+        note = "; video " + str(_video(replay, Path(args.video), size, args.fps))
+    elif args.window:
+        _window(replay, size)
+    replay.advance_to(None)
+    matches, recorded, replayed = replay.verdict()
+    seconds = replay.world.clock.time
+    head = (
+        f"replayed {rec.path.name}: {replay.steps} steps, {replay.edits} edits in "
+        f"{time.perf_counter() - start:.2f} s (scene {path.name}, {seconds:.2f} s simulated)"
+    )
+    if matches:
+        print(f"{head}; the final state matches the recording (sha256 {replayed[:16]}){note}")
+        return 0
+    print(
+        f"{head}; the final state DIFFERS from the recording (recorded {recorded[:16]}, "
+        f"replayed {replayed[:16]}){note}"
+    )
+    return 1
+
+
+def _video(replay, out: Path, size: tuple[int, int], fps: float) -> Path:
+    """Render a frame every 1/fps s of recorded wall time into `out`."""
+    from game.commands.render import write_video
+    from game.systems.render import RenderSystem, create_headless, read_pixels
+
+    ctx, fbo = create_headless(size)
+    renderer = RenderSystem(ctx)
+    viewport = (0, 0, *size)
+    count = max(1, math.ceil(replay.rec.wall * fps) + 1)
+
+    def frames():
+        for k in range(count):
+            replay.advance_to(k / fps)
+            replay.world.clock.alpha = 1.0
+            renderer.update(replay.world, fbo, viewport)
+            yield read_pixels(fbo, viewport)
+
+    try:
+        return write_video(frames(), out, size, fps, count)
+    finally:
+        renderer.release()
+        fbo.release()
+        ctx.release()
+
+
+@dataclass
+class _Shown:
+    #: When the replay reached its end (seconds after the window opened).
+    ended: float | None = None
+    closed: bool = False
+
+
+def _window(replay, size: tuple[int, int]) -> None:
+    """Show the replay at the recorded pace until it ends (and LINGER s) or is closed."""
+    import pyglet
+
+    from game.app.window import open_window
+    from game.systems.render import RenderSystem
+
+    gl = open_window(size, headless=False, caption=f"{replay.rec.path.name} - SwingBall replay")
+    window, ctx = gl.window, gl.ctx
+    renderer = RenderSystem(ctx)
+    label = pyglet.text.Label("", x=8, y=8, font_size=10, color=(235, 235, 235, 255))
+    start = time.perf_counter()
+    state = _Shown()
+
+    def on_draw() -> None:
+        if state.closed:
+            return
+        now = time.perf_counter() - start
+        more = replay.advance_to(now)
+        if not more and state.ended is None:
+            state.ended = now
+        replay.world.clock.alpha = 1.0
+        w, h = window.get_framebuffer_size()
+        screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
+        renderer.update(replay.world, screen, (0, 0, w, h))
+        screen.use()
+        label.text = f"replay {replay.wall:6.2f} / {replay.rec.wall:.2f} s   Esc: stop"
+        label.draw()
+        if state.ended is not None and now - state.ended > LINGER:
+            stop()
+
+    def stop() -> None:
+        if not state.closed:
+            state.closed = True
+            pyglet.clock.schedule_once(lambda _dt: pyglet.app.exit(), 0)
+
+    def on_key_press(symbol: int, modifiers: int) -> bool:
+        if symbol == pyglet.window.key.ESCAPE:
+            stop()
+        return True
+
+    def on_close() -> bool:
+        stop()
+        return True
+
+    window.push_handlers(on_draw=on_draw, on_key_press=on_key_press, on_close=on_close)
+    try:
+        pyglet.app.run(1 / 60)
+    finally:
+        window.switch_to()
+        label.delete()
+        renderer.release()
+        gl.close()
