@@ -238,11 +238,11 @@ class Document:
             keep.watch,
         )
         ui.messages = keep.messages
+        if self.recorder is not None:
+            self.recorder.loaded(path, data, old)
         self._set_world(world)
         self.history.clear(world)
         self._follow(path)
-        if self.recorder is not None:
-            self.recorder.loaded(path, data)
         self._say(f"{verb} {path.name}")
 
     def _follow(self, path: Path) -> None:

@@ -7,14 +7,16 @@ A recording is JSON Lines (UTF-8), one object a line, in the order things happen
     {"run": 12, "wall": 0.051}         physics updates that ran 12 fixed steps in all
     {"do": "ka_up", "value": null, "at": 12}          an edit, through Editor.perform
     {"do": "undo", "put": [["ball.material.ka", 0.2]], "at": 40}   undo/redo: its changes
-    {"load": {"path": "...", "sha256": "...", "text": "..."}, "at": 96}   a scene (re)loaded
+    {"load": {"path": "...", "sha256": "...", "text": "..."}, "at": 96, "hash": "..."}
+                                        a scene (re)loaded; hash: the state it replaced
     {"end": {"steps": 480, "wall": 2.0, "hash": "..."}}
 
 Physics advances in whole fixed steps, so a session is exact when every edit is placed
 between the same steps: "run" entries count the steps of the app's physics updates
 (consecutive updates with nothing between them are summed), and every edit sits between the
 updates it happened between. `at` (steps so far) and `wall` (seconds since the start) are
-for reading and pacing; `end.hash` is `game.world.digest.state_hash` of the final world.
+for reading and pacing; `end.hash` is `game.world.digest.state_hash` of the final world,
+and a load's `hash` that of the world it replaced (a replay is checked at both).
 Undo and redo are replayed by the values they put back, so a replay does not depend on how
 the history merged entries. A mid-session load carries the file's text, so a replay does
 not depend on later versions of the file.
@@ -181,11 +183,12 @@ class Recorder:
         except TypeError as exc:
             self.problem = f"recording stopped at '{outcome.action}': {exc}"
 
-    def loaded(self, scene: Path, data: bytes) -> None:
-        """The world was replaced by the scene `data` read from `scene`."""
+    def loaded(self, scene: Path, data: bytes, before: World) -> None:
+        """The world `before` is being replaced by the scene `data` read from `scene`; its
+        state hash is kept, so a replay is checked there too (not only at the end)."""
         text = data.decode("utf-8")
         entry = {"path": str(scene), "sha256": sha256(data), "text": text}
-        self._add({"load": entry, "at": self.steps})
+        self._add({"load": entry, "at": self.steps, "hash": state_hash(before)})
 
     def finish(self, world: World) -> Path:
         """Write the recording with its final state hash; UserError if it cannot be written."""

@@ -149,6 +149,8 @@ class Replay:
         )
         self.editor = Editor(env)
         self.editor.listeners.append(self.history.record)
+        #: (line, whether the state matched) at each recorded checkpoint (scene loads).
+        self.checks: list[tuple[int, bool]] = []
         self.index = 0
         self.steps = 0
         self.edits = 0
@@ -184,6 +186,8 @@ class Replay:
                 _clear_app_requests(world)
                 self.edits += 1
             elif "load" in entry:
+                if "hash" in entry:
+                    self.checks.append((number, entry["hash"] == state_hash(world)))
                 load = entry["load"]
                 data = str(load["text"]).encode("utf-8")
                 self.world = _build(Path(load["path"]), data)
@@ -233,11 +237,17 @@ class Replay:
                 advance_as_update(self.physics, self.world, 0)
                 self.wall = self._span[1]
 
+    @property
+    def diverged_at(self) -> int | None:
+        """The first checkpoint line whose state differed, if any."""
+        return next((line for line, ok in self.checks if not ok), None)
+
     def verdict(self) -> tuple[bool, str, str]:
-        """(matches, recorded hash, replayed hash), after the replay reached the end."""
+        """(matches, recorded hash, replayed hash), after the replay reached the end; a
+        checkpoint that differed on the way makes it not match either."""
         recorded = str(self.rec.end.get("hash", ""))
         end_steps = self.rec.end.get("steps")
         if end_steps is not None and end_steps != self.steps:
             raise UserError(f"{self.rec.path}: recorded {end_steps} steps, replayed {self.steps}")
         replayed = state_hash(self.world)
-        return replayed == recorded, recorded, replayed
+        return replayed == recorded and self.diverged_at is None, recorded, replayed

@@ -68,12 +68,17 @@ def run(args: argparse.Namespace) -> int:
     matches, recorded, replayed = replay.verdict()
     seconds = replay.world.clock.time
     head = (
-        f"replayed {rec.path.name}: {replay.steps} steps, {replay.edits} edits in "
+        f"replayed {rec.path.name}: {replay.steps} steps, {replay.edits} "
+        f"edit{'' if replay.edits == 1 else 's'} in "
         f"{time.perf_counter() - start:.2f} s (scene {path.name}, {seconds:.2f} s simulated)"
     )
     if matches:
         print(f"{head}; the final state matches the recording (sha256 {replayed[:16]}){note}")
         return 0
+    where = replay.diverged_at
+    if where is not None:
+        print(f"{head}; the state DIFFERS from the recording at line {where}{note}")
+        return 1
     print(
         f"{head}; the final state DIFFERS from the recording (recorded {recorded[:16]}, "
         f"replayed {replayed[:16]}){note}"

@@ -3,8 +3,9 @@
 It covers the simulated state (clock steps and time, every pose, velocity and angle, run
 counts) and every value a scene file holds (`state.snapshot`, saved paths only). Floats are
 hashed by their exact bits (`float.hex`), so two states hash alike only if they are
-identical. View state (selection, overlays, the camera's interpolation alpha, HUD messages)
-is left out: it does not change what happens next.
+identical. View state (selection, overlays, the renderer's interpolation alpha, HUD messages) is
+left out, and so is `clock.dropped_time`, wall time the substep cap dropped: bookkeeping of
+how fast the frames came, not part of the simulated state.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ def state_lines(world: World) -> list[str]:
     """The lines the hash is taken over (also handy to see where two states differ)."""
     clock, stats = world.clock, world.stats
     lines = [
-        f"clock {_text((clock.steps, clock.time, clock.paused, clock.dropped_time))}",
+        f"clock {_text((clock.steps, clock.time, clock.paused))}",
         f"stats {_text((stats.runs_started, stats.runs_finished, stats.respawns))}",
         f"stats.max_ball_speed {_text(stats.max_ball_speed)} {stats.last_event!r}",
         f"ball_speed {_text(world.ball_speed)}",
