@@ -31,6 +31,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import os
 import time
 from collections.abc import Callable
 from enum import Enum
@@ -145,7 +146,8 @@ class Recorder:
         data: bytes,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
-        self.path = Path(path)
+        self.path = Path(path).expanduser().resolve()
+        _check_writable(self.path)
         self.clock = clock
         self.start = clock()
         self.lines: list[dict[str, Any]] = [header(scene, data)]
@@ -201,10 +203,21 @@ class Recorder:
             {"end": {"steps": self.steps, "wall": wall, "hash": state_hash(world)}},
         ]
         text = "".join(json.dumps(line, ensure_ascii=False) + "\n" for line in lines)
-        path = self.path.expanduser().resolve()
+        path = self.path
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             atomic_write(path, text)
         except OSError as exc:
             raise UserError(f"{path}: cannot write the recording ({exc.strerror or exc})") from None
         return path
+
+
+def _check_writable(path: Path) -> None:
+    """UserError now, not after the session, if the recording could not be written there."""
+    if path.is_dir():
+        raise UserError(f"--record {path}: is a folder, expected a file name")
+    folder = path.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir() or not os.access(folder, os.W_OK):
+        raise UserError(f"--record {path}: cannot write there ({folder} is not a writable folder)")

@@ -283,3 +283,18 @@ def test_values_round_trip_exactly_and_new_types_can_be_registered() -> None:
     recording.register(Grab)
     grab = Grab(1, (0.5, 1.0000000000000002))
     assert recording.decode(json.loads(json.dumps(recording.encode(grab)))) == grab
+
+
+def test_a_recording_that_could_not_be_written_is_refused_at_start(tmp_path: Path) -> None:
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x")
+    proc = subprocess.run(
+        [sys.executable, "-m", "game", "play", "--headless", "--frames", "3"]
+        + ["--record", str(blocker / "run.swb")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 2 and "cannot write there" in proc.stderr, proc.stderr
+    assert proc.stderr.count("\n") == 1 and "headless frames" not in proc.stdout
