@@ -23,8 +23,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from game.config.actions import ACTIONS, Gesture
-from game.config.params import Kind
-from game.config.schema import param_at
+from game.config.params import Kind, table_path
+from game.config.schema import PARAMS
 from game.world import state
 from game.world.edits import Outcome, Refused
 from game.world.state import LIGHTS, Change
@@ -170,13 +170,18 @@ class History:
         if not self.can_undo:
             raise Refused("nothing to undo")
         done: list[Entry] = []
-        while count > 0 and self.position > 0:
-            entry = self.entries[self.position - 1]
-            for change in reversed(entry.changes):
-                state.put(world, change.path, change.old)
-            self.position -= 1
-            done.append(entry)
-            count -= 1
+        start, entry = self.position, self.entries[self.position - 1]
+        try:
+            while count > 0 and self.position > 0:
+                entry = self.entries[self.position - 1]
+                for change in reversed(entry.changes):
+                    state.put(world, change.path, change.old)
+                self.position -= 1
+                done.append(entry)
+                count -= 1
+        except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
+            self.position = start
+            raise Refused(f"cannot undo {entry.label}: {exc}") from None
         self._moved(world, done)
         return "undo: " + _summary(done)
 
@@ -185,13 +190,18 @@ class History:
         if not self.can_redo:
             raise Refused("nothing to redo")
         done: list[Entry] = []
-        while count > 0 and self.position < len(self.entries):
-            entry = self.entries[self.position]
-            for change in entry.changes:
-                state.put(world, change.path, change.new)
-            self.position += 1
-            done.append(entry)
-            count -= 1
+        start, entry = self.position, self.entries[self.position]
+        try:
+            while count > 0 and self.position < len(self.entries):
+                entry = self.entries[self.position]
+                for change in entry.changes:
+                    state.put(world, change.path, change.new)
+                self.position += 1
+                done.append(entry)
+                count -= 1
+        except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
+            self.position = start
+            raise Refused(f"cannot redo {entry.label}: {exc}") from None
         self._moved(world, done)
         return "redo: " + _summary(done)
 
@@ -242,7 +252,7 @@ def describe(changes: tuple[Change, ...]) -> str:
 
 
 def _value_text(path: str, value: Any) -> str:
-    p = param_at(path) if path != LIGHTS else None
+    p = PARAMS.get(table_path(path))
     if p is not None and p.kind is Kind.NUMBER and isinstance(value, float):
         return p.format(value)
     if isinstance(value, tuple) and all(isinstance(v, float) for v in value):
