@@ -1,11 +1,36 @@
-"""SwingBall: a ball rolling across a chain of swinging boards, simulated and rendered live."""
+"""SwingBall: a ball rolling across a chain of swinging boards, simulated and rendered live.
 
+The shipped data (shaders, meshes and textures, the default scene and key bindings) lives in
+the top-level `shaders/`, `assets/` and `config/` folders of a source checkout. A wheel carries
+the same folders inside the package as `game/data/` (see `[tool.setuptools]` in
+pyproject.toml). The names below are real filesystem paths in both cases, found through
+`importlib.resources`, so callers may use any `pathlib.Path` operation on them.
+"""
+
+from __future__ import annotations
+
+from importlib import resources
 from pathlib import Path
 
 __version__ = "0.1.0"
 
-#: The project's root folder: shaders/, assets/ and config/ live here.
-ROOT = Path(__file__).resolve().parent.parent
+
+def _data_root() -> Path:
+    """The folder holding shaders/, assets/ and config/: `game/data` in an installed wheel,
+    the checkout's root folder when the package is imported from a source tree."""
+    installed = resources.files(__name__) / "data"
+    if installed.is_dir():
+        if not isinstance(installed, Path):
+            raise ImportError(
+                f"swingball's data folder {installed} is inside an archive; install the "
+                "package as files (pip install swingball) so shaders and assets can be read"
+            )
+        return installed
+    return Path(__file__).resolve().parent.parent
+
+
+#: The folder that holds shaders/, assets/ and config/ (the repository root in a checkout).
+ROOT = _data_root()
 SHADERS_DIR = ROOT / "shaders"
 ASSETS_DIR = ROOT / "assets"
 CONFIG_DIR = ROOT / "config"
