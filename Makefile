@@ -3,11 +3,22 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
+# What `make test-fast` leaves out: see docs/testing.md.
+FAST := not slow and not xvfb
 
-.PHONY: run test lint bench clean assets
+.PHONY: run test test-fast typecheck lint bench clean assets
 
+# A missing or too old Python, or one without venv/ensurepip (Debian/Ubuntu ship those in a
+# separate package), stops here with one line saying what to install.
 $(STAMP): pyproject.toml
-	test -d $(VENV) || $(PYTHON) -m venv $(VENV)
+	@test -d $(VENV) || $(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' \
+	    2>/dev/null || { echo "make: '$(PYTHON)' is not Python 3.11 or newer, or is not" \
+	    "installed: install Python 3.11+ or run make PYTHON=/path/to/python3.11" >&2; exit 1; }
+	@test -d $(VENV) || $(PYTHON) -c 'import venv, ensurepip' 2>/dev/null || { \
+	    v=$$($(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])'); \
+	    echo "make: '$(PYTHON)' ($$v) has no venv/ensurepip module, so it cannot make $(VENV):" \
+	    "install it (Debian/Ubuntu: sudo apt-get install python$$v-venv)" >&2; exit 1; }
+	test -d $(VENV) || $(PYTHON) -m venv $(VENV) || { rm -rf $(VENV); exit 1; }
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
@@ -19,6 +30,12 @@ test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/python -m pytest
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -m "$(FAST)"
+
+typecheck: $(STAMP)
+	$(BIN)/mypy
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
@@ -33,4 +50,4 @@ assets: $(STAMP)
 	$(BIN)/python tools/make_assets.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache .ruff_cache
+	rm -rf $(VENV) .pytest_cache .ruff_cache .mypy_cache
