@@ -23,7 +23,7 @@ from PIL import Image
 
 import game
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 PYPROJECT = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
 SETUPTOOLS = PYPROJECT["tool"]["setuptools"]
 DATA_FOLDERS = ("shaders", "assets", "config")
