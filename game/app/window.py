@@ -1,7 +1,7 @@
 """A pyglet window that owns a moderngl context (headless or on a display).
 
 pyglet must be told it is headless before any of its window modules load, so `import pyglet`
-of the window layer happens inside `open_window`. Per the stack notes: ask for an 8/8/8/8
+of the window layer happens inside `open_window`. It asks for an 8/8/8/8
 double-buffered config with 24-bit depth (headless defaults to RGB565 single-buffered), and
 attach moderngl with `init_context()` + `get_context()`, which survives a second window.
 """
@@ -10,17 +10,47 @@ from __future__ import annotations
 
 import gc
 import os
+import sys
 from dataclasses import dataclass
 from typing import Any
 
 import moderngl
 
+from game import native
 from game.errors import UserError
 
 
+def display_problem() -> str | None:
+    """None when pyglet can open its default display, else why not, in a few words.
+
+    pyglet is asked, not the environment: on macOS and Windows there is always a display
+    (and no DISPLAY variable); on Linux pyglet opens the X11 display (XWayland too). Call it
+    only in a process that has not put pyglet in headless mode.
+    """
+    import pyglet
+
+    if pyglet.options["headless"]:
+        return "pyglet was set to headless mode"
+    try:
+        import pyglet.display
+
+        pyglet.display.get_display()
+    except Exception as exc:  # no X server, no libX11, ...: pyglet raises many kinds
+        return native.missing([native.X11]) or _no_display_reason(exc)
+    return None
+
+
+def _no_display_reason(exc: Exception) -> str:
+    """pyglet's error, or for the X11 one (which names no display) the display it tried."""
+    if sys.platform.startswith("linux") and type(exc).__name__ == "NoSuchDisplayException":
+        shown = os.environ.get("DISPLAY")  # only to say which one; pyglet decided
+        return f"no X server answers at DISPLAY={shown}" if shown else "DISPLAY is not set"
+    return f"pyglet: {exc or type(exc).__name__}"
+
+
 def has_display() -> bool:
-    """Whether an X11 or Wayland display is named in the environment."""
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    """Whether a window can be opened on a display (see display_problem)."""
+    return display_problem() is None
 
 
 @dataclass
@@ -71,17 +101,21 @@ def open_window(
             kwargs.update(resizable=resizable, visible=visible, file_drops=True)
         window = pyglet.window.Window(**kwargs)
     except Exception as exc:  # pyglet raises many kinds (no display, no config, ...)
-        if headless:
-            where = "headless (EGL)"
-        else:
-            shown = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
-            where = f"on display {shown!r}"
-        raise UserError(f"cannot open an OpenGL window {where}: {exc} (try --headless)") from None
+        libraries = native.HEADLESS if headless else native.WINDOW
+        where = "headless (EGL)" if headless else "on the display"
+        raise UserError(
+            native.missing(libraries)
+            or f"cannot open an OpenGL window {where}: {exc}"
+            + ("" if headless else " (try --headless)")
+        ) from None
     window.switch_to()
     try:
         moderngl.init_context()
         ctx = moderngl.get_context()
     except Exception as exc:
         window.close()
-        raise UserError(f"cannot attach moderngl to the window's OpenGL context: {exc}") from None
+        raise UserError(
+            native.missing(native.HEADLESS if headless else native.WINDOW)
+            or f"cannot attach moderngl to the window's OpenGL context: {exc}"
+        ) from None
     return GlWindow(window, ctx, headless)

@@ -1,6 +1,6 @@
 """`swingball play`: the interactive window; `--headless --frames N` for smoke runs.
 
-With no display at all (no DISPLAY / WAYLAND_DISPLAY) and no `--headless`, it says so in one
+When pyglet can open no display and `--headless` is not given, it says so (and why) in one
 line and renders a short video headless instead.
 """
 
@@ -9,8 +9,14 @@ from __future__ import annotations
 import argparse
 import statistics
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from game.errors import UserError
+
+if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
+    from game.app.loop import App
+    from game.config.keys import Bindings
+    from game.world.world import World
 
 DEFAULT_SIZE = (1280, 720)
 HEADLESS_FRAMES = 120
@@ -94,21 +100,23 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
-    from game.app.window import has_display
+    if not args.headless:
+        from game.app.window import display_problem
 
-    if not args.headless and not has_display():
-        return _fallback(args)
+        problem = display_problem()
+        if problem is not None:
+            return _fallback(args, problem)
     return _play(args, bindings)
 
 
-def _world(args: argparse.Namespace):
+def _world(args: argparse.Namespace) -> World:
     from game.config.loader import load_scene
     from game.world.build import build_world
 
     return build_world(load_scene(args.config))
 
 
-def _play(args: argparse.Namespace, bindings) -> int:
+def _play(args: argparse.Namespace, bindings: Bindings) -> int:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
 
@@ -150,9 +158,10 @@ def _play(args: argparse.Namespace, bindings) -> int:
     return 0
 
 
-def _summary(app, what: str) -> str:
+def _summary(app: App, what: str) -> str:
     """One line: frames run, size, and the median ms of each part of a frame."""
-    samples = app.samples[1:] or app.samples  # the first frame compiles shaders
+    recorded = app.samples or []
+    samples = recorded[1:] or recorded  # the first frame compiles shaders
     med = (
         [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)]
         if samples
@@ -160,14 +169,14 @@ def _summary(app, what: str) -> str:
     )
     fw, fh = app.window.get_framebuffer_size()
     return (
-        f"swingball: {len(app.samples)} {what} at {fw}x{fh}, median ms: frame "
+        f"swingball: {len(recorded)} {what} at {fw}x{fh}, median ms: frame "
         f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
         f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
         + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else "")
     )
 
 
-def _headless_loop(app, args: argparse.Namespace) -> int:
+def _headless_loop(app: App, args: argparse.Namespace) -> int:
     """N frames of the same loop, then one line of medians (ms) of each part of a frame."""
     frames = args.frames or HEADLESS_FRAMES
     window = app.window
@@ -187,7 +196,7 @@ def _headless_loop(app, args: argparse.Namespace) -> int:
     return 0
 
 
-def _fallback(args: argparse.Namespace) -> int:
+def _fallback(args: argparse.Namespace, problem: str) -> int:
     """No display: one line saying so, then a short video rendered headless by `render`."""
     import contextlib
     import io
@@ -196,8 +205,8 @@ def _fallback(args: argparse.Namespace) -> int:
 
     out = Path(FALLBACK_VIDEO).resolve()
     print(
-        f"swingball: no display (DISPLAY and WAYLAND_DISPLAY are unset), so instead of a "
-        f"window: a {FALLBACK_SECONDS:g} s video rendered headless to {out}",
+        f"swingball: no display ({problem}), so instead of a window: a "
+        f"{FALLBACK_SECONDS:g} s video rendered headless to {out}",
         flush=True,
     )
     parser = argparse.ArgumentParser(prog="swingball render")

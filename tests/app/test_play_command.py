@@ -95,21 +95,6 @@ def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     assert readme_table(readme) == proc.stdout  # regenerate with tools/keys_table.py
 
 
-def test_unreachable_display_is_one_clear_line(tmp_path: Path) -> None:
-    env = dict(os.environ, DISPLAY=":4242")
-    proc = subprocess.run(
-        [sys.executable, "-m", "game", "play", "--frames", "2"],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
-    assert proc.returncode == 2
-    err = proc.stderr.strip().splitlines()
-    assert len(err) == 1 and "cannot open an OpenGL window on display ':4242'" in err[0]
-
-
 def test_a_scene_naming_an_unusable_texture_stops_at_start(tmp_path: Path) -> None:
     from game import DEFAULT_SCENE
 

@@ -12,11 +12,13 @@ from __future__ import annotations
 
 import os
 import re
+import sys
 from collections.abc import Sequence
 from typing import Any
 
 import moderngl
 
+from game import native
 from game.config.schema import MAX_LIGHTS
 from game.errors import UserError
 from game.systems.render.limits import (
@@ -121,13 +123,19 @@ def max_anisotropy(ctx: moderngl.Context) -> float:
 def create_headless(
     size: tuple[int, int], samples: int = 0
 ) -> tuple[moderngl.Context, moderngl.Framebuffer]:
-    """A standalone EGL context (no display needed) and an RGBA8 + depth framebuffer."""
+    """A standalone context (no display needed) and an RGBA8 + depth framebuffer.
+
+    EGL on Linux (no X server needed); elsewhere moderngl's default (CGL on macOS, a hidden
+    WGL window on Windows). A missing EGL/GL library is named with its package."""
+    linux = sys.platform.startswith("linux")
     try:
-        settings: dict[str, Any] = {"backend": "egl"}
+        settings: dict[str, Any] = {"backend": "egl"} if linux else {}
         ctx = moderngl.create_standalone_context(require=330, **settings)
     except Exception as exc:  # moderngl raises bare Exception subclasses per backend
         raise RenderError(
-            f"cannot create a headless OpenGL 3.3 context through EGL: {exc}"
+            native.missing(native.HEADLESS)
+            or f"cannot create a headless OpenGL 3.3 context{' through EGL' if linux else ''}: "
+            f"{exc}"
         ) from None
     check_capabilities(ctx)
     return ctx, offscreen_framebuffer(ctx, size, samples)
