@@ -1,4 +1,4 @@
-"""App soak: the scripted headless run of tests/reliability/app_soak.py for 20,000 frames
+"""App soak: the scripted headless run of game/soak/app.py for 20,000 frames
 (lights added and removed every 50 frames, textures swapped, resizes, camera moves).
 
     python tools/soak_app.py [--frames 20000]
@@ -11,23 +11,19 @@ GL errors seen; exits 1 if any GL error was raised or any count grew.
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests" / "reliability"))
-
-import os  # noqa: E402
-import subprocess  # noqa: E402
-import tempfile  # noqa: E402
-import time  # noqa: E402
-
-import pyglet  # noqa: E402
+import pyglet
 
 REAL = os.environ.get("SWINGBALL_SOAK_REAL") == "1"
 pyglet.options["headless"] = not REAL
 
-from app_soak import CYCLE, WINDOW, Checkpoint, run_soak  # noqa: E402
+from game.soak.app import CYCLE, WINDOW, Checkpoint, run_soak  # noqa: E402
 
 
 def _kinds(c: Checkpoint) -> str:

@@ -1,4 +1,4 @@
-"""Physics soak: every extreme-config case of tests/reliability/physics_cases.py for an hour
+"""Physics soak: every extreme-config case of game/soak/physics.py for an hour
 simulated (every step checked for tunnelling; NaN, energy and bounds every 0.25 s).
 
     python tools/soak_physics.py [--seconds 3600] [--case NAME ...]
@@ -9,14 +9,10 @@ Prints one Markdown table row per case as it finishes; exits 1 if any case faile
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "tests" / "reliability"))
-
-from physics_cases import BY_NAME, CASES, Result, run_case  # noqa: E402
+from game.soak.physics import BY_NAME, CASES, Result, run_case  # noqa: E402
 
 HEADER = (
     "| case | simulated s | steps | wall s | runs finished / started | max ball speed "

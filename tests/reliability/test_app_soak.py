@@ -1,4 +1,4 @@
-"""A shortened soak of the app (CI_FRAMES frames of the script in app_soak.py; the full
+"""A shortened soak of the app (CI_FRAMES frames of the script in game/soak/app.py; the full
 20,000-frame run is tools/soak_app.py): no GL error on any frame, the renderer's live GL
 objects the same at the end of every cycle (vertex arrays within their cache bound), resident
 memory flat, and no creep in frame time."""
@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from app_soak import CYCLE, run_soak
+from game.soak.app import CYCLE, run_soak
 
 CI_FRAMES = 5 * CYCLE
 #: Resident memory may move this much (MiB) between the second and the last cycle: allocator
@@ -15,7 +15,7 @@ CI_FRAMES = 5 * CYCLE
 RSS_SLACK_MB = 16.0
 #: The last cycle's median frame CPU time may be at most this times the second's. CPU time,
 #: not wall time: other processes on the 2 cores made wall-time medians swing over 2x here.
-#: The host's own speed drifts ~30 % (STACK-NOTES); work that grows per frame has no bound.
+#: The host's own speed drifts ~30 %; work that grows per frame has no bound.
 CREEP_FACTOR = 1.6
 
 

@@ -2,7 +2,7 @@
 configs past the limits are refused at load with a reason.
 
 CI runs each case for CI_SECONDS[case] simulated seconds (every step checked, see
-physics_cases.py); tools/soak_physics.py runs the same cases for an hour simulated each.
+game/soak/physics.py); tools/soak_physics.py runs the same cases for an hour simulated each.
 """
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ import math
 from pathlib import Path
 
 import pytest
-from physics_cases import BY_NAME, CASES, Case, run_case, shipped, write_case
 
 from game.config import load_scene
 from game.errors import ConfigError
+from game.soak.physics import BY_NAME, CASES, Case, run_case, shipped, write_case
 
 #: Simulated seconds per case in CI: two minutes, except where a second of simulation costs
 #: more wall time (4000 Hz: 17x the steps; time scale 0.01: 100 frames per step), and the

@@ -183,6 +183,12 @@ class PhysicsSystem:
         return total_energy(world)
 
     @property
+    def scene(self) -> PhysicsScene:
+        """The pymunk space and the handles to its bodies, for checking tools (game.soak):
+        read them, or hook a body's position function; the system owns every change."""
+        return self._scene
+
+    @property
     def speed_limit(self) -> float:
         """The ball's speed cap (m/s): speed_safety x the pass-through speed."""
         return self._speed_limit

@@ -1,7 +1,7 @@
 """Extreme but valid physics configs, and a watcher that checks every step of a long run.
 
-Shared by tests/reliability/test_physics_faults.py (short runs, in CI) and
-tools/soak_physics.py (an hour simulated per case). Each case is the shipped scene with one
+Run briefly by tests/reliability/test_physics_faults.py and for an hour simulated per case by
+tools/soak_physics.py. Each case is the shipped scene with one
 thing pushed to its limit. The watcher fails a run on:
 
 - NaN or infinity in any pose, velocity or the energy;
@@ -29,12 +29,14 @@ from pathlib import Path
 from typing import Any
 
 import pymunk
+import tomli_w
 
 from game import DEFAULT_SCENE
 from game.config import load_scene
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.runs import chain_bounds
 from game.world import World, build_world
+from game.world.components import SwingBody
 
 ENERGY_FACTOR = 2.0
 REFERENCE_SECONDS = 60.0
@@ -123,13 +125,11 @@ BY_NAME = {c.name: c for c in CASES}
 
 
 def write_case(case: Case, folder: Path) -> Path:
-    """The case's scene file (via the real loader, so a refused config is refused here)."""
-    from scene_mutations import to_toml
-
+    """The case's scene file (read by the real loader, so a refused config is refused here)."""
     scene = copy.deepcopy(shipped())
     case.edit(scene)
     path = folder / ("case-" + "".join(c if c.isalnum() else "-" for c in case.name) + ".toml")
-    path.write_text(to_toml(scene), encoding="utf-8")
+    path.write_text(tomli_w.dumps(scene), encoding="utf-8")
     return path
 
 
@@ -161,12 +161,15 @@ class Watcher:
         self.world, self.physics = world, physics
         self.bounds = chain_bounds(world)
         self.boards = [
-            (e.swing, m.body) for e, m in zip(world.swings, physics._scene.swings, strict=True)
+            (i, e.swing, m.body)
+            for i, (e, m) in enumerate(zip(world.swings, physics.scene.swings, strict=True))
+            if e.swing is not None
         ]
         self.tunnels: list[str] = []
         self.floor = self._floor_energy()
-        ball = physics._scene.ball
-        self.radius = world.ball.ball.radius if world.ball is not None else 0.0
+        ball = physics.scene.ball
+        shape = world.ball.ball if world.ball is not None else None
+        self.radius = shape.radius if shape is not None else 0.0
         if ball is not None:
             ball.position_func = self._position_func
 
@@ -191,7 +194,7 @@ class Watcher:
         x0, y0 = body.position  # after any respawn: a teleport is not a move
         pymunk.Body.update_position(body, dt)
         x1, y1 = body.position
-        for i, (swing, board_body) in enumerate(self.boards):
+        for i, swing, board_body in self.boards:
             if _crosses_board(swing, board_body, x0, y0, x1, y1):
                 self.tunnels.append(
                     f"t={self.world.clock.time:.3f} s: through swing {i} "
@@ -239,7 +242,9 @@ class Watcher:
             )
 
 
-def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float, y1: float) -> bool:
+def _crosses_board(
+    swing: SwingBody, body: pymunk.Body, x0: float, y0: float, x1: float, y1: float
+) -> bool:
     """Whether the move (x0, y0) -> (x1, y1) crosses the board's mid-line, end to end."""
     pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
     cx, cy = pose.x, pose.y
@@ -251,7 +256,7 @@ def _crosses_board(swing, body: pymunk.Body, x0: float, y0: float, x1: float, y1
     lx0 = (x0 - cx) * c + (y0 - cy) * s
     lx1 = (x1 - cx) * c + (y1 - cy) * s
     at = lx0 + (lx1 - lx0) * ly0 / (ly0 - ly1)
-    return abs(at) < swing.board[0] / 2
+    return bool(abs(at) < swing.board[0] / 2)
 
 
 def run_case(

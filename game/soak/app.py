@@ -1,6 +1,6 @@
 """A scripted headless run of the app, measured: live GL objects, resident memory, frame time
-and GL errors. Shared by tests/reliability/test_app_soak.py (a short run in CI) and
-tools/soak_app.py (20,000 frames).
+and GL errors. Run briefly by tests/reliability/test_app_soak.py and for 20,000 frames by
+tools/soak_app.py.
 
 Every CYCLE frames the script returns the scene to where it began, so the counts taken at the
 end of each cycle must be equal. Within a cycle, through the app's own input path (key and
@@ -9,7 +9,7 @@ and removed every 50 frames for the other half (2 -> 5 -> 2 lights); the selecte
 texture steps to the next shipped one (or none) every 10 frames; the camera orbits a degree a
 frame, out and back, and zooms; and every 25 frames the window "resizes" through four sizes
 (headless windows cannot be resized, so the app's resize handler is called and its size
-queries answer the new size; see STACK-NOTES) - one of them zero-height (minimised) - while
+queries answer the new size) - one of them zero-height (minimised) - while
 the render scale alternates, so offscreen targets are remade at each size.
 """
 
@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 import statistics
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -63,10 +64,7 @@ def census(app: App) -> tuple[dict[str, int], int]:
     Reads the renderer's resource registry (render/resources.py), which every GL object it
     makes goes through. Vertex arrays are made lazily, one per mesh and program the mesh is
     first drawn with, so their number may rise until every pair has met, never beyond."""
-    kinds: dict[str, int] = {}
-    for obj in app.render.res._live.values():
-        name = type(obj).__name__
-        kinds[name] = kinds.get(name, 0) + 1
+    kinds = app.render.res.kinds()
     bound = len(app.render.meshes) * kinds.get("Program", 0)
     return kinds, bound
 
@@ -145,7 +143,12 @@ def _script(app: App, sizer: _Sizer, frame: int) -> None:
         dispatch(app.window, "on_mouse_scroll", 100, 100, 0, 1 if phase < half else -1)
 
 
-def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False) -> SoakResult:
+def run_soak(
+    frames: int,
+    folder: Path,
+    progress: Callable[[Checkpoint], None] | None = None,
+    real_window: bool = False,
+) -> SoakResult:
     """Run `frames` scripted frames (see the module docstring) in a headless window, or in
     a real one (`real_window`: needs DISPLAY, e.g. an Xvfb) that is really resized."""
     gl = open_window(WINDOW, headless=not real_window, vsync=False)
@@ -170,7 +173,7 @@ def run_soak(frames: int, folder: Path, progress=None, real_window: bool = False
             elapsed = (time.perf_counter() - t0) * 1000.0
             result.frame_ms.append(elapsed if app.frames > drawn else 0.0)
             if app.frames > drawn:
-                result.sizes.add(tuple(app.framebuffer_size()))
+                result.sizes.add(app.framebuffer_size())
             result.cpu_ms.append((time.process_time() - c0) * 1000.0)
             error = app.ctx.error
             if error != "GL_NO_ERROR":
