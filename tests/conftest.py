@@ -25,3 +25,21 @@ def write_scene(tmp_path: Path) -> Callable[[str], Path]:
         return path
 
     return write
+
+
+#: Fixtures that hand a test an OpenGL context (tests/render's and tests/reliability's).
+GL_FIXTURES = frozenset({"gl_context", "ctx"})
+#: Fixtures that start an Xvfb X server (tests/app/test_xvfb.py's and tests/platform's).
+XVFB_FIXTURES = frozenset({"display", "xvfb_display"})
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark tests by the fixtures they use: `gl` for a GL context, `xvfb` for an X server.
+    Tests that make a context another way (a headless window, a subprocess that renders)
+    carry the `gl` mark themselves; docs/testing.md says how the marks are checked."""
+    for item in items:
+        names = set(getattr(item, "fixturenames", ()))
+        if names & XVFB_FIXTURES:
+            item.add_marker(pytest.mark.xvfb)
+        if names & GL_FIXTURES:
+            item.add_marker(pytest.mark.gl)

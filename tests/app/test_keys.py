@@ -14,6 +14,7 @@ from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import key_table, symbol_of
 
 
+@pytest.mark.gl
 def test_default_binds_every_action_once(bindings) -> None:
     assert list(bindings.keys) == list(KEY_ACTION_NAMES)
     assert list(bindings.mouse) == list(MOUSE_ACTION_NAMES)
@@ -23,6 +24,7 @@ def test_default_binds_every_action_once(bindings) -> None:
     assert len(key_table(bindings)) == len(chords)  # no two names share a pyglet symbol
 
 
+@pytest.mark.gl
 def test_every_key_name_is_a_pyglet_symbol() -> None:
     from pyglet.window import key
 

@@ -16,6 +16,8 @@ from game.config.schema import PARAMS
 from game.world.build import build_world
 from game.world.selection import FLOOR, SWINGS
 
+pytestmark = pytest.mark.gl
+
 SIZE = (800, 600)
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 

@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from game import DEFAULT_KEYS
 from game.systems.input.bindings import load_key_bindings
 
@@ -29,6 +31,7 @@ def _run(
     )
 
 
+@pytest.mark.gl
 def test_headless_play_runs_n_frames_and_saves_a_screenshot(tmp_path: Path) -> None:
     from PIL import Image
 
@@ -53,6 +56,8 @@ def test_headless_play_runs_n_frames_and_saves_a_screenshot(tmp_path: Path) -> N
         assert im.size == (200, 150)
 
 
+@pytest.mark.gl
+@pytest.mark.slow
 def test_no_display_says_so_in_one_line_and_renders_a_video(tmp_path: Path) -> None:
     proc = _run([], tmp_path)
     assert proc.returncode == 0, proc.stderr
@@ -95,6 +100,7 @@ def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     assert readme_table(readme) == proc.stdout  # regenerate with tools/keys_table.py
 
 
+@pytest.mark.gl
 def test_a_scene_naming_an_unusable_texture_stops_at_start(tmp_path: Path) -> None:
     from game import DEFAULT_SCENE
 

@@ -5,6 +5,7 @@ at the end of every 100-frame cycle (each cycle returns the scene to the same sh
 from __future__ import annotations
 
 import pyglet
+import pytest
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
@@ -14,6 +15,8 @@ from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import chord_for
 from game.world.build import build_world
 from game.world.edits import SHADOW_QUALITY
+
+pytestmark = pytest.mark.gl
 
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 SIZE = (320, 240)
@@ -55,6 +58,7 @@ SCRIPT: dict[int, tuple[str, ...]] = {
 }
 
 
+@pytest.mark.slow
 def test_600_scripted_frames(tmp_path) -> None:
     bindings = load_key_bindings(DEFAULT_KEYS)
     gl = open_window(SIZE, headless=True)

@@ -24,6 +24,8 @@ from game.world.build import build_world, world_to_config
 from game.world.edits import light_angles
 from game.world.selection import BALL, FLOOR
 
+pytestmark = pytest.mark.gl
+
 SIZE = (320, 240)
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 

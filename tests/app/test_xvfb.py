@@ -17,9 +17,12 @@ import pytest
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 
-pytestmark = pytest.mark.skipif(
-    shutil.which("Xvfb") is None, reason="Xvfb is not installed (apt-get install xvfb)"
-)
+pytestmark = [
+    pytest.mark.gl,
+    pytest.mark.skipif(
+        shutil.which("Xvfb") is None, reason="Xvfb is not installed (apt-get install xvfb)"
+    ),
+]
 
 
 @pytest.fixture(scope="module")

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 import time
 
+import pytest
+
 from game import DEFAULT_SCENE
 from game.config import load_scene
 from game.systems.physics import PhysicsSystem
@@ -36,6 +38,7 @@ def test_same_config_gives_the_same_trajectory_bit_for_bit():
     assert trajectories[0][0] != trajectories[0][-1]
 
 
+@pytest.mark.slow
 def test_hour_soak_keeps_the_ball_travelling_the_chain():
     world = build_world(load_scene(DEFAULT_SCENE))
     physics = PhysicsSystem(world)

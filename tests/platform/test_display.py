@@ -59,6 +59,8 @@ def test_a_real_x_server_is_a_display(tmp_path: Path, xvfb_display: str) -> None
     assert _ask("", tmp_path, DISPLAY=xvfb_display) == "None"
 
 
+@pytest.mark.gl
+@pytest.mark.slow
 def test_an_unreachable_display_falls_back_to_a_video_saying_why(tmp_path: Path) -> None:
     """The window command with a DISPLAY no server answers: one line naming it, then the
     same short headless video as with no display at all."""

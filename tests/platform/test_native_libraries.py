@@ -74,7 +74,6 @@ def test_a_library_that_cannot_be_loaded_is_named_with_its_package(
     assert "sudo apt-get install libegl1" in line
 
 
-@pytest.mark.gl
 @pytest.mark.parametrize(("library", "package"), [(native.EGL, "libegl1"), (native.GL, "libgl1")])
 def test_render_without_egl_or_gl_is_one_line(
     tmp_path: Path, library: native.Library, package: str
@@ -87,7 +86,6 @@ def test_render_without_egl_or_gl_is_one_line(
     assert not (tmp_path / "x.png").exists()
 
 
-@pytest.mark.gl
 def test_headless_play_without_egl_is_one_line(tmp_path: Path) -> None:
     line = _one_line(_swingball(["play", "--headless", "--frames", "2"], tmp_path, hide="EGL"))
     assert "libEGL.so.* is not installed" in line and "install libegl1" in line

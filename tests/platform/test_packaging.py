@@ -102,6 +102,7 @@ def _run(cmd: list[str | Path], cwd: Path, timeout: float = 600) -> str:
     return proc.stdout
 
 
+@pytest.mark.gl
 @pytest.mark.slow
 def test_wheel_installs_into_a_fresh_venv_and_both_commands_run(tmp_path: Path) -> None:
     src = _copy_source(tmp_path / "src")

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from game.soak.app import CYCLE, run_soak
 
 CI_FRAMES = 5 * CYCLE
@@ -19,6 +21,8 @@ RSS_SLACK_MB = 16.0
 CREEP_FACTOR = 1.6
 
 
+@pytest.mark.gl
+@pytest.mark.slow
 def test_soak_stays_flat(tmp_path: Path) -> None:
     result = run_soak(CI_FRAMES, tmp_path)
     assert result.frames == CI_FRAMES

@@ -174,6 +174,7 @@ def _render(scene: Path, tmp_path: Path):
     )
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("name", list(BAD_MESHES))
 def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(
     tmp_path: Path, name: str
@@ -188,6 +189,7 @@ def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(
     assert "\n" not in message
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("name", GOOD_MESHES)
 def test_a_valid_mesh_of_a_once_refused_kind_renders(tmp_path: Path, name: str) -> None:
     outcome = _render(_scene_with(tmp_path, "mesh", MESH_CORPUS / name), tmp_path)
@@ -196,6 +198,7 @@ def test_a_valid_mesh_of_a_once_refused_kind_renders(tmp_path: Path, name: str) 
         assert im.size == (32, 24)
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("name", list(BAD_IMAGES))
 def test_a_bad_texture_loads_as_a_scene_and_fails_to_render_naming_it(
     tmp_path: Path, name: str
@@ -208,6 +211,7 @@ def test_a_bad_texture_loads_as_a_scene_and_fails_to_render_naming_it(
     assert_clean_failure(_render(scene, tmp_path), str(image), words)
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("name", list(ODD_IMAGES))
 def test_an_unusual_but_valid_texture_renders(tmp_path: Path, name: str) -> None:
     image = tmp_path / "odd.png"
@@ -227,6 +231,7 @@ def test_a_missing_file_is_refused_at_load(tmp_path: Path, key: str) -> None:
     assert_clean_failure(_render(scene, tmp_path), str(scene), str(missing))
 
 
+@pytest.mark.gl
 def test_the_window_command_stops_at_start_on_a_bad_mesh_or_texture(tmp_path: Path) -> None:
     """`play --headless` as a subprocess: exit 2, the file and problem, no traceback."""
     mesh, image = tmp_path / "m" / "nan.obj", tmp_path / "t" / "corrupt.png"
@@ -258,6 +263,7 @@ def test_the_window_command_stops_at_start_on_a_bad_mesh_or_texture(tmp_path: Pa
         assert_clean_failure(finish(proc), str(file), words)
 
 
+@pytest.mark.slow
 def test_a_million_triangles_load_and_decimate_for_shadows(tmp_path: Path) -> None:
     """1M triangles is under the 2M limit: it loads (in seconds, not minutes) and its
     shadow caster is decimated."""
@@ -337,6 +343,7 @@ RUNTIME_BAD = {
 }
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("name", list(RUNTIME_BAD))
 def test_a_bad_dropped_file_is_a_hud_message_and_changes_nothing(
     fresh_app, tmp_path: Path, name: str
@@ -353,6 +360,7 @@ def test_a_bad_dropped_file_is_a_hud_message_and_changes_nothing(
     assert fresh_app.ctx.error == "GL_NO_ERROR" and not fresh_app.closing
 
 
+@pytest.mark.gl
 def test_dropping_a_missing_file_or_a_folder_changes_nothing(fresh_app, tmp_path: Path) -> None:
     before = _state(fresh_app)
     for path in (tmp_path / "missing.png", tmp_path):
@@ -364,6 +372,7 @@ def test_dropping_a_missing_file_or_a_folder_changes_nothing(fresh_app, tmp_path
     assert _state(fresh_app) == before
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("name", list(ODD_IMAGES))
 def test_an_unusual_dropped_image_is_applied_and_drawn(
     fresh_app, tmp_path: Path, name: str
@@ -376,6 +385,7 @@ def test_an_unusual_dropped_image_is_applied_and_drawn(
     assert fresh_app.ctx.error == "GL_NO_ERROR"
 
 
+@pytest.mark.gl
 def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
     fresh_app, tmp_path: Path
 ) -> None:
@@ -415,6 +425,7 @@ def test_the_loaders_sort_based_unique_matches_numpy(values: list[int], flags) -
         assert np.array_equal(np.asarray(x).reshape(-1), np.asarray(y).reshape(-1))
 
 
+@pytest.mark.gl
 def test_a_texture_that_breaks_after_it_was_applied_is_a_message_not_a_crash(
     fresh_app, tmp_path: Path
 ) -> None:

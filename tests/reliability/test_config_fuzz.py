@@ -92,6 +92,7 @@ def scene_text(draw: st.DrawFn) -> bytes:
     return data
 
 
+@pytest.mark.slow
 @settings(
     max_examples=300,
     deadline=None,
@@ -142,6 +143,7 @@ def check_simulate(path: Path, out: Path) -> bool:
     return False
 
 
+@pytest.mark.slow
 @settings(
     max_examples=150,
     deadline=None,
@@ -176,6 +178,8 @@ COMMANDS = {
 }
 
 
+@pytest.mark.gl
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", SPOT_SEEDS)
 def test_commands_as_subprocesses_run_or_exit_2(tmp_path: Path, seed: int) -> None:
     path = tmp_path / "scene.toml"

@@ -27,6 +27,7 @@ CI_SECONDS = {name: 120.0 for name in BY_NAME} | {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", CASES, ids=[c.name for c in CASES])
 def test_extreme_config_runs_clean(case: Case, tmp_path: Path) -> None:
     result = run_case(case, CI_SECONDS[case.name], tmp_path)

@@ -262,6 +262,7 @@ def test_a_missing_folder_is_created(tmp_path: Path) -> None:
     assert _same(load_scene(saved), cfg)
 
 
+@pytest.mark.gl
 def test_the_app_reports_a_failed_save_in_the_hud_and_keeps_running(tmp_path: Path) -> None:
     from game import DEFAULT_KEYS
     from game.app.loop import App, AppOptions

@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import csv
 
+import pytest
 from PIL import Image
 
 from game.cli import main
+
+pytestmark = pytest.mark.gl
 
 
 def test_quick_lights_bench_writes_csv_markdown_and_plot(tmp_path, capsys):

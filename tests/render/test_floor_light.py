@@ -84,6 +84,7 @@ def _casters(world) -> trimesh.Trimesh:
     return trimesh.util.concatenate(parts)
 
 
+@pytest.mark.slow
 def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
     world = _world()
     img, depth, info = _render(ctx, world)

@@ -8,6 +8,8 @@ from PIL import Image
 
 from game.cli import main
 
+pytestmark = pytest.mark.gl
+
 
 def test_still_png(tmp_path, capsys):
     out = tmp_path / "frame.png"

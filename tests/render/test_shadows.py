@@ -61,6 +61,7 @@ def _truth(casters: trimesh.Trimesh, points: np.ndarray, normals: np.ndarray) ->
     return casters.ray.intersects_any(origin, dirs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "receiver,floor",
     [
