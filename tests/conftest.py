@@ -9,6 +9,10 @@ import pytest
 
 from game import DEFAULT_SCENE
 
+# Helper modules imported by the tests get pytest's assertion details too (values shown on
+# failure), not only the test modules and conftest files.
+pytest.register_assert_rewrite("app_expect", "cli_runs", "helpers_render", "scene_mutations")
+
 
 @pytest.fixture
 def default_scene() -> Path:

@@ -49,11 +49,13 @@ def _refused(world: World, inp: InputSystem, action: str, words: str) -> None:
     assert words in world.ui.messages[-1].text
 
 
+@pytest.mark.gl
 def test_remove_without_lights_is_refused(world: World, bindings, editor: Editor) -> None:
     world.lights.clear()
     _refused(world, _input(bindings, editor), "light_remove", "no light to remove")
 
 
+@pytest.mark.gl
 def test_add_past_the_maximum_is_refused(world: World, bindings, editor: Editor) -> None:
     while len(world.lights) < MAX_LIGHTS:
         editor.perform(world, "light_add")
@@ -61,12 +63,14 @@ def test_add_past_the_maximum_is_refused(world: World, bindings, editor: Editor)
     assert len(world.lights) == MAX_LIGHTS
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("action", ["ka_up", "shininess_down", "texture_next"])
 def test_background_has_no_material(world: World, bindings, editor: Editor, action: str) -> None:
     world.ui.selected = BACKGROUND
     _refused(world, _input(bindings, editor), action, "has no material")
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize(
     "action", ["light_left", "light_brighter", "light_color", "light_next", "select_light"]
 )
@@ -77,6 +81,7 @@ def test_light_actions_without_lights_are_refused(
     _refused(world, _input(bindings, editor), action, "no lights")
 
 
+@pytest.mark.gl
 def test_unreadable_texture_is_refused(
     world: World, bindings, editor: Editor, tmp_path: Path
 ) -> None:
@@ -92,6 +97,7 @@ def test_unreadable_texture_is_refused(
     assert _scene(world) == before
 
 
+@pytest.mark.gl
 def test_dropped_image_textures_the_selection(
     world: World, bindings, editor: Editor, env: Env
 ) -> None:
