@@ -11,7 +11,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-from game import DEFAULT_SCENE
+from game import DEFAULT_SCENE, native
 from game.errors import UserError
 
 COMMANDS = {
@@ -52,6 +52,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args._module.run(args) or 0)
     except UserError as exc:
         print(f"swingball: {exc}", file=sys.stderr)
+        return 2
+    except ImportError as exc:  # pyglet loads system libraries (fonts, X11) on first use
+        problem = native.explain_import_error(exc)
+        if problem is None:
+            raise
+        print(f"swingball: {problem}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("swingball: interrupted", file=sys.stderr)

@@ -1,5 +1,5 @@
-"""A missing EGL, GL or X11 library stops a command with one line naming the library and the
-package to install, never a loader's traceback.
+"""A missing EGL, GL, X11, FreeType or fontconfig library stops a command with one line naming
+the library and the package to install, never a loader's traceback.
 
 The failures are made the way a machine without the package makes them: the loader is given
 a library name that does not exist (glcontext's own GLCONTEXT_LINUX_LIB* variables), or
@@ -61,7 +61,7 @@ def _one_line(proc: subprocess.CompletedProcess[str]) -> str:
 
 
 def test_the_libraries_this_machine_has_are_found() -> None:
-    assert native.missing([native.EGL, native.GL, native.X11]) is None
+    assert native.missing(native.BY_NAME.values()) is None
 
 
 def test_a_library_that_cannot_be_loaded_is_named_with_its_package(
@@ -86,9 +86,17 @@ def test_render_without_egl_or_gl_is_one_line(
     assert not (tmp_path / "x.png").exists()
 
 
-def test_headless_play_without_egl_is_one_line(tmp_path: Path) -> None:
-    line = _one_line(_swingball(["play", "--headless", "--frames", "2"], tmp_path, hide="EGL"))
-    assert "libEGL.so.* is not installed" in line and "install libegl1" in line
+@pytest.mark.parametrize(
+    ("hidden", "package"),
+    [("EGL", "libegl1"), ("freetype", "libfreetype6"), ("fontconfig", "libfontconfig1")],
+)
+def test_headless_play_without_a_library_is_one_line(
+    tmp_path: Path, hidden: str, package: str
+) -> None:
+    """EGL is loaded with the window; FreeType and fontconfig when the HUD makes its text."""
+    line = _one_line(_swingball(["play", "--headless", "--frames", "2"], tmp_path, hide=hidden))
+    assert f"lib{hidden}.so.* is not installed (the {hidden} library" in line
+    assert f"sudo apt-get install {package}" in line
 
 
 def test_simulate_needs_no_gl_library(tmp_path: Path) -> None:
@@ -123,3 +131,9 @@ def test_no_libx11_means_no_display_and_says_which_package(tmp_path: Path) -> No
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith("libX11.so.* is not installed (the X11 library")
     assert "install libx11-6" in proc.stdout
+
+
+def test_only_pyglets_library_errors_are_explained() -> None:
+    assert native.explain_import_error(ImportError("No module named 'imgui_bundle'")) is None
+    line = native.explain_import_error(ImportError('Library "xkbcommon" not found.'))
+    assert line is not None and "the xkbcommon library (libxkbcommon.so.*)" in line
