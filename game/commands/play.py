@@ -205,8 +205,8 @@ def _fallback(args: argparse.Namespace, problem: str) -> int:
 
     out = Path(FALLBACK_VIDEO).resolve()
     print(
-        f"swingball: no display ({problem}), so instead of a window: a "
-        f"{FALLBACK_SECONDS:g} s video rendered headless to {out}",
+        f"swingball: no display: {problem}; instead of a window, a {FALLBACK_SECONDS:g} s "
+        f"video rendered headless to {out}",
         flush=True,
     )
     parser = argparse.ArgumentParser(prog="swingball render")

@@ -75,5 +75,5 @@ def test_an_unreachable_display_falls_back_to_a_video_saying_why(tmp_path: Path)
     assert proc.returncode == 0, proc.stderr
     (line,) = proc.stdout.strip().splitlines()
     video = tmp_path / "swingball.mp4"
-    assert line.startswith("swingball: no display (no X server answers at DISPLAY=:4242)")
+    assert line.startswith("swingball: no display: no X server answers at DISPLAY=:4242;")
     assert str(video) in line and video.stat().st_size > 10_000
