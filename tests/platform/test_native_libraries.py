@@ -88,7 +88,12 @@ def test_render_without_egl_or_gl_is_one_line(
 
 @pytest.mark.parametrize(
     ("hidden", "package"),
-    [("EGL", "libegl1"), ("freetype", "libfreetype6"), ("fontconfig", "libfontconfig1")],
+    [
+        ("EGL", "libegl1"),
+        # the fonts load after the headless window opens, which takes a working EGL driver
+        pytest.param("freetype", "libfreetype6", marks=pytest.mark.gl),
+        pytest.param("fontconfig", "libfontconfig1", marks=pytest.mark.gl),
+    ],
 )
 def test_headless_play_without_a_library_is_one_line(
     tmp_path: Path, hidden: str, package: str
