@@ -48,11 +48,6 @@ def _no_display_reason(exc: Exception) -> str:
     return f"pyglet: {exc or type(exc).__name__}"
 
 
-def has_display() -> bool:
-    """Whether a window can be opened on a display (see display_problem)."""
-    return display_problem() is None
-
-
 @dataclass
 class GlWindow:
     window: Any  # pyglet.window.Window
