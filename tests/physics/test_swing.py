@@ -57,6 +57,7 @@ def test_agm_elliptic_period_matches_known_values(swing_world):
     assert exact_period(swing, G, math.radians(20)) / small == pytest.approx(series, rel=1e-7)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("amplitude_deg", [5.0, 170.0])
 def test_free_swing_keeps_exact_period_and_amplitude_for_600_s(swing_world, amplitude_deg):
     world = swing_world(amplitude_deg)

@@ -29,6 +29,7 @@ def _rss_bytes() -> int:
         return int(f.read().split()[1]) * 4096
 
 
+@pytest.mark.slow
 def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path):
     textures = []
     for k, colour in enumerate([(200, 30, 30), (30, 200, 30), (30, 30, 200)]):
