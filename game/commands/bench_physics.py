@@ -305,16 +305,19 @@ def measure_coupled(
     assert ball is not None and ball.ball is not None and swing is not None
     mx, my = swing.mount
 
-    def bodies() -> tuple[tuple[float, float, float, float, float], float, float]:
+    #: (ball x, y relative to the mount, vx, vy, omega), swing angle, swing angular rate.
+    Bodies = tuple[tuple[float, float, float, float, float], float, float]
+
+    def bodies() -> Bodies:
         p, b = ball.transform.pose, ball.ball
         assert b is not None and swing is not None
         return (p.x - mx, p.y - my, b.velocity[0], b.velocity[1], b.omega), swing.angle, swing.omega
 
-    def energy(before, after) -> float:
+    def energy(before: Bodies, after: Bodies) -> float:
         (x, y, *_), phi, _ = after
-        rates = [(before[0][i] + after[0][i]) / 2 for i in (2, 3, 4)]
+        vx, vy, w = ((before[0][i] + after[0][i]) / 2 for i in (2, 3, 4))
         omega = (before[2] + after[2]) / 2
-        return model.body_energy((x, y, *rates), phi, omega)
+        return model.body_energy((x, y, vx, vy, w), phi, omega)
 
     stepper = first_order(model, case.initial(), 1.0 / step_hz, n)
     previous = bodies()
