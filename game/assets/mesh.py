@@ -189,7 +189,7 @@ def _check_size(file: Path, size: Size | None) -> Size | None:
         raise AssetError(file, f"requested size {size!r} is not three numbers") from None
     if len(values) != 3 or not all(math.isfinite(v) and v > 0 for v in values):
         raise AssetError(file, f"requested size {size!r} must be three positive numbers")
-    return values  # type: ignore[return-value]
+    return values
 
 
 def _prepared(file: Path, stamp: tuple[str, int, int]) -> Prepared:
