@@ -26,6 +26,19 @@ class ConfigError(UserError):
         super().__init__(f"{where}: {what}, expected {expected}")
 
 
+class AssetKeyError(ConfigError):
+    """A scene key names a file that exists but cannot be used: the `AssetError` in the
+    config's voice, `scene.toml: ball.mesh: horse.ply: problem`."""
+
+    def __init__(self, file: Path | str, key: str, problem: AssetError) -> None:
+        self.file = str(file)
+        self.key = key
+        self.found = problem.file
+        self.expected = "a usable file"
+        self.problem = problem.problem
+        UserError.__init__(self, f"{self.file}: {key}: {problem}")
+
+
 class AssetError(UserError):
     """A mesh or image file that cannot be used."""
 

@@ -38,6 +38,7 @@ __all__ = [
     "Placement",
     "Up",
     "caster_mesh",
+    "check_mesh",
     "clear_cache",
     "load_mesh",
     "rounded_board",
@@ -106,6 +107,15 @@ def load_mesh(
             CACHE_ENTRIES,
         )
     return hit
+
+
+def check_mesh(path: Path | str) -> tuple[str, ...]:
+    """Parse and clean `path` as `load_mesh` does, raising `AssetError` if it cannot be
+    used; returns the loader's notes. The parsed file is cached, so a later `load_mesh`
+    of it (any size, placement or level of detail) does not parse it again: this is how a
+    scene's meshes are validated at load without costing the renderer a second parse."""
+    file = Path(path).expanduser()
+    return _prepared(file, file_stamp(file, MESH_FILES)).notes
 
 
 def _quick_hit(path: Path | str, size: object, lod: str, placement: Placement) -> MeshData | None:

@@ -6,38 +6,48 @@ the file, the key path, what was found and what was expected. Bounds are the ran
 the physics and renderer are known to behave.
 
 A mesh or texture is a shipped asset's name (`texture = "wood"`, `mesh = "ball"`) or a path
-relative to the scene file's folder.
+relative to the scene file's folder. A mesh is `mesh = "file"` or a table `mesh = { file =
+"...", fit = "uniform", up = "z", rotate = [x, y, z] }`; a mesh file that is not shipped is
+parsed here (once: the mesh loader keeps the result for the renderer and the colliders), so
+every command refuses a broken one the same way: `scene.toml: ball.mesh: horse.ply: ...`.
 """
 
 from __future__ import annotations
 
 import math
 import tomllib
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from game.assets import finders
+from game.assets.mesh import check_mesh
+from game.assets.meshfiles import SUFFIXES
 from game.config.params import Kind, Param
-from game.config.reader import Table
+from game.config.reader import REQUIRED, Table
 from game.config.schema import (
     MAX_LIGHTS,
     MAX_SWINGS,
+    PARAMS,
     BallConfig,
     CameraConfig,
     FloorConfig,
     LightConfig,
+    Look,
     MaterialConfig,
+    MeshConfig,
     RenderConfig,
     SceneConfig,
     SceneSettings,
     SimulationConfig,
     SwingConfig,
     SwingKind,
+    default_fit,
     section_params,
 )
-from game.errors import ConfigError
+from game.errors import AssetError, AssetKeyError, ConfigError
 
-MESH_SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf")
+MESH_SUFFIXES = SUFFIXES
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
 
 
@@ -175,10 +185,54 @@ def _section(t: Table | None, section: str, defaults: Any) -> Any:
 
 
 def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
+    """A material table; `look` defaults to SCENE when the table sets a colour or texture
+    (what a scene sets explicitly wins over the mesh file's own look), else MESH."""
     if t is None:
         return default
+    painted = t.has("color") or t.has("texture")
+    default = replace(default, look=Look.SCENE if painted else Look.MESH)
     cfg = MaterialConfig(**read_fields(t, "material", default))
     t.finish()
+    return cfg
+
+
+_MESH_FILE = PARAMS["mesh.file"]
+_MESH_FORMS = (
+    "a shipped mesh's name, a mesh file, or a table "
+    '{ file = "...", fit = "uniform" | "stretch", up = "y" | "z" | "auto", rotate = [x, y, z] }'
+)
+
+
+def _mesh(t: Table, name: str = "mesh") -> MeshConfig | None:
+    """`mesh = "file"` or `mesh = { file = ..., fit = ..., up = ..., rotate = [...] }`; the
+    file is parsed here unless it is shipped (see the module docstring)."""
+    value = t.value(name, None)
+    if value is None:
+        return None
+    if isinstance(value, dict):
+        sub = t.table(name)
+        assert sub is not None
+        file = read_param(sub, _MESH_FILE, REQUIRED)
+        key = sub.key(_MESH_FILE.key)
+        defaults = MeshConfig(file=file, fit=default_fit(file))
+        values = {
+            p.key: read_param(sub, p, getattr(defaults, p.key))
+            for p in section_params("mesh")
+            if p is not _MESH_FILE and p.key != _MESH_FILE.key
+        }
+        sub.finish()
+        cfg = MeshConfig(file=file, **values)
+    elif isinstance(value, str):
+        file = read_param(t, replace(_MESH_FILE, key=name), None)
+        key = t.key(name)
+        cfg = MeshConfig(file=file, fit=default_fit(file))
+    else:
+        raise t.error(name, value, _MESH_FORMS)
+    if finders.asset_name(cfg.file) is None:  # the shipped meshes are trusted
+        try:
+            check_mesh(cfg.file)
+        except AssetError as exc:
+            raise AssetKeyError(t.file, key, exc) from None
     return cfg
 
 
@@ -186,7 +240,9 @@ def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
 def _ball(t: Table) -> BallConfig:
     d = BallConfig()
     cfg = BallConfig(
-        **read_fields(t, "ball", d), material=_material(t.table("material"), d.material)
+        **read_fields(t, "ball", d),
+        mesh=_mesh(t),
+        material=_material(t.table("material"), d.material),
     )
     t.finish()
     return cfg
@@ -202,7 +258,7 @@ def _swing(t: Table) -> SwingConfig:
                 raise t.error(p.key, t.data[p.key], _wrong_kind(kind))
             continue
         values[p.key] = read_param(t, p, getattr(d, p.key))
-    cfg = SwingConfig(**values, material=_material(t.table("material"), d.material))
+    cfg = SwingConfig(**values, mesh=_mesh(t), material=_material(t.table("material"), d.material))
     half_thickness = cfg.board[1] / 2
     if cfg.corner_radius > half_thickness:
         raise t.error(

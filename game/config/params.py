@@ -177,11 +177,17 @@ _INDEX = re.compile(r"\[\d+\]")
 
 
 def table_path(path: str) -> str:
-    """The declaring path of a concrete one: "swing[2].material.ka" -> "material.ka"."""
+    """The declaring path of a concrete one: "swing[2].material.ka" -> "material.ka",
+    "ball.mesh.fit" -> "mesh.fit"."""
     plain = _INDEX.sub("", path)
-    if ".material." in plain:
-        return "material." + plain.rsplit(".", 1)[1]
+    for table in _SHARED_TABLES:
+        if f".{table}." in plain:
+            return f"{table}." + plain.rsplit(".", 1)[1]
     return plain
+
+
+#: Tables that several sections hold under the same name, declared once.
+_SHARED_TABLES = ("material", "mesh")
 
 
 def is_finite(value: object) -> bool:

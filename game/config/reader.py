@@ -14,6 +14,8 @@ from typing import Any
 from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
 _MISSING = object()
+#: A default that makes a key required ("nothing (the key is missing)" when absent).
+REQUIRED: Any = _MISSING
 
 
 class Table:
@@ -44,6 +46,10 @@ class Table:
                 self.file, self.key(name), "nothing (the key is missing)", "this required key"
             )
         return default
+
+    def value(self, name: str, default: Any = _MISSING) -> Any:
+        """The raw value of a key (marked used), for keys that take several forms."""
+        return self._get(name, default)
 
     def finish(self) -> None:
         """Reject keys that were never read, suggesting the closest known one."""

@@ -15,6 +15,8 @@ from enum import StrEnum
 from pathlib import Path
 from typing import TypeVar
 
+from game.assets import finders
+from game.assets.placement import Fit, Up
 from game.config.params import Kind, Param, Widget, param, params_of, table_path
 
 Vec2 = tuple[float, float]
@@ -36,6 +38,15 @@ class ShadingMode(StrEnum):
     FLAT = "flat"
     GOURAUD = "gouraud"
     PHONG = "phong"
+
+
+class Look(StrEnum):
+    """Where a mesh's colours and textures come from: the mesh file or the scene's table."""
+
+    #: Parts with a material of their own (MTL, glTF) keep its colour and texture.
+    MESH = "mesh"
+    #: The whole mesh takes the material table's colour and texture.
+    SCENE = "scene"
 
 
 PCF_TAPS: tuple[int, ...] = (1, 4, 9, 16)
@@ -129,11 +140,50 @@ class MaterialConfig:
         fmt="%.1f",
         widget=Widget.LOG_SLIDER,
     )
+    #: The loader's default is SCENE when the table sets `color` or `texture`, else MESH.
+    look: Look = param(
+        Look.MESH,
+        help="mesh: parts keep the mesh file's own colours and textures; scene: this "
+        "table's color and texture everywhere (default: scene if the table sets either)",
+    )
 
 
 BALL_MATERIAL = MaterialConfig(color=(0.85, 0.2, 0.15), ka=0.15, kd=0.75, ks=0.6, shininess=64.0)
 SWING_MATERIAL = MaterialConfig(color=(0.72, 0.52, 0.32), ka=0.2, kd=0.75, ks=0.15, shininess=16.0)
 FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.05, shininess=8.0)
+
+
+def default_fit(file: Path) -> Fit:
+    """How a mesh file fits its object's size unless the scene says: a shipped mesh
+    stretches per axis (as it always has), a user's file keeps its proportions."""
+    return Fit.STRETCH if finders.asset_name(file) is not None else Fit.UNIFORM
+
+
+@dataclass(frozen=True)
+class MeshConfig:
+    """A mesh file and how it is placed: `mesh = "file"` or `mesh = { file = "...", ... }`.
+
+    `fit` defaults by file (`default_fit`): the field's default is a user file's.
+    """
+
+    file: Path = param(
+        Path(), Kind.ASSET, asset="mesh", help="a shipped mesh's name or a mesh file"
+    )
+    fit: Fit = param(
+        Fit.UNIFORM,
+        help="uniform: the largest extent fits the size, proportions kept; stretch: each "
+        "axis fills it (default: stretch for shipped meshes, uniform for files)",
+    )
+    up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
+    rotate: Vec3 = param(
+        (0.0, 0.0, 0.0),
+        Kind.VECTOR,
+        size=3,
+        lo=-360.0,
+        hi=360.0,
+        unit="degrees about x, then y, then z",
+        help="turn after `up`, before fitting",
+    )
 
 
 @dataclass(frozen=True)
@@ -191,9 +241,8 @@ class BallConfig:
         unit="vx, vy in m/s",
         help="launch velocity",
     )
-    mesh: Path | None = param(
-        None, Kind.ASSET, asset="mesh", help="a shipped mesh's name or a mesh file"
-    )
+    #: None: the shipped ball. Not a `param`: a string or a table, read by the loader.
+    mesh: MeshConfig | None = None
     material: MaterialConfig = BALL_MATERIAL
 
 
@@ -261,9 +310,8 @@ class SwingConfig:
     mass: float = _mass(1.0)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
-    mesh: Path | None = param(
-        None, Kind.ASSET, asset="mesh", help="a shipped mesh's name or a mesh file"
-    )
+    #: None: the shipped board. Not a `param`: a string or a table, read by the loader.
+    mesh: MeshConfig | None = None
     material: MaterialConfig = SWING_MATERIAL
 
 
@@ -362,6 +410,7 @@ SECTIONS: dict[str, type] = {
     "scene": SceneSettings,
     "render": RenderConfig,
     "material": MaterialConfig,
+    "mesh": MeshConfig,
 }
 
 #: Values the app edits that scene files do not hold: view state, saved nowhere.

@@ -20,7 +20,14 @@ from typing import Any
 
 from game.assets import finders
 from game.config.params import Kind, Param
-from game.config.schema import SceneConfig, section_params
+from game.config.schema import (
+    PARAMS,
+    Look,
+    MeshConfig,
+    SceneConfig,
+    default_fit,
+    section_params,
+)
 from game.errors import UserError
 
 
@@ -72,7 +79,26 @@ def _fields(lines: list[str], section: str, cfg: object, folder: Path, kind: str
         value = getattr(cfg, p.key)
         if (p.only is not None and p.only != kind) or (p.kind is Kind.ASSET and value is None):
             continue
+        if section == "material" and p.key == "look" and value is Look.SCENE:
+            continue  # implied: the table always has its colour (see `mesh_text`)
         lines.append(f"{p.key} = {value_text(p, value, folder)}")
+    mesh = getattr(cfg, "mesh", None)
+    if isinstance(mesh, MeshConfig):
+        lines.append(f"mesh = {mesh_text(mesh, folder)}")
+
+
+def mesh_text(mesh: MeshConfig, folder: Path) -> str:
+    """`"file"` when the placement is the file's default, else an inline table with the
+    keys that differ from it. (A material table is always written with its `color`, which
+    makes `look = "scene"` the loader's default there, so only `look = "mesh"` is written.)"""
+    file = value_text(PARAMS["mesh.file"], mesh.file, folder)
+    defaults = MeshConfig(file=mesh.file, fit=default_fit(mesh.file))
+    extra = [
+        f"{p.key} = {value_text(p, getattr(mesh, p.key), folder)}"
+        for p in section_params("mesh")
+        if p.key != "file" and getattr(mesh, p.key) != getattr(defaults, p.key)
+    ]
+    return f"{{ file = {file}, {', '.join(extra)} }}" if extra else file
 
 
 def _table(

@@ -7,12 +7,14 @@ from dataclasses import replace
 from pathlib import Path
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
+from game.assets.placement import Placement
 from game.config.schema import (
     BallConfig,
     CameraConfig,
     FloorConfig,
     LightConfig,
     MaterialConfig,
+    MeshConfig,
     RenderConfig,
     SceneConfig,
     SceneSettings,
@@ -48,13 +50,28 @@ def material_from(cfg: MaterialConfig) -> Material:
         kd=cfg.kd,
         ks=cfg.ks,
         shininess=cfg.shininess,
+        look=cfg.look,
     )
 
 
 def material_to(m: Material) -> MaterialConfig:
     return MaterialConfig(
-        color=m.color, texture=m.texture, ka=m.ka, kd=m.kd, ks=m.ks, shininess=m.shininess
+        color=m.color,
+        texture=m.texture,
+        ka=m.ka,
+        kd=m.kd,
+        ks=m.ks,
+        shininess=m.shininess,
+        look=m.look,
     )
+
+
+def mesh_ref(cfg: MeshConfig | None, default: Path, size: tuple[float, float, float]) -> MeshRef:
+    """The mesh an entity draws: the scene's file and placement, or the shipped `default`
+    as it has always been drawn (stretched to `size`)."""
+    if cfg is None:
+        return MeshRef(default, size)
+    return MeshRef(cfg.file, size, Placement(cfg.fit, cfg.up, cfg.rotate))
 
 
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
@@ -66,7 +83,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
         kind=EntityKind.BALL,
         transform=Transform(pose.copy(), pose.copy()),
         material=material_from(cfg.material),
-        mesh=MeshRef(cfg.mesh or BALL_MESH, (d, d, d)),
+        mesh=mesh_ref(cfg.mesh, BALL_MESH, (d, d, d)),
         ball=BallBody(
             radius=cfg.radius,
             mass=cfg.mass,
@@ -104,7 +121,7 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         kind=EntityKind.SWING,
         transform=Transform(pose.copy(), pose.copy()),
         material=material_from(cfg.material),
-        mesh=MeshRef(cfg.mesh or BOARD_MESH, cfg.board),
+        mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
         swing=body,
     )
 
@@ -170,16 +187,10 @@ def build_world(cfg: SceneConfig) -> World:
     )
 
 
-def _mesh_path(entity: Entity, default: Path) -> Path | None:
-    if entity.mesh is None or entity.mesh.path == default:
-        return None
-    return entity.mesh.path
-
-
 def world_to_config(world: World) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited.
 
-    Physical layout (mounts, boards, spawn) comes from the config the world was built from;
+    Physical layout (mounts, boards, spawn, meshes) comes from the config the world was built from;
     what the user can change live (materials, colours, textures, lights, camera, speeds,
     render settings) comes from the world.
     """
@@ -187,13 +198,9 @@ def world_to_config(world: World) -> SceneConfig:
     ball = None
     ball_entity_ = world.ball
     if cfg.ball is not None and ball_entity_ is not None:
-        ball = replace(
-            cfg.ball,
-            material=material_to(ball_entity_.material),
-            mesh=_mesh_path(ball_entity_, BALL_MESH),
-        )
+        ball = replace(cfg.ball, material=material_to(ball_entity_.material))
     swings = tuple(
-        replace(sc, material=material_to(e.material), mesh=_mesh_path(e, BOARD_MESH))
+        replace(sc, material=material_to(e.material))
         for sc, e in zip(cfg.swings, world.swings, strict=True)
     )
     floor = None

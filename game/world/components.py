@@ -10,7 +10,8 @@ from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
 
-from game.config.schema import ShadingMode, SwingKind
+from game.assets.placement import Placement
+from game.config.schema import Look, ShadingMode, SwingKind
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -70,14 +71,18 @@ class Material:
     kd: float
     ks: float
     shininess: float
+    #: MESH: mesh parts with a material of their own keep its colour and texture.
+    look: Look = Look.MESH
 
 
 @dataclass
 class MeshRef:
-    """A mesh file and the extents (metres, x/y/z) it is scaled to fit."""
+    """A mesh file, the extents (metres, x/y/z) it is fitted to, and how it is turned and
+    fitted (`Placement()`: the file's axes, stretched to `size`)."""
 
     path: Path
     size: Vec3
+    placement: Placement = field(default_factory=Placement)
 
 
 @dataclass

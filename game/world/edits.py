@@ -22,7 +22,7 @@ from typing import Any, Protocol
 
 from game.config.actions import ACTIONS, Gesture
 from game.config.params import Kind, Param
-from game.config.schema import MAX_LIGHTS, PARAMS, ShadingMode, param_at
+from game.config.schema import MAX_LIGHTS, PARAMS, Look, ShadingMode, param_at
 from game.errors import AssetError, UserError
 from game.world import state
 from game.world import view as cam
@@ -168,10 +168,28 @@ class Editor:
         except Exception:  # a refusal, or a bad value: either way nothing stays changed
             state.restore(world, before)
             raise
-        outcome = Outcome(action, value, message, state.diff(before, state.snapshot(world)))
+        changes = state.diff(before, state.snapshot(world))
+        if _paint_over_mesh_looks(world, changes):
+            changes = state.diff(before, state.snapshot(world))
+        outcome = Outcome(action, value, message, changes)
         for listener in self.listeners:
             listener(world, outcome)
         return outcome
+
+
+def _paint_over_mesh_looks(world: World, changes: Sequence[Change]) -> bool:
+    """A material whose colour or texture an edit changed takes the scene's look: with
+    `Look.MESH` the mesh file's own colours would hide the edit. True if any switched (the
+    switch is part of the edit's changes, so undo puts it back)."""
+    switched = False
+    for change in changes:
+        owner, _, key = change.path.rpartition(".")
+        if key in ("color", "texture") and owner.endswith(".material"):
+            look = f"{owner}.look"
+            if state.get(world, look) is Look.MESH:
+                state.put(world, look, Look.SCENE)
+                switched = True
+    return switched
 
 
 def stable_unit(v: Vec3) -> Vec3:

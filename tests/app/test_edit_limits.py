@@ -34,7 +34,12 @@ from game.world.edits import Assign, Editor, Env, Refused, light_angles
 from game.world.world import World
 
 #: Where a table's keys go in a minimal scene (a swing needs its own [[swing]] header).
-HEADER = {"swing": "[[swing]]", "light": "[[light]]", "material": "[ball]\n[ball.material]"}
+HEADER = {
+    "swing": "[[swing]]",
+    "light": "[[light]]",
+    "material": "[ball]\n[ball.material]",
+    "mesh": '[ball]\n[ball.mesh]\nfile = "ball"',
+}
 
 
 def _scene(world: World) -> SceneConfig:
@@ -77,6 +82,7 @@ def _loaded(path: Path, p: Param) -> Any:
         "swing": cfg.swings[0] if cfg.swings else None,
         "light": cfg.lights[0] if cfg.lights else None,
         "material": cfg.ball.material if cfg.ball else None,
+        "mesh": cfg.ball.mesh if cfg.ball else None,
         "ball": cfg.ball,
         "floor": cfg.floor,
     }.get(p.section, getattr(cfg, p.section, None))

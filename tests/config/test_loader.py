@@ -63,7 +63,8 @@ def test_shipped_assets_are_named_without_a_path(write_scene) -> None:
         )
     )
     assert cfg.ball is not None and cfg.floor is not None
-    assert cfg.ball.mesh == assets.BOARD_MESH and cfg.ball.material.texture == assets.WOOD_TEXTURE
+    assert cfg.ball.mesh is not None and cfg.ball.mesh.file == assets.BOARD_MESH
+    assert cfg.ball.material.texture == assets.WOOD_TEXTURE
     assert cfg.floor.material.texture == assets.MARBLE_TEXTURE
 
 
