@@ -33,6 +33,24 @@ class Material:
     color: Rgba = WHITE
     texture: ImageData | None = None
     texture_source: str | None = None
+    #: The colour is linear light (glTF's factor), not a display value as scenes write them.
+    linear: bool = False
+
+
+def display_rgb(material: Material) -> tuple[float, float, float]:
+    """The material's colour as the renderer takes a scene colour: a display (sRGB) value.
+    A linear colour (glTF) is encoded with the sRGB transfer function, so a glTF factor of
+    0.5 looks as it does in glTF viewers (188 of 255), not darker; MTL's Kd is used as
+    written. Alpha is dropped: meshes are drawn opaque."""
+    r, g, b = material.color[:3]
+    if not material.linear:
+        return (float(r), float(g), float(b))
+    return (_srgb(r), _srgb(g), _srgb(b))
+
+
+def _srgb(c: float) -> float:
+    c = min(max(float(c), 0.0), 1.0)
+    return 12.92 * c if c <= 0.0031308 else 1.055 * c ** (1 / 2.4) - 0.055
 
 
 # --- MTL -----------------------------------------------------------------------------------
@@ -149,6 +167,7 @@ def from_trimesh(visual: object, file: Path, index: int, notes: list[str]) -> Ma
     name = str(getattr(material, "name", None) or f"material {index}")
     factor = getattr(material, "baseColorFactor", None)
     image = getattr(material, "baseColorTexture", None)
+    linear = hasattr(material, "baseColorFactor")  # PBR (glTF): factors are linear
     if factor is None and image is None:  # trimesh's SimpleMaterial
         factor = getattr(material, "diffuse", None)
         image = getattr(material, "image", None)
@@ -160,7 +179,7 @@ def from_trimesh(visual: object, file: Path, index: int, notes: list[str]) -> Ma
             texture = image_from_pil(image, Path(source))
         except AssetError as exc:
             notes.append(f"{exc}: the part keeps its colour")
-    return Material(name, color, texture, source)
+    return Material(name, color, texture, source, linear)
 
 
 def _rgba(factor: object) -> Rgba:

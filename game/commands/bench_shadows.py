@@ -147,7 +147,7 @@ class ErrorProbe:
         meshes = []
         for it in items:
             if it.caster:
-                data = load_mesh(it.mesh, it.size)
+                data = load_mesh(it.mesh, it.size, placement=it.placement)
                 pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
                 meshes.append(trimesh.Trimesh(pos, data.indices, process=False))
         casters = trimesh.util.concatenate(meshes)

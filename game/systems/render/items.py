@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import MOUNT_MESH, ROD_MESH
+from game.assets.placement import Placement
 from game.systems.render.camera import model_matrix
 from game.world.components import Entity, EntityKind, Material
 from game.world.world import World
@@ -25,12 +26,14 @@ ROD_DIAMETER = 0.016
 ROD_INSET = 0.035
 MOUNT_SIZE = (0.12, 0.07, 0.0)  # z is the board depth plus MOUNT_OVERHANG
 MOUNT_OVERHANG = 0.08
+_PLACED_AS_IS = Placement()
 HARDWARE = Material(color=(0.62, 0.63, 0.66), texture=None, ka=0.2, kd=0.6, ks=0.6, shininess=48.0)
 
 
 @dataclass
 class DrawItem:
-    """One mesh instance: `size` is what the mesh file is scaled to, `model` places it."""
+    """One mesh instance: `size` is what the mesh file is fitted to (as `placement` says),
+    `model` places it."""
 
     mesh: Path
     size: Size
@@ -39,6 +42,7 @@ class DrawItem:
     caster: bool
     floor: bool = False
     entity_id: int = 0
+    placement: Placement = _PLACED_AS_IS
 
 
 @dataclass
@@ -92,6 +96,7 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
                 entity.material,
                 caster=True,
                 entity_id=entity.id,
+                placement=entity.mesh.placement,
             )
         )
         if entity.swing is not None and entity.swing.is_pendulum:

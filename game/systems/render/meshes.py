@@ -1,7 +1,10 @@
-"""GPU copies of meshes from game.assets, cached by (path, size, level of detail, layout).
+"""GPU copies of meshes from game.assets, cached by (path, size, level of detail, layout,
+placement).
 
 A mesh keeps its CPU arrays (the shadow-caster batch transforms them each frame) and one
-vertex array per program it has been drawn with. Meshes no entity used for a while are freed.
+vertex array per program it has been drawn with. A mesh whose file gives its parts their own
+materials (MTL, glTF) keeps one `PartLook` per part, with the part's texture uploaded beside
+it. Meshes no entity used for a while are freed, their part textures with them.
 """
 
 from __future__ import annotations
@@ -10,29 +13,53 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
 
-from game.assets.mesh import Lod, MeshData, load_mesh
+from game.assets.materials import display_rgb
+from game.assets.mesh import Lod, MeshData, MeshPart, load_mesh
+from game.assets.placement import Placement
 from game.errors import AssetError
 from game.systems.render.camera import box_corners
 from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
 
+if TYPE_CHECKING:
+    from game.systems.render.items import DrawItem
+
 Size = tuple[float, float, float]
-#: (path, size, detail) -> the mesh (raises AssetError for a file that cannot be used).
-MeshLoader = Callable[[Path, Size, MeshDetail], MeshData]
+Rgb = tuple[float, float, float]
+#: (path, size, detail, placement) -> the mesh (raises AssetError for a file that cannot
+#: be used).
+MeshLoader = Callable[[Path, Size, MeshDetail, Placement], MeshData]
+#: An RGBA8 image (rows bottom first) -> a texture made like `TextureCache.upload` makes one.
+TextureUpload = Callable[[np.ndarray], moderngl.Texture]
+DEFAULT_PLACEMENT = Placement()
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 #: game.assets.mesh's name for each level of detail.
 ASSET_LOD: dict[MeshDetail, Lod] = {MeshDetail.FULL: "full", MeshDetail.CASTER: "caster"}
-#: A cached mesh: path, size, level of detail, and whether the top face comes first.
-CacheKey = tuple[Path, Size, MeshDetail, bool]
+#: A cached mesh: path, size, level of detail, whether the top face comes first, placement.
+CacheKey = tuple[Path, Size, MeshDetail, bool, Placement]
 
 
-def default_loader(path: Path, size: Size, detail: MeshDetail) -> MeshData:
+def default_loader(path: Path, size: Size, detail: MeshDetail, placement: Placement) -> MeshData:
     """Loads through game.assets.mesh (which caches parsed files itself)."""
-    return load_mesh(path, size, lod=ASSET_LOD[detail])
+    return load_mesh(path, size, lod=ASSET_LOD[detail], placement=placement)
+
+
+@dataclass(frozen=True)
+class PartLook:
+    """Triangles first..first+count of a mesh and the look its file gives them: `own` parts
+    draw with `color` (display RGB) times `texture` (None: untextured); the others take the
+    draw item's material."""
+
+    first: int
+    count: int
+    own: bool
+    color: Rgb = (1.0, 1.0, 1.0)
+    texture: moderngl.Texture | None = None
 
 
 @dataclass
@@ -50,6 +77,8 @@ class GpuMesh:
     #: highest y), and whether all the others lie in the faces of the mesh's bounding box.
     top_triangles: int = 0
     sides_on_box: bool = False
+    #: One per part when any part has a material of its own; else empty.
+    looks: tuple[PartLook, ...] = ()
     _edges: dict[tuple[float, float, float], float] = field(default_factory=dict)
 
     @cached_property
@@ -117,42 +146,78 @@ class MeshCache:
     """Loads meshes through `loader` on first use and keeps them while they are in use."""
 
     def __init__(
-        self, resources: Resources, loader: MeshLoader = default_loader, keep_frames: int = 120
+        self,
+        resources: Resources,
+        loader: MeshLoader = default_loader,
+        keep_frames: int = 120,
+        upload_texture: TextureUpload | None = None,
     ) -> None:
         self._res = resources
         self._loader = loader
+        self._upload_texture = upload_texture
         self._keep = keep_frames
         self._meshes: dict[CacheKey, GpuMesh] = {}
         self._frame = 0
         #: Meshes that could not be loaded: path -> the AssetError's message (not drawn).
         self.failed: dict[Path, str] = {}
 
-    def get(self, path: Path, size: Size, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
+    def get(
+        self,
+        path: Path,
+        size: Size,
+        detail: MeshDetail = MeshDetail.FULL,
+        placement: Placement = DEFAULT_PLACEMENT,
+    ) -> GpuMesh:
         """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file."""
-        return self._get(path, size, detail, False)
+        return self._get(path, size, detail, False, placement)
+
+    def of(self, item: DrawItem, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
+        """The mesh a draw item names, at its size and placement."""
+        return self._get(item.mesh, item.size, detail, False, item.placement)
 
     def floor(self, path: Path, size: Size) -> GpuMesh:
         """The full mesh with its top face's triangles first (`top_face_first`), and
         `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
-        return self._get(path, size, MeshDetail.FULL, True)
+        return self._get(path, size, MeshDetail.FULL, True, DEFAULT_PLACEMENT)
 
-    def _get(self, path: Path, size: Size, detail: MeshDetail, top_first: bool) -> GpuMesh:
+    def _get(
+        self, path: Path, size: Size, detail: MeshDetail, top_first: bool, placement: Placement
+    ) -> GpuMesh:
         # Items carry Path objects and float tuples already; rebuilding them (Path() parses
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
         sized = size if type(size) is tuple else _floats(size)
-        mesh = self._meshes.get((path, sized, detail, top_first))
+        mesh = self._meshes.get((path, sized, detail, top_first, placement))
         if mesh is None:
             sized = _floats(size)
             try:
-                data = self._loader(path, sized, detail)
+                data = self._loader(path, sized, detail, placement)
             except AssetError as exc:
                 self.failed[path] = str(exc)
                 raise
             mesh = self._upload(data, top_first)
-            self._meshes[(path, sized, detail, top_first)] = mesh
+            self._meshes[(path, sized, detail, top_first, placement)] = mesh
         mesh.last_used = self._frame
         return mesh
+
+    def _looks(self, parts: tuple[MeshPart, ...]) -> tuple[PartLook, ...]:
+        """Each part's own look, or () when no part has a material of its own."""
+        if all(p.material is None for p in parts):
+            return ()
+        uploaded: dict[int, moderngl.Texture] = {}
+        out = []
+        for p in parts:
+            m = p.material
+            if m is None:
+                out.append(PartLook(p.first, p.count, False))
+                continue
+            texture = None
+            if m.texture is not None and self._upload_texture is not None:
+                texture = uploaded.get(id(m.texture))
+                if texture is None:
+                    texture = uploaded[id(m.texture)] = self._upload_texture(m.texture.rgba)
+            out.append(PartLook(p.first, p.count, True, display_rgb(m), texture))
+        return tuple(out)
 
     def _upload(self, data: MeshData, top_first: bool) -> GpuMesh:
         verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
@@ -170,6 +235,7 @@ class MeshCache:
             self._res.buffer(idx.tobytes()),
             top_triangles=top,
             sides_on_box=boxed,
+            looks=() if top_first else self._looks(data.parts),
         )
 
     def end_frame(self) -> None:
@@ -184,6 +250,8 @@ class MeshCache:
             self._res.release(vao)
         self._res.release(mesh.vbo)
         self._res.release(mesh.ibo)
+        for texture in {id(lk.texture): lk.texture for lk in mesh.looks if lk.texture}.values():
+            self._res.release(texture)
 
     def __len__(self) -> int:
         return len(self._meshes)

@@ -17,6 +17,7 @@ from typing import Generic, TypeVar
 import moderngl
 import numpy as np
 
+from game.config.schema import Look
 from game.errors import AssetError, UserError
 from game.systems.render.camera import (
     gl_bytes,
@@ -29,7 +30,7 @@ from game.systems.render.context import max_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.limits import ALBEDO_UNIT
-from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
+from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, PartLook, default_loader
 from game.systems.render.modes import MeshDetail
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
@@ -77,13 +78,29 @@ class LightTerms:
 
 @dataclass(frozen=True)
 class Part(Generic[Key]):
-    """Triangles first..first+count of `mesh`, drawn for `item` with program `key`."""
+    """Triangles first..first+count of `mesh`, drawn for `item` with program `key`; with
+    an own `look` (the mesh file's colour and texture), that instead of the item's."""
 
     item: DrawItem
     mesh: GpuMesh
     first: int
     count: int
     key: Key
+    look: PartLook | None = None
+
+
+def uses_file_look(item: DrawItem, mesh: GpuMesh) -> bool:
+    """Whether `item` draws `mesh` part by part in the file's own materials: the mesh has
+    them and the item's material leaves them be (`Look.MESH`)."""
+    return bool(mesh.looks) and item.material.look is Look.MESH
+
+
+def object_parts(item: DrawItem, mesh: GpuMesh, key: Key) -> list[Part[Key]]:
+    """What the main pass draws of one object: the whole mesh with the item's material, or
+    per part where the file's own looks apply (`uses_file_look`)."""
+    if not uses_file_look(item, mesh):
+        return [Part(item, mesh, 0, mesh.triangles, key)]
+    return [Part(item, mesh, lk.first, lk.count, key, lk) for lk in mesh.looks if lk.count > 0]
 
 
 class SceneDrawer:
@@ -99,8 +116,8 @@ class SceneDrawer:
         self.ctx = ctx
         self.res = Resources(ctx)
         self.programs = Programs(self.res)
-        self.meshes = MeshCache(self.res, mesh_loader)
         self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
+        self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables level of detail.
         self.lod_pixels = LOD_PIXELS
@@ -116,7 +133,7 @@ class SceneDrawer:
             if item.mesh in self.meshes.failed:
                 continue
             try:
-                self.meshes.get(item.mesh, item.size)
+                self.meshes.of(item)
             except AssetError:
                 continue
             keep.append(item)
@@ -139,9 +156,15 @@ class SceneDrawer:
         pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
         rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
         2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
-        rounded edges (millimetre strips a few metres away) shade its outline many times."""
-        full = self.meshes.get(item.mesh, item.size)
-        if item.floor or item.material.texture is not None or self.lod_pixels <= 0:
+        rounded edges (millimetre strips a few metres away) shade its outline many times.
+        A mesh drawn in its file's own materials keeps them (the stand-in has no parts)."""
+        full = self.meshes.of(item)
+        if (
+            item.floor
+            or item.material.texture is not None
+            or self.lod_pixels <= 0
+            or uses_file_look(item, full)
+        ):
             return full
         box = transform_points(item.model, full.corners)
         centre = box.mean(axis=0)
@@ -159,7 +182,7 @@ class SceneDrawer:
             radius / dist * view.pixels_per_radian < self.lod_pixels
             or full.typical_edge(scale) / dist * view.pixels_per_radian < LOD_EDGE_PIXELS
         ):
-            return self.meshes.get(item.mesh, item.size, MeshDetail.CASTER)
+            return self.meshes.of(item, MeshDetail.CASTER)
         return full
 
     def set_frame_uniforms(
@@ -194,12 +217,17 @@ class SceneDrawer:
             if prog.glo not in prepared:
                 prepare(prog, part.key)
                 prepared.add(prog.glo)
-            item, mesh = part.item, part.mesh
+            item, mesh, look = part.item, part.mesh, part.look
             mat = item.material
-            self.textures.get(mat.texture).use(ALBEDO_UNIT)
+            if look is not None and look.own:
+                (look.texture or self.textures.white).use(ALBEDO_UNIT)
+                color = look.color
+            else:
+                self.textures.get(mat.texture).use(ALBEDO_UNIT)
+                color = mat.color
             set_uniform(prog, "u_model", gl_bytes(item.model))
             set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
-            set_uniform(prog, "u_color", tuple(float(c) for c in mat.color))
+            set_uniform(prog, "u_color", tuple(float(c) for c in color))
             set_uniform(prog, "u_ka", float(mat.ka))
             set_uniform(prog, "u_kd", float(mat.kd))
             set_uniform(prog, "u_ks", float(mat.ks))

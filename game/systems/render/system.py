@@ -39,7 +39,7 @@ from game.systems.render.modes import FloorShadows, MeshDetail, ShadowPath
 from game.systems.render.programs import SceneKey, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale
-from game.systems.render.scene import LightTerms, Part, SceneDrawer, View
+from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
 from game.systems.render.shadows import (
     NORMAL_OFFSET_TEXELS,
     CasterBatch,
@@ -271,7 +271,7 @@ class RenderSystem:
         for item in items:
             if not item.caster:
                 continue
-            mesh = self.meshes.get(item.mesh, item.size, MeshDetail.CASTER)
+            mesh = self.meshes.of(item, MeshDetail.CASTER)
             parts.append(
                 (
                     transform_points(item.model, mesh.positions),
@@ -322,9 +322,9 @@ class RenderSystem:
         for item in items:
             if not item.floor:
                 mesh = self.scene.lod_mesh(item, view)
-                parts.append(Part(item, mesh, 0, mesh.triangles, key(item, objects)))
+                parts.extend(object_parts(item, mesh, key(item, objects)))
             elif floor_path is not ShadowPath.FLOOR_LIGHT:
-                mesh = self.meshes.get(item.mesh, item.size)
+                mesh = self.meshes.of(item)
                 parts.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
             else:
                 mesh = self.meshes.floor(item.mesh, item.size)

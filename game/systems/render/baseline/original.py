@@ -28,7 +28,7 @@ from game.systems.render.meshes import MeshLoader, default_loader
 from game.systems.render.modes import ShadowPath
 from game.systems.render.programs import for_each, set_uniform, shading_define
 from game.systems.render.resources import TargetSet
-from game.systems.render.scene import LightTerms, Part, SceneDrawer, View
+from game.systems.render.scene import LightTerms, SceneDrawer, View, object_parts
 from game.systems.render.shadows import light_direction
 from game.systems.render.system import FrameStats
 from game.world.components import DirectionalLight
@@ -118,7 +118,7 @@ class OriginalRenderer:
         for item in items:
             mesh = self.scene.lod_mesh(item, view)
             key = OriginalKey(len(lights), rs.shading, shadows, item.material.ks <= 0.0)
-            parts.append(Part(item, mesh, 0, mesh.triangles, key))
+            parts.extend(object_parts(item, mesh, key))
         if shadows:
             for i, m in enumerate(self.maps):
                 m.color.use(SHADOW_UNIT + i)
@@ -179,7 +179,7 @@ class OriginalRenderer:
         prog = self.scene.programs.get(DEPTH_SHADER)
         corners = []
         for item in items:
-            mesh = meshes.get(item.mesh, item.size)
+            mesh = meshes.of(item)
             corners.append(transform_points(item.model, mesh.corners))
         pts = np.concatenate(corners)
         ctx.enable(moderngl.DEPTH_TEST)
@@ -195,7 +195,7 @@ class OriginalRenderer:
             m.fbo.clear(1.0, 1.0, 1.0, 1.0, depth=1.0)
             set_uniform(prog, "u_light_view_proj", gl_bytes(vp))
             for item in items:
-                mesh = meshes.get(item.mesh, item.size)
+                mesh = meshes.of(item)
                 set_uniform(prog, "u_model", gl_bytes(item.model))
                 mesh.vao(self.scene.res, prog).render(moderngl.TRIANGLES)
 
