@@ -238,6 +238,29 @@ def checker_png() -> bytes:
     return _png(CHECKER)
 
 
+def quadrants_png(n: int = 16) -> bytes:
+    """The checker's four colours in 16 x 16 blocks (32 x 32): a texture whose quadrant
+    centres keep their colour under any filtering, so a picture test can read it back."""
+    rows = [[c for c in row for _ in range(n)] for row in CHECKER for _ in range(n)]
+    return _png(rows)
+
+
+def painted_obj() -> bytes:
+    """Three parts: a triangle with no material, a square textured by quadrants.png, and a
+    triangle of Kd 0.8 0.1 0.1 (the MTL's colour and texture as a picture shows them)."""
+    lines = ["mtllib painted.mtl", "o bare", "v -1.5 0 0", "v -0.5 0 0", "v -1 1 0"]
+    lines += ["f 1 2 3", "o tiles", "v 0 0 0", "v 1 0 0", "v 1 1 0", "v 0 1 0"]
+    lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1", "usemtl tiles", "f 4/1 5/2 6/3 7/4"]
+    lines += ["o red", "v 1.5 0 0", "v 2.5 0 0", "v 2 1 0", "usemtl red", "f 8 9 10"]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
+def painted_mtl() -> bytes:
+    lines = ["newmtl tiles", "Kd 1 1 1", "map_Kd quadrants.png", "", "newmtl red"]
+    lines += ["Kd 0.8 0.1 0.1"]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
 #: The strips PLY's vertices: a 4 x 3 grid in the x-y plane, facing +z.
 STRIP_GRID = (4, 3)
 
@@ -477,6 +500,43 @@ def two_parts_glb() -> bytes:
     return w.glb()
 
 
+def painted_glb() -> bytes:
+    """A square textured by an embedded quadrants.png and a box of base colour
+    (0.2, 0.4, 0.9), linear as glTF says: the picture must show its sRGB encoding."""
+    w = _Gltf()
+    tex = w.image(quadrants_png())
+    w.mesh(_square(), w.material("tiles", [1.0, 1.0, 1.0, 1.0], tex), uvs=True)
+    box = meshgen.box((1.0, 1.0, 1.0))
+    w.mesh(box, w.material("blue", [0.2, 0.4, 0.9, 1.0]), uvs=False, translation=[2.0, 0.5, 0.0])
+    return w.glb()
+
+
+def teapot() -> meshgen.Geometry:
+    """A teapot-like pot (y up): a round body, a spout reaching out and up to the right
+    well past the body, a handle on the left; three closed parts that overlap, as modellers
+    build them. The spout's tip is the lowest point of the pot turned spout-down."""
+    body = meshgen.lathe(
+        [(0.0, 0.0), (0.4, 0.02), (0.5, 0.25), (0.48, 0.5), (0.3, 0.68), (0.0, 0.7)], 32
+    )
+    spout = meshgen.lathe([(0.0, 0.0), (0.09, 0.0), (0.05, 0.6), (0.0, 0.6)], 16)
+    tip = math.radians(-50.0)  # the spout's axis leans 50 degrees right of up
+    turn = np.array([[math.cos(tip), -math.sin(tip), 0.0], [math.sin(tip), math.cos(tip), 0.0]])
+    turn = np.vstack([turn, [0.0, 0.0, 1.0]])
+    spout = meshgen.Geometry(
+        spout.positions @ turn.T + [0.35, 0.2, 0.0], spout.normals @ turn.T, spout.uvs, spout.faces
+    )
+    handle = meshgen.translated(meshgen.box((0.12, 0.4, 0.08)), (-0.55, 0.35, 0.0))
+    return meshgen.merge([body, spout, handle])
+
+
+def teapot_obj() -> bytes:
+    g = teapot()
+    lines = ["# a teapot-like pot: body, spout and handle"]
+    lines += [f"v {_num(x)} {_num(y)} {_num(z)}" for x, y, z in g.positions]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in g.faces]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
 def external_gltf() -> tuple[bytes, bytes]:
     """A .gltf with its buffer and its base-colour texture in files beside it."""
     w = _Gltf()
@@ -509,6 +569,11 @@ def corpus() -> dict[str, Callable[[], bytes]]:
         "wedge_ascii.stl": wedge_ascii_stl,
         "tower.3mf": tower_3mf,
         "two_parts.glb": two_parts_glb,
+        "quadrants.png": quadrants_png,
+        "painted.obj": painted_obj,
+        "painted.mtl": painted_mtl,
+        "painted.glb": painted_glb,
+        "teapot.obj": teapot_obj,
         "external.gltf": lambda: ext[0],
         "external.bin": lambda: ext[1],
     }

@@ -1,8 +1,9 @@
 """Asset faults: bad meshes and images named in a scene, or arriving while the app runs.
 
-A scene only checks at load that its files exist, so a scene naming a broken file loads;
-building the picture must then fail with an AssetError naming the file and the problem, and
-the commands exit 2 with that one paragraph. Images that are merely unusual (1x1, grey,
+A scene's mesh files are parsed at load, so a scene naming a broken mesh is refused there,
+in the config's voice (`scene.toml: ball.mesh: horse.ply: problem`), by every command alike.
+Its images are only checked at load to exist: building the picture must fail with an
+AssetError naming the file and the problem, and the commands exit 2 with that one paragraph. Images that are merely unusual (1x1, grey,
 16-bit, paletted, wider than the GL texture limit) must render. At run time (a file dropped
 on the window, a texture in the cycle that broke) the app shows a HUD message and changes
 nothing.
@@ -27,7 +28,7 @@ from PIL import Image
 from game import DEFAULT_KEYS, DEFAULT_SCENE, ROOT
 from game.assets import BALL_MESH
 from game.config import load_scene
-from game.errors import ConfigError
+from game.errors import AssetKeyError, ConfigError
 
 # -- bad files ---------------------------------------------------------------------------------
 
@@ -176,17 +177,36 @@ def _render(scene: Path, tmp_path: Path):
 
 @pytest.mark.gl
 @pytest.mark.parametrize("name", list(BAD_MESHES))
-def test_a_bad_mesh_loads_as_a_scene_and_fails_to_render_naming_it(
+def test_a_bad_mesh_is_refused_at_load_naming_the_scene_key_and_file(
     tmp_path: Path, name: str
 ) -> None:
+    """`scene.toml: ball.mesh: file: problem`, one line; render and simulate both stop on
+    it with exit status 2 and nothing written."""
     file_name, write, words = BAD_MESHES[name]
     mesh = tmp_path / file_name
     write(mesh)
     scene = _scene_with(tmp_path, "mesh", mesh)
-    assert load_scene(scene).ball.mesh == mesh.resolve()  # only existence is checked at load
-    message = assert_clean_failure(_render(scene, tmp_path), str(mesh), words)
-    assert not (tmp_path / "frame.png").exists()
-    assert "\n" not in message
+    with pytest.raises(AssetKeyError) as refused:
+        load_scene(scene)
+    assert refused.value.key == "ball.mesh"
+    assert str(refused.value).startswith(f"{scene}: ball.mesh: {mesh.resolve()}: ")
+    for outcome in (
+        _render(scene, tmp_path),
+        run_in_process(
+            [
+                "simulate",
+                "--config",
+                str(scene),
+                "--seconds",
+                "0.1",
+                "--out",
+                str(tmp_path / "s.json"),
+            ]
+        ),
+    ):
+        message = assert_clean_failure(outcome, f"{scene}: ball.mesh: {mesh.resolve()}: ", words)
+        assert "\n" not in message
+    assert not (tmp_path / "frame.png").exists() and not (tmp_path / "s.json").exists()
 
 
 @pytest.mark.gl
@@ -260,7 +280,9 @@ def test_the_window_command_stops_at_start_on_a_bad_mesh_or_texture(tmp_path: Pa
         for key, file, words in (("mesh", mesh, "NaN"), ("texture", image, "image"))
     ]
     for proc, file, words in procs:
-        assert_clean_failure(finish(proc), str(file), words)
+        message = assert_clean_failure(finish(proc), str(file), words)
+        if file == mesh:
+            assert f"ball.mesh: {file}: " in message  # the config's voice
 
 
 @pytest.mark.slow
@@ -441,3 +463,32 @@ def test_a_texture_that_breaks_after_it_was_applied_is_a_message_not_a_crash(
     texts = [m.text for m in fresh_app.world.ui.messages]
     assert any("soon-broken.png" in t and "not an image" in t for t in texts), texts
     assert fresh_app.ctx.error == "GL_NO_ERROR" and not fresh_app.closing
+
+
+def test_every_command_refuses_a_broken_swing_mesh_with_the_same_line(tmp_path: Path) -> None:
+    """play --headless, render and simulate print the one line the loader makes, naming the
+    scene, the key (`swing[2].mesh`), the mesh file and the problem, and exit 2."""
+    horse = tmp_path / "horse.ply"
+    horse.write_bytes((MESH_CORPUS / "dangling.ply").read_bytes())
+    text = DEFAULT_SCENE.read_text(encoding="utf-8")
+    head, sep, rest = text.partition("[[swing]]")
+    swings = rest.split("[[swing]]")
+    swings[2] = swings[2].rstrip() + f'\nmesh = "{horse.as_posix()}"\n\n'
+    scene = tmp_path / "scene.toml"
+    scene.write_text(head + sep + "[[swing]]".join(swings), encoding="utf-8")
+    with pytest.raises(AssetKeyError) as refused:
+        load_scene(scene)
+    line = f"swingball: {refused.value}"
+    assert line.startswith(f"swingball: {scene}: swing[2].mesh: {horse}: a face refers")
+    play = start_cli(
+        ["play", "--headless", "--frames", "2", "--size", "48x32", "--config", str(scene)],
+        tmp_path,
+    )
+    outcomes = [
+        run_in_process(["simulate", "--config", str(scene), "--seconds", "1"]),
+        _render(scene, tmp_path),
+        finish(play),
+    ]
+    for outcome in outcomes:
+        assert_clean_failure(outcome)
+        assert outcome.stderr.strip() == line
