@@ -512,18 +512,19 @@ def painted_glb() -> bytes:
 
 
 def teapot() -> meshgen.Geometry:
-    """A teapot-like pot (y up): a round body, a spout reaching out and up to the right
-    well past the body, a handle on the left; three closed parts that overlap, as modellers
-    build them. The spout's tip is the lowest point of the pot turned spout-down."""
+    """A teapot-like pot (y up): a wide-based body, a spout rising to the right above the lid,
+    a handle on the left; three closed parts that overlap, as modellers build them. Laid
+    on its right side it rests on the body's rim and the spout's tip (its centre of mass
+    lies between them)."""
     body = meshgen.lathe(
-        [(0.0, 0.0), (0.4, 0.02), (0.5, 0.25), (0.48, 0.5), (0.3, 0.68), (0.0, 0.7)], 32
+        [(0.0, 0.0), (0.5, 0.0), (0.5, 0.05), (0.42, 0.45), (0.25, 0.62), (0.0, 0.64)], 32
     )
-    spout = meshgen.lathe([(0.0, 0.0), (0.09, 0.0), (0.05, 0.6), (0.0, 0.6)], 16)
-    tip = math.radians(-50.0)  # the spout's axis leans 50 degrees right of up
+    spout = meshgen.lathe([(0.0, 0.0), (0.09, 0.0), (0.05, 0.7), (0.0, 0.7)], 16)
+    tip = math.radians(-25.0)  # the spout's axis leans 25 degrees right of up
     turn = np.array([[math.cos(tip), -math.sin(tip), 0.0], [math.sin(tip), math.cos(tip), 0.0]])
     turn = np.vstack([turn, [0.0, 0.0, 1.0]])
     spout = meshgen.Geometry(
-        spout.positions @ turn.T + [0.35, 0.2, 0.0], spout.normals @ turn.T, spout.uvs, spout.faces
+        spout.positions @ turn.T + [0.3, 0.25, 0.0], spout.normals @ turn.T, spout.uvs, spout.faces
     )
     handle = meshgen.translated(meshgen.box((0.12, 0.4, 0.08)), (-0.55, 0.35, 0.0))
     return meshgen.merge([body, spout, handle])

@@ -20,16 +20,20 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from game.assets import finders
-from game.assets.mesh import check_mesh
+from game.assets import BALL_MESH, finders
+from game.assets.mesh import check_mesh, load_mesh
 from game.assets.meshfiles import SUFFIXES
+from game.assets.placement import Placement
+from game.assets.silhouette import has_area
 from game.config.params import Kind, Param
 from game.config.reader import REQUIRED, Table
 from game.config.schema import (
     MAX_LIGHTS,
     MAX_SWINGS,
     PARAMS,
+    BallCollider,
     BallConfig,
+    BoardCollider,
     CameraConfig,
     FloorConfig,
     LightConfig,
@@ -244,8 +248,31 @@ def _ball(t: Table) -> BallConfig:
         mesh=_mesh(t),
         material=_material(t.table("material"), d.material),
     )
+    if cfg.collider is not BallCollider.SPHERE:
+        size = 2 * cfg.radius
+        _check_silhouette(t, cfg.collider, cfg.mesh, BALL_MESH, (size, size, size))
     t.finish()
     return cfg
+
+
+def _check_silhouette(
+    t: Table,
+    collider: BallCollider | BoardCollider,
+    mesh: MeshConfig | None,
+    default: Path,
+    size: tuple[float, float, float],
+) -> None:
+    """A collider from a mesh needs a silhouette: the mesh, placed as it is drawn, must
+    cover some area seen along z (a flat sheet in x-z does not)."""
+    placement = Placement() if mesh is None else Placement(mesh.fit, mesh.up, mesh.rotate)
+    data = load_mesh(default if mesh is None else mesh.file, size, placement=placement)
+    if not has_area(data.positions, data.indices):
+        raise t.error(
+            "collider",
+            collider.value,
+            "a mesh that covers some area seen from the front (this one is edge-on to the "
+            "physics plane: turn it with rotate, or use the default collider)",
+        )
 
 
 def _swing(t: Table) -> SwingConfig:

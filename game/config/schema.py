@@ -49,6 +49,24 @@ class Look(StrEnum):
     SCENE = "scene"
 
 
+class BallCollider(StrEnum):
+    """The ball's shape in the physics: a circle of `radius`, or its mesh's silhouette."""
+
+    SPHERE = "sphere"
+    #: The convex hull of the mesh's silhouette in the physics plane.
+    HULL = "hull"
+    #: The silhouette itself, as convex pieces (notches and hollows kept).
+    MESH = "mesh"
+
+
+class BoardCollider(StrEnum):
+    """A board's shape in the physics: its rounded box, or its mesh's outline."""
+
+    BOX = "box"
+    #: The board mesh's silhouette in the physics plane, as convex pieces.
+    OUTLINE = "outline"
+
+
 PCF_TAPS: tuple[int, ...] = (1, 4, 9, 16)
 SHADOW_MAP_SIZES: tuple[int, ...] = (256, 512, 1024, 2048, 4096)
 #: The renderer keeps one shadow map per light; this is how many lights it accepts.
@@ -241,6 +259,11 @@ class BallConfig:
         unit="vx, vy in m/s",
         help="launch velocity",
     )
+    collider: BallCollider = param(
+        BallCollider.SPHERE,
+        help="sphere (a circle of radius), hull or mesh (the mesh's silhouette, its convex "
+        "hull or its convex pieces)",
+    )
     #: None: the shipped ball. Not a `param`: a string or a table, read by the loader.
     mesh: MeshConfig | None = None
     material: MaterialConfig = BALL_MATERIAL
@@ -310,6 +333,10 @@ class SwingConfig:
     mass: float = _mass(1.0)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
+    collider: BoardCollider = param(
+        BoardCollider.BOX,
+        help="box (board size and corner_radius) or outline (the mesh's silhouette)",
+    )
     #: None: the shipped board. Not a `param`: a string or a table, read by the loader.
     mesh: MeshConfig | None = None
     material: MaterialConfig = SWING_MATERIAL

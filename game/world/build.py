@@ -4,17 +4,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from pathlib import Path
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
-from game.assets.placement import Placement
 from game.config.schema import (
     BallConfig,
     CameraConfig,
     FloorConfig,
     LightConfig,
     MaterialConfig,
-    MeshConfig,
     RenderConfig,
     SceneConfig,
     SceneSettings,
@@ -37,6 +34,7 @@ from game.world.components import (
     SwingBody,
     Transform,
 )
+from game.world.meshes import ball_collider, board_collider, mesh_ref
 from game.world.world import World
 
 FLOOR_THICKNESS = 0.04
@@ -66,14 +64,6 @@ def material_to(m: Material) -> MaterialConfig:
     )
 
 
-def mesh_ref(cfg: MeshConfig | None, default: Path, size: tuple[float, float, float]) -> MeshRef:
-    """The mesh an entity draws: the scene's file and placement, or the shipped `default`
-    as it has always been drawn (stretched to `size`)."""
-    if cfg is None:
-        return MeshRef(default, size)
-    return MeshRef(cfg.file, size, Placement(cfg.fit, cfg.up, cfg.rotate))
-
-
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     pose = Pose(cfg.position[0], cfg.position[1], 0.0)
     d = 2 * cfg.radius
@@ -92,6 +82,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
             spawn_position=cfg.position,
             spawn_velocity=cfg.velocity,
             velocity=cfg.velocity,
+            collider=ball_collider(cfg),
         ),
     )
 
@@ -113,6 +104,7 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         center=cfg.center,
         initial_angle=angle,
         angle=angle,
+        collider=board_collider(cfg),
     )
     pose = body.board_pose()
     return Entity(

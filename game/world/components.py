@@ -85,9 +85,25 @@ class MeshRef:
     placement: Placement = field(default_factory=Placement)
 
 
+@dataclass(frozen=True)
+class Collider:
+    """A body's shape in the physics plane from its mesh: convex pieces, counter-clockwise,
+    in the entity's own coordinates (the mesh's centre, before its pose turns it), and the
+    mass properties they stand for. Computed when the world is built (game/world/meshes.py)."""
+
+    pieces: tuple[tuple[Vec2, ...], ...]
+    #: Centre of mass in the entity's coordinates (m).
+    center: Vec2
+    #: Moment of inertia about the centre of mass, about z (kg m^2).
+    moment: float
+    #: The narrowest piece's width (m): what the tunnelling clamp takes as its thickness.
+    min_width: float
+
+
 @dataclass
 class BallBody:
-    """The ball's physical parameters and state (state written by physics)."""
+    """The ball's physical parameters and state (state written by physics). `collider`
+    None is a sphere of `radius`; else the shape and mass properties of its mesh."""
 
     radius: float
     mass: float
@@ -97,6 +113,7 @@ class BallBody:
     spawn_velocity: Vec2
     velocity: Vec2 = (0.0, 0.0)
     omega: float = 0.0
+    collider: Collider | None = None
 
     @property
     def speed(self) -> float:
@@ -104,8 +121,19 @@ class BallBody:
 
     @property
     def moment(self) -> float:
-        """Moment of inertia of a solid sphere, 2/5 m r^2."""
+        """Moment of inertia about the centre of mass: a solid sphere's 2/5 m r^2, or the
+        mesh collider's."""
+        if self.collider is not None:
+            return self.collider.moment
         return 0.4 * self.mass * self.radius**2
+
+    @property
+    def half_width(self) -> float:
+        """Half the ball's narrowest width (m): its radius, or half the collider's
+        narrowest piece (what the tunnelling clamp and the collision slop use)."""
+        if self.collider is not None:
+            return self.collider.min_width / 2
+        return self.radius
 
 
 @dataclass
@@ -132,6 +160,8 @@ class SwingBody:
     initial_angle: float = 0.0
     angle: float = 0.0
     omega: float = 0.0
+    #: None: the rounded box of `board` and `corner_radius`; else the mesh's outline.
+    collider: Collider | None = None
 
     @property
     def is_pendulum(self) -> bool:
@@ -149,8 +179,45 @@ class SwingBody:
         )
 
     @property
+    def thickness(self) -> float:
+        """The board collider's thinnest part (m): the box's thickness, or the outline's
+        narrowest piece (what the tunnelling clamp and the collision slop use)."""
+        if self.collider is not None:
+            return self.collider.min_width
+        return self.board[1]
+
+    @property
+    def mass_arm(self) -> Vec2:
+        """The board's centre of mass from the mount with the rod hanging straight down
+        (angle 0), m: (0, -rod_length) for the box, offset by the outline's centre of mass
+        turned by the tilt."""
+        if self.collider is None:
+            return (0.0, -self.rod_length)
+        cx, cy = self.collider.center
+        c, s = math.cos(self.tilt), math.sin(self.tilt)
+        return (cx * c - cy * s, -self.rod_length + cx * s + cy * c)
+
+    @property
+    def arm_length(self) -> float:
+        """Distance (m) from the mount to the board's centre of mass."""
+        if self.collider is None:
+            return self.rod_length
+        return math.hypot(*self.mass_arm)
+
+    @property
+    def arm_phase(self) -> float:
+        """The angle (rad) by which the centre of mass leads the rod: the board hangs at
+        rest with the rod at -arm_phase (0 for a box, whose centre is on the rod)."""
+        if self.collider is None:
+            return 0.0
+        ax, ay = self.mass_arm
+        return math.atan2(ax, -ay)
+
+    @property
     def pivot_moment(self) -> float:
         """Moment of inertia of the board about the mount (parallel-axis theorem)."""
+        if self.collider is not None:
+            return self.collider.moment + self.mass * self.arm_length**2
         length, thickness, _ = self.board
         centre = self.mass * (length**2 + thickness**2) / 12.0
         return centre + self.mass * self.rod_length**2

@@ -39,7 +39,8 @@ class PhysicsScene:
 
     space: pymunk.Space
     ball: pymunk.Body | None
-    ball_shape: pymunk.Circle | None
+    #: A circle, or the ball collider's convex pieces.
+    ball_shapes: list[pymunk.Shape]
     swings: list[SwingModel]
     #: The thinnest board collider (m), which sets the pass-through speed.
     collider_thickness: float
@@ -48,11 +49,12 @@ class PhysicsScene:
 
 
 def scene_slop(world: World) -> float:
-    """collision_slop in metres for this scene."""
-    sizes = [e.swing.board[1] for e in world.swings if e.swing is not None]
+    """collision_slop in metres for this scene (from the ball's radius, or half its narrowest
+    width, and the thinnest board collider)."""
+    sizes = [e.swing.thickness for e in world.swings if e.swing is not None]
     ball = world.ball
     if ball is not None and ball.ball is not None:
-        sizes.append(ball.ball.radius)
+        sizes.append(ball.ball.half_width)
     return SLOP_FRACTION * min(sizes) if sizes else 0.001
 
 
@@ -88,21 +90,24 @@ def build_space(world: World) -> PhysicsScene:
     for entity in world.swings:
         assert entity.swing is not None
         model = build_swing(entity.swing, space.static_body)
-        model.shape.collision_type = SWING_TYPE if entity.swing.is_pendulum else BOARD_TYPE
-        model.shape.filter = board_filter
+        for board in model.shapes:
+            board.collision_type = SWING_TYPE if entity.swing.is_pendulum else BOARD_TYPE
+            board.filter = board_filter
         space.add(*model.objects)
         swings.append(model)
-    ball_body = ball_shape = None
+    ball_body = None
+    ball_shapes: list[pymunk.Shape] = []
     ball_entity = world.ball
     if ball_entity is not None and ball_entity.ball is not None:
-        ball_body, ball_shape = build_ball(ball_entity.ball, ball_entity.transform.pose)
-        ball_shape.collision_type = BALL_TYPE
-        space.add(ball_body, ball_shape)
+        ball_body, ball_shapes = build_ball(ball_entity.ball, ball_entity.transform.pose)
+        for shape in ball_shapes:
+            shape.collision_type = BALL_TYPE
+        space.add(ball_body, *ball_shapes)
     thickness = min(
-        (e.swing.board[1] for e in world.swings if e.swing is not None), default=float("inf")
+        (e.swing.thickness for e in world.swings if e.swing is not None), default=float("inf")
     )
     hold = ContactHold(space.collision_slop, _hold_ball(world), _faces(world, swings))
-    scene = PhysicsScene(space, ball_body, ball_shape, swings, thickness, hold)
+    scene = PhysicsScene(space, ball_body, ball_shapes, swings, thickness, hold)
     configure_space(scene, world)
     return scene
 
@@ -115,12 +120,20 @@ def _hold_ball(world: World) -> Ball:
     return Ball(b.radius, b.mass, b.moment)
 
 
+def holds_contacts(world: World) -> bool:
+    """Whether the contact correction applies: it solves a round ball's contact with a
+    flat face; a ball of convex pieces is left to pymunk's solver."""
+    entity = world.ball
+    return entity is not None and entity.ball is not None and entity.ball.collider is None
+
+
 def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
-    """The contact correction's view of every swinging board's collider."""
+    """The contact correction's view of every swinging board's collider (rounded boxes
+    only: an outline's pieces are left to pymunk's solver)."""
     faces: dict[pymunk.Shape, Face] = {}
     for entity, model in zip(world.swings, swings, strict=True):
         s = entity.swing
-        if s is None or not s.is_pendulum:
+        if s is None or not s.is_pendulum or s.collider is not None:
             continue
         length, thickness, _ = s.board
         faces[model.shape] = Face(

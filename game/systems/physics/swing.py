@@ -26,10 +26,13 @@ class SwingParams:
     """What the velocity function reads each step; `set_gravity` refreshes the derived terms."""
 
     mass: float
+    #: Mount to the board's centre of mass (m): the rod length for a box.
     rod_length: float
     pivot_moment: float
     damping: float
     drive: float
+    #: The angle (rad) the centre of mass leads the rod by (0 for a box).
+    phase: float = 0.0
     gravity: float = 0.0
     #: m g R / I: the angular acceleration per unit sin(phi).
     torque_per_sin: float = 0.0
@@ -72,9 +75,10 @@ def make_velocity_func(params: SwingParams):
     """
 
     sin, cos, exp = math.sin, math.cos, math.exp
+    phase = params.phase
 
     def velocity_func(body: pymunk.Body, gravity, damping, dt: float) -> None:
-        phi = body.angle
+        phi = body.angle if phase == 0.0 else body.angle + phase
         omega = body.angular_velocity - params.torque_per_sin * sin(phi) * dt
         if params.damping > 0.0:
             rate = -params.damping
@@ -92,28 +96,47 @@ def make_velocity_func(params: SwingParams):
 
 @dataclass
 class SwingModel:
-    """One swing's pymunk objects."""
+    """One swing's pymunk objects: the rounded box (one shape) or the outline's pieces."""
 
     body: pymunk.Body
-    shape: pymunk.Poly
+    shapes: list[pymunk.Poly]
     params: SwingParams | None
     joint: pymunk.PivotJoint | None
 
     @property
+    def shape(self) -> pymunk.Poly:
+        """The first (for a box, the only) shape."""
+        return self.shapes[0]
+
+    @property
     def objects(self) -> list[pymunk.Body | pymunk.Shape | pymunk.Constraint]:
-        items: list[pymunk.Body | pymunk.Shape | pymunk.Constraint] = [self.body, self.shape]
+        items: list[pymunk.Body | pymunk.Shape | pymunk.Constraint] = [self.body, *self.shapes]
         if self.joint is not None:
             items.append(self.joint)
         return items
 
 
-def _board_shape(
-    body: pymunk.Body, vertices: list[tuple[float, float]], radius: float, swing: SwingBody
-) -> pymunk.Poly:
-    shape = pymunk.Poly(body, vertices, radius=radius)
-    shape.friction = swing.friction
-    shape.elasticity = swing.elasticity
-    return shape
+def _board_shapes(
+    body: pymunk.Body, swing: SwingBody, center: tuple[float, float], rotation: float
+) -> list[pymunk.Poly]:
+    """The rounded box, or the outline's pieces, placed at `center` turned by `rotation`
+    in the body's coordinates."""
+    if swing.collider is None:
+        length, thickness, _ = swing.board
+        vertices, radius = board_vertices(length, thickness, swing.corner_radius, center, rotation)
+        shapes = [pymunk.Poly(body, vertices, radius=radius)]
+    else:
+        c, s = math.cos(rotation), math.sin(rotation)
+        shapes = [
+            pymunk.Poly(
+                body, [(center[0] + x * c - y * s, center[1] + x * s + y * c) for x, y in p]
+            )
+            for p in swing.collider.pieces
+        ]
+    for shape in shapes:
+        shape.friction = swing.friction
+        shape.elasticity = swing.elasticity
+    return shapes
 
 
 def build_swing(swing: SwingBody, static_body: pymunk.Body) -> SwingModel:
@@ -122,33 +145,28 @@ def build_swing(swing: SwingBody, static_body: pymunk.Body) -> SwingModel:
     A pendulum's params hold no gravity yet: `SwingParams.set_gravity` must be called
     before the first step (space.configure_space does).
     """
-    length, thickness, _ = swing.board
     if not swing.is_pendulum:
         body = pymunk.Body(body_type=pymunk.Body.STATIC)
         body.position = swing.center
         body.angle = swing.tilt
-        vertices, radius = board_vertices(length, thickness, swing.corner_radius, (0.0, 0.0), 0.0)
-        shape = _board_shape(body, vertices, radius, swing)
-        return SwingModel(body, shape, None, None)
+        return SwingModel(body, _board_shapes(body, swing, (0.0, 0.0), 0.0), None, None)
     params = SwingParams(
         mass=swing.mass,
-        rod_length=swing.rod_length,
+        rod_length=swing.arm_length,
         pivot_moment=swing.pivot_moment,
         damping=swing.damping,
         drive=swing.drive,
+        phase=swing.arm_phase,
     )
     body = pymunk.Body(swing.mass * PIN_MASS_FACTOR, swing.pivot_moment)
     body.position = swing.mount
     body.angle = swing.angle
     body.angular_velocity = swing.omega
     body.velocity_func = make_velocity_func(params)
-    vertices, radius = board_vertices(
-        length, thickness, swing.corner_radius, (0.0, -swing.rod_length), swing.tilt
-    )
-    shape = _board_shape(body, vertices, radius, swing)
+    shapes = _board_shapes(body, swing, (0.0, -swing.rod_length), swing.tilt)
     joint = pymunk.PivotJoint(static_body, body, swing.mount)
     joint.collide_bodies = False
-    return SwingModel(body, shape, params, joint)
+    return SwingModel(body, shapes, params, joint)
 
 
 def agm(a: float, b: float) -> float:

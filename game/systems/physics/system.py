@@ -24,6 +24,7 @@ from game.systems.physics.space import (
     PhysicsScene,
     build_space,
     configure_space,
+    holds_contacts,
 )
 from game.systems.physics.stepper import FixedStepper
 from game.world.components import Pose
@@ -73,6 +74,7 @@ def physical_signature(world: World) -> tuple:
                     b.elasticity,
                     b.spawn_position,
                     b.spawn_velocity,
+                    b.collider,
                 )
             )
         if e.swing is not None:
@@ -92,6 +94,7 @@ def physical_signature(world: World) -> tuple:
                     s.damping,
                     s.drive,
                     s.center,
+                    s.collider,
                 )
             )
     return tuple(parts)
@@ -212,14 +215,17 @@ class PhysicsSystem:
         self._settings = self._read_settings(world)
         self._derive_limits(world)
         self._index_of: dict[pymunk.Shape, int] = {
-            m.shape: i for i, m in enumerate(self._scene.swings)
+            shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
         }
         self._world = world
         space = self._scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
-        space.on_collision(
-            BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=self._scene.hold.post_solve
-        )
+        if holds_contacts(world):
+            space.on_collision(
+                BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=self._scene.hold.post_solve
+            )
+        else:
+            space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin)
 
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point."""
@@ -257,7 +263,7 @@ class PhysicsSystem:
         ball = world.ball
         if ball is not None and ball.ball is not None:
             self._speed_limit = s.speed_safety * pass_through_speed(
-                ball.ball.radius, self._scene.collider_thickness, self._dt
+                ball.ball.half_width, self._scene.collider_thickness, self._dt
             )
         else:
             self._speed_limit = math.inf

@@ -15,7 +15,7 @@ from game.systems.render.limits import LIGHTS_PER_MASK
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import FloorMasks, ShadowMaps
-from game.world.components import EntityKind
+from game.world.components import Collider, Color, EntityKind
 from game.world.world import World
 
 #: Height of each debug panel as a fraction of the viewport height.
@@ -94,9 +94,18 @@ def overlay_lines(world: World) -> np.ndarray:
             segs.append((a[0], a[1], z, *color))
             segs.append((b[0], b[1], z, *color))
 
+    def pieces(collider: Collider, x: float, y: float, angle: float, color: Color) -> None:
+        c, s = math.cos(angle), math.sin(angle)
+        for piece in collider.pieces:
+            loop([(x + c * px - s * py, y + s * px + c * py) for px, py in piece], 0.0, color)
+
     for e in world.entities:
         pose = e.transform.at(alpha)
-        if e.kind is EntityKind.BALL and e.ball is not None:
+        if e.kind is EntityKind.BALL and e.ball is not None and e.ball.collider is not None:
+            pieces(e.ball.collider, pose.x, pose.y, pose.angle, BALL_COLOR)
+        elif e.kind is EntityKind.SWING and e.swing is not None and e.swing.collider is not None:
+            pieces(e.swing.collider, pose.x, pose.y, pose.angle, BOARD_COLOR)
+        elif e.kind is EntityKind.BALL and e.ball is not None:
             loop(_circle(pose.x, pose.y, e.ball.radius), 0.0, BALL_COLOR)
             segs.append((pose.x, pose.y, 0.0, *BALL_COLOR))
             segs.append(

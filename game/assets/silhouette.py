@@ -1,0 +1,147 @@
+"""A mesh's silhouette in the physics plane, as convex polygons a 2D physics engine collides.
+
+The physics is planar (x right, y up) and every board is deeper than what rolls on it, so
+a part of a mesh touches a board wherever it overlaps the board *seen along z*: the
+silhouette is the projection of the mesh onto the x-y plane (what the camera sees from the
+front), not its z = 0 slice, which would miss a spout or a handle off the middle plane.
+
+`convex_hull` is scipy's Qhull on the projected vertices. `convex_pieces` is the union of
+the projected triangles (shapely, snapped to a grid of 1e-6 of the size so shared edges
+close), holes filled (a ring collides as a disc), split into convex pieces by Chipmunk's
+approximate convex decomposition (pymunk.autogeometry) to within `CONCAVITY` of the size.
+`mass_properties` and `min_width` are the planar geometry the physics needs of them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: How deep a notch may be (a fraction of the silhouette's size) and still be closed over
+#: by one convex piece: 0.2 % (0.24 mm on a 12 cm ball, 2.4 mm along a 1.2 m board).
+CONCAVITY = 2e-3
+#: Vertices closer than this fraction of the size to a straight line are dropped.
+FLAT = 1e-5
+#: Snapping grid of the union, as a fraction of the size.
+GRID = 1e-6
+
+
+def has_area(positions: np.ndarray, faces: np.ndarray) -> bool:
+    """Whether the mesh covers any area seen along z (not a sheet seen edge-on)."""
+    xy = np.asarray(positions, dtype=np.float64)[:, :2]
+    size = float(np.ptp(xy, axis=0).max()) if len(xy) else 0.0
+    tri = xy[np.asarray(faces)]
+    area = np.abs(
+        (tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])
+        - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1])
+    )
+    return bool(size > 0 and np.any(area > 2 * (GRID * size) ** 2))
+
+
+def convex_hull(positions: np.ndarray) -> np.ndarray:
+    """The convex hull of the points' (x, y), counter-clockwise, (k, 2) float64."""
+    from scipy.spatial import ConvexHull  # type: ignore[import-untyped]
+
+    xy = np.unique(np.asarray(positions, dtype=np.float64)[:, :2], axis=0)
+    ring = xy[ConvexHull(xy).vertices]  # counter-clockwise in 2D
+    return _drop_flat(ring, FLAT * float(np.ptp(xy, axis=0).max()))
+
+
+def convex_pieces(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, ...]:
+    """The silhouette of a triangle mesh (its faces projected onto x-y) as convex
+    counter-clockwise polygons, (k, 2) float64 each; () for a mesh seen edge-on."""
+    import shapely  # type: ignore[import-untyped]
+    from pymunk import autogeometry
+
+    xy = np.asarray(positions, dtype=np.float64)[:, :2]
+    size = float(np.ptp(xy, axis=0).max())
+    if not size > 0:
+        return ()
+    tri = xy[np.asarray(faces)]
+    area = 0.5 * np.abs(
+        (tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])
+        - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1])
+    )
+    tri = tri[area > (GRID * size) ** 2]  # triangles seen edge-on cover nothing
+    if len(tri) == 0:
+        return ()
+    union = shapely.union_all(shapely.polygons(tri), grid_size=GRID * size)
+    pieces: list[np.ndarray] = []
+    for polygon in getattr(union, "geoms", [union]):
+        if polygon.geom_type != "Polygon" or polygon.is_empty:
+            continue
+        outline = shapely.Polygon(polygon.exterior).simplify(FLAT * size)
+        ring = np.asarray(outline.exterior.coords, dtype=np.float64)[:-1]
+        if _signed_area(ring) < 0:
+            ring = ring[::-1]
+        loop = [tuple(p) for p in ring] + [tuple(ring[0])]
+        for hull in autogeometry.convex_decomposition(loop, CONCAVITY * size):
+            piece = np.asarray([tuple(p) for p in hull], dtype=np.float64)
+            if len(piece) > 1 and np.array_equal(piece[0], piece[-1]):
+                piece = piece[:-1]
+            if _signed_area(piece) < 0:
+                piece = piece[::-1]
+            piece = _drop_flat(piece, FLAT * size)
+            if len(piece) >= 3 and _signed_area(piece) > 0:
+                pieces.append(piece)
+    return tuple(pieces)
+
+
+def _signed_area(ring: np.ndarray) -> float:
+    if len(ring) < 3:
+        return 0.0
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def _drop_flat(ring: np.ndarray, tolerance: float) -> np.ndarray:
+    """A convex ring without vertices closer than `tolerance` to the line of their
+    neighbours (collinear points confuse nothing, but cost collision time)."""
+    keep = list(range(len(ring)))
+    changed = True
+    while changed and len(keep) > 3:
+        changed = False
+        for k in range(len(keep)):
+            a, b, c = ring[keep[k - 1]], ring[keep[k]], ring[keep[(k + 1) % len(keep)]]
+            d = c - a
+            length = math.hypot(d[0], d[1])
+            if length == 0 or abs(d[0] * (b - a)[1] - d[1] * (b - a)[0]) / length < tolerance:
+                del keep[k]
+                changed = True
+                break
+    return ring[keep]
+
+
+def min_width(ring: np.ndarray) -> float:
+    """The convex polygon's minimum width: the narrowest gap between two parallel lines
+    that hold it (the largest distance of a vertex from the line of an edge, least over
+    edges)."""
+    ring = np.asarray(ring, dtype=np.float64)
+    edges = np.roll(ring, -1, axis=0) - ring
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    ok = lengths > 0
+    rel = ring[None, :, :] - ring[:, None, :]  # vertex j from edge start i
+    cross = edges[:, None, 0] * rel[:, :, 1] - edges[:, None, 1] * rel[:, :, 0]
+    heights = np.abs(cross).max(axis=1)[ok] / lengths[ok]
+    return float(heights.min()) if len(heights) else 0.0
+
+
+def mass_properties(pieces: tuple[np.ndarray, ...]) -> tuple[float, np.ndarray, float]:
+    """(area, centroid, polar second moment of area about the centroid) of the pieces as
+    one uniform lamina (pieces do not overlap): multiply the last by mass / area for the
+    moment of inertia."""
+    area = 0.0
+    first = np.zeros(2)
+    polar = 0.0  # about the origin
+    for ring in pieces:
+        x, y = ring[:, 0], ring[:, 1]
+        x1, y1 = np.roll(x, -1), np.roll(y, -1)
+        cross = x * y1 - x1 * y
+        area += 0.5 * float(cross.sum())
+        first += np.array([np.sum((x + x1) * cross), np.sum((y + y1) * cross)]) / 6.0
+        polar += float(np.sum((x * x + x * x1 + x1 * x1 + y * y + y * y1 + y1 * y1) * cross)) / 12.0
+    if area <= 0:
+        return 0.0, np.zeros(2), 0.0
+    centroid = first / area
+    return area, centroid, polar - area * float(centroid @ centroid)

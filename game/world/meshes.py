@@ -1,0 +1,89 @@
+"""The meshes entities draw, and the colliders made from them when the world is built.
+
+The physics gets plain data (`Collider`: convex vertex lists and mass properties), computed
+here once from the mesh the renderer draws, at the same size and placement, so the drawn
+shape is the simulated one. The silhouette is the mesh projected along z (see
+`game.assets.silhouette`). Mass properties are those of the mesh as a solid of uniform
+density where the mesh is closed (its volume is defined): the centre of mass and the moment
+about the z axis through it; for an open mesh, those of the silhouette as a uniform lamina.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from game.assets import BALL_MESH, BOARD_MESH
+from game.assets import silhouette as sil
+from game.assets.mesh import MeshData, caster_mesh, load_mesh
+from game.assets.placement import Placement
+from game.config.schema import BallCollider, BallConfig, BoardCollider, MeshConfig, SwingConfig
+from game.world.components import Collider, MeshRef
+
+#: Above this many triangles the silhouette's pieces come from the shadow caster (at most
+#: 2,000 triangles, the same bounds): the union of a million triangles takes seconds.
+OUTLINE_TRIANGLES = 20_000
+
+
+def mesh_ref(cfg: MeshConfig | None, default: Path, size: tuple[float, float, float]) -> MeshRef:
+    """The mesh an entity draws: the scene's file and placement, or the shipped `default`
+    as it has always been drawn (stretched to `size`)."""
+    if cfg is None:
+        return MeshRef(default, size)
+    return MeshRef(cfg.file, size, Placement(cfg.fit, cfg.up, cfg.rotate))
+
+
+def ball_collider(cfg: BallConfig) -> Collider | None:
+    """None for a sphere (a circle of `radius`); else the ball mesh's hull or pieces."""
+    if cfg.collider is BallCollider.SPHERE:
+        return None
+    d = 2 * cfg.radius
+    ref = mesh_ref(cfg.mesh, BALL_MESH, (d, d, d))
+    return _collider(ref, cfg.mass, hull=cfg.collider is BallCollider.HULL)
+
+
+def board_collider(cfg: SwingConfig) -> Collider | None:
+    """None for the rounded box; else the board mesh's outline as convex pieces."""
+    if cfg.collider is BoardCollider.BOX:
+        return None
+    return _collider(mesh_ref(cfg.mesh, BOARD_MESH, cfg.board), cfg.mass, hull=False)
+
+
+def _collider(ref: MeshRef, mass: float, hull: bool) -> Collider:
+    mesh = load_mesh(ref.path, ref.size, placement=ref.placement)
+    if hull:
+        pieces: tuple[np.ndarray, ...] = (sil.convex_hull(mesh.positions),)
+    else:
+        outline = mesh
+        if mesh.triangle_count > OUTLINE_TRIANGLES:
+            outline = caster_mesh(ref.path, ref.size, placement=ref.placement)
+        pieces = sil.convex_pieces(outline.positions, outline.indices)
+    area, centroid, polar = sil.mass_properties(pieces)
+    centre, moment = centroid, mass / area * polar if area > 0 else 0.0
+    solid = _solid(mesh, mass)
+    if solid is not None:
+        centre, moment = solid
+    return Collider(
+        pieces=tuple(tuple((float(x), float(y)) for x, y in p) for p in pieces),
+        center=(float(centre[0]), float(centre[1])),
+        moment=float(moment),
+        min_width=min(sil.min_width(p) for p in pieces),
+    )
+
+
+def _solid(mesh: MeshData, mass: float) -> tuple[np.ndarray, float] | None:
+    """(centre of mass x, y; moment about z through it) of a closed mesh as a uniform solid,
+    or None where the mesh is open or has no volume."""
+    if not mesh.closed:
+        return None
+    import trimesh
+
+    solid = trimesh.Trimesh(
+        np.asarray(mesh.positions, dtype=np.float64), np.asarray(mesh.indices), process=False
+    )
+    props = solid.mass_properties
+    volume = float(props["volume"])
+    if not volume > 0:
+        return None
+    return np.asarray(props["center_mass"])[:2], mass / volume * float(props["inertia"][2][2])
