@@ -18,22 +18,12 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import materials
+from game.assets.formats import FORMAT_NAMES, SUFFIXES
 from game.assets.objfile import read_obj
 from game.assets.rawmesh import RawMesh, RawPart
 from game.assets.textfile import as_utf8
 from game.errors import AssetError
 
-#: What `read_mesh` reads, by file suffix.
-SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf")
-FORMAT_NAMES = {
-    ".obj": "OBJ",
-    ".stl": "STL",
-    ".ply": "PLY",
-    ".off": "OFF",
-    ".glb": "GLB",
-    ".gltf": "glTF",
-    ".3mf": "3MF",
-}
 log = logging.getLogger(__name__)
 
 

@@ -20,11 +20,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from game.assets import BALL_MESH, finders
-from game.assets.mesh import check_mesh, load_mesh
-from game.assets.meshfiles import SUFFIXES
+from game.assets import BALL_MESH, BOARD_MESH, finders
+from game.assets.formats import SUFFIXES
 from game.assets.placement import Placement
-from game.assets.silhouette import has_area
 from game.config.params import Kind, Param
 from game.config.reader import REQUIRED, Table
 from game.config.schema import (
@@ -233,6 +231,8 @@ def _mesh(t: Table, name: str = "mesh") -> MeshConfig | None:
     else:
         raise t.error(name, value, _MESH_FORMS)
     if finders.asset_name(cfg.file) is None:  # the shipped meshes are trusted
+        from game.assets.mesh import check_mesh  # only for a scene that names a mesh file
+
         try:
             check_mesh(cfg.file)
         except AssetError as exc:
@@ -264,6 +264,9 @@ def _check_silhouette(
 ) -> None:
     """A collider from a mesh needs a silhouette: the mesh, placed as it is drawn, must
     cover some area seen along z (a flat sheet in x-z does not)."""
+    from game.assets.mesh import load_mesh
+    from game.assets.silhouette import has_area
+
     placement = Placement() if mesh is None else Placement(mesh.fit, mesh.up, mesh.rotate)
     data = load_mesh(default if mesh is None else mesh.file, size, placement=placement)
     if not has_area(data.positions, data.indices):
@@ -286,6 +289,8 @@ def _swing(t: Table) -> SwingConfig:
             continue
         values[p.key] = read_param(t, p, getattr(d, p.key))
     cfg = SwingConfig(**values, mesh=_mesh(t), material=_material(t.table("material"), d.material))
+    if cfg.collider is not BoardCollider.BOX:
+        _check_silhouette(t, cfg.collider, cfg.mesh, BOARD_MESH, cfg.board)
     half_thickness = cfg.board[1] / 2
     if cfg.corner_radius > half_thickness:
         raise t.error(

@@ -11,15 +11,17 @@ about the z axis through it; for an open mesh, those of the silhouette as a unif
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH
-from game.assets import silhouette as sil
-from game.assets.mesh import MeshData, caster_mesh, load_mesh
 from game.assets.placement import Placement
 from game.config.schema import BallCollider, BallConfig, BoardCollider, MeshConfig, SwingConfig
 from game.world.components import Collider, MeshRef
+
+if TYPE_CHECKING:
+    from game.assets.mesh import MeshData
 
 #: Above this many triangles the silhouette's pieces come from the shadow caster (at most
 #: 2,000 triangles, the same bounds): the union of a million triangles takes seconds.
@@ -51,6 +53,10 @@ def board_collider(cfg: SwingConfig) -> Collider | None:
 
 
 def _collider(ref: MeshRef, mass: float, hull: bool) -> Collider:
+    # Imported here: a scene of spheres and boxes (`simulate` on the default) needs none.
+    from game.assets import silhouette as sil
+    from game.assets.mesh import caster_mesh, load_mesh
+
     mesh = load_mesh(ref.path, ref.size, placement=ref.placement)
     if hull:
         pieces: tuple[np.ndarray, ...] = (sil.convex_hull(mesh.positions),)
