@@ -3,8 +3,9 @@
 A scene's mesh files are parsed at load, so a scene naming a broken mesh is refused there,
 in the config's voice (`scene.toml: ball.mesh: horse.ply: problem`), by every command alike.
 Its images are only checked at load to exist: building the picture must fail with an
-AssetError naming the file and the problem, and the commands exit 2 with that one paragraph. Images that are merely unusual (1x1, grey,
-16-bit, paletted, wider than the GL texture limit) must render. At run time (a file dropped
+AssetError naming the file and the problem, and the commands exit 2 with that one
+paragraph. Images that are merely unusual (1x1, grey, 16-bit, paletted, wider than the GL
+texture limit) must render. At run time (a file dropped
 on the window, a texture in the cycle that broke) the app shows a HUD message and changes
 nothing.
 """
