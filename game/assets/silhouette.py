@@ -6,9 +6,10 @@ silhouette is the projection of the mesh onto the x-y plane (what the camera see
 front), not its z = 0 slice, which would miss a spout or a handle off the middle plane.
 
 `convex_hull` is scipy's Qhull on the projected vertices. `convex_pieces` is the union of
-the projected triangles (shapely, snapped to a grid of 1e-6 of the size so shared edges
-close), holes filled (a ring collides as a disc), split into convex pieces by Chipmunk's
-approximate convex decomposition (pymunk.autogeometry) to within `CONCAVITY` of the size.
+the projected triangles (shapely; of a closed mesh only those facing +z, which cover the
+same silhouette in half the time), holes filled (a ring collides as a disc), split into
+convex pieces by Chipmunk's approximate convex decomposition (pymunk.autogeometry) to
+within `CONCAVITY` of the size.
 `mass_properties` and `min_width` are the planar geometry the physics needs of them.
 """
 
@@ -23,7 +24,7 @@ import numpy as np
 CONCAVITY = 2e-3
 #: Vertices closer than this fraction of the size to a straight line are dropped.
 FLAT = 1e-5
-#: Snapping grid of the union, as a fraction of the size.
+#: Triangles and outline parts smaller than this fraction of the size, squared, are dropped.
 GRID = 1e-6
 
 
@@ -48,9 +49,13 @@ def convex_hull(positions: np.ndarray) -> np.ndarray:
     return _drop_flat(ring, FLAT * float(np.ptp(xy, axis=0).max()))
 
 
-def convex_pieces(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, ...]:
+def convex_pieces(
+    positions: np.ndarray, faces: np.ndarray, closed: bool = False
+) -> tuple[np.ndarray, ...]:
     """The silhouette of a triangle mesh (its faces projected onto x-y) as convex
-    counter-clockwise polygons, (k, 2) float64 each; () for a mesh seen edge-on."""
+    counter-clockwise polygons, (k, 2) float64 each; () for a mesh seen edge-on. `closed`:
+    the mesh is watertight and wound counter-clockwise from outside, so the faces turned
+    toward +z alone cover the silhouette."""
     import shapely  # type: ignore[import-untyped]
     from pymunk import autogeometry
 
@@ -59,17 +64,19 @@ def convex_pieces(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray,
     if not size > 0:
         return ()
     tri = xy[np.asarray(faces)]
-    area = 0.5 * np.abs(
+    signed = 0.5 * (
         (tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])
         - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1])
     )
-    tri = tri[area > (GRID * size) ** 2]  # triangles seen edge-on cover nothing
+    tiny = (GRID * size) ** 2
+    keep = signed > tiny if closed else np.abs(signed) > tiny  # edge-on ones cover nothing
+    tri = tri[keep]
     if len(tri) == 0:
         return ()
-    union = shapely.union_all(shapely.polygons(tri), grid_size=GRID * size)
+    union = shapely.union_all(shapely.polygons(tri))
     pieces: list[np.ndarray] = []
     for polygon in getattr(union, "geoms", [union]):
-        if polygon.geom_type != "Polygon" or polygon.is_empty:
+        if polygon.geom_type != "Polygon" or polygon.is_empty or polygon.area <= tiny:
             continue
         outline = shapely.Polygon(polygon.exterior).simplify(FLAT * size)
         ring = np.asarray(outline.exterior.coords, dtype=np.float64)[:-1]

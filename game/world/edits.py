@@ -180,13 +180,16 @@ class Editor:
 def _paint_over_mesh_looks(world: World, changes: Sequence[Change]) -> bool:
     """A material whose colour or texture an edit changed takes the scene's look: with
     `Look.MESH` the mesh file's own colours would hide the edit. True if any switched (the
-    switch is part of the edit's changes, so undo puts it back)."""
+    switch is part of the edit's changes, so undo puts it back; an edit that changed the
+    look too, such as that undo, is left as it is)."""
     switched = False
+    changed = {c.path for c in changes}
     for change in changes:
         owner, _, key = change.path.rpartition(".")
         if key in ("color", "texture") and owner.endswith(".material"):
             look = f"{owner}.look"
-            if state.get(world, look) is Look.MESH:
+            # An edit that set the look itself (undo, redo putting one back) keeps it.
+            if look not in changed and state.get(world, look) is Look.MESH:
                 state.put(world, look, Look.SCENE)
                 switched = True
     return switched

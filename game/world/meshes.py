@@ -24,8 +24,8 @@ if TYPE_CHECKING:
     from game.assets.mesh import MeshData
 
 #: Above this many triangles the silhouette's pieces come from the shadow caster (at most
-#: 2,000 triangles, the same bounds): the union of a million triangles takes seconds.
-OUTLINE_TRIANGLES = 20_000
+#: 2,000 triangles, the same bounds): the union takes about 0.1 s per 1,000 triangles.
+OUTLINE_TRIANGLES = 4_000
 
 
 def mesh_ref(cfg: MeshConfig | None, default: Path, size: tuple[float, float, float]) -> MeshRef:
@@ -64,7 +64,7 @@ def _collider(ref: MeshRef, mass: float, hull: bool) -> Collider:
         outline = mesh
         if mesh.triangle_count > OUTLINE_TRIANGLES:
             outline = caster_mesh(ref.path, ref.size, placement=ref.placement)
-        pieces = sil.convex_pieces(outline.positions, outline.indices)
+        pieces = sil.convex_pieces(outline.positions, outline.indices, outline.closed)
     area, centroid, polar = sil.mass_properties(pieces)
     centre, moment = centroid, mass / area * polar if area > 0 else 0.0
     solid = _solid(mesh, mass)

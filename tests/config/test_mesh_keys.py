@@ -201,3 +201,20 @@ def test_a_scene_mesh_is_parsed_once_and_shipped_meshes_not_at_all(
         mesh_module.load_mesh(m.path, m.size, placement=m.placement)
         mesh_module.load_mesh(m.path, m.size, lod="caster", placement=m.placement)
     assert [c.name for c in calls] == ["tower.stl"]
+
+
+def test_undo_through_the_editor_keeps_the_mesh_look(write_scene) -> None:
+    """Undo is an edit too: putting the colour back with its look must not switch the look
+    to the scene's again."""
+    from game.world.history import History
+
+    world = build_world(load_scene(write_scene(_ball(f"'{PAINTED}'", "ka = 0.4"))))
+    history = History()
+    editor = Editor(Env(history=history))
+    editor.listeners.append(history.record)
+    editor.perform(world, "color_next")
+    assert world.ball is not None and world.ball.material.look is Look.SCENE
+    editor.perform(world, "undo", 1)
+    assert world.ball.material.look is Look.MESH
+    editor.perform(world, "redo", 1)
+    assert world.ball.material.look is Look.SCENE
