@@ -231,10 +231,10 @@ class Document:
         path, world, data = target
         old = self._world()
         ui, keep = world.ui, old.ui
-        ui.show_panel, ui.show_help, ui.show_hud, ui.watch = (
+        ui.show_panel, ui.show_help, ui.hud, ui.watch = (
             keep.show_panel,
             keep.show_help,
-            keep.show_hud,
+            keep.hud,
             keep.watch,
         )
         ui.messages = keep.messages

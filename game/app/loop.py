@@ -28,6 +28,8 @@ from game.assets import SHIPPED_TEXTURES
 from game.assets.image import load_image
 from game.config.keys import Bindings
 from game.errors import UserError
+from game.systems.camera import CameraSystem
+from game.systems.hud.layout import Rect, scene_rect, to_pixels
 from game.systems.hud.overlay import Hud
 from game.systems.hud.prompt import PromptView
 from game.systems.hud.text import FrameTimes
@@ -44,6 +46,8 @@ if TYPE_CHECKING:
 
 #: A frame longer than this (a stall, a debugger) is taken as this long.
 MAX_FRAME_DT = 0.25
+#: The colour of the window's strip under the editing panel (its own background's).
+PANEL_STRIP = (0.06, 0.06, 0.07)
 
 
 @dataclass
@@ -96,7 +100,7 @@ class App:
         if self.recorder is not None:
             self.editor.listeners.append(self.recorder.on_outcome)
         self.input = InputSystem(bindings, self.editor, clock=clock)
-        self.hud = Hud(bindings)
+        self.camera = CameraSystem()
         self.panel: Panel | None = None
         if self.options.panel:
             try:
@@ -105,6 +109,7 @@ class App:
                 self.options.messages.append(f"no editing panel: {exc}")
             else:
                 self.panel = Panel(self.ctx, self.editor)
+        self.hud = Hud(bindings, panel=self.panel is not None)
         self.times = FrameTimes()
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
         self.samples: list[tuple[float, ...]] | None = None
@@ -159,6 +164,10 @@ class App:
         w, h = self.window.get_framebuffer_size()
         return int(w), int(h)
 
+    def view_rect(self) -> Rect:
+        """The 3D view's rectangle in window units: the window, less the panel when shown."""
+        return scene_rect(self.window_size(), self._shown_panel() is not None)
+
     # -- pyglet events -------------------------------------------------------------------
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
         """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
@@ -212,7 +221,7 @@ class App:
         panel = self._shown_panel()
         if panel is not None:
             panel.feed_button(x, y, button, False, modifiers)
-        self.input.on_mouse_release(self.world, x, y, button, modifiers, self.window_size())
+        self.input.on_mouse_release(self.world, x, y, button, modifiers, self.view_rect())
 
     def on_mouse_drag(
         self, x: float, y: float, dx: float, dy: float, buttons: int, modifiers: int
@@ -220,7 +229,7 @@ class App:
         panel = self._shown_panel()
         if panel is not None:
             panel.feed_motion(x, y)
-        self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers, self.window_size())
+        self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers, self.view_rect())
 
     def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
         panel = self._shown_panel()
@@ -267,23 +276,28 @@ class App:
         if self.recorder is not None:
             self.recorder.ran(self.last_report.steps)
         self.input.update(world)
-        t1 = time.perf_counter()
         fw, fh = self.framebuffer_size()
         ww, wh = self.window_size()
+        view = self.view_rect()
+        self.camera.update(world, dt, view[2] / max(view[3], 1.0))
+        t1 = time.perf_counter()
         ctx = self.ctx
         if fw <= 0 or fh <= 0 or ww <= 0 or wh <= 0:  # minimised
             self.times.add(wall, t1 - t0, 0.0, 0.0, 0.0)
             self._serve_requests(drawn=False)
             return
         screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
-        self.render.update(world, screen, (0, 0, fw, fh))
+        pixels = to_pixels(view, (ww, wh), (fw, fh))
+        if pixels != (0, 0, fw, fh):  # the panel's strip: cleared, the 3D view beside it
+            screen.clear(*PANEL_STRIP, 1.0, viewport=(0, 0, fw, fh))
+        self.render.update(world, screen, pixels)
         t2 = time.perf_counter()
         screen.use()
         ctx.viewport = (0, 0, fw, fh)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.hud.update(world, self.times, self.clock(), (ww, wh))
+        self.hud.update(world, self.times, self.clock(), view)
         self.hud.draw(world)
         self.prompt.update(self._prompt_lines(), (ww, wh))
         self.prompt.draw()

@@ -24,6 +24,7 @@ from game.errors import UserError
 from game.systems.physics import PhysicsSystem
 from game.world import state
 from game.world.build import build_world
+from game.world.components import HudMode
 from game.world.digest import state_hash
 from game.world.edits import Editor, Env, Refused
 from game.world.history import History
@@ -128,7 +129,7 @@ def _clear_app_requests(world: World) -> None:
 
 def _build(path: Path, data: bytes) -> World:
     world = build_world(load_scene(path, data))
-    world.ui.show_hud = False
+    world.ui.hud = HudMode.OFF
     return world
 
 

@@ -25,6 +25,9 @@ from game.world.world import World
 
 MAX_SIDE = 8192
 ANIMATED_SUFFIXES = (".gif", ".webp")
+#: The camera moves in steps of the app's headless frame (1/60 s), so a still at T and a
+#: video's frame at T show what `swingball play --headless` shows T seconds in.
+CAMERA_STEP = 1.0 / 60.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -102,11 +105,42 @@ class Clockwork:
         self.world.clock.alpha = min(1.0, max(0.0, alpha))
 
 
+class Director:
+    """Physics and the camera together: `advance(t)` brings both to time t (never back),
+    moving the camera (follow, glides) in CAMERA_STEP frames as the app does."""
+
+    def __init__(self, world: World, aspect: float) -> None:
+        from game.systems.camera import CameraSystem
+
+        self.world = world
+        self.clock = Clockwork(world)
+        self.camera = CameraSystem()
+        self.aspect = aspect
+        self.frames = -1
+        self.time = 0.0
+
+    def advance(self, t: float) -> None:
+        if self.frames < 0:  # the first frame: the camera settles on its start
+            self.clock.seek(0.0)
+            self.camera.update(self.world, 0.0, self.aspect)
+            self.frames = 0
+        while (self.frames + 1) * CAMERA_STEP <= t + 1e-9:
+            self.frames += 1
+            now = self.frames * CAMERA_STEP
+            self.clock.seek(now)
+            self.camera.update(self.world, now - self.time, self.aspect)
+            self.time = now
+        self.clock.seek(t)
+        if t > self.time:
+            self.camera.update(self.world, t - self.time, self.aspect)
+            self.time = t
+
+
 def run(args: argparse.Namespace) -> int:
     _check(args)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))
-    clock = Clockwork(world)
+    director = Director(world, size[0] / size[1])
     from game.systems.render import RenderSystem, create_headless, read_pixels
 
     ctx, fbo = create_headless(size)
@@ -116,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
     said: set[str] = set()
 
     def frame(t: float) -> np.ndarray:
-        clock.seek(t)
+        director.advance(t)
         renderer.update(world, fbo, viewport)
         problems = renderer.problems()
         if problems:

@@ -108,6 +108,7 @@ _PRETTY = {
     "MIDDLE_CLICK": "middle click",
     "WHEEL": "wheel",
 }
+_PRETTY.update({f"NUM_{i}": f"Num{i}" for i in range(10)}, NUM_DECIMAL="Num.", NUM_ENTER="NumEnter")
 GESTURES: tuple[str, ...] = (
     "LEFT_DRAG",
     "RIGHT_DRAG",

@@ -372,6 +372,12 @@ class CameraConfig:
     position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
     target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
     fov_y: float = param(45.0, lo=5.0, hi=150.0, unit="degrees", help="vertical field of view")
+    follow: bool = param(
+        False,
+        label="follow camera",
+        help="keep the ball and the board it is on in view",
+        widget=Widget.CHECKBOX,
+    )
 
 
 @dataclass(frozen=True)

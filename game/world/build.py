@@ -151,7 +151,9 @@ def build_world(cfg: SceneConfig) -> World:
     return World(
         entities=entities,
         lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
-        camera=Camera(cfg.camera.position, cfg.camera.target, cfg.camera.fov_y),
+        camera=Camera(
+            cfg.camera.position, cfg.camera.target, cfg.camera.fov_y, follow=cfg.camera.follow
+        ),
         render=RenderSettings(
             shading=ShadingMode(r.shading),
             shadows=r.shadows,
@@ -177,6 +179,21 @@ def build_world(cfg: SceneConfig) -> World:
         config=cfg,
         ball_speed=s.ball_speed,
     )
+
+
+def _camera_config(world: World) -> CameraConfig:
+    """The camera to save. A following camera's target moves with the ball every frame; what
+    the user set is its offset (orbit, zoom), saved from the scene's start target, so the
+    saved scene starts where this one did and does not change from frame to frame."""
+    from game.world.rig import follow_offset
+
+    cam = world.camera
+    if not cam.follow:
+        return CameraConfig(cam.position, cam.target, cam.fov_y, follow=False)
+    target = world.config.camera.target
+    offset = follow_offset(world)
+    position = (target[0] + offset[0], target[1] + offset[1], target[2] + offset[2])
+    return CameraConfig(position, target, cam.fov_y, follow=True)
 
 
 def world_to_config(world: World) -> SceneConfig:
@@ -216,7 +233,7 @@ def world_to_config(world: World) -> SceneConfig:
         ball=ball,
         swings=swings,
         lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
-        camera=CameraConfig(world.camera.position, world.camera.target, world.camera.fov_y),
+        camera=_camera_config(world),
         floor=floor,
         scene=SceneSettings(background=r.background, ambient=r.ambient),
         render=RenderConfig(

@@ -252,6 +252,8 @@ class Camera:
     target: Vec3
     fov_y: float  # degrees
     up: Vec3 = (0.0, 1.0, 0.0)
+    #: Keep the ball and the board it is on in view (`game.world.rig`).
+    follow: bool = False
 
 
 @dataclass
@@ -367,6 +369,47 @@ class Answer(Enum):
 
 
 @dataclass
+class CameraRig:
+    """The follow camera's and the view glides' state between frames (`game.world.rig`).
+
+    View actions set `turn` or `frame`; the rig glides the camera there and clears them.
+    """
+
+    #: The smoothed point the follow camera looks at, and its rate; None: cut to the goal.
+    look: Vec3 | None = None
+    look_rate: Vec3 = (0.0, 0.0, 0.0)
+    #: How far from the view's middle the ball may be (fractions of the half-width and
+    #: half-height): HARD_LIMIT, or more while a glide onto the ball brings it in.
+    limit: tuple[float, float] | None = None
+    #: The ball's velocity, low-passed (the follow camera leads the ball by it).
+    lead: Vec3 = (0.0, 0.0, 0.0)
+    #: The camera's offset from its target while following, kept exactly from frame to frame
+    #: (re-adding a difference of floats would drift), and the pose the rig last set: a
+    #: camera found elsewhere was moved by an edit (orbit, zoom, reset), its offset taken anew.
+    offset: Vec3 | None = None
+    placed: tuple[Vec3, Vec3] | None = None
+    #: The ball's position last frame, the respawn count and the clock then (to see cuts).
+    ball: Vec3 | None = None
+    respawns: int = 0
+    time: float = 0.0
+    #: (yaw, pitch) radians to turn the camera to.
+    turn: tuple[float, float] | None = None
+    #: A box (lo, hi) to frame: the camera glides to its centre and the distance fitting it.
+    frame: tuple[Vec3, Vec3] | None = None
+    #: Rates of the glide: distance (log), yaw, pitch; and of the target.
+    orbit_rate: Vec3 = (0.0, 0.0, 0.0)
+    target_rate: Vec3 = (0.0, 0.0, 0.0)
+
+
+class HudMode(Enum):
+    """How much the HUD says: fps, time, ball speed and the selection; everything; nothing."""
+
+    SHORT = "short"
+    LONG = "long"
+    OFF = "off"
+
+
+@dataclass
 class UiState:
     """What the user is editing and looking at; written by input, read by HUD and render."""
 
@@ -374,7 +417,7 @@ class UiState:
     light_index: int = 0
     show_help: bool = False
     show_panel: bool = False
-    show_hud: bool = True
+    hud: HudMode = HudMode.SHORT
     #: The open question, if any (Esc closes it first).
     prompt: Prompt | None = None
     #: What has been typed into the HUD's open line (without the panel).

@@ -24,13 +24,14 @@ from game.config.actions import ACTIONS, Gesture
 from game.config.params import Kind, Param
 from game.config.schema import MAX_LIGHTS, PARAMS, Look, ShadingMode, param_at
 from game.errors import AssetError, UserError
-from game.world import state
+from game.world import framing, rig, state
 from game.world import view as cam
 from game.world.components import (
     Answer,
     Camera,
     Color,
     DirectionalLight,
+    HudMode,
     Prompt,
     Selection,
     Target,
@@ -496,20 +497,65 @@ def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
 
 def _reset_view(world: World) -> str:
     c = world.config.camera
-    world.camera = Camera(c.position, c.target, c.fov_y)
+    world.camera = Camera(c.position, c.target, c.fov_y, follow=c.follow)
+    rig.cancel_glide(world.rig)
     return "view reset"
 
 
 def _orbit(world: World, value: Any, env: Env) -> str:
+    rig.cancel_glide(world.rig)
     return _camera_move(world, lambda c: cam.orbit(c, value[0], value[1]))
 
 
 def _pan(world: World, value: Any, env: Env) -> str:
-    return _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
+    """Pan; the follow camera would pull the view straight back, so panning turns it off."""
+    rig.cancel_glide(world.rig)
+    message = _follow_off(world)
+    _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
+    return message
 
 
 def _zoom(world: World, clicks: float) -> str:
+    rig.cancel_glide(world.rig)
     return _camera_move(world, lambda c: cam.zoom(c, clicks))
+
+
+def _follow_off(world: World) -> str:
+    if not world.camera.follow:
+        return ""
+    world.camera.follow = False
+    return "follow camera off"
+
+
+def _follow(world: World) -> str:
+    if world.ball is None and not world.camera.follow:
+        raise Refused("this scene has no ball to follow")
+    return _toggle(world, "camera.follow")
+
+
+def _view_preset(world: World, preset: framing.ViewPreset) -> str:
+    """Glide to a fixed orientation, keeping the distance (and the follow, if on)."""
+    world.rig.turn = preset.angles
+    return f"{preset.value} view"
+
+
+def _view_chain(world: World) -> str:
+    box = framing.chain_box(world)
+    if box is None:
+        raise Refused("this scene has nothing to view")
+    off = _follow_off(world)
+    world.rig.frame = box
+    return "whole chain" + (" (follow camera off)" if off else "")
+
+
+def _focus(world: World) -> str:
+    """Frame the selection; focusing the followed ball only brings the camera closer."""
+    box = framing.selection_box(world)
+    if box is None:
+        raise Refused(f"{describe(world)} has no place in the scene to focus on")
+    off = "" if world.ui.selected.target is Target.BALL else _follow_off(world)
+    world.rig.frame = box
+    return f"focus on {describe(world)}" + (" (follow camera off)" if off else "")
 
 
 # -- the table -----------------------------------------------------------------------------
@@ -532,6 +578,12 @@ def _reset(world: World) -> str:
 
 def _toggle_ui(world: World, attr: str) -> str:
     setattr(world.ui, attr, not getattr(world.ui, attr))
+    return ""
+
+
+def _cycle_hud(world: World) -> str:
+    modes = list(HudMode)
+    world.ui.hud = modes[(modes.index(world.ui.hud) + 1) % len(modes)]
     return ""
 
 
@@ -632,7 +684,7 @@ def _key(run: Callable[[World], str]) -> Handler:
 _HANDLERS: dict[str, Handler] = {
     "help": _key(lambda w: _toggle_ui(w, "show_help")),
     "panel": _key(lambda w: _toggle_ui(w, "show_panel")),
-    "hud": _key(lambda w: _toggle_ui(w, "show_hud")),
+    "hud": _key(_cycle_hud),
     "screenshot": lambda w, v, e: _screenshot(w, e),
     "save": lambda w, v, e: _save(w, e),
     "quit": _key(_quit),
@@ -687,6 +739,12 @@ _HANDLERS: dict[str, Handler] = {
     "gizmos": _key(lambda w: _toggle(w, "render.gizmos")),
     "shadow_debug": _key(lambda w: _toggle(w, "render.shadow_debug")),
     "physics_debug": _key(lambda w: _toggle(w, "render.physics_debug")),
+    "follow": _key(_follow),
+    "view_chain": _key(_view_chain),
+    "view_front": _key(lambda w: _view_preset(w, framing.ViewPreset.FRONT)),
+    "view_side": _key(lambda w: _view_preset(w, framing.ViewPreset.SIDE)),
+    "view_top": _key(lambda w: _view_preset(w, framing.ViewPreset.TOP)),
+    "focus": _key(_focus),
     "view_reset": _key(_reset_view),
     "zoom_in": _key(lambda w: _zoom(w, ACTIONS["zoom_in"].steps)),
     "zoom_out": _key(lambda w: _zoom(w, ACTIONS["zoom_out"].steps)),

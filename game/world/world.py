@@ -8,6 +8,7 @@ from pathlib import Path
 from game.config.schema import SceneConfig
 from game.world.components import (
     Camera,
+    CameraRig,
     Clock,
     DirectionalLight,
     Entity,
@@ -35,6 +36,8 @@ class World:
     stats: RunStats = field(default_factory=RunStats)
     ui: UiState = field(default_factory=UiState)
     requests: Requests = field(default_factory=Requests)
+    #: The follow camera's and view glides' state (`game.world.rig`); not saved.
+    rig: CameraRig = field(default_factory=CameraRig)
     #: Multiplier the user sets on the ball's speed (launch and live pushes).
     ball_speed: float = 1.0
     #: Incremented whenever entities or lights are added or removed (the methods below) and

@@ -19,9 +19,10 @@ from game.app.loop import App, AppOptions
 from game.app.window import open_window
 from game.config.loader import load_scene
 from game.systems.input.bindings import load_key_bindings
+from game.world import framing
 from game.world import view as cam
 from game.world.build import build_world
-from game.world.components import Camera, Prompt, Selection
+from game.world.components import Camera, HudMode, Prompt, Selection
 from game.world.edits import (
     LIGHT_PRESETS,
     PRESETS,
@@ -30,6 +31,7 @@ from game.world.edits import (
     Env,
     light_angles,
 )
+from game.world.framing import ViewPreset
 from game.world.history import History
 from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS
 from game.world.world import World
@@ -219,6 +221,26 @@ def _check_view_reset(b: World, a: World, e: Env) -> None:
     )
 
 
+def _check_hud(b: World, a: World, e: Env) -> None:
+    assert (b.ui.hud, a.ui.hud) == (HudMode.SHORT, HudMode.LONG)
+
+
+def _check_view_preset(preset: ViewPreset) -> Check:
+    def check(b: World, a: World, e: Env) -> None:
+        assert b.rig.turn is None and a.rig.turn == preset.angles
+        assert a.camera.follow == b.camera.follow  # a turn keeps following
+
+    return check
+
+
+def _check_view_chain(b: World, a: World, e: Env) -> None:
+    assert a.rig.frame == framing.chain_box(a) and not a.camera.follow
+
+
+def _check_focus(b: World, a: World, e: Env) -> None:
+    assert a.rig.frame == framing.selection_box(a) and a.camera.follow  # the ball: still followed
+
+
 def _check_zoom_in(b: World, a: World, e: Env) -> None:
     assert close(_distance(a), 0.9 * _distance(b), 1e-09)
 
@@ -284,7 +306,7 @@ def prepare(action: str, world: World, editor: Editor) -> None:
 EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "help": (None, _toggled("ui.show_help")),
     "panel": (None, _toggled("ui.show_panel")),
-    "hud": (None, _toggled("ui.show_hud")),
+    "hud": (None, _check_hud),
     "screenshot": (
         None,
         _check_screenshot,
@@ -381,6 +403,12 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "gizmos": (None, _toggled("render.gizmos")),
     "shadow_debug": (None, _toggled("render.shadow_debug")),
     "physics_debug": (None, _toggled("render.physics_debug")),
+    "follow": (None, _toggled("camera.follow")),
+    "view_chain": (None, _check_view_chain),
+    "view_front": (None, _check_view_preset(ViewPreset.FRONT)),
+    "view_side": (None, _check_view_preset(ViewPreset.SIDE)),
+    "view_top": (None, _check_view_preset(ViewPreset.TOP)),
+    "focus": (None, _check_focus),
     "view_reset": (
         _setup_camera_moved,
         _check_view_reset,

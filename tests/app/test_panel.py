@@ -145,6 +145,7 @@ def test_colour_swatch_opens_a_picker_that_edits_the_colour(app: App) -> None:
 
 def test_captured_mouse_does_not_move_the_camera(app: App) -> None:
     w = app.world
+    w.camera.follow = False  # only the mouse could move it now
     camera = (w.camera.position, w.camera.target)
     x, y = _point(app, "window", 0.5)
     dispatch(app.window, "on_mouse_motion", x, y, 0, 0)
@@ -227,3 +228,63 @@ def test_texture_chooser_and_file_buttons(app: App) -> None:
     assert app.saved and app.saved[-1] == app.input.env.save_path.resolve()
     click(app, "screenshot")
     assert app.screenshots
+
+
+def test_view_section_follows_and_turns_the_camera(app: App) -> None:
+    w = app.world
+    assert w.camera.follow
+    click(app, "follow")
+    assert not w.camera.follow
+    click(app, "follow")
+    assert w.camera.follow
+    click(app, "view:view_front")
+    assert w.rig.turn == (0.0, 0.0) or w.rig.turn is None  # set, and maybe already reached
+    for _ in range(60):
+        app.frame()
+    assert abs(cam_yaw(app)) < 1e-6
+    click(app, "view:view_chain")
+    assert not w.camera.follow and "whole chain" in app.hud.texts["messages"]
+
+
+def cam_yaw(app: App) -> float:
+    from game.world import view
+
+    return view.spherical(app.world.camera)[1]
+
+
+def test_the_3d_view_gives_the_panel_its_strip(app: App) -> None:
+    """With the panel shown the scene is drawn beside it, not under it: the camera's aspect
+    is the free area's, a click on the ball there picks it, a click beside the panel does not."""
+    import numpy as np
+
+    from game.systems.render.camera import look_at
+    from game.world import view
+    from game.world.selection import BACKGROUND, BALL
+
+    w = app.world
+    w.camera.follow = False  # a still camera: the ball's projection holds between frames
+    vx, vy, vw, vh = app.view_rect()
+    panel_left = app.panel.rects["window"][0]
+    assert vx + vw <= panel_left and vw < SIZE[0] and vh == SIZE[1]
+    app.frame()
+    cam = w.camera
+    proj = app.render.view_proj @ np.linalg.inv(look_at(cam.position, cam.target, cam.up))
+    assert proj[1, 1] / proj[0, 0] == pytest.approx(vw / vh, rel=1e-6)  # the view's aspect
+
+    def click_at(x: float, y: float) -> None:
+        dispatch(app.window, "on_mouse_motion", x, y, 0, 0)
+        app.frame()
+        dispatch(app.window, "on_mouse_press", x, y, 1, 0)
+        dispatch(app.window, "on_mouse_release", x, y, 1, 0)
+
+    w.clock.paused = True
+    app.frame()
+    w.ui.selected = BACKGROUND
+    b = w.ball.transform.at(w.clock.alpha)
+    x, y = view.project(cam, (b.x, b.y, 0.0), vw, vh)
+    click_at(vx + x, vy + y)
+    assert w.ui.selected == BALL
+    w.ui.selected = BACKGROUND
+    assert SIZE[1] - 3 > app.panel.rects["window"][3]  # below the panel's window: ImGui ignores it
+    click_at(panel_left + 20, 3)  # under the panel, outside the 3D view
+    assert w.ui.selected == BACKGROUND

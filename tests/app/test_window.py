@@ -147,6 +147,12 @@ def test_hud_shows_values(app: App) -> None:
     press(app, app.bindings.keys["ball_faster"][0])
     press(app, app.bindings.keys["pause"][0])
     app.frame()
+    short = app.hud.texts["status"]  # the default: fps, time, ball speed, the selection
+    assert "fps" in short and " t " in short and "m/s" in short
+    assert "editing the ball" in short and "PAUSED" in short and "ball speed x1.25" in short
+    assert "physics" not in short and "ka" not in short and app.hud.texts["lights"] == ""
+    press(app, app.bindings.keys["hud"][0])
+    app.frame()
     status = app.hud.texts["status"]
     m = w.ball.material
     assert f"ka {m.ka:.2f}" in status and "ka 0.20" in status
@@ -158,6 +164,10 @@ def test_hud_shows_values(app: App) -> None:
     d = w.lights[1].direction
     assert f"({d[0]:+.2f}, {d[1]:+.2f}, {d[2]:+.2f})" in lights[2]
     assert f"power {w.lights[1].power:.2f}" in lights[2]
+    press(app, app.bindings.keys["hud"][0])
+    app.frame()
+    assert app.hud.texts["status"] == "" and "status" not in app.hud.layout.rects
+    assert app.hud.texts["hint"] == "F1 help · Tab panel" and "hint" in app.hud.layout.rects
 
 
 def test_help_overlay_lists_every_binding(app: App) -> None:

@@ -21,9 +21,10 @@ PAD = 4.0
 
 
 def screen_rect(
-    entity: Entity, world: World, size: tuple[int, int]
+    entity: Entity, world: World, view: tuple[float, float, float, float]
 ) -> tuple[float, float, float, float] | None:
-    """(x0, y0, x1, y1) in window units around the drawn object, or None if not in front."""
+    """(x0, y0, x1, y1) in window units around the drawn object, or None if not in front;
+    `view` is the 3D view's rectangle (x, y, width, height)."""
     pose = entity.transform.at(world.clock.alpha)
     z = entity.transform.z
     if entity.kind is EntityKind.BALL and entity.ball is not None:
@@ -44,8 +45,9 @@ def screen_rect(
     forward, _, _ = cam.basis(world.camera)
     if any(cam.dot(cam.sub(p, world.camera.position), forward) <= 0.05 for p in corners):
         return None
-    points = [cam.project(world.camera, p, *size) for p in corners]
-    xs, ys = [p[0] for p in points], [p[1] for p in points]
+    vx, vy, vw, vh = view
+    points = [cam.project(world.camera, p, vw, vh) for p in corners]
+    xs, ys = [vx + p[0] for p in points], [vy + p[1] for p in points]
     return min(xs) - PAD, min(ys) - PAD, max(xs) + PAD, max(ys) + PAD
 
 
@@ -56,11 +58,11 @@ class SelectionMarker:
         self.boxes: list[pyglet.shapes.Box] = []
         self.rects: list[tuple[float, float, float, float]] = []
 
-    def update(self, world: World, size: tuple[int, int]) -> None:
+    def update(self, world: World, view: tuple[float, float, float, float]) -> None:
         if world.ui.selected.target is Target.FLOOR:  # the floor fills the view: no frame
             self.rects = []
             return
-        rects = [screen_rect(e, world, size) for e in selected_entities(world)]
+        rects = [screen_rect(e, world, view) for e in selected_entities(world)]
         self.rects = [r for r in rects if r is not None]
         while len(self.boxes) < len(self.rects):
             self.boxes.append(pyglet.shapes.Box(0, 0, 1, 1, thickness=1.5, color=COLOR))

@@ -1,131 +1,396 @@
-"""Draw the HUD text and the help overlay with pyglet labels over the finished 3D frame.
+"""Draw the HUD over the finished 3D view: text blocks on translucent backdrops, laid out
+so that none covers another (`game.systems.hud.layout`).
 
-Labels are re-laid-out only when their text changes. `draw` expects the default framebuffer
-bound with depth test and culling off (the app does that, per the stack notes).
+Blocks: the status (top left; short by default, long with the next press of the HUD key,
+then off), the light column under it (long HUD; a few lights around the selected one),
+a number under each light gizmo, messages (bottom left), the permanent key hint (bottom
+right) and the help overlay in the band between them and the top. Each block's backdrop
+is near-black at BACKDROP_ALPHA: its text keeps a WCAG contrast of at least 4.5:1 over
+any background colour (`game.systems.hud.contrast`). Draw order: selection frame,
+backdrops, text, so the 3D view's gizmo arrows (drawn before the HUD) pass under a
+backdrop, never over text.
+
+Labels are re-laid-out only when their text or place changes. `draw` expects the default
+framebuffer bound with depth test and culling off (the app does that).
 """
 
 from __future__ import annotations
+
+import math
 
 import pyglet
 
 from game.config.keyhelp import help_rows
 from game.config.keys import Bindings
+from game.systems.hud import layout
+from game.systems.hud.layout import HudLayout, Rect
 from game.systems.hud.marker import SelectionMarker
 from game.systems.hud.text import (
     FrameTimes,
     light_lines,
     message_lines,
+    short_lines,
     state_lines,
     timing_line,
 )
+from game.world.components import HudMode
+from game.world.gizmo_row import arrow_spots
 from game.world.world import World
 
 FONT_SIZE = 10
-LINE = 15
+HINT_FONT_SIZE = 9
 TEXT = (235, 235, 235, 255)
 MESSAGE = (255, 220, 120, 255)
 HELP_KEY = (140, 200, 255, 255)
-#: The timing line changes every frame; re-laying it out costs ~1 ms, so 4 times a second.
+#: The backdrop: near-black, this opaque (light text on it reaches 8:1 even over white).
+BACKDROP = (12, 14, 20)
+BACKDROP_ALPHA = 0.8
+#: The status text changes every frame; re-laying it out costs ~1 ms, so 4 times a second.
 TIMING_PERIOD = 0.25
+#: Lights listed in the long HUD at once (the panel lists them all).
+LIGHT_ROWS = 4
+#: Help overlay layouts tried in order, (font size, columns): the first that fits the view.
+HELP_LAYOUTS = ((10, 2), (9, 2), (8, 2), (9, 3), (8, 3), (8, 4))
+HELP_COLUMN_GAP = 24
+HELP_KEY_GAP = 12
+
+
+def _label(color: tuple[int, int, int, int], size: int = FONT_SIZE) -> pyglet.text.Label:
+    return pyglet.text.Label(
+        "", font_size=size, color=color, multiline=True, width=2000, anchor_y="top"
+    )
+
+
+def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True) -> str:
+    """`line`, or as much of it as fits `width` with an ellipsis: in the middle (a path keeps
+    its start and its file name) or at the end."""
+    probe.text = line
+    if probe.content_width <= width:
+        return line
+    lo, hi = 0, len(line) // 2 if middle else len(line)  # characters kept (at each end)
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        probe.text = line[:mid] + "…" + line[len(line) - mid :] if middle else line[:mid] + "…"
+        lo, hi = (mid, hi) if probe.content_width <= width else (lo, mid - 1)
+    if middle:
+        return line[:lo] + "…" + line[len(line) - lo :] if lo else "…"
+    return line[:lo] + "…"
+
+
+class _Block:
+    """One text label on its backdrop rectangle."""
+
+    def __init__(self, color: tuple[int, int, int, int], size: int = FONT_SIZE) -> None:
+        self.label = _label(color, size)
+        self.back = pyglet.shapes.Rectangle(
+            0, 0, 1, 1, color=(*BACKDROP, round(BACKDROP_ALPHA * 255))
+        )
+        self.text = ""
+        self.rect: Rect | None = None
+        self._fitted: tuple[tuple[str, ...], int] | None = None
+
+    def set_text(self, text: str) -> None:
+        if text != self.text:
+            self.text = text
+            self.label.text = text
+
+    def set_lines(self, lines: list[str], width: float) -> None:
+        """Show `lines`, each cut in the middle with an ellipsis where it is wider than
+        `width` (window units): a long path keeps its start and its file name."""
+        key = (tuple(lines), int(width))
+        if key == self._fitted:
+            return
+        self._fitted = key
+        self.set_text("\n".join(lines))
+        if self.label.content_width <= width:
+            return
+        probe = _label(self.label.color, int(self.label.font_size))
+        out = [_fit(probe, line, width) for line in lines]
+        probe.delete()
+        self.set_text("\n".join(out))
+
+    @property
+    def size(self) -> tuple[float, float]:
+        if not self.text:
+            return 0.0, 0.0
+        return float(self.label.content_width), float(self.label.content_height)
+
+    def show_at(self, rect: Rect | None) -> None:
+        """Put the backdrop at `rect` and the text inside it (None: not shown)."""
+        self.rect = rect
+        if rect is None:
+            return
+        x, y, w, h = rect
+        pos = (x + layout.PAD, y + h - layout.PAD)
+        if (self.label.x, self.label.y) != pos:
+            self.label.position = (*pos, 0)
+        if (self.back.x, self.back.y, self.back.width, self.back.height) != rect:
+            self.back.position = (x, y)
+            self.back.width, self.back.height = w, h
+
+    def draw_back(self) -> None:
+        if self.rect is not None:
+            self.back.draw()
+
+    def draw_text(self) -> None:
+        if self.rect is not None:
+            self.label.draw()
+
+    def delete(self) -> None:
+        self.label.delete()
+        self.back.delete()
+
+
+class _Help:
+    """The help overlay's columns of (keys, what) labels for one font size and column count."""
+
+    def __init__(
+        self,
+        rows: list[tuple[str, str]],
+        font: int,
+        columns: int,
+        fit: int,
+        width: float | None = None,
+    ) -> None:
+        """`fit` rows a column at most; with `width`, one column cut to that width."""
+        per = math.ceil(len(rows) / columns)
+        self.key = (font, columns, fit, width)
+        self.columns: list[tuple[pyglet.text.Label, pyglet.text.Label]] = []
+        probe = _label(TEXT, font)
+        for c in range(columns):
+            part = rows[c * per : (c + 1) * per][:fit]
+            if len(rows[c * per : (c + 1) * per]) > fit and part:
+                part[-1] = ("…", "(the window is too small for the rest)")
+            if width is not None:
+                keys_w = 0.4 * width
+                part = [(_fit(probe, k, keys_w, False), t) for k, t in part]
+                probe.text = "\n".join(k for k, _ in part)
+                text_w = width - probe.content_width - HELP_KEY_GAP
+                part = [(k, _fit(probe, t, text_w, False)) for k, t in part]
+            keys, text = _label(HELP_KEY, font), _label(TEXT, font)
+            keys.text = "\n".join(k for k, _ in part)
+            text.text = "\n".join(t for _, t in part)
+            self.columns.append((keys, text))
+        probe.delete()
+
+    @property
+    def size(self) -> tuple[float, float]:
+        widths = [k.content_width + HELP_KEY_GAP + t.content_width for k, t in self.columns]
+        height = max(max(k.content_height, t.content_height) for k, t in self.columns)
+        return sum(widths) + HELP_COLUMN_GAP * (len(widths) - 1), float(height)
+
+    def place(self, x: float, top: float) -> None:
+        for keys, text in self.columns:
+            for label, lx in ((keys, x), (text, x + keys.content_width + HELP_KEY_GAP)):
+                if (label.x, label.y) != (lx, top):
+                    label.position = (lx, top, 0)
+            x += keys.content_width + HELP_KEY_GAP + text.content_width + HELP_COLUMN_GAP
+
+    def draw(self) -> None:
+        for keys, text in self.columns:
+            keys.draw()
+            text.draw()
+
+    def delete(self) -> None:
+        for keys, text in self.columns:
+            keys.delete()
+            text.delete()
+
+
+def _line_height(font: int) -> float:
+    probe = _label(TEXT, font)
+    probe.text = "Ag\nAg"
+    height = probe.content_height / 2
+    probe.delete()
+    return float(height)
 
 
 class Hud:
-    """The status text (top left), the light list under it, messages, and the help overlay."""
+    """The HUD's blocks; `layout` holds this frame's backdrop rectangles by block name."""
 
-    def __init__(self, bindings: Bindings) -> None:
+    def __init__(self, bindings: Bindings, panel: bool = True) -> None:
         self.bindings = bindings
-        self.status = self._label(TEXT)
-        self.lights = self._label(TEXT)
-        self.messages = self._label(MESSAGE)
-        self.help_back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=(10, 12, 18, 215))
-        rows = help_rows(bindings)
-        half = (len(rows) + 1) // 2
-        self.help_labels: list[tuple[pyglet.text.Label, pyglet.text.Label]] = []
-        for part in (rows[:half], rows[half:]):
-            keys, text = self._label(HELP_KEY), self._label(TEXT)
-            keys.text = "\n".join(k for k, _ in part)
-            text.text = "\n".join(t for _, t in part)
-            self.help_labels.append((keys, text))
+        self.status = _Block(TEXT)
+        self.lights = _Block(TEXT)
+        self.messages = _Block(MESSAGE)
+        self.hint = _Block(TEXT, HINT_FONT_SIZE)
+        self.help_back = pyglet.shapes.Rectangle(
+            0, 0, 1, 1, color=(*BACKDROP, round(max(BACKDROP_ALPHA, 0.85) * 255))
+        )
+        self._help_rows = help_rows(bindings)
+        self._help: _Help | None = None
+        self._lines = {font: _line_height(font) for font, _ in HELP_LAYOUTS}
+        self.gizmo_labels: list[_Block] = []
         self.marker = SelectionMarker()
+        self.layout = HudLayout((0.0, 0.0, 1.0, 1.0))
+        #: Each block's text this frame, by name (for tests).
         self.texts: dict[str, str] = {}
-        self._back: tuple[int, int, int, int] | None = None
+        self._status_at = -math.inf
+        self._status_mode: HudMode | None = None
+        self._said: dict[str, str] = {}
         self._timing = ""
-        self._timed_at = 0.0
+        hint = [f"{self._chord('help')} help"]
+        if panel:
+            hint.append(f"{self._chord('panel')} panel")
+        self.hint.set_text(" · ".join(hint))
 
-    @staticmethod
-    def _label(color: tuple[int, int, int, int]) -> pyglet.text.Label:
-        return pyglet.text.Label(
-            "", font_size=FONT_SIZE, color=color, multiline=True, width=2000, anchor_y="top"
+    def _chord(self, action: str) -> str:
+        chords = self.bindings.keys.get(action, ())
+        return chords[0].pretty() if chords else "(unbound)"
+
+    # -- layout ----------------------------------------------------------------------------
+    def update(self, world: World, times: FrameTimes, now: float, view: Rect) -> None:
+        """Refresh texts and lay the blocks out in the 3D view's rectangle (window units)."""
+        mode = world.ui.hud
+        lay = HudLayout(view)
+        self.layout = lay
+        lay.place_bottom_right("hint", self.hint.size)
+        self.hint.show_at(lay.rects["hint"])
+        said = message_lines(world, now)
+        self.messages.set_lines(said, lay.width_left_of("hint"))
+        self.messages.show_at(
+            lay.place_bottom_left("messages", self.messages.size) if self.messages.text else None
+        )
+        helping = world.ui.show_help
+        self._update_status(world, times, now, mode, lay, helping)
+        self._update_gizmo_labels(world, view, lay, not helping and mode is not HudMode.OFF)
+        if helping:
+            self._update_help(lay)
+        if mode is not HudMode.OFF and not helping:
+            self.marker.update(world, view)
+        self.texts = {  # what the HUD says; a small window shows less of it (`layout`)
+            **self._said,
+            "messages": "\n".join(said),
+            "hint": self.hint.text,
+        }
+
+    def _update_status(
+        self,
+        world: World,
+        times: FrameTimes,
+        now: float,
+        mode: HudMode,
+        lay: HudLayout,
+        helping: bool,
+    ) -> None:
+        if now - self._status_at >= TIMING_PERIOD or mode != self._status_mode:
+            # fps, times and speeds change every frame: re-laid-out 4 times a second
+            self._status_at, self._status_mode = now, mode
+            self._timing = (
+                timing_line(world, times) if mode is HudMode.LONG else short_lines(world, times)[0]
+            )
+        if mode is HudMode.LONG:
+            status, lights = [self._timing, *state_lines(world)], light_lines(world, LIGHT_ROWS)
+        elif mode is HudMode.SHORT:
+            status, lights = [self._timing, *short_lines(world, times)[1:]], []
+        else:
+            status, lights = [], []
+        self._said = {"status": "\n".join(status), "lights": "\n".join(lights)}
+        if helping or mode is HudMode.OFF:
+            status, lights = [], []
+        # Above the bottom blocks, at most as wide as the view: long lines are cut, the status
+        # loses its last lines and the light list goes if the window is too small for them.
+        bottom, top = lay.free_band()
+        width = lay.view[2] - 2 * (layout.MARGIN + layout.PAD)
+        line = self._lines[FONT_SIZE]
+        rows = int((top - bottom - 2 * layout.PAD) // line)
+        status = status[: max(rows, 0)]
+        rows -= len(status) + (2 * layout.PAD + layout.GAP) / line
+        lights = lights if rows >= len(lights) else []
+        self.status.set_lines(status, width)
+        self.lights.set_lines(lights, width)
+        self.status.show_at(lay.place_top("status", self.status.size) if status else None)
+        self.lights.show_at(
+            lay.place_top("lights", self.lights.size, below=["status"]) if lights else None
         )
 
-    def _set(self, label: pyglet.text.Label, name: str, text: str) -> None:
-        if self.texts.get(name) != text:
-            self.texts[name] = text
-            label.text = text
+    def _update_gizmo_labels(self, world: World, view: Rect, lay: HudLayout, shown: bool) -> None:
+        """The light's number under each gizmo arrow (the selected one's in the message
+        colour), where it covers no other block."""
+        count = len(world.lights) if shown and world.render.gizmos else 0
+        while len(self.gizmo_labels) < count:
+            self.gizmo_labels.append(_Block(TEXT, HINT_FONT_SIZE))
+        vx, vy, vw, vh = view
+        for i, block in enumerate(self.gizmo_labels):
+            if i >= count:
+                block.show_at(None)
+                continue
+            block.set_text(str(i))
+            color = MESSAGE if i == world.ui.light_index else TEXT  # the selected light's
+            if tuple(block.label.color) != color:
+                block.label.color = color
+            x, y, reach = arrow_spots(count, vw / max(vh, 1.0))[i]
+            w, h = block.size
+            cx = vx + (x + 1) / 2 * vw
+            top = vy + (y - reach + 1) / 2 * vh - layout.GAP
+            rect = layout.backdrop(cx - w / 2, top - layout.PAD, w, h)
+            block.show_at(rect if lay.place_if_free(f"gizmo {i}", rect) else None)
 
-    @staticmethod
-    def _place(label: pyglet.text.Label, x: float, y: float) -> None:
-        """Move a label only when it moves: setting `position` re-translates every glyph."""
-        if (label.x, label.y) != (x, y):
-            label.position = (x, y, 0)
+    def _update_help(self, lay: HudLayout) -> None:
+        bottom, top = lay.free_band()
+        vx, _, vw, _ = lay.view
+        room_w = vw - 2 * layout.MARGIN - 2 * layout.PAD
+        room_h = top - bottom - 2 * layout.PAD
+        rows = len(self._help_rows)
+        choice = None
+        for font, columns in HELP_LAYOUTS:
+            fit = int(room_h // self._lines[font])
+            if fit * columns >= rows:
+                candidate = self._help_for(font, columns, fit)
+                if candidate.size[0] <= room_w:
+                    choice = candidate
+                    break
+        if choice is None:  # nothing fits whole: one column of the smallest font, cut to fit
+            font = min(f for f, _ in HELP_LAYOUTS)
+            fit = max(int(room_h // self._lines[font]), 1)
+            choice = self._help_for(font, 1, fit, room_w)
+        w, h = choice.size
+        x = vx + max((vw - w) / 2, layout.MARGIN + layout.PAD)
+        text_top = min(
+            top - layout.PAD, bottom + layout.PAD + (top - bottom - 2 * layout.PAD + h) / 2
+        )
+        rect = layout.backdrop(x, text_top, w, h)
+        lay.rects["help"] = rect
+        choice.place(x, text_top)
+        back = (self.help_back.x, self.help_back.y, self.help_back.width, self.help_back.height)
+        if back != rect:
+            self.help_back.position = rect[:2]
+            self.help_back.width, self.help_back.height = rect[2:]
 
-    def update(self, world: World, times: FrameTimes, now: float, size: tuple[int, int]) -> None:
-        """Refresh label texts and positions for a window of `size` (window units)."""
-        w, h = size
-        if now - self._timed_at >= TIMING_PERIOD or not self._timing:
-            self._timed_at, self._timing = now, timing_line(world, times)
-        status = [self._timing, *state_lines(world)]
-        self._set(self.status, "status", "\n".join(status))
-        self._set(self.lights, "lights", "\n".join(light_lines(world)))
-        self._set(self.messages, "messages", "\n".join(message_lines(world, now)))
-        self._place(self.status, 8, h - 6)
-        self._place(self.lights, 8, h - 6 - LINE * len(status) - 6)
-        count = len(self.texts["messages"].splitlines())
-        self._place(self.messages, 8, 8 + LINE * count)
-        if world.ui.show_hud:
-            self.marker.update(world, size)
-        if not world.ui.show_help:
-            return
-        keys_w = max(k.content_width for k, _ in self.help_labels)
-        text_w = max(t.content_width for _, t in self.help_labels)
-        height = max(k.content_height for k, _ in self.help_labels)
-        top = min(h - 10, (h + height) // 2)
-        back = (10, max(top - height - 10, 0), max(w - 20, 1), min(height + 20, h))
-        if self._back != back:
-            self._back = back
-            self.help_back.position = back[:2]
-            self.help_back.width, self.help_back.height = back[2:]
-        column_w = max(keys_w + text_w + 40, w // 2)
-        for column, (keys, text) in enumerate(self.help_labels):
-            x = 20 + column * column_w
-            self._place(keys, x, top)
-            self._place(text, x + keys_w + 16, top)
+    def _help_for(self, font: int, columns: int, fit: int, width: float | None = None) -> _Help:
+        if self._help is None or self._help.key != (font, columns, fit, width):
+            if self._help is not None:
+                self._help.delete()
+            self._help = _Help(self._help_rows, font, columns, fit, width)
+        return self._help
 
+    # -- drawing ---------------------------------------------------------------------------
     def draw(self, world: World) -> None:
-        if world.ui.show_help:
-            self.help_back.draw()
-            for keys, text in self.help_labels:
-                keys.draw()
-                text.draw()
-            self.messages.draw()
-            return
-        if world.ui.show_hud:
+        helping = world.ui.show_help
+        blocks = [self.status, self.lights, *self.gizmo_labels, self.messages, self.hint]
+        if not helping and world.ui.hud is not HudMode.OFF:
             self.marker.draw()
-            self.status.draw()
-            self.lights.draw()
-        self.messages.draw()
+        for block in blocks:
+            block.draw_back()
+        if helping and self._help is not None:
+            self.help_back.draw()
+            self._help.draw()
+        for block in blocks:
+            block.draw_text()
 
     def help_text_full(self) -> str:
         """Everything the help overlay lists, one 'keys  what' per line (for tests)."""
-        return "\n".join(f"{k}  {t}" for k, t in help_rows(self.bindings))
+        return "\n".join(f"{k}  {t}" for k, t in self._help_rows)
+
+    @property
+    def help_labels(self) -> list[tuple[pyglet.text.Label, pyglet.text.Label]]:
+        """The help overlay's (keys, what) label pairs, one per column (laid out once shown)."""
+        return self._help.columns if self._help is not None else []
 
     def release(self) -> None:
-        for label in (
-            self.status,
-            self.lights,
-            self.messages,
-            *(lb for pair in self.help_labels for lb in pair),
-        ):
-            label.delete()
+        for block in (self.status, self.lights, self.messages, self.hint, *self.gizmo_labels):
+            block.delete()
+        if self._help is not None:
+            self._help.delete()
         self.help_back.delete()
         self.marker.release()

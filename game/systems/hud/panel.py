@@ -22,8 +22,10 @@ from imgui_bundle import imgui
 from game.config.params import Param, Widget
 from game.config.schema import MAX_LIGHTS, PARAMS, section_params
 from game.systems.hud.imgui_renderer import ImGuiRenderer
+from game.systems.hud.layout import PANEL_MARGIN, PANEL_WIDTH
 from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
+from game.systems.hud.panel_view import view_section
 from game.world import state
 from game.world.components import Selection, Target
 from game.world.edits import Assign, Editor, light_angles
@@ -39,7 +41,6 @@ from game.world.selection import (
 )
 from game.world.world import World
 
-PANEL_WIDTH = 300
 ITEM_WIDTH = 175
 _SLIDERS = (Widget.SLIDER, Widget.LOG_SLIDER)
 _MATERIAL_SLIDERS = tuple(p for p in section_params("material") if p.widget in _SLIDERS)
@@ -208,10 +209,12 @@ class Panel:
         self._drawn = True
 
     def _edit_window(self, world: World, w: int, h: int) -> None:
-        imgui.set_next_window_pos(imgui.ImVec2(w - PANEL_WIDTH - 6, 6), imgui.Cond_.always)
+        imgui.set_next_window_pos(
+            imgui.ImVec2(w - PANEL_WIDTH - PANEL_MARGIN, PANEL_MARGIN), imgui.Cond_.always
+        )
         # As tall as its contents, at most the window: the scene stays visible below it.
         imgui.set_next_window_size_constraints(
-            imgui.ImVec2(PANEL_WIDTH, 0), imgui.ImVec2(PANEL_WIDTH, max(h - 12, 1))
+            imgui.ImVec2(PANEL_WIDTH, 0), imgui.ImVec2(PANEL_WIDTH, max(h - 2 * PANEL_MARGIN, 1))
         )
         flags = (
             imgui.WindowFlags_.no_collapse
@@ -226,6 +229,7 @@ class Panel:
         self._material(world)
         self._colours(world)
         self._simulation(world)
+        view_section(self, world)
         self._lights(world)
         self._render(world)
         self.history_view.draw(self, world)

@@ -52,11 +52,34 @@ def _rgb(c: Sequence[float]) -> str:
     return "(" + ", ".join(f"{v:.2f}" for v in c) + ")"
 
 
+def _ball_speed(world: World) -> float:
+    ball = world.ball
+    return ball.ball.speed if ball is not None and ball.ball is not None else 0.0
+
+
+def short_lines(world: World, times: FrameTimes) -> list[str]:
+    """The default HUD: fps, simulated time, the ball's speed; the selection, and what is
+    not as the scene started (paused, slow motion, ball speed, follow off)."""
+    c = world.clock
+    notes = []
+    if c.paused:
+        notes.append("PAUSED")
+    if world.simulation.time_scale != _TIME.default:
+        notes.append(f"{_TIME.name} {_TIME.format(world.simulation.time_scale)}")
+    if world.ball_speed != _BALL_SPEED.default:
+        notes.append(f"{_BALL_SPEED.name} {_BALL_SPEED.format(world.ball_speed)}")
+    if world.config.camera.follow and not world.camera.follow:
+        notes.append("follow off")
+    return [
+        f"{times.fps:4.0f} fps   t {c.time:6.1f} s   ball {_ball_speed(world):4.2f} m/s",
+        "   ".join([f"editing {describe(world)}", *notes]),
+    ]
+
+
 def timing_line(world: World, times: FrameTimes) -> str:
     """fps, the frame's time split into physics / render / HUD+panel, and simulated time."""
     ms = 1000.0
-    ball = world.ball
-    speed = ball.ball.speed if ball is not None and ball.ball is not None else 0.0
+    speed = _ball_speed(world)
     return (
         f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
         f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
@@ -69,6 +92,7 @@ def state_lines(world: World) -> list[str]:
     """Simulation state, render settings, the selection and its material."""
     c, r = world.clock, world.render
     switches = "".join(f"   {p.name}" for p in _SWITCHES if getattr(r, p.key))
+    cam = world.camera
     return [
         f"{'PAUSED' if c.paused else 'running'}   time "
         f"{_TIME.format(world.simulation.time_scale)}   {_BALL_SPEED.name} "
@@ -78,6 +102,7 @@ def state_lines(world: World) -> list[str]:
         f"{r.shading}   shadows "
         + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows else "off")
         + switches,
+        f"camera {'follows the ball' if cam.follow else 'still'}   fov {cam.fov_y:g}",
         f"editing {describe(world)}: " + _selection_values(world),
     ]
 
@@ -100,10 +125,18 @@ def _selection_values(world: World) -> str:
     return f"{values}  colour {_rgb(m.color)}  texture {texture}"
 
 
-def light_lines(world: World) -> list[str]:
-    """One line per light: direction (azimuth/elevation), power, colour; '>' marks the selected."""
-    lines = [f"lights {len(world.lights)}/{MAX_LIGHTS}"]
-    for i, light in enumerate(world.lights):
+def light_lines(world: World, rows: int = 4) -> list[str]:
+    """The light list as a column of at most `rows` lights that scrolls with the selected one
+    (so it never runs down over the scene): direction (as a vector and azimuth/elevation),
+    power, colour; '>' marks the selected light. The panel lists them all."""
+    count = len(world.lights)
+    selected = min(max(world.ui.light_index, 0), max(count - 1, 0))
+    first = min(max(selected - rows // 2, 0), max(count - rows, 0))
+    last = min(first + rows, count)
+    shown = f", {first}-{last - 1} shown" if count > rows else ""
+    lines = [f"lights {count}/{MAX_LIGHTS}{shown}"]
+    for i in range(first, last):
+        light = world.lights[i]
         az, el = light_angles(light.direction)
         mark = ">" if i == world.ui.light_index else " "
         d = light.direction

@@ -31,6 +31,8 @@ CLICK_SLOP = 4.0
 #: Mouse-wheel material steps per wheel click.
 WHEEL_STEPS = 1.0
 BUTTONS = {1: "LEFT", 2: "MIDDLE", 4: "RIGHT"}  # pyglet.window.mouse bits
+#: A rectangle of the window (x, y, width, height), window units, y up from the bottom.
+Rect = tuple[float, float, float, float]
 #: Held keys of the actions declared `repeat` repeat: after REPEAT_DELAY seconds,
 #: REPEAT_RATE times a second.
 REPEAT_DELAY = 0.4
@@ -157,8 +159,9 @@ class InputSystem:
         dy: float,
         buttons: int,
         modifiers: int,
-        viewport: tuple[int, int],
+        viewport: Rect,
     ) -> None:
+        """Orbit, pan, turn a light...; `viewport` is the 3D view's rectangle."""
         press = self._press
         if press is None:
             return
@@ -167,12 +170,14 @@ class InputSystem:
         action = self._mouse.get(Chord(f"{press.button}_DRAG", press.modifiers))
         if action is None:
             return
-        value = (dx, dy, viewport[1]) if action == "pan" else (dx, dy)
+        value = (dx, dy, viewport[3]) if action == "pan" else (dx, dy)
         try:
-            self.editor.perform(world, action, value)
+            outcome = self.editor.perform(world, action, value)
         except Refused as refusal:
             if first:  # say it once per drag
                 self.say(world, refusal.message)
+            return
+        self.say(world, outcome.message)  # "follow camera off" when a pan stops following
 
     def on_mouse_release(
         self,
@@ -181,7 +186,7 @@ class InputSystem:
         y: float,
         button: int,
         modifiers: int,
-        viewport: tuple[int, int],
+        viewport: Rect,
     ) -> None:
         press, self._press = self._press, None
         if press is None or press.travelled > CLICK_SLOP:
@@ -190,10 +195,13 @@ class InputSystem:
         if action == "pick":
             self.pick(world, x, y, viewport)
 
-    def pick(self, world: World, x: float, y: float, viewport: tuple[int, int]) -> Selection:
-        """Select what is under window point (x, y) of a window of size `viewport`."""
-        origin, direction = camera.ray(world.camera, x, y, *viewport)
-        self.fire(world, "pick", pick(world, origin, direction))
+    def pick(self, world: World, x: float, y: float, viewport: Rect) -> Selection:
+        """Select what is under window point (x, y) of the 3D view's rectangle `viewport`
+        (a click outside it, beside the panel, selects nothing)."""
+        vx, vy, vw, vh = viewport
+        if vx <= x < vx + vw and vy <= y < vy + vh:
+            origin, direction = camera.ray(world.camera, x - vx, y - vy, vw, vh)
+            self.fire(world, "pick", pick(world, origin, direction))
         return world.ui.selected
 
     def on_mouse_scroll(

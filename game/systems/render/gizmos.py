@@ -11,13 +11,7 @@ from game.systems.render.meshes import MeshCache
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.world.components import DirectionalLight
-
-#: Arrow size and spacing as fractions of the visible height at the row's distance.
-ARROW_LENGTH = 0.12
-SPACING = 0.14
-#: The row sits this far in front of the camera, this far up (fraction of half-height).
-DISTANCE = 4.0
-HEIGHT = 0.72
+from game.world.gizmo_row import ARROW_LENGTH, DISTANCE, HEIGHT, spacing_and_size
 
 
 def arrow_rotation(direction: np.ndarray) -> np.ndarray:
@@ -37,8 +31,7 @@ def arrow_models(
     eye, right, up, back = inv[:3, 3], inv[:3, 0], inv[:3, 1], inv[:3, 2]
     height = 2 * DISTANCE * np.tan(np.radians(fov_y) / 2)
     n = len(lights)
-    spacing = min(SPACING * height, 0.9 * height * aspect / max(n, 1))
-    size = min(1.0, spacing / (SPACING * height))
+    spacing, size = spacing_and_size(n, height, aspect)
     anchor = eye - back * DISTANCE + up * (HEIGHT * height / 2)
     out = []
     for i, light in enumerate(lights):

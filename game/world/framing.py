@@ -1,0 +1,236 @@
+"""What the camera frames: boxes around entities, the board under the ball, and the camera
+distance that fits a box into the view at a given orientation.
+
+Pure functions of world data (no GL): the camera rig (`game.world.rig`), the view actions
+(`game.world.edits`) and the tests use them. Boxes are axis-aligned, (lo, hi) corners.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from enum import Enum
+
+from game.world import view
+from game.world.components import Entity, EntityKind, Target, Vec3
+from game.world.world import World
+
+Box = tuple[Vec3, Vec3]
+
+#: The fitted box fills this fraction of the view's width or height, whichever binds first.
+FIT_FILL = 0.85
+#: Focus on a small selection frames at least this extent (m) around it, so the ball
+#: fills about a sixth of the view instead of all of it.
+FOCUS_MIN_SIZE = 0.7
+#: A board supports the ball when the ball's centre is over it and at most this far (m)
+#: above its top face plus the ball's radius (the ball bounces and flies between boards).
+SUPPORT_GAP = 0.3
+#: Pitch of the top view: the steepest the orbit allows, so orbiting from it does not jump.
+TOP_PITCH = view.MAX_PITCH
+
+
+class ViewPreset(Enum):
+    """The fixed orientations a person expects: (yaw, pitch) of the camera about its target."""
+
+    FRONT = "front"
+    SIDE = "side"
+    TOP = "top"
+
+    @property
+    def angles(self) -> tuple[float, float]:
+        return {
+            ViewPreset.FRONT: (0.0, 0.0),
+            ViewPreset.SIDE: (math.pi / 2, 0.0),
+            ViewPreset.TOP: (0.0, TOP_PITCH),
+        }[self]
+
+
+def union(*boxes: Box) -> Box:
+    """The smallest box holding all of `boxes`."""
+    lo = tuple(min(b[0][i] for b in boxes) for i in range(3))
+    hi = tuple(max(b[1][i] for b in boxes) for i in range(3))
+    return (lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2])
+
+
+def centre(box: Box) -> Vec3:
+    lo, hi = box
+    return ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
+
+
+def corners(box: Box) -> list[Vec3]:
+    lo, hi = box
+    return [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+
+
+def padded(box: Box, min_size: float) -> Box:
+    """`box` grown about its centre so each side is at least `min_size`."""
+    c = centre(box)
+    half = [max((box[1][i] - box[0][i]) / 2, min_size / 2) for i in range(3)]
+    return (c[0] - half[0], c[1] - half[1], c[2] - half[2]), (
+        c[0] + half[0],
+        c[1] + half[1],
+        c[2] + half[2],
+    )
+
+
+def _turned_box(x: float, y: float, z: float, angle: float, size: Vec3) -> Box:
+    hx, hy, hz = size[0] / 2, size[1] / 2, size[2] / 2
+    c, s = math.cos(angle), math.sin(angle)
+    pts = [
+        (x + c * ax - s * ay, y + s * ax + c * ay, z + az)
+        for ax, ay, az in itertools.product((-hx, hx), (-hy, hy), (-hz, hz))
+    ]
+    return union(*((p, p) for p in pts))
+
+
+def ball_box(entity: Entity, alpha: float) -> Box:
+    """The ball's sphere bounds at its drawn pose."""
+    assert entity.ball is not None
+    pose = entity.transform.at(alpha)
+    r, z = entity.ball.radius, entity.transform.z
+    return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
+
+
+def mesh_box(entity: Entity, alpha: float) -> Box | None:
+    """The bounds of an entity's mesh (a swing's board, the floor) at its drawn pose."""
+    if entity.mesh is None:
+        return None
+    pose = entity.transform.at(alpha)
+    return _turned_box(pose.x, pose.y, entity.transform.z, pose.angle, entity.mesh.size)
+
+
+def entity_box(entity: Entity, alpha: float) -> Box | None:
+    """An entity's bounds at its drawn pose; a pendulum's include its mount."""
+    if entity.kind is EntityKind.BALL and entity.ball is not None:
+        return ball_box(entity, alpha)
+    box = mesh_box(entity, alpha)
+    if box is None:
+        return None
+    swing = entity.swing
+    if swing is not None and swing.is_pendulum:
+        mx, my = swing.mount
+        half = swing.board[2] / 2
+        box = union(box, ((mx, my, entity.transform.z - half), (mx, my, entity.transform.z + half)))
+    return box
+
+
+def board_rest_box(entity: Entity) -> Box:
+    """A swing's board hanging at rest (rod straight down): a box that does not sway."""
+    swing = entity.swing
+    assert swing is not None
+    pose = swing.board_pose(0.0)
+    return _turned_box(pose.x, pose.y, entity.transform.z, pose.angle, swing.board)
+
+
+def chain_box(world: World) -> Box | None:
+    """Everything of the chain: swings, mounts, the ball and its spawn point, down to the
+    floor's top under them (where their shadows fall)."""
+    alpha = world.clock.alpha
+    boxes = [
+        b
+        for e in world.entities
+        if e.kind is not EntityKind.FLOOR
+        for b in [entity_box(e, alpha)]
+        if b is not None
+    ]
+    ball = world.ball
+    if ball is not None and ball.ball is not None:
+        (sx, sy), r = ball.ball.spawn_position, ball.ball.radius
+        boxes.append(((sx - r, sy - r, -r), (sx + r, sy + r, r)))
+    if not boxes:
+        return None
+    box = union(*boxes)
+    floor = world.floor
+    if floor is not None and floor.mesh is not None:
+        top = floor.transform.pose.y + floor.mesh.size[1] / 2
+        if top < box[0][1]:
+            box = ((box[0][0], top, box[0][2]), box[1])
+    return box
+
+
+def selection_box(world: World) -> Box | None:
+    """What focus frames: the selected entities (all swings, one, the ball, the floor);
+    None for the background or a light, which have no place in the scene."""
+    from game.world.selection import selected_entities
+
+    if world.ui.selected.target in (Target.BACKGROUND, Target.LIGHT):
+        return None
+    boxes = [b for e in selected_entities(world) for b in [entity_box(e, world.clock.alpha)] if b]
+    return padded(union(*boxes), FOCUS_MIN_SIZE) if boxes else None
+
+
+def support_index(world: World) -> int | None:
+    """The swing (index in travel order) whose board the ball is on or just above, or None.
+
+    The ball is over a board when its centre, in the board's own frame, lies within the
+    board's length and between its top face and SUPPORT_GAP plus a radius above it; of
+    several, the nearest.
+    """
+    ball = world.ball
+    if ball is None or ball.ball is None:
+        return None
+    alpha = world.clock.alpha
+    b = ball.transform.at(alpha)
+    best, choice = math.inf, None
+    for index, entity in enumerate(world.swings):
+        swing = entity.swing
+        if swing is None:
+            continue
+        pose = entity.transform.at(alpha)
+        c, s = math.cos(pose.angle), math.sin(pose.angle)
+        dx, dy = b.x - pose.x, b.y - pose.y
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        above = ly - swing.board[1] / 2
+        over = abs(lx) <= swing.board[0] / 2 and 0.0 <= above <= ball.ball.radius + SUPPORT_GAP
+        if over and above < best:
+            best, choice = above, index
+    return choice
+
+
+def orbit_basis(yaw: float, pitch: float) -> tuple[Vec3, Vec3, Vec3]:
+    """(forward, right, up) of a camera at (yaw, pitch) about its target (`view.place`)."""
+    offset = (
+        math.cos(pitch) * math.sin(yaw),
+        math.sin(pitch),
+        math.cos(pitch) * math.cos(yaw),
+    )
+    forward = view.scale(offset, -1.0)
+    right = view.normalize(view.cross(forward, (0.0, 1.0, 0.0)))
+    if view.length(right) < 1e-9:
+        right = (1.0, 0.0, 0.0)
+    return forward, right, view.cross(right, forward)
+
+
+def fit_distance(
+    box: Box, yaw: float, pitch: float, fov_y: float, aspect: float, fill: float = FIT_FILL
+) -> float:
+    """The distance from the box's centre at which a camera at (yaw, pitch) sees the whole
+    box, filling `fill` of the view's width or height (the tighter one)."""
+    forward, right, up = orbit_basis(yaw, pitch)
+    ty = math.tan(math.radians(fov_y) / 2) * fill
+    tx = ty * max(aspect, 1e-6)
+    c = centre(box)
+    need = view.MIN_DISTANCE
+    for p in corners(box):
+        rel = view.sub(p, c)
+        depth = view.dot(rel, forward)
+        need = max(
+            need,
+            abs(view.dot(rel, right)) / tx - depth,
+            abs(view.dot(rel, up)) / ty - depth,
+            view.MIN_DISTANCE - depth,
+        )
+    return min(need, view.MAX_DISTANCE)
+
+
+def projected_diameter(
+    camera_position: Vec3, point: Vec3, radius: float, fov_y: float, height: float
+) -> float:
+    """The smallest on-screen width (pixels, for a view `height` pixels tall) of a sphere:
+    its silhouette cone's width where it meets the image plane straight ahead. Off the
+    view's axis the silhouette is an ellipse at least this wide."""
+    distance = view.length(view.sub(point, camera_position))
+    if distance <= radius:
+        return math.inf
+    focal = height / 2 / math.tan(math.radians(fov_y) / 2)
+    return 2.0 * focal * math.tan(math.asin(radius / distance))
