@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 # What `make test-fast` leaves out: see docs/testing.md.
 FAST := not slow and not xvfb
 
-.PHONY: run test test-fast typecheck lint bench clean assets
+.PHONY: run test test-fast typecheck lint bench clean assets hero
 
 # A missing or too old Python, or one without venv/ensurepip (Debian/Ubuntu ship those in a
 # separate package), stops here with one line saying what to install.
@@ -46,6 +46,10 @@ bench: $(STAMP)
 	$(BIN)/swingball bench physics
 	$(BIN)/swingball bench lights
 	$(BIN)/swingball bench shadows
+
+# The README's animated picture: two runs of the default scene, follow camera, headless.
+hero: $(STAMP)
+	$(BIN)/swingball render --video docs/hero.webp --seconds 6.4 --fps 15 --size 960x540
 
 assets: $(STAMP)
 	$(BIN)/python tools/make_assets.py

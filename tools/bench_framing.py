@@ -7,13 +7,15 @@ renderer: figures measured side by side, in rotation, in one process.
    a second: median and 99th percentile microseconds a frame.
 2. The HUD (update + draw, then `ctx.finish()` so llvmpipe's rasterising counts) in a
    headless 1280x720 window, with the backdrops drawn and without, short and long HUD.
-3. The 3D frame (`RenderSystem.update` + `ctx.finish()`) of the same world state seen by
-   the new follow camera and by the old fixed camera (the whole chain small in the frame).
+3. The 3D frame (`RenderSystem.update` + `ctx.finish()`) 1.5 s in: the default scene seen
+   by its follow camera, the same seen by the old fixed camera (the whole chain small in
+   the frame), and the scene as it was (that camera, a 10 x 3 m floor, the old lights).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -33,6 +35,9 @@ from game.world.components import Camera, HudMode  # noqa: E402
 SIZE = (1280, 720)
 #: The camera the default scene had before the follow camera: the whole chain, small.
 OLD_CAMERA = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+#: ... and its floor (10 x 3 m at y = 0) and light directions.
+OLD_FLOOR = {"y": 0.0, "size": (10.0, 3.0)}
+OLD_LIGHTS = ((-0.35, -1.0, -0.2), (0.5, -0.8, -0.4))
 
 
 def _ms(samples: list[float]) -> str:
@@ -98,23 +103,41 @@ def bench_render(frames: int) -> None:
 
     ctx, fbo = create_headless(SIZE)
     renderer = RenderSystem(ctx)
-    new = build_world(load_scene(DEFAULT_SCENE))
-    Director(new, SIZE[0] / SIZE[1]).advance(1.5)
-    old = build_world(load_scene(DEFAULT_SCENE))
-    Director(old, SIZE[0] / SIZE[1]).advance(1.5)
-    old.camera = replace(OLD_CAMERA)
-    results: dict[str, list[float]] = {"follow camera": [], "old fixed camera": []}
+    scene = load_scene(DEFAULT_SCENE)
+    before = replace(
+        scene,
+        floor=replace(scene.floor, **OLD_FLOOR),
+        lights=tuple(
+            replace(lt, direction=d) for lt, d in zip(scene.lights, OLD_LIGHTS, strict=True)
+        ),
+    )
+    worlds = {}
+    for name, cfg, camera in (
+        ("follow camera", scene, None),
+        ("old fixed camera", scene, OLD_CAMERA),
+        ("scene as it was", before, OLD_CAMERA),
+    ):
+        world = build_world(cfg)
+        Director(world, SIZE[0] / SIZE[1]).advance(1.5)
+        if camera is not None:
+            world.camera = replace(camera)
+        worlds[name] = world
+    results: dict[str, list[float]] = {name: [] for name in worlds}
     for _ in range(frames):
-        for name, world in (("follow camera", new), ("old fixed camera", old)):
+        for name, world in worlds.items():
             ctx.finish()
             start = time.perf_counter()
             renderer.update(world, fbo, (0, 0, *SIZE))
             ctx.finish()
             results[name].append((time.perf_counter() - start) * 1e3)
-    a, b = (statistics.median(v) for v in results.values())
+    medians = {name: statistics.median(v) for name, v in results.items()}
     for name, samples in results.items():
         print(f"3D frame, {name:17s}: {_ms(samples)} ms (median of {len(samples)})")
-    print(f"ratio follow / old: {a / b:.2f}")
+    base = medians["scene as it was"]
+    print(
+        "ratio to the scene as it was: "
+        + ", ".join(f"{name} {m / base:.2f}" for name, m in medians.items())
+    )
     renderer.release()
     fbo.release()
     ctx.release()
@@ -124,9 +147,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=40, help="samples per variant")
     args = parser.parse_args(argv)
-    bench_rig()
-    bench_hud(args.frames)
+    print(f"load average {os.getloadavg()[0]:.1f} (2 cores)")
     bench_render(args.frames)
+    bench_rig()
+    bench_hud(args.frames)  # last: pyglet's GL objects go with its own context at exit
     return 0
 
 
