@@ -36,7 +36,7 @@ SIZE = (1280, 720)
 #: The camera the default scene had before the follow camera: the whole chain, small.
 OLD_CAMERA = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
 #: ... and its floor (10 x 3 m at y = 0) and light directions.
-OLD_FLOOR = {"y": 0.0, "size": (10.0, 3.0)}
+OLD_FLOOR_Y, OLD_FLOOR_SIZE = 0.0, (10.0, 3.0)
 OLD_LIGHTS = ((-0.35, -1.0, -0.2), (0.5, -0.8, -0.4))
 
 
@@ -60,6 +60,10 @@ def bench_rig() -> None:
     )
 
 
+def _nothing(self: object) -> None:
+    """A backdrop that is not drawn."""
+
+
 def bench_hud(frames: int) -> None:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
@@ -81,7 +85,8 @@ def bench_hud(frames: int) -> None:
         for mode in (HudMode.SHORT, HudMode.LONG):
             for backdrops in (True, False):
                 world.ui.hud = mode
-                overlay._Block.draw_back = draw_back if backdrops else (lambda self: None)
+                swap = draw_back if backdrops else _nothing
+                overlay._Block.draw_back = swap  # type: ignore[method-assign]
                 app.frame()  # a whole frame, then the HUD alone again, timed
                 ctx.finish()
                 start = time.perf_counter()
@@ -90,7 +95,7 @@ def bench_hud(frames: int) -> None:
                 ctx.finish()
                 name = f"{mode.value} HUD, backdrops {'on' if backdrops else 'off'}"
                 results.setdefault(name, []).append((time.perf_counter() - start) * 1e3)
-    overlay._Block.draw_back = draw_back
+    overlay._Block.draw_back = draw_back  # type: ignore[method-assign]
     for name, samples in results.items():
         print(f"{name:28s}: {_ms(samples)} ms (median of {len(samples)})")
     app.release()
@@ -104,9 +109,10 @@ def bench_render(frames: int) -> None:
     ctx, fbo = create_headless(SIZE)
     renderer = RenderSystem(ctx)
     scene = load_scene(DEFAULT_SCENE)
+    assert scene.floor is not None
     before = replace(
         scene,
-        floor=replace(scene.floor, **OLD_FLOOR),
+        floor=replace(scene.floor, y=OLD_FLOOR_Y, size=OLD_FLOOR_SIZE),
         lights=tuple(
             replace(lt, direction=d) for lt, d in zip(scene.lights, OLD_LIGHTS, strict=True)
         ),
