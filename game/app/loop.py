@@ -166,7 +166,7 @@ class App:
 
     def view_rect(self) -> Rect:
         """The 3D view's rectangle in window units: the window, less the panel when shown."""
-        return scene_rect(self.window_size(), self._shown_panel() is not None)
+        return scene_rect(self.window_size(), self.panel is not None and self.world.ui.show_panel)
 
     # -- pyglet events -------------------------------------------------------------------
     def on_key_press(self, symbol: int, modifiers: int) -> bool:

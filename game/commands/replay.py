@@ -89,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
 def _video(replay, out: Path, size: tuple[int, int], fps: float) -> Path:
     """Render a frame every 1/fps s of recorded wall time into `out`."""
     from game.commands.render import write_video
+    from game.systems.camera import CameraSystem
     from game.systems.render import RenderSystem, create_headless, read_pixels
 
     ctx, fbo = create_headless(size)
@@ -96,10 +97,13 @@ def _video(replay, out: Path, size: tuple[int, int], fps: float) -> Path:
     viewport = (0, 0, *size)
     count = max(1, math.ceil(replay.rec.wall * fps) + 1)
 
+    camera = CameraSystem()
+
     def frames():
         for k in range(count):
             replay.advance_to(k / fps)
             replay.world.clock.alpha = 1.0
+            camera.update(replay.world, 0.0 if k == 0 else 1.0 / fps, size[0] / size[1])
             renderer.update(replay.world, fbo, viewport)
             yield read_pixels(fbo, viewport)
 
@@ -116,6 +120,8 @@ class _Shown:
     #: When the replay reached its end (seconds after the window opened).
     ended: float | None = None
     closed: bool = False
+    #: When the last frame was drawn (the camera moves by the time between frames).
+    drawn: float = 0.0
 
 
 def _window(replay, size: tuple[int, int]) -> None:
@@ -123,8 +129,10 @@ def _window(replay, size: tuple[int, int]) -> None:
     import pyglet
 
     from game.app.window import open_window
+    from game.systems.camera import CameraSystem
     from game.systems.render import RenderSystem
 
+    camera = CameraSystem()
     gl = open_window(size, headless=False, caption=f"{replay.rec.path.name} - SwingBall replay")
     window, ctx = gl.window, gl.ctx
     renderer = RenderSystem(ctx)
@@ -141,6 +149,8 @@ def _window(replay, size: tuple[int, int]) -> None:
             state.ended = now
         replay.world.clock.alpha = 1.0
         w, h = window.get_framebuffer_size()
+        camera.update(replay.world, now - state.drawn, w / max(h, 1))
+        state.drawn = now
         screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
         renderer.update(replay.world, screen, (0, 0, w, h))
         screen.use()

@@ -5,7 +5,10 @@ counts) and every value a scene file holds (`state.snapshot`, saved paths only).
 hashed by their exact bits (`float.hex`), so two states hash alike only if they are
 identical. View state (selection, overlays, the renderer's interpolation alpha, HUD messages) is
 left out, and so is `clock.dropped_time`, wall time the substep cap dropped: bookkeeping of
-how fast the frames came, not part of the simulated state.
+how fast the frames came, not part of the simulated state. So is the camera's position and
+target: the camera rig (the follow camera, view glides) moves them every frame by the
+frame's wall time, and nothing simulated depends on them (a pick is recorded as what it
+selected). The camera's other keys (`fov_y`, `follow`) are in.
 """
 
 from __future__ import annotations
@@ -19,6 +22,9 @@ from game.world import state
 from game.world.components import Pose
 from game.world.state import Change
 from game.world.world import World
+
+#: The camera's pose: view state, moved frame by frame by wall time (follow, view glides).
+CAMERA_POSE = ("camera.position", "camera.target")
 
 
 def _text(value: Any) -> str:
@@ -58,7 +64,7 @@ def state_lines(world: World) -> list[str]:
             parts += [e.swing.angle, e.swing.omega]
         lines.append(f"entity {_text(tuple(parts))}")
     for path, value in sorted(state.snapshot(world).items()):
-        if Change(path, None, None).saved:
+        if Change(path, None, None).saved and path not in CAMERA_POSE:
             lines.append(f"{path} {_text(value)}")
     return lines
 

@@ -13,6 +13,7 @@ from enum import Enum
 
 from game.world import view
 from game.world.components import Entity, EntityKind, Target, Vec3
+from game.world.selection import selected_entities
 from game.world.world import World
 
 Box = tuple[Vec3, Vec3]
@@ -123,8 +124,8 @@ def board_rest_box(entity: Entity) -> Box:
 
 
 def chain_box(world: World) -> Box | None:
-    """Everything of the chain: swings, mounts, the ball and its spawn point, down to the
-    floor's top under them (where their shadows fall)."""
+    """Everything of the chain: swings, mounts, the ball and its spawn point, and where the
+    lights cast their shadows on the floor."""
     alpha = world.clock.alpha
     boxes = [
         b
@@ -141,18 +142,24 @@ def chain_box(world: World) -> Box | None:
         return None
     box = union(*boxes)
     floor = world.floor
-    if floor is not None and floor.mesh is not None:
-        top = floor.transform.pose.y + floor.mesh.size[1] / 2
-        if top < box[0][1]:
-            box = ((box[0][0], top, box[0][2]), box[1])
-    return box
+    if floor is None or floor.mesh is None:
+        return box
+    top = floor.transform.pose.y + floor.mesh.size[1] / 2
+    shadows = [box]
+    for light in world.lights:
+        dx, dy, dz = light.direction
+        if dy >= 0:
+            continue  # a light from below casts nothing on the floor
+        for x, y, z in corners(box):
+            t = max(y - top, 0.0) / -dy
+            q = (x + dx * t, top, z + dz * t)
+            shadows.append((q, q))
+    return union(*shadows)
 
 
 def selection_box(world: World) -> Box | None:
     """What focus frames: the selected entities (all swings, one, the ball, the floor);
     None for the background or a light, which have no place in the scene."""
-    from game.world.selection import selected_entities
-
     if world.ui.selected.target in (Target.BACKGROUND, Target.LIGHT):
         return None
     boxes = [b for e in selected_entities(world) for b in [entity_box(e, world.clock.alpha)] if b]
@@ -208,11 +215,44 @@ def fit_distance(
     box, filling `fill` of the view's width or height (the tighter one)."""
     forward, right, up = orbit_basis(yaw, pitch)
     ty = math.tan(math.radians(fov_y) / 2) * fill
+    return _fit_about(box, centre(box), forward, right, up, ty * max(aspect, 1e-6), ty)
+
+
+def fit_view(
+    box: Box, yaw: float, pitch: float, fov_y: float, aspect: float, fill: float = FIT_FILL
+) -> tuple[Vec3, float]:
+    """(target, distance) of a camera at (yaw, pitch) that shows the whole box, centred on
+    the screen (not only about the box's centre: near corners look bigger) and filling
+    `fill` of the view's width or height. A few rounds of fitting the distance about a
+    target, then moving the target to the middle of the box's picture."""
+    forward, right, up = orbit_basis(yaw, pitch)
+    ty = math.tan(math.radians(fov_y) / 2)
     tx = ty * max(aspect, 1e-6)
-    c = centre(box)
+    target = centre(box)
+    distance = fit_distance(box, yaw, pitch, fov_y, aspect, fill)
+    for _ in range(6):
+        eye = view.sub(target, view.scale(forward, distance))
+        xs, ys = [], []
+        for p in corners(box):
+            rel = view.sub(p, eye)
+            depth = max(view.dot(rel, forward), 1e-6)
+            xs.append(view.dot(rel, right) / (depth * tx))
+            ys.append(view.dot(rel, up) / (depth * ty))
+        mx, my = (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+        shift = view.add(view.scale(right, mx * tx * distance), view.scale(up, my * ty * distance))
+        target = view.add(target, shift)
+        distance = _fit_about(box, target, forward, right, up, tx * fill, ty * fill)
+    return target, distance
+
+
+def _fit_about(
+    box: Box, target: Vec3, forward: Vec3, right: Vec3, up: Vec3, tx: float, ty: float
+) -> float:
+    """The distance from `target` at which every corner of the box is inside the view whose
+    half-width and half-height at unit depth are tx and ty."""
     need = view.MIN_DISTANCE
     for p in corners(box):
-        rel = view.sub(p, c)
+        rel = view.sub(p, target)
         depth = view.dot(rel, forward)
         need = max(
             need,

@@ -60,7 +60,7 @@ def update(world: World, dt: float, aspect: float) -> None:
         return  # a still camera is left exactly as it is
     r, yaw, pitch = view.spherical(camera)
     target = camera.target
-    offset = follow_offset(world)
+    offset: Vec3 | None = follow_offset(world)
     if rig.turn is not None or rig.frame is not None:
         r, yaw, pitch, target = _glide(rig, camera.fov_y, aspect, dt, (r, yaw, pitch), target)
         offset = None
@@ -123,8 +123,7 @@ def _glide(
     goal_yaw = yaw + smoothing.wrap_angle(goal_yaw - yaw)
     goal_r, goal_target = r, target
     if rig.frame is not None:
-        goal_r = framing.fit_distance(rig.frame, goal_yaw, goal_pitch, fov_y, aspect)
-        goal_target = framing.centre(rig.frame)
+        goal_target, goal_r = framing.fit_view(rig.frame, goal_yaw, goal_pitch, fov_y, aspect)
     lr, r_rate = smoothing.follow(math.log(r), rig.orbit_rate[0], math.log(goal_r), GLIDE_OMEGA, dt)
     yaw, yaw_rate = smoothing.follow(yaw, rig.orbit_rate[1], goal_yaw, GLIDE_OMEGA, dt)
     pitch, pitch_rate = smoothing.follow(pitch, rig.orbit_rate[2], goal_pitch, GLIDE_OMEGA, dt)

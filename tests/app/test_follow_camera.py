@@ -146,6 +146,7 @@ def minute() -> Minute:
     )
 
 
+@pytest.mark.slow  # a simulated minute
 def test_the_ball_reads_at_every_moment_of_a_minute(minute: Minute) -> None:
     print(
         f"ball diameter over 60 s: min {minute.diameters.min():.1f} px, median "
@@ -159,6 +160,7 @@ def test_the_ball_reads_at_every_moment_of_a_minute(minute: Minute) -> None:
     assert len(minute.cuts) >= 15  # the minute covers many runs, each ending in a respawn
 
 
+@pytest.mark.slow  # a simulated minute
 def test_the_board_under_the_ball_its_shadow_and_the_floor_stay_in_view(minute: Minute) -> None:
     assert minute.on_board > 0.7 * len(minute.balls)  # the ball spends most time on boards
     assert minute.board_outside == 0
@@ -174,6 +176,7 @@ def _between_cuts(minute: Minute, values: np.ndarray, lag: int) -> np.ndarray:
     return values[keep]
 
 
+@pytest.mark.slow  # a simulated minute
 def test_no_jitter_when_the_ball_bounces(minute: Minute) -> None:
     """The camera's acceleration stays a small fraction of the ball's, whose contacts with
     the boards reach over 100 m/s^2 from one frame to the next."""
@@ -185,6 +188,7 @@ def test_no_jitter_when_the_ball_bounces(minute: Minute) -> None:
     assert cam.max() < 0.15 * ball.max()
 
 
+@pytest.mark.slow  # a simulated minute
 def test_a_respawn_is_one_clean_cut(minute: Minute) -> None:
     """At a respawn the target jumps once, to the new run's framing; the frames around it
     move no faster than the ball does."""

@@ -25,6 +25,7 @@ from game.world.build import build_world
 from game.world.components import HudMode
 from game.world.edits import Editor
 
+pytestmark = pytest.mark.gl
 SIZE = (1280, 720)
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 LONG_MESSAGE = "saved scene to /a/long/folder/" + "deeper/" * 30 + "scene.toml"
@@ -95,8 +96,10 @@ def test_no_block_covers_another(app: App, mode: HudMode, panel: bool) -> None:
     for keys, text in hud.help_labels:
         _label_inside(keys, rects["help"])
         _label_inside(text, rects["help"])
-    shown = "\n".join(t.text for _, t in hud.help_labels)
-    assert all(what in shown for _, what in hud._help_rows)  # every binding is listed
+    shown = [line for _, t in hud.help_labels for line in t.text.splitlines()]
+    assert len(shown) == len(hud._help_rows)  # every binding is listed, in order...
+    for line, (_, what) in zip(shown, hud._help_rows, strict=True):
+        assert line == what or (line.endswith("…") and what.startswith(line[:-1]))  # ...or cut
 
 
 def test_a_small_window_keeps_the_blocks_apart(tmp_path) -> None:

@@ -266,9 +266,20 @@ def test_the_3d_view_gives_the_panel_its_strip(app: App) -> None:
     vx, vy, vw, vh = app.view_rect()
     panel_left = app.panel.rects["window"][0]
     assert vx + vw <= panel_left and vw < SIZE[0] and vh == SIZE[1]
-    app.frame()
+    seen = []
+    real_view = app.render.scene.view
+
+    def capture(camera, viewport):  # the camera's matrices, as the renderer makes them
+        seen.append(real_view(camera, viewport))
+        return seen[-1]
+
+    app.render.scene.view = capture
+    try:
+        app.frame()
+    finally:
+        del app.render.scene.view
     cam = w.camera
-    proj = app.render.view_proj @ np.linalg.inv(look_at(cam.position, cam.target, cam.up))
+    proj = seen[-1].view_proj @ np.linalg.inv(look_at(cam.position, cam.target, cam.up))
     assert proj[1, 1] / proj[0, 0] == pytest.approx(vw / vh, rel=1e-6)  # the view's aspect
 
     def click_at(x: float, y: float) -> None:

@@ -90,7 +90,10 @@ def test_every_edit_undone_gives_the_saved_file_back_byte_for_byte(
         while history.can_undo:
             press(app, "CTRL+Z")
         frames(app)
-        assert app.world.camera.position == app.world.config.camera.position
+        cam, start = app.world.camera, app.world.config.camera
+        offset = [p - t for p, t in zip(cam.position, cam.target, strict=True)]
+        start_offset = [p - t for p, t in zip(start.position, start.target, strict=True)]
+        assert offset == pytest.approx(start_offset, abs=1e-12)  # followed from the scene's view
         assert _save(app) == original
         while history.can_redo:
             press(app, "CTRL+Y" if history.position % 2 else "CTRL+SHIFT+Z")
@@ -154,7 +157,9 @@ def test_undo_past_a_save_is_dirty_and_redo_back_to_it_is_clean(
 
 
 def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: Path) -> None:
-    with app_on(scene, tmp_path) as app:
+    text = scene.read_text(encoding="utf-8")
+    scene.write_text(text.replace("follow = true", "follow = false"), encoding="utf-8")
+    with app_on(scene, tmp_path) as app:  # a still camera: only the user moves it
         w, h = app.world, app.history
         start = w.camera.position
         drag(app, "LEFT", 0, (300, 300), [(10, 0)] * 3)

@@ -58,6 +58,7 @@ def director_and_renderer(ctx):
     fbo_res.release_all()
 
 
+@pytest.mark.slow  # a ray cast of every pixel, five times
 def test_rendered_ball_matches_the_ray_cast_and_the_projected_size(director_and_renderer):
     director, renderer, fbo = director_and_renderer
     world = director.world

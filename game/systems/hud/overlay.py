@@ -152,7 +152,8 @@ class _Help:
         fit: int,
         width: float | None = None,
     ) -> None:
-        """`fit` rows a column at most; with `width`, one column cut to that width."""
+        """`fit` rows a column at most; with `width`, the columns share that width and rows
+        too wide for their column are cut at the end."""
         per = math.ceil(len(rows) / columns)
         self.key = (font, columns, fit, width)
         self.columns: list[tuple[pyglet.text.Label, pyglet.text.Label]] = []
@@ -162,10 +163,10 @@ class _Help:
             if len(rows[c * per : (c + 1) * per]) > fit and part:
                 part[-1] = ("…", "(the window is too small for the rest)")
             if width is not None:
-                keys_w = 0.4 * width
-                part = [(_fit(probe, k, keys_w, False), t) for k, t in part]
+                column_w = (width - HELP_COLUMN_GAP * (columns - 1)) / columns
+                part = [(_fit(probe, k, 0.4 * column_w, False), t) for k, t in part]
                 probe.text = "\n".join(k for k, _ in part)
-                text_w = width - probe.content_width - HELP_KEY_GAP
+                text_w = column_w - probe.content_width - HELP_KEY_GAP
                 part = [(k, _fit(probe, t, text_w, False)) for k, t in part]
             keys, text = _label(HELP_KEY, font), _label(TEXT, font)
             keys.text = "\n".join(k for k, _ in part)
@@ -295,8 +296,8 @@ class Hud:
         line = self._lines[FONT_SIZE]
         rows = int((top - bottom - 2 * layout.PAD) // line)
         status = status[: max(rows, 0)]
-        rows -= len(status) + (2 * layout.PAD + layout.GAP) / line
-        lights = lights if rows >= len(lights) else []
+        left = rows - len(status) - (2 * layout.PAD + layout.GAP) / line  # rows for lights
+        lights = lights if left >= len(lights) else []
         self.status.set_lines(status, width)
         self.lights.set_lines(lights, width)
         self.status.show_at(lay.place_top("status", self.status.size) if status else None)
@@ -339,6 +340,12 @@ class Hud:
                 candidate = self._help_for(font, columns, fit)
                 if candidate.size[0] <= room_w:
                     choice = candidate
+                    break
+        if choice is None:  # the same, with the widest rows cut to share the width
+            for font, columns in HELP_LAYOUTS:
+                fit = int(room_h // self._lines[font])
+                if fit * columns >= rows:
+                    choice = self._help_for(font, columns, fit, room_w)
                     break
         if choice is None:  # nothing fits whole: one column of the smallest font, cut to fit
             font = min(f for f, _ in HELP_LAYOUTS)
