@@ -133,13 +133,12 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
     world.ui.show_panel = bool(args.panel)
     world.ui.show_help = bool(args.show_help)
     save_path = Path(args.save).expanduser().resolve()
-    help_keys = ", ".join(c.pretty() for c in bindings.keys.get("help", ()))
     options = AppOptions(
         save_path=save_path,
         screenshot_dir=Path(args.screenshots),
         fixed_dt=1.0 / 60.0 if args.headless else None,
         panel=not args.no_panel_support,
-        messages=[f"{help_keys}: help", f"save goes to {save_path}"],
+        messages=[f"save goes to {save_path}"],  # the HUD's hint names the help key always
         record=Path(args.record) if args.record else None,
         watch=bool(args.watch),
     )
