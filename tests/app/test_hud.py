@@ -140,6 +140,7 @@ def test_the_key_hint_is_always_there(app: App) -> None:
 def _frames(app: App, labels: list | None = None) -> tuple[np.ndarray, np.ndarray]:
     """This frame as drawn, and the same frame with the HUD's text (or `labels`) left out."""
     hud = app.hud
+    app.frame()  # lays out (and makes) every block this picture has
     if labels is None:
         blocks = [hud.status, hud.lights, hud.messages, hud.hint, *hud.gizmo_labels]
         labels = [b.label for b in blocks]
