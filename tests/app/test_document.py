@@ -44,6 +44,7 @@ def _later(app: App, seconds: float = 0.6) -> None:
     frames(app)
 
 
+@pytest.mark.gl
 def test_ctrl_o_puts_the_keyboard_in_the_panels_path_field(scene: Path, tmp_path: Path) -> None:
     other = _with_ka(scene, tmp_path / "other.toml", 0.55)
     with app_on(scene, tmp_path) as app:
@@ -61,6 +62,7 @@ def test_ctrl_o_puts_the_keyboard_in_the_panels_path_field(scene: Path, tmp_path
         assert app.title == "other.toml - SwingBall" and "opened other.toml" in messages(app)
 
 
+@pytest.mark.gl
 def test_without_the_panel_ctrl_o_types_into_a_hud_line(scene: Path, tmp_path: Path) -> None:
     other = _with_ka(scene, tmp_path / "other.toml", 0.45)
     with app_on(scene, tmp_path, panel=False) as app:
@@ -82,6 +84,7 @@ def test_without_the_panel_ctrl_o_types_into_a_hud_line(scene: Path, tmp_path: P
         assert app.world.ui.prompt is None and app.prompt.text == ""
 
 
+@pytest.mark.gl
 def test_a_file_that_does_not_load_keeps_the_running_scene(scene: Path, tmp_path: Path) -> None:
     bad = tmp_path / "bad.toml"
     bad.write_text(BROKEN, encoding="utf-8")
@@ -98,6 +101,7 @@ def test_a_file_that_does_not_load_keeps_the_running_scene(scene: Path, tmp_path
         assert app.world is world and "missing.toml: found 'no such file'" in messages(app)
 
 
+@pytest.mark.gl
 def test_a_dropped_scene_file_opens(scene: Path, tmp_path: Path) -> None:
     other = _with_ka(scene, tmp_path / "dropped.toml", 0.35)
     with app_on(scene, tmp_path) as app:
@@ -106,6 +110,7 @@ def test_a_dropped_scene_file_opens(scene: Path, tmp_path: Path) -> None:
         assert app.world.source == other and app.world.ball.material.ka == 0.35
 
 
+@pytest.mark.gl
 def test_reload_takes_the_file_as_it_is_now_and_asks_over_unsaved_edits(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -129,6 +134,7 @@ def test_reload_takes_the_file_as_it_is_now_and_asks_over_unsaved_edits(
         assert app.world.ball.material.ka == 0.75 and not app.history.dirty
 
 
+@pytest.mark.gl
 def test_watching_reloads_a_changed_file_and_survives_an_invalid_edit(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -155,6 +161,7 @@ def test_watching_reloads_a_changed_file_and_survives_an_invalid_edit(
         assert not app.history.entries[0].label.startswith("reload")
 
 
+@pytest.mark.gl
 def test_the_panel_toggles_watching_and_saving_does_not_reload(scene: Path, tmp_path: Path) -> None:
     with app_on(scene, tmp_path, size=(1280, 900), save_path=scene) as app:
         app.world.ui.show_panel = True
@@ -175,6 +182,7 @@ def test_the_watch_flag_of_play() -> None:
     assert args.watch is True and args.record == "run.swb"
 
 
+@pytest.mark.gl
 def test_quitting_with_unsaved_edits_asks_save_discard_or_cancel(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -208,6 +216,7 @@ def test_quitting_with_unsaved_edits_asks_save_discard_or_cancel(
         assert app.closing and not saved.exists()
 
 
+@pytest.mark.gl
 def test_without_the_panel_the_question_is_a_hud_prompt_answered_by_keys(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -227,6 +236,7 @@ def test_without_the_panel_the_question_is_a_hud_prompt_answered_by_keys(
         assert app.closing and (tmp_path / "saved.toml").is_file()
 
 
+@pytest.mark.gl
 def test_escape_closes_a_popup_then_the_help_then_the_panel_then_quits(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -259,6 +269,7 @@ def test_escape_closes_a_popup_then_the_help_then_the_panel_then_quits(
         assert app.closing
 
 
+@pytest.mark.gl
 def test_the_title_names_the_file_and_marks_unsaved_edits(scene: Path, tmp_path: Path) -> None:
     with app_on(scene, tmp_path) as app:
         assert app.title == "scene.toml - SwingBall"

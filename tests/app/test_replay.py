@@ -125,6 +125,7 @@ def _write(path: Path, lines: list[dict]) -> Path:
     return path
 
 
+@pytest.mark.gl
 def test_the_recording_holds_every_kind_of_edit(session: dict) -> None:
     lines = _lines(session["run"])
     done = {e["do"] for e in lines if "do" in e}
@@ -154,6 +155,7 @@ def test_the_recording_holds_every_kind_of_edit(session: dict) -> None:
     assert lines[0]["scene"]["path"] == str(session["scene"])
 
 
+@pytest.mark.gl
 def test_a_replay_in_another_process_reaches_the_recorded_state_bit_for_bit(
     session: dict,
 ) -> None:
@@ -169,6 +171,7 @@ def test_a_replay_in_another_process_reaches_the_recorded_state_bit_for_bit(
     assert replay.world.simulation.gravity == 7.5  # the opened scene, from the recording
 
 
+@pytest.mark.gl
 def test_a_replay_paced_by_wall_time_ends_the_same(session: dict) -> None:
     """Splitting the recorded runs into video frames changes nothing."""
     rec = read_recording(session["run"])
@@ -179,6 +182,7 @@ def test_a_replay_paced_by_wall_time_ends_the_same(session: dict) -> None:
     assert replay.verdict()[0]
 
 
+@pytest.mark.gl
 def test_a_changed_recording_does_not_match(session: dict, tmp_path: Path) -> None:
     lines = _lines(session["run"])
     load = next(i for i, e in enumerate(lines) if "load" in e)
@@ -204,6 +208,7 @@ def test_a_changed_recording_does_not_match(session: dict, tmp_path: Path) -> No
     ],
     ids=["program", "pymunk", "scene content", "scene missing", "format"],
 )
+@pytest.mark.gl
 def test_a_mismatch_is_refused_in_one_line(session: dict, tmp_path: Path, change, words) -> None:
     lines = _lines(session["run"])
     change(lines[0])
@@ -213,6 +218,7 @@ def test_a_mismatch_is_refused_in_one_line(session: dict, tmp_path: Path, change
     assert "Traceback" not in proc.stderr
 
 
+@pytest.mark.gl
 def test_a_changed_scene_file_is_refused(session: dict, tmp_path: Path) -> None:
     scene = tmp_path / "scene.toml"
     scene.write_text(session["scene"].read_text(encoding="utf-8") + "\n# edited\n")
@@ -223,6 +229,7 @@ def test_a_changed_scene_file_is_refused(session: dict, tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr
 
 
+@pytest.mark.gl
 def test_broken_recordings_are_refused_in_one_line(session: dict, tmp_path: Path) -> None:
     lines = _lines(session["run"])
     cases = {
@@ -244,6 +251,7 @@ def test_broken_recordings_are_refused_in_one_line(session: dict, tmp_path: Path
     assert proc.returncode == 2 and "no such recording" in proc.stderr
 
 
+@pytest.mark.gl
 def test_a_replay_renders_a_video(session: dict, tmp_path: Path) -> None:
     out = tmp_path / "replay.gif"
     proc = _replay(session["run"], "--video", str(out), "--size", "64x48", "--fps", "8")
@@ -285,6 +293,7 @@ def test_values_round_trip_exactly_and_new_types_can_be_registered() -> None:
     assert recording.decode(json.loads(json.dumps(recording.encode(grab)))) == grab
 
 
+@pytest.mark.gl
 def test_a_recording_that_could_not_be_written_is_refused_at_start(tmp_path: Path) -> None:
     blocker = tmp_path / "a-file"
     blocker.write_text("x")

@@ -33,6 +33,7 @@ def _mode(path: Path) -> int:
     return stat.S_IMODE(path.stat().st_mode)
 
 
+@pytest.mark.gl
 def test_panel_values_are_saved_as_edited_not_as_single_precision_noise(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -67,6 +68,7 @@ def test_a_float32_is_taken_at_its_shortest_decimal() -> None:
     assert edited(0.5) == 0.5 and edited(1e-3) == 0.001
 
 
+@pytest.mark.gl
 def test_shipped_textures_are_saved_by_name_and_the_file_can_move(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -111,6 +113,7 @@ def test_a_rewritten_file_keeps_its_permissions(tmp_path: Path, mode: int) -> No
     assert path.read_text() == "x = 2\n" and _mode(path) == mode
 
 
+@pytest.mark.gl
 def test_what_the_app_saves_and_records_is_a_normal_user_file(scene: Path, tmp_path: Path) -> None:
     old = os.umask(0o022)
     try:

@@ -67,6 +67,7 @@ def _every_kind_of_edit(app: App, image: Path) -> None:
     frames(app)
 
 
+@pytest.mark.gl
 def test_every_edit_undone_gives_the_saved_file_back_byte_for_byte(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -102,6 +103,7 @@ def test_every_edit_undone_gives_the_saved_file_back_byte_for_byte(
         assert _save(app) == edited
 
 
+@pytest.mark.gl
 def test_steps_on_the_same_value_merge_into_one_entry(scene: Path, tmp_path: Path) -> None:
     with app_on(scene, tmp_path) as app:
         history, ka = app.history, app.world.ball.material.ka
@@ -120,6 +122,7 @@ def test_steps_on_the_same_value_merge_into_one_entry(scene: Path, tmp_path: Pat
         assert history.entries == [] and not history.dirty
 
 
+@pytest.mark.gl
 def test_a_slider_drag_is_one_entry_and_letting_go_ends_it(scene: Path, tmp_path: Path) -> None:
     with app_on(scene, tmp_path, panel=True) as app:
         app.world.ui.show_panel = True
@@ -136,6 +139,7 @@ def test_a_slider_drag_is_one_entry_and_letting_go_ends_it(scene: Path, tmp_path
         assert app.world.ball.material.ka == ka
 
 
+@pytest.mark.gl
 def test_undo_past_a_save_is_dirty_and_redo_back_to_it_is_clean(
     scene: Path, tmp_path: Path
 ) -> None:
@@ -156,6 +160,7 @@ def test_undo_past_a_save_is_dirty_and_redo_back_to_it_is_clean(
         assert h.dirty  # not the saved scene (its light is not there)
 
 
+@pytest.mark.gl
 def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: Path) -> None:
     text = scene.read_text(encoding="utf-8")
     scene.write_text(text.replace("follow = true", "follow = false"), encoding="utf-8")
@@ -181,6 +186,7 @@ def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: P
         assert cam.length(cam.sub(w.camera.position, w.camera.target)) > 0
 
 
+@pytest.mark.gl
 def test_the_history_list_moves_to_the_clicked_entry(scene: Path, tmp_path: Path) -> None:
     with app_on(scene, tmp_path, size=(1280, 800)) as app:
         for action in ("ka_up", "kd_up", "light_add"):
