@@ -35,7 +35,7 @@ from game.systems.hud.prompt import PromptView
 from game.systems.hud.text import FrameTimes
 from game.systems.input.system import InputSystem
 from game.systems.physics import PhysicsSystem, StepReport
-from game.systems.render import RenderSystem
+from game.systems.render import RenderSystem, read_pixels, to_image
 from game.world.components import Prompt
 from game.world.edits import Editor, Env
 from game.world.history import History
@@ -369,16 +369,14 @@ class App:
         """The current back buffer as an (H, W, 3) uint8 array, row 0 at the top."""
         fw, fh = self.framebuffer_size()
         ctx = self.ctx
-        raw = ctx.screen.read(viewport=(0, 0, fw, fh), components=3, alignment=1)
+        pixels = read_pixels(ctx.screen, (0, 0, fw, fh))
         _ = ctx.error  # reading the default framebuffer queues an error pyglet would raise
-        return np.frombuffer(raw, np.uint8).reshape(fh, fw, 3)[::-1].copy()
+        return pixels
 
     def screenshot(self, path: Path) -> Path:
-        from PIL import Image
-
         path = Path(path).expanduser()
         path.parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(self.read_screen()).save(path, compress_level=1)
+        to_image(self.read_screen()).save(path, compress_level=1)
         self.screenshots.append(path)
         return path
 

@@ -180,11 +180,11 @@ def run(args: argparse.Namespace) -> int:
 
 
 def save_png(image: np.ndarray, path: Path) -> None:
-    from PIL import Image
+    from game.systems.render import to_image
 
     _parent(path)
     try:
-        Image.fromarray(image).save(path, format="PNG", compress_level=1)
+        to_image(image).save(path, format="PNG", compress_level=1)
     except OSError as exc:
         raise UserError(f"{path}: cannot write the image ({exc.strerror or exc})") from None
 
@@ -232,6 +232,8 @@ def write_video(
         return _write_animated(frames, out, fps, progress)
     if suffix != ".mp4":
         raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
+    from game.systems.render import to_rgba
+
     try:
         import imageio_ffmpeg
 
@@ -240,6 +242,8 @@ def write_video(
             size,
             fps=fps,
             codec="libx264",
+            # RGBA as read back (alpha ignored): the same MP4 bytes as rgb24, one copy less.
+            pix_fmt_in="rgba",
             pix_fmt_out="yuv420p",
             macro_block_size=2,
             quality=7,
@@ -252,7 +256,7 @@ def write_video(
         return _write_animated(frames, fallback, fps, progress)
     try:
         for k, image in enumerate(frames, 1):
-            writer.send(np.ascontiguousarray(image))
+            writer.send(to_rgba(image))
             progress.step(k)
     finally:
         writer.close()
@@ -262,11 +266,11 @@ def write_video(
 def _write_animated(
     frames: Iterable[np.ndarray], out: Path, fps: float, progress: Progress
 ) -> Path:
-    from PIL import Image
+    from game.systems.render import to_image
 
     images = []
     for k, image in enumerate(frames, 1):
-        images.append(Image.fromarray(image))
+        images.append(to_image(image))
         progress.step(k)
     duration = max(1, round(1000.0 / fps))
     try:

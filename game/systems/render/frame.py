@@ -2,23 +2,82 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import moderngl
 import numpy as np
 
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 
+if TYPE_CHECKING:
+    from PIL import Image
+
 Viewport = tuple[int, int, int, int]
+
+
+def read_rgba(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
+    """The framebuffer's pixels as an (H, W, 4) uint8 array, row 0 at the top.
+
+    A read-only view of what GL returns (rows bottom-up), flipped by its strides: RGBA with
+    unsigned bytes is the format a read copies without converting (llvmpipe at 1280x720:
+    0.26 ms, against 0.79 ms for RGB and 0.2 ms more for the copy that flipped it)."""
+    vp = viewport or (0, 0, *fbo.size)
+    raw = fbo.read(viewport=vp, components=4, alignment=1)
+    return np.frombuffer(raw, dtype=np.uint8).reshape(vp[3], vp[2], 4)[::-1]
 
 
 def read_pixels(
     fbo: moderngl.Framebuffer, viewport: Viewport | None = None, components: int = 3
 ) -> np.ndarray:
-    """The framebuffer's pixels as an (H, W, components) uint8 array, row 0 at the top."""
-    vp = viewport or (0, 0, *fbo.size)
-    raw = fbo.read(viewport=vp, components=components, alignment=1)
-    img = np.frombuffer(raw, dtype=np.uint8).reshape(vp[3], vp[2], components)
-    return np.ascontiguousarray(img[::-1])
+    """The framebuffer's pixels as an (H, W, components) uint8 array, row 0 at the top: a
+    read-only view of `read_rgba` (no copy; `to_image` and `to_rgba` write it out fast)."""
+    return read_rgba(fbo, viewport)[..., :components]
+
+
+def _rgba_rows(pixels: np.ndarray) -> np.ndarray | None:
+    """The RGBA read-back under a `read_pixels`/`read_rgba` view, rows bottom-up as GL wrote
+    them (C-contiguous), or None when `pixels` is not such a view."""
+    h, w = pixels.shape[:2]
+    if pixels.ndim != 3 or pixels.dtype != np.uint8 or pixels.shape[2] not in (3, 4):
+        return None
+    if h == 0 or w == 0 or pixels.strides != (-4 * w, 4, 1):
+        return None
+    rows = np.lib.stride_tricks.as_strided(pixels[::-1], (h, w, 4), (4 * w, 4, 1))
+    base = pixels.base
+    while isinstance(base, np.ndarray):
+        base = base.base
+    # Only a view over a buffer of exactly h*w*4 bytes from this address can be widened back.
+    if base is None or memoryview(base).nbytes != h * w * 4:
+        return None
+    if rows.__array_interface__["data"][0] != np.frombuffer(base, np.uint8).ctypes.data:
+        return None
+    return rows
+
+
+def to_image(pixels: np.ndarray) -> Image.Image:
+    """An RGB PIL image of (H, W, 3) pixels. For a read-back view, PIL unpacks the RGBA rows
+    and flips them in one pass (Image.fromarray would first copy the strided view)."""
+    from PIL import Image
+
+    rows = _rgba_rows(pixels)
+    if rows is None or pixels.shape[2] != 3:
+        return Image.fromarray(np.ascontiguousarray(pixels))
+    h, w = pixels.shape[:2]
+    return Image.frombytes("RGB", (w, h), rows, "raw", "RGBX", 0, -1)
+
+
+def to_rgba(pixels: np.ndarray) -> np.ndarray:
+    """Contiguous (H, W, 4) RGBA of (H, W, 3|4) pixels, alpha 255 where it had none: for a
+    read-back view one row-by-row copy of what GL returned (an encoder's input)."""
+    rows = _rgba_rows(pixels)
+    if rows is not None:
+        return np.ascontiguousarray(rows[::-1])
+    if pixels.shape[2] == 4:
+        return np.ascontiguousarray(pixels)
+    out = np.full((*pixels.shape[:2], 4), 255, dtype=np.uint8)
+    out[..., :3] = pixels
+    return out
 
 
 def read_depth(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
