@@ -1,8 +1,9 @@
 // The lighting both main-pass fragment shaders share: this renderer's scene.frag and the
 // benchmark baseline's (baseline/original_scene.frag). Inputs from scene.vert, the material
-// and light uniforms, surface_normal(), and ADD_LIGHT(i): adds light i's term (scene.vert's
-// header has the formula) weighted by VIS(i), its shadow visibility, which the including
-// shader defines before main() expands ADD_LIGHT there with `albedo`, `color`, `n`, `v`.
+// uniforms and the light block (lights.glsl), surface_normal(), and ADD_LIGHT(i): adds light
+// i's term (scene.vert's header has the formula) weighted by VIS(i), its shadow visibility,
+// which the including shader defines before main() expands ADD_LIGHT there with `albedo`,
+// `color`, `n`, `v`.
 
 in vec3 v_world;
 in vec3 v_normal;
@@ -18,8 +19,9 @@ uniform float u_ambient;
 uniform vec3 u_eye;
 
 #if NUM_LIGHTS > 0
-uniform vec3 u_to_light[NUM_LIGHTS];
-uniform vec3 u_radiance[NUM_LIGHTS];
+#include "lights.glsl"
+#define TO_LIGHT(i) u_light_block.to_light[i].xyz
+#define RADIANCE(i) u_light_block.radiance[i].rgb
 #ifdef SHADING_GOURAUD
 in vec2 v_terms[NUM_LIGHTS];
 #endif
@@ -37,14 +39,14 @@ vec3 surface_normal() {
 }
 
 #ifdef SHADING_GOURAUD
-#define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * v_terms[i].x * albedo + u_ks * v_terms[i].y);
+#define ADD_LIGHT(i) color += VIS(i) * RADIANCE(i) * (u_kd * v_terms[i].x * albedo + u_ks * v_terms[i].y);
 #elif NO_SPECULAR
 // ks = 0: the specular term is exactly zero, so it is not computed.
-#define ADD_LIGHT(i) color += VIS(i) * u_radiance[i] * (u_kd * max(dot(n, u_to_light[i]), 0.0) * albedo);
+#define ADD_LIGHT(i) color += VIS(i) * RADIANCE(i) * (u_kd * max(dot(n, TO_LIGHT(i)), 0.0) * albedo);
 #else
 #include "phong_terms.glsl"
 #define ADD_LIGHT(i) { \
-    vec2 t_ = phong_terms(n, u_to_light[i], v, u_shininess); \
-    color += VIS(i) * u_radiance[i] * (u_kd * t_.x * albedo + u_ks * t_.y); }
+    vec2 t_ = phong_terms(n, TO_LIGHT(i), v, u_shininess); \
+    color += VIS(i) * RADIANCE(i) * (u_kd * t_.x * albedo + u_ks * t_.y); }
 #endif
 #endif

@@ -30,9 +30,6 @@ uniform vec2 u_mask_texel;
 in vec3 v_ls[NUM_LIGHTS];
 uniform sampler2DShadow u_shadow[SHADOW_TEXTURES];
 uniform vec2 u_shadow_texel;
-#if MAPS_PER_TEXTURE > 1
-uniform vec4 u_shadow_clamp[NUM_LIGHTS];  // each light's tile, less the taps' reach
-#endif
 #endif
 #endif
 
@@ -66,8 +63,9 @@ float shadow_pcf(sampler2DShadow map, vec3 p) {
 }
 #if MAPS_PER_TEXTURE > 1
 // A point outside its light's fitted extent reads the tile's lit margin, not a neighbour.
+#define CLAMP(i) u_light_block.shadow_clamp[i]
 #define VIS(i) shadow_pcf(u_shadow[(i) / MAPS_PER_TEXTURE], \
-    vec3(clamp(v_ls[i].xy, u_shadow_clamp[i].xy, u_shadow_clamp[i].zw), v_ls[i].z))
+    vec3(clamp(v_ls[i].xy, CLAMP(i).xy, CLAMP(i).zw), v_ls[i].z))
 #else
 #define VIS(i) shadow_pcf(u_shadow[i], v_ls[i])
 #endif

@@ -28,10 +28,8 @@ uniform vec3 u_eye;
 uniform float u_shininess;
 
 #if NUM_LIGHTS > 0
-uniform vec3 u_to_light[NUM_LIGHTS];
+#include "lights.glsl"
 #if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
-uniform mat4 u_shadow_matrix[NUM_LIGHTS];
-uniform float u_normal_offset[NUM_LIGHTS];
 out vec3 v_ls[NUM_LIGHTS];
 #endif
 #ifdef SHADING_GOURAUD
@@ -44,12 +42,12 @@ out vec3 v_normal;
 out vec2 v_uv;
 
 #define LIGHT_SPACE(i) { \
-    float ndl_ = clamp(dot(n, u_to_light[i]), 0.0, 1.0); \
-    vec3 p_ = world.xyz + n * (u_normal_offset[i] * (1.0 - ndl_)); \
-    v_ls[i] = (u_shadow_matrix[i] * vec4(p_, 1.0)).xyz; }
+    float ndl_ = clamp(dot(n, u_light_block.to_light[i].xyz), 0.0, 1.0); \
+    vec3 p_ = world.xyz + n * (u_light_block.to_light[i].w * (1.0 - ndl_)); \
+    v_ls[i] = (u_light_block.shadow_matrix[i] * vec4(p_, 1.0)).xyz; }
 
 #include "phong_terms.glsl"
-#define GOURAUD_TERMS(i) v_terms[i] = phong_terms(n, u_to_light[i], v, u_shininess);
+#define GOURAUD_TERMS(i) v_terms[i] = phong_terms(n, u_light_block.to_light[i].xyz, v, u_shininess);
 
 void main() {
     vec4 world = u_model * vec4(in_position, 1.0);

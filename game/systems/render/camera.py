@@ -59,6 +59,49 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     )
 
 
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
+def _unit_rows(a: np.ndarray) -> np.ndarray:
+    n = np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2])
+    safe = np.where(n > 0, n, 1.0)
+    return np.where((n > 0)[:, None], a / safe[:, None], a)
+
+
+def _dot_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+
+def look_from(directions: np.ndarray) -> np.ndarray:
+    """(L, 4, 4): `look_at(-d, origin)` for each row d of `directions` (a light's view),
+    all at once with look_at's own float operations in its order, so each matrix is
+    bit-for-bit the one look_at gives."""
+    e = -np.asarray(directions, dtype=np.float64).reshape(-1, 3)
+    f = _unit_rows(0.0 - e)
+    along = np.abs(f[:, 0] * 0.0 + f[:, 1] * 1.0 + f[:, 2] * 0.0) > 0.999
+    up = np.where(
+        (np.abs(f[:, 1]) > 0.5)[:, None] & along[:, None],
+        np.array([0.0, 0.0, -1.0]),
+        np.array([0.0, 1.0, 0.0]),
+    )
+    s = _unit_rows(_cross_rows(f, up))
+    u = _cross_rows(s, f)
+    out = np.zeros((len(e), 4, 4))
+    out[:, 0, :3], out[:, 0, 3] = s, -_dot_rows(s, e)
+    out[:, 1, :3], out[:, 1, 3] = u, -_dot_rows(u, e)
+    out[:, 2, :3], out[:, 2, 3] = -f, _dot_rows(f, e)
+    out[:, 3, 3] = 1.0
+    return out
+
+
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
     """The standard OpenGL perspective projection (depth -1..1 in NDC)."""
     f = 1.0 / math.tan(math.radians(fov_y_deg) / 2)
@@ -83,6 +126,26 @@ def ortho(
     m[0, 3] = -(right + left) / (right - left)
     m[1, 3] = -(top + bottom) / (top - bottom)
     m[2, 3] = -(far + near) / (far - near)
+    return m
+
+
+def orthos(
+    left: np.ndarray,
+    right: np.ndarray,
+    bottom: np.ndarray,
+    top: np.ndarray,
+    near: np.ndarray,
+    far: np.ndarray,
+) -> np.ndarray:
+    """(L, 4, 4): `ortho` for each element of the arrays (the same operations)."""
+    m = np.zeros((len(left), 4, 4))
+    m[:, 0, 0] = 2 / (right - left)
+    m[:, 1, 1] = 2 / (top - bottom)
+    m[:, 2, 2] = -2 / (far - near)
+    m[:, 0, 3] = -(right + left) / (right - left)
+    m[:, 1, 3] = -(top + bottom) / (top - bottom)
+    m[:, 2, 3] = -(far + near) / (far - near)
+    m[:, 3, 3] = 1.0
     return m
 
 

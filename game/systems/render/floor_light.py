@@ -28,7 +28,7 @@ from game.systems.render.shadows import (
     GpuBatch,
     fitted_texel,
     floor_area,
-    light_direction,
+    light_directions,
     snap_extent,
 )
 from game.world.components import DirectionalLight
@@ -59,6 +59,8 @@ class FloorLight:
         self.texel = 0.0
         #: Unshadowed irradiance E0 (rgb): the map's 1.0, where no caster falls.
         self.unshadowed: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        #: What the map was last drawn from (`update`), None before the first.
+        self._drawn: tuple[object, ...] | None = None
 
     @property
     def uv_max(self) -> tuple[float, float]:
@@ -73,17 +75,22 @@ class FloorLight:
         lights: list[DirectionalLight],
         floor: FloorPlane,
         size: int,
-    ) -> None:
-        """Fit the map to the lights' caster footprints on the floor and render it."""
+        casters: int = -1,
+    ) -> bool:
+        """Fit the map to the lights' caster footprints on the floor and render it.
+        `casters` names the caster batch's contents (CasterCache.version; -1: unknown): with
+        the same casters, lights, floor and size as last time the map is kept as it is.
+        Returns whether it was drawn."""
         ctx = self._res.ctx
-        dirs = [light_direction(lt) for lt in lights]
-        terms = np.array(
-            [
-                np.asarray(lt.color, float) * lt.power * max(-d[1], 0.0)
-                for lt, d in zip(lights, dirs, strict=True)
-            ],
-            dtype="f4",
-        )
+        dirs = light_directions(lights)
+        colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
+        powers = np.array([lt.power for lt in lights], dtype=np.float64)
+        plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
+        key = (casters, size, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
+        if casters >= 0 and self.texture is not None and key == self._drawn:
+            return False
+        self._drawn = key
+        terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
         total = terms.sum(axis=0)
         self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
@@ -93,10 +100,10 @@ class FloorLight:
         ctx.viewport = (0, 0, *self.used)
         self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0, viewport=(0, 0, *self.used))
         if batch.empty:
-            return
+            return True
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
-        pad[: len(dirs)] = np.asarray(dirs, dtype="f4")
+        pad[: len(dirs)] = dirs.astype("f4")
         set_uniform(prog, "u_dirs", pad.tobytes())
         pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
         pad[: len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
@@ -124,9 +131,10 @@ class FloorLight:
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+        return True
 
     def _fit(
-        self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
+        self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
     ) -> None:
         """The floor area all footprints cover, `size` texels along its longer side (as a
         light's depth map and the masks of a group of lights), square texels."""
@@ -172,6 +180,7 @@ class FloorLight:
             self._res.release(obj)
         self._fbo = self.texture = self._depth = None
         self.capacity = (0, 0)
+        self._drawn = None
 
 
 def _granular(texels: int) -> int:

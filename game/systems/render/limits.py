@@ -21,6 +21,11 @@ from game.config.schema import MAX_LIGHTS
 
 #: Floor masks hold one light per RGBA channel.
 LIGHTS_PER_MASK = 4
+#: How far a depth-map look-up reaches from its point: 16-tap PCF's outer taps (1.5
+#: texels) plus their bilinear footprint (0.5). Where maps share a texture, look-ups are
+#: clamped this far inside each tile's empty margin (shadows.MARGIN_TEXELS), and taps
+#: spread along a pixel's footprint are kept inside the tile (scene.frag).
+PCF_REACH_TEXELS = 2.0
 #: Texture unit of the albedo (every scene shader samples it).
 ALBEDO_UNIT = 0
 #: First texture unit of the depth maps; the floor's textures follow them.

@@ -3,8 +3,8 @@
 The main pass is compiled per light count, shading mode, shadow path and PCF taps so the
 per-light code is unrolled with constant indices (sampler arrays need them) and no fragment
 pays for lights that are not there. Programs are cached by their key. Every program also
-gets the constants Python and GLSL share (`shared_defines`): MAX_LIGHTS, LIGHTS_PER_MASK
-and the ShadowPath numbers, so no shader writes them out.
+gets the constants Python and GLSL share (`shared_defines`): MAX_LIGHTS, LIGHTS_PER_MASK,
+PCF_REACH_TEXELS and the ShadowPath numbers, so no shader writes them out.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import moderngl
 from game import SHADERS_DIR
 from game.config.schema import MAX_LIGHTS, ShadingMode
 from game.systems.render.context import RenderError
-from game.systems.render.limits import LIGHTS_PER_MASK, mask_groups
+from game.systems.render.limits import LIGHTS_PER_MASK, PCF_REACH_TEXELS, mask_groups
 from game.systems.render.modes import ShadowPath, shadow_path_defines
 from game.systems.render.resources import Resources
 
@@ -37,6 +37,7 @@ def shared_defines() -> dict[str, str]:
     return {
         "MAX_LIGHTS": str(MAX_LIGHTS),
         "LIGHTS_PER_MASK": str(LIGHTS_PER_MASK),
+        "PCF_REACH_TEXELS": repr(PCF_REACH_TEXELS),
         **shadow_path_defines(),
     }
 

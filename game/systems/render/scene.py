@@ -29,6 +29,7 @@ from game.systems.render.camera import (
 from game.systems.render.context import max_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
+from game.systems.render.light_block import LightBlock
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, PartLook, default_loader
 from game.systems.render.modes import MeshDetail
@@ -118,6 +119,8 @@ class SceneDrawer:
         self.programs = Programs(self.res)
         self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
         self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
+        #: The lights' uniforms for every scene program (written once a frame).
+        self.lights = LightBlock(self.res)
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables level of detail.
         self.lod_pixels = LOD_PIXELS
@@ -185,18 +188,14 @@ class SceneDrawer:
             return self.meshes.of(item, MeshDetail.CASTER)
         return full
 
-    def set_frame_uniforms(
-        self, prog: moderngl.Program, view: View, world: World, lights: LightTerms
-    ) -> None:
-        """The uniforms every scene program takes once a frame: camera, ambient, lights."""
+    def set_frame_uniforms(self, prog: moderngl.Program, view: View, world: World) -> None:
+        """The uniforms every scene program takes once a frame: camera and ambient; its
+        light block is pointed at `lights` (written by the renderer before `draw`)."""
         set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_ambient", float(world.render.ambient))
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
-        if len(lights.to_light) == 0:
-            return
-        set_uniform(prog, "u_to_light", lights.to_light.tobytes())
-        set_uniform(prog, "u_radiance", lights.radiance.tobytes())
+        self.lights.attach(prog)
 
     def draw(
         self,
@@ -210,6 +209,7 @@ class SceneDrawer:
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
+        self.lights.bind()
         prepared: set[int] = set()
         draws = tris = 0
         for part in parts:

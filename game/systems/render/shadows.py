@@ -17,6 +17,7 @@ fragments (most of the picture) read all their lights' visibility with one fetch
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import moderngl
@@ -26,21 +27,24 @@ from game.systems.render.camera import (
     NDC_TO_UNIT,
     box_corners,
     gl_bytes,
-    look_at,
-    ortho,
+    look_from,
+    orthos,
     transform_points,
 )
 from game.systems.render.items import FloorPlane
-from game.systems.render.limits import LIGHTS_PER_MASK, ShadowLayout, mask_groups
+from game.systems.render.limits import (
+    LIGHTS_PER_MASK,
+    PCF_REACH_TEXELS,
+    ShadowLayout,
+    mask_groups,
+)
+from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, TargetSet
 from game.world.components import DirectionalLight
 
 #: Texels kept empty around each map's fitted extent (PCF reaches 1.5 texels out).
 MARGIN_TEXELS = 3
-#: How far a look-up reaches from its point: 16-tap PCF's outer taps (1.5 texels) plus
-#: their bilinear footprint (0.5). Tiled look-ups are clamped this far inside the margin.
-PCF_REACH_TEXELS = 2.0
 #: glPolygonOffset(factor, units) in the shadow pass: slope-scaled plus a constant.
 POLYGON_OFFSET = (1.5, 2.0)
 #: Receivers move this many shadow texels along their normal (scaled by 1 - N.L).
@@ -79,6 +83,13 @@ def light_direction(light: DirectionalLight) -> np.ndarray:
     x, y, z = (float(c) for c in light.direction)
     n = math.sqrt(x * x + y * y + z * z)
     return np.array([x / n, y / n, z / n]) if n > 0 else np.array([0.0, -1.0, 0.0])
+
+
+def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
+    """(L, 3): every light's `light_direction`, the same floats."""
+    if not lights:
+        return np.zeros((0, 3))
+    return np.array([light_direction(lt) for lt in lights])
 
 
 @dataclass
@@ -123,26 +134,50 @@ class CasterBatch:
         return self.corners.min(axis=0), self.corners.max(axis=0)
 
 
+@dataclass(frozen=True)
+class LightFits:
+    """Lights' orthographic projections fitted to the casters (`fit_lights`)."""
+
+    #: (L, 4, 4) world -> NDC per light.
+    view_proj: np.ndarray
+    #: Texel size in metres per light.
+    texels: list[float]
+    #: The viewport (w, h) per light within its size x size map that its extent fills.
+    used: list[tuple[int, int]]
+
+
+def fit_lights(directions: np.ndarray, points: np.ndarray, size: int) -> LightFits:
+    """Fit each light's orthographic projection to `points` with square texels.
+
+    The shorter axis uses fewer texels instead of finer ones (`used`), so no rasterizer
+    work buys unneeded resolution. All lights at once: one stacked transform of the points
+    and one min/max; only the few scalars of each light's snapping are per light.
+    """
+    views = look_from(directions)
+    v = np.matmul(points[None], views[:, :3, :3].transpose(0, 2, 1)) + views[:, None, :3, 3]
+    lo, hi = v.min(axis=1), v.max(axis=1)
+    spans = np.max(np.maximum(hi[:, :2] - lo[:, :2], 1e-3), axis=1).tolist()
+    box = np.zeros((6, len(views)))
+    texels: list[float] = []
+    used: list[tuple[int, int]] = []
+    for k, (span, low, high) in enumerate(zip(spans, lo.tolist(), hi.tolist(), strict=True)):
+        texel = fitted_texel(span, size)
+        x0, nx = snap_extent(low[0], high[0], texel)
+        y0, ny = snap_extent(low[1], high[1], texel)
+        nx, ny = min(nx, size), min(ny, size)
+        pad = 1e-3 + 0.01 * (high[2] - low[2])
+        box[:, k] = (x0, x0 + nx * texel, y0, y0 + ny * texel, -high[2] - pad, -low[2] + pad)
+        texels.append(texel)
+        used.append((nx, ny))
+    return LightFits(np.matmul(orthos(*box), views), texels, used)
+
+
 def fit_light(
     direction: np.ndarray, points: np.ndarray, size: int
 ) -> tuple[np.ndarray, float, tuple[int, int]]:
-    """Fit a light's orthographic projection to `points` with square texels.
-
-    Returns the view-projection (world -> NDC), the texel size in metres and the viewport
-    (w, h) within the size x size map that the fitted extent fills: the shorter axis uses
-    fewer texels instead of finer ones, so no rasterizer work buys unneeded resolution.
-    """
-    view = look_at(tuple(-direction), (0.0, 0.0, 0.0))
-    v = transform_points(view, points)
-    lo, hi = v.min(axis=0), v.max(axis=0)
-    span = float(np.max(np.maximum(hi[:2] - lo[:2], 1e-3)))
-    texel = fitted_texel(span, size)
-    x0, nx = snap_extent(float(lo[0]), float(hi[0]), texel)
-    y0, ny = snap_extent(float(lo[1]), float(hi[1]), texel)
-    nx, ny = min(nx, size), min(ny, size)
-    depth_pad = 1e-3 + 0.01 * float(hi[2] - lo[2])
-    proj = ortho(x0, x0 + nx * texel, y0, y0 + ny * texel, -hi[2] - depth_pad, -lo[2] + depth_pad)
-    return proj @ view, texel, (nx, ny)
+    """One light's `fit_lights`: (view-projection, texel size in metres, used viewport)."""
+    fits = fit_lights(np.asarray(direction, dtype=np.float64)[None], points, size)
+    return fits.view_proj[0], fits.texels[0], fits.used[0]
 
 
 def sub_rect(viewport: tuple[int, int], size: int) -> np.ndarray:
@@ -213,12 +248,26 @@ class LightShadow:
     clamp: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
+@dataclass(frozen=True)
+class ShadowUniforms:
+    """The lights' depth-map data as the main pass takes it (light_block.py)."""
+
+    #: (L, 4, 4) world -> (u, v, depth) of each light's texture.
+    matrices: np.ndarray
+    #: (L,) receivers' offset along their normal, in metres.
+    normal_offsets: np.ndarray
+    #: (L, 4) each light's look-up clamp in its texture (u0, v0, u1, v1).
+    clamps: np.ndarray
+
+
 @dataclass
 class ShadowTexture:
     """A depth texture (with its framebuffer) holding one light's map or several as tiles."""
 
     texture: moderngl.Texture
     fbo: moderngl.Framebuffer
+    #: What its maps were last drawn from (`ShadowMaps.update`), None before the first.
+    drawn: tuple[object, ...] | None = None
 
 
 class ShadowMaps:
@@ -232,6 +281,7 @@ class ShadowMaps:
         self._textures = TargetSet(res, self._new_texture)
         #: One per light drawn with shadows, in light order.
         self.lights: list[LightShadow] = []
+        self._matrices: ShadowUniforms | None = None
 
     @property
     def size(self) -> int:
@@ -264,57 +314,107 @@ class ShadowMaps:
         lights: list[DirectionalLight],
         size: int,
         layout: ShadowLayout,
-    ) -> None:
+        casters: int = -1,
+    ) -> int:
         """Fit each light to the casters and render its depth map (`layout` holds them all:
-        `lights` has at most `layout.lights` lights)."""
+        `lights` has at most `layout.lights` lights). `casters` names the caster batch's
+        contents (CasterCache.version; -1: unknown): a texture whose lights' directions, map
+        size, layout and casters are those it was drawn with keeps its maps and their
+        matrices, neither cleared nor drawn. Returns how many textures were drawn."""
         ctx = self._res.ctx
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
             self._textures.resize(0)
         self.layout = layout
         self._textures.ensure(layout.textures, size)
         targets = self._textures.items
-        prog = self._programs.get("shadow_depth")
-        vao = gpu.vao(prog) if not batch.empty else None
+        per = layout.per_texture
+        dirs = light_directions(lights)
+        todo: list[int] = []
+        for index, target in enumerate(targets):
+            key = (casters, size, layout, dirs[index * per : (index + 1) * per].tobytes())
+            if casters < 0 or target.drawn != key:
+                target.drawn = key
+                todo.append(index)
+        if len(self.lights) != len(lights):
+            self._matrices = None
+        del self.lights[len(lights) :]
+        for i in range(len(self.lights), len(lights)):
+            self.lights.append(LightShadow(targets[layout.tile(i)[0]].texture))
+        if not todo:
+            return 0
+        self._matrices = None
+        cols, rows = layout.cols, layout.rows
+        redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
+        for i in redraw:
+            index, col, row = layout.tile(i)
+            self.lights[i].texture = targets[index].texture
+            self.lights[i].uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
         ctx.depth_func = "<"
         ctx.polygon_offset = POLYGON_OFFSET
-        for target in targets:
-            target.fbo.use()
-            target.fbo.clear(depth=1.0)
-        self.lights = self.lights[: len(lights)]
-        tiled = layout.per_texture > 1
-        cols, rows = layout.cols, layout.rows
-        for i, light in enumerate(lights):
+        for index in todo:
+            targets[index].fbo.use()
+            targets[index].fbo.clear(depth=1.0)
+        if batch.empty:
+            ctx.polygon_offset = (0.0, 0.0)
+            ctx.cull_face = "back"
+            return len(todo)
+        fits = fit_lights(dirs[redraw], batch.corners, size)
+        prog = self._programs.get("shadow_depth")
+        vao = gpu.vao(prog)
+        # One face-culling state for all lights when the batch is all closed or all open.
+        both = gpu.n_closed > 0 and gpu.n_open > 0
+        if not both:
+            self._cull(gpu.n_closed > 0)
+        for k, i in enumerate(redraw):
             index, col, row = layout.tile(i)
             target = targets[index]
-            if i == len(self.lights):
-                self.lights.append(LightShadow(target.texture))
+            vp, used = fits.view_proj[k], fits.used[k]
             ls = self.lights[i]
-            ls.texture = target.texture
-            ls.uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
-            if vao is None:
-                continue
-            vp, ls.texel, used = fit_light(light_direction(light), batch.corners, size)
+            ls.texel = fits.texels[k]
             ls.matrix = sub_rect(used, size) @ vp
-            if tiled:
+            if per > 1:
                 ls.matrix = tile_matrix(col, row, cols, rows) @ ls.matrix
                 ls.clamp = tile_clamp(col, row, used, size, cols, rows)
             target.fbo.use()
             ctx.viewport = (col * size, row * size, *used)
             set_uniform(prog, "u_light_view_proj", gl_bytes(vp))
             if gpu.n_closed:
-                ctx.enable(moderngl.CULL_FACE)
-                ctx.cull_face = "front"
+                if both:
+                    self._cull(True)
                 vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3)
             if gpu.n_open:
-                ctx.disable(moderngl.CULL_FACE)
+                if both:
+                    self._cull(False)
                 vao.render(moderngl.TRIANGLES, vertices=gpu.n_open * 3, first=gpu.n_closed * 3)
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
+        return len(todo)
+
+    def _cull(self, closed: bool) -> None:
+        """Closed casters draw back faces only (front faces culled), open ones both."""
+        ctx = self._res.ctx
+        if closed:
+            ctx.enable(moderngl.CULL_FACE)
+            ctx.cull_face = "front"
+        else:
+            ctx.disable(moderngl.CULL_FACE)
+
+    def uniforms(self) -> ShadowUniforms:
+        """The main pass's per-light data for these maps, gathered once per change."""
+        if self._matrices is None:
+            maps = self.lights
+            self._matrices = ShadowUniforms(
+                matrices=np.array([ls.matrix for ls in maps]).reshape(-1, 4, 4),
+                normal_offsets=np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps]),
+                clamps=np.array([ls.clamp for ls in maps]).reshape(-1, 4),
+            )
+        return self._matrices
 
     def release(self) -> None:
         self._textures.resize(0)
         self.lights = []
+        self._matrices = None
 
 
 def tile_matrix(col: int, row: int, cols: int, rows: int) -> np.ndarray:
@@ -342,39 +442,107 @@ class MaskGroup:
     fbo: moderngl.Framebuffer
     #: x0, z0, 1/width, 1/depth of the floor area covered
     rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
+    #: What the mask was last drawn from (`FloorMasks.update`), None before the first.
+    drawn: tuple[object, ...] | None = None
 
 
 def footprint(
     direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
 ) -> tuple[float, float, float, float] | None:
     """The (x0, z0, x1, z1) the box lo..hi covers on the floor, projected along `direction`."""
-    if direction[1] > -MIN_DOWNWARD:
-        return None
+    boxes = footprints(np.asarray(direction, dtype=np.float64)[None], lo, hi, floor_y)
+    return None if np.isnan(boxes[0, 0]) else tuple(float(v) for v in boxes[0])  # type: ignore[return-value]
+
+
+def footprints(
+    directions: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
+) -> np.ndarray:
+    """(L, 4): each light's `footprint` of the box lo..hi as (x0, z0, x1, z1), all lights at
+    once; rows of NaN for lights that do not travel down enough to reach the floor."""
+    d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
     corners = box_corners(lo, hi)
-    t = np.maximum(corners[:, 1] - floor_y, 0.0) / -direction[1]
-    q = corners + t[:, None] * direction
-    return float(q[:, 0].min()), float(q[:, 2].min()), float(q[:, 0].max()), float(q[:, 2].max())
+    down = d[:, 1] <= -MIN_DOWNWARD
+    t = np.maximum(corners[:, 1] - floor_y, 0.0)[None, :] / np.where(down, -d[:, 1], 1.0)[:, None]
+    q = corners[None] + t[:, :, None] * d[:, None, :]
+    out = np.stack(
+        [
+            q[:, :, 0].min(axis=1),
+            q[:, :, 2].min(axis=1),
+            q[:, :, 0].max(axis=1),
+            q[:, :, 2].max(axis=1),
+        ],
+        axis=1,
+    )
+    out[~down] = np.nan
+    return out
 
 
 def floor_area(
-    dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
+    dirs: np.ndarray | Sequence[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
 ) -> tuple[float, float, float, float]:
     """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
     the floor, clipped to it; the whole floor when none does."""
-    boxes = [b for b in (footprint(d, lo, hi, floor.y) for d in dirs) if b is not None]
-    boxes = [
-        (max(b[0], floor.x0), max(b[1], floor.z0), min(b[2], floor.x1), min(b[3], floor.z1))
-        for b in boxes
-    ]
-    boxes = [b for b in boxes if b[2] > b[0] and b[3] > b[1]]
-    if not boxes:
+    if len(dirs) == 0:
+        return floor.x0, floor.z0, floor.x1, floor.z1
+    boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
+    boxes = boxes[~np.isnan(boxes[:, 0])]
+    x0 = np.maximum(boxes[:, 0], floor.x0)
+    z0 = np.maximum(boxes[:, 1], floor.z0)
+    x1 = np.minimum(boxes[:, 2], floor.x1)
+    z1 = np.minimum(boxes[:, 3], floor.z1)
+    keep = (x1 > x0) & (z1 > z0)
+    if not keep.any():
         return floor.x0, floor.z0, floor.x1, floor.z1
     return (
-        min(b[0] for b in boxes),
-        min(b[1] for b in boxes),
-        max(b[2] for b in boxes),
-        max(b[3] for b in boxes),
+        float(x0[keep].min()),
+        float(z0[keep].min()),
+        float(x1[keep].max()),
+        float(z1[keep].max()),
     )
+
+
+class CasterCache:
+    """The casters in world space as one batch and its GPU copy (`gpu`), rebuilt only when
+    a caster's mesh or model matrix changed since the last `update`. `version` counts the
+    rebuilds: the shadow passes key what they keep on it."""
+
+    def __init__(self, gpu: GpuBatch) -> None:
+        self.gpu = gpu
+        self.batch = CasterBatch()
+        self.version = 0
+        #: The batch's world box (lo, hi), None when it is empty.
+        self.box: tuple[np.ndarray, np.ndarray] | None = None
+        self._meshes: tuple[object, ...] = ()
+        self._models: np.ndarray | None = None
+
+    def update(self, casters: Sequence[tuple[GpuMesh, np.ndarray]]) -> bool:
+        """Take this frame's casters (mesh, model); returns whether the batch was rebuilt."""
+        meshes = tuple(mesh for mesh, _ in casters)
+        models = np.array([model for _, model in casters]).reshape(-1, 4, 4)
+        if (
+            self._models is not None
+            and len(meshes) == len(self._meshes)
+            and all(a is b for a, b in zip(meshes, self._meshes, strict=True))
+            and np.array_equal(models, self._models)
+        ):
+            return False
+        self.batch = CasterBatch.build(
+            [
+                (
+                    transform_points(model, mesh.positions),
+                    mesh.indices,
+                    mesh.closed,
+                    transform_points(model, mesh.corners),
+                )
+                for mesh, model in casters
+            ]
+        )
+        self.box = None if self.batch.empty else self.batch.bounds()
+        if not self.batch.empty:
+            self.gpu.upload(self.batch)
+        self._meshes, self._models = meshes, models
+        self.version += 1
+        return True
 
 
 class FloorMasks:
@@ -409,27 +577,39 @@ class FloorMasks:
         lights: list[DirectionalLight],
         floor: FloorPlane,
         size: int,
-    ) -> None:
+        casters: int = -1,
+    ) -> int:
+        """Fit and draw each group's mask; `casters` as for ShadowMaps.update (a mask whose
+        lights, floor, size and casters are unchanged is kept). Returns masks drawn."""
         ctx = self._res.ctx
         self._groups.ensure(mask_groups(len(lights)), min(int(size * self.scale), MAX_TEXELS))
+        all_dirs = light_directions(lights)
+        plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
+        todo = []
+        for gi, group in enumerate(self.groups):
+            dirs = all_dirs[gi * LIGHTS_PER_MASK : (gi + 1) * LIGHTS_PER_MASK]
+            key = (casters, self.size, plane, dirs.tobytes())
+            if casters < 0 or group.drawn != key:
+                group.drawn = key
+                todo.append((group, dirs))
+        if not todo:
+            return 0
         prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
         ctx.enable(moderngl.BLEND)
         ctx.blend_equation = (moderngl.MIN, moderngl.MIN)
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
-        for gi, group in enumerate(self.groups):
-            first = gi * LIGHTS_PER_MASK
-            dirs = [light_direction(lt) for lt in lights[first : first + LIGHTS_PER_MASK]]
+        for group, dirs in todo:
             group.rect = self._rect(dirs, lo, hi, floor)
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
             if batch.empty:
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
-            safe = list(dirs)
-            while len(safe) < LIGHTS_PER_MASK:
-                safe.append(np.array([0.0, 1.0, 0.0]))
-            set_uniform(prog, "u_dirs", np.asarray(safe, dtype="f4").tobytes())
+            safe = np.zeros((LIGHTS_PER_MASK, 3))
+            safe[:, 1] = 1.0
+            safe[: len(dirs)] = dirs
+            set_uniform(prog, "u_dirs", safe.astype("f4").tobytes())
             set_uniform(prog, "u_floor_y", floor.y)
             set_uniform(prog, "u_rect", group.rect)
             # A closed caster's front faces alone cover its whole projection: cull the rest.
@@ -447,9 +627,10 @@ class FloorMasks:
                 )
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
+        return len(todo)
 
     def _rect(
-        self, dirs: list[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
+        self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
     ) -> tuple[float, float, float, float]:
         """The floor area the group's footprints cover, with square texels (see fit_light)."""
         x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)

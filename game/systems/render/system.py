@@ -19,7 +19,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.systems.render.camera import gl_bytes, transform_points
+from game.systems.render.camera import transform_points
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
@@ -41,8 +41,7 @@ from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale
 from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
 from game.systems.render.shadows import (
-    NORMAL_OFFSET_TEXELS,
-    CasterBatch,
+    CasterCache,
     FloorMasks,
     GpuBatch,
     ShadowMaps,
@@ -93,6 +92,8 @@ class RenderSystem:
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
         self.caster_batch = GpuBatch(self.res, programs)
+        #: The casters' batch, rebuilt only when one of them moved or changed mesh.
+        self.casters = CasterCache(self.caster_batch)
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
         self.overlay = PhysicsOverlay(self.res, programs)
@@ -168,10 +169,10 @@ class RenderSystem:
         view = self.scene.view(cam, dvp)
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         self._bind_shadow_textures(shadows, floor_path)
-        terms = LightTerms.of(lights)
+        self._write_lights(lights, shadows)
 
         def prepare(prog: moderngl.Program, key: SceneKey) -> None:
-            self._frame_uniforms(prog, key, view, world, terms)
+            self._frame_uniforms(prog, key, view, world)
 
         draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
 
@@ -267,36 +268,29 @@ class RenderSystem:
         floor_path: ShadowPath,
         layout: ShadowLayout,
     ) -> None:
-        parts = []
-        for item in items:
-            if not item.caster:
-                continue
-            mesh = self.meshes.of(item, MeshDetail.CASTER)
-            parts.append(
-                (
-                    transform_points(item.model, mesh.positions),
-                    mesh.indices,
-                    mesh.closed,
-                    transform_points(item.model, mesh.corners),
-                )
-            )
-        batch = CasterBatch.build(parts)
-        self._caster_box = None if batch.empty else batch.bounds()
-        if not batch.empty:
-            self.caster_batch.upload(batch)
+        casters = self.casters
+        casters.update(
+            [
+                (self.meshes.of(item, MeshDetail.CASTER), item.model)
+                for item in items
+                if item.caster
+            ]
+        )
+        batch, version = casters.batch, casters.version
+        self._caster_box = casters.box
         # The floor's map first: the floor, drawn first in the main pass, then waits only
         # for it while the depth maps are still being rasterized.
         if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
-            self.masks.update(batch, self.caster_batch, lights, floor, size)
+            self.masks.update(batch, self.caster_batch, lights, floor, size, version)
         else:
             self.masks.release()
         if floor_path is ShadowPath.FLOOR_LIGHT:
             assert floor is not None
-            self.light_map.update(batch, self.caster_batch, lights, floor, size)
+            self.light_map.update(batch, self.caster_batch, lights, floor, size, version)
         else:
             self.light_map.release()
-        self.shadows.update(batch, self.caster_batch, lights, size, layout)
+        self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
 
     def _main_parts(
         self,
@@ -375,10 +369,21 @@ class RenderSystem:
         elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.texture is not None:
             self.light_map.texture.use(self.floor_unit)
 
+    def _write_lights(self, lights: list[DirectionalLight], shadows: bool) -> None:
+        """Every light's uniforms (shaders/lights.glsl) in one upload for all programs."""
+        terms = LightTerms.of(lights)
+        if not shadows:
+            self.scene.lights.write(terms.to_light, terms.radiance)
+            return
+        packed = self.shadows.uniforms()
+        self.scene.lights.write(
+            terms.to_light, terms.radiance, packed.normal_offsets, packed.matrices, packed.clamps
+        )
+
     def _frame_uniforms(
-        self, prog: moderngl.Program, key: SceneKey, view: View, world: World, terms: LightTerms
+        self, prog: moderngl.Program, key: SceneKey, view: View, world: World
     ) -> None:
-        self.scene.set_frame_uniforms(prog, view, world, terms)
+        self.scene.set_frame_uniforms(prog, view, world)
         if key.lights == 0:
             return
         if key.shadow_path is ShadowPath.FLOOR_LIGHT:
@@ -400,19 +405,9 @@ class RenderSystem:
             texel = 1.0 / max(self.masks.size, 1)
             set_uniform(prog, "u_mask_texel", (texel, texel))
         elif key.shadow_path is ShadowPath.DEPTH_MAPS:
-            maps = self.shadows.lights
             units = np.arange(len(self.shadows.textures), dtype="i4") + SHADOW_UNIT
             set_uniform(prog, "u_shadow", units.tobytes())
-            set_uniform(prog, "u_shadow_matrix", b"".join(gl_bytes(ls.matrix) for ls in maps))
-            set_uniform(
-                prog,
-                "u_normal_offset",
-                np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps], dtype="f4").tobytes(),
-            )
             set_uniform(prog, "u_shadow_texel", self.shadows.texel_uv)
-            if key.maps_per_texture > 1:
-                clamps = np.array([ls.clamp for ls in maps], dtype="f4")
-                set_uniform(prog, "u_shadow_clamp", clamps.tobytes())
 
     # Helpers ------------------------------------------------------------------------------
     def _observe_interval(self, now: float, world: World) -> None:

@@ -123,9 +123,10 @@ class OriginalRenderer:
             for i, m in enumerate(self.maps):
                 m.color.use(SHADOW_UNIT + i)
         terms = LightTerms.of(lights)
+        self.scene.lights.write(terms.to_light, terms.radiance)
 
         def prepare(prog: moderngl.Program, key: OriginalKey) -> None:
-            self._frame_uniforms(prog, key, view, world, terms)
+            self._frame_uniforms(prog, key, view, world)
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
@@ -200,9 +201,9 @@ class OriginalRenderer:
                 mesh.vao(self.scene.res, prog).render(moderngl.TRIANGLES)
 
     def _frame_uniforms(
-        self, prog: moderngl.Program, key: OriginalKey, view: View, world: World, terms: LightTerms
+        self, prog: moderngl.Program, key: OriginalKey, view: View, world: World
     ) -> None:
-        self.scene.set_frame_uniforms(prog, view, world, terms)
+        self.scene.set_frame_uniforms(prog, view, world)
         if not (key.shadows and key.lights):
             return
         units = np.arange(len(self.maps), dtype="i4") + SHADOW_UNIT

@@ -1,0 +1,79 @@
+"""The main pass's per-light uniforms in one buffer (shaders/lights.glsl): written once a
+frame (and only when a value changed) and read by every program, instead of each light's
+arrays set again on each program. Bound at LIGHTS_BINDING; pyglet's binding 0 is left alone.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from game.config.schema import MAX_LIGHTS
+from game.systems.render.resources import Resources
+
+#: The uniform-block binding point of the light block.
+LIGHTS_BINDING = 1
+#: The block's name in the shaders.
+BLOCK_NAME = "Lights"
+#: shaders/lights.glsl under std140: vec4 and mat4 arrays are tightly packed 16-byte rows.
+LAYOUT = np.dtype(
+    [
+        ("to_light", "<f4", (MAX_LIGHTS, 4)),
+        ("radiance", "<f4", (MAX_LIGHTS, 4)),
+        ("shadow_matrix", "<f4", (MAX_LIGHTS, 4, 4)),
+        ("shadow_clamp", "<f4", (MAX_LIGHTS, 4)),
+    ]
+)
+
+
+class LightBlock:
+    """The light block's buffer; `write` packs the lights, `attach` points a program at it."""
+
+    def __init__(self, res: Resources) -> None:
+        self.buffer = res.buffer(reserve=LAYOUT.itemsize, dynamic=True)
+        self._data = np.zeros((), dtype=LAYOUT)
+        self._written: bytes | None = None
+        self._attached: set[int] = set()
+        #: Uploads made (a frame whose lights did not change makes none).
+        self.uploads = 0
+
+    def write(
+        self,
+        to_light: np.ndarray,
+        radiance: np.ndarray,
+        normal_offset: np.ndarray | None = None,
+        shadow_matrix: np.ndarray | None = None,
+        shadow_clamp: np.ndarray | None = None,
+    ) -> None:
+        """Pack (L, 3) vectors toward the lights, (L, 3) radiances and, for depth maps, (L,)
+        normal offsets, (L, 4, 4) world -> map matrices and (L, 4) clamps; upload them if
+        they differ from the last upload. Entries beyond L are zero."""
+        d = self._data
+        d[...] = 0
+        n = len(to_light)
+        d["to_light"][:n, :3] = to_light
+        d["radiance"][:n, :3] = radiance
+        if normal_offset is not None:
+            d["to_light"][:n, 3] = normal_offset
+        if shadow_matrix is not None:
+            d["shadow_matrix"][:n] = np.asarray(shadow_matrix).transpose(0, 2, 1)
+        if shadow_clamp is not None:
+            d["shadow_clamp"][:n] = shadow_clamp
+        raw = d.tobytes()
+        if raw != self._written:
+            self.buffer.write(raw)
+            self._written = raw
+            self.uploads += 1
+
+    def attach(self, prog: moderngl.Program) -> None:
+        """Point `prog`'s light block (if it kept one) at LIGHTS_BINDING, once per program."""
+        if prog.glo in self._attached:
+            return
+        self._attached.add(prog.glo)
+        block = prog.get(BLOCK_NAME, None)
+        if isinstance(block, moderngl.UniformBlock):
+            block.binding = LIGHTS_BINDING
+
+    def bind(self) -> None:
+        """Bind the buffer at LIGHTS_BINDING (before the programs that read it draw)."""
+        self.buffer.bind_to_uniform_block(LIGHTS_BINDING)
