@@ -2,9 +2,10 @@
 // lighting.glsl, its formula in scene.vert's header; this file reads the shadows, chosen by
 // SHADOW_PATH (ShadowPath in modes.py):
 // - DEPTH_MAPS: one sampler2DShadow per light (hardware depth compare, LINEAR = 2x2
-//   bilinear PCF per tap), PCF_TAPS taps on a regular grid one texel apart. When the
-//   context has too few texture units, MAPS_PER_TEXTURE maps share a texture as tiles
-//   and each light's look-ups are clamped to its tile's empty margin (limits.py).
+//   bilinear PCF per tap), PCF_TAPS taps on a regular grid one texel apart, or spread along
+//   the pixel's footprint where that is longer (shadow_pcf). When the context has too few
+//   texture units, MAPS_PER_TEXTURE maps share a texture as tiles and each light's
+//   look-ups are clamped to its tile's empty margin (limits.py).
 // - FLOOR_MASKS: the floor reads floor-space shadow masks (LIGHTS_PER_MASK lights per RGBA
 //   texture, see floor_mask.vert): a floor point's visibility is exactly whether casters
 //   cover it projected along the light.
@@ -54,20 +55,55 @@ vec4 floor_pcf(sampler2D map, vec2 uv, vec2 texel) {
 
 // VIS(i): light i's visibility, as each path reads it.
 #if NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
-float shadow_pcf(sampler2DShadow map, vec3 p) {
+// Where the pixel's footprint in the map is longer than a texel (a face seen nearly
+// edge-on, as the boards' tops are), one pixel covers a long strip of the face and taps
+// one texel apart sample a point of it: a shadow narrower than the strip (a rod's) showed
+// as rows of dark dots wherever the strip's centre fell on it. There the taps are spread
+// evenly along the strip instead (up to FOOTPRINT_TEXELS of it), so they average it. Other
+// pixels keep exactly the grid of taps one texel apart.
+#define FOOTPRINT_TEXELS 64.0
+// `p` is where grid taps centre (clamped into a shared texture's tile), `q` the point
+// itself (the footprint and spread taps: in a shared texture each of those is clamped to
+// `bounds`, the tile less half a texel).
+#if MAPS_PER_TEXTURE > 1
+#define SPREAD_TAP(t) clamp(t, bounds.xy, bounds.zw)
+#else
+#define SPREAD_TAP(t) (t)
+#endif
+float shadow_pcf(sampler2DShadow map, vec3 p, vec2 q, vec4 bounds) {
+    vec2 fx = dFdx(q) / u_shadow_texel;
+    vec2 fy = dFdy(q) / u_shadow_texel;
+    float a2 = dot(fx, fx), b2 = dot(fy, fy);
+    vec2 major = a2 > b2 ? fx : fy;
+    float len = sqrt(max(a2, b2));
+    // From the grid where the strip is at most a texel longer than it is wide (or than a
+    // texel) to fully spread a texel beyond: nearly equal footprints (a tile's coordinates
+    // against a whole texture's) then give nearly equal taps, also where the longer axis
+    // changes from x to y.
+    float blend = clamp(len - max(sqrt(min(a2, b2)), 1.0), 0.0, 1.0);
+    bool wide = blend > 0.0;
+    vec2 step = major * (min(len, FOOTPRINT_TEXELS) / max(len, 1e-6) / float(PCF_TAPS))
+        * u_shadow_texel;
     float sum = 0.0;
     for (int y = 0; y < PCF_K; ++y)
-        for (int x = 0; x < PCF_K; ++x)
-            sum += texture(map, vec3(p.xy + PCF_OFFSET(x, y) * u_shadow_texel, p.z));
+        for (int x = 0; x < PCF_K; ++x) {
+            vec2 grid = p.xy + PCF_OFFSET(x, y) * u_shadow_texel;
+            float k = float(y * PCF_K + x) - 0.5 * float(PCF_TAPS - 1);
+            vec2 spread = SPREAD_TAP(mix(grid, q + k * step, blend));
+            sum += texture(map, vec3(wide ? spread : grid, p.z));
+        }
     return sum / float(PCF_K * PCF_K);
 }
 #if MAPS_PER_TEXTURE > 1
-// A point outside its light's fitted extent reads the tile's lit margin, not a neighbour.
+// A point outside its light's fitted extent reads the tile's lit margin, not a neighbour;
+// spread taps stay inside the tile's fitted extent, less their bilinear half texel.
 #define CLAMP(i) u_light_block.shadow_clamp[i]
+#define TILE(i) (CLAMP(i) + vec4(-1.0, -1.0, 1.0, 1.0) * (PCF_REACH_TEXELS - 0.5) \
+    * u_shadow_texel.xyxy)
 #define VIS(i) shadow_pcf(u_shadow[(i) / MAPS_PER_TEXTURE], \
-    vec3(clamp(v_ls[i].xy, CLAMP(i).xy, CLAMP(i).zw), v_ls[i].z))
+    vec3(clamp(v_ls[i].xy, CLAMP(i).xy, CLAMP(i).zw), v_ls[i].z), v_ls[i].xy, TILE(i))
 #else
-#define VIS(i) shadow_pcf(u_shadow[i], v_ls[i])
+#define VIS(i) shadow_pcf(u_shadow[i], v_ls[i], v_ls[i].xy, vec4(0.0))
 #endif
 #elif NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_FLOOR_MASKS
 #define mask_pcf(mask, uv) floor_pcf(mask, uv, u_mask_texel)

@@ -95,6 +95,41 @@ def board_entity(
     )
 
 
+def pendulum_entity(
+    eid: int,
+    mount=(0.0, 2.0),
+    rod_length: float = 1.0,
+    angle: float = 0.0,
+    board=(1.2, 0.06, 0.4),
+    tilt: float = 0.0,
+    mat: Material | None = None,
+) -> Entity:
+    """A swing hanging from `mount` (its rods and mount block are drawn with it)."""
+    body = SwingBody(
+        kind="pendulum",
+        board=board,
+        corner_radius=0.01,
+        tilt=tilt,
+        mass=1.0,
+        friction=0.9,
+        elasticity=0.1,
+        mount=mount,
+        rod_length=rod_length,
+        angle=angle,
+        initial_angle=angle,
+    )
+    pose = body.board_pose()
+    return Entity(
+        eid,
+        "swing",
+        EntityKind.SWING,
+        Transform(pose.copy(), pose.copy()),
+        mat or material(),
+        MeshRef(BOARD_MESH, board),
+        swing=body,
+    )
+
+
 def ball_entity(
     eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0, mat: Material | None = None
 ) -> Entity:

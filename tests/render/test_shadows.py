@@ -13,6 +13,7 @@ from helpers_render import (
     free_target,
     make_world,
     material,
+    pendulum_entity,
     phong,
     phong_terms,
     to_light,
@@ -211,3 +212,88 @@ def test_shadow_edges_stay_put_while_other_casters_move(ctx, floor):
         moved += int((np.abs(a - b).max(axis=2) > 0).sum() > 0)
     assert moved == 0, f"{moved} frames changed the unmoved board's pixels at a steady texel"
     assert steps <= 3, "the texel size should step rarely"
+
+
+ROD_LIGHT = DirectionalLight((-0.35, -1.0, -0.2), 1.0, (1.0, 1.0, 1.0))
+WOOD = material(color=(0.7, 0.55, 0.35), ka=0.3, kd=0.7, ks=0.0)
+#: Sub-samples per pixel side for the area-averaged truth.
+SUPERSAMPLE = 6
+
+
+@pytest.mark.parametrize("map_size", [128, 512])
+def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map_size):
+    """A pendulum's board top seen nearly edge-on (5 degrees), as in the default scene: one
+    pixel covers a strip of the top ~10 cm deep, and the rods' shadows are lines 16 mm wide
+    across it. A camera sees each such pixel's average over the strip; point-sampled
+    shadows showed the lines as rows of dark dots (a pixel 80 % lit in truth drawn at
+    0-20 %), every one inside the one-texel band the pixel-centre tests leave out. Against
+    the truth averaged over SUPERSAMPLE^2 rays per pixel, no top pixel may be off by more
+    than 0.35 in visibility: four taps spread over the strip are off by at most about one
+    tap's weight (0.25) plus the sampling of the truth. The maps give the rods ~1.5 and
+    ~6 texels."""
+    size = (400, 225)
+    swing = pendulum_entity(1, mount=(0.1, 2.0), rod_length=1.0, angle=0.04, tilt=-0.16, mat=WOOD)
+    cam = Camera((-0.4, 1.24, 2.2), (0.05, 1.03, 0.0), 40.0)
+    world = make_world(
+        [swing], [ROD_LIGHT], cam, shading="flat", shadow_map_size=map_size, pcf=4, ambient=1.0
+    )
+    fbo = offscreen_framebuffer(ctx, size)
+    rs = RenderSystem(ctx)
+    try:
+        rs.update(world, fbo, (0, 0, *size))
+        img = read_pixels(fbo, (0, 0, *size)).astype(np.float64)
+        depth = read_depth(fbo, (0, 0, *size))
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+
+    view_proj = perspective(cam.fov_y, size[0] / size[1], NEAR, FAR) @ look_at(
+        cam.position, cam.target, cam.up
+    )
+    pose, (length, thick, deep) = swing.transform.pose, swing.swing.board
+    normal = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
+    along = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
+    centre = np.array([pose.x, pose.y, 0.0]) + normal * thick / 2
+
+    def on_top(p: np.ndarray) -> np.ndarray:
+        """On the top face, off its rounded edges (corner radius 0.01)."""
+        rel = p - centre
+        return (np.abs(rel @ along) < length / 2 - 0.015) & (np.abs(rel[..., 2]) < deep / 2 - 0.015)
+
+    pts = unproject(depth, view_proj)
+    top = on_top(pts) & (np.abs((pts - centre) @ normal) < 2e-3)
+    top &= np.roll(top, 1, 1) & np.roll(top, -1, 1)  # not beside a rod in front of the top
+    rows, cols = np.nonzero(top)
+
+    # Each top pixel's sub-sample rays, met with the top's plane.
+    sub = (np.arange(SUPERSAMPLE) + 0.5) / SUPERSAMPLE
+    sx = np.broadcast_to(
+        (cols[:, None, None] + sub[None, None, :]) / size[0] * 2 - 1,
+        (len(cols), SUPERSAMPLE, SUPERSAMPLE),
+    )
+    sy = np.broadcast_to(1 - (rows[:, None, None] + sub[None, :, None]) / size[1] * 2, sx.shape)
+    ndc = np.stack([sx, sy, np.ones_like(sx), np.ones_like(sx)], axis=-1).reshape(-1, 4)
+    far = ndc @ np.linalg.inv(view_proj).T
+    eye = np.asarray(cam.position, dtype=np.float64)
+    rays = unit(far[:, :3] / far[:, 3:] - eye)
+    hits = eye + rays * (((centre - eye) @ normal) / (rays @ normal))[:, None]
+    inside = on_top(hits).reshape(len(cols), -1)
+    casters = trimesh.util.concatenate(list(_world_meshes(world).values()))
+    lit_rays = np.ascontiguousarray(np.broadcast_to(to_light(ROD_LIGHT), hits.shape))
+    blocked = casters.ray.intersects_any(hits + normal * 1e-4, lit_rays).reshape(inside.shape)
+    keep = inside.mean(axis=1) >= 0.3  # the top fills a good part of the pixel
+    truth = 1.0 - (blocked & inside).sum(axis=1) / np.maximum(inside.sum(axis=1), 1)
+
+    d = np.array([max(float(normal @ to_light(ROD_LIGHT)), 0.0)])
+    s = np.zeros(1)
+    lit = phong(WOOD.color, WOOD.ka, WOOD.kd, WOOD.ks, 1.0, [ROD_LIGHT], [d], [s]) * 255
+    dark = phong(WOOD.color, WOOD.ka, WOOD.kd, WOOD.ks, 1.0, [ROD_LIGHT], [d], [s], vis=[s]) * 255
+    drawn = ((img[rows, cols] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
+
+    assert keep.sum() > 300
+    assert 0.02 < 1.0 - truth[keep].mean() < 0.3, "the rods must shadow part of the top"
+    error = np.abs(drawn - truth)[keep]
+    assert error.max() < 0.35, (
+        f"{(error >= 0.35).sum()} of {keep.sum()} top pixels differ from the supersampled "
+        f"truth by up to {error.max():.2f} in visibility"
+    )
