@@ -89,12 +89,12 @@ class FloorLight:
         key = (casters, size, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
         if casters >= 0 and self.texture is not None and key == self._drawn:
             return False
-        self._drawn = key
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
         total = terms.sum(axis=0)
         self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
-        self._fit(dirs, lo, hi, floor, size)
+        self._fit(dirs, lo, hi, floor, size)  # (may make a new texture, forgetting the key)
+        self._drawn = key
         assert self._fbo is not None
         self._fbo.use()
         ctx.viewport = (0, 0, *self.used)

@@ -65,6 +65,9 @@ class FrameStats:
     size: tuple[int, int]
     #: Main-pass draws by how they read their shadows.
     shadow_paths: dict[ShadowPath, int] = field(default_factory=dict)
+    #: Shadow textures drawn (depth textures, floor light map or masks): 0 when nothing
+    #: they depend on changed since the last frame, so last frame's were used again.
+    shadow_redraws: int = 0
 
 
 class RenderSystem:
@@ -145,8 +148,11 @@ class RenderSystem:
             lights = lights[: layout.lights]
         self._light_note = layout.note
         floor_path = self._floor_path(items, floor, shadows)
+        redraws = 0
         if shadows:
-            self._shadow_pass(items, floor, lights, rs.shadow_map_size, floor_path, layout)
+            redraws = self._shadow_pass(
+                items, floor, lights, rs.shadow_map_size, floor_path, layout
+            )
         else:
             self.shadows.release()
             self.masks.release()
@@ -221,6 +227,7 @@ class RenderSystem:
             scale=scale,
             size=(dvp[2], dvp[3]),
             shadow_paths=dict(Counter(part.key.shadow_path for part in parts)),
+            shadow_redraws=redraws,
         )
 
     def problems(self) -> list[str]:
@@ -267,7 +274,8 @@ class RenderSystem:
         size: int,
         floor_path: ShadowPath,
         layout: ShadowLayout,
-    ) -> None:
+    ) -> int:
+        """Bring the shadow textures up to date; returns how many were drawn."""
         casters = self.casters
         casters.update(
             [
@@ -278,19 +286,20 @@ class RenderSystem:
         )
         batch, version = casters.batch, casters.version
         self._caster_box = casters.box
+        drawn = 0
         # The floor's map first: the floor, drawn first in the main pass, then waits only
         # for it while the depth maps are still being rasterized.
         if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
-            self.masks.update(batch, self.caster_batch, lights, floor, size, version)
+            drawn += self.masks.update(batch, self.caster_batch, lights, floor, size, version)
         else:
             self.masks.release()
         if floor_path is ShadowPath.FLOOR_LIGHT:
             assert floor is not None
-            self.light_map.update(batch, self.caster_batch, lights, floor, size, version)
+            drawn += self.light_map.update(batch, self.caster_batch, lights, floor, size, version)
         else:
             self.light_map.release()
-        self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
+        return drawn + self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
 
     def _main_parts(
         self,
