@@ -1,4 +1,5 @@
-"""`swingball bench physics|lights|shadows`: each prints and writes a speed-against-error table."""
+"""`swingball bench physics|lights|overhead|shadows`: each prints and writes a speed-against-error
+table."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import importlib
 SUITES = {
     "physics": "game.commands.bench_physics",
     "lights": "game.commands.bench_lights",
+    "overhead": "game.commands.bench_overhead",
     "shadows": "game.commands.bench_shadows",
 }
 

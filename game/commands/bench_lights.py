@@ -1,7 +1,8 @@
 """`swingball bench lights`: frame time against light count, ours vs the original's method.
 
 The default scene, offscreen at 1280x720, 1..MAX_LIGHTS lights (the scene's own, then more spread
-over the sky). Frames of both renderers are timed in rotation in one run, each with
+over the sky), the swings moving (each frame the next of precomputed poses, so every frame
+redraws its shadows). Frames of both renderers are timed in rotation in one run, each with
 ctx.finish() inside the timing so the rasterizer's work is counted; medians are reported.
 """
 
@@ -25,7 +26,7 @@ import numpy as np
 from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS, ShadingMode
 from game.world.build import build_world
-from game.world.components import DirectionalLight
+from game.world.components import DirectionalLight, Pose
 from game.world.world import World
 
 SIZE = (1280, 720)
@@ -34,6 +35,10 @@ QUICK_LIGHTS = [1, 2, 4]
 FRAMES = 21
 QUICK_FRAMES = 3
 SLOPE_RANGE = (1, 10)
+#: Timed frames show the swings moving: poses from this far into the simulation on (swings
+#: well under way), a 60 fps frame apart, so no frame can reuse the last one's shadows.
+START_S = 1.0
+FRAME_S = 1.0 / 60.0
 
 Name = TypeVar("Name", bound=Hashable)
 
@@ -87,6 +92,34 @@ def bench_lights(base: list[DirectionalLight], n: int) -> list[DirectionalLight]
         tint = (1.0, 0.85 + 0.15 * math.cos(k), 0.8 + 0.2 * math.sin(k))
         out.append(DirectionalLight(d, 0.25, tint))
     return out
+
+
+class Poses:
+    """Every entity's (previous, current) pose at successive frame times (`start` on,
+    `step` apart), precomputed so the timed loop never runs physics: `apply(world, k)` puts
+    frame k's poses into `world` (which must have `source`'s entities). Stepping `source`'s
+    physics is how they are made."""
+
+    def __init__(
+        self, source: World, frames: int, start: float = START_S, step: float = FRAME_S
+    ) -> None:
+        from game.commands.render import Clockwork
+
+        clock = Clockwork(source)
+        self.frames: list[list[tuple[Pose, Pose]]] = []
+        self.alphas: list[float] = []
+        for k in range(frames):
+            clock.seek(start + k * step)
+            self.frames.append(
+                [(e.transform.previous.copy(), e.transform.pose.copy()) for e in source.entities]
+            )
+            self.alphas.append(source.clock.alpha)
+
+    def apply(self, world: World, k: int) -> None:
+        k %= len(self.frames)
+        for e, (prev, pose) in zip(world.entities, self.frames[k], strict=True):
+            e.transform.previous, e.transform.pose = prev.copy(), pose.copy()
+        world.clock.alpha = self.alphas[k]
 
 
 def _vec3(v: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -145,8 +178,13 @@ def run(args: argparse.Namespace) -> int:
         for method in Method
     }
 
+    poses = Poses(default_world(args.config), frames + 2)
+    frame_of = dict.fromkeys(renderers, 0)
+
     def draw(n: int, method: Method) -> Callable[[], object]:
         def go() -> object:
+            poses.apply(world, frame_of[(n, method)])
+            frame_of[(n, method)] += 1
             world.lights = light_sets[n]
             return renderers[(n, method)].update(world, fbo, vp)
 
@@ -244,7 +282,8 @@ def markdown(rows: list[Row], s: dict[str, float], info: RunInfo) -> str:
     lines = [
         f"Frame time against lights: {info.renderer}, {info.size[0]}x{info.size[1]}"
         f" offscreen, default scene, shading {info.shading}, {info.pcf}-tap PCF, "
-        f"{info.map_size}^2 maps; median of {info.frames} rounds, each round one frame "
+        f"{info.map_size}^2 maps, swings moving (each frame the next pose, 1/60 s apart); "
+        f"median of {info.frames} rounds, each round one frame "
         "of every light count with both renderers, ctx.finish() inside the timing. "
         f"{info.cpus} CPUs; 1-minute load average {info.load[0]:.1f} at the start, "
         f"{info.load[1]:.1f} at the end (other work on the machine slows both "

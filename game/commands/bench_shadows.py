@@ -1,12 +1,16 @@
 """`swingball bench shadows`: frame time beside shadow error, for each map size and PCF setting.
 
-Time: the default scene at 1280x720 with its own lights, every setting timed in rotation
-(ctx.finish() inside). Error: the scene lit by its first light alone (flat shading, so a
-planar receiver's normal is exact), each floor and board-top pixel unprojected through the
-depth buffer and classified as shadowed from its colour (the Phong formula gives its lit and
-its unlit value); the truth casts a ray from the point toward the light against the
-full-detail meshes (trimesh). Reported: mismatched pixels over all receiver pixels, and over
-those outside a one-texel penumbra band (points whose truth changes within one texel).
+Time: the default scene at 1280x720 with its own lights, the swings moving from SIM_TIME on
+(a 60 fps frame apart), every setting timed in rotation (ctx.finish() inside). Error: the
+scene lit by its first light alone (flat shading, so a planar receiver's normal is exact),
+each floor and board-top pixel unprojected through the depth buffer and classified as
+shadowed from its colour (the Phong formula gives its lit and its unlit value); the truth
+casts a ray from the point toward the light against the full-detail meshes (trimesh).
+Reported: mismatched pixels over all receiver pixels, and over those outside a one-texel
+penumbra band (points whose truth changes within one texel). And for the board tops, seen
+nearly edge-on (a pixel covers a strip of the top ~10 cm deep): each pixel's visibility
+against the truth averaged over SUPERSAMPLE^2 rays through it, what a camera records
+there; the pixel-centre truth counts a sub-pixel shadow line's rows of dots as right.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from typing import TYPE_CHECKING
 import moderngl
 import numpy as np
 
-from game.commands.bench_lights import time_frames
+from game.commands.bench_lights import Poses, time_frames
 from game.config.loader import load_scene
 from game.config.schema import ShadingMode
 from game.systems.render.modes import FloorShadows
@@ -45,6 +49,32 @@ PCF = [1, 4, 9, 16]
 QUICK_PCF = [1, 4]
 FRAMES = 9
 QUICK_FRAMES = 2
+
+
+#: Sub-samples per pixel side for the board tops' area-averaged truth.
+SUPERSAMPLE = 6
+#: A board-top pixel is "off" when its visibility is this far from the area-averaged truth.
+AREA_TOLERANCE = 0.35
+#: Board-top pixels count for the area truth where the top fills this share of the pixel.
+AREA_MIN_COVER = 0.3
+
+
+@dataclass(frozen=True)
+class Top:
+    """A board's top face: its centre, normal, long axis and size (off the rounded edges)."""
+
+    centre: np.ndarray
+    normal: np.ndarray
+    along: np.ndarray
+    length: float
+    deep: float
+
+    def contains(self, p: np.ndarray) -> np.ndarray:
+        """Points (..., 3) on the face's plane that lie on the face, 3 cm inside its edges."""
+        rel = p - self.centre
+        return (np.abs(rel @ self.along) < self.length / 2 - 0.03) & (
+            np.abs(rel[..., 2]) < self.deep / 2 - 0.03
+        )
 
 
 @dataclass(frozen=True)
@@ -91,17 +121,22 @@ def run(args: argparse.Namespace) -> int:
     vp = (0, 0, *SIZE)
     cases = settings(args.quick)
     renderers = {c: RenderSystem(ctx, floor_shadows=c.floor) for c in cases}
+    frames = QUICK_FRAMES if args.quick else FRAMES
+    # Timed with the swings moving from SIM_TIME on, so no frame reuses the last one's maps.
+    poses = Poses(build_world(load_scene(Path(args.config))), frames + 2, start=SIM_TIME)
+    frame_of = dict.fromkeys(cases, 0)
 
     def draw(c: Setting) -> Callable[[], None]:
         def go() -> None:
+            poses.apply(world, frame_of[c])
+            frame_of[c] += 1
             world.render.shadow_map_size, world.render.pcf = c.size, c.pcf
             renderers[c].update(world, fbo, vp)
 
         return go
 
-    times = time_frames(
-        ctx, {c.label: draw(c) for c in cases}, QUICK_FRAMES if args.quick else FRAMES
-    )
+    times = time_frames(ctx, {c.label: draw(c) for c in cases}, frames)
+    poses.apply(world, 0)  # the scene at SIM_TIME again, for the error
     probe = ErrorProbe(world, ctx, fbo)
     rows: list[Row] = []
     for c in cases:
@@ -118,7 +153,8 @@ def run(args: argparse.Namespace) -> int:
         )
         print(
             f"{c.label:28s} {rows[-1]['ms']:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
-            f"(outside band {err['outside_band_pct']:.2f} %)",
+            f"(outside band {err['outside_band_pct']:.2f} %)   board tops off area truth "
+            f"{err['top_off_pct']:.1f} %",
             flush=True,
         )
         renderers[c].release()
@@ -155,6 +191,10 @@ class ErrorProbe:
         self.casters = casters
         self.floor_y = floor.y if floor else 0.0
         self._truth_cache: tuple[np.ndarray, np.ndarray] | None = None
+        self._area_cache: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        #: The boards' top faces, and which one each pixel shows (-1: none).
+        self.tops: list[Top] = []
+        self.top_idx = np.zeros((0, 0), dtype=int)
 
     def _render(self, renderer: RenderSystem, setting: Setting) -> tuple[np.ndarray, np.ndarray]:
         from game.systems.render import read_depth, read_pixels
@@ -192,6 +232,8 @@ class ErrorProbe:
         normals = np.zeros_like(pts)
         mat_idx = np.full(depth.shape, -1)
         mats: list[Material] = []
+        self.tops = []
+        self.top_idx = np.full(depth.shape, -1)
         for e in self.world.entities:
             pose = e.transform.at(self.world.clock.alpha)
             if e.kind is EntityKind.FLOOR:
@@ -202,11 +244,12 @@ class ErrorProbe:
                 n = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
                 t = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
                 rel = pts - (np.array([pose.x, pose.y, e.transform.z]) + n * thick / 2)
-                sel = (
-                    (np.abs(rel @ n) < 2e-3)
-                    & (np.abs(rel @ t) < length / 2 - 0.03)
-                    & (np.abs(rel[..., 2]) < deep / 2 - 0.03)
+                top = Top(
+                    np.array([pose.x, pose.y, e.transform.z]) + n * thick / 2, n, t, length, deep
                 )
+                sel = (np.abs(rel @ n) < 2e-3) & top.contains(pts)
+                self.top_idx[sel] = len(self.tops)
+                self.tops.append(top)
             else:
                 continue
             mat_idx[sel] = len(mats)
@@ -230,20 +273,69 @@ class ErrorProbe:
             self._truth_cache = (valid, truth)
         valid0, truth = self._truth_cache
         valid = valid & valid0
-        shadowed = self._classify(img, pts, normals, mat_idx, mats, valid)
+        vis = self._visibility(img, pts, normals, mat_idx, mats, valid)
+        shadowed = vis < 0.5
         texel = self._texel(renderer, setting)
         band = self._band(pts, normals, truth, valid, texel)
         mism = (shadowed != truth) & valid
         outside = valid & ~band
+        rows, cols, area_truth = self._area_truth()
+        area_err = np.abs(vis[rows, cols] - area_truth)
         return {
             "pixels": int(valid.sum()),
             "shadowed_pct": 100.0 * truth[valid].mean(),
             "mismatch_pct": 100.0 * mism.sum() / max(valid.sum(), 1),
             "outside_band_pct": 100.0 * (mism & outside).sum() / max(outside.sum(), 1),
             "texel_mm": 1000.0 * texel,
+            "top_pixels": len(rows),
+            "top_area_error": float(area_err.mean()) if len(rows) else 0.0,
+            "top_off_pct": 100.0 * float((area_err > AREA_TOLERANCE).mean()) if len(rows) else 0.0,
         }
 
-    def _classify(
+    def _area_truth(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(rows, cols, visibility) of board-top pixels, the visibility averaged over
+        SUPERSAMPLE^2 rays through each pixel that meet its top: what a camera sees there
+        (a face seen nearly edge-on covers a long strip of it in one pixel). Pixels the top
+        fills less than AREA_MIN_COVER of are left out; cached (the scene does not move)."""
+        if self._area_cache is not None:
+            return self._area_cache
+        from game.systems.render.camera import look_at, perspective
+        from game.systems.render.scene import FAR, NEAR
+
+        cam = self.world.camera
+        inv = np.linalg.inv(
+            perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+            @ look_at(cam.position, cam.target, cam.up)
+        )
+        rows, cols = np.nonzero(self.top_idx >= 0)
+        sub = (np.arange(SUPERSAMPLE) + 0.5) / SUPERSAMPLE
+        shape = (len(rows), SUPERSAMPLE, SUPERSAMPLE)
+        x = np.broadcast_to((cols[:, None, None] + sub[None, None, :]) / SIZE[0] * 2 - 1, shape)
+        y = np.broadcast_to(1 - (rows[:, None, None] + sub[None, :, None]) / SIZE[1] * 2, shape)
+        ndc = np.stack([x, y, np.ones(shape), np.ones(shape)], axis=-1).reshape(-1, 4)
+        far = ndc @ inv.T
+        eye = np.asarray(cam.position, dtype=np.float64)
+        rays = far[:, :3] / far[:, 3:] - eye
+        which = np.repeat(self.top_idx[rows, cols], SUPERSAMPLE * SUPERSAMPLE)
+        hits = np.zeros_like(rays)
+        inside = np.zeros(len(rays), dtype=bool)
+        normals = np.zeros_like(rays)
+        for k, top in enumerate(self.tops):
+            sel = which == k
+            r = rays[sel]
+            hits[sel] = eye + r * (((top.centre - eye) @ top.normal) / (r @ top.normal))[:, None]
+            inside[sel] = top.contains(hits[sel])
+            normals[sel] = top.normal
+        blocked = np.zeros(len(rays), dtype=bool)
+        blocked[inside] = self._truth(hits[inside], normals[inside])
+        on = inside.reshape(len(rows), -1)
+        dark = blocked.reshape(len(rows), -1) & on
+        keep = on.mean(axis=1) >= AREA_MIN_COVER
+        vis = 1.0 - dark.sum(axis=1) / np.maximum(on.sum(axis=1), 1)
+        self._area_cache = (rows[keep], cols[keep], vis[keep])
+        return self._area_cache
+
+    def _visibility(
         self,
         img: np.ndarray,
         pts: np.ndarray,
@@ -252,10 +344,12 @@ class ErrorProbe:
         mats: list[Material],
         valid: np.ndarray,
     ) -> np.ndarray:
+        """Each valid pixel's visibility of the light, from its colour and the Phong
+        formula (0 unlit, 1 lit; NaN elsewhere)."""
         d = np.asarray(self.light.direction, dtype=np.float64)
         lvec = -d / np.linalg.norm(d)
         eye = np.asarray(self.world.camera.position, dtype=np.float64)
-        out = np.zeros(valid.shape, dtype=bool)
+        out = np.full(valid.shape, np.nan)
         rad = np.asarray(self.light.color) * self.light.power
         amb = self.world.render.ambient
         for k, m in enumerate(mats):
@@ -272,8 +366,7 @@ class ErrorProbe:
             dark = amb * m.ka * albedo * np.ones((len(n), 3))
             lit = dark + rad * (m.kd * np.maximum(ndl, 0)[:, None] * albedo + m.ks * spec[:, None])
             lit, dark = np.clip(lit, 0, 1) * 255, np.clip(dark, 0, 1) * 255
-            vis = ((img[sel] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
-            out[sel] = vis < 0.5
+            out[sel] = ((img[sel] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
         return out
 
     def _texel(self, renderer: RenderSystem, setting: Setting) -> float:
@@ -308,6 +401,9 @@ def _write(rows: list[Row], out: Path, renderer: str, load: tuple[float, float])
         "shadowed_pct",
         "texel_mm",
         "pixels",
+        "top_area_error",
+        "top_off_pct",
+        "top_pixels",
     ]
     with (out / "shadows.csv").open("w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
@@ -316,18 +412,23 @@ def _write(rows: list[Row], out: Path, renderer: str, load: tuple[float, float])
             w.writerow([f"{r[k]:.3f}" if isinstance(r[k], float) else r[k] for k in keys])
     lines = [
         f"Shadow quality against speed: {renderer}, {SIZE[0]}x{SIZE[1]}, default scene at "
-        f"t = {SIM_TIME} s. Time: median frame with the scene's lights, all settings "
-        "timed in rotation. Error: floor and board-top pixels lit by the first light, "
-        "classified shadowed or not and compared with a ray cast to the light "
-        f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed). "
+        f"t = {SIM_TIME} s. Time: median frame with the scene's lights, the swings moving "
+        "(each frame the next pose, 1/60 s apart), all settings timed in rotation. Error: "
+        "floor and board-top pixels lit by the first light, classified shadowed or not and "
+        "compared with a ray cast to the light from the pixel's centre "
+        f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed); and "
+        f"the board tops' visibility against a truth averaged over {SUPERSAMPLE}x{SUPERSAMPLE} "
+        f"rays a pixel ({rows[0]['top_pixels']} pixels; off: more than {AREA_TOLERANCE} away). "
         f"{os.cpu_count()} CPUs, load average {load[0]:.1f} -> {load[1]:.1f}.",
         "",
-        "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | texel mm |",
-        "|---|---|---|---|---|",
+        "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | texel mm "
+        "| board tops: mean area error | board tops off area truth % |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['setting']} | {r['ms']:.1f} | {r['mismatch_pct']:.2f} | "
-            f"{r['outside_band_pct']:.2f} | {r['texel_mm']:.1f} |"
+            f"{r['outside_band_pct']:.2f} | {r['texel_mm']:.1f} | {r['top_area_error']:.3f} "
+            f"| {r['top_off_pct']:.1f} |"
         )
     (out / "shadows.md").write_text("\n".join(lines) + "\n", encoding="utf-8")

@@ -1,0 +1,399 @@
+"""`swingball bench overhead`: frame time against lights, read against the fill-rate floor.
+
+The default scene at a tiny picture (64x36, where pixel shading is nearly free and what is
+left is the per-light passes and the work around them) and at 1280x720, 1..MAX_LIGHTS lights
+(as `bench lights`). Three ways of drawing it, in rotation with each other and with the
+floor's passes in one run: this renderer while the swings move (every frame a new pose from
+the physics, precomputed, so shadows must be redrawn), this renderer on a still scene (what
+is unchanged since the last frame is reused), and the original's method on the moving scene
+(it reuses nothing, so still or moving costs it the same). ctx.finish() inside every timing.
+
+The floor (`fill_rate.py`) is the least a frame of this picture needs on this machine: a
+trivial full-screen pass, plus one hardware-compare tap per PCF tap for every covered pixel
+(the floor's top reads one texture whatever the light count, every object pixel one per
+light), plus one depth-map clear per light. Each row's distance from it is frame / floor.
+The read-back of a finished frame is timed the same way: RGB read and flip copy (the old
+read_pixels) against the RGBA read flipped by a view (read_pixels now).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import statistics
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import Enum
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from game.commands.bench_lights import START_S, Poses, bench_lights, slope, time_frames
+from game.config.loader import load_scene
+from game.config.schema import MAX_LIGHTS
+from game.world.build import build_world
+from game.world.components import DirectionalLight
+from game.world.world import World
+
+SIZES = [(64, 36), (1280, 720)]
+LIGHTS = list(range(1, MAX_LIGHTS + 1))
+QUICK_LIGHTS = [1, 4]
+FRAMES = {(64, 36): 31, (1280, 720): 11}
+QUICK_FRAMES = 2
+#: 1280x720 read-backs timed per round (each a few tenths of a millisecond).
+READS = 5
+
+
+class Method(Enum):
+    """The ways the scene is drawn."""
+
+    MOVING = "ours, moving"
+    STILL = "ours, still"
+    ORIGINAL = "original, moving"
+
+
+@dataclass(frozen=True)
+class Floor:
+    """The fill-rate floor's parts at one picture size (ms) and the picture's pixels."""
+
+    screen_ms: float
+    tap_ns: float
+    clear_ms: float
+    floor_pixels: int
+    object_pixels: int
+    pcf: int
+
+    def ms(self, lights: int) -> float:
+        taps = self.pcf * (self.floor_pixels + lights * self.object_pixels)
+        return self.screen_ms + taps * self.tap_ns * 1e-6 + lights * self.clear_ms
+
+
+@dataclass(frozen=True)
+class Row:
+    size: tuple[int, int]
+    lights: int
+    ms: dict[Method, float]
+    floor_ms: float
+
+    def over_floor(self, method: Method) -> float:
+        return self.ms[method] / self.floor_ms
+
+
+def run(args: argparse.Namespace) -> int:
+    from game.systems.render import create_headless, read_limits
+    from game.systems.render.baseline.original import max_lights
+    from game.systems.render.context import offscreen_framebuffer
+
+    load_before = os.getloadavg()[0]
+    world = build_world(load_scene(Path(args.config)))
+    base = list(world.lights)
+    ctx, big = create_headless(SIZES[-1])
+    targets = {SIZES[-1]: big}
+    for size in SIZES[:-1]:
+        targets[size] = offscreen_framebuffer(ctx, size)
+    most = max_lights(read_limits(ctx))
+    counts = [n for n in (QUICK_LIGHTS if args.quick else LIGHTS) if n <= most]
+    rounds = {s: QUICK_FRAMES if args.quick else FRAMES[s] for s in SIZES}
+    poses = Poses(build_world(load_scene(Path(args.config))), max(rounds.values()) + 2)
+    light_sets = {n: bench_lights(base, n) for n in counts}
+    rows: list[Row] = []
+    floors: dict[tuple[int, int], Floor] = {}
+    reads: dict[str, float] = {}
+    for size in SIZES:
+        med, floors[size] = measure(
+            ctx, targets[size], world, poses, light_sets, rounds[size], size == SIZES[-1]
+        )
+        for n in counts:
+            row = Row(size, n, {m: med[(n, m)] for m in Method}, floors[size].ms(n))
+            rows.append(row)
+            print(
+                f"{size[0]}x{size[1]} {n:2d} lights: "
+                + "   ".join(f"{m.value} {row.ms[m]:6.2f} ms" for m in Method)
+                + f"   floor {row.floor_ms:5.2f} ms",
+                flush=True,
+            )
+        reads.update({name: med[name] / READS for name in READ_NAMES if name in med})
+    for fbo in targets.values():
+        fbo.release()
+    info = RunInfo(
+        renderer=str(ctx.info.get("GL_RENDERER", "?")),
+        rounds=rounds,
+        shading=str(world.render.shading),
+        pcf=world.render.pcf,
+        map_size=world.render.shadow_map_size,
+        load=(load_before, os.getloadavg()[0]),
+        cpus=os.cpu_count() or 1,
+    )
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_csv(rows, out / "overhead.csv")
+    (out / "overhead.md").write_text(markdown(rows, floors, reads, info), encoding="utf-8")
+    for line in summary_lines(rows, floors, reads):
+        print(line)
+    print(f"wrote {out / 'overhead.csv'}, {out / 'overhead.md'}")
+    return 0
+
+
+def measure(
+    ctx: moderngl.Context,
+    fbo: moderngl.Framebuffer,
+    world: World,
+    poses: Poses,
+    light_sets: dict[int, list[DirectionalLight]],
+    rounds: int,
+    reads: bool,
+) -> tuple[dict[object, float], Floor]:
+    """Median ms of every (lights, method) frame, floor pass and (if `reads`) read-back at
+    `fbo`'s size, all in rotation; and the floor they give."""
+    from game.systems.render import RenderSystem
+    from game.systems.render.baseline import OriginalRenderer
+
+    vp = (0, 0, *fbo.size)
+    renderers: dict[tuple[int, Method], RenderSystem | OriginalRenderer] = {
+        (n, m): (OriginalRenderer(ctx) if m is Method.ORIGINAL else RenderSystem(ctx))
+        for n in light_sets
+        for m in Method
+    }
+    frame_of = dict.fromkeys(renderers, 0)
+
+    def draw(key: tuple[int, Method]) -> Callable[[], None]:
+        def go() -> None:
+            # The still scene is frame 0's poses; a moving one steps a frame each time.
+            poses.apply(world, 0 if key[1] is Method.STILL else frame_of[key])
+            frame_of[key] += 1
+            world.lights = light_sets[key[0]]
+            renderers[key].update(world, fbo, vp)
+
+        return go
+
+    probe = FloorProbe(ctx, fbo, world.render.shadow_map_size)
+    jobs: dict[object, Callable[[], object]] = {key: draw(key) for key in renderers}
+    jobs.update(probe.jobs)
+    if reads:
+        jobs.update(read_jobs(fbo, vp))
+    try:
+        times = time_frames(ctx, jobs, rounds)
+        med = {k: statistics.median(v) for k, v in times.items()}
+        poses.apply(world, 0)
+        return med, probe.floor(med, world)
+    finally:
+        probe.release()
+        for r in renderers.values():
+            r.release()
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    renderer: str
+    rounds: dict[tuple[int, int], int]
+    shading: str
+    pcf: int
+    map_size: int
+    load: tuple[float, float]
+    cpus: int
+
+
+#: How many depth clears one timing of the clear probe makes (one alone is mostly the
+#: finish() round trip).
+CLEARS = 16
+
+
+class FloorProbe:
+    """The fill-rate passes as jobs for `time_frames`, and the floor they add up to."""
+
+    def __init__(self, ctx: moderngl.Context, fbo: moderngl.Framebuffer, map_size: int) -> None:
+        from game.systems.render.fill_rate import FillRate
+
+        self.fill = FillRate(ctx, map_size, CLEARS)
+        self.fbo = fbo
+        self.jobs: dict[object, Callable[[], object]] = {
+            "floor: screen": lambda: self.fill.screen(fbo),
+            "floor: tap": lambda: self.fill.tap(fbo),
+            "floor: clears": lambda: self.fill.clear_depth(),
+        }
+
+    def floor(self, med: dict[object, float], world: World) -> Floor:
+        """The floor from the passes' median times and the pixels `world` covers."""
+        floor_px, object_px = covered_pixels(world, self.fbo)
+        w, h = self.fbo.size
+        tap_ns = max(med["floor: tap"] - med["floor: screen"], 0.0) / (w * h) * 1e6
+        return Floor(
+            screen_ms=med["floor: screen"],
+            tap_ns=tap_ns,
+            clear_ms=med["floor: clears"] / CLEARS,
+            floor_pixels=floor_px,
+            object_pixels=object_px,
+            pcf=world.render.pcf,
+        )
+
+    def release(self) -> None:
+        self.fill.release()
+
+
+def covered_pixels(world: World, fbo: moderngl.Framebuffer) -> tuple[int, int]:
+    """(floor-top pixels, object pixels) of `world`'s picture in `fbo`: the depth buffer
+    unprojected, floor top within a millimetre of its plane, objects above it."""
+    from game.systems.render import RenderSystem, read_depth
+    from game.systems.render.camera import look_at, perspective
+    from game.systems.render.items import build_items
+    from game.systems.render.scene import FAR, NEAR
+    from game.systems.render.shadow_truth import unproject
+
+    vp = (0, 0, *fbo.size)
+    rs = RenderSystem(fbo.ctx)
+    try:
+        rs.update(world, fbo, vp)
+        depth = read_depth(fbo, vp)
+    finally:
+        rs.release()
+    cam = world.camera
+    pts = unproject(
+        depth,
+        perspective(cam.fov_y, vp[2] / vp[3], NEAR, FAR)
+        @ look_at(cam.position, cam.target, cam.up),
+    )
+    covered = depth < 1.0
+    _, plane = build_items(world)
+    floor_y = plane.y if plane is not None else -np.inf
+    top = covered & (np.abs(pts[..., 1] - floor_y) < 1e-3)
+    objects = covered & (pts[..., 1] > floor_y + 1e-3)
+    return int(top.sum()), int(objects.sum())
+
+
+READ_NAMES = ("read: RGB + flip copy", "read: RGBA, flipped view")
+
+
+def read_jobs(
+    fbo: moderngl.Framebuffer, vp: tuple[int, int, int, int]
+) -> dict[object, Callable[[], object]]:
+    """The old read_pixels (RGB, then a copy to flip) and the new one, READS times each."""
+    from game.systems.render import read_pixels
+
+    def old() -> None:
+        for _ in range(READS):
+            raw = fbo.read(viewport=vp, components=3, alignment=1)
+            img = np.frombuffer(raw, dtype=np.uint8).reshape(vp[3], vp[2], 3)
+            np.ascontiguousarray(img[::-1])
+
+    def new() -> None:
+        for _ in range(READS):
+            read_pixels(fbo, vp)
+
+    return {READ_NAMES[0]: old, READ_NAMES[1]: new}
+
+
+def fits(rows: list[Row], size: tuple[int, int]) -> dict[str, float]:
+    """Least-squares slopes (ms per added light) over the rows of one size."""
+    sel = [r for r in rows if r.size == size]
+    if len(sel) < 2:
+        return {}
+    xs = [float(r.lights) for r in sel]
+    out = {m.value: slope(xs, [r.ms[m] for r in sel]) for m in Method}
+    out["floor"] = slope(xs, [r.floor_ms for r in sel])
+    return out
+
+
+def summary_lines(
+    rows: list[Row], floors: dict[tuple[int, int], Floor], reads: dict[str, float]
+) -> list[str]:
+    lines = []
+    for size in SIZES:
+        sel = [r for r in rows if r.size == size]
+        if not sel:
+            continue
+        tag = f"{size[0]}x{size[1]}"
+        f = fits(rows, size)
+        if f:
+            lo, hi = sel[0].lights, sel[-1].lights
+            lines.append(
+                f"{tag}: ms per added light (least squares, {lo}..{hi}): "
+                + ", ".join(f"{k} {v:.3f}" for k, v in f.items())
+            )
+        top = sel[-1]
+        lines.append(
+            f"{tag}: {top.lights} lights: "
+            + ", ".join(f"{m.value} {top.ms[m]:.2f} ms" for m in Method)
+            + f", floor {top.floor_ms:.2f} ms"
+        )
+        lines.append(
+            f"{tag}: most frame / floor over the light counts: "
+            + ", ".join(f"{m.value} {max(r.over_floor(m) for r in sel):.1f}x" for m in Method)
+        )
+        fl = floors[size]
+        lines.append(
+            f"{tag}: floor parts: full-screen pass {fl.screen_ms:.3f} ms, one shadow tap "
+            f"{fl.tap_ns:.2f} ns a pixel, depth clear {fl.clear_ms:.3f} ms; "
+            f"{fl.floor_pixels} floor-top and {fl.object_pixels} object pixels, {fl.pcf} taps"
+        )
+    if reads:
+        lines.append(
+            "1280x720 read-back: "
+            + ", ".join(f"{k.removeprefix('read: ')} {v:.2f} ms" for k, v in reads.items())
+        )
+    return lines
+
+
+def write_csv(rows: list[Row], path: Path) -> None:
+    with path.open("w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(
+            ["width", "height", "lights"]
+            + [f"{m.name.lower()}_ms" for m in Method]
+            + ["floor_ms"]
+            + [f"{m.name.lower()}_over_floor" for m in Method]
+        )
+        for r in rows:
+            w.writerow(
+                [r.size[0], r.size[1], r.lights]
+                + [f"{r.ms[m]:.3f}" for m in Method]
+                + [f"{r.floor_ms:.3f}"]
+                + [f"{r.over_floor(m):.2f}" for m in Method]
+            )
+
+
+def markdown(
+    rows: list[Row],
+    floors: dict[tuple[int, int], Floor],
+    reads: dict[str, float],
+    info: RunInfo,
+) -> str:
+    rounds = ", ".join(f"{s[0]}x{s[1]}: {n}" for s, n in info.rounds.items())
+    lines = [
+        f"Per-light overhead: {info.renderer}, default scene, shading {info.shading}, "
+        f"{info.pcf}-tap PCF, {info.map_size}^2 maps. Median of rounds ({rounds}), each "
+        "round one frame of every light count with every method and each floor pass, "
+        "ctx.finish() inside every timing. *Moving*: each frame the next pose of the swings "
+        f"(precomputed physics, {START_S:g} s on, 1/60 s apart); *still*: the same pose every "
+        "frame. Floor: full-screen pass + one shadow tap per PCF tap of every covered pixel "
+        "(floor top once, objects once per light) + one depth-map clear per light, each "
+        f"measured in the same run. {info.cpus} CPUs; 1-minute load average "
+        f"{info.load[0]:.1f} at the start, {info.load[1]:.1f} at the end.",
+        "",
+    ]
+    for size in SIZES:
+        sel = [r for r in rows if r.size == size]
+        if not sel:
+            continue
+        lines += [
+            f"**{size[0]}x{size[1]}**",
+            "",
+            "| lights | "
+            + " | ".join(f"{m.value} ms" for m in Method)
+            + " | floor ms | "
+            + " | ".join(f"{m.value} / floor" for m in Method)
+            + " |",
+            "|---" * (2 + 2 * len(Method)) + "|",
+        ]
+        for r in sel:
+            lines.append(
+                f"| {r.lights} | "
+                + " | ".join(f"{r.ms[m]:.2f}" for m in Method)
+                + f" | {r.floor_ms:.2f} | "
+                + " | ".join(f"{r.over_floor(m):.1f}x" for m in Method)
+                + " |"
+            )
+        lines.append("")
+    lines += [f"- {x}" for x in summary_lines(rows, floors, reads)]
+    return "\n".join(lines) + "\n"

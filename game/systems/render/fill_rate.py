@@ -1,0 +1,71 @@
+"""The machine's fill-rate floor, measured with the passes a frame cannot do without.
+
+`swingball bench overhead` times these beside the renderers so each frame time can be
+read against the least work a frame of that picture needs on that machine: a trivial
+full-screen pass (clear and one write per pixel), one hardware-compare shadow tap per pixel
+(sampler2DShadow, LINEAR: 2x2 PCF), and one clear of a depth map.
+"""
+
+from __future__ import annotations
+
+import moderngl
+
+from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.resources import Resources
+
+#: Texture unit the tap pass reads its depth map from.
+TAP_UNIT = 0
+
+
+class FillRate:
+    """The probe passes into `target` (its whole size); `release()` frees what they made."""
+
+    def __init__(self, ctx: moderngl.Context, map_size: int, maps: int = 16) -> None:
+        self.ctx = ctx
+        self.res = Resources(ctx)
+        programs = Programs(self.res)
+        self._fill = programs.get("bench/fill", {"SHADOW_TAP": "0"})
+        self._tap = programs.get("bench/fill", {"SHADOW_TAP": "1"})
+        self._vaos = {prog.glo: self.res.vertex_array(prog, []) for prog in (self._fill, self._tap)}
+        self.depth = self.res.depth_texture((map_size, map_size))
+        self.depth.compare_func = "<="
+        self.depth.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.depth_fbo = self.res.framebuffer(depth_attachment=self.depth)
+        self.depth_fbo.clear(depth=1.0)
+        # Separate maps, as a frame has one per light: llvmpipe folds clears of one target
+        # that nothing is drawn between into a single one.
+        self._maps = [
+            self.res.framebuffer(depth_attachment=self.res.depth_texture((map_size, map_size)))
+            for _ in range(maps)
+        ]
+
+    def screen(self, target: moderngl.Framebuffer) -> None:
+        """Clear `target` and write every pixel once with a constant colour."""
+        self._pass(target, self._fill)
+
+    def tap(self, target: moderngl.Framebuffer) -> None:
+        """As `screen`, with one shadow tap per pixel."""
+        self.depth.use(TAP_UNIT)
+        set_uniform(self._tap, "u_shadow", TAP_UNIT)
+        w, h = target.size
+        set_uniform(self._tap, "u_inv_size", (1.0 / w, 1.0 / h))
+        self._pass(target, self._tap)
+
+    def clear_depth(self) -> int:
+        """Clear each of the depth maps once (a frame clears one per light); returns how
+        many were cleared."""
+        for fbo in self._maps:
+            fbo.use()
+            fbo.clear(depth=1.0)
+        return len(self._maps)
+
+    def _pass(self, target: moderngl.Framebuffer, prog: moderngl.Program) -> None:
+        ctx = self.ctx
+        target.use()
+        ctx.viewport = (0, 0, *target.size)
+        target.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        self._vaos[prog.glo].render(moderngl.TRIANGLES, vertices=3)
+
+    def release(self) -> None:
+        self.res.release_all()

@@ -1,0 +1,5 @@
+// Fill-rate probe (`swingball bench overhead`): one triangle that covers the viewport.
+void main() {
+    vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
+    gl_Position = vec4(p, 0.5, 1.0);
+}
