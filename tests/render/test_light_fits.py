@@ -84,3 +84,17 @@ def test_light_block_layout_is_std140_and_what_the_shaders_declare(ctx):
         assert prog["Lights"].size == LAYOUT.itemsize
     finally:
         res.release_all()
+
+
+def test_all_lights_directions_are_each_lights_direction():
+    from game.systems.render.shadows import light_direction, light_directions
+    from game.world.components import DirectionalLight
+
+    rng = np.random.default_rng(5)
+    lights = [
+        DirectionalLight(tuple(rng.normal(size=3) * rng.uniform(0.01, 10.0)), 1.0, (1, 1, 1))
+        for _ in range(200)
+    ] + [DirectionalLight((0.0, 0.0, 0.0), 1.0, (1, 1, 1))]
+    expected = np.array([light_direction(lt) for lt in lights])
+    assert np.array_equal(light_directions(lights), expected)
+    assert light_directions([]).shape == (0, 3)

@@ -35,7 +35,7 @@ from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, PartLook,
 from game.systems.render.modes import MeshDetail
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
-from game.systems.render.shadows import light_direction
+from game.systems.render.shadows import light_directions
 from game.systems.render.textures import ImageLoader, TextureCache
 from game.systems.render.textures import default_loader as default_image_loader
 from game.world.components import Camera, DirectionalLight
@@ -72,9 +72,10 @@ class LightTerms:
 
     @classmethod
     def of(cls, lights: Sequence[DirectionalLight]) -> LightTerms:
-        to_light = np.array([-light_direction(lt) for lt in lights], dtype="f4").reshape(-1, 3)
-        radiance = np.array([np.asarray(lt.color) * lt.power for lt in lights], dtype="f4")
-        return cls(to_light, radiance.reshape(-1, 3))
+        to_light = (-light_directions(lights)).astype("f4")
+        colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
+        powers = np.array([lt.power for lt in lights], dtype=np.float64)
+        return cls(to_light, (colours * powers[:, None]).astype("f4"))
 
 
 @dataclass(frozen=True)

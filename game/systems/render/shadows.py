@@ -86,10 +86,13 @@ def light_direction(light: DirectionalLight) -> np.ndarray:
 
 
 def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
-    """(L, 3): every light's `light_direction`, the same floats."""
-    if not lights:
-        return np.zeros((0, 3))
-    return np.array([light_direction(lt) for lt in lights])
+    """(L, 3): every light's `light_direction`, all at once with its float operations (the
+    same floats; a zero vector gives straight down)."""
+    d = np.array([lt.direction for lt in lights], dtype=np.float64).reshape(-1, 3)
+    n = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
+    out = d / np.where(n > 0, n, 1.0)[:, None]
+    out[n <= 0] = (0.0, -1.0, 0.0)
+    return out
 
 
 @dataclass
