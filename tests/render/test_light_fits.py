@@ -98,3 +98,15 @@ def test_all_lights_directions_are_each_lights_direction():
     expected = np.array([light_direction(lt) for lt in lights])
     assert np.array_equal(light_directions(lights), expected)
     assert light_directions([]).shape == (0, 3)
+
+
+def test_all_lights_map_matrices_are_each_lights():
+    from game.systems.render.shadows import sub_rect, sub_rects
+
+    rng = np.random.default_rng(11)
+    dirs = _directions(rng, 16)[3:]
+    points = rng.normal(size=(144, 3)) + [0.0, 2.0, 0.0]
+    fits = fit_lights(dirs, points, 512)
+    stacked = sub_rects(fits.used, 512) @ fits.view_proj
+    for k in range(len(dirs)):
+        assert np.array_equal(stacked[k], sub_rect(fits.used[k], 512) @ fits.view_proj[k])

@@ -26,7 +26,6 @@ import numpy as np
 from game.systems.render.camera import (
     NDC_TO_UNIT,
     box_corners,
-    gl_bytes,
     look_from,
     orthos,
     transform_points,
@@ -186,6 +185,15 @@ def fit_light(
 def sub_rect(viewport: tuple[int, int], size: int) -> np.ndarray:
     """NDC -> (u, v, depth) in 0..1 for a fitted viewport in the map's lower-left corner."""
     return np.diag([viewport[0] / size, viewport[1] / size, 1.0, 1.0]) @ NDC_TO_UNIT
+
+
+def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
+    """(L, 4, 4): `sub_rect` of each viewport (the same products)."""
+    scale = np.zeros((len(viewports), 4, 4))
+    used = np.asarray(viewports, dtype=np.float64).reshape(-1, 2)
+    scale[:, 0, 0], scale[:, 1, 1] = used[:, 0] / size, used[:, 1] / size
+    scale[:, 2, 2] = scale[:, 3, 3] = 1.0
+    return scale @ NDC_TO_UNIT
 
 
 class GpuBatch:
@@ -369,19 +377,24 @@ class ShadowMaps:
         both = gpu.n_closed > 0 and gpu.n_open > 0
         if not both:
             self._cull(gpu.n_closed > 0)
+        tiles = [layout.tile(i) for i in redraw]
+        matrices = sub_rects(fits.used, size) @ fits.view_proj
+        if per > 1:
+            matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices
+        # Every light's view-projection as the shader takes it, converted in one go.
+        vp_bytes = np.ascontiguousarray(fits.view_proj.transpose(0, 2, 1), dtype=np.float32)
         for k, i in enumerate(redraw):
-            index, col, row = layout.tile(i)
+            index, col, row = tiles[k]
             target = targets[index]
-            vp, used = fits.view_proj[k], fits.used[k]
+            used = fits.used[k]
             ls = self.lights[i]
             ls.texel = fits.texels[k]
-            ls.matrix = sub_rect(used, size) @ vp
+            ls.matrix = matrices[k]
             if per > 1:
-                ls.matrix = tile_matrix(col, row, cols, rows) @ ls.matrix
                 ls.clamp = tile_clamp(col, row, used, size, cols, rows)
             target.fbo.use()
             ctx.viewport = (col * size, row * size, *used)
-            set_uniform(prog, "u_light_view_proj", gl_bytes(vp))
+            set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
             if gpu.n_closed:
                 if both:
                     self._cull(True)
