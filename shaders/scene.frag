@@ -55,13 +55,16 @@ vec4 floor_pcf(sampler2D map, vec2 uv, vec2 texel) {
 
 // VIS(i): light i's visibility, as each path reads it.
 #if NUM_LIGHTS > 0 && SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
-// Where the pixel's footprint in the map is longer than a texel (a face seen nearly
-// edge-on, as the boards' tops are), one pixel covers a long strip of the face and taps
-// one texel apart sample a point of it: a shadow narrower than the strip (a rod's) showed
-// as rows of dark dots wherever the strip's centre fell on it. There the taps are spread
-// evenly along the strip instead (up to FOOTPRINT_TEXELS of it), so they average it. Other
-// pixels keep exactly the grid of taps one texel apart.
+// Where a face is seen nearly edge-on (the boards' tops), one pixel covers a long strip of
+// it, and taps one texel apart sample a point of that strip: a shadow narrower than the
+// strip (a rod's) showed as rows of dark dots wherever the strip's centre fell on it. Where
+// the pixel's footprint in the map is FOOTPRINT_ANISOTROPY times longer than wide (the
+// tops: 10-20; the floor seen at 15-25 degrees: 2.5-4, which the grid already averages
+// well enough) and longer than a texel, the taps are spread evenly along it instead (up to
+// FOOTPRINT_TEXELS of it), so they average it. Other pixels keep exactly the grid of taps
+// one texel apart.
 #define FOOTPRINT_TEXELS 64.0
+#define FOOTPRINT_ANISOTROPY 4.0
 // `p` is where grid taps centre (clamped into a shared texture's tile), `q` the point
 // itself (the footprint and spread taps: in a shared texture each of those is clamped to
 // `bounds`, the tile less half a texel).
@@ -76,11 +79,10 @@ float shadow_pcf(sampler2DShadow map, vec3 p, vec2 q, vec4 bounds) {
     float a2 = dot(fx, fx), b2 = dot(fy, fy);
     vec2 major = a2 > b2 ? fx : fy;
     float len = sqrt(max(a2, b2));
-    // From the grid where the strip is at most a texel longer than it is wide (or than a
-    // texel) to fully spread a texel beyond: nearly equal footprints (a tile's coordinates
-    // against a whole texture's) then give nearly equal taps, also where the longer axis
-    // changes from x to y.
-    float blend = clamp(len - max(sqrt(min(a2, b2)), 1.0), 0.0, 1.0);
+    // From the grid where the strip is at most FOOTPRINT_ANISOTROPY times as long as wide
+    // (or a texel long) to fully spread a texel beyond: nearly equal footprints (a tile's
+    // coordinates against a whole texture's) then give nearly equal taps.
+    float blend = clamp(len - max(FOOTPRINT_ANISOTROPY * sqrt(min(a2, b2)), 1.0), 0.0, 1.0);
     bool wide = blend > 0.0;
     vec2 step = major * (min(len, FOOTPRINT_TEXELS) / max(len, 1e-6) / float(PCF_TAPS))
         * u_shadow_texel;
