@@ -278,11 +278,7 @@ class RenderSystem:
         """Bring the shadow textures up to date; returns how many were drawn."""
         casters = self.casters
         casters.update(
-            [
-                (self.meshes.of(item, MeshDetail.CASTER), item.model)
-                for item in items
-                if item.caster
-            ]
+            [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
         )
         batch, version = casters.batch, casters.version
         self._caster_box = casters.box
