@@ -24,8 +24,8 @@ class FillRate:
         self.ctx = ctx
         self.res = Resources(ctx)
         programs = Programs(self.res)
-        self._fill = programs.get("bench/fill", {"SHADOW_TAP": "0"})
-        self._tap = programs.get("bench/fill", {"SHADOW_TAP": "1"})
+        self._fill = programs.get("fill_rate", {"SHADOW_TAP": "0"})
+        self._tap = programs.get("fill_rate", {"SHADOW_TAP": "1"})
         self._vaos = {prog.glo: self.res.vertex_array(prog, []) for prog in (self._fill, self._tap)}
         self.depth = self.res.depth_texture((map_size, map_size))
         self.depth.compare_func = "<="
