@@ -7,10 +7,10 @@ each floor and board-top pixel unprojected through the depth buffer and classifi
 shadowed from its colour (the Phong formula gives its lit and its unlit value); the truth
 casts a ray from the point toward the light against the full-detail meshes (trimesh).
 Reported: mismatched pixels over all receiver pixels, and over those outside a one-texel
-penumbra band (points whose truth changes within one texel). And for the board tops, seen
-nearly edge-on (a pixel covers a strip of the top ~10 cm deep): each pixel's visibility
-against the truth averaged over SUPERSAMPLE^2 rays through it, what a camera records
-there; the pixel-centre truth counts a sub-pixel shadow line's rows of dots as right.
+penumbra band (points whose truth changes within one texel). And for the board tops: each
+pixel's visibility against the truth averaged over SUPERSAMPLE^2 rays through it, what a
+camera records there. Where a top is seen nearly edge-on a pixel covers a long strip of
+it, and the pixel-centre truth counts a sub-pixel shadow line's rows of dots as right.
 """
 
 from __future__ import annotations

@@ -222,8 +222,8 @@ SUPERSAMPLE = 6
 
 @pytest.mark.parametrize("map_size", [128, 512])
 def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map_size):
-    """A pendulum's board top seen nearly edge-on (5 degrees), as in the default scene: one
-    pixel covers a strip of the top ~10 cm deep, and the rods' shadows are lines 16 mm wide
+    """A pendulum's board top seen nearly edge-on (5 degrees, as a low camera sees the
+    chain's boards): one pixel covers a strip of the top ~10 cm deep, and the rods' shadows are lines 16 mm wide
     across it. A camera sees each such pixel's average over the strip; point-sampled
     shadows showed the lines as rows of dark dots (a pixel 80 % lit in truth drawn at
     0-20 %), every one inside the one-texel band the pixel-centre tests leave out. Against
