@@ -8,10 +8,12 @@ from dataclasses import replace
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
     BallConfig,
+    BoardCollider,
     CameraConfig,
     FloorConfig,
     LightConfig,
     MaterialConfig,
+    MeshConfig,
     RenderConfig,
     SceneConfig,
     SceneSettings,
@@ -23,6 +25,7 @@ from game.config.schema import (
 from game.world.components import (
     BallBody,
     Camera,
+    Collider,
     DirectionalLight,
     Entity,
     EntityKind,
@@ -38,6 +41,8 @@ from game.world.meshes import ball_collider, board_collider, mesh_ref
 from game.world.world import World
 
 FLOOR_THICKNESS = 0.04
+#: swing_body's "make the collider from the table" (None is a collider: the box).
+_MAKE = object()
 
 
 def material_from(cfg: MaterialConfig) -> Material:
@@ -87,9 +92,11 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     )
 
 
-def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
+def swing_body(cfg: SwingConfig, collider: Collider | None | object = _MAKE) -> SwingBody:
+    """A swing's physical parameters and start state from its file table (with `collider`,
+    that one rather than one made from the table's mesh)."""
     angle = math.radians(cfg.angle)
-    body = SwingBody(
+    return SwingBody(
         kind=SwingKind(cfg.kind),
         board=cfg.board,
         corner_radius=cfg.corner_radius,
@@ -104,8 +111,13 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         center=cfg.center,
         initial_angle=angle,
         angle=angle,
-        collider=board_collider(cfg),
+        collider=board_collider(cfg) if collider is _MAKE else collider,
+        scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
+
+
+def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
+    body = swing_body(cfg)
     pose = body.board_pose()
     return Entity(
         id=entity_id,
@@ -116,6 +128,59 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
         swing=body,
     )
+
+
+def update_swing(entity: Entity, cfg: SwingConfig) -> None:
+    """Give a swing entity the table `cfg` (same kind), keeping how it moves now: its rod
+    angle and rate stay, everything else (layout, start angle, material, mesh) is cfg's."""
+    old = entity.swing
+    assert old is not None and old.kind == cfg.kind
+    mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
+    # A mesh outline's collider depends on the mesh, its size and the mass alone: kept when
+    # those are (a rod or tilt edit), made again (the mesh read) when they are not.
+    same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.board, old.mass)
+    keep = same and (old.collider is None) == (cfg.collider is BoardCollider.BOX)
+    body = swing_body(cfg, old.collider if keep else _MAKE)
+    body.angle, body.omega = old.angle, old.omega
+    entity.swing = body
+    entity.material = material_from(cfg.material)
+    entity.mesh = mesh
+    entity.transform.teleport(body.board_pose())
+
+
+def swing_config(entity: Entity) -> SwingConfig:
+    """The scene-file table of a swing entity as it is now (its layout as edited)."""
+    s = entity.swing
+    assert s is not None
+    tilt, drive, angle = s.degrees()
+    return SwingConfig(
+        kind=s.kind,
+        mount=s.mount,
+        center=s.center,
+        rod_length=s.rod_length,
+        angle=angle,
+        damping=s.damping,
+        drive=drive,
+        board=s.board,
+        corner_radius=s.corner_radius,
+        tilt=tilt,
+        mass=s.mass,
+        friction=s.friction,
+        elasticity=s.elasticity,
+        collider=BoardCollider.BOX if s.collider is None else BoardCollider.OUTLINE,
+        mesh=board_mesh_of(entity),
+        material=material_to(entity.material),
+    )
+
+
+def board_mesh_of(entity: Entity) -> MeshConfig | None:
+    """A swing's mesh as its file says it (None: the shipped board as always drawn); the
+    inverse of `mesh_ref`."""
+    ref = entity.mesh
+    if ref is None or ref.placement is None:
+        return None
+    p = ref.placement
+    return MeshConfig(file=ref.path, fit=p.fit, up=p.up, rotate=p.rotate)
 
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
@@ -199,19 +264,16 @@ def _camera_config(world: World) -> CameraConfig:
 def world_to_config(world: World) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited.
 
-    Physical layout (mounts, boards, spawn, meshes) comes from the config the world was built from;
-    what the user can change live (materials, colours, textures, lights, camera, speeds,
-    render settings) comes from the world.
+    The ball's and the floor's physical values come from the config the world was built
+    from; the swings (the chain as edited), materials, colours, textures, lights, camera,
+    speeds and render settings come from the world.
     """
     cfg = world.config
     ball = None
     ball_entity_ = world.ball
     if cfg.ball is not None and ball_entity_ is not None:
         ball = replace(cfg.ball, material=material_to(ball_entity_.material))
-    swings = tuple(
-        replace(sc, material=material_to(e.material))
-        for sc, e in zip(cfg.swings, world.swings, strict=True)
-    )
+    swings = tuple(swing_config(e) for e in world.swings)
     floor = None
     floor_e = world.floor
     if cfg.floor is not None and floor_e is not None:

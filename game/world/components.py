@@ -162,6 +162,19 @@ class SwingBody:
     omega: float = 0.0
     #: None: the rounded box of `board` and `corner_radius`; else the mesh's outline.
     collider: Collider | None = None
+    #: The scene file's degrees for tilt, drive and the start angle, kept as written so that
+    #: reading a value back and writing it again changes no bit (None: derive from radians).
+    scene_degrees: tuple[float, float, float] | None = None
+
+    def degrees(self) -> tuple[float, float, float]:
+        """(tilt, drive, start angle) in degrees, as the scene file says them."""
+        if self.scene_degrees is not None:
+            return self.scene_degrees
+        return (
+            math.degrees(self.tilt),
+            math.degrees(self.drive),
+            math.degrees(self.initial_angle),
+        )
 
     @property
     def is_pendulum(self) -> bool:
@@ -301,6 +314,11 @@ class Clock:
     steps: int = 0
 
 
+#: Unfinished runs in a row ending after the same board before the HUD says the chain cannot
+#: be crossed there.
+BLOCKED_AFTER = 3
+
+
 @dataclass
 class RunStats:
     """Counts of the ball's runs along the chain, written by the physics system."""
@@ -310,6 +328,10 @@ class RunStats:
     respawns: int = 0
     max_ball_speed: float = 0.0
     last_event: str = ""
+    #: Runs in a row that ended without passing the same board, and that board's index
+    #: (-1: the ball reached no board); runs the user's hand touched are not counted.
+    failed_runs: int = 0
+    failed_at: int = -1
 
 
 @dataclass

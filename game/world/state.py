@@ -4,7 +4,10 @@ A path is the key path a scene file and its loader errors use ("simulation.time_
 "swing[2].material.ka", "light[0].power", "scene.background", "camera.position"), or a path
 of view state that is not saved ("render.physics_debug", "clock.paused", "ui.selected").
 "lights" is the whole light list, as a tuple of `(direction, power, color)`: adding or
-removing a light changes it as one value.
+removing a light changes it as one value; "swings" likewise is the whole chain, as a tuple of
+`(entity id, SwingConfig)` (the swing's file table as it is now). A swing's own layout keys
+("swing[1].mount", "swing[1].tilt" in degrees, "swing[1].board", ...) are addressed one by
+one; writing one bumps `World.revision`, so the physics rebuilds the space.
 
 `snapshot` and `diff` are how `game.world.edits.Editor` reports what an edit changed, and
 `put(world, change.path, change.old)` undoes a change.
@@ -13,16 +16,18 @@ removing a light changes it as one value.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from game.config.params import table_path
-from game.config.schema import PARAMS, section_params
+from game.config.schema import PARAMS, SwingConfig, section_params
+from game.world.build import swing_config, swing_entity, update_swing
 from game.world.components import (
     DirectionalLight,
     Entity,
     RenderSettings,
     SimulationSettings,
+    SwingBody,
     UiState,
 )
 from game.world.world import World
@@ -39,6 +44,11 @@ _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
 _LIGHT = re.compile(r"light\[(\d+)\]")
 _SWING = re.compile(r"swing\[(\d+)\]")
 LIGHTS = "lights"
+SWINGS = "swings"
+#: A swing's layout keys the app edits (its kind and mesh are not edited in place).
+SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "mesh"))
+#: Keys held in degrees in the file and in radians by `SwingBody`: (attribute, degrees slot).
+_DEGREES = {"tilt": ("tilt", 0), "drive": ("drive", 1), "angle": ("initial_angle", 2)}
 
 
 @dataclass(frozen=True)
@@ -52,7 +62,7 @@ class Change:
     @property
     def saved(self) -> bool:
         """Whether the value belongs to the scene file (undo-worthy), not to the view."""
-        if self.path == LIGHTS:
+        if self.path in (LIGHTS, SWINGS):
             return True
         param = PARAMS.get(table_path(self.path))
         return param is not None and param.saved
@@ -97,10 +107,42 @@ def _locate(world: World, path: str) -> tuple[object, str]:
     return holder, key
 
 
+def _swing_key(world: World, path: str) -> tuple[Entity, str] | None:
+    """(the swing entity, its layout key) for a path like "swing[2].mount", else None."""
+    owner, _, key = path.rpartition(".")
+    match = _SWING.fullmatch(owner)
+    if match is None or key not in SWING_KEYS:
+        return None
+    index = int(match.group(1))
+    swings = world.swings
+    if index >= len(swings):
+        raise KeyError(path)
+    return swings[index], key
+
+
+def swing_value(swing: SwingBody, key: str) -> Any:
+    """A swing's layout value in the scene file's units (degrees for angles)."""
+    if key in _DEGREES:
+        return swing.degrees()[_DEGREES[key][1]]
+    return getattr(swing, key)
+
+
+def swing_chain(world: World) -> tuple[tuple[int, SwingConfig], ...]:
+    """The value of "swings": every swing's entity id and file table, in travel order."""
+    return tuple((e.id, swing_config(e)) for e in world.swings)
+
+
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
         return tuple((lt.direction, lt.power, lt.color) for lt in world.lights)
+    if path == SWINGS:
+        return swing_chain(world)
+    found = _swing_key(world, path)
+    if found is not None:
+        entity, key = found
+        assert entity.swing is not None
+        return swing_value(entity.swing, key)
     holder, key = _locate(world, path)
     return getattr(holder, key)
 
@@ -110,8 +152,37 @@ def put(world: World, path: str, value: Any) -> None:
     if path == LIGHTS:
         world.replace_lights([DirectionalLight(d, p, c) for d, p, c in value])
         return
+    if path == SWINGS:
+        _put_chain(world, value)
+        return
+    found = _swing_key(world, path)
+    if found is not None:
+        entity, key = found
+        cfg = swing_config(entity)
+        update_swing(entity, _replaced(cfg, key, value))
+        world.revision += 1
+        return
     holder, key = _locate(world, path)
     setattr(holder, key, value)
+
+
+def _replaced(cfg: SwingConfig, key: str, value: Any) -> SwingConfig:
+    return replace(cfg, **{key: value})
+
+
+def _put_chain(world: World, chain: tuple[tuple[int, SwingConfig], ...]) -> None:
+    """Make the chain these swings: an entity whose id is listed keeps its motion and takes
+    the listed table; the others are made afresh (at their start angle) or removed."""
+    by_id = {e.id: e for e in world.swings}
+    swings: list[Entity] = []
+    for index, (entity_id, cfg) in enumerate(chain):
+        entity = by_id.get(entity_id)
+        if entity is None or entity.swing is None or entity.swing.kind != cfg.kind:
+            entity = swing_entity(entity_id, index, cfg)
+        else:
+            update_swing(entity, cfg)
+        swings.append(entity)
+    world.replace_swings(swings)
 
 
 def _holders(world: World) -> list[tuple[str, object, tuple[str, ...]]]:
@@ -135,10 +206,14 @@ def _holders(world: World) -> list[tuple[str, object, tuple[str, ...]]]:
     return out
 
 
+def _swing_paths(world: World) -> list[str]:
+    return [f"swing[{i}].{key}" for i in range(len(world.swings)) for key in SWING_KEYS]
+
+
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
     out = [prefix + key for prefix, _, keys in _holders(world) for key in keys]
-    return [*out, "simulation.ball_speed", LIGHTS]
+    return [*out, *_swing_paths(world), "simulation.ball_speed", LIGHTS, SWINGS]
 
 
 def snapshot(world: World) -> dict[str, Any]:
@@ -148,24 +223,40 @@ def snapshot(world: World) -> dict[str, Any]:
         for prefix, holder, keys in _holders(world)
         for key in keys
     }
+    for i, entity in enumerate(world.swings):
+        swing = entity.swing
+        assert swing is not None
+        for key in SWING_KEYS:
+            out[f"swing[{i}].{key}"] = swing_value(swing, key)
     out["simulation.ball_speed"] = world.ball_speed
     out[LIGHTS] = get(world, LIGHTS)
+    out[SWINGS] = swing_chain(world)
     return out
 
 
 def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
-    """What changed between two snapshots; a changed light count is one "lights" change."""
+    """What changed between two snapshots; a changed light count is one "lights" change,
+    a changed chain (a swing added or removed) one "swings" change."""
     lights_resized = len(before[LIGHTS]) != len(after[LIGHTS])
+    chain_changed = _ids(before) != _ids(after)
     out = []
     for path in after.keys() | before.keys():
         if lights_resized and path.startswith("light["):
             continue
         if path == LIGHTS and not lights_resized:
             continue
+        if chain_changed and path.startswith("swing["):
+            continue
+        if path == SWINGS and not chain_changed:
+            continue
         old, new = before.get(path), after.get(path)
         if old != new:
             out.append(Change(path, old, new))
     return tuple(sorted(out, key=lambda c: c.path))
+
+
+def _ids(snap: dict[str, Any]) -> tuple[int, ...]:
+    return tuple(entity_id for entity_id, _ in snap.get(SWINGS, ()))
 
 
 def restore(world: World, before: dict[str, Any]) -> None:

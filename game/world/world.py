@@ -19,6 +19,8 @@ from game.world.components import (
     SimulationSettings,
     UiState,
 )
+from game.world.grab import Grab
+from game.world.plots import PlotBuffer
 
 
 @dataclass
@@ -47,6 +49,10 @@ class World:
     #: Contact points (x, y, normal_x, normal_y) from the last physics step, for the debug
     #: overlay; physics fills it only while `render.physics_debug` is on.
     contacts: list[tuple[float, float, float, float]] = field(default_factory=list)
+    #: What the mouse holds (a spring the physics applies each step), if anything.
+    grab: Grab | None = None
+    #: The live plots' ring buffers, filled by the physics (None until it runs).
+    plots: PlotBuffer | None = None
 
     @property
     def source(self) -> Path | None:
@@ -93,6 +99,26 @@ class World:
         self.lights[:] = lights
         self.ui.light_index = min(self.ui.light_index, max(len(lights) - 1, 0))
         self.revision += 1
+
+    def replace_swings(self, swings: list[Entity]) -> None:
+        """Make these the chain's swings, in travel order, where the old ones were (before the
+        ball when there were none); each is named by its place in the chain."""
+        others = [e for e in self.entities if e.kind is not EntityKind.SWING]
+        first = next((i for i, e in enumerate(self.entities) if e.kind is EntityKind.SWING), None)
+        if first is None:
+            first = next(
+                (i for i, e in enumerate(others) if e.kind is EntityKind.BALL), len(others)
+            )
+        else:
+            first = sum(1 for e in self.entities[:first] if e.kind is not EntityKind.SWING)
+        for index, swing in enumerate(swings):
+            swing.name = f"swing {index}"
+        self.entities[:] = [*others[:first], *swings, *others[first:]]
+        self.revision += 1
+
+    def next_id(self) -> int:
+        """An entity id no entity has."""
+        return max((e.id for e in self.entities), default=0) + 1
 
     def entity(self, entity_id: int) -> Entity:
         for entity in self.entities:
