@@ -8,8 +8,20 @@ from __future__ import annotations
 
 import math
 
-from game.world.components import SwingBody
+from game.world.components import BallBody, SwingBody
 from game.world.world import World
+
+
+def ball_energy_at(
+    b: BallBody, g: float, y: float, angle: float, vx: float, vy: float, omega: float
+) -> float:
+    """The ball's energy with its body at height y turned `angle`, its centre of mass
+    moving at (vx, vy), spinning at omega (J)."""
+    kinetic = 0.5 * b.mass * (vx * vx + vy * vy) + 0.5 * b.moment * omega * omega
+    if b.collider is not None:  # the centre of mass, off the mesh's centre
+        cx, cy = b.collider.center
+        y += cx * math.sin(angle) + cy * math.cos(angle)
+    return kinetic + b.mass * g * y
 
 
 def ball_energy(world: World) -> float:
@@ -19,13 +31,8 @@ def ball_energy(world: World) -> float:
         return 0.0
     b = entity.ball
     vx, vy = b.velocity  # of the centre of mass
-    kinetic = 0.5 * b.mass * (vx * vx + vy * vy) + 0.5 * b.moment * b.omega * b.omega
     pose = entity.transform.pose
-    y = pose.y
-    if b.collider is not None:  # the centre of mass, off the mesh's centre
-        cx, cy = b.collider.center
-        y += cx * math.sin(pose.angle) + cy * math.cos(pose.angle)
-    return kinetic + b.mass * world.simulation.gravity * y
+    return ball_energy_at(b, world.simulation.gravity, pose.y, pose.angle, vx, vy, b.omega)
 
 
 def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float:
@@ -39,6 +46,12 @@ def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float
     return kinetic + s.mass * g * s.arm_length * (1.0 - math.cos(angle))
 
 
+def one_swing_energy(s: SwingBody, g: float, angle: float, omega: float) -> float:
+    """A pendulum's energy with potential measured from y = 0, as in the total (J)."""
+    lowest_y = s.mount[1] - s.arm_length
+    return pendulum_energy(s, g, angle, omega) + s.mass * g * lowest_y
+
+
 def swing_energy(world: World) -> float:
     """Rotational kinetic energy about the mount plus potential energy of every pendulum."""
     g = world.simulation.gravity
@@ -47,8 +60,7 @@ def swing_energy(world: World) -> float:
         s = entity.swing
         if s is None or not s.is_pendulum:
             continue
-        lowest_y = s.mount[1] - s.arm_length
-        total += pendulum_energy(s, g, s.angle, s.omega) + s.mass * g * lowest_y
+        total += one_swing_energy(s, g, s.angle, s.omega)
     return total
 
 

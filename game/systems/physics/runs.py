@@ -4,6 +4,11 @@ A run starts at the spawn point. It has *finished* once the ball touches the las
 It ends (and the ball respawns) when the ball leaves the chain's box, falls to the floor,
 stalls (slower than `stall_speed` for `stall_seconds`), or makes no progress - touches no
 new board - for PROGRESS_FACTOR x `stall_seconds` (a ball rocking in a trough never stalls).
+
+While the user holds the ball none of that is checked (it goes where the hand takes it), and
+the run's clocks start again when it is let go. A run that ends unfinished is counted in
+`RunStats.failed_runs` when the one before it ended after the same board, so the HUD can
+say the chain cannot be crossed there; a run the hand touched is not counted either way.
 """
 
 from __future__ import annotations
@@ -82,12 +87,21 @@ class RunTracker:
     stall_time: float = 0.0
     since_progress: float = 0.0
     reasons: dict[str, int] = field(default_factory=dict)
+    #: The user's hand held the ball during this run.
+    handled: bool = False
 
     def start(self, stats: RunStats) -> None:
         """A new run begins at the spawn point."""
         stats.runs_started += 1
         self.furthest = -1
         self.finished = False
+        self.stall_time = 0.0
+        self.since_progress = 0.0
+        self.handled = False
+
+    def hold(self) -> None:
+        """The hand holds the ball this step: no run ends, and its clocks start again."""
+        self.handled = True
         self.stall_time = 0.0
         self.since_progress = 0.0
 
@@ -123,3 +137,11 @@ class RunTracker:
         self.reasons[reason] = self.reasons.get(reason, 0) + 1
         stats.respawns += 1
         stats.last_event = reason
+        if self.handled:
+            return
+        if self.finished:
+            stats.failed_runs, stats.failed_at = 0, -1
+        elif stats.failed_runs and stats.failed_at == self.furthest:
+            stats.failed_runs += 1
+        else:
+            stats.failed_runs, stats.failed_at = 1, self.furthest

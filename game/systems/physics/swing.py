@@ -40,6 +40,8 @@ class SwingParams:
     weight_moment: float = 0.0
     #: Pendulum energy (J, rest = 0) of a swing at amplitude `drive`.
     target_energy: float = 0.0
+    #: Torque (N m) from the user's hand for the coming step (grab.py sets it, 0 otherwise).
+    push_torque: float = 0.0
 
     def set_gravity(self, gravity: float) -> None:
         self.gravity = gravity
@@ -67,7 +69,8 @@ def board_vertices(
 
 
 def make_velocity_func(params: SwingParams):
-    """The swing's integrator: gravity torque, per-swing damping and the drive pump.
+    """The swing's integrator: gravity torque, the hand's torque, per-swing damping and the
+    drive pump.
 
     Damping and pump act as one exponential rate on omega: -damping when undriven; with a
     drive, damping * clamp((E* - E)/E*, -1, 1), an energy-shaping feedback that relaxes
@@ -80,6 +83,8 @@ def make_velocity_func(params: SwingParams):
     def velocity_func(body: pymunk.Body, gravity, damping, dt: float) -> None:
         phi = body.angle if phase == 0.0 else body.angle + phase
         omega = body.angular_velocity - params.torque_per_sin * sin(phi) * dt
+        if params.push_torque != 0.0:
+            omega += params.push_torque / params.pivot_moment * dt
         if params.damping > 0.0:
             rate = -params.damping
             target = params.target_energy

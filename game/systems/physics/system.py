@@ -16,7 +16,9 @@ import pymunk
 from game.config.schema import PARAMS
 from game.systems.physics.ball import pass_through_speed
 from game.systems.physics.energy import total_energy
+from game.systems.physics.grab import pull_ball, push_swing
 from game.systems.physics.runs import RunTracker, chain_bounds
+from game.systems.physics.sampler import PlotSampler
 from game.systems.physics.space import (
     BALL_TYPE,
     BOARD_TYPE,
@@ -28,6 +30,7 @@ from game.systems.physics.space import (
 )
 from game.systems.physics.stepper import FixedStepper
 from game.world.components import Pose
+from game.world.grab import Held
 from game.world.world import World
 
 #: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
@@ -165,7 +168,9 @@ class PhysicsSystem:
         clock.time, clock.steps, clock.alpha, clock.dropped_time = 0.0, 0, 1.0, 0.0
         stats.runs_started = stats.runs_finished = stats.respawns = 0
         stats.max_ball_speed, stats.last_event = 0.0, "reset"
+        stats.failed_runs, stats.failed_at = 0, -1
         world.contacts = []
+        self._sampler.buffer.clear()
         self._stepper.clear()
         self._ball_speed = world.ball_speed
         self._start(world)
@@ -218,6 +223,7 @@ class PhysicsSystem:
             shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
         }
         self._world = world
+        self._sampler = PlotSampler(world, self._scene)
         space = self._scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
         if holds_contacts(world):
@@ -244,6 +250,7 @@ class PhysicsSystem:
         self._build(world)
         tracker, sim = self._tracker, world.simulation
         tracker.bounds, tracker.last_swing = chain_bounds(world), len(self._scene.swings) - 1
+        world.stats.failed_runs, world.stats.failed_at = 0, -1  # a new chain: count afresh
         tracker.stall_speed, tracker.stall_seconds = sim.stall_speed, sim.stall_seconds
         if self._scene.ball is not None and world.ball is not None:
             self._clamp_ball()
@@ -279,6 +286,7 @@ class PhysicsSystem:
             self._settings = settings
             configure_space(self._scene, world)
             self._derive_limits(world)
+            self._sampler = PlotSampler(world, self._scene)
             self._tracker.stall_speed = settings.stall_speed
             self._tracker.stall_seconds = settings.stall_seconds
             self._clamp_ball()
@@ -348,22 +356,40 @@ class PhysicsSystem:
         teleported = False
         if clock.steps == 0 or dt != self._time_dt:
             self._time_origin, self._steps_origin, self._time_dt = clock.time, clock.steps, dt
+        grab, gravity, sampler = world.grab, world.simulation.gravity, self._sampler
+        held = ball if grab is not None and grab.held is Held.BALL else None
+        pushed = None
+        if grab is not None and grab.held is Held.SWING and 0 <= grab.index < len(scene.swings):
+            pushed = scene.swings[grab.index]
+        done = clock.steps - self._steps_origin
         for i in range(steps):
             if i == steps - 1:
                 snapshot = self._snapshot()
+            if grab is not None:
+                if held is not None:
+                    pull_ball(held, grab, dt, gravity)
+                elif pushed is not None:
+                    push_swing(pushed, grab, dt)
             space.step(dt)
-            if ball is None:
-                continue
-            speed = self._clamp_ball()
-            if speed > stats.max_ball_speed:
-                stats.max_ball_speed = speed
-            x, y = ball.position
-            reason = tracker.check(x, y, speed, dt)
-            if reason is not None:
-                tracker.end(reason, stats)
-                self._launch(world)
-                tracker.start(stats)
-                teleported = i == steps - 1
+            if pushed is not None and pushed.params is not None:
+                pushed.params.push_torque = 0.0
+            if ball is not None:
+                speed = self._clamp_ball()
+                if speed > stats.max_ball_speed:
+                    stats.max_ball_speed = speed
+                x, y = ball.position
+                if held is not None:  # where the hand takes it: no run ends (but NaN)
+                    tracker.hold()
+                    reason = None if math.isfinite(x) and math.isfinite(y) else "invalid"
+                else:
+                    reason = tracker.check(x, y, speed, dt)
+                if reason is not None:
+                    tracker.end(reason, stats)
+                    self._launch(world)
+                    tracker.start(stats)
+                    teleported = i == steps - 1
+            if sampler.due():
+                sampler.sample(self._time_origin + (done + i + 1) * dt)
         clock.steps += steps
         # Time from a step count, not a running sum, so t = n dt exactly while dt holds.
         clock.time = self._time_origin + (clock.steps - self._steps_origin) * dt
