@@ -34,6 +34,18 @@ class Gesture(Enum):
     VALUE = "value"
 
 
+class Where(Enum):
+    """Where a mouse press must land for its action to take the gesture. Mouse actions of
+    different places may share a chord: a press on a light's handle takes the HANDLE action,
+    one on the ball or a swing the OBJECT action, anywhere else the ANYWHERE one."""
+
+    ANYWHERE = "anywhere"
+    #: The ball or a swing's board.
+    OBJECT = "object"
+    #: A handle drawn in the view: a light's gizmo arrow (while gizmos are shown).
+    HANDLE = "handle"
+
+
 @dataclass(frozen=True)
 class Action:
     name: str
@@ -51,6 +63,8 @@ class Action:
     repeat: bool = False
     #: What `perform`'s value is, for actions that take one.
     value: str = ""
+    #: Mouse actions: where the press must land (see `Where`).
+    where: Where = Where.ANYWHERE
 
     @property
     def help(self) -> str:
@@ -198,12 +212,40 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("view_side", "camera", "side view"),
     Action("view_top", "camera", "top view"),
     Action("focus", "camera", "frame the selection"),
+    Action("swing_add", "chain", "add a swing after the selected one (the chain stays passable)"),
+    Action("swing_remove", "chain", "remove the selected swing (the rest close the gap)"),
     Action("view_reset", "camera", "reset the camera to the scene's view"),
     Action("record_view", "camera", "put the camera view into the undo history"),
     Action("zoom_in", "camera", "zoom in", steps=1.0, repeat=True),
     Action("zoom_out", "camera", "zoom out", steps=-1.0, repeat=True),
     # -- the mouse -------------------------------------------------------------------------
-    Action("orbit", "camera", "orbit the camera around its target", Gesture.DRAG),
+    Action(
+        "aim_light",
+        "lights",
+        "on a light's arrow (gizmos on): turn that light, set on release",
+        Gesture.DRAG,
+        value="(light index, direction): the direction the drag ended at",
+        where=Where.HANDLE,
+    ),
+    Action(
+        "grab",
+        "hands",
+        "on the ball: grab it, let go to throw; on a swing: push it",
+        Gesture.DRAG,
+        value="a Grab (what is held, where, the pointer's point in the plane), None to let go",
+        where=Where.OBJECT,
+    ),
+    Action(
+        "move",
+        "hands",
+        "on a swing: move its mount (a fixed board: its centre), set on release",
+        Gesture.DRAG,
+        value="(swing index, (x, y)): the mount or centre the drag ended at",
+        where=Where.OBJECT,
+    ),
+    Action(
+        "orbit", "camera", "orbit the camera around its target (from empty space)", Gesture.DRAG
+    ),
     Action("pan", "camera", "pan the camera", Gesture.DRAG),
     Action("zoom", "camera", "zoom the camera", Gesture.WHEEL),
     Action("pick", "select", "select the object under the pointer", Gesture.CLICK),
@@ -261,5 +303,7 @@ MOUSE_ACTION_NAMES: tuple[str, ...] = tuple(a.name for a in MOUSE_ACTIONS)
 DRAG_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.DRAG)
 CLICK_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.CLICK)
 WHEEL_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.WHEEL)
+#: The place each mouse action's press must land (by name).
+WHERE: dict[str, Where] = {a.name: a.where for a in MOUSE_ACTIONS}
 #: Key actions a held key repeats.
 REPEATING = frozenset(a.name for a in KEY_ACTIONS if a.repeat)

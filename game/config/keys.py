@@ -5,6 +5,8 @@ exactly when the key is pressed. Mouse gestures are `LEFT_DRAG`, `RIGHT_DRAG`,
 `MIDDLE_DRAG`, `LEFT_CLICK`, `RIGHT_CLICK`, `MIDDLE_CLICK` or `WHEEL`, with the same
 modifiers. A user file given with `--keys` is laid over the defaults: the actions it names
 take its chords, and a chord it uses is taken away from any default action that had it.
+Mouse actions that need the press in different places (`places`: a light's handle, an
+object, anywhere) may share a chord; within one place a chord fires one action.
 Errors are `ConfigError`s naming the file, the key path, what was found and what was expected.
 
 This module knows nothing of pyglet: key names are checked against `KEY_NAMES`, and the input
@@ -15,7 +17,7 @@ from __future__ import annotations
 
 import difflib
 import string
-from collections.abc import Collection, Iterable
+from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -150,7 +152,17 @@ class Bindings:
         return {chord: action for action, chords in self.keys.items() for chord in chords}
 
     def mouse_chords(self) -> dict[Chord, str]:
+        """Chord -> action; where actions of several places share a chord, the last wins
+        (see `mouse_places` for all of them)."""
         return {chord: action for action, chords in self.mouse.items() for chord in chords}
+
+    def mouse_places(self, places: Mapping[str, str]) -> dict[Chord, dict[str, str]]:
+        """Chord -> {place: action}, with `places` giving each mouse action's place."""
+        out: dict[Chord, dict[str, str]] = {}
+        for action, chords in self.mouse.items():
+            for chord in chords:
+                out.setdefault(chord, {})[places.get(action, "")] = action
+        return out
 
 
 def parse_chord(text: str, names: Collection[str]) -> Chord | None:
@@ -172,11 +184,14 @@ def load_bindings(
     drag: Collection[str] = (),
     click: Collection[str] = (),
     wheel: Collection[str] = (),
+    places: Mapping[str, str] | None = None,
     base: Bindings | None = None,
 ) -> Bindings:
     """Read one binding file; with `base`, lay it over those bindings.
 
-    `drag`, `click` and `wheel` name the mouse actions that need that kind of gesture.
+    `drag`, `click` and `wheel` name the mouse actions that need that kind of gesture;
+    `places` says where each mouse action's press must land (actions of different places
+    may share a chord).
     """
     path = Path(path).expanduser().resolve()
     root = Table(read_toml(path), path)
@@ -187,7 +202,8 @@ def load_bindings(
         **{a: "_CLICK" for a in click},
         **{a: "WHEEL" for a in wheel},
     }
-    mouse = _section(root.table("mouse"), mouse_names, GESTURES, _gesture_expected(), kinds)
+    where = dict(places or {})
+    mouse = _section(root.table("mouse"), mouse_names, GESTURES, _gesture_expected(), kinds, where)
     root.finish()
     if base is None:
         return Bindings(
@@ -195,7 +211,9 @@ def load_bindings(
             {a: mouse.get(a, ()) for a in mouse_names},
             (path,),
         )
-    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse), (*base.sources, path))
+    return Bindings(
+        _overlay(base.keys, keys), _overlay(base.mouse, mouse, where), (*base.sources, path)
+    )
 
 
 def _section(
@@ -204,11 +222,13 @@ def _section(
     names: Collection[str],
     expected: str,
     kinds: dict[str, str] | None = None,
+    places: Mapping[str, str] | None = None,
 ) -> dict[str, tuple[Chord, ...]]:
     if t is None:
         return {}
     out: dict[str, tuple[Chord, ...]] = {}
-    owner: dict[Chord, str] = {}
+    owner: dict[tuple[Chord, str], str] = {}
+    place = places or {}
     for name in t.data:
         if name not in actions:
             close = difflib.get_close_matches(name, actions, n=1)
@@ -229,14 +249,14 @@ def _section(
             need = (kinds or {}).get(action)
             if need and not chord.key.endswith(need):
                 raise t.error(action, value, f"a gesture ending in {need} for '{action}'")
-            if chord in owner and owner[chord] != action:
+            slot = (chord, place.get(action, ""))
+            if slot in owner and owner[slot] != action:
                 raise t.error(
                     action,
                     value,
-                    f"a chord not already bound ({chord} is bound to "
-                    f"'{owner[chord]}' in this file)",
+                    f"a chord not already bound ({chord} is bound to '{owner[slot]}' in this file)",
                 )
-            owner[chord] = action
+            owner[slot] = action
             if chord not in chords:
                 chords.append(chord)
         out[action] = tuple(chords)
@@ -244,11 +264,16 @@ def _section(
 
 
 def _overlay(
-    base: dict[str, tuple[Chord, ...]], user: dict[str, tuple[Chord, ...]]
+    base: dict[str, tuple[Chord, ...]],
+    user: dict[str, tuple[Chord, ...]],
+    places: Mapping[str, str] | None = None,
 ) -> dict[str, tuple[Chord, ...]]:
-    taken = {chord for chords in user.values() for chord in chords}
+    place = places or {}
+    taken = {(chord, place.get(a, "")) for a, chords in user.items() for chord in chords}
     return {
-        action: user[action] if action in user else tuple(c for c in chords if c not in taken)
+        action: user[action]
+        if action in user
+        else tuple(c for c in chords if (c, place.get(action, "")) not in taken)
         for action, chords in base.items()
     }
 

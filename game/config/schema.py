@@ -280,6 +280,7 @@ class SwingConfig:
         hi=MAX_COORD,
         unit="x, y in m",
         help="where the rod hangs from",
+        decimals=4,
         only=_PENDULUM,
     )
     center: Vec2 = param(
@@ -290,6 +291,7 @@ class SwingConfig:
         hi=MAX_COORD,
         unit="x, y in m",
         help="the fixed board's centre",
+        decimals=4,
         only=_FIXED,
     )
     rod_length: float = param(
@@ -298,14 +300,26 @@ class SwingConfig:
         hi=MAX_LENGTH,
         positive=True,
         unit="m",
+        label="rod length",
         help="mount to board centre",
+        decimals=4,
+        fmt="%.3f m",
+        widget=Widget.LOG_SLIDER,
         only=_PENDULUM,
     )
     angle: float = param(
         0.0, lo=-179.0, hi=179.0, unit="degrees", help="start angle from vertical", only=_PENDULUM
     )
     damping: float = param(
-        0.0, lo=0.0, hi=100.0, unit="1/s", help="angular damping", only=_PENDULUM
+        0.0,
+        lo=0.0,
+        hi=100.0,
+        unit="1/s",
+        help="angular damping",
+        decimals=4,
+        fmt="%.3f /s",
+        widget=Widget.LOG_SLIDER,
+        only=_PENDULUM,
     )
     drive: float = param(
         0.0,
@@ -313,6 +327,9 @@ class SwingConfig:
         hi=90.0,
         unit="degrees",
         help="amplitude kept up by a drive (0 = free)",
+        decimals=3,
+        fmt="%.1f deg",
+        widget=Widget.SLIDER,
         only=_PENDULUM,
     )
     board: Vec3 = param(
@@ -323,13 +340,26 @@ class SwingConfig:
         hi=MAX_LENGTH,
         positive=True,
         unit="length, thickness, depth in m",
+        label="board",
         help="board size",
+        decimals=4,
+        fmt="%.3f",
+        widget=Widget.LOG_SLIDER,
     )
     #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2.
     corner_radius: float = param(
         0.01, lo=0.0, hi=MAX_LENGTH / 2, unit="m", help="rounding of the board's edges"
     )
-    tilt: float = param(0.0, lo=-89.0, hi=89.0, unit="degrees", help="board turned from the rod")
+    tilt: float = param(
+        0.0,
+        lo=-89.0,
+        hi=89.0,
+        unit="degrees",
+        help="board turned from the rod",
+        decimals=3,
+        fmt="%.1f deg",
+        widget=Widget.SLIDER,
+    )
     mass: float = _mass(1.0)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)

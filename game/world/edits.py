@@ -24,7 +24,7 @@ from game.config.actions import ACTIONS, Gesture
 from game.config.params import Kind, Param
 from game.config.schema import MAX_LIGHTS, PARAMS, Look, ShadingMode, param_at
 from game.errors import AssetError, UserError
-from game.world import framing, rig, state
+from game.world import chain, framing, hands, rig, state
 from game.world import view as cam
 from game.world.components import (
     Answer,
@@ -253,7 +253,10 @@ def _set(world: World, value: Any, env: Env) -> str:
     if not isinstance(value, Assign):
         raise TypeError(f"set takes an Assign, not {value!r}")
     for path in value.paths:
-        state.put(world, path, _checked(param_at(path), value.value))
+        if path.startswith("swing[") and path.rpartition(".")[2] in state.SWING_KEYS:
+            state.put(world, path, chain.checked_value(world, path, value.value))
+        else:
+            state.put(world, path, _checked(param_at(path), value.value))
     return ""
 
 
@@ -294,6 +297,38 @@ def _turn_drag(world: World, value: Any, env: Env) -> str:
     dx, dy = value[0], value[1]
     per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
     return _turn(world, dx * per_pixel, dy * per_pixel)
+
+
+def aimed_direction(direction: Vec3) -> Vec3:
+    """A light's travel direction as an edit stores it: unit length, its elevation held
+    inside LIGHT_ELEVATION_RANGE like every turn; ValueError for zero or non-finite."""
+    norm = math.sqrt(sum(c * c for c in direction))
+    if not (math.isfinite(norm) and norm > 0.0):
+        raise ValueError(f"a light's direction is three finite numbers, not all 0: {direction}")
+    unit = (direction[0] / norm, direction[1] / norm, direction[2] / norm)
+    azimuth, elevation = light_angles(unit)
+    return light_direction(azimuth, _clamp(elevation, *LIGHT_ELEVATION_RANGE))
+
+
+def _aim_light(world: World, value: Any, env: Env) -> str:
+    """Point light `value[0]` along `value[1]` (where a drag of its arrow ended)."""
+    try:
+        index, raw = int(value[0]), tuple(float(c) for c in value[1])
+        if len(raw) != 3:
+            raise ValueError(raw)
+        direction = aimed_direction((raw[0], raw[1], raw[2]))
+    except (TypeError, ValueError, IndexError):
+        raise Refused(
+            f"aim_light takes (light index, (x, y, z) not all 0), not {value!r}"
+        ) from None
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    world.lights[index].direction = direction
+    world.ui.light_index = index
+    az, el = light_angles(direction)
+    return (
+        f"light {index}: azimuth {math.degrees(az):.0f}, elevation {math.degrees(el):.0f} degrees"
+    )
 
 
 def new_light(index: int) -> DirectionalLight:
@@ -754,6 +789,11 @@ _HANDLERS: dict[str, Handler] = {
     "zoom": lambda w, v, e: _zoom(w, float(v)),
     "pick": _select,
     "turn_light": _turn_drag,
+    "aim_light": _aim_light,
+    "grab": lambda w, v, e: hands.grab(w, v),
+    "move": lambda w, v, e: hands.move(w, v),
+    "swing_add": _key(chain.add_swing),
+    "swing_remove": _key(chain.remove_swing),
     # the panel and file drops
     "select": _select,
     "light_select": _select_light,

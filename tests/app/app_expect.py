@@ -215,6 +215,17 @@ def _check_shadow_quality(b: World, a: World, e: Env) -> None:
     ) != (b.render.shadow_map_size, b.render.pcf)
 
 
+def _check_swing_added(b: World, a: World, e: Env) -> None:
+    assert len(a.swings) == len(b.swings) + 1 and a.ui.selected == Selection.swing(3)
+    assert [s.id for s in a.swings[:3]] == [s.id for s in b.swings[:3]]
+    assert a.swings[3].id not in {s.id for s in b.swings} and a.revision > b.revision
+
+
+def _check_swing_removed(b: World, a: World, e: Env) -> None:
+    ids = [s.id for s in b.swings]
+    assert [s.id for s in a.swings] == ids[:2] + ids[3:] and a.ui.selected == Selection.swing(2)
+
+
 def _check_view_reset(b: World, a: World, e: Env) -> None:
     assert (
         a.camera.position == a.config.camera.position and a.camera.target == a.config.camera.target
@@ -409,6 +420,8 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "view_side": (None, _check_view_preset(ViewPreset.SIDE)),
     "view_top": (None, _check_view_preset(ViewPreset.TOP)),
     "focus": (None, _check_focus),
+    "swing_add": (_setup_select(Selection.swing(2)), _check_swing_added),
+    "swing_remove": (_setup_select(Selection.swing(2)), _check_swing_removed),
     "view_reset": (
         _setup_camera_moved,
         _check_view_reset,

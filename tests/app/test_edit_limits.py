@@ -31,6 +31,7 @@ from game.world import state
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.edits import Assign, Editor, Env, Refused, light_angles
+from game.world.grab import Grab, Held
 from game.world.world import World
 
 #: Where a table's keys go in a minimal scene (a swing needs its own [[swing]] header).
@@ -210,9 +211,29 @@ def _numeric_paths() -> list[str]:
         param = PARAMS.get(table_path(path))
         if param is None or param.kind is not Kind.NUMBER or table_path(path) in seen:
             continue
+        if param.only is not None and param.only != _swing_kind(world, path):
+            continue  # a key of the other kind of swing: that swing has no such value
         seen.add(table_path(path))
         out.append(path)
     return out
+
+
+def _swing_kind(world: World, path: str) -> str | None:
+    if not path.startswith("swing["):
+        return None
+    swing = world.swings[int(path[len("swing[") : path.index("]")])].swing
+    assert swing is not None
+    return swing.kind.value
+
+
+def _put_limit(world: World, path: str, limit: float) -> None:
+    """Put a value at its limit, with what the loader's cross-key rules need beside it (a
+    corner radius needs a board at least twice as thick)."""
+    if path.endswith(".corner_radius"):
+        board_path = path.replace(".corner_radius", ".board")
+        length, thickness, depth = state.get(world, board_path)
+        state.put(world, board_path, (length, max(thickness, 2 * limit), depth))
+    state.put(world, path, limit)
 
 
 def _values(world: World) -> list[tuple[str, Any]]:
@@ -230,6 +251,15 @@ def _values(world: World) -> list[tuple[str, Any]]:
         if p is not None and p.kind is Kind.NUMBER and p.widget.value != "none":
             lo, hi = p.bounds
             out += [("set", Assign((path,), lo - 1.0)), ("set", Assign((path,), hi * 2 + 1))]
+    far = 3 * PARAMS["swing.mount"].bounds[1]
+    out += [  # the scene drags' own values: past the plane's ends, and letting go
+        ("move", (1, (far, -far))),
+        ("move", (0, (-far, far))),
+        ("aim_light", (0, (0.0, -1.0, 0.0))),
+        ("grab", Grab(Held.BALL, 0, (0.0, 0.0), (far, far))),
+        ("grab", None),
+        ("set", Assign(("swing[1].board",), (1e6, 1e-9, 1e6))),
+    ]
     return out
 
 
@@ -243,13 +273,13 @@ def test_every_action_at_every_limit_stays_loadable(path: str, end: str, tmp_pat
         limit = math.nextafter(0.0, 1.0)
     editor = Editor(Env(save_path=tmp_path / "saved.toml"))
     for name, value in _values(world):
-        state.put(world, path, limit)
+        _put_limit(world, path, limit)
         if name == "light_remove" and len(world.lights) == 1:
             continue  # keep a light to edit for the actions after this one
         with contextlib.suppress(Refused):
             editor.perform(world, name, value)
         _check_ranges(world, name)
-    state.put(world, path, limit)
+    _put_limit(world, path, limit)
     _round_trip(world, tmp_path)
 
 

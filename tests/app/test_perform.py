@@ -13,6 +13,7 @@ from game.world import state
 from game.world.build import world_to_config
 from game.world.components import Answer, Selection
 from game.world.edits import Assign, Editor, Outcome, Refused
+from game.world.grab import Grab, Held
 from game.world.selection import BALL, SWINGS
 from game.world.state import Change
 from game.world.world import World
@@ -131,12 +132,15 @@ def test_every_declared_action_is_performed(world: World, editor: Editor) -> Non
         "save_as": "elsewhere.toml",
         "watch": True,
         "answer": Answer.CANCEL,
+        "aim_light": (1, (0.3, -1.0, 0.2)),
+        "grab": Grab(Held.BALL, 0, (0.0, 0.0), (0.0, 2.0)),
+        "move": (2, (0.5, 3.0)),
     }
     before = {"undo": ["ka_up"], "redo": ["ka_up", "undo"]}  # something to undo, to redo
     for name, action in ACTIONS.items():
         value = samples.get(name)
         assert value is not None or action.gesture.value in ("key", "value"), name
-        world.ui.selected = BALL
+        world.ui.selected = Selection.swing(1) if name == "swing_remove" else BALL
         for first in before.get(name, ()):
             editor.perform(world, first)
         editor.perform(world, name, value)

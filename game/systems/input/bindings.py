@@ -11,6 +11,7 @@ from game.config.actions import (
     KEY_ACTION_NAMES,
     MOUSE_ACTION_NAMES,
     WHEEL_ACTIONS,
+    WHERE,
 )
 from game.config.keys import Bindings, check_complete, load_bindings
 
@@ -28,6 +29,7 @@ def load_key_bindings(
             drag=DRAG_ACTIONS,
             click=CLICK_ACTIONS,
             wheel=WHEEL_ACTIONS,
+            places={name: where.value for name, where in WHERE.items()},
             base=base,
         )
 

@@ -1,0 +1,268 @@
+"""Building the chain: add a swing after the selected one, remove one, check a swing's value.
+
+A new swing takes its rod, tilt and board from its neighbours and hangs where the default
+scene's rule keeps the chain passable: its entry end `OVERLAP` behind and `DROP` below the
+previous board's exit end (the ends at rest, hanging straight down), which lands a ball
+leaving an edge at 1.5-3.5 m/s on the next board whatever phase the swings are in
+(docs/physics.md). The swings after it move by the board's own run and drop, so the one
+after it is again placed by that rule; removing a swing closes the gap the same way.
+
+Values are the scene file's (degrees, metres) and are held in the ranges the loader accepts:
+the same declarations (`game.config.schema.PARAMS`) and the same cross-key rule (a corner
+radius at most half the board's thickness).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any
+
+from game.config.params import Kind, Param
+from game.config.schema import MAX_COORD, MAX_SWINGS, SwingConfig, SwingKind, param_at
+from game.world import state
+from game.world.build import swing_body, swing_config, swing_entity, update_swing
+from game.world.components import Entity, Selection, SwingBody, Target
+from game.world.selection import Refused
+from game.world.world import World
+
+Vec2 = tuple[float, float]
+
+#: The next board's entry end sits this far behind (m, against the travel) and below the
+#: previous board's exit end: the default scene's spacing.
+OVERLAP = 0.10
+DROP = 0.25
+#: Metres are rounded to this many decimals (0.1 mm), as the parameters declare.
+_DECIMALS = 4
+#: A new swing's start angle, drive and damping when no neighbour swings (the default
+#: scene's), and how much steeper than its drive its board is tilted at least (degrees).
+_ANGLE, _DRIVE, _DAMPING, _ROD = 5.0, 5.0, 0.8, 1.0
+_TILT_MARGIN = 3.0
+
+
+# -- geometry --------------------------------------------------------------------------------
+def _ends(swing: SwingBody) -> tuple[Vec2, Vec2]:
+    """(left, right) ends of a board's centre line at rest (a pendulum hanging down)."""
+    pose = swing.board_pose(0.0 if swing.is_pendulum else None)
+    half = swing.board[0] / 2
+    c, s = math.cos(pose.angle), math.sin(pose.angle)
+    return (pose.x - half * c, pose.y - half * s), (pose.x + half * c, pose.y + half * s)
+
+
+def travel(swing: SwingBody, following: SwingBody | None = None) -> int:
+    """+1 if a ball runs off this board to the right (+x), -1 to the left: downhill at rest,
+    or toward the following board for a level one."""
+    angle = swing.board_pose(0.0 if swing.is_pendulum else None).angle
+    if abs(math.sin(angle)) > 1e-9:
+        return 1 if math.sin(angle) < 0 else -1
+    if following is not None:
+        here = _ends(swing)[0][0] + _ends(swing)[1][0]
+        there = _ends(following)[0][0] + _ends(following)[1][0]
+        return 1 if there >= here else -1
+    return 1
+
+
+def entry_end(swing: SwingBody, direction: int) -> Vec2:
+    left, right = _ends(swing)
+    return left if direction > 0 else right
+
+
+def exit_end(swing: SwingBody, direction: int) -> Vec2:
+    left, right = _ends(swing)
+    return right if direction > 0 else left
+
+
+def next_entry(previous: SwingBody, direction: int) -> Vec2:
+    """Where the following board's entry end belongs: OVERLAP behind, DROP below the exit."""
+    x, y = exit_end(previous, direction)
+    return (x - direction * OVERLAP, y - DROP)
+
+
+def _round(p: Vec2) -> Vec2:
+    return (round(p[0], _DECIMALS), round(p[1], _DECIMALS))
+
+
+def _position_key(cfg: SwingConfig) -> str:
+    return "mount" if cfg.kind is SwingKind.PENDULUM else "center"
+
+
+def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
+    if cfg.kind is SwingKind.PENDULUM:
+        x, y = cfg.mount
+        return replace(cfg, mount=_round((x + delta[0], y + delta[1])))
+    x, y = cfg.center
+    return replace(cfg, center=_round((x + delta[0], y + delta[1])))
+
+
+def _within(cfg: SwingConfig) -> bool:
+    x, y = getattr(cfg, _position_key(cfg))
+    return abs(x) <= MAX_COORD and abs(y) <= MAX_COORD
+
+
+# -- the new swing ---------------------------------------------------------------------------
+def _pendulums(*entities: Entity | None) -> list[SwingBody]:
+    return [e.swing for e in entities if e is not None and e.swing and e.swing.is_pendulum]
+
+
+def new_swing(world: World, after: int) -> SwingConfig:
+    """The table of a swing to hang after swing `after` (-1: first), from its neighbours."""
+    swings = world.swings
+    prev = swings[after] if 0 <= after < len(swings) else None
+    nxt = swings[after + 1] if after + 1 < len(swings) else None
+    around = _pendulums(prev, nxt) or _pendulums(*swings)
+    template = next(
+        (e for e in (prev, nxt, *swings) if e is not None and e.swing and e.swing.is_pendulum),
+        None,
+    )
+    if template is not None:
+        base = replace(swing_config(template), kind=SwingKind.PENDULUM)
+    else:
+        base = SwingConfig(kind=SwingKind.PENDULUM, damping=_DAMPING, drive=_DRIVE)
+        if prev is not None:
+            p = swing_config(prev)
+            base = replace(
+                base,
+                board=p.board,
+                corner_radius=p.corner_radius,
+                mass=p.mass,
+                friction=p.friction,
+                elasticity=p.elasticity,
+                material=p.material,
+            )
+    rod = sum(s.rod_length for s in around) / len(around) if around else _ROD
+    tilts = [s.degrees()[0] for s in around]
+    tilt = sum(tilts) / len(tilts) if tilts else 0.0
+    drive = base.drive
+    direction = 1
+    if prev is not None and prev.swing is not None:
+        direction = travel(prev.swing, nxt.swing if nxt is not None else None)
+    if -direction * tilt < drive + 1e-9:  # not downhill beyond its swing: steepen it
+        tilt = -direction * (drive + _TILT_MARGIN if drive > 0 else 8.0)
+    angle = abs(base.angle) or (drive if drive > 0 else _ANGLE)
+    if prev is not None and prev.swing is not None and prev.swing.is_pendulum:
+        angle = -math.copysign(angle, prev.swing.degrees()[2] or 1.0)
+    cfg = replace(base, rod_length=round(rod, _DECIMALS), tilt=round(tilt, 3), angle=angle)
+    length = cfg.board[0]
+    t = math.radians(cfg.tilt)
+    if prev is not None and prev.swing is not None:
+        ex, ey = next_entry(prev.swing, direction)
+    else:
+        ex, ey = _first_entry(world)
+    half = length / 2
+    mount = (ex + direction * half * math.cos(t), ey + direction * half * math.sin(t) + rod)
+    return replace(cfg, mount=_round(mount))
+
+
+def _first_entry(world: World) -> Vec2:
+    """Where the first swing's entry end goes: under the ball's spawn point."""
+    ball = world.ball
+    if ball is not None and ball.ball is not None:
+        x, y = ball.ball.spawn_position
+        return (x, y - ball.ball.radius - DROP)
+    return (0.0, 2.0)
+
+
+def _chain(world: World) -> list[tuple[int, SwingConfig]]:
+    return list(state.get(world, state.SWINGS))
+
+
+def _apply(world: World, chain: list[tuple[int, SwingConfig]], kept: set[int]) -> None:
+    """Make `chain` the world's chain; swings in `kept` keep their entity (and motion)."""
+    by_id = {e.id: e for e in world.swings}
+    swings: list[Entity] = []
+    for index, (entity_id, cfg) in enumerate(chain):
+        entity = by_id.get(entity_id) if entity_id in kept else None
+        if entity is None:
+            entity = swing_entity(entity_id, index, cfg)
+        else:
+            update_swing(entity, cfg)
+        swings.append(entity)
+    world.grab = None  # swings renumber; whatever the mouse held is let go
+    world.replace_swings(swings)
+
+
+def add_swing(world: World) -> str:
+    """Hang a new swing after the selected one (after the last when none is selected)."""
+    swings = world.swings
+    if len(swings) >= MAX_SWINGS:
+        raise Refused(f"at most {MAX_SWINGS} swings")
+    sel = world.ui.selected
+    after = sel.index if sel.target is Target.SWING and sel.index < len(swings) else len(swings) - 1
+    cfg = new_swing(world, after)
+    chain = _chain(world)
+    new_id = world.next_id()
+    chain.insert(after + 1, (new_id, cfg))
+    moved = _close_up(chain, after + 1)
+    if not all(_within(c) for _, c in chain):
+        raise Refused(f"no room: the chain would leave the +-{MAX_COORD:g} m a scene allows")
+    _apply(world, chain, {e.id for e in swings})
+    world.ui.selected = Selection.swing(after + 1)
+    tail = f"; the {moved} after it moved along" if moved else ""
+    return f"added swing {after + 1}{tail}"
+
+
+def remove_swing(world: World) -> str:
+    """Take the selected swing out; the swings after it move up to close the gap."""
+    sel = world.ui.selected
+    swings = world.swings
+    if sel.target is not Target.SWING or not 0 <= sel.index < len(swings):
+        raise Refused("select one swing to remove (3, or click it)")
+    index = sel.index
+    chain = _chain(world)
+    del chain[index]
+    moved = _close_up(chain, index - 1) if index > 0 else 0
+    _apply(world, chain, {e.id for e in swings})
+    left = len(chain)
+    world.ui.selected = Selection.swing(min(index, left - 1)) if left else Selection(Target.BALL)
+    tail = f"; the {moved} after it moved up" if moved else ""
+    return f"removed swing {index}{tail}"
+
+
+def _close_up(chain: list[tuple[int, SwingConfig]], placed: int) -> int:
+    """Move every swing after `placed` by one offset so the one right after it sits by the
+    spacing rule; how many moved."""
+    if not 0 <= placed < len(chain) - 1:
+        return 0
+    here, after = swing_body(chain[placed][1]), swing_body(chain[placed + 1][1])
+    direction = travel(here, after)
+    wx, wy = next_entry(here, direction)
+    ex, ey = entry_end(after, direction)
+    delta = (wx - ex, wy - ey)
+    for i in range(placed + 1, len(chain)):
+        entity_id, cfg = chain[i]
+        chain[i] = (entity_id, _shifted(cfg, delta))
+    return len(chain) - placed - 1
+
+
+# -- one value, as the loader would take it --------------------------------------------------
+def _number(p: Param, value: Any) -> float:
+    number = float(value)
+    if not math.isfinite(number):
+        raise Refused(f"{p.name} must be a finite number, not {value!r}")
+    return p.settle(number)
+
+
+def checked_value(world: World, path: str, value: Any) -> Any:
+    """A swing layout value held in the loader's range, or Refused (a key the swing's kind
+    does not have); keeps the corner radius at most half the board's thickness."""
+    p = param_at(path)
+    owner = path.rpartition(".")[0]
+    index = int(owner[owner.index("[") + 1 : owner.index("]")])
+    swing = world.swings[index].swing
+    assert swing is not None
+    if p.only is not None and p.only != swing.kind.value:
+        kind = "a fixed board" if swing.kind is SwingKind.FIXED else "a pendulum"
+        raise Refused(f"swing {index} is {kind}: it has no {p.name}")
+    if p.kind is Kind.VECTOR:
+        items = tuple(value)
+        if len(items) != p.size:
+            raise Refused(f"{p.name} takes {p.size} numbers ({p.unit}), not {len(items)}")
+        out = tuple(_number(p, v) for v in items)
+        if p.key == "board":
+            thinnest = 2 * swing.corner_radius
+            out = (out[0], max(out[1], thinnest), out[2])
+        return out
+    number = _number(p, value)
+    if p.key == "corner_radius":
+        number = min(number, swing.board[1] / 2)
+    return number
