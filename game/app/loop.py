@@ -215,7 +215,7 @@ class App:
         if panel is not None and panel.feed_button(x, y, button, True, modifiers):
             return
         self.input.set_modifiers(modifiers)
-        self.input.on_mouse_press(self.world, x, y, button, modifiers)
+        self.input.on_mouse_press(self.world, x, y, button, modifiers, self.window_size())
 
     def on_mouse_release(self, x: float, y: float, button: int, modifiers: int) -> None:
         panel = self._shown_panel()
@@ -238,7 +238,8 @@ class App:
         self.input.on_mouse_scroll(self.world, x, y, scroll_x, scroll_y)
 
     def on_deactivate(self) -> None:
-        self.input.release_all()  # key releases are not delivered to an unfocused window
+        # Key releases are not delivered to an unfocused window; a drag in the scene stops.
+        self.input.release_all(self.world)
 
     def on_file_drop(self, x: float, y: float, paths: list[str]) -> None:
         self.input.on_file_drop(self.world, paths)

@@ -22,6 +22,7 @@ from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.edits import light_angles
+from game.world.handles import light_handles
 from game.world.selection import BALL, FLOOR
 
 pytestmark = pytest.mark.gl
@@ -99,13 +100,37 @@ def _mouse_cases():
     ]
 
 
+@pytest.fixture
+def seen(app: App):
+    """The actions the app's editor performs during a test."""
+    actions: list[str] = []
+
+    def listen(world, outcome) -> None:
+        actions.append(outcome.action)
+
+    app.editor.listeners.append(listen)
+    yield actions
+    app.editor.listeners.remove(listen)
+
+
 @pytest.mark.parametrize(("action", "chord"), _mouse_cases())
-def test_every_mouse_binding(app: App, action, chord) -> None:
+def test_every_mouse_binding(app: App, action, chord, seen) -> None:
     w = app.world
     mods = mask(chord.modifiers)
+    start = (100, 100)  # on nothing: a drag anywhere
+    if action == "aim_light":
+        w.render.gizmos = True
+        (centre,) = light_handles(w.camera, *SIZE, len(w.lights))[:1]
+        start = cam.project(w.camera, centre, *SIZE)
+    elif action == "grab":
+        b = w.ball.transform.at(w.clock.alpha)
+        start = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
+    elif action == "move":
+        b = w.swings[2].transform.at(w.clock.alpha)
+        start = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
     before = snapshot(w)
     if chord.key.endswith("_DRAG"):
-        _drag(app, BUTTON[chord.key.split("_")[0]], mods, (100, 100), [(6, 3)] * 5)
+        _drag(app, BUTTON[chord.key.split("_")[0]], mods, start, [(6, 3)] * 5)
     elif chord.key.endswith("_CLICK"):
         b = w.ball.transform.at(w.clock.alpha)
         x, y = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)
@@ -128,6 +153,16 @@ def test_every_mouse_binding(app: App, action, chord) -> None:
         assert cam.spherical(w.camera)[0] == pytest.approx(0.9 * cam.spherical(before.camera)[0])
     elif action == "pick":
         assert w.ui.selected == BALL
+    elif action == "aim_light":  # one edit, on release, of that light only
+        assert seen == ["aim_light"] and w.lights[1] == before.lights[1]
+        assert w.lights[0].direction != before.lights[0].direction
+        assert w.camera == before.camera
+    elif action == "grab":  # held from the first move past the click slop, let go at release
+        assert seen[0] == "grab" and seen[-1] == "grab" and len(seen) >= 3
+        assert w.grab is None and w.camera == before.camera
+    elif action == "move":
+        assert seen == ["move"] and w.swings[2].swing.mount != before.swings[2].swing.mount
+        assert w.camera == before.camera and w.revision > before.revision
     elif action == "turn_light":
         az0 = light_angles(before.lights[0].direction)[0]
         assert light_angles(w.lights[0].direction)[0] > az0

@@ -1,4 +1,6 @@
-"""Click-to-select: a CPU ray cast against each entity's bounds at its drawn pose.
+"""Click-to-select and what a press lands on: a CPU ray cast against each entity's bounds at
+its drawn pose, the light gizmos' arrows on screen, and the point of the physics plane under
+the pointer.
 
 The ball is a sphere; boards and the floor are boxes of their mesh extents, turned by the
 pose angle about z (the physics plane's normal).
@@ -9,6 +11,7 @@ from __future__ import annotations
 import math
 
 from game.world.components import Entity, EntityKind, Selection, Target, Vec3
+from game.world.handles import handle_at
 from game.world.world import World
 
 
@@ -59,20 +62,45 @@ def hit_distance(entity: Entity, origin: Vec3, direction: Vec3, alpha: float) ->
     return ray_box(origin, direction, center, (sx / 2, sy / 2, sz / 2), pose.angle)
 
 
+def first_hit(world: World, origin: Vec3, direction: Vec3) -> Entity | None:
+    """The entity this ray meets first at its drawn pose, if any."""
+    best, found = math.inf, None
+    for entity in world.entities:
+        t = hit_distance(entity, origin, direction, world.clock.alpha)
+        if t is not None and t < best:
+            best, found = t, entity
+    return found
+
+
+def selection_of(world: World, entity: Entity | None) -> Selection:
+    """What a click on `entity` selects (nothing hit: the background)."""
+    if entity is None:
+        return Selection(Target.BACKGROUND)
+    if entity.kind is EntityKind.BALL:
+        return Selection(Target.BALL)
+    if entity.kind is EntityKind.SWING:
+        return Selection.swing(next(i for i, e in enumerate(world.swings) if e is entity))
+    return Selection(Target.FLOOR)
+
+
 def pick(world: World, origin: Vec3, direction: Vec3) -> Selection:
     """The selection a click along this ray makes: the ball, a swing, the floor or else the
     background."""
-    best, choice = math.inf, Selection(Target.BACKGROUND)
-    swings = {id(e): i for i, e in enumerate(world.swings)}
-    for entity in world.entities:
-        t = hit_distance(entity, origin, direction, world.clock.alpha)
-        if t is None or t >= best:
-            continue
-        best = t
-        if entity.kind is EntityKind.BALL:
-            choice = Selection(Target.BALL)
-        elif entity.kind is EntityKind.SWING:
-            choice = Selection.swing(swings[id(entity)])
-        else:
-            choice = Selection(Target.FLOOR)
-    return choice
+    return selection_of(world, first_hit(world, origin, direction))
+
+
+def plane_point(origin: Vec3, direction: Vec3) -> tuple[float, float] | None:
+    """Where the ray meets the physics plane z = 0, or None (parallel, or behind the eye)."""
+    if abs(direction[2]) < 1e-12:
+        return None
+    t = -origin[2] / direction[2]
+    if t < 0.0:
+        return None
+    return (origin[0] + t * direction[0], origin[1] + t * direction[1])
+
+
+def light_handle(world: World, x: float, y: float, size: tuple[int, int]) -> int | None:
+    """The light whose gizmo arrow is under window point (x, y), while gizmos are shown."""
+    if not world.render.gizmos or not world.lights:
+        return None
+    return handle_at(world.camera, x, y, size[0], size[1], len(world.lights))

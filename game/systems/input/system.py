@@ -4,6 +4,11 @@ It never imports physics or render: every change goes through `Editor.perform`, 
 world data and sets `world.requests`. The app feeds it events (after the editing panel has
 had the chance to capture them) and calls `update` once a frame to repeat held keys and drop
 expired HUD messages.
+
+A drag's action depends on where its press landed (`game.config.actions.Where`): on a light's
+arrow, on the ball or a swing, or anywhere else, each place may bind the same chord to its
+own action. Drags of things in the scene (`drags.SceneDrag`) start once the pointer has
+moved past CLICK_SLOP, so a click still selects.
 """
 
 from __future__ import annotations
@@ -14,12 +19,18 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from game.config.actions import REPEATING
+from game.config.actions import REPEATING, WHERE, Where
 from game.config.keys import Bindings, Chord
+from game.systems.input.drags import DragKind, Landing, SceneDrag
 from game.systems.input.keymap import key_table, modifier_names, symbol_of
-from game.systems.input.picking import pick
+from game.systems.input.picking import (
+    first_hit,
+    light_handle,
+    pick,
+    plane_point,
+)
 from game.world import view as camera
-from game.world.components import Message, Selection
+from game.world.components import EntityKind, Message, Selection
 from game.world.edits import Editor, Env, Outcome
 from game.world.selection import Refused
 from game.world.world import World
@@ -48,6 +59,13 @@ class _Press:
     y: float
     modifiers: frozenset[str]
     travelled: float = 0.0
+    #: What the press landed on (None until known: a press without the window's size).
+    landing: Landing | None = None
+    #: The drag of something in the scene this press became, if any.
+    scene: SceneDrag | None = None
+    #: The chord's action for a drag anywhere (None once a scene drag took it).
+    decided: bool = False
+    action: str | None = None
 
 
 class InputSystem:
@@ -64,6 +82,7 @@ class InputSystem:
         self.clock = clock
         self._keys = key_table(bindings)
         self._mouse = bindings.mouse_chords()
+        self._places = bindings.mouse_places({n: w.value for n, w in WHERE.items()})
         self._press: _Press | None = None
         self._held: set[str] = set()
         #: symbol -> (action, time of the next repeat) for held repeating keys.
@@ -145,10 +164,69 @@ class InputSystem:
             self._repeat.clear()  # the chord changed: stop repeating it
 
     # -- mouse ---------------------------------------------------------------------------
-    def on_mouse_press(self, world: World, x: float, y: float, button: int, modifiers: int) -> None:
+    def on_mouse_press(
+        self,
+        world: World,
+        x: float,
+        y: float,
+        button: int,
+        modifiers: int,
+        viewport: tuple[int, int] | None = None,
+    ) -> None:
         name = BUTTONS.get(button)
         if name is not None:
             self._press = _Press(name, x, y, modifier_names(modifiers))
+            if viewport is not None:
+                self._press.landing = self.landing(world, x, y, viewport)
+
+    def landing(self, world: World, x: float, y: float, viewport: tuple[int, int]) -> Landing:
+        """What window point (x, y) is on: a light's arrow, the ball or a board, the plane."""
+        origin, direction = camera.ray(world.camera, x, y, *viewport)
+        entity = first_hit(world, origin, direction)
+        if entity is not None and entity.kind is EntityKind.FLOOR:
+            entity = None
+        pose = entity.transform.at(world.clock.alpha) if entity is not None else None
+        return Landing(
+            light_handle(world, x, y, viewport), entity, pose, plane_point(origin, direction)
+        )
+
+    def _plane(
+        self, world: World, x: float, y: float, viewport: tuple[int, int]
+    ) -> tuple[float, float] | None:
+        origin, direction = camera.ray(world.camera, x, y, *viewport)
+        return plane_point(origin, direction)
+
+    def _start_scene_drag(
+        self, world: World, press: _Press, x: float, y: float, viewport: tuple[int, int]
+    ) -> tuple[SceneDrag | None, str | None]:
+        """The scene drag this press's chord starts where it landed, else the chord's
+        action for anywhere (orbit, pan, ...), else None."""
+        places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
+        landing = press.landing
+        if landing is None:
+            landing = press.landing = self.landing(world, press.x, press.y, viewport)
+        handle_action = places.get(Where.HANDLE.value)
+        if handle_action == "aim_light" and landing.handle is not None:
+            return SceneDrag.aim(world, landing.handle, viewport), None
+        object_action = places.get(Where.OBJECT.value)
+        if object_action is not None and landing.entity is not None:
+            drag = None
+            if object_action == "grab":
+                drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self._do)
+            elif object_action == "move":
+                drag = SceneDrag.move(world, landing)
+                if drag is None:
+                    self.say(world, "only a swing's mount or a fixed board's centre moves")
+            if drag is not None:
+                return drag, None
+        return None, places.get(Where.ANYWHERE.value)
+
+    def _do(self, world: World, action: str, value: Any) -> Outcome | None:
+        """Perform for a scene drag: refusals and the start and end messages to the HUD."""
+        outcome = self.perform(world, action, value)
+        if outcome is not None:
+            self.say(world, outcome.message)
+        return outcome
 
     def on_mouse_drag(
         self,
@@ -167,7 +245,18 @@ class InputSystem:
             return
         first = press.travelled == 0.0
         press.travelled += abs(dx) + abs(dy)
-        action = self._mouse.get(Chord(f"{press.button}_DRAG", press.modifiers))
+        if press.scene is not None:
+            press.scene.follow(world, self._plane(world, x, y, viewport), (dx, dy), self._do)
+            return
+        if not press.decided:
+            if press.travelled <= CLICK_SLOP and self._waits(press):
+                return  # it may still be a click
+            press.decided = True
+            press.scene, press.action = self._start_scene_drag(world, press, x, y, viewport)
+            if press.scene is not None:
+                return
+            first = True
+        action = press.action
         if action is None:
             return
         value = (dx, dy, viewport[3]) if action == "pan" else (dx, dy)
@@ -189,6 +278,9 @@ class InputSystem:
         viewport: Rect,
     ) -> None:
         press, self._press = self._press, None
+        if press is not None and press.scene is not None:
+            press.scene.finish(world, self._do)
+            return
         if press is None or press.travelled > CLICK_SLOP:
             return
         action = self._mouse.get(Chord(f"{press.button}_CLICK", press.modifiers))
@@ -212,11 +304,27 @@ class InputSystem:
             return
         self.fire(world, action, scroll_y if action == "zoom" else scroll_y * WHEEL_STEPS)
 
-    def release_all(self) -> None:
-        """Forget held keys and buttons (the window lost focus)."""
+    def release_all(self, world: World | None = None) -> None:
+        """Forget held keys and buttons (the window lost focus); a drag of something in the
+        scene stops without its edit (a held body is let go)."""
+        press = self._press
+        if press is not None and press.scene is not None and world is not None:
+            press.scene.cancel(world, self._do)
         self._repeat.clear()
         self._held.clear()
         self._press = None
+
+    def _waits(self, press: _Press) -> bool:
+        """Whether this press's chord has a scene drag, which starts only past CLICK_SLOP
+        (a drag anywhere starts at once, as it always did)."""
+        places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
+        return any(place != Where.ANYWHERE.value for place in places)
+
+    @property
+    def dragging(self) -> DragKind | None:
+        """What the current drag holds or moves in the scene, if anything."""
+        press = self._press
+        return press.scene.kind if press is not None and press.scene is not None else None
 
     def set_modifiers(self, modifiers: int) -> None:
         """Take the held modifiers from an event that reports them (for the wheel)."""

@@ -1,0 +1,202 @@
+"""Drags that take hold of something in the scene: the ball or a swing on a spring, a swing's
+mount or a fixed board's centre, a light's gizmo arrow.
+
+A `SceneDrag` starts where the press landed and follows the pointer. Holding (grab) is an
+edit at every move, so the physics sees each target as it comes (and a recording of the
+edits holds them). Moving a swing or aiming a light previews: the drawn value follows the
+pointer while the physics and the undo history see nothing, and the release puts the old
+value back and makes one edit with the new one (`move`, `aim_light`), which the physics
+rebuilds from. A cancelled drag (the window lost focus) leaves everything as it was.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import Enum
+from typing import Any
+
+from game.world import view as camera
+from game.world.components import Entity, EntityKind, Pose, Vec3
+from game.world.edits import Outcome, aimed_direction
+from game.world.grab import Grab, Held
+from game.world.handles import arrow_placements
+from game.world.hands import preview_position, settled_position
+from game.world.world import World
+
+Vec2 = tuple[float, float]
+Perform = Callable[[World, str, Any], Outcome | None]
+
+
+class DragKind(Enum):
+    GRAB = "grab"
+    MOVE = "move"
+    AIM = "aim_light"
+
+
+@dataclass
+class Landing:
+    """What a press landed on: a light's arrow, an entity (at its drawn pose), and the
+    physics plane's point under the pointer."""
+
+    handle: int | None = None
+    entity: Entity | None = None
+    pose: Pose | None = None
+    point: Vec2 | None = None
+
+
+def _rotate(v: Vec3, axis: Vec3, angle: float) -> Vec3:
+    """v turned `angle` about the unit `axis` (Rodrigues)."""
+    c, s = math.cos(angle), math.sin(angle)
+    k = camera.cross(axis, v)
+    d = camera.dot(axis, v) * (1.0 - c)
+    return (
+        v[0] * c + k[0] * s + axis[0] * d,
+        v[1] * c + k[1] * s + axis[1] * d,
+        v[2] * c + k[2] * s + axis[2] * d,
+    )
+
+
+@dataclass
+class SceneDrag:
+    """One drag of something in the scene, from its start to its release."""
+
+    kind: DragKind
+    index: int
+    #: GRAB: the grab as last performed; MOVE: the swing and its place before the drag.
+    grab: Grab | None = None
+    entity: Entity | None = None
+    original: Any = None
+    current: Any = None
+    start_point: Vec2 | None = None
+    #: AIM: +1 when the arrow's tip pointed away from the viewer at the start, else -1;
+    #: radians per pixel that keep the tip under the pointer.
+    side: float = 1.0
+    rate: float = 0.0
+
+    # -- starting ------------------------------------------------------------------------
+    @staticmethod
+    def hold(
+        world: World, landing: Landing, point: Vec2 | None, perform: Perform
+    ) -> SceneDrag | None:
+        """Take the ball or a swing on the spring (None: nothing there to hold)."""
+        entity, pose, start = landing.entity, landing.pose, landing.point
+        if entity is None or pose is None or start is None or point is None:
+            return None
+        if entity.kind is EntityKind.BALL:
+            held, index, origin, turn = Held.BALL, 0, (pose.x, pose.y), pose.angle
+        elif entity.kind is EntityKind.SWING and entity.swing is not None:
+            s = entity.swing
+            index = next(i for i, e in enumerate(world.swings) if e is entity)
+            held, origin = Held.SWING, s.mount
+            turn = pose.angle - s.tilt if s.is_pendulum else 0.0
+        else:
+            return None
+        dx, dy = start[0] - origin[0], start[1] - origin[1]
+        c, s_ = math.cos(-turn), math.sin(-turn)
+        anchor = (c * dx - s_ * dy, s_ * dx + c * dy)
+        grab = Grab(held, index, anchor, point)
+        if perform(world, "grab", grab) is None:
+            return None
+        return SceneDrag(DragKind.GRAB, index, grab=world.grab)
+
+    @staticmethod
+    def move(world: World, landing: Landing) -> SceneDrag | None:
+        """Take a swing's mount (a fixed board's centre) in the plane."""
+        entity = landing.entity
+        if entity is None or entity.swing is None or landing.point is None:
+            return None
+        s = entity.swing
+        index = next(i for i, e in enumerate(world.swings) if e is entity)
+        original = s.mount if s.is_pendulum else s.center
+        return SceneDrag(
+            DragKind.MOVE,
+            index,
+            entity=entity,
+            original=original,
+            current=original,
+            start_point=landing.point,
+        )
+
+    @staticmethod
+    def aim(world: World, index: int, size: tuple[int, int]) -> SceneDrag:
+        """Take light `index`'s arrow."""
+        direction = world.lights[index].direction
+        forward, right, up = camera.basis(world.camera)
+        back = camera.scale(forward, -1.0)
+        aspect = size[0] / max(size[1], 1)
+        centre, length = arrow_placements(
+            world.camera.position, right, up, back, world.camera.fov_y, aspect, len(world.lights)
+        )[index]
+        cx, _ = camera.project(world.camera, centre, *size)
+        ex, _ = camera.project(
+            world.camera, camera.add(centre, camera.scale(right, length / 2)), *size
+        )
+        radius = max(abs(ex - cx), 1.0)
+        side = 1.0 if camera.dot(direction, forward) >= 0.0 else -1.0
+        return SceneDrag(
+            DragKind.AIM,
+            index,
+            original=direction,
+            current=direction,
+            side=side,
+            rate=min(max(1.0 / radius, 0.002), 0.05),
+        )
+
+    # -- following -----------------------------------------------------------------------
+    def follow(
+        self,
+        world: World,
+        point: Vec2 | None,
+        delta: tuple[float, float],
+        perform: Perform,
+    ) -> None:
+        """The pointer moved to plane point `point` (None: off the plane) by `delta` pixels."""
+        if self.kind is DragKind.GRAB:
+            moved = self.grab.moved(point) if point is not None and self.grab else None
+            if moved is not None and perform(world, "grab", moved) is not None:
+                self.grab = world.grab
+        elif self.kind is DragKind.MOVE:
+            if point is None or self.start_point is None or self.entity is None:
+                return
+            x0, y0 = self.original
+            wanted = (x0 + point[0] - self.start_point[0], y0 + point[1] - self.start_point[1])
+            self.current = settled_position(world, self.index, wanted)
+            preview_position(self.entity, self.current)
+        else:
+            self._turn(world, delta)
+
+    def _turn(self, world: World, delta: tuple[float, float]) -> None:
+        forward, right, up = camera.basis(world.camera)
+        d = _rotate(self.current, up, -self.side * delta[0] * self.rate)
+        d = _rotate(d, right, self.side * delta[1] * self.rate)
+        self.current = aimed_direction(d)
+        world.lights[self.index].direction = self.current
+
+    # -- ending --------------------------------------------------------------------------
+    def _put_back(self, world: World) -> None:
+        if self.kind is DragKind.MOVE and self.entity is not None:
+            preview_position(self.entity, self.original)
+        elif self.kind is DragKind.AIM and self.index < len(world.lights):
+            world.lights[self.index].direction = self.original
+
+    def finish(self, world: World, perform: Perform) -> None:
+        """The button was let go: let go of the body, or make the drag's one edit."""
+        if self.kind is DragKind.GRAB:
+            perform(world, "grab", None)
+            return
+        self._put_back(world)
+        if self.current == self.original:
+            return
+        if self.kind is DragKind.MOVE:
+            perform(world, "move", (self.index, self.current))
+        else:
+            perform(world, "aim_light", (self.index, self.current))
+
+    def cancel(self, world: World, perform: Perform) -> None:
+        """Stop without an edit (focus lost): let go, or put the previewed value back."""
+        if self.kind is DragKind.GRAB:
+            perform(world, "grab", None)
+        else:
+            self._put_back(world)
