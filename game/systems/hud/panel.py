@@ -26,6 +26,8 @@ from game.systems.hud.layout import PANEL_MARGIN, PANEL_WIDTH
 from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_view import view_section
+from game.systems.hud.panel_chain import ChainSection
+from game.systems.hud.panel_plots import PlotsSection
 from game.world import state
 from game.world.components import Selection, Target
 from game.world.edits import Assign, Editor, light_angles
@@ -119,6 +121,8 @@ class Panel:
         self.file = FileSection()
         self.history_view = HistorySection()
         self._close_popups = False
+        self.chain = ChainSection()
+        self.plots = PlotsSection()
 
     # -- capture -------------------------------------------------------------------------
     @property
@@ -232,6 +236,8 @@ class Panel:
         view_section(self, world)
         self._lights(world)
         self._render(world)
+        self.chain.draw(self, world)
+        self.plots.draw(self, world)
         self.history_view.draw(self, world)
         self.file.draw(self, world)
         imgui.pop_item_width()
@@ -269,6 +275,7 @@ class Panel:
     def release(self) -> None:
         imgui.set_current_context(self.context)
         self.renderer.release()
+        self.plots.release()
         imgui.destroy_context(self.context)
 
     # -- widgets -------------------------------------------------------------------------

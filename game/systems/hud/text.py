@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from game.config.schema import MAX_LIGHTS, PARAMS, section_params
-from game.world.components import Target
+from game.world.components import BLOCKED_AFTER, Target
 from game.world.edits import light_angles
 from game.world.selection import Refused, describe, selected_materials
 from game.world.world import World
@@ -148,5 +148,20 @@ def light_lines(world: World, rows: int = 4) -> list[str]:
     return lines
 
 
+def chain_warning(world: World) -> str | None:
+    """After BLOCKED_AFTER unfinished runs in a row that ended after the same board: which
+    board the ball cannot get past (None otherwise)."""
+    stats = world.stats
+    if stats.failed_runs < BLOCKED_AFTER:
+        return None
+    if stats.failed_at < 0:
+        where = "the ball cannot reach the first board"
+    else:
+        where = f"the ball cannot get past swing {stats.failed_at}"
+    return f"{where} ({stats.failed_runs} runs in a row): the chain is not passable there"
+
+
 def message_lines(world: World, now: float) -> list[str]:
-    return [m.text for m in world.ui.messages if m.until > now]
+    warning = chain_warning(world)
+    lines = [m.text for m in world.ui.messages if m.until > now]
+    return lines if warning is None else [warning, *lines]

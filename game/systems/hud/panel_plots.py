@@ -1,0 +1,117 @@
+"""The panel's Plots section: live ImPlot plots of the physics' ring buffers.
+
+Ball speed; the energy of the ball, of each swing and the total; the swings' angles; over
+the last 10-60 s, held still with "hold" (the physics then leaves the buffers alone). Under
+them, the selected swing's period measured from its angle's zero crossings beside the exact
+period of a pendulum swinging as far as it does now. The data are `World.plots`
+(`game.world.plots.PlotBuffer`), which the physics fills; nothing is simulated here. At most
+`MAX_POINTS` points a line are drawn (every n-th sample of a long window).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+from imgui_bundle import imgui, implot
+
+from game.world import plots
+from game.world.components import Target
+from game.world.world import World
+
+if TYPE_CHECKING:
+    from game.systems.hud.panel import Panel
+
+MAX_POINTS = 600
+PLOT_HEIGHT = 110
+
+
+def period_text(world: World) -> str:
+    """The selected swing's measured and exact period, or what to do to see them."""
+    buffer = world.plots
+    sel = world.ui.selected
+    swings = world.swings
+    if buffer is None or sel.target is not Target.SWING or not sel.index < len(swings):
+        return "select a swing (3, or click it) to measure its period"
+    s = swings[sel.index].swing
+    assert s is not None
+    if not s.is_pendulum:
+        return f"swing {sel.index} is a fixed board"
+    times, index = buffer.window_slice(buffer.view.window)
+    angles = buffer.angle[sel.index, index]
+    measured = plots.period(times, angles)
+    if measured is None:
+        return f"swing {sel.index}: fewer than two upward zero crossings in the window"
+    amplitude = plots.amplitude(times, angles, measured)
+    gravity = world.simulation.gravity
+    exact = plots.exact_period(s.pivot_moment, s.mass * gravity * s.rod_length, amplitude)
+    exact_text = "-" if exact is None else f"{exact:.4f} s"
+    return (
+        f"swing {sel.index} period {measured:.4f} s, exact {exact_text} "
+        f"at {math.degrees(amplitude):.1f} deg"
+    )
+
+
+class PlotsSection:
+    """Draws the Plots section; owns the ImPlot context (made with the panel's ImGui one)."""
+
+    def __init__(self) -> None:
+        self.context = implot.create_context()
+        #: Drawn this frame: the number of points of each line (for tests).
+        self.lines: dict[str, int] = {}
+
+    def release(self) -> None:
+        implot.destroy_context(self.context)
+
+    def draw(self, panel: Panel, world: World) -> None:
+        self.lines.clear()
+        buffer = world.plots
+        if buffer is None or not imgui.collapsing_header("Plots"):
+            return
+        implot.set_current_context(self.context)
+        view = buffer.view
+        names = [f"{w:g} s" for w in plots.WINDOWS]
+        current = plots.WINDOWS.index(view.window) if view.window in plots.WINDOWS else 0
+        imgui.set_next_item_width(80)
+        changed, choice = imgui.combo("window", current, names)
+        panel._rect("plots:window")
+        if changed:
+            view.window = plots.WINDOWS[choice]
+        imgui.same_line()
+        _, view.paused = imgui.checkbox("hold", view.paused)
+        panel._rect("plots:hold")
+        times, index = buffer.window_slice(view.window)
+        step = max(1, math.ceil(len(index) / MAX_POINTS))
+        index = index[::step]
+        times = times[::step]
+        t1 = buffer.latest_time()
+        t0 = t1 - view.window
+        pendulums = [i for i, e in enumerate(world.swings) if e.swing and e.swing.is_pendulum]
+        self._plot("speed (m/s)", t0, t1, times, [("ball", buffer.speed[index])])
+        energy = [("ball", buffer.ball_energy[index])]
+        energy += [(f"swing {i}", buffer.swing_energy[i, index]) for i in pendulums]
+        energy.append(("total", buffer.total_energy[index]))
+        self._plot("energy (J)", t0, t1, times, energy)
+        angles = [(f"swing {i}", np.degrees(buffer.angle[i, index])) for i in pendulums]
+        self._plot("angle (deg)", t0, t1, times, angles)
+        imgui.text_wrapped(period_text(world))
+        panel._rect("plots:period")
+
+    def _plot(
+        self,
+        title: str,
+        t0: float,
+        t1: float,
+        times: np.ndarray,
+        lines: list[tuple[str, np.ndarray]],
+    ) -> None:
+        if not implot.begin_plot(f"{title}##plot", imgui.ImVec2(-1, PLOT_HEIGHT)):
+            return
+        implot.setup_axes("t (s)", "", 0, implot.AxisFlags_.auto_fit)
+        implot.setup_axis_limits(implot.ImAxis_.x1, t0, max(t1, t0 + 1e-6), implot.Cond_.always)
+        for label, values in lines:
+            ys = np.ascontiguousarray(values, dtype=np.float64)
+            implot.plot_line(label, np.ascontiguousarray(times), ys)
+            self.lines[f"{title}:{label}"] = len(ys)
+        implot.end_plot()
