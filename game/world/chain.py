@@ -1,11 +1,13 @@
 """Building the chain: add a swing after the selected one, remove one, check a swing's value.
 
-A new swing takes its rod, tilt and board from its neighbours and hangs where the default
-scene's rule keeps the chain passable: its entry end `OVERLAP` behind and `DROP` below the
-previous board's exit end (the ends at rest, hanging straight down), which lands a ball
-leaving an edge at 1.5-3.5 m/s on the next board whatever phase the swings are in
-(docs/physics.md). The swings after it move by the board's own run and drop, so the one
-after it is again placed by that rule; removing a swing closes the gap the same way.
+A new swing takes its rod, tilt and board from its neighbours and hangs with the spacing the
+chain already has: its entry end sits from the previous board's exit end (the ends at rest,
+hanging straight down) as the next board's entry end sat from it, the gap it splits (or the
+gap before it, at the end of the chain; 10 cm behind and 25 cm below when there is none, or
+when that gap is not one a ball falls across). The swings after it move along by its run
+and drop, keeping their own layout, so the one after it again sits at that gap; removing a
+swing closes up the same way. The default scene's spacing (10-11 cm behind, 30 cm below)
+lands a ball leaving an edge at 1.5-3.5 m/s on the next board in any swing phase.
 
 Values are the scene file's (degrees, metres) and are held in the ranges the loader accepts:
 the same declarations (`game.config.schema.PARAMS`) and the same cross-key rule (a corner
@@ -28,10 +30,16 @@ from game.world.world import World
 
 Vec2 = tuple[float, float]
 
-#: The next board's entry end sits this far behind (m, against the travel) and below the
-#: previous board's exit end: the default scene's spacing.
+#: The gap used when the chain has none to copy: the next board's entry end this far behind
+#: (m, against the travel) and below the previous board's exit end.
 OVERLAP = 0.10
 DROP = 0.25
+#: A gap copied from the chain must be one a ball falls across: entry end at most this far
+#: ahead of (or behind) the exit end and below it by at most FALL_MAX.
+AHEAD_MAX, BEHIND_MAX, FALL_MAX = 0.2, 1.0, 1.0
+#: A gap: (how far the entry end is ahead of the exit end along the travel, how far below).
+Gap = tuple[float, float]
+DEFAULT_GAP: Gap = (-OVERLAP, DROP)
 #: Metres are rounded to this many decimals (0.1 mm), as the parameters declare.
 _DECIMALS = 4
 #: A new swing's start angle, drive and damping when no neighbour swings (the default
@@ -72,10 +80,32 @@ def exit_end(swing: SwingBody, direction: int) -> Vec2:
     return right if direction > 0 else left
 
 
-def next_entry(previous: SwingBody, direction: int) -> Vec2:
-    """Where the following board's entry end belongs: OVERLAP behind, DROP below the exit."""
+def next_entry(previous: SwingBody, direction: int, gap: Gap = DEFAULT_GAP) -> Vec2:
+    """Where the following board's entry end belongs: `gap` from the previous exit end."""
     x, y = exit_end(previous, direction)
-    return (x - direction * OVERLAP, y - DROP)
+    return (x + direction * gap[0], y - gap[1])
+
+
+def gap_between(a: SwingBody, b: SwingBody) -> Gap:
+    """The gap from a's exit end to b's entry end (at rest), if a ball falls across it, else
+    DEFAULT_GAP."""
+    direction = travel(a, b)
+    ex, ey = exit_end(a, direction)
+    nx, ny = entry_end(b, direction)
+    ahead, down = (nx - ex) * direction, ey - ny
+    if -BEHIND_MAX <= ahead <= AHEAD_MAX and 0.0 < down <= FALL_MAX:
+        return (ahead, down)
+    return DEFAULT_GAP
+
+
+def chain_gap(swings: list[SwingBody], after: int) -> Gap:
+    """The gap to copy for a swing hung after `after`: the one it splits, else the one
+    before it, else DEFAULT_GAP."""
+    if 0 <= after < len(swings) - 1:
+        return gap_between(swings[after], swings[after + 1])
+    if after >= 1:
+        return gap_between(swings[after - 1], swings[after])
+    return DEFAULT_GAP
 
 
 def _round(p: Vec2) -> Vec2:
@@ -104,8 +134,9 @@ def _pendulums(*entities: Entity | None) -> list[SwingBody]:
     return [e.swing for e in entities if e is not None and e.swing and e.swing.is_pendulum]
 
 
-def new_swing(world: World, after: int) -> SwingConfig:
-    """The table of a swing to hang after swing `after` (-1: first), from its neighbours."""
+def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
+    """The table of a swing to hang `gap` after swing `after` (-1: first), its rod, tilt and
+    board from its neighbours."""
     swings = world.swings
     prev = swings[after] if 0 <= after < len(swings) else None
     nxt = swings[after + 1] if after + 1 < len(swings) else None
@@ -145,7 +176,7 @@ def new_swing(world: World, after: int) -> SwingConfig:
     length = cfg.board[0]
     t = math.radians(cfg.tilt)
     if prev is not None and prev.swing is not None:
-        ex, ey = next_entry(prev.swing, direction)
+        ex, ey = next_entry(prev.swing, direction, gap)
     else:
         ex, ey = _first_entry(world)
     half = length / 2
@@ -188,11 +219,12 @@ def add_swing(world: World) -> str:
         raise Refused(f"at most {MAX_SWINGS} swings")
     sel = world.ui.selected
     after = sel.index if sel.target is Target.SWING and sel.index < len(swings) else len(swings) - 1
-    cfg = new_swing(world, after)
+    gap = chain_gap([e.swing for e in swings if e.swing is not None], after)
+    cfg = new_swing(world, after, gap)
     chain = _chain(world)
     new_id = world.next_id()
     chain.insert(after + 1, (new_id, cfg))
-    moved = _close_up(chain, after + 1)
+    moved = _close_up(chain, after + 1, gap)
     if not all(_within(c) for _, c in chain):
         raise Refused(f"no room: the chain would leave the +-{MAX_COORD:g} m a scene allows")
     _apply(world, chain, {e.id for e in swings})
@@ -208,9 +240,11 @@ def remove_swing(world: World) -> str:
     if sel.target is not Target.SWING or not 0 <= sel.index < len(swings):
         raise Refused("select one swing to remove (3, or click it)")
     index = sel.index
+    bodies = [e.swing for e in swings if e.swing is not None]
+    gap = chain_gap(bodies, index) if index < len(bodies) - 1 else DEFAULT_GAP
     chain = _chain(world)
     del chain[index]
-    moved = _close_up(chain, index - 1) if index > 0 else 0
+    moved = _close_up(chain, index - 1, gap) if index > 0 else 0
     _apply(world, chain, {e.id for e in swings})
     left = len(chain)
     world.ui.selected = Selection.swing(min(index, left - 1)) if left else Selection(Target.BALL)
@@ -218,14 +252,14 @@ def remove_swing(world: World) -> str:
     return f"removed swing {index}{tail}"
 
 
-def _close_up(chain: list[tuple[int, SwingConfig]], placed: int) -> int:
-    """Move every swing after `placed` by one offset so the one right after it sits by the
-    spacing rule; how many moved."""
+def _close_up(chain: list[tuple[int, SwingConfig]], placed: int, gap: Gap) -> int:
+    """Move every swing after `placed` by one offset so the one right after it sits `gap`
+    after it; how many moved."""
     if not 0 <= placed < len(chain) - 1:
         return 0
     here, after = swing_body(chain[placed][1]), swing_body(chain[placed + 1][1])
     direction = travel(here, after)
-    wx, wy = next_entry(here, direction)
+    wx, wy = next_entry(here, direction, gap)
     ex, ey = entry_end(after, direction)
     delta = (wx - ex, wy - ey)
     for i in range(placed + 1, len(chain)):

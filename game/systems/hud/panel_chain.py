@@ -30,7 +30,9 @@ class ChainSection:
     """Draws the Chain section of the panel."""
 
     def draw(self, panel: Panel, world: World) -> None:
-        if not imgui.collapsing_header("Chain"):
+        opened = imgui.collapsing_header("Chain")
+        panel._rect("chain:header")
+        if not opened:
             return
         swings = world.swings
         sel = world.ui.selected

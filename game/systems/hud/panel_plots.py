@@ -67,7 +67,11 @@ class PlotsSection:
     def draw(self, panel: Panel, world: World) -> None:
         self.lines.clear()
         buffer = world.plots
-        if buffer is None or not imgui.collapsing_header("Plots"):
+        if buffer is None:
+            return
+        opened = imgui.collapsing_header("Plots")
+        panel._rect("plots:header")
+        if not opened:
             return
         implot.set_current_context(self.context)
         view = buffer.view
