@@ -47,6 +47,7 @@ from game.errors import UserError
 from game.world.components import Answer, Prompt, Selection, Target
 from game.world.digest import state_hash
 from game.world.edits import Assign, Outcome
+from game.world.grab import Grab, Held
 from game.world.world import World
 
 FORMAT = "swingball-recording"
@@ -65,7 +66,7 @@ def register(cls: type) -> type:
     return cls
 
 
-for _cls in (Assign, Selection, Target, ShadingMode, SwingKind, Answer, Prompt):
+for _cls in (Assign, Selection, Target, ShadingMode, SwingKind, Answer, Prompt, Grab, Held):
     register(_cls)
 
 

@@ -194,7 +194,7 @@ def _first_entry(world: World) -> Vec2:
 
 
 def _chain(world: World) -> list[tuple[int, SwingConfig]]:
-    return list(state.get(world, state.SWINGS))
+    return state.chain_tables(state.get(world, state.SWINGS))
 
 
 def _apply(world: World, chain: list[tuple[int, SwingConfig]], kept: set[int]) -> None:

@@ -27,7 +27,7 @@ from game.config.params import Kind, table_path
 from game.config.schema import PARAMS
 from game.world import state
 from game.world.edits import Outcome, Refused
-from game.world.state import LIGHTS, Change
+from game.world.state import LIGHTS, SWINGS, Change
 from game.world.world import World
 
 #: Entries kept; older ones are forgotten (the saved state may then be out of reach).
@@ -246,8 +246,8 @@ def describe(changes: tuple[Change, ...]) -> str:
         return "edit"
     first = saved[0]
     more = f" (+{len(saved) - 1})" if len(saved) > 1 else ""
-    if first.path == LIGHTS:
-        return f"lights {len(first.old)} -> {len(first.new)}"
+    if first.path in (LIGHTS, SWINGS):
+        return f"{first.path} {len(first.old)} -> {len(first.new)}"
     return f"{first.path}{more} = {_value_text(first.path, first.new)}"
 
 

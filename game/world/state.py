@@ -4,8 +4,9 @@ A path is the key path a scene file and its loader errors use ("simulation.time_
 "swing[2].material.ka", "light[0].power", "scene.background", "camera.position"), or a path
 of view state that is not saved ("render.physics_debug", "clock.paused", "ui.selected").
 "lights" is the whole light list, as a tuple of `(direction, power, color)`: adding or
-removing a light changes it as one value; "swings" likewise is the whole chain, as a tuple of
-`(entity id, SwingConfig)` (the swing's file table as it is now). A swing's own layout keys
+removing a light changes it as one value; "swings" likewise is the whole chain, one row a
+swing: `(entity id, *its file table's values in SWING_TABLE order, material row)` (plain
+tuples: cheap to snapshot, and JSON-able for a recording). A swing's own layout keys
 ("swing[1].mount", "swing[1].tilt" in degrees, "swing[1].board", ...) are addressed one by
 one; writing one bumps `World.revision`, so the physics rebuilds the space.
 
@@ -17,11 +18,12 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, fields, replace
+from operator import attrgetter
 from typing import Any
 
 from game.config.params import table_path
-from game.config.schema import PARAMS, SwingConfig, section_params
-from game.world.build import swing_config, swing_entity, update_swing
+from game.config.schema import PARAMS, MaterialConfig, SwingConfig, section_params
+from game.world.build import board_mesh_of, swing_config, swing_entity, update_swing
 from game.world.components import (
     DirectionalLight,
     Entity,
@@ -49,6 +51,16 @@ SWINGS = "swings"
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "mesh"))
 #: Keys held in degrees in the file and in radians by `SwingBody`: (attribute, degrees slot).
 _DEGREES = {"tilt": ("tilt", 0), "drive": ("drive", 1), "angle": ("initial_angle", 2)}
+#: The keys of a "swings" row, after the entity id, in file order; then the material's.
+SWING_TABLE = tuple(p.key for p in section_params("swing"))
+MATERIAL_TABLE = tuple(f.name for f in fields(MaterialConfig))
+_material_row = attrgetter(*MATERIAL_TABLE)
+#: SWING_KEYS in the order of one `_swing_values` tuple: plain attributes, then degrees.
+_PLAIN_KEYS = tuple(k for k in SWING_KEYS if k not in _DEGREES)
+_DEGREE_KEYS = tuple(k for k in SWING_KEYS if k in _DEGREES)
+_plain_values = attrgetter(*_PLAIN_KEYS)
+#: Path names of swing i's layout keys, in `_swing_values` order (made as chains grow).
+_NAMES: list[tuple[str, ...]] = []
 
 
 @dataclass(frozen=True)
@@ -127,9 +139,74 @@ def swing_value(swing: SwingBody, key: str) -> Any:
     return getattr(swing, key)
 
 
-def swing_chain(world: World) -> tuple[tuple[int, SwingConfig], ...]:
-    """The value of "swings": every swing's entity id and file table, in travel order."""
-    return tuple((e.id, swing_config(e)) for e in world.swings)
+def _swing_values(swing: SwingBody) -> tuple[Any, ...]:
+    """The layout values of a swing in `_swing_names` order (file units)."""
+    tilt, drive, angle = swing.degrees()
+    return (*_plain_values(swing), angle, drive, tilt)
+
+
+if _DEGREE_KEYS != ("angle", "drive", "tilt"):  # the order _swing_values writes them in
+    raise AssertionError(_DEGREE_KEYS)
+
+
+def _swing_names(index: int) -> tuple[str, ...]:
+    while len(_NAMES) <= index:
+        i = len(_NAMES)
+        _NAMES.append(tuple(f"swing[{i}].{k}" for k in (*_PLAIN_KEYS, *_DEGREE_KEYS)))
+    return _NAMES[index]
+
+
+def _row(entity: Entity) -> tuple[Any, ...]:
+    """One "swings" row: the entity id, its table's values in SWING_TABLE order, and its
+    material's in MATERIAL_TABLE order."""
+    s = entity.swing
+    assert s is not None
+    tilt, drive, angle = s.degrees()
+    return (
+        entity.id,
+        s.kind,
+        s.mount,
+        s.center,
+        s.rod_length,
+        angle,
+        s.damping,
+        drive,
+        s.board,
+        s.corner_radius,
+        tilt,
+        s.mass,
+        s.friction,
+        s.elasticity,
+        board_mesh_of(entity),
+        _material_row(entity.material),
+    )
+
+
+def swing_chain(world: World, swings: list[Entity] | None = None) -> tuple[tuple[Any, ...], ...]:
+    """The value of "swings": one row per swing, in travel order."""
+    return tuple(_row(e) for e in (world.swings if swings is None else swings))
+
+
+def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
+    """(entity id, file table) of every row of a "swings" value."""
+    out = []
+    for row in chain:
+        values = dict(zip(SWING_TABLE, row[1:-1], strict=True))
+        material = MaterialConfig(**dict(zip(MATERIAL_TABLE, row[-1], strict=True)))
+        out.append((int(row[0]), SwingConfig(**values, material=material)))
+    return out
+
+
+def chain_rows(tables: list[tuple[int, SwingConfig]]) -> tuple[tuple[Any, ...], ...]:
+    """The "swings" value of these (entity id, file table) pairs."""
+    return tuple(
+        (
+            entity_id,
+            *(getattr(cfg, k) for k in SWING_TABLE),
+            tuple(getattr(cfg.material, k) for k in MATERIAL_TABLE),
+        )
+        for entity_id, cfg in tables
+    )
 
 
 def get(world: World, path: str) -> Any:
@@ -170,12 +247,12 @@ def _replaced(cfg: SwingConfig, key: str, value: Any) -> SwingConfig:
     return replace(cfg, **{key: value})
 
 
-def _put_chain(world: World, chain: tuple[tuple[int, SwingConfig], ...]) -> None:
+def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
     """Make the chain these swings: an entity whose id is listed keeps its motion and takes
     the listed table; the others are made afresh (at their start angle) or removed."""
     by_id = {e.id: e for e in world.swings}
     swings: list[Entity] = []
-    for index, (entity_id, cfg) in enumerate(chain):
+    for index, (entity_id, cfg) in enumerate(chain_tables(chain)):
         entity = by_id.get(entity_id)
         if entity is None or entity.swing is None or entity.swing.kind != cfg.kind:
             entity = swing_entity(entity_id, index, cfg)
@@ -223,14 +300,14 @@ def snapshot(world: World) -> dict[str, Any]:
         for prefix, holder, keys in _holders(world)
         for key in keys
     }
-    for i, entity in enumerate(world.swings):
+    swings = world.swings
+    for i, entity in enumerate(swings):
         swing = entity.swing
         assert swing is not None
-        for key in SWING_KEYS:
-            out[f"swing[{i}].{key}"] = swing_value(swing, key)
+        out.update(zip(_swing_names(i), _swing_values(swing)))  # noqa: B905 - same length
     out["simulation.ball_speed"] = world.ball_speed
     out[LIGHTS] = get(world, LIGHTS)
-    out[SWINGS] = swing_chain(world)
+    out[SWINGS] = swing_chain(world, swings)
     return out
 
 
@@ -256,7 +333,7 @@ def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
 
 
 def _ids(snap: dict[str, Any]) -> tuple[int, ...]:
-    return tuple(entity_id for entity_id, _ in snap.get(SWINGS, ()))
+    return tuple(row[0] for row in snap.get(SWINGS, ()))
 
 
 def restore(world: World, before: dict[str, Any]) -> None:

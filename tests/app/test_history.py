@@ -68,4 +68,5 @@ def test_labels_for_panel_edits_and_unknown_paths(world: World, editor: Editor) 
     paths = tuple(f"swing[{i}].material.ka" for i in range(3))
     editor.perform(world, "set", Assign(paths, 0.3))
     assert _history(editor).entries[-1].label == "swing[0].material.ka (+2) = 0.30"
-    assert describe((Change("swings", (), (1,)),)) == "edit"  # not saved: no label needed
+    assert describe((Change("boards", (), (1,)),)) == "edit"  # not saved: no label needed
+    assert describe((Change("swings", ((1, None),), ()),)) == "swings 1 -> 0"  # the chain

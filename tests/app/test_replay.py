@@ -25,6 +25,7 @@ from game.world import view as cam
 from game.world.components import Selection, Target
 from game.world.digest import state_hash
 from game.world.edits import Assign
+from game.world.handles import light_handles
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -51,6 +52,16 @@ def session(tmp_path_factory) -> dict:
             app.clock.now += dt  # the wall clock the recording paces a replay by
             app.frame(dt)
 
+    def hold(app, mods: int, start, moves) -> None:
+        """A left drag in the scene with frames between its moves."""
+        x, y = start
+        dispatch(app.window, "on_mouse_press", x, y, 1, mods)
+        for dx, dy in moves:
+            x, y = x + dx, y + dy
+            dispatch(app.window, "on_mouse_drag", x, y, dx, dy, 1, mods)
+            some_frames(app, 1)
+        dispatch(app.window, "on_mouse_release", x, y, 1, mods)
+
     with app_on(scene, folder, record=run) as app:
         some_frames(app, 5)
         fire(app, "ka_up", 2)
@@ -71,6 +82,25 @@ def session(tmp_path_factory) -> dict:
         x, y = cam.project(w.camera, (b.x, b.y, 0.0), *app.window_size())
         fire(app, "select_floor")
         drag(app, "LEFT", 0, (x, y), [])  # a click: pick the ball
+        # Hands on, frames between the moves (the spring acts in them): grab the ball and
+        # throw it, push a swing, aim a light by its arrow, move a mount (Alt), build the chain.
+        size = app.window_size()
+        b = w.ball.transform.at(w.clock.alpha)
+        hold(app, 0, cam.project(w.camera, (b.x, b.y, 0.0), *size), [(0, 8)] * 4 + [(12, 0)] * 6)
+        board = w.swings[3].transform.at(w.clock.alpha)
+        hold(app, 0, cam.project(w.camera, (board.x, board.y, 0.0), *size), [(6, 0)] * 5)
+        press(app, "F7")  # the light gizmos: their arrows can be taken
+        some_frames(app, 1)
+        arrow = light_handles(w.camera, *size, len(w.lights))[0]
+        hold(app, 0, cam.project(w.camera, arrow, *size), [(5, 2)] * 4)
+        board = w.swings[2].transform.at(w.clock.alpha)
+        hold(app, 4, cam.project(w.camera, (board.x, board.y, 0.0), *size), [(8, 3)] * 3)
+        fire(app, "select_swing", 2)  # swing 1
+        fire(app, "swing_add")
+        some_frames(app, 4)
+        fire(app, "swing_remove")
+        some_frames(app, 2)
+        press(app, "CTRL+Z")  # the removed swing back, by its recorded values
         fire(app, "light_add")
         fire(app, "hue_up")
         fire(app, "texture_next")
@@ -147,8 +177,16 @@ def test_the_recording_holds_every_kind_of_edit(session: dict) -> None:
         "reset",
         "save",
         "open_file",
+        "grab",
+        "aim_light",
+        "move",
+        "swing_add",
+        "swing_remove",
     ):
         assert action in done, action
+    grabs = [e for e in lines if e.get("do") == "grab"]
+    held = {e["value"]["fields"]["held"]["value"] for e in grabs if e["value"] is not None}
+    assert held == {"ball", "swing"} and sum(e["value"] is None for e in grabs) == 2
     assert any("load" in e for e in lines)
     assert lines[-1]["end"]["hash"] == session["live"]
     assert any(e.get("run") == 0 for e in lines)  # an update of no steps is kept
@@ -263,8 +301,8 @@ def test_a_replay_renders_a_video(session: dict, tmp_path: Path) -> None:
 
 
 @dataclass(frozen=True)
-class Grab:
-    """What a grab-and-throw action's value could look like: a body and a target point."""
+class Throw:
+    """What a new action's value could look like: a body and a target point."""
 
     body: int
     target: tuple[float, float]
@@ -287,9 +325,9 @@ def test_values_round_trip_exactly_and_new_types_can_be_registered() -> None:
         text = json.dumps(recording.encode(value))
         assert recording.decode(json.loads(text)) == value
     with pytest.raises(TypeError, match="register it"):
-        recording.encode(Grab(1, (0.5, 1.5)))
-    recording.register(Grab)
-    grab = Grab(1, (0.5, 1.0000000000000002))
+        recording.encode(Throw(1, (0.5, 1.5)))
+    recording.register(Throw)
+    grab = Throw(1, (0.5, 1.0000000000000002))
     assert recording.decode(json.loads(json.dumps(recording.encode(grab)))) == grab
 
 

@@ -20,7 +20,7 @@ from typing import Any
 from game.world import view as camera
 from game.world.components import Entity, EntityKind, Pose, Vec3
 from game.world.edits import Outcome, aimed_direction
-from game.world.grab import Grab, Held
+from game.world.grab import Grab, Held, max_force_for
 from game.world.handles import arrow_placements
 from game.world.hands import preview_position, settled_position
 from game.world.world import World
@@ -96,7 +96,10 @@ class SceneDrag:
         dx, dy = start[0] - origin[0], start[1] - origin[1]
         c, s_ = math.cos(-turn), math.sin(-turn)
         anchor = (c * dx - s_ * dy, s_ * dx + c * dy)
-        grab = Grab(held, index, anchor, point)
+        body = entity.ball if entity.ball is not None else entity.swing
+        assert body is not None
+        force = max_force_for(body.mass, world.simulation.gravity)
+        grab = Grab(held, index, anchor, point, max_force=force)
         if perform(world, "grab", grab) is None:
             return None
         return SceneDrag(DragKind.GRAB, index, grab=world.grab)

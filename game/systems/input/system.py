@@ -280,6 +280,8 @@ class InputSystem:
         press, self._press = self._press, None
         if press is not None and press.scene is not None:
             press.scene.finish(world, self._do)
+            if self.env.history is not None:  # one drag, one entry: the next edit is new
+                self.env.history.seal()
             return
         if press is None or press.travelled > CLICK_SLOP:
             return

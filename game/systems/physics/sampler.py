@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+import pymunk
+
 from game.systems.physics.energy import ball_energy_at, one_swing_energy
 from game.systems.physics.space import PhysicsScene
 from game.world.components import BallBody, SwingBody
@@ -41,7 +43,16 @@ class PlotSampler:
         self.scene = scene
         entity = world.ball
         self.ball: BallBody | None = entity.ball if entity is not None else None
-        self.swings: list[SwingBody] = [e.swing for e in world.swings if e.swing is not None]
+        swings = [e.swing for e in world.swings if e.swing is not None]
+        #: (row, swing, body) of each pendulum; a fixed board's row is its tilt and no energy,
+        #: written into every slot once here.
+        self.pendulums: list[tuple[int, SwingBody, pymunk.Body]] = []
+        for row, (swing, model) in enumerate(zip(swings, scene.swings, strict=True)):
+            if swing.is_pendulum:
+                self.pendulums.append((row, swing, model.body))
+            else:
+                self.buffer.angle[row, :] = swing.tilt
+                self.buffer.swing_energy[row, :] = 0.0
         self.gravity = world.simulation.gravity
 
     def due(self) -> bool:
@@ -68,13 +79,10 @@ class PlotSampler:
             buffer.speed[slot] = 0.0
         buffer.ball_energy[slot] = ball
         swings = 0.0
-        for row, (swing, model) in enumerate(zip(self.swings, self.scene.swings, strict=True)):
-            if swing.is_pendulum:
-                angle = model.body.angle
-                energy = one_swing_energy(swing, g, angle, model.body.angular_velocity)
-                swings += energy
-            else:
-                angle, energy = swing.tilt, 0.0
+        for row, swing, pendulum in self.pendulums:
+            angle = pendulum.angle
+            energy = one_swing_energy(swing, g, angle, pendulum.angular_velocity)
+            swings += energy
             buffer.angle[row, slot] = angle
             buffer.swing_energy[row, slot] = energy
         buffer.total_energy[slot] = ball + swings
