@@ -5,8 +5,9 @@
   ball held on the mouse spring;
 - edits: `state.snapshot` of the default scene, and the part of it the chain adds (the
   swings' layout keys and the "swings" table), plus a whole `perform("move", ...)`;
-- panel (with --panel): the app's frame with the Plots section open against closed, in a
-  headless window (llvmpipe here).
+- panel (with --panel): the app's frame (1280x720, default scene, a minute in the plots'
+  buffers, so each line draws its full 600 points) with the Plots section open against
+  closed, in a headless window, `ctx.finish()` included (llvmpipe here).
 
 Prints one table; nothing is asserted (docs/app.md cites it).
 """
@@ -118,6 +119,7 @@ def panel_variants() -> dict[str, Callable[[], float]]:
     world.ui.show_panel = True
     app = App(gl, world, load_key_bindings(DEFAULT_KEYS), AppOptions(fixed_dt=1 / 60))
     dispatch = pyglet.event.EventDispatcher.dispatch_event
+    app.physics.advance(world, 240 * 60)  # a full minute in the plots' buffers
     for _ in range(3):
         app.frame()
 

@@ -111,9 +111,9 @@ def test_the_plots_section_draws_the_buffers_and_measures_the_period(app: App) -
         app.frame()
     lines = app.panel.plots.lines
     pendulums = [i for i, e in enumerate(w.swings) if e.swing.is_pendulum]
-    expected = {"speed (m/s):ball", "energy (J):ball", "energy (J):total"}
-    expected |= {f"energy (J):swing {i}" for i in pendulums}
-    expected |= {f"angle (deg):swing {i}" for i in pendulums}
+    expected = {"ball speed (m/s) / t (s):ball", "energy (J):ball", "energy (J):total"}
+    expected |= {f"energy (J):s{i}" for i in pendulums}
+    expected |= {f"swing angle (deg):s{i}" for i in pendulums}
     assert set(lines) == expected
     buffer = w.plots
     assert set(lines.values()) == {min(buffer.count, MAX_POINTS)}

@@ -72,6 +72,8 @@ class ChainSection:
         )
         panel._item_width = imgui.calc_item_width()
         panel._rect("chain:board", frame_only=True)
+        if imgui.is_item_deactivated():
+            panel._seal()  # let go: the next change of the board is its own undo entry
         if changed:
             board = tuple(min(max(float(v), lo), hi) for v in value)
             panel._do(world, "set", Assign((path,), board))

@@ -24,7 +24,9 @@ if TYPE_CHECKING:
     from game.systems.hud.panel import Panel
 
 MAX_POINTS = 600
-PLOT_HEIGHT = 110
+#: Pixels of a plot, and more for a legend (one or two rows of names under it).
+PLOT_HEIGHT = 120
+LEGEND_HEIGHT = 36
 
 
 def period_text(world: World) -> str:
@@ -92,13 +94,14 @@ class PlotsSection:
         t1 = buffer.latest_time()
         t0 = t1 - view.window
         pendulums = [i for i, e in enumerate(world.swings) if e.swing and e.swing.is_pendulum]
-        self._plot("speed (m/s)", t0, t1, times, [("ball", buffer.speed[index])])
+        self._plot("ball speed (m/s) / t (s)", t0, t1, times, [("ball", buffer.speed[index])])
         energy = [("ball", buffer.ball_energy[index])]
-        energy += [(f"swing {i}", buffer.swing_energy[i, index]) for i in pendulums]
+        # Swings are "s1", "s2", ... in the legends: one row of them fits the panel's width.
+        energy += [(f"s{i}", buffer.swing_energy[i, index]) for i in pendulums]
         energy.append(("total", buffer.total_energy[index]))
         self._plot("energy (J)", t0, t1, times, energy)
-        angles = [(f"swing {i}", np.degrees(buffer.angle[i, index])) for i in pendulums]
-        self._plot("angle (deg)", t0, t1, times, angles)
+        angles = [(f"s{i}", np.degrees(buffer.angle[i, index])) for i in pendulums]
+        self._plot("swing angle (deg)", t0, t1, times, angles)
         imgui.text_wrapped(period_text(world))
         panel._rect("plots:period")
 
@@ -110,10 +113,17 @@ class PlotsSection:
         times: np.ndarray,
         lines: list[tuple[str, np.ndarray]],
     ) -> None:
-        if not implot.begin_plot(f"{title}##plot", imgui.ImVec2(-1, PLOT_HEIGHT)):
+        flags = implot.Flags_.no_legend if len(lines) < 2 else 0
+        height = PLOT_HEIGHT + (LEGEND_HEIGHT if len(lines) > 1 else 0)
+        if not implot.begin_plot(f"{title}##plot", imgui.ImVec2(-1, height), flags):
             return
-        implot.setup_axes("t (s)", "", 0, implot.AxisFlags_.auto_fit)
+        # The time axis is the window's (seconds of simulated time), its label left out: the
+        # panel is narrow, and the title says what is plotted. The legend goes under it.
+        implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
         implot.setup_axis_limits(implot.ImAxis_.x1, t0, max(t1, t0 + 1e-6), implot.Cond_.always)
+        implot.setup_legend(
+            implot.Location_.south, implot.LegendFlags_.outside | implot.LegendFlags_.horizontal
+        )
         for label, values in lines:
             ys = np.ascontiguousarray(values, dtype=np.float64)
             implot.plot_line(label, np.ascontiguousarray(times), ys)
