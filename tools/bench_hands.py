@@ -19,18 +19,15 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from game import DEFAULT_SCENE  # noqa: E402
-from game.config.loader import load_scene  # noqa: E402
-from game.systems.physics import PhysicsSystem  # noqa: E402
-from game.world import state  # noqa: E402
-from game.world.build import build_world  # noqa: E402
-from game.world.edits import Editor  # noqa: E402
-from game.world.grab import Grab, Held  # noqa: E402
-from game.world.world import World  # noqa: E402
+from game import DEFAULT_SCENE
+from game.config.loader import load_scene
+from game.systems.physics import PhysicsSystem
+from game.world import state
+from game.world.build import build_world
+from game.world.edits import Editor
+from game.world.grab import Grab, Held
+from game.world.world import World
 
 STEPS = 2400  # 10 s of simulation a round
 

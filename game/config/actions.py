@@ -212,8 +212,8 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("view_side", "camera", "side view"),
     Action("view_top", "camera", "top view"),
     Action("focus", "camera", "frame the selection"),
-    Action("swing_add", "chain", "add a swing after the selected one (the chain stays passable)"),
-    Action("swing_remove", "chain", "remove the selected swing (the rest close the gap)"),
+    Action("swing_add", "chain", "add a swing after the selected one"),
+    Action("swing_remove", "chain", "remove the selected swing"),
     Action("view_reset", "camera", "reset the camera to the scene's view"),
     Action("record_view", "camera", "put the camera view into the undo history"),
     Action("zoom_in", "camera", "zoom in", steps=1.0, repeat=True),
@@ -222,7 +222,7 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action(
         "aim_light",
         "lights",
-        "on a light's arrow (gizmos on): turn that light, set on release",
+        "on a light's arrow (F7): aim that light",
         Gesture.DRAG,
         value="(light index, direction): the direction the drag ended at",
         where=Where.HANDLE,
@@ -230,7 +230,7 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action(
         "grab",
         "hands",
-        "on the ball: grab it, let go to throw; on a swing: push it",
+        "on the ball: grab, let go to throw; a swing: push",
         Gesture.DRAG,
         value="a Grab (what is held, where, the pointer's point in the plane), None to let go",
         where=Where.OBJECT,
@@ -238,14 +238,12 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action(
         "move",
         "hands",
-        "on a swing: move its mount (a fixed board: its centre), set on release",
+        "on a swing: move its mount (fixed: centre)",
         Gesture.DRAG,
         value="(swing index, (x, y)): the mount or centre the drag ended at",
         where=Where.OBJECT,
     ),
-    Action(
-        "orbit", "camera", "orbit the camera around its target (from empty space)", Gesture.DRAG
-    ),
+    Action("orbit", "camera", "orbit the camera (from empty space)", Gesture.DRAG),
     Action("pan", "camera", "pan the camera", Gesture.DRAG),
     Action("zoom", "camera", "zoom the camera", Gesture.WHEEL),
     Action("pick", "select", "select the object under the pointer", Gesture.CLICK),

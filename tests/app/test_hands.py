@@ -349,3 +349,17 @@ def test_the_hud_says_when_the_ball_cannot_get_past_a_board(app):
     state.put(w, "swing[2].mount", (-0.047, 2.913))  # put back: a new chain, counted afresh
     app.frame()
     assert "cannot get past" not in app.hud.texts["messages"]
+
+
+def test_an_orbit_from_empty_space_keeps_every_pixel_of_the_drag(app):
+    """The drag waits out the click slop (it might have been a grab), then turns the view by
+    the whole way the pointer went, the first pixels too."""
+    w = app.world
+    yaw = cam.spherical(w.camera)[1]
+    p = (60.0, 60.0)  # empty space, top left
+    press(app, p)
+    for _ in range(4):
+        p = drag(app, p, (3, 0), frame=False)
+    release(app, p)
+    assert w.grab is None
+    assert cam.spherical(w.camera)[1] == pytest.approx(yaw - 12 * cam.ORBIT_RADIANS_PER_PIXEL)

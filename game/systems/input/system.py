@@ -256,6 +256,7 @@ class InputSystem:
             if press.scene is not None:
                 return
             first = True
+            dx, dy = x - press.x, y - press.y  # the whole way so far: no pixel of it is lost
         action = press.action
         if action is None:
             return
