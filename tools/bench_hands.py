@@ -5,9 +5,9 @@
   ball held on the mouse spring;
 - edits: `state.snapshot` of the default scene, and the part of it the chain adds (the
   swings' layout keys and the "swings" table), plus a whole `perform("move", ...)`;
-- panel (with --panel): the app's frame (1280x720, default scene, a minute in the plots'
-  buffers, so each line draws its full 600 points) with the Plots section open against
-  closed, in a headless window, `ctx.finish()` included (llvmpipe here).
+- panel (with --panel): building and drawing the panel (GL finished) with the Plots section
+  open against closed, in a headless 1280x1400 window where it is all on screen, a minute
+  in the plots' buffers (each line at its MAX_POINTS), llvmpipe here.
 
 Prints one table; nothing is asserted (docs/app.md cites it).
 """
@@ -111,7 +111,8 @@ def panel_variants() -> dict[str, Callable[[], float]]:
     from game.app.window import open_window
     from game.systems.input.bindings import load_key_bindings
 
-    gl = open_window((1280, 720), headless=True)
+    size = (1280, 1400)  # tall enough that the open Plots section is all on screen
+    gl = open_window(size, headless=True)
     world = build_world(load_scene(DEFAULT_SCENE))
     world.ui.show_panel = True
     app = App(gl, world, load_key_bindings(DEFAULT_KEYS), AppOptions(fixed_dt=1 / 60))
@@ -124,7 +125,7 @@ def panel_variants() -> dict[str, Callable[[], float]]:
         """Click the Plots header, as a user would (a frame between events)."""
         assert app.panel is not None
         x0, y0, x1, y1 = app.panel.rects["plots:header"]
-        x, y = (x0 + x1) / 2, 720 - (y0 + y1) / 2
+        x, y = (x0 + x1) / 2, size[1] - (y0 + y1) / 2
         for event, args in (
             ("on_mouse_motion", (x, y, 0, 0)),
             ("on_mouse_press", (x, y, 1, 0)),
@@ -135,22 +136,26 @@ def panel_variants() -> dict[str, Callable[[], float]]:
         for _ in range(2):
             app.frame()
 
-    def frames(open_plots: bool) -> float:
+    def panel(open_plots: bool) -> float:
+        """Median ms of building and drawing the panel (GL finished), 30 times."""
         assert app.panel is not None
         if open_plots != ("plots:window" in app.panel.rects):
             toggle()
         assert open_plots == ("plots:window" in app.panel.rects)
         times = []
         for _ in range(30):
-            start = time.perf_counter()
             app.frame()
+            app.ctx.finish()
+            start = time.perf_counter()
+            app.panel.frame(world, 1 / 60, size, size)
+            app.panel.draw(size)
             app.ctx.finish()
             times.append(time.perf_counter() - start)
         return statistics.median(times) * 1e3
 
     return {
-        "app frame ms, Plots closed": lambda: frames(False),
-        "app frame ms, Plots open": lambda: frames(True),
+        "panel build + draw ms, Plots closed": lambda: panel(False),
+        "panel build + draw ms, Plots open": lambda: panel(True),
     }
 
 

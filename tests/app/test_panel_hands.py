@@ -116,7 +116,9 @@ def test_the_plots_section_draws_the_buffers_and_measures_the_period(app: App) -
     expected |= {f"swing angle (deg):s{i}" for i in pendulums}
     assert set(lines) == expected
     buffer = w.plots
-    assert set(lines.values()) == {min(buffer.count, MAX_POINTS)}
+    shown = len(buffer.window_slice(buffer.view.window)[1])
+    assert set(lines.values()) == {len(range(0, shown, math.ceil(shown / MAX_POINTS)))}
+    assert 0 < min(lines.values()) <= MAX_POINTS
     # Held: the physics leaves the buffers alone while the scene goes on.
     click(app, "plots:hold")
     assert buffer.view.paused

@@ -5,7 +5,8 @@ the last 10-60 s, held still with "hold" (the physics then leaves the buffers al
 them, the selected swing's period measured from its angle's zero crossings beside the exact
 period of a pendulum swinging as far as it does now. The data are `World.plots`
 (`game.world.plots.PlotBuffer`), which the physics fills; nothing is simulated here. At most
-`MAX_POINTS` points a line are drawn (every n-th sample of a long window).
+`MAX_POINTS` points a line are drawn (every n-th sample of a long window), about one a
+pixel of the plot's width.
 """
 
 from __future__ import annotations
@@ -23,7 +24,9 @@ from game.world.world import World
 if TYPE_CHECKING:
     from game.systems.hud.panel import Panel
 
-MAX_POINTS = 600
+#: The plots are about 250 px wide: more points than that a line draw nothing more (and
+#: each costs vertices: 600 a line made the open section 20,700 vertices, 14 ms on llvmpipe).
+MAX_POINTS = 250
 #: Pixels of a plot, and more for a legend (one or two rows of names under it).
 PLOT_HEIGHT = 120
 LEGEND_HEIGHT = 36
