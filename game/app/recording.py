@@ -41,7 +41,8 @@ from typing import Any
 import pymunk
 
 from game import __version__
-from game.config.schema import ShadingMode, SwingKind
+from game.assets.placement import Fit, Up
+from game.config.schema import BoardCollider, Look, ShadingMode, SwingKind
 from game.config.writer import atomic_write
 from game.errors import UserError
 from game.world.components import Answer, Prompt, Selection, Target
@@ -68,6 +69,8 @@ def register(cls: type) -> type:
 
 for _cls in (Assign, Selection, Target, ShadingMode, SwingKind, Answer, Prompt, Grab, Held):
     register(_cls)
+for _kind in (BoardCollider, Look, Fit, Up):  # in the rows of an undone swing_add
+    register(_kind)
 
 
 def encode(value: Any) -> Any:

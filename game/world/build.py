@@ -25,7 +25,6 @@ from game.config.schema import (
 from game.world.components import (
     BallBody,
     Camera,
-    Collider,
     DirectionalLight,
     Entity,
     EntityKind,
@@ -41,8 +40,6 @@ from game.world.meshes import ball_collider, board_collider, mesh_ref
 from game.world.world import World
 
 FLOOR_THICKNESS = 0.04
-#: swing_body's "make the collider from the table" (None is a collider: the box).
-_MAKE = object()
 
 
 def material_from(cfg: MaterialConfig) -> Material:
@@ -92,9 +89,9 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     )
 
 
-def swing_body(cfg: SwingConfig, collider: Collider | None | object = _MAKE) -> SwingBody:
-    """A swing's physical parameters and start state from its file table (with `collider`,
-    that one rather than one made from the table's mesh)."""
+def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
+    """A swing's physical parameters and start state from its file table; with `same_shape`
+    (a body of the same mesh, size and mass), its collider rather than one made again."""
     angle = math.radians(cfg.angle)
     return SwingBody(
         kind=SwingKind(cfg.kind),
@@ -111,7 +108,7 @@ def swing_body(cfg: SwingConfig, collider: Collider | None | object = _MAKE) -> 
         center=cfg.center,
         initial_angle=angle,
         angle=angle,
-        collider=board_collider(cfg) if collider is _MAKE else collider,
+        collider=board_collider(cfg) if same_shape is None else same_shape.collider,
         scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
 
@@ -140,7 +137,7 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     # those are (a rod or tilt edit), made again (the mesh read) when they are not.
     same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.board, old.mass)
     keep = same and (old.collider is None) == (cfg.collider is BoardCollider.BOX)
-    body = swing_body(cfg, old.collider if keep else _MAKE)
+    body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
     entity.swing = body
     entity.material = material_from(cfg.material)

@@ -5,8 +5,8 @@ A path is the key path a scene file and its loader errors use ("simulation.time_
 of view state that is not saved ("render.physics_debug", "clock.paused", "ui.selected").
 "lights" is the whole light list, as a tuple of `(direction, power, color)`: adding or
 removing a light changes it as one value; "swings" likewise is the whole chain, one row a
-swing: `(entity id, *its file table's values in SWING_TABLE order, material row)` (plain
-tuples: cheap to snapshot, and JSON-able for a recording). A swing's own layout keys
+swing: `(entity id, *its file table's values in SWING_TABLE order, mesh row, material row)`
+(plain tuples: cheap to snapshot, and JSON-able for a recording). A swing's own layout keys
 ("swing[1].mount", "swing[1].tilt" in degrees, "swing[1].board", ...) are addressed one by
 one; writing one bumps `World.revision`, so the physics rebuilds the space.
 
@@ -22,7 +22,14 @@ from operator import attrgetter
 from typing import Any
 
 from game.config.params import table_path
-from game.config.schema import PARAMS, MaterialConfig, SwingConfig, section_params
+from game.config.schema import (
+    PARAMS,
+    BoardCollider,
+    MaterialConfig,
+    MeshConfig,
+    SwingConfig,
+    section_params,
+)
 from game.world.build import board_mesh_of, swing_config, swing_entity, update_swing
 from game.world.components import (
     DirectionalLight,
@@ -47,12 +54,14 @@ _LIGHT = re.compile(r"light\[(\d+)\]")
 _SWING = re.compile(r"swing\[(\d+)\]")
 LIGHTS = "lights"
 SWINGS = "swings"
-#: A swing's layout keys the app edits (its kind and mesh are not edited in place).
-SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "mesh"))
+#: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
+SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
 #: Keys held in degrees in the file and in radians by `SwingBody`: (attribute, degrees slot).
 _DEGREES = {"tilt": ("tilt", 0), "drive": ("drive", 1), "angle": ("initial_angle", 2)}
-#: The keys of a "swings" row, after the entity id, in file order; then the material's.
+#: The keys of a "swings" row, after the entity id, in file order; then the mesh's (None for
+#: the shipped board) and the material's.
 SWING_TABLE = tuple(p.key for p in section_params("swing"))
+MESH_TABLE = tuple(f.name for f in fields(MeshConfig))
 MATERIAL_TABLE = tuple(f.name for f in fields(MaterialConfig))
 _material_row = attrgetter(*MATERIAL_TABLE)
 #: SWING_KEYS in the order of one `_swing_values` tuple: plain attributes, then degrees.
@@ -157,11 +166,12 @@ def _swing_names(index: int) -> tuple[str, ...]:
 
 
 def _row(entity: Entity) -> tuple[Any, ...]:
-    """One "swings" row: the entity id, its table's values in SWING_TABLE order, and its
-    material's in MATERIAL_TABLE order."""
+    """One "swings" row: the entity id, its table's values in SWING_TABLE order, its mesh's
+    in MESH_TABLE order (or None), and its material's in MATERIAL_TABLE order."""
     s = entity.swing
     assert s is not None
     tilt, drive, angle = s.degrees()
+    mesh = board_mesh_of(entity)
     return (
         entity.id,
         s.kind,
@@ -177,9 +187,14 @@ def _row(entity: Entity) -> tuple[Any, ...]:
         s.mass,
         s.friction,
         s.elasticity,
-        board_mesh_of(entity),
+        BoardCollider.BOX if s.collider is None else BoardCollider.OUTLINE,
+        None if mesh is None else tuple(getattr(mesh, k) for k in MESH_TABLE),
         _material_row(entity.material),
     )
+
+
+if SWING_TABLE[-1] != "collider" or len(SWING_TABLE) != 14:  # the order _row writes
+    raise AssertionError(SWING_TABLE)
 
 
 def swing_chain(world: World, swings: list[Entity] | None = None) -> tuple[tuple[Any, ...], ...]:
@@ -191,9 +206,12 @@ def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingCon
     """(entity id, file table) of every row of a "swings" value."""
     out = []
     for row in chain:
-        values = dict(zip(SWING_TABLE, row[1:-1], strict=True))
+        values = dict(zip(SWING_TABLE, row[1:-2], strict=True))
+        mesh = (
+            None if row[-2] is None else MeshConfig(**dict(zip(MESH_TABLE, row[-2], strict=True)))
+        )
         material = MaterialConfig(**dict(zip(MATERIAL_TABLE, row[-1], strict=True)))
-        out.append((int(row[0]), SwingConfig(**values, material=material)))
+        out.append((int(row[0]), SwingConfig(**values, mesh=mesh, material=material)))
     return out
 
 
@@ -203,6 +221,7 @@ def chain_rows(tables: list[tuple[int, SwingConfig]]) -> tuple[tuple[Any, ...], 
         (
             entity_id,
             *(getattr(cfg, k) for k in SWING_TABLE),
+            None if cfg.mesh is None else tuple(getattr(cfg.mesh, k) for k in MESH_TABLE),
             tuple(getattr(cfg.material, k) for k in MATERIAL_TABLE),
         )
         for entity_id, cfg in tables

@@ -68,8 +68,14 @@ def _impulse(
 
 
 def pull_ball(body: pymunk.Body, grab: Grab, h: float, gravity: float) -> None:
-    """Set the force and torque on the ball for the coming step (pymunk clears them after)."""
+    """Set the force and torque on the ball for the coming step (pymunk clears them after).
+
+    The anchor is from the body's origin (the drawn centre); the force acts at the centre of
+    gravity (off the origin for a mesh collider), so the lever is taken from there."""
+    gx, gy = body.center_of_gravity
+    c, s = math.cos(body.angle), math.sin(body.angle)
     x, y = body.position
+    x, y = x + c * gx - s * gy, y + s * gx + c * gy  # the centre of gravity, in the world
     vx, vy = body.velocity
     omega = body.angular_velocity
     # The pose the velocities will be integrated at: positions move first.
@@ -77,7 +83,7 @@ def pull_ball(body: pymunk.Body, grab: Grab, h: float, gravity: float) -> None:
     angle = body.angle + h * omega
     vy += -gravity * h
     c, s = math.cos(angle), math.sin(angle)
-    ax, ay = grab.anchor
+    ax, ay = grab.anchor[0] - gx, grab.anchor[1] - gy
     rx, ry = c * ax - s * ay, s * ax + c * ay
     px, py = x + rx, y + ry
     point_v = (vx - omega * ry, vy + omega * rx)
@@ -104,7 +110,7 @@ def push_swing(model: SwingModel, grab: Grab, h: float) -> None:
     body = model.body
     omega = body.angular_velocity
     phi = body.angle + h * omega
-    omega -= params.torque_per_sin * math.sin(phi) * h
+    omega -= params.torque_per_sin * math.sin(phi + params.phase) * h
     c, s = math.cos(phi), math.sin(phi)
     ax, ay = grab.anchor
     rx, ry = c * ax - s * ay, s * ax + c * ay
