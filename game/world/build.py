@@ -109,6 +109,7 @@ def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBo
         initial_angle=angle,
         angle=angle,
         collider=board_collider(cfg) if same_shape is None else same_shape.collider,
+        mesh=cfg.mesh,
         scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
 
@@ -171,13 +172,8 @@ def swing_config(entity: Entity) -> SwingConfig:
 
 
 def board_mesh_of(entity: Entity) -> MeshConfig | None:
-    """A swing's mesh as its file says it (None: the shipped board as always drawn); the
-    inverse of `mesh_ref`."""
-    ref = entity.mesh
-    if ref is None or ref.placement is None:
-        return None
-    p = ref.placement
-    return MeshConfig(file=ref.path, fit=p.fit, up=p.up, rotate=p.rotate)
+    """A swing's mesh key as its file says it (None: the shipped board as always drawn)."""
+    return entity.swing.mesh if entity.swing is not None else None
 
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:

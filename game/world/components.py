@@ -11,7 +11,7 @@ from enum import Enum
 from pathlib import Path
 
 from game.assets.placement import Placement
-from game.config.schema import Look, ShadingMode, SwingKind
+from game.config.schema import Look, MeshConfig, ShadingMode, SwingKind
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -162,6 +162,8 @@ class SwingBody:
     omega: float = 0.0
     #: None: the rounded box of `board` and `corner_radius`; else the mesh's outline.
     collider: Collider | None = None
+    #: The file's `mesh` key as written (None: the shipped board), for saving the chain.
+    mesh: MeshConfig | None = None
     #: The scene file's degrees for tilt, drive and the start angle, kept as written so that
     #: reading a value back and writing it again changes no bit (None: derive from radians).
     scene_degrees: tuple[float, float, float] | None = None
