@@ -215,7 +215,7 @@ class App:
         if panel is not None and panel.feed_button(x, y, button, True, modifiers):
             return
         self.input.set_modifiers(modifiers)
-        self.input.on_mouse_press(self.world, x, y, button, modifiers, self.window_size())
+        self.input.on_mouse_press(self.world, x, y, button, modifiers, self.view_rect())
 
     def on_mouse_release(self, x: float, y: float, button: int, modifiers: int) -> None:
         panel = self._shown_panel()

@@ -7,7 +7,7 @@ gap before it, at the end of the chain; 10 cm behind and 25 cm below when there 
 when that gap is not one a ball falls across). The swings after it move along by its run
 and drop, keeping their own layout, so the one after it again sits at that gap; removing a
 swing closes up the same way. The default scene's spacing (10-11 cm behind, 30 cm below)
-lands a ball leaving an edge at 1.5-3.5 m/s on the next board in any swing phase.
+lands a ball leaving an edge on the next board in any swing phase.
 
 Values are the scene file's (degrees, metres) and are held in the ranges the loader accepts:
 the same declarations (`game.config.schema.PARAMS`) and the same cross-key rule (a corner

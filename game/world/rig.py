@@ -51,6 +51,8 @@ SETTLED = 1e-3
 def update(world: World, dt: float, aspect: float) -> None:
     """Advance the camera by `dt` wall seconds for a viewport of `aspect` (width / height)."""
     rig, camera = world.rig, world.camera
+    if world.grab is not None and rig.turn is None and rig.frame is None:
+        return  # the hand holds something: the view holds still, so what is under it does
     dt = max(dt, 0.0)
     cut = _teleported(world, rig)
     following = camera.follow and world.ball is not None

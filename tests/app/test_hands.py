@@ -22,10 +22,13 @@ from game.world import state
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.chain import entry_end, exit_end
-from game.world.components import BLOCKED_AFTER, Selection
+from game.world.components import BLOCKED_AFTER, Camera, Selection
+from game.world.gizmo_row import DISTANCE
 from game.world.grab import DAMPING_RATIO, FREQUENCY_HZ
-from game.world.handles import arrow_placements, light_handles
+from game.world.handles import handle_points
 from game.world.state import Change
+
+pytestmark = pytest.mark.gl  # every test drives the app in a headless window
 
 SIZE = (800, 600)
 LEFT, ALT = 1, 4
@@ -38,9 +41,15 @@ def shared(tmp_path_factory):
         yield app
 
 
+def whole_chain(world) -> None:
+    """A still camera that sees the whole chain (the default scene follows the ball close)."""
+    world.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+
+
 @pytest.fixture
 def app(shared: App) -> App:
     shared.set_world(build_world(load_scene(DEFAULT_SCENE)))
+    whole_chain(shared.world)
     shared.frame()
     return shared
 
@@ -106,26 +115,33 @@ def test_the_ball_follows_the_pointer_on_a_spring_and_is_thrown_with_its_velocit
     assert math.dist((start.x, start.y), (w.ball.transform.pose.x, w.ball.transform.pose.y)) < 0.14
     for _ in range(30):  # lift it into free air, above the boards
         p = drag(app, p, (0, 4))
-    px_per_frame = 6.0
-    for _ in range(45):  # then sweep right at a steady pace
-        p = drag(app, p, (px_per_frame, 0))
+    # Then sweep right at a steady 1.5 m/s in the physics plane: the pointer goes where those
+    # plane points are on screen (steady on screen would speed up in the plane, seen at an
+    # angle), the camera holding still while the hand holds.
+    start_point = plane(app, *p)
+    pointer = (1.5, 0.0)
+    speed = math.hypot(*pointer)
+    for k in range(1, 46):
+        goal = (start_point[0] + pointer[0] * k / 60, start_point[1] + pointer[1] * k / 60)
+        q = screen(app, *goal)
+        p = drag(app, p, (q[0] - p[0], q[1] - p[1]))
     held = w.ball.transform.pose
     target = plane(app, *p)
-    x0, _ = plane(app, p[0] - px_per_frame, p[1])
-    pointer = (target[0] - x0) * 60  # m/s in the plane
+    assert math.dist(target, goal) < 1e-9
     # A critically damped spring trails a steady pointer by 2 v / w, give or take one of the
     # pointer's 60 Hz jumps (v / 60), and hangs g / w^2 below it.
     w0 = 2 * math.pi * FREQUENCY_HZ
-    trail = 2 * DAMPING_RATIO * pointer / w0
-    assert target[0] - held.x == pytest.approx(trail, abs=pointer / 60)
-    assert target[1] - held.y == pytest.approx(9.81 / w0**2, abs=0.01)
+    expected = (
+        target[0] - 2 * DAMPING_RATIO * pointer[0] / w0,
+        target[1] - 2 * DAMPING_RATIO * pointer[1] / w0 - 9.81 / w0**2,
+    )
+    assert math.dist((held.x, held.y), expected) < speed / 60
     release(app, p)
     assert w.grab is None and outcomes[-1].message == "let go of the ball"
     v = w.ball.ball.velocity
     # The spring's velocity: the pointer's, less the 5 Hz spring's ripple between 60 Hz
     # pointer jumps (2.3 % at a jump, docs/app.md).
-    assert v[0] == pytest.approx(pointer, rel=0.03)
-    assert abs(v[1]) < 0.03 * pointer
+    assert math.dist(v, pointer) < 0.03 * speed
     assert math.hypot(*v) <= app.physics.speed_limit
     app.frame()  # and then it flies: no spring any more
     assert w.ball.ball.velocity[0] == pytest.approx(v[0], rel=1e-3)
@@ -140,7 +156,12 @@ def test_a_throw_faster_than_the_tunnelling_limit_is_held_at_it(app):
     cap = app.physics.speed_limit
     assert cap == pytest.approx(10.8)
     assert math.hypot(*w.ball.ball.velocity) == pytest.approx(cap, rel=1e-9)
-    assert w.ball.ball.velocity[0] > 0.99 * cap
+    a, b = plane(app, p[0] - 45, p[1]), plane(app, *p)
+    along = (b[0] - a[0], b[1] - a[1])
+    cosine = (w.ball.ball.velocity[0] * along[0] + w.ball.ball.velocity[1] * along[1]) / (
+        cap * math.hypot(*along)
+    )
+    assert cosine > 0.99  # thrown the way the pointer went
 
 
 def test_a_swing_is_pushed_by_its_board_and_a_fixed_board_is_not(app, outcomes):
@@ -176,22 +197,21 @@ def test_a_light_is_aimed_by_its_arrow_with_one_edit_on_release(app, outcomes):
     app.frame()
     saved = _saved(w)
     old = w.lights[0].direction
-    centre = light_handles(w.camera, *SIZE, len(w.lights))[0]
-    p = cam.project(w.camera, centre, *SIZE)
+    x, y, _ = handle_points(*SIZE, len(w.lights))[0]
+    p = (x, y)
     press(app, p)
     p = drag(app, p, (CLICK_SLOP + 1, 0))
     for _ in range(8):
         p = drag(app, p, (4, 0))
     preview = w.lights[0].direction
     assert preview != old and not outcomes  # the light turns, nothing is edited yet
-    # The arrow's tip went the way the pointer did.
-    forward, right, up = cam.basis(w.camera)
-    ((c, length),) = arrow_placements(
-        w.camera.position, right, up, cam.scale(forward, -1.0), w.camera.fov_y, 800 / 600, 2
-    )[:1]
+    # The arrow's tip went the way the pointer did: seen from the arrow's place in the view
+    # (the row sits DISTANCE in front of the eye), the tip moved right.
+    forward, _, _ = cam.basis(w.camera)
+    _, ray = cam.ray(w.camera, x, y, *SIZE)
+    centre = cam.add(w.camera.position, cam.scale(ray, DISTANCE / cam.dot(ray, forward)))
     tip = [
-        cam.project(w.camera, cam.add(c, cam.scale(d, length / 2)), *SIZE)[0]
-        for d in (old, preview)
+        cam.project(w.camera, cam.add(centre, cam.scale(d, 0.1)), *SIZE)[0] for d in (old, preview)
     ]
     assert tip[1] > tip[0]
     release(app, p)
@@ -314,7 +334,8 @@ def test_an_added_swing_keeps_the_chain_passable(app, after):
     assert now[:after] == gaps[:after]
     for kept, was in zip(now[after + 2 :], gaps[after + 1 :], strict=True):
         assert kept == pytest.approx(was, abs=2e-4)
-    assert 0.09 < -copied[0] < 0.11 and 0.29 < copied[1] < 0.31  # the default scene's
+    if after < 3:  # the default scene's gaps, but before its longer last board
+        assert 0.09 < -copied[0] < 0.11 and 0.29 < copied[1] < 0.31
     assert _arrives(app)
 
 

@@ -17,6 +17,8 @@ from game.systems.hud.panel_plots import MAX_POINTS, period_text
 from game.world.build import build_world
 from game.world.components import Selection
 
+pytestmark = pytest.mark.gl  # every test drives the app in a headless window
+
 SIZE = (900, 1400)  # tall enough that the panel's sections all fit, opened
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 

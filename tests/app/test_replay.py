@@ -25,7 +25,7 @@ from game.world import view as cam
 from game.world.components import Selection, Target
 from game.world.digest import state_hash
 from game.world.edits import Assign
-from game.world.handles import light_handles
+from game.world.handles import handle_points
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -84,6 +84,9 @@ def session(tmp_path_factory) -> dict:
         drag(app, "LEFT", 0, (x, y), [])  # a click: pick the ball
         # Hands on, frames between the moves (the spring acts in them): grab the ball and
         # throw it, push a swing, aim a light by its arrow, move a mount (Alt), build the chain.
+        # First the whole chain in view, the camera still (the default scene follows close).
+        fire(app, "view_chain")
+        frames(app, 90)
         size = app.window_size()
         b = w.ball.transform.at(w.clock.alpha)
         hold(app, 0, cam.project(w.camera, (b.x, b.y, 0.0), *size), [(0, 8)] * 4 + [(12, 0)] * 6)
@@ -91,8 +94,8 @@ def session(tmp_path_factory) -> dict:
         hold(app, 0, cam.project(w.camera, (board.x, board.y, 0.0), *size), [(6, 0)] * 5)
         press(app, "F7")  # the light gizmos: their arrows can be taken
         some_frames(app, 1)
-        arrow = light_handles(w.camera, *size, len(w.lights))[0]
-        hold(app, 0, cam.project(w.camera, arrow, *size), [(5, 2)] * 4)
+        arrow = handle_points(*size, len(w.lights))[0]
+        hold(app, 0, arrow[:2], [(5, 2)] * 4)
         board = w.swings[2].transform.at(w.clock.alpha)
         hold(app, 4, cam.project(w.camera, (board.x, board.y, 0.0), *size), [(8, 3)] * 3)
         fire(app, "select_swing", 2)  # swing 1

@@ -22,7 +22,7 @@ from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.edits import light_angles
-from game.world.handles import light_handles
+from game.world.handles import handle_points
 from game.world.selection import BALL, FLOOR
 
 pytestmark = pytest.mark.gl
@@ -120,8 +120,7 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
     start = (100, 100)  # on nothing: a drag anywhere
     if action == "aim_light":
         w.render.gizmos = True
-        (centre,) = light_handles(w.camera, *SIZE, len(w.lights))[:1]
-        start = cam.project(w.camera, centre, *SIZE)
+        start = handle_points(*SIZE, len(w.lights))[0][:2]
     elif action == "grab":
         b = w.ball.transform.at(w.clock.alpha)
         start = cam.project(w.camera, (b.x, b.y, 0.0), *SIZE)

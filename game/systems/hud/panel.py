@@ -23,11 +23,11 @@ from game.config.params import Param, Widget
 from game.config.schema import MAX_LIGHTS, PARAMS, section_params
 from game.systems.hud.imgui_renderer import ImGuiRenderer
 from game.systems.hud.layout import PANEL_MARGIN, PANEL_WIDTH
+from game.systems.hud.panel_chain import ChainSection
 from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
-from game.systems.hud.panel_view import view_section
-from game.systems.hud.panel_chain import ChainSection
 from game.systems.hud.panel_plots import PlotsSection
+from game.systems.hud.panel_view import view_section
 from game.world import state
 from game.world.components import Selection, Target
 from game.world.edits import Assign, Editor, light_angles

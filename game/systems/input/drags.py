@@ -21,7 +21,7 @@ from game.world import view as camera
 from game.world.components import Entity, EntityKind, Pose, Vec3
 from game.world.edits import Outcome, aimed_direction
 from game.world.grab import Grab, Held, max_force_for
-from game.world.handles import arrow_placements
+from game.world.handles import handle_points
 from game.world.hands import preview_position, settled_position
 from game.world.world import World
 
@@ -126,17 +126,8 @@ class SceneDrag:
     def aim(world: World, index: int, size: tuple[int, int]) -> SceneDrag:
         """Take light `index`'s arrow."""
         direction = world.lights[index].direction
-        forward, right, up = camera.basis(world.camera)
-        back = camera.scale(forward, -1.0)
-        aspect = size[0] / max(size[1], 1)
-        centre, length = arrow_placements(
-            world.camera.position, right, up, back, world.camera.fov_y, aspect, len(world.lights)
-        )[index]
-        cx, _ = camera.project(world.camera, centre, *size)
-        ex, _ = camera.project(
-            world.camera, camera.add(centre, camera.scale(right, length / 2)), *size
-        )
-        radius = max(abs(ex - cx), 1.0)
+        forward, _, _ = camera.basis(world.camera)
+        radius = max(handle_points(size[0], size[1], len(world.lights))[index][2], 1.0)
         side = 1.0 if camera.dot(direction, forward) >= 0.0 else -1.0
         return SceneDrag(
             DragKind.AIM,

@@ -99,8 +99,8 @@ def plane_point(origin: Vec3, direction: Vec3) -> tuple[float, float] | None:
     return (origin[0] + t * direction[0], origin[1] + t * direction[1])
 
 
-def light_handle(world: World, x: float, y: float, size: tuple[int, int]) -> int | None:
+def light_handle(world: World, x: float, y: float, size: tuple[float, float]) -> int | None:
     """The light whose gizmo arrow is under window point (x, y), while gizmos are shown."""
     if not world.render.gizmos or not world.lights:
         return None
-    return handle_at(world.camera, x, y, size[0], size[1], len(world.lights))
+    return handle_at(x, y, size[0], size[1], len(world.lights))

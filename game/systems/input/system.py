@@ -171,33 +171,44 @@ class InputSystem:
         y: float,
         button: int,
         modifiers: int,
-        viewport: tuple[int, int] | None = None,
+        viewport: Rect | None = None,
     ) -> None:
+        """A button went down; with the 3D view's rectangle, what it landed on is noted now
+        (a drag in the scene starts from where things were at the press)."""
         name = BUTTONS.get(button)
         if name is not None:
             self._press = _Press(name, x, y, modifier_names(modifiers))
             if viewport is not None:
                 self._press.landing = self.landing(world, x, y, viewport)
 
-    def landing(self, world: World, x: float, y: float, viewport: tuple[int, int]) -> Landing:
-        """What window point (x, y) is on: a light's arrow, the ball or a board, the plane."""
-        origin, direction = camera.ray(world.camera, x, y, *viewport)
+    def landing(self, world: World, x: float, y: float, viewport: Rect) -> Landing:
+        """What window point (x, y) is on: a light's arrow, the ball or a board, the plane
+        (nothing outside the 3D view's rectangle `viewport`)."""
+        vx, vy, vw, vh = viewport
+        if not (vx <= x < vx + vw and vy <= y < vy + vh):
+            return Landing()
+        origin, direction = camera.ray(world.camera, x - vx, y - vy, vw, vh)
         entity = first_hit(world, origin, direction)
         if entity is not None and entity.kind is EntityKind.FLOOR:
             entity = None
         pose = entity.transform.at(world.clock.alpha) if entity is not None else None
         return Landing(
-            light_handle(world, x, y, viewport), entity, pose, plane_point(origin, direction)
+            light_handle(world, x - vx, y - vy, (vw, vh)),
+            entity,
+            pose,
+            plane_point(origin, direction),
         )
 
     def _plane(
-        self, world: World, x: float, y: float, viewport: tuple[int, int]
+        self, world: World, x: float, y: float, viewport: Rect
     ) -> tuple[float, float] | None:
-        origin, direction = camera.ray(world.camera, x, y, *viewport)
+        """The physics plane's point under window point (x, y) of the 3D view `viewport`."""
+        vx, vy, vw, vh = viewport
+        origin, direction = camera.ray(world.camera, x - vx, y - vy, vw, vh)
         return plane_point(origin, direction)
 
     def _start_scene_drag(
-        self, world: World, press: _Press, x: float, y: float, viewport: tuple[int, int]
+        self, world: World, press: _Press, x: float, y: float, viewport: Rect
     ) -> tuple[SceneDrag | None, str | None]:
         """The scene drag this press's chord starts where it landed, else the chord's
         action for anywhere (orbit, pan, ...), else None."""
@@ -207,7 +218,8 @@ class InputSystem:
             landing = press.landing = self.landing(world, press.x, press.y, viewport)
         handle_action = places.get(Where.HANDLE.value)
         if handle_action == "aim_light" and landing.handle is not None:
-            return SceneDrag.aim(world, landing.handle, viewport), None
+            size = (int(viewport[2]), int(viewport[3]))
+            return SceneDrag.aim(world, landing.handle, size), None
         object_action = places.get(Where.OBJECT.value)
         if object_action is not None and landing.entity is not None:
             drag = None
