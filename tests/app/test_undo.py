@@ -167,7 +167,8 @@ def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: P
     with app_on(scene, tmp_path) as app:  # a still camera: only the user moves it
         w, h = app.world, app.history
         start = w.camera.position
-        drag(app, "LEFT", 0, (300, 300), [(10, 0)] * 3)
+        empty = (40, 560)  # a left drag from empty space orbits (from the ball it grabs it)
+        drag(app, "LEFT", 0, empty, [(10, 0)] * 3)
         fire(app, "zoom_in")
         assert w.camera.position != start and h.entries == [] and not h.dirty
         moved = w.camera.position
@@ -175,7 +176,7 @@ def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: P
         assert len(h.entries) == 1 and h.dirty
         fire(app, "record_view")  # nothing new to record
         assert len(h.entries) == 1
-        drag(app, "LEFT", 0, (300, 300), [(0, 12)] * 2)
+        drag(app, "LEFT", 0, empty, [(0, 12)] * 2)
         fire(app, "ka_up")
         press(app, "CTRL+Z")  # undoes ka: the camera stays where it was moved
         assert w.camera.position != moved

@@ -21,6 +21,7 @@ from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
+from game.world.components import Camera
 from game.world.edits import light_angles
 from game.world.handles import handle_points
 from game.world.selection import BALL, FLOOR
@@ -118,6 +119,9 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
     w = app.world
     mods = mask(chord.modifiers)
     start = (100, 100)  # on nothing: a drag anywhere
+    if action in ("aim_light", "grab", "move"):  # the whole chain in view, the camera still
+        w.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+        app.frame()
     if action == "aim_light":
         w.render.gizmos = True
         start = handle_points(*SIZE, len(w.lights))[0][:2]
