@@ -61,10 +61,16 @@ def _xdotool(display: str, *args: str) -> str:
 
 
 def _window_of(display: str, pid: int, timeout: float = 60.0) -> str:
-    """The id of the app's window once it is mapped and named."""
+    """The id of the app's window once it is mapped and named.
+
+    Only mapped windows whose name ends in "SwingBall": pyglet's hidden shadow window is
+    named after the script, and xdotool matches case-insensitively, so a clone under a
+    folder called swingball would otherwise match that window first."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        found = _xdotool(display, "search", "--pid", str(pid), "--name", "SwingBall")
+        found = _xdotool(
+            display, "search", "--onlyvisible", "--pid", str(pid), "--name", "SwingBall$"
+        )
         if found:
             return found.splitlines()[0]
         time.sleep(0.2)
