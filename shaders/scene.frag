@@ -13,6 +13,7 @@
 // - NONE: no look-ups (every visibility is 1).
 
 #include "lighting.glsl"
+#include "output.glsl"
 
 #if NUM_LIGHTS > 0
 #if SHADOW_PATH == SHADOW_PATH_FLOOR_LIGHT
@@ -97,5 +98,5 @@ void main() {
     FOR_EACH_LIGHT(ADD_LIGHT)
 #endif
 #endif
-    f_color = vec4(color, 1.0);
+    f_color = vec4(to_display(color), 1.0);
 }

@@ -149,8 +149,9 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     """A board generated for this exact size and corner radius, instead of stretching the
     shipped board.obj (whose roundings are right only at the default 1.0 x 0.06 x 0.4 m).
 
-    Edges round by min(0.6 corner_radius, 0.4 thickness); a corner radius under 0.2 % of the
-    longest side (0 included) gives a plain box.
+    Its cross-section in x-y is the physics collider's rounded rectangle (`meshgen.
+    profile_board`: the radius held to 0.49 of the thickness and length as the collider's
+    is); a radius under 0.2 % of the longest side (0 included) gives a plain box.
     Same conventions as `load_mesh` (length x, thickness y, depth z, centred).
     """
     source = Path(f"<rounded board r={corner_radius:g}>")
@@ -163,12 +164,12 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
         _RESULTS.move_to_end(key)
         return hit
     assert scale is not None
-    r = min(corner_radius, 0.499 * min(scale[0], scale[2]))
+    r = meshgen.board_radius(scale, corner_radius)
     segments = (6, 4) if lod == "full" else (1, 1)
     if r < SHARP_FRACTION * max(scale):  # too small to see, and below the weld tolerance
         g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
     else:
-        g = meshgen.rounded_box(scale, r, min(0.6 * r, 0.4 * scale[1]), *segments)
+        g = meshgen.profile_board(scale, r, *segments)
     prepared = Prepared(
         g.positions,
         g.normals,

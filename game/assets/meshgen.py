@@ -205,6 +205,31 @@ def board(corner_segments: int = 6, edge_segments: int = 4) -> Geometry:
     return scaled(g, 1.0 / np.asarray(BOARD_DESIGN_SIZE))
 
 
+def board_radius(size: tuple[float, float, float], corner_radius: float) -> float:
+    """The rounding of a board's front view (x-y) as the physics rounds its collider: the
+    corner radius, at most 0.49 of the thickness and of the length."""
+    return min(corner_radius, 0.49 * size[1], 0.49 * size[0])
+
+
+def profile_board(
+    size: tuple[float, float, float],
+    corner_radius: float,
+    corner_segments: int = 6,
+    edge_segments: int = 4,
+) -> Geometry:
+    """A board whose cross-section in x-y (the physics plane) is the collider's rounded
+    rectangle, `corner_radius` at the corners, extruded along z with the front and back
+    faces' edges rounded by min(0.6 corner_radius, 0.4 depth): seen from the front its
+    silhouette is the simulated shape. (`rounded_box` with thickness and depth swapped,
+    turned a quarter about x; UVs box-projected, u along the length.)"""
+    length, thickness, depth = size
+    bevel = min(0.6 * corner_radius, 0.4 * depth)
+    g = rounded_box(
+        (length, depth, thickness), corner_radius, bevel, corner_segments, edge_segments
+    )
+    return box_projected(rotated_x(g), np.asarray(size, dtype=np.float64))
+
+
 def board_caster() -> Geometry:
     """Shadow-pass board: the same outline with one segment per rounding (64 triangles)."""
     return board(corner_segments=1, edge_segments=1)

@@ -1,4 +1,4 @@
-"""`swingball bench physics|lights|shadows`: each prints and writes a speed-against-error table."""
+"""`swingball bench physics|lights|shadows|antialias`: each writes a speed-against-error table."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ SUITES = {
     "physics": "game.commands.bench_physics",
     "lights": "game.commands.bench_lights",
     "shadows": "game.commands.bench_shadows",
+    "antialias": "game.commands.bench_antialias",
 }
 
 

@@ -135,8 +135,7 @@ class ErrorProbe:
     def __init__(self, world: World, ctx: moderngl.Context, fbo: moderngl.Framebuffer) -> None:
         import trimesh
 
-        from game.assets.mesh import load_mesh
-        from game.systems.render.items import build_items
+        from game.systems.render.items import build_items, mesh_data
 
         self.ctx, self.fbo = ctx, fbo
         light = replace(world.lights[0], power=1.0)
@@ -147,7 +146,7 @@ class ErrorProbe:
         meshes = []
         for it in items:
             if it.caster:
-                data = load_mesh(it.mesh, it.size, placement=it.placement)
+                data = mesh_data(it)
                 pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
                 meshes.append(trimesh.Trimesh(pos, data.indices, process=False))
         casters = trimesh.util.concatenate(meshes)

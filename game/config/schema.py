@@ -67,6 +67,45 @@ class BoardCollider(StrEnum):
     OUTLINE = "outline"
 
 
+class ToneMap(StrEnum):
+    """How exposed linear light becomes display values in 0..1 (then sRGB-encoded)."""
+
+    #: Clamp to 0..1: light in 0..1 shows exactly (textures and colours round-trip).
+    NONE = "none"
+    #: Khronos PBR Neutral: linear up to 0.76, then highlights compressed toward white
+    #: with hue kept; base colours show as they are.
+    NEUTRAL = "neutral"
+    #: ACES filmic, Stephen Hill's fit of the ACES reference and output transforms.
+    ACES = "aces"
+
+
+class Antialias(StrEnum):
+    """How edges are antialiased."""
+
+    #: GPAA on a software rasterizer (llvmpipe), MSAA 4x on a GPU.
+    AUTO = "auto"
+    OFF = "off"
+    #: Geometric post-process AA: silhouette and crease edges are drawn as lines that blend
+    #: each pixel they cross with its neighbour across the edge by the covered fraction.
+    GPAA = "gpaa"
+    #: Fast approximate AA: a full-screen pass that smooths luma edges.
+    FXAA = "fxaa"
+    MSAA2 = "msaa2"
+    MSAA4 = "msaa4"
+    MSAA8 = "msaa8"
+
+
+class SkyMode(StrEnum):
+    """What is drawn behind the scene."""
+
+    #: The background colour everywhere.
+    SOLID = "solid"
+    #: A sky from the horizon colour up to the background colour at the zenith, with a
+    #: glow toward the first light, over a ground plane (the floor's texture tinted by the
+    #: ground colour) that fades into the horizon.
+    GRADIENT = "gradient"
+
+
 PCF_TAPS: tuple[int, ...] = (1, 4, 9, 16)
 SHADOW_MAP_SIZES: tuple[int, ...] = (256, 512, 1024, 2048, 4096)
 #: The renderer keeps one shadow map per light; this is how many lights it accepts.
@@ -427,8 +466,16 @@ class FloorConfig:
 
 @dataclass(frozen=True)
 class SceneSettings:
-    background: Color = _color((0.08, 0.09, 0.12), "background", "clear colour")
+    background: Color = _color(
+        (0.08, 0.09, 0.12), "background", "the sky's colour (at the zenith for a gradient sky)"
+    )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
+    horizon: Color = _color(
+        (0.75, 0.79, 0.84), "horizon", "the gradient sky's colour at the horizon"
+    )
+    ground: Color = _color(
+        (0.46, 0.44, 0.41), "ground", "the ground plane's colour (times the floor's texture)"
+    )
 
 
 @dataclass(frozen=True)
@@ -444,6 +491,31 @@ class RenderConfig:
     target_fps: float = param(30.0, lo=5.0, hi=240.0, unit="frames/s", help="for auto_scale")
     gizmos: bool = param(
         False, label="light gizmos", help="draw light arrows", widget=Widget.CHECKBOX
+    )
+    exposure: float = param(
+        0.0,
+        lo=-8.0,
+        hi=8.0,
+        step=0.25,
+        decimals=4,
+        unit="EV",
+        help="stops of exposure: each +1 doubles the light before tone mapping",
+        fmt="%+.2f",
+        widget=Widget.SLIDER,
+    )
+    tone_map: ToneMap = param(
+        ToneMap.NEUTRAL,
+        label="tone map",
+        help="none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)",
+        widget=Widget.COMBO,
+    )
+    antialias: Antialias = param(
+        Antialias.AUTO,
+        help="auto, off, gpaa, fxaa, msaa2, msaa4 or msaa8",
+        widget=Widget.COMBO,
+    )
+    sky: SkyMode = param(
+        SkyMode.GRADIENT, help="solid (the background colour) or gradient", widget=Widget.COMBO
     )
 
 

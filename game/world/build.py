@@ -7,6 +7,7 @@ from dataclasses import replace
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
+    Antialias,
     BallConfig,
     BoardCollider,
     CameraConfig,
@@ -19,8 +20,10 @@ from game.config.schema import (
     SceneSettings,
     ShadingMode,
     SimulationConfig,
+    SkyMode,
     SwingConfig,
     SwingKind,
+    ToneMap,
 )
 from game.world.components import (
     BallBody,
@@ -223,6 +226,12 @@ def build_world(cfg: SceneConfig) -> World:
             gizmos=r.gizmos,
             background=cfg.scene.background,
             ambient=cfg.scene.ambient,
+            horizon=cfg.scene.horizon,
+            ground=cfg.scene.ground,
+            exposure=r.exposure,
+            tone_map=ToneMap(r.tone_map),
+            antialias=Antialias(r.antialias),
+            sky=SkyMode(r.sky),
         ),
         simulation=SimulationSettings(
             gravity=s.gravity,
@@ -290,7 +299,9 @@ def world_to_config(world: World) -> SceneConfig:
         lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
         camera=_camera_config(world),
         floor=floor,
-        scene=SceneSettings(background=r.background, ambient=r.ambient),
+        scene=SceneSettings(
+            background=r.background, ambient=r.ambient, horizon=r.horizon, ground=r.ground
+        ),
         render=RenderConfig(
             shading=r.shading,
             shadows=r.shadows,
@@ -300,5 +311,9 @@ def world_to_config(world: World) -> SceneConfig:
             auto_scale=r.auto_scale,
             target_fps=r.target_fps,
             gizmos=r.gizmos,
+            exposure=r.exposure,
+            tone_map=r.tone_map,
+            antialias=r.antialias,
+            sky=r.sky,
         ),
     )

@@ -11,7 +11,15 @@ from enum import Enum
 from pathlib import Path
 
 from game.assets.placement import Placement
-from game.config.schema import Look, MeshConfig, ShadingMode, SwingKind
+from game.config.schema import (
+    Antialias,
+    Look,
+    MeshConfig,
+    ShadingMode,
+    SkyMode,
+    SwingKind,
+    ToneMap,
+)
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -283,6 +291,12 @@ class RenderSettings:
     gizmos: bool
     background: Color
     ambient: float
+    horizon: Color
+    ground: Color
+    exposure: float
+    tone_map: ToneMap
+    antialias: Antialias
+    sky: SkyMode
     shadow_debug: bool = False
     physics_debug: bool = False
 

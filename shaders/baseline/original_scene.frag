@@ -7,6 +7,7 @@
 // PACKED_SHADOWS (0/1).
 
 #include "lighting.glsl"
+#include "output.glsl"
 
 #if NUM_LIGHTS > 0 && PACKED_SHADOWS
 uniform sampler2D u_packed[NUM_LIGHTS];
@@ -53,5 +54,5 @@ void main() {
     vec3 v = normalize(u_eye - v_world);
     FOR_EACH_LIGHT(ADD_LIGHT)
 #endif
-    f_color = vec4(color, 1.0);
+    f_color = vec4(to_display(color), 1.0);
 }

@@ -1,5 +1,6 @@
 """Test scenes built directly from world components, and the truths they are checked against:
-the Phong formula in numpy (as written in shaders/scene.vert) and pixel unprojection."""
+the Phong formula in numpy (as written in shaders/scene.vert) on linear light, the display
+transform (exposure, the published tone maps, the sRGB encode) and pixel unprojection."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
-from game.config.schema import SceneConfig
+from game.config.schema import Antialias, SceneConfig, SkyMode, ToneMap
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.scene import FAR, NEAR
 from game.world.build import FLOOR_THICKNESS
@@ -43,6 +44,12 @@ def settings(**kw: object) -> RenderSettings:
         gizmos=False,
         background=(0.1, 0.2, 0.3),
         ambient=1.0,
+        horizon=(0.75, 0.79, 0.84),
+        ground=(0.46, 0.44, 0.41),
+        exposure=0.0,
+        tone_map=ToneMap.NONE,
+        antialias=Antialias.OFF,
+        sky=SkyMode.SOLID,
     )
     base.update(kw)
     return RenderSettings(**base)  # type: ignore[arg-type]
@@ -193,21 +200,81 @@ def phong_terms(
     return d, s
 
 
+def srgb_decode(c) -> np.ndarray:
+    """IEC 61966-2-1: sRGB-encoded 0..1 -> linear."""
+    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def srgb_encode(c) -> np.ndarray:
+    """Linear 0..1 -> sRGB-encoded."""
+    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)
+
+
+def neutral(c: np.ndarray) -> np.ndarray:
+    """Khronos PBR Neutral, as its specification writes it."""
+    c = np.array(c, dtype=np.float64)
+    start, desaturation = 0.8 - 0.04, 0.15
+    x = c.min(axis=-1, keepdims=True)
+    offset = np.where(x < 0.08, x - 6.25 * x * x, 0.04)
+    c = c - offset
+    peak = c.max(axis=-1, keepdims=True)
+    d = 1.0 - start
+    new_peak = 1.0 - d * d / (peak + d - start)
+    g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0)
+    compressed = c * new_peak / np.maximum(peak, 1e-12)
+    compressed = compressed * (1 - g) + new_peak * g
+    return np.where(peak < start, c, compressed)
+
+
+ACES_IN = np.array(
+    [[0.59719, 0.35458, 0.04823], [0.07600, 0.90834, 0.01566], [0.02840, 0.13383, 0.83777]]
+)
+ACES_OUT = np.array(
+    [[1.60475, -0.53108, -0.07367], [-0.10208, 1.10813, -0.00605], [-0.00327, -0.07276, 1.07602]]
+)
+
+
+def aces(c: np.ndarray) -> np.ndarray:
+    """ACES fitted (Stephen Hill's fit of the RRT + ODT)."""
+    v = np.asarray(c, dtype=np.float64) @ ACES_IN.T
+    fit = (v * (v + 0.0245786) - 0.000090537) / (v * (0.983729 * v + 0.4329510) + 0.238081)
+    return fit @ ACES_OUT.T
+
+
+def display(linear, exposure: float = 0.0, tone_map: ToneMap = ToneMap.NONE) -> np.ndarray:
+    """The output in 8-bit levels (float, unrounded): sRGB encode of the tone-mapped,
+    exposed linear light."""
+    x = np.maximum(np.asarray(linear, dtype=np.float64), 0.0) * 2.0**exposure
+    if tone_map is ToneMap.NEUTRAL:
+        x = neutral(x)
+    elif tone_map is ToneMap.ACES:
+        x = aces(x)
+    return srgb_encode(x) * 255.0
+
+
 def phong(
     albedo, ka, kd, ks, ambient, lights: list[DirectionalLight], d_terms, s_terms, vis=None
 ) -> np.ndarray:
-    """I = ambient*ka*albedo + sum_l vis_l*power_l*color_l*(kd*d_l*albedo + ks*s_l)."""
-    albedo = np.asarray(albedo, dtype=np.float64)
+    """Linear light: I = ambient*ka*A + sum_l vis_l*power_l*C_l*(kd*d_l*A + ks*s_l), with
+    the albedo A and light colours C_l decoded from the sRGB values the scene gives."""
+    albedo = srgb_decode(albedo)
     out = (
         ambient * ka * albedo * np.ones(np.shape(d_terms[0]) + (3,))
         if lights
         else (ambient * ka * albedo)
     )
     for i, light in enumerate(lights):
-        rad = np.asarray(light.color) * light.power
+        rad = srgb_decode(light.color) * light.power
         vi = 1.0 if vis is None else vis[i][..., None]
         out = out + vi * rad * (kd * d_terms[i][..., None] * albedo + ks * s_terms[i][..., None])
-    return np.clip(out, 0.0, 1.0)
+    return out
+
+
+def pixel(*args, exposure: float = 0.0, tone_map: ToneMap = ToneMap.NONE, **kw) -> np.ndarray:
+    """`display(phong(...))`: the 8-bit levels the renderer should write."""
+    return display(phong(*args, **kw), exposure, tone_map)
 
 
 def to_light(light: DirectionalLight) -> np.ndarray:

@@ -13,10 +13,12 @@ import trimesh
 from helpers_render import (
     ball_entity,
     board_entity,
+    display,
     floor_entity,
     free_target,
     make_world,
     material,
+    srgb_decode,
     to_light,
 )
 
@@ -25,7 +27,7 @@ from game.config.schema import MAX_LIGHTS
 from game.systems.render import FloorShadows, RenderSystem, ShadowPath, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.items import build_items
+from game.systems.render.items import build_items, mesh_data
 from game.systems.render.meshes import top_face_first
 from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadow_truth import penumbra_band, unproject
@@ -75,7 +77,7 @@ def _casters(world) -> trimesh.Trimesh:
     for it in build_items(world)[0]:
         if it.floor:
             continue
-        data = load_mesh(it.mesh, it.size)
+        data = mesh_data(it)
         parts.append(
             trimesh.Trimesh(
                 data.positions @ it.model[:3, :3].T + it.model[:3, 3], data.indices, process=False
@@ -118,9 +120,9 @@ def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
         band |= penumbra_band(
             pts, np.broadcast_to(up, pts.shape), truth, valid, info["texel"], cast
         )
-        term = np.asarray(light.color) * light.power * max(float(lvec[1]), 0.0)
+        term = srgb_decode(light.color) * light.power * max(float(lvec[1]), 0.0)
         expected += MAT.kd * np.where(truth[valid][:, None], 0.0, term)
-    expected = np.clip(expected * np.asarray(MAT.color), 0, 1) * 255
+    expected = display(expected * srgb_decode(MAT.color))
 
     # The scene must test what can go wrong: one light's shadows overlapping each other
     # (board and ball) and shadows of different lights overlapping.

@@ -13,6 +13,7 @@ from helpers_render import (
 )
 
 from game.commands.bench_lights import default_world
+from game.config.schema import Antialias
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.world.components import Camera, DirectionalLight
@@ -75,6 +76,7 @@ def test_lod_leaves_the_default_scene_picture_alone(ctx):
     change by more than 8, a quarter of them off the silhouettes.)"""
     world = default_world("config/scene.toml")
     world.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+    world.render.antialias = Antialias.OFF
     size = (1280, 720)
     fbo = offscreen_framebuffer(ctx, size)
     images, tris = [], []

@@ -16,15 +16,17 @@ from helpers_render import (
     oblique_camera,
     phong,
     phong_terms,
+    pixel,
     pixel_rays,
     to_light,
     unit,
 )
 from PIL import Image
 
-from game.assets.mesh import load_mesh
+from game.config.schema import ToneMap
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
+from game.systems.render.items import build_items, mesh_data
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)
@@ -93,10 +95,16 @@ def _gouraud_expected(
     return d_out.reshape(len(lights), *shape), s_out.reshape(len(lights), *shape)
 
 
+#: Tone maps with an exposure that pushes the lit floor into their compressing range.
+TONES = [(ToneMap.NONE, 0.0), (ToneMap.NEUTRAL, 1.5), (ToneMap.ACES, 0.5)]
+
+
+@pytest.mark.parametrize("tone_map,exposure", TONES)
 @pytest.mark.parametrize("ks", [0.5, 0.0])  # ks = 0 compiles the specular term out
 @pytest.mark.parametrize("receiver", ["floor", "board"])
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
-def test_lit_colour_matches_phong_formula(ctx, shading, receiver, ks):
+def test_lit_colour_matches_phong_formula(ctx, shading, receiver, ks, tone_map, exposure):
+    """The picture is decode -> Phong on linear light -> exposure -> tone map -> encode."""
     mat = material(color=(0.7, 0.55, 0.4), ka=0.3, kd=0.6, ks=ks, shininess=6.0)
     cam = oblique_camera()
     if receiver == "floor":
@@ -106,7 +114,9 @@ def test_lit_colour_matches_phong_formula(ctx, shading, receiver, ks):
     else:
         entity = board_entity(1, center=(0.0, 0.0), board=(5.0, 0.1, 5.0), mat=mat)
         top, size, centre_y = 0.05, (5.0, 0.1, 5.0), 0.0
-    world = make_world([entity], LIGHTS, cam, shading=shading, ambient=0.9)
+    world = make_world(
+        [entity], LIGHTS, cam, shading=shading, ambient=0.9, tone_map=tone_map, exposure=exposure
+    )
     img = _render(ctx, world)
 
     rays = pixel_rays(cam, SIZE)
@@ -118,17 +128,36 @@ def test_lit_colour_matches_phong_formula(ctx, shading, receiver, ks):
     n = np.broadcast_to([0.0, 1.0, 0.0], pts.shape)
     v = unit(rays.origin - pts)
     if shading == "gouraud":
-        mesh = load_mesh(entity.mesh.path, size)
+        mesh = mesh_data(build_items(world)[0][0])
         d_terms, s_terms = _gouraud_expected(mesh, centre_y, pts, rays.origin, mat, LIGHTS)
     else:
         terms = [phong_terms(n, v, to_light(lt), mat.shininess) for lt in LIGHTS]
         d_terms, s_terms = [t[0] for t in terms], [t[1] for t in terms]
-    want = np.round(phong(mat.color, mat.ka, mat.kd, mat.ks, 0.9, LIGHTS, d_terms, s_terms) * 255)
+    want = np.round(
+        pixel(
+            mat.color,
+            mat.ka,
+            mat.kd,
+            mat.ks,
+            0.9,
+            LIGHTS,
+            d_terms,
+            s_terms,
+            exposure=exposure,
+            tone_map=tone_map,
+        )
+    )
     err = np.abs(img - want)[on]
     assert err.max() <= TOL, f"max error {err.max()} levels at {shading}/{receiver}"
     if ks > 0:
         # The highlight must actually vary across the plane, or the test proves little.
         assert np.ptp(want[on], axis=0).max() > 20
+    if tone_map is ToneMap.NEUTRAL:
+        # Some pixels must lie in the compressing part of the curve (peak above 0.76).
+        lin = (
+            phong(mat.color, mat.ka, mat.kd, mat.ks, 0.9, LIGHTS, d_terms, s_terms) * 2.0**exposure
+        )
+        assert (lin[on].max(axis=-1) > 0.8).any()
 
 
 def test_shading_modes_differ_where_they_should(ctx):
@@ -186,3 +215,49 @@ def test_textured_quad_shows_its_texture(ctx, tmp_path):
             assert dist.min() <= 3, f"quadrant ({uc}, {vc}) shows {mean}"
             found.append(int(dist.argmin()))
     assert sorted(found) == [0, 1, 2, 3]
+
+
+def test_srgb_texture_round_trips_byte_exact(ctx, tmp_path):
+    """A texture of known sRGB values (every level in every channel), unlit with ka = 1,
+    tone map "none" at exposure 0: decoded to linear by the sRGB texture format, then
+    encoded once at the output, each texel comes back as the same bytes."""
+    from game.world.components import Camera
+
+    levels = np.arange(256)
+    block = np.stack([levels, 255 - levels, (37 * levels) % 256], axis=-1).astype(np.uint8)
+    grid = block.reshape(16, 16, 3)  # 16 x 16 blocks, block (i, j) holds level 16 i + j
+    tex = np.repeat(np.repeat(grid, 8, axis=0), 8, axis=1)  # 128 x 128 texels
+    path = tmp_path / "levels.png"
+    Image.fromarray(tex).save(path)
+    mat = material(color=(1.0, 1.0, 1.0), texture=path, ka=1.0, kd=0.0, ks=0.0)
+    size = (320, 320)
+    cam = Camera((0.5, 1.5, 0.5001), (0.5, 0.0, 0.5), 40.0, (0.0, 0.0, -1.0))
+    world = make_world(
+        [floor_entity(1, size=(10.0, 4.0), mat=mat)],
+        [],
+        cam,
+        ambient=1.0,
+        tone_map=ToneMap.NONE,
+        exposure=0.0,
+    )
+    fbo = offscreen_framebuffer(ctx, size)
+    rs = RenderSystem(ctx)
+    try:
+        rs.update(world, fbo, (0, 0, *size))
+        img = read_pixels(fbo, (0, 0, *size)).astype(np.int32)
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    pts, _ = hit_plane_y(pixel_rays(cam, size), 0.0)
+    # The floor's top face: u = x + 5, v = 2 - z over its 10 x 4 m (one repeat a metre);
+    # v = 0 is the image's bottom row.
+    col = np.mod(pts[..., 0] + 5.0, 1.0) * 128
+    row = (1.0 - np.mod(2.0 - pts[..., 2], 1.0)) * 128
+    inner = (np.abs(np.mod(col, 8) - 4) < 2.5) & (np.abs(np.mod(row, 8) - 4) < 2.5)
+    want = tex[np.clip(row.astype(int), 0, 127), np.clip(col.astype(int), 0, 127)]
+    assert inner.sum() > 20000
+    assert len(np.unique(want[inner][:, 0])) == 256  # every level is checked
+    bad = np.any(img[inner] != want[inner], axis=1)
+    assert not bad.any(), (
+        f"{bad.sum()} pixels differ, e.g. {img[inner][bad][:3]} for {want[inner][bad][:3]}"
+    )

@@ -13,17 +13,16 @@ from helpers_render import (
     free_target,
     make_world,
     material,
-    phong,
     phong_terms,
+    pixel,
     to_light,
     unit,
 )
 
-from game.assets.mesh import load_mesh
 from game.systems.render import FloorShadows, RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.items import build_items
+from game.systems.render.items import build_items, mesh_data
 from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadow_truth import penumbra_band, unproject
 from game.world.components import Camera, DirectionalLight
@@ -48,7 +47,7 @@ def _world_meshes(world):
     out: dict[int, list[trimesh.Trimesh]] = {}
     items, _ = build_items(world)
     for it in items:
-        data = load_mesh(it.mesh, it.size)
+        data = mesh_data(it)
         pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
         out.setdefault(it.entity_id, []).append(trimesh.Trimesh(pos, data.indices, process=False))
     return {k: trimesh.util.concatenate(v) for k, v in out.items()}
@@ -125,11 +124,8 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     v = unit(np.asarray(cam.position) - pts[valid])
     n = np.broadcast_to(normal, v.shape)
     d, s = phong_terms(n, v, to_light(LIGHT), MAT.shininess)
-    lit = phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s]) * 255
-    dark = (
-        phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s], vis=[np.zeros(len(d))])
-        * 255
-    )
+    lit = pixel(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s])
+    dark = pixel(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s], vis=[np.zeros(len(d))])
     shadowed = np.zeros(valid.shape, dtype=bool)
     shadowed[valid] = ((img[valid] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1) < 0.5
 

@@ -1,6 +1,8 @@
 """What to draw this frame: the world's entities turned into meshes with model matrices.
 
-Reads only plain world data. Swings become a board at the entity's interpolated pose and,
+Reads only plain world data. Swings become a board at the entity's interpolated pose (the
+shipped board generated for its size and corner radius, so the drawn board is the
+simulated one) and,
 for pendulums, two rods from the mount to the board's top face (at its front and back
 edges in z) and a mount block; fixed boards have no rod.
 """
@@ -13,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from game.assets import MOUNT_MESH, ROD_MESH
+from game.assets import BOARD_MESH, MOUNT_MESH, ROD_MESH
+from game.assets.mesh import Lod, MeshData, load_mesh, rounded_board
 from game.assets.placement import Placement
 from game.systems.render.camera import model_matrix
 from game.world.components import Entity, EntityKind, Material
@@ -43,6 +46,9 @@ class DrawItem:
     floor: bool = False
     entity_id: int = 0
     placement: Placement = _PLACED_AS_IS
+    #: A board drawn as generated for its size and this corner radius (the physics
+    #: collider's shape) rather than from the mesh file; None for every other mesh.
+    rounding: float | None = None
 
 
 @dataclass
@@ -54,6 +60,13 @@ class FloorPlane:
     x1: float
     z0: float
     z1: float
+
+
+def mesh_data(item: DrawItem, lod: Lod = "full") -> MeshData:
+    """The CPU mesh an item is drawn with (for checks against ray casts and the like)."""
+    if item.rounding is not None:
+        return rounded_board(item.size, item.rounding, lod)
+    return load_mesh(item.mesh, item.size, lod=lod, placement=item.placement)
 
 
 def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
@@ -88,6 +101,12 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
                 z + size[2] / 2,
             )
             continue
+        # The shipped board with the rounded-box collider: drawn as that box, generated.
+        board = (
+            entity.swing is not None
+            and entity.swing.collider is None
+            and entity.mesh.path == BOARD_MESH
+        )
         items.append(
             DrawItem(
                 entity.mesh.path,
@@ -97,6 +116,7 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
                 caster=True,
                 entity_id=entity.id,
                 placement=entity.mesh.placement,
+                rounding=float(entity.swing.corner_radius) if entity.swing and board else None,
             )
         )
         if entity.swing is not None and entity.swing.is_pendulum:

@@ -19,10 +19,12 @@ import moderngl
 import numpy as np
 
 from game.assets.materials import display_rgb
-from game.assets.mesh import Lod, MeshData, MeshPart, load_mesh
+from game.assets.mesh import Lod, MeshData, MeshPart, load_mesh, rounded_board
 from game.assets.placement import Placement
 from game.errors import AssetError
 from game.systems.render.camera import box_corners
+from game.systems.render.edges import EdgeTable
+from game.systems.render.items import DrawItem
 from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
 
@@ -40,8 +42,9 @@ DEFAULT_PLACEMENT = Placement()
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 #: game.assets.mesh's name for each level of detail.
 ASSET_LOD: dict[MeshDetail, Lod] = {MeshDetail.FULL: "full", MeshDetail.CASTER: "caster"}
-#: A cached mesh: path, size, level of detail, whether the top face comes first, placement.
-CacheKey = tuple[Path, Size, MeshDetail, bool, Placement]
+#: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
+#: and a generated board's corner radius (None for a mesh file).
+CacheKey = tuple[Path, Size, MeshDetail, bool, Placement, float | None]
 
 
 def default_loader(path: Path, size: Size, detail: MeshDetail, placement: Placement) -> MeshData:
@@ -95,6 +98,11 @@ class GpuMesh:
             edges = np.linalg.norm(tri[:, [1, 2, 0]] - tri, axis=2).min(axis=1)
             hit = self._edges[scale] = float(np.median(edges)) if len(edges) else 0.0
         return hit
+
+    @cached_property
+    def edges(self) -> EdgeTable:
+        """The mesh's edge table (GPAA draws the visible ones)."""
+        return EdgeTable.of(self.positions, self.indices)
 
     @property
     def triangles(self) -> int:
@@ -167,36 +175,49 @@ class MeshCache:
         size: Size,
         detail: MeshDetail = MeshDetail.FULL,
         placement: Placement = DEFAULT_PLACEMENT,
+        rounding: float | None = None,
     ) -> GpuMesh:
-        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file."""
-        return self._get(path, size, detail, False, placement)
+        """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file.
+        With `rounding`, a board generated at this size and corner radius instead
+        (`game.assets.mesh.rounded_board`: its front view is the physics collider's)."""
+        return self._get(path, size, detail, False, placement, rounding)
 
     def of(self, item: DrawItem, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
-        """The mesh a draw item names, at its size and placement."""
-        return self._get(item.mesh, item.size, detail, False, item.placement)
+        """The mesh a draw item is drawn with at `detail`: the file it names at its size and
+        placement, or its generated board."""
+        return self._get(item.mesh, item.size, detail, False, item.placement, item.rounding)
 
     def floor(self, path: Path, size: Size) -> GpuMesh:
         """The full mesh with its top face's triangles first (`top_face_first`), and
         `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
-        return self._get(path, size, MeshDetail.FULL, True, DEFAULT_PLACEMENT)
+        return self._get(path, size, MeshDetail.FULL, True, DEFAULT_PLACEMENT, None)
 
     def _get(
-        self, path: Path, size: Size, detail: MeshDetail, top_first: bool, placement: Placement
+        self,
+        path: Path,
+        size: Size,
+        detail: MeshDetail,
+        top_first: bool,
+        placement: Placement,
+        rounding: float | None,
     ) -> GpuMesh:
         # Items carry Path objects and float tuples already; rebuilding them (Path() parses
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
         sized = size if type(size) is tuple else _floats(size)
-        mesh = self._meshes.get((path, sized, detail, top_first, placement))
+        mesh = self._meshes.get((path, sized, detail, top_first, placement, rounding))
         if mesh is None:
             sized = _floats(size)
             try:
-                data = self._loader(path, sized, detail, placement)
+                if rounding is None:
+                    data = self._loader(path, sized, detail, placement)
+                else:
+                    data = rounded_board(sized, rounding, ASSET_LOD[detail])
             except AssetError as exc:
                 self.failed[path] = str(exc)
                 raise
             mesh = self._upload(data, top_first)
-            self._meshes[(path, sized, detail, top_first, placement)] = mesh
+            self._meshes[(path, sized, detail, top_first, placement, rounding)] = mesh
         mesh.last_used = self._frame
         return mesh
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from enum import Enum, IntEnum
 
+from game.config.schema import ToneMap
+
 
 class FloorShadows(Enum):
     """How the floor gets its shadows (a RenderSystem option)."""
@@ -44,3 +46,13 @@ class MeshDetail(Enum):
 def shadow_path_defines() -> dict[str, str]:
     """`SHADOW_PATH_<NAME>` -> its number, for every ShadowPath member."""
     return {f"SHADOW_PATH_{path.name}": str(int(path)) for path in ShadowPath}
+
+
+def tone_map_defines() -> dict[str, str]:
+    """`TONE_MAP_<NAME>` -> its number, for every ToneMap member (shaders/output.glsl)."""
+    return {f"TONE_MAP_{tm.name}": str(i) for i, tm in enumerate(ToneMap)}
+
+
+def tone_map_define(tone_map: ToneMap) -> str:
+    """The value of TONE_MAP that selects `tone_map`."""
+    return f"TONE_MAP_{ToneMap(tone_map).name}"

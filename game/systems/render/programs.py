@@ -3,8 +3,8 @@
 The main pass is compiled per light count, shading mode, shadow path and PCF taps so the
 per-light code is unrolled with constant indices (sampler arrays need them) and no fragment
 pays for lights that are not there. Programs are cached by their key. Every program also
-gets the constants Python and GLSL share (`shared_defines`): MAX_LIGHTS, LIGHTS_PER_MASK
-and the ShadowPath numbers, so no shader writes them out.
+gets the constants Python and GLSL share (`shared_defines`): MAX_LIGHTS, LIGHTS_PER_MASK,
+the ShadowPath and ToneMap numbers, so no shader writes them out.
 """
 
 from __future__ import annotations
@@ -17,10 +17,15 @@ from pathlib import Path
 import moderngl
 
 from game import SHADERS_DIR
-from game.config.schema import MAX_LIGHTS, ShadingMode
+from game.config.schema import MAX_LIGHTS, ShadingMode, ToneMap
 from game.systems.render.context import RenderError
 from game.systems.render.limits import LIGHTS_PER_MASK, mask_groups
-from game.systems.render.modes import ShadowPath, shadow_path_defines
+from game.systems.render.modes import (
+    ShadowPath,
+    shadow_path_defines,
+    tone_map_define,
+    tone_map_defines,
+)
 from game.systems.render.resources import Resources
 
 INCLUDE = re.compile(r'^\s*#include\s+"([^"/\\]+)"\s*$')
@@ -38,6 +43,7 @@ def shared_defines() -> dict[str, str]:
         "MAX_LIGHTS": str(MAX_LIGHTS),
         "LIGHTS_PER_MASK": str(LIGHTS_PER_MASK),
         **shadow_path_defines(),
+        **tone_map_defines(),
     }
 
 
@@ -63,6 +69,8 @@ class SceneKey:
     no_specular: bool = False
     #: Depth maps sharing one texture as tiles (1: a texture per light; limits.py).
     maps_per_texture: int = 1
+    #: The display transform's tone map (shaders/output.glsl).
+    tone_map: ToneMap = ToneMap.NONE
 
 
 def scene_defines(key: SceneKey) -> dict[str, str]:
@@ -78,6 +86,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         "SHADOW_TEXTURES": str(-(-key.lights // per)),
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
         "FOR_EACH_GROUP(X)": for_each(mask_groups(key.lights)),
+        "TONE_MAP": tone_map_define(key.tone_map),
     }
 
 

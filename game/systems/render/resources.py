@@ -74,9 +74,24 @@ class Resources:
         )
 
     def texture(
-        self, size: tuple[int, int], components: int, data: bytes | None = None, dtype: str = "f1"
+        self,
+        size: tuple[int, int],
+        components: int,
+        data: bytes | None = None,
+        dtype: str = "f1",
+        internal_format: int | None = None,
+        samples: int = 0,
     ) -> moderngl.Texture:
-        return self.track(self.ctx.texture(size, components, data, dtype=dtype))
+        return self.track(
+            self.ctx.texture(
+                size,
+                components,
+                data,
+                dtype=dtype,
+                internal_format=internal_format,
+                samples=samples,
+            )
+        )
 
     def depth_texture(self, size: tuple[int, int]) -> moderngl.Texture:
         return self.track(self.ctx.depth_texture(size))
@@ -86,8 +101,8 @@ class Resources:
     ) -> moderngl.Renderbuffer:
         return self.track(self.ctx.renderbuffer(size, components, samples=samples))
 
-    def depth_renderbuffer(self, size: tuple[int, int]) -> moderngl.Renderbuffer:
-        return self.track(self.ctx.depth_renderbuffer(size))
+    def depth_renderbuffer(self, size: tuple[int, int], samples: int = 0) -> moderngl.Renderbuffer:
+        return self.track(self.ctx.depth_renderbuffer(size, samples=samples))
 
     def framebuffer(
         self,

@@ -26,6 +26,7 @@ from game.systems.render.camera import (
     perspective,
     transform_points,
 )
+from game.systems.render.colour import linear_rgb
 from game.systems.render.context import max_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
@@ -49,6 +50,11 @@ LOD_PIXELS = 48.0
 LOD_EDGE_PIXELS = 2.0
 
 Key = TypeVar("Key", bound=Hashable)
+
+
+def exposure_scale(ev: float) -> float:
+    """The multiplier of an exposure in stops."""
+    return float(2.0 ** float(ev))
 
 
 @dataclass(frozen=True)
@@ -121,6 +127,9 @@ class SceneDrawer:
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables level of detail.
         self.lod_pixels = LOD_PIXELS
+        #: Levels of detail are picked as for a view this many times smaller: a render made
+        #: N times larger to be downsampled (a supersampled reference) draws the same meshes.
+        self.detail_scale = 1.0
         #: Frames finished (`end_frame`).
         self.frames = 0
 
@@ -172,6 +181,7 @@ class SceneDrawer:
         radius = math.sqrt(float(ext @ ext)) / 2
         off = centre - view.eye
         dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
+        ppr = view.pixels_per_radian / self.detail_scale
         m = item.model
         scale = (
             math.hypot(m[0, 0], m[1, 0], m[2, 0]),
@@ -179,8 +189,8 @@ class SceneDrawer:
             math.hypot(m[0, 2], m[1, 2], m[2, 2]),
         )
         if (
-            radius / dist * view.pixels_per_radian < self.lod_pixels
-            or full.typical_edge(scale) / dist * view.pixels_per_radian < LOD_EDGE_PIXELS
+            radius / dist * ppr < self.lod_pixels
+            or full.typical_edge(scale) / dist * ppr < LOD_EDGE_PIXELS
         ):
             return self.meshes.of(item, MeshDetail.CASTER)
         return full
@@ -188,8 +198,10 @@ class SceneDrawer:
     def set_frame_uniforms(
         self, prog: moderngl.Program, view: View, world: World, lights: LightTerms
     ) -> None:
-        """The uniforms every scene program takes once a frame: camera, ambient, lights."""
+        """The uniforms every scene program takes once a frame: camera, ambient, exposure,
+        lights (`lights` in linear light)."""
         set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
+        set_uniform(prog, "u_exposure", exposure_scale(world.render.exposure))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_ambient", float(world.render.ambient))
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
@@ -227,7 +239,7 @@ class SceneDrawer:
                 color = mat.color
             set_uniform(prog, "u_model", gl_bytes(item.model))
             set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
-            set_uniform(prog, "u_color", tuple(float(c) for c in color))
+            set_uniform(prog, "u_color", linear_rgb(color))
             set_uniform(prog, "u_ka", float(mat.ka))
             set_uniform(prog, "u_kd", float(mat.kd))
             set_uniform(prog, "u_ks", float(mat.ks))

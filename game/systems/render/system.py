@@ -19,7 +19,9 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
+from game.systems.render.antialias import Antialiasing, edge_sources
 from game.systems.render.camera import gl_bytes, transform_points
+from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
@@ -47,6 +49,7 @@ from game.systems.render.shadows import (
     GpuBatch,
     ShadowMaps,
 )
+from game.systems.render.sky import Sky
 from game.systems.render.textures import ImageLoader
 from game.systems.render.textures import default_loader as default_image_loader
 from game.world.components import DirectionalLight
@@ -96,6 +99,8 @@ class RenderSystem:
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
         self.overlay = PhysicsOverlay(self.res, programs)
+        self.sky = Sky(self.res, programs)
+        self.antialias = Antialiasing(self.res, programs)
         self.auto_scale = AutoScale()
         self.floor_shadows = floor_shadows
         #: The floor's texture unit(s): after the most depth-map textures a shader takes.
@@ -136,12 +141,15 @@ class RenderSystem:
         vw, vh = max(vw, 1), max(vh, 1)
         scale = self.auto_scale.current(rs.render_scale, rs.auto_scale)
         items, floor = self.scene.items(world)
-        lights = list(world.lights[:MAX_LIGHTS])
+        shown = list(world.lights[:MAX_LIGHTS])
+        # Lighting is linear: the lights' colours decoded once here for every pass.
+        lights = [linear_light(lt) for lt in shown]
         shadows = bool(rs.shadows and lights)
         layout = ShadowLayout(0, 1, 1, 1)
         if shadows:
             layout = shadow_layout(len(lights), rs.shadow_map_size, self.limits)
             lights = lights[: layout.lights]
+            shown = shown[: layout.lights]
         self._light_note = layout.note
         floor_path = self._floor_path(items, floor, shadows)
         if shadows:
@@ -154,18 +162,19 @@ class RenderSystem:
         scaled = scale < 0.999
         if scaled:
             size = self.auto_scale.scaled_size((vw, vh), scale)
-            draw_to = self.scaled.ensure(size)
-            dvp = (0, 0, *size)
+            dest = self.scaled.ensure(size)
+            dvp: Viewport = (0, 0, *size)
         else:
             self.scaled.release()
-            draw_to, dvp = target, (vx, vy, vw, vh)
+            dest, dvp = target, (vx, vy, vw, vh)
+        method = self.antialias.method(rs.antialias)
+        draw_to, svp = self.antialias.begin(method, dest, dvp)
         draw_to.use()
-        ctx.viewport = dvp
-        bg = rs.background
-        draw_to.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0, viewport=dvp)
+        ctx.viewport = svp
+        draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
 
         cam = world.camera
-        view = self.scene.view(cam, dvp)
+        view = self.scene.view(cam, svp)
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         self._bind_shadow_textures(shadows, floor_path)
         terms = LightTerms.of(lights)
@@ -174,13 +183,17 @@ class RenderSystem:
             self._frame_uniforms(prog, key, view, world, terms)
 
         draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
+        draws += self.sky.draw(rs, view, items, lights, self.scene.textures)
+        draws += self.antialias.end(method, dest, dvp, edge_sources(parts), view)
+        if svp != dvp:
+            view = self.scene.view(cam, dvp)
 
         if rs.gizmos:
             draws += draw_gizmos(
                 self.res,
                 self.scene.programs,
                 self.meshes,
-                lights,
+                shown,
                 view.view,
                 view.proj,
                 cam.fov_y,
@@ -232,7 +245,7 @@ class RenderSystem:
     def notices(self) -> list[str]:
         """What the last frame left out because of the GL context's limits (lights beyond
         what its texture units and texture size can give shadow maps), naming the limits."""
-        return [self._light_note] if self._light_note else []
+        return [n for n in (self._light_note, self.antialias.note) if n]
 
     def gl_object_count(self) -> int:
         """Live GL objects this renderer created (programs, buffers, VAOs, textures, FBOs)."""
@@ -316,7 +329,7 @@ class RenderSystem:
 
         def key(item: DrawItem, path: ShadowPath) -> SceneKey:
             per = layout.per_texture if path is ShadowPath.DEPTH_MAPS else 1
-            return SceneKey(n, rs.shading, path, rs.pcf, item.material.ks <= 0.0, per)
+            return SceneKey(n, rs.shading, path, rs.pcf, item.material.ks <= 0.0, per, rs.tone_map)
 
         parts: list[Part[SceneKey]] = []
         for item in items:

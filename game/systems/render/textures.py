@@ -1,6 +1,7 @@
 """GPU textures from image files: mipmapped, anisotropic where available, cached by path.
 
 Untextured materials bind a 1x1 white texture, so one shader multiplies colour by texture.
+Images are sRGB-encoded colour, so textures use an sRGB format: sampling returns linear.
 Textures no entity used for a while are freed, so swapping textures at run time cannot leak.
 """
 
@@ -18,6 +19,9 @@ from game.systems.render.resources import Resources
 
 #: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
 MAX_ANISOTROPY = 16.0
+#: GL_SRGB8_ALPHA8: images hold sRGB-encoded colour; the GPU decodes texels to linear
+#: before filtering (and builds mipmaps in linear), so lighting sees linear albedo.
+SRGB8_ALPHA8 = 0x8C43
 #: path -> the image, `rgba` an (H, W, 4) uint8 array with row 0 at the bottom (raises
 #: AssetError for a file that cannot be used).
 ImageLoader = Callable[[Path], ImageData]
@@ -43,7 +47,9 @@ class TextureCache:
         self._frame = 0
         #: Files that could not be used: path -> the AssetError's message (drawn white).
         self.failed: dict[Path, str] = {}
-        self.white = resources.texture((1, 1), 4, bytes([255, 255, 255, 255]))
+        self.white = resources.texture(
+            (1, 1), 4, bytes([255, 255, 255, 255]), internal_format=SRGB8_ALPHA8
+        )
 
     def get(self, path: Path | None) -> moderngl.Texture:
         """The texture for `path` (loading it on first use), or white for None."""
@@ -66,9 +72,11 @@ class TextureCache:
         return tex
 
     def upload(self, rgba: np.ndarray) -> moderngl.Texture:
-        """An RGBA8 texture with a full mip chain and trilinear + anisotropic filtering."""
+        """An sRGB RGBA8 texture with a full mip chain, trilinear + anisotropic filtering."""
         h, w = rgba.shape[:2]
-        tex = self._res.texture((w, h), 4, np.ascontiguousarray(rgba).tobytes())
+        tex = self._res.texture(
+            (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=SRGB8_ALPHA8
+        )
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         tex.anisotropy = self._anisotropy

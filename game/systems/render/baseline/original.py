@@ -18,18 +18,20 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from game.config.schema import MAX_LIGHTS, ShadingMode
+from game.config.schema import MAX_LIGHTS, ShadingMode, ToneMap
 from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, ortho, transform_points
+from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem
 from game.systems.render.limits import SHADOW_UNIT, GlLimits, read_limits
 from game.systems.render.meshes import MeshLoader, default_loader
-from game.systems.render.modes import ShadowPath
+from game.systems.render.modes import ShadowPath, tone_map_define
 from game.systems.render.programs import for_each, set_uniform, shading_define
 from game.systems.render.resources import TargetSet
 from game.systems.render.scene import LightTerms, SceneDrawer, View, object_parts
 from game.systems.render.shadows import light_direction
+from game.systems.render.sky import Sky
 from game.systems.render.system import FrameStats
 from game.world.components import DirectionalLight
 from game.world.world import World
@@ -57,6 +59,7 @@ class OriginalKey:
     shading: ShadingMode
     shadows: bool
     no_specular: bool
+    tone_map: ToneMap
 
 
 def original_defines(key: OriginalKey) -> dict[str, str]:
@@ -68,6 +71,7 @@ def original_defines(key: OriginalKey) -> dict[str, str]:
         "PACKED_SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
+        "TONE_MAP": tone_map_define(key.tone_map),
     }
 
 
@@ -91,6 +95,7 @@ class OriginalRenderer:
         self.ctx = ctx
         self.scene = SceneDrawer(ctx, mesh_loader)
         self._packed = TargetSet(self.scene.res, self._new_map)
+        self.sky = Sky(self.scene.res, self.scene.programs)
         self._programs: dict[OriginalKey, moderngl.Program] = {}
 
     @property
@@ -105,19 +110,20 @@ class OriginalRenderer:
         vx, vy, vw, vh = (int(v) for v in viewport)
         vp = (vx, vy, max(vw, 1), max(vh, 1))
         items, _ = self.scene.items(world)
-        lights = list(world.lights[: max_lights(self.limits)])
+        lights = [linear_light(lt) for lt in world.lights[: max_lights(self.limits)]]
         shadows = bool(rs.shadows and lights)
         if shadows:
             self._shadow_pass(items, lights, rs.shadow_map_size)
         target.use()
         ctx.viewport = vp
-        bg = rs.background
-        target.clear(float(bg[0]), float(bg[1]), float(bg[2]), 1.0, depth=1.0, viewport=vp)
+        target.clear(*Sky.clear_color(rs), depth=1.0, viewport=vp)
         view = self.scene.view(world.camera, vp)
         parts = []
         for item in items:
             mesh = self.scene.lod_mesh(item, view)
-            key = OriginalKey(len(lights), rs.shading, shadows, item.material.ks <= 0.0)
+            key = OriginalKey(
+                len(lights), rs.shading, shadows, item.material.ks <= 0.0, rs.tone_map
+            )
             parts.extend(object_parts(item, mesh, key))
         if shadows:
             for i, m in enumerate(self.maps):
@@ -128,6 +134,7 @@ class OriginalRenderer:
             self._frame_uniforms(prog, key, view, world, terms)
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
+        draws += self.sky.draw(rs, view, items, lights, self.scene.textures)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
         return FrameStats(

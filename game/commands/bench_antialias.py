@@ -1,0 +1,225 @@
+"""`swingball bench antialias`: each antialiasing method's frame time and edge error.
+
+The default scene at t = SIM_TIME, 1280x720. Time: one frame of every method per round,
+in rotation (`bench_lights.time_frames`, ctx.finish() inside), medians over the rounds.
+Error: against a 16x-supersampled render of the same frame — antialiasing off at 4x the
+width and the height, the same meshes (`SceneDrawer.detail_scale`), each 4x4 block of
+display values averaged (as an RGBA8 multisample resolve averages). Edge pixels are those
+whose 16 samples span more than EDGE_LEVELS levels in some channel in a supersampled
+render without shadows and textures: silhouettes and creases, the edges antialiasing is
+for, not shadow or texture detail. The error is the mean absolute difference over the edge
+pixels and the three channels, in 8-bit levels.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import csv
+import os
+import statistics
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from game.commands.bench_lights import time_frames
+from game.commands.bench_shadows import scene_at
+from game.config.schema import Antialias
+from game.world.world import World
+
+SIZE = (1280, 720)
+QUICK_SIZE = (480, 270)
+SIM_TIME = 1.8
+FACTOR = 4
+FRAMES = 21
+QUICK_FRAMES = 3
+EDGE_LEVELS = 24
+METHODS = (
+    Antialias.OFF,
+    Antialias.GPAA,
+    Antialias.FXAA,
+    Antialias.MSAA2,
+    Antialias.MSAA4,
+    Antialias.MSAA8,
+)
+
+
+@dataclass(frozen=True)
+class Row:
+    """One method's figures: medians of the frame time (ms), errors in 8-bit levels."""
+
+    method: Antialias
+    ms: float
+    edge_error: float
+    frame_error: float
+
+    def cost(self, off: Row) -> float:
+        return self.ms - off.ms
+
+
+def render(
+    ctx: moderngl.Context, world: World, size: tuple[int, int], **options: float
+) -> np.ndarray:
+    """One frame of `world` at `size` by a fresh renderer, as (H, W, 3) uint8; `options`
+    set renderer attributes (`detail_scale`)."""
+    from game.systems.render import RenderSystem, read_pixels
+    from game.systems.render.context import offscreen_framebuffer
+
+    fbo = offscreen_framebuffer(ctx, size)
+    renderer = RenderSystem(ctx)
+    for name, value in options.items():
+        setattr(renderer.scene, name, value)
+    try:
+        renderer.update(world, fbo, (0, 0, *size))
+        return read_pixels(fbo, (0, 0, *size))
+    finally:
+        renderer.release()
+        fbo.release()
+
+
+def blocks(image: np.ndarray, factor: int) -> np.ndarray:
+    """(H*f, W*f, 3) -> (H, W, f*f, 3): each output pixel's samples."""
+    h, w = image.shape[0] // factor, image.shape[1] // factor
+    b = image.reshape(h, factor, w, factor, 3).transpose(0, 2, 1, 3, 4)
+    return b.reshape(h, w, factor * factor, 3)
+
+
+def supersampled(
+    ctx: moderngl.Context, world: World, size: tuple[int, int], factor: int = FACTOR
+) -> np.ndarray:
+    """The reference: antialiasing off at `factor` times the size, blocks averaged (float)."""
+    off = _with(world, antialias=Antialias.OFF)
+    big = render(ctx, off, (size[0] * factor, size[1] * factor), detail_scale=float(factor))
+    return blocks(big.astype(np.float64), factor).mean(axis=2)
+
+
+def edge_mask(
+    ctx: moderngl.Context, world: World, size: tuple[int, int], factor: int = FACTOR
+) -> np.ndarray:
+    """Pixels a geometric edge crosses (module docstring), as an (H, W) bool array."""
+    plain = _with(world, antialias=Antialias.OFF, shadows=False)
+    for entity in plain.entities:
+        entity.material.texture = None
+    big = render(ctx, plain, (size[0] * factor, size[1] * factor), detail_scale=float(factor))
+    b = blocks(big.astype(np.int32), factor)
+    return bool_any(np.ptp(b, axis=2) > EDGE_LEVELS)
+
+
+def bool_any(spread: np.ndarray) -> np.ndarray:
+    return np.asarray(spread.any(axis=-1), dtype=bool)
+
+
+def error(image: np.ndarray, reference: np.ndarray, mask: np.ndarray | None = None) -> float:
+    """Mean absolute difference in 8-bit levels over `mask` (all pixels when None)."""
+    diff = np.abs(image.astype(np.float64) - reference).mean(axis=-1)
+    return float(diff[mask].mean() if mask is not None else diff.mean())
+
+
+def _with(world: World, **render: object) -> World:
+    """A copy of `world` with some render settings changed (the original is untouched)."""
+    out = copy.deepcopy(world)
+    out.render = replace(out.render, **render)
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from game.systems.render import RenderSystem, create_headless
+    from game.systems.render.antialias import SAMPLES
+
+    load = os.getloadavg()[0]
+    size = QUICK_SIZE if args.quick else SIZE
+    world = scene_at(Path(args.config), SIM_TIME)
+    ctx, fbo = create_headless(size)
+    vp = (0, 0, *size)
+    methods = [m for m in METHODS if SAMPLES.get(m, 0) <= ctx.max_samples]
+    renderers = {m: RenderSystem(ctx) for m in methods}
+    worlds = {m: _with(world, antialias=m) for m in methods}
+    auto = renderers[methods[0]].antialias.method(Antialias.AUTO)
+
+    def draw(m: Antialias):  # noqa: ANN202 - a closure for time_frames
+        return lambda: renderers[m].update(worlds[m], fbo, vp)
+
+    times = time_frames(ctx, {m: draw(m) for m in methods}, QUICK_FRAMES if args.quick else FRAMES)
+    reference = supersampled(ctx, world, size)
+    mask = edge_mask(ctx, world, size)
+    rows = []
+    for m in methods:
+        image = render(ctx, worlds[m], size)
+        rows.append(
+            Row(
+                m,
+                statistics.median(times[m]),
+                error(image, reference, mask),
+                error(image, reference),
+            )
+        )
+        renderers[m].release()
+    off = rows[0]
+    for r in rows:
+        print(
+            f"{r.method.value:6s} {r.ms:6.1f} ms (+{r.cost(off):5.2f})  edge error "
+            f"{r.edge_error:5.2f} levels (/{off.edge_error / max(r.edge_error, 1e-9):.1f})",
+            flush=True,
+        )
+    info = {
+        "renderer": str(ctx.info.get("GL_RENDERER", "?")),
+        "size": f"{size[0]}x{size[1]}",
+        "lights": len(world.lights),
+        "edges": int(mask.sum()),
+        "load": (load, os.getloadavg()[0]),
+        "auto": auto.value,
+        "cpus": os.cpu_count() or 1,
+    }
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    write_csv(rows, out / "antialias.csv")
+    (out / "antialias.md").write_text(markdown(rows, info), encoding="utf-8")
+    print(f"wrote {out / 'antialias.csv'}, {out / 'antialias.md'}")
+    return 0
+
+
+def write_csv(rows: list[Row], path: Path) -> None:
+    off = rows[0]
+    with path.open("w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(
+            ["method", "frame_ms", "cost_ms", "edge_error", "edge_error_vs_off", "frame_error"]
+        )
+        for r in rows:
+            w.writerow(
+                [
+                    r.method.value,
+                    f"{r.ms:.2f}",
+                    f"{r.cost(off):.2f}",
+                    f"{r.edge_error:.3f}",
+                    f"{off.edge_error / max(r.edge_error, 1e-9):.2f}",
+                    f"{r.frame_error:.3f}",
+                ]
+            )
+
+
+def markdown(rows: list[Row], info: dict[str, object]) -> str:
+    off = rows[0]
+    load = info["load"]
+    assert isinstance(load, tuple)
+    lines = [
+        f"Antialiasing against speed: {info['renderer']}, {info['size']}, default scene at "
+        f"t = {SIM_TIME} s ({info['lights']} lights). Time: median frame over {FRAMES} rounds, "
+        "every method once a round, ctx.finish() inside the timing. Error: mean absolute "
+        f"difference (8-bit levels) from a {FACTOR * FACTOR}x-supersampled render of the same "
+        f"frame over its {info['edges']} edge pixels (geometric edges: module docstring of "
+        f"game/commands/bench_antialias.py), and over the whole frame. {info['cpus']} CPUs, "
+        f"load average {load[0]:.1f} -> {load[1]:.1f}. `auto` here is {info['auto']}.",
+        "",
+        "| method | frame ms | cost ms | cost % | edge error | off / method | frame error |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r.method.value} | {r.ms:.1f} | {r.cost(off):+.2f} | "
+            f"{100 * r.cost(off) / off.ms:+.0f} % | {r.edge_error:.2f} | "
+            f"{off.edge_error / max(r.edge_error, 1e-9):.1f}x | {r.frame_error:.3f} |"
+        )
+    return "\n".join(lines) + "\n"

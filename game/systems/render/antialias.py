@@ -1,0 +1,296 @@
+"""Antialiasing of the finished frame, shared by this renderer and the benchmark baseline.
+
+Methods (`Antialias` in the config):
+- GPAA, geometric post-process AA: the edges the picture shows (edges.py) are drawn as lines
+  over the frame, each blending the pixels it crosses with their neighbour across the edge
+  by the covered fraction (shaders/gpaa.*). Its cost follows the edge pixels, not the
+  frame's: on a CPU rasterizer, where a full-screen pass costs as much as the floor, it is
+  the only method that stays cheap. It smooths geometric edges only (not textures,
+  highlights or objects thinner than a pixel).
+- FXAA: a full-screen pass over the frame (shaders/fxaa.frag): any luma edge, no geometry.
+- MSAA 2x/4x/8x: the scene is drawn into a multisampled target and resolved; exact coverage
+  for every edge, thin ones included; cheap on a GPU, about 2.5x the frame on llvmpipe.
+- AUTO: GPAA on a software rasterizer, MSAA 4x on a GPU.
+
+`begin` gives the framebuffer and viewport the scene is drawn into, `end` finishes the frame
+into the destination (`dest` bound with its viewport afterwards; depth test, culling and
+blending off).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import moderngl
+import numpy as np
+
+from game.config.schema import Antialias
+from game.systems.render.camera import gl_bytes
+from game.systems.render.edges import visible_edges
+from game.systems.render.frame import ScreenQuad, Viewport
+from game.systems.render.meshes import GpuMesh
+from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.resources import Resources
+from game.systems.render.scene import Part, View
+
+#: Renderer strings of software rasterizers (GL_RENDERER), where AUTO means GPAA.
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "swiftshader")
+#: Samples of each MSAA method.
+SAMPLES = {Antialias.MSAA2: 2, Antialias.MSAA4: 4, Antialias.MSAA8: 8}
+#: GPAA lines move toward the eye by this fraction of their distance for the depth test.
+EDGE_BIAS = 0.015
+
+
+@dataclass(frozen=True)
+class EdgeSource:
+    """A mesh drawn this frame at `model` (GPAA finds its edges)."""
+
+    mesh: GpuMesh
+    model: np.ndarray
+
+
+def edge_sources(parts: Sequence[Part[Any]]) -> list[EdgeSource]:
+    """Each drawn (mesh, item) once (the floor's top and sides are two parts)."""
+    seen: set[tuple[int, int]] = set()
+    out = []
+    for part in parts:
+        key = (id(part.mesh), id(part.item))
+        if key not in seen:
+            seen.add(key)
+            out.append(EdgeSource(part.mesh, part.item.model))
+    return out
+
+
+def is_software(renderer: str) -> bool:
+    """Whether a GL_RENDERER string names a CPU rasterizer."""
+    name = renderer.lower()
+    return any(s in name for s in SOFTWARE_RENDERERS)
+
+
+class Antialiasing:
+    """Runs the frame's antialiasing method; owns its targets (`release()` frees them)."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        ctx = res.ctx
+        self.software = is_software(str(ctx.info.get("GL_RENDERER", "")))
+        self.max_samples = int(ctx.max_samples)
+        self._quad = ScreenQuad(res, programs)
+        self._fxaa = programs.get("fxaa", vertex="screen")
+        self._quad_vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
+        self._fxaa_vao = res.vertex_array(self._fxaa, [(self._quad_vbo, "2f", "in_position")])
+        self._gpaa = programs.get("gpaa")
+        self._lines: moderngl.Buffer | None = None
+        self._lines_vao: moderngl.VertexArray | None = None
+        self._lines_cap = 0
+        #: The frame's offscreen target (MSAA, FXAA) or the copy GPAA samples.
+        self._target: tuple[object, ...] = ()
+        self._target_key: tuple[object, ...] = ()
+        self._resolve: tuple[object, ...] = ()
+        self._resolve_size = (0, 0)
+        #: Why the last frame used another method than asked ("" when none).
+        self.note = ""
+
+    def method(self, asked: Antialias) -> Antialias:
+        """The method a setting means on this context: AUTO resolved, MSAA held to the
+        context's sample count."""
+        self.note = ""
+        if asked is Antialias.AUTO:
+            if self.software or self.max_samples < 4:
+                return Antialias.GPAA
+            return Antialias.MSAA4
+        samples = SAMPLES.get(asked)
+        if samples is not None and samples > self.max_samples:
+            usable = [m for m, n in SAMPLES.items() if n <= self.max_samples]
+            fallback = usable[-1] if usable else Antialias.GPAA
+            self.note = (
+                f"antialias {asked.value}: this GL context has at most {self.max_samples} "
+                f"samples (GL_MAX_SAMPLES); using {fallback.value}"
+            )
+            return fallback
+        return asked
+
+    def begin(
+        self, method: Antialias, dest: moderngl.Framebuffer, viewport: Viewport
+    ) -> tuple[moderngl.Framebuffer, Viewport]:
+        """Where the scene is drawn: `dest` itself (off, GPAA) or an offscreen target of the
+        viewport's size (MSAA, FXAA), with the viewport to draw it in."""
+        vx, vy, vw, vh = viewport
+        if method in SAMPLES:
+            fbo = self._offscreen(("msaa", vw, vh, SAMPLES[method]))
+            return fbo, (0, 0, vw, vh)
+        if method is Antialias.FXAA:
+            return self._offscreen(("fxaa", vw, vh)), (0, 0, vw, vh)
+        if method is not Antialias.GPAA:
+            self._drop_target()
+        return dest, viewport
+
+    def end(
+        self,
+        method: Antialias,
+        dest: moderngl.Framebuffer,
+        viewport: Viewport,
+        sources: Sequence[EdgeSource],
+        view: View,
+    ) -> int:
+        """Finish the frame into `dest` within `viewport`; returns the draws it made."""
+        ctx = self._res.ctx
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        if method in SAMPLES:
+            return self._resolve_msaa(dest, viewport)
+        if method is Antialias.FXAA:
+            fbo, color = self._target[0], self._target[1]
+            assert isinstance(fbo, moderngl.Framebuffer) and isinstance(color, moderngl.Texture)
+            dest.use()
+            ctx.viewport = viewport
+            ctx.disable(moderngl.DEPTH_TEST)
+            color.use(0)
+            set_uniform(self._fxaa, "u_image", 0)
+            set_uniform(self._fxaa, "u_rect", (-1.0, -1.0, 2.0, 2.0))
+            set_uniform(self._fxaa, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
+            set_uniform(self._fxaa, "u_texel", (1.0 / viewport[2], 1.0 / viewport[3]))
+            self._fxaa_vao.render(moderngl.TRIANGLE_STRIP)
+            return 1
+        if method is Antialias.GPAA:
+            return self._edges(dest, viewport, sources, view)
+        return 0
+
+    def release(self) -> None:
+        self._drop_target()
+        self._drop_resolve()
+        self._res.release(self._lines_vao)
+        self._res.release(self._lines)
+        self._lines = self._lines_vao = None
+        self._lines_cap = 0
+
+    # ------------------------------------------------------------------------------------
+    def _offscreen(self, key: tuple[object, ...]) -> moderngl.Framebuffer:
+        """The frame's offscreen target for `key` (kind, w, h[, samples]), kept while the
+        key stays the same."""
+        if key != self._target_key:
+            self._drop_target()
+            res = self._res
+            size = (int(key[1]), int(key[2]))  # type: ignore[call-overload]
+            if key[0] == "msaa":
+                samples = int(key[3])  # type: ignore[call-overload]
+                color: moderngl.Texture | moderngl.Renderbuffer = res.renderbuffer(
+                    size, 4, samples=samples
+                )
+                depth = res.depth_renderbuffer(size, samples=samples)
+            elif key[0] == "fxaa":
+                color = res.texture(size, 4)
+                color.filter = (moderngl.LINEAR, moderngl.LINEAR)
+                color.repeat_x = color.repeat_y = False
+                depth = res.depth_renderbuffer(size)
+            else:  # "copy": what GPAA samples; no depth
+                color = res.texture(size, 4)
+                color.filter = (moderngl.LINEAR, moderngl.LINEAR)
+                color.repeat_x = color.repeat_y = False
+                fbo = res.framebuffer([color])
+                self._target, self._target_key = (fbo, color), key
+                return fbo
+            fbo = res.framebuffer([color], depth)
+            self._target, self._target_key = (fbo, color, depth), key
+        fbo = self._target[0]
+        assert isinstance(fbo, moderngl.Framebuffer)
+        return fbo
+
+    def _drop_target(self) -> None:
+        for obj in self._target:
+            self._res.release(obj)
+        self._target, self._target_key = (), ()
+
+    def _drop_resolve(self) -> None:
+        for obj in self._resolve:
+            self._res.release(obj)
+        self._resolve, self._resolve_size = (), (0, 0)
+
+    def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
+        """Resolve the multisampled frame into `dest`: a blit when the viewport starts at
+        the origin (the blit copies from (0, 0)), else through a texture and a quad."""
+        ctx = self._res.ctx
+        fbo = self._target[0]
+        assert isinstance(fbo, moderngl.Framebuffer)
+        vx, vy, vw, vh = viewport
+        if vx == 0 and vy == 0:
+            self._drop_resolve()
+            ctx.copy_framebuffer(dest, fbo)
+            dest.use()
+            ctx.viewport = viewport
+            ctx.disable(moderngl.DEPTH_TEST)
+            return 1
+        if self._resolve_size != (vw, vh):
+            self._drop_resolve()
+            tex = self._res.texture((vw, vh), 4)
+            tex.repeat_x = tex.repeat_y = False
+            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._resolve = (self._res.framebuffer([tex]), tex)
+            self._resolve_size = (vw, vh)
+        rfbo, tex = self._resolve
+        assert isinstance(rfbo, moderngl.Framebuffer) and isinstance(tex, moderngl.Texture)
+        ctx.copy_framebuffer(rfbo, fbo)
+        dest.use()
+        ctx.viewport = viewport
+        ctx.disable(moderngl.DEPTH_TEST)
+        self._quad.draw(tex)
+        return 2
+
+    def _edges(
+        self,
+        dest: moderngl.Framebuffer,
+        viewport: Viewport,
+        sources: Sequence[EdgeSource],
+        view: View,
+    ) -> int:
+        """GPAA: copy the frame, then draw the visible edges over it sampling the copy."""
+        ctx = self._res.ctx
+        groups: dict[int, tuple[GpuMesh, list[np.ndarray]]] = {}
+        for src in sources:
+            groups.setdefault(id(src.mesh), (src.mesh, []))[1].append(src.model)
+        parts = [
+            visible_edges(mesh.edges, models, view.eye, mesh.closed)
+            for mesh, models in groups.values()
+        ]
+        lines = np.concatenate(parts) if parts else np.zeros((0, 2, 3))
+        dest.use()
+        ctx.viewport = viewport
+        if not len(lines):
+            ctx.disable(moderngl.DEPTH_TEST)
+            return 0
+        vx, vy, vw, vh = viewport
+        copy = self._offscreen(("copy", vx + vw, vy + vh))
+        ctx.copy_framebuffer(copy, dest)
+        data = np.empty((len(lines), 2, 6), dtype="f4")
+        data[:, 0, :3] = data[:, 1, 3:] = lines[:, 0]
+        data[:, 0, 3:] = data[:, 1, :3] = lines[:, 1]
+        raw = data.tobytes()
+        if len(raw) > self._lines_cap:
+            self._res.release(self._lines_vao)
+            self._res.release(self._lines)
+            self._lines_cap = max(len(raw) * 2, 1 << 16)
+            self._lines = self._res.buffer(reserve=self._lines_cap, dynamic=True)
+            self._lines_vao = self._res.vertex_array(
+                self._gpaa, [(self._lines, "3f 3f", "in_position", "in_other")]
+            )
+        assert self._lines is not None and self._lines_vao is not None
+        self._lines.write(raw)
+        color = self._target[1]
+        assert isinstance(color, moderngl.Texture)
+        prog = self._gpaa
+        dest.use()
+        ctx.viewport = viewport
+        color.use(0)
+        set_uniform(prog, "u_frame", 0)
+        set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
+        set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
+        set_uniform(prog, "u_viewport", tuple(float(v) for v in viewport))
+        set_uniform(prog, "u_bias", EDGE_BIAS)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<="
+        self._lines_vao.render(moderngl.LINES, vertices=2 * len(lines))
+        ctx.depth_func = "<"
+        ctx.disable(moderngl.DEPTH_TEST)
+        return 1

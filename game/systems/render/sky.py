@@ -1,0 +1,125 @@
+"""The backdrop behind the scene: the background colour, or a gradient sky over a ground.
+
+`SkyMode.SOLID` is the background colour (the frame's clear colour, as given). With
+`SkyMode.GRADIENT` one full-screen triangle at the far plane is drawn after the scene with a
+LEQUAL depth test (only pixels nothing covers are shaded; shaders/sky.*): a sky from the
+`horizon` colour to the `background` colour at the zenith with a glow toward the first
+light, and a ground plane just below the floor that carries the floor's texture on, tinted
+by the `ground` colour, lit like the floor (no shadows) and fading into the horizon.
+Both renderers (this one and the benchmark baseline) draw it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import moderngl
+import numpy as np
+
+from game.assets.meshgen import FLOOR_UV_TILES
+from game.config.schema import SkyMode
+from game.systems.render.camera import gl_bytes
+from game.systems.render.colour import linear_rgb
+from game.systems.render.items import DrawItem
+from game.systems.render.limits import ALBEDO_UNIT
+from game.systems.render.modes import tone_map_define
+from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.resources import Resources
+from game.systems.render.scene import View, exposure_scale
+from game.systems.render.shadows import light_direction
+from game.systems.render.textures import TextureCache
+from game.world.components import DirectionalLight, RenderSettings
+
+#: The ground plane without a floor: its height, material terms and texture scale.
+GROUND_Y = 0.0
+DEFAULT_KA, DEFAULT_KD = 0.25, 0.7
+#: Ground beyond this distance (m) is mostly haze: 1 - 1/e of the way to the horizon colour.
+FOG_DISTANCE = 40.0
+#: How bright the glow toward the first light is, per unit of its power.
+GLOW = 0.35
+
+
+class Sky:
+    """Draws the backdrop; `clear_color` is what the frame is cleared to first."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        self._vao: moderngl.VertexArray | None = None
+
+    @staticmethod
+    def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
+        """The clear colour: the background (display values, shown as given)."""
+        bg = rs.background
+        return (float(bg[0]), float(bg[1]), float(bg[2]), 1.0)
+
+    def draw(
+        self,
+        rs: RenderSettings,
+        view: View,
+        items: Sequence[DrawItem],
+        lights: Sequence[DirectionalLight],
+        textures: TextureCache,
+    ) -> int:
+        """Draw the sky and ground over the pixels the scene left empty (the bound target,
+        its depth buffer holding the scene). `lights` are linear. Returns the draw count."""
+        if rs.sky is not SkyMode.GRADIENT:
+            return 0
+        ctx = self._res.ctx
+        prog = self._programs.get("sky", {"TONE_MAP": tone_map_define(rs.tone_map)})
+        if self._vao is None:
+            self._vao = self._res.vertex_array(prog, [])
+        floor = next((it for it in items if it.floor), None)
+        set_uniform(prog, "u_inv_view_proj", gl_bytes(np.linalg.inv(view.view_proj)))
+        set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
+        set_uniform(prog, "u_zenith", linear_rgb(rs.background))
+        horizon = linear_rgb(rs.horizon)
+        set_uniform(prog, "u_horizon", horizon)
+        if lights:
+            first = lights[0]
+            set_uniform(prog, "u_glow_dir", tuple(float(v) for v in -light_direction(first)))
+            glow = np.asarray(first.color) * first.power * GLOW
+            set_uniform(prog, "u_glow", tuple(float(v) for v in glow))
+        else:
+            set_uniform(prog, "u_glow_dir", (0.0, 0.0, 0.0))
+            set_uniform(prog, "u_glow", (0.0, 0.0, 0.0))
+        ka, kd = DEFAULT_KA, DEFAULT_KD
+        ground_y, uv = GROUND_Y, (1.0, 0.0, 1.0, 0.0)
+        texture = textures.get(None)
+        if floor is not None:
+            ka, kd = float(floor.material.ka), float(floor.material.kd)
+            ground_y, uv = _floor_frame(floor)
+            texture = textures.get(floor.material.texture)
+        irradiance = np.zeros(3)
+        for lt in lights:
+            irradiance += np.asarray(lt.color) * lt.power * max(-float(light_direction(lt)[1]), 0.0)
+        light = float(rs.ambient) * ka + kd * irradiance
+        set_uniform(prog, "u_ground_y", ground_y)
+        set_uniform(prog, "u_ground_albedo", linear_rgb(rs.ground))
+        set_uniform(prog, "u_ground_light", tuple(float(v) for v in light))
+        set_uniform(prog, "u_ground_uv", uv)
+        set_uniform(prog, "u_fog", 1.0 / FOG_DISTANCE)
+        set_uniform(prog, "u_exposure", exposure_scale(rs.exposure))
+        set_uniform(prog, "u_albedo", ALBEDO_UNIT)
+        texture.use(ALBEDO_UNIT)
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
+        ctx.depth_func = "<="
+        self._vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.depth_func = "<"
+        return 1
+
+    def release(self) -> None:
+        self._res.release(self._vao)
+        self._vao = None
+
+
+def _floor_frame(floor: DrawItem) -> tuple[float, tuple[float, float, float, float]]:
+    """The ground's height (the floor slab's bottom) and the floor top face's UV mapping as
+    world x, z -> u, v (the shipped floor mesh: FLOOR_UV_TILES across its extent)."""
+    m = floor.model
+    cx, cy, cz = float(m[0, 3]), float(m[1, 3]), float(m[2, 3])
+    sx, sy, sz = floor.size
+    a = FLOOR_UV_TILES[0] / sx
+    c = -FLOOR_UV_TILES[1] / sz
+    return cy - sy / 2, (a, FLOOR_UV_TILES[0] / 2 - cx * a, c, FLOOR_UV_TILES[1] / 2 - cz * c)
