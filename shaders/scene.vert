@@ -26,6 +26,7 @@ uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
 uniform vec3 u_eye;
 uniform float u_shininess;
+uniform vec2 u_uv_scale;  // the floor: texture repeats a metre whatever its size; else 1, 1
 
 #if NUM_LIGHTS > 0
 uniform vec3 u_to_light[NUM_LIGHTS];
@@ -56,7 +57,7 @@ void main() {
     vec3 n = normalize(u_normal_matrix * in_normal);
     v_world = world.xyz;
     v_normal = n;
-    v_uv = in_uv;
+    v_uv = in_uv * u_uv_scale;
 #if NUM_LIGHTS > 0
 #if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
     FOR_EACH_LIGHT(LIGHT_SPACE)

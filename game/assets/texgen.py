@@ -91,17 +91,18 @@ def ball(size: int = 512) -> np.ndarray:
 
 
 def floor(size: int = 256) -> np.ndarray:
-    """Two-by-two stone tiles with grout lines and a little mottling (tiles 0.5 m on the
-    shipped floor, whose texture repeats once a metre)."""
+    """Two-by-two stone tiles with grout lines and a little mottling (tiles 0.5 m: the
+    renderer repeats the floor's texture once a metre). Two warm greys close together, so
+    the floor reads as stone without competing with the wood and the ball."""
     y, x = np.mgrid[0:size, 0:size] / size
     checker = ((np.floor(x * 2) + np.floor(y * 2)) % 2)[..., None]
     mottle = fractal_noise((size, size), (8, 8), 4, seed=5)[..., None] - 0.5
-    a = np.array([0.62, 0.62, 0.60])
-    b = np.array([0.42, 0.43, 0.45])
-    img = a * (1 - checker) + b * checker + 0.08 * mottle
+    a = np.array([0.68, 0.66, 0.62])
+    b = np.array([0.58, 0.57, 0.55])
+    img = a * (1 - checker) + b * checker + 0.07 * mottle
     edge = np.minimum(np.abs((x * 2) % 1 - 0.5), np.abs((y * 2) % 1 - 0.5))
     grout = (0.5 - edge) < 0.012
-    img[grout] = [0.25, 0.25, 0.26]
+    img[grout] = [0.36, 0.35, 0.33]
     return _to_u8(img)
 
 

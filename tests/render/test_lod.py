@@ -59,14 +59,17 @@ def test_a_small_ball_is_low_poly_and_a_close_one_full(ctx):
 
 
 def test_textured_objects_keep_their_full_mesh(ctx, tmp_path):
+    """A mesh file's low-poly variant has other UVs: textured, it stays full. Generated
+    boards share one box projection at every detail, so they go low-poly textured too."""
     from PIL import Image
 
     tex = tmp_path / "t.png"
     Image.new("RGB", (4, 4), (200, 100, 50)).save(tex)
+    ball = ball_entity(1, pos=(0.0, 1.0), radius=0.06, mat=material(texture=tex))
+    far = _camera_at(12.0)
+    assert _triangles(ctx, ball, far) == _triangles(ctx, ball, far, lod=False)
     board = board_entity(1, center=(0.0, 1.0), board=(1.4, 0.05, 0.8), mat=material(texture=tex))
-    assert _triangles(ctx, board, _camera_at(12.0)) == _triangles(
-        ctx, board, _camera_at(12.0), lod=False
-    )
+    assert _triangles(ctx, board, far) < _triangles(ctx, board, far, lod=False) / 4
 
 
 def test_lod_leaves_the_default_scene_picture_alone(ctx):

@@ -17,6 +17,7 @@ from typing import Generic, TypeVar
 import moderngl
 import numpy as np
 
+from game.assets.meshgen import FLOOR_UV_TILES, board_radius
 from game.config.schema import Look
 from game.errors import AssetError, UserError
 from game.systems.render.camera import (
@@ -46,10 +47,18 @@ FAR = 200.0
 #: Objects whose bounding sphere spans fewer pixels (radius) than this use their low-poly
 #: variant in the main pass ...
 LOD_PIXELS = 48.0
-#: ... or whose typical triangle (median shortest edge) is narrower than this on screen.
+#: ... or whose typical triangle (median shortest edge) is narrower than this on screen,
 LOD_EDGE_PIXELS = 2.0
+#: ... unless that would move a generated board's silhouette by more than this.
+LOD_SILHOUETTE_PIXELS = 1.0
 
 Key = TypeVar("Key", bound=Hashable)
+
+
+def floor_uv_scale(size: tuple[float, float, float]) -> tuple[float, float]:
+    """The shipped floor's top face spans FLOOR_UV_TILES texture repeats whatever its size:
+    scaled so the texture repeats once a metre (its tiles stay square on any floor)."""
+    return (size[0] / FLOOR_UV_TILES[0], size[2] / FLOOR_UV_TILES[1])
 
 
 def exposure_scale(ev: float) -> float:
@@ -161,19 +170,17 @@ class SceneDrawer:
         )
 
     def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:
-        """The full mesh, or its low-poly variant for an untextured object that covers few
-        pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
-        rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
-        2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
-        rounded edges (millimetre strips a few metres away) shade its outline many times.
-        A mesh drawn in its file's own materials keeps them (the stand-in has no parts)."""
+        """The full mesh, or its low-poly variant for an object that covers few pixels or
+        whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU rasterizer
+        every triangle costs at least a 4x4 block of fragment shading, so a 2,000-triangle
+        ball 30 pixels wide shades ~30x its pixel count, and a board's rounded edges
+        (millimetre strips a few metres away) shade its outline many times. Textured
+        objects keep their full mesh (a file's low-poly variant has other UVs), except
+        generated boards, whose variants share one box projection. A mesh drawn in its
+        file's own materials keeps them (the stand-in has no parts)."""
         full = self.meshes.of(item)
-        if (
-            item.floor
-            or item.material.texture is not None
-            or self.lod_pixels <= 0
-            or uses_file_look(item, full)
-        ):
+        textured = item.material.texture is not None and item.rounding is None
+        if item.floor or textured or self.lod_pixels <= 0 or uses_file_look(item, full):
             return full
         box = transform_points(item.model, full.corners)
         centre = box.mean(axis=0)
@@ -188,6 +195,12 @@ class SceneDrawer:
             math.hypot(m[0, 1], m[1, 1], m[2, 1]),
             math.hypot(m[0, 2], m[1, 2], m[2, 2]),
         )
+        if item.rounding is not None:
+            # The low-poly board cuts each rounded corner by a chord, (1 - cos 45 deg) of
+            # the radius inside the arc: keep the silhouette within a pixel of the collider.
+            sag = (1 - math.sqrt(0.5)) * board_radius(item.size, item.rounding)
+            if sag / dist * ppr > LOD_SILHOUETTE_PIXELS:
+                return full
         if (
             radius / dist * ppr < self.lod_pixels
             or full.typical_edge(scale) / dist * ppr < LOD_EDGE_PIXELS
@@ -244,6 +257,7 @@ class SceneDrawer:
             set_uniform(prog, "u_kd", float(mat.kd))
             set_uniform(prog, "u_ks", float(mat.ks))
             set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
+            set_uniform(prog, "u_uv_scale", floor_uv_scale(item.size) if item.floor else (1.0, 1.0))
             if mesh.closed:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = "back"

@@ -16,7 +16,6 @@ from collections.abc import Sequence
 import moderngl
 import numpy as np
 
-from game.assets.meshgen import FLOOR_UV_TILES
 from game.config.schema import SkyMode
 from game.systems.render.camera import gl_bytes
 from game.systems.render.colour import linear_rgb
@@ -115,11 +114,10 @@ class Sky:
 
 
 def _floor_frame(floor: DrawItem) -> tuple[float, tuple[float, float, float, float]]:
-    """The ground's height (the floor slab's bottom) and the floor top face's UV mapping as
-    world x, z -> u, v (the shipped floor mesh: FLOOR_UV_TILES across its extent)."""
+    """The ground's height (the floor slab's bottom) and the floor top face's texture
+    mapping (one repeat a metre, `scene.floor_uv_scale`) as world x, z -> u, v, so the
+    ground continues the floor's tiles."""
     m = floor.model
     cx, cy, cz = float(m[0, 3]), float(m[1, 3]), float(m[2, 3])
     sx, sy, sz = floor.size
-    a = FLOOR_UV_TILES[0] / sx
-    c = -FLOOR_UV_TILES[1] / sz
-    return cy - sy / 2, (a, FLOOR_UV_TILES[0] / 2 - cx * a, c, FLOOR_UV_TILES[1] / 2 - cz * c)
+    return cy - sy / 2, (1.0, sx / 2 - cx, -1.0, sz / 2 + cz)

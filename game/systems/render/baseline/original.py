@@ -6,8 +6,9 @@ with an orthographic projection fitted to the whole scene's bounds. The main pas
 every fragment against every map with a hand-written bilinear 2x2 PCF (16 texel fetches
 a light, light-space position per fragment; shaders/baseline/). Everything else is the
 same code as this renderer's (scene.SceneDrawer: meshes, level of detail, the draw loop,
-the lighting shader), so the comparison measures the shadow method alone. It draws the
-scene only: no render scale, gizmos or debug views.
+the lighting shader; the output pipeline: tone map and encode, sky.Sky, antialias.
+Antialiasing), so the comparison measures the shadow method alone. It draws the scene
+only: no render scale, gizmos or debug views.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS, ShadingMode, ToneMap
+from game.systems.render.antialias import Antialiasing, edge_sources
 from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, ortho, transform_points
 from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
@@ -96,6 +98,7 @@ class OriginalRenderer:
         self.scene = SceneDrawer(ctx, mesh_loader)
         self._packed = TargetSet(self.scene.res, self._new_map)
         self.sky = Sky(self.scene.res, self.scene.programs)
+        self.antialias = Antialiasing(self.scene.res, self.scene.programs)
         self._programs: dict[OriginalKey, moderngl.Program] = {}
 
     @property
@@ -114,10 +117,12 @@ class OriginalRenderer:
         shadows = bool(rs.shadows and lights)
         if shadows:
             self._shadow_pass(items, lights, rs.shadow_map_size)
-        target.use()
-        ctx.viewport = vp
-        target.clear(*Sky.clear_color(rs), depth=1.0, viewport=vp)
-        view = self.scene.view(world.camera, vp)
+        method = self.antialias.method(rs.antialias)
+        draw_to, svp = self.antialias.begin(method, target, vp)
+        draw_to.use()
+        ctx.viewport = svp
+        draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
+        view = self.scene.view(world.camera, svp)
         parts = []
         for item in items:
             mesh = self.scene.lod_mesh(item, view)
@@ -135,6 +140,7 @@ class OriginalRenderer:
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
         draws += self.sky.draw(rs, view, items, lights, self.scene.textures)
+        draws += self.antialias.end(method, target, vp, edge_sources(parts), view)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
         return FrameStats(
