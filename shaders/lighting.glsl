@@ -4,9 +4,9 @@
 // header has the formula) weighted by VIS(i), its shadow visibility, which the including
 // shader defines before main() expands ADD_LIGHT there with `albedo`, `color`, `n`, `v`.
 
-in vec3 v_world;
-in vec3 v_normal;
-in vec2 v_uv;
+centroid in vec3 v_world;
+centroid in vec3 v_normal;
+centroid in vec2 v_uv;
 
 uniform sampler2D u_albedo;
 uniform vec3 u_color;
@@ -21,7 +21,7 @@ uniform vec3 u_eye;
 uniform vec3 u_to_light[NUM_LIGHTS];
 uniform vec3 u_radiance[NUM_LIGHTS];
 #ifdef SHADING_GOURAUD
-in vec2 v_terms[NUM_LIGHTS];
+centroid in vec2 v_terms[NUM_LIGHTS];
 #endif
 
 // Flat: the face normal from screen-space derivatives; else the interpolated normal,

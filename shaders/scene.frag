@@ -28,7 +28,7 @@ uniform sampler2D u_mask[NUM_GROUPS];
 uniform vec4 u_mask_rect[NUM_GROUPS];
 uniform vec2 u_mask_texel;
 #elif SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
-in vec3 v_ls[NUM_LIGHTS];
+centroid in vec3 v_ls[NUM_LIGHTS];
 uniform sampler2DShadow u_shadow[SHADOW_TEXTURES];
 uniform vec2 u_shadow_texel;
 #if MAPS_PER_TEXTURE > 1

@@ -33,16 +33,16 @@ uniform vec3 u_to_light[NUM_LIGHTS];
 #if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
 uniform mat4 u_shadow_matrix[NUM_LIGHTS];
 uniform float u_normal_offset[NUM_LIGHTS];
-out vec3 v_ls[NUM_LIGHTS];
+centroid out vec3 v_ls[NUM_LIGHTS];
 #endif
 #ifdef SHADING_GOURAUD
-out vec2 v_terms[NUM_LIGHTS];
+centroid out vec2 v_terms[NUM_LIGHTS];
 #endif
 #endif
 
-out vec3 v_world;
-out vec3 v_normal;
-out vec2 v_uv;
+centroid out vec3 v_world;
+centroid out vec3 v_normal;
+centroid out vec2 v_uv;
 
 #define LIGHT_SPACE(i) { \
     float ndl_ = clamp(dot(n, u_to_light[i]), 0.0, 1.0); \

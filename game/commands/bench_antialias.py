@@ -4,11 +4,13 @@ The default scene at t = SIM_TIME, 1280x720. Time: one frame of every method per
 in rotation (`bench_lights.time_frames`, ctx.finish() inside), medians over the rounds.
 Error: against a 16x-supersampled render of the same frame — antialiasing off at 4x the
 width and the height, the same meshes (`SceneDrawer.detail_scale`), each 4x4 block of
-display values averaged (as an RGBA8 multisample resolve averages). Edge pixels are those
-whose 16 samples span more than EDGE_LEVELS levels in some channel in a supersampled
-render without shadows and textures: silhouettes and creases, the edges antialiasing is
-for, not shadow or texture detail. The error is the mean absolute difference over the edge
-pixels and the three channels, in 8-bit levels.
+display values averaged (as an RGBA8 multisample resolve averages). Edge pixels are the
+silhouettes: pixels whose 16 samples show more than one surface (two objects, or an object
+and the backdrop) in a supersampled render that gives every object one flat colour of its
+own. That leaves out shading inside a surface (a board's rounded bevel turning from lit
+top to shaded front within a pixel, highlights), shadow and texture detail, which no
+method here changes. The error is the mean absolute difference over the edge pixels and
+the three channels, in 8-bit levels.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ import numpy as np
 
 from game.commands.bench_lights import time_frames
 from game.commands.bench_shadows import scene_at
-from game.config.schema import Antialias
+from game.config.schema import Antialias, SkyMode, ToneMap
+from game.world.components import Material
 from game.world.world import World
 
 SIZE = (1280, 720)
@@ -35,7 +38,6 @@ SIM_TIME = 1.8
 FACTOR = 4
 FRAMES = 21
 QUICK_FRAMES = 3
-EDGE_LEVELS = 24
 METHODS = (
     Antialias.OFF,
     Antialias.GPAA,
@@ -98,17 +100,32 @@ def supersampled(
 def edge_mask(
     ctx: moderngl.Context, world: World, size: tuple[int, int], factor: int = FACTOR
 ) -> np.ndarray:
-    """Pixels a geometric edge crosses (module docstring), as an (H, W) bool array."""
-    plain = _with(world, antialias=Antialias.OFF, shadows=False)
-    for entity in plain.entities:
-        entity.material.texture = None
-    big = render(ctx, plain, (size[0] * factor, size[1] * factor), detail_scale=float(factor))
+    """Silhouette pixels (module docstring), as an (H, W) bool array: those whose samples
+    in a supersampled render with every object one flat colour of its own show more than
+    one colour."""
+    flat = _with(
+        world,
+        antialias=Antialias.OFF,
+        shadows=False,
+        sky=SkyMode.SOLID,
+        background=(0.0, 0.0, 0.0),
+        tone_map=ToneMap.NONE,
+        exposure=0.0,
+        ambient=1.0,
+    )
+    flat.lights = []
+    for i, entity in enumerate(flat.entities, start=1):
+        entity.material = Material(
+            color=((i * 37 % 251) / 255, (i * 91 % 251) / 255, (40 + i * 53 % 211) / 255),
+            texture=None,
+            ka=1.0,
+            kd=0.0,
+            ks=0.0,
+            shininess=1.0,
+        )
+    big = render(ctx, flat, (size[0] * factor, size[1] * factor), detail_scale=float(factor))
     b = blocks(big.astype(np.int32), factor)
-    return bool_any(np.ptp(b, axis=2) > EDGE_LEVELS)
-
-
-def bool_any(spread: np.ndarray) -> np.ndarray:
-    return np.asarray(spread.any(axis=-1), dtype=bool)
+    return np.asarray((b != b[:, :, :1]).any(axis=(2, 3)), dtype=bool)
 
 
 def error(image: np.ndarray, reference: np.ndarray, mask: np.ndarray | None = None) -> float:
@@ -209,7 +226,7 @@ def markdown(rows: list[Row], info: dict[str, object]) -> str:
         f"t = {SIM_TIME} s ({info['lights']} lights). Time: median frame over {FRAMES} rounds, "
         "every method once a round, ctx.finish() inside the timing. Error: mean absolute "
         f"difference (8-bit levels) from a {FACTOR * FACTOR}x-supersampled render of the same "
-        f"frame over its {info['edges']} edge pixels (geometric edges: module docstring of "
+        f"frame over its {info['edges']} edge pixels (silhouettes: module docstring of "
         f"game/commands/bench_antialias.py), and over the whole frame. {info['cpus']} CPUs, "
         f"load average {load[0]:.1f} -> {load[1]:.1f}. `auto` here is {info['auto']}.",
         "",

@@ -2,10 +2,11 @@
 
 Methods (`Antialias` in the config):
 - GPAA, geometric post-process AA: the edges the picture shows (edges.py) are drawn as lines
-  over the frame, each blending the pixels it crosses with their neighbour across the edge
-  by the covered fraction (shaders/gpaa.*). Its cost follows the edge pixels, not the
-  frame's: on a CPU rasterizer, where a full-screen pass costs as much as the floor, it is
-  the only method that stays cheap. It smooths geometric edges only (not textures,
+  over the frame (and one pixel to either side), each blending the pixels it cuts with
+  their neighbour across the edge by the exact area the edge cuts off (shaders/gpaa.*).
+  Its cost follows the edge pixels, not the frame's: on a CPU rasterizer, where a
+  full-screen pass costs as much as the floor, it is the only method that stays cheap.
+  It smooths geometric edges only (not textures,
   highlights or objects thinner than a pixel).
 - FXAA: a full-screen pass over the frame (shaders/fxaa.frag): any luma edge, no geometry.
 - MSAA 2x/4x/8x: the scene is drawn into a multisampled target and resolved; exact coverage
@@ -290,7 +291,7 @@ class Antialiasing:
         set_uniform(prog, "u_bias", EDGE_BIAS)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<="
-        self._lines_vao.render(moderngl.LINES, vertices=2 * len(lines))
+        self._lines_vao.render(moderngl.LINES, vertices=2 * len(lines), instances=3)
         ctx.depth_func = "<"
         ctx.disable(moderngl.DEPTH_TEST)
         return 1

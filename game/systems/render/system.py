@@ -99,7 +99,7 @@ class RenderSystem:
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
         self.overlay = PhysicsOverlay(self.res, programs)
-        self.sky = Sky(self.res, programs)
+        self.sky = Sky(self.res, programs, image_loader)
         self.antialias = Antialiasing(self.res, programs)
         self.auto_scale = AutoScale()
         self.floor_shadows = floor_shadows
@@ -183,7 +183,7 @@ class RenderSystem:
             self._frame_uniforms(prog, key, view, world, terms)
 
         draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
-        draws += self.sky.draw(rs, view, items, lights, self.scene.textures)
+        draws += self.sky.draw(rs, view, items, lights)
         draws += self.antialias.end(method, dest, dvp, edge_sources(parts), view)
         if svp != dvp:
             view = self.scene.view(cam, dvp)

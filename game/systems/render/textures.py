@@ -15,6 +15,7 @@ import numpy as np
 
 from game.assets.image import ImageData, load_image
 from game.errors import AssetError
+from game.systems.render.colour import srgb_to_linear
 from game.systems.render.resources import Resources
 
 #: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
@@ -38,17 +39,22 @@ class TextureCache:
         anisotropy: float = 1.0,
         loader: ImageLoader = default_loader,
         keep_frames: int = 120,
+        srgb: bool = True,
     ) -> None:
         self._res = resources
         self._loader = loader
         self._anisotropy = max(1.0, min(anisotropy, MAX_ANISOTROPY))
         self._keep = keep_frames
+        #: sRGB textures (sampling decodes to linear); False keeps display values.
+        self._format = SRGB8_ALPHA8 if srgb else None
+        #: Each loaded image's mean colour in linear light (rgb).
+        self.means: dict[Path, np.ndarray] = {}
         self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
         self._frame = 0
         #: Files that could not be used: path -> the AssetError's message (drawn white).
         self.failed: dict[Path, str] = {}
         self.white = resources.texture(
-            (1, 1), 4, bytes([255, 255, 255, 255]), internal_format=SRGB8_ALPHA8
+            (1, 1), 4, bytes([255, 255, 255, 255]), internal_format=self._format
         )
 
     def get(self, path: Path | None) -> moderngl.Texture:
@@ -61,11 +67,13 @@ class TextureCache:
             if key in self.failed:
                 return self.white
             try:
-                tex = self.upload(np.asarray(self._loader(key).rgba, dtype=np.uint8))
+                rgba = np.asarray(self._loader(key).rgba, dtype=np.uint8)
+                tex = self.upload(rgba)
             except AssetError as exc:
                 # A bad file picked at run time must not stop the frame: draw the colour.
                 self.failed[key] = str(exc)
                 return self.white
+            self.means[key] = srgb_to_linear(rgba[..., :3] / 255.0).mean(axis=(0, 1))
         else:
             tex = hit[0]
         self._textures[key] = (tex, self._frame)
@@ -75,7 +83,7 @@ class TextureCache:
         """An sRGB RGBA8 texture with a full mip chain, trilinear + anisotropic filtering."""
         h, w = rgba.shape[:2]
         tex = self._res.texture(
-            (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=SRGB8_ALPHA8
+            (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=self._format
         )
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
@@ -87,3 +95,4 @@ class TextureCache:
         stale = [p for p, (_, used) in self._textures.items() if self._frame - used > self._keep]
         for path in stale:
             self._res.release(self._textures.pop(path)[0])
+            self.means.pop(path, None)

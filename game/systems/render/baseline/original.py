@@ -139,7 +139,7 @@ class OriginalRenderer:
             self._frame_uniforms(prog, key, view, world, terms)
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
-        draws += self.sky.draw(rs, view, items, lights, self.scene.textures)
+        draws += self.sky.draw(rs, view, items, lights)
         draws += self.antialias.end(method, target, vp, edge_sources(parts), view)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
