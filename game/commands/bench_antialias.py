@@ -78,6 +78,9 @@ def render(
         return read_pixels(fbo, (0, 0, *size))
     finally:
         renderer.release()
+        # moderngl binds the last bound framebuffer again after creating objects: leave
+        # none bound (0) before freeing this one.
+        ctx.detect_framebuffer(0).use()
         fbo.release()
 
 

@@ -101,9 +101,11 @@ def test_dropped_image_textures_the_selection(
     world: World, bindings, editor: Editor, env: Env
 ) -> None:
     world.ui.selected = Selection.swing(2)
+    before = [s.material.texture for s in world.swings]
+    assert before[2] != env.textures[1]
     assert _input(bindings, editor).on_file_drop(world, [str(env.textures[1])])
     assert world.swings[2].material.texture == env.textures[1]
-    assert all(s.material.texture is None for i, s in enumerate(world.swings) if i != 2)
+    assert all(s.material.texture == before[i] for i, s in enumerate(world.swings) if i != 2)
 
 
 def test_swings_selection_edits_every_swing(world: World, editor: Editor) -> None:

@@ -17,6 +17,7 @@ import pytest
 from app_drive import app_on, click, fire, frames, press, slide
 
 from game import DEFAULT_SCENE
+from game.assets import WOOD_TEXTURE
 from game.config.loader import load_scene
 from game.config.writer import atomic_write
 from game.systems.hud.panel import edited
@@ -75,18 +76,21 @@ def test_shipped_textures_are_saved_by_name_and_the_file_can_move(
     with app_on(scene, tmp_path) as app:
         fire(app, "select_swings")
         fire(app, "texture_next")
+        picked = app.world.swings[0].material.texture
         fire(app, "ball_faster", 2)
         press(app, "CTRL+S")
         frames(app)
         saved = app.saved[-1]
+    assert picked is not None and picked.parent == WOOD_TEXTURE.parent  # a shipped one
     text = saved.read_text(encoding="utf-8")
-    assert text.count('texture = "wood"') == 5 and ".png" not in text and "../" not in text
+    name = picked.stem
+    assert text.count(f'texture = "{name}"') == 5 and ".png" not in text and "../" not in text
     moved = tmp_path / "far" / "away" / "moved.toml"
     moved.parent.mkdir(parents=True)
     shutil.move(saved, moved)
     cfg = load_scene(moved)
     assert all(s.material.texture is not None for s in cfg.swings)
-    assert all(s.material.texture.name == "wood.png" for s in cfg.swings)
+    assert all(s.material.texture.name == picked.name for s in cfg.swings)
     data = tomllib.loads(text)
     assert data["simulation"]["ball_speed"] == 1.5625  # the multiplier is its own key...
     original = tomllib.loads(DEFAULT_SCENE.read_text(encoding="utf-8"))

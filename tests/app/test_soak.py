@@ -70,6 +70,7 @@ def test_600_scripted_frames(tmp_path) -> None:
     )
     win = app.window
     counts = []
+    textures = [e.material.texture for e in app.world.entities]
     try:
         for frame in range(600):
             phase = frame % 100
@@ -92,7 +93,7 @@ def test_600_scripted_frames(tmp_path) -> None:
                 counts.append(app.gl_object_count())
         w = app.world
         assert len(w.lights) == 2
-        assert [e.material.texture for e in w.entities] == [None] * len(w.entities)
+        assert [e.material.texture for e in w.entities] == textures  # cycled back
         assert w.clock.steps > 0 and not w.clock.paused
     finally:
         app.release()

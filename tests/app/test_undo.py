@@ -83,7 +83,9 @@ def test_every_edit_undone_gives_the_saved_file_back_byte_for_byte(
         assert "camera view" in kinds
         edited = _save(app)
         assert edited != original and not history.dirty
-        assert 'texture = "wood"' in edited and "red.png" in edited
+        shipped = app.world.swings[0].material.texture
+        assert shipped is not None and f'texture = "{shipped.stem}"' in edited
+        assert "red.png" in edited
         assert "ball_speed = " in edited
         press(app, "CTRL+Z")  # undo after save: dirty again
         frames(app)

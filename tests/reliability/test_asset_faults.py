@@ -474,7 +474,7 @@ def test_every_command_refuses_a_broken_swing_mesh_with_the_same_line(tmp_path: 
     text = DEFAULT_SCENE.read_text(encoding="utf-8")
     head, sep, rest = text.partition("[[swing]]")
     swings = rest.split("[[swing]]")
-    swings[2] = swings[2].rstrip() + f'\nmesh = "{horse.as_posix()}"\n\n'
+    swings[2] = f'\nmesh = "{horse.as_posix()}"' + swings[2]  # a key of [[swing]] itself
     scene = tmp_path / "scene.toml"
     scene.write_text(head + sep + "[[swing]]".join(swings), encoding="utf-8")
     with pytest.raises(AssetKeyError) as refused:

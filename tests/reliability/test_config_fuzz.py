@@ -160,12 +160,12 @@ def test_simulate_runs_or_exits_2_naming_the_file(tmp_path: Path, data: bytes) -
 def test_mutants_mostly_load_so_the_commands_really_run(tmp_path: Path) -> None:
     """Guard on the generator itself: a fuzzer whose scenes never load tests nothing."""
     ran = 0
-    for seed in range(40):
+    for seed in range(60):  # about a quarter load (107 of the first 400 seeds)
         rng = random.Random(seed)
         path = tmp_path / f"m{seed}.toml"
         path.write_bytes(mutant(rng.randrange))
         ran += check_simulate(path, tmp_path / "out.json")
-    assert 10 <= ran <= 38, ran
+    assert 10 <= ran <= 58, ran
 
 
 #: Seeds of `mutant` for the subprocess spot check: 1 and 5 load (and render and play),

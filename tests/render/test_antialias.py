@@ -14,15 +14,16 @@ from game.config.schema import Antialias, SkyMode, ToneMap
 from game.systems.render.antialias import EdgeSource, edge_sources, is_software
 from game.world.components import Camera, DirectionalLight
 
-SIZE = (480, 270)
+SIZE = (1280, 720)
 LIGHTS = [
     DirectionalLight((-0.3, -1.0, -0.5), 2.0, (1.0, 0.96, 0.88)),
     DirectionalLight((0.5, -0.8, -0.6), 0.4, (0.6, 0.7, 1.0)),
 ]
-#: Edge error of "off" over each method's at least: MSAA's 4 samples and GPAA's analytic
-#: coverage of straight edges cut it by more than 3x (1280x720 default scene: 3.3x and
-#: 4.2x); FXAA, which has only the picture's luma to go on, by a little.
-GAIN = {Antialias.GPAA: 3.0, Antialias.MSAA4: 2.5, Antialias.FXAA: 1.1}
+#: Edge error of "off" over each method's, at least (measured here: 5.0x, 2.9x, 1.5x).
+#: GPAA's area coverage of straight edges is near exact and llvmpipe's MSAA has 4 samples
+#: (2x is drawn as 4x); FXAA has only the picture's luma to go on. The default method must
+#: cut the error 3x.
+GAIN = {Antialias.GPAA: 3.0, Antialias.MSAA4: 2.5, Antialias.FXAA: 1.2}
 
 
 def _world():
@@ -71,7 +72,7 @@ def _edge_error(ctx, truth, method: Antialias) -> float:
 
 def test_the_scene_has_edges_to_antialias(ctx, truth):
     _, _, mask = truth
-    assert 1500 < mask.sum() < 0.2 * SIZE[0] * SIZE[1]
+    assert 2000 < mask.sum() < 0.05 * SIZE[0] * SIZE[1]
     assert _edge_error(ctx, truth, Antialias.OFF) > 6.0
 
 
@@ -83,14 +84,17 @@ def test_each_method_cuts_the_edge_error(ctx, truth, method):
 
 
 def test_antialiasing_leaves_flat_areas_alone(ctx, truth):
-    """Away from edges (2 px clear of any edge pixel) GPAA and MSAA change nothing."""
-    world, _, mask = truth
-    near = mask.copy()
-    for dy in (-2, -1, 0, 1, 2):
-        for dx in (-2, -1, 0, 1, 2):
-            near |= np.roll(np.roll(mask, dy, 0), dx, 1)
+    """Where the picture without antialiasing already equals the supersampled one (two
+    pixels clear of any pixel that does not), GPAA and MSAA change nothing."""
+    world, reference, _ = truth
     world.render.antialias = Antialias.OFF
     off = render(ctx, world, SIZE).astype(int)
+    detail = np.abs(off - reference).max(axis=-1) > 1.5
+    near = detail.copy()
+    for dy in (-2, -1, 0, 1, 2):
+        for dx in (-2, -1, 0, 1, 2):
+            near |= np.roll(np.roll(detail, dy, 0), dx, 1)
+    assert (~near).mean() > 0.5
     for method in (Antialias.GPAA, Antialias.MSAA4):
         world.render.antialias = method
         img = render(ctx, world, SIZE).astype(int)

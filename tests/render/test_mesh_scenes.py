@@ -4,7 +4,8 @@ over. Scenes are TOML files loaded by the real loader; the truths are computed h
 files' bytes and the camera's matrices, not by the mesh loader.
 
 With no lights, ambient 1 and ka = 1, a pixel is exactly its albedo (shaders/lighting.glsl:
-I = ambient ka albedo + sum over lights), so a colour from the file can be read back.
+I = ambient ka albedo + sum over lights; with tone map "none" at exposure 0 the output's
+sRGB encode undoes the albedo's decode), so a colour from the file can be read back.
 """
 
 from __future__ import annotations
@@ -57,6 +58,12 @@ fov_y = {FOV}
 [scene]
 background = [0.0, 0.0, 0.0]
 ambient = 1.0
+
+[render]
+tone_map = "none"
+exposure = 0.0
+sky = "solid"
+antialias = "off"
 """
     path = tmp_path / "scene.toml"
     path.write_text(text, encoding="utf-8")
