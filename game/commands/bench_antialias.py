@@ -22,6 +22,7 @@ import os
 import statistics
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import moderngl
 import numpy as np
@@ -137,7 +138,7 @@ def error(image: np.ndarray, reference: np.ndarray, mask: np.ndarray | None = No
     return float(diff[mask].mean() if mask is not None else diff.mean())
 
 
-def _with(world: World, **render: object) -> World:
+def _with(world: World, **render: Any) -> World:
     """A copy of `world` with some render settings changed (the original is untouched)."""
     out = copy.deepcopy(world)
     out.render = replace(out.render, **render)

@@ -195,9 +195,9 @@ class Antialiasing:
                 return fbo
             fbo = res.framebuffer([color], depth)
             self._target, self._target_key = (fbo, color, depth), key
-        fbo = self._target[0]
-        assert isinstance(fbo, moderngl.Framebuffer)
-        return fbo
+        held = self._target[0]
+        assert isinstance(held, moderngl.Framebuffer)
+        return held
 
     def _drop_target(self) -> None:
         for obj in self._target:
@@ -230,13 +230,13 @@ class Antialiasing:
             tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._resolve = (self._res.framebuffer([tex]), tex)
             self._resolve_size = (vw, vh)
-        rfbo, tex = self._resolve
-        assert isinstance(rfbo, moderngl.Framebuffer) and isinstance(tex, moderngl.Texture)
+        rfbo, resolved = self._resolve
+        assert isinstance(rfbo, moderngl.Framebuffer) and isinstance(resolved, moderngl.Texture)
         ctx.copy_framebuffer(rfbo, fbo)
         dest.use()
         ctx.viewport = viewport
         ctx.disable(moderngl.DEPTH_TEST)
-        self._quad.draw(tex)
+        self._quad.draw(resolved)
         return 2
 
     def _edges(
