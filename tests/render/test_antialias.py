@@ -11,7 +11,8 @@ from helpers_render import ball_entity, board_entity, floor_entity, make_world, 
 
 from game.commands.bench_antialias import edge_mask, error, render, supersampled
 from game.config.schema import Antialias, SkyMode, ToneMap
-from game.systems.render.antialias import EdgeSource, edge_sources, is_software
+from game.systems.render.antialias import EdgeSource, edge_sources
+from game.systems.render.context import is_software
 from game.world.components import Camera, DirectionalLight
 
 SIZE = (1280, 720)

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
-from game.systems.render.context import RenderError, check_capabilities
+from game.systems.render.context import RenderError, check_capabilities, texture_anisotropy
 
 #: What a minimal GL 3.3 context reports, but for a texture size the renderer can use.
 GL33 = {
@@ -68,3 +69,36 @@ def test_shader_includes_expand_in_place_and_refuse_loops(tmp_path):
     with pytest.raises(RenderError, match="cannot be read"):
         (tmp_path / "d.frag").write_text('#include "missing.glsl"\n')
         source("d.frag", None, tmp_path)
+
+
+class AnisoContext:
+    """What texture_anisotropy reads: the renderer's name and the extension's limit."""
+
+    def __init__(self, renderer: str) -> None:
+        self.info = {"GL_RENDERER": renderer}
+        self.extensions = {"GL_EXT_texture_filter_anisotropic"}
+        self.max_anisotropy = 16.0
+
+
+@pytest.mark.parametrize(
+    "renderer,want",
+    [
+        ("llvmpipe (LLVM 15.0.6, 256 bits)", 1.0),
+        ("SwiftShader Device (LLVM 10.0.0)", 1.0),
+        ("NVIDIA GeForce RTX 3060/PCIe/SSE2", 16.0),
+        ("Mesa Intel(R) UHD Graphics 620 (KBL GT2)", 16.0),
+    ],
+)
+def test_textures_are_anisotropic_on_a_gpu_and_trilinear_on_a_cpu(renderer, want):
+    assert texture_anisotropy(AnisoContext(renderer)) == want  # type: ignore[arg-type]
+
+
+def test_the_scene_textures_use_the_contexts_anisotropy(ctx):
+    from game.systems.render import RenderSystem
+
+    renderer = RenderSystem(ctx)
+    try:
+        texture = renderer.scene.textures.upload(np.zeros((4, 4, 4), np.uint8))
+        assert texture.anisotropy == texture_anisotropy(ctx)
+    finally:
+        renderer.release()

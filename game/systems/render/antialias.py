@@ -29,6 +29,7 @@ import numpy as np
 
 from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
+from game.systems.render.context import is_software
 from game.systems.render.edges import visible_edges
 from game.systems.render.frame import ScreenQuad, Viewport
 from game.systems.render.meshes import GpuMesh
@@ -36,8 +37,6 @@ from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.scene import Part, View
 
-#: Renderer strings of software rasterizers (GL_RENDERER), where AUTO means GPAA.
-SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "swiftshader")
 #: Samples of each MSAA method.
 SAMPLES = {Antialias.MSAA2: 2, Antialias.MSAA4: 4, Antialias.MSAA8: 8}
 #: GPAA lines move toward the eye by this fraction of their distance for the depth test.
@@ -62,12 +61,6 @@ def edge_sources(parts: Sequence[Part[Any]]) -> list[EdgeSource]:
             seen.add(key)
             out.append(EdgeSource(part.mesh, part.item.model))
     return out
-
-
-def is_software(renderer: str) -> bool:
-    """Whether a GL_RENDERER string names a CPU rasterizer."""
-    name = renderer.lower()
-    return any(s in name for s in SOFTWARE_RENDERERS)
 
 
 class Antialiasing:

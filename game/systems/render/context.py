@@ -112,6 +112,26 @@ def check_limits(limits: GlLimits) -> None:
             )
 
 
+#: GL_RENDERER substrings of CPU rasterizers.
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "swiftshader")
+
+
+def is_software(renderer: str) -> bool:
+    """Whether a GL_RENDERER string names a CPU rasterizer."""
+    name = renderer.lower()
+    return any(s in name for s in SOFTWARE_RENDERERS)
+
+
+def texture_anisotropy(ctx: moderngl.Context) -> float:
+    """The anisotropy albedo textures are filtered with: the context's most on a GPU, where
+    it is nearly free; 1 (trilinear) on a CPU rasterizer, where llvmpipe's anisotropic path
+    cost 35 ms of an 83 ms frame (the default scene at 1280x720, 2 lights: the floor seen
+    to the distance) for detail far from the ball."""
+    if is_software(str(ctx.info.get("GL_RENDERER", ""))):
+        return 1.0
+    return max_anisotropy(ctx)
+
+
 def max_anisotropy(ctx: moderngl.Context) -> float:
     """The largest anisotropy the context allows (1.0 when the extension is missing)."""
     names = ctx.extensions

@@ -28,7 +28,7 @@ from game.systems.render.camera import (
     transform_points,
 )
 from game.systems.render.colour import linear_rgb
-from game.systems.render.context import max_anisotropy
+from game.systems.render.context import texture_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.limits import ALBEDO_UNIT
@@ -131,7 +131,7 @@ class SceneDrawer:
         self.ctx = ctx
         self.res = Resources(ctx)
         self.programs = Programs(self.res)
-        self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
+        self.textures = TextureCache(self.res, texture_anisotropy(ctx), image_loader)
         self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables level of detail.
