@@ -5,9 +5,9 @@
 // which the including shader defines before main() expands ADD_LIGHT there with `albedo`,
 // `color`, `n`, `v`.
 
-in vec3 v_world;
-in vec3 v_normal;
-in vec2 v_uv;
+centroid in vec3 v_world;
+centroid in vec3 v_normal;
+centroid in vec2 v_uv;
 
 uniform sampler2D u_albedo;
 uniform vec3 u_color;
@@ -23,7 +23,7 @@ uniform vec3 u_eye;
 #define TO_LIGHT(i) u_light_block.to_light[i].xyz
 #define RADIANCE(i) u_light_block.radiance[i].rgb
 #ifdef SHADING_GOURAUD
-in vec2 v_terms[NUM_LIGHTS];
+centroid in vec2 v_terms[NUM_LIGHTS];
 #endif
 
 // Flat: the face normal from screen-space derivatives; else the interpolated normal,

@@ -14,6 +14,7 @@
 // - NONE: no look-ups (every visibility is 1).
 
 #include "lighting.glsl"
+#include "output.glsl"
 
 #if NUM_LIGHTS > 0
 #if SHADOW_PATH == SHADOW_PATH_FLOOR_LIGHT
@@ -28,7 +29,7 @@ uniform sampler2D u_mask[NUM_GROUPS];
 uniform vec4 u_mask_rect[NUM_GROUPS];
 uniform vec2 u_mask_texel;
 #elif SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
-in vec3 v_ls[NUM_LIGHTS];
+centroid in vec3 v_ls[NUM_LIGHTS];
 uniform sampler2DShadow u_shadow[SHADOW_TEXTURES];
 uniform vec2 u_shadow_texel;
 #endif
@@ -133,5 +134,5 @@ void main() {
     FOR_EACH_LIGHT(ADD_LIGHT)
 #endif
 #endif
-    f_color = vec4(color, 1.0);
+    f_color = vec4(to_display(color), 1.0);
 }

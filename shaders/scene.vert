@@ -26,20 +26,21 @@ uniform mat3 u_normal_matrix;
 uniform mat4 u_view_proj;
 uniform vec3 u_eye;
 uniform float u_shininess;
+uniform vec2 u_uv_scale;  // the floor: texture repeats a metre whatever its size; else 1, 1
 
 #if NUM_LIGHTS > 0
 #include "lights.glsl"
 #if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
-out vec3 v_ls[NUM_LIGHTS];
+centroid out vec3 v_ls[NUM_LIGHTS];
 #endif
 #ifdef SHADING_GOURAUD
-out vec2 v_terms[NUM_LIGHTS];
+centroid out vec2 v_terms[NUM_LIGHTS];
 #endif
 #endif
 
-out vec3 v_world;
-out vec3 v_normal;
-out vec2 v_uv;
+centroid out vec3 v_world;
+centroid out vec3 v_normal;
+centroid out vec2 v_uv;
 
 #define LIGHT_SPACE(i) { \
     float ndl_ = clamp(dot(n, u_light_block.to_light[i].xyz), 0.0, 1.0); \
@@ -54,7 +55,7 @@ void main() {
     vec3 n = normalize(u_normal_matrix * in_normal);
     v_world = world.xyz;
     v_normal = n;
-    v_uv = in_uv;
+    v_uv = in_uv * u_uv_scale;
 #if NUM_LIGHTS > 0
 #if SHADOW_PATH == SHADOW_PATH_DEPTH_MAPS
     FOR_EACH_LIGHT(LIGHT_SPACE)

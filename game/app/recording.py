@@ -41,12 +41,14 @@ from typing import Any
 import pymunk
 
 from game import __version__
-from game.config.schema import ShadingMode, SwingKind
+from game.assets.placement import Fit, Up
+from game.config.schema import BoardCollider, Look, ShadingMode, SwingKind
 from game.config.writer import atomic_write
 from game.errors import UserError
 from game.world.components import Answer, Prompt, Selection, Target
 from game.world.digest import state_hash
 from game.world.edits import Assign, Outcome
+from game.world.grab import Grab, Held
 from game.world.world import World
 
 FORMAT = "swingball-recording"
@@ -65,8 +67,10 @@ def register(cls: type) -> type:
     return cls
 
 
-for _cls in (Assign, Selection, Target, ShadingMode, SwingKind, Answer, Prompt):
+for _cls in (Assign, Selection, Target, ShadingMode, SwingKind, Answer, Prompt, Grab, Held):
     register(_cls)
+for _kind in (BoardCollider, Look, Fit, Up):  # in the rows of an undone swing_add
+    register(_kind)
 
 
 def encode(value: Any) -> Any:

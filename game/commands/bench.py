@@ -1,5 +1,5 @@
-"""`swingball bench physics|lights|overhead|shadows`: each prints and writes a speed-against-error
-table."""
+"""`swingball bench physics|lights|overhead|shadows|antialias`: each prints and writes a
+speed-against-error table."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ SUITES = {
     "lights": "game.commands.bench_lights",
     "overhead": "game.commands.bench_overhead",
     "shadows": "game.commands.bench_shadows",
+    "antialias": "game.commands.bench_antialias",
 }
 
 

@@ -7,18 +7,23 @@ from dataclasses import replace
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
+    Antialias,
     BallConfig,
+    BoardCollider,
     CameraConfig,
     FloorConfig,
     LightConfig,
     MaterialConfig,
+    MeshConfig,
     RenderConfig,
     SceneConfig,
     SceneSettings,
     ShadingMode,
     SimulationConfig,
+    SkyMode,
     SwingConfig,
     SwingKind,
+    ToneMap,
 )
 from game.world.components import (
     BallBody,
@@ -87,9 +92,11 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     )
 
 
-def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
+def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
+    """A swing's physical parameters and start state from its file table; with `same_shape`
+    (a body of the same mesh, size and mass), its collider rather than one made again."""
     angle = math.radians(cfg.angle)
-    body = SwingBody(
+    return SwingBody(
         kind=SwingKind(cfg.kind),
         board=cfg.board,
         corner_radius=cfg.corner_radius,
@@ -104,8 +111,14 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         center=cfg.center,
         initial_angle=angle,
         angle=angle,
-        collider=board_collider(cfg),
+        collider=board_collider(cfg) if same_shape is None else same_shape.collider,
+        mesh=cfg.mesh,
+        scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
+
+
+def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
+    body = swing_body(cfg)
     pose = body.board_pose()
     return Entity(
         id=entity_id,
@@ -116,6 +129,54 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
         swing=body,
     )
+
+
+def update_swing(entity: Entity, cfg: SwingConfig) -> None:
+    """Give a swing entity the table `cfg` (same kind), keeping how it moves now: its rod
+    angle and rate stay, everything else (layout, start angle, material, mesh) is cfg's."""
+    old = entity.swing
+    assert old is not None and old.kind == cfg.kind
+    mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
+    # A mesh outline's collider depends on the mesh, its size and the mass alone: kept when
+    # those are (a rod or tilt edit), made again (the mesh read) when they are not.
+    same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.board, old.mass)
+    keep = same and (old.collider is None) == (cfg.collider is BoardCollider.BOX)
+    body = swing_body(cfg, old if keep else None)
+    body.angle, body.omega = old.angle, old.omega
+    entity.swing = body
+    entity.material = material_from(cfg.material)
+    entity.mesh = mesh
+    entity.transform.teleport(body.board_pose())
+
+
+def swing_config(entity: Entity) -> SwingConfig:
+    """The scene-file table of a swing entity as it is now (its layout as edited)."""
+    s = entity.swing
+    assert s is not None
+    tilt, drive, angle = s.degrees()
+    return SwingConfig(
+        kind=s.kind,
+        mount=s.mount,
+        center=s.center,
+        rod_length=s.rod_length,
+        angle=angle,
+        damping=s.damping,
+        drive=drive,
+        board=s.board,
+        corner_radius=s.corner_radius,
+        tilt=tilt,
+        mass=s.mass,
+        friction=s.friction,
+        elasticity=s.elasticity,
+        collider=BoardCollider.BOX if s.collider is None else BoardCollider.OUTLINE,
+        mesh=board_mesh_of(entity),
+        material=material_to(entity.material),
+    )
+
+
+def board_mesh_of(entity: Entity) -> MeshConfig | None:
+    """A swing's mesh key as its file says it (None: the shipped board as always drawn)."""
+    return entity.swing.mesh if entity.swing is not None else None
 
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
@@ -165,6 +226,12 @@ def build_world(cfg: SceneConfig) -> World:
             gizmos=r.gizmos,
             background=cfg.scene.background,
             ambient=cfg.scene.ambient,
+            horizon=cfg.scene.horizon,
+            ground=cfg.scene.ground,
+            exposure=r.exposure,
+            tone_map=ToneMap(r.tone_map),
+            antialias=Antialias(r.antialias),
+            sky=SkyMode(r.sky),
         ),
         simulation=SimulationSettings(
             gravity=s.gravity,
@@ -199,19 +266,16 @@ def _camera_config(world: World) -> CameraConfig:
 def world_to_config(world: World) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited.
 
-    Physical layout (mounts, boards, spawn, meshes) comes from the config the world was built from;
-    what the user can change live (materials, colours, textures, lights, camera, speeds,
-    render settings) comes from the world.
+    The ball's and the floor's physical values come from the config the world was built
+    from; the swings (the chain as edited), materials, colours, textures, lights, camera,
+    speeds and render settings come from the world.
     """
     cfg = world.config
     ball = None
     ball_entity_ = world.ball
     if cfg.ball is not None and ball_entity_ is not None:
         ball = replace(cfg.ball, material=material_to(ball_entity_.material))
-    swings = tuple(
-        replace(sc, material=material_to(e.material))
-        for sc, e in zip(cfg.swings, world.swings, strict=True)
-    )
+    swings = tuple(swing_config(e) for e in world.swings)
     floor = None
     floor_e = world.floor
     if cfg.floor is not None and floor_e is not None:
@@ -235,7 +299,9 @@ def world_to_config(world: World) -> SceneConfig:
         lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
         camera=_camera_config(world),
         floor=floor,
-        scene=SceneSettings(background=r.background, ambient=r.ambient),
+        scene=SceneSettings(
+            background=r.background, ambient=r.ambient, horizon=r.horizon, ground=r.ground
+        ),
         render=RenderConfig(
             shading=r.shading,
             shadows=r.shadows,
@@ -245,5 +311,9 @@ def world_to_config(world: World) -> SceneConfig:
             auto_scale=r.auto_scale,
             target_fps=r.target_fps,
             gizmos=r.gizmos,
+            exposure=r.exposure,
+            tone_map=r.tone_map,
+            antialias=r.antialias,
+            sky=r.sky,
         ),
     )

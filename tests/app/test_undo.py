@@ -83,7 +83,9 @@ def test_every_edit_undone_gives_the_saved_file_back_byte_for_byte(
         assert "camera view" in kinds
         edited = _save(app)
         assert edited != original and not history.dirty
-        assert 'texture = "wood"' in edited and "red.png" in edited
+        shipped = app.world.swings[0].material.texture
+        assert shipped is not None and f'texture = "{shipped.stem}"' in edited
+        assert "red.png" in edited
         assert "ball_speed = " in edited
         press(app, "CTRL+Z")  # undo after save: dirty again
         frames(app)
@@ -167,7 +169,8 @@ def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: P
     with app_on(scene, tmp_path) as app:  # a still camera: only the user moves it
         w, h = app.world, app.history
         start = w.camera.position
-        drag(app, "LEFT", 0, (300, 300), [(10, 0)] * 3)
+        empty = (40, 560)  # a left drag from empty space orbits (from the ball it grabs it)
+        drag(app, "LEFT", 0, empty, [(10, 0)] * 3)
         fire(app, "zoom_in")
         assert w.camera.position != start and h.entries == [] and not h.dirty
         moved = w.camera.position
@@ -175,7 +178,7 @@ def test_camera_moves_are_view_until_a_view_is_recorded(scene: Path, tmp_path: P
         assert len(h.entries) == 1 and h.dirty
         fire(app, "record_view")  # nothing new to record
         assert len(h.entries) == 1
-        drag(app, "LEFT", 0, (300, 300), [(0, 12)] * 2)
+        drag(app, "LEFT", 0, empty, [(0, 12)] * 2)
         fire(app, "ka_up")
         press(app, "CTRL+Z")  # undoes ka: the camera stays where it was moved
         assert w.camera.position != moved

@@ -16,15 +16,16 @@ from helpers_render import (
     pendulum_entity,
     phong,
     phong_terms,
+    pixel,
+    srgb_decode,
     to_light,
     unit,
 )
 
-from game.assets.mesh import load_mesh
 from game.systems.render import FloorShadows, RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.items import build_items
+from game.systems.render.items import build_items, mesh_data
 from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadow_truth import penumbra_band, unproject
 from game.world.components import Camera, DirectionalLight
@@ -49,7 +50,7 @@ def _world_meshes(world):
     out: dict[int, list[trimesh.Trimesh]] = {}
     items, _ = build_items(world)
     for it in items:
-        data = load_mesh(it.mesh, it.size)
+        data = mesh_data(it)
         pos = data.positions @ it.model[:3, :3].T + it.model[:3, 3]
         out.setdefault(it.entity_id, []).append(trimesh.Trimesh(pos, data.indices, process=False))
     return {k: trimesh.util.concatenate(v) for k, v in out.items()}
@@ -126,11 +127,8 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
     v = unit(np.asarray(cam.position) - pts[valid])
     n = np.broadcast_to(normal, v.shape)
     d, s = phong_terms(n, v, to_light(LIGHT), MAT.shininess)
-    lit = phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s]) * 255
-    dark = (
-        phong(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s], vis=[np.zeros(len(d))])
-        * 255
-    )
+    lit = pixel(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s])
+    dark = pixel(MAT.color, MAT.ka, MAT.kd, MAT.ks, 1.0, [LIGHT], [d], [s], vis=[np.zeros(len(d))])
     shadowed = np.zeros(valid.shape, dtype=bool)
     shadowed[valid] = ((img[valid] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1) < 0.5
 
@@ -222,14 +220,14 @@ SUPERSAMPLE = 6
 
 @pytest.mark.parametrize("map_size", [128, 512])
 def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map_size):
-    """A pendulum's board top seen nearly edge-on (5 degrees, as a low camera sees the
-    chain's boards): one pixel covers a strip of the top ~10 cm deep, and the rods' shadows are lines 16 mm wide
-    across it. A camera sees each such pixel's average over the strip; point-sampled
-    shadows showed the lines as rows of dark dots (a pixel 80 % lit in truth drawn at
-    0-20 %), every one inside the one-texel band the pixel-centre tests leave out. Against
-    the truth averaged over SUPERSAMPLE^2 rays per pixel, no top pixel may be off by more
-    than 0.35 in visibility: four taps spread over the strip are off by at most about one
-    tap's weight (0.25) plus the sampling of the truth. The maps give the rods ~1.5 and
+    """A pendulum's board top seen nearly edge-on (5 degrees, as a low camera sees the chain's
+    boards): one pixel covers a strip of the top ~10 cm deep, and the rods' shadows are
+    lines 16 mm wide across it. A camera sees each such pixel's average over the strip;
+    point-sampled shadows showed the lines as rows of dark dots (a pixel 80 % lit in truth
+    drawn at 0-20 %), every one inside the one-texel band the pixel-centre tests leave out.
+    Against the truth averaged over SUPERSAMPLE^2 rays per pixel, no top pixel may be off by
+    more than 0.35 in visibility: four taps spread over the strip are off by at most about
+    one tap's weight (0.25) plus the sampling of the truth. The maps give the rods ~1.5 and
     ~6 texels."""
     size = (400, 225)
     swing = pendulum_entity(1, mount=(0.1, 2.0), rod_length=1.0, angle=0.04, tilt=-0.16, mat=WOOD)
@@ -286,9 +284,11 @@ def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map
 
     d = np.array([max(float(normal @ to_light(ROD_LIGHT)), 0.0)])
     s = np.zeros(1)
-    lit = phong(WOOD.color, WOOD.ka, WOOD.kd, WOOD.ks, 1.0, [ROD_LIGHT], [d], [s]) * 255
-    dark = phong(WOOD.color, WOOD.ka, WOOD.kd, WOOD.ks, 1.0, [ROD_LIGHT], [d], [s], vis=[s]) * 255
-    drawn = ((img[rows, cols] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
+    # Visibility is linear in linear light: the drawn pixels decoded from sRGB first.
+    lit = phong(WOOD.color, WOOD.ka, WOOD.kd, WOOD.ks, 1.0, [ROD_LIGHT], [d], [s])
+    dark = phong(WOOD.color, WOOD.ka, WOOD.kd, WOOD.ks, 1.0, [ROD_LIGHT], [d], [s], vis=[s])
+    linear = srgb_decode(img[rows, cols] / 255.0)
+    drawn = ((linear - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
 
     assert keep.sum() > 300
     assert 0.02 < 1.0 - truth[keep].mean() < 0.3, "the rods must shadow part of the top"

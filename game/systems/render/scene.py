@@ -17,6 +17,7 @@ from typing import Generic, TypeVar
 import moderngl
 import numpy as np
 
+from game.assets.meshgen import FLOOR_UV_TILES, board_radius
 from game.config.schema import Look
 from game.errors import AssetError, UserError
 from game.systems.render.camera import (
@@ -26,7 +27,8 @@ from game.systems.render.camera import (
     perspective,
     transform_points,
 )
-from game.systems.render.context import max_anisotropy
+from game.systems.render.colour import linear_rgb
+from game.systems.render.context import texture_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.light_block import LightBlock
@@ -46,10 +48,23 @@ FAR = 200.0
 #: Objects whose bounding sphere spans fewer pixels (radius) than this use their low-poly
 #: variant in the main pass ...
 LOD_PIXELS = 48.0
-#: ... or whose typical triangle (median shortest edge) is narrower than this on screen.
+#: ... or whose typical triangle (median shortest edge) is narrower than this on screen,
 LOD_EDGE_PIXELS = 2.0
+#: ... unless that would move a generated board's silhouette by more than this.
+LOD_SILHOUETTE_PIXELS = 1.0
 
 Key = TypeVar("Key", bound=Hashable)
+
+
+def floor_uv_scale(size: tuple[float, float, float]) -> tuple[float, float]:
+    """The shipped floor's top face spans FLOOR_UV_TILES texture repeats whatever its size:
+    scaled so the texture repeats once a metre (its tiles stay square on any floor)."""
+    return (size[0] / FLOOR_UV_TILES[0], size[2] / FLOOR_UV_TILES[1])
+
+
+def exposure_scale(ev: float) -> float:
+    """The multiplier of an exposure in stops."""
+    return float(2.0 ** float(ev))
 
 
 @dataclass(frozen=True)
@@ -118,13 +133,16 @@ class SceneDrawer:
         self.ctx = ctx
         self.res = Resources(ctx)
         self.programs = Programs(self.res)
-        self.textures = TextureCache(self.res, max_anisotropy(ctx), image_loader)
+        self.textures = TextureCache(self.res, texture_anisotropy(ctx), image_loader)
         self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
         #: The lights' uniforms for every scene program (written once a frame).
         self.lights = LightBlock(self.res)
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their
         #: low-poly variant in the main pass; 0 disables level of detail.
         self.lod_pixels = LOD_PIXELS
+        #: Levels of detail are picked as for a view this many times smaller: a render made
+        #: N times larger to be downsampled (a supersampled reference) draws the same meshes.
+        self.detail_scale = 1.0
         #: Frames finished (`end_frame`).
         self.frames = 0
 
@@ -156,19 +174,17 @@ class SceneDrawer:
         )
 
     def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:
-        """The full mesh, or its low-poly variant for an untextured object that covers few
-        pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
-        rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
-        2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
-        rounded edges (millimetre strips a few metres away) shade its outline many times.
-        A mesh drawn in its file's own materials keeps them (the stand-in has no parts)."""
+        """The full mesh, or its low-poly variant for an object that covers few pixels or
+        whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU rasterizer
+        every triangle costs at least a 4x4 block of fragment shading, so a 2,000-triangle
+        ball 30 pixels wide shades ~30x its pixel count, and a board's rounded edges
+        (millimetre strips a few metres away) shade its outline many times. Textured
+        objects keep their full mesh (a file's low-poly variant has other UVs), except
+        generated boards, whose variants share one box projection. A mesh drawn in its
+        file's own materials keeps them (the stand-in has no parts)."""
         full = self.meshes.of(item)
-        if (
-            item.floor
-            or item.material.texture is not None
-            or self.lod_pixels <= 0
-            or uses_file_look(item, full)
-        ):
+        textured = item.material.texture is not None and item.rounding is None
+        if item.floor or textured or self.lod_pixels <= 0 or uses_file_look(item, full):
             return full
         box = transform_points(item.model, full.corners)
         centre = box.mean(axis=0)
@@ -176,23 +192,32 @@ class SceneDrawer:
         radius = math.sqrt(float(ext @ ext)) / 2
         off = centre - view.eye
         dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
+        ppr = view.pixels_per_radian / self.detail_scale
         m = item.model
         scale = (
             math.hypot(m[0, 0], m[1, 0], m[2, 0]),
             math.hypot(m[0, 1], m[1, 1], m[2, 1]),
             math.hypot(m[0, 2], m[1, 2], m[2, 2]),
         )
+        if item.rounding is not None:
+            # The low-poly board cuts each rounded corner by a chord, (1 - cos 45 deg) of
+            # the radius inside the arc: keep the silhouette within a pixel of the collider.
+            sag = (1 - math.sqrt(0.5)) * board_radius(item.size, item.rounding)
+            if sag / dist * ppr > LOD_SILHOUETTE_PIXELS:
+                return full
         if (
-            radius / dist * view.pixels_per_radian < self.lod_pixels
-            or full.typical_edge(scale) / dist * view.pixels_per_radian < LOD_EDGE_PIXELS
+            radius / dist * ppr < self.lod_pixels
+            or full.typical_edge(scale) / dist * ppr < LOD_EDGE_PIXELS
         ):
             return self.meshes.of(item, MeshDetail.CASTER)
         return full
 
     def set_frame_uniforms(self, prog: moderngl.Program, view: View, world: World) -> None:
-        """The uniforms every scene program takes once a frame: camera and ambient; its
-        light block is pointed at `lights` (written by the renderer before `draw`)."""
+        """The uniforms every scene program takes once a frame: camera, ambient, exposure;
+        its light block is pointed at the lights (written, in linear light, by the renderer
+        before `draw`)."""
         set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
+        set_uniform(prog, "u_exposure", exposure_scale(world.render.exposure))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_ambient", float(world.render.ambient))
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
@@ -228,11 +253,12 @@ class SceneDrawer:
                 color = mat.color
             set_uniform(prog, "u_model", gl_bytes(item.model))
             set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
-            set_uniform(prog, "u_color", tuple(float(c) for c in color))
+            set_uniform(prog, "u_color", linear_rgb(color))
             set_uniform(prog, "u_ka", float(mat.ka))
             set_uniform(prog, "u_kd", float(mat.kd))
             set_uniform(prog, "u_ks", float(mat.ks))
             set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
+            set_uniform(prog, "u_uv_scale", floor_uv_scale(item.size) if item.floor else (1.0, 1.0))
             if mesh.closed:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = "back"

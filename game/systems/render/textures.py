@@ -1,6 +1,7 @@
 """GPU textures from image files: mipmapped, anisotropic where available, cached by path.
 
 Untextured materials bind a 1x1 white texture, so one shader multiplies colour by texture.
+Images are sRGB-encoded colour, so textures use an sRGB format: sampling returns linear.
 Textures no entity used for a while are freed, so swapping textures at run time cannot leak.
 """
 
@@ -14,10 +15,14 @@ import numpy as np
 
 from game.assets.image import ImageData, load_image
 from game.errors import AssetError
+from game.systems.render.colour import srgb_to_linear
 from game.systems.render.resources import Resources
 
 #: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
 MAX_ANISOTROPY = 16.0
+#: GL_SRGB8_ALPHA8: images hold sRGB-encoded colour; the GPU decodes texels to linear
+#: before filtering (and builds mipmaps in linear), so lighting sees linear albedo.
+SRGB8_ALPHA8 = 0x8C43
 #: path -> the image, `rgba` an (H, W, 4) uint8 array with row 0 at the bottom (raises
 #: AssetError for a file that cannot be used).
 ImageLoader = Callable[[Path], ImageData]
@@ -34,16 +39,23 @@ class TextureCache:
         anisotropy: float = 1.0,
         loader: ImageLoader = default_loader,
         keep_frames: int = 120,
+        srgb: bool = True,
     ) -> None:
         self._res = resources
         self._loader = loader
         self._anisotropy = max(1.0, min(anisotropy, MAX_ANISOTROPY))
         self._keep = keep_frames
+        #: sRGB textures (sampling decodes to linear); False keeps display values.
+        self._format = SRGB8_ALPHA8 if srgb else None
+        #: Each loaded image's mean colour in linear light (rgb).
+        self.means: dict[Path, np.ndarray] = {}
         self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
         self._frame = 0
         #: Files that could not be used: path -> the AssetError's message (drawn white).
         self.failed: dict[Path, str] = {}
-        self.white = resources.texture((1, 1), 4, bytes([255, 255, 255, 255]))
+        self.white = resources.texture(
+            (1, 1), 4, bytes([255, 255, 255, 255]), internal_format=self._format
+        )
 
     def get(self, path: Path | None) -> moderngl.Texture:
         """The texture for `path` (loading it on first use), or white for None."""
@@ -55,20 +67,24 @@ class TextureCache:
             if key in self.failed:
                 return self.white
             try:
-                tex = self.upload(np.asarray(self._loader(key).rgba, dtype=np.uint8))
+                rgba = np.asarray(self._loader(key).rgba, dtype=np.uint8)
+                tex = self.upload(rgba)
             except AssetError as exc:
                 # A bad file picked at run time must not stop the frame: draw the colour.
                 self.failed[key] = str(exc)
                 return self.white
+            self.means[key] = srgb_to_linear(rgba[..., :3] / 255.0).mean(axis=(0, 1))
         else:
             tex = hit[0]
         self._textures[key] = (tex, self._frame)
         return tex
 
     def upload(self, rgba: np.ndarray) -> moderngl.Texture:
-        """An RGBA8 texture with a full mip chain and trilinear + anisotropic filtering."""
+        """An sRGB RGBA8 texture with a full mip chain, trilinear + anisotropic filtering."""
         h, w = rgba.shape[:2]
-        tex = self._res.texture((w, h), 4, np.ascontiguousarray(rgba).tobytes())
+        tex = self._res.texture(
+            (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=self._format
+        )
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         tex.anisotropy = self._anisotropy
@@ -79,3 +95,4 @@ class TextureCache:
         stale = [p for p, (_, used) in self._textures.items() if self._frame - used > self._keep]
         for path in stale:
             self._res.release(self._textures.pop(path)[0])
+            self.means.pop(path, None)
