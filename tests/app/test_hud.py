@@ -4,6 +4,8 @@ backdrop over any background: measured on the pixels drawn."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pyglet
 import pytest
@@ -54,6 +56,8 @@ def _busy(app: App, lights: int = 16, messages: int = 5) -> None:
     w.render.gizmos = True
     for i in range(messages):
         app.input.say(w, LONG_MESSAGE if i == 0 else f"message {i}")
+    for message in w.ui.messages:  # shown for the whole test, however slow the machine
+        message.until = math.inf
 
 
 def _check_layout(app: App) -> dict[str, layout.Rect]:
