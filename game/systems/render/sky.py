@@ -53,6 +53,9 @@ class Sky:
         #: rasterizer many times the frame, and the distance it would sharpen is haze).
         self.textures = TextureCache(res, 1.0, image_loader, srgb=False)
         self._vao: moderngl.VertexArray | None = None
+        self._ibo: moderngl.Buffer | None = None
+        #: Each grid cell's two triangles (vertex indices, one row of 6 per cell).
+        self._cells = grid_cells(*GRID)
 
     @staticmethod
     def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
@@ -71,11 +74,18 @@ class Sky:
         its depth buffer holding the scene). `lights` are linear. Returns the draw count."""
         if rs.sky is not SkyMode.GRADIENT:
             return 0
+        floor = next((it for it in items if it.floor), None)
+        cells = self._cells
+        if floor is not None:
+            cells = cells[~cells_under_floor(floor, view.view_proj)]
+        if len(cells) == 0:
+            return 0  # the floor fills the picture: nothing left empty
         ctx = self._res.ctx
         prog = self._programs.get("sky")
         if self._vao is None:
             self._vao = self._grid(prog)
-        floor = next((it for it in items if it.floor), None)
+        assert self._ibo is not None
+        self._ibo.write(cells.astype("u4").tobytes())
         set_uniform(prog, "u_inv_view_proj", gl_bytes(np.linalg.inv(view.view_proj)))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_zenith", linear_rgb(rs.background))
@@ -106,24 +116,34 @@ class Sky:
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.depth_func = "<="
-        self._vao.render(moderngl.TRIANGLES)
+        self._vao.render(moderngl.TRIANGLES, vertices=cells.size)
         ctx.depth_func = "<"
         self.textures.end_frame()
         return 1
 
     def release(self) -> None:
         self._res.release(self._vao)
-        self._vao = None
+        self._res.release(self._ibo)
+        self._vao = self._ibo = None
 
     def _grid(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        """GRID[0] x GRID[1] quads over NDC -1..1."""
-        nx, ny = GRID
-        x, y = np.meshgrid(np.linspace(-1, 1, nx + 1), np.linspace(-1, 1, ny + 1))
-        vbo = self._res.buffer(np.stack([x, y], axis=-1).astype("f4").tobytes())
-        i = np.arange(ny)[:, None] * (nx + 1) + np.arange(nx)[None, :]
-        quads = np.stack([i, i + 1, i + nx + 2, i, i + nx + 2, i + nx + 1], axis=-1)
-        ibo = self._res.buffer(quads.astype("u4").tobytes())
-        return self._res.vertex_array(prog, [(vbo, "2f", "in_ndc")], ibo)
+        """GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
+        frame holds only the cells the floor leaves uncovered."""
+        vbo = self._res.buffer(grid_points(*GRID).astype("f4").tobytes())
+        self._ibo = self._res.buffer(reserve=self._cells.nbytes // 2, dynamic=True)
+        return self._res.vertex_array(prog, [(vbo, "2f", "in_ndc")], self._ibo)
+
+
+def grid_points(nx: int, ny: int) -> np.ndarray:
+    """The grid's (ny + 1) * (nx + 1) vertices in NDC, row by row from the bottom."""
+    x, y = np.meshgrid(np.linspace(-1, 1, nx + 1), np.linspace(-1, 1, ny + 1))
+    return np.stack([x.ravel(), y.ravel()], axis=-1)
+
+
+def grid_cells(nx: int, ny: int) -> np.ndarray:
+    """Each of the nx * ny cells' two triangles as 6 vertex indices into `grid_points`."""
+    i = (np.arange(ny)[:, None] * (nx + 1) + np.arange(nx)[None, :]).ravel()
+    return np.stack([i, i + 1, i + nx + 2, i, i + nx + 2, i + nx + 1], axis=-1)
 
 
 def ground_tint(
@@ -146,6 +166,45 @@ def ground_tint(
     shown = linear_to_srgb(tone_map(base * light * exposure_scale(rs.exposure), rs.tone_map))
     tint = shown / linear_to_srgb(base)
     return (float(tint[0]), float(tint[1]), float(tint[2]))
+
+
+def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
+    """Which of the sky grid's cells the floor's top face covers entirely, so the backdrop
+    would shade none of their pixels (yet cost a CPU rasterizer as much to depth-test them
+    away as to shade them: 3.6 ms at 1280x720 either way): those whose four corners' view
+    rays all hit the top face, in front of the eye and before the far plane. The face is
+    convex, so its picture is too, and holding a cell's corners it holds the whole cell.
+    An axis-aligned floor seen from above only (as `_floor_frame` assumes); for any other,
+    no cell is said to be covered."""
+    nx, ny = GRID
+    none = np.zeros(nx * ny, dtype=bool)
+    m = np.asarray(floor.model, dtype=np.float64)
+    if not np.allclose(m[:3, :3], np.diag(np.diag(m[:3, :3]))):
+        return none
+    cx, cy, cz = float(m[0, 3]), float(m[1, 3]), float(m[2, 3])
+    sx, sy, sz = floor.size
+    top = cy + sy / 2
+    inv = np.linalg.inv(np.asarray(view_proj, dtype=np.float64))
+    ndc = grid_points(nx, ny)
+    ones = np.ones(len(ndc))
+    near = np.c_[ndc, -ones, ones] @ inv.T
+    far = np.c_[ndc, ones, ones] @ inv.T
+    near, far = near[:, :3] / near[:, 3:], far[:, :3] / far[:, 3:]
+    if np.any(near[:, 1] <= top):
+        return none  # the eye at or under the top face
+    ray = far - near
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (top - near[:, 1]) / ray[:, 1]
+        hit = near + ray * t[:, None]
+        on = (
+            np.isfinite(t)
+            & (t > 0.0)
+            & (t < 1.0)  # before the far plane
+            & (np.abs(hit[:, 0] - cx) <= sx / 2)
+            & (np.abs(hit[:, 2] - cz) <= sz / 2)
+        )
+    cells = grid_cells(nx, ny)
+    return np.asarray(on[cells].all(axis=1), dtype=bool)
 
 
 def _floor_frame(floor: DrawItem) -> tuple[float, tuple[float, float, float, float]]:

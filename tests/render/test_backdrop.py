@@ -1,0 +1,105 @@
+"""The backdrop shades only the sky grid's cells the floor leaves uncovered: the picture is
+the same as drawing every cell, and the cull finds the cells a view ray test says it must."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from helpers_render import free_target
+
+import game.systems.render.sky as sky
+from game import DEFAULT_SCENE
+from game.commands.bench_lights import default_world
+from game.systems.render import RenderSystem, read_pixels
+from game.systems.render.context import offscreen_framebuffer
+from game.systems.render.items import DrawItem
+from game.world.components import Camera
+
+SIZE = (640, 360)
+
+
+def _floor_and_view(ctx, camera: Camera | None = None):
+    world = default_world(DEFAULT_SCENE)
+    if camera is not None:
+        world.camera = camera
+    renderer = RenderSystem(ctx)
+    try:
+        items, _ = renderer.scene.items(world)
+        view = renderer.scene.view(world.camera, (0, 0, *SIZE))
+    finally:
+        renderer.release()
+    floor = next(it for it in items if it.floor)
+    return world, floor, view
+
+
+def _ray_hits_top(floor: DrawItem, inv: np.ndarray, ndc: tuple[float, float]) -> bool:
+    """An independent check of one picture point: march its view ray to the top face."""
+    m = floor.model
+    top = m[1, 3] + floor.size[1] / 2
+    a = inv @ np.array([ndc[0], ndc[1], -1.0, 1.0])
+    b = inv @ np.array([ndc[0], ndc[1], 1.0, 1.0])
+    a, b = a[:3] / a[3], b[:3] / b[3]
+    for t in np.linspace(0.0, 1.0, 20001):
+        p = a + (b - a) * t
+        if p[1] <= top:
+            return bool(
+                abs(p[0] - m[0, 3]) <= floor.size[0] / 2
+                and abs(p[2] - m[2, 3]) <= floor.size[2] / 2
+            )
+    return False
+
+
+def test_the_default_view_culls_the_cells_under_the_floor(ctx):
+    _, floor, view = _floor_and_view(ctx)
+    covered = sky.cells_under_floor(floor, view.view_proj)
+    nx, ny = sky.GRID
+    assert 0.5 < covered.mean() < 1.0  # the floor fills most of the picture, not all of it
+    inv = np.linalg.inv(view.view_proj)
+    points = sky.grid_points(nx, ny)
+    cells = sky.grid_cells(nx, ny)
+    rng = np.random.default_rng(3)
+    for c in rng.choice(len(cells), 40, replace=False):
+        corners = points[np.unique(cells[c])]
+        want = all(_ray_hits_top(floor, inv, tuple(p)) for p in corners)
+        assert covered[c] == want, c
+
+
+def test_a_view_straight_down_culls_every_cell_and_a_level_one_none(ctx):
+    down = Camera((0.0, 6.0, 0.01), (0.0, 0.3, 0.0), 40.0, follow=False)
+    _, floor, view = _floor_and_view(ctx, down)
+    assert sky.cells_under_floor(floor, view.view_proj).all()
+    level = Camera((0.0, 2.0, 3.0), (0.0, 2.0, -3.0), 40.0, follow=False)
+    _, floor, view = _floor_and_view(ctx, level)
+    covered = sky.cells_under_floor(floor, view.view_proj).reshape(sky.GRID[1], sky.GRID[0])
+    assert not covered[sky.GRID[1] // 2 :].any()  # the upper half is sky
+
+
+def test_from_under_the_floor_nothing_is_culled(ctx):
+    under = Camera((0.0, 0.1, 3.0), (0.0, 0.0, 0.0), 40.0, follow=False)
+    _, floor, view = _floor_and_view(ctx, under)
+    assert not sky.cells_under_floor(floor, view.view_proj).any()
+
+
+@pytest.mark.parametrize("height", [4.34, 9.0])
+def test_culling_leaves_the_picture_unchanged(ctx, monkeypatch, height):
+    world = default_world(DEFAULT_SCENE)
+    world.camera = dataclasses.replace(world.camera, position=(-3.273, height, 1.884), follow=False)
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    pictures = []
+    try:
+        for cull in (True, False):
+            if not cull:
+                monkeypatch.setattr(
+                    sky, "cells_under_floor", lambda f, vp: np.zeros(np.prod(sky.GRID), bool)
+                )
+            renderer = RenderSystem(ctx)
+            try:
+                renderer.update(world, fbo, (0, 0, *SIZE))
+                pictures.append(read_pixels(fbo, (0, 0, *SIZE)).copy())
+            finally:
+                renderer.release()
+    finally:
+        free_target(ctx, fbo)
+    assert np.array_equal(pictures[0], pictures[1])
