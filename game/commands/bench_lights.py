@@ -2,8 +2,9 @@
 
 The default scene, offscreen at 1280x720, 1..MAX_LIGHTS lights (the scene's own, then more spread
 over the sky), the swings moving (each frame the next of precomputed poses, so every frame
-redraws its shadows). Frames of both renderers are timed in rotation in one run, each with
-ctx.finish() inside the timing so the rasterizer's work is counted; medians are reported.
+redraws its shadows). Ours is timed with the scene's antialiasing and with it off (its cost),
+beside the original's method; all frames in rotation in one run, each with ctx.finish()
+inside the timing so the rasterizer's work is counted; medians are reported.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import moderngl
 import numpy as np
 
 from game.config.loader import load_scene
-from game.config.schema import MAX_LIGHTS, ShadingMode
+from game.config.schema import MAX_LIGHTS, Antialias, ShadingMode
 from game.world.build import build_world
 from game.world.components import DirectionalLight, Pose
 from game.world.world import World
@@ -44,9 +45,11 @@ Name = TypeVar("Name", bound=Hashable)
 
 
 class Method(Enum):
-    """The two renderers compared."""
+    """The renderers compared: ours with the scene's settings, ours with antialiasing off
+    (what the antialiasing costs), and the original design's method."""
 
     OURS = "ours"
+    OURS_AA_OFF = "ours_aa_off"
     ORIGINAL = "original"
 
 
@@ -59,13 +62,23 @@ class Row:
     original_ms: float
     ours_min_ms: float
     original_min_ms: float
+    ours_aa_off_ms: float = math.nan
 
     @property
     def speedup(self) -> float:
         return self.original_ms / self.ours_ms
 
+    @property
+    def antialias_share(self) -> float:
+        """The fraction of our frame that antialiasing costs."""
+        return (self.ours_ms - self.ours_aa_off_ms) / self.ours_ms
+
     def ms(self, method: Method) -> float:
-        return self.ours_ms if method is Method.OURS else self.original_ms
+        return {
+            Method.OURS: self.ours_ms,
+            Method.OURS_AA_OFF: self.ours_aa_off_ms,
+            Method.ORIGINAL: self.original_ms,
+        }[method]
 
 
 @dataclass(frozen=True)
@@ -78,6 +91,7 @@ class RunInfo:
     shading: ShadingMode
     pcf: int
     map_size: int
+    antialias: str
     load: tuple[float, float]
     cpus: int
 
@@ -173,10 +187,11 @@ def run(args: argparse.Namespace) -> int:
     # without reallocating shadow maps: slow drifts of the host's speed then hit all
     # counts and both methods alike instead of biasing the slope.
     renderers: dict[tuple[int, Method], RenderSystem | OriginalRenderer] = {
-        (n, method): (RenderSystem(ctx) if method is Method.OURS else OriginalRenderer(ctx))
+        (n, method): (OriginalRenderer(ctx) if method is Method.ORIGINAL else RenderSystem(ctx))
         for n in counts
         for method in Method
     }
+    antialias = world.render.antialias
 
     poses = Poses(default_world(args.config), frames + 2)
     frame_of = dict.fromkeys(renderers, 0)
@@ -186,19 +201,32 @@ def run(args: argparse.Namespace) -> int:
             poses.apply(world, frame_of[(n, method)])
             frame_of[(n, method)] += 1
             world.lights = light_sets[n]
+            world.render.antialias = Antialias.OFF if method is Method.OURS_AA_OFF else antialias
             return renderers[(n, method)].update(world, fbo, vp)
 
         return go
 
     times = time_frames(ctx, {key: draw(*key) for key in renderers}, frames)
+    world.render.antialias = antialias
+    ours = renderers[(counts[0], Method.OURS)]
+    assert isinstance(ours, RenderSystem)
+    shown_aa = f"{antialias.value} ({ours.antialias.method(antialias).value})"
     rows = []
     for n in counts:
         ours_t, orig_t = times[(n, Method.OURS)], times[(n, Method.ORIGINAL)]
-        row = Row(n, statistics.median(ours_t), statistics.median(orig_t), min(ours_t), min(orig_t))
+        off_t = times[(n, Method.OURS_AA_OFF)]
+        row = Row(
+            n,
+            statistics.median(ours_t),
+            statistics.median(orig_t),
+            min(ours_t),
+            min(orig_t),
+            statistics.median(off_t),
+        )
         rows.append(row)
         print(
-            f"{n:2d} lights: ours {row.ours_ms:7.1f} ms   original "
-            f"{row.original_ms:7.1f} ms   x{row.speedup:.1f}",
+            f"{n:2d} lights: ours {row.ours_ms:7.1f} ms (antialias off {row.ours_aa_off_ms:6.1f})"
+            f"   original {row.original_ms:7.1f} ms   x{row.speedup:.1f}",
             flush=True,
         )
     for r in renderers.values():
@@ -210,6 +238,7 @@ def run(args: argparse.Namespace) -> int:
         shading=world.render.shading,
         pcf=world.render.pcf,
         map_size=world.render.shadow_map_size,
+        antialias=shown_aa,
         load=(load_before, os.getloadavg()[0]),
         cpus=os.cpu_count() or 1,
     )
@@ -242,6 +271,9 @@ def summarise(rows: list[Row]) -> dict[str, float]:
             out[f"{m.value}_ratio"] = by_n[top].ms(m) / by_n[1].ms(m)
     out["top"] = top
     out["speedup_top"] = by_n[top].speedup
+    for n in (2, top):
+        if n in by_n and math.isfinite(by_n[n].ours_aa_off_ms):
+            out[f"aa_share_{n}"] = by_n[n].antialias_share
     return out
 
 
@@ -259,6 +291,11 @@ def summary_lines(s: dict[str, float]) -> list[str]:
             f"{s['original_ratio']:.1f}x"
         )
     lines.append(f"original / ours at {top} lights: {s['speedup_top']:.1f}x")
+    for n in (2, top):
+        if f"aa_share_{n}" in s:
+            lines.append(
+                f"antialiasing at {n} lights: {100 * s[f'aa_share_{n}']:.0f} % of the frame"
+            )
     if "ours_fit_top" in s:
         lines.append(
             f"original / ours at {top} lights from the least-squares lines (less "
@@ -271,10 +308,25 @@ def write_csv(rows: list[Row], path: Path) -> None:
     with path.open("w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(
-            ["lights", "ours_ms", "original_ms", "speedup", "ours_min_ms", "original_min_ms"]
+            [
+                "lights",
+                "ours_ms",
+                "original_ms",
+                "speedup",
+                "ours_min_ms",
+                "original_min_ms",
+                "ours_aa_off_ms",
+            ]
         )
         for r in rows:
-            values = (r.ours_ms, r.original_ms, r.speedup, r.ours_min_ms, r.original_min_ms)
+            values = (
+                r.ours_ms,
+                r.original_ms,
+                r.speedup,
+                r.ours_min_ms,
+                r.original_min_ms,
+                r.ours_aa_off_ms,
+            )
             w.writerow([r.lights] + [f"{v:.2f}" for v in values])
 
 
@@ -282,18 +334,23 @@ def markdown(rows: list[Row], s: dict[str, float], info: RunInfo) -> str:
     lines = [
         f"Frame time against lights: {info.renderer}, {info.size[0]}x{info.size[1]}"
         f" offscreen, default scene, shading {info.shading}, {info.pcf}-tap PCF, "
+        f"antialias {info.antialias}, "
         f"{info.map_size}^2 maps, swings moving (each frame the next pose, 1/60 s apart); "
         f"median of {info.frames} rounds, each round one frame "
-        "of every light count with both renderers, ctx.finish() inside the timing. "
+        "of every light count with every renderer, ctx.finish() inside the timing. "
         f"{info.cpus} CPUs; 1-minute load average {info.load[0]:.1f} at the start, "
         f"{info.load[1]:.1f} at the end (other work on the machine slows both "
         "renderers alike; the ratio is the robust figure).",
         "",
-        "| lights | ours ms | original ms | original / ours |",
-        "|---|---|---|---|",
+        "| lights | ours ms | ours, antialias off ms | antialias share | original ms "
+        "| original / ours |",
+        "|---|---|---|---|---|---|",
     ]
     for r in rows:
-        lines.append(f"| {r.lights} | {r.ours_ms:.1f} | {r.original_ms:.1f} | {r.speedup:.1f}x |")
+        lines.append(
+            f"| {r.lights} | {r.ours_ms:.1f} | {r.ours_aa_off_ms:.1f} | "
+            f"{100 * r.antialias_share:.0f} % | {r.original_ms:.1f} | {r.speedup:.1f}x |"
+        )
     lines.append("")
     lines += [f"- {x}" for x in summary_lines(s)]
     return "\n".join(lines) + "\n"
@@ -335,15 +392,18 @@ def plot(rows: list[Row], path: Path, info: RunInfo, size: tuple[int, int] = (76
             dr.text((b[0] - 44, a[1] - 14), label, fill=(80, 130, 80))
     dr.line([pt(xmin, 0), pt(xmax, 0)], fill=(0, 0, 0))
     dr.line([pt(xmin, 0), pt(xmin, ymax)], fill=(0, 0, 0))
-    for method, colour, label in (
-        (Method.ORIGINAL, (200, 60, 40), "original method"),
-        (Method.OURS, (30, 100, 200), "this renderer"),
+    for k, (method, colour, label) in enumerate(
+        (
+            (Method.ORIGINAL, (200, 60, 40), "original method"),
+            (Method.OURS, (30, 100, 200), "this renderer"),
+            (Method.OURS_AA_OFF, (120, 170, 230), "this renderer, antialias off"),
+        )
     ):
         pts = [pt(r.lights, r.ms(method)) for r in rows]
         dr.line(pts, fill=colour, width=3)
         for p in pts:
             dr.ellipse([p[0] - 3, p[1] - 3, p[0] + 3, p[1] + 3], fill=colour)
-        ly = top + (0 if method is Method.ORIGINAL else 18)
+        ly = top + 18 * k
         dr.line([(left + 20, ly + 6), (left + 50, ly + 6)], fill=colour, width=3)
         dr.text((left + 58, ly), label, fill=(0, 0, 0))
     dr.text(
