@@ -45,7 +45,9 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/swingball bench physics
 	$(BIN)/swingball bench lights
+	$(BIN)/swingball bench overhead
 	$(BIN)/swingball bench shadows
+	$(BIN)/swingball bench antialias
 
 # The README's animated picture: two runs of the default scene, follow camera, headless.
 hero: $(STAMP)

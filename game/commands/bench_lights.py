@@ -15,17 +15,17 @@ import math
 import os
 import statistics
 import time
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import moderngl
 import numpy as np
 
 from game.config.loader import load_scene
-from game.config.schema import MAX_LIGHTS, Antialias, ShadingMode
+from game.config.schema import MAX_LIGHTS, Antialias, ShadingMode, SkyMode, ToneMap
 from game.world.build import build_world
 from game.world.components import DirectionalLight, Pose
 from game.world.world import World
@@ -42,6 +42,14 @@ START_S = 1.0
 FRAME_S = 1.0 / 60.0
 
 Name = TypeVar("Name", bound=Hashable)
+#: Each picture feature turned off in turn (render settings changed from the scene's), timed
+#: at these light counts beside the default: what the feature costs is the difference.
+FEATURES: dict[str, dict[str, Any]] = {
+    "antialiasing (off)": {"antialias": Antialias.OFF},
+    "tone map (none)": {"tone_map": ToneMap.NONE},
+    "sky and ground (solid)": {"sky": SkyMode.SOLID},
+}
+FEATURE_LIGHTS = (2, 10)
 
 
 class Method(Enum):
@@ -206,7 +214,33 @@ def run(args: argparse.Namespace) -> int:
 
         return go
 
-    times = time_frames(ctx, {key: draw(*key) for key in renderers}, frames)
+    feature_renderers = {
+        (n, name): RenderSystem(ctx) for n in FEATURE_LIGHTS if n in counts for name in FEATURES
+    }
+    feature_frame = dict.fromkeys(feature_renderers, 0)
+
+    def without(n: int, name: str) -> Callable[[], object]:
+        def go() -> object:
+            poses.apply(world, feature_frame[(n, name)])
+            feature_frame[(n, name)] += 1
+            world.lights = light_sets[n]
+            saved = {key: getattr(world.render, key) for key in FEATURES[name]}
+            for key, value in FEATURES[name].items():
+                setattr(world.render, key, value)
+            try:
+                return feature_renderers[(n, name)].update(world, fbo, vp)
+            finally:
+                for key, value in saved.items():
+                    setattr(world.render, key, value)
+
+        return go
+
+    draws: dict[tuple[int, Method | str], Callable[[], object]] = {
+        key: draw(*key) for key in renderers
+    }
+    draws.update({key: without(*key) for key in feature_renderers})
+    times = time_frames(ctx, draws, frames)
+    features = {key: statistics.median(times[key]) for key in feature_renderers}
     world.render.antialias = antialias
     ours = renderers[(counts[0], Method.OURS)]
     assert isinstance(ours, RenderSystem)
@@ -229,7 +263,7 @@ def run(args: argparse.Namespace) -> int:
             f"   original {row.original_ms:7.1f} ms   x{row.speedup:.1f}",
             flush=True,
         )
-    for r in renderers.values():
+    for r in [*renderers.values(), *feature_renderers.values()]:
         r.release()
     info = RunInfo(
         renderer=str(ctx.info.get("GL_RENDERER", "?")),
@@ -246,7 +280,8 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(rows, out / "lights.csv")
-    (out / "lights.md").write_text(markdown(rows, summary, info), encoding="utf-8")
+    costs = feature_costs(rows, features)
+    (out / "lights.md").write_text(markdown(rows, summary, info, costs), encoding="utf-8")
     plot(rows, out / "lights.png", info)
     for line in summary_lines(summary):
         print(line)
@@ -330,7 +365,24 @@ def write_csv(rows: list[Row], path: Path) -> None:
             w.writerow([r.lights] + [f"{v:.2f}" for v in values])
 
 
-def markdown(rows: list[Row], s: dict[str, float], info: RunInfo) -> str:
+def feature_costs(
+    rows: list[Row], features: dict[tuple[int, str], float]
+) -> list[tuple[str, int, float, float]]:
+    """(feature, lights, frame ms without it, its cost in ms) from the medians."""
+    by_n = {r.lights: r for r in rows}
+    return [
+        (name, n, ms, by_n[n].ours_ms - ms)
+        for (n, name), ms in sorted(features.items())
+        if n in by_n
+    ]
+
+
+def markdown(
+    rows: list[Row],
+    s: dict[str, float],
+    info: RunInfo,
+    costs: Sequence[tuple[str, int, float, float]] = (),
+) -> str:
     lines = [
         f"Frame time against lights: {info.renderer}, {info.size[0]}x{info.size[1]}"
         f" offscreen, default scene, shading {info.shading}, {info.pcf}-tap PCF, "
@@ -353,6 +405,20 @@ def markdown(rows: list[Row], s: dict[str, float], info: RunInfo) -> str:
         )
     lines.append("")
     lines += [f"- {x}" for x in summary_lines(s)]
+    if costs:
+        lines += [
+            "",
+            "What each feature of the default picture costs: ours with that one feature "
+            "turned off (the setting in brackets), timed in the same rounds.",
+            "",
+            "| feature | lights | ours ms | without it ms | cost ms | share |",
+            "|---|---|---|---|---|---|",
+        ]
+        by_n = {r.lights: r for r in rows}
+        for name, n, ms, cost in costs:
+            whole = by_n[n].ours_ms
+            share = 100 * cost / whole
+            lines.append(f"| {name} | {n} | {whole:.1f} | {ms:.1f} | {cost:+.1f} | {share:.0f} % |")
     return "\n".join(lines) + "\n"
 
 
