@@ -29,7 +29,8 @@ import numpy as np
 
 from game.commands.bench_lights import Poses, time_frames
 from game.config.loader import load_scene
-from game.config.schema import ShadingMode
+from game.config.schema import Antialias, ShadingMode, ToneMap
+from game.systems.render.colour import srgb_to_linear
 from game.systems.render.modes import FloorShadows
 from game.world.build import build_world
 from game.world.components import EntityKind, Material
@@ -53,6 +54,11 @@ QUICK_FRAMES = 2
 
 #: Sub-samples per pixel side for the board tops' area-averaged truth.
 SUPERSAMPLE = 6
+#: At most this many board-top pixels get the supersampled truth (evenly spread): the
+#: follow camera sees the tops whole, ~10^5 pixels, and 36 rays each would take minutes.
+AREA_PIXELS = 12000
+#: Rays cast per call of the ray test.
+RAY_CHUNK = 65536
 #: A board-top pixel is "off" when its visibility is this far from the area-averaged truth.
 AREA_TOLERANCE = 0.35
 #: Board-top pixels count for the area truth where the top fills this share of the pixel.
@@ -199,19 +205,28 @@ class ErrorProbe:
         from game.systems.render import read_depth, read_pixels
 
         w = self.world
-        saved = (w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights)
-        w.render.shading, w.render.shadow_map_size, w.render.pcf = (
-            ShadingMode.FLAT,
-            setting.size,
-            setting.pcf,
-        )
+        # The probe's picture is one light on untextured materials, with the display
+        # transform reduced to the sRGB encode (no exposure, tone map or antialiasing), so
+        # each pixel's colour gives back its visibility through the Phong formula.
+        rs = w.render
+        keys = ("shading", "shadow_map_size", "pcf", "exposure", "tone_map", "antialias")
+        saved = {k: getattr(rs, k) for k in keys}
+        lights, textures = w.lights, [e.material.texture for e in w.entities]
+        rs.shading, rs.shadow_map_size, rs.pcf = ShadingMode.FLAT, setting.size, setting.pcf
+        rs.exposure, rs.tone_map, rs.antialias = 0.0, ToneMap.NONE, Antialias.OFF
         w.lights = [self.light]
+        for e in w.entities:
+            e.material.texture = None
         try:
             renderer.update(w, self.fbo, (0, 0, *SIZE))
             img = read_pixels(self.fbo, (0, 0, *SIZE)).astype(np.float64)
             depth = read_depth(self.fbo, (0, 0, *SIZE))
         finally:
-            w.render.shading, w.render.shadow_map_size, w.render.pcf, w.lights = saved
+            for k, v in saved.items():
+                setattr(rs, k, v)
+            w.lights = lights
+            for e, t in zip(w.entities, textures, strict=True):
+                e.material.texture = t
         return img, depth
 
     def _receivers(
@@ -260,8 +275,14 @@ class ErrorProbe:
     def _truth(self, pts: np.ndarray, normals: np.ndarray) -> np.ndarray:
         d = np.asarray(self.light.direction, dtype=np.float64)
         to_light = -d / np.linalg.norm(d)
-        dirs = np.ascontiguousarray(np.broadcast_to(to_light, pts.shape))
-        return self.casters.ray.intersects_any(pts + normals * 1e-4, dirs)
+        out = np.zeros(len(pts), dtype=bool)
+        # In chunks: trimesh's ray test holds per-ray candidate lists, and the follow view's
+        # ~800k receiver pixels at once took more than 20 GB.
+        for lo in range(0, len(pts), RAY_CHUNK):
+            p, n = pts[lo : lo + RAY_CHUNK], normals[lo : lo + RAY_CHUNK]
+            dirs = np.ascontiguousarray(np.broadcast_to(to_light, p.shape))
+            out[lo : lo + RAY_CHUNK] = self.casters.ray.intersects_any(p + n * 1e-4, dirs)
+        return out
 
     def measure(self, renderer: RenderSystem, setting: Setting) -> dict[str, float]:
         img, depth = self._render(renderer, setting)
@@ -307,6 +328,9 @@ class ErrorProbe:
             @ look_at(cam.position, cam.target, cam.up)
         )
         rows, cols = np.nonzero(self.top_idx >= 0)
+        if len(rows) > AREA_PIXELS:  # evenly spread over the tops, in reading order
+            pick = np.linspace(0, len(rows) - 1, AREA_PIXELS).round().astype(int)
+            rows, cols = rows[pick], cols[pick]
         sub = (np.arange(SUPERSAMPLE) + 0.5) / SUPERSAMPLE
         shape = (len(rows), SUPERSAMPLE, SUPERSAMPLE)
         x = np.broadcast_to((cols[:, None, None] + sub[None, None, :]) / SIZE[0] * 2 - 1, shape)
@@ -344,13 +368,14 @@ class ErrorProbe:
         valid: np.ndarray,
     ) -> np.ndarray:
         """Each valid pixel's visibility of the light, from its colour and the Phong
-        formula (0 unlit, 1 lit; NaN elsewhere)."""
+        formula in linear light (0 unlit, 1 lit; NaN elsewhere)."""
         d = np.asarray(self.light.direction, dtype=np.float64)
         lvec = -d / np.linalg.norm(d)
         eye = np.asarray(self.world.camera.position, dtype=np.float64)
         out = np.full(valid.shape, np.nan)
-        rad = np.asarray(self.light.color) * self.light.power
+        rad = srgb_to_linear(self.light.color) * self.light.power
         amb = self.world.render.ambient
+        linear = srgb_to_linear(img / 255.0)
         for k, m in enumerate(mats):
             sel = valid & (mat_idx == k)
             if not sel.any():
@@ -361,11 +386,11 @@ class ErrorProbe:
             ndl = n @ lvec
             r = 2 * ndl[:, None] * n - lvec
             spec = np.where(ndl > 0, np.maximum(np.sum(r * v, 1), 0) ** m.shininess, 0.0)
-            albedo = np.asarray(m.color)
+            albedo = srgb_to_linear(m.color)
             dark = amb * m.ka * albedo * np.ones((len(n), 3))
             lit = dark + rad * (m.kd * np.maximum(ndl, 0)[:, None] * albedo + m.ks * spec[:, None])
-            lit, dark = np.clip(lit, 0, 1) * 255, np.clip(dark, 0, 1) * 255
-            out[sel] = ((img[sel] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
+            lit, dark = np.clip(lit, 0, 1), np.clip(dark, 0, 1)
+            out[sel] = ((linear[sel] - dark) / np.maximum(lit - dark, 1e-6)).mean(axis=1)
         return out
 
     def _texel(self, renderer: RenderSystem, setting: Setting) -> float:
