@@ -34,6 +34,10 @@ SIZE = (1280, 720)
 LIGHTS = list(range(1, MAX_LIGHTS + 1))
 QUICK_LIGHTS = [1, 2, 4]
 FRAMES = 21
+#: Frames each renderer draws back to back in its turn of a round, the last one timed
+#: (`time_frames`): as the app draws, one renderer's frames in a row. Interleaving 54
+#: renderers frame by frame cost every one of them its caches (~40 % on llvmpipe).
+BURST = 2
 QUICK_FRAMES = 3
 SLOPE_RANGE = (1, 10)
 #: Timed frames show the swings moving: poses from this far into the simulation on (swings
@@ -149,16 +153,25 @@ def _vec3(v: tuple[float, float, float]) -> tuple[float, float, float]:
 
 
 def time_frames(
-    ctx: moderngl.Context, renderers: dict[Name, Callable[[], object]], frames: int
+    ctx: moderngl.Context,
+    renderers: dict[Name, Callable[[], object]],
+    frames: int,
+    burst: int = 1,
 ) -> dict[Name, list[float]]:
-    """Each renderer's frame times (ms): `frames` rounds, each drawing one frame with every
-    renderer in turn, after one warm-up frame each."""
+    """Each renderer's frame times (ms): `frames` rounds, each drawing with every renderer
+    in turn, after one warm-up frame each. With `burst` > 1 a renderer draws that many
+    frames back to back in its turn and only the last is timed: as the app draws, one
+    renderer's frames in a row, not dozens of renderers' interleaved (which costs a CPU
+    rasterizer its caches: 2.7 against 5.6 ms a frame at 64x36)."""
     for draw in renderers.values():
         draw()
         ctx.finish()
     times: dict[Name, list[float]] = {name: [] for name in renderers}
     for _ in range(frames):
         for name, draw in renderers.items():
+            for _ in range(burst - 1):
+                draw()
+            ctx.finish()
             t0 = time.perf_counter()
             draw()
             ctx.finish()
@@ -239,7 +252,7 @@ def run(args: argparse.Namespace) -> int:
         key: draw(*key) for key in renderers
     }
     draws.update({key: without(*key) for key in feature_renderers})
-    times = time_frames(ctx, draws, frames)
+    times = time_frames(ctx, draws, frames, BURST)
     features = {key: statistics.median(times[key]) for key in feature_renderers}
     world.render.antialias = antialias
     ours = renderers[(counts[0], Method.OURS)]
@@ -388,8 +401,9 @@ def markdown(
         f" offscreen, default scene, shading {info.shading}, {info.pcf}-tap PCF, "
         f"antialias {info.antialias}, "
         f"{info.map_size}^2 maps, swings moving (each frame the next pose, 1/60 s apart); "
-        f"median of {info.frames} rounds, each round one frame "
-        "of every light count with every renderer, ctx.finish() inside the timing. "
+        f"median of {info.frames} rounds; in each round every light count with every renderer "
+        f"takes a turn of {BURST} frames back to back, the last one timed, "
+        "ctx.finish() inside the timing. "
         f"{info.cpus} CPUs; 1-minute load average {info.load[0]:.1f} at the start, "
         f"{info.load[1]:.1f} at the end (other work on the machine slows both "
         "renderers alike; the ratio is the robust figure).",

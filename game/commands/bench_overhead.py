@@ -42,6 +42,9 @@ LIGHTS = list(range(1, MAX_LIGHTS + 1))
 QUICK_LIGHTS = [1, 4]
 FRAMES = {(64, 36): 31, (1280, 720): 11}
 QUICK_FRAMES = 2
+#: Frames each job draws back to back in its turn of a round, the last one timed
+#: (`time_frames`): the app draws one renderer's frames in a row.
+BURST = {(64, 36): 3, (1280, 720): 2}
 #: 1280x720 read-backs timed per round (each a few tenths of a millisecond).
 READS = 5
 
@@ -174,7 +177,7 @@ def measure(
     if reads:
         jobs.update(read_jobs(fbo, vp))
     try:
-        times = time_frames(ctx, jobs, rounds)
+        times = time_frames(ctx, jobs, rounds, BURST[fbo.size])
         med = {k: statistics.median(v) for k, v in times.items()}
         poses.apply(world, 0)
         return med, probe.floor(med, world)
@@ -359,11 +362,15 @@ def markdown(
     reads: dict[str, float],
     info: RunInfo,
 ) -> str:
-    rounds = ", ".join(f"{s[0]}x{s[1]}: {n}" for s, n in info.rounds.items())
+    rounds = ", ".join(
+        f"{s[0]}x{s[1]}: {n}, {BURST[s]} frames a turn" for s, n in info.rounds.items()
+    )
     lines = [
         f"Per-light overhead: {info.renderer}, default scene, shading {info.shading}, "
-        f"{info.pcf}-tap PCF, {info.map_size}^2 maps. Median of rounds ({rounds}), each "
-        "round one frame of every light count with every method and each floor pass, "
+        f"{info.pcf}-tap PCF, {info.map_size}^2 maps. Median of rounds ({rounds}): in "
+        "each round every light count with every method and each floor pass takes a turn, "
+        "drawing that many frames back to back of which the last is timed, as the app "
+        "draws one renderer's frames in a row; "
         "ctx.finish() inside every timing. *Moving*: each frame the next pose of the swings "
         f"(precomputed physics, {START_S:g} s on, 1/60 s apart); *still*: the same pose every "
         "frame. Floor: full-screen pass + one shadow tap per PCF tap of every covered pixel "
