@@ -1,8 +1,12 @@
-"""Shared fixtures: paths to the shipped scene and a temporary scene writer."""
+"""Shared fixtures: paths to the shipped scene, a temporary scene writer, a private Xvfb X
+server for the tests that need a real display."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import shutil
+import subprocess
+import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -31,9 +35,36 @@ def write_scene(tmp_path: Path) -> Callable[[str], Path]:
     return write
 
 
+@pytest.fixture(scope="session")
+def xvfb_display() -> Iterator[str]:
+    """The DISPLAY name of an Xvfb started for this session (skips if Xvfb is absent)."""
+    if shutil.which("Xvfb") is None:
+        pytest.skip("Xvfb is not installed (apt-get install xvfb)")
+    number = next(
+        n
+        for n in range(150, 250)
+        if not Path(f"/tmp/.X11-unix/X{n}").exists() and not Path(f"/tmp/.X{n}-lock").exists()
+    )
+    server = subprocess.Popen(
+        ["Xvfb", f":{number}", "-screen", "0", "1024x768x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    socket = Path(f"/tmp/.X11-unix/X{number}")
+    deadline = time.monotonic() + 10
+    while not socket.exists():
+        if server.poll() is not None or time.monotonic() > deadline:
+            server.kill()
+            pytest.fail(f"Xvfb :{number} did not start")
+        time.sleep(0.05)
+    yield f":{number}"
+    server.terminate()
+    server.wait(timeout=10)
+
+
 #: Fixtures that hand a test an OpenGL context (tests/render's and tests/reliability's).
 GL_FIXTURES = frozenset({"gl_context", "ctx"})
-#: Fixtures that start an Xvfb X server (tests/app/test_xvfb.py's and tests/platform's).
+#: Fixtures that use the Xvfb X server (`xvfb_display`; `display` names it in tests/app).
 XVFB_FIXTURES = frozenset({"display", "xvfb_display"})
 
 
