@@ -5,7 +5,11 @@ from __future__ import annotations
 
 import csv
 
+import pytest
+
 from game.cli import main
+
+pytestmark = pytest.mark.gl
 
 
 def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
