@@ -35,6 +35,12 @@ from game.world.components import DirectionalLight
 
 #: Largest light map side in texels (as for the masks; the texel grows beyond it).
 MAX_TEXELS = 4096
+#: The light map's texels along its longer side, per depth-map texel (`shadow_map_size`).
+#: The floor is most of the picture and the map is one texture for every light, so it
+#: pays to make it finer: at 512 texels the follow view's map had 17.5 mm texels, wider
+#: than a rod (16 mm), and the rods' shadows broke into dashes; at 2x they are lines, for
+#: about 1 ms of a 38 ms frame (1280x720, 2 lights, swings moving, llvmpipe).
+RESOLUTION = 2
 #: Texture sides grow in steps of this many texels, so small changes reuse the texture.
 GRANULE = 128
 
@@ -136,11 +142,11 @@ class FloorLight:
     def _fit(
         self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
     ) -> None:
-        """The floor area all footprints cover, `size` texels along its longer side (as a
-        light's depth map and the masks of a group of lights), square texels."""
+        """The floor area all footprints cover, RESOLUTION * `size` texels along its
+        longer side (`size` is a light's depth-map side), square texels."""
         x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
         span = max(x1 - x0, z1 - z0, 1e-3)
-        limit = min(size, MAX_TEXELS)
+        limit = min(RESOLUTION * size, MAX_TEXELS)
         texel = fitted_texel(span, limit)
         left, nx = snap_extent(x0, x1, texel)
         near, nz = snap_extent(z0, z1, texel)
