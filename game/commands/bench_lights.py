@@ -48,8 +48,9 @@ FRAME_S = 1.0 / 60.0
 Name = TypeVar("Name", bound=Hashable)
 #: Each picture feature turned off in turn (render settings changed from the scene's), timed
 #: at these light counts beside the default: what the feature costs is the difference.
+AA_OFF = "antialiasing (off)"
 FEATURES: dict[str, dict[str, Any]] = {
-    "antialiasing (off)": {"antialias": Antialias.OFF},
+    AA_OFF: {"antialias": Antialias.OFF},
     "tone map (none)": {"tone_map": ToneMap.NONE},
     "sky and ground (solid)": {"sky": SkyMode.SOLID},
 }
@@ -212,49 +213,53 @@ def run(args: argparse.Namespace) -> int:
         for n in counts
         for method in Method
     }
-    antialias = world.render.antialias
-
     poses = Poses(default_world(args.config), frames + 2)
-    frame_of = dict.fromkeys(renderers, 0)
 
-    def draw(n: int, method: Method) -> Callable[[], object]:
+    def job(
+        renderer: RenderSystem | OriginalRenderer, n: int, settings: dict[str, Any]
+    ) -> Callable[[], object]:
+        """One renderer's frames: the next pose each time, `n` lights, the render
+        `settings` changed from the scene's for its frame only."""
+        frame = 0
+
         def go() -> object:
-            poses.apply(world, frame_of[(n, method)])
-            frame_of[(n, method)] += 1
+            nonlocal frame
+            poses.apply(world, frame)
+            frame += 1
             world.lights = light_sets[n]
-            world.render.antialias = Antialias.OFF if method is Method.OURS_AA_OFF else antialias
-            return renderers[(n, method)].update(world, fbo, vp)
-
-        return go
-
-    feature_renderers = {
-        (n, name): RenderSystem(ctx) for n in FEATURE_LIGHTS if n in counts for name in FEATURES
-    }
-    feature_frame = dict.fromkeys(feature_renderers, 0)
-
-    def without(n: int, name: str) -> Callable[[], object]:
-        def go() -> object:
-            poses.apply(world, feature_frame[(n, name)])
-            feature_frame[(n, name)] += 1
-            world.lights = light_sets[n]
-            saved = {key: getattr(world.render, key) for key in FEATURES[name]}
-            for key, value in FEATURES[name].items():
+            saved = {key: getattr(world.render, key) for key in settings}
+            for key, value in settings.items():
                 setattr(world.render, key, value)
             try:
-                return feature_renderers[(n, name)].update(world, fbo, vp)
+                return renderer.update(world, fbo, vp)
             finally:
                 for key, value in saved.items():
                     setattr(world.render, key, value)
 
         return go
 
+    aa_off = FEATURES[AA_OFF]
     draws: dict[tuple[int, Method | str], Callable[[], object]] = {
-        key: draw(*key) for key in renderers
+        (n, method): job(r, n, aa_off if method is Method.OURS_AA_OFF else {})
+        for (n, method), r in renderers.items()
     }
-    draws.update({key: without(*key) for key in feature_renderers})
+    # Antialiasing's cost is the OURS_AA_OFF column's; the other features get renderers.
+    feature_renderers = {
+        (n, name): RenderSystem(ctx)
+        for n in FEATURE_LIGHTS
+        if n in counts
+        for name in FEATURES
+        if name != AA_OFF
+    }
+    draws.update(
+        {(n, name): job(r, n, FEATURES[name]) for (n, name), r in feature_renderers.items()}
+    )
     times = time_frames(ctx, draws, frames, BURST)
     features = {key: statistics.median(times[key]) for key in feature_renderers}
-    world.render.antialias = antialias
+    for n in FEATURE_LIGHTS:
+        if n in counts:
+            features[(n, AA_OFF)] = statistics.median(times[(n, Method.OURS_AA_OFF)])
+    antialias = world.render.antialias
     ours = renderers[(counts[0], Method.OURS)]
     assert isinstance(ours, RenderSystem)
     shown_aa = f"{antialias.value} ({ours.antialias.method(antialias).value})"
