@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import cache
 
 import moderngl
 import numpy as np
@@ -54,8 +55,6 @@ class Sky:
         self.textures = TextureCache(res, 1.0, image_loader, srgb=False)
         self._vao: moderngl.VertexArray | None = None
         self._ibo: moderngl.Buffer | None = None
-        #: Each grid cell's two triangles (vertex indices, one row of 6 per cell).
-        self._cells = grid_cells(*GRID)
 
     @staticmethod
     def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
@@ -75,7 +74,7 @@ class Sky:
         if rs.sky is not SkyMode.GRADIENT:
             return 0
         floor = next((it for it in items if it.floor), None)
-        cells = self._cells
+        cells = grid_cells(*GRID)
         if floor is not None:
             cells = cells[~cells_under_floor(floor, view.view_proj)]
         if len(cells) == 0:
@@ -130,20 +129,28 @@ class Sky:
         """GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
         frame holds only the cells the floor leaves uncovered."""
         vbo = self._res.buffer(grid_points(*GRID).astype("f4").tobytes())
-        self._ibo = self._res.buffer(reserve=self._cells.nbytes // 2, dynamic=True)
+        self._ibo = self._res.buffer(reserve=grid_cells(*GRID).size * 4, dynamic=True)
         return self._res.vertex_array(prog, [(vbo, "2f", "in_ndc")], self._ibo)
 
 
+@cache
 def grid_points(nx: int, ny: int) -> np.ndarray:
-    """The grid's (ny + 1) * (nx + 1) vertices in NDC, row by row from the bottom."""
+    """The grid's (ny + 1) * (nx + 1) vertices in NDC, row by row from the bottom (made
+    once per grid size and read-only: the cull reads them every frame)."""
     x, y = np.meshgrid(np.linspace(-1, 1, nx + 1), np.linspace(-1, 1, ny + 1))
-    return np.stack([x.ravel(), y.ravel()], axis=-1)
+    out = np.stack([x.ravel(), y.ravel()], axis=-1)
+    out.flags.writeable = False
+    return out
 
 
+@cache
 def grid_cells(nx: int, ny: int) -> np.ndarray:
-    """Each of the nx * ny cells' two triangles as 6 vertex indices into `grid_points`."""
+    """Each of the nx * ny cells' two triangles as 6 vertex indices into `grid_points`
+    (made once per grid size, read-only)."""
     i = (np.arange(ny)[:, None] * (nx + 1) + np.arange(nx)[None, :]).ravel()
-    return np.stack([i, i + 1, i + nx + 2, i, i + nx + 2, i + nx + 1], axis=-1)
+    out = np.stack([i, i + 1, i + nx + 2, i, i + nx + 2, i + nx + 1], axis=-1)
+    out.flags.writeable = False
+    return out
 
 
 def ground_tint(
