@@ -4,8 +4,8 @@ Each file stands for a kind of real-world file (a Blender OBJ with quads and a m
 an open organic model, a z-up STL from CAD, a GLB with an embedded texture, a PLY wound
 inside-out, ...); tests/data/meshes/README.md lists them and what each one tests. Everything
 is generated here, byte for byte deterministic: `python tools/make_test_meshes.py` rewrites
-the folder, and a test checks the committed files are what this writes. Larger inputs
-(`grid_obj`, 600k triangles) are written by tests into a temporary folder instead.
+the folder, and a test checks the committed files are what this writes. The large input of
+the mesh-load bench (600k triangles) is written by game/bench/mesh_load.py instead.
 """
 
 from __future__ import annotations
@@ -17,7 +17,6 @@ import sys
 import zipfile
 import zlib
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 
@@ -78,20 +77,6 @@ def tower_z_up(segments: int = 32) -> meshgen.Geometry:
     g = meshgen.lathe(profile, segments)
     turn = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])  # y up -> z up
     return meshgen.Geometry(g.positions @ turn.T, g.normals @ turn.T, g.uvs, g.faces)
-
-
-def grid_obj(path: Path, n: int = 549) -> int:
-    """An n x n vertex height field as a bare OBJ (v and f only): 2 (n - 1)^2 triangles,
-    600,608 at n = 549. Returns the triangle count."""
-    i = np.arange(n * n).reshape(n, n) + 1
-    a, b, c, d = i[:-1, :-1].ravel(), i[:-1, 1:].ravel(), i[1:, :-1].ravel(), i[1:, 1:].ravel()
-    faces = np.concatenate([np.stack([a, b, d], 1), np.stack([a, d, c], 1)])
-    ys, xs = np.divmod(np.arange(n * n), n)
-    verts = np.stack([xs / n, ys / n, 0.05 * np.sin(xs * 0.1)], 1)
-    with path.open("w") as fh:
-        np.savetxt(fh, verts, fmt="v %.5f %.5f %.5f")
-        np.savetxt(fh, faces, fmt="f %d %d %d")
-    return len(faces)
 
 
 # --- writers -------------------------------------------------------------------------------

@@ -7,11 +7,11 @@ import argparse
 import importlib
 
 SUITES = {
-    "physics": "game.commands.bench_physics",
-    "lights": "game.commands.bench_lights",
-    "overhead": "game.commands.bench_overhead",
-    "shadows": "game.commands.bench_shadows",
-    "antialias": "game.commands.bench_antialias",
+    "physics": "game.bench.physics",
+    "lights": "game.bench.lights",
+    "overhead": "game.bench.overhead",
+    "shadows": "game.bench.shadows",
+    "antialias": "game.bench.antialias",
 }
 
 

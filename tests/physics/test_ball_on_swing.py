@@ -1,6 +1,6 @@
 """A ball rolling on a swinging board against the independent reference.
 
-The reference (game/systems/physics/reference.py, checked by
+The reference (game/bench/reference.py, checked by
 test_ball_on_swing_reference.py) is the two-degree-of-freedom Lagrangian of a solid sphere
 rolling without slip on a pendulum board, integrated to about 1e-13 a step. Each case is
 written as a scene file, loaded by the real loader and run by `simulate` with every step
@@ -31,16 +31,16 @@ from pathlib import Path
 
 import pytest
 
-from game.commands.simulate import simulate
-from game.config import load_scene
-from game.systems.physics import PhysicsSystem
-from game.systems.physics.reference import (
+from game.bench.reference import (
     COUPLED_CASES,
     BallOnSwing,
     CoupledCase,
     first_order,
     integrate,
 )
+from game.commands.simulate import simulate
+from game.config import load_scene
+from game.systems.physics import PhysicsSystem
 from game.systems.physics.space import scene_slop
 from game.world import World, build_world
 

@@ -18,7 +18,7 @@ from dataclasses import replace
 
 import pytest
 
-from game.systems.physics.reference import (
+from game.bench.reference import (
     COUPLED_CASES,
     BallOnSwing,
     CoupledCase,

@@ -125,7 +125,7 @@ def test_bad_config_is_a_config_error(capsys, write_scene):
 
 
 def test_bench_physics_writes_its_table(tmp_path, monkeypatch, capsys):
-    from game.commands import bench_physics
+    from game.bench import physics as bench_physics
 
     monkeypatch.setattr(bench_physics, "RATES", (60, 240))
     monkeypatch.setattr(bench_physics, "ITERATIONS", (10,))

@@ -1,5 +1,5 @@
-"""A shortened soak of the app (CI_FRAMES frames of the script in game/soak/app.py; the full
-20,000-frame run is tools/soak_app.py): no GL error on any frame, the renderer's live GL
+"""A shortened soak of the app (CI_FRAMES frames of the script in game/bench/soak/app.py; the full
+20,000-frame run is game/bench/soak/run_app.py): no GL error on any frame, the renderer's live GL
 objects the same at the end of every cycle (vertex arrays within their cache bound), resident
 memory flat, and no creep in frame time."""
 
@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from game.soak.app import CYCLE, run_soak
+from game.bench.soak.app import CYCLE, run_soak
 
 CI_FRAMES = 5 * CYCLE
 #: Resident memory may move this much (MiB) between the second and the last cycle: allocator

@@ -2,7 +2,8 @@
 configs past the limits are refused at load with a reason.
 
 CI runs each case for CI_SECONDS[case] simulated seconds (every step checked, see
-game/soak/physics.py); tools/soak_physics.py runs the same cases for an hour simulated each.
+game/bench/soak/physics.py); `python -m game.bench.soak.run_physics` runs the same cases for an
+hour simulated each.
 """
 
 from __future__ import annotations
@@ -12,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
+from game.bench.soak.physics import BY_NAME, CASES, Case, run_case, shipped, write_case
 from game.config import load_scene
 from game.errors import ConfigError
-from game.soak.physics import BY_NAME, CASES, Case, run_case, shipped, write_case
 
 #: Simulated seconds per case in CI: two minutes, except where a second of simulation costs
 #: more wall time (4000 Hz: 17x the steps; time scale 0.01: 100 frames per step), and the

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from helpers_render import ball_entity, board_entity, floor_entity, make_world, material
 
-from game.commands.bench_antialias import edge_mask, error, render, supersampled
+from game.bench.antialias import edge_mask, error, render, supersampled
 from game.config.schema import Antialias, SkyMode, ToneMap
 from game.systems.render.antialias import EdgeSource, edge_sources
 from game.systems.render.context import is_software

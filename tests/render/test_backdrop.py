@@ -11,7 +11,7 @@ from helpers_render import free_target
 
 import game.systems.render.sky as sky
 from game import DEFAULT_SCENE
-from game.commands.bench_lights import default_world
+from game.bench.lights import default_world
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import DrawItem

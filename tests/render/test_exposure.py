@@ -9,14 +9,14 @@ import pytest
 import trimesh
 from helpers_render import free_target, srgb_decode
 
-from game.commands.bench_lights import bench_lights, default_world
+from game.bench.lights import bench_lights, default_world
+from game.bench.shadow_truth import unproject
 from game.config.schema import MAX_LIGHTS
 from game.systems.render import RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items, mesh_data
 from game.systems.render.scene import FAR, NEAR
-from game.systems.render.shadow_truth import unproject
 from game.systems.render.shadows import light_direction
 from game.world.components import Camera, DirectionalLight, EntityKind
 from game.world.edits import new_light

@@ -23,6 +23,7 @@ from helpers_render import (
 )
 
 from game.assets.mesh import load_mesh
+from game.bench.shadow_truth import penumbra_band, unproject
 from game.config.schema import MAX_LIGHTS
 from game.systems.render import FloorShadows, RenderSystem, ShadowPath, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
@@ -30,7 +31,6 @@ from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items, mesh_data
 from game.systems.render.meshes import top_face_first
 from game.systems.render.scene import FAR, NEAR
-from game.systems.render.shadow_truth import penumbra_band, unproject
 from game.world.components import Camera, DirectionalLight
 
 SIZE = (256, 256)

@@ -20,10 +20,10 @@ from helpers_render import (
 )
 from PIL import Image
 
+from game.bench.baseline import OriginalRenderer
+from game.bench.baseline.original import max_lights
 from game.config.schema import MAX_LIGHTS
 from game.systems.render import FloorShadows, GlLimits, RenderSystem, read_limits, read_pixels
-from game.systems.render.baseline import OriginalRenderer
-from game.systems.render.baseline.original import max_lights
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.limits import shadow_layout
 from game.systems.render.programs import samplers

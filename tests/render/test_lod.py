@@ -12,7 +12,7 @@ from helpers_render import (
     material,
 )
 
-from game.commands.bench_lights import default_world
+from game.bench.lights import default_world
 from game.config.schema import Antialias
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer

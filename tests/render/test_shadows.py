@@ -22,12 +22,12 @@ from helpers_render import (
     unit,
 )
 
+from game.bench.shadow_truth import penumbra_band, unproject
 from game.systems.render import FloorShadows, RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items, mesh_data
 from game.systems.render.scene import FAR, NEAR
-from game.systems.render.shadow_truth import penumbra_band, unproject
 from game.world.components import Camera, DirectionalLight
 
 SIZE = (256, 256)

@@ -28,7 +28,7 @@ SLOP_FRACTION = 1e-4
 COLLISION_BIAS = 0.0
 #: The contact solver needs about one iteration per this much ball-to-board mass ratio: at
 #: 10 iterations a ball 100x its 2 kg board sank through it twice in an hour simulated,
-#: at 20 or more never (tools/soak_physics.py); 50x was clean at 10.
+#: at 20 or more never (game/bench/soak/run_physics.py); 50x was clean at 10.
 MASS_RATIO_PER_ITERATION = 5.0
 MAX_ITERATIONS = 1000
 

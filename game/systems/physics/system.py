@@ -192,7 +192,7 @@ class PhysicsSystem:
 
     @property
     def scene(self) -> PhysicsScene:
-        """The pymunk space and the handles to its bodies, for checking tools (game.soak):
+        """The pymunk space and the handles to its bodies, for checking tools (game.bench.soak):
         read them, or hook a body's position function; the system owns every change."""
         return self._scene
 

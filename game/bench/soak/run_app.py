@@ -1,7 +1,7 @@
-"""App soak: the scripted headless run of game/soak/app.py for 20,000 frames
+"""App soak: the scripted headless run of game/bench/soak/app.py for 20,000 frames
 (lights added and removed every 50 frames, textures swapped, resizes, camera moves).
 
-    python tools/soak_app.py [--frames 20000]
+    python -m game.bench.soak.run_app [--frames 20000]
 
 Prints the figures: frames, live GL objects at the end of the first and last cycles (by
 kind), resident memory then, median frame time of the first and last 1,000 frames, and the
@@ -23,7 +23,7 @@ import pyglet
 REAL = os.environ.get("SWINGBALL_SOAK_REAL") == "1"
 pyglet.options["headless"] = not REAL
 
-from game.soak.app import CYCLE, WINDOW, Checkpoint, run_soak  # noqa: E402
+from game.bench.soak.app import CYCLE, WINDOW, Checkpoint, run_soak  # noqa: E402
 
 
 def _kinds(c: Checkpoint) -> str:
@@ -117,7 +117,7 @@ def _under_xvfb(argv: list[str]) -> int:
             time.sleep(0.05)
         env = dict(os.environ, DISPLAY=f":{number}", SWINGBALL_SOAK_REAL="1")
         rest = [a for a in argv if a != "--xvfb"]
-        return subprocess.call([sys.executable, __file__, *rest], env=env)
+        return subprocess.call([sys.executable, "-m", __spec__.name, *rest], env=env)
     finally:
         server.terminate()
         server.wait(timeout=10)

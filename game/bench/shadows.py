@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import moderngl
 import numpy as np
 
-from game.commands.bench_lights import Poses, time_frames
+from game.bench.lights import Poses, time_frames
 from game.config.loader import load_scene
 from game.config.schema import Antialias, ShadingMode, ToneMap
 from game.systems.render.colour import srgb_to_linear
@@ -233,9 +233,9 @@ class ErrorProbe:
         self, depth: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[Material], np.ndarray]:
         """World points, normals, materials of floor and board-top pixels."""
+        from game.bench.shadow_truth import unproject
         from game.systems.render.camera import look_at, perspective
         from game.systems.render.scene import FAR, NEAR
-        from game.systems.render.shadow_truth import unproject
 
         cam = self.world.camera
         pts = unproject(
@@ -408,7 +408,7 @@ class ErrorProbe:
         valid: np.ndarray,
         texel: float,
     ) -> np.ndarray:
-        from game.systems.render.shadow_truth import penumbra_band
+        from game.bench.shadow_truth import penumbra_band
 
         return penumbra_band(pts, normals, truth, valid, texel, self._truth)
 

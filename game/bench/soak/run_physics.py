@@ -1,7 +1,7 @@
-"""Physics soak: every extreme-config case of game/soak/physics.py for an hour
+"""Physics soak: every extreme-config case of game/bench/soak/physics.py for an hour
 simulated (every step checked for tunnelling; NaN, energy and bounds every 0.25 s).
 
-    python tools/soak_physics.py [--seconds 3600] [--case NAME ...]
+    python -m game.bench.soak.run_physics [--seconds 3600] [--case NAME ...]
 
 Prints one Markdown table row per case as it finishes; exits 1 if any case failed.
 """
@@ -12,7 +12,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from game.soak.physics import BY_NAME, CASES, Result, run_case  # noqa: E402
+from game.bench.soak.physics import BY_NAME, CASES, Result, run_case  # noqa: E402
 
 HEADER = (
     "| case | simulated s | steps | wall s | runs finished / started | max ball speed "

@@ -1,7 +1,7 @@
 """Extreme but valid physics configs, and a watcher that checks every step of a long run.
 
 Run briefly by tests/reliability/test_physics_faults.py and for an hour simulated per case by
-tools/soak_physics.py. Each case is the shipped scene with one
+game/bench/soak/run_physics.py. Each case is the shipped scene with one
 thing pushed to its limit. The watcher fails a run on:
 
 - NaN or infinity in any pose, velocity or the energy;

@@ -1,7 +1,7 @@
 """What the follow camera and the HUD's backdrops cost, and what the new framing costs the
 renderer: figures measured side by side, in rotation, in one process.
 
-    .venv/bin/python tools/bench_framing.py [--frames N]
+    python -m game.bench.framing [--frames N]
 
 1. The camera rig (`CameraSystem.update`) over a minute of the default scene at 60 frames
    a second: median and 99th percentile microseconds a frame.

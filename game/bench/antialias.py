@@ -27,8 +27,8 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from game.commands.bench_lights import time_frames
-from game.commands.bench_shadows import scene_at
+from game.bench.lights import time_frames
+from game.bench.shadows import scene_at
 from game.config.schema import Antialias, SkyMode, ToneMap
 from game.world.components import Material
 from game.world.world import World
@@ -231,7 +231,7 @@ def markdown(rows: list[Row], info: dict[str, object]) -> str:
         "every method once a round, ctx.finish() inside the timing. Error: mean absolute "
         f"difference (8-bit levels) from a {FACTOR * FACTOR}x-supersampled render of the same "
         f"frame over its {info['edges']} edge pixels (silhouettes: module docstring of "
-        f"game/commands/bench_antialias.py), and over the whole frame. {info['cpus']} CPUs, "
+        f"game/bench/antialias.py), and over the whole frame. {info['cpus']} CPUs, "
         f"load average {load[0]:.1f} -> {load[1]:.1f}. `auto` here is {info['auto']}.",
         "",
         "| method | frame ms | cost ms | cost % | edge error | off / method | frame error |",

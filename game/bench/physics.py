@@ -10,7 +10,7 @@ For each (step_hz, iterations) it measures, in one run, side by side:
   whatever phase the run stops) and the drift of its mean over the first vs last 5 periods;
 - arrival: when the scene's ball first touches the last board, vs a 3840 Hz reference.
 And for each step rate and each coupled case (a ball rolling on a swinging board, released
-at rest; game/systems/physics/reference.py), against that reference over the time the ball
+at rest; game/bench/reference.py), against that reference over the time the ball
 stays on the board's flat top:
 - cost: wall seconds per simulated second of the case (best of COST_REPEATS);
 - position along the board and swing angle: worst error, beside the same errors of a
@@ -32,18 +32,18 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from game.config import SceneConfig, load_scene
-from game.config.schema import BallConfig, SimulationConfig, SwingConfig, SwingKind
-from game.errors import UserError
-from game.systems.physics import PhysicsSystem
-from game.systems.physics.energy import pendulum_energy
-from game.systems.physics.reference import (
+from game.bench.reference import (
     COUPLED_CASES,
     CoupledCase,
     State,
     first_order,
     integrate,
 )
+from game.config import SceneConfig, load_scene
+from game.config.schema import BallConfig, SimulationConfig, SwingConfig, SwingKind
+from game.errors import UserError
+from game.systems.physics import PhysicsSystem
+from game.systems.physics.energy import pendulum_energy
 from game.systems.physics.space import scene_slop
 from game.systems.physics.swing import exact_period
 from game.world import World, build_world

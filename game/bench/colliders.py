@@ -1,6 +1,6 @@
 """How long the world takes to make a ball collider from each corpus mesh (hull and mesh).
 
-`python tools/bench_colliders.py`: one process, imports warmed first (scipy, shapely,
+`python -m game.bench.colliders`: one process, imports warmed first (scipy, shapely,
 trimesh), the mesh loaded once (the parse is not what is timed), best of 5 per collider.
 Prints one row per mesh and collider: triangles, milliseconds, pieces, their vertices and
 the narrowest piece.

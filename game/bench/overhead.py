@@ -30,7 +30,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
-from game.commands.bench_lights import START_S, Poses, bench_lights, slope, time_frames
+from game.bench.lights import START_S, Poses, bench_lights, slope, time_frames
 from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS
 from game.world.build import build_world
@@ -85,8 +85,8 @@ class Row:
 
 
 def run(args: argparse.Namespace) -> int:
+    from game.bench.baseline.original import max_lights
     from game.systems.render import create_headless, read_limits
-    from game.systems.render.baseline.original import max_lights
     from game.systems.render.context import offscreen_framebuffer
 
     load_before = os.getloadavg()[0]
@@ -150,8 +150,8 @@ def measure(
 ) -> tuple[dict[object, float], Floor]:
     """Median ms of every (lights, method) frame, floor pass and (if `reads`) read-back at
     `fbo`'s size, all in rotation; and the floor they give."""
+    from game.bench.baseline import OriginalRenderer
     from game.systems.render import RenderSystem
-    from game.systems.render.baseline import OriginalRenderer
 
     vp = (0, 0, *fbo.size)
     renderers: dict[tuple[int, Method], RenderSystem | OriginalRenderer] = {
@@ -207,7 +207,7 @@ class FloorProbe:
     """The fill-rate passes as jobs for `time_frames`, and the floor they add up to."""
 
     def __init__(self, ctx: moderngl.Context, fbo: moderngl.Framebuffer, map_size: int) -> None:
-        from game.systems.render.fill_rate import FillRate
+        from game.bench.fill_rate import FillRate
 
         self.fill = FillRate(ctx, map_size, CLEARS)
         self.fbo = fbo
@@ -238,11 +238,11 @@ class FloorProbe:
 def covered_pixels(world: World, fbo: moderngl.Framebuffer) -> tuple[int, int]:
     """(floor-top pixels, object pixels) of `world`'s picture in `fbo`: the depth buffer
     unprojected, floor top within a millimetre of its plane, objects above it."""
+    from game.bench.shadow_truth import unproject
     from game.systems.render import RenderSystem, read_depth
     from game.systems.render.camera import look_at, perspective
     from game.systems.render.items import build_items
     from game.systems.render.scene import FAR, NEAR
-    from game.systems.render.shadow_truth import unproject
 
     vp = (0, 0, *fbo.size)
     rs = RenderSystem(fbo.ctx)

@@ -1,6 +1,6 @@
 """A scripted headless run of the app, measured: live GL objects, resident memory, frame time
 and GL errors. Run briefly by tests/reliability/test_app_soak.py and for 20,000 frames by
-tools/soak_app.py.
+game/bench/soak/run_app.py.
 
 Every CYCLE frames the script returns the scene to where it began, so the counts taken at the
 end of each cycle must be equal. Within a cycle, through the app's own input path (key and

@@ -5,6 +5,6 @@ Baselines compose the renderer's shared scene drawing (render/scene.py) and have
 shaders in shaders/baseline/; the product's shaders carry nothing of theirs.
 """
 
-from game.systems.render.baseline.original import OriginalRenderer
+from game.bench.baseline.original import OriginalRenderer
 
 __all__ = ["OriginalRenderer"]

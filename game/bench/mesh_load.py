@@ -1,11 +1,11 @@
 """Mesh load time: a 600k-triangle OBJ through `load_mesh`, side by side with a baseline.
 
-    python tools/bench_mesh_load.py                 # this tree vs trimesh's OBJ reader alone
-    python tools/bench_mesh_load.py --against REV   # this tree vs the loader at git REV
+    python -m game.bench.mesh_load                 # this tree vs trimesh's OBJ reader alone
+    python -m game.bench.mesh_load --against REV   # this tree vs the loader at git REV
 
 Each round runs every variant once, in turn, each in a fresh process with its imports done
 before the clock starts, so a busy machine slows all variants alike; medians and the ratio
-are printed. The test mesh is written to a temporary folder (tools/make_test_meshes.py).
+are printed. The test mesh (`grid_obj`) is written to a temporary folder.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import tempfile
 from io import BytesIO
 from pathlib import Path
 
-from make_test_meshes import grid_obj
+import numpy as np
 
 from game import ROOT
 
@@ -44,6 +44,20 @@ else:
         mesh.load_mesh(path, (1.0, 1.0, 0.1))
 print(json.dumps([time.perf_counter() - t, time.process_time() - c]))
 """
+
+
+def grid_obj(path: Path, n: int = 549) -> int:
+    """An n x n vertex height field as a bare OBJ (v and f only): 2 (n - 1)^2 triangles,
+    600,608 at n = 549. Returns the triangle count."""
+    i = np.arange(n * n).reshape(n, n) + 1
+    a, b, c, d = i[:-1, :-1].ravel(), i[:-1, 1:].ravel(), i[1:, :-1].ravel(), i[1:, 1:].ravel()
+    faces = np.concatenate([np.stack([a, b, d], 1), np.stack([a, d, c], 1)])
+    ys, xs = np.divmod(np.arange(n * n), n)
+    verts = np.stack([xs / n, ys / n, 0.05 * np.sin(xs * 0.1)], 1)
+    with path.open("w") as fh:
+        np.savetxt(fh, verts, fmt="v %.5f %.5f %.5f")
+        np.savetxt(fh, faces, fmt="f %d %d %d")
+    return len(faces)
 
 
 def run(tree: Path, path: Path, lod: str) -> tuple[float, float]:

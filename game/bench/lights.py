@@ -190,9 +190,9 @@ def default_world(config: str | Path) -> World:
 
 
 def run(args: argparse.Namespace) -> int:
+    from game.bench.baseline import OriginalRenderer
+    from game.bench.baseline.original import max_lights
     from game.systems.render import RenderSystem, create_headless, read_limits
-    from game.systems.render.baseline import OriginalRenderer
-    from game.systems.render.baseline.original import max_lights
 
     load_before = os.getloadavg()[0]
     frames = QUICK_FRAMES if args.quick else FRAMES
