@@ -1,5 +1,6 @@
-"""The scripts in tools/ run from a checkout or an installed package alike: they import the
-product (and libraries), never the tests, and do not edit sys.path to reach anything."""
+"""The scripts in tools/ and the measurement scripts in game/bench/ (`python -m game.bench.NAME`)
+run from a checkout or an installed package alike: they import the product (and libraries),
+never the tests, and do not edit sys.path to reach anything."""
 
 from __future__ import annotations
 
@@ -8,11 +9,12 @@ from pathlib import Path
 
 import pytest
 
-TOOLS = sorted((Path(__file__).resolve().parents[2] / "tools").glob("*.py"))
+REPO = Path(__file__).resolve().parents[2]
+TOOLS = sorted((REPO / "tools").glob("*.py")) + sorted((REPO / "game" / "bench").rglob("*.py"))
 TEST_HELPERS = {p.stem for p in Path(__file__).resolve().parents[1].rglob("*.py")}
 
 
-@pytest.mark.parametrize("tool", TOOLS, ids=[t.name for t in TOOLS])
+@pytest.mark.parametrize("tool", TOOLS, ids=[t.relative_to(REPO).as_posix() for t in TOOLS])
 def test_tool_imports_only_the_product_and_libraries(tool: Path) -> None:
     tree = ast.parse(tool.read_text(encoding="utf-8"))
     imported = set()
@@ -27,3 +29,12 @@ def test_tool_imports_only_the_product_and_libraries(tool: Path) -> None:
             )
     assert "tests" not in imported
     assert imported & TEST_HELPERS == set(), f"{tool.name} imports a test helper"
+
+
+def test_the_scripts_that_left_tools_run_as_modules_of_the_bench_package() -> None:
+    """The benches and soaks once in tools/ are modules of game.bench with a main()."""
+    names = {t.relative_to(REPO).as_posix() for t in TOOLS}
+    assert not [n for n in names if n.startswith(("tools/bench_", "tools/soak_"))]
+    for name in ("colliders", "framing", "hands", "mesh_load", "soak/run_app", "soak/run_physics"):
+        source = (REPO / "game" / "bench" / f"{name}.py").read_text(encoding="utf-8")
+        assert "def main(" in source and 'if __name__ == "__main__":' in source, name

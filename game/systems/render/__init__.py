@@ -1,7 +1,7 @@
 """The moderngl renderer: per-light shadow maps, Phong lighting, three shading modes.
 
 Never imports physics; reads the plain-data world. See system.py for the frame's passes,
-scene.py for what it shares with the benchmark baseline (baseline/).
+scene.py for what it shares with the benchmark baseline (game/bench/baseline/).
 """
 
 from game.systems.render.context import RenderError, create_headless

@@ -1,5 +1,6 @@
 """What both renderers draw the scene with: this renderer (system.py) and the benchmark
-baseline (baseline/original.py) each compose a SceneDrawer and add their own shadows.
+baseline (game/bench/baseline/original.py) each compose a SceneDrawer and add their own
+shadows.
 
 It holds the GL object registry, the shader programs, the mesh and texture caches; turns the
 world into draw items (dropping those whose mesh cannot be loaded) and picks each item's
