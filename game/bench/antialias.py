@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import copy
-import csv
 import os
 import statistics
 from dataclasses import dataclass, replace
@@ -27,7 +26,9 @@ from typing import Any
 import moderngl
 import numpy as np
 
+from game.bench import report
 from game.bench.lights import time_frames
+from game.bench.report import column
 from game.bench.shadows import scene_at
 from game.config.schema import Antialias, SkyMode, ToneMap
 from game.world.components import Material
@@ -51,15 +52,35 @@ METHODS = (
 
 @dataclass(frozen=True)
 class Row:
-    """One method's figures: medians of the frame time (ms), errors in 8-bit levels."""
+    """One method's figures: medians of the frame time (ms), errors in 8-bit levels, and
+    the cost and the edge error against antialiasing off (the first row)."""
 
-    method: Antialias
-    ms: float
-    edge_error: float
-    frame_error: float
+    method: Antialias = column("method")
+    ms: float = column("frame_ms", ".2f", md="frame ms", md_spec=".1f")
+    cost_ms: float = column("cost_ms", ".2f", md="cost ms", md_spec="+.2f")
+    cost_pct: float = column("", csv=False, md="cost %", md_spec="+.0f", suffix=" %")
+    edge_error: float = column("edge_error", ".3f", md="edge error", md_spec=".2f")
+    #: Off's edge error over this method's: how many times smaller the error is.
+    edge_vs_off: float = column(
+        "edge_error_vs_off", ".2f", md="off / method", md_spec=".1f", suffix="x"
+    )
+    frame_error: float = column("frame_error", ".3f", md="frame error")
 
-    def cost(self, off: Row) -> float:
-        return self.ms - off.ms
+
+def against_off(
+    method: Antialias, ms: float, edge_error: float, frame_error: float, off: Row | None
+) -> Row:
+    """A row, its cost and edge-error ratio taken against `off` (None: this is off)."""
+    off_ms, off_edge = (ms, edge_error) if off is None else (off.ms, off.edge_error)
+    return Row(
+        method=method,
+        ms=ms,
+        cost_ms=ms - off_ms,
+        cost_pct=100 * (ms - off_ms) / off_ms,
+        edge_error=edge_error,
+        edge_vs_off=off_edge / max(edge_error, 1e-9),
+        frame_error=frame_error,
+    )
 
 
 def render(
@@ -165,23 +186,17 @@ def run(args: argparse.Namespace) -> int:
     times = time_frames(ctx, {m: draw(m) for m in methods}, QUICK_FRAMES if args.quick else FRAMES)
     reference = supersampled(ctx, world, size)
     mask = edge_mask(ctx, world, size)
-    rows = []
+    rows: list[Row] = []
     for m in methods:
         image = render(ctx, worlds[m], size)
-        rows.append(
-            Row(
-                m,
-                statistics.median(times[m]),
-                error(image, reference, mask),
-                error(image, reference),
-            )
-        )
+        median = statistics.median(times[m])
+        edge, frame = error(image, reference, mask), error(image, reference)
+        rows.append(against_off(m, median, edge, frame, rows[0] if rows else None))
         renderers[m].release()
-    off = rows[0]
     for r in rows:
         print(
-            f"{r.method.value:6s} {r.ms:6.1f} ms (+{r.cost(off):5.2f})  edge error "
-            f"{r.edge_error:5.2f} levels (/{off.edge_error / max(r.edge_error, 1e-9):.1f})",
+            f"{r.method.value:6s} {r.ms:6.1f} ms (+{r.cost_ms:5.2f})  edge error "
+            f"{r.edge_error:5.2f} levels (/{r.edge_vs_off:.1f})",
             flush=True,
         )
     info = {
@@ -195,34 +210,13 @@ def run(args: argparse.Namespace) -> int:
     }
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(rows, out / "antialias.csv")
+    report.write_csv(out / "antialias.csv", Row, rows)
     (out / "antialias.md").write_text(markdown(rows, info), encoding="utf-8")
     print(f"wrote {out / 'antialias.csv'}, {out / 'antialias.md'}")
     return 0
 
 
-def write_csv(rows: list[Row], path: Path) -> None:
-    off = rows[0]
-    with path.open("w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(
-            ["method", "frame_ms", "cost_ms", "edge_error", "edge_error_vs_off", "frame_error"]
-        )
-        for r in rows:
-            w.writerow(
-                [
-                    r.method.value,
-                    f"{r.ms:.2f}",
-                    f"{r.cost(off):.2f}",
-                    f"{r.edge_error:.3f}",
-                    f"{off.edge_error / max(r.edge_error, 1e-9):.2f}",
-                    f"{r.frame_error:.3f}",
-                ]
-            )
-
-
 def markdown(rows: list[Row], info: dict[str, object]) -> str:
-    off = rows[0]
     load = info["load"]
     assert isinstance(load, tuple)
     lines = [
@@ -234,13 +228,6 @@ def markdown(rows: list[Row], info: dict[str, object]) -> str:
         f"game/bench/antialias.py), and over the whole frame. {info['cpus']} CPUs, "
         f"load average {load[0]:.1f} -> {load[1]:.1f}. `auto` here is {info['auto']}.",
         "",
-        "| method | frame ms | cost ms | cost % | edge error | off / method | frame error |",
-        "|---|---|---|---|---|---|---|",
+        *report.markdown_table(Row, rows),
     ]
-    for r in rows:
-        lines.append(
-            f"| {r.method.value} | {r.ms:.1f} | {r.cost(off):+.2f} | "
-            f"{100 * r.cost(off) / off.ms:+.0f} % | {r.edge_error:.2f} | "
-            f"{off.edge_error / max(r.edge_error, 1e-9):.1f}x | {r.frame_error:.3f} |"
-        )
     return "\n".join(lines) + "\n"

@@ -26,12 +26,12 @@ It prints the tables and writes physics.csv, physics_coupled.csv and physics.md 
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from game.bench import report
 from game.bench.reference import (
     COUPLED_CASES,
     CoupledCase,
@@ -39,6 +39,7 @@ from game.bench.reference import (
     first_order,
     integrate,
 )
+from game.bench.report import column
 from game.config import SceneConfig, load_scene
 from game.config.schema import BallConfig, SimulationConfig, SwingConfig, SwingKind
 from game.errors import UserError
@@ -59,22 +60,20 @@ COST_REPEATS = 3
 
 @dataclass
 class Row:
-    step_hz: int
-    iterations: int
-    cost: float
-    speed_cap: float
-    max_ball_speed: float
-    rolling_error: float
-    period_error: float
-    amplitude_error_deg: float
-    energy_error: float
-    energy_drift: float
-    arrival: float | None
-    arrival_error: float | None
-
-    @property
-    def is_default(self) -> bool:
-        return (self.step_hz, self.iterations) == DEFAULT
+    step_hz: int = column("step_hz", "d")
+    iterations: int = column("iterations", "d")
+    #: Whether this is the shipped scene's rate and iterations.
+    default: bool = column("default")
+    cost: float = column("wall_s_per_sim_s", ".4f")
+    speed_cap: float = column("speed_cap_m_s", ".2f")
+    max_ball_speed: float = column("max_ball_speed_m_s", ".2f")
+    rolling_error: float = column("rolling_accel_rel_err", ".1e")
+    period_error: float = column("period_rel_err", ".1e")
+    amplitude_error_deg: float = column("amplitude_err_deg", ".1e")
+    energy_error: float = column("energy_rel_err_end", ".1e")
+    energy_drift: float = column("energy_drift_rel", ".1e")
+    arrival: float | None = column("arrival_s", ".4f")
+    arrival_error: float | None = column("arrival_err_s", ".4f")
 
 
 def with_rate(cfg: SceneConfig, step_hz: float, iterations: int) -> SceneConfig:
@@ -211,24 +210,54 @@ def measure_arrival(cfg: SceneConfig, limit: float = 60.0) -> float | None:
 
 @dataclass
 class CoupledRow:
-    case: str
-    step_hz: int
-    cost: float
+    case: str = column("case")
+    step_hz: int = column("step_hz", "d")
+    cost: float = column("wall_s_per_sim_s", ".4f")
     #: Simulated seconds compared: while the ball's contact is on the board's flat top.
-    window: float
-    position_mm: float
-    stepper_position_mm: float
-    lagless_position_mm: float
-    angle_deg: float
-    stepper_angle_deg: float
-    lagless_angle_deg: float
-    energy_drift: float
-    sink_um: float
-    slop_um: float
+    window: float = column("window_s", ".2f")
+    position_mm: float = column("position_err_mm", ".3f")
+    stepper_position_mm: float = column("exact_contact_stepper_position_err_mm", ".3f")
+    lagless_position_mm: float = column("lagless_position_err_mm", ".4f")
+    angle_deg: float = column("angle_err_deg", ".4f")
+    stepper_angle_deg: float = column("exact_contact_stepper_angle_err_deg", ".4f")
+    lagless_angle_deg: float = column("lagless_angle_err_deg", ".5f")
+    energy_drift: float = column("energy_drift_1s_pct", ".4f", scale=100)
+    sink_um: float = column("sink_um", ".2f")
+    slop_um: float = column("slop_um", ".2f")
 
     @property
     def is_default(self) -> bool:
         return self.step_hz == DEFAULT[0]
+
+
+@dataclass
+class SummaryRow:
+    """The coupled cases at one step rate: the mean cost and the worst of each error."""
+
+    step_hz: int = column("step_hz", "d")
+    cost: float = column("wall_s_per_sim_s (mean)", ".4f")
+    position_mm: float = column("position_err_mm (worst)", ".3f")
+    to_stepper: float = column("position_err / exact-contact stepper's (worst)", ".2f")
+    lagless_position_mm: float = column("lagless_position_err_mm (worst)", ".4f")
+    angle_deg: float = column("angle_err_deg (worst)", ".4f")
+    lagless_angle_deg: float = column("lagless_angle_err_deg (worst)", ".5f")
+    energy_drift: float = column("energy_drift_1s_pct (worst)", ".4f", scale=100)
+    sink_um: float = column("sink_um (worst)", ".2f")
+
+    @classmethod
+    def of(cls, rows: list[CoupledRow], step_hz: int) -> SummaryRow:
+        at = [r for r in rows if r.step_hz == step_hz]
+        return cls(
+            step_hz=step_hz,
+            cost=sum(r.cost for r in at) / len(at),
+            position_mm=max(r.position_mm for r in at),
+            to_stepper=max(r.position_mm / r.stepper_position_mm for r in at),
+            lagless_position_mm=max(r.lagless_position_mm for r in at),
+            angle_deg=max(r.angle_deg for r in at),
+            lagless_angle_deg=max(r.lagless_angle_deg for r in at),
+            energy_drift=max(r.energy_drift for r in at),
+            sink_um=max(r.sink_um for r in at),
+        )
 
 
 #: The coupled cases' mount; the board hangs a rod length below it.
@@ -387,6 +416,7 @@ def run_bench(cfg: SceneConfig, quick: bool) -> list[Row]:
                 Row(
                     step_hz=hz,
                     iterations=it,
+                    default=(hz, it) == DEFAULT,
                     cost=cost,
                     speed_cap=cap,
                     max_ball_speed=top,
@@ -406,131 +436,18 @@ def run_bench(cfg: SceneConfig, quick: bool) -> list[Row]:
     return rows
 
 
-HEADER = (
-    "step_hz",
-    "iterations",
-    "default",
-    "wall_s_per_sim_s",
-    "speed_cap_m_s",
-    "max_ball_speed_m_s",
-    "rolling_accel_rel_err",
-    "period_rel_err",
-    "amplitude_err_deg",
-    "energy_rel_err_end",
-    "energy_drift_rel",
-    "arrival_s",
-    "arrival_err_s",
-)
-
-
-def _opt(value: float | None, spec: str) -> str:
-    return "-" if value is None else format(value, spec)
-
-
-def as_cells(row: Row) -> list[str]:
-    return [
-        str(row.step_hz),
-        str(row.iterations),
-        "yes" if row.is_default else "",
-        f"{row.cost:.4f}",
-        f"{row.speed_cap:.2f}",
-        f"{row.max_ball_speed:.2f}",
-        f"{row.rolling_error:.1e}",
-        f"{row.period_error:.1e}",
-        f"{row.amplitude_error_deg:.1e}",
-        f"{row.energy_error:.1e}",
-        f"{row.energy_drift:.1e}",
-        _opt(row.arrival, ".4f"),
-        _opt(row.arrival_error, ".4f"),
-    ]
-
-
-COUPLED_HEADER = (
-    "case",
-    "step_hz",
-    "wall_s_per_sim_s",
-    "window_s",
-    "position_err_mm",
-    "exact_contact_stepper_position_err_mm",
-    "lagless_position_err_mm",
-    "angle_err_deg",
-    "exact_contact_stepper_angle_err_deg",
-    "lagless_angle_err_deg",
-    "energy_drift_1s_pct",
-    "sink_um",
-    "slop_um",
-)
-
-
-def coupled_cells(row: CoupledRow) -> list[str]:
-    return [
-        row.case,
-        str(row.step_hz),
-        f"{row.cost:.4f}",
-        f"{row.window:.2f}",
-        f"{row.position_mm:.3f}",
-        f"{row.stepper_position_mm:.3f}",
-        f"{row.lagless_position_mm:.4f}",
-        f"{row.angle_deg:.4f}",
-        f"{row.stepper_angle_deg:.4f}",
-        f"{row.lagless_angle_deg:.5f}",
-        f"{100 * row.energy_drift:.4f}",
-        f"{row.sink_um:.2f}",
-        f"{row.slop_um:.2f}",
-    ]
-
-
-SUMMARY_HEADER = (
-    "step_hz",
-    "wall_s_per_sim_s (mean)",
-    "position_err_mm (worst)",
-    "position_err / exact-contact stepper's (worst)",
-    "lagless_position_err_mm (worst)",
-    "angle_err_deg (worst)",
-    "lagless_angle_err_deg (worst)",
-    "energy_drift_1s_pct (worst)",
-    "sink_um (worst)",
-)
-
-
-def summary_cells(rows: list[CoupledRow], step_hz: int) -> list[str]:
-    at = [r for r in rows if r.step_hz == step_hz]
-    return [
-        str(step_hz),
-        f"{sum(r.cost for r in at) / len(at):.4f}",
-        f"{max(r.position_mm for r in at):.3f}",
-        f"{max(r.position_mm / r.stepper_position_mm for r in at):.2f}",
-        f"{max(r.lagless_position_mm for r in at):.4f}",
-        f"{max(r.angle_deg for r in at):.4f}",
-        f"{max(r.lagless_angle_deg for r in at):.5f}",
-        f"{max(100 * r.energy_drift for r in at):.4f}",
-        f"{max(r.sink_um for r in at):.2f}",
-    ]
-
-
-def _table(header: tuple[str, ...], lines: list[tuple[list[str], bool]]) -> list[str]:
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for cells, bold in lines:
-        if bold:
-            cells = [f"**{c}**" if c else c for c in cells]
-        out.append("| " + " | ".join(cells) + " |")
-    return out
-
-
 def markdown(
     rows: list[Row], note: str, coupled: list[CoupledRow] | None = None, coupled_note: str = ""
 ) -> str:
     lines = [note, ""]
-    lines += _table(HEADER, [(as_cells(row), row.is_default) for row in rows])
+    lines += report.markdown_table(Row, rows, bold=lambda r: r.default)
     if coupled:
         rates = sorted({r.step_hz for r in coupled})
         lines += ["", coupled_note, ""]
-        lines += _table(
-            SUMMARY_HEADER,
-            [(summary_cells(coupled, hz), hz == DEFAULT[0]) for hz in rates],
-        )
+        summary = [SummaryRow.of(coupled, hz) for hz in rates]
+        lines += report.markdown_table(SummaryRow, summary, bold=lambda r: r.step_hz == DEFAULT[0])
         lines += [""]
-        lines += _table(COUPLED_HEADER, [(coupled_cells(r), r.is_default) for r in coupled])
+        lines += report.markdown_table(CoupledRow, coupled, bold=lambda r: r.is_default)
     return "\n".join(lines) + "\n"
 
 
@@ -563,14 +480,8 @@ def run(args: argparse.Namespace) -> int:
         "step earlier; energy drift over the first second as % of the release energy; cost "
         f"best of {COST_REPEATS}. Took {coupled_took:.0f} s."
     )
-    with (out_dir / "physics.csv").open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(HEADER)
-        writer.writerows(as_cells(row) for row in rows)
-    with (out_dir / "physics_coupled.csv").open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.writer(handle)
-        writer.writerow(COUPLED_HEADER)
-        writer.writerows(coupled_cells(row) for row in coupled)
+    report.write_csv(out_dir / "physics.csv", Row, rows)
+    report.write_csv(out_dir / "physics_coupled.csv", CoupledRow, coupled)
     table = markdown(rows, note, coupled, coupled_note)
     (out_dir / "physics.md").write_text(table, encoding="utf-8")
     print(table, end="")

@@ -16,18 +16,19 @@ it, and the pixel-centre truth counts a sub-pixel shadow line's rows of dots as 
 from __future__ import annotations
 
 import argparse
-import csv
 import os
 import statistics
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import moderngl
 import numpy as np
 
+from game.bench import report
 from game.bench.lights import Poses, time_frames
+from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import Antialias, ShadingMode, ToneMap
 from game.systems.render.colour import srgb_to_linear
@@ -39,8 +40,31 @@ from game.world.world import World
 if TYPE_CHECKING:
     from game.systems.render import RenderSystem
 
-#: One table row: the setting, its frame time and its shadow error figures.
-Row = dict[str, str | int | float]
+
+@dataclass(frozen=True)
+class Row:
+    """One setting: its frame time and its shadow error figures (ErrorProbe.measure)."""
+
+    setting: str = column("setting", md="map / PCF taps")
+    map: int = column("map", "d", md=None)
+    pcf: int = column("pcf", "d", md=None)
+    floor: str = column("floor", md=None)
+    ms: float = column("ms", ".3f", md="frame ms", md_spec=".1f")
+    mismatch_pct: float = column("mismatch_pct", ".3f", md="mismatch %", md_spec=".2f")
+    outside_band_pct: float = column(
+        "outside_band_pct", ".3f", md="outside 1-texel band %", md_spec=".2f"
+    )
+    shadowed_pct: float = column("shadowed_pct", ".3f", md=None)
+    texel_mm: float = column("texel_mm", ".3f", md="texel mm", md_spec=".1f")
+    pixels: int = column("pixels", "d", md=None)
+    top_area_error: float = column(
+        "top_area_error", ".3f", md="board tops: mean area error", md_spec=".3f"
+    )
+    top_off_pct: float = column(
+        "top_off_pct", ".3f", md="board tops off area truth %", md_spec=".1f"
+    )
+    top_pixels: int = column("top_pixels", "d", md=None)
+
 
 SIZE = (1280, 720)
 SIM_TIME = 1.2
@@ -148,17 +172,17 @@ def run(args: argparse.Namespace) -> int:
     for c in cases:
         err = probe.measure(renderers[c], c)
         rows.append(
-            {
-                "setting": c.label,
-                "map": c.size,
-                "pcf": c.pcf,
-                "floor": c.floor.value,
-                "ms": statistics.median(times[c.label]),
+            Row(
+                setting=c.label,
+                map=c.size,
+                pcf=c.pcf,
+                floor=c.floor.value,
+                ms=statistics.median(times[c.label]),
                 **err,
-            }
+            )
         )
         print(
-            f"{c.label:28s} {rows[-1]['ms']:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
+            f"{c.label:28s} {rows[-1].ms:6.1f} ms   mismatch {err['mismatch_pct']:.2f} % "
             f"(outside band {err['outside_band_pct']:.2f} %)   board tops off area truth "
             f"{err['top_off_pct']:.1f} %",
             flush=True,
@@ -284,7 +308,7 @@ class ErrorProbe:
             out[lo : lo + RAY_CHUNK] = self.casters.ray.intersects_any(p + n * 1e-4, dirs)
         return out
 
-    def measure(self, renderer: RenderSystem, setting: Setting) -> dict[str, float]:
+    def measure(self, renderer: RenderSystem, setting: Setting) -> dict[str, Any]:
         img, depth = self._render(renderer, setting)
         pts, normals, mat_idx, mats, valid = self._receivers(depth)
         if self._truth_cache is None:
@@ -414,45 +438,18 @@ class ErrorProbe:
 
 
 def _write(rows: list[Row], out: Path, renderer: str, load: tuple[float, float]) -> None:
-    keys = [
-        "setting",
-        "map",
-        "pcf",
-        "floor",
-        "ms",
-        "mismatch_pct",
-        "outside_band_pct",
-        "shadowed_pct",
-        "texel_mm",
-        "pixels",
-        "top_area_error",
-        "top_off_pct",
-        "top_pixels",
-    ]
-    with (out / "shadows.csv").open("w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(keys)
-        for r in rows:
-            w.writerow([f"{r[k]:.3f}" if isinstance(r[k], float) else r[k] for k in keys])
+    report.write_csv(out / "shadows.csv", Row, rows)
     lines = [
         f"Shadow quality against speed: {renderer}, {SIZE[0]}x{SIZE[1]}, default scene at "
         f"t = {SIM_TIME} s. Time: median frame with the scene's lights, the swings moving "
         "(each frame the next pose, 1/60 s apart), all settings timed in rotation. Error: "
         "floor and board-top pixels lit by the first light, classified shadowed or not and "
         "compared with a ray cast to the light from the pixel's centre "
-        f"({rows[0]['pixels']} pixels, {rows[0]['shadowed_pct']:.1f} % truly shadowed); and "
+        f"({rows[0].pixels} pixels, {rows[0].shadowed_pct:.1f} % truly shadowed); and "
         f"the board tops' visibility against a truth averaged over {SUPERSAMPLE}x{SUPERSAMPLE} "
-        f"rays a pixel ({rows[0]['top_pixels']} pixels; off: more than {AREA_TOLERANCE} away). "
+        f"rays a pixel ({rows[0].top_pixels} pixels; off: more than {AREA_TOLERANCE} away). "
         f"{os.cpu_count()} CPUs, load average {load[0]:.1f} -> {load[1]:.1f}.",
         "",
-        "| map / PCF taps | frame ms | mismatch % | outside 1-texel band % | texel mm "
-        "| board tops: mean area error | board tops off area truth % |",
-        "|---|---|---|---|---|---|---|",
+        *report.markdown_table(Row, rows),
     ]
-    for r in rows:
-        lines.append(
-            f"| {r['setting']} | {r['ms']:.1f} | {r['mismatch_pct']:.2f} | "
-            f"{r['outside_band_pct']:.2f} | {r['texel_mm']:.1f} | {r['top_area_error']:.3f} "
-            f"| {r['top_off_pct']:.1f} |"
-        )
     (out / "shadows.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
