@@ -86,11 +86,86 @@ def read_toml(path: Path, raw: bytes | None = None) -> dict[str, Any]:
         raise ConfigError(path, "", "nesting too deep to parse", "valid TOML syntax") from None
 
 
-def load_scene(path: Path | str, raw: bytes | None = None) -> SceneConfig:
+#: The top-level key of a scene file that states only its differences from another file.
+BASE_KEY = "base"
+#: What `base` must be, for its errors.
+BASE_EXPECTED = "the path of a scene file (relative to this file's folder) as a string"
+
+
+def merge_tables(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """`base` with `over` laid on it: tables merged key by key (recursively), every other
+    value, arrays of tables ([[swing]], [[light]]) included, replaced whole."""
+    merged = dict(base)
+    for key, value in over.items():
+        below = merged.get(key)
+        if isinstance(value, dict) and isinstance(below, dict):
+            merged[key] = merge_tables(below, value)
+        else:
+            merged[key] = value
+    return merged
+
+
+#: The keys that name a file (a shipped asset's name or a path): a base's relative paths are
+#: taken against the base's folder, as they would be if it were loaded alone.
+PATH_KEYS = ("mesh", "texture", "file")
+
+
+def _is_path(text: str) -> bool:
+    """Whether a mesh or texture value is a path (`finders`: a suffix or a folder in it)."""
+    path = Path(text.strip()).expanduser()
+    return bool(text.strip()) and (path.suffix != "" or len(path.parts) > 1)
+
+
+def rebase_paths(data: Any, folder: Path) -> Any:
+    """`data` (a TOML document's value) with every relative file path under a PATH_KEYS key
+    made absolute against `folder`; names of shipped assets and everything else kept."""
+    if isinstance(data, list):
+        return [rebase_paths(v, folder) for v in data]
+    if not isinstance(data, dict):
+        return data
+    out = {}
+    for key, value in data.items():
+        if key in PATH_KEYS and isinstance(value, str) and _is_path(value):
+            path = Path(value.strip()).expanduser()
+            out[key] = value if path.is_absolute() else str(folder / path)
+        else:
+            out[key] = rebase_paths(value, folder)
+    return out
+
+
+def read_scene_document(
+    path: Path, raw: bytes | None = None, chain: tuple[Path, ...] = ()
+) -> dict[str, Any]:
+    """The TOML document of the scene file `path`, its `base` (if it names one) merged in.
+    The base is validated on its own first, so its errors name it; a circle of bases, or a
+    `base` that is not a path string, is an error naming `path` and the key."""
+    data = read_toml(path, raw)
+    if BASE_KEY not in data:
+        return data
+    name = data.pop(BASE_KEY)
+    if not isinstance(name, str) or not name.strip():
+        raise ConfigError(path, BASE_KEY, name, BASE_EXPECTED)
+    base = (path.parent / name).expanduser().resolve()
+    if base == path or base in chain:
+        raise ConfigError(
+            path, BASE_KEY, f"{name!r}, which includes this file", "a base that does not"
+        )
+    if not base.is_file():
+        raise ConfigError(path, BASE_KEY, f"{name!r} (no such file)", BASE_EXPECTED)
+    load_scene(base, chain=(*chain, path))
+    below = rebase_paths(read_scene_document(base, None, (*chain, path)), base.parent)
+    return merge_tables(below, data)
+
+
+def load_scene(
+    path: Path | str, raw: bytes | None = None, chain: tuple[Path, ...] = ()
+) -> SceneConfig:
     """Read, validate and type one scene file; `raw`: its bytes, already read (a replay, or a
-    reload that must hash exactly what it loads)."""
+    reload that must hash exactly what it loads). A file with a top-level `base = "file"`
+    states only its differences from that file (`read_scene_document`); `chain`: the files
+    that include this one."""
     path = Path(path).expanduser().resolve()
-    root = Table(read_toml(path, raw), path)
+    root = Table(read_scene_document(path, raw, chain), path)
     simulation = _section(root.table("simulation"), "simulation", SimulationConfig())
     ball_table = root.table("ball")
     ball = _ball(ball_table) if ball_table is not None else None

@@ -467,14 +467,12 @@ class FloorConfig:
 @dataclass(frozen=True)
 class SceneSettings:
     background: Color = _color(
-        (0.08, 0.09, 0.12), "background", "the sky's colour (at the zenith for a gradient sky)"
+        (0.3, 0.48, 0.72), "background", "the sky's colour (at the zenith for a gradient sky)"
     )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
-    horizon: Color = _color(
-        (0.75, 0.79, 0.84), "horizon", "the gradient sky's colour at the horizon"
-    )
+    horizon: Color = _color((0.8, 0.85, 0.9), "horizon", "the gradient sky's colour at the horizon")
     ground: Color = _color(
-        (0.46, 0.44, 0.41), "ground", "the ground plane's colour (times the floor's texture)"
+        (0.72, 0.7, 0.66), "ground", "the ground plane's colour (times the floor's texture)"
     )
 
 
@@ -484,7 +482,7 @@ class RenderConfig:
         ShadingMode.PHONG, help="flat, gouraud or phong", widget=Widget.COMBO
     )
     shadows: bool = param(True, help="shadow maps on", widget=Widget.CHECKBOX)
-    shadow_map_size: int = param(1024, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
+    shadow_map_size: int = param(512, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
     pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
     render_scale: float = param(1.0, lo=0.5, hi=1.0, help="fraction of the window drawn")
     auto_scale: bool = param(False, help="lower render_scale to keep target_fps")
@@ -493,7 +491,7 @@ class RenderConfig:
         False, label="light gizmos", help="draw light arrows", widget=Widget.CHECKBOX
     )
     exposure: float = param(
-        0.0,
+        -1.0,
         lo=-8.0,
         hi=8.0,
         step=0.25,

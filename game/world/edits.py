@@ -58,7 +58,7 @@ __all__ = ["Assign", "Change", "Editor", "Env", "HistoryHooks", "Outcome", "Refu
 #: defined (a loaded light may point straight down; the first turn moves it off the pole).
 LIGHT_ELEVATION_RANGE = (math.radians(-89.0), math.radians(89.0))
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
-#: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the default scene's
+#: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the schema's default
 #: setting. Costs and errors of each: bench/shadows.md.
 SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (512, 4), (1024, 4), (2048, 9))
 PRESETS: tuple[tuple[str, Color], ...] = (
