@@ -30,6 +30,7 @@ from game.world.edits import (
     Editor,
     Env,
     light_angles,
+    new_light,
 )
 from game.world.framing import ViewPreset
 from game.world.history import History
@@ -162,16 +163,22 @@ def _check_time_normal(b: World, a: World, e: Env) -> None:
     assert a.simulation.time_scale == 1.0
 
 
+def _preset_neighbour(color: tuple[float, float, float], step: int) -> tuple[float, ...]:
+    """The preset `step` along from `color`'s own (the first or last if it is none)."""
+    colors = [c for _, c in PRESETS]
+    if color not in colors:
+        return colors[0 if step > 0 else -1]
+    return colors[(colors.index(color) + step) % len(colors)]
+
+
 def _check_color_next(b: World, a: World, e: Env) -> None:
-    assert a.ball.material.color != b.ball.material.color and a.ball.material.color in [
-        c for _, c in PRESETS
-    ]
+    assert b.ball.material.color in [c for _, c in PRESETS]  # so next and prev differ
+    assert a.ball.material.color == _preset_neighbour(b.ball.material.color, 1)
 
 
 def _check_color_prev(b: World, a: World, e: Env) -> None:
-    assert a.ball.material.color != b.ball.material.color and a.ball.material.color in [
-        c for _, c in PRESETS
-    ]
+    assert b.ball.material.color in [c for _, c in PRESETS]
+    assert a.ball.material.color == _preset_neighbour(b.ball.material.color, -1)
 
 
 def _check_texture_next(b: World, a: World, e: Env) -> None:
@@ -182,12 +189,20 @@ def _check_texture_prev(b: World, a: World, e: Env) -> None:
     assert b.ball.material.texture is None and a.ball.material.texture == Path(e.textures[-1])
 
 
+def _setup_four_lights(w: World) -> None:
+    """Four lights, the second selected: next and previous lead to different lights, and
+    neither is the one at either end of the list."""
+    while len(w.lights) < 4:
+        w.lights.append(new_light(len(w.lights)))
+    w.ui.light_index = 1
+
+
 def _check_light_next(b: World, a: World, e: Env) -> None:
-    assert a.ui.light_index == 1
+    assert (len(b.lights), b.ui.light_index, a.ui.light_index) == (4, 1, 2)
 
 
 def _check_light_prev(b: World, a: World, e: Env) -> None:
-    assert a.ui.light_index == len(a.lights) - 1
+    assert (len(b.lights), b.ui.light_index, a.ui.light_index) == (4, 1, 0)
 
 
 def _check_light_brighter(b: World, a: World, e: Env) -> None:
@@ -384,8 +399,8 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     ),
     "light_add": (None, _check_light_added),
     "light_remove": (None, _check_light_removed),
-    "light_next": (None, _check_light_next),
-    "light_prev": (None, _check_light_prev),
+    "light_next": (_setup_four_lights, _check_light_next),
+    "light_prev": (_setup_four_lights, _check_light_prev),
     "light_left": (None, _light_angle(0, -5.0)),
     "light_right": (None, _light_angle(0, 5.0)),
     "light_up": (None, _light_angle(1, 5.0)),

@@ -165,9 +165,25 @@ def test_light_map_holds_one_to_max_lights(ctx, count):
         for k in range(count - 1)
     ]
     lights.append(DirectionalLight((0.0, 1.0, 0.0), 0.5, (1.0, 1.0, 1.0)))  # from below
-    img, _, info = _render(ctx, _world(lights=lights))
+    world = _world(lights=lights)
+    img, depth, info = _render(ctx, world)
     assert info["map"]
-    assert np.isfinite(img).all() and img.max() > 0
+    without_below, _, _ = _render(ctx, _world(lights=lights[:-1]))
+    unlit, _, _ = _render(ctx, _world(lights=[]))
+    cam = world.camera
+    pts = unproject(
+        depth,
+        perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+        @ look_at(cam.position, cam.target, cam.up),
+    )
+    floor = np.abs(pts[..., 1]) < 2e-3
+    assert floor.sum() > 20000
+    # The light from below reaches no floor pixel: with it or without, the floor is the same.
+    assert np.abs(img - without_below)[floor].max() <= 1
+    # No light takes any away: every pixel at least as bright as with no light at all.
+    assert (img >= unlit - 1).all()
+    if count > 1:  # and the grazing lights do light the floor
+        assert np.median((img - unlit)[floor].sum(axis=-1)) >= 30
 
 
 def test_top_face_first_splits_a_box():
