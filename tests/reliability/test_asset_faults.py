@@ -25,6 +25,7 @@ from cli_runs import assert_clean_failure, finish, run_in_process, start_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
+from scipy.ndimage import binary_dilation
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE, ROOT
 from game.assets import BALL_MESH
@@ -170,10 +171,39 @@ def _scene_with(tmp_path: Path, key: str, file: Path) -> Path:
     return path
 
 
-def _render(scene: Path, tmp_path: Path):
+def _render(scene: Path, tmp_path: Path, size: str = "32x24", name: str = "frame.png"):
     return run_in_process(
-        ["render", "--config", str(scene), "--size", "32x24", "--out", str(tmp_path / "frame.png")]
+        ["render", "--config", str(scene), "--size", size, "--out", str(tmp_path / name)]
     )
+
+
+#: Where the valid assets are looked at: big enough for the ball to cover many pixels.
+PICTURE = "96x72"
+
+
+def _picture(scene: Path, tmp_path: Path, name: str) -> np.ndarray:
+    """`scene` rendered at PICTURE (exit 0) as an int array, the PNG kept as `name`."""
+    outcome = _render(scene, tmp_path, PICTURE, name)
+    assert outcome.code == 0, outcome.stderr
+    with Image.open(tmp_path / name) as im:
+        assert im.size == tuple(int(v) for v in PICTURE.split("x"))
+        return np.asarray(im.convert("RGB"), dtype=int)
+
+
+def _ball_mask(scene: Path, tmp_path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """`scene`'s picture and where its ball is in it: the pixels that change when only the
+    ball's colour does (same physics, same camera, same shadows)."""
+    import tomllib
+
+    import tomli_w
+
+    data = tomllib.loads(scene.read_text(encoding="utf-8"))
+    data["ball"]["material"]["color"] = [0.1, 0.9, 0.9]
+    recoloured = tmp_path / "recoloured.toml"
+    recoloured.write_text(tomli_w.dumps(data), encoding="utf-8")
+    picture = _picture(scene, tmp_path, "picture.png")
+    other = _picture(recoloured, tmp_path, "recoloured.png")
+    return picture, np.abs(picture - other).max(axis=-1) > 8
 
 
 @pytest.mark.gl
@@ -213,10 +243,12 @@ def test_a_bad_mesh_is_refused_at_load_naming_the_scene_key_and_file(
 @pytest.mark.gl
 @pytest.mark.parametrize("name", GOOD_MESHES)
 def test_a_valid_mesh_of_a_once_refused_kind_renders(tmp_path: Path, name: str) -> None:
-    outcome = _render(_scene_with(tmp_path, "mesh", MESH_CORPUS / name), tmp_path)
-    assert outcome.code == 0, outcome.stderr
-    with Image.open(tmp_path / "frame.png") as im:
-        assert im.size == (32, 24)
+    """The mesh shows: the ball made of it covers at least a third as many pixels as the
+    shipped ball does (the mesh is fit to the ball's size)."""
+    _, ball = _ball_mask(DEFAULT_SCENE, tmp_path)
+    assert ball.sum() >= 20
+    _, mesh = _ball_mask(_scene_with(tmp_path, "mesh", MESH_CORPUS / name), tmp_path)
+    assert mesh.sum() >= ball.sum() / 3
 
 
 @pytest.mark.gl
@@ -235,12 +267,17 @@ def test_a_bad_texture_loads_as_a_scene_and_fails_to_render_naming_it(
 @pytest.mark.gl
 @pytest.mark.parametrize("name", list(ODD_IMAGES))
 def test_an_unusual_but_valid_texture_renders(tmp_path: Path, name: str) -> None:
+    """The texture shows on the ball: against the untextured ball, most of the ball's pixels
+    change (every odd image is far from white) and nothing outside the ball does."""
     image = tmp_path / "odd.png"
     ODD_IMAGES[name](image)
-    outcome = _render(_scene_with(tmp_path, "texture", image), tmp_path)
-    assert outcome.code == 0, outcome.stderr
-    with Image.open(tmp_path / "frame.png") as im:
-        assert im.size == (32, 24)
+    plain, ball = _ball_mask(DEFAULT_SCENE, tmp_path)
+    assert ball.sum() >= 20
+    picture = _picture(_scene_with(tmp_path, "texture", image), tmp_path, "frame.png")
+    moved = np.abs(picture - plain).max(axis=-1) > 8
+    assert moved.sum() >= ball.sum() / 2
+    # (one pixel around it allowed: the antialiased edge blends the ball into its ground)
+    assert not (moved & ~binary_dilation(ball, np.ones((3, 3), bool))).any()
 
 
 @pytest.mark.parametrize("key", ["mesh", "texture"])
