@@ -199,7 +199,8 @@ def test_random_bytes_give_a_plain_refusal(tmp_path: Path, suffix: str, seed: in
     rng = np.random.default_rng(seed)
     path = tmp_path / f"noise{suffix}"
     path.write_bytes(rng.bytes(int(rng.integers(1, 400))))
-    try:
+    # Noise is no mesh in any of these formats: it is refused, in plain words.
+    with pytest.raises(AssetError) as err:
         load_mesh(path)
-    except AssetError as exc:
-        _assert_plain(exc.problem)
+    assert err.value.file == str(path)
+    _assert_plain(err.value.problem)

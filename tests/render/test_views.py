@@ -13,8 +13,11 @@ from helpers_render import (
 )
 
 from game.systems.render import RenderSystem, read_pixels
+from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
+from game.systems.render.debug import PANEL, overlay_lines
 from game.systems.render.scale import MAX_SCALE, MIN_SCALE, AutoScale
+from game.systems.render.scene import FAR, NEAR
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)
@@ -55,14 +58,41 @@ def test_render_scale_renders_fewer_pixels_and_fills_the_target(ctx):
     assert np.abs(half - full).mean() < 6
 
 
-def test_gizmos_shadow_debug_and_physics_overlay_each_change_the_picture(ctx):
+def _on_screen(world, points) -> np.ndarray:
+    """(column, row) pixel positions of world `points`, row 0 at the top."""
+    cam = world.camera
+    view = perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR) @ look_at(
+        cam.position, cam.target, cam.up
+    )
+    clip = np.c_[np.asarray(points, dtype=float), np.ones(len(points))] @ view.T
+    ndc = clip[:, :3] / clip[:, 3:]
+    return np.c_[(ndc[:, 0] + 1) / 2 * SIZE[0], (1 - ndc[:, 1]) / 2 * SIZE[1]]
+
+
+def test_gizmos_shadow_debug_and_physics_overlay_each_land_where_they_are_drawn(ctx):
     base = _world()
     views = [_world(gizmos=True), _world(shadow_debug=True), _world(physics_debug=True)]
     views[2].contacts = [(0.1, 1.12, 0.0, 1.0)]
     frames = _frames(ctx, [base, *views])
     ref = frames[0][0]
-    for img, _ in frames[1:]:
-        assert (np.abs(img - ref).sum(axis=2) > 30).sum() > 20
+    changed = [np.abs(img - ref).sum(axis=2) > 30 for img, _ in frames[1:]]
+    rows, cols = np.indices(ref.shape[:2])
+    w, h = SIZE
+    for c in changed:
+        assert c.sum() > 20
+    # The light arrows: a row across the top of the view.
+    assert not (changed[0] & (rows > h / 2)).any()
+    # The shadow debug panels: bottom right, each PANEL of the height tall and as wide.
+    panel_h = PANEL * h
+    assert not (changed[1] & ((rows < h - panel_h - 1) | (cols < w - 2 * panel_h - 2))).any()
+    # The physics overlay: within its outlines' bounds on screen, and a mark on the contact.
+    lines = overlay_lines(views[2])
+    xy = _on_screen(views[2], lines[:, :3])
+    (x0, y0), (x1, y1) = xy.min(axis=0) - 2, xy.max(axis=0) + 2
+    assert not (changed[2] & ((cols < x0) | (cols > x1) | (rows < y0) | (rows > y1))).any()
+    ((cx, cy),) = _on_screen(views[2], [(0.1, 1.12, 0.0)])
+    near = (np.abs(cols - cx) <= 2) & (np.abs(rows - cy) <= 2)
+    assert (changed[2] & near).sum() >= 3
 
 
 def test_gizmo_arrows_take_their_lights_colours(ctx):
