@@ -15,6 +15,7 @@ from imgui_bundle import imgui
 from game import DEFAULT_SCENE
 from game.app.loop import App
 from game.cli import build_parser
+from game.config.loader import load_scene
 from game.world.components import Prompt
 
 BROKEN = "[simulation]\ngravity = -3\n"
@@ -205,8 +206,13 @@ def test_quitting_with_unsaved_edits_asks_save_discard_or_cancel(
         dispatch(app.window, "on_close")  # the window's close button asks too
         frames(app, 3)
         assert app.world.ui.prompt is Prompt.UNSAVED
+        edited_ka = app.world.ball.material.ka
         click(app, "answer:save")
         assert app.closing and saved.is_file()
+    # What was saved is the edit: one ka step up from the scene's.
+    original_ka = load_scene(scene).ball.material.ka
+    assert edited_ka == pytest.approx(original_ka + 0.05)
+    assert load_scene(saved).ball.material.ka == pytest.approx(edited_ka, abs=1e-9)
     saved.unlink()
     with app_on(scene, tmp_path) as app:
         fire(app, "ka_up")
