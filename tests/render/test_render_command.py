@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import imageio_ffmpeg
 import numpy as np
 import pytest
 from PIL import Image
@@ -35,10 +36,23 @@ def test_tiny_video(tmp_path, suffix):
         main(["render", "--size", "64x48", "--video", str(out), "--seconds", "0.3", "--fps", "10"])
         == 0
     )
-    assert out.stat().st_size > 500
     if suffix == ".gif":
         with Image.open(out) as im:
             assert im.n_frames == 3
+            frames = []
+            for i in range(im.n_frames):
+                im.seek(i)
+                frames.append(np.asarray(im.convert("RGB"), dtype=int))
+    else:
+        # Decoded by ffmpeg itself: 0.3 s at 10 fps is three 64x48 frames.
+        reader = imageio_ffmpeg.read_frames(str(out))
+        meta = next(reader)
+        assert tuple(meta["size"]) == (64, 48)
+        frames = [np.frombuffer(f, np.uint8).reshape(48, 64, 3).astype(int) for f in reader]
+        assert len(frames) == 3
+    # Pictures of the scene, and the scene moves from one frame to the next.
+    assert all(len(np.unique(f.reshape(-1, 3), axis=0)) > 20 for f in frames)
+    assert all(np.abs(a - b).max() > 8 for a, b in zip(frames, frames[1:], strict=False))
 
 
 @pytest.mark.parametrize(
