@@ -19,6 +19,7 @@ import argparse
 import copy
 import os
 import statistics
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -119,7 +120,8 @@ def supersampled(
     """The reference: antialiasing off at `factor` times the size, blocks averaged (float)."""
     off = _with(world, antialias=Antialias.OFF)
     big = render(ctx, off, (size[0] * factor, size[1] * factor), detail_scale=float(factor))
-    return blocks(big.astype(np.float64), factor).mean(axis=2)
+    mean: np.ndarray = blocks(big.astype(np.float64), factor).mean(axis=2)
+    return mean
 
 
 def edge_mask(
@@ -180,7 +182,7 @@ def run(args: argparse.Namespace) -> int:
     worlds = {m: _with(world, antialias=m) for m in methods}
     auto = renderers[methods[0]].antialias.method(Antialias.AUTO)
 
-    def draw(m: Antialias):  # noqa: ANN202 - a closure for time_frames
+    def draw(m: Antialias) -> Callable[[], object]:
         return lambda: renderers[m].update(worlds[m], fbo, vp)
 
     times = time_frames(ctx, {m: draw(m) for m in methods}, QUICK_FRAMES if args.quick else FRAMES)

@@ -19,8 +19,9 @@ def unproject(depth: np.ndarray, view_proj: np.ndarray) -> np.ndarray:
     h, w = depth.shape
     inv = np.linalg.inv(view_proj)
     x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, 1 - (np.arange(h) + 0.5) / h * 2)
-    p = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1) @ inv.T
-    return p[..., :3] / p[..., 3:]
+    p: np.ndarray = np.stack([x, y, depth * 2 - 1, np.ones_like(x)], axis=-1) @ inv.T
+    points: np.ndarray = p[..., :3] / p[..., 3:]
+    return points
 
 
 def penumbra_band(

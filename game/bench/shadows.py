@@ -102,9 +102,10 @@ class Top:
     def contains(self, p: np.ndarray) -> np.ndarray:
         """Points (..., 3) on the face's plane that lie on the face, 3 cm inside its edges."""
         rel = p - self.centre
-        return (np.abs(rel @ self.along) < self.length / 2 - 0.03) & (
+        inside: np.ndarray = (np.abs(rel @ self.along) < self.length / 2 - 0.03) & (
             np.abs(rel[..., 2]) < self.deep / 2 - 0.03
         )
+        return inside
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,7 @@ sys.modules. One fresh interpreter, so nothing imported by other tests hides an 
 
 from __future__ import annotations
 
+import ast
 import os
 import subprocess
 import sys
@@ -51,3 +52,42 @@ def test_importing_every_product_module_never_imports_the_bench_package() -> Non
     count, loaded = proc.stdout.split(" ", 1)
     assert int(count) >= len(product_modules())
     assert loaded.strip() == "[]", f"product modules import the measurement code: {loaded}"
+
+
+def _imports() -> dict[str, set[str]]:
+    """Module -> the `game` modules it imports (anywhere in it, function bodies included)."""
+    modules = {}
+    for path in GAME.rglob("*.py"):
+        parts = path.relative_to(REPO).with_suffix("").parts
+        modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    graph: dict[str, set[str]] = {m: set() for m in modules}
+    for name, path in modules.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                targets = [node.module, *(f"{node.module}.{a.name}" for a in node.names)]
+            else:
+                continue
+            graph[name] |= {t for t in targets if t in modules and t != name}
+    return graph
+
+
+def _reaches(graph: dict[str, set[str]], start: str, goal: str) -> bool:
+    seen, todo = set(), [start]
+    while todo:
+        here = todo.pop()
+        if here == goal:
+            return True
+        if here not in seen:
+            seen.add(here)
+            todo += graph[here]
+    return False
+
+
+def test_no_import_circle_runs_through_the_bench_package_or_the_config() -> None:
+    graph = _imports()
+    assert graph["game.bench.overhead"] >= {"game.bench.lights"}  # the graph sees imports
+    mine = [m for m in graph if m.startswith(("game.bench", "game.config"))]
+    circles = [(m, t) for m in mine for t in graph[m] if t != m and _reaches(graph, t, m)]
+    assert circles == [], f"import circles: {circles}"
