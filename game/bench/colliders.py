@@ -12,12 +12,15 @@ import math
 import os
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 from game import ROOT
 from game.assets import BALL_MESH
 from game.assets.mesh import load_mesh
 from game.assets.placement import Placement
+from game.bench import report
+from game.bench.report import column
 from game.config.schema import BallCollider, BallConfig, MeshConfig, default_fit
 from game.world.meshes import ball_collider
 
@@ -37,12 +40,24 @@ def _config(file: Path, kind: BallCollider) -> BallConfig:
     return BallConfig(radius=RADIUS, collider=kind, mesh=MeshConfig(file, default_fit(file)))
 
 
+@dataclass(frozen=True)
+class Row:
+    """One mesh made into one kind of ball collider: its best time and what it made."""
+
+    mesh: str = column("mesh")
+    triangles: int = column("triangles", ",")
+    collider: BallCollider = column("collider")
+    ms: float = column("ms", ".1f")
+    pieces: int = column("pieces", "d")
+    vertices: int = column("vertices", "d")
+    narrowest_mm: float = column("narrowest piece (mm)", ".1f")
+
+
 def main() -> int:
     ball_collider(_config(CORPUS / "teapot.obj", BallCollider.HULL))
     ball_collider(_config(CORPUS / "teapot.obj", BallCollider.MESH))
     print(f"load average {os.getloadavg()[0]:.1f}; best of 5, ms")
-    print("| mesh | triangles | collider | ms | pieces | vertices | narrowest piece (mm) |")
-    print("|---|---|---|---|---|---|---|")
+    print("\n".join(report.markdown_table(Row, [])))  # the header; each row as it is measured
     for file in MESHES:
         cfg = _config(file, BallCollider.HULL)
         assert cfg.mesh is not None
@@ -56,11 +71,16 @@ def main() -> int:
                 collider = ball_collider(_config(file, kind))
                 best = min(best, time.perf_counter() - start)
             assert collider is not None
-            vertices = sum(len(p) for p in collider.pieces)
-            print(
-                f"| {file.name} | {mesh.triangle_count:,} | {kind.value} | {best * 1e3:.1f} | "
-                f"{len(collider.pieces)} | {vertices} | {collider.min_width * 1e3:.1f} |"
+            row = Row(
+                mesh=file.name,
+                triangles=mesh.triangle_count,
+                collider=kind,
+                ms=best * 1e3,
+                pieces=len(collider.pieces),
+                vertices=sum(len(p) for p in collider.pieces),
+                narrowest_mm=collider.min_width * 1e3,
             )
+            print(report.markdown_table(Row, [row])[-1], flush=True)
     print(f"load average {os.getloadavg()[0]:.1f}")
     return 0
 

@@ -19,8 +19,11 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from game import DEFAULT_SCENE
+from game.bench import report
+from game.bench.report import column
 from game.config.loader import load_scene
 from game.systems.physics import PhysicsSystem
 from game.world import state
@@ -167,26 +170,32 @@ def rotate(variants: dict[str, Callable[[], float]], rounds: int) -> dict[str, f
     return best
 
 
+@dataclass(frozen=True)
+class Row:
+    """One variant's best time, and for the physics steps its ratio to the plain step."""
+
+    what: str = column("what")
+    value: float = column("us (ms for frames)", ".2f")
+    ratio: float | None = column("ratio", ".3f", suffix="x", missing="")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--panel", action="store_true", help="also time the panel (needs GL)")
     args = parser.parse_args(argv)
-    rows: list[tuple[str, float, str]] = []
+    rows: list[Row] = []
     phys = rotate(physics_variants(), args.rounds)
     base = phys["physics step, plots held"]
     for name, value in phys.items():
-        rows.append((name, value, f"{value / base:.3f}x"))
+        rows.append(Row(name, value, value / base))
     for name, value in rotate(edit_variants(), args.rounds).items():
-        rows.append((name, value, ""))
+        rows.append(Row(name, value, None))
     if args.panel:
         for name, value in rotate(panel_variants(), args.rounds).items():
-            rows.append((name, value, ""))
+            rows.append(Row(name, value, None))
     print(f"best of {args.rounds} rotated rounds")
-    print("| what | us (ms for frames) | ratio |")
-    print("|---|---|---|")
-    for name, value, ratio in rows:
-        print(f"| {name} | {value:.2f} | {ratio} |")
+    print("\n".join(report.markdown_table(Row, rows)))
     return 0
 
 

@@ -8,7 +8,7 @@ from dataclasses import dataclass, fields
 from enum import Enum
 from pathlib import Path
 
-from game.bench import antialias, physics, report, shadows
+from game.bench import antialias, colliders, hands, physics, report, shadows
 from game.bench.report import column
 
 
@@ -55,6 +55,14 @@ def test_markdown_uses_its_own_headers_formats_and_suffixes() -> None:
 
 
 def test_every_field_of_the_benches_rows_is_a_column() -> None:
-    kinds = (physics.Row, physics.CoupledRow, physics.SummaryRow, antialias.Row, shadows.Row)
+    kinds = (
+        physics.Row,
+        physics.CoupledRow,
+        physics.SummaryRow,
+        antialias.Row,
+        shadows.Row,
+        colliders.Row,
+        hands.Row,
+    )
     for kind in kinds:
         assert [name for name, _ in report.columns(kind)] == [f.name for f in fields(kind)]
