@@ -70,15 +70,9 @@ def column(
     scale: float = 1.0,
     csv: bool = True,
     missing: str = "-",
-    default: Any = None,
-    has_default: bool = False,
 ) -> Any:
-    """A dataclass field written as a column (see the module docstring); `default` only
-    where `has_default`, so that fields without one stay required."""
-    meta = {KEY: Column(header, spec, md, md_spec, suffix, scale, csv, missing)}
-    if has_default:
-        return field(default=default, metadata=meta)
-    return field(metadata=meta)
+    """A required dataclass field written as a column (see the module docstring)."""
+    return field(metadata={KEY: Column(header, spec, md, md_spec, suffix, scale, csv, missing)})
 
 
 def columns(kind: type) -> list[tuple[str, Column]]:
