@@ -2,8 +2,8 @@
 
 A `Placement` is a frozen, hashable value (it is part of the mesh cache's key). The default,
 `Placement()`, is what the loader always did: the file's own axes (y up) and each axis
-stretched to the requested size. A scene can ask for `Fit.UNIFORM` (proportions kept) and
-`Up.AUTO` (z-up for formats whose convention is z-up, such as STL and 3MF).
+stretched to the requested size. A scene can ask for `Fit.UNIFORM` (proportions kept, inside
+the size box), `Fit.LENGTH` (proportions kept, as long as the size along x) and `Up.AUTO` (z-up for formats whose convention is z-up, such as STL and 3MF).
 """
 
 from __future__ import annotations
@@ -25,6 +25,11 @@ class Fit(Enum):
     #: One factor for all axes, the largest that keeps the mesh inside the size box;
     #: proportions are kept and the box's other extents are not filled.
     UNIFORM = "uniform"
+    #: One factor for all axes, the one that makes the extent along x (the chain's direction,
+    #: a board's length) equal the size's x: a mesh on a swing is as long as the board it
+    #: replaces, and its thickness and depth follow from its own proportions. A mesh with no
+    #: extent along x (seen end-on) falls back to UNIFORM.
+    LENGTH = "length"
 
 
 class Up(Enum):
@@ -99,7 +104,7 @@ def fit_scale(extent: np.ndarray, size: Vec3 | None, fit: Fit) -> np.ndarray:
     """Per-axis factors mapping `extent` onto `size` (ones when size is None).
 
     A flat axis (zero extent, a plane) cannot be stretched: it keeps factor 1 under STRETCH
-    and takes the common factor under UNIFORM.
+    and takes the common factor under UNIFORM and LENGTH.
     """
     if size is None:
         return np.ones(3)
@@ -109,4 +114,6 @@ def fit_scale(extent: np.ndarray, size: Vec3 | None, fit: Fit) -> np.ndarray:
         return np.where(solid, target / np.where(solid, extent, 1.0), 1.0)
     if not np.any(solid):
         return np.ones(3)
+    if fit is Fit.LENGTH and solid[0]:
+        return np.full(3, float(target[0] / extent[0]))
     return np.full(3, float(np.min(target[solid] / extent[solid])))

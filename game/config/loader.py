@@ -44,6 +44,7 @@ from game.config.schema import (
     SimulationConfig,
     SwingConfig,
     SwingKind,
+    default_board_collider,
     default_fit,
     section_params,
 )
@@ -201,11 +202,11 @@ def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
 _MESH_FILE = PARAMS["mesh.file"]
 _MESH_FORMS = (
     "a shipped mesh's name, a mesh file, or a table "
-    '{ file = "...", fit = "uniform" | "stretch", up = "y" | "z" | "auto", rotate = [x, y, z] }'
+    '{ file = "...", fit = "uniform" | "length" | "stretch", up = "y" | "z" | "auto", rotate = [x, y, z] }'
 )
 
 
-def _mesh(t: Table, name: str = "mesh") -> MeshConfig | None:
+def _mesh(t: Table, name: str = "mesh", on_swing: bool = False) -> MeshConfig | None:
     """`mesh = "file"` or `mesh = { file = ..., fit = ..., up = ..., rotate = [...] }`; the
     file is parsed here unless it is shipped (see the module docstring)."""
     value = t.value(name, None)
@@ -216,7 +217,7 @@ def _mesh(t: Table, name: str = "mesh") -> MeshConfig | None:
         assert sub is not None
         file = read_param(sub, _MESH_FILE, REQUIRED)
         key = sub.key(_MESH_FILE.key)
-        defaults = MeshConfig(file=file, fit=default_fit(file))
+        defaults = MeshConfig(file=file, fit=default_fit(file, on_swing))
         values = {
             p.key: read_param(sub, p, getattr(defaults, p.key))
             for p in section_params("mesh")
@@ -227,7 +228,7 @@ def _mesh(t: Table, name: str = "mesh") -> MeshConfig | None:
     elif isinstance(value, str):
         file = read_param(t, replace(_MESH_FILE, key=name), None)
         key = t.key(name)
-        cfg = MeshConfig(file=file, fit=default_fit(file))
+        cfg = MeshConfig(file=file, fit=default_fit(file, on_swing))
     else:
         raise t.error(name, value, _MESH_FORMS)
     if finders.asset_name(cfg.file) is None:  # the shipped meshes are trusted
@@ -269,13 +270,22 @@ def _check_silhouette(
 
     placement = Placement() if mesh is None else Placement(mesh.fit, mesh.up, mesh.rotate)
     data = load_mesh(default if mesh is None else mesh.file, size, placement=placement)
-    if not has_area(data.positions, data.indices):
+    if has_area(data.positions, data.indices):
+        return
+    if isinstance(collider, BoardCollider):
+        said = "" if t.has("collider") else " (the default for a mesh file)"
         raise t.error(
             "collider",
-            collider.value,
-            "a mesh that covers some area seen from the front (this one is edge-on to the "
-            "physics plane: turn it with rotate, or use the default collider)",
+            f"{collider.value}{said}",
+            "a mesh the ball can ride: seen from the front nothing of this one faces up (it "
+            'is edge-on to the physics plane): turn it with rotate, or set collider = "box"',
         )
+    raise t.error(
+        "collider",
+        collider.value,
+        "a mesh that covers some area seen from the front (this one is edge-on to the "
+        "physics plane: turn it with rotate, or use the default collider)",
+    )
 
 
 def _swing(t: Table) -> SwingConfig:
@@ -288,7 +298,10 @@ def _swing(t: Table) -> SwingConfig:
                 raise t.error(p.key, t.data[p.key], _wrong_kind(kind))
             continue
         values[p.key] = read_param(t, p, getattr(d, p.key))
-    cfg = SwingConfig(**values, mesh=_mesh(t), material=_material(t.table("material"), d.material))
+    mesh = _mesh(t, on_swing=True)
+    if not t.has("collider"):
+        values["collider"] = default_board_collider(mesh)
+    cfg = SwingConfig(**values, mesh=mesh, material=_material(t.table("material"), d.material))
     if cfg.collider is not BoardCollider.BOX:
         _check_silhouette(t, cfg.collider, cfg.mesh, BOARD_MESH, cfg.board)
     half_thickness = cfg.board[1] / 2

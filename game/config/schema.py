@@ -60,10 +60,13 @@ class BallCollider(StrEnum):
 
 
 class BoardCollider(StrEnum):
-    """A board's shape in the physics: its rounded box, or its mesh's outline."""
+    """A board's shape in the physics: its rounded box, or its mesh's silhouette."""
 
     BOX = "box"
-    #: The board mesh's silhouette in the physics plane, as convex pieces.
+    #: The convex hull of the board mesh's silhouette in the physics plane: its top is the
+    #: mesh's top profile (the default for a swing drawn with a user's mesh).
+    HULL = "hull"
+    #: The board mesh's silhouette in the physics plane, as convex pieces (hollows kept).
     OUTLINE = "outline"
 
 
@@ -210,17 +213,29 @@ SWING_MATERIAL = MaterialConfig(color=(0.72, 0.52, 0.32), ka=0.2, kd=0.75, ks=0.
 FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.05, shininess=8.0)
 
 
-def default_fit(file: Path) -> Fit:
+def default_fit(file: Path, on_swing: bool = False) -> Fit:
     """How a mesh file fits its object's size unless the scene says: a shipped mesh
-    stretches per axis (as it always has), a user's file keeps its proportions."""
-    return Fit.STRETCH if finders.asset_name(file) is not None else Fit.UNIFORM
+    stretches per axis (as it always has); a user's file keeps its proportions, inside the
+    ball's size, or as long as the board on a swing."""
+    if finders.asset_name(file) is not None:
+        return Fit.STRETCH
+    return Fit.LENGTH if on_swing else Fit.UNIFORM
+
+
+def default_board_collider(mesh: MeshConfig | None) -> BoardCollider:
+    """A swing's collider unless the scene says: the rounded box for the shipped board, the
+    hull of the mesh's silhouette for a user's mesh (the ball rides what is drawn)."""
+    if mesh is None or finders.asset_name(mesh.file) is not None:
+        return BoardCollider.BOX
+    return BoardCollider.HULL
 
 
 @dataclass(frozen=True)
 class MeshConfig:
     """A mesh file and how it is placed: `mesh = "file"` or `mesh = { file = "...", ... }`.
 
-    `fit` defaults by file (`default_fit`): the field's default is a user file's.
+    `fit` defaults by file and owner (`default_fit`): the field's default is a user file's
+    on the ball.
     """
 
     file: Path = param(
@@ -228,8 +243,9 @@ class MeshConfig:
     )
     fit: Fit = param(
         Fit.UNIFORM,
-        help="uniform: the largest extent fits the size, proportions kept; stretch: each "
-        "axis fills it (default: stretch for shipped meshes, uniform for files)",
+        help="uniform: the largest extent that fits the size, proportions kept; length: as "
+        "long along x as the size, proportions kept; stretch: each axis fills it (default: "
+        "stretch for shipped meshes; for files, uniform on the ball, length on a swing)",
     )
     up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
     rotate: Vec3 = param(
@@ -402,9 +418,11 @@ class SwingConfig:
     mass: float = _mass(1.0)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
+    #: The loader's default is HULL for a swing drawn with a user's mesh file, else BOX.
     collider: BoardCollider = param(
         BoardCollider.BOX,
-        help="box (board size and corner_radius) or outline (the mesh's silhouette)",
+        help="box (board size and corner_radius), hull or outline (the mesh's silhouette, "
+        "its convex hull or its convex pieces; default: hull for a mesh file, else box)",
     )
     #: None: the shipped board. Not a `param`: a string or a table, read by the loader.
     mesh: MeshConfig | None = None

@@ -84,15 +84,15 @@ def _fields(lines: list[str], section: str, cfg: object, folder: Path, kind: str
         lines.append(f"{p.key} = {value_text(p, value, folder)}")
     mesh = getattr(cfg, "mesh", None)
     if isinstance(mesh, MeshConfig):
-        lines.append(f"mesh = {mesh_text(mesh, folder)}")
+        lines.append(f"mesh = {mesh_text(mesh, folder, on_swing=section == 'swing')}")
 
 
-def mesh_text(mesh: MeshConfig, folder: Path) -> str:
+def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False) -> str:
     """`"file"` when the placement is the file's default, else an inline table with the
     keys that differ from it. (A material table is always written with its `color`, which
     makes `look = "scene"` the loader's default there, so only `look = "mesh"` is written.)"""
     file = value_text(PARAMS["mesh.file"], mesh.file, folder)
-    defaults = MeshConfig(file=mesh.file, fit=default_fit(mesh.file))
+    defaults = MeshConfig(file=mesh.file, fit=default_fit(mesh.file, on_swing))
     extra = [
         f"{p.key} = {value_text(p, getattr(mesh, p.key), folder)}"
         for p in section_params("mesh")

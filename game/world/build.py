@@ -9,7 +9,6 @@ from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
     Antialias,
     BallConfig,
-    BoardCollider,
     CameraConfig,
     FloorConfig,
     LightConfig,
@@ -112,6 +111,7 @@ def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBo
         initial_angle=angle,
         angle=angle,
         collider=board_collider(cfg) if same_shape is None else same_shape.collider,
+        collider_kind=cfg.collider,
         mesh=cfg.mesh,
         scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
@@ -140,7 +140,7 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     # A mesh outline's collider depends on the mesh, its size and the mass alone: kept when
     # those are (a rod or tilt edit), made again (the mesh read) when they are not.
     same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.board, old.mass)
-    keep = same and (old.collider is None) == (cfg.collider is BoardCollider.BOX)
+    keep = same and old.collider_kind is cfg.collider
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
     entity.swing = body
@@ -168,7 +168,7 @@ def swing_config(entity: Entity) -> SwingConfig:
         mass=s.mass,
         friction=s.friction,
         elasticity=s.elasticity,
-        collider=BoardCollider.BOX if s.collider is None else BoardCollider.OUTLINE,
+        collider=s.collider_kind,
         mesh=board_mesh_of(entity),
         material=material_to(entity.material),
     )

@@ -13,6 +13,7 @@ from pathlib import Path
 from game.assets.placement import Placement
 from game.config.schema import (
     Antialias,
+    BoardCollider,
     Look,
     MeshConfig,
     ShadingMode,
@@ -168,8 +169,10 @@ class SwingBody:
     initial_angle: float = 0.0
     angle: float = 0.0
     omega: float = 0.0
-    #: None: the rounded box of `board` and `corner_radius`; else the mesh's outline.
+    #: None: the rounded box of `board` and `corner_radius`; else the mesh's hull or outline.
     collider: Collider | None = None
+    #: What the scene's `collider` key says (which of box, hull and outline `collider` is).
+    collider_kind: BoardCollider = BoardCollider.BOX
     #: The file's `mesh` key as written (None: the shipped board), for saving the chain.
     mesh: MeshConfig | None = None
     #: The scene file's degrees for tilt, drive and the start angle, kept as written so that

@@ -46,10 +46,12 @@ def ball_collider(cfg: BallConfig) -> Collider | None:
 
 
 def board_collider(cfg: SwingConfig) -> Collider | None:
-    """None for the rounded box; else the board mesh's outline as convex pieces."""
+    """None for the rounded box; else the board mesh's silhouette: its convex hull, or its
+    convex pieces."""
     if cfg.collider is BoardCollider.BOX:
         return None
-    return _collider(mesh_ref(cfg.mesh, BOARD_MESH, cfg.board), cfg.mass, hull=False)
+    ref = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
+    return _collider(ref, cfg.mass, hull=cfg.collider is BoardCollider.HULL)
 
 
 def _collider(ref: MeshRef, mass: float, hull: bool) -> Collider:

@@ -24,7 +24,6 @@ from typing import Any
 from game.config.params import table_path
 from game.config.schema import (
     PARAMS,
-    BoardCollider,
     MaterialConfig,
     MeshConfig,
     SwingConfig,
@@ -187,7 +186,7 @@ def _row(entity: Entity) -> tuple[Any, ...]:
         s.mass,
         s.friction,
         s.elasticity,
-        BoardCollider.BOX if s.collider is None else BoardCollider.OUTLINE,
+        s.collider_kind,
         None if mesh is None else tuple(getattr(mesh, k) for k in MESH_TABLE),
         _material_row(entity.material),
     )

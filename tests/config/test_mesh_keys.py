@@ -14,7 +14,7 @@ from game.assets import meshfiles
 from game.assets.placement import Fit, Up
 from game.config import load_scene
 from game.config.loader import MESH_SUFFIXES
-from game.config.schema import Look, MeshConfig
+from game.config.schema import Look, MeshConfig, default_fit
 from game.config.writer import save_scene, scene_to_toml
 from game.errors import AssetKeyError, ConfigError
 from game.world import build_world, world_to_config
@@ -100,10 +100,12 @@ def test_mesh_keys_round_trip_through_the_writer(write_scene, tmp_path: Path, na
     mesh = MESHES[name]
     base = load_scene(write_scene(f"[ball]\n{SWING}{SWING}"))
     assert base.ball is not None
+    # A file's own default fit on a swing is its length: "as it is" there means that.
+    on_swing = replace(mesh, fit=default_fit(mesh.file, on_swing=True)) if "as it" in name else mesh
     cfg = replace(
         base,
         ball=replace(base.ball, mesh=mesh),
-        swings=(base.swings[0], replace(base.swings[1], mesh=mesh)),
+        swings=(base.swings[0], replace(base.swings[1], mesh=on_swing)),
     )
     text = scene_to_toml(cfg, tmp_path)
     back = load_scene(save_scene(cfg, tmp_path / "saved.toml"))
