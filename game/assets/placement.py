@@ -3,7 +3,8 @@
 A `Placement` is a frozen, hashable value (it is part of the mesh cache's key). The default,
 `Placement()`, is what the loader always did: the file's own axes (y up) and each axis
 stretched to the requested size. A scene can ask for `Fit.UNIFORM` (proportions kept, inside
-the size box), `Fit.LENGTH` (proportions kept, as long as the size along x) and `Up.AUTO` (z-up for formats whose convention is z-up, such as STL and 3MF).
+the size box), `Fit.LENGTH` (proportions kept, as long as the size along x) and `Up.AUTO`
+(z-up for formats whose convention is z-up, such as STL and 3MF).
 """
 
 from __future__ import annotations

@@ -202,7 +202,8 @@ def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
 _MESH_FILE = PARAMS["mesh.file"]
 _MESH_FORMS = (
     "a shipped mesh's name, a mesh file, or a table "
-    '{ file = "...", fit = "uniform" | "length" | "stretch", up = "y" | "z" | "auto", rotate = [x, y, z] }'
+    '{ file = "...", fit = "uniform" | "length" | "stretch", up = "y" | "z" | "auto", '
+    "rotate = [x, y, z] }"
 )
 
 
