@@ -538,6 +538,31 @@ def teapot_obj() -> bytes:
     return ("\n".join(lines) + "\n").encode("ascii")
 
 
+def _bare_obj(g: meshgen.Geometry, comment: str) -> bytes:
+    """v and f records only, as many exporters write a plain shape."""
+    lines = [f"# {comment}"]
+    lines += [f"v {_num(x)} {_num(y)} {_num(z)}" for x, y, z in g.positions]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in g.faces]
+    return ("\n".join(lines) + "\n").encode("ascii")
+
+
+def tall_column() -> meshgen.Geometry:
+    """A column 2.0 tall and 0.6 wide (y up): base, shaft and capital, a flat top."""
+    profile = [(0.0, 0.0), (0.3, 0.0), (0.3, 0.1), (0.22, 0.2), (0.22, 1.8), (0.3, 1.9)]
+    return meshgen.lathe([*profile, (0.3, 2.0), (0.0, 2.0)], 24)
+
+
+def flat_dish() -> meshgen.Geometry:
+    """A dish 1.0 across and 0.035 thick, its top gently domed: 28 times wider than tall."""
+    profile = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.015), (0.3, 0.03), (0.0, 0.035)]
+    return meshgen.lathe(profile, 32)
+
+
+def long_cigar() -> meshgen.Geometry:
+    """An ellipsoid 4.0 long along x, 0.25 tall and 0.35 deep."""
+    return meshgen.scaled(meshgen.uv_sphere(32, 12), np.array([4.0, 0.25, 0.35]))
+
+
 def external_gltf() -> tuple[bytes, bytes]:
     """A .gltf with its buffer and its base-colour texture in files beside it."""
     w = _Gltf()
@@ -575,6 +600,9 @@ def corpus() -> dict[str, Callable[[], bytes]]:
         "painted.mtl": painted_mtl,
         "painted.glb": painted_glb,
         "teapot.obj": teapot_obj,
+        "tall_column.obj": lambda: _bare_obj(tall_column(), "a column, 2.0 tall and 0.6 wide"),
+        "flat_dish.obj": lambda: _bare_obj(flat_dish(), "a dish, 1.0 across and 0.035 thick"),
+        "long_cigar.obj": lambda: _bare_obj(long_cigar(), "an ellipsoid 4.0 x 0.25 x 0.35"),
         "external.gltf": lambda: ext[0],
         "external.bin": lambda: ext[1],
     }

@@ -3,7 +3,7 @@
 A `Placement` is a frozen, hashable value (it is part of the mesh cache's key). The default,
 `Placement()`, is what the loader always did: the file's own axes (y up) and each axis
 stretched to the requested size. A scene can ask for `Fit.UNIFORM` (proportions kept, inside
-the size box), `Fit.LENGTH` (proportions kept, as long as the size along x) and `Up.AUTO`
+the size box), `Fit.LENGTH` (proportions kept, the longest side the size's x) and `Up.AUTO`
 (z-up for formats whose convention is z-up, such as STL and 3MF).
 """
 
@@ -26,10 +26,10 @@ class Fit(Enum):
     #: One factor for all axes, the largest that keeps the mesh inside the size box;
     #: proportions are kept and the box's other extents are not filled.
     UNIFORM = "uniform"
-    #: One factor for all axes, the one that makes the extent along x (the chain's direction,
-    #: a board's length) equal the size's x: a mesh on a swing is as long as the board it
-    #: replaces, and its thickness and depth follow from its own proportions. A mesh with no
-    #: extent along x (seen end-on) falls back to UNIFORM.
+    #: One factor for all axes, the one that makes the mesh's longest side as long as the
+    #: size's x (a board's length, along the chain): a plank or a teapot on a swing is as
+    #: long as the board it replaces, its thickness and depth following its own proportions;
+    #: a tall column stands as tall as the board is long rather than towering over the chain.
     LENGTH = "length"
 
 
@@ -115,6 +115,6 @@ def fit_scale(extent: np.ndarray, size: Vec3 | None, fit: Fit) -> np.ndarray:
         return np.where(solid, target / np.where(solid, extent, 1.0), 1.0)
     if not np.any(solid):
         return np.ones(3)
-    if fit is Fit.LENGTH and solid[0]:
-        return np.full(3, float(target[0] / extent[0]))
+    if fit is Fit.LENGTH:
+        return np.full(3, float(target[0] / extent.max()))
     return np.full(3, float(np.min(target[solid] / extent[solid])))

@@ -243,8 +243,9 @@ class MeshConfig:
     )
     fit: Fit = param(
         Fit.UNIFORM,
-        help="uniform: the largest extent that fits the size, proportions kept; length: as "
-        "long along x as the size, proportions kept; stretch: each axis fills it (default: "
+        help="uniform: the largest extent that fits the size, proportions kept; length: the "
+        "longest side as long as the size's x, proportions kept; stretch: each axis fills "
+        "it (default: "
         "stretch for shipped meshes; for files, uniform on the ball, length on a swing)",
     )
     up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
