@@ -9,7 +9,8 @@ the distance from its centre to the nearest triangle edge, less its radius.
 
 The column's flat top, the dish's dome and the ellipsoid are convex, so the default
 collider, the hull of the silhouette, is the drawn top profile: a ball on it touches what is
-drawn. Tolerance 1 mm:
+drawn. (A concave top, such as the corpus teapot's from its lid to its spout, is bridged by
+the hull; `collider = "outline"` keeps it.) Tolerance 1 mm:
 the space's collision slop (under 0.3 mm for a 5 cm ball) plus the hull's simplification
 (1e-5 of the size).
 """
