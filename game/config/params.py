@@ -63,8 +63,11 @@ class Param:
     #: One edit step: added (`step`) or multiplied by (`factor`).
     step: float | None = None
     factor: float | None = None
-    #: Digits an edited value is rounded to, so saved files stay short.
+    #: The precision of the value: an edit rounds to `decimals` places, and a scene file
+    #: holds the value at `decimals` places where declared, else at `significant` digits
+    #: (of a vector's largest component), so saved files stay short (see `written`).
     decimals: int | None = None
+    significant: int = 6
     unit: str = ""
     label: str = ""
     help: str = ""
@@ -119,6 +122,26 @@ class Param:
         if self.decimals is not None:
             value = self.clamp(round(value, self.decimals))
         return value
+
+    def written(self, value: float, scale: float | None = None) -> float:
+        """`value` at this parameter's precision, as a scene file holds it: rounded to
+        `decimals` places, else to `significant` digits of `scale` (a vector's largest
+        component; default the value itself). Its shortest text (`repr`) is then the fewest
+        digits that read back to it. A rounding that would leave the range the loader
+        accepts (a tiny positive value rounded to zero) keeps the value as it is."""
+        if not math.isfinite(value) or value == 0:
+            return value
+        if self.decimals is not None:
+            places = self.decimals
+        else:
+            size = abs(value if scale is None else scale) or abs(value)
+            places = self.significant - 1 - math.floor(math.log10(size))
+        out = round(value, places) + 0.0  # no "-0.0"
+        if (self.lo is not None and out < self.lo) or (self.hi is not None and out > self.hi):
+            return value
+        if self.positive and not out > 0:
+            return value
+        return out
 
     def format(self, value: object) -> str:
         return self.fmt % value

@@ -157,8 +157,22 @@ def _color(default: Color, label: str, help: str) -> Color:
     )
 
 
+#: Metres are held to 0.1 mm, degrees to a thousandth (what a scene file writes; every other
+#: number to 6 significant digits, `Param.significant`).
+METRE_DECIMALS = 4
+DEGREE_DECIMALS = 3
+
+
 def _length(default: float, help: str) -> float:
-    return param(default, lo=MIN_LENGTH, hi=MAX_LENGTH, positive=True, unit="m", help=help)
+    return param(
+        default,
+        lo=MIN_LENGTH,
+        hi=MAX_LENGTH,
+        positive=True,
+        unit="m",
+        help=help,
+        decimals=METRE_DECIMALS,
+    )
 
 
 def _mass(default: float) -> float:
@@ -176,7 +190,16 @@ def _elasticity(default: float) -> float:
 def _point(default: T, size: int, help: str) -> T:
     """A position: `size` coordinates within +-MAX_COORD."""
     unit = "x, y in m" if size == 2 else "m"
-    return param(default, Kind.VECTOR, size=size, lo=-MAX_COORD, hi=MAX_COORD, unit=unit, help=help)
+    return param(
+        default,
+        Kind.VECTOR,
+        size=size,
+        lo=-MAX_COORD,
+        hi=MAX_COORD,
+        unit=unit,
+        help=help,
+        decimals=METRE_DECIMALS,
+    )
 
 
 @dataclass(frozen=True)
@@ -257,6 +280,7 @@ class MeshConfig:
         hi=360.0,
         unit="degrees about x, then y, then z",
         help="turn after `up`, before fitting",
+        decimals=DEGREE_DECIMALS,
     )
 
 
@@ -364,7 +388,13 @@ class SwingConfig:
         only=_PENDULUM,
     )
     angle: float = param(
-        0.0, lo=-179.0, hi=179.0, unit="degrees", help="start angle from vertical", only=_PENDULUM
+        0.0,
+        lo=-179.0,
+        hi=179.0,
+        unit="degrees",
+        help="start angle from vertical",
+        decimals=DEGREE_DECIMALS,
+        only=_PENDULUM,
     )
     damping: float = param(
         0.0,
@@ -402,9 +432,15 @@ class SwingConfig:
         fmt="%.3f",
         widget=Widget.LOG_SLIDER,
     )
-    #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2.
+    #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2;
+    #: one place finer than metres, so half a thickness is written exactly.
     corner_radius: float = param(
-        0.01, lo=0.0, hi=MAX_LENGTH / 2, unit="m", help="rounding of the board's edges"
+        0.01,
+        lo=0.0,
+        hi=MAX_LENGTH / 2,
+        unit="m",
+        help="rounding of the board's edges",
+        decimals=METRE_DECIMALS + 1,
     )
     tilt: float = param(
         0.0,
@@ -459,7 +495,14 @@ class LightConfig:
 class CameraConfig:
     position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
     target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
-    fov_y: float = param(45.0, lo=5.0, hi=150.0, unit="degrees", help="vertical field of view")
+    fov_y: float = param(
+        45.0,
+        lo=5.0,
+        hi=150.0,
+        unit="degrees",
+        help="vertical field of view",
+        decimals=DEGREE_DECIMALS,
+    )
     follow: bool = param(
         False,
         label="follow camera",
@@ -470,7 +513,14 @@ class CameraConfig:
 
 @dataclass(frozen=True)
 class FloorConfig:
-    y: float = param(0.0, lo=-MAX_LENGTH, hi=MAX_LENGTH, unit="m", help="height of the top")
+    y: float = param(
+        0.0,
+        lo=-MAX_LENGTH,
+        hi=MAX_LENGTH,
+        unit="m",
+        help="height of the top",
+        decimals=METRE_DECIMALS,
+    )
     size: Vec2 = param(
         (12.0, 6.0),
         Kind.VECTOR,
@@ -479,6 +529,7 @@ class FloorConfig:
         positive=True,
         unit="width, depth in m",
         help="extent",
+        decimals=METRE_DECIMALS,
     )
     material: MaterialConfig = FLOOR_MATERIAL
 

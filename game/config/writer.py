@@ -5,6 +5,13 @@ then `os.replace`d over the target, so a crash leaves the old file or the new on
 the file keeps the old one's permissions (a new one gets the umask's, as `open()` would).
 Keys are written in their declaration order (`game.config.schema`); shipped meshes and
 textures by their name, other files relative to the saved file's folder (posix separators).
+
+Numbers read like a person wrote them: a value that still loads to what the scene file it
+came from said (`SceneConfig.source`: a value the user never touched) is written as that
+file wrote it, `[0.5, -0.8, -0.6]` for a light's direction the loader normalised; any other
+is rounded to the precision its parameter declares (`Param.written`: 4 decimals for metres,
+3 for degrees, 6 significant digits for the rest) and written in the fewest digits that
+read back to that.
 """
 
 from __future__ import annotations
@@ -20,15 +27,20 @@ from typing import Any
 
 from game.assets import finders
 from game.config.params import Kind, Param
+from game.config.reader import Table
 from game.config.schema import (
     PARAMS,
     Look,
     MeshConfig,
     SceneConfig,
+    SwingConfig,
     default_fit,
     section_params,
 )
-from game.errors import UserError
+from game.errors import ConfigError, UserError
+
+#: The kinds whose values are numbers, written at their parameter's precision.
+_NUMERIC = (Kind.NUMBER, Kind.VECTOR, Kind.COLOR, Kind.DIRECTION)
 
 
 def _num(value: float | int) -> str:
@@ -43,6 +55,41 @@ def _num(value: float | int) -> str:
 
 def _vec(values: tuple[float, ...]) -> str:
     return "[" + ", ".join(_num(v) for v in values) + "]"
+
+
+def _written(p: Param, value: Any) -> Any:
+    """A number or vector at the precision `p` declares (a vector's digits counted from
+    its largest component)."""
+    if p.kind is Kind.NUMBER:
+        return p.written(float(value))
+    values = tuple(float(v) for v in value)
+    scale = max((abs(v) for v in values), default=0.0)
+    return tuple(p.written(v, scale) for v in values)
+
+
+def _raw_text(raw: Any) -> str | None:
+    """The TOML text of a number or list of numbers as a file held it (None: not one)."""
+    if isinstance(raw, bool):
+        return None
+    if isinstance(raw, int | float):
+        return _num(raw)
+    if isinstance(raw, list) and raw and all(_raw_text(v) is not None for v in raw):
+        return "[" + ", ".join(str(_raw_text(v)) for v in raw) + "]"
+    return None
+
+
+def _as_read(p: Param, raw: Any, value: Any) -> str | None:
+    """The source file's text of `p` if it loads to `value` (the user never changed it)."""
+    from game.config.loader import read_param  # the loader reads through the writer's module
+
+    text = _raw_text(raw)
+    if text is None:
+        return None
+    try:
+        loaded = read_param(Table({p.key: raw}, Path("<source>")), p, p.default)
+    except ConfigError:
+        return None
+    return text if loaded == (tuple(value) if isinstance(value, list) else value) else None
 
 
 def _str(text: str) -> str:
@@ -67,21 +114,33 @@ def value_text(p: Param, value: Any, folder: Path) -> str:
     if p.kind is Kind.ASSET:
         return _path(value, folder)
     if p.kind in (Kind.VECTOR, Kind.COLOR, Kind.DIRECTION):
-        return _vec(tuple(value))
+        return _vec(_written(p, value))
     if p.kind is Kind.NUMBER:
-        return _num(float(value))
+        return _num(_written(p, value))
     return _num(value)
 
 
-def _fields(lines: list[str], section: str, cfg: object, folder: Path, kind: str = "") -> None:
-    """`key = value` for every declared key of `section` (unset optional files left out)."""
+def _fields(
+    lines: list[str],
+    section: str,
+    cfg: object,
+    folder: Path,
+    kind: str = "",
+    source: dict[str, Any] | None = None,
+) -> None:
+    """`key = value` for every declared key of `section` (unset optional files left out);
+    `source`: the table the values were read from, whose numbers are kept as written where
+    they still hold."""
     for p in section_params(section):
         value = getattr(cfg, p.key)
         if (p.only is not None and p.only != kind) or (p.kind is Kind.ASSET and value is None):
             continue
         if section == "material" and p.key == "look" and value is Look.SCENE:
             continue  # implied: the table always has its colour (see `mesh_text`)
-        lines.append(f"{p.key} = {value_text(p, value, folder)}")
+        text = None
+        if source is not None and p.kind in _NUMERIC and p.key in source:
+            text = _as_read(p, source[p.key], value)
+        lines.append(f"{p.key} = {text or value_text(p, value, folder)}")
     mesh = getattr(cfg, "mesh", None)
     if isinstance(mesh, MeshConfig):
         lines.append(f"mesh = {mesh_text(mesh, folder, on_swing=section == 'swing')}")
@@ -102,31 +161,83 @@ def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False) -> str:
 
 
 def _table(
-    lines: list[str], header: str, section: str, cfg: object, folder: Path, kind: str = ""
+    lines: list[str],
+    header: str,
+    section: str,
+    cfg: object,
+    folder: Path,
+    source: Any,
+    kind: str = "",
 ) -> None:
     lines += ["", header]
-    _fields(lines, section, cfg, folder, kind)
+    _fields(lines, section, cfg, folder, kind, source if isinstance(source, dict) else None)
+
+
+def _sub(table: Any, key: str) -> Any:
+    return table.get(key) if isinstance(table, dict) else None
+
+
+def _item(tables: Any, index: int) -> Any:
+    return tables[index] if isinstance(tables, list) and index < len(tables) else None
+
+
+def _source(cfg: SceneConfig) -> dict[str, Any]:
+    """The scene file the config was read from, as TOML data ({} if there is none now)."""
+    if cfg.source is None:
+        return {}
+    from game.config.loader import read_toml
+
+    try:
+        return read_toml(cfg.source)
+    except ConfigError:
+        return {}
+
+
+def _held(swing: SwingConfig) -> SwingConfig:
+    """The swing with its corner radius at most half its board's thickness as written (the
+    loader's rule across the two keys, which rounding each on its own could break)."""
+    from dataclasses import replace
+
+    half = PARAMS["swing.board"].written(swing.board[1]) / 2
+    if PARAMS["swing.corner_radius"].written(swing.corner_radius) > half:
+        return replace(swing, corner_radius=half)
+    return swing
 
 
 def scene_to_toml(cfg: SceneConfig, folder: Path) -> str:
     """The TOML text of a scene; paths are made relative to `folder`."""
     folder = Path(folder).resolve()
+    src = _source(cfg)
     lines = ["# SwingBall scene, saved by the app. Units: metres, kilograms, seconds, degrees."]
-    _table(lines, "[simulation]", "simulation", cfg.simulation, folder)
+    _table(lines, "[simulation]", "simulation", cfg.simulation, folder, _sub(src, "simulation"))
     if cfg.ball is not None:
-        _table(lines, "[ball]", "ball", cfg.ball, folder)
-        _table(lines, "[ball.material]", "material", cfg.ball.material, folder)
-    for swing in cfg.swings:
-        _table(lines, "[[swing]]", "swing", swing, folder, kind=swing.kind)
-        _table(lines, "[swing.material]", "material", swing.material, folder)
-    for light in cfg.lights:
-        _table(lines, "[[light]]", "light", light, folder)
-    _table(lines, "[camera]", "camera", cfg.camera, folder)
+        ball = _sub(src, "ball")
+        _table(lines, "[ball]", "ball", cfg.ball, folder, ball)
+        _table(
+            lines, "[ball.material]", "material", cfg.ball.material, folder, _sub(ball, "material")
+        )
+    for i, swing in enumerate(cfg.swings):
+        table = _item(_sub(src, "swing"), i)
+        _table(lines, "[[swing]]", "swing", _held(swing), folder, table, kind=swing.kind)
+        _table(
+            lines, "[swing.material]", "material", swing.material, folder, _sub(table, "material")
+        )
+    for i, light in enumerate(cfg.lights):
+        _table(lines, "[[light]]", "light", light, folder, _item(_sub(src, "light"), i))
+    _table(lines, "[camera]", "camera", cfg.camera, folder, _sub(src, "camera"))
     if cfg.floor is not None:
-        _table(lines, "[floor]", "floor", cfg.floor, folder)
-        _table(lines, "[floor.material]", "material", cfg.floor.material, folder)
-    _table(lines, "[scene]", "scene", cfg.scene, folder)
-    _table(lines, "[render]", "render", cfg.render, folder)
+        floor = _sub(src, "floor")
+        _table(lines, "[floor]", "floor", cfg.floor, folder, floor)
+        _table(
+            lines,
+            "[floor.material]",
+            "material",
+            cfg.floor.material,
+            folder,
+            _sub(floor, "material"),
+        )
+    _table(lines, "[scene]", "scene", cfg.scene, folder, _sub(src, "scene"))
+    _table(lines, "[render]", "render", cfg.render, folder, _sub(src, "render"))
     return "\n".join(lines) + "\n"
 
 

@@ -48,9 +48,12 @@ def _scene(world: World) -> SceneConfig:
 
 
 def _round_trip(world: World, folder: Path) -> None:
+    """The saved scene loads, and what loads is the world's at the precision each key
+    declares: both written from their values alone (no source file's text) say the same."""
     path = folder / "scene.toml"
     path.write_text(scene_to_toml(world_to_config(world), folder), encoding="utf-8")
-    assert replace(load_scene(path), source=None) == _scene(world)
+    back = replace(load_scene(path), source=None)
+    assert scene_to_toml(back, folder) == scene_to_toml(_scene(world), folder)
 
 
 def _ranged() -> list[Param]:

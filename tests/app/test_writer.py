@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import os
+import re
+import tomllib
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
+from game import ROOT
 from game.config.loader import load_scene
-from game.config.writer import save_scene, scene_to_toml
+from game.config.schema import param_at
+from game.config.writer import save_scene, scene_to_toml, value_text
 from game.errors import UserError
 from game.world import view as cam
 from game.world.build import build_world, world_to_config
@@ -59,9 +63,14 @@ def test_edited_scene_round_trips(world: World, editor: Editor, tmp_path: Path) 
     cfg = world_to_config(world)
     saved = save_scene(cfg, tmp_path / "sub" / "edited.toml")
     back = load_scene(saved)
-    assert _same(back, cfg)
+    # What loads back is the edited scene at the precision each parameter declares: both,
+    # written from their values alone, say the same; and it saves as it was read.
+    bare = (replace(back, source=None), replace(cfg, source=None))
+    assert scene_to_toml(bare[0], saved.parent) == scene_to_toml(bare[1], saved.parent)
+    assert scene_to_toml(back, saved.parent) == saved.read_text(encoding="utf-8")
+    assert back.render == cfg.render and back.simulation == cfg.simulation
     # the world built from the saved file saves to the same scene again
-    assert _same(world_to_config(build_world(back)), cfg)
+    assert _same(world_to_config(build_world(back)), back)
 
 
 def test_paths_are_written_relative(world: World, editor: Editor, tmp_path: Path) -> None:
@@ -102,3 +111,80 @@ def test_unwritable_folder_is_a_user_error(world: World, tmp_path: Path) -> None
     blocker.write_text("x")
     with pytest.raises(UserError, match="cannot save the scene"):
         save_scene(world_to_config(world), blocker / "scene.toml")
+
+
+def _leaves(data: object, path: str = "") -> dict[str, object]:
+    """Every value of a TOML document by its key path ("swing[2].material.ka")."""
+    if isinstance(data, dict):
+        out: dict[str, object] = {}
+        for key, value in data.items():
+            out |= _leaves(value, f"{path}.{key}" if path else key)
+        return out
+    if isinstance(data, list) and data and all(isinstance(v, dict) for v in data):
+        out = {}
+        for i, value in enumerate(data):
+            out |= _leaves(value, f"{path}[{i}]")
+        return out
+    return {path: data}
+
+
+@pytest.mark.parametrize("name", ["scene.toml", "showcase.toml"])
+def test_an_untouched_scene_saves_every_key_as_its_file_wrote_it(tmp_path: Path, name) -> None:
+    """Loaded, built and saved with no edit, every key of the file comes back with the value
+    the file wrote (its light directions as written, not normalised; no float noise), and
+    every other key the save adds is its declared default."""
+    source = ROOT / "config" / name
+    saved = save_scene(world_to_config(build_world(load_scene(source))), tmp_path / name)
+    text = saved.read_text(encoding="utf-8")
+    read = _leaves(tomllib.loads(source.read_text(encoding="utf-8")))
+    written = _leaves(tomllib.loads(text))
+    for key, value in read.items():
+        assert key in written, key
+        assert written[key] == value and type(written[key]) is type(value), key
+    for key in written.keys() - read.keys():
+        p = param_at(re.sub(r"\[\d+\]", "", key))
+        default = p.default.value if hasattr(p.default, "value") else p.default
+        assert written[key] == (list(default) if isinstance(default, tuple) else default), key
+    assert not re.search(r"\d{7}", text), text  # no run of seven digits anywhere
+
+
+def test_a_light_turned_with_the_arrow_keys_saves_short_numbers(
+    world: World, editor: Editor, tmp_path: Path
+) -> None:
+    """Turned by the keys, a light's direction is written at 6 significant digits (of its
+    largest component), the fewest that read back to it; the light not turned keeps its
+    file's text."""
+    for action in ("light_left", "light_up", "light_left", "light_down", "light_left"):
+        editor.perform(world, action)
+    turned = world.lights[0].direction
+    saved = save_scene(world_to_config(world), tmp_path / "turned.toml")
+    text = saved.read_text(encoding="utf-8")
+    lines = re.findall(r"^direction = \[(.*)\]$", text, re.M)
+    assert lines[1] == "0.5, -0.8, -0.6"
+    numbers = lines[0].split(", ")
+    for word, exact in zip(numbers, turned, strict=True):
+        digits = word.lstrip("-").lstrip("0.").replace(".", "")
+        assert len(word) <= 9 and len(digits) <= 6, word
+        assert float(word) == pytest.approx(exact, abs=5e-7)  # 6 decimals here
+        assert float(word) == round(exact, 6)
+    back = load_scene(saved)
+    assert back.lights[0].direction == pytest.approx(turned, abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "text"),
+    [
+        ("camera.position", (1.23456789, -0.000012, 4.0), "[1.2346, 0.0, 4.0]"),
+        ("swing.board", (1.23456789, 0.06, 0.4), "[1.2346, 0.06, 0.4]"),
+        ("light.color", (0.123456789, 1.0, 0.5), "[0.12346, 1.0, 0.5]"),
+        ("light.direction", (0.0123456789, -0.999, 0.0), "[0.012346, -0.999, 0.0]"),
+        ("material.ka", 0.123456789, "0.123457"),
+        ("simulation.stall_seconds", 1234.56789, "1234.57"),
+        ("simulation.stall_seconds", 1e-9, "1e-09"),
+        ("swing.tilt", -7.123456, "-7.123"),
+        ("ball.radius", 0.0012345, "0.0012"),
+    ],
+)
+def test_each_number_is_written_at_its_declared_precision(path: str, value, text: str) -> None:
+    p = param_at(path)
+    assert value_text(p, value, Path(".")) == text
