@@ -537,7 +537,9 @@ class FloorConfig:
 @dataclass(frozen=True)
 class SceneSettings:
     background: Color = _color(
-        (0.08, 0.09, 0.12), "background", "the sky's colour (at the zenith for a gradient sky)"
+        (0.08, 0.09, 0.12),
+        "background",
+        "the sky's colour (at the zenith for a gradient sky; an edit moves the horizon with it)",
     )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
     horizon: Color = _color(

@@ -170,7 +170,7 @@ class Editor:
             state.restore(world, before)
             raise
         changes = state.diff(before, state.snapshot(world))
-        if _paint_over_mesh_looks(world, changes):
+        if _paint_over_mesh_looks(world, changes) | _sky_follows_background(world, changes):
             changes = state.diff(before, state.snapshot(world))
         outcome = Outcome(action, value, message, changes)
         for listener in self.listeners:
@@ -194,6 +194,45 @@ def _paint_over_mesh_looks(world: World, changes: Sequence[Change]) -> bool:
                 state.put(world, look, Look.SCENE)
                 switched = True
     return switched
+
+
+#: The background's colour (the sky's zenith) and the horizon's, which follows it.
+BACKGROUND_PATH, HORIZON_PATH = "scene.background", "scene.horizon"
+
+
+def _sky_follows_background(world: World, changes: Sequence[Change]) -> bool:
+    """An edit of the background colour moves the whole sky: the horizon (and so the haze
+    the ground fades into, most of the backdrop in a view looking down) follows the zenith
+    keeping its place relative to it (`following_horizon`). True if the horizon moved (part
+    of the edit's changes, so undo puts it back; an edit that set the horizon too, such as
+    that undo, is left as it is)."""
+    paths = {c.path for c in changes}
+    if HORIZON_PATH in paths:
+        return False
+    for change in changes:
+        if change.path == BACKGROUND_PATH:
+            horizon = state.get(world, HORIZON_PATH)
+            moved = following_horizon(change.old, change.new, horizon)
+            if moved != tuple(horizon):
+                state.put(world, HORIZON_PATH, moved)
+                return True
+    return False
+
+
+def following_horizon(old: Color, new: Color, horizon: Color) -> Color:
+    """The horizon colour for a sky whose zenith moves from `old` to `new`, keeping the
+    gradient's shape: per channel, a horizon lighter than the zenith stays the same fraction
+    of the way from the zenith to white (the default sky's pale horizon stays pale), a
+    darker one the same fraction of the zenith."""
+    out = []
+    for z0, z1, h in zip(old, new, horizon, strict=True):
+        if h >= z0:
+            k = (h - z0) / (1.0 - z0) if z0 < 1.0 else 1.0
+            c = z1 + k * (1.0 - z1)
+        else:
+            c = z1 * h / z0
+        out.append(round(_clamp(c, 0.0, 1.0), 6))
+    return (out[0], out[1], out[2])
 
 
 def stable_unit(v: Vec3) -> Vec3:

@@ -14,6 +14,7 @@ from game.app.loop import App
 from game.config.loader import load_scene
 from game.config.schema import PARAMS
 from game.world.build import build_world
+from game.world.edits import following_horizon
 from game.world.selection import FLOOR, SWINGS
 
 pytestmark = pytest.mark.gl
@@ -129,12 +130,14 @@ def test_panel_widgets_edit_through_the_editor(app: App) -> None:
 
 def test_colour_swatch_opens_a_picker_that_edits_the_colour(app: App) -> None:
     w = app.world
-    before = w.render.background
+    before, horizon = w.render.background, w.render.horizon
     click(app, "colour:background")  # opens the colour popup
     # the picker's saturation/value square fills its left part: 30 % across is inside it
     click(app, "colour:background:picker", 0.3)
     after = w.render.background
     assert after != before and all(0.0 <= c <= 1.0 for c in after)
+    # the whole sky moves with it: the horizon follows the zenith, as the keys move it
+    assert w.render.horizon == following_horizon(before, after, horizon) != horizon
     click(app, "colour:#light 1")  # the first click outside closes the open popup
     if "colour:#light 1:picker" not in app.panel.rects:
         click(app, "colour:#light 1")

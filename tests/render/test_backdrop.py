@@ -12,10 +12,12 @@ from helpers_render import free_target
 import game.systems.render.sky as sky
 from game import DEFAULT_SCENE
 from game.commands.bench_lights import default_world
+from game.config.schema import SkyMode
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import DrawItem
 from game.world.components import Camera
+from game.world.edits import Editor, following_horizon
 
 SIZE = (640, 360)
 
@@ -103,3 +105,55 @@ def test_culling_leaves_the_picture_unchanged(ctx, monkeypatch, height):
     finally:
         free_target(ctx, fbo)
     assert np.array_equal(pictures[0], pictures[1])
+
+
+def _picture(ctx, world) -> np.ndarray:
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    renderer = RenderSystem(ctx)
+    try:
+        renderer.update(world, fbo, (0, 0, *SIZE))
+        return read_pixels(fbo, (0, 0, *SIZE)).astype(np.int32)
+    finally:
+        renderer.release()
+        free_target(ctx, fbo)
+
+
+def test_a_background_edit_changes_the_backdrop_the_default_view_shows(ctx):
+    """Key 4 (the background), then the next preset colour: in the default view, which
+    looks down at the floor and sees the sky only as the haze beyond it, most backdrop
+    pixels change, and the sky keeps its shape (its horizon still lighter than its
+    zenith, channel by channel, as it was). The backdrop is found independently: the
+    pixels a solid magenta background leaves magenta (nothing drawn over them)."""
+    world = default_world(DEFAULT_SCENE)
+    solid = dataclasses.replace(world.render, sky=SkyMode.SOLID, background=(1.0, 0.0, 1.0))
+    probe = default_world(DEFAULT_SCENE)
+    probe.render = solid
+    img = _picture(ctx, probe)
+    backdrop = np.all(img == (255, 0, 255), axis=2)
+    assert 0.05 < backdrop.mean() < 0.5  # a strip above the floor's far edge
+    before = _picture(ctx, world)
+    editor = Editor()
+    editor.perform(world, "select_background")
+    old = (world.render.background, world.render.horizon)
+    outcome = editor.perform(world, "color_next")
+    assert {c.path for c in outcome.changes} == {"scene.background", "scene.horizon"}
+    after = _picture(ctx, world)
+    changed = np.abs(after - before).max(axis=2) > 3
+    assert changed[backdrop].mean() > 0.9, changed[backdrop].mean()
+    for z0, h0, z1, h1 in zip(*old, world.render.background, world.render.horizon, strict=True):
+        assert (h1 >= z1) == (h0 >= z0)
+
+
+def test_the_horizon_follows_the_zenith_keeping_its_place_between_it_and_white():
+    """The default sky's horizon is (0.80, 0.85, 0.90) under a (0.30, 0.48, 0.72) zenith:
+    per channel 5/7, 37/52 and 9/14 of the way to white. A red zenith keeps those
+    fractions; a horizon darker than its zenith keeps its ratio to it."""
+    h = following_horizon((0.30, 0.48, 0.72), (0.85, 0.18, 0.12), (0.80, 0.85, 0.90))
+    red, fractions = (0.85, 0.18, 0.12), (5 / 7, 37 / 52, 9 / 14)
+    want = [z + k * (1 - z) for z, k in zip(red, fractions, strict=True)]
+    assert h == pytest.approx(want, abs=1e-6)
+    assert following_horizon((0.5, 0.5, 0.5), (0.2, 0.4, 0.8), (0.25, 0.5, 1.0)) == (
+        pytest.approx((0.1, 0.4, 1.0), abs=1e-6)
+    )
+    same = following_horizon((0.3, 0.48, 0.72), (0.3, 0.48, 0.72), (0.8, 0.85, 0.9))
+    assert same == pytest.approx((0.8, 0.85, 0.9), abs=1e-6)
