@@ -11,6 +11,9 @@ same silhouette in half the time), holes filled (a ring collides as a disc), spl
 convex pieces by Chipmunk's approximate convex decomposition (pymunk.autogeometry) to
 within `CONCAVITY` of the size.
 `mass_properties` and `min_width` are the planar geometry the physics needs of them.
+`sheet_slab` stands in for a silhouette with no area that a ball can still ride: a sheet
+seen edge-on whose line is at most 45 degrees from level (a plane modelled without
+thickness, lying flat) becomes a thin slab whose top is the drawn sheet.
 """
 
 from __future__ import annotations
@@ -38,6 +41,33 @@ def has_area(positions: np.ndarray, faces: np.ndarray) -> bool:
         - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1])
     )
     return bool(size > 0 and np.any(area > 2 * (GRID * size) ** 2))
+
+
+#: A sheet's slab is this fraction of the sheet's length thick (2.4 cm under a 1.2 m sheet).
+SLAB = 0.02
+
+
+def sheet_slab(positions: np.ndarray) -> np.ndarray | None:
+    """For points on one line seen along z (a sheet seen edge-on) at most 45 degrees from
+    level, the slab under that line as a counter-clockwise quad, its top edge the line and
+    `SLAB` of its length thick; None for a steeper line (nothing of it faces up) or a point."""
+    xy = np.unique(np.asarray(positions, dtype=np.float64)[:, :2], axis=0)
+    if len(xy) < 2:
+        return None
+    centre = xy.mean(axis=0)
+    direction = np.linalg.svd(xy - centre, full_matrices=False)[2][0]
+    if direction[0] < 0:
+        direction = -direction
+    if abs(direction[1]) > direction[0]:  # steeper than 45 degrees
+        return None
+    along = (xy - centre) @ direction
+    a, b = centre + direction * along.min(), centre + direction * along.max()
+    length = float(np.hypot(*(b - a)))
+    if not length > 0:
+        return None
+    up = np.array([-direction[1], direction[0]])  # the line's normal with y > 0
+    depth = up * SLAB * length
+    return np.array([a - depth, b - depth, b, a])
 
 
 def convex_hull(positions: np.ndarray) -> np.ndarray:

@@ -267,19 +267,23 @@ def _check_silhouette(
     """A collider from a mesh needs a silhouette: the mesh, placed as it is drawn, must
     cover some area seen along z (a flat sheet in x-z does not)."""
     from game.assets.mesh import load_mesh
-    from game.assets.silhouette import has_area
+    from game.assets.silhouette import has_area, sheet_slab
 
     placement = Placement() if mesh is None else Placement(mesh.fit, mesh.up, mesh.rotate)
     data = load_mesh(default if mesh is None else mesh.file, size, placement=placement)
     if has_area(data.positions, data.indices):
         return
     if isinstance(collider, BoardCollider):
+        if sheet_slab(data.positions) is not None:
+            return  # a flat sheet seen edge-on: ridden on its slab
+
         said = "" if t.has("collider") else " (the default for a mesh file)"
         raise t.error(
             "collider",
             f"{collider.value}{said}",
             "a mesh the ball can ride: seen from the front nothing of this one faces up (it "
-            'is edge-on to the physics plane): turn it with rotate, or set collider = "box"',
+            "is edge-on to the physics plane, steeper than 45 degrees): turn it with rotate, "
+            'or set collider = "box"',
         )
     raise t.error(
         "collider",

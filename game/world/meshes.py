@@ -47,21 +47,24 @@ def ball_collider(cfg: BallConfig) -> Collider | None:
 
 def board_collider(cfg: SwingConfig) -> Collider | None:
     """None for the rounded box; else the board mesh's silhouette: its convex hull, or its
-    convex pieces."""
+    convex pieces (a flat sheet's slab where it has no area, `silhouette.sheet_slab`)."""
     if cfg.collider is BoardCollider.BOX:
         return None
     ref = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
-    return _collider(ref, cfg.mass, hull=cfg.collider is BoardCollider.HULL)
+    return _collider(ref, cfg.mass, hull=cfg.collider is BoardCollider.HULL, sheet=True)
 
 
-def _collider(ref: MeshRef, mass: float, hull: bool) -> Collider:
+def _collider(ref: MeshRef, mass: float, hull: bool, sheet: bool = False) -> Collider:
     # Imported here: a scene of spheres and boxes (`simulate` on the default) needs none.
     from game.assets import silhouette as sil
     from game.assets.mesh import caster_mesh, load_mesh
 
     mesh = load_mesh(ref.path, ref.size, placement=ref.placement)
-    if hull:
-        pieces: tuple[np.ndarray, ...] = (sil.convex_hull(mesh.positions),)
+    slab = sil.sheet_slab(mesh.positions) if sheet else None
+    if slab is not None and not sil.has_area(mesh.positions, mesh.indices):
+        pieces: tuple[np.ndarray, ...] = (slab,)
+    elif hull:
+        pieces = (sil.convex_hull(mesh.positions),)
     else:
         outline = mesh
         if mesh.triangle_count > OUTLINE_TRIANGLES:

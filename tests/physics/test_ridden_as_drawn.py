@@ -173,3 +173,30 @@ def test_a_mesh_nothing_of_which_faces_up_is_refused_naming_the_swing(tmp_path) 
     assert refused.value.key == "swing[1].collider", message
     assert "nothing of this one faces up" in message and "the default" in message
     assert 'collider = "box"' in message and "\n" not in message
+
+
+def test_a_flat_sheet_is_ridden_on_its_drawn_plane(tmp_path) -> None:
+    """A plane modelled without thickness, lying flat (a quad in x-z), is a line seen from
+    the front: the ball rides it on a thin slab whose top is the drawn plane, and comes to
+    rest with its lowest point on it. The sheet is 2 x 1: drawn as long as the 1 m board."""
+    sheet = tmp_path / "plane.obj"
+    quad = "v -1 0 -0.5\nv 1 0 -0.5\nv 1 0 0.5\nv -1 0 0.5\nf 1 4 3 2\n"
+    sheet.write_text(quad, encoding="ascii")
+    path = tmp_path / "scene.toml"
+    path.write_text(
+        f"[simulation]\nstall_seconds = 1000\n[ball]\nradius = {R}\nelasticity = 0.0\n"
+        f"position = [0.3, {1.0 + R + 0.003}]\n"
+        "[[swing]]\nkind = 'fixed'\ncenter = [0.0, 1.0]\nelasticity = 0.0\n"
+        f"mesh = '{sheet.as_posix()}'\n",
+        encoding="utf-8",
+    )
+    world = build_world(load_scene(path))
+    swing = world.swings[0].swing
+    assert swing is not None and swing.collider is not None
+    (piece,) = swing.collider.pieces
+    xs, ys = [p[0] for p in piece], [p[1] for p in piece]
+    assert (min(xs), max(xs), max(ys)) == pytest.approx((-0.5, 0.5, 0.0), abs=1e-9)
+    PhysicsSystem(world).advance(world, 240 * 2)
+    ball = world.ball
+    assert ball is not None and ball.ball is not None and ball.ball.speed < 1e-3
+    assert ball.transform.pose.y - R == pytest.approx(1.0, abs=TOL)
