@@ -17,6 +17,7 @@ from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App
 from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.config.loader import load_scene
+from game.config.writer import scene_to_toml
 from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
@@ -251,9 +252,11 @@ def test_save_then_load_gives_the_same_scene(app: App) -> None:
     app.frame()
     path = app.saved[-1]
     assert f"saved scene to {path}" in app.hud.texts["messages"]
-    assert replace(load_scene(path), source=None) == replace(
-        world_to_config(app.world), source=None
-    )
+    # The same scene at the precision each key declares: both written from their values
+    # alone (no source file's text) say the same.
+    back = replace(load_scene(path), source=None)
+    here = replace(world_to_config(app.world), source=None)
+    assert scene_to_toml(back, path.parent) == scene_to_toml(here, path.parent)
 
 
 def test_screenshot_key_writes_a_png(app: App) -> None:
