@@ -200,3 +200,29 @@ def test_a_flat_sheet_is_ridden_on_its_drawn_plane(tmp_path) -> None:
     ball = world.ball
     assert ball is not None and ball.ball is not None and ball.ball.speed < 1e-3
     assert ball.transform.pose.y - R == pytest.approx(1.0, abs=TOL)
+
+
+def test_a_concave_top_is_ridden_as_drawn_on_its_outline(tmp_path) -> None:
+    """The corpus teapot's top is concave: its lid sits in a hollow between the handle and
+    the spout rising past it. The default hull bridges that hollow, so a ball dropped 3 mm
+    over the drawn lid is pushed up onto the bridge, centimetres above the drawing; with
+    `collider = "outline"` (the exact silhouette, as convex pieces) it comes to rest in the
+    hollow touching the drawn surface, within 1 mm."""
+    name = "teapot.obj"
+    v, f = drawn_at_length(CORPUS / name, LENGTH)
+    edges = _edges(v, f, 0.0, 1.0, 0.0)
+    drop = top_at(edges, 0.0) + R + 0.003
+
+    def ride(collider: str) -> list[float]:
+        world = _world(tmp_path, name, f'kind = "fixed"\ncenter = [0.0, 1.0]\n{collider}', drop)
+        physics, ball = PhysicsSystem(world), world.ball
+        assert ball is not None and ball.ball is not None
+        gaps = []
+        for _ in range(240 * 2):
+            physics.advance(world, 1)
+            gaps.append(gap(edges, np.array([ball.transform.pose.x, ball.transform.pose.y])))
+        return gaps
+
+    assert max(ride("")[:24]) > 0.05  # on the hull: floating over the lid
+    gaps = ride('collider = "outline"')
+    assert abs(gaps[-1]) < TOL and max(gaps) < 0.003 + TOL, (gaps[-1], max(gaps))
