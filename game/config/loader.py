@@ -265,7 +265,8 @@ def _check_silhouette(
     size: tuple[float, float, float],
 ) -> None:
     """A collider from a mesh needs a silhouette: the mesh, placed as it is drawn, must
-    cover some area seen along z (a flat sheet in x-z does not)."""
+    cover some area seen along z (a flat sheet in x-z does not), or on a board be a sheet
+    the ball can ride on its slab (at most 45 degrees from level, `sheet_slab`)."""
     from game.assets.mesh import load_mesh
     from game.assets.silhouette import has_area, sheet_slab
 
@@ -276,7 +277,6 @@ def _check_silhouette(
     if isinstance(collider, BoardCollider):
         if sheet_slab(data.positions) is not None:
             return  # a flat sheet seen edge-on: ridden on its slab
-
         said = "" if t.has("collider") else " (the default for a mesh file)"
         raise t.error(
             "collider",
