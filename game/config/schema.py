@@ -60,10 +60,13 @@ class BallCollider(StrEnum):
 
 
 class BoardCollider(StrEnum):
-    """A board's shape in the physics: its rounded box, or its mesh's outline."""
+    """A board's shape in the physics: its rounded box, or its mesh's silhouette."""
 
     BOX = "box"
-    #: The board mesh's silhouette in the physics plane, as convex pieces.
+    #: The convex hull of the board mesh's silhouette in the physics plane: its top is the
+    #: mesh's top profile (the default for a swing drawn with a user's mesh).
+    HULL = "hull"
+    #: The board mesh's silhouette in the physics plane, as convex pieces (hollows kept).
     OUTLINE = "outline"
 
 
@@ -154,8 +157,22 @@ def _color(default: Color, label: str, help: str) -> Color:
     )
 
 
+#: Metres are held to 0.1 mm, degrees to a thousandth (what a scene file writes; every other
+#: number to 6 significant digits, `Param.significant`).
+METRE_DECIMALS = 4
+DEGREE_DECIMALS = 3
+
+
 def _length(default: float, help: str) -> float:
-    return param(default, lo=MIN_LENGTH, hi=MAX_LENGTH, positive=True, unit="m", help=help)
+    return param(
+        default,
+        lo=MIN_LENGTH,
+        hi=MAX_LENGTH,
+        positive=True,
+        unit="m",
+        help=help,
+        decimals=METRE_DECIMALS,
+    )
 
 
 def _mass(default: float) -> float:
@@ -173,7 +190,16 @@ def _elasticity(default: float) -> float:
 def _point(default: T, size: int, help: str) -> T:
     """A position: `size` coordinates within +-MAX_COORD."""
     unit = "x, y in m" if size == 2 else "m"
-    return param(default, Kind.VECTOR, size=size, lo=-MAX_COORD, hi=MAX_COORD, unit=unit, help=help)
+    return param(
+        default,
+        Kind.VECTOR,
+        size=size,
+        lo=-MAX_COORD,
+        hi=MAX_COORD,
+        unit=unit,
+        help=help,
+        decimals=METRE_DECIMALS,
+    )
 
 
 @dataclass(frozen=True)
@@ -210,17 +236,29 @@ SWING_MATERIAL = MaterialConfig(color=(0.72, 0.52, 0.32), ka=0.2, kd=0.75, ks=0.
 FLOOR_MATERIAL = MaterialConfig(color=(0.55, 0.57, 0.6), ka=0.25, kd=0.7, ks=0.05, shininess=8.0)
 
 
-def default_fit(file: Path) -> Fit:
+def default_fit(file: Path, on_swing: bool = False) -> Fit:
     """How a mesh file fits its object's size unless the scene says: a shipped mesh
-    stretches per axis (as it always has), a user's file keeps its proportions."""
-    return Fit.STRETCH if finders.asset_name(file) is not None else Fit.UNIFORM
+    stretches per axis (as it always has); a user's file keeps its proportions, inside the
+    ball's size, or as long as the board on a swing."""
+    if finders.asset_name(file) is not None:
+        return Fit.STRETCH
+    return Fit.LENGTH if on_swing else Fit.UNIFORM
+
+
+def default_board_collider(mesh: MeshConfig | None) -> BoardCollider:
+    """A swing's collider unless the scene says: the rounded box for the shipped board, the
+    hull of the mesh's silhouette for a user's mesh (the ball rides what is drawn)."""
+    if mesh is None or finders.asset_name(mesh.file) is not None:
+        return BoardCollider.BOX
+    return BoardCollider.HULL
 
 
 @dataclass(frozen=True)
 class MeshConfig:
     """A mesh file and how it is placed: `mesh = "file"` or `mesh = { file = "...", ... }`.
 
-    `fit` defaults by file (`default_fit`): the field's default is a user file's.
+    `fit` defaults by file and owner (`default_fit`): the field's default is a user file's
+    on the ball.
     """
 
     file: Path = param(
@@ -228,8 +266,10 @@ class MeshConfig:
     )
     fit: Fit = param(
         Fit.UNIFORM,
-        help="uniform: the largest extent fits the size, proportions kept; stretch: each "
-        "axis fills it (default: stretch for shipped meshes, uniform for files)",
+        help="uniform: the largest extent that fits the size, proportions kept; length: the "
+        "longest side as long as the size's x, proportions kept; stretch: each axis fills "
+        "it (default: "
+        "stretch for shipped meshes; for files, uniform on the ball, length on a swing)",
     )
     up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
     rotate: Vec3 = param(
@@ -240,6 +280,7 @@ class MeshConfig:
         hi=360.0,
         unit="degrees about x, then y, then z",
         help="turn after `up`, before fitting",
+        decimals=DEGREE_DECIMALS,
     )
 
 
@@ -347,7 +388,13 @@ class SwingConfig:
         only=_PENDULUM,
     )
     angle: float = param(
-        0.0, lo=-179.0, hi=179.0, unit="degrees", help="start angle from vertical", only=_PENDULUM
+        0.0,
+        lo=-179.0,
+        hi=179.0,
+        unit="degrees",
+        help="start angle from vertical",
+        decimals=DEGREE_DECIMALS,
+        only=_PENDULUM,
     )
     damping: float = param(
         0.0,
@@ -385,9 +432,15 @@ class SwingConfig:
         fmt="%.3f",
         widget=Widget.LOG_SLIDER,
     )
-    #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2.
+    #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2;
+    #: one place finer than metres, so half a thickness is written exactly.
     corner_radius: float = param(
-        0.01, lo=0.0, hi=MAX_LENGTH / 2, unit="m", help="rounding of the board's edges"
+        0.01,
+        lo=0.0,
+        hi=MAX_LENGTH / 2,
+        unit="m",
+        help="rounding of the board's edges",
+        decimals=METRE_DECIMALS + 1,
     )
     tilt: float = param(
         0.0,
@@ -402,9 +455,11 @@ class SwingConfig:
     mass: float = _mass(1.0)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
+    #: The loader's default is HULL for a swing drawn with a user's mesh file, else BOX.
     collider: BoardCollider = param(
         BoardCollider.BOX,
-        help="box (board size and corner_radius) or outline (the mesh's silhouette)",
+        help="box (board size and corner_radius), hull or outline (the mesh's silhouette, "
+        "its convex hull or its convex pieces; default: hull for a mesh file, else box)",
     )
     #: None: the shipped board. Not a `param`: a string or a table, read by the loader.
     mesh: MeshConfig | None = None
@@ -440,7 +495,14 @@ class LightConfig:
 class CameraConfig:
     position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
     target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
-    fov_y: float = param(45.0, lo=5.0, hi=150.0, unit="degrees", help="vertical field of view")
+    fov_y: float = param(
+        45.0,
+        lo=5.0,
+        hi=150.0,
+        unit="degrees",
+        help="vertical field of view",
+        decimals=DEGREE_DECIMALS,
+    )
     follow: bool = param(
         False,
         label="follow camera",
@@ -451,7 +513,14 @@ class CameraConfig:
 
 @dataclass(frozen=True)
 class FloorConfig:
-    y: float = param(0.0, lo=-MAX_LENGTH, hi=MAX_LENGTH, unit="m", help="height of the top")
+    y: float = param(
+        0.0,
+        lo=-MAX_LENGTH,
+        hi=MAX_LENGTH,
+        unit="m",
+        help="height of the top",
+        decimals=METRE_DECIMALS,
+    )
     size: Vec2 = param(
         (12.0, 6.0),
         Kind.VECTOR,
@@ -460,6 +529,7 @@ class FloorConfig:
         positive=True,
         unit="width, depth in m",
         help="extent",
+        decimals=METRE_DECIMALS,
     )
     material: MaterialConfig = FLOOR_MATERIAL
 
@@ -467,7 +537,9 @@ class FloorConfig:
 @dataclass(frozen=True)
 class SceneSettings:
     background: Color = _color(
-        (0.3, 0.48, 0.72), "background", "the sky's colour (at the zenith for a gradient sky)"
+        (0.3, 0.48, 0.72),
+        "background",
+        "the sky's colour (at the zenith for a gradient sky; an edit moves the horizon with it)",
     )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
     horizon: Color = _color((0.8, 0.85, 0.9), "horizon", "the gradient sky's colour at the horizon")
