@@ -131,8 +131,8 @@ def _leaves(data: object, path: str = "") -> dict[str, object]:
 @pytest.mark.parametrize("name", ["scene.toml", "showcase.toml"])
 def test_an_untouched_scene_saves_every_key_as_its_file_wrote_it(tmp_path: Path, name) -> None:
     """Loaded, built and saved with no edit, every key of the file (and of its base) comes
-    back with the value the file wrote (its light directions as written, not normalised; no float noise), and
-    every other key the save adds is its declared default."""
+    back with the value the file wrote (its light directions as written, not normalised; no
+    float noise), and every other key the save adds is its declared default."""
     source = ROOT / "config" / name
     saved = save_scene(world_to_config(build_world(load_scene(source))), tmp_path / name)
     text = saved.read_text(encoding="utf-8")
