@@ -36,6 +36,7 @@ from game.systems.hud.text import FrameTimes
 from game.systems.input.system import InputSystem
 from game.systems.physics import PhysicsSystem, StepReport
 from game.systems.render import RenderSystem, read_pixels, to_image
+from game.systems.render.profile import FrameProfile, Timing
 from game.world.components import Prompt
 from game.world.edits import Editor, Env
 from game.world.history import History
@@ -62,6 +63,13 @@ class AppOptions:
     record: Path | None = None
     #: Reload the scene file whenever it changes on disk.
     watch: bool = False
+    #: Keep the frame profile on from the start (`play --profile`); else it runs while
+    #: the panel shows it.
+    profile: bool = False
+    #: Frames the profile keeps (its ring buffer's rows).
+    profile_frames: int = 600
+    #: How the profile times GPU passes (None: the context's best, see profile.Timing).
+    profile_timing: Timing | None = None
 
 
 class App:
@@ -83,6 +91,15 @@ class App:
         self.world = world
         self.physics = PhysicsSystem(world)
         self.render = RenderSystem(self.ctx)
+        #: Where each frame's time goes (passes, physics, HUD, panel): the renderer's too.
+        self.profile = FrameProfile(
+            self.ctx,
+            timing=self.options.profile_timing,
+            capacity=self.options.profile_frames,
+            enabled=self.options.profile,
+        )
+        self.render.profile = self.profile
+        self._profile_said = False
         self.bindings = bindings
         self._shots = 0
         self.history = History()
@@ -272,8 +289,12 @@ class App:
             dt = self.options.fixed_dt if self.options.fixed_dt is not None else wall
         dt = min(max(dt, 0.0), MAX_FRAME_DT)
         world = self.world
+        profile = self.profile
+        profile.begin_frame()
         t0 = time.perf_counter()
         self.last_report = self.physics.update(world, dt)
+        tp = time.perf_counter()
+        profile.add("physics", tp - t0)
         if self.recorder is not None:
             self.recorder.ran(self.last_report.steps)
         self.input.update(world)
@@ -282,6 +303,7 @@ class App:
         view = self.view_rect()
         self.camera.update(world, dt, view[2] / max(view[3], 1.0))
         t1 = time.perf_counter()
+        profile.add("world update", t1 - tp)
         ctx = self.ctx
         if fw <= 0 or fh <= 0 or ww <= 0 or wh <= 0:  # minimised
             self.times.add(wall, t1 - t0, 0.0, 0.0, 0.0)
@@ -298,23 +320,30 @@ class App:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        self.hud.update(world, self.times, self.clock(), view)
-        self.hud.draw(world)
-        self.prompt.update(self._prompt_lines(), (ww, wh))
-        self.prompt.draw()
+        with profile.cpu("hud update"):
+            self.hud.update(world, self.times, self.clock(), view)
+            self.prompt.update(self._prompt_lines(), (ww, wh))
+        with profile.section("hud"):
+            self.hud.draw(world)
+            self.prompt.draw()
         t3 = t35 = time.perf_counter()
+        shows_profile = False
         if self.panel is not None:
             if world.ui.prompt is Prompt.OPEN:
                 world.ui.show_panel = True  # the panel's path field takes the typing
             if self._shown_panel() is not None:
                 self.panel.scene_path = self.document.path
                 self.panel.question = self.document.prompt_lines()
-                self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
+                self.panel.profile = profile
+                with profile.cpu("panel build"):
+                    self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
+                shows_profile = self.panel.plots.profile_shown
                 for text in self.panel.messages:
                     self.input.say(world, text)
                 self.panel.messages.clear()
                 t35 = time.perf_counter()
-                self.panel.draw((fw, fh))
+                with profile.section("panel"):
+                    self.panel.draw((fw, fh))
             else:
                 self.panel.hide()
         ctx.enable(moderngl.BLEND)  # pyglet leaves blending off behind moderngl's back
@@ -323,6 +352,7 @@ class App:
         if self.samples is not None:
             self.samples.append((wall, t1 - t0, t2 - t1, t3 - t2, t35 - t3, t4 - t35))
         self.frames += 1
+        self._profile_wanted(shows_profile)
         self._report_new_problems()
         self._serve_requests(drawn=True)
 
@@ -339,6 +369,15 @@ class App:
             self.window.close()
             raise UserError("; ".join(problems))
         self._problems = set(problems) | set(self.render.notices())
+
+    def _profile_wanted(self, shown: bool) -> None:
+        """Profile the next frames while asked (`--profile`) or while the panel shows the
+        profile; say once how passes are timed when it is not by GPU timer queries."""
+        on = self.options.profile or shown
+        if on and not self._profile_said and self.profile.note:
+            self._profile_said = True
+            self.input.say(self.world, f"profile: {self.profile.note}")
+        self.profile.enabled = on
 
     def _report_new_problems(self) -> None:
         problems = set(self.render.problems()) | set(self.render.notices())

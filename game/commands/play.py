@@ -96,6 +96,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--watch", action="store_true", help="reload the scene file whenever it changes on disk"
     )
+    parser.add_argument(
+        "--profile",
+        metavar="OUT.csv",
+        default=None,
+        help="profile every frame (ms per pass, physics, HUD, panel) and write one row a "
+        "frame to OUT.csv at the end",
+    )
+    parser.add_argument(
+        "--profile-timing",
+        choices=["auto", "queries", "finish", "cpu"],
+        default="auto",
+        help="how the profile times GPU passes: GL timer queries, glFinish around each pass, "
+        "CPU only (default auto: finish on a CPU rasterizer, else queries)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -128,6 +142,7 @@ def _world(args: argparse.Namespace) -> World:
 def _play(args: argparse.Namespace, bindings: Bindings) -> int:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
+    from game.systems.render.profile import Timing
 
     world = _world(args)
     world.ui.show_panel = bool(args.panel)
@@ -141,6 +156,9 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
         messages=[f"save goes to {save_path}"],  # the HUD's hint names the help key always
         record=Path(args.record) if args.record else None,
         watch=bool(args.watch),
+        profile=args.profile is not None,
+        profile_frames=max(args.frames or HEADLESS_FRAMES, 1),
+        profile_timing=None if args.profile_timing == "auto" else Timing(args.profile_timing),
     )
     gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)
@@ -159,6 +177,7 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
                 app.world.requests.screenshot = Path(args.screenshot)
             elif app.frames >= args.frames:
                 print(_summary(app, "frames in a window"))
+                _write_profile(app, args)
                 app.close()
 
         pyglet.clock.schedule_interval(stop_after, 1 / 240)
@@ -186,6 +205,24 @@ def _summary(app: App, what: str) -> str:
     )
 
 
+def _write_profile(app: App, args: argparse.Namespace) -> None:
+    """With --profile: the frames' profile to its CSV, and a line of its medians."""
+    if args.profile is None:
+        return
+    profile = app.profile
+    profile.finish()
+    path = Path(args.profile).expanduser()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        profile.write_csv(path)
+    except OSError as exc:
+        raise UserError(f"--profile {path}: cannot write it: {exc.strerror or exc}") from None
+    med = profile.medians()
+    parts = ", ".join(f"{n} {med[n]:.2f}" for n in profile.ring.names if med[n] == med[n])
+    note = f" ({profile.note})" if profile.note else ""
+    print(f"swingball: profile ({profile.timing.value}{note}) median ms: {parts}; wrote {path}")
+
+
 def _headless_loop(app: App, args: argparse.Namespace) -> int:
     """N frames of the same loop, then one line of medians (ms) of each part of a frame."""
     frames = args.frames or HEADLESS_FRAMES
@@ -201,6 +238,7 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
         app.frame()
         window.flip()
     print(_summary(app, "headless frames"))
+    _write_profile(app, args)
     app.release()
     app.gl.close()
     return 0

@@ -28,6 +28,7 @@ from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_plots import PlotsSection
 from game.systems.hud.panel_view import view_section
+from game.systems.render.profile import FrameProfile
 from game.world import state
 from game.world.components import Selection, Target
 from game.world.edits import Assign, Editor, light_angles
@@ -123,6 +124,8 @@ class Panel:
         self._close_popups = False
         self.chain = ChainSection()
         self.plots = PlotsSection()
+        #: The app's frame profile, drawn in the Plots section (None: not shown).
+        self.profile: FrameProfile | None = None
 
     # -- capture -------------------------------------------------------------------------
     @property

@@ -1,6 +1,8 @@
 """The panel's Plots section: live ImPlot plots of the physics' ring buffers.
 
-Ball speed; the energy of the ball, of each swing and the total; the swings' angles; over
+The frame profile first (where each frame's time went, stacked by section: passes, physics,
+HUD, panel; `game.systems.render.profile`), then ball speed; the energy of the ball, of each
+swing and the total; the swings' angles; over
 the last 10-60 s, held still with "hold" (the physics then leaves the buffers alone). Under
 them, the selected swing's period measured from its angle's zero crossings beside the exact
 period of a pendulum swinging as far as it does now. The data are `World.plots`
@@ -23,6 +25,7 @@ from game.world.world import World
 
 if TYPE_CHECKING:
     from game.systems.hud.panel import Panel
+    from game.systems.render.profile import FrameProfile
 
 #: The plots are about 250 px wide: more points than that a line draw nothing more (and
 #: each costs vertices: 600 a line made the open section 20,700 vertices, 14 ms on llvmpipe).
@@ -65,12 +68,15 @@ class PlotsSection:
         self.context = implot.create_context()
         #: Drawn this frame: the number of points of each line (for tests).
         self.lines: dict[str, int] = {}
+        #: The frame profile was shown this frame (the app profiles while it is).
+        self.profile_shown = False
 
     def release(self) -> None:
         implot.destroy_context(self.context)
 
     def draw(self, panel: Panel, world: World) -> None:
         self.lines.clear()
+        self.profile_shown = False
         buffer = world.plots
         if buffer is None:
             return
@@ -90,6 +96,9 @@ class PlotsSection:
         imgui.same_line()
         _, view.paused = imgui.checkbox("hold", view.paused)
         panel._rect("plots:hold")
+        if panel.profile is not None:
+            self._profile(panel.profile)
+            panel._rect("plots:profile")
         times, index = buffer.window_slice(view.window)
         step = max(1, math.ceil(len(index) / MAX_POINTS))
         index = index[::step]
@@ -107,6 +116,48 @@ class PlotsSection:
         self._plot("swing angle (deg)", t0, t1, times, angles)
         imgui.text_wrapped(period_text(world))
         panel._rect("plots:period")
+
+    def _profile(self, profile: FrameProfile) -> None:
+        """The last frames' sections stacked (ms against frames ago), with the frame."""
+        self.profile_shown = True
+        frames, frame_ms, values = profile.ring.rows()
+        names = profile.ring.names
+        title = "frame profile (ms)"
+        if not len(frames):
+            imgui.text_wrapped(f"{title}: starting" + (f"; {profile.note}" if profile.note else ""))
+            return
+        step = max(1, math.ceil(len(frames) / MAX_POINTS))
+        xs = (frames[::step] - frames[-1]).astype(np.float64)
+        stack = np.nan_to_num(values[::step], nan=0.0)
+        if not implot.begin_plot(
+            f"{title}##profile", imgui.ImVec2(-1, PLOT_HEIGHT + 2 * LEGEND_HEIGHT)
+        ):
+            return
+        implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
+        implot.setup_axis_limits(
+            implot.ImAxis_.x1,
+            float(xs[0]),
+            max(float(xs[-1]), float(xs[0]) + 1.0),
+            implot.Cond_.always,
+        )
+        implot.setup_legend(
+            implot.Location_.south, implot.LegendFlags_.outside | implot.LegendFlags_.horizontal
+        )
+        lower = np.zeros(len(xs))
+        for i, name in enumerate(names):
+            upper = lower + stack[:, i]
+            implot.plot_shaded(name, xs, np.ascontiguousarray(lower), np.ascontiguousarray(upper))
+            self.lines[f"{title}:{name}"] = len(xs)
+            lower = upper
+        implot.plot_line("frame", xs, np.ascontiguousarray(frame_ms[::step], dtype=np.float64))
+        self.lines[f"{title}:frame"] = len(xs)
+        implot.end_plot()
+        medians = profile.medians()
+        parts = ", ".join(f"{n} {medians[n]:.1f}" for n in names if math.isfinite(medians[n]))
+        imgui.text_wrapped(
+            f"median ms: frame {medians['frame']:.1f} = {parts}"
+            + (f" ({profile.timing.value}: {profile.note})" if profile.note else "")
+        )
 
     def _plot(
         self,

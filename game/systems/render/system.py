@@ -38,6 +38,7 @@ from game.systems.render.limits import (
 )
 from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
 from game.systems.render.modes import FloorShadows, MeshDetail, ShadowPath
+from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale
@@ -106,6 +107,8 @@ class RenderSystem:
         self.sky = Sky(self.res, programs, image_loader)
         self.antialias = Antialiasing(self.res, programs)
         self.auto_scale = AutoScale()
+        #: Times the passes (`section`); disabled unless the app turns it on.
+        self.profile = FrameProfile(ctx, enabled=False)
         self.floor_shadows = floor_shadows
         #: The floor's texture unit(s): after the most depth-map textures a shader takes.
         self.floor_unit = floor_unit(self.limits)
@@ -189,32 +192,26 @@ class RenderSystem:
         def prepare(prog: moderngl.Program, key: SceneKey) -> None:
             self._frame_uniforms(prog, key, view, world)
 
-        draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
-        draws += self.sky.draw(rs, view, items, lights)
-        draws += self.antialias.end(method, dest, dvp, edge_sources(parts), view)
+        section = self.profile.section
+        with section("main pass"):
+            draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
+        with section("sky"):
+            draws += self.sky.draw(rs, view, items, lights)
+        with section("antialias"):
+            draws += self.antialias.end(method, dest, dvp, edge_sources(parts), view)
         if svp != dvp:
             view = self.scene.view(cam, dvp)
 
-        if rs.gizmos:
-            draws += draw_gizmos(
-                self.res,
-                self.scene.programs,
-                self.meshes,
-                shown,
-                view.view,
-                view.proj,
-                cam.fov_y,
-                dvp[2] / dvp[3],
-            )
-        if rs.physics_debug:
-            draws += self.overlay.draw(world, view.view_proj)
+        if rs.gizmos or rs.physics_debug:
+            draws += self._overlays(world, shown, view, cam.fov_y, dvp)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         if scaled:
             target.use()
             ctx.viewport = (vx, vy, vw, vh)
             assert self.scaled.color is not None
-            self.quad.draw(self.scaled.color)
+            with section("upscale"):
+                self.quad.draw(self.scaled.color)
             draws += 1
         if rs.shadow_debug and shadows:
             target.use()
@@ -298,17 +295,50 @@ class RenderSystem:
         drawn = 0
         # The floor's map first: the floor, drawn first in the main pass, then waits only
         # for it while the depth maps are still being rasterized.
+        section = self.profile.section
         if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
-            drawn += self.masks.update(batch, self.caster_batch, lights, floor, size, version)
+            with section("floor light map"):
+                drawn += self.masks.update(batch, self.caster_batch, lights, floor, size, version)
         else:
             self.masks.release()
         if floor_path is ShadowPath.FLOOR_LIGHT:
             assert floor is not None
-            drawn += self.light_map.update(batch, self.caster_batch, lights, floor, size, version)
+            with section("floor light map"):
+                drawn += self.light_map.update(
+                    batch, self.caster_batch, lights, floor, size, version
+                )
         else:
             self.light_map.release()
-        return drawn + self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
+        with section("shadow maps"):
+            drawn += self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
+        return drawn
+
+    def _overlays(
+        self,
+        world: World,
+        shown: list[DirectionalLight],
+        view: View,
+        fov_y: float,
+        viewport: Viewport,
+    ) -> int:
+        """The light gizmos and the physics debug view, over the scene."""
+        draws = 0
+        with self.profile.section("overlays"):
+            if world.render.gizmos:
+                draws += draw_gizmos(
+                    self.res,
+                    self.scene.programs,
+                    self.meshes,
+                    shown,
+                    view.view,
+                    view.proj,
+                    fov_y,
+                    viewport[2] / viewport[3],
+                )
+            if world.render.physics_debug:
+                draws += self.overlay.draw(world, view.view_proj)
+        return draws
 
     def _main_parts(
         self,

@@ -1,0 +1,326 @@
+"""The live frame profile: where each frame's time goes, by named section, in a ring buffer.
+
+A section is a stretch of one frame: a GPU pass (shadow maps, main pass, HUD, ...) wrapped
+in `with profile.section("main pass"):`, or CPU work the loop times itself and hands in
+with `profile.add("physics", seconds)`. Sections do not nest (GL's timer queries cannot).
+How a pass is timed (`Timing`):
+
+- QUERIES: a GL timer query (GL_TIME_ELAPSED) around it, read `LAG` frames later, so the
+  GPU and driver are never waited for; the pass's value is its GPU time.
+- FINISH: `ctx.finish()` at both ends of the pass and the CPU clock between: on a CPU
+  rasterizer (llvmpipe, ...) the "GPU" is the CPU, and its timer queries time only the
+  command setup (llvmpipe: 0.4 ms for a full-screen pass that takes 112 ms), so this is
+  the only measure of a pass there. It stalls the pipeline at each pass, so it is on only
+  while a profile is asked for.
+- CPU: the CPU clock only (what issuing the pass cost); used where timer queries are
+  unavailable and stalls are not wanted.
+
+`begin_frame()` starts a frame and closes the last one: its row is the time between the
+two starts (`frame_ms`, the frame period, swap and waits included) and each section's ms;
+`other_ms` is the rest of the frame period (event handling, swap, untimed Python). Rows go
+into a `ProfileRing`, plain numpy arrays allocated once.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import time
+from collections.abc import Callable, Iterator
+from contextlib import AbstractContextManager, contextmanager, nullcontext
+from enum import Enum
+from pathlib import Path
+
+import moderngl
+import numpy as np
+
+from game.systems.render.context import is_software
+
+#: Frames between a query's frame and the frame its result is read in.
+LAG = 2
+#: Rows kept by default (10 s at 60 fps).
+CAPACITY = 600
+#: The most sections a profile can tell apart.
+MAX_SECTIONS = 24
+#: The row's remainder column: the frame period less every timed section.
+OTHER = "other"
+
+
+def csv_name(section: str) -> str:
+    """A section's CSV column: "main pass" -> "main_pass_ms"."""
+    return section.replace(" ", "_") + "_ms"
+
+
+class Timing(Enum):
+    """How GPU passes are timed (see the module's docstring)."""
+
+    QUERIES = "queries"
+    FINISH = "finish"
+    CPU = "cpu"
+
+
+class ProfileRing:
+    """The last `capacity` frames: each frame's period and every section's ms (NaN where
+    a frame did not run the section), oldest first through `rows()`."""
+
+    def __init__(self, capacity: int = CAPACITY, sections: int = MAX_SECTIONS) -> None:
+        if capacity < 1:
+            raise ValueError(f"capacity {capacity}: at least 1 row")
+        self.capacity = capacity
+        self.names: list[str] = []
+        self.frame_ms = np.full(capacity, np.nan)
+        self.values = np.full((capacity, sections), np.nan)
+        #: Each row's frame number (-1: empty).
+        self.frame = np.full(capacity, -1, dtype=np.int64)
+        self.head = 0
+        self.count = 0
+
+    def column(self, name: str) -> int:
+        """The column of `name`, a new one the first time it is seen."""
+        try:
+            return self.names.index(name)
+        except ValueError:
+            if len(self.names) >= self.values.shape[1]:
+                raise ValueError(
+                    f"profile section {name!r}: at most {self.values.shape[1]} sections"
+                ) from None
+            self.names.append(name)
+            return len(self.names) - 1
+
+    def push(self, frame: int, frame_ms: float, values: dict[int, float]) -> int:
+        """Write one frame's row over the oldest; returns its slot (for late GPU times)."""
+        slot = self.head
+        self.frame[slot] = frame
+        self.frame_ms[slot] = frame_ms
+        row = self.values[slot]
+        row[:] = np.nan
+        for col, ms in values.items():
+            row[col] = ms
+        self.head = (self.head + 1) % self.capacity
+        self.count = min(self.count + 1, self.capacity)
+        return slot
+
+    def set(self, slot: int, frame: int, col: int, ms: float) -> None:
+        """Fill in a value that came late (a timer query), if that row still holds `frame`."""
+        if self.frame[slot] == frame:
+            self.values[slot, col] = ms
+
+    def order(self) -> np.ndarray:
+        """The slots holding rows, oldest first."""
+        start = (self.head - self.count) % self.capacity
+        return (start + np.arange(self.count)) % self.capacity
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(frame numbers, frame ms, section ms (rows x len(names))), oldest first."""
+        idx = self.order()
+        return self.frame[idx], self.frame_ms[idx], self.values[idx][:, : len(self.names)]
+
+    def medians(self) -> dict[str, float]:
+        """Each section's median ms over the rows that ran it, and the frame's."""
+        _, frame_ms, values = self.rows()
+        out = {"frame": _median(frame_ms)}
+        for i, name in enumerate(self.names):
+            out[name] = _median(values[:, i])
+        return out
+
+
+def _median(values: np.ndarray) -> float:
+    kept = values[np.isfinite(values)]
+    return float(np.median(kept)) if len(kept) else math.nan
+
+
+class _Pending:
+    """One frame's timer queries, waiting to be read."""
+
+    def __init__(self, frame: int, slot: int, queries: list[tuple[int, moderngl.Query]]) -> None:
+        self.frame = frame
+        self.slot = slot
+        self.queries = queries
+
+
+class FrameProfile:
+    """Times a frame's sections into a ring. Disabled (`enabled` False), `section` is a
+    shared no-op context and `add` returns at once, so it can stay wired in.
+
+    `ctx` is the moderngl context the passes run in (None: CPU sections only); `timing`
+    None picks FINISH on a CPU rasterizer, else QUERIES where the context makes them, else
+    CPU; `note` says why passes are not GPU-timed ("" when they are)."""
+
+    def __init__(
+        self,
+        ctx: moderngl.Context | None = None,
+        timing: Timing | None = None,
+        capacity: int = CAPACITY,
+        clock: Callable[[], float] = time.perf_counter,
+        enabled: bool = True,
+    ) -> None:
+        self.ctx = ctx
+        self.clock = clock
+        self.ring = ProfileRing(capacity)
+        self.enabled = enabled
+        self._frame = -1
+        self._start: float | None = None
+        self._open: str | None = None
+        self._values: dict[int, float] = {}
+        self._queries: list[tuple[int, moderngl.Query]] = []
+        self._pending: list[_Pending] = []
+        self._free: list[moderngl.Query] = []
+        self._null: AbstractContextManager[None] = nullcontext()
+        self.note = ""
+        self.timing = self._choose(timing)
+
+    def _choose(self, asked: Timing | None) -> Timing:
+        ctx = self.ctx
+        if ctx is None:
+            if asked not in (None, Timing.CPU):
+                raise ValueError(f"timing {asked}: needs a GL context")
+            self.note = "no GL context: CPU timers only"
+            return Timing.CPU
+        renderer = str(ctx.info.get("GL_RENDERER", ""))
+        if asked is None:
+            if is_software(renderer):
+                self.note = (
+                    f"{renderer.split(' (')[0]}'s timer queries time only command setup: "
+                    "passes timed on the CPU with glFinish at their ends"
+                )
+                return Timing.FINISH
+            asked = Timing.QUERIES
+        if asked is Timing.QUERIES:
+            try:
+                query = ctx.query(time=True)
+            except Exception as exc:  # no ARB_timer_query: moderngl raises its own Error
+                self.note = f"no GL timer queries ({exc}): CPU timers only"
+                return Timing.CPU
+            self._free.append(query)
+        elif asked is Timing.CPU:
+            self.note = "GL timer queries not used: CPU timers only"
+        elif asked is Timing.FINISH:
+            self.note = "each pass timed on the CPU with glFinish at its ends"
+        return asked
+
+    # -- the frame -----------------------------------------------------------------------
+    def begin_frame(self) -> None:
+        """Close the last frame's row (its period ends now) and start timing a new one."""
+        if not self.enabled:
+            self._start = None
+            return
+        now = self.clock()
+        self._close(now)
+        self._frame += 1
+        self._start = now
+        self._collect(block=False)
+
+    def finish(self) -> None:
+        """Close the frame in progress now and read every outstanding timer query (waits
+        for the GPU: at the end of a run)."""
+        self._close(self.clock())
+        self._start = None
+        self._collect(block=True)
+
+    def section(self, name: str) -> AbstractContextManager[None]:
+        """Time the enclosed pass as `name` (how: `timing`); a no-op while disabled."""
+        if not self.enabled or self._start is None:
+            return self._null
+        return self._timed(name)
+
+    @contextmanager
+    def _timed(self, name: str) -> Iterator[None]:
+        if self._open is not None:
+            raise RuntimeError(f"profile section {name!r} inside {self._open!r}: they do not nest")
+        col = self.ring.column(name)
+        self._open = name
+        ctx = self.ctx
+        query = None
+        if self.timing is Timing.QUERIES:
+            assert ctx is not None
+            query = self._free.pop() if self._free else ctx.query(time=True)
+        elif self.timing is Timing.FINISH:
+            assert ctx is not None
+            ctx.finish()
+        t0 = self.clock()
+        try:
+            if query is not None:
+                with query:
+                    yield
+            else:
+                yield
+        finally:
+            if ctx is not None and self.timing is Timing.FINISH:
+                ctx.finish()
+            self._open = None
+            if query is not None:
+                self._queries.append((col, query))
+            else:
+                self._values[col] = self._values.get(col, 0.0) + (self.clock() - t0) * 1000.0
+
+    def add(self, name: str, seconds: float) -> None:
+        """Hand in CPU time the caller measured itself (physics, world update, ...)."""
+        if not self.enabled or self._start is None:
+            return
+        col = self.ring.column(name)
+        self._values[col] = self._values.get(col, 0.0) + max(seconds, 0.0) * 1000.0
+
+    @contextmanager
+    def cpu(self, name: str) -> Iterator[None]:
+        """Time the enclosed CPU work as `name` (never a GL query or a finish)."""
+        t0 = self.clock()
+        try:
+            yield
+        finally:
+            self.add(name, self.clock() - t0)
+
+    # -- reading -------------------------------------------------------------------------
+    def medians(self) -> dict[str, float]:
+        return self.ring.medians()
+
+    def _close(self, now: float) -> None:
+        if self._start is None:
+            return
+        if self._open is not None:
+            raise RuntimeError(f"profile section {self._open!r} still open at the frame's end")
+        period = (now - self._start) * 1000.0
+        values = dict(self._values)
+        if self.timing is not Timing.QUERIES:
+            timed = sum(values.values())
+            values[self.ring.column(OTHER)] = max(period - timed, 0.0)
+        slot = self.ring.push(self._frame, period, values)
+        if self._queries:
+            self._pending.append(_Pending(self._frame, slot, self._queries))
+        self._queries = []
+        self._values = {}
+
+    def _collect(self, block: bool) -> None:
+        """Read the timer queries of frames at least LAG old (all of them if `block`)."""
+        keep = []
+        for pending in self._pending:
+            if not block and self._frame - pending.frame < LAG:
+                keep.append(pending)
+                continue
+            sums: dict[int, float] = {}
+            for col, query in pending.queries:
+                ns = int(query.elapsed)
+                sums[col] = sums.get(col, 0.0) + ns / 1e6
+                self._free.append(query)
+            for col, ms in sums.items():
+                self.ring.set(pending.slot, pending.frame, col, ms)
+        self._pending = keep
+
+    def write_csv(self, path: Path) -> None:
+        """One row per frame kept, one column per section (ms), after a comment line
+        naming how passes were timed."""
+        frames, frame_ms, values = self.ring.rows()
+        with Path(path).open("w", newline="", encoding="utf-8") as f:
+            f.write(f"# timing: {self.timing.value}" + (f"; {self.note}" if self.note else ""))
+            f.write("\n")
+            writer = csv.writer(f)
+            writer.writerow(["frame", "frame_ms", *(csv_name(n) for n in self.ring.names)])
+            for k in range(len(frames)):
+                cells = [f"{v:.3f}" if math.isfinite(v) else "" for v in values[k]]
+                writer.writerow([int(frames[k]), f"{frame_ms[k]:.3f}", *cells])
+
+    def release(self) -> None:
+        """Free the timer queries (moderngl's Query has no release: they go with the
+        context; dropping them here lets them be collected)."""
+        self._pending.clear()
+        self._queries.clear()
+        self._free.clear()
