@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pyglet
 import pytest
 from app_expect import headless_app
@@ -52,6 +53,8 @@ def click(app: App, name: str, fx: float = 0.5) -> None:
 
 #: A widget each section shows only while it is open.
 INSIDE = {"chain": "chain:add", "plots": "plots:window"}
+#: Frames drawn with the Plots section open before the profile is read.
+LAG_FRAMES = 4
 
 
 def _open(app: App, section: str) -> None:
@@ -138,3 +141,27 @@ def test_the_plots_section_draws_the_buffers_and_measures_the_period(app: App) -
     measured = float(text.split("period ")[1].split(" s")[0])
     exact = float(text.split("exact ")[1].split(" s")[0])
     assert measured == pytest.approx(exact, rel=0.05)  # driven, and the ball comes by
+
+
+def test_the_plots_section_shows_the_frame_profile_while_open(app: App) -> None:
+    _open(app, "plots")
+    profile = app.profile
+    assert not profile.enabled  # off until asked for
+    click(app, "plots:profile_toggle")
+    for _ in range(LAG_FRAMES):
+        app.frame()
+    assert profile.enabled  # ticked, the profile runs
+    plots = app.panel.plots
+    assert plots.profile_shown and "plots:profile" in app.panel.rects
+    names = profile.ring.names
+    assert {"physics", "main pass", "shadow maps", "hud", "panel build", "panel"} <= set(names)
+    assert set(plots.profile_lines) == {*names, "frame"}
+    assert 0 < min(plots.profile_lines.values()) <= MAX_POINTS
+    _, frame_ms, values = profile.ring.rows()
+    assert (np.nan_to_num(values) >= 0).all() and (frame_ms > 0).all()
+    # Not timed by GPU timer queries (a CPU rasterizer): the HUD said how, once.
+    assert app._profile_said == bool(profile.note)
+    # Unticked, the profile stops (nothing is timed while no one looks).
+    click(app, "plots:profile_toggle")
+    app.frame()
+    assert not plots.profile_shown and not profile.enabled

@@ -114,3 +114,60 @@ def test_a_scene_naming_an_unusable_texture_stops_at_start(tmp_path: Path) -> No
     assert proc.returncode == 2
     err = proc.stderr.strip().splitlines()
     assert len(err) == 1 and "broken.png" in err[0] and "Traceback" not in proc.stderr
+
+
+def _profile_rows(path: Path) -> tuple[str, list[dict[str, str]]]:
+    import csv
+
+    lines = path.read_text().splitlines()
+    return lines[0], list(csv.DictReader(lines[1:]))
+
+
+@pytest.mark.gl
+@pytest.mark.parametrize("timing", ["auto", "cpu"])
+def test_headless_profile_writes_a_row_a_frame_with_every_pass(tmp_path: Path, timing: str) -> None:
+    frames = 5
+    proc = _run(
+        [
+            "play",
+            "--headless",
+            "--frames",
+            str(frames),
+            "--size",
+            "200x150",
+            "--panel",
+            "--profile",
+            "out.csv",
+            "--profile-timing",
+            timing,
+        ],
+        tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    note, rows = _profile_rows(tmp_path / "out.csv")
+    assert len(rows) == frames
+    if timing == "cpu":  # the fallback without timer queries says so
+        assert note.startswith("# timing: cpu") and "CPU timers only" in note
+    else:
+        assert note.startswith("# timing: ")
+    columns = set(rows[0])
+    assert {
+        "frame_ms",
+        "physics_ms",
+        "world_update_ms",
+        "shadow_maps_ms",
+        "floor_light_map_ms",
+        "main_pass_ms",
+        "sky_ms",
+        "antialias_ms",
+        "hud_ms",
+        "panel_build_ms",
+        "panel_ms",
+    } <= columns
+    sections = [c for c in rows[0] if c not in ("frame", "frame_ms")]
+    for row in rows:
+        values = [float(row[c]) for c in sections if row[c] != ""]
+        assert all(v >= 0 for v in values)
+        if "other_ms" in columns:  # CPU-clocked: the sections lie inside the frame
+            assert sum(values) == pytest.approx(float(row["frame_ms"]), rel=1e-3, abs=0.01)
+    assert "swingball: profile (" in proc.stdout and "main pass" in proc.stdout

@@ -1,14 +1,14 @@
 """The panel's Plots section: live ImPlot plots of the physics' ring buffers.
 
-The frame profile first (where each frame's time went, stacked by section: passes, physics,
-HUD, panel; `game.systems.render.profile`), then ball speed; the energy of the ball, of each
-swing and the total; the swings' angles; over
+Ball speed; the energy of the ball, of each swing and the total; the swings' angles; over
 the last 10-60 s, held still with "hold" (the physics then leaves the buffers alone). Under
 them, the selected swing's period measured from its angle's zero crossings beside the exact
 period of a pendulum swinging as far as it does now. The data are `World.plots`
 (`game.world.plots.PlotBuffer`), which the physics fills; nothing is simulated here. At most
 `MAX_POINTS` points a line are drawn (every n-th sample of a long window), about one a
-pixel of the plot's width.
+pixel of the plot's width. With "frame profile" ticked, the app profiles its frames and the
+last ones are drawn under the plots, stacked by section (passes, physics, HUD, panel;
+`game.systems.render.profile`).
 """
 
 from __future__ import annotations
@@ -68,14 +68,19 @@ class PlotsSection:
         self.context = implot.create_context()
         #: Drawn this frame: the number of points of each line (for tests).
         self.lines: dict[str, int] = {}
-        #: The frame profile was shown this frame (the app profiles while it is).
+        #: The frame profile was shown this frame (the app profiles while it is), and the
+        #: points of each of its stacked sections (for tests).
         self.profile_shown = False
+        self.profile_lines: dict[str, int] = {}
+        #: Whether the user asked for the frame profile ("frame profile" under the plots).
+        self.show_profile = False
 
     def release(self) -> None:
         implot.destroy_context(self.context)
 
     def draw(self, panel: Panel, world: World) -> None:
         self.lines.clear()
+        self.profile_lines.clear()
         self.profile_shown = False
         buffer = world.plots
         if buffer is None:
@@ -97,8 +102,9 @@ class PlotsSection:
         _, view.paused = imgui.checkbox("hold", view.paused)
         panel._rect("plots:hold")
         if panel.profile is not None:
-            self._profile(panel.profile)
-            panel._rect("plots:profile")
+            imgui.same_line()
+            _, self.show_profile = imgui.checkbox("frame profile", self.show_profile)
+            panel._rect("plots:profile_toggle")
         times, index = buffer.window_slice(view.window)
         step = max(1, math.ceil(len(index) / MAX_POINTS))
         index = index[::step]
@@ -116,6 +122,9 @@ class PlotsSection:
         self._plot("swing angle (deg)", t0, t1, times, angles)
         imgui.text_wrapped(period_text(world))
         panel._rect("plots:period")
+        if panel.profile is not None and self.show_profile:
+            self._profile(panel.profile)
+            panel._rect("plots:profile")
 
     def _profile(self, profile: FrameProfile) -> None:
         """The last frames' sections stacked (ms against frames ago), with the frame."""
@@ -147,10 +156,10 @@ class PlotsSection:
         for i, name in enumerate(names):
             upper = lower + stack[:, i]
             implot.plot_shaded(name, xs, np.ascontiguousarray(lower), np.ascontiguousarray(upper))
-            self.lines[f"{title}:{name}"] = len(xs)
+            self.profile_lines[name] = len(xs)
             lower = upper
         implot.plot_line("frame", xs, np.ascontiguousarray(frame_ms[::step], dtype=np.float64))
-        self.lines[f"{title}:frame"] = len(xs)
+        self.profile_lines["frame"] = len(xs)
         implot.end_plot()
         medians = profile.medians()
         parts = ", ".join(f"{n} {medians[n]:.1f}" for n in names if math.isfinite(medians[n]))
