@@ -1,5 +1,5 @@
-"""`swingball bench physics|lights|overhead|shadows|antialias`: each prints and writes a
-speed-against-error table."""
+"""`swingball bench physics|lights|overhead|shadows|antialias|app`: each prints and writes a
+speed-against-error table (app: the app's whole frame and where it goes)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ SUITES = {
     "overhead": "game.commands.bench_overhead",
     "shadows": "game.commands.bench_shadows",
     "antialias": "game.commands.bench_antialias",
+    "app": "game.commands.bench_app",
 }
 
 
