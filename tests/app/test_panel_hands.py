@@ -14,7 +14,7 @@ from game import DEFAULT_SCENE
 from game.app.loop import App
 from game.config.loader import load_scene
 from game.config.schema import PARAMS
-from game.systems.hud.panel_plots import MAX_POINTS, period_text
+from game.systems.hud.panel_plots import MAX_POINTS, PROFILE_STACKED, period_text
 from game.world.build import build_world
 from game.world.components import Selection
 
@@ -155,7 +155,11 @@ def test_the_plots_section_shows_the_frame_profile_while_open(app: App) -> None:
     assert plots.profile_shown and "plots:profile" in app.panel.rects
     names = profile.ring.names
     assert {"physics", "main pass", "shadow maps", "hud", "panel build", "panel"} <= set(names)
-    assert set(plots.profile_lines) == {*names, "frame"}
+    # The largest sections stacked, the others summed as "rest", and the frame's line.
+    assert "main pass" in plots.profile_lines and "frame" in plots.profile_lines
+    stacked = set(plots.profile_lines) - {"frame", "rest"}
+    assert stacked <= set(names) and len(stacked) == min(PROFILE_STACKED, len(names))
+    assert ("rest" in plots.profile_lines) == (len(names) > PROFILE_STACKED)
     assert 0 < min(plots.profile_lines.values()) <= MAX_POINTS
     _, frame_ms, values = profile.ring.rows()
     assert (np.nan_to_num(values) >= 0).all() and (frame_ms > 0).all()

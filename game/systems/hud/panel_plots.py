@@ -33,6 +33,9 @@ MAX_POINTS = 250
 #: Pixels of a plot, and more for a legend (one or two rows of names under it).
 PLOT_HEIGHT = 120
 LEGEND_HEIGHT = 36
+#: The frame profile stacks its largest sections (the rest summed), a legend row each.
+PROFILE_STACKED = 6
+PROFILE_LEGEND_ROW = 18
 
 
 def period_text(world: World) -> str:
@@ -127,45 +130,44 @@ class PlotsSection:
             panel._rect("plots:profile")
 
     def _profile(self, profile: FrameProfile) -> None:
-        """The last frames' sections stacked (ms against frames ago), with the frame."""
+        """The last frames' sections stacked (ms against frames ago), with the frame's line:
+        the `PROFILE_STACKED` largest sections by median, the others summed as "rest"."""
         self.profile_shown = True
         frames, frame_ms, values = profile.ring.rows()
         names = profile.ring.names
         title = "frame profile (ms)"
         if not len(frames):
-            imgui.text_wrapped(f"{title}: starting" + (f"; {profile.note}" if profile.note else ""))
+            imgui.text_wrapped(f"{title}: starting")
             return
+        medians = profile.medians()
         step = max(1, math.ceil(len(frames) / MAX_POINTS))
         xs = (frames[::step] - frames[-1]).astype(np.float64)
         stack = np.nan_to_num(values[::step], nan=0.0)
-        if not implot.begin_plot(
-            f"{title}##profile", imgui.ImVec2(-1, PLOT_HEIGHT + 2 * LEGEND_HEIGHT)
-        ):
+        ranked = sorted(names, key=lambda n: -np.nan_to_num(medians[n]))
+        shown = [n for n in names if n in ranked[:PROFILE_STACKED]]
+        layers = [(n, stack[:, names.index(n)]) for n in shown]
+        rest = [names.index(n) for n in names if n not in shown]
+        if rest:
+            layers.append(("rest", stack[:, rest].sum(axis=1)))
+        size = imgui.ImVec2(-1, PLOT_HEIGHT + PROFILE_LEGEND_ROW * (len(layers) + 1))
+        if not implot.begin_plot(f"{title}##profile", size):
             return
         implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
-        implot.setup_axis_limits(
-            implot.ImAxis_.x1,
-            float(xs[0]),
-            max(float(xs[-1]), float(xs[0]) + 1.0),
-            implot.Cond_.always,
-        )
-        implot.setup_legend(
-            implot.Location_.south, implot.LegendFlags_.outside | implot.LegendFlags_.horizontal
-        )
+        x0, x1 = float(xs[0]), max(float(xs[-1]), float(xs[0]) + 1.0)
+        implot.setup_axis_limits(implot.ImAxis_.x1, x0, x1, implot.Cond_.always)
+        implot.setup_legend(implot.Location_.south, implot.LegendFlags_.outside)
         lower = np.zeros(len(xs))
-        for i, name in enumerate(names):
-            upper = lower + stack[:, i]
+        for name, layer in layers:
+            upper = lower + layer
             implot.plot_shaded(name, xs, np.ascontiguousarray(lower), np.ascontiguousarray(upper))
             self.profile_lines[name] = len(xs)
             lower = upper
         implot.plot_line("frame", xs, np.ascontiguousarray(frame_ms[::step], dtype=np.float64))
         self.profile_lines["frame"] = len(xs)
         implot.end_plot()
-        medians = profile.medians()
         parts = ", ".join(f"{n} {medians[n]:.1f}" for n in names if math.isfinite(medians[n]))
         imgui.text_wrapped(
-            f"median ms: frame {medians['frame']:.1f} = {parts}"
-            + (f" ({profile.timing.value}: {profile.note})" if profile.note else "")
+            f"median ms: frame {medians['frame']:.1f} = {parts} (timed: {profile.timing.value})"
         )
 
     def _plot(
