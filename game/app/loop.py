@@ -70,6 +70,8 @@ class AppOptions:
     profile_frames: int = 600
     #: How the profile times GPU passes (None: the context's best, see profile.Timing).
     profile_timing: Timing | None = None
+    #: Write the profile here (CSV) when the app ends, if `write_profile` has not.
+    profile_out: Path | None = None
 
 
 class App:
@@ -100,6 +102,7 @@ class App:
         )
         self.render.profile = self.profile
         self._profile_said = False
+        self._profile_written = False
         self.bindings = bindings
         self._shots = 0
         self.history = History()
@@ -474,12 +477,37 @@ class App:
         else:
             print(f"swingball: recorded the session to {path}", flush=True)
 
+    def write_profile(self) -> str:
+        """Write the profile's rows to `options.profile_out` (CSV); returns a line of its
+        medians. UserError (one line) when the file cannot be written."""
+        path = self.options.profile_out
+        if path is None:
+            raise UserError("no profile file was asked for")
+        profile = self.profile
+        self.window.switch_to()
+        profile.finish()
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            profile.write_csv(path)
+        except OSError as exc:
+            raise UserError(f"--profile {path}: cannot write it: {exc.strerror or exc}") from None
+        self._profile_written = True
+        med = profile.medians()
+        parts = ", ".join(f"{n} {med[n]:.2f}" for n in profile.ring.names if med[n] == med[n])
+        note = f" ({profile.note})" if profile.note else ""
+        return f"swingball: profile ({profile.timing.value}{note}) median ms: {parts}; wrote {path}"
+
     def release(self) -> None:
         self._finish_recording()
         if getattr(self, "_released", False):
             return
         self._released = True
         self.window.switch_to()
+        if self.options.profile_out is not None and not self._profile_written:
+            try:
+                print(self.write_profile(), flush=True)
+            except UserError as exc:
+                print(f"swingball: {exc}", file=sys.stderr)
         if self.panel is not None:
             self.panel.release()
         self.prompt.release()

@@ -20,6 +20,8 @@ if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
 
 DEFAULT_SIZE = (1280, 720)
 HEADLESS_FRAMES = 120
+#: Frames `--profile` keeps in a window run without --frames (the last ones are written).
+PROFILE_FRAMES = 3600
 FALLBACK_SECONDS = 5.0
 FALLBACK_VIDEO = "swingball.mp4"
 FALLBACK_SIZE = "1280x720"
@@ -157,7 +159,8 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
         record=Path(args.record) if args.record else None,
         watch=bool(args.watch),
         profile=args.profile is not None,
-        profile_frames=max(args.frames or HEADLESS_FRAMES, 1),
+        profile_out=Path(args.profile).expanduser() if args.profile else None,
+        profile_frames=args.frames or (HEADLESS_FRAMES if args.headless else PROFILE_FRAMES),
         profile_timing=None if args.profile_timing == "auto" else Timing(args.profile_timing),
     )
     gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
@@ -206,21 +209,9 @@ def _summary(app: App, what: str) -> str:
 
 
 def _write_profile(app: App, args: argparse.Namespace) -> None:
-    """With --profile: the frames' profile to its CSV, and a line of its medians."""
-    if args.profile is None:
-        return
-    profile = app.profile
-    profile.finish()
-    path = Path(args.profile).expanduser()
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        profile.write_csv(path)
-    except OSError as exc:
-        raise UserError(f"--profile {path}: cannot write it: {exc.strerror or exc}") from None
-    med = profile.medians()
-    parts = ", ".join(f"{n} {med[n]:.2f}" for n in profile.ring.names if med[n] == med[n])
-    note = f" ({profile.note})" if profile.note else ""
-    print(f"swingball: profile ({profile.timing.value}{note}) median ms: {parts}; wrote {path}")
+    """With --profile: the frames' profile to its CSV now, and a line of its medians."""
+    if args.profile is not None:
+        print(app.write_profile())
 
 
 def _headless_loop(app: App, args: argparse.Namespace) -> int:
