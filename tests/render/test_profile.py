@@ -122,6 +122,26 @@ def test_disabled_profile_records_nothing_and_its_sections_are_no_ops() -> None:
     assert profile.ring.count == 0 and profile.ring.names == []
 
 
+def test_a_frame_cut_short_by_disabling_leaves_nothing_in_the_next_row() -> None:
+    clock = Clock()
+    profile = _cpu_profile(clock)
+    profile.begin_frame()
+    with profile.section("main pass"):
+        clock.advance(50.0)
+    profile.enabled = False
+    profile.begin_frame()  # dropped: no row for the frame that was cut short
+    clock.advance(1000.0)
+    profile.enabled = True
+    profile.begin_frame()
+    with profile.section("sky"):
+        clock.advance(2.0)
+    profile.finish()
+    _, frame_ms, values = profile.ring.rows()
+    names = profile.ring.names
+    assert frame_ms.tolist() == [pytest.approx(2.0)]
+    assert math.isnan(values[0, names.index("main pass")])
+
+
 def test_sections_do_not_nest() -> None:
     profile = _cpu_profile(Clock())
     profile.begin_frame()

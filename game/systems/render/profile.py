@@ -201,8 +201,11 @@ class FrameProfile:
     # -- the frame -----------------------------------------------------------------------
     def begin_frame(self) -> None:
         """Close the last frame's row (its period ends now) and start timing a new one."""
-        if not self.enabled:
+        if not self.enabled:  # the frame in progress, if any, is dropped
             self._start = None
+            self._values = {}
+            self._free += [query for _, query in self._queries]
+            self._queries = []
             return
         now = self.clock()
         self._close(now)
