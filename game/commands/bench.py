@@ -1,5 +1,5 @@
-"""`swingball bench physics|lights|overhead|shadows|antialias`: each prints and writes a
-speed-against-error table."""
+"""`swingball bench physics|lights|overhead|shadows|antialias|app`: each prints and writes a
+speed-against-error table (app: the app's whole frame and where it goes)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ SUITES = {
     "overhead": "game.bench.overhead",
     "shadows": "game.bench.shadows",
     "antialias": "game.bench.antialias",
+    "app": "game.bench.app",
 }
 
 

@@ -20,6 +20,8 @@ if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
 
 DEFAULT_SIZE = (1280, 720)
 HEADLESS_FRAMES = 120
+#: Frames `--profile` keeps in a window run without --frames (the last ones are written).
+PROFILE_FRAMES = 3600
 FALLBACK_SECONDS = 5.0
 FALLBACK_VIDEO = "swingball.mp4"
 FALLBACK_SIZE = "1280x720"
@@ -96,6 +98,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--watch", action="store_true", help="reload the scene file whenever it changes on disk"
     )
+    parser.add_argument(
+        "--profile",
+        metavar="OUT.csv",
+        default=None,
+        help="profile every frame (ms per pass, physics, HUD, panel) and write one row a "
+        "frame to OUT.csv at the end",
+    )
+    parser.add_argument(
+        "--profile-timing",
+        choices=["auto", "queries", "finish", "cpu"],
+        default="auto",
+        help="how the profile times GPU passes: GL timer queries, glFinish around each pass, "
+        "CPU only (default auto: finish on a CPU rasterizer, else queries)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -128,6 +144,7 @@ def _world(args: argparse.Namespace) -> World:
 def _play(args: argparse.Namespace, bindings: Bindings) -> int:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
+    from game.systems.render.profile import Timing
 
     world = _world(args)
     world.ui.show_panel = bool(args.panel)
@@ -141,6 +158,10 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
         messages=[f"save goes to {save_path}"],  # the HUD's hint names the help key always
         record=Path(args.record) if args.record else None,
         watch=bool(args.watch),
+        profile=args.profile is not None,
+        profile_out=Path(args.profile).expanduser() if args.profile else None,
+        profile_frames=args.frames or (HEADLESS_FRAMES if args.headless else PROFILE_FRAMES),
+        profile_timing=None if args.profile_timing == "auto" else Timing(args.profile_timing),
     )
     gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)
@@ -159,6 +180,7 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
                 app.world.requests.screenshot = Path(args.screenshot)
             elif app.frames >= args.frames:
                 print(_summary(app, "frames in a window"))
+                _write_profile(app, args)
                 app.close()
 
         pyglet.clock.schedule_interval(stop_after, 1 / 240)
@@ -186,6 +208,12 @@ def _summary(app: App, what: str) -> str:
     )
 
 
+def _write_profile(app: App, args: argparse.Namespace) -> None:
+    """With --profile: the frames' profile to its CSV now, and a line of its medians."""
+    if args.profile is not None:
+        print(app.write_profile())
+
+
 def _headless_loop(app: App, args: argparse.Namespace) -> int:
     """N frames of the same loop, then one line of medians (ms) of each part of a frame."""
     frames = args.frames or HEADLESS_FRAMES
@@ -201,6 +229,7 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
         app.frame()
         window.flip()
     print(_summary(app, "headless frames"))
+    _write_profile(app, args)
     app.release()
     app.gl.close()
     return 0

@@ -6,7 +6,9 @@ them, the selected swing's period measured from its angle's zero crossings besid
 period of a pendulum swinging as far as it does now. The data are `World.plots`
 (`game.world.plots.PlotBuffer`), which the physics fills; nothing is simulated here. At most
 `MAX_POINTS` points a line are drawn (every n-th sample of a long window), about one a
-pixel of the plot's width.
+pixel of the plot's width. With "frame profile" ticked, the app profiles its frames and the
+last ones are drawn under the plots, stacked by section (passes, physics, HUD, panel;
+`game.systems.render.profile`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from game.world.world import World
 
 if TYPE_CHECKING:
     from game.systems.hud.panel import Panel
+    from game.systems.render.profile import FrameProfile
 
 #: The plots are about 250 px wide: more points than that a line draw nothing more (and
 #: each costs vertices: 600 a line made the open section 20,700 vertices, 14 ms on llvmpipe).
@@ -30,6 +33,9 @@ MAX_POINTS = 250
 #: Pixels of a plot, and more for a legend (one or two rows of names under it).
 PLOT_HEIGHT = 120
 LEGEND_HEIGHT = 36
+#: The frame profile stacks its largest sections (the rest summed), a legend row each.
+PROFILE_STACKED = 6
+PROFILE_LEGEND_ROW = 18
 
 
 def period_text(world: World) -> str:
@@ -65,12 +71,20 @@ class PlotsSection:
         self.context = implot.create_context()
         #: Drawn this frame: the number of points of each line (for tests).
         self.lines: dict[str, int] = {}
+        #: The frame profile was shown this frame (the app profiles while it is), and the
+        #: points of each of its stacked sections (for tests).
+        self.profile_shown = False
+        self.profile_lines: dict[str, int] = {}
+        #: Whether the user asked for the frame profile ("frame profile" under the plots).
+        self.show_profile = False
 
     def release(self) -> None:
         implot.destroy_context(self.context)
 
     def draw(self, panel: Panel, world: World) -> None:
         self.lines.clear()
+        self.profile_lines.clear()
+        self.profile_shown = False
         buffer = world.plots
         if buffer is None:
             return
@@ -90,6 +104,10 @@ class PlotsSection:
         imgui.same_line()
         _, view.paused = imgui.checkbox("hold", view.paused)
         panel._rect("plots:hold")
+        if panel.profile is not None:
+            imgui.same_line()
+            _, self.show_profile = imgui.checkbox("frame profile", self.show_profile)
+            panel._rect("plots:profile_toggle")
         times, index = buffer.window_slice(view.window)
         step = max(1, math.ceil(len(index) / MAX_POINTS))
         index = index[::step]
@@ -107,6 +125,50 @@ class PlotsSection:
         self._plot("swing angle (deg)", t0, t1, times, angles)
         imgui.text_wrapped(period_text(world))
         panel._rect("plots:period")
+        if panel.profile is not None and self.show_profile:
+            self._profile(panel.profile)
+            panel._rect("plots:profile")
+
+    def _profile(self, profile: FrameProfile) -> None:
+        """The last frames' sections stacked (ms against frames ago), with the frame's line:
+        the `PROFILE_STACKED` largest sections by median, the others summed as "rest"."""
+        self.profile_shown = True
+        frames, frame_ms, values = profile.ring.rows()
+        names = profile.ring.names
+        title = "frame profile (ms)"
+        if not len(frames):
+            imgui.text_wrapped(f"{title}: starting")
+            return
+        medians = profile.medians()
+        step = max(1, math.ceil(len(frames) / MAX_POINTS))
+        xs = (frames[::step] - frames[-1]).astype(np.float64)
+        stack = np.nan_to_num(values[::step], nan=0.0)
+        ranked = sorted(names, key=lambda n: -np.nan_to_num(medians[n]))
+        shown = [n for n in names if n in ranked[:PROFILE_STACKED]]
+        layers = [(n, stack[:, names.index(n)]) for n in shown]
+        rest = [names.index(n) for n in names if n not in shown]
+        if rest:
+            layers.append(("rest", stack[:, rest].sum(axis=1)))
+        size = imgui.ImVec2(-1, PLOT_HEIGHT + PROFILE_LEGEND_ROW * (len(layers) + 1))
+        if not implot.begin_plot(f"{title}##profile", size):
+            return
+        implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
+        x0, x1 = float(xs[0]), max(float(xs[-1]), float(xs[0]) + 1.0)
+        implot.setup_axis_limits(implot.ImAxis_.x1, x0, x1, implot.Cond_.always)
+        implot.setup_legend(implot.Location_.south, implot.LegendFlags_.outside)
+        lower = np.zeros(len(xs))
+        for name, layer in layers:
+            upper = lower + layer
+            implot.plot_shaded(name, xs, np.ascontiguousarray(lower), np.ascontiguousarray(upper))
+            self.profile_lines[name] = len(xs)
+            lower = upper
+        implot.plot_line("frame", xs, np.ascontiguousarray(frame_ms[::step], dtype=np.float64))
+        self.profile_lines["frame"] = len(xs)
+        implot.end_plot()
+        parts = ", ".join(f"{n} {medians[n]:.1f}" for n in names if math.isfinite(medians[n]))
+        imgui.text_wrapped(
+            f"median ms: frame {medians['frame']:.1f} = {parts} (timed: {profile.timing.value})"
+        )
 
     def _plot(
         self,
