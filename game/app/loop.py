@@ -121,6 +121,8 @@ class App:
         self.last_report: StepReport | None = None
         self.screenshots: list[Path] = []
         self._last = time.perf_counter()
+        #: The last frame was drawn (its wall time is a frame the render scale can use).
+        self._drew = False
         self.document = Document(
             world.source,
             self.history,
@@ -272,6 +274,9 @@ class App:
             dt = self.options.fixed_dt if self.options.fixed_dt is not None else wall
         dt = min(max(dt, 0.0), MAX_FRAME_DT)
         world = self.world
+        if self._drew:  # the whole last frame, swap included, sets the render scale
+            self.render.observe_frame_time(wall * 1000.0, world.render)
+        self._drew = False
         t0 = time.perf_counter()
         self.last_report = self.physics.update(world, dt)
         if self.recorder is not None:
@@ -291,8 +296,12 @@ class App:
         pixels = to_pixels(view, (ww, wh), (fw, fh))
         if pixels != (0, 0, fw, fh):  # the panel's strip: cleared, the 3D view beside it
             screen.clear(*PANEL_STRIP, 1.0, viewport=(0, 0, fw, fh))
-        self.render.update(world, screen, pixels)
+        stats = self.render.update(world, screen, pixels)
         t2 = time.perf_counter()
+        self.times.scale, self.times.auto_scale = (
+            stats.scale,
+            self.render.auto_scaling(world.render),
+        )
         screen.use()
         ctx.viewport = (0, 0, fw, fh)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
@@ -320,6 +329,7 @@ class App:
         ctx.enable(moderngl.BLEND)  # pyglet leaves blending off behind moderngl's back
         t4 = time.perf_counter()
         self.times.add(wall, t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+        self._drew = True
         if self.samples is not None:
             self.samples.append((wall, t1 - t0, t2 - t1, t3 - t2, t35 - t3, t4 - t35))
         self.frames += 1

@@ -178,11 +178,13 @@ def _summary(app: App, what: str) -> str:
         else [0.0] * 6
     )
     fw, fh = app.window.get_framebuffer_size()
+    rs = app.world.render
+    how = "auto" if app.render.auto_scaling(rs) else "fixed"
     return (
         f"swingball: {len(recorded)} {what} at {fw}x{fh}, median ms: frame "
         f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
-        f"panel {med[4]:.2f} build / {med[5]:.2f} draw"
-        + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else "")
+        f"panel {med[4]:.2f} build / {med[5]:.2f} draw; scale {app.render.scale_for(rs):.2f} "
+        f"({how})" + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else "")
     )
 
 

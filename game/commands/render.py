@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from game.config.loader import load_scene
+from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
+from game.config.schema import ScaleMode
 from game.errors import UserError
 from game.world.build import build_world
 from game.world.world import World
@@ -63,6 +65,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--fps", type=float, default=30.0, metavar="N", help="video frames per second (default 30)"
     )
+    parser.add_argument(
+        "--scale",
+        type=float,
+        default=1.0,
+        metavar="S",
+        help=f"render scale {MIN_SCALE:g}..1, upscaled with the scene's `upscale` filter "
+        "(default 1: every pixel drawn; the scene's automatic scale is not used offline)",
+    )
 
 
 def parse_size(text: str) -> tuple[int, int]:
@@ -80,6 +90,8 @@ def _check(args: argparse.Namespace) -> None:
         value = getattr(args, name)
         if not math.isfinite(value) or value < 0:
             raise UserError(f"--{name}: found {value}, expected a finite number >= 0")
+    if not (math.isfinite(args.scale) and MIN_SCALE <= args.scale <= 1.0):
+        raise UserError(f"--scale: found {args.scale}, expected a number from {MIN_SCALE:g} to 1")
     if args.video is not None and (args.fps <= 0 or args.seconds <= 0):
         raise UserError("--video needs --fps and --seconds greater than 0")
 
@@ -140,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
     _check(args)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))
+    world.render.render_scale, world.render.auto_scale = args.scale, ScaleMode.OFF
     director = Director(world, size[0] / size[1])
     from game.systems.render import RenderSystem, create_headless, read_pixels
 

@@ -134,6 +134,8 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
     if p.kind is Kind.CHOICE:
         assert p.enum is not None
         values = tuple(str(m.value) for m in p.enum)
+        if p.booleans and isinstance(t.data.get(name), bool):  # the key's old boolean form
+            return p.enum(p.booleans[int(t.boolean(name))])
         return p.enum(t.choice(name, values, str(default.value)))
     if p.kind in (Kind.VECTOR, Kind.COLOR):
         return t.vector(

@@ -73,6 +73,9 @@ class Param:
     #: CHOICE: the Enum type; INTEGER: the values allowed (empty: any in lo..hi).
     enum: type[Enum] | None = None
     choices: tuple[int, ...] = ()
+    #: CHOICE: the values `false` and `true` stand for (a key that used to be a boolean,
+    #: so files written then still load); empty: booleans are refused.
+    booleans: tuple[str, str] | tuple[()] = ()
     #: VECTOR: how many numbers.
     size: int = 0
     #: ASSET: "mesh" or "texture".

@@ -106,6 +106,33 @@ class SkyMode(StrEnum):
     GRADIENT = "gradient"
 
 
+class ScaleMode(StrEnum):
+    """Whether the render scale follows the frame time (`auto_scale`)."""
+
+    #: On where the GL context is a CPU rasterizer (llvmpipe, softpipe, SwiftShader), off
+    #: on a GPU.
+    AUTO = "auto"
+    #: The scale moves between `min_scale` and `render_scale` to hold `target_fps`.
+    ON = "on"
+    #: The scale is `render_scale`.
+    OFF = "off"
+
+
+class Upscale(StrEnum):
+    """How the scene drawn at the render scale is brought up to the window's pixels."""
+
+    #: The filter `bench scale` measured best for the context (bilinear on a CPU
+    #: rasterizer, EASU on a GPU).
+    AUTO = "auto"
+    #: One bilinear tap a pixel.
+    BILINEAR = "bilinear"
+    #: Edge-adaptive spatial upsampling with contrast-adaptive sharpening (after AMD FSR
+    #: 1's EASU and RCAS): 12 taps shaped along the local edge, then sharpened.
+    EASU = "easu"
+
+
+#: The lowest render scale any setting allows.
+MIN_RENDER_SCALE = 0.25
 PCF_TAPS: tuple[int, ...] = (1, 4, 9, 16)
 SHADOW_MAP_SIZES: tuple[int, ...] = (256, 512, 1024, 2048, 4096)
 #: The renderer keeps one shadow map per light; this is how many lights it accepts.
@@ -486,9 +513,52 @@ class RenderConfig:
     shadows: bool = param(True, help="shadow maps on", widget=Widget.CHECKBOX)
     shadow_map_size: int = param(1024, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
     pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
-    render_scale: float = param(1.0, lo=0.5, hi=1.0, help="fraction of the window drawn")
-    auto_scale: bool = param(False, help="lower render_scale to keep target_fps")
-    target_fps: float = param(30.0, lo=5.0, hi=240.0, unit="frames/s", help="for auto_scale")
+    render_scale: float = param(
+        1.0,
+        lo=MIN_RENDER_SCALE,
+        hi=1.0,
+        step=0.05,
+        decimals=2,
+        label="render scale",
+        help="fraction of the window's width and height the 3D scene is drawn at (auto: the most)",
+        fmt="%.2f",
+        widget=Widget.SLIDER,
+    )
+    auto_scale: ScaleMode = param(
+        ScaleMode.AUTO,
+        label="auto scale",
+        help="auto (on for a CPU rasterizer), on or off: lower the scale to hold target_fps",
+        widget=Widget.COMBO,
+        booleans=(ScaleMode.OFF.value, ScaleMode.ON.value),
+    )
+    min_scale: float = param(
+        0.5,
+        lo=MIN_RENDER_SCALE,
+        hi=1.0,
+        step=0.05,
+        decimals=2,
+        label="min scale",
+        help="the lowest scale auto scale goes to",
+        fmt="%.2f",
+        widget=Widget.SLIDER,
+    )
+    target_fps: float = param(
+        60.0,
+        lo=5.0,
+        hi=240.0,
+        step=5.0,
+        decimals=1,
+        unit="frames/s",
+        label="target fps",
+        help="the frame rate auto scale holds",
+        fmt="%.0f",
+        widget=Widget.SLIDER,
+    )
+    upscale: Upscale = param(
+        Upscale.AUTO,
+        help="auto, bilinear or easu (edge-adaptive, sharpened): scaled scene to window",
+        widget=Widget.COMBO,
+    )
     gizmos: bool = param(
         False, label="light gizmos", help="draw light arrows", widget=Widget.CHECKBOX
     )

@@ -16,6 +16,7 @@ from game.config.schema import (
     MaterialConfig,
     MeshConfig,
     RenderConfig,
+    ScaleMode,
     SceneConfig,
     SceneSettings,
     ShadingMode,
@@ -24,6 +25,7 @@ from game.config.schema import (
     SwingConfig,
     SwingKind,
     ToneMap,
+    Upscale,
 )
 from game.world.components import (
     BallBody,
@@ -221,7 +223,7 @@ def build_world(cfg: SceneConfig) -> World:
             shadow_map_size=r.shadow_map_size,
             pcf=r.pcf,
             render_scale=r.render_scale,
-            auto_scale=r.auto_scale,
+            auto_scale=ScaleMode(r.auto_scale),
             target_fps=r.target_fps,
             gizmos=r.gizmos,
             background=cfg.scene.background,
@@ -232,6 +234,8 @@ def build_world(cfg: SceneConfig) -> World:
             tone_map=ToneMap(r.tone_map),
             antialias=Antialias(r.antialias),
             sky=SkyMode(r.sky),
+            min_scale=r.min_scale,
+            upscale=Upscale(r.upscale),
         ),
         simulation=SimulationSettings(
             gravity=s.gravity,
@@ -309,11 +313,13 @@ def world_to_config(world: World) -> SceneConfig:
             pcf=r.pcf,
             render_scale=r.render_scale,
             auto_scale=r.auto_scale,
+            min_scale=r.min_scale,
             target_fps=r.target_fps,
             gizmos=r.gizmos,
             exposure=r.exposure,
             tone_map=r.tone_map,
             antialias=r.antialias,
             sky=r.sky,
+            upscale=r.upscale,
         ),
     )

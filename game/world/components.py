@@ -15,10 +15,12 @@ from game.config.schema import (
     Antialias,
     Look,
     MeshConfig,
+    ScaleMode,
     ShadingMode,
     SkyMode,
     SwingKind,
     ToneMap,
+    Upscale,
 )
 
 Vec2 = tuple[float, float]
@@ -286,7 +288,7 @@ class RenderSettings:
     shadow_map_size: int
     pcf: int
     render_scale: float
-    auto_scale: bool
+    auto_scale: ScaleMode
     target_fps: float
     gizmos: bool
     background: Color
@@ -297,6 +299,8 @@ class RenderSettings:
     tone_map: ToneMap
     antialias: Antialias
     sky: SkyMode
+    min_scale: float = 0.5
+    upscale: Upscale = Upscale.AUTO
     shadow_debug: bool = False
     physics_debug: bool = False
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
-from game.config.schema import Antialias, SceneConfig, SkyMode, ToneMap
+from game.config.schema import Antialias, ScaleMode, SceneConfig, SkyMode, ToneMap
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.scene import FAR, NEAR
 from game.world.build import FLOOR_THICKNESS
@@ -39,7 +39,7 @@ def settings(**kw: object) -> RenderSettings:
         shadow_map_size=512,
         pcf=4,
         render_scale=1.0,
-        auto_scale=False,
+        auto_scale=ScaleMode.OFF,
         target_fps=30.0,
         gizmos=False,
         background=(0.1, 0.2, 0.3),

@@ -12,9 +12,10 @@ from helpers_render import (
     oblique_camera,
 )
 
+from game.config.schema import ScaleMode, Upscale
 from game.systems.render import RenderSystem, read_pixels
-from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.scale import MAX_SCALE, MIN_SCALE, AutoScale
+from game.systems.render.context import is_software, offscreen_framebuffer
+from game.systems.render.upscale import resolve
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)
@@ -74,32 +75,39 @@ def test_gizmo_arrows_take_their_lights_colours(ctx):
     assert reddish > 10 and bluish > 10
 
 
-def test_auto_scale_drops_when_slow_and_recovers_when_fast():
-    auto = AutoScale()
-    for _ in range(40):
-        auto.observe(80.0, target_fps=30.0)  # 80 ms a frame against a 33 ms budget
-    assert auto.scale == MIN_SCALE
-    for _ in range(200):
-        auto.observe(5.0, target_fps=30.0)
-    assert auto.scale == MAX_SCALE
-
-
-def test_auto_scale_holds_steady_inside_its_band():
-    auto = AutoScale(scale=0.75)
-    for _ in range(100):
-        auto.observe(1000.0 / 30.0 * 0.85, target_fps=30.0)
-    assert auto.scale == 0.75
-
-
-def test_auto_scale_in_the_render_system_follows_frame_time(ctx):
-    world = _world(auto_scale=True, target_fps=1000.0)  # impossible: must scale down
+def test_auto_scale_in_the_render_system_follows_the_frame_time_fed_to_it(ctx):
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
+    software = is_software(ctx.info["GL_RENDERER"])
     try:
-        for _ in range(30):
+        world = _world(auto_scale=ScaleMode.ON, target_fps=60.0, min_scale=0.4)
+        scales = []
+        for _ in range(60):
             stats = rs.update(world, fbo, (0, 0, *SIZE))
-            rs.observe_frame_time(50.0, world.render.target_fps)
-        assert stats.scale < 1.0
+            scales.append(stats.scale)
+            rs.observe_frame_time(200.0, world.render)  # 5 fps against 60: as low as allowed
+        assert scales[0] == 1.0 and stats.scale == 0.4 and stats.size == (64, 48)
+        assert stats.upscale is resolve(Upscale.AUTO, software)
+        # Off: the fixed scale, whatever is fed; auto: on exactly where the context is a
+        # CPU rasterizer.
+        for mode, on in ((ScaleMode.OFF, False), (ScaleMode.AUTO, software)):
+            other = _world(auto_scale=mode, render_scale=0.8, min_scale=0.4)
+            for _ in range(60):
+                rs.observe_frame_time(200.0, other.render)
+            assert rs.update(other, fbo, (0, 0, *SIZE)).scale == (0.4 if on else 0.8)
     finally:
         rs.release()
         free_target(ctx, fbo)
+
+
+def test_each_upscale_filter_fills_the_view_close_to_the_native_frame(ctx):
+    (full, _), *scaled = _frames(
+        ctx,
+        [_world()]
+        + [_world(render_scale=0.5, upscale=u) for u in (Upscale.BILINEAR, Upscale.EASU)],
+    )
+    for (img, stats), want in zip(scaled, (Upscale.BILINEAR, Upscale.EASU), strict=True):
+        assert stats.upscale is want and img.shape == full.shape
+        assert np.abs(img - full).mean() < 6
+    # Different filters, different pixels.
+    assert np.abs(scaled[0][0] - scaled[1][0]).sum(axis=2).max() > 30

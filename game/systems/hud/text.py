@@ -34,6 +34,9 @@ class FrameTimes:
     hud: float = 0.0
     panel: float = 0.0
     smoothing: float = 0.1
+    #: The render scale of the last frame, and whether auto scaling chose it.
+    scale: float = 1.0
+    auto_scale: bool = False
 
     def add(self, frame: float, physics: float, render: float, hud: float, panel: float) -> None:
         k = self.smoothing if self.frame > 0 else 1.0
@@ -77,12 +80,14 @@ def short_lines(world: World, times: FrameTimes) -> list[str]:
 
 
 def timing_line(world: World, times: FrameTimes) -> str:
-    """fps, the frame's time split into physics / render / HUD+panel, and simulated time."""
+    """fps, the frame's time split into physics / render (and the render scale) / HUD+panel,
+    and simulated time."""
     ms = 1000.0
     speed = _ball_speed(world)
+    scale = f" at {times.scale:.2f}{' auto' if times.auto_scale else ''}"
     return (
         f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
-        f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}   hud "
+        f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}{scale}   hud "
         f"{(times.hud + times.panel) * ms:4.1f} ms   t {world.clock.time:6.1f} s   ball "
         f"{speed:4.2f} m/s"
     )

@@ -10,7 +10,6 @@ blocks are used, so pyglet's binding 0 is untouched. Texture units: limits.py as
 
 from __future__ import annotations
 
-import math
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -18,7 +17,7 @@ from dataclasses import dataclass, field
 import moderngl
 import numpy as np
 
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, ScaleMode, Upscale
 from game.systems.render.antialias import Antialiasing, edge_sources
 from game.systems.render.camera import transform_points
 from game.systems.render.colour import linear_light
@@ -40,7 +39,7 @@ from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_l
 from game.systems.render.modes import FloorShadows, MeshDetail, ShadowPath
 from game.systems.render.programs import SceneKey, set_uniform
 from game.systems.render.resources import Resources
-from game.systems.render.scale import AutoScale
+from game.systems.render.scale import AutoScale, clamp_scale, scaled_size
 from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
 from game.systems.render.shadows import (
     CasterCache,
@@ -51,7 +50,8 @@ from game.systems.render.shadows import (
 from game.systems.render.sky import Sky
 from game.systems.render.textures import ImageLoader
 from game.systems.render.textures import default_loader as default_image_loader
-from game.world.components import DirectionalLight
+from game.systems.render.upscale import Upscaler
+from game.world.components import DirectionalLight, RenderSettings
 from game.world.world import World
 
 
@@ -71,6 +71,8 @@ class FrameStats:
     #: Shadow textures drawn (depth textures, floor light map or masks): 0 when nothing
     #: they depend on changed since the last frame, so last frame's were used again.
     shadow_redraws: int = 0
+    #: The filter that upscaled the scene (None: drawn at full scale, nothing upscaled).
+    upscale: Upscale | None = None
 
 
 class RenderSystem:
@@ -102,14 +104,16 @@ class RenderSystem:
         self.casters = CasterCache(self.caster_batch)
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
+        self.upscaler = Upscaler(self.res, programs)
         self.overlay = PhysicsOverlay(self.res, programs)
         self.sky = Sky(self.res, programs, image_loader)
         self.antialias = Antialiasing(self.res, programs)
+        #: The automatic render scale, fed by `observe_frame_time`.
         self.auto_scale = AutoScale()
+        self._auto_on = False
         self.floor_shadows = floor_shadows
         #: The floor's texture unit(s): after the most depth-map textures a shader takes.
         self.floor_unit = floor_unit(self.limits)
-        self._last_start: float | None = None
         #: The casters' world box this frame (lo, hi), or None when there are none.
         self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
         #: Why the last frame drew fewer lights than the world has ("" when it drew all).
@@ -138,12 +142,11 @@ class RenderSystem:
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
         """Draw one frame of `world` into `target` within `viewport` (x, y, w, h)."""
         start = time.perf_counter()
-        self._observe_interval(start, world)
         ctx = self.ctx
         rs = world.render
         vx, vy, vw, vh = (int(v) for v in viewport)
         vw, vh = max(vw, 1), max(vh, 1)
-        scale = self.auto_scale.current(rs.render_scale, rs.auto_scale)
+        scale = self.scale_for(rs)
         items, floor = self.scene.items(world)
         shown = list(world.lights[:MAX_LIGHTS])
         # Lighting is linear: the lights' colours decoded once here for every pass.
@@ -168,7 +171,7 @@ class RenderSystem:
 
         scaled = scale < 0.999
         if scaled:
-            size = self.auto_scale.scaled_size((vw, vh), scale)
+            size = scaled_size((vw, vh), scale)
             dest = self.scaled.ensure(size)
             dvp: Viewport = (0, 0, *size)
         else:
@@ -210,11 +213,10 @@ class RenderSystem:
             draws += self.overlay.draw(world, view.view_proj)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
+        upscale = None
         if scaled:
-            target.use()
-            ctx.viewport = (vx, vy, vw, vh)
             assert self.scaled.color is not None
-            self.quad.draw(self.scaled.color)
+            upscale = self.upscaler.draw(self.scaled.color, target, (vx, vy, vw, vh), rs.upscale)
             draws += 1
         if rs.shadow_debug and shadows:
             target.use()
@@ -241,6 +243,7 @@ class RenderSystem:
             size=(dvp[2], dvp[3]),
             shadow_paths=dict(Counter(part.key.shadow_path for part in parts)),
             shadow_redraws=redraws,
+            upscale=upscale,
         )
 
     def problems(self) -> list[str]:
@@ -427,18 +430,28 @@ class RenderSystem:
             set_uniform(prog, "u_shadow", units.tobytes())
             set_uniform(prog, "u_shadow_texel", self.shadows.texel_uv)
 
-    # Helpers ------------------------------------------------------------------------------
-    def _observe_interval(self, now: float, world: World) -> None:
-        """Auto scale watches the wall time between frames (it includes GPU work)."""
-        last, self._last_start = self._last_start, now
-        if last is None or not world.render.auto_scale:
-            return
-        ms = (now - last) * 1000.0
-        if ms < 1000.0:
-            self.auto_scale.observe(ms, world.render.target_fps)
+    # Render scale -----------------------------------------------------------------------
+    def auto_scaling(self, rs: RenderSettings) -> bool:
+        """Whether the scale follows the frame time: `auto_scale` on, or auto on a CPU
+        rasterizer (where the frame is fill: the scale is what moves it)."""
+        mode = rs.auto_scale
+        return mode is ScaleMode.ON or (mode is ScaleMode.AUTO and self.upscaler.software)
 
-    def observe_frame_time(self, ms: float, target_fps: float) -> float:
-        """Feed an externally measured frame time to the auto scale (e.g. with finish())."""
-        return (
-            self.auto_scale.observe(ms, target_fps) if math.isfinite(ms) else self.auto_scale.scale
-        )
+    def scale_for(self, rs: RenderSettings) -> float:
+        """The scale the next frame is drawn at: `render_scale`, or with auto scaling the
+        controller's, between `min_scale` and `render_scale` (auto starts at the latter)."""
+        hi = clamp_scale(rs.render_scale)
+        if not self.auto_scaling(rs):
+            self._auto_on = False
+            return hi
+        if not self._auto_on:
+            self._auto_on = True
+            self.auto_scale.reset(hi)
+        return clamp_scale(self.auto_scale.scale, min(clamp_scale(rs.min_scale), hi), hi)
+
+    def observe_frame_time(self, ms: float, rs: RenderSettings) -> float:
+        """Feed the app's whole last frame (ms: physics, render, HUD, panel, swap) to the
+        automatic scale; returns the scale the next frame is drawn at."""
+        if self.auto_scaling(rs) and self._auto_on:
+            self.auto_scale.observe(ms, rs.target_fps, rs.min_scale, rs.render_scale)
+        return self.scale_for(rs)

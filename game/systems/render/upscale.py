@@ -1,0 +1,77 @@
+"""The upscale pass: the scene drawn at the render scale, brought up to the view's pixels in
+one full-screen pass (shaders/upscale.frag, vertex stage screen.vert).
+
+Filters (`Upscale` in the config): bilinear (one filtered tap a pixel) and EASU with
+sharpening (12 texel fetches shaped along the local edge, then an RCAS-style sharpen;
+the shader's header says how). AUTO takes what `swingball bench scale` measured best for
+the kind of context: bilinear on a CPU rasterizer, where the 12 fetches cost more than the
+scale saves (bench/scale.md), EASU on a GPU, where the pass is nearly free.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from game.config.schema import Upscale
+from game.systems.render.context import is_software
+from game.systems.render.frame import Viewport
+from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.resources import Resources
+
+#: Shader variants: (filter, sharpen) -> defines.
+_DEFINES = {
+    (Upscale.BILINEAR, False): {"UPSCALE": "UPSCALE_BILINEAR"},
+    (Upscale.EASU, False): {"UPSCALE": "UPSCALE_EASU", "SHARPEN": "0"},
+    (Upscale.EASU, True): {"UPSCALE": "UPSCALE_EASU", "SHARPEN": "1"},
+}
+
+
+def resolve(asked: Upscale, software: bool) -> Upscale:
+    """The filter a setting means on a context: AUTO resolved (module docstring)."""
+    if asked is Upscale.AUTO:
+        return Upscale.BILINEAR if software else Upscale.EASU
+    return asked
+
+
+class Upscaler:
+    """Draws a source texture over a viewport of the bound framebuffer with a filter."""
+
+    def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
+        self._programs = programs
+        self.software = is_software(str(res.ctx.info.get("GL_RENDERER", "")))
+        self._vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
+        self._vaos: dict[tuple[Upscale, bool], moderngl.VertexArray] = {}
+
+    def filter(self, asked: Upscale) -> Upscale:
+        return resolve(asked, self.software)
+
+    def draw(
+        self,
+        source: moderngl.Texture,
+        dest: moderngl.Framebuffer,
+        viewport: Viewport,
+        asked: Upscale,
+        sharpen: bool = True,
+    ) -> Upscale:
+        """Upscale `source` into `dest` within `viewport` (depth test and blending off);
+        returns the filter used. `sharpen` only matters for EASU (the bench's variant)."""
+        method = self.filter(asked)
+        key = (method, sharpen and method is Upscale.EASU)
+        vao = self._vaos.get(key)
+        if vao is None:
+            prog = self._programs.get("upscale", _DEFINES[key], vertex="screen")
+            vao = self._vaos[key] = self._res.vertex_array(prog, [(self._vbo, "2f", "in_position")])
+        prog = vao.program
+        ctx = self._res.ctx
+        dest.use()
+        ctx.viewport = viewport
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        source.use(0)
+        set_uniform(prog, "u_image", 0)
+        set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
+        set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
+        set_uniform(prog, "u_source_size", (float(source.width), float(source.height)))
+        vao.render(moderngl.TRIANGLE_STRIP)
+        return method
