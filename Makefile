@@ -48,6 +48,7 @@ bench: $(STAMP)
 	$(BIN)/swingball bench overhead
 	$(BIN)/swingball bench shadows
 	$(BIN)/swingball bench antialias
+	$(BIN)/swingball bench scale
 
 # The README's animated picture: two runs of the default scene, follow camera, headless.
 hero: $(STAMP)

@@ -7,14 +7,16 @@
 //                     weighted by a Lanczos-2-like kernel that is rotated to the local
 //                     luma gradient, narrowed across an edge and stretched along it, then
 //                     clamped to the quad's range (no ringing).
-//   SHARPEN 1         then contrast-adaptive sharpening in the manner of FSR 1's RCAS:
-//                     the result pushed away from the quad's mean by a negative lobe,
-//                     limited per pixel so that no channel leaves 0..1 and the quad's
-//                     range is kept. RCAS runs as a second pass over the output; here the
-//                     quad already fetched is the ring, so the whole upscale stays one pass.
+//   SHARPEN 1         (with EASU) then contrast-adaptive sharpening after FSR 1's RCAS: the pixel
+//                     pushed away from the mean of its four neighbours (one output pixel
+//                     away) by a negative lobe, limited per pixel so that no channel leaves
+//                     0..1. RCAS runs as a second pass over the upscaled image; here the
+//                     neighbours are read bilinearly from the 12 texels already fetched, so
+//                     the upscale stays one pass.
 in vec2 v_uv;
 uniform sampler2D u_image;
 uniform vec2 u_source_size;  // the source's texels
+uniform vec2 u_step;         // one output pixel in source texels (the scale, <= 1)
 out vec4 f_color;
 
 #define UPSCALE_BILINEAR 0
@@ -24,7 +26,9 @@ out vec4 f_color;
 #endif
 // The strongest lobe (FSR's RCAS limit, 1/4 - 1/16) and the sharpness (2^-stops, 0.2 stops).
 #define SHARP_LIMIT 0.1875
+#ifndef SHARPNESS
 #define SHARPNESS 0.87
+#endif
 
 #if UPSCALE == UPSCALE_BILINEAR
 void main() { f_color = vec4(texture(u_image, v_uv).rgb, 1.0); }
@@ -118,12 +122,40 @@ void main() {
     vec3 col = clamp(sum / total, lo4, hi4);
 
 #if SHARPEN
-    // The lobe that would take a channel to 0 or to 1 bounds how far it may go.
-    vec3 hit_lo = lo4 / max(4.0 * hi4, 1e-5);
-    vec3 hit_hi = (1.0 - hi4) / min(4.0 * lo4 - 4.0, -1e-5);
+    // The four neighbours, bilinear from the taps: left and right on rows 0..1 (e..l),
+    // up and down on columns 0..1 (b, c .. n, o); each lies within them for u_step <= 1.
+    vec3 ring[4];
+    for (int q = 0; q < 4; ++q) {
+        vec2 at = pp + (q == 0 ? vec2(-u_step.x, 0.0) : q == 1 ? vec2(u_step.x, 0.0)
+                        : q == 2 ? vec2(0.0, -u_step.y) : vec2(0.0, u_step.y));
+        vec2 base = floor(at);
+        vec2 t = at - base;
+        vec3 r0, r1;
+        if (q < 2) {  // rows 0 and 1, columns base.x .. base.x + 1 (from -1 .. 2)
+            vec3 row0[4] = vec3[](e, f, g, h);
+            vec3 row1[4] = vec3[](i, j, k, l);
+            int x = int(base.x) + 1;
+            r0 = mix(row0[x], row0[x + 1], t.x);
+            r1 = mix(row1[x], row1[x + 1], t.x);
+            ring[q] = mix(r0, r1, t.y);
+        } else {  // columns 0 and 1, rows base.y .. base.y + 1 (from -1 .. 2)
+            vec3 col0[4] = vec3[](b, f, j, n);
+            vec3 col1[4] = vec3[](c, g, k, oo);
+            int y = int(base.y) + 1;
+            r0 = mix(col0[y], col0[y + 1], t.y);
+            r1 = mix(col1[y], col1[y + 1], t.y);
+            ring[q] = mix(r0, r1, t.x);
+        }
+    }
+    vec3 rlo = min(min(ring[0], ring[1]), min(ring[2], ring[3]));
+    vec3 rhi = max(max(ring[0], ring[1]), max(ring[2], ring[3]));
+    // The lobe that would take a channel to 0 or to 1 bounds how far it may go (RCAS).
+    vec3 hit_lo = min(rlo, col) / max(4.0 * rhi, 1e-5);
+    vec3 hit_hi = (1.0 - max(rhi, col)) / min(4.0 * min(rlo, col) - 4.0, -1e-5);
     vec3 lobes = max(-hit_lo, hit_hi);
     float lobe = max(-SHARP_LIMIT, min(max(lobes.r, max(lobes.g, lobes.b)), 0.0)) * SHARPNESS;
-    col = clamp((lobe * (f + g + j + k) + col) / (4.0 * lobe + 1.0), 0.0, 1.0);
+    vec3 sum4 = ring[0] + ring[1] + ring[2] + ring[3];
+    col = clamp((lobe * sum4 + col) / (4.0 * lobe + 1.0), 0.0, 1.0);
 #endif
     f_color = vec4(col, 1.0);
 }

@@ -1,4 +1,4 @@
-"""`swingball bench physics|lights|overhead|shadows|antialias`: each prints and writes a
+"""`swingball bench physics|lights|overhead|shadows|antialias|scale`: each prints and writes a
 speed-against-error table."""
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ SUITES = {
     "overhead": "game.commands.bench_overhead",
     "shadows": "game.commands.bench_shadows",
     "antialias": "game.commands.bench_antialias",
+    "scale": "game.commands.bench_scale",
 }
 
 

@@ -121,14 +121,17 @@ class ScaleMode(StrEnum):
 class Upscale(StrEnum):
     """How the scene drawn at the render scale is brought up to the window's pixels."""
 
-    #: The filter `bench scale` measured best for the context (bilinear on a CPU
-    #: rasterizer, EASU on a GPU).
+    #: Bilinear on a CPU rasterizer, EASU on a GPU (`bench scale`: EASU has the lower
+    #: picture error, but on llvmpipe its pass costs more than the pixels it saves).
     AUTO = "auto"
     #: One bilinear tap a pixel.
     BILINEAR = "bilinear"
-    #: Edge-adaptive spatial upsampling with contrast-adaptive sharpening (after AMD FSR
-    #: 1's EASU and RCAS): 12 taps shaped along the local edge, then sharpened.
+    #: Edge-adaptive spatial upsampling after AMD FSR 1's EASU: 12 texels weighed by a
+    #: kernel shaped along the local edge.
     EASU = "easu"
+    #: EASU, then contrast-adaptive sharpening after FSR 1's RCAS: crisper, but further
+    #: from the native frame than EASU alone (`bench scale`).
+    EASU_SHARP = "easu_sharp"
 
 
 #: The lowest render scale any setting allows.
@@ -556,7 +559,7 @@ class RenderConfig:
     )
     upscale: Upscale = param(
         Upscale.AUTO,
-        help="auto, bilinear or easu (edge-adaptive, sharpened): scaled scene to window",
+        help="auto, bilinear, easu (edge-adaptive) or easu_sharp: scaled scene to window",
         widget=Widget.COMBO,
     )
     gizmos: bool = param(

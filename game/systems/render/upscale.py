@@ -1,11 +1,11 @@
 """The upscale pass: the scene drawn at the render scale, brought up to the view's pixels in
 one full-screen pass (shaders/upscale.frag, vertex stage screen.vert).
 
-Filters (`Upscale` in the config): bilinear (one filtered tap a pixel) and EASU with
-sharpening (12 texel fetches shaped along the local edge, then an RCAS-style sharpen;
-the shader's header says how). AUTO takes what `swingball bench scale` measured best for
-the kind of context: bilinear on a CPU rasterizer, where the 12 fetches cost more than the
-scale saves (bench/scale.md), EASU on a GPU, where the pass is nearly free.
+Filters (`Upscale` in the config): bilinear (one filtered tap a pixel), EASU (12 texel
+fetches weighed by a kernel shaped along the local edge) and EASU with RCAS-style
+sharpening; the shader's header says how. AUTO: bilinear on a CPU rasterizer, where
+EASU's pass costs more than the pixels it saves, EASU on a GPU, where the pass is a small
+part of the frame and its picture error is the lowest (bench/scale.md).
 """
 
 from __future__ import annotations
@@ -19,11 +19,11 @@ from game.systems.render.frame import Viewport
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 
-#: Shader variants: (filter, sharpen) -> defines.
+#: Each filter's shader variant.
 _DEFINES = {
-    (Upscale.BILINEAR, False): {"UPSCALE": "UPSCALE_BILINEAR"},
-    (Upscale.EASU, False): {"UPSCALE": "UPSCALE_EASU", "SHARPEN": "0"},
-    (Upscale.EASU, True): {"UPSCALE": "UPSCALE_EASU", "SHARPEN": "1"},
+    Upscale.BILINEAR: {"UPSCALE": "UPSCALE_BILINEAR"},
+    Upscale.EASU: {"UPSCALE": "UPSCALE_EASU", "SHARPEN": "0"},
+    Upscale.EASU_SHARP: {"UPSCALE": "UPSCALE_EASU", "SHARPEN": "1"},
 }
 
 
@@ -42,7 +42,7 @@ class Upscaler:
         self._programs = programs
         self.software = is_software(str(res.ctx.info.get("GL_RENDERER", "")))
         self._vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
-        self._vaos: dict[tuple[Upscale, bool], moderngl.VertexArray] = {}
+        self._vaos: dict[Upscale, moderngl.VertexArray] = {}
 
     def filter(self, asked: Upscale) -> Upscale:
         return resolve(asked, self.software)
@@ -53,16 +53,16 @@ class Upscaler:
         dest: moderngl.Framebuffer,
         viewport: Viewport,
         asked: Upscale,
-        sharpen: bool = True,
     ) -> Upscale:
         """Upscale `source` into `dest` within `viewport` (depth test and blending off);
-        returns the filter used. `sharpen` only matters for EASU (the bench's variant)."""
+        returns the filter used."""
         method = self.filter(asked)
-        key = (method, sharpen and method is Upscale.EASU)
-        vao = self._vaos.get(key)
+        vao = self._vaos.get(method)
         if vao is None:
-            prog = self._programs.get("upscale", _DEFINES[key], vertex="screen")
-            vao = self._vaos[key] = self._res.vertex_array(prog, [(self._vbo, "2f", "in_position")])
+            prog = self._programs.get("upscale", _DEFINES[method], vertex="screen")
+            vao = self._vaos[method] = self._res.vertex_array(
+                prog, [(self._vbo, "2f", "in_position")]
+            )
         prog = vao.program
         ctx = self._res.ctx
         dest.use()
@@ -73,5 +73,7 @@ class Upscaler:
         set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
         set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
         set_uniform(prog, "u_source_size", (float(source.width), float(source.height)))
+        step = (source.width / max(viewport[2], 1), source.height / max(viewport[3], 1))
+        set_uniform(prog, "u_step", (min(step[0], 1.0), min(step[1], 1.0)))
         vao.render(moderngl.TRIANGLE_STRIP)
         return method
