@@ -8,10 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from app_drive import app_on
+from app_drive import app_on, click, frames
 
+from game import DEFAULT_SCENE
+from game.config.schema import ScaleMode
 from game.systems.hud import overlay
 from game.world.components import HudMode
+from game.world.edits import Assign
 
 pytestmark = pytest.mark.gl
 
@@ -81,3 +84,23 @@ def test_gizmo_labels_stay_sharp_while_the_arrows_are_scaled(tmp_path, monkeypat
         rows = slice(max(h - round(y + hh), 0), h - round(y))
         cols = slice(max(round(x), 0), round(x + w))
         assert not changed[rows, cols].any(), name
+
+
+def test_the_panels_render_section_sets_the_mode_and_the_scale(tmp_path):
+    with app_on(DEFAULT_SCENE, tmp_path, size=(900, 1400)) as app:
+        world = app.world
+        world.ui.show_panel = True
+        frames(app, 2)
+        click(app, "render:header")
+        for key in ("render_scale", "auto_scale", "min_scale", "target_fps", "upscale"):
+            assert key in app.panel.rects, key
+        # The mode's combo edits through the same "set" action as every widget.
+        app.editor.perform(world, "set", Assign(("render.auto_scale",), ScaleMode.OFF))
+        assert world.render.auto_scale is ScaleMode.OFF
+        click(app, "render_scale", 0.0)  # the slider's left end: its lowest value
+        assert world.render.render_scale == pytest.approx(0.25, abs=0.02)
+        frames(app, 2)
+        assert app.times.scale == world.render.render_scale and not app.times.auto_scale
+        app.editor.perform(world, "set", Assign(("render.auto_scale",), ScaleMode.ON))
+        frames(app, 2)
+        assert app.times.auto_scale

@@ -479,7 +479,9 @@ class Panel:
         imgui.end_disabled()
 
     def _render(self, world: World) -> None:
-        if not imgui.collapsing_header("Render"):
+        shown = imgui.collapsing_header("Render")
+        self._rect("render:header")
+        if not shown:
             return
         for p in _RENDER_WIDGETS:
             self._widget(world, p, [p.path], p.key)
