@@ -48,6 +48,8 @@ def test_tiny_video(tmp_path, suffix):
         (["--size", "0x10"], "between 1 and"),
         (["--time", "-1"], "--time"),
         (["--video", "x.avi"], ".mp4, .gif or .webp"),
+        (["--scale", "0.1"], "--scale: found 0.1, expected a number from 0.25 to 1"),
+        (["--scale", "nan"], "--scale"),
     ],
 )
 def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
@@ -72,3 +74,28 @@ def test_mp4_falls_back_to_gif_when_ffmpeg_cannot_start(tmp_path, monkeypatch, c
     )
     assert not out.exists() and (tmp_path / "clip.gif").stat().st_size > 100
     assert "clip.gif instead" in capsys.readouterr().err
+
+
+def test_render_draws_every_pixel_unless_told_a_scale(tmp_path):
+    """The scene's own scale (even auto) is not used offline: the picture is the same on any
+    machine; `--scale` draws at fewer pixels, upscaled, close to the full picture."""
+    from game import DEFAULT_SCENE
+
+    text = DEFAULT_SCENE.read_text(encoding="utf-8")
+    scaled_scene = tmp_path / "scaled.toml"
+    scaled_scene.write_text(
+        text.replace("[render]\n", '[render]\nrender_scale = 0.5\nauto_scale = "on"\n', 1)
+    )
+    shots = {}
+    for name, args in {
+        "default": ["--config", str(DEFAULT_SCENE)],
+        "scene at 0.5": ["--config", str(scaled_scene)],
+        "--scale 0.5": ["--config", str(DEFAULT_SCENE), "--scale", "0.5"],
+    }.items():
+        out = tmp_path / f"{len(shots)}.png"
+        assert main(["render", *args, "--time", "1", "--size", "160x90", "--out", str(out)]) == 0
+        shots[name] = np.asarray(Image.open(out)).astype(int)
+    assert np.array_equal(shots["default"], shots["scene at 0.5"])
+    half = shots["--scale 0.5"]
+    assert not np.array_equal(half, shots["default"])
+    assert np.abs(half - shots["default"]).mean() < 8
