@@ -6,6 +6,10 @@ differ only where the arrows are, never inside a HUD block."""
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from app_drive import app_on, click, frames
@@ -104,3 +108,41 @@ def test_the_panels_render_section_sets_the_mode_and_the_scale(tmp_path):
         app.editor.perform(world, "set", Assign(("render.auto_scale",), ScaleMode.ON))
         frames(app, 2)
         assert app.times.auto_scale
+
+
+@pytest.mark.parametrize(
+    ("render", "said"),
+    [
+        ('render_scale = 0.6\nauto_scale = "off"', "scale 0.60 (fixed)"),
+        ('auto_scale = "on"', "(auto)"),
+    ],
+)
+def test_headless_play_ends_its_line_with_the_scale(tmp_path, render, said):
+    text = DEFAULT_SCENE.read_text(encoding="utf-8").replace(
+        "[render]\n", f"[render]\n{render}\n", 1
+    )
+    scene = tmp_path / "scene.toml"
+    scene.write_text(text)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "game",
+            "play",
+            "--config",
+            str(scene),
+            "--headless",
+            "--frames",
+            "3",
+            "--size",
+            "200x150",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env={k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")},
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    line = proc.stdout.strip().splitlines()[-1]
+    assert "median ms: frame" in line and said in line
