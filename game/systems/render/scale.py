@@ -5,8 +5,8 @@ upscaled; fixed, or chosen frame by frame to hold a frame rate (dynamic resoluti
 wall time from one frame's start to the next) and moves the scale on a grid of STEP
 between a lowest and a highest scale. On a fill-bound rasterizer a frame costs
 a + b * scale^2: the scale that meets the budget is predicted from that with a = 0, which
-overshoots a step down a little (it is corrected by the next decision) and never
-undershoots a step up (a step up costs at most what scale^2 predicts).
+makes a step down too small where a > 0 (the next decision takes the rest) and a step up's
+predicted cost an upper bound (a step up costs at most what scale^2 predicts).
 
 Hysteresis, so the scale does not pump:
 - each decision takes the median of WINDOW frames measured at the current scale, the
