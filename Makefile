@@ -49,6 +49,7 @@ bench: $(STAMP)
 	$(BIN)/swingball bench shadows
 	$(BIN)/swingball bench antialias
 	$(BIN)/swingball bench app
+	$(BIN)/swingball bench scale
 
 # The README's animated picture: two runs of the default scene, follow camera, headless.
 hero: $(STAMP)

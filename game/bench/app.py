@@ -28,6 +28,7 @@ import numpy as np
 
 from game.bench.lights import bench_lights
 from game.config.loader import load_scene
+from game.config.schema import ScaleMode
 from game.systems.render.profile import OTHER
 from game.world.build import build_world
 from game.world.world import World
@@ -91,7 +92,7 @@ class Result:
 def set_auto_scale(world: World, on: bool, target_fps: float = TARGET_FPS) -> None:
     """Turn the render scale's automatic mode on (holding `target_fps`) or off (scale 1.0)."""
     rs = world.render
-    rs.auto_scale = on
+    rs.auto_scale = ScaleMode.ON if on else ScaleMode.OFF
     rs.target_fps = target_fps
     if not on:
         rs.render_scale = 1.0
@@ -146,9 +147,7 @@ def turn(app: App, frames: int, profiled: bool) -> tuple[list[float], float]:
     times = [(b - a) * 1000.0 for a, b in zip(starts[1:-1], starts[2:], strict=True)]
     app.profile.enabled = False
     app.options.profile = False
-    return times, app.render.auto_scale.current(
-        app.world.render.render_scale, app.world.render.auto_scale
-    )
+    return times, app.render.scale_for(app.world.render)
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,5 +1,5 @@
-"""`swingball bench physics|lights|overhead|shadows|antialias|app`: each prints and writes a
-speed-against-error table (app: the app's whole frame and where it goes)."""
+"""`swingball bench physics|lights|overhead|shadows|antialias|scale|app`: each prints and
+writes a speed-against-error table (app: the app's whole frame and where it goes)."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ SUITES = {
     "shadows": "game.bench.shadows",
     "antialias": "game.bench.antialias",
     "app": "game.bench.app",
+    "scale": "game.bench.scale",
 }
 
 

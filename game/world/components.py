@@ -16,10 +16,12 @@ from game.config.schema import (
     BoardCollider,
     Look,
     MeshConfig,
+    ScaleMode,
     ShadingMode,
     SkyMode,
     SwingKind,
     ToneMap,
+    Upscale,
 )
 
 Vec2 = tuple[float, float]
@@ -289,7 +291,7 @@ class RenderSettings:
     shadow_map_size: int
     pcf: int
     render_scale: float
-    auto_scale: bool
+    auto_scale: ScaleMode
     target_fps: float
     gizmos: bool
     background: Color
@@ -300,6 +302,8 @@ class RenderSettings:
     tone_map: ToneMap
     antialias: Antialias
     sky: SkyMode
+    min_scale: float = 0.5
+    upscale: Upscale = Upscale.AUTO
     shadow_debug: bool = False
     physics_debug: bool = False
 
