@@ -1,4 +1,4 @@
-"""Command line: `swingball [play|simulate|render|replay|bench] ...`.
+"""Command line: `swingball [play|simulate|render|replay|bench|sweep] ...`.
 
 Each subcommand lives in `game/commands/<name>.py` with `add_arguments(parser)` and
 `run(args) -> int`; they are imported only when chosen, so `simulate` never loads GL.
@@ -20,6 +20,10 @@ COMMANDS = {
     "render": ("game.commands.render", "render a still image or a video headless"),
     "replay": ("game.commands.replay", "play a recorded session back and check its end state"),
     "bench": ("game.commands.bench", "benchmarks: speed against error"),
+    "sweep": (
+        "game.commands.sweep",
+        "run a scene over a grid of parameters: where the physics holds",
+    ),
 }
 
 

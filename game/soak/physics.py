@@ -34,9 +34,9 @@ import tomli_w
 from game import DEFAULT_SCENE
 from game.config import load_scene
 from game.systems.physics import PhysicsSystem
+from game.systems.physics.checks import crosses_board
 from game.systems.physics.runs import chain_bounds
 from game.world import World, build_world
-from game.world.components import SwingBody
 
 ENERGY_FACTOR = 2.0
 REFERENCE_SECONDS = 60.0
@@ -195,7 +195,7 @@ class Watcher:
         pymunk.Body.update_position(body, dt)
         x1, y1 = body.position
         for i, swing, board_body in self.boards:
-            if _crosses_board(swing, board_body, x0, y0, x1, y1):
+            if crosses_board(swing, board_body, x0, y0, x1, y1):
                 self.tunnels.append(
                     f"t={self.world.clock.time:.3f} s: through swing {i} "
                     f"from ({x0:.3f}, {y0:.3f}) to ({x1:.3f}, {y1:.3f})"
@@ -240,23 +240,6 @@ class Watcher:
             result.failures.append(
                 f"t={w.clock.time:.3f} s: energy {energy:.3f} J below the lowest state"
             )
-
-
-def _crosses_board(
-    swing: SwingBody, body: pymunk.Body, x0: float, y0: float, x1: float, y1: float
-) -> bool:
-    """Whether the move (x0, y0) -> (x1, y1) crosses the board's mid-line, end to end."""
-    pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
-    cx, cy = pose.x, pose.y
-    c, s = math.cos(pose.angle), math.sin(pose.angle)
-    ly0 = -(x0 - cx) * s + (y0 - cy) * c
-    ly1 = -(x1 - cx) * s + (y1 - cy) * c
-    if ly0 * ly1 >= 0.0:
-        return False
-    lx0 = (x0 - cx) * c + (y0 - cy) * s
-    lx1 = (x1 - cx) * c + (y1 - cy) * s
-    at = lx0 + (lx1 - lx0) * ly0 / (ly0 - ly1)
-    return bool(abs(at) < swing.board[0] / 2)
 
 
 def run_case(

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import pymunk
@@ -114,6 +115,9 @@ class PhysicsSystem:
         self._stepper = FixedStepper()
         self._ball_speed = world.ball_speed
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
+        #: Called after every step, before the speed cap and run tracking: a checking
+        #: tool's look at the bodies (game.sweep); None in the app.
+        self.probe: Callable[[], None] | None = None
         self._start(world)
 
     # ----------------------------------------------------------------- public operations
@@ -357,6 +361,7 @@ class PhysicsSystem:
         if clock.steps == 0 or dt != self._time_dt:
             self._time_origin, self._steps_origin, self._time_dt = clock.time, clock.steps, dt
         grab, gravity, sampler = world.grab, world.simulation.gravity, self._sampler
+        probe = self.probe
         held = ball if grab is not None and grab.held is Held.BALL else None
         pushed = None
         if grab is not None and grab.held is Held.SWING and 0 <= grab.index < len(scene.swings):
@@ -371,6 +376,8 @@ class PhysicsSystem:
                 elif pushed is not None:
                     push_swing(pushed, grab, dt)
             space.step(dt)
+            if probe is not None:
+                probe()
             if pushed is not None and pushed.params is not None:
                 pushed.params.push_torque = 0.0
             if ball is not None:

@@ -1,0 +1,237 @@
+"""`swingball sweep`: run a scene over a grid of parameters, headless, and map where the
+physics holds.
+
+Every combination of the `--vary` values is one run of `--seconds` (no GL: the physics
+alone); each reports whether the ball crossed and when, energy drift (in a scene that
+conserves energy), the deepest sink into a board, tunnelling events, its error against
+the same run at 4x the step rate, and its wall time (game/sweep/run.py). Runs go to a
+process pool over every core, or to a Dask cluster with --scheduler; rows stream into
+DIR/sweep.csv as runs finish, so an interrupted sweep keeps them and --resume completes it.
+At the end: DIR/sweep.md (summary) and DIR/sweep.png (the --measure over the grid).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+from game.config import load_scene
+from game.errors import UserError
+from game.sweep import execute, grid, report, results
+from game.sweep.run import Point, Task
+
+#: Longest run accepted (simulated seconds): an hour.
+MAX_SECONDS = 3600.0
+#: Runs past which a sweep needs --yes (unless --max-runs says otherwise).
+MAX_RUNS = 1000
+STEP_KEY = "simulation.step_hz"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--vary",
+        action="append",
+        required=True,
+        metavar="KEY=SPEC",
+        help="a scene key and its values: LO:HI:N, LO:HI:N:log or a,b,c "
+        "(e.g. simulation.step_hz=60:960:5:log, swing[2].rod_length=0.8:1.6:9); repeat "
+        "for more keys: every combination runs",
+    )
+    parser.add_argument(
+        "--seconds", type=float, required=True, metavar="S", help="simulated seconds per run"
+    )
+    parser.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="processes to run in (default: every core; 1: this process)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="hand the runs to this Dask distributed scheduler (tcp://host:8786) instead",
+    )
+    parser.add_argument(
+        "--resume", action="store_true", help="complete the interrupted sweep in --out"
+    )
+    parser.add_argument(
+        "--yes", action="store_true", help="run a grid of more than --max-runs runs"
+    )
+    parser.add_argument(
+        "--max-runs",
+        type=int,
+        default=MAX_RUNS,
+        metavar="N",
+        help=f"runs past which --yes is needed (default {MAX_RUNS})",
+    )
+    parser.add_argument(
+        "--measure",
+        choices=results.PLOTTABLE,
+        default="ref_error_mm",
+        help="what the picture and the summary's grid show (default ref_error_mm)",
+    )
+    parser.add_argument(
+        "--no-reference",
+        action="store_true",
+        help="skip the run at 4x the step rate (each run then costs a fifth as much)",
+    )
+    parser.add_argument(
+        "--sink-limit",
+        type=float,
+        default=1.0,
+        metavar="MM",
+        help="a run whose ball sinks deeper into a board in a lasting contact is broken "
+        "(default 1 mm)",
+    )
+    parser.add_argument(
+        "--energy-limit",
+        type=float,
+        default=0.01,
+        metavar="F",
+        help="a conservative scene whose energy drifts by more than this fraction is "
+        "broken (default 0.01)",
+    )
+    parser.add_argument("--no-picture", action="store_true", help="write no sweep.png")
+
+
+def _positive(name: str, value: float, upper: float = math.inf) -> float:
+    if not (math.isfinite(value) and 0.0 < value <= upper):
+        bound = f"in (0, {upper:g}]" if math.isfinite(upper) else "above 0"
+        raise UserError(f"{name}: found {value:g}, expected a number {bound}")
+    return value
+
+
+def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[str, Any]]:
+    """Everything checked before anything starts: the axes, the tasks, the manifest."""
+    seconds = _positive("--seconds", float(args.seconds), MAX_SECONDS)
+    sink_limit = _positive("--sink-limit", float(args.sink_limit)) * 1e-3
+    energy_limit = _positive("--energy-limit", float(args.energy_limit))
+    if args.workers is not None and args.workers < 1:
+        raise UserError(f"--workers: found {args.workers}, expected 1 or more")
+    if args.max_runs < 1:
+        raise UserError(f"--max-runs: found {args.max_runs}, expected 1 or more")
+    source = Path(args.config).expanduser().resolve()
+    scene = load_scene(source)
+    axes = [grid.parse_vary(v, scene) for v in args.vary]
+    grid.check_axes(axes)
+    n = grid.count(axes)
+    if n > args.max_runs and not args.yes:
+        raise UserError(
+            f"--vary: the grid is {n} runs, more than --max-runs {args.max_runs}; "
+            "add --yes to run them all"
+        )
+    reference = not args.no_reference
+    groups: dict[tuple[float, ...], list[Point]] = defaultdict(list)
+    keys = [a.key for a in axes]
+    for index, values in enumerate(grid.points(axes)):
+        point_scene = grid.checked_scene(
+            grid.apply(scene, axes, values), source, grid.label(axes, values)
+        )
+        others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
+        groups[others].append(Point(index, point_scene))
+    tasks = [Task(tuple(g), seconds, reference, sink_limit, energy_limit) for g in groups.values()]
+    identity = results.manifest(
+        source,
+        keys,
+        [list(a.values) for a in axes],
+        seconds,
+        reference,
+        {"sink_mm": float(args.sink_limit), "energy": energy_limit},
+    )
+    return axes, tasks, identity
+
+
+def run(args: argparse.Namespace) -> int:
+    axes, tasks, identity = plan(args)
+    out = Path(args.out)
+    results.prepare_folder(out, identity, bool(args.resume))
+    keys = [a.key for a in axes]
+    header = results.columns(keys)
+    values = grid.points(axes)
+    done = results.read_done(out, header) if args.resume else {}
+    todo = []
+    for task in tasks:
+        missing = tuple(p for p in task.points if p.index not in done)
+        if missing:
+            todo.append(
+                Task(missing, task.seconds, task.reference, task.sink_limit, task.energy_limit)
+            )
+    total = len(values)
+    workers = args.workers or os.cpu_count() or 1
+    load_before = _load()
+    started = time.perf_counter()
+    stream = results.Stream(out / results.CSV_NAME, header)
+    progress = execute.Progress(total, sum(execute.cost(t) for t in todo), len(done))
+
+    def finished(rows: list[dict[str, Any]]) -> None:
+        for row in rows:
+            index = int(row["run"])
+            cells = [str(index), *(repr(float(v)) for v in values[index])]
+            cells += [results.cell(row.get(m)) for m in results.MEASURES]
+            stream.write(cells)
+            done[index] = cells
+        progress.add(len(rows), execute.cost(_task_of(todo, rows)))
+
+    try:
+        if args.scheduler:
+            execute.run_dask(todo, args.scheduler, finished)
+        else:
+            execute.run_pool(todo, workers, finished)
+    except KeyboardInterrupt:
+        stream.close()
+        progress.finish()
+        print(
+            f"swingball: interrupted: {len(done)} of {total} runs kept in "
+            f"{out / results.CSV_NAME}; run again with --resume to complete it",
+            file=sys.stderr,
+        )
+        return 130
+    stream.close()
+    took = time.perf_counter() - started
+    results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
+    table = report.read_table(out, keys)
+    where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{workers} processes"
+    varied = "; ".join(f"{a.key} = " + ", ".join(f"{v:g}" for v in a.values) for a in axes)
+    note = (
+        f"Scene {Path(args.config).name}, {identity['seconds']:g} s simulated per run; "
+        f"varied: {varied}. "
+        f"{sum(len(t.points) for t in todo)} runs made now in {took:.1f} s wall "
+        f"on {where} (load average {load_before} before, {_load()} after)"
+        + (
+            "; each against the same run at 4x its step rate"
+            if identity["reference"]
+            else "; no reference runs"
+        )
+        + f". Broken: NaN, tunnelling, sink over {identity['limits']['sink_mm']:g} mm in a "
+        f"lasting contact, or energy drift over {identity['limits']['energy']:g}."
+    )
+    (out / results.SUMMARY_NAME).write_text(report.summary(table, args.measure, note), "utf-8")
+    if not args.no_picture:
+        report.picture(
+            table,
+            args.measure,
+            out / results.PICTURE_NAME,
+            f"{Path(args.config).name}: {args.measure}",
+        )
+    print(f"sweep: {total} runs in {out}; {took:.1f} s wall", file=sys.stderr)
+    return 0
+
+
+def _task_of(tasks: list[Task], rows: list[dict[str, Any]]) -> Task:
+    first = int(rows[0]["run"])
+    return next(t for t in tasks if any(p.index == first for p in t.points))
+
+
+def _load() -> str:
+    try:
+        return " ".join(f"{v:.2f}" for v in os.getloadavg())
+    except OSError:
+        return "unknown"

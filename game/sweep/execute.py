@@ -1,0 +1,130 @@
+"""Where a sweep's tasks run: this process, a pool of processes over the cores, or an
+existing Dask distributed cluster. Each calls `done(rows)` as every task finishes, in the
+order they finish; the rows are the same wherever a task ran.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import importlib
+import sys
+import time
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from game.errors import UserError
+from game.sweep.run import REFERENCE_FACTOR, Task, run_task
+
+Done = Callable[[list[dict[str, Any]]], None]
+
+
+def cost(task: Task) -> float:
+    """Steps the task takes per simulated second (what its wall time goes as)."""
+    rates = {p.scene.simulation.step_hz for p in task.points}
+    if task.reference:
+        rates |= {REFERENCE_FACTOR * r for r in rates}
+    return sum(rates)
+
+
+def ordered(tasks: Sequence[Task]) -> list[Task]:
+    """Dearest first, so the pool's last tasks are short ones (no core idles long)."""
+    return sorted(tasks, key=cost, reverse=True)
+
+
+def run_here(tasks: Sequence[Task], done: Done) -> None:
+    for task in ordered(tasks):
+        done(run_task(task))
+
+
+def run_pool(tasks: Sequence[Task], workers: int, done: Done) -> None:
+    """A process pool of `workers`; on an interruption the queued tasks are dropped and
+    the running ones abandoned (what finished is already written)."""
+    if workers <= 1 or len(tasks) <= 1:
+        run_here(tasks, done)
+        return
+    pool = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(tasks)))
+    try:
+        futures = [pool.submit(run_task, t) for t in ordered(tasks)]
+        for future in concurrent.futures.as_completed(futures):
+            done(future.result())
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
+
+
+def run_dask(tasks: Sequence[Task], address: str, done: Done) -> None:
+    """Hand the tasks to the Dask scheduler at `address` (its workers need swingball
+    installed, and any mesh file the scene names at the same path)."""
+    try:
+        # Untyped: read as Any (the library has no type information).
+        distributed: Any = importlib.import_module("dask.distributed")
+    except ImportError:
+        raise UserError(
+            "--scheduler: needs Dask distributed: pip install 'swingball[cluster]'"
+        ) from None
+    try:
+        client = distributed.Client(address, timeout=30, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise UserError(f"--scheduler: cannot reach {address} ({exc})") from None
+    try:
+        futures = [client.submit(run_task, t, pure=False) for t in ordered(tasks)]
+        for future in distributed.as_completed(futures):
+            done(future.result())
+    except BaseException:
+        client.cancel(futures)
+        raise
+    finally:
+        client.close()
+
+
+class Progress:
+    """A progress line on stderr: runs done, elapsed, and the time left at the rate so far
+    (in steps, so that dear tasks count for what they cost)."""
+
+    def __init__(self, total_runs: int, total_cost: float, done_runs: int = 0) -> None:
+        self.total, self.cost_total = total_runs, total_cost
+        self.runs, self.cost_done = done_runs, 0.0
+        self.start = time.monotonic()
+        self.tty = sys.stderr.isatty()
+        self.last_shown = -1.0
+        self.show(force=True)
+
+    def add(self, runs: int, task_cost: float) -> None:
+        self.runs += runs
+        self.cost_done += task_cost
+        self.show()
+
+    def show(self, force: bool = False) -> None:
+        elapsed = time.monotonic() - self.start
+        fraction = self.runs / self.total if self.total else 1.0
+        if not force and not self.tty and self.runs < self.total:
+            step = max(1, self.total // 10)  # a line every tenth in a log
+            if self.runs // step == self.last_shown:
+                return
+        self.last_shown = self.runs // max(1, self.total // 10)
+        left = ""
+        if self.cost_done > 0.0 and self.runs < self.total:
+            rest = elapsed * (self.cost_total - self.cost_done) / self.cost_done
+            left = f", about {_clock(rest)} left"
+        width = 30
+        bar = "#" * round(width * fraction) + "." * (width - round(width * fraction))
+        text = (
+            f"sweep [{bar}] {self.runs}/{self.total} runs ({100 * fraction:.0f} %), "
+            f"{_clock(elapsed)} elapsed{left}"
+        )
+        if self.tty:
+            end = "\n" if self.runs >= self.total else ""
+            sys.stderr.write("\r" + text.ljust(100) + end)
+        else:
+            sys.stderr.write(text + "\n")
+        sys.stderr.flush()
+
+    def finish(self) -> None:
+        if self.tty and self.runs < self.total:
+            sys.stderr.write("\n")
+
+
+def _clock(seconds: float) -> str:
+    s = round(seconds)
+    return f"{s // 60}:{s % 60:02d}"

@@ -1,0 +1,198 @@
+"""A sweep's files: the CSV (one row per run, streamed as runs finish), the manifest that
+says which sweep a folder holds (so `--resume` completes the same one), the Markdown summary
+and the picture.
+
+Numbers are written with `repr` (the shortest text that reads back to the same float), so
+the same runs write the same bytes whoever ran them; only `wall_s` differs between two runs
+of a sweep. When the sweep completes, the CSV is rewritten in grid order.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+import math
+import os
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from game.config.writer import atomic_write
+from game.errors import UserError
+
+CSV_NAME, MANIFEST_NAME, SUMMARY_NAME, PICTURE_NAME = (
+    "sweep.csv",
+    "sweep.json",
+    "sweep.md",
+    "sweep.png",
+)
+
+#: Result columns after `run` and the varied keys, in order.
+MEASURES = (
+    "step_hz",
+    "seconds",
+    "crossed",
+    "cross_time_s",
+    "first_run_end",
+    "runs_started",
+    "runs_finished",
+    "energy_drift",
+    "sink_um",
+    "impact_mm",
+    "tunnels",
+    "invalid",
+    "broken",
+    "ref_hz",
+    "ref_crossed",
+    "arrival_error_s",
+    "ref_window_s",
+    "ref_error_mm",
+    "ref_angle_error_deg",
+    "wall_s",
+)
+#: Measures a picture can show (numbers; booleans as 0/1).
+PLOTTABLE = (
+    "crossed",
+    "cross_time_s",
+    "energy_drift",
+    "sink_um",
+    "impact_mm",
+    "tunnels",
+    "arrival_error_s",
+    "ref_error_mm",
+    "ref_angle_error_deg",
+    "wall_s",
+)
+
+
+def columns(keys: list[str]) -> list[str]:
+    return ["run", *keys, *MEASURES]
+
+
+def cell(value: Any) -> str:
+    """One CSV cell: empty for None, 1/0 for booleans, repr for floats."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "1" if value else "0"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def scene_digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def manifest(
+    scene: Path,
+    keys: list[str],
+    values: list[list[float]],
+    seconds: float,
+    reference: bool,
+    limits: dict[str, float],
+) -> dict[str, Any]:
+    """What identifies a sweep: the scene's bytes, the grid, the time run, the reference,
+    the limits a broken run is judged by."""
+    return {
+        "scene": str(scene),
+        "scene_sha256": scene_digest(scene),
+        "vary": [{"key": k, "values": v} for k, v in zip(keys, values, strict=True)],
+        "seconds": seconds,
+        "reference": reference,
+        "limits": limits,
+    }
+
+
+def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
+    """Make `out` ready: a fresh sweep needs a folder without one; a resumed sweep the same
+    manifest as the one that started it."""
+    path = out / MANIFEST_NAME
+    if resume:
+        if not path.is_file():
+            raise UserError(f"--resume: {out} holds no sweep ({MANIFEST_NAME} missing)")
+        try:
+            old = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise UserError(f"--resume: cannot read {path} ({exc})") from None
+        if old != identity:
+            changed = sorted(k for k in identity if old.get(k) != identity.get(k))
+            raise UserError(
+                f"--resume: {out} holds another sweep (its {', '.join(changed)} differ); "
+                "give the same --config, --vary, --seconds and reference as it was started with"
+            )
+        return
+    if (out / CSV_NAME).exists() or path.exists():
+        raise UserError(
+            f"--out: {out} already holds a sweep; --resume completes it, or choose another folder"
+        )
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"--out: cannot create {out} ({exc.strerror})") from None
+    atomic_write(path, json.dumps(identity, indent=2) + "\n")
+
+
+def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:
+    """The complete rows a CSV already holds, by run index (a row cut short by an
+    interruption, or one of another header, is dropped); the file is rewritten with them."""
+    path = out / CSV_NAME
+    if not path.exists():
+        return {}
+    with path.open(newline="", encoding="utf-8") as handle:
+        rows = list(csv.reader(handle))
+    done: dict[int, list[str]] = {}
+    if rows and rows[0] == header:
+        for row in rows[1:]:
+            if len(row) == len(header) and row[0].isdigit():
+                done[int(row[0])] = row
+    write_rows(path, header, [done[i] for i in sorted(done)])
+    return done
+
+
+def write_rows(path: Path, header: list[str], rows: Iterable[list[str]]) -> None:
+    buffer = [",".join(header)]
+    for row in rows:
+        buffer.append(_line(row))
+    atomic_write(path, "\n".join(buffer) + "\n")
+
+
+def _line(row: list[str]) -> str:
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="").writerow(row)
+    return buffer.getvalue()
+
+
+class Stream:
+    """Appends rows to the CSV as runs finish, each flushed to disk at once."""
+
+    def __init__(self, path: Path, header: list[str]) -> None:
+        new = not path.exists()
+        self.handle = path.open("a", encoding="utf-8", newline="")
+        if new:
+            self.handle.write(",".join(header) + "\n")
+            self.flush()
+
+    def write(self, row: list[str]) -> None:
+        self.handle.write(_line(row) + "\n")
+        self.flush()
+
+    def flush(self) -> None:
+        self.handle.flush()
+        os.fsync(self.handle.fileno())
+
+    def close(self) -> None:
+        self.handle.close()
+
+
+def number(text: str) -> float | None:
+    """A CSV cell as a number (None: empty)."""
+    if text == "":
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if math.isfinite(value) else math.nan

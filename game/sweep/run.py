@@ -1,0 +1,418 @@
+"""One sweep task: the runs of one grid point (or of the points that differ only in step
+rate), headless, each with what it measured, and each against the same run at 4x its step
+rate.
+
+A run is `PhysicsSystem.advance` over the whole time with a probe called after every step
+(`PhysicsSystem.probe`), which records the ball's position and the swings' angles and checks
+the step: the deepest overlap of the ball with a board the collision detection finds
+(`checks.depth_into`, boards within reach only), a move of the ball across a board's
+mid-line (`checks.crosses_board`: tunnelling), the step at which the ball first touched the
+last board (crossed), and, in a scene that conserves energy (no ball, every pendulum
+undamped and undriven), the worst departure of the total energy from its start. The live
+plots' sampling is switched off: nothing reads it here.
+
+The reference of a run at r Hz is the same scene at 4r Hz; its every 4th step is at one of
+the run's step times, so the two compare sample for sample with no interpolation. In a task
+whose points differ only in step rate, a run needed twice (60 Hz's reference is the 240 Hz
+point) is run once.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from array import array
+from dataclasses import dataclass, replace
+from typing import Any
+
+import pymunk
+
+from game.config.schema import SceneConfig
+from game.systems.physics import PhysicsSystem
+from game.systems.physics.checks import crosses_line, depth_into
+from game.systems.physics.energy import ball_energy_at, one_swing_energy
+from game.world import build_world
+from game.world.components import SwingBody
+
+#: The reference's step rate, as a multiple of the run's.
+REFERENCE_FACTOR = 4
+#: A contact's first steps are its impact: the ball is found as deep as one step's travel
+#: and pushed out; after them it rests or rolls, held within the collision slop.
+IMPACT_STEPS = 2
+
+
+@dataclass(frozen=True)
+class Point:
+    """One grid point: its index in the grid and its scene (checked by the loader)."""
+
+    index: int
+    scene: SceneConfig
+
+
+@dataclass(frozen=True)
+class Task:
+    """Points that differ only in step rate, run in one process so runs are shared."""
+
+    points: tuple[Point, ...]
+    seconds: float
+    reference: bool = True
+    #: A run is broken past these: sink in a lasting contact (m), energy drift (fraction).
+    sink_limit: float = 1e-3
+    energy_limit: float = 0.01
+
+
+@dataclass
+class Trace:
+    """What one run recorded and measured."""
+
+    step_hz: float
+    steps: int
+    #: Ball position after every `stride`th step (empty without a ball).
+    xs: array[float]
+    ys: array[float]
+    #: Each pendulum's angle (rad) after each step.
+    angles: list[array[float]]
+    stride: int = 1
+    #: Step after which the ball had first touched the last board (None: never).
+    crossed_at: int | None = None
+    #: First step whose state belongs to the second run (after the first respawn).
+    first_end: int | None = None
+    first_reason: str = ""
+    runs_started: int = 0
+    runs_finished: int = 0
+    #: Deepest overlap (m) in a lasting contact, and at any step (impacts included).
+    sink: float = 0.0
+    impact: float = 0.0
+    tunnels: int = 0
+    #: Worst |E - E0| / (E0 - E_rest); None where the scene does not conserve energy.
+    energy_drift: float | None = None
+    invalid: bool = False
+    wall: float = 0.0
+
+
+def conserves_energy(scene: SceneConfig) -> bool:
+    """No ball (its contacts are inelastic and frictional, its speed capped) and every
+    pendulum undamped and undriven."""
+    return scene.ball is None and all(s.damping == 0.0 and s.drive == 0.0 for s in scene.swings)
+
+
+class _Probe:
+    """The per-step recorder and checks (see the module docstring)."""
+
+    def __init__(
+        self,
+        physics: PhysicsSystem,
+        world: Any,
+        conservative: bool,
+        stride: int = 1,
+        checks: bool = True,
+    ) -> None:
+        scene = physics.scene
+        self.world, self.stats = world, world.stats
+        self.ball = scene.ball
+        self.ball_shapes = scene.ball_shapes
+        entity = world.ball
+        self.spec = entity.ball if entity is not None else None
+        #: A bounding radius of the ball (its mesh's pieces may reach past `radius`).
+        self.ball_reach = 0.0
+        if self.ball is not None:
+            self.ball_reach = max(
+                math.hypot(*v) for s in self.ball_shapes for v in _extent(s, self.ball)
+            )
+        #: (swing, body, shapes, is pendulum, bounding radius of the board about its centre)
+        self.boards: list[tuple[SwingBody, pymunk.Body, list[pymunk.Shape], bool, float]] = []
+        self.pendulums: list[tuple[SwingBody, pymunk.Body]] = []
+        for e, model in zip(world.swings, scene.swings, strict=True):
+            s = e.swing
+            assert s is not None
+            length, thickness, _ = s.board
+            shapes: list[pymunk.Shape] = list(model.shapes)
+            self.boards.append(
+                (s, model.body, shapes, s.is_pendulum, math.hypot(length, thickness) / 2)
+            )
+            if s.is_pendulum:
+                self.pendulums.append((s, model.body))
+        #: Record every `stride`th step (a reference is compared at the run's steps only);
+        #: `checks`: test sink and tunnelling (a reference needs neither).
+        self.stride, self.checks = stride, checks
+        #: A round ball centred on its body: its radius (the fast sink test), else None.
+        self.round: float | None = None
+        shapes = self.ball_shapes
+        if (
+            len(shapes) == 1
+            and isinstance(shapes[0], pymunk.Circle)
+            and shapes[0].offset == (0.0, 0.0)
+        ):
+            self.round = shapes[0].radius
+        #: Steps in a row each board has overlapped the ball; the deepest overlap at an
+        #: impact (any step), and in a lasting contact (after IMPACT_STEPS steps).
+        self.touching = [0] * len(self.boards)
+        self.impact = 0.0
+        self.xs: array[float] = array("d")
+        self.ys: array[float] = array("d")
+        self.angles: list[array[float]] = [array("d") for _ in self.pendulums]
+        self.step = 0
+        self.crossed_at: int | None = None
+        self.first_end: int | None = None
+        self.first_reason = ""
+        self.respawns = 0
+        self.sink = 0.0
+        self.tunnels = 0
+        self.previous: tuple[float, float] | None = None
+        if self.ball is not None:
+            p = self.ball.position
+            self.previous = (p.x, p.y)
+        self.conservative = conservative
+        self.gravity = world.simulation.gravity
+        self.e0 = self.energy() if conservative else 0.0
+        rest = sum(s.mass * self.gravity * (s.mount[1] - s.arm_length) for s, _ in self.pendulums)
+        self.scale = self.e0 - rest
+        self.worst = 0.0
+
+    def energy(self) -> float:
+        g, total = self.gravity, 0.0
+        if self.ball is not None and self.spec is not None:
+            b = self.ball
+            vx, vy = b.velocity
+            total += ball_energy_at(self.spec, g, b.position.y, b.angle, vx, vy, b.angular_velocity)
+        for s, body in self.pendulums:
+            total += one_swing_energy(s, g, body.angle, body.angular_velocity)
+        return total
+
+    def __call__(self) -> None:
+        self.step += 1
+        step, stats = self.step, self.stats
+        if stats.respawns != self.respawns:
+            # The ball was put back at its spawn point after the last step: no move to check.
+            self.respawns = stats.respawns
+            if self.first_end is None:
+                self.first_end, self.first_reason = step, stats.last_event
+            self.previous = None
+            self.touching = [0] * len(self.boards)
+        if self.crossed_at is None and stats.runs_finished:
+            self.crossed_at = step
+        record = step % self.stride == 0
+        angles = [body.angle for _, body in self.pendulums]
+        if record:
+            for recorded, a in zip(self.angles, angles, strict=True):
+                recorded.append(a)
+        ball = self.ball
+        if ball is not None:
+            x, y = ball.position
+            if record:
+                self.xs.append(x)
+                self.ys.append(y)
+            if self.checks:
+                self._check_ball(x, y, angles)
+        if self.conservative:
+            worst = abs(self.energy() - self.e0)
+            if worst > self.worst:
+                self.worst = worst
+
+    def _check_ball(self, x: float, y: float, angles: list[float]) -> None:
+        """Sink and tunnelling against every board within reach of the ball."""
+        previous = self.previous
+        move = 0.0 if previous is None else math.hypot(x - previous[0], y - previous[1])
+        sin, cos = math.sin, math.cos
+        k = 0
+        for index, (swing, _, shapes, pendulum, radius) in enumerate(self.boards):
+            if pendulum:
+                a = angles[k]
+                k += 1
+                mx, my = swing.mount
+                cx, cy = mx + swing.rod_length * sin(a), my - swing.rod_length * cos(a)
+                turn = a + swing.tilt
+            else:
+                cx, cy = swing.center
+                turn = swing.tilt
+            reach = radius + self.ball_reach + move
+            if (x - cx) ** 2 + (y - cy) ** 2 > reach * reach:
+                self.touching[index] = 0
+                continue
+            depth = self.depth(x, y, shapes)
+            if depth > 0.0:
+                self.touching[index] += 1
+                if depth > self.impact:
+                    self.impact = depth
+                if self.touching[index] > IMPACT_STEPS and depth > self.sink:
+                    self.sink = depth
+            else:
+                self.touching[index] = 0
+            if previous is not None and crosses_line(cx, cy, turn, swing.board[0], *previous, x, y):
+                self.tunnels += 1
+        self.previous = (x, y)
+
+    def depth(self, x: float, y: float, shapes: list[pymunk.Shape]) -> float:
+        if self.round is not None:
+            r = self.round
+            return max(r - b.point_query((x, y)).distance for b in shapes)
+        return depth_into(self.ball_shapes, shapes)
+
+
+def _extent(shape: pymunk.Shape, body: pymunk.Body) -> list[tuple[float, float]]:
+    """Points (body coordinates) that bound a ball shape: a circle's reach, a poly's
+    vertices grown by its radius."""
+    if isinstance(shape, pymunk.Circle):
+        return [(abs(shape.offset.x) + shape.radius, abs(shape.offset.y))]
+    assert isinstance(shape, pymunk.Poly)
+    r = shape.radius
+    return [(abs(v.x) + r, abs(v.y) + r) for v in shape.get_vertices()]
+
+
+def run_scene(scene: SceneConfig, seconds: float, stride: int = 1, checks: bool = True) -> Trace:
+    """One run of `seconds` simulated, recorded every `stride`th step and (`checks`) checked
+    every step."""
+    world = build_world(scene)
+    physics = PhysicsSystem(world)
+    if world.plots is not None:
+        world.plots.view.paused = True  # the live plots' sampling: nothing reads it here
+    probe = _Probe(physics, world, checks and conserves_energy(scene), stride, checks)
+    physics.probe = probe
+    steps = round(seconds * world.simulation.step_hz)
+    start = time.perf_counter()
+    physics.advance(world, steps)
+    wall = time.perf_counter() - start
+    stats = world.stats
+    reasons = physics.respawn_reasons
+    trace = Trace(
+        step_hz=world.simulation.step_hz,
+        steps=steps,
+        xs=probe.xs,
+        ys=probe.ys,
+        angles=probe.angles,
+        crossed_at=probe.crossed_at,
+        first_end=probe.first_end,
+        first_reason=probe.first_reason,
+        runs_started=stats.runs_started,
+        runs_finished=stats.runs_finished,
+        stride=stride,
+        sink=probe.sink,
+        impact=probe.impact,
+        tunnels=probe.tunnels,
+        invalid="invalid" in reasons,
+        wall=wall,
+    )
+    if probe.conservative and probe.scale > 0.0:
+        trace.energy_drift = probe.worst / probe.scale
+    return trace
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """A run against its reference, over the time both are still on their first run."""
+
+    window: float
+    #: Worst distance between the two balls (m); None without a ball.
+    position: float | None
+    #: Worst difference of any pendulum's angle (rad); None without pendulums.
+    angle: float | None
+
+
+def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Comparison:
+    """Sample k of the run (its step k) against sample factor k of the reference."""
+    n = run.steps
+    if run.first_end is not None:
+        n = min(n, run.first_end - 1)
+    if ref.first_end is not None:
+        n = min(n, (ref.first_end - 1) // factor)
+    position = None
+    if run.xs:
+        worst = 0.0
+        for k in range(n):
+            j = factor * (k + 1) // ref.stride - 1
+            d = math.hypot(run.xs[k] - ref.xs[j], run.ys[k] - ref.ys[j])
+            if not d <= worst:  # NaN counts as worst
+                worst = d
+        position = worst
+    angle = None
+    if run.angles:
+        worst = 0.0
+        for mine, theirs in zip(run.angles, ref.angles, strict=True):
+            for k in range(n):
+                d = abs(mine[k] - theirs[factor * (k + 1) // ref.stride - 1])
+                if not d <= worst:
+                    worst = d
+        angle = worst
+    return Comparison(n / run.step_hz, position, angle)
+
+
+def _at_rate(scene: SceneConfig, step_hz: float) -> SceneConfig:
+    return replace(scene, simulation=replace(scene.simulation, step_hz=step_hz))
+
+
+def run_task(task: Task) -> list[dict[str, Any]]:
+    """Every point of the task, as result rows (see `COLUMNS` in game.sweep.results)."""
+    traces: dict[float, Trace] = {}
+    grid_rates = {p.scene.simulation.step_hz for p in task.points}
+
+    def trace_at(scene: SceneConfig, step_hz: float) -> Trace:
+        if step_hz not in traces:
+            point = step_hz in grid_rates  # else only a reference: its every 4th step kept
+            traces[step_hz] = run_scene(
+                _at_rate(scene, step_hz),
+                task.seconds,
+                stride=1 if point else REFERENCE_FACTOR,
+                checks=point,
+            )
+        return traces[step_hz]
+
+    rows = []
+    for point in task.points:
+        hz = point.scene.simulation.step_hz
+        run = trace_at(point.scene, hz)
+        row = measures(run, task.seconds)
+        row["run"] = point.index
+        row["broken"] = broken(run, task)
+        if task.reference:
+            ref = trace_at(point.scene, REFERENCE_FACTOR * hz)
+            row.update(reference_measures(run, ref))
+        rows.append(row)
+    return rows
+
+
+def broken(run: Trace, task: Task) -> bool:
+    """Where the physics does not hold: a state gone NaN, a tunnelling event, the ball
+    sunk past the limit in a lasting contact, or the energy of a conservative scene off by
+    more than its limit."""
+    drift = run.energy_drift
+    return (
+        run.invalid
+        or run.tunnels > 0
+        or run.sink > task.sink_limit
+        or (drift is not None and not drift <= task.energy_limit)
+    )
+
+
+def _time(trace: Trace, step: int | None) -> float | None:
+    return None if step is None else step / trace.step_hz
+
+
+def measures(run: Trace, seconds: float) -> dict[str, Any]:
+    return {
+        "step_hz": run.step_hz,
+        "seconds": seconds,
+        "crossed": run.crossed_at is not None,
+        "cross_time_s": _time(run, run.crossed_at),
+        "first_run_end": run.first_reason,
+        "runs_started": run.runs_started,
+        "runs_finished": run.runs_finished,
+        "energy_drift": run.energy_drift,
+        "sink_um": run.sink * 1e6,
+        "impact_mm": run.impact * 1e3,
+        "tunnels": run.tunnels,
+        "invalid": run.invalid,
+        "wall_s": run.wall,
+    }
+
+
+def reference_measures(run: Trace, ref: Trace) -> dict[str, Any]:
+    cmp = compare(run, ref)
+    t, t_ref = _time(run, run.crossed_at), _time(ref, ref.crossed_at)
+    return {
+        "ref_hz": ref.step_hz,
+        "ref_crossed": ref.crossed_at is not None,
+        "arrival_error_s": abs(t - t_ref) if t is not None and t_ref is not None else None,
+        "ref_window_s": cmp.window,
+        "ref_error_mm": None if cmp.position is None else cmp.position * 1e3,
+        "ref_angle_error_deg": None if cmp.angle is None else math.degrees(cmp.angle),
+    }
