@@ -151,6 +151,7 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
 
 def run(args: argparse.Namespace) -> int:
     axes, tasks, identity = plan(args)
+    client = execute.connect(args.scheduler) if args.scheduler else None
     out = Path(args.out)
     results.prepare_folder(out, identity, bool(args.resume))
     keys = [a.key for a in axes]
@@ -181,8 +182,8 @@ def run(args: argparse.Namespace) -> int:
         progress.add(len(rows), execute.cost(_task_of(todo, rows)))
 
     try:
-        if args.scheduler:
-            execute.run_dask(todo, args.scheduler, finished)
+        if client is not None:
+            execute.run_dask(todo, client, finished)
         else:
             execute.run_pool(todo, workers, finished)
     except KeyboardInterrupt:

@@ -53,9 +53,12 @@ def run_pool(tasks: Sequence[Task], workers: int, done: Done) -> None:
     pool.shutdown()
 
 
-def run_dask(tasks: Sequence[Task], address: str, done: Done) -> None:
-    """Hand the tasks to the Dask scheduler at `address` (its workers need swingball
-    installed, and any mesh file the scene names at the same path)."""
+#: How long (s) to try reaching a scheduler before giving up.
+CONNECT_SECONDS = 10.0
+
+
+def connect(address: str) -> Any:
+    """A Dask client of the scheduler at `address` (UserError: no Dask, or no scheduler)."""
     try:
         # Untyped: read as Any (the library has no type information).
         distributed: Any = importlib.import_module("dask.distributed")
@@ -64,12 +67,18 @@ def run_dask(tasks: Sequence[Task], address: str, done: Done) -> None:
             "--scheduler: needs Dask distributed: pip install 'swingball[cluster]'"
         ) from None
     try:
-        client = distributed.Client(address, timeout=30, set_as_default=False)
+        return distributed.Client(address, timeout=CONNECT_SECONDS, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
         raise UserError(f"--scheduler: cannot reach {address} ({exc})") from None
+
+
+def run_dask(tasks: Sequence[Task], client: Any, done: Done) -> None:
+    """Hand the tasks to a Dask cluster through `client` (see `connect`; its workers need
+    swingball installed, and any mesh file the scene names at the same path)."""
+    distributed: Any = importlib.import_module("dask.distributed")
     try:
         futures = [client.submit(run_task, t, pure=False) for t in ordered(tasks)]
-        for future in distributed.as_completed(futures):
+        for future in distributed.as_completed(futures, loop=client.loop):
             done(future.result())
     except BaseException:
         client.cancel(futures)

@@ -156,6 +156,49 @@ def grid_table(table: Table, measure: str) -> list[str]:
     return head
 
 
+@dataclass
+class Panel:
+    """One heat map: the facet's values (of the third and fourth keys), the measure per
+    cell (rows: the first key's values, columns: the second's; NaN: no value), and the
+    (row, column) of each broken run."""
+
+    facet: tuple[float, ...]
+    cells: list[list[float]]
+    broken: list[tuple[int, int]]
+
+
+def panels(table: Table, measure: str) -> tuple[list[float], list[float], list[Panel]]:
+    """The first key's values, the second's ([0] with one key), and the panels."""
+    keys = table.keys
+    ys = table.values(keys[0])
+    xs = table.values(keys[1]) if len(keys) > 1 else [0.0]
+    facets = list(itertools.product(*(table.values(k) for k in keys[2:4])))[:MAX_PANELS]
+    index: dict[tuple[float, ...], dict[str, str]] = {}
+    for r in table.rows:
+        coords = tuple(number(r[k]) or 0.0 for k in keys[:4])
+        index[coords if len(keys) > 1 else (coords[0], 0.0, *coords[1:])] = r
+    out = []
+    for facet in facets:
+        cells = [[math.nan] * len(xs) for _ in ys]
+        broken = []
+        for i, y in enumerate(ys):
+            for j, x in enumerate(xs):
+                run = index.get((y, x, *facet))
+                if run is None:
+                    continue
+                v = number(run[measure])
+                if v is not None:
+                    cells[i][j] = v
+                if run["broken"] == "1":
+                    broken.append((i, j))
+        out.append(Panel(facet, cells, broken))
+    return ys, xs, out
+
+
+#: Cells are labelled with their value while the grid is at most this many a side.
+LABEL_CELLS = 12
+
+
 def picture(table: Table, measure: str, path: Path, title: str) -> None:
     """Heat map(s) of `measure` (see the module docstring), written as PNG."""
     try:
@@ -169,77 +212,68 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
             "the picture needs matplotlib: pip install 'swingball[plot]' (or --no-picture)"
         ) from None
     keys = table.keys
-    x_key = keys[1] if len(keys) > 1 else None
-    y_key = keys[0]
-    ys = table.values(y_key)
-    xs = table.values(x_key) if x_key is not None else [0.0]
-    facet_keys = keys[2:4]
-    facets = list(itertools.product(*(table.values(k) for k in facet_keys)))[:MAX_PANELS]
-    index: dict[tuple[float, ...], dict[str, str]] = {}
-    for r in table.rows:
-        coords = tuple(number(r[k]) or 0.0 for k in keys)
-        index[coords] = r
-    found = [v for r in table.rows if (v := number(r[measure])) is not None and math.isfinite(v)]
+    ys, xs, shown = panels(table, measure)
+    found = [v for p in shown for row in p.cells for v in row if math.isfinite(v)]
     positive = [v for v in found if v > 0.0]
-    if positive and min(found) > 0.0 and max(positive) / min(positive) > 100.0:
-        norm: Any = LogNorm(min(positive), max(positive))
+    log = bool(positive) and max(positive) / min(positive) > 100.0
+    norm: Any
+    if log:
+        norm = LogNorm(min(positive), max(positive), clip=True)
     else:
         lo, hi = (min(found), max(found)) if found else (0.0, 1.0)
         norm = Normalize(lo, hi if hi > lo else lo + 1.0)
-    cols = math.ceil(math.sqrt(len(facets)))
-    rows_n = math.ceil(len(facets) / cols)
+    cols = math.ceil(math.sqrt(len(shown)))
+    rows_n = math.ceil(len(shown) / cols)
     fig, axes = plt.subplots(
         rows_n,
         cols,
-        figsize=(1.2 + 4.2 * cols, 0.9 + 3.4 * rows_n),
+        figsize=(1.6 + 0.55 * max(6, len(xs)) * cols, 1.2 + 0.45 * max(6, len(ys)) * rows_n),
         squeeze=False,
         constrained_layout=True,
     )
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("0.8")
+    cmap = plt.get_cmap("viridis").with_extremes(bad="0.82")
     image = None
-    for n, facet in enumerate(facets):
+    label = len(xs) <= LABEL_CELLS and len(ys) <= LABEL_CELLS
+    for n, panel in enumerate(shown):
         ax = axes[n // cols][n % cols]
-        grid = [[math.nan] * len(xs) for _ in ys]
-        marks = []
-        for i, y in enumerate(ys):
-            for j, x in enumerate(xs):
-                coords = (y, x, *facet) if x_key is not None else (y, *facet)
-                found_row = index.get(coords)
-                if found_row is None:
-                    continue
-                r = found_row
-                v = number(r[measure])
-                if (
-                    v is not None
-                    and math.isfinite(v)
-                    and not (isinstance(norm, LogNorm) and v <= 0)
-                ):
-                    grid[i][j] = v
-                if r["broken"] == "1":
-                    marks.append((j, i))
+        cells = [
+            [max(v, min(positive)) if log and math.isfinite(v) else v for v in row]
+            for row in panel.cells
+        ]
         image = ax.imshow(
-            grid, origin="lower", aspect="auto", cmap=cmap, norm=norm, interpolation="nearest"
+            cells, origin="lower", aspect="auto", cmap=cmap, norm=norm, interpolation="nearest"
         )
-        for j, i in marks:
-            ax.plot([j - 0.45, j + 0.45], [i - 0.45, i + 0.45], color="red", lw=1.5)
-            ax.plot([j - 0.45, j + 0.45], [i + 0.45, i - 0.45], color="red", lw=1.5)
+        if label:
+            for i, row in enumerate(panel.cells):
+                for j, v in enumerate(row):
+                    if math.isfinite(v):
+                        light = norm(cells[i][j]) > 0.6
+                        ax.text(
+                            j, i, f"{v:.2g}", ha="center", va="center", fontsize=7,
+                            color="black" if light else "white",
+                        )  # fmt: skip
+        for i, j in panel.broken:
+            ax.plot([j - 0.42, j + 0.42], [i - 0.42, i + 0.42], color="red", lw=1.6)
+            ax.plot([j - 0.42, j + 0.42], [i + 0.42, i - 0.42], color="red", lw=1.6)
             ax.add_patch(
-                plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.5)
+                plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.6)
             )
         ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
-        ax.set_ylabel(y_key)
-        if x_key is not None:
+        ax.set_ylabel(keys[0])
+        if len(keys) > 1:
             ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], rotation=45)
-            ax.set_xlabel(x_key)
+            ax.set_xlabel(keys[1])
         else:
             ax.set_xticks([])
-        if facet_keys:
-            ax.set_title(", ".join(f"{k}={v:g}" for k, v in zip(facet_keys, facet, strict=True)))
-    for n in range(len(facets), rows_n * cols):
+        if panel.facet:
+            ax.set_title(
+                ", ".join(f"{k}={v:g}" for k, v in zip(keys[2:4], panel.facet, strict=True)),
+                fontsize=9,
+            )
+    for n in range(len(shown), rows_n * cols):
         axes[n // cols][n % cols].axis("off")
     if image is not None:
-        fig.colorbar(image, ax=axes, label=measure, shrink=0.9)
-    fig.suptitle(title + "   (red x: broken)", fontsize=10)
+        fig.colorbar(image, ax=axes, label=measure + (" (log)" if log else ""), shrink=0.9)
+    fig.suptitle(title + "   (red x: broken; grey: no value)", fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)
