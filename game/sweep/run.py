@@ -4,17 +4,22 @@ rate.
 
 A run is `PhysicsSystem.advance` over the whole time with a probe called after every step
 (`PhysicsSystem.probe`), which records the ball's position and the swings' angles and checks
-the step: the deepest overlap of the ball with a board the collision detection finds
-(`checks.depth_into`, boards within reach only), a move of the ball across a board's
-mid-line (`checks.crosses_board`: tunnelling), the step at which the ball first touched the
-last board (crossed), and, in a scene that conserves energy (no ball, every pendulum
-undamped and undriven), the worst departure of the total energy from its start. The live
-plots' sampling is switched off: nothing reads it here.
+the step against every board within reach of the ball: how deep the ball overlaps it (the
+signed distance from the ball's centre to the rounded box, or the collision test's contact
+points for other shapes: `checks.depth_into`), and whether the ball's move crossed the
+board's mid-line (tunnelling, as `checks.crosses_board` tests it). It also notes the step at
+which the ball first touched the last board (crossed) and, in a scene that conserves energy
+(no ball, every pendulum undamped and undriven), the worst departure of the total energy
+from its start. The live plots' sampling is switched off: nothing reads it here.
 
 The reference of a run at r Hz is the same scene at 4r Hz; its every 4th step is at one of
-the run's step times, so the two compare sample for sample with no interpolation. In a task
-whose points differ only in step rate, a run needed twice (60 Hz's reference is the 240 Hz
-point) is run once.
+the run's step times, so the two compare sample for sample with no interpolation. They are
+compared while both balls are on their first run (a respawn starts the trip afresh, at
+another phase of the swings): the worst distance between the balls, the worst difference of
+any swing's angle, and when each first touched the last board. So the reference runs only
+that long - until its first run ends, or the run's did - and costs 4x the run's steps over
+the first run, not over the whole time. In a task whose points differ only in step rate, a
+run needed twice (60 Hz's reference is the 240 Hz point) is run once, in full.
 """
 
 from __future__ import annotations
@@ -29,8 +34,9 @@ import pymunk
 
 from game.config.schema import SceneConfig
 from game.systems.physics import PhysicsSystem
-from game.systems.physics.checks import crosses_line, depth_into
+from game.systems.physics.checks import depth_into
 from game.systems.physics.energy import ball_energy_at, one_swing_energy
+from game.systems.physics.swing import board_vertices
 from game.world import build_world
 from game.world.components import SwingBody
 
@@ -119,17 +125,12 @@ class _Probe:
             self.ball_reach = max(
                 math.hypot(*v) for s in self.ball_shapes for v in _extent(s, self.ball)
             )
-        #: (swing, body, shapes, is pendulum, bounding radius of the board about its centre)
-        self.boards: list[tuple[SwingBody, pymunk.Body, list[pymunk.Shape], bool, float]] = []
+        self.boards: list[_Board] = []
         self.pendulums: list[tuple[SwingBody, pymunk.Body]] = []
         for e, model in zip(world.swings, scene.swings, strict=True):
             s = e.swing
             assert s is not None
-            length, thickness, _ = s.board
-            shapes: list[pymunk.Shape] = list(model.shapes)
-            self.boards.append(
-                (s, model.body, shapes, s.is_pendulum, math.hypot(length, thickness) / 2)
-            )
+            self.boards.append(_Board.of(s, model.body, list(model.shapes)))
             if s.is_pendulum:
                 self.pendulums.append((s, model.body))
         #: Record every `stride`th step (a reference is compared at the run's steps only);
@@ -192,18 +193,19 @@ class _Probe:
         if self.crossed_at is None and stats.runs_finished:
             self.crossed_at = step
         record = step % self.stride == 0
-        angles = [body.angle for _, body in self.pendulums]
-        if record:
-            for recorded, a in zip(self.angles, angles, strict=True):
-                recorded.append(a)
         ball = self.ball
-        if ball is not None:
-            x, y = ball.position
+        if record or (self.checks and ball is not None):
+            angles = [body.angle for _, body in self.pendulums]
             if record:
-                self.xs.append(x)
-                self.ys.append(y)
-            if self.checks:
-                self._check_ball(x, y, angles)
+                for recorded, a in zip(self.angles, angles, strict=True):
+                    recorded.append(a)
+            if ball is not None:
+                x, y = ball.position
+                if record:
+                    self.xs.append(x)
+                    self.ys.append(y)
+                if self.checks:
+                    self._check_ball(x, y, angles)
         if self.conservative:
             worst = abs(self.energy() - self.e0)
             if worst > self.worst:
@@ -215,21 +217,32 @@ class _Probe:
         move = 0.0 if previous is None else math.hypot(x - previous[0], y - previous[1])
         sin, cos = math.sin, math.cos
         k = 0
-        for index, (swing, _, shapes, pendulum, radius) in enumerate(self.boards):
-            if pendulum:
+        r = self.round
+        for index, b in enumerate(self.boards):
+            if b.pendulum:
                 a = angles[k]
                 k += 1
-                mx, my = swing.mount
-                cx, cy = mx + swing.rod_length * sin(a), my - swing.rod_length * cos(a)
-                turn = a + swing.tilt
+                cx, cy = b.x + b.rod * sin(a), b.y - b.rod * cos(a)
+                turn = a + b.tilt
             else:
-                cx, cy = swing.center
-                turn = swing.tilt
-            reach = radius + self.ball_reach + move
-            if (x - cx) ** 2 + (y - cy) ** 2 > reach * reach:
+                cx, cy, turn = b.x, b.y, b.tilt
+            reach = b.radius + self.ball_reach + move
+            dx, dy = x - cx, y - cy
+            if dx * dx + dy * dy > reach * reach:
                 self.touching[index] = 0
                 continue
-            depth = self.depth(x, y, shapes)
+            c, s = cos(turn), sin(turn)
+            lx, ly = dx * c + dy * s, -dx * s + dy * c  # the ball's centre, board frame
+            if r is not None and b.box:
+                # Signed distance to the rounded box: its core box grown by the corner radius.
+                ex, ey = abs(lx) - b.hx, abs(ly) - b.hy
+                if ex <= 0.0 and ey <= 0.0:
+                    distance = max(ex, ey) - b.rc
+                else:
+                    distance = math.hypot(max(ex, 0.0), max(ey, 0.0)) - b.rc
+                depth = r - distance
+            else:
+                depth = depth_into(self.ball_shapes, b.shapes)
             if depth > 0.0:
                 self.touching[index] += 1
                 if depth > self.impact:
@@ -238,15 +251,60 @@ class _Probe:
                     self.sink = depth
             else:
                 self.touching[index] = 0
-            if previous is not None and crosses_line(cx, cy, turn, swing.board[0], *previous, x, y):
-                self.tunnels += 1
+            if previous is not None:
+                px, py = previous[0] - cx, previous[1] - cy
+                ly0 = -px * s + py * c
+                if ly0 * ly < 0.0:  # the move crosses the mid-line's line: within its ends?
+                    lx0 = px * c + py * s
+                    at = lx0 + (lx - lx0) * ly0 / (ly0 - ly)
+                    if abs(at) < b.half_length:
+                        self.tunnels += 1
         self.previous = (x, y)
 
-    def depth(self, x: float, y: float, shapes: list[pymunk.Shape]) -> float:
-        if self.round is not None:
-            r = self.round
-            return max(r - b.point_query((x, y)).distance for b in shapes)
-        return depth_into(self.ball_shapes, shapes)
+
+@dataclass(frozen=True)
+class _Board:
+    """What the checks need of a board, as plain numbers: where it hangs or stands, its
+    size, and (a rounded box) its core box and corner radius."""
+
+    swing: SwingBody
+    body: pymunk.Body
+    shapes: list[pymunk.Shape]
+    pendulum: bool
+    #: The mount (pendulum) or the centre (fixed board), m.
+    x: float
+    y: float
+    rod: float
+    tilt: float
+    half_length: float
+    #: Bounding radius about the board's centre.
+    radius: float
+    box: bool
+    hx: float
+    hy: float
+    rc: float
+
+    @staticmethod
+    def of(s: SwingBody, body: pymunk.Body, shapes: list[pymunk.Shape]) -> _Board:
+        length, thickness, _ = s.board
+        _, rc = board_vertices(length, thickness, s.corner_radius, (0.0, 0.0), 0.0)
+        x, y = s.mount if s.is_pendulum else s.center
+        return _Board(
+            swing=s,
+            body=body,
+            shapes=shapes,
+            pendulum=s.is_pendulum,
+            x=x,
+            y=y,
+            rod=s.rod_length,
+            tilt=s.tilt,
+            half_length=length / 2,
+            radius=math.hypot(length, thickness) / 2,
+            box=s.collider is None,
+            hx=length / 2 - rc,
+            hy=thickness / 2 - rc,
+            rc=rc,
+        )
 
 
 def _extent(shape: pymunk.Shape, body: pymunk.Body) -> list[tuple[float, float]]:
@@ -259,9 +317,20 @@ def _extent(shape: pymunk.Shape, body: pymunk.Body) -> list[tuple[float, float]]
     return [(abs(v.x) + r, abs(v.y) + r) for v in shape.get_vertices()]
 
 
-def run_scene(scene: SceneConfig, seconds: float, stride: int = 1, checks: bool = True) -> Trace:
+#: A run that may stop early checks whether to every this many simulated seconds.
+STOP_CHECK_SECONDS = 0.25
+
+
+def run_scene(
+    scene: SceneConfig,
+    seconds: float,
+    stride: int = 1,
+    checks: bool = True,
+    window: int | None = None,
+) -> Trace:
     """One run of `seconds` simulated, recorded every `stride`th step and (`checks`) checked
-    every step."""
+    every step. With `window` (a reference) it stops once it has `window` steps, or once
+    its first run has ended: a reference is compared over no more."""
     world = build_world(scene)
     physics = PhysicsSystem(world)
     if world.plots is not None:
@@ -270,7 +339,17 @@ def run_scene(scene: SceneConfig, seconds: float, stride: int = 1, checks: bool 
     physics.probe = probe
     steps = round(seconds * world.simulation.step_hz)
     start = time.perf_counter()
-    physics.advance(world, steps)
+    if window is None:
+        physics.advance(world, steps)
+    else:
+        steps = min(steps, window)
+        chunk = max(1, round(STOP_CHECK_SECONDS * world.simulation.step_hz))
+        done = 0
+        while done < steps and probe.first_end is None:
+            n = min(chunk, steps - done)
+            physics.advance(world, n)
+            done += n
+        steps = done
     wall = time.perf_counter() - start
     stats = world.stats
     reasons = physics.respawn_reasons
@@ -315,6 +394,7 @@ def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Compariso
         n = min(n, run.first_end - 1)
     if ref.first_end is not None:
         n = min(n, (ref.first_end - 1) // factor)
+    n = min(n, ref.steps // factor)
     position = None
     if run.xs:
         worst = 0.0
@@ -345,15 +425,20 @@ def run_task(task: Task) -> list[dict[str, Any]]:
     traces: dict[float, Trace] = {}
     grid_rates = {p.scene.simulation.step_hz for p in task.points}
 
-    def trace_at(scene: SceneConfig, step_hz: float) -> Trace:
+    def trace_at(scene: SceneConfig, step_hz: float, of: Trace | None = None) -> Trace:
         if step_hz not in traces:
-            point = step_hz in grid_rates  # else only a reference: its every 4th step kept
-            traces[step_hz] = run_scene(
-                _at_rate(scene, step_hz),
-                task.seconds,
-                stride=1 if point else REFERENCE_FACTOR,
-                checks=point,
-            )
+            if step_hz in grid_rates:
+                traces[step_hz] = run_scene(_at_rate(scene, step_hz), task.seconds)
+            else:  # only a reference (of `of`): its every 4th step, over the compared time
+                assert of is not None
+                first = of.steps if of.first_end is None else of.first_end
+                traces[step_hz] = run_scene(
+                    _at_rate(scene, step_hz),
+                    task.seconds,
+                    stride=REFERENCE_FACTOR,
+                    checks=False,
+                    window=REFERENCE_FACTOR * first,
+                )
         return traces[step_hz]
 
     rows = []
@@ -364,7 +449,7 @@ def run_task(task: Task) -> list[dict[str, Any]]:
         row["run"] = point.index
         row["broken"] = broken(run, task)
         if task.reference:
-            ref = trace_at(point.scene, REFERENCE_FACTOR * hz)
+            ref = trace_at(point.scene, REFERENCE_FACTOR * hz, of=run)
             row.update(reference_measures(run, ref))
         rows.append(row)
     return rows
@@ -405,9 +490,17 @@ def measures(run: Trace, seconds: float) -> dict[str, Any]:
     }
 
 
+def _first_run(trace: Trace) -> int | None:
+    """The step the ball crossed at in the first run (None: it did not)."""
+    crossed = trace.crossed_at
+    if crossed is None or (trace.first_end is not None and crossed >= trace.first_end):
+        return None
+    return crossed
+
+
 def reference_measures(run: Trace, ref: Trace) -> dict[str, Any]:
     cmp = compare(run, ref)
-    t, t_ref = _time(run, run.crossed_at), _time(ref, ref.crossed_at)
+    t, t_ref = _time(run, _first_run(run)), _time(ref, _first_run(ref))
     return {
         "ref_hz": ref.step_hz,
         "ref_crossed": ref.crossed_at is not None,
