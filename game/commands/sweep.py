@@ -154,6 +154,18 @@ def run(args: argparse.Namespace) -> int:
     client = execute.connect(args.scheduler) if args.scheduler else None
     out = Path(args.out)
     results.prepare_folder(out, identity, bool(args.resume))
+    with results.hold(out):
+        return _sweep(args, axes, tasks, identity, client, out)
+
+
+def _sweep(
+    args: argparse.Namespace,
+    axes: list[grid.Axis],
+    tasks: list[Task],
+    identity: dict[str, Any],
+    client: Any,
+    out: Path,
+) -> int:
     keys = [a.key for a in axes]
     header = results.columns(keys)
     values = grid.points(axes)

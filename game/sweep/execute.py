@@ -5,8 +5,9 @@ order they finish; the rows are the same wherever a task ran.
 
 from __future__ import annotations
 
-import concurrent.futures
 import importlib
+import multiprocessing
+import signal
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -36,21 +37,20 @@ def run_here(tasks: Sequence[Task], done: Done) -> None:
         done(run_task(task))
 
 
+def _ignore_interrupt() -> None:
+    """A worker leaves Ctrl-C to the parent, which ends the pool (no worker tracebacks)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def run_pool(tasks: Sequence[Task], workers: int, done: Done) -> None:
-    """A process pool of `workers`; on an interruption the queued tasks are dropped and
-    the running ones abandoned (what finished is already written)."""
+    """A process pool of `workers`, fed one task at a time; on an interruption (or any
+    error) the pool is terminated: the running tasks are dropped, what finished is written."""
     if workers <= 1 or len(tasks) <= 1:
         run_here(tasks, done)
         return
-    pool = concurrent.futures.ProcessPoolExecutor(max_workers=min(workers, len(tasks)))
-    try:
-        futures = [pool.submit(run_task, t) for t in ordered(tasks)]
-        for future in concurrent.futures.as_completed(futures):
-            done(future.result())
-    except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown()
+    with multiprocessing.Pool(min(workers, len(tasks)), initializer=_ignore_interrupt) as pool:
+        for rows in pool.imap_unordered(run_task, ordered(tasks), chunksize=1):
+            done(rows)
 
 
 #: How long (s) to try reaching a scheduler before giving up.

@@ -17,7 +17,7 @@ import math
 import os
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from game.config.writer import atomic_write
 from game.errors import UserError
@@ -28,6 +28,7 @@ CSV_NAME, MANIFEST_NAME, SUMMARY_NAME, PICTURE_NAME = (
     "sweep.md",
     "sweep.png",
 )
+LOCK_NAME = ".sweep.lock"
 
 #: Result columns after `run` and the varied keys, in order.
 MEASURES = (
@@ -133,6 +134,22 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
     except OSError as exc:
         raise UserError(f"--out: cannot create {out} ({exc.strerror})") from None
     atomic_write(path, json.dumps(identity, indent=2) + "\n")
+
+
+def hold(out: Path) -> IO[str]:
+    """An exclusive lock on the folder for as long as the returned file stays open: two
+    sweeps writing the same CSV at once would interleave rows (UserError if one is)."""
+    handle = (out / LOCK_NAME).open("w", encoding="utf-8")
+    try:
+        import fcntl
+    except ImportError:  # Windows: no advisory locks; the user keeps sweeps apart
+        return handle
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        handle.close()
+        raise UserError(f"--out: another sweep is writing to {out} now") from None
+    return handle
 
 
 def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:

@@ -71,3 +71,16 @@ def test_resume_refuses_another_sweep_and_a_fresh_sweep_an_old_folder(tmp_path: 
     nothing = sweep(*GRID, "--out", str(tmp_path / "none"), "--resume")
     assert nothing.code == 2
     only_message(nothing.stderr, "holds no sweep")
+
+
+def test_two_sweeps_never_write_one_folder_at_once(tmp_path: Path) -> None:
+    from game.sweep import results
+
+    out = tmp_path / "out"
+    assert sweep(*GRID, "--out", str(out)).code == 0
+    before = (out / "sweep.csv").read_bytes()
+    with results.hold(out):
+        busy = sweep(*GRID, "--out", str(out), "--resume")
+    assert busy.code == 2
+    only_message(busy.stderr, "another sweep is writing to", str(out))
+    assert (out / "sweep.csv").read_bytes() == before
