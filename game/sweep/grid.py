@@ -51,15 +51,6 @@ class Axis:
     def integer(self) -> bool:
         return self.param.kind is Kind.INTEGER
 
-    @property
-    def log(self) -> bool:
-        """Whether the values are spread in log (a ratio between neighbours, not a step)."""
-        v = self.values
-        if len(v) < 3 or min(v) <= 0.0:
-            return False
-        ratios = [b / a for a, b in itertools.pairwise(v)]
-        return max(ratios) - min(ratios) < 1e-9 * max(ratios) and ratios[0] != 1.0
-
 
 def parse_vary(text: str, scene: SceneConfig) -> Axis:
     """One `--vary KEY=SPEC`; UserError naming the key and what is allowed."""

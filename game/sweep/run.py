@@ -380,6 +380,8 @@ def run_scene(
 class Comparison:
     """A run against its reference, over the time both are still on their first run."""
 
+    #: The run's steps compared, and the time they span (s).
+    steps: int
     window: float
     #: Worst distance between the two balls (m); None without a ball.
     position: float | None
@@ -413,7 +415,7 @@ def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Compariso
                 if not d <= worst:
                     worst = d
         angle = worst
-    return Comparison(n / run.step_hz, position, angle)
+    return Comparison(n, n / run.step_hz, position, angle)
 
 
 def _at_rate(scene: SceneConfig, step_hz: float) -> SceneConfig:
@@ -490,20 +492,20 @@ def measures(run: Trace, seconds: float) -> dict[str, Any]:
     }
 
 
-def _first_run(trace: Trace) -> int | None:
-    """The step the ball crossed at in the first run (None: it did not)."""
-    crossed = trace.crossed_at
-    if crossed is None or (trace.first_end is not None and crossed >= trace.first_end):
-        return None
-    return crossed
+def _within(step: int | None, last: int) -> int | None:
+    return step if step is not None and step <= last else None
 
 
 def reference_measures(run: Trace, ref: Trace) -> dict[str, Any]:
+    """The comparison, and the crossings of both within the compared time (a reference run
+    for longer would add none: it is compared only while both are on their first trip)."""
     cmp = compare(run, ref)
-    t, t_ref = _time(run, _first_run(run)), _time(ref, _first_run(ref))
+    mine = _within(run.crossed_at, cmp.steps)
+    theirs = _within(ref.crossed_at, REFERENCE_FACTOR * cmp.steps)
+    t, t_ref = _time(run, mine), _time(ref, theirs)
     return {
         "ref_hz": ref.step_hz,
-        "ref_crossed": ref.crossed_at is not None,
+        "ref_crossed": theirs is not None,
         "arrival_error_s": abs(t - t_ref) if t is not None and t_ref is not None else None,
         "ref_window_s": cmp.window,
         "ref_error_mm": None if cmp.position is None else cmp.position * 1e3,

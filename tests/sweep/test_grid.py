@@ -29,7 +29,7 @@ def test_linear_log_and_list_specs(scene) -> None:
     )
     log = grid.parse_vary("simulation.step_hz=60:960:5:log", scene)
     assert log.values == pytest.approx((60.0, 120.0, 240.0, 480.0, 960.0), rel=1e-12)
-    assert log.values[-1] == 960.0 and log.log
+    assert log.values[-1] == 960.0
     assert grid.parse_vary("ball.mass=0.1, 0.5,2", scene).values == (0.1, 0.5, 2.0)
     # A whole-number key: the range's values rounded, repeats dropped.
     assert grid.parse_vary("simulation.iterations=5:10:4", scene).values == (5.0, 7.0, 8.0, 10.0)
