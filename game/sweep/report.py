@@ -141,9 +141,7 @@ def grid_table(table: Table, measure: str) -> list[str]:
     over = " (worst over " + ", ".join(keys[2:]) + ")" if len(keys) > 2 else ""
     head = [f"{measure}{over}; x: broken", ""]
     if len(keys) > 1:
-        head.append(
-            f"| {keys[0]} \\ {keys[1]} | " + " | ".join(_fmt(b, "g") for b in second) + " |"
-        )
+        head.append(f"| {keys[0]} \\ {keys[1]} | " + " | ".join(_fmt(b) for b in second) + " |")
     else:
         head.append(f"| {keys[0]} | {measure} |")
     head.append("|---|" + "---|" * len(second))
@@ -152,7 +150,7 @@ def grid_table(table: Table, measure: str) -> list[str]:
         for b in second:
             v, bad = cells.get((a, b), (None, False))
             row.append(_fmt(v) + (" x" if bad else ""))
-        head.append(f"| {_fmt(a, 'g')} | " + " | ".join(row) + " |")
+        head.append(f"| {_fmt(a)} | " + " | ".join(row) + " |")
     return head
 
 
@@ -258,16 +256,16 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
             ax.add_patch(
                 plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.6)
             )
-        ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
+        ax.set_yticks(range(len(ys)), [f"{y:.3g}" for y in ys])
         ax.set_ylabel(keys[0])
         if len(keys) > 1:
-            ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs], rotation=45)
+            ax.set_xticks(range(len(xs)), [f"{x:.3g}" for x in xs], rotation=45)
             ax.set_xlabel(keys[1])
         else:
             ax.set_xticks([])
         if panel.facet:
             ax.set_title(
-                ", ".join(f"{k}={v:g}" for k, v in zip(keys[2:4], panel.facet, strict=True)),
+                ", ".join(f"{k}={v:.3g}" for k, v in zip(keys[2:4], panel.facet, strict=True)),
                 fontsize=9,
             )
     for n in range(len(shown), rows_n * cols):

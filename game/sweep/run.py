@@ -93,6 +93,9 @@ class Trace:
     #: Worst |E - E0| / (E0 - E_rest); None where the scene does not conserve energy.
     energy_drift: float | None = None
     invalid: bool = False
+    #: The ball's highest speed before the speed cap, and the cap (m/s); None: no ball.
+    top_speed: float | None = None
+    speed_cap: float | None = None
     wall: float = 0.0
 
 
@@ -371,6 +374,8 @@ def run_scene(
         invalid="invalid" in reasons,
         wall=wall,
     )
+    if world.ball is not None:
+        trace.top_speed, trace.speed_cap = stats.max_ball_speed, physics.speed_limit
     if probe.conservative and probe.scale > 0.0:
         trace.energy_drift = probe.worst / probe.scale
     return trace
@@ -487,6 +492,8 @@ def measures(run: Trace, seconds: float) -> dict[str, Any]:
         "sink_um": run.sink * 1e6,
         "impact_mm": run.impact * 1e3,
         "tunnels": run.tunnels,
+        "top_speed_m_s": run.top_speed,
+        "speed_cap_m_s": run.speed_cap,
         "invalid": run.invalid,
         "wall_s": run.wall,
     }

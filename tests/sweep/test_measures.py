@@ -163,3 +163,13 @@ def test_a_step_rate_task_shares_its_runs() -> None:
     assert [r["ref_hz"] for r in rows] == [240.0, 960.0]
     keep = [k for k in rows[0] if k != "wall_s"]
     assert {k: rows[0][k] for k in keep} == {k: alone[0][k] for k in keep}
+
+
+def test_speed_cap_is_the_pass_through_limit() -> None:
+    """speed_safety (0.5) x (r + t/2) / dt: 0.5 x (0.02 + 0.005) x 60 = 0.75 m/s; the ball
+    launched at 15 m/s is held under it, and gravity takes it past between two caps."""
+    trace = run_scene(thin_board_shot(), 0.5)
+    assert trace.speed_cap == pytest.approx(0.75, rel=1e-12)
+    assert trace.top_speed is not None
+    assert trace.speed_cap < trace.top_speed <= trace.speed_cap + 9.81 / 60 + 1e-9
+    assert run_scene(free_swing(240.0, 30.0), 0.1).speed_cap is None
