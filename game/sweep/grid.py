@@ -147,6 +147,11 @@ def _number(key: str, word: str) -> float:
     return value
 
 
+def _tidy(value: float) -> float:
+    """A spaced value to 12 significant digits: 0.1, not 0.10000000000000002."""
+    return float(f"{value:.12g}")
+
+
 def _values(key: str, spec: str, p: Param, component: int | None) -> tuple[float, ...]:
     if ":" in spec:
         parts = spec.split(":")
@@ -167,11 +172,11 @@ def _values(key: str, spec: str, p: Param, component: int | None) -> tuple[float
         if n == 1:
             values = [lo]
         elif log:
-            values = [lo * (hi / lo) ** (k / (n - 1)) for k in range(n)]
-            values[-1] = hi
+            a, b = math.log10(lo), math.log10(hi)
+            values = [_tidy(10.0 ** (a + (b - a) * k / (n - 1))) for k in range(n)]
         else:
-            values = [lo + (hi - lo) * k / (n - 1) for k in range(n)]
-            values[-1] = hi
+            values = [_tidy(lo + (hi - lo) * k / (n - 1)) for k in range(n)]
+        values[0], values[-1] = lo, hi
     else:
         values = [_number(key, w.strip()) for w in spec.split(",")]
     if p.kind is Kind.INTEGER:
