@@ -95,6 +95,7 @@ def summary(table: Table, measure: str, note: str) -> str:
         "impact_mm",
         "arrival_error_s",
         "ref_error_mm",
+        "ref_rms_error_mm",
         "ref_angle_error_deg",
         "wall_s",
     ):

@@ -52,6 +52,8 @@ MEASURES = (
     "arrival_error_s",
     "ref_window_s",
     "ref_error_mm",
+    "ref_error_at_s",
+    "ref_rms_error_mm",
     "ref_angle_error_deg",
     "wall_s",
 )
@@ -66,6 +68,7 @@ PLOTTABLE = (
     "top_speed_m_s",
     "arrival_error_s",
     "ref_error_mm",
+    "ref_rms_error_mm",
     "ref_angle_error_deg",
     "wall_s",
 )

@@ -388,8 +388,11 @@ class Comparison:
     #: The run's steps compared, and the time they span (s).
     steps: int
     window: float
-    #: Worst distance between the two balls (m); None without a ball.
+    #: Worst distance between the two balls (m), and when (s); None without a ball.
     position: float | None
+    position_at: float | None
+    #: Root mean square of that distance over the window (m).
+    position_rms: float | None
     #: Worst difference of any pendulum's angle (rad); None without pendulums.
     angle: float | None
 
@@ -402,15 +405,18 @@ def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Compariso
     if ref.first_end is not None:
         n = min(n, (ref.first_end - 1) // factor)
     n = min(n, ref.steps // factor)
-    position = None
+    position, at, rms = None, None, None
     if run.xs:
-        worst = 0.0
+        worst, squares = 0.0, 0.0
         for k in range(n):
             j = factor * (k + 1) // ref.stride - 1
-            d = math.hypot(run.xs[k] - ref.xs[j], run.ys[k] - ref.ys[j])
+            dx, dy = run.xs[k] - ref.xs[j], run.ys[k] - ref.ys[j]
+            squares += dx * dx + dy * dy
+            d = math.sqrt(dx * dx + dy * dy)
             if not d <= worst:  # NaN counts as worst
-                worst = d
+                worst, at = d, (k + 1) / run.step_hz
         position = worst
+        rms = math.sqrt(squares / n) if n else 0.0
     angle = None
     if run.angles:
         worst = 0.0
@@ -420,7 +426,7 @@ def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Compariso
                 if not d <= worst:
                     worst = d
         angle = worst
-    return Comparison(n, n / run.step_hz, position, angle)
+    return Comparison(n, n / run.step_hz, position, at, rms, angle)
 
 
 def _at_rate(scene: SceneConfig, step_hz: float) -> SceneConfig:
@@ -516,5 +522,7 @@ def reference_measures(run: Trace, ref: Trace) -> dict[str, Any]:
         "arrival_error_s": abs(t - t_ref) if t is not None and t_ref is not None else None,
         "ref_window_s": cmp.window,
         "ref_error_mm": None if cmp.position is None else cmp.position * 1e3,
+        "ref_error_at_s": cmp.position_at,
+        "ref_rms_error_mm": None if cmp.position_rms is None else cmp.position_rms * 1e3,
         "ref_angle_error_deg": None if cmp.angle is None else math.degrees(cmp.angle),
     }

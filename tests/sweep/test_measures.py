@@ -173,3 +173,21 @@ def test_speed_cap_is_the_pass_through_limit() -> None:
     assert trace.top_speed is not None
     assert trace.speed_cap < trace.top_speed <= trace.speed_cap + 9.81 / 60 + 1e-9
     assert run_scene(free_swing(240.0, 30.0), 0.1).speed_cap is None
+
+
+def test_compare_worst_when_and_rms_on_known_paths() -> None:
+    """Run samples k = 0..9 at 10 Hz against a 40 Hz reference kept every 4th step: a ball
+    3 mm off throughout except 40 mm off at the run's 5th step."""
+    from array import array
+
+    from game.sweep.run import Trace
+
+    run = Trace(10.0, 10, array("d", [0.0] * 10), array("d", [0.0] * 10), [])
+    off = [0.003] * 10
+    off[4] = 0.04
+    ref = Trace(40.0, 40, array("d", off), array("d", [0.0] * 10), [], stride=4)
+    cmp = compare(run, ref)
+    assert cmp.steps == 10 and cmp.window == 1.0
+    assert cmp.position == 0.04 and cmp.position_at == 0.5
+    assert cmp.position_rms == pytest.approx(math.sqrt((9 * 0.003**2 + 0.04**2) / 10))
+    assert cmp.angle is None
