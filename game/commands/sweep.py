@@ -131,10 +131,10 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
     reference = not args.no_reference
     groups: dict[tuple[float, ...], list[Point]] = defaultdict(list)
     keys = [a.key for a in axes]
+    checker = grid.Checker(scene, axes, source)
     for index, values in enumerate(grid.points(axes)):
-        point_scene = grid.checked_scene(
-            grid.apply(scene, axes, values), source, grid.label(axes, values)
-        )
+        checker.check(values)
+        point_scene = grid.apply(scene, axes, values)
         others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
         groups[others].append(Point(index, point_scene))
     tasks = [Task(tuple(g), seconds, reference, sink_limit, energy_limit) for g in groups.values()]
@@ -181,6 +181,7 @@ def _sweep(
     workers = args.workers or os.cpu_count() or 1
     load_before = _load()
     started = time.perf_counter()
+    cost_of = {t.points[0].index: execute.cost(t) for t in todo}
     stream = results.Stream(out / results.CSV_NAME, header)
     progress = execute.Progress(total, sum(execute.cost(t) for t in todo), len(done))
 
@@ -191,7 +192,7 @@ def _sweep(
             cells += [results.cell(row.get(m)) for m in results.MEASURES]
             stream.write(cells)
             done[index] = cells
-        progress.add(len(rows), execute.cost(_task_of(todo, rows)))
+        progress.add(len(rows), cost_of[int(rows[0]["run"])])
 
     try:
         if client is not None:
@@ -236,11 +237,6 @@ def _sweep(
         )
     print(f"sweep: {total} runs in {out}; {took:.1f} s wall", file=sys.stderr)
     return 0
-
-
-def _task_of(tasks: list[Task], rows: list[dict[str, Any]]) -> Task:
-    first = int(rows[0]["run"])
-    return next(t for t in tasks if any(p.index == first for p in t.points))
 
 
 def _load() -> str:

@@ -254,5 +254,27 @@ def checked_scene(scene: SceneConfig, source: Path, label: str) -> SceneConfig:
         ) from None
 
 
+class Checker:
+    """Every point's scene read back by the loader, once per distinct combination of the
+    values that land in one table (the loader's rules across keys are within a table: a
+    swing's corner radius against its thickness), so a grid of step rate x ball mass loads
+    one scene per mass, not per point."""
+
+    def __init__(self, scene: SceneConfig, axes: list[Axis], source: Path) -> None:
+        self.scene, self.axes, self.source = scene, axes, source
+        owners = dict.fromkeys(a.owner for a in axes)
+        self.tables = [[i for i, a in enumerate(axes) if a.owner == o] for o in owners]
+        self.seen: set[tuple[int, tuple[float, ...]]] = set()
+
+    def check(self, values: tuple[float, ...]) -> None:
+        for n, members in enumerate(self.tables):
+            key = (n, tuple(values[i] for i in members))
+            if key in self.seen:
+                continue
+            part = [self.axes[i] for i in members]
+            checked_scene(apply(self.scene, part, key[1]), self.source, label(self.axes, values))
+            self.seen.add(key)
+
+
 def label(axes: list[Axis], values: tuple[float, ...]) -> str:
     return ", ".join(f"{a.key}={v:g}" for a, v in zip(axes, values, strict=True))

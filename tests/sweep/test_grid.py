@@ -114,6 +114,17 @@ def test_a_point_the_loader_refuses_is_refused(tmp_path: Path) -> None:
     assert not out.exists()
 
 
+def test_a_combination_of_two_keys_the_loader_refuses_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    outcome = sweep(
+        "--vary", "swing[1].corner_radius=0.01,0.03", "--vary", "swing[1].board[1]=0.04,0.1",
+        "--seconds", "1", "--out", str(out),
+    )  # fmt: skip
+    assert outcome.code == 2
+    only_message(outcome.stderr, "swing[1].corner_radius=0.03, swing[1].board[1]=0.04", "0.02 m")
+    assert not out.exists()
+
+
 def test_too_many_runs_need_yes(tmp_path: Path) -> None:
     out = tmp_path / "out"
     args = ("--vary", "ball.mass=0.1:1:10", "--vary", "ball.radius=0.03:0.06:10")
