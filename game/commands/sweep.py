@@ -75,8 +75,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--measure",
         choices=results.PLOTTABLE,
-        default="ref_error_mm",
-        help="what the picture and the summary's grid show (default ref_error_mm)",
+        default="ref_rms_error_mm",
+        help="what the picture and the summary's grid show (default ref_rms_error_mm)",
     )
     parser.add_argument(
         "--no-reference",
