@@ -1,0 +1,1 @@
+"""`swingball sweep`: a scene over a grid of parameters, headless; see docs/sweep.md."""

@@ -34,7 +34,7 @@ import pymunk
 
 from game.config.schema import SceneConfig
 from game.systems.physics import PhysicsSystem
-from game.systems.physics.checks import depth_into
+from game.systems.physics.checks import crosses_line, depth_into
 from game.systems.physics.energy import ball_energy_at, one_swing_energy
 from game.systems.physics.swing import board_vertices
 from game.world import build_world
@@ -254,14 +254,8 @@ class _Probe:
                     self.sink = depth
             else:
                 self.touching[index] = 0
-            if previous is not None:
-                px, py = previous[0] - cx, previous[1] - cy
-                ly0 = -px * s + py * c
-                if ly0 * ly < 0.0:  # the move crosses the mid-line's line: within its ends?
-                    lx0 = px * c + py * s
-                    at = lx0 + (lx - lx0) * ly0 / (ly0 - ly)
-                    if abs(at) < b.half_length:
-                        self.tunnels += 1
+            if previous is not None and crosses_line(cx, cy, turn, b.length, *previous, x, y):
+                self.tunnels += 1
         self.previous = (x, y)
 
 
@@ -279,7 +273,7 @@ class _Board:
     y: float
     rod: float
     tilt: float
-    half_length: float
+    length: float
     #: Bounding radius about the board's centre.
     radius: float
     box: bool
@@ -301,7 +295,7 @@ class _Board:
             y=y,
             rod=s.rod_length,
             tilt=s.tilt,
-            half_length=length / 2,
+            length=length,
             radius=math.hypot(length, thickness) / 2,
             box=s.collider is None,
             hx=length / 2 - rc,
