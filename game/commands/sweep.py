@@ -13,6 +13,7 @@ At the end: DIR/sweep.md (summary) and DIR/sweep.png (the --measure over the gri
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import math
 import os
 import sys
@@ -118,6 +119,10 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
         raise UserError(f"--workers: found {args.workers}, expected 1 or more")
     if args.max_runs < 1:
         raise UserError(f"--max-runs: found {args.max_runs}, expected 1 or more")
+    if not args.no_picture and importlib.util.find_spec("matplotlib") is None:
+        raise UserError(
+            "the picture needs matplotlib: pip install 'swingball[plot]', or give --no-picture"
+        )
     source = Path(args.config).expanduser().resolve()
     scene = load_scene(source)
     axes = [grid.parse_vary(v, scene) for v in args.vary]
@@ -212,7 +217,12 @@ def _sweep(
     took = time.perf_counter() - started
     results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
     table = report.read_table(out, keys)
-    where = f"Dask scheduler {args.scheduler}" if args.scheduler else f"{workers} processes"
+    used = max(1, min(workers, len(todo)))
+    where = (
+        f"Dask scheduler {args.scheduler}"
+        if args.scheduler
+        else ("1 process" if used == 1 else f"{used} processes")
+    )
     varied = "; ".join(f"{a.key} = " + ", ".join(f"{v:g}" for v in a.values) for a in axes)
     note = (
         f"Scene {Path(args.config).name}, {identity['seconds']:g} s simulated per run; "

@@ -164,3 +164,19 @@ def test_parse_errors_are_user_errors(scene) -> None:
     with pytest.raises(UserError):
         grid.parse_vary("ball.mass=1:1e400:3", scene)
     assert math.isfinite(grid.parse_vary("ball.mass=1:2:3", scene).values[1])
+
+
+def test_no_matplotlib_is_refused_before_anything_runs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name, *a: None if name == "matplotlib" else real(name)
+    )
+    out = tmp_path / "out"
+    outcome = sweep("--vary", "ball.mass=1,2", "--seconds", "1", "--out", str(out))
+    assert outcome.code == 2
+    only_message(outcome.stderr, "swingball[plot]", "--no-picture")
+    assert not out.exists()
