@@ -196,11 +196,13 @@ def _source(cfg: SceneConfig) -> dict[str, Any]:
 
 def _held(swing: SwingConfig) -> SwingConfig:
     """The swing with its corner radius at most half its board's thickness as written (the
-    loader's rule across the two keys, which rounding each on its own could break)."""
+    loader's rule across the two keys, which rounding each on its own could break). A swing
+    that breaks the rule before rounding is written as it is, for the loader to refuse."""
     from dataclasses import replace
 
     half = PARAMS["swing.board"].written(swing.board[1]) / 2
-    if PARAMS["swing.corner_radius"].written(swing.corner_radius) > half:
+    held = swing.corner_radius <= swing.board[1] / 2
+    if held and PARAMS["swing.corner_radius"].written(swing.corner_radius) > half:
         return replace(swing, corner_radius=half)
     return swing
 

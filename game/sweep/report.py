@@ -1,0 +1,278 @@
+"""A finished sweep read back from its CSV: the Markdown summary and the picture.
+
+The picture is a heat map of one measure over the first two varied keys (a strip for one
+key), small multiples over the values of a third and fourth; a broken run's cell is crossed
+out and framed in red, a cell without a value (no reference crossing to time, say) is grey.
+A measure spanning more than two decades is coloured on a log scale.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from game.errors import UserError
+from game.sweep.results import CSV_NAME, number
+
+#: Small multiples shown at most (a third and fourth key's combinations).
+MAX_PANELS = 36
+
+
+@dataclass
+class Table:
+    """A sweep's rows as read back: the varied keys and, per run, every column's text."""
+
+    keys: list[str]
+    header: list[str]
+    rows: list[dict[str, str]]
+
+    def values(self, key: str) -> list[float]:
+        """The distinct values of a varied key, in grid order."""
+        seen: dict[float, None] = {}
+        for r in self.rows:
+            v = number(r[key])
+            if v is not None:
+                seen[v] = None
+        return list(seen)
+
+    def measure(self, row: dict[str, str], name: str) -> float | None:
+        return number(row[name])
+
+
+def read_table(out: Path, keys: list[str]) -> Table:
+    with (out / CSV_NAME).open(newline="", encoding="utf-8") as handle:
+        reader = csv.DictReader(handle)
+        header = list(reader.fieldnames or [])
+        rows = list(reader)
+    return Table(keys, header, rows)
+
+
+def _fmt(value: float | None, spec: str = ".3g") -> str:
+    if value is None:
+        return "-"
+    if math.isnan(value):
+        return "NaN"
+    return format(value, spec)
+
+
+def _stats(values: list[float]) -> str:
+    if not values:
+        return "-"
+    values = sorted(values)
+    median = values[len(values) // 2]
+    return f"{_fmt(values[0])} / {_fmt(median)} / {_fmt(values[-1])}"
+
+
+def summary(table: Table, measure: str, note: str) -> str:
+    """The Markdown summary: what ran, how many crossed and broke, each measure's range,
+    the chosen measure over the first two keys (worst over the others), the worst runs."""
+    rows = table.rows
+    n = len(rows)
+    broken = [r for r in rows if r["broken"] == "1"]
+    crossed = sum(r["crossed"] == "1" for r in rows)
+    tunnels = sum(int(r["tunnels"]) for r in rows)
+    invalid = sum(r["invalid"] == "1" for r in rows)
+    lines = [
+        "# Sweep",
+        "",
+        note,
+        "",
+        f"{n} runs; the ball crossed in {crossed}; {len(broken)} broken "
+        f"({sum(int(r['tunnels']) > 0 for r in rows)} with tunnelling, {tunnels} events in "
+        f"all; {invalid} gone NaN).",
+        "",
+        "| measure | best / median / worst |",
+        "|---|---|",
+    ]
+    for name in (
+        "cross_time_s",
+        "energy_drift",
+        "sink_um",
+        "impact_mm",
+        "arrival_error_s",
+        "ref_error_mm",
+        "ref_rms_error_mm",
+        "ref_angle_error_deg",
+        "wall_s",
+    ):
+        found = [v for r in rows if (v := number(r[name])) is not None]
+        if found:
+            lines.append(f"| {name} | {_stats(found)} |")
+    lines += ["", *grid_table(table, measure)]
+    if broken:
+        lines += ["", "Broken runs (first 20):", ""]
+        lines += [
+            "| run | " + " | ".join(table.keys) + " | why |",
+            "|---|" + "---|" * (len(table.keys) + 1),
+        ]
+        for r in broken[:20]:
+            why = []
+            if r["invalid"] == "1":
+                why.append("NaN")
+            if int(r["tunnels"]):
+                why.append(f"{r['tunnels']} tunnelling")
+            if number(r["sink_um"]) is not None:
+                why.append(f"sink {_fmt(number(r['sink_um']))} um")
+            if r["energy_drift"]:
+                why.append(f"energy drift {_fmt(number(r['energy_drift']))}")
+            cells = [_fmt(number(r[k]), "g") for k in table.keys]
+            lines.append(f"| {r['run']} | " + " | ".join(cells) + f" | {', '.join(why)} |")
+    return "\n".join(lines) + "\n"
+
+
+def grid_table(table: Table, measure: str) -> list[str]:
+    """The measure over the first key (rows) and second (columns), worst over the rest;
+    a broken cell is marked x."""
+    keys = table.keys
+    first = table.values(keys[0])
+    second = table.values(keys[1]) if len(keys) > 1 else [None]
+    cells: dict[tuple[float, float | None], tuple[float | None, bool]] = {}
+    for r in table.rows:
+        a = number(r[keys[0]])
+        b = number(r[keys[1]]) if len(keys) > 1 else None
+        assert a is not None
+        v = number(r[measure])
+        old, bad = cells.get((a, b), (None, False))
+        worst = v if old is None else (old if v is None else max(old, v))
+        cells[(a, b)] = (worst, bad or r["broken"] == "1")
+    over = " (worst over " + ", ".join(keys[2:]) + ")" if len(keys) > 2 else ""
+    head = [f"{measure}{over}; x: broken", ""]
+    if len(keys) > 1:
+        head.append(f"| {keys[0]} \\ {keys[1]} | " + " | ".join(_fmt(b) for b in second) + " |")
+    else:
+        head.append(f"| {keys[0]} | {measure} |")
+    head.append("|---|" + "---|" * len(second))
+    for a in first:
+        row = []
+        for b in second:
+            v, bad = cells.get((a, b), (None, False))
+            row.append(_fmt(v) + (" x" if bad else ""))
+        head.append(f"| {_fmt(a)} | " + " | ".join(row) + " |")
+    return head
+
+
+@dataclass
+class Panel:
+    """One heat map: the facet's values (of the third and fourth keys), the measure per
+    cell (rows: the first key's values, columns: the second's; NaN: no value), and the
+    (row, column) of each broken run."""
+
+    facet: tuple[float, ...]
+    cells: list[list[float]]
+    broken: list[tuple[int, int]]
+
+
+def panels(table: Table, measure: str) -> tuple[list[float], list[float], list[Panel]]:
+    """The first key's values, the second's ([0] with one key), and the panels."""
+    keys = table.keys
+    ys = table.values(keys[0])
+    xs = table.values(keys[1]) if len(keys) > 1 else [0.0]
+    facets = list(itertools.product(*(table.values(k) for k in keys[2:4])))[:MAX_PANELS]
+    index: dict[tuple[float, ...], dict[str, str]] = {}
+    for r in table.rows:
+        coords = tuple(number(r[k]) or 0.0 for k in keys[:4])
+        index[coords if len(keys) > 1 else (coords[0], 0.0, *coords[1:])] = r
+    out = []
+    for facet in facets:
+        cells = [[math.nan] * len(xs) for _ in ys]
+        broken = []
+        for i, y in enumerate(ys):
+            for j, x in enumerate(xs):
+                run = index.get((y, x, *facet))
+                if run is None:
+                    continue
+                v = number(run[measure])
+                if v is not None:
+                    cells[i][j] = v
+                if run["broken"] == "1":
+                    broken.append((i, j))
+        out.append(Panel(facet, cells, broken))
+    return ys, xs, out
+
+
+#: Cells are labelled with their value while the grid is at most this many a side.
+LABEL_CELLS = 12
+
+
+def picture(table: Table, measure: str, path: Path, title: str) -> None:
+    """Heat map(s) of `measure` (see the module docstring), written as PNG."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.colors import LogNorm, Normalize
+    except ImportError:
+        raise UserError(
+            "the picture needs matplotlib: pip install 'swingball[plot]' (or --no-picture)"
+        ) from None
+    keys = table.keys
+    ys, xs, shown = panels(table, measure)
+    found = [v for p in shown for row in p.cells for v in row if math.isfinite(v)]
+    positive = [v for v in found if v > 0.0]
+    log = bool(positive) and max(positive) / min(positive) > 100.0
+    norm: Any
+    if log:
+        norm = LogNorm(min(positive), max(positive), clip=True)
+    else:
+        lo, hi = (min(found), max(found)) if found else (0.0, 1.0)
+        norm = Normalize(lo, hi if hi > lo else lo + 1.0)
+    cols = math.ceil(math.sqrt(len(shown)))
+    rows_n = math.ceil(len(shown) / cols)
+    fig, axes = plt.subplots(
+        rows_n,
+        cols,
+        figsize=(1.6 + 0.55 * max(6, len(xs)) * cols, 1.2 + 0.45 * max(6, len(ys)) * rows_n),
+        squeeze=False,
+        constrained_layout=True,
+    )
+    cmap = plt.get_cmap("viridis").with_extremes(bad="0.82")
+    image = None
+    label = len(xs) <= LABEL_CELLS and len(ys) <= LABEL_CELLS
+    for n, panel in enumerate(shown):
+        ax = axes[n // cols][n % cols]
+        cells = [
+            [max(v, min(positive)) if log and math.isfinite(v) else v for v in row]
+            for row in panel.cells
+        ]
+        image = ax.imshow(
+            cells, origin="lower", aspect="auto", cmap=cmap, norm=norm, interpolation="nearest"
+        )
+        if label:
+            for i, row in enumerate(panel.cells):
+                for j, v in enumerate(row):
+                    if math.isfinite(v):
+                        light = norm(cells[i][j]) > 0.6
+                        ax.text(
+                            j, i, f"{v:.2g}", ha="center", va="center", fontsize=7,
+                            color="black" if light else "white",
+                        )  # fmt: skip
+        for i, j in panel.broken:
+            ax.plot([j - 0.42, j + 0.42], [i - 0.42, i + 0.42], color="red", lw=1.6)
+            ax.plot([j - 0.42, j + 0.42], [i + 0.42, i - 0.42], color="red", lw=1.6)
+            ax.add_patch(
+                plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.6)
+            )
+        ax.set_yticks(range(len(ys)), [f"{y:.3g}" for y in ys])
+        ax.set_ylabel(keys[0])
+        if len(keys) > 1:
+            ax.set_xticks(range(len(xs)), [f"{x:.3g}" for x in xs], rotation=45)
+            ax.set_xlabel(keys[1])
+        else:
+            ax.set_xticks([])
+        if panel.facet:
+            ax.set_title(
+                ", ".join(f"{k}={v:.3g}" for k, v in zip(keys[2:4], panel.facet, strict=True)),
+                fontsize=9,
+            )
+    for n in range(len(shown), rows_n * cols):
+        axes[n // cols][n % cols].axis("off")
+    if image is not None:
+        fig.colorbar(image, ax=axes, label=measure + (" (log)" if log else ""), shrink=0.9)
+    fig.suptitle(title + "   (red x: broken; grey: no value)", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
