@@ -40,9 +40,16 @@ vec3 tone_map(vec3 c) {
 vec3 tone_map(vec3 c) { return c; }
 #endif
 
-// The sRGB transfer function (IEC 61966-2-1) on 0..1.
+// The sRGB transfer function (IEC 61966-2-1) on 0..1. Its power segment, 1.055 c^(1/2.4)
+// - 0.055, as a degree-4 polynomial in t = c^(1/4) (two square roots; least squares on
+// Chebyshev nodes over the segment): at most 0.022 of an 8-bit step from the power, and
+// 0.4 % of uniformly spread values round to the next 8-bit step (none of the 256 levels
+// does: tests/render/test_display_encode.py). pow() is exp2(log2()) on a CPU rasterizer:
+// this encode costs it less than half as much (bench/overhead.md, "steps").
 vec3 srgb_encode(vec3 c) {
-    vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+    vec3 t = sqrt(sqrt(c));
+    vec3 hi = -0.065230510 + t * (0.200517915 + t * (1.112023287 + t * (-0.324806243
+        + t * 0.077550308)));
     return mix(hi, c * 12.92, lessThanEqual(c, vec3(0.0031308)));
 }
 
