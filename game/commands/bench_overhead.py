@@ -14,6 +14,11 @@ trivial full-screen pass, plus one hardware-compare tap per PCF tap for every co
 light), plus one depth-map clear per light. Each row's distance from it is frame / floor.
 The read-back of a finished frame is timed the same way: RGB read and flip copy (the old
 read_pixels) against the RGBA read flipped by a view (read_pixels now).
+
+In the same rotation: the moving frame broken down per pass (each pass between two
+ctx.finish(), PASSES), and the steps that cut the moving frame, each timed against the
+renderer with it undone (`step_renderers`: the before of each kept here, beside the bench,
+not in the renderer).
 """
 
 from __future__ import annotations
@@ -21,11 +26,17 @@ from __future__ import annotations
 import argparse
 import csv
 import os
+import re
+import shutil
 import statistics
-from collections.abc import Callable
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
@@ -37,6 +48,9 @@ from game.world.build import build_world
 from game.world.components import DirectionalLight
 from game.world.world import World
 
+if TYPE_CHECKING:
+    from game.systems.render import RenderSystem
+
 SIZES = [(64, 36), (1280, 720)]
 LIGHTS = list(range(1, MAX_LIGHTS + 1))
 QUICK_LIGHTS = [1, 4]
@@ -47,6 +61,18 @@ QUICK_FRAMES = 2
 BURST = {(64, 36): 3, (1280, 720): 2}
 #: 1280x720 read-backs timed per round (each a few tenths of a millisecond).
 READS = 5
+#: Light counts the moving frame is broken down per pass at, and the steps are timed at.
+PASS_LIGHTS = (1, 2, 16)
+STEP_LIGHTS = (2, 16)
+#: The passes timed apart (finish()-bracketed), as (label, renderer attribute, method).
+PASSES = (
+    ("depth maps", "shadows", "update"),
+    ("floor light map", "light_map", "update"),
+    ("main pass", "scene", "draw"),
+    ("sky", "sky", "draw"),
+    ("antialiasing", "antialias", "end"),
+)
+OTHER = "rest (CPU work, state, upload)"
 
 
 class Method(Enum):
@@ -104,10 +130,14 @@ def run(args: argparse.Namespace) -> int:
     rows: list[Row] = []
     floors: dict[tuple[int, int], Floor] = {}
     reads: dict[str, float] = {}
+    breakdown: list[PassRow] = []
+    steps: list[StepRow] = []
     for size in SIZES:
         med, floors[size] = measure(
             ctx, targets[size], world, poses, light_sets, rounds[size], size == SIZES[-1]
         )
+        breakdown += pass_rows(med, size)
+        steps += step_rows(med, size)
         for n in counts:
             row = Row(size, n, {m: med[(n, m)] for m in Method}, floors[size].ms(n))
             rows.append(row)
@@ -132,8 +162,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     write_csv(rows, out / "overhead.csv")
-    (out / "overhead.md").write_text(markdown(rows, floors, reads, info), encoding="utf-8")
+    (out / "overhead.md").write_text(
+        markdown(rows, floors, reads, info, breakdown, steps), encoding="utf-8"
+    )
     for line in summary_lines(rows, floors, reads):
+        print(line)
+    for line in pass_lines(breakdown) + step_lines(steps):
         print(line)
     print(f"wrote {out / 'overhead.csv'}, {out / 'overhead.md'}")
     return 0
@@ -176,15 +210,263 @@ def measure(
     jobs.update(probe.jobs)
     if reads:
         jobs.update(read_jobs(fbo, vp))
+    with step_renderers(ctx) as steps:
+        passes = PassJobs(ctx, fbo, world, poses, light_sets, steps)
+        jobs.update(passes.jobs)
+        try:
+            times = time_frames(ctx, jobs, rounds, BURST[fbo.size])
+            med = {k: statistics.median(v) for k, v in times.items()}
+            med.update(passes.medians())
+            poses.apply(world, 0)
+            return med, probe.floor(med, world)
+        finally:
+            probe.release()
+            passes.release()
+            for r in renderers.values():
+                r.release()
+
+
+#: The display transform's sRGB encode before the polynomial (shaders/output.glsl): the
+#: "before" of that step, put back into a copy of the shaders for the steps table.
+POW_ENCODE = """vec3 srgb_encode(vec3 c) {
+    vec3 hi = 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055;
+    return mix(hi, c * 12.92, lessThanEqual(c, vec3(0.0031308)));
+}"""
+ENCODE = re.compile(r"vec3 srgb_encode\(vec3 c\) \{.*?\n\}", re.S)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One change measured by undoing it: `make(ctx)` builds the renderer as it was
+    before the change and every change listed above it."""
+
+    name: str
+    make: Callable[[moderngl.Context], RenderSystem]
+
+
+@contextmanager
+def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
+    """The renderer as it is, then with each change undone in turn (newest first), so
+    that each step's before and after are neighbours; the shader copies live while the
+    context manager is open."""
+    from game import SHADERS_DIR
+    from game.systems.render import RenderSystem
+    from game.systems.render.shadows import ShadowMaps, ShadowTexture
+
+    class WholeMapClears(ShadowMaps):
+        """Depth maps clearing all of their textures (before the fitted-part clears)."""
+
+        def _clear(self, targets: list[ShadowTexture], fits: object, size: int) -> None:
+            for target in targets:
+                target.fbo.use()
+                target.fbo.clear(depth=1.0)
+
+    folder = Path(tempfile.mkdtemp(prefix="swingball-steps-"))
     try:
-        times = time_frames(ctx, jobs, rounds, BURST[fbo.size])
-        med = {k: statistics.median(v) for k, v in times.items()}
-        poses.apply(world, 0)
-        return med, probe.floor(med, world)
+        pow_shaders = folder / "shaders"
+        shutil.copytree(SHADERS_DIR, pow_shaders)
+        out = pow_shaders / "output.glsl"
+        text, found = ENCODE.subn(POW_ENCODE, out.read_text(encoding="utf-8"), count=1)
+        assert found == 1, "shaders/output.glsl has no srgb_encode to replace"
+        out.write_text(text, encoding="utf-8")
+
+        def current(ctx: moderngl.Context) -> RenderSystem:
+            return RenderSystem(ctx)
+
+        def pow_encode(ctx: moderngl.Context) -> RenderSystem:
+            rs = RenderSystem(ctx)
+            rs.scene.programs._folder = pow_shaders
+            return rs
+
+        def whole_clears(ctx: moderngl.Context) -> RenderSystem:
+            rs = pow_encode(ctx)
+            rs.shadows = WholeMapClears(rs.res, rs.scene.programs)
+            return rs
+
+        yield [
+            Step("now", current),
+            Step("sRGB encode as a polynomial in c^(1/4), not pow()", pow_encode),
+            Step("depth maps clear only their fitted part", whole_clears),
+        ]
     finally:
-        probe.release()
-        for r in renderers.values():
-            r.release()
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+class PassJobs:
+    """Moving frames of the renderer broken down per pass (each pass bracketed by
+    ctx.finish(), so passes do not overlap the CPU work between them as in a plain frame),
+    and moving frames of each step's renderers: jobs for `time_frames` in its rotation."""
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        fbo: moderngl.Framebuffer,
+        world: World,
+        poses: Poses,
+        light_sets: dict[int, list[DirectionalLight]],
+        steps: list[Step],
+    ) -> None:
+        self.ctx = ctx
+        self._renderers: list[RenderSystem] = []
+        self._samples: dict[object, list[float]] = {}
+        #: The frame being drawn's ms per pass.
+        self._current: dict[str, float] = {}
+        self.jobs: dict[object, Callable[[], object]] = {}
+        counts = sorted(light_sets)
+        pass_counts = [n for n in PASS_LIGHTS if n in light_sets]
+        if len(pass_counts) < 2:  # (the quick run's light counts)
+            pass_counts = counts
+        step_counts = [n for n in STEP_LIGHTS if n in light_sets] or counts[-1:]
+        for n in pass_counts:
+            rs = steps[0].make(ctx)
+            self._time_passes(rs)
+            self.jobs[("passes", n)] = self._frame(rs, fbo, world, poses, light_sets[n], n)
+        for step in steps:
+            for n in step_counts:
+                rs = step.make(ctx)
+                self.jobs[("step", step.name, n)] = self._frame(
+                    rs, fbo, world, poses, light_sets[n], None
+                )
+
+    def _frame(
+        self,
+        rs: RenderSystem,
+        fbo: moderngl.Framebuffer,
+        world: World,
+        poses: Poses,
+        lights: list[DirectionalLight],
+        passes: int | None,
+    ) -> Callable[[], None]:
+        self._renderers.append(rs)
+        vp = (0, 0, *fbo.size)
+        frame = [0]
+
+        def go() -> None:
+            poses.apply(world, frame[0])
+            frame[0] += 1
+            world.lights = lights
+            if passes is None:
+                rs.update(world, fbo, vp)
+                return
+            self._current = {label: 0.0 for label, _, _ in PASSES}
+            self.ctx.finish()
+            t0 = time.perf_counter()
+            rs.update(world, fbo, vp)
+            self.ctx.finish()
+            frame_ms = (time.perf_counter() - t0) * 1000.0
+            self._samples.setdefault(("frame", passes), []).append(frame_ms)
+            for label, ms in self._current.items():
+                self._samples.setdefault(("pass", passes, label), []).append(ms)
+            rest = frame_ms - sum(self._current.values())
+            self._samples.setdefault(("pass", passes, OTHER), []).append(rest)
+
+        return go
+
+    def _time_passes(self, rs: RenderSystem) -> None:
+        """Wrap the renderer's pass methods in finish()-bracketed timers."""
+        ctx = self.ctx
+        for label, attr, name in PASSES:
+            owner = getattr(rs, attr)
+            method = getattr(owner, name)
+
+            def timed(*a: object, _m: Callable[..., object] = method, _l: str = label) -> object:
+                ctx.finish()
+                t0 = time.perf_counter()
+                out = _m(*a)
+                ctx.finish()
+                self._current[_l] += (time.perf_counter() - t0) * 1000.0
+                return out
+
+            setattr(owner, name, timed)
+
+    def medians(self) -> dict[object, float]:
+        """Median ms of each pass and of the frames they are part of (every frame drawn,
+        the bursts' first ones too, each timed the same way)."""
+        return {k: statistics.median(v) for k, v in self._samples.items()}
+
+    def release(self) -> None:
+        for rs in self._renderers:
+            rs.release()
+
+
+@dataclass(frozen=True)
+class PassRow:
+    """One light count's moving frame and its passes (ms, finish()-bracketed)."""
+
+    size: tuple[int, int]
+    lights: int
+    frame_ms: float
+    passes: dict[str, float]
+    #: The frame less its timed passes (the median of each frame's rest).
+    rest_ms: float
+
+
+@dataclass(frozen=True)
+class StepRow:
+    """One change's moving frame before and after it (ms), measured side by side."""
+
+    size: tuple[int, int]
+    step: str
+    lights: int
+    before_ms: float
+    after_ms: float
+
+
+def pass_rows(med: dict[object, float], size: tuple[int, int]) -> list[PassRow]:
+    counts = sorted(k[1] for k in med if isinstance(k, tuple) and k[:1] == ("passes",))
+    return [
+        PassRow(
+            size,
+            n,
+            med[("frame", n)],
+            {label: med[("pass", n, label)] for label, _, _ in PASSES},
+            med[("pass", n, OTHER)],
+        )
+        for n in counts
+    ]
+
+
+def step_rows(med: dict[object, float], size: tuple[int, int]) -> list[StepRow]:
+    """Each step's before (its renderer) against its after (the one listed above it)."""
+    names: list[str] = []
+    for k in med:
+        if isinstance(k, tuple) and k[:1] == ("step",) and k[1] not in names:
+            names.append(k[1])
+    counts = sorted({k[2] for k in med if isinstance(k, tuple) and k[:1] == ("step",)})
+    return [
+        StepRow(size, names[i], n, med[("step", names[i], n)], med[("step", names[i - 1], n)])
+        for i in range(1, len(names))
+        for n in counts
+    ]
+
+
+def pass_lines(rows: list[PassRow]) -> list[str]:
+    """Per size: each pass's ms per added light between the fewest and most lights."""
+    lines = []
+    for size in SIZES:
+        sel = [r for r in rows if r.size == size]
+        if len(sel) < 2:
+            continue
+        lo, hi = sel[0], sel[-1]
+        span = hi.lights - lo.lights
+        parts = {
+            **{k: hi.passes[k] - lo.passes[k] for k in hi.passes},
+            OTHER: hi.rest_ms - lo.rest_ms,
+        }
+        lines.append(
+            f"{size[0]}x{size[1]}: moving, ms per added light per pass ({lo.lights}..{hi.lights}): "
+            + ", ".join(f"{k} {v / span:.3f}" for k, v in parts.items())
+            + f"; frame {(hi.frame_ms - lo.frame_ms) / span:.3f}"
+        )
+    return lines
+
+
+def step_lines(rows: list[StepRow]) -> list[str]:
+    return [
+        f"{r.size[0]}x{r.size[1]} {r.lights} lights, {r.step}: {r.before_ms:.2f} -> "
+        f"{r.after_ms:.2f} ms ({r.after_ms / r.before_ms - 1:+.0%})"
+        for r in rows
+    ]
 
 
 @dataclass(frozen=True)
@@ -361,6 +643,8 @@ def markdown(
     floors: dict[tuple[int, int], Floor],
     reads: dict[str, float],
     info: RunInfo,
+    breakdown: list[PassRow] | None = None,
+    steps: list[StepRow] | None = None,
 ) -> str:
     rounds = ", ".join(
         f"{s[0]}x{s[1]}: {n}, {BURST[s]} frames a turn" for s, n in info.rounds.items()
@@ -403,4 +687,37 @@ def markdown(
             )
         lines.append("")
     lines += [f"- {x}" for x in summary_lines(rows, floors, reads)]
+    if breakdown:
+        labels = [label for label, _, _ in PASSES]
+        lines += [
+            "",
+            "**Moving frame per pass** (ctx.finish() before and after each pass, so a pass "
+            "does not overlap the CPU work around it as in a plain frame: the frame is longer "
+            "than the table's above; in the same rotation)",
+            "",
+            "| size | lights | frame ms | " + " | ".join(labels) + f" | {OTHER} |",
+            "|---" * (4 + len(labels)) + "|",
+        ]
+        for pr in breakdown:
+            lines.append(
+                f"| {pr.size[0]}x{pr.size[1]} | {pr.lights} | {pr.frame_ms:.2f} | "
+                + " | ".join(f"{pr.passes[k]:.2f}" for k in labels)
+                + f" | {pr.rest_ms:.2f} |"
+            )
+        lines += ["", *(f"- {x}" for x in pass_lines(breakdown))]
+    if steps:
+        lines += [
+            "",
+            "**Steps** (moving frames; each step's before is the renderer with that change "
+            "and the ones below it undone, its after the one with them kept; all in the same "
+            "rotation)",
+            "",
+            "| step | size | lights | before ms | after ms | after / before |",
+            "|---|---|---|---|---|---|",
+        ]
+        for st in steps:
+            lines.append(
+                f"| {st.step} | {st.size[0]}x{st.size[1]} | {st.lights} | {st.before_ms:.2f} | "
+                f"{st.after_ms:.2f} | {st.after_ms / st.before_ms:.2f} |"
+            )
     return "\n".join(lines) + "\n"

@@ -1,15 +1,54 @@
 """`swingball bench overhead --quick`: frame times of all three ways and the floor at both
-picture sizes, each row's distance from its floor, in the CSV and the markdown table."""
+picture sizes, each row's distance from its floor, in the CSV and the markdown table; the
+floor's pixel counts against a ray cast of the floor's top, the floor against its printed
+parts, and the per-pass breakdown and the steps tables."""
 
 from __future__ import annotations
 
 import csv
+import math
+import re
 
+import numpy as np
 import pytest
 
-from game.cli import main
+from game.cli import DEFAULT_SCENE, main
+from game.commands.bench_overhead import OTHER, PASSES
+from game.config.loader import load_scene
+from game.systems.render.camera import look_at, perspective
+from game.systems.render.items import build_items
+from game.systems.render.scene import FAR, NEAR
+from game.world.build import build_world
 
 pytestmark = pytest.mark.gl
+
+PARTS = re.compile(
+    r"(\d+)x(\d+): floor parts: full-screen pass ([\d.]+) ms, one shadow tap ([\d.]+) ns a "
+    r"pixel, depth clear ([\d.]+) ms; (\d+) floor-top and (\d+) object pixels, (\d+) taps"
+)
+
+
+def floor_top_hits(size: tuple[int, int]) -> int:
+    """Pixels whose centre's camera ray meets the default scene's floor top (nothing else
+    in the way considered): a ray cast, not the depth buffer the bench reads."""
+    world = build_world(load_scene(DEFAULT_SCENE))
+    _, floor = build_items(world)
+    assert floor is not None
+    cam = world.camera
+    w, h = size
+    inv = np.linalg.inv(
+        perspective(cam.fov_y, w / h, NEAR, FAR) @ look_at(cam.position, cam.target, cam.up)
+    )
+    x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, (np.arange(h) + 0.5) / h * 2 - 1)
+    far = np.stack([x, y, np.ones_like(x), np.ones_like(x)], axis=-1) @ inv.T
+    far = far[..., :3] / far[..., 3:]
+    eye = np.asarray(cam.position, dtype=np.float64)
+    d = far - eye
+    t = (floor.y - eye[1]) / np.where(np.abs(d[..., 1]) > 1e-12, d[..., 1], np.nan)
+    p = eye + t[..., None] * d
+    hit = (t > 0) & (p[..., 0] > floor.x0) & (p[..., 0] < floor.x1)
+    hit &= (p[..., 2] > floor.z0) & (p[..., 2] < floor.z1)
+    return int(np.nansum(hit))
 
 
 def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
@@ -22,16 +61,48 @@ def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
         ("1280", "1"),
         ("1280", "4"),
     ]
-    for r in rows:
-        floor = float(r["floor_ms"])
-        assert floor > 0
-        for m in ("moving", "still", "original"):
-            ms = float(r[f"{m}_ms"])
-            assert ms > 0 and abs(float(r[f"{m}_over_floor"]) / (ms / floor) - 1) < 0.01
-    big = [r for r in rows if r["width"] == "1280"]
-    # More lights, more floor: one more depth clear and the objects' taps per light.
-    assert float(big[1]["floor_ms"]) > float(big[0]["floor_ms"])
     text = (tmp_path / "overhead.md").read_text()
-    assert "**64x36**" in text and "**1280x720**" in text and "floor parts" in text
+    parts = {(int(m[1]), int(m[2])): m for m in PARTS.finditer(text)}
+    assert set(parts) == {(64, 36), (1280, 720)}
+    for r in rows:
+        m = parts[(int(r["width"]), int(r["height"]))]
+        screen, tap_ns, clear = float(m[3]), float(m[4]), float(m[5])
+        floor_px, object_px, taps = int(m[6]), int(m[7]), int(m[8])
+        n = int(r["lights"])
+        # The floor is its parts: the pass, a tap per PCF tap of every covered pixel (the
+        # floor top's once, each object pixel's once per light), a clear per light.
+        floor = screen + taps * (floor_px + n * object_px) * tap_ns * 1e-6 + n * clear
+        # (the parts are printed rounded: a tap's 0.005 ns over ~4 M taps is 0.02 ms)
+        assert float(r["floor_ms"]) == pytest.approx(floor, rel=0.01, abs=0.03)
+        for m_ in ("moving", "still", "original"):
+            ms = float(r[f"{m_}_ms"])
+            assert ms > 0
+            assert float(r[f"{m_}_over_floor"]) == pytest.approx(
+                ms / float(r["floor_ms"]), rel=0.01
+            )
+    for size, m in parts.items():
+        # The depth buffer's floor-top pixels are the ray cast's hits less those an object
+        # hides, so they lie between the hits less the object pixels and the hits (give or
+        # take the pixels on the floor's outline, where either may round a centre).
+        floor_px, object_px = int(m[6]), int(m[7])
+        hits = floor_top_hits(size)
+        edge = 2 * (size[0] + size[1]) // 8
+        assert hits - object_px - edge <= floor_px <= hits + edge, (size, hits, floor_px)
+        assert floor_px > 0.5 * size[0] * size[1]  # the floor is most of the picture
+    # Per-pass breakdown: every pass named, each frame's rest (frame less its passes, all
+    # inside the same finish() brackets) never negative, the shadow passes really timed.
+    table = text.split("**Moving frame per pass**")[1].split("**Steps**")[0]
+    header = next(line for line in table.splitlines() if line.startswith("| size"))
+    assert [c.strip() for c in header.strip("|").split("|")][3:] == [p[0] for p in PASSES] + [OTHER]
+    body = [line for line in table.splitlines() if re.match(r"\| \d+x\d+ \|", line)]
+    assert len(body) == 4
+    for line in body:
+        cells = [float(c) for c in line.strip("|").split("|")[2:]]
+        frame, passes, rest = cells[0], cells[1:-1], cells[-1]
+        assert rest >= 0 and all(p > 0 for p in passes[:3]), line
+        assert sum(passes) <= frame * 1.5, line  # medians of parts, not of sums
+    steps = [line for line in text.split("**Steps**")[1].splitlines() if line.count("|") == 7]
+    names = {line.split(" | ")[0][2:] for line in steps[2:]}
+    assert len(names) >= 2 and all(not math.isnan(float(c)) for c in steps[2].split("|")[4:6])
     out = capsys.readouterr().out
-    assert "ms per added light" in out and "read-back" in out
+    assert "ms per added light" in out and "read-back" in out and "per pass" in out
