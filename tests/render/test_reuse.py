@@ -128,33 +128,3 @@ def test_shadow_textures_are_kept_while_their_inputs_stay_and_pictures_stay_exac
     finally:
         rs.release()
         free_target(ctx, fbo)
-
-
-def _depth_maps(rs: RenderSystem) -> list[np.ndarray]:
-    return [np.frombuffer(t.read(), dtype="f4").copy() for t in rs.shadows.textures]
-
-
-def test_a_depth_map_cleared_only_where_drawn_holds_what_a_fresh_one_does(ctx):
-    """Maps clear only the part of their texture their last and current fitted viewports
-    cover: after the fit shrinks (a light turned toward straight down sees the casters
-    smaller), every texel equals a fresh renderer's, the old fit's part included."""
-    world = _world(2)
-    world.lights[0] = replace(world.lights[0], direction=(1.0, -0.35, 0.2))
-    fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx)
-    fresh = RenderSystem(ctx)
-    try:
-        rs.update(world, fbo, (0, 0, *SIZE))
-        before = rs.shadows._textures.items[0].dirty
-        world.lights[0] = replace(world.lights[0], direction=(0.05, -1.0, 0.02))
-        rs.update(world, fbo, (0, 0, *SIZE))
-        after = rs.shadows._textures.items[0].dirty
-        assert after[0] * after[1] < before[0] * before[1]  # the fit did shrink
-        fresh.update(world, fbo, (0, 0, *SIZE))
-        for got, want in zip(_depth_maps(rs), _depth_maps(fresh), strict=True):
-            assert np.array_equal(got, want)
-            assert (got < 1.0).any()  # casters were drawn
-    finally:
-        rs.release()
-        fresh.release()
-        free_target(ctx, fbo)

@@ -279,9 +279,6 @@ class ShadowTexture:
     fbo: moderngl.Framebuffer
     #: What its maps were last drawn from (`ShadowMaps.update`), None before the first.
     drawn: tuple[object, ...] | None = None
-    #: (w, h) from the lower-left corner outside which every texel holds the cleared depth
-    #: (a new texture's contents are undefined: all of it).
-    dirty: tuple[int, int] = (1 << 30, 1 << 30)
 
 
 class ShadowMaps:
@@ -366,12 +363,14 @@ class ShadowMaps:
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
         ctx.depth_func = "<"
         ctx.polygon_offset = POLYGON_OFFSET
-        fits = None if batch.empty else fit_lights(dirs[redraw], batch.corners, size)
-        self._clear([targets[index] for index in todo], fits, size)
-        if fits is None:
+        for index in todo:
+            targets[index].fbo.use()
+            targets[index].fbo.clear(depth=1.0)
+        if batch.empty:
             ctx.polygon_offset = (0.0, 0.0)
             ctx.cull_face = "back"
             return len(todo)
+        fits = fit_lights(dirs[redraw], batch.corners, size)
         prog = self._programs.get("shadow_depth")
         vao = gpu.vao(prog)
         # One face-culling state for all lights when the batch is all closed or all open.
@@ -407,24 +406,6 @@ class ShadowMaps:
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
         return len(todo)
-
-    def _clear(self, targets: list[ShadowTexture], fits: LightFits | None, size: int) -> None:
-        """Clear what the maps about to be drawn need cleared. A texture of one map (the
-        usual layout) clears only the part its last and this frame's fitted viewports cover
-        (from its lower-left corner): the rest still holds the cleared depth, and on a CPU
-        rasterizer a clear costs by the texel (a fitted map uses half of its texture on
-        average in the default scene). Shared textures are cleared whole."""
-        for k, target in enumerate(targets):
-            target.fbo.use()
-            if self.layout.per_texture > 1:
-                target.fbo.clear(depth=1.0)
-                continue
-            used = (0, 0) if fits is None else fits.used[k]
-            w = min(max(used[0], target.dirty[0]), size)
-            h = min(max(used[1], target.dirty[1]), size)
-            if w > 0 and h > 0:
-                target.fbo.clear(depth=1.0, viewport=(0, 0, w, h))
-            target.dirty = used
 
     def _cull(self, closed: bool) -> None:
         """Closed casters draw back faces only (front faces culled), open ones both."""
