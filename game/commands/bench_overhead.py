@@ -251,15 +251,6 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
     context manager is open."""
     from game import SHADERS_DIR
     from game.systems.render import RenderSystem
-    from game.systems.render.shadows import ShadowMaps, ShadowTexture
-
-    class WholeMapClears(ShadowMaps):
-        """Depth maps clearing all of their textures (before the fitted-part clears)."""
-
-        def _clear(self, targets: list[ShadowTexture], fits: object, size: int) -> None:
-            for target in targets:
-                target.fbo.use()
-                target.fbo.clear(depth=1.0)
 
     folder = Path(tempfile.mkdtemp(prefix="swingball-steps-"))
     try:
@@ -278,15 +269,9 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
             rs.scene.programs._folder = pow_shaders
             return rs
 
-        def whole_clears(ctx: moderngl.Context) -> RenderSystem:
-            rs = pow_encode(ctx)
-            rs.shadows = WholeMapClears(rs.res, rs.scene.programs)
-            return rs
-
         yield [
             Step("now", current),
             Step("sRGB encode as a polynomial in c^(1/4), not pow()", pow_encode),
-            Step("depth maps clear only their fitted part", whole_clears),
         ]
     finally:
         shutil.rmtree(folder, ignore_errors=True)

@@ -6,7 +6,6 @@ parts, and the per-pass breakdown and the steps tables."""
 from __future__ import annotations
 
 import csv
-import math
 import re
 
 import numpy as np
@@ -103,6 +102,9 @@ def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
         assert sum(passes) <= frame * 1.5, line  # medians of parts, not of sums
     steps = [line for line in text.split("**Steps**")[1].splitlines() if line.count("|") == 7]
     names = {line.split(" | ")[0][2:] for line in steps[2:]}
-    assert len(names) >= 2 and all(not math.isnan(float(c)) for c in steps[2].split("|")[4:6])
+    assert any("sRGB encode" in name for name in names)
+    # A row each step, size and light count (quick: the most lights only), times > 0.
+    assert len(steps) - 2 == len(names) * 2
+    assert all(float(c) > 0 for line in steps[2:] for c in line.split("|")[4:6])
     out = capsys.readouterr().out
     assert "ms per added light" in out and "read-back" in out and "per pass" in out
