@@ -4,8 +4,12 @@ from __future__ import annotations
 
 from collections import OrderedDict
 from pathlib import Path
+from typing import TypeVar
 
 from game.errors import AssetError
+
+K = TypeVar("K")
+V = TypeVar("V")
 
 
 def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
@@ -26,7 +30,7 @@ def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
     return str(resolved), info.st_mtime_ns, info.st_size
 
 
-def remember(cache: OrderedDict, key: tuple, value: object, limit: int) -> None:
+def remember(cache: OrderedDict[K, V], key: K, value: V, limit: int) -> None:
     """Insert as most recent, dropping the least recent entries beyond `limit`."""
     cache[key] = value
     while len(cache) > limit:

@@ -34,7 +34,8 @@ class ImageData:
     note: str | None = None
 
 
-_CACHE: OrderedDict[tuple, ImageData] = OrderedDict()
+#: (resolved path, mtime_ns, bytes, max_size) -> decoded image.
+_CACHE: OrderedDict[tuple[str, int, int, int], ImageData] = OrderedDict()
 
 
 def load_image(path: Path | str, max_size: int = 8192) -> ImageData:

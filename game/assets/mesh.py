@@ -22,9 +22,10 @@ from game.assets import BALL_MESH, BOARD_MESH, MOUNT_MESH, ROD_MESH, meshgen, me
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
 from game.assets.filecache import file_stamp, remember
+from game.assets.formats import SUFFIXES
 from game.assets.materials import Material
 from game.assets.meshdata import Lod, MeshData, MeshPart
-from game.assets.meshfiles import SUFFIXES, read_mesh
+from game.assets.meshfiles import read_mesh
 from game.assets.placement import Fit, Placement, Up, fit_scale
 from game.errors import AssetError
 
@@ -64,10 +65,11 @@ MESH_FILES = f"a mesh file ({', '.join(SUFFIXES)})"
 DEFAULT_PLACEMENT = Placement()
 
 
-_RESULTS: OrderedDict[tuple, MeshData] = OrderedDict()
-_PREPARED: OrderedDict[tuple, Prepared] = OrderedDict()
+#: (stamp, scale, lod, placement), or ("board", scale, corner radius, lod) -> result.
+_RESULTS: OrderedDict[tuple[object, ...], MeshData] = OrderedDict()
+_PREPARED: OrderedDict[tuple[str, int, int], Prepared] = OrderedDict()
 #: (path as given, size as given, lod, placement) -> (mtime_ns, bytes, result): skips resolve().
-_QUICK: OrderedDict[tuple, tuple[int, int, MeshData]] = OrderedDict()
+_QUICK: OrderedDict[tuple[str, object, str, Placement], tuple[int, int, MeshData]] = OrderedDict()
 
 
 def load_mesh(
