@@ -14,8 +14,10 @@ import struct
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from game.assets import materials
 from game.assets.formats import FORMAT_NAMES, SUFFIXES
@@ -155,7 +157,7 @@ def _ply(file: Path, data: bytes) -> RawMesh:
     return RawMesh([_part_of(loaded)], notes)
 
 
-def _ply_lists(raw: dict, element: str) -> list[np.ndarray] | None:
+def _ply_lists(raw: dict[str, Any], element: str) -> list[NDArray[np.int64]] | None:
     """The vertex-index lists of a PLY element (faces, strips) as trimesh read them."""
     entry = raw.get(element)
     if not entry or not entry.get("length"):
@@ -180,7 +182,7 @@ def _ply_lists(raw: dict, element: str) -> list[np.ndarray] | None:
     return [np.asarray(r, dtype=np.int64).reshape(-1) for r in lists]
 
 
-def _polygon_faces(vertices: np.ndarray, polygons: list[np.ndarray]) -> np.ndarray:
+def _polygon_faces(vertices: np.ndarray, polygons: list[NDArray[np.int64]]) -> NDArray[np.int64]:
     from game.assets.polygons import triangulate
 
     counts = np.array([len(p) for p in polygons], dtype=np.int64)
@@ -189,10 +191,11 @@ def _polygon_faces(vertices: np.ndarray, polygons: list[np.ndarray]) -> np.ndarr
     if corners.min(initial=0) < 0 or corners.max(initial=0) >= len(vertices):
         return corners[: 3 * (len(corners) // 3)].reshape(-1, 3)  # refused later, by index
     tri, _ = triangulate(vertices, corners, counts[keep])
-    return corners[tri]
+    faces: NDArray[np.int64] = corners[tri]  # numpy types fancy indexing as Any
+    return faces
 
 
-def _strip_faces(strips: list[np.ndarray]) -> np.ndarray:
+def _strip_faces(strips: list[NDArray[np.int64]]) -> NDArray[np.int64]:
     """Triangles of triangle strips (-1 restarts a strip); every other one is reversed so
     all keep the first triangle's winding; triangles with a repeated vertex are dropped."""
     out = []
@@ -223,7 +226,7 @@ def _off(file: Path, data: bytes) -> RawMesh:
     return RawMesh([_part_of(off.load_off(io.BytesIO(text)))])
 
 
-def _part_of(kwargs: dict) -> RawPart:
+def _part_of(kwargs: dict[str, Any]) -> RawPart:
     """A part from trimesh's loader keyword arguments (vertices, faces, vertex_normals)."""
     vertices = np.asarray(kwargs.get("vertices", np.zeros((0, 3))), dtype=np.float64)
     faces = np.asarray(kwargs.get("faces", np.zeros((0, 3))), dtype=np.int64).reshape(-1, 3)

@@ -6,18 +6,46 @@ decimator share one implementation and none of them needs scipy.
 
 from __future__ import annotations
 
+from typing import Literal, overload
+
 import numpy as np
+from numpy.typing import NDArray
 
 #: Positions closer than this fraction of the bounding-box diagonal count as one point.
 WELD_TOLERANCE = 1e-5
 
 
+#: What `unique1d` returns beside the values: indices, inverse or counts (platform ints).
+_Ints = NDArray[np.intp]
+
+
+@overload
+def unique1d(a: np.ndarray) -> np.ndarray: ...
+@overload
+def unique1d(
+    a: np.ndarray, *, return_index: Literal[True], return_inverse: Literal[True]
+) -> tuple[np.ndarray, _Ints, _Ints]: ...
+@overload
+def unique1d(
+    a: np.ndarray, *, return_index: Literal[True], return_counts: Literal[True]
+) -> tuple[np.ndarray, _Ints, _Ints]: ...
+@overload
+def unique1d(a: np.ndarray, *, return_inverse: Literal[True]) -> tuple[np.ndarray, _Ints]: ...
+@overload
+def unique1d(a: np.ndarray, *, return_counts: Literal[True]) -> tuple[np.ndarray, _Ints]: ...
+@overload
 def unique1d(
     a: np.ndarray,
     return_index: bool = False,
     return_inverse: bool = False,
     return_counts: bool = False,
-):
+) -> np.ndarray | tuple[np.ndarray, ...]: ...
+def unique1d(
+    a: np.ndarray,
+    return_index: bool = False,
+    return_inverse: bool = False,
+    return_counts: bool = False,
+) -> np.ndarray | tuple[np.ndarray, ...]:
     """`np.unique` of a 1-D array by sorting, same results (first-occurrence indices).
 
     numpy 2.3+ answers a plain `np.unique` with a hash table that is ~30x slower than a sort
@@ -53,7 +81,7 @@ def unique1d(
 
 def _unique_dense(
     a: np.ndarray, lo: int, span: int, want_index: bool, want_inverse: bool, want_counts: bool
-) -> tuple:
+) -> tuple[np.ndarray, ...]:
     """`unique1d` for integers in a range not much wider than their count: O(n), no sort."""
     rel = (a - lo).astype(np.intp)
     counts = np.bincount(rel, minlength=span)
@@ -139,9 +167,12 @@ def _row_hash(cols: np.ndarray) -> np.ndarray:
     return h.view(np.int64)
 
 
-def _spans(cols: np.ndarray) -> np.ndarray:
+def _spans(cols: np.ndarray) -> NDArray[np.float64]:
     """max - min + 1 per column, in floating point (no integer overflow)."""
-    return cols.max(axis=0).astype(np.float64) - cols.min(axis=0).astype(np.float64) + 1
+    # numpy types a reduction along an axis as Any (array or scalar); per column it is an array.
+    hi: NDArray[np.float64] = cols.max(axis=0).astype(np.float64)
+    lo: NDArray[np.float64] = cols.min(axis=0).astype(np.float64)
+    return hi - lo + 1
 
 
 def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -14,8 +14,10 @@ import re
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
+from numpy.typing import NDArray
 
 from game.assets import polygons
 from game.assets.materials import Material, read_mtl
@@ -163,12 +165,16 @@ def _numbers(file: Path, rec: _Records, kind: str, need: int, keep: int) -> np.n
         raise AssetError(file, _short(kind, int(rec.lines[short[0]]), need))
     start = np.cumsum(counts) - counts
     take = np.minimum(np.arange(keep)[None, :], counts[:, None] - 1)
-    out = values[start[:, None] + take]
+    out: NDArray[np.float64] = values[start[:, None] + take]  # numpy types fancy indexing Any
     out[np.arange(keep)[None, :] >= counts[:, None]] = 0.0
     return out
 
 
-def _parse(blob: bytes, dtype: type) -> np.ndarray | None:
+#: The number types a record's text is parsed into.
+_Number = TypeVar("_Number", np.float64, np.int64)
+
+
+def _parse(blob: bytes, dtype: type[_Number]) -> NDArray[_Number] | None:
     """Whitespace-separated numbers, or None if anything is not a number."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -210,9 +216,9 @@ def _short(kind: str, line: int, need: int) -> str:
     return f"line {line}: {what} needs {wants}, at least {need} number{'s' * (need > 1)}"
 
 
-def _word_starts(a: np.ndarray) -> np.ndarray:
+def _word_starts(a: NDArray[np.uint8]) -> NDArray[np.bool_]:
     """True at the first byte of each space-separated word ('\n' also separates)."""
-    sep = (a == 32) | (a == 10)
+    sep: NDArray[np.bool_] = (a == 32) | (a == 10)  # numpy types array == int as Any
     first = ~sep
     first[1:] &= sep[:-1]
     return first

@@ -9,7 +9,10 @@ count, except earcut, which runs once per non-convex n-gon (rare in real files).
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
+from numpy.typing import NDArray
 
 
 def triangulate(
@@ -65,8 +68,9 @@ def _quads(p: np.ndarray, ring: np.ndarray) -> np.ndarray:
     normal = newell_normals(p)
     a, b, c, d = p[:, 0], p[:, 1], p[:, 2], p[:, 3]
 
-    def facing(u: np.ndarray, v: np.ndarray, w: np.ndarray) -> np.ndarray:
-        return np.einsum("ij,ij->i", np.cross(v - u, w - u), normal)
+    def facing(u: np.ndarray, v: np.ndarray, w: np.ndarray) -> NDArray[np.float64]:
+        # numpy's stubs type einsum's result as Any; rows of float64 dot float64 are float64.
+        return cast("NDArray[np.float64]", np.einsum("ij,ij->i", np.cross(v - u, w - u), normal))
 
     other = (facing(a, b, c) <= 0) | (facing(a, c, d) <= 0)
     other &= (facing(b, c, d) > 0) & (facing(b, d, a) > 0)

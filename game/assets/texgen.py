@@ -11,6 +11,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from game.assets import (
     BALL_TEXTURE,
@@ -21,14 +22,16 @@ from game.assets import (
 )
 
 
-def periodic_noise(shape: tuple[int, int], cells: tuple[int, int], seed: int) -> np.ndarray:
+def periodic_noise(
+    shape: tuple[int, int], cells: tuple[int, int], seed: int
+) -> NDArray[np.float64]:
     """Smooth value noise in [0, 1] that wraps around both edges (`cells` lattice cells)."""
     h, w = shape
     cy, cx = cells
     lattice = np.random.default_rng(seed).random((cy, cx))
     y = np.arange(h) * cy / h
     x = np.arange(w) * cx / w
-    y0, x0 = np.floor(y).astype(int), np.floor(x).astype(int)
+    y0, x0 = np.floor(y).astype(np.intp), np.floor(x).astype(np.intp)
     fy, fx = _fade(y - y0), _fade(x - x0)
     y1, x1 = (y0 + 1) % cy, (x0 + 1) % cx
     top = lattice[y0][:, x0] * (1 - fx) + lattice[y0][:, x1] * fx
@@ -146,7 +149,7 @@ def save_png(rgb: np.ndarray, path: Path, colours: int = 96) -> None:
     img.save(path, optimize=True)
 
 
-def _fade(t: np.ndarray) -> np.ndarray:
+def _fade(t: NDArray[np.float64]) -> NDArray[np.float64]:
     """Perlin's quintic smoothstep: continuous slope and curvature across lattice cells."""
     return t * t * t * (t * (t * 6 - 15) + 10)
 
