@@ -40,7 +40,8 @@ class Recording:
 
     @property
     def end(self) -> dict[str, Any]:
-        return self.entries[-1][1]["end"]
+        end: dict[str, Any] = self.entries[-1][1]["end"]  # checked when the file was read
+        return end
 
     @property
     def wall(self) -> float:

@@ -12,11 +12,18 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
 from game.errors import UserError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from game.app.replay import Replay
 
 WINDOW_SIZE = (1280, 720)
 #: How long the window stays on the last frame before it closes (seconds).
@@ -86,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     return 1
 
 
-def _video(replay, out: Path, size: tuple[int, int], fps: float) -> Path:
+def _video(replay: Replay, out: Path, size: tuple[int, int], fps: float) -> Path:
     """Render a frame every 1/fps s of recorded wall time into `out`."""
     from game.commands.render import write_video
     from game.systems.camera import CameraSystem
@@ -99,7 +106,7 @@ def _video(replay, out: Path, size: tuple[int, int], fps: float) -> Path:
 
     camera = CameraSystem()
 
-    def frames():
+    def frames() -> Iterator[np.ndarray]:
         for k in range(count):
             replay.advance_to(k / fps)
             replay.world.clock.alpha = 1.0
@@ -124,7 +131,7 @@ class _Shown:
     drawn: float = 0.0
 
 
-def _window(replay, size: tuple[int, int]) -> None:
+def _window(replay: Replay, size: tuple[int, int]) -> None:
     """Show the replay at the recorded pace until it ends (and LINGER s) or is closed."""
     import pyglet
 

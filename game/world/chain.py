@@ -125,7 +125,8 @@ def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
 
 
 def _within(cfg: SwingConfig) -> bool:
-    x, y = getattr(cfg, _position_key(cfg))
+    position: tuple[float, float] = getattr(cfg, _position_key(cfg))
+    x, y = position
     return abs(x) <= MAX_COORD and abs(y) <= MAX_COORD
 
 

@@ -19,6 +19,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 #: Samples a simulated second (the physics writes every round(step_hz / SAMPLE_HZ) steps).
 SAMPLE_HZ = 60.0
@@ -113,7 +114,7 @@ class PlotBuffer:
         return times[keep], index[keep]
 
 
-def zero_crossings(times: np.ndarray, values: np.ndarray) -> np.ndarray:
+def zero_crossings(times: NDArray[np.float64], values: NDArray[np.float64]) -> NDArray[np.float64]:
     """Times at which `values` crosses zero going up, each interpolated linearly."""
     if len(values) < 2:
         return np.zeros(0)

@@ -10,9 +10,11 @@ plus PivotJoint leaks 30-98 % of it in 600 s, docs/physics.md).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import pymunk
+from pymunk import Vec2d
 
 from game.world.components import SwingBody
 
@@ -68,7 +70,7 @@ def board_vertices(
     return [(center[0] + x * c - y * s, center[1] + x * s + y * c) for x, y in corners], radius
 
 
-def make_velocity_func(params: SwingParams):
+def make_velocity_func(params: SwingParams) -> Callable[[pymunk.Body, Vec2d, float, float], None]:
     """The swing's integrator: gravity torque, the hand's torque, per-swing damping and the
     drive pump.
 
@@ -80,7 +82,7 @@ def make_velocity_func(params: SwingParams):
     sin, cos, exp = math.sin, math.cos, math.exp
     phase = params.phase
 
-    def velocity_func(body: pymunk.Body, gravity, damping, dt: float) -> None:
+    def velocity_func(body: pymunk.Body, gravity: Vec2d, damping: float, dt: float) -> None:
         phi = body.angle if phase == 0.0 else body.angle + phase
         omega = body.angular_velocity - params.torque_per_sin * sin(phi) * dt
         if params.push_torque != 0.0:

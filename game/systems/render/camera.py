@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 Vec3 = tuple[float, float, float]
 
@@ -76,7 +77,7 @@ def _unit_rows(a: np.ndarray) -> np.ndarray:
     return np.where((n > 0)[:, None], a / safe[:, None], a)
 
 
-def _dot_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _dot_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
     return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
 
 
@@ -175,7 +176,7 @@ def gl_bytes(m: np.ndarray) -> bytes:
     return np.ascontiguousarray(m.T, dtype=np.float32).tobytes()
 
 
-def transform_points(m: np.ndarray, points: np.ndarray) -> np.ndarray:
+def transform_points(m: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
     """Apply an affine 4x4 to (N, 3) points."""
     return points @ m[:3, :3].T + m[:3, 3]
 
