@@ -21,10 +21,11 @@ import statistics
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import moderngl
 import numpy as np
+from numpy.typing import NDArray
 
 from game.bench import report
 from game.bench.lights import Poses, time_frames
@@ -301,12 +302,17 @@ class ErrorProbe:
         d = np.asarray(self.light.direction, dtype=np.float64)
         to_light = -d / np.linalg.norm(d)
         out = np.zeros(len(pts), dtype=bool)
+        # trimesh's ray intersectors (embree and triangle) have no annotations: one bool per ray.
+        intersects_any = cast(
+            "Callable[[np.ndarray, np.ndarray], NDArray[np.bool_]]",
+            self.casters.ray.intersects_any,
+        )
         # In chunks: trimesh's ray test holds per-ray candidate lists, and the follow view's
         # ~800k receiver pixels at once took more than 20 GB.
         for lo in range(0, len(pts), RAY_CHUNK):
             p, n = pts[lo : lo + RAY_CHUNK], normals[lo : lo + RAY_CHUNK]
             dirs = np.ascontiguousarray(np.broadcast_to(to_light, p.shape))
-            out[lo : lo + RAY_CHUNK] = self.casters.ray.intersects_any(p + n * 1e-4, dirs)
+            out[lo : lo + RAY_CHUNK] = intersects_any(p + n * 1e-4, dirs)
         return out
 
     def measure(self, renderer: RenderSystem, setting: Setting) -> dict[str, Any]:
