@@ -168,7 +168,9 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
 
 
 #: Maps NDC (-1..1) to texture/depth space (0..1).
-NDC_TO_UNIT = np.array([[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1.0]])
+NDC_TO_UNIT: NDArray[np.float64] = np.array(
+    [[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1.0]], dtype=np.float64
+)
 
 
 def gl_bytes(m: np.ndarray) -> bytes:
