@@ -17,8 +17,10 @@ import sys
 import zipfile
 import zlib
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from game import ROOT
 from game.assets import meshgen, meshops
@@ -36,9 +38,10 @@ def monkey_head(segments: int = 48, rings: int = 41) -> tuple[np.ndarray, np.nda
     phi = np.linspace(0.0, 2 * math.pi, segments, endpoint=False)
     t, p = np.meshgrid(theta, phi, indexing="ij")
 
-    def bump(t0: float, p0: float, width: float) -> np.ndarray:
+    def bump(t0: float, p0: float, width: float) -> NDArray[np.float64]:
         dp = np.angle(np.exp(1j * (p - p0)))
-        return np.exp(-((t - t0) ** 2 + dp**2) / (2 * width**2))
+        height: NDArray[np.float64] = np.exp(-((t - t0) ** 2 + dp**2) / (2 * width**2))
+        return height  # Any in numpy's stubs: meshgrid's grids are untyped
 
     r = 1.0 + 0.45 * (bump(0.42 * math.pi, 0.0, 0.16) + bump(0.42 * math.pi, math.pi, 0.16))
     r += 0.3 * bump(0.62 * math.pi, 0.5 * math.pi, 0.25)
@@ -386,7 +389,7 @@ class _Gltf:
 
     def __init__(self) -> None:
         self.bin = bytearray()
-        self.doc: dict = {
+        self.doc: dict[str, Any] = {
             "asset": {"version": "2.0", "generator": "SwingBall tools/make_test_meshes.py"},
             "scene": 0,
             "scenes": [{"nodes": []}],
@@ -418,7 +421,7 @@ class _Gltf:
         return len(self.doc["accessors"]) - 1
 
     def material(self, name: str, color: list[float], texture: int | None = None) -> int:
-        pbr: dict = {"baseColorFactor": color, "metallicFactor": 0.0}
+        pbr: dict[str, Any] = {"baseColorFactor": color, "metallicFactor": 0.0}
         if texture is not None:
             pbr["baseColorTexture"] = {"index": texture}
         self.doc["materials"].append({"name": name, "pbrMetallicRoughness": pbr})
