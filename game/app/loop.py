@@ -23,7 +23,7 @@ import numpy as np
 
 from game.app.document import Document
 from game.app.recording import Recorder
-from game.app.window import on_window_lost, window_exists
+from game.app.window import GlWindow, on_window_lost, window_exists
 from game.assets import SHIPPED_TEXTURES
 from game.assets.image import load_image
 from game.config.keys import Bindings
@@ -79,7 +79,7 @@ class App:
 
     def __init__(
         self,
-        gl_window,
+        gl_window: GlWindow,
         world: World,
         bindings: Bindings,
         options: AppOptions | None = None,

@@ -502,5 +502,5 @@ def plot(rows: list[Row], path: Path, info: RunInfo, size: tuple[int, int] = (76
 
 def _nice_step(span: float) -> float:
     raw = span / 6
-    mag = 10 ** math.floor(math.log10(raw))
+    mag: float = 10 ** math.floor(math.log10(raw))
     return next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw)

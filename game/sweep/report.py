@@ -206,6 +206,7 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         from matplotlib.colors import LogNorm, Normalize
+        from matplotlib.patches import Rectangle
     except ImportError:
         raise UserError(
             "the picture needs matplotlib: pip install 'swingball[plot]' (or --no-picture)"
@@ -254,9 +255,7 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
         for i, j in panel.broken:
             ax.plot([j - 0.42, j + 0.42], [i - 0.42, i + 0.42], color="red", lw=1.6)
             ax.plot([j - 0.42, j + 0.42], [i + 0.42, i - 0.42], color="red", lw=1.6)
-            ax.add_patch(
-                plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.6)
-            )
+            ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", lw=1.6))
         ax.set_yticks(range(len(ys)), [f"{y:.3g}" for y in ys])
         ax.set_ylabel(keys[0])
         if len(keys) > 1:

@@ -11,8 +11,8 @@ import re
 import numpy as np
 import pytest
 
+from game.bench.overhead import OTHER, PASSES
 from game.cli import DEFAULT_SCENE, main
-from game.commands.bench_overhead import OTHER, PASSES
 from game.config.loader import load_scene
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.items import build_items

@@ -62,9 +62,9 @@ class _Settings:
     stall_seconds: float
 
 
-def physical_signature(world: World) -> tuple:
+def physical_signature(world: World) -> tuple[object, ...]:
     """Everything about the entities that shapes the space (not materials or meshes)."""
-    parts: list[tuple] = []
+    parts: list[tuple[object, ...]] = []
     for e in world.entities:
         if e.ball is not None:
             b = e.ball
