@@ -1,0 +1,95 @@
+"""The camera: orbit, pan, zoom, follow, views and framing."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from game.config.schema import PARAMS
+from game.world import framing, rig
+from game.world import view as cam
+from game.world.components import (
+    Camera,
+    Target,
+)
+from game.world.edits.env import Env
+from game.world.edits.values import toggle
+from game.world.selection import (
+    Refused,
+    describe,
+)
+from game.world.world import World
+
+
+def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
+    """Move the camera; a move that would leave the range scene files accept is not made."""
+    camera = world.camera
+    before = (camera.position, camera.target)
+    move(camera)
+    lo, hi = PARAMS["camera.position"].bounds
+    if not all(lo <= c <= hi for c in (*camera.position, *camera.target)):
+        camera.position, camera.target = before
+    return ""
+
+
+def _reset_view(world: World) -> str:
+    c = world.config.camera
+    world.camera = Camera(c.position, c.target, c.fov_y, follow=c.follow)
+    rig.cancel_glide(world.rig)
+    return "view reset"
+
+
+def _orbit(world: World, value: Any, env: Env) -> str:
+    rig.cancel_glide(world.rig)
+    return _camera_move(world, lambda c: cam.orbit(c, value[0], value[1]))
+
+
+def _pan(world: World, value: Any, env: Env) -> str:
+    """Pan; the follow camera would pull the view straight back, so panning turns it off."""
+    rig.cancel_glide(world.rig)
+    message = follow_off(world)
+    _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
+    return message
+
+
+def _zoom(world: World, clicks: float) -> str:
+    rig.cancel_glide(world.rig)
+    return _camera_move(world, lambda c: cam.zoom(c, clicks))
+
+
+def follow_off(world: World) -> str:
+    if not world.camera.follow:
+        return ""
+    world.camera.follow = False
+    return "follow camera off"
+
+
+def _follow(world: World) -> str:
+    if world.ball is None and not world.camera.follow:
+        raise Refused("this scene has no ball to follow")
+    return toggle(world, "camera.follow")
+
+
+def _view_preset(world: World, preset: framing.ViewPreset) -> str:
+    """Glide to a fixed orientation, keeping the distance (and the follow, if on)."""
+    world.rig.turn = preset.angles
+    return f"{preset.value} view"
+
+
+def _view_chain(world: World) -> str:
+    box = framing.chain_box(world)
+    if box is None:
+        raise Refused("this scene has nothing to view")
+    off = follow_off(world)
+    world.rig.frame = box
+    return "whole chain" + (" (follow camera off)" if off else "")
+
+
+def _focus(world: World) -> str:
+    """Frame the selection; focusing the followed ball only brings the camera closer."""
+    box = framing.selection_box(world)
+    if box is None:
+        raise Refused(f"{describe(world)} has no place in the scene to focus on")
+    off = "" if world.ui.selected.target is Target.BALL else follow_off(world)
+    world.rig.frame = box
+    return f"focus on {describe(world)}" + (" (follow camera off)" if off else "")

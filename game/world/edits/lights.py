@@ -1,0 +1,159 @@
+"""Edits of the lights: add, remove, select, turn, aim, power, colour."""
+
+from __future__ import annotations
+
+import colorsys
+import math
+from typing import Any
+
+from game.config.actions import ACTIONS
+from game.config.schema import MAX_LIGHTS, PARAMS
+from game.world import state
+from game.world import view as cam
+from game.world.components import (
+    DirectionalLight,
+    Vec3,
+)
+from game.world.edits.colours import LIGHT_PRESETS, next_preset
+from game.world.edits.env import Env
+from game.world.edits.values import clamp, stable_unit, step_paths
+from game.world.selection import (
+    Refused,
+    selected_light_index,
+)
+from game.world.world import World
+
+#: Elevation of a light's travel below the horizon, kept off the poles so azimuth stays
+#: defined (a loaded light may point straight down; the first turn moves it off the pole).
+LIGHT_ELEVATION_RANGE = (math.radians(-89.0), math.radians(89.0))
+
+
+GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
+
+
+def light_angles(direction: Vec3) -> tuple[float, float]:
+    """(azimuth about +y, elevation below the horizon) of a light's travel direction."""
+    x, y, z = direction
+    return math.atan2(x, z), math.asin(clamp(-y, -1.0, 1.0))
+
+
+def light_direction(azimuth: float, elevation: float) -> Vec3:
+    c = math.cos(elevation)
+    return stable_unit((c * math.sin(azimuth), -math.sin(elevation), c * math.cos(azimuth)))
+
+
+def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
+    light = world.lights[selected_light_index(world)]
+    azimuth, elevation = light_angles(light.direction)
+    elevation = clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
+    light.direction = light_direction(azimuth + d_azimuth, elevation)
+    az, el = light_angles(light.direction)
+    return (
+        f"light {world.ui.light_index}: azimuth {math.degrees(az):.0f}, "
+        f"elevation {math.degrees(el):.0f} degrees"
+    )
+
+
+def _turn_key(world: World, name: str) -> str:
+    action = ACTIONS[name]
+    step = PARAMS["light.direction"].step
+    assert step is not None
+    angle = math.radians(step) * action.steps
+    vertical = name in ("light_up", "light_down")
+    return _turn(world, 0.0 if vertical else angle, angle if vertical else 0.0)
+
+
+def _turn_drag(world: World, value: Any, env: Env) -> str:
+    dx, dy = value[0], value[1]
+    per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
+    return _turn(world, dx * per_pixel, dy * per_pixel)
+
+
+def aimed_direction(direction: Vec3) -> Vec3:
+    """A light's travel direction as an edit stores it: unit length, its elevation held
+    inside LIGHT_ELEVATION_RANGE like every turn; ValueError for zero or non-finite."""
+    norm = math.sqrt(sum(c * c for c in direction))
+    if not (math.isfinite(norm) and norm > 0.0):
+        raise ValueError(f"a light's direction is three finite numbers, not all 0: {direction}")
+    unit = (direction[0] / norm, direction[1] / norm, direction[2] / norm)
+    azimuth, elevation = light_angles(unit)
+    return light_direction(azimuth, clamp(elevation, *LIGHT_ELEVATION_RANGE))
+
+
+def _aim_light(world: World, value: Any, env: Env) -> str:
+    """Point light `value[0]` along `value[1]` (where a drag of its arrow ended)."""
+    try:
+        index, raw = int(value[0]), tuple(float(c) for c in value[1])
+        if len(raw) != 3:
+            raise ValueError(raw)
+        direction = aimed_direction((raw[0], raw[1], raw[2]))
+    except (TypeError, ValueError, IndexError):
+        raise Refused(
+            f"aim_light takes (light index, (x, y, z) not all 0), not {value!r}"
+        ) from None
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    world.lights[index].direction = direction
+    world.ui.light_index = index
+    az, el = light_angles(direction)
+    return (
+        f"light {index}: azimuth {math.degrees(az):.0f}, elevation {math.degrees(el):.0f} degrees"
+    )
+
+
+def new_light(index: int) -> DirectionalLight:
+    """The index-th added light: golden-angle azimuths and hues, so each looks different."""
+    azimuth = index * GOLDEN_ANGLE
+    hue = (index * 0.618034) % 1.0
+    r, g, b = colorsys.hsv_to_rgb(hue, 0.35, 1.0)
+    return DirectionalLight(
+        light_direction(azimuth, math.radians(50.0)), 0.5, (round(r, 4), round(g, 4), round(b, 4))
+    )
+
+
+def _add_light(world: World, value: Any, env: Env) -> str:
+    if len(world.lights) >= MAX_LIGHTS:
+        raise Refused(f"at most {MAX_LIGHTS} lights")
+    world.add_light(new_light(len(world.lights)))
+    world.ui.light_index = len(world.lights) - 1
+    return f"added light {world.ui.light_index}"
+
+
+def _remove_light(world: World, value: Any, env: Env) -> str:
+    if not world.lights:
+        raise Refused("no light to remove")
+    index = selected_light_index(world) if value is None else int(value)
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    world.remove_light(index)
+    world.ui.light_index = min(index, max(len(world.lights) - 1, 0))
+    return f"removed light {index}"
+
+
+def _cycle_light(world: World, step: int) -> str:
+    index = selected_light_index(world)
+    world.ui.light_index = (index + step) % len(world.lights)
+    return f"light {world.ui.light_index} selected"
+
+
+def _select_light(world: World, value: Any, env: Env) -> str:
+    index = int(value)
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    world.ui.light_index = index
+    return ""
+
+
+def _light_power(world: World, name: str) -> str:
+    index = selected_light_index(world)
+    param = PARAMS["light.power"]
+    power = step_paths(world, param, [f"light[{index}].power"], ACTIONS[name].steps)
+    return f"light {index} {param.name} {param.format(power)}"
+
+
+def _light_color(world: World) -> str:
+    index = selected_light_index(world)
+    path = f"light[{index}].color"
+    name, color = next_preset(state.get(world, path), LIGHT_PRESETS, 1)
+    state.put(world, path, color)
+    return f"light {index} colour {name}"

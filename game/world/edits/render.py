@@ -1,0 +1,25 @@
+"""Render settings: shading mode and shadow quality."""
+
+from __future__ import annotations
+
+from game.config.schema import ShadingMode
+from game.world.world import World
+
+#: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the schema's default
+#: setting. Costs and errors of each: bench/shadows.md.
+SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (512, 4), (1024, 4), (2048, 9))
+
+
+def _shadow_quality(world: World) -> str:
+    r = world.render
+    here = [i for i, q in enumerate(SHADOW_QUALITY) if q == (r.shadow_map_size, r.pcf)]
+    index = (here[0] + 1) % len(SHADOW_QUALITY) if here else 0
+    r.shadow_map_size, r.pcf = SHADOW_QUALITY[index]
+    return f"shadows {r.shadow_map_size}px, {r.pcf} taps"
+
+
+def _shading(world: World) -> str:
+    modes = list(ShadingMode)
+    current = world.render.shading
+    world.render.shading = modes[(modes.index(current) + 1) % len(modes)]
+    return f"shading {world.render.shading}"

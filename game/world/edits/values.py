@@ -1,0 +1,95 @@
+"""Edits of parameter values: stepping, setting from the panel, toggling."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from game.config.actions import ACTIONS
+from game.config.params import Kind, Param
+from game.config.schema import PARAMS, param_at
+from game.world import chain, state
+from game.world.components import (
+    Vec3,
+)
+from game.world.edits.env import Env
+from game.world.world import World
+
+
+@dataclass(frozen=True)
+class Assign:
+    """The value of the "set" action: these concrete paths all take `value`."""
+
+    paths: tuple[str, ...]
+    value: Any
+
+
+def stable_unit(v: Vec3) -> Vec3:
+    """v normalised to a fixed point of normalisation, so save-then-load keeps it exactly."""
+    for _ in range(8):
+        n = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        w = (v[0] / n, v[1] / n, v[2] / n)
+        if w == v:
+            break
+        v = w
+    return v
+
+
+def clamp(value: float, lo: float, hi: float) -> float:
+    return lo if value < lo else hi if value > hi else value
+
+
+def step_paths(world: World, param: Param, paths: Sequence[str], steps: float) -> float:
+    """Move each path's value by `steps` of the parameter's steps; the first's new value."""
+    for path in paths:
+        state.put(world, path, param.stepped(state.get(world, path), steps))
+    return float(state.get(world, paths[0]))
+
+
+def _stepping(world: World, name: str) -> str:
+    """A stepping action on a value the world holds once (ball speed, time scale)."""
+    action = ACTIONS[name]
+    assert action.param is not None
+    param = PARAMS[action.param]
+    value = step_paths(world, param, [action.param], action.steps)
+    return f"{param.name} {param.format(value)}"
+
+
+def _checked(param: Param, value: Any) -> Any:
+    """A value for `param` as the loader would accept it (numbers held in range)."""
+    kind = param.kind
+    if kind is Kind.NUMBER:
+        return param.settle(float(value))
+    if kind is Kind.BOOL:
+        return bool(value)
+    if kind is Kind.CHOICE:
+        assert param.enum is not None
+        return param.enum(value)
+    if kind is Kind.COLOR:
+        lo, hi = param.bounds
+        return tuple(clamp(float(c), lo, hi) for c in value[:3])
+    if kind is Kind.INTEGER and param.choices and value not in param.choices:
+        raise ValueError(f"{param.path}: {value!r} is not one of {param.choices}")
+    if kind is Kind.INTEGER:
+        bounded = param.lo is not None and param.hi is not None
+        return int(param.clamp(int(value))) if bounded else int(value)
+    raise ValueError(f"{param.path} cannot be set directly")
+
+
+def _set(world: World, value: Any, env: Env) -> str:
+    if not isinstance(value, Assign):
+        raise TypeError(f"set takes an Assign, not {value!r}")
+    for path in value.paths:
+        if path.startswith("swing[") and path.rpartition(".")[2] in state.SWING_KEYS:
+            state.put(world, path, chain.checked_value(world, path, value.value))
+        else:
+            state.put(world, path, _checked(param_at(path), value.value))
+    return ""
+
+
+def toggle(world: World, path: str) -> str:
+    value = not state.get(world, path)
+    state.put(world, path, value)
+    return f"{PARAMS[path].name} {'on' if value else 'off'}"
