@@ -9,11 +9,25 @@ registered on the editor see every outcome: that is where undo/redo and recordin
 
 Pure data edits: no pyglet, no GL, no physics. Ranges and steps come from the parameter
 declarations (`game.config.schema.PARAMS`), the same ones the loader checks files against.
-One module a subject (lights, materials, the camera, ...); `table` gives every action its
-handler.
+One module a subject (lights, materials, the camera, ...) holds its actions' handlers, each
+registered on its action (`game.world.edits.registry`); importing this package imports them
+all and checks that every action has exactly one.
 """
 
-from game.world.edits import table as _table
+from game.world.edits import (
+    app,
+    camera,
+    colours,
+    files,
+    lights,
+    materials,
+    registry,
+    render,
+    selecting,
+    simulation,
+    swings,
+    values,
+)
 from game.world.edits.colours import LIGHT_PRESETS, PRESETS
 from game.world.edits.editor import Editor, Outcome, following_horizon
 from game.world.edits.env import Env, HistoryHooks
@@ -23,7 +37,9 @@ from game.world.edits.values import Assign, stable_unit
 from game.world.selection import Refused
 from game.world.state import Change
 
-del _table
+registry.seal()
+del app, camera, colours, files, lights, materials, registry, render, selecting, simulation
+del swings, values
 
 __all__ = [
     "LIGHT_PRESETS",

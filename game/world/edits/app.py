@@ -2,40 +2,54 @@
 
 from __future__ import annotations
 
+from typing import Any
+
+from game.config.actions import Action
 from game.world.components import (
     HudMode,
 )
 from game.world.edits.env import Env
+from game.world.edits.registry import handles, key
 from game.world.world import World
 
+#: The overlays the "help" and "panel" actions show and hide.
+_SHOWN = {"help": "show_help", "panel": "show_panel"}
 
-def _toggle_ui(world: World, attr: str) -> str:
+
+@key(*_SHOWN)
+def _toggle_ui(world: World, action: Action) -> str:
+    attr = _SHOWN[action.name]
     setattr(world.ui, attr, not getattr(world.ui, attr))
     return ""
 
 
-def _cycle_hud(world: World) -> str:
+@key("hud")
+def _cycle_hud(world: World, action: Action) -> str:
     modes = list(HudMode)
     world.ui.hud = modes[(modes.index(world.ui.hud) + 1) % len(modes)]
     return ""
 
 
-def _screenshot(world: World, env: Env) -> str:
+@handles("screenshot")
+def _screenshot(world: World, value: Any, env: Env) -> str:
     world.requests.screenshot = env.screenshot_path()
     return ""
 
 
-def _save(world: World, env: Env) -> str:
+@handles("save")
+def _save(world: World, value: Any, env: Env) -> str:
     world.requests.save = env.save_path
     return ""
 
 
-def _quit(world: World) -> str:
+@key("quit")
+def _quit(world: World, action: Action) -> str:
     world.requests.quit = True
     return ""
 
 
-def _back(world: World) -> str:
+@key("back")
+def _back(world: World, action: Action) -> str:
     """Close the innermost open thing: a question, the help, the panel; else ask to quit.
     (The app closes the panel's popups before this is fired.)"""
     ui = world.ui

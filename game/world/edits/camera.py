@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from game.config.actions import Action
 from game.config.schema import PARAMS
 from game.world import framing, rig
 from game.world import view as cam
@@ -13,6 +14,7 @@ from game.world.components import (
     Target,
 )
 from game.world.edits.env import Env
+from game.world.edits.registry import handles, key
 from game.world.edits.values import toggle
 from game.world.selection import (
     Refused,
@@ -32,18 +34,21 @@ def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
     return ""
 
 
-def _reset_view(world: World) -> str:
+@key("view_reset")
+def _reset_view(world: World, action: Action) -> str:
     c = world.config.camera
     world.camera = Camera(c.position, c.target, c.fov_y, follow=c.follow)
     rig.cancel_glide(world.rig)
     return "view reset"
 
 
+@handles("orbit")
 def _orbit(world: World, value: Any, env: Env) -> str:
     rig.cancel_glide(world.rig)
     return _camera_move(world, lambda c: cam.orbit(c, value[0], value[1]))
 
 
+@handles("pan")
 def _pan(world: World, value: Any, env: Env) -> str:
     """Pan; the follow camera would pull the view straight back, so panning turns it off."""
     rig.cancel_glide(world.rig)
@@ -52,7 +57,18 @@ def _pan(world: World, value: Any, env: Env) -> str:
     return message
 
 
-def _zoom(world: World, clicks: float) -> str:
+@handles("zoom")
+def _zoom(world: World, value: Any, env: Env) -> str:
+    """The wheel: `value` clicks."""
+    return _zoom_by(world, float(value))
+
+
+@key("zoom_in", "zoom_out")
+def _zoom_key(world: World, action: Action) -> str:
+    return _zoom_by(world, action.steps)
+
+
+def _zoom_by(world: World, clicks: float) -> str:
     rig.cancel_glide(world.rig)
     return _camera_move(world, lambda c: cam.zoom(c, clicks))
 
@@ -64,19 +80,31 @@ def follow_off(world: World) -> str:
     return "follow camera off"
 
 
-def _follow(world: World) -> str:
+@key("follow")
+def _follow(world: World, action: Action) -> str:
     if world.ball is None and not world.camera.follow:
         raise Refused("this scene has no ball to follow")
     return toggle(world, "camera.follow")
 
 
-def _view_preset(world: World, preset: framing.ViewPreset) -> str:
+#: The fixed views by action.
+_PRESETS = {
+    "view_front": framing.ViewPreset.FRONT,
+    "view_side": framing.ViewPreset.SIDE,
+    "view_top": framing.ViewPreset.TOP,
+}
+
+
+@key(*_PRESETS)
+def _view_preset(world: World, action: Action) -> str:
     """Glide to a fixed orientation, keeping the distance (and the follow, if on)."""
+    preset = _PRESETS[action.name]
     world.rig.turn = preset.angles
     return f"{preset.value} view"
 
 
-def _view_chain(world: World) -> str:
+@key("view_chain")
+def _view_chain(world: World, action: Action) -> str:
     box = framing.chain_box(world)
     if box is None:
         raise Refused("this scene has nothing to view")
@@ -85,7 +113,8 @@ def _view_chain(world: World) -> str:
     return "whole chain" + (" (follow camera off)" if off else "")
 
 
-def _focus(world: World) -> str:
+@key("focus")
+def _focus(world: World, action: Action) -> str:
     """Frame the selection; focusing the followed ball only brings the camera closer."""
     box = framing.selection_box(world)
     if box is None:

@@ -5,12 +5,13 @@ from __future__ import annotations
 import colorsys
 from collections.abc import Sequence
 
-from game.config.actions import ACTIONS
+from game.config.actions import Action
 from game.world import state
 from game.world.components import (
     Color,
     Target,
 )
+from game.world.edits.registry import key
 from game.world.edits.values import clamp
 from game.world.selection import (
     color_paths,
@@ -58,7 +59,9 @@ def next_preset(
     return presets[index]
 
 
-def _preset_color(world: World, step: int) -> str:
+@key("color_next", "color_prev")
+def _preset_color(world: World, action: Action) -> str:
+    step = int(action.steps)
     paths = color_paths(world)
     presets = LIGHT_PRESETS if world.ui.selected.target is Target.LIGHT else PRESETS
     name, color = next_preset(state.get(world, paths[0]), presets, step)
@@ -67,9 +70,11 @@ def _preset_color(world: World, step: int) -> str:
     return f"{describe(world)}: {name}"
 
 
-def _hsv_step(world: World, channel: int, name: str) -> str:
+@key("hue_up", "hue_down", "saturation_up", "saturation_down", "value_up", "value_down")
+def _hsv_step(world: World, action: Action) -> str:
     """Change hue (channel 0, wrapping), saturation (1) or value (2) of the selection's colour."""
-    step = ACTIONS[name].steps / (360.0 if channel == 0 else 1.0)
+    channel = ("hue", "saturation", "value").index(action.name.rpartition("_")[0])
+    step = action.steps / (360.0 if channel == 0 else 1.0)
     paths = color_paths(world)
     for path in paths:
         hsv = list(colorsys.rgb_to_hsv(*state.get(world, path)))

@@ -14,6 +14,7 @@ from game.world.components import (
 from game.world.edits.env import Env
 from game.world.edits.registry import HANDLERS
 from game.world.edits.values import clamp
+from game.world.selection import Refused
 from game.world.state import Change
 from game.world.world import World
 
@@ -42,6 +43,14 @@ class Editor:
     env: Env = field(default_factory=Env)
     #: Called after every edit that was done (not after refusals).
     listeners: list[Listener] = field(default_factory=list)
+
+    def attempt(self, world: World, action: str, value: Any = None) -> Outcome | Refused:
+        """`perform`, with a refusal returned rather than raised: what happened, or why it
+        could not (both have the HUD `message`). Keys, the mouse and the panel use this."""
+        try:
+            return self.perform(world, action, value)
+        except Refused as refusal:
+            return refusal
 
     def perform(self, world: World, action: str, value: Any = None) -> Outcome:
         """Run `action` (a name of `ACTIONS`) with `value`; Refused leaves the world as it was."""

@@ -6,7 +6,7 @@ import colorsys
 import math
 from typing import Any
 
-from game.config.actions import ACTIONS
+from game.config.actions import Action
 from game.config.schema import MAX_LIGHTS, PARAMS
 from game.world import state
 from game.world import view as cam
@@ -16,6 +16,7 @@ from game.world.components import (
 )
 from game.world.edits.colours import LIGHT_PRESETS, next_preset
 from game.world.edits.env import Env
+from game.world.edits.registry import handles, key, steps
 from game.world.edits.values import clamp, stable_unit, step_paths
 from game.world.selection import (
     Refused,
@@ -54,15 +55,16 @@ def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
     )
 
 
-def _turn_key(world: World, name: str) -> str:
-    action = ACTIONS[name]
+@steps("light.direction")
+def _turn_key(world: World, action: Action, steps: float) -> str:
     step = PARAMS["light.direction"].step
     assert step is not None
-    angle = math.radians(step) * action.steps
-    vertical = name in ("light_up", "light_down")
+    angle = math.radians(step) * steps
+    vertical = action.name in ("light_up", "light_down")
     return _turn(world, 0.0 if vertical else angle, angle if vertical else 0.0)
 
 
+@handles("turn_light")
 def _turn_drag(world: World, value: Any, env: Env) -> str:
     dx, dy = value[0], value[1]
     per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
@@ -80,6 +82,7 @@ def aimed_direction(direction: Vec3) -> Vec3:
     return light_direction(azimuth, clamp(elevation, *LIGHT_ELEVATION_RANGE))
 
 
+@handles("aim_light")
 def _aim_light(world: World, value: Any, env: Env) -> str:
     """Point light `value[0]` along `value[1]` (where a drag of its arrow ended)."""
     try:
@@ -111,6 +114,7 @@ def new_light(index: int) -> DirectionalLight:
     )
 
 
+@handles("light_add")
 def _add_light(world: World, value: Any, env: Env) -> str:
     if len(world.lights) >= MAX_LIGHTS:
         raise Refused(f"at most {MAX_LIGHTS} lights")
@@ -119,6 +123,7 @@ def _add_light(world: World, value: Any, env: Env) -> str:
     return f"added light {world.ui.light_index}"
 
 
+@handles("light_remove")
 def _remove_light(world: World, value: Any, env: Env) -> str:
     if not world.lights:
         raise Refused("no light to remove")
@@ -130,12 +135,15 @@ def _remove_light(world: World, value: Any, env: Env) -> str:
     return f"removed light {index}"
 
 
-def _cycle_light(world: World, step: int) -> str:
+@key("light_next", "light_prev")
+def _cycle_light(world: World, action: Action) -> str:
+    step = int(action.steps)
     index = selected_light_index(world)
     world.ui.light_index = (index + step) % len(world.lights)
     return f"light {world.ui.light_index} selected"
 
 
+@handles("light_select")
 def _select_light(world: World, value: Any, env: Env) -> str:
     index = int(value)
     if not 0 <= index < len(world.lights):
@@ -144,14 +152,16 @@ def _select_light(world: World, value: Any, env: Env) -> str:
     return ""
 
 
-def _light_power(world: World, name: str) -> str:
+@steps("light.power")
+def _light_power(world: World, action: Action, steps: float) -> str:
     index = selected_light_index(world)
     param = PARAMS["light.power"]
-    power = step_paths(world, param, [f"light[{index}].power"], ACTIONS[name].steps)
+    power = step_paths(world, param, [f"light[{index}].power"], steps)
     return f"light {index} {param.name} {param.format(power)}"
 
 
-def _light_color(world: World) -> str:
+@key("light_color")
+def _light_color(world: World, action: Action) -> str:
     index = selected_light_index(world)
     path = f"light[{index}].color"
     name, color = next_preset(state.get(world, path), LIGHT_PRESETS, 1)

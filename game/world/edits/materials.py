@@ -5,10 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from game.config.actions import Action
 from game.config.schema import PARAMS
 from game.errors import AssetError, UserError
 from game.world import state
 from game.world.edits.env import Env
+from game.world.edits.registry import handles, steps
 from game.world.edits.values import step_paths
 from game.world.selection import (
     Refused,
@@ -18,13 +20,17 @@ from game.world.selection import (
 from game.world.world import World
 
 
-def _material_step(world: World, key: str, steps: float) -> str:
+@steps("material.ka", "material.kd", "material.ks", "material.shininess")
+def _material_step(world: World, action: Action, steps: float) -> str:
     """Move ka/kd/ks or shininess of the selection by `steps` of the parameter's step."""
-    param = PARAMS[f"material.{key}"]
+    assert action.param is not None
+    param = PARAMS[action.param]
+    key = param.path.removeprefix("material.")
     value = step_paths(world, param, material_paths(world, key), steps)
     return f"{describe(world)}: {key} {param.format(value)}"
 
 
+@handles("texture")
 def apply_texture(world: World, value: Any, env: Env) -> str:
     """Set the selection's texture after checking the image loads; Refused otherwise."""
     paths = material_paths(world, "texture")
@@ -41,6 +47,16 @@ def apply_texture(world: World, value: Any, env: Env) -> str:
     for each in paths:
         state.put(world, each, path)
     return f"{describe(world)}: texture {path.name if path else 'none'}"
+
+
+@handles("texture_next")
+def _texture_next(world: World, value: Any, env: Env) -> str:
+    return _cycle_texture(world, 1, env)
+
+
+@handles("texture_prev")
+def _texture_prev(world: World, value: Any, env: Env) -> str:
+    return _cycle_texture(world, -1, env)
 
 
 def _cycle_texture(world: World, step: int, env: Env) -> str:

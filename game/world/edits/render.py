@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from game.config.actions import Action
 from game.config.schema import ShadingMode
+from game.world.edits.registry import key
 from game.world.world import World
 
 #: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the schema's default
@@ -10,7 +12,8 @@ from game.world.world import World
 SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (512, 4), (1024, 4), (2048, 9))
 
 
-def _shadow_quality(world: World) -> str:
+@key("shadow_quality")
+def _shadow_quality(world: World, action: Action) -> str:
     r = world.render
     here = [i for i, q in enumerate(SHADOW_QUALITY) if q == (r.shadow_map_size, r.pcf)]
     index = (here[0] + 1) % len(SHADOW_QUALITY) if here else 0
@@ -18,7 +21,8 @@ def _shadow_quality(world: World) -> str:
     return f"shadows {r.shadow_map_size}px, {r.pcf} taps"
 
 
-def _shading(world: World) -> str:
+@key("shading")
+def _shading(world: World, action: Action) -> str:
     modes = list(ShadingMode)
     current = world.render.shading
     world.render.shading = modes[(modes.index(current) + 1) % len(modes)]

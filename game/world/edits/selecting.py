@@ -4,19 +4,45 @@ from __future__ import annotations
 
 from typing import Any
 
+from game.config.actions import Action
 from game.world.components import (
     Selection,
     Target,
 )
 from game.world.edits.env import Env
+from game.world.edits.registry import handles, key
 from game.world.selection import (
+    BACKGROUND,
+    BALL,
+    FLOOR,
+    LIGHT,
+    SWINGS,
     Refused,
     describe,
 )
 from game.world.world import World
 
+#: The selection each "select_..." key picks.
+_TARGETS = {
+    "select_ball": BALL,
+    "select_swings": SWINGS,
+    "select_background": BACKGROUND,
+    "select_floor": FLOOR,
+    "select_light": LIGHT,
+}
 
-def select(world: World, selection: Any, env: Env | None = None) -> str:
+
+@key(*_TARGETS)
+def _select_target(world: World, action: Action) -> str:
+    return select(world, _TARGETS[action.name])
+
+
+@handles("pick", "select")
+def _select_value(world: World, value: Any, env: Env) -> str:
+    return select(world, value)
+
+
+def select(world: World, selection: Any) -> str:
     if not isinstance(selection, Selection):
         raise TypeError(f"select takes a Selection, not {selection!r}")
     target = selection.target
@@ -32,7 +58,8 @@ def select(world: World, selection: Any, env: Env | None = None) -> str:
     return f"editing {describe(world)}"
 
 
-def _select_next_swing(world: World) -> str:
+@key("select_swing")
+def _select_next_swing(world: World, action: Action) -> str:
     count = len(world.swings)
     if count == 0:
         raise Refused("this scene has no swings")

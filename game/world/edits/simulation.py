@@ -2,28 +2,34 @@
 
 from __future__ import annotations
 
+from game.config.actions import Action
 from game.config.schema import PARAMS
+from game.world.edits.registry import key
 from game.world.world import World
 
 
-def _time_normal(world: World) -> str:
+@key("time_normal")
+def _time_normal(world: World, action: Action) -> str:
     param = PARAMS["simulation.time_scale"]
     world.simulation.time_scale = param.default
     return f"{param.name} {param.format(param.default)}"
 
 
-def _pause(world: World) -> str:
+@key("pause")
+def _pause(world: World, action: Action) -> str:
     world.clock.paused = not world.clock.paused
     return "paused" if world.clock.paused else "running"
 
 
-def _step_once(world: World) -> str:
+@key("step")
+def _step_once(world: World, action: Action) -> str:
     world.clock.paused = True
     world.requests.steps += 1
     return "step"
 
 
-def _reset(world: World) -> str:
+@key("reset")
+def _reset(world: World, action: Action) -> str:
     world.requests.reset = True
     world.revision += 1
     return "reset"

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from game.config.actions import ACTIONS
+from game.config.actions import Action
 from game.config.params import Kind, Param
 from game.config.schema import PARAMS, param_at
 from game.world import chain, state
@@ -15,6 +15,7 @@ from game.world.components import (
     Vec3,
 )
 from game.world.edits.env import Env
+from game.world.edits.registry import handles, key, steps
 from game.world.world import World
 
 
@@ -48,12 +49,12 @@ def step_paths(world: World, param: Param, paths: Sequence[str], steps: float) -
     return float(state.get(world, paths[0]))
 
 
-def _stepping(world: World, name: str) -> str:
+@steps("simulation.ball_speed", "simulation.time_scale")
+def _stepping(world: World, action: Action, steps: float) -> str:
     """A stepping action on a value the world holds once (ball speed, time scale)."""
-    action = ACTIONS[name]
     assert action.param is not None
     param = PARAMS[action.param]
-    value = step_paths(world, param, [action.param], action.steps)
+    value = step_paths(world, param, [action.param], steps)
     return f"{param.name} {param.format(value)}"
 
 
@@ -78,6 +79,7 @@ def _checked(param: Param, value: Any) -> Any:
     raise ValueError(f"{param.path} cannot be set directly")
 
 
+@handles("set")
 def _set(world: World, value: Any, env: Env) -> str:
     if not isinstance(value, Assign):
         raise TypeError(f"set takes an Assign, not {value!r}")
@@ -87,6 +89,20 @@ def _set(world: World, value: Any, env: Env) -> str:
         else:
             state.put(world, path, _checked(param_at(path), value.value))
     return ""
+
+
+#: The switch each toggling key flips.
+_SWITCHES = {
+    "shadows": "render.shadows",
+    "gizmos": "render.gizmos",
+    "shadow_debug": "render.shadow_debug",
+    "physics_debug": "render.physics_debug",
+}
+
+
+@key(*_SWITCHES)
+def _switch(world: World, action: Action) -> str:
+    return toggle(world, _SWITCHES[action.name])
 
 
 def toggle(world: World, path: str) -> str:
