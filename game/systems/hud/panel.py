@@ -302,14 +302,10 @@ class Panel:
         return changed, min(max(value, lo), hi)
 
     def _do(self, world: World, action: str, value: Any = None, say: bool = False) -> None:
-        """Perform an edit; refusals (and, with `say`, the outcome's message) go to the HUD."""
-        try:
-            outcome = self.editor.perform(world, action, value)
-        except Refused as refusal:
-            self.messages.append(refusal.message)
-            return
-        if say and outcome.message:
-            self.messages.append(outcome.message)
+        """Attempt an edit; refusals (and, with `say`, the outcome's message) go to the HUD."""
+        result = self.editor.attempt(world, action, value)
+        if isinstance(result, Refused) or (say and result.message):
+            self.messages.append(result.message)
 
     def _widget(
         self, world: World, p: Param, paths: Sequence[str], name: str, label: str | None = None

@@ -19,14 +19,15 @@ from typing import Any
 
 from game.world import view as camera
 from game.world.components import Entity, EntityKind, Pose, Vec3
-from game.world.edits import Outcome, aimed_direction
+from game.world.edits import aimed_direction
 from game.world.grab import Grab, Held, max_force_for
 from game.world.handles import handle_points
 from game.world.hands import preview_position, settled_position
 from game.world.world import World
 
 Vec2 = tuple[float, float]
-Perform = Callable[[World, str, Any], Outcome | None]
+#: Attempts an action and says its message in the HUD; True if it was done (not refused).
+Perform = Callable[[World, str, Any], bool]
 
 
 class DragKind(Enum):
@@ -100,7 +101,7 @@ class SceneDrag:
         assert body is not None
         force = max_force_for(body.mass, world.simulation.gravity)
         grab = Grab(held, index, anchor, point, max_force=force)
-        if perform(world, "grab", grab) is None:
+        if not perform(world, "grab", grab):
             return None
         return SceneDrag(DragKind.GRAB, index, grab=world.grab)
 
@@ -149,7 +150,7 @@ class SceneDrag:
         """The pointer moved to plane point `point` (None: off the plane) by `delta` pixels."""
         if self.kind is DragKind.GRAB:
             moved = self.grab.moved(point) if point is not None and self.grab else None
-            if moved is not None and perform(world, "grab", moved) is not None:
+            if moved is not None and perform(world, "grab", moved):
                 self.grab = world.grab
         elif self.kind is DragKind.MOVE:
             if point is None or self.start_point is None or self.entity is None:

@@ -1,6 +1,6 @@
 """The input system: window events in, world edits out, through the bindings table.
 
-It never imports physics or render: every change goes through `Editor.perform`, which edits
+It never imports physics or render: every change goes through `Editor.attempt`, which edits
 world data and sets `world.requests`. The app feeds it events (after the editing panel has
 had the chance to capture them) and calls `update` once a frame to repeat held keys and drop
 expired HUD messages.
@@ -32,7 +32,6 @@ from game.systems.input.picking import (
 from game.world import view as camera
 from game.world.components import EntityKind, Message, Selection
 from game.world.edits import Editor, Env, Outcome
-from game.world.selection import Refused
 from game.world.world import World
 
 MESSAGE_SECONDS = 3.0
@@ -124,22 +123,13 @@ class InputSystem:
 
     # -- actions -------------------------------------------------------------------------
     def fire(self, world: World, action: str, value: Any = None, quiet: bool = False) -> bool:
-        """Perform one action; a refusal becomes a HUD message, and so does the outcome's
+        """Attempt one action; a refusal becomes a HUD message, and so does the outcome's
         message unless `quiet`. True if the action was done (not refused)."""
-        outcome = self.perform(world, action, value)
-        if outcome is None:
-            return False
-        if not quiet:
-            self.say(world, outcome.message)
-        return True
-
-    def perform(self, world: World, action: str, value: Any = None) -> Outcome | None:
-        """`Editor.perform`, with a refusal said in the HUD (then None)."""
-        try:
-            return self.editor.perform(world, action, value)
-        except Refused as refusal:
-            self.say(world, refusal.message)
-            return None
+        result = self.editor.attempt(world, action, value)
+        done = isinstance(result, Outcome)
+        if not (done and quiet):
+            self.say(world, result.message)
+        return done
 
     def action_for(self, symbol: int, modifiers: int) -> str | None:
         """The key action bound to this chord, if any."""
@@ -224,7 +214,7 @@ class InputSystem:
         if object_action is not None and landing.entity is not None:
             drag = None
             if object_action == "grab":
-                drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self._do)
+                drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self.fire)
             elif object_action == "move":
                 drag = SceneDrag.move(world, landing)
                 if drag is None:
@@ -232,13 +222,6 @@ class InputSystem:
             if drag is not None:
                 return drag, None
         return None, places.get(Where.ANYWHERE.value)
-
-    def _do(self, world: World, action: str, value: Any) -> Outcome | None:
-        """Perform for a scene drag: refusals and the start and end messages to the HUD."""
-        outcome = self.perform(world, action, value)
-        if outcome is not None:
-            self.say(world, outcome.message)
-        return outcome
 
     def on_mouse_drag(
         self,
@@ -258,7 +241,7 @@ class InputSystem:
         first = press.travelled == 0.0
         press.travelled += abs(dx) + abs(dy)
         if press.scene is not None:
-            press.scene.follow(world, self._plane(world, x, y, viewport), (dx, dy), self._do)
+            press.scene.follow(world, self._plane(world, x, y, viewport), (dx, dy), self.fire)
             return
         if not press.decided:
             if press.travelled <= CLICK_SLOP and self._waits(press):
@@ -273,13 +256,11 @@ class InputSystem:
         if action is None:
             return
         value = (dx, dy, viewport[3]) if action == "pan" else (dx, dy)
-        try:
-            outcome = self.editor.perform(world, action, value)
-        except Refused as refusal:
-            if first:  # say it once per drag
-                self.say(world, refusal.message)
-            return
-        self.say(world, outcome.message)  # "follow camera off" when a pan stops following
+        result = self.editor.attempt(world, action, value)
+        # A refusal is said once per drag; an outcome's message ("follow camera off" when a
+        # pan stops following) every time.
+        if first or isinstance(result, Outcome):
+            self.say(world, result.message)
 
     def on_mouse_release(
         self,
@@ -292,7 +273,7 @@ class InputSystem:
     ) -> None:
         press, self._press = self._press, None
         if press is not None and press.scene is not None:
-            press.scene.finish(world, self._do)
+            press.scene.finish(world, self.fire)
             if self.env.history is not None:  # one drag, one entry: the next edit is new
                 self.env.history.seal()
             return
@@ -324,7 +305,7 @@ class InputSystem:
         scene stops without its edit (a held body is let go)."""
         press = self._press
         if press is not None and press.scene is not None and world is not None:
-            press.scene.cancel(world, self._do)
+            press.scene.cancel(world, self.fire)
         self._repeat.clear()
         self._held.clear()
         self._press = None
