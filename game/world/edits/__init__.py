@@ -17,29 +17,25 @@ all and checks that every action has exactly one.
 from game.world.edits import (
     app,
     camera,
-    colours,
-    files,
     lights,
     materials,
     registry,
-    render,
     selecting,
-    simulation,
+    settings,
     swings,
     values,
 )
-from game.world.edits.colours import LIGHT_PRESETS, PRESETS
 from game.world.edits.editor import Editor, Outcome, following_horizon
-from game.world.edits.env import Env, HistoryHooks
 from game.world.edits.lights import aimed_direction, light_angles, light_direction, new_light
-from game.world.edits.render import SHADOW_QUALITY
+from game.world.edits.materials import LIGHT_PRESETS, PRESETS
+from game.world.edits.registry import Env, HistoryHooks
+from game.world.edits.settings import SHADOW_QUALITY
 from game.world.edits.values import Assign, stable_unit
 from game.world.selection import Refused
 from game.world.state import Change
 
 registry.seal()
-del app, camera, colours, files, lights, materials, registry, render, selecting, simulation
-del swings, values
+del app, camera, lights, materials, registry, selecting, settings, swings, values
 
 __all__ = [
     "LIGHT_PRESETS",

@@ -13,8 +13,7 @@ from game.world.components import (
     Camera,
     Target,
 )
-from game.world.edits.env import Env
-from game.world.edits.registry import handles, key
+from game.world.edits.registry import Env, handles, key
 from game.world.edits.values import toggle
 from game.world.selection import (
     Refused,
@@ -55,17 +54,6 @@ def _pan(world: World, value: Any, env: Env) -> str:
     message = follow_off(world)
     _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
     return message
-
-
-@handles("zoom")
-def _zoom(world: World, value: Any, env: Env) -> str:
-    """The wheel: `value` clicks."""
-    return _zoom_by(world, float(value))
-
-
-@key("zoom_in", "zoom_out")
-def _zoom_key(world: World, action: Action) -> str:
-    return _zoom_by(world, action.steps)
 
 
 def _zoom_by(world: World, clicks: float) -> str:
@@ -122,3 +110,7 @@ def _focus(world: World, action: Action) -> str:
     off = "" if world.ui.selected.target is Target.BALL else follow_off(world)
     world.rig.frame = box
     return f"focus on {describe(world)}" + (" (follow camera off)" if off else "")
+
+
+handles("zoom")(lambda world, value, env: _zoom_by(world, float(value)))  # the wheel's clicks
+key("zoom_in", "zoom_out")(lambda world, action: _zoom_by(world, action.steps))

@@ -8,11 +8,8 @@ from typing import Any
 
 from game.config.schema import Look
 from game.world import state
-from game.world.components import (
-    Color,
-)
-from game.world.edits.env import Env
-from game.world.edits.registry import HANDLERS
+from game.world.components import Color
+from game.world.edits.registry import HANDLERS, Env
 from game.world.edits.values import clamp
 from game.world.selection import Refused
 from game.world.state import Change

@@ -14,9 +14,8 @@ from game.world.components import (
     DirectionalLight,
     Vec3,
 )
-from game.world.edits.colours import LIGHT_PRESETS, next_preset
-from game.world.edits.env import Env
-from game.world.edits.registry import handles, key, steps
+from game.world.edits.materials import LIGHT_PRESETS, next_preset
+from game.world.edits.registry import Env, handles, key, steps
 from game.world.edits.values import clamp, stable_unit, step_paths
 from game.world.selection import (
     Refused,

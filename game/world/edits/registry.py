@@ -1,19 +1,59 @@
-"""Which handler does each action of `game.config.actions.ACTIONS`.
+"""Which handler does each action of `game.config.actions.ACTIONS`, and what handlers get.
 
-A handler registers on its action's name (`@handles`, or `@key` for an action that takes
-no value); an action that steps a parameter (`Action.param` with `steps`, or the wheel on
-it) is done by that parameter's stepper (`@steps`), so it is never named here. `seal`
-checks that every action has exactly one handler.
+A handler registers on its action's name: `@handles`, or `@key` for an action that takes
+no value (either decorates a function or is called with a lambda). An action that steps a
+parameter (`Action.param` with `steps`, or the wheel on it) is done by that parameter's
+stepper (`@steps`), so it is never named here. `seal` checks that every action has exactly
+one handler. `Env` is what handlers need from outside the world.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol, TypeVar
 
 from game.config.actions import ACTIONS, Action, Gesture
-from game.world.edits.env import Env
 from game.world.world import World
+
+
+def _no_check(path: Path) -> object:
+    return None
+
+
+def _default_screenshot() -> Path:
+    return Path("screenshot.png")
+
+
+class HistoryHooks(Protocol):
+    """What the undo, redo and record_view actions ask of the undo history
+    (`game.world.history.History`); each returns the HUD message or raises Refused."""
+
+    def undo(self, world: World, count: int) -> str: ...
+
+    def redo(self, world: World, count: int) -> str: ...
+
+    def record_view(self, world: World) -> str: ...
+
+    def seal(self) -> None:
+        """The gesture ended: the next edit starts a new entry."""
+
+
+@dataclass
+class Env:
+    """What actions need from outside the world: shipped textures, an image check, file names,
+    and the undo history (None: undo and redo are refused).
+
+    `check_image` raises `game.errors.AssetError` for a file that cannot be used as a texture.
+    """
+
+    textures: Sequence[Path] = ()
+    check_image: Callable[[Path], object] = _no_check
+    screenshot_path: Callable[[], Path] = _default_screenshot
+    save_path: Path = Path("saved_scene.toml")
+    history: HistoryHooks | None = None
+
 
 #: Does an action with its value: the HUD message; raises Refused if it cannot be done.
 Handler = Callable[[World, Any, Env], str]
@@ -21,6 +61,10 @@ Handler = Callable[[World, Any, Env], str]
 KeyHandler = Callable[[World, Action], str]
 #: Moves a parameter by `steps` of its steps for `action`: the HUD message.
 Stepper = Callable[[World, Action, float], str]
+
+H = TypeVar("H", bound=Handler)
+K = TypeVar("K", bound=KeyHandler)
+S = TypeVar("S", bound=Stepper)
 
 #: Each action's handler by name.
 HANDLERS: dict[str, Handler] = {}
@@ -36,10 +80,10 @@ def _register(name: str, handler: Handler) -> None:
     HANDLERS[name] = handler
 
 
-def handles(*names: str) -> Callable[[Handler], Handler]:
+def handles(*names: str) -> Callable[[H], H]:
     """Register the decorated function as the handler of the actions `names`."""
 
-    def register(handler: Handler) -> Handler:
+    def register(handler: H) -> H:
         for name in names:
             _register(name, handler)
         return handler
@@ -47,10 +91,10 @@ def handles(*names: str) -> Callable[[Handler], Handler]:
     return register
 
 
-def key(*names: str) -> Callable[[KeyHandler], KeyHandler]:
+def key(*names: str) -> Callable[[K], K]:
     """Register a handler of actions that take no value; it gets the fired action."""
 
-    def register(run: KeyHandler) -> KeyHandler:
+    def register(run: K) -> K:
         for name in names:
             _register(name, _keyed(run, name))
         return run
@@ -63,10 +107,10 @@ def _keyed(run: KeyHandler, name: str) -> Handler:
     return lambda w, v, e: run(w, action)
 
 
-def steps(*params: str) -> Callable[[Stepper], Stepper]:
+def steps(*params: str) -> Callable[[S], S]:
     """Register the stepper of the parameters `params` (declaring paths)."""
 
-    def register(stepper: Stepper) -> Stepper:
+    def register(stepper: S) -> S:
         for param in params:
             if param in STEPPERS:
                 raise AssertionError(f"two steppers for {param!r}")

@@ -9,8 +9,7 @@ from game.world.components import (
     Selection,
     Target,
 )
-from game.world.edits.env import Env
-from game.world.edits.registry import handles, key
+from game.world.edits.registry import Env, handles, key
 from game.world.selection import (
     BACKGROUND,
     BALL,
@@ -38,11 +37,7 @@ def _select_target(world: World, action: Action) -> str:
 
 
 @handles("pick", "select")
-def _select_value(world: World, value: Any, env: Env) -> str:
-    return select(world, value)
-
-
-def select(world: World, selection: Any) -> str:
+def select(world: World, selection: Any, env: Env | None = None) -> str:
     if not isinstance(selection, Selection):
         raise TypeError(f"select takes a Selection, not {selection!r}")
     target = selection.target

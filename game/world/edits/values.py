@@ -11,11 +11,8 @@ from game.config.actions import Action
 from game.config.params import Kind, Param
 from game.config.schema import PARAMS, param_at
 from game.world import chain, state
-from game.world.components import (
-    Vec3,
-)
-from game.world.edits.env import Env
-from game.world.edits.registry import handles, key, steps
+from game.world.components import Vec3
+from game.world.edits.registry import Env, handles, key, steps
 from game.world.world import World
 
 
