@@ -14,28 +14,18 @@ registered on its action (`game.world.edits.registry`); importing this package i
 all and checks that every action has exactly one.
 """
 
-from game.world.edits import (
-    app,
-    camera,
-    lights,
-    materials,
-    registry,
-    selecting,
-    settings,
-    swings,
-    values,
-)
+from game.world.edits import app, camera, lights, materials, selecting, settings, swings, values
 from game.world.edits.editor import Editor, Outcome, following_horizon
 from game.world.edits.lights import aimed_direction, light_angles, light_direction, new_light
 from game.world.edits.materials import LIGHT_PRESETS, PRESETS
-from game.world.edits.registry import Env, HistoryHooks
+from game.world.edits.registry import Env, HistoryHooks, seal
 from game.world.edits.settings import SHADOW_QUALITY
 from game.world.edits.values import Assign, stable_unit
 from game.world.selection import Refused
 from game.world.state import Change
 
-registry.seal()
-del app, camera, lights, materials, registry, selecting, settings, swings, values
+seal()
+del app, camera, lights, materials, selecting, settings, swings, values
 
 __all__ = [
     "LIGHT_PRESETS",

@@ -7,11 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from game.config.actions import Action
-from game.world.components import (
-    Answer,
-    HudMode,
-    Prompt,
-)
+from game.world.components import Answer, HudMode, Prompt
 from game.world.edits.registry import Env, HistoryHooks, handles, key
 from game.world.selection import Refused
 from game.world.world import World

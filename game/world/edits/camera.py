@@ -9,16 +9,10 @@ from game.config.actions import Action
 from game.config.schema import PARAMS
 from game.world import framing, rig
 from game.world import view as cam
-from game.world.components import (
-    Camera,
-    Target,
-)
+from game.world.components import Camera, Target
 from game.world.edits.registry import Env, handles, key
 from game.world.edits.values import toggle
-from game.world.selection import (
-    Refused,
-    describe,
-)
+from game.world.selection import Refused, describe
 from game.world.world import World
 
 

@@ -10,17 +10,11 @@ from game.config.actions import Action
 from game.config.schema import MAX_LIGHTS, PARAMS
 from game.world import state
 from game.world import view as cam
-from game.world.components import (
-    DirectionalLight,
-    Vec3,
-)
+from game.world.components import DirectionalLight, Vec3
 from game.world.edits.materials import LIGHT_PRESETS, next_preset
 from game.world.edits.registry import Env, handles, key, steps
 from game.world.edits.values import clamp, stable_unit, step_paths
-from game.world.selection import (
-    Refused,
-    selected_light_index,
-)
+from game.world.selection import Refused, selected_light_index
 from game.world.world import World
 
 #: Elevation of a light's travel below the horizon, kept off the poles so azimuth stays

@@ -12,18 +12,10 @@ from game.config.actions import Action
 from game.config.schema import PARAMS
 from game.errors import AssetError, UserError
 from game.world import state
-from game.world.components import (
-    Color,
-    Target,
-)
+from game.world.components import Color, Target
 from game.world.edits.registry import Env, handles, key, steps
 from game.world.edits.values import clamp, step_paths
-from game.world.selection import (
-    Refused,
-    color_paths,
-    describe,
-    material_paths,
-)
+from game.world.selection import Refused, color_paths, describe, material_paths
 from game.world.world import World
 
 PRESETS: tuple[tuple[str, Color], ...] = (

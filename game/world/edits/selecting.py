@@ -5,20 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 from game.config.actions import Action
-from game.world.components import (
-    Selection,
-    Target,
-)
+from game.world.components import Selection, Target
 from game.world.edits.registry import Env, handles, key
-from game.world.selection import (
-    BACKGROUND,
-    BALL,
-    FLOOR,
-    LIGHT,
-    SWINGS,
-    Refused,
-    describe,
-)
+from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS, Refused, describe
 from game.world.world import World
 
 #: The selection each "select_..." key picks.
