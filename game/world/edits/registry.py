@@ -1,0 +1,148 @@
+"""Which handler does each action of `game.config.actions.ACTIONS`, and what handlers get.
+
+A handler registers on its action's name: `@handles`, or `@key` for an action that takes
+no value (either decorates a function or is called with a lambda). An action that steps a
+parameter (`Action.param` with `steps`, or the wheel on it) is done by that parameter's
+stepper (`@steps`), so it is never named here. `seal` checks that every action has exactly
+one handler. `Env` is what handlers need from outside the world.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol, TypeVar
+
+from game.config.actions import ACTIONS, Action, Gesture
+from game.world.world import World
+
+
+def _no_check(path: Path) -> object:
+    return None
+
+
+def _default_screenshot() -> Path:
+    return Path("screenshot.png")
+
+
+class HistoryHooks(Protocol):
+    """What the undo, redo and record_view actions ask of the undo history
+    (`game.world.history.History`); each returns the HUD message or raises Refused."""
+
+    def undo(self, world: World, count: int) -> str: ...
+
+    def redo(self, world: World, count: int) -> str: ...
+
+    def record_view(self, world: World) -> str: ...
+
+    def seal(self) -> None:
+        """The gesture ended: the next edit starts a new entry."""
+
+
+@dataclass
+class Env:
+    """What actions need from outside the world: shipped textures, an image check, file names,
+    and the undo history (None: undo and redo are refused).
+
+    `check_image` raises `game.errors.AssetError` for a file that cannot be used as a texture.
+    """
+
+    textures: Sequence[Path] = ()
+    check_image: Callable[[Path], object] = _no_check
+    screenshot_path: Callable[[], Path] = _default_screenshot
+    save_path: Path = Path("saved_scene.toml")
+    history: HistoryHooks | None = None
+
+
+#: Does an action with its value: the HUD message; raises Refused if it cannot be done.
+Handler = Callable[[World, Any, Env], str]
+#: Does an action that takes no value (the action says its steps).
+KeyHandler = Callable[[World, Action], str]
+#: Moves a parameter by `steps` of its steps for `action`: the HUD message.
+Stepper = Callable[[World, Action, float], str]
+
+H = TypeVar("H", bound=Handler)
+K = TypeVar("K", bound=KeyHandler)
+S = TypeVar("S", bound=Stepper)
+
+#: Each action's handler by name.
+HANDLERS: dict[str, Handler] = {}
+#: Each stepped parameter's stepper by declaring path ("material.ka").
+STEPPERS: dict[str, Stepper] = {}
+
+
+def _register(name: str, handler: Handler) -> None:
+    if name not in ACTIONS:
+        raise AssertionError(f"a handler for {name!r}, which is no action")
+    if name in HANDLERS:
+        raise AssertionError(f"two handlers for {name!r}")
+    HANDLERS[name] = handler
+
+
+def handles(*names: str) -> Callable[[H], H]:
+    """Register the decorated function as the handler of the actions `names`."""
+
+    def register(handler: H) -> H:
+        for name in names:
+            _register(name, handler)
+        return handler
+
+    return register
+
+
+def key(*names: str) -> Callable[[K], K]:
+    """Register a handler of actions that take no value; it gets the fired action."""
+
+    def register(run: K) -> K:
+        for name in names:
+            _register(name, _keyed(run, name))
+        return run
+
+    return register
+
+
+def _keyed(run: KeyHandler, name: str) -> Handler:
+    action = ACTIONS.get(name, Action(name, ""))  # an unknown name is refused on registering
+    return lambda w, v, e: run(w, action)
+
+
+def steps(*params: str) -> Callable[[S], S]:
+    """Register the stepper of the parameters `params` (declaring paths)."""
+
+    def register(stepper: S) -> S:
+        for param in params:
+            if param in STEPPERS:
+                raise AssertionError(f"two steppers for {param!r}")
+            STEPPERS[param] = stepper
+        return stepper
+
+    return register
+
+
+def stepping(action: Action) -> bool:
+    """Whether `action` steps a parameter: a key that moves it, or the wheel on it."""
+    return action.param is not None and (action.steps != 0 or action.gesture is Gesture.WHEEL)
+
+
+def _stepped(stepper: Stepper, action: Action) -> Handler:
+    """Keys step by the action's steps, the wheel by its clicks."""
+    if action.gesture is Gesture.WHEEL:
+        return lambda w, v, e: stepper(w, action, float(v))
+    return lambda w, v, e: stepper(w, action, action.steps)
+
+
+def seal() -> None:
+    """Give every stepping action its parameter's stepper, then check that every action
+    has exactly one handler (AssertionError naming the ones without)."""
+    for action in ACTIONS.values():
+        if stepping(action):
+            assert action.param is not None
+            if action.param not in STEPPERS:
+                raise AssertionError(
+                    f"{action.name!r} steps {action.param!r}, which no stepper moves"
+                )
+            _register(action.name, _stepped(STEPPERS[action.param], action))
+    missing = sorted(set(ACTIONS) - set(HANDLERS))
+    if missing:
+        raise AssertionError(f"actions without a handler: {missing}")
