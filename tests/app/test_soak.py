@@ -11,6 +11,7 @@ from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
 from game.config.loader import load_scene
+from game.config.schema import ScaleMode
 from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import chord_for
 from game.world.build import build_world
@@ -62,9 +63,15 @@ SCRIPT: dict[int, tuple[str, ...]] = {
 def test_600_scripted_frames(tmp_path) -> None:
     bindings = load_key_bindings(DEFAULT_KEYS)
     gl = open_window(SIZE, headless=True)
+    world = build_world(load_scene(DEFAULT_SCENE))
+    # A fixed reduced scale: the scaled target and the upscale pass are in every frame from
+    # the first, where the automatic scale would make them the first time the machine's
+    # frame time happens to ask for them (a count that moves with the load, not a leak).
+    world.render.auto_scale = ScaleMode.OFF
+    world.render.render_scale = 0.75
     app = App(
         gl,
-        build_world(load_scene(DEFAULT_SCENE)),
+        world,
         bindings,
         AppOptions(save_path=tmp_path / "s.toml", screenshot_dir=tmp_path, fixed_dt=1 / 60),
     )

@@ -15,7 +15,7 @@ from helpers_render import (
 )
 from PIL import Image
 
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, ScaleMode, Upscale
 from game.errors import UserError
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
@@ -70,6 +70,33 @@ def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path)
     # per light added would be 200 MB here).
     assert rss[1] - rss[0] < 16 * 2**20, f"RSS grew by {(rss[1] - rss[0]) / 2**20:.1f} MB"
     assert rs.gl_object_count() == 0
+
+
+def test_render_scale_changes_leave_objects_flat(ctx):
+    """The automatic scale moves the scale and the filter at any frame: after one round of
+    every scale and filter, further rounds create no GL object."""
+    world = make_world(
+        [floor_entity(1), ball_entity(2)],
+        [DirectionalLight((0.0, -1.0, 0.0), 1.0, (1.0, 1.0, 1.0))],
+        oblique_camera(),
+        auto_scale=ScaleMode.OFF,
+    )
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    counts = []
+    try:
+        for _ in range(3):
+            for scale in (1.0, 0.5, 0.8, 0.25, 1.0, 0.65):
+                for method in Upscale:
+                    world.render.render_scale = scale
+                    world.render.upscale = method
+                    rs.update(world, fbo, (0, 0, *SIZE))
+            counts.append(rs.gl_object_count())
+        assert ctx.error == "GL_NO_ERROR"
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+    assert counts[1] == counts[2] <= counts[0], counts
 
 
 def test_release_frees_everything(ctx):
