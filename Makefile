@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 # What `make test-fast` leaves out: see docs/testing.md.
 FAST := not slow and not xvfb
 
-.PHONY: run test test-fast typecheck lint bench clean assets hero
+.PHONY: run test test-fast typecheck lint bench clean assets hero docs
 
 # A missing or too old Python, or one without venv/ensurepip (Debian/Ubuntu ship those in a
 # separate package), stops here with one line saying what to install.
@@ -50,6 +50,11 @@ bench: $(STAMP)
 	$(BIN)/swingball bench antialias
 	$(BIN)/swingball bench app
 	$(BIN)/swingball bench scale
+
+# Pages generated from the code: docs/scene-format.md from the schema, the README's key table.
+docs: $(STAMP)
+	$(BIN)/python -m game.config.docs
+	$(BIN)/python tools/keys_table.py
 
 # The README's animated picture: two runs of the default scene, follow camera, headless.
 hero: $(STAMP)

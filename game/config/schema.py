@@ -173,8 +173,8 @@ def _unit_interval(default: float, label: str, help: str) -> float:
     )
 
 
-def _color(default: Color, label: str, help: str) -> Color:
-    """r, g, b, each 0..1, with a colour picker."""
+def _color(default: Color, label: str, help: str, widget: Widget = Widget.COLOR) -> Color:
+    """r, g, b, each 0..1, with a colour picker unless `widget` says otherwise."""
     return param(
         default,
         Kind.COLOR,
@@ -183,7 +183,7 @@ def _color(default: Color, label: str, help: str) -> Color:
         unit="r, g, b",
         label=label,
         help=help,
-        widget=Widget.COLOR,
+        widget=widget,
     )
 
 
@@ -572,9 +572,18 @@ class SceneSettings:
         "the sky's colour (at the zenith for a gradient sky; an edit moves the horizon with it)",
     )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
-    horizon: Color = _color((0.8, 0.85, 0.9), "horizon", "the gradient sky's colour at the horizon")
+    #: Not in the panel: the background's edit moves it (`edits.following_horizon`).
+    horizon: Color = _color(
+        (0.8, 0.85, 0.9),
+        "horizon",
+        "the gradient sky's colour at the horizon",
+        widget=Widget.NONE,
+    )
     ground: Color = _color(
-        (0.72, 0.7, 0.66), "ground", "the ground plane's colour (times the floor's texture)"
+        (0.72, 0.7, 0.66),
+        "ground",
+        "the ground plane's colour (times the floor's texture)",
+        widget=Widget.NONE,
     )
 
 
@@ -629,7 +638,9 @@ class RenderConfig:
     )
     upscale: Upscale = param(
         Upscale.AUTO,
-        help="auto, bilinear, easu (edge-adaptive) or easu_sharp: scaled scene to window",
+        help="how the scaled scene is brought up to the window: bilinear, easu "
+        "(edge-adaptive), easu_sharp (easu, then sharpened) or auto (bilinear on a CPU "
+        "rasterizer, easu on a GPU; docs/rendering.md)",
         widget=Widget.COMBO,
     )
     gizmos: bool = param(
@@ -654,7 +665,8 @@ class RenderConfig:
     )
     antialias: Antialias = param(
         Antialias.AUTO,
-        help="auto, off, gpaa, fxaa, msaa2, msaa4 or msaa8",
+        help="off, gpaa (geometric, on edges), fxaa, msaa2, msaa4, msaa8 or auto (GPAA on "
+        "a CPU rasterizer, MSAA 4x on a GPU)",
         widget=Widget.COMBO,
     )
     sky: SkyMode = param(
