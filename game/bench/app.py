@@ -15,7 +15,6 @@ little overlap; both medians are in the table).
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import os
 import statistics
@@ -26,7 +25,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from game.bench import report
 from game.bench.lights import bench_lights
+from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import ScaleMode
 from game.systems.render.profile import OTHER
@@ -87,6 +88,51 @@ class Result:
         """The scale auto settled on: the median over the last half of the run."""
         tail = self.scales[len(self.scales) // 2 :] or [math.nan]
         return float(statistics.median(tail))
+
+
+@dataclass(frozen=True)
+class Row:
+    """One configuration's figures: the CSV's columns and the first Markdown table's."""
+
+    panel: str = column("panel")
+    lights: int = column("lights")
+    scale_mode: str = column("scale_mode", md="scale")
+    median_ms: float = column("median_ms", ".2f", md="median ms", md_spec=".1f")
+    p95_ms: float = column("p95_ms", ".2f", md="p95 ms", md_spec=".1f")
+    fps: float = column("", ".0f", csv=False, md="fps (median)")
+    scale: float = column("scale", ".2f", md="scale settled")
+    #: None: no frame was profiled.
+    profiled_ms: float | None = column("profiled_median_ms", ".2f", md=None, missing="")
+    sections: dict[str, float] = column("{}_ms", ".2f", md=None, missing="", each=True)
+
+
+@dataclass(frozen=True)
+class SectionRow:
+    """Where one configuration's frame goes: the second Markdown table's row."""
+
+    configuration: str = column("configuration")
+    profiled_ms: float | None = column("profiled frame", ".2f", missing="")
+    sections: dict[str, float] = column("{}", ".2f", each=True)
+
+
+def rows_of(r: Result) -> tuple[Row, SectionRow]:
+    """A configuration's rows; a section without a finite median is left out (shown empty
+    in the CSV, "-" in the Markdown)."""
+    c = r.config
+    profiled = statistics.median(r.profiled_ms) if r.profiled_ms else None
+    sections = {k: v for k, v in r.sections.items() if math.isfinite(v)}
+    row = Row(
+        "open" if c.panel else "closed",
+        c.lights,
+        "auto" if c.auto else "1.0",
+        r.median,
+        r.p95,
+        1000.0 / r.median,
+        r.scale,
+        profiled,
+        sections,
+    )
+    return row, SectionRow(c.name, profiled, sections)
 
 
 def set_auto_scale(world: World, on: bool, target_fps: float = TARGET_FPS) -> None:
@@ -196,7 +242,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     caption = _caption(renderer, frames, chunk, (load_before, os.getloadavg()[0]), rows)
-    write_csv(rows, out / "app.csv")
+    report.write_csv(out / "app.csv", Row, [rows_of(r)[0] for r in rows], section_names(rows))
     (out / "app.md").write_text(markdown(rows, caption), encoding="utf-8")
     print(f"wrote {out / 'app.csv'}, {out / 'app.md'}")
     return 0
@@ -208,42 +254,6 @@ def section_names(rows: list[Result]) -> list[str]:
     for r in rows:
         names += [n for n in r.sections if n not in ("frame", OTHER) and n not in names]
     return names + [OTHER] if any(OTHER in r.sections for r in rows) else names
-
-
-def write_csv(rows: list[Result], path: Path) -> None:
-    names = section_names(rows)
-    with path.open("w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(
-            [
-                "panel",
-                "lights",
-                "scale_mode",
-                "median_ms",
-                "p95_ms",
-                "scale",
-                "profiled_median_ms",
-                *(n.replace(" ", "_") + "_ms" for n in names),
-            ]
-        )
-        for r in rows:
-            c = r.config
-            w.writerow(
-                [
-                    "open" if c.panel else "closed",
-                    c.lights,
-                    "auto" if c.auto else "1.0",
-                    f"{r.median:.2f}",
-                    f"{r.p95:.2f}",
-                    f"{r.scale:.2f}",
-                    f"{statistics.median(r.profiled_ms):.2f}" if r.profiled_ms else "",
-                    *(_cell(r.sections.get(n, math.nan)) for n in names),
-                ]
-            )
-
-
-def _cell(ms: float) -> str:
-    return f"{ms:.2f}" if math.isfinite(ms) else ""
 
 
 def _caption(
@@ -263,29 +273,14 @@ def _caption(
 
 
 def markdown(rows: list[Result], caption: str) -> str:
-    lines = [
-        caption,
-        "",
-        "| panel | lights | scale | median ms | p95 ms | fps (median) | scale settled |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for r in rows:
-        c = r.config
-        lines.append(
-            f"| {'open' if c.panel else 'closed'} | {c.lights} | {'auto' if c.auto else '1.0'} "
-            f"| {r.median:.1f} | {r.p95:.1f} | {1000.0 / r.median:.0f} | {r.scale:.2f} |"
-        )
     names = section_names(rows)
+    both = [rows_of(r) for r in rows]
+    lines = [caption, "", *report.markdown_table(Row, [row for row, _ in both])]
     lines += [
         "",
         "Where the frame goes (median ms of each section over the profiled frames; "
         "`other` is the frame less every timed section: events, swap, untimed Python):",
         "",
-        "| configuration | profiled frame | " + " | ".join(names) + " |",
-        "|---|---|" + "---|" * len(names),
+        *report.markdown_table(SectionRow, [sec for _, sec in both], keys=names),
     ]
-    for r in rows:
-        frame = statistics.median(r.profiled_ms) if r.profiled_ms else math.nan
-        cells = " | ".join(_cell(r.sections.get(n, math.nan)) or "-" for n in names)
-        lines.append(f"| {r.config.name} | {_cell(frame)} | {cells} |")
     return "\n".join(lines) + "\n"

@@ -10,7 +10,6 @@ inside the timing so the rasterizer's work is counted; medians are reported.
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import os
 import statistics
@@ -24,6 +23,8 @@ from typing import Any, TypeVar
 import moderngl
 import numpy as np
 
+from game.bench import report
+from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS, Antialias, ShadingMode, SkyMode, ToneMap
 from game.world.build import build_world
@@ -68,23 +69,45 @@ class Method(Enum):
 
 @dataclass(frozen=True)
 class Row:
-    """One light count's medians (and minima) for both methods, in ms."""
+    """One light count's medians (and minima) for both methods, in ms: the CSV's columns
+    and the Markdown table's, each in its own order."""
 
-    lights: int
-    ours_ms: float
-    original_ms: float
-    ours_min_ms: float
-    original_min_ms: float
-    ours_aa_off_ms: float = math.nan
+    lights: int = column("lights")
+    ours_ms: float = column("ours_ms", ".2f", md="ours ms", md_spec=".1f")
+    #: The Markdown shows antialiasing's figures beside ours; the CSV has them last.
+    aa_off_shown: float = column("", csv=False, md="ours, antialias off ms", md_spec=".1f")
+    #: The fraction of our frame that antialiasing costs.
+    antialias_share: float = column(
+        "", csv=False, md="antialias share", md_spec=".0f", scale=100, suffix=" %"
+    )
+    original_ms: float = column("original_ms", ".2f", md="original ms", md_spec=".1f")
+    speedup: float = column("speedup", ".2f", md="original / ours", md_spec=".1f", suffix="x")
+    ours_min_ms: float = column("ours_min_ms", ".2f", md=None)
+    original_min_ms: float = column("original_min_ms", ".2f", md=None)
+    ours_aa_off_ms: float = column("ours_aa_off_ms", ".2f", md=None)
 
-    @property
-    def speedup(self) -> float:
-        return self.original_ms / self.ours_ms
-
-    @property
-    def antialias_share(self) -> float:
-        """The fraction of our frame that antialiasing costs."""
-        return (self.ours_ms - self.ours_aa_off_ms) / self.ours_ms
+    @classmethod
+    def of(
+        cls,
+        lights: int,
+        ours_ms: float,
+        original_ms: float,
+        ours_min_ms: float,
+        original_min_ms: float,
+        ours_aa_off_ms: float = math.nan,
+    ) -> Row:
+        """A row, its ratios taken from its times."""
+        return cls(
+            lights=lights,
+            ours_ms=ours_ms,
+            aa_off_shown=ours_aa_off_ms,
+            antialias_share=(ours_ms - ours_aa_off_ms) / ours_ms,
+            original_ms=original_ms,
+            speedup=original_ms / ours_ms,
+            ours_min_ms=ours_min_ms,
+            original_min_ms=original_min_ms,
+            ours_aa_off_ms=ours_aa_off_ms,
+        )
 
     def ms(self, method: Method) -> float:
         return {
@@ -92,6 +115,18 @@ class Row:
             Method.OURS_AA_OFF: self.ours_aa_off_ms,
             Method.ORIGINAL: self.original_ms,
         }[method]
+
+
+@dataclass(frozen=True)
+class FeatureRow:
+    """What one feature of the picture costs at a light count: ours with it turned off."""
+
+    feature: str = column("feature")
+    lights: int = column("lights")
+    ours_ms: float = column("ours ms", ".1f")
+    without_ms: float = column("without it ms", ".1f")
+    cost_ms: float = column("cost ms", "+.1f")
+    share: float = column("share", ".0f", scale=100, suffix=" %")
 
 
 @dataclass(frozen=True)
@@ -267,7 +302,7 @@ def run(args: argparse.Namespace) -> int:
     for n in counts:
         ours_t, orig_t = times[(n, Method.OURS)], times[(n, Method.ORIGINAL)]
         off_t = times[(n, Method.OURS_AA_OFF)]
-        row = Row(
+        row = Row.of(
             n,
             statistics.median(ours_t),
             statistics.median(orig_t),
@@ -297,7 +332,7 @@ def run(args: argparse.Namespace) -> int:
     summary = summarise(rows)
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(rows, out / "lights.csv")
+    report.write_csv(out / "lights.csv", Row, rows)
     costs = feature_costs(rows, features)
     (out / "lights.md").write_text(markdown(rows, summary, info, costs), encoding="utf-8")
     plot(rows, out / "lights.png", info)
@@ -357,41 +392,14 @@ def summary_lines(s: dict[str, float]) -> list[str]:
     return lines
 
 
-def write_csv(rows: list[Row], path: Path) -> None:
-    with path.open("w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(
-            [
-                "lights",
-                "ours_ms",
-                "original_ms",
-                "speedup",
-                "ours_min_ms",
-                "original_min_ms",
-                "ours_aa_off_ms",
-            ]
-        )
-        for r in rows:
-            values = (
-                r.ours_ms,
-                r.original_ms,
-                r.speedup,
-                r.ours_min_ms,
-                r.original_min_ms,
-                r.ours_aa_off_ms,
-            )
-            w.writerow([r.lights] + [f"{v:.2f}" for v in values])
-
-
-def feature_costs(
-    rows: list[Row], features: dict[tuple[int, str], float]
-) -> list[tuple[str, int, float, float]]:
-    """(feature, lights, frame ms without it, its cost in ms) from the medians."""
+def feature_costs(rows: list[Row], features: dict[tuple[int, str], float]) -> list[FeatureRow]:
+    """Each feature's row at each light count timed, from the medians."""
     by_n = {r.lights: r for r in rows}
     return [
-        (name, n, ms, by_n[n].ours_ms - ms)
+        FeatureRow(name, n, whole, ms, whole - ms, (whole - ms) / whole)
         for (n, name), ms in sorted(features.items())
         if n in by_n
+        for whole in (by_n[n].ours_ms,)
     ]
 
 
@@ -399,7 +407,7 @@ def markdown(
     rows: list[Row],
     s: dict[str, float],
     info: RunInfo,
-    costs: Sequence[tuple[str, int, float, float]] = (),
+    costs: Sequence[FeatureRow] = (),
 ) -> str:
     lines = [
         f"Frame time against lights: {info.renderer}, {info.size[0]}x{info.size[1]}"
@@ -413,16 +421,9 @@ def markdown(
         f"{info.load[1]:.1f} at the end (other work on the machine slows both "
         "renderers alike; the ratio is the robust figure).",
         "",
-        "| lights | ours ms | ours, antialias off ms | antialias share | original ms "
-        "| original / ours |",
-        "|---|---|---|---|---|---|",
+        *report.markdown_table(Row, rows),
+        "",
     ]
-    for r in rows:
-        lines.append(
-            f"| {r.lights} | {r.ours_ms:.1f} | {r.ours_aa_off_ms:.1f} | "
-            f"{100 * r.antialias_share:.0f} % | {r.original_ms:.1f} | {r.speedup:.1f}x |"
-        )
-    lines.append("")
     lines += [f"- {x}" for x in summary_lines(s)]
     if costs:
         lines += [
@@ -430,14 +431,8 @@ def markdown(
             "What each feature of the default picture costs: ours with that one feature "
             "turned off (the setting in brackets), timed in the same rounds.",
             "",
-            "| feature | lights | ours ms | without it ms | cost ms | share |",
-            "|---|---|---|---|---|---|",
+            *report.markdown_table(FeatureRow, costs),
         ]
-        by_n = {r.lights: r for r in rows}
-        for name, n, ms, cost in costs:
-            whole = by_n[n].ours_ms
-            share = 100 * cost / whole
-            lines.append(f"| {name} | {n} | {whole:.1f} | {ms:.1f} | {cost:+.1f} | {share:.0f} % |")
     return "\n".join(lines) + "\n"
 
 

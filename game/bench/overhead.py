@@ -24,7 +24,6 @@ not in the renderer).
 from __future__ import annotations
 
 import argparse
-import csv
 import os
 import re
 import shutil
@@ -41,7 +40,9 @@ from typing import TYPE_CHECKING
 import moderngl
 import numpy as np
 
+from game.bench import report
 from game.bench.lights import START_S, Poses, bench_lights, slope, time_frames
+from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS
 from game.world.build import build_world
@@ -73,6 +74,7 @@ PASSES = (
     ("antialiasing", "antialias", "end"),
 )
 OTHER = "rest (CPU work, state, upload)"
+PASS_LABELS = tuple(label for label, _, _ in PASSES)
 
 
 class Method(Enum):
@@ -101,10 +103,54 @@ class Floor:
 
 @dataclass(frozen=True)
 class Row:
-    size: tuple[int, int]
-    lights: int
-    ms: dict[Method, float]
-    floor_ms: float
+    """One picture size and light count: each method's median frame and the floor (ms)."""
+
+    width: int = column("width", md=None)
+    height: int = column("height", md=None)
+    lights: int = column("lights")
+    moving_ms: float = column("moving_ms", ".3f", md=f"{Method.MOVING.value} ms", md_spec=".2f")
+    still_ms: float = column("still_ms", ".3f", md=f"{Method.STILL.value} ms", md_spec=".2f")
+    original_ms: float = column(
+        "original_ms", ".3f", md=f"{Method.ORIGINAL.value} ms", md_spec=".2f"
+    )
+    floor_ms: float = column("floor_ms", ".3f", md="floor ms", md_spec=".2f")
+    moving_over_floor: float = column(
+        "moving_over_floor", ".2f", md=f"{Method.MOVING.value} / floor", md_spec=".1f", suffix="x"
+    )
+    still_over_floor: float = column(
+        "still_over_floor", ".2f", md=f"{Method.STILL.value} / floor", md_spec=".1f", suffix="x"
+    )
+    original_over_floor: float = column(
+        "original_over_floor",
+        ".2f",
+        md=f"{Method.ORIGINAL.value} / floor",
+        md_spec=".1f",
+        suffix="x",
+    )
+
+    @classmethod
+    def of(cls, size: tuple[int, int], lights: int, ms: dict[Method, float], floor: float) -> Row:
+        """A row, each frame's distance from the floor taken from its times."""
+        moving, still, original = (ms[m] for m in Method)
+        return cls(
+            *size,
+            lights,
+            moving,
+            still,
+            original,
+            floor,
+            moving / floor,
+            still / floor,
+            original / floor,
+        )
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return (self.width, self.height)
+
+    @property
+    def ms(self) -> dict[Method, float]:
+        return dict(zip(Method, (self.moving_ms, self.still_ms, self.original_ms), strict=True))
 
     def over_floor(self, method: Method) -> float:
         return self.ms[method] / self.floor_ms
@@ -139,7 +185,7 @@ def run(args: argparse.Namespace) -> int:
         breakdown += pass_rows(med, size)
         steps += step_rows(med, size)
         for n in counts:
-            row = Row(size, n, {m: med[(n, m)] for m in Method}, floors[size].ms(n))
+            row = Row.of(size, n, {m: med[(n, m)] for m in Method}, floors[size].ms(n))
             rows.append(row)
             print(
                 f"{size[0]}x{size[1]} {n:2d} lights: "
@@ -161,7 +207,7 @@ def run(args: argparse.Namespace) -> int:
     )
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(rows, out / "overhead.csv")
+    report.write_csv(out / "overhead.csv", Row, rows)
     (out / "overhead.md").write_text(
         markdown(rows, floors, reads, info, breakdown, steps), encoding="utf-8"
     )
@@ -374,37 +420,76 @@ class PassJobs:
             rs.release()
 
 
+def _picture(size: tuple[int, int]) -> str:
+    return f"{size[0]}x{size[1]}"
+
+
 @dataclass(frozen=True)
 class PassRow:
-    """One light count's moving frame and its passes (ms, finish()-bracketed)."""
+    """One light count's moving frame and its passes (ms, finish()-bracketed), a field a
+    pass in the order of PASSES."""
 
-    size: tuple[int, int]
-    lights: int
-    frame_ms: float
-    passes: dict[str, float]
+    picture: str = column("size")
+    lights: int = column("lights")
+    frame_ms: float = column("frame ms", ".2f")
+    depth_maps_ms: float = column(PASSES[0][0], ".2f")
+    floor_light_map_ms: float = column(PASSES[1][0], ".2f")
+    main_pass_ms: float = column(PASSES[2][0], ".2f")
+    sky_ms: float = column(PASSES[3][0], ".2f")
+    antialiasing_ms: float = column(PASSES[4][0], ".2f")
     #: The frame less its timed passes (the median of each frame's rest).
-    rest_ms: float
+    rest_ms: float = column(OTHER, ".2f")
+
+    @classmethod
+    def of(
+        cls, picture: str, lights: int, frame: float, passes: list[float], rest: float
+    ) -> PassRow:
+        """A row from the passes' times in the order of PASSES."""
+        depth, light_map, main, sky, antialias = passes
+        return cls(picture, lights, frame, depth, light_map, main, sky, antialias, rest)
+
+    @property
+    def passes(self) -> dict[str, float]:
+        """Each pass's time by its label."""
+        return dict(zip(PASS_LABELS, self.pass_times, strict=True))
+
+    @property
+    def pass_times(self) -> tuple[float, ...]:
+        return (
+            self.depth_maps_ms,
+            self.floor_light_map_ms,
+            self.main_pass_ms,
+            self.sky_ms,
+            self.antialiasing_ms,
+        )
 
 
 @dataclass(frozen=True)
 class StepRow:
     """One change's moving frame before and after it (ms), measured side by side."""
 
-    size: tuple[int, int]
-    step: str
-    lights: int
-    before_ms: float
-    after_ms: float
+    step: str = column("step")
+    picture: str = column("size")
+    lights: int = column("lights")
+    before_ms: float = column("before ms", ".2f")
+    after_ms: float = column("after ms", ".2f")
+    ratio: float = column("after / before", ".2f")
+
+    @classmethod
+    def of(
+        cls, size: tuple[int, int], step: str, lights: int, before: float, after: float
+    ) -> StepRow:
+        return cls(step, _picture(size), lights, before, after, after / before)
 
 
 def pass_rows(med: dict[object, float], size: tuple[int, int]) -> list[PassRow]:
     counts = sorted(k[1] for k in med if isinstance(k, tuple) and k[:1] == ("passes",))
     return [
-        PassRow(
-            size,
+        PassRow.of(
+            _picture(size),
             n,
             med[("frame", n)],
-            {label: med[("pass", n, label)] for label, _, _ in PASSES},
+            [med[("pass", n, label)] for label in PASS_LABELS],
             med[("pass", n, OTHER)],
         )
         for n in counts
@@ -419,7 +504,7 @@ def step_rows(med: dict[object, float], size: tuple[int, int]) -> list[StepRow]:
             names.append(k[1])
     counts = sorted({k[2] for k in med if isinstance(k, tuple) and k[:1] == ("step",)})
     return [
-        StepRow(size, names[i], n, med[("step", names[i], n)], med[("step", names[i - 1], n)])
+        StepRow.of(size, names[i], n, med[("step", names[i], n)], med[("step", names[i - 1], n)])
         for i in range(1, len(names))
         for n in counts
     ]
@@ -429,7 +514,7 @@ def pass_lines(rows: list[PassRow]) -> list[str]:
     """Per size: each pass's ms per added light between the fewest and most lights."""
     lines = []
     for size in SIZES:
-        sel = [r for r in rows if r.size == size]
+        sel = [r for r in rows if r.picture == _picture(size)]
         if len(sel) < 2:
             continue
         lo, hi = sel[0], sel[-1]
@@ -448,7 +533,7 @@ def pass_lines(rows: list[PassRow]) -> list[str]:
 
 def step_lines(rows: list[StepRow]) -> list[str]:
     return [
-        f"{r.size[0]}x{r.size[1]} {r.lights} lights, {r.step}: {r.before_ms:.2f} -> "
+        f"{r.picture} {r.lights} lights, {r.step}: {r.before_ms:.2f} -> "
         f"{r.after_ms:.2f} ms ({r.after_ms / r.before_ms - 1:+.0%})"
         for r in rows
     ]
@@ -605,24 +690,6 @@ def summary_lines(
     return lines
 
 
-def write_csv(rows: list[Row], path: Path) -> None:
-    with path.open("w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(
-            ["width", "height", "lights"]
-            + [f"{m.name.lower()}_ms" for m in Method]
-            + ["floor_ms"]
-            + [f"{m.name.lower()}_over_floor" for m in Method]
-        )
-        for r in rows:
-            w.writerow(
-                [r.size[0], r.size[1], r.lights]
-                + [f"{r.ms[m]:.3f}" for m in Method]
-                + [f"{r.floor_ms:.3f}"]
-                + [f"{r.over_floor(m):.2f}" for m in Method]
-            )
-
-
 def markdown(
     rows: list[Row],
     floors: dict[tuple[int, int], Floor],
@@ -652,43 +719,17 @@ def markdown(
         sel = [r for r in rows if r.size == size]
         if not sel:
             continue
-        lines += [
-            f"**{size[0]}x{size[1]}**",
-            "",
-            "| lights | "
-            + " | ".join(f"{m.value} ms" for m in Method)
-            + " | floor ms | "
-            + " | ".join(f"{m.value} / floor" for m in Method)
-            + " |",
-            "|---" * (2 + 2 * len(Method)) + "|",
-        ]
-        for r in sel:
-            lines.append(
-                f"| {r.lights} | "
-                + " | ".join(f"{r.ms[m]:.2f}" for m in Method)
-                + f" | {r.floor_ms:.2f} | "
-                + " | ".join(f"{r.over_floor(m):.1f}x" for m in Method)
-                + " |"
-            )
-        lines.append("")
+        lines += [f"**{size[0]}x{size[1]}**", "", *report.markdown_table(Row, sel), ""]
     lines += [f"- {x}" for x in summary_lines(rows, floors, reads)]
     if breakdown:
-        labels = [label for label, _, _ in PASSES]
         lines += [
             "",
             "**Moving frame per pass** (ctx.finish() before and after each pass, so a pass "
             "does not overlap the CPU work around it as in a plain frame: the frame is longer "
             "than the table's above; in the same rotation)",
             "",
-            "| size | lights | frame ms | " + " | ".join(labels) + f" | {OTHER} |",
-            "|---" * (4 + len(labels)) + "|",
+            *report.markdown_table(PassRow, breakdown),
         ]
-        for pr in breakdown:
-            lines.append(
-                f"| {pr.size[0]}x{pr.size[1]} | {pr.lights} | {pr.frame_ms:.2f} | "
-                + " | ".join(f"{pr.passes[k]:.2f}" for k in labels)
-                + f" | {pr.rest_ms:.2f} |"
-            )
         lines += ["", *(f"- {x}" for x in pass_lines(breakdown))]
     if steps:
         lines += [
@@ -697,12 +738,6 @@ def markdown(
             "and the ones below it undone, its after the one with them kept; all in the same "
             "rotation)",
             "",
-            "| step | size | lights | before ms | after ms | after / before |",
-            "|---|---|---|---|---|---|",
+            *report.markdown_table(StepRow, steps),
         ]
-        for st in steps:
-            lines.append(
-                f"| {st.step} | {st.size[0]}x{st.size[1]} | {st.lights} | {st.before_ms:.2f} | "
-                f"{st.after_ms:.2f} | {st.after_ms / st.before_ms:.2f} |"
-            )
     return "\n".join(lines) + "\n"

@@ -12,6 +12,11 @@ A row is a dataclass whose fields say how they are written, declared once beside
 None to leave it out), formatted with `md_spec` (the CSV's unless told) and `suffix`. A
 column with `csv=False` is Markdown only. None is written as `missing`, a bool as "yes" or
 nothing, an enum as its value; `scale` multiplies a number before it is formatted.
+
+A column with `each=True` holds a mapping and is written as one column per key, the keys
+given to the writer (`keys=`, for columns known only when the bench has run: the sections
+a profile saw); its headers have "{}" replaced by the key (spaces as underscores in the
+CSV's), and a key the mapping lacks is None.
 """
 
 from __future__ import annotations
@@ -41,6 +46,7 @@ class Column:
     scale: float = 1.0
     csv: bool = True
     missing: str = "-"
+    each: bool = False
 
     @property
     def md_header(self) -> str | None:
@@ -70,9 +76,12 @@ def column(
     scale: float = 1.0,
     csv: bool = True,
     missing: str = "-",
+    each: bool = False,
 ) -> Any:
     """A required dataclass field written as a column (see the module docstring)."""
-    return field(metadata={KEY: Column(header, spec, md, md_spec, suffix, scale, csv, missing)})
+    return field(
+        metadata={KEY: Column(header, spec, md, md_spec, suffix, scale, csv, missing, each)}
+    )
 
 
 def columns(kind: type) -> list[tuple[str, Column]]:
@@ -81,31 +90,65 @@ def columns(kind: type) -> list[tuple[str, Column]]:
     return [(f.name, f.metadata[KEY]) for f in found if KEY in f.metadata]
 
 
-def csv_header(kind: type) -> list[str]:
-    return [c.header for _, c in columns(kind) if c.csv]
+#: One written column: its header and how a row's cell is read.
+Cell = tuple[str, Callable[[Any], str]]
 
 
-def csv_cells(row: object) -> list[str]:
-    return [c.cell(getattr(row, name)) for name, c in columns(type(row)) if c.csv]
+def _cells(kind: type, keys: Sequence[str], markdown: bool) -> list[Cell]:
+    """The columns of `kind` one output writes, `each` columns expanded over `keys`."""
+    out: list[Cell] = []
+    for name, c in columns(kind):
+        header = c.md_header if markdown else (c.header if c.csv else None)
+        if header is None:
+            continue
+        if not c.each:
+            out.append((header, _reader(name, c, None, markdown)))
+            continue
+        for key in keys:
+            shown = key if markdown else key.replace(" ", "_")
+            out.append((header.replace("{}", shown), _reader(name, c, key, markdown)))
+    return out
 
 
-def write_csv(path: Path, kind: type, rows: Iterable[object]) -> None:
+def _reader(name: str, c: Column, key: str | None, markdown: bool) -> Callable[[Any], str]:
+    """A row's cell of field `name` (at `key` of its mapping, for an `each` column)."""
+
+    def read(row: Any) -> str:
+        value = getattr(row, name)
+        return c.cell(value if key is None else value.get(key), markdown)
+
+    return read
+
+
+def csv_header(kind: type, keys: Sequence[str] = ()) -> list[str]:
+    return [header for header, _ in _cells(kind, keys, markdown=False)]
+
+
+def csv_cells(row: object, keys: Sequence[str] = ()) -> list[str]:
+    return [cell(row) for _, cell in _cells(type(row), keys, markdown=False)]
+
+
+def write_csv(path: Path, kind: type, rows: Iterable[object], keys: Sequence[str] = ()) -> None:
     """`rows` (instances of `kind`) as a CSV file with a header line."""
+    cells = _cells(kind, keys, markdown=False)
     with path.open("w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
-        writer.writerow(csv_header(kind))
-        writer.writerows(csv_cells(row) for row in rows)
+        writer.writerow([header for header, _ in cells])
+        writer.writerows([cell(row) for _, cell in cells] for row in rows)
 
 
 def markdown_table(
-    kind: type, rows: Sequence[Any], bold: Callable[[Any], bool] | None = None
+    kind: type,
+    rows: Sequence[Any],
+    bold: Callable[[Any], bool] | None = None,
+    keys: Sequence[str] = (),
 ) -> list[str]:
     """`rows` as the lines of a Markdown table; the rows where `bold` says so in bold."""
-    shown = [(name, c) for name, c in columns(kind) if c.md_header is not None]
-    lines = ["| " + " | ".join(str(c.md_header) for _, c in shown) + " |", "|---" * len(shown)]
+    shown = _cells(kind, keys, markdown=True)
+    lines = ["| " + " | ".join(header for header, _ in shown) + " |", "|---" * len(shown)]
     lines[1] += "|"
     for row in rows:
-        cells = [c.cell(getattr(row, name), markdown=True) for name, c in shown]
+        cells = [cell(row) for _, cell in shown]
         if bold is not None and bold(row):
             cells = [f"**{cell}**" if cell else cell for cell in cells]
         lines.append("| " + " | ".join(cells) + " |")

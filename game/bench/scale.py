@@ -16,7 +16,6 @@ measured: what the picture loses by drawing fewer pixels.
 from __future__ import annotations
 
 import argparse
-import csv
 import os
 import statistics
 import time
@@ -27,8 +26,10 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.bench import report
 from game.bench.antialias import edge_mask, error
 from game.bench.lights import BURST, START_S, Poses, bench_lights, time_frames
+from game.bench.report import column
 from game.bench.shadows import scene_at
 from game.config.schema import ScaleMode, Upscale
 from game.world.world import World
@@ -51,14 +52,16 @@ NATIVE = "native"
 class Row:
     """One case: `lights` lights at `scale` upscaled by `filter` (NATIVE at 1.0)."""
 
-    lights: int
-    scale: float
-    filter: str
-    frame_ms: float
+    lights: int = column("lights")
+    scale: float = column("scale", ".2f")
+    filter: str = column("filter")
+    frame_ms: float = column("frame_ms", ".2f", md="frame ms", md_spec=".1f")
+    #: The frame time against the native frame's at the same light count, less one.
+    vs_native: float = column("", csv=False, md="vs native", md_spec="+.0f", scale=100, suffix=" %")
     #: The upscale pass alone (0 for the native frame).
-    upscale_ms: float
-    frame_error: float
-    edge_error: float
+    upscale_ms: float = column("upscale_ms", ".2f", md="upscale pass ms", md_spec=".1f")
+    frame_error: float = column("frame_error", ".3f", md="frame error", md_spec=".2f")
+    edge_error: float = column("edge_error", ".3f", md="edge error", md_spec=".2f")
 
 
 @dataclass(frozen=True)
@@ -124,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
             renderers[(n, c)].update(still, fbo, vp)
             images[c] = read_pixels(fbo, vp).astype(np.float64)
         native = images[todo[0]]
+        native_ms = statistics.median(times[(n, todo[0])])
         for c in todo:
             ms = statistics.median(times[(n, c)])
             row = Row(
@@ -131,6 +135,7 @@ def run(args: argparse.Namespace) -> int:
                 c.scale,
                 c.name,
                 ms,
+                ms / native_ms - 1,
                 passes.get(c, 0.0),
                 error(images[c], native),
                 error(images[c], native, mask),
@@ -156,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
     }
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(rows, out / "scale.csv")
+    report.write_csv(out / "scale.csv", Row, rows)
     text = markdown(rows, info)
     (out / "scale.md").write_text(text, encoding="utf-8")
     for line in verdicts(rows):
@@ -206,26 +211,6 @@ def _pass_times(
         ctx.detect_framebuffer(0).use()
         dest.release()
     return {key: statistics.median(ts[1:]) for key, ts in times.items()}
-
-
-def write_csv(rows: list[Row], path: Path) -> None:
-    with path.open("w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(
-            ["lights", "scale", "filter", "frame_ms", "upscale_ms", "frame_error", "edge_error"]
-        )
-        for r in rows:
-            w.writerow(
-                [
-                    r.lights,
-                    f"{r.scale:.2f}",
-                    r.filter,
-                    f"{r.frame_ms:.2f}",
-                    f"{r.upscale_ms:.2f}",
-                    f"{r.frame_error:.3f}",
-                    f"{r.edge_error:.3f}",
-                ]
-            )
 
 
 def _interpolated_error(rows: list[Row], ms: float, edges: bool) -> float | None:
@@ -280,17 +265,7 @@ def markdown(rows: list[Row], info: dict[str, object]) -> str:
         f"{info['auto']} on this context. {info['cpus']} CPUs, load average "
         f"{load[0]:.1f} -> {load[1]:.1f}.",
         "",
-        "| lights | scale | filter | frame ms | vs native | upscale pass ms | frame error | "
-        "edge error |",
-        "|---|---|---|---|---|---|---|---|",
+        *report.markdown_table(Row, rows),
     ]
-    natives = {r.lights: r for r in rows if r.filter == NATIVE}
-    for r in rows:
-        native = natives[r.lights]
-        lines.append(
-            f"| {r.lights} | {r.scale:.2f} | {r.filter} | {r.frame_ms:.1f} | "
-            f"{100 * (r.frame_ms / native.frame_ms - 1):+.0f} % | {r.upscale_ms:.1f} | "
-            f"{r.frame_error:.2f} | {r.edge_error:.2f} |"
-        )
     lines += ["", *(f"- {v}" for v in verdicts(rows))]
     return "\n".join(lines) + "\n"

@@ -8,7 +8,18 @@ from dataclasses import dataclass, fields
 from enum import Enum
 from pathlib import Path
 
-from game.bench import antialias, colliders, hands, physics, report, shadows
+from game.bench import (
+    antialias,
+    app,
+    colliders,
+    hands,
+    lights,
+    overhead,
+    physics,
+    report,
+    scale,
+    shadows,
+)
 from game.bench.report import column
 
 
@@ -63,6 +74,39 @@ def test_every_field_of_the_benches_rows_is_a_column() -> None:
         shadows.Row,
         colliders.Row,
         hands.Row,
+        lights.Row,
+        lights.FeatureRow,
+        overhead.Row,
+        overhead.PassRow,
+        overhead.StepRow,
+        scale.Row,
+        app.Row,
+        app.SectionRow,
     )
     for kind in kinds:
         assert [name for name, _ in report.columns(kind)] == [f.name for f in fields(kind)]
+
+
+@dataclass(frozen=True)
+class Profiled:
+    name: str = column("name")
+    parts: dict[str, float] = column("{}_ms", ".2f", md="{}", md_spec=".1f", missing="", each=True)
+
+
+def test_a_mapping_column_is_one_column_per_key_given(tmp_path: Path) -> None:
+    rows = [Profiled("a", {"main pass": 1.234, "sky": 2.0}), Profiled("b", {"sky": 0.5})]
+    keys = ["main pass", "sky"]
+    report.write_csv(tmp_path / "t.csv", Profiled, rows, keys)
+    with (tmp_path / "t.csv").open(newline="", encoding="utf-8") as handle:
+        assert list(csv.reader(handle)) == [
+            ["name", "main_pass_ms", "sky_ms"],
+            ["a", "1.23", "2.00"],
+            ["b", "", "0.50"],
+        ]
+    assert report.markdown_table(Profiled, rows, keys=keys) == [
+        "| name | main pass | sky |",
+        "|---|---|---|",
+        "| a | 1.2 | 2.0 |",
+        "| b |  | 0.5 |",
+    ]
+    assert report.markdown_table(Profiled, rows, keys=["sky"])[0] == "| name | sky |"
