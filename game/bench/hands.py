@@ -9,7 +9,7 @@
   open against closed, in a headless 1280x1400 window where it is all on screen, a minute
   in the plots' buffers (each line at its MAX_POINTS), llvmpipe here.
 
-Prints one table; nothing is asserted (docs/app.md cites it).
+Prints one table; nothing is asserted (docs/benchmarks.md lists it).
 """
 
 from __future__ import annotations
