@@ -9,8 +9,16 @@ pyproject.toml). The names below are real filesystem paths in both cases, found 
 
 from __future__ import annotations
 
+import os
 from importlib import resources
 from pathlib import Path
+
+# numpy's BLAS works on 3x3 and 4x4 matrices here, where a thread pool only costs: its idle
+# threads spin between calls, taking a core from the software rasterizer's threads (1.4 %
+# of the app's CPU samples on 2 cores). Set before numpy is first imported; a user's own
+# setting wins.
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
 __version__ = "0.1.0"
 

@@ -297,10 +297,12 @@ class RenderSystem:
         )
         batch, version = casters.batch, casters.version
         self._caster_box = casters.box
-        drawn = 0
-        # The floor's map first: the floor, drawn first in the main pass, then waits only
-        # for it while the depth maps are still being rasterized.
         section = self.profile.section
+        # The depth maps first: the objects, drawn first in the main pass, then wait only
+        # for them while the floor's map (which only the floor, drawn last, reads) is still
+        # being rasterized.
+        with section("shadow maps"):
+            drawn = self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
         if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
             with section("floor light map"):
@@ -315,8 +317,6 @@ class RenderSystem:
                 )
         else:
             self.light_map.release()
-        with section("shadow maps"):
-            drawn += self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
         return drawn
 
     def _overlays(
@@ -356,7 +356,10 @@ class RenderSystem:
         layout: ShadowLayout,
     ) -> list[Part[SceneKey]]:
         """What the main pass draws, with each part's program: the floor's top face apart
-        from its sides when the floor light map shades it."""
+        from its sides when the floor light map shades it. The floor comes last: it is
+        behind everything else, so the depth test (early, before shading) skips its
+        fragments under the boards and the ball instead of shading them and painting over
+        them (on a CPU rasterizer, 6 % of the pass at the default view)."""
         rs = world.render
         n = len(lights)
         objects = ShadowPath.DEPTH_MAPS if shadows else ShadowPath.NONE
@@ -366,13 +369,14 @@ class RenderSystem:
             return SceneKey(n, rs.shading, path, rs.pcf, item.material.ks <= 0.0, per, rs.tone_map)
 
         parts: list[Part[SceneKey]] = []
+        floors: list[Part[SceneKey]] = []
         for item in items:
             if not item.floor:
                 mesh = self.scene.lod_mesh(item, view)
                 parts.extend(object_parts(item, mesh, key(item, objects)))
             elif floor_path is not ShadowPath.FLOOR_LIGHT:
                 mesh = self.meshes.of(item)
-                parts.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
+                floors.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
             else:
                 mesh = self.meshes.floor(item.mesh, item.size)
                 top = mesh.top_triangles
@@ -386,8 +390,8 @@ class RenderSystem:
                     (top, mesh.triangles - top, sides),
                 ):
                     if count > 0:
-                        parts.append(Part(item, mesh, first, count, key(item, path)))
-        return parts
+                        floors.append(Part(item, mesh, first, count, key(item, path)))
+        return parts + floors
 
     def _sides_unshadowable(self, item: DrawItem, mesh: GpuMesh) -> bool:
         """No light can shadow the floor's sides: they lie in its box's faces, and every
