@@ -20,7 +20,7 @@ from game import DEFAULT_SCENE
 from game.assets import WOOD_TEXTURE
 from game.config.loader import load_scene
 from game.config.writer import atomic_write
-from game.systems.hud.panel import edited
+from game.systems.hud.widgets import edited
 
 
 @pytest.fixture

@@ -2,65 +2,33 @@
 
 `Panel.feed_*` take pyglet events (window coordinates, y up) and report whether ImGui
 wants them, so the app can keep captured input from moving the camera or firing hotkeys.
-`Panel.frame` builds the widgets and `Panel.draw` renders them with `ImGuiRenderer`. Sliders,
-checkboxes and combos are the widgets the parameters declare (`game.config.schema.PARAMS`),
-over their declared range; every change goes through `Editor.perform`. Item rectangles are
-recorded by name so tests can click them.
+`Panel.frame` draws its sections (`Section`s, each drawing with the `Widgets` toolkit) in
+one window and `Panel.draw` renders them with `ImGuiRenderer`. Every change goes through
+`Editor.attempt`; item rectangles are recorded by name so tests can click them.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import moderngl
-import numpy as np
 from imgui_bundle import imgui
 
-from game.config.params import Param, Widget
-from game.config.schema import MAX_LIGHTS, PARAMS, section_params
+from game.systems.hud import panel_scene as scene
 from game.systems.hud.imgui_renderer import ImGuiRenderer
 from game.systems.hud.layout import PANEL_MARGIN, PANEL_WIDTH
 from game.systems.hud.panel_chain import ChainSection
 from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_plots import PlotsSection
-from game.systems.hud.panel_view import view_section
+from game.systems.hud.widgets import Section, Widgets
 from game.systems.render.profile import FrameProfile
-from game.world import state
-from game.world.components import Selection, Target
-from game.world.edits import Assign, Editor, light_angles
-from game.world.selection import (
-    BACKGROUND,
-    BALL,
-    FLOOR,
-    SWINGS,
-    Refused,
-    describe,
-    material_paths,
-    selected_materials,
-)
+from game.world.edits import Editor
 from game.world.world import World
 
 ITEM_WIDTH = 175
-_SLIDERS = (Widget.SLIDER, Widget.LOG_SLIDER)
-_MATERIAL_SLIDERS = tuple(p for p in section_params("material") if p.widget in _SLIDERS)
-_SIMULATION_SLIDERS = tuple(p for p in section_params("simulation") if p.widget in _SLIDERS)
-_RENDER_WIDGETS = tuple(
-    p for p in PARAMS.values() if p.section == "render" and p.widget is not Widget.NONE
-)
-_PAUSED = PARAMS["clock.paused"]
-_POWER = PARAMS["light.power"]
 #: pyglet mouse button bits -> ImGui button index.
 _BUTTONS = {1: 0, 4: 1, 2: 2}
-
-
-def edited(value: float) -> float:
-    """A value as ImGui edited it: the shortest decimal of its single-precision float, so a
-    slider's 0.89 is saved as 0.89, not 0.8899999856948853."""
-    return float(str(np.float32(value)))
 
 
 def _key_map() -> dict[int, imgui.Key]:
@@ -108,24 +76,35 @@ class Panel:
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
         self.editor = editor or Editor()
-        #: Messages from panel actions (refusals) for the app to show in the HUD.
-        self.messages: list[str] = []
-        self.rects: dict[str, tuple[float, float, float, float]] = {}
+        self.ui = Widgets(self.editor)
+        #: Messages from panel actions (refusals) for the app to show in the HUD, and this
+        #: frame's item rectangles by name (the toolkit's own).
+        self.messages, self.rects = self.ui.messages, self.ui.rects
         self._keys = _key_map()
         self._height = 1
         self._drawn = False
-        self._item_width = 0.0
         self._down: set[int] = set()
         #: The scene's file and the open question's lines, set by the app each frame.
         self.scene_path: Path | None = None
         self.question: list[str] = []
-        self.file = FileSection()
-        self.history_view = HistorySection()
-        self._close_popups = False
-        self.chain = ChainSection()
-        self.plots = PlotsSection()
         #: The app's frame profile, drawn in the Plots section (None: not shown).
         self.profile: FrameProfile | None = None
+        self.file = FileSection()
+        self.plots = PlotsSection()
+        #: The Edit window's sections, top to bottom.
+        self.sections: list[Section] = [
+            scene.SelectionSection(),
+            scene.MaterialSection(),
+            scene.ColoursSection(),
+            scene.SimulationSection(),
+            scene.ViewSection(),
+            scene.LightsSection(),
+            scene.RenderSection(),
+            ChainSection(),
+            self.plots,
+            HistorySection(),
+            self.file,
+        ]
 
     # -- capture -------------------------------------------------------------------------
     @property
@@ -207,15 +186,17 @@ class Panel:
         )
         io.delta_time = max(dt, 1e-4)
         imgui.new_frame()
-        self.rects.clear()
+        self.ui.begin(world)
+        self.file.scene_path, self.file.question = self.scene_path, self.question
+        self.plots.profile = self.profile
         if world.ui.show_panel:  # else only the unsaved-edits question is drawn
-            self._edit_window(world, w, h)
-        self.file.modal(self, world)
-        self._close_popups = False
+            self._edit_window(w, h)
+        self.file.modal(self.ui)
+        self.ui.closing_popups = False
         imgui.render()
         self._drawn = True
 
-    def _edit_window(self, world: World, w: int, h: int) -> None:
+    def _edit_window(self, w: int, h: int) -> None:
         imgui.set_next_window_pos(
             imgui.ImVec2(w - PANEL_WIDTH - PANEL_MARGIN, PANEL_MARGIN), imgui.Cond_.always
         )
@@ -232,17 +213,8 @@ class Panel:
         imgui.push_item_width(ITEM_WIDTH)  # leaves room for labels even beside a scroll bar
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.rects["window"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
-        self._selection(world)
-        self._material(world)
-        self._colours(world)
-        self._simulation(world)
-        view_section(self, world)
-        self._lights(world)
-        self._render(world)
-        self.chain.draw(self, world)
-        self.plots.draw(self, world)
-        self.history_view.draw(self, world)
-        self.file.draw(self, world)
+        for section in self.sections:
+            section.draw(self.ui)
         imgui.pop_item_width()
         imgui.end()
 
@@ -253,14 +225,8 @@ class Panel:
         flags = imgui.PopupFlags_.any_popup_id | imgui.PopupFlags_.any_popup_level
         if not self._drawn or not imgui.is_popup_open("", flags):
             return False
-        self._close_popups = True
+        self.ui.closing_popups = True
         return True
-
-    def _seal(self) -> None:
-        """A slider or picker was let go: the next edit is a new history entry."""
-        history = self.editor.env.history
-        if history is not None:
-            history.seal()
 
     def draw(self, framebuffer_size: tuple[int, int]) -> None:
         imgui.set_current_context(self.context)
@@ -280,207 +246,3 @@ class Panel:
         self.renderer.release()
         self.plots.release()
         imgui.destroy_context(self.context)
-
-    # -- widgets -------------------------------------------------------------------------
-    def _rect(self, name: str, frame_only: bool = False, square: bool = False) -> None:
-        """Record the last item's rectangle without the label on its right: `frame_only` for a
-        slider (its item width), `square` for a colour swatch."""
-        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-        right = hi.x
-        if frame_only:
-            right = lo.x + self._item_width
-        elif square:
-            right = lo.x + (hi.y - lo.y)
-        self.rects[name] = (lo.x, lo.y, right, hi.y)
-
-    def _slider(
-        self, name: str, label: str, value: float, lo: float, hi: float, fmt: str, flags: int = 0
-    ) -> tuple[bool, float]:
-        self._item_width = imgui.calc_item_width()
-        changed, value = imgui.slider_float(label, value, lo, hi, fmt, flags)
-        self._rect(name, frame_only=True)
-        return changed, min(max(value, lo), hi)
-
-    def _do(self, world: World, action: str, value: Any = None, say: bool = False) -> None:
-        """Attempt an edit; refusals (and, with `say`, the outcome's message) go to the HUD."""
-        result = self.editor.attempt(world, action, value)
-        if isinstance(result, Refused) or (say and result.message):
-            self.messages.append(result.message)
-
-    def _widget(
-        self, world: World, p: Param, paths: Sequence[str], name: str, label: str | None = None
-    ) -> None:
-        """The parameter's declared widget, editing every path in `paths` at once."""
-        label = p.name if label is None else label
-        value = state.get(world, paths[0])
-        changed, new = False, value
-        if p.widget in (Widget.SLIDER, Widget.LOG_SLIDER):
-            lo, hi = p.bounds
-            flags = imgui.SliderFlags_.logarithmic if p.widget is Widget.LOG_SLIDER else 0
-            changed, new = self._slider(name, label, value, lo, hi, p.fmt, flags)
-            new = p.settle(edited(new))
-        elif p.widget is Widget.CHECKBOX:
-            changed, new = imgui.checkbox(label, value)
-            self._rect(name)
-        elif p.widget is Widget.COMBO:
-            assert p.enum is not None
-            members = list(p.enum)
-            changed, index = imgui.combo(
-                label, members.index(value), [str(m.value) for m in members]
-            )
-            self._rect(name)
-            new = members[index]
-        if imgui.is_item_deactivated():
-            self._seal()
-        if changed:
-            self._do(world, "set", Assign(tuple(paths), new))
-
-    def _selection(self, world: World) -> None:
-        if imgui.button("save scene"):
-            self._do(world, "save")
-        self._rect("save")
-        imgui.same_line()
-        if imgui.button("screenshot"):
-            self._do(world, "screenshot")
-        self._rect("screenshot")
-        imgui.text(f"Editing: {describe(world)}")
-        options = [(BALL, "ball"), (SWINGS, "swings"), (FLOOR, "floor"), (BACKGROUND, "bg")]
-        for i, (sel, label) in enumerate(options):
-            if i:
-                imgui.same_line()
-            if imgui.radio_button(label, world.ui.selected == sel):
-                self._do(world, "select", sel)
-            self._rect(f"select:{sel.target.value}")
-        count = len(world.swings)
-        if count:
-            selected = world.ui.selected
-            index = selected.index if selected.target is Target.SWING else 0
-            changed, value = imgui.slider_int("one swing", index, 0, count - 1)
-            self._rect("swing")
-            if changed:
-                self._do(world, "select", Selection.swing(value))
-
-    def _material(self, world: World) -> None:
-        if not imgui.collapsing_header("Material", imgui.TreeNodeFlags_.default_open):
-            return
-        try:
-            materials = selected_materials(world)
-        except Refused as refusal:
-            imgui.text_disabled(refusal.message)
-            return
-        for p in _MATERIAL_SLIDERS:
-            self._widget(world, p, material_paths(world, p.key), p.key, p.key)
-        m = materials[0]
-        options: list[Path | None] = [None, *self.editor.env.textures]
-        names = ["none", *(p.name for p in self.editor.env.textures)]
-        current = options.index(m.texture) if m.texture in options else -1
-        if current < 0 and m.texture is not None:  # a dropped file: show it as an extra entry
-            options.append(m.texture)
-            names.append(m.texture.name)
-            current = len(options) - 1
-        chosen = None
-        opened = imgui.begin_combo("texture", names[current])
-        self._rect("texture")
-        if opened:
-            for index, name in enumerate(names):
-                if imgui.selectable(name, index == current)[0] and index != current:
-                    chosen = index
-                self._rect(f"texture:{name}")
-            if self._close_popups:
-                imgui.close_current_popup()
-            imgui.end_combo()
-        if chosen is not None:
-            self._do(world, "texture", options[chosen], say=True)
-
-    def _colour(self, world: World, label: str, paths: Sequence[str]) -> None:
-        if not paths:
-            return
-        color = state.get(world, paths[0])
-        name = f"colour:{label}"
-        if imgui.color_button(f"##{name}", imgui.ImVec4(color[0], color[1], color[2], 1.0)):
-            imgui.open_popup(name)
-        self._rect(name, square=True)
-        if not label.startswith("#"):
-            imgui.same_line()
-            imgui.text(label)
-        if imgui.begin_popup(name):
-            imgui.text(label.lstrip("#"))
-            self._item_width = 0.0
-            changed, value = imgui.color_picker3(
-                f"##{name}:picker", list(color), imgui.ColorEditFlags_.no_side_preview
-            )
-            self._rect(f"{name}:picker")
-            if imgui.is_item_deactivated():
-                self._seal()
-            if self._close_popups:
-                imgui.close_current_popup()
-            imgui.end_popup()
-            if changed:
-                rgb = tuple(min(max(edited(c), 0.0), 1.0) for c in value[:3])
-                self._do(world, "set", Assign(tuple(paths), rgb))
-
-    def _colours(self, world: World) -> None:
-        if not imgui.collapsing_header("Colours", imgui.TreeNodeFlags_.default_open):
-            return
-        if world.ball is not None:
-            self._colour(world, "ball", ["ball.material.color"])
-            imgui.same_line()
-        swings = [f"swing[{i}].material.color" for i in range(len(world.swings))]
-        self._colour(world, "swings", swings)
-        if world.floor is not None:
-            self._colour(world, "floor", ["floor.material.color"])
-            imgui.same_line()
-        self._colour(world, "background", ["scene.background"])
-
-    def _simulation(self, world: World) -> None:
-        if not imgui.collapsing_header("Simulation", imgui.TreeNodeFlags_.default_open):
-            return
-        for p in _SIMULATION_SLIDERS:
-            self._widget(world, p, [p.path], p.key)
-        self._widget(world, _PAUSED, [_PAUSED.path], "paused")
-        imgui.same_line()
-        if imgui.button("step"):
-            self._do(world, "step")
-        self._rect("step")
-        imgui.same_line()
-        if imgui.button("reset"):
-            self._do(world, "reset")
-        self._rect("reset")
-
-    def _lights(self, world: World) -> None:
-        if not imgui.collapsing_header("Lights", imgui.TreeNodeFlags_.default_open):
-            return
-        remove = None
-        for i, light in enumerate(world.lights):
-            imgui.push_id(i)
-            if imgui.radio_button(f"{i}", world.ui.light_index == i):
-                self._do(world, "light_select", i)
-            self._rect(f"light:{i}:select")
-            imgui.same_line()
-            self._colour(world, f"#light {i}", [f"light[{i}].color"])
-            imgui.same_line()
-            imgui.set_next_item_width(110)
-            self._widget(world, _POWER, [f"light[{i}].power"], f"light:{i}:power", "##p")
-            imgui.same_line()
-            az, el = light_angles(light.direction)
-            imgui.text(f"{math.degrees(az):.0f}/{math.degrees(el):.0f}")
-            imgui.same_line()
-            if imgui.small_button("x"):
-                remove = i
-            self._rect(f"light:{i}:remove")
-            imgui.pop_id()
-        if remove is not None:
-            self._do(world, "light_remove", remove)
-        imgui.begin_disabled(len(world.lights) >= MAX_LIGHTS)
-        if imgui.button(f"add light ({len(world.lights)}/{MAX_LIGHTS})"):
-            self._do(world, "light_add")
-        self._rect("light_add")
-        imgui.end_disabled()
-
-    def _render(self, world: World) -> None:
-        shown = imgui.collapsing_header("Render")
-        self._rect("render:header")
-        if not shown:
-            return
-        for p in _RENDER_WIDGETS:
-            self._widget(world, p, [p.path], p.key)

@@ -9,76 +9,68 @@ keyboard in the path field.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from pathlib import Path
 
 from imgui_bundle import imgui
 
+from game.systems.hud.widgets import Widgets
 from game.world.components import Answer, Prompt
 from game.world.history import History
-from game.world.world import World
-
-if TYPE_CHECKING:
-    from game.systems.hud.panel import Panel
 
 MODAL = "Unsaved edits"
 
 
 class FileSection:
-    """The widgets' own state: the text of the path field."""
+    """The widgets' own state: the text of the path field; the scene's file and the open
+    question's lines, given by the app each frame."""
 
     def __init__(self) -> None:
         self.path_text = ""
+        self.scene_path: Path | None = None
+        self.question: list[str] = []
         self._shown_for: object = None
 
-    def draw(self, panel: Panel, world: World) -> None:
-        path = panel.scene_path
+    def draw(self, ui: Widgets) -> None:
+        world, path = ui.world, self.scene_path
         if path != self._shown_for:  # a file was opened or saved: show its path
             self._shown_for = path
             self.path_text = "" if path is None else str(path)
         focus = world.ui.prompt is Prompt.OPEN
         if focus:
             imgui.set_next_item_open(True)
-        shown = imgui.collapsing_header("File")
-        panel._rect("file")
-        if not shown:
+        if not ui.header("File", "file"):
             return
-        history = panel.editor.env.history
+        history = ui.editor.env.history
         dirty = isinstance(history, History) and history.dirty
         name = "untitled" if path is None else path.name
         imgui.text(f"Scene: {name}{' *' if dirty else ''}")
-        panel._rect("file:name")
+        ui.rect("file:name")
         if focus:
             imgui.set_keyboard_focus_here()
         imgui.set_next_item_width(-1)
         entered, self.path_text = imgui.input_text(
             "##scene path", self.path_text, imgui.InputTextFlags_.enter_returns_true
         )
-        panel._rect("file:path")
+        ui.rect("file:path")
         if focus and imgui.is_item_active():
             world.ui.prompt = None  # the field has the keyboard (Esc leaves it)
         if entered:
-            panel._do(world, "open_file", self.path_text)
-        if imgui.button("open"):
-            panel._do(world, "open_file", self.path_text)
-        panel._rect("file:open")
+            ui.attempt("open_file", self.path_text)
+        ui.button("file:open", "open", "open_file", self.path_text)
         imgui.same_line()
-        if imgui.button("save as"):
-            panel._do(world, "save_as", self.path_text)
-        panel._rect("file:save_as")
+        ui.button("file:save_as", "save as", "save_as", self.path_text)
         imgui.same_line()
-        if imgui.button("reload"):
-            panel._do(world, "reload")
-        panel._rect("file:reload")
+        ui.button("file:reload", "reload", "reload")
         imgui.same_line()
         changed, watch = imgui.checkbox("watch", world.ui.watch)
-        panel._rect("file:watch")
+        ui.rect("file:watch")
         if changed:
-            panel._do(world, "watch", watch, say=True)
+            ui.attempt("watch", watch, say=True)
 
-    def modal(self, panel: Panel, world: World) -> None:
+    def modal(self, ui: Widgets) -> None:
         """Save / discard / cancel while `Prompt.UNSAVED` is open (drawn with or without the
         Edit window)."""
-        asking = world.ui.prompt is Prompt.UNSAVED
+        asking = ui.world.ui.prompt is Prompt.UNSAVED
         if asking and not imgui.is_popup_open(MODAL):
             imgui.open_popup(MODAL)
         viewport = imgui.get_main_viewport()
@@ -92,12 +84,10 @@ class FileSection:
             imgui.close_current_popup()
             imgui.end_popup()
             return
-        for line in panel.question:
+        for line in self.question:
             imgui.text(line)
         for answer in Answer:
             if answer is not Answer.SAVE:
                 imgui.same_line()
-            if imgui.button(answer.value):
-                panel._do(world, "answer", answer)
-            panel._rect(f"answer:{answer.value}")
+            ui.button(f"answer:{answer.value}", answer.value, "answer", answer)
         imgui.end_popup()

@@ -6,15 +6,10 @@ position is highlighted and the saved one marked. Everything goes through `Edito
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from imgui_bundle import imgui
 
+from game.systems.hud.widgets import Widgets
 from game.world.history import History
-from game.world.world import World
-
-if TYPE_CHECKING:
-    from game.systems.hud.panel import Panel
 
 #: Rows of the list shown before it scrolls.
 ROWS = 5
@@ -24,27 +19,17 @@ class HistorySection:
     def __init__(self) -> None:
         self._position = -1
 
-    def draw(self, panel: Panel, world: World) -> None:
-        history = panel.editor.env.history
+    def draw(self, ui: Widgets) -> None:
+        history = ui.editor.env.history
         if not isinstance(history, History):
             return
-        if not imgui.collapsing_header("History", imgui.TreeNodeFlags_.default_open):
+        if not ui.header("History", default_open=True):
             return
-        imgui.begin_disabled(not history.can_undo)
-        if imgui.button("undo"):
-            panel._do(world, "undo", say=True)
-        panel._rect("history:undo")
-        imgui.end_disabled()
+        ui.button("history:undo", "undo", "undo", say=True, disabled=not history.can_undo)
         imgui.same_line()
-        imgui.begin_disabled(not history.can_redo)
-        if imgui.button("redo"):
-            panel._do(world, "redo", say=True)
-        panel._rect("history:redo")
-        imgui.end_disabled()
+        ui.button("history:redo", "redo", "redo", say=True, disabled=not history.can_redo)
         imgui.same_line()
-        if imgui.button("record view"):
-            panel._do(world, "record_view", say=True)
-        panel._rect("history:view")
+        ui.button("history:view", "record view", "record_view", say=True)
         height = ROWS * imgui.get_text_line_height_with_spacing()
         imgui.begin_child("history list", imgui.ImVec2(-1, height), imgui.ChildFlags_.borders)
         moved = history.position != self._position
@@ -60,11 +45,11 @@ class HistorySection:
             if imgui.selectable(f"{label}##{i}", here)[0] and not here:
                 target = i
             if imgui.is_item_visible():  # rows scrolled out of the list have no rectangle
-                panel._rect(f"history:{i}")
+                ui.rect(f"history:{i}")
             if here and moved:
                 imgui.set_scroll_here_y()
         imgui.end_child()
         if target is not None and target < history.position:
-            panel._do(world, "undo", history.position - target, say=True)
+            ui.attempt("undo", history.position - target, say=True)
         elif target is not None:
-            panel._do(world, "redo", target - history.position, say=True)
+            ui.attempt("redo", target - history.position, say=True)

@@ -19,12 +19,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from imgui_bundle import imgui, implot
 
+from game.systems.hud.widgets import Widgets
 from game.world import plots
 from game.world.components import Target
 from game.world.world import World
 
 if TYPE_CHECKING:
-    from game.systems.hud.panel import Panel
     from game.systems.render.profile import FrameProfile
 
 #: The plots are about 250 px wide: more points than that a line draw nothing more (and
@@ -77,20 +77,21 @@ class PlotsSection:
         self.profile_lines: dict[str, int] = {}
         #: Whether the user asked for the frame profile ("frame profile" under the plots).
         self.show_profile = False
+        #: The app's frame profile, given each frame (None: not shown).
+        self.profile: FrameProfile | None = None
 
     def release(self) -> None:
         implot.destroy_context(self.context)
 
-    def draw(self, panel: Panel, world: World) -> None:
+    def draw(self, ui: Widgets) -> None:
+        world = ui.world
         self.lines.clear()
         self.profile_lines.clear()
         self.profile_shown = False
         buffer = world.plots
         if buffer is None:
             return
-        opened = imgui.collapsing_header("Plots")
-        panel._rect("plots:header")
-        if not opened:
+        if not ui.header("Plots", "plots:header"):
             return
         implot.set_current_context(self.context)
         view = buffer.view
@@ -98,16 +99,16 @@ class PlotsSection:
         current = plots.WINDOWS.index(view.window) if view.window in plots.WINDOWS else 0
         imgui.set_next_item_width(80)
         changed, choice = imgui.combo("window", current, names)
-        panel._rect("plots:window")
+        ui.rect("plots:window")
         if changed:
             view.window = plots.WINDOWS[choice]
         imgui.same_line()
         _, view.paused = imgui.checkbox("hold", view.paused)
-        panel._rect("plots:hold")
-        if panel.profile is not None:
+        ui.rect("plots:hold")
+        if self.profile is not None:
             imgui.same_line()
             _, self.show_profile = imgui.checkbox("frame profile", self.show_profile)
-            panel._rect("plots:profile_toggle")
+            ui.rect("plots:profile_toggle")
         times, index = buffer.window_slice(view.window)
         step = max(1, math.ceil(len(index) / MAX_POINTS))
         index = index[::step]
@@ -124,10 +125,10 @@ class PlotsSection:
         angles = [(f"s{i}", np.degrees(buffer.angle[i, index])) for i in pendulums]
         self._plot("swing angle (deg)", t0, t1, times, angles)
         imgui.text_wrapped(period_text(world))
-        panel._rect("plots:period")
-        if panel.profile is not None and self.show_profile:
-            self._profile(panel.profile)
-            panel._rect("plots:profile")
+        ui.rect("plots:period")
+        if self.profile is not None and self.show_profile:
+            self._profile(self.profile)
+            ui.rect("plots:profile")
 
     def _profile(self, profile: FrameProfile) -> None:
         """The last frames' sections stacked (ms against frames ago), with the frame's line:

@@ -1,0 +1,193 @@
+"""The panel's sections that edit the scene: the selection, its material and the colours,
+the simulation, the view, the lights and the render switches.
+
+Sliders, checkboxes and combos are the widgets the parameters declare; every button performs
+the same action as its key (`game.config.actions`) through `Widgets.attempt`.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from imgui_bundle import imgui
+
+from game.config.params import Widget
+from game.config.schema import MAX_LIGHTS, PARAMS, section_params
+from game.systems.hud.widgets import SLIDERS, Widgets
+from game.world.components import Selection, Target
+from game.world.edits import light_angles
+from game.world.selection import (
+    BACKGROUND,
+    BALL,
+    FLOOR,
+    SWINGS,
+    Refused,
+    describe,
+    material_paths,
+    selected_materials,
+)
+
+MATERIAL_SLIDERS = tuple(p for p in section_params("material") if p.widget in SLIDERS)
+SIMULATION_SLIDERS = tuple(p for p in section_params("simulation") if p.widget in SLIDERS)
+RENDER_WIDGETS = tuple(
+    p for p in PARAMS.values() if p.section == "render" and p.widget is not Widget.NONE
+)
+PAUSED = PARAMS["clock.paused"]
+POWER = PARAMS["light.power"]
+FOLLOW = PARAMS["camera.follow"]
+#: The selection's radio buttons: (selection, label).
+SELECTIONS = ((BALL, "ball"), (SWINGS, "swings"), (FLOOR, "floor"), (BACKGROUND, "bg"))
+#: (button label, action), one row of buttons each.
+VIEW_BUTTONS = (
+    (("whole chain", "view_chain"), ("focus", "focus"), ("reset", "view_reset")),
+    (("front", "view_front"), ("side", "view_side"), ("top", "view_top")),
+)
+
+
+class SelectionSection:
+    """Save and screenshot, what is being edited, and which swing."""
+
+    def draw(self, ui: Widgets) -> None:
+        world = ui.world
+        ui.button("save", "save scene", "save")
+        imgui.same_line()
+        ui.button("screenshot", "screenshot", "screenshot")
+        imgui.text(f"Editing: {describe(world)}")
+        for i, (sel, label) in enumerate(SELECTIONS):
+            if i:
+                imgui.same_line()
+            active = world.ui.selected == sel
+            ui.radio(f"select:{sel.target.value}", label, active, "select", sel)
+        count = len(world.swings)
+        if count:
+            selected = world.ui.selected
+            index = selected.index if selected.target is Target.SWING else 0
+            changed, value = imgui.slider_int("one swing", index, 0, count - 1)
+            ui.rect("swing")
+            if changed:
+                ui.attempt("select", Selection.swing(value))
+
+
+class MaterialSection:
+    """The selected objects' material terms and texture (a dropped file is an extra entry)."""
+
+    def draw(self, ui: Widgets) -> None:
+        world = ui.world
+        if not ui.header("Material", default_open=True):
+            return
+        try:
+            materials = selected_materials(world)
+        except Refused as refusal:
+            imgui.text_disabled(refusal.message)
+            return
+        for p in MATERIAL_SLIDERS:
+            ui.param(p, material_paths(world, p.key), p.key, p.key)
+        texture = materials[0].texture
+        textures = ui.editor.env.textures
+        options: list[Path | None] = [None, *textures]
+        names = ["none", *(p.name for p in textures)]
+        current = options.index(texture) if texture in options else -1
+        if current < 0 and texture is not None:
+            options.append(texture)
+            names.append(texture.name)
+            current = len(options) - 1
+        chosen = None
+        opened = imgui.begin_combo("texture", names[current])
+        ui.rect("texture")
+        if opened:
+            for index, name in enumerate(names):
+                if imgui.selectable(name, index == current)[0] and index != current:
+                    chosen = index
+                ui.rect(f"texture:{name}")
+            ui.close_popup_if_asked()
+            imgui.end_combo()
+        if chosen is not None:
+            ui.attempt("texture", options[chosen], say=True)
+
+
+class ColoursSection:
+    """One swatch each for the ball, all swings, the floor and the background."""
+
+    def draw(self, ui: Widgets) -> None:
+        world = ui.world
+        if not ui.header("Colours", default_open=True):
+            return
+        if world.ball is not None:
+            ui.colour("ball", ["ball.material.color"])
+            imgui.same_line()
+        ui.colour("swings", [f"swing[{i}].material.color" for i in range(len(world.swings))])
+        if world.floor is not None:
+            ui.colour("floor", ["floor.material.color"])
+            imgui.same_line()
+        ui.colour("background", ["scene.background"])
+
+
+class SimulationSection:
+    """The simulation's sliders, pause, one step and reset."""
+
+    def draw(self, ui: Widgets) -> None:
+        if not ui.header("Simulation", default_open=True):
+            return
+        for p in SIMULATION_SLIDERS:
+            ui.param(p, [p.path], p.key)
+        ui.param(PAUSED, [PAUSED.path], "paused")
+        imgui.same_line()
+        ui.button("step", "step", "step")
+        imgui.same_line()
+        ui.button("reset", "reset", "reset")
+
+
+class ViewSection:
+    """The follow camera and the views, as buttons."""
+
+    def draw(self, ui: Widgets) -> None:
+        if not ui.header("View", default_open=True):
+            return
+        ui.param(FOLLOW, [FOLLOW.path], "follow")
+        for row in VIEW_BUTTONS:
+            for i, (label, action) in enumerate(row):
+                if i:
+                    imgui.same_line()
+                ui.button(f"view:{action}", label, action, say=True)
+
+
+class LightsSection:
+    """A row a light (select, colour, power, direction, remove) and "add light"."""
+
+    def draw(self, ui: Widgets) -> None:
+        world = ui.world
+        if not ui.header("Lights", default_open=True):
+            return
+        remove = None
+        for i, light in enumerate(world.lights):
+            imgui.push_id(i)
+            ui.radio(f"light:{i}:select", f"{i}", world.ui.light_index == i, "light_select", i)
+            imgui.same_line()
+            ui.colour(f"#light {i}", [f"light[{i}].color"])
+            imgui.same_line()
+            imgui.set_next_item_width(110)
+            ui.param(POWER, [f"light[{i}].power"], f"light:{i}:power", "##p")
+            imgui.same_line()
+            az, el = light_angles(light.direction)
+            imgui.text(f"{math.degrees(az):.0f}/{math.degrees(el):.0f}")
+            imgui.same_line()
+            if imgui.small_button("x"):
+                remove = i
+            ui.rect(f"light:{i}:remove")
+            imgui.pop_id()
+        if remove is not None:
+            ui.attempt("light_remove", remove)
+        count = len(world.lights)
+        label = f"add light ({count}/{MAX_LIGHTS})"
+        ui.button("light_add", label, "light_add", disabled=count >= MAX_LIGHTS)
+
+
+class RenderSection:
+    """The render parameters that declare a widget (closed at first)."""
+
+    def draw(self, ui: Widgets) -> None:
+        if not ui.header("Render", "render:header"):
+            return
+        for p in RENDER_WIDGETS:
+            ui.param(p, [p.path], p.key)
