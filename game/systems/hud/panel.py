@@ -29,38 +29,21 @@ from game.world.world import World
 ITEM_WIDTH = 175
 #: pyglet mouse button bits -> ImGui button index.
 _BUTTONS = {1: 0, 4: 1, 2: 2}
+#: pyglet key name:ImGui key name, for every key ImGui is given.
+_KEYS = (
+    "TAB:tab LEFT:left_arrow RIGHT:right_arrow UP:up_arrow DOWN:down_arrow HOME:home END:end "
+    "DELETE:delete BACKSPACE:backspace RETURN:enter ENTER:keypad_enter ESCAPE:escape SPACE:space "
+    "LSHIFT:left_shift RSHIFT:right_shift LCTRL:left_ctrl RCTRL:right_ctrl LALT:left_alt "
+    "RALT:right_alt PERIOD:period MINUS:minus A:a C:c V:v X:x Y:y Z:z"
+)
 
 
 def _key_map() -> dict[int, imgui.Key]:
+    """pyglet key symbol -> ImGui key, for the keys the panel's fields and lists use."""
     from pyglet.window import key
 
-    k = imgui.Key
-    table = {
-        key.TAB: k.tab,
-        key.LEFT: k.left_arrow,
-        key.RIGHT: k.right_arrow,
-        key.UP: k.up_arrow,
-        key.DOWN: k.down_arrow,
-        key.HOME: k.home,
-        key.END: k.end,
-        key.DELETE: k.delete,
-        key.BACKSPACE: k.backspace,
-        key.RETURN: k.enter,
-        key.ENTER: k.keypad_enter,
-        key.ESCAPE: k.escape,
-        key.SPACE: k.space,
-        key.LSHIFT: k.left_shift,
-        key.RSHIFT: k.right_shift,
-        key.LCTRL: k.left_ctrl,
-        key.RCTRL: k.right_ctrl,
-        key.LALT: k.left_alt,
-        key.RALT: k.right_alt,
-        key.PERIOD: k.period,
-        key.MINUS: k.minus,
-    }
-    for letter in "ACVXYZ":
-        table[getattr(key, letter)] = getattr(k, letter.lower())
-    return table
+    pairs = (item.split(":") for item in _KEYS.split())
+    return {getattr(key, pyglet_name): getattr(imgui.Key, name) for pyglet_name, name in pairs}
 
 
 class Panel:
