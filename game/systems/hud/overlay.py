@@ -334,19 +334,15 @@ class Hud:
         room_h = top - bottom - 2 * layout.PAD
         rows = len(self._help_rows)
         choice = None
-        for font, columns in HELP_LAYOUTS:
-            fit = int(room_h // self._lines[font])
-            if fit * columns >= rows:
-                candidate = self._help_for(font, columns, fit)
-                if candidate.size[0] <= room_w:
-                    choice = candidate
-                    break
-        if choice is None:  # the same, with the widest rows cut to share the width
+        # The first layout whose rows fit whole, else the first with its widest rows cut to
+        # share the width.
+        for cut in (None, room_w):
             for font, columns in HELP_LAYOUTS:
                 fit = int(room_h // self._lines[font])
-                if fit * columns >= rows:
-                    choice = self._help_for(font, columns, fit, room_w)
-                    break
+                if choice is None and fit * columns >= rows:
+                    candidate = self._help_for(font, columns, fit, cut)
+                    if cut is not None or candidate.size[0] <= room_w:
+                        choice = candidate
         if choice is None:  # nothing fits whole: one column of the smallest font, cut to fit
             font = min(f for f, _ in HELP_LAYOUTS)
             fit = max(int(room_h // self._lines[font]), 1)
