@@ -1,8 +1,9 @@
 """Draw Dear ImGui's draw data with moderngl (imgui-bundle's own backends need PyOpenGL).
 
-One program, one vertex array over two streamed buffers, and one moderngl texture per ImGui
-texture (the font atlas), created and updated as ImGui asks (the 1.92 `RendererHasTextures`
-protocol). Each draw command is one `render` call with its scissor rectangle.
+One program (shaders/imgui.vert, imgui.frag), one vertex array over two streamed buffers,
+and one moderngl texture per ImGui texture (the font atlas), created and updated as ImGui
+asks (the 1.92 `RendererHasTextures` protocol). Each draw command is one `render` call with
+its scissor rectangle.
 """
 
 from __future__ import annotations
@@ -14,31 +15,7 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-_VERTEX = """
-#version 330
-uniform mat4 projection;
-in vec2 in_pos;
-in vec2 in_uv;
-in vec4 in_color;
-out vec2 uv;
-out vec4 color;
-void main() {
-    uv = in_uv;
-    color = in_color;
-    gl_Position = projection * vec4(in_pos, 0.0, 1.0);
-}
-"""
-
-_FRAGMENT = """
-#version 330
-uniform sampler2D atlas;
-in vec2 uv;
-in vec4 color;
-out vec4 frag;
-void main() {
-    frag = color * texture(atlas, uv);
-}
-"""
+from game.systems.render.programs import source
 
 
 def _uniform(program: moderngl.Program, name: str) -> moderngl.Uniform:
@@ -53,7 +30,9 @@ class ImGuiRenderer:
 
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
-        self.program = ctx.program(vertex_shader=_VERTEX, fragment_shader=_FRAGMENT)
+        self.program = ctx.program(
+            vertex_shader=source("imgui.vert"), fragment_shader=source("imgui.frag")
+        )
         _uniform(self.program, "atlas").value = 0
         self._vbo = ctx.buffer(reserve=1 << 16, dynamic=True)
         self._ibo = ctx.buffer(reserve=1 << 15, dynamic=True)
