@@ -16,6 +16,8 @@ ROWS = 5
 
 
 class HistorySection:
+    """Draws the History section; remembers the position shown, to scroll to a new one."""
+
     def __init__(self) -> None:
         self._position = -1
 

@@ -22,7 +22,8 @@ from game.world.selection import Refused
 from game.world.world import World
 
 SLIDERS = (Widget.SLIDER, Widget.LOG_SLIDER)
-Rect = tuple[float, float, float, float]
+#: An item's rectangle: (left, top, right, bottom) in window units, y down (ImGui's).
+ItemRect = tuple[float, float, float, float]
 
 
 def edited(value: float) -> float:
@@ -45,8 +46,8 @@ class Widgets:
         self._world: World | None = None
         #: Messages from actions (refusals, and outcomes asked to be said) for the HUD.
         self.messages: list[str] = []
-        #: Item rectangles of this frame, by name (window coordinates, y down).
-        self.rects: dict[str, Rect] = {}
+        #: This frame's item rectangles, by name.
+        self.rects: dict[str, ItemRect] = {}
         #: Close the open popup this frame (Esc).
         self.closing_popups = False
         self._item_width = 0.0
