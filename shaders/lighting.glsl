@@ -10,6 +10,24 @@ centroid in vec3 v_normal;
 centroid in vec2 v_uv;
 
 uniform sampler2D u_albedo;
+
+// The albedo texture at `uv`, in linear light. ALBEDO_DISPLAY 1 (a CPU rasterizer): the
+// texture holds the image's display values and a mip chain built in linear light
+// (textures.py), and the filtered value is decoded here: llvmpipe filters 8-bit UNORM
+// textures on its fast path, which sRGB ones miss (the floor's shading costs 13 % less).
+// The decode's power segment is a degree-5 polynomial, least squares weighted by the
+// encode's slope and exact at 1 (white stays 1): within 0.17 % of the IEC 61966-2-1
+// curve, 0.02 of an 8-bit step once encoded again. Else the sampler decodes each texel
+// before filtering (an sRGB texture).
+vec3 albedo_at(vec2 uv) {
+    vec3 c = texture(u_albedo, uv).rgb;
+#if ALBEDO_DISPLAY
+    vec3 hi = 0.000931209 + c * (0.032274618 + c * (0.523729108 + c * (0.652422933
+        + c * (-0.287376704 + c * 0.078018835))));
+    c = mix(hi, c / 12.92, lessThanEqual(c, vec3(0.04045)));
+#endif
+    return c;
+}
 uniform vec3 u_color;
 uniform float u_ka;
 uniform float u_kd;

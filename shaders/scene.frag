@@ -118,7 +118,7 @@ float shadow_pcf(sampler2DShadow map, vec3 p, vec2 q, vec4 bounds) {
 #endif
 
 void main() {
-    vec3 albedo = u_color * texture(u_albedo, v_uv).rgb;
+    vec3 albedo = u_color * albedo_at(v_uv);
     vec3 color = u_ambient * u_ka * albedo;
 #if NUM_LIGHTS > 0
     vec3 n = surface_normal();

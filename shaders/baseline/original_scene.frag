@@ -47,7 +47,7 @@ float original_pcf(sampler2D map, mat4 m) {
 #endif
 
 void main() {
-    vec3 albedo = u_color * texture(u_albedo, v_uv).rgb;
+    vec3 albedo = u_color * albedo_at(v_uv);
     vec3 color = u_ambient * u_ka * albedo;
 #if NUM_LIGHTS > 0
     vec3 n = surface_normal();

@@ -219,8 +219,9 @@ def test_textured_quad_shows_its_texture(ctx, tmp_path):
 
 def test_srgb_texture_round_trips_byte_exact(ctx, tmp_path):
     """A texture of known sRGB values (every level in every channel), unlit with ka = 1,
-    tone map "none" at exposure 0: decoded to linear by the sRGB texture format, then
-    encoded once at the output, each texel comes back as the same bytes."""
+    tone map "none" at exposure 0: decoded to linear (by the sRGB texture format, or on a
+    CPU rasterizer by the shader after filtering), then encoded once at the output, each
+    texel comes back as the same bytes."""
     from game.world.components import Camera
 
     levels = np.arange(256)

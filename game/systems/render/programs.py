@@ -45,6 +45,7 @@ def shared_defines() -> dict[str, str]:
         "PCF_REACH_TEXELS": repr(PCF_REACH_TEXELS),
         **shadow_path_defines(),
         **tone_map_defines(),
+        "ALBEDO_DISPLAY": "0",
     }
 
 
@@ -128,9 +129,16 @@ def _expand(path: Path, folder: Path, seen: tuple[Path, ...]) -> str:
 class Programs:
     """Compiles and caches programs: `get(name, defines)` uses name.vert + name.frag."""
 
-    def __init__(self, resources: Resources, folder: Path = SHADERS_DIR) -> None:
+    def __init__(
+        self,
+        resources: Resources,
+        folder: Path = SHADERS_DIR,
+        defines: Mapping[str, str] | None = None,
+    ) -> None:
         self._res = resources
         self._folder = folder
+        #: Defines every program of this cache gets after the shared ones (the context's).
+        self._defines = dict(defines or {})
         self._cache: dict[tuple[str, str, tuple[tuple[str, str], ...]], moderngl.Program] = {}
         #: SceneKey -> program, so the per-item lookup skips building and sorting defines.
         self._scenes: dict[SceneKey, moderngl.Program] = {}
@@ -139,12 +147,12 @@ class Programs:
         self, name: str, defines: Mapping[str, str] | None = None, vertex: str | None = None
     ) -> moderngl.Program:
         """The program of `name`.frag and `vertex`.vert (default `name`.vert), compiled
-        with `defines` after the shared ones (`shared_defines`)."""
+        with `defines` after the shared ones (`shared_defines`, then the cache's own)."""
         vertex = vertex or name
         key = (vertex, name, tuple(sorted((defines or {}).items())))
         prog = self._cache.get(key)
         if prog is None:
-            full = {**shared_defines(), **(defines or {})}
+            full = {**shared_defines(), **self._defines, **(defines or {})}
             vs = source(f"{vertex}.vert", full, self._folder)
             fs = source(f"{name}.frag", full, self._folder)
             try:

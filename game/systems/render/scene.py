@@ -29,7 +29,7 @@ from game.systems.render.camera import (
     transform_points,
 )
 from game.systems.render.colour import linear_rgb
-from game.systems.render.context import texture_anisotropy
+from game.systems.render.context import is_software, texture_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.light_block import LightBlock
@@ -133,8 +133,13 @@ class SceneDrawer:
     ) -> None:
         self.ctx = ctx
         self.res = Resources(ctx)
-        self.programs = Programs(self.res)
-        self.textures = TextureCache(self.res, texture_anisotropy(ctx), image_loader)
+        # Albedo textures: sRGB on a GPU; display values decoded in the shader after
+        # filtering on a CPU rasterizer (shaders/lighting.glsl, albedo_at).
+        display = is_software(str(ctx.info.get("GL_RENDERER", "")))
+        self.programs = Programs(self.res, defines={"ALBEDO_DISPLAY": str(int(display))})
+        self.textures = TextureCache(
+            self.res, texture_anisotropy(ctx), image_loader, srgb=not display, linear_mips=display
+        )
         self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
         #: The lights' uniforms for every scene program (written once a frame).
         self.lights = LightBlock(self.res)

@@ -1,7 +1,10 @@
 """GPU textures from image files: mipmapped, anisotropic where available, cached by path.
 
 Untextured materials bind a 1x1 white texture, so one shader multiplies colour by texture.
-Images are sRGB-encoded colour, so textures use an sRGB format: sampling returns linear.
+Images are sRGB-encoded colour, so textures use an sRGB format: sampling returns linear. Or
+(`linear_mips`, for a CPU rasterizer, which filters plain 8-bit textures on a faster path)
+they hold the display values with a mip chain averaged in linear light, as an sRGB
+texture's would be, and the shader decodes after filtering.
 Textures no entity used for a while are freed, so swapping textures at run time cannot leak.
 """
 
@@ -12,10 +15,11 @@ from pathlib import Path
 
 import moderngl
 import numpy as np
+from PIL import Image
 
 from game.assets.image import ImageData, load_image
 from game.errors import AssetError
-from game.systems.render.colour import srgb_to_linear
+from game.systems.render.colour import linear_to_srgb, srgb_to_linear
 from game.systems.render.resources import Resources
 
 #: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
@@ -40,6 +44,7 @@ class TextureCache:
         loader: ImageLoader = default_loader,
         keep_frames: int = 120,
         srgb: bool = True,
+        linear_mips: bool = False,
     ) -> None:
         self._res = resources
         self._loader = loader
@@ -47,6 +52,8 @@ class TextureCache:
         self._keep = keep_frames
         #: sRGB textures (sampling decodes to linear); False keeps display values.
         self._format = SRGB8_ALPHA8 if srgb else None
+        #: Display values whose mip levels are averaged in linear light (module docstring).
+        self._linear_mips = linear_mips and not srgb
         #: Each loaded image's mean colour in linear light (rgb).
         self.means: dict[Path, np.ndarray] = {}
         self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
@@ -80,12 +87,15 @@ class TextureCache:
         return tex
 
     def upload(self, rgba: np.ndarray) -> moderngl.Texture:
-        """An sRGB RGBA8 texture with a full mip chain, trilinear + anisotropic filtering."""
+        """An RGBA8 texture with a full mip chain, trilinear + anisotropic filtering."""
         h, w = rgba.shape[:2]
         tex = self._res.texture(
             (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=self._format
         )
         tex.build_mipmaps()
+        if self._linear_mips:
+            for level, image in enumerate(linear_mip_chain(rgba), start=1):
+                tex.write(image.tobytes(), level=level)
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         tex.anisotropy = self._anisotropy
         return tex
@@ -96,3 +106,27 @@ class TextureCache:
         for path in stale:
             self._res.release(self._textures.pop(path)[0])
             self.means.pop(path, None)
+
+
+def linear_mip_chain(rgba: np.ndarray) -> list[np.ndarray]:
+    """Mip levels 1, 2, ... of an (H, W, 4) uint8 sRGB image down to 1x1, each the area
+    average in linear light of the one before (as an sRGB texture's generated levels),
+    encoded back to uint8 display values."""
+    level = np.concatenate(
+        [srgb_to_linear(rgba[..., :3] / 255.0), rgba[..., 3:] / 255.0], axis=-1
+    ).astype(np.float32)
+    h, w = rgba.shape[:2]
+    chain = []
+    while w > 1 or h > 1:
+        w, h = max(w // 2, 1), max(h // 2, 1)
+        level = np.stack(
+            [
+                np.asarray(Image.fromarray(level[..., k]).resize((w, h), Image.Resampling.BOX))
+                for k in range(4)
+            ],
+            axis=-1,
+        )
+        colour = linear_to_srgb(np.clip(level[..., :3], 0.0, 1.0))
+        encoded = np.concatenate([colour, np.clip(level[..., 3:], 0.0, 1.0)], axis=-1)
+        chain.append(np.round(encoded * 255.0).astype(np.uint8))
+    return chain
