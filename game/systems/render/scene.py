@@ -133,12 +133,18 @@ class SceneDrawer:
     ) -> None:
         self.ctx = ctx
         self.res = Resources(ctx)
-        # Albedo textures: sRGB on a GPU; display values decoded in the shader after
-        # filtering on a CPU rasterizer (shaders/lighting.glsl, albedo_at).
-        display = is_software(str(ctx.info.get("GL_RENDERER", "")))
-        self.programs = Programs(self.res, defines={"ALBEDO_DISPLAY": str(int(display))})
+        # Albedo textures: sRGB and trilinear on a GPU; on a CPU rasterizer display values
+        # decoded in the shader after filtering (shaders/lighting.glsl, albedo_at), within
+        # the nearer mip level (textures.py says what each saves).
+        cpu = is_software(str(ctx.info.get("GL_RENDERER", "")))
+        self.programs = Programs(self.res, defines={"ALBEDO_DISPLAY": str(int(cpu))})
         self.textures = TextureCache(
-            self.res, texture_anisotropy(ctx), image_loader, srgb=not display, linear_mips=display
+            self.res,
+            texture_anisotropy(ctx),
+            image_loader,
+            srgb=not cpu,
+            linear_mips=cpu,
+            trilinear=not cpu,
         )
         self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
         #: The lights' uniforms for every scene program (written once a frame).

@@ -4,7 +4,9 @@ Untextured materials bind a 1x1 white texture, so one shader multiplies colour b
 Images are sRGB-encoded colour, so textures use an sRGB format: sampling returns linear. Or
 (`linear_mips`, for a CPU rasterizer, which filters plain 8-bit textures on a faster path)
 they hold the display values with a mip chain averaged in linear light, as an sRGB
-texture's would be, and the shader decodes after filtering.
+texture's would be, and the shader decodes after filtering. A CPU rasterizer also filters
+within the nearer mip level only (`trilinear` off): half the texel reads, 11 % of the
+floor's shading at 1280x720, for a picture within 0.1 of a level on average.
 Textures no entity used for a while are freed, so swapping textures at run time cannot leak.
 """
 
@@ -45,6 +47,7 @@ class TextureCache:
         keep_frames: int = 120,
         srgb: bool = True,
         linear_mips: bool = False,
+        trilinear: bool = True,
     ) -> None:
         self._res = resources
         self._loader = loader
@@ -54,6 +57,10 @@ class TextureCache:
         self._format = SRGB8_ALPHA8 if srgb else None
         #: Display values whose mip levels are averaged in linear light (module docstring).
         self._linear_mips = linear_mips and not srgb
+        #: Blend the two nearest mip levels (else bilinear within the nearer one).
+        self._mip_filter = (
+            moderngl.LINEAR_MIPMAP_LINEAR if trilinear else moderngl.LINEAR_MIPMAP_NEAREST
+        )
         #: Each loaded image's mean colour in linear light (rgb).
         self.means: dict[Path, np.ndarray] = {}
         self._textures: dict[Path, tuple[moderngl.Texture, int]] = {}
@@ -87,7 +94,7 @@ class TextureCache:
         return tex
 
     def upload(self, rgba: np.ndarray) -> moderngl.Texture:
-        """An RGBA8 texture with a full mip chain, trilinear + anisotropic filtering."""
+        """An RGBA8 texture with a full mip chain, mipmapped + anisotropic filtering."""
         h, w = rgba.shape[:2]
         tex = self._res.texture(
             (w, h), 4, np.ascontiguousarray(rgba).tobytes(), internal_format=self._format
@@ -96,7 +103,7 @@ class TextureCache:
         if self._linear_mips:
             for level, image in enumerate(linear_mip_chain(rgba), start=1):
                 tex.write(image.tobytes(), level=level)
-        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        tex.filter = (self._mip_filter, moderngl.LINEAR)
         tex.anisotropy = self._anisotropy
         return tex
 
