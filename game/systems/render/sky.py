@@ -21,6 +21,7 @@ import numpy as np
 from game.config.schema import SkyMode
 from game.systems.render.camera import gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
+from game.systems.render.context import is_software
 from game.systems.render.items import DrawItem
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.programs import Programs, set_uniform
@@ -50,9 +51,11 @@ class Sky:
         self._res = res
         self._programs = programs
         #: The ground's own copies of the floor's textures: display values (no sRGB decode),
-        #: trilinear, no anisotropy (of a plane seen to the horizon that costs a CPU
-        #: rasterizer many times the frame, and the distance it would sharpen is haze).
-        self.textures = TextureCache(res, 1.0, image_loader, srgb=False)
+        #: no anisotropy (of a plane seen to the horizon that costs a CPU rasterizer many
+        #: times the frame, and the distance it would sharpen is haze), trilinear but on a
+        #: CPU rasterizer, which filters within the nearer mip level as for the floor.
+        cpu = is_software(str(res.ctx.info.get("GL_RENDERER", "")))
+        self.textures = TextureCache(res, 1.0, image_loader, srgb=False, trilinear=not cpu)
         self._vao: moderngl.VertexArray | None = None
         self._ibo: moderngl.Buffer | None = None
 
