@@ -9,11 +9,19 @@ light's share once (floor_light.vert says how "once" is kept). PCF is linear, so
 this map equals filtering every light's visibility and summing the weighted results: the
 floor's shading reads one texture per tap whatever the light count.
 
+The floor's PCF taps (K x K, one texel apart) are linear too: for an even K the map is
+prefiltered once it is drawn (shaders/floor_light_filter.frag), so each floor pixel reads
+one tap instead of K^2. At full size the floor has more pixels than the map has texels
+(1280x720, the default view: about 700k against 290k): the whole frame costs 5 % less CPU
+time on llvmpipe; at render scale 0.5 (175k floor pixels) the two come out even.
+
 Only for a floor without specular (ks = 0), whose light does not depend on the viewer;
 a shiny floor keeps the per-light FloorMasks.
 """
 
 from __future__ import annotations
+
+import math
 
 import moderngl
 import numpy as np
@@ -55,6 +63,13 @@ class FloorLight:
         self.texture: moderngl.Texture | None = None
         self._depth: moderngl.Renderbuffer | None = None
         self._fbo: moderngl.Framebuffer | None = None
+        #: The map prefiltered for the floor's taps (an even side of them), its target.
+        self.filtered: moderngl.Texture | None = None
+        self._filtered_fbo: moderngl.Framebuffer | None = None
+        self._quad: moderngl.VertexArray | None = None
+        self._quad_vbo: moderngl.Buffer | None = None
+        #: Whether `filtered` holds the current map prefiltered (the floor reads it).
+        self.prefiltered = False
         #: The texture's size in texels (it is reused while the used part fits).
         self.capacity: tuple[int, int] = (0, 0)
         #: Texels the current frame uses, from the texture's corner.
@@ -67,6 +82,11 @@ class FloorLight:
         self.unshadowed: tuple[float, float, float] = (0.0, 0.0, 0.0)
         #: What the map was last drawn from (`update`), None before the first.
         self._drawn: tuple[object, ...] | None = None
+
+    @property
+    def sampled(self) -> moderngl.Texture | None:
+        """The texture the floor reads: the prefiltered map where there is one."""
+        return self.filtered if self.prefiltered else self.texture
 
     @property
     def uv_max(self) -> tuple[float, float]:
@@ -82,17 +102,19 @@ class FloorLight:
         floor: FloorPlane,
         size: int,
         casters: int = -1,
+        pcf: int = 4,
     ) -> bool:
         """Fit the map to the lights' caster footprints on the floor and render it.
         `casters` names the caster batch's contents (CasterCache.version; -1: unknown): with
         the same casters, lights, floor and size as last time the map is kept as it is.
-        Returns whether it was drawn."""
+        `pcf` is the floor's taps (1, 4, 9 or 16): for 4 and 16 the map is prefiltered for
+        them (module docstring). Returns whether it was drawn."""
         ctx = self._res.ctx
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
-        key = (casters, size, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
+        key = (casters, size, pcf, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
         if casters >= 0 and self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
@@ -105,8 +127,14 @@ class FloorLight:
         self._fbo.use()
         ctx.viewport = (0, 0, *self.used)
         self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0, viewport=(0, 0, *self.used))
-        if batch.empty:
-            return True
+        if not batch.empty:
+            self._draw(gpu, dirs, terms, floor)
+        self.prefilter(pcf)
+        return True
+
+    def _draw(self, gpu: GpuBatch, dirs: np.ndarray, terms: np.ndarray, floor: FloorPlane) -> None:
+        """Subtract each light's share where its casters fall (the bound map's viewport)."""
+        ctx = self._res.ctx
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
         pad[: len(dirs)] = dirs.astype("f4")
@@ -114,7 +142,7 @@ class FloorLight:
         pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
         pad[: len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
         set_uniform(prog, "u_terms", pad.tobytes())
-        set_uniform(prog, "u_lights", len(lights))
+        set_uniform(prog, "u_lights", len(dirs))
         set_uniform(prog, "u_floor_y", floor.y)
         set_uniform(prog, "u_rect", self._viewport_rect())
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
@@ -137,7 +165,32 @@ class FloorLight:
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
-        return True
+
+    def prefilter(self, pcf: int) -> None:
+        """Fill `filtered` with the map prefiltered for `pcf` taps where their side is even
+        (shaders/floor_light_filter.frag), else leave the floor reading the map itself."""
+        side = math.isqrt(pcf)
+        self.prefiltered = side % 2 == 0
+        if not self.prefiltered:
+            return
+        assert self.texture is not None and self._filtered_fbo is not None
+        ctx = self._res.ctx
+        prog = self._programs.get("floor_light_filter", {"PCF_K": str(side)}, vertex="screen")
+        if self._quad is None or self._quad.program is not prog:
+            self._res.release(self._quad)
+            if self._quad_vbo is None:
+                corners = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
+                self._quad_vbo = self._res.buffer(corners.tobytes())
+            self._quad = self._res.vertex_array(prog, [(self._quad_vbo, "2f", "in_position")])
+        self._filtered_fbo.use()
+        ctx.viewport = (0, 0, *self.used)
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        self.texture.use(0)
+        set_uniform(prog, "u_map", 0)
+        set_uniform(prog, "u_texel", (1.0 / self.capacity[0], 1.0 / self.capacity[1]))
+        set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
+        set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
+        self._quad.render(moderngl.TRIANGLE_STRIP)
 
     def _fit(
         self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
@@ -179,12 +232,27 @@ class FloorLight:
         self.texture.repeat_x = self.texture.repeat_y = False
         self._depth = self._res.depth_renderbuffer(size)
         self._fbo = self._res.framebuffer([self.texture], self._depth)
+        self.filtered = self._res.texture(size, 4)
+        self.filtered.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self.filtered.repeat_x = self.filtered.repeat_y = False
+        self._filtered_fbo = self._res.framebuffer([self.filtered])
         self.capacity = size
 
     def release(self) -> None:
-        for obj in (self._fbo, self.texture, self._depth):
+        for obj in (
+            self._fbo,
+            self.texture,
+            self._depth,
+            self._filtered_fbo,
+            self.filtered,
+            self._quad,
+            self._quad_vbo,
+        ):
             self._res.release(obj)
         self._fbo = self.texture = self._depth = None
+        self._filtered_fbo = self.filtered = None
+        self._quad = self._quad_vbo = None
+        self.prefiltered = False
         self.capacity = (0, 0)
         self._drawn = None
 

@@ -165,7 +165,7 @@ class RenderSystem:
         redraws = 0
         if shadows:
             redraws = self._shadow_pass(
-                items, floor, lights, rs.shadow_map_size, floor_path, layout
+                items, floor, lights, rs.shadow_map_size, floor_path, layout, rs.pcf
             )
         else:
             self.shadows.release()
@@ -289,8 +289,10 @@ class RenderSystem:
         size: int,
         floor_path: ShadowPath,
         layout: ShadowLayout,
+        pcf: int,
     ) -> int:
-        """Bring the shadow textures up to date; returns how many were drawn."""
+        """Bring the shadow textures up to date (`pcf`: the main pass's shadow taps);
+        returns how many were drawn."""
         casters = self.casters
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
@@ -313,7 +315,7 @@ class RenderSystem:
             assert floor is not None
             with section("floor light map"):
                 drawn += self.light_map.update(
-                    batch, self.caster_batch, lights, floor, size, version
+                    batch, self.caster_batch, lights, floor, size, version, pcf
                 )
         else:
             self.light_map.release()
@@ -423,8 +425,8 @@ class RenderSystem:
         if floor_path is ShadowPath.FLOOR_MASKS:
             for g, group in enumerate(self.masks.groups):
                 group.texture.use(self.floor_unit + g)
-        elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.texture is not None:
-            self.light_map.texture.use(self.floor_unit)
+        elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.sampled is not None:
+            self.light_map.sampled.use(self.floor_unit)
 
     def _write_lights(self, lights: list[DirectionalLight], shadows: bool) -> None:
         """Every light's uniforms (shaders/lights.glsl) in one upload for all programs."""
