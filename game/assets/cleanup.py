@@ -15,8 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import meshops, orient
-from game.assets.meshdata import MeshPart
-from game.assets.rawmesh import RawMesh, RawPart
+from game.assets.meshdata import MeshPart, RawMesh, RawPart
 from game.errors import AssetError
 
 #: Faces meeting at a sharper angle than this keep a hard edge when normals are computed.

@@ -1,8 +1,9 @@
-"""What the mesh and image loaders share: a file's cache stamp and a bounded LRU insert."""
+"""What the mesh and image loaders share: a file's cache stamp and a bounded LRU cache."""
 
 from __future__ import annotations
 
 from collections import OrderedDict
+from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
@@ -35,3 +36,14 @@ def remember(cache: OrderedDict[K, V], key: K, value: V, limit: int) -> None:
     cache[key] = value
     while len(cache) > limit:
         cache.popitem(last=False)
+
+
+def cached(cache: OrderedDict[K, V], key: K, make: Callable[[], V], limit: int) -> V:
+    """`cache[key]`, made by `make()` and remembered on a miss; a hit becomes the most recent."""
+    hit = cache.get(key)
+    if hit is None:
+        hit = make()
+        remember(cache, key, hit, limit)
+    else:
+        cache.move_to_end(key)
+    return hit

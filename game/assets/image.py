@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from game.assets.filecache import file_stamp, remember
+from game.assets.filecache import cached, file_stamp
 from game.errors import AssetError
 
 #: Images above this many pixels are refused before decoding (a 16k x 16k image).
@@ -48,15 +48,12 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     stamp = file_stamp(file, "an image file (.png, .jpg)")
     if stamp[2] == 0:
         raise AssetError(file, "file is empty (0 bytes)")
-    key = (*stamp, max_size)
-    hit = _CACHE.get(key)
-    if hit is not None:
-        _CACHE.move_to_end(key)
-        return hit
-    rgba, note = _decode(file, max_size)
-    result = _image_data(rgba, file, note)
-    remember(_CACHE, key, result, CACHE_ENTRIES)
-    return result
+    return cached(
+        _CACHE,
+        (*stamp, max_size),
+        lambda: _image_data(*_decode(file, max_size), file),
+        CACHE_ENTRIES,
+    )
 
 
 def image_from_pil(im: object, source: Path, max_size: int = 8192) -> ImageData:
@@ -76,10 +73,10 @@ def image_from_pil(im: object, source: Path, max_size: int = 8192) -> ImageData:
     except Exception:  # Pillow raises OSError/ValueError/... on corrupt data
         raise AssetError(source, "corrupt or truncated image") from None
     rgba, note = _fit(rgba, max_size)
-    return _image_data(rgba, source, note)
+    return _image_data(rgba, note, source)
 
 
-def _image_data(rgba: np.ndarray, file: Path, note: str | None) -> ImageData:
+def _image_data(rgba: np.ndarray, note: str | None, file: Path) -> ImageData:
     rgba = np.ascontiguousarray(rgba[::-1])
     rgba.setflags(write=False)
     return ImageData(rgba, rgba.shape[1], rgba.shape[0], file, note)

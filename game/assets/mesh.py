@@ -21,7 +21,7 @@ import numpy as np
 from game.assets import BALL_MESH, BOARD_MESH, MOUNT_MESH, ROD_MESH, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
-from game.assets.filecache import file_stamp, remember
+from game.assets.filecache import cached, file_stamp, remember
 from game.assets.formats import SUFFIXES
 from game.assets.materials import Material
 from game.assets.meshdata import Lod, MeshData, MeshPart
@@ -93,14 +93,12 @@ def load_mesh(
     if not isinstance(placement, Placement):
         raise TypeError(f"placement must be a Placement, got {placement!r}")
     stamp = file_stamp(file, MESH_FILES)
-    key = (stamp, scale, lod, placement)
-    hit = _RESULTS.get(key)
-    if hit is None:
+
+    def make() -> MeshData:
         prepared = _prepared(file, stamp) if lod == "full" else _caster(file, stamp)
-        hit = _finish(prepared, file, scale, lod, placement)
-        remember(_RESULTS, key, hit, CACHE_ENTRIES)
-    else:
-        _RESULTS.move_to_end(key)
+        return _finish(prepared, file, scale, lod, placement)
+
+    hit = cached(_RESULTS, (stamp, scale, lod, placement), make, CACHE_ENTRIES)
     with suppress(TypeError):  # a size given as a list is unhashable: no quick path
         remember(
             _QUICK,
@@ -161,10 +159,10 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     if not (math.isfinite(corner_radius) and corner_radius >= 0):
         raise AssetError(source, "corner_radius must be a finite number >= 0")
     key = ("board", scale, float(corner_radius), lod)
-    hit = _RESULTS.get(key)
-    if hit is not None:
-        _RESULTS.move_to_end(key)
-        return hit
+    return cached(_RESULTS, key, lambda: _board(source, scale, corner_radius, lod), CACHE_ENTRIES)
+
+
+def _board(source: Path, scale: Size | None, corner_radius: float, lod: Lod) -> MeshData:
     assert scale is not None
     r = meshgen.board_radius(scale, corner_radius)
     segments = (6, 4) if lod == "full" else (1, 1)
@@ -181,9 +179,7 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
         (),
         (MeshPart(0, len(g.faces), None, "board", True),),
     )
-    result = _finish(prepared, source, scale, lod, DEFAULT_PLACEMENT)
-    remember(_RESULTS, key, result, CACHE_ENTRIES)
-    return result
+    return _finish(prepared, source, scale, lod, DEFAULT_PLACEMENT)
 
 
 def clear_cache() -> None:
@@ -206,11 +202,7 @@ def _check_size(file: Path, size: Size | None) -> Size | None:
 
 
 def _prepared(file: Path, stamp: tuple[str, int, int]) -> Prepared:
-    hit = _PREPARED.get(stamp)
-    if hit is None:
-        hit = _prepare(file, stamp[2])
-        remember(_PREPARED, stamp, hit, CACHE_ENTRIES)
-    return hit
+    return cached(_PREPARED, stamp, lambda: _prepare(file, stamp[2]), CACHE_ENTRIES)
 
 
 def _prepare(file: Path, file_bytes: int) -> Prepared:

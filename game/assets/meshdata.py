@@ -1,4 +1,5 @@
-"""The loader's result: render-ready arrays, and the parts (materials) they are made of."""
+"""The loader's data: what a reader hands to the cleaner (`RawMesh`: parts as the file gave
+them, nothing repaired) and its result (`MeshData`: render-ready arrays and their parts)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,28 @@ import numpy as np
 from game.assets.materials import Material
 
 Lod = Literal["full", "caster"]
+
+
+@dataclass
+class RawPart:
+    """One part (a material group, a glTF primitive): its own vertices and triangles.
+
+    positions (n, 3) float64; faces (m, 3) int64 into them, counter-clockwise meant as the
+    front; normals (n, 3) and uvs (n, 2) float64 when the file gave them for this part.
+    """
+
+    positions: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray | None = None
+    uvs: np.ndarray | None = None
+    material: Material | None = None
+    name: str = ""
+
+
+@dataclass
+class RawMesh:
+    parts: list[RawPart]
+    notes: list[str] = field(default_factory=list)
 
 
 @dataclass(frozen=True, eq=False)

@@ -21,8 +21,8 @@ from numpy.typing import NDArray
 
 from game.assets import materials
 from game.assets.formats import FORMAT_NAMES, SUFFIXES
+from game.assets.meshdata import RawMesh, RawPart
 from game.assets.objfile import read_obj
-from game.assets.rawmesh import RawMesh, RawPart
 from game.assets.textfile import as_utf8
 from game.errors import AssetError
 
@@ -232,12 +232,13 @@ def _part_of(kwargs: dict[str, Any]) -> RawPart:
     faces = np.asarray(kwargs.get("faces", np.zeros((0, 3))), dtype=np.int64).reshape(-1, 3)
     normals = kwargs.get("vertex_normals")
     normals = None if normals is None else np.asarray(normals, dtype=np.float64)
-    uv = None
-    visual = kwargs.get("visual")
-    found = getattr(visual, "uv", None) if getattr(visual, "kind", None) == "texture" else None
-    if found is not None:
-        uv = np.asarray(found, dtype=np.float64)
-    return RawPart(vertices, faces, normals, uv)
+    return RawPart(vertices, faces, normals, _uvs(kwargs.get("visual")))
+
+
+def _uvs(visual: object) -> NDArray[np.float64] | None:
+    """The UVs of trimesh's texture visuals (None for colour visuals, or none at all)."""
+    uv = getattr(visual, "uv", None) if getattr(visual, "kind", None) == "texture" else None
+    return None if uv is None else np.asarray(uv, dtype=np.float64)
 
 
 # --- glTF, GLB, 3MF ------------------------------------------------------------------------
@@ -335,8 +336,7 @@ def _placed_part(
     if np.linalg.det(linear) < 0:  # a mirroring transform turns the winding inside out
         faces = faces[:, [0, 2, 1]]
     visual = getattr(mesh, "visual", None)
-    uv = getattr(visual, "uv", None) if getattr(visual, "kind", None) == "texture" else None
-    uvs = np.asarray(uv, dtype=np.float64) if uv is not None else None
+    uvs = _uvs(visual)
     if uvs is not None and uvs.shape != (len(vertices), 2):
         uvs = None
     material = materials.from_trimesh(visual, file, index, notes)

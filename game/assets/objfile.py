@@ -21,9 +21,9 @@ from numpy.typing import NDArray
 
 from game.assets import polygons
 from game.assets.materials import Material, read_mtl
+from game.assets.meshdata import RawMesh, RawPart
 from game.assets.meshops import pack_rows, unique1d
-from game.assets.rawmesh import RawMesh, RawPart
-from game.assets.textfile import clean_bytes, decode_name
+from game.assets.textfile import clean_bytes, decode_name, is_number
 from game.errors import AssetError
 
 #: Bytes a face line may hold on the fast path (digits, '-', '/', space, newline).
@@ -192,7 +192,7 @@ def _numbers_slowly(file: Path, rec: _Records, kind: str, need: int, keep: int) 
         try:
             values = [float(w) for w in words[:keep]]
         except ValueError:
-            bad = next(w for w in words if not _is_float(w))
+            bad = next(w for w in words if not is_number(w))
             raise AssetError(
                 file, f"line {rec.lines[i]}: {decode_name(bad)[:20]!r} is not a number"
             ) from None
@@ -202,16 +202,16 @@ def _numbers_slowly(file: Path, rec: _Records, kind: str, need: int, keep: int) 
     return out
 
 
-def _is_float(word: bytes) -> bool:
-    try:
-        float(word)
-    except ValueError:
-        return False
-    return True
+#: What each kind of record is called: one, and many.
+_NAMES = {
+    "v": ("vertex", "vertices"),
+    "vt": ("texture coordinate", "texture coordinates"),
+    "vn": ("normal", "normals"),
+}
 
 
 def _short(kind: str, line: int, need: int) -> str:
-    what = {"v": "a vertex", "vt": "a texture coordinate", "vn": "a normal"}[kind]
+    what = "a " + _NAMES[kind][0]
     wants = "u (and v)" if kind == "vt" else "x y z"
     return f"line {line}: {what} needs {wants}, at least {need} number{'s' * (need > 1)}"
 
@@ -339,12 +339,11 @@ def _resolve(
     if np.any(bad):
         k = int(np.flatnonzero(bad)[0])
         record = np.repeat(np.arange(len(counts)), counts)
-        name = {"v": "vertex", "vt": "texture coordinate", "vn": "normal"}[kind]
-        plural = {"vertex": "vertices"}.get(name, name + "s") if total != 1 else name
+        name, plural = _NAMES[kind]
         raise AssetError(
             file,
             f"line {faces.lines[record[k]]}: a face refers to {name} {int(raw[k])}, "
-            f"but the file has {total} {plural}",
+            f"but the file has {total} {plural if total != 1 else name}",
         )
     return np.where(present, idx, -1)
 
@@ -480,7 +479,7 @@ def _check_tail(file: Path, data: bytes) -> None:
     if last[0] == b"f":
         bad = bad or not all(_corner(t) for t in last[1:])
     else:
-        bad = bad or not all(_is_float(t) for t in last[1:])
+        bad = bad or not all(is_number(t) for t in last[1:])
     if bad:
         text = decode_name(b" ".join(last))[:40]
         raise AssetError(file, f"truncated: the last line {text!r} is incomplete")

@@ -52,3 +52,12 @@ def as_utf8(data: bytes) -> bytes:
     """The bytes re-encoded as clean UTF-8 text (for parsers that insist on UTF-8)."""
     text, _ = decode_text(data)
     return text.encode("utf-8")
+
+
+def is_number(word: str | bytes) -> bool:
+    """Whether `float` reads the word (bytes too: keywords and numbers are ASCII)."""
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True

@@ -25,8 +25,6 @@ from game.config.schema import SceneConfig, SwingConfig, param_at
 from game.config.writer import scene_to_toml
 from game.errors import ConfigError, UserError
 
-#: Sections whose numbers shape the physics (the rest are the picture's).
-PHYSICS_SECTIONS = ("simulation", "ball", "swing", "floor")
 #: Keys a sweep cannot vary: they do not change the physics of an offline run.
 NOT_PHYSICS = frozenset({"simulation.time_scale", "simulation.max_substeps"})
 _KEY = re.compile(r"^(simulation|ball|floor|swing\[(\d+|\*)\])\.([a-z_]+)(?:\[(\d+)\])?$")
@@ -97,10 +95,8 @@ def _resolve(key: str, scene: SceneConfig) -> tuple[str, tuple[int, ...], str, i
     else:
         component = None
     swings: tuple[int, ...] = ()
-    if owner == "ball" and scene.ball is None:
-        raise UserError(f"--vary: {key}: the scene has no ball")
-    if owner == "floor" and scene.floor is None:
-        raise UserError(f"--vary: {key}: the scene has no floor")
+    if owner in ("ball", "floor") and getattr(scene, owner) is None:
+        raise UserError(f"--vary: {key}: the scene has no {owner}")
     if owner == "swing":
         having = tuple(
             i for i, s in enumerate(scene.swings) if param.only is None or s.kind == param.only
@@ -186,9 +182,9 @@ def _values(key: str, spec: str, p: Param, component: int | None) -> tuple[float
         values = [float(v) for v in dict.fromkeys(rounded)]
     if len(set(values)) != len(values):
         raise UserError(f"--vary: {key}: found {spec!r}, expected distinct values")
+    low = p.lo if p.lo is not None else -math.inf
+    high = p.hi if p.hi is not None else math.inf
     for v in values:
-        low = p.lo if p.lo is not None else -math.inf
-        high = p.hi if p.hi is not None else math.inf
         if v < low or v > high or (p.positive and v <= 0.0) or (p.choices and v not in p.choices):
             raise UserError(f"--vary: {key}: {v:g} is outside the declared range {limits_text(p)}")
     return tuple(values)
@@ -228,17 +224,13 @@ def _put(holder: Any, axis: Axis, value: float) -> Any:
 def apply(scene: SceneConfig, axes: list[Axis], values: tuple[float, ...]) -> SceneConfig:
     """The scene with every axis' value put in."""
     for axis, value in zip(axes, values, strict=True):
-        if axis.owner == "simulation":
-            scene = replace(scene, simulation=_put(scene.simulation, axis, value))
-        elif axis.owner == "ball":
-            scene = replace(scene, ball=_put(scene.ball, axis, value))
-        elif axis.owner == "floor":
-            scene = replace(scene, floor=_put(scene.floor, axis, value))
-        else:
-            swings: list[SwingConfig] = list(scene.swings)
-            for i in axis.swings:
-                swings[i] = _put(swings[i], axis, value)
-            scene = replace(scene, swings=tuple(swings))
+        if axis.owner != "swing":
+            scene = replace(scene, **{axis.owner: _put(getattr(scene, axis.owner), axis, value)})
+            continue
+        swings: list[SwingConfig] = list(scene.swings)
+        for i in axis.swings:
+            swings[i] = _put(swings[i], axis, value)
+        scene = replace(scene, swings=tuple(swings))
     return scene
 
 
