@@ -15,16 +15,19 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from game.assets import SHIPPED_TEXTURES
+from game.assets.image import load_image
 from game.config.loader import load_scene, read_bytes
 from game.config.writer import save_scene
 from game.errors import UserError
 from game.world.build import build_world, world_to_config
 from game.world.components import Answer, Prompt
+from game.world.edits import Editor, Env
 from game.world.history import History
 from game.world.world import World
 
@@ -38,6 +41,8 @@ APP_NAME = "SwingBall"
 SAVE_KEYS = ("S", "RETURN", "ENTER")
 DISCARD_KEYS = ("D",)
 CANCEL_KEYS = ("C",)
+#: What a loaded scene takes over from the running one's `world.ui`: what the user looks at.
+KEPT_ON_LOAD = ("show_panel", "show_help", "hud", "watch", "messages")
 
 
 class Pending(Enum):
@@ -46,6 +51,16 @@ class Pending(Enum):
     QUIT = "quit"
     OPEN = "open"
     RELOAD = "reload"
+
+
+def editing(save_path: Path, shots: Callable[[], Path] | None = None) -> tuple[History, Editor]:
+    """An undo history and the editor every edit goes through (keys, mouse, panel, drops,
+    a replay's entries), recording into it; `shots` names the screenshots."""
+    history = History()
+    env = Env(list(SHIPPED_TEXTURES), load_image, save_path=save_path, history=history)
+    editor = Editor(env if shots is None else replace(env, screenshot_path=shots))
+    editor.listeners.append(history.record)
+    return history, editor
 
 
 def title(path: Path | None, dirty: bool) -> str:
@@ -230,14 +245,8 @@ class Document:
         """Swap the loaded world in, keeping what the user was looking at (panel, help)."""
         path, world, data = target
         old = self._world()
-        ui, keep = world.ui, old.ui
-        ui.show_panel, ui.show_help, ui.hud, ui.watch = (
-            keep.show_panel,
-            keep.show_help,
-            keep.hud,
-            keep.watch,
-        )
-        ui.messages = keep.messages
+        for name in KEPT_ON_LOAD:
+            setattr(world.ui, name, getattr(old.ui, name))
         if self.recorder is not None:
             self.recorder.loaded(path, data, old)
         self._set_world(world)

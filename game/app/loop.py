@@ -21,11 +21,9 @@ from typing import TYPE_CHECKING
 import moderngl
 import numpy as np
 
-from game.app.document import Document
+from game.app.document import Document, editing
 from game.app.recording import Recorder
 from game.app.window import GlWindow, on_window_lost, window_exists
-from game.assets import SHIPPED_TEXTURES
-from game.assets.image import load_image
 from game.config.keys import Bindings
 from game.errors import UserError
 from game.systems.camera import CameraSystem
@@ -38,8 +36,6 @@ from game.systems.physics import PhysicsSystem, StepReport
 from game.systems.render import RenderSystem, read_pixels, to_image
 from game.systems.render.profile import FrameProfile, Timing
 from game.world.components import Prompt
-from game.world.edits import Editor, Env
-from game.world.history import History
 from game.world.world import World
 
 if TYPE_CHECKING:
@@ -105,17 +101,8 @@ class App:
         self._profile_written = False
         self.bindings = bindings
         self._shots = 0
-        self.history = History()
-        env = Env(
-            textures=list(SHIPPED_TEXTURES),
-            check_image=load_image,
-            screenshot_path=self._next_screenshot,
-            save_path=self.options.save_path,
-            history=self.history,
-        )
         #: Every edit (keys, mouse, panel, drops) goes through this one editor.
-        self.editor = Editor(env)
-        self.editor.listeners.append(self.history.record)
+        self.history, self.editor = editing(self.options.save_path, self._next_screenshot)
         self.recorder = _recorder(self.options.record, world, clock)
         if self.recorder is not None:
             self.editor.listeners.append(self.recorder.on_outcome)
@@ -326,10 +313,8 @@ class App:
             screen.clear(*PANEL_STRIP, 1.0, viewport=(0, 0, fw, fh))
         stats = self.render.update(world, screen, pixels)
         t2 = time.perf_counter()
-        self.times.scale, self.times.auto_scale = (
-            stats.scale,
-            self.render.auto_scaling(world.render),
-        )
+        self.times.scale = stats.scale
+        self.times.auto_scale = self.render.auto_scaling(world.render)
         screen.use()
         ctx.viewport = (0, 0, fw, fh)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
@@ -337,7 +322,8 @@ class App:
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
         with profile.cpu("hud update"):
             self.hud.update(world, self.times, self.clock(), view)
-            self.prompt.update(self._prompt_lines(), (ww, wh))
+            # The HUD prompt shows the question when there is no panel to show it.
+            self.prompt.update(self.document.prompt_lines() if self.panel is None else [], (ww, wh))
         with profile.section("hud"):
             self.hud.draw(world)
             self.prompt.draw()
@@ -401,10 +387,6 @@ class App:
             self.input.say(self.world, text)
         self._problems = problems
 
-    def _prompt_lines(self) -> list[str]:
-        """The HUD prompt's lines: the question when the panel cannot show it."""
-        return self.document.prompt_lines() if self.panel is None else []
-
     # -- requests ------------------------------------------------------------------------
     def _serve_requests(self, drawn: bool) -> None:
         req = self.world.requests
@@ -455,10 +437,7 @@ class App:
     def _close_now(self, _dt: float = 0.0) -> None:
         self.release()
         self.gl.close()
-        import pyglet
-
-        if pyglet.app.event_loop.is_running:
-            pyglet.app.exit()
+        _stop_event_loop()
 
     def window_lost(self) -> None:
         """The window was destroyed under the app: stop now, save nothing, exit status 0."""
@@ -466,10 +445,7 @@ class App:
             return
         self._disconnected()
         self.closing = True
-        import pyglet
-
-        if pyglet.app.event_loop.is_running:
-            pyglet.app.exit()
+        _stop_event_loop()
 
     def _disconnected(self) -> None:
         """Last words when the window or the display connection is gone (no GL, no X)."""
@@ -526,6 +502,13 @@ class App:
         self.prompt.release()
         self.hud.release()
         self.render.release()
+
+
+def _stop_event_loop() -> None:
+    import pyglet
+
+    if pyglet.app.event_loop.is_running:
+        pyglet.app.exit()
 
 
 def _key_name(symbol: int) -> str:

@@ -78,10 +78,7 @@ def encode(value: Any) -> Any:
     if value is None or isinstance(value, bool | int | float):
         return value
     if isinstance(value, Enum):
-        name = type(value).__name__
-        if _TYPES.get(name) is not type(value):
-            raise TypeError(f"cannot record an {name} (register it)")
-        return {"$enum": name, "value": value.value}
+        return {"$enum": _registered(value, "an"), "value": value.value}
     if isinstance(value, str):
         return value
     if isinstance(value, Path):
@@ -89,12 +86,17 @@ def encode(value: Any) -> Any:
     if isinstance(value, tuple | list):
         return [encode(v) for v in value]
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
-        name = type(value).__name__
-        if _TYPES.get(name) is not type(value):
-            raise TypeError(f"cannot record a {name} (register it)")
         fields = {f.name: encode(getattr(value, f.name)) for f in dataclasses.fields(value)}
-        return {"$type": name, "fields": fields}
+        return {"$type": _registered(value, "a"), "fields": fields}
     raise TypeError(f"cannot record a value of type {type(value).__name__}")
+
+
+def _registered(value: object, article: str) -> str:
+    """The name of the value's type, if recordings may hold it (TypeError if not)."""
+    name = type(value).__name__
+    if _TYPES.get(name) is not type(value):
+        raise TypeError(f"cannot record {article} {name} (register it)")
+    return name
 
 
 def decode(data: Any) -> Any:

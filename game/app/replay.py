@@ -16,9 +16,8 @@ from typing import Any
 import pymunk
 
 from game import __version__
+from game.app.document import editing
 from game.app.recording import BY_CHANGES, FORMAT, VERSION, decode, sha256
-from game.assets import SHIPPED_TEXTURES
-from game.assets.image import load_image
 from game.config.loader import load_scene
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem
@@ -26,8 +25,7 @@ from game.world import state
 from game.world.build import build_world
 from game.world.components import HudMode
 from game.world.digest import state_hash
-from game.world.edits import Editor, Env, Refused
-from game.world.history import History
+from game.world.edits import Refused
 from game.world.world import World
 
 
@@ -141,16 +139,8 @@ class Replay:
         self.rec = rec
         self.world = _build(scene, data)
         self.physics = PhysicsSystem(self.world)
-        self.history = History()
+        self.history, self.editor = editing(Path("replay_not_saved.toml"))
         self.history.clear(self.world)
-        env = Env(
-            textures=list(SHIPPED_TEXTURES),
-            check_image=load_image,
-            save_path=Path("replay_not_saved.toml"),
-            history=self.history,
-        )
-        self.editor = Editor(env)
-        self.editor.listeners.append(self.history.record)
         #: (line, whether the state matched) at each recorded checkpoint (scene loads).
         self.checks: list[tuple[int, bool]] = []
         self.index = 0

@@ -33,13 +33,6 @@ def unique1d(
 def unique1d(a: np.ndarray, *, return_inverse: Literal[True]) -> tuple[np.ndarray, _Ints]: ...
 @overload
 def unique1d(a: np.ndarray, *, return_counts: Literal[True]) -> tuple[np.ndarray, _Ints]: ...
-@overload
-def unique1d(
-    a: np.ndarray,
-    return_index: bool = False,
-    return_inverse: bool = False,
-    return_counts: bool = False,
-) -> np.ndarray | tuple[np.ndarray, ...]: ...
 def unique1d(
     a: np.ndarray,
     return_index: bool = False,

@@ -35,12 +35,14 @@ def has_area(positions: np.ndarray, faces: np.ndarray) -> bool:
     """Whether the mesh covers any area seen along z (not a sheet seen edge-on)."""
     xy = np.asarray(positions, dtype=np.float64)[:, :2]
     size = float(np.ptp(xy, axis=0).max()) if len(xy) else 0.0
-    tri = xy[np.asarray(faces)]
-    area = np.abs(
-        (tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])
-        - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1])
-    )
-    return bool(size > 0 and np.any(area > 2 * (GRID * size) ** 2))
+    area = np.abs(_triangle_areas(xy[np.asarray(faces)]))
+    return bool(size > 0 and np.any(area > (GRID * size) ** 2))
+
+
+def _triangle_areas(tri: np.ndarray) -> np.ndarray:
+    """Signed areas of (m, 3, 2) triangles, positive counter-clockwise."""
+    e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    return 0.5 * (e1[:, 0] * e2[:, 1] - e2[:, 0] * e1[:, 1])
 
 
 #: A sheet's slab is this fraction of the sheet's length thick (2.4 cm under a 1.2 m sheet).
@@ -94,10 +96,7 @@ def convex_pieces(
     if not size > 0:
         return ()
     tri = xy[np.asarray(faces)]
-    signed = 0.5 * (
-        (tri[:, 1, 0] - tri[:, 0, 0]) * (tri[:, 2, 1] - tri[:, 0, 1])
-        - (tri[:, 2, 0] - tri[:, 0, 0]) * (tri[:, 1, 1] - tri[:, 0, 1])
-    )
+    signed = _triangle_areas(tri)
     tiny = (GRID * size) ** 2
     keep = signed > tiny if closed else np.abs(signed) > tiny  # edge-on ones cover nothing
     tri = tri[keep]

@@ -107,11 +107,10 @@ class Progress:
     def show(self, force: bool = False) -> None:
         elapsed = time.monotonic() - self.start
         fraction = self.runs / self.total if self.total else 1.0
-        if not force and not self.tty and self.runs < self.total:
-            step = max(1, self.total // 10)  # a line every tenth in a log
-            if self.runs // step == self.last_shown:
-                return
-        self.last_shown = self.runs // max(1, self.total // 10)
+        tenth = self.runs // max(1, self.total // 10)  # a line every tenth in a log
+        if not force and not self.tty and self.runs < self.total and tenth == self.last_shown:
+            return
+        self.last_shown = tenth
         left = ""
         if self.cost_done > 0.0 and self.runs < self.total:
             rest = elapsed * (self.cost_total - self.cost_done) / self.cost_done

@@ -81,19 +81,17 @@ def _resolve(key: str, scene: SceneConfig) -> tuple[str, tuple[int, ...], str, i
             f"--vary: {key}: not a physics number a sweep can vary (numbers of simulation, "
             "ball, swing[i] and floor only)"
         )
-    if param.kind is Kind.VECTOR:
-        if comp is None:
-            raise UserError(
-                f"--vary: {key}: a vector of {param.size} ({param.unit}), expected one "
-                f"component, {key}[0] .. {key}[{param.size - 1}]"
-            )
-        component: int | None = int(comp)
-        if int(comp) >= param.size:
-            raise UserError(f"--vary: {key}: no component {comp}, expected 0 .. {param.size - 1}")
-    elif comp is not None:
-        raise UserError(f"--vary: {key}: {path} is a number, not a vector")
-    else:
-        component = None
+    component = None if comp is None else int(comp)
+    if param.kind is not Kind.VECTOR:
+        if component is not None:
+            raise UserError(f"--vary: {key}: {path} is a number, not a vector")
+    elif component is None:
+        raise UserError(
+            f"--vary: {key}: a vector of {param.size} ({param.unit}), expected one "
+            f"component, {key}[0] .. {key}[{param.size - 1}]"
+        )
+    elif component >= param.size:
+        raise UserError(f"--vary: {key}: no component {comp}, expected 0 .. {param.size - 1}")
     swings: tuple[int, ...] = ()
     if owner in ("ball", "floor") and getattr(scene, owner) is None:
         raise UserError(f"--vary: {key}: the scene has no {owner}")

@@ -16,10 +16,13 @@ from pathlib import Path
 from typing import Any
 
 from game.errors import UserError
-from game.sweep.results import CSV_NAME, number
+from game.sweep.results import CSV_NAME, PLOTTABLE, number
 
 #: Small multiples shown at most (a third and fourth key's combinations).
 MAX_PANELS = 36
+#: Measures the summary counts in its first line (and the top speed, which the cap bounds):
+#: no range of their own.
+COUNTED = frozenset({"crossed", "tunnels", "top_speed_m_s"})
 
 
 @dataclass
@@ -38,9 +41,6 @@ class Table:
             if v is not None:
                 seen[v] = None
         return list(seen)
-
-    def measure(self, row: dict[str, str], name: str) -> float | None:
-        return number(row[name])
 
 
 def read_table(out: Path, keys: list[str]) -> Table:
@@ -88,17 +88,7 @@ def summary(table: Table, measure: str, note: str) -> str:
         "| measure | best / median / worst |",
         "|---|---|",
     ]
-    for name in (
-        "cross_time_s",
-        "energy_drift",
-        "sink_um",
-        "impact_mm",
-        "arrival_error_s",
-        "ref_error_mm",
-        "ref_rms_error_mm",
-        "ref_angle_error_deg",
-        "wall_s",
-    ):
+    for name in (m for m in PLOTTABLE if m not in COUNTED):
         found = [v for r in rows if (v := number(r[name])) is not None]
         if found:
             lines.append(f"| {name} | {_stats(found)} |")

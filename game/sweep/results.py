@@ -176,10 +176,7 @@ def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:
 
 
 def write_rows(path: Path, header: list[str], rows: Iterable[list[str]]) -> None:
-    buffer = [",".join(header)]
-    for row in rows:
-        buffer.append(_line(row))
-    atomic_write(path, "\n".join(buffer) + "\n")
+    atomic_write(path, "\n".join([",".join(header), *map(_line, rows)]) + "\n")
 
 
 def _line(row: list[str]) -> str:
