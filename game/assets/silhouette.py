@@ -42,7 +42,8 @@ def has_area(positions: np.ndarray, faces: np.ndarray) -> bool:
 def _triangle_areas(tri: np.ndarray) -> np.ndarray:
     """Signed areas of (m, 3, 2) triangles, positive counter-clockwise."""
     e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
-    return 0.5 * (e1[:, 0] * e2[:, 1] - e2[:, 0] * e1[:, 1])
+    area: np.ndarray = 0.5 * (e1[:, 0] * e2[:, 1] - e2[:, 0] * e1[:, 1])
+    return area
 
 
 #: A sheet's slab is this fraction of the sheet's length thick (2.4 cm under a 1.2 m sheet).
