@@ -46,11 +46,11 @@ KEPT_ON_LOAD = ("show_panel", "show_help", "hud", "watch", "messages")
 
 
 class Pending(Enum):
-    """What waits for the answer to the unsaved-edits question."""
+    """What waits for the answer to the unsaved-edits question (as the question says it)."""
 
-    QUIT = "quit"
-    OPEN = "open"
-    RELOAD = "reload"
+    QUIT = "quitting"
+    OPEN = "opening"
+    RELOAD = "reloading"
 
 
 def editing(save_path: Path, shots: Callable[[], Path] | None = None) -> tuple[History, Editor]:
@@ -291,8 +291,7 @@ class Document:
         ui = self._world().ui
         if ui.prompt is Prompt.UNSAVED:
             name = self.path.name if self.path is not None else "the scene"
-            what = {Pending.QUIT: "quitting", Pending.OPEN: "opening", Pending.RELOAD: "reloading"}
-            doing = what[self.pending[0]] if self.pending is not None else "going on"
+            doing = self.pending[0].value if self.pending is not None else "going on"
             return [
                 f"{name} has unsaved edits ({doing} drops them).",
                 f"S: save to {self._save_path().name}   D: discard   Esc: cancel",

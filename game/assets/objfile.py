@@ -154,7 +154,8 @@ def _numbers(file: Path, rec: _Records, kind: str, need: int, keep: int) -> np.n
     """(records, keep) floats; records need `need` values, missing ones after that are 0."""
     if not rec.count:
         return np.zeros((0, keep))
-    counts = _words_per_line(np.frombuffer(rec.blob, np.uint8), rec.count)
+    a = np.frombuffer(rec.blob, np.uint8)
+    counts = _per_line(_word_starts(a), a, rec.count)
     values = _parse(rec.blob, np.float64)
     if values is None or len(values) != int(counts.sum()):
         return _numbers_slowly(file, rec, kind, need, keep)
@@ -228,10 +229,6 @@ def _per_line(flags: np.ndarray, a: np.ndarray, rows: int) -> np.ndarray:
     """How many set `flags` each '\n'-separated line of `a` holds."""
     cuts = np.concatenate([[0], np.flatnonzero(a == 10) + 1, [len(a)]])
     return np.diff(np.searchsorted(np.flatnonzero(flags), cuts))[:rows]
-
-
-def _words_per_line(a: np.ndarray, rows: int) -> np.ndarray:
-    return _per_line(_word_starts(a), a, rows)
 
 
 # --- faces ---------------------------------------------------------------------------------

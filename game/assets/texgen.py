@@ -13,13 +13,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from game.assets import (
-    BALL_TEXTURE,
-    FLOOR_TEXTURE,
-    MARBLE_TEXTURE,
-    METAL_TEXTURE,
-    WOOD_TEXTURE,
-)
+from game.assets import BALL_TEXTURE, FLOOR_TEXTURE, MARBLE_TEXTURE, METAL_TEXTURE, WOOD_TEXTURE
 
 
 def periodic_noise(

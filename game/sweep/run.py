@@ -133,12 +133,11 @@ class _Probe:
         for e, model in zip(world.swings, scene.swings, strict=True):
             s = e.swing
             assert s is not None
-            self.boards.append(_Board.of(s, model.body, list(model.shapes)))
+            self.boards.append(_Board(s, list(model.shapes)))
             if s.is_pendulum:
                 self.pendulums.append((s, model.body))
-        #: Record every `stride`th step (a reference is compared at the run's steps only);
         #: `checks`: test sink and tunnelling (a reference needs neither).
-        self.stride, self.checks = stride, checks
+        self.checks = checks
         #: A round ball centred on its body: its radius (the fast sink test), else None.
         self.round: float | None = None
         shapes = self.ball_shapes
@@ -151,17 +150,11 @@ class _Probe:
         #: Steps in a row each board has overlapped the ball; the deepest overlap at an
         #: impact (any step), and in a lasting contact (after IMPACT_STEPS steps).
         self.touching = [0] * len(self.boards)
-        self.impact = 0.0
-        self.xs: array[float] = array("d")
-        self.ys: array[float] = array("d")
-        self.angles: list[array[float]] = [array("d") for _ in self.pendulums]
-        self.step = 0
-        self.crossed_at: int | None = None
-        self.first_end: int | None = None
-        self.first_reason = ""
-        self.respawns = 0
-        self.sink = 0.0
-        self.tunnels = 0
+        #: What the run records (every `stride`th step: a reference is compared at the
+        #: run's steps only) and measures; `run_scene` adds the totals.
+        angles = [array("d") for _ in self.pendulums]
+        self.trace = Trace(world.simulation.step_hz, 0, array("d"), array("d"), angles, stride)
+        self.step = self.respawns = 0
         self.previous: tuple[float, float] | None = None
         if self.ball is not None:
             p = self.ball.position
@@ -172,6 +165,11 @@ class _Probe:
         rest = sum(s.mass * self.gravity * (s.mount[1] - s.arm_length) for s, _ in self.pendulums)
         self.scale = self.e0 - rest
         self.worst = 0.0
+
+    @property
+    def tunnels(self) -> int:
+        """Tunnelling events so far."""
+        return self.trace.tunnels
 
     def energy(self) -> float:
         g, total = self.gravity, 0.0
@@ -185,28 +183,28 @@ class _Probe:
 
     def __call__(self) -> None:
         self.step += 1
-        step, stats = self.step, self.stats
+        step, stats, t = self.step, self.stats, self.trace
         if stats.respawns != self.respawns:
             # The ball was put back at its spawn point after the last step: no move to check.
             self.respawns = stats.respawns
-            if self.first_end is None:
-                self.first_end, self.first_reason = step, stats.last_event
+            if t.first_end is None:
+                t.first_end, t.first_reason = step, stats.last_event
             self.previous = None
             self.touching = [0] * len(self.boards)
-        if self.crossed_at is None and stats.runs_finished:
-            self.crossed_at = step
-        record = step % self.stride == 0
+        if t.crossed_at is None and stats.runs_finished:
+            t.crossed_at = step
+        record = step % t.stride == 0
         ball = self.ball
         if record or (self.checks and ball is not None):
             angles = [body.angle for _, body in self.pendulums]
             if record:
-                for recorded, a in zip(self.angles, angles, strict=True):
+                for recorded, a in zip(t.angles, angles, strict=True):
                     recorded.append(a)
             if ball is not None:
                 x, y = ball.position
                 if record:
-                    self.xs.append(x)
-                    self.ys.append(y)
+                    t.xs.append(x)
+                    t.ys.append(y)
                 if self.checks:
                     self._check_ball(x, y, angles)
         if self.conservative:
@@ -219,8 +217,7 @@ class _Probe:
         previous = self.previous
         move = 0.0 if previous is None else math.hypot(x - previous[0], y - previous[1])
         sin, cos = math.sin, math.cos
-        k = 0
-        r = self.round
+        k, r, t = 0, self.round, self.trace
         for index, b in enumerate(self.boards):
             if b.pendulum:
                 a = angles[k]
@@ -248,60 +245,33 @@ class _Probe:
                 depth = depth_into(self.ball_shapes, b.shapes)
             if depth > 0.0:
                 self.touching[index] += 1
-                if depth > self.impact:
-                    self.impact = depth
-                if self.touching[index] > IMPACT_STEPS and depth > self.sink:
-                    self.sink = depth
+                if depth > t.impact:
+                    t.impact = depth
+                if self.touching[index] > IMPACT_STEPS and depth > t.sink:
+                    t.sink = depth
             else:
                 self.touching[index] = 0
             if previous is not None and crosses_line(cx, cy, turn, b.length, *previous, x, y):
-                self.tunnels += 1
+                t.tunnels += 1
         self.previous = (x, y)
 
 
-@dataclass(frozen=True)
 class _Board:
     """What the checks need of a board, as plain numbers: where it hangs or stands, its
     size, and (a rounded box) its core box and corner radius."""
 
-    swing: SwingBody
-    body: pymunk.Body
-    shapes: list[pymunk.Shape]
-    pendulum: bool
-    #: The mount (pendulum) or the centre (fixed board), m.
-    x: float
-    y: float
-    rod: float
-    tilt: float
-    length: float
-    #: Bounding radius about the board's centre.
-    radius: float
-    box: bool
-    hx: float
-    hy: float
-    rc: float
-
-    @staticmethod
-    def of(s: SwingBody, body: pymunk.Body, shapes: list[pymunk.Shape]) -> _Board:
+    def __init__(self, s: SwingBody, shapes: list[pymunk.Shape]) -> None:
         length, thickness, _ = s.board
         _, rc = board_vertices(length, thickness, s.corner_radius, (0.0, 0.0), 0.0)
-        x, y = s.mount if s.is_pendulum else s.center
-        return _Board(
-            swing=s,
-            body=body,
-            shapes=shapes,
-            pendulum=s.is_pendulum,
-            x=x,
-            y=y,
-            rod=s.rod_length,
-            tilt=s.tilt,
-            length=length,
-            radius=math.hypot(length, thickness) / 2,
-            box=s.collider is None,
-            hx=length / 2 - rc,
-            hy=thickness / 2 - rc,
-            rc=rc,
-        )
+        self.shapes, self.pendulum = shapes, s.is_pendulum
+        #: The mount (pendulum) or the centre (fixed board), m.
+        self.x, self.y = s.mount if s.is_pendulum else s.center
+        self.rod, self.tilt, self.length = s.rod_length, s.tilt, length
+        #: Bounding radius about the board's centre.
+        self.radius = math.hypot(length, thickness) / 2
+        #: A rounded box (no mesh collider): its core box's half sides and corner radius.
+        self.box, self.rc = s.collider is None, rc
+        self.hx, self.hy = length / 2 - rc, thickness / 2 - rc
 
 
 def _extent(shape: pymunk.Shape, body: pymunk.Body) -> list[tuple[float, float]]:
@@ -342,32 +312,15 @@ def run_scene(
         steps = min(steps, window)
         chunk = max(1, round(STOP_CHECK_SECONDS * world.simulation.step_hz))
         done = 0
-        while done < steps and probe.first_end is None:
+        while done < steps and probe.trace.first_end is None:
             n = min(chunk, steps - done)
             physics.advance(world, n)
             done += n
         steps = done
-    wall = time.perf_counter() - start
-    stats = world.stats
-    reasons = physics.respawn_reasons
-    trace = Trace(
-        step_hz=world.simulation.step_hz,
-        steps=steps,
-        xs=probe.xs,
-        ys=probe.ys,
-        angles=probe.angles,
-        crossed_at=probe.crossed_at,
-        first_end=probe.first_end,
-        first_reason=probe.first_reason,
-        runs_started=stats.runs_started,
-        runs_finished=stats.runs_finished,
-        stride=stride,
-        sink=probe.sink,
-        impact=probe.impact,
-        tunnels=probe.tunnels,
-        invalid="invalid" in reasons,
-        wall=wall,
-    )
+    trace, stats = probe.trace, world.stats
+    trace.steps, trace.wall = steps, time.perf_counter() - start
+    trace.runs_started, trace.runs_finished = stats.runs_started, stats.runs_finished
+    trace.invalid = "invalid" in physics.respawn_reasons
     if world.ball is not None:
         trace.top_speed, trace.speed_cap = stats.max_ball_speed, physics.speed_limit
     if probe.conservative and probe.scale > 0.0:
