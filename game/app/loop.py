@@ -32,7 +32,7 @@ from game.systems.hud.overlay import Hud
 from game.systems.hud.prompt import PromptView
 from game.systems.hud.text import FrameTimes
 from game.systems.input.system import InputSystem
-from game.systems.physics import PhysicsSystem, StepReport
+from game.systems.physics import PhysicsSystem
 from game.systems.render import RenderSystem, read_pixels, to_image
 from game.systems.render.profile import FrameProfile, Timing
 from game.world.components import Prompt
@@ -125,7 +125,6 @@ class App:
         self.lost = False
         self._problems: set[str] = set()
         self.frames = 0
-        self.last_report: StepReport | None = None
         self.screenshots: list[Path] = []
         self._last = time.perf_counter()
         #: The last frame was drawn (its wall time is a frame the render scale can use).
@@ -290,11 +289,11 @@ class App:
         self._drew = False
         profile.begin_frame()
         t0 = time.perf_counter()
-        self.last_report = self.physics.update(world, dt)
+        report = self.physics.update(world, dt)
         tp = time.perf_counter()
         profile.add("physics", tp - t0)
         if self.recorder is not None:
-            self.recorder.ran(self.last_report.steps)
+            self.recorder.ran(report.steps)
         self.input.update(world)
         fw, fh = self.framebuffer_size()
         ww, wh = self.window_size()

@@ -30,11 +30,8 @@ def find_texture(name_or_path: str | Path, base: Path | None = None) -> Path:
 
 def asset_name(path: Path) -> str | None:
     """The name a shipped mesh or texture is known by ("wood"), or None for other files."""
-    for names in (MESH_NAMES, TEXTURE_NAMES):
-        for name, shipped in names.items():
-            if shipped == path:
-                return name
-    return None
+    shipped = (*MESH_NAMES.items(), *TEXTURE_NAMES.items())
+    return next((name for name, file in shipped if file == path), None)
 
 
 def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: str) -> Path:

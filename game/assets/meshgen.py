@@ -74,48 +74,19 @@ def uv_sphere(segments: int = 48, rings: int = 24, radius: float = 0.5) -> Geome
 def icosphere(subdivisions: int = 2, radius: float = 0.5) -> Geometry:
     """Geodesic sphere: 20 * 4**subdivisions triangles of nearly equal size."""
     g = (1 + math.sqrt(5)) / 2
-    v = np.array(
-        [
-            [-1, g, 0],
-            [1, g, 0],
-            [-1, -g, 0],
-            [1, -g, 0],
-            [0, -1, g],
-            [0, 1, g],
-            [0, -1, -g],
-            [0, 1, -g],
-            [g, 0, -1],
-            [g, 0, 1],
-            [-g, 0, -1],
-            [-g, 0, 1],
-        ],
-        dtype=np.float64,
+    # The 12 corners are the cyclic permutations of (+-1, +-g, 0), each in this sign order.
+    signs = np.array([[-1.0, 1.0], [1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    one, gee, zero = signs[:, 0], signs[:, 1] * g, np.zeros(4)
+    v = np.concatenate(
+        [np.stack(c, axis=1) for c in ((one, gee, zero), (zero, one, gee), (gee, zero, one))]
     )
-    f = np.array(
-        [
-            [0, 11, 5],
-            [0, 5, 1],
-            [0, 1, 7],
-            [0, 7, 10],
-            [0, 10, 11],
-            [1, 5, 9],
-            [5, 11, 4],
-            [11, 10, 2],
-            [10, 7, 6],
-            [7, 1, 8],
-            [3, 9, 4],
-            [3, 4, 2],
-            [3, 2, 6],
-            [3, 6, 8],
-            [3, 8, 9],
-            [4, 9, 5],
-            [2, 4, 11],
-            [6, 2, 10],
-            [8, 6, 7],
-            [9, 8, 1],
-        ],
-        dtype=np.int64,
-    )
+    # fmt: off
+    f = np.array([
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
+        [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
+        [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ], dtype=np.int64)
+    # fmt: on
     v /= np.linalg.norm(v, axis=1, keepdims=True)
     for _ in range(subdivisions):
         edges = np.sort(np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]]), axis=1)

@@ -67,20 +67,13 @@ def ball(size: int = 512) -> np.ndarray:
     n = size * ss
     u = (np.arange(n) + 0.5) / n
     v = (np.arange(n) + 0.5) / n
-    colours = np.array(
-        [
-            [0.86, 0.16, 0.12],
-            [0.96, 0.96, 0.94],
-            [0.13, 0.36, 0.80],
-            [0.96, 0.96, 0.94],
-            [0.98, 0.80, 0.12],
-            [0.96, 0.96, 0.94],
-        ]
-    )
+    white, red = [0.96, 0.96, 0.94], [0.86, 0.16, 0.12]
+    blue, yellow = [0.13, 0.36, 0.80], [0.98, 0.80, 0.12]
+    colours = np.array([red, white, blue, white, yellow, white])
     gore = np.floor(u * 6).astype(int) % 6
     img = np.broadcast_to(colours[gore][None, :, :], (n, n, 3)).copy()
     latitude = np.abs(v - 0.5) * 2  # 0 at the equator, 1 at the poles
-    img[latitude > 0.86] = [0.96, 0.96, 0.94]
+    img[latitude > 0.86] = white
     ring = (latitude > 0.82) & (latitude <= 0.86)
     img[ring] = [0.15, 0.15, 0.17]
     img = img.reshape(size, ss, size, ss, 3).mean(axis=(1, 3))
