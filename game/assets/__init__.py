@@ -4,7 +4,7 @@
 `tools/make_assets.py` regenerates the shipped files from `meshgen` and `texgen`. The mesh
 loader's steps each have a module: `meshfiles` (formats; OBJ in `objfile`, polygons in
 `polygons`, text in `textfile`), `cleanup` (with `orient`), `materials`, `placement`
-(fit, up, rotate), `decimate` (shadow casters), `meshdata` (the result).
+(fit, up, rotate), `decimate` (shadow casters), `meshdata` (the parts read, and the result).
 """
 
 from __future__ import annotations

@@ -176,13 +176,9 @@ def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:
 
 
 def write_rows(path: Path, header: list[str], rows: Iterable[list[str]]) -> None:
-    atomic_write(path, "\n".join([",".join(header), *map(_line, rows)]) + "\n")
-
-
-def _line(row: list[str]) -> str:
     buffer = io.StringIO()
-    csv.writer(buffer, lineterminator="").writerow(row)
-    return buffer.getvalue()
+    csv.writer(buffer, lineterminator="\n").writerows([header, *rows])
+    atomic_write(path, buffer.getvalue())
 
 
 class Stream:
@@ -191,12 +187,12 @@ class Stream:
     def __init__(self, path: Path, header: list[str]) -> None:
         new = not path.exists()
         self.handle = path.open("a", encoding="utf-8", newline="")
+        self.rows = csv.writer(self.handle, lineterminator="\n")
         if new:
-            self.handle.write(",".join(header) + "\n")
-            self.flush()
+            self.write(header)
 
     def write(self, row: list[str]) -> None:
-        self.handle.write(_line(row) + "\n")
+        self.rows.writerow(row)
         self.flush()
 
     def flush(self) -> None:
