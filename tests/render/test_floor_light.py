@@ -243,3 +243,52 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
     assert on_box_faces(box.positions, idx[top:])
     step = np.vstack([box.positions, [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.5]]])
     assert not on_box_faces(step, np.array([[len(step) - 3, len(step) - 2, len(step) - 1]]))
+
+
+def _maps(ctx, pcf: int) -> tuple[np.ndarray, np.ndarray | None, bool]:
+    """The light map and its prefiltered copy (used part, float levels) after one frame."""
+    world = _world()
+    world.render.pcf = pcf
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    try:
+        rs.update(world, fbo, (0, 0, *SIZE))
+        fl = rs.light_map
+        w, h = fl.used
+        cw, ch = fl.capacity
+
+        def used(tex) -> np.ndarray:
+            raw = np.frombuffer(tex.read(), dtype=np.uint8).reshape(ch, cw, 4)
+            return raw[:h, :w].astype(np.float64)
+
+        assert fl.texture is not None and fl.filtered is not None
+        assert fl.sampled is (fl.filtered if fl.prefiltered else fl.texture)
+        return used(fl.texture), used(fl.filtered) if fl.prefiltered else None, fl.prefiltered
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+
+
+@pytest.mark.parametrize("pcf", [4, 16])
+def test_prefiltered_map_holds_the_block_means_the_taps_average(ctx, pcf):
+    """For K x K taps (K even), texel k of the prefiltered map is the mean of the K x K map
+    texels around the corner after texel k: the value the floor's taps average there."""
+    raw, filtered, prefiltered = _maps(ctx, pcf)
+    assert prefiltered and filtered is not None
+    k = int(round(pcf**0.5))
+    h, w = raw.shape[:2]
+    lo = k // 2 - 1  # first texel whose block lies inside the map
+    want = np.zeros((h - k + 1, w - k + 1, 3))
+    for dy in range(k):
+        for dx in range(k):
+            want += raw[dy : dy + h - k + 1, dx : dx + w - k + 1, :3]
+    want /= k * k
+    got = filtered[lo : lo + h - k + 1, lo : lo + w - k + 1, :3]
+    assert np.abs(got - want).max() <= 1.0  # one 8-bit rounding
+    assert (raw[..., :3] < 250).mean() > 0.01  # shadows fell on the map
+    assert not np.array_equal(got, raw[lo : lo + h - k + 1, lo : lo + w - k + 1, :3])
+
+
+def test_odd_taps_read_the_map_itself(ctx):
+    raw, filtered, prefiltered = _maps(ctx, 9)
+    assert not prefiltered and filtered is None
