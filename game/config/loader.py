@@ -52,6 +52,11 @@ from game.errors import AssetError, AssetKeyError, ConfigError
 
 MESH_SUFFIXES = SUFFIXES
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
+#: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
+_ASSETS = {
+    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
+    "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
+}
 
 
 def read_bytes(path: Path) -> bytes:
@@ -230,22 +235,9 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
             norm = 1.0
         return tuple(c / norm for c in direction)
     if p.kind is Kind.ASSET:
-        if p.asset == "mesh":
-            return t.asset(
-                name,
-                default,
-                suffixes=MESH_SUFFIXES,
-                kind="mesh",
-                names=sorted(finders.MESH_NAMES),
-                find=finders.find_mesh,
-            )
+        suffixes, names, find = _ASSETS[p.asset]
         return t.asset(
-            name,
-            default,
-            suffixes=IMAGE_SUFFIXES,
-            kind="texture",
-            names=sorted(finders.TEXTURE_NAMES),
-            find=finders.find_texture,
+            name, default, suffixes=suffixes, kind=p.asset, names=sorted(names), find=find
         )
     raise AssertionError(p.kind)
 

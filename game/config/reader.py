@@ -73,28 +73,11 @@ class Table:
     ) -> float:
         """A finite real number, optionally bounded."""
         value = self._get(name, default)
-        return self._check_number(name, value, minimum, maximum, positive, unit)
-
-    def _check_number(
-        self,
-        name: str,
-        value: Any,
-        minimum: float | None,
-        maximum: float | None,
-        positive: bool,
-        unit: str,
-    ) -> float:
         what = _describe(minimum, maximum, positive, unit)
-        if isinstance(value, bool) or not isinstance(value, int | float):
+        if not _is_number(value):
             raise self.error(name, value, what)
         number = float(value)
-        if not math.isfinite(number):
-            raise self.error(name, number, what)
-        if positive and number <= 0:
-            raise self.error(name, number, what)
-        if minimum is not None and number < minimum:
-            raise self.error(name, number, what)
-        if maximum is not None and number > maximum:
+        if not _within(number, minimum, maximum, positive):
             raise self.error(name, number, what)
         return number
 
@@ -139,12 +122,6 @@ class Table:
             raise self.error(name, value, expected)
         return value
 
-    def string(self, name: str, default: Any = _MISSING) -> str:
-        value = self._get(name, default)
-        if not isinstance(value, str):
-            raise self.error(name, value, "a string")
-        return value
-
     # -- vectors ------------------------------------------------------------------------
     def vector(
         self,
@@ -176,17 +153,9 @@ class Table:
             raise self.error(name, value, expected)
         out = []
         for item in value:
-            if isinstance(item, bool) or not isinstance(item, int | float):
+            if not _is_number(item) or not _within(float(item), minimum, maximum, positive):
                 raise self.error(name, value, expected)
-            item = float(item)
-            if (
-                not math.isfinite(item)
-                or (positive and item <= 0)
-                or (minimum is not None and item < minimum)
-                or (maximum is not None and item > maximum)
-            ):
-                raise self.error(name, value, expected)
-            out.append(item)
+            out.append(float(item))
         if nonzero and math.hypot(*out) < 1e-9:
             raise self.error(name, value, expected)
         return tuple(out)
@@ -248,6 +217,17 @@ class Table:
             if not isinstance(item, dict):
                 raise ConfigError(self.file, f"{prefix}{label}[{index}]", item, "a table")
             yield Table(item, self.file, f"{prefix}{label}[{index}]")
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _within(x: float, minimum: float | None, maximum: float | None, positive: bool) -> bool:
+    """Whether `x` is finite, in minimum..maximum where given, and > 0 if `positive`."""
+    if not math.isfinite(x) or (positive and x <= 0):
+        return False
+    return (minimum is None or x >= minimum) and (maximum is None or x <= maximum)
 
 
 def _describe(minimum: float | None, maximum: float | None, positive: bool, unit: str) -> str:

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import StrEnum
 from pathlib import Path
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from game.assets import finders
 from game.assets.placement import Fit, Up
@@ -157,51 +157,65 @@ MAX_SPEED = 100.0
 _PENDULUM = SwingKind.PENDULUM.value
 _FIXED = SwingKind.FIXED.value
 
-
-def _unit_interval(default: float, label: str, help: str) -> float:
-    """A Phong coefficient: 0..1 in steps of 0.05, a linear slider."""
-    return param(
-        default,
-        lo=0.0,
-        hi=1.0,
-        step=0.05,
-        decimals=6,
-        label=label,
-        help=help,
-        fmt="%.2f",
-        widget=Widget.SLIDER,
-    )
-
-
-def _color(default: Color, label: str, help: str, widget: Widget = Widget.COLOR) -> Color:
-    """r, g, b, each 0..1, with a colour picker unless `widget` says otherwise."""
-    return param(
-        default,
-        Kind.COLOR,
-        lo=0.0,
-        hi=1.0,
-        unit="r, g, b",
-        label=label,
-        help=help,
-        widget=widget,
-    )
-
-
 #: Metres are held to 0.1 mm, degrees to a thousandth (what a scene file writes; every other
 #: number to 6 significant digits, `Param.significant`).
 METRE_DECIMALS = 4
 DEGREE_DECIMALS = 3
 
 
-def _length(default: float, help: str) -> float:
+# -- the families of parameters, each declared in one place --------------------------------
+def _slider(default: T, fmt: str, *, log: bool = False, **spec: Any) -> T:
+    """A number the panel edits with a slider (`log`: a logarithmic one), shown as `fmt`."""
+    return param(default, fmt=fmt, widget=Widget.LOG_SLIDER if log else Widget.SLIDER, **spec)
+
+
+def _combo(default: T, help: str, **spec: Any) -> T:
+    """A mode the panel picks from a list."""
+    return param(default, help=help, widget=Widget.COMBO, **spec)
+
+
+def _checkbox(default: bool, help: str, **spec: Any) -> bool:
+    return param(default, help=help, widget=Widget.CHECKBOX, **spec)
+
+
+def _vector(default: T, size: int, help: str, **spec: Any) -> T:
+    return param(default, Kind.VECTOR, size=size, help=help, **spec)
+
+
+def _unit_interval(default: float, label: str, help: str) -> float:
+    """A Phong coefficient: 0..1 in steps of 0.05, a linear slider."""
+    return _slider(default, "%.2f", lo=0.0, hi=1.0, step=0.05, decimals=6, label=label, help=help)
+
+
+def _color(default: Color, label: str, help: str, widget: Widget = Widget.COLOR) -> Color:
+    """r, g, b, each 0..1, with a colour picker unless `widget` says otherwise."""
     return param(
-        default,
-        lo=MIN_LENGTH,
-        hi=MAX_LENGTH,
-        positive=True,
-        unit="m",
-        help=help,
-        decimals=METRE_DECIMALS,
+        default, Kind.COLOR, lo=0.0, hi=1.0, unit="r, g, b", label=label, help=help, widget=widget
+    )
+
+
+def _length(default: T, help: str, size: int = 0, unit: str = "m", **spec: Any) -> T:
+    """A size in metres, MIN_LENGTH..MAX_LENGTH unless `spec` says: a number, or a vector of
+    `size` of them."""
+    kind, spec = (Kind.VECTOR, spec | {"size": size}) if size else (Kind.NUMBER, spec)
+    bounds = {"lo": MIN_LENGTH, "hi": MAX_LENGTH, "positive": True, "decimals": METRE_DECIMALS}
+    return param(default, kind, unit=unit, help=help, **bounds | spec)
+
+
+def _degrees(default: float, lo: float, hi: float, help: str, **spec: Any) -> float:
+    """An angle in lo..hi degrees, held to DEGREE_DECIMALS places."""
+    return param(default, lo=lo, hi=hi, unit="degrees", help=help, decimals=DEGREE_DECIMALS, **spec)
+
+
+def _board_angle(default: float, lo: float, hi: float, help: str, **spec: Any) -> float:
+    """A swing's angle that the panel edits with a slider, shown in tenths of a degree."""
+    return _degrees(default, lo, hi, help, fmt="%.1f deg", widget=Widget.SLIDER, **spec)
+
+
+def _render_scale(default: float, label: str, help: str) -> float:
+    """A fraction of the window's size, MIN_RENDER_SCALE..1 in steps of 0.05."""
+    return _slider(
+        default, "%.2f", lo=MIN_RENDER_SCALE, hi=1.0, step=0.05, decimals=2, label=label, help=help
     )
 
 
@@ -217,18 +231,24 @@ def _elasticity(default: float) -> float:
     return param(default, lo=0.0, hi=1.0, help="restitution: 0 = no bounce, 1 = no loss")
 
 
-def _point(default: T, size: int, help: str) -> T:
+def _point(default: T, size: int, help: str, **spec: Any) -> T:
     """A position: `size` coordinates within +-MAX_COORD."""
     unit = "x, y in m" if size == 2 else "m"
-    return param(
-        default,
-        Kind.VECTOR,
-        size=size,
-        lo=-MAX_COORD,
-        hi=MAX_COORD,
-        unit=unit,
+    bounds = {"lo": -MAX_COORD, "hi": MAX_COORD, "decimals": METRE_DECIMALS}
+    return _vector(default, size, help, unit=unit, **bounds | spec)
+
+
+def _view(section: str, key: str, help: str, label: str = "") -> Param:
+    """A checkbox for view state: edited in the app, saved nowhere."""
+    return Param(
+        Kind.BOOL,
+        False,
+        label=label,
         help=help,
-        decimals=METRE_DECIMALS,
+        widget=Widget.CHECKBOX,
+        saved=False,
+        section=section,
+        key=key,
     )
 
 
@@ -243,15 +263,8 @@ class MaterialConfig:
     ka: float = _unit_interval(0.2, "ambient ka", "ambient coefficient")
     kd: float = _unit_interval(0.7, "diffuse kd", "diffuse coefficient")
     ks: float = _unit_interval(0.3, "specular ks", "specular coefficient")
-    shininess: float = param(
-        32.0,
-        lo=1.0,
-        hi=1000.0,
-        factor=1.25,
-        decimals=3,
-        help="Phong exponent",
-        fmt="%.1f",
-        widget=Widget.LOG_SLIDER,
+    shininess: float = _slider(
+        32.0, "%.1f", log=True, lo=1.0, hi=1000.0, factor=1.25, decimals=3, help="Phong exponent"
     )
     #: The loader's default is SCENE when the table sets `color` or `texture`, else MESH.
     look: Look = param(
@@ -302,14 +315,13 @@ class MeshConfig:
         "stretch for shipped meshes; for files, uniform on the ball, length on a swing)",
     )
     up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
-    rotate: Vec3 = param(
+    rotate: Vec3 = _vector(
         (0.0, 0.0, 0.0),
-        Kind.VECTOR,
-        size=3,
+        3,
+        "turn after `up`, before fitting",
         lo=-360.0,
         hi=360.0,
         unit="degrees about x, then y, then z",
-        help="turn after `up`, before fitting",
         decimals=DEGREE_DECIMALS,
     )
 
@@ -321,26 +333,26 @@ class SimulationConfig:
     max_substeps: int = param(8, lo=1, hi=1000, help="physics steps per frame at most")
     iterations: int = param(10, lo=1, hi=1000, help="pymunk solver iterations")
     #: Multiplier on the ball's launch velocity and live motion, set by the user.
-    ball_speed: float = param(
+    ball_speed: float = _slider(
         1.0,
+        "x%.2f",
+        log=True,
         lo=0.05,
         hi=20.0,
         factor=1.25,
         decimals=6,
         label="ball speed",
         help="multiplier on the ball's launch velocity",
-        fmt="x%.2f",
-        widget=Widget.LOG_SLIDER,
     )
-    time_scale: float = param(
+    time_scale: float = _slider(
         1.0,
+        "x%.4g",
+        log=True,
         lo=0.01,
         hi=10.0,
         factor=2.0,
         label="time scale",
         help="simulated seconds per wall second",
-        fmt="x%.4g",
-        widget=Widget.LOG_SLIDER,
     )
     #: A ball slower than this (m/s) for `stall_seconds` counts as stalled and respawns.
     stall_speed: float = param(0.02, lo=0.0, hi=10.0, unit="m/s", help="stall speed")
@@ -360,14 +372,8 @@ class BallConfig:
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
     position: Vec2 = _point((0.0, 1.0), 2, "spawn point")
-    velocity: Vec2 = param(
-        (0.0, 0.0),
-        Kind.VECTOR,
-        size=2,
-        lo=-MAX_SPEED,
-        hi=MAX_SPEED,
-        unit="vx, vy in m/s",
-        help="launch velocity",
+    velocity: Vec2 = _vector(
+        (0.0, 0.0), 2, "launch velocity", lo=-MAX_SPEED, hi=MAX_SPEED, unit="vx, vy in m/s"
     )
     collider: BallCollider = param(
         BallCollider.SPHERE,
@@ -382,106 +388,51 @@ class BallConfig:
 @dataclass(frozen=True)
 class SwingConfig:
     kind: SwingKind = param(SwingKind.PENDULUM, help="pendulum or fixed")
-    mount: Vec2 = param(
-        (0.0, 2.0),
-        Kind.VECTOR,
-        size=2,
-        lo=-MAX_COORD,
-        hi=MAX_COORD,
-        unit="x, y in m",
-        help="where the rod hangs from",
-        decimals=4,
-        only=_PENDULUM,
-    )
-    center: Vec2 = param(
-        (0.0, 1.0),
-        Kind.VECTOR,
-        size=2,
-        lo=-MAX_COORD,
-        hi=MAX_COORD,
-        unit="x, y in m",
-        help="the fixed board's centre",
-        decimals=4,
-        only=_FIXED,
-    )
-    rod_length: float = param(
+    mount: Vec2 = _point((0.0, 2.0), 2, "where the rod hangs from", only=_PENDULUM)
+    center: Vec2 = _point((0.0, 1.0), 2, "the fixed board's centre", only=_FIXED)
+    rod_length: float = _length(
         1.0,
-        lo=MIN_LENGTH,
-        hi=MAX_LENGTH,
-        positive=True,
-        unit="m",
+        "mount to board centre",
         label="rod length",
-        help="mount to board centre",
-        decimals=4,
         fmt="%.3f m",
         widget=Widget.LOG_SLIDER,
         only=_PENDULUM,
     )
-    angle: float = param(
+    angle: float = _degrees(0.0, -179.0, 179.0, "start angle from vertical", only=_PENDULUM)
+    damping: float = _slider(
         0.0,
-        lo=-179.0,
-        hi=179.0,
-        unit="degrees",
-        help="start angle from vertical",
-        decimals=DEGREE_DECIMALS,
-        only=_PENDULUM,
-    )
-    damping: float = param(
-        0.0,
+        "%.3f /s",
+        log=True,
         lo=0.0,
         hi=100.0,
         unit="1/s",
         help="angular damping",
         decimals=4,
-        fmt="%.3f /s",
-        widget=Widget.LOG_SLIDER,
         only=_PENDULUM,
     )
-    drive: float = param(
-        0.0,
-        lo=0.0,
-        hi=90.0,
-        unit="degrees",
-        help="amplitude kept up by a drive (0 = free)",
-        decimals=3,
-        fmt="%.1f deg",
-        widget=Widget.SLIDER,
-        only=_PENDULUM,
+    drive: float = _board_angle(
+        0.0, 0.0, 90.0, "amplitude kept up by a drive (0 = free)", only=_PENDULUM
     )
-    board: Vec3 = param(
+    board: Vec3 = _length(
         (1.0, 0.05, 0.3),
-        Kind.VECTOR,
-        size=3,
-        lo=MIN_LENGTH,
-        hi=MAX_LENGTH,
-        positive=True,
-        unit="length, thickness, depth in m",
+        "board size",
+        3,
+        "length, thickness, depth in m",
         label="board",
-        help="board size",
-        decimals=4,
         fmt="%.3f",
         widget=Widget.LOG_SLIDER,
     )
     #: At most half the board's thickness (checked at load), so at most MAX_LENGTH / 2;
     #: one place finer than metres, so half a thickness is written exactly.
-    corner_radius: float = param(
+    corner_radius: float = _length(
         0.01,
+        "rounding of the board's edges",
         lo=0.0,
         hi=MAX_LENGTH / 2,
-        unit="m",
-        help="rounding of the board's edges",
+        positive=False,
         decimals=METRE_DECIMALS + 1,
     )
-    tilt: float = param(
-        0.0,
-        lo=-89.0,
-        hi=89.0,
-        unit="degrees",
-        help="board turned from the rod",
-        decimals=3,
-        fmt="%.1f deg",
-        widget=Widget.SLIDER,
-    )
+    tilt: float = _board_angle(0.0, -89.0, 89.0, "board turned from the rod")
     mass: float = _mass(1.0)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
@@ -508,15 +459,15 @@ class LightConfig:
         label="direction",
         help="the way the light travels; edits turn it within 89 degrees of the horizon",
     )
-    power: float = param(
+    power: float = _slider(
         1.0,
+        "%.2f",
+        log=True,
         lo=0.0,
         hi=100.0,
         step=0.1,
         decimals=6,
         help="scale of the light's colour",
-        fmt="%.2f",
-        widget=Widget.LOG_SLIDER,
     )
     color: Color = _color((1.0, 1.0, 1.0), "colour", "colour")
 
@@ -525,42 +476,16 @@ class LightConfig:
 class CameraConfig:
     position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
     target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
-    fov_y: float = param(
-        45.0,
-        lo=5.0,
-        hi=150.0,
-        unit="degrees",
-        help="vertical field of view",
-        decimals=DEGREE_DECIMALS,
-    )
-    follow: bool = param(
-        False,
-        label="follow camera",
-        help="keep the ball and the board it is on in view",
-        widget=Widget.CHECKBOX,
+    fov_y: float = _degrees(45.0, 5.0, 150.0, "vertical field of view")
+    follow: bool = _checkbox(
+        False, "keep the ball and the board it is on in view", label="follow camera"
     )
 
 
 @dataclass(frozen=True)
 class FloorConfig:
-    y: float = param(
-        0.0,
-        lo=-MAX_LENGTH,
-        hi=MAX_LENGTH,
-        unit="m",
-        help="height of the top",
-        decimals=METRE_DECIMALS,
-    )
-    size: Vec2 = param(
-        (12.0, 6.0),
-        Kind.VECTOR,
-        size=2,
-        hi=10 * MAX_LENGTH,
-        positive=True,
-        unit="width, depth in m",
-        help="extent",
-        decimals=METRE_DECIMALS,
-    )
+    y: float = _length(0.0, "height of the top", lo=-MAX_LENGTH, positive=False)
+    size: Vec2 = _length((12.0, 6.0), "extent", 2, "width, depth in m", lo=None, hi=10 * MAX_LENGTH)
     material: MaterialConfig = FLOOR_MATERIAL
 
 
@@ -574,58 +499,37 @@ class SceneSettings:
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
     #: Not in the panel: the background's edit moves it (`edits.following_horizon`).
     horizon: Color = _color(
-        (0.8, 0.85, 0.9),
-        "horizon",
-        "the gradient sky's colour at the horizon",
-        widget=Widget.NONE,
+        (0.8, 0.85, 0.9), "horizon", "the gradient sky's colour at the horizon", Widget.NONE
     )
     ground: Color = _color(
         (0.72, 0.7, 0.66),
         "ground",
         "the ground plane's colour (times the floor's texture)",
-        widget=Widget.NONE,
+        Widget.NONE,
     )
 
 
 @dataclass(frozen=True)
 class RenderConfig:
-    shading: ShadingMode = param(
-        ShadingMode.PHONG, help="flat, gouraud or phong", widget=Widget.COMBO
-    )
-    shadows: bool = param(True, help="shadow maps on", widget=Widget.CHECKBOX)
+    shading: ShadingMode = _combo(ShadingMode.PHONG, "flat, gouraud or phong")
+    shadows: bool = _checkbox(True, "shadow maps on")
     shadow_map_size: int = param(512, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
     pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
-    render_scale: float = param(
+    render_scale: float = _render_scale(
         1.0,
-        lo=MIN_RENDER_SCALE,
-        hi=1.0,
-        step=0.05,
-        decimals=2,
-        label="render scale",
-        help="fraction of the window's width and height the 3D scene is drawn at (auto: the most)",
-        fmt="%.2f",
-        widget=Widget.SLIDER,
+        "render scale",
+        "fraction of the window's width and height the 3D scene is drawn at (auto: the most)",
     )
-    auto_scale: ScaleMode = param(
+    auto_scale: ScaleMode = _combo(
         ScaleMode.AUTO,
+        "auto (on for a CPU rasterizer), on or off: lower the scale to hold target_fps",
         label="auto scale",
-        help="auto (on for a CPU rasterizer), on or off: lower the scale to hold target_fps",
-        widget=Widget.COMBO,
         booleans=(ScaleMode.OFF.value, ScaleMode.ON.value),
     )
-    min_scale: float = param(
-        0.5,
-        lo=MIN_RENDER_SCALE,
-        hi=1.0,
-        step=0.05,
-        decimals=2,
-        label="min scale",
-        help="the lowest scale auto scale goes to",
-        fmt="%.2f",
-        widget=Widget.SLIDER,
-    )
-    target_fps: float = param(
+    min_scale: float = _render_scale(0.5, "min scale", "the lowest scale auto scale goes to")
+    target_fps: float = _slider(
         60.0,
+        "%.0f",
         lo=5.0,
         hi=240.0,
         step=5.0,
@@ -633,45 +537,35 @@ class RenderConfig:
         unit="frames/s",
         label="target fps",
         help="the frame rate auto scale holds",
-        fmt="%.0f",
-        widget=Widget.SLIDER,
     )
-    upscale: Upscale = param(
+    upscale: Upscale = _combo(
         Upscale.AUTO,
-        help="how the scaled scene is brought up to the window: bilinear, easu "
+        "how the scaled scene is brought up to the window: bilinear, easu "
         "(edge-adaptive), easu_sharp (easu, then sharpened) or auto (bilinear on a CPU "
         "rasterizer, easu on a GPU; docs/rendering.md)",
-        widget=Widget.COMBO,
     )
-    gizmos: bool = param(
-        False, label="light gizmos", help="draw light arrows", widget=Widget.CHECKBOX
-    )
-    exposure: float = param(
+    gizmos: bool = _checkbox(False, "draw light arrows", label="light gizmos")
+    exposure: float = _slider(
         -1.0,
+        "%+.2f",
         lo=-8.0,
         hi=8.0,
         step=0.25,
         decimals=4,
         unit="EV",
         help="stops of exposure: each +1 doubles the light before tone mapping",
-        fmt="%+.2f",
-        widget=Widget.SLIDER,
     )
-    tone_map: ToneMap = param(
+    tone_map: ToneMap = _combo(
         ToneMap.NEUTRAL,
+        "none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)",
         label="tone map",
-        help="none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)",
-        widget=Widget.COMBO,
     )
-    antialias: Antialias = param(
+    antialias: Antialias = _combo(
         Antialias.AUTO,
-        help="off, gpaa (geometric, on edges), fxaa, msaa2, msaa4, msaa8 or auto (GPAA on "
+        "off, gpaa (geometric, on edges), fxaa, msaa2, msaa4, msaa8 or auto (GPAA on "
         "a CPU rasterizer, MSAA 4x on a GPU)",
-        widget=Widget.COMBO,
     )
-    sky: SkyMode = param(
-        SkyMode.GRADIENT, help="solid (the background colour) or gradient", widget=Widget.COMBO
-    )
+    sky: SkyMode = _combo(SkyMode.GRADIENT, "solid (the background colour) or gradient")
 
 
 @dataclass(frozen=True)
@@ -705,35 +599,9 @@ SECTIONS: dict[str, type] = {
 
 #: Values the app edits that scene files do not hold: view state, saved nowhere.
 VIEW_PARAMS: tuple[Param, ...] = (
-    Param(
-        Kind.BOOL,
-        False,
-        label="shadow-map view",
-        help="shadow-map debug view",
-        widget=Widget.CHECKBOX,
-        saved=False,
-        section="render",
-        key="shadow_debug",
-    ),
-    Param(
-        Kind.BOOL,
-        False,
-        label="physics overlay",
-        help="2D physics debug overlay",
-        widget=Widget.CHECKBOX,
-        saved=False,
-        section="render",
-        key="physics_debug",
-    ),
-    Param(
-        Kind.BOOL,
-        False,
-        help="simulation paused",
-        widget=Widget.CHECKBOX,
-        saved=False,
-        section="clock",
-        key="paused",
-    ),
+    _view("render", "shadow_debug", "shadow-map debug view", "shadow-map view"),
+    _view("render", "physics_debug", "2D physics debug overlay", "physics overlay"),
+    _view("clock", "paused", "simulation paused"),
 )
 
 #: Every parameter by its declaring path ("simulation.time_scale", "material.ka").
