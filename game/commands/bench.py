@@ -6,6 +6,8 @@ from __future__ import annotations
 import argparse
 import importlib
 
+from game.commands import add_flags
+
 SUITES = {
     "physics": "game.bench.physics",
     "lights": "game.bench.lights",
@@ -25,9 +27,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="where the CSV, markdown and plot files go (default: bench)",
     )
-    parser.add_argument(
-        "--quick", action="store_true", help="fewer settings and shorter runs (for smoke tests)"
-    )
+    add_flags(parser, quick="fewer settings and shorter runs (for smoke tests)")
 
 
 def run(args: argparse.Namespace) -> int:

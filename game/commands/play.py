@@ -11,6 +11,7 @@ import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from game.commands import add_flags
 from game.errors import UserError
 
 if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
@@ -62,11 +63,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="WxH",
         help="window size (default 1280x720)",
     )
-    parser.add_argument("--no-vsync", action="store_true", help="do not wait for vsync")
-    parser.add_argument(
-        "--headless",
-        action="store_true",
-        help="no display: run the same loop offscreen for --frames frames",
+    add_flags(
+        parser,
+        no_vsync="do not wait for vsync",
+        headless="no display: run the same loop offscreen for --frames frames",
     )
     parser.add_argument(
         "--frames",
@@ -81,13 +81,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="save a PNG of the last frame (with HUD and panel)",
     )
-    parser.add_argument("--panel", action="store_true", help="open the editing panel")
-    parser.add_argument("--show-help", action="store_true", help="open the help overlay")
-    parser.add_argument(
-        "--no-panel-support", action="store_true", help="run without Dear ImGui (no editing panel)"
-    )
-    parser.add_argument(
-        "--list-keys", action="store_true", help="print the key table (Markdown) and exit"
+    add_flags(
+        parser,
+        panel="open the editing panel",
+        show_help="open the help overlay",
+        no_panel_support="run without Dear ImGui (no editing panel)",
+        list_keys="print the key table (Markdown) and exit",
     )
     parser.add_argument(
         "--record",
@@ -95,9 +94,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="record the session (edits between physics steps) for `swingball replay`",
     )
-    parser.add_argument(
-        "--watch", action="store_true", help="reload the scene file whenever it changes on disk"
-    )
+    add_flags(parser, watch="reload the scene file whenever it changes on disk")
     parser.add_argument(
         "--profile",
         metavar="OUT.csv",

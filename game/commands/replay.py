@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
+from game.commands import add_flags
 from game.errors import UserError
 
 if TYPE_CHECKING:
@@ -41,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--video", metavar="OUT.mp4", default=None, help="render the replay to a video"
     )
-    parser.add_argument("--window", action="store_true", help="show the replay in a window")
+    add_flags(parser, window="show the replay in a window")
     parser.add_argument(
         "--fps", type=float, default=30.0, metavar="N", help="video frames a second (default 30)"
     )

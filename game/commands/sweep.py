@@ -22,6 +22,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
+from game.commands import add_flags
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -60,11 +61,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="ADDRESS",
         help="hand the runs to this Dask distributed scheduler (tcp://host:8786) instead",
     )
-    parser.add_argument(
-        "--resume", action="store_true", help="complete the interrupted sweep in --out"
-    )
-    parser.add_argument(
-        "--yes", action="store_true", help="run a grid of more than --max-runs runs"
+    add_flags(
+        parser,
+        resume="complete the interrupted sweep in --out",
+        yes="run a grid of more than --max-runs runs",
     )
     parser.add_argument(
         "--max-runs",
@@ -79,10 +79,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default="ref_rms_error_mm",
         help="what the picture and the summary's grid show (default ref_rms_error_mm)",
     )
-    parser.add_argument(
-        "--no-reference",
-        action="store_true",
-        help="skip the run at 4x the step rate (each run then costs a fifth as much)",
+    add_flags(
+        parser,
+        no_reference="skip the run at 4x the step rate (each run then costs a fifth as much)",
     )
     parser.add_argument(
         "--sink-limit",
@@ -100,7 +99,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="a conservative scene whose energy drifts by more than this fraction is "
         "broken (default 0.01)",
     )
-    parser.add_argument("--no-picture", action="store_true", help="write no sweep.png")
+    add_flags(parser, no_picture="write no sweep.png")
 
 
 def _positive(name: str, value: float, upper: float = math.inf) -> float:

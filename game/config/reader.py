@@ -139,14 +139,7 @@ class Table:
         value = self._get(name, default)
         adjective = " positive" if positive else ""
         expected = f"a list of {size} finite{adjective} numbers"
-        if minimum is not None and maximum is not None:
-            expected += f" in {minimum:g}..{maximum:g}"
-        elif maximum is not None:
-            expected += f" at most {maximum:g}"
-        elif minimum is not None:
-            expected += f" at least {minimum:g}"
-        if unit:
-            expected += f" ({unit})"
+        expected += _bounds(minimum, maximum, "at least", "at most") + _unit(unit)
         if nonzero:
             expected += ", not all zero"
         if not isinstance(value, list | tuple) or len(value) != size:
@@ -231,18 +224,21 @@ def _within(x: float, minimum: float | None, maximum: float | None, positive: bo
 
 
 def _describe(minimum: float | None, maximum: float | None, positive: bool, unit: str) -> str:
-    text = "a finite number"
-    if positive:
-        text = "a finite number > 0"
+    text = "a finite number > 0" if positive else "a finite number"
+    return text + _bounds(minimum, maximum, ">=", "<=") + _unit(unit)
+
+
+def _bounds(minimum: float | None, maximum: float | None, at_least: str, at_most: str) -> str:
+    """How an error says a range: " in lo..hi", or one bound in the words given."""
     if minimum is not None and maximum is not None:
-        text += f" in {minimum:g}..{maximum:g}"
-    elif minimum is not None:
-        text += f" >= {minimum:g}"
-    elif maximum is not None:
-        text += f" <= {maximum:g}"
-    if unit:
-        text += f" ({unit})"
-    return text
+        return f" in {minimum:g}..{maximum:g}"
+    if minimum is not None:
+        return f" {at_least} {minimum:g}"
+    return "" if maximum is None else f" {at_most} {maximum:g}"
+
+
+def _unit(unit: str) -> str:
+    return f" ({unit})" if unit else ""
 
 
 def _summarise(value: object) -> object:
