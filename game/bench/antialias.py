@@ -201,35 +201,15 @@ def run(args: argparse.Namespace) -> int:
             f"{r.edge_error:5.2f} levels (/{r.edge_vs_off:.1f})",
             flush=True,
         )
-    info = {
-        "renderer": str(ctx.info.get("GL_RENDERER", "?")),
-        "size": f"{size[0]}x{size[1]}",
-        "lights": len(world.lights),
-        "edges": int(mask.sum()),
-        "load": (load, os.getloadavg()[0]),
-        "auto": auto.value,
-        "cpus": os.cpu_count() or 1,
-    }
-    out = Path(args.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    report.write_csv(out / "antialias.csv", Row, rows)
-    (out / "antialias.md").write_text(markdown(rows, info), encoding="utf-8")
-    print(f"wrote {out / 'antialias.csv'}, {out / 'antialias.md'}")
+    renderer = str(ctx.info.get("GL_RENDERER", "?"))
+    caption = (
+        f"Antialiasing against speed: {renderer}, {size[0]}x{size[1]}, default scene at "
+        f"t = {SIM_TIME} s ({len(world.lights)} lights). Time: median frame over {FRAMES} "
+        "rounds, every method once a round, ctx.finish() inside the timing. Error: mean "
+        f"absolute difference (8-bit levels) from a {FACTOR * FACTOR}x-supersampled render of "
+        f"the same frame over its {int(mask.sum())} edge pixels (silhouettes: module docstring "
+        f"of game/bench/antialias.py), and over the whole frame. {report.host(load)}. `auto` "
+        f"here is {auto.value}."
+    )
+    report.publish(Path(args.out_dir), "antialias", Row, rows, caption)
     return 0
-
-
-def markdown(rows: list[Row], info: dict[str, object]) -> str:
-    load = info["load"]
-    assert isinstance(load, tuple)
-    lines = [
-        f"Antialiasing against speed: {info['renderer']}, {info['size']}, default scene at "
-        f"t = {SIM_TIME} s ({info['lights']} lights). Time: median frame over {FRAMES} rounds, "
-        "every method once a round, ctx.finish() inside the timing. Error: mean absolute "
-        f"difference (8-bit levels) from a {FACTOR * FACTOR}x-supersampled render of the same "
-        f"frame over its {info['edges']} edge pixels (silhouettes: module docstring of "
-        f"game/bench/antialias.py), and over the whole frame. {info['cpus']} CPUs, "
-        f"load average {load[0]:.1f} -> {load[1]:.1f}. `auto` here is {info['auto']}.",
-        "",
-        *report.markdown_table(Row, rows),
-    ]
-    return "\n".join(lines) + "\n"

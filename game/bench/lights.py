@@ -10,6 +10,7 @@ inside the timing so the rasterizer's work is counted; medians are reported.
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import os
 import statistics
@@ -183,6 +184,16 @@ class Poses:
             e.transform.previous, e.transform.pose = prev.copy(), pose.copy()
         world.clock.alpha = self.alphas[k]
 
+    def player(self, world: World, lights: list[DirectionalLight]) -> Callable[[], None]:
+        """Each call puts `world` at the next frame's poses (0, 1, ...), lit by `lights`."""
+        frames = itertools.count()
+
+        def next_frame() -> None:
+            self.apply(world, next(frames))
+            world.lights = lights
+
+        return next_frame
+
 
 def _vec3(v: tuple[float, float, float]) -> tuple[float, float, float]:
     return (float(v[0]), float(v[1]), float(v[2]))
@@ -255,13 +266,10 @@ def run(args: argparse.Namespace) -> int:
     ) -> Callable[[], object]:
         """One renderer's frames: the next pose each time, `n` lights, the render
         `settings` changed from the scene's for its frame only."""
-        frame = 0
+        next_frame = poses.player(world, light_sets[n])
 
         def go() -> object:
-            nonlocal frame
-            poses.apply(world, frame)
-            frame += 1
-            world.lights = light_sets[n]
+            next_frame()
             saved = {key: getattr(world.render, key) for key in settings}
             for key, value in settings.items():
                 setattr(world.render, key, value)

@@ -22,6 +22,7 @@ CSV's), and a key the mapping lacks is None.
 from __future__ import annotations
 
 import csv
+import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import Field, dataclass, field, fields
 from enum import Enum
@@ -153,3 +154,23 @@ def markdown_table(
             cells = [f"**{cell}**" if cell else cell for cell in cells]
         lines.append("| " + " | ".join(cells) + " |")
     return lines
+
+
+def host(load_before: float) -> str:
+    """What a caption says of the machine: its CPUs and the load average from before the
+    bench to now."""
+    return f"{os.cpu_count() or 1} CPUs, load average {load_before:.1f} -> {os.getloadavg()[0]:.1f}"
+
+
+def publish(
+    out: Path, name: str, kind: type, rows: Sequence[Any], caption: str, notes: Sequence[str] = ()
+) -> None:
+    """`out/name.csv`, and `out/name.md`: the caption, the table, then `notes` as a list."""
+    out.mkdir(parents=True, exist_ok=True)
+    csv_path, md_path = out / f"{name}.csv", out / f"{name}.md"
+    write_csv(csv_path, kind, rows)
+    lines = [caption, "", *markdown_table(kind, rows)]
+    if notes:
+        lines += ["", *(f"- {note}" for note in notes)]
+    md_path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    print(f"wrote {csv_path}, {md_path}")

@@ -103,13 +103,10 @@ def run(args: argparse.Namespace) -> int:
     renderers = {(n, c): RenderSystem(ctx) for n in counts for c in todo}
 
     def job(n: int, c: Case) -> Callable[[], object]:
-        frame = 0
+        next_frame = poses.player(moving, light_sets[n])
 
         def go() -> object:
-            nonlocal frame
-            poses.apply(moving, frame)
-            frame += 1
-            moving.lights = light_sets[n]
+            next_frame()
             c.apply(moving)
             return renderers[(n, c)].update(moving, fbo, vp)
 
@@ -150,23 +147,20 @@ def run(args: argparse.Namespace) -> int:
     auto = renderers[(counts[0], todo[0])].upscaler.filter(Upscale.AUTO).value
     for r in renderers.values():
         r.release()
-    info = {
-        "renderer": str(ctx.info.get("GL_RENDERER", "?")),
-        "size": f"{size[0]}x{size[1]}",
-        "frames": frames,
-        "edges": int(mask.sum()),
-        "load": (load, os.getloadavg()[0]),
-        "cpus": os.cpu_count() or 1,
-        "auto": auto,
-    }
-    out = Path(args.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    report.write_csv(out / "scale.csv", Row, rows)
-    text = markdown(rows, info)
-    (out / "scale.md").write_text(text, encoding="utf-8")
-    for line in verdicts(rows):
+    caption = (
+        f"Render scale against picture error: {ctx.info.get('GL_RENDERER', '?')}, "
+        f"{size[0]}x{size[1]}, the default scene (its picture: GPAA, tone map, sky), swings "
+        f"moving. Time: median frame over {frames} rounds, every case once a round, "
+        "ctx.finish() inside the timing; the upscale pass alone beside it (the same way). "
+        "Error: mean absolute difference (8-bit levels) from the native frame (scale 1.0) at "
+        f"t = {SIM_TIME} s, over the whole frame and over its {int(mask.sum())} silhouette "
+        f"pixels (`bench antialias`'s edge mask). `auto` picks {auto} on this context. "
+        f"{report.host(load)}."
+    )
+    notes = verdicts(rows)
+    for line in notes:
         print(line)
-    print(f"wrote {out / 'scale.csv'}, {out / 'scale.md'}")
+    report.publish(Path(args.out_dir), "scale", Row, rows, caption, notes)
     return 0
 
 
@@ -249,23 +243,3 @@ def verdicts(rows: list[Row]) -> list[str]:
                 f"({ref.edge_error:.2f}), {r.frame_ms - ref.frame_ms:+.1f} ms; {same_text}"
             )
     return out
-
-
-def markdown(rows: list[Row], info: dict[str, object]) -> str:
-    load = info["load"]
-    assert isinstance(load, tuple)
-    lines = [
-        f"Render scale against picture error: {info['renderer']}, {info['size']}, the default "
-        f"scene (its picture: GPAA, tone map, sky), swings moving. Time: median frame over "
-        f"{info['frames']} rounds, every case once a round, ctx.finish() inside the timing; "
-        "the upscale pass alone beside it (the same way). Error: mean absolute difference "
-        f"(8-bit levels) from the native frame (scale 1.0) at t = {SIM_TIME} s, over the "
-        f"whole frame and over its {info['edges']} silhouette pixels (`bench antialias`'s "
-        "edge mask). `auto` picks "
-        f"{info['auto']} on this context. {info['cpus']} CPUs, load average "
-        f"{load[0]:.1f} -> {load[1]:.1f}.",
-        "",
-        *report.markdown_table(Row, rows),
-    ]
-    lines += ["", *(f"- {v}" for v in verdicts(rows))]
-    return "\n".join(lines) + "\n"

@@ -89,7 +89,23 @@ def _pair(
     )
 
 
+def _step(name: str, group: str, text: str, param: str, steps: float = 1.0) -> Action:
+    """A key that moves `param` by `steps` of its steps, repeating while held."""
+    return Action(name, group, text, param=param, steps=steps, repeat=True)
+
+
+def _value(
+    name: str, group: str, text: str, value: str, gesture: Gesture = Gesture.VALUE
+) -> Action:
+    """An action fired with a value (`Action.value` says what it is)."""
+    return Action(name, group, text, gesture, value=value)
+
+
 _KEY = Gesture.KEY
+_HOW_MANY = "None for one edit, or how many (the history list)"
+_TIME = "simulation.time_scale"
+_LIGHT = "light.direction"
+_SCENE_PATH = "a scene path"
 ALL_ACTIONS: tuple[Action, ...] = (
     Action("help", "app", "show / hide this help"),
     Action("panel", "app", "show / hide the editing panel"),
@@ -98,43 +114,17 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("save", "app", "save the scene to TOML (loads back with --config)"),
     Action("open", "file", "open a scene file (type its path; or drop a .toml on the window)"),
     Action("reload", "file", "load the scene file again (asks first if there are unsaved edits)"),
-    Action(
-        "undo",
-        "history",
-        "undo the last edit",
-        repeat=True,
-        value="None for one edit, or how many (the history list)",
-    ),
-    Action(
-        "redo",
-        "history",
-        "redo the last undone edit",
-        repeat=True,
-        value="None for one edit, or how many (the history list)",
-    ),
+    Action("undo", "history", "undo the last edit", repeat=True, value=_HOW_MANY),
+    Action("redo", "history", "redo the last undone edit", repeat=True, value=_HOW_MANY),
     Action("back", "app", "close what is open (popup, question, help, panel), else quit"),
     Action("quit", "app", "quit (asks first if there are unsaved edits)"),
     Action("pause", "simulation", "pause / resume the simulation"),
     Action("step", "simulation", "pause and advance one physics step", repeat=True),
     Action("reset", "simulation", "reset the scene to its start"),
     *_pair("ball_faster", "ball_slower", "simulation", "simulation.ball_speed"),
-    Action(
-        "time_faster",
-        "simulation",
-        "{label} {step} (fast forward)",
-        param="simulation.time_scale",
-        steps=1.0,
-    ),
-    Action(
-        "time_slower",
-        "simulation",
-        "{label} {step} (slow motion)",
-        param="simulation.time_scale",
-        steps=-1.0,
-    ),
-    Action(
-        "time_normal", "simulation", "{label} back to {default:g}", param="simulation.time_scale"
-    ),
+    Action("time_faster", "simulation", "{label} {step} (fast forward)", param=_TIME, steps=1.0),
+    Action("time_slower", "simulation", "{label} {step} (slow motion)", param=_TIME, steps=-1.0),
+    Action("time_normal", "simulation", "{label} back to {default:g}", param=_TIME),
     Action("select_ball", "select", "edit the ball"),
     Action("select_swings", "select", "edit all swings"),
     Action("select_swing", "select", "edit one swing (press again for the next)"),
@@ -156,46 +146,19 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("texture_next", "material", "next shipped texture (or none)", steps=1),
     Action("texture_prev", "material", "previous shipped texture (or none)", steps=-1),
     Action("light_add", "lights", "add a light (new direction and colour)"),
-    Action(
+    _value(
         "light_remove",
         "lights",
         "remove the selected light",
-        value="None for the selected light, or a light's index (the panel)",
+        "None for the selected light, or a light's index (the panel)",
+        _KEY,
     ),
     Action("light_next", "lights", "select the next light", steps=1),
     Action("light_prev", "lights", "select the previous light", steps=-1),
-    Action(
-        "light_left",
-        "lights",
-        "turn the selected light {amount} left",
-        param="light.direction",
-        steps=-1.0,
-        repeat=True,
-    ),
-    Action(
-        "light_right",
-        "lights",
-        "turn the selected light {amount} right",
-        param="light.direction",
-        steps=1.0,
-        repeat=True,
-    ),
-    Action(
-        "light_up",
-        "lights",
-        "raise the selected light {amount} (steeper)",
-        param="light.direction",
-        steps=1.0,
-        repeat=True,
-    ),
-    Action(
-        "light_down",
-        "lights",
-        "lower the selected light {amount} (flatter)",
-        param="light.direction",
-        steps=-1.0,
-        repeat=True,
-    ),
+    _step("light_left", "lights", "turn the selected light {amount} left", _LIGHT, -1.0),
+    _step("light_right", "lights", "turn the selected light {amount} right", _LIGHT),
+    _step("light_up", "lights", "raise the selected light {amount} (steeper)", _LIGHT),
+    _step("light_down", "lights", "lower the selected light {amount} (flatter)", _LIGHT, -1.0),
     *_pair(
         "light_brighter", "light_dimmer", "lights", "light.power", "selected light's power {step}"
     ),
@@ -255,37 +218,30 @@ ALL_ACTIONS: tuple[Action, ...] = (
         "shininess", "material", "shininess of the selection", Gesture.WHEEL, "material.shininess"
     ),
     # -- the panel and file drops ----------------------------------------------------------
-    Action("select", "select", "edit this", Gesture.VALUE, value="a Selection"),
-    Action("light_select", "lights", "select this light", Gesture.VALUE, value="a light index"),
-    Action(
+    _value("select", "select", "edit this", "a Selection"),
+    _value("light_select", "lights", "select this light", "a light index"),
+    _value(
         "set",
         "edit",
         "set parameters to a value",
-        Gesture.VALUE,
-        value="an Assign: concrete paths and the value, held in the parameter's range",
+        "an Assign: concrete paths and the value, held in the parameter's range",
     ),
-    Action(
+    _value(
         "texture",
         "material",
         "texture the selection with this image",
-        Gesture.VALUE,
-        value="an image path, or None for no texture",
+        "an image path, or None for no texture",
     ),
-    Action("open_file", "file", "open this scene file", Gesture.VALUE, value="a scene path"),
-    Action("save_as", "file", "save the scene to this file", Gesture.VALUE, value="a scene path"),
-    Action(
+    _value("open_file", "file", "open this scene file", _SCENE_PATH),
+    _value("save_as", "file", "save the scene to this file", _SCENE_PATH),
+    _value(
         "watch",
         "file",
         "reload the scene file whenever it changes on disk",
-        Gesture.VALUE,
-        value="True to watch, False to stop",
+        "True to watch, False to stop",
     ),
-    Action(
-        "answer",
-        "file",
-        "answer the unsaved-edits question",
-        Gesture.VALUE,
-        value="an Answer (save, discard, cancel)",
+    _value(
+        "answer", "file", "answer the unsaved-edits question", "an Answer (save, discard, cancel)"
     ),
 )
 

@@ -314,6 +314,11 @@ def _extent(shape: pymunk.Shape, body: pymunk.Body) -> list[tuple[float, float]]
     return [(abs(v.x) + r, abs(v.y) + r) for v in shape.get_vertices()]
 
 
+#: What a run's Trace takes from its probe (what it recorded, what its checks found) and
+#: from the world's stats, by the same names.
+_PROBED: tuple[str, ...] = ("xs", "ys", "angles", "crossed_at", "first_end", "first_reason")
+_PROBED += ("sink", "impact", "tunnels")
+_COUNTED = ("runs_started", "runs_finished")
 #: A run that may stop early checks whether to every this many simulated seconds.
 STOP_CHECK_SECONDS = 0.25
 
@@ -349,24 +354,10 @@ def run_scene(
         steps = done
     wall = time.perf_counter() - start
     stats = world.stats
-    reasons = physics.respawn_reasons
+    measured = {n: getattr(probe, n) for n in _PROBED} | {n: getattr(stats, n) for n in _COUNTED}
+    invalid = "invalid" in physics.respawn_reasons
     trace = Trace(
-        step_hz=world.simulation.step_hz,
-        steps=steps,
-        xs=probe.xs,
-        ys=probe.ys,
-        angles=probe.angles,
-        crossed_at=probe.crossed_at,
-        first_end=probe.first_end,
-        first_reason=probe.first_reason,
-        runs_started=stats.runs_started,
-        runs_finished=stats.runs_finished,
-        stride=stride,
-        sink=probe.sink,
-        impact=probe.impact,
-        tunnels=probe.tunnels,
-        invalid="invalid" in reasons,
-        wall=wall,
+        world.simulation.step_hz, steps, stride=stride, wall=wall, invalid=invalid, **measured
     )
     if world.ball is not None:
         trace.top_speed, trace.speed_cap = stats.max_ball_speed, physics.speed_limit
