@@ -154,27 +154,21 @@ def run(args: argparse.Namespace) -> int:
     world = build_world(load_scene(Path(args.config)))
     world.render.render_scale, world.render.auto_scale = args.scale, ScaleMode.OFF
     director = Director(world, size[0] / size[1])
-    from game.systems.render import RenderSystem, create_headless, read_pixels
-
-    ctx, fbo = create_headless(size)
-    renderer = RenderSystem(ctx)
-    viewport = (0, 0, *size)
-
     said: set[str] = set()
+    with Offscreen(size) as screen:
 
-    def frame(t: float) -> np.ndarray:
-        director.advance(t)
-        renderer.update(world, fbo, viewport)
-        problems = renderer.problems()
-        if problems:
-            raise UserError("; ".join(problems))
-        for note in renderer.notices():  # what the GL context's limits left out
-            if note not in said:
-                said.add(note)
-                print(f"swingball: {note}", file=sys.stderr)
-        return read_pixels(fbo, viewport)
+        def frame(t: float) -> np.ndarray:
+            director.advance(t)
+            image = screen.draw(world)
+            problems = screen.renderer.problems()
+            if problems:
+                raise UserError("; ".join(problems))
+            for note in screen.renderer.notices():  # what the GL context's limits left out
+                if note not in said:
+                    said.add(note)
+                    print(f"swingball: {note}", file=sys.stderr)
+            return image
 
-    try:
         if args.video is None:
             out = Path(args.out or "frame.png")
             save_png(frame(args.time), out)
@@ -186,10 +180,33 @@ def run(args: argparse.Namespace) -> int:
         written = write_video((frame(t) for t in times), out, size, args.fps, count)
         print(f"wrote {written} ({count} frames, {size[0]}x{size[1]}, {args.fps:g} fps)")
         return 0
-    finally:
-        renderer.release()
-        fbo.release()
-        ctx.release()
+
+
+class Offscreen:
+    """A headless GL context, a framebuffer of `size` and a renderer drawing into it, all
+    released on leaving the `with` block."""
+
+    def __init__(self, size: tuple[int, int]) -> None:
+        from game.systems.render import RenderSystem, create_headless
+
+        self.ctx, self.fbo = create_headless(size)
+        self.renderer = RenderSystem(self.ctx)
+        self.viewport = (0, 0, *size)
+
+    def draw(self, world: World) -> np.ndarray:
+        """The world drawn, as read back from the framebuffer."""
+        from game.systems.render import read_pixels
+
+        self.renderer.update(world, self.fbo, self.viewport)
+        return read_pixels(self.fbo, self.viewport)
+
+    def __enter__(self) -> Offscreen:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.renderer.release()
+        self.fbo.release()
+        self.ctx.release()
 
 
 def save_png(image: np.ndarray, path: Path) -> None:

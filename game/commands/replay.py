@@ -96,31 +96,21 @@ def run(args: argparse.Namespace) -> int:
 
 def _video(replay: Replay, out: Path, size: tuple[int, int], fps: float) -> Path:
     """Render a frame every 1/fps s of recorded wall time into `out`."""
-    from game.commands.render import write_video
+    from game.commands.render import Offscreen, write_video
     from game.systems.camera import CameraSystem
-    from game.systems.render import RenderSystem, create_headless, read_pixels
 
-    ctx, fbo = create_headless(size)
-    renderer = RenderSystem(ctx)
-    viewport = (0, 0, *size)
     count = max(1, math.ceil(replay.rec.wall * fps) + 1)
-
     camera = CameraSystem()
 
-    def frames() -> Iterator[np.ndarray]:
+    def frames(screen: Offscreen) -> Iterator[np.ndarray]:
         for k in range(count):
             replay.advance_to(k / fps)
             replay.world.clock.alpha = 1.0
             camera.update(replay.world, 0.0 if k == 0 else 1.0 / fps, size[0] / size[1])
-            renderer.update(replay.world, fbo, viewport)
-            yield read_pixels(fbo, viewport)
+            yield screen.draw(replay.world)
 
-    try:
-        return write_video(frames(), out, size, fps, count)
-    finally:
-        renderer.release()
-        fbo.release()
-        ctx.release()
+    with Offscreen(size) as screen:
+        return write_video(frames(screen), out, size, fps, count)
 
 
 @dataclass
