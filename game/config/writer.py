@@ -31,6 +31,7 @@ from game.config.reader import Table
 from game.config.schema import (
     PARAMS,
     Look,
+    MaterialConfig,
     MeshConfig,
     SceneConfig,
     SwingConfig,
@@ -161,16 +162,18 @@ def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False) -> str:
 
 
 def _table(
-    lines: list[str],
-    header: str,
-    section: str,
-    cfg: object,
-    folder: Path,
-    source: Any,
-    kind: str = "",
+    lines: list[str], section: str, cfg: Any, folder: Path, source: Any, kind: str = ""
 ) -> None:
-    lines += ["", header]
+    """`[section]` (`[[section]]` for a swing or a light) and its keys, then its material's
+    table where it has one; `source`: the table it was read from."""
+    many = section in ("swing", "light")
+    lines += ["", f"[[{section}]]" if many else f"[{section}]"]
     _fields(lines, section, cfg, folder, kind, source if isinstance(source, dict) else None)
+    material = getattr(cfg, "material", None)
+    if isinstance(material, MaterialConfig):
+        below = _sub(source, "material")
+        lines += ["", f"[{section}.material]"]
+        _fields(lines, "material", material, folder, "", below if isinstance(below, dict) else None)
 
 
 def _sub(table: Any, key: str) -> Any:
@@ -212,35 +215,16 @@ def scene_to_toml(cfg: SceneConfig, folder: Path) -> str:
     folder = Path(folder).resolve()
     src = _source(cfg)
     lines = ["# SwingBall scene, saved by the app. Units: metres, kilograms, seconds, degrees."]
-    _table(lines, "[simulation]", "simulation", cfg.simulation, folder, _sub(src, "simulation"))
+    _table(lines, "simulation", cfg.simulation, folder, _sub(src, "simulation"))
     if cfg.ball is not None:
-        ball = _sub(src, "ball")
-        _table(lines, "[ball]", "ball", cfg.ball, folder, ball)
-        _table(
-            lines, "[ball.material]", "material", cfg.ball.material, folder, _sub(ball, "material")
-        )
+        _table(lines, "ball", cfg.ball, folder, _sub(src, "ball"))
     for i, swing in enumerate(cfg.swings):
-        table = _item(_sub(src, "swing"), i)
-        _table(lines, "[[swing]]", "swing", _held(swing), folder, table, kind=swing.kind)
-        _table(
-            lines, "[swing.material]", "material", swing.material, folder, _sub(table, "material")
-        )
+        _table(lines, "swing", _held(swing), folder, _item(_sub(src, "swing"), i), swing.kind)
     for i, light in enumerate(cfg.lights):
-        _table(lines, "[[light]]", "light", light, folder, _item(_sub(src, "light"), i))
-    _table(lines, "[camera]", "camera", cfg.camera, folder, _sub(src, "camera"))
-    if cfg.floor is not None:
-        floor = _sub(src, "floor")
-        _table(lines, "[floor]", "floor", cfg.floor, folder, floor)
-        _table(
-            lines,
-            "[floor.material]",
-            "material",
-            cfg.floor.material,
-            folder,
-            _sub(floor, "material"),
-        )
-    _table(lines, "[scene]", "scene", cfg.scene, folder, _sub(src, "scene"))
-    _table(lines, "[render]", "render", cfg.render, folder, _sub(src, "render"))
+        _table(lines, "light", light, folder, _item(_sub(src, "light"), i))
+    for section in ("camera", "floor", "scene", "render"):
+        if getattr(cfg, section) is not None:
+            _table(lines, section, getattr(cfg, section), folder, _sub(src, section))
     return "\n".join(lines) + "\n"
 
 
