@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from game.assets.image import ImageData, image_from_pil, load_image
-from game.assets.textfile import decode_text
+from game.assets.textfile import decode_text, is_number
 from game.errors import AssetError
 
 Rgba = tuple[float, float, float, float]
@@ -114,17 +114,9 @@ def _map_file(text: str) -> str | None:
     while i < len(words) and words[i].lower() in _MAP_OPTIONS:
         n = _MAP_OPTIONS[words[i].lower()]
         i += 1
-        while n and i < len(words) and _is_number(words[i]):  # -o/-s/-t take 1 to 3 values
+        while n and i < len(words) and is_number(words[i]):  # -o/-s/-t take 1 to 3 values
             i, n = i + 1, n - 1
     return " ".join(words[i:]) or None
-
-
-def _is_number(word: str) -> bool:
-    try:
-        float(word)
-    except ValueError:
-        return False
-    return True
 
 
 def _mtl_material(name: str, entry: dict[str, object], mtl: Path, notes: list[str]) -> Material:

@@ -23,7 +23,7 @@ from game.assets import polygons
 from game.assets.materials import Material, read_mtl
 from game.assets.meshops import pack_rows, unique1d
 from game.assets.rawmesh import RawMesh, RawPart
-from game.assets.textfile import clean_bytes, decode_name
+from game.assets.textfile import clean_bytes, decode_name, is_number
 from game.errors import AssetError
 
 #: Bytes a face line may hold on the fast path (digits, '-', '/', space, newline).
@@ -192,7 +192,7 @@ def _numbers_slowly(file: Path, rec: _Records, kind: str, need: int, keep: int) 
         try:
             values = [float(w) for w in words[:keep]]
         except ValueError:
-            bad = next(w for w in words if not _is_float(w))
+            bad = next(w for w in words if not is_number(w))
             raise AssetError(
                 file, f"line {rec.lines[i]}: {decode_name(bad)[:20]!r} is not a number"
             ) from None
@@ -200,14 +200,6 @@ def _numbers_slowly(file: Path, rec: _Records, kind: str, need: int, keep: int) 
             raise AssetError(file, _short(kind, int(rec.lines[i]), need))
         out[i, : len(values)] = values
     return out
-
-
-def _is_float(word: bytes) -> bool:
-    try:
-        float(word)
-    except ValueError:
-        return False
-    return True
 
 
 def _short(kind: str, line: int, need: int) -> str:
@@ -480,7 +472,7 @@ def _check_tail(file: Path, data: bytes) -> None:
     if last[0] == b"f":
         bad = bad or not all(_corner(t) for t in last[1:])
     else:
-        bad = bad or not all(_is_float(t) for t in last[1:])
+        bad = bad or not all(is_number(t) for t in last[1:])
     if bad:
         text = decode_name(b" ".join(last))[:40]
         raise AssetError(file, f"truncated: the last line {text!r} is incomplete")

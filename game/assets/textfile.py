@@ -40,6 +40,15 @@ def clean_bytes(data: bytes) -> bytes:
     return data
 
 
+def is_number(word: str | bytes) -> bool:
+    """Whether a word of a mesh or material file reads as a number (as Python's float)."""
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
+
+
 def decode_name(raw: bytes) -> str:
     """A name (material, object, file) from an ASCII-compatible file in any encoding."""
     try:

@@ -176,7 +176,9 @@ def load_scene(
     ball_table = root.table("ball")
     ball = _ball(ball_table) if ball_table is not None else None
     swings = tuple(_swing(t) for t in root.tables("swing", max_count=MAX_SWINGS))
-    lights = tuple(_light(t) for t in root.tables("light", max_count=MAX_LIGHTS))
+    lights = tuple(
+        _section(t, "light", LightConfig()) for t in root.tables("light", max_count=MAX_LIGHTS)
+    )
     camera = _camera(root.table("camera"))
     floor_table = root.table("floor")
     floor = _floor(floor_table) if floor_table is not None else None
@@ -248,7 +250,7 @@ def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
 
 
 def _section(t: Table | None, section: str, defaults: Any) -> Any:
-    """A table made only of declared keys (simulation, scene, render)."""
+    """A table made only of declared keys (simulation, light, scene, render)."""
     if t is None:
         return defaults
     cfg = type(defaults)(**read_fields(t, section, defaults))
@@ -393,12 +395,6 @@ def _wrong_kind(kind: SwingKind) -> str:
     if kind is SwingKind.FIXED:
         return 'no such key on a fixed board (kind = "fixed" takes center, board, tilt, ...)'
     return 'no "center" on a pendulum: it hangs from mount by rod_length'
-
-
-def _light(t: Table) -> LightConfig:
-    cfg = LightConfig(**read_fields(t, "light", LightConfig()))
-    t.finish()
-    return cfg
 
 
 def _camera(t: Table | None) -> CameraConfig:
