@@ -41,9 +41,7 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--keys", metavar="PATH", default=None, help="key bindings laid over config/keys.toml"
-    )
+    parser.add_argument("--keys", metavar="PATH", help="key bindings laid over config/keys.toml")
     parser.add_argument(
         "--save",
         metavar="PATH",
@@ -71,14 +69,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--frames",
         type=int,
-        default=None,
         metavar="N",
         help=f"stop after N frames (headless default {HEADLESS_FRAMES})",
     )
     parser.add_argument(
         "--screenshot",
         metavar="PATH",
-        default=None,
         help="save a PNG of the last frame (with HUD and panel)",
     )
     add_flags(
@@ -91,14 +87,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--record",
         metavar="RUN.swb",
-        default=None,
         help="record the session (edits between physics steps) for `swingball replay`",
     )
     add_flags(parser, watch="reload the scene file whenever it changes on disk")
     parser.add_argument(
         "--profile",
         metavar="OUT.csv",
-        default=None,
         help="profile every frame (ms per pass, physics, HUD, panel) and write one row a "
         "frame to OUT.csv at the end",
     )

@@ -45,13 +45,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--out",
-        default=None,
         metavar="FILE",
         help="still image to write (PNG); default frame.png unless --video",
     )
     parser.add_argument(
         "--video",
-        default=None,
         metavar="FILE",
         help="record an animation instead: .mp4 (ffmpeg), .gif or .webp",
     )

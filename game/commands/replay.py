@@ -36,19 +36,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--scene",
         metavar="PATH",
-        default=None,
         help="the scene file, if not at its recorded path (its content must be the same)",
     )
-    parser.add_argument(
-        "--video", metavar="OUT.mp4", default=None, help="render the replay to a video"
-    )
+    parser.add_argument("--video", metavar="OUT.mp4", help="render the replay to a video")
     add_flags(parser, window="show the replay in a window")
     parser.add_argument(
         "--fps", type=float, default=30.0, metavar="N", help="video frames a second (default 30)"
     )
-    parser.add_argument(
-        "--size", default=None, metavar="WxH", help="video or window size (default 1280x720)"
-    )
+    parser.add_argument("--size", metavar="WxH", help="video or window size (default 1280x720)")
 
 
 def run(args: argparse.Namespace) -> int:

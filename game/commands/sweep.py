@@ -13,6 +13,7 @@ At the end: DIR/sweep.md (summary) and DIR/sweep.png (the --measure over the gri
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib.util
 import math
 import os
@@ -52,7 +53,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--workers",
         type=int,
-        default=None,
         metavar="N",
         help="processes to run in (default: every core; 1: this process)",
     )
@@ -178,9 +178,7 @@ def _sweep(
     for task in tasks:
         missing = tuple(p for p in task.points if p.index not in done)
         if missing:
-            todo.append(
-                Task(missing, task.seconds, task.reference, task.sink_limit, task.energy_limit)
-            )
+            todo.append(dataclasses.replace(task, points=missing))
     total = len(values)
     workers = args.workers or os.cpu_count() or 1
     load_before = _load()
