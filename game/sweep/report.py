@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from game.errors import UserError
-from game.sweep.results import CSV_NAME, number
+from game.sweep.results import CSV_NAME, PLOTTABLE, number
 
 #: Small multiples shown at most (a third and fourth key's combinations).
 MAX_PANELS = 36
@@ -67,6 +67,11 @@ def _stats(values: list[float]) -> str:
     return f"{_fmt(values[0])} / {_fmt(median)} / {_fmt(values[-1])}"
 
 
+#: The measures whose best / median / worst the summary lists: the plottable ones, less the
+#: counts its first line gives (crossed, tunnels) and the top speed.
+RANGED = tuple(m for m in PLOTTABLE if m not in ("crossed", "tunnels", "top_speed_m_s"))
+
+
 def summary(table: Table, measure: str, note: str) -> str:
     """The Markdown summary: what ran, how many crossed and broke, each measure's range,
     the chosen measure over the first two keys (worst over the others), the worst runs."""
@@ -88,17 +93,7 @@ def summary(table: Table, measure: str, note: str) -> str:
         "| measure | best / median / worst |",
         "|---|---|",
     ]
-    for name in (
-        "cross_time_s",
-        "energy_drift",
-        "sink_um",
-        "impact_mm",
-        "arrival_error_s",
-        "ref_error_mm",
-        "ref_rms_error_mm",
-        "ref_angle_error_deg",
-        "wall_s",
-    ):
+    for name in RANGED:
         found = [v for r in rows if (v := number(r[name])) is not None]
         if found:
             lines.append(f"| {name} | {_stats(found)} |")
