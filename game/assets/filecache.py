@@ -1,4 +1,4 @@
-"""What the mesh and image loaders share: a file's cache stamp and a bounded LRU insert."""
+"""What the mesh and image loaders share: a file's cache stamp and a bounded LRU cache."""
 
 from __future__ import annotations
 
@@ -28,6 +28,14 @@ def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
     if resolved.is_dir():
         raise AssetError(file, f"is a folder, expected {expected}")
     return str(resolved), info.st_mtime_ns, info.st_size
+
+
+def recall(cache: OrderedDict[K, V], key: K) -> V | None:
+    """The entry for `key`, made the most recent; None when there is none."""
+    hit = cache.get(key)
+    if hit is not None:
+        cache.move_to_end(key)
+    return hit
 
 
 def remember(cache: OrderedDict[K, V], key: K, value: V, limit: int) -> None:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from game.assets.filecache import file_stamp, remember
+from game.assets.filecache import file_stamp, recall, remember
 from game.errors import AssetError
 
 #: Images above this many pixels are refused before decoding (a 16k x 16k image).
@@ -49,9 +49,8 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     if stamp[2] == 0:
         raise AssetError(file, "file is empty (0 bytes)")
     key = (*stamp, max_size)
-    hit = _CACHE.get(key)
+    hit = recall(_CACHE, key)
     if hit is not None:
-        _CACHE.move_to_end(key)
         return hit
     rgba, note = _decode(file, max_size)
     result = _image_data(rgba, file, note)

@@ -21,7 +21,7 @@ import numpy as np
 from game.assets import BALL_MESH, BOARD_MESH, MOUNT_MESH, ROD_MESH, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
-from game.assets.filecache import file_stamp, remember
+from game.assets.filecache import file_stamp, recall, remember
 from game.assets.formats import SUFFIXES
 from game.assets.materials import Material
 from game.assets.meshdata import Lod, MeshData, MeshPart
@@ -94,13 +94,11 @@ def load_mesh(
         raise TypeError(f"placement must be a Placement, got {placement!r}")
     stamp = file_stamp(file, MESH_FILES)
     key = (stamp, scale, lod, placement)
-    hit = _RESULTS.get(key)
+    hit = recall(_RESULTS, key)
     if hit is None:
         prepared = _prepared(file, stamp) if lod == "full" else _caster(file, stamp)
         hit = _finish(prepared, file, scale, lod, placement)
         remember(_RESULTS, key, hit, CACHE_ENTRIES)
-    else:
-        _RESULTS.move_to_end(key)
     with suppress(TypeError):  # a size given as a list is unhashable: no quick path
         remember(
             _QUICK,
@@ -161,9 +159,8 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     if not (math.isfinite(corner_radius) and corner_radius >= 0):
         raise AssetError(source, "corner_radius must be a finite number >= 0")
     key = ("board", scale, float(corner_radius), lod)
-    hit = _RESULTS.get(key)
+    hit = recall(_RESULTS, key)
     if hit is not None:
-        _RESULTS.move_to_end(key)
         return hit
     assert scale is not None
     r = meshgen.board_radius(scale, corner_radius)
