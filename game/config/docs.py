@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import sys
 import textwrap
+from collections.abc import Iterable, Sequence
 from enum import Enum
 from pathlib import Path
 
@@ -220,24 +221,22 @@ def _form(p: Param) -> str:
     return f"`{p.key}`"
 
 
+def _markdown(header: Sequence[str], rows: Iterable[Sequence[str]]) -> str:
+    """A Markdown table, one line a row."""
+    lines = ["| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
+    lines += ["| " + " | ".join(cells) + " |" for cells in rows]
+    return "\n".join(lines) + "\n"
+
+
 def table(params: tuple[Param, ...]) -> str:
     """The Markdown table of these parameters, one row each, in declaration order."""
-    lines = [
-        "| key | default | accepts | step | unit | panel | meaning |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for p in params:
-        cells = (
-            _form(p),
-            _default(p),
-            _accepts(p),
-            _step(p),
-            p.unit,
-            _WIDGETS[p.widget],
-            _meaning(p),
-        )
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    header = ("key", "default", "accepts", "step", "unit", "panel", "meaning")
+    cells = (_form, _default, _accepts, _step, lambda p: p.unit, _panel, _meaning)
+    return _markdown(header, ([cell(p) for cell in cells] for p in params))
+
+
+def _panel(p: Param) -> str:
+    return _WIDGETS[p.widget]
 
 
 def owner_materials() -> str:
@@ -249,14 +248,13 @@ def owner_materials() -> str:
         for p in section_params("material")
         if any(getattr(m, p.key) != getattr(bare, p.key) for _, m in owners)
     ]
-    lines = [
-        "| owner | " + " | ".join(f"`{p.key}`" for p in keys) + " |",
-        "|---" * (len(keys) + 1) + "|",
-    ]
-    for name, m in owners:
-        cells = (_value(getattr(m, p.key)) for p in keys)
-        lines.append(f"| `[{name}.material]` | " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+    return _markdown(
+        ["owner", *(f"`{p.key}`" for p in keys)],
+        (
+            [f"`[{name}.material]`", *(_value(getattr(m, p.key)) for p in keys)]
+            for name, m in owners
+        ),
+    )
 
 
 def scene_format() -> str:
