@@ -40,6 +40,15 @@ def clean_bytes(data: bytes) -> bytes:
     return data
 
 
+def is_number(word: str | bytes) -> bool:
+    """Whether a word of a mesh or material file reads as a number (as Python's float)."""
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
+
+
 def decode_name(raw: bytes) -> str:
     """A name (material, object, file) from an ASCII-compatible file in any encoding."""
     try:
@@ -52,12 +61,3 @@ def as_utf8(data: bytes) -> bytes:
     """The bytes re-encoded as clean UTF-8 text (for parsers that insist on UTF-8)."""
     text, _ = decode_text(data)
     return text.encode("utf-8")
-
-
-def is_number(word: str | bytes) -> bool:
-    """Whether `float` reads the word (bytes too: keywords and numbers are ASCII)."""
-    try:
-        float(word)
-    except ValueError:
-        return False
-    return True

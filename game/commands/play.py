@@ -11,6 +11,7 @@ import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from game.commands import add_flags
 from game.errors import UserError
 
 if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
@@ -40,9 +41,7 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--keys", metavar="PATH", default=None, help="key bindings laid over config/keys.toml"
-    )
+    parser.add_argument("--keys", metavar="PATH", help="key bindings laid over config/keys.toml")
     parser.add_argument(
         "--save",
         metavar="PATH",
@@ -62,46 +61,38 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="WxH",
         help="window size (default 1280x720)",
     )
-    parser.add_argument("--no-vsync", action="store_true", help="do not wait for vsync")
-    parser.add_argument(
-        "--headless",
-        action="store_true",
-        help="no display: run the same loop offscreen for --frames frames",
+    add_flags(
+        parser,
+        no_vsync="do not wait for vsync",
+        headless="no display: run the same loop offscreen for --frames frames",
     )
     parser.add_argument(
         "--frames",
         type=int,
-        default=None,
         metavar="N",
         help=f"stop after N frames (headless default {HEADLESS_FRAMES})",
     )
     parser.add_argument(
         "--screenshot",
         metavar="PATH",
-        default=None,
         help="save a PNG of the last frame (with HUD and panel)",
     )
-    parser.add_argument("--panel", action="store_true", help="open the editing panel")
-    parser.add_argument("--show-help", action="store_true", help="open the help overlay")
-    parser.add_argument(
-        "--no-panel-support", action="store_true", help="run without Dear ImGui (no editing panel)"
-    )
-    parser.add_argument(
-        "--list-keys", action="store_true", help="print the key table (Markdown) and exit"
+    add_flags(
+        parser,
+        panel="open the editing panel",
+        show_help="open the help overlay",
+        no_panel_support="run without Dear ImGui (no editing panel)",
+        list_keys="print the key table (Markdown) and exit",
     )
     parser.add_argument(
         "--record",
         metavar="RUN.swb",
-        default=None,
         help="record the session (edits between physics steps) for `swingball replay`",
     )
-    parser.add_argument(
-        "--watch", action="store_true", help="reload the scene file whenever it changes on disk"
-    )
+    add_flags(parser, watch="reload the scene file whenever it changes on disk")
     parser.add_argument(
         "--profile",
         metavar="OUT.csv",
-        default=None,
         help="profile every frame (ms per pass, physics, HUD, panel) and write one row a "
         "frame to OUT.csv at the end",
     )

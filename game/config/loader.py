@@ -52,6 +52,11 @@ from game.errors import AssetError, AssetKeyError, ConfigError
 
 MESH_SUFFIXES = SUFFIXES
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
+#: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
+_ASSETS = {
+    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
+    "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
+}
 
 
 def read_bytes(path: Path) -> bytes:
@@ -171,7 +176,9 @@ def load_scene(
     ball_table = root.table("ball")
     ball = _ball(ball_table) if ball_table is not None else None
     swings = tuple(_swing(t) for t in root.tables("swing", max_count=MAX_SWINGS))
-    lights = tuple(_light(t) for t in root.tables("light", max_count=MAX_LIGHTS))
+    lights = tuple(
+        _section(t, "light", LightConfig()) for t in root.tables("light", max_count=MAX_LIGHTS)
+    )
     camera = _camera(root.table("camera"))
     floor_table = root.table("floor")
     floor = _floor(floor_table) if floor_table is not None else None
@@ -230,22 +237,9 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
             norm = 1.0
         return tuple(c / norm for c in direction)
     if p.kind is Kind.ASSET:
-        if p.asset == "mesh":
-            return t.asset(
-                name,
-                default,
-                suffixes=MESH_SUFFIXES,
-                kind="mesh",
-                names=sorted(finders.MESH_NAMES),
-                find=finders.find_mesh,
-            )
+        suffixes, names, find = _ASSETS[p.asset]
         return t.asset(
-            name,
-            default,
-            suffixes=IMAGE_SUFFIXES,
-            kind="texture",
-            names=sorted(finders.TEXTURE_NAMES),
-            find=finders.find_texture,
+            name, default, suffixes=suffixes, kind=p.asset, names=sorted(names), find=find
         )
     raise AssertionError(p.kind)
 
@@ -256,7 +250,7 @@ def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
 
 
 def _section(t: Table | None, section: str, defaults: Any) -> Any:
-    """A table made only of declared keys (simulation, scene, render)."""
+    """A table made only of declared keys (simulation, light, scene, render)."""
     if t is None:
         return defaults
     cfg = type(defaults)(**read_fields(t, section, defaults))
@@ -401,12 +395,6 @@ def _wrong_kind(kind: SwingKind) -> str:
     if kind is SwingKind.FIXED:
         return 'no such key on a fixed board (kind = "fixed" takes center, board, tilt, ...)'
     return 'no "center" on a pendulum: it hangs from mount by rod_length'
-
-
-def _light(t: Table) -> LightConfig:
-    cfg = LightConfig(**read_fields(t, "light", LightConfig()))
-    t.finish()
-    return cfg
 
 
 def _camera(t: Table | None) -> CameraConfig:
