@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+import moderngl
 import numpy as np
 
 from game.bench import report
@@ -38,6 +39,8 @@ if TYPE_CHECKING:
     from game.app.loop import App
 
 SIZE = (1280, 720)
+#: The picture error's size in a quick run (the app still runs at SIZE).
+ERROR_QUICK_SIZE = (320, 180)
 FRAMES = 600
 QUICK_FRAMES = 8
 #: Frames a configuration draws in its turn; the first is not timed.
@@ -101,6 +104,9 @@ class Row:
     p95_ms: float = column("p95_ms", ".2f", md="p95 ms", md_spec=".1f")
     fps: float = column("", ".0f", csv=False, md="fps (median)")
     scale: float = column("scale", ".2f", md="scale settled")
+    #: The settled scale's picture against the native frame (`bench scale`'s measure).
+    frame_error: float = column("frame_error", ".2f", md="error frame")
+    edge_error: float = column("edge_error", ".2f", md="error edges")
     #: None: no frame was profiled.
     profiled_ms: float | None = column("profiled_median_ms", ".2f", md=None, missing="")
     sections: dict[str, float] = column("{}_ms", ".2f", md=None, missing="", each=True)
@@ -115,7 +121,9 @@ class SectionRow:
     sections: dict[str, float] = column("{}", ".2f", each=True)
 
 
-def rows_of(r: Result) -> tuple[Row, SectionRow]:
+def rows_of(
+    r: Result, errors: dict[tuple[int, float], tuple[float, float]]
+) -> tuple[Row, SectionRow]:
     """A configuration's rows; a section without a finite median is left out (shown empty
     in the CSV, "-" in the Markdown)."""
     c = r.config
@@ -129,6 +137,7 @@ def rows_of(r: Result) -> tuple[Row, SectionRow]:
         r.p95,
         1000.0 / r.median,
         r.scale,
+        *errors.get((c.lights, round(r.scale, 2)), (math.nan, math.nan)),
         profiled,
         sections,
     )
@@ -229,23 +238,77 @@ def run(args: argparse.Namespace) -> int:
             results[config].timing = app.profile.timing.value + (
                 f" ({app.profile.note})" if app.profile.note else ""
             )
+        # Drawn in an app's own context: a second context beside the windows' would leave
+        # their objects to be freed where theirs is no longer current.
+        first = next(iter(apps.values()))
+        first.window.switch_to()
+        errors = picture_errors(
+            first.ctx,
+            scene,
+            {(r.config.lights, round(r.scale, 2)) for r in results.values()},
+            ERROR_QUICK_SIZE if quick else SIZE,
+        )
     finally:
         for app in apps.values():
             app.release()
             app.gl.close()
     rows = list(results.values())
     for r in rows:
+        frame_error, edge_error = errors[(r.config.lights, round(r.scale, 2))]
         print(
-            f"{r.config.name}: median {r.median:6.1f} ms, p95 {r.p95:6.1f} ms, scale {r.scale:.2f}",
+            f"{r.config.name}: median {r.median:6.1f} ms, p95 {r.p95:6.1f} ms, scale "
+            f"{r.scale:.2f}, error {frame_error:.2f} frame, {edge_error:.2f} edges",
             flush=True,
         )
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     caption = _caption(renderer, frames, chunk, (load_before, os.getloadavg()[0]), rows)
-    report.write_csv(out / "app.csv", Row, [rows_of(r)[0] for r in rows], section_names(rows))
-    (out / "app.md").write_text(markdown(rows, caption), encoding="utf-8")
+    table = [rows_of(r, errors)[0] for r in rows]
+    report.write_csv(out / "app.csv", Row, table, section_names(rows))
+    (out / "app.md").write_text(markdown(rows, caption, errors), encoding="utf-8")
     print(f"wrote {out / 'app.csv'}, {out / 'app.md'}")
     return 0
+
+
+def picture_errors(
+    ctx: moderngl.Context, scene: Path, cases: set[tuple[int, float]], size: tuple[int, int]
+) -> dict[tuple[int, float], tuple[float, float]]:
+    """For each (lights, scale): the frame drawn at that scale (bilinear upscale: what
+    auto uses on a CPU rasterizer) against the native frame, as `bench scale` measures it
+    (mean absolute difference in 8-bit levels over the frame and over its silhouettes),
+    at `bench scale`'s instant; (0, 0) at scale 1.0."""
+    from game.bench.antialias import edge_mask, error
+    from game.bench.scale import SIM_TIME, Case
+    from game.bench.shadows import scene_at
+    from game.config.schema import Upscale
+    from game.systems.render import RenderSystem, read_pixels
+    from game.systems.render.context import offscreen_framebuffer
+
+    fbo = offscreen_framebuffer(ctx, size)
+    viewport = (0, 0, *size)
+    still = scene_at(scene, SIM_TIME)
+    base = list(still.lights)
+    mask = edge_mask(ctx, still, size)
+    out: dict[tuple[int, float], tuple[float, float]] = {}
+    try:
+        for n in sorted({n for n, _ in cases}):
+            still.lights = bench_lights(base, n)
+            images = {}
+            for scale in {1.0} | {s for m, s in cases if m == n}:
+                Case(scale, None if scale >= 1.0 else Upscale.BILINEAR).apply(still)
+                renderer = RenderSystem(ctx)
+                renderer.update(still, fbo, viewport)
+                images[scale] = read_pixels(fbo, viewport).astype(np.float64)
+                renderer.release()
+            for scale, image in images.items():
+                native = images[1.0]
+                out[(n, scale)] = (error(image, native), error(image, native, mask))
+    finally:
+        for attachment in (*fbo.color_attachments, fbo.depth_attachment):
+            if attachment is not None:
+                attachment.release()
+        fbo.release()
+    return out
 
 
 def section_names(rows: list[Result]) -> list[str]:
@@ -267,14 +330,18 @@ def _caption(
         f"one's; all configurations' apps take turns of {chunk} frames, the first untimed. "
         f"Scale auto holds {TARGET_FPS:g} fps; its scale is the median over the second half "
         f"of the run. Where the frame goes: the frame profile's medians over the profiled "
-        f"turns (every other turn; timing {timing}). {os.cpu_count() or 1} CPUs; 1-minute "
+        f"turns (every other turn; timing {timing}). Error: the settled scale's picture "
+        f"against the native frame, as `bench scale` measures it (mean absolute difference, "
+        f"8-bit levels, over the frame and its silhouettes). {os.cpu_count() or 1} CPUs; 1-minute "
         f"load average {load[0]:.1f} at the start, {load[1]:.1f} at the end."
     )
 
 
-def markdown(rows: list[Result], caption: str) -> str:
+def markdown(
+    rows: list[Result], caption: str, errors: dict[tuple[int, float], tuple[float, float]]
+) -> str:
     names = section_names(rows)
-    both = [rows_of(r) for r in rows]
+    both = [rows_of(r, errors) for r in rows]
     lines = [caption, "", *report.markdown_table(Row, [row for row, _ in both])]
     lines += [
         "",

@@ -27,6 +27,12 @@ def test_quick_app_bench_writes_csv_and_markdown(tmp_path, capsys):
         assert 0 < median <= p95
         scale = float(r["scale"])
         assert scale == 1.0 if r["scale_mode"] == "1.0" else 0.25 <= scale <= 1.0
+        # The picture error auto costs: none at 1.0, some below it.
+        frame_error, edge_error = float(r["frame_error"]), float(r["edge_error"])
+        if scale == 1.0:
+            assert frame_error == edge_error == 0.0
+        else:
+            assert 0.0 < frame_error < edge_error
         for section in ("main_pass_ms", "shadow_maps_ms", "hud_ms", "physics_ms"):
             assert float(r[section]) >= 0
         # The panel's own sections are there only where it is open.
@@ -34,5 +40,5 @@ def test_quick_app_bench_writes_csv_and_markdown(tmp_path, capsys):
     md = (tmp_path / "app.md").read_text()
     assert "| panel | lights | scale | median ms | p95 ms |" in md
     assert "Where the frame goes" in md and "main pass" in md
-    assert "scale settled" in md and "load average" in md
+    assert "scale settled" in md and "load average" in md and "error frame" in md
     assert "panel closed, 2 lights, scale 1.0: median" in capsys.readouterr().out
