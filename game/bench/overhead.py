@@ -35,7 +35,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import moderngl
 import numpy as np
@@ -297,11 +297,17 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
     context manager is open."""
     from game import SHADERS_DIR
     from game.systems.render import RenderSystem
+    from game.systems.render import scene as scene_module
 
     folder = Path(tempfile.mkdtemp(prefix="swingball-steps-"))
     try:
-        pow_shaders = folder / "shaders"
-        shutil.copytree(SHADERS_DIR, pow_shaders)
+        # The floor's taps on the map itself, not one tap of the prefiltered map.
+        taps = folder / "taps"
+        shutil.copytree(SHADERS_DIR, taps)
+        _replace(taps / "scene.frag", PREFILTERED_TAP, "#if 0")
+        # ... and the display transform's encode as pow().
+        pow_shaders = folder / "pow"
+        shutil.copytree(taps, pow_shaders)
         out = pow_shaders / "output.glsl"
         text, found = ENCODE.subn(POW_ENCODE, out.read_text(encoding="utf-8"), count=1)
         assert found == 1, "shaders/output.glsl has no srgb_encode to replace"
@@ -310,17 +316,63 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
         def current(ctx: moderngl.Context) -> RenderSystem:
             return RenderSystem(ctx)
 
+        def four_taps(ctx: moderngl.Context, gpu_textures: bool = False) -> RenderSystem:
+            if gpu_textures:  # sRGB, trilinear albedo, as on a GPU
+                real = getattr(scene_module, "is_software")  # noqa: B009
+                setattr(scene_module, "is_software", lambda renderer: False)  # noqa: B010
+                try:
+                    rs = RenderSystem(ctx)
+                finally:
+                    setattr(scene_module, "is_software", real)  # noqa: B010
+            else:
+                rs = RenderSystem(ctx)
+            rs.scene.programs._folder = taps
+            light_map = rs.light_map
+            setattr(light_map, "prefilter", lambda pcf: setattr(light_map, "prefiltered", False))  # noqa: B010
+            return rs
+
+        def gpu_textures(ctx: moderngl.Context) -> RenderSystem:
+            return four_taps(ctx, gpu_textures=True)
+
+        def floor_first(ctx: moderngl.Context) -> RenderSystem:
+            rs = gpu_textures(ctx)
+            parts = rs._main_parts
+
+            def first(*args: Any) -> Any:
+                drawn = parts(*args)
+                return [p for p in drawn if p.item.floor] + [p for p in drawn if not p.item.floor]
+
+            setattr(rs, "_main_parts", first)  # noqa: B010
+            return rs
+
         def pow_encode(ctx: moderngl.Context) -> RenderSystem:
-            rs = RenderSystem(ctx)
+            rs = floor_first(ctx)
             rs.scene.programs._folder = pow_shaders
             return rs
 
         yield [
             Step("now", current),
+            Step("floor light map prefiltered for the floor's taps: one tap, not four", four_taps),
+            Step(
+                "albedo on a CPU rasterizer: display values, nearer mip level, decoded after "
+                "filtering (not sRGB, trilinear)",
+                gpu_textures,
+            ),
+            Step("the floor drawn after the objects (early depth test), not first", floor_first),
             Step("sRGB encode as a polynomial in c^(1/4), not pow()", pow_encode),
         ]
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+#: The line of shaders/scene.frag that picks the prefiltered map's one tap.
+PREFILTERED_TAP = "#if PCF_TAPS == 4 || PCF_TAPS == 16"
+
+
+def _replace(path: Path, old: str, new: str) -> None:
+    text = path.read_text(encoding="utf-8")
+    assert old in text, f"{path.name} has no {old!r} to replace"
+    path.write_text(text.replace(old, new), encoding="utf-8")
 
 
 class PassJobs:

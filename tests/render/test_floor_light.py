@@ -25,7 +25,14 @@ from helpers_render import (
 from game.assets.mesh import load_mesh
 from game.bench.shadow_truth import penumbra_band, unproject
 from game.config.schema import MAX_LIGHTS
-from game.systems.render import FloorShadows, RenderSystem, ShadowPath, read_depth, read_pixels
+from game.systems.render import (
+    FloorShadows,
+    RenderSystem,
+    ShadowPath,
+    floor_light,
+    read_depth,
+    read_pixels,
+)
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items, mesh_data
@@ -245,8 +252,10 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
     assert not on_box_faces(step, np.array([[len(step) - 3, len(step) - 2, len(step) - 1]]))
 
 
-def _maps(ctx, pcf: int) -> tuple[np.ndarray, np.ndarray | None, bool]:
-    """The light map and its prefiltered copy (used part, float levels) after one frame."""
+def _maps(ctx, pcf: int, monkeypatch) -> tuple[np.ndarray, np.ndarray | None, bool]:
+    """The light map and its prefiltered copy (used part, float levels) after one frame,
+    prefiltered wherever the taps allow (this small frame would not be worth it)."""
+    monkeypatch.setattr(floor_light, "worth_prefiltering", lambda pcf, pixels, texels: True)
     world = _world()
     world.render.pcf = pcf
     fbo = offscreen_framebuffer(ctx, SIZE)
@@ -270,10 +279,10 @@ def _maps(ctx, pcf: int) -> tuple[np.ndarray, np.ndarray | None, bool]:
 
 
 @pytest.mark.parametrize("pcf", [4, 16])
-def test_prefiltered_map_holds_the_block_means_the_taps_average(ctx, pcf):
+def test_prefiltered_map_holds_the_block_means_the_taps_average(ctx, pcf, monkeypatch):
     """For K x K taps (K even), texel k of the prefiltered map is the mean of the K x K map
     texels around the corner after texel k: the value the floor's taps average there."""
-    raw, filtered, prefiltered = _maps(ctx, pcf)
+    raw, filtered, prefiltered = _maps(ctx, pcf, monkeypatch)
     assert prefiltered and filtered is not None
     k = int(round(pcf**0.5))
     h, w = raw.shape[:2]
@@ -289,6 +298,42 @@ def test_prefiltered_map_holds_the_block_means_the_taps_average(ctx, pcf):
     assert not np.array_equal(got, raw[lo : lo + h - k + 1, lo : lo + w - k + 1, :3])
 
 
-def test_odd_taps_read_the_map_itself(ctx):
-    raw, filtered, prefiltered = _maps(ctx, 9)
+def test_odd_taps_read_the_map_itself(ctx, monkeypatch):
+    raw, filtered, prefiltered = _maps(ctx, 9, monkeypatch)
     assert not prefiltered and filtered is None
+
+
+def test_prefiltering_is_chosen_where_it_saves_taps():
+    """The prefilter costs PREFILTER_TEXEL_COST floor taps a texel and saves pcf - 1 taps a
+    floor pixel: worth it for a full-size frame's floor, not for a small one, never for an
+    odd side of taps."""
+    texels = 250_000
+    cost = floor_light.PREFILTER_TEXEL_COST
+    assert floor_light.worth_prefiltering(4, 700_000, texels)
+    assert not floor_light.worth_prefiltering(4, 175_000, texels)
+    edge = cost * texels / 3
+    assert floor_light.worth_prefiltering(4, edge * 1.01, texels)
+    assert not floor_light.worth_prefiltering(4, edge * 0.99, texels)
+    # 16 taps: 15 saved a pixel, 4 taps a texel to prefilter.
+    assert floor_light.worth_prefiltering(16, cost * 4 * texels / 15 * 1.01, texels)
+    assert not floor_light.worth_prefiltering(9, 10**9, texels)
+    assert not floor_light.worth_prefiltering(1, 10**9, texels)
+
+
+def test_a_full_size_default_view_prefilters_and_a_small_one_does_not(ctx):
+    """The app's choice on the default scene: its 1280x720 frame's floor is worth the
+    prefilter, the same view at 320x180 is not."""
+    from game import DEFAULT_SCENE
+    from game.config.loader import load_scene
+    from game.world.build import build_world
+
+    for size, want in (((1280, 720), True), ((320, 180), False)):
+        world = build_world(load_scene(DEFAULT_SCENE))
+        fbo = offscreen_framebuffer(ctx, size)
+        rs = RenderSystem(ctx)
+        try:
+            rs.update(world, fbo, (0, 0, *size))
+            assert rs.light_map.prefiltered is want, size
+        finally:
+            rs.release()
+            free_target(ctx, fbo)

@@ -11,9 +11,10 @@ floor's shading reads one texture per tap whatever the light count.
 
 The floor's PCF taps (K x K, one texel apart) are linear too: for an even K the map is
 prefiltered once it is drawn (shaders/floor_light_filter.frag), so each floor pixel reads
-one tap instead of K^2. At full size the floor has more pixels than the map has texels
-(1280x720, the default view: about 700k against 290k): the whole frame costs 5 % less CPU
-time on llvmpipe; at render scale 0.5 (175k floor pixels) the two come out even.
+one tap instead of K^2, where that is worth it (`worth_prefiltering`: the prefilter costs
+about PREFILTER_TEXEL_COST floor taps a texel). At 1280x720 (the default view: about 700k
+floor pixels against 250k texels) the frame costs 5 % less CPU time on llvmpipe; at render
+scale 0.5 (175k floor pixels) or in a small window the floor reads its K^2 taps.
 
 Only for a floor without specular (ks = 0), whose light does not depend on the viewer;
 a shiny floor keeps the per-light FloorMasks.
@@ -51,6 +52,19 @@ MAX_TEXELS = 4096
 RESOLUTION = 2
 #: Texture sides grow in steps of this many texels, so small changes reuse the texture.
 GRANULE = 128
+#: What one texel of the prefilter costs, in floor taps saved (llvmpipe, 1280x720, the
+#: default view, one thread: the prefilter's pass 7.9 ns a texel, a floor pixel's three
+#: saved taps 7.6 ns together).
+PREFILTER_TEXEL_COST = 3.2
+
+
+def worth_prefiltering(pcf: int, floor_pixels: float, texels: int) -> bool:
+    """Whether prefiltering a map of `texels` for `pcf` taps (an even side of them) saves
+    more floor taps than it costs, with `floor_pixels` of floor on screen."""
+    side = math.isqrt(pcf)
+    if side % 2 or side * side != pcf:
+        return False
+    return floor_pixels * (pcf - 1) > PREFILTER_TEXEL_COST * texels * (side // 2) ** 2
 
 
 class FloorLight:
@@ -103,25 +117,29 @@ class FloorLight:
         size: int,
         casters: int = -1,
         pcf: int = 4,
+        floor_pixels: float = math.inf,
     ) -> bool:
         """Fit the map to the lights' caster footprints on the floor and render it.
         `casters` names the caster batch's contents (CasterCache.version; -1: unknown): with
         the same casters, lights, floor and size as last time the map is kept as it is.
-        `pcf` is the floor's taps (1, 4, 9 or 16): for 4 and 16 the map is prefiltered for
-        them (module docstring). Returns whether it was drawn."""
+        `pcf` is the floor's taps (1, 4, 9 or 16) and `floor_pixels` about how many pixels
+        the floor covers: the map is prefiltered for the taps where that is worth it
+        (module docstring). Returns whether it was drawn."""
         ctx = self._res.ctx
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
-        key = (casters, size, pcf, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
+        lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
+        fit = self._fitted(dirs, lo, hi, floor, size)
+        taps = pcf if worth_prefiltering(pcf, floor_pixels, fit[1][0] * fit[1][1]) else 1
+        key = (casters, size, taps, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
         if casters >= 0 and self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
         total = terms.sum(axis=0)
         self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
-        lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
-        self._fit(dirs, lo, hi, floor, size)  # (may make a new texture, forgetting the key)
+        self._fit(*fit)  # (may make a new texture, forgetting the key)
         self._drawn = key
         assert self._fbo is not None
         self._fbo.use()
@@ -129,7 +147,7 @@ class FloorLight:
         self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0, viewport=(0, 0, *self.used))
         if not batch.empty:
             self._draw(gpu, dirs, terms, floor)
-        self.prefilter(pcf)
+        self.prefilter(taps)
         return True
 
     def _draw(self, gpu: GpuBatch, dirs: np.ndarray, terms: np.ndarray, floor: FloorPlane) -> None:
@@ -192,18 +210,24 @@ class FloorLight:
         set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
         self._quad.render(moderngl.TRIANGLE_STRIP)
 
-    def _fit(
+    def _fitted(
         self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
-    ) -> None:
+    ) -> tuple[tuple[float, float], tuple[int, int], float]:
         """The floor area all footprints cover, RESOLUTION * `size` texels along its
-        longer side (`size` is a light's depth-map side), square texels."""
+        longer side (`size` is a light's depth-map side), square texels: its corner (x, z),
+        its texels (nx, nz) and a texel's side."""
         x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
         span = max(x1 - x0, z1 - z0, 1e-3)
         limit = min(RESOLUTION * size, MAX_TEXELS)
         texel = fitted_texel(span, limit)
         left, nx = snap_extent(x0, x1, texel)
         near, nz = snap_extent(z0, z1, texel)
-        used = (min(nx, limit), min(nz, limit))
+        return (left, near), (min(nx, limit), min(nz, limit)), texel
+
+    def _fit(self, corner: tuple[float, float], used: tuple[int, int], texel: float) -> None:
+        """Use `used` texels of the map from its corner (a bigger texture where they do
+        not fit)."""
+        left, near = corner
         self._ensure(used)
         self.used = used
         self.texel = texel

@@ -48,7 +48,7 @@ from game.systems.render.shadows import (
     GpuBatch,
     ShadowMaps,
 )
-from game.systems.render.sky import Sky
+from game.systems.render.sky import Sky, cells_under_floor
 from game.systems.render.textures import ImageLoader
 from game.systems.render.textures import default_loader as default_image_loader
 from game.systems.render.upscale import Upscaler
@@ -162,19 +162,28 @@ class RenderSystem:
             shown = shown[: layout.lights]
         self._light_note = layout.note
         floor_path = self._floor_path(items, floor, shadows)
+        scaled = scale < 0.999
+        size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
         redraws = 0
         if shadows:
             redraws = self._shadow_pass(
-                items, floor, lights, rs.shadow_map_size, floor_path, layout, rs.pcf
+                items,
+                floor,
+                lights,
+                rs.shadow_map_size,
+                floor_path,
+                layout,
+                rs.pcf,
+                self._floor_pixels(items, world, size)
+                if floor_path is ShadowPath.FLOOR_LIGHT
+                else 0.0,
             )
         else:
             self.shadows.release()
             self.masks.release()
             self.light_map.release()
 
-        scaled = scale < 0.999
         if scaled:
-            size = scaled_size((vw, vh), scale)
             dest = self.scaled.ensure(size)
             dvp: Viewport = (0, 0, *size)
         else:
@@ -290,9 +299,11 @@ class RenderSystem:
         floor_path: ShadowPath,
         layout: ShadowLayout,
         pcf: int,
+        floor_pixels: float,
     ) -> int:
-        """Bring the shadow textures up to date (`pcf`: the main pass's shadow taps);
-        returns how many were drawn."""
+        """Bring the shadow textures up to date (`pcf`: the main pass's shadow taps,
+        `floor_pixels`: about how many pixels the floor covers); returns how many were
+        drawn."""
         casters = self.casters
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
@@ -315,11 +326,20 @@ class RenderSystem:
             assert floor is not None
             with section("floor light map"):
                 drawn += self.light_map.update(
-                    batch, self.caster_batch, lights, floor, size, version, pcf
+                    batch, self.caster_batch, lights, floor, size, version, pcf, floor_pixels
                 )
         else:
             self.light_map.release()
         return drawn
+
+    def _floor_pixels(self, items: list[DrawItem], world: World, size: tuple[int, int]) -> float:
+        """About how many of a `size` frame's pixels the floor's top face covers: the sky
+        grid's cells it covers whole (a lower bound)."""
+        item = next((it for it in items if it.floor), None)
+        if item is None:
+            return 0.0
+        view = self.scene.view(world.camera, (0, 0, *size))
+        return float(cells_under_floor(item, view.view_proj).mean()) * size[0] * size[1]
 
     def _overlays(
         self,
