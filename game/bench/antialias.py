@@ -32,7 +32,7 @@ from game.bench.lights import time_frames
 from game.bench.report import column
 from game.bench.shadows import scene_at
 from game.config.schema import Antialias, SkyMode, ToneMap
-from game.world.components import Material
+from game.config.schema import MaterialConfig as Material
 from game.world.world import World
 
 SIZE = (1280, 720)

@@ -32,10 +32,11 @@ from game.bench.lights import Poses, time_frames
 from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import Antialias, ShadingMode, ToneMap
+from game.config.schema import MaterialConfig as Material
 from game.systems.render.colour import srgb_to_linear
 from game.systems.render.modes import FloorShadows
 from game.world.build import build_world
-from game.world.components import EntityKind, Material
+from game.world.components import EntityKind
 from game.world.world import World
 
 if TYPE_CHECKING:
@@ -242,7 +243,7 @@ class ErrorProbe:
         rs.exposure, rs.tone_map, rs.antialias = 0.0, ToneMap.NONE, Antialias.OFF
         w.lights = [self.light]
         for e in w.entities:
-            e.material.texture = None
+            e.material = replace(e.material, texture=None)
         try:
             renderer.update(w, self.fbo, (0, 0, *SIZE))
             img = read_pixels(self.fbo, (0, 0, *SIZE)).astype(np.float64)
@@ -252,7 +253,7 @@ class ErrorProbe:
                 setattr(rs, k, v)
             w.lights = lights
             for e, t in zip(w.entities, textures, strict=True):
-                e.material.texture = t
+                e.material = replace(e.material, texture=t)
         return img, depth
 
     def _receivers(

@@ -12,7 +12,6 @@ from game.config.schema import (
     CameraConfig,
     FloorConfig,
     LightConfig,
-    MaterialConfig,
     MeshConfig,
     RenderConfig,
     ScaleMode,
@@ -32,7 +31,6 @@ from game.world.components import (
     DirectionalLight,
     Entity,
     EntityKind,
-    Material,
     MeshRef,
     Pose,
     RenderSettings,
@@ -46,30 +44,6 @@ from game.world.world import World
 FLOOR_THICKNESS = 0.04
 
 
-def material_from(cfg: MaterialConfig) -> Material:
-    return Material(
-        color=cfg.color,
-        texture=cfg.texture,
-        ka=cfg.ka,
-        kd=cfg.kd,
-        ks=cfg.ks,
-        shininess=cfg.shininess,
-        look=cfg.look,
-    )
-
-
-def material_to(m: Material) -> MaterialConfig:
-    return MaterialConfig(
-        color=m.color,
-        texture=m.texture,
-        ka=m.ka,
-        kd=m.kd,
-        ks=m.ks,
-        shininess=m.shininess,
-        look=m.look,
-    )
-
-
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     pose = Pose(cfg.position[0], cfg.position[1], 0.0)
     d = 2 * cfg.radius
@@ -78,7 +52,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
         name="ball",
         kind=EntityKind.BALL,
         transform=Transform(pose.copy(), pose.copy()),
-        material=material_from(cfg.material),
+        material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BALL_MESH, (d, d, d)),
         ball=BallBody(
             radius=cfg.radius,
@@ -127,7 +101,7 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         name=f"swing {index}",
         kind=EntityKind.SWING,
         transform=Transform(pose.copy(), pose.copy()),
-        material=material_from(cfg.material),
+        material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
         swing=body,
     )
@@ -146,7 +120,7 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
     entity.swing = body
-    entity.material = material_from(cfg.material)
+    entity.material = cfg.material
     entity.mesh = mesh
     entity.transform.teleport(body.board_pose())
 
@@ -172,7 +146,7 @@ def swing_config(entity: Entity) -> SwingConfig:
         elasticity=s.elasticity,
         collider=s.collider_kind,
         mesh=board_mesh_of(entity),
-        material=material_to(entity.material),
+        material=entity.material,
     )
 
 
@@ -188,7 +162,7 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
         name="floor",
         kind=EntityKind.FLOOR,
         transform=Transform(pose.copy(), pose.copy()),
-        material=material_from(cfg.material),
+        material=cfg.material,
         mesh=MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1])),
     )
 
@@ -278,12 +252,12 @@ def world_to_config(world: World) -> SceneConfig:
     ball = None
     ball_entity_ = world.ball
     if cfg.ball is not None and ball_entity_ is not None:
-        ball = replace(cfg.ball, material=material_to(ball_entity_.material))
+        ball = replace(cfg.ball, material=ball_entity_.material)
     swings = tuple(swing_config(e) for e in world.swings)
     floor = None
     floor_e = world.floor
     if cfg.floor is not None and floor_e is not None:
-        floor = replace(cfg.floor, material=material_to(floor_e.material))
+        floor = replace(cfg.floor, material=floor_e.material)
     s, r = world.simulation, world.render
     return SceneConfig(
         source=cfg.source,

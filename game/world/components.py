@@ -14,7 +14,7 @@ from game.assets.placement import Placement
 from game.config.schema import (
     Antialias,
     BoardCollider,
-    Look,
+    MaterialConfig,
     MeshConfig,
     ScaleMode,
     ShadingMode,
@@ -72,18 +72,6 @@ class Transform:
         """Move without interpolating across the jump (respawn, reset)."""
         self.pose = pose.copy()
         self.previous = pose.copy()
-
-
-@dataclass
-class Material:
-    color: Color
-    texture: Path | None
-    ka: float
-    kd: float
-    ks: float
-    shininess: float
-    #: MESH: mesh parts with a material of their own keep its colour and texture.
-    look: Look = Look.MESH
 
 
 @dataclass
@@ -259,7 +247,8 @@ class Entity:
     name: str
     kind: EntityKind
     transform: Transform
-    material: Material
+    #: The scene file's material table for it, held as is (edits replace it).
+    material: MaterialConfig
     mesh: MeshRef | None = None
     ball: BallBody | None = None
     swing: SwingBody | None = None

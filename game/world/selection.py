@@ -6,7 +6,8 @@ holds (`swing[2].material.ka`), which is how edits address the values they chang
 
 from __future__ import annotations
 
-from game.world.components import Entity, Material, Selection, Target
+from game.config.schema import MaterialConfig
+from game.world.components import Entity, Selection, Target
 from game.world.world import World
 
 BALL = Selection(Target.BALL)
@@ -53,7 +54,7 @@ def material_owners(world: World) -> list[str]:
     return []
 
 
-def selected_materials(world: World) -> list[Material]:
+def selected_materials(world: World) -> list[MaterialConfig]:
     """Materials of the selection; Refused when it has none (background, light, missing)."""
     entities = selected_entities(world)
     if not entities:

@@ -99,32 +99,46 @@ def _entity(world: World, owner: str) -> Entity:
     raise KeyError(owner)
 
 
-def _locate(world: World, path: str) -> tuple[object, str]:
-    """The object holding a path's value and the attribute name; KeyError for no such path."""
+def _slot(world: World, path: str) -> tuple[Any, str | int, str]:
+    """(the object holding a path's section, the section's name or index in it, the key);
+    KeyError for no such path."""
     owner, _, key = path.rpartition(".")
-    holder: object
     if owner == "simulation" and key == "ball_speed":
-        holder = world
-    elif owner == "simulation" and key in _SIMULATION_KEYS:
-        holder = world.simulation
-    elif (owner == "render" and key in _RENDER_KEYS) or (owner == "scene" and key in _SCENE_KEYS):
-        holder = world.render
-    elif owner == "camera" and key in _CAMERA_KEYS:
-        holder = world.camera
-    elif owner == "ui" and key in _UI_KEYS:
-        holder = world.ui
-    elif owner == "clock" and key == "paused":
-        holder = world.clock
-    elif owner.endswith(".material") and key in _MATERIAL_KEYS:
-        holder = _entity(world, owner.removesuffix(".material")).material
-    elif (match := _LIGHT.fullmatch(owner)) is not None and key in _LIGHT_KEYS:
-        index = int(match.group(1))
-        if index >= len(world.lights):
-            raise KeyError(path)
-        holder = world.lights[index]
+        return world, "ball_speed", ""
+    if owner == "simulation" and key in _SIMULATION_KEYS:
+        return world, "simulation", key
+    if (owner == "render" and key in _RENDER_KEYS) or (owner == "scene" and key in _SCENE_KEYS):
+        return world, "render", key
+    if owner == "camera" and key in _CAMERA_KEYS:
+        return world, "camera", key
+    if owner == "ui" and key in _UI_KEYS:
+        return world, "ui", key
+    if owner == "clock" and key == "paused":
+        return world, "clock", key
+    if owner.endswith(".material") and key in _MATERIAL_KEYS:
+        return _entity(world, owner.removesuffix(".material")), "material", key
+    match = _LIGHT.fullmatch(owner)
+    if match is not None and key in _LIGHT_KEYS and int(match.group(1)) < len(world.lights):
+        return world.lights, int(match.group(1)), key
+    raise KeyError(path)
+
+
+def _section(parent: Any, name: str | int) -> Any:
+    return parent[name] if isinstance(name, int) else getattr(parent, name)
+
+
+def _put_key(parent: Any, name: str | int, key: str, value: Any) -> None:
+    """Set `key` of a section: a frozen one is replaced (`dataclasses.replace`), a plain
+    one set in place; no key sets the attribute itself."""
+    section = _section(parent, name)
+    if not key:
+        setattr(parent, str(name), value)
+    elif not section.__dataclass_params__.frozen:
+        setattr(section, key, value)
+    elif isinstance(name, int):
+        parent[name] = replace(section, **{key: value})
     else:
-        raise KeyError(path)
-    return holder, key
+        setattr(parent, name, replace(section, **{key: value}))
 
 
 def _swing_key(world: World, path: str) -> tuple[Entity, str] | None:
@@ -238,8 +252,9 @@ def get(world: World, path: str) -> Any:
         entity, key = found
         assert entity.swing is not None
         return swing_value(entity.swing, key)
-    holder, key = _locate(world, path)
-    return getattr(holder, key)
+    parent, name, key = _slot(world, path)
+    section = _section(parent, name)
+    return getattr(section, key) if key else section
 
 
 def put(world: World, path: str, value: Any) -> None:
@@ -257,8 +272,7 @@ def put(world: World, path: str, value: Any) -> None:
         update_swing(entity, _replaced(cfg, key, value))
         world.revision += 1
         return
-    holder, key = _locate(world, path)
-    setattr(holder, key, value)
+    _put_key(*_slot(world, path), value)
 
 
 def _replaced(cfg: SwingConfig, key: str, value: Any) -> SwingConfig:

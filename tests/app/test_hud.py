@@ -5,6 +5,7 @@ backdrop over any background: measured on the pixels drawn."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pyglet
@@ -189,7 +190,7 @@ def test_text_contrast_on_any_background(app: App, background) -> None:
     w = app.world
     w.render.background = background
     for e in w.entities:
-        e.material.color = background
+        e.material = replace(e.material, color=background)
     w.ui.hud = HudMode.LONG
     shown, bare = _frames(app)
     ratios = {

@@ -196,12 +196,14 @@ def test_the_history_list_moves_to_the_clicked_entry(scene: Path, tmp_path: Path
             fire(app, action)
         app.world.ui.show_panel = True
         frames(app, 2)
-        h, m = app.history, app.world.ball.material
+        h, ball = app.history, app.world.ball
         assert h.position == 3
         click(app, "history:1")  # after the first edit
+        m = ball.material
         assert h.position == 1 and m.kd == 0.75 and m.ka == pytest.approx(0.2)
         assert len(app.world.lights) == 2
         click(app, "history:3")
+        m = ball.material
         assert h.position == 3 and len(app.world.lights) == 3 and m.kd == pytest.approx(0.8)
         click(app, "history:undo")
         assert h.position == 2

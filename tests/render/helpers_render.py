@@ -11,7 +11,14 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
-from game.config.schema import Antialias, ScaleMode, SceneConfig, SkyMode, ToneMap
+from game.config.schema import (
+    Antialias,
+    ScaleMode,
+    SceneConfig,
+    SkyMode,
+    ToneMap,
+)
+from game.config.schema import MaterialConfig as Material
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.scene import FAR, NEAR
 from game.world.build import FLOOR_THICKNESS
@@ -21,7 +28,6 @@ from game.world.components import (
     DirectionalLight,
     Entity,
     EntityKind,
-    Material,
     MeshRef,
     Pose,
     RenderSettings,

@@ -3,6 +3,8 @@ live GL objects and the process memory flat, with no GL error."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from helpers_render import (
@@ -54,8 +56,11 @@ def test_lights_and_textures_churn_leaves_objects_and_memory_flat(ctx, tmp_path)
                 )
             while len(world.lights) > wanted:
                 world.lights.pop(0)
-            world.entities[2].material.texture = textures[i % 3]
-            world.entities[1].material.texture = textures[(i + 1) % 3] if i % 5 else None
+            ball, board = world.entities[2], world.entities[1]
+            ball.material = replace(ball.material, texture=textures[i % 3])
+            board.material = replace(
+                board.material, texture=textures[(i + 1) % 3] if i % 5 else None
+            )
             rs.update(world, fbo, (0, 0, *SIZE))
             if i in (200, 992):  # same phase of the add/remove cycle
                 ctx.finish()
@@ -143,7 +148,7 @@ def test_unusable_texture_or_mesh_at_run_time_is_reported_not_fatal(ctx, tmp_pat
     rs = RenderSystem(ctx)
     try:
         rs.update(world, fbo, (0, 0, *SIZE))
-        world.entities[1].material.texture = bad
+        world.entities[1].material = replace(world.entities[1].material, texture=bad)
         world.entities[2].mesh.path = tmp_path / "missing.obj"
         stats = rs.update(world, fbo, (0, 0, *SIZE))
         problems = rs.problems()

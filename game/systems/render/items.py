@@ -18,8 +18,9 @@ import numpy as np
 from game.assets import BOARD_MESH, MOUNT_MESH, ROD_MESH
 from game.assets.mesh import Lod, MeshData, load_mesh, rounded_board
 from game.assets.placement import Placement
+from game.config.schema import MaterialConfig as Material
 from game.systems.render.camera import model_matrix
-from game.world.components import Entity, EntityKind, Material
+from game.world.components import Entity, EntityKind
 from game.world.world import World
 
 Size = tuple[float, float, float]
