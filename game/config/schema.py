@@ -352,6 +352,11 @@ class SimulationConfig:
         0.5, hi=0.9, positive=True, help="fraction of the tunnelling limit the ball is held under"
     )
 
+    @property
+    def dt(self) -> float:
+        """One physics step (s)."""
+        return 1.0 / self.step_hz
+
 
 @dataclass(frozen=True)
 class BallConfig:

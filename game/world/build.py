@@ -18,7 +18,6 @@ from game.config.schema import (
     SceneConfig,
     SceneSettings,
     ShadingMode,
-    SimulationConfig,
     SkyMode,
     SwingConfig,
     SwingKind,
@@ -34,7 +33,6 @@ from game.world.components import (
     MeshRef,
     Pose,
     RenderSettings,
-    SimulationSettings,
     SwingBody,
     Transform,
 )
@@ -184,7 +182,7 @@ def build_world(cfg: SceneConfig) -> World:
         entities.append(swing_entity(len(entities) + 1, index, swing))
     if cfg.ball is not None:
         entities.append(ball_entity(len(entities) + 1, cfg.ball))
-    s, r = cfg.simulation, cfg.render
+    r = cfg.render
     return World(
         entities=entities,
         lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
@@ -211,18 +209,8 @@ def build_world(cfg: SceneConfig) -> World:
             min_scale=r.min_scale,
             upscale=Upscale(r.upscale),
         ),
-        simulation=SimulationSettings(
-            gravity=s.gravity,
-            step_hz=s.step_hz,
-            max_substeps=s.max_substeps,
-            iterations=s.iterations,
-            time_scale=s.time_scale,
-            stall_speed=s.stall_speed,
-            stall_seconds=s.stall_seconds,
-            speed_safety=s.speed_safety,
-        ),
+        simulation=cfg.simulation,
         config=cfg,
-        ball_speed=s.ball_speed,
     )
 
 
@@ -258,20 +246,10 @@ def world_to_config(world: World) -> SceneConfig:
     floor_e = world.floor
     if cfg.floor is not None and floor_e is not None:
         floor = replace(cfg.floor, material=floor_e.material)
-    s, r = world.simulation, world.render
+    r = world.render
     return SceneConfig(
         source=cfg.source,
-        simulation=SimulationConfig(
-            gravity=s.gravity,
-            step_hz=s.step_hz,
-            max_substeps=s.max_substeps,
-            iterations=s.iterations,
-            time_scale=s.time_scale,
-            stall_speed=s.stall_speed,
-            stall_seconds=s.stall_seconds,
-            speed_safety=s.speed_safety,
-            ball_speed=world.ball_speed,
-        ),
+        simulation=world.simulation,
         ball=ball,
         swings=swings,
         lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),

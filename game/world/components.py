@@ -298,22 +298,6 @@ class RenderSettings:
 
 
 @dataclass
-class SimulationSettings:
-    gravity: float
-    step_hz: float
-    max_substeps: int
-    iterations: int
-    time_scale: float
-    stall_speed: float
-    stall_seconds: float
-    speed_safety: float
-
-    @property
-    def dt(self) -> float:
-        return 1.0 / self.step_hz
-
-
-@dataclass
 class Clock:
     """Simulation time bookkeeping, written by the physics system."""
 

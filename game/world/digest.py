@@ -53,7 +53,7 @@ def state_lines(world: World) -> list[str]:
         f"clock {_text((clock.steps, clock.time, clock.paused))}",
         f"stats {_text((stats.runs_started, stats.runs_finished, stats.respawns))}",
         f"stats.max_ball_speed {_text(stats.max_ball_speed)} {stats.last_event!r}",
-        f"ball_speed {_text(world.ball_speed)}",
+        f"ball_speed {_text(world.simulation.ball_speed)}",
     ]
     for e in world.entities:
         t = e.transform

@@ -34,7 +34,6 @@ from game.world.components import (
     DirectionalLight,
     Entity,
     RenderSettings,
-    SimulationSettings,
     SwingBody,
     UiState,
 )
@@ -42,7 +41,7 @@ from game.world.world import World
 
 LightState = tuple[tuple[float, float, float], float, tuple[float, float, float]]
 
-_SIMULATION_KEYS = tuple(f.name for f in fields(SimulationSettings))
+_SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
 _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
 _RENDER_KEYS = tuple(f.name for f in fields(RenderSettings) if f.name not in _SCENE_KEYS)
 _CAMERA_KEYS = tuple(p.key for p in section_params("camera"))
@@ -103,8 +102,6 @@ def _slot(world: World, path: str) -> tuple[Any, str | int, str]:
     """(the object holding a path's section, the section's name or index in it, the key);
     KeyError for no such path."""
     owner, _, key = path.rpartition(".")
-    if owner == "simulation" and key == "ball_speed":
-        return world, "ball_speed", ""
     if owner == "simulation" and key in _SIMULATION_KEYS:
         return world, "simulation", key
     if (owner == "render" and key in _RENDER_KEYS) or (owner == "scene" and key in _SCENE_KEYS):
@@ -129,11 +126,9 @@ def _section(parent: Any, name: str | int) -> Any:
 
 def _put_key(parent: Any, name: str | int, key: str, value: Any) -> None:
     """Set `key` of a section: a frozen one is replaced (`dataclasses.replace`), a plain
-    one set in place; no key sets the attribute itself."""
+    one set in place."""
     section = _section(parent, name)
-    if not key:
-        setattr(parent, str(name), value)
-    elif not section.__dataclass_params__.frozen:
+    if not section.__dataclass_params__.frozen:
         setattr(section, key, value)
     elif isinstance(name, int):
         parent[name] = replace(section, **{key: value})
@@ -253,8 +248,7 @@ def get(world: World, path: str) -> Any:
         assert entity.swing is not None
         return swing_value(entity.swing, key)
     parent, name, key = _slot(world, path)
-    section = _section(parent, name)
-    return getattr(section, key) if key else section
+    return getattr(_section(parent, name), key)
 
 
 def put(world: World, path: str, value: Any) -> None:
@@ -322,7 +316,7 @@ def _swing_paths(world: World) -> list[str]:
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
     out = [prefix + key for prefix, _, keys in _holders(world) for key in keys]
-    return [*out, *_swing_paths(world), "simulation.ball_speed", LIGHTS, SWINGS]
+    return [*out, *_swing_paths(world), LIGHTS, SWINGS]
 
 
 def snapshot(world: World) -> dict[str, Any]:
@@ -337,7 +331,6 @@ def snapshot(world: World) -> dict[str, Any]:
         swing = entity.swing
         assert swing is not None
         out.update(zip(_swing_names(i), _swing_values(swing)))  # noqa: B905 - same length
-    out["simulation.ball_speed"] = world.ball_speed
     out[LIGHTS] = get(world, LIGHTS)
     out[SWINGS] = swing_chain(world, swings)
     return out

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from game.config.schema import SceneConfig
+from game.config.schema import SceneConfig, SimulationConfig
 from game.world.components import (
     Camera,
     CameraRig,
@@ -16,7 +16,6 @@ from game.world.components import (
     RenderSettings,
     Requests,
     RunStats,
-    SimulationSettings,
     UiState,
 )
 from game.world.grab import Grab
@@ -31,7 +30,8 @@ class World:
     lights: list[DirectionalLight]
     camera: Camera
     render: RenderSettings
-    simulation: SimulationSettings
+    #: The scene's simulation table as edited (the user's ball-speed multiplier included).
+    simulation: SimulationConfig
     #: The validated config the world was built from (for reset and for relative paths).
     config: SceneConfig
     clock: Clock = field(default_factory=Clock)
@@ -40,8 +40,6 @@ class World:
     requests: Requests = field(default_factory=Requests)
     #: The follow camera's and view glides' state (`game.world.rig`); not saved.
     rig: CameraRig = field(default_factory=CameraRig)
-    #: Multiplier the user sets on the ball's speed (launch and live pushes).
-    ball_speed: float = 1.0
     #: Incremented whenever entities or lights are added or removed (the methods below) and
     #: when a reset is requested, so systems holding per-entity or per-light resources know
     #: to look again. Editing a value in place (a material, a light's power) leaves it.

@@ -12,6 +12,7 @@ import copy
 import math
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE
@@ -109,7 +110,7 @@ def _check_light_removed(b: World, a: World, env: Env) -> None:
 
 
 def _setup_time_half(w: World) -> None:
-    w.simulation.time_scale = 0.5
+    w.simulation = replace(w.simulation, time_scale=0.5)
 
 
 def _setup_camera_moved(w: World) -> None:
@@ -144,11 +145,11 @@ def _check_reset(b: World, a: World, e: Env) -> None:
 
 
 def _check_ball_faster(b: World, a: World, e: Env) -> None:
-    assert close(a.ball_speed, b.ball_speed * 1.25)
+    assert close(a.simulation.ball_speed, b.simulation.ball_speed * 1.25)
 
 
 def _check_ball_slower(b: World, a: World, e: Env) -> None:
-    assert close(a.ball_speed, b.ball_speed / 1.25)
+    assert close(a.simulation.ball_speed, b.simulation.ball_speed / 1.25)
 
 
 def _check_time_faster(b: World, a: World, e: Env) -> None:

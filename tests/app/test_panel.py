@@ -78,7 +78,7 @@ def test_simulation_widgets(app: App) -> None:
     """The sliders span the declared ranges: their ends are the values the loader accepts."""
     w = app.world
     for name, value in (
-        ("ball_speed", lambda: w.ball_speed),
+        ("ball_speed", lambda: w.simulation.ball_speed),
         ("time_scale", lambda: w.simulation.time_scale),
     ):
         lo, hi = PARAMS[f"simulation.{name}"].bounds

@@ -349,7 +349,7 @@ def test_physics_is_decoupled_from_the_frame_rate(app: App) -> None:
     assert pose_a == pose_b and t_a == pytest.approx(1.0, abs=1e-9)
     # slow motion: the same wall second advances half a simulated second
     app.set_world(build_world(load_scene(DEFAULT_SCENE)))
-    app.world.simulation.time_scale = 0.5
+    app.world.simulation = replace(app.world.simulation, time_scale=0.5)
     for _ in range(60):
         app.frame(1.0 / 60)
     assert app.world.clock.time == pytest.approx(0.5, abs=app.world.simulation.dt)

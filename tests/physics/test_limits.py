@@ -72,7 +72,7 @@ def test_user_push_is_held_under_the_limit(world_from):
     physics = PhysicsSystem(world)
     physics.step(world)
     physics.scale_ball_speed(world, 20.0)
-    assert world.ball_speed == 20.0
+    assert world.simulation.ball_speed == 20.0
     assert world.ball.ball.speed <= physics.speed_limit
     assert lowest_ball_y(world, physics, 480) > BOARD_TOP
 

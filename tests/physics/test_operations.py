@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pytest
 
@@ -79,7 +80,7 @@ def test_scale_ball_speed_scales_velocity_and_spin_now_and_for_respawns(rolling)
     vx, vy = world.ball.ball.velocity
     omega = world.ball.ball.omega
     physics.scale_ball_speed(world, 2.0)
-    assert world.ball_speed == 2.0
+    assert world.simulation.ball_speed == 2.0
     assert world.ball.ball.velocity == pytest.approx((2 * vx, 2 * vy))
     assert world.ball.ball.omega == pytest.approx(2 * omega)
     physics.reset(world)
@@ -90,7 +91,7 @@ def test_ball_speed_field_changed_directly_is_applied_on_update(rolling):
     world, physics = rolling
     physics.advance(world, 60)
     vx, _ = world.ball.ball.velocity
-    world.ball_speed = 0.5
+    world.simulation = replace(world.simulation, ball_speed=0.5)
     physics.update(world, 0.0)
     assert world.ball.ball.velocity[0] == pytest.approx(vx / 2)
 
@@ -99,11 +100,11 @@ def test_ball_speed_is_clamped_below_the_tunnelling_limit(rolling):
     world, physics = rolling
     for _ in range(10):
         physics.scale_ball_speed(world, 10.0)
-    assert world.ball_speed == 20.0  # the multiplier's own cap
+    assert world.simulation.ball_speed == 20.0  # the multiplier's own cap
     assert world.ball.ball.speed == pytest.approx(physics.speed_limit)
     physics.scale_ball_speed(world, float("nan"))
     physics.scale_ball_speed(world, -1.0)
-    assert world.ball_speed == 20.0
+    assert world.simulation.ball_speed == 20.0
 
 
 @pytest.mark.parametrize(

@@ -15,6 +15,7 @@ from game.config.schema import (
     Antialias,
     ScaleMode,
     SceneConfig,
+    SimulationConfig,
     SkyMode,
     ToneMap,
 )
@@ -31,7 +32,6 @@ from game.world.components import (
     MeshRef,
     Pose,
     RenderSettings,
-    SimulationSettings,
     SwingBody,
     Transform,
 )
@@ -169,22 +169,12 @@ def ball_entity(
 def make_world(
     entities: list[Entity], lights: list[DirectionalLight], camera: Camera, **render: object
 ) -> World:
-    sim = SimulationSettings(
-        gravity=9.81,
-        step_hz=240,
-        max_substeps=8,
-        iterations=10,
-        time_scale=1.0,
-        stall_speed=0.02,
-        stall_seconds=3.0,
-        speed_safety=0.5,
-    )
     return World(
         entities=entities,
         lights=lights,
         camera=camera,
         render=settings(**render),
-        simulation=sim,
+        simulation=SimulationConfig(),
         config=SceneConfig(),
     )
 

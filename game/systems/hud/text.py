@@ -69,8 +69,8 @@ def short_lines(world: World, times: FrameTimes) -> list[str]:
         notes.append("PAUSED")
     if world.simulation.time_scale != _TIME.default:
         notes.append(f"{_TIME.name} {_TIME.format(world.simulation.time_scale)}")
-    if world.ball_speed != _BALL_SPEED.default:
-        notes.append(f"{_BALL_SPEED.name} {_BALL_SPEED.format(world.ball_speed)}")
+    if world.simulation.ball_speed != _BALL_SPEED.default:
+        notes.append(f"{_BALL_SPEED.name} {_BALL_SPEED.format(world.simulation.ball_speed)}")
     if world.config.camera.follow and not world.camera.follow:
         notes.append("follow off")
     return [
@@ -101,7 +101,7 @@ def state_lines(world: World) -> list[str]:
     return [
         f"{'PAUSED' if c.paused else 'running'}   time "
         f"{_TIME.format(world.simulation.time_scale)}   {_BALL_SPEED.name} "
-        f"{_BALL_SPEED.format(world.ball_speed)}   runs "
+        f"{_BALL_SPEED.format(world.simulation.ball_speed)}   runs "
         f"{world.stats.runs_started}  finished {world.stats.runs_finished}  respawns "
         f"{world.stats.respawns}",
         f"{r.shading}   shadows "

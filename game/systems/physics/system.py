@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import pymunk
 
@@ -113,7 +113,7 @@ class PhysicsSystem:
 
     def __init__(self, world: World) -> None:
         self._stepper = FixedStepper()
-        self._ball_speed = world.ball_speed
+        self._ball_speed = world.simulation.ball_speed
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
         #: Called after every step, before the speed cap and run tracking: a checking
         #: tool's look at the bodies (game.sweep); None in the app.
@@ -176,19 +176,21 @@ class PhysicsSystem:
         world.contacts = []
         self._sampler.buffer.clear()
         self._stepper.clear()
-        self._ball_speed = world.ball_speed
+        self._ball_speed = world.simulation.ball_speed
         self._start(world)
 
     def scale_ball_speed(self, world: World, factor: float) -> None:
         """Multiply the user's ball-speed setting (and the ball's motion now) by `factor`."""
         if math.isfinite(factor) and factor > 0.0:
-            world.ball_speed = _clamp(world.ball_speed * factor, BALL_SPEED_RANGE)
+            speed = _clamp(world.simulation.ball_speed * factor, BALL_SPEED_RANGE)
+            world.simulation = replace(world.simulation, ball_speed=speed)
             self._apply_ball_speed(world)
 
     def set_time_scale(self, world: World, value: float) -> None:
         """Set the simulated seconds per wall second, clamped to TIME_SCALE_RANGE."""
         if math.isfinite(value):
-            world.simulation.time_scale = _clamp(value, TIME_SCALE_RANGE)
+            scale = _clamp(value, TIME_SCALE_RANGE)
+            world.simulation = replace(world.simulation, time_scale=scale)
 
     def energy(self, world: World) -> float:
         """Total mechanical energy (J), potential measured from y = 0."""
@@ -294,14 +296,14 @@ class PhysicsSystem:
             self._tracker.stall_speed = settings.stall_speed
             self._tracker.stall_seconds = settings.stall_seconds
             self._clamp_ball()
-        if world.ball_speed != self._ball_speed:
+        if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
 
     # ------------------------------------------------------------------------ the ball
 
     def _apply_ball_speed(self, world: World) -> None:
         """Scale the ball's motion by new/old multiplier, then hold it under the cap."""
-        new, old = world.ball_speed, self._ball_speed
+        new, old = world.simulation.ball_speed, self._ball_speed
         self._ball_speed = new
         ball = self._scene.ball
         if ball is None or not (old > 0.0 and math.isfinite(new) and new > 0.0):
@@ -333,7 +335,8 @@ class PhysicsSystem:
         entity = world.ball
         assert ball is not None and entity is not None and entity.ball is not None
         spec = entity.ball
-        speed = world.ball_speed if math.isfinite(world.ball_speed) else 1.0
+        speed = world.simulation.ball_speed
+        speed = speed if math.isfinite(speed) else 1.0
         ball.position = spec.spawn_position
         ball.angle = 0.0
         ball.velocity = (spec.spawn_velocity[0] * speed, spec.spawn_velocity[1] * speed)

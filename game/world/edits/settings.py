@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from game.config.actions import Action
 from game.config.schema import PARAMS, ShadingMode
+from game.world import state
 from game.world.edits.registry import key
 from game.world.world import World
 
@@ -32,7 +33,7 @@ def _shading(world: World, action: Action) -> str:
 @key("time_normal")
 def _time_normal(world: World, action: Action) -> str:
     param = PARAMS["simulation.time_scale"]
-    world.simulation.time_scale = param.default
+    state.put(world, param.path, param.default)
     return f"{param.name} {param.format(param.default)}"
 
 
