@@ -88,10 +88,10 @@ def edit_variants() -> dict[str, Callable[[], float]]:
         for i, entity in enumerate(world.swings):
             swing = entity.swing
             assert swing is not None
-            out.update(zip(state._swing_names(i), state._swing_values(swing), strict=True))
+            out.update((f"swing[{i}].{k}", getattr(swing.cfg, k)) for k in state.SWING_KEYS)
         state.swing_chain(world)  # the "swings" rows
 
-    mount = world.swings[2].swing.mount if world.swings[2].swing else (0.0, 0.0)
+    mount = world.swings[2].swing.cfg.mount if world.swings[2].swing else (0.0, 0.0)
     flip = [0.0]
 
     def move() -> None:

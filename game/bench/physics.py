@@ -332,7 +332,7 @@ def measure_coupled(
     slop = scene_slop(world)
     ball, swing = world.ball, world.swings[0].swing
     assert ball is not None and ball.ball is not None and swing is not None
-    mx, my = swing.mount
+    mx, my = swing.cfg.mount
 
     #: (ball x, y relative to the mount, vx, vy, omega), swing angle, swing angular rate.
     Bodies = tuple[tuple[float, float, float, float, float], float, float]

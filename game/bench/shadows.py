@@ -281,7 +281,7 @@ class ErrorProbe:
                 sel = (np.abs(pts[..., 1] - self.floor_y) < 2e-3) & (depth < 1)
                 n = np.array([0.0, 1.0, 0.0])
             elif e.kind is EntityKind.SWING and e.swing is not None:
-                length, thick, deep = e.swing.board
+                length, thick, deep = e.swing.cfg.board
                 n = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
                 t = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
                 rel = pts - (np.array([pose.x, pose.y, e.transform.z]) + n * thick / 2)

@@ -169,7 +169,9 @@ class _Probe:
         self.conservative = conservative
         self.gravity = world.simulation.gravity
         self.e0 = self.energy() if conservative else 0.0
-        rest = sum(s.mass * self.gravity * (s.mount[1] - s.arm_length) for s, _ in self.pendulums)
+        rest = sum(
+            s.cfg.mass * self.gravity * (s.cfg.mount[1] - s.arm_length) for s, _ in self.pendulums
+        )
         self.scale = self.e0 - rest
         self.worst = 0.0
 
@@ -283,9 +285,9 @@ class _Board:
 
     @staticmethod
     def of(s: SwingBody, body: pymunk.Body, shapes: list[pymunk.Shape]) -> _Board:
-        length, thickness, _ = s.board
-        _, rc = board_vertices(length, thickness, s.corner_radius, (0.0, 0.0), 0.0)
-        x, y = s.mount if s.is_pendulum else s.center
+        length, thickness, _ = s.cfg.board
+        _, rc = board_vertices(length, thickness, s.cfg.corner_radius, (0.0, 0.0), 0.0)
+        x, y = s.cfg.mount if s.is_pendulum else s.cfg.center
         return _Board(
             swing=s,
             body=body,
@@ -293,7 +295,7 @@ class _Board:
             pendulum=s.is_pendulum,
             x=x,
             y=y,
-            rod=s.rod_length,
+            rod=s.cfg.rod_length,
             tilt=s.tilt,
             length=length,
             radius=math.hypot(length, thickness) / 2,

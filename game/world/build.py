@@ -12,7 +12,6 @@ from game.config.schema import (
     CameraConfig,
     FloorConfig,
     LightConfig,
-    MeshConfig,
     RenderConfig,
     ScaleMode,
     SceneConfig,
@@ -66,28 +65,16 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
 
 
 def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
-    """A swing's physical parameters and start state from its file table; with `same_shape`
+    """A swing's start state and what is derived from its file table; with `same_shape`
     (a body of the same mesh, size and mass), its collider rather than one made again."""
     angle = math.radians(cfg.angle)
     return SwingBody(
-        kind=SwingKind(cfg.kind),
-        board=cfg.board,
-        corner_radius=cfg.corner_radius,
+        cfg,
         tilt=math.radians(cfg.tilt),
-        mass=cfg.mass,
-        friction=cfg.friction,
-        elasticity=cfg.elasticity,
-        mount=cfg.mount,
-        rod_length=cfg.rod_length,
-        damping=cfg.damping,
         drive=math.radians(cfg.drive),
-        center=cfg.center,
         initial_angle=angle,
         angle=angle,
         collider=board_collider(cfg) if same_shape is None else same_shape.collider,
-        collider_kind=cfg.collider,
-        mesh=cfg.mesh,
-        scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
 
 
@@ -109,12 +96,12 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     """Give a swing entity the table `cfg` (same kind), keeping how it moves now: its rod
     angle and rate stay, everything else (layout, start angle, material, mesh) is cfg's."""
     old = entity.swing
-    assert old is not None and old.kind == cfg.kind
+    assert old is not None and old.cfg.kind == cfg.kind
     mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
     # A mesh outline's collider depends on the mesh, its size and the mass alone: kept when
     # those are (a rod or tilt edit), made again (the mesh read) when they are not.
-    same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.board, old.mass)
-    keep = same and old.collider_kind is cfg.collider
+    same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.cfg.board, old.cfg.mass)
+    keep = same and old.cfg.collider is cfg.collider
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
     entity.swing = body
@@ -124,33 +111,9 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
 
 
 def swing_config(entity: Entity) -> SwingConfig:
-    """The scene-file table of a swing entity as it is now (its layout as edited)."""
-    s = entity.swing
-    assert s is not None
-    tilt, drive, angle = s.degrees()
-    return SwingConfig(
-        kind=s.kind,
-        mount=s.mount,
-        center=s.center,
-        rod_length=s.rod_length,
-        angle=angle,
-        damping=s.damping,
-        drive=drive,
-        board=s.board,
-        corner_radius=s.corner_radius,
-        tilt=tilt,
-        mass=s.mass,
-        friction=s.friction,
-        elasticity=s.elasticity,
-        collider=s.collider_kind,
-        mesh=board_mesh_of(entity),
-        material=entity.material,
-    )
-
-
-def board_mesh_of(entity: Entity) -> MeshConfig | None:
-    """A swing's mesh key as its file says it (None: the shipped board as always drawn)."""
-    return entity.swing.mesh if entity.swing is not None else None
+    """The scene-file table of a swing entity as it is now (its material is the entity's)."""
+    assert entity.swing is not None
+    return replace(entity.swing.cfg, material=entity.material)
 
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:

@@ -52,7 +52,7 @@ _TILT_MARGIN = 3.0
 def _ends(swing: SwingBody) -> tuple[Vec2, Vec2]:
     """(left, right) ends of a board's centre line at rest (a pendulum hanging down)."""
     pose = swing.board_pose(0.0 if swing.is_pendulum else None)
-    half = swing.board[0] / 2
+    half = swing.cfg.board[0] / 2
     c, s = math.cos(pose.angle), math.sin(pose.angle)
     return (pose.x - half * c, pose.y - half * s), (pose.x + half * c, pose.y + half * s)
 
@@ -161,8 +161,8 @@ def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
                 elasticity=p.elasticity,
                 material=p.material,
             )
-    rod = sum(s.rod_length for s in around) / len(around) if around else _ROD
-    tilts = [s.degrees()[0] for s in around]
+    rod = sum(s.cfg.rod_length for s in around) / len(around) if around else _ROD
+    tilts = [s.cfg.tilt for s in around]
     tilt = sum(tilts) / len(tilts) if tilts else 0.0
     drive = base.drive
     direction = 1
@@ -172,7 +172,7 @@ def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
         tilt = -direction * (drive + _TILT_MARGIN if drive > 0 else 8.0)
     angle = abs(base.angle) or (drive if drive > 0 else _ANGLE)
     if prev is not None and prev.swing is not None and prev.swing.is_pendulum:
-        angle = -math.copysign(angle, prev.swing.degrees()[2] or 1.0)
+        angle = -math.copysign(angle, prev.swing.cfg.angle or 1.0)
     cfg = replace(base, rod_length=round(rod, _DECIMALS), tilt=round(tilt, 3), angle=angle)
     length = cfg.board[0]
     t = math.radians(cfg.tilt)
@@ -285,8 +285,8 @@ def checked_value(world: World, path: str, value: Any) -> Any:
     index = int(owner[owner.index("[") + 1 : owner.index("]")])
     swing = world.swings[index].swing
     assert swing is not None
-    if p.only is not None and p.only != swing.kind.value:
-        kind = "a fixed board" if swing.kind is SwingKind.FIXED else "a pendulum"
+    if p.only is not None and p.only != swing.cfg.kind.value:
+        kind = "a fixed board" if swing.cfg.kind is SwingKind.FIXED else "a pendulum"
         raise Refused(f"swing {index} is {kind}: it has no {p.name}")
     if p.kind is Kind.VECTOR:
         items = tuple(value)
@@ -294,10 +294,10 @@ def checked_value(world: World, path: str, value: Any) -> Any:
             raise Refused(f"{p.name} takes {p.size} numbers ({p.unit}), not {len(items)}")
         out = tuple(_number(p, v) for v in items)
         if p.key == "board":
-            thinnest = 2 * swing.corner_radius
+            thinnest = 2 * swing.cfg.corner_radius
             out = (out[0], max(out[1], thinnest), out[2])
         return out
     number = _number(p, value)
     if p.key == "corner_radius":
-        number = min(number, swing.board[1] / 2)
+        number = min(number, swing.cfg.board[1] / 2)
     return number

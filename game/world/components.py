@@ -13,12 +13,11 @@ from pathlib import Path
 from game.assets.placement import Placement
 from game.config.schema import (
     Antialias,
-    BoardCollider,
     MaterialConfig,
-    MeshConfig,
     ScaleMode,
     ShadingMode,
     SkyMode,
+    SwingConfig,
     SwingKind,
     ToneMap,
     Upscale,
@@ -137,60 +136,37 @@ class BallBody:
 
 @dataclass
 class SwingBody:
-    """A board: a pendulum hanging from `mount` on a rigid massless rod, or a fixed board.
+    """A board: a pendulum hanging from `cfg.mount` on a rigid massless rod, or a fixed board.
 
-    For a pendulum the board's centre sits `rod_length` from the mount along the rod;
-    `angle` is the rod's angle from hanging straight down (counter-clockwise positive) and
-    the board is turned a further `tilt` relative to the rod's normal.
+    `cfg` is its scene-file table (degrees, as written); the rest is derived from it or is
+    motion. For a pendulum the board's centre sits `cfg.rod_length` from the mount along the
+    rod; `angle` is the rod's angle from hanging straight down (counter-clockwise positive)
+    and the board is turned a further `tilt` relative to the rod's normal.
     """
 
-    kind: SwingKind
-    board: Vec3
-    corner_radius: float
-    tilt: float
-    mass: float
-    friction: float
-    elasticity: float
-    mount: Vec2 = (0.0, 0.0)
-    rod_length: float = 0.0
-    damping: float = 0.0
+    cfg: SwingConfig
+    #: cfg's tilt, drive and start angle in radians.
+    tilt: float = 0.0
     drive: float = 0.0
-    center: Vec2 = (0.0, 0.0)
     initial_angle: float = 0.0
     angle: float = 0.0
     omega: float = 0.0
-    #: None: the rounded box of `board` and `corner_radius`; else the mesh's hull or outline.
+    #: None: the rounded box of the board and its corner radius; else the mesh's hull or
+    #: outline (which one `cfg.collider` says).
     collider: Collider | None = None
-    #: What the scene's `collider` key says (which of box, hull and outline `collider` is).
-    collider_kind: BoardCollider = BoardCollider.BOX
-    #: The file's `mesh` key as written (None: the shipped board), for saving the chain.
-    mesh: MeshConfig | None = None
-    #: The scene file's degrees for tilt, drive and the start angle, kept as written so that
-    #: reading a value back and writing it again changes no bit (None: derive from radians).
-    scene_degrees: tuple[float, float, float] | None = None
-
-    def degrees(self) -> tuple[float, float, float]:
-        """(tilt, drive, start angle) in degrees, as the scene file says them."""
-        if self.scene_degrees is not None:
-            return self.scene_degrees
-        return (
-            math.degrees(self.tilt),
-            math.degrees(self.drive),
-            math.degrees(self.initial_angle),
-        )
 
     @property
     def is_pendulum(self) -> bool:
-        return self.kind == SwingKind.PENDULUM
+        return self.cfg.kind == SwingKind.PENDULUM
 
     def board_pose(self, angle: float | None = None) -> Pose:
         """The board's centre and rotation for a given rod angle (default: current)."""
         if not self.is_pendulum:
-            return Pose(self.center[0], self.center[1], self.tilt)
+            return Pose(self.cfg.center[0], self.cfg.center[1], self.tilt)
         phi = self.angle if angle is None else angle
         return Pose(
-            self.mount[0] + self.rod_length * math.sin(phi),
-            self.mount[1] - self.rod_length * math.cos(phi),
+            self.cfg.mount[0] + self.cfg.rod_length * math.sin(phi),
+            self.cfg.mount[1] - self.cfg.rod_length * math.cos(phi),
             phi + self.tilt,
         )
 
@@ -200,7 +176,7 @@ class SwingBody:
         narrowest piece (what the tunnelling clamp and the collision slop use)."""
         if self.collider is not None:
             return self.collider.min_width
-        return self.board[1]
+        return self.cfg.board[1]
 
     @property
     def mass_arm(self) -> Vec2:
@@ -208,16 +184,16 @@ class SwingBody:
         (angle 0), m: (0, -rod_length) for the box, offset by the outline's centre of mass
         turned by the tilt."""
         if self.collider is None:
-            return (0.0, -self.rod_length)
+            return (0.0, -self.cfg.rod_length)
         cx, cy = self.collider.center
         c, s = math.cos(self.tilt), math.sin(self.tilt)
-        return (cx * c - cy * s, -self.rod_length + cx * s + cy * c)
+        return (cx * c - cy * s, -self.cfg.rod_length + cx * s + cy * c)
 
     @property
     def arm_length(self) -> float:
         """Distance (m) from the mount to the board's centre of mass."""
         if self.collider is None:
-            return self.rod_length
+            return self.cfg.rod_length
         return math.hypot(*self.mass_arm)
 
     @property
@@ -233,10 +209,10 @@ class SwingBody:
     def pivot_moment(self) -> float:
         """Moment of inertia of the board about the mount (parallel-axis theorem)."""
         if self.collider is not None:
-            return self.collider.moment + self.mass * self.arm_length**2
-        length, thickness, _ = self.board
-        centre = self.mass * (length**2 + thickness**2) / 12.0
-        return centre + self.mass * self.rod_length**2
+            return self.collider.moment + self.cfg.mass * self.arm_length**2
+        length, thickness, _ = self.cfg.board
+        centre = self.cfg.mass * (length**2 + thickness**2) / 12.0
+        return centre + self.cfg.mass * self.cfg.rod_length**2
 
 
 @dataclass

@@ -109,8 +109,8 @@ def entity_box(entity: Entity, alpha: float) -> Box | None:
         return None
     swing = entity.swing
     if swing is not None and swing.is_pendulum:
-        mx, my = swing.mount
-        half = swing.board[2] / 2
+        mx, my = swing.cfg.mount
+        half = swing.cfg.board[2] / 2
         box = union(box, ((mx, my, entity.transform.z - half), (mx, my, entity.transform.z + half)))
     return box
 
@@ -120,7 +120,7 @@ def board_rest_box(entity: Entity) -> Box:
     swing = entity.swing
     assert swing is not None
     pose = swing.board_pose(0.0)
-    return _turned_box(pose.x, pose.y, entity.transform.z, pose.angle, swing.board)
+    return _turned_box(pose.x, pose.y, entity.transform.z, pose.angle, swing.cfg.board)
 
 
 def chain_box(world: World) -> Box | None:
@@ -187,8 +187,8 @@ def support_index(world: World) -> int | None:
         c, s = math.cos(pose.angle), math.sin(pose.angle)
         dx, dy = b.x - pose.x, b.y - pose.y
         lx, ly = c * dx + s * dy, -s * dx + c * dy
-        above = ly - swing.board[1] / 2
-        over = abs(lx) <= swing.board[0] / 2 and 0.0 <= above <= ball.ball.radius + SUPPORT_GAP
+        above = ly - swing.cfg.board[1] / 2
+        over = abs(lx) <= swing.cfg.board[0] / 2 and 0.0 <= above <= ball.ball.radius + SUPPORT_GAP
         if over and above < best:
             best, choice = above, index
     return choice

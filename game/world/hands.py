@@ -10,6 +10,7 @@ puts the value back and makes the one edit.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 from game.config.schema import MAX_COORD, param_at
@@ -45,7 +46,7 @@ def _held_mass(world: World, grab: Grab) -> tuple[float, float]:
     assert s is not None
     if not s.is_pendulum:
         raise Refused(f"swing {grab.index} is a fixed board: nothing to push (Alt+drag moves it)")
-    return s.mass, s.rod_length + math.hypot(s.board[0], s.board[1]) / 2
+    return s.cfg.mass, s.cfg.rod_length + math.hypot(s.cfg.board[0], s.cfg.board[1]) / 2
 
 
 def grab(world: World, value: Any) -> str:
@@ -117,7 +118,7 @@ def preview_position(entity: Entity, point: Vec2) -> None:
     s = entity.swing
     assert s is not None
     if s.is_pendulum:
-        s.mount = point
+        s.cfg = replace(s.cfg, mount=point)
     else:
-        s.center = point
+        s.cfg = replace(s.cfg, center=point)
     entity.transform.teleport(s.board_pose())

@@ -3,12 +3,14 @@
 A path is the key path a scene file and its loader errors use ("simulation.time_scale",
 "swing[2].material.ka", "light[0].power", "scene.background", "camera.position"), or a path
 of view state that is not saved ("render.physics_debug", "clock.paused", "ui.selected").
-"lights" is the whole light list, as a tuple of `(direction, power, color)`: adding or
-removing a light changes it as one value; "swings" likewise is the whole chain, one row a
-swing: `(entity id, *its file table's values in SWING_TABLE order, mesh row, material row)`
-(plain tuples: cheap to snapshot, and JSON-able for a recording). A swing's own layout keys
-("swing[1].mount", "swing[1].tilt" in degrees, "swing[1].board", ...) are addressed one by
-one; writing one bumps `World.revision`, so the physics rebuilds the space.
+A path names a section (a config dataclass, or a plain one of view state) and a key: an edit
+of a frozen section replaces it (`dataclasses.replace`). "lights" is the whole light list,
+as a tuple of `(direction, power, color)`: adding or removing a light changes it as one
+value; "swings" likewise is the whole chain, one row a swing: `(entity id, *its file table's
+values in field order)`, a mesh or material table a tuple of its own (plain tuples: cheap to
+snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].mount",
+"swing[1].tilt" in degrees, ...) are addressed one by one; writing one bumps
+`World.revision`, so the physics rebuilds the space.
 
 `snapshot` and `diff` are how `game.world.edits.Editor` reports what an edit changed, and
 `put(world, change.path, change.old)` undoes a change.
@@ -17,8 +19,7 @@ one; writing one bumps `World.revision`, so the physics rebuilds the space.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, fields, replace
-from operator import attrgetter
+from dataclasses import dataclass, fields, is_dataclass, replace
 from typing import Any
 
 from game.config.params import table_path
@@ -29,14 +30,8 @@ from game.config.schema import (
     SwingConfig,
     section_params,
 )
-from game.world.build import board_mesh_of, swing_config, swing_entity, update_swing
-from game.world.components import (
-    DirectionalLight,
-    Entity,
-    RenderSettings,
-    SwingBody,
-    UiState,
-)
+from game.world.build import swing_config, swing_entity, update_swing
+from game.world.components import DirectionalLight, Entity, RenderSettings, SwingBody, UiState
 from game.world.world import World
 
 LightState = tuple[tuple[float, float, float], float, tuple[float, float, float]]
@@ -54,20 +49,8 @@ LIGHTS = "lights"
 SWINGS = "swings"
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
-#: Keys held in degrees in the file and in radians by `SwingBody`: (attribute, degrees slot).
-_DEGREES = {"tilt": ("tilt", 0), "drive": ("drive", 1), "angle": ("initial_angle", 2)}
-#: The keys of a "swings" row, after the entity id, in file order; then the mesh's (None for
-#: the shipped board) and the material's.
-SWING_TABLE = tuple(p.key for p in section_params("swing"))
-MESH_TABLE = tuple(f.name for f in fields(MeshConfig))
-MATERIAL_TABLE = tuple(f.name for f in fields(MaterialConfig))
-_material_row = attrgetter(*MATERIAL_TABLE)
-#: SWING_KEYS in the order of one `_swing_values` tuple: plain attributes, then degrees.
-_PLAIN_KEYS = tuple(k for k in SWING_KEYS if k not in _DEGREES)
-_DEGREE_KEYS = tuple(k for k in SWING_KEYS if k in _DEGREES)
-_plain_values = attrgetter(*_PLAIN_KEYS)
-#: Path names of swing i's layout keys, in `_swing_values` order (made as chains grow).
-_NAMES: list[tuple[str, ...]] = []
+#: A swing table's keys (its mesh and material tables aside), in field order.
+_TABLE_KEYS = tuple(p.key for p in section_params("swing"))
 
 
 @dataclass(frozen=True)
@@ -112,6 +95,8 @@ def _slot(world: World, path: str) -> tuple[Any, str | int, str]:
         return world, "ui", key
     if owner == "clock" and key == "paused":
         return world, "clock", key
+    if _SWING.fullmatch(owner) is not None and key in SWING_KEYS:
+        return _swing(world, owner), "cfg", key
     if owner.endswith(".material") and key in _MATERIAL_KEYS:
         return _entity(world, owner.removesuffix(".material")), "material", key
     match = _LIGHT.fullmatch(owner)
@@ -136,104 +121,39 @@ def _put_key(parent: Any, name: str | int, key: str, value: Any) -> None:
         setattr(parent, name, replace(section, **{key: value}))
 
 
-def _swing_key(world: World, path: str) -> tuple[Entity, str] | None:
-    """(the swing entity, its layout key) for a path like "swing[2].mount", else None."""
-    owner, _, key = path.rpartition(".")
-    match = _SWING.fullmatch(owner)
-    if match is None or key not in SWING_KEYS:
-        return None
-    index = int(match.group(1))
-    swings = world.swings
-    if index >= len(swings):
-        raise KeyError(path)
-    return swings[index], key
+def _swing(world: World, owner: str) -> SwingBody:
+    swing = _entity(world, owner).swing
+    assert swing is not None
+    return swing
 
 
-def swing_value(swing: SwingBody, key: str) -> Any:
-    """A swing's layout value in the scene file's units (degrees for angles)."""
-    if key in _DEGREES:
-        return swing.degrees()[_DEGREES[key][1]]
-    return getattr(swing, key)
-
-
-def _swing_values(swing: SwingBody) -> tuple[Any, ...]:
-    """The layout values of a swing in `_swing_names` order (file units)."""
-    tilt, drive, angle = swing.degrees()
-    return (*_plain_values(swing), angle, drive, tilt)
-
-
-if _DEGREE_KEYS != ("angle", "drive", "tilt"):  # the order _swing_values writes them in
-    raise AssertionError(_DEGREE_KEYS)
-
-
-def _swing_names(index: int) -> tuple[str, ...]:
-    while len(_NAMES) <= index:
-        i = len(_NAMES)
-        _NAMES.append(tuple(f"swing[{i}].{k}" for k in (*_PLAIN_KEYS, *_DEGREE_KEYS)))
-    return _NAMES[index]
-
-
-def _row(entity: Entity) -> tuple[Any, ...]:
-    """One "swings" row: the entity id, its table's values in SWING_TABLE order, its mesh's
-    in MESH_TABLE order (or None), and its material's in MATERIAL_TABLE order."""
-    s = entity.swing
-    assert s is not None
-    tilt, drive, angle = s.degrees()
-    mesh = board_mesh_of(entity)
-    return (
-        entity.id,
-        s.kind,
-        s.mount,
-        s.center,
-        s.rod_length,
-        angle,
-        s.damping,
-        drive,
-        s.board,
-        s.corner_radius,
-        tilt,
-        s.mass,
-        s.friction,
-        s.elasticity,
-        s.collider_kind,
-        None if mesh is None else tuple(getattr(mesh, k) for k in MESH_TABLE),
-        _material_row(entity.material),
-    )
-
-
-if SWING_TABLE[-1] != "collider" or len(SWING_TABLE) != 14:  # the order _row writes
-    raise AssertionError(SWING_TABLE)
+def _flat(value: Any) -> Any:
+    """A config dataclass as the tuple of its fields' values (nested ones likewise)."""
+    if is_dataclass(value):
+        return tuple(_flat(getattr(value, f.name)) for f in fields(value))
+    return value
 
 
 def swing_chain(world: World, swings: list[Entity] | None = None) -> tuple[tuple[Any, ...], ...]:
     """The value of "swings": one row per swing, in travel order."""
-    return tuple(_row(e) for e in (world.swings if swings is None else swings))
+    return tuple(
+        (e.id, *_flat(swing_config(e))) for e in (world.swings if swings is None else swings)
+    )
 
 
 def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
     """(entity id, file table) of every row of a "swings" value."""
-    out = []
-    for row in chain:
-        values = dict(zip(SWING_TABLE, row[1:-2], strict=True))
-        mesh = (
-            None if row[-2] is None else MeshConfig(**dict(zip(MESH_TABLE, row[-2], strict=True)))
-        )
-        material = MaterialConfig(**dict(zip(MATERIAL_TABLE, row[-1], strict=True)))
-        out.append((int(row[0]), SwingConfig(**values, mesh=mesh, material=material)))
-    return out
-
-
-def chain_rows(tables: list[tuple[int, SwingConfig]]) -> tuple[tuple[Any, ...], ...]:
-    """The "swings" value of these (entity id, file table) pairs."""
-    return tuple(
+    return [
         (
-            entity_id,
-            *(getattr(cfg, k) for k in SWING_TABLE),
-            None if cfg.mesh is None else tuple(getattr(cfg.mesh, k) for k in MESH_TABLE),
-            tuple(getattr(cfg.material, k) for k in MATERIAL_TABLE),
+            int(entity_id),
+            SwingConfig(
+                **dict(zip(_TABLE_KEYS, values, strict=True)),
+                mesh=None if mesh is None else MeshConfig(*mesh),
+                material=MaterialConfig(*material),
+            ),
         )
-        for entity_id, cfg in tables
-    )
+        for entity_id, *values, mesh, material in chain
+    ]
 
 
 def get(world: World, path: str) -> Any:
@@ -242,11 +162,6 @@ def get(world: World, path: str) -> Any:
         return tuple((lt.direction, lt.power, lt.color) for lt in world.lights)
     if path == SWINGS:
         return swing_chain(world)
-    found = _swing_key(world, path)
-    if found is not None:
-        entity, key = found
-        assert entity.swing is not None
-        return swing_value(entity.swing, key)
     parent, name, key = _slot(world, path)
     return getattr(_section(parent, name), key)
 
@@ -259,18 +174,13 @@ def put(world: World, path: str, value: Any) -> None:
     if path == SWINGS:
         _put_chain(world, value)
         return
-    found = _swing_key(world, path)
-    if found is not None:
-        entity, key = found
-        cfg = swing_config(entity)
-        update_swing(entity, _replaced(cfg, key, value))
+    parent, name, key = _slot(world, path)
+    if name == "cfg":  # a swing's layout: the body is derived again, the space rebuilt
+        entity = _entity(world, path.rpartition(".")[0])
+        update_swing(entity, replace(swing_config(entity), **{key: value}))
         world.revision += 1
         return
-    _put_key(*_slot(world, path), value)
-
-
-def _replaced(cfg: SwingConfig, key: str, value: Any) -> SwingConfig:
-    return replace(cfg, **{key: value})
+    _put_key(parent, name, key, value)
 
 
 def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
@@ -280,7 +190,7 @@ def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
     swings: list[Entity] = []
     for index, (entity_id, cfg) in enumerate(chain_tables(chain)):
         entity = by_id.get(entity_id)
-        if entity is None or entity.swing is None or entity.swing.kind != cfg.kind:
+        if entity is None or entity.swing is None or entity.swing.cfg.kind != cfg.kind:
             entity = swing_entity(entity_id, index, cfg)
         else:
             update_swing(entity, cfg)
@@ -301,6 +211,8 @@ def _holders(world: World) -> list[tuple[str, object, tuple[str, ...]]]:
     if world.ball is not None:
         out.append(("ball.material.", world.ball.material, _MATERIAL_KEYS))
     for i, swing in enumerate(world.swings):
+        assert swing.swing is not None
+        out.append((f"swing[{i}].", swing.swing.cfg, SWING_KEYS))
         out.append((f"swing[{i}].material.", swing.material, _MATERIAL_KEYS))
     if world.floor is not None:
         out.append(("floor.material.", world.floor.material, _MATERIAL_KEYS))
@@ -309,14 +221,10 @@ def _holders(world: World) -> list[tuple[str, object, tuple[str, ...]]]:
     return out
 
 
-def _swing_paths(world: World) -> list[str]:
-    return [f"swing[{i}].{key}" for i in range(len(world.swings)) for key in SWING_KEYS]
-
-
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
     out = [prefix + key for prefix, _, keys in _holders(world) for key in keys]
-    return [*out, *_swing_paths(world), LIGHTS, SWINGS]
+    return [*out, LIGHTS, SWINGS]
 
 
 def snapshot(world: World) -> dict[str, Any]:
@@ -326,13 +234,8 @@ def snapshot(world: World) -> dict[str, Any]:
         for prefix, holder, keys in _holders(world)
         for key in keys
     }
-    swings = world.swings
-    for i, entity in enumerate(swings):
-        swing = entity.swing
-        assert swing is not None
-        out.update(zip(_swing_names(i), _swing_values(swing)))  # noqa: B905 - same length
     out[LIGHTS] = get(world, LIGHTS)
-    out[SWINGS] = swing_chain(world, swings)
+    out[SWINGS] = swing_chain(world)
     return out
 
 

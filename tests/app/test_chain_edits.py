@@ -43,7 +43,7 @@ def test_a_first_swing_hangs_under_the_ball_and_catches_it(world: World, tmp_pat
     physics.advance(world, 240 * 3)
     assert world.stats.runs_finished >= 1  # it landed on the (one, last) board
     again = _reload(world, tmp_path)
-    assert len(again.swings) == 1 and again.swings[0].swing.mount == first.swing.mount
+    assert len(again.swings) == 1 and again.swings[0].swing.cfg.mount == first.swing.cfg.mount
 
 
 def test_the_chain_has_a_limit(world: World):
@@ -70,9 +70,13 @@ def test_a_swings_values_are_held_by_the_loaders_rules(world: World, tmp_path: P
     assert state.get(world, "swing[1].tilt") == hi
     # The corner radius stays at most half the board's thickness, both ways round.
     editor.perform(world, "set", Assign(("swing[1].corner_radius",), 5.0))
-    assert world.swings[1].swing.corner_radius == world.swings[1].swing.board[1] / 2
+    assert world.swings[1].swing.cfg.corner_radius == world.swings[1].swing.cfg.board[1] / 2
     editor.perform(world, "set", Assign(("swing[2].board",), (2.0, 0.001, 0.5)))
-    assert world.swings[2].swing.board == (2.0, 2 * world.swings[2].swing.corner_radius, 0.5)
+    assert world.swings[2].swing.cfg.board == (
+        2.0,
+        2 * world.swings[2].swing.cfg.corner_radius,
+        0.5,
+    )
     with pytest.raises(Refused, match="takes 3 numbers"):
         editor.perform(world, "set", Assign(("swing[2].board",), (1.0, 2.0)))
     # Degrees stay as written: reading and writing back changes no bit, the file keeps them.
@@ -83,4 +87,4 @@ def test_a_swings_values_are_held_by_the_loaders_rules(world: World, tmp_path: P
     assert replace(world_to_config(again), source=None) == replace(
         world_to_config(world), source=None
     )
-    assert again.swings[3].swing.degrees()[0] == -7.123
+    assert again.swings[3].swing.cfg.tilt == -7.123

@@ -226,7 +226,7 @@ def _swing_kind(world: World, path: str) -> str | None:
         return None
     swing = world.swings[int(path[len("swing[") : path.index("]")])].swing
     assert swing is not None
-    return swing.kind.value
+    return swing.cfg.kind.value
 
 
 def _put_limit(world: World, path: str, limit: float) -> None:

@@ -230,7 +230,7 @@ def test_a_swing_is_moved_in_the_plane_previewed_then_rebuilt(app, outcomes, ind
     w = app.world
     s = w.swings[index]
     key = "mount" if s.swing.is_pendulum else "center"
-    old = getattr(s.swing, key)
+    old = getattr(s.swing.cfg, key)
     body = app.physics._scene.swings[index].body
     origin = tuple(body.position)
     revision = w.revision
@@ -246,14 +246,14 @@ def test_a_swing_is_moved_in_the_plane_previewed_then_rebuilt(app, outcomes, ind
         old[1] + plane(app, *p)[1] - plane(app, *p0)[1],
     )
     # Drawn where the pointer took it; physics and history have seen nothing.
-    assert getattr(s.swing, key) == pytest.approx(moved, abs=1e-4)
+    assert getattr(s.swing.cfg, key) == pytest.approx(moved, abs=1e-4)
     assert s.transform.pose.x == pytest.approx(s.swing.board_pose().x)
     assert not outcomes and w.revision == revision
     assert tuple(app.physics._scene.swings[index].body.position) == origin
     release(app, p, ALT)
     (outcome,) = outcomes
     path = f"swing[{index}].{key}"
-    new = getattr(w.swings[index].swing, key)
+    new = getattr(w.swings[index].swing.cfg, key)
     assert outcome.action == "move" and outcome.changes == (Change(path, old, new),)
     assert new == tuple(round(c, 4) for c in new) and new == pytest.approx(moved, abs=1e-4)
     app.frame()  # the space is built again around the new place
@@ -266,22 +266,22 @@ def test_a_swing_is_moved_in_the_plane_previewed_then_rebuilt(app, outcomes, ind
 
 def test_a_drag_cut_short_by_losing_focus_leaves_the_scene_as_it_was(app, outcomes):
     w = app.world
-    old = w.swings[2].swing.mount
+    old = w.swings[2].swing.cfg.mount
     pose = w.swings[2].transform.at(w.clock.alpha)
     p = screen(app, pose.x, pose.y)
     press(app, p, ALT)
     for _ in range(3):
         p = drag(app, p, (10, 0), ALT)
-    assert w.swings[2].swing.mount != old
+    assert w.swings[2].swing.cfg.mount != old
     dispatch(app.window, "on_deactivate")
     release(app, p, ALT)
-    assert w.swings[2].swing.mount == old and not outcomes
+    assert w.swings[2].swing.cfg.mount == old and not outcomes
 
 
 def test_a_move_is_held_in_the_loaders_range(app):
     w = app.world
     app.editor.perform(w, "move", (2, (5000.0, -3.123456789)))
-    assert w.swings[2].swing.mount == (1000.0, -3.1235)
+    assert w.swings[2].swing.cfg.mount == (1000.0, -3.1235)
     from game.world.selection import Refused
 
     with pytest.raises(Refused):
@@ -320,10 +320,10 @@ def test_an_added_swing_keeps_the_chain_passable(app, after):
         for s in (chain[after], chain[after + 1] if after + 1 < 5 else None)
         if s and s.is_pendulum
     ]
-    assert new.rod_length == pytest.approx(
-        sum(s.rod_length for s in pendulums) / len(pendulums), abs=1e-4
+    assert new.cfg.rod_length == pytest.approx(
+        sum(s.cfg.rod_length for s in pendulums) / len(pendulums), abs=1e-4
     )
-    assert new.board == chain[after].board
+    assert new.cfg.board == chain[after].cfg.board
     # The new swing sits at the gap it split (or the last gap, at the end), and so does the
     # one after it; the rest of the chain keeps its own gaps.
     copied = gaps[after] if after < len(gaps) else gaps[-1]

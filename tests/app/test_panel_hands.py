@@ -83,20 +83,20 @@ def test_the_chain_section_adds_removes_and_edits_the_selected_swing(app: App) -
     app.frame()
     click(app, "chain:rod_length", 0.0)
     lo = PARAMS["swing.rod_length"].bounds[0]
-    assert w.swings[1].swing.rod_length == pytest.approx(lo, rel=0.05)
+    assert w.swings[1].swing.cfg.rod_length == pytest.approx(lo, rel=0.05)
     app.frame()
-    assert app.physics._scene.swings[1].params.rod_length == w.swings[1].swing.rod_length
+    assert app.physics._scene.swings[1].params.rod_length == w.swings[1].swing.cfg.rod_length
     # Linear sliders: a click a fraction along sets about that fraction of the range (within
     # 5 % of it: the slider's grab has a width), in the file's degrees.
     click(app, "chain:tilt", 0.75)  # -89..89
-    assert w.swings[1].swing.degrees()[0] == pytest.approx(44.5, abs=0.05 * 178)
+    assert w.swings[1].swing.cfg.tilt == pytest.approx(44.5, abs=0.05 * 178)
     click(app, "chain:drive", 0.5)  # 0..90
     assert math.degrees(w.swings[1].swing.drive) == pytest.approx(45.0, abs=0.05 * 90)
     # The board's three sliders: the first third is its length.
     click(app, "chain:board", 0.02)
-    length, thickness, depth = w.swings[1].swing.board
+    length, thickness, depth = w.swings[1].swing.cfg.board
     assert length < 0.01 and (thickness, depth) == (0.06, 0.4)
-    assert w.swings[1].mesh.size == w.swings[1].swing.board
+    assert w.swings[1].mesh.size == w.swings[1].swing.cfg.board
 
 
 def test_a_fixed_board_shows_only_its_own_keys(app: App) -> None:

@@ -165,7 +165,7 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
         assert seen[0] == "grab" and seen[-1] == "grab" and len(seen) >= 3
         assert w.grab is None and w.camera == before.camera
     elif action == "move":
-        assert seen == ["move"] and w.swings[2].swing.mount != before.swings[2].swing.mount
+        assert seen == ["move"] and w.swings[2].swing.cfg.mount != before.swings[2].swing.cfg.mount
         assert w.camera == before.camera and w.revision > before.revision
     elif action == "turn_light":
         az0 = light_angles(before.lights[0].direction)[0]

@@ -197,8 +197,8 @@ def test_a_pushed_swing_follows_the_spring_and_settles_where_torques_balance(wor
 
     class Model:
         pivot_moment = s.pivot_moment
-        torque_per_sin = s.mass * world.simulation.gravity * s.rod_length / s.pivot_moment
-        mount = s.mount
+        torque_per_sin = s.cfg.mass * world.simulation.gravity * s.cfg.rod_length / s.pivot_moment
+        mount = s.cfg.mount
 
     phi, omega = 0.0, 0.0
     for _ in range(4):
@@ -216,7 +216,7 @@ def test_a_pushed_swing_follows_the_spring_and_settles_where_torques_balance(wor
     p = (math.sin(phi), 3.0 - math.cos(phi))
     r = (p[0], p[1] - 3.0)
     spring = k * (r[0] * (target[1] - p[1]) - r[1] * (target[0] - p[0]))
-    gravity = s.mass * world.simulation.gravity * s.rod_length * math.sin(phi)
+    gravity = s.cfg.mass * world.simulation.gravity * s.cfg.rod_length * math.sin(phi)
     assert spring == pytest.approx(gravity, rel=1e-6)
     assert 0.25 < phi < math.atan2(0.3, 0.9) + 1e-9  # toward the pointer, short of it
     assert world.swings[0].swing.omega == pytest.approx(0.0, abs=1e-8)

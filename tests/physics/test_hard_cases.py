@@ -53,7 +53,7 @@ def assert_sane(world, physics: PhysicsSystem) -> None:
         assert math.isfinite(s.angle) and math.isfinite(s.omega) and abs(s.omega) < 50.0
     for entity, model in zip(world.swings, physics._scene.swings, strict=True):
         if entity.swing.is_pendulum:  # still pinned at its mount
-            assert math.dist(model.body.position, entity.swing.mount) < 1e-6
+            assert math.dist(model.body.position, entity.swing.cfg.mount) < 1e-6
 
 
 @pytest.mark.parametrize(

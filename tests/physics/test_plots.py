@@ -151,7 +151,7 @@ def test_the_measured_period_of_a_free_swing_is_the_exact_one(angle, world_from)
     found = amplitude(times, angles, measured)
     assert found == pytest.approx(math.radians(angle), rel=5e-5)
     g = world.simulation.gravity
-    exact = exact_period(s.pivot_moment, s.mass * g * s.rod_length, found)
+    exact = exact_period(s.pivot_moment, s.cfg.mass * g * s.cfg.rod_length, found)
     assert exact == pytest.approx(agm_period(s, g, found), rel=1e-13)  # scipy's K = the AGM's
     assert measured == pytest.approx(exact, rel=2e-5)
     assert SAMPLE_HZ * (times[-1] - times[0]) == pytest.approx(3600, abs=1)

@@ -112,7 +112,7 @@ def test_a_ball_rests_on_the_drawn_top_of_a_fixed_mesh_board(tmp_path, name) -> 
     top = top_at(_edges(v, f, 0.0, 1.0, 0.0), 0.0)
     world = _world(tmp_path, name, 'kind = "fixed"\ncenter = [0.0, 1.0]', top + R + 0.02)
     swing = world.swings[0].swing
-    assert swing is not None and swing.collider_kind is BoardCollider.HULL
+    assert swing is not None and swing.cfg.collider is BoardCollider.HULL
     assert world.swings[0].mesh.size == (LENGTH, 0.06, 0.4)
     PhysicsSystem(world).advance(world, 240 * 2)
     ball = world.ball

@@ -49,7 +49,9 @@ def peaks(angles: list[float]) -> list[float]:
 def test_agm_elliptic_period_matches_known_values(swing_world):
     assert agm(1.0, math.sqrt(2) / 2) == pytest.approx(0.8472130847939790, rel=1e-15)
     swing = swing_world(1e-6).swings[0].swing
-    small = 2 * math.pi * math.sqrt(swing.pivot_moment / (swing.mass * G * swing.rod_length))
+    small = (
+        2 * math.pi * math.sqrt(swing.pivot_moment / (swing.cfg.mass * G * swing.cfg.rod_length))
+    )
     assert exact_period(swing, G, 1e-6) == pytest.approx(small, rel=1e-12)
     # Series T/T0 = 1 + k^2/4 + 9 k^4/64 + ... with k = sin(amplitude / 2), at 20 deg.
     k2 = math.sin(math.radians(10)) ** 2
@@ -85,13 +87,13 @@ def test_board_stays_pinned_at_its_mount(swing_world):
     physics = PhysicsSystem(world)
     physics.advance(world, 2400)
     body = physics._scene.swings[0].body
-    assert math.dist(body.position, world.swings[0].swing.mount) < 1e-9
+    assert math.dist(body.position, world.swings[0].swing.cfg.mount) < 1e-9
     swing = world.swings[0].swing
     pose = world.swings[0].transform.pose
     assert (pose.x, pose.y, pose.angle) == pytest.approx(
         (
-            swing.rod_length * math.sin(swing.angle),
-            3.0 - swing.rod_length * math.cos(swing.angle),
+            swing.cfg.rod_length * math.sin(swing.angle),
+            3.0 - swing.cfg.rod_length * math.cos(swing.angle),
             swing.angle + swing.tilt,
         )
     )

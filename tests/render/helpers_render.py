@@ -17,6 +17,8 @@ from game.config.schema import (
     SceneConfig,
     SimulationConfig,
     SkyMode,
+    SwingConfig,
+    SwingKind,
     ToneMap,
 )
 from game.config.schema import MaterialConfig as Material
@@ -86,16 +88,7 @@ def board_entity(
     tilt: float = 0.0,
     mat: Material | None = None,
 ) -> Entity:
-    body = SwingBody(
-        kind="fixed",
-        board=board,
-        corner_radius=0.01,
-        tilt=tilt,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        center=center,
-    )
+    body = SwingBody(SwingConfig(kind=SwingKind.FIXED, board=board, center=center), tilt=tilt)
     pose = body.board_pose()
     return Entity(
         eid,
@@ -118,19 +111,8 @@ def pendulum_entity(
     mat: Material | None = None,
 ) -> Entity:
     """A swing hanging from `mount` (its rods and mount block are drawn with it)."""
-    body = SwingBody(
-        kind="pendulum",
-        board=board,
-        corner_radius=0.01,
-        tilt=tilt,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        mount=mount,
-        rod_length=rod_length,
-        angle=angle,
-        initial_angle=angle,
-    )
+    cfg = SwingConfig(kind=SwingKind.PENDULUM, board=board, mount=mount, rod_length=rod_length)
+    body = SwingBody(cfg, tilt=tilt, angle=angle, initial_angle=angle)
     pose = body.board_pose()
     return Entity(
         eid,

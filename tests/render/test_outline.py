@@ -10,7 +10,7 @@ import pytest
 from helpers_render import free_target, make_world, material
 
 from game.assets import BOARD_MESH
-from game.config.schema import Antialias, SkyMode
+from game.config.schema import Antialias, SkyMode, SwingConfig, SwingKind
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
@@ -33,16 +33,10 @@ DISTANCE = 60.0
 
 
 def _board(board, corner_radius: float, tilt: float) -> Entity:
-    body = SwingBody(
-        kind="fixed",
-        board=board,
-        corner_radius=corner_radius,
-        tilt=tilt,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        center=(0.3, 1.1),
+    cfg = SwingConfig(
+        kind=SwingKind.FIXED, board=board, corner_radius=corner_radius, center=(0.3, 1.1)
     )
+    body = SwingBody(cfg, tilt=tilt)
     pose = body.board_pose()
     return Entity(
         1,

@@ -248,7 +248,7 @@ def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map
     view_proj = perspective(cam.fov_y, size[0] / size[1], NEAR, FAR) @ look_at(
         cam.position, cam.target, cam.up
     )
-    pose, (length, thick, deep) = swing.transform.pose, swing.swing.board
+    pose, (length, thick, deep) = swing.transform.pose, swing.swing.cfg.board
     normal = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
     along = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
     centre = np.array([pose.x, pose.y, 0.0]) + normal * thick / 2

@@ -44,7 +44,7 @@ def test_energy_drift_of_a_free_swing_is_symplectic_eulers_wobble(
     s = build_world(scene).swings[0].swing
     assert s is not None
     g, a = 9.81, math.radians(release)
-    weight = s.mass * g * s.arm_length
+    weight = s.cfg.mass * g * s.arm_length
     phis = [a * k / 20000 for k in range(20001)]
     top = max(
         abs(math.sin(p))

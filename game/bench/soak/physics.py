@@ -183,7 +183,7 @@ class Watcher:
         for entity in self.world.swings:
             s = entity.swing
             if s is not None and s.is_pendulum:
-                total += s.mass * g * (s.mount[1] - s.rod_length)
+                total += s.cfg.mass * g * (s.cfg.mount[1] - s.cfg.rod_length)
         return total
 
     def energy(self) -> float:

@@ -54,11 +54,11 @@ class ChainSection:
             return
         s = swings[index].swing
         assert s is not None
-        where = s.mount if s.is_pendulum else s.center
+        where = s.cfg.mount if s.is_pendulum else s.cfg.center
         kind = "pendulum, mount" if s.is_pendulum else "fixed board, centre"
         imgui.text(f"swing {index}: {kind} ({where[0]:.3f}, {where[1]:.3f})")
         for p in SLIDERS:
-            if p.only is None or p.only == s.kind.value:
+            if p.only is None or p.only == s.cfg.kind.value:
                 panel._widget(world, p, [f"swing[{index}].{p.key}"], f"chain:{p.key}")
         self._board(panel, world, index)
 
@@ -68,7 +68,7 @@ class ChainSection:
         assert s is not None
         lo, hi = BOARD.bounds
         changed, value = imgui.slider_float3(
-            BOARD.name, list(s.board), lo, hi, BOARD.fmt, imgui.SliderFlags_.logarithmic
+            BOARD.name, list(s.cfg.board), lo, hi, BOARD.fmt, imgui.SliderFlags_.logarithmic
         )
         panel._item_width = imgui.calc_item_width()
         panel._rect("chain:board", frame_only=True)

@@ -56,7 +56,7 @@ def period_text(world: World) -> str:
         return f"swing {sel.index}: fewer than two upward zero crossings in the window"
     amplitude = plots.amplitude(times, angles, measured)
     gravity = world.simulation.gravity
-    exact = plots.exact_period(s.pivot_moment, s.mass * gravity * s.rod_length, amplitude)
+    exact = plots.exact_period(s.pivot_moment, s.cfg.mass * gravity * s.cfg.rod_length, amplitude)
     exact_text = "-" if exact is None else f"{exact:.4f} s"
     return (
         f"swing {sel.index} period {measured:.4f} s, exact {exact_text} "

@@ -18,7 +18,7 @@ from enum import Enum
 from typing import Any
 
 from game.world import view as camera
-from game.world.components import Entity, EntityKind, Pose, Vec3
+from game.world.components import Entity, EntityKind, Pose, SwingBody, Vec3
 from game.world.edits import aimed_direction
 from game.world.grab import Grab, Held, max_force_for
 from game.world.handles import handle_points
@@ -90,7 +90,7 @@ class SceneDrag:
         elif entity.kind is EntityKind.SWING and entity.swing is not None:
             s = entity.swing
             index = next(i for i, e in enumerate(world.swings) if e is entity)
-            held, origin = Held.SWING, s.mount
+            held, origin = Held.SWING, s.cfg.mount
             turn = pose.angle - s.tilt if s.is_pendulum else 0.0
         else:
             return None
@@ -99,7 +99,8 @@ class SceneDrag:
         anchor = (c * dx - s_ * dy, s_ * dx + c * dy)
         body = entity.ball if entity.ball is not None else entity.swing
         assert body is not None
-        force = max_force_for(body.mass, world.simulation.gravity)
+        mass = body.cfg.mass if isinstance(body, SwingBody) else body.mass
+        force = max_force_for(mass, world.simulation.gravity)
         grab = Grab(held, index, anchor, point, max_force=force)
         if not perform(world, "grab", grab):
             return None
@@ -113,7 +114,7 @@ class SceneDrag:
             return None
         s = entity.swing
         index = next(i for i, e in enumerate(world.swings) if e is entity)
-        original = s.mount if s.is_pendulum else s.center
+        original = s.cfg.mount if s.is_pendulum else s.cfg.center
         return SceneDrag(
             DragKind.MOVE,
             index,

@@ -22,7 +22,7 @@ def crosses_board(
     the middle of the board's thickness: a tunnelling event.
     """
     pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
-    return crosses_line(pose.x, pose.y, pose.angle, swing.board[0], x0, y0, x1, y1)
+    return crosses_line(pose.x, pose.y, pose.angle, swing.cfg.board[0], x0, y0, x1, y1)
 
 
 def crosses_line(

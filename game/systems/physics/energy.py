@@ -43,13 +43,13 @@ def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float
     kinetic = 0.5 * s.pivot_moment * omega * omega
     if s.collider is not None:
         angle += s.arm_phase
-    return kinetic + s.mass * g * s.arm_length * (1.0 - math.cos(angle))
+    return kinetic + s.cfg.mass * g * s.arm_length * (1.0 - math.cos(angle))
 
 
 def one_swing_energy(s: SwingBody, g: float, angle: float, omega: float) -> float:
     """A pendulum's energy with potential measured from y = 0, as in the total (J)."""
-    lowest_y = s.mount[1] - s.arm_length
-    return pendulum_energy(s, g, angle, omega) + s.mass * g * lowest_y
+    lowest_y = s.cfg.mount[1] - s.arm_length
+    return pendulum_energy(s, g, angle, omega) + s.cfg.mass * g * lowest_y
 
 
 def swing_energy(world: World) -> float:

@@ -48,14 +48,14 @@ def chain_bounds(world: World) -> ChainBounds:
     for entity in world.swings:
         s = entity.swing
         assert s is not None
-        half = s.board[0] / 2
+        half = s.cfg.board[0] / 2
         if s.is_pendulum:
-            reach = s.rod_length + half
-            xs += [s.mount[0] - reach, s.mount[0] + reach]
-            ys += [s.mount[1] - reach, s.mount[1]]
+            reach = s.cfg.rod_length + half
+            xs += [s.cfg.mount[0] - reach, s.cfg.mount[0] + reach]
+            ys += [s.cfg.mount[1] - reach, s.cfg.mount[1]]
         else:
-            xs += [s.center[0] - half, s.center[0] + half]
-            ys += [s.center[1] - half, s.center[1] + half]
+            xs += [s.cfg.center[0] - half, s.cfg.center[0] + half]
+            ys += [s.cfg.center[1] - half, s.cfg.center[1] + half]
     ball = world.ball
     radius = 0.0
     if ball is not None and ball.ball is not None:

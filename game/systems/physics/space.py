@@ -62,7 +62,7 @@ def solver_iterations(world: World) -> int:
     """The configured iterations, raised for a ball much heavier than the lightest board."""
     iterations = world.simulation.iterations
     ball = world.ball
-    masses = [e.swing.mass for e in world.swings if e.swing is not None]
+    masses = [e.swing.cfg.mass for e in world.swings if e.swing is not None]
     if ball is not None and ball.ball is not None and masses:
         ratio = ball.ball.mass / min(masses)
         iterations = max(iterations, math.ceil(ratio / MASS_RATIO_PER_ITERATION))
@@ -135,10 +135,10 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
         s = entity.swing
         if s is None or not s.is_pendulum or s.collider is not None:
             continue
-        length, thickness, _ = s.board
+        length, thickness, _ = s.cfg.board
         faces[model.shape] = Face(
             tilt=s.tilt,
-            centre=(0.0, -s.rod_length),
+            centre=(0.0, -s.cfg.rod_length),
             half_thickness=thickness / 2,
             flat=length / 2 - model.shape.radius,
             friction=model.shape.friction * _ball_friction(world),

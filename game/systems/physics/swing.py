@@ -129,8 +129,10 @@ def _board_shapes(
     """The rounded box, or the outline's pieces, placed at `center` turned by `rotation`
     in the body's coordinates."""
     if swing.collider is None:
-        length, thickness, _ = swing.board
-        vertices, radius = board_vertices(length, thickness, swing.corner_radius, center, rotation)
+        length, thickness, _ = swing.cfg.board
+        vertices, radius = board_vertices(
+            length, thickness, swing.cfg.corner_radius, center, rotation
+        )
         shapes = [pymunk.Poly(body, vertices, radius=radius)]
     else:
         c, s = math.cos(rotation), math.sin(rotation)
@@ -141,8 +143,8 @@ def _board_shapes(
             for p in swing.collider.pieces
         ]
     for shape in shapes:
-        shape.friction = swing.friction
-        shape.elasticity = swing.elasticity
+        shape.friction = swing.cfg.friction
+        shape.elasticity = swing.cfg.elasticity
     return shapes
 
 
@@ -154,24 +156,24 @@ def build_swing(swing: SwingBody, static_body: pymunk.Body) -> SwingModel:
     """
     if not swing.is_pendulum:
         body = pymunk.Body(body_type=pymunk.Body.STATIC)
-        body.position = swing.center
+        body.position = swing.cfg.center
         body.angle = swing.tilt
         return SwingModel(body, _board_shapes(body, swing, (0.0, 0.0), 0.0), None, None)
     params = SwingParams(
-        mass=swing.mass,
+        mass=swing.cfg.mass,
         rod_length=swing.arm_length,
         pivot_moment=swing.pivot_moment,
-        damping=swing.damping,
+        damping=swing.cfg.damping,
         drive=swing.drive,
         phase=swing.arm_phase,
     )
-    body = pymunk.Body(swing.mass * PIN_MASS_FACTOR, swing.pivot_moment)
-    body.position = swing.mount
+    body = pymunk.Body(swing.cfg.mass * PIN_MASS_FACTOR, swing.pivot_moment)
+    body.position = swing.cfg.mount
     body.angle = swing.angle
     body.angular_velocity = swing.omega
     body.velocity_func = make_velocity_func(params)
-    shapes = _board_shapes(body, swing, (0.0, -swing.rod_length), swing.tilt)
-    joint = pymunk.PivotJoint(static_body, body, swing.mount)
+    shapes = _board_shapes(body, swing, (0.0, -swing.cfg.rod_length), swing.tilt)
+    joint = pymunk.PivotJoint(static_body, body, swing.cfg.mount)
     joint.collide_bodies = False
     return SwingModel(body, shapes, params, joint)
 
@@ -193,4 +195,8 @@ def exact_period(swing: SwingBody, gravity: float, amplitude: float) -> float:
     """
     k = math.sin(abs(amplitude) / 2)
     big_k = math.pi / (2 * agm(1.0, math.sqrt(1.0 - k * k)))
-    return 4 * big_k * math.sqrt(swing.pivot_moment / (swing.mass * gravity * swing.rod_length))
+    return (
+        4
+        * big_k
+        * math.sqrt(swing.pivot_moment / (swing.cfg.mass * gravity * swing.cfg.rod_length))
+    )

@@ -14,7 +14,7 @@ from dataclasses import dataclass, replace
 
 import pymunk
 
-from game.config.schema import PARAMS
+from game.config.schema import PARAMS, SWING_MATERIAL, BoardCollider, SimulationConfig
 from game.systems.physics.ball import pass_through_speed
 from game.systems.physics.energy import total_energy
 from game.systems.physics.grab import pull_ball, push_swing
@@ -34,6 +34,7 @@ from game.world.components import Pose
 from game.world.grab import Held
 from game.world.world import World
 
+BOX = BoardCollider.BOX
 #: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
 BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
@@ -50,58 +51,23 @@ class StepReport:
     wall_seconds: float = 0.0
 
 
-@dataclass(frozen=True)
-class _Settings:
-    """The simulation settings the space was configured with (to notice live changes)."""
-
-    step_hz: float
-    iterations: int
-    gravity: float
-    speed_safety: float
-    stall_speed: float
-    stall_seconds: float
-
-
 def physical_signature(world: World) -> tuple[object, ...]:
-    """Everything about the entities that shapes the space (not materials or meshes)."""
+    """Everything about the entities that shapes the space: each body less its motion, a
+    swing's table less what only draws it (material, mesh) or starts it (start angle), its
+    collider key standing for the collider made by it."""
     parts: list[tuple[object, ...]] = []
     for e in world.entities:
         if e.ball is not None:
-            b = e.ball
-            parts.append(
-                (
-                    e.id,
-                    "ball",
-                    b.radius,
-                    b.mass,
-                    b.friction,
-                    b.elasticity,
-                    b.spawn_position,
-                    b.spawn_velocity,
-                    b.collider,
-                )
-            )
+            parts.append((e.id, replace(e.ball, velocity=(0.0, 0.0), omega=0.0)))
         if e.swing is not None:
-            s = e.swing
-            parts.append(
-                (
-                    e.id,
-                    s.kind,
-                    s.board,
-                    s.corner_radius,
-                    s.tilt,
-                    s.mass,
-                    s.friction,
-                    s.elasticity,
-                    s.mount,
-                    s.rod_length,
-                    s.damping,
-                    s.drive,
-                    s.center,
-                    s.collider,
-                )
-            )
+            cfg = replace(e.swing.cfg, angle=0.0, mesh=None, material=SWING_MATERIAL, collider=BOX)
+            parts.append((e.id, cfg, e.swing.collider))
     return tuple(parts)
+
+
+def _settings(world: World) -> SimulationConfig:
+    """The simulation settings the space is configured by (those read live left out)."""
+    return replace(world.simulation, max_substeps=1, time_scale=1.0, ball_speed=1.0)
 
 
 def _clamp(value: float, bounds: tuple[float, float]) -> float:
@@ -223,7 +189,7 @@ class PhysicsSystem:
         self._scene: PhysicsScene = build_space(world)
         self._revision = world.revision
         self._signature = physical_signature(world)
-        self._settings = self._read_settings(world)
+        self._settings = _settings(world)
         self._derive_limits(world)
         self._index_of: dict[pymunk.Shape, int] = {
             shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
@@ -262,13 +228,6 @@ class PhysicsSystem:
             self._clamp_ball()
             self._write_world(world, snapshot=None)
 
-    @staticmethod
-    def _read_settings(world: World) -> _Settings:
-        s = world.simulation
-        return _Settings(
-            s.step_hz, s.iterations, s.gravity, s.speed_safety, s.stall_speed, s.stall_seconds
-        )
-
     def _derive_limits(self, world: World) -> None:
         """The step and the ball's speed cap from the simulation settings."""
         s = world.simulation
@@ -287,7 +246,7 @@ class PhysicsSystem:
             self._revision = world.revision
             if physical_signature(world) != self._signature:
                 self._rebuild(world)
-        settings = self._read_settings(world)
+        settings = _settings(world)
         if settings != self._settings:
             self._settings = settings
             configure_space(self._scene, world)

@@ -117,9 +117,11 @@ def overlay_lines(world: World) -> np.ndarray:
                 )
             )
         elif e.kind is EntityKind.SWING and e.swing is not None:
-            length, thickness, _ = e.swing.board
+            length, thickness, _ = e.swing.cfg.board
             loop(
-                rounded_rect(length, thickness, e.swing.corner_radius, pose.x, pose.y, pose.angle),
+                rounded_rect(
+                    length, thickness, e.swing.cfg.corner_radius, pose.x, pose.y, pose.angle
+                ),
                 0.0,
                 BOARD_COLOR,
             )

@@ -117,7 +117,7 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
                 caster=True,
                 entity_id=entity.id,
                 placement=entity.mesh.placement,
-                rounding=float(entity.swing.corner_radius) if entity.swing and board else None,
+                rounding=float(entity.swing.cfg.corner_radius) if entity.swing and board else None,
             )
         )
         if entity.swing is not None and entity.swing.is_pendulum:
@@ -129,8 +129,8 @@ def _hardware(entity: Entity, x: float, y: float, angle: float, z: float) -> lis
     """Two rods and the mount block of a pendulum swing."""
     swing = entity.swing
     assert swing is not None
-    _, thickness, depth = swing.board
-    mx, my = swing.mount
+    _, thickness, depth = swing.cfg.board
+    mx, my = swing.cfg.mount
     # Where the rods meet the board: its top face above the centre.
     ax = x - math.sin(angle) * thickness / 2
     ay = y + math.cos(angle) * thickness / 2
