@@ -20,7 +20,7 @@ import math
 import os
 import statistics
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -91,11 +91,10 @@ class Result:
 
 def set_auto_scale(world: World, on: bool, target_fps: float = TARGET_FPS) -> None:
     """Turn the render scale's automatic mode on (holding `target_fps`) or off (scale 1.0)."""
-    rs = world.render
-    rs.auto_scale = ScaleMode.ON if on else ScaleMode.OFF
-    rs.target_fps = target_fps
+    auto = ScaleMode.ON if on else ScaleMode.OFF
+    world.render = replace(world.render, auto_scale=auto, target_fps=target_fps)
     if not on:
-        rs.render_scale = 1.0
+        world.render = replace(world.render, render_scale=1.0)
 
 
 def configs(quick: bool) -> list[Config]:

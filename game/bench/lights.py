@@ -16,7 +16,7 @@ import os
 import statistics
 import time
 from collections.abc import Callable, Hashable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
 from typing import Any, TypeVar
@@ -227,14 +227,12 @@ def run(args: argparse.Namespace) -> int:
             poses.apply(world, frame)
             frame += 1
             world.lights = light_sets[n]
-            saved = {key: getattr(world.render, key) for key in settings}
-            for key, value in settings.items():
-                setattr(world.render, key, value)
+            saved = world.render
+            world.render = replace(saved, **settings)
             try:
                 return renderer.update(world, fbo, vp)
             finally:
-                for key, value in saved.items():
-                    setattr(world.render, key, value)
+                world.render = saved
 
         return go
 

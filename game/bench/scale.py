@@ -21,7 +21,7 @@ import os
 import statistics
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import moderngl
@@ -73,8 +73,10 @@ class Case:
         return NATIVE if self.upscale is None else self.upscale.value
 
     def apply(self, world: World) -> None:
-        world.render.render_scale, world.render.auto_scale = self.scale, ScaleMode.OFF
-        world.render.upscale = self.upscale or Upscale.BILINEAR
+        upscale = self.upscale or Upscale.BILINEAR
+        world.render = replace(
+            world.render, render_scale=self.scale, auto_scale=ScaleMode.OFF, upscale=upscale
+        )
 
 
 def cases(scales: tuple[float, ...]) -> list[Case]:

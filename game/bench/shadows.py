@@ -163,7 +163,7 @@ def run(args: argparse.Namespace) -> int:
         def go() -> None:
             poses.apply(world, frame_of[c])
             frame_of[c] += 1
-            world.render.shadow_map_size, world.render.pcf = c.size, c.pcf
+            world.render = replace(world.render, shadow_map_size=c.size, pcf=c.pcf)
             renderers[c].update(world, fbo, vp)
 
         return go
@@ -236,11 +236,11 @@ class ErrorProbe:
         # transform reduced to the sRGB encode (no exposure, tone map or antialiasing), so
         # each pixel's colour gives back its visibility through the Phong formula.
         rs = w.render
-        keys = ("shading", "shadow_map_size", "pcf", "exposure", "tone_map", "antialias")
-        saved = {k: getattr(rs, k) for k in keys}
         lights, textures = w.lights, [e.material.texture for e in w.entities]
-        rs.shading, rs.shadow_map_size, rs.pcf = ShadingMode.FLAT, setting.size, setting.pcf
-        rs.exposure, rs.tone_map, rs.antialias = 0.0, ToneMap.NONE, Antialias.OFF
+        w.render = replace(
+            rs, shading=ShadingMode.FLAT, shadow_map_size=setting.size, pcf=setting.pcf
+        )
+        w.render = replace(w.render, exposure=0.0, tone_map=ToneMap.NONE, antialias=Antialias.OFF)
         w.lights = [self.light]
         for e in w.entities:
             e.material = replace(e.material, texture=None)
@@ -249,8 +249,7 @@ class ErrorProbe:
             img = read_pixels(self.fbo, (0, 0, *SIZE)).astype(np.float64)
             depth = read_depth(self.fbo, (0, 0, *SIZE))
         finally:
-            for k, v in saved.items():
-                setattr(rs, k, v)
+            w.render = rs
             w.lights = lights
             for e, t in zip(w.entities, textures, strict=True):
                 e.material = replace(e.material, texture=t)

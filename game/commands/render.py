@@ -14,6 +14,7 @@ import re
 import sys
 import time
 from collections.abc import Iterable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -152,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
     _check(args)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))
-    world.render.render_scale, world.render.auto_scale = args.scale, ScaleMode.OFF
+    world.render = replace(world.render, render_scale=args.scale, auto_scale=ScaleMode.OFF)
     director = Director(world, size[0] / size[1])
     from game.systems.render import RenderSystem, create_headless, read_pixels
 

@@ -3,25 +3,20 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import fields, replace
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
-    Antialias,
     BallConfig,
     CameraConfig,
     FloorConfig,
     LightConfig,
     RenderConfig,
-    ScaleMode,
     SceneConfig,
     SceneSettings,
-    ShadingMode,
-    SkyMode,
     SwingConfig,
     SwingKind,
-    ToneMap,
-    Upscale,
 )
 from game.world.components import (
     BallBody,
@@ -37,6 +32,11 @@ from game.world.components import (
 )
 from game.world.meshes import ball_collider, board_collider, mesh_ref
 from game.world.world import World
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar("T", bound="DataclassInstance")
 
 FLOOR_THICKNESS = 0.04
 
@@ -128,6 +128,15 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     )
 
 
+def _values(table: DataclassInstance) -> dict[str, Any]:
+    return {f.name: getattr(table, f.name) for f in fields(table)}
+
+
+def _part(cls: type[T], merged: DataclassInstance) -> T:
+    """The table `cls` of a merged one (`RenderSettings`: the [render] and [scene] tables)."""
+    return cls(**{f.name: getattr(merged, f.name) for f in fields(cls)})
+
+
 def chain_center_x(cfg: SceneConfig) -> float:
     """The x the floor is centred on: the middle of the swings' (and ball's) extent."""
     xs = [s.mount[0] if s.kind == SwingKind.PENDULUM else s.center[0] for s in cfg.swings]
@@ -145,33 +154,13 @@ def build_world(cfg: SceneConfig) -> World:
         entities.append(swing_entity(len(entities) + 1, index, swing))
     if cfg.ball is not None:
         entities.append(ball_entity(len(entities) + 1, cfg.ball))
-    r = cfg.render
     return World(
         entities=entities,
         lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
         camera=Camera(
             cfg.camera.position, cfg.camera.target, cfg.camera.fov_y, follow=cfg.camera.follow
         ),
-        render=RenderSettings(
-            shading=ShadingMode(r.shading),
-            shadows=r.shadows,
-            shadow_map_size=r.shadow_map_size,
-            pcf=r.pcf,
-            render_scale=r.render_scale,
-            auto_scale=ScaleMode(r.auto_scale),
-            target_fps=r.target_fps,
-            gizmos=r.gizmos,
-            background=cfg.scene.background,
-            ambient=cfg.scene.ambient,
-            horizon=cfg.scene.horizon,
-            ground=cfg.scene.ground,
-            exposure=r.exposure,
-            tone_map=ToneMap(r.tone_map),
-            antialias=Antialias(r.antialias),
-            sky=SkyMode(r.sky),
-            min_scale=r.min_scale,
-            upscale=Upscale(r.upscale),
-        ),
+        render=RenderSettings(**_values(cfg.render), **_values(cfg.scene)),
         simulation=cfg.simulation,
         config=cfg,
     )
@@ -209,7 +198,6 @@ def world_to_config(world: World) -> SceneConfig:
     floor_e = world.floor
     if cfg.floor is not None and floor_e is not None:
         floor = replace(cfg.floor, material=floor_e.material)
-    r = world.render
     return SceneConfig(
         source=cfg.source,
         simulation=world.simulation,
@@ -218,23 +206,6 @@ def world_to_config(world: World) -> SceneConfig:
         lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
         camera=_camera_config(world),
         floor=floor,
-        scene=SceneSettings(
-            background=r.background, ambient=r.ambient, horizon=r.horizon, ground=r.ground
-        ),
-        render=RenderConfig(
-            shading=r.shading,
-            shadows=r.shadows,
-            shadow_map_size=r.shadow_map_size,
-            pcf=r.pcf,
-            render_scale=r.render_scale,
-            auto_scale=r.auto_scale,
-            min_scale=r.min_scale,
-            target_fps=r.target_fps,
-            gizmos=r.gizmos,
-            exposure=r.exposure,
-            tone_map=r.tone_map,
-            antialias=r.antialias,
-            sky=r.sky,
-            upscale=r.upscale,
-        ),
+        scene=_part(SceneSettings, world.render),
+        render=_part(RenderConfig, world.render),
     )

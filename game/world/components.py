@@ -11,17 +11,7 @@ from enum import Enum
 from pathlib import Path
 
 from game.assets.placement import Placement
-from game.config.schema import (
-    Antialias,
-    MaterialConfig,
-    ScaleMode,
-    ShadingMode,
-    SkyMode,
-    SwingConfig,
-    SwingKind,
-    ToneMap,
-    Upscale,
-)
+from game.config.schema import MaterialConfig, RenderConfig, SceneSettings, SwingConfig, SwingKind
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -249,26 +239,11 @@ class Camera:
     follow: bool = False
 
 
-@dataclass
-class RenderSettings:
-    shading: ShadingMode
-    shadows: bool
-    shadow_map_size: int
-    pcf: int
-    render_scale: float
-    auto_scale: ScaleMode
-    target_fps: float
-    gizmos: bool
-    background: Color
-    ambient: float
-    horizon: Color
-    ground: Color
-    exposure: float
-    tone_map: ToneMap
-    antialias: Antialias
-    sky: SkyMode
-    min_scale: float = 0.5
-    upscale: Upscale = Upscale.AUTO
+@dataclass(frozen=True)
+class RenderSettings(SceneSettings, RenderConfig):
+    """What the renderer draws by: the scene file's [render] and [scene] tables as edited
+    (an edit replaces the whole), and two debug views that are not saved."""
+
     shadow_debug: bool = False
     physics_debug: bool = False
 

@@ -193,7 +193,7 @@ def test_a_swing_is_pushed_by_its_board_and_a_fixed_board_is_not(app, outcomes):
 # -- drags with a preview ---------------------------------------------------------------------
 def test_a_light_is_aimed_by_its_arrow_with_one_edit_on_release(app, outcomes):
     w = app.world
-    w.render.gizmos = True
+    w.render = replace(w.render, gizmos=True)
     app.frame()
     saved = _saved(w)
     old = w.lights[0].direction

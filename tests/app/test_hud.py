@@ -54,7 +54,7 @@ def _busy(app: App, lights: int = 16, messages: int = 5) -> None:
     editor = Editor()
     while len(w.lights) < lights:
         editor.perform(w, "light_add")
-    w.render.gizmos = True
+    w.render = replace(w.render, gizmos=True)
     for i in range(messages):
         app.input.say(w, LONG_MESSAGE if i == 0 else f"message {i}")
     for message in w.ui.messages:  # shown for the whole test, however slow the machine
@@ -188,7 +188,7 @@ def test_text_contrast_on_any_background(app: App, background) -> None:
     lit to white where they face a light): every block's text stays at 4.5:1 or more."""
     _busy(app, lights=16, messages=3)
     w = app.world
-    w.render.background = background
+    w.render = replace(w.render, background=background)
     for e in w.entities:
         e.material = replace(e.material, color=background)
     w.ui.hud = HudMode.LONG

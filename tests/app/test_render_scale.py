@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -54,9 +55,9 @@ def _pictures(tmp_path, monkeypatch, *, gizmos, panel, help_, hud=HudMode.LONG):
     with app_on(path, tmp_path, size=(800, 450)) as app:
         world = app.world
         world.ui.hud, world.ui.show_help, world.ui.show_panel = hud, help_, panel
-        world.render.gizmos = gizmos
+        world.render = replace(world.render, gizmos=gizmos)
         for scale in (1.0, 0.5):
-            world.render.render_scale = scale
+            world.render = replace(world.render, render_scale=scale)
             for _ in range(3):
                 app.frame()
             assert app.times.scale == scale

@@ -4,6 +4,8 @@ at the end of every 100-frame cycle (each cycle returns the scene to the same sh
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pyglet
 import pytest
 
@@ -67,8 +69,8 @@ def test_600_scripted_frames(tmp_path) -> None:
     # A fixed reduced scale: the scaled target and the upscale pass are in every frame from
     # the first, where the automatic scale would make them the first time the machine's
     # frame time happens to ask for them (a count that moves with the load, not a leak).
-    world.render.auto_scale = ScaleMode.OFF
-    world.render.render_scale = 0.75
+    world.render = replace(world.render, auto_scale=ScaleMode.OFF)
+    world.render = replace(world.render, render_scale=0.75)
     app = App(
         gl,
         world,

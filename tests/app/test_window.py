@@ -124,7 +124,7 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
         w.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
         app.frame()
     if action == "aim_light":
-        w.render.gizmos = True
+        w.render = replace(w.render, gizmos=True)
         start = handle_points(*SIZE, len(w.lights))[0][:2]
     elif action == "grab":
         b = w.ball.transform.at(w.clock.alpha)

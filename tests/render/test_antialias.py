@@ -4,6 +4,7 @@ the error over the edge pixels, each by at least what it can promise here (llvmp
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -67,7 +68,7 @@ def truth(gl_context):
 
 def _edge_error(ctx, truth, method: Antialias) -> float:
     world, reference, mask = truth
-    world.render.antialias = method
+    world.render = replace(world.render, antialias=method)
     return error(render(ctx, world, SIZE), reference, mask)
 
 
@@ -88,7 +89,7 @@ def test_antialiasing_leaves_flat_areas_alone(ctx, truth):
     """Where the picture without antialiasing already equals the supersampled one (two
     pixels clear of any pixel that does not), GPAA and MSAA change nothing."""
     world, reference, _ = truth
-    world.render.antialias = Antialias.OFF
+    world.render = replace(world.render, antialias=Antialias.OFF)
     off = render(ctx, world, SIZE).astype(int)
     detail = np.abs(off - reference).max(axis=-1) > 1.5
     near = detail.copy()
@@ -97,7 +98,7 @@ def test_antialiasing_leaves_flat_areas_alone(ctx, truth):
             near |= np.roll(np.roll(detail, dy, 0), dx, 1)
     assert (~near).mean() > 0.5
     for method in (Antialias.GPAA, Antialias.MSAA4):
-        world.render.antialias = method
+        world.render = replace(world.render, antialias=method)
         img = render(ctx, world, SIZE).astype(int)
         changed = np.abs(img - off).max(axis=-1) > 2
         assert (changed & ~near).mean() < 1e-3, method.value

@@ -4,6 +4,8 @@ bench's set) clips at most 1 % of its pixels and keeps the ball's shadow visible
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import trimesh
@@ -87,7 +89,7 @@ def test_sixteen_lights_keep_the_balls_shadow_visible(ctx, kind):
         (0.0, 0.0, -1.0),
     )
     lit_img, depth = _render(ctx, world, SHADOW_VIEW)
-    world.render.shadows = False
+    world.render = replace(world.render, shadows=False)
     unlit_img, _ = _render(ctx, world, SHADOW_VIEW)
     cam = world.camera
     pts = unproject(

@@ -7,6 +7,8 @@ per-light masks it replaces, and for when it is (not) used.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import trimesh
@@ -151,7 +153,7 @@ def test_shiny_floor_uses_masks_and_no_shadows_use_neither(ctx):
     _, _, info = _render(ctx, _world(mat=shiny))
     assert not info["map"] and info["masks"] == 1
     world = _world()
-    world.render.shadows = False
+    world.render = replace(world.render, shadows=False)
     _, _, info = _render(ctx, world)
     assert not info["map"] and info["masks"] == 0
 

@@ -5,6 +5,7 @@ with the projected size the minute-long framing test checks (tests/app/test_foll
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -51,7 +52,9 @@ def director_and_renderer(ctx):
     fbo = fbo_res.framebuffer([color], depth)
     renderer = RenderSystem(ctx)
     world = build_world(load_scene(DEFAULT_SCENE))
-    world.render.shadows = False  # the ball's shadow would count as the ball's pixels
+    world.render = replace(
+        world.render, shadows=False
+    )  # the ball's shadow would count as the ball's pixels
     yield Director(world, SIZE[0] / SIZE[1]), renderer, fbo
     ctx.extra["home"].use()
     renderer.release()

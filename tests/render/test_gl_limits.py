@@ -92,7 +92,7 @@ def test_sixteen_texture_units_render_every_feature_as_the_full_context(
     assert stats.draws == full_stats.draws
     # The same sums in float32 (tiles at halves of the texture add exact offsets).
     assert np.abs(image - full).max() <= 1
-    world.render.shadows = False
+    world.render = replace(world.render, shadows=False)
     unshadowed, *_ = _render(ctx, world, _gl33(ctx), floor)
     assert (np.abs(unshadowed - image).max(axis=2) > 10).sum() > 200, "shadows must show"
 

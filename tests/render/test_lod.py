@@ -3,6 +3,8 @@ below a pixel, and a picture that does not change for it."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 from helpers_render import (
     ball_entity,
@@ -79,7 +81,7 @@ def test_lod_leaves_the_default_scene_picture_alone(ctx):
     change by more than 8, a quarter of them off the silhouettes.)"""
     world = default_world("config/scene.toml")
     world.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
-    world.render.antialias = Antialias.OFF
+    world.render = replace(world.render, antialias=Antialias.OFF)
     size = (1280, 720)
     fbo = offscreen_framebuffer(ctx, size)
     images, tris = [], []

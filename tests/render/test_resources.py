@@ -93,8 +93,8 @@ def test_render_scale_changes_leave_objects_flat(ctx):
         for _ in range(3):
             for scale in (1.0, 0.5, 0.8, 0.25, 1.0, 0.65):
                 for method in Upscale:
-                    world.render.render_scale = scale
-                    world.render.upscale = method
+                    world.render = replace(world.render, render_scale=scale)
+                    world.render = replace(world.render, upscale=method)
                     rs.update(world, fbo, (0, 0, *SIZE))
             counts.append(rs.gl_object_count())
         assert ctx.error == "GL_NO_ERROR"

@@ -19,7 +19,7 @@ import os
 import statistics
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import pyglet
@@ -129,7 +129,7 @@ def _script(app: App, sizer: _Sizer, frame: int) -> None:
     if phase % 25 == 0:
         size, scale = SIZES[(phase // 25) % len(SIZES)]
         sizer.resize(size)
-        app.world.render.render_scale = scale
+        app.world.render = replace(app.world.render, render_scale=scale)
     # Orbit out and back in one long drag per half cycle (never a click: no picking, so the
     # selection stays on the ball), zoom in and out by wheel.
     dx = 4 if phase < half else -4

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from game.config.actions import Action
 from game.config.schema import PARAMS, ShadingMode
 from game.world import state
@@ -18,15 +20,16 @@ def _shadow_quality(world: World, action: Action) -> str:
     r = world.render
     here = [i for i, q in enumerate(SHADOW_QUALITY) if q == (r.shadow_map_size, r.pcf)]
     index = (here[0] + 1) % len(SHADOW_QUALITY) if here else 0
-    r.shadow_map_size, r.pcf = SHADOW_QUALITY[index]
-    return f"shadows {r.shadow_map_size}px, {r.pcf} taps"
+    size, pcf = SHADOW_QUALITY[index]
+    world.render = replace(r, shadow_map_size=size, pcf=pcf)
+    return f"shadows {size}px, {pcf} taps"
 
 
 @key("shading")
 def _shading(world: World, action: Action) -> str:
     modes = list(ShadingMode)
     current = world.render.shading
-    world.render.shading = modes[(modes.index(current) + 1) % len(modes)]
+    world.render = replace(world.render, shading=modes[(modes.index(current) + 1) % len(modes)])
     return f"shading {world.render.shading}"
 
 
