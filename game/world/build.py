@@ -11,7 +11,6 @@ from game.config.schema import (
     BallConfig,
     CameraConfig,
     FloorConfig,
-    LightConfig,
     RenderConfig,
     SceneConfig,
     SceneSettings,
@@ -21,7 +20,6 @@ from game.config.schema import (
 from game.world.components import (
     BallBody,
     Camera,
-    DirectionalLight,
     Entity,
     EntityKind,
     MeshRef,
@@ -156,7 +154,7 @@ def build_world(cfg: SceneConfig) -> World:
         entities.append(ball_entity(len(entities) + 1, cfg.ball))
     return World(
         entities=entities,
-        lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
+        lights=list(cfg.lights),
         camera=Camera(
             cfg.camera.position, cfg.camera.target, cfg.camera.fov_y, follow=cfg.camera.follow
         ),
@@ -203,7 +201,7 @@ def world_to_config(world: World) -> SceneConfig:
         simulation=world.simulation,
         ball=ball,
         swings=swings,
-        lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
+        lights=tuple(world.lights),
         camera=_camera_config(world),
         floor=floor,
         scene=_part(SceneSettings, world.render),

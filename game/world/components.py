@@ -11,7 +11,14 @@ from enum import Enum
 from pathlib import Path
 
 from game.assets.placement import Placement
-from game.config.schema import MaterialConfig, RenderConfig, SceneSettings, SwingConfig, SwingKind
+from game.config.schema import (
+    LightConfig,
+    MaterialConfig,
+    RenderConfig,
+    SceneSettings,
+    SwingConfig,
+    SwingKind,
+)
 
 Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
@@ -220,13 +227,8 @@ class Entity:
     swing: SwingBody | None = None
 
 
-@dataclass
-class DirectionalLight:
-    """`direction` is the unit vector the light travels along."""
-
-    direction: Vec3
-    power: float
-    color: Color
+#: A light of the world is its scene-file table, held as is (edits replace it).
+DirectionalLight = LightConfig
 
 
 @dataclass

@@ -25,16 +25,15 @@ from typing import Any
 from game.config.params import table_path
 from game.config.schema import (
     PARAMS,
+    LightConfig,
     MaterialConfig,
     MeshConfig,
     SwingConfig,
     section_params,
 )
 from game.world.build import swing_config, swing_entity, update_swing
-from game.world.components import DirectionalLight, Entity, RenderSettings, SwingBody, UiState
+from game.world.components import Entity, RenderSettings, SwingBody, UiState
 from game.world.world import World
-
-LightState = tuple[tuple[float, float, float], float, tuple[float, float, float]]
 
 _SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
 _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
@@ -159,7 +158,7 @@ def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingCon
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
-        return tuple((lt.direction, lt.power, lt.color) for lt in world.lights)
+        return tuple(_flat(light) for light in world.lights)
     if path == SWINGS:
         return swing_chain(world)
     parent, name, key = _slot(world, path)
@@ -169,7 +168,7 @@ def get(world: World, path: str) -> Any:
 def put(world: World, path: str, value: Any) -> None:
     """Set the value at `path` (the caller has checked it; see `Editor.perform`)."""
     if path == LIGHTS:
-        world.replace_lights([DirectionalLight(d, p, c) for d, p, c in value])
+        world.replace_lights([LightConfig(*row) for row in value])
         return
     if path == SWINGS:
         _put_chain(world, value)

@@ -231,8 +231,7 @@ def test_gizmo_arrows_pass_under_the_text(app: App, monkeypatch) -> None:
     monkeypatch.setattr(overlay, "TIMING_PERIOD", 1e9)  # the fps figures stop changing
     pictures = []
     for color in ((1.0, 0.1, 0.1), (0.1, 1.0, 0.1)):
-        for light in w.lights:
-            light.color = color
+        w.lights[:] = [replace(light, color=color) for light in w.lights]
         app.frame()
         pictures.append(app.read_screen().astype(int))
     x, y, rw, rh = (round(v) for v in app.hud.layout.rects["status"])

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from typing import Any
 
@@ -168,14 +168,14 @@ class SceneDrag:
         d = _rotate(self.current, up, -self.side * delta[0] * self.rate)
         d = _rotate(d, right, self.side * delta[1] * self.rate)
         self.current = aimed_direction(d)
-        world.lights[self.index].direction = self.current
+        world.lights[self.index] = replace(world.lights[self.index], direction=self.current)
 
     # -- ending --------------------------------------------------------------------------
     def _put_back(self, world: World) -> None:
         if self.kind is DragKind.MOVE and self.entity is not None:
             preview_position(self.entity, self.original)
         elif self.kind is DragKind.AIM and self.index < len(world.lights):
-            world.lights[self.index].direction = self.original
+            world.lights[self.index] = replace(world.lights[self.index], direction=self.original)
 
     def finish(self, world: World, perform: Perform) -> None:
         """The button was let go: let go of the body, or make the drag's one edit."""

@@ -40,8 +40,9 @@ def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
     light = world.lights[selected_light_index(world)]
     azimuth, elevation = light_angles(light.direction)
     elevation = clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
-    light.direction = light_direction(azimuth + d_azimuth, elevation)
-    az, el = light_angles(light.direction)
+    direction = light_direction(azimuth + d_azimuth, elevation)
+    state.put(world, f"light[{selected_light_index(world)}].direction", direction)
+    az, el = light_angles(direction)
     return (
         f"light {world.ui.light_index}: azimuth {math.degrees(az):.0f}, "
         f"elevation {math.degrees(el):.0f} degrees"
@@ -89,7 +90,7 @@ def _aim_light(world: World, value: Any, env: Env) -> str:
         ) from None
     if not 0 <= index < len(world.lights):
         raise Refused(f"no light {index}")
-    world.lights[index].direction = direction
+    state.put(world, f"light[{index}].direction", direction)
     world.ui.light_index = index
     az, el = light_angles(direction)
     return (
