@@ -18,8 +18,8 @@ snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].m
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass, fields, is_dataclass, replace
+from dataclasses import dataclass, fields, replace
+from operator import attrgetter
 from typing import Any
 
 from game.config.params import table_path
@@ -32,7 +32,7 @@ from game.config.schema import (
     section_params,
 )
 from game.world.build import swing_config, swing_entity, update_swing
-from game.world.components import Entity, RenderSettings, SwingBody, UiState
+from game.world.components import Entity, RenderSettings, UiState
 from game.world.world import World
 
 _SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
@@ -42,8 +42,6 @@ _CAMERA_KEYS = tuple(p.key for p in section_params("camera"))
 _MATERIAL_KEYS = tuple(p.key for p in section_params("material"))
 _LIGHT_KEYS = tuple(p.key for p in section_params("light"))
 _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
-_LIGHT = re.compile(r"light\[(\d+)\]")
-_SWING = re.compile(r"swing\[(\d+)\]")
 LIGHTS = "lights"
 SWINGS = "swings"
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
@@ -69,39 +67,40 @@ class Change:
         return param is not None and param.saved
 
 
-def _entity(world: World, owner: str) -> Entity:
-    if owner == "ball" and world.ball is not None:
-        return world.ball
-    if owner == "floor" and world.floor is not None:
-        return world.floor
-    match = _SWING.fullmatch(owner)
-    if match is not None and int(match.group(1)) < len(world.swings):
-        return world.swings[int(match.group(1))]
-    raise KeyError(owner)
+Slot = tuple[Any, str | int, tuple[str, ...]]
+
+
+def _sections(world: World) -> dict[str, Slot]:
+    """Every editable section by its path: (the object holding it, its attribute name or
+    list index there, its keys)."""
+    out: dict[str, Slot] = {
+        "simulation": (world, "simulation", _SIMULATION_KEYS),
+        "render": (world, "render", _RENDER_KEYS),
+        "scene": (world, "render", _SCENE_KEYS),
+        "camera": (world, "camera", _CAMERA_KEYS),
+        "ui": (world, "ui", _UI_KEYS),
+        "clock": (world, "clock", ("paused",)),
+    }
+    if world.ball is not None:
+        out["ball.material"] = (world.ball, "material", _MATERIAL_KEYS)
+    for i, swing in enumerate(world.swings):
+        out[f"swing[{i}]"] = (swing.swing, "cfg", SWING_KEYS)
+        out[f"swing[{i}].material"] = (swing, "material", _MATERIAL_KEYS)
+    if world.floor is not None:
+        out["floor.material"] = (world.floor, "material", _MATERIAL_KEYS)
+    for i in range(len(world.lights)):
+        out[f"light[{i}]"] = (world.lights, i, _LIGHT_KEYS)
+    return out
 
 
 def _slot(world: World, path: str) -> tuple[Any, str | int, str]:
     """(the object holding a path's section, the section's name or index in it, the key);
     KeyError for no such path."""
     owner, _, key = path.rpartition(".")
-    if owner == "simulation" and key in _SIMULATION_KEYS:
-        return world, "simulation", key
-    if (owner == "render" and key in _RENDER_KEYS) or (owner == "scene" and key in _SCENE_KEYS):
-        return world, "render", key
-    if owner == "camera" and key in _CAMERA_KEYS:
-        return world, "camera", key
-    if owner == "ui" and key in _UI_KEYS:
-        return world, "ui", key
-    if owner == "clock" and key == "paused":
-        return world, "clock", key
-    if _SWING.fullmatch(owner) is not None and key in SWING_KEYS:
-        return _swing(world, owner), "cfg", key
-    if owner.endswith(".material") and key in _MATERIAL_KEYS:
-        return _entity(world, owner.removesuffix(".material")), "material", key
-    match = _LIGHT.fullmatch(owner)
-    if match is not None and key in _LIGHT_KEYS and int(match.group(1)) < len(world.lights):
-        return world.lights, int(match.group(1)), key
-    raise KeyError(path)
+    found = _sections(world).get(owner)
+    if found is None or key not in found[2]:
+        raise KeyError(path)
+    return found[0], found[1], key
 
 
 def _section(parent: Any, name: str | int) -> Any:
@@ -120,24 +119,25 @@ def _put_key(parent: Any, name: str | int, key: str, value: Any) -> None:
         setattr(parent, name, replace(section, **{key: value}))
 
 
-def _swing(world: World, owner: str) -> SwingBody:
-    swing = _entity(world, owner).swing
-    assert swing is not None
-    return swing
+def _values(cls: type[Any]) -> attrgetter[Any]:
+    """The values of a table's fields, in field order."""
+    return attrgetter(*(f.name for f in fields(cls)))
 
 
-def _flat(value: Any) -> Any:
-    """A config dataclass as the tuple of its fields' values (nested ones likewise)."""
-    if is_dataclass(value):
-        return tuple(_flat(getattr(value, f.name)) for f in fields(value))
-    return value
+_swing_values, _mesh_values = _values(SwingConfig), _values(MeshConfig)
+_material_values, _light_values = _values(MaterialConfig), _values(LightConfig)
 
 
-def swing_chain(world: World, swings: list[Entity] | None = None) -> tuple[tuple[Any, ...], ...]:
-    """The value of "swings": one row per swing, in travel order."""
-    return tuple(
-        (e.id, *_flat(swing_config(e))) for e in (world.swings if swings is None else swings)
-    )
+def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
+    """The value of "swings": one row per swing, in travel order; its mesh and material (the
+    last fields; the material the entity's) a tuple each."""
+    rows = []
+    for e in world.swings:
+        assert e.swing is not None
+        *layout, mesh, _ = _swing_values(e.swing.cfg)
+        mesh_row = None if mesh is None else _mesh_values(mesh)
+        rows.append((e.id, *layout, mesh_row, _material_values(e.material)))
+    return tuple(rows)
 
 
 def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
@@ -158,7 +158,7 @@ def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingCon
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
-        return tuple(_flat(light) for light in world.lights)
+        return tuple(_light_values(light) for light in world.lights)
     if path == SWINGS:
         return swing_chain(world)
     parent, name, key = _slot(world, path)
@@ -175,7 +175,7 @@ def put(world: World, path: str, value: Any) -> None:
         return
     parent, name, key = _slot(world, path)
     if name == "cfg":  # a swing's layout: the body is derived again, the space rebuilt
-        entity = _entity(world, path.rpartition(".")[0])
+        entity = next(e for e in world.swings if e.swing is parent)
         update_swing(entity, replace(swing_config(entity), **{key: value}))
         world.revision += 1
         return
@@ -197,40 +197,18 @@ def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
     world.replace_swings(swings)
 
 
-def _holders(world: World) -> list[tuple[str, object, tuple[str, ...]]]:
-    """(path prefix, object, attribute names) for every editable value but the light list."""
-    out: list[tuple[str, object, tuple[str, ...]]] = [
-        ("simulation.", world.simulation, _SIMULATION_KEYS),
-        ("render.", world.render, _RENDER_KEYS),
-        ("scene.", world.render, _SCENE_KEYS),
-        ("camera.", world.camera, _CAMERA_KEYS),
-        ("ui.", world.ui, _UI_KEYS),
-        ("clock.", world.clock, ("paused",)),
-    ]
-    if world.ball is not None:
-        out.append(("ball.material.", world.ball.material, _MATERIAL_KEYS))
-    for i, swing in enumerate(world.swings):
-        assert swing.swing is not None
-        out.append((f"swing[{i}].", swing.swing.cfg, SWING_KEYS))
-        out.append((f"swing[{i}].material.", swing.material, _MATERIAL_KEYS))
-    if world.floor is not None:
-        out.append(("floor.material.", world.floor.material, _MATERIAL_KEYS))
-    for i, light in enumerate(world.lights):
-        out.append((f"light[{i}].", light, _LIGHT_KEYS))
-    return out
-
-
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
-    out = [prefix + key for prefix, _, keys in _holders(world) for key in keys]
+    out = [f"{owner}.{key}" for owner, (_, _, keys) in _sections(world).items() for key in keys]
     return [*out, LIGHTS, SWINGS]
 
 
 def snapshot(world: World) -> dict[str, Any]:
     """Every editable value by path (values are immutable: tuples, numbers, enums, paths)."""
     out = {
-        prefix + key: getattr(holder, key)
-        for prefix, holder, keys in _holders(world)
+        f"{owner}.{key}": getattr(section, key)
+        for owner, (parent, name, keys) in _sections(world).items()
+        for section in (_section(parent, name),)
         for key in keys
     }
     out[LIGHTS] = get(world, LIGHTS)
