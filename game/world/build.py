@@ -49,16 +49,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
         transform=Transform(pose.copy(), pose.copy()),
         material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BALL_MESH, (d, d, d)),
-        ball=BallBody(
-            radius=cfg.radius,
-            mass=cfg.mass,
-            friction=cfg.friction,
-            elasticity=cfg.elasticity,
-            spawn_position=cfg.position,
-            spawn_velocity=cfg.velocity,
-            velocity=cfg.velocity,
-            collider=ball_collider(cfg),
-        ),
+        ball=BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg)),
     )
 
 

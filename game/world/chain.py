@@ -189,8 +189,8 @@ def _first_entry(world: World) -> Vec2:
     """Where the first swing's entry end goes: under the ball's spawn point."""
     ball = world.ball
     if ball is not None and ball.ball is not None:
-        x, y = ball.ball.spawn_position
-        return (x, y - ball.ball.radius - DROP)
+        x, y = ball.ball.cfg.position
+        return (x, y - ball.ball.cfg.radius - DROP)
     return (0.0, 2.0)
 
 

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from game.assets.placement import Placement
 from game.config.schema import (
+    BallConfig,
     LightConfig,
     MaterialConfig,
     RenderConfig,
@@ -97,15 +98,10 @@ class Collider:
 
 @dataclass
 class BallBody:
-    """The ball's physical parameters and state (state written by physics). `collider`
-    None is a sphere of `radius`; else the shape and mass properties of its mesh."""
+    """The ball: its scene-file table `cfg` and its motion (written by physics). `collider`
+    None is a sphere of the table's radius; else the shape and mass properties of its mesh."""
 
-    radius: float
-    mass: float
-    friction: float
-    elasticity: float
-    spawn_position: Vec2
-    spawn_velocity: Vec2
+    cfg: BallConfig
     velocity: Vec2 = (0.0, 0.0)
     omega: float = 0.0
     collider: Collider | None = None
@@ -120,7 +116,7 @@ class BallBody:
         mesh collider's."""
         if self.collider is not None:
             return self.collider.moment
-        return 0.4 * self.mass * self.radius**2
+        return 0.4 * self.cfg.mass * self.cfg.radius**2
 
     @property
     def half_width(self) -> float:
@@ -128,7 +124,7 @@ class BallBody:
         narrowest piece (what the tunnelling clamp and the collision slop use)."""
         if self.collider is not None:
             return self.collider.min_width / 2
-        return self.radius
+        return self.cfg.radius
 
 
 @dataclass

@@ -88,7 +88,7 @@ def ball_box(entity: Entity, alpha: float) -> Box:
     """The ball's sphere bounds at its drawn pose."""
     assert entity.ball is not None
     pose = entity.transform.at(alpha)
-    r, z = entity.ball.radius, entity.transform.z
+    r, z = entity.ball.cfg.radius, entity.transform.z
     return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
 
 
@@ -136,7 +136,7 @@ def chain_box(world: World) -> Box | None:
     ]
     ball = world.ball
     if ball is not None and ball.ball is not None:
-        (sx, sy), r = ball.ball.spawn_position, ball.ball.radius
+        (sx, sy), r = ball.ball.cfg.position, ball.ball.cfg.radius
         boxes.append(((sx - r, sy - r, -r), (sx + r, sy + r, r)))
     if not boxes:
         return None
@@ -188,7 +188,9 @@ def support_index(world: World) -> int | None:
         dx, dy = b.x - pose.x, b.y - pose.y
         lx, ly = c * dx + s * dy, -s * dx + c * dy
         above = ly - swing.cfg.board[1] / 2
-        over = abs(lx) <= swing.cfg.board[0] / 2 and 0.0 <= above <= ball.ball.radius + SUPPORT_GAP
+        over = (
+            abs(lx) <= swing.cfg.board[0] / 2 and 0.0 <= above <= ball.ball.cfg.radius + SUPPORT_GAP
+        )
         if over and above < best:
             best, choice = above, index
     return choice

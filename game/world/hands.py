@@ -38,7 +38,7 @@ def _held_mass(world: World, grab: Grab) -> tuple[float, float]:
         ball = world.ball
         if ball is None or ball.ball is None:
             raise Refused("this scene has no ball")
-        return ball.ball.mass, ball.ball.radius
+        return ball.ball.cfg.mass, ball.ball.cfg.radius
     swings = world.swings
     if not 0 <= grab.index < len(swings):
         raise Refused(f"this scene has no swing {grab.index}")

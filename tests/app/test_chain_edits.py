@@ -37,7 +37,7 @@ def test_a_first_swing_hangs_under_the_ball_and_catches_it(world: World, tmp_pat
     editor.perform(world, "swing_add")
     (first,) = world.swings
     x, y = entry_end(first.swing, 1)
-    spawn = world.ball.ball.spawn_position
+    spawn = world.ball.ball.cfg.position
     assert x == pytest.approx(spawn[0], abs=1e-4) and y < spawn[1]
     physics = PhysicsSystem(world)
     physics.advance(world, 240 * 3)

@@ -118,7 +118,7 @@ def minute() -> Minute:
             cuts.append(frame)
         targets.append(cam.target)
         balls.append(ball)
-        radius = world.ball.ball.radius
+        radius = world.ball.ball.cfg.radius
         diameters.append(framing.projected_diameter(cam.position, ball, radius, cam.fov_y, SIZE[1]))
         screen.append(view.project(cam, ball, *SIZE))
         support = framing.support_index(world)

@@ -64,7 +64,7 @@ def test_hour_soak_keeps_the_ball_travelling_the_chain():
     assert stats.runs_finished / ended >= 0.99
     ball = world.ball.ball
     limit = pass_through_speed(
-        ball.radius, min(s.swing.cfg.board[1] for s in world.swings), world.simulation.dt
+        ball.cfg.radius, min(s.swing.cfg.board[1] for s in world.swings), world.simulation.dt
     )
     assert stats.max_ball_speed < limit
     print(

@@ -14,6 +14,7 @@ tunnelling clamp takes the ball's half width and the thinnest board piece.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -110,7 +111,7 @@ def test_the_cube_collider_is_its_square(tmp_path) -> None:
     assert np.allclose(np.abs(square), side / 2, atol=1e-6)
     assert ball.collider.min_width == pytest.approx(side, rel=1e-6)
     # A uniform solid cube about an axis through its centre: m (a^2 + a^2) / 12.
-    assert ball.moment == pytest.approx(ball.mass * side**2 / 6, rel=1e-5)
+    assert ball.moment == pytest.approx(ball.cfg.mass * side**2 / 6, rel=1e-5)
     assert np.allclose(ball.collider.center, 0.0, atol=1e-6)
 
 
@@ -168,7 +169,8 @@ def test_a_cube_with_little_friction_slides_without_turning(tmp_path) -> None:
 
 def _thrown_cube(tmp_path: Path, mu: float, speed: float) -> tuple[World, float]:
     world, side = _cube_on_slope(tmp_path, 0.0, mu)
-    world.ball.ball.spawn_velocity = (speed, 0.0)  # type: ignore[union-attr]
+    body = world.ball.ball  # type: ignore[union-attr]
+    body.cfg = replace(body.cfg, velocity=(speed, 0.0))
     return world, side
 
 

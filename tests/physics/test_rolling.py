@@ -46,14 +46,14 @@ def test_rolling_acceleration_is_five_sevenths_g_sin_theta(ball_board, theta_deg
     # would be 6.7 % slow.
     assert a == pytest.approx(5 / 7 * G * math.sin(theta), rel=1e-4)
     ball = world.ball.ball
-    assert -ball.omega * ball.radius == pytest.approx(ball.speed, rel=1e-4)  # no slip
+    assert -ball.omega * ball.cfg.radius == pytest.approx(ball.speed, rel=1e-4)  # no slip
 
 
 def test_ball_body_has_solid_sphere_moment(ball_board):
     world = ball_board(10.0)
     physics = PhysicsSystem(world)
     ball = world.ball.ball
-    assert physics._scene.ball.moment == pytest.approx(0.4 * ball.mass * ball.radius**2)
+    assert physics._scene.ball.moment == pytest.approx(0.4 * ball.cfg.mass * ball.cfg.radius**2)
 
 
 @pytest.mark.parametrize("theta_deg", [15.0, 19.0, 20.0, 25.0])
@@ -71,13 +71,13 @@ def test_slip_threshold_is_two_sevenths_tan_theta(ball_board, theta_deg):
     assert rolls == (theta_deg < 19.29)
     if rolls:
         assert a == pytest.approx(5 / 7 * G * math.sin(theta), rel=1e-4)
-        assert -ball.omega * ball.radius == pytest.approx(ball.speed, rel=1e-4)
+        assert -ball.omega * ball.cfg.radius == pytest.approx(ball.speed, rel=1e-4)
     else:
         sliding = math.sin(theta) - mu * math.cos(theta)
         assert a == pytest.approx(G * sliding, rel=1e-4)
         # Kinetic friction spins the ball up at r w' = 5/2 mu g cos(theta) < v'.
         spin = 2.5 * mu * math.cos(theta) / sliding
-        assert -ball.omega * ball.radius / ball.speed == pytest.approx(spin, rel=1e-3)
+        assert -ball.omega * ball.cfg.radius / ball.speed == pytest.approx(spin, rel=1e-3)
 
 
 def test_rolling_ball_conserves_energy(ball_board):
@@ -92,5 +92,5 @@ def test_rolling_ball_conserves_energy(ball_board):
     physics.advance(world, 240)
     after, v_after = physics.energy(world), ball.speed
     a = 5 / 7 * G * math.sin(math.radians(10.0))
-    lag = 0.5 * 1.4 * ball.mass * a * world.simulation.dt
+    lag = 0.5 * 1.4 * ball.cfg.mass * a * world.simulation.dt
     assert after - before == pytest.approx(lag * (v_after - v_before), rel=0.01)

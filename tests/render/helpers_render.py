@@ -13,6 +13,7 @@ import numpy as np
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
     Antialias,
+    BallConfig,
     ScaleMode,
     SceneConfig,
     SimulationConfig,
@@ -129,14 +130,7 @@ def ball_entity(
     eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0, mat: Material | None = None
 ) -> Entity:
     pose = Pose(pos[0], pos[1], 0.0)
-    body = BallBody(
-        radius=radius,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        spawn_position=pos,
-        spawn_velocity=(0.0, 0.0),
-    )
+    body = BallBody(BallConfig(radius=radius, mass=1.0, friction=0.9, elasticity=0.1, position=pos))
     return Entity(
         eid,
         "ball",

@@ -111,7 +111,7 @@ def test_sixteen_lights_keep_the_balls_shadow_visible(ctx, kind):
     toward = -key
     along = rel @ toward
     miss = np.linalg.norm(rel - along[:, None] * toward, axis=1)
-    in_ball = (along > 0) & (miss < ball.ball.radius - 0.015)
+    in_ball = (along > 0) & (miss < ball.ball.cfg.radius - 0.015)
     q = p[in_ball] + np.array([0.0, 1e-4, 0.0])
     others = np.zeros(len(q), dtype=bool)
     for light in world.lights[1:]:

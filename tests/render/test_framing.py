@@ -79,12 +79,12 @@ def test_rendered_ball_matches_the_ray_cast_and_the_projected_size(director_and_
         drawn = np.abs(with_ball - without).sum(axis=2) > 0
         p = ball.transform.at(world.clock.alpha)
         centre = (p.x, p.y, ball.transform.z)
-        truth = _ray_cast(world.camera, centre, ball.ball.radius)
+        truth = _ray_cast(world.camera, centre, ball.ball.cfg.radius)
         count, exact = int(drawn.sum()), int(truth.sum())
         overlap = (drawn & truth).sum() / (drawn | truth).sum()
         equivalent = 2 * math.sqrt(count / math.pi)
         projected = framing.projected_diameter(
-            world.camera.position, centre, ball.ball.radius, world.camera.fov_y, SIZE[1]
+            world.camera.position, centre, ball.ball.cfg.radius, world.camera.fov_y, SIZE[1]
         )
         print(
             f"t {t}: ball {count} px drawn, {exact} ray cast, overlap {overlap:.3f}, "

@@ -169,7 +169,7 @@ class Watcher:
         self.floor = self._floor_energy()
         ball = physics.scene.ball
         shape = world.ball.ball if world.ball is not None else None
-        self.radius = shape.radius if shape is not None else 0.0
+        self.radius = shape.cfg.radius if shape is not None else 0.0
         if ball is not None:
             ball.position_func = self._position_func
 
@@ -179,7 +179,7 @@ class Watcher:
         total = 0.0
         ball = self.world.ball
         if ball is not None and ball.ball is not None:
-            total += ball.ball.mass * g * min(self.bounds.y_min, 0.0)
+            total += ball.ball.cfg.mass * g * min(self.bounds.y_min, 0.0)
         for entity in self.world.swings:
             s = entity.swing
             if s is not None and s.is_pendulum:

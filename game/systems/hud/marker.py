@@ -28,7 +28,7 @@ def screen_rect(
     pose = entity.transform.at(world.clock.alpha)
     z = entity.transform.z
     if entity.kind is EntityKind.BALL and entity.ball is not None:
-        r = entity.ball.radius
+        r = entity.ball.cfg.radius
         corners = [
             (pose.x + sx * r, pose.y + sy * r, z + sz * r)
             for sx, sy, sz in itertools.product((-1, 1), repeat=3)

@@ -99,7 +99,7 @@ class SceneDrag:
         anchor = (c * dx - s_ * dy, s_ * dx + c * dy)
         body = entity.ball if entity.ball is not None else entity.swing
         assert body is not None
-        mass = body.cfg.mass if isinstance(body, SwingBody) else body.mass
+        mass = body.cfg.mass if isinstance(body, SwingBody) else body.cfg.mass
         force = max_force_for(mass, world.simulation.gravity)
         grab = Grab(held, index, anchor, point, max_force=force)
         if not perform(world, "grab", grab):

@@ -55,7 +55,7 @@ def hit_distance(entity: Entity, origin: Vec3, direction: Vec3, alpha: float) ->
     pose = entity.transform.at(alpha)
     center = (pose.x, pose.y, entity.transform.z)
     if entity.kind is EntityKind.BALL and entity.ball is not None:
-        return ray_sphere(origin, direction, center, entity.ball.radius)
+        return ray_sphere(origin, direction, center, entity.ball.cfg.radius)
     if entity.mesh is None:
         return None
     sx, sy, sz = entity.mesh.size

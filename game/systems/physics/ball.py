@@ -13,7 +13,7 @@ def build_ball(ball: BallBody, pose: Pose) -> tuple[pymunk.Body, list[pymunk.Sha
     2/5 m r^2 (not pymunk's disk moment), or the collider's convex pieces with its centre
     of mass and moment. The body's position is the mesh's centre (the pose the renderer
     draws), its centre of gravity the collider's centre of mass."""
-    body = pymunk.Body(ball.mass, ball.moment)
+    body = pymunk.Body(ball.cfg.mass, ball.moment)
     if ball.collider is not None:
         body.center_of_gravity = ball.collider.center
     body.position = (pose.x, pose.y)
@@ -22,12 +22,12 @@ def build_ball(ball: BallBody, pose: Pose) -> tuple[pymunk.Body, list[pymunk.Sha
     body.angular_velocity = ball.omega
     shapes: list[pymunk.Shape]
     if ball.collider is None:
-        shapes = [pymunk.Circle(body, ball.radius)]
+        shapes = [pymunk.Circle(body, ball.cfg.radius)]
     else:
         shapes = [pymunk.Poly(body, list(piece)) for piece in ball.collider.pieces]
     for shape in shapes:
-        shape.friction = ball.friction
-        shape.elasticity = ball.elasticity
+        shape.friction = ball.cfg.friction
+        shape.elasticity = ball.cfg.elasticity
     return body, shapes
 
 

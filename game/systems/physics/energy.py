@@ -17,11 +17,11 @@ def ball_energy_at(
 ) -> float:
     """The ball's energy with its body at height y turned `angle`, its centre of mass
     moving at (vx, vy), spinning at omega (J)."""
-    kinetic = 0.5 * b.mass * (vx * vx + vy * vy) + 0.5 * b.moment * omega * omega
+    kinetic = 0.5 * b.cfg.mass * (vx * vx + vy * vy) + 0.5 * b.moment * omega * omega
     if b.collider is not None:  # the centre of mass, off the mesh's centre
         cx, cy = b.collider.center
         y += cx * math.sin(angle) + cy * math.cos(angle)
-    return kinetic + b.mass * g * y
+    return kinetic + b.cfg.mass * g * y
 
 
 def ball_energy(world: World) -> float:

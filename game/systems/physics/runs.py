@@ -59,9 +59,9 @@ def chain_bounds(world: World) -> ChainBounds:
     ball = world.ball
     radius = 0.0
     if ball is not None and ball.ball is not None:
-        radius = ball.ball.radius
-        xs.append(ball.ball.spawn_position[0])
-        ys.append(ball.ball.spawn_position[1])
+        radius = ball.ball.cfg.radius
+        xs.append(ball.ball.cfg.position[0])
+        ys.append(ball.ball.cfg.position[1])
     if not xs:
         xs, ys = [0.0], [0.0]
     lowest = min(ys)

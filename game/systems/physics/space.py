@@ -64,7 +64,7 @@ def solver_iterations(world: World) -> int:
     ball = world.ball
     masses = [e.swing.cfg.mass for e in world.swings if e.swing is not None]
     if ball is not None and ball.ball is not None and masses:
-        ratio = ball.ball.mass / min(masses)
+        ratio = ball.ball.cfg.mass / min(masses)
         iterations = max(iterations, math.ceil(ratio / MASS_RATIO_PER_ITERATION))
     return min(iterations, MAX_ITERATIONS)
 
@@ -117,7 +117,7 @@ def _hold_ball(world: World) -> Ball:
     if entity is None or entity.ball is None:
         return Ball(1.0, 1.0, 1.0)  # no ball, no contacts
     b = entity.ball
-    return Ball(b.radius, b.mass, b.moment)
+    return Ball(b.cfg.radius, b.cfg.mass, b.moment)
 
 
 def holds_contacts(world: World) -> bool:
@@ -150,4 +150,4 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
 
 def _ball_friction(world: World) -> float:
     entity = world.ball
-    return entity.ball.friction if entity is not None and entity.ball is not None else 0.0
+    return entity.ball.cfg.friction if entity is not None and entity.ball is not None else 0.0

@@ -132,7 +132,7 @@ class PhysicsSystem:
             entity.transform.teleport(s.board_pose())
         ball = world.ball
         if ball is not None and ball.ball is not None:
-            ball.transform.teleport(Pose(*ball.ball.spawn_position, 0.0))
+            ball.transform.teleport(Pose(*ball.ball.cfg.position, 0.0))
             ball.ball.omega = 0.0
         clock, stats = world.clock, world.stats
         clock.time, clock.steps, clock.alpha, clock.dropped_time = 0.0, 0, 1.0, 0.0
@@ -296,9 +296,9 @@ class PhysicsSystem:
         spec = entity.ball
         speed = world.simulation.ball_speed
         speed = speed if math.isfinite(speed) else 1.0
-        ball.position = spec.spawn_position
+        ball.position = spec.cfg.position
         ball.angle = 0.0
-        ball.velocity = (spec.spawn_velocity[0] * speed, spec.spawn_velocity[1] * speed)
+        ball.velocity = (spec.cfg.velocity[0] * speed, spec.cfg.velocity[1] * speed)
         ball.angular_velocity = 0.0
         self._clamp_ball()
         self._scene.space.reindex_shapes_for_body(ball)

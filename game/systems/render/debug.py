@@ -106,12 +106,12 @@ def overlay_lines(world: World) -> np.ndarray:
         elif e.kind is EntityKind.SWING and e.swing is not None and e.swing.collider is not None:
             pieces(e.swing.collider, pose.x, pose.y, pose.angle, BOARD_COLOR)
         elif e.kind is EntityKind.BALL and e.ball is not None:
-            loop(_circle(pose.x, pose.y, e.ball.radius), 0.0, BALL_COLOR)
+            loop(_circle(pose.x, pose.y, e.ball.cfg.radius), 0.0, BALL_COLOR)
             segs.append((pose.x, pose.y, 0.0, *BALL_COLOR))
             segs.append(
                 (
-                    pose.x + e.ball.radius * math.cos(pose.angle),
-                    pose.y + e.ball.radius * math.sin(pose.angle),
+                    pose.x + e.ball.cfg.radius * math.cos(pose.angle),
+                    pose.y + e.ball.cfg.radius * math.sin(pose.angle),
                     0.0,
                     *BALL_COLOR,
                 )
