@@ -118,12 +118,19 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
 
 
 def _values(table: DataclassInstance) -> dict[str, Any]:
+    """A table's fields by name (to build a world value that holds them and more)."""
     return {f.name: getattr(table, f.name) for f in fields(table)}
 
 
 def _part(cls: type[T], merged: DataclassInstance) -> T:
-    """The table `cls` of a merged one (`RenderSettings`: the [render] and [scene] tables)."""
+    """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
+    [scene] tables; `Camera`: the camera's)."""
     return cls(**{f.name: getattr(merged, f.name) for f in fields(cls)})
+
+
+def camera_of(cfg: CameraConfig) -> Camera:
+    """The world's camera placed as the scene file's says."""
+    return Camera(**_values(cfg))
 
 
 def chain_center_x(cfg: SceneConfig) -> float:
@@ -146,9 +153,7 @@ def build_world(cfg: SceneConfig) -> World:
     return World(
         entities=entities,
         lights=list(cfg.lights),
-        camera=Camera(
-            cfg.camera.position, cfg.camera.target, cfg.camera.fov_y, follow=cfg.camera.follow
-        ),
+        camera=camera_of(cfg.camera),
         render=RenderSettings(**_values(cfg.render), **_values(cfg.scene)),
         simulation=cfg.simulation,
         config=cfg,
@@ -161,13 +166,13 @@ def _camera_config(world: World) -> CameraConfig:
     saved scene starts where this one did and does not change from frame to frame."""
     from game.world.rig import follow_offset
 
-    cam = world.camera
-    if not cam.follow:
-        return CameraConfig(cam.position, cam.target, cam.fov_y, follow=False)
+    saved = _part(CameraConfig, world.camera)
+    if not saved.follow:
+        return saved
     target = world.config.camera.target
     offset = follow_offset(world)
     position = (target[0] + offset[0], target[1] + offset[1], target[2] + offset[2])
-    return CameraConfig(position, target, cam.fov_y, follow=True)
+    return replace(saved, position=position, target=target)
 
 
 def world_to_config(world: World) -> SceneConfig:

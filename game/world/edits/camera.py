@@ -9,6 +9,7 @@ from game.config.actions import Action
 from game.config.schema import PARAMS
 from game.world import framing, rig
 from game.world import view as cam
+from game.world.build import camera_of
 from game.world.components import Camera, Target
 from game.world.edits.registry import Env, handles, key
 from game.world.edits.values import toggle
@@ -29,8 +30,7 @@ def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
 
 @key("view_reset")
 def _reset_view(world: World, action: Action) -> str:
-    c = world.config.camera
-    world.camera = Camera(c.position, c.target, c.fov_y, follow=c.follow)
+    world.camera = camera_of(world.config.camera)
     rig.cancel_glide(world.rig)
     return "view reset"
 
