@@ -32,10 +32,11 @@ from game.bench.lights import Poses, time_frames
 from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import Antialias, ShadingMode, ToneMap
+from game.config.schema import MaterialConfig as Material
 from game.systems.render.colour import srgb_to_linear
 from game.systems.render.modes import FloorShadows
 from game.world.build import build_world
-from game.world.components import EntityKind, Material
+from game.world.components import EntityKind
 from game.world.world import World
 
 if TYPE_CHECKING:
@@ -162,7 +163,7 @@ def run(args: argparse.Namespace) -> int:
         def go() -> None:
             poses.apply(world, frame_of[c])
             frame_of[c] += 1
-            world.render.shadow_map_size, world.render.pcf = c.size, c.pcf
+            world.render = replace(world.render, shadow_map_size=c.size, pcf=c.pcf)
             renderers[c].update(world, fbo, vp)
 
         return go
@@ -235,24 +236,23 @@ class ErrorProbe:
         # transform reduced to the sRGB encode (no exposure, tone map or antialiasing), so
         # each pixel's colour gives back its visibility through the Phong formula.
         rs = w.render
-        keys = ("shading", "shadow_map_size", "pcf", "exposure", "tone_map", "antialias")
-        saved = {k: getattr(rs, k) for k in keys}
         lights, textures = w.lights, [e.material.texture for e in w.entities]
-        rs.shading, rs.shadow_map_size, rs.pcf = ShadingMode.FLAT, setting.size, setting.pcf
-        rs.exposure, rs.tone_map, rs.antialias = 0.0, ToneMap.NONE, Antialias.OFF
+        w.render = replace(
+            rs, shading=ShadingMode.FLAT, shadow_map_size=setting.size, pcf=setting.pcf
+        )
+        w.render = replace(w.render, exposure=0.0, tone_map=ToneMap.NONE, antialias=Antialias.OFF)
         w.lights = [self.light]
         for e in w.entities:
-            e.material.texture = None
+            e.material = replace(e.material, texture=None)
         try:
             renderer.update(w, self.fbo, (0, 0, *SIZE))
             img = read_pixels(self.fbo, (0, 0, *SIZE)).astype(np.float64)
             depth = read_depth(self.fbo, (0, 0, *SIZE))
         finally:
-            for k, v in saved.items():
-                setattr(rs, k, v)
+            w.render = rs
             w.lights = lights
             for e, t in zip(w.entities, textures, strict=True):
-                e.material.texture = t
+                e.material = replace(e.material, texture=t)
         return img, depth
 
     def _receivers(
@@ -280,7 +280,7 @@ class ErrorProbe:
                 sel = (np.abs(pts[..., 1] - self.floor_y) < 2e-3) & (depth < 1)
                 n = np.array([0.0, 1.0, 0.0])
             elif e.kind is EntityKind.SWING and e.swing is not None:
-                length, thick, deep = e.swing.board
+                length, thick, deep = e.swing.cfg.board
                 n = np.array([-np.sin(pose.angle), np.cos(pose.angle), 0.0])
                 t = np.array([np.cos(pose.angle), np.sin(pose.angle), 0.0])
                 rel = pts - (np.array([pose.x, pose.y, e.transform.z]) + n * thick / 2)

@@ -162,7 +162,9 @@ class _Probe:
         self.conservative = conservative
         self.gravity = world.simulation.gravity
         self.e0 = self.energy() if conservative else 0.0
-        rest = sum(s.mass * self.gravity * (s.mount[1] - s.arm_length) for s, _ in self.pendulums)
+        rest = sum(
+            s.cfg.mass * self.gravity * (s.cfg.mount[1] - s.arm_length) for s, _ in self.pendulums
+        )
         self.scale = self.e0 - rest
         self.worst = 0.0
 
@@ -261,12 +263,12 @@ class _Board:
     size, and (a rounded box) its core box and corner radius."""
 
     def __init__(self, s: SwingBody, shapes: list[pymunk.Shape]) -> None:
-        length, thickness, _ = s.board
-        _, rc = board_vertices(length, thickness, s.corner_radius, (0.0, 0.0), 0.0)
+        length, thickness, _ = s.cfg.board
+        _, rc = board_vertices(length, thickness, s.cfg.corner_radius, (0.0, 0.0), 0.0)
         self.shapes, self.pendulum = shapes, s.is_pendulum
         #: The mount (pendulum) or the centre (fixed board), m.
-        self.x, self.y = s.mount if s.is_pendulum else s.center
-        self.rod, self.tilt, self.length = s.rod_length, s.tilt, length
+        self.x, self.y = s.cfg.mount if s.is_pendulum else s.cfg.center
+        self.rod, self.tilt, self.length = s.cfg.rod_length, s.tilt, length
         #: Bounding radius about the board's centre.
         self.radius = math.hypot(length, thickness) / 2
         #: A rounded box (no mesh collider): its core box's half sides and corner radius.

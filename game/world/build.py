@@ -3,71 +3,40 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import fields, replace
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
-    Antialias,
     BallConfig,
     CameraConfig,
     FloorConfig,
-    LightConfig,
-    MaterialConfig,
-    MeshConfig,
     RenderConfig,
-    ScaleMode,
     SceneConfig,
     SceneSettings,
-    ShadingMode,
-    SimulationConfig,
-    SkyMode,
     SwingConfig,
     SwingKind,
-    ToneMap,
-    Upscale,
 )
 from game.world.components import (
     BallBody,
     Camera,
-    DirectionalLight,
     Entity,
     EntityKind,
-    Material,
     MeshRef,
     Pose,
     RenderSettings,
-    SimulationSettings,
     SwingBody,
     Transform,
 )
 from game.world.meshes import ball_collider, board_collider, mesh_ref
 from game.world.world import World
 
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar("T", bound="DataclassInstance")
+
 FLOOR_THICKNESS = 0.04
-
-
-def material_from(cfg: MaterialConfig) -> Material:
-    return Material(
-        color=cfg.color,
-        texture=cfg.texture,
-        ka=cfg.ka,
-        kd=cfg.kd,
-        ks=cfg.ks,
-        shininess=cfg.shininess,
-        look=cfg.look,
-    )
-
-
-def material_to(m: Material) -> MaterialConfig:
-    return MaterialConfig(
-        color=m.color,
-        texture=m.texture,
-        ka=m.ka,
-        kd=m.kd,
-        ks=m.ks,
-        shininess=m.shininess,
-        look=m.look,
-    )
 
 
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
@@ -78,44 +47,23 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
         name="ball",
         kind=EntityKind.BALL,
         transform=Transform(pose.copy(), pose.copy()),
-        material=material_from(cfg.material),
+        material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BALL_MESH, (d, d, d)),
-        ball=BallBody(
-            radius=cfg.radius,
-            mass=cfg.mass,
-            friction=cfg.friction,
-            elasticity=cfg.elasticity,
-            spawn_position=cfg.position,
-            spawn_velocity=cfg.velocity,
-            velocity=cfg.velocity,
-            collider=ball_collider(cfg),
-        ),
+        ball=BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg)),
     )
 
 
 def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
-    """A swing's physical parameters and start state from its file table; with `same_shape`
+    """A swing's start state and what is derived from its file table; with `same_shape`
     (a body of the same mesh, size and mass), its collider rather than one made again."""
     angle = math.radians(cfg.angle)
     return SwingBody(
-        kind=SwingKind(cfg.kind),
-        board=cfg.board,
-        corner_radius=cfg.corner_radius,
+        cfg,
         tilt=math.radians(cfg.tilt),
-        mass=cfg.mass,
-        friction=cfg.friction,
-        elasticity=cfg.elasticity,
-        mount=cfg.mount,
-        rod_length=cfg.rod_length,
-        damping=cfg.damping,
         drive=math.radians(cfg.drive),
-        center=cfg.center,
         initial_angle=angle,
         angle=angle,
         collider=board_collider(cfg) if same_shape is None else same_shape.collider,
-        collider_kind=cfg.collider,
-        mesh=cfg.mesh,
-        scene_degrees=(cfg.tilt, cfg.drive, cfg.angle),
     )
 
 
@@ -127,7 +75,7 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         name=f"swing {index}",
         kind=EntityKind.SWING,
         transform=Transform(pose.copy(), pose.copy()),
-        material=material_from(cfg.material),
+        material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
         swing=body,
     )
@@ -137,48 +85,24 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     """Give a swing entity the table `cfg` (same kind), keeping how it moves now: its rod
     angle and rate stay, everything else (layout, start angle, material, mesh) is cfg's."""
     old = entity.swing
-    assert old is not None and old.kind == cfg.kind
+    assert old is not None and old.cfg.kind == cfg.kind
     mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
     # A mesh outline's collider depends on the mesh, its size and the mass alone: kept when
     # those are (a rod or tilt edit), made again (the mesh read) when they are not.
-    same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.board, old.mass)
-    keep = same and old.collider_kind is cfg.collider
+    same = mesh == entity.mesh and (cfg.board, cfg.mass) == (old.cfg.board, old.cfg.mass)
+    keep = same and old.cfg.collider is cfg.collider
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
     entity.swing = body
-    entity.material = material_from(cfg.material)
+    entity.material = cfg.material
     entity.mesh = mesh
     entity.transform.teleport(body.board_pose())
 
 
 def swing_config(entity: Entity) -> SwingConfig:
-    """The scene-file table of a swing entity as it is now (its layout as edited)."""
-    s = entity.swing
-    assert s is not None
-    tilt, drive, angle = s.degrees()
-    return SwingConfig(
-        kind=s.kind,
-        mount=s.mount,
-        center=s.center,
-        rod_length=s.rod_length,
-        angle=angle,
-        damping=s.damping,
-        drive=drive,
-        board=s.board,
-        corner_radius=s.corner_radius,
-        tilt=tilt,
-        mass=s.mass,
-        friction=s.friction,
-        elasticity=s.elasticity,
-        collider=s.collider_kind,
-        mesh=board_mesh_of(entity),
-        material=material_to(entity.material),
-    )
-
-
-def board_mesh_of(entity: Entity) -> MeshConfig | None:
-    """A swing's mesh key as its file says it (None: the shipped board as always drawn)."""
-    return entity.swing.mesh if entity.swing is not None else None
+    """The scene-file table of a swing entity as it is now (its material is the entity's)."""
+    assert entity.swing is not None
+    return replace(entity.swing.cfg, material=entity.material)
 
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
@@ -188,9 +112,25 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
         name="floor",
         kind=EntityKind.FLOOR,
         transform=Transform(pose.copy(), pose.copy()),
-        material=material_from(cfg.material),
+        material=cfg.material,
         mesh=MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1])),
     )
+
+
+def _values(table: DataclassInstance) -> dict[str, Any]:
+    """A table's fields by name (to build a world value that holds them and more)."""
+    return {f.name: getattr(table, f.name) for f in fields(table)}
+
+
+def _part(cls: type[T], merged: DataclassInstance) -> T:
+    """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
+    [scene] tables; `Camera`: the camera's)."""
+    return cls(**{f.name: getattr(merged, f.name) for f in fields(cls)})
+
+
+def camera_of(cfg: CameraConfig) -> Camera:
+    """The world's camera placed as the scene file's says."""
+    return Camera(**_values(cfg))
 
 
 def chain_center_x(cfg: SceneConfig) -> float:
@@ -210,45 +150,13 @@ def build_world(cfg: SceneConfig) -> World:
         entities.append(swing_entity(len(entities) + 1, index, swing))
     if cfg.ball is not None:
         entities.append(ball_entity(len(entities) + 1, cfg.ball))
-    s, r = cfg.simulation, cfg.render
     return World(
         entities=entities,
-        lights=[DirectionalLight(lc.direction, lc.power, lc.color) for lc in cfg.lights],
-        camera=Camera(
-            cfg.camera.position, cfg.camera.target, cfg.camera.fov_y, follow=cfg.camera.follow
-        ),
-        render=RenderSettings(
-            shading=ShadingMode(r.shading),
-            shadows=r.shadows,
-            shadow_map_size=r.shadow_map_size,
-            pcf=r.pcf,
-            render_scale=r.render_scale,
-            auto_scale=ScaleMode(r.auto_scale),
-            target_fps=r.target_fps,
-            gizmos=r.gizmos,
-            background=cfg.scene.background,
-            ambient=cfg.scene.ambient,
-            horizon=cfg.scene.horizon,
-            ground=cfg.scene.ground,
-            exposure=r.exposure,
-            tone_map=ToneMap(r.tone_map),
-            antialias=Antialias(r.antialias),
-            sky=SkyMode(r.sky),
-            min_scale=r.min_scale,
-            upscale=Upscale(r.upscale),
-        ),
-        simulation=SimulationSettings(
-            gravity=s.gravity,
-            step_hz=s.step_hz,
-            max_substeps=s.max_substeps,
-            iterations=s.iterations,
-            time_scale=s.time_scale,
-            stall_speed=s.stall_speed,
-            stall_seconds=s.stall_seconds,
-            speed_safety=s.speed_safety,
-        ),
+        lights=list(cfg.lights),
+        camera=camera_of(cfg.camera),
+        render=RenderSettings(**_values(cfg.render), **_values(cfg.scene)),
+        simulation=cfg.simulation,
         config=cfg,
-        ball_speed=s.ball_speed,
     )
 
 
@@ -258,13 +166,13 @@ def _camera_config(world: World) -> CameraConfig:
     saved scene starts where this one did and does not change from frame to frame."""
     from game.world.rig import follow_offset
 
-    cam = world.camera
-    if not cam.follow:
-        return CameraConfig(cam.position, cam.target, cam.fov_y, follow=False)
+    saved = _part(CameraConfig, world.camera)
+    if not saved.follow:
+        return saved
     target = world.config.camera.target
     offset = follow_offset(world)
     position = (target[0] + offset[0], target[1] + offset[1], target[2] + offset[2])
-    return CameraConfig(position, target, cam.fov_y, follow=True)
+    return replace(saved, position=position, target=target)
 
 
 def world_to_config(world: World) -> SceneConfig:
@@ -278,48 +186,20 @@ def world_to_config(world: World) -> SceneConfig:
     ball = None
     ball_entity_ = world.ball
     if cfg.ball is not None and ball_entity_ is not None:
-        ball = replace(cfg.ball, material=material_to(ball_entity_.material))
+        ball = replace(cfg.ball, material=ball_entity_.material)
     swings = tuple(swing_config(e) for e in world.swings)
     floor = None
     floor_e = world.floor
     if cfg.floor is not None and floor_e is not None:
-        floor = replace(cfg.floor, material=material_to(floor_e.material))
-    s, r = world.simulation, world.render
+        floor = replace(cfg.floor, material=floor_e.material)
     return SceneConfig(
         source=cfg.source,
-        simulation=SimulationConfig(
-            gravity=s.gravity,
-            step_hz=s.step_hz,
-            max_substeps=s.max_substeps,
-            iterations=s.iterations,
-            time_scale=s.time_scale,
-            stall_speed=s.stall_speed,
-            stall_seconds=s.stall_seconds,
-            speed_safety=s.speed_safety,
-            ball_speed=world.ball_speed,
-        ),
+        simulation=world.simulation,
         ball=ball,
         swings=swings,
-        lights=tuple(LightConfig(lt.direction, lt.power, lt.color) for lt in world.lights),
+        lights=tuple(world.lights),
         camera=_camera_config(world),
         floor=floor,
-        scene=SceneSettings(
-            background=r.background, ambient=r.ambient, horizon=r.horizon, ground=r.ground
-        ),
-        render=RenderConfig(
-            shading=r.shading,
-            shadows=r.shadows,
-            shadow_map_size=r.shadow_map_size,
-            pcf=r.pcf,
-            render_scale=r.render_scale,
-            auto_scale=r.auto_scale,
-            min_scale=r.min_scale,
-            target_fps=r.target_fps,
-            gizmos=r.gizmos,
-            exposure=r.exposure,
-            tone_map=r.tone_map,
-            antialias=r.antialias,
-            sky=r.sky,
-            upscale=r.upscale,
-        ),
+        scene=_part(SceneSettings, world.render),
+        render=_part(RenderConfig, world.render),
     )

@@ -3,12 +3,14 @@
 A path is the key path a scene file and its loader errors use ("simulation.time_scale",
 "swing[2].material.ka", "light[0].power", "scene.background", "camera.position"), or a path
 of view state that is not saved ("render.physics_debug", "clock.paused", "ui.selected").
-"lights" is the whole light list, as a tuple of `(direction, power, color)`: adding or
-removing a light changes it as one value; "swings" likewise is the whole chain, one row a
-swing: `(entity id, *its file table's values in SWING_TABLE order, mesh row, material row)`
-(plain tuples: cheap to snapshot, and JSON-able for a recording). A swing's own layout keys
-("swing[1].mount", "swing[1].tilt" in degrees, "swing[1].board", ...) are addressed one by
-one; writing one bumps `World.revision`, so the physics rebuilds the space.
+A path names a section (a config dataclass, or a plain one of view state) and a key: an edit
+of a frozen section replaces it (`dataclasses.replace`). "lights" is the whole light list,
+as a tuple of `(direction, power, color)`: adding or removing a light changes it as one
+value; "swings" likewise is the whole chain, one row a swing: `(entity id, *its file table's
+values in field order)`, a mesh or material table a tuple of its own (plain tuples: cheap to
+snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].mount",
+"swing[1].tilt" in degrees, ...) are addressed one by one; writing one bumps
+`World.revision`, so the physics rebuilds the space.
 
 `snapshot` and `diff` are how `game.world.edits.Editor` reports what an edit changed, and
 `put(world, change.path, change.old)` undoes a change.
@@ -16,7 +18,6 @@ one; writing one bumps `World.revision`, so the physics rebuilds the space.
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass, fields, replace
 from operator import attrgetter
 from typing import Any
@@ -24,51 +25,29 @@ from typing import Any
 from game.config.params import table_path
 from game.config.schema import (
     PARAMS,
+    LightConfig,
     MaterialConfig,
     MeshConfig,
     SwingConfig,
     section_params,
 )
-from game.world.build import board_mesh_of, swing_config, swing_entity, update_swing
-from game.world.components import (
-    DirectionalLight,
-    Entity,
-    RenderSettings,
-    SimulationSettings,
-    SwingBody,
-    UiState,
-)
+from game.world.build import swing_config, swing_entity, update_swing
+from game.world.components import Entity, RenderSettings, UiState
 from game.world.world import World
 
-LightState = tuple[tuple[float, float, float], float, tuple[float, float, float]]
-
-_SIMULATION_KEYS = tuple(f.name for f in fields(SimulationSettings))
+_SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
 _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
 _RENDER_KEYS = tuple(f.name for f in fields(RenderSettings) if f.name not in _SCENE_KEYS)
 _CAMERA_KEYS = tuple(p.key for p in section_params("camera"))
 _MATERIAL_KEYS = tuple(p.key for p in section_params("material"))
 _LIGHT_KEYS = tuple(p.key for p in section_params("light"))
 _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
-_LIGHT = re.compile(r"light\[(\d+)\]")
-_SWING = re.compile(r"swing\[(\d+)\]")
 LIGHTS = "lights"
 SWINGS = "swings"
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
-#: Keys held in degrees in the file and in radians by `SwingBody`: (attribute, degrees slot).
-_DEGREES = {"tilt": ("tilt", 0), "drive": ("drive", 1), "angle": ("initial_angle", 2)}
-#: The keys of a "swings" row, after the entity id, in file order; then the mesh's (None for
-#: the shipped board) and the material's.
-SWING_TABLE = tuple(p.key for p in section_params("swing"))
-MESH_TABLE = tuple(f.name for f in fields(MeshConfig))
-MATERIAL_TABLE = tuple(f.name for f in fields(MaterialConfig))
-_material_row = attrgetter(*MATERIAL_TABLE)
-#: SWING_KEYS in the order of one `_swing_values` tuple: plain attributes, then degrees.
-_PLAIN_KEYS = tuple(k for k in SWING_KEYS if k not in _DEGREES)
-_DEGREE_KEYS = tuple(k for k in SWING_KEYS if k in _DEGREES)
-_plain_values = attrgetter(*_PLAIN_KEYS)
-#: Path names of swing i's layout keys, in `_swing_values` order (made as chains grow).
-_NAMES: list[tuple[str, ...]] = []
+#: A swing table's keys (its mesh and material tables aside), in field order.
+_TABLE_KEYS = tuple(p.key for p in section_params("swing"))
 
 
 @dataclass(frozen=True)
@@ -88,181 +67,119 @@ class Change:
         return param is not None and param.saved
 
 
-def _entity(world: World, owner: str) -> Entity:
-    if owner == "ball" and world.ball is not None:
-        return world.ball
-    if owner == "floor" and world.floor is not None:
-        return world.floor
-    match = _SWING.fullmatch(owner)
-    if match is not None and int(match.group(1)) < len(world.swings):
-        return world.swings[int(match.group(1))]
-    raise KeyError(owner)
+Slot = tuple[Any, str | int, tuple[str, ...]]
 
 
-def _locate(world: World, path: str) -> tuple[object, str]:
-    """The object holding a path's value and the attribute name; KeyError for no such path."""
+def _sections(world: World) -> dict[str, Slot]:
+    """Every editable section by its path: (the object holding it, its attribute name or
+    list index there, its keys)."""
+    out: dict[str, Slot] = {
+        "simulation": (world, "simulation", _SIMULATION_KEYS),
+        "render": (world, "render", _RENDER_KEYS),
+        "scene": (world, "render", _SCENE_KEYS),
+        "camera": (world, "camera", _CAMERA_KEYS),
+        "ui": (world, "ui", _UI_KEYS),
+        "clock": (world, "clock", ("paused",)),
+    }
+    if world.ball is not None:
+        out["ball.material"] = (world.ball, "material", _MATERIAL_KEYS)
+    for i, swing in enumerate(world.swings):
+        out[f"swing[{i}]"] = (swing.swing, "cfg", SWING_KEYS)
+        out[f"swing[{i}].material"] = (swing, "material", _MATERIAL_KEYS)
+    if world.floor is not None:
+        out["floor.material"] = (world.floor, "material", _MATERIAL_KEYS)
+    for i in range(len(world.lights)):
+        out[f"light[{i}]"] = (world.lights, i, _LIGHT_KEYS)
+    return out
+
+
+def _slot(world: World, path: str) -> tuple[Any, str | int, str]:
+    """(the object holding a path's section, the section's name or index in it, the key);
+    KeyError for no such path."""
     owner, _, key = path.rpartition(".")
-    holder: object
-    if owner == "simulation" and key == "ball_speed":
-        holder = world
-    elif owner == "simulation" and key in _SIMULATION_KEYS:
-        holder = world.simulation
-    elif (owner == "render" and key in _RENDER_KEYS) or (owner == "scene" and key in _SCENE_KEYS):
-        holder = world.render
-    elif owner == "camera" and key in _CAMERA_KEYS:
-        holder = world.camera
-    elif owner == "ui" and key in _UI_KEYS:
-        holder = world.ui
-    elif owner == "clock" and key == "paused":
-        holder = world.clock
-    elif owner.endswith(".material") and key in _MATERIAL_KEYS:
-        holder = _entity(world, owner.removesuffix(".material")).material
-    elif (match := _LIGHT.fullmatch(owner)) is not None and key in _LIGHT_KEYS:
-        index = int(match.group(1))
-        if index >= len(world.lights):
-            raise KeyError(path)
-        holder = world.lights[index]
+    found = _sections(world).get(owner)
+    if found is None or key not in found[2]:
+        raise KeyError(path)
+    return found[0], found[1], key
+
+
+def _section(parent: Any, name: str | int) -> Any:
+    return parent[name] if isinstance(name, int) else getattr(parent, name)
+
+
+def _put_key(parent: Any, name: str | int, key: str, value: Any) -> None:
+    """Set `key` of a section: a frozen one is replaced (`dataclasses.replace`), a plain
+    one set in place."""
+    section = _section(parent, name)
+    if not section.__dataclass_params__.frozen:
+        setattr(section, key, value)
+    elif isinstance(name, int):
+        parent[name] = replace(section, **{key: value})
     else:
-        raise KeyError(path)
-    return holder, key
+        setattr(parent, name, replace(section, **{key: value}))
 
 
-def _swing_key(world: World, path: str) -> tuple[Entity, str] | None:
-    """(the swing entity, its layout key) for a path like "swing[2].mount", else None."""
-    owner, _, key = path.rpartition(".")
-    match = _SWING.fullmatch(owner)
-    if match is None or key not in SWING_KEYS:
-        return None
-    index = int(match.group(1))
-    swings = world.swings
-    if index >= len(swings):
-        raise KeyError(path)
-    return swings[index], key
+def _values(cls: type[Any]) -> attrgetter[Any]:
+    """The values of a table's fields, in field order."""
+    return attrgetter(*(f.name for f in fields(cls)))
 
 
-def swing_value(swing: SwingBody, key: str) -> Any:
-    """A swing's layout value in the scene file's units (degrees for angles)."""
-    if key in _DEGREES:
-        return swing.degrees()[_DEGREES[key][1]]
-    return getattr(swing, key)
+_swing_values, _mesh_values = _values(SwingConfig), _values(MeshConfig)
+_material_values, _light_values = _values(MaterialConfig), _values(LightConfig)
 
 
-def _swing_values(swing: SwingBody) -> tuple[Any, ...]:
-    """The layout values of a swing in `_swing_names` order (file units)."""
-    tilt, drive, angle = swing.degrees()
-    return (*_plain_values(swing), angle, drive, tilt)
-
-
-if _DEGREE_KEYS != ("angle", "drive", "tilt"):  # the order _swing_values writes them in
-    raise AssertionError(_DEGREE_KEYS)
-
-
-def _swing_names(index: int) -> tuple[str, ...]:
-    while len(_NAMES) <= index:
-        i = len(_NAMES)
-        _NAMES.append(tuple(f"swing[{i}].{k}" for k in (*_PLAIN_KEYS, *_DEGREE_KEYS)))
-    return _NAMES[index]
-
-
-def _row(entity: Entity) -> tuple[Any, ...]:
-    """One "swings" row: the entity id, its table's values in SWING_TABLE order, its mesh's
-    in MESH_TABLE order (or None), and its material's in MATERIAL_TABLE order."""
-    s = entity.swing
-    assert s is not None
-    tilt, drive, angle = s.degrees()
-    mesh = board_mesh_of(entity)
-    return (
-        entity.id,
-        s.kind,
-        s.mount,
-        s.center,
-        s.rod_length,
-        angle,
-        s.damping,
-        drive,
-        s.board,
-        s.corner_radius,
-        tilt,
-        s.mass,
-        s.friction,
-        s.elasticity,
-        s.collider_kind,
-        None if mesh is None else tuple(getattr(mesh, k) for k in MESH_TABLE),
-        _material_row(entity.material),
-    )
-
-
-if SWING_TABLE[-1] != "collider" or len(SWING_TABLE) != 14:  # the order _row writes
-    raise AssertionError(SWING_TABLE)
-
-
-def swing_chain(world: World, swings: list[Entity] | None = None) -> tuple[tuple[Any, ...], ...]:
-    """The value of "swings": one row per swing, in travel order."""
-    return tuple(_row(e) for e in (world.swings if swings is None else swings))
+def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
+    """The value of "swings": one row per swing, in travel order; its mesh and material (the
+    last fields; the material the entity's) a tuple each."""
+    rows = []
+    for e in world.swings:
+        assert e.swing is not None
+        *layout, mesh, _ = _swing_values(e.swing.cfg)
+        mesh_row = None if mesh is None else _mesh_values(mesh)
+        rows.append((e.id, *layout, mesh_row, _material_values(e.material)))
+    return tuple(rows)
 
 
 def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
     """(entity id, file table) of every row of a "swings" value."""
-    out = []
-    for row in chain:
-        values = dict(zip(SWING_TABLE, row[1:-2], strict=True))
-        mesh = (
-            None if row[-2] is None else MeshConfig(**dict(zip(MESH_TABLE, row[-2], strict=True)))
-        )
-        material = MaterialConfig(**dict(zip(MATERIAL_TABLE, row[-1], strict=True)))
-        out.append((int(row[0]), SwingConfig(**values, mesh=mesh, material=material)))
-    return out
-
-
-def chain_rows(tables: list[tuple[int, SwingConfig]]) -> tuple[tuple[Any, ...], ...]:
-    """The "swings" value of these (entity id, file table) pairs."""
-    return tuple(
+    return [
         (
-            entity_id,
-            *(getattr(cfg, k) for k in SWING_TABLE),
-            None if cfg.mesh is None else tuple(getattr(cfg.mesh, k) for k in MESH_TABLE),
-            tuple(getattr(cfg.material, k) for k in MATERIAL_TABLE),
+            int(entity_id),
+            SwingConfig(
+                **dict(zip(_TABLE_KEYS, values, strict=True)),
+                mesh=None if mesh is None else MeshConfig(*mesh),
+                material=MaterialConfig(*material),
+            ),
         )
-        for entity_id, cfg in tables
-    )
+        for entity_id, *values, mesh, material in chain
+    ]
 
 
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
-        return tuple((lt.direction, lt.power, lt.color) for lt in world.lights)
+        return tuple(_light_values(light) for light in world.lights)
     if path == SWINGS:
         return swing_chain(world)
-    found = _swing_key(world, path)
-    if found is not None:
-        entity, key = found
-        assert entity.swing is not None
-        return swing_value(entity.swing, key)
-    holder, key = _locate(world, path)
-    return getattr(holder, key)
+    parent, name, key = _slot(world, path)
+    return getattr(_section(parent, name), key)
 
 
 def put(world: World, path: str, value: Any) -> None:
     """Set the value at `path` (the caller has checked it; see `Editor.perform`)."""
     if path == LIGHTS:
-        world.replace_lights([DirectionalLight(d, p, c) for d, p, c in value])
+        world.replace_lights([LightConfig(*row) for row in value])
         return
     if path == SWINGS:
         _put_chain(world, value)
         return
-    found = _swing_key(world, path)
-    if found is not None:
-        entity, key = found
-        cfg = swing_config(entity)
-        update_swing(entity, _replaced(cfg, key, value))
+    parent, name, key = _slot(world, path)
+    if name == "cfg":  # a swing's layout: the body is derived again, the space rebuilt
+        entity = next(e for e in world.swings if e.swing is parent)
+        update_swing(entity, replace(swing_config(entity), **{key: value}))
         world.revision += 1
         return
-    holder, key = _locate(world, path)
-    setattr(holder, key, value)
-
-
-def _replaced(cfg: SwingConfig, key: str, value: Any) -> SwingConfig:
-    return replace(cfg, **{key: value})
+    _put_key(parent, name, key, value)
 
 
 def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
@@ -272,7 +189,7 @@ def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
     swings: list[Entity] = []
     for index, (entity_id, cfg) in enumerate(chain_tables(chain)):
         entity = by_id.get(entity_id)
-        if entity is None or entity.swing is None or entity.swing.kind != cfg.kind:
+        if entity is None or entity.swing is None or entity.swing.cfg.kind != cfg.kind:
             entity = swing_entity(entity_id, index, cfg)
         else:
             update_swing(entity, cfg)
@@ -280,52 +197,22 @@ def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
     world.replace_swings(swings)
 
 
-def _holders(world: World) -> list[tuple[str, object, tuple[str, ...]]]:
-    """(path prefix, object, attribute names) for every editable value but the light list."""
-    out: list[tuple[str, object, tuple[str, ...]]] = [
-        ("simulation.", world.simulation, _SIMULATION_KEYS),
-        ("render.", world.render, _RENDER_KEYS),
-        ("scene.", world.render, _SCENE_KEYS),
-        ("camera.", world.camera, _CAMERA_KEYS),
-        ("ui.", world.ui, _UI_KEYS),
-        ("clock.", world.clock, ("paused",)),
-    ]
-    if world.ball is not None:
-        out.append(("ball.material.", world.ball.material, _MATERIAL_KEYS))
-    for i, swing in enumerate(world.swings):
-        out.append((f"swing[{i}].material.", swing.material, _MATERIAL_KEYS))
-    if world.floor is not None:
-        out.append(("floor.material.", world.floor.material, _MATERIAL_KEYS))
-    for i, light in enumerate(world.lights):
-        out.append((f"light[{i}].", light, _LIGHT_KEYS))
-    return out
-
-
-def _swing_paths(world: World) -> list[str]:
-    return [f"swing[{i}].{key}" for i in range(len(world.swings)) for key in SWING_KEYS]
-
-
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
-    out = [prefix + key for prefix, _, keys in _holders(world) for key in keys]
-    return [*out, *_swing_paths(world), "simulation.ball_speed", LIGHTS, SWINGS]
+    out = [f"{owner}.{key}" for owner, (_, _, keys) in _sections(world).items() for key in keys]
+    return [*out, LIGHTS, SWINGS]
 
 
 def snapshot(world: World) -> dict[str, Any]:
     """Every editable value by path (values are immutable: tuples, numbers, enums, paths)."""
     out = {
-        prefix + key: getattr(holder, key)
-        for prefix, holder, keys in _holders(world)
+        f"{owner}.{key}": getattr(section, key)
+        for owner, (parent, name, keys) in _sections(world).items()
+        for section in (_section(parent, name),)
         for key in keys
     }
-    swings = world.swings
-    for i, entity in enumerate(swings):
-        swing = entity.swing
-        assert swing is not None
-        out.update(zip(_swing_names(i), _swing_values(swing)))  # noqa: B905 - same length
-    out["simulation.ball_speed"] = world.ball_speed
     out[LIGHTS] = get(world, LIGHTS)
-    out[SWINGS] = swing_chain(world, swings)
+    out[SWINGS] = swing_chain(world)
     return out
 
 

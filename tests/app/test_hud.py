@@ -5,6 +5,7 @@ backdrop over any background: measured on the pixels drawn."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pyglet
@@ -53,7 +54,7 @@ def _busy(app: App, lights: int = 16, messages: int = 5) -> None:
     editor = Editor()
     while len(w.lights) < lights:
         editor.perform(w, "light_add")
-    w.render.gizmos = True
+    w.render = replace(w.render, gizmos=True)
     for i in range(messages):
         app.input.say(w, LONG_MESSAGE if i == 0 else f"message {i}")
     for message in w.ui.messages:  # shown for the whole test, however slow the machine
@@ -187,9 +188,9 @@ def test_text_contrast_on_any_background(app: App, background) -> None:
     lit to white where they face a light): every block's text stays at 4.5:1 or more."""
     _busy(app, lights=16, messages=3)
     w = app.world
-    w.render.background = background
+    w.render = replace(w.render, background=background)
     for e in w.entities:
-        e.material.color = background
+        e.material = replace(e.material, color=background)
     w.ui.hud = HudMode.LONG
     shown, bare = _frames(app)
     ratios = {
@@ -230,8 +231,7 @@ def test_gizmo_arrows_pass_under_the_text(app: App, monkeypatch) -> None:
     monkeypatch.setattr(overlay, "TIMING_PERIOD", 1e9)  # the fps figures stop changing
     pictures = []
     for color in ((1.0, 0.1, 0.1), (0.1, 1.0, 0.1)):
-        for light in w.lights:
-            light.color = color
+        w.lights[:] = [replace(light, color=color) for light in w.lights]
         app.frame()
         pictures.append(app.read_screen().astype(int))
     x, y, rw, rh = (round(v) for v in app.hud.layout.rects["status"])

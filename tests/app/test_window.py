@@ -124,7 +124,7 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
         w.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
         app.frame()
     if action == "aim_light":
-        w.render.gizmos = True
+        w.render = replace(w.render, gizmos=True)
         start = handle_points(*SIZE, len(w.lights))[0][:2]
     elif action == "grab":
         b = w.ball.transform.at(w.clock.alpha)
@@ -165,7 +165,7 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
         assert seen[0] == "grab" and seen[-1] == "grab" and len(seen) >= 3
         assert w.grab is None and w.camera == before.camera
     elif action == "move":
-        assert seen == ["move"] and w.swings[2].swing.mount != before.swings[2].swing.mount
+        assert seen == ["move"] and w.swings[2].swing.cfg.mount != before.swings[2].swing.cfg.mount
         assert w.camera == before.camera and w.revision > before.revision
     elif action == "turn_light":
         az0 = light_angles(before.lights[0].direction)[0]
@@ -349,7 +349,7 @@ def test_physics_is_decoupled_from_the_frame_rate(app: App) -> None:
     assert pose_a == pose_b and t_a == pytest.approx(1.0, abs=1e-9)
     # slow motion: the same wall second advances half a simulated second
     app.set_world(build_world(load_scene(DEFAULT_SCENE)))
-    app.world.simulation.time_scale = 0.5
+    app.world.simulation = replace(app.world.simulation, time_scale=0.5)
     for _ in range(60):
         app.frame(1.0 / 60)
     assert app.world.clock.time == pytest.approx(0.5, abs=app.world.simulation.dt)

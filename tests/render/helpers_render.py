@@ -11,7 +11,18 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
-from game.config.schema import Antialias, ScaleMode, SceneConfig, SkyMode, ToneMap
+from game.config.schema import (
+    Antialias,
+    BallConfig,
+    ScaleMode,
+    SceneConfig,
+    SimulationConfig,
+    SkyMode,
+    SwingConfig,
+    SwingKind,
+    ToneMap,
+)
+from game.config.schema import MaterialConfig as Material
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.scene import FAR, NEAR
 from game.world.build import FLOOR_THICKNESS
@@ -21,11 +32,9 @@ from game.world.components import (
     DirectionalLight,
     Entity,
     EntityKind,
-    Material,
     MeshRef,
     Pose,
     RenderSettings,
-    SimulationSettings,
     SwingBody,
     Transform,
 )
@@ -80,16 +89,7 @@ def board_entity(
     tilt: float = 0.0,
     mat: Material | None = None,
 ) -> Entity:
-    body = SwingBody(
-        kind="fixed",
-        board=board,
-        corner_radius=0.01,
-        tilt=tilt,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        center=center,
-    )
+    body = SwingBody(SwingConfig(kind=SwingKind.FIXED, board=board, center=center), tilt=tilt)
     pose = body.board_pose()
     return Entity(
         eid,
@@ -112,19 +112,8 @@ def pendulum_entity(
     mat: Material | None = None,
 ) -> Entity:
     """A swing hanging from `mount` (its rods and mount block are drawn with it)."""
-    body = SwingBody(
-        kind="pendulum",
-        board=board,
-        corner_radius=0.01,
-        tilt=tilt,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        mount=mount,
-        rod_length=rod_length,
-        angle=angle,
-        initial_angle=angle,
-    )
+    cfg = SwingConfig(kind=SwingKind.PENDULUM, board=board, mount=mount, rod_length=rod_length)
+    body = SwingBody(cfg, tilt=tilt, angle=angle, initial_angle=angle)
     pose = body.board_pose()
     return Entity(
         eid,
@@ -141,14 +130,7 @@ def ball_entity(
     eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0, mat: Material | None = None
 ) -> Entity:
     pose = Pose(pos[0], pos[1], 0.0)
-    body = BallBody(
-        radius=radius,
-        mass=1.0,
-        friction=0.9,
-        elasticity=0.1,
-        spawn_position=pos,
-        spawn_velocity=(0.0, 0.0),
-    )
+    body = BallBody(BallConfig(radius=radius, mass=1.0, friction=0.9, elasticity=0.1, position=pos))
     return Entity(
         eid,
         "ball",
@@ -163,22 +145,12 @@ def ball_entity(
 def make_world(
     entities: list[Entity], lights: list[DirectionalLight], camera: Camera, **render: object
 ) -> World:
-    sim = SimulationSettings(
-        gravity=9.81,
-        step_hz=240,
-        max_substeps=8,
-        iterations=10,
-        time_scale=1.0,
-        stall_speed=0.02,
-        stall_seconds=3.0,
-        speed_safety=0.5,
-    )
     return World(
         entities=entities,
         lights=lights,
         camera=camera,
         render=settings(**render),
-        simulation=sim,
+        simulation=SimulationConfig(),
         config=SceneConfig(),
     )
 

@@ -7,6 +7,8 @@ per-light masks it replaces, and for when it is (not) used.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import trimesh
@@ -158,7 +160,7 @@ def test_shiny_floor_uses_masks_and_no_shadows_use_neither(ctx):
     _, _, info = _render(ctx, _world(mat=shiny))
     assert not info["map"] and info["masks"] == 1
     world = _world()
-    world.render.shadows = False
+    world.render = replace(world.render, shadows=False)
     _, _, info = _render(ctx, world)
     assert not info["map"] and info["masks"] == 0
 
@@ -257,7 +259,7 @@ def _maps(ctx, pcf: int, monkeypatch) -> tuple[np.ndarray, np.ndarray | None, bo
     prefiltered wherever the taps allow (this small frame would not be worth it)."""
     monkeypatch.setattr(floor_light, "worth_prefiltering", lambda pcf, pixels, texels: True)
     world = _world()
-    world.render.pcf = pcf
+    world.render = replace(world.render, pcf=pcf)
     fbo = offscreen_framebuffer(ctx, SIZE)
     rs = RenderSystem(ctx)
     try:

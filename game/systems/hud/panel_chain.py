@@ -39,9 +39,9 @@ class ChainSection:
             return
         s = swings[index].swing
         assert s is not None
-        where = s.mount if s.is_pendulum else s.center
+        where = s.cfg.mount if s.is_pendulum else s.cfg.center
         kind = "pendulum, mount" if s.is_pendulum else "fixed board, centre"
         imgui.text(f"swing {index}: {kind} ({where[0]:.3f}, {where[1]:.3f})")
         for p in SLIDERS:
-            if p.only is None or p.only == s.kind.value:
+            if p.only is None or p.only == s.cfg.kind.value:
                 ui.param(p, [f"swing[{index}].{p.key}"], f"chain:{p.key}")

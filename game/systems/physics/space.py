@@ -62,9 +62,9 @@ def solver_iterations(world: World) -> int:
     """The configured iterations, raised for a ball much heavier than the lightest board."""
     iterations = world.simulation.iterations
     ball = world.ball
-    masses = [e.swing.mass for e in world.swings if e.swing is not None]
+    masses = [e.swing.cfg.mass for e in world.swings if e.swing is not None]
     if ball is not None and ball.ball is not None and masses:
-        ratio = ball.ball.mass / min(masses)
+        ratio = ball.ball.cfg.mass / min(masses)
         iterations = max(iterations, math.ceil(ratio / MASS_RATIO_PER_ITERATION))
     return min(iterations, MAX_ITERATIONS)
 
@@ -117,7 +117,7 @@ def _hold_ball(world: World) -> Ball:
     if entity is None or entity.ball is None:
         return Ball(1.0, 1.0, 1.0)  # no ball, no contacts
     b = entity.ball
-    return Ball(b.radius, b.mass, b.moment)
+    return Ball(b.cfg.radius, b.cfg.mass, b.moment)
 
 
 def holds_contacts(world: World) -> bool:
@@ -135,10 +135,10 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
         s = entity.swing
         if s is None or not s.is_pendulum or s.collider is not None:
             continue
-        length, thickness, _ = s.board
+        length, thickness, _ = s.cfg.board
         faces[model.shape] = Face(
             tilt=s.tilt,
-            centre=(0.0, -s.rod_length),
+            centre=(0.0, -s.cfg.rod_length),
             half_thickness=thickness / 2,
             flat=length / 2 - model.shape.radius,
             friction=model.shape.friction * _ball_friction(world),
@@ -150,4 +150,4 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
 
 def _ball_friction(world: World) -> float:
     entity = world.ball
-    return entity.ball.friction if entity is not None and entity.ball is not None else 0.0
+    return entity.ball.cfg.friction if entity is not None and entity.ball is not None else 0.0

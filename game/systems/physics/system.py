@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import pymunk
 
-from game.config.schema import PARAMS
+from game.config.schema import PARAMS, SWING_MATERIAL, BoardCollider, SimulationConfig
 from game.systems.physics.ball import pass_through_speed
 from game.systems.physics.energy import total_energy
 from game.systems.physics.grab import pull_ball, push_swing
@@ -34,6 +34,7 @@ from game.world.components import Pose
 from game.world.grab import Held
 from game.world.world import World
 
+BOX = BoardCollider.BOX
 #: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
 BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
@@ -50,58 +51,23 @@ class StepReport:
     wall_seconds: float = 0.0
 
 
-@dataclass(frozen=True)
-class _Settings:
-    """The simulation settings the space was configured with (to notice live changes)."""
-
-    step_hz: float
-    iterations: int
-    gravity: float
-    speed_safety: float
-    stall_speed: float
-    stall_seconds: float
-
-
 def physical_signature(world: World) -> tuple[object, ...]:
-    """Everything about the entities that shapes the space (not materials or meshes)."""
+    """Everything about the entities that shapes the space: each body less its motion, a
+    swing's table less what only draws it (material, mesh) or starts it (start angle), its
+    collider key standing for the collider made by it."""
     parts: list[tuple[object, ...]] = []
     for e in world.entities:
         if e.ball is not None:
-            b = e.ball
-            parts.append(
-                (
-                    e.id,
-                    "ball",
-                    b.radius,
-                    b.mass,
-                    b.friction,
-                    b.elasticity,
-                    b.spawn_position,
-                    b.spawn_velocity,
-                    b.collider,
-                )
-            )
+            parts.append((e.id, replace(e.ball, velocity=(0.0, 0.0), omega=0.0)))
         if e.swing is not None:
-            s = e.swing
-            parts.append(
-                (
-                    e.id,
-                    s.kind,
-                    s.board,
-                    s.corner_radius,
-                    s.tilt,
-                    s.mass,
-                    s.friction,
-                    s.elasticity,
-                    s.mount,
-                    s.rod_length,
-                    s.damping,
-                    s.drive,
-                    s.center,
-                    s.collider,
-                )
-            )
+            cfg = replace(e.swing.cfg, angle=0.0, mesh=None, material=SWING_MATERIAL, collider=BOX)
+            parts.append((e.id, cfg, e.swing.collider))
     return tuple(parts)
+
+
+def _settings(world: World) -> SimulationConfig:
+    """The simulation settings the space is configured by (those read live left out)."""
+    return replace(world.simulation, max_substeps=1, time_scale=1.0, ball_speed=1.0)
 
 
 def _clamp(value: float, bounds: tuple[float, float]) -> float:
@@ -113,7 +79,7 @@ class PhysicsSystem:
 
     def __init__(self, world: World) -> None:
         self._stepper = FixedStepper()
-        self._ball_speed = world.ball_speed
+        self._ball_speed = world.simulation.ball_speed
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
         #: Called after every step, before the speed cap and run tracking: a checking
         #: tool's look at the bodies (game.sweep); None in the app.
@@ -166,7 +132,7 @@ class PhysicsSystem:
             entity.transform.teleport(s.board_pose())
         ball = world.ball
         if ball is not None and ball.ball is not None:
-            ball.transform.teleport(Pose(*ball.ball.spawn_position, 0.0))
+            ball.transform.teleport(Pose(*ball.ball.cfg.position, 0.0))
             ball.ball.omega = 0.0
         clock, stats = world.clock, world.stats
         clock.time, clock.steps, clock.alpha, clock.dropped_time = 0.0, 0, 1.0, 0.0
@@ -176,19 +142,21 @@ class PhysicsSystem:
         world.contacts = []
         self._sampler.buffer.clear()
         self._stepper.clear()
-        self._ball_speed = world.ball_speed
+        self._ball_speed = world.simulation.ball_speed
         self._start(world)
 
     def scale_ball_speed(self, world: World, factor: float) -> None:
         """Multiply the user's ball-speed setting (and the ball's motion now) by `factor`."""
         if math.isfinite(factor) and factor > 0.0:
-            world.ball_speed = _clamp(world.ball_speed * factor, BALL_SPEED_RANGE)
+            speed = _clamp(world.simulation.ball_speed * factor, BALL_SPEED_RANGE)
+            world.simulation = replace(world.simulation, ball_speed=speed)
             self._apply_ball_speed(world)
 
     def set_time_scale(self, world: World, value: float) -> None:
         """Set the simulated seconds per wall second, clamped to TIME_SCALE_RANGE."""
         if math.isfinite(value):
-            world.simulation.time_scale = _clamp(value, TIME_SCALE_RANGE)
+            scale = _clamp(value, TIME_SCALE_RANGE)
+            world.simulation = replace(world.simulation, time_scale=scale)
 
     def energy(self, world: World) -> float:
         """Total mechanical energy (J), potential measured from y = 0."""
@@ -221,7 +189,7 @@ class PhysicsSystem:
         self._scene: PhysicsScene = build_space(world)
         self._revision = world.revision
         self._signature = physical_signature(world)
-        self._settings = self._read_settings(world)
+        self._settings = _settings(world)
         self._derive_limits(world)
         self._index_of: dict[pymunk.Shape, int] = {
             shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
@@ -260,13 +228,6 @@ class PhysicsSystem:
             self._clamp_ball()
             self._write_world(world, snapshot=None)
 
-    @staticmethod
-    def _read_settings(world: World) -> _Settings:
-        s = world.simulation
-        return _Settings(
-            s.step_hz, s.iterations, s.gravity, s.speed_safety, s.stall_speed, s.stall_seconds
-        )
-
     def _derive_limits(self, world: World) -> None:
         """The step and the ball's speed cap from the simulation settings."""
         s = world.simulation
@@ -285,7 +246,7 @@ class PhysicsSystem:
             self._revision = world.revision
             if physical_signature(world) != self._signature:
                 self._rebuild(world)
-        settings = self._read_settings(world)
+        settings = _settings(world)
         if settings != self._settings:
             self._settings = settings
             configure_space(self._scene, world)
@@ -294,14 +255,14 @@ class PhysicsSystem:
             self._tracker.stall_speed = settings.stall_speed
             self._tracker.stall_seconds = settings.stall_seconds
             self._clamp_ball()
-        if world.ball_speed != self._ball_speed:
+        if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
 
     # ------------------------------------------------------------------------ the ball
 
     def _apply_ball_speed(self, world: World) -> None:
         """Scale the ball's motion by new/old multiplier, then hold it under the cap."""
-        new, old = world.ball_speed, self._ball_speed
+        new, old = world.simulation.ball_speed, self._ball_speed
         self._ball_speed = new
         ball = self._scene.ball
         if ball is None or not (old > 0.0 and math.isfinite(new) and new > 0.0):
@@ -333,10 +294,11 @@ class PhysicsSystem:
         entity = world.ball
         assert ball is not None and entity is not None and entity.ball is not None
         spec = entity.ball
-        speed = world.ball_speed if math.isfinite(world.ball_speed) else 1.0
-        ball.position = spec.spawn_position
+        speed = world.simulation.ball_speed
+        speed = speed if math.isfinite(speed) else 1.0
+        ball.position = spec.cfg.position
         ball.angle = 0.0
-        ball.velocity = (spec.spawn_velocity[0] * speed, spec.spawn_velocity[1] * speed)
+        ball.velocity = (spec.cfg.velocity[0] * speed, spec.cfg.velocity[1] * speed)
         ball.angular_velocity = 0.0
         self._clamp_ball()
         self._scene.space.reindex_shapes_for_body(ball)
