@@ -111,7 +111,7 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
         board = entities[1].swing
         tilt = board.tilt
         normal = np.array([-np.sin(tilt), np.cos(tilt), 0.0])
-        centre = np.array([*board.center, 0.0]) + normal * board.board[1] / 2
+        centre = np.array([*board.cfg.center, 0.0]) + normal * board.cfg.board[1] / 2
         rel = pts - centre
         along = rel @ np.array([np.cos(tilt), np.sin(tilt), 0.0])
         # On the top face, away from the rounded edges.
