@@ -28,13 +28,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from game.bench import report
+from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.bench.lights import Poses, time_frames
 from game.bench.report import column
 from game.config.loader import load_scene
 from game.config.schema import Antialias, ShadingMode, ToneMap
 from game.config.schema import MaterialConfig as Material
 from game.systems.render.colour import srgb_to_linear
-from game.systems.render.modes import FloorShadows
 from game.world.build import build_world
 from game.world.components import EntityKind
 from game.world.world import World
@@ -146,14 +146,14 @@ def scene_at(config: Path, t: float) -> World:
 
 
 def run(args: argparse.Namespace) -> int:
-    from game.systems.render import RenderSystem, create_headless
+    from game.systems.render import create_headless
 
     load = os.getloadavg()[0]
     world = scene_at(Path(args.config), SIM_TIME)
     ctx, fbo = create_headless(SIZE)
     vp = (0, 0, *SIZE)
     cases = settings(args.quick)
-    renderers = {c: RenderSystem(ctx, floor_shadows=c.floor) for c in cases}
+    renderers = {c: FloorPathRenderer(ctx, floor_shadows=c.floor) for c in cases}
     frames = QUICK_FRAMES if args.quick else FRAMES
     # Timed with the swings moving from SIM_TIME on, so no frame reuses the last one's maps.
     poses = Poses(build_world(load_scene(Path(args.config))), frames + 2, start=SIM_TIME)

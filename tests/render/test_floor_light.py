@@ -25,10 +25,10 @@ from helpers_render import (
 )
 
 from game.assets.mesh import load_mesh
+from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.bench.shadow_truth import penumbra_band, unproject
 from game.config.schema import MAX_LIGHTS
 from game.systems.render import (
-    FloorShadows,
     RenderSystem,
     ShadowPath,
     floor_light,
@@ -65,7 +65,7 @@ def _world(mat=MAT, lights=LIGHTS):
 
 def _render(ctx, world, floor_shadows=FloorShadows.AUTO):
     fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx, floor_shadows=floor_shadows)
+    rs = FloorPathRenderer(ctx, floor_shadows=floor_shadows)
     try:
         rs.update(world, fbo, (0, 0, *SIZE))
         img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
@@ -223,7 +223,7 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
             entities, [light], cam, shading="phong", shadow_map_size=1024, pcf=4, ambient=1.0
         )
         fbo = offscreen_framebuffer(ctx, SIZE)
-        rs = RenderSystem(ctx, floor_shadows=floor_shadows)
+        rs = FloorPathRenderer(ctx, floor_shadows=floor_shadows)
         try:
             paths = rs.update(world, fbo, (0, 0, *SIZE)).shadow_paths
             # With the light map the floor's top face reads it and its sides the depth maps

@@ -22,8 +22,9 @@ from PIL import Image
 
 from game.bench.baseline import OriginalRenderer
 from game.bench.baseline.original import max_lights
+from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.config.schema import MAX_LIGHTS
-from game.systems.render import FloorShadows, GlLimits, RenderSystem, read_limits, read_pixels
+from game.systems.render import GlLimits, read_limits, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.limits import shadow_layout
 from game.systems.render.programs import samplers
@@ -63,7 +64,7 @@ def _gl33(ctx) -> GlLimits:
 
 def _render(ctx, world, limits, floor=FloorShadows.AUTO):
     fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx, floor_shadows=floor, limits=limits)
+    rs = FloorPathRenderer(ctx, floor_shadows=floor, limits=limits)
     try:
         stats = rs.update(world, fbo, (0, 0, *SIZE))
         image = read_pixels(fbo, (0, 0, *SIZE)).astype(int)

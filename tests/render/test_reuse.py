@@ -21,8 +21,9 @@ from helpers_render import (
     pendulum_entity,
 )
 
+from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.config.schema import MAX_LIGHTS
-from game.systems.render import FloorShadows, RenderSystem, read_limits, read_pixels
+from game.systems.render import read_limits, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.world.components import Camera, DirectionalLight
 from game.world.world import World
@@ -47,7 +48,7 @@ def _world(lights: int) -> World:
 
 
 def _fresh(ctx, world: World, fbo, **kw: object) -> np.ndarray:
-    rs = RenderSystem(ctx, **kw)  # type: ignore[arg-type]
+    rs = FloorPathRenderer(ctx, **kw)
     try:
         rs.update(world, fbo, (0, 0, *SIZE))
         return np.array(read_pixels(fbo, (0, 0, *SIZE)))
@@ -98,7 +99,7 @@ def test_shadow_textures_are_kept_while_their_inputs_stay_and_pictures_stay_exac
     limits = None if units is None else replace(read_limits(ctx), texture_units=units)
     kw: dict[str, object] = {"floor_shadows": floor, "limits": limits}
     fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx, **kw)  # type: ignore[arg-type]
+    rs = FloorPathRenderer(ctx, **kw)
     depth_textures = -(-lights // (1 if units is None else 2))
     floor_textures = 1 if floor is FloorShadows.AUTO else -(-lights // 4)
     # (what changes, shadow textures that must be drawn: None = any number > 0)

@@ -22,8 +22,9 @@ from helpers_render import (
     unit,
 )
 
+from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.bench.shadow_truth import penumbra_band, unproject
-from game.systems.render import FloorShadows, RenderSystem, read_depth, read_pixels
+from game.systems.render import RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import build_items, mesh_data
@@ -79,7 +80,7 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
         entities, [LIGHT], cam, shading="flat", shadow_map_size=1024, pcf=4, ambient=1.0
     )
     fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx, floor_shadows=floor)
+    rs = FloorPathRenderer(ctx, floor_shadows=floor)
     try:
         rs.update(world, fbo, (0, 0, *SIZE))
         img = read_pixels(fbo, (0, 0, *SIZE)).astype(np.float64)
@@ -189,7 +190,7 @@ def test_shadow_edges_stay_put_while_other_casters_move(ctx, floor):
         entities, [light], cam, shading="phong", shadow_map_size=512, pcf=4, ambient=1.0
     )
     fbo = offscreen_framebuffer(ctx, SIZE)
-    rs = RenderSystem(ctx, floor_shadows=floor)
+    rs = FloorPathRenderer(ctx, floor_shadows=floor)
     left = slice(0, SIZE[0] // 2 - 20)  # board 2 and its shadow; board 3 is on the right
     frames = []
     try:

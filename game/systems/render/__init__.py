@@ -7,11 +7,10 @@ scene.py for what it shares with the benchmark baseline (game/bench/baseline/).
 from game.systems.render.context import RenderError, create_headless
 from game.systems.render.frame import read_depth, read_pixels, read_rgba, to_image, to_rgba
 from game.systems.render.limits import GlLimits, read_limits
-from game.systems.render.modes import FloorShadows, ShadowPath
+from game.systems.render.modes import ShadowPath
 from game.systems.render.system import FrameStats, RenderSystem
 
 __all__ = [
-    "FloorShadows",
     "FrameStats",
     "GlLimits",
     "RenderError",

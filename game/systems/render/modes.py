@@ -1,22 +1,11 @@
-"""The renderer's modes as enums: how the floor gets its shadows, how one draw reads its
-shadows (the shaders' SHADOW_PATH), and which level of detail a mesh is drawn at."""
+"""The renderer's modes as enums: how one draw reads its shadows (the shaders'
+SHADOW_PATH) and which level of detail a mesh is drawn at."""
 
 from __future__ import annotations
 
 from enum import Enum, IntEnum
 
 from game.config.schema import ToneMap
-
-
-class FloorShadows(Enum):
-    """How the floor gets its shadows (a RenderSystem option)."""
-
-    #: The floor light map for a matte floor (ks = 0), floor masks for a shiny one.
-    AUTO = "auto"
-    #: Per-light floor masks (four lights per texture) whatever the floor's material.
-    MASKS = "masks"
-    #: The depth maps, like every other receiver.
-    MAPS = "maps"
 
 
 class ShadowPath(IntEnum):

@@ -36,7 +36,7 @@ from game.systems.render.limits import (
     shadow_layout,
 )
 from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
-from game.systems.render.modes import FloorShadows, MeshDetail, ShadowPath
+from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey, set_uniform
 from game.systems.render.resources import Resources
@@ -79,19 +79,16 @@ class FrameStats:
 class RenderSystem:
     """Owns every GL object it creates; `release()` frees them all.
 
-    `floor_shadows` picks how the floor gets its shadows (FloorShadows); `limits` replaces
-    the context's own limits (`limits.read_limits`), e.g. to run as on a smaller context."""
+    `limits` replaces the context's own limits (`limits.read_limits`), e.g. to run as on a
+    smaller context."""
 
     def __init__(
         self,
         ctx: moderngl.Context,
         mesh_loader: MeshLoader = default_loader,
         image_loader: ImageLoader = default_image_loader,
-        floor_shadows: FloorShadows = FloorShadows.AUTO,
         limits: GlLimits | None = None,
     ) -> None:
-        if not isinstance(floor_shadows, FloorShadows):
-            raise TypeError(f"floor_shadows must be a FloorShadows, not {floor_shadows!r}")
         self.limits = read_limits(ctx) if limits is None else limits
         check_capabilities(ctx, limits=self.limits)
         self.ctx = ctx
@@ -114,7 +111,6 @@ class RenderSystem:
         self._auto_on = False
         #: Times the passes (`section`); disabled unless the app turns it on.
         self.profile = FrameProfile(ctx, enabled=False)
-        self.floor_shadows = floor_shadows
         #: The floor's texture unit(s): after the most depth-map textures a shader takes.
         self.floor_unit = floor_unit(self.limits)
         #: The casters' world box this frame (lo, hi), or None when there are none.
@@ -283,10 +279,9 @@ class RenderSystem:
         per-light floor masks, or the depth maps like everything else."""
         if not shadows:
             return ShadowPath.NONE
-        if floor is None or self.floor_shadows is FloorShadows.MAPS:
+        if floor is None:
             return ShadowPath.DEPTH_MAPS
-        shiny = any(item.floor and item.material.ks > 0.0 for item in items)
-        if shiny or self.floor_shadows is FloorShadows.MASKS:
+        if any(item.floor and item.material.ks > 0.0 for item in items):
             return ShadowPath.FLOOR_MASKS
         return ShadowPath.FLOOR_LIGHT
 
