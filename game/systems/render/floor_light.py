@@ -144,7 +144,10 @@ class FloorLight:
         assert self._fbo is not None
         self._fbo.use()
         ctx.viewport = (0, 0, *self.used)
-        self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0, viewport=(0, 0, *self.used))
+        # The whole texture: llvmpipe clears a whole surface on a fast path and a part of
+        # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
+        # the prefilter's last blocks reach, then hold the lit margin too.
+        self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
         if not batch.empty:
             self._draw(gpu, dirs, terms, floor)
         self.prefilter(taps)
