@@ -58,6 +58,20 @@ class Sky:
         self.textures = TextureCache(res, 1.0, image_loader, srgb=False, trilinear=not cpu)
         self._vao: moderngl.VertexArray | None = None
         self._ibo: moderngl.Buffer | None = None
+        #: The last `floor_cover`: its key (floor pose and size, view) and the cells.
+        self._cover: tuple[bytes, np.ndarray] | None = None
+
+    def floor_cover(self, floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
+        """`cells_under_floor`, kept for the last floor and view: the renderer asks for it
+        before its passes (how much of the frame is floor) and the sky again when drawing."""
+        key = (
+            np.asarray(floor.model, dtype=np.float64).tobytes()
+            + np.asarray(floor.size, dtype=np.float64).tobytes()
+            + np.asarray(view_proj, dtype=np.float64).tobytes()
+        )
+        if self._cover is None or self._cover[0] != key:
+            self._cover = (key, cells_under_floor(floor, view_proj))
+        return self._cover[1]
 
     @staticmethod
     def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
@@ -79,7 +93,7 @@ class Sky:
         floor = next((it for it in items if it.floor), None)
         cells = grid_cells(*GRID)
         if floor is not None:
-            cells = cells[~cells_under_floor(floor, view.view_proj)]
+            cells = cells[~self.floor_cover(floor, view.view_proj)]
         if len(cells) == 0:
             return 0  # the floor fills the picture: nothing left empty
         ctx = self._res.ctx

@@ -48,7 +48,7 @@ from game.systems.render.shadows import (
     GpuBatch,
     ShadowMaps,
 )
-from game.systems.render.sky import Sky, cells_under_floor
+from game.systems.render.sky import Sky
 from game.systems.render.textures import ImageLoader
 from game.systems.render.textures import default_loader as default_image_loader
 from game.systems.render.upscale import Upscaler
@@ -160,6 +160,8 @@ class RenderSystem:
         floor_path = self._floor_path(items, floor, shadows)
         scaled = scale < 0.999
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
+        cam = world.camera
+        view = self.scene.view(cam, (0, 0, *size))
         redraws = 0
         if shadows:
             redraws = self._shadow_pass(
@@ -170,7 +172,7 @@ class RenderSystem:
                 floor_path,
                 layout,
                 rs.pcf,
-                self._floor_pixels(items, world, size)
+                self._floor_pixels(items, view, size)
                 if floor_path is ShadowPath.FLOOR_LIGHT
                 else 0.0,
             )
@@ -191,8 +193,6 @@ class RenderSystem:
         ctx.viewport = svp
         draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
 
-        cam = world.camera
-        view = self.scene.view(cam, svp)
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         self._bind_shadow_textures(shadows, floor_path)
         self._write_lights(lights, shadows)
@@ -207,8 +207,6 @@ class RenderSystem:
             draws += self.sky.draw(rs, view, items, lights)
         with section("antialias"):
             draws += self.antialias.end(method, dest, dvp, edge_sources(parts), view)
-        if svp != dvp:
-            view = self.scene.view(cam, dvp)
 
         if rs.gizmos or rs.physics_debug:
             draws += self._overlays(world, shown, view, cam.fov_y, dvp)
@@ -327,14 +325,13 @@ class RenderSystem:
             self.light_map.release()
         return drawn
 
-    def _floor_pixels(self, items: list[DrawItem], world: World, size: tuple[int, int]) -> float:
+    def _floor_pixels(self, items: list[DrawItem], view: View, size: tuple[int, int]) -> float:
         """About how many of a `size` frame's pixels the floor's top face covers: the sky
         grid's cells it covers whole (a lower bound)."""
         item = next((it for it in items if it.floor), None)
         if item is None:
             return 0.0
-        view = self.scene.view(world.camera, (0, 0, *size))
-        return float(cells_under_floor(item, view.view_proj).mean()) * size[0] * size[1]
+        return float(self.sky.floor_cover(item, view.view_proj).mean()) * size[0] * size[1]
 
     def _overlays(
         self,
