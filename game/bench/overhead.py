@@ -318,12 +318,12 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
 
         def four_taps(ctx: moderngl.Context, gpu_textures: bool = False) -> RenderSystem:
             if gpu_textures:  # sRGB, trilinear albedo, as on a GPU
-                real = getattr(scene_module, "is_software")  # noqa: B009
-                setattr(scene_module, "is_software", lambda renderer: False)  # noqa: B010
+                real = getattr(scene_module, "cpu_rasterizer")  # noqa: B009
+                setattr(scene_module, "cpu_rasterizer", lambda ctx: False)  # noqa: B010
                 try:
                     rs = RenderSystem(ctx)
                 finally:
-                    setattr(scene_module, "is_software", real)  # noqa: B010
+                    setattr(scene_module, "cpu_rasterizer", real)  # noqa: B010
             else:
                 rs = RenderSystem(ctx)
             rs.scene.programs._folder = taps

@@ -17,7 +17,7 @@ from game.config.schema import ToneMap
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render import scene as scene_module
 from game.systems.render.colour import linear_to_srgb
-from game.systems.render.context import is_software, offscreen_framebuffer
+from game.systems.render.context import cpu_rasterizer, offscreen_framebuffer
 from game.systems.render.programs import shared_defines, source
 from game.systems.render.resources import Resources
 from game.systems.render.textures import TextureCache, linear_mip_chain
@@ -141,11 +141,11 @@ SHIPPED = {
 def test_display_values_show_the_srgb_textures_picture(ctx, monkeypatch, name):
     """A shipped texture on a floor running to the distance (every mip level in view): the
     CPU path and a GPU's (sRGB textures, trilinear) give the same picture within SHIPPED."""
-    if not is_software(str(ctx.info.get("GL_RENDERER", ""))):
+    if not cpu_rasterizer(ctx):
         pytest.skip("the display-value path is a CPU rasterizer's")
     path = ASSETS_DIR / "textures" / f"{name}.png"
     display = _floor_picture(ctx, path)
-    monkeypatch.setattr(scene_module, "is_software", lambda renderer: False)
+    monkeypatch.setattr(scene_module, "cpu_rasterizer", lambda ctx: False)
     srgb = _floor_picture(ctx, path)
     diff = np.abs(display - srgb)
     mean, p99 = SHIPPED[name]

@@ -29,7 +29,7 @@ import numpy as np
 
 from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
-from game.systems.render.context import is_software
+from game.systems.render.context import cpu_rasterizer
 from game.systems.render.edges import visible_edges
 from game.systems.render.frame import ScreenQuad, Viewport
 from game.systems.render.meshes import GpuMesh
@@ -70,7 +70,7 @@ class Antialiasing:
         self._res = res
         self._programs = programs
         ctx = res.ctx
-        self.software = is_software(str(ctx.info.get("GL_RENDERER", "")))
+        self.software = cpu_rasterizer(ctx)
         self.max_samples = int(ctx.max_samples)
         self._quad = ScreenQuad(res, programs)
         self._fxaa = programs.get("fxaa", vertex="screen")

@@ -122,12 +122,17 @@ def is_software(renderer: str) -> bool:
     return any(s in name for s in SOFTWARE_RENDERERS)
 
 
+def cpu_rasterizer(ctx: moderngl.Context) -> bool:
+    """Whether the context renders on a CPU rasterizer (its GL_RENDERER names one)."""
+    return is_software(str(ctx.info.get("GL_RENDERER", "")))
+
+
 def texture_anisotropy(ctx: moderngl.Context) -> float:
     """The anisotropy albedo textures are filtered with: the context's most on a GPU, where
     it is nearly free; 1 (trilinear) on a CPU rasterizer, where llvmpipe's anisotropic path
     cost 35 ms of an 83 ms frame (the default scene at 1280x720, 2 lights: the floor seen
     to the distance) for detail far from the ball."""
-    if is_software(str(ctx.info.get("GL_RENDERER", ""))):
+    if cpu_rasterizer(ctx):
         return 1.0
     return max_anisotropy(ctx)
 

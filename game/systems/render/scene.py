@@ -29,7 +29,7 @@ from game.systems.render.camera import (
     transform_points,
 )
 from game.systems.render.colour import linear_rgb
-from game.systems.render.context import is_software, texture_anisotropy
+from game.systems.render.context import cpu_rasterizer, texture_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.light_block import LightBlock
@@ -136,7 +136,7 @@ class SceneDrawer:
         # Albedo textures: sRGB and trilinear on a GPU; on a CPU rasterizer display values
         # decoded in the shader after filtering (shaders/lighting.glsl, albedo_at), within
         # the nearer mip level (textures.py says what each saves).
-        cpu = is_software(str(ctx.info.get("GL_RENDERER", "")))
+        cpu = cpu_rasterizer(ctx)
         self.programs = Programs(self.res, defines={"ALBEDO_DISPLAY": str(int(cpu))})
         self.textures = TextureCache(
             self.res,

@@ -21,7 +21,7 @@ import numpy as np
 from game.config.schema import SkyMode
 from game.systems.render.camera import gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
-from game.systems.render.context import is_software
+from game.systems.render.context import cpu_rasterizer
 from game.systems.render.items import DrawItem
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.programs import Programs, set_uniform
@@ -54,7 +54,7 @@ class Sky:
         #: no anisotropy (of a plane seen to the horizon that costs a CPU rasterizer many
         #: times the frame, and the distance it would sharpen is haze), trilinear but on a
         #: CPU rasterizer, which filters within the nearer mip level as for the floor.
-        cpu = is_software(str(res.ctx.info.get("GL_RENDERER", "")))
+        cpu = cpu_rasterizer(res.ctx)
         self.textures = TextureCache(res, 1.0, image_loader, srgb=False, trilinear=not cpu)
         self._vao: moderngl.VertexArray | None = None
         self._ibo: moderngl.Buffer | None = None

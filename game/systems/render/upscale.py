@@ -14,7 +14,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import Upscale
-from game.systems.render.context import is_software
+from game.systems.render.context import cpu_rasterizer
 from game.systems.render.frame import Viewport
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
@@ -40,7 +40,7 @@ class Upscaler:
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        self.software = is_software(str(res.ctx.info.get("GL_RENDERER", "")))
+        self.software = cpu_rasterizer(res.ctx)
         self._vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
         self._vaos: dict[Upscale, moderngl.VertexArray] = {}
 
