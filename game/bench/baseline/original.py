@@ -26,7 +26,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem
-from game.systems.render.limits import SHADOW_UNIT, GlLimits, read_limits
+from game.systems.render.limits import SHADOW_UNIT, GlLimits
 from game.systems.render.meshes import MeshLoader, default_loader
 from game.systems.render.modes import ShadowPath, tone_map_define
 from game.systems.render.programs import for_each, set_uniform, shading_define
@@ -92,8 +92,7 @@ class OriginalRenderer:
         mesh_loader: MeshLoader = default_loader,
         limits: GlLimits | None = None,
     ) -> None:
-        self.limits = read_limits(ctx) if limits is None else limits
-        check_capabilities(ctx, limits=self.limits)
+        self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
         self.scene = SceneDrawer(ctx, mesh_loader)
         self._packed = TargetSet(self.scene.res, self._new_map)

@@ -67,8 +67,9 @@ def check_required(ctx: moderngl.Context, features: Sequence[str]) -> None:
 
 def check_capabilities(
     ctx: moderngl.Context, required: Sequence[str] | None = None, limits: GlLimits | None = None
-) -> None:
-    """Raise RenderError naming the first missing feature; return quietly when all is there.
+) -> GlLimits:
+    """Raise RenderError naming the first missing feature; when all is there, return the
+    limits checked.
 
     `required` adds GL versions or extension names (default: SWINGBALL_GL_REQUIRE);
     `limits` replaces the context's own (default: `read_limits(ctx)`)."""
@@ -77,8 +78,10 @@ def check_capabilities(
             f"OpenGL 3.3 core is required, this context offers {ctx.version_code // 100}."
             f"{ctx.version_code // 10 % 10} ({ctx.info.get('GL_RENDERER', 'unknown renderer')})"
         )
-    check_limits(read_limits(ctx) if limits is None else limits)
+    checked = read_limits(ctx) if limits is None else limits
+    check_limits(checked)
     check_required(ctx, required_features() if required is None else required)
+    return checked
 
 
 def check_limits(limits: GlLimits) -> None:

@@ -33,7 +33,7 @@ from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
     MIN_DOWNWARD,
-    CasterBatch,
+    CasterCache,
     GpuBatch,
     fitted_texel,
     floor_area,
@@ -110,22 +110,20 @@ class FloorLight:
 
     def update(
         self,
-        batch: CasterBatch,
-        gpu: GpuBatch,
+        casters: CasterCache,
         lights: list[DirectionalLight],
         floor: FloorPlane,
         size: int,
-        casters: int = -1,
         pcf: int = 4,
         floor_pixels: float = math.inf,
     ) -> bool:
-        """Fit the map to the lights' caster footprints on the floor and render it.
-        `casters` names the caster batch's contents (CasterCache.version; -1: unknown): with
-        the same casters, lights, floor and size as last time the map is kept as it is.
-        `pcf` is the floor's taps (1, 4, 9 or 16) and `floor_pixels` about how many pixels
-        the floor covers: the map is prefiltered for the taps where that is worth it
-        (module docstring). Returns whether it was drawn."""
+        """Fit the map to the lights' caster footprints on the floor and render it. With
+        the same casters (their `version`), lights, floor and size as last time the map is
+        kept as it is. `pcf` is the floor's taps (1, 4, 9 or 16) and `floor_pixels` about
+        how many pixels the floor covers: the map is prefiltered for the taps where that is
+        worth it (module docstring). Returns whether it was drawn."""
         ctx = self._res.ctx
+        batch, gpu = casters.batch, casters.gpu
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
@@ -133,8 +131,16 @@ class FloorLight:
         lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
         fit = self._fitted(dirs, lo, hi, floor, size)
         taps = pcf if worth_prefiltering(pcf, floor_pixels, fit[1][0] * fit[1][1]) else 1
-        key = (casters, size, taps, plane, dirs.tobytes(), colours.tobytes(), powers.tobytes())
-        if casters >= 0 and self.texture is not None and key == self._drawn:
+        key = (
+            casters.version,
+            size,
+            taps,
+            plane,
+            dirs.tobytes(),
+            colours.tobytes(),
+            powers.tobytes(),
+        )
+        if self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
         total = terms.sum(axis=0)

@@ -319,20 +319,15 @@ class ShadowMaps:
         return ShadowTexture(tex, fbo), (fbo, tex)
 
     def update(
-        self,
-        batch: CasterBatch,
-        gpu: GpuBatch,
-        lights: list[DirectionalLight],
-        size: int,
-        layout: ShadowLayout,
-        casters: int = -1,
+        self, casters: CasterCache, lights: list[DirectionalLight], size: int, layout: ShadowLayout
     ) -> int:
         """Fit each light to the casters and render its depth map (`layout` holds them all:
-        `lights` has at most `layout.lights` lights). `casters` names the caster batch's
-        contents (CasterCache.version; -1: unknown): a texture whose lights' directions, map
-        size, layout and casters are those it was drawn with keeps its maps and their
-        matrices, neither cleared nor drawn. Returns how many textures were drawn."""
+        `lights` has at most `layout.lights` lights). A texture whose lights' directions, map
+        size, layout and casters (their `version`) are those it was drawn with keeps its
+        maps and their matrices, neither cleared nor drawn. Returns how many textures were
+        drawn."""
         ctx = self._res.ctx
+        batch, gpu = casters.batch, casters.gpu
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
             self._textures.resize(0)
         self.layout = layout
@@ -342,8 +337,8 @@ class ShadowMaps:
         dirs = light_directions(lights)
         todo: list[int] = []
         for index, target in enumerate(targets):
-            key = (casters, size, layout, dirs[index * per : (index + 1) * per].tobytes())
-            if casters < 0 or target.drawn != key:
+            key = (casters.version, size, layout, dirs[index * per : (index + 1) * per].tobytes())
+            if target.drawn != key:
                 target.drawn = key
                 todo.append(index)
         if len(self.lights) != len(lights):
@@ -587,25 +582,20 @@ class FloorMasks:
         return MaskGroup(tex, fbo), (fbo, tex)
 
     def update(
-        self,
-        batch: CasterBatch,
-        gpu: GpuBatch,
-        lights: list[DirectionalLight],
-        floor: FloorPlane,
-        size: int,
-        casters: int = -1,
+        self, casters: CasterCache, lights: list[DirectionalLight], floor: FloorPlane, size: int
     ) -> int:
-        """Fit and draw each group's mask; `casters` as for ShadowMaps.update (a mask whose
-        lights, floor, size and casters are unchanged is kept). Returns masks drawn."""
+        """Fit and draw each group's mask (a mask whose lights, floor, size and casters are
+        unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
+        batch, gpu = casters.batch, casters.gpu
         self._groups.ensure(mask_groups(len(lights)), min(int(size * self.scale), MAX_TEXELS))
         all_dirs = light_directions(lights)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         todo = []
         for gi, group in enumerate(self.groups):
             dirs = all_dirs[gi * LIGHTS_PER_MASK : (gi + 1) * LIGHTS_PER_MASK]
-            key = (casters, self.size, plane, dirs.tobytes())
-            if casters < 0 or group.drawn != key:
+            key = (casters.version, self.size, plane, dirs.tobytes())
+            if group.drawn != key:
                 group.drawn = key
                 todo.append((group, dirs))
         if not todo:

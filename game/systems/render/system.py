@@ -32,7 +32,6 @@ from game.systems.render.limits import (
     GlLimits,
     ShadowLayout,
     floor_unit,
-    read_limits,
     shadow_layout,
 )
 from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
@@ -89,17 +88,15 @@ class RenderSystem:
         image_loader: ImageLoader = default_image_loader,
         limits: GlLimits | None = None,
     ) -> None:
-        self.limits = read_limits(ctx) if limits is None else limits
-        check_capabilities(ctx, limits=self.limits)
+        self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
         self.scene = SceneDrawer(ctx, mesh_loader, image_loader)
         programs = self.scene.programs
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
-        self.caster_batch = GpuBatch(self.res, programs)
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
-        self.casters = CasterCache(self.caster_batch)
+        self.casters = CasterCache(GpuBatch(self.res, programs))
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
@@ -301,26 +298,23 @@ class RenderSystem:
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
         )
-        batch, version = casters.batch, casters.version
         self._caster_box = casters.box
         section = self.profile.section
         # The depth maps first: the objects, drawn first in the main pass, then wait only
         # for them while the floor's map (which only the floor, drawn last, reads) is still
         # being rasterized.
         with section("shadow maps"):
-            drawn = self.shadows.update(batch, self.caster_batch, lights, size, layout, version)
+            drawn = self.shadows.update(casters, lights, size, layout)
         if floor_path is ShadowPath.FLOOR_MASKS:
             assert floor is not None
             with section("floor light map"):
-                drawn += self.masks.update(batch, self.caster_batch, lights, floor, size, version)
+                drawn += self.masks.update(casters, lights, floor, size)
         else:
             self.masks.release()
         if floor_path is ShadowPath.FLOOR_LIGHT:
             assert floor is not None
             with section("floor light map"):
-                drawn += self.light_map.update(
-                    batch, self.caster_batch, lights, floor, size, version, pcf, floor_pixels
-                )
+                drawn += self.light_map.update(casters, lights, floor, size, pcf, floor_pixels)
         else:
             self.light_map.release()
         return drawn
