@@ -140,7 +140,8 @@ class OriginalRenderer:
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
         draws += self.sky.draw(rs, view, items, lights)
-        draws += self.antialias.end(method, target, vp, edge_sources(parts), view)
+        edges = self.antialias.edges(method, edge_sources(parts), view)
+        draws += self.antialias.end(method, target, vp, edges, view)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
         return FrameStats(

@@ -122,15 +122,31 @@ class Antialiasing:
             self._drop_target()
         return dest, viewport
 
+    def edges(self, method: Antialias, sources: Sequence[EdgeSource], view: View) -> np.ndarray:
+        """The (N, 2, 3) world-space edges GPAA draws over the frame (none for the other
+        methods): a CPU search, kept apart from `end` so the frame's profile times it as
+        CPU work and not as the antialiasing pass."""
+        if method is not Antialias.GPAA:
+            return np.zeros((0, 2, 3))
+        groups: dict[int, tuple[GpuMesh, list[np.ndarray]]] = {}
+        for src in sources:
+            groups.setdefault(id(src.mesh), (src.mesh, []))[1].append(src.model)
+        parts = [
+            visible_edges(mesh.edges, models, view.eye, mesh.closed)
+            for mesh, models in groups.values()
+        ]
+        return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
+
     def end(
         self,
         method: Antialias,
         dest: moderngl.Framebuffer,
         viewport: Viewport,
-        sources: Sequence[EdgeSource],
+        edges: np.ndarray,
         view: View,
     ) -> int:
-        """Finish the frame into `dest` within `viewport`; returns the draws it made."""
+        """Finish the frame into `dest` within `viewport` (`edges`: what `edges` found for
+        GPAA); returns the draws it made."""
         ctx = self._res.ctx
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         if method in SAMPLES:
@@ -149,7 +165,7 @@ class Antialiasing:
             self._fxaa_vao.render(moderngl.TRIANGLE_STRIP)
             return 1
         if method is Antialias.GPAA:
-            return self._edges(dest, viewport, sources, view)
+            return self._draw_edges(dest, viewport, edges, view)
         return 0
 
     def release(self) -> None:
@@ -232,23 +248,11 @@ class Antialiasing:
         self._quad.draw(resolved)
         return 2
 
-    def _edges(
-        self,
-        dest: moderngl.Framebuffer,
-        viewport: Viewport,
-        sources: Sequence[EdgeSource],
-        view: View,
+    def _draw_edges(
+        self, dest: moderngl.Framebuffer, viewport: Viewport, lines: np.ndarray, view: View
     ) -> int:
         """GPAA: copy the frame, then draw the visible edges over it sampling the copy."""
         ctx = self._res.ctx
-        groups: dict[int, tuple[GpuMesh, list[np.ndarray]]] = {}
-        for src in sources:
-            groups.setdefault(id(src.mesh), (src.mesh, []))[1].append(src.model)
-        parts = [
-            visible_edges(mesh.edges, models, view.eye, mesh.closed)
-            for mesh, models in groups.values()
-        ]
-        lines = np.concatenate(parts) if parts else np.zeros((0, 2, 3))
         dest.use()
         ctx.viewport = viewport
         if not len(lines):

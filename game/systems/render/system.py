@@ -198,12 +198,14 @@ class RenderSystem:
             self._frame_uniforms(prog, key, view, world)
 
         section = self.profile.section
+        with self.profile.cpu("antialias edges"):
+            edges = self.antialias.edges(method, edge_sources(parts), view)
         with section("main pass"):
             draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
         with section("sky"):
             draws += self.sky.draw(rs, view, items, lights)
         with section("antialias"):
-            draws += self.antialias.end(method, dest, dvp, edge_sources(parts), view)
+            draws += self.antialias.end(method, dest, dvp, edges, view)
 
         if rs.gizmos or rs.physics_debug:
             draws += self._overlays(world, shown, view, cam.fov_y, dvp)
