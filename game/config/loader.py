@@ -205,11 +205,12 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
     if p.kind is Kind.NUMBER:
         return t.number(name, default, minimum=p.lo, maximum=p.hi, positive=p.positive, unit=p.unit)
     if p.kind is Kind.INTEGER:
-        return t.integer(
+        return t.number(
             name,
             default,
             minimum=None if p.lo is None else int(p.lo),
             maximum=None if p.hi is None else int(p.hi),
+            whole=True,
             choices=p.choices or None,
         )
     if p.kind is Kind.BOOL:

@@ -70,40 +70,22 @@ class Table:
         maximum: float | None = None,
         positive: bool = False,
         unit: str = "",
-    ) -> float:
-        """A finite real number, optionally bounded."""
-        value = self._get(name, default)
-        what = _describe(minimum, maximum, positive, unit)
-        if not _is_number(value):
-            raise self.error(name, value, what)
-        number = float(value)
-        if not _within(number, minimum, maximum, positive):
-            raise self.error(name, number, what)
-        return number
-
-    def integer(
-        self,
-        name: str,
-        default: Any = _MISSING,
-        *,
-        minimum: int | None = None,
-        maximum: int | None = None,
+        whole: bool = False,
         choices: tuple[int, ...] | None = None,
-    ) -> int:
+    ) -> Any:
+        """A finite real number (`whole`: an integer, kept an int), optionally bounded or
+        one of `choices`."""
         value = self._get(name, default)
         if choices is not None:
-            expected = "one of " + ", ".join(str(c) for c in choices)
+            what = "one of " + ", ".join(str(c) for c in choices)
         else:
-            expected = _describe(minimum, maximum, False, "").replace(
-                "a finite number", "a whole number"
-            )
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise self.error(name, value, expected)
-        if choices is not None and value not in choices:
-            raise self.error(name, value, expected)
-        if (minimum is not None and value < minimum) or (maximum is not None and value > maximum):
-            raise self.error(name, value, expected)
-        return value
+            what = _describe(minimum, maximum, positive, unit, whole)
+        if not _is_number(value) or (whole and not isinstance(value, int)):
+            raise self.error(name, value, what)
+        number = value if whole else float(value)
+        if not _within(number, minimum, maximum, positive) or number not in (choices or (number,)):
+            raise self.error(name, number, what)
+        return number
 
     def boolean(self, name: str, default: Any = _MISSING) -> bool:
         value = self._get(name, default)
@@ -223,8 +205,11 @@ def _within(x: float, minimum: float | None, maximum: float | None, positive: bo
     return (minimum is None or x >= minimum) and (maximum is None or x <= maximum)
 
 
-def _describe(minimum: float | None, maximum: float | None, positive: bool, unit: str) -> str:
-    text = "a finite number > 0" if positive else "a finite number"
+def _describe(
+    minimum: float | None, maximum: float | None, positive: bool, unit: str, whole: bool = False
+) -> str:
+    text = "a whole number" if whole else "a finite number"
+    text += " > 0" if positive else ""
     return text + _bounds(minimum, maximum, ">=", "<=") + _unit(unit)
 
 
