@@ -28,7 +28,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 from game.bench import report
@@ -247,16 +247,16 @@ class SummaryRow:
     @classmethod
     def of(cls, rows: list[CoupledRow], step_hz: int) -> SummaryRow:
         at = [r for r in rows if r.step_hz == step_hz]
+        worst = {
+            f.name: max(getattr(r, f.name) for r in at)
+            for f in fields(cls)
+            if f.name not in ("step_hz", "cost", "to_stepper")
+        }
         return cls(
             step_hz=step_hz,
             cost=sum(r.cost for r in at) / len(at),
-            position_mm=max(r.position_mm for r in at),
             to_stepper=max(r.position_mm / r.stepper_position_mm for r in at),
-            lagless_position_mm=max(r.lagless_position_mm for r in at),
-            angle_deg=max(r.angle_deg for r in at),
-            lagless_angle_deg=max(r.lagless_angle_deg for r in at),
-            energy_drift=max(r.energy_drift for r in at),
-            sink_um=max(r.sink_um for r in at),
+            **worst,
         )
 
 
