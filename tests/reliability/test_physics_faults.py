@@ -33,11 +33,11 @@ CI_SECONDS = {name: 120.0 for name in BY_NAME} | {
 def test_extreme_config_runs_clean(case: Case, tmp_path: Path) -> None:
     result = run_case(case, CI_SECONDS[case.name], tmp_path)
     assert result.ok, result.failures
-    assert result.simulated >= CI_SECONDS[case.name] - 1e-9
-    assert result.runs_started >= 1 and result.energy_max > 0.0
+    assert result.summary["time"] >= CI_SECONDS[case.name] - 1e-9
+    assert result.summary["runs_started"] >= 1 and result.energy_max > 0.0
     if case.hitch:
         # Each hitch frame runs at most max_substeps steps; the rest is dropped and counted.
-        assert result.dropped_time > 0.0
+        assert result.summary["dropped_time"] > 0.0
 
 
 def test_a_heavy_ball_gets_more_solver_iterations(tmp_path: Path) -> None:

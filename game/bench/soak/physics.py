@@ -32,6 +32,7 @@ import pymunk
 import tomli_w
 
 from game import DEFAULT_SCENE
+from game.commands.simulate import summary_of
 from game.config import load_scene
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.checks import crosses_board
@@ -136,14 +137,9 @@ def write_case(case: Case, folder: Path) -> Path:
 @dataclass
 class Result:
     case: str
-    simulated: float = 0.0
     wall: float = 0.0
-    steps: int = 0
-    runs_started: int = 0
-    runs_finished: int = 0
-    max_ball_speed: float = 0.0
-    speed_limit: float = 0.0
-    dropped_time: float = 0.0
+    #: The run counts, limits and clock at the end, as `swingball simulate` summarises them.
+    summary: dict[str, Any] = field(default_factory=dict)
     energy_reference: float = 0.0
     energy_max: float = 0.0
     tunnels: int = 0
@@ -257,7 +253,7 @@ def run_case(
         prepare(world, physics)
     watcher = Watcher(world, physics)
     reference = min(REFERENCE_SECONDS, seconds / 5)
-    result = Result(case.name, speed_limit=physics.speed_limit)
+    result = Result(case.name)
     start = time.perf_counter()
     if case.frame_dt is None:
         chunk = max(1, round(CHECK_SECONDS * world.simulation.step_hz))
@@ -280,10 +276,5 @@ def run_case(
     result.wall = time.perf_counter() - start
     result.failures += watcher.tunnels[:max_failures]
     result.tunnels = len(watcher.tunnels)
-    result.simulated = world.clock.time
-    result.steps = world.clock.steps
-    s = world.stats
-    result.runs_started, result.runs_finished = s.runs_started, s.runs_finished
-    result.max_ball_speed = s.max_ball_speed
-    result.dropped_time = world.clock.dropped_time
+    result.summary = summary_of(world, physics)
     return result

@@ -9,6 +9,7 @@ Prints one Markdown table row per case as it finishes; exits 1 if any case faile
 from __future__ import annotations
 
 import argparse
+import math
 import tempfile
 from pathlib import Path
 
@@ -23,11 +24,13 @@ HEADER = (
 
 def row(r: Result) -> str:
     outcome = "ok" if r.ok else "FAIL: " + "; ".join(r.failures[:2])
+    s = r.summary
+    limit = math.inf if s["speed_limit"] is None else s["speed_limit"]
     return (
-        f"| {r.case} | {r.simulated:.0f} | {r.steps:,} | {r.wall:.0f} | "
-        f"{r.runs_finished} / {r.runs_started} | {r.max_ball_speed:.2f} "
-        f"({r.speed_limit:.1f}) | {r.energy_reference:.2f} / {r.energy_max:.2f} | "
-        f"{r.dropped_time:.0f} | {r.tunnels} | {outcome} |"
+        f"| {r.case} | {s['time']:.0f} | {s['steps']:,} | {r.wall:.0f} | "
+        f"{s['runs_finished']} / {s['runs_started']} | {s['max_ball_speed']:.2f} "
+        f"({limit:.1f}) | {r.energy_reference:.2f} / {r.energy_max:.2f} | "
+        f"{s['dropped_time']:.0f} | {r.tunnels} | {outcome} |"
     )
 
 
