@@ -27,7 +27,7 @@ import numpy as np
 from game.bench import report
 from game.bench.report import column
 from game.config.loader import load_scene
-from game.config.schema import MAX_LIGHTS, Antialias, ShadingMode, SkyMode, ToneMap
+from game.config.schema import MAX_LIGHTS, Antialias, RenderConfig, SkyMode, ToneMap
 from game.world.build import build_world
 from game.world.components import DirectionalLight, Pose
 from game.world.world import World
@@ -137,12 +137,11 @@ class RunInfo:
     renderer: str
     size: tuple[int, int]
     frames: int
-    shading: ShadingMode
-    pcf: int
-    map_size: int
+    #: The scene's render settings (shading, PCF taps, map size).
+    render: RenderConfig
     antialias: str
-    load: tuple[float, float]
-    cpus: int
+    #: `report.host`: the CPUs and the load average over the run.
+    host: str
 
 
 def bench_lights(base: list[DirectionalLight], n: int) -> list[DirectionalLight]:
@@ -328,12 +327,9 @@ def run(args: argparse.Namespace) -> int:
         renderer=str(ctx.info.get("GL_RENDERER", "?")),
         size=SIZE,
         frames=frames,
-        shading=world.render.shading,
-        pcf=world.render.pcf,
-        map_size=world.render.shadow_map_size,
+        render=world.render,
         antialias=shown_aa,
-        load=(load_before, os.getloadavg()[0]),
-        cpus=os.cpu_count() or 1,
+        host=report.host(load_before),
     )
     summary = summarise(rows)
     out = Path(args.out_dir)
@@ -417,14 +413,14 @@ def markdown(
 ) -> str:
     lines = [
         f"Frame time against lights: {info.renderer}, {info.size[0]}x{info.size[1]}"
-        f" offscreen, default scene, shading {info.shading}, {info.pcf}-tap PCF, "
+        f" offscreen, default scene, shading {info.render.shading}, {info.render.pcf}-tap PCF, "
         f"antialias {info.antialias}, "
-        f"{info.map_size}^2 maps, swings moving (each frame the next pose, 1/60 s apart); "
+        f"{info.render.shadow_map_size}^2 maps, swings moving (each frame the next pose, "
+        "1/60 s apart); "
         f"median of {info.frames} rounds; in each round every light count with every renderer "
         f"takes a turn of {BURST} frames back to back, the last one timed, "
         "ctx.finish() inside the timing. "
-        f"{info.cpus} CPUs; 1-minute load average {info.load[0]:.1f} at the start, "
-        f"{info.load[1]:.1f} at the end (other work on the machine slows both "
+        f"{info.host} (other work on the machine slows both "
         "renderers alike; the ratio is the robust figure).",
         "",
         *report.markdown_table(Row, rows),

@@ -44,7 +44,7 @@ from game.bench import report
 from game.bench.lights import START_S, Poses, bench_lights, slope, time_frames
 from game.bench.report import column
 from game.config.loader import load_scene
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, RenderConfig
 from game.world.build import build_world
 from game.world.components import DirectionalLight
 from game.world.world import World
@@ -199,11 +199,8 @@ def run(args: argparse.Namespace) -> int:
     info = RunInfo(
         renderer=str(ctx.info.get("GL_RENDERER", "?")),
         rounds=rounds,
-        shading=str(world.render.shading),
-        pcf=world.render.pcf,
-        map_size=world.render.shadow_map_size,
-        load=(load_before, os.getloadavg()[0]),
-        cpus=os.cpu_count() or 1,
+        render=world.render,
+        host=report.host(load_before),
     )
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -595,11 +592,10 @@ def step_lines(rows: list[StepRow]) -> list[str]:
 class RunInfo:
     renderer: str
     rounds: dict[tuple[int, int], int]
-    shading: str
-    pcf: int
-    map_size: int
-    load: tuple[float, float]
-    cpus: int
+    #: The scene's render settings (shading, PCF taps, map size).
+    render: RenderConfig
+    #: `report.host`: the CPUs and the load average over the run.
+    host: str
 
 
 #: How many depth clears one timing of the clear probe makes (one alone is mostly the
@@ -754,8 +750,9 @@ def markdown(
         f"{s[0]}x{s[1]}: {n}, {BURST[s]} frames a turn" for s, n in info.rounds.items()
     )
     lines = [
-        f"Per-light overhead: {info.renderer}, default scene, shading {info.shading}, "
-        f"{info.pcf}-tap PCF, {info.map_size}^2 maps. Median of rounds ({rounds}): in "
+        f"Per-light overhead: {info.renderer}, default scene, shading {info.render.shading}, "
+        f"{info.render.pcf}-tap PCF, {info.render.shadow_map_size}^2 maps. "
+        f"Median of rounds ({rounds}): in "
         "each round every light count with every method and each floor pass takes a turn, "
         "drawing that many frames back to back of which the last is timed, as the app "
         "draws one renderer's frames in a row; "
@@ -763,8 +760,7 @@ def markdown(
         f"(precomputed physics, {START_S:g} s on, 1/60 s apart); *still*: the same pose every "
         "frame. Floor: full-screen pass + one shadow tap per PCF tap of every covered pixel "
         "(floor top once, objects once per light) + one depth-map clear per light, each "
-        f"measured in the same run. {info.cpus} CPUs; 1-minute load average "
-        f"{info.load[0]:.1f} at the start, {info.load[1]:.1f} at the end.",
+        f"measured in the same run. {info.host}.",
         "",
     ]
     for size in SIZES:
