@@ -28,7 +28,6 @@ from game.errors import AssetError
 
 #: Bytes a face line may hold on the fast path (digits, '-', '/', space, newline).
 _FACE_BYTES = b"0123456789-/ \n"
-_KINDS = {b"v": "v", b"vt": "vt", b"vn": "vn", b"f": "f"}
 #: Files at least this large have their face records counted against the limit before
 #: parsing: a 2M-face file would take a second and a gigabyte to refuse afterwards.
 PRECOUNT_BYTES = 16 * 2**20

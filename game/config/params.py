@@ -214,7 +214,3 @@ def table_path(path: str) -> str:
 
 #: Tables that several sections hold under the same name, declared once.
 _SHARED_TABLES = ("material", "mesh")
-
-
-def is_finite(value: object) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)

@@ -6,7 +6,6 @@ from game.config.keys import Bindings, Chord
 
 #: pyglet's modifier bits (pyglet.window.key.MOD_*), fixed by its API.
 MOD_BITS = {"SHIFT": 1, "CTRL": 2, "ALT": 4}
-MOD_MASK = 1 | 2 | 4
 
 
 def modifier_names(modifiers: int) -> frozenset[str]:

@@ -21,7 +21,8 @@ from typing import Any
 
 from game.config.actions import REPEATING, WHERE, Where
 from game.config.keys import Bindings, Chord
-from game.systems.input.drags import DragKind, Landing, SceneDrag
+from game.config.schema import Vec3
+from game.systems.input.drags import Landing, SceneDrag
 from game.systems.input.keymap import key_table, modifier_names, symbol_of
 from game.systems.input.picking import (
     first_hit,
@@ -139,7 +140,7 @@ class InputSystem:
         """Fire the action bound to this chord; True if one was bound."""
         if symbol in self._modifier_symbols:
             self._held.add(self._modifier_symbols[symbol])
-        action = self._keys.get((symbol, modifier_names(modifiers)))
+        action = self.action_for(symbol, modifiers)
         if action is None:
             return False
         self.fire(world, action)
@@ -174,28 +175,22 @@ class InputSystem:
     def landing(self, world: World, x: float, y: float, viewport: Rect) -> Landing:
         """What window point (x, y) is on: a light's arrow, the ball or a board, the plane
         (nothing outside the 3D view's rectangle `viewport`)."""
-        vx, vy, vw, vh = viewport
-        if not (vx <= x < vx + vw and vy <= y < vy + vh):
+        if not _inside(x, y, viewport):
             return Landing()
-        origin, direction = camera.ray(world.camera, x - vx, y - vy, vw, vh)
+        origin, direction = _ray(world, x, y, viewport)
         entity = first_hit(world, origin, direction)
         if entity is not None and entity.kind is EntityKind.FLOOR:
             entity = None
         pose = entity.transform.at(world.clock.alpha) if entity is not None else None
-        return Landing(
-            light_handle(world, x - vx, y - vy, (vw, vh)),
-            entity,
-            pose,
-            plane_point(origin, direction),
-        )
+        vx, vy, vw, vh = viewport
+        handle = light_handle(world, x - vx, y - vy, (vw, vh))
+        return Landing(handle, entity, pose, plane_point(origin, direction))
 
     def _plane(
         self, world: World, x: float, y: float, viewport: Rect
     ) -> tuple[float, float] | None:
         """The physics plane's point under window point (x, y) of the 3D view `viewport`."""
-        vx, vy, vw, vh = viewport
-        origin, direction = camera.ray(world.camera, x - vx, y - vy, vw, vh)
-        return plane_point(origin, direction)
+        return plane_point(*_ray(world, x, y, viewport))
 
     def _start_scene_drag(
         self, world: World, press: _Press, x: float, y: float, viewport: Rect
@@ -286,10 +281,8 @@ class InputSystem:
     def pick(self, world: World, x: float, y: float, viewport: Rect) -> Selection:
         """Select what is under window point (x, y) of the 3D view's rectangle `viewport`
         (a click outside it, beside the panel, selects nothing)."""
-        vx, vy, vw, vh = viewport
-        if vx <= x < vx + vw and vy <= y < vy + vh:
-            origin, direction = camera.ray(world.camera, x - vx, y - vy, vw, vh)
-            self.fire(world, "pick", pick(world, origin, direction))
+        if _inside(x, y, viewport):
+            self.fire(world, "pick", pick(world, *_ray(world, x, y, viewport)))
         return world.ui.selected
 
     def on_mouse_scroll(
@@ -316,12 +309,6 @@ class InputSystem:
         places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
         return any(place != Where.ANYWHERE.value for place in places)
 
-    @property
-    def dragging(self) -> DragKind | None:
-        """What the current drag holds or moves in the scene, if anything."""
-        press = self._press
-        return press.scene.kind if press is not None and press.scene is not None else None
-
     def set_modifiers(self, modifiers: int) -> None:
         """Take the held modifiers from an event that reports them (for the wheel)."""
         self._held = set(modifier_names(modifiers))
@@ -336,3 +323,15 @@ class InputSystem:
         if path.suffix.lower() == SCENE_SUFFIX:
             return self.fire(world, "open_file", path)
         return self.fire(world, "texture", path)
+
+
+def _inside(x: float, y: float, viewport: Rect) -> bool:
+    """Whether window point (x, y) is in the 3D view's rectangle."""
+    vx, vy, vw, vh = viewport
+    return vx <= x < vx + vw and vy <= y < vy + vh
+
+
+def _ray(world: World, x: float, y: float, viewport: Rect) -> tuple[Vec3, Vec3]:
+    """The camera's ray (origin, unit direction) through window point (x, y) of the 3D view."""
+    vx, vy, vw, vh = viewport
+    return camera.ray(world.camera, x - vx, y - vy, vw, vh)
