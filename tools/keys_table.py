@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from game.config.keyhelp import markdown_table, readme_table, replace_readme_table
-from game.systems.input.bindings import load_key_bindings
+from game.config.keys import load_key_bindings
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 

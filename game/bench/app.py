@@ -166,7 +166,7 @@ def make_app(config: Config, scene: Path, size: tuple[int, int]) -> App:
     from game import DEFAULT_KEYS
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
-    from game.systems.input.bindings import load_key_bindings
+    from game.config.keys import load_key_bindings
 
     world = build_world(load_scene(scene))
     world.lights = bench_lights(list(world.lights), config.lights)

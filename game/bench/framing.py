@@ -67,8 +67,8 @@ def _nothing(self: object) -> None:
 def bench_hud(frames: int) -> None:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
+    from game.config.keys import load_key_bindings
     from game.systems.hud import overlay
-    from game.systems.input.bindings import load_key_bindings
 
     app = App(
         open_window(SIZE, headless=True),

@@ -112,7 +112,7 @@ def panel_variants() -> dict[str, Callable[[], float]]:
     from game import DEFAULT_KEYS
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
-    from game.systems.input.bindings import load_key_bindings
+    from game.config.keys import load_key_bindings
 
     size = (1280, 1400)  # tall enough that the open Plots section is all on screen
     gl = open_window(size, headless=True)

@@ -106,7 +106,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from game.systems.input.bindings import load_key_bindings
+    from game.config.keys import load_key_bindings
 
     bindings = load_key_bindings(args.keys)
     if args.list_keys:

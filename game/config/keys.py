@@ -17,10 +17,12 @@ from __future__ import annotations
 
 import difflib
 import string
-from collections.abc import Collection, Iterable, Mapping
+from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
 
+from game import DEFAULT_KEYS
+from game.config.actions import ACTIONS, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, Gesture
 from game.config.loader import read_toml
 from game.config.reader import Table
 from game.errors import ConfigError
@@ -114,12 +116,12 @@ class Bindings:
         (see `mouse_places` for all of them)."""
         return {chord: action for action, chords in self.mouse.items() for chord in chords}
 
-    def mouse_places(self, places: Mapping[str, str]) -> dict[Chord, dict[str, str]]:
-        """Chord -> {place: action}, with `places` giving each mouse action's place."""
+    def mouse_places(self) -> dict[Chord, dict[str, str]]:
+        """Chord -> {place: action}: each mouse action under the place its press must land."""
         out: dict[Chord, dict[str, str]] = {}
         for action, chords in self.mouse.items():
             for chord in chords:
-                out.setdefault(chord, {})[places.get(action, "")] = action
+                out.setdefault(chord, {})[_place(action)] = action
         return out
 
 
@@ -134,59 +136,52 @@ def parse_chord(text: str, names: Collection[str]) -> Chord | None:
     return Chord(key, frozenset(mods))
 
 
-def load_bindings(
-    path: Path | str,
-    key_actions: Iterable[str],
-    mouse_actions: Iterable[str],
-    *,
-    drag: Collection[str] = (),
-    click: Collection[str] = (),
-    wheel: Collection[str] = (),
-    places: Mapping[str, str] | None = None,
-    base: Bindings | None = None,
+def load_key_bindings(
+    user: Path | str | None = None, default: Path | str = DEFAULT_KEYS
 ) -> Bindings:
-    """Read one binding file; with `base`, lay it over those bindings.
+    """The default bindings (every action of `game.config.actions` bound), with `user`'s laid
+    over them if given: the actions it names take its chords, and a chord it uses is taken
+    away from any default action that had it."""
+    base = load_bindings(default)
+    check_complete(base, Path(default))
+    if user is None or Path(user).resolve() == Path(default).resolve():
+        return base
+    return load_bindings(user, base)
 
-    `drag`, `click` and `wheel` name the mouse actions that need that kind of gesture;
-    `places` says where each mouse action's press must land (actions of different places
-    may share a chord).
-    """
+
+def load_bindings(path: Path | str, base: Bindings | None = None) -> Bindings:
+    """Read one binding file; with `base`, lay it over those bindings."""
     path = Path(path).expanduser().resolve()
     root = Table(read_toml(path), path)
-    key_names, mouse_names = tuple(key_actions), tuple(mouse_actions)
-    keys = _section(root.table("keys"), key_names, KEY_NAMES, _key_expected())
-    kinds = {
-        **{a: "_DRAG" for a in drag},
-        **{a: "_CLICK" for a in click},
-        **{a: "WHEEL" for a in wheel},
-    }
-    where = dict(places or {})
-    mouse = _section(root.table("mouse"), mouse_names, GESTURES, _gesture_expected(), kinds, where)
+    keys = _section(root.table("keys"), KEY_ACTION_NAMES, KEY_NAMES, _key_expected())
+    mouse = _section(root.table("mouse"), MOUSE_ACTION_NAMES, GESTURES, _gesture_expected())
     root.finish()
     if base is None:
         return Bindings(
-            {a: keys.get(a, ()) for a in key_names},
-            {a: mouse.get(a, ()) for a in mouse_names},
+            {a: keys.get(a, ()) for a in KEY_ACTION_NAMES},
+            {a: mouse.get(a, ()) for a in MOUSE_ACTION_NAMES},
             (path,),
         )
-    return Bindings(
-        _overlay(base.keys, keys), _overlay(base.mouse, mouse, where), (*base.sources, path)
-    )
+    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse), (*base.sources, path))
+
+
+#: What the chord of a mouse action of each gesture must end with.
+_GESTURE_ENDS = {Gesture.DRAG: "_DRAG", Gesture.CLICK: "_CLICK", Gesture.WHEEL: "WHEEL"}
+
+
+def _place(action: str) -> str:
+    """Where the action's press must land (`Action.where`): within a place, a chord fires
+    one action; actions of different places may share it."""
+    return ACTIONS[action].where.value
 
 
 def _section(
-    t: Table | None,
-    actions: tuple[str, ...],
-    names: Collection[str],
-    expected: str,
-    kinds: dict[str, str] | None = None,
-    places: Mapping[str, str] | None = None,
+    t: Table | None, actions: tuple[str, ...], names: Collection[str], expected: str
 ) -> dict[str, tuple[Chord, ...]]:
     if t is None:
         return {}
     out: dict[str, tuple[Chord, ...]] = {}
     owner: dict[tuple[Chord, str], str] = {}
-    place = places or {}
     for name in t.data:
         if name not in actions:
             close = difflib.get_close_matches(name, actions, n=1)
@@ -204,10 +199,10 @@ def _section(
             chord = parse_chord(item, names)
             if chord is None:
                 raise t.error(action, value, expected)
-            need = (kinds or {}).get(action)
+            need = _GESTURE_ENDS.get(ACTIONS[action].gesture)
             if need and not chord.key.endswith(need):
                 raise t.error(action, value, f"a gesture ending in {need} for '{action}'")
-            slot = (chord, place.get(action, ""))
+            slot = (chord, _place(action))
             if slot in owner and owner[slot] != action:
                 raise t.error(
                     action,
@@ -222,16 +217,13 @@ def _section(
 
 
 def _overlay(
-    base: dict[str, tuple[Chord, ...]],
-    user: dict[str, tuple[Chord, ...]],
-    places: Mapping[str, str] | None = None,
+    base: dict[str, tuple[Chord, ...]], user: dict[str, tuple[Chord, ...]]
 ) -> dict[str, tuple[Chord, ...]]:
-    place = places or {}
-    taken = {(chord, place.get(a, "")) for a, chords in user.items() for chord in chords}
+    taken = {(chord, _place(a)) for a, chords in user.items() for chord in chords}
     return {
         action: user[action]
         if action in user
-        else tuple(c for c in chords if (c, place.get(action, "")) not in taken)
+        else tuple(c for c in chords if (c, _place(action)) not in taken)
         for action, chords in base.items()
     }
 

@@ -17,8 +17,8 @@ import pyglet
 from game import DEFAULT_KEYS
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
+from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
-from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world.build import build_world
 

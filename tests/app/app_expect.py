@@ -18,8 +18,8 @@ from pathlib import Path
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
+from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
-from game.systems.input.bindings import load_key_bindings
 from game.world import framing
 from game.world import view as cam
 from game.world.build import build_world

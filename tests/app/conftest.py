@@ -13,8 +13,8 @@ pyglet.options["headless"] = True
 from PIL import Image  # noqa: E402
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE  # noqa: E402
+from game.config.keys import load_key_bindings  # noqa: E402
 from game.config.loader import load_scene  # noqa: E402
-from game.systems.input.bindings import load_key_bindings  # noqa: E402
 from game.world.build import build_world  # noqa: E402
 from game.world.edits import Editor, Env  # noqa: E402
 from game.world.history import History  # noqa: E402

@@ -8,9 +8,8 @@ import pytest
 
 from game import DEFAULT_KEYS
 from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
-from game.config.keys import KEY_NAMES, Chord, parse_chord
+from game.config.keys import KEY_NAMES, Chord, load_key_bindings, parse_chord
 from game.errors import ConfigError
-from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import key_table, symbol_of
 
 
@@ -100,7 +99,7 @@ def test_input_system_imports_neither_physics_nor_gl() -> None:
     import sys
 
     code = (
-        "import sys, game.systems.input.system, game.systems.input.bindings, "
+        "import sys, game.systems.input.system, game.config.keys, "
         "game.systems.hud.text, game.config.writer\n"
         "bad = [m for m in sys.modules if m.split('.')[0] in ('pymunk', 'moderngl') "
         "or m.startswith(('game.systems.physics', 'game.systems.render', 'pyglet.window'))]\n"

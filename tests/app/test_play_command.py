@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from game import DEFAULT_KEYS
-from game.systems.input.bindings import load_key_bindings
+from game.config.keys import load_key_bindings
 
 
 def _run(

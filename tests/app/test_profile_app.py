@@ -12,8 +12,8 @@ import pytest
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
+from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
-from game.systems.input.bindings import load_key_bindings
 from game.systems.render.profile import Timing
 from game.world.build import build_world
 

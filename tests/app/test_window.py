@@ -16,9 +16,9 @@ from app_expect import EXPECT, headless_app, prepare, snapshot
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App
 from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
+from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
 from game.config.writer import scene_to_toml
-from game.systems.input.bindings import load_key_bindings
 from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
 from game.world.build import build_world, world_to_config

@@ -15,8 +15,8 @@ import pyglet
 from game import DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
+from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
-from game.systems.input.bindings import load_key_bindings
 from game.world.build import build_world
 from game.world.selection import BALL
 

@@ -19,9 +19,9 @@ from game.config.keyhelp import (
     readme_table,
     replace_readme_table,
 )
+from game.config.keys import load_key_bindings
 from game.config.params import Kind
 from game.config.schema import PARAMS, SECTIONS, section_params
-from game.systems.input.bindings import load_key_bindings
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -358,7 +358,7 @@ def test_a_million_triangles_load_and_decimate_for_shadows(tmp_path: Path) -> No
 def app(tmp_path_factory):
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
-    from game.systems.input.bindings import load_key_bindings
+    from game.config.keys import load_key_bindings
     from game.world.build import build_world
 
     folder = tmp_path_factory.mktemp("app")

@@ -267,7 +267,7 @@ def test_the_app_reports_a_failed_save_in_the_hud_and_keeps_running(tmp_path: Pa
     from game import DEFAULT_KEYS
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
-    from game.systems.input.bindings import load_key_bindings
+    from game.config.keys import load_key_bindings
     from game.world.build import build_world, world_to_config
 
     blocker = tmp_path / "a-file"

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from game.config.actions import REPEATING, WHERE, Where
+from game.config.actions import REPEATING, Where
 from game.config.keys import Bindings, Chord
 from game.config.schema import Vec3
 from game.systems.input.drags import Landing, SceneDrag
@@ -82,7 +82,7 @@ class InputSystem:
         self.clock = clock
         self._keys = key_table(bindings)
         self._mouse = bindings.mouse_chords()
-        self._places = bindings.mouse_places({n: w.value for n, w in WHERE.items()})
+        self._places = bindings.mouse_places()
         self._press: _Press | None = None
         self._held: set[str] = set()
         #: symbol -> (action, time of the next repeat) for held repeating keys.
