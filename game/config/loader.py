@@ -181,7 +181,7 @@ def load_scene(
     )
     camera = _camera(root.table("camera"))
     floor_table = root.table("floor")
-    floor = _floor(floor_table) if floor_table is not None else None
+    floor = _section(floor_table, "floor", FloorConfig()) if floor_table is not None else None
     scene = _section(root.table("scene"), "scene", SceneSettings())
     render = _section(root.table("render"), "render", RenderConfig())
     root.finish()
@@ -251,10 +251,14 @@ def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
 
 
 def _section(t: Table | None, section: str, defaults: Any) -> Any:
-    """A table made only of declared keys (simulation, light, scene, render)."""
+    """A table of declared keys and, where its config has one, a `material` table (simulation,
+    light, floor, scene, render)."""
     if t is None:
         return defaults
-    cfg = type(defaults)(**read_fields(t, section, defaults))
+    values = read_fields(t, section, defaults)
+    if isinstance(getattr(defaults, "material", None), MaterialConfig):
+        values["material"] = _material(t.table("material"), defaults.material)
+    cfg = type(defaults)(**values)
     t.finish()
     return cfg
 
@@ -404,14 +408,5 @@ def _camera(t: Table | None) -> CameraConfig:
     cfg = CameraConfig(**read_fields(t, "camera", CameraConfig()))
     if math.dist(cfg.position, cfg.target) < 1e-6:
         raise t.error("target", list(cfg.target), "a point different from camera.position")
-    t.finish()
-    return cfg
-
-
-def _floor(t: Table) -> FloorConfig:
-    d = FloorConfig()
-    cfg = FloorConfig(
-        **read_fields(t, "floor", d), material=_material(t.table("material"), d.material)
-    )
     t.finish()
     return cfg
