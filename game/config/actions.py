@@ -253,11 +253,5 @@ MOUSE_ACTIONS: tuple[Action, ...] = tuple(
 )
 KEY_ACTION_NAMES: tuple[str, ...] = tuple(a.name for a in KEY_ACTIONS)
 MOUSE_ACTION_NAMES: tuple[str, ...] = tuple(a.name for a in MOUSE_ACTIONS)
-#: Mouse actions driven by a drag, a click and the wheel respectively.
-DRAG_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.DRAG)
-CLICK_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.CLICK)
-WHEEL_ACTIONS = frozenset(a.name for a in MOUSE_ACTIONS if a.gesture is Gesture.WHEEL)
-#: The place each mouse action's press must land (by name).
-WHERE: dict[str, Where] = {a.name: a.where for a in MOUSE_ACTIONS}
 #: Key actions a held key repeats.
 REPEATING = frozenset(a.name for a in KEY_ACTIONS if a.repeat)
