@@ -23,7 +23,7 @@ from game.config.actions import REPEATING, Where
 from game.config.keys import Bindings, Chord
 from game.config.schema import Vec3
 from game.systems.input.drags import Landing, SceneDrag
-from game.systems.input.keymap import key_table, modifier_names, symbol_of
+from game.systems.input.keymap import MOD_BITS, key_table, modifier_names, symbol_of
 from game.systems.input.picking import (
     first_hit,
     light_handle,
@@ -87,17 +87,8 @@ class InputSystem:
         self._held: set[str] = set()
         #: symbol -> (action, time of the next repeat) for held repeating keys.
         self._repeat: dict[int, tuple[str, float]] = {}
-        self._modifier_symbols = {
-            symbol_of(n): m
-            for n, m in (
-                ("LSHIFT", "SHIFT"),
-                ("RSHIFT", "SHIFT"),
-                ("LCTRL", "CTRL"),
-                ("RCTRL", "CTRL"),
-                ("LALT", "ALT"),
-                ("RALT", "ALT"),
-            )
-        }
+        #: The left and right keys of each modifier (LSHIFT, RSHIFT, ...) -> its name.
+        self._modifier_symbols = {symbol_of(side + m): m for m in MOD_BITS for side in "LR"}
 
     # -- messages ------------------------------------------------------------------------
     def say(self, world: World, text: str) -> None:
