@@ -8,15 +8,8 @@ import importlib
 
 from game.commands import add_flags
 
-SUITES = {
-    "physics": "game.bench.physics",
-    "lights": "game.bench.lights",
-    "overhead": "game.bench.overhead",
-    "shadows": "game.bench.shadows",
-    "antialias": "game.bench.antialias",
-    "app": "game.bench.app",
-    "scale": "game.bench.scale",
-}
+#: The suites, each the module `game.bench.<suite>` with `run(args)`.
+SUITES = ("physics", "lights", "overhead", "shadows", "antialias", "app", "scale")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,5 +24,5 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    module = importlib.import_module(SUITES[args.suite])
+    module = importlib.import_module(f"game.bench.{args.suite}")
     return int(module.run(args) or 0)
