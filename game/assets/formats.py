@@ -6,12 +6,5 @@ from __future__ import annotations
 
 #: What `game.assets.meshfiles.read_mesh` reads, by file suffix.
 SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf")
-FORMAT_NAMES = {
-    ".obj": "OBJ",
-    ".stl": "STL",
-    ".ply": "PLY",
-    ".off": "OFF",
-    ".glb": "GLB",
-    ".gltf": "glTF",
-    ".3mf": "3MF",
-}
+#: How errors name each format: its suffix in capitals (glTF as its authors write it).
+FORMAT_NAMES = {s: s[1:].upper() for s in SUFFIXES} | {".gltf": "glTF"}
