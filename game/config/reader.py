@@ -37,7 +37,9 @@ class Table:
     def has(self, name: str) -> bool:
         return name in self.data
 
-    def _get(self, name: str, default: Any) -> Any:
+    def value(self, name: str, default: Any = _MISSING) -> Any:
+        """The raw value of a key (marked used); every typed read below starts here, and keys
+        that take several forms are read with it."""
         self._used.add(name)
         if name in self.data:
             return self.data[name]
@@ -46,10 +48,6 @@ class Table:
                 self.file, self.key(name), "nothing (the key is missing)", "this required key"
             )
         return default
-
-    def value(self, name: str, default: Any = _MISSING) -> Any:
-        """The raw value of a key (marked used), for keys that take several forms."""
-        return self._get(name, default)
 
     def finish(self) -> None:
         """Reject keys that were never read, suggesting the closest known one."""
@@ -75,7 +73,7 @@ class Table:
     ) -> Any:
         """A finite real number (`whole`: an integer, kept an int), optionally bounded or
         one of `choices`."""
-        value = self._get(name, default)
+        value = self.value(name, default)
         if choices is not None:
             what = "one of " + ", ".join(str(c) for c in choices)
         else:
@@ -88,13 +86,13 @@ class Table:
         return number
 
     def boolean(self, name: str, default: Any = _MISSING) -> bool:
-        value = self._get(name, default)
+        value = self.value(name, default)
         if not isinstance(value, bool):
             raise self.error(name, value, "true or false")
         return value
 
     def choice(self, name: str, choices: tuple[str, ...], default: Any = _MISSING) -> str:
-        value = self._get(name, default)
+        value = self.value(name, default)
         expected = "one of " + ", ".join(f'"{c}"' for c in choices)
         if not isinstance(value, str) or value not in choices:
             if isinstance(value, str):
@@ -118,7 +116,7 @@ class Table:
         maximum: float | None = None,
     ) -> tuple[float, ...]:
         """A list of `size` finite numbers; `nonzero` rejects the zero vector."""
-        value = self._get(name, default)
+        value = self.value(name, default)
         adjective = " positive" if positive else ""
         expected = f"a list of {size} finite{adjective} numbers"
         expected += _bounds(minimum, maximum, "at least", "at most") + _unit(unit)
@@ -150,7 +148,7 @@ class Table:
 
         `find(text, folder)` resolves either and raises `AssetError` when it cannot.
         """
-        value = self._get(name, default)
+        value = self.value(name, default)
         if value is None:
             return None
         expected = (
@@ -169,7 +167,7 @@ class Table:
 
     # -- nesting ------------------------------------------------------------------------
     def table(self, name: str, *, required: bool = False) -> Table | None:
-        value = self._get(name, _MISSING if required else None)
+        value = self.value(name, _MISSING if required else None)
         if value is None:
             return None
         if not isinstance(value, dict):
@@ -180,7 +178,7 @@ class Table:
         self, name: str, *, label: str | None = None, max_count: int | None = None
     ) -> Iterator[Table]:
         """An array of tables (`[[name]]`); errors name items as `label[i]`."""
-        value = self._get(name, [])
+        value = self.value(name, [])
         expected = f"an array of tables ([[{name}]])"
         if max_count is not None:
             expected += f", at most {max_count}"

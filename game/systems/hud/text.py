@@ -24,6 +24,10 @@ _MATERIAL = tuple(p for p in section_params("material") if p.key in ("ka", "kd",
 _POWER = PARAMS["light.power"]
 
 
+#: The parts of a frame `FrameTimes` averages, in the order `add` takes them.
+_PARTS = ("frame", "physics", "render", "hud", "panel")
+
+
 @dataclass
 class FrameTimes:
     """Smoothed per-frame wall times in seconds (exponential moving averages)."""
@@ -38,13 +42,12 @@ class FrameTimes:
     scale: float = 1.0
     auto_scale: bool = False
 
-    def add(self, frame: float, physics: float, render: float, hud: float, panel: float) -> None:
+    def add(self, *times: float) -> None:
+        """One frame's frame, physics, render, HUD and panel times (s); the first is taken
+        as it is, later ones are averaged in."""
         k = self.smoothing if self.frame > 0 else 1.0
-        self.frame += k * (frame - self.frame)
-        self.physics += k * (physics - self.physics)
-        self.render += k * (render - self.render)
-        self.hud += k * (hud - self.hud)
-        self.panel += k * (panel - self.panel)
+        for name, t in zip(_PARTS, times, strict=True):
+            setattr(self, name, getattr(self, name) + k * (t - getattr(self, name)))
 
     @property
     def fps(self) -> float:
