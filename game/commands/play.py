@@ -17,7 +17,6 @@ from game.errors import UserError
 if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
     from game.app.loop import App
     from game.config.keys import Bindings
-    from game.world.world import World
 
 DEFAULT_SIZE = (1280, 720)
 HEADLESS_FRAMES = 120
@@ -125,19 +124,14 @@ def run(args: argparse.Namespace) -> int:
     return _play(args, bindings)
 
 
-def _world(args: argparse.Namespace) -> World:
-    from game.config.loader import load_scene
-    from game.world.build import build_world
-
-    return build_world(load_scene(args.config))
-
-
 def _play(args: argparse.Namespace, bindings: Bindings) -> int:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
+    from game.config.loader import load_scene
     from game.systems.render.profile import Timing
+    from game.world.build import build_world
 
-    world = _world(args)
+    world = build_world(load_scene(args.config))
     world.ui.show_panel = bool(args.panel)
     world.ui.show_help = bool(args.show_help)
     save_path = Path(args.save).expanduser().resolve()
