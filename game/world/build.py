@@ -47,7 +47,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
         name="ball",
         kind=EntityKind.BALL,
         transform=Transform(pose.copy(), pose.copy()),
-        material=cfg.material,
+        initial_material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BALL_MESH, (d, d, d)),
         ball=BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg)),
     )
@@ -75,7 +75,7 @@ def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
         name=f"swing {index}",
         kind=EntityKind.SWING,
         transform=Transform(pose.copy(), pose.copy()),
-        material=cfg.material,
+        initial_material=cfg.material,
         mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
         swing=body,
     )
@@ -94,15 +94,14 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
     entity.swing = body
-    entity.material = cfg.material
     entity.mesh = mesh
     entity.transform.teleport(body.board_pose())
 
 
 def swing_config(entity: Entity) -> SwingConfig:
-    """The scene-file table of a swing entity as it is now (its material is the entity's)."""
+    """The scene-file table of a swing entity as it is now."""
     assert entity.swing is not None
-    return replace(entity.swing.cfg, material=entity.material)
+    return entity.swing.cfg
 
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
@@ -112,7 +111,7 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
         name="floor",
         kind=EntityKind.FLOOR,
         transform=Transform(pose.copy(), pose.copy()),
-        material=cfg.material,
+        initial_material=cfg.material,
         mesh=MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1])),
     )
 
@@ -175,8 +174,9 @@ def _camera_config(world: World) -> CameraConfig:
     return replace(saved, position=position, target=target)
 
 
-def world_to_config(world: World) -> SceneConfig:
-    """The scene a user would save: the initial layout with everything they edited.
+def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneConfig:
+    """The scene a user would save: the initial layout with everything they edited (the
+    camera `camera`, or the camera's now).
 
     The ball's and the floor's physical values come from the config the world was built
     from; the swings (the chain as edited), materials, colours, textures, lights, camera,
@@ -198,7 +198,7 @@ def world_to_config(world: World) -> SceneConfig:
         ball=ball,
         swings=swings,
         lights=tuple(world.lights),
-        camera=_camera_config(world),
+        camera=_camera_config(world) if camera is None else camera,
         floor=floor,
         scene=_part(SceneSettings, world.render),
         render=_part(RenderConfig, world.render),

@@ -6,7 +6,7 @@ Angles here are radians (the config's degrees are converted when the world is bu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 
@@ -216,11 +216,31 @@ class Entity:
     name: str
     kind: EntityKind
     transform: Transform
-    #: The scene file's material table for it, held as is (edits replace it).
-    material: MaterialConfig
+    #: The material it is made with; then `material`.
+    initial_material: InitVar[MaterialConfig]
     mesh: MeshRef | None = None
     ball: BallBody | None = None
     swing: SwingBody | None = None
+    _material: MaterialConfig | None = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self, initial_material: MaterialConfig) -> None:
+        self.material = initial_material
+
+    @property
+    def material(self) -> MaterialConfig:
+        """The scene file's material table for it, held as is (edits replace it): a swing's
+        is its table's (`SwingBody.cfg`), so the two never disagree."""
+        if self.swing is not None:
+            return self.swing.cfg.material
+        assert self._material is not None
+        return self._material
+
+    @material.setter
+    def material(self, value: MaterialConfig) -> None:
+        if self.swing is None:
+            self._material = value
+        else:
+            self.swing.cfg = replace(self.swing.cfg, material=value)
 
 
 #: A light of the world is its scene-file table, held as is (edits replace it).

@@ -1,31 +1,37 @@
-"""The undo history: what each edit changed, where the user is in it, where the file was saved.
+"""The undo history: the scene document after each edit, where the user is, what was saved.
 
-`History.record` is an `Editor` listener: every `Outcome` with a change to the scene file
-(`Change.saved`) becomes an entry, so any action — keys, wheel, drags, panel widgets, file
-drops, and actions added later — is undoable without code of its own. Undo puts each
-change's old value back in reverse order (`state.put`), redo the new values in order.
+A document is the scene the world would save (`build.world_to_config`: the frozen tables the
+world holds, shared, not copied) with the camera view last recorded. `History.record` is an
+`Editor` listener: every outcome that changes the document appends it, so any action — keys,
+wheel, drags, panel widgets, file drops, and actions added later — is undoable without code
+of its own. Undo and redo put the world at a neighbouring document: the paths where the two
+documents differ (`changes`) are put into the world (`state.put`), and each entity follows
+from the value put at its path.
 
 Merging: consecutive outcomes of a stepping action, a drag, the wheel or the panel's `set`
 that change the same paths make one entry (a slider dragged across its range, a key held
 down), until `seal()` (the panel calls it when a slider is let go), a save, an undo or a
-different edit. A merged entry whose values came back to where they started is dropped.
+different edit. A merged entry whose document came back to the one before it is dropped.
 
-Camera moves (orbit, pan, zoom, view reset) are view, not edits: they enter the history only
-when the user records a view (`record_view`), as one entry from the previously recorded view.
+Camera moves (orbit, pan, zoom, view reset) are view, not edits: the document's camera is
+the view recorded last (`record_view`), so a move enters the history only when recorded.
 
-Dirty means the position differs from the one at the last save or load, so undoing past a
-save makes the scene dirty again and redoing back to it makes it clean.
+Dirty means the document differs from the one last saved or loaded: undoing past a save
+makes the scene dirty again, redoing back to it (or editing back to it) makes it clean.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from dataclasses import dataclass, field, fields, is_dataclass, replace
+from operator import attrgetter
 from typing import Any
 
 from game.config.actions import ACTIONS, Gesture
 from game.config.params import Kind, table_path
-from game.config.schema import PARAMS
+from game.config.schema import PARAMS, CameraConfig, SceneConfig
 from game.world import state
+from game.world.build import world_to_config
 from game.world.edits import Outcome, Refused
 from game.world.state import LIGHTS, SWINGS, Change
 from game.world.world import World
@@ -34,8 +40,61 @@ from game.world.world import World
 LIMIT = 500
 #: Actions that move in the history rather than make an entry.
 OWN_ACTIONS = frozenset({"undo", "redo", "record_view"})
-_CAMERA = "camera."
-View = tuple[Any, Any, Any]
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """The document at one place in the history, and the entity each of its swings is (so
+    an undone removal brings the same entity back, and the others keep their motion)."""
+
+    scene: SceneConfig
+    swing_ids: tuple[int, ...]
+
+
+def snapshot(world: World, view: CameraConfig) -> Snapshot:
+    """The world's document with the camera `view`."""
+    ids = tuple(e.id for e in world.swings)
+    return Snapshot(world_to_config(world, camera=view), ids)
+
+
+def _fields(prefix: str, a: Any, b: Any) -> Iterator[tuple[str, Any]]:
+    """(path, b's value) of every key where the tables `a` and `b` differ, nested tables
+    (a material) key by key."""
+    if a is b or a == b:
+        return
+    if not is_dataclass(a) or type(a) is not type(b):
+        yield prefix, b
+        return
+    for f in fields(a):
+        yield from _fields(f"{prefix}.{f.name}", getattr(a, f.name), getattr(b, f.name))
+
+
+def changes(a: Snapshot, b: Snapshot) -> Iterator[tuple[str, Any]]:
+    """The paths and values that make document `a` into `b`: a changed light count is one
+    "lights" value, a changed chain (a swing added, removed or given another shape) one
+    "swings" value; everything else key by key."""
+    for f in fields(SceneConfig):
+        x, y = getattr(a.scene, f.name), getattr(b.scene, f.name)
+        if x is y or x == y:
+            continue
+        if (f.name == "lights" and len(x) == len(y)) or (f.name == "swings" and _same_chain(a, b)):
+            for i, (s, t) in enumerate(zip(x, y, strict=True)):
+                yield from _fields(f"{f.name[:-1]}[{i}]", s, t)
+        elif f.name == "lights":
+            yield LIGHTS, state.light_rows(y)
+        elif f.name == "swings":
+            yield SWINGS, tuple(map(state.swing_row, b.swing_ids, y))
+        else:
+            yield from _fields(f.name, x, y)
+
+
+def _same_chain(a: Snapshot, b: Snapshot) -> bool:
+    """Whether two documents' swings are the same entities, each of the same shape (kind,
+    collider, mesh: what a swing's keys cannot change one by one)."""
+    shape = attrgetter("kind", "collider", "mesh")
+    return a.swing_ids == b.swing_ids and list(map(shape, a.scene.swings)) == list(
+        map(shape, b.scene.swings)
+    )
 
 
 def _merges(action: str) -> bool:
@@ -53,34 +112,56 @@ def _merges(action: str) -> bool:
 
 @dataclass
 class Entry:
-    """One undoable step: its label for the panel and the changes it made."""
+    """One undoable step: its label for the panel, the document after it, the paths it
+    changed, whether a following edit of the same paths merges into it."""
 
     label: str
-    changes: tuple[Change, ...]
-    #: The saved paths a following edit must change to merge into this entry (None: never).
-    merge: tuple[str, ...] | None = None
+    document: Snapshot
+    paths: tuple[str, ...]
+    merges: bool = False
     #: How many edits were merged into it.
     count: int = 1
 
 
 @dataclass
 class History:
-    """Entries, the position (how many are applied) and the position of the last save."""
+    """The document as loaded and after each entry, the position (how many entries are
+    applied) and the document last saved or loaded."""
 
     entries: list[Entry] = field(default_factory=list)
     position: int = 0
-    #: Position at the last save or load; None when that state can no longer be reached.
-    saved_at: int | None = 0
+    #: The document before the first entry kept (as loaded, until entries are forgotten).
+    base: Snapshot | None = None
+    #: The scene last saved or loaded (its camera the view recorded then).
+    saved: SceneConfig | None = None
     limit: int = LIMIT
     _sealed: bool = field(default=False, repr=False)
-    #: The camera at the current position, as far as recorded views go.
-    _view: View | None = field(default=None, repr=False)
 
     # -- questions -------------------------------------------------------------------------
+    def at(self, position: int) -> Snapshot:
+        """The document at `position` (0: before the first entry kept)."""
+        if position:
+            return self.entries[position - 1].document
+        if self.base is None:
+            raise Refused("the history has no document (no scene was loaded into it)")
+        return self.base
+
+    @property
+    def document(self) -> Snapshot:
+        """The document where the user is."""
+        return self.at(self.position)
+
     @property
     def dirty(self) -> bool:
-        """Unsaved edits: the scene differs from the one last saved or loaded."""
-        return self.saved_at != self.position
+        """Unsaved edits: the document differs from the one last saved or loaded."""
+        return self.base is not None and self.document.scene != self.saved
+
+    @property
+    def saved_at(self) -> int | None:
+        """The position whose document was saved (the current one first), None when none
+        kept is."""
+        here = [self.position, *range(len(self.entries) + 1)]
+        return next((i for i in here if self.at(i).scene == self.saved), None)
 
     @property
     def can_undo(self) -> bool:
@@ -92,57 +173,44 @@ class History:
 
     # -- recording -------------------------------------------------------------------------
     def record(self, world: World, outcome: Outcome) -> None:
-        """The editor's listener: make (or merge) an entry for an edit of the scene file."""
+        """The editor's listener: make (or merge) an entry for an edit of the document."""
         if outcome.action in OWN_ACTIONS:
             return
-        saved = [c for c in outcome.changes if c.saved]
-        if not saved or all(c.path.startswith(_CAMERA) for c in saved):
+        if self.base is None:
+            self.clear(world)
+        now = self.document
+        after = snapshot(world, now.scene.camera)
+        paths = tuple(sorted(path for path, _ in changes(now, after)))
+        if not paths:
             return  # view state, or a camera move the user did not record
-        paths = tuple(sorted(c.path for c in saved))
-        merge = paths if _merges(outcome.action) and LIGHTS not in paths else None
+        merges = _merges(outcome.action) and LIGHTS not in paths
         label = outcome.message or describe(outcome.changes)
         top = self.entries[-1] if self.entries else None
         if (
-            merge is not None
+            merges
             and top is not None
-            and top.merge == merge
+            and top.merges
+            and top.paths == paths
             and not self._sealed
             and self.position == len(self.entries)
-            and self.saved_at != self.position
         ):
-            self._merge_into(top, outcome.changes, label)
+            if after.scene == self.at(self.position - 1).scene:  # back where it started
+                self.entries.pop()
+                self.position -= 1
+            else:
+                top.document, top.label, top.count = after, label, top.count + 1
             return
-        self.push(label, outcome.changes, merge)
+        self.push(Entry(label, after, paths, merges))
 
-    def push(
-        self, label: str, changes: tuple[Change, ...], merge: tuple[str, ...] | None = None
-    ) -> None:
+    def push(self, entry: Entry) -> None:
         """Add an entry after the current position (the redo tail is dropped)."""
-        if self.position < len(self.entries):
-            del self.entries[self.position :]
-            if self.saved_at is not None and self.saved_at > self.position:
-                self.saved_at = None
-        self.entries.append(Entry(label, tuple(changes), merge))
+        del self.entries[self.position :]
+        self.entries.append(entry)
         self.position += 1
         self._sealed = False
         if len(self.entries) > self.limit:
-            del self.entries[0]
+            self.base = self.entries.pop(0).document
             self.position -= 1
-            if self.saved_at is not None:
-                self.saved_at = self.saved_at - 1 if self.saved_at > 0 else None
-
-    def _merge_into(self, entry: Entry, changes: tuple[Change, ...], label: str) -> None:
-        merged = {c.path: c for c in entry.changes}
-        for c in changes:
-            first = merged.get(c.path)
-            merged[c.path] = Change(c.path, c.old if first is None else first.old, c.new)
-        kept = tuple(sorted((c for c in merged.values() if c.old != c.new), key=lambda c: c.path))
-        if not any(c.saved for c in kept):  # back where it started: no edit left
-            self.entries.pop()
-            self.position -= 1
-            return
-        entry.changes, entry.label = kept, label
-        entry.count += 1
 
     def seal(self) -> None:
         """The next edit starts a new entry even if it would merge (a gesture ended)."""
@@ -150,18 +218,15 @@ class History:
 
     def record_view(self, world: World) -> str:
         """Make the camera view an entry: undo goes back to the view recorded before it."""
-        now = _view(world)
-        before = self._view if self._view is not None else _config_view(world)
-        if now == before:
+        if self.base is None:
+            self.clear(world)
+        now = self.document
+        c = world.camera
+        view = replace(now.scene.camera, position=c.position, target=c.target, fov_y=c.fov_y)
+        if view == now.scene.camera:
             return "this view is already the recorded one"
-        keys = ("position", "target", "fov_y")
-        changes = tuple(
-            Change(_CAMERA + key, old, new)
-            for key, old, new in zip(keys, before, now, strict=True)
-            if old != new
-        )
-        self.push("camera view", changes)
-        self._view = now
+        after = Snapshot(replace(now.scene, camera=view), now.swing_ids)
+        self.push(Entry("camera view", after, tuple(path for path, _ in changes(now, after))))
         return "camera view recorded (undo returns to the one before)"
 
     # -- moving ----------------------------------------------------------------------------
@@ -169,74 +234,46 @@ class History:
         """Undo `count` entries (as many as there are); Refused if there is none."""
         if not self.can_undo:
             raise Refused("nothing to undo")
-        done: list[Entry] = []
-        start, entry = self.position, self.entries[self.position - 1]
-        try:
-            while count > 0 and self.position > 0:
-                entry = self.entries[self.position - 1]
-                for change in reversed(entry.changes):
-                    state.put(world, change.path, change.old)
-                self.position -= 1
-                done.append(entry)
-                count -= 1
-        except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
-            self.position = start
-            raise Refused(f"cannot undo {entry.label}: {exc}") from None
-        self._moved(world, done)
-        return "undo: " + _summary(done)
+        return "undo: " + self._move(world, max(self.position - count, 0), "undo")
 
     def redo(self, world: World, count: int = 1) -> str:
         """Redo `count` undone entries (as many as there are); Refused if there is none."""
         if not self.can_redo:
             raise Refused("nothing to redo")
-        done: list[Entry] = []
-        start, entry = self.position, self.entries[self.position]
-        try:
-            while count > 0 and self.position < len(self.entries):
-                entry = self.entries[self.position]
-                for change in entry.changes:
-                    state.put(world, change.path, change.new)
-                self.position += 1
-                done.append(entry)
-                count -= 1
-        except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
-            self.position = start
-            raise Refused(f"cannot redo {entry.label}: {exc}") from None
-        self._moved(world, done)
-        return "redo: " + _summary(done)
+        return "redo: " + self._move(world, min(self.position + count, len(self.entries)), "redo")
 
-    def _moved(self, world: World, done: list[Entry]) -> None:
+    def _move(self, world: World, target: int, verb: str) -> str:
+        """Put the world at the document of `target`, an entry at a time; the label."""
+        start, step = self.position, 1 if target > self.position else -1
+        done: list[Entry] = []
+        while self.position != target:
+            entry = self.entries[self.position - (step < 0)]
+            try:
+                for path, value in changes(self.document, self.at(self.position + step)):
+                    state.put(world, path, value)
+            except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
+                self.position = start
+                raise Refused(f"cannot {verb} {entry.label}: {exc}") from None
+            self.position += step
+            done.append(entry)
         self._sealed = True
-        if any(c.path.startswith(_CAMERA) for e in done for c in e.changes):
-            self._view = _view(world)
+        return done[0].label if len(done) == 1 else f"{len(done)} edits"
 
     # -- the file --------------------------------------------------------------------------
     def mark_saved(self) -> None:
         """The scene was saved as it is now: clean here, dirty anywhere else."""
-        self.saved_at = self.position
+        if self.base is not None:
+            self.saved = self.document.scene
         self._sealed = True
 
     def clear(self, world: World) -> None:
         """A scene was loaded: nothing to undo, clean, its camera the recorded view."""
+        c = world.camera
+        view = CameraConfig(c.position, c.target, c.fov_y, world.config.camera.follow)
         self.entries.clear()
-        self.position, self.saved_at, self._sealed = 0, 0, False
-        self._view = _view(world)
-
-
-def _view(world: World) -> View:
-    c = world.camera
-    return (c.position, c.target, c.fov_y)
-
-
-def _config_view(world: World) -> View:
-    c = world.config.camera
-    return (c.position, c.target, c.fov_y)
-
-
-def _summary(entries: list[Entry]) -> str:
-    if len(entries) == 1:
-        return entries[0].label
-    return f"{len(entries)} edits"
+        self.position, self._sealed = 0, False
+        self.base = snapshot(world, view)
+        self.saved = self.base.scene
 
 
 def describe(changes: tuple[Change, ...]) -> str:

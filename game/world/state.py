@@ -18,6 +18,7 @@ snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].m
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from operator import attrgetter
 from typing import Any
@@ -128,16 +129,23 @@ _swing_values, _mesh_values = _values(SwingConfig), _values(MeshConfig)
 _material_values, _light_values = _values(MaterialConfig), _values(LightConfig)
 
 
+def swing_row(entity_id: int, cfg: SwingConfig) -> tuple[Any, ...]:
+    """One row of a "swings" value: the entity id, then the table's values in field order,
+    its mesh and material (the last fields) a tuple each."""
+    *layout, mesh, material = _swing_values(cfg)
+    mesh_row = None if mesh is None else _mesh_values(mesh)
+    return (entity_id, *layout, mesh_row, _material_values(material))
+
+
+def light_rows(lights: Sequence[LightConfig]) -> tuple[tuple[Any, ...], ...]:
+    """The value of "lights" for these lights."""
+    return tuple(_light_values(light) for light in lights)
+
+
 def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
-    """The value of "swings": one row per swing, in travel order; its mesh and material (the
-    last fields; the material the entity's) a tuple each."""
-    rows = []
-    for e in world.swings:
-        assert e.swing is not None
-        *layout, mesh, _ = _swing_values(e.swing.cfg)
-        mesh_row = None if mesh is None else _mesh_values(mesh)
-        rows.append((e.id, *layout, mesh_row, _material_values(e.material)))
-    return tuple(rows)
+    """The value of "swings": one row per swing, in travel order (the material the
+    entity's)."""
+    return tuple(swing_row(e.id, e.swing.cfg) for e in world.swings if e.swing is not None)
 
 
 def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
@@ -158,7 +166,7 @@ def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingCon
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
-        return tuple(_light_values(light) for light in world.lights)
+        return light_rows(world.lights)
     if path == SWINGS:
         return swing_chain(world)
     parent, name, key = _slot(world, path)

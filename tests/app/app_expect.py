@@ -288,7 +288,7 @@ def _check_record_view(b: World, a: World, e: Env) -> None:
     assert isinstance(e.history, History)
     entry = e.history.entries[-1]
     assert entry.label == "camera view" and a.camera == b.camera
-    assert {c.path for c in entry.changes} == {"camera.position", "camera.target", "camera.fov_y"}
+    assert set(entry.paths) == {"camera.position", "camera.target", "camera.fov_y"}
 
 
 def _check_back(b: World, a: World, e: Env) -> None:

@@ -3,11 +3,13 @@ limit, an entry that can no longer be applied, labels for values no message desc
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from game.world import state
 from game.world.edits import Assign, Editor, Refused
-from game.world.history import LIMIT, History, describe
+from game.world.history import LIMIT, Entry, History, Snapshot, describe
 from game.world.state import Change
 from game.world.world import World
 
@@ -40,6 +42,7 @@ def test_the_history_keeps_its_last_entries_and_knows_the_save_is_gone(
     world: World, editor: Editor
 ) -> None:
     h = _history(editor)
+    editor.perform(world, "light_add")  # never taken back: no kept document is the loaded one
     for i in range(LIMIT + 10):
         editor.perform(world, "shadows" if i % 2 else "gizmos")
     assert len(h.entries) == LIMIT and h.position == LIMIT
@@ -55,7 +58,10 @@ def test_an_entry_that_cannot_be_put_back_is_refused_and_changes_nothing(
 ) -> None:
     h = _history(editor)
     editor.perform(world, "ka_up")
-    h.push("stale", (Change("light[9].power", 1.0, 2.0),))
+    scene = h.document.scene
+    assert scene.ball is not None
+    stale = replace(scene, ball=replace(scene.ball, radius=scene.ball.radius * 2))  # no edit does
+    h.push(Entry("stale", Snapshot(stale, h.document.swing_ids), ("ball.radius",)))
     before = state.snapshot(world)
     with pytest.raises(Refused, match="cannot undo stale"):
         editor.perform(world, "undo", 2)

@@ -212,6 +212,7 @@ def test_undo_through_the_editor_keeps_the_mesh_look(write_scene) -> None:
 
     world = build_world(load_scene(write_scene(_ball(f"'{PAINTED}'", "ka = 0.4"))))
     history = History()
+    history.clear(world)
     editor = Editor(Env(history=history))
     editor.listeners.append(history.record)
     editor.perform(world, "color_next")
