@@ -35,22 +35,25 @@ if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
 T = TypeVar("T", bound="DataclassInstance")
+M = TypeVar("M", BallConfig, FloorConfig)
 
 FLOOR_THICKNESS = 0.04
 
 
+def _entity(
+    entity_id: int, name: str, kind: EntityKind, pose: Pose, cfg: Any, mesh: MeshRef, **body: Any
+) -> Entity:
+    """An entity of the table `cfg` standing still at `pose` (nothing to interpolate)."""
+    transform = Transform(pose.copy(), pose.copy())
+    return Entity(entity_id, name, kind, transform, cfg.material, mesh, **body)
+
+
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
-    pose = Pose(cfg.position[0], cfg.position[1], 0.0)
     d = 2 * cfg.radius
-    return Entity(
-        id=entity_id,
-        name="ball",
-        kind=EntityKind.BALL,
-        transform=Transform(pose.copy(), pose.copy()),
-        initial_material=cfg.material,
-        mesh=mesh_ref(cfg.mesh, BALL_MESH, (d, d, d)),
-        ball=BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg)),
-    )
+    pose = Pose(cfg.position[0], cfg.position[1], 0.0)
+    mesh = mesh_ref(cfg.mesh, BALL_MESH, (d, d, d))
+    body = BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg))
+    return _entity(entity_id, "ball", EntityKind.BALL, pose, cfg, mesh, ball=body)
 
 
 def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
@@ -69,16 +72,9 @@ def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBo
 
 def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
     body = swing_body(cfg)
+    mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
     pose = body.board_pose()
-    return Entity(
-        id=entity_id,
-        name=f"swing {index}",
-        kind=EntityKind.SWING,
-        transform=Transform(pose.copy(), pose.copy()),
-        initial_material=cfg.material,
-        mesh=mesh_ref(cfg.mesh, BOARD_MESH, cfg.board),
-        swing=body,
-    )
+    return _entity(entity_id, f"swing {index}", EntityKind.SWING, pose, cfg, mesh, swing=body)
 
 
 def update_swing(entity: Entity, cfg: SwingConfig) -> None:
@@ -106,14 +102,8 @@ def swing_config(entity: Entity) -> SwingConfig:
 
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     pose = Pose(center_x, cfg.y - FLOOR_THICKNESS / 2, 0.0)
-    return Entity(
-        id=entity_id,
-        name="floor",
-        kind=EntityKind.FLOOR,
-        transform=Transform(pose.copy(), pose.copy()),
-        initial_material=cfg.material,
-        mesh=MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1])),
-    )
+    mesh = MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1]))
+    return _entity(entity_id, "floor", EntityKind.FLOOR, pose, cfg, mesh)
 
 
 def _values(table: DataclassInstance) -> dict[str, Any]:
@@ -174,6 +164,14 @@ def _camera_config(world: World) -> CameraConfig:
     return replace(saved, position=position, target=target)
 
 
+def _with_material(table: M | None, entity: Entity | None) -> M | None:
+    """A ball's or floor's table with the entity's material (the table itself if that is
+    its own: documents share what did not change); None if either is missing."""
+    if table is None or entity is None:
+        return None
+    return table if table.material is entity.material else replace(table, material=entity.material)
+
+
 def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited (the
     camera `camera`, or the camera's now).
@@ -183,15 +181,9 @@ def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneCo
     speeds and render settings come from the world.
     """
     cfg = world.config
-    ball = None
-    ball_entity_ = world.ball
-    if cfg.ball is not None and ball_entity_ is not None:
-        ball = replace(cfg.ball, material=ball_entity_.material)
-    swings = tuple(swing_config(e) for e in world.swings)
-    floor = None
-    floor_e = world.floor
-    if cfg.floor is not None and floor_e is not None:
-        floor = replace(cfg.floor, material=floor_e.material)
+    ball = _with_material(cfg.ball, world.ball)
+    floor = _with_material(cfg.floor, world.floor)
+    swings = tuple(e.swing.cfg for e in world.swings if e.swing is not None)
     return SceneConfig(
         source=cfg.source,
         simulation=world.simulation,

@@ -23,7 +23,7 @@ from typing import Any
 from game.config.params import Kind, Param
 from game.config.schema import MAX_COORD, MAX_SWINGS, SwingConfig, SwingKind, param_at
 from game.world import state
-from game.world.build import swing_body, swing_config, swing_entity, update_swing
+from game.world.build import swing_body, swing_config
 from game.world.components import Entity, Selection, SwingBody, Target
 from game.world.selection import Refused
 from game.world.world import World
@@ -117,11 +117,9 @@ def _position_key(cfg: SwingConfig) -> str:
 
 
 def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
-    if cfg.kind is SwingKind.PENDULUM:
-        x, y = cfg.mount
-        return replace(cfg, mount=_round((x + delta[0], y + delta[1])))
-    x, y = cfg.center
-    return replace(cfg, center=_round((x + delta[0], y + delta[1])))
+    key = _position_key(cfg)
+    x, y = getattr(cfg, key)
+    return replace(cfg, **{key: _round((x + delta[0], y + delta[1]))})
 
 
 def _within(cfg: SwingConfig) -> bool:
@@ -195,22 +193,13 @@ def _first_entry(world: World) -> Vec2:
 
 
 def _chain(world: World) -> list[tuple[int, SwingConfig]]:
-    return state.chain_tables(state.get(world, state.SWINGS))
+    return [(e.id, e.swing.cfg) for e in world.swings if e.swing is not None]
 
 
-def _apply(world: World, chain: list[tuple[int, SwingConfig]], kept: set[int]) -> None:
-    """Make `chain` the world's chain; swings in `kept` keep their entity (and motion)."""
-    by_id = {e.id: e for e in world.swings}
-    swings: list[Entity] = []
-    for index, (entity_id, cfg) in enumerate(chain):
-        entity = by_id.get(entity_id) if entity_id in kept else None
-        if entity is None:
-            entity = swing_entity(entity_id, index, cfg)
-        else:
-            update_swing(entity, cfg)
-        swings.append(entity)
+def _apply(world: World, chain: list[tuple[int, SwingConfig]]) -> None:
+    """Make `chain` the world's chain (its listed swings keep their entity and motion)."""
     world.grab = None  # swings renumber; whatever the mouse held is let go
-    world.replace_swings(swings)
+    state.set_chain(world, chain)
 
 
 def add_swing(world: World) -> str:
@@ -228,7 +217,7 @@ def add_swing(world: World) -> str:
     moved = _close_up(chain, after + 1, gap)
     if not all(_within(c) for _, c in chain):
         raise Refused(f"no room: the chain would leave the +-{MAX_COORD:g} m a scene allows")
-    _apply(world, chain, {e.id for e in swings})
+    _apply(world, chain)
     world.ui.selected = Selection.swing(after + 1)
     tail = f"; the {moved} after it moved along" if moved else ""
     return f"added swing {after + 1}{tail}"
@@ -246,7 +235,7 @@ def remove_swing(world: World) -> str:
     chain = _chain(world)
     del chain[index]
     moved = _close_up(chain, index - 1, gap) if index > 0 else 0
-    _apply(world, chain, {e.id for e in swings})
+    _apply(world, chain)
     left = len(chain)
     world.ui.selected = Selection.swing(min(index, left - 1)) if left else Selection(Target.BALL)
     tail = f"; the {moved} after it moved up" if moved else ""

@@ -239,7 +239,7 @@ class Entity:
     def material(self, value: MaterialConfig) -> None:
         if self.swing is None:
             self._material = value
-        else:
+        elif value is not self.swing.cfg.material:
             self.swing.cfg = replace(self.swing.cfg, material=value)
 
 

@@ -117,8 +117,5 @@ def preview_position(entity: Entity, point: Vec2) -> None:
     (the world's revision is not bumped) until the drag's end makes the edit."""
     s = entity.swing
     assert s is not None
-    if s.is_pendulum:
-        s.cfg = replace(s.cfg, mount=point)
-    else:
-        s.cfg = replace(s.cfg, center=point)
+    s.cfg = replace(s.cfg, **{"mount" if s.is_pendulum else "center": point})
     entity.transform.teleport(s.board_pose())

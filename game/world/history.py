@@ -100,14 +100,8 @@ def _same_chain(a: Snapshot, b: Snapshot) -> bool:
 def _merges(action: str) -> bool:
     """Whether consecutive firings of `action` on the same values make one entry."""
     a = ACTIONS.get(action)
-    if a is None:
-        return False
-    return (
-        a.repeat
-        or a.param is not None
-        or a.gesture in (Gesture.DRAG, Gesture.WHEEL)
-        or (a.name == "set")
-    )
+    dragged = a is not None and a.gesture in (Gesture.DRAG, Gesture.WHEEL)
+    return a is not None and (a.repeat or a.param is not None or dragged or a.name == "set")
 
 
 @dataclass
@@ -140,11 +134,8 @@ class History:
     # -- questions -------------------------------------------------------------------------
     def at(self, position: int) -> Snapshot:
         """The document at `position` (0: before the first entry kept)."""
-        if position:
-            return self.entries[position - 1].document
-        if self.base is None:
-            raise Refused("the history has no document (no scene was loaded into it)")
-        return self.base
+        assert self.base is not None, "clear(world) first"
+        return self.entries[position - 1].document if position else self.base
 
     @property
     def document(self) -> Snapshot:
@@ -176,7 +167,7 @@ class History:
         """The editor's listener: make (or merge) an entry for an edit of the document."""
         if outcome.action in OWN_ACTIONS:
             return
-        if self.base is None:
+        if self.base is None:  # never cleared: the history starts here
             self.clear(world)
         now = self.document
         after = snapshot(world, now.scene.camera)

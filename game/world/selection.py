@@ -7,7 +7,7 @@ holds (`swing[2].material.ka`), which is how edits address the values they chang
 from __future__ import annotations
 
 from game.config.schema import MaterialConfig
-from game.world.components import Entity, Selection, Target
+from game.world.components import Entity, EntityKind, Selection, Target
 from game.world.world import World
 
 BALL = Selection(Target.BALL)
@@ -42,16 +42,11 @@ def selected_entities(world: World) -> list[Entity]:
 
 def material_owners(world: World) -> list[str]:
     """Scene-key paths of the selection's entities: "ball", "swing[2]", "floor"."""
-    sel = world.ui.selected
-    if sel.target is Target.BALL:
-        return ["ball"] if world.ball is not None else []
-    if sel.target is Target.SWINGS:
-        return [f"swing[{i}]" for i in range(len(world.swings))]
-    if sel.target is Target.FLOOR:
-        return ["floor"] if world.floor is not None else []
-    if sel.target is Target.SWING and 0 <= sel.index < len(world.swings):
-        return [f"swing[{sel.index}]"]
-    return []
+    swings = world.swings
+    return [
+        f"swing[{swings.index(e)}]" if e.kind is EntityKind.SWING else e.kind.value
+        for e in selected_entities(world)
+    ]
 
 
 def selected_materials(world: World) -> list[MaterialConfig]:

@@ -179,7 +179,7 @@ def put(world: World, path: str, value: Any) -> None:
         world.replace_lights([LightConfig(*row) for row in value])
         return
     if path == SWINGS:
-        _put_chain(world, value)
+        set_chain(world, chain_tables(value))
         return
     parent, name, key = _slot(world, path)
     if name == "cfg":  # a swing's layout: the body is derived again, the space rebuilt
@@ -190,12 +190,13 @@ def put(world: World, path: str, value: Any) -> None:
     _put_key(parent, name, key, value)
 
 
-def _put_chain(world: World, chain: tuple[tuple[Any, ...], ...]) -> None:
-    """Make the chain these swings: an entity whose id is listed keeps its motion and takes
-    the listed table; the others are made afresh (at their start angle) or removed."""
+def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
+    """Make the chain these (entity id, table)s: an entity whose id is listed keeps its
+    motion and takes the listed table; the others are made afresh (at their start angle) or
+    removed."""
     by_id = {e.id: e for e in world.swings}
     swings: list[Entity] = []
-    for index, (entity_id, cfg) in enumerate(chain_tables(chain)):
+    for index, (entity_id, cfg) in enumerate(tables):
         entity = by_id.get(entity_id)
         if entity is None or entity.swing is None or entity.swing.cfg.kind != cfg.kind:
             entity = swing_entity(entity_id, index, cfg)

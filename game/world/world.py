@@ -83,15 +83,6 @@ class World:
         self.revision += 1
         return entity
 
-    def add_light(self, light: DirectionalLight) -> None:
-        self.lights.append(light)
-        self.revision += 1
-
-    def remove_light(self, index: int) -> DirectionalLight:
-        light = self.lights.pop(index)
-        self.revision += 1
-        return light
-
     def replace_lights(self, lights: list[DirectionalLight]) -> None:
         """Swap in a whole light list (undo of an add or remove); the selection stays valid."""
         self.lights[:] = lights

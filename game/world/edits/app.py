@@ -3,6 +3,8 @@ watch, the unsaved-edits question, undo and redo, quitting."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -27,24 +29,6 @@ def _toggle_ui(world: World, action: Action) -> str:
 def _cycle_hud(world: World, action: Action) -> str:
     modes = list(HudMode)
     world.ui.hud = modes[(modes.index(world.ui.hud) + 1) % len(modes)]
-    return ""
-
-
-@handles("screenshot")
-def _screenshot(world: World, value: Any, env: Env) -> str:
-    world.requests.screenshot = env.screenshot_path()
-    return ""
-
-
-@handles("save")
-def _save(world: World, value: Any, env: Env) -> str:
-    world.requests.save = env.save_path
-    return ""
-
-
-@key("quit")
-def _quit(world: World, action: Action) -> str:
-    world.requests.quit = True
     return ""
 
 
@@ -92,25 +76,6 @@ def _open(world: World, action: Action) -> str:
     return ""
 
 
-@handles("open_file")
-def _open_file(world: World, value: Any, env: Env) -> str:
-    world.ui.prompt, world.ui.prompt_text = None, ""
-    world.requests.open = _scene_path(value)
-    return ""
-
-
-@key("reload")
-def _reload(world: World, action: Action) -> str:
-    world.requests.reload = True
-    return ""
-
-
-@handles("save_as")
-def _save_as(world: World, value: Any, env: Env) -> str:
-    world.requests.save = _scene_path(value)
-    return ""
-
-
 @handles("watch")
 def _watch(world: World, value: Any, env: Env) -> str:
     world.ui.watch = bool(value)
@@ -128,6 +93,28 @@ def _answer(world: World, value: Any, env: Env) -> str:
     return ""
 
 
+#: The request to the app each action makes: (`Requests` field, its value from the action's
+#: value and the env). Opening a file also closes the question that asked for it.
+_REQUESTS: dict[str, tuple[str, Callable[[Any, Env], Any]]] = {
+    "screenshot": ("screenshot", lambda value, env: env.screenshot_path()),
+    "save": ("save", lambda value, env: env.save_path),
+    "save_as": ("save", lambda value, env: _scene_path(value)),
+    "open_file": ("open", lambda value, env: _scene_path(value)),
+    "reload": ("reload", lambda value, env: True),
+    "quit": ("quit", lambda value, env: True),
+}
+
+
+def _request(name: str, world: World, value: Any, env: Env) -> str:
+    field, make = _REQUESTS[name]
+    setattr(world.requests, field, make(value, env))
+    if field == "open":
+        world.ui.prompt, world.ui.prompt_text = None, ""
+    return ""
+
+
+for _name in _REQUESTS:
+    handles(_name)(partial(_request, _name))
 handles("undo")(lambda world, value, env: history_of(env).undo(world, _count(value)))
 handles("redo")(lambda world, value, env: history_of(env).redo(world, _count(value)))
 handles("record_view")(lambda world, value, env: history_of(env).record_view(world))

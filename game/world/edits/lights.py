@@ -112,7 +112,7 @@ def new_light(index: int) -> DirectionalLight:
 def _add_light(world: World, value: Any, env: Env) -> str:
     if len(world.lights) >= MAX_LIGHTS:
         raise Refused(f"at most {MAX_LIGHTS} lights")
-    world.add_light(new_light(len(world.lights)))
+    world.replace_lights([*world.lights, new_light(len(world.lights))])
     world.ui.light_index = len(world.lights) - 1
     return f"added light {world.ui.light_index}"
 
@@ -124,7 +124,7 @@ def _remove_light(world: World, value: Any, env: Env) -> str:
     index = selected_light_index(world) if value is None else int(value)
     if not 0 <= index < len(world.lights):
         raise Refused(f"no light {index}")
-    world.remove_light(index)
+    world.replace_lights([light for i, light in enumerate(world.lights) if i != index])
     world.ui.light_index = min(index, max(len(world.lights) - 1, 0))
     return f"removed light {index}"
 

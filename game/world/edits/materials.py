@@ -18,32 +18,29 @@ from game.world.edits.values import clamp, step_paths
 from game.world.selection import Refused, color_paths, describe, material_paths
 from game.world.world import World
 
-PRESETS: tuple[tuple[str, Color], ...] = (
-    ("red", (0.85, 0.18, 0.12)),
-    ("orange", (0.95, 0.55, 0.1)),
-    ("yellow", (0.95, 0.85, 0.2)),
-    ("green", (0.25, 0.7, 0.3)),
-    ("teal", (0.1, 0.6, 0.6)),
-    ("blue", (0.2, 0.4, 0.9)),
-    ("purple", (0.55, 0.3, 0.8)),
-    ("wood", (0.72, 0.52, 0.32)),
-    ("white", (0.95, 0.95, 0.95)),
-    ("grey", (0.5, 0.52, 0.55)),
-    ("charcoal", (0.08, 0.09, 0.12)),
-    ("sky", (0.55, 0.7, 0.9)),
-)
+
+def _named_colors(table: str) -> tuple[tuple[str, Color], ...]:
+    """A table of "name r g b" groups, in order."""
+    words = table.split()
+    return tuple(
+        (name, (float(r), float(g), float(b)))
+        for name, r, g, b in zip(*[iter(words)] * 4, strict=True)
+    )
 
 
-LIGHT_PRESETS: tuple[tuple[str, Color], ...] = (
-    ("white", (1.0, 1.0, 1.0)),
-    ("warm", (1.0, 0.85, 0.6)),
-    ("cool", (0.6, 0.75, 1.0)),
-    ("red", (1.0, 0.3, 0.25)),
-    ("green", (0.35, 1.0, 0.4)),
-    ("blue", (0.3, 0.45, 1.0)),
-    ("amber", (1.0, 0.65, 0.2)),
-    ("magenta", (1.0, 0.35, 0.9)),
-)
+#: The colours the colour keys step through, for materials and the background.
+PRESETS = _named_colors("""
+    red 0.85 0.18 0.12      orange 0.95 0.55 0.1     yellow 0.95 0.85 0.2
+    green 0.25 0.7 0.3      teal 0.1 0.6 0.6         blue 0.2 0.4 0.9
+    purple 0.55 0.3 0.8     wood 0.72 0.52 0.32      white 0.95 0.95 0.95
+    grey 0.5 0.52 0.55      charcoal 0.08 0.09 0.12  sky 0.55 0.7 0.9
+""")
+#: The colours of lights the colour keys step through.
+LIGHT_PRESETS = _named_colors("""
+    white 1.0 1.0 1.0       warm 1.0 0.85 0.6        cool 0.6 0.75 1.0
+    red 1.0 0.3 0.25        green 0.35 1.0 0.4       blue 0.3 0.45 1.0
+    amber 1.0 0.65 0.2      magenta 1.0 0.35 0.9
+""")
 
 
 def next_preset(
