@@ -119,7 +119,8 @@ def _position_key(cfg: SwingConfig) -> str:
 def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
     key = _position_key(cfg)
     x, y = getattr(cfg, key)
-    return replace(cfg, **{key: _round((x + delta[0], y + delta[1]))})
+    moved: dict[str, Any] = {key: _round((x + delta[0], y + delta[1]))}
+    return replace(cfg, **moved)
 
 
 def _within(cfg: SwingConfig) -> bool:

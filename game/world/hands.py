@@ -117,5 +117,6 @@ def preview_position(entity: Entity, point: Vec2) -> None:
     (the world's revision is not bumped) until the drag's end makes the edit."""
     s = entity.swing
     assert s is not None
-    s.cfg = replace(s.cfg, **{"mount" if s.is_pendulum else "center": point})
+    place: dict[str, Any] = {"mount" if s.is_pendulum else "center": point}
+    s.cfg = replace(s.cfg, **place)
     entity.transform.teleport(s.board_pose())
