@@ -1,7 +1,7 @@
 """The scene as a document: its file, unsaved edits, opening, reloading, watching, the guard.
 
 The app serves `world.requests` (save, open, reload, quit, answers) through `Document.serve`.
-"Dirty" is the undo history's position against the last save or load
+"Dirty" is the scene document against the one last saved or loaded
 (`game.world.history.History.dirty`); the window title shows the file's name and `*` while
 dirty. Quitting, opening and reloading with unsaved edits first ask (save / discard /
 cancel): the app shows the question as an ImGui modal, or without the panel as a HUD prompt
