@@ -9,7 +9,7 @@ import pytest
 
 from game.world import state
 from game.world.edits import Assign, Editor, Refused
-from game.world.history import LIMIT, Entry, History, Snapshot, describe
+from game.world.history import LIMIT, Entry, History, Snapshot, changes, describe
 from game.world.state import Change
 from game.world.world import World
 
@@ -76,3 +76,57 @@ def test_labels_for_panel_edits_and_unknown_paths(world: World, editor: Editor) 
     assert _history(editor).entries[-1].label == "swing[0].material.ka (+2) = 0.30"
     assert describe((Change("boards", (), (1,)),)) == "edit"  # not saved: no label needed
     assert describe((Change("swings", ((1, None),), ()),)) == "swings 1 -> 0"  # the chain
+
+
+def test_dirty_compares_the_document_with_the_saved_one(world: World, editor: Editor) -> None:
+    h = _history(editor)
+    editor.perform(world, "shadows")
+    assert h.dirty and len(h.entries) == 1
+    editor.perform(world, "shadows")  # a second entry that puts the saved value back
+    assert len(h.entries) == 2 and not h.dirty and h.saved_at == 2
+    editor.perform(world, "undo")
+    assert h.dirty and h.saved_at == 0  # the saved document is the loaded one (and ahead)
+    h.mark_saved()
+    assert not h.dirty and h.saved_at == 1
+
+
+def test_an_undone_swing_removal_brings_the_same_entity_back(world: World, editor: Editor) -> None:
+    ids = [e.id for e in world.swings]
+    editor.perform(world, "select_swing")  # swing 0
+    editor.perform(world, "select_swing")  # swing 1
+    editor.perform(world, "swing_remove")
+    kept = world.swings[0]
+    kept.swing.angle, kept.swing.omega = 0.3, -0.7  # the first swing is moving
+    assert [e.id for e in world.swings] == [ids[0], *ids[2:]]
+    editor.perform(world, "undo")
+    assert [e.id for e in world.swings] == ids
+    assert world.swings[0] is kept and (kept.swing.angle, kept.swing.omega) == (0.3, -0.7)
+    assert not _history(editor).dirty
+
+
+def test_documents_share_the_tables_an_edit_did_not_change(world: World, editor: Editor) -> None:
+    h = _history(editor)
+    before = h.document.scene
+    editor.perform(world, "select_swings")
+    editor.perform(world, "kd_up")  # every swing's material
+    after = h.document.scene
+    assert after.lights is not before.lights and after.lights == before.lights  # a new tuple
+    assert all(a is b for a, b in zip(after.lights, before.lights, strict=True))
+    assert after.simulation is before.simulation and after.ball is before.ball
+    assert after.floor is before.floor
+    assert all(
+        s.material.kd > b.material.kd for s, b in zip(after.swings, before.swings, strict=True)
+    )
+    assert [path for path, _ in changes(h.at(0), h.document)] == [
+        f"swing[{i}].material.kd" for i in range(len(world.swings))
+    ]
+
+
+def test_a_swing_table_holds_the_material_the_entity_shows(world: World, editor: Editor) -> None:
+    editor.perform(world, "select_swings")
+    editor.perform(world, "color_next")
+    for swing in world.swings:
+        assert swing.swing is not None and swing.swing.cfg.material is swing.material
+    swing = world.swings[0]
+    swing.material = replace(swing.material, ka=0.55)
+    assert swing.swing is not None and swing.swing.cfg.material.ka == 0.55
