@@ -4,7 +4,7 @@ A document is the scene the world would save (`build.world_to_config`: the froze
 world holds, shared, not copied) with the camera view last recorded. `History.record` is an
 `Editor` listener: every outcome that changes the document appends it, so any action — keys,
 wheel, drags, panel widgets, file drops, and actions added later — is undoable without code
-of its own. Undo and redo put the world at a neighbouring document: the paths where the two
+of its own. Undo and redo put the world at another document: the paths where the two
 documents differ (`changes`) are put into the world (`state.put`), and each entity follows
 from the value put at its path.
 
@@ -234,21 +234,17 @@ class History:
         return "redo: " + self._move(world, min(self.position + count, len(self.entries)), "redo")
 
     def _move(self, world: World, target: int, verb: str) -> str:
-        """Put the world at the document of `target`, an entry at a time; the label."""
-        start, step = self.position, 1 if target > self.position else -1
-        done: list[Entry] = []
-        while self.position != target:
-            entry = self.entries[self.position - (step < 0)]
-            try:
-                for path, value in changes(self.document, self.at(self.position + step)):
-                    state.put(world, path, value)
-            except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
-                self.position = start
-                raise Refused(f"cannot {verb} {entry.label}: {exc}") from None
-            self.position += step
-            done.append(entry)
-        self._sealed = True
-        return done[0].label if len(done) == 1 else f"{len(done)} edits"
+        """Put the world at the document of `target` (the paths where it differs from the
+        one here); the label of the entries passed."""
+        passed = self.entries[min(self.position, target) : max(self.position, target)]
+        first = passed[-1] if target < self.position else passed[0]
+        try:
+            for path, value in changes(self.document, self.at(target)):
+                state.put(world, path, value)
+        except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
+            raise Refused(f"cannot {verb} {first.label}: {exc}") from None
+        self.position, self._sealed = target, True
+        return first.label if len(passed) == 1 else f"{len(passed)} edits"
 
     # -- the file --------------------------------------------------------------------------
     def mark_saved(self) -> None:
