@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields, replace
+from functools import cache
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
@@ -106,15 +107,20 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     return _entity(entity_id, "floor", EntityKind.FLOOR, pose, cfg, mesh)
 
 
+@cache
+def _names(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(cls))
+
+
 def _values(table: DataclassInstance) -> dict[str, Any]:
     """A table's fields by name (to build a world value that holds them and more)."""
-    return {f.name: getattr(table, f.name) for f in fields(table)}
+    return {name: getattr(table, name) for name in _names(type(table))}
 
 
 def _part(cls: type[T], merged: DataclassInstance) -> T:
     """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
     [scene] tables; `Camera`: the camera's)."""
-    return cls(**{f.name: getattr(merged, f.name) for f in fields(cls)})
+    return cls(**{name: getattr(merged, name) for name in _names(cls)})
 
 
 def camera_of(cfg: CameraConfig) -> Camera:
@@ -172,17 +178,20 @@ def _with_material(table: M | None, entity: Entity | None) -> M | None:
     return table if table.material is entity.material else replace(table, material=entity.material)
 
 
-def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneConfig:
+def world_to_config(
+    world: World, camera: CameraConfig | None = None, base: SceneConfig | None = None
+) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited (the
-    camera `camera`, or the camera's now).
+    camera `camera`, or the camera's now). `base` is a scene of this world whose ball and
+    floor tables are shared where their material is the entity's (default: the loaded one).
 
     The ball's and the floor's physical values come from the config the world was built
     from; the swings (the chain as edited), materials, colours, textures, lights, camera,
     speeds and render settings come from the world.
     """
     cfg = world.config
-    ball = _with_material(cfg.ball, world.ball)
-    floor = _with_material(cfg.floor, world.floor)
+    ball = _with_material((base or cfg).ball, world.ball)
+    floor = _with_material((base or cfg).floor, world.floor)
     swings = tuple(e.swing.cfg for e in world.swings if e.swing is not None)
     return SceneConfig(
         source=cfg.source,

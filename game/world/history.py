@@ -40,6 +40,7 @@ from game.world.world import World
 LIMIT = 500
 #: Actions that move in the history rather than make an entry.
 OWN_ACTIONS = frozenset({"undo", "redo", "record_view"})
+_SCENE_FIELDS = tuple(f.name for f in fields(SceneConfig))
 
 
 @dataclass(frozen=True)
@@ -51,10 +52,10 @@ class Snapshot:
     swing_ids: tuple[int, ...]
 
 
-def snapshot(world: World, view: CameraConfig) -> Snapshot:
-    """The world's document with the camera `view`."""
+def snapshot(world: World, view: CameraConfig, base: SceneConfig | None = None) -> Snapshot:
+    """The world's document with the camera `view`, sharing `base`'s tables it can."""
     ids = tuple(e.id for e in world.swings)
-    return Snapshot(world_to_config(world, camera=view), ids)
+    return Snapshot(world_to_config(world, view, base), ids)
 
 
 def _fields(prefix: str, a: Any, b: Any) -> Iterator[tuple[str, Any]]:
@@ -73,19 +74,19 @@ def changes(a: Snapshot, b: Snapshot) -> Iterator[tuple[str, Any]]:
     """The paths and values that make document `a` into `b`: a changed light count is one
     "lights" value, a changed chain (a swing added, removed or given another shape) one
     "swings" value; everything else key by key."""
-    for f in fields(SceneConfig):
-        x, y = getattr(a.scene, f.name), getattr(b.scene, f.name)
+    for name in _SCENE_FIELDS:
+        x, y = getattr(a.scene, name), getattr(b.scene, name)
         if x is y or x == y:
             continue
-        if (f.name == "lights" and len(x) == len(y)) or (f.name == "swings" and _same_chain(a, b)):
+        if (name == "lights" and len(x) == len(y)) or (name == "swings" and _same_chain(a, b)):
             for i, (s, t) in enumerate(zip(x, y, strict=True)):
-                yield from _fields(f"{f.name[:-1]}[{i}]", s, t)
-        elif f.name == "lights":
+                yield from _fields(f"{name[:-1]}[{i}]", s, t)
+        elif name == "lights":
             yield LIGHTS, state.light_rows(y)
-        elif f.name == "swings":
+        elif name == "swings":
             yield SWINGS, tuple(map(state.swing_row, b.swing_ids, y))
         else:
-            yield from _fields(f.name, x, y)
+            yield from _fields(name, x, y)
 
 
 def _same_chain(a: Snapshot, b: Snapshot) -> bool:
@@ -170,7 +171,7 @@ class History:
         if self.base is None:  # never cleared: the history starts here
             self.clear(world)
         now = self.document
-        after = snapshot(world, now.scene.camera)
+        after = snapshot(world, now.scene.camera, now.scene)
         paths = tuple(sorted(path for path, _ in changes(now, after)))
         if not paths:
             return  # view state, or a camera move the user did not record
