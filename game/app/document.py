@@ -63,12 +63,6 @@ def editing(save_path: Path, shots: Callable[[], Path] | None = None) -> tuple[H
     return history, editor
 
 
-def title(path: Path | None, dirty: bool) -> str:
-    """The window title: the scene file's name, `*` while there are unsaved edits."""
-    name = path.name if path is not None else "untitled"
-    return f"{name}{' *' if dirty else ''} - {APP_NAME}"
-
-
 Stamp = tuple[int, int, int] | None
 #: A scene read from a file: its path, the world built from it, the bytes it was read from.
 Loaded = tuple[Path, World, bytes]
@@ -139,7 +133,9 @@ class Document:
 
     @property
     def title(self) -> str:
-        return title(self.path, self.dirty)
+        """The window title: the scene file's name, `*` while there are unsaved edits."""
+        name = self.path.name if self.path is not None else "untitled"
+        return f"{name}{' *' if self.dirty else ''} - {APP_NAME}"
 
     # -- requests --------------------------------------------------------------------------
     def serve(self) -> None:
