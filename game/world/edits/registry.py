@@ -18,14 +18,6 @@ from game.config.actions import ACTIONS, Action, Gesture
 from game.world.world import World
 
 
-def _no_check(path: Path) -> object:
-    return None
-
-
-def _default_screenshot() -> Path:
-    return Path("screenshot.png")
-
-
 class HistoryHooks(Protocol):
     """What the undo, redo and record_view actions ask of the undo history
     (`game.world.history.History`); each returns the HUD message or raises Refused."""
@@ -49,8 +41,8 @@ class Env:
     """
 
     textures: Sequence[Path] = ()
-    check_image: Callable[[Path], object] = _no_check
-    screenshot_path: Callable[[], Path] = _default_screenshot
+    check_image: Callable[[Path], object] = lambda path: None
+    screenshot_path: Callable[[], Path] = lambda: Path("screenshot.png")
     save_path: Path = Path("saved_scene.toml")
     history: HistoryHooks | None = None
 
