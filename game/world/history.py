@@ -116,6 +116,9 @@ class Entry:
     merges: bool = False
     #: How many edits were merged into it.
     count: int = 1
+    #: What the edit changed of the view (the selection it made: an added swing or light is
+    #: selected), put back with it so an undone addition leaves the selection as it was.
+    view: tuple[Change, ...] = ()
 
 
 @dataclass
@@ -176,6 +179,7 @@ class History:
         if not paths:
             return  # view state, or a camera move the user did not record
         merges = _merges(outcome.action) and LIGHTS not in paths
+        view = tuple(c for c in outcome.changes if not c.saved)
         label = outcome.message or describe(outcome.changes)
         top = self.entries[-1] if self.entries else None
         if (
@@ -191,8 +195,9 @@ class History:
                 self.position -= 1
             else:
                 top.document, top.label, top.count = after, label, top.count + 1
+                top.view = _merged(top.view, view)
             return
-        self.push(Entry(label, after, paths, merges))
+        self.push(Entry(label, after, paths, merges, view=view))
 
     def push(self, entry: Entry) -> None:
         """Add an entry after the current position (the redo tail is dropped)."""
@@ -242,6 +247,12 @@ class History:
         try:
             for path, value in changes(self.document, self.at(target)):
                 state.put(world, path, value)
+            if target < self.position:
+                for change in (c for e in reversed(passed) for c in reversed(e.view)):
+                    state.put(world, change.path, change.old)
+            else:
+                for change in (c for e in passed for c in e.view):
+                    state.put(world, change.path, change.new)
         except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
             raise Refused(f"cannot {verb} {first.label}: {exc}") from None
         self.position, self._sealed = target, True
@@ -262,6 +273,14 @@ class History:
         self.position, self._sealed = 0, False
         self.base = snapshot(world, view)
         self.saved = self.base.scene
+
+
+def _merged(first: tuple[Change, ...], then: tuple[Change, ...]) -> tuple[Change, ...]:
+    """The view changes of two edits as one: each path from its first old to its last new."""
+    out = {c.path: c for c in first}
+    for c in then:
+        out[c.path] = Change(c.path, out[c.path].old if c.path in out else c.old, c.new)
+    return tuple(c for c in out.values() if c.old != c.new)
 
 
 def describe(changes: tuple[Change, ...]) -> str:

@@ -8,6 +8,7 @@ from dataclasses import replace
 import pytest
 
 from game.world import state
+from game.world.components import Selection
 from game.world.edits import Assign, Editor, Refused
 from game.world.history import LIMIT, Entry, History, Snapshot, changes, describe
 from game.world.state import Change
@@ -130,3 +131,19 @@ def test_a_swing_table_holds_the_material_the_entity_shows(world: World, editor:
     swing = world.swings[0]
     swing.material = replace(swing.material, ka=0.55)
     assert swing.swing is not None and swing.swing.cfg.material.ka == 0.55
+
+
+def test_undo_puts_back_the_selection_an_edit_made(world: World, editor: Editor) -> None:
+    editor.perform(world, "select_swing")  # swing 0
+    editor.perform(world, "swing_add")  # hung after it, and selected
+    assert world.ui.selected == Selection.swing(1)
+    editor.perform(world, "undo")
+    assert world.ui.selected == Selection.swing(0)
+    editor.perform(world, "redo")
+    assert world.ui.selected == Selection.swing(1)
+    last = len(world.lights) - 1
+    world.ui.light_index = last
+    editor.perform(world, "light_remove")  # the last light: the one before it is selected
+    assert world.ui.light_index == last - 1
+    editor.perform(world, "undo")
+    assert world.ui.light_index == last and len(world.lights) == last + 1
