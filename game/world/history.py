@@ -6,7 +6,7 @@ world holds, shared, not copied) with the camera view last recorded. `History.re
 wheel, drags, panel widgets, file drops, and actions added later — is undoable without code
 of its own. Undo and redo put the world at another document: the paths where the two
 documents differ (`changes`) are put into the world (`state.put`), and each entity follows
-from the value put at its path.
+from the value put at its path; the selection an entry's edit made is put back with it.
 
 Merging: consecutive outcomes of a stepping action, a drag, the wheel or the panel's `set`
 that change the same paths make one entry (a slider dragged across its range, a key held
