@@ -1,7 +1,7 @@
 """The scene as a document: its file, unsaved edits, opening, reloading, watching, the guard.
 
 The app serves `world.requests` (save, open, reload, quit, answers) through `Document.serve`.
-"Dirty" is the undo history's position against the last save or load
+"Dirty" is the scene document against the one last saved or loaded
 (`game.world.history.History.dirty`); the window title shows the file's name and `*` while
 dirty. Quitting, opening and reloading with unsaved edits first ask (save / discard /
 cancel): the app shows the question as an ImGui modal, or without the panel as a HUD prompt
@@ -61,12 +61,6 @@ def editing(save_path: Path, shots: Callable[[], Path] | None = None) -> tuple[H
     editor = Editor(env if shots is None else replace(env, screenshot_path=shots))
     editor.listeners.append(history.record)
     return history, editor
-
-
-def title(path: Path | None, dirty: bool) -> str:
-    """The window title: the scene file's name, `*` while there are unsaved edits."""
-    name = path.name if path is not None else "untitled"
-    return f"{name}{' *' if dirty else ''} - {APP_NAME}"
 
 
 Stamp = tuple[int, int, int] | None
@@ -139,7 +133,9 @@ class Document:
 
     @property
     def title(self) -> str:
-        return title(self.path, self.dirty)
+        """The window title: the scene file's name, `*` while there are unsaved edits."""
+        name = self.path.name if self.path is not None else "untitled"
+        return f"{name}{' *' if self.dirty else ''} - {APP_NAME}"
 
     # -- requests --------------------------------------------------------------------------
     def serve(self) -> None:
