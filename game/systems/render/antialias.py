@@ -74,8 +74,7 @@ class Antialiasing:
         self.max_samples = int(ctx.max_samples)
         self._quad = ScreenQuad(res, programs)
         self._fxaa = programs.get("fxaa", vertex="screen")
-        self._quad_vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
-        self._fxaa_vao = res.vertex_array(self._fxaa, [(self._quad_vbo, "2f", "in_position")])
+        self._fxaa_vao = res.unit_quad(self._fxaa)
         self._gpaa = programs.get("gpaa")
         self._lines: moderngl.Buffer | None = None
         self._lines_vao: moderngl.VertexArray | None = None

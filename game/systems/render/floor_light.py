@@ -80,8 +80,6 @@ class FloorLight:
         #: The map prefiltered for the floor's taps (an even side of them), its target.
         self.filtered: moderngl.Texture | None = None
         self._filtered_fbo: moderngl.Framebuffer | None = None
-        self._quad: moderngl.VertexArray | None = None
-        self._quad_vbo: moderngl.Buffer | None = None
         #: Whether `filtered` holds the current map prefiltered (the floor reads it).
         self.prefiltered = False
         #: The texture's size in texels (it is reused while the used part fits).
@@ -203,12 +201,6 @@ class FloorLight:
         assert self.texture is not None and self._filtered_fbo is not None
         ctx = self._res.ctx
         prog = self._programs.get("floor_light_filter", {"PCF_K": str(side)}, vertex="screen")
-        if self._quad is None or self._quad.program is not prog:
-            self._res.release(self._quad)
-            if self._quad_vbo is None:
-                corners = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
-                self._quad_vbo = self._res.buffer(corners.tobytes())
-            self._quad = self._res.vertex_array(prog, [(self._quad_vbo, "2f", "in_position")])
         self._filtered_fbo.use()
         ctx.viewport = (0, 0, *self.used)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
@@ -217,7 +209,7 @@ class FloorLight:
         set_uniform(prog, "u_texel", (1.0 / self.capacity[0], 1.0 / self.capacity[1]))
         set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
         set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
-        self._quad.render(moderngl.TRIANGLE_STRIP)
+        self._res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP)
 
     def _fitted(
         self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
@@ -278,13 +270,10 @@ class FloorLight:
             self._depth,
             self._filtered_fbo,
             self.filtered,
-            self._quad,
-            self._quad_vbo,
         ):
             self._res.release(obj)
         self._fbo = self.texture = self._depth = None
         self._filtered_fbo = self.filtered = None
-        self._quad = self._quad_vbo = None
         self.prefiltered = False
         self.capacity = (0, 0)
         self._drawn = None

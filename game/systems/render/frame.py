@@ -93,8 +93,7 @@ class ScreenQuad:
 
     def __init__(self, res: Resources, programs: Programs) -> None:
         self.prog = programs.get("screen")
-        self._vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
-        self.vao = res.vertex_array(self.prog, [(self._vbo, "2f", "in_position")])
+        self.vao = res.unit_quad(self.prog)
 
     def draw(
         self,

@@ -9,8 +9,11 @@ from collections.abc import Callable
 from typing import Any, Generic, TypeVar
 
 import moderngl
+import numpy as np
 
 T = TypeVar("T")
+#: The unit square's corners as a triangle strip: every screen-space pass's geometry.
+UNIT_QUAD = np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4")
 
 
 class Resources:
@@ -19,6 +22,8 @@ class Resources:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._live: dict[int, Any] = {}
+        self._quad: moderngl.Buffer | None = None
+        self._quads: dict[int, moderngl.VertexArray] = {}
 
     def track(self, obj: T) -> T:
         self._live[id(obj)] = obj
@@ -49,8 +54,23 @@ class Resources:
         # Vertex arrays first: they reference buffers and programs.
         items = sorted(self._live.values(), key=lambda o: not isinstance(o, moderngl.VertexArray))
         self._live.clear()
+        self._quad = None
+        self._quads.clear()
         for obj in items:
             obj.release()
+
+    def unit_quad(self, program: moderngl.Program) -> moderngl.VertexArray:
+        """`program` drawing the unit square (UNIT_QUAD, its `in_position`) as a triangle
+        strip: one buffer for every screen-space pass, one vertex array a program, kept
+        until `release_all` (callers do not release it)."""
+        if self._quad is None:
+            self._quad = self.buffer(UNIT_QUAD.tobytes())
+        vao = self._quads.get(program.glo)
+        if vao is None:
+            vao = self._quads[program.glo] = self.vertex_array(
+                program, [(self._quad, "2f", "in_position")]
+            )
+        return vao
 
     # Thin creators -------------------------------------------------------------------
     def buffer(

@@ -11,7 +11,6 @@ part of the frame and its picture error is the lowest (bench/scale.md).
 from __future__ import annotations
 
 import moderngl
-import numpy as np
 
 from game.config.schema import Upscale
 from game.systems.render.context import cpu_rasterizer
@@ -41,8 +40,6 @@ class Upscaler:
         self._res = res
         self._programs = programs
         self.software = cpu_rasterizer(res.ctx)
-        self._vbo = res.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], dtype="f4").tobytes())
-        self._vaos: dict[Upscale, moderngl.VertexArray] = {}
 
     def filter(self, asked: Upscale) -> Upscale:
         return resolve(asked, self.software)
@@ -57,13 +54,8 @@ class Upscaler:
         """Upscale `source` into `dest` within `viewport` (depth test and blending off);
         returns the filter used."""
         method = self.filter(asked)
-        vao = self._vaos.get(method)
-        if vao is None:
-            prog = self._programs.get("upscale", _DEFINES[method], vertex="screen")
-            vao = self._vaos[method] = self._res.vertex_array(
-                prog, [(self._vbo, "2f", "in_position")]
-            )
-        prog = vao.program
+        prog = self._programs.get("upscale", _DEFINES[method], vertex="screen")
+        vao = self._res.unit_quad(prog)
         ctx = self._res.ctx
         dest.use()
         ctx.viewport = viewport
