@@ -27,6 +27,7 @@ pyglet.options["headless"] = True
 
 from game import DEFAULT_KEYS, DEFAULT_SCENE  # noqa: E402
 from game.config.loader import load_scene  # noqa: E402
+from game.config.schema import CameraConfig  # noqa: E402
 from game.systems.camera import CameraSystem  # noqa: E402
 from game.systems.physics import PhysicsSystem  # noqa: E402
 from game.world.build import build_world  # noqa: E402
@@ -34,7 +35,7 @@ from game.world.components import Camera, HudMode  # noqa: E402
 
 SIZE = (1280, 720)
 #: The camera the default scene had before the follow camera: the whole chain, small.
-OLD_CAMERA = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+OLD_CAMERA = Camera.placed(CameraConfig((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0))
 #: ... and its floor (10 x 3 m at y = 0) and light directions.
 OLD_FLOOR_Y, OLD_FLOOR_SIZE = 0.0, (10.0, 3.0)
 OLD_LIGHTS = ((-0.35, -1.0, -0.2), (0.5, -0.8, -0.4))

@@ -654,7 +654,7 @@ def covered_pixels(world: World, fbo: moderngl.Framebuffer) -> tuple[int, int]:
     cam = world.camera
     pts = unproject(
         depth,
-        perspective(cam.fov_y, vp[2] / vp[3], NEAR, FAR)
+        perspective(cam.cfg.fov_y, vp[2] / vp[3], NEAR, FAR)
         @ look_at(cam.position, cam.target, cam.up),
     )
     covered = depth < 1.0

@@ -266,7 +266,7 @@ class ErrorProbe:
         cam = self.world.camera
         pts = unproject(
             depth,
-            perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+            perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
             @ look_at(cam.position, cam.target, cam.up),
         )
         normals = np.zeros_like(pts)
@@ -355,7 +355,7 @@ class ErrorProbe:
 
         cam = self.world.camera
         inv = np.linalg.inv(
-            perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+            perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
             @ look_at(cam.position, cam.target, cam.up)
         )
         rows, cols = np.nonzero(self.top_idx >= 0)

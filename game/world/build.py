@@ -119,13 +119,8 @@ def _values(table: DataclassInstance) -> dict[str, Any]:
 
 def _part(cls: type[T], merged: DataclassInstance) -> T:
     """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
-    [scene] tables; `Camera`: the camera's)."""
+    [scene] tables)."""
     return cls(**{name: getattr(merged, name) for name in _names(cls)})
-
-
-def camera_of(cfg: CameraConfig) -> Camera:
-    """The world's camera placed as the scene file's says."""
-    return Camera(**_values(cfg))
 
 
 def chain_center_x(cfg: SceneConfig) -> float:
@@ -148,7 +143,7 @@ def build_world(cfg: SceneConfig) -> World:
     return World(
         entities=entities,
         lights=list(cfg.lights),
-        camera=camera_of(cfg.camera),
+        camera=Camera.placed(cfg.camera),
         render=RenderSettings(**_values(cfg.render), **_values(cfg.scene)),
         simulation=cfg.simulation,
         config=cfg,
@@ -161,7 +156,8 @@ def _camera_config(world: World) -> CameraConfig:
     saved scene starts where this one did and does not change from frame to frame."""
     from game.world.rig import follow_offset
 
-    saved = _part(CameraConfig, world.camera)
+    camera = world.camera
+    saved = replace(camera.cfg, position=camera.position, target=camera.target)
     if not saved.follow:
         return saved
     target = world.config.camera.target

@@ -13,6 +13,7 @@ from pathlib import Path
 from game.assets.placement import Placement
 from game.config.schema import (
     BallConfig,
+    CameraConfig,
     LightConfig,
     MaterialConfig,
     RenderConfig,
@@ -249,12 +250,19 @@ DirectionalLight = LightConfig
 
 @dataclass
 class Camera:
+    """The camera's pose this frame, which the rig and the user's drags move, and its scene
+    table as edited (`cfg`, the one truth of its parameters; the table's position and target
+    are where the scene file placed it, the pose is where it is now)."""
+
+    cfg: CameraConfig
     position: Vec3
     target: Vec3
-    fov_y: float  # degrees
     up: Vec3 = (0.0, 1.0, 0.0)
-    #: Keep the ball and the board it is on in view (`game.world.rig`).
-    follow: bool = False
+
+    @classmethod
+    def placed(cls, cfg: CameraConfig, up: Vec3 = (0.0, 1.0, 0.0)) -> Camera:
+        """A camera where its table places it."""
+        return cls(cfg, cfg.position, cfg.target, up)
 
 
 @dataclass(frozen=True)

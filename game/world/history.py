@@ -219,7 +219,7 @@ class History:
             self.clear(world)
         now = self.document
         c = world.camera
-        view = replace(now.scene.camera, position=c.position, target=c.target, fov_y=c.fov_y)
+        view = replace(now.scene.camera, position=c.position, target=c.target, fov_y=c.cfg.fov_y)
         if view == now.scene.camera:
             return "this view is already the recorded one"
         after = Snapshot(replace(now.scene, camera=view), now.swing_ids)
@@ -268,7 +268,8 @@ class History:
     def clear(self, world: World) -> None:
         """A scene was loaded: nothing to undo, clean, its camera the recorded view."""
         c = world.camera
-        view = CameraConfig(c.position, c.target, c.fov_y, world.config.camera.follow)
+        follow = world.config.camera.follow
+        view = replace(c.cfg, position=c.position, target=c.target, follow=follow)
         self.entries.clear()
         self.position, self._sealed = 0, False
         self.base = snapshot(world, view)

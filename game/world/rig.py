@@ -1,6 +1,6 @@
 """The camera rig, run once a frame: glide to the view asked for, and follow the ball.
 
-**Follow** (`camera.follow`): the camera keeps its orbit (distance, yaw, pitch: the user's
+**Follow** (`camera.cfg.follow`): the camera keeps its orbit (distance, yaw, pitch: the user's
 drags and wheel still turn and zoom it) and moves its target toward a goal: the ball, led
 by its low-passed velocity times the spring's lag (2 / omega, so a rolling ball stays near
 the middle instead of trailing), pulled a little toward the centre of the board it is on
@@ -55,7 +55,7 @@ def update(world: World, dt: float, aspect: float) -> None:
         return  # the hand holds something: the view holds still, so what is under it does
     dt = max(dt, 0.0)
     cut = _teleported(world, rig)
-    following = camera.follow and world.ball is not None
+    following = camera.cfg.follow and world.ball is not None
     if not following:
         rig.look, rig.look_rate, rig.limit = camera.target, (0.0, 0.0, 0.0), None
     if not following and rig.turn is None and rig.frame is None:
@@ -64,7 +64,7 @@ def update(world: World, dt: float, aspect: float) -> None:
     target = camera.target
     offset: Vec3 | None = follow_offset(world)
     if rig.turn is not None or rig.frame is not None:
-        r, yaw, pitch, target = _glide(rig, camera.fov_y, aspect, dt, (r, yaw, pitch), target)
+        r, yaw, pitch, target = _glide(rig, camera.cfg.fov_y, aspect, dt, (r, yaw, pitch), target)
         offset = None
     if following:
         target = _follow(world, rig, dt, aspect, cut, (r, yaw, pitch))
@@ -175,13 +175,13 @@ def _follow(
         board = framing.centre(framing.board_rest_box(world.swings[support]))
         goal = view.add(goal, view.scale(view.sub(board, b), BOARD_WEIGHT))
     held = (GOAL_LIMIT, GOAL_LIMIT)
-    goal, _ = _keep_in_view(goal, b, orbit, world.camera.fov_y, aspect, held, GOAL_LIMIT)
+    goal, _ = _keep_in_view(goal, b, orbit, world.camera.cfg.fov_y, aspect, held, GOAL_LIMIT)
     if cut or rig.look is None:
         look, rig.look_rate = goal, (0.0, 0.0, 0.0)
         rig.limit = (HARD_LIMIT, HARD_LIMIT)
     else:
         look, rig.look_rate = smoothing.follow3(rig.look, rig.look_rate, goal, FOLLOW_OMEGA, dt)
-    rig.look, rig.limit = _keep_in_view(look, b, orbit, world.camera.fov_y, aspect, rig.limit)
+    rig.look, rig.limit = _keep_in_view(look, b, orbit, world.camera.cfg.fov_y, aspect, rig.limit)
     return rig.look
 
 

@@ -33,13 +33,16 @@ from game.config.schema import (
     section_params,
 )
 from game.world.build import swing_config, swing_entity, update_swing
-from game.world.components import Entity, RenderSettings, UiState
+from game.world.components import Entity, RenderSettings, SwingBody, UiState
 from game.world.world import World
 
 _SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
 _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
 _RENDER_KEYS = tuple(f.name for f in fields(RenderSettings) if f.name not in _SCENE_KEYS)
-_CAMERA_KEYS = tuple(p.key for p in section_params("camera"))
+#: The camera's pose, set on it in place (the rig moves it every frame); its other keys are
+#: its table's (`Camera.cfg`).
+_POSE_KEYS = ("position", "target")
+_CAMERA_KEYS = tuple(p.key for p in section_params("camera") if p.key not in _POSE_KEYS)
 _MATERIAL_KEYS = tuple(p.key for p in section_params("material"))
 _LIGHT_KEYS = tuple(p.key for p in section_params("light"))
 _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
@@ -71,26 +74,26 @@ class Change:
 Slot = tuple[Any, str | int, tuple[str, ...]]
 
 
-def _sections(world: World) -> dict[str, Slot]:
-    """Every editable section by its path: (the object holding it, its attribute name or
-    list index there, its keys)."""
-    out: dict[str, Slot] = {
-        "simulation": (world, "simulation", _SIMULATION_KEYS),
-        "render": (world, "render", _RENDER_KEYS),
-        "scene": (world, "render", _SCENE_KEYS),
-        "camera": (world, "camera", _CAMERA_KEYS),
-        "ui": (world, "ui", _UI_KEYS),
-        "clock": (world, "clock", ("paused",)),
-    }
+def _sections(world: World) -> list[tuple[str, Slot]]:
+    """Every editable section: (its path, (the object holding it, its attribute name or list
+    index there, its keys)); a path's keys may lie in more than one (the camera's)."""
+    out: list[tuple[str, Slot]] = [
+        ("simulation", (world, "simulation", _SIMULATION_KEYS)),
+        ("render", (world, "render", _RENDER_KEYS)),
+        ("scene", (world, "render", _SCENE_KEYS)),
+        ("camera", (world, "camera", _POSE_KEYS)),
+        ("camera", (world.camera, "cfg", _CAMERA_KEYS)),
+        ("ui", (world, "ui", _UI_KEYS)),
+        ("clock", (world, "clock", ("paused",))),
+    ]
     if world.ball is not None:
-        out["ball.material"] = (world.ball, "material", _MATERIAL_KEYS)
+        out.append(("ball.material", (world.ball, "material", _MATERIAL_KEYS)))
     for i, swing in enumerate(world.swings):
-        out[f"swing[{i}]"] = (swing.swing, "cfg", SWING_KEYS)
-        out[f"swing[{i}].material"] = (swing, "material", _MATERIAL_KEYS)
+        out.append((f"swing[{i}]", (swing.swing, "cfg", SWING_KEYS)))
+        out.append((f"swing[{i}].material", (swing, "material", _MATERIAL_KEYS)))
     if world.floor is not None:
-        out["floor.material"] = (world.floor, "material", _MATERIAL_KEYS)
-    for i in range(len(world.lights)):
-        out[f"light[{i}]"] = (world.lights, i, _LIGHT_KEYS)
+        out.append(("floor.material", (world.floor, "material", _MATERIAL_KEYS)))
+    out += [(f"light[{i}]", (world.lights, i, _LIGHT_KEYS)) for i in range(len(world.lights))]
     return out
 
 
@@ -98,10 +101,10 @@ def _slot(world: World, path: str) -> tuple[Any, str | int, str]:
     """(the object holding a path's section, the section's name or index in it, the key);
     KeyError for no such path."""
     owner, _, key = path.rpartition(".")
-    found = _sections(world).get(owner)
-    if found is None or key not in found[2]:
-        raise KeyError(path)
-    return found[0], found[1], key
+    for section, (parent, name, keys) in _sections(world):
+        if section == owner and key in keys:
+            return parent, name, key
+    raise KeyError(path)
 
 
 def _section(parent: Any, name: str | int) -> Any:
@@ -182,7 +185,7 @@ def put(world: World, path: str, value: Any) -> None:
         set_chain(world, chain_tables(value))
         return
     parent, name, key = _slot(world, path)
-    if name == "cfg":  # a swing's layout: the body is derived again, the space rebuilt
+    if isinstance(parent, SwingBody):  # a layout: the body is derived again, the space rebuilt
         entity = next(e for e in world.swings if e.swing is parent)
         update_swing(entity, replace(swing_config(entity), **{key: value}))
         world.revision += 1
@@ -208,7 +211,7 @@ def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
 
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
-    out = [f"{owner}.{key}" for owner, (_, _, keys) in _sections(world).items() for key in keys]
+    out = [f"{owner}.{key}" for owner, (_, _, keys) in _sections(world) for key in keys]
     return [*out, LIGHTS, SWINGS]
 
 
@@ -216,7 +219,7 @@ def snapshot(world: World) -> dict[str, Any]:
     """Every editable value by path (values are immutable: tuples, numbers, enums, paths)."""
     out = {
         f"{owner}.{key}": getattr(section, key)
-        for owner, (parent, name, keys) in _sections(world).items()
+        for owner, (parent, name, keys) in _sections(world)
         for section in (_section(parent, name),)
         for key in keys
     }

@@ -88,7 +88,7 @@ def pan(camera: Camera, dx: float, dy: float, viewport_height: float) -> None:
     _, right, up = basis(camera)
     r = length(sub(camera.position, camera.target))
     metres_per_pixel = (
-        2.0 * r * math.tan(math.radians(camera.fov_y) / 2) / max(viewport_height, 1.0)
+        2.0 * r * math.tan(math.radians(camera.cfg.fov_y) / 2) / max(viewport_height, 1.0)
     )
     move = add(scale(right, -dx * metres_per_pixel), scale(up, -dy * metres_per_pixel))
     camera.position = add(camera.position, move)
@@ -106,7 +106,7 @@ def ray(camera: Camera, x: float, y: float, width: float, height: float) -> tupl
     """World-space (origin, unit direction) through window point (x, y), y up from the bottom."""
     forward, right, up = basis(camera)
     aspect = width / max(height, 1.0)
-    t = math.tan(math.radians(camera.fov_y) / 2)
+    t = math.tan(math.radians(camera.cfg.fov_y) / 2)
     nx = 2.0 * x / max(width, 1.0) - 1.0
     ny = 2.0 * y / max(height, 1.0) - 1.0
     direction = add(forward, add(scale(right, nx * t * aspect), scale(up, ny * t)))
@@ -118,7 +118,7 @@ def project(camera: Camera, point: Vec3, width: float, height: float) -> tuple[f
     forward, right, up = basis(camera)
     rel = sub(point, camera.position)
     depth = dot(rel, forward)
-    t = math.tan(math.radians(camera.fov_y) / 2)
+    t = math.tan(math.radians(camera.cfg.fov_y) / 2)
     aspect = width / max(height, 1.0)
     nx = dot(rel, right) / (depth * t * aspect)
     ny = dot(rel, up) / (depth * t)

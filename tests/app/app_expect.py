@@ -20,6 +20,7 @@ from game.app.loop import App, AppOptions
 from game.app.window import open_window
 from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
+from game.config.schema import CameraConfig
 from game.world import framing
 from game.world import view as cam
 from game.world.build import build_world
@@ -114,7 +115,7 @@ def _setup_time_half(w: World) -> None:
 
 
 def _setup_camera_moved(w: World) -> None:
-    w.camera = Camera((3.0, 4.0, 2.0), (1.0, 0.0, 0.0), 60.0)
+    w.camera = Camera.placed(CameraConfig((3.0, 4.0, 2.0), (1.0, 0.0, 0.0), 60.0))
 
 
 def _setup_select(sel: Selection) -> Callable[[World], None]:
@@ -255,17 +256,19 @@ def _check_hud(b: World, a: World, e: Env) -> None:
 def _check_view_preset(preset: ViewPreset) -> Check:
     def check(b: World, a: World, e: Env) -> None:
         assert b.rig.turn is None and a.rig.turn == preset.angles
-        assert a.camera.follow == b.camera.follow  # a turn keeps following
+        assert a.camera.cfg.follow == b.camera.cfg.follow  # a turn keeps following
 
     return check
 
 
 def _check_view_chain(b: World, a: World, e: Env) -> None:
-    assert a.rig.frame == framing.chain_box(a) and not a.camera.follow
+    assert a.rig.frame == framing.chain_box(a) and not a.camera.cfg.follow
 
 
 def _check_focus(b: World, a: World, e: Env) -> None:
-    assert a.rig.frame == framing.selection_box(a) and a.camera.follow  # the ball: still followed
+    assert (
+        a.rig.frame == framing.selection_box(a) and a.camera.cfg.follow
+    )  # the ball: still followed
 
 
 def _check_zoom_in(b: World, a: World, e: Env) -> None:
@@ -430,7 +433,7 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "gizmos": (None, _toggled("render.gizmos")),
     "shadow_debug": (None, _toggled("render.shadow_debug")),
     "physics_debug": (None, _toggled("render.physics_debug")),
-    "follow": (None, _toggled("camera.follow")),
+    "follow": (None, _toggled("camera.cfg.follow")),
     "view_chain": (None, _check_view_chain),
     "view_front": (None, _check_view_preset(ViewPreset.FRONT)),
     "view_side": (None, _check_view_preset(ViewPreset.SIDE)),

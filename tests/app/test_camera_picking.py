@@ -6,6 +6,7 @@ import math
 
 import pytest
 
+from game.config.schema import CameraConfig
 from game.systems.input.picking import pick, ray_box, ray_sphere
 from game.world import view as cam
 from game.world.components import Camera, Selection
@@ -16,7 +17,7 @@ W, H = 320, 240
 
 
 def _cam() -> Camera:
-    return Camera((0.0, 2.0, 7.5), (0.0, 1.6, 0.0), 45.0)
+    return Camera.placed(CameraConfig((0.0, 2.0, 7.5), (0.0, 1.6, 0.0), 45.0))
 
 
 def test_orbit_keeps_distance_and_clamps_pitch() -> None:
@@ -89,8 +90,8 @@ def test_projection_matches_the_renderers_matrices(world: World) -> None:
 
     from game.systems.render.camera import look_at, perspective
 
-    c = Camera((1.5, 2.5, 6.0), (0.2, 1.4, 0.1), 50.0)
-    view_proj = perspective(c.fov_y, W / H, 0.05, 200.0) @ look_at(c.position, c.target, c.up)
+    c = Camera.placed(CameraConfig((1.5, 2.5, 6.0), (0.2, 1.4, 0.1), 50.0))
+    view_proj = perspective(c.cfg.fov_y, W / H, 0.05, 200.0) @ look_at(c.position, c.target, c.up)
     for point in [(0.0, 1.0, 0.0), (-2.0, 2.5, 0.3), (1.2, 0.1, -0.4)]:
         clip = view_proj @ np.array([*point, 1.0])
         ndc = clip[:3] / clip[3]

@@ -4,7 +4,7 @@ a minute of the default scene framed as the issue asks, and the view actions' en
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -119,7 +119,9 @@ def minute() -> Minute:
         targets.append(cam.target)
         balls.append(ball)
         radius = world.ball.ball.cfg.radius
-        diameters.append(framing.projected_diameter(cam.position, ball, radius, cam.fov_y, SIZE[1]))
+        diameters.append(
+            framing.projected_diameter(cam.position, ball, radius, cam.cfg.fov_y, SIZE[1])
+        )
         screen.append(view.project(cam, ball, *SIZE))
         support = framing.support_index(world)
         if support is not None:
@@ -221,7 +223,7 @@ def world() -> World:
     [("view_front", 0.0, 0.0), ("view_side", 90.0, 0.0), ("view_top", None, 85.0)],
 )
 def test_views_turn_the_camera_and_keep_its_distance(world: World, action, yaw, pitch) -> None:
-    world.camera.follow = False
+    world.camera.cfg = replace(world.camera.cfg, follow=False)
     r0 = view.spherical(world.camera)[0]
     Editor().perform(world, action)
     _settle(world)
@@ -234,7 +236,7 @@ def test_views_turn_the_camera_and_keep_its_distance(world: World, action, yaw, 
 
 
 def test_a_glide_approaches_its_view_without_overshoot(world: World) -> None:
-    world.camera.follow = False
+    world.camera.cfg = replace(world.camera.cfg, follow=False)
     Editor().perform(world, "view_front")
     camera, yaws = CameraSystem(), []
     for _ in range(60):
@@ -257,7 +259,7 @@ def _all_in_frame(world: World, box, fill_axis_min: float) -> None:
 
 def test_whole_chain_view_shows_every_board_and_mount(world: World) -> None:
     outcome = Editor().perform(world, "view_chain")
-    assert "follow camera off" in outcome.message and not world.camera.follow
+    assert "follow camera off" in outcome.message and not world.camera.cfg.follow
     _settle(world)
     _all_in_frame(world, framing.chain_box(world), 0.75)
 
@@ -283,7 +285,7 @@ def test_focus_frames_the_selection(world: World) -> None:
 def test_focus_on_the_followed_ball_keeps_following_closer(world: World) -> None:
     r0 = view.spherical(world.camera)[0]
     Editor().perform(world, "focus")  # the ball is selected at start
-    assert world.camera.follow
+    assert world.camera.cfg.follow
     _settle(world)
     r = view.spherical(world.camera)[0]
     assert r < r0
@@ -300,12 +302,12 @@ def test_orbit_and_zoom_still_work_while_following(world: World) -> None:
     _settle(world, 0.5)
     r, yaw, pitch = view.spherical(world.camera)
     assert (r, yaw, pitch) == pytest.approx((r0, yaw0, pitch0), abs=1e-9)
-    assert world.camera.follow
+    assert world.camera.cfg.follow
 
 
 def test_pan_turns_following_off_and_says_so(world: World) -> None:
     outcome = Editor().perform(world, "pan", (30.0, 0.0, 720.0))
-    assert outcome.message == "follow camera off" and not world.camera.follow
+    assert outcome.message == "follow camera off" and not world.camera.cfg.follow
     target = world.camera.target
     _settle(world, 0.5)
     assert world.camera.target == target  # no longer pulled back to the ball
@@ -328,7 +330,7 @@ def test_follow_toggles_and_turning_it_on_glides_from_where_the_view_is(world: W
 
 
 def test_a_still_camera_is_left_exactly_as_it_is(world: World) -> None:
-    world.camera.follow = False
+    world.camera.cfg = replace(world.camera.cfg, follow=False)
     before = (world.camera.position, world.camera.target)
     physics = PhysicsSystem(world)
     camera = CameraSystem()

@@ -15,6 +15,7 @@ from app_expect import headless_app
 from game import DEFAULT_SCENE
 from game.app.loop import App
 from game.config.loader import load_scene
+from game.config.schema import CameraConfig
 from game.config.writer import scene_to_toml
 from game.systems.input.picking import plane_point
 from game.systems.input.system import CLICK_SLOP
@@ -43,7 +44,7 @@ def shared(tmp_path_factory):
 
 def whole_chain(world) -> None:
     """A still camera that sees the whole chain (the default scene follows the ball close)."""
-    world.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+    world.camera = Camera.placed(CameraConfig((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0))
 
 
 @pytest.fixture

@@ -4,6 +4,7 @@ input it captures neither moves the camera nor fires hotkeys."""
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import pyglet
 import pytest
@@ -148,7 +149,7 @@ def test_colour_swatch_opens_a_picker_that_edits_the_colour(app: App) -> None:
 
 def test_captured_mouse_does_not_move_the_camera(app: App) -> None:
     w = app.world
-    w.camera.follow = False  # only the mouse could move it now
+    w.camera.cfg = replace(w.camera.cfg, follow=False)  # only the mouse could move it now
     camera = (w.camera.position, w.camera.target)
     x, y = _point(app, "window", 0.5)
     dispatch(app.window, "on_mouse_motion", x, y, 0, 0)
@@ -235,18 +236,18 @@ def test_texture_chooser_and_file_buttons(app: App) -> None:
 
 def test_view_section_follows_and_turns_the_camera(app: App) -> None:
     w = app.world
-    assert w.camera.follow
+    assert w.camera.cfg.follow
     click(app, "follow")
-    assert not w.camera.follow
+    assert not w.camera.cfg.follow
     click(app, "follow")
-    assert w.camera.follow
+    assert w.camera.cfg.follow
     click(app, "view:view_front")
     assert w.rig.turn == (0.0, 0.0) or w.rig.turn is None  # set, and maybe already reached
     for _ in range(60):
         app.frame()
     assert abs(cam_yaw(app)) < 1e-6
     click(app, "view:view_chain")
-    assert not w.camera.follow and "whole chain" in app.hud.texts["messages"]
+    assert not w.camera.cfg.follow and "whole chain" in app.hud.texts["messages"]
 
 
 def cam_yaw(app: App) -> float:
@@ -265,7 +266,9 @@ def test_the_3d_view_gives_the_panel_its_strip(app: App) -> None:
     from game.world.selection import BACKGROUND, BALL
 
     w = app.world
-    w.camera.follow = False  # a still camera: the ball's projection holds between frames
+    w.camera.cfg = replace(
+        w.camera.cfg, follow=False
+    )  # a still camera: the ball's projection holds between frames
     vx, vy, vw, vh = app.view_rect()
     panel_left = app.panel.rects["window"][0]
     assert vx + vw <= panel_left and vw < SIZE[0] and vh == SIZE[1]

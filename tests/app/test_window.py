@@ -18,6 +18,7 @@ from game.app.loop import App
 from game.config.actions import KEY_ACTION_NAMES, MOUSE_ACTION_NAMES
 from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
+from game.config.schema import CameraConfig
 from game.config.writer import scene_to_toml
 from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world import view as cam
@@ -121,7 +122,7 @@ def test_every_mouse_binding(app: App, action, chord, seen) -> None:
     mods = mask(chord.modifiers)
     start = (100, 100)  # on nothing: a drag anywhere
     if action in ("aim_light", "grab", "move"):  # the whole chain in view, the camera still
-        w.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+        w.camera = Camera.placed(CameraConfig((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0))
         app.frame()
     if action == "aim_light":
         w.render = replace(w.render, gizmos=True)

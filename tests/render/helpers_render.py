@@ -14,6 +14,7 @@ from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
     Antialias,
     BallConfig,
+    CameraConfig,
     ScaleMode,
     SceneConfig,
     SimulationConfig,
@@ -177,7 +178,7 @@ class Rays:
 def pixel_rays(camera: Camera, size: tuple[int, int]) -> Rays:
     w, h = size
     inv = np.linalg.inv(
-        perspective(camera.fov_y, w / h, NEAR, FAR)
+        perspective(camera.cfg.fov_y, w / h, NEAR, FAR)
         @ look_at(camera.position, camera.target, camera.up)
     )
     cols = (np.arange(w) + 0.5) / w * 2 - 1
@@ -289,11 +290,11 @@ def to_light(light: DirectionalLight) -> np.ndarray:
 
 
 def top_down_camera(height: float = 4.0, fov: float = 50.0, x: float = 0.0) -> Camera:
-    return Camera((x, height, 0.001), (x, 0.0, 0.0), fov, (0.0, 0.0, -1.0))
+    return Camera.placed(CameraConfig((x, height, 0.001), (x, 0.0, 0.0), fov), (0.0, 0.0, -1.0))
 
 
 def oblique_camera() -> Camera:
-    return Camera((0.3, 2.5, 3.0), (0.0, 0.0, 0.0), 45.0)
+    return Camera.placed(CameraConfig((0.3, 2.5, 3.0), (0.0, 0.0, 0.0), 45.0))
 
 
 def angle_of(light_dir) -> float:

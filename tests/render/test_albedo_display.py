@@ -13,7 +13,7 @@ import pytest
 from helpers_render import floor_entity, free_target, make_world, material, srgb_decode
 
 from game import ASSETS_DIR, SHADERS_DIR
-from game.config.schema import ToneMap
+from game.config.schema import CameraConfig, ToneMap
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render import scene as scene_module
 from game.systems.render.colour import linear_to_srgb
@@ -103,7 +103,7 @@ def test_the_uploaded_texture_holds_the_linear_chain(ctx):
 
 def _floor_picture(ctx, path: Path) -> np.ndarray:
     mat = material(color=(1.0, 1.0, 1.0), texture=path, ka=1.0, kd=0.0, ks=0.0)
-    cam = Camera((0.0, 0.6, 2.0), (0.0, 0.0, -2.0), 50.0, (0.0, 1.0, 0.0))
+    cam = Camera.placed(CameraConfig((0.0, 0.6, 2.0), (0.0, 0.0, -2.0), 50.0), (0.0, 1.0, 0.0))
     world = make_world(
         [floor_entity(1, size=(10.0, 8.0), mat=mat)],
         [],

@@ -11,7 +11,7 @@ import pytest
 from helpers_render import ball_entity, board_entity, floor_entity, make_world, material
 
 from game.bench.antialias import edge_mask, error, render, supersampled
-from game.config.schema import Antialias, SkyMode, ToneMap
+from game.config.schema import Antialias, CameraConfig, SkyMode, ToneMap
 from game.systems.render.antialias import EdgeSource, edge_sources
 from game.systems.render.context import is_software
 from game.world.components import Camera, DirectionalLight
@@ -47,7 +47,7 @@ def _world():
         ),
         ball_entity(4, pos=(0.3, 1.0), radius=0.12, mat=material(color=(0.85, 0.18, 0.12))),
     ]
-    cam = Camera((0.4, 1.9, 3.2), (0.1, 0.9, 0.0), 45.0)
+    cam = Camera.placed(CameraConfig((0.4, 1.9, 3.2), (0.1, 0.9, 0.0), 45.0))
     return make_world(
         entities,
         LIGHTS,

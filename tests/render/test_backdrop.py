@@ -12,7 +12,7 @@ from helpers_render import free_target
 import game.systems.render.sky as sky
 from game import DEFAULT_SCENE
 from game.bench.lights import default_world
-from game.config.schema import SkyMode
+from game.config.schema import CameraConfig, SkyMode
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.items import DrawItem
@@ -69,17 +69,17 @@ def test_the_default_view_culls_the_cells_under_the_floor(ctx):
 
 
 def test_a_view_straight_down_culls_every_cell_and_a_level_one_none(ctx):
-    down = Camera((0.0, 6.0, 0.01), (0.0, 0.3, 0.0), 40.0, follow=False)
+    down = Camera.placed(CameraConfig((0.0, 6.0, 0.01), (0.0, 0.3, 0.0), 40.0, follow=False))
     _, floor, view = _floor_and_view(ctx, down)
     assert sky.cells_under_floor(floor, view.view_proj).all()
-    level = Camera((0.0, 2.0, 3.0), (0.0, 2.0, -3.0), 40.0, follow=False)
+    level = Camera.placed(CameraConfig((0.0, 2.0, 3.0), (0.0, 2.0, -3.0), 40.0, follow=False))
     _, floor, view = _floor_and_view(ctx, level)
     covered = sky.cells_under_floor(floor, view.view_proj).reshape(sky.GRID[1], sky.GRID[0])
     assert not covered[sky.GRID[1] // 2 :].any()  # the upper half is sky
 
 
 def test_from_under_the_floor_nothing_is_culled(ctx):
-    under = Camera((0.0, 0.1, 3.0), (0.0, 0.0, 0.0), 40.0, follow=False)
+    under = Camera.placed(CameraConfig((0.0, 0.1, 3.0), (0.0, 0.0, 0.0), 40.0, follow=False))
     _, floor, view = _floor_and_view(ctx, under)
     assert not sky.cells_under_floor(floor, view.view_proj).any()
 
@@ -87,7 +87,8 @@ def test_from_under_the_floor_nothing_is_culled(ctx):
 @pytest.mark.parametrize("height", [4.34, 9.0])
 def test_culling_leaves_the_picture_unchanged(ctx, monkeypatch, height):
     world = default_world(DEFAULT_SCENE)
-    world.camera = dataclasses.replace(world.camera, position=(-3.273, height, 1.884), follow=False)
+    still = dataclasses.replace(world.camera.cfg, follow=False)
+    world.camera = dataclasses.replace(world.camera, cfg=still, position=(-3.273, height, 1.884))
     fbo = offscreen_framebuffer(ctx, SIZE)
     pictures = []
     try:

@@ -36,7 +36,7 @@ def floor_top_hits(size: tuple[int, int]) -> int:
     cam = world.camera
     w, h = size
     inv = np.linalg.inv(
-        perspective(cam.fov_y, w / h, NEAR, FAR) @ look_at(cam.position, cam.target, cam.up)
+        perspective(cam.cfg.fov_y, w / h, NEAR, FAR) @ look_at(cam.position, cam.target, cam.up)
     )
     x, y = np.meshgrid((np.arange(w) + 0.5) / w * 2 - 1, (np.arange(h) + 0.5) / h * 2 - 1)
     far = np.stack([x, y, np.ones_like(x), np.ones_like(x)], axis=-1) @ inv.T

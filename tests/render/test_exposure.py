@@ -13,7 +13,7 @@ from helpers_render import free_target, srgb_decode
 
 from game.bench.lights import bench_lights, default_world
 from game.bench.shadow_truth import unproject
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, CameraConfig
 from game.systems.render import RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
@@ -82,10 +82,12 @@ def test_sixteen_lights_keep_the_balls_shadow_visible(ctx, kind):
     key = light_direction(world.lights[0])
     centre = np.array([start, floor_y + 0.5, ball.transform.z])
     spot = centre + key * (floor_y - centre[1]) / key[1]
-    world.camera = Camera(
-        (float(spot[0]), floor_y + 2.0, float(spot[2]) + 1e-3),
-        (float(spot[0]), floor_y, float(spot[2])),
-        20.0,
+    world.camera = Camera.placed(
+        CameraConfig(
+            (float(spot[0]), floor_y + 2.0, float(spot[2]) + 1e-3),
+            (float(spot[0]), floor_y, float(spot[2])),
+            20.0,
+        ),
         (0.0, 0.0, -1.0),
     )
     lit_img, depth = _render(ctx, world, SHADOW_VIEW)
@@ -94,7 +96,7 @@ def test_sixteen_lights_keep_the_balls_shadow_visible(ctx, kind):
     cam = world.camera
     pts = unproject(
         depth,
-        perspective(cam.fov_y, 1.0, NEAR, FAR) @ look_at(cam.position, cam.target, cam.up),
+        perspective(cam.cfg.fov_y, 1.0, NEAR, FAR) @ look_at(cam.position, cam.target, cam.up),
     )
     on_floor = np.abs(pts[..., 1] - floor_y) < 2e-3
     # The truth: floor points the ball hides from the key light and nothing hides from

@@ -27,7 +27,7 @@ from helpers_render import (
 from game.assets.mesh import load_mesh
 from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.bench.shadow_truth import penumbra_band, unproject
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, CameraConfig
 from game.systems.render import (
     RenderSystem,
     ShadowPath,
@@ -57,7 +57,7 @@ def _world(mat=MAT, lights=LIGHTS):
         board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
         ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT),
     ]
-    cam = Camera((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0)
+    cam = Camera.placed(CameraConfig((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0))
     return make_world(
         entities, list(lights), cam, shading="phong", shadow_map_size=1024, pcf=4, ambient=1.0
     )
@@ -103,7 +103,7 @@ def test_light_map_equals_the_per_light_ray_cast_truth(ctx):
     cam = world.camera
     pts = unproject(
         depth,
-        perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+        perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
         @ look_at(cam.position, cam.target, cam.up),
     )
     valid = (
@@ -182,7 +182,7 @@ def test_light_map_holds_one_to_max_lights(ctx, count):
     cam = world.camera
     pts = unproject(
         depth,
-        perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+        perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
         @ look_at(cam.position, cam.target, cam.up),
     )
     floor = np.abs(pts[..., 1]) < 2e-3
@@ -211,7 +211,7 @@ def test_floor_sides_skip_shadows_only_when_nothing_can_shadow_them(ctx):
     from game.systems.render.meshes import on_box_faces
 
     light = DirectionalLight((0.0, -0.5, -1.0), 1.0, (1.0, 1.0, 1.0))
-    cam = Camera((0.3, 0.25, 3.2), (0.0, -0.05, 2.0), 40.0)
+    cam = Camera.placed(CameraConfig((0.3, 0.25, 3.2), (0.0, -0.05, 2.0), 40.0))
     mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
 
     def render(ball_z: float, floor_shadows: FloorShadows = FloorShadows.AUTO):

@@ -27,7 +27,7 @@ def _ray_cast(camera, centre, radius) -> np.ndarray:
     """Pixels (row 0 at the top) whose centre ray meets the sphere."""
     w, h = SIZE
     forward, right, up = view.basis(camera)
-    t = math.tan(math.radians(camera.fov_y) / 2)
+    t = math.tan(math.radians(camera.cfg.fov_y) / 2)
     xs = (2.0 * (np.arange(w) + 0.5) / w - 1.0) * t * w / h
     ys = (2.0 * (np.arange(h)[::-1] + 0.5) / h - 1.0) * t
     d = (
@@ -84,7 +84,7 @@ def test_rendered_ball_matches_the_ray_cast_and_the_projected_size(director_and_
         overlap = (drawn & truth).sum() / (drawn | truth).sum()
         equivalent = 2 * math.sqrt(count / math.pi)
         projected = framing.projected_diameter(
-            world.camera.position, centre, ball.ball.cfg.radius, world.camera.fov_y, SIZE[1]
+            world.camera.position, centre, ball.ball.cfg.radius, world.camera.cfg.fov_y, SIZE[1]
         )
         print(
             f"t {t}: ball {count} px drawn, {exact} ray cast, overlap {overlap:.3f}, "

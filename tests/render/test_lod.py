@@ -15,7 +15,7 @@ from helpers_render import (
 )
 
 from game.bench.lights import default_world
-from game.config.schema import Antialias
+from game.config.schema import Antialias, CameraConfig
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.world.components import Camera, DirectionalLight
@@ -38,7 +38,7 @@ def _triangles(ctx, entity, camera, size=SIZE, lod=True) -> int:
 
 
 def _camera_at(distance: float) -> Camera:
-    return Camera((0.0, 1.0, distance), (0.0, 1.0, 0.0), 45.0)
+    return Camera.placed(CameraConfig((0.0, 1.0, distance), (0.0, 1.0, 0.0), 45.0))
 
 
 def test_a_board_whose_rounded_edges_are_below_a_pixel_is_drawn_low_poly(ctx, monkeypatch):
@@ -80,7 +80,7 @@ def test_lod_leaves_the_default_scene_picture_alone(ctx):
     view the low-poly boards' rounded edges also shade differently: 0.23 % of the pixels
     change by more than 8, a quarter of them off the silhouettes.)"""
     world = default_world("config/scene.toml")
-    world.camera = Camera((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0)
+    world.camera = Camera.placed(CameraConfig((-0.5, 2.2, 7.2), (-0.5, 1.6, 0.0), 45.0))
     world.render = replace(world.render, antialias=Antialias.OFF)
     size = (1280, 720)
     fbo = offscreen_framebuffer(ctx, size)

@@ -10,7 +10,7 @@ import pytest
 from helpers_render import free_target, make_world, material
 
 from game.assets import BOARD_MESH
-from game.config.schema import Antialias, SkyMode, SwingConfig, SwingKind
+from game.config.schema import Antialias, CameraConfig, SkyMode, SwingConfig, SwingKind
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
@@ -80,7 +80,7 @@ def test_board_silhouette_is_the_physics_outline(ctx, board, corner_radius, tilt
     entity = _board(board, corner_radius, tilt)
     cx, cy = 0.3, 1.1
     fov = 2 * math.degrees(math.atan(0.55 / DISTANCE))  # 1.1 m across the picture's height
-    cam = Camera((cx, cy, DISTANCE), (cx, cy, 0.0), fov)
+    cam = Camera.placed(CameraConfig((cx, cy, DISTANCE), (cx, cy, 0.0), fov))
     light = DirectionalLight((0.2, -0.3, -1.0), 1.0, (1.0, 1.0, 1.0))
     world = make_world(
         [entity],
@@ -105,7 +105,7 @@ def test_board_silhouette_is_the_physics_outline(ctx, board, corner_radius, tilt
     lines = overlay_lines(world)
     mine = np.all(np.abs(lines[:, 3:] - np.array(BOARD_COLOR)) < 1e-6, axis=1)
     pts = lines[mine, :3].astype(np.float64)[::2]  # each segment's first end, in order
-    vp = perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR) @ look_at(
+    vp = perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR) @ look_at(
         cam.position, cam.target, cam.up
     )
     clip = np.c_[pts, np.ones(len(pts))] @ vp.T

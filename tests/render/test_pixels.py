@@ -195,9 +195,10 @@ def test_textured_quad_shows_its_texture(ctx, tmp_path):
     mat = material(color=(1.0, 1.0, 1.0), texture=path, ka=1.0, kd=0.0, ks=0.0)
     # The shipped floor's top UVs span 0..10 x 0..4 over its extent: make one tile 1 m.
     cam_h = 1.2
+    from game.config.schema import CameraConfig
     from game.world.components import Camera
 
-    cam = Camera((0.5, cam_h, 0.5001), (0.5, 0.0, 0.5), 40.0, (0.0, 0.0, -1.0))
+    cam = Camera.placed(CameraConfig((0.5, cam_h, 0.5001), (0.5, 0.0, 0.5), 40.0), (0.0, 0.0, -1.0))
     world = make_world([floor_entity(1, size=(10.0, 4.0), mat=mat)], [], cam, ambient=1.0)
     img = _render(ctx, world)
     rays = pixel_rays(cam, SIZE)
@@ -222,6 +223,7 @@ def test_srgb_texture_round_trips_byte_exact(ctx, tmp_path):
     tone map "none" at exposure 0: decoded to linear (by the sRGB texture format, or on a
     CPU rasterizer by the shader after filtering), then encoded once at the output, each
     texel comes back as the same bytes."""
+    from game.config.schema import CameraConfig
     from game.world.components import Camera
 
     levels = np.arange(256)
@@ -232,7 +234,7 @@ def test_srgb_texture_round_trips_byte_exact(ctx, tmp_path):
     Image.fromarray(tex).save(path)
     mat = material(color=(1.0, 1.0, 1.0), texture=path, ka=1.0, kd=0.0, ks=0.0)
     size = (320, 320)
-    cam = Camera((0.5, 1.5, 0.5001), (0.5, 0.0, 0.5), 40.0, (0.0, 0.0, -1.0))
+    cam = Camera.placed(CameraConfig((0.5, 1.5, 0.5001), (0.5, 0.0, 0.5), 40.0), (0.0, 0.0, -1.0))
     world = make_world(
         [floor_entity(1, size=(10.0, 4.0), mat=mat)],
         [],

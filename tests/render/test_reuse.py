@@ -22,7 +22,7 @@ from helpers_render import (
 )
 
 from game.bench.floor_paths import FloorPathRenderer, FloorShadows
-from game.config.schema import MAX_LIGHTS
+from game.config.schema import MAX_LIGHTS, CameraConfig
 from game.systems.render import read_limits, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.world.components import Camera, DirectionalLight
@@ -80,7 +80,9 @@ def _drop_light(world: World, index: int) -> None:
 
 def _move_camera(world: World) -> None:
     cam = world.camera
-    world.camera = Camera((cam.position[0] + 0.3, *cam.position[1:]), cam.target, cam.fov_y)
+    world.camera = Camera.placed(
+        CameraConfig((cam.position[0] + 0.3, *cam.position[1:]), cam.target, cam.cfg.fov_y)
+    )
 
 
 @pytest.mark.parametrize(

@@ -24,6 +24,7 @@ from helpers_render import (
 
 from game.bench.floor_paths import FloorPathRenderer, FloorShadows
 from game.bench.shadow_truth import penumbra_band, unproject
+from game.config.schema import CameraConfig
 from game.systems.render import RenderSystem, read_depth, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
@@ -42,7 +43,7 @@ def _scene():
         board_entity(2, center=(0.25, 0.9), board=(1.4, 0.06, 0.8), tilt=0.12, mat=MAT),
         ball_entity(3, pos=(0.05, 1.25), radius=0.18, z=0.1, mat=MAT),
     ]
-    cam = Camera((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0)
+    cam = Camera.placed(CameraConfig((0.3, 3.6, 1.2), (0.0, 0.0, -0.1), 55.0))
     return entities, cam
 
 
@@ -98,7 +99,7 @@ def test_shadowed_pixels_match_ray_cast_truth(ctx, receiver, floor):
 
     pts = unproject(
         depth,
-        perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
+        perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR)
         @ look_at(cam.position, cam.target, cam.up),
     )
     if receiver == "floor":
@@ -178,7 +179,7 @@ def test_shadow_edges_stay_put_while_other_casters_move(ctx, floor):
     """Moving one board changes every light's fitted extent. The texel grid is snapped, so
     the other board and its shadow keep exactly their pixels from frame to frame, except
     in the rare frames where a fitted texel size steps (by 6 %)."""
-    cam = Camera((0.0, 3.0, 2.5), (0.0, 0.0, 0.0), 60.0)
+    cam = Camera.placed(CameraConfig((0.0, 3.0, 2.5), (0.0, 0.0, 0.0), 60.0))
     light = DirectionalLight((0.3, -1.0, 0.2), 1.0, (1.0, 1.0, 1.0))
     mat = material(color=(0.7, 0.7, 0.7), ka=0.2, kd=0.8, ks=0.0)
     entities = [
@@ -232,7 +233,7 @@ def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map
     ~6 texels."""
     size = (400, 225)
     swing = pendulum_entity(1, mount=(0.1, 2.0), rod_length=1.0, angle=0.04, tilt=-0.16, mat=WOOD)
-    cam = Camera((-0.4, 1.24, 2.2), (0.05, 1.03, 0.0), 40.0)
+    cam = Camera.placed(CameraConfig((-0.4, 1.24, 2.2), (0.05, 1.03, 0.0), 40.0))
     world = make_world(
         [swing], [ROD_LIGHT], cam, shading="flat", shadow_map_size=map_size, pcf=4, ambient=1.0
     )
@@ -246,7 +247,7 @@ def test_rod_shadows_on_a_board_seen_edge_on_match_a_supersampled_truth(ctx, map
         rs.release()
         free_target(ctx, fbo)
 
-    view_proj = perspective(cam.fov_y, size[0] / size[1], NEAR, FAR) @ look_at(
+    view_proj = perspective(cam.cfg.fov_y, size[0] / size[1], NEAR, FAR) @ look_at(
         cam.position, cam.target, cam.up
     )
     pose, (length, thick, deep) = swing.transform.pose, swing.swing.cfg.board

@@ -62,7 +62,7 @@ def test_render_scale_renders_fewer_pixels_and_fills_the_target(ctx):
 def _on_screen(world, points) -> np.ndarray:
     """(column, row) pixel positions of world `points`, row 0 at the top."""
     cam = world.camera
-    view = perspective(cam.fov_y, SIZE[0] / SIZE[1], NEAR, FAR) @ look_at(
+    view = perspective(cam.cfg.fov_y, SIZE[0] / SIZE[1], NEAR, FAR) @ look_at(
         cam.position, cam.target, cam.up
     )
     clip = np.c_[np.asarray(points, dtype=float), np.ones(len(points))] @ view.T

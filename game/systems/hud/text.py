@@ -74,7 +74,7 @@ def short_lines(world: World, times: FrameTimes) -> list[str]:
         notes.append(f"{_TIME.name} {_TIME.format(world.simulation.time_scale)}")
     if world.simulation.ball_speed != _BALL_SPEED.default:
         notes.append(f"{_BALL_SPEED.name} {_BALL_SPEED.format(world.simulation.ball_speed)}")
-    if world.config.camera.follow and not world.camera.follow:
+    if world.config.camera.follow and not world.camera.cfg.follow:
         notes.append("follow off")
     return [
         f"{times.fps:4.0f} fps   t {c.time:6.1f} s   ball {_ball_speed(world):4.2f} m/s",
@@ -110,7 +110,7 @@ def state_lines(world: World) -> list[str]:
         f"{r.shading}   shadows "
         + (f"{r.shadow_map_size}px {r.pcf} taps" if r.shadows else "off")
         + switches,
-        f"camera {'follows the ball' if cam.follow else 'still'}   fov {cam.fov_y:g}",
+        f"camera {'follows the ball' if cam.cfg.follow else 'still'}   fov {cam.cfg.fov_y:g}",
         f"editing {describe(world)}: " + _selection_values(world),
     ]
 

@@ -176,13 +176,13 @@ class SceneDrawer:
     def view(self, camera: Camera, viewport: Viewport) -> View:
         """The camera's matrices for a viewport (x, y, w, h)."""
         view = look_at(camera.position, camera.target, camera.up)
-        proj = perspective(camera.fov_y, viewport[2] / viewport[3], NEAR, FAR)
+        proj = perspective(camera.cfg.fov_y, viewport[2] / viewport[3], NEAR, FAR)
         return View(
             view,
             proj,
             proj @ view,
             np.asarray(camera.position, dtype=np.float64),
-            viewport[3] / 2 / math.tan(math.radians(camera.fov_y) / 2),
+            viewport[3] / 2 / math.tan(math.radians(camera.cfg.fov_y) / 2),
         )
 
     def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:

@@ -208,7 +208,7 @@ class RenderSystem:
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
         if rs.gizmos or rs.physics_debug:
-            draws += self._overlays(world, shown, view, cam.fov_y, dvp)
+            draws += self._overlays(world, shown, view, cam.cfg.fov_y, dvp)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         upscale = None

@@ -7,9 +7,8 @@ from typing import Any
 
 from game.config.actions import Action
 from game.config.schema import PARAMS
-from game.world import framing, rig
+from game.world import framing, rig, state
 from game.world import view as cam
-from game.world.build import camera_of
 from game.world.components import Camera, Target
 from game.world.edits.registry import Env, handles, key
 from game.world.edits.values import toggle
@@ -30,7 +29,7 @@ def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
 
 @key("view_reset")
 def _reset_view(world: World, action: Action) -> str:
-    world.camera = camera_of(world.config.camera)
+    world.camera = Camera.placed(world.config.camera)
     rig.cancel_glide(world.rig)
     return "view reset"
 
@@ -56,15 +55,15 @@ def _zoom_by(world: World, clicks: float) -> str:
 
 
 def follow_off(world: World) -> str:
-    if not world.camera.follow:
+    if not world.camera.cfg.follow:
         return ""
-    world.camera.follow = False
+    state.put(world, "camera.follow", False)
     return "follow camera off"
 
 
 @key("follow")
 def _follow(world: World, action: Action) -> str:
-    if world.ball is None and not world.camera.follow:
+    if world.ball is None and not world.camera.cfg.follow:
         raise Refused("this scene has no ball to follow")
     return toggle(world, "camera.follow")
 
