@@ -36,7 +36,6 @@ if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
 T = TypeVar("T", bound="DataclassInstance")
-M = TypeVar("M", BallConfig, FloorConfig)
 
 FLOOR_THICKNESS = 0.04
 
@@ -166,9 +165,9 @@ def _camera_config(world: World) -> CameraConfig:
     return replace(saved, position=position, target=target)
 
 
-def _with_material(table: M | None, entity: Entity | None) -> M | None:
-    """A ball's or floor's table with the entity's material (the table itself if that is
-    its own: documents share what did not change); None if either is missing."""
+def _floor_table(table: FloorConfig | None, entity: Entity | None) -> FloorConfig | None:
+    """The floor's table with the entity's material (the table itself if that is its own:
+    documents share what did not change); None if either is missing."""
     if table is None or entity is None:
         return None
     return table if table.material is entity.material else replace(table, material=entity.material)
@@ -178,21 +177,21 @@ def world_to_config(
     world: World, camera: CameraConfig | None = None, base: SceneConfig | None = None
 ) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited (the
-    camera `camera`, or the camera's now). `base` is a scene of this world whose ball and
-    floor tables are shared where their material is the entity's (default: the loaded one).
+    camera `camera`, or the camera's now). `base` is a scene of this world whose floor table
+    is shared where its material is the entity's (default: the loaded one).
 
-    The ball's and the floor's physical values come from the config the world was built
-    from; the swings (the chain as edited), materials, colours, textures, lights, camera,
-    speeds and render settings come from the world.
+    The floor's physical values come from the config the world was built from; the ball's
+    table (its material as edited), the swings (the chain as edited), the floor's material,
+    lights, camera, speeds and render settings come from the world.
     """
     cfg = world.config
-    ball = _with_material((base or cfg).ball, world.ball)
-    floor = _with_material((base or cfg).floor, world.floor)
+    ball = world.ball.ball if world.ball is not None else None
+    floor = _floor_table((base or cfg).floor, world.floor)
     swings = tuple(e.swing.cfg for e in world.swings if e.swing is not None)
     return SceneConfig(
         source=cfg.source,
         simulation=world.simulation,
-        ball=ball,
+        ball=None if ball is None else ball.cfg,
         swings=swings,
         lights=tuple(world.lights),
         camera=_camera_config(world) if camera is None else camera,

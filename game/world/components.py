@@ -228,20 +228,26 @@ class Entity:
         self.material = initial_material
 
     @property
+    def _body(self) -> BallBody | SwingBody | None:
+        return self.ball if self.ball is not None else self.swing
+
+    @property
     def material(self) -> MaterialConfig:
-        """The scene file's material table for it, held as is (edits replace it): a swing's
-        is its table's (`SwingBody.cfg`), so the two never disagree."""
-        if self.swing is not None:
-            return self.swing.cfg.material
+        """The scene file's material table for it, held as is (edits replace it): a ball's
+        or swing's is its table's (`cfg`), so the two never disagree."""
+        body = self._body
+        if body is not None:
+            return body.cfg.material
         assert self._material is not None
         return self._material
 
     @material.setter
     def material(self, value: MaterialConfig) -> None:
-        if self.swing is None:
+        body = self._body
+        if body is None:
             self._material = value
-        elif value is not self.swing.cfg.material:
-            self.swing.cfg = replace(self.swing.cfg, material=value)
+        elif value is not body.cfg.material:
+            body.cfg = replace(body.cfg, material=value)
 
 
 #: A light of the world is its scene-file table, held as is (edits replace it).

@@ -8,6 +8,7 @@ from dataclasses import replace
 import pytest
 
 from game.world import state
+from game.world.build import world_to_config
 from game.world.components import Selection
 from game.world.edits import Assign, Editor, Refused
 from game.world.history import LIMIT, Entry, History, Snapshot, changes, describe
@@ -131,6 +132,18 @@ def test_a_swing_table_holds_the_material_the_entity_shows(world: World, editor:
     swing = world.swings[0]
     swing.material = replace(swing.material, ka=0.55)
     assert swing.swing is not None and swing.swing.cfg.material.ka == 0.55
+
+
+def test_the_ball_table_holds_the_material_the_entity_shows(world: World, editor: Editor) -> None:
+    ball = world.ball
+    assert ball is not None and ball.ball is not None
+    before = ball.material
+    editor.perform(world, "select_ball")
+    editor.perform(world, "color_next")
+    assert ball.material != before and ball.ball.cfg.material is ball.material
+    assert world_to_config(world).ball is ball.ball.cfg  # saved as the table holds it
+    editor.perform(world, "undo")
+    assert ball.ball.cfg.material == before
 
 
 def test_undo_puts_back_the_selection_an_edit_made(world: World, editor: Editor) -> None:

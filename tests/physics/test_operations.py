@@ -227,6 +227,25 @@ def test_revision_bump_without_physical_change_keeps_the_space(rolling, world_fr
     assert world.ball.transform.pose == twin.ball.transform.pose
 
 
+def test_a_material_edit_keeps_the_space(rolling, world_from):
+    # A material only draws: the ball's and the swings' (held in their tables) changed, then
+    # a revision bump (a light added), must leave the space and the trajectory as they were.
+    world, physics = rolling
+    twin = world_from(ROLLING)
+    other = PhysicsSystem(twin)
+    physics.advance(world, 50)
+    other.advance(twin, 50)
+    space = physics._scene.space
+    for entity in (world.ball, *world.swings):
+        entity.material = replace(entity.material, ka=0.5, color=(0.1, 0.9, 0.2))
+    assert world.ball.ball.cfg.material.ka == 0.5
+    world.revision += 1
+    physics.advance(world, 50)
+    other.advance(twin, 50)
+    assert physics._scene.space is space
+    assert world.ball.transform.pose == twin.ball.transform.pose
+
+
 def test_removing_the_ball_rebuilds_a_ball_less_space(rolling):
     world, physics = rolling
     physics.advance(world, 50)

@@ -14,7 +14,13 @@ from dataclasses import dataclass, replace
 
 import pymunk
 
-from game.config.schema import PARAMS, SWING_MATERIAL, BoardCollider, SimulationConfig
+from game.config.schema import (
+    BALL_MATERIAL,
+    PARAMS,
+    SWING_MATERIAL,
+    BoardCollider,
+    SimulationConfig,
+)
 from game.systems.physics.ball import pass_through_speed
 from game.systems.physics.energy import total_energy
 from game.systems.physics.grab import pull_ball, push_swing
@@ -52,13 +58,14 @@ class StepReport:
 
 
 def physical_signature(world: World) -> tuple[object, ...]:
-    """Everything about the entities that shapes the space: each body less its motion, a
-    swing's table less what only draws it (material, mesh) or starts it (start angle), its
-    collider key standing for the collider made by it."""
+    """Everything about the entities that shapes the space: each body less its motion and
+    its table's material (it only draws it), a swing's table less its mesh and start angle
+    too, its collider key standing for the collider made by it."""
     parts: list[tuple[object, ...]] = []
     for e in world.entities:
         if e.ball is not None:
-            parts.append((e.id, replace(e.ball, velocity=(0.0, 0.0), omega=0.0)))
+            table = replace(e.ball.cfg, material=BALL_MATERIAL)
+            parts.append((e.id, replace(e.ball, cfg=table, velocity=(0.0, 0.0), omega=0.0)))
         if e.swing is not None:
             cfg = replace(e.swing.cfg, angle=0.0, mesh=None, material=SWING_MATERIAL, collider=BOX)
             parts.append((e.id, cfg, e.swing.collider))
