@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from game import ROOT
 from game.assets import meshgen, meshops
+from shipped_meshes import uv_sphere
 
 CORPUS = ROOT / "tests" / "data" / "meshes"
 
@@ -273,7 +274,7 @@ def strips_ply() -> bytes:
 
 def inside_out_ply() -> bytes:
     """A sphere wound inside-out whose normals point inward too (consistently wrong)."""
-    g = meshgen.uv_sphere(24, 12, 0.5)
+    g = uv_sphere(24, 12, 0.5)
     faces = g.faces[:, [0, 2, 1]]
     vert = np.zeros(len(g.positions), dtype=[("p", "<f4", 3), ("n", "<f4", 3)])
     vert["p"], vert["n"] = g.positions, -g.normals
@@ -548,7 +549,7 @@ def flat_dish() -> meshgen.Geometry:
 
 def long_cigar() -> meshgen.Geometry:
     """An ellipsoid 4.0 long along x, 0.25 tall and 0.35 deep."""
-    return meshgen.scaled(meshgen.uv_sphere(32, 12), np.array([4.0, 0.25, 0.35]))
+    return meshgen.scaled(uv_sphere(32, 12), np.array([4.0, 0.25, 0.35]))
 
 
 def external_gltf() -> tuple[bytes, bytes]:

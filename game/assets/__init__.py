@@ -1,10 +1,11 @@
 """Shipped meshes and textures, and loaders for users' own files (no GL here).
 
 `game.assets.mesh.load_mesh` and `game.assets.image.load_image` turn files into plain arrays;
-`tools/make_assets.py` regenerates the shipped files from `meshgen` and `texgen`. The mesh
-loader's steps each have a module: `meshfiles` (formats; OBJ in `objfile`, polygons in
-`polygons`, text in `textfile`), `cleanup` (with `orient`), `materials`, `placement`
-(fit, up, rotate), `decimate` (shadow casters), `meshdata` (the parts read, and the result).
+`meshgen` builds the shapes made at run time (shadow casters, fitted boards), and
+`tools/make_assets.py` regenerates the shipped files. The mesh loader's steps each have a
+module: `meshfiles` (formats; OBJ in `objfile`, polygons in `polygons`, text in `textfile`),
+`cleanup` (with `orient`), `materials`, `placement` (fit, up, rotate), `decimate` (shadow
+casters), `meshdata` (the parts read, and the result).
 """
 
 from __future__ import annotations

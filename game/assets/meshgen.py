@@ -1,15 +1,15 @@
-"""Procedural meshes for the shipped assets (ball, board, floor, rod, mount, arrow) and casters.
+"""Procedural meshes the app builds at run time: the boards fitted to a swing's collider,
+the shadow casters standing in for the shipped meshes, and the shapes they are made of.
 
-All shapes are built with numpy as indexed triangles with per-vertex normals and UVs;
-`tools/make_assets.py` writes them as OBJ files. Conventions: y is up; faces wind
-counter-clockwise seen from outside (so normals and winding agree); v runs upward in the
-texture (OpenGL's convention, matching `load_image`).
+All shapes are built with numpy as indexed triangles with per-vertex normals and UVs.
+`tools/shipped_meshes.py` builds the shipped OBJ files from the same parts. Conventions: y
+is up; faces wind counter-clockwise seen from outside (so normals and winding agree); v runs
+upward in the texture (OpenGL's convention, matching `load_image`).
 """
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -35,40 +35,8 @@ BOARD_EDGE_RADIUS = 0.012
 #: The mount's natural size (metres) and its pivot (the axle's axis) relative to its centre.
 MOUNT_SIZE = (0.24, 0.08, 0.16)
 MOUNT_PIVOT = (0.0, -0.02, 0.0)
-#: The arrow's natural extents: head diameter 0.25, length 1, pointing along -z.
-ARROW_SIZE = (0.25, 0.25, 1.0)
 #: How many times the floor texture repeats across the top face (x, z).
 FLOOR_UV_TILES = (10.0, 4.0)
-
-
-def uv_sphere(segments: int = 48, rings: int = 24, radius: float = 0.5) -> Geometry:
-    """Latitude-longitude sphere, poles on +-y; u = longitude / 2 pi, v = 1 at the +y pole."""
-    theta = np.linspace(0.0, math.pi, rings + 1)
-    u = np.linspace(0.0, 1.0, segments + 1)
-    phi = 2 * math.pi * u
-    t, p = np.meshgrid(theta, phi, indexing="ij")
-    normals = np.stack([np.sin(t) * np.sin(p), np.cos(t), np.sin(t) * np.cos(p)], axis=-1)
-    uu, vv = np.meshgrid(u, 1.0 - theta / math.pi, indexing="xy")
-    uv = np.stack([uu, vv], axis=-1)
-    # A pole vertex per column sits under the middle of its triangle: no texture swirl.
-    uv[0, 1:, 0] -= 0.5 / segments
-    uv[-1, :-1, 0] += 0.5 / segments
-    idx = np.arange((rings + 1) * (segments + 1)).reshape(rings + 1, segments + 1)
-    faces = []
-    for i in range(rings):
-        a, b = idx[i, :-1], idx[i + 1, :-1]
-        c, d = idx[i + 1, 1:], idx[i, 1:]
-        if i > 0:
-            faces.append(np.stack([a, b, d], axis=1))
-        if i < rings - 1:
-            faces.append(np.stack([d, b, c], axis=1))
-    g = Geometry(
-        normals.reshape(-1, 3) * radius,
-        normals.reshape(-1, 3),
-        uv.reshape(-1, 2),
-        np.concatenate(faces),
-    )
-    return _compact(_orient(g))
 
 
 def icosphere(subdivisions: int = 2, radius: float = 0.5) -> Geometry:
@@ -110,7 +78,7 @@ def icosphere(subdivisions: int = 2, radius: float = 0.5) -> Geometry:
         ],
         axis=1,
     )
-    return _orient(Geometry(v * radius, v.copy(), uv, f))
+    return oriented(Geometry(v * radius, v.copy(), uv, f))
 
 
 def rounded_box(
@@ -163,7 +131,7 @@ def rounded_box(
     positions = np.vstack([pos_a, *caps_pos])
     normals = np.vstack([nor_a, *caps_nor])
     all_faces = np.concatenate(faces + caps_faces)
-    g = _orient(Geometry(positions, normals, np.zeros((len(positions), 2)), all_faces))
+    g = oriented(Geometry(positions, normals, np.zeros((len(positions), 2)), all_faces))
     return box_projected(g, np.asarray(size, dtype=np.float64))
 
 
@@ -238,18 +206,7 @@ def box(size: tuple[float, float, float], top_tiles: tuple[float, float] = (1.0,
                 for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))
             ]
             faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
-    return _orient(Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces)))
-
-
-def floor() -> Geometry:
-    """The floor: a unit slab; its top face's UVs span FLOOR_UV_TILES (use REPEAT wrap)."""
-    g = box((1.0, 1.0, 1.0), FLOOR_UV_TILES)
-    # Top-face v grows toward -z: the texture's top edge lies on the far side of the floor.
-    top = g.normals[:, 1] > 0.5
-    uvs = g.uvs.copy()
-    uvs[top, 1] = (0.5 - g.positions[top, 2]) * FLOOR_UV_TILES[1]
-    uvs[top, 0] = (g.positions[top, 0] + 0.5) * FLOOR_UV_TILES[0]
-    return Geometry(g.positions, g.normals, uvs, g.faces)
+    return oriented(Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces)))
 
 
 def lathe(profile: list[tuple[float, float]], segments: int) -> Geometry:
@@ -288,8 +245,8 @@ def lathe(profile: list[tuple[float, float]], segments: int) -> Geometry:
                 faces.append((a, b, c))
             if r1 > 0:
                 faces.append((a, c, d))
-    return _compact(
-        _orient(
+    return compacted(
+        oriented(
             Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces, dtype=np.int64))
         )
     )
@@ -299,11 +256,6 @@ def cylinder(segments: int = 24, radius: float = 0.5, height: float = 1.0) -> Ge
     """A closed cylinder along y, centred on the origin, with flat caps."""
     h = height / 2
     return lathe([(0.0, -h), (radius, -h), (radius, h), (0.0, h)], segments)
-
-
-def rod() -> Geometry:
-    """The swing rod: a unit cylinder (diameter 1, height 1) along y."""
-    return cylinder(16)
 
 
 def rod_caster() -> Geometry:
@@ -328,15 +280,6 @@ def mount(axle_segments: int = 16) -> Geometry:
 def mount_caster() -> Geometry:
     """Shadow-pass mount: a 6-sided axle (48 triangles, not 88)."""
     return mount(axle_segments=6)
-
-
-def arrow(segments: int = 16) -> Geometry:
-    """A light-gizmo arrow along -z: shaft from z=+0.5, cone head to the tip at z=-0.5."""
-    head_r = ARROW_SIZE[0] / 2
-    shaft_r = 0.04
-    shaft = [(0.0, -0.5), (shaft_r, -0.5), (shaft_r, 0.2), (head_r, 0.2), (0.0, 0.5)]
-    g = lathe(shaft, segments)  # along +y: tail at y=-0.5, tip at y=+0.5
-    return rotated_x(g, sign=-1.0)
 
 
 def merge(parts: list[Geometry]) -> Geometry:
@@ -371,17 +314,6 @@ def rotated_x(g: Geometry, sign: float = 1.0) -> Geometry:
     return Geometry(rot(g.positions), rot(g.normals), g.uvs, g.faces)
 
 
-def write_obj(g: Geometry, path: Path, comment: str) -> None:
-    """Write positions, UVs and normals (one index per vertex for all three) as Wavefront OBJ."""
-    lines = [f"# {line}" for line in comment.splitlines()]
-    lines.append(f"# {len(g.positions)} vertices, {len(g.faces)} triangles")
-    lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in g.positions]
-    lines += [f"vt {u:.6f} {v:.6f}" for u, v in g.uvs]
-    lines += [f"vn {x:.6f} {y:.6f} {z:.6f}" for x, y, z in g.normals]
-    lines += ["f " + " ".join(f"{i}/{i}/{i}" for i in tri) for tri in (g.faces + 1)]
-    path.write_text("\n".join(lines) + "\n", encoding="ascii")
-
-
 def _rounded_rect(ax: float, az: float, r: float, segments: int) -> tuple[np.ndarray, np.ndarray]:
     """Outline (x, z) points and outward unit normals of a rounded rectangle, CCW from +x."""
     points, normals = [], []
@@ -399,7 +331,7 @@ def _rounded_rect(ax: float, az: float, r: float, segments: int) -> tuple[np.nda
     return np.array(points), np.array(normals)
 
 
-def _orient(g: Geometry) -> Geometry:
+def oriented(g: Geometry) -> Geometry:
     """Flip any triangle whose winding disagrees with its vertices' normals."""
     fn, _ = meshops.face_normals(g.positions, g.faces)
     vn = g.normals[g.faces].sum(axis=1)
@@ -409,7 +341,7 @@ def _orient(g: Geometry) -> Geometry:
     return Geometry(g.positions, g.normals, g.uvs, faces)
 
 
-def _compact(g: Geometry) -> Geometry:
+def compacted(g: Geometry) -> Geometry:
     """Drop zero-area triangles and vertices no triangle uses."""
     _, area = meshops.face_normals(g.positions, g.faces)
     faces = g.faces[area > 1e-14]
@@ -420,4 +352,4 @@ def _compact(g: Geometry) -> Geometry:
 def box_projected(g: Geometry, extents: np.ndarray) -> Geometry:
     """Replace UVs by a per-axis box projection over `extents` (see meshops.box_uvs)."""
     pos, nor, uv, faces = meshops.box_uvs(g.positions, g.normals, g.faces, extents)
-    return _compact(Geometry(pos, nor, uv, faces))
+    return compacted(Geometry(pos, nor, uv, faces))

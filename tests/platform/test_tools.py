@@ -1,6 +1,6 @@
 """The scripts in tools/ and the measurement scripts in game/bench/ (`python -m game.bench.NAME`)
-run from a checkout or an installed package alike: they import the product (and libraries),
-never the tests, and do not edit sys.path to reach anything."""
+run from a checkout or an installed package alike: they import the product, libraries and
+(tools/) each other by name, never the tests, and do not edit sys.path to reach anything."""
 
 from __future__ import annotations
 
