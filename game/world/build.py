@@ -36,7 +36,6 @@ if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
 T = TypeVar("T", bound="DataclassInstance")
-M = TypeVar("M", BallConfig, FloorConfig)
 
 FLOOR_THICKNESS = 0.04
 
@@ -119,13 +118,8 @@ def _values(table: DataclassInstance) -> dict[str, Any]:
 
 def _part(cls: type[T], merged: DataclassInstance) -> T:
     """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
-    [scene] tables; `Camera`: the camera's)."""
+    [scene] tables)."""
     return cls(**{name: getattr(merged, name) for name in _names(cls)})
-
-
-def camera_of(cfg: CameraConfig) -> Camera:
-    """The world's camera placed as the scene file's says."""
-    return Camera(**_values(cfg))
 
 
 def chain_center_x(cfg: SceneConfig) -> float:
@@ -148,7 +142,7 @@ def build_world(cfg: SceneConfig) -> World:
     return World(
         entities=entities,
         lights=list(cfg.lights),
-        camera=camera_of(cfg.camera),
+        camera=Camera.placed(cfg.camera),
         render=RenderSettings(**_values(cfg.render), **_values(cfg.scene)),
         simulation=cfg.simulation,
         config=cfg,
@@ -161,7 +155,8 @@ def _camera_config(world: World) -> CameraConfig:
     saved scene starts where this one did and does not change from frame to frame."""
     from game.world.rig import follow_offset
 
-    saved = _part(CameraConfig, world.camera)
+    camera = world.camera
+    saved = replace(camera.cfg, position=camera.position, target=camera.target)
     if not saved.follow:
         return saved
     target = world.config.camera.target
@@ -170,9 +165,9 @@ def _camera_config(world: World) -> CameraConfig:
     return replace(saved, position=position, target=target)
 
 
-def _with_material(table: M | None, entity: Entity | None) -> M | None:
-    """A ball's or floor's table with the entity's material (the table itself if that is
-    its own: documents share what did not change); None if either is missing."""
+def _floor_table(table: FloorConfig | None, entity: Entity | None) -> FloorConfig | None:
+    """The floor's table with the entity's material (the table itself if that is its own:
+    documents share what did not change); None if either is missing."""
     if table is None or entity is None:
         return None
     return table if table.material is entity.material else replace(table, material=entity.material)
@@ -182,21 +177,21 @@ def world_to_config(
     world: World, camera: CameraConfig | None = None, base: SceneConfig | None = None
 ) -> SceneConfig:
     """The scene a user would save: the initial layout with everything they edited (the
-    camera `camera`, or the camera's now). `base` is a scene of this world whose ball and
-    floor tables are shared where their material is the entity's (default: the loaded one).
+    camera `camera`, or the camera's now). `base` is a scene of this world whose floor table
+    is shared where its material is the entity's (default: the loaded one).
 
-    The ball's and the floor's physical values come from the config the world was built
-    from; the swings (the chain as edited), materials, colours, textures, lights, camera,
-    speeds and render settings come from the world.
+    The floor's physical values come from the config the world was built from; the ball's
+    table (its material as edited), the swings (the chain as edited), the floor's material,
+    lights, camera, speeds and render settings come from the world.
     """
     cfg = world.config
-    ball = _with_material((base or cfg).ball, world.ball)
-    floor = _with_material((base or cfg).floor, world.floor)
+    ball = world.ball.ball if world.ball is not None else None
+    floor = _floor_table((base or cfg).floor, world.floor)
     swings = tuple(e.swing.cfg for e in world.swings if e.swing is not None)
     return SceneConfig(
         source=cfg.source,
         simulation=world.simulation,
-        ball=ball,
+        ball=None if ball is None else ball.cfg,
         swings=swings,
         lights=tuple(world.lights),
         camera=_camera_config(world) if camera is None else camera,
