@@ -347,6 +347,7 @@ class App:
             else:
                 self.panel.hide()
         ctx.enable(moderngl.BLEND)  # pyglet leaves blending off behind moderngl's back
+        self.gl.flush()
         t4 = time.perf_counter()
         self.times.add(wall, t1 - t0, t2 - t1, t3 - t2, t4 - t3)
         self._drew = True

@@ -56,6 +56,15 @@ class GlWindow:
     ctx: moderngl.Context
     headless: bool
 
+    def flush(self) -> None:
+        """Hand the frame's commands to the GL now (glFlush): a CPU rasterizer then draws the
+        frame's last passes while the loop goes on to the next frame's CPU work. A headless
+        window's flip does not flush them (EGL swaps nothing on a pbuffer); a window's swap
+        waits for them anyway."""
+        import pyglet.gl
+
+        pyglet.gl.glFlush()
+
     def close(self) -> None:
         """Close the window and collect pyglet's GL objects at once.
 
