@@ -214,13 +214,19 @@ def test_ball_less_scene_steps_swings(world_from):
     assert physics.energy(world) > 0.0
 
 
-def test_revision_bump_without_physical_change_keeps_the_space(rolling, world_from):
-    # Adding a light bumps world.revision; the trajectory must not notice.
-    world, physics = rolling
+def _twin_run(world, physics, world_from):
+    """A second world of ROLLING and its physics, both advanced 50 steps beside `world`'s."""
     twin = world_from(ROLLING)
     other = PhysicsSystem(twin)
     physics.advance(world, 50)
     other.advance(twin, 50)
+    return twin, other
+
+
+def test_revision_bump_without_physical_change_keeps_the_space(rolling, world_from):
+    # Adding a light bumps world.revision; the trajectory must not notice.
+    world, physics = rolling
+    twin, other = _twin_run(world, physics, world_from)
     world.revision += 1
     physics.advance(world, 50)
     other.advance(twin, 50)
@@ -231,10 +237,7 @@ def test_a_material_edit_keeps_the_space(rolling, world_from):
     # A material only draws: the ball's and the swings' (held in their tables) changed, then
     # a revision bump (a light added), must leave the space and the trajectory as they were.
     world, physics = rolling
-    twin = world_from(ROLLING)
-    other = PhysicsSystem(twin)
-    physics.advance(world, 50)
-    other.advance(twin, 50)
+    twin, other = _twin_run(world, physics, world_from)
     space = physics._scene.space
     for entity in (world.ball, *world.swings):
         entity.material = replace(entity.material, ka=0.5, color=(0.1, 0.9, 0.2))
