@@ -311,6 +311,9 @@ class App:
         if pixels != (0, 0, fw, fh):  # the panel's strip: cleared, the 3D view beside it
             screen.clear(*PANEL_STRIP, 1.0, viewport=(0, 0, fw, fh))
         stats = self.render.update(world, screen, pixels)
+        # The 3D view's last pass goes to the GL now: a CPU rasterizer draws it while this
+        # thread lays out the HUD and builds the panel, instead of after them.
+        self.gl.flush()
         t2 = time.perf_counter()
         self.times.scale = stats.scale
         self.times.auto_scale = self.render.auto_scaling(world.render)
