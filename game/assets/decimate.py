@@ -13,8 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from game.assets.meshops import unique1d, weld_ids
-from game.assets.orient import topology
+from game.assets.meshops import topology, unique1d, weld_ids
 
 #: fast-simplification's aggressiveness, tried in turn until the result adds no
 #: non-manifold or boundary edges (a sheet thinner than the collapsed edges can fold at 7).

@@ -6,6 +6,7 @@ decimator share one implementation and none of them needs scipy.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Literal, overload
 
 import numpy as np
@@ -342,19 +343,46 @@ def is_closed(positions: np.ndarray, faces: np.ndarray) -> bool:
     """True when, ignoring seams, every edge is shared by exactly two consistently wound faces."""
     if len(faces) == 0:
         return False
-    w = weld_ids(positions)[faces]
-    directed = np.concatenate([w[:, [0, 1]], w[:, [1, 2]], w[:, [2, 0]]])
-    if np.any(directed[:, 0] == directed[:, 1]):
-        return False
-    n = np.int64(len(positions))
-    if len(unique1d(directed[:, 0] * n + directed[:, 1])) != len(directed):
-        return False  # an edge used twice in the same direction: inconsistent winding
-    undirected = np.sort(directed, axis=1)
-    _, counts = unique1d(undirected[:, 0] * n + undirected[:, 1], return_counts=True)
-    return bool(np.all(counts == 2))
+    topo = topology(weld_ids(positions)[faces])
+    return not topo.rim.any() and bool(topo.agree.all())
 
 
-def signed_volume(positions: np.ndarray, faces: np.ndarray) -> float:
-    """Volume enclosed by a closed mesh; positive when faces wind counter-clockwise outward."""
-    tri = positions[faces].astype(np.float64)
-    return float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6.0)
+@dataclass
+class Topology:
+    """Edge structure of a triangle soup, seams ignored (vertices welded by position)."""
+
+    #: Face pairs sharing an edge that exactly two faces share (manifold edges).
+    pairs: np.ndarray  # (E, 2) face indices
+    #: Whether each pair runs the shared edge in opposite directions (consistent winding).
+    agree: np.ndarray  # (E,) bool
+    #: Faces on a boundary, non-manifold or collapsed edge: their part cannot be closed.
+    rim: np.ndarray  # (M,) bool
+    boundary_edges: int
+    nonmanifold_edges: int
+
+
+def topology(welded_faces: np.ndarray) -> Topology:
+    """Edges of (M, 3) faces given in welded vertex ids."""
+    m = len(welded_faces)
+    frm = welded_faces.reshape(-1)
+    to = welded_faces[:, [1, 2, 0]].reshape(-1)
+    face = np.repeat(np.arange(m), 3)
+    collapsed = frm == to
+    n = np.int64(max(int(welded_faces.max(initial=0)) + 1, 1))
+    key = np.minimum(frm, to) * n + np.maximum(frm, to)
+    key[collapsed] = -1 - np.arange(int(collapsed.sum()))  # each its own (boundary) edge
+    order = np.argsort(key, kind="stable")
+    _, start, count = unique1d(key[order], return_index=True, return_counts=True)
+    two = start[count == 2]
+    e1, e2 = order[two], order[two + 1]
+    rim = np.zeros(m, dtype=bool)
+    odd = np.repeat(count != 2, count)
+    rim[face[order[odd]]] = True
+    rim[face[collapsed]] = True
+    return Topology(
+        pairs=np.column_stack([face[e1], face[e2]]),
+        agree=frm[e1] != frm[e2],
+        rim=rim,
+        boundary_edges=int((count == 1).sum()),
+        nonmanifold_edges=int((count > 2).sum()),
+    )

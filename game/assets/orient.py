@@ -15,48 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from game.assets.meshops import unique1d
-
-
-@dataclass
-class Topology:
-    """Edge structure of a triangle soup, seams ignored (vertices welded by position)."""
-
-    #: Face pairs sharing an edge that exactly two faces share (manifold edges).
-    pairs: np.ndarray  # (E, 2) face indices
-    #: Whether each pair runs the shared edge in opposite directions (consistent winding).
-    agree: np.ndarray  # (E,) bool
-    #: Faces on a boundary, non-manifold or collapsed edge: their part cannot be closed.
-    rim: np.ndarray  # (M,) bool
-    boundary_edges: int
-    nonmanifold_edges: int
-
-
-def topology(welded_faces: np.ndarray) -> Topology:
-    """Edges of (M, 3) faces given in welded vertex ids."""
-    m = len(welded_faces)
-    frm = welded_faces.reshape(-1)
-    to = welded_faces[:, [1, 2, 0]].reshape(-1)
-    face = np.repeat(np.arange(m), 3)
-    collapsed = frm == to
-    n = np.int64(max(int(welded_faces.max(initial=0)) + 1, 1))
-    key = np.minimum(frm, to) * n + np.maximum(frm, to)
-    key[collapsed] = -1 - np.arange(int(collapsed.sum()))  # each its own (boundary) edge
-    order = np.argsort(key, kind="stable")
-    _, start, count = unique1d(key[order], return_index=True, return_counts=True)
-    two = start[count == 2]
-    e1, e2 = order[two], order[two + 1]
-    rim = np.zeros(m, dtype=bool)
-    odd = np.repeat(count != 2, count)
-    rim[face[order[odd]]] = True
-    rim[face[collapsed]] = True
-    return Topology(
-        pairs=np.column_stack([face[e1], face[e2]]),
-        agree=frm[e1] != frm[e2],
-        rim=rim,
-        boundary_edges=int((count == 1).sum()),
-        nonmanifold_edges=int((count > 2).sum()),
-    )
+from game.assets.meshops import Topology, unique1d
 
 
 @dataclass

@@ -47,7 +47,12 @@ def boundary_loops(m: MeshData) -> int:
 
 
 def signed_volume(m: MeshData) -> float:
-    tri = m.positions.astype(np.float64)[m.indices.astype(np.int64)]
+    return volume_of(m.positions, m.indices.astype(np.int64))
+
+
+def volume_of(positions: np.ndarray, faces: np.ndarray) -> float:
+    """Volume enclosed by a closed mesh; positive when faces wind counter-clockwise outward."""
+    tri = positions.astype(np.float64)[faces]
     return float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum() / 6)
 
 

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from meshcheck import volume_of
 
 import shipped_meshes
 import texgen
@@ -36,7 +37,7 @@ def test_shipped_mesh_is_closed_outward_and_well_formed(path) -> None:
     np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-5)
     assert m.closed, "shipped meshes are watertight so the renderer may cull back faces"
     pos, faces = _f64(m)
-    assert meshops.signed_volume(pos, faces) > 0
+    assert volume_of(pos, faces) > 0
     # Winding agrees with the normals on every triangle (both face outward).
     fn, _ = meshops.face_normals(pos, faces)
     agree = np.einsum("ij,ij->i", fn, m.normals[faces].sum(axis=1))
@@ -64,7 +65,7 @@ def test_ball_is_a_unit_sphere_with_radial_normals_and_poles_on_y() -> None:
     assert m.triangle_count <= 2500
     pos, faces = _f64(m)
     # A 48x24 UV sphere holds a known fraction of the ball's volume (analytic polyhedron bound).
-    assert 0.985 < meshops.signed_volume(pos, faces) / (math.pi / 6) < 1.0
+    assert 0.985 < volume_of(pos, faces) / (math.pi / 6) < 1.0
     pole = m.positions[np.argmax(m.positions[:, 1])]
     np.testing.assert_allclose(pole, [0, 0.5, 0], atol=1e-6)
     # v is 1 at the +y pole and 0 at the -y pole; u covers the full turn.
@@ -81,7 +82,7 @@ def test_board_is_a_rounded_box_with_grain_along_x() -> None:
     pos, faces = _f64(m)
     box_volume = size[0] * size[1] * size[2]
     r, e = meshgen.BOARD_CORNER_RADIUS, meshgen.BOARD_EDGE_RADIUS
-    volume = meshops.signed_volume(pos, faces)
+    volume = volume_of(pos, faces)
     # Rounding removes material: less than the box, more than the box minus its corner and
     # edge-rounding allowances (each bounded by the square-minus-quarter-circle area).
     assert volume < box_volume

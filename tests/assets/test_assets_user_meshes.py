@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from meshcheck import volume_of
 
 from game import assets
 from game.assets import meshops
@@ -75,7 +76,7 @@ def test_inside_out_closed_mesh_is_flipped(tmp_path) -> None:
     path.write_text(_box_obj(1, 1, 1, flip=True))
     m = load_mesh(path)
     pos, faces = m.positions.astype(float), m.indices.astype(np.int64)
-    assert meshops.signed_volume(pos, faces) > 0
+    assert volume_of(pos, faces) > 0
     assert np.all(np.einsum("ij,ij->i", m.normals, pos) > 0), "normals point outward"
 
 
