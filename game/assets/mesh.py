@@ -23,27 +23,12 @@ from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
 from game.assets.filecache import cached, file_stamp, remember
 from game.assets.formats import SUFFIXES
-from game.assets.materials import Material
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
-from game.assets.placement import Fit, Placement, Up, fit_scale
+from game.assets.placement import Placement, fit_scale
 from game.errors import AssetError
 
-__all__ = [
-    "CREASE_DEGREES",
-    "Fit",
-    "Lod",
-    "Material",
-    "MeshData",
-    "MeshPart",
-    "Placement",
-    "Up",
-    "caster_mesh",
-    "check_mesh",
-    "clear_cache",
-    "load_mesh",
-    "rounded_board",
-]
+__all__ = ["Lod", "MeshData", "MeshPart"]  # the results, re-exported for the renderer
 
 Size = tuple[float, float, float]
 

@@ -7,8 +7,8 @@ import pytest
 from meshcheck import CORPUS, normals_agree, signed_volume
 
 from game import assets
-from game.assets.mesh import Fit, Placement, Up, caster_mesh, load_mesh
-from game.assets.placement import fit_scale
+from game.assets.mesh import caster_mesh, load_mesh
+from game.assets.placement import Fit, Placement, Up, fit_scale
 
 
 def _extent(m) -> np.ndarray:
