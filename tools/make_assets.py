@@ -19,7 +19,7 @@ def main() -> int:
         g, text = shipped_meshes.shipped(path)
         path.write_text(text, encoding="ascii")
         print(
-            f"{path.relative_to(ASSETS_DIR.parent)}: {g.triangle_count} triangles, "
+            f"{path.relative_to(ASSETS_DIR.parent)}: {len(g.faces)} triangles, "
             f"{path.stat().st_size / 1024:.0f} KiB"
         )
     for path, paint in texgen.TEXTURES.items():

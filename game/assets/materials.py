@@ -179,6 +179,4 @@ def _rgba(factor: object) -> Rgba:
     a = np.asarray(factor).reshape(-1)
     values = a.astype(np.float64) / 255.0 if a.dtype.kind in "ui" else a.astype(np.float64)
     values = np.clip(np.concatenate([values, [1.0, 1.0, 1.0, 1.0]])[:4], 0.0, 1.0)
-    if len(a) == 3:
-        values[3] = 1.0
     return (float(values[0]), float(values[1]), float(values[2]), float(values[3]))

@@ -23,18 +23,13 @@ class Geometry(NamedTuple):
     uvs: np.ndarray  # (N, 2) float64
     faces: np.ndarray  # (M, 3) int64
 
-    @property
-    def triangle_count(self) -> int:
-        return len(self.faces)
-
 
 # Board design values: the default scene's board, so the shipped file is exact at that size.
 BOARD_DESIGN_SIZE = (1.0, 0.06, 0.4)
 BOARD_CORNER_RADIUS = 0.02
 BOARD_EDGE_RADIUS = 0.012
-#: The mount's natural size (metres) and its pivot (the axle's axis) relative to its centre.
+#: The mount's natural size (metres); its pivot (the axle's axis) is 0.02 below its centre.
 MOUNT_SIZE = (0.24, 0.08, 0.16)
-MOUNT_PIVOT = (0.0, -0.02, 0.0)
 #: How many times the floor texture repeats across the top face (x, z).
 FLOOR_UV_TILES = (10.0, 4.0)
 
@@ -266,7 +261,7 @@ def rod_caster() -> Geometry:
 def mount(axle_segments: int = 16) -> Geometry:
     """A ceiling bracket: a plate, a web under it and an axle along z through the pivot.
 
-    Natural size MOUNT_SIZE; the axle's axis lies at MOUNT_PIVOT from the bounding-box centre.
+    Natural size MOUNT_SIZE; the axle's axis lies 0.02 below the bounding-box centre.
     """
     sx, sy, sz = MOUNT_SIZE
     plate = translated(box((sx, 0.04, 0.12)), (0.0, 0.04, 0.0))

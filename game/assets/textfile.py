@@ -13,31 +13,23 @@ BOM = b"\xef\xbb\xbf"
 
 def decode_text(data: bytes) -> tuple[str, str | None]:
     """(text with '\\n' line ends and no BOM, a note when it was not UTF-8)."""
-    if data.startswith(BOM):
-        data = data[len(BOM) :]
+    data = _newlines(data.removeprefix(BOM))
     try:
-        text, note = data.decode("utf-8"), None
+        return data.decode("utf-8"), None
     except UnicodeDecodeError:
         # Latin-1 maps every byte to a character: names may read oddly, numbers never do.
-        text, note = data.decode("latin-1"), "not UTF-8: names and comments read as Latin-1"
-    return normalise_newlines(text), note
-
-
-def normalise_newlines(text: str) -> str:
-    if "\r" in text:
-        text = text.replace("\r\n", "\n").replace("\r", "\n")
-    return text
+        return data.decode("latin-1"), "not UTF-8: names and comments read as Latin-1"
 
 
 def clean_bytes(data: bytes) -> bytes:
     """ASCII-compatible bytes with the BOM removed, '\\n' line ends and tabs as spaces."""
-    if data.startswith(BOM):
-        data = data[len(BOM) :]
-    if b"\r" in data:
-        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
-    if b"\t" in data:
-        data = data.replace(b"\t", b" ")
-    return data
+    data = _newlines(data.removeprefix(BOM))
+    return data.replace(b"\t", b" ") if b"\t" in data else data
+
+
+def _newlines(data: bytes) -> bytes:
+    """CRLF and CR line ends as LF (in UTF-8 and Latin-1 a CR byte is always a CR)."""
+    return data.replace(b"\r\n", b"\n").replace(b"\r", b"\n") if b"\r" in data else data
 
 
 def is_number(word: str | bytes) -> bool:

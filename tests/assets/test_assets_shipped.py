@@ -160,12 +160,16 @@ def test_arrow_points_along_minus_z() -> None:
     assert wide[:, 2].max() < 0  # the head's wide rim is on the -z half
 
 
+#: The mount's pivot (the axle's axis) from its bounding-box centre, as meshgen documents it.
+MOUNT_PIVOT = (0.0, -0.02, 0.0)
+
+
 def test_mount_axle_is_at_the_documented_pivot() -> None:
     m = load_mesh(assets.MOUNT_MESH)
     np.testing.assert_allclose(m.bounds[1] - m.bounds[0], meshgen.MOUNT_SIZE, atol=1e-6)
     lowest = m.positions[:, 1].min()
     # The axle (radius 0.02) is the lowest part: its axis sits 0.02 above the bottom.
-    assert lowest + 0.02 == pytest.approx(meshgen.MOUNT_PIVOT[1], abs=1e-6)
+    assert lowest + 0.02 == pytest.approx(MOUNT_PIVOT[1], abs=1e-6)
 
 
 @pytest.mark.parametrize("path", assets.SHIPPED_TEXTURES, ids=lambda p: p.name)
