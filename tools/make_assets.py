@@ -1,4 +1,5 @@
-"""Regenerate the shipped meshes (assets/meshes/*.obj) and textures (assets/textures/*.png).
+"""Regenerate the shipped meshes and their shadow casters (assets/meshes/*.obj) and the
+textures (assets/textures/*.png).
 
 Deterministic: running it twice gives byte-identical files. `make assets` runs it.
 """
@@ -15,7 +16,7 @@ from game import ASSETS_DIR, assets
 def main() -> int:
     assets.MESHES_DIR.mkdir(parents=True, exist_ok=True)
     assets.TEXTURES_DIR.mkdir(parents=True, exist_ok=True)
-    for path in shipped_meshes.MESHES:
+    for path in [*shipped_meshes.MESHES, *shipped_meshes.CASTERS]:
         g, text = shipped_meshes.shipped(path)
         path.write_text(text, encoding="ascii")
         print(

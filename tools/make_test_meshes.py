@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+import shipped_meshes
 from game import ROOT
 from game.assets import meshgen, meshops
 from shipped_meshes import uv_sphere
@@ -60,10 +61,10 @@ def eared_blob() -> tuple[np.ndarray, np.ndarray]:
     """A head with two long, thin, flat ears modelled as separate closed parts that pierce
     it (7,680 triangles): a grid decimator welds an ear's two sides into non-manifold fans
     that show as holes; an edge-collapse one must keep every part watertight."""
-    head = meshgen.icosphere(4, radius=1.0)
+    head = shipped_meshes.icosphere(4, radius=1.0)
     parts = [(head.positions, head.faces)]
     for side in (-1.0, 1.0):
-        ear = meshgen.icosphere(3, radius=1.0)
+        ear = shipped_meshes.icosphere(3, radius=1.0)
         c, s = math.cos(0.35 * side), math.sin(0.35 * side)
         turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         p = (ear.positions * (0.3, 0.8, 0.01)) @ turn.T + (0.55 * side, 1.35, 0.0)
@@ -78,7 +79,7 @@ def tower_z_up(segments: int = 32) -> meshgen.Geometry:
     """A pawn-like tower 2.2 units tall along +z (CAD's up), base radius 0.5."""
     profile = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.2), (0.2, 0.35), (0.2, 1.6), (0.3, 1.7)]
     profile += [(0.3, 1.9), (0.0, 2.2)]
-    g = meshgen.lathe(profile, segments)
+    g = shipped_meshes.lathe(profile, segments)
     turn = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])  # y up -> z up
     return meshgen.Geometry(g.positions @ turn.T, g.normals @ turn.T, g.uvs, g.faces)
 
@@ -505,18 +506,18 @@ def teapot() -> meshgen.Geometry:
     a handle on the left; three closed parts that overlap, as modellers build them. Laid
     on its right side it rests on the body's rim and the spout's tip (its centre of mass
     lies between them)."""
-    body = meshgen.lathe(
+    body = shipped_meshes.lathe(
         [(0.0, 0.0), (0.5, 0.0), (0.5, 0.05), (0.42, 0.45), (0.25, 0.62), (0.0, 0.64)], 32
     )
-    spout = meshgen.lathe([(0.0, 0.0), (0.09, 0.0), (0.05, 0.7), (0.0, 0.7)], 16)
+    spout = shipped_meshes.lathe([(0.0, 0.0), (0.09, 0.0), (0.05, 0.7), (0.0, 0.7)], 16)
     tip = math.radians(-25.0)  # the spout's axis leans 25 degrees right of up
     turn = np.array([[math.cos(tip), -math.sin(tip), 0.0], [math.sin(tip), math.cos(tip), 0.0]])
     turn = np.vstack([turn, [0.0, 0.0, 1.0]])
     spout = meshgen.Geometry(
         spout.positions @ turn.T + [0.3, 0.25, 0.0], spout.normals @ turn.T, spout.uvs, spout.faces
     )
-    handle = meshgen.translated(meshgen.box((0.12, 0.4, 0.08)), (-0.55, 0.35, 0.0))
-    return meshgen.merge([body, spout, handle])
+    handle = shipped_meshes.translated(meshgen.box((0.12, 0.4, 0.08)), (-0.55, 0.35, 0.0))
+    return shipped_meshes.merge([body, spout, handle])
 
 
 def teapot_obj() -> bytes:
@@ -538,18 +539,18 @@ def _bare_obj(g: meshgen.Geometry, comment: str) -> bytes:
 def tall_column() -> meshgen.Geometry:
     """A column 2.0 tall and 0.6 wide (y up): base, shaft and capital, a flat top."""
     profile = [(0.0, 0.0), (0.3, 0.0), (0.3, 0.1), (0.22, 0.2), (0.22, 1.8), (0.3, 1.9)]
-    return meshgen.lathe([*profile, (0.3, 2.0), (0.0, 2.0)], 24)
+    return shipped_meshes.lathe([*profile, (0.3, 2.0), (0.0, 2.0)], 24)
 
 
 def flat_dish() -> meshgen.Geometry:
     """A dish 1.0 across and 0.035 thick, its top gently domed: 28 times wider than tall."""
     profile = [(0.0, 0.0), (0.5, 0.0), (0.5, 0.015), (0.3, 0.03), (0.0, 0.035)]
-    return meshgen.lathe(profile, 32)
+    return shipped_meshes.lathe(profile, 32)
 
 
 def long_cigar() -> meshgen.Geometry:
     """An ellipsoid 4.0 long along x, 0.25 tall and 0.35 deep."""
-    return meshgen.scaled(uv_sphere(32, 12), np.array([4.0, 0.25, 0.35]))
+    return shipped_meshes.scaled(uv_sphere(32, 12), np.array([4.0, 0.25, 0.35]))
 
 
 def external_gltf() -> tuple[bytes, bytes]:

@@ -1,7 +1,7 @@
 """Shipped meshes and textures, and loaders for users' own files (no GL here).
 
 `game.assets.mesh.load_mesh` and `game.assets.image.load_image` turn files into plain arrays;
-`meshgen` builds the shapes made at run time (shadow casters, fitted boards), and
+`meshgen` builds the boards fitted to a swing at run time, and
 `tools/make_assets.py` regenerates the shipped files. The mesh loader's steps each have a
 module: `meshfiles` (formats; OBJ in `objfile`, polygons in `polygons`, text in `textfile`),
 `cleanup` (with `orient`), `materials`, `placement` (fit, up, rotate), `decimate` (shadow
@@ -31,6 +31,11 @@ MOUNT_MESH = MESHES_DIR / "mount.obj"
 ARROW_MESH = MESHES_DIR / "arrow.obj"
 
 SHIPPED_MESHES: list[Path] = [BALL_MESH, BOARD_MESH, FLOOR_MESH, ROD_MESH, MOUNT_MESH, ARROW_MESH]
+#: The low-poly stand-ins the shadow passes draw for shipped meshes (`caster_mesh`): an
+#: icosphere of 320 triangles, the board with one segment per rounding, 6-sided rod and axle.
+SHIPPED_CASTERS: dict[Path, Path] = {
+    m: MESHES_DIR / f"{m.stem}_caster.obj" for m in (BALL_MESH, BOARD_MESH, ROD_MESH, MOUNT_MESH)
+}
 
 WOOD_TEXTURE = TEXTURES_DIR / "wood.png"
 BALL_TEXTURE = TEXTURES_DIR / "ball.png"

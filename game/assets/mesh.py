@@ -12,19 +12,19 @@ from __future__ import annotations
 import math
 import os
 from collections import OrderedDict
-from collections.abc import Callable
 from contextlib import suppress
 from pathlib import Path
 
 import numpy as np
 
-from game.assets import BALL_MESH, BOARD_MESH, MOUNT_MESH, ROD_MESH, meshgen, meshops
+from game.assets import SHIPPED_CASTERS, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
 from game.assets.filecache import cached, file_stamp, remember
 from game.assets.formats import SUFFIXES
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
+from game.assets.objfile import read_obj
 from game.assets.placement import Placement, fit_scale
 from game.errors import AssetError
 
@@ -123,7 +123,7 @@ def caster_mesh(
     rotation that is not a quarter turn, within them).
 
     The shipped ball becomes an icosphere (320 triangles), the shipped board a rounded box
-    with coarse roundings, the rod an 8-sided prism; any other mesh is returned unchanged up
+    with coarse roundings, the rod a 6-sided prism; any other mesh is returned unchanged up
     to 2,000 triangles and decimated by quadric edge collapse above that (a closed mesh
     stays closed).
     """
@@ -205,8 +205,9 @@ def _prepare(file: Path, file_bytes: int) -> Prepared:
 def _caster(file: Path, stamp: tuple[str, int, int]) -> Prepared:
     full = _prepared(file, stamp)
     shipped = _SHIPPED_CASTERS.get(Path(stamp[0]))
-    if shipped is not None:
-        g = shipped()
+    if shipped is not None:  # written exactly by tools/make_assets.py: used as read
+        (g,) = read_obj(shipped, shipped.read_bytes(), MAX_TRIANGLES).parts
+        assert g.normals is not None and g.uvs is not None
         pos, normals, uvs, faces = g.positions, g.normals, g.uvs, g.faces
         note = f"caster: shipped low-poly stand-in, {len(faces)} triangles"
     elif len(full.faces) <= CASTER_MAX_TRIANGLES:
@@ -244,12 +245,7 @@ def _fit_box(
     )
 
 
-_SHIPPED_CASTERS: dict[Path, Callable[[], meshgen.Geometry]] = {
-    BALL_MESH.resolve(): meshgen.ball_caster,
-    BOARD_MESH.resolve(): meshgen.board_caster,
-    ROD_MESH.resolve(): meshgen.rod_caster,
-    MOUNT_MESH.resolve(): meshgen.mount_caster,
-}
+_SHIPPED_CASTERS = {full.resolve(): caster for full, caster in SHIPPED_CASTERS.items()}
 
 
 def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Placement) -> MeshData:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from meshcheck import volume_of
 
+import shipped_meshes
 from game.assets import finders, meshgen, meshops
 from game.assets.decimate import decimate
 from game.assets.mesh import caster_mesh, load_mesh, rounded_board
@@ -29,7 +30,7 @@ def test_weld_merges_only_near_coincident_points() -> None:
 
 
 def test_closedness_needs_every_edge_twice_and_consistent_winding() -> None:
-    g = meshgen.icosphere(1)
+    g = shipped_meshes.icosphere(1)
     assert meshops.is_closed(g.positions, g.faces)
     assert not meshops.is_closed(g.positions, g.faces[1:]), "a hole"
     flipped = g.faces.copy()

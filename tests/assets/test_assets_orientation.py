@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from meshcheck import CORPUS, edge_counts, face_normals, normals_agree, signed_volume
 
-from game.assets import meshgen
+import shipped_meshes
 from game.assets.mesh import load_mesh
 
 
@@ -33,7 +33,7 @@ def test_normals_that_agree_with_the_winding_are_kept_as_they_are() -> None:
 
 
 def test_a_few_faces_wound_the_other_way_are_re_wound(tmp_path: Path) -> None:
-    g = meshgen.icosphere(2)
+    g = shipped_meshes.icosphere(2)
     faces = g.faces.copy()
     faces[::7] = faces[::7][:, [0, 2, 1]]  # 1 in 7 faces flipped
     path = tmp_path / "patchy.obj"
@@ -48,7 +48,7 @@ def test_a_few_faces_wound_the_other_way_are_re_wound(tmp_path: Path) -> None:
 
 def test_each_closed_part_faces_out_on_its_own(tmp_path: Path) -> None:
     """Two spheres in one file, one of them inside-out: only that one is turned."""
-    g = meshgen.icosphere(1)
+    g = shipped_meshes.icosphere(1)
     pos = np.vstack([g.positions, g.positions + (3.0, 0.0, 0.0)])
     faces = np.vstack([g.faces, g.faces[:, [0, 2, 1]] + len(g.positions)])
     path = tmp_path / "pair.obj"
@@ -82,7 +82,7 @@ def test_an_open_mesh_is_wound_to_match_its_file_normals(tmp_path: Path) -> None
 
 
 def test_an_open_mesh_without_normals_keeps_its_winding(tmp_path: Path) -> None:
-    g = meshgen.icosphere(2)
+    g = shipped_meshes.icosphere(2)
     keep = g.positions[g.faces].mean(axis=1)[:, 1] < 0.3  # cut the cap off: open
     for name, faces in (("bowl.obj", g.faces[keep]), ("bowl_in.obj", g.faces[keep][:, [0, 2, 1]])):
         _write_obj(tmp_path / name, g.positions, faces)

@@ -76,12 +76,12 @@ def test_ball_is_a_unit_sphere_with_radial_normals_and_poles_on_y() -> None:
 
 
 def test_board_is_a_rounded_box_with_grain_along_x() -> None:
-    size = meshgen.BOARD_DESIGN_SIZE
+    size = shipped_meshes.BOARD_DESIGN_SIZE
     m = load_mesh(assets.BOARD_MESH, size)
     assert m.closed and m.triangle_count <= 1500
     pos, faces = _f64(m)
     box_volume = size[0] * size[1] * size[2]
-    r, e = meshgen.BOARD_CORNER_RADIUS, meshgen.BOARD_EDGE_RADIUS
+    r, e = shipped_meshes.BOARD_CORNER_RADIUS, shipped_meshes.BOARD_EDGE_RADIUS
     volume = volume_of(pos, faces)
     # Rounding removes material: less than the box, more than the box minus its corner and
     # edge-rounding allowances (each bounded by the square-minus-quarter-circle area).
@@ -160,13 +160,13 @@ def test_arrow_points_along_minus_z() -> None:
     assert wide[:, 2].max() < 0  # the head's wide rim is on the -z half
 
 
-#: The mount's pivot (the axle's axis) from its bounding-box centre, as meshgen documents it.
+#: The mount's pivot (the axle's axis) from its bounding-box centre, as documented.
 MOUNT_PIVOT = (0.0, -0.02, 0.0)
 
 
 def test_mount_axle_is_at_the_documented_pivot() -> None:
     m = load_mesh(assets.MOUNT_MESH)
-    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], meshgen.MOUNT_SIZE, atol=1e-6)
+    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], shipped_meshes.MOUNT_SIZE, atol=1e-6)
     lowest = m.positions[:, 1].min()
     # The axle (radius 0.02) is the lowest part: its axis sits 0.02 above the bottom.
     assert lowest + 0.02 == pytest.approx(MOUNT_PIVOT[1], abs=1e-6)
@@ -183,7 +183,8 @@ def test_shipped_textures_load(path) -> None:
 def test_shipped_files_match_the_generator() -> None:
     """The committed files are what tools/make_assets.py writes today."""
     assert set(shipped_meshes.MESHES) == set(assets.SHIPPED_MESHES)
-    for path in shipped_meshes.MESHES:
+    assert set(shipped_meshes.CASTERS) == set(assets.SHIPPED_CASTERS.values())
+    for path in [*shipped_meshes.MESHES, *shipped_meshes.CASTERS]:
         _, text = shipped_meshes.shipped(path)
         assert text.encode("ascii") == path.read_bytes(), f"{path.name}: run `make assets`"
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from meshcheck import volume_of
 
+import shipped_meshes
 from game import assets
 from game.assets import meshops
 from game.assets.mesh import MAX_TRIANGLES, load_mesh
@@ -56,7 +57,7 @@ def test_smooth_normals_when_the_file_has_none(tmp_path) -> None:
     # A finely tessellated sphere without normals gets smooth normals matching the radial
     # direction (to within the facet angle), and no normal differs between vertices that
     # box-projection UV seams split at one position.
-    g = assets.meshgen.icosphere(3)
+    g = shipped_meshes.icosphere(3)
     path = tmp_path / "sphere.obj"
     lines = [f"v {x} {y} {z}" for x, y, z in g.positions]
     lines += [f"f {a} {b} {c}" for a, b, c in g.faces + 1]
