@@ -36,8 +36,6 @@ Size = tuple[float, float, float]
 MAX_TRIANGLES = 2_000_000
 #: Larger files are refused before parsing (a 2M-triangle OBJ with UVs is about 150 MB).
 MAX_FILE_BYTES = 512 * 1024 * 1024
-#: OBJ files at least this large have their face lines counted before parsing.
-PRECOUNT_BYTES = 16 * 2**20
 #: Shadow-caster meshes above this many triangles are decimated.
 CASTER_MAX_TRIANGLES = 2_000
 #: Board roundings smaller than this fraction of the longest side are left sharp.
@@ -155,16 +153,7 @@ def _board(source: Path, scale: Size | None, corner_radius: float, lod: Lod) -> 
         g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
     else:
         g = meshgen.profile_board(scale, r, *segments)
-    prepared = Prepared(
-        g.positions,
-        g.normals,
-        g.uvs,
-        g.faces,
-        meshops.is_closed(g.positions, g.faces),
-        (),
-        (MeshPart(0, len(g.faces), None, "board", True),),
-    )
-    return _finish(prepared, source, scale, lod, DEFAULT_PLACEMENT)
+    return _finish(_one_part(*g, (), "board", True), source, scale, lod, DEFAULT_PLACEMENT)
 
 
 def clear_cache() -> None:
@@ -219,15 +208,21 @@ def _caster(file: Path, stamp: tuple[str, int, int]) -> Prepared:
         pos, normals, uvs, faces = meshops.dedupe_vertices(pos, normals, uvs, faces)
         note = f"caster: {len(full.faces)} -> {len(faces)} triangles by quadric decimation"
     pos, normals = _fit_box(pos, normals, full.positions)
-    return Prepared(
-        pos,
-        normals,
-        uvs,
-        faces,
-        meshops.is_closed(pos, faces),
-        (*full.notes, note),
-        (MeshPart(0, len(faces), None, "caster", False),),
-    )
+    return _one_part(pos, normals, uvs, faces, (*full.notes, note), "caster", False)
+
+
+def _one_part(
+    pos: np.ndarray,
+    normals: np.ndarray,
+    uvs: np.ndarray,
+    faces: np.ndarray,
+    notes: tuple[str, ...],
+    name: str,
+    file_uvs: bool,
+) -> Prepared:
+    """A made mesh (a board, a stand-in) as one part, closed as its edges say."""
+    part = MeshPart(0, len(faces), None, name, file_uvs)
+    return Prepared(pos, normals, uvs, faces, meshops.is_closed(pos, faces), notes, (part,))
 
 
 def _fit_box(

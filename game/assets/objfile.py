@@ -350,12 +350,9 @@ def _resolve(
 def _materials(file: Path, libraries: list[str], notes: list[str]) -> dict[str, Material]:
     found: dict[str, Material] = {}
     for name in libraries:
-        path = file.parent / name
-        if not path.is_file() and " " in name:  # "mtllib a.mtl b.mtl"
-            for each in name.split():
-                found |= read_mtl(file.parent / each, notes)
-            continue
-        found |= read_mtl(path, notes)
+        several = " " in name and not (file.parent / name).is_file()  # "mtllib a.mtl b.mtl"
+        for each in name.split() if several else [name]:
+            found |= read_mtl(file.parent / each, notes)
     return found
 
 
