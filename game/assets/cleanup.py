@@ -66,8 +66,7 @@ def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
         notes.append(f"dropped {int((~good).sum())} degenerate triangles")
         faces, owner, fn = faces[good], owner[good], fn[good]
     welded = meshops.weld_ids(pos)
-    topo = meshops.topology(welded[faces])
-    o = orient.orient(pos, faces, topo)
+    o = orient.orient(pos, faces, meshops.topology(welded[faces]))
     if o.rewound:
         notes.append(f"{o.rewound} faces wound against their neighbours: re-wound")
     if o.inverted:
@@ -191,9 +190,10 @@ def _agree(
     """Make the file's normals and the winding agree, part by part: a closed part's winding
     is right (outward), so its normals turn; an open part's normals say what the front is,
     so its faces turn."""
-    k = len(o.closed)
-    vote = orient.normals_vote(fn[has_n], normals[faces[has_n]], o.component[has_n], k)
-    wrong = vote < 0
+    # Per part, the faces whose file normals agree with their winding outvote (or not) those
+    # that disagree, whatever their areas.
+    agree = np.sign(np.einsum("ij,ij->i", fn[has_n], normals[faces[has_n]].sum(axis=1)))
+    wrong = np.bincount(o.component[has_n], weights=agree, minlength=len(o.closed)) < 0
     if not wrong.any():
         return faces, fn, normals
     turn_normals = (wrong & o.closed)[o.component] & has_n

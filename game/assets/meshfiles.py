@@ -331,8 +331,8 @@ def _placed_part(
     if "vertex_normals" in cache:  # set only when the file had normals
         n = np.asarray(cache["vertex_normals"], dtype=np.float64)
         if n.shape == vertices.shape:
-            inverse_t = np.linalg.inv(linear).T if np.linalg.det(linear) else linear
-            normals = n @ inverse_t.T
+            # The inverse transpose: (M^-1)^T applied to rows is n @ M^-1.
+            normals = n @ (np.linalg.inv(linear) if np.linalg.det(linear) else linear.T)
     if np.linalg.det(linear) < 0:  # a mirroring transform turns the winding inside out
         faces = faces[:, [0, 2, 1]]
     visual = getattr(mesh, "visual", None)

@@ -71,12 +71,3 @@ def orient(positions: np.ndarray, faces: np.ndarray, topo: Topology) -> Orientat
         inward = closed & (np.bincount(component[solid], weights=volume, minlength=k) < 0)
         flip ^= inward[component]
     return Orientation(flip, component, closed, rewound, int(inward.sum()))
-
-
-def normals_vote(
-    face_normals: np.ndarray, corner_normals: np.ndarray, component: np.ndarray, k: int
-) -> np.ndarray:
-    """Per component, the area-free vote of faces whose file normals agree with their
-    winding (+1) against those that disagree (-1); 0 where no face has file normals."""
-    agree = np.einsum("ij,ij->i", face_normals, corner_normals.sum(axis=1))
-    return np.bincount(component, weights=np.sign(agree), minlength=k)
