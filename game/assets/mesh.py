@@ -71,10 +71,6 @@ def load_mesh(
         return quick
     file = Path(path).expanduser()
     scale = _check_size(file, size)
-    if lod not in ("full", "caster"):
-        raise AssetError(file, f"unknown level of detail {lod!r}, expected 'full' or 'caster'")
-    if not isinstance(placement, Placement):
-        raise TypeError(f"placement must be a Placement, got {placement!r}")
     stamp = file_stamp(file, MESH_FILES)
 
     def make() -> MeshData:

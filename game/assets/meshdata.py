@@ -75,17 +75,8 @@ class MeshData:
     parts: tuple[MeshPart, ...] = field(default=())
 
     @property
-    def vertex_count(self) -> int:
-        return int(self.positions.shape[0])
-
-    @property
     def triangle_count(self) -> int:
         return int(self.indices.shape[0])
-
-    @property
-    def materials(self) -> tuple[Material | None, ...]:
-        """Each part's own material, in part order."""
-        return tuple(p.material for p in self.parts)
 
     def interleaved(self) -> np.ndarray:
         """(N, 8) float32 rows of position xyz, normal xyz, uv: one buffer, stride 32 bytes."""

@@ -328,8 +328,7 @@ def box_uvs(
     corner_axis = np.repeat(axis, 3)
     key = corner_vertex * 3 + corner_axis
     unique_key, inverse = unique1d(key, return_inverse=True)
-    vert = unique_key // 3
-    ax = unique_key % 3
+    vert, ax = np.divmod(unique_key, 3)
     local = (positions[vert] - lo) / scale
     uv_axes = np.array([[2, 1], [0, 2], [0, 1]])[ax]
     uvs = np.take_along_axis(local, uv_axes, axis=1)

@@ -33,8 +33,8 @@ def test_the_readme_lists_every_file() -> None:
 @pytest.mark.parametrize("name", [n for n in MESHES if n not in BROKEN])
 def test_every_corpus_mesh_loads_well_formed(name: str) -> None:
     m = load_mesh(CORPUS / name, (1.0, 1.0, 1.0))
-    assert m.triangle_count > 0 and m.vertex_count > 0
-    assert int(m.indices.max()) < m.vertex_count
+    assert m.triangle_count > 0 and len(m.positions) > 0
+    assert int(m.indices.max()) < len(m.positions)
     assert np.all(np.isfinite(m.positions)) and np.all(np.isfinite(m.uvs))
     np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-5)
     assert np.all(normals_agree(m)), "every triangle's normals face the way it is wound"

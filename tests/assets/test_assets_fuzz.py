@@ -53,7 +53,7 @@ def test_any_obj_text_loads_or_raises_asset_error(tmp_path, lines) -> None:
     assert isinstance(m, MeshData) and m.triangle_count > 0
     assert np.all(np.isfinite(m.positions)) and np.all(np.isfinite(m.uvs))
     np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-4)
-    assert int(m.indices.max()) < m.vertex_count
+    assert int(m.indices.max()) < len(m.positions)
 
 
 @SETTINGS

@@ -31,8 +31,8 @@ def test_world_builder_names_the_same_files() -> None:
 def test_shipped_mesh_is_closed_outward_and_well_formed(path) -> None:
     m = load_mesh(path)
     assert m.positions.dtype == np.float32 and m.positions.shape[1] == 3
-    assert m.normals.shape == m.positions.shape and m.uvs.shape == (m.vertex_count, 2)
-    assert m.indices.dtype == np.uint32 and m.indices.max() < m.vertex_count
+    assert m.normals.shape == m.positions.shape and m.uvs.shape == (len(m.positions), 2)
+    assert m.indices.dtype == np.uint32 and m.indices.max() < len(m.positions)
     assert m.positions.flags.c_contiguous and not m.positions.flags.writeable
     np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-5)
     assert m.closed, "shipped meshes are watertight so the renderer may cull back faces"
@@ -139,7 +139,7 @@ def test_an_edited_file_is_reloaded(tmp_path) -> None:
 def test_interleaved_buffer_layout() -> None:
     m = load_mesh(assets.FLOOR_MESH, (10.0, 0.04, 4.0))
     buf = m.interleaved()
-    assert buf.shape == (m.vertex_count, 8) and buf.dtype == np.float32
+    assert buf.shape == (len(m.positions), 8) and buf.dtype == np.float32
     np.testing.assert_array_equal(buf[:, :3], m.positions)
     np.testing.assert_array_equal(buf[:, 6:], m.uvs)
 

@@ -69,7 +69,7 @@ def test_smooth_normals_when_the_file_has_none(tmp_path) -> None:
     assert m.closed
     welded = meshops.weld_ids(m.positions.astype(np.float64))
     np.testing.assert_allclose(m.normals, m.normals[welded], atol=1e-6)
-    assert m.vertex_count > len(g.positions), "UV seams split some vertices"
+    assert len(m.positions) > len(g.positions), "UV seams split some vertices"
 
 
 def test_inside_out_closed_mesh_is_flipped(tmp_path) -> None:
