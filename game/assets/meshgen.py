@@ -111,27 +111,21 @@ def profile_board(
 def box(size: tuple[float, float, float]) -> Geometry:
     """An axis-aligned box with hard edges; each face's UVs span [0, 1]."""
     half = np.asarray(size, dtype=np.float64) / 2
-    pos: list[np.ndarray] = []
-    nor: list[np.ndarray] = []
-    uv: list[tuple[float, float]] = []
-    faces: list[list[int]] = []
+    square = np.array([(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)])
+    pos, nor = [], []
     for axis in range(3):
-        for sign in (1.0, -1.0):
+        a, b = [i for i in range(3) if i != axis]
+        for sign in (1.0, -1.0):  # +x, -x, +y, -y, +z, -z: four corners each
             n = np.zeros(3)
             n[axis] = sign
-            a, b = [i for i in range(3) if i != axis]
-            corners = []
-            for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-                p = n * half
-                p[a] += su * half[a]
-                p[b] += sv * half[b]
-                corners.append(p)
-            base = len(pos)
-            pos += corners
-            nor += [n] * 4
-            uv += [((su + 1) / 2, (sv + 1) / 2) for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
-            faces += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
-    return oriented(Geometry(np.array(pos), np.array(nor), np.array(uv), np.array(faces)))
+            p = np.tile(n * half, (4, 1))
+            p[:, a] += square[:, 0] * half[a]
+            p[:, b] += square[:, 1] * half[b]
+            pos.append(p)
+            nor.append(np.tile(n, (4, 1)))
+    faces = (4 * np.arange(6)[:, None, None] + np.array([[0, 1, 2], [0, 2, 3]])).reshape(-1, 3)
+    uv = np.tile((square + 1) / 2, (6, 1))
+    return oriented(Geometry(np.vstack(pos), np.vstack(nor), uv, faces))
 
 
 def rotated_x(g: Geometry, sign: float = 1.0) -> Geometry:
