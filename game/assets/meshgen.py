@@ -50,21 +50,16 @@ def rounded_box(
         (-math.pi / 2 * k / edge_segments, -h) for k in range(edge_segments + 1)
     ]
     n_out = len(outline)
-    pos, nor = [], []
-    for phi, yc in profile:
-        c, s = math.cos(phi), math.sin(phi)
-        n = np.column_stack([c * outward[:, 0], np.full(n_out, s), c * outward[:, 1]])
-        p = np.column_stack([outline[:, 0], np.full(n_out, yc), outline[:, 1]]) + re * n
-        pos.append(p)
-        nor.append(n)
-    pos_a, nor_a = np.vstack(pos), np.vstack(nor)
+    # One ring of the outline per profile point, pushed out by the edge rounding.
+    c, s, yc = np.array([(math.cos(phi), math.sin(phi), y) for phi, y in profile]).T[:, :, None]
+    nor_a = np.stack(np.broadcast_arrays(c * outward[:, 0], s, c * outward[:, 1]), -1)
+    pos_a = np.stack(np.broadcast_arrays(outline[:, 0], yc, outline[:, 1]), -1) + re * nor_a
+    pos_a, nor_a = pos_a.reshape(-1, 3), nor_a.reshape(-1, 3)
     ring = np.arange(n_out)
     nxt = (ring + 1) % n_out
-    faces = []
-    for k in range(len(profile) - 1):
-        a, b = k * n_out + ring, k * n_out + nxt
-        c2, d2 = (k + 1) * n_out + nxt, (k + 1) * n_out + ring
-        faces += [np.stack([a, b, c2], 1), np.stack([a, c2, d2], 1)]
+    k = n_out * np.arange(len(profile) - 1)[:, None]  # each band between two rings
+    a, b, c2, d2 = k + ring, k + nxt, k + n_out + nxt, k + n_out + ring
+    bands = np.stack([np.stack([a, b, c2], -1), np.stack([a, c2, d2], -1)], 1)
     caps_pos, caps_nor, caps_faces = [], [], []
     base = len(pos_a)
     for y, sign in ((thickness / 2, 1.0), (-thickness / 2, -1.0)):
@@ -78,7 +73,7 @@ def rounded_box(
         base += n_out + 1
     positions = np.vstack([pos_a, *caps_pos])
     normals = np.vstack([nor_a, *caps_nor])
-    all_faces = np.concatenate(faces + caps_faces)
+    all_faces = np.concatenate([bands.reshape(-1, 3), *caps_faces])
     g = oriented(Geometry(positions, normals, np.zeros((len(positions), 2)), all_faces))
     return box_projected(g, np.asarray(size, dtype=np.float64))
 
