@@ -12,38 +12,23 @@ from __future__ import annotations
 import math
 import os
 from collections import OrderedDict
-from collections.abc import Callable
 from contextlib import suppress
 from pathlib import Path
 
 import numpy as np
 
-from game.assets import BALL_MESH, BOARD_MESH, MOUNT_MESH, ROD_MESH, meshgen, meshops
+from game.assets import SHIPPED_CASTERS, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
 from game.assets.filecache import cached, file_stamp, remember
 from game.assets.formats import SUFFIXES
-from game.assets.materials import Material
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
-from game.assets.placement import Fit, Placement, Up, fit_scale
+from game.assets.objfile import read_obj
+from game.assets.placement import Placement, fit_scale
 from game.errors import AssetError
 
-__all__ = [
-    "CREASE_DEGREES",
-    "Fit",
-    "Lod",
-    "Material",
-    "MeshData",
-    "MeshPart",
-    "Placement",
-    "Up",
-    "caster_mesh",
-    "check_mesh",
-    "clear_cache",
-    "load_mesh",
-    "rounded_board",
-]
+__all__ = ["Lod", "MeshData", "MeshPart"]  # the results, re-exported for the renderer
 
 Size = tuple[float, float, float]
 
@@ -51,8 +36,6 @@ Size = tuple[float, float, float]
 MAX_TRIANGLES = 2_000_000
 #: Larger files are refused before parsing (a 2M-triangle OBJ with UVs is about 150 MB).
 MAX_FILE_BYTES = 512 * 1024 * 1024
-#: OBJ files at least this large have their face lines counted before parsing.
-PRECOUNT_BYTES = 16 * 2**20
 #: Shadow-caster meshes above this many triangles are decimated.
 CASTER_MAX_TRIANGLES = 2_000
 #: Board roundings smaller than this fraction of the longest side are left sharp.
@@ -88,10 +71,6 @@ def load_mesh(
         return quick
     file = Path(path).expanduser()
     scale = _check_size(file, size)
-    if lod not in ("full", "caster"):
-        raise AssetError(file, f"unknown level of detail {lod!r}, expected 'full' or 'caster'")
-    if not isinstance(placement, Placement):
-        raise TypeError(f"placement must be a Placement, got {placement!r}")
     stamp = file_stamp(file, MESH_FILES)
 
     def make() -> MeshData:
@@ -138,7 +117,7 @@ def caster_mesh(
     rotation that is not a quarter turn, within them).
 
     The shipped ball becomes an icosphere (320 triangles), the shipped board a rounded box
-    with coarse roundings, the rod an 8-sided prism; any other mesh is returned unchanged up
+    with coarse roundings, the rod a 6-sided prism; any other mesh is returned unchanged up
     to 2,000 triangles and decimated by quadric edge collapse above that (a closed mesh
     stays closed).
     """
@@ -170,16 +149,7 @@ def _board(source: Path, scale: Size | None, corner_radius: float, lod: Lod) -> 
         g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
     else:
         g = meshgen.profile_board(scale, r, *segments)
-    prepared = Prepared(
-        g.positions,
-        g.normals,
-        g.uvs,
-        g.faces,
-        meshops.is_closed(g.positions, g.faces),
-        (),
-        (MeshPart(0, len(g.faces), None, "board", True),),
-    )
-    return _finish(prepared, source, scale, lod, DEFAULT_PLACEMENT)
+    return _finish(_one_part(*g, (), "board", True), source, scale, lod, DEFAULT_PLACEMENT)
 
 
 def clear_cache() -> None:
@@ -220,8 +190,9 @@ def _prepare(file: Path, file_bytes: int) -> Prepared:
 def _caster(file: Path, stamp: tuple[str, int, int]) -> Prepared:
     full = _prepared(file, stamp)
     shipped = _SHIPPED_CASTERS.get(Path(stamp[0]))
-    if shipped is not None:
-        g = shipped()
+    if shipped is not None:  # written exactly by tools/make_assets.py: used as read
+        (g,) = read_obj(shipped, shipped.read_bytes(), MAX_TRIANGLES).parts
+        assert g.normals is not None and g.uvs is not None
         pos, normals, uvs, faces = g.positions, g.normals, g.uvs, g.faces
         note = f"caster: shipped low-poly stand-in, {len(faces)} triangles"
     elif len(full.faces) <= CASTER_MAX_TRIANGLES:
@@ -233,15 +204,21 @@ def _caster(file: Path, stamp: tuple[str, int, int]) -> Prepared:
         pos, normals, uvs, faces = meshops.dedupe_vertices(pos, normals, uvs, faces)
         note = f"caster: {len(full.faces)} -> {len(faces)} triangles by quadric decimation"
     pos, normals = _fit_box(pos, normals, full.positions)
-    return Prepared(
-        pos,
-        normals,
-        uvs,
-        faces,
-        meshops.is_closed(pos, faces),
-        (*full.notes, note),
-        (MeshPart(0, len(faces), None, "caster", False),),
-    )
+    return _one_part(pos, normals, uvs, faces, (*full.notes, note), "caster", False)
+
+
+def _one_part(
+    pos: np.ndarray,
+    normals: np.ndarray,
+    uvs: np.ndarray,
+    faces: np.ndarray,
+    notes: tuple[str, ...],
+    name: str,
+    file_uvs: bool,
+) -> Prepared:
+    """A made mesh (a board, a stand-in) as one part, closed as its edges say."""
+    part = MeshPart(0, len(faces), None, name, file_uvs)
+    return Prepared(pos, normals, uvs, faces, meshops.is_closed(pos, faces), notes, (part,))
 
 
 def _fit_box(
@@ -259,12 +236,7 @@ def _fit_box(
     )
 
 
-_SHIPPED_CASTERS: dict[Path, Callable[[], meshgen.Geometry]] = {
-    BALL_MESH.resolve(): meshgen.ball_caster,
-    BOARD_MESH.resolve(): meshgen.board_caster,
-    ROD_MESH.resolve(): meshgen.rod_caster,
-    MOUNT_MESH.resolve(): meshgen.mount_caster,
-}
+_SHIPPED_CASTERS = {full.resolve(): caster for full, caster in SHIPPED_CASTERS.items()}
 
 
 def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Placement) -> MeshData:

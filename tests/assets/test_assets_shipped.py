@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from meshcheck import volume_of
 
 import shipped_meshes
 import texgen
@@ -30,13 +31,13 @@ def test_world_builder_names_the_same_files() -> None:
 def test_shipped_mesh_is_closed_outward_and_well_formed(path) -> None:
     m = load_mesh(path)
     assert m.positions.dtype == np.float32 and m.positions.shape[1] == 3
-    assert m.normals.shape == m.positions.shape and m.uvs.shape == (m.vertex_count, 2)
-    assert m.indices.dtype == np.uint32 and m.indices.max() < m.vertex_count
+    assert m.normals.shape == m.positions.shape and m.uvs.shape == (len(m.positions), 2)
+    assert m.indices.dtype == np.uint32 and m.indices.max() < len(m.positions)
     assert m.positions.flags.c_contiguous and not m.positions.flags.writeable
     np.testing.assert_allclose(np.linalg.norm(m.normals, axis=1), 1.0, atol=1e-5)
     assert m.closed, "shipped meshes are watertight so the renderer may cull back faces"
     pos, faces = _f64(m)
-    assert meshops.signed_volume(pos, faces) > 0
+    assert volume_of(pos, faces) > 0
     # Winding agrees with the normals on every triangle (both face outward).
     fn, _ = meshops.face_normals(pos, faces)
     agree = np.einsum("ij,ij->i", fn, m.normals[faces].sum(axis=1))
@@ -64,7 +65,7 @@ def test_ball_is_a_unit_sphere_with_radial_normals_and_poles_on_y() -> None:
     assert m.triangle_count <= 2500
     pos, faces = _f64(m)
     # A 48x24 UV sphere holds a known fraction of the ball's volume (analytic polyhedron bound).
-    assert 0.985 < meshops.signed_volume(pos, faces) / (math.pi / 6) < 1.0
+    assert 0.985 < volume_of(pos, faces) / (math.pi / 6) < 1.0
     pole = m.positions[np.argmax(m.positions[:, 1])]
     np.testing.assert_allclose(pole, [0, 0.5, 0], atol=1e-6)
     # v is 1 at the +y pole and 0 at the -y pole; u covers the full turn.
@@ -75,13 +76,13 @@ def test_ball_is_a_unit_sphere_with_radial_normals_and_poles_on_y() -> None:
 
 
 def test_board_is_a_rounded_box_with_grain_along_x() -> None:
-    size = meshgen.BOARD_DESIGN_SIZE
+    size = shipped_meshes.BOARD_DESIGN_SIZE
     m = load_mesh(assets.BOARD_MESH, size)
     assert m.closed and m.triangle_count <= 1500
     pos, faces = _f64(m)
     box_volume = size[0] * size[1] * size[2]
-    r, e = meshgen.BOARD_CORNER_RADIUS, meshgen.BOARD_EDGE_RADIUS
-    volume = meshops.signed_volume(pos, faces)
+    r, e = shipped_meshes.BOARD_CORNER_RADIUS, shipped_meshes.BOARD_EDGE_RADIUS
+    volume = volume_of(pos, faces)
     # Rounding removes material: less than the box, more than the box minus its corner and
     # edge-rounding allowances (each bounded by the square-minus-quarter-circle area).
     assert volume < box_volume
@@ -138,7 +139,7 @@ def test_an_edited_file_is_reloaded(tmp_path) -> None:
 def test_interleaved_buffer_layout() -> None:
     m = load_mesh(assets.FLOOR_MESH, (10.0, 0.04, 4.0))
     buf = m.interleaved()
-    assert buf.shape == (m.vertex_count, 8) and buf.dtype == np.float32
+    assert buf.shape == (len(m.positions), 8) and buf.dtype == np.float32
     np.testing.assert_array_equal(buf[:, :3], m.positions)
     np.testing.assert_array_equal(buf[:, 6:], m.uvs)
 
@@ -159,12 +160,16 @@ def test_arrow_points_along_minus_z() -> None:
     assert wide[:, 2].max() < 0  # the head's wide rim is on the -z half
 
 
+#: The mount's pivot (the axle's axis) from its bounding-box centre, as documented.
+MOUNT_PIVOT = (0.0, -0.02, 0.0)
+
+
 def test_mount_axle_is_at_the_documented_pivot() -> None:
     m = load_mesh(assets.MOUNT_MESH)
-    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], meshgen.MOUNT_SIZE, atol=1e-6)
+    np.testing.assert_allclose(m.bounds[1] - m.bounds[0], shipped_meshes.MOUNT_SIZE, atol=1e-6)
     lowest = m.positions[:, 1].min()
     # The axle (radius 0.02) is the lowest part: its axis sits 0.02 above the bottom.
-    assert lowest + 0.02 == pytest.approx(meshgen.MOUNT_PIVOT[1], abs=1e-6)
+    assert lowest + 0.02 == pytest.approx(MOUNT_PIVOT[1], abs=1e-6)
 
 
 @pytest.mark.parametrize("path", assets.SHIPPED_TEXTURES, ids=lambda p: p.name)
@@ -178,7 +183,8 @@ def test_shipped_textures_load(path) -> None:
 def test_shipped_files_match_the_generator() -> None:
     """The committed files are what tools/make_assets.py writes today."""
     assert set(shipped_meshes.MESHES) == set(assets.SHIPPED_MESHES)
-    for path in shipped_meshes.MESHES:
+    assert set(shipped_meshes.CASTERS) == set(assets.SHIPPED_CASTERS.values())
+    for path in [*shipped_meshes.MESHES, *shipped_meshes.CASTERS]:
         _, text = shipped_meshes.shipped(path)
         assert text.encode("ascii") == path.read_bytes(), f"{path.name}: run `make assets`"
 

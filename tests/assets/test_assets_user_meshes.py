@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from meshcheck import volume_of
 
+import shipped_meshes
 from game import assets
 from game.assets import meshops
 from game.assets.mesh import MAX_TRIANGLES, load_mesh
@@ -55,7 +57,7 @@ def test_smooth_normals_when_the_file_has_none(tmp_path) -> None:
     # A finely tessellated sphere without normals gets smooth normals matching the radial
     # direction (to within the facet angle), and no normal differs between vertices that
     # box-projection UV seams split at one position.
-    g = assets.meshgen.icosphere(3)
+    g = shipped_meshes.icosphere(3)
     path = tmp_path / "sphere.obj"
     lines = [f"v {x} {y} {z}" for x, y, z in g.positions]
     lines += [f"f {a} {b} {c}" for a, b, c in g.faces + 1]
@@ -67,7 +69,7 @@ def test_smooth_normals_when_the_file_has_none(tmp_path) -> None:
     assert m.closed
     welded = meshops.weld_ids(m.positions.astype(np.float64))
     np.testing.assert_allclose(m.normals, m.normals[welded], atol=1e-6)
-    assert m.vertex_count > len(g.positions), "UV seams split some vertices"
+    assert len(m.positions) > len(g.positions), "UV seams split some vertices"
 
 
 def test_inside_out_closed_mesh_is_flipped(tmp_path) -> None:
@@ -75,7 +77,7 @@ def test_inside_out_closed_mesh_is_flipped(tmp_path) -> None:
     path.write_text(_box_obj(1, 1, 1, flip=True))
     m = load_mesh(path)
     pos, faces = m.positions.astype(float), m.indices.astype(np.int64)
-    assert meshops.signed_volume(pos, faces) > 0
+    assert volume_of(pos, faces) > 0
     assert np.all(np.einsum("ij,ij->i", m.normals, pos) > 0), "normals point outward"
 
 
