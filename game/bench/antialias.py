@@ -28,19 +28,16 @@ import moderngl
 import numpy as np
 
 from game.bench import report
-from game.bench.lights import time_frames
+from game.bench.lights import FRAMES, QUICK_FRAMES, SIZE, time_frames
 from game.bench.report import column
 from game.bench.shadows import scene_at
 from game.config.schema import Antialias, SkyMode, ToneMap
 from game.config.schema import MaterialConfig as Material
 from game.world.world import World
 
-SIZE = (1280, 720)
 QUICK_SIZE = (480, 270)
 SIM_TIME = 1.8
 FACTOR = 4
-FRAMES = 21
-QUICK_FRAMES = 3
 METHODS = (
     Antialias.OFF,
     Antialias.GPAA,

@@ -28,8 +28,9 @@ from __future__ import annotations
 import argparse
 import math
 import time
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
+from typing import Any, TypedDict
 
 from game.bench import report
 from game.bench.reference import (
@@ -230,19 +231,25 @@ class CoupledRow:
         return self.step_hz == DEFAULT[0]
 
 
+def _summary_of(name: str, how: str = "worst") -> Any:
+    """The summary's column of CoupledRow's field `name`: its header marked with `how`."""
+    c = dict(report.columns(CoupledRow))[name]
+    return field(metadata={report.KEY: replace(c, header=f"{c.header} ({how})")})
+
+
 @dataclass
 class SummaryRow:
     """The coupled cases at one step rate: the mean cost and the worst of each error."""
 
     step_hz: int = column("step_hz", "d")
-    cost: float = column("wall_s_per_sim_s (mean)", ".4f")
-    position_mm: float = column("position_err_mm (worst)", ".3f")
+    cost: float = _summary_of("cost", "mean")
+    position_mm: float = _summary_of("position_mm")
     to_stepper: float = column("position_err / exact-contact stepper's (worst)", ".2f")
-    lagless_position_mm: float = column("lagless_position_err_mm (worst)", ".4f")
-    angle_deg: float = column("angle_err_deg (worst)", ".4f")
-    lagless_angle_deg: float = column("lagless_angle_err_deg (worst)", ".5f")
-    energy_drift: float = column("energy_drift_1s_pct (worst)", ".4f", scale=100)
-    sink_um: float = column("sink_um (worst)", ".2f")
+    lagless_position_mm: float = _summary_of("lagless_position_mm")
+    angle_deg: float = _summary_of("angle_deg")
+    lagless_angle_deg: float = _summary_of("lagless_angle_deg")
+    energy_drift: float = _summary_of("energy_drift")
+    sink_um: float = _summary_of("sink_um")
 
     @classmethod
     def of(cls, rows: list[CoupledRow], step_hz: int) -> SummaryRow:
@@ -264,6 +271,17 @@ class SummaryRow:
 MOUNT_HEIGHT = 1.0
 
 
+class _Contact(TypedDict):
+    friction: float
+    elasticity: float
+
+
+#: The coupled cases' contact, on the ball and on the board: friction 1, elasticity 0.
+STICKY = _Contact(friction=1.0, elasticity=0.0)
+#: The swing's fields a coupled case names as the scene does.
+SAME_NAMED = ("rod_length", "board", "corner_radius", "tilt")
+
+
 def coupled_scene(case: CoupledCase, step_hz: float, depth: float) -> SceneConfig:
     """The case as a scene: undamped, undriven, elasticity 0, friction 1, the ball `depth`
     into the board (the contact holds it at half the slop)."""
@@ -272,24 +290,15 @@ def coupled_scene(case: CoupledCase, step_hz: float, depth: float) -> SceneConfi
     x, y = model.ball_centre(phi, s)
     th = phi + model.tilt
     mount = (0.0, case.rod_length + MOUNT_HEIGHT)
-    ball = BallConfig(
-        radius=case.ball_radius,
-        mass=case.ball_mass,
-        friction=1.0,
-        elasticity=0.0,
-        position=(mount[0] + x + depth * math.sin(th), mount[1] + y - depth * math.cos(th)),
-    )
+    position = (mount[0] + x + depth * math.sin(th), mount[1] + y - depth * math.cos(th))
+    ball = BallConfig(radius=case.ball_radius, mass=case.ball_mass, position=position, **STICKY)
     swing = SwingConfig(
         kind=SwingKind.PENDULUM,
         mount=mount,
-        rod_length=case.rod_length,
         angle=case.release,
-        board=case.board,
-        corner_radius=case.corner_radius,
-        tilt=case.tilt,
         mass=case.board_mass,
-        friction=1.0,
-        elasticity=0.0,
+        **{name: getattr(case, name) for name in SAME_NAMED},
+        **STICKY,
     )
     sim = SimulationConfig(
         gravity=case.gravity, step_hz=float(step_hz), stall_speed=0.0, stall_seconds=3600.0
