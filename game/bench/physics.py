@@ -37,6 +37,7 @@ from game.bench.reference import (
     COUPLED_CASES,
     CoupledCase,
     State,
+    exact_period,
     first_order,
     integrate,
 )
@@ -47,7 +48,6 @@ from game.errors import UserError
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.energy import pendulum_energy
 from game.systems.physics.space import scene_slop
-from game.systems.physics.swing import exact_period
 from game.world import World, build_world
 
 RATES = (60, 120, 240, 480, 960)

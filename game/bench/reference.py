@@ -38,6 +38,8 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+from game.world.components import SwingBody
+
 #: A state (phi, s, phi', s'): rad, m, rad/s, m/s.
 State = tuple[float, float, float, float]
 
@@ -384,3 +386,27 @@ COUPLED_CASES: tuple[CoupledCase, ...] = (
         seconds=25.0,
     ),
 )
+
+
+def agm(a: float, b: float) -> float:
+    """Arithmetic-geometric mean (converges quadratically)."""
+    for _ in range(64):
+        if abs(a - b) <= 1e-15 * a:
+            break
+        a, b = (a + b) / 2, math.sqrt(a * b)
+    return (a + b) / 2
+
+
+def exact_period(swing: SwingBody, gravity: float, amplitude: float) -> float:
+    """Exact period (s) of the swing as a physical pendulum released at `amplitude` (rad).
+
+    T = 4 K(k) sqrt(I / (m g R)) with k = sin(amplitude / 2) and the complete elliptic
+    integral K(k) = pi / (2 AGM(1, sqrt(1 - k^2))).
+    """
+    k = math.sin(abs(amplitude) / 2)
+    big_k = math.pi / (2 * agm(1.0, math.sqrt(1.0 - k * k)))
+    return (
+        4
+        * big_k
+        * math.sqrt(swing.pivot_moment / (swing.cfg.mass * gravity * swing.cfg.rod_length))
+    )

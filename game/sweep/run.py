@@ -7,7 +7,7 @@ A run is `PhysicsSystem.advance` over the whole time with a probe called after e
 the step against every board within reach of the ball: how deep the ball overlaps it (the
 signed distance from the ball's centre to the rounded box, or the collision test's contact
 points for other shapes: `checks.depth_into`), and whether the ball's move crossed the
-board's mid-line (tunnelling, as `checks.crosses_board` tests it). It also notes the step at
+board's mid-line (tunnelling, as `crosses_line` tests it). It also notes the step at
 which the ball first touched the last board (crossed) and, in a scene that conserves energy
 (no ball, every pendulum undamped and undriven), the worst departure of the total energy
 from its start. The live plots' sampling is switched off: nothing reads it here.

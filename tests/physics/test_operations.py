@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import pytest
 
-from game.systems.physics import PhysicsSystem, StepReport
+from game.systems.physics import PhysicsSystem, StepReport, total_energy
 
 ROLLING = """
 [simulation]
@@ -211,7 +211,7 @@ def test_ball_less_scene_steps_swings(world_from):
     physics.update(world, 0.25)
     assert world.ball is None and world.clock.steps == 8
     assert world.swings[1].swing.angle < math.radians(20)
-    assert physics.energy(world) > 0.0
+    assert total_energy(world) > 0.0
 
 
 def _twin_run(world, physics, world_from):

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from game import DEFAULT_SCENE
+from game.bench.reference import exact_period as agm_period
 from game.config import load_scene
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.energy import ball_energy, one_swing_energy, total_energy
-from game.systems.physics.swing import exact_period as agm_period
 from game.world import build_world
 from game.world.plots import SAMPLE_HZ, amplitude, exact_period, period, stride_for
 

@@ -7,7 +7,7 @@ import math
 import pytest
 
 from game.config.schema import SimulationConfig
-from game.systems.physics import PhysicsSystem
+from game.systems.physics import PhysicsSystem, total_energy
 
 #: The scenes here leave gravity at the schema's default (m/s²).
 G = SimulationConfig.gravity
@@ -88,9 +88,9 @@ def test_rolling_ball_conserves_energy(ball_board):
     physics = PhysicsSystem(world)
     physics.advance(world, 120)
     ball = world.ball.ball
-    before, v_before = physics.energy(world), ball.speed
+    before, v_before = total_energy(world), ball.speed
     physics.advance(world, 240)
-    after, v_after = physics.energy(world), ball.speed
+    after, v_after = total_energy(world), ball.speed
     a = 5 / 7 * G * math.sin(math.radians(10.0))
     lag = 0.5 * 1.4 * ball.cfg.mass * a * world.simulation.dt
     assert after - before == pytest.approx(lag * (v_after - v_before), rel=0.01)

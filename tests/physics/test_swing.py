@@ -7,9 +7,9 @@ from itertools import pairwise
 
 import pytest
 
+from game.bench.reference import agm, exact_period
 from game.config.schema import SimulationConfig
-from game.systems.physics import PhysicsSystem
-from game.systems.physics.swing import agm, exact_period
+from game.systems.physics import PhysicsSystem, total_energy
 
 #: The scenes here leave gravity at the schema's default (m/s²).
 G = SimulationConfig.gravity
@@ -22,7 +22,7 @@ def record(world, physics: PhysicsSystem, seconds: float) -> tuple[list[float], 
     for _ in range(round(seconds * world.simulation.step_hz)):
         physics.step(world)
         angles.append(swing.angle)
-        energies.append(physics.energy(world))
+        energies.append(total_energy(world))
     return angles, energies
 
 

@@ -34,10 +34,11 @@ import tomli_w
 from game import DEFAULT_SCENE
 from game.commands.simulate import summary_of
 from game.config import load_scene
-from game.systems.physics import PhysicsSystem
-from game.systems.physics.checks import crosses_board
+from game.systems.physics import PhysicsSystem, total_energy
+from game.systems.physics.checks import crosses_line
 from game.systems.physics.runs import chain_bounds
 from game.world import World, build_world
+from game.world.components import SwingBody
 
 ENERGY_FACTOR = 2.0
 REFERENCE_SECONDS = 60.0
@@ -150,6 +151,19 @@ class Result:
         return not self.failures
 
 
+def crosses_board(
+    swing: SwingBody, body: pymunk.Body, x0: float, y0: float, x1: float, y1: float
+) -> bool:
+    """Whether the move (x0, y0) -> (x1, y1) crosses the board's mid-line, end to end.
+
+    A ball in contact stays a radius from the board's faces, so only a ball passing
+    through - or pushed out the wrong side - crosses the segment from end to end through
+    the middle of the board's thickness: a tunnelling event.
+    """
+    pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
+    return crosses_line(pose.x, pose.y, pose.angle, swing.cfg.board[0], x0, y0, x1, y1)
+
+
 class Watcher:
     """Per-step tunnelling check (in the ball's position function) and periodic checks."""
 
@@ -183,7 +197,7 @@ class Watcher:
         return total
 
     def energy(self) -> float:
-        return self.physics.energy(self.world) - self.floor
+        return total_energy(self.world) - self.floor
 
     def _position_func(self, body: pymunk.Body, dt: float) -> None:
         """Integrate the ball's position, then test this step's move against every board."""

@@ -9,21 +9,6 @@ import math
 
 import pymunk
 
-from game.world.components import SwingBody
-
-
-def crosses_board(
-    swing: SwingBody, body: pymunk.Body, x0: float, y0: float, x1: float, y1: float
-) -> bool:
-    """Whether the move (x0, y0) -> (x1, y1) crosses the board's mid-line, end to end.
-
-    A ball in contact stays a radius from the board's faces, so only a ball passing
-    through - or pushed out the wrong side - crosses the segment from end to end through
-    the middle of the board's thickness: a tunnelling event.
-    """
-    pose = swing.board_pose(body.angle)  # the body's angle: the world's is a chunk behind
-    return crosses_line(pose.x, pose.y, pose.angle, swing.cfg.board[0], x0, y0, x1, y1)
-
 
 def crosses_line(
     cx: float,

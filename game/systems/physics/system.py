@@ -22,7 +22,6 @@ from game.config.schema import (
     SimulationConfig,
 )
 from game.systems.physics.ball import pass_through_speed
-from game.systems.physics.energy import total_energy
 from game.systems.physics.grab import pull_ball, push_swing
 from game.systems.physics.runs import RunTracker, chain_bounds
 from game.systems.physics.sampler import PlotSampler
@@ -99,13 +98,11 @@ class PhysicsSystem:
         """Advance by a frame's wall time (x time_scale), serving requests first."""
         start = time.perf_counter()
         self._sync(world)
-        report = StepReport()
         if world.requests.reset:
             world.requests.reset = False
             self.reset(world)
-        requested = max(0, int(world.requests.steps))
+        steps, dropped = max(0, int(world.requests.steps)), 0.0
         world.requests.steps = 0
-        steps = requested
         if not world.clock.paused:
             scale = _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
             # The cap is per frame at real time; fast-forward gets proportionally more, so
@@ -113,13 +110,10 @@ class PhysicsSystem:
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
             taken, dropped = self._stepper.take(frame_dt * scale, self._dt, cap)
             steps += taken
-            report.dropped_time = dropped
             world.clock.dropped_time += dropped
         self._run(world, steps)
-        report.steps = steps
         world.clock.alpha = self._stepper.alpha(self._dt)
-        report.wall_seconds = time.perf_counter() - start
-        return report
+        return StepReport(steps, dropped, time.perf_counter() - start)
 
     def step(self, world: World) -> None:
         """Exactly one fixed step, paused or not."""
@@ -164,10 +158,6 @@ class PhysicsSystem:
         if math.isfinite(value):
             scale = _clamp(value, TIME_SCALE_RANGE)
             world.simulation = replace(world.simulation, time_scale=scale)
-
-    def energy(self, world: World) -> float:
-        """Total mechanical energy (J), potential measured from y = 0."""
-        return total_energy(world)
 
     @property
     def scene(self) -> PhysicsScene:
