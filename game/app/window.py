@@ -80,13 +80,12 @@ def open_window(
     *,
     headless: bool,
     vsync: bool = True,
-    resizable: bool = True,
-    visible: bool = True,
     caption: str = "SwingBall",
 ) -> GlWindow:
     """Open the window and its GL context; UserError (one line) when that cannot be done."""
     import pyglet
 
+    libraries = native.HEADLESS if headless else native.WINDOW
     if headless:
         pyglet.options["headless"] = True
     try:
@@ -96,18 +95,9 @@ def open_window(
         config = template(
             red_size=8, green_size=8, blue_size=8, alpha_size=8, depth_size=24, double_buffer=True
         )
-        kwargs: dict[str, Any] = {
-            "width": size[0],
-            "height": size[1],
-            "config": config,
-            "caption": caption,
-            "vsync": vsync,
-        }
-        if not headless:
-            kwargs.update(resizable=resizable, visible=visible, file_drops=True)
-        window = pyglet.window.Window(**kwargs)
+        extra: dict[str, Any] = {} if headless else {"resizable": True, "file_drops": True}
+        window = pyglet.window.Window(*size, caption=caption, vsync=vsync, config=config, **extra)
     except Exception as exc:  # pyglet raises many kinds (no display, no config, ...)
-        libraries = native.HEADLESS if headless else native.WINDOW
         where = "headless (EGL)" if headless else "on the display"
         raise UserError(
             native.missing(libraries)
@@ -121,7 +111,7 @@ def open_window(
     except Exception as exc:
         window.close()
         raise UserError(
-            native.missing(native.HEADLESS if headless else native.WINDOW)
+            native.missing(libraries)
             or f"cannot attach moderngl to the window's OpenGL context: {exc}"
         ) from None
     return GlWindow(window, ctx, headless)

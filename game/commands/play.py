@@ -11,32 +11,21 @@ import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from game.commands import add_flags
+from game.commands import add_flags, add_size, parse_size
 from game.errors import UserError
 
 if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
     from game.app.loop import App
     from game.config.keys import Bindings
 
-DEFAULT_SIZE = (1280, 720)
+#: The smallest window side accepted (pixels).
+MIN_SIDE = 16
 HEADLESS_FRAMES = 120
 #: Frames `--profile` keeps in a window run without --frames (the last ones are written).
 PROFILE_FRAMES = 3600
 FALLBACK_SECONDS = 5.0
 FALLBACK_VIDEO = "swingball.mp4"
 FALLBACK_SIZE = "1280x720"
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected WIDTHxHEIGHT like 1280x720, got {text!r}"
-        ) from None
-    if not (16 <= w <= 8192 and 16 <= h <= 8192):
-        raise argparse.ArgumentTypeError(f"size {w}x{h}: each side must be 16..8192 pixels")
-    return w, h
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -53,13 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=".",
         help="folder for screenshots taken with the screenshot key",
     )
-    parser.add_argument(
-        "--size",
-        type=_size,
-        default=DEFAULT_SIZE,
-        metavar="WxH",
-        help="window size (default 1280x720)",
-    )
+    add_size(parser, "window")
     add_flags(
         parser,
         no_vsync="do not wait for vsync",
@@ -115,16 +98,17 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
+    size = parse_size(args.size, MIN_SIDE)
     if not args.headless:
         from game.app.window import display_problem
 
         problem = display_problem()
         if problem is not None:
             return _fallback(args, problem)
-    return _play(args, bindings)
+    return _play(args, bindings, size)
 
 
-def _play(args: argparse.Namespace, bindings: Bindings) -> int:
+def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -> int:
     from game.app.loop import App, AppOptions
     from game.app.window import open_window
     from game.config.loader import load_scene
@@ -148,7 +132,7 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
         profile_frames=args.frames or (HEADLESS_FRAMES if args.headless else PROFILE_FRAMES),
         profile_timing=None if args.profile_timing == "auto" else Timing(args.profile_timing),
     )
-    gl = open_window(args.size, headless=args.headless, vsync=not args.no_vsync)
+    gl = open_window(size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)
     app.start()
     if args.headless:
@@ -165,7 +149,8 @@ def _play(args: argparse.Namespace, bindings: Bindings) -> int:
                 app.world.requests.screenshot = Path(args.screenshot)
             elif app.frames >= args.frames:
                 print(_summary(app, "frames in a window"))
-                _write_profile(app, args)
+                if args.profile is not None:  # the profile to its CSV, a line of its medians
+                    print(app.write_profile())
                 app.close()
 
         pyglet.clock.schedule_interval(stop_after, 1 / 240)
@@ -195,12 +180,6 @@ def _summary(app: App, what: str) -> str:
     )
 
 
-def _write_profile(app: App, args: argparse.Namespace) -> None:
-    """With --profile: the frames' profile to its CSV now, and a line of its medians."""
-    if args.profile is not None:
-        print(app.write_profile())
-
-
 def _headless_loop(app: App, args: argparse.Namespace) -> int:
     """N frames of the same loop, then one line of medians (ms) of each part of a frame."""
     frames = args.frames or HEADLESS_FRAMES
@@ -216,7 +195,8 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
         app.frame()
         window.flip()
     print(_summary(app, "headless frames"))
-    _write_profile(app, args)
+    if args.profile is not None:
+        print(app.write_profile())
     app.release()
     app.gl.close()
     return 0
@@ -227,7 +207,7 @@ def _fallback(args: argparse.Namespace, problem: str) -> int:
     import contextlib
     import io
 
-    from game.commands import render as render_command
+    from game.cli import build_parser
 
     out = Path(FALLBACK_VIDEO).resolve()
     print(
@@ -235,20 +215,7 @@ def _fallback(args: argparse.Namespace, problem: str) -> int:
         f"video rendered headless to {out}",
         flush=True,
     )
-    parser = argparse.ArgumentParser(prog="swingball render")
-    parser.add_argument("--config")
-    render_command.add_arguments(parser)
-    render_args = parser.parse_args(
-        [
-            "--config",
-            str(args.config),
-            "--video",
-            str(out),
-            "--seconds",
-            f"{FALLBACK_SECONDS:g}",
-            "--size",
-            FALLBACK_SIZE,
-        ]
-    )
+    argv = ["render", "--config", str(args.config), "--video", str(out), "--size", FALLBACK_SIZE]
+    render = build_parser().parse_args([*argv, "--seconds", f"{FALLBACK_SECONDS:g}"])
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-        return int(render_command.run(render_args) or 0)
+        return int(render._module.run(render) or 0)

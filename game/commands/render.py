@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import sys
 import time
 from collections.abc import Iterable
@@ -19,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from game.commands import add_fps, add_size, number, parse_size
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
 from game.config.schema import ScaleMode
@@ -26,7 +26,6 @@ from game.errors import UserError
 from game.world.build import build_world
 from game.world.world import World
 
-MAX_SIDE = 8192
 ANIMATED_SUFFIXES = (".gif", ".webp")
 #: The camera moves in steps of the app's headless frame (1/60 s), so a still at T and a
 #: video's frame at T show what `swingball play --headless` shows T seconds in.
@@ -41,9 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="T",
         help="simulated time in seconds of the (first) frame (default 0)",
     )
-    parser.add_argument(
-        "--size", default="1280x720", metavar="WxH", help="image size in pixels (default 1280x720)"
-    )
+    add_size(parser, "image")
     parser.add_argument(
         "--out",
         metavar="FILE",
@@ -61,9 +58,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="S",
         help="video length in simulated seconds (default 5)",
     )
-    parser.add_argument(
-        "--fps", type=float, default=30.0, metavar="N", help="video frames per second (default 30)"
-    )
+    add_fps(parser)
     parser.add_argument(
         "--scale",
         type=float,
@@ -74,25 +69,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text or "")
-    if not m:
-        raise UserError(f"--size: found {text!r}, expected WIDTHxHEIGHT such as 1280x720")
-    w, h = int(m.group(1)), int(m.group(2))
-    if not (1 <= w <= MAX_SIDE and 1 <= h <= MAX_SIDE):
-        raise UserError(f"--size: found {w}x{h}, expected each side between 1 and {MAX_SIDE}")
-    return w, h
-
-
 def _check(args: argparse.Namespace) -> None:
-    for name in ("time", "seconds", "fps"):
-        value = getattr(args, name)
-        if not math.isfinite(value) or value < 0:
-            raise UserError(f"--{name}: found {value}, expected a finite number >= 0")
-    if not (math.isfinite(args.scale) and MIN_SCALE <= args.scale <= 1.0):
-        raise UserError(f"--scale: found {args.scale}, expected a number from {MIN_SCALE:g} to 1")
-    if args.video is not None and (args.fps <= 0 or args.seconds <= 0):
-        raise UserError("--video needs --fps and --seconds greater than 0")
+    """A still may take a time of 0 and ignores --seconds and --fps; a video needs both."""
+    number("--time", args.time, above=False)
+    number("--seconds", args.seconds, above=args.video is None)
+    number("--fps", args.fps, above=args.video is None)
+    number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
 
 
 class Clockwork:

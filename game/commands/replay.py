@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
-from game.commands import add_flags
+from game.commands import add_flags, add_fps, add_size, number, parse_size
 from game.errors import UserError
 
 if TYPE_CHECKING:
@@ -26,7 +26,6 @@ if TYPE_CHECKING:
 
     from game.app.replay import Replay
 
-WINDOW_SIZE = (1280, 720)
 #: How long the window stays on the last frame before it closes (seconds).
 LINGER = 1.0
 
@@ -40,15 +39,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--video", metavar="OUT.mp4", help="render the replay to a video")
     add_flags(parser, window="show the replay in a window")
-    parser.add_argument(
-        "--fps", type=float, default=30.0, metavar="N", help="video frames a second (default 30)"
-    )
-    parser.add_argument("--size", metavar="WxH", help="video or window size (default 1280x720)")
+    add_fps(parser)
+    add_size(parser, "video or window")
 
 
 def run(args: argparse.Namespace) -> int:
     from game.app.replay import Replay, read_recording, scene_for
-    from game.commands.render import parse_size
 
     rec = read_recording(args.recording)
     scene = args.scene
@@ -57,9 +53,8 @@ def run(args: argparse.Namespace) -> int:
     path, data = scene_for(rec, scene)
     if args.video is not None and args.window:
         raise UserError("--video and --window: choose one")
-    if not math.isfinite(args.fps) or args.fps <= 0:
-        raise UserError(f"--fps: found {args.fps}, expected a number > 0")
-    size = parse_size(args.size) if args.size else WINDOW_SIZE
+    number("--fps", args.fps)
+    size = parse_size(args.size)
     replay = Replay(rec, path, data)
     start = time.perf_counter()
     note = ""

@@ -15,9 +15,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from game.commands import number
 from game.config import load_scene
 from game.errors import UserError
-from game.systems.physics import PhysicsSystem
+from game.systems.physics import PhysicsSystem, total_energy
 from game.world import World, build_world
 
 #: Longest run accepted (simulated seconds): a day.
@@ -44,13 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    seconds, sample_hz = float(args.seconds), float(args.sample_hz)
-    if not (math.isfinite(seconds) and 0.0 < seconds <= MAX_SECONDS):
-        raise UserError(
-            f"--seconds: found {seconds:g}, expected a number of seconds in (0, {MAX_SECONDS:g}]"
-        )
-    if not (math.isfinite(sample_hz) and sample_hz > 0.0):
-        raise UserError(f"--sample-hz: found {sample_hz:g}, expected a positive rate in Hz")
+    seconds = number("--seconds", args.seconds, high=MAX_SECONDS)
+    sample_hz = number("--sample-hz", args.sample_hz)
     out = None if args.out == "-" else Path(args.out)
     if out is not None and not out.parent.is_dir():
         raise UserError(f"--out: found {args.out}, expected a file in an existing folder")
@@ -80,7 +76,7 @@ def simulate(
     """Step `seconds` of simulated time, sampling at (about) `sample_hz`, from t = 0."""
     step_hz = world.simulation.step_hz
     total = round(seconds * step_hz)
-    samples = [sample(world, physics)]
+    samples = [sample(world)]
     done, index = 0, 1
     while done < total:
         # The sample instant index / sample_hz, rounded to the nearest step.
@@ -88,11 +84,11 @@ def simulate(
         physics.advance(world, target - done)
         done = target
         index += 1
-        samples.append(sample(world, physics))
+        samples.append(sample(world))
     return samples, summary_of(world, physics)
 
 
-def sample(world: World, physics: PhysicsSystem) -> dict[str, Any]:
+def sample(world: World) -> dict[str, Any]:
     """One sample: time, the ball (or None), every swing's angle and omega, energy.
 
     Angles are degrees (a swing's from hanging straight down, a fixed board's its tilt),
@@ -118,7 +114,7 @@ def sample(world: World, physics: PhysicsSystem) -> dict[str, Any]:
             swings.append({"angle": math.degrees(s.angle), "omega": s.omega})
         else:
             swings.append({"angle": math.degrees(s.tilt), "omega": 0.0})
-    return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": physics.energy(world)}
+    return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": total_energy(world)}
 
 
 def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
@@ -151,22 +147,18 @@ BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
 def to_csv(samples: list[dict[str, Any]]) -> str:
     """Flat columns: t, ball_*, swing<i>_angle, swing<i>_omega, energy (empty: no ball)."""
-    n_swings = len(samples[0]["swings"]) if samples else 0
-    header = (
-        ["t"]
-        + [f"ball_{k}" for k in BALL_KEYS]
-        + [f"swing{i}_{k}" for i in range(n_swings) for k in ("angle", "omega")]
-        + ["energy"]
-    )
+    rows = [_columns(s) for s in samples]
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(header)
-    for s in samples:
-        ball = s["ball"]
-        row: list[Any] = [repr(s["t"])]
-        row += [repr(ball[k]) if ball is not None else "" for k in BALL_KEYS]
-        for sw in s["swings"]:
-            row += [repr(sw["angle"]), repr(sw["omega"])]
-        row.append(repr(s["energy"]))
-        writer.writerow(row)
+    writer.writerow(rows[0])
+    writer.writerows(["" if v is None else repr(v) for v in row.values()] for row in rows)
     return buffer.getvalue()
+
+
+def _columns(sample: dict[str, Any]) -> dict[str, Any]:
+    """One sample's cells by column name, in the CSV's order (None where there is no ball)."""
+    ball = sample["ball"] or dict.fromkeys(BALL_KEYS)
+    cells = {"t": sample["t"], **{f"ball_{k}": v for k, v in ball.items()}}
+    for i, swing in enumerate(sample["swings"]):
+        cells.update({f"swing{i}_{k}": v for k, v in swing.items()})
+    return {**cells, "energy": sample["energy"]}

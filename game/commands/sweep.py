@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib.util
-import math
 import os
 import sys
 import time
@@ -23,7 +22,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_flags
+from game.commands import add_flags, number
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -102,18 +101,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_flags(parser, no_picture="write no sweep.png")
 
 
-def _positive(name: str, value: float, upper: float = math.inf) -> float:
-    if not (math.isfinite(value) and 0.0 < value <= upper):
-        bound = f"in (0, {upper:g}]" if math.isfinite(upper) else "above 0"
-        raise UserError(f"{name}: found {value:g}, expected a number {bound}")
-    return value
-
-
 def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[str, Any]]:
     """Everything checked before anything starts: the axes, the tasks, the manifest."""
-    seconds = _positive("--seconds", float(args.seconds), MAX_SECONDS)
-    sink_limit = _positive("--sink-limit", float(args.sink_limit)) * 1e-3
-    energy_limit = _positive("--energy-limit", float(args.energy_limit))
+    seconds = number("--seconds", args.seconds, high=MAX_SECONDS)
+    sink_limit = number("--sink-limit", args.sink_limit) * 1e-3
+    energy_limit = number("--energy-limit", args.energy_limit)
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers: found {args.workers}, expected 1 or more")
     if args.max_runs < 1:
