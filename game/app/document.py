@@ -79,10 +79,9 @@ def stamp(path: Path) -> Stamp:
 
 @dataclass
 class FileWatch:
-    """Notices a file changing on disk by polling `stamp`, at most every `period` seconds."""
+    """Notices a file changing on disk by polling `stamp`, at most every WATCH_PERIOD s."""
 
     path: Path
-    period: float = WATCH_PERIOD
     last: Stamp = None
     due: float = 0.0
 
@@ -93,7 +92,7 @@ class FileWatch:
     def changed(self, now: float) -> bool:
         if now < self.due:
             return False
-        self.due = now + self.period
+        self.due = now + WATCH_PERIOD
         current = stamp(self.path)
         if current == self.last:
             return False
@@ -120,9 +119,9 @@ class Document:
         self._world, self._set_world, self._say, self._close = get_world, set_world, say, close
         self._save_path = save_path
         self.recorder = recorder
-        self.watch = FileWatch(path) if path is not None else None
-        if self.watch is not None:
-            self.watch.remember()
+        self.watch: FileWatch | None = None
+        if path is not None:
+            self._follow(path)
         self.pending: tuple[Pending, Loaded | None] | None = None
         self.saved: list[Path] = []
         self._gone_said = False
@@ -193,7 +192,7 @@ class Document:
             if not self.save(self._save_path()):
                 return  # the save failed (said in the HUD): stay
             if pending[0] is Pending.RELOAD and self.path is not None:
-                self.load(self.path, "reloaded")  # the file as it is after the save
+                self._reload(self.path)  # the file as it is after the save
                 return
         self._go(*pending)
 
@@ -212,14 +211,12 @@ class Document:
         self._say(f"saved scene to {saved}")
         return True
 
-    def load(self, path: Path, verb: str = "opened") -> bool:
+    def _reload(self, path: Path) -> None:
         """Replace the running scene by the one in `path`; on any problem keep the running
-        scene and say why (the loader's one-line error). False if it was not loaded."""
+        scene and say why (the loader's one-line error)."""
         target = self._read(path)
-        if target is None:
-            return False
-        self._install(target, verb)
-        return True
+        if target is not None:
+            self._install(target, "reloaded")
 
     def _read(self, path: Path | None) -> Loaded | None:
         """The scene in `path` as a fresh world (and the bytes it was built from), or None
@@ -279,7 +276,7 @@ class Document:
                 "and drop the unsaved edits here"
             )
             return
-        self.load(watch.path, "reloaded")
+        self._reload(watch.path)
 
     # -- prompts ---------------------------------------------------------------------------
     def prompt_lines(self) -> list[str]:

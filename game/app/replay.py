@@ -126,21 +126,13 @@ def _clear_app_requests(world: World) -> None:
     req.quit = req.reload = False
 
 
-def _build(path: Path, data: bytes) -> World:
-    world = build_world(load_scene(path, data))
-    world.ui.hud = HudMode.OFF
-    return world
-
-
 class Replay:
     """A recording played back on a fresh world, entry by entry."""
 
     def __init__(self, rec: Recording, scene: Path, data: bytes) -> None:
         self.rec = rec
-        self.world = _build(scene, data)
-        self.physics = PhysicsSystem(self.world)
         self.history, self.editor = editing(Path("replay_not_saved.toml"))
-        self.history.clear(self.world)
+        self._start(scene, data)
         #: (line, whether the state matched) at each recorded checkpoint (scene loads).
         self.checks: list[tuple[int, bool]] = []
         self.index = 0
@@ -152,9 +144,12 @@ class Replay:
         self._span = (0.0, 0.0)
         self._total = 0
 
-    @property
-    def done(self) -> bool:
-        return self.index >= len(self.rec.entries) - 1 and self._left == 0
+    def _start(self, scene: Path, data: bytes) -> None:
+        """A fresh world from the scene's bytes (its physics, an empty history), HUD off."""
+        self.world = build_world(load_scene(scene, data))
+        self.world.ui.hud = HudMode.OFF
+        self.physics = PhysicsSystem(self.world)
+        self.history.clear(self.world)
 
     def _fail(self, number: int, text: str) -> UserError:
         return UserError(f"{self.rec.path}:{number}: {text}")
@@ -181,10 +176,7 @@ class Replay:
                 if "hash" in entry:
                     self.checks.append((number, entry["hash"] == state_hash(world)))
                 load = entry["load"]
-                data = str(load["text"]).encode("utf-8")
-                self.world = _build(Path(load["path"]), data)
-                self.physics = PhysicsSystem(self.world)
-                self.history.clear(self.world)
+                self._start(Path(load["path"]), str(load["text"]).encode("utf-8"))
             else:
                 raise self._fail(number, f"an entry with keys {sorted(entry)}")
         except Refused as refusal:

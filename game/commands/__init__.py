@@ -21,6 +21,13 @@ def add_flags(parser: argparse.ArgumentParser, **helps: str) -> None:
         parser.add_argument("--" + name.replace("_", "-"), action="store_true", help=help)
 
 
+def add_values(parser: argparse.ArgumentParser, **helps: tuple[str, str]) -> None:
+    """Options of one value, None unless given, in this order: `scene=("PATH", "...")`
+    adds `--scene PATH`."""
+    for name, (metavar, help) in helps.items():
+        parser.add_argument("--" + name.replace("_", "-"), metavar=metavar, help=help)
+
+
 def add_size(parser: argparse.ArgumentParser, what: str) -> None:
     """`--size WxH` (checked by `parse_size` when the command runs)."""
     parser.add_argument(

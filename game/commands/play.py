@@ -11,7 +11,7 @@ import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from game.commands import add_flags, add_size, parse_size
+from game.commands import add_flags, add_size, add_values, parse_size
 from game.errors import UserError
 
 if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
@@ -29,7 +29,7 @@ FALLBACK_SIZE = "1280x720"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--keys", metavar="PATH", help="key bindings laid over config/keys.toml")
+    add_values(parser, keys=("PATH", "key bindings laid over config/keys.toml"))
     parser.add_argument(
         "--save",
         metavar="PATH",
@@ -54,11 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help=f"stop after N frames (headless default {HEADLESS_FRAMES})",
     )
-    parser.add_argument(
-        "--screenshot",
-        metavar="PATH",
-        help="save a PNG of the last frame (with HUD and panel)",
-    )
+    add_values(parser, screenshot=("PATH", "save a PNG of the last frame (with HUD and panel)"))
     add_flags(
         parser,
         panel="open the editing panel",
@@ -66,17 +62,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         no_panel_support="run without Dear ImGui (no editing panel)",
         list_keys="print the key table (Markdown) and exit",
     )
-    parser.add_argument(
-        "--record",
-        metavar="RUN.swb",
-        help="record the session (edits between physics steps) for `swingball replay`",
+    add_values(
+        parser,
+        record=("RUN.swb", "record the session (edits between steps) for `swingball replay`"),
     )
     add_flags(parser, watch="reload the scene file whenever it changes on disk")
-    parser.add_argument(
-        "--profile",
-        metavar="OUT.csv",
-        help="profile every frame (ms per pass, physics, HUD, panel) and write one row a "
-        "frame to OUT.csv at the end",
+    add_values(
+        parser,
+        profile=(
+            "OUT.csv",
+            "profile every frame (ms per pass, physics, HUD, panel) and write one row a "
+            "frame to OUT.csv at the end",
+        ),
     )
     parser.add_argument(
         "--profile-timing",

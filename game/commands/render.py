@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from game.commands import add_fps, add_size, number, parse_size
+from game.commands import add_fps, add_size, add_values, number, parse_size
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
 from game.config.schema import ScaleMode
@@ -41,15 +41,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="simulated time in seconds of the (first) frame (default 0)",
     )
     add_size(parser, "image")
-    parser.add_argument(
-        "--out",
-        metavar="FILE",
-        help="still image to write (PNG); default frame.png unless --video",
-    )
-    parser.add_argument(
-        "--video",
-        metavar="FILE",
-        help="record an animation instead: .mp4 (ffmpeg), .gif or .webp",
+    add_values(
+        parser,
+        out=("FILE", "still image to write (PNG); default frame.png unless --video"),
+        video=("FILE", "record an animation instead: .mp4 (ffmpeg), .gif or .webp"),
     )
     parser.add_argument(
         "--seconds",

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
-from game.commands import add_flags, add_fps, add_size, number, parse_size
+from game.commands import add_flags, add_fps, add_size, add_values, number, parse_size
 from game.errors import UserError
 
 if TYPE_CHECKING:
@@ -32,12 +32,11 @@ LINGER = 1.0
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("recording", metavar="RUN.swb", help="a recording from play --record")
-    parser.add_argument(
-        "--scene",
-        metavar="PATH",
-        help="the scene file, if not at its recorded path (its content must be the same)",
+    add_values(
+        parser,
+        scene=("PATH", "the scene file, if not at its recorded path (same content)"),
+        video=("OUT.mp4", "render the replay to a video"),
     )
-    parser.add_argument("--video", metavar="OUT.mp4", help="render the replay to a video")
     add_flags(parser, window="show the replay in a window")
     add_fps(parser)
     add_size(parser, "video or window")

@@ -22,7 +22,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_flags, number
+from game.commands import add_flags, add_values, number
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -55,11 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help="processes to run in (default: every core; 1: this process)",
     )
-    parser.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="hand the runs to this Dask distributed scheduler (tcp://host:8786) instead",
-    )
+    add_values(parser, scheduler=("ADDRESS", "hand the runs to a Dask scheduler (tcp://host:8786)"))
     add_flags(
         parser,
         resume="complete the interrupted sweep in --out",
