@@ -70,17 +70,14 @@ def run(args: argparse.Namespace) -> int:
         f"{time.perf_counter() - start:.2f} s (scene {path.name}, {seconds:.2f} s simulated)"
     )
     if matches:
-        print(f"{head}; the final state matches the recording (sha256 {replayed[:16]}){note}")
-        return 0
-    where = replay.diverged_at
-    if where is not None:
-        print(f"{head}; the state DIFFERS from the recording at line {where}{note}")
-        return 1
-    print(
-        f"{head}; the final state DIFFERS from the recording (recorded {recorded[:16]}, "
-        f"replayed {replayed[:16]}){note}"
-    )
-    return 1
+        verdict = f"the final state matches the recording (sha256 {replayed[:16]})"
+    elif replay.diverged_at is not None:
+        verdict = f"the state DIFFERS from the recording at line {replay.diverged_at}"
+    else:
+        verdict = f"the final state DIFFERS from the recording (recorded {recorded[:16]}, "
+        verdict += f"replayed {replayed[:16]})"
+    print(f"{head}; {verdict}{note}")
+    return 0 if matches else 1
 
 
 def _video(replay: Replay, out: Path, size: tuple[int, int], fps: float) -> Path:
@@ -146,21 +143,19 @@ def _window(replay: Replay, size: tuple[int, int]) -> None:
         if state.ended is not None and now - state.ended > LINGER:
             stop()
 
-    def stop() -> None:
+    def stop() -> bool:
+        """Leave the loop (once); True: the event is handled (the window closes after it)."""
         if not state.closed:
             state.closed = True
             pyglet.clock.schedule_once(lambda _dt: pyglet.app.exit(), 0)
+        return True
 
     def on_key_press(symbol: int, modifiers: int) -> bool:
         if symbol == pyglet.window.key.ESCAPE:
             stop()
         return True
 
-    def on_close() -> bool:
-        stop()
-        return True
-
-    window.push_handlers(on_draw=on_draw, on_key_press=on_key_press, on_close=on_close)
+    window.push_handlers(on_draw=on_draw, on_key_press=on_key_press, on_close=stop)
     try:
         pyglet.app.run(1 / 60)
     finally:

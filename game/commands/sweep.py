@@ -102,10 +102,9 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
     seconds = number("--seconds", args.seconds, high=MAX_SECONDS)
     sink_limit = number("--sink-limit", args.sink_limit) * 1e-3
     energy_limit = number("--energy-limit", args.energy_limit)
-    if args.workers is not None and args.workers < 1:
-        raise UserError(f"--workers: found {args.workers}, expected 1 or more")
-    if args.max_runs < 1:
-        raise UserError(f"--max-runs: found {args.max_runs}, expected 1 or more")
+    if args.workers is not None:
+        number("--workers", args.workers, 1, above=False)
+    number("--max-runs", args.max_runs, 1, above=False)
     if not args.no_picture and importlib.util.find_spec("matplotlib") is None:
         raise UserError(
             "the picture needs matplotlib: pip install 'swingball[plot]', or give --no-picture"

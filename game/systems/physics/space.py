@@ -131,6 +131,8 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
     """The contact correction's view of every swinging board's collider (rounded boxes
     only: an outline's pieces are left to pymunk's solver)."""
     faces: dict[pymunk.Shape, Face] = {}
+    ball = world.ball
+    ball_friction = ball.ball.cfg.friction if ball is not None and ball.ball is not None else 0.0
     for entity, model in zip(world.swings, swings, strict=True):
         s = entity.swing
         if s is None or not s.is_pendulum or s.collider is not None:
@@ -141,13 +143,8 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
             centre=(0.0, -s.cfg.rod_length),
             half_thickness=thickness / 2,
             flat=length / 2 - model.shape.radius,
-            friction=model.shape.friction * _ball_friction(world),
+            friction=model.shape.friction * ball_friction,
             mass=model.body.mass,
             moment=model.body.moment,
         )
     return faces
-
-
-def _ball_friction(world: World) -> float:
-    entity = world.ball
-    return entity.ball.cfg.friction if entity is not None and entity.ball is not None else 0.0

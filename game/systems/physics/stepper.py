@@ -35,6 +35,3 @@ class FixedStepper:
     def alpha(self, dt: float) -> float:
         """Leftover fraction of a step, for the renderer to interpolate by (0..1)."""
         return min(1.0, self.accumulator / dt)
-
-    def clear(self) -> None:
-        self.accumulator = 0.0

@@ -35,11 +35,14 @@ from game.systems.physics.space import (
     holds_contacts,
 )
 from game.systems.physics.stepper import FixedStepper
-from game.world.components import Pose
+from game.world.components import Pose, RunStats
 from game.world.grab import Held
 from game.world.world import World
 
 BOX = BoardCollider.BOX
+#: The ball's pose (None: no ball) and the swings' angles before the last step of an update
+#: (the renderer interpolates from them).
+_Poses = tuple[Pose | None, list[float]]
 #: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
 BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
@@ -137,12 +140,10 @@ class PhysicsSystem:
             ball.ball.omega = 0.0
         clock, stats = world.clock, world.stats
         clock.time, clock.steps, clock.alpha, clock.dropped_time = 0.0, 0, 1.0, 0.0
-        stats.runs_started = stats.runs_finished = stats.respawns = 0
-        stats.max_ball_speed, stats.last_event = 0.0, "reset"
-        stats.failed_runs, stats.failed_at = 0, -1
+        vars(stats).update(vars(RunStats(last_event="reset")))  # every count from zero
         world.contacts = []
         self._sampler.buffer.clear()
-        self._stepper.clear()
+        self._stepper = FixedStepper()
         self._ball_speed = world.simulation.ball_speed
         self._start(world)
 
@@ -212,7 +213,7 @@ class PhysicsSystem:
         if self._scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
-        self._write_world(world, snapshot=None)
+        self._write_world(world, None)
 
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
@@ -223,7 +224,7 @@ class PhysicsSystem:
         tracker.stall_speed, tracker.stall_seconds = sim.stall_speed, sim.stall_seconds
         if self._scene.ball is not None and world.ball is not None:
             self._clamp_ball()
-            self._write_world(world, snapshot=None)
+            self._write_world(world, None)
 
     def _derive_limits(self, world: World) -> None:
         """The step and the ball's speed cap from the simulation settings."""
@@ -315,7 +316,7 @@ class PhysicsSystem:
         scene = self._scene
         space, ball, dt = scene.space, scene.ball, self._dt
         tracker, stats, clock = self._tracker, world.stats, world.clock
-        snapshot: _Snapshot | None = None
+        before: _Poses | None = None
         teleported = False
         if clock.steps == 0 or dt != self._time_dt:
             self._time_origin, self._steps_origin, self._time_dt = clock.time, clock.steps, dt
@@ -328,7 +329,7 @@ class PhysicsSystem:
         done = clock.steps - self._steps_origin
         for i in range(steps):
             if i == steps - 1:
-                snapshot = self._snapshot()
+                before = self._poses()
             if grab is not None:
                 if held is not None:
                     pull_ball(held, grab, dt, gravity)
@@ -359,18 +360,16 @@ class PhysicsSystem:
         clock.steps += steps
         # Time from a step count, not a running sum, so t = n dt exactly while dt holds.
         clock.time = self._time_origin + (clock.steps - self._steps_origin) * dt
-        if teleported and snapshot is not None:
-            snapshot.ball = None
-        self._write_world(world, snapshot)
+        if teleported and before is not None:
+            before = (None, before[1])  # no interpolation across the jump
+        self._write_world(world, before)
 
     # ------------------------------------------------------------------ world mirroring
 
-    def _snapshot(self) -> _Snapshot:
+    def _poses(self) -> _Poses:
         ball = self._scene.ball
-        pose = None
-        if ball is not None:
-            pose = Pose(ball.position.x, ball.position.y, ball.angle)
-        return _Snapshot(pose, [m.body.angle for m in self._scene.swings])
+        pose = None if ball is None else Pose(ball.position.x, ball.position.y, ball.angle)
+        return pose, [m.body.angle for m in self._scene.swings]
 
     def _write_ball(self, world: World) -> None:
         ball, entity = self._scene.ball, world.ball
@@ -380,15 +379,15 @@ class PhysicsSystem:
         entity.ball.velocity = (ball.velocity.x, ball.velocity.y)
         entity.ball.omega = ball.angular_velocity
 
-    def _write_world(self, world: World, snapshot: _Snapshot | None) -> None:
-        """Poses after the last step (previous = before it), velocities, contacts."""
+    def _write_world(self, world: World, before: _Poses | None) -> None:
+        """Poses after the last step (previous = `before` it), velocities, contacts."""
         self._write_ball(world)
+        ball_before, angles_before = before if before is not None else (None, None)
         entity = world.ball
         if entity is not None:
-            if snapshot is not None and snapshot.ball is not None:
-                entity.transform.previous = snapshot.ball
-            else:
-                entity.transform.previous = entity.transform.pose.copy()
+            entity.transform.previous = (
+                ball_before if ball_before is not None else entity.transform.pose.copy()
+            )
         for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings, strict=True)):
             s = entity.swing
             assert s is not None
@@ -397,7 +396,7 @@ class PhysicsSystem:
             s.angle, s.omega = model.body.angle, model.body.angular_velocity
             entity.transform.pose = s.board_pose()
             entity.transform.previous = (
-                s.board_pose(snapshot.swings[index]) if snapshot is not None else s.board_pose()
+                s.board_pose(angles_before[index]) if angles_before is not None else s.board_pose()
             )
         world.contacts = self._contacts() if world.render.physics_debug else []
 
@@ -414,11 +413,3 @@ class PhysicsSystem:
 
         ball.each_arbiter(collect)
         return found
-
-
-@dataclass
-class _Snapshot:
-    """Poses before the last step of an update (the renderer interpolates from them)."""
-
-    ball: Pose | None
-    swings: list[float]
