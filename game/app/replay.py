@@ -108,17 +108,6 @@ def scene_for(rec: Recording, scene: Path | str | None = None) -> tuple[Path, by
     return path.resolve(), data
 
 
-def advance_as_update(physics: PhysicsSystem, world: World, steps: int) -> None:
-    """What `PhysicsSystem.update` does in a frame that ran `steps` steps: notice edits,
-    serve a reset, then step (requested single steps are counted in `steps`)."""
-    physics.advance(world, 0)
-    if world.requests.reset:
-        world.requests.reset = False
-        physics.reset(world)
-    world.requests.steps = 0
-    physics.advance(world, steps)
-
-
 def _clear_app_requests(world: World) -> None:
     """Requests the app would serve (files, screenshots, quitting): not repeated here."""
     req = world.requests
@@ -189,7 +178,7 @@ class Replay:
             raise self._fail(number, f"a malformed entry ({exc!s})") from None
 
     def _take(self, steps: int) -> None:
-        advance_as_update(self.physics, self.world, steps)
+        self.physics.update(self.world, 0.0, steps)
         self._left -= steps
         self.steps += steps
 
@@ -218,7 +207,7 @@ class Replay:
             self.index += 1
             self._apply(number, entry)
             if "run" in entry and self._left == 0:  # an update of no steps still serves
-                advance_as_update(self.physics, self.world, 0)
+                self.physics.update(self.world, 0.0, 0)
                 self.wall = self._span[1]
 
     @property

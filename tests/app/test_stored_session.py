@@ -12,7 +12,7 @@ from pathlib import Path
 
 from game.app.document import editing
 from game.app.recording import Recorder, decode
-from game.app.replay import Replay, advance_as_update, read_recording, scene_for
+from game.app.replay import Replay, read_recording, scene_for
 from game.config.loader import load_scene
 from game.systems.physics import PhysicsSystem
 from game.world.build import build_world
@@ -41,7 +41,7 @@ def test_its_actions_performed_again_record_the_same_session(tmp_path: Path) -> 
     done = {"undo": 0, "redo": 0}
     for _, entry in rec.entries[:-1]:
         if "run" in entry:
-            advance_as_update(physics, world, int(entry["run"]))
+            physics.update(world, 0.0, int(entry["run"]))
             again.ran(int(entry["run"]))
         else:
             editor.perform(world, entry["do"], decode(entry.get("value")))

@@ -97,23 +97,26 @@ class PhysicsSystem:
 
     # ----------------------------------------------------------------- public operations
 
-    def update(self, world: World, frame_dt: float) -> StepReport:
-        """Advance by a frame's wall time (x time_scale), serving requests first."""
+    def update(self, world: World, frame_dt: float, steps: int | None = None) -> StepReport:
+        """Advance by a frame's wall time (x time_scale), serving requests first; given
+        `steps`, by exactly that many instead (a replayed update's, its requested single
+        steps included), paused or not."""
         start = time.perf_counter()
         self._sync(world)
         if world.requests.reset:
             world.requests.reset = False
             self.reset(world)
-        steps, dropped = max(0, int(world.requests.steps)), 0.0
+        requested = max(0, int(world.requests.steps))
         world.requests.steps = 0
-        if not world.clock.paused:
+        taken, dropped = 0, 0.0
+        if steps is None and not world.clock.paused:
             scale = _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
             # The cap is per frame at real time; fast-forward gets proportionally more, so
             # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
             taken, dropped = self._stepper.take(frame_dt * scale, self._dt, cap)
-            steps += taken
             world.clock.dropped_time += dropped
+        steps = (requested if steps is None else steps) + taken
         self._run(world, steps)
         world.clock.alpha = self._stepper.alpha(self._dt)
         return StepReport(steps, dropped, time.perf_counter() - start)
