@@ -37,10 +37,13 @@ if TYPE_CHECKING:
 #: How often a watched file is looked at (seconds).
 WATCH_PERIOD = 0.5
 APP_NAME = "SwingBall"
-#: Keys of the HUD prompts (fixed: they only mean this while a question is open).
-SAVE_KEYS = ("S", "RETURN", "ENTER")
-DISCARD_KEYS = ("D",)
-CANCEL_KEYS = ("C",)
+#: The action each key fires while the unsaved-edits question is open in the HUD (fixed
+#: keys: they only mean this then).
+UNSAVED_KEYS: dict[str, tuple[str, Answer | None]] = {
+    **dict.fromkeys(("S", "RETURN", "ENTER"), ("answer", Answer.SAVE)),
+    "D": ("answer", Answer.DISCARD),
+    **dict.fromkeys(("C", "ESCAPE"), ("back", None)),
+}
 #: What a loaded scene takes over from the running one's `world.ui`: what the user looks at.
 KEPT_ON_LOAD = ("show_panel", "show_help", "hud", "watch", "messages")
 
@@ -299,12 +302,8 @@ class Document:
         line takes the keys (there is no panel field to type into)."""
         ui = self._world().ui
         if ui.prompt is Prompt.UNSAVED:
-            if key in SAVE_KEYS:
-                fire("answer", Answer.SAVE)
-            elif key in DISCARD_KEYS:
-                fire("answer", Answer.DISCARD)
-            elif key == "ESCAPE" or key in CANCEL_KEYS:
-                fire("back", None)
+            if key in UNSAVED_KEYS:
+                fire(*UNSAVED_KEYS[key])
             return True
         if ui.prompt is Prompt.OPEN and typing:
             if key in ("RETURN", "ENTER"):

@@ -80,15 +80,14 @@ class Clockwork:
 
         self.world = world
         self.physics = PhysicsSystem(world)
-        self.steps = 0
 
     def seek(self, t: float) -> None:
         """Run whole steps until the step after t, and set alpha to land exactly on t."""
         dt = self.world.simulation.dt
         target = math.ceil(t / dt - 1e-9)
-        if target > self.steps:
-            self.physics.advance(self.world, target - self.steps)
-            self.steps = target
+        done = self.world.clock.steps
+        if target > done:
+            self.physics.advance(self.world, target - done)
         alpha = 1.0 - (target * dt - t) / dt if target > 0 else 1.0
         self.world.clock.alpha = min(1.0, max(0.0, alpha))
 

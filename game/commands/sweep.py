@@ -189,7 +189,6 @@ def _sweep(
         else:
             execute.run_pool(todo, workers, finished)
     except KeyboardInterrupt:
-        stream.close()
         progress.finish()
         print(
             f"swingball: interrupted: {len(done)} of {total} runs kept in "
@@ -197,7 +196,8 @@ def _sweep(
             file=sys.stderr,
         )
         return 130
-    stream.close()
+    finally:
+        stream.close()
     took = time.perf_counter() - started
     results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
     table = report.read_table(out, keys)

@@ -266,7 +266,7 @@ class PhysicsSystem:
         new, old = world.simulation.ball_speed, self._ball_speed
         self._ball_speed = new
         ball = self._scene.ball
-        if ball is None or not (old > 0.0 and math.isfinite(new) and new > 0.0):
+        if ball is None:  # the multipliers are in their declared range, above 0
             return
         ratio = new / old
         vx, vy = ball.velocity
@@ -296,7 +296,6 @@ class PhysicsSystem:
         assert ball is not None and entity is not None and entity.ball is not None
         spec = entity.ball
         speed = world.simulation.ball_speed
-        speed = speed if math.isfinite(speed) else 1.0
         ball.position = spec.cfg.position
         ball.angle = 0.0
         ball.velocity = (spec.cfg.velocity[0] * speed, spec.cfg.velocity[1] * speed)
