@@ -28,6 +28,14 @@ def add_values(parser: argparse.ArgumentParser, **helps: tuple[str, str]) -> Non
         parser.add_argument("--" + name.replace("_", "-"), metavar=metavar, help=help)
 
 
+def add_numbers(parser: argparse.ArgumentParser, **specs: tuple[float, str, str]) -> None:
+    """Options of one number with a default, in this order: `time=(0.0, "T", "...")` adds
+    `--time T` (default 0.0)."""
+    for name, (default, metavar, help) in specs.items():
+        option = "--" + name.replace("_", "-")
+        parser.add_argument(option, type=float, default=default, metavar=metavar, help=help)
+
+
 def add_size(parser: argparse.ArgumentParser, what: str) -> None:
     """`--size WxH` (checked by `parse_size` when the command runs)."""
     parser.add_argument(
@@ -36,9 +44,7 @@ def add_size(parser: argparse.ArgumentParser, what: str) -> None:
 
 
 def add_fps(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--fps", type=float, default=30.0, metavar="N", help="video frames a second (default 30)"
-    )
+    add_numbers(parser, fps=(30.0, "N", "video frames a second (default 30)"))
 
 
 def parse_size(text: str, least: int = 1) -> tuple[int, int]:

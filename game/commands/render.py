@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from game.commands import add_fps, add_size, add_values, number, parse_size
+from game.commands import add_fps, add_numbers, add_size, add_values, number, parse_size
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
 from game.config.schema import ScaleMode
@@ -33,12 +33,8 @@ CAMERA_STEP = 1.0 / 60.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--time",
-        type=float,
-        default=0.0,
-        metavar="T",
-        help="simulated time in seconds of the (first) frame (default 0)",
+    add_numbers(
+        parser, time=(0.0, "T", "simulated time in seconds of the (first) frame (default 0)")
     )
     add_size(parser, "image")
     add_values(
@@ -46,21 +42,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         out=("FILE", "still image to write (PNG); default frame.png unless --video"),
         video=("FILE", "record an animation instead: .mp4 (ffmpeg), .gif or .webp"),
     )
-    parser.add_argument(
-        "--seconds",
-        type=float,
-        default=5.0,
-        metavar="S",
-        help="video length in simulated seconds (default 5)",
-    )
+    add_numbers(parser, seconds=(5.0, "S", "video length in simulated seconds (default 5)"))
     add_fps(parser)
-    parser.add_argument(
-        "--scale",
-        type=float,
-        default=1.0,
-        metavar="S",
-        help=f"render scale {MIN_SCALE:g}..1, upscaled with the scene's `upscale` filter "
-        "(default 1: every pixel drawn; the scene's automatic scale is not used offline)",
+    add_numbers(
+        parser,
+        scale=(
+            1.0,
+            "S",
+            f"render scale {MIN_SCALE:g}..1, upscaled with the scene's `upscale` filter "
+            "(default 1: every pixel drawn; the scene's automatic scale is not used offline)",
+        ),
     )
 
 

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from game.commands import number
+from game.commands import add_numbers, number
 from game.config import load_scene
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem, total_energy
@@ -29,12 +29,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--seconds", type=float, required=True, metavar="T", help="simulated seconds to run"
     )
-    parser.add_argument(
-        "--sample-hz",
-        type=float,
-        default=60.0,
-        metavar="H",
-        help="samples per simulated second (default 60, at most step_hz)",
+    add_numbers(
+        parser, sample_hz=(60.0, "H", "samples per simulated second (default 60, at most step_hz)")
     )
     parser.add_argument(
         "--format", choices=("json", "csv"), default="json", help="output format (default json)"

@@ -22,7 +22,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_flags, add_values, number
+from game.commands import add_flags, add_numbers, add_values, number
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -78,21 +78,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser,
         no_reference="skip the run at 4x the step rate (each run then costs a fifth as much)",
     )
-    parser.add_argument(
-        "--sink-limit",
-        type=float,
-        default=1.0,
-        metavar="MM",
-        help="a run whose ball sinks deeper into a board in a lasting contact is broken "
-        "(default 1 mm)",
-    )
-    parser.add_argument(
-        "--energy-limit",
-        type=float,
-        default=0.01,
-        metavar="F",
-        help="a conservative scene whose energy drifts by more than this fraction is "
-        "broken (default 0.01)",
+    add_numbers(
+        parser,
+        sink_limit=(
+            1.0,
+            "MM",
+            "a run whose ball sinks deeper into a board in a lasting contact is broken "
+            "(default 1 mm)",
+        ),
+        energy_limit=(
+            0.01,
+            "F",
+            "a conservative scene whose energy drifts by more than this fraction is "
+            "broken (default 0.01)",
+        ),
     )
     add_flags(parser, no_picture="write no sweep.png")
 
