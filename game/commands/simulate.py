@@ -106,10 +106,8 @@ def sample(world: World) -> dict[str, Any]:
     for e in world.swings:
         s = e.swing
         assert s is not None
-        if s.is_pendulum:
-            swings.append({"angle": math.degrees(s.angle), "omega": s.omega})
-        else:
-            swings.append({"angle": math.degrees(s.tilt), "omega": 0.0})
+        angle, omega = (s.angle, s.omega) if s.is_pendulum else (s.tilt, 0.0)
+        swings.append({"angle": math.degrees(angle), "omega": omega})
     return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": total_energy(world)}
 
 
