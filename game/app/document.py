@@ -37,10 +37,13 @@ if TYPE_CHECKING:
 #: How often a watched file is looked at (seconds).
 WATCH_PERIOD = 0.5
 APP_NAME = "SwingBall"
-#: Keys of the HUD prompts (fixed: they only mean this while a question is open).
-SAVE_KEYS = ("S", "RETURN", "ENTER")
-DISCARD_KEYS = ("D",)
-CANCEL_KEYS = ("C",)
+#: The action each key fires while the unsaved-edits question is open in the HUD (fixed
+#: keys: they only mean this then).
+UNSAVED_KEYS: dict[str, tuple[str, Answer | None]] = {
+    **dict.fromkeys(("S", "RETURN", "ENTER"), ("answer", Answer.SAVE)),
+    "D": ("answer", Answer.DISCARD),
+    **dict.fromkeys(("C", "ESCAPE"), ("back", None)),
+}
 #: What a loaded scene takes over from the running one's `world.ui`: what the user looks at.
 KEPT_ON_LOAD = ("show_panel", "show_help", "hud", "watch", "messages")
 
@@ -79,10 +82,9 @@ def stamp(path: Path) -> Stamp:
 
 @dataclass
 class FileWatch:
-    """Notices a file changing on disk by polling `stamp`, at most every `period` seconds."""
+    """Notices a file changing on disk by polling `stamp`, at most every WATCH_PERIOD s."""
 
     path: Path
-    period: float = WATCH_PERIOD
     last: Stamp = None
     due: float = 0.0
 
@@ -93,7 +95,7 @@ class FileWatch:
     def changed(self, now: float) -> bool:
         if now < self.due:
             return False
-        self.due = now + self.period
+        self.due = now + WATCH_PERIOD
         current = stamp(self.path)
         if current == self.last:
             return False
@@ -120,9 +122,9 @@ class Document:
         self._world, self._set_world, self._say, self._close = get_world, set_world, say, close
         self._save_path = save_path
         self.recorder = recorder
-        self.watch = FileWatch(path) if path is not None else None
-        if self.watch is not None:
-            self.watch.remember()
+        self.watch: FileWatch | None = None
+        if path is not None:
+            self._follow(path)
         self.pending: tuple[Pending, Loaded | None] | None = None
         self.saved: list[Path] = []
         self._gone_said = False
@@ -193,7 +195,7 @@ class Document:
             if not self.save(self._save_path()):
                 return  # the save failed (said in the HUD): stay
             if pending[0] is Pending.RELOAD and self.path is not None:
-                self.load(self.path, "reloaded")  # the file as it is after the save
+                self._reload(self.path)  # the file as it is after the save
                 return
         self._go(*pending)
 
@@ -212,14 +214,12 @@ class Document:
         self._say(f"saved scene to {saved}")
         return True
 
-    def load(self, path: Path, verb: str = "opened") -> bool:
+    def _reload(self, path: Path) -> None:
         """Replace the running scene by the one in `path`; on any problem keep the running
-        scene and say why (the loader's one-line error). False if it was not loaded."""
+        scene and say why (the loader's one-line error)."""
         target = self._read(path)
-        if target is None:
-            return False
-        self._install(target, verb)
-        return True
+        if target is not None:
+            self._install(target, "reloaded")
 
     def _read(self, path: Path | None) -> Loaded | None:
         """The scene in `path` as a fresh world (and the bytes it was built from), or None
@@ -279,7 +279,7 @@ class Document:
                 "and drop the unsaved edits here"
             )
             return
-        self.load(watch.path, "reloaded")
+        self._reload(watch.path)
 
     # -- prompts ---------------------------------------------------------------------------
     def prompt_lines(self) -> list[str]:
@@ -302,12 +302,8 @@ class Document:
         line takes the keys (there is no panel field to type into)."""
         ui = self._world().ui
         if ui.prompt is Prompt.UNSAVED:
-            if key in SAVE_KEYS:
-                fire("answer", Answer.SAVE)
-            elif key in DISCARD_KEYS:
-                fire("answer", Answer.DISCARD)
-            elif key == "ESCAPE" or key in CANCEL_KEYS:
-                fire("back", None)
+            if key in UNSAVED_KEYS:
+                fire(*UNSAVED_KEYS[key])
             return True
         if ui.prompt is Prompt.OPEN and typing:
             if key in ("RETURN", "ENTER"):

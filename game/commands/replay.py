@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
-from game.commands import add_flags
+from game.commands import add_flags, add_fps, add_size, add_values, number, parse_size
 from game.errors import UserError
 
 if TYPE_CHECKING:
@@ -26,29 +26,24 @@ if TYPE_CHECKING:
 
     from game.app.replay import Replay
 
-WINDOW_SIZE = (1280, 720)
 #: How long the window stays on the last frame before it closes (seconds).
 LINGER = 1.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("recording", metavar="RUN.swb", help="a recording from play --record")
-    parser.add_argument(
-        "--scene",
-        metavar="PATH",
-        help="the scene file, if not at its recorded path (its content must be the same)",
+    add_values(
+        parser,
+        scene=("PATH", "the scene file, if not at its recorded path (same content)"),
+        video=("OUT.mp4", "render the replay to a video"),
     )
-    parser.add_argument("--video", metavar="OUT.mp4", help="render the replay to a video")
     add_flags(parser, window="show the replay in a window")
-    parser.add_argument(
-        "--fps", type=float, default=30.0, metavar="N", help="video frames a second (default 30)"
-    )
-    parser.add_argument("--size", metavar="WxH", help="video or window size (default 1280x720)")
+    add_fps(parser)
+    add_size(parser, "video or window")
 
 
 def run(args: argparse.Namespace) -> int:
     from game.app.replay import Replay, read_recording, scene_for
-    from game.commands.render import parse_size
 
     rec = read_recording(args.recording)
     scene = args.scene
@@ -57,9 +52,8 @@ def run(args: argparse.Namespace) -> int:
     path, data = scene_for(rec, scene)
     if args.video is not None and args.window:
         raise UserError("--video and --window: choose one")
-    if not math.isfinite(args.fps) or args.fps <= 0:
-        raise UserError(f"--fps: found {args.fps}, expected a number > 0")
-    size = parse_size(args.size) if args.size else WINDOW_SIZE
+    number("--fps", args.fps)
+    size = parse_size(args.size)
     replay = Replay(rec, path, data)
     start = time.perf_counter()
     note = ""
@@ -76,17 +70,14 @@ def run(args: argparse.Namespace) -> int:
         f"{time.perf_counter() - start:.2f} s (scene {path.name}, {seconds:.2f} s simulated)"
     )
     if matches:
-        print(f"{head}; the final state matches the recording (sha256 {replayed[:16]}){note}")
-        return 0
-    where = replay.diverged_at
-    if where is not None:
-        print(f"{head}; the state DIFFERS from the recording at line {where}{note}")
-        return 1
-    print(
-        f"{head}; the final state DIFFERS from the recording (recorded {recorded[:16]}, "
-        f"replayed {replayed[:16]}){note}"
-    )
-    return 1
+        verdict = f"the final state matches the recording (sha256 {replayed[:16]})"
+    elif replay.diverged_at is not None:
+        verdict = f"the state DIFFERS from the recording at line {replay.diverged_at}"
+    else:
+        verdict = f"the final state DIFFERS from the recording (recorded {recorded[:16]}, "
+        verdict += f"replayed {replayed[:16]})"
+    print(f"{head}; {verdict}{note}")
+    return 0 if matches else 1
 
 
 def _video(replay: Replay, out: Path, size: tuple[int, int], fps: float) -> Path:
@@ -152,21 +143,19 @@ def _window(replay: Replay, size: tuple[int, int]) -> None:
         if state.ended is not None and now - state.ended > LINGER:
             stop()
 
-    def stop() -> None:
+    def stop() -> bool:
+        """Leave the loop (once); True: the event is handled (the window closes after it)."""
         if not state.closed:
             state.closed = True
             pyglet.clock.schedule_once(lambda _dt: pyglet.app.exit(), 0)
+        return True
 
     def on_key_press(symbol: int, modifiers: int) -> bool:
         if symbol == pyglet.window.key.ESCAPE:
             stop()
         return True
 
-    def on_close() -> bool:
-        stop()
-        return True
-
-    window.push_handlers(on_draw=on_draw, on_key_press=on_key_press, on_close=on_close)
+    window.push_handlers(on_draw=on_draw, on_key_press=on_key_press, on_close=stop)
     try:
         pyglet.app.run(1 / 60)
     finally:

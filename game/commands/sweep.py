@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import importlib.util
-import math
 import os
 import sys
 import time
@@ -23,7 +22,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_flags
+from game.commands import add_flags, add_numbers, add_values, number
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -56,11 +55,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help="processes to run in (default: every core; 1: this process)",
     )
-    parser.add_argument(
-        "--scheduler",
-        metavar="ADDRESS",
-        help="hand the runs to this Dask distributed scheduler (tcp://host:8786) instead",
-    )
+    add_values(parser, scheduler=("ADDRESS", "hand the runs to a Dask scheduler (tcp://host:8786)"))
     add_flags(
         parser,
         resume="complete the interrupted sweep in --out",
@@ -83,41 +78,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         parser,
         no_reference="skip the run at 4x the step rate (each run then costs a fifth as much)",
     )
-    parser.add_argument(
-        "--sink-limit",
-        type=float,
-        default=1.0,
-        metavar="MM",
-        help="a run whose ball sinks deeper into a board in a lasting contact is broken "
-        "(default 1 mm)",
-    )
-    parser.add_argument(
-        "--energy-limit",
-        type=float,
-        default=0.01,
-        metavar="F",
-        help="a conservative scene whose energy drifts by more than this fraction is "
-        "broken (default 0.01)",
+    add_numbers(
+        parser,
+        sink_limit=(
+            1.0,
+            "MM",
+            "a run whose ball sinks deeper into a board in a lasting contact is broken "
+            "(default 1 mm)",
+        ),
+        energy_limit=(
+            0.01,
+            "F",
+            "a conservative scene whose energy drifts by more than this fraction is "
+            "broken (default 0.01)",
+        ),
     )
     add_flags(parser, no_picture="write no sweep.png")
 
 
-def _positive(name: str, value: float, upper: float = math.inf) -> float:
-    if not (math.isfinite(value) and 0.0 < value <= upper):
-        bound = f"in (0, {upper:g}]" if math.isfinite(upper) else "above 0"
-        raise UserError(f"{name}: found {value:g}, expected a number {bound}")
-    return value
-
-
 def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[str, Any]]:
     """Everything checked before anything starts: the axes, the tasks, the manifest."""
-    seconds = _positive("--seconds", float(args.seconds), MAX_SECONDS)
-    sink_limit = _positive("--sink-limit", float(args.sink_limit)) * 1e-3
-    energy_limit = _positive("--energy-limit", float(args.energy_limit))
-    if args.workers is not None and args.workers < 1:
-        raise UserError(f"--workers: found {args.workers}, expected 1 or more")
-    if args.max_runs < 1:
-        raise UserError(f"--max-runs: found {args.max_runs}, expected 1 or more")
+    seconds = number("--seconds", args.seconds, high=MAX_SECONDS)
+    sink_limit = number("--sink-limit", args.sink_limit) * 1e-3
+    energy_limit = number("--energy-limit", args.energy_limit)
+    if args.workers is not None:
+        number("--workers", args.workers, 1, above=False)
+    number("--max-runs", args.max_runs, 1, above=False)
     if not args.no_picture and importlib.util.find_spec("matplotlib") is None:
         raise UserError(
             "the picture needs matplotlib: pip install 'swingball[plot]', or give --no-picture"
@@ -202,7 +188,6 @@ def _sweep(
         else:
             execute.run_pool(todo, workers, finished)
     except KeyboardInterrupt:
-        stream.close()
         progress.finish()
         print(
             f"swingball: interrupted: {len(done)} of {total} runs kept in "
@@ -210,7 +195,8 @@ def _sweep(
             file=sys.stderr,
         )
         return 130
-    stream.close()
+    finally:
+        stream.close()
     took = time.perf_counter() - started
     results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
     table = report.read_table(out, keys)

@@ -22,7 +22,6 @@ from game.config.schema import (
     SimulationConfig,
 )
 from game.systems.physics.ball import pass_through_speed
-from game.systems.physics.energy import total_energy
 from game.systems.physics.grab import pull_ball, push_swing
 from game.systems.physics.runs import RunTracker, chain_bounds
 from game.systems.physics.sampler import PlotSampler
@@ -36,11 +35,14 @@ from game.systems.physics.space import (
     holds_contacts,
 )
 from game.systems.physics.stepper import FixedStepper
-from game.world.components import Pose
+from game.world.components import Pose, RunStats
 from game.world.grab import Held
 from game.world.world import World
 
 BOX = BoardCollider.BOX
+#: The ball's pose (None: no ball) and the swings' angles before the last step of an update
+#: (the renderer interpolates from them).
+_Poses = tuple[Pose | None, list[float]]
 #: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
 BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
@@ -95,31 +97,29 @@ class PhysicsSystem:
 
     # ----------------------------------------------------------------- public operations
 
-    def update(self, world: World, frame_dt: float) -> StepReport:
-        """Advance by a frame's wall time (x time_scale), serving requests first."""
+    def update(self, world: World, frame_dt: float, steps: int | None = None) -> StepReport:
+        """Advance by a frame's wall time (x time_scale), serving requests first; given
+        `steps`, by exactly that many instead (a replayed update's, its requested single
+        steps included), paused or not."""
         start = time.perf_counter()
         self._sync(world)
-        report = StepReport()
         if world.requests.reset:
             world.requests.reset = False
             self.reset(world)
         requested = max(0, int(world.requests.steps))
         world.requests.steps = 0
-        steps = requested
-        if not world.clock.paused:
+        taken, dropped = 0, 0.0
+        if steps is None and not world.clock.paused:
             scale = _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
             # The cap is per frame at real time; fast-forward gets proportionally more, so
             # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
             taken, dropped = self._stepper.take(frame_dt * scale, self._dt, cap)
-            steps += taken
-            report.dropped_time = dropped
             world.clock.dropped_time += dropped
+        steps = (requested if steps is None else steps) + taken
         self._run(world, steps)
-        report.steps = steps
         world.clock.alpha = self._stepper.alpha(self._dt)
-        report.wall_seconds = time.perf_counter() - start
-        return report
+        return StepReport(steps, dropped, time.perf_counter() - start)
 
     def step(self, world: World) -> None:
         """Exactly one fixed step, paused or not."""
@@ -143,12 +143,10 @@ class PhysicsSystem:
             ball.ball.omega = 0.0
         clock, stats = world.clock, world.stats
         clock.time, clock.steps, clock.alpha, clock.dropped_time = 0.0, 0, 1.0, 0.0
-        stats.runs_started = stats.runs_finished = stats.respawns = 0
-        stats.max_ball_speed, stats.last_event = 0.0, "reset"
-        stats.failed_runs, stats.failed_at = 0, -1
+        vars(stats).update(vars(RunStats(last_event="reset")))  # every count from zero
         world.contacts = []
         self._sampler.buffer.clear()
-        self._stepper.clear()
+        self._stepper = FixedStepper()
         self._ball_speed = world.simulation.ball_speed
         self._start(world)
 
@@ -164,10 +162,6 @@ class PhysicsSystem:
         if math.isfinite(value):
             scale = _clamp(value, TIME_SCALE_RANGE)
             world.simulation = replace(world.simulation, time_scale=scale)
-
-    def energy(self, world: World) -> float:
-        """Total mechanical energy (J), potential measured from y = 0."""
-        return total_energy(world)
 
     @property
     def scene(self) -> PhysicsScene:
@@ -222,7 +216,7 @@ class PhysicsSystem:
         if self._scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
-        self._write_world(world, snapshot=None)
+        self._write_world(world, None)
 
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
@@ -233,7 +227,7 @@ class PhysicsSystem:
         tracker.stall_speed, tracker.stall_seconds = sim.stall_speed, sim.stall_seconds
         if self._scene.ball is not None and world.ball is not None:
             self._clamp_ball()
-            self._write_world(world, snapshot=None)
+            self._write_world(world, None)
 
     def _derive_limits(self, world: World) -> None:
         """The step and the ball's speed cap from the simulation settings."""
@@ -272,7 +266,7 @@ class PhysicsSystem:
         new, old = world.simulation.ball_speed, self._ball_speed
         self._ball_speed = new
         ball = self._scene.ball
-        if ball is None or not (old > 0.0 and math.isfinite(new) and new > 0.0):
+        if ball is None:  # the multipliers are in their declared range, above 0
             return
         ratio = new / old
         vx, vy = ball.velocity
@@ -302,7 +296,6 @@ class PhysicsSystem:
         assert ball is not None and entity is not None and entity.ball is not None
         spec = entity.ball
         speed = world.simulation.ball_speed
-        speed = speed if math.isfinite(speed) else 1.0
         ball.position = spec.cfg.position
         ball.angle = 0.0
         ball.velocity = (spec.cfg.velocity[0] * speed, spec.cfg.velocity[1] * speed)
@@ -325,7 +318,7 @@ class PhysicsSystem:
         scene = self._scene
         space, ball, dt = scene.space, scene.ball, self._dt
         tracker, stats, clock = self._tracker, world.stats, world.clock
-        snapshot: _Snapshot | None = None
+        before: _Poses | None = None
         teleported = False
         if clock.steps == 0 or dt != self._time_dt:
             self._time_origin, self._steps_origin, self._time_dt = clock.time, clock.steps, dt
@@ -338,7 +331,7 @@ class PhysicsSystem:
         done = clock.steps - self._steps_origin
         for i in range(steps):
             if i == steps - 1:
-                snapshot = self._snapshot()
+                before = self._poses()
             if grab is not None:
                 if held is not None:
                     pull_ball(held, grab, dt, gravity)
@@ -369,18 +362,16 @@ class PhysicsSystem:
         clock.steps += steps
         # Time from a step count, not a running sum, so t = n dt exactly while dt holds.
         clock.time = self._time_origin + (clock.steps - self._steps_origin) * dt
-        if teleported and snapshot is not None:
-            snapshot.ball = None
-        self._write_world(world, snapshot)
+        if teleported and before is not None:
+            before = (None, before[1])  # no interpolation across the jump
+        self._write_world(world, before)
 
     # ------------------------------------------------------------------ world mirroring
 
-    def _snapshot(self) -> _Snapshot:
+    def _poses(self) -> _Poses:
         ball = self._scene.ball
-        pose = None
-        if ball is not None:
-            pose = Pose(ball.position.x, ball.position.y, ball.angle)
-        return _Snapshot(pose, [m.body.angle for m in self._scene.swings])
+        pose = None if ball is None else Pose(ball.position.x, ball.position.y, ball.angle)
+        return pose, [m.body.angle for m in self._scene.swings]
 
     def _write_ball(self, world: World) -> None:
         ball, entity = self._scene.ball, world.ball
@@ -390,15 +381,15 @@ class PhysicsSystem:
         entity.ball.velocity = (ball.velocity.x, ball.velocity.y)
         entity.ball.omega = ball.angular_velocity
 
-    def _write_world(self, world: World, snapshot: _Snapshot | None) -> None:
-        """Poses after the last step (previous = before it), velocities, contacts."""
+    def _write_world(self, world: World, before: _Poses | None) -> None:
+        """Poses after the last step (previous = `before` it), velocities, contacts."""
         self._write_ball(world)
+        ball_before, angles_before = before if before is not None else (None, None)
         entity = world.ball
         if entity is not None:
-            if snapshot is not None and snapshot.ball is not None:
-                entity.transform.previous = snapshot.ball
-            else:
-                entity.transform.previous = entity.transform.pose.copy()
+            entity.transform.previous = (
+                ball_before if ball_before is not None else entity.transform.pose.copy()
+            )
         for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings, strict=True)):
             s = entity.swing
             assert s is not None
@@ -407,7 +398,7 @@ class PhysicsSystem:
             s.angle, s.omega = model.body.angle, model.body.angular_velocity
             entity.transform.pose = s.board_pose()
             entity.transform.previous = (
-                s.board_pose(snapshot.swings[index]) if snapshot is not None else s.board_pose()
+                s.board_pose(angles_before[index]) if angles_before is not None else s.board_pose()
             )
         world.contacts = self._contacts() if world.render.physics_debug else []
 
@@ -424,11 +415,3 @@ class PhysicsSystem:
 
         ball.each_arbiter(collect)
         return found
-
-
-@dataclass
-class _Snapshot:
-    """Poses before the last step of an update (the renderer interpolates from them)."""
-
-    ball: Pose | None
-    swings: list[float]
