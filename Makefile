@@ -53,7 +53,7 @@ bench: $(STAMP)
 
 # Pages generated from the code: docs/scene-format.md from the schema, the README's key table.
 docs: $(STAMP)
-	$(BIN)/python -m game.config.docs
+	$(BIN)/python tools/scene_docs.py
 	$(BIN)/python tools/keys_table.py
 
 # The README's animated picture: two runs of the default scene, follow camera, headless.

@@ -17,12 +17,12 @@ from typing import Any
 
 import pytest
 
-from game.config.docs import TABLES, scene_format
 from game.config.loader import load_scene
 from game.config.params import Kind, Param
 from game.config.schema import SECTIONS, SceneConfig, section_params
 from game.config.writer import scene_to_toml
 from game.world.build import build_world, world_to_config
+from scene_docs import TABLES, scene_format
 
 #: The tables a key's line goes under in a minimal scene, with what the key needs beside it.
 HEADER = {

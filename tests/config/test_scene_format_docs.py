@@ -1,4 +1,4 @@
-"""docs/scene-format.md is the page `game.config.docs` generates from the schema."""
+"""docs/scene-format.md is the page `tools/scene_docs.py` generates from the schema."""
 
 from __future__ import annotations
 
@@ -6,9 +6,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from game.config.docs import PAGE, TABLES, scene_format, table
 from game.config.params import Kind, Param
 from game.config.schema import PARAMS, SECTIONS
+from scene_docs import PAGE, TABLES, scene_format, table
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -16,12 +16,12 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_the_committed_page_is_the_generated_one() -> None:
     committed = (ROOT / "docs" / "scene-format.md").read_text(encoding="utf-8")
     assert PAGE == ROOT / "docs" / "scene-format.md"
-    assert committed == scene_format(), "run: python -m game.config.docs"
+    assert committed == scene_format(), "run: python tools/scene_docs.py"
 
 
 def test_the_check_command_agrees() -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "game.config.docs", "--check"],
+        [sys.executable, str(ROOT / "tools" / "scene_docs.py"), "--check"],
         capture_output=True,
         text=True,
         timeout=60,
