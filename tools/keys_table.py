@@ -11,10 +11,31 @@ import argparse
 import sys
 from pathlib import Path
 
-from game.config.keyhelp import markdown_table, readme_table, replace_readme_table
+from game.config.keyhelp import markdown_table
 from game.config.keys import load_key_bindings
 
 README = Path(__file__).resolve().parent.parent / "README.md"
+#: The README's key table sits between these two lines.
+README_BEGIN = "<!-- BEGIN:keys -->"
+README_END = "<!-- END:keys -->"
+
+
+def replace_readme_table(readme: str, table: str) -> str:
+    """`readme` with the text between the key-table markers replaced by `table`."""
+    head, begin, rest = readme.partition(README_BEGIN)
+    body, end, tail = rest.partition(README_END)
+    if not begin or not end:
+        raise ValueError(f"the README has no {README_BEGIN} ... {README_END} section")
+    return f"{head}{begin}\n{table}{end}{tail}"
+
+
+def readme_table(readme: str) -> str:
+    """The text between the key-table markers (without the newline after the first)."""
+    _, begin, rest = readme.partition(README_BEGIN)
+    body, end, _ = rest.partition(README_END)
+    if not begin or not end:
+        raise ValueError(f"the README has no {README_BEGIN} ... {README_END} section")
+    return body.removeprefix("\n")
 
 
 def main(argv: list[str] | None = None) -> int:

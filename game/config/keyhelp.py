@@ -9,10 +9,6 @@ from __future__ import annotations
 from game.config.actions import KEY_ACTIONS, MOUSE_ACTIONS
 from game.config.keys import Bindings, Chord
 
-#: The README's key table sits between these two lines.
-README_BEGIN = "<!-- BEGIN:keys -->"
-README_END = "<!-- END:keys -->"
-
 
 def _chords(chords: tuple[Chord, ...], quote: str = "") -> str:
     return ", ".join(f"{quote}{c.pretty()}{quote}" for c in chords) or "(unbound)"
@@ -37,21 +33,3 @@ def markdown_table(bindings: Bindings) -> str:
 
 def _cell(text: str) -> str:
     return text.replace("|", "\\|")
-
-
-def replace_readme_table(readme: str, table: str) -> str:
-    """`readme` with the text between the key-table markers replaced by `table`."""
-    head, begin, rest = readme.partition(README_BEGIN)
-    body, end, tail = rest.partition(README_END)
-    if not begin or not end:
-        raise ValueError(f"the README has no {README_BEGIN} ... {README_END} section")
-    return f"{head}{begin}\n{table}{end}{tail}"
-
-
-def readme_table(readme: str) -> str:
-    """The text between the key-table markers (without the newline after the first)."""
-    _, begin, rest = readme.partition(README_BEGIN)
-    body, end, _ = rest.partition(README_END)
-    if not begin or not end:
-        raise ValueError(f"the README has no {README_BEGIN} ... {README_END} section")
-    return body.removeprefix("\n")

@@ -93,7 +93,7 @@ def test_bad_frame_count(tmp_path: Path) -> None:
 
 
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
-    from game.config.keyhelp import readme_table
+    from keys_table import readme_table
 
     proc = _run(["play", "--list-keys"], tmp_path)
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
