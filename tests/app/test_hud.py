@@ -10,12 +10,13 @@ from dataclasses import replace
 import numpy as np
 import pyglet
 import pytest
+import wcag as contrast
 from app_expect import headless_app
 
 from game import DEFAULT_SCENE
 from game.app.loop import App
 from game.config.loader import load_scene
-from game.systems.hud import contrast, layout
+from game.systems.hud import layout
 from game.systems.hud.overlay import (
     BACKDROP,
     BACKDROP_ALPHA,
@@ -61,9 +62,20 @@ def _busy(app: App, lights: int = 16, messages: int = 5) -> None:
         message.until = math.inf
 
 
+def _overlapping(rects: dict[str, layout.Rect]) -> list[tuple[str, str]]:
+    """Every pair of named rectangles that overlap (empty: a clean layout)."""
+    names = sorted(rects)
+    return [
+        (a, b)
+        for i, a in enumerate(names)
+        for b in names[i + 1 :]
+        if layout.overlap(rects[a], rects[b])
+    ]
+
+
 def _check_layout(app: App) -> dict[str, layout.Rect]:
     rects = app.hud.layout.rects
-    assert layout.overlapping(rects) == []
+    assert _overlapping(rects) == []
     view = app.view_rect()
     for name, rect in rects.items():
         assert layout.inside(rect, view), name

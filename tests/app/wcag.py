@@ -1,8 +1,7 @@
 """WCAG 2 contrast: relative luminance of sRGB colours and the contrast ratio of two.
 
-The HUD's backdrop colour and opacity are chosen with these (and tested with them on the
-pixels actually drawn): text must reach AA contrast, 4.5:1, on its backdrop whatever is
-behind the backdrop.
+The HUD's backdrop colour and opacity are tested with these on the pixels actually drawn:
+text must reach AA contrast, 4.5:1, on its backdrop whatever is behind the backdrop.
 """
 
 from __future__ import annotations

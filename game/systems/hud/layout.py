@@ -3,7 +3,7 @@
 Rectangles are (x, y, width, height) in window units, y up from the bottom, as pyglet
 and the input events use them. The 3D view gives up the strip the editing panel takes
 (`scene_rect`); the HUD's blocks are placed inside the 3D view so that none covers
-another (`HudLayout`, checked by `overlapping`).
+another (`HudLayout`).
 """
 
 from __future__ import annotations
@@ -49,14 +49,6 @@ def to_pixels(
 def overlap(a: Rect, b: Rect) -> bool:
     """Whether two rectangles share any area (touching edges do not)."""
     return a[0] < b[0] + b[2] and b[0] < a[0] + a[2] and a[1] < b[1] + b[3] and b[1] < a[1] + a[3]
-
-
-def overlapping(rects: dict[str, Rect]) -> list[tuple[str, str]]:
-    """Every pair of named rectangles that overlap (empty: a clean layout)."""
-    names = sorted(rects)
-    return [
-        (a, b) for i, a in enumerate(names) for b in names[i + 1 :] if overlap(rects[a], rects[b])
-    ]
 
 
 def inside(inner: Rect, outer: Rect) -> bool:

@@ -6,9 +6,9 @@ then off), the light column under it (long HUD; a few lights around the selected
 a number under each light gizmo, messages (bottom left), the permanent key hint (bottom
 right) and the help overlay in the band between them and the top. Each block's backdrop
 is near-black at BACKDROP_ALPHA: its text keeps a WCAG contrast of at least 4.5:1 over
-any background colour (`game.systems.hud.contrast`). Draw order: selection frame,
-backdrops, text, so the 3D view's gizmo arrows (drawn before the HUD) pass under a
-backdrop, never over text.
+any background colour (tests/app/test_hud.py measures it on the pixels drawn). Draw order:
+selection frame, backdrops, text, so the 3D view's gizmo arrows (drawn before the HUD) pass
+under a backdrop, never over text.
 
 Labels are re-laid-out only when their text or place changes. `draw` expects the default
 framebuffer bound with depth test and culling off (the app does that).
