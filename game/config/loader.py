@@ -16,7 +16,8 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import replace
+from collections.abc import Callable
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -29,19 +30,15 @@ from game.config.schema import (
     MAX_LIGHTS,
     MAX_SWINGS,
     PARAMS,
+    SECTIONS,
     BallCollider,
     BallConfig,
     BoardCollider,
     CameraConfig,
-    FloorConfig,
-    LightConfig,
     Look,
     MaterialConfig,
     MeshConfig,
-    RenderConfig,
     SceneConfig,
-    SceneSettings,
-    SimulationConfig,
     SwingConfig,
     SwingKind,
     default_board_collider,
@@ -172,45 +169,38 @@ def load_scene(
     that include this one."""
     path = Path(path).expanduser().resolve()
     root = Table(read_scene_document(path, raw, chain), path)
-    simulation = _section(root.table("simulation"), "simulation", SimulationConfig())
-    ball_table = root.table("ball")
-    ball = _ball(ball_table) if ball_table is not None else None
-    swings = tuple(_swing(t) for t in root.tables("swing", max_count=MAX_SWINGS))
-    lights = tuple(
-        _section(t, "light", LightConfig()) for t in root.tables("light", max_count=MAX_LIGHTS)
-    )
-    camera = _camera(root.table("camera"))
-    floor_table = root.table("floor")
-    floor = _section(floor_table, "floor", FloorConfig()) if floor_table is not None else None
-    scene = _section(root.table("scene"), "scene", SceneSettings())
-    render = _section(root.table("render"), "render", RenderConfig())
+    values: dict[str, Any] = {}
+    for f in fields(SceneConfig)[1:]:  # in file order, after `source`
+        if f.name in _ARRAYS:
+            section, most = _ARRAYS[f.name]
+            items = root.tables(section, max_count=most)
+            values[f.name] = tuple(_section(t, section) for t in items)
+        else:
+            t = root.table(f.name)
+            values[f.name] = None if t is None and f.name in _OPTIONAL else _section(t, f.name)
     root.finish()
-    return SceneConfig(
-        source=path,
-        simulation=simulation,
-        ball=ball,
-        swings=swings,
-        lights=lights,
-        camera=camera,
-        floor=floor,
-        scene=scene,
-        render=render,
-    )
+    return SceneConfig(source=path, **values)
+
+
+#: The scene's arrays of tables: the table's name and how many it may hold.
+_ARRAYS = {"swings": ("swing", MAX_SWINGS), "lights": ("light", MAX_LIGHTS)}
+#: The tables whose object is absent without them (no [ball]: no ball).
+_OPTIONAL = ("ball", "floor")
 
 
 # -- one key, by its declaration -----------------------------------------------------------
 def read_param(t: Table, p: Param, default: Any) -> Any:
     """The value of key `p.key` in `t` (or `default`), checked as `p` declares."""
     name = p.key
-    if p.kind is Kind.NUMBER:
-        return t.number(name, default, minimum=p.lo, maximum=p.hi, positive=p.positive, unit=p.unit)
-    if p.kind is Kind.INTEGER:
+    if p.kind in (Kind.NUMBER, Kind.INTEGER):
         return t.number(
             name,
             default,
-            minimum=None if p.lo is None else int(p.lo),
-            maximum=None if p.hi is None else int(p.hi),
-            whole=True,
+            minimum=p.lo,
+            maximum=p.hi,
+            positive=p.positive,
+            unit=p.unit,
+            whole=p.kind is Kind.INTEGER,
             choices=p.choices or None,
         )
     if p.kind is Kind.BOOL:
@@ -246,19 +236,32 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
 
 
 def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
-    """Every declared key of `section`, defaulting to the fields of `defaults`."""
-    return {p.key: read_param(t, p, getattr(defaults, p.key)) for p in section_params(section)}
+    """Every declared key of `section`, defaulting to the fields of `defaults`; a key of
+    the other kind of swing (`Param.only`) is refused."""
+    values: dict[str, Any] = {}
+    for p in section_params(section):
+        if p.only is not None and p.only != values["kind"]:  # `kind` is read first
+            if t.has(p.key):
+                raise t.error(p.key, t.data[p.key], _wrong_kind(values["kind"]))
+            continue
+        values[p.key] = read_param(t, p, getattr(defaults, p.key))
+    return values
 
 
-def _section(t: Table | None, section: str, defaults: Any) -> Any:
-    """A table of declared keys and, where its config has one, a `material` table (simulation,
-    light, floor, scene, render)."""
+def _section(t: Table | None, section: str) -> Any:
+    """One table of the scene: its declared keys, its mesh and material where its config
+    has them, then the rules across its keys (`_RULES`)."""
+    defaults = SECTIONS[section]()
     if t is None:
         return defaults
     values = read_fields(t, section, defaults)
+    if hasattr(defaults, "mesh"):
+        values["mesh"] = _mesh(t, on_swing=section == "swing")
     if isinstance(getattr(defaults, "material", None), MaterialConfig):
         values["material"] = _material(t.table("material"), defaults.material)
     cfg = type(defaults)(**values)
+    if section in _RULES:
+        cfg = _RULES[section](t, cfg)
     t.finish()
     return cfg
 
@@ -283,31 +286,25 @@ _MESH_FORMS = (
 )
 
 
-def _mesh(t: Table, name: str = "mesh", on_swing: bool = False) -> MeshConfig | None:
+def _mesh(t: Table, on_swing: bool) -> MeshConfig | None:
     """`mesh = "file"` or `mesh = { file = ..., fit = ..., up = ..., rotate = [...] }`; the
     file is parsed here unless it is shipped (see the module docstring)."""
-    value = t.value(name, None)
+    value = t.value("mesh", None)
     if value is None:
         return None
     if isinstance(value, dict):
-        sub = t.table(name)
+        sub = t.table("mesh")
         assert sub is not None
         file = read_param(sub, _MESH_FILE, REQUIRED)
-        key = sub.key(_MESH_FILE.key)
         defaults = MeshConfig(file=file, fit=default_fit(file, on_swing))
-        values = {
-            p.key: read_param(sub, p, getattr(defaults, p.key))
-            for p in section_params("mesh")
-            if p is not _MESH_FILE and p.key != _MESH_FILE.key
-        }
+        cfg = MeshConfig(**read_fields(sub, "mesh", defaults))
         sub.finish()
-        cfg = MeshConfig(file=file, **values)
+        key = sub.key(_MESH_FILE.key)
     elif isinstance(value, str):
-        file = read_param(t, replace(_MESH_FILE, key=name), None)
-        key = t.key(name)
-        cfg = MeshConfig(file=file, fit=default_fit(file, on_swing))
+        file = read_param(t, replace(_MESH_FILE, key="mesh"), None)
+        cfg, key = MeshConfig(file=file, fit=default_fit(file, on_swing)), t.key("mesh")
     else:
-        raise t.error(name, value, _MESH_FORMS)
+        raise t.error("mesh", value, _MESH_FORMS)
     if finders.asset_name(cfg.file) is None:  # the shipped meshes are trusted
         from game.assets.mesh import check_mesh  # only for a scene that names a mesh file
 
@@ -318,18 +315,11 @@ def _mesh(t: Table, name: str = "mesh", on_swing: bool = False) -> MeshConfig | 
     return cfg
 
 
-# -- tables with rules across keys -----------------------------------------------------------
-def _ball(t: Table) -> BallConfig:
-    d = BallConfig()
-    cfg = BallConfig(
-        **read_fields(t, "ball", d),
-        mesh=_mesh(t),
-        material=_material(t.table("material"), d.material),
-    )
+# -- rules across the keys of a table ----------------------------------------------------------
+def _ball(t: Table, cfg: BallConfig) -> BallConfig:
     if cfg.collider is not BallCollider.SPHERE:
         size = 2 * cfg.radius
         _check_silhouette(t, cfg.collider, cfg.mesh, BALL_MESH, (size, size, size))
-    t.finish()
     return cfg
 
 
@@ -369,20 +359,9 @@ def _check_silhouette(
     )
 
 
-def _swing(t: Table) -> SwingConfig:
-    d = SwingConfig()
-    values: dict[str, Any] = {}
-    for p in section_params("swing"):
-        kind = values.get("kind", d.kind)
-        if p.only is not None and p.only != kind:
-            if t.has(p.key):
-                raise t.error(p.key, t.data[p.key], _wrong_kind(kind))
-            continue
-        values[p.key] = read_param(t, p, getattr(d, p.key))
-    mesh = _mesh(t, on_swing=True)
+def _swing(t: Table, cfg: SwingConfig) -> SwingConfig:
     if not t.has("collider"):
-        values["collider"] = default_board_collider(mesh)
-    cfg = SwingConfig(**values, mesh=mesh, material=_material(t.table("material"), d.material))
+        cfg = replace(cfg, collider=default_board_collider(cfg.mesh))
     if cfg.collider is not BoardCollider.BOX:
         _check_silhouette(t, cfg.collider, cfg.mesh, BOARD_MESH, cfg.board)
     half_thickness = cfg.board[1] / 2
@@ -392,7 +371,6 @@ def _swing(t: Table) -> SwingConfig:
             cfg.corner_radius,
             f"at most half the board thickness ({half_thickness:g} m)",
         )
-    t.finish()
     return cfg
 
 
@@ -402,11 +380,11 @@ def _wrong_kind(kind: SwingKind) -> str:
     return 'no "center" on a pendulum: it hangs from mount by rod_length'
 
 
-def _camera(t: Table | None) -> CameraConfig:
-    if t is None:
-        return CameraConfig()
-    cfg = CameraConfig(**read_fields(t, "camera", CameraConfig()))
+def _camera(t: Table, cfg: CameraConfig) -> CameraConfig:
     if math.dist(cfg.position, cfg.target) < 1e-6:
         raise t.error("target", list(cfg.target), "a point different from camera.position")
-    t.finish()
     return cfg
+
+
+#: The tables whose keys have rules across them, checked once the table is read.
+_RULES: dict[str, Callable[[Table, Any], Any]] = {"ball": _ball, "swing": _swing, "camera": _camera}

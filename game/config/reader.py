@@ -166,30 +166,26 @@ class Table:
         return path
 
     # -- nesting ------------------------------------------------------------------------
-    def table(self, name: str, *, required: bool = False) -> Table | None:
-        value = self.value(name, _MISSING if required else None)
+    def table(self, name: str) -> Table | None:
+        """The sub-table `name`, or None where the key is absent."""
+        value = self.value(name, None)
         if value is None:
             return None
         if not isinstance(value, dict):
             raise self.error(name, value, "a table")
         return Table(value, self.file, self.key(name))
 
-    def tables(
-        self, name: str, *, label: str | None = None, max_count: int | None = None
-    ) -> Iterator[Table]:
-        """An array of tables (`[[name]]`); errors name items as `label[i]`."""
+    def tables(self, name: str, max_count: int) -> Iterator[Table]:
+        """An array of at most `max_count` tables (`[[name]]`); errors name items `name[i]`."""
         value = self.value(name, [])
-        expected = f"an array of tables ([[{name}]])"
-        if max_count is not None:
-            expected += f", at most {max_count}"
-        if not isinstance(value, list) or (max_count is not None and len(value) > max_count):
+        if not isinstance(value, list) or len(value) > max_count:
+            expected = f"an array of tables ([[{name}]]), at most {max_count}"
             raise self.error(name, _summarise(value), expected)
-        label = label or name
-        prefix = f"{self.path}." if self.path else ""
         for index, item in enumerate(value):
+            key = self.key(f"{name}[{index}]")
             if not isinstance(item, dict):
-                raise ConfigError(self.file, f"{prefix}{label}[{index}]", item, "a table")
-            yield Table(item, self.file, f"{prefix}{label}[{index}]")
+                raise ConfigError(self.file, key, item, "a table")
+            yield Table(item, self.file, key)
 
 
 def _is_number(value: object) -> bool:
