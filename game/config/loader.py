@@ -27,8 +27,7 @@ from game.assets.placement import Placement
 from game.config.params import Kind, Param
 from game.config.reader import REQUIRED, Table
 from game.config.schema import (
-    MAX_LIGHTS,
-    MAX_SWINGS,
+    ARRAYS,
     PARAMS,
     SECTIONS,
     BallCollider,
@@ -171,8 +170,8 @@ def load_scene(
     root = Table(read_scene_document(path, raw, chain), path)
     values: dict[str, Any] = {}
     for f in fields(SceneConfig)[1:]:  # in file order, after `source`
-        if f.name in _ARRAYS:
-            section, most = _ARRAYS[f.name]
+        if f.name in ARRAYS:
+            section, most = ARRAYS[f.name]
             items = root.tables(section, max_count=most)
             values[f.name] = tuple(_section(t, section) for t in items)
         else:
@@ -182,8 +181,6 @@ def load_scene(
     return SceneConfig(source=path, **values)
 
 
-#: The scene's arrays of tables: the table's name and how many it may hold.
-_ARRAYS = {"swings": ("swing", MAX_SWINGS), "lights": ("light", MAX_LIGHTS)}
 #: The tables whose object is absent without them (no [ball]: no ball).
 _OPTIONAL = ("ball", "floor")
 

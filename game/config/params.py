@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import Field, dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields, replace
 from enum import Enum
 from typing import Any, TypeVar
 
@@ -186,17 +186,11 @@ def _infer(default: object) -> Kind:
 
 def params_of(cls: type, section: str) -> tuple[Param, ...]:
     """The declared parameters of a config dataclass, in field order, with their paths."""
-    out = []
-    for f in fields(cls):
-        record = _record(f)
-        if record is not None:
-            out.append(replace(record, section=section, key=f.name))
-    return tuple(out)
-
-
-def _record(f: Field[Any]) -> Param | None:
-    record = f.metadata.get(_META)
-    return record if isinstance(record, Param) else None
+    return tuple(
+        replace(f.metadata[_META], section=section, key=f.name)
+        for f in fields(cls)
+        if _META in f.metadata
+    )
 
 
 _INDEX = re.compile(r"\[\d+\]")

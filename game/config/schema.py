@@ -602,6 +602,13 @@ SECTIONS: dict[str, type] = {
     "mesh": MeshConfig,
 }
 
+#: The fields of `SceneConfig` that a file holds as arrays of tables: each table's name and
+#: how many the file may hold.
+ARRAYS: dict[str, tuple[str, int]] = {
+    "swings": ("swing", MAX_SWINGS),
+    "lights": ("light", MAX_LIGHTS),
+}
+
 #: Values the app edits that scene files do not hold: view state, saved nowhere.
 VIEW_PARAMS: tuple[Param, ...] = (
     _view("render", "shadow_debug", "shadow-map debug view", "shadow-map view"),
@@ -609,10 +616,11 @@ VIEW_PARAMS: tuple[Param, ...] = (
     _view("clock", "paused", "simulation paused"),
 )
 
+_SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}
 #: Every parameter by its declaring path ("simulation.time_scale", "material.ka").
 PARAMS: dict[str, Param] = {
-    p.path: p for section, cls in SECTIONS.items() for p in params_of(cls, section)
-} | {p.path: p for p in VIEW_PARAMS}
+    p.path: p for ps in (*_SECTION_PARAMS.values(), VIEW_PARAMS) for p in ps
+}
 
 
 def param_at(path: str) -> Param:
@@ -623,6 +631,3 @@ def param_at(path: str) -> Param:
 def section_params(section: str) -> tuple[Param, ...]:
     """The keys of one scene-file table, in file order (view state left out)."""
     return _SECTION_PARAMS[section]
-
-
-_SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}

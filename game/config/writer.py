@@ -21,6 +21,7 @@ import math
 import os
 import stat
 import tempfile
+from dataclasses import fields, replace
 from enum import Enum
 from pathlib import Path
 from typing import Any
@@ -29,6 +30,7 @@ from game.assets import finders
 from game.config.params import Kind, Param
 from game.config.reader import Table
 from game.config.schema import (
+    ARRAYS,
     PARAMS,
     Look,
     MaterialConfig,
@@ -121,17 +123,11 @@ def value_text(p: Param, value: Any, folder: Path) -> str:
     return _num(value)
 
 
-def _fields(
-    lines: list[str],
-    section: str,
-    cfg: object,
-    folder: Path,
-    kind: str = "",
-    source: dict[str, Any] | None = None,
-) -> None:
-    """`key = value` for every declared key of `section` (unset optional files left out);
-    `source`: the table the values were read from, whose numbers are kept as written where
-    they still hold."""
+def _fields(lines: list[str], section: str, cfg: object, folder: Path, source: Any) -> None:
+    """`key = value` for every declared key of `section` (unset optional files, and keys of
+    the other kind of swing, left out); `source`: the table the values were read from, whose
+    numbers are kept as written where they still hold."""
+    kind = getattr(cfg, "kind", None)
     for p in section_params(section):
         value = getattr(cfg, p.key)
         if (p.only is not None and p.only != kind) or (p.kind is Kind.ASSET and value is None):
@@ -139,7 +135,7 @@ def _fields(
         if section == "material" and p.key == "look" and value is Look.SCENE:
             continue  # implied: the table always has its colour (see `mesh_text`)
         text = None
-        if source is not None and p.kind in _NUMERIC and p.key in source:
+        if isinstance(source, dict) and p.kind in _NUMERIC and p.key in source:
             text = _as_read(p, source[p.key], value)
         lines.append(f"{p.key} = {text or value_text(p, value, folder)}")
     mesh = getattr(cfg, "mesh", None)
@@ -161,27 +157,20 @@ def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False) -> str:
     return f"{{ file = {file}, {', '.join(extra)} }}" if extra else file
 
 
-def _table(
-    lines: list[str], section: str, cfg: Any, folder: Path, source: Any, kind: str = ""
-) -> None:
+def _table(lines: list[str], section: str, cfg: Any, folder: Path, source: Any) -> None:
     """`[section]` (`[[section]]` for a swing or a light) and its keys, then its material's
     table where it has one; `source`: the table it was read from."""
     many = section in ("swing", "light")
     lines += ["", f"[[{section}]]" if many else f"[{section}]"]
-    _fields(lines, section, cfg, folder, kind, source if isinstance(source, dict) else None)
+    _fields(lines, section, cfg, folder, source)
     material = getattr(cfg, "material", None)
     if isinstance(material, MaterialConfig):
-        below = _sub(source, "material")
         lines += ["", f"[{section}.material]"]
-        _fields(lines, "material", material, folder, "", below if isinstance(below, dict) else None)
+        _fields(lines, "material", material, folder, _sub(source, "material"))
 
 
 def _sub(table: Any, key: str) -> Any:
     return table.get(key) if isinstance(table, dict) else None
-
-
-def _item(tables: Any, index: int) -> Any:
-    return tables[index] if isinstance(tables, list) and index < len(tables) else None
 
 
 def _source(cfg: SceneConfig) -> dict[str, Any]:
@@ -201,8 +190,6 @@ def _held(swing: SwingConfig) -> SwingConfig:
     """The swing with its corner radius at most half its board's thickness as written (the
     loader's rule across the two keys, which rounding each on its own could break). A swing
     that breaks the rule before rounding is written as it is, for the loader to refuse."""
-    from dataclasses import replace
-
     half = PARAMS["swing.board"].written(swing.board[1]) / 2
     held = swing.corner_radius <= swing.board[1] / 2
     if held and PARAMS["swing.corner_radius"].written(swing.corner_radius) > half:
@@ -215,16 +202,17 @@ def scene_to_toml(cfg: SceneConfig, folder: Path) -> str:
     folder = Path(folder).resolve()
     src = _source(cfg)
     lines = ["# SwingBall scene, saved by the app. Units: metres, kilograms, seconds, degrees."]
-    _table(lines, "simulation", cfg.simulation, folder, _sub(src, "simulation"))
-    if cfg.ball is not None:
-        _table(lines, "ball", cfg.ball, folder, _sub(src, "ball"))
-    for i, swing in enumerate(cfg.swings):
-        _table(lines, "swing", _held(swing), folder, _item(_sub(src, "swing"), i), swing.kind)
-    for i, light in enumerate(cfg.lights):
-        _table(lines, "light", light, folder, _item(_sub(src, "light"), i))
-    for section in ("camera", "floor", "scene", "render"):
-        if getattr(cfg, section) is not None:
-            _table(lines, section, getattr(cfg, section), folder, _sub(src, section))
+    for f in fields(SceneConfig)[1:]:  # the loader's order, after `source`
+        value = getattr(cfg, f.name)
+        if f.name in ARRAYS:
+            section = ARRAYS[f.name][0]
+            below = _sub(src, section)
+            for i, item in enumerate(value):
+                item = _held(item) if isinstance(item, SwingConfig) else item
+                ok = isinstance(below, list) and i < len(below)
+                _table(lines, section, item, folder, below[i] if ok else None)
+        elif value is not None:
+            _table(lines, f.name, value, folder, _sub(src, f.name))
     return "\n".join(lines) + "\n"
 
 
