@@ -1,9 +1,10 @@
 """Draw Dear ImGui's draw data with moderngl (imgui-bundle's own backends need PyOpenGL).
 
 One program (shaders/imgui.vert, imgui.frag), one vertex array over two streamed buffers,
-and one moderngl texture per ImGui texture (the font atlas), created and updated as ImGui
-asks (the 1.92 `RendererHasTextures` protocol). Each draw command is one `render` call with
-its scissor rectangle.
+and one moderngl texture per ImGui texture (the font atlas; linear filtering and texture
+unit 0, moderngl's and GL's defaults), created and updated as ImGui asks (the 1.92
+`RendererHasTextures` protocol). Each draw command is one `render` call with its scissor
+rectangle.
 """
 
 from __future__ import annotations
@@ -33,7 +34,6 @@ class ImGuiRenderer:
         self.program = ctx.program(
             vertex_shader=source("imgui.vert"), fragment_shader=source("imgui.frag")
         )
-        _uniform(self.program, "atlas").value = 0
         self._vbo = ctx.buffer(reserve=1 << 16, dynamic=True)
         self._ibo = ctx.buffer(reserve=1 << 15, dynamic=True)
         self.vao = ctx.vertex_array(
@@ -58,7 +58,6 @@ class ImGuiRenderer:
                 texture = self.ctx.texture(
                     (tex.width, tex.height), 4, bytes(tex.get_pixels_array())
                 )
-                texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
                 texture.repeat_x = texture.repeat_y = False
                 self.textures[texture.glo] = texture
                 tex.set_tex_id(texture.glo)
@@ -98,16 +97,9 @@ class ImGuiRenderer:
         )
         ctx.blend_func = separate
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
-        left, right, top, bottom = ox, ox + dw, oy, oy + dh
-        projection = np.array(
-            [
-                [2 / (right - left), 0, 0, 0],
-                [0, 2 / (top - bottom), 0, 0],
-                [0, 0, -1, 0],
-                [(right + left) / (left - right), (top + bottom) / (bottom - top), 0, 1],
-            ],
-            dtype="f4",
-        )
+        # Display units (y down) to clip space, column-major: an orthographic projection.
+        projection = np.diag([2 / dw, -2 / dh, -1.0, 1.0]).astype("f4")
+        projection[3, :2] = (-1 - 2 * ox / dw, 1 + 2 * oy / dh)
         _uniform(self.program, "projection").write(projection.tobytes())
         for commands in draw_data.cmd_lists:
             vtx_bytes = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
@@ -142,7 +134,5 @@ class ImGuiRenderer:
             tex.status = imgui.ImTextureStatus.destroyed
         io = imgui.get_io()
         io.backend_flags &= ~imgui.BackendFlags_.renderer_has_textures
-        self.vao.release()
-        self._vbo.release()
-        self._ibo.release()
-        self.program.release()
+        for resource in (self.vao, self._vbo, self._ibo, self.program):
+            resource.release()

@@ -77,6 +77,13 @@ def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True)
     return line[:lo] + "…"
 
 
+def _move(back: pyglet.shapes.Rectangle, rect: Rect) -> None:
+    """Put a backdrop at `rect`, touching it only when it moved."""
+    if (back.x, back.y, back.width, back.height) != rect:
+        back.position = rect[:2]
+        back.width, back.height = rect[2:]
+
+
 class _Block:
     """One text label on its backdrop rectangle."""
 
@@ -120,13 +127,11 @@ class _Block:
         self.rect = rect
         if rect is None:
             return
-        x, y, w, h = rect
+        x, y, _, h = rect
         pos = (x + layout.PAD, y + h - layout.PAD)
         if (self.label.x, self.label.y) != pos:
             self.label.position = (*pos, 0)
-        if (self.back.x, self.back.y, self.back.width, self.back.height) != rect:
-            self.back.position = (x, y)
-            self.back.width, self.back.height = w, h
+        _move(self.back, rect)
 
     def draw_back(self) -> None:
         if self.rect is not None:
@@ -355,10 +360,7 @@ class Hud:
         rect = layout.backdrop(x, text_top, w, h)
         lay.rects["help"] = rect
         choice.place(x, text_top)
-        back = (self.help_back.x, self.help_back.y, self.help_back.width, self.help_back.height)
-        if back != rect:
-            self.help_back.position = rect[:2]
-            self.help_back.width, self.help_back.height = rect[2:]
+        _move(self.help_back, rect)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None = None) -> _Help:
         if self._help is None or self._help.key != (font, columns, fit, width):

@@ -84,14 +84,11 @@ class MaterialSection:
         for p in MATERIAL_SLIDERS:
             ui.param(p, material_paths(world, p.key), p.key, p.key)
         texture = materials[0].texture
-        textures = ui.editor.env.textures
-        options: list[Path | None] = [None, *textures]
-        names = ["none", *(p.name for p in textures)]
-        current = options.index(texture) if texture in options else -1
-        if current < 0 and texture is not None:
+        options: list[Path | None] = [None, *ui.editor.env.textures]
+        if texture not in options:
             options.append(texture)
-            names.append(texture.name)
-            current = len(options) - 1
+        names = ["none" if p is None else p.name for p in options]
+        current = options.index(texture)
         chosen = None
         opened = imgui.begin_combo("texture", names[current])
         ui.rect("texture")

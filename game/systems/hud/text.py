@@ -22,8 +22,6 @@ _BALL_SPEED = PARAMS["simulation.ball_speed"]
 _SWITCHES = tuple(PARAMS[f"render.{k}"] for k in ("gizmos", "physics_debug", "shadow_debug"))
 _MATERIAL = tuple(p for p in section_params("material") if p.key in ("ka", "kd", "ks", "shininess"))
 _POWER = PARAMS["light.power"]
-
-
 #: The parts of a frame `FrameTimes` averages, in the order `add` takes them.
 _PARTS = ("frame", "physics", "render", "hud", "panel")
 
@@ -70,10 +68,9 @@ def short_lines(world: World, times: FrameTimes) -> list[str]:
     notes = []
     if c.paused:
         notes.append("PAUSED")
-    if world.simulation.time_scale != _TIME.default:
-        notes.append(f"{_TIME.name} {_TIME.format(world.simulation.time_scale)}")
-    if world.simulation.ball_speed != _BALL_SPEED.default:
-        notes.append(f"{_BALL_SPEED.name} {_BALL_SPEED.format(world.simulation.ball_speed)}")
+    for p in (_TIME, _BALL_SPEED):
+        if (value := getattr(world.simulation, p.key)) != p.default:
+            notes.append(f"{p.name} {p.format(value)}")
     if world.config.camera.follow and not world.camera.cfg.follow:
         notes.append("follow off")
     return [
