@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from game.config.schema import PARAMS
+from game.config.schema import PARAMS, section_params
 
 
 class Gesture(Enum):
@@ -102,6 +102,8 @@ def _value(
 
 
 _KEY = Gesture.KEY
+#: The material's terms a key pair and the wheel step: its sliders (ka, kd, ks, shininess).
+_TERMS = tuple(p for p in section_params("material") if p.step or p.factor)
 _HOW_MANY = "None for one edit, or how many (the history list)"
 _TIME = "simulation.time_scale"
 _LIGHT = "light.direction"
@@ -139,10 +141,7 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("saturation_down", "colour", "saturation {amount:+g}", steps=-0.05, repeat=True),
     Action("value_up", "colour", "value (brightness) {amount:+g}", steps=0.05, repeat=True),
     Action("value_down", "colour", "value (brightness) {amount:+g}", steps=-0.05, repeat=True),
-    *_pair("ka_up", "ka_down", "material", "material.ka"),
-    *_pair("kd_up", "kd_down", "material", "material.kd"),
-    *_pair("ks_up", "ks_down", "material", "material.ks"),
-    *_pair("shininess_up", "shininess_down", "material", "material.shininess"),
+    *(a for p in _TERMS for a in _pair(f"{p.key}_up", f"{p.key}_down", "material", p.path)),
     Action("texture_next", "material", "next shipped texture (or none)", steps=1),
     Action("texture_prev", "material", "previous shipped texture (or none)", steps=-1),
     Action("light_add", "lights", "add a light (new direction and colour)"),
@@ -211,11 +210,9 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("zoom", "camera", "zoom the camera", Gesture.WHEEL),
     Action("pick", "select", "select the object under the pointer", Gesture.CLICK),
     Action("turn_light", "lights", "turn the selected light", Gesture.DRAG),
-    Action("ka", "material", "ambient ka of the selection", Gesture.WHEEL, "material.ka"),
-    Action("kd", "material", "diffuse kd of the selection", Gesture.WHEEL, "material.kd"),
-    Action("ks", "material", "specular ks of the selection", Gesture.WHEEL, "material.ks"),
-    Action(
-        "shininess", "material", "shininess of the selection", Gesture.WHEEL, "material.shininess"
+    *(
+        Action(p.key, "material", f"{p.name} of the selection", Gesture.WHEEL, p.path)
+        for p in _TERMS
     ),
     # -- the panel and file drops ----------------------------------------------------------
     _value("select", "select", "edit this", "a Selection"),

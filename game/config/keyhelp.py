@@ -14,20 +14,17 @@ def _chords(chords: tuple[Chord, ...], quote: str = "") -> str:
     return ", ".join(f"{quote}{c.pretty()}{quote}" for c in chords) or "(unbound)"
 
 
-def help_rows(bindings: Bindings) -> list[tuple[str, str]]:
-    """(chords, what it does) for every action, in catalogue order, keys then mouse."""
-    rows = [(_chords(bindings.keys.get(a.name, ())), a.help) for a in KEY_ACTIONS]
-    rows += [(_chords(bindings.mouse.get(a.name, ())), a.help) for a in MOUSE_ACTIONS]
-    return rows
+def help_rows(bindings: Bindings, quote: str = "") -> list[tuple[str, str]]:
+    """(chords, what it does) for every action, in catalogue order, keys then mouse; each
+    chord between `quote`s."""
+    tables = ((bindings.keys, KEY_ACTIONS), (bindings.mouse, MOUSE_ACTIONS))
+    return [(_chords(t.get(a.name, ()), quote), a.help) for t, actions in tables for a in actions]
 
 
 def markdown_table(bindings: Bindings) -> str:
     """The key and mouse table as Markdown (chords in backticks, pipes escaped)."""
     lines = ["| keys | action |", "|---|---|"]
-    for table, actions in ((bindings.keys, KEY_ACTIONS), (bindings.mouse, MOUSE_ACTIONS)):
-        for a in actions:
-            keys = _chords(table.get(a.name, ()), "`")
-            lines.append(f"| {_cell(keys)} | {_cell(a.help)} |")
+    lines += [f"| {_cell(keys)} | {_cell(text)} |" for keys, text in help_rows(bindings, "`")]
     return "\n".join(lines) + "\n"
 
 

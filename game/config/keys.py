@@ -156,11 +156,9 @@ def load_bindings(path: Path | str, base: Bindings | None = None) -> Bindings:
     keys = _section(root.table("keys"), KEY_ACTION_NAMES, KEY_NAMES, _key_expected())
     mouse = _section(root.table("mouse"), MOUSE_ACTION_NAMES, GESTURES, _gesture_expected())
     root.finish()
-    if base is None:
-        return Bindings(
-            {a: keys.get(a, ()) for a in KEY_ACTION_NAMES},
-            {a: mouse.get(a, ()) for a in MOUSE_ACTION_NAMES},
-            (path,),
+    if base is None:  # every action unbound, in the catalogue's order
+        base = Bindings(
+            dict.fromkeys(KEY_ACTION_NAMES, ()), dict.fromkeys(MOUSE_ACTION_NAMES, ()), ()
         )
     return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse), (*base.sources, path))
 
