@@ -245,10 +245,11 @@ def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
     return values
 
 
-def _section(t: Table | None, section: str) -> Any:
-    """One table of the scene: its declared keys, its mesh and material where its config
-    has them, then the rules across its keys (`_RULES`)."""
-    defaults = SECTIONS[section]()
+def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
+    """One table: its declared keys (defaults: `defaults`, else the section's dataclass'),
+    its mesh and material where its config has them, then the rules across its keys
+    (`_RULES`)."""
+    defaults = SECTIONS[section]() if defaults is None else defaults
     if t is None:
         return defaults
     values = read_fields(t, section, defaults)
@@ -268,11 +269,9 @@ def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
     (what a scene sets explicitly wins over the mesh file's own look), else MESH."""
     if t is None:
         return default
-    painted = t.has("color") or t.has("texture")
-    default = replace(default, look=Look.SCENE if painted else Look.MESH)
-    cfg = MaterialConfig(**read_fields(t, "material", default))
-    t.finish()
-    return cfg
+    look = Look.SCENE if t.has("color") or t.has("texture") else Look.MESH
+    material: MaterialConfig = _section(t, "material", replace(default, look=look))
+    return material
 
 
 _MESH_FILE = PARAMS["mesh.file"]
@@ -293,9 +292,9 @@ def _mesh(t: Table, on_swing: bool) -> MeshConfig | None:
         sub = t.table("mesh")
         assert sub is not None
         file = read_param(sub, _MESH_FILE, REQUIRED)
-        defaults = MeshConfig(file=file, fit=default_fit(file, on_swing))
-        cfg = MeshConfig(**read_fields(sub, "mesh", defaults))
-        sub.finish()
+        cfg: MeshConfig = _section(
+            sub, "mesh", MeshConfig(file=file, fit=default_fit(file, on_swing))
+        )
         key = sub.key(_MESH_FILE.key)
     elif isinstance(value, str):
         file = read_param(t, replace(_MESH_FILE, key="mesh"), None)

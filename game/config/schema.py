@@ -238,18 +238,9 @@ def _point(default: T, size: int, help: str, **spec: Any) -> T:
     return _vector(default, size, help, unit=unit, **bounds | spec)
 
 
-def _view(section: str, key: str, help: str, label: str = "") -> Param:
+def _view(help: str, label: str = "") -> bool:
     """A checkbox for view state: edited in the app, saved nowhere."""
-    return Param(
-        Kind.BOOL,
-        False,
-        label=label,
-        help=help,
-        widget=Widget.CHECKBOX,
-        saved=False,
-        section=section,
-        key=key,
-    )
+    return _checkbox(False, help, label=label, saved=False)
 
 
 @dataclass(frozen=True)
@@ -609,12 +600,20 @@ ARRAYS: dict[str, tuple[str, int]] = {
     "lights": ("light", MAX_LIGHTS),
 }
 
+
+@dataclass(frozen=True)
+class _RenderView:
+    shadow_debug: bool = _view("shadow-map debug view", "shadow-map view")
+    physics_debug: bool = _view("2D physics debug overlay", "physics overlay")
+
+
+@dataclass(frozen=True)
+class _ClockView:
+    paused: bool = _view("simulation paused")
+
+
 #: Values the app edits that scene files do not hold: view state, saved nowhere.
-VIEW_PARAMS: tuple[Param, ...] = (
-    _view("render", "shadow_debug", "shadow-map debug view", "shadow-map view"),
-    _view("render", "physics_debug", "2D physics debug overlay", "physics overlay"),
-    _view("clock", "paused", "simulation paused"),
-)
+VIEW_PARAMS = params_of(_RenderView, "render") + params_of(_ClockView, "clock")
 
 _SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}
 #: Every parameter by its declaring path ("simulation.time_scale", "material.ka").
