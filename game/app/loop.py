@@ -332,9 +332,9 @@ class App:
             if world.ui.prompt is Prompt.OPEN:
                 world.ui.show_panel = True  # the panel's path field takes the typing
             if self._shown_panel() is not None:
-                self.panel.scene_path = self.document.path
-                self.panel.question = self.document.prompt_lines()
-                self.panel.profile = profile
+                self.panel.file.scene_path = self.document.path
+                self.panel.file.question = self.document.prompt_lines()
+                self.panel.plots.profile = profile
                 with profile.cpu("panel build"):
                     self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
                 shows_profile = self.panel.plots.profile_shown

@@ -51,6 +51,16 @@ def screen_rect(
     return min(xs) - PAD, min(ys) - PAD, max(xs) + PAD, max(ys) + PAD
 
 
+def move(
+    shape: pyglet.shapes.Box | pyglet.shapes.Rectangle, rect: tuple[float, float, float, float]
+) -> None:
+    """Put a frame or backdrop at `rect` (x, y, width, height), touching it only when it
+    moved."""
+    if (shape.x, shape.y, shape.width, shape.height) != rect:
+        shape.position = rect[:2]
+        shape.width, shape.height = rect[2:]
+
+
 class SelectionMarker:
     """Reusable outline boxes, one per selected entity."""
 
@@ -67,9 +77,7 @@ class SelectionMarker:
         while len(self.boxes) < len(self.rects):
             self.boxes.append(pyglet.shapes.Box(0, 0, 1, 1, thickness=1.5, color=COLOR))
         for box, (x0, y0, x1, y1) in zip(self.boxes, self.rects, strict=False):
-            if (box.x, box.y, box.width, box.height) != (x0, y0, x1 - x0, y1 - y0):
-                box.position = (x0, y0)
-                box.width, box.height = x1 - x0, y1 - y0
+            move(box, (x0, y0, x1 - x0, y1 - y0))
 
     def draw(self) -> None:
         for box in self.boxes[: len(self.rects)]:

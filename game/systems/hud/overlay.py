@@ -24,7 +24,7 @@ from game.config.keyhelp import help_rows
 from game.config.keys import Bindings
 from game.systems.hud import layout
 from game.systems.hud.layout import HudLayout, Rect
-from game.systems.hud.marker import SelectionMarker
+from game.systems.hud.marker import SelectionMarker, move
 from game.systems.hud.text import (
     FrameTimes,
     light_lines,
@@ -77,13 +77,6 @@ def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True)
     return line[:lo] + "…"
 
 
-def _move(back: pyglet.shapes.Rectangle, rect: Rect) -> None:
-    """Put a backdrop at `rect`, touching it only when it moved."""
-    if (back.x, back.y, back.width, back.height) != rect:
-        back.position = rect[:2]
-        back.width, back.height = rect[2:]
-
-
 class _Block:
     """One text label on its backdrop rectangle."""
 
@@ -131,7 +124,7 @@ class _Block:
         pos = (x + layout.PAD, y + h - layout.PAD)
         if (self.label.x, self.label.y) != pos:
             self.label.position = (*pos, 0)
-        _move(self.back, rect)
+        move(self.back, rect)
 
     def draw_back(self) -> None:
         if self.rect is not None:
@@ -360,7 +353,7 @@ class Hud:
         rect = layout.backdrop(x, text_top, w, h)
         lay.rects["help"] = rect
         choice.place(x, text_top)
-        _move(self.help_back, rect)
+        move(self.help_back, rect)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None = None) -> _Help:
         if self._help is None or self._help.key != (font, columns, fit, width):

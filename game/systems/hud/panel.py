@@ -9,8 +9,6 @@ one window and `Panel.draw` renders them with `ImGuiRenderer`. Every change goes
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import moderngl
 from imgui_bundle import imgui
 
@@ -22,7 +20,6 @@ from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_plots import PlotsSection
 from game.systems.hud.widgets import Section, Widgets
-from game.systems.render.profile import FrameProfile
 from game.world.edits import Editor
 from game.world.world import World
 
@@ -67,11 +64,8 @@ class Panel:
         self._height = 1
         self._drawn = False
         self._down: set[int] = set()
-        #: The scene's file and the open question's lines, set by the app each frame.
-        self.scene_path: Path | None = None
-        self.question: list[str] = []
-        #: The app's frame profile, drawn in the Plots section (None: not shown).
-        self.profile: FrameProfile | None = None
+        #: The app gives the File section the scene's file and the open question's lines,
+        #: and the Plots section its frame profile, each frame.
         self.file = FileSection()
         self.plots = PlotsSection()
         #: The Edit window's sections, top to bottom.
@@ -170,8 +164,6 @@ class Panel:
         io.delta_time = max(dt, 1e-4)
         imgui.new_frame()
         self.ui.begin(world)
-        self.file.scene_path, self.file.question = self.scene_path, self.question
-        self.plots.profile = self.profile
         if world.ui.show_panel:  # else only the unsaved-edits question is drawn
             self._edit_window(w, h)
         self.file.modal(self.ui)
