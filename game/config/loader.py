@@ -40,6 +40,7 @@ from game.config.schema import (
     SceneConfig,
     SwingConfig,
     SwingKind,
+    Vec3,
     default_board_collider,
     default_fit,
     section_params,
@@ -315,23 +316,19 @@ def _mesh(t: Table, on_swing: bool) -> MeshConfig | None:
 def _ball(t: Table, cfg: BallConfig) -> BallConfig:
     if cfg.collider is not BallCollider.SPHERE:
         size = 2 * cfg.radius
-        _check_silhouette(t, cfg.collider, cfg.mesh, BALL_MESH, (size, size, size))
+        _check_silhouette(t, cfg, BALL_MESH, (size, size, size))
     return cfg
 
 
-def _check_silhouette(
-    t: Table,
-    collider: BallCollider | BoardCollider,
-    mesh: MeshConfig | None,
-    default: Path,
-    size: tuple[float, float, float],
-) -> None:
-    """A collider from a mesh needs a silhouette: the mesh, placed as it is drawn, must
-    cover some area seen along z (a flat sheet in x-z does not), or on a board be a sheet
-    the ball can ride on its slab (at most 45 degrees from level, `sheet_slab`)."""
+def _check_silhouette(t: Table, cfg: BallConfig | SwingConfig, default: Path, size: Vec3) -> None:
+    """A collider from a mesh needs a silhouette: the mesh (`default` without one), placed as
+    it is drawn, must cover some area seen along z (a flat sheet in x-z does not), or on a
+    board be a sheet the ball can ride on its slab (at most 45 degrees from level,
+    `sheet_slab`)."""
     from game.assets.mesh import load_mesh
     from game.assets.silhouette import has_area, sheet_slab
 
+    collider, mesh = cfg.collider, cfg.mesh
     placement = Placement() if mesh is None else Placement(mesh.fit, mesh.up, mesh.rotate)
     data = load_mesh(default if mesh is None else mesh.file, size, placement=placement)
     if has_area(data.positions, data.indices):
@@ -359,7 +356,7 @@ def _swing(t: Table, cfg: SwingConfig) -> SwingConfig:
     if not t.has("collider"):
         cfg = replace(cfg, collider=default_board_collider(cfg.mesh))
     if cfg.collider is not BoardCollider.BOX:
-        _check_silhouette(t, cfg.collider, cfg.mesh, BOARD_MESH, cfg.board)
+        _check_silhouette(t, cfg, BOARD_MESH, cfg.board)
     half_thickness = cfg.board[1] / 2
     if cfg.corner_radius > half_thickness:
         raise t.error(

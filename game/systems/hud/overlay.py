@@ -251,10 +251,10 @@ class Hud:
             lay.place_bottom_left("messages", self.messages.size) if self.messages.text else None
         )
         helping = world.ui.show_help
-        self._update_status(world, times, now, mode, lay, helping)
-        self._update_gizmo_labels(world, view, lay, not helping and mode is not HudMode.OFF)
+        self._update_status(world, times, now)
+        self._update_gizmo_labels(world, not helping and mode is not HudMode.OFF)
         if helping:
-            self._update_help(lay)
+            self._update_help()
         if mode is not HudMode.OFF and not helping:
             self.marker.update(world, view)
         self.texts = {  # what the HUD says; a small window shows less of it (`layout`)
@@ -263,15 +263,8 @@ class Hud:
             "hint": self.hint.text,
         }
 
-    def _update_status(
-        self,
-        world: World,
-        times: FrameTimes,
-        now: float,
-        mode: HudMode,
-        lay: HudLayout,
-        helping: bool,
-    ) -> None:
+    def _update_status(self, world: World, times: FrameTimes, now: float) -> None:
+        mode, helping, lay = world.ui.hud, world.ui.show_help, self.layout
         if now - self._status_at >= TIMING_PERIOD or mode != self._status_mode:
             # fps, times and speeds change every frame: re-laid-out 4 times a second
             self._status_at, self._status_mode = now, mode
@@ -303,13 +296,14 @@ class Hud:
             lay.place_top("lights", self.lights.size, below=["status"]) if lights else None
         )
 
-    def _update_gizmo_labels(self, world: World, view: Rect, lay: HudLayout, shown: bool) -> None:
+    def _update_gizmo_labels(self, world: World, shown: bool) -> None:
         """The light's number under each gizmo arrow (the selected one's in the message
         colour), where it covers no other block."""
         count = len(world.lights) if shown and world.render.gizmos else 0
         while len(self.gizmo_labels) < count:
             self.gizmo_labels.append(_Block(TEXT, HINT_FONT_SIZE))
-        vx, vy, vw, vh = view
+        lay = self.layout
+        vx, vy, vw, vh = lay.view
         for i, block in enumerate(self.gizmo_labels):
             if i >= count:
                 block.show_at(None)
@@ -325,7 +319,8 @@ class Hud:
             rect = layout.backdrop(cx - w / 2, top - layout.PAD, w, h)
             block.show_at(rect if lay.place_if_free(f"gizmo {i}", rect) else None)
 
-    def _update_help(self, lay: HudLayout) -> None:
+    def _update_help(self) -> None:
+        lay = self.layout
         bottom, top = lay.free_band()
         vx, _, vw, _ = lay.view
         room_w = vw - 2 * layout.MARGIN - 2 * layout.PAD
