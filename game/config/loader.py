@@ -22,7 +22,6 @@ from pathlib import Path
 from typing import Any
 
 from game.assets import BALL_MESH, BOARD_MESH, finders
-from game.assets.formats import SUFFIXES
 from game.assets.placement import Placement
 from game.config.params import Kind, Param
 from game.config.reader import REQUIRED, Table
@@ -46,14 +45,6 @@ from game.config.schema import (
     section_params,
 )
 from game.errors import AssetError, AssetKeyError, ConfigError
-
-MESH_SUFFIXES = SUFFIXES
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
-#: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
-_ASSETS = {
-    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
-    "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
-}
 
 
 def read_bytes(path: Path) -> bytes:
@@ -189,47 +180,26 @@ _OPTIONAL = ("ball", "floor")
 # -- one key, by its declaration -----------------------------------------------------------
 def read_param(t: Table, p: Param, default: Any) -> Any:
     """The value of key `p.key` in `t` (or `default`), checked as `p` declares."""
-    name = p.key
     if p.kind in (Kind.NUMBER, Kind.INTEGER):
-        return t.number(
-            name,
-            default,
-            minimum=p.lo,
-            maximum=p.hi,
-            positive=p.positive,
-            unit=p.unit,
-            whole=p.kind is Kind.INTEGER,
-            choices=p.choices or None,
-        )
+        return t.number(p, default)
     if p.kind is Kind.BOOL:
-        return t.boolean(name, default)
+        return t.boolean(p.key, default)
     if p.kind is Kind.CHOICE:
         assert p.enum is not None
         values = tuple(str(m.value) for m in p.enum)
-        if p.booleans and isinstance(t.data.get(name), bool):  # the key's old boolean form
-            return p.enum(p.booleans[int(t.boolean(name))])
-        return p.enum(t.choice(name, values, str(default.value)))
+        if p.booleans and isinstance(t.data.get(p.key), bool):  # the key's old boolean form
+            return p.enum(p.booleans[int(t.boolean(p.key))])
+        return p.enum(t.choice(p.key, values, str(default.value)))
     if p.kind in (Kind.VECTOR, Kind.COLOR):
-        return t.vector(
-            name,
-            3 if p.kind is Kind.COLOR else p.size,
-            default,
-            positive=p.positive,
-            unit=p.unit,
-            minimum=p.lo,
-            maximum=p.hi,
-        )
+        return t.vector(p, default)
     if p.kind is Kind.DIRECTION:
-        direction = t.vector(name, 3, default, nonzero=True, unit="x, y, z")
+        direction = t.vector(p, default)
         norm = math.sqrt(sum(c * c for c in direction))
         if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
             norm = 1.0
         return tuple(c / norm for c in direction)
     if p.kind is Kind.ASSET:
-        suffixes, names, find = _ASSETS[p.asset]
-        return t.asset(
-            name, default, suffixes=suffixes, kind=p.asset, names=sorted(names), find=find
-        )
+        return t.asset(p, default)
     raise AssertionError(p.kind)
 
 

@@ -7,12 +7,22 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from game.assets import finders
+from game.assets.formats import SUFFIXES
+from game.config.params import Kind, Param
 from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
+MESH_SUFFIXES = SUFFIXES
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
+#: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
+ASSETS = {
+    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
+    "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
+}
 _MISSING = object()
 #: A default that makes a key required ("nothing (the key is missing)" when absent).
 REQUIRED: Any = _MISSING
@@ -58,31 +68,21 @@ class Table:
                 known = ", ".join(sorted(self._used)) or "none"
                 raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, f"one of: {known}{hint}")
 
-    # -- scalars ------------------------------------------------------------------------
-    def number(
-        self,
-        name: str,
-        default: Any = _MISSING,
-        *,
-        minimum: float | None = None,
-        maximum: float | None = None,
-        positive: bool = False,
-        unit: str = "",
-        whole: bool = False,
-        choices: tuple[int, ...] | None = None,
-    ) -> Any:
-        """A finite real number (`whole`: an integer, kept an int), optionally bounded or
-        one of `choices`."""
-        value = self.value(name, default)
-        if choices is not None:
-            what = "one of " + ", ".join(str(c) for c in choices)
+    # -- values, as their declaration says ---------------------------------------------
+    def number(self, p: Param, default: Any) -> Any:
+        """A finite real number (an integer, kept an int, for `Kind.INTEGER`) in `p`'s range,
+        or one of its `choices`."""
+        whole = p.kind is Kind.INTEGER
+        value = self.value(p.key, default)
+        if p.choices:
+            what = "one of " + ", ".join(str(c) for c in p.choices)
         else:
-            what = _describe(minimum, maximum, positive, unit, whole)
+            what = _describe(p.lo, p.hi, p.positive, p.unit, whole)
         if not _is_number(value) or (whole and not isinstance(value, int)):
-            raise self.error(name, value, what)
+            raise self.error(p.key, value, what)
         number = value if whole else float(value)
-        if not _within(number, minimum, maximum, positive) or number not in (choices or (number,)):
-            raise self.error(name, number, what)
+        if not _within(number, p.lo, p.hi, p.positive) or number not in (p.choices or (number,)):
+            raise self.error(p.key, number, what)
         return number
 
     def boolean(self, name: str, default: Any = _MISSING) -> bool:
@@ -102,67 +102,46 @@ class Table:
             raise self.error(name, value, expected)
         return value
 
-    # -- vectors ------------------------------------------------------------------------
-    def vector(
-        self,
-        name: str,
-        size: int,
-        default: Any = _MISSING,
-        *,
-        nonzero: bool = False,
-        positive: bool = False,
-        unit: str = "",
-        minimum: float | None = None,
-        maximum: float | None = None,
-    ) -> tuple[float, ...]:
-        """A list of `size` finite numbers; `nonzero` rejects the zero vector."""
-        value = self.value(name, default)
-        adjective = " positive" if positive else ""
+    def vector(self, p: Param, default: Any) -> tuple[float, ...]:
+        """A list of `p.size` finite numbers in `p`'s range (3 for a colour); a direction's
+        x, y, z must not all be zero."""
+        nonzero = p.kind is Kind.DIRECTION
+        size = p.size if p.kind is Kind.VECTOR else 3
+        value = self.value(p.key, default)
+        adjective = " positive" if p.positive else ""
         expected = f"a list of {size} finite{adjective} numbers"
-        expected += _bounds(minimum, maximum, "at least", "at most") + _unit(unit)
-        if nonzero:
-            expected += ", not all zero"
+        expected += _bounds(p.lo, p.hi, "at least", "at most")
+        expected += _unit("x, y, z") + ", not all zero" if nonzero else _unit(p.unit)
         if not isinstance(value, list | tuple) or len(value) != size:
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         out = []
         for item in value:
-            if not _is_number(item) or not _within(float(item), minimum, maximum, positive):
-                raise self.error(name, value, expected)
+            if not _is_number(item) or not _within(float(item), p.lo, p.hi, p.positive):
+                raise self.error(p.key, value, expected)
             out.append(float(item))
         if nonzero and math.hypot(*out) < 1e-9:
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         return tuple(out)
 
-    # -- files ------------------------------------------------------------------------
-    def asset(
-        self,
-        name: str,
-        default: Any = _MISSING,
-        *,
-        suffixes: tuple[str, ...],
-        kind: str,
-        names: Sequence[str],
-        find: Callable[[str, Path], Path],
-    ) -> Path | None:
-        """A shipped asset's name (one of `names`) or a path relative to the file's folder.
-
-        `find(text, folder)` resolves either and raises `AssetError` when it cannot.
-        """
-        value = self.value(name, default)
+    def asset(self, p: Param, default: Any) -> Path | None:
+        """A shipped asset's name or a path relative to the file's folder (`p.asset`: a mesh
+        or a texture); `find` resolves either and raises `AssetError` when it cannot."""
+        suffixes, shipped, find = ASSETS[p.asset]
+        value = self.value(p.key, default)
         if value is None:
             return None
         expected = (
-            f"a shipped {kind} ({', '.join(names)}) or a path to an existing "
+            f"a shipped {p.asset} ({', '.join(sorted(shipped))}) or a path to an existing "
             f"{'/'.join(suffixes)} file (relative to {self.file.parent})"
         )
         if not isinstance(value, str) or not value.strip():
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         try:
             path = find(value, self.file.parent)
         except AssetError as exc:
-            raise self.error(name, value, f"{expected}; {exc}") from None
+            raise self.error(p.key, value, f"{expected}; {exc}") from None
         if path.suffix.lower() not in suffixes:
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         return path
 
     # -- nesting ------------------------------------------------------------------------

@@ -13,7 +13,7 @@ from game import ROOT, assets
 from game.assets import meshfiles
 from game.assets.placement import Fit, Up
 from game.config import load_scene
-from game.config.loader import MESH_SUFFIXES
+from game.config.reader import MESH_SUFFIXES
 from game.config.schema import Look, MeshConfig, default_fit
 from game.config.writer import save_scene, scene_to_toml
 from game.errors import AssetKeyError, ConfigError
