@@ -80,6 +80,16 @@ GESTURES: tuple[str, ...] = (
 )
 _PRETTY = _NAMED | {f"NUM_{i}": f"Num{i}" for i in range(10)}
 _PRETTY |= {g: g.lower().replace("_", " ") for g in GESTURES}
+#: What a binding file's chords must look like, for its errors.
+_KEY_EXPECTED = (
+    'a chord or list of chords like "P" or "CTRL+S" (modifiers SHIFT, CTRL, ALT; keys '
+    "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(_NAMED_KEYS[:12]) + ", ...)"
+)
+_GESTURE_EXPECTED = (
+    'a gesture or list of gestures like "LEFT_DRAG" or "CTRL+WHEEL" (one of '
+    + ", ".join(GESTURES)
+    + "; modifiers SHIFT, CTRL, ALT)"
+)
 
 
 @dataclass(frozen=True)
@@ -153,8 +163,8 @@ def load_bindings(path: Path | str, base: Bindings | None = None) -> Bindings:
     """Read one binding file; with `base`, lay it over those bindings."""
     path = Path(path).expanduser().resolve()
     root = Table(read_toml(path), path)
-    keys = _section(root.table("keys"), KEY_ACTION_NAMES, KEY_NAMES, _key_expected())
-    mouse = _section(root.table("mouse"), MOUSE_ACTION_NAMES, GESTURES, _gesture_expected())
+    keys = _section(root.table("keys"), KEY_ACTION_NAMES, KEY_NAMES, _KEY_EXPECTED)
+    mouse = _section(root.table("mouse"), MOUSE_ACTION_NAMES, GESTURES, _GESTURE_EXPECTED)
     root.finish()
     if base is None:  # every action unbound, in the catalogue's order
         base = Bindings(
@@ -224,21 +234,6 @@ def _overlay(
         else tuple(c for c in chords if (c, _place(action)) not in taken)
         for action, chords in base.items()
     }
-
-
-def _key_expected() -> str:
-    return (
-        'a chord or list of chords like "P" or "CTRL+S" (modifiers SHIFT, CTRL, ALT; keys '
-        "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(_NAMED_KEYS[:12]) + ", ...)"
-    )
-
-
-def _gesture_expected() -> str:
-    return (
-        'a gesture or list of gestures like "LEFT_DRAG" or "CTRL+WHEEL" (one of '
-        + ", ".join(GESTURES)
-        + "; modifiers SHIFT, CTRL, ALT)"
-    )
 
 
 def check_complete(bindings: Bindings, file: Path) -> None:

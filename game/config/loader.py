@@ -185,11 +185,7 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
     if p.kind is Kind.BOOL:
         return t.boolean(p.key, default)
     if p.kind is Kind.CHOICE:
-        assert p.enum is not None
-        values = tuple(str(m.value) for m in p.enum)
-        if p.booleans and isinstance(t.data.get(p.key), bool):  # the key's old boolean form
-            return p.enum(p.booleans[int(t.boolean(p.key))])
-        return p.enum(t.choice(p.key, values, str(default.value)))
+        return t.choice(p, default)
     if p.kind in (Kind.VECTOR, Kind.COLOR):
         return t.vector(p, default)
     if p.kind is Kind.DIRECTION:

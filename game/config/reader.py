@@ -8,6 +8,7 @@ from __future__ import annotations
 import difflib
 import math
 from collections.abc import Iterator
+from enum import Enum
 from pathlib import Path
 from typing import Any
 
@@ -91,16 +92,22 @@ class Table:
             raise self.error(name, value, "true or false")
         return value
 
-    def choice(self, name: str, choices: tuple[str, ...], default: Any = _MISSING) -> str:
-        value = self.value(name, default)
+    def choice(self, p: Param, default: Enum) -> Enum:
+        """One member of `p.enum`, written as its value; a key that used to be a boolean
+        also takes `false` and `true` (`p.booleans`)."""
+        assert p.enum is not None
+        if p.booleans and isinstance(self.data.get(p.key), bool):
+            return p.enum(p.booleans[int(self.boolean(p.key))])
+        choices = tuple(str(m.value) for m in p.enum)
+        value = self.value(p.key, str(default.value))
         expected = "one of " + ", ".join(f'"{c}"' for c in choices)
         if not isinstance(value, str) or value not in choices:
             if isinstance(value, str):
                 close = difflib.get_close_matches(value, choices, n=1)
                 if close:
                     expected += f' (did you mean "{close[0]}"?)'
-            raise self.error(name, value, expected)
-        return value
+            raise self.error(p.key, value, expected)
+        return p.enum(value)
 
     def vector(self, p: Param, default: Any) -> tuple[float, ...]:
         """A list of `p.size` finite numbers in `p`'s range (3 for a colour); a direction's
