@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from game.config.schema import PARAMS, section_params
+from game.config.schema import MATERIAL_TERMS, PARAMS
 
 
 class Gesture(Enum):
@@ -102,8 +102,6 @@ def _value(
 
 
 _KEY = Gesture.KEY
-#: The material's terms a key pair and the wheel step: its sliders (ka, kd, ks, shininess).
-_TERMS = tuple(p for p in section_params("material") if p.step or p.factor)
 _HOW_MANY = "None for one edit, or how many (the history list)"
 _TIME = "simulation.time_scale"
 _LIGHT = "light.direction"
@@ -141,7 +139,7 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("saturation_down", "colour", "saturation {amount:+g}", steps=-0.05, repeat=True),
     Action("value_up", "colour", "value (brightness) {amount:+g}", steps=0.05, repeat=True),
     Action("value_down", "colour", "value (brightness) {amount:+g}", steps=-0.05, repeat=True),
-    *(a for p in _TERMS for a in _pair(f"{p.key}_up", f"{p.key}_down", "material", p.path)),
+    *(a for p in MATERIAL_TERMS for a in _pair(f"{p.key}_up", f"{p.key}_down", "material", p.path)),
     Action("texture_next", "material", "next shipped texture (or none)", steps=1),
     Action("texture_prev", "material", "previous shipped texture (or none)", steps=-1),
     Action("light_add", "lights", "add a light (new direction and colour)"),
@@ -212,7 +210,7 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("turn_light", "lights", "turn the selected light", Gesture.DRAG),
     *(
         Action(p.key, "material", f"{p.name} of the selection", Gesture.WHEEL, p.path)
-        for p in _TERMS
+        for p in MATERIAL_TERMS
     ),
     # -- the panel and file drops ----------------------------------------------------------
     _value("select", "select", "edit this", "a Selection"),

@@ -166,7 +166,8 @@ class Table:
         value = self.value(name, [])
         if not isinstance(value, list) or len(value) > max_count:
             expected = f"an array of tables ([[{name}]]), at most {max_count}"
-            raise self.error(name, _summarise(value), expected)
+            found = f"a list of {len(value)} items" if isinstance(value, list) else value
+            raise self.error(name, found, expected)
         for index, item in enumerate(value):
             key = self.key(f"{name}[{index}]")
             if not isinstance(item, dict):
@@ -204,9 +205,3 @@ def _bounds(minimum: float | None, maximum: float | None, at_least: str, at_most
 
 def _unit(unit: str) -> str:
     return f" ({unit})" if unit else ""
-
-
-def _summarise(value: object) -> object:
-    if isinstance(value, list) and len(value) > 3:
-        return f"a list of {len(value)} items"
-    return value

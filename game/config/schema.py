@@ -622,6 +622,11 @@ PARAMS: dict[str, Param] = {
 }
 
 
+#: The material's Phong terms (ka, kd, ks, shininess): what its keys, wheel, sliders and the
+#: HUD step and show.
+MATERIAL_TERMS = tuple(p for p in _SECTION_PARAMS["material"] if p.step or p.factor)
+
+
 def param_at(path: str) -> Param:
     """The declaration of a concrete path: "swing[2].material.ka" -> PARAMS["material.ka"]."""
     return PARAMS[table_path(path)]

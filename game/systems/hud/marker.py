@@ -11,6 +11,7 @@ import math
 
 import pyglet
 
+from game.systems.hud.layout import Rect
 from game.world import view as cam
 from game.world.components import Entity, EntityKind, Target
 from game.world.selection import selected_entities
@@ -51,9 +52,7 @@ def screen_rect(
     return min(xs) - PAD, min(ys) - PAD, max(xs) + PAD, max(ys) + PAD
 
 
-def move(
-    shape: pyglet.shapes.Box | pyglet.shapes.Rectangle, rect: tuple[float, float, float, float]
-) -> None:
+def move(shape: pyglet.shapes.Box | pyglet.shapes.Rectangle, rect: Rect) -> None:
     """Put a frame or backdrop at `rect` (x, y, width, height), touching it only when it
     moved."""
     if (shape.x, shape.y, shape.width, shape.height) != rect:

@@ -13,7 +13,7 @@ from pathlib import Path
 from imgui_bundle import imgui
 
 from game.config.params import Widget
-from game.config.schema import MAX_LIGHTS, PARAMS, section_params
+from game.config.schema import MATERIAL_TERMS, MAX_LIGHTS, PARAMS, section_params
 from game.systems.hud.widgets import SLIDERS, Widgets
 from game.world.components import Selection, Target
 from game.world.edits import light_angles
@@ -28,7 +28,6 @@ from game.world.selection import (
     selected_materials,
 )
 
-MATERIAL_SLIDERS = tuple(p for p in section_params("material") if p.widget in SLIDERS)
 SIMULATION_SLIDERS = tuple(p for p in section_params("simulation") if p.widget in SLIDERS)
 RENDER_WIDGETS = tuple(
     p for p in PARAMS.values() if p.section == "render" and p.widget is not Widget.NONE
@@ -81,7 +80,7 @@ class MaterialSection:
         except Refused as refusal:
             imgui.text_disabled(refusal.message)
             return
-        for p in MATERIAL_SLIDERS:
+        for p in MATERIAL_TERMS:
             ui.param(p, material_paths(world, p.key), p.key, p.key)
         texture = materials[0].texture
         options: list[Path | None] = [None, *ui.editor.env.textures]

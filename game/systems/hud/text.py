@@ -10,7 +10,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from game.config.schema import MAX_LIGHTS, PARAMS, section_params
+from game.config.schema import MATERIAL_TERMS, MAX_LIGHTS, PARAMS
 from game.world.components import BLOCKED_AFTER, Target
 from game.world.edits import light_angles
 from game.world.selection import Refused, describe, selected_materials
@@ -20,7 +20,6 @@ _TIME = PARAMS["simulation.time_scale"]
 _BALL_SPEED = PARAMS["simulation.ball_speed"]
 #: The render switches the status line names when they are on.
 _SWITCHES = tuple(PARAMS[f"render.{k}"] for k in ("gizmos", "physics_debug", "shadow_debug"))
-_MATERIAL = tuple(p for p in section_params("material") if p.key in ("ka", "kd", "ks", "shininess"))
 _POWER = PARAMS["light.power"]
 #: The parts of a frame `FrameTimes` averages, in the order `add` takes them.
 _PARTS = ("frame", "physics", "render", "hud", "panel")
@@ -126,7 +125,7 @@ def _selection_values(world: World) -> str:
     except Refused as refusal:
         return refusal.message
     texture = m.texture.name if m.texture is not None else "none"
-    values = "  ".join(f"{p.key} {p.format(getattr(m, p.key))}" for p in _MATERIAL)
+    values = "  ".join(f"{p.key} {p.format(getattr(m, p.key))}" for p in MATERIAL_TERMS)
     return f"{values}  colour {_rgb(m.color)}  texture {texture}"
 
 
