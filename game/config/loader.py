@@ -16,47 +16,35 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import replace
+from collections.abc import Callable
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
 from game.assets import BALL_MESH, BOARD_MESH, finders
-from game.assets.formats import SUFFIXES
 from game.assets.placement import Placement
 from game.config.params import Kind, Param
 from game.config.reader import REQUIRED, Table
 from game.config.schema import (
-    MAX_LIGHTS,
-    MAX_SWINGS,
+    ARRAYS,
     PARAMS,
+    SECTIONS,
     BallCollider,
     BallConfig,
     BoardCollider,
     CameraConfig,
-    FloorConfig,
-    LightConfig,
     Look,
     MaterialConfig,
     MeshConfig,
-    RenderConfig,
     SceneConfig,
-    SceneSettings,
-    SimulationConfig,
     SwingConfig,
     SwingKind,
+    Vec3,
     default_board_collider,
     default_fit,
     section_params,
 )
 from game.errors import AssetError, AssetKeyError, ConfigError
-
-MESH_SUFFIXES = SUFFIXES
-IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
-#: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
-_ASSETS = {
-    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
-    "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
-}
 
 
 def read_bytes(path: Path) -> bytes:
@@ -172,93 +160,73 @@ def load_scene(
     that include this one."""
     path = Path(path).expanduser().resolve()
     root = Table(read_scene_document(path, raw, chain), path)
-    simulation = _section(root.table("simulation"), "simulation", SimulationConfig())
-    ball_table = root.table("ball")
-    ball = _ball(ball_table) if ball_table is not None else None
-    swings = tuple(_swing(t) for t in root.tables("swing", max_count=MAX_SWINGS))
-    lights = tuple(
-        _section(t, "light", LightConfig()) for t in root.tables("light", max_count=MAX_LIGHTS)
-    )
-    camera = _camera(root.table("camera"))
-    floor_table = root.table("floor")
-    floor = _section(floor_table, "floor", FloorConfig()) if floor_table is not None else None
-    scene = _section(root.table("scene"), "scene", SceneSettings())
-    render = _section(root.table("render"), "render", RenderConfig())
+    values: dict[str, Any] = {}
+    for f in fields(SceneConfig)[1:]:  # in file order, after `source`
+        if f.name in ARRAYS:
+            section, most = ARRAYS[f.name]
+            items = root.tables(section, max_count=most)
+            values[f.name] = tuple(_section(t, section) for t in items)
+        else:
+            t = root.table(f.name)
+            values[f.name] = None if t is None and f.name in _OPTIONAL else _section(t, f.name)
     root.finish()
-    return SceneConfig(
-        source=path,
-        simulation=simulation,
-        ball=ball,
-        swings=swings,
-        lights=lights,
-        camera=camera,
-        floor=floor,
-        scene=scene,
-        render=render,
-    )
+    return SceneConfig(source=path, **values)
+
+
+#: The tables whose object is absent without them (no [ball]: no ball).
+_OPTIONAL = ("ball", "floor")
 
 
 # -- one key, by its declaration -----------------------------------------------------------
 def read_param(t: Table, p: Param, default: Any) -> Any:
     """The value of key `p.key` in `t` (or `default`), checked as `p` declares."""
-    name = p.key
-    if p.kind is Kind.NUMBER:
-        return t.number(name, default, minimum=p.lo, maximum=p.hi, positive=p.positive, unit=p.unit)
-    if p.kind is Kind.INTEGER:
-        return t.number(
-            name,
-            default,
-            minimum=None if p.lo is None else int(p.lo),
-            maximum=None if p.hi is None else int(p.hi),
-            whole=True,
-            choices=p.choices or None,
-        )
+    if p.kind in (Kind.NUMBER, Kind.INTEGER):
+        return t.number(p, default)
     if p.kind is Kind.BOOL:
-        return t.boolean(name, default)
+        return t.boolean(p.key, default)
     if p.kind is Kind.CHOICE:
-        assert p.enum is not None
-        values = tuple(str(m.value) for m in p.enum)
-        if p.booleans and isinstance(t.data.get(name), bool):  # the key's old boolean form
-            return p.enum(p.booleans[int(t.boolean(name))])
-        return p.enum(t.choice(name, values, str(default.value)))
+        return t.choice(p, default)
     if p.kind in (Kind.VECTOR, Kind.COLOR):
-        return t.vector(
-            name,
-            3 if p.kind is Kind.COLOR else p.size,
-            default,
-            positive=p.positive,
-            unit=p.unit,
-            minimum=p.lo,
-            maximum=p.hi,
-        )
+        return t.vector(p, default)
     if p.kind is Kind.DIRECTION:
-        direction = t.vector(name, 3, default, nonzero=True, unit="x, y, z")
+        direction = t.vector(p, default)
         norm = math.sqrt(sum(c * c for c in direction))
         if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
             norm = 1.0
         return tuple(c / norm for c in direction)
     if p.kind is Kind.ASSET:
-        suffixes, names, find = _ASSETS[p.asset]
-        return t.asset(
-            name, default, suffixes=suffixes, kind=p.asset, names=sorted(names), find=find
-        )
+        return t.asset(p, default)
     raise AssertionError(p.kind)
 
 
 def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
-    """Every declared key of `section`, defaulting to the fields of `defaults`."""
-    return {p.key: read_param(t, p, getattr(defaults, p.key)) for p in section_params(section)}
+    """Every declared key of `section`, defaulting to the fields of `defaults`; a key of
+    the other kind of swing (`Param.only`) is refused."""
+    values: dict[str, Any] = {}
+    for p in section_params(section):
+        if p.only is not None and p.only != values["kind"]:  # `kind` is read first
+            if t.has(p.key):
+                raise t.error(p.key, t.data[p.key], _wrong_kind(values["kind"]))
+            continue
+        values[p.key] = read_param(t, p, getattr(defaults, p.key))
+    return values
 
 
-def _section(t: Table | None, section: str, defaults: Any) -> Any:
-    """A table of declared keys and, where its config has one, a `material` table (simulation,
-    light, floor, scene, render)."""
+def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
+    """One table: its declared keys (defaults: `defaults`, else the section's dataclass'),
+    its mesh and material where its config has them, then the rules across its keys
+    (`_RULES`)."""
+    defaults = SECTIONS[section]() if defaults is None else defaults
     if t is None:
         return defaults
     values = read_fields(t, section, defaults)
+    if hasattr(defaults, "mesh"):
+        values["mesh"] = _mesh(t, on_swing=section == "swing")
     if isinstance(getattr(defaults, "material", None), MaterialConfig):
         values["material"] = _material(t.table("material"), defaults.material)
     cfg = type(defaults)(**values)
+    if section in _RULES:
+        cfg = _RULES[section](t, cfg)
     t.finish()
     return cfg
 
@@ -268,11 +236,9 @@ def _material(t: Table | None, default: MaterialConfig) -> MaterialConfig:
     (what a scene sets explicitly wins over the mesh file's own look), else MESH."""
     if t is None:
         return default
-    painted = t.has("color") or t.has("texture")
-    default = replace(default, look=Look.SCENE if painted else Look.MESH)
-    cfg = MaterialConfig(**read_fields(t, "material", default))
-    t.finish()
-    return cfg
+    look = Look.SCENE if t.has("color") or t.has("texture") else Look.MESH
+    material: MaterialConfig = _section(t, "material", replace(default, look=look))
+    return material
 
 
 _MESH_FILE = PARAMS["mesh.file"]
@@ -283,31 +249,25 @@ _MESH_FORMS = (
 )
 
 
-def _mesh(t: Table, name: str = "mesh", on_swing: bool = False) -> MeshConfig | None:
+def _mesh(t: Table, on_swing: bool) -> MeshConfig | None:
     """`mesh = "file"` or `mesh = { file = ..., fit = ..., up = ..., rotate = [...] }`; the
     file is parsed here unless it is shipped (see the module docstring)."""
-    value = t.value(name, None)
+    value = t.value("mesh", None)
     if value is None:
         return None
     if isinstance(value, dict):
-        sub = t.table(name)
+        sub = t.table("mesh")
         assert sub is not None
         file = read_param(sub, _MESH_FILE, REQUIRED)
+        cfg: MeshConfig = _section(
+            sub, "mesh", MeshConfig(file=file, fit=default_fit(file, on_swing))
+        )
         key = sub.key(_MESH_FILE.key)
-        defaults = MeshConfig(file=file, fit=default_fit(file, on_swing))
-        values = {
-            p.key: read_param(sub, p, getattr(defaults, p.key))
-            for p in section_params("mesh")
-            if p is not _MESH_FILE and p.key != _MESH_FILE.key
-        }
-        sub.finish()
-        cfg = MeshConfig(file=file, **values)
     elif isinstance(value, str):
-        file = read_param(t, replace(_MESH_FILE, key=name), None)
-        key = t.key(name)
-        cfg = MeshConfig(file=file, fit=default_fit(file, on_swing))
+        file = read_param(t, replace(_MESH_FILE, key="mesh"), None)
+        cfg, key = MeshConfig(file=file, fit=default_fit(file, on_swing)), t.key("mesh")
     else:
-        raise t.error(name, value, _MESH_FORMS)
+        raise t.error("mesh", value, _MESH_FORMS)
     if finders.asset_name(cfg.file) is None:  # the shipped meshes are trusted
         from game.assets.mesh import check_mesh  # only for a scene that names a mesh file
 
@@ -318,34 +278,23 @@ def _mesh(t: Table, name: str = "mesh", on_swing: bool = False) -> MeshConfig | 
     return cfg
 
 
-# -- tables with rules across keys -----------------------------------------------------------
-def _ball(t: Table) -> BallConfig:
-    d = BallConfig()
-    cfg = BallConfig(
-        **read_fields(t, "ball", d),
-        mesh=_mesh(t),
-        material=_material(t.table("material"), d.material),
-    )
+# -- rules across the keys of a table ----------------------------------------------------------
+def _ball(t: Table, cfg: BallConfig) -> BallConfig:
     if cfg.collider is not BallCollider.SPHERE:
         size = 2 * cfg.radius
-        _check_silhouette(t, cfg.collider, cfg.mesh, BALL_MESH, (size, size, size))
-    t.finish()
+        _check_silhouette(t, cfg, BALL_MESH, (size, size, size))
     return cfg
 
 
-def _check_silhouette(
-    t: Table,
-    collider: BallCollider | BoardCollider,
-    mesh: MeshConfig | None,
-    default: Path,
-    size: tuple[float, float, float],
-) -> None:
-    """A collider from a mesh needs a silhouette: the mesh, placed as it is drawn, must
-    cover some area seen along z (a flat sheet in x-z does not), or on a board be a sheet
-    the ball can ride on its slab (at most 45 degrees from level, `sheet_slab`)."""
+def _check_silhouette(t: Table, cfg: BallConfig | SwingConfig, default: Path, size: Vec3) -> None:
+    """A collider from a mesh needs a silhouette: the mesh (`default` without one), placed as
+    it is drawn, must cover some area seen along z (a flat sheet in x-z does not), or on a
+    board be a sheet the ball can ride on its slab (at most 45 degrees from level,
+    `sheet_slab`)."""
     from game.assets.mesh import load_mesh
     from game.assets.silhouette import has_area, sheet_slab
 
+    collider, mesh = cfg.collider, cfg.mesh
     placement = Placement() if mesh is None else Placement(mesh.fit, mesh.up, mesh.rotate)
     data = load_mesh(default if mesh is None else mesh.file, size, placement=placement)
     if has_area(data.positions, data.indices):
@@ -369,22 +318,11 @@ def _check_silhouette(
     )
 
 
-def _swing(t: Table) -> SwingConfig:
-    d = SwingConfig()
-    values: dict[str, Any] = {}
-    for p in section_params("swing"):
-        kind = values.get("kind", d.kind)
-        if p.only is not None and p.only != kind:
-            if t.has(p.key):
-                raise t.error(p.key, t.data[p.key], _wrong_kind(kind))
-            continue
-        values[p.key] = read_param(t, p, getattr(d, p.key))
-    mesh = _mesh(t, on_swing=True)
+def _swing(t: Table, cfg: SwingConfig) -> SwingConfig:
     if not t.has("collider"):
-        values["collider"] = default_board_collider(mesh)
-    cfg = SwingConfig(**values, mesh=mesh, material=_material(t.table("material"), d.material))
+        cfg = replace(cfg, collider=default_board_collider(cfg.mesh))
     if cfg.collider is not BoardCollider.BOX:
-        _check_silhouette(t, cfg.collider, cfg.mesh, BOARD_MESH, cfg.board)
+        _check_silhouette(t, cfg, BOARD_MESH, cfg.board)
     half_thickness = cfg.board[1] / 2
     if cfg.corner_radius > half_thickness:
         raise t.error(
@@ -392,7 +330,6 @@ def _swing(t: Table) -> SwingConfig:
             cfg.corner_radius,
             f"at most half the board thickness ({half_thickness:g} m)",
         )
-    t.finish()
     return cfg
 
 
@@ -402,11 +339,11 @@ def _wrong_kind(kind: SwingKind) -> str:
     return 'no "center" on a pendulum: it hangs from mount by rod_length'
 
 
-def _camera(t: Table | None) -> CameraConfig:
-    if t is None:
-        return CameraConfig()
-    cfg = CameraConfig(**read_fields(t, "camera", CameraConfig()))
+def _camera(t: Table, cfg: CameraConfig) -> CameraConfig:
     if math.dist(cfg.position, cfg.target) < 1e-6:
         raise t.error("target", list(cfg.target), "a point different from camera.position")
-    t.finish()
     return cfg
+
+
+#: The tables whose keys have rules across them, checked once the table is read.
+_RULES: dict[str, Callable[[Table, Any], Any]] = {"ball": _ball, "swing": _swing, "camera": _camera}

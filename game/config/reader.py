@@ -7,12 +7,23 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator
+from enum import Enum
 from pathlib import Path
 from typing import Any
 
+from game.assets import finders
+from game.assets.formats import SUFFIXES
+from game.config.params import Kind, Param
 from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
+MESH_SUFFIXES = SUFFIXES
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
+#: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
+ASSETS = {
+    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
+    "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
+}
 _MISSING = object()
 #: A default that makes a key required ("nothing (the key is missing)" when absent).
 REQUIRED: Any = _MISSING
@@ -58,31 +69,21 @@ class Table:
                 known = ", ".join(sorted(self._used)) or "none"
                 raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, f"one of: {known}{hint}")
 
-    # -- scalars ------------------------------------------------------------------------
-    def number(
-        self,
-        name: str,
-        default: Any = _MISSING,
-        *,
-        minimum: float | None = None,
-        maximum: float | None = None,
-        positive: bool = False,
-        unit: str = "",
-        whole: bool = False,
-        choices: tuple[int, ...] | None = None,
-    ) -> Any:
-        """A finite real number (`whole`: an integer, kept an int), optionally bounded or
-        one of `choices`."""
-        value = self.value(name, default)
-        if choices is not None:
-            what = "one of " + ", ".join(str(c) for c in choices)
+    # -- values, as their declaration says ---------------------------------------------
+    def number(self, p: Param, default: Any) -> Any:
+        """A finite real number (an integer, kept an int, for `Kind.INTEGER`) in `p`'s range,
+        or one of its `choices`."""
+        whole = p.kind is Kind.INTEGER
+        value = self.value(p.key, default)
+        if p.choices:
+            what = "one of " + ", ".join(str(c) for c in p.choices)
         else:
-            what = _describe(minimum, maximum, positive, unit, whole)
+            what = _describe(p.lo, p.hi, p.positive, p.unit, whole)
         if not _is_number(value) or (whole and not isinstance(value, int)):
-            raise self.error(name, value, what)
+            raise self.error(p.key, value, what)
         number = value if whole else float(value)
-        if not _within(number, minimum, maximum, positive) or number not in (choices or (number,)):
-            raise self.error(name, number, what)
+        if not _within(number, p.lo, p.hi, p.positive) or number not in (p.choices or (number,)):
+            raise self.error(p.key, number, what)
         return number
 
     def boolean(self, name: str, default: Any = _MISSING) -> bool:
@@ -91,105 +92,87 @@ class Table:
             raise self.error(name, value, "true or false")
         return value
 
-    def choice(self, name: str, choices: tuple[str, ...], default: Any = _MISSING) -> str:
-        value = self.value(name, default)
+    def choice(self, p: Param, default: Enum) -> Enum:
+        """One member of `p.enum`, written as its value; a key that used to be a boolean
+        also takes `false` and `true` (`p.booleans`)."""
+        assert p.enum is not None
+        if p.booleans and isinstance(self.data.get(p.key), bool):
+            return p.enum(p.booleans[int(self.boolean(p.key))])
+        choices = tuple(str(m.value) for m in p.enum)
+        value = self.value(p.key, str(default.value))
         expected = "one of " + ", ".join(f'"{c}"' for c in choices)
         if not isinstance(value, str) or value not in choices:
             if isinstance(value, str):
                 close = difflib.get_close_matches(value, choices, n=1)
                 if close:
                     expected += f' (did you mean "{close[0]}"?)'
-            raise self.error(name, value, expected)
-        return value
+            raise self.error(p.key, value, expected)
+        return p.enum(value)
 
-    # -- vectors ------------------------------------------------------------------------
-    def vector(
-        self,
-        name: str,
-        size: int,
-        default: Any = _MISSING,
-        *,
-        nonzero: bool = False,
-        positive: bool = False,
-        unit: str = "",
-        minimum: float | None = None,
-        maximum: float | None = None,
-    ) -> tuple[float, ...]:
-        """A list of `size` finite numbers; `nonzero` rejects the zero vector."""
-        value = self.value(name, default)
-        adjective = " positive" if positive else ""
+    def vector(self, p: Param, default: Any) -> tuple[float, ...]:
+        """A list of `p.size` finite numbers in `p`'s range (3 for a colour); a direction's
+        x, y, z must not all be zero."""
+        nonzero = p.kind is Kind.DIRECTION
+        size = p.size if p.kind is Kind.VECTOR else 3
+        value = self.value(p.key, default)
+        adjective = " positive" if p.positive else ""
         expected = f"a list of {size} finite{adjective} numbers"
-        expected += _bounds(minimum, maximum, "at least", "at most") + _unit(unit)
-        if nonzero:
-            expected += ", not all zero"
+        expected += _bounds(p.lo, p.hi, "at least", "at most")
+        expected += _unit("x, y, z") + ", not all zero" if nonzero else _unit(p.unit)
         if not isinstance(value, list | tuple) or len(value) != size:
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         out = []
         for item in value:
-            if not _is_number(item) or not _within(float(item), minimum, maximum, positive):
-                raise self.error(name, value, expected)
+            if not _is_number(item) or not _within(float(item), p.lo, p.hi, p.positive):
+                raise self.error(p.key, value, expected)
             out.append(float(item))
         if nonzero and math.hypot(*out) < 1e-9:
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         return tuple(out)
 
-    # -- files ------------------------------------------------------------------------
-    def asset(
-        self,
-        name: str,
-        default: Any = _MISSING,
-        *,
-        suffixes: tuple[str, ...],
-        kind: str,
-        names: Sequence[str],
-        find: Callable[[str, Path], Path],
-    ) -> Path | None:
-        """A shipped asset's name (one of `names`) or a path relative to the file's folder.
-
-        `find(text, folder)` resolves either and raises `AssetError` when it cannot.
-        """
-        value = self.value(name, default)
+    def asset(self, p: Param, default: Any) -> Path | None:
+        """A shipped asset's name or a path relative to the file's folder (`p.asset`: a mesh
+        or a texture); `find` resolves either and raises `AssetError` when it cannot."""
+        suffixes, shipped, find = ASSETS[p.asset]
+        value = self.value(p.key, default)
         if value is None:
             return None
         expected = (
-            f"a shipped {kind} ({', '.join(names)}) or a path to an existing "
+            f"a shipped {p.asset} ({', '.join(sorted(shipped))}) or a path to an existing "
             f"{'/'.join(suffixes)} file (relative to {self.file.parent})"
         )
         if not isinstance(value, str) or not value.strip():
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         try:
             path = find(value, self.file.parent)
         except AssetError as exc:
-            raise self.error(name, value, f"{expected}; {exc}") from None
+            raise self.error(p.key, value, f"{expected}; {exc}") from None
         if path.suffix.lower() not in suffixes:
-            raise self.error(name, value, expected)
+            raise self.error(p.key, value, expected)
         return path
 
     # -- nesting ------------------------------------------------------------------------
-    def table(self, name: str, *, required: bool = False) -> Table | None:
-        value = self.value(name, _MISSING if required else None)
+    def table(self, name: str) -> Table | None:
+        """The sub-table `name`, or None where the key is absent."""
+        value = self.value(name, None)
         if value is None:
             return None
         if not isinstance(value, dict):
             raise self.error(name, value, "a table")
         return Table(value, self.file, self.key(name))
 
-    def tables(
-        self, name: str, *, label: str | None = None, max_count: int | None = None
-    ) -> Iterator[Table]:
-        """An array of tables (`[[name]]`); errors name items as `label[i]`."""
+    def tables(self, name: str, max_count: int) -> Iterator[Table]:
+        """An array of at most `max_count` tables (`[[name]]`); errors name items `name[i]`."""
         value = self.value(name, [])
-        expected = f"an array of tables ([[{name}]])"
-        if max_count is not None:
-            expected += f", at most {max_count}"
-        if not isinstance(value, list) or (max_count is not None and len(value) > max_count):
-            raise self.error(name, _summarise(value), expected)
-        label = label or name
-        prefix = f"{self.path}." if self.path else ""
+        if not isinstance(value, list) or len(value) > max_count:
+            expected = f"an array of tables ([[{name}]]), at most {max_count}"
+            found = f"a list of {len(value)} items" if isinstance(value, list) else value
+            raise self.error(name, found, expected)
         for index, item in enumerate(value):
+            key = self.key(f"{name}[{index}]")
             if not isinstance(item, dict):
-                raise ConfigError(self.file, f"{prefix}{label}[{index}]", item, "a table")
-            yield Table(item, self.file, f"{prefix}{label}[{index}]")
+                raise ConfigError(self.file, key, item, "a table")
+            yield Table(item, self.file, key)
 
 
 def _is_number(value: object) -> bool:
@@ -222,9 +205,3 @@ def _bounds(minimum: float | None, maximum: float | None, at_least: str, at_most
 
 def _unit(unit: str) -> str:
     return f" ({unit})" if unit else ""
-
-
-def _summarise(value: object) -> object:
-    if isinstance(value, list) and len(value) > 3:
-        return f"a list of {len(value)} items"
-    return value

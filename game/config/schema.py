@@ -238,18 +238,9 @@ def _point(default: T, size: int, help: str, **spec: Any) -> T:
     return _vector(default, size, help, unit=unit, **bounds | spec)
 
 
-def _view(section: str, key: str, help: str, label: str = "") -> Param:
+def _view(help: str, label: str = "") -> bool:
     """A checkbox for view state: edited in the app, saved nowhere."""
-    return Param(
-        Kind.BOOL,
-        False,
-        label=label,
-        help=help,
-        widget=Widget.CHECKBOX,
-        saved=False,
-        section=section,
-        key=key,
-    )
+    return _checkbox(False, help, label=label, saved=False)
 
 
 @dataclass(frozen=True)
@@ -602,17 +593,38 @@ SECTIONS: dict[str, type] = {
     "mesh": MeshConfig,
 }
 
-#: Values the app edits that scene files do not hold: view state, saved nowhere.
-VIEW_PARAMS: tuple[Param, ...] = (
-    _view("render", "shadow_debug", "shadow-map debug view", "shadow-map view"),
-    _view("render", "physics_debug", "2D physics debug overlay", "physics overlay"),
-    _view("clock", "paused", "simulation paused"),
-)
+#: The fields of `SceneConfig` that a file holds as arrays of tables: each table's name and
+#: how many the file may hold.
+ARRAYS: dict[str, tuple[str, int]] = {
+    "swings": ("swing", MAX_SWINGS),
+    "lights": ("light", MAX_LIGHTS),
+}
 
+
+@dataclass(frozen=True)
+class _RenderView:
+    shadow_debug: bool = _view("shadow-map debug view", "shadow-map view")
+    physics_debug: bool = _view("2D physics debug overlay", "physics overlay")
+
+
+@dataclass(frozen=True)
+class _ClockView:
+    paused: bool = _view("simulation paused")
+
+
+#: Values the app edits that scene files do not hold: view state, saved nowhere.
+VIEW_PARAMS = params_of(_RenderView, "render") + params_of(_ClockView, "clock")
+
+_SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}
 #: Every parameter by its declaring path ("simulation.time_scale", "material.ka").
 PARAMS: dict[str, Param] = {
-    p.path: p for section, cls in SECTIONS.items() for p in params_of(cls, section)
-} | {p.path: p for p in VIEW_PARAMS}
+    p.path: p for ps in (*_SECTION_PARAMS.values(), VIEW_PARAMS) for p in ps
+}
+
+
+#: The material's Phong terms (ka, kd, ks, shininess): what its keys, wheel, sliders and the
+#: HUD step and show.
+MATERIAL_TERMS = tuple(p for p in _SECTION_PARAMS["material"] if p.step or p.factor)
 
 
 def param_at(path: str) -> Param:
@@ -623,6 +635,3 @@ def param_at(path: str) -> Param:
 def section_params(section: str) -> tuple[Param, ...]:
     """The keys of one scene-file table, in file order (view state left out)."""
     return _SECTION_PARAMS[section]
-
-
-_SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}

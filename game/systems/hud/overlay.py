@@ -6,9 +6,9 @@ then off), the light column under it (long HUD; a few lights around the selected
 a number under each light gizmo, messages (bottom left), the permanent key hint (bottom
 right) and the help overlay in the band between them and the top. Each block's backdrop
 is near-black at BACKDROP_ALPHA: its text keeps a WCAG contrast of at least 4.5:1 over
-any background colour (`game.systems.hud.contrast`). Draw order: selection frame,
-backdrops, text, so the 3D view's gizmo arrows (drawn before the HUD) pass under a
-backdrop, never over text.
+any background colour (tests/app/test_hud.py measures it on the pixels drawn). Draw order:
+selection frame, backdrops, text, so the 3D view's gizmo arrows (drawn before the HUD) pass
+under a backdrop, never over text.
 
 Labels are re-laid-out only when their text or place changes. `draw` expects the default
 framebuffer bound with depth test and culling off (the app does that).
@@ -24,7 +24,7 @@ from game.config.keyhelp import help_rows
 from game.config.keys import Bindings
 from game.systems.hud import layout
 from game.systems.hud.layout import HudLayout, Rect
-from game.systems.hud.marker import SelectionMarker
+from game.systems.hud.marker import SelectionMarker, move
 from game.systems.hud.text import (
     FrameTimes,
     light_lines,
@@ -120,13 +120,11 @@ class _Block:
         self.rect = rect
         if rect is None:
             return
-        x, y, w, h = rect
+        x, y, _, h = rect
         pos = (x + layout.PAD, y + h - layout.PAD)
         if (self.label.x, self.label.y) != pos:
             self.label.position = (*pos, 0)
-        if (self.back.x, self.back.y, self.back.width, self.back.height) != rect:
-            self.back.position = (x, y)
-            self.back.width, self.back.height = w, h
+        move(self.back, rect)
 
     def draw_back(self) -> None:
         if self.rect is not None:
@@ -253,10 +251,10 @@ class Hud:
             lay.place_bottom_left("messages", self.messages.size) if self.messages.text else None
         )
         helping = world.ui.show_help
-        self._update_status(world, times, now, mode, lay, helping)
-        self._update_gizmo_labels(world, view, lay, not helping and mode is not HudMode.OFF)
+        self._update_status(world, times, now)
+        self._update_gizmo_labels(world, not helping and mode is not HudMode.OFF)
         if helping:
-            self._update_help(lay)
+            self._update_help()
         if mode is not HudMode.OFF and not helping:
             self.marker.update(world, view)
         self.texts = {  # what the HUD says; a small window shows less of it (`layout`)
@@ -265,15 +263,8 @@ class Hud:
             "hint": self.hint.text,
         }
 
-    def _update_status(
-        self,
-        world: World,
-        times: FrameTimes,
-        now: float,
-        mode: HudMode,
-        lay: HudLayout,
-        helping: bool,
-    ) -> None:
+    def _update_status(self, world: World, times: FrameTimes, now: float) -> None:
+        mode, helping, lay = world.ui.hud, world.ui.show_help, self.layout
         if now - self._status_at >= TIMING_PERIOD or mode != self._status_mode:
             # fps, times and speeds change every frame: re-laid-out 4 times a second
             self._status_at, self._status_mode = now, mode
@@ -305,13 +296,14 @@ class Hud:
             lay.place_top("lights", self.lights.size, below=["status"]) if lights else None
         )
 
-    def _update_gizmo_labels(self, world: World, view: Rect, lay: HudLayout, shown: bool) -> None:
+    def _update_gizmo_labels(self, world: World, shown: bool) -> None:
         """The light's number under each gizmo arrow (the selected one's in the message
         colour), where it covers no other block."""
         count = len(world.lights) if shown and world.render.gizmos else 0
         while len(self.gizmo_labels) < count:
             self.gizmo_labels.append(_Block(TEXT, HINT_FONT_SIZE))
-        vx, vy, vw, vh = view
+        lay = self.layout
+        vx, vy, vw, vh = lay.view
         for i, block in enumerate(self.gizmo_labels):
             if i >= count:
                 block.show_at(None)
@@ -327,7 +319,8 @@ class Hud:
             rect = layout.backdrop(cx - w / 2, top - layout.PAD, w, h)
             block.show_at(rect if lay.place_if_free(f"gizmo {i}", rect) else None)
 
-    def _update_help(self, lay: HudLayout) -> None:
+    def _update_help(self) -> None:
+        lay = self.layout
         bottom, top = lay.free_band()
         vx, _, vw, _ = lay.view
         room_w = vw - 2 * layout.MARGIN - 2 * layout.PAD
@@ -355,10 +348,7 @@ class Hud:
         rect = layout.backdrop(x, text_top, w, h)
         lay.rects["help"] = rect
         choice.place(x, text_top)
-        back = (self.help_back.x, self.help_back.y, self.help_back.width, self.help_back.height)
-        if back != rect:
-            self.help_back.position = rect[:2]
-            self.help_back.width, self.help_back.height = rect[2:]
+        move(self.help_back, rect)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None = None) -> _Help:
         if self._help is None or self._help.key != (font, columns, fit, width):

@@ -10,7 +10,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from game.config.schema import MAX_LIGHTS, PARAMS, section_params
+from game.config.schema import MATERIAL_TERMS, MAX_LIGHTS, PARAMS
 from game.world.components import BLOCKED_AFTER, Target
 from game.world.edits import light_angles
 from game.world.selection import Refused, describe, selected_materials
@@ -20,10 +20,7 @@ _TIME = PARAMS["simulation.time_scale"]
 _BALL_SPEED = PARAMS["simulation.ball_speed"]
 #: The render switches the status line names when they are on.
 _SWITCHES = tuple(PARAMS[f"render.{k}"] for k in ("gizmos", "physics_debug", "shadow_debug"))
-_MATERIAL = tuple(p for p in section_params("material") if p.key in ("ka", "kd", "ks", "shininess"))
 _POWER = PARAMS["light.power"]
-
-
 #: The parts of a frame `FrameTimes` averages, in the order `add` takes them.
 _PARTS = ("frame", "physics", "render", "hud", "panel")
 
@@ -70,10 +67,9 @@ def short_lines(world: World, times: FrameTimes) -> list[str]:
     notes = []
     if c.paused:
         notes.append("PAUSED")
-    if world.simulation.time_scale != _TIME.default:
-        notes.append(f"{_TIME.name} {_TIME.format(world.simulation.time_scale)}")
-    if world.simulation.ball_speed != _BALL_SPEED.default:
-        notes.append(f"{_BALL_SPEED.name} {_BALL_SPEED.format(world.simulation.ball_speed)}")
+    for p in (_TIME, _BALL_SPEED):
+        if (value := getattr(world.simulation, p.key)) != p.default:
+            notes.append(f"{p.name} {p.format(value)}")
     if world.config.camera.follow and not world.camera.cfg.follow:
         notes.append("follow off")
     return [
@@ -129,7 +125,7 @@ def _selection_values(world: World) -> str:
     except Refused as refusal:
         return refusal.message
     texture = m.texture.name if m.texture is not None else "none"
-    values = "  ".join(f"{p.key} {p.format(getattr(m, p.key))}" for p in _MATERIAL)
+    values = "  ".join(f"{p.key} {p.format(getattr(m, p.key))}" for p in MATERIAL_TERMS)
     return f"{values}  colour {_rgb(m.color)}  texture {texture}"
 
 
