@@ -638,8 +638,8 @@ class FloorProbe:
 def covered_pixels(world: World, fbo: moderngl.Framebuffer) -> tuple[int, int]:
     """(floor-top pixels, object pixels) of `world`'s picture in `fbo`: the depth buffer
     unprojected, floor top within a millimetre of its plane, objects above it."""
-    from game.bench.shadow_truth import unproject
-    from game.systems.render import RenderSystem, read_depth
+    from game.bench.shadow_truth import read_depth, unproject
+    from game.systems.render import RenderSystem
     from game.systems.render.camera import look_at, perspective
     from game.systems.render.items import build_items
     from game.systems.render.scene import FAR, NEAR

@@ -8,10 +8,30 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import moderngl
 import numpy as np
+
+from game.assets.mesh import Lod, MeshData, load_mesh, rounded_board
+from game.systems.render.frame import Viewport
+from game.systems.render.items import DrawItem
 
 #: (points (N, 3), normals (N, 3)) -> whether each point's ray toward the light is blocked.
 Caster = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+def mesh_data(item: DrawItem, lod: Lod = "full") -> MeshData:
+    """The CPU mesh an item is drawn with (for checks against ray casts and the like)."""
+    if item.rounding is not None:
+        return rounded_board(item.size, item.rounding, lod)
+    return load_mesh(item.mesh, item.size, lod=lod, placement=item.placement)
+
+
+def read_depth(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
+    """The depth buffer as an (H, W) float64 array of window depths in 0..1, row 0 at the
+    top (to unproject pixels into world points, as the shadow checks do)."""
+    vp = viewport or (0, 0, *fbo.size)
+    raw = fbo.read(viewport=vp, components=1, attachment=-1, dtype="f4")
+    return np.frombuffer(raw, dtype="f4").reshape(vp[3], vp[2])[::-1].astype(np.float64)
 
 
 def unproject(depth: np.ndarray, view_proj: np.ndarray) -> np.ndarray:

@@ -204,7 +204,8 @@ class ErrorProbe:
     def __init__(self, world: World, ctx: moderngl.Context, fbo: moderngl.Framebuffer) -> None:
         import trimesh
 
-        from game.systems.render.items import build_items, mesh_data
+        from game.bench.shadow_truth import mesh_data
+        from game.systems.render.items import build_items
 
         self.ctx, self.fbo = ctx, fbo
         light = replace(world.lights[0], power=1.0)
@@ -229,7 +230,8 @@ class ErrorProbe:
         self.top_idx = np.zeros((0, 0), dtype=int)
 
     def _render(self, renderer: RenderSystem, setting: Setting) -> tuple[np.ndarray, np.ndarray]:
-        from game.systems.render import read_depth, read_pixels
+        from game.bench.shadow_truth import read_depth
+        from game.systems.render import read_pixels
 
         w = self.world
         # The probe's picture is one light on untextured materials, with the display

@@ -8,6 +8,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import moderngl
 import numpy as np
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
@@ -300,3 +301,18 @@ def oblique_camera() -> Camera:
 def angle_of(light_dir) -> float:
     d = unit(light_dir)
     return math.degrees(math.acos(-d[1]))
+
+
+#: GL type codes of the sampler uniforms the shaders declare (sampler2D, sampler2DShadow).
+SAMPLER_TYPES = {0x8B5E, 0x8B62}
+
+
+def samplers(prog: moderngl.Program) -> int:
+    """Texture units the program's fragment stage samples (array elements counted)."""
+    count = 0
+    for name in prog:
+        member = prog[name]
+        # gl_type is a Uniform attribute moderngl's type stubs do not list.
+        if isinstance(member, moderngl.Uniform) and getattr(member, "gl_type", 0) in SAMPLER_TYPES:
+            count += max(member.array_length, 1)
+    return count

@@ -12,12 +12,12 @@ import trimesh
 from helpers_render import free_target, srgb_decode
 
 from game.bench.lights import bench_lights, default_world
-from game.bench.shadow_truth import unproject
+from game.bench.shadow_truth import mesh_data, read_depth, unproject
 from game.config.schema import MAX_LIGHTS, CameraConfig
-from game.systems.render import RenderSystem, read_depth, read_pixels
+from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.items import build_items, mesh_data
+from game.systems.render.items import build_items
 from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadows import light_direction
 from game.world.components import Camera, DirectionalLight, EntityKind

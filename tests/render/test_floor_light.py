@@ -26,18 +26,17 @@ from helpers_render import (
 
 from game.assets.mesh import load_mesh
 from game.bench.floor_paths import FloorPathRenderer, FloorShadows
-from game.bench.shadow_truth import penumbra_band, unproject
+from game.bench.shadow_truth import mesh_data, penumbra_band, read_depth, unproject
 from game.config.schema import MAX_LIGHTS, CameraConfig
 from game.systems.render import (
     RenderSystem,
     ShadowPath,
     floor_light,
-    read_depth,
     read_pixels,
 )
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.items import build_items, mesh_data
+from game.systems.render.items import build_items
 from game.systems.render.meshes import top_face_first
 from game.systems.render.scene import FAR, NEAR
 from game.world.components import Camera, DirectionalLight

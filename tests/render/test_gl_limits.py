@@ -17,6 +17,7 @@ from helpers_render import (
     make_world,
     material,
     oblique_camera,
+    samplers,
 )
 from PIL import Image
 
@@ -27,7 +28,6 @@ from game.config.schema import MAX_LIGHTS
 from game.systems.render import GlLimits, read_limits, read_pixels
 from game.systems.render.context import offscreen_framebuffer
 from game.systems.render.limits import shadow_layout
-from game.systems.render.programs import samplers
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)

@@ -8,7 +8,8 @@ import math
 
 import numpy as np
 
-from game.systems.render.camera import look_at, look_from, ortho, transform_points
+from game.bench.baseline.original import ortho
+from game.systems.render.camera import NDC_TO_UNIT, look_at, look_from, transform_points
 from game.systems.render.light_block import LAYOUT
 from game.systems.render.shadows import fit_lights, fitted_texel, footprints, snap_extent
 
@@ -101,7 +102,11 @@ def test_all_lights_directions_are_each_lights_direction():
 
 
 def test_all_lights_map_matrices_are_each_lights():
-    from game.systems.render.shadows import sub_rect, sub_rects
+    from game.systems.render.shadows import sub_rects
+
+    def sub_rect(viewport: tuple[int, int], size: int) -> np.ndarray:
+        """One viewport's map rect, written out."""
+        return np.diag([viewport[0] / size, viewport[1] / size, 1.0, 1.0]) @ NDC_TO_UNIT
 
     rng = np.random.default_rng(11)
     dirs = _directions(rng, 16)[3:]

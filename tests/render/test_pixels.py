@@ -23,10 +23,11 @@ from helpers_render import (
 )
 from PIL import Image
 
+from game.bench.shadow_truth import mesh_data
 from game.config.schema import ToneMap
 from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.context import offscreen_framebuffer
-from game.systems.render.items import build_items, mesh_data
+from game.systems.render.items import build_items
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)

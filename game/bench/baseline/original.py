@@ -21,15 +21,15 @@ import numpy as np
 
 from game.config.schema import MAX_LIGHTS, ShadingMode, ToneMap
 from game.systems.render.antialias import Antialiasing, edge_sources
-from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, ortho, transform_points
+from game.systems.render.camera import NDC_TO_UNIT, gl_bytes, look_at, transform_points
 from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem
 from game.systems.render.limits import SHADOW_UNIT, GlLimits
 from game.systems.render.meshes import MeshLoader, default_loader
-from game.systems.render.modes import ShadowPath, tone_map_define
-from game.systems.render.programs import for_each, set_uniform, shading_define
+from game.systems.render.modes import ShadowPath, mode_define
+from game.systems.render.programs import for_each, set_uniform
 from game.systems.render.resources import TargetSet
 from game.systems.render.scene import LightTerms, SceneDrawer, View, object_parts
 from game.systems.render.shadows import light_direction
@@ -64,16 +64,31 @@ class OriginalKey:
     tone_map: ToneMap
 
 
+def ortho(
+    left: float, right: float, bottom: float, top: float, near: float, far: float
+) -> np.ndarray:
+    """OpenGL orthographic projection: view-space box -> NDC cube (the original's, one
+    light at a time; the product fits all lights at once with camera.orthos)."""
+    m = np.eye(4)
+    m[0, 0] = 2 / (right - left)
+    m[1, 1] = 2 / (top - bottom)
+    m[2, 2] = -2 / (far - near)
+    m[0, 3] = -(right + left) / (right - left)
+    m[1, 3] = -(top + bottom) / (top - bottom)
+    m[2, 3] = -(far + near) / (far - near)
+    return m
+
+
 def original_defines(key: OriginalKey) -> dict[str, str]:
     return {
         "NUM_LIGHTS": str(key.lights),
-        shading_define(key.shading): "1",
+        mode_define("SHADING", key.shading): "1",
         # scene.vert computes no light-space positions: the baseline does, per fragment.
-        "SHADOW_PATH": f"SHADOW_PATH_{ShadowPath.NONE.name}",
+        "SHADOW_PATH": mode_define("SHADOW_PATH", ShadowPath.NONE),
         "PACKED_SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
-        "TONE_MAP": tone_map_define(key.tone_map),
+        "TONE_MAP": mode_define("TONE_MAP", key.tone_map),
     }
 
 
@@ -144,15 +159,8 @@ class OriginalRenderer:
         draws += self.antialias.end(method, target, vp, edges, view)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
-        return FrameStats(
-            cpu_ms=(time.perf_counter() - start) * 1000.0,
-            draws=draws,
-            triangles=tris,
-            lights=len(lights),
-            shadow_maps=len(self.maps) if shadows else 0,
-            scale=1.0,
-            size=(vp[2], vp[3]),
-        )
+        maps = len(self.maps) if shadows else 0
+        return FrameStats.since(start, draws, tris, len(lights), maps, 1.0, (vp[2], vp[3]))
 
     def problems(self) -> list[str]:
         return self.scene.problems()

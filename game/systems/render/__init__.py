@@ -5,7 +5,7 @@ scene.py for what it shares with the benchmark baseline (game/bench/baseline/).
 """
 
 from game.systems.render.context import RenderError, create_headless
-from game.systems.render.frame import read_depth, read_pixels, read_rgba, to_image, to_rgba
+from game.systems.render.frame import read_pixels, read_rgba, to_image, to_rgba
 from game.systems.render.limits import GlLimits, read_limits
 from game.systems.render.modes import ShadowPath
 from game.systems.render.system import FrameStats, RenderSystem
@@ -17,7 +17,6 @@ __all__ = [
     "RenderSystem",
     "ShadowPath",
     "create_headless",
-    "read_depth",
     "read_limits",
     "read_pixels",
     "read_rgba",

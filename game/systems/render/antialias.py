@@ -34,7 +34,7 @@ from game.systems.render.edges import visible_edges
 from game.systems.render.frame import ScreenQuad, Viewport
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
-from game.systems.render.resources import Resources
+from game.systems.render.resources import Resources, StreamBuffer
 from game.systems.render.scene import Part, View
 
 #: Samples of each MSAA method.
@@ -76,9 +76,7 @@ class Antialiasing:
         self._fxaa = programs.get("fxaa", vertex="screen")
         self._fxaa_vao = res.unit_quad(self._fxaa)
         self._gpaa = programs.get("gpaa")
-        self._lines: moderngl.Buffer | None = None
-        self._lines_vao: moderngl.VertexArray | None = None
-        self._lines_cap = 0
+        self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_other"), 1 << 16)
         #: The frame's offscreen target (MSAA, FXAA) or the copy GPAA samples.
         self._target: tuple[object, ...] = ()
         self._target_key: tuple[object, ...] = ()
@@ -170,10 +168,7 @@ class Antialiasing:
     def release(self) -> None:
         self._drop_target()
         self._drop_resolve()
-        self._res.release(self._lines_vao)
-        self._res.release(self._lines)
-        self._lines = self._lines_vao = None
-        self._lines_cap = 0
+        self._lines.release()
 
     # ------------------------------------------------------------------------------------
     def _offscreen(self, key: tuple[object, ...]) -> moderngl.Framebuffer:
@@ -190,14 +185,10 @@ class Antialiasing:
                 )
                 depth = res.depth_renderbuffer(size, samples=samples)
             elif key[0] == "fxaa":
-                color = res.texture(size, 4)
-                color.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                color.repeat_x = color.repeat_y = False
+                color = res.target_texture(size)
                 depth = res.depth_renderbuffer(size)
             else:  # "copy": what GPAA samples; no depth
-                color = res.texture(size, 4)
-                color.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                color.repeat_x = color.repeat_y = False
+                color = res.target_texture(size)
                 fbo = res.framebuffer([color])
                 self._target, self._target_key = (fbo, color), key
                 return fbo
@@ -208,13 +199,11 @@ class Antialiasing:
         return held
 
     def _drop_target(self) -> None:
-        for obj in self._target:
-            self._res.release(obj)
+        self._res.release(*self._target)
         self._target, self._target_key = (), ()
 
     def _drop_resolve(self) -> None:
-        for obj in self._resolve:
-            self._res.release(obj)
+        self._res.release(*self._resolve)
         self._resolve, self._resolve_size = (), (0, 0)
 
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
@@ -233,9 +222,7 @@ class Antialiasing:
             return 1
         if self._resolve_size != (vw, vh):
             self._drop_resolve()
-            tex = self._res.texture((vw, vh), 4)
-            tex.repeat_x = tex.repeat_y = False
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            tex = self._res.target_texture((vw, vh), moderngl.NEAREST)
             self._resolve = (self._res.framebuffer([tex]), tex)
             self._resolve_size = (vw, vh)
         rfbo, resolved = self._resolve
@@ -263,17 +250,7 @@ class Antialiasing:
         data = np.empty((len(lines), 2, 6), dtype="f4")
         data[:, 0, :3] = data[:, 1, 3:] = lines[:, 0]
         data[:, 0, 3:] = data[:, 1, :3] = lines[:, 1]
-        raw = data.tobytes()
-        if len(raw) > self._lines_cap:
-            self._res.release(self._lines_vao)
-            self._res.release(self._lines)
-            self._lines_cap = max(len(raw) * 2, 1 << 16)
-            self._lines = self._res.buffer(reserve=self._lines_cap, dynamic=True)
-            self._lines_vao = self._res.vertex_array(
-                self._gpaa, [(self._lines, "3f 3f", "in_position", "in_other")]
-            )
-        assert self._lines is not None and self._lines_vao is not None
-        self._lines.write(raw)
+        self._lines.write(data.tobytes())
         color = self._target[1]
         assert isinstance(color, moderngl.Texture)
         prog = self._gpaa
@@ -287,7 +264,7 @@ class Antialiasing:
         set_uniform(prog, "u_bias", EDGE_BIAS)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<="
-        self._lines_vao.render(moderngl.LINES, vertices=2 * len(lines), instances=3)
+        self._lines.vao(prog).render(moderngl.LINES, vertices=2 * len(lines), instances=3)
         ctx.depth_func = "<"
         ctx.disable(moderngl.DEPTH_TEST)
         return 1

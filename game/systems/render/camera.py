@@ -116,20 +116,6 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.
     return m
 
 
-def ortho(
-    left: float, right: float, bottom: float, top: float, near: float, far: float
-) -> np.ndarray:
-    """OpenGL orthographic projection: view-space box -> NDC cube."""
-    m = np.eye(4)
-    m[0, 0] = 2 / (right - left)
-    m[1, 1] = 2 / (top - bottom)
-    m[2, 2] = -2 / (far - near)
-    m[0, 3] = -(right + left) / (right - left)
-    m[1, 3] = -(top + bottom) / (top - bottom)
-    m[2, 3] = -(far + near) / (far - near)
-    return m
-
-
 def orthos(
     left: np.ndarray,
     right: np.ndarray,
@@ -138,7 +124,8 @@ def orthos(
     near: np.ndarray,
     far: np.ndarray,
 ) -> np.ndarray:
-    """(L, 4, 4): `ortho` for each element of the arrays (the same operations)."""
+    """(L, 4, 4): OpenGL's orthographic projection (view-space box -> NDC cube) for each
+    element of the arrays."""
     m = np.zeros((len(left), 4, 4))
     m[:, 0, 0] = 2 / (right - left)
     m[:, 1, 1] = 2 / (top - bottom)

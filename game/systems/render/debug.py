@@ -13,7 +13,7 @@ from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScreenQuad
 from game.systems.render.limits import LIGHTS_PER_MASK
 from game.systems.render.programs import Programs, set_uniform
-from game.systems.render.resources import Resources
+from game.systems.render.resources import Resources, StreamBuffer
 from game.systems.render.shadows import FloorMasks, ShadowMaps
 from game.world.components import Collider, Color, EntityKind
 from game.world.world import World
@@ -144,31 +144,17 @@ class PhysicsOverlay:
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._prog = programs.get("lines")
-        self._vbo: moderngl.Buffer | None = None
-        self._vao: moderngl.VertexArray | None = None
-        self._cap = 0
+        self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_color"))
 
     def draw(self, world: World, view_proj: np.ndarray) -> int:
         lines = overlay_lines(world)
         if not len(lines):
             return 0
-        data = lines.tobytes()
-        if len(data) > self._cap:
-            self.release()
-            self._cap = max(len(data) * 2, 4096)
-            self._vbo = self._res.buffer(reserve=self._cap, dynamic=True)
-            self._vao = self._res.vertex_array(
-                self._prog, [(self._vbo, "3f 3f", "in_position", "in_color")]
-            )
-        assert self._vbo is not None and self._vao is not None
-        self._vbo.write(data)
+        self._lines.write(lines.tobytes())
         set_uniform(self._prog, "u_view_proj", gl_bytes(view_proj))
         self._res.ctx.disable(moderngl.DEPTH_TEST)
-        self._vao.render(moderngl.LINES, vertices=len(lines))
+        self._lines.vao(self._prog).render(moderngl.LINES, vertices=len(lines))
         return 1
 
     def release(self) -> None:
-        self._res.release(self._vao)
-        self._res.release(self._vbo)
-        self._vao = self._vbo = None
-        self._cap = 0
+        self._lines.release()

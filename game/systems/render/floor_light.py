@@ -35,10 +35,8 @@ from game.systems.render.shadows import (
     MIN_DOWNWARD,
     CasterCache,
     GpuBatch,
-    fitted_texel,
-    floor_area,
+    fit_floor,
     light_directions,
-    snap_extent,
 )
 from game.world.components import DirectionalLight
 
@@ -126,8 +124,7 @@ class FloorLight:
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
-        lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
-        fit = self._fitted(dirs, lo, hi, floor, size)
+        fit = fit_floor(dirs, casters, floor, min(RESOLUTION * size, MAX_TEXELS))
         taps = pcf if worth_prefiltering(pcf, floor_pixels, fit[1][0] * fit[1][1]) else 1
         key = (
             casters.version,
@@ -174,19 +171,18 @@ class FloorLight:
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        vao = gpu.vao(prog)
         if gpu.n_open:
             # One draw keeps each texel's fragments in light order (see floor_light.vert);
             # open casters need both faces, so none are culled.
             ctx.disable(moderngl.CULL_FACE)
-            vao.render(
+            gpu.vao(prog).render(
                 moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3, instances=len(dirs)
             )
         else:
             # A closed caster's faces of one orientation alone cover its whole projection.
             ctx.enable(moderngl.CULL_FACE)
             ctx.cull_face = "back"
-            vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3, instances=len(dirs))
+            gpu.draw(prog, True, len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
@@ -210,20 +206,6 @@ class FloorLight:
         set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
         set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
         self._res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP)
-
-    def _fitted(
-        self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane, size: int
-    ) -> tuple[tuple[float, float], tuple[int, int], float]:
-        """The floor area all footprints cover, RESOLUTION * `size` texels along its
-        longer side (`size` is a light's depth-map side), square texels: its corner (x, z),
-        its texels (nx, nz) and a texel's side."""
-        x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
-        span = max(x1 - x0, z1 - z0, 1e-3)
-        limit = min(RESOLUTION * size, MAX_TEXELS)
-        texel = fitted_texel(span, limit)
-        left, nx = snap_extent(x0, x1, texel)
-        near, nz = snap_extent(z0, z1, texel)
-        return (left, near), (min(nx, limit), min(nz, limit)), texel
 
     def _fit(self, corner: tuple[float, float], used: tuple[int, int], texel: float) -> None:
         """Use `used` texels of the map from its corner (a bigger texture where they do
@@ -252,26 +234,15 @@ class FloorLight:
             return
         size = (_granular(used[0]), _granular(used[1]))
         self.release()
-        self.texture = self._res.texture(size, 4)
-        self.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        self.texture.repeat_x = self.texture.repeat_y = False
+        self.texture = self._res.target_texture(size)
         self._depth = self._res.depth_renderbuffer(size)
         self._fbo = self._res.framebuffer([self.texture], self._depth)
-        self.filtered = self._res.texture(size, 4)
-        self.filtered.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        self.filtered.repeat_x = self.filtered.repeat_y = False
+        self.filtered = self._res.target_texture(size)
         self._filtered_fbo = self._res.framebuffer([self.filtered])
         self.capacity = size
 
     def release(self) -> None:
-        for obj in (
-            self._fbo,
-            self.texture,
-            self._depth,
-            self._filtered_fbo,
-            self.filtered,
-        ):
-            self._res.release(obj)
+        self._res.release(self._fbo, self.texture, self._depth, self._filtered_fbo, self.filtered)
         self._fbo = self.texture = self._depth = None
         self._filtered_fbo = self.filtered = None
         self.prefiltered = False

@@ -80,14 +80,6 @@ def to_rgba(pixels: np.ndarray) -> np.ndarray:
     return out
 
 
-def read_depth(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
-    """The depth buffer as an (H, W) float64 array of window depths in 0..1, row 0 at the
-    top (to unproject pixels into world points, as the shadow checks do)."""
-    vp = viewport or (0, 0, *fbo.size)
-    raw = fbo.read(viewport=vp, components=1, attachment=-1, dtype="f4")
-    return np.frombuffer(raw, dtype="f4").reshape(vp[3], vp[2])[::-1].astype(np.float64)
-
-
 class ScreenQuad:
     """A unit quad drawn through shaders/screen.* into a rectangle of the bound viewport."""
 
@@ -126,15 +118,12 @@ class ScaledTarget:
         if size != self.size or self.fbo is None:
             self.release()
             self.size = size
-            self.color = self._res.texture(size, 4)
-            self.color.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self.color.repeat_x = self.color.repeat_y = False
+            self.color = self._res.target_texture(size)
             self.depth = self._res.depth_renderbuffer(size)
             self.fbo = self._res.framebuffer([self.color], self.depth)
         return self.fbo
 
     def release(self) -> None:
-        for obj in (self.fbo, self.color, self.depth):
-            self._res.release(obj)
+        self._res.release(self.fbo, self.color, self.depth)
         self.fbo = self.color = self.depth = None
         self.size = (0, 0)

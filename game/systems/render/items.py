@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import BOARD_MESH, MOUNT_MESH, ROD_MESH
-from game.assets.mesh import Lod, MeshData, load_mesh, rounded_board
 from game.assets.placement import Placement
 from game.config.schema import MaterialConfig as Material
 from game.systems.render.camera import model_matrix
@@ -61,13 +60,6 @@ class FloorPlane:
     x1: float
     z0: float
     z1: float
-
-
-def mesh_data(item: DrawItem, lod: Lod = "full") -> MeshData:
-    """The CPU mesh an item is drawn with (for checks against ray casts and the like)."""
-    if item.rounding is not None:
-        return rounded_board(item.size, item.rounding, lod)
-    return load_mesh(item.mesh, item.size, lod=lod, placement=item.placement)
 
 
 def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:

@@ -13,7 +13,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
@@ -27,9 +26,6 @@ from game.systems.render.edges import EdgeTable
 from game.systems.render.items import DrawItem
 from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
-
-if TYPE_CHECKING:
-    from game.systems.render.items import DrawItem
 
 Size = tuple[float, float, float]
 Rgb = tuple[float, float, float]
@@ -267,12 +263,8 @@ class MeshCache:
             self._free(self._meshes.pop(key))
 
     def _free(self, mesh: GpuMesh) -> None:
-        for vao in mesh.vaos.values():
-            self._res.release(vao)
-        self._res.release(mesh.vbo)
-        self._res.release(mesh.ibo)
-        for texture in {id(lk.texture): lk.texture for lk in mesh.looks if lk.texture}.values():
-            self._res.release(texture)
+        self._res.release(*mesh.vaos.values(), mesh.vbo, mesh.ibo)
+        self._res.release(*{id(lk.texture): lk.texture for lk in mesh.looks if lk.texture}.values())
 
     def __len__(self) -> int:
         return len(self._meshes)

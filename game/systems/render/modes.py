@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from enum import Enum, IntEnum
 
-from game.config.schema import ToneMap
-
 
 class ShadowPath(IntEnum):
     """How one draw reads its shadows; the value is the shaders' SHADOW_PATH.
@@ -32,16 +30,12 @@ class MeshDetail(Enum):
     CASTER = "caster"
 
 
-def shadow_path_defines() -> dict[str, str]:
-    """`SHADOW_PATH_<NAME>` -> its number, for every ShadowPath member."""
-    return {f"SHADOW_PATH_{path.name}": str(int(path)) for path in ShadowPath}
+def enum_defines(prefix: str, members: type[Enum]) -> dict[str, str]:
+    """`<prefix>_<NAME>` -> the member's position, for every member of an enum the shaders
+    switch on (a ShadowPath's position is its value), so they compare names, not numbers."""
+    return {f"{prefix}_{m.name}": str(i) for i, m in enumerate(members)}
 
 
-def tone_map_defines() -> dict[str, str]:
-    """`TONE_MAP_<NAME>` -> its number, for every ToneMap member (shaders/output.glsl)."""
-    return {f"TONE_MAP_{tm.name}": str(i) for i, tm in enumerate(ToneMap)}
-
-
-def tone_map_define(tone_map: ToneMap) -> str:
-    """The value of TONE_MAP that selects `tone_map`."""
-    return f"TONE_MAP_{ToneMap(tone_map).name}"
+def mode_define(prefix: str, member: Enum) -> str:
+    """The value of the define `prefix` that selects `member` (`SHADING_PHONG`)."""
+    return f"{prefix}_{member.name}"

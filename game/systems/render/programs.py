@@ -20,21 +20,10 @@ from game import SHADERS_DIR
 from game.config.schema import MAX_LIGHTS, ShadingMode, ToneMap
 from game.systems.render.context import RenderError
 from game.systems.render.limits import LIGHTS_PER_MASK, PCF_REACH_TEXELS, mask_groups
-from game.systems.render.modes import (
-    ShadowPath,
-    shadow_path_defines,
-    tone_map_define,
-    tone_map_defines,
-)
+from game.systems.render.modes import ShadowPath, enum_defines, mode_define
 from game.systems.render.resources import Resources
 
 INCLUDE = re.compile(r'^\s*#include\s+"([^"/\\]+)"\s*$')
-#: Shading mode -> the define that selects it.
-SHADING_DEFINES = {
-    ShadingMode.FLAT: "SHADING_FLAT",
-    ShadingMode.GOURAUD: "SHADING_GOURAUD",
-    ShadingMode.PHONG: "SHADING_PHONG",
-}
 
 
 def shared_defines() -> dict[str, str]:
@@ -43,15 +32,10 @@ def shared_defines() -> dict[str, str]:
         "MAX_LIGHTS": str(MAX_LIGHTS),
         "LIGHTS_PER_MASK": str(LIGHTS_PER_MASK),
         "PCF_REACH_TEXELS": repr(PCF_REACH_TEXELS),
-        **shadow_path_defines(),
-        **tone_map_defines(),
+        **enum_defines("SHADOW_PATH", ShadowPath),
+        **enum_defines("TONE_MAP", ToneMap),
         "ALBEDO_DISPLAY": "0",
     }
-
-
-def shading_define(shading: ShadingMode) -> str:
-    """The define selecting a shading mode."""
-    return SHADING_DEFINES[ShadingMode(shading)]
 
 
 def for_each(count: int) -> str:
@@ -80,15 +64,15 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
     per = max(key.maps_per_texture, 1)
     return {
         "NUM_LIGHTS": str(key.lights),
-        shading_define(key.shading): "1",
-        "SHADOW_PATH": f"SHADOW_PATH_{path.name}",
+        mode_define("SHADING", key.shading): "1",
+        "SHADOW_PATH": mode_define("SHADOW_PATH", path),
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "PCF_TAPS": str(key.pcf),
         "MAPS_PER_TEXTURE": str(per),
         "SHADOW_TEXTURES": str(-(-key.lights // per)),
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
         "FOR_EACH_GROUP(X)": for_each(mask_groups(key.lights)),
-        "TONE_MAP": tone_map_define(key.tone_map),
+        "TONE_MAP": mode_define("TONE_MAP", key.tone_map),
     }
 
 
@@ -174,21 +158,6 @@ class Programs:
     def compiled(self) -> list[moderngl.Program]:
         """Every program compiled so far."""
         return list(self._cache.values())
-
-
-#: GL type codes of the sampler uniforms the shaders declare (sampler2D, sampler2DShadow).
-SAMPLER_TYPES = {0x8B5E, 0x8B62}
-
-
-def samplers(prog: moderngl.Program) -> int:
-    """Texture units the program's fragment stage samples (array elements counted)."""
-    count = 0
-    for name in prog:
-        member = prog[name]
-        # gl_type is a Uniform attribute moderngl's type stubs do not list.
-        if isinstance(member, moderngl.Uniform) and getattr(member, "gl_type", 0) in SAMPLER_TYPES:
-            count += max(member.array_length, 1)
-    return count
 
 
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:

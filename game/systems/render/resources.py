@@ -29,12 +29,11 @@ class Resources:
         self._live[id(obj)] = obj
         return obj
 
-    def release(self, obj: Any) -> None:
-        """Free one object (a no-op for None or something already freed)."""
-        if obj is None:
-            return
-        if self._live.pop(id(obj), None) is not None:
-            obj.release()
+    def release(self, *objs: Any) -> None:
+        """Free objects, in order (None, or one already freed, is skipped)."""
+        for obj in objs:
+            if obj is not None and self._live.pop(id(obj), None) is not None:
+                obj.release()
 
     def owns(self, obj: Any) -> bool:
         return id(obj) in self._live
@@ -113,6 +112,15 @@ class Resources:
             )
         )
 
+    def target_texture(
+        self, size: tuple[int, int], filtering: int = moderngl.LINEAR
+    ) -> moderngl.Texture:
+        """An RGBA8 texture to draw into and sample: `filtering` both ways, edges clamped."""
+        tex = self.texture(size, 4)
+        tex.filter = (filtering, filtering)
+        tex.repeat_x = tex.repeat_y = False
+        return tex
+
     def depth_texture(self, size: tuple[int, int]) -> moderngl.Texture:
         return self.track(self.ctx.depth_texture(size))
 
@@ -149,6 +157,8 @@ class TargetSet(Generic[T]):
         self.size = 0
         self.items: list[T] = []
         self._objects: list[tuple[Any, ...]] = []
+        #: What each target was last drawn from (`stale`), None before its first.
+        self._drawn: list[object] = []
 
     def ensure(self, count: int, size: int) -> None:
         if size != self.size:
@@ -159,9 +169,63 @@ class TargetSet(Generic[T]):
     def resize(self, count: int) -> None:
         while len(self.items) > count:
             self.items.pop()
-            for obj in self._objects.pop():
-                self._res.release(obj)
+            self._drawn.pop()
+            self._res.release(*self._objects.pop())
         while len(self.items) < count:
             item, objects = self._make(self.size)
             self.items.append(item)
             self._objects.append(objects)
+            self._drawn.append(None)
+
+    def stale(self, keys: list[object]) -> list[int]:
+        """The targets whose key (what they are drawn from, one a target) differs from the
+        one they were last drawn with; all are then taken as drawn with their keys."""
+        todo = [i for i, key in enumerate(keys) if self._drawn[i] != key]
+        self._drawn[:] = keys
+        return todo
+
+
+class StreamBuffer:
+    """A dynamic buffer rewritten each frame, made anew (twice what is written, at least
+    `minimum` bytes) when a write outgrows it, with its vertex array per program
+    (`content`: the format and attribute names; the arrays go with the buffer)."""
+
+    def __init__(self, res: Resources, content: tuple[str, ...] = (), minimum: int = 4096) -> None:
+        self._res = res
+        self._content = content
+        self._minimum = minimum
+        self.buffer: moderngl.Buffer | None = None
+        self._cap = 0
+        self._vaos: dict[int, moderngl.VertexArray] = {}
+
+    def write(self, data: bytes) -> bool:
+        """Write `data` from the start; returns whether the buffer was made anew."""
+        grew = self.buffer is None or len(data) > self._cap
+        if grew:
+            self.release()
+            self._cap = max(len(data) * 2, self._minimum)
+            self.buffer = self._res.buffer(reserve=self._cap, dynamic=True)
+        assert self.buffer is not None
+        if data:
+            self.buffer.write(data)
+        return grew
+
+    def vao(
+        self, prog: moderngl.Program, index: moderngl.Buffer | None = None
+    ) -> moderngl.VertexArray:
+        """The vertex array of `prog` over the buffer (and `index`), made on first use."""
+        vao = self._vaos.get(prog.glo)
+        if vao is None:
+            content = [(self.buffer, *self._content)]
+            vao = self._vaos[prog.glo] = self._res.vertex_array(prog, content, index)
+        return vao
+
+    def drop_vaos(self) -> None:
+        self._res.release(*self._vaos.values())
+        self._vaos.clear()
+
+    def release(self) -> None:
+        self.drop_vaos()
+        self._res.release(self.buffer)
+        self.buffer = None
+        self._cap = 0

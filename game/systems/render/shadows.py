@@ -39,7 +39,7 @@ from game.systems.render.limits import (
 )
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
-from game.systems.render.resources import Resources, TargetSet
+from game.systems.render.resources import Resources, StreamBuffer, TargetSet
 from game.world.components import DirectionalLight
 
 #: Texels kept empty around each map's fitted extent (PCF reaches 1.5 texels out).
@@ -174,21 +174,9 @@ def fit_lights(directions: np.ndarray, points: np.ndarray, size: int) -> LightFi
     return LightFits(np.matmul(orthos(*box), views), texels, used)
 
 
-def fit_light(
-    direction: np.ndarray, points: np.ndarray, size: int
-) -> tuple[np.ndarray, float, tuple[int, int]]:
-    """One light's `fit_lights`: (view-projection, texel size in metres, used viewport)."""
-    fits = fit_lights(np.asarray(direction, dtype=np.float64)[None], points, size)
-    return fits.view_proj[0], fits.texels[0], fits.used[0]
-
-
-def sub_rect(viewport: tuple[int, int], size: int) -> np.ndarray:
-    """NDC -> (u, v, depth) in 0..1 for a fitted viewport in the map's lower-left corner."""
-    return np.diag([viewport[0] / size, viewport[1] / size, 1.0, 1.0]) @ NDC_TO_UNIT
-
-
 def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
-    """(L, 4, 4): `sub_rect` of each viewport (the same products)."""
+    """(L, 4, 4): NDC -> (u, v, depth) in 0..1 for each fitted viewport in its map's
+    lower-left corner."""
     scale = np.zeros((len(viewports), 4, 4))
     used = np.asarray(viewports, dtype=np.float64).reshape(-1, 2)
     scale[:, 0, 0], scale[:, 1, 1] = used[:, 0] / size, used[:, 1] / size
@@ -197,50 +185,33 @@ def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
 
 
 class GpuBatch:
-    """The caster batch's GPU buffers and its vertex arrays for the depth and mask passes."""
+    """The caster batch's GPU buffers (closed casters' triangles first, then the open ones')
+    and its vertex arrays for the depth and floor passes."""
 
-    def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
-        self._programs = programs
-        self._cap_v = 0
-        self._cap_i = 0
-        self.vbo: moderngl.Buffer | None = None
-        self.ibo: moderngl.Buffer | None = None
-        self._vaos: dict[int, moderngl.VertexArray] = {}
+    def __init__(self, res: Resources) -> None:
+        self._vertices = StreamBuffer(res, ("3f", "in_position"))
+        self._indices = StreamBuffer(res)
         self.n_closed = 0
         self.n_open = 0
 
     def upload(self, batch: CasterBatch) -> None:
-        verts = np.ascontiguousarray(batch.positions, dtype="f4")
         idx = np.ascontiguousarray(np.concatenate([batch.closed, batch.open]), dtype="u4")
-        if verts.nbytes > self._cap_v or idx.nbytes > self._cap_i or self.vbo is None:
-            self._free()
-            self._cap_v = max(verts.nbytes * 2, 4096)
-            self._cap_i = max(idx.nbytes * 2, 4096)
-            self.vbo = self._res.buffer(reserve=self._cap_v, dynamic=True)
-            self.ibo = self._res.buffer(reserve=self._cap_i, dynamic=True)
-        assert self.vbo is not None and self.ibo is not None
-        if verts.nbytes:
-            self.vbo.write(verts.tobytes())
-        if idx.nbytes:
-            self.ibo.write(idx.tobytes())
+        if self._indices.write(idx.tobytes()):
+            self._vertices.drop_vaos()  # they name the index buffer just freed
+        self._vertices.write(np.ascontiguousarray(batch.positions, dtype="f4").tobytes())
         self.n_closed = len(batch.closed)
         self.n_open = len(batch.open)
 
     def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        vao = self._vaos.get(prog.glo)
-        if vao is None:
-            vao = self._res.vertex_array(prog, [(self.vbo, "3f", "in_position")], self.ibo)
-            self._vaos[prog.glo] = vao
-        return vao
+        return self._vertices.vao(prog, self._indices.buffer)
 
-    def _free(self) -> None:
-        for vao in self._vaos.values():
-            self._res.release(vao)
-        self._vaos.clear()
-        self._res.release(self.vbo)
-        self._res.release(self.ibo)
-        self.vbo = self.ibo = None
+    def draw(self, prog: moderngl.Program, closed: bool, instances: int = -1) -> None:
+        """Draw the closed casters' triangles or the open ones' (if there are any)."""
+        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
+        if count:
+            self.vao(prog).render(
+                moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
+            )
 
 
 @dataclass
@@ -277,8 +248,6 @@ class ShadowTexture:
 
     texture: moderngl.Texture
     fbo: moderngl.Framebuffer
-    #: What its maps were last drawn from (`ShadowMaps.update`), None before the first.
-    drawn: tuple[object, ...] | None = None
 
 
 class ShadowMaps:
@@ -335,12 +304,12 @@ class ShadowMaps:
         targets = self._textures.items
         per = layout.per_texture
         dirs = light_directions(lights)
-        todo: list[int] = []
-        for index, target in enumerate(targets):
-            key = (casters.version, size, layout, dirs[index * per : (index + 1) * per].tobytes())
-            if target.drawn != key:
-                target.drawn = key
-                todo.append(index)
+        todo = self._textures.stale(
+            [
+                (casters.version, size, layout, dirs[i * per : (i + 1) * per].tobytes())
+                for i in range(len(targets))
+            ]
+        )
         if len(self.lights) != len(lights):
             self._matrices = None
         del self.lights[len(lights) :]
@@ -367,7 +336,6 @@ class ShadowMaps:
             return len(todo)
         fits = fit_lights(dirs[redraw], batch.corners, size)
         prog = self._programs.get("shadow_depth")
-        vao = gpu.vao(prog)
         # One face-culling state for all lights when the batch is all closed or all open.
         both = gpu.n_closed > 0 and gpu.n_open > 0
         if not both:
@@ -390,14 +358,10 @@ class ShadowMaps:
             target.fbo.use()
             ctx.viewport = (col * size, row * size, *used)
             set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
-            if gpu.n_closed:
+            for closed in (True, False):
                 if both:
-                    self._cull(True)
-                vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3)
-            if gpu.n_open:
-                if both:
-                    self._cull(False)
-                vao.render(moderngl.TRIANGLES, vertices=gpu.n_open * 3, first=gpu.n_closed * 3)
+                    self._cull(closed)
+                gpu.draw(prog, closed)
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
         return len(todo)
@@ -453,23 +417,14 @@ class MaskGroup:
     fbo: moderngl.Framebuffer
     #: x0, z0, 1/width, 1/depth of the floor area covered
     rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
-    #: What the mask was last drawn from (`FloorMasks.update`), None before the first.
-    drawn: tuple[object, ...] | None = None
-
-
-def footprint(
-    direction: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
-) -> tuple[float, float, float, float] | None:
-    """The (x0, z0, x1, z1) the box lo..hi covers on the floor, projected along `direction`."""
-    boxes = footprints(np.asarray(direction, dtype=np.float64)[None], lo, hi, floor_y)
-    return None if np.isnan(boxes[0, 0]) else tuple(float(v) for v in boxes[0])  # type: ignore[return-value]
 
 
 def footprints(
     directions: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
 ) -> np.ndarray:
-    """(L, 4): each light's `footprint` of the box lo..hi as (x0, z0, x1, z1), all lights at
-    once; rows of NaN for lights that do not travel down enough to reach the floor."""
+    """(L, 4): the (x0, z0, x1, z1) the box lo..hi covers on the floor, projected along
+    each light, all lights at once; rows of NaN for lights that do not travel down enough
+    to reach the floor."""
     d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
     corners = box_corners(lo, hi)
     down = d[:, 1] <= -MIN_DOWNWARD
@@ -510,6 +465,20 @@ def floor_area(
         float(x1[keep].max()),
         float(z1[keep].max()),
     )
+
+
+def fit_floor(
+    dirs: np.ndarray, casters: CasterCache, floor: FloorPlane, texels: int
+) -> tuple[tuple[float, float], tuple[int, int], float]:
+    """The floor area the lights' footprints of the casters' box cover (`floor_area`), at
+    most `texels` square texels along each side (stable ones, as for the depth maps): its
+    corner (x, z), its texels (nx, nz) and a texel's side."""
+    lo, hi = casters.box or (np.zeros(3), np.zeros(3))
+    x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
+    texel = fitted_texel(max(x1 - x0, z1 - z0, 1e-3), texels)
+    left, nx = snap_extent(x0, x1, texel)
+    near, nz = snap_extent(z0, z1, texel)
+    return (left, near), (min(nx, texels), min(nz, texels)), texel
 
 
 class CasterCache:
@@ -575,9 +544,7 @@ class FloorMasks:
         return self._groups.items
 
     def _new_group(self, size: int) -> tuple[MaskGroup, tuple[object, ...]]:
-        tex = self._res.texture((size, size), 4)
-        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        tex.repeat_x = tex.repeat_y = False
+        tex = self._res.target_texture((size, size))
         fbo = self._res.framebuffer([tex])
         return MaskGroup(tex, fbo), (fbo, tex)
 
@@ -591,22 +558,23 @@ class FloorMasks:
         self._groups.ensure(mask_groups(len(lights)), min(int(size * self.scale), MAX_TEXELS))
         all_dirs = light_directions(lights)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
-        todo = []
-        for gi, group in enumerate(self.groups):
-            dirs = all_dirs[gi * LIGHTS_PER_MASK : (gi + 1) * LIGHTS_PER_MASK]
-            key = (casters.version, self.size, plane, dirs.tobytes())
-            if group.drawn != key:
-                group.drawn = key
-                todo.append((group, dirs))
+        group_dirs = [
+            all_dirs[g * LIGHTS_PER_MASK : (g + 1) * LIGHTS_PER_MASK]
+            for g in range(len(self.groups))
+        ]
+        todo = self._groups.stale(
+            [(casters.version, self.size, plane, dirs.tobytes()) for dirs in group_dirs]
+        )
         if not todo:
             return 0
         prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
         ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
         ctx.enable(moderngl.BLEND)
         ctx.blend_equation = (moderngl.MIN, moderngl.MIN)
-        lo, hi = batch.bounds() if not batch.empty else (np.zeros(3), np.zeros(3))
-        for group, dirs in todo:
-            group.rect = self._rect(dirs, lo, hi, floor)
+        for g in todo:
+            group, dirs = self.groups[g], group_dirs[g]
+            (left, near), _, texel = fit_floor(dirs, casters, floor, self.size)
+            group.rect = (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
             if batch.empty:
@@ -619,32 +587,13 @@ class FloorMasks:
             set_uniform(prog, "u_floor_y", floor.y)
             set_uniform(prog, "u_rect", group.rect)
             # A closed caster's front faces alone cover its whole projection: cull the rest.
-            vao = gpu.vao(prog)
-            if gpu.n_closed:
-                ctx.enable(moderngl.CULL_FACE)
-                vao.render(moderngl.TRIANGLES, vertices=gpu.n_closed * 3, instances=len(dirs))
-                ctx.disable(moderngl.CULL_FACE)
-            if gpu.n_open:
-                vao.render(
-                    moderngl.TRIANGLES,
-                    vertices=gpu.n_open * 3,
-                    first=gpu.n_closed * 3,
-                    instances=len(dirs),
-                )
+            ctx.enable(moderngl.CULL_FACE)
+            gpu.draw(prog, True, len(dirs))
+            ctx.disable(moderngl.CULL_FACE)
+            gpu.draw(prog, False, len(dirs))
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
         return len(todo)
-
-    def _rect(
-        self, dirs: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
-    ) -> tuple[float, float, float, float]:
-        """The floor area the group's footprints cover, with square texels (see fit_light)."""
-        x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
-        span = max(x1 - x0, z1 - z0, 1e-3)
-        texel = fitted_texel(span, self.size)
-        left, _ = snap_extent(x0, x1, texel)
-        near, _ = snap_extent(z0, z1, texel)
-        return (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
 
     def release(self) -> None:
         self._groups.resize(0)

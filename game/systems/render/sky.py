@@ -138,8 +138,7 @@ class Sky:
         return 1
 
     def release(self) -> None:
-        self._res.release(self._vao)
-        self._res.release(self._ibo)
+        self._res.release(self._vao, self._ibo)
         self._vao = self._ibo = None
 
     def _grid(self, prog: moderngl.Program) -> moderngl.VertexArray:

@@ -74,6 +74,21 @@ class FrameStats:
     #: The filter that upscaled the scene (None: drawn at full scale, nothing upscaled).
     upscale: Upscale | None = None
 
+    @classmethod
+    def since(
+        cls,
+        start: float,
+        draws: int,
+        triangles: int,
+        lights: int,
+        shadow_maps: int,
+        scale: float,
+        size: tuple[int, int],
+    ) -> FrameStats:
+        """A frame's stats, its issuing begun at `start` (a time.perf_counter reading)."""
+        ms = (time.perf_counter() - start) * 1000.0
+        return cls(ms, draws, triangles, lights, shadow_maps, scale, size)
+
 
 class RenderSystem:
     """Owns every GL object it creates; `release()` frees them all.
@@ -96,7 +111,7 @@ class RenderSystem:
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
-        self.casters = CasterCache(GpuBatch(self.res, programs))
+        self.casters = CasterCache(GpuBatch(self.res))
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = ScaledTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
@@ -234,18 +249,12 @@ class RenderSystem:
         target.use()
         ctx.viewport = (vx, vy, vw, vh)
         self.scene.end_frame()
-        return FrameStats(
-            cpu_ms=(time.perf_counter() - start) * 1000.0,
-            draws=draws,
-            triangles=tris,
-            lights=len(lights),
-            shadow_maps=len(self.shadows.lights) if shadows else 0,
-            scale=scale,
-            size=(dvp[2], dvp[3]),
-            shadow_paths=dict(Counter(part.key.shadow_path for part in parts)),
-            shadow_redraws=redraws,
-            upscale=upscale,
-        )
+        maps = len(self.shadows.lights) if shadows else 0
+        stats = FrameStats.since(start, draws, tris, len(lights), maps, scale, (dvp[2], dvp[3]))
+        stats.shadow_paths = dict(Counter(part.key.shadow_path for part in parts))
+        stats.shadow_redraws = redraws
+        stats.upscale = upscale
+        return stats
 
     def problems(self) -> list[str]:
         """Messages for mesh and texture files that could not be used (meshes so named are
