@@ -177,14 +177,14 @@ def _pass_times(
     round, ctx.finish() inside the timing."""
     from game.systems.render import RenderSystem
     from game.systems.render.context import offscreen_framebuffer
-    from game.systems.render.frame import ScaledTarget
+    from game.systems.render.frame import OffscreenTarget
     from game.systems.render.scale import scaled_size
 
     assert isinstance(renderer, RenderSystem)
     dest = offscreen_framebuffer(ctx, size)
     sources = {}
     for scale in sorted({c.scale for c in todo if c.upscale is not None}):
-        target = ScaledTarget(renderer.res)
+        target = OffscreenTarget(renderer.res)
         target.ensure(scaled_size(size, scale)).clear(0.3, 0.4, 0.5, 1.0)
         sources[scale] = target
     up = renderer.upscaler

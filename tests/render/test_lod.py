@@ -29,7 +29,7 @@ def _triangles(ctx, entity, camera, size=SIZE, lod=True) -> int:
     fbo = offscreen_framebuffer(ctx, size)
     rs = RenderSystem(ctx)
     if not lod:
-        rs.lod_pixels = 0.0
+        rs.scene.lod_pixels = 0.0
     try:
         return rs.update(world, fbo, (0, 0, *size)).triangles
     finally:
@@ -88,7 +88,7 @@ def test_lod_leaves_the_default_scene_picture_alone(ctx):
     for lod in (True, False):
         rs = RenderSystem(ctx)
         if not lod:
-            rs.lod_pixels = 0.0
+            rs.scene.lod_pixels = 0.0
         try:
             tris.append(rs.update(world, fbo, (0, 0, *size)).triangles)
             images.append(read_pixels(fbo, (0, 0, *size)).astype(int))

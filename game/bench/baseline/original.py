@@ -82,13 +82,13 @@ def ortho(
 def original_defines(key: OriginalKey) -> dict[str, str]:
     return {
         "NUM_LIGHTS": str(key.lights),
-        mode_define("SHADING", key.shading): "1",
+        mode_define("SHADING", ShadingMode(key.shading)): "1",
         # scene.vert computes no light-space positions: the baseline does, per fragment.
         "SHADOW_PATH": mode_define("SHADOW_PATH", ShadowPath.NONE),
         "PACKED_SHADOWS": "1" if key.shadows and key.lights > 0 else "0",
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
-        "TONE_MAP": mode_define("TONE_MAP", key.tone_map),
+        "TONE_MAP": mode_define("TONE_MAP", ToneMap(key.tone_map)),
     }
 
 

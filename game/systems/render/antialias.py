@@ -31,7 +31,7 @@ from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.edges import visible_edges
-from game.systems.render.frame import ScreenQuad, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
@@ -78,10 +78,9 @@ class Antialiasing:
         self._gpaa = programs.get("gpaa")
         self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_other"), 1 << 16)
         #: The frame's offscreen target (MSAA, FXAA) or the copy GPAA samples.
-        self._target: tuple[object, ...] = ()
-        self._target_key: tuple[object, ...] = ()
-        self._resolve: tuple[object, ...] = ()
-        self._resolve_size = (0, 0)
+        self._target = OffscreenTarget(res)
+        #: Where an MSAA frame is resolved to when it cannot be blitted into place.
+        self._resolve = OffscreenTarget(res, moderngl.NEAREST)
         #: Why the last frame used another method than asked ("" when none).
         self.note = ""
 
@@ -111,12 +110,11 @@ class Antialiasing:
         viewport's size (MSAA, FXAA), with the viewport to draw it in."""
         vx, vy, vw, vh = viewport
         if method in SAMPLES:
-            fbo = self._offscreen(("msaa", vw, vh, SAMPLES[method]))
-            return fbo, (0, 0, vw, vh)
+            return self._target.ensure((vw, vh), samples=SAMPLES[method]), (0, 0, vw, vh)
         if method is Antialias.FXAA:
-            return self._offscreen(("fxaa", vw, vh)), (0, 0, vw, vh)
+            return self._target.ensure((vw, vh)), (0, 0, vw, vh)
         if method is not Antialias.GPAA:
-            self._drop_target()
+            self._target.release()
         return dest, viewport
 
     def edges(self, method: Antialias, sources: Sequence[EdgeSource], view: View) -> np.ndarray:
@@ -149,8 +147,8 @@ class Antialiasing:
         if method in SAMPLES:
             return self._resolve_msaa(dest, viewport)
         if method is Antialias.FXAA:
-            fbo, color = self._target[0], self._target[1]
-            assert isinstance(fbo, moderngl.Framebuffer) and isinstance(color, moderngl.Texture)
+            color = self._target.color
+            assert color is not None
             dest.use()
             ctx.viewport = viewport
             ctx.disable(moderngl.DEPTH_TEST)
@@ -166,68 +164,28 @@ class Antialiasing:
         return 0
 
     def release(self) -> None:
-        self._drop_target()
-        self._drop_resolve()
+        self._target.release()
+        self._resolve.release()
         self._lines.release()
 
     # ------------------------------------------------------------------------------------
-    def _offscreen(self, key: tuple[object, ...]) -> moderngl.Framebuffer:
-        """The frame's offscreen target for `key` (kind, w, h[, samples]), kept while the
-        key stays the same."""
-        if key != self._target_key:
-            self._drop_target()
-            res = self._res
-            size = (int(key[1]), int(key[2]))  # type: ignore[call-overload]
-            if key[0] == "msaa":
-                samples = int(key[3])  # type: ignore[call-overload]
-                color: moderngl.Texture | moderngl.Renderbuffer = res.renderbuffer(
-                    size, 4, samples=samples
-                )
-                depth = res.depth_renderbuffer(size, samples=samples)
-            elif key[0] == "fxaa":
-                color = res.target_texture(size)
-                depth = res.depth_renderbuffer(size)
-            else:  # "copy": what GPAA samples; no depth
-                color = res.target_texture(size)
-                fbo = res.framebuffer([color])
-                self._target, self._target_key = (fbo, color), key
-                return fbo
-            fbo = res.framebuffer([color], depth)
-            self._target, self._target_key = (fbo, color, depth), key
-        held = self._target[0]
-        assert isinstance(held, moderngl.Framebuffer)
-        return held
-
-    def _drop_target(self) -> None:
-        self._res.release(*self._target)
-        self._target, self._target_key = (), ()
-
-    def _drop_resolve(self) -> None:
-        self._res.release(*self._resolve)
-        self._resolve, self._resolve_size = (), (0, 0)
-
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
         """Resolve the multisampled frame into `dest`: a blit when the viewport starts at
         the origin (the blit copies from (0, 0)), else through a texture and a quad."""
         ctx = self._res.ctx
-        fbo = self._target[0]
-        assert isinstance(fbo, moderngl.Framebuffer)
+        fbo = self._target.fbo
+        assert fbo is not None
         vx, vy, vw, vh = viewport
         if vx == 0 and vy == 0:
-            self._drop_resolve()
+            self._resolve.release()
             ctx.copy_framebuffer(dest, fbo)
             dest.use()
             ctx.viewport = viewport
             ctx.disable(moderngl.DEPTH_TEST)
             return 1
-        if self._resolve_size != (vw, vh):
-            self._drop_resolve()
-            tex = self._res.target_texture((vw, vh), moderngl.NEAREST)
-            self._resolve = (self._res.framebuffer([tex]), tex)
-            self._resolve_size = (vw, vh)
-        rfbo, resolved = self._resolve
-        assert isinstance(rfbo, moderngl.Framebuffer) and isinstance(resolved, moderngl.Texture)
-        ctx.copy_framebuffer(rfbo, fbo)
+        ctx.copy_framebuffer(self._resolve.ensure((vw, vh), depth=False), fbo)
+        resolved = self._resolve.color
+        assert resolved is not None
         dest.use()
         ctx.viewport = viewport
         ctx.disable(moderngl.DEPTH_TEST)
@@ -245,14 +203,13 @@ class Antialiasing:
             ctx.disable(moderngl.DEPTH_TEST)
             return 0
         vx, vy, vw, vh = viewport
-        copy = self._offscreen(("copy", vx + vw, vy + vh))
-        ctx.copy_framebuffer(copy, dest)
+        ctx.copy_framebuffer(self._target.ensure((vx + vw, vy + vh), depth=False), dest)
         data = np.empty((len(lines), 2, 6), dtype="f4")
         data[:, 0, :3] = data[:, 1, 3:] = lines[:, 0]
         data[:, 0, 3:] = data[:, 1, :3] = lines[:, 1]
         self._lines.write(data.tobytes())
-        color = self._target[1]
-        assert isinstance(color, moderngl.Texture)
+        color = self._target.color
+        assert color is not None
         prog = self._gpaa
         dest.use()
         ctx.viewport = viewport

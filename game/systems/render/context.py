@@ -25,6 +25,7 @@ from game.systems.render.limits import (
     MIN_TEXTURE_UNITS,
     GlLimits,
     combined_units_needed,
+    limit_fields,
     read_limits,
 )
 
@@ -86,32 +87,18 @@ def check_capabilities(
 
 def check_limits(limits: GlLimits) -> None:
     """RenderError naming the first limit below what the renderer needs."""
-    checks = [
-        (
-            "GL_MAX_TEXTURE_IMAGE_UNITS",
-            limits.texture_units,
-            MIN_TEXTURE_UNITS,
-            "fragment texture units",
-        ),
-        (
-            "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS",
-            limits.combined_texture_units,
-            combined_units_needed(limits),
-            "combined texture units",
-        ),
-        ("GL_MAX_TEXTURE_SIZE", limits.max_texture_size, MIN_TEXTURE_SIZE, "texture size"),
-        (
-            "GL_MAX_FRAGMENT_INPUT_COMPONENTS",
-            limits.fragment_inputs,
-            MIN_VARYINGS,
-            "fragment input components",
-        ),
-    ]
-    for key, have, need, what in checks:
+    needs = {
+        "texture_units": MIN_TEXTURE_UNITS,
+        "combined_texture_units": combined_units_needed(limits),
+        "max_texture_size": MIN_TEXTURE_SIZE,
+        "fragment_inputs": MIN_VARYINGS,
+    }
+    for f in limit_fields():
+        have, need = getattr(limits, f.name), needs[f.name]
         if have < need:
             raise RenderError(
-                f"the GL context has {have} {what} ({key}); the renderer needs "
-                f"{need} ({limits.renderer})"
+                f"the GL context has {have} {f.metadata['what']} ({f.metadata['key']}); the "
+                f"renderer needs {need} ({limits.renderer})"
             )
 
 

@@ -1,4 +1,5 @@
-"""Offscreen frames: reading pixels back, and the reduced-scale target that is upscaled."""
+"""Offscreen frames: reading pixels back, and the targets drawn into offscreen (the
+reduced-scale scene that is upscaled, the antialiasing passes' frames)."""
 
 from __future__ import annotations
 
@@ -104,26 +105,38 @@ class ScreenQuad:
         self.vao.render(moderngl.TRIANGLE_STRIP)
 
 
-class ScaledTarget:
-    """A colour texture + depth framebuffer at a fraction of the output size (render scale)."""
+class OffscreenTarget:
+    """A framebuffer drawn into offscreen: a colour texture (sampled with `filtering`) or,
+    multisampled, a colour renderbuffer, and a depth renderbuffer where asked; made anew
+    only when asked for another size, depth or sample count (`ensure`)."""
 
-    def __init__(self, res: Resources) -> None:
+    def __init__(self, res: Resources, filtering: int = moderngl.LINEAR) -> None:
         self._res = res
-        self.size = (0, 0)
-        self.color: moderngl.Texture | None = None
-        self.depth: moderngl.Renderbuffer | None = None
+        self._filtering = filtering
+        self._key: tuple[object, ...] = ()
+        self._objects: tuple[object, ...] = ()
         self.fbo: moderngl.Framebuffer | None = None
+        #: The colour texture (None while multisampled or released).
+        self.color: moderngl.Texture | None = None
 
-    def ensure(self, size: tuple[int, int]) -> moderngl.Framebuffer:
-        if size != self.size or self.fbo is None:
+    def ensure(
+        self, size: tuple[int, int], depth: bool = True, samples: int = 0
+    ) -> moderngl.Framebuffer:
+        if self.fbo is None or self._key != (size, depth, samples):
             self.release()
-            self.size = size
-            self.color = self._res.target_texture(size)
-            self.depth = self._res.depth_renderbuffer(size)
-            self.fbo = self._res.framebuffer([self.color], self.depth)
+            res = self._res
+            color = (
+                res.renderbuffer(size, 4, samples=samples)
+                if samples
+                else res.target_texture(size, self._filtering)
+            )
+            depth_buffer = res.depth_renderbuffer(size, samples=samples) if depth else None
+            self.fbo = res.framebuffer([color], depth_buffer)
+            self.color = color if isinstance(color, moderngl.Texture) else None
+            self._objects, self._key = (self.fbo, color, depth_buffer), (size, depth, samples)
         return self.fbo
 
     def release(self) -> None:
-        self._res.release(self.fbo, self.color, self.depth)
-        self.fbo = self.color = self.depth = None
-        self.size = (0, 0)
+        self._res.release(*self._objects)
+        self.fbo = self.color = None
+        self._objects, self._key = (), ()

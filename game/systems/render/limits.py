@@ -13,7 +13,8 @@ message naming both limits (`ShadowLayout.note`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import Field, dataclass, field, fields
+from typing import Any
 
 import moderngl
 
@@ -30,25 +31,30 @@ PCF_REACH_TEXELS = 2.0
 ALBEDO_UNIT = 0
 #: First texture unit of the depth maps; the floor's textures follow them.
 SHADOW_UNIT = 1
-#: GL 3.3's guaranteed minimums, used where a context does not report a limit.
-GL33_TEXTURE_UNITS = 16
-GL33_COMBINED_TEXTURE_UNITS = 48
-GL33_TEXTURE_SIZE = 1024
-GL33_FRAGMENT_INPUTS = 128
+
+
+def _limit(key: str, gl33: int, what: str) -> Any:
+    """A limit's field: its glGet name, GL 3.3's guaranteed minimum (used where a context
+    does not report it) and what it counts, for messages."""
+    return field(metadata={"key": key, "gl33": gl33, "what": what})
 
 
 @dataclass(frozen=True)
 class GlLimits:
-    """The context limits the renderer depends on (names as in glGet)."""
+    """The context limits the renderer depends on (each field's metadata: `_limit`)."""
 
-    #: GL_MAX_TEXTURE_IMAGE_UNITS: textures one fragment shader may sample.
-    texture_units: int
-    #: GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS: the units textures can be bound to.
-    combined_texture_units: int
-    #: GL_MAX_TEXTURE_SIZE: the largest texture side in texels.
-    max_texture_size: int
-    #: GL_MAX_FRAGMENT_INPUT_COMPONENTS: varying components a fragment shader may read.
-    fragment_inputs: int
+    #: Textures one fragment shader may sample.
+    texture_units: int = _limit("GL_MAX_TEXTURE_IMAGE_UNITS", 16, "fragment texture units")
+    #: The units textures can be bound to.
+    combined_texture_units: int = _limit(
+        "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", 48, "combined texture units"
+    )
+    #: The largest texture side in texels.
+    max_texture_size: int = _limit("GL_MAX_TEXTURE_SIZE", 1024, "texture size")
+    #: Varying components a fragment shader may read.
+    fragment_inputs: int = _limit(
+        "GL_MAX_FRAGMENT_INPUT_COMPONENTS", 128, "fragment input components"
+    )
     #: GL_RENDERER, for messages.
     renderer: str = "unknown renderer"
 
@@ -56,20 +62,16 @@ class GlLimits:
 def read_limits(ctx: moderngl.Context) -> GlLimits:
     """The context's limits (GL 3.3's minimums for any it does not report)."""
     info = ctx.info
+    counts: dict[str, int] = {}
+    for f in limit_fields():
+        value = info.get(f.metadata["key"])
+        counts[f.name] = int(value) if value is not None else f.metadata["gl33"]
+    return GlLimits(**counts, renderer=str(info.get("GL_RENDERER", "unknown renderer")))
 
-    def get(key: str, default: int) -> int:
-        value = info.get(key)
-        return int(value) if value is not None else default
 
-    return GlLimits(
-        texture_units=get("GL_MAX_TEXTURE_IMAGE_UNITS", GL33_TEXTURE_UNITS),
-        combined_texture_units=get(
-            "GL_MAX_COMBINED_TEXTURE_IMAGE_UNITS", GL33_COMBINED_TEXTURE_UNITS
-        ),
-        max_texture_size=get("GL_MAX_TEXTURE_SIZE", GL33_TEXTURE_SIZE),
-        fragment_inputs=get("GL_MAX_FRAGMENT_INPUT_COMPONENTS", GL33_FRAGMENT_INPUTS),
-        renderer=str(info.get("GL_RENDERER", "unknown renderer")),
-    )
+def limit_fields() -> list[Field[Any]]:
+    """GlLimits' fields that are GL limits (all but `renderer`), in order."""
+    return [f for f in fields(GlLimits) if f.metadata]
 
 
 def mask_groups(lights: int) -> int:

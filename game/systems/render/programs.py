@@ -64,7 +64,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
     per = max(key.maps_per_texture, 1)
     return {
         "NUM_LIGHTS": str(key.lights),
-        mode_define("SHADING", key.shading): "1",
+        mode_define("SHADING", ShadingMode(key.shading)): "1",
         "SHADOW_PATH": mode_define("SHADOW_PATH", path),
         "NO_SPECULAR": "1" if key.no_specular else "0",
         "PCF_TAPS": str(key.pcf),
@@ -72,7 +72,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         "SHADOW_TEXTURES": str(-(-key.lights // per)),
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
         "FOR_EACH_GROUP(X)": for_each(mask_groups(key.lights)),
-        "TONE_MAP": mode_define("TONE_MAP", key.tone_map),
+        "TONE_MAP": mode_define("TONE_MAP", ToneMap(key.tone_map)),
     }
 
 

@@ -24,7 +24,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport
 from game.systems.render.gizmos import draw_gizmos
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
@@ -113,7 +113,7 @@ class RenderSystem:
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
         self.casters = CasterCache(GpuBatch(self.res))
         self.quad = ScreenQuad(self.res, programs)
-        self.scaled = ScaledTarget(self.res)
+        self.scaled = OffscreenTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
         self.overlay = PhysicsOverlay(self.res, programs)
         self.sky = Sky(self.res, programs, image_loader)
@@ -138,16 +138,6 @@ class RenderSystem:
     @property
     def meshes(self) -> MeshCache:
         return self.scene.meshes
-
-    @property
-    def lod_pixels(self) -> float:
-        """Objects whose bounding sphere spans fewer pixels (radius) than this use their
-        low-poly variant in the main pass; 0 disables it."""
-        return self.scene.lod_pixels
-
-    @lod_pixels.setter
-    def lod_pixels(self, pixels: float) -> None:
-        self.scene.lod_pixels = pixels
 
     # Public API ------------------------------------------------------------------------
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
