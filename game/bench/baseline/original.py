@@ -27,7 +27,6 @@ from game.systems.render.context import check_capabilities
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem
 from game.systems.render.limits import SHADOW_UNIT, GlLimits
-from game.systems.render.meshes import MeshLoader, default_loader
 from game.systems.render.modes import ShadowPath, mode_define
 from game.systems.render.programs import for_each, set_uniform
 from game.systems.render.resources import TargetSet
@@ -104,12 +103,11 @@ class OriginalRenderer:
     def __init__(
         self,
         ctx: moderngl.Context,
-        mesh_loader: MeshLoader = default_loader,
         limits: GlLimits | None = None,
     ) -> None:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
-        self.scene = SceneDrawer(ctx, mesh_loader)
+        self.scene = SceneDrawer(ctx)
         self._packed = TargetSet(self.scene.res, self._new_map)
         self.sky = Sky(self.scene.res, self.scene.programs)
         self.antialias = Antialiasing(self.scene.res, self.scene.programs)

@@ -29,23 +29,17 @@ from game.systems.render.resources import Resources
 
 Size = tuple[float, float, float]
 Rgb = tuple[float, float, float]
-#: (path, size, detail, placement) -> the mesh (raises AssetError for a file that cannot
-#: be used).
-MeshLoader = Callable[[Path, Size, MeshDetail, Placement], MeshData]
 #: An RGBA8 image (rows bottom first) -> a texture made like `TextureCache.upload` makes one.
 TextureUpload = Callable[[np.ndarray], moderngl.Texture]
 DEFAULT_PLACEMENT = Placement()
+#: Meshes no entity used for this many frames are freed.
+KEEP_FRAMES = 120
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 #: game.assets.mesh's name for each level of detail.
 ASSET_LOD: dict[MeshDetail, Lod] = {MeshDetail.FULL: "full", MeshDetail.CASTER: "caster"}
 #: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
 #: and a generated board's corner radius (None for a mesh file).
 CacheKey = tuple[Path, Size, MeshDetail, bool, Placement, float | None]
-
-
-def default_loader(path: Path, size: Size, detail: MeshDetail, placement: Placement) -> MeshData:
-    """Loads through game.assets.mesh (which caches parsed files itself)."""
-    return load_mesh(path, size, lod=ASSET_LOD[detail], placement=placement)
 
 
 @dataclass(frozen=True)
@@ -152,14 +146,10 @@ class MeshCache:
     def __init__(
         self,
         resources: Resources,
-        loader: MeshLoader = default_loader,
-        keep_frames: int = 120,
         upload_texture: TextureUpload | None = None,
     ) -> None:
         self._res = resources
-        self._loader = loader
         self._upload_texture = upload_texture
-        self._keep = keep_frames
         self._meshes: dict[CacheKey, GpuMesh] = {}
         self._frame = 0
         #: Meshes that could not be loaded: path -> the AssetError's message (not drawn).
@@ -205,8 +195,8 @@ class MeshCache:
         if mesh is None:
             sized = _floats(size)
             try:
-                if rounding is None:
-                    data = self._loader(path, sized, detail, placement)
+                if rounding is None:  # game.assets.mesh caches parsed files itself
+                    data = load_mesh(path, sized, lod=ASSET_LOD[detail], placement=placement)
                 else:
                     data = rounded_board(sized, rounding, ASSET_LOD[detail])
             except AssetError as exc:
@@ -256,9 +246,9 @@ class MeshCache:
         )
 
     def end_frame(self) -> None:
-        """Free meshes unused for `keep_frames` frames (their VAOs with them)."""
+        """Free meshes unused for KEEP_FRAMES frames (their VAOs with them)."""
         self._frame += 1
-        stale = [k for k, m in self._meshes.items() if self._frame - m.last_used > self._keep]
+        stale = [k for k, m in self._meshes.items() if self._frame - m.last_used > KEEP_FRAMES]
         for key in stale:
             self._free(self._meshes.pop(key))
 

@@ -34,13 +34,12 @@ from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.light_block import LightBlock
 from game.systems.render.limits import ALBEDO_UNIT
-from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, PartLook, default_loader
+from game.systems.render.meshes import GpuMesh, MeshCache, PartLook
 from game.systems.render.modes import MeshDetail
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import light_directions
-from game.systems.render.textures import ImageLoader, TextureCache
-from game.systems.render.textures import default_loader as default_image_loader
+from game.systems.render.textures import TextureCache
 from game.world.components import Camera, DirectionalLight
 from game.world.world import World
 
@@ -125,12 +124,7 @@ class SceneDrawer:
     """The scene-drawing parts both renderers share (module docstring); `release()` frees
     every GL object either renderer made through `res`."""
 
-    def __init__(
-        self,
-        ctx: moderngl.Context,
-        mesh_loader: MeshLoader = default_loader,
-        image_loader: ImageLoader = default_image_loader,
-    ) -> None:
+    def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self.res = Resources(ctx)
         # Albedo textures: sRGB and trilinear on a GPU; on a CPU rasterizer display values
@@ -139,14 +133,9 @@ class SceneDrawer:
         cpu = cpu_rasterizer(ctx)
         self.programs = Programs(self.res, defines={"ALBEDO_DISPLAY": str(int(cpu))})
         self.textures = TextureCache(
-            self.res,
-            texture_anisotropy(ctx),
-            image_loader,
-            srgb=not cpu,
-            linear_mips=cpu,
-            trilinear=not cpu,
+            self.res, texture_anisotropy(ctx), srgb=not cpu, linear_mips=cpu, trilinear=not cpu
         )
-        self.meshes = MeshCache(self.res, mesh_loader, upload_texture=self.textures.upload)
+        self.meshes = MeshCache(self.res, upload_texture=self.textures.upload)
         #: The lights' uniforms for every scene program (written once a frame).
         self.lights = LightBlock(self.res)
         #: Objects whose bounding sphere spans fewer pixels (radius) than this use their

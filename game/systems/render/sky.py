@@ -28,7 +28,7 @@ from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.scene import View, exposure_scale
 from game.systems.render.shadows import light_direction
-from game.systems.render.textures import ImageLoader, TextureCache, default_loader
+from game.systems.render.textures import TextureCache
 from game.world.components import DirectionalLight, RenderSettings
 
 #: The ground plane without a floor: its height, material terms and texture scale.
@@ -45,9 +45,7 @@ GRID = (32, 24)
 class Sky:
     """Draws the backdrop; `clear_color` is what the frame is cleared to first."""
 
-    def __init__(
-        self, res: Resources, programs: Programs, image_loader: ImageLoader = default_loader
-    ) -> None:
+    def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
         #: The ground's own copies of the floor's textures: display values (no sRGB decode),
@@ -55,7 +53,7 @@ class Sky:
         #: times the frame, and the distance it would sharpen is haze), trilinear but on a
         #: CPU rasterizer, which filters within the nearer mip level as for the floor.
         cpu = cpu_rasterizer(res.ctx)
-        self.textures = TextureCache(res, 1.0, image_loader, srgb=False, trilinear=not cpu)
+        self.textures = TextureCache(res, 1.0, srgb=False, trilinear=not cpu)
         self._vao: moderngl.VertexArray | None = None
         self._ibo: moderngl.Buffer | None = None
         #: The last `floor_cover`: its key (floor pose and size, view) and the cells.

@@ -34,7 +34,7 @@ from game.systems.render.limits import (
     floor_unit,
     shadow_layout,
 )
-from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
+from game.systems.render.meshes import GpuMesh, MeshCache
 from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey, set_uniform
@@ -48,8 +48,6 @@ from game.systems.render.shadows import (
     ShadowMaps,
 )
 from game.systems.render.sky import Sky
-from game.systems.render.textures import ImageLoader
-from game.systems.render.textures import default_loader as default_image_loader
 from game.systems.render.upscale import Upscaler
 from game.world.components import DirectionalLight, RenderSettings
 from game.world.world import World
@@ -99,13 +97,11 @@ class RenderSystem:
     def __init__(
         self,
         ctx: moderngl.Context,
-        mesh_loader: MeshLoader = default_loader,
-        image_loader: ImageLoader = default_image_loader,
         limits: GlLimits | None = None,
     ) -> None:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
-        self.scene = SceneDrawer(ctx, mesh_loader, image_loader)
+        self.scene = SceneDrawer(ctx)
         programs = self.scene.programs
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
@@ -116,7 +112,7 @@ class RenderSystem:
         self.scaled = OffscreenTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
         self.overlay = PhysicsOverlay(self.res, programs)
-        self.sky = Sky(self.res, programs, image_loader)
+        self.sky = Sky(self.res, programs)
         self.antialias = Antialiasing(self.res, programs)
         #: The automatic render scale, fed by `observe_frame_time`.
         self.auto_scale = AutoScale()

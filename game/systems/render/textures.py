@@ -12,30 +12,24 @@ Textures no entity used for a while are freed, so swapping textures at run time 
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 
 import moderngl
 import numpy as np
 from PIL import Image
 
-from game.assets.image import ImageData, load_image
+from game.assets.image import load_image
 from game.errors import AssetError
 from game.systems.render.colour import linear_to_srgb, srgb_to_linear
 from game.systems.render.resources import Resources
 
 #: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
 MAX_ANISOTROPY = 16.0
+#: Textures no entity used for this many frames are freed.
+KEEP_FRAMES = 120
 #: GL_SRGB8_ALPHA8: images hold sRGB-encoded colour; the GPU decodes texels to linear
 #: before filtering (and builds mipmaps in linear), so lighting sees linear albedo.
 SRGB8_ALPHA8 = 0x8C43
-#: path -> the image, `rgba` an (H, W, 4) uint8 array with row 0 at the bottom (raises
-#: AssetError for a file that cannot be used).
-ImageLoader = Callable[[Path], ImageData]
-
-
-def default_loader(path: Path) -> ImageData:
-    return load_image(path)
 
 
 class TextureCache:
@@ -43,16 +37,12 @@ class TextureCache:
         self,
         resources: Resources,
         anisotropy: float = 1.0,
-        loader: ImageLoader = default_loader,
-        keep_frames: int = 120,
         srgb: bool = True,
         linear_mips: bool = False,
         trilinear: bool = True,
     ) -> None:
         self._res = resources
-        self._loader = loader
         self._anisotropy = max(1.0, min(anisotropy, MAX_ANISOTROPY))
-        self._keep = keep_frames
         #: sRGB textures (sampling decodes to linear); False keeps display values.
         self._format = SRGB8_ALPHA8 if srgb else None
         #: Display values whose mip levels are averaged in linear light (module docstring).
@@ -81,7 +71,7 @@ class TextureCache:
             if key in self.failed:
                 return self.white
             try:
-                rgba = np.asarray(self._loader(key).rgba, dtype=np.uint8)
+                rgba = np.asarray(load_image(key).rgba, dtype=np.uint8)
                 tex = self.upload(rgba)
             except AssetError as exc:
                 # A bad file picked at run time must not stop the frame: draw the colour.
@@ -109,7 +99,7 @@ class TextureCache:
 
     def end_frame(self) -> None:
         self._frame += 1
-        stale = [p for p, (_, used) in self._textures.items() if self._frame - used > self._keep]
+        stale = [p for p, (_, used) in self._textures.items() if self._frame - used > KEEP_FRAMES]
         for path in stale:
             self._res.release(self._textures.pop(path)[0])
             self.means.pop(path, None)
