@@ -31,7 +31,7 @@ from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.edges import visible_edges
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport, draw_screen
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
@@ -74,7 +74,6 @@ class Antialiasing:
         self.max_samples = int(ctx.max_samples)
         self._quad = ScreenQuad(res, programs)
         self._fxaa = programs.get("fxaa", vertex="screen")
-        self._fxaa_vao = res.unit_quad(self._fxaa)
         self._gpaa = programs.get("gpaa")
         self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_other"), 1 << 16)
         #: The frame's offscreen target (MSAA, FXAA) or the copy GPAA samples.
@@ -152,12 +151,8 @@ class Antialiasing:
             dest.use()
             ctx.viewport = viewport
             ctx.disable(moderngl.DEPTH_TEST)
-            color.use(0)
-            set_uniform(self._fxaa, "u_image", 0)
-            set_uniform(self._fxaa, "u_rect", (-1.0, -1.0, 2.0, 2.0))
-            set_uniform(self._fxaa, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
-            set_uniform(self._fxaa, "u_texel", (1.0 / viewport[2], 1.0 / viewport[3]))
-            self._fxaa_vao.render(moderngl.TRIANGLE_STRIP)
+            texel = (1.0 / viewport[2], 1.0 / viewport[3])
+            draw_screen(self._res, self._fxaa, color, {"u_texel": texel})
             return 1
         if method is Antialias.GPAA:
             return self._draw_edges(dest, viewport, edges, view)

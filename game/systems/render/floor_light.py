@@ -28,6 +28,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
+from game.systems.render.frame import draw_screen
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
@@ -200,12 +201,8 @@ class FloorLight:
         self._filtered_fbo.use()
         ctx.viewport = (0, 0, *self.used)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
-        self.texture.use(0)
-        set_uniform(prog, "u_map", 0)
-        set_uniform(prog, "u_texel", (1.0 / self.capacity[0], 1.0 / self.capacity[1]))
-        set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
-        set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
-        self._res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP)
+        texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
+        draw_screen(self._res, prog, self.texture, {"u_texel": texel}, sampler="u_map")
 
     def _fit(self, corner: tuple[float, float], used: tuple[int, int], texel: float) -> None:
         """Use `used` texels of the map from its corner (a bigger texture where they do

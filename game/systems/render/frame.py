@@ -3,6 +3,7 @@ reduced-scale scene that is upscaled, the antialiasing passes' frames)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import moderngl
@@ -81,12 +82,29 @@ def to_rgba(pixels: np.ndarray) -> np.ndarray:
     return out
 
 
+def draw_screen(
+    res: Resources,
+    prog: moderngl.Program,
+    texture: moderngl.Texture,
+    uniforms: Mapping[str, object],
+    sampler: str = "u_image",
+) -> None:
+    """Draw `texture` (unit 0, the uniform `sampler`) through `prog`, a program on
+    shaders/screen.vert, over the whole bound viewport and texture, or the rectangles
+    (`u_rect`, `u_uv_rect`) `uniforms` give with the program's own uniforms."""
+    texture.use(0)
+    whole = {sampler: 0, "u_rect": (-1.0, -1.0, 2.0, 2.0), "u_uv_rect": (0.0, 0.0, 1.0, 1.0)}
+    for name, value in {**whole, **uniforms}.items():
+        set_uniform(prog, name, value)
+    res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP)
+
+
 class ScreenQuad:
     """A unit quad drawn through shaders/screen.* into a rectangle of the bound viewport."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
         self.prog = programs.get("screen")
-        self.vao = res.unit_quad(self.prog)
 
     def draw(
         self,
@@ -96,13 +114,8 @@ class ScreenQuad:
         value_range: tuple[float, float] = (0.0, 1.0),
         uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
     ) -> None:
-        texture.use(0)
-        set_uniform(self.prog, "u_image", 0)
-        set_uniform(self.prog, "u_rect", rect)
-        set_uniform(self.prog, "u_uv_rect", uv_rect)
-        set_uniform(self.prog, "u_channel", channel)
-        set_uniform(self.prog, "u_range", value_range)
-        self.vao.render(moderngl.TRIANGLE_STRIP)
+        uniforms = {"u_rect": rect, "u_uv_rect": uv_rect, "u_channel": channel}
+        draw_screen(self._res, self.prog, texture, {**uniforms, "u_range": value_range})
 
 
 class OffscreenTarget:

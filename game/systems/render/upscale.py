@@ -14,8 +14,8 @@ import moderngl
 
 from game.config.schema import Upscale
 from game.systems.render.context import cpu_rasterizer
-from game.systems.render.frame import Viewport
-from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.frame import Viewport, draw_screen
+from game.systems.render.programs import Programs
 from game.systems.render.resources import Resources
 
 #: Each filter's shader variant.
@@ -55,17 +55,14 @@ class Upscaler:
         returns the filter used."""
         method = self.filter(asked)
         prog = self._programs.get("upscale", _DEFINES[method], vertex="screen")
-        vao = self._res.unit_quad(prog)
         ctx = self._res.ctx
         dest.use()
         ctx.viewport = viewport
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
-        source.use(0)
-        set_uniform(prog, "u_image", 0)
-        set_uniform(prog, "u_rect", (-1.0, -1.0, 2.0, 2.0))
-        set_uniform(prog, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
-        set_uniform(prog, "u_source_size", (float(source.width), float(source.height)))
         step = (source.width / max(viewport[2], 1), source.height / max(viewport[3], 1))
-        set_uniform(prog, "u_step", (min(step[0], 1.0), min(step[1], 1.0)))
-        vao.render(moderngl.TRIANGLE_STRIP)
+        uniforms = {
+            "u_source_size": (float(source.width), float(source.height)),
+            "u_step": (min(step[0], 1.0), min(step[1], 1.0)),
+        }
+        draw_screen(self._res, prog, source, uniforms)
         return method
