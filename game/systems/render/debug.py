@@ -15,7 +15,7 @@ from game.systems.render.limits import LIGHTS_PER_MASK
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
 from game.systems.render.shadows import FloorMasks, ShadowMaps
-from game.world.components import Collider, Color, EntityKind
+from game.world.components import BallBody, Color, EntityKind
 from game.world.world import World
 
 #: Height of each debug panel as a fraction of the viewport height.
@@ -86,45 +86,31 @@ def rounded_rect(
 
 def overlay_lines(world: World) -> np.ndarray:
     """(N, 6) float32 line-list vertices (xyz, rgb) of collision shapes and contacts."""
-    alpha = world.clock.alpha
     segs: list[tuple[float, ...]] = []
 
-    def loop(pts: list[tuple[float, float]], z: float, color: tuple[float, float, float]) -> None:
+    def loop(pts: list[tuple[float, float]], color: Color) -> None:
         for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
-            segs.append((a[0], a[1], z, *color))
-            segs.append((b[0], b[1], z, *color))
-
-    def pieces(collider: Collider, x: float, y: float, angle: float, color: Color) -> None:
-        c, s = math.cos(angle), math.sin(angle)
-        for piece in collider.pieces:
-            loop([(x + c * px - s * py, y + s * px + c * py) for px, py in piece], 0.0, color)
+            segs.extend([(a[0], a[1], 0.0, *color), (b[0], b[1], 0.0, *color)])
 
     for e in world.entities:
-        pose = e.transform.at(alpha)
-        if e.kind is EntityKind.BALL and e.ball is not None and e.ball.collider is not None:
-            pieces(e.ball.collider, pose.x, pose.y, pose.angle, BALL_COLOR)
-        elif e.kind is EntityKind.SWING and e.swing is not None and e.swing.collider is not None:
-            pieces(e.swing.collider, pose.x, pose.y, pose.angle, BOARD_COLOR)
-        elif e.kind is EntityKind.BALL and e.ball is not None:
-            loop(_circle(pose.x, pose.y, e.ball.cfg.radius), 0.0, BALL_COLOR)
-            segs.append((pose.x, pose.y, 0.0, *BALL_COLOR))
-            segs.append(
-                (
-                    pose.x + e.ball.cfg.radius * math.cos(pose.angle),
-                    pose.y + e.ball.cfg.radius * math.sin(pose.angle),
-                    0.0,
-                    *BALL_COLOR,
-                )
-            )
-        elif e.kind is EntityKind.SWING and e.swing is not None:
-            length, thickness, _ = e.swing.cfg.board
-            loop(
-                rounded_rect(
-                    length, thickness, e.swing.cfg.corner_radius, pose.x, pose.y, pose.angle
-                ),
-                0.0,
-                BOARD_COLOR,
-            )
+        ball = e.kind is EntityKind.BALL
+        body = e.ball if ball else e.swing if e.kind is EntityKind.SWING else None
+        if body is None:
+            continue
+        pose = e.transform.at(world.clock.alpha)
+        x, y, angle = pose.x, pose.y, pose.angle
+        c, s = math.cos(angle), math.sin(angle)
+        color = BALL_COLOR if ball else BOARD_COLOR
+        if body.collider is not None:
+            for piece in body.collider.pieces:
+                loop([(x + c * px - s * py, y + s * px + c * py) for px, py in piece], color)
+        elif isinstance(body, BallBody):
+            r = body.cfg.radius
+            loop(_circle(x, y, r), color)
+            segs.extend([(x, y, 0.0, *color), (x + r * c, y + r * s, 0.0, *color)])
+        else:
+            length, thickness, _ = body.cfg.board
+            loop(rounded_rect(length, thickness, body.cfg.corner_radius, x, y, angle), color)
     for x, y, nx, ny in world.contacts:
         d = 0.02
         segs += [

@@ -59,6 +59,13 @@ class Timing(Enum):
     CPU = "cpu"
 
 
+#: Why passes are not GPU-timed, for a timing asked for by name (QUERIES: they are).
+NOTES = {
+    Timing.CPU: "GL timer queries not used: CPU timers only",
+    Timing.FINISH: "each pass timed on the CPU with glFinish at its ends",
+}
+
+
 class ProfileRing:
     """The last `capacity` frames: each frame's period and every section's ms (NaN where
     a frame did not run the section), oldest first through `rows()`."""
@@ -118,10 +125,9 @@ class ProfileRing:
     def medians(self) -> dict[str, float]:
         """Each section's median ms over the rows that ran it, and the frame's."""
         _, frame_ms, values = self.rows()
-        out = {"frame": _median(frame_ms)}
-        for i, name in enumerate(self.names):
-            out[name] = _median(values[:, i])
-        return out
+        return {"frame": _median(frame_ms)} | {
+            n: _median(values[:, i]) for i, n in enumerate(self.names)
+        }
 
 
 def _median(values: np.ndarray) -> float:
@@ -129,13 +135,8 @@ def _median(values: np.ndarray) -> float:
     return float(np.median(kept)) if len(kept) else math.nan
 
 
-class _Pending:
-    """One frame's timer queries, waiting to be read."""
-
-    def __init__(self, frame: int, slot: int, queries: list[tuple[int, moderngl.Query]]) -> None:
-        self.frame = frame
-        self.slot = slot
-        self.queries = queries
+#: One frame's timer queries waiting to be read: (frame, its ring slot, (column, query)s).
+_Pending = tuple[int, int, list[tuple[int, moderngl.Query]]]
 
 
 class FrameProfile:
@@ -187,15 +188,11 @@ class FrameProfile:
             asked = Timing.QUERIES
         if asked is Timing.QUERIES:
             try:
-                query = ctx.query(time=True)
+                self._free.append(ctx.query(time=True))
             except Exception as exc:  # no ARB_timer_query: moderngl raises its own Error
                 self.note = f"no GL timer queries ({exc}): CPU timers only"
                 return Timing.CPU
-            self._free.append(query)
-        elif asked is Timing.CPU:
-            self.note = "GL timer queries not used: CPU timers only"
-        elif asked is Timing.FINISH:
-            self.note = "each pass timed on the CPU with glFinish at its ends"
+        self.note = NOTES.get(asked, "")
         return asked
 
     # -- the frame -----------------------------------------------------------------------
@@ -288,7 +285,7 @@ class FrameProfile:
             values[self.ring.column(OTHER)] = max(period - timed, 0.0)
         slot = self.ring.push(self._frame, period, values)
         if self._queries:
-            self._pending.append(_Pending(self._frame, slot, self._queries))
+            self._pending.append((self._frame, slot, self._queries))
         self._queries = []
         self._values = {}
 
@@ -296,16 +293,16 @@ class FrameProfile:
         """Read the timer queries of frames at least LAG old (all of them if `block`)."""
         keep = []
         for pending in self._pending:
-            if not block and self._frame - pending.frame < LAG:
+            frame, slot, queries = pending
+            if not block and self._frame - frame < LAG:
                 keep.append(pending)
                 continue
             sums: dict[int, float] = {}
-            for col, query in pending.queries:
-                ns = int(query.elapsed)
-                sums[col] = sums.get(col, 0.0) + ns / 1e6
+            for col, query in queries:
+                sums[col] = sums.get(col, 0.0) + int(query.elapsed) / 1e6
                 self._free.append(query)
             for col, ms in sums.items():
-                self.ring.set(pending.slot, pending.frame, col, ms)
+                self.ring.set(slot, frame, col, ms)
         self._pending = keep
 
     def write_csv(self, path: Path) -> None:
