@@ -180,9 +180,6 @@ class FloorLight:
                 moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3, instances=len(dirs)
             )
         else:
-            # A closed caster's faces of one orientation alone cover its whole projection.
-            ctx.enable(moderngl.CULL_FACE)
-            ctx.cull_face = "back"
             gpu.draw(prog, True, len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)

@@ -189,6 +189,7 @@ class GpuBatch:
     and its vertex arrays for the depth and floor passes."""
 
     def __init__(self, res: Resources) -> None:
+        self._ctx = res.ctx
         self._vertices = StreamBuffer(res, ("3f", "in_position"))
         self._indices = StreamBuffer(res)
         self.n_closed = 0
@@ -205,13 +206,23 @@ class GpuBatch:
     def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
         return self._vertices.vao(prog, self._indices.buffer)
 
-    def draw(self, prog: moderngl.Program, closed: bool, instances: int = -1) -> None:
-        """Draw the closed casters' triangles or the open ones' (if there are any)."""
+    def draw(
+        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
+    ) -> None:
+        """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
+        faces of one orientation alone cover its whole projection), or the open ones' with
+        both faces; nothing where there are none."""
         count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
-        if count:
-            self.vao(prog).render(
-                moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
-            )
+        if not count:
+            return
+        if closed:
+            self._ctx.enable(moderngl.CULL_FACE)
+            self._ctx.cull_face = cull
+        else:
+            self._ctx.disable(moderngl.CULL_FACE)
+        self.vao(prog).render(
+            moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
+        )
 
 
 @dataclass
@@ -336,10 +347,6 @@ class ShadowMaps:
             return len(todo)
         fits = fit_lights(dirs[redraw], batch.corners, size)
         prog = self._programs.get("shadow_depth")
-        # One face-culling state for all lights when the batch is all closed or all open.
-        both = gpu.n_closed > 0 and gpu.n_open > 0
-        if not both:
-            self._cull(gpu.n_closed > 0)
         tiles = [layout.tile(i) for i in redraw]
         matrices = sub_rects(fits.used, size) @ fits.view_proj
         if per > 1:
@@ -358,22 +365,12 @@ class ShadowMaps:
             target.fbo.use()
             ctx.viewport = (col * size, row * size, *used)
             set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
-            for closed in (True, False):
-                if both:
-                    self._cull(closed)
-                gpu.draw(prog, closed)
+            # Closed casters draw back faces only (front faces culled), open ones both.
+            gpu.draw(prog, True, cull="front")
+            gpu.draw(prog, False)
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
         return len(todo)
-
-    def _cull(self, closed: bool) -> None:
-        """Closed casters draw back faces only (front faces culled), open ones both."""
-        ctx = self._res.ctx
-        if closed:
-            ctx.enable(moderngl.CULL_FACE)
-            ctx.cull_face = "front"
-        else:
-            ctx.disable(moderngl.CULL_FACE)
 
     def uniforms(self) -> ShadowUniforms:
         """The main pass's per-light data for these maps, gathered once per change."""
@@ -586,10 +583,7 @@ class FloorMasks:
             set_uniform(prog, "u_dirs", safe.astype("f4").tobytes())
             set_uniform(prog, "u_floor_y", floor.y)
             set_uniform(prog, "u_rect", group.rect)
-            # A closed caster's front faces alone cover its whole projection: cull the rest.
-            ctx.enable(moderngl.CULL_FACE)
             gpu.draw(prog, True, len(dirs))
-            ctx.disable(moderngl.CULL_FACE)
             gpu.draw(prog, False, len(dirs))
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
