@@ -162,31 +162,13 @@ class MeshCache:
         detail: MeshDetail = MeshDetail.FULL,
         placement: Placement = DEFAULT_PLACEMENT,
         rounding: float | None = None,
+        top_first: bool = False,
     ) -> GpuMesh:
         """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file.
         With `rounding`, a board generated at this size and corner radius instead
-        (`game.assets.mesh.rounded_board`: its front view is the physics collider's)."""
-        return self._get(path, size, detail, False, placement, rounding)
-
-    def of(self, item: DrawItem, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
-        """The mesh a draw item is drawn with at `detail`: the file it names at its size and
-        placement, or its generated board."""
-        return self._get(item.mesh, item.size, detail, False, item.placement, item.rounding)
-
-    def floor(self, path: Path, size: Size) -> GpuMesh:
-        """The full mesh with its top face's triangles first (`top_face_first`), and
-        `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
-        return self._get(path, size, MeshDetail.FULL, True, DEFAULT_PLACEMENT, None)
-
-    def _get(
-        self,
-        path: Path,
-        size: Size,
-        detail: MeshDetail,
-        top_first: bool,
-        placement: Placement,
-        rounding: float | None,
-    ) -> GpuMesh:
+        (`game.assets.mesh.rounded_board`: its front view is the physics collider's). With
+        `top_first`, its top face's triangles first (`top_face_first`) and `top_triangles`
+        / `sides_on_box` set (see `floor`)."""
         # Items carry Path objects and float tuples already; rebuilding them (Path() parses
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
@@ -206,6 +188,16 @@ class MeshCache:
             self._meshes[(path, sized, detail, top_first, placement, rounding)] = mesh
         mesh.last_used = self._frame
         return mesh
+
+    def of(self, item: DrawItem, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
+        """The mesh a draw item is drawn with at `detail`: the file it names at its size and
+        placement, or its generated board."""
+        return self.get(item.mesh, item.size, detail, item.placement, item.rounding)
+
+    def floor(self, path: Path, size: Size) -> GpuMesh:
+        """The full mesh with its top face's triangles first (`top_face_first`), and
+        `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
+        return self.get(path, size, top_first=True)
 
     def _looks(self, parts: tuple[MeshPart, ...]) -> tuple[PartLook, ...]:
         """Each part's own look, or () when no part has a material of its own."""
