@@ -10,6 +10,7 @@ import numpy as np
 
 from game.config.schema import MAX_LIGHTS
 from game.systems.render.resources import Resources
+from game.systems.render.shadows import ShadowUniforms
 
 #: The uniform-block binding point of the light block.
 LIGHTS_BINDING = 1
@@ -38,27 +39,20 @@ class LightBlock:
         self.uploads = 0
 
     def write(
-        self,
-        to_light: np.ndarray,
-        radiance: np.ndarray,
-        normal_offset: np.ndarray | None = None,
-        shadow_matrix: np.ndarray | None = None,
-        shadow_clamp: np.ndarray | None = None,
+        self, to_light: np.ndarray, radiance: np.ndarray, shadows: ShadowUniforms | None = None
     ) -> None:
-        """Pack (L, 3) vectors toward the lights, (L, 3) radiances and, for depth maps, (L,)
-        normal offsets, (L, 4, 4) world -> map matrices and (L, 4) clamps; upload them if
-        they differ from the last upload. Entries beyond L are zero."""
+        """Pack (L, 3) vectors toward the lights, (L, 3) radiances and the depth maps'
+        `shadows`; upload them if they differ from the last upload. Entries beyond L are
+        zero."""
         d = self._data
         d[...] = 0
         n = len(to_light)
         d["to_light"][:n, :3] = to_light
         d["radiance"][:n, :3] = radiance
-        if normal_offset is not None:
-            d["to_light"][:n, 3] = normal_offset
-        if shadow_matrix is not None:
-            d["shadow_matrix"][:n] = np.asarray(shadow_matrix).transpose(0, 2, 1)
-        if shadow_clamp is not None:
-            d["shadow_clamp"][:n] = shadow_clamp
+        if shadows is not None:
+            d["to_light"][:n, 3] = shadows.normal_offsets
+            d["shadow_matrix"][:n] = np.asarray(shadows.matrices).transpose(0, 2, 1)
+            d["shadow_clamp"][:n] = shadows.clamps
         raw = d.tobytes()
         if raw != self._written:
             self.buffer.write(raw)

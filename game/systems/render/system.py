@@ -434,13 +434,8 @@ class RenderSystem:
     def _write_lights(self, lights: list[DirectionalLight], shadows: bool) -> None:
         """Every light's uniforms (shaders/lights.glsl) in one upload for all programs."""
         terms = LightTerms.of(lights)
-        if not shadows:
-            self.scene.lights.write(terms.to_light, terms.radiance)
-            return
-        packed = self.shadows.uniforms()
-        self.scene.lights.write(
-            terms.to_light, terms.radiance, packed.normal_offsets, packed.matrices, packed.clamps
-        )
+        packed = self.shadows.uniforms() if shadows else None
+        self.scene.lights.write(terms.to_light, terms.radiance, packed)
 
     def _frame_uniforms(
         self, prog: moderngl.Program, key: SceneKey, view: View, world: World
