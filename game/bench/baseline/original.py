@@ -100,11 +100,7 @@ class OriginalRenderer:
     """The original's shadow method on this renderer's scene drawing; `release()` frees
     every GL object it made."""
 
-    def __init__(
-        self,
-        ctx: moderngl.Context,
-        limits: GlLimits | None = None,
-    ) -> None:
+    def __init__(self, ctx: moderngl.Context, limits: GlLimits | None = None) -> None:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
         self.scene = SceneDrawer(ctx)

@@ -134,25 +134,11 @@ def _hardware(entity: Entity, x: float, y: float, angle: float, z: float) -> lis
         cx, cy = (mx + ax) / 2, (my + ay) / 2
         for side in (-1.0, 1.0):
             rz = z + side * (depth / 2 - ROD_INSET)
+            rod = model_matrix(cx, cy, rz, theta, (ROD_DIAMETER, length, ROD_DIAMETER))
             out.append(
-                DrawItem(
-                    ROD_MESH,
-                    (1.0, 1.0, 1.0),
-                    model_matrix(cx, cy, rz, theta, (ROD_DIAMETER, length, ROD_DIAMETER)),
-                    HARDWARE,
-                    caster=True,
-                    entity_id=entity.id,
-                )
+                DrawItem(ROD_MESH, (1.0, 1.0, 1.0), rod, HARDWARE, True, entity_id=entity.id)
             )
     mount = (MOUNT_SIZE[0], MOUNT_SIZE[1], depth + MOUNT_OVERHANG)
-    out.append(
-        DrawItem(
-            MOUNT_MESH,
-            mount,
-            model_matrix(mx, my + MOUNT_SIZE[1] / 2 - 0.01, z, 0.0),
-            HARDWARE,
-            caster=True,
-            entity_id=entity.id,
-        )
-    )
+    model = model_matrix(mx, my + MOUNT_SIZE[1] / 2 - 0.01, z, 0.0)
+    out.append(DrawItem(MOUNT_MESH, mount, model, HARDWARE, True, entity_id=entity.id))
     return out

@@ -141,13 +141,10 @@ def on_box_faces(positions: np.ndarray, indices: np.ndarray) -> bool:
 
 
 class MeshCache:
-    """Loads meshes through `loader` on first use and keeps them while they are in use."""
+    """Loads meshes on first use and keeps them while they are in use (`upload_texture`
+    makes the textures of parts with their own material; None: parts draw untextured)."""
 
-    def __init__(
-        self,
-        resources: Resources,
-        upload_texture: TextureUpload | None = None,
-    ) -> None:
+    def __init__(self, resources: Resources, upload_texture: TextureUpload | None = None) -> None:
         self._res = resources
         self._upload_texture = upload_texture
         self._meshes: dict[CacheKey, GpuMesh] = {}

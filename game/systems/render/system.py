@@ -94,11 +94,7 @@ class RenderSystem:
     `limits` replaces the context's own limits (`limits.read_limits`), e.g. to run as on a
     smaller context."""
 
-    def __init__(
-        self,
-        ctx: moderngl.Context,
-        limits: GlLimits | None = None,
-    ) -> None:
+    def __init__(self, ctx: moderngl.Context, limits: GlLimits | None = None) -> None:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
         self.scene = SceneDrawer(ctx)
