@@ -107,21 +107,25 @@ class CasterBatch:
     @classmethod
     def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]) -> CasterBatch:
         """From (world positions, triangle indices, closed, world box corners) per caster."""
-        bases = np.cumsum([0] + [len(p) for p, _, _, _ in parts]).tolist()
+        pos: list[np.ndarray] = []
+        closed: list[np.ndarray] = []
+        open_: list[np.ndarray] = []
+        corners: list[np.ndarray] = []
+        base = 0
+        for p, idx, is_closed, box in parts:
+            pos.append(p)
+            corners.append(box)
+            (closed if is_closed else open_).append(idx + base)
+            base += len(p)
 
-        def cat(xs: list[np.ndarray]) -> np.ndarray:
-            return np.concatenate(xs) if xs else np.zeros((0, 3))
-
-        def triangles(closed: bool) -> np.ndarray:
-            return cat(
-                [i + b for (_, i, c, _), b in zip(parts, bases[:-1], strict=True) if c == closed]
-            )
+        def cat(xs: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
+            return np.concatenate(xs) if xs else np.zeros(shape)
 
         return cls(
-            cat([p for p, _, _, _ in parts]),
-            cat([box for _, _, _, box in parts]),
-            triangles(True).astype("u4"),
-            triangles(False).astype("u4"),
+            cat(pos, (0, 3)),
+            cat(corners, (0, 3)),
+            cat(closed, (0, 3)).astype("u4"),
+            cat(open_, (0, 3)).astype("u4"),
         )
 
     @property
