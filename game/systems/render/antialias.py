@@ -31,10 +31,10 @@ from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.edges import visible_edges
-from game.systems.render.frame import ScreenQuad, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport, draw_screen
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
-from game.systems.render.resources import Resources
+from game.systems.render.resources import Resources, StreamBuffer
 from game.systems.render.scene import Part, View
 
 #: Samples of each MSAA method.
@@ -74,16 +74,12 @@ class Antialiasing:
         self.max_samples = int(ctx.max_samples)
         self._quad = ScreenQuad(res, programs)
         self._fxaa = programs.get("fxaa", vertex="screen")
-        self._fxaa_vao = res.unit_quad(self._fxaa)
         self._gpaa = programs.get("gpaa")
-        self._lines: moderngl.Buffer | None = None
-        self._lines_vao: moderngl.VertexArray | None = None
-        self._lines_cap = 0
+        self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_other"), 1 << 16)
         #: The frame's offscreen target (MSAA, FXAA) or the copy GPAA samples.
-        self._target: tuple[object, ...] = ()
-        self._target_key: tuple[object, ...] = ()
-        self._resolve: tuple[object, ...] = ()
-        self._resolve_size = (0, 0)
+        self._target = OffscreenTarget(res)
+        #: Where an MSAA frame is resolved to when it cannot be blitted into place.
+        self._resolve = OffscreenTarget(res, moderngl.NEAREST)
         #: Why the last frame used another method than asked ("" when none).
         self.note = ""
 
@@ -113,12 +109,11 @@ class Antialiasing:
         viewport's size (MSAA, FXAA), with the viewport to draw it in."""
         vx, vy, vw, vh = viewport
         if method in SAMPLES:
-            fbo = self._offscreen(("msaa", vw, vh, SAMPLES[method]))
-            return fbo, (0, 0, vw, vh)
+            return self._target.ensure((vw, vh), samples=SAMPLES[method]), (0, 0, vw, vh)
         if method is Antialias.FXAA:
-            return self._offscreen(("fxaa", vw, vh)), (0, 0, vw, vh)
+            return self._target.ensure((vw, vh)), (0, 0, vw, vh)
         if method is not Antialias.GPAA:
-            self._drop_target()
+            self._target.release()
         return dest, viewport
 
     def edges(self, method: Antialias, sources: Sequence[EdgeSource], view: View) -> np.ndarray:
@@ -151,96 +146,41 @@ class Antialiasing:
         if method in SAMPLES:
             return self._resolve_msaa(dest, viewport)
         if method is Antialias.FXAA:
-            fbo, color = self._target[0], self._target[1]
-            assert isinstance(fbo, moderngl.Framebuffer) and isinstance(color, moderngl.Texture)
+            color = self._target.color
+            assert color is not None
             dest.use()
             ctx.viewport = viewport
             ctx.disable(moderngl.DEPTH_TEST)
-            color.use(0)
-            set_uniform(self._fxaa, "u_image", 0)
-            set_uniform(self._fxaa, "u_rect", (-1.0, -1.0, 2.0, 2.0))
-            set_uniform(self._fxaa, "u_uv_rect", (0.0, 0.0, 1.0, 1.0))
-            set_uniform(self._fxaa, "u_texel", (1.0 / viewport[2], 1.0 / viewport[3]))
-            self._fxaa_vao.render(moderngl.TRIANGLE_STRIP)
+            texel = (1.0 / viewport[2], 1.0 / viewport[3])
+            draw_screen(self._res, self._fxaa, color, {"u_texel": texel})
             return 1
         if method is Antialias.GPAA:
             return self._draw_edges(dest, viewport, edges, view)
         return 0
 
     def release(self) -> None:
-        self._drop_target()
-        self._drop_resolve()
-        self._res.release(self._lines_vao)
-        self._res.release(self._lines)
-        self._lines = self._lines_vao = None
-        self._lines_cap = 0
+        self._target.release()
+        self._resolve.release()
+        self._lines.release()
 
     # ------------------------------------------------------------------------------------
-    def _offscreen(self, key: tuple[object, ...]) -> moderngl.Framebuffer:
-        """The frame's offscreen target for `key` (kind, w, h[, samples]), kept while the
-        key stays the same."""
-        if key != self._target_key:
-            self._drop_target()
-            res = self._res
-            size = (int(key[1]), int(key[2]))  # type: ignore[call-overload]
-            if key[0] == "msaa":
-                samples = int(key[3])  # type: ignore[call-overload]
-                color: moderngl.Texture | moderngl.Renderbuffer = res.renderbuffer(
-                    size, 4, samples=samples
-                )
-                depth = res.depth_renderbuffer(size, samples=samples)
-            elif key[0] == "fxaa":
-                color = res.texture(size, 4)
-                color.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                color.repeat_x = color.repeat_y = False
-                depth = res.depth_renderbuffer(size)
-            else:  # "copy": what GPAA samples; no depth
-                color = res.texture(size, 4)
-                color.filter = (moderngl.LINEAR, moderngl.LINEAR)
-                color.repeat_x = color.repeat_y = False
-                fbo = res.framebuffer([color])
-                self._target, self._target_key = (fbo, color), key
-                return fbo
-            fbo = res.framebuffer([color], depth)
-            self._target, self._target_key = (fbo, color, depth), key
-        held = self._target[0]
-        assert isinstance(held, moderngl.Framebuffer)
-        return held
-
-    def _drop_target(self) -> None:
-        for obj in self._target:
-            self._res.release(obj)
-        self._target, self._target_key = (), ()
-
-    def _drop_resolve(self) -> None:
-        for obj in self._resolve:
-            self._res.release(obj)
-        self._resolve, self._resolve_size = (), (0, 0)
-
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
         """Resolve the multisampled frame into `dest`: a blit when the viewport starts at
         the origin (the blit copies from (0, 0)), else through a texture and a quad."""
         ctx = self._res.ctx
-        fbo = self._target[0]
-        assert isinstance(fbo, moderngl.Framebuffer)
+        fbo = self._target.fbo
+        assert fbo is not None
         vx, vy, vw, vh = viewport
         if vx == 0 and vy == 0:
-            self._drop_resolve()
+            self._resolve.release()
             ctx.copy_framebuffer(dest, fbo)
             dest.use()
             ctx.viewport = viewport
             ctx.disable(moderngl.DEPTH_TEST)
             return 1
-        if self._resolve_size != (vw, vh):
-            self._drop_resolve()
-            tex = self._res.texture((vw, vh), 4)
-            tex.repeat_x = tex.repeat_y = False
-            tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
-            self._resolve = (self._res.framebuffer([tex]), tex)
-            self._resolve_size = (vw, vh)
-        rfbo, resolved = self._resolve
-        assert isinstance(rfbo, moderngl.Framebuffer) and isinstance(resolved, moderngl.Texture)
-        ctx.copy_framebuffer(rfbo, fbo)
+        ctx.copy_framebuffer(self._resolve.ensure((vw, vh), depth=False), fbo)
+        resolved = self._resolve.color
+        assert resolved is not None
         dest.use()
         ctx.viewport = viewport
         ctx.disable(moderngl.DEPTH_TEST)
@@ -258,24 +198,13 @@ class Antialiasing:
             ctx.disable(moderngl.DEPTH_TEST)
             return 0
         vx, vy, vw, vh = viewport
-        copy = self._offscreen(("copy", vx + vw, vy + vh))
-        ctx.copy_framebuffer(copy, dest)
+        ctx.copy_framebuffer(self._target.ensure((vx + vw, vy + vh), depth=False), dest)
         data = np.empty((len(lines), 2, 6), dtype="f4")
         data[:, 0, :3] = data[:, 1, 3:] = lines[:, 0]
         data[:, 0, 3:] = data[:, 1, :3] = lines[:, 1]
-        raw = data.tobytes()
-        if len(raw) > self._lines_cap:
-            self._res.release(self._lines_vao)
-            self._res.release(self._lines)
-            self._lines_cap = max(len(raw) * 2, 1 << 16)
-            self._lines = self._res.buffer(reserve=self._lines_cap, dynamic=True)
-            self._lines_vao = self._res.vertex_array(
-                self._gpaa, [(self._lines, "3f 3f", "in_position", "in_other")]
-            )
-        assert self._lines is not None and self._lines_vao is not None
-        self._lines.write(raw)
-        color = self._target[1]
-        assert isinstance(color, moderngl.Texture)
+        self._lines.write(data.tobytes())
+        color = self._target.color
+        assert color is not None
         prog = self._gpaa
         dest.use()
         ctx.viewport = viewport
@@ -287,7 +216,7 @@ class Antialiasing:
         set_uniform(prog, "u_bias", EDGE_BIAS)
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<="
-        self._lines_vao.render(moderngl.LINES, vertices=2 * len(lines), instances=3)
+        self._lines.vao(prog).render(moderngl.LINES, vertices=2 * len(lines), instances=3)
         ctx.depth_func = "<"
         ctx.disable(moderngl.DEPTH_TEST)
         return 1

@@ -1,7 +1,9 @@
-"""Offscreen frames: reading pixels back, and the reduced-scale target that is upscaled."""
+"""Offscreen frames: reading pixels back, and the targets drawn into offscreen (the
+reduced-scale scene that is upscaled, the antialiasing passes' frames)."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import moderngl
@@ -80,20 +82,29 @@ def to_rgba(pixels: np.ndarray) -> np.ndarray:
     return out
 
 
-def read_depth(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
-    """The depth buffer as an (H, W) float64 array of window depths in 0..1, row 0 at the
-    top (to unproject pixels into world points, as the shadow checks do)."""
-    vp = viewport or (0, 0, *fbo.size)
-    raw = fbo.read(viewport=vp, components=1, attachment=-1, dtype="f4")
-    return np.frombuffer(raw, dtype="f4").reshape(vp[3], vp[2])[::-1].astype(np.float64)
+def draw_screen(
+    res: Resources,
+    prog: moderngl.Program,
+    texture: moderngl.Texture,
+    uniforms: Mapping[str, object],
+    sampler: str = "u_image",
+) -> None:
+    """Draw `texture` (unit 0, the uniform `sampler`) through `prog`, a program on
+    shaders/screen.vert, over the whole bound viewport and texture, or the rectangles
+    (`u_rect`, `u_uv_rect`) `uniforms` give with the program's own uniforms."""
+    texture.use(0)
+    whole = {sampler: 0, "u_rect": (-1.0, -1.0, 2.0, 2.0), "u_uv_rect": (0.0, 0.0, 1.0, 1.0)}
+    for name, value in {**whole, **uniforms}.items():
+        set_uniform(prog, name, value)
+    res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP)
 
 
 class ScreenQuad:
     """A unit quad drawn through shaders/screen.* into a rectangle of the bound viewport."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
+        self._res = res
         self.prog = programs.get("screen")
-        self.vao = res.unit_quad(self.prog)
 
     def draw(
         self,
@@ -103,38 +114,42 @@ class ScreenQuad:
         value_range: tuple[float, float] = (0.0, 1.0),
         uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
     ) -> None:
-        texture.use(0)
-        set_uniform(self.prog, "u_image", 0)
-        set_uniform(self.prog, "u_rect", rect)
-        set_uniform(self.prog, "u_uv_rect", uv_rect)
-        set_uniform(self.prog, "u_channel", channel)
-        set_uniform(self.prog, "u_range", value_range)
-        self.vao.render(moderngl.TRIANGLE_STRIP)
+        uniforms = {"u_rect": rect, "u_uv_rect": uv_rect, "u_channel": channel}
+        draw_screen(self._res, self.prog, texture, {**uniforms, "u_range": value_range})
 
 
-class ScaledTarget:
-    """A colour texture + depth framebuffer at a fraction of the output size (render scale)."""
+class OffscreenTarget:
+    """A framebuffer drawn into offscreen: a colour texture (sampled with `filtering`) or,
+    multisampled, a colour renderbuffer, and a depth renderbuffer where asked; made anew
+    only when asked for another size, depth or sample count (`ensure`)."""
 
-    def __init__(self, res: Resources) -> None:
+    def __init__(self, res: Resources, filtering: int = moderngl.LINEAR) -> None:
         self._res = res
-        self.size = (0, 0)
-        self.color: moderngl.Texture | None = None
-        self.depth: moderngl.Renderbuffer | None = None
+        self._filtering = filtering
+        self._key: tuple[object, ...] = ()
+        self._objects: tuple[object, ...] = ()
         self.fbo: moderngl.Framebuffer | None = None
+        #: The colour texture (None while multisampled or released).
+        self.color: moderngl.Texture | None = None
 
-    def ensure(self, size: tuple[int, int]) -> moderngl.Framebuffer:
-        if size != self.size or self.fbo is None:
+    def ensure(
+        self, size: tuple[int, int], depth: bool = True, samples: int = 0
+    ) -> moderngl.Framebuffer:
+        if self.fbo is None or self._key != (size, depth, samples):
             self.release()
-            self.size = size
-            self.color = self._res.texture(size, 4)
-            self.color.filter = (moderngl.LINEAR, moderngl.LINEAR)
-            self.color.repeat_x = self.color.repeat_y = False
-            self.depth = self._res.depth_renderbuffer(size)
-            self.fbo = self._res.framebuffer([self.color], self.depth)
+            res = self._res
+            color = (
+                res.renderbuffer(size, 4, samples=samples)
+                if samples
+                else res.target_texture(size, self._filtering)
+            )
+            depth_buffer = res.depth_renderbuffer(size, samples=samples) if depth else None
+            self.fbo = res.framebuffer([color], depth_buffer)
+            self.color = color if isinstance(color, moderngl.Texture) else None
+            self._objects, self._key = (self.fbo, color, depth_buffer), (size, depth, samples)
         return self.fbo
 
     def release(self) -> None:
-        for obj in (self.fbo, self.color, self.depth):
-            self._res.release(obj)
-        self.fbo = self.color = self.depth = None
-        self.size = (0, 0)
+        self._res.release(*self._objects)
+        self.fbo = self.color = None
+        self._objects, self._key = (), ()

@@ -13,7 +13,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import moderngl
 import numpy as np
@@ -28,28 +27,19 @@ from game.systems.render.items import DrawItem
 from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
 
-if TYPE_CHECKING:
-    from game.systems.render.items import DrawItem
-
 Size = tuple[float, float, float]
 Rgb = tuple[float, float, float]
-#: (path, size, detail, placement) -> the mesh (raises AssetError for a file that cannot
-#: be used).
-MeshLoader = Callable[[Path, Size, MeshDetail, Placement], MeshData]
 #: An RGBA8 image (rows bottom first) -> a texture made like `TextureCache.upload` makes one.
 TextureUpload = Callable[[np.ndarray], moderngl.Texture]
 DEFAULT_PLACEMENT = Placement()
+#: Meshes no entity used for this many frames are freed.
+KEEP_FRAMES = 120
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 #: game.assets.mesh's name for each level of detail.
 ASSET_LOD: dict[MeshDetail, Lod] = {MeshDetail.FULL: "full", MeshDetail.CASTER: "caster"}
 #: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
 #: and a generated board's corner radius (None for a mesh file).
 CacheKey = tuple[Path, Size, MeshDetail, bool, Placement, float | None]
-
-
-def default_loader(path: Path, size: Size, detail: MeshDetail, placement: Placement) -> MeshData:
-    """Loads through game.assets.mesh (which caches parsed files itself)."""
-    return load_mesh(path, size, lod=ASSET_LOD[detail], placement=placement)
 
 
 @dataclass(frozen=True)
@@ -151,19 +141,12 @@ def on_box_faces(positions: np.ndarray, indices: np.ndarray) -> bool:
 
 
 class MeshCache:
-    """Loads meshes through `loader` on first use and keeps them while they are in use."""
+    """Loads meshes on first use and keeps them while they are in use (`upload_texture`
+    makes the textures of parts with their own material; None: parts draw untextured)."""
 
-    def __init__(
-        self,
-        resources: Resources,
-        loader: MeshLoader = default_loader,
-        keep_frames: int = 120,
-        upload_texture: TextureUpload | None = None,
-    ) -> None:
+    def __init__(self, resources: Resources, upload_texture: TextureUpload | None = None) -> None:
         self._res = resources
-        self._loader = loader
         self._upload_texture = upload_texture
-        self._keep = keep_frames
         self._meshes: dict[CacheKey, GpuMesh] = {}
         self._frame = 0
         #: Meshes that could not be loaded: path -> the AssetError's message (not drawn).
@@ -176,31 +159,13 @@ class MeshCache:
         detail: MeshDetail = MeshDetail.FULL,
         placement: Placement = DEFAULT_PLACEMENT,
         rounding: float | None = None,
+        top_first: bool = False,
     ) -> GpuMesh:
         """The mesh on the GPU; raises AssetError (remembered in `failed`) for a bad file.
         With `rounding`, a board generated at this size and corner radius instead
-        (`game.assets.mesh.rounded_board`: its front view is the physics collider's)."""
-        return self._get(path, size, detail, False, placement, rounding)
-
-    def of(self, item: DrawItem, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
-        """The mesh a draw item is drawn with at `detail`: the file it names at its size and
-        placement, or its generated board."""
-        return self._get(item.mesh, item.size, detail, False, item.placement, item.rounding)
-
-    def floor(self, path: Path, size: Size) -> GpuMesh:
-        """The full mesh with its top face's triangles first (`top_face_first`), and
-        `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
-        return self._get(path, size, MeshDetail.FULL, True, DEFAULT_PLACEMENT, None)
-
-    def _get(
-        self,
-        path: Path,
-        size: Size,
-        detail: MeshDetail,
-        top_first: bool,
-        placement: Placement,
-        rounding: float | None,
-    ) -> GpuMesh:
+        (`game.assets.mesh.rounded_board`: its front view is the physics collider's). With
+        `top_first`, its top face's triangles first (`top_face_first`) and `top_triangles`
+        / `sides_on_box` set (see `floor`)."""
         # Items carry Path objects and float tuples already; rebuilding them (Path() parses
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
@@ -209,8 +174,8 @@ class MeshCache:
         if mesh is None:
             sized = _floats(size)
             try:
-                if rounding is None:
-                    data = self._loader(path, sized, detail, placement)
+                if rounding is None:  # game.assets.mesh caches parsed files itself
+                    data = load_mesh(path, sized, lod=ASSET_LOD[detail], placement=placement)
                 else:
                     data = rounded_board(sized, rounding, ASSET_LOD[detail])
             except AssetError as exc:
@@ -220,6 +185,16 @@ class MeshCache:
             self._meshes[(path, sized, detail, top_first, placement, rounding)] = mesh
         mesh.last_used = self._frame
         return mesh
+
+    def of(self, item: DrawItem, detail: MeshDetail = MeshDetail.FULL) -> GpuMesh:
+        """The mesh a draw item is drawn with at `detail`: the file it names at its size and
+        placement, or its generated board."""
+        return self.get(item.mesh, item.size, detail, item.placement, item.rounding)
+
+    def floor(self, path: Path, size: Size) -> GpuMesh:
+        """The full mesh with its top face's triangles first (`top_face_first`), and
+        `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
+        return self.get(path, size, top_first=True)
 
     def _looks(self, parts: tuple[MeshPart, ...]) -> tuple[PartLook, ...]:
         """Each part's own look, or () when no part has a material of its own."""
@@ -260,19 +235,15 @@ class MeshCache:
         )
 
     def end_frame(self) -> None:
-        """Free meshes unused for `keep_frames` frames (their VAOs with them)."""
+        """Free meshes unused for KEEP_FRAMES frames (their VAOs with them)."""
         self._frame += 1
-        stale = [k for k, m in self._meshes.items() if self._frame - m.last_used > self._keep]
+        stale = [k for k, m in self._meshes.items() if self._frame - m.last_used > KEEP_FRAMES]
         for key in stale:
             self._free(self._meshes.pop(key))
 
     def _free(self, mesh: GpuMesh) -> None:
-        for vao in mesh.vaos.values():
-            self._res.release(vao)
-        self._res.release(mesh.vbo)
-        self._res.release(mesh.ibo)
-        for texture in {id(lk.texture): lk.texture for lk in mesh.looks if lk.texture}.values():
-            self._res.release(texture)
+        self._res.release(*mesh.vaos.values(), mesh.vbo, mesh.ibo)
+        self._res.release(*{id(lk.texture): lk.texture for lk in mesh.looks if lk.texture}.values())
 
     def __len__(self) -> int:
         return len(self._meshes)

@@ -24,7 +24,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import ScaledTarget, ScreenQuad, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport
 from game.systems.render.gizmos import draw_gizmos
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
@@ -34,7 +34,7 @@ from game.systems.render.limits import (
     floor_unit,
     shadow_layout,
 )
-from game.systems.render.meshes import GpuMesh, MeshCache, MeshLoader, default_loader
+from game.systems.render.meshes import GpuMesh, MeshCache
 from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey, set_uniform
@@ -48,8 +48,6 @@ from game.systems.render.shadows import (
     ShadowMaps,
 )
 from game.systems.render.sky import Sky
-from game.systems.render.textures import ImageLoader
-from game.systems.render.textures import default_loader as default_image_loader
 from game.systems.render.upscale import Upscaler
 from game.world.components import DirectionalLight, RenderSettings
 from game.world.world import World
@@ -74,6 +72,21 @@ class FrameStats:
     #: The filter that upscaled the scene (None: drawn at full scale, nothing upscaled).
     upscale: Upscale | None = None
 
+    @classmethod
+    def since(
+        cls,
+        start: float,
+        draws: int,
+        triangles: int,
+        lights: int,
+        shadow_maps: int,
+        scale: float,
+        size: tuple[int, int],
+    ) -> FrameStats:
+        """A frame's stats, its issuing begun at `start` (a time.perf_counter reading)."""
+        ms = (time.perf_counter() - start) * 1000.0
+        return cls(ms, draws, triangles, lights, shadow_maps, scale, size)
+
 
 class RenderSystem:
     """Owns every GL object it creates; `release()` frees them all.
@@ -81,27 +94,21 @@ class RenderSystem:
     `limits` replaces the context's own limits (`limits.read_limits`), e.g. to run as on a
     smaller context."""
 
-    def __init__(
-        self,
-        ctx: moderngl.Context,
-        mesh_loader: MeshLoader = default_loader,
-        image_loader: ImageLoader = default_image_loader,
-        limits: GlLimits | None = None,
-    ) -> None:
+    def __init__(self, ctx: moderngl.Context, limits: GlLimits | None = None) -> None:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
-        self.scene = SceneDrawer(ctx, mesh_loader, image_loader)
+        self.scene = SceneDrawer(ctx)
         programs = self.scene.programs
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
-        self.casters = CasterCache(GpuBatch(self.res, programs))
+        self.casters = CasterCache(GpuBatch(self.res))
         self.quad = ScreenQuad(self.res, programs)
-        self.scaled = ScaledTarget(self.res)
+        self.scaled = OffscreenTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
         self.overlay = PhysicsOverlay(self.res, programs)
-        self.sky = Sky(self.res, programs, image_loader)
+        self.sky = Sky(self.res, programs)
         self.antialias = Antialiasing(self.res, programs)
         #: The automatic render scale, fed by `observe_frame_time`.
         self.auto_scale = AutoScale()
@@ -123,16 +130,6 @@ class RenderSystem:
     @property
     def meshes(self) -> MeshCache:
         return self.scene.meshes
-
-    @property
-    def lod_pixels(self) -> float:
-        """Objects whose bounding sphere spans fewer pixels (radius) than this use their
-        low-poly variant in the main pass; 0 disables it."""
-        return self.scene.lod_pixels
-
-    @lod_pixels.setter
-    def lod_pixels(self, pixels: float) -> None:
-        self.scene.lod_pixels = pixels
 
     # Public API ------------------------------------------------------------------------
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
@@ -234,18 +231,12 @@ class RenderSystem:
         target.use()
         ctx.viewport = (vx, vy, vw, vh)
         self.scene.end_frame()
-        return FrameStats(
-            cpu_ms=(time.perf_counter() - start) * 1000.0,
-            draws=draws,
-            triangles=tris,
-            lights=len(lights),
-            shadow_maps=len(self.shadows.lights) if shadows else 0,
-            scale=scale,
-            size=(dvp[2], dvp[3]),
-            shadow_paths=dict(Counter(part.key.shadow_path for part in parts)),
-            shadow_redraws=redraws,
-            upscale=upscale,
-        )
+        maps = len(self.shadows.lights) if shadows else 0
+        stats = FrameStats.since(start, draws, tris, len(lights), maps, scale, (dvp[2], dvp[3]))
+        stats.shadow_paths = dict(Counter(part.key.shadow_path for part in parts))
+        stats.shadow_redraws = redraws
+        stats.upscale = upscale
+        return stats
 
     def problems(self) -> list[str]:
         """Messages for mesh and texture files that could not be used (meshes so named are
@@ -439,13 +430,8 @@ class RenderSystem:
     def _write_lights(self, lights: list[DirectionalLight], shadows: bool) -> None:
         """Every light's uniforms (shaders/lights.glsl) in one upload for all programs."""
         terms = LightTerms.of(lights)
-        if not shadows:
-            self.scene.lights.write(terms.to_light, terms.radiance)
-            return
-        packed = self.shadows.uniforms()
-        self.scene.lights.write(
-            terms.to_light, terms.radiance, packed.normal_offsets, packed.matrices, packed.clamps
-        )
+        packed = self.shadows.uniforms() if shadows else None
+        self.scene.lights.write(terms.to_light, terms.radiance, packed)
 
     def _frame_uniforms(
         self, prog: moderngl.Program, key: SceneKey, view: View, world: World
