@@ -229,7 +229,7 @@ class App:
         panel = self._shown_panel()
         if panel is not None:
             panel.feed_button(x, y, button, False, modifiers)
-        self.input.on_mouse_release(self.world, x, y, button, modifiers, self.view_rect())
+        self.input.on_mouse_release(self.world, x, y, self.view_rect())
 
     def on_mouse_drag(
         self, x: float, y: float, dx: float, dy: float, buttons: int, modifiers: int
@@ -237,13 +237,13 @@ class App:
         panel = self._shown_panel()
         if panel is not None:
             panel.feed_motion(x, y)
-        self.input.on_mouse_drag(self.world, x, y, dx, dy, buttons, modifiers, self.view_rect())
+        self.input.on_mouse_drag(self.world, x, y, dx, dy, self.view_rect())
 
     def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
         panel = self._shown_panel()
         if panel is not None and panel.feed_scroll(x, y, scroll_x, scroll_y):
             return
-        self.input.on_mouse_scroll(self.world, x, y, scroll_x, scroll_y)
+        self.input.on_mouse_scroll(self.world, scroll_y)
 
     def on_deactivate(self) -> None:
         # Key releases are not delivered to an unfocused window; a drag in the scene stops.

@@ -15,7 +15,7 @@ anchor `a` at `mount + R(phi) a`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 
 Vec2 = tuple[float, float]
@@ -52,15 +52,7 @@ class Grab:
 
     def moved(self, target: Vec2) -> Grab:
         """The same grab with the pointer at `target`."""
-        return Grab(
-            self.held,
-            self.index,
-            self.anchor,
-            target,
-            self.frequency,
-            self.damping_ratio,
-            self.max_force,
-        )
+        return replace(self, target=target)
 
     @property
     def finite(self) -> bool:

@@ -6,19 +6,12 @@ The app calls it after physics with the frame's wall time and the 3D viewport's 
 
 from __future__ import annotations
 
-import time
-
 from game.world import rig
 from game.world.world import World
 
 
 class CameraSystem:
-    """Follow and view glides; `last_us` is what the last update took (microseconds)."""
-
-    def __init__(self) -> None:
-        self.last_us = 0.0
+    """Follow and view glides."""
 
     def update(self, world: World, dt: float, aspect: float) -> None:
-        start = time.perf_counter()
         rig.update(world, dt, aspect)
-        self.last_us = (time.perf_counter() - start) * 1e6

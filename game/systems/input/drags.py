@@ -18,7 +18,7 @@ from enum import Enum
 from typing import Any
 
 from game.world import view as camera
-from game.world.components import Entity, EntityKind, Pose, SwingBody, Vec3
+from game.world.components import Entity, Pose, Vec3
 from game.world.edits import aimed_direction
 from game.world.grab import Grab, Held, max_force_for
 from game.world.handles import handle_points
@@ -31,6 +31,8 @@ Perform = Callable[[World, str, Any], bool]
 
 
 class DragKind(Enum):
+    """What a drag does; the value is the action it performs."""
+
     GRAB = "grab"
     MOVE = "move"
     AIM = "aim_light"
@@ -85,21 +87,19 @@ class SceneDrag:
         entity, pose, start = landing.entity, landing.pose, landing.point
         if entity is None or pose is None or start is None or point is None:
             return None
-        if entity.kind is EntityKind.BALL:
+        if entity.ball is not None:
             held, index, origin, turn = Held.BALL, 0, (pose.x, pose.y), pose.angle
-        elif entity.kind is EntityKind.SWING and entity.swing is not None:
+            mass = entity.ball.cfg.mass
+        elif entity.swing is not None:
             s = entity.swing
             index = next(i for i, e in enumerate(world.swings) if e is entity)
-            held, origin = Held.SWING, s.cfg.mount
+            held, origin, mass = Held.SWING, s.cfg.mount, s.cfg.mass
             turn = pose.angle - s.tilt if s.is_pendulum else 0.0
         else:
             return None
         dx, dy = start[0] - origin[0], start[1] - origin[1]
         c, s_ = math.cos(-turn), math.sin(-turn)
         anchor = (c * dx - s_ * dy, s_ * dx + c * dy)
-        body = entity.ball if entity.ball is not None else entity.swing
-        assert body is not None
-        mass = body.cfg.mass if isinstance(body, SwingBody) else body.cfg.mass
         force = max_force_for(mass, world.simulation.gravity)
         grab = Grab(held, index, anchor, point, max_force=force)
         if not perform(world, "grab", grab):
@@ -171,28 +171,17 @@ class SceneDrag:
         world.lights[self.index] = replace(world.lights[self.index], direction=self.current)
 
     # -- ending --------------------------------------------------------------------------
-    def _put_back(self, world: World) -> None:
-        if self.kind is DragKind.MOVE and self.entity is not None:
-            preview_position(self.entity, self.original)
-        elif self.kind is DragKind.AIM and self.index < len(world.lights):
-            world.lights[self.index] = replace(world.lights[self.index], direction=self.original)
-
     def finish(self, world: World, perform: Perform) -> None:
         """The button was let go: let go of the body, or make the drag's one edit."""
-        if self.kind is DragKind.GRAB:
-            perform(world, "grab", None)
-            return
-        self._put_back(world)
-        if self.current == self.original:
-            return
-        if self.kind is DragKind.MOVE:
-            perform(world, "move", (self.index, self.current))
-        else:
-            perform(world, "aim_light", (self.index, self.current))
+        self.cancel(world, perform)
+        if self.kind is not DragKind.GRAB and self.current != self.original:
+            perform(world, self.kind.value, (self.index, self.current))
 
     def cancel(self, world: World, perform: Perform) -> None:
         """Stop without an edit (focus lost): let go, or put the previewed value back."""
         if self.kind is DragKind.GRAB:
             perform(world, "grab", None)
-        else:
-            self._put_back(world)
+        elif self.kind is DragKind.MOVE and self.entity is not None:
+            preview_position(self.entity, self.original)
+        elif self.kind is DragKind.AIM and self.index < len(world.lights):
+            world.lights[self.index] = replace(world.lights[self.index], direction=self.original)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from game.config.keys import Bindings, Chord
+from game.config.keys import Bindings
 
 #: pyglet's modifier bits (pyglet.window.key.MOD_*), fixed by its API.
 MOD_BITS = {"SHIFT": 1, "CTRL": 2, "ALT": 4}
@@ -26,12 +26,3 @@ def key_table(bindings: Bindings) -> dict[tuple[int, frozenset[str]], str]:
         (symbol_of(chord.key), chord.modifiers): action
         for chord, action in bindings.key_chords().items()
     }
-
-
-def chord_for(action: str, bindings: Bindings) -> tuple[int, int]:
-    """(symbol, modifier mask) of an action's first chord: what a test presses to fire it."""
-    chord: Chord = bindings.keys[action][0]
-    mask = 0
-    for name in chord.modifiers:
-        mask |= MOD_BITS[name]
-    return symbol_of(chord.key), mask

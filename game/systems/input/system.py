@@ -32,7 +32,7 @@ from game.systems.input.picking import (
 )
 from game.world import view as camera
 from game.world.components import EntityKind, Message, Selection
-from game.world.edits import Editor, Env, Outcome
+from game.world.edits import Editor, Outcome
 from game.world.world import World
 
 MESSAGE_SECONDS = 3.0
@@ -58,9 +58,10 @@ class _Press:
     x: float
     y: float
     modifiers: frozenset[str]
+    #: What the press landed on, and its chord's drag action at each place (`Where` value).
+    landing: Landing
+    places: dict[str, str]
     travelled: float = 0.0
-    #: What the press landed on (None until known: a press without the window's size).
-    landing: Landing | None = None
     #: The drag of something in the scene this press became, if any.
     scene: SceneDrag | None = None
     #: The chord's action for a drag anywhere (None once a scene drag took it).
@@ -109,19 +110,13 @@ class InputSystem:
                 self._repeat[symbol] = (action, due + count / REPEAT_RATE)
         world.ui.messages[:] = [m for m in world.ui.messages if m.until > now]
 
-    @property
-    def env(self) -> Env:
-        return self.editor.env
-
     # -- actions -------------------------------------------------------------------------
-    def fire(self, world: World, action: str, value: Any = None, quiet: bool = False) -> bool:
-        """Attempt one action; a refusal becomes a HUD message, and so does the outcome's
-        message unless `quiet`. True if the action was done (not refused)."""
+    def fire(self, world: World, action: str, value: Any = None) -> bool:
+        """Attempt one action and say its message (or its refusal's) in the HUD; True if the
+        action was done (not refused)."""
         result = self.editor.attempt(world, action, value)
-        done = isinstance(result, Outcome)
-        if not (done and quiet):
-            self.say(world, result.message)
-        return done
+        self.say(world, result.message)
+        return isinstance(result, Outcome)
 
     def action_for(self, symbol: int, modifiers: int) -> str | None:
         """The key action bound to this chord, if any."""
@@ -147,21 +142,15 @@ class InputSystem:
 
     # -- mouse ---------------------------------------------------------------------------
     def on_mouse_press(
-        self,
-        world: World,
-        x: float,
-        y: float,
-        button: int,
-        modifiers: int,
-        viewport: Rect | None = None,
+        self, world: World, x: float, y: float, button: int, modifiers: int, viewport: Rect
     ) -> None:
-        """A button went down; with the 3D view's rectangle, what it landed on is noted now
-        (a drag in the scene starts from where things were at the press)."""
+        """A button went down in the window whose 3D view is `viewport`: what it landed on is
+        noted now (a drag in the scene starts from where things were at the press)."""
         name = BUTTONS.get(button)
         if name is not None:
-            self._press = _Press(name, x, y, modifier_names(modifiers))
-            if viewport is not None:
-                self._press.landing = self.landing(world, x, y, viewport)
+            mods = modifier_names(modifiers)
+            places = self._places.get(Chord(f"{name}_DRAG", mods), {})
+            self._press = _Press(name, x, y, mods, self.landing(world, x, y, viewport), places)
 
     def landing(self, world: World, x: float, y: float, viewport: Rect) -> Landing:
         """What window point (x, y) is on: a light's arrow, the ball or a board, the plane
@@ -188,37 +177,24 @@ class InputSystem:
     ) -> tuple[SceneDrag | None, str | None]:
         """The scene drag this press's chord starts where it landed, else the chord's
         action for anywhere (orbit, pan, ...), else None."""
-        places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
-        landing = press.landing
-        if landing is None:
-            landing = press.landing = self.landing(world, press.x, press.y, viewport)
-        handle_action = places.get(Where.HANDLE.value)
-        if handle_action == "aim_light" and landing.handle is not None:
+        places, landing = press.places, press.landing
+        if places.get(Where.HANDLE.value) == "aim_light" and landing.handle is not None:
             size = (int(viewport[2]), int(viewport[3]))
             return SceneDrag.aim(world, landing.handle, size), None
-        object_action = places.get(Where.OBJECT.value)
-        if object_action is not None and landing.entity is not None:
-            drag = None
-            if object_action == "grab":
-                drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self.fire)
-            elif object_action == "move":
-                drag = SceneDrag.move(world, landing)
-                if drag is None:
-                    self.say(world, "only a swing's mount or a fixed board's centre moves")
+        object_action = places.get(Where.OBJECT.value) if landing.entity is not None else None
+        if object_action == "grab":
+            drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self.fire)
             if drag is not None:
                 return drag, None
+        elif object_action == "move":
+            drag = SceneDrag.move(world, landing)
+            if drag is not None:
+                return drag, None
+            self.say(world, "only a swing's mount or a fixed board's centre moves")
         return None, places.get(Where.ANYWHERE.value)
 
     def on_mouse_drag(
-        self,
-        world: World,
-        x: float,
-        y: float,
-        dx: float,
-        dy: float,
-        buttons: int,
-        modifiers: int,
-        viewport: Rect,
+        self, world: World, x: float, y: float, dx: float, dy: float, viewport: Rect
     ) -> None:
         """Orbit, pan, turn a light...; `viewport` is the 3D view's rectangle."""
         press = self._press
@@ -230,7 +206,9 @@ class InputSystem:
             press.scene.follow(world, self._plane(world, x, y, viewport), (dx, dy), self.fire)
             return
         if not press.decided:
-            if press.travelled <= CLICK_SLOP and self._waits(press):
+            # A scene drag starts only past CLICK_SLOP (a drag anywhere starts at once).
+            waits = any(place != Where.ANYWHERE.value for place in press.places)
+            if press.travelled <= CLICK_SLOP and waits:
                 return  # it may still be a click
             press.decided = True
             press.scene, press.action = self._start_scene_drag(world, press, x, y, viewport)
@@ -248,20 +226,12 @@ class InputSystem:
         if first or isinstance(result, Outcome):
             self.say(world, result.message)
 
-    def on_mouse_release(
-        self,
-        world: World,
-        x: float,
-        y: float,
-        button: int,
-        modifiers: int,
-        viewport: Rect,
-    ) -> None:
+    def on_mouse_release(self, world: World, x: float, y: float, viewport: Rect) -> None:
         press, self._press = self._press, None
         if press is not None and press.scene is not None:
             press.scene.finish(world, self.fire)
-            if self.env.history is not None:  # one drag, one entry: the next edit is new
-                self.env.history.seal()
+            if self.editor.env.history is not None:  # one drag, one entry: the next is new
+                self.editor.env.history.seal()
             return
         if press is None or press.travelled > CLICK_SLOP:
             return
@@ -276,9 +246,7 @@ class InputSystem:
             self.fire(world, "pick", pick(world, *_ray(world, x, y, viewport)))
         return world.ui.selected
 
-    def on_mouse_scroll(
-        self, world: World, x: float, y: float, scroll_x: float, scroll_y: float
-    ) -> None:
+    def on_mouse_scroll(self, world: World, scroll_y: float) -> None:
         action = self._mouse.get(Chord("WHEEL", frozenset(self._held)))
         if action is None or scroll_y == 0:
             return
@@ -293,12 +261,6 @@ class InputSystem:
         self._repeat.clear()
         self._held.clear()
         self._press = None
-
-    def _waits(self, press: _Press) -> bool:
-        """Whether this press's chord has a scene drag, which starts only past CLICK_SLOP
-        (a drag anywhere starts at once, as it always did)."""
-        places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
-        return any(place != Where.ANYWHERE.value for place in places)
 
     def set_modifiers(self, modifiers: int) -> None:
         """Take the held modifiers from an event that reports them (for the wheel)."""
