@@ -147,7 +147,7 @@ def test_refusal_raises_before_any_change(world: World, editor: Editor) -> None:
 
 @pytest.mark.gl
 def test_held_keys_repeat_until_released(world: World, bindings) -> None:
-    from game.systems.input.keymap import chord_for
+    from game.bench.soak.app import chord_for
     from game.systems.input.system import REPEAT_DELAY, REPEAT_RATE
 
     now = [100.0]

@@ -12,10 +12,10 @@ import pytest
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
+from game.bench.soak.app import chord_for
 from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
 from game.config.schema import ScaleMode
-from game.systems.input.keymap import chord_for
 from game.world.build import build_world
 from game.world.edits import SHADOW_QUALITY
 

@@ -27,9 +27,9 @@ import pyglet
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
-from game.config.keys import load_key_bindings
+from game.config.keys import Bindings, load_key_bindings
 from game.config.loader import load_scene
-from game.systems.input.keymap import chord_for
+from game.systems.input.keymap import MOD_BITS, symbol_of
 from game.world.build import build_world
 
 CYCLE = 300
@@ -37,6 +37,15 @@ WINDOW = (320, 240)
 #: (framebuffer size, render scale) the window steps through every 25 frames.
 SIZES = (((320, 240), 1.0), ((200, 150), 0.5), ((320, 0), 1.0), ((240, 180), 0.75))
 dispatch = pyglet.event.EventDispatcher.dispatch_event
+
+
+def chord_for(action: str, bindings: Bindings) -> tuple[int, int]:
+    """(symbol, modifier mask) of an action's first chord: what a test presses to fire it."""
+    chord = bindings.keys[action][0]
+    mask = 0
+    for name in chord.modifiers:
+        mask |= MOD_BITS[name]
+    return symbol_of(chord.key), mask
 
 
 def rss_mb() -> float:
