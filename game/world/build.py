@@ -94,12 +94,6 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     entity.transform.teleport(body.board_pose())
 
 
-def swing_config(entity: Entity) -> SwingConfig:
-    """The scene-file table of a swing entity as it is now."""
-    assert entity.swing is not None
-    return entity.swing.cfg
-
-
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     pose = Pose(center_x, cfg.y - FLOOR_THICKNESS / 2, 0.0)
     mesh = MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1]))

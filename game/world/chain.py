@@ -23,8 +23,8 @@ from typing import Any
 from game.config.params import Kind, Param
 from game.config.schema import MAX_COORD, MAX_SWINGS, SwingConfig, SwingKind, param_at
 from game.world import state
-from game.world.build import swing_body, swing_config
-from game.world.components import Entity, Selection, SwingBody, Target
+from game.world.build import swing_body
+from game.world.components import Selection, SwingBody, Target
 from game.world.selection import Refused
 from game.world.world import World
 
@@ -71,13 +71,11 @@ def travel(swing: SwingBody, following: SwingBody | None = None) -> int:
 
 
 def entry_end(swing: SwingBody, direction: int) -> Vec2:
-    left, right = _ends(swing)
-    return left if direction > 0 else right
+    return _ends(swing)[0 if direction > 0 else 1]
 
 
 def exit_end(swing: SwingBody, direction: int) -> Vec2:
-    left, right = _ends(swing)
-    return right if direction > 0 else left
+    return _ends(swing)[1 if direction > 0 else 0]
 
 
 def next_entry(previous: SwingBody, direction: int, gap: Gap = DEFAULT_GAP) -> Vec2:
@@ -130,27 +128,23 @@ def _within(cfg: SwingConfig) -> bool:
 
 
 # -- the new swing ---------------------------------------------------------------------------
-def _pendulums(*entities: Entity | None) -> list[SwingBody]:
-    return [e.swing for e in entities if e is not None and e.swing and e.swing.is_pendulum]
+def _pendulums(*bodies: SwingBody | None) -> list[SwingBody]:
+    return [b for b in bodies if b is not None and b.is_pendulum]
 
 
 def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
     """The table of a swing to hang `gap` after swing `after` (-1: first), its rod, tilt and
     board from its neighbours."""
-    swings = world.swings
-    prev = swings[after] if 0 <= after < len(swings) else None
-    nxt = swings[after + 1] if after + 1 < len(swings) else None
-    around = _pendulums(prev, nxt) or _pendulums(*swings)
-    template = next(
-        (e for e in (prev, nxt, *swings) if e is not None and e.swing and e.swing.is_pendulum),
-        None,
-    )
-    if template is not None:
-        base = replace(swing_config(template), kind=SwingKind.PENDULUM)
+    bodies = [e.swing for e in world.swings if e.swing is not None]
+    prev = bodies[after] if 0 <= after < len(bodies) else None
+    nxt = bodies[after + 1] if after + 1 < len(bodies) else None
+    around = _pendulums(prev, nxt) or _pendulums(*bodies)
+    if around:  # the first pendulum of prev, nxt and the chain
+        base = replace(around[0].cfg, kind=SwingKind.PENDULUM)
     else:
         base = SwingConfig(kind=SwingKind.PENDULUM, damping=_DAMPING, drive=_DRIVE)
         if prev is not None:
-            p = swing_config(prev)
+            p = prev.cfg
             base = replace(
                 base,
                 board=p.board,
@@ -164,22 +158,16 @@ def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
     tilts = [s.cfg.tilt for s in around]
     tilt = sum(tilts) / len(tilts) if tilts else 0.0
     drive = base.drive
-    direction = 1
-    if prev is not None and prev.swing is not None:
-        direction = travel(prev.swing, nxt.swing if nxt is not None else None)
+    direction = 1 if prev is None else travel(prev, nxt)
     if -direction * tilt < drive + 1e-9:  # not downhill beyond its swing: steepen it
         tilt = -direction * (drive + _TILT_MARGIN if drive > 0 else 8.0)
     angle = abs(base.angle) or (drive if drive > 0 else _ANGLE)
-    if prev is not None and prev.swing is not None and prev.swing.is_pendulum:
-        angle = -math.copysign(angle, prev.swing.cfg.angle or 1.0)
+    if prev is not None and prev.is_pendulum:
+        angle = -math.copysign(angle, prev.cfg.angle or 1.0)
     cfg = replace(base, rod_length=round(rod, _DECIMALS), tilt=round(tilt, 3), angle=angle)
-    length = cfg.board[0]
     t = math.radians(cfg.tilt)
-    if prev is not None and prev.swing is not None:
-        ex, ey = next_entry(prev.swing, direction, gap)
-    else:
-        ex, ey = _first_entry(world)
-    half = length / 2
+    ex, ey = _first_entry(world) if prev is None else next_entry(prev, direction, gap)
+    half = cfg.board[0] / 2
     mount = (ex + direction * half * math.cos(t), ey + direction * half * math.sin(t) + rod)
     return replace(cfg, mount=_round(mount))
 

@@ -346,11 +346,6 @@ class Selection:
     def swing(index: int) -> Selection:
         return Selection(Target.SWING, index)
 
-    def __str__(self) -> str:
-        if self.target is Target.SWING:
-            return f"swing {self.index}"
-        return str(self.target.value)
-
 
 class Prompt(Enum):
     """A question the app is asking: it takes the keyboard until answered or closed (Esc)."""

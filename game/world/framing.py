@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from enum import Enum
 
 from game.world import view
 from game.world.components import Entity, EntityKind, Target, Vec3
@@ -28,22 +27,6 @@ FOCUS_MIN_SIZE = 0.7
 SUPPORT_GAP = 0.3
 #: Pitch of the top view: the steepest the orbit allows, so orbiting from it does not jump.
 TOP_PITCH = view.MAX_PITCH
-
-
-class ViewPreset(Enum):
-    """The fixed orientations a person expects: (yaw, pitch) of the camera about its target."""
-
-    FRONT = "front"
-    SIDE = "side"
-    TOP = "top"
-
-    @property
-    def angles(self) -> tuple[float, float]:
-        return {
-            ViewPreset.FRONT: (0.0, 0.0),
-            ViewPreset.SIDE: (math.pi / 2, 0.0),
-            ViewPreset.TOP: (0.0, TOP_PITCH),
-        }[self]
 
 
 def union(*boxes: Box) -> Box:
@@ -210,16 +193,6 @@ def orbit_basis(yaw: float, pitch: float) -> tuple[Vec3, Vec3, Vec3]:
     return forward, right, view.cross(right, forward)
 
 
-def fit_distance(
-    box: Box, yaw: float, pitch: float, fov_y: float, aspect: float, fill: float = FIT_FILL
-) -> float:
-    """The distance from the box's centre at which a camera at (yaw, pitch) sees the whole
-    box, filling `fill` of the view's width or height (the tighter one)."""
-    forward, right, up = orbit_basis(yaw, pitch)
-    ty = math.tan(math.radians(fov_y) / 2) * fill
-    return _fit_about(box, centre(box), forward, right, up, ty * max(aspect, 1e-6), ty)
-
-
 def fit_view(
     box: Box, yaw: float, pitch: float, fov_y: float, aspect: float, fill: float = FIT_FILL
 ) -> tuple[Vec3, float]:
@@ -231,7 +204,7 @@ def fit_view(
     ty = math.tan(math.radians(fov_y) / 2)
     tx = ty * max(aspect, 1e-6)
     target = centre(box)
-    distance = fit_distance(box, yaw, pitch, fov_y, aspect, fill)
+    distance = _fit_about(box, target, forward, right, up, ty * fill * max(aspect, 1e-6), ty * fill)
     for _ in range(6):
         eye = view.sub(target, view.scale(forward, distance))
         xs, ys = [], []

@@ -40,15 +40,6 @@ def selected_entities(world: World) -> list[Entity]:
     return []
 
 
-def material_owners(world: World) -> list[str]:
-    """Scene-key paths of the selection's entities: "ball", "swing[2]", "floor"."""
-    swings = world.swings
-    return [
-        f"swing[{swings.index(e)}]" if e.kind is EntityKind.SWING else e.kind.value
-        for e in selected_entities(world)
-    ]
-
-
 def selected_materials(world: World) -> list[MaterialConfig]:
     """Materials of the selection; Refused when it has none (background, light, missing)."""
     entities = selected_entities(world)
@@ -60,7 +51,11 @@ def selected_materials(world: World) -> list[MaterialConfig]:
 def material_paths(world: World, key: str) -> list[str]:
     """Paths of one material key of the selection ("swing[0].material.kd", ...); Refused
     when the selection has no material."""
-    owners = material_owners(world)
+    swings = world.swings
+    owners = [
+        f"swing[{swings.index(e)}]" if e.kind is EntityKind.SWING else e.kind.value
+        for e in selected_entities(world)
+    ]
     if not owners:
         raise Refused(f"{describe(world)} has no material")
     return [f"{owner}.material.{key}" for owner in owners]

@@ -32,7 +32,7 @@ from game.config.schema import (
     SwingConfig,
     section_params,
 )
-from game.world.build import swing_config, swing_entity, update_swing
+from game.world.build import swing_entity, update_swing
 from game.world.components import Entity, RenderSettings, SwingBody, UiState
 from game.world.world import World
 
@@ -187,7 +187,7 @@ def put(world: World, path: str, value: Any) -> None:
     parent, name, key = _slot(world, path)
     if isinstance(parent, SwingBody):  # a layout: the body is derived again, the space rebuilt
         entity = next(e for e in world.swings if e.swing is parent)
-        update_swing(entity, replace(swing_config(entity), **{key: value}))
+        update_swing(entity, replace(parent.cfg, **{key: value}))
         world.revision += 1
         return
     _put_key(parent, name, key, value)

@@ -34,7 +34,6 @@ from game.world.edits import (
     light_angles,
     new_light,
 )
-from game.world.framing import ViewPreset
 from game.world.history import History
 from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS
 from game.world.world import World
@@ -253,9 +252,11 @@ def _check_hud(b: World, a: World, e: Env) -> None:
     assert (b.ui.hud, a.ui.hud) == (HudMode.SHORT, HudMode.LONG)
 
 
-def _check_view_preset(preset: ViewPreset) -> Check:
+def _check_view_preset(angles: tuple[float, float]) -> Check:
+    """The view turns to (yaw, pitch) `angles`."""
+
     def check(b: World, a: World, e: Env) -> None:
-        assert b.rig.turn is None and a.rig.turn == preset.angles
+        assert b.rig.turn is None and a.rig.turn == angles
         assert a.camera.cfg.follow == b.camera.cfg.follow  # a turn keeps following
 
     return check
@@ -435,9 +436,9 @@ EXPECT: dict[str, tuple[Callable[[World], None] | None, Check]] = {
     "physics_debug": (None, _toggled("render.physics_debug")),
     "follow": (None, _toggled("camera.cfg.follow")),
     "view_chain": (None, _check_view_chain),
-    "view_front": (None, _check_view_preset(ViewPreset.FRONT)),
-    "view_side": (None, _check_view_preset(ViewPreset.SIDE)),
-    "view_top": (None, _check_view_preset(ViewPreset.TOP)),
+    "view_front": (None, _check_view_preset((0.0, 0.0))),
+    "view_side": (None, _check_view_preset((math.pi / 2, 0.0))),
+    "view_top": (None, _check_view_preset((0.0, framing.TOP_PITCH))),
     "focus": (None, _check_focus),
     "swing_add": (_setup_select(Selection.swing(2)), _check_swing_added),
     "swing_remove": (_setup_select(Selection.swing(2)), _check_swing_removed),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from typing import Any
 
@@ -68,20 +69,19 @@ def _follow(world: World, action: Action) -> str:
     return toggle(world, "camera.follow")
 
 
-#: The fixed views by action.
+#: The fixed views by action: their name and the camera's (yaw, pitch) about its target.
 _PRESETS = {
-    "view_front": framing.ViewPreset.FRONT,
-    "view_side": framing.ViewPreset.SIDE,
-    "view_top": framing.ViewPreset.TOP,
+    "view_front": ("front", (0.0, 0.0)),
+    "view_side": ("side", (math.pi / 2, 0.0)),
+    "view_top": ("top", (0.0, framing.TOP_PITCH)),
 }
 
 
 @key(*_PRESETS)
 def _view_preset(world: World, action: Action) -> str:
     """Glide to a fixed orientation, keeping the distance (and the follow, if on)."""
-    preset = _PRESETS[action.name]
-    world.rig.turn = preset.angles
-    return f"{preset.value} view"
+    name, world.rig.turn = _PRESETS[action.name]
+    return f"{name} view"
 
 
 @key("view_chain")

@@ -36,17 +36,28 @@ def light_direction(azimuth: float, elevation: float) -> Vec3:
     return stable_unit((c * math.sin(azimuth), -math.sin(elevation), c * math.cos(azimuth)))
 
 
-def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
-    light = world.lights[selected_light_index(world)]
-    azimuth, elevation = light_angles(light.direction)
-    elevation = clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
-    direction = light_direction(azimuth + d_azimuth, elevation)
-    state.put(world, f"light[{selected_light_index(world)}].direction", direction)
+def _light_index(world: World, value: Any) -> int:
+    """The light `value` names (an index); Refused for one there is not."""
+    index = int(value)
+    if not 0 <= index < len(world.lights):
+        raise Refused(f"no light {index}")
+    return index
+
+
+def _aim(world: World, index: int, direction: Vec3) -> str:
+    """Point light `index` along `direction`."""
+    state.put(world, f"light[{index}].direction", direction)
     az, el = light_angles(direction)
     return (
-        f"light {world.ui.light_index}: azimuth {math.degrees(az):.0f}, "
-        f"elevation {math.degrees(el):.0f} degrees"
+        f"light {index}: azimuth {math.degrees(az):.0f}, elevation {math.degrees(el):.0f} degrees"
     )
+
+
+def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
+    index = selected_light_index(world)
+    azimuth, elevation = light_angles(world.lights[index].direction)
+    elevation = clamp(elevation + d_elevation, *LIGHT_ELEVATION_RANGE)
+    return _aim(world, index, light_direction(azimuth + d_azimuth, elevation))
 
 
 @steps("light.direction")
@@ -88,14 +99,8 @@ def _aim_light(world: World, value: Any, env: Env) -> str:
         raise Refused(
             f"aim_light takes (light index, (x, y, z) not all 0), not {value!r}"
         ) from None
-    if not 0 <= index < len(world.lights):
-        raise Refused(f"no light {index}")
-    state.put(world, f"light[{index}].direction", direction)
-    world.ui.light_index = index
-    az, el = light_angles(direction)
-    return (
-        f"light {index}: azimuth {math.degrees(az):.0f}, elevation {math.degrees(el):.0f} degrees"
-    )
+    world.ui.light_index = _light_index(world, index)
+    return _aim(world, index, direction)
 
 
 def new_light(index: int) -> DirectionalLight:
@@ -121,9 +126,7 @@ def _add_light(world: World, value: Any, env: Env) -> str:
 def _remove_light(world: World, value: Any, env: Env) -> str:
     if not world.lights:
         raise Refused("no light to remove")
-    index = selected_light_index(world) if value is None else int(value)
-    if not 0 <= index < len(world.lights):
-        raise Refused(f"no light {index}")
+    index = selected_light_index(world) if value is None else _light_index(world, value)
     world.replace_lights([light for i, light in enumerate(world.lights) if i != index])
     world.ui.light_index = min(index, max(len(world.lights) - 1, 0))
     return f"removed light {index}"
@@ -139,10 +142,7 @@ def _cycle_light(world: World, action: Action) -> str:
 
 @handles("light_select")
 def _select_light(world: World, value: Any, env: Env) -> str:
-    index = int(value)
-    if not 0 <= index < len(world.lights):
-        raise Refused(f"no light {index}")
-    world.ui.light_index = index
+    world.ui.light_index = _light_index(world, value)
     return ""
 
 
