@@ -1,8 +1,9 @@
 """Where the light gizmos sit in the view: a row of arrows across its top, one per light.
 
-Shared by the renderer, which draws the arrows, and the HUD, which labels them with
-their light's number. Positions are normalised device coordinates (-1..1, y up) of the
-3D view, so they hold for any viewport.
+Shared by the renderer, which draws the arrows, the HUD, which labels them with their
+light's number, and the mouse, which takes them. Positions are normalised device
+coordinates (-1..1, y up) of the 3D view, so they hold for any viewport; `handle_points`
+puts them in a window's pixels.
 """
 
 from __future__ import annotations
@@ -32,3 +33,13 @@ def arrow_spots(count: int, aspect: float) -> list[tuple[float, float, float]]:
     step = spacing / (height / 2 * aspect)
     reach = ARROW_LENGTH * size  # half the arrow's length over the half-height
     return [(((i - (count - 1) / 2) * step), HEIGHT, reach) for i in range(count)]
+
+
+def handle_points(width: float, height: float, count: int) -> list[tuple[float, float, float]]:
+    """(x, y, radius) in window pixels (y up from the bottom) of each of `count` arrows: the
+    centre, and how far its tip reaches from it."""
+    aspect = width / max(height, 1.0)
+    return [
+        ((x + 1.0) / 2 * width, (y + 1.0) / 2 * height, reach * height / 2)
+        for x, y, reach in arrow_spots(count, aspect)
+    ]

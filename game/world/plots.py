@@ -69,10 +69,6 @@ class PlotBuffer:
         self.countdown = stride
         self.view = PlotView()
 
-    @property
-    def paused(self) -> bool:
-        return self.view.paused
-
     def fits(self, capacity: int, swings: int, stride: int) -> bool:
         return (self.capacity, self.swings, self.stride) == (capacity, swings, stride)
 
@@ -88,11 +84,6 @@ class PlotBuffer:
         self.head = 0
         self.count = 0
         self.countdown = self.stride
-
-    @property
-    def offset(self) -> int:
-        """The slot of the oldest sample (ImPlot's `offset` for a ring buffer)."""
-        return self.head if self.count == self.capacity else 0
 
     def ordered(self, column: np.ndarray) -> np.ndarray:
         """A column's samples oldest first (a copy when the buffer has wrapped)."""

@@ -24,9 +24,8 @@ from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.chain import entry_end, exit_end
 from game.world.components import BLOCKED_AFTER, Camera, Selection
-from game.world.gizmo_row import DISTANCE
+from game.world.gizmo_row import DISTANCE, handle_points
 from game.world.grab import DAMPING_RATIO, FREQUENCY_HZ
-from game.world.handles import handle_points
 from game.world.state import Change
 
 pytestmark = pytest.mark.gl  # every test drives the app in a headless window

@@ -25,7 +25,7 @@ from game.world import view as cam
 from game.world.components import Selection, Target
 from game.world.digest import state_hash
 from game.world.edits import Assign
-from game.world.handles import handle_points
+from game.world.gizmo_row import handle_points
 
 ROOT = Path(__file__).resolve().parents[2]
 

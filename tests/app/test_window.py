@@ -25,7 +25,7 @@ from game.world import view as cam
 from game.world.build import build_world, world_to_config
 from game.world.components import Camera
 from game.world.edits import light_angles
-from game.world.handles import handle_points
+from game.world.gizmo_row import handle_points
 from game.world.selection import BALL, FLOOR
 
 pytestmark = pytest.mark.gl

@@ -20,8 +20,8 @@ from typing import Any
 from game.world import view as camera
 from game.world.components import Entity, Pose, Vec3
 from game.world.edits import aimed_direction
+from game.world.gizmo_row import handle_points
 from game.world.grab import Grab, Held, max_force_for
-from game.world.handles import handle_points
 from game.world.hands import preview_position, settled_position
 from game.world.world import World
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 from game.world.components import Entity, EntityKind, Selection, Target, Vec3
-from game.world.handles import handle_at
+from game.world.gizmo_row import handle_points
 from game.world.world import World
 
 
@@ -72,8 +72,10 @@ def first_hit(world: World, origin: Vec3, direction: Vec3) -> Entity | None:
     return found
 
 
-def selection_of(world: World, entity: Entity | None) -> Selection:
-    """What a click on `entity` selects (nothing hit: the background)."""
+def pick(world: World, origin: Vec3, direction: Vec3) -> Selection:
+    """The selection a click along this ray makes: the ball, a swing, the floor or else the
+    background."""
+    entity = first_hit(world, origin, direction)
     if entity is None:
         return Selection(Target.BACKGROUND)
     if entity.kind is EntityKind.BALL:
@@ -81,12 +83,6 @@ def selection_of(world: World, entity: Entity | None) -> Selection:
     if entity.kind is EntityKind.SWING:
         return Selection.swing(next(i for i, e in enumerate(world.swings) if e is entity))
     return Selection(Target.FLOOR)
-
-
-def pick(world: World, origin: Vec3, direction: Vec3) -> Selection:
-    """The selection a click along this ray makes: the ball, a swing, the floor or else the
-    background."""
-    return selection_of(world, first_hit(world, origin, direction))
 
 
 def plane_point(origin: Vec3, direction: Vec3) -> tuple[float, float] | None:
@@ -103,4 +99,9 @@ def light_handle(world: World, x: float, y: float, size: tuple[float, float]) ->
     """The light whose gizmo arrow is under window point (x, y), while gizmos are shown."""
     if not world.render.gizmos or not world.lights:
         return None
-    return handle_at(x, y, size[0], size[1], len(world.lights))
+    best, found = math.inf, None  # within its reach of its centre; the nearest centre wins
+    for i, (cx, cy, radius) in enumerate(handle_points(size[0], size[1], len(world.lights))):
+        d = math.hypot(x - cx, y - cy)
+        if d <= radius and d < best:
+            best, found = d, i
+    return found

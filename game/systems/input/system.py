@@ -31,7 +31,7 @@ from game.systems.input.picking import (
     plane_point,
 )
 from game.world import view as camera
-from game.world.components import EntityKind, Message, Selection
+from game.world.components import EntityKind, Message
 from game.world.edits import Editor, Outcome
 from game.world.world import World
 
@@ -147,30 +147,21 @@ class InputSystem:
         """A button went down in the window whose 3D view is `viewport`: what it landed on is
         noted now (a drag in the scene starts from where things were at the press)."""
         name = BUTTONS.get(button)
-        if name is not None:
-            mods = modifier_names(modifiers)
-            places = self._places.get(Chord(f"{name}_DRAG", mods), {})
-            self._press = _Press(name, x, y, mods, self.landing(world, x, y, viewport), places)
-
-    def landing(self, world: World, x: float, y: float, viewport: Rect) -> Landing:
-        """What window point (x, y) is on: a light's arrow, the ball or a board, the plane
-        (nothing outside the 3D view's rectangle `viewport`)."""
-        if not _inside(x, y, viewport):
-            return Landing()
-        origin, direction = _ray(world, x, y, viewport)
-        entity = first_hit(world, origin, direction)
-        if entity is not None and entity.kind is EntityKind.FLOOR:
-            entity = None
-        pose = entity.transform.at(world.clock.alpha) if entity is not None else None
-        vx, vy, vw, vh = viewport
-        handle = light_handle(world, x - vx, y - vy, (vw, vh))
-        return Landing(handle, entity, pose, plane_point(origin, direction))
-
-    def _plane(
-        self, world: World, x: float, y: float, viewport: Rect
-    ) -> tuple[float, float] | None:
-        """The physics plane's point under window point (x, y) of the 3D view `viewport`."""
-        return plane_point(*_ray(world, x, y, viewport))
+        if name is None:
+            return
+        mods = modifier_names(modifiers)
+        places = self._places.get(Chord(f"{name}_DRAG", mods), {})
+        landing = Landing()  # nothing, outside the 3D view
+        if _inside(x, y, viewport):
+            origin, direction = _ray(world, x, y, viewport)
+            entity = first_hit(world, origin, direction)
+            if entity is not None and entity.kind is EntityKind.FLOOR:
+                entity = None
+            pose = entity.transform.at(world.clock.alpha) if entity is not None else None
+            vx, vy, vw, vh = viewport
+            handle = light_handle(world, x - vx, y - vy, (vw, vh))
+            landing = Landing(handle, entity, pose, plane_point(origin, direction))
+        self._press = _Press(name, x, y, mods, landing, places)
 
     def _start_scene_drag(
         self, world: World, press: _Press, x: float, y: float, viewport: Rect
@@ -183,7 +174,9 @@ class InputSystem:
             return SceneDrag.aim(world, landing.handle, size), None
         object_action = places.get(Where.OBJECT.value) if landing.entity is not None else None
         if object_action == "grab":
-            drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self.fire)
+            drag = SceneDrag.hold(
+                world, landing, plane_point(*_ray(world, x, y, viewport)), self.fire
+            )
             if drag is not None:
                 return drag, None
         elif object_action == "move":
@@ -203,7 +196,9 @@ class InputSystem:
         first = press.travelled == 0.0
         press.travelled += abs(dx) + abs(dy)
         if press.scene is not None:
-            press.scene.follow(world, self._plane(world, x, y, viewport), (dx, dy), self.fire)
+            press.scene.follow(
+                world, plane_point(*_ray(world, x, y, viewport)), (dx, dy), self.fire
+            )
             return
         if not press.decided:
             # A scene drag starts only past CLICK_SLOP (a drag anywhere starts at once).
@@ -236,15 +231,9 @@ class InputSystem:
         if press is None or press.travelled > CLICK_SLOP:
             return
         action = self._mouse.get(Chord(f"{press.button}_CLICK", press.modifiers))
-        if action == "pick":
-            self.pick(world, x, y, viewport)
-
-    def pick(self, world: World, x: float, y: float, viewport: Rect) -> Selection:
-        """Select what is under window point (x, y) of the 3D view's rectangle `viewport`
-        (a click outside it, beside the panel, selects nothing)."""
-        if _inside(x, y, viewport):
+        # A click outside the 3D view (beside the panel) selects nothing.
+        if action == "pick" and _inside(x, y, viewport):
             self.fire(world, "pick", pick(world, *_ray(world, x, y, viewport)))
-        return world.ui.selected
 
     def on_mouse_scroll(self, world: World, scroll_y: float) -> None:
         action = self._mouse.get(Chord("WHEEL", frozenset(self._held)))
@@ -252,11 +241,11 @@ class InputSystem:
             return
         self.fire(world, action, scroll_y if action == "zoom" else scroll_y * WHEEL_STEPS)
 
-    def release_all(self, world: World | None = None) -> None:
+    def release_all(self, world: World) -> None:
         """Forget held keys and buttons (the window lost focus); a drag of something in the
         scene stops without its edit (a held body is let go)."""
         press = self._press
-        if press is not None and press.scene is not None and world is not None:
+        if press is not None and press.scene is not None:
             press.scene.cancel(world, self.fire)
         self._repeat.clear()
         self._held.clear()
