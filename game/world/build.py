@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields, replace
-from functools import cache
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
@@ -100,20 +99,10 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     return _entity(entity_id, "floor", EntityKind.FLOOR, pose, cfg, mesh)
 
 
-@cache
-def _names(cls: type) -> tuple[str, ...]:
-    return tuple(f.name for f in fields(cls))
-
-
-def _values(table: DataclassInstance) -> dict[str, Any]:
-    """A table's fields by name (to build a world value that holds them and more)."""
-    return {name: getattr(table, name) for name in _names(type(table))}
-
-
 def _part(cls: type[T], merged: DataclassInstance) -> T:
     """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
     [scene] tables)."""
-    return cls(**{name: getattr(merged, name) for name in _names(cls)})
+    return cls(**{f.name: getattr(merged, f.name) for f in fields(cls)})
 
 
 def chain_center_x(cfg: SceneConfig) -> float:
@@ -137,7 +126,7 @@ def build_world(cfg: SceneConfig) -> World:
         entities=entities,
         lights=list(cfg.lights),
         camera=Camera.placed(cfg.camera),
-        render=RenderSettings(**_values(cfg.render), **_values(cfg.scene)),
+        render=RenderSettings(**vars(cfg.render), **vars(cfg.scene)),
         simulation=cfg.simulation,
         config=cfg,
     )

@@ -23,14 +23,6 @@ from game.world.world import World
 Vec2 = tuple[float, float]
 
 
-def _finite_point(value: Any) -> Vec2 | None:
-    try:
-        x, y = (float(v) for v in value)
-    except (TypeError, ValueError):
-        return None
-    return (x, y) if math.isfinite(x) and math.isfinite(y) else None
-
-
 def _held_mass(world: World, grab: Grab) -> tuple[float, float]:
     """(mass, reach) of what `grab` holds: reach bounds the anchor's distance from the
     body's origin (the ball's radius; a swing's rod plus half its board)."""
@@ -68,13 +60,9 @@ def grab(world: World, value: Any) -> str:
     lo, hi = -MAX_COORD, MAX_COORD
     tx, ty = (min(hi, max(lo, c)) for c in value.target)
     force = min(value.max_force, max_force_for(mass, world.simulation.gravity))
-    started = world.grab is None or (world.grab.held, world.grab.index) != (
-        value.held,
-        value.index,
-    )
-    world.grab = Grab(
-        value.held, value.index, (ax, ay), (tx, ty), value.frequency, value.damping_ratio, force
-    )
+    was = world.grab
+    started = was is None or (was.held, was.index) != (value.held, value.index)
+    world.grab = replace(value, anchor=(ax, ay), target=(tx, ty), max_force=force)
     if not started:
         return ""
     return "holding the ball" if value.held is Held.BALL else f"pushing swing {value.index}"
@@ -94,10 +82,13 @@ def settled_position(world: World, index: int, point: Any) -> Vec2:
     """`point` as the loader would accept it for swing `index`: each coordinate in range,
     rounded as the parameter says; Refused for a point that is not two finite numbers."""
     p = param_at(position_path(world, index))
-    found = _finite_point(point)
-    if found is None:
+    try:
+        x, y = (float(v) for v in point)
+    except (TypeError, ValueError):
+        x = y = math.nan
+    if not (math.isfinite(x) and math.isfinite(y)):
         raise Refused(f"{p.key} takes two finite numbers (x, y in m), not {point!r}")
-    return (p.settle(found[0]), p.settle(found[1]))
+    return (p.settle(x), p.settle(y))
 
 
 def move(world: World, value: Any) -> str:

@@ -151,21 +151,6 @@ def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
     return tuple(swing_row(e.id, e.swing.cfg) for e in world.swings if e.swing is not None)
 
 
-def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
-    """(entity id, file table) of every row of a "swings" value."""
-    return [
-        (
-            int(entity_id),
-            SwingConfig(
-                **dict(zip(_TABLE_KEYS, values, strict=True)),
-                mesh=None if mesh is None else MeshConfig(*mesh),
-                material=MaterialConfig(*material),
-            ),
-        )
-        for entity_id, *values, mesh, material in chain
-    ]
-
-
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
@@ -181,8 +166,19 @@ def put(world: World, path: str, value: Any) -> None:
     if path == LIGHTS:
         world.replace_lights([LightConfig(*row) for row in value])
         return
-    if path == SWINGS:
-        set_chain(world, chain_tables(value))
+    if path == SWINGS:  # (entity id, file table) of every row
+        tables = [
+            (
+                int(entity_id),
+                SwingConfig(
+                    **dict(zip(_TABLE_KEYS, values, strict=True)),
+                    mesh=None if mesh is None else MeshConfig(*mesh),
+                    material=MaterialConfig(*material),
+                ),
+            )
+            for entity_id, *values, mesh, material in value
+        ]
+        set_chain(world, tables)
         return
     parent, name, key = _slot(world, path)
     if isinstance(parent, SwingBody):  # a layout: the body is derived again, the space rebuilt
@@ -211,8 +207,7 @@ def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
 
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
-    out = [f"{owner}.{key}" for owner, (_, _, keys) in _sections(world) for key in keys]
-    return [*out, LIGHTS, SWINGS]
+    return list(snapshot(world))
 
 
 def snapshot(world: World) -> dict[str, Any]:
