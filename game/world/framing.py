@@ -181,16 +181,7 @@ def support_index(world: World) -> int | None:
 
 def orbit_basis(yaw: float, pitch: float) -> tuple[Vec3, Vec3, Vec3]:
     """(forward, right, up) of a camera at (yaw, pitch) about its target (`view.place`)."""
-    offset = (
-        math.cos(pitch) * math.sin(yaw),
-        math.sin(pitch),
-        math.cos(pitch) * math.cos(yaw),
-    )
-    forward = view.scale(offset, -1.0)
-    right = view.normalize(view.cross(forward, (0.0, 1.0, 0.0)))
-    if view.length(right) < 1e-9:
-        right = (1.0, 0.0, 0.0)
-    return forward, right, view.cross(right, forward)
+    return view.frame(view.scale(view.offset(1.0, yaw, pitch), -1.0))
 
 
 def fit_view(

@@ -46,14 +46,17 @@ def normalize(a: Vec3) -> Vec3:
     return scale(a, 1.0 / n) if n > 0 else a
 
 
-def basis(camera: Camera) -> tuple[Vec3, Vec3, Vec3]:
-    """(forward, right, up) unit vectors of the camera."""
-    forward = normalize(sub(camera.target, camera.position))
-    right = normalize(cross(forward, camera.up))
+def frame(forward: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> tuple[Vec3, Vec3, Vec3]:
+    """(forward, right, up) of a view looking along the unit `forward`, `up` its up."""
+    right = normalize(cross(forward, up))
     if length(right) < 1e-9:  # looking straight along `up`
         right = (1.0, 0.0, 0.0)
-    up = cross(right, forward)
-    return forward, right, up
+    return forward, right, cross(right, forward)
+
+
+def basis(camera: Camera) -> tuple[Vec3, Vec3, Vec3]:
+    """(forward, right, up) unit vectors of the camera."""
+    return frame(normalize(sub(camera.target, camera.position)), camera.up)
 
 
 def spherical(camera: Camera) -> tuple[float, float, float]:
@@ -65,14 +68,18 @@ def spherical(camera: Camera) -> tuple[float, float, float]:
     return r, yaw, pitch
 
 
-def place(camera: Camera, r: float, yaw: float, pitch: float) -> None:
-    """Put the camera at spherical (r, yaw, pitch) about its target."""
-    offset = (
+def offset(r: float, yaw: float, pitch: float) -> Vec3:
+    """The point at spherical (r, yaw, pitch) about the origin."""
+    return (
         r * math.cos(pitch) * math.sin(yaw),
         r * math.sin(pitch),
         r * math.cos(pitch) * math.cos(yaw),
     )
-    camera.position = add(camera.target, offset)
+
+
+def place(camera: Camera, r: float, yaw: float, pitch: float) -> None:
+    """Put the camera at spherical (r, yaw, pitch) about its target."""
+    camera.position = add(camera.target, offset(r, yaw, pitch))
 
 
 def orbit(camera: Camera, dx: float, dy: float) -> None:

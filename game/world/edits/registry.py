@@ -100,13 +100,17 @@ def _keyed(run: KeyHandler, name: str) -> Handler:
 
 
 def steps(*params: str) -> Callable[[S], S]:
-    """Register the stepper of the parameters `params` (declaring paths)."""
+    """Register the stepper of the parameters `params` (declaring paths): the handler of
+    every action that steps one of them."""
 
     def register(stepper: S) -> S:
         for param in params:
             if param in STEPPERS:
                 raise AssertionError(f"two steppers for {param!r}")
             STEPPERS[param] = stepper
+        for action in ACTIONS.values():
+            if stepping(action) and action.param in params:
+                _register(action.name, _stepped(stepper, action))
         return stepper
 
     return register
@@ -125,16 +129,8 @@ def _stepped(stepper: Stepper, action: Action) -> Handler:
 
 
 def seal() -> None:
-    """Give every stepping action its parameter's stepper, then check that every action
-    has exactly one handler (AssertionError naming the ones without)."""
-    for action in ACTIONS.values():
-        if stepping(action):
-            assert action.param is not None
-            if action.param not in STEPPERS:
-                raise AssertionError(
-                    f"{action.name!r} steps {action.param!r}, which no stepper moves"
-                )
-            _register(action.name, _stepped(STEPPERS[action.param], action))
+    """Check that every action has exactly one handler (AssertionError naming the ones
+    without: a stepping one among them steps a parameter no stepper moves)."""
     missing = sorted(set(ACTIONS) - set(HANDLERS))
     if missing:
         raise AssertionError(f"actions without a handler: {missing}")
