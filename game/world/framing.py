@@ -49,12 +49,9 @@ def corners(box: Box) -> list[Vec3]:
 def padded(box: Box, min_size: float) -> Box:
     """`box` grown about its centre so each side is at least `min_size`."""
     c = centre(box)
-    half = [max((box[1][i] - box[0][i]) / 2, min_size / 2) for i in range(3)]
-    return (c[0] - half[0], c[1] - half[1], c[2] - half[2]), (
-        c[0] + half[0],
-        c[1] + half[1],
-        c[2] + half[2],
-    )
+    sides = [max((hi - lo) / 2, min_size / 2) for lo, hi in zip(*box, strict=True)]
+    half = (sides[0], sides[1], sides[2])
+    return view.sub(c, half), view.add(c, half)
 
 
 def _turned_box(x: float, y: float, z: float, angle: float, size: Vec3) -> Box:
@@ -110,13 +107,8 @@ def chain_box(world: World) -> Box | None:
     """Everything of the chain: swings, mounts, the ball and its spawn point, and where the
     lights cast their shadows on the floor."""
     alpha = world.clock.alpha
-    boxes = [
-        b
-        for e in world.entities
-        if e.kind is not EntityKind.FLOOR
-        for b in [entity_box(e, alpha)]
-        if b is not None
-    ]
+    parts = (entity_box(e, alpha) for e in world.entities if e.kind is not EntityKind.FLOOR)
+    boxes = [b for b in parts if b is not None]
     ball = world.ball
     if ball is not None and ball.ball is not None:
         (sx, sy), r = ball.ball.cfg.position, ball.ball.cfg.radius

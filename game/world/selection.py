@@ -28,16 +28,12 @@ class Refused(Exception):  # noqa: N818 - a refusal, not a programming error
 def selected_entities(world: World) -> list[Entity]:
     """The entities the selection names (empty for background and light)."""
     sel = world.ui.selected
-    if sel.target is Target.BALL:
-        return [world.ball] if world.ball is not None else []
     if sel.target is Target.SWINGS:
         return world.swings
-    if sel.target is Target.FLOOR:
-        return [world.floor] if world.floor is not None else []
     if sel.target is Target.SWING:
-        swings = world.swings
-        return [swings[sel.index]] if 0 <= sel.index < len(swings) else []
-    return []
+        return world.swings[sel.index : sel.index + 1] if sel.index >= 0 else []
+    one = {Target.BALL: world.ball, Target.FLOOR: world.floor}.get(sel.target)
+    return [one] if one is not None else []
 
 
 def selected_materials(world: World) -> list[MaterialConfig]:

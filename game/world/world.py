@@ -78,7 +78,7 @@ class World:
         self.revision += 1
 
     def remove_entity(self, entity_id: int) -> Entity:
-        entity = self.entity(entity_id)
+        entity = next(e for e in self.entities if e.id == entity_id)
         self.entities.remove(entity)
         self.revision += 1
         return entity
@@ -104,9 +104,3 @@ class World:
     def next_id(self) -> int:
         """An entity id no entity has."""
         return max((e.id for e in self.entities), default=0) + 1
-
-    def entity(self, entity_id: int) -> Entity:
-        for entity in self.entities:
-            if entity.id == entity_id:
-                return entity
-        raise KeyError(entity_id)

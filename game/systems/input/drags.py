@@ -160,15 +160,12 @@ class SceneDrag:
             wanted = (x0 + point[0] - self.start_point[0], y0 + point[1] - self.start_point[1])
             self.current = settled_position(world, self.index, wanted)
             preview_position(self.entity, self.current)
-        else:
-            self._turn(world, delta)
-
-    def _turn(self, world: World, delta: tuple[float, float]) -> None:
-        forward, right, up = camera.basis(world.camera)
-        d = _rotate(self.current, up, -self.side * delta[0] * self.rate)
-        d = _rotate(d, right, self.side * delta[1] * self.rate)
-        self.current = aimed_direction(d)
-        world.lights[self.index] = replace(world.lights[self.index], direction=self.current)
+        else:  # AIM: the arrow turns about the view's axes
+            _, right, up = camera.basis(world.camera)
+            d = _rotate(self.current, up, -self.side * delta[0] * self.rate)
+            d = _rotate(d, right, self.side * delta[1] * self.rate)
+            self.current = aimed_direction(d)
+            world.lights[self.index] = replace(world.lights[self.index], direction=self.current)
 
     # -- ending --------------------------------------------------------------------------
     def finish(self, world: World, perform: Perform) -> None:

@@ -89,9 +89,7 @@ def _view_chain(world: World, action: Action) -> str:
     box = framing.chain_box(world)
     if box is None:
         raise Refused("this scene has nothing to view")
-    off = follow_off(world)
-    world.rig.frame = box
-    return "whole chain" + (" (follow camera off)" if off else "")
+    return _glide_to(world, box, "whole chain", follow_off(world))
 
 
 @key("focus")
@@ -101,8 +99,13 @@ def _focus(world: World, action: Action) -> str:
     if box is None:
         raise Refused(f"{describe(world)} has no place in the scene to focus on")
     off = "" if world.ui.selected.target is Target.BALL else follow_off(world)
+    return _glide_to(world, box, f"focus on {describe(world)}", off)
+
+
+def _glide_to(world: World, box: framing.Box, what: str, follow_message: str) -> str:
+    """Frame `box`; the message says `what` and whether the follow camera went off."""
     world.rig.frame = box
-    return f"focus on {describe(world)}" + (" (follow camera off)" if off else "")
+    return what + (" (follow camera off)" if follow_message else "")
 
 
 handles("zoom")(lambda world, value, env: _zoom_by(world, float(value)))  # the wheel's clicks
