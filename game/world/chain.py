@@ -122,9 +122,7 @@ def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
 
 
 def _within(cfg: SwingConfig) -> bool:
-    position: tuple[float, float] = getattr(cfg, _position_key(cfg))
-    x, y = position
-    return abs(x) <= MAX_COORD and abs(y) <= MAX_COORD
+    return all(abs(c) <= MAX_COORD for c in getattr(cfg, _position_key(cfg)))
 
 
 # -- the new swing ---------------------------------------------------------------------------

@@ -226,17 +226,15 @@ def snapshot(world: World) -> dict[str, Any]:
 def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
     """What changed between two snapshots; a changed light count is one "lights" change,
     a changed chain (a swing added or removed) one "swings" change."""
-    lights_resized = len(before[LIGHTS]) != len(after[LIGHTS])
-    chain_changed = _ids(before) != _ids(after)
+    resized = {
+        LIGHTS: len(before[LIGHTS]) != len(after[LIGHTS]),
+        SWINGS: _ids(before) != _ids(after),
+    }
     out = []
     for path in after.keys() | before.keys():
-        if lights_resized and path.startswith("light["):
-            continue
-        if path == LIGHTS and not lights_resized:
-            continue
-        if chain_changed and path.startswith("swing["):
-            continue
-        if path == SWINGS and not chain_changed:
+        whole = LIGHTS if path.startswith("light") else SWINGS if path.startswith("swing") else None
+        # A resized list is one change of the whole, else its items change one by one.
+        if whole is not None and resized[whole] != (path == whole):
             continue
         old, new = before.get(path), after.get(path)
         if old != new:

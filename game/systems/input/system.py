@@ -164,19 +164,17 @@ class InputSystem:
         self._press = _Press(name, x, y, mods, landing, places)
 
     def _start_scene_drag(
-        self, world: World, press: _Press, x: float, y: float, viewport: Rect
+        self, world: World, press: _Press, point: tuple[float, float] | None, viewport: Rect
     ) -> tuple[SceneDrag | None, str | None]:
-        """The scene drag this press's chord starts where it landed, else the chord's
-        action for anywhere (orbit, pan, ...), else None."""
+        """The scene drag this press's chord starts where it landed (the pointer now at plane
+        point `point`), else the chord's action for anywhere (orbit, pan, ...), else None."""
         places, landing = press.places, press.landing
         if places.get(Where.HANDLE.value) == "aim_light" and landing.handle is not None:
             size = (int(viewport[2]), int(viewport[3]))
             return SceneDrag.aim(world, landing.handle, size), None
         object_action = places.get(Where.OBJECT.value) if landing.entity is not None else None
         if object_action == "grab":
-            drag = SceneDrag.hold(
-                world, landing, plane_point(*_ray(world, x, y, viewport)), self.fire
-            )
+            drag = SceneDrag.hold(world, landing, point, self.fire)
             if drag is not None:
                 return drag, None
         elif object_action == "move":
@@ -195,10 +193,9 @@ class InputSystem:
             return
         first = press.travelled == 0.0
         press.travelled += abs(dx) + abs(dy)
+        point = plane_point(*_ray(world, x, y, viewport))
         if press.scene is not None:
-            press.scene.follow(
-                world, plane_point(*_ray(world, x, y, viewport)), (dx, dy), self.fire
-            )
+            press.scene.follow(world, point, (dx, dy), self.fire)
             return
         if not press.decided:
             # A scene drag starts only past CLICK_SLOP (a drag anywhere starts at once).
@@ -206,7 +203,7 @@ class InputSystem:
             if press.travelled <= CLICK_SLOP and waits:
                 return  # it may still be a click
             press.decided = True
-            press.scene, press.action = self._start_scene_drag(world, press, x, y, viewport)
+            press.scene, press.action = self._start_scene_drag(world, press, point, viewport)
             if press.scene is not None:
                 return
             first = True
