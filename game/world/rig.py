@@ -51,19 +51,20 @@ SETTLED = 1e-3
 def update(world: World, dt: float, aspect: float) -> None:
     """Advance the camera by `dt` wall seconds for a viewport of `aspect` (width / height)."""
     rig, camera = world.rig, world.camera
-    if world.grab is not None and rig.turn is None and rig.frame is None:
+    gliding = rig.turn is not None or rig.frame is not None
+    if world.grab is not None and not gliding:
         return  # the hand holds something: the view holds still, so what is under it does
     dt = max(dt, 0.0)
     cut = _teleported(world, rig)
     following = camera.cfg.follow and world.ball is not None
     if not following:
         rig.look, rig.look_rate, rig.limit = camera.target, (0.0, 0.0, 0.0), None
-    if not following and rig.turn is None and rig.frame is None:
-        return  # a still camera is left exactly as it is
+        if not gliding:
+            return  # a still camera is left exactly as it is
     r, yaw, pitch = view.spherical(camera)
     target = camera.target
     offset: Vec3 | None = follow_offset(world)
-    if rig.turn is not None or rig.frame is not None:
+    if gliding:
         r, yaw, pitch, target = _glide(rig, camera.cfg.fov_y, aspect, dt, (r, yaw, pitch), target)
         offset = None
     if following:

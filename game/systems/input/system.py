@@ -78,7 +78,6 @@ class InputSystem:
         editor: Editor | None = None,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
-        self.bindings = bindings
         self.editor = editor or Editor()
         self.clock = clock
         self._keys = key_table(bindings)
