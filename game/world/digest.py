@@ -29,12 +29,10 @@ CAMERA_POSE = ("camera.position", "camera.target")
 
 def _text(value: Any) -> str:
     """A canonical text of a value: floats by their bits, containers element by element."""
-    if isinstance(value, bool) or value is None:
+    if value is None or isinstance(value, bool | int | str):
         return repr(value)
     if isinstance(value, float):
         return value.hex()
-    if isinstance(value, int | str):
-        return repr(value)
     if isinstance(value, Enum):
         return f"{type(value).__name__}.{value.name}"
     if isinstance(value, Path):

@@ -16,11 +16,11 @@ all and checks that every action has exactly one.
 
 from game.world.edits import app, camera, lights, materials, selecting, settings, swings, values
 from game.world.edits.editor import Editor, Outcome, following_horizon
-from game.world.edits.lights import aimed_direction, light_angles, light_direction, new_light
+from game.world.edits.lights import aimed_direction, light_angles, new_light
 from game.world.edits.materials import LIGHT_PRESETS, PRESETS
-from game.world.edits.registry import Env, HistoryHooks, seal
+from game.world.edits.registry import Env, seal
 from game.world.edits.settings import SHADOW_QUALITY
-from game.world.edits.values import Assign, stable_unit
+from game.world.edits.values import Assign
 from game.world.selection import Refused
 from game.world.state import Change
 
@@ -35,13 +35,10 @@ __all__ = [
     "Change",
     "Editor",
     "Env",
-    "HistoryHooks",
     "Outcome",
     "Refused",
     "aimed_direction",
     "following_horizon",
     "light_angles",
-    "light_direction",
     "new_light",
-    "stable_unit",
 ]
