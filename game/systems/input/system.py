@@ -32,7 +32,7 @@ from game.systems.input.picking import (
 )
 from game.world import view as camera
 from game.world.components import EntityKind, Message
-from game.world.edits import Editor, Outcome
+from game.world.edits import Editor, Env, Outcome
 from game.world.world import World
 
 MESSAGE_SECONDS = 3.0
@@ -108,6 +108,10 @@ class InputSystem:
                     self.fire(world, action)
                 self._repeat[symbol] = (action, due + count / REPEAT_RATE)
         world.ui.messages[:] = [m for m in world.ui.messages if m.until > now]
+
+    @property
+    def env(self) -> Env:
+        return self.editor.env
 
     # -- actions -------------------------------------------------------------------------
     def fire(self, world: World, action: str, value: Any = None) -> bool:
@@ -221,8 +225,8 @@ class InputSystem:
         press, self._press = self._press, None
         if press is not None and press.scene is not None:
             press.scene.finish(world, self.fire)
-            if self.editor.env.history is not None:  # one drag, one entry: the next is new
-                self.editor.env.history.seal()
+            if self.env.history is not None:  # one drag, one entry: the next edit is new
+                self.env.history.seal()
             return
         if press is None or press.travelled > CLICK_SLOP:
             return

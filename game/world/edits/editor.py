@@ -97,17 +97,16 @@ def _sky_follows_background(world: World, changes: Sequence[Change]) -> bool:
     keeping its place relative to it (`following_horizon`). True if the horizon moved (part
     of the edit's changes, so undo puts it back; an edit that set the horizon too, such as
     that undo, is left as it is)."""
-    paths = {c.path for c in changes}
-    if HORIZON_PATH in paths:
+    by_path = {c.path: c for c in changes}
+    background = by_path.get(BACKGROUND_PATH)
+    if background is None or HORIZON_PATH in by_path:
         return False
-    for change in changes:
-        if change.path == BACKGROUND_PATH:
-            horizon = state.get(world, HORIZON_PATH)
-            moved = following_horizon(change.old, change.new, horizon)
-            if moved != tuple(horizon):
-                state.put(world, HORIZON_PATH, moved)
-                return True
-    return False
+    horizon = state.get(world, HORIZON_PATH)
+    moved = following_horizon(background.old, background.new, horizon)
+    if moved == tuple(horizon):
+        return False
+    state.put(world, HORIZON_PATH, moved)
+    return True
 
 
 def following_horizon(old: Color, new: Color, horizon: Color) -> Color:
