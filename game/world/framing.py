@@ -64,14 +64,6 @@ def _turned_box(x: float, y: float, z: float, angle: float, size: Vec3) -> Box:
     return union(*((p, p) for p in pts))
 
 
-def ball_box(entity: Entity, alpha: float) -> Box:
-    """The ball's sphere bounds at its drawn pose."""
-    assert entity.ball is not None
-    pose = entity.transform.at(alpha)
-    r, z = entity.ball.cfg.radius, entity.transform.z
-    return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
-
-
 def mesh_box(entity: Entity, alpha: float) -> Box | None:
     """The bounds of an entity's mesh (a swing's board, the floor) at its drawn pose."""
     if entity.mesh is None:
@@ -81,9 +73,12 @@ def mesh_box(entity: Entity, alpha: float) -> Box | None:
 
 
 def entity_box(entity: Entity, alpha: float) -> Box | None:
-    """An entity's bounds at its drawn pose; a pendulum's include its mount."""
+    """An entity's bounds at its drawn pose: the ball's sphere's, a mesh's; a pendulum's
+    include its mount."""
     if entity.kind is EntityKind.BALL and entity.ball is not None:
-        return ball_box(entity, alpha)
+        pose = entity.transform.at(alpha)
+        r, z = entity.ball.cfg.radius, entity.transform.z
+        return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
     box = mesh_box(entity, alpha)
     if box is None:
         return None
