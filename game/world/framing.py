@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from enum import Enum
 
 from game.world import view
 from game.world.components import Entity, EntityKind, Target, Vec3
@@ -28,22 +27,6 @@ FOCUS_MIN_SIZE = 0.7
 SUPPORT_GAP = 0.3
 #: Pitch of the top view: the steepest the orbit allows, so orbiting from it does not jump.
 TOP_PITCH = view.MAX_PITCH
-
-
-class ViewPreset(Enum):
-    """The fixed orientations a person expects: (yaw, pitch) of the camera about its target."""
-
-    FRONT = "front"
-    SIDE = "side"
-    TOP = "top"
-
-    @property
-    def angles(self) -> tuple[float, float]:
-        return {
-            ViewPreset.FRONT: (0.0, 0.0),
-            ViewPreset.SIDE: (math.pi / 2, 0.0),
-            ViewPreset.TOP: (0.0, TOP_PITCH),
-        }[self]
 
 
 def union(*boxes: Box) -> Box:
@@ -66,12 +49,9 @@ def corners(box: Box) -> list[Vec3]:
 def padded(box: Box, min_size: float) -> Box:
     """`box` grown about its centre so each side is at least `min_size`."""
     c = centre(box)
-    half = [max((box[1][i] - box[0][i]) / 2, min_size / 2) for i in range(3)]
-    return (c[0] - half[0], c[1] - half[1], c[2] - half[2]), (
-        c[0] + half[0],
-        c[1] + half[1],
-        c[2] + half[2],
-    )
+    sides = [max((hi - lo) / 2, min_size / 2) for lo, hi in zip(*box, strict=True)]
+    half = (sides[0], sides[1], sides[2])
+    return view.sub(c, half), view.add(c, half)
 
 
 def _turned_box(x: float, y: float, z: float, angle: float, size: Vec3) -> Box:
@@ -84,14 +64,6 @@ def _turned_box(x: float, y: float, z: float, angle: float, size: Vec3) -> Box:
     return union(*((p, p) for p in pts))
 
 
-def ball_box(entity: Entity, alpha: float) -> Box:
-    """The ball's sphere bounds at its drawn pose."""
-    assert entity.ball is not None
-    pose = entity.transform.at(alpha)
-    r, z = entity.ball.cfg.radius, entity.transform.z
-    return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
-
-
 def mesh_box(entity: Entity, alpha: float) -> Box | None:
     """The bounds of an entity's mesh (a swing's board, the floor) at its drawn pose."""
     if entity.mesh is None:
@@ -101,9 +73,12 @@ def mesh_box(entity: Entity, alpha: float) -> Box | None:
 
 
 def entity_box(entity: Entity, alpha: float) -> Box | None:
-    """An entity's bounds at its drawn pose; a pendulum's include its mount."""
+    """An entity's bounds at its drawn pose: the ball's sphere's, a mesh's; a pendulum's
+    include its mount."""
     if entity.kind is EntityKind.BALL and entity.ball is not None:
-        return ball_box(entity, alpha)
+        pose = entity.transform.at(alpha)
+        r, z = entity.ball.cfg.radius, entity.transform.z
+        return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
     box = mesh_box(entity, alpha)
     if box is None:
         return None
@@ -127,13 +102,8 @@ def chain_box(world: World) -> Box | None:
     """Everything of the chain: swings, mounts, the ball and its spawn point, and where the
     lights cast their shadows on the floor."""
     alpha = world.clock.alpha
-    boxes = [
-        b
-        for e in world.entities
-        if e.kind is not EntityKind.FLOOR
-        for b in [entity_box(e, alpha)]
-        if b is not None
-    ]
+    parts = (entity_box(e, alpha) for e in world.entities if e.kind is not EntityKind.FLOOR)
+    boxes = [b for b in parts if b is not None]
     ball = world.ball
     if ball is not None and ball.ball is not None:
         (sx, sy), r = ball.ball.cfg.position, ball.ball.cfg.radius
@@ -198,26 +168,7 @@ def support_index(world: World) -> int | None:
 
 def orbit_basis(yaw: float, pitch: float) -> tuple[Vec3, Vec3, Vec3]:
     """(forward, right, up) of a camera at (yaw, pitch) about its target (`view.place`)."""
-    offset = (
-        math.cos(pitch) * math.sin(yaw),
-        math.sin(pitch),
-        math.cos(pitch) * math.cos(yaw),
-    )
-    forward = view.scale(offset, -1.0)
-    right = view.normalize(view.cross(forward, (0.0, 1.0, 0.0)))
-    if view.length(right) < 1e-9:
-        right = (1.0, 0.0, 0.0)
-    return forward, right, view.cross(right, forward)
-
-
-def fit_distance(
-    box: Box, yaw: float, pitch: float, fov_y: float, aspect: float, fill: float = FIT_FILL
-) -> float:
-    """The distance from the box's centre at which a camera at (yaw, pitch) sees the whole
-    box, filling `fill` of the view's width or height (the tighter one)."""
-    forward, right, up = orbit_basis(yaw, pitch)
-    ty = math.tan(math.radians(fov_y) / 2) * fill
-    return _fit_about(box, centre(box), forward, right, up, ty * max(aspect, 1e-6), ty)
+    return view.frame(view.scale(view.offset(1.0, yaw, pitch), -1.0))
 
 
 def fit_view(
@@ -231,7 +182,7 @@ def fit_view(
     ty = math.tan(math.radians(fov_y) / 2)
     tx = ty * max(aspect, 1e-6)
     target = centre(box)
-    distance = fit_distance(box, yaw, pitch, fov_y, aspect, fill)
+    distance = _fit_about(box, target, forward, right, up, ty * fill * max(aspect, 1e-6), ty * fill)
     for _ in range(6):
         eye = view.sub(target, view.scale(forward, distance))
         xs, ys = [], []

@@ -28,25 +28,12 @@ class Refused(Exception):  # noqa: N818 - a refusal, not a programming error
 def selected_entities(world: World) -> list[Entity]:
     """The entities the selection names (empty for background and light)."""
     sel = world.ui.selected
-    if sel.target is Target.BALL:
-        return [world.ball] if world.ball is not None else []
     if sel.target is Target.SWINGS:
         return world.swings
-    if sel.target is Target.FLOOR:
-        return [world.floor] if world.floor is not None else []
     if sel.target is Target.SWING:
-        swings = world.swings
-        return [swings[sel.index]] if 0 <= sel.index < len(swings) else []
-    return []
-
-
-def material_owners(world: World) -> list[str]:
-    """Scene-key paths of the selection's entities: "ball", "swing[2]", "floor"."""
-    swings = world.swings
-    return [
-        f"swing[{swings.index(e)}]" if e.kind is EntityKind.SWING else e.kind.value
-        for e in selected_entities(world)
-    ]
+        return world.swings[sel.index : sel.index + 1] if sel.index >= 0 else []
+    one = {Target.BALL: world.ball, Target.FLOOR: world.floor}.get(sel.target)
+    return [one] if one is not None else []
 
 
 def selected_materials(world: World) -> list[MaterialConfig]:
@@ -60,7 +47,11 @@ def selected_materials(world: World) -> list[MaterialConfig]:
 def material_paths(world: World, key: str) -> list[str]:
     """Paths of one material key of the selection ("swing[0].material.kd", ...); Refused
     when the selection has no material."""
-    owners = material_owners(world)
+    swings = world.swings
+    owners = [
+        f"swing[{swings.index(e)}]" if e.kind is EntityKind.SWING else e.kind.value
+        for e in selected_entities(world)
+    ]
     if not owners:
         raise Refused(f"{describe(world)} has no material")
     return [f"{owner}.material.{key}" for owner in owners]

@@ -32,7 +32,7 @@ from game.config.schema import (
     SwingConfig,
     section_params,
 )
-from game.world.build import swing_config, swing_entity, update_swing
+from game.world.build import swing_entity, update_swing
 from game.world.components import Entity, RenderSettings, SwingBody, UiState
 from game.world.world import World
 
@@ -151,21 +151,6 @@ def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
     return tuple(swing_row(e.id, e.swing.cfg) for e in world.swings if e.swing is not None)
 
 
-def chain_tables(chain: tuple[tuple[Any, ...], ...]) -> list[tuple[int, SwingConfig]]:
-    """(entity id, file table) of every row of a "swings" value."""
-    return [
-        (
-            int(entity_id),
-            SwingConfig(
-                **dict(zip(_TABLE_KEYS, values, strict=True)),
-                mesh=None if mesh is None else MeshConfig(*mesh),
-                material=MaterialConfig(*material),
-            ),
-        )
-        for entity_id, *values, mesh, material in chain
-    ]
-
-
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
@@ -181,13 +166,24 @@ def put(world: World, path: str, value: Any) -> None:
     if path == LIGHTS:
         world.replace_lights([LightConfig(*row) for row in value])
         return
-    if path == SWINGS:
-        set_chain(world, chain_tables(value))
+    if path == SWINGS:  # (entity id, file table) of every row
+        tables = [
+            (
+                int(entity_id),
+                SwingConfig(
+                    **dict(zip(_TABLE_KEYS, values, strict=True)),
+                    mesh=None if mesh is None else MeshConfig(*mesh),
+                    material=MaterialConfig(*material),
+                ),
+            )
+            for entity_id, *values, mesh, material in value
+        ]
+        set_chain(world, tables)
         return
     parent, name, key = _slot(world, path)
     if isinstance(parent, SwingBody):  # a layout: the body is derived again, the space rebuilt
         entity = next(e for e in world.swings if e.swing is parent)
-        update_swing(entity, replace(swing_config(entity), **{key: value}))
+        update_swing(entity, replace(parent.cfg, **{key: value}))
         world.revision += 1
         return
     _put_key(parent, name, key, value)
@@ -211,8 +207,7 @@ def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
 
 def paths(world: World) -> list[str]:
     """Every editable path of this world."""
-    out = [f"{owner}.{key}" for owner, (_, _, keys) in _sections(world) for key in keys]
-    return [*out, LIGHTS, SWINGS]
+    return list(snapshot(world))
 
 
 def snapshot(world: World) -> dict[str, Any]:
@@ -231,17 +226,15 @@ def snapshot(world: World) -> dict[str, Any]:
 def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
     """What changed between two snapshots; a changed light count is one "lights" change,
     a changed chain (a swing added or removed) one "swings" change."""
-    lights_resized = len(before[LIGHTS]) != len(after[LIGHTS])
-    chain_changed = _ids(before) != _ids(after)
+    resized = {
+        LIGHTS: len(before[LIGHTS]) != len(after[LIGHTS]),
+        SWINGS: _ids(before) != _ids(after),
+    }
     out = []
     for path in after.keys() | before.keys():
-        if lights_resized and path.startswith("light["):
-            continue
-        if path == LIGHTS and not lights_resized:
-            continue
-        if chain_changed and path.startswith("swing["):
-            continue
-        if path == SWINGS and not chain_changed:
+        whole = LIGHTS if path.startswith("light") else SWINGS if path.startswith("swing") else None
+        # A resized list is one change of the whole, else its items change one by one.
+        if whole is not None and resized[whole] != (path == whole):
             continue
         old, new = before.get(path), after.get(path)
         if old != new:

@@ -78,7 +78,7 @@ class World:
         self.revision += 1
 
     def remove_entity(self, entity_id: int) -> Entity:
-        entity = self.entity(entity_id)
+        entity = next(e for e in self.entities if e.id == entity_id)
         self.entities.remove(entity)
         self.revision += 1
         return entity
@@ -92,14 +92,10 @@ class World:
     def replace_swings(self, swings: list[Entity]) -> None:
         """Make these the chain's swings, in travel order, where the old ones were (before the
         ball when there were none); each is named by its place in the chain."""
+        kinds = [e.kind for e in self.entities]
+        place = EntityKind.SWING if EntityKind.SWING in kinds else EntityKind.BALL
+        first = kinds.index(place) if place in kinds else len(kinds)
         others = [e for e in self.entities if e.kind is not EntityKind.SWING]
-        first = next((i for i, e in enumerate(self.entities) if e.kind is EntityKind.SWING), None)
-        if first is None:
-            first = next(
-                (i for i, e in enumerate(others) if e.kind is EntityKind.BALL), len(others)
-            )
-        else:
-            first = sum(1 for e in self.entities[:first] if e.kind is not EntityKind.SWING)
         for index, swing in enumerate(swings):
             swing.name = f"swing {index}"
         self.entities[:] = [*others[:first], *swings, *others[first:]]
@@ -108,9 +104,3 @@ class World:
     def next_id(self) -> int:
         """An entity id no entity has."""
         return max((e.id for e in self.entities), default=0) + 1
-
-    def entity(self, entity_id: int) -> Entity:
-        for entity in self.entities:
-            if entity.id == entity_id:
-                return entity
-        raise KeyError(entity_id)

@@ -31,7 +31,7 @@ from game.systems.input.picking import (
     plane_point,
 )
 from game.world import view as camera
-from game.world.components import EntityKind, Message, Selection
+from game.world.components import EntityKind, Message
 from game.world.edits import Editor, Env, Outcome
 from game.world.world import World
 
@@ -58,9 +58,10 @@ class _Press:
     x: float
     y: float
     modifiers: frozenset[str]
+    #: What the press landed on, and its chord's drag action at each place (`Where` value).
+    landing: Landing
+    places: dict[str, str]
     travelled: float = 0.0
-    #: What the press landed on (None until known: a press without the window's size).
-    landing: Landing | None = None
     #: The drag of something in the scene this press became, if any.
     scene: SceneDrag | None = None
     #: The chord's action for a drag anywhere (None once a scene drag took it).
@@ -77,7 +78,6 @@ class InputSystem:
         editor: Editor | None = None,
         clock: Callable[[], float] = time.monotonic,
     ) -> None:
-        self.bindings = bindings
         self.editor = editor or Editor()
         self.clock = clock
         self._keys = key_table(bindings)
@@ -114,14 +114,12 @@ class InputSystem:
         return self.editor.env
 
     # -- actions -------------------------------------------------------------------------
-    def fire(self, world: World, action: str, value: Any = None, quiet: bool = False) -> bool:
-        """Attempt one action; a refusal becomes a HUD message, and so does the outcome's
-        message unless `quiet`. True if the action was done (not refused)."""
+    def fire(self, world: World, action: str, value: Any = None) -> bool:
+        """Attempt one action and say its message (or its refusal's) in the HUD; True if the
+        action was done (not refused)."""
         result = self.editor.attempt(world, action, value)
-        done = isinstance(result, Outcome)
-        if not (done and quiet):
-            self.say(world, result.message)
-        return done
+        self.say(world, result.message)
+        return isinstance(result, Outcome)
 
     def action_for(self, symbol: int, modifiers: int) -> str | None:
         """The key action bound to this chord, if any."""
@@ -147,78 +145,50 @@ class InputSystem:
 
     # -- mouse ---------------------------------------------------------------------------
     def on_mouse_press(
-        self,
-        world: World,
-        x: float,
-        y: float,
-        button: int,
-        modifiers: int,
-        viewport: Rect | None = None,
+        self, world: World, x: float, y: float, button: int, modifiers: int, viewport: Rect
     ) -> None:
-        """A button went down; with the 3D view's rectangle, what it landed on is noted now
-        (a drag in the scene starts from where things were at the press)."""
+        """A button went down in the window whose 3D view is `viewport`: what it landed on is
+        noted now (a drag in the scene starts from where things were at the press)."""
         name = BUTTONS.get(button)
-        if name is not None:
-            self._press = _Press(name, x, y, modifier_names(modifiers))
-            if viewport is not None:
-                self._press.landing = self.landing(world, x, y, viewport)
-
-    def landing(self, world: World, x: float, y: float, viewport: Rect) -> Landing:
-        """What window point (x, y) is on: a light's arrow, the ball or a board, the plane
-        (nothing outside the 3D view's rectangle `viewport`)."""
-        if not _inside(x, y, viewport):
-            return Landing()
-        origin, direction = _ray(world, x, y, viewport)
-        entity = first_hit(world, origin, direction)
-        if entity is not None and entity.kind is EntityKind.FLOOR:
-            entity = None
-        pose = entity.transform.at(world.clock.alpha) if entity is not None else None
-        vx, vy, vw, vh = viewport
-        handle = light_handle(world, x - vx, y - vy, (vw, vh))
-        return Landing(handle, entity, pose, plane_point(origin, direction))
-
-    def _plane(
-        self, world: World, x: float, y: float, viewport: Rect
-    ) -> tuple[float, float] | None:
-        """The physics plane's point under window point (x, y) of the 3D view `viewport`."""
-        return plane_point(*_ray(world, x, y, viewport))
+        if name is None:
+            return
+        mods = modifier_names(modifiers)
+        places = self._places.get(Chord(f"{name}_DRAG", mods), {})
+        landing = Landing()  # nothing, outside the 3D view
+        if _inside(x, y, viewport):
+            origin, direction = _ray(world, x, y, viewport)
+            entity = first_hit(world, origin, direction)
+            if entity is not None and entity.kind is EntityKind.FLOOR:
+                entity = None
+            pose = entity.transform.at(world.clock.alpha) if entity is not None else None
+            vx, vy, vw, vh = viewport
+            handle = light_handle(world, x - vx, y - vy, (vw, vh))
+            landing = Landing(handle, entity, pose, plane_point(origin, direction))
+        self._press = _Press(name, x, y, mods, landing, places)
 
     def _start_scene_drag(
-        self, world: World, press: _Press, x: float, y: float, viewport: Rect
+        self, world: World, press: _Press, point: tuple[float, float] | None, viewport: Rect
     ) -> tuple[SceneDrag | None, str | None]:
-        """The scene drag this press's chord starts where it landed, else the chord's
-        action for anywhere (orbit, pan, ...), else None."""
-        places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
-        landing = press.landing
-        if landing is None:
-            landing = press.landing = self.landing(world, press.x, press.y, viewport)
-        handle_action = places.get(Where.HANDLE.value)
-        if handle_action == "aim_light" and landing.handle is not None:
+        """The scene drag this press's chord starts where it landed (the pointer now at plane
+        point `point`), else the chord's action for anywhere (orbit, pan, ...), else None."""
+        places, landing = press.places, press.landing
+        if places.get(Where.HANDLE.value) == "aim_light" and landing.handle is not None:
             size = (int(viewport[2]), int(viewport[3]))
             return SceneDrag.aim(world, landing.handle, size), None
-        object_action = places.get(Where.OBJECT.value)
-        if object_action is not None and landing.entity is not None:
-            drag = None
-            if object_action == "grab":
-                drag = SceneDrag.hold(world, landing, self._plane(world, x, y, viewport), self.fire)
-            elif object_action == "move":
-                drag = SceneDrag.move(world, landing)
-                if drag is None:
-                    self.say(world, "only a swing's mount or a fixed board's centre moves")
+        object_action = places.get(Where.OBJECT.value) if landing.entity is not None else None
+        if object_action == "grab":
+            drag = SceneDrag.hold(world, landing, point, self.fire)
             if drag is not None:
                 return drag, None
+        elif object_action == "move":
+            drag = SceneDrag.move(world, landing)
+            if drag is not None:
+                return drag, None
+            self.say(world, "only a swing's mount or a fixed board's centre moves")
         return None, places.get(Where.ANYWHERE.value)
 
     def on_mouse_drag(
-        self,
-        world: World,
-        x: float,
-        y: float,
-        dx: float,
-        dy: float,
-        buttons: int,
-        modifiers: int,
-        viewport: Rect,
+        self, world: World, x: float, y: float, dx: float, dy: float, viewport: Rect
     ) -> None:
         """Orbit, pan, turn a light...; `viewport` is the 3D view's rectangle."""
         press = self._press
@@ -226,14 +196,17 @@ class InputSystem:
             return
         first = press.travelled == 0.0
         press.travelled += abs(dx) + abs(dy)
+        point = plane_point(*_ray(world, x, y, viewport))
         if press.scene is not None:
-            press.scene.follow(world, self._plane(world, x, y, viewport), (dx, dy), self.fire)
+            press.scene.follow(world, point, (dx, dy), self.fire)
             return
         if not press.decided:
-            if press.travelled <= CLICK_SLOP and self._waits(press):
+            # A scene drag starts only past CLICK_SLOP (a drag anywhere starts at once).
+            waits = any(place != Where.ANYWHERE.value for place in press.places)
+            if press.travelled <= CLICK_SLOP and waits:
                 return  # it may still be a click
             press.decided = True
-            press.scene, press.action = self._start_scene_drag(world, press, x, y, viewport)
+            press.scene, press.action = self._start_scene_drag(world, press, point, viewport)
             if press.scene is not None:
                 return
             first = True
@@ -248,15 +221,7 @@ class InputSystem:
         if first or isinstance(result, Outcome):
             self.say(world, result.message)
 
-    def on_mouse_release(
-        self,
-        world: World,
-        x: float,
-        y: float,
-        button: int,
-        modifiers: int,
-        viewport: Rect,
-    ) -> None:
+    def on_mouse_release(self, world: World, x: float, y: float, viewport: Rect) -> None:
         press, self._press = self._press, None
         if press is not None and press.scene is not None:
             press.scene.finish(world, self.fire)
@@ -266,39 +231,25 @@ class InputSystem:
         if press is None or press.travelled > CLICK_SLOP:
             return
         action = self._mouse.get(Chord(f"{press.button}_CLICK", press.modifiers))
-        if action == "pick":
-            self.pick(world, x, y, viewport)
-
-    def pick(self, world: World, x: float, y: float, viewport: Rect) -> Selection:
-        """Select what is under window point (x, y) of the 3D view's rectangle `viewport`
-        (a click outside it, beside the panel, selects nothing)."""
-        if _inside(x, y, viewport):
+        # A click outside the 3D view (beside the panel) selects nothing.
+        if action == "pick" and _inside(x, y, viewport):
             self.fire(world, "pick", pick(world, *_ray(world, x, y, viewport)))
-        return world.ui.selected
 
-    def on_mouse_scroll(
-        self, world: World, x: float, y: float, scroll_x: float, scroll_y: float
-    ) -> None:
+    def on_mouse_scroll(self, world: World, scroll_y: float) -> None:
         action = self._mouse.get(Chord("WHEEL", frozenset(self._held)))
         if action is None or scroll_y == 0:
             return
         self.fire(world, action, scroll_y if action == "zoom" else scroll_y * WHEEL_STEPS)
 
-    def release_all(self, world: World | None = None) -> None:
+    def release_all(self, world: World) -> None:
         """Forget held keys and buttons (the window lost focus); a drag of something in the
         scene stops without its edit (a held body is let go)."""
         press = self._press
-        if press is not None and press.scene is not None and world is not None:
+        if press is not None and press.scene is not None:
             press.scene.cancel(world, self.fire)
         self._repeat.clear()
         self._held.clear()
         self._press = None
-
-    def _waits(self, press: _Press) -> bool:
-        """Whether this press's chord has a scene drag, which starts only past CLICK_SLOP
-        (a drag anywhere starts at once, as it always did)."""
-        places = self._places.get(Chord(f"{press.button}_DRAG", press.modifiers), {})
-        return any(place != Where.ANYWHERE.value for place in places)
 
     def set_modifiers(self, modifiers: int) -> None:
         """Take the held modifiers from an event that reports them (for the wheel)."""
