@@ -11,7 +11,6 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import time
 from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
@@ -19,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from game.commands import add_fps, add_numbers, add_size, add_values, number, parse_size
+from game.commands.progress import Progress
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
 from game.config.schema import ScaleMode
@@ -190,39 +190,12 @@ def _parent(path: Path) -> None:
         raise UserError(f"{path}: folder {path.parent} does not exist")
 
 
-class Progress:
-    """A one-line progress bar on stderr for renders longer than a few dozen frames."""
-
-    def __init__(self, total: int, min_total: int = 30) -> None:
-        self.total = total
-        self.on = total >= min_total
-        self.start = time.perf_counter()
-        self.tty = sys.stderr.isatty()
-        self._shown = -1
-
-    def step(self, done: int) -> None:
-        if not self.on:
-            return
-        pct = int(100 * done / self.total)
-        if not self.tty and pct // 10 == self._shown // 10 and done != self.total:
-            return
-        self._shown = pct
-        elapsed = time.perf_counter() - self.start
-        eta = elapsed / max(done, 1) * (self.total - done)
-        bar = "#" * (pct // 4) + "-" * (25 - pct // 4)
-        end = "\r" if self.tty and done < self.total else "\n"
-        sys.stderr.write(
-            f"[{bar}] {done}/{self.total} frames  {elapsed:5.1f} s  eta {eta:5.1f} s{end}"
-        )
-        sys.stderr.flush()
-
-
 def write_video(
     frames: Iterable[np.ndarray], out: Path, size: tuple[int, int], fps: float, count: int
 ) -> Path:
     """Encode frames to `out`; an MP4 falls back to a GIF beside it if ffmpeg fails."""
     _parent(out)
-    progress = Progress(count)
+    progress = Progress(count, "frames", min_total=30)
     suffix = out.suffix.lower()
     if suffix in ANIMATED_SUFFIXES:
         return _write_animated(frames, out, fps, progress)
@@ -251,9 +224,9 @@ def write_video(
         print(f"swingball: ffmpeg unavailable ({exc}); writing {fallback} instead", file=sys.stderr)
         return _write_animated(frames, fallback, fps, progress)
     try:
-        for k, image in enumerate(frames, 1):
+        for image in frames:
             writer.send(to_rgba(image))
-            progress.step(k)
+            progress.add()
     finally:
         writer.close()
     return out
@@ -265,9 +238,9 @@ def _write_animated(
     from game.systems.render import to_image
 
     images = []
-    for k, image in enumerate(frames, 1):
+    for image in frames:
         images.append(to_image(image))
-        progress.step(k)
+        progress.add()
     duration = max(1, round(1000.0 / fps))
     try:
         images[0].save(out, save_all=True, append_images=images[1:], duration=duration, loop=0)

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from game.commands import add_flags, add_numbers, add_values, number
+from game.commands.progress import Progress
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -171,7 +172,8 @@ def _sweep(
     started = time.perf_counter()
     cost_of = {t.points[0].index: execute.cost(t) for t in todo}
     stream = results.Stream(out / results.CSV_NAME, header)
-    progress = execute.Progress(total, sum(execute.cost(t) for t in todo), len(done))
+    progress = Progress(total, "runs", sum(execute.cost(t) for t in todo), len(done))
+    progress.show()
 
     def finished(rows: list[dict[str, Any]]) -> None:
         for row in rows:

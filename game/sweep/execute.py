@@ -8,8 +8,6 @@ from __future__ import annotations
 import importlib
 import multiprocessing
 import signal
-import sys
-import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -85,54 +83,3 @@ def run_dask(tasks: Sequence[Task], client: Any, done: Done) -> None:
         raise
     finally:
         client.close()
-
-
-class Progress:
-    """A progress line on stderr: runs done, elapsed, and the time left at the rate so far
-    (in steps, so that dear tasks count for what they cost)."""
-
-    def __init__(self, total_runs: int, total_cost: float, done_runs: int = 0) -> None:
-        self.total, self.cost_total = total_runs, total_cost
-        self.runs, self.cost_done = done_runs, 0.0
-        self.start = time.monotonic()
-        self.tty = sys.stderr.isatty()
-        self.last_shown = -1.0
-        self.show(force=True)
-
-    def add(self, runs: int, task_cost: float) -> None:
-        self.runs += runs
-        self.cost_done += task_cost
-        self.show()
-
-    def show(self, force: bool = False) -> None:
-        elapsed = time.monotonic() - self.start
-        fraction = self.runs / self.total if self.total else 1.0
-        tenth = self.runs // max(1, self.total // 10)  # a line every tenth in a log
-        if not force and not self.tty and self.runs < self.total and tenth == self.last_shown:
-            return
-        self.last_shown = tenth
-        left = ""
-        if self.cost_done > 0.0 and self.runs < self.total:
-            rest = elapsed * (self.cost_total - self.cost_done) / self.cost_done
-            left = f", about {_clock(rest)} left"
-        width = 30
-        bar = "#" * round(width * fraction) + "." * (width - round(width * fraction))
-        text = (
-            f"sweep [{bar}] {self.runs}/{self.total} runs ({100 * fraction:.0f} %), "
-            f"{_clock(elapsed)} elapsed{left}"
-        )
-        if self.tty:
-            end = "\n" if self.runs >= self.total else ""
-            sys.stderr.write("\r" + text.ljust(100) + end)
-        else:
-            sys.stderr.write(text + "\n")
-        sys.stderr.flush()
-
-    def finish(self) -> None:
-        if self.tty and self.runs < self.total:
-            sys.stderr.write("\n")
-
-
-def _clock(seconds: float) -> str:
-    s = round(seconds)
-    return f"{s // 60}:{s % 60:02d}"
