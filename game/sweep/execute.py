@@ -30,21 +30,18 @@ def ordered(tasks: Sequence[Task]) -> list[Task]:
     return sorted(tasks, key=cost, reverse=True)
 
 
-def run_here(tasks: Sequence[Task], done: Done) -> None:
-    for task in ordered(tasks):
-        done(run_task(task))
-
-
 def _ignore_interrupt() -> None:
     """A worker leaves Ctrl-C to the parent, which ends the pool (no worker tracebacks)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def run_pool(tasks: Sequence[Task], workers: int, done: Done) -> None:
-    """A process pool of `workers`, fed one task at a time; on an interruption (or any
-    error) the pool is terminated: the running tasks are dropped, what finished is written."""
+    """A process pool of `workers` (this process, for one), fed one task at a time; on an
+    interruption (or any error) the pool is terminated: the running tasks are dropped, what
+    finished is written."""
     if workers <= 1 or len(tasks) <= 1:
-        run_here(tasks, done)
+        for task in ordered(tasks):
+            done(run_task(task))
         return
     with multiprocessing.Pool(min(workers, len(tasks)), initializer=_ignore_interrupt) as pool:
         for rows in pool.imap_unordered(run_task, ordered(tasks), chunksize=1):

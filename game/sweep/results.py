@@ -30,48 +30,35 @@ CSV_NAME, MANIFEST_NAME, SUMMARY_NAME, PICTURE_NAME = (
 )
 LOCK_NAME = ".sweep.lock"
 
-#: Result columns after `run` and the varied keys, in order.
-MEASURES = (
-    "step_hz",
-    "seconds",
-    "crossed",
-    "cross_time_s",
-    "first_run_end",
-    "runs_started",
-    "runs_finished",
-    "energy_drift",
-    "sink_um",
-    "impact_mm",
-    "tunnels",
-    "top_speed_m_s",
-    "speed_cap_m_s",
-    "invalid",
-    "broken",
-    "ref_hz",
-    "ref_crossed",
-    "arrival_error_s",
-    "ref_window_s",
-    "ref_error_mm",
-    "ref_error_at_s",
-    "ref_rms_error_mm",
-    "ref_angle_error_deg",
-    "wall_s",
-)
-#: Measures a picture can show (numbers; booleans as 0/1).
-PLOTTABLE = (
-    "crossed",
-    "cross_time_s",
-    "energy_drift",
-    "sink_um",
-    "impact_mm",
-    "tunnels",
-    "top_speed_m_s",
-    "arrival_error_s",
-    "ref_error_mm",
-    "ref_rms_error_mm",
-    "ref_angle_error_deg",
-    "wall_s",
-)
+#: Result columns after `run` and the varied keys, in order, each with whether a picture
+#: can show it (numbers; booleans as 0/1).
+MEASURES = {
+    "step_hz": False,
+    "seconds": False,
+    "crossed": True,
+    "cross_time_s": True,
+    "first_run_end": False,
+    "runs_started": False,
+    "runs_finished": False,
+    "energy_drift": True,
+    "sink_um": True,
+    "impact_mm": True,
+    "tunnels": True,
+    "top_speed_m_s": True,
+    "speed_cap_m_s": False,
+    "invalid": False,
+    "broken": False,
+    "ref_hz": False,
+    "ref_crossed": False,
+    "arrival_error_s": True,
+    "ref_window_s": False,
+    "ref_error_mm": True,
+    "ref_error_at_s": False,
+    "ref_rms_error_mm": True,
+    "ref_angle_error_deg": True,
+    "wall_s": True,
+}
+PLOTTABLE = tuple(m for m, shown in MEASURES.items() if shown)
 
 
 def columns(keys: list[str]) -> list[str]:
@@ -89,10 +76,6 @@ def cell(value: Any) -> str:
     return str(value)
 
 
-def scene_digest(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def manifest(
     scene: Path,
     keys: list[str],
@@ -105,7 +88,7 @@ def manifest(
     the limits a broken run is judged by."""
     return {
         "scene": str(scene),
-        "scene_sha256": scene_digest(scene),
+        "scene_sha256": hashlib.sha256(scene.read_bytes()).hexdigest(),
         "vary": [{"key": k, "values": v} for k, v in zip(keys, values, strict=True)],
         "seconds": seconds,
         "reference": reference,
@@ -193,9 +176,6 @@ class Stream:
 
     def write(self, row: list[str]) -> None:
         self.rows.writerow(row)
-        self.flush()
-
-    def flush(self) -> None:
         self.handle.flush()
         os.fsync(self.handle.fileno())
 

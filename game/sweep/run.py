@@ -35,7 +35,7 @@ import pymunk
 from game.config.schema import SceneConfig
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.checks import crosses_line, depth_into
-from game.systems.physics.energy import ball_energy_at, one_swing_energy
+from game.systems.physics.energy import one_swing_energy
 from game.systems.physics.swing import board_vertices
 from game.world import build_world
 from game.world.components import SwingBody
@@ -117,17 +117,13 @@ class _Probe:
         checks: bool = True,
     ) -> None:
         scene = physics.scene
-        self.world, self.stats = world, world.stats
+        self.stats = world.stats
         self.ball = scene.ball
         self.ball_shapes = scene.ball_shapes
-        entity = world.ball
-        self.spec = entity.ball if entity is not None else None
         #: A bounding radius of the ball (its mesh's pieces may reach past `radius`).
-        self.ball_reach = 0.0
-        if self.ball is not None:
-            self.ball_reach = max(
-                math.hypot(*v) for s in self.ball_shapes for v in _extent(s, self.ball)
-            )
+        self.ball_reach = max(
+            (math.hypot(*v) for s in self.ball_shapes for v in _extent(s)), default=0.0
+        )
         self.boards: list[_Board] = []
         self.pendulums: list[tuple[SwingBody, pymunk.Body]] = []
         for e, model in zip(world.swings, scene.swings, strict=True):
@@ -140,13 +136,9 @@ class _Probe:
         self.checks = checks
         #: A round ball centred on its body: its radius (the fast sink test), else None.
         self.round: float | None = None
-        shapes = self.ball_shapes
-        if (
-            len(shapes) == 1
-            and isinstance(shapes[0], pymunk.Circle)
-            and shapes[0].offset == (0.0, 0.0)
-        ):
-            self.round = shapes[0].radius
+        one = self.ball_shapes[0] if len(self.ball_shapes) == 1 else None
+        if isinstance(one, pymunk.Circle) and one.offset == (0.0, 0.0):
+            self.round = one.radius
         #: Steps in a row each board has overlapped the ball; the deepest overlap at an
         #: impact (any step), and in a lasting contact (after IMPACT_STEPS steps).
         self.touching = [0] * len(self.boards)
@@ -174,14 +166,9 @@ class _Probe:
         return self.trace.tunnels
 
     def energy(self) -> float:
-        g, total = self.gravity, 0.0
-        if self.ball is not None and self.spec is not None:
-            b = self.ball
-            vx, vy = b.velocity
-            total += ball_energy_at(self.spec, g, b.position.y, b.angle, vx, vy, b.angular_velocity)
-        for s, body in self.pendulums:
-            total += one_swing_energy(s, g, body.angle, body.angular_velocity)
-        return total
+        """The pendulums' energy (a conservative scene has no ball)."""
+        g = self.gravity
+        return sum(one_swing_energy(s, g, b.angle, b.angular_velocity) for s, b in self.pendulums)
 
     def __call__(self) -> None:
         self.step += 1
@@ -276,7 +263,7 @@ class _Board:
         self.hx, self.hy = length / 2 - rc, thickness / 2 - rc
 
 
-def _extent(shape: pymunk.Shape, body: pymunk.Body) -> list[tuple[float, float]]:
+def _extent(shape: pymunk.Shape) -> list[tuple[float, float]]:
     """Points (body coordinates) that bound a ball shape: a circle's reach, a poly's
     vertices grown by its radius."""
     if isinstance(shape, pymunk.Circle):
