@@ -122,9 +122,8 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
     reference = not args.no_reference
     groups: dict[tuple[float, ...], list[Point]] = defaultdict(list)
     keys = [a.key for a in axes]
-    checker = grid.Checker(scene, axes, source)
+    grid.check_points(scene, axes, source)
     for index, values in enumerate(grid.points(axes)):
-        checker.check(values)
         point_scene = grid.apply(scene, axes, values)
         others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
         groups[others].append(Point(index, point_scene))

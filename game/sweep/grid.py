@@ -6,7 +6,7 @@ of a vector, "ball.velocity[0]", "swing[3].mount[1]". SPEC is LO:HI:N (N values 
 spaced, both ends included), LO:HI:N:log (evenly spaced in log: 60:960:5:log is 60, 120,
 240, 480, 960) or a list a,b,c. Every value is checked against the key's declared range
 (`game.config.schema`); whole-number keys take whole numbers only. A point is the scene with
-its values put in (`apply`), checked again by the scene loader (`checked_scene`), so a
+its values put in (`apply`), checked again by the scene loader (`check_points`), so a
 combination the loader would refuse (a corner radius over half the board) is refused here.
 """
 
@@ -44,10 +44,6 @@ class Axis:
     attribute: str
     #: For a vector key: which component.
     component: int | None
-
-    @property
-    def integer(self) -> bool:
-        return self.param.kind is Kind.INTEGER
 
 
 def parse_vary(text: str, scene: SceneConfig) -> Axis:
@@ -125,9 +121,7 @@ def limits_text(p: Param) -> str:
     if p.lo is None and not p.positive:
         lo = "-inf"
     hi = "inf" if p.hi is None else f"{p.hi:g}"
-    unit = f" {p.unit}" if p.unit and p.kind is not Kind.VECTOR else ""
-    if p.kind is Kind.VECTOR:
-        unit = f" ({p.unit})"
+    unit = f" ({p.unit})" if p.kind is Kind.VECTOR else (f" {p.unit}" if p.unit else "")
     return f"{lo} .. {hi}{unit}"
 
 
@@ -211,7 +205,7 @@ def count(axes: list[Axis]) -> int:
 
 def _put(holder: Any, axis: Axis, value: float) -> Any:
     """`holder` (a config dataclass) with the axis' attribute set to `value`."""
-    v: Any = int(value) if axis.integer else float(value)
+    v: Any = int(value) if axis.param.kind is Kind.INTEGER else float(value)
     if axis.component is not None:
         old = list(getattr(holder, axis.attribute))
         old[axis.component] = float(value)
@@ -232,38 +226,29 @@ def apply(scene: SceneConfig, axes: list[Axis], values: tuple[float, ...]) -> Sc
     return scene
 
 
-def checked_scene(scene: SceneConfig, source: Path, label: str) -> SceneConfig:
-    """The point's scene as the loader reads it back (every cross-key rule applied);
-    UserError naming the point when the loader refuses it."""
-    text = scene_to_toml(scene, source.parent)
-    try:
-        return load_scene(source, raw=text.encode("utf-8"))
-    except ConfigError as exc:
-        raise UserError(
-            f"--vary: the point {label} makes a scene the loader refuses: {exc.key}: {exc.expected}"
-        ) from None
-
-
-class Checker:
-    """Every point's scene read back by the loader, once per distinct combination of the
-    values that land in one table (the loader's rules across keys are within a table: a
-    swing's corner radius against its thickness), so a grid of step rate x ball mass loads
-    one scene per mass, not per point."""
-
-    def __init__(self, scene: SceneConfig, axes: list[Axis], source: Path) -> None:
-        self.scene, self.axes, self.source = scene, axes, source
-        owners = dict.fromkeys(a.owner for a in axes)
-        self.tables = [[i for i, a in enumerate(axes) if a.owner == o] for o in owners]
-        self.seen: set[tuple[int, tuple[float, ...]]] = set()
-
-    def check(self, values: tuple[float, ...]) -> None:
-        for n, members in enumerate(self.tables):
+def check_points(scene: SceneConfig, axes: list[Axis], source: Path) -> None:
+    """Every point's scene read back by the loader (every cross-key rule applied), once per
+    distinct combination of the values that land in one table (the loader's rules across
+    keys are within a table: a swing's corner radius against its thickness), so a grid of
+    step rate x ball mass loads one scene per mass, not per point; UserError naming the
+    first point the loader refuses."""
+    owners = dict.fromkeys(a.owner for a in axes)
+    tables = [[i for i, a in enumerate(axes) if a.owner == o] for o in owners]
+    seen: set[tuple[int, tuple[float, ...]]] = set()
+    for values in points(axes):
+        for n, members in enumerate(tables):
             key = (n, tuple(values[i] for i in members))
-            if key in self.seen:
+            if key in seen:
                 continue
-            part = [self.axes[i] for i in members]
-            checked_scene(apply(self.scene, part, key[1]), self.source, label(self.axes, values))
-            self.seen.add(key)
+            part = apply(scene, [axes[i] for i in members], key[1])
+            try:
+                load_scene(source, raw=scene_to_toml(part, source.parent).encode("utf-8"))
+            except ConfigError as exc:
+                raise UserError(
+                    f"--vary: the point {label(axes, values)} makes a scene the loader "
+                    f"refuses: {exc.key}: {exc.expected}"
+                ) from None
+            seen.add(key)
 
 
 def label(axes: list[Axis], values: tuple[float, ...]) -> str:

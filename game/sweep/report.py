@@ -35,12 +35,7 @@ class Table:
 
     def values(self, key: str) -> list[float]:
         """The distinct values of a varied key, in grid order."""
-        seen: dict[float, None] = {}
-        for r in self.rows:
-            v = number(r[key])
-            if v is not None:
-                seen[v] = None
-        return list(seen)
+        return list(dict.fromkeys(v for r in self.rows if (v := number(r[key])) is not None))
 
 
 def read_table(out: Path, keys: list[str]) -> Table:
