@@ -53,7 +53,7 @@ def parse_vary(text: str, scene: SceneConfig) -> Axis:
     if not sep or not key or not spec:
         raise UserError(f"--vary: found {text!r}, expected KEY={_FORMS}")
     owner, swings, attribute, component, param = _resolve(key, scene)
-    values = _values(key, spec, param, component)
+    values = _values(key, spec, param)
     return Axis(key, values, param, owner, swings, attribute, component)
 
 
@@ -140,7 +140,7 @@ def _tidy(value: float) -> float:
     return float(f"{value:.12g}")
 
 
-def _values(key: str, spec: str, p: Param, component: int | None) -> tuple[float, ...]:
+def _values(key: str, spec: str, p: Param) -> tuple[float, ...]:
     if ":" in spec:
         parts = spec.split(":")
         log = len(parts) == 4 and parts[3].strip() == "log"
@@ -157,13 +157,9 @@ def _values(key: str, spec: str, p: Param, component: int | None) -> tuple[float
             raise UserError(f"--vary: {key}: found N = {n}, expected 2 or more (1 if LO = HI)")
         if log and (lo <= 0.0 or hi <= 0.0):
             raise UserError(f"--vary: {key}: a log range needs LO and HI above 0")
-        if n == 1:
-            values = [lo]
-        elif log:
-            a, b = math.log10(lo), math.log10(hi)
-            values = [_tidy(10.0 ** (a + (b - a) * k / (n - 1))) for k in range(n)]
-        else:
-            values = [_tidy(lo + (hi - lo) * k / (n - 1)) for k in range(n)]
+        a, b = (math.log10(lo), math.log10(hi)) if log else (lo, hi)
+        spaced = [a + (b - a) * k / max(n - 1, 1) for k in range(n)]
+        values = [_tidy(10.0**v if log else v) for v in spaced]
         values[0], values[-1] = lo, hi
     else:
         values = [_number(key, w.strip()) for w in spec.split(",")]

@@ -365,10 +365,6 @@ def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Compariso
     return Comparison(n, n / run.step_hz, position, at, rms, angle)
 
 
-def _at_rate(scene: SceneConfig, step_hz: float) -> SceneConfig:
-    return replace(scene, simulation=replace(scene.simulation, step_hz=step_hz))
-
-
 def run_task(task: Task) -> list[dict[str, Any]]:
     """Every point of the task, as result rows (see `COLUMNS` in game.sweep.results)."""
     traces: dict[float, Trace] = {}
@@ -376,13 +372,14 @@ def run_task(task: Task) -> list[dict[str, Any]]:
 
     def trace_at(scene: SceneConfig, step_hz: float, of: Trace | None = None) -> Trace:
         if step_hz not in traces:
+            scene = replace(scene, simulation=replace(scene.simulation, step_hz=step_hz))
             if step_hz in grid_rates:
-                traces[step_hz] = run_scene(_at_rate(scene, step_hz), task.seconds)
+                traces[step_hz] = run_scene(scene, task.seconds)
             else:  # only a reference (of `of`): its every 4th step, over the compared time
                 assert of is not None
                 first = of.steps if of.first_end is None else of.first_end
                 traces[step_hz] = run_scene(
-                    _at_rate(scene, step_hz),
+                    scene,
                     task.seconds,
                     stride=REFERENCE_FACTOR,
                     checks=False,
