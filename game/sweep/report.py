@@ -54,14 +54,6 @@ def _fmt(value: float | None, spec: str = ".3g") -> str:
     return format(value, spec)
 
 
-def _stats(values: list[float]) -> str:
-    if not values:
-        return "-"
-    values = sorted(values)
-    median = values[len(values) // 2]
-    return f"{_fmt(values[0])} / {_fmt(median)} / {_fmt(values[-1])}"
-
-
 def summary(table: Table, measure: str, note: str) -> str:
     """The Markdown summary: what ran, how many crossed and broke, each measure's range,
     the chosen measure over the first two keys (worst over the others), the worst runs."""
@@ -84,9 +76,10 @@ def summary(table: Table, measure: str, note: str) -> str:
         "|---|---|",
     ]
     for name in (m for m in PLOTTABLE if m not in COUNTED):
-        found = [v for r in rows if (v := number(r[name])) is not None]
+        found = sorted(v for r in rows if (v := number(r[name])) is not None)
         if found:
-            lines.append(f"| {name} | {_stats(found)} |")
+            best, median, worst = found[0], found[len(found) // 2], found[-1]
+            lines.append(f"| {name} | {_fmt(best)} / {_fmt(median)} / {_fmt(worst)} |")
     lines += ["", *grid_table(table, measure)]
     if broken:
         lines += ["", "Broken runs (first 20):", ""]

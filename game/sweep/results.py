@@ -149,11 +149,8 @@ def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:
         return {}
     with path.open(newline="", encoding="utf-8") as handle:
         rows = list(csv.reader(handle))
-    done: dict[int, list[str]] = {}
-    if rows and rows[0] == header:
-        for row in rows[1:]:
-            if len(row) == len(header) and row[0].isdigit():
-                done[int(row[0])] = row
+    ours = bool(rows) and rows[0] == header
+    done = {int(r[0]): r for r in rows[1:] if ours and len(r) == len(header) and r[0].isdigit()}
     write_rows(path, header, [done[i] for i in sorted(done)])
     return done
 
