@@ -66,13 +66,12 @@ def columns(keys: list[str]) -> list[str]:
 
 
 def cell(value: Any) -> str:
-    """One CSV cell: empty for None, 1/0 for booleans, repr for floats."""
+    """One CSV cell: empty for None, 1/0 for booleans, else its text (a float's is its
+    repr, the shortest text that reads back to it)."""
     if value is None:
         return ""
     if isinstance(value, bool):
         return "1" if value else "0"
-    if isinstance(value, float):
-        return repr(value)
     return str(value)
 
 
