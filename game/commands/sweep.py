@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from game.commands import add_flags, add_numbers, add_values, number
+from game.commands.progress import Progress
 from game.config import load_scene
 from game.errors import UserError
 from game.sweep import execute, grid, report, results
@@ -121,9 +122,8 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
     reference = not args.no_reference
     groups: dict[tuple[float, ...], list[Point]] = defaultdict(list)
     keys = [a.key for a in axes]
-    checker = grid.Checker(scene, axes, source)
+    grid.check_points(scene, axes, source)
     for index, values in enumerate(grid.points(axes)):
-        checker.check(values)
         point_scene = grid.apply(scene, axes, values)
         others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
         groups[others].append(Point(index, point_scene))
@@ -171,7 +171,8 @@ def _sweep(
     started = time.perf_counter()
     cost_of = {t.points[0].index: execute.cost(t) for t in todo}
     stream = results.Stream(out / results.CSV_NAME, header)
-    progress = execute.Progress(total, sum(execute.cost(t) for t in todo), len(done))
+    progress = Progress(total, "runs", sum(execute.cost(t) for t in todo), len(done))
+    progress.show()
 
     def finished(rows: list[dict[str, Any]]) -> None:
         for row in rows:

@@ -35,12 +35,7 @@ class Table:
 
     def values(self, key: str) -> list[float]:
         """The distinct values of a varied key, in grid order."""
-        seen: dict[float, None] = {}
-        for r in self.rows:
-            v = number(r[key])
-            if v is not None:
-                seen[v] = None
-        return list(seen)
+        return list(dict.fromkeys(v for r in self.rows if (v := number(r[key])) is not None))
 
 
 def read_table(out: Path, keys: list[str]) -> Table:
@@ -57,14 +52,6 @@ def _fmt(value: float | None, spec: str = ".3g") -> str:
     if math.isnan(value):
         return "NaN"
     return format(value, spec)
-
-
-def _stats(values: list[float]) -> str:
-    if not values:
-        return "-"
-    values = sorted(values)
-    median = values[len(values) // 2]
-    return f"{_fmt(values[0])} / {_fmt(median)} / {_fmt(values[-1])}"
 
 
 def summary(table: Table, measure: str, note: str) -> str:
@@ -89,9 +76,10 @@ def summary(table: Table, measure: str, note: str) -> str:
         "|---|---|",
     ]
     for name in (m for m in PLOTTABLE if m not in COUNTED):
-        found = [v for r in rows if (v := number(r[name])) is not None]
+        found = sorted(v for r in rows if (v := number(r[name])) is not None)
         if found:
-            lines.append(f"| {name} | {_stats(found)} |")
+            best, median, worst = found[0], found[len(found) // 2], found[-1]
+            lines.append(f"| {name} | {_fmt(best)} / {_fmt(median)} / {_fmt(worst)} |")
     lines += ["", *grid_table(table, measure)]
     if broken:
         lines += ["", "Broken runs (first 20):", ""]
