@@ -427,15 +427,8 @@ def footprints(
     down = d[:, 1] <= -MIN_DOWNWARD
     t = np.maximum(corners[:, 1] - floor_y, 0.0)[None, :] / np.where(down, -d[:, 1], 1.0)[:, None]
     q = corners[None] + t[:, :, None] * d[:, None, :]
-    out = np.stack(
-        [
-            q[:, :, 0].min(axis=1),
-            q[:, :, 2].min(axis=1),
-            q[:, :, 0].max(axis=1),
-            q[:, :, 2].max(axis=1),
-        ],
-        axis=1,
-    )
+    xz = q[:, :, [0, 2]]
+    out = np.concatenate([xz.min(axis=1), xz.max(axis=1)], axis=1)
     out[~down] = np.nan
     return out
 
@@ -445,23 +438,16 @@ def floor_area(
 ) -> tuple[float, float, float, float]:
     """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
     the floor, clipped to it; the whole floor when none does."""
-    if len(dirs) == 0:
-        return floor.x0, floor.z0, floor.x1, floor.z1
-    boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
-    boxes = boxes[~np.isnan(boxes[:, 0])]
-    x0 = np.maximum(boxes[:, 0], floor.x0)
-    z0 = np.maximum(boxes[:, 1], floor.z0)
-    x1 = np.minimum(boxes[:, 2], floor.x1)
-    z1 = np.minimum(boxes[:, 3], floor.z1)
-    keep = (x1 > x0) & (z1 > z0)
-    if not keep.any():
-        return floor.x0, floor.z0, floor.x1, floor.z1
-    return (
-        float(x0[keep].min()),
-        float(z0[keep].min()),
-        float(x1[keep].max()),
-        float(z1[keep].max()),
-    )
+    if len(dirs):
+        boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
+        near = np.maximum(boxes[:, :2], (floor.x0, floor.z0))
+        far = np.minimum(boxes[:, 2:], (floor.x1, floor.z1))
+        keep = (far > near).all(axis=1)  # NaN rows (lights that miss the floor) fail it
+        if keep.any():
+            x0, z0 = near[keep].min(axis=0).tolist()
+            x1, z1 = far[keep].max(axis=0).tolist()
+            return x0, z0, x1, z1
+    return floor.x0, floor.z0, floor.x1, floor.z1
 
 
 def fit_floor(
@@ -525,11 +511,9 @@ class CasterCache:
 class FloorMasks:
     """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture."""
 
-    def __init__(self, res: Resources, programs: Programs, scale: float = 1.0) -> None:
+    def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        #: Mask texels per shadow-map texel along the longer side of the masked floor area.
-        self.scale = scale
         self._groups = TargetSet(res, self._new_group)
 
     @property
@@ -552,7 +536,7 @@ class FloorMasks:
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
         batch, gpu = casters.batch, casters.gpu
-        self._groups.ensure(mask_groups(len(lights)), min(int(size * self.scale), MAX_TEXELS))
+        self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         group_dirs = [

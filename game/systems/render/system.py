@@ -156,24 +156,14 @@ class RenderSystem:
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
         cam = world.camera
         view = self.scene.view(cam, (0, 0, *size))
-        redraws = 0
-        if shadows:
-            redraws = self._shadow_pass(
-                items,
-                floor,
-                lights,
-                rs.shadow_map_size,
-                floor_path,
-                layout,
-                rs.pcf,
-                self._floor_pixels(items, view, size)
-                if floor_path is ShadowPath.FLOOR_LIGHT
-                else 0.0,
-            )
-        else:
+        # Shadow textures no pass of this frame reads go (floor_path is NONE unshadowed).
+        if not shadows:
             self.shadows.release()
+        if floor_path is not ShadowPath.FLOOR_MASKS:
             self.masks.release()
+        if floor_path is not ShadowPath.FLOOR_LIGHT:
             self.light_map.release()
+        redraws = self._shadow_pass(items, floor, lights, rs, floor_path, layout, view, size)
 
         if scaled:
             dest = self.scaled.ensure(size)
@@ -278,15 +268,16 @@ class RenderSystem:
         items: list[DrawItem],
         floor: FloorPlane | None,
         lights: list[DirectionalLight],
-        size: int,
+        rs: RenderSettings,
         floor_path: ShadowPath,
         layout: ShadowLayout,
-        pcf: int,
-        floor_pixels: float,
+        view: View,
+        frame: tuple[int, int],
     ) -> int:
-        """Bring the shadow textures up to date (`pcf`: the main pass's shadow taps,
-        `floor_pixels`: about how many pixels the floor covers); returns how many were
-        drawn."""
+        """Bring the shadow textures this frame reads up to date (`frame`: the scene's size
+        in pixels); returns how many were drawn."""
+        if floor_path is ShadowPath.NONE:
+            return 0
         casters = self.casters
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
@@ -296,20 +287,18 @@ class RenderSystem:
         # The depth maps first: the objects, drawn first in the main pass, then wait only
         # for them while the floor's map (which only the floor, drawn last, reads) is still
         # being rasterized.
+        size = rs.shadow_map_size
+        light_map = floor_path is ShadowPath.FLOOR_LIGHT
+        pixels = self._floor_pixels(items, view, frame) if light_map else 0.0
         with section("shadow maps"):
             drawn = self.shadows.update(casters, lights, size, layout)
-        if floor_path is ShadowPath.FLOOR_MASKS:
-            assert floor is not None
-            with section("floor light map"):
+        if floor is None:
+            return drawn
+        with section("floor light map"):
+            if floor_path is ShadowPath.FLOOR_MASKS:
                 drawn += self.masks.update(casters, lights, floor, size)
-        else:
-            self.masks.release()
-        if floor_path is ShadowPath.FLOOR_LIGHT:
-            assert floor is not None
-            with section("floor light map"):
-                drawn += self.light_map.update(casters, lights, floor, size, pcf, floor_pixels)
-        else:
-            self.light_map.release()
+            else:
+                drawn += self.light_map.update(casters, lights, floor, size, rs.pcf, pixels)
         return drawn
 
     def _floor_pixels(self, items: list[DrawItem], view: View, size: tuple[int, int]) -> float:
@@ -406,15 +395,9 @@ class RenderSystem:
         if self._caster_box is None:
             return True
         box = transform_points(item.model, mesh.corners)
-        lo, hi = box.min(axis=0), box.max(axis=0)
         clo, chi = self._caster_box
-        return bool(
-            clo[0] >= lo[0]
-            and clo[2] >= lo[2]
-            and chi[0] <= hi[0]
-            and chi[2] <= hi[2]
-            and clo[1] >= lo[1]
-        )
+        lo, hi = box.min(axis=0), box.max(axis=0)
+        return bool((clo >= lo).all() and (chi[[0, 2]] <= hi[[0, 2]]).all())
 
     def _bind_shadow_textures(self, shadows: bool, floor_path: ShadowPath) -> None:
         if not shadows:
