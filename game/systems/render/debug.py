@@ -88,9 +88,12 @@ def overlay_lines(world: World) -> np.ndarray:
     """(N, 6) float32 line-list vertices (xyz, rgb) of collision shapes and contacts."""
     segs: list[tuple[float, ...]] = []
 
+    def line(a: tuple[float, float], b: tuple[float, float], color: Color) -> None:
+        segs.extend([(a[0], a[1], 0.0, *color), (b[0], b[1], 0.0, *color)])
+
     def loop(pts: list[tuple[float, float]], color: Color) -> None:
         for a, b in zip(pts, pts[1:] + pts[:1], strict=True):
-            segs.extend([(a[0], a[1], 0.0, *color), (b[0], b[1], 0.0, *color)])
+            line(a, b, color)
 
     for e in world.entities:
         ball = e.kind is EntityKind.BALL
@@ -107,20 +110,15 @@ def overlay_lines(world: World) -> np.ndarray:
         elif isinstance(body, BallBody):
             r = body.cfg.radius
             loop(_circle(x, y, r), color)
-            segs.extend([(x, y, 0.0, *color), (x + r * c, y + r * s, 0.0, *color)])
+            line((x, y), (x + r * c, y + r * s), color)
         else:
             length, thickness, _ = body.cfg.board
             loop(rounded_rect(length, thickness, body.cfg.corner_radius, x, y, angle), color)
     for x, y, nx, ny in world.contacts:
         d = 0.02
-        segs += [
-            (x - d, y - d, 0.0, *CONTACT_COLOR),
-            (x + d, y + d, 0.0, *CONTACT_COLOR),
-            (x - d, y + d, 0.0, *CONTACT_COLOR),
-            (x + d, y - d, 0.0, *CONTACT_COLOR),
-            (x, y, 0.0, *CONTACT_COLOR),
-            (x + nx * 0.08, y + ny * 0.08, 0.0, *CONTACT_COLOR),
-        ]
+        line((x - d, y - d), (x + d, y + d), CONTACT_COLOR)
+        line((x - d, y + d), (x + d, y - d), CONTACT_COLOR)
+        line((x, y), (x + nx * 0.08, y + ny * 0.08), CONTACT_COLOR)
     return np.asarray(segs, dtype="f4").reshape(-1, 6)
 
 

@@ -141,7 +141,10 @@ class FloorLight:
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
         total = terms.sum(axis=0)
         self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
-        self._fit(*fit)  # (may make a new texture, forgetting the key)
+        (left, near), self.used, self.texel = fit
+        self._ensure(self.used)  # (may make a new texture, forgetting the key)
+        cw, ch = self.capacity
+        self.rect = (left, near, 1.0 / (cw * self.texel), 1.0 / (ch * self.texel))
         self._drawn = key
         assert self._fbo is not None
         self._fbo.use()
@@ -159,12 +162,11 @@ class FloorLight:
         """Subtract each light's share where its casters fall (the bound map's viewport)."""
         ctx = self._res.ctx
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
-        pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
-        pad[: len(dirs)] = dirs.astype("f4")
-        set_uniform(prog, "u_dirs", pad.tobytes())
-        pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
-        pad[: len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
-        set_uniform(prog, "u_terms", pad.tobytes())
+        pad = np.zeros((2, MAX_LIGHTS, 3), dtype="f4")
+        pad[0, : len(dirs)] = dirs.astype("f4")
+        pad[1, : len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
+        set_uniform(prog, "u_dirs", pad[0].tobytes())
+        set_uniform(prog, "u_terms", pad[1].tobytes())
         set_uniform(prog, "u_lights", len(dirs))
         set_uniform(prog, "u_floor_y", floor.y)
         set_uniform(prog, "u_rect", self._viewport_rect())
@@ -200,16 +202,6 @@ class FloorLight:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
         draw_screen(self._res, prog, self.texture, {"u_texel": texel}, sampler="u_map")
-
-    def _fit(self, corner: tuple[float, float], used: tuple[int, int], texel: float) -> None:
-        """Use `used` texels of the map from its corner (a bigger texture where they do
-        not fit)."""
-        left, near = corner
-        self._ensure(used)
-        self.used = used
-        self.texel = texel
-        cw, ch = self.capacity
-        self.rect = (left, near, 1.0 / (cw * texel), 1.0 / (ch * texel))
 
     def _viewport_rect(self) -> tuple[float, float, float, float]:
         """`rect` for the used viewport (the vertex shader maps into it, not the texture)."""

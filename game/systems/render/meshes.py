@@ -191,11 +191,6 @@ class MeshCache:
         placement, or its generated board."""
         return self.get(item.mesh, item.size, detail, item.placement, item.rounding)
 
-    def floor(self, path: Path, size: Size) -> GpuMesh:
-        """The full mesh with its top face's triangles first (`top_face_first`), and
-        `top_triangles` / `sides_on_box` set: the floor as the floor light map shades it."""
-        return self.get(path, size, top_first=True)
-
     def _looks(self, parts: tuple[MeshPart, ...]) -> tuple[PartLook, ...]:
         """Each part's own look, or () when no part has a material of its own."""
         if all(p.material is None for p in parts):

@@ -93,24 +93,10 @@ class Resources:
         )
 
     def texture(
-        self,
-        size: tuple[int, int],
-        components: int,
-        data: bytes | None = None,
-        dtype: str = "f1",
-        internal_format: int | None = None,
-        samples: int = 0,
+        self, size: tuple[int, int], components: int, data: bytes | None = None, **kw: Any
     ) -> moderngl.Texture:
-        return self.track(
-            self.ctx.texture(
-                size,
-                components,
-                data,
-                dtype=dtype,
-                internal_format=internal_format,
-                samples=samples,
-            )
-        )
+        """`ctx.texture`, its keywords (dtype, internal_format, ...) passed on."""
+        return self.track(self.ctx.texture(size, components, data, **kw))
 
     def target_texture(
         self, size: tuple[int, int], filtering: int = moderngl.LINEAR

@@ -368,7 +368,7 @@ class RenderSystem:
                 mesh = self.meshes.of(item)
                 floors.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
             else:
-                mesh = self.meshes.floor(item.mesh, item.size)
+                mesh = self.meshes.get(item.mesh, item.size, top_first=True)
                 top = mesh.top_triangles
                 sides = (
                     ShadowPath.NONE
