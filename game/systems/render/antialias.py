@@ -148,9 +148,7 @@ class Antialiasing:
         if method is Antialias.FXAA:
             color = self._target.color
             assert color is not None
-            dest.use()
-            ctx.viewport = viewport
-            ctx.disable(moderngl.DEPTH_TEST)
+            self._bind(dest, viewport)
             texel = (1.0 / viewport[2], 1.0 / viewport[3])
             draw_screen(self._res, self._fxaa, color, {"u_texel": texel})
             return 1
@@ -164,6 +162,12 @@ class Antialiasing:
         self._lines.release()
 
     # ------------------------------------------------------------------------------------
+    def _bind(self, dest: moderngl.Framebuffer, viewport: Viewport) -> None:
+        """Draw into `dest` within `viewport`, depth test off (how `end` leaves it)."""
+        dest.use()
+        self._res.ctx.viewport = viewport
+        self._res.ctx.disable(moderngl.DEPTH_TEST)
+
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
         """Resolve the multisampled frame into `dest`: a blit when the viewport starts at
         the origin (the blit copies from (0, 0)), else through a texture and a quad."""
@@ -174,16 +178,12 @@ class Antialiasing:
         if vx == 0 and vy == 0:
             self._resolve.release()
             ctx.copy_framebuffer(dest, fbo)
-            dest.use()
-            ctx.viewport = viewport
-            ctx.disable(moderngl.DEPTH_TEST)
+            self._bind(dest, viewport)
             return 1
         ctx.copy_framebuffer(self._resolve.ensure((vw, vh), depth=False), fbo)
         resolved = self._resolve.color
         assert resolved is not None
-        dest.use()
-        ctx.viewport = viewport
-        ctx.disable(moderngl.DEPTH_TEST)
+        self._bind(dest, viewport)
         self._quad.draw(resolved)
         return 2
 
@@ -192,10 +192,8 @@ class Antialiasing:
     ) -> int:
         """GPAA: copy the frame, then draw the visible edges over it sampling the copy."""
         ctx = self._res.ctx
-        dest.use()
-        ctx.viewport = viewport
         if not len(lines):
-            ctx.disable(moderngl.DEPTH_TEST)
+            self._bind(dest, viewport)
             return 0
         vx, vy, vw, vh = viewport
         ctx.copy_framebuffer(self._target.ensure((vx + vw, vy + vh), depth=False), dest)

@@ -60,17 +60,6 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     )
 
 
-def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return np.stack(
-        [
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ],
-        axis=1,
-    )
-
-
 def _unit_rows(a: np.ndarray) -> np.ndarray:
     n = np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2])
     safe = np.where(n > 0, n, 1.0)
@@ -93,8 +82,8 @@ def look_from(directions: np.ndarray) -> np.ndarray:
         np.array([0.0, 0.0, -1.0]),
         np.array([0.0, 1.0, 0.0]),
     )
-    s = _unit_rows(_cross_rows(f, up))
-    u = _cross_rows(s, f)
+    s = _unit_rows(np.cross(f, up))
+    u = np.cross(s, f)
     out = np.zeros((len(e), 4, 4))
     out[:, 0, :3], out[:, 0, 3] = s, -_dot_rows(s, e)
     out[:, 1, :3], out[:, 1, 3] = u, -_dot_rows(u, e)

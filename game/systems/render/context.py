@@ -119,18 +119,12 @@ def cpu_rasterizer(ctx: moderngl.Context) -> bool:
 
 def texture_anisotropy(ctx: moderngl.Context) -> float:
     """The anisotropy albedo textures are filtered with: the context's most on a GPU, where
-    it is nearly free; 1 (trilinear) on a CPU rasterizer, where llvmpipe's anisotropic path
+    it is nearly free (1 without the anisotropy extension); 1 (trilinear) on a CPU
+    rasterizer, where llvmpipe's anisotropic path
     cost 35 ms of an 83 ms frame (the default scene at 1280x720, 2 lights: the floor seen
     to the distance) for detail far from the ball."""
-    if cpu_rasterizer(ctx):
-        return 1.0
-    return max_anisotropy(ctx)
-
-
-def max_anisotropy(ctx: moderngl.Context) -> float:
-    """The largest anisotropy the context allows (1.0 when the extension is missing)."""
-    names = ctx.extensions
-    if not ({"GL_EXT_texture_filter_anisotropic", "GL_ARB_texture_filter_anisotropic"} & names):
+    names = {"GL_EXT_texture_filter_anisotropic", "GL_ARB_texture_filter_anisotropic"}
+    if cpu_rasterizer(ctx) or not names & ctx.extensions:
         return 1.0
     return float(getattr(ctx, "max_anisotropy", 1.0) or 1.0)
 

@@ -26,7 +26,6 @@ CONTACT_COLOR = (1.0, 0.2, 0.9)
 
 
 def draw_shadow_debug(
-    ctx: moderngl.Context,
     quad: ScreenQuad,
     shadows: ShadowMaps,
     masks: FloorMasks,

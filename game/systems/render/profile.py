@@ -239,10 +239,7 @@ class FrameProfile:
             ctx.finish()
         t0 = self.clock()
         try:
-            if query is not None:
-                with query:
-                    yield
-            else:
+            with query if query is not None else self._null:
                 yield
         finally:
             if ctx is not None and self.timing is Timing.FINISH:

@@ -139,6 +139,7 @@ class RenderSystem:
         rs = world.render
         vx, vy, vw, vh = (int(v) for v in viewport)
         vw, vh = max(vw, 1), max(vh, 1)
+        whole: Viewport = (vx, vy, vw, vh)
         scale = self.scale_for(rs)
         items, floor = self.scene.items(world)
         shown = list(world.lights[:MAX_LIGHTS])
@@ -170,7 +171,7 @@ class RenderSystem:
             dvp: Viewport = (0, 0, *size)
         else:
             self.scaled.release()
-            dest, dvp = target, (vx, vy, vw, vh)
+            dest, dvp = target, whole
         method = self.antialias.method(rs.antialias)
         draw_to, svp = self.antialias.begin(method, dest, dvp)
         draw_to.use()
@@ -202,24 +203,15 @@ class RenderSystem:
         if scaled:
             assert self.scaled.color is not None
             with section("upscale"):
-                upscale = self.upscaler.draw(
-                    self.scaled.color, target, (vx, vy, vw, vh), rs.upscale
-                )
+                upscale = self.upscaler.draw(self.scaled.color, target, whole, rs.upscale)
             draws += 1
         if rs.shadow_debug and shadows:
             target.use()
-            ctx.viewport = (vx, vy, vw, vh)
-            draw_shadow_debug(
-                ctx,
-                self.quad,
-                self.shadows,
-                self.masks,
-                self.light_map,
-                world.ui.light_index,
-                (vx, vy, vw, vh),
-            )
+            ctx.viewport = whole
+            index = world.ui.light_index
+            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         target.use()
-        ctx.viewport = (vx, vy, vw, vh)
+        ctx.viewport = whole
         self.scene.end_frame()
         maps = len(self.shadows.lights) if shadows else 0
         stats = FrameStats.since(start, draws, tris, len(lights), maps, scale, (dvp[2], dvp[3]))
