@@ -120,7 +120,6 @@ class FloorLight:
         how many pixels the floor covers: the map is prefiltered for the taps where that is
         worth it (module docstring). Returns whether it was drawn."""
         ctx = self._res.ctx
-        batch, gpu = casters.batch, casters.gpu
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
@@ -153,8 +152,8 @@ class FloorLight:
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.
         self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
-        if not batch.empty:
-            self._draw(gpu, dirs, terms, floor)
+        if not casters.empty:
+            self._draw(casters.gpu, dirs, terms, floor)
         self.prefilter(taps)
         return True
 

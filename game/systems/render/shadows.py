@@ -94,48 +94,6 @@ def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
     return out
 
 
-@dataclass
-class CasterBatch:
-    """All casters' triangles in world space in one vertex buffer (rebuilt each frame)."""
-
-    positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    #: World-space corners of each caster's bounding box (what light frusta are fitted to).
-    corners: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    closed: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
-    open: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
-
-    @classmethod
-    def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]) -> CasterBatch:
-        """From (world positions, triangle indices, closed, world box corners) per caster."""
-        pos: list[np.ndarray] = []
-        closed: list[np.ndarray] = []
-        open_: list[np.ndarray] = []
-        corners: list[np.ndarray] = []
-        base = 0
-        for p, idx, is_closed, box in parts:
-            pos.append(p)
-            corners.append(box)
-            (closed if is_closed else open_).append(idx + base)
-            base += len(p)
-
-        def cat(xs: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
-            return np.concatenate(xs) if xs else np.zeros(shape)
-
-        return cls(
-            cat(pos, (0, 3)),
-            cat(corners, (0, 3)),
-            cat(closed, (0, 3)).astype("u4"),
-            cat(open_, (0, 3)).astype("u4"),
-        )
-
-    @property
-    def empty(self) -> bool:
-        return len(self.closed) + len(self.open) == 0
-
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.corners.min(axis=0), self.corners.max(axis=0)
-
-
 @dataclass(frozen=True)
 class LightFits:
     """Lights' orthographic projections fitted to the casters (`fit_lights`)."""
@@ -195,13 +153,14 @@ class GpuBatch:
         self.n_closed = 0
         self.n_open = 0
 
-    def upload(self, batch: CasterBatch) -> None:
-        idx = np.ascontiguousarray(np.concatenate([batch.closed, batch.open]), dtype="u4")
+    def upload(self, positions: np.ndarray, closed: np.ndarray, open_: np.ndarray) -> None:
+        """World positions and the closed and the open casters' (T, 3) triangle indices."""
+        idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
         if self._indices.write(idx.tobytes()):
             self._vertices.drop_vaos()  # they name the index buffer just freed
-        self._vertices.write(np.ascontiguousarray(batch.positions, dtype="f4").tobytes())
-        self.n_closed = len(batch.closed)
-        self.n_open = len(batch.open)
+        self._vertices.write(np.ascontiguousarray(positions, dtype="f4").tobytes())
+        self.n_closed = len(closed)
+        self.n_open = len(open_)
 
     def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
         return self._vertices.vao(prog, self._indices.buffer)
@@ -307,7 +266,7 @@ class ShadowMaps:
         maps and their matrices, neither cleared nor drawn. Returns how many textures were
         drawn."""
         ctx = self._res.ctx
-        batch, gpu = casters.batch, casters.gpu
+        gpu = casters.gpu
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
             self._textures.resize(0)
         self.layout = layout
@@ -341,11 +300,11 @@ class ShadowMaps:
         for index in todo:
             targets[index].fbo.use()
             targets[index].fbo.clear(depth=1.0)
-        if batch.empty:
+        if casters.empty:
             ctx.polygon_offset = (0.0, 0.0)
             ctx.cull_face = "back"
             return len(todo)
-        fits = fit_lights(dirs[redraw], batch.corners, size)
+        fits = fit_lights(dirs[redraw], casters.corners, size)
         prog = self._programs.get("shadow_depth")
         tiles = [layout.tile(i) for i in redraw]
         matrices = sub_rects(fits.used, size) @ fits.view_proj
@@ -465,13 +424,16 @@ def fit_floor(
 
 
 class CasterCache:
-    """The casters in world space as one batch and its GPU copy (`gpu`), rebuilt only when
-    a caster's mesh or model matrix changed since the last `update`. `version` counts the
-    rebuilds: the shadow passes key what they keep on it."""
+    """The casters' triangles in world space in one batch on the GPU (`gpu`), rebuilt only
+    when a caster's mesh or model matrix changed since the last `update`. `version` counts
+    the rebuilds: the shadow passes key what they keep on it."""
 
     def __init__(self, gpu: GpuBatch) -> None:
         self.gpu = gpu
-        self.batch = CasterBatch()
+        #: World-space corners of each caster's bounding box (what light frusta are fitted to).
+        self.corners = np.zeros((0, 3))
+        #: No caster has a triangle.
+        self.empty = True
         self.version = 0
         #: The batch's world box (lo, hi), None when it is empty.
         self.box: tuple[np.ndarray, np.ndarray] | None = None
@@ -489,20 +451,21 @@ class CasterCache:
             and np.array_equal(models, self._models)
         ):
             return False
-        self.batch = CasterBatch.build(
-            [
-                (
-                    transform_points(model, mesh.positions),
-                    mesh.indices,
-                    mesh.closed,
-                    transform_points(model, mesh.corners),
-                )
-                for mesh, model in casters
-            ]
-        )
-        self.box = None if self.batch.empty else self.batch.bounds()
-        if not self.batch.empty:
-            self.gpu.upload(self.batch)
+        pos: list[np.ndarray] = []
+        corners: list[np.ndarray] = []
+        tris: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])  # open, closed
+        base = 0
+        for mesh, model in casters:
+            pos.append(transform_points(model, mesh.positions))
+            corners.append(transform_points(model, mesh.corners))
+            tris[mesh.closed].append(mesh.indices + base)
+            base += len(mesh.positions)
+        self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
+        open_, closed = (np.concatenate(t) if t else np.zeros((0, 3), dtype="u4") for t in tris)
+        self.empty = len(closed) + len(open_) == 0
+        self.box = None if self.empty else (self.corners.min(axis=0), self.corners.max(axis=0))
+        if not self.empty:
+            self.gpu.upload(np.concatenate(pos), closed, open_)
         self._meshes, self._models = meshes, models
         self.version += 1
         return True
@@ -535,7 +498,7 @@ class FloorMasks:
         """Fit and draw each group's mask (a mask whose lights, floor, size and casters are
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
-        batch, gpu = casters.batch, casters.gpu
+        gpu = casters.gpu
         self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
@@ -558,7 +521,7 @@ class FloorMasks:
             group.rect = (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
-            if batch.empty:
+            if casters.empty:
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
             safe = np.zeros((LIGHTS_PER_MASK, 3))
