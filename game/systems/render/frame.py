@@ -111,11 +111,10 @@ class ScreenQuad:
         texture: moderngl.Texture,
         rect: tuple[float, float, float, float] = (-1.0, -1.0, 2.0, 2.0),
         channel: int = -1,
-        value_range: tuple[float, float] = (0.0, 1.0),
         uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
     ) -> None:
         uniforms = {"u_rect": rect, "u_uv_rect": uv_rect, "u_channel": channel}
-        draw_screen(self._res, self.prog, texture, {**uniforms, "u_range": value_range})
+        draw_screen(self._res, self.prog, texture, {**uniforms, "u_range": (0.0, 1.0)})
 
 
 class OffscreenTarget:

@@ -194,12 +194,8 @@ class SceneDrawer:
         off = centre - view.eye
         dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
         ppr = view.pixels_per_radian / self.detail_scale
-        m = item.model
-        scale = (
-            math.hypot(m[0, 0], m[1, 0], m[2, 0]),
-            math.hypot(m[0, 1], m[1, 1], m[2, 1]),
-            math.hypot(m[0, 2], m[1, 2], m[2, 2]),
-        )
+        m = item.model[:3, :3]
+        scale = (math.hypot(*m[:, 0]), math.hypot(*m[:, 1]), math.hypot(*m[:, 2]))
         if item.rounding is not None:
             # The low-poly board cuts each rounded corner by a chord, (1 - cos 45 deg) of
             # the radius inside the arc: keep the silhouette within a pixel of the collider.

@@ -213,11 +213,14 @@ class ShadowUniforms:
 
 
 @dataclass
-class ShadowTexture:
-    """A depth texture (with its framebuffer) holding one light's map or several as tiles."""
+class Target:
+    """A texture and its framebuffer: a depth texture holding one light's map or several as
+    tiles, or a floor mask with the floor area it covers."""
 
     texture: moderngl.Texture
     fbo: moderngl.Framebuffer
+    #: A mask's x0, z0, 1/width, 1/depth of the floor area covered.
+    rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
 class ShadowMaps:
@@ -249,13 +252,13 @@ class ShadowMaps:
         size = max(self.size, 1)
         return (1.0 / (size * self.layout.cols), 1.0 / (size * self.layout.rows))
 
-    def _new_texture(self, size: int) -> tuple[ShadowTexture, tuple[object, ...]]:
+    def _new_texture(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.depth_texture((size * self.layout.cols, size * self.layout.rows))
         tex.compare_func = "<="
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         tex.repeat_x = tex.repeat_y = False
         fbo = self._res.framebuffer(depth_attachment=tex)
-        return ShadowTexture(tex, fbo), (fbo, tex)
+        return Target(tex, fbo), (fbo, tex)
 
     def update(
         self, casters: CasterCache, lights: list[DirectionalLight], size: int, layout: ShadowLayout
@@ -367,14 +370,6 @@ def tile_clamp(
     return ((x0 + r) / w, (y0 + r) / h, (x0 + used[0] - r) / w, (y0 + used[1] - r) / h)
 
 
-@dataclass
-class MaskGroup:
-    texture: moderngl.Texture
-    fbo: moderngl.Framebuffer
-    #: x0, z0, 1/width, 1/depth of the floor area covered
-    rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
-
-
 def footprints(
     directions: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
 ) -> np.ndarray:
@@ -484,13 +479,13 @@ class FloorMasks:
         return self._groups.size
 
     @property
-    def groups(self) -> list[MaskGroup]:
+    def groups(self) -> list[Target]:
         return self._groups.items
 
-    def _new_group(self, size: int) -> tuple[MaskGroup, tuple[object, ...]]:
+    def _new_group(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.target_texture((size, size))
         fbo = self._res.framebuffer([tex])
-        return MaskGroup(tex, fbo), (fbo, tex)
+        return Target(tex, fbo), (fbo, tex)
 
     def update(
         self, casters: CasterCache, lights: list[DirectionalLight], floor: FloorPlane, size: int
