@@ -7,9 +7,8 @@ import numpy as np
 
 from game.assets import ARROW_MESH
 from game.systems.render.camera import gl_bytes, normalize
-from game.systems.render.meshes import MeshCache
-from game.systems.render.programs import Programs, set_uniform
-from game.systems.render.resources import Resources
+from game.systems.render.programs import set_uniform
+from game.systems.render.scene import SceneDrawer, View
 from game.world.components import DirectionalLight
 from game.world.gizmo_row import ARROW_LENGTH, DISTANCE, HEIGHT, spacing_and_size
 
@@ -44,23 +43,16 @@ def arrow_models(
 
 
 def draw_gizmos(
-    res: Resources,
-    programs: Programs,
-    meshes: MeshCache,
-    lights: list[DirectionalLight],
-    view: np.ndarray,
-    proj: np.ndarray,
-    fov_y: float,
-    aspect: float,
+    scene: SceneDrawer, lights: list[DirectionalLight], view: View, fov_y: float, aspect: float
 ) -> int:
     """Draw the arrows over the picture (depth test off); returns the draw count."""
     if not lights:
         return 0
-    prog = programs.get("unlit")
-    mesh = meshes.get(ARROW_MESH, (0.25, 0.25, 1.0))
-    vao = mesh.vao(res, prog)
-    inv = np.linalg.inv(view)
-    set_uniform(prog, "u_view_proj", gl_bytes(proj @ view))
+    res = scene.res
+    prog = scene.programs.get("unlit")
+    vao = scene.meshes.get(ARROW_MESH, (0.25, 0.25, 1.0)).vao(res, prog)
+    inv = np.linalg.inv(view.view)
+    set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
     set_uniform(prog, "u_view_dir", tuple(float(v) for v in inv[:3, 2]))
     res.ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
     for light, model in zip(lights, arrow_models(lights, inv, fov_y, aspect), strict=True):

@@ -155,8 +155,7 @@ class RenderSystem:
         floor_path = self._floor_path(items, floor, shadows)
         scaled = scale < 0.999
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
-        cam = world.camera
-        view = self.scene.view(cam, (0, 0, *size))
+        view = self.scene.view(world.camera, (0, 0, *size))
         # Shadow textures no pass of this frame reads go (floor_path is NONE unshadowed).
         if not shadows:
             self.shadows.release()
@@ -196,7 +195,7 @@ class RenderSystem:
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
         if rs.gizmos or rs.physics_debug:
-            draws += self._overlays(world, shown, view, cam.cfg.fov_y, dvp)
+            draws += self._overlays(world, shown, view, dvp)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         upscale = None
@@ -306,7 +305,6 @@ class RenderSystem:
         world: World,
         shown: list[DirectionalLight],
         view: View,
-        fov_y: float,
         viewport: Viewport,
     ) -> int:
         """The light gizmos and the physics debug view, over the scene."""
@@ -314,14 +312,7 @@ class RenderSystem:
         with self.profile.section("overlays"):
             if world.render.gizmos:
                 draws += draw_gizmos(
-                    self.res,
-                    self.scene.programs,
-                    self.meshes,
-                    shown,
-                    view.view,
-                    view.proj,
-                    fov_y,
-                    viewport[2] / viewport[3],
+                    self.scene, shown, view, world.camera.cfg.fov_y, viewport[2] / viewport[3]
                 )
             if world.render.physics_debug:
                 draws += self.overlay.draw(world, view.view_proj)
