@@ -289,10 +289,9 @@ class FrameProfile:
     def _collect(self, block: bool) -> None:
         """Read the timer queries of frames at least LAG old (all of them if `block`)."""
         keep = []
-        for pending in self._pending:
-            frame, slot, queries = pending
+        for frame, slot, queries in self._pending:
             if not block and self._frame - frame < LAG:
-                keep.append(pending)
+                keep.append((frame, slot, queries))
                 continue
             sums: dict[int, float] = {}
             for col, query in queries:

@@ -293,8 +293,8 @@ class ShadowMaps:
         self._matrices = None
         cols, rows = layout.cols, layout.rows
         redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
-        for i in redraw:
-            index, col, row = layout.tile(i)
+        tiles = [layout.tile(i) for i in redraw]
+        for i, (index, col, row) in zip(redraw, tiles, strict=True):
             self.lights[i].texture = targets[index].texture
             self.lights[i].uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
@@ -309,7 +309,6 @@ class ShadowMaps:
             return len(todo)
         fits = fit_lights(dirs[redraw], casters.corners, size)
         prog = self._programs.get("shadow_depth")
-        tiles = [layout.tile(i) for i in redraw]
         matrices = sub_rects(fits.used, size) @ fits.view_proj
         if per > 1:
             matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices

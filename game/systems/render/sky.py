@@ -62,11 +62,8 @@ class Sky:
     def floor_cover(self, floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
         """`cells_under_floor`, kept for the last floor and view: the renderer asks for it
         before its passes (how much of the frame is floor) and the sky again when drawing."""
-        key = (
-            np.asarray(floor.model, dtype=np.float64).tobytes()
-            + np.asarray(floor.size, dtype=np.float64).tobytes()
-            + np.asarray(view_proj, dtype=np.float64).tobytes()
-        )
+        parts = (floor.model, floor.size, view_proj)
+        key = b"".join(np.asarray(a, dtype=np.float64).tobytes() for a in parts)
         if self._cover is None or self._cover[0] != key:
             self._cover = (key, cells_under_floor(floor, view_proj))
         return self._cover[1]
@@ -104,14 +101,12 @@ class Sky:
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_zenith", linear_rgb(rs.background))
         set_uniform(prog, "u_horizon", linear_rgb(rs.horizon))
-        if lights:
-            first = lights[0]
-            set_uniform(prog, "u_glow_dir", tuple(float(v) for v in -light_direction(first)))
-            glow = np.asarray(first.color) * first.power * GLOW
-            set_uniform(prog, "u_glow", tuple(float(v) for v in glow))
-        else:
-            set_uniform(prog, "u_glow_dir", (0.0, 0.0, 0.0))
-            set_uniform(prog, "u_glow", (0.0, 0.0, 0.0))
+        glow_dir, glow = np.zeros(3), np.zeros(3)
+        if lights:  # toward the first light
+            glow_dir = -light_direction(lights[0])
+            glow = np.asarray(lights[0].color) * lights[0].power * GLOW
+        set_uniform(prog, "u_glow_dir", tuple(float(v) for v in glow_dir))
+        set_uniform(prog, "u_glow", tuple(float(v) for v in glow))
         ka, kd = DEFAULT_KA, DEFAULT_KD
         ground_y, uv = GROUND_Y, (1.0, 0.0, 1.0, 0.0)
         path = None
