@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 from dataclasses import dataclass, field
+from functools import partial
 
 import moderngl
 import numpy as np
@@ -179,11 +180,11 @@ class RenderSystem:
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         self._bind_shadow_textures(shadows, floor_path)
-        self._write_lights(lights, shadows)
-
-        def prepare(prog: moderngl.Program, key: SceneKey) -> None:
-            self._frame_uniforms(prog, key, view, world)
-
+        # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
+        terms = LightTerms.of(lights)
+        packed = self.shadows.uniforms() if shadows else None
+        self.scene.lights.write(terms.to_light, terms.radiance, packed)
+        prepare = partial(self._frame_uniforms, view, world)
         section = self.profile.section
         with self.profile.cpu("antialias edges"):
             edges = self.antialias.edges(method, edge_sources(parts), view)
@@ -393,14 +394,8 @@ class RenderSystem:
         elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.sampled is not None:
             self.light_map.sampled.use(self.floor_unit)
 
-    def _write_lights(self, lights: list[DirectionalLight], shadows: bool) -> None:
-        """Every light's uniforms (shaders/lights.glsl) in one upload for all programs."""
-        terms = LightTerms.of(lights)
-        packed = self.shadows.uniforms() if shadows else None
-        self.scene.lights.write(terms.to_light, terms.radiance, packed)
-
     def _frame_uniforms(
-        self, prog: moderngl.Program, key: SceneKey, view: View, world: World
+        self, view: View, world: World, prog: moderngl.Program, key: SceneKey
     ) -> None:
         self.scene.set_frame_uniforms(prog, view, world)
         if key.lights == 0:
