@@ -108,10 +108,8 @@ class Antialiasing:
         """Where the scene is drawn: `dest` itself (off, GPAA) or an offscreen target of the
         viewport's size (MSAA, FXAA), with the viewport to draw it in."""
         vx, vy, vw, vh = viewport
-        if method in SAMPLES:
-            return self._target.ensure((vw, vh), samples=SAMPLES[method]), (0, 0, vw, vh)
-        if method is Antialias.FXAA:
-            return self._target.ensure((vw, vh)), (0, 0, vw, vh)
+        if method in SAMPLES or method is Antialias.FXAA:
+            return self._target.ensure((vw, vh), samples=SAMPLES.get(method, 0)), (0, 0, vw, vh)
         if method is not Antialias.GPAA:
             self._target.release()
         return dest, viewport

@@ -84,15 +84,13 @@ class ProfileRing:
 
     def column(self, name: str) -> int:
         """The column of `name`, a new one the first time it is seen."""
-        try:
-            return self.names.index(name)
-        except ValueError:
+        if name not in self.names:
             if len(self.names) >= self.values.shape[1]:
                 raise ValueError(
                     f"profile section {name!r}: at most {self.values.shape[1]} sections"
-                ) from None
+                )
             self.names.append(name)
-            return len(self.names) - 1
+        return self.names.index(name)
 
     def push(self, frame: int, frame_ms: float, values: dict[int, float]) -> int:
         """Write one frame's row over the oldest; returns its slot (for late GPU times)."""
