@@ -168,7 +168,10 @@ class FloorLight:
         set_uniform(prog, "u_terms", pad[1].tobytes())
         set_uniform(prog, "u_lights", len(dirs))
         set_uniform(prog, "u_floor_y", floor.y)
-        set_uniform(prog, "u_rect", self._viewport_rect())
+        # `rect` for the used viewport (the vertex shader maps into it, not the texture).
+        x0, z0, sx, sz = self.rect
+        cw, ch = self.capacity
+        set_uniform(prog, "u_rect", (x0, z0, sx * cw / self.used[0], sz * ch / self.used[1]))
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
@@ -201,12 +204,6 @@ class FloorLight:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
         draw_screen(self._res, prog, self.texture, {"u_texel": texel}, sampler="u_map")
-
-    def _viewport_rect(self) -> tuple[float, float, float, float]:
-        """`rect` for the used viewport (the vertex shader maps into it, not the texture)."""
-        x0, z0, sx, sz = self.rect
-        cw, ch = self.capacity
-        return (x0, z0, sx * cw / self.used[0], sz * ch / self.used[1])
 
     def _ensure(self, used: tuple[int, int]) -> None:
         cw, ch = self.capacity
