@@ -108,10 +108,8 @@ class Antialiasing:
         """Where the scene is drawn: `dest` itself (off, GPAA) or an offscreen target of the
         viewport's size (MSAA, FXAA), with the viewport to draw it in."""
         vx, vy, vw, vh = viewport
-        if method in SAMPLES:
-            return self._target.ensure((vw, vh), samples=SAMPLES[method]), (0, 0, vw, vh)
-        if method is Antialias.FXAA:
-            return self._target.ensure((vw, vh)), (0, 0, vw, vh)
+        if method in SAMPLES or method is Antialias.FXAA:
+            return self._target.ensure((vw, vh), samples=SAMPLES.get(method, 0)), (0, 0, vw, vh)
         if method is not Antialias.GPAA:
             self._target.release()
         return dest, viewport
@@ -148,9 +146,7 @@ class Antialiasing:
         if method is Antialias.FXAA:
             color = self._target.color
             assert color is not None
-            dest.use()
-            ctx.viewport = viewport
-            ctx.disable(moderngl.DEPTH_TEST)
+            self._bind(dest, viewport)
             texel = (1.0 / viewport[2], 1.0 / viewport[3])
             draw_screen(self._res, self._fxaa, color, {"u_texel": texel})
             return 1
@@ -164,6 +160,12 @@ class Antialiasing:
         self._lines.release()
 
     # ------------------------------------------------------------------------------------
+    def _bind(self, dest: moderngl.Framebuffer, viewport: Viewport) -> None:
+        """Draw into `dest` within `viewport`, depth test off (how `end` leaves it)."""
+        dest.use()
+        self._res.ctx.viewport = viewport
+        self._res.ctx.disable(moderngl.DEPTH_TEST)
+
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
         """Resolve the multisampled frame into `dest`: a blit when the viewport starts at
         the origin (the blit copies from (0, 0)), else through a texture and a quad."""
@@ -174,16 +176,12 @@ class Antialiasing:
         if vx == 0 and vy == 0:
             self._resolve.release()
             ctx.copy_framebuffer(dest, fbo)
-            dest.use()
-            ctx.viewport = viewport
-            ctx.disable(moderngl.DEPTH_TEST)
+            self._bind(dest, viewport)
             return 1
         ctx.copy_framebuffer(self._resolve.ensure((vw, vh), depth=False), fbo)
         resolved = self._resolve.color
         assert resolved is not None
-        dest.use()
-        ctx.viewport = viewport
-        ctx.disable(moderngl.DEPTH_TEST)
+        self._bind(dest, viewport)
         self._quad.draw(resolved)
         return 2
 
@@ -192,10 +190,8 @@ class Antialiasing:
     ) -> int:
         """GPAA: copy the frame, then draw the visible edges over it sampling the copy."""
         ctx = self._res.ctx
-        dest.use()
-        ctx.viewport = viewport
         if not len(lines):
-            ctx.disable(moderngl.DEPTH_TEST)
+            self._bind(dest, viewport)
             return 0
         vx, vy, vw, vh = viewport
         ctx.copy_framebuffer(self._target.ensure((vx + vw, vy + vh), depth=False), dest)

@@ -120,7 +120,6 @@ class FloorLight:
         how many pixels the floor covers: the map is prefiltered for the taps where that is
         worth it (module docstring). Returns whether it was drawn."""
         ctx = self._res.ctx
-        batch, gpu = casters.batch, casters.gpu
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
@@ -141,7 +140,10 @@ class FloorLight:
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
         total = terms.sum(axis=0)
         self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
-        self._fit(*fit)  # (may make a new texture, forgetting the key)
+        (left, near), self.used, self.texel = fit
+        self._ensure(self.used)  # (may make a new texture, forgetting the key)
+        cw, ch = self.capacity
+        self.rect = (left, near, 1.0 / (cw * self.texel), 1.0 / (ch * self.texel))
         self._drawn = key
         assert self._fbo is not None
         self._fbo.use()
@@ -150,8 +152,8 @@ class FloorLight:
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.
         self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
-        if not batch.empty:
-            self._draw(gpu, dirs, terms, floor)
+        if not casters.empty:
+            self._draw(casters.gpu, dirs, terms, floor)
         self.prefilter(taps)
         return True
 
@@ -159,15 +161,17 @@ class FloorLight:
         """Subtract each light's share where its casters fall (the bound map's viewport)."""
         ctx = self._res.ctx
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
-        pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
-        pad[: len(dirs)] = dirs.astype("f4")
-        set_uniform(prog, "u_dirs", pad.tobytes())
-        pad = np.zeros((MAX_LIGHTS, 3), dtype="f4")
-        pad[: len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
-        set_uniform(prog, "u_terms", pad.tobytes())
+        pad = np.zeros((2, MAX_LIGHTS, 3), dtype="f4")
+        pad[0, : len(dirs)] = dirs.astype("f4")
+        pad[1, : len(terms)] = terms / np.maximum(terms.sum(axis=0), 1e-12)
+        set_uniform(prog, "u_dirs", pad[0].tobytes())
+        set_uniform(prog, "u_terms", pad[1].tobytes())
         set_uniform(prog, "u_lights", len(dirs))
         set_uniform(prog, "u_floor_y", floor.y)
-        set_uniform(prog, "u_rect", self._viewport_rect())
+        # `rect` for the used viewport (the vertex shader maps into it, not the texture).
+        x0, z0, sx, sz = self.rect
+        cw, ch = self.capacity
+        set_uniform(prog, "u_rect", (x0, z0, sx * cw / self.used[0], sz * ch / self.used[1]))
         ctx.enable(moderngl.DEPTH_TEST | moderngl.BLEND)
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
@@ -200,22 +204,6 @@ class FloorLight:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
         draw_screen(self._res, prog, self.texture, {"u_texel": texel}, sampler="u_map")
-
-    def _fit(self, corner: tuple[float, float], used: tuple[int, int], texel: float) -> None:
-        """Use `used` texels of the map from its corner (a bigger texture where they do
-        not fit)."""
-        left, near = corner
-        self._ensure(used)
-        self.used = used
-        self.texel = texel
-        cw, ch = self.capacity
-        self.rect = (left, near, 1.0 / (cw * texel), 1.0 / (ch * texel))
-
-    def _viewport_rect(self) -> tuple[float, float, float, float]:
-        """`rect` for the used viewport (the vertex shader maps into it, not the texture)."""
-        x0, z0, sx, sz = self.rect
-        cw, ch = self.capacity
-        return (x0, z0, sx * cw / self.used[0], sz * ch / self.used[1])
 
     def _ensure(self, used: tuple[int, int]) -> None:
         cw, ch = self.capacity

@@ -84,15 +84,13 @@ class ProfileRing:
 
     def column(self, name: str) -> int:
         """The column of `name`, a new one the first time it is seen."""
-        try:
-            return self.names.index(name)
-        except ValueError:
+        if name not in self.names:
             if len(self.names) >= self.values.shape[1]:
                 raise ValueError(
                     f"profile section {name!r}: at most {self.values.shape[1]} sections"
-                ) from None
+                )
             self.names.append(name)
-            return len(self.names) - 1
+        return self.names.index(name)
 
     def push(self, frame: int, frame_ms: float, values: dict[int, float]) -> int:
         """Write one frame's row over the oldest; returns its slot (for late GPU times)."""
@@ -239,10 +237,7 @@ class FrameProfile:
             ctx.finish()
         t0 = self.clock()
         try:
-            if query is not None:
-                with query:
-                    yield
-            else:
+            with query if query is not None else self._null:
                 yield
         finally:
             if ctx is not None and self.timing is Timing.FINISH:
@@ -292,10 +287,9 @@ class FrameProfile:
     def _collect(self, block: bool) -> None:
         """Read the timer queries of frames at least LAG old (all of them if `block`)."""
         keep = []
-        for pending in self._pending:
-            frame, slot, queries = pending
+        for frame, slot, queries in self._pending:
             if not block and self._frame - frame < LAG:
-                keep.append(pending)
+                keep.append((frame, slot, queries))
                 continue
             sums: dict[int, float] = {}
             for col, query in queries:

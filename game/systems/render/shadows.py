@@ -94,48 +94,6 @@ def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
     return out
 
 
-@dataclass
-class CasterBatch:
-    """All casters' triangles in world space in one vertex buffer (rebuilt each frame)."""
-
-    positions: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    #: World-space corners of each caster's bounding box (what light frusta are fitted to).
-    corners: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    closed: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
-    open: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), dtype="u4"))
-
-    @classmethod
-    def build(cls, parts: list[tuple[np.ndarray, np.ndarray, bool, np.ndarray]]) -> CasterBatch:
-        """From (world positions, triangle indices, closed, world box corners) per caster."""
-        pos: list[np.ndarray] = []
-        closed: list[np.ndarray] = []
-        open_: list[np.ndarray] = []
-        corners: list[np.ndarray] = []
-        base = 0
-        for p, idx, is_closed, box in parts:
-            pos.append(p)
-            corners.append(box)
-            (closed if is_closed else open_).append(idx + base)
-            base += len(p)
-
-        def cat(xs: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
-            return np.concatenate(xs) if xs else np.zeros(shape)
-
-        return cls(
-            cat(pos, (0, 3)),
-            cat(corners, (0, 3)),
-            cat(closed, (0, 3)).astype("u4"),
-            cat(open_, (0, 3)).astype("u4"),
-        )
-
-    @property
-    def empty(self) -> bool:
-        return len(self.closed) + len(self.open) == 0
-
-    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.corners.min(axis=0), self.corners.max(axis=0)
-
-
 @dataclass(frozen=True)
 class LightFits:
     """Lights' orthographic projections fitted to the casters (`fit_lights`)."""
@@ -195,13 +153,14 @@ class GpuBatch:
         self.n_closed = 0
         self.n_open = 0
 
-    def upload(self, batch: CasterBatch) -> None:
-        idx = np.ascontiguousarray(np.concatenate([batch.closed, batch.open]), dtype="u4")
+    def upload(self, positions: np.ndarray, closed: np.ndarray, open_: np.ndarray) -> None:
+        """World positions and the closed and the open casters' (T, 3) triangle indices."""
+        idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
         if self._indices.write(idx.tobytes()):
             self._vertices.drop_vaos()  # they name the index buffer just freed
-        self._vertices.write(np.ascontiguousarray(batch.positions, dtype="f4").tobytes())
-        self.n_closed = len(batch.closed)
-        self.n_open = len(batch.open)
+        self._vertices.write(np.ascontiguousarray(positions, dtype="f4").tobytes())
+        self.n_closed = len(closed)
+        self.n_open = len(open_)
 
     def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
         return self._vertices.vao(prog, self._indices.buffer)
@@ -254,11 +213,14 @@ class ShadowUniforms:
 
 
 @dataclass
-class ShadowTexture:
-    """A depth texture (with its framebuffer) holding one light's map or several as tiles."""
+class Target:
+    """A texture and its framebuffer: a depth texture holding one light's map or several as
+    tiles, or a floor mask with the floor area it covers."""
 
     texture: moderngl.Texture
     fbo: moderngl.Framebuffer
+    #: A mask's x0, z0, 1/width, 1/depth of the floor area covered.
+    rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
 class ShadowMaps:
@@ -290,13 +252,13 @@ class ShadowMaps:
         size = max(self.size, 1)
         return (1.0 / (size * self.layout.cols), 1.0 / (size * self.layout.rows))
 
-    def _new_texture(self, size: int) -> tuple[ShadowTexture, tuple[object, ...]]:
+    def _new_texture(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.depth_texture((size * self.layout.cols, size * self.layout.rows))
         tex.compare_func = "<="
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
         tex.repeat_x = tex.repeat_y = False
         fbo = self._res.framebuffer(depth_attachment=tex)
-        return ShadowTexture(tex, fbo), (fbo, tex)
+        return Target(tex, fbo), (fbo, tex)
 
     def update(
         self, casters: CasterCache, lights: list[DirectionalLight], size: int, layout: ShadowLayout
@@ -307,7 +269,7 @@ class ShadowMaps:
         maps and their matrices, neither cleared nor drawn. Returns how many textures were
         drawn."""
         ctx = self._res.ctx
-        batch, gpu = casters.batch, casters.gpu
+        gpu = casters.gpu
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
             self._textures.resize(0)
         self.layout = layout
@@ -331,8 +293,8 @@ class ShadowMaps:
         self._matrices = None
         cols, rows = layout.cols, layout.rows
         redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
-        for i in redraw:
-            index, col, row = layout.tile(i)
+        tiles = [layout.tile(i) for i in redraw]
+        for i, (index, col, row) in zip(redraw, tiles, strict=True):
             self.lights[i].texture = targets[index].texture
             self.lights[i].uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
@@ -341,13 +303,12 @@ class ShadowMaps:
         for index in todo:
             targets[index].fbo.use()
             targets[index].fbo.clear(depth=1.0)
-        if batch.empty:
+        if casters.empty:
             ctx.polygon_offset = (0.0, 0.0)
             ctx.cull_face = "back"
             return len(todo)
-        fits = fit_lights(dirs[redraw], batch.corners, size)
+        fits = fit_lights(dirs[redraw], casters.corners, size)
         prog = self._programs.get("shadow_depth")
-        tiles = [layout.tile(i) for i in redraw]
         matrices = sub_rects(fits.used, size) @ fits.view_proj
         if per > 1:
             matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices
@@ -408,14 +369,6 @@ def tile_clamp(
     return ((x0 + r) / w, (y0 + r) / h, (x0 + used[0] - r) / w, (y0 + used[1] - r) / h)
 
 
-@dataclass
-class MaskGroup:
-    texture: moderngl.Texture
-    fbo: moderngl.Framebuffer
-    #: x0, z0, 1/width, 1/depth of the floor area covered
-    rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
-
-
 def footprints(
     directions: np.ndarray, lo: np.ndarray, hi: np.ndarray, floor_y: float
 ) -> np.ndarray:
@@ -427,15 +380,8 @@ def footprints(
     down = d[:, 1] <= -MIN_DOWNWARD
     t = np.maximum(corners[:, 1] - floor_y, 0.0)[None, :] / np.where(down, -d[:, 1], 1.0)[:, None]
     q = corners[None] + t[:, :, None] * d[:, None, :]
-    out = np.stack(
-        [
-            q[:, :, 0].min(axis=1),
-            q[:, :, 2].min(axis=1),
-            q[:, :, 0].max(axis=1),
-            q[:, :, 2].max(axis=1),
-        ],
-        axis=1,
-    )
+    xz = q[:, :, [0, 2]]
+    out = np.concatenate([xz.min(axis=1), xz.max(axis=1)], axis=1)
     out[~down] = np.nan
     return out
 
@@ -445,23 +391,16 @@ def floor_area(
 ) -> tuple[float, float, float, float]:
     """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
     the floor, clipped to it; the whole floor when none does."""
-    if len(dirs) == 0:
-        return floor.x0, floor.z0, floor.x1, floor.z1
-    boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
-    boxes = boxes[~np.isnan(boxes[:, 0])]
-    x0 = np.maximum(boxes[:, 0], floor.x0)
-    z0 = np.maximum(boxes[:, 1], floor.z0)
-    x1 = np.minimum(boxes[:, 2], floor.x1)
-    z1 = np.minimum(boxes[:, 3], floor.z1)
-    keep = (x1 > x0) & (z1 > z0)
-    if not keep.any():
-        return floor.x0, floor.z0, floor.x1, floor.z1
-    return (
-        float(x0[keep].min()),
-        float(z0[keep].min()),
-        float(x1[keep].max()),
-        float(z1[keep].max()),
-    )
+    if len(dirs):
+        boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
+        near = np.maximum(boxes[:, :2], (floor.x0, floor.z0))
+        far = np.minimum(boxes[:, 2:], (floor.x1, floor.z1))
+        keep = (far > near).all(axis=1)  # NaN rows (lights that miss the floor) fail it
+        if keep.any():
+            x0, z0 = near[keep].min(axis=0).tolist()
+            x1, z1 = far[keep].max(axis=0).tolist()
+            return x0, z0, x1, z1
+    return floor.x0, floor.z0, floor.x1, floor.z1
 
 
 def fit_floor(
@@ -479,13 +418,16 @@ def fit_floor(
 
 
 class CasterCache:
-    """The casters in world space as one batch and its GPU copy (`gpu`), rebuilt only when
-    a caster's mesh or model matrix changed since the last `update`. `version` counts the
-    rebuilds: the shadow passes key what they keep on it."""
+    """The casters' triangles in world space in one batch on the GPU (`gpu`), rebuilt only
+    when a caster's mesh or model matrix changed since the last `update`. `version` counts
+    the rebuilds: the shadow passes key what they keep on it."""
 
     def __init__(self, gpu: GpuBatch) -> None:
         self.gpu = gpu
-        self.batch = CasterBatch()
+        #: World-space corners of each caster's bounding box (what light frusta are fitted to).
+        self.corners = np.zeros((0, 3))
+        #: No caster has a triangle.
+        self.empty = True
         self.version = 0
         #: The batch's world box (lo, hi), None when it is empty.
         self.box: tuple[np.ndarray, np.ndarray] | None = None
@@ -503,20 +445,21 @@ class CasterCache:
             and np.array_equal(models, self._models)
         ):
             return False
-        self.batch = CasterBatch.build(
-            [
-                (
-                    transform_points(model, mesh.positions),
-                    mesh.indices,
-                    mesh.closed,
-                    transform_points(model, mesh.corners),
-                )
-                for mesh, model in casters
-            ]
-        )
-        self.box = None if self.batch.empty else self.batch.bounds()
-        if not self.batch.empty:
-            self.gpu.upload(self.batch)
+        pos: list[np.ndarray] = []
+        corners: list[np.ndarray] = []
+        tris: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])  # open, closed
+        base = 0
+        for mesh, model in casters:
+            pos.append(transform_points(model, mesh.positions))
+            corners.append(transform_points(model, mesh.corners))
+            tris[mesh.closed].append(mesh.indices + base)
+            base += len(mesh.positions)
+        self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
+        open_, closed = (np.concatenate(t) if t else np.zeros((0, 3), dtype="u4") for t in tris)
+        self.empty = len(closed) + len(open_) == 0
+        self.box = None if self.empty else (self.corners.min(axis=0), self.corners.max(axis=0))
+        if not self.empty:
+            self.gpu.upload(np.concatenate(pos), closed, open_)
         self._meshes, self._models = meshes, models
         self.version += 1
         return True
@@ -525,11 +468,9 @@ class CasterCache:
 class FloorMasks:
     """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture."""
 
-    def __init__(self, res: Resources, programs: Programs, scale: float = 1.0) -> None:
+    def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        #: Mask texels per shadow-map texel along the longer side of the masked floor area.
-        self.scale = scale
         self._groups = TargetSet(res, self._new_group)
 
     @property
@@ -537,13 +478,13 @@ class FloorMasks:
         return self._groups.size
 
     @property
-    def groups(self) -> list[MaskGroup]:
+    def groups(self) -> list[Target]:
         return self._groups.items
 
-    def _new_group(self, size: int) -> tuple[MaskGroup, tuple[object, ...]]:
+    def _new_group(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.target_texture((size, size))
         fbo = self._res.framebuffer([tex])
-        return MaskGroup(tex, fbo), (fbo, tex)
+        return Target(tex, fbo), (fbo, tex)
 
     def update(
         self, casters: CasterCache, lights: list[DirectionalLight], floor: FloorPlane, size: int
@@ -551,8 +492,8 @@ class FloorMasks:
         """Fit and draw each group's mask (a mask whose lights, floor, size and casters are
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
-        batch, gpu = casters.batch, casters.gpu
-        self._groups.ensure(mask_groups(len(lights)), min(int(size * self.scale), MAX_TEXELS))
+        gpu = casters.gpu
+        self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         group_dirs = [
@@ -574,7 +515,7 @@ class FloorMasks:
             group.rect = (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
-            if batch.empty:
+            if casters.empty:
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
             safe = np.zeros((LIGHTS_PER_MASK, 3))

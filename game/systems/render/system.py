@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 from dataclasses import dataclass, field
+from functools import partial
 
 import moderngl
 import numpy as np
@@ -139,6 +140,7 @@ class RenderSystem:
         rs = world.render
         vx, vy, vw, vh = (int(v) for v in viewport)
         vw, vh = max(vw, 1), max(vh, 1)
+        whole: Viewport = (vx, vy, vw, vh)
         scale = self.scale_for(rs)
         items, floor = self.scene.items(world)
         shown = list(world.lights[:MAX_LIGHTS])
@@ -154,33 +156,22 @@ class RenderSystem:
         floor_path = self._floor_path(items, floor, shadows)
         scaled = scale < 0.999
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
-        cam = world.camera
-        view = self.scene.view(cam, (0, 0, *size))
-        redraws = 0
-        if shadows:
-            redraws = self._shadow_pass(
-                items,
-                floor,
-                lights,
-                rs.shadow_map_size,
-                floor_path,
-                layout,
-                rs.pcf,
-                self._floor_pixels(items, view, size)
-                if floor_path is ShadowPath.FLOOR_LIGHT
-                else 0.0,
-            )
-        else:
+        view = self.scene.view(world.camera, (0, 0, *size))
+        # Shadow textures no pass of this frame reads go (floor_path is NONE unshadowed).
+        if not shadows:
             self.shadows.release()
+        if floor_path is not ShadowPath.FLOOR_MASKS:
             self.masks.release()
+        if floor_path is not ShadowPath.FLOOR_LIGHT:
             self.light_map.release()
+        redraws = self._shadow_pass(items, floor, lights, rs, floor_path, layout, view, size)
 
         if scaled:
             dest = self.scaled.ensure(size)
             dvp: Viewport = (0, 0, *size)
         else:
             self.scaled.release()
-            dest, dvp = target, (vx, vy, vw, vh)
+            dest, dvp = target, whole
         method = self.antialias.method(rs.antialias)
         draw_to, svp = self.antialias.begin(method, dest, dvp)
         draw_to.use()
@@ -189,11 +180,11 @@ class RenderSystem:
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         self._bind_shadow_textures(shadows, floor_path)
-        self._write_lights(lights, shadows)
-
-        def prepare(prog: moderngl.Program, key: SceneKey) -> None:
-            self._frame_uniforms(prog, key, view, world)
-
+        # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
+        terms = LightTerms.of(lights)
+        packed = self.shadows.uniforms() if shadows else None
+        self.scene.lights.write(terms.to_light, terms.radiance, packed)
+        prepare = partial(self._frame_uniforms, view, world)
         section = self.profile.section
         with self.profile.cpu("antialias edges"):
             edges = self.antialias.edges(method, edge_sources(parts), view)
@@ -205,31 +196,22 @@ class RenderSystem:
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
         if rs.gizmos or rs.physics_debug:
-            draws += self._overlays(world, shown, view, cam.cfg.fov_y, dvp)
+            draws += self._overlays(world, shown, view, dvp)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         upscale = None
         if scaled:
             assert self.scaled.color is not None
             with section("upscale"):
-                upscale = self.upscaler.draw(
-                    self.scaled.color, target, (vx, vy, vw, vh), rs.upscale
-                )
+                upscale = self.upscaler.draw(self.scaled.color, target, whole, rs.upscale)
             draws += 1
         if rs.shadow_debug and shadows:
             target.use()
-            ctx.viewport = (vx, vy, vw, vh)
-            draw_shadow_debug(
-                ctx,
-                self.quad,
-                self.shadows,
-                self.masks,
-                self.light_map,
-                world.ui.light_index,
-                (vx, vy, vw, vh),
-            )
+            ctx.viewport = whole
+            index = world.ui.light_index
+            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         target.use()
-        ctx.viewport = (vx, vy, vw, vh)
+        ctx.viewport = whole
         self.scene.end_frame()
         maps = len(self.shadows.lights) if shadows else 0
         stats = FrameStats.since(start, draws, tris, len(lights), maps, scale, (dvp[2], dvp[3]))
@@ -278,15 +260,16 @@ class RenderSystem:
         items: list[DrawItem],
         floor: FloorPlane | None,
         lights: list[DirectionalLight],
-        size: int,
+        rs: RenderSettings,
         floor_path: ShadowPath,
         layout: ShadowLayout,
-        pcf: int,
-        floor_pixels: float,
+        view: View,
+        frame: tuple[int, int],
     ) -> int:
-        """Bring the shadow textures up to date (`pcf`: the main pass's shadow taps,
-        `floor_pixels`: about how many pixels the floor covers); returns how many were
-        drawn."""
+        """Bring the shadow textures this frame reads up to date (`frame`: the scene's size
+        in pixels); returns how many were drawn."""
+        if floor_path is ShadowPath.NONE:
+            return 0
         casters = self.casters
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
@@ -296,20 +279,18 @@ class RenderSystem:
         # The depth maps first: the objects, drawn first in the main pass, then wait only
         # for them while the floor's map (which only the floor, drawn last, reads) is still
         # being rasterized.
+        size = rs.shadow_map_size
+        light_map = floor_path is ShadowPath.FLOOR_LIGHT
+        pixels = self._floor_pixels(items, view, frame) if light_map else 0.0
         with section("shadow maps"):
             drawn = self.shadows.update(casters, lights, size, layout)
-        if floor_path is ShadowPath.FLOOR_MASKS:
-            assert floor is not None
-            with section("floor light map"):
+        if floor is None:
+            return drawn
+        with section("floor light map"):
+            if floor_path is ShadowPath.FLOOR_MASKS:
                 drawn += self.masks.update(casters, lights, floor, size)
-        else:
-            self.masks.release()
-        if floor_path is ShadowPath.FLOOR_LIGHT:
-            assert floor is not None
-            with section("floor light map"):
-                drawn += self.light_map.update(casters, lights, floor, size, pcf, floor_pixels)
-        else:
-            self.light_map.release()
+            else:
+                drawn += self.light_map.update(casters, lights, floor, size, rs.pcf, pixels)
         return drawn
 
     def _floor_pixels(self, items: list[DrawItem], view: View, size: tuple[int, int]) -> float:
@@ -325,7 +306,6 @@ class RenderSystem:
         world: World,
         shown: list[DirectionalLight],
         view: View,
-        fov_y: float,
         viewport: Viewport,
     ) -> int:
         """The light gizmos and the physics debug view, over the scene."""
@@ -333,14 +313,7 @@ class RenderSystem:
         with self.profile.section("overlays"):
             if world.render.gizmos:
                 draws += draw_gizmos(
-                    self.res,
-                    self.scene.programs,
-                    self.meshes,
-                    shown,
-                    view.view,
-                    view.proj,
-                    fov_y,
-                    viewport[2] / viewport[3],
+                    self.scene, shown, view, world.camera.cfg.fov_y, viewport[2] / viewport[3]
                 )
             if world.render.physics_debug:
                 draws += self.overlay.draw(world, view.view_proj)
@@ -379,7 +352,7 @@ class RenderSystem:
                 mesh = self.meshes.of(item)
                 floors.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
             else:
-                mesh = self.meshes.floor(item.mesh, item.size)
+                mesh = self.meshes.get(item.mesh, item.size, top_first=True)
                 top = mesh.top_triangles
                 sides = (
                     ShadowPath.NONE
@@ -406,15 +379,9 @@ class RenderSystem:
         if self._caster_box is None:
             return True
         box = transform_points(item.model, mesh.corners)
-        lo, hi = box.min(axis=0), box.max(axis=0)
         clo, chi = self._caster_box
-        return bool(
-            clo[0] >= lo[0]
-            and clo[2] >= lo[2]
-            and chi[0] <= hi[0]
-            and chi[2] <= hi[2]
-            and clo[1] >= lo[1]
-        )
+        lo, hi = box.min(axis=0), box.max(axis=0)
+        return bool((clo >= lo).all() and (chi[[0, 2]] <= hi[[0, 2]]).all())
 
     def _bind_shadow_textures(self, shadows: bool, floor_path: ShadowPath) -> None:
         if not shadows:
@@ -427,14 +394,8 @@ class RenderSystem:
         elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.sampled is not None:
             self.light_map.sampled.use(self.floor_unit)
 
-    def _write_lights(self, lights: list[DirectionalLight], shadows: bool) -> None:
-        """Every light's uniforms (shaders/lights.glsl) in one upload for all programs."""
-        terms = LightTerms.of(lights)
-        packed = self.shadows.uniforms() if shadows else None
-        self.scene.lights.write(terms.to_light, terms.radiance, packed)
-
     def _frame_uniforms(
-        self, prog: moderngl.Program, key: SceneKey, view: View, world: World
+        self, view: View, world: World, prog: moderngl.Program, key: SceneKey
     ) -> None:
         self.scene.set_frame_uniforms(prog, view, world)
         if key.lights == 0:
