@@ -23,6 +23,8 @@ from game.world import World, build_world
 
 #: Longest run accepted (simulated seconds): a day.
 MAX_SECONDS = 86400.0
+#: A sample's ball keys, in the JSON's and the CSV's order.
+BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -94,14 +96,8 @@ def sample(world: World) -> dict[str, Any]:
     entity = world.ball
     if entity is not None and entity.ball is not None:
         pose, b = entity.transform.pose, entity.ball
-        ball = {
-            "x": pose.x,
-            "y": pose.y,
-            "angle": math.degrees(pose.angle),
-            "vx": b.velocity[0],
-            "vy": b.velocity[1],
-            "omega": b.omega,
-        }
+        values = (pose.x, pose.y, math.degrees(pose.angle), *b.velocity, b.omega)
+        ball = dict(zip(BALL_KEYS, values, strict=True))
     swings = []
     for e in world.swings:
         s = e.swing
@@ -134,9 +130,6 @@ def to_json(step_hz: float, samples: list[dict[str, Any]], summary: dict[str, An
         json.dumps({"step_hz": step_hz, "samples": samples, "summary": summary}, allow_nan=False)
         + "\n"
     )
-
-
-BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
 
 def to_csv(samples: list[dict[str, Any]]) -> str:

@@ -46,6 +46,9 @@ _DECIMALS = 4
 #: scene's), and how much steeper than its drive its board is tilted at least (degrees).
 _ANGLE, _DRIVE, _DAMPING, _ROD = 5.0, 5.0, 0.8, 1.0
 _TILT_MARGIN = 3.0
+#: What a new swing takes from the fixed board before it when no pendulum is near: the
+#: board itself and what it is made of.
+_BOARD_KEYS = ("board", "corner_radius", "mass", "friction", "elasticity", "material")
 
 
 # -- geometry --------------------------------------------------------------------------------
@@ -142,16 +145,7 @@ def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
     else:
         base = SwingConfig(kind=SwingKind.PENDULUM, damping=_DAMPING, drive=_DRIVE)
         if prev is not None:
-            p = prev.cfg
-            base = replace(
-                base,
-                board=p.board,
-                corner_radius=p.corner_radius,
-                mass=p.mass,
-                friction=p.friction,
-                elasticity=p.elasticity,
-                material=p.material,
-            )
+            base = replace(base, **{k: getattr(prev.cfg, k) for k in _BOARD_KEYS})
     rod = sum(s.cfg.rod_length for s in around) / len(around) if around else _ROD
     tilts = [s.cfg.tilt for s in around]
     tilt = sum(tilts) / len(tilts) if tilts else 0.0

@@ -19,7 +19,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
 
 #: Samples a simulated second (the physics writes every round(step_hz / SAMPLE_HZ) steps).
 SAMPLE_HZ = 60.0
@@ -85,12 +84,6 @@ class PlotBuffer:
         self.count = 0
         self.countdown = self.stride
 
-    def ordered(self, column: np.ndarray) -> np.ndarray:
-        """A column's samples oldest first (a copy when the buffer has wrapped)."""
-        if self.count < self.capacity:
-            return column[..., : self.count]
-        return np.roll(column, -self.head, axis=-1)
-
     def latest_time(self) -> float:
         return float(self.time[(self.head - 1) % self.capacity]) if self.count else 0.0
 
@@ -105,21 +98,13 @@ class PlotBuffer:
         return times[keep], index[keep]
 
 
-def zero_crossings(times: NDArray[np.float64], values: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Times at which `values` crosses zero going up, each interpolated linearly."""
-    if len(values) < 2:
-        return np.zeros(0)
-    before, after = values[:-1], values[1:]
+def period(times: np.ndarray, angles: np.ndarray) -> float | None:
+    """The mean period (s) between the first and last upward zero crossings (each
+    interpolated linearly); None with fewer than two crossings."""
+    before, after = angles[:-1], angles[1:]
     up = np.nonzero((before < 0.0) & (after >= 0.0))[0]
     t0, t1 = times[up], times[up + 1]
-    v0, v1 = before[up], after[up]
-    return t0 + (t1 - t0) * (-v0 / (v1 - v0))
-
-
-def period(times: np.ndarray, angles: np.ndarray) -> float | None:
-    """The mean period (s) between the first and last upward zero crossings; None with
-    fewer than two crossings."""
-    crossings = zero_crossings(times, angles)
+    crossings = t0 + (t1 - t0) * (-before[up] / (after[up] - before[up]))
     if len(crossings) < 2:
         return None
     return float((crossings[-1] - crossings[0]) / (len(crossings) - 1))

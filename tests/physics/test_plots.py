@@ -70,16 +70,17 @@ def test_the_buffer_wraps_round_keeping_the_last_minute():
         physics.advance(world, stride)
         log.append(_reported(world))
     assert buffer.count == buffer.capacity and buffer.head == extra % buffer.capacity
-    times = buffer.ordered(buffer.time)
+    every = buffer.window_slice(math.inf)[1]  # every sample, oldest first
+    times = buffer.time[every]
     dt = stride / world.simulation.step_hz
     assert times[-1] == world.clock.time
     assert np.allclose(np.diff(times), dt, rtol=0, atol=1e-9)
     assert times[-1] - times[0] == pytest.approx(60.0, abs=1e-9)
     # Oldest first, they are the last `capacity` samples the physics reported.
     kept = log[-buffer.capacity :]
-    assert list(buffer.ordered(buffer.speed)) == [r[1] for r in kept]
-    assert list(buffer.ordered(buffer.total_energy)) == [r[4] for r in kept]
-    assert [list(c) for c in buffer.ordered(buffer.angle).T] == [r[5] for r in kept]
+    assert list(buffer.speed[every]) == [r[1] for r in kept]
+    assert list(buffer.total_energy[every]) == [r[4] for r in kept]
+    assert [list(c) for c in buffer.angle[:, every].T] == [r[5] for r in kept]
     window, index = buffer.window_slice(10.0)
     assert window[-1] - window[0] == pytest.approx(10.0, abs=dt)
     assert list(buffer.speed[index]) == [r[1] for r in kept[-len(index) :]]
