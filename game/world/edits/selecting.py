@@ -7,22 +7,14 @@ from typing import Any
 from game.config.actions import Action
 from game.world.components import Selection, Target
 from game.world.edits.registry import Env, handles, key
-from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS, Refused, describe
+from game.world.selection import Refused, describe
 from game.world.world import World
 
-#: The selection each "select_..." key picks.
-_TARGETS = {
-    "select_ball": BALL,
-    "select_swings": SWINGS,
-    "select_background": BACKGROUND,
-    "select_floor": FLOOR,
-    "select_light": LIGHT,
-}
 
-
-@key(*_TARGETS)
+@key("select_ball", "select_swings", "select_background", "select_floor", "select_light")
 def _select_target(world: World, action: Action) -> str:
-    return select(world, _TARGETS[action.name])
+    """A "select_..." key picks the target of its name."""
+    return select(world, Selection(Target(action.name.removeprefix("select_"))))
 
 
 @handles("pick", "select")

@@ -88,18 +88,10 @@ def _set(world: World, value: Any, env: Env) -> str:
     return ""
 
 
-#: The switch each toggling key flips.
-_SWITCHES = {
-    "shadows": "render.shadows",
-    "gizmos": "render.gizmos",
-    "shadow_debug": "render.shadow_debug",
-    "physics_debug": "render.physics_debug",
-}
-
-
-@key(*_SWITCHES)
+@key("shadows", "gizmos", "shadow_debug", "physics_debug")
 def _switch(world: World, action: Action) -> str:
-    return toggle(world, _SWITCHES[action.name])
+    """A toggling key flips the render switch of its name."""
+    return toggle(world, f"render.{action.name}")
 
 
 def toggle(world: World, path: str) -> str:
