@@ -214,16 +214,3 @@ def _fit_about(
             view.MIN_DISTANCE - depth,
         )
     return min(need, view.MAX_DISTANCE)
-
-
-def projected_diameter(
-    camera_position: Vec3, point: Vec3, radius: float, fov_y: float, height: float
-) -> float:
-    """The smallest on-screen width (pixels, for a view `height` pixels tall) of a sphere:
-    its silhouette cone's width where it meets the image plane straight ahead. Off the
-    view's axis the silhouette is an ellipse at least this wide."""
-    distance = view.length(view.sub(point, camera_position))
-    if distance <= radius:
-        return math.inf
-    focal = height / 2 / math.tan(math.radians(fov_y) / 2)
-    return 2.0 * focal * math.tan(math.asin(radius / distance))

@@ -73,16 +73,6 @@ class World:
         return self._first(EntityKind.FLOOR)
 
     # -- structure: every change here bumps `revision` ---------------------------------
-    def add_entity(self, entity: Entity) -> None:
-        self.entities.append(entity)
-        self.revision += 1
-
-    def remove_entity(self, entity_id: int) -> Entity:
-        entity = next(e for e in self.entities if e.id == entity_id)
-        self.entities.remove(entity)
-        self.revision += 1
-        return entity
-
     def replace_lights(self, lights: list[DirectionalLight]) -> None:
         """Swap in a whole light list (undo of an add or remove); the selection stays valid."""
         self.lights[:] = lights

@@ -15,9 +15,24 @@ from game.systems.camera import CameraSystem
 from game.systems.physics import PhysicsSystem
 from game.world import framing, smoothing, view
 from game.world.build import build_world
+from game.world.components import Vec3
 from game.world.edits import Editor, Refused
 from game.world.selection import BACKGROUND, FLOOR, SWINGS
 from game.world.world import World
+
+
+def projected_diameter(
+    camera_position: Vec3, point: Vec3, radius: float, fov_y: float, height: float
+) -> float:
+    """The smallest on-screen width (pixels, for a view `height` pixels tall) of a sphere:
+    its silhouette cone's width where it meets the image plane straight ahead. Off the
+    view's axis the silhouette is an ellipse at least this wide."""
+    distance = view.length(view.sub(point, camera_position))
+    if distance <= radius:
+        return math.inf
+    focal = height / 2 / math.tan(math.radians(fov_y) / 2)
+    return 2.0 * focal * math.tan(math.asin(radius / distance))
+
 
 SIZE = (1280, 720)
 ASPECT = SIZE[0] / SIZE[1]
@@ -119,9 +134,7 @@ def minute() -> Minute:
         targets.append(cam.target)
         balls.append(ball)
         radius = world.ball.ball.cfg.radius
-        diameters.append(
-            framing.projected_diameter(cam.position, ball, radius, cam.cfg.fov_y, SIZE[1])
-        )
+        diameters.append(projected_diameter(cam.position, ball, radius, cam.cfg.fov_y, SIZE[1]))
         screen.append(view.project(cam, ball, *SIZE))
         support = framing.support_index(world)
         if support is not None:

@@ -107,8 +107,9 @@ def test_revision_counts_structure_not_values(world: World, editor: Editor) -> N
     editor.perform(world, "light_remove")
     editor.perform(world, "reset")
     assert world.revision == r + 3
-    ball = world.remove_entity(world.ball.id)
-    world.add_entity(ball)
+    swings = list(world.swings)
+    world.replace_swings(swings[1:])  # a swing taken out, then put back
+    world.replace_swings(swings)
     assert world.revision == r + 5
 
 
