@@ -1,4 +1,5 @@
-"""Checking rendered shadows against a ray-cast truth (`bench shadows` and the shadow tests).
+"""Checking rendered shadows against a ray-cast truth (`bench shadows` and the shadow tests),
+and a sphere's size on screen (the framing tests).
 
 Both unproject the depth buffer to world points, classify those points with rays toward the
 light, and leave out the penumbra band: points whose truth changes within one shadow texel.
@@ -6,6 +7,7 @@ light, and leave out the penumbra band: points whose truth changes within one sh
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import moderngl
@@ -14,6 +16,8 @@ import numpy as np
 from game.assets.mesh import Lod, MeshData, load_mesh, rounded_board
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem
+from game.world import view
+from game.world.components import Vec3
 
 #: (points (N, 3), normals (N, 3)) -> whether each point's ray toward the light is blocked.
 Caster = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -71,3 +75,16 @@ def penumbra_band(
     band = np.zeros_like(truth)
     band[edge] = changed
     return band
+
+
+def projected_diameter(
+    camera_position: Vec3, point: Vec3, radius: float, fov_y: float, height: float
+) -> float:
+    """The smallest on-screen width (pixels, for a view `height` pixels tall) of a sphere:
+    its silhouette cone's width where it meets the image plane straight ahead. Off the
+    view's axis the silhouette is an ellipse at least this wide."""
+    distance = view.length(view.sub(point, camera_position))
+    if distance <= radius:
+        return math.inf
+    focal = height / 2 / math.tan(math.radians(fov_y) / 2)
+    return 2.0 * focal * math.tan(math.asin(radius / distance))

@@ -54,36 +54,43 @@ def padded(box: Box, min_size: float) -> Box:
     return view.sub(c, half), view.add(c, half)
 
 
-def _turned_box(x: float, y: float, z: float, angle: float, size: Vec3) -> Box:
+def _turned_corners(x: float, y: float, z: float, angle: float, size: Vec3) -> list[Vec3]:
+    """The corners of a box of `size` centred at (x, y, z), turned by `angle` about z."""
     hx, hy, hz = size[0] / 2, size[1] / 2, size[2] / 2
     c, s = math.cos(angle), math.sin(angle)
-    pts = [
+    return [
         (x + c * ax - s * ay, y + s * ax + c * ay, z + az)
         for ax, ay, az in itertools.product((-hx, hx), (-hy, hy), (-hz, hz))
     ]
-    return union(*((p, p) for p in pts))
 
 
-def mesh_box(entity: Entity, alpha: float) -> Box | None:
-    """The bounds of an entity's mesh (a swing's board, the floor) at its drawn pose."""
+def _bounds(points: list[Vec3]) -> Box:
+    return union(*((p, p) for p in points))
+
+
+def drawn_corners(entity: Entity, alpha: float) -> list[Vec3] | None:
+    """The corners of what an entity draws at its drawn pose: the cube about the ball's
+    sphere, or its mesh's turned box (a swing's board, the floor); None without either."""
+    pose = entity.transform.at(alpha)
+    if entity.kind is EntityKind.BALL and entity.ball is not None:
+        d = 2 * entity.ball.cfg.radius
+        return _turned_corners(pose.x, pose.y, entity.transform.z, 0.0, (d, d, d))
     if entity.mesh is None:
         return None
-    pose = entity.transform.at(alpha)
-    return _turned_box(pose.x, pose.y, entity.transform.z, pose.angle, entity.mesh.size)
+    return _turned_corners(pose.x, pose.y, entity.transform.z, pose.angle, entity.mesh.size)
+
+
+def drawn_box(entity: Entity, alpha: float) -> Box | None:
+    """The bounds of what an entity draws at its drawn pose (`drawn_corners`)."""
+    corners = drawn_corners(entity, alpha)
+    return None if corners is None else _bounds(corners)
 
 
 def entity_box(entity: Entity, alpha: float) -> Box | None:
-    """An entity's bounds at its drawn pose: the ball's sphere's, a mesh's; a pendulum's
-    include its mount."""
-    if entity.kind is EntityKind.BALL and entity.ball is not None:
-        pose = entity.transform.at(alpha)
-        r, z = entity.ball.cfg.radius, entity.transform.z
-        return (pose.x - r, pose.y - r, z - r), (pose.x + r, pose.y + r, z + r)
-    box = mesh_box(entity, alpha)
-    if box is None:
-        return None
+    """An entity's bounds at its drawn pose (`drawn_box`); a pendulum's include its mount."""
+    box = drawn_box(entity, alpha)
     swing = entity.swing
-    if swing is not None and swing.is_pendulum:
+    if box is not None and swing is not None and swing.is_pendulum:
         mx, my = swing.cfg.mount
         half = swing.cfg.board[2] / 2
         box = union(box, ((mx, my, entity.transform.z - half), (mx, my, entity.transform.z + half)))
@@ -95,7 +102,7 @@ def board_rest_box(entity: Entity) -> Box:
     swing = entity.swing
     assert swing is not None
     pose = swing.board_pose(0.0)
-    return _turned_box(pose.x, pose.y, entity.transform.z, pose.angle, swing.cfg.board)
+    return _bounds(_turned_corners(pose.x, pose.y, entity.transform.z, pose.angle, swing.cfg.board))
 
 
 def chain_box(world: World) -> Box | None:

@@ -10,29 +10,15 @@ import numpy as np
 import pytest
 
 from game import DEFAULT_SCENE
+from game.bench import shadow_truth as truth
 from game.config.loader import load_scene
 from game.systems.camera import CameraSystem
 from game.systems.physics import PhysicsSystem
 from game.world import framing, smoothing, view
 from game.world.build import build_world
-from game.world.components import Vec3
 from game.world.edits import Editor, Refused
 from game.world.selection import BACKGROUND, FLOOR, SWINGS
 from game.world.world import World
-
-
-def projected_diameter(
-    camera_position: Vec3, point: Vec3, radius: float, fov_y: float, height: float
-) -> float:
-    """The smallest on-screen width (pixels, for a view `height` pixels tall) of a sphere:
-    its silhouette cone's width where it meets the image plane straight ahead. Off the
-    view's axis the silhouette is an ellipse at least this wide."""
-    distance = view.length(view.sub(point, camera_position))
-    if distance <= radius:
-        return math.inf
-    focal = height / 2 / math.tan(math.radians(fov_y) / 2)
-    return 2.0 * focal * math.tan(math.asin(radius / distance))
-
 
 SIZE = (1280, 720)
 ASPECT = SIZE[0] / SIZE[1]
@@ -134,12 +120,14 @@ def minute() -> Minute:
         targets.append(cam.target)
         balls.append(ball)
         radius = world.ball.ball.cfg.radius
-        diameters.append(projected_diameter(cam.position, ball, radius, cam.cfg.fov_y, SIZE[1]))
+        diameters.append(
+            truth.projected_diameter(cam.position, ball, radius, cam.cfg.fov_y, SIZE[1])
+        )
         screen.append(view.project(cam, ball, *SIZE))
         support = framing.support_index(world)
         if support is not None:
             on_board += 1
-            box = framing.mesh_box(world.swings[support], world.clock.alpha)
+            box = framing.drawn_box(world.swings[support], world.clock.alpha)
             if not all(_inside(world, p) for p in framing.corners(box)):
                 board_outside += 1
             c = framing.centre(box)  # its shadow: along the key light onto the floor
@@ -282,11 +270,11 @@ def test_focus_frames_the_selection(world: World) -> None:
     editor.perform(world, "select", SWINGS)
     editor.perform(world, "focus")
     _settle(world)
-    _all_in_frame(world, framing.union(*(framing.mesh_box(e, 1.0) for e in world.swings)), 0.7)
+    _all_in_frame(world, framing.union(*(framing.drawn_box(e, 1.0) for e in world.swings)), 0.7)
     world.ui.selected = FLOOR
     editor.perform(world, "focus")
     _settle(world)
-    _all_in_frame(world, framing.mesh_box(world.floor, 1.0), 0.5)  # flat: perspective
+    _all_in_frame(world, framing.drawn_box(world.floor, 1.0), 0.5)  # flat: perspective
     world.ui.selected = BACKGROUND
     before = (world.camera.position, world.camera.target)
     with pytest.raises(Refused, match="no place in the scene"):

@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 
 from game import DEFAULT_SCENE
+from game.bench import shadow_truth
 from game.commands.render import Director
 from game.config.loader import load_scene
 from game.systems.render import RenderSystem, read_pixels
-from game.world import framing, view
+from game.world import view
 from game.world.build import build_world
 from game.world.components import Pose
 
@@ -83,7 +84,7 @@ def test_rendered_ball_matches_the_ray_cast_and_the_projected_size(director_and_
         count, exact = int(drawn.sum()), int(truth.sum())
         overlap = (drawn & truth).sum() / (drawn | truth).sum()
         equivalent = 2 * math.sqrt(count / math.pi)
-        projected = framing.projected_diameter(
+        projected = shadow_truth.projected_diameter(
             world.camera.position, centre, ball.ball.cfg.radius, world.camera.cfg.fov_y, SIZE[1]
         )
         print(

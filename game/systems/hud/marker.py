@@ -6,14 +6,12 @@ box) projected with the same camera model picking uses; objects behind the camer
 
 from __future__ import annotations
 
-import itertools
-import math
-
 import pyglet
 
 from game.systems.hud.layout import Rect
+from game.world import framing
 from game.world import view as cam
-from game.world.components import Entity, EntityKind, Target
+from game.world.components import Entity, Target
 from game.world.selection import selected_entities
 from game.world.world import World
 
@@ -26,22 +24,8 @@ def screen_rect(
 ) -> tuple[float, float, float, float] | None:
     """(x0, y0, x1, y1) in window units around the drawn object, or None if not in front;
     `view` is the 3D view's rectangle (x, y, width, height)."""
-    pose = entity.transform.at(world.clock.alpha)
-    z = entity.transform.z
-    if entity.kind is EntityKind.BALL and entity.ball is not None:
-        r = entity.ball.cfg.radius
-        corners = [
-            (pose.x + sx * r, pose.y + sy * r, z + sz * r)
-            for sx, sy, sz in itertools.product((-1, 1), repeat=3)
-        ]
-    elif entity.mesh is not None:
-        hx, hy, hz = (s / 2 for s in entity.mesh.size)
-        c, s = math.cos(pose.angle), math.sin(pose.angle)
-        corners = [
-            (pose.x + c * ax - s * ay, pose.y + s * ax + c * ay, z + az)
-            for ax, ay, az in itertools.product((-hx, hx), (-hy, hy), (-hz, hz))
-        ]
-    else:
+    corners = framing.drawn_corners(entity, world.clock.alpha)
+    if corners is None:
         return None
     forward, _, _ = cam.basis(world.camera)
     if any(cam.dot(cam.sub(p, world.camera.position), forward) <= 0.05 for p in corners):
