@@ -26,7 +26,6 @@ from game.world.build import build_world
 from game.world.components import HudMode
 from game.world.digest import state_hash
 from game.world.edits import Refused
-from game.world.world import World
 
 
 @dataclass
@@ -108,13 +107,6 @@ def scene_for(rec: Recording, scene: Path | str | None = None) -> tuple[Path, by
     return path.resolve(), data
 
 
-def _clear_app_requests(world: World) -> None:
-    """Requests the app would serve (files, screenshots, quitting): not repeated here."""
-    req = world.requests
-    req.screenshot = req.save = req.open = req.answer = None
-    req.quit = req.reload = False
-
-
 class Replay:
     """A recording played back on a fresh world, entry by entry."""
 
@@ -159,7 +151,9 @@ class Replay:
                 self.edits += 1
             elif "do" in entry:
                 self.editor.perform(world, entry["do"], decode(entry.get("value")))
-                _clear_app_requests(world)
+                req = world.requests  # what the app would serve (files, quitting): not here
+                req.screenshot = req.save = req.open = req.answer = None
+                req.quit = req.reload = False
                 self.edits += 1
             elif "load" in entry:
                 if "hash" in entry:

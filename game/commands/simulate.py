@@ -57,7 +57,11 @@ def run(args: argparse.Namespace) -> int:
         )
     physics = PhysicsSystem(world)
     samples, summary = simulate(world, physics, seconds, sample_hz)
-    text = to_json(step_hz, samples, summary) if args.format == "json" else to_csv(samples)
+    if args.format == "json":
+        run = {"step_hz": step_hz, "samples": samples, "summary": summary}
+        text = json.dumps(run, allow_nan=False) + "\n"
+    else:
+        text = to_csv(samples)
     if out is None:
         sys.stdout.write(text)
     else:
@@ -123,13 +127,6 @@ def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
         "steps": world.clock.steps,
         "time": world.clock.time,
     }
-
-
-def to_json(step_hz: float, samples: list[dict[str, Any]], summary: dict[str, Any]) -> str:
-    return (
-        json.dumps({"step_hz": step_hz, "samples": samples, "summary": summary}, allow_nan=False)
-        + "\n"
-    )
 
 
 def to_csv(samples: list[dict[str, Any]]) -> str:

@@ -84,9 +84,6 @@ class PlotBuffer:
         self.count = 0
         self.countdown = self.stride
 
-    def latest_time(self) -> float:
-        return float(self.time[(self.head - 1) % self.capacity]) if self.count else 0.0
-
     def window_slice(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
         """(times, sample indices oldest first) of the samples within the last `seconds`."""
         if self.count == 0:

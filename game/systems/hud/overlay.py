@@ -67,14 +67,16 @@ def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True)
     probe.text = line
     if probe.content_width <= width:
         return line
-    lo, hi = 0, len(line) // 2 if middle else len(line)  # characters kept (at each end)
+
+    def cut(kept: int) -> str:  # `kept` characters at the start (and as many at the end)
+        return line[:kept] + "…" + (line[len(line) - kept :] if middle else "")
+
+    lo, hi = 0, len(line) // 2 if middle else len(line)
     while lo < hi:
         mid = (lo + hi + 1) // 2
-        probe.text = line[:mid] + "…" + line[len(line) - mid :] if middle else line[:mid] + "…"
+        probe.text = cut(mid)
         lo, hi = (mid, hi) if probe.content_width <= width else (lo, mid - 1)
-    if middle:
-        return line[:lo] + "…" + line[len(line) - lo :] if lo else "…"
-    return line[:lo] + "…"
+    return cut(lo)
 
 
 class _Block:

@@ -110,10 +110,10 @@ class PlotsSection:
             _, self.show_profile = imgui.checkbox("frame profile", self.show_profile)
             ui.rect("plots:profile_toggle")
         times, index = buffer.window_slice(view.window)
+        t1 = float(times[-1]) if len(times) else 0.0  # the latest sample's
         step = max(1, math.ceil(len(index) / MAX_POINTS))
         index = index[::step]
         times = times[::step]
-        t1 = buffer.latest_time()
         t0 = t1 - view.window
         pendulums = [i for i, e in enumerate(world.swings) if e.swing and e.swing.is_pendulum]
         self._plot("ball speed (m/s) / t (s)", t0, t1, times, [("ball", buffer.speed[index])])

@@ -152,20 +152,15 @@ def light_lines(world: World, rows: int = 4) -> list[str]:
     return lines
 
 
-def chain_warning(world: World) -> str | None:
-    """After BLOCKED_AFTER unfinished runs in a row that ended after the same board: which
-    board the ball cannot get past (None otherwise)."""
+def message_lines(world: World, now: float) -> list[str]:
+    """The messages still shown; first, after BLOCKED_AFTER unfinished runs in a row that
+    ended after the same board, which board the ball cannot get past."""
+    lines = [m.text for m in world.ui.messages if m.until > now]
     stats = world.stats
     if stats.failed_runs < BLOCKED_AFTER:
-        return None
+        return lines
     if stats.failed_at < 0:
         where = "the ball cannot reach the first board"
     else:
         where = f"the ball cannot get past swing {stats.failed_at}"
-    return f"{where} ({stats.failed_runs} runs in a row): the chain is not passable there"
-
-
-def message_lines(world: World, now: float) -> list[str]:
-    warning = chain_warning(world)
-    lines = [m.text for m in world.ui.messages if m.until > now]
-    return lines if warning is None else [warning, *lines]
+    return [f"{where} ({stats.failed_runs} runs in a row): the chain is not passable there", *lines]
