@@ -86,8 +86,6 @@ class App:
         self.window = gl_window.window
         self.ctx: moderngl.Context = gl_window.ctx
         self.clock = clock
-        self.world = world
-        self.physics = PhysicsSystem(world)
         self.render = RenderSystem(self.ctx)
         #: Where each frame's time goes (passes, physics, HUD, panel): the renderer's too.
         self.profile = FrameProfile(
@@ -106,7 +104,7 @@ class App:
         self.recorder = _recorder(self.options.record, world, clock)
         if self.recorder is not None:
             self.editor.listeners.append(self.recorder.on_outcome)
-        self.input = InputSystem(bindings, self.editor, clock=clock)
+        self.set_world(world)  # its physics, input and history
         self.camera = CameraSystem()
         self.panel: Panel | None = None
         if self.options.panel:
@@ -144,7 +142,6 @@ class App:
         #: The window title (the scene file's name, `*` with unsaved edits).
         self.title = ""
         world.ui.watch = world.ui.watch or self.options.watch
-        self.history.clear(world)
         for text in self.options.messages:
             self.input.say(world, text)
         self.window.push_handlers(self)
@@ -152,7 +149,8 @@ class App:
 
     # -- world ---------------------------------------------------------------------------
     def set_world(self, world: World) -> None:
-        """Swap in another world (tests, reload): physics and input state start afresh."""
+        """Take `world` (at the start, a reload, tests): physics, input state and the undo
+        history start afresh."""
         self.world = world
         self.physics = PhysicsSystem(world)
         self.input = InputSystem(self.bindings, self.editor, clock=self.clock)
