@@ -145,9 +145,7 @@ def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -
                 asked[0] = True  # taken inside the next frame, before its flip
                 app.world.requests.screenshot = Path(args.screenshot)
             elif app.frames >= args.frames:
-                print(_summary(app, "frames in a window"))
-                if args.profile is not None:  # the profile to its CSV, a line of its medians
-                    print(app.write_profile())
+                _report(app, args, "frames in a window")
                 app.close()
 
         pyglet.clock.schedule_interval(stop_after, 1 / 240)
@@ -157,8 +155,9 @@ def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -
     return 0
 
 
-def _summary(app: App, what: str) -> str:
-    """One line: frames run, size, and the median ms of each part of a frame."""
+def _report(app: App, args: argparse.Namespace, what: str) -> None:
+    """One line: frames run, size, and the median ms of each part of a frame; then with
+    --profile the profile to its CSV and a line of its medians."""
     recorded = app.samples or []
     samples = recorded[1:] or recorded  # the first frame compiles shaders
     med = (
@@ -169,12 +168,14 @@ def _summary(app: App, what: str) -> str:
     fw, fh = app.window.get_framebuffer_size()
     rs = app.world.render
     how = "auto" if app.render.auto_scaling(rs) else "fixed"
-    return (
+    print(
         f"swingball: {len(recorded)} {what} at {fw}x{fh}, median ms: frame "
         f"{med[0]:.1f} = physics {med[1]:.2f} + render {med[2]:.1f} + hud {med[3]:.2f} + "
         f"panel {med[4]:.2f} build / {med[5]:.2f} draw; scale {app.render.scale_for(rs):.2f} "
         f"({how})" + (f"; screenshot {app.screenshots[-1]}" if app.screenshots else "")
     )
+    if args.profile is not None:
+        print(app.write_profile())
 
 
 def _headless_loop(app: App, args: argparse.Namespace) -> int:
@@ -191,9 +192,7 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
             app.world.requests.screenshot = Path(args.screenshot)
         app.frame()
         window.flip()
-    print(_summary(app, "headless frames"))
-    if args.profile is not None:
-        print(app.write_profile())
+    _report(app, args, "headless frames")
     app.release()
     app.gl.close()
     return 0

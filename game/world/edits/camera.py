@@ -18,7 +18,9 @@ from game.world.world import World
 
 
 def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
-    """Move the camera; a move that would leave the range scene files accept is not made."""
+    """Move the camera (a glide under way stops: the user moved it); a move that would leave
+    the range scene files accept is not made."""
+    rig.cancel_glide(world.rig)
     camera = world.camera
     before = (camera.position, camera.target)
     move(camera)
@@ -37,21 +39,18 @@ def _reset_view(world: World, action: Action) -> str:
 
 @handles("orbit")
 def _orbit(world: World, value: Any, env: Env) -> str:
-    rig.cancel_glide(world.rig)
     return _camera_move(world, lambda c: cam.orbit(c, value[0], value[1]))
 
 
 @handles("pan")
 def _pan(world: World, value: Any, env: Env) -> str:
     """Pan; the follow camera would pull the view straight back, so panning turns it off."""
-    rig.cancel_glide(world.rig)
     message = follow_off(world)
     _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
     return message
 
 
 def _zoom_by(world: World, clicks: float) -> str:
-    rig.cancel_glide(world.rig)
     return _camera_move(world, lambda c: cam.zoom(c, clicks))
 
 
