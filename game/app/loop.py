@@ -113,7 +113,7 @@ class App:
             except ImportError as exc:  # imgui-bundle has no wheel for this platform
                 self.options.messages.append(f"no editing panel: {exc}")
             else:
-                self.panel = Panel(self.ctx, self.editor)
+                self.panel = Panel(self.ctx, self.editor, lambda t: self.input.say(self.world, t))
         self.hud = Hud(bindings, panel=self.panel is not None)
         self.times = FrameTimes()
         #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
@@ -339,9 +339,6 @@ class App:
                 with profile.cpu("panel build"):
                     self.panel.frame(world, max(wall, 1e-3), (ww, wh), (fw, fh))
                 shows_profile = self.panel.plots.profile_shown
-                for text in self.panel.messages:
-                    self.input.say(world, text)
-                self.panel.messages.clear()
                 t35 = time.perf_counter()
                 with profile.section("panel"):
                     self.panel.draw((fw, fh))

@@ -82,16 +82,12 @@ class HudLayout:
                 top = min(top, self.rects[other][1] - GAP)
         return self._put(name, backdrop(vx + MARGIN + PAD, top - PAD, *size))
 
-    def place_bottom_right(self, name: str, size: tuple[float, float]) -> Rect:
+    def place_bottom(self, name: str, size: tuple[float, float], right: bool = False) -> Rect:
+        """A block at the view's bottom left, or bottom right."""
         vx, vy, vw, _ = self.view
         w, h = size
-        x = vx + vw - MARGIN - PAD - w
+        x = vx + vw - MARGIN - PAD - w if right else vx + MARGIN + PAD
         return self._put(name, backdrop(x, vy + MARGIN + PAD + h, w, h))
-
-    def place_bottom_left(self, name: str, size: tuple[float, float]) -> Rect:
-        vx, vy, _, _ = self.view
-        w, h = size
-        return self._put(name, backdrop(vx + MARGIN + PAD, vy + MARGIN + PAD + h, w, h))
 
     def width_left_of(self, name: str) -> float:
         """Text width a bottom-left block may take without reaching block `name`."""

@@ -245,12 +245,12 @@ class Hud:
         mode = world.ui.hud
         lay = HudLayout(view)
         self.layout = lay
-        lay.place_bottom_right("hint", self.hint.size)
+        lay.place_bottom("hint", self.hint.size, right=True)
         self.hint.show_at(lay.rects["hint"])
         said = message_lines(world, now)
         self.messages.set_lines(said, lay.width_left_of("hint"))
         self.messages.show_at(
-            lay.place_bottom_left("messages", self.messages.size) if self.messages.text else None
+            lay.place_bottom("messages", self.messages.size) if self.messages.text else None
         )
         helping = world.ui.show_help
         self._update_status(world, times, now)

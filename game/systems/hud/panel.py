@@ -9,6 +9,8 @@ one window and `Panel.draw` renders them with `ImGuiRenderer`. Every change goes
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import moderngl
 from imgui_bundle import imgui
 
@@ -46,7 +48,7 @@ def _key_map() -> dict[int, imgui.Key]:
 class Panel:
     """ImGui context, renderer and the widgets of the editing panel."""
 
-    def __init__(self, ctx: moderngl.Context, editor: Editor | None = None) -> None:
+    def __init__(self, ctx: moderngl.Context, editor: Editor, say: Callable[[str], None]) -> None:
         self.context = imgui.create_context()
         imgui.set_current_context(self.context)
         io = imgui.get_io()
@@ -55,11 +57,11 @@ class Panel:
         # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
-        self.editor = editor or Editor()
-        self.ui = Widgets(self.editor)
-        #: Messages from panel actions (refusals) for the app to show in the HUD, and this
-        #: frame's item rectangles by name (the toolkit's own).
-        self.messages, self.rects = self.ui.messages, self.ui.rects
+        self.editor = editor
+        #: The toolkit, saying refusals in the HUD with `say`; this frame's item rectangles
+        #: by name are its own.
+        self.ui = Widgets(editor, say)
+        self.rects = self.ui.rects
         self._keys = _key_map()
         self._height = 1
         self._drawn = False

@@ -1,15 +1,15 @@
 """The panel's widget toolkit: Dear ImGui controls that edit the world through the editor.
 
 A `Widgets` is bound to one `Editor`; each frame `begin` gives it the world to edit. Its
-controls perform their change with `attempt` (one `Editor.attempt`; refusals go to
-`messages` for the HUD) and record their rectangle in `rects` by name, so tests can click
+controls perform their change with `attempt` (one `Editor.attempt`; refusals are said in
+the HUD) and record their rectangle in `rects` by name, so tests can click
 them. `param` draws the widget a parameter declares (`game.config.schema.PARAMS`) over its
 declared range and format. A panel section is any object with `draw(ui)`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
 import numpy as np
@@ -39,13 +39,13 @@ class Section(Protocol):
 
 
 class Widgets:
-    """Controls bound to an editor; what they did this frame (messages, rectangles)."""
+    """Controls bound to an editor; the rectangles of this frame's items."""
 
-    def __init__(self, editor: Editor) -> None:
+    def __init__(self, editor: Editor, say: Callable[[str], None]) -> None:
         self.editor = editor
         self._world: World | None = None
-        #: Messages from actions (refusals, and outcomes asked to be said) for the HUD.
-        self.messages: list[str] = []
+        #: Shows a message in the HUD: refusals, and outcomes asked to be said.
+        self.say = say
         #: This frame's item rectangles, by name.
         self.rects: dict[str, ItemRect] = {}
         #: Close the open popup this frame (Esc).
@@ -69,7 +69,7 @@ class Widgets:
         """Attempt an edit; refusals (and, with `say`, the outcome's message) go to the HUD."""
         result = self.editor.attempt(self.world, action, value)
         if isinstance(result, Refused) or (say and result.message):
-            self.messages.append(result.message)
+            self.say(result.message)
 
     def seal_on_release(self) -> None:
         """The last item (a slider or picker) was let go: the next edit is a new history

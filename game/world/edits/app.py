@@ -14,13 +14,11 @@ from game.world.edits.registry import Env, HistoryHooks, handles, key
 from game.world.selection import Refused
 from game.world.world import World
 
-#: The overlays the "help" and "panel" actions show and hide.
-_SHOWN = {"help": "show_help", "panel": "show_panel"}
 
-
-@key(*_SHOWN)
+@key("help", "panel")
 def _toggle_ui(world: World, action: Action) -> str:
-    attr = _SHOWN[action.name]
+    """Show or hide the overlay of the action's name (`UiState.show_help`, `show_panel`)."""
+    attr = f"show_{action.name}"
     setattr(world.ui, attr, not getattr(world.ui, attr))
     return ""
 
