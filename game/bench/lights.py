@@ -165,9 +165,9 @@ class Poses:
     def __init__(
         self, source: World, frames: int, start: float = START_S, step: float = FRAME_S
     ) -> None:
-        from game.commands.render import Clockwork
+        from game.commands.render import Director
 
-        clock = Clockwork(source)
+        clock = Director(source, 1.0)
         self.frames: list[list[tuple[Pose, Pose]]] = []
         self.alphas: list[float] = []
         for k in range(frames):

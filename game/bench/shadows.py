@@ -138,10 +138,10 @@ def settings(quick: bool) -> list[Setting]:
 
 
 def scene_at(config: Path, t: float) -> World:
-    from game.commands.render import Clockwork
+    from game.commands.render import Director
 
     world = build_world(load_scene(config))
-    Clockwork(world).seek(t)
+    Director(world, 1.0).seek(t)
     return world
 
 

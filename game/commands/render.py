@@ -63,14 +63,21 @@ def _check(args: argparse.Namespace) -> None:
     number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
 
 
-class Clockwork:
-    """Advances the world's physics to arbitrary times, interpolating between steps."""
+class Director:
+    """Physics and the camera together: `advance(t)` brings both to time t (never back),
+    moving the camera (follow, glides) in CAMERA_STEP frames as the app does; `seek(t)`
+    the physics alone."""
 
-    def __init__(self, world: World) -> None:
+    def __init__(self, world: World, aspect: float) -> None:
+        from game.systems.camera import CameraSystem
         from game.systems.physics import PhysicsSystem
 
         self.world = world
         self.physics = PhysicsSystem(world)
+        self.camera = CameraSystem()
+        self.aspect = aspect
+        self.frames = -1
+        self.time = 0.0
 
     def seek(self, t: float) -> None:
         """Run whole steps until the step after t, and set alpha to land exactly on t."""
@@ -82,33 +89,18 @@ class Clockwork:
         alpha = 1.0 - (target * dt - t) / dt if target > 0 else 1.0
         self.world.clock.alpha = min(1.0, max(0.0, alpha))
 
-
-class Director:
-    """Physics and the camera together: `advance(t)` brings both to time t (never back),
-    moving the camera (follow, glides) in CAMERA_STEP frames as the app does."""
-
-    def __init__(self, world: World, aspect: float) -> None:
-        from game.systems.camera import CameraSystem
-
-        self.world = world
-        self.clock = Clockwork(world)
-        self.camera = CameraSystem()
-        self.aspect = aspect
-        self.frames = -1
-        self.time = 0.0
-
     def advance(self, t: float) -> None:
         if self.frames < 0:  # the first frame: the camera settles on its start
-            self.clock.seek(0.0)
+            self.seek(0.0)
             self.camera.update(self.world, 0.0, self.aspect)
             self.frames = 0
         while (self.frames + 1) * CAMERA_STEP <= t + 1e-9:
             self.frames += 1
             now = self.frames * CAMERA_STEP
-            self.clock.seek(now)
+            self.seek(now)
             self.camera.update(self.world, now - self.time, self.aspect)
             self.time = now
-        self.clock.seek(t)
+        self.seek(t)
         if t > self.time:
             self.camera.update(self.world, t - self.time, self.aspect)
             self.time = t
