@@ -416,12 +416,6 @@ class App:
         self.screenshots.append(path)
         return path
 
-    def gl_object_count(self) -> int:
-        count = self.render.gl_object_count()
-        if self.panel is not None:
-            count += 4 + len(self.panel.renderer.textures)
-        return count
-
     # -- closing -------------------------------------------------------------------------
     def close(self) -> None:
         """Close after the current event; safe from any handler."""

@@ -12,7 +12,7 @@ import pytest
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
-from game.bench.soak.app import chord_for
+from game.bench.soak.app import chord_for, gl_objects
 from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
 from game.config.schema import ScaleMode
@@ -99,7 +99,7 @@ def test_600_scripted_frames(tmp_path) -> None:
             app.frame()
             assert app.ctx.error == "GL_NO_ERROR", f"frame {frame}"
             if phase == 99:
-                counts.append(app.gl_object_count())
+                counts.append(gl_objects(app))
         w = app.world
         assert len(w.lights) == 2
         assert [e.material.texture for e in w.entities] == textures  # cycled back

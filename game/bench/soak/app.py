@@ -39,6 +39,15 @@ SIZES = (((320, 240), 1.0), ((200, 150), 0.5), ((320, 0), 1.0), ((240, 180), 0.7
 dispatch = pyglet.event.EventDispatcher.dispatch_event
 
 
+def gl_objects(app: App) -> int:
+    """The app's live GL objects: the renderer's, and the panel's program, vertex array,
+    two buffers and textures."""
+    count = app.render.gl_object_count()
+    if app.panel is not None:
+        count += 4 + len(app.panel.renderer.textures)
+    return count
+
+
 def chord_for(action: str, bindings: Bindings) -> tuple[int, int]:
     """(symbol, modifier mask) of an action's first chord: what a test presses to fire it."""
     chord = bindings.keys[action][0]
@@ -193,7 +202,7 @@ def run_soak(
                 result.checkpoints.append(
                     Checkpoint(
                         frame + 1,
-                        app.gl_object_count(),
+                        gl_objects(app),
                         rss_mb(),
                         len(app.world.lights),
                         kinds,
