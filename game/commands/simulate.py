@@ -103,9 +103,7 @@ def sample(world: World) -> dict[str, Any]:
         values = (pose.x, pose.y, math.degrees(pose.angle), *b.velocity, b.omega)
         ball = dict(zip(BALL_KEYS, values, strict=True))
     swings = []
-    for e in world.swings:
-        s = e.swing
-        assert s is not None
+    for s in world.swing_bodies:
         angle, omega = (s.angle, s.omega) if s.is_pendulum else (s.tilt, 0.0)
         swings.append({"angle": math.degrees(angle), "omega": omega})
     return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": total_energy(world)}

@@ -136,7 +136,7 @@ def _pendulums(*bodies: SwingBody | None) -> list[SwingBody]:
 def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
     """The table of a swing to hang `gap` after swing `after` (-1: first), its rod, tilt and
     board from its neighbours."""
-    bodies = [e.swing for e in world.swings if e.swing is not None]
+    bodies = world.swing_bodies
     prev = bodies[after] if 0 <= after < len(bodies) else None
     nxt = bodies[after + 1] if after + 1 < len(bodies) else None
     around = _pendulums(prev, nxt) or _pendulums(*bodies)
@@ -190,7 +190,7 @@ def add_swing(world: World) -> str:
         raise Refused(f"at most {MAX_SWINGS} swings")
     sel = world.ui.selected
     after = sel.index if sel.target is Target.SWING and sel.index < len(swings) else len(swings) - 1
-    gap = chain_gap([e.swing for e in swings if e.swing is not None], after)
+    gap = chain_gap(world.swing_bodies, after)
     cfg = new_swing(world, after, gap)
     chain = _chain(world)
     new_id = world.next_id()
@@ -211,7 +211,7 @@ def remove_swing(world: World) -> str:
     if sel.target is not Target.SWING or not 0 <= sel.index < len(swings):
         raise Refused("select one swing to remove (3, or click it)")
     index = sel.index
-    bodies = [e.swing for e in swings if e.swing is not None]
+    bodies = world.swing_bodies
     gap = chain_gap(bodies, index) if index < len(bodies) - 1 else DEFAULT_GAP
     chain = _chain(world)
     del chain[index]
@@ -253,8 +253,7 @@ def checked_value(world: World, path: str, value: Any) -> Any:
     p = param_at(path)
     owner = path.rpartition(".")[0]
     index = int(owner[owner.index("[") + 1 : owner.index("]")])
-    swing = world.swings[index].swing
-    assert swing is not None
+    swing = world.swing_bodies[index]
     if p.only is not None and p.only != swing.cfg.kind.value:
         kind = "a fixed board" if swing.cfg.kind is SwingKind.FIXED else "a pendulum"
         raise Refused(f"swing {index} is {kind}: it has no {p.name}")

@@ -31,11 +31,10 @@ def _held_mass(world: World, grab: Grab) -> tuple[float, float]:
         if ball is None or ball.ball is None:
             raise Refused("this scene has no ball")
         return ball.ball.cfg.mass, ball.ball.cfg.radius
-    swings = world.swings
+    swings = world.swing_bodies
     if not 0 <= grab.index < len(swings):
         raise Refused(f"this scene has no swing {grab.index}")
-    s = swings[grab.index].swing
-    assert s is not None
+    s = swings[grab.index]
     if not s.is_pendulum:
         raise Refused(f"swing {grab.index} is a fixed board: nothing to push (Alt+drag moves it)")
     return s.cfg.mass, s.cfg.rod_length + math.hypot(s.cfg.board[0], s.cfg.board[1]) / 2
@@ -70,11 +69,10 @@ def grab(world: World, value: Any) -> str:
 
 def position_path(world: World, index: int) -> str:
     """The path of swing `index`'s place in the plane: its mount, or a fixed board's centre."""
-    swings = world.swings
+    swings = world.swing_bodies
     if not 0 <= index < len(swings):
         raise Refused(f"this scene has no swing {index}")
-    s = swings[index].swing
-    assert s is not None
+    s = swings[index]
     return f"swing[{index}].{'mount' if s.is_pendulum else 'center'}"
 
 

@@ -16,6 +16,7 @@ from game.world.components import (
     RenderSettings,
     Requests,
     RunStats,
+    SwingBody,
     UiState,
 )
 from game.world.grab import Grab
@@ -67,6 +68,11 @@ class World:
     def swings(self) -> list[Entity]:
         """Swings in travel order."""
         return [e for e in self.entities if e.kind is EntityKind.SWING]
+
+    @property
+    def swing_bodies(self) -> list[SwingBody]:
+        """The swings' bodies, in travel order."""
+        return [e.swing for e in self.swings if e.swing is not None]
 
     @property
     def floor(self) -> Entity | None:

@@ -27,7 +27,7 @@ class ChainSection:
     def draw(self, ui: Widgets) -> None:
         if not ui.header("Chain", "chain:header"):
             return
-        swings = ui.world.swings
+        swings = ui.world.swing_bodies
         sel = ui.world.ui.selected
         index = sel.index if sel.target is Target.SWING and sel.index < len(swings) else None
         label = "add swing after this" if index is not None else "add swing at the end"
@@ -37,8 +37,7 @@ class ChainSection:
         if index is None:
             imgui.text_disabled(f"{len(swings)} swings; select one to edit it")
             return
-        s = swings[index].swing
-        assert s is not None
+        s = swings[index]
         where = s.cfg.mount if s.is_pendulum else s.cfg.center
         kind = "pendulum, mount" if s.is_pendulum else "fixed board, centre"
         imgui.text(f"swing {index}: {kind} ({where[0]:.3f}, {where[1]:.3f})")

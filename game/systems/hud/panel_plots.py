@@ -42,11 +42,10 @@ def period_text(world: World) -> str:
     """The selected swing's measured and exact period, or what to do to see them."""
     buffer = world.plots
     sel = world.ui.selected
-    swings = world.swings
+    swings = world.swing_bodies
     if buffer is None or sel.target is not Target.SWING or not sel.index < len(swings):
         return "select a swing (3, or click it) to measure its period"
-    s = swings[sel.index].swing
-    assert s is not None
+    s = swings[sel.index]
     if not s.is_pendulum:
         return f"swing {sel.index} is a fixed board"
     times, index = buffer.window_slice(buffer.view.window)
@@ -115,7 +114,7 @@ class PlotsSection:
         index = index[::step]
         times = times[::step]
         t0 = t1 - view.window
-        pendulums = [i for i, e in enumerate(world.swings) if e.swing and e.swing.is_pendulum]
+        pendulums = [i for i, s in enumerate(world.swing_bodies) if s.is_pendulum]
         self._plot("ball speed (m/s) / t (s)", t0, t1, times, [("ball", buffer.speed[index])])
         energy = [("ball", buffer.ball_energy[index])]
         # Swings are "s1", "s2", ... in the legends: one row of them fits the panel's width.
