@@ -205,11 +205,6 @@ def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
     world.replace_swings(swings)
 
 
-def paths(world: World) -> list[str]:
-    """Every editable path of this world."""
-    return list(snapshot(world))
-
-
 def snapshot(world: World) -> dict[str, Any]:
     """Every editable value by path (values are immutable: tuples, numbers, enums, paths)."""
     out = {

@@ -210,7 +210,7 @@ def _numeric_paths() -> list[str]:
     world = build_world(load_scene(DEFAULT_SCENE))
     seen: set[str] = set()
     out = []
-    for path in state.paths(world):
+    for path in list(state.snapshot(world)):
         param = PARAMS.get(table_path(path))
         if param is None or param.kind is not Kind.NUMBER or table_path(path) in seen:
             continue
@@ -249,7 +249,7 @@ def _values(world: World) -> list[tuple[str, Any]]:
             out += [(a.name, 1.0), (a.name, -1.0)]
         elif a.gesture is Gesture.DRAG:
             out += [(a.name, (400.0, -300.0, 240)), (a.name, (-400.0, 300.0, 240))]
-    for path in state.paths(world):
+    for path in list(state.snapshot(world)):
         p = PARAMS.get(table_path(path))
         if p is not None and p.kind is Kind.NUMBER and p.widget.value != "none":
             lo, hi = p.bounds
