@@ -25,15 +25,10 @@ from game.world import framing
 from game.world import view as cam
 from game.world.build import build_world
 from game.world.components import Camera, HudMode, Prompt, Selection
-from game.world.edits import (
-    LIGHT_PRESETS,
-    PRESETS,
-    SHADOW_QUALITY,
-    Editor,
-    Env,
-    light_angles,
-    new_light,
-)
+from game.world.edits import Editor, Env, light_angles
+from game.world.edits.lights import new_light
+from game.world.edits.materials import LIGHT_PRESETS, PRESETS
+from game.world.edits.settings import SHADOW_QUALITY
 from game.world.history import History
 from game.world.selection import BACKGROUND, BALL, FLOOR, LIGHT, SWINGS
 from game.world.world import World

@@ -17,7 +17,7 @@ from game.config.keys import load_key_bindings
 from game.config.loader import load_scene
 from game.config.schema import ScaleMode
 from game.world.build import build_world
-from game.world.edits import SHADOW_QUALITY
+from game.world.edits.settings import SHADOW_QUALITY
 
 pytestmark = pytest.mark.gl
 

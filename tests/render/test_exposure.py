@@ -21,7 +21,7 @@ from game.systems.render.items import build_items
 from game.systems.render.scene import FAR, NEAR
 from game.systems.render.shadows import light_direction
 from game.world.components import Camera, DirectionalLight, EntityKind
-from game.world.edits import new_light
+from game.world.edits.lights import new_light
 
 SIZE = (1280, 720)
 SHADOW_VIEW = (400, 400)

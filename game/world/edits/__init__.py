@@ -16,10 +16,8 @@ all and checks that every action has exactly one.
 
 from game.world.edits import app, camera, lights, materials, selecting, settings, swings, values
 from game.world.edits.editor import Editor, Outcome, following_horizon
-from game.world.edits.lights import aimed_direction, light_angles, new_light
-from game.world.edits.materials import LIGHT_PRESETS, PRESETS
+from game.world.edits.lights import aimed_direction, light_angles
 from game.world.edits.registry import Env, seal
-from game.world.edits.settings import SHADOW_QUALITY
 from game.world.edits.values import Assign
 from game.world.selection import Refused
 from game.world.state import Change
@@ -28,9 +26,6 @@ seal()
 del app, camera, lights, materials, selecting, settings, swings, values
 
 __all__ = [
-    "LIGHT_PRESETS",
-    "PRESETS",
-    "SHADOW_QUALITY",
     "Assign",
     "Change",
     "Editor",
@@ -40,5 +35,4 @@ __all__ = [
     "aimed_direction",
     "following_horizon",
     "light_angles",
-    "new_light",
 ]
