@@ -55,14 +55,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _check(args: argparse.Namespace) -> None:
-    """A still may take a time of 0 and ignores --seconds and --fps; a video needs both."""
-    number("--time", args.time, above=False)
-    number("--seconds", args.seconds, above=args.video is None)
-    number("--fps", args.fps, above=args.video is None)
-    number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
-
-
 class Director:
     """Physics and the camera together: `advance(t)` brings both to time t (never back),
     moving the camera (follow, glides) in CAMERA_STEP frames as the app does; `seek(t)`
@@ -107,7 +99,11 @@ class Director:
 
 
 def run(args: argparse.Namespace) -> int:
-    _check(args)
+    # A still may take a time of 0 and ignores --seconds and --fps; a video needs both.
+    number("--time", args.time, above=False)
+    number("--seconds", args.seconds, above=args.video is None)
+    number("--fps", args.fps, above=args.video is None)
+    number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))
     world.render = replace(world.render, render_scale=args.scale, auto_scale=ScaleMode.OFF)
