@@ -13,7 +13,6 @@ import argparse
 import math
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -99,15 +98,6 @@ def _video(replay: Replay, out: Path, size: tuple[int, int], fps: float) -> Path
         return write_video(frames(screen), out, size, fps, count)
 
 
-@dataclass
-class _Shown:
-    #: When the replay reached its end (seconds after the window opened).
-    ended: float | None = None
-    closed: bool = False
-    #: When the last frame was drawn (the camera moves by the time between frames).
-    drawn: float = 0.0
-
-
 def _window(replay: Replay, size: tuple[int, int]) -> None:
     """Show the replay at the recorded pace until it ends (and LINGER s) or is closed."""
     import pyglet
@@ -122,31 +112,36 @@ def _window(replay: Replay, size: tuple[int, int]) -> None:
     renderer = RenderSystem(ctx)
     label = pyglet.text.Label("", x=8, y=8, font_size=10, color=(235, 235, 235, 255))
     start = time.perf_counter()
-    state = _Shown()
+    # When the replay reached its end and when the last frame was drawn (seconds after the
+    # window opened: the camera moves by the time between frames); whether it was closed.
+    ended: float | None = None
+    drawn, closed = 0.0, False
 
     def on_draw() -> None:
-        if state.closed:
+        nonlocal ended, drawn
+        if closed:
             return
         now = time.perf_counter() - start
         more = replay.advance_to(now)
-        if not more and state.ended is None:
-            state.ended = now
+        if not more and ended is None:
+            ended = now
         replay.world.clock.alpha = 1.0
         w, h = window.get_framebuffer_size()
-        camera.update(replay.world, now - state.drawn, w / max(h, 1))
-        state.drawn = now
+        camera.update(replay.world, now - drawn, w / max(h, 1))
+        drawn = now
         screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
         renderer.update(replay.world, screen, (0, 0, w, h))
         screen.use()
         label.text = f"replay {replay.wall:6.2f} / {replay.rec.wall:.2f} s   Esc: stop"
         label.draw()
-        if state.ended is not None and now - state.ended > LINGER:
+        if ended is not None and now - ended > LINGER:
             stop()
 
     def stop() -> bool:
         """Leave the loop (once); True: the event is handled (the window closes after it)."""
-        if not state.closed:
-            state.closed = True
+        nonlocal closed
+        if not closed:
+            closed = True
             pyglet.clock.schedule_once(lambda _dt: pyglet.app.exit(), 0)
         return True
 
