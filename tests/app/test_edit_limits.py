@@ -140,7 +140,7 @@ def test_stepping_actions_reach_the_ends_of_the_range_exactly(action, tmp_path: 
     p = PARAMS[action.param]
     path = _edited_path(world, action.param)
     for _ in range(10_000):
-        if not editor.perform(world, action.name).changed:
+        if not editor.perform(world, action.name).changes:
             break
     else:
         raise AssertionError(f"{action.name} never settled")

@@ -45,6 +45,6 @@ def test_a_handler_for_no_action_is_refused() -> None:
 
 def test_attempt_returns_the_outcome_or_the_refusal(world: World, editor: Editor) -> None:
     done = editor.attempt(world, "pause")
-    assert not isinstance(done, Refused) and done.message == "paused" and done.changed
+    assert not isinstance(done, Refused) and done.message == "paused" and done.changes
     refused = editor.attempt(world, "light_select", 99)
     assert isinstance(refused, Refused) and refused.message == "no light 99"

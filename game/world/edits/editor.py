@@ -25,10 +25,6 @@ class Outcome:
     message: str
     changes: tuple[Change, ...]
 
-    @property
-    def changed(self) -> bool:
-        return bool(self.changes)
-
 
 Listener = Callable[[World, Outcome], None]
 
