@@ -56,8 +56,7 @@ class SelectionSection:
         for i, (sel, label) in enumerate(SELECTIONS):
             if i:
                 imgui.same_line()
-            active = world.ui.selected == sel
-            ui.radio(f"select:{sel.target.value}", label, active, "select", sel)
+            ui.radio(f"select:{sel.target.value}", label, world.ui.selected == sel, "select", sel)
         count = len(world.swings)
         if count:
             selected = world.ui.selected
