@@ -103,8 +103,9 @@ def apply_texture(world: World, value: Any, env: Env) -> str:
             if not path.is_file():
                 raise AssetError(path, "no such file")
             env.check_image(path)
-        except UserError as exc:
-            raise Refused(f"cannot use {path.name} as a texture: {_short(exc)}") from None
+        except UserError as exc:  # its problem, without the path the message names already
+            why = str(getattr(exc, "problem", None) or exc)[:80]
+            raise Refused(f"cannot use {path.name} as a texture: {why}") from None
         except Exception as exc:  # noqa: BLE001 - a broken file must never crash the app
             raise Refused(f"cannot use {path.name} as a texture: {exc}") from None
     for each in paths:
@@ -118,11 +119,6 @@ def _cycle_texture(world: World, step: int, env: Env) -> str:
     current = state.get(world, paths[0])
     index = options.index(current) if current in options else 0
     return apply_texture(world, options[(index + step) % len(options)], env)
-
-
-def _short(exc: Exception) -> str:
-    problem = getattr(exc, "problem", None)
-    return str(problem if problem else exc)[:80]
 
 
 handles("texture_next")(lambda world, value, env: _cycle_texture(world, 1, env))
