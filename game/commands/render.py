@@ -55,22 +55,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _check(args: argparse.Namespace) -> None:
-    """A still may take a time of 0 and ignores --seconds and --fps; a video needs both."""
-    number("--time", args.time, above=False)
-    number("--seconds", args.seconds, above=args.video is None)
-    number("--fps", args.fps, above=args.video is None)
-    number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
+class Director:
+    """Physics and the camera together: `advance(t)` brings both to time t (never back),
+    moving the camera (follow, glides) in CAMERA_STEP frames as the app does; `seek(t)`
+    the physics alone."""
 
-
-class Clockwork:
-    """Advances the world's physics to arbitrary times, interpolating between steps."""
-
-    def __init__(self, world: World) -> None:
+    def __init__(self, world: World, aspect: float) -> None:
+        from game.systems.camera import CameraSystem
         from game.systems.physics import PhysicsSystem
 
         self.world = world
         self.physics = PhysicsSystem(world)
+        self.camera = CameraSystem()
+        self.aspect = aspect
+        self.frames = -1
+        self.time = 0.0
 
     def seek(self, t: float) -> None:
         """Run whole steps until the step after t, and set alpha to land exactly on t."""
@@ -82,40 +81,29 @@ class Clockwork:
         alpha = 1.0 - (target * dt - t) / dt if target > 0 else 1.0
         self.world.clock.alpha = min(1.0, max(0.0, alpha))
 
-
-class Director:
-    """Physics and the camera together: `advance(t)` brings both to time t (never back),
-    moving the camera (follow, glides) in CAMERA_STEP frames as the app does."""
-
-    def __init__(self, world: World, aspect: float) -> None:
-        from game.systems.camera import CameraSystem
-
-        self.world = world
-        self.clock = Clockwork(world)
-        self.camera = CameraSystem()
-        self.aspect = aspect
-        self.frames = -1
-        self.time = 0.0
-
     def advance(self, t: float) -> None:
         if self.frames < 0:  # the first frame: the camera settles on its start
-            self.clock.seek(0.0)
+            self.seek(0.0)
             self.camera.update(self.world, 0.0, self.aspect)
             self.frames = 0
         while (self.frames + 1) * CAMERA_STEP <= t + 1e-9:
             self.frames += 1
             now = self.frames * CAMERA_STEP
-            self.clock.seek(now)
+            self.seek(now)
             self.camera.update(self.world, now - self.time, self.aspect)
             self.time = now
-        self.clock.seek(t)
+        self.seek(t)
         if t > self.time:
             self.camera.update(self.world, t - self.time, self.aspect)
             self.time = t
 
 
 def run(args: argparse.Namespace) -> int:
-    _check(args)
+    # A still may take a time of 0 and ignores --seconds and --fps; a video needs both.
+    number("--time", args.time, above=False)
+    number("--seconds", args.seconds, above=args.video is None)
+    number("--fps", args.fps, above=args.video is None)
+    number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))
     world.render = replace(world.render, render_scale=args.scale, auto_scale=ScaleMode.OFF)

@@ -23,6 +23,8 @@ from game.world import World, build_world
 
 #: Longest run accepted (simulated seconds): a day.
 MAX_SECONDS = 86400.0
+#: A sample's ball keys, in the JSON's and the CSV's order.
+BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -55,7 +57,11 @@ def run(args: argparse.Namespace) -> int:
         )
     physics = PhysicsSystem(world)
     samples, summary = simulate(world, physics, seconds, sample_hz)
-    text = to_json(step_hz, samples, summary) if args.format == "json" else to_csv(samples)
+    if args.format == "json":
+        run = {"step_hz": step_hz, "samples": samples, "summary": summary}
+        text = json.dumps(run, allow_nan=False) + "\n"
+    else:
+        text = to_csv(samples)
     if out is None:
         sys.stdout.write(text)
     else:
@@ -94,18 +100,10 @@ def sample(world: World) -> dict[str, Any]:
     entity = world.ball
     if entity is not None and entity.ball is not None:
         pose, b = entity.transform.pose, entity.ball
-        ball = {
-            "x": pose.x,
-            "y": pose.y,
-            "angle": math.degrees(pose.angle),
-            "vx": b.velocity[0],
-            "vy": b.velocity[1],
-            "omega": b.omega,
-        }
+        values = (pose.x, pose.y, math.degrees(pose.angle), *b.velocity, b.omega)
+        ball = dict(zip(BALL_KEYS, values, strict=True))
     swings = []
-    for e in world.swings:
-        s = e.swing
-        assert s is not None
+    for s in world.swing_bodies:
         angle, omega = (s.angle, s.omega) if s.is_pendulum else (s.tilt, 0.0)
         swings.append({"angle": math.degrees(angle), "omega": omega})
     return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": total_energy(world)}
@@ -127,16 +125,6 @@ def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
         "steps": world.clock.steps,
         "time": world.clock.time,
     }
-
-
-def to_json(step_hz: float, samples: list[dict[str, Any]], summary: dict[str, Any]) -> str:
-    return (
-        json.dumps({"step_hz": step_hz, "samples": samples, "summary": summary}, allow_nan=False)
-        + "\n"
-    )
-
-
-BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
 
 def to_csv(samples: list[dict[str, Any]]) -> str:

@@ -16,6 +16,7 @@ from game.world.components import (
     RenderSettings,
     Requests,
     RunStats,
+    SwingBody,
     UiState,
 )
 from game.world.grab import Grab
@@ -69,20 +70,15 @@ class World:
         return [e for e in self.entities if e.kind is EntityKind.SWING]
 
     @property
+    def swing_bodies(self) -> list[SwingBody]:
+        """The swings' bodies, in travel order."""
+        return [e.swing for e in self.swings if e.swing is not None]
+
+    @property
     def floor(self) -> Entity | None:
         return self._first(EntityKind.FLOOR)
 
     # -- structure: every change here bumps `revision` ---------------------------------
-    def add_entity(self, entity: Entity) -> None:
-        self.entities.append(entity)
-        self.revision += 1
-
-    def remove_entity(self, entity_id: int) -> Entity:
-        entity = next(e for e in self.entities if e.id == entity_id)
-        self.entities.remove(entity)
-        self.revision += 1
-        return entity
-
     def replace_lights(self, lights: list[DirectionalLight]) -> None:
         """Swap in a whole light list (undo of an add or remove); the selection stays valid."""
         self.lights[:] = lights

@@ -67,14 +67,16 @@ def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True)
     probe.text = line
     if probe.content_width <= width:
         return line
-    lo, hi = 0, len(line) // 2 if middle else len(line)  # characters kept (at each end)
+
+    def cut(kept: int) -> str:  # `kept` characters at the start (and as many at the end)
+        return line[:kept] + "…" + (line[len(line) - kept :] if middle else "")
+
+    lo, hi = 0, len(line) // 2 if middle else len(line)
     while lo < hi:
         mid = (lo + hi + 1) // 2
-        probe.text = line[:mid] + "…" + line[len(line) - mid :] if middle else line[:mid] + "…"
+        probe.text = cut(mid)
         lo, hi = (mid, hi) if probe.content_width <= width else (lo, mid - 1)
-    if middle:
-        return line[:lo] + "…" + line[len(line) - lo :] if lo else "…"
-    return line[:lo] + "…"
+    return cut(lo)
 
 
 class _Block:
@@ -243,12 +245,12 @@ class Hud:
         mode = world.ui.hud
         lay = HudLayout(view)
         self.layout = lay
-        lay.place_bottom_right("hint", self.hint.size)
+        lay.place_bottom("hint", self.hint.size, right=True)
         self.hint.show_at(lay.rects["hint"])
         said = message_lines(world, now)
         self.messages.set_lines(said, lay.width_left_of("hint"))
         self.messages.show_at(
-            lay.place_bottom_left("messages", self.messages.size) if self.messages.text else None
+            lay.place_bottom("messages", self.messages.size) if self.messages.text else None
         )
         helping = world.ui.show_help
         self._update_status(world, times, now)
