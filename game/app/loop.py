@@ -68,6 +68,9 @@ class AppOptions:
     profile_timing: Timing | None = None
     #: Write the profile here (CSV) when the app ends, if `write_profile` has not.
     profile_out: Path | None = None
+    #: The clock (seconds) a frame's wall time is read from: what the automatic render scale
+    #: and the HUD's fps see. Tests pass a simulated one so every machine sees the same frames.
+    frame_clock: Callable[[], float] = time.perf_counter
 
 
 class App:
@@ -124,7 +127,7 @@ class App:
         self._problems: set[str] = set()
         self.frames = 0
         self.screenshots: list[Path] = []
-        self._last = time.perf_counter()
+        self._last = self.options.frame_clock()
         #: The last frame was drawn (its wall time is a frame the render scale can use).
         self._drew = False
         self.document = Document(
@@ -271,7 +274,7 @@ class App:
         if self.closing or self.window.context is None:
             return
         self.window.switch_to()
-        now = time.perf_counter()
+        now = self.options.frame_clock()
         wall = now - self._last
         self._last = now
         if dt is None:

@@ -36,14 +36,33 @@ class Clock:
         return self.now
 
 
+@dataclass
+class SteadyFrames:
+    """A frame clock that moves `step` seconds each time it is read: every frame takes that
+    long, so the automatic render scale takes the same steps on every machine. 1/30 s is a
+    CPU rasterizer's frame: auto settles at its lowest scale, as it does on llvmpipe."""
+
+    step: float = 1 / 30
+    now: float = 0.0
+
+    def __call__(self) -> float:
+        self.now += self.step
+        return self.now
+
+
 @contextmanager
 def app_on(
     scene: Path, folder: Path, size: tuple[int, int] = (800, 600), **options: object
 ) -> Iterator[App]:
     """The app on `scene` in a headless window, saving into `folder`, on a test clock
-    (`app.clock.now`) and fixed 1/60 s frames."""
+    (`app.clock.now`), fixed 1/60 s physics steps and steady 1/30 s frames."""
     gl = open_window(size, headless=True)
-    opts = AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder, fixed_dt=1 / 60)
+    opts = AppOptions(
+        save_path=folder / "saved.toml",
+        screenshot_dir=folder,
+        fixed_dt=1 / 60,
+        frame_clock=SteadyFrames(),
+    )
     for key, value in options.items():
         setattr(opts, key, value)
     app = App(gl, build_world(load_scene(scene)), load_key_bindings(DEFAULT_KEYS), opts, Clock())

@@ -15,6 +15,8 @@ from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
 
+from app_drive import SteadyFrames
+
 from game import DEFAULT_KEYS, DEFAULT_SCENE
 from game.app.loop import App, AppOptions
 from game.app.window import open_window
@@ -454,13 +456,19 @@ def snapshot(world: World) -> World:
 
 @contextmanager
 def headless_app(size: tuple[int, int], folder: Path) -> Iterator[App]:
-    """The app on the default scene in a headless window, saving and shooting into folder."""
+    """The app on the default scene in a headless window, saving and shooting into folder,
+    on steady 1/30 s frames (app_drive.SteadyFrames)."""
     gl = open_window(size, headless=True)
     app = App(
         gl,
         build_world(load_scene(DEFAULT_SCENE)),
         load_key_bindings(DEFAULT_KEYS),
-        AppOptions(save_path=folder / "saved.toml", screenshot_dir=folder, fixed_dt=1 / 60),
+        AppOptions(
+            save_path=folder / "saved.toml",
+            screenshot_dir=folder,
+            fixed_dt=1 / 60,
+            frame_clock=SteadyFrames(),
+        ),
     )
     try:
         yield app

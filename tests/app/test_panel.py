@@ -13,7 +13,7 @@ from app_expect import headless_app
 from game import DEFAULT_SCENE
 from game.app.loop import App
 from game.config.loader import load_scene
-from game.config.schema import PARAMS
+from game.config.schema import PARAMS, ScaleMode
 from game.world.build import build_world
 from game.world.edits import following_horizon
 from game.world.selection import FLOOR, SWINGS
@@ -269,14 +269,17 @@ def test_the_3d_view_gives_the_panel_its_strip(app: App) -> None:
     w.camera.cfg = replace(
         w.camera.cfg, follow=False
     )  # a still camera: the ball's projection holds between frames
+    # A scale at which whole pixels round the strip's sides apart (488 x 600 -> 268 x 330):
+    # the projection must keep the strip's aspect, not the rounded one's.
+    w.render = replace(w.render, auto_scale=ScaleMode.OFF, render_scale=0.55)
     vx, vy, vw, vh = app.view_rect()
     panel_left = app.panel.rects["window"][0]
     assert vx + vw <= panel_left and vw < SIZE[0] and vh == SIZE[1]
     seen = []
     real_view = app.render.scene.view
 
-    def capture(camera, viewport):  # the camera's matrices, as the renderer makes them
-        seen.append(real_view(camera, viewport))
+    def capture(camera, viewport, aspect=None):  # the camera's matrices, as the renderer makes them
+        seen.append(real_view(camera, viewport, aspect))
         return seen[-1]
 
     app.render.scene.view = capture

@@ -69,13 +69,15 @@ def exposure_scale(ev: float) -> float:
 
 @dataclass(frozen=True)
 class View:
-    """This frame's camera: matrices, eye, and pixels per radian (for level of detail)."""
+    """This frame's camera: matrices, eye, pixels per radian (for level of detail) and the
+    projection's width over height."""
 
     view: np.ndarray
     proj: np.ndarray
     view_proj: np.ndarray
     eye: np.ndarray
     pixels_per_radian: float
+    aspect: float
 
 
 @dataclass(frozen=True)
@@ -162,16 +164,20 @@ class SceneDrawer:
             keep.append(item)
         return keep, floor
 
-    def view(self, camera: Camera, viewport: Viewport) -> View:
-        """The camera's matrices for a viewport (x, y, w, h)."""
+    def view(self, camera: Camera, viewport: Viewport, aspect: float | None = None) -> View:
+        """The camera's matrices for a viewport (x, y, w, h) in pixels. `aspect` is the
+        window area's when the viewport is that area scaled down: whole pixels round each
+        side apart, and the upscaled picture must not stretch."""
+        aspect = viewport[2] / viewport[3] if aspect is None else aspect
         view = look_at(camera.position, camera.target, camera.up)
-        proj = perspective(camera.cfg.fov_y, viewport[2] / viewport[3], NEAR, FAR)
+        proj = perspective(camera.cfg.fov_y, aspect, NEAR, FAR)
         return View(
             view,
             proj,
             proj @ view,
             np.asarray(camera.position, dtype=np.float64),
             viewport[3] / 2 / math.tan(math.radians(camera.cfg.fov_y) / 2),
+            aspect,
         )
 
     def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:

@@ -156,7 +156,7 @@ class RenderSystem:
         floor_path = self._floor_path(items, floor, shadows)
         scaled = scale < 0.999
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
-        view = self.scene.view(world.camera, (0, 0, *size))
+        view = self.scene.view(world.camera, (0, 0, *size), vw / vh)
         # Shadow textures no pass of this frame reads go (floor_path is NONE unshadowed).
         if not shadows:
             self.shadows.release()
@@ -196,7 +196,7 @@ class RenderSystem:
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
         if rs.gizmos or rs.physics_debug:
-            draws += self._overlays(world, shown, view, dvp)
+            draws += self._overlays(world, shown, view)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         upscale = None
@@ -306,15 +306,12 @@ class RenderSystem:
         world: World,
         shown: list[DirectionalLight],
         view: View,
-        viewport: Viewport,
     ) -> int:
         """The light gizmos and the physics debug view, over the scene."""
         draws = 0
         with self.profile.section("overlays"):
             if world.render.gizmos:
-                draws += draw_gizmos(
-                    self.scene, shown, view, world.camera.cfg.fov_y, viewport[2] / viewport[3]
-                )
+                draws += draw_gizmos(self.scene, shown, view, world.camera.cfg.fov_y, view.aspect)
             if world.render.physics_debug:
                 draws += self.overlay.draw(world, view.view_proj)
         return draws
