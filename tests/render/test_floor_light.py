@@ -321,6 +321,34 @@ def test_prefiltering_is_chosen_where_it_saves_taps():
     assert not floor_light.worth_prefiltering(1, 10**9, texels)
 
 
+def test_the_prefilter_choice_holds_within_its_band(ctx, monkeypatch):
+    """As the camera moves the floor's pixel estimate wanders about the balance point; the
+    map switches between prefiltered and raw only once the estimate is PREFILTER_BAND past
+    it, so the floor does not swap between one tap and four from frame to frame."""
+    world = _world()
+    world.render = replace(world.render, pcf=4)
+    fbo = offscreen_framebuffer(ctx, SIZE)
+    rs = RenderSystem(ctx)
+    pixels = [0.0]
+    monkeypatch.setattr(type(rs), "_floor_pixels", lambda self, items, view, size: pixels[0])
+    try:
+        rs.update(world, fbo, (0, 0, *SIZE))
+        w, h = rs.light_map.used
+        edge = floor_light.PREFILTER_TEXEL_COST * w * h / 3  # the balance point, 4 taps
+        band = 1.0 + floor_light.PREFILTER_BAND
+        seen = []
+        for f in (0.0, 1.1, band * 1.02, 1.0, 1.0 / band * 1.02, 1.0 / band / 1.02, 1.1):
+            pixels[0] = edge * f
+            world.lights[0] = replace(world.lights[0], power=world.lights[0].power * 0.99)
+            rs.update(world, fbo, (0, 0, *SIZE))  # (a new light power: the map is redrawn)
+            assert rs.light_map.used == (w, h)
+            seen.append(rs.light_map.prefiltered)
+        assert seen == [False, False, True, True, True, False, False]
+    finally:
+        rs.release()
+        free_target(ctx, fbo)
+
+
 def test_a_full_size_default_view_prefilters_and_a_small_one_does_not(ctx):
     """The app's choice on the default scene: its 1280x720 frame's floor is worth the
     prefilter, the same view at 320x180 is not."""

@@ -55,6 +55,9 @@ GRANULE = 128
 #: default view, one thread: the prefilter's pass 7.9 ns a texel, a floor pixel's three
 #: saved taps 7.6 ns together).
 PREFILTER_TEXEL_COST = 3.2
+#: Hysteresis of that choice: the floor's pixels must pass the balance point by this
+#: fraction before the map switches between prefiltered and raw.
+PREFILTER_BAND = 0.15
 
 
 def worth_prefiltering(pcf: int, floor_pixels: float, texels: int) -> bool:
@@ -125,7 +128,11 @@ class FloorLight:
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         fit = fit_floor(dirs, casters, floor, min(RESOLUTION * size, MAX_TEXELS))
-        taps = pcf if worth_prefiltering(pcf, floor_pixels, fit[1][0] * fit[1][1]) else 1
+        # The pixel estimate moves with the camera: a band around the balance point keeps
+        # the floor from swapping between one tap and K^2 taps from frame to frame.
+        band = 1.0 + PREFILTER_BAND if self.prefiltered else 1.0 / (1.0 + PREFILTER_BAND)
+        worth = worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1])
+        taps = pcf if worth else 1
         key = (
             casters.version,
             size,
