@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+from typing import Any
 
 from game.errors import UserError
 
@@ -15,36 +16,30 @@ from game.errors import UserError
 MAX_SIDE = 8192
 
 
-def add_flags(parser: argparse.ArgumentParser, **helps: str) -> None:
-    """On/off options, in this order: `no_vsync="..."` adds `--no-vsync`."""
-    for name, help in helps.items():
-        parser.add_argument("--" + name.replace("_", "-"), action="store_true", help=help)
+def add_options(parser: argparse.ArgumentParser, **options: str | dict[str, Any]) -> None:
+    """Options in this order, each named by its attribute (`no_vsync` adds `--no-vsync`): a
+    string is an on/off flag's help, a dict the rest of `add_argument`'s arguments."""
+    for name, spec in options.items():
+        more = {"action": "store_true", "help": spec} if isinstance(spec, str) else spec
+        parser.add_argument("--" + name.replace("_", "-"), **more)
 
 
-def add_values(parser: argparse.ArgumentParser, **helps: tuple[str, str]) -> None:
-    """Options of one value, None unless given, in this order: `scene=("PATH", "...")`
-    adds `--scene PATH`."""
-    for name, (metavar, help) in helps.items():
-        parser.add_argument("--" + name.replace("_", "-"), metavar=metavar, help=help)
+def value(metavar: str, help: str, **more: Any) -> dict[str, Any]:
+    """An option of one value, None unless given (or `default=`), for `add_options`."""
+    return {"metavar": metavar, "help": help, **more}
 
 
-def add_numbers(parser: argparse.ArgumentParser, **specs: tuple[float, str, str]) -> None:
-    """Options of one number with a default, in this order: `time=(0.0, "T", "...")` adds
-    `--time T` (default 0.0)."""
-    for name, (default, metavar, help) in specs.items():
-        option = "--" + name.replace("_", "-")
-        parser.add_argument(option, type=float, default=default, metavar=metavar, help=help)
+def float_option(default: float, metavar: str, help: str) -> dict[str, Any]:
+    """An option of one number, `default` unless given, for `add_options`."""
+    return value(metavar, help, type=float, default=default)
 
 
-def add_size(parser: argparse.ArgumentParser, what: str) -> None:
+def size_option(what: str) -> dict[str, Any]:
     """`--size WxH` (checked by `parse_size` when the command runs)."""
-    parser.add_argument(
-        "--size", default="1280x720", metavar="WxH", help=f"{what} size (default 1280x720)"
-    )
+    return value("WxH", f"{what} size (default 1280x720)", default="1280x720")
 
 
-def add_fps(parser: argparse.ArgumentParser) -> None:
-    add_numbers(parser, fps=(30.0, "N", "video frames a second (default 30)"))
+FPS = float_option(30.0, "N", "video frames a second (default 30)")
 
 
 def parse_size(text: str, least: int = 1) -> tuple[int, int]:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib
 
-from game.commands import add_flags
+from game.commands import add_options, value
 
 #: The suites, each the module `game.bench.<suite>` with `run(args)`.
 SUITES = ("physics", "lights", "overhead", "shadows", "antialias", "app", "scale")
@@ -14,13 +14,13 @@ SUITES = ("physics", "lights", "overhead", "shadows", "antialias", "app", "scale
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("suite", choices=sorted(SUITES), help="which benchmark to run")
-    parser.add_argument(
-        "--out-dir",
-        default="bench",
-        metavar="DIR",
-        help="where the CSV, markdown and plot files go (default: bench)",
+    add_options(
+        parser,
+        out_dir=value(
+            "DIR", "where the CSV, markdown and plot files go (default: bench)", default="bench"
+        ),
+        quick="fewer settings and shorter runs (for smoke tests)",
     )
-    add_flags(parser, quick="fewer settings and shorter runs (for smoke tests)")
 
 
 def run(args: argparse.Namespace) -> int:

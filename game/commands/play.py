@@ -11,7 +11,7 @@ import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from game.commands import add_flags, add_size, add_values, parse_size
+from game.commands import add_options, parse_size, size_option, value
 from game.errors import UserError
 
 if TYPE_CHECKING:  # imported when needed, so that --list-keys loads no GL
@@ -29,58 +29,39 @@ FALLBACK_SIZE = "1280x720"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_values(parser, keys=("PATH", "key bindings laid over config/keys.toml"))
-    parser.add_argument(
-        "--save",
-        metavar="PATH",
-        default="saved_scene.toml",
-        help="where the save key writes the scene (default: %(default)s in the current folder)",
-    )
-    parser.add_argument(
-        "--screenshots",
-        metavar="DIR",
-        default=".",
-        help="folder for screenshots taken with the screenshot key",
-    )
-    add_size(parser, "window")
-    add_flags(
+    add_options(
         parser,
+        keys=value("PATH", "key bindings laid over config/keys.toml"),
+        save=value(
+            "PATH",
+            "where the save key writes the scene (default: %(default)s in the current folder)",
+            default="saved_scene.toml",
+        ),
+        screenshots=value(
+            "DIR", "folder for screenshots taken with the screenshot key", default="."
+        ),
+        size=size_option("window"),
         no_vsync="do not wait for vsync",
         headless="no display: run the same loop offscreen for --frames frames",
-    )
-    parser.add_argument(
-        "--frames",
-        type=int,
-        metavar="N",
-        help=f"stop after N frames (headless default {HEADLESS_FRAMES})",
-    )
-    add_values(parser, screenshot=("PATH", "save a PNG of the last frame (with HUD and panel)"))
-    add_flags(
-        parser,
+        frames=value("N", f"stop after N frames (headless default {HEADLESS_FRAMES})", type=int),
+        screenshot=value("PATH", "save a PNG of the last frame (with HUD and panel)"),
         panel="open the editing panel",
         show_help="open the help overlay",
         no_panel_support="run without Dear ImGui (no editing panel)",
         list_keys="print the key table (Markdown) and exit",
-    )
-    add_values(
-        parser,
-        record=("RUN.swb", "record the session (edits between steps) for `swingball replay`"),
-    )
-    add_flags(parser, watch="reload the scene file whenever it changes on disk")
-    add_values(
-        parser,
-        profile=(
+        record=value("RUN.swb", "record the session (edits between steps) for `swingball replay`"),
+        watch="reload the scene file whenever it changes on disk",
+        profile=value(
             "OUT.csv",
             "profile every frame (ms per pass, physics, HUD, panel) and write one row a "
             "frame to OUT.csv at the end",
         ),
-    )
-    parser.add_argument(
-        "--profile-timing",
-        choices=["auto", "queries", "finish", "cpu"],
-        default="auto",
-        help="how the profile times GPU passes: GL timer queries, glFinish around each pass, "
-        "CPU only (default auto: finish on a CPU rasterizer, else queries)",
+        profile_timing={
+            "choices": ["auto", "queries", "finish", "cpu"],
+            "default": "auto",
+            "help": "how the profile times GPU passes: GL timer queries, glFinish around each "
+            "pass, CPU only (default auto: finish on a CPU rasterizer, else queries)",
+        },
     )
 
 

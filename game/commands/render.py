@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from game.commands import add_fps, add_numbers, add_size, add_values, number, parse_size
+from game.commands import FPS, add_options, float_option, number, parse_size, size_option, value
 from game.commands.progress import Progress
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
@@ -33,20 +33,15 @@ CAMERA_STEP = 1.0 / 60.0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_numbers(
-        parser, time=(0.0, "T", "simulated time in seconds of the (first) frame (default 0)")
-    )
-    add_size(parser, "image")
-    add_values(
+    add_options(
         parser,
-        out=("FILE", "still image to write (PNG); default frame.png unless --video"),
-        video=("FILE", "record an animation instead: .mp4 (ffmpeg), .gif or .webp"),
-    )
-    add_numbers(parser, seconds=(5.0, "S", "video length in simulated seconds (default 5)"))
-    add_fps(parser)
-    add_numbers(
-        parser,
-        scale=(
+        time=float_option(0.0, "T", "simulated time in seconds of the (first) frame (default 0)"),
+        size=size_option("image"),
+        out=value("FILE", "still image to write (PNG); default frame.png unless --video"),
+        video=value("FILE", "record an animation instead: .mp4 (ffmpeg), .gif or .webp"),
+        seconds=float_option(5.0, "S", "video length in simulated seconds (default 5)"),
+        fps=FPS,
+        scale=float_option(
             1.0,
             "S",
             f"render scale {MIN_SCALE:g}..1, upscaled with the scene's `upscale` filter "

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
-from game.commands import add_flags, add_fps, add_size, add_values, number, parse_size
+from game.commands import FPS, add_options, number, parse_size, size_option, value
 from game.errors import UserError
 
 if TYPE_CHECKING:
@@ -31,14 +31,14 @@ LINGER = 1.0
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("recording", metavar="RUN.swb", help="a recording from play --record")
-    add_values(
+    add_options(
         parser,
-        scene=("PATH", "the scene file, if not at its recorded path (same content)"),
-        video=("OUT.mp4", "render the replay to a video"),
+        scene=value("PATH", "the scene file, if not at its recorded path (same content)"),
+        video=value("OUT.mp4", "render the replay to a video"),
+        window="show the replay in a window",
+        fps=FPS,
+        size=size_option("video or window"),
     )
-    add_flags(parser, window="show the replay in a window")
-    add_fps(parser)
-    add_size(parser, "video or window")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_numbers, number
+from game.commands import add_options, float_option, number, value
 from game.config import load_scene
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem, total_energy
@@ -28,17 +28,18 @@ BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--seconds", type=float, required=True, metavar="T", help="simulated seconds to run"
-    )
-    add_numbers(
-        parser, sample_hz=(60.0, "H", "samples per simulated second (default 60, at most step_hz)")
-    )
-    parser.add_argument(
-        "--format", choices=("json", "csv"), default="json", help="output format (default json)"
-    )
-    parser.add_argument(
-        "--out", default="-", metavar="FILE", help="output file (default: standard output)"
+    add_options(
+        parser,
+        seconds=value("T", "simulated seconds to run", type=float, required=True),
+        sample_hz=float_option(
+            60.0, "H", "samples per simulated second (default 60, at most step_hz)"
+        ),
+        format={
+            "choices": ("json", "csv"),
+            "default": "json",
+            "help": "output format (default json)",
+        },
+        out=value("FILE", "output file (default: standard output)", default="-"),
     )
 
 

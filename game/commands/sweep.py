@@ -22,7 +22,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_flags, add_numbers, add_values, number
+from game.commands import add_options, float_option, number, value
 from game.commands.progress import Progress
 from game.config import load_scene
 from game.errors import UserError
@@ -37,64 +37,45 @@ STEP_KEY = "simulation.step_hz"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--vary",
-        action="append",
-        required=True,
-        metavar="KEY=SPEC",
-        help="a scene key and its values: LO:HI:N, LO:HI:N:log or a,b,c "
-        "(e.g. simulation.step_hz=60:960:5:log, swing[2].rod_length=0.8:1.6:9); repeat "
-        "for more keys: every combination runs",
-    )
-    parser.add_argument(
-        "--seconds", type=float, required=True, metavar="S", help="simulated seconds per run"
-    )
-    parser.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
-    parser.add_argument(
-        "--workers",
-        type=int,
-        metavar="N",
-        help="processes to run in (default: every core; 1: this process)",
-    )
-    add_values(parser, scheduler=("ADDRESS", "hand the runs to a Dask scheduler (tcp://host:8786)"))
-    add_flags(
+    add_options(
         parser,
+        vary=value(
+            "KEY=SPEC",
+            "a scene key and its values: LO:HI:N, LO:HI:N:log or a,b,c "
+            "(e.g. simulation.step_hz=60:960:5:log, swing[2].rod_length=0.8:1.6:9); repeat "
+            "for more keys: every combination runs",
+            action="append",
+            required=True,
+        ),
+        seconds=value("S", "simulated seconds per run", type=float, required=True),
+        out=value("DIR", "folder for the results", required=True),
+        workers=value("N", "processes to run in (default: every core; 1: this process)", type=int),
+        scheduler=value("ADDRESS", "hand the runs to a Dask scheduler (tcp://host:8786)"),
         resume="complete the interrupted sweep in --out",
         yes="run a grid of more than --max-runs runs",
-    )
-    parser.add_argument(
-        "--max-runs",
-        type=int,
-        default=MAX_RUNS,
-        metavar="N",
-        help=f"runs past which --yes is needed (default {MAX_RUNS})",
-    )
-    parser.add_argument(
-        "--measure",
-        choices=results.PLOTTABLE,
-        default="ref_rms_error_mm",
-        help="what the picture and the summary's grid show (default ref_rms_error_mm)",
-    )
-    add_flags(
-        parser,
+        max_runs=value(
+            "N", f"runs past which --yes is needed (default {MAX_RUNS})", type=int, default=MAX_RUNS
+        ),
+        measure={
+            "choices": results.PLOTTABLE,
+            "default": "ref_rms_error_mm",
+            "help": "what the picture and the summary's grid show (default ref_rms_error_mm)",
+        },
         no_reference="skip the run at 4x the step rate (each run then costs a fifth as much)",
-    )
-    add_numbers(
-        parser,
-        sink_limit=(
+        sink_limit=float_option(
             1.0,
             "MM",
             "a run whose ball sinks deeper into a board in a lasting contact is broken "
             "(default 1 mm)",
         ),
-        energy_limit=(
+        energy_limit=float_option(
             0.01,
             "F",
             "a conservative scene whose energy drifts by more than this fraction is "
             "broken (default 0.01)",
         ),
+        no_picture="write no sweep.png",
     )
-    add_flags(parser, no_picture="write no sweep.png")
 
 
 def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[str, Any]]:
