@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import hashlib
 import importlib.util
 import os
 import sys
@@ -109,14 +110,14 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
         others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
         groups[others].append(Point(index, point_scene))
     tasks = [Task(tuple(g), seconds, reference, sink_limit, energy_limit) for g in groups.values()]
-    identity = results.manifest(
-        source,
-        keys,
-        [list(a.values) for a in axes],
-        seconds,
-        reference,
-        {"sink_mm": float(args.sink_limit), "energy": energy_limit},
-    )
+    identity = {
+        "scene": str(source),
+        "scene_sha256": hashlib.sha256(source.read_bytes()).hexdigest(),
+        "vary": [{"key": a.key, "values": list(a.values)} for a in axes],
+        "seconds": seconds,
+        "reference": reference,
+        "limits": {"sink_mm": float(args.sink_limit), "energy": energy_limit},
+    }
     return axes, tasks, identity
 
 
@@ -126,92 +127,78 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     results.prepare_folder(out, identity, bool(args.resume))
     with results.hold(out):
-        return _sweep(args, axes, tasks, identity, client, out)
+        keys = [a.key for a in axes]
+        header = results.columns(keys)
+        values = grid.points(axes)
+        done = results.read_done(out, header) if args.resume else {}
+        todo = [
+            dataclasses.replace(task, points=missing)
+            for task in tasks
+            if (missing := tuple(p for p in task.points if p.index not in done))
+        ]
+        total = len(values)
+        workers = args.workers or os.cpu_count() or 1
+        load_before = _load()
+        started = time.perf_counter()
+        cost_of = {t.points[0].index: execute.cost(t) for t in todo}
+        stream = results.Stream(out / results.CSV_NAME, header)
+        progress = Progress(total, "runs", sum(cost_of.values()), len(done))
+        progress.show()
 
+        def finished(rows: list[dict[str, Any]]) -> None:
+            for row in rows:
+                index = int(row["run"])
+                cells = [str(index), *(repr(float(v)) for v in values[index])]
+                cells += [results.cell(row.get(m)) for m in results.MEASURES]
+                stream.write(cells)
+                done[index] = cells
+            progress.add(len(rows), cost_of[int(rows[0]["run"])])
 
-def _sweep(
-    args: argparse.Namespace,
-    axes: list[grid.Axis],
-    tasks: list[Task],
-    identity: dict[str, Any],
-    client: Any,
-    out: Path,
-) -> int:
-    keys = [a.key for a in axes]
-    header = results.columns(keys)
-    values = grid.points(axes)
-    done = results.read_done(out, header) if args.resume else {}
-    todo = []
-    for task in tasks:
-        missing = tuple(p for p in task.points if p.index not in done)
-        if missing:
-            todo.append(dataclasses.replace(task, points=missing))
-    total = len(values)
-    workers = args.workers or os.cpu_count() or 1
-    load_before = _load()
-    started = time.perf_counter()
-    cost_of = {t.points[0].index: execute.cost(t) for t in todo}
-    stream = results.Stream(out / results.CSV_NAME, header)
-    progress = Progress(total, "runs", sum(execute.cost(t) for t in todo), len(done))
-    progress.show()
-
-    def finished(rows: list[dict[str, Any]]) -> None:
-        for row in rows:
-            index = int(row["run"])
-            cells = [str(index), *(repr(float(v)) for v in values[index])]
-            cells += [results.cell(row.get(m)) for m in results.MEASURES]
-            stream.write(cells)
-            done[index] = cells
-        progress.add(len(rows), cost_of[int(rows[0]["run"])])
-
-    try:
-        if client is not None:
-            execute.run_dask(todo, client, finished)
-        else:
-            execute.run_pool(todo, workers, finished)
-    except KeyboardInterrupt:
-        progress.finish()
-        print(
-            f"swingball: interrupted: {len(done)} of {total} runs kept in "
-            f"{out / results.CSV_NAME}; run again with --resume to complete it",
-            file=sys.stderr,
+        try:
+            if client is not None:
+                execute.run_dask(todo, client, finished)
+            else:
+                execute.run_pool(todo, workers, finished)
+        except KeyboardInterrupt:
+            progress.finish()
+            print(
+                f"swingball: interrupted: {len(done)} of {total} runs kept in "
+                f"{out / results.CSV_NAME}; run again with --resume to complete it",
+                file=sys.stderr,
+            )
+            return 130
+        finally:
+            stream.close()
+        took = time.perf_counter() - started
+        results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
+        table = report.read_table(out, keys)
+        used = max(1, min(workers, len(todo)))
+        where = (
+            f"Dask scheduler {args.scheduler}"
+            if args.scheduler
+            else ("1 process" if used == 1 else f"{used} processes")
         )
-        return 130
-    finally:
-        stream.close()
-    took = time.perf_counter() - started
-    results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
-    table = report.read_table(out, keys)
-    used = max(1, min(workers, len(todo)))
-    where = (
-        f"Dask scheduler {args.scheduler}"
-        if args.scheduler
-        else ("1 process" if used == 1 else f"{used} processes")
-    )
-    varied = "; ".join(f"{a.key} = " + ", ".join(f"{v:g}" for v in a.values) for a in axes)
-    note = (
-        f"Scene {Path(args.config).name}, {identity['seconds']:g} s simulated per run; "
-        f"varied: {varied}. "
-        f"{sum(len(t.points) for t in todo)} runs made now in {took:.1f} s wall "
-        f"on {where} (load average {load_before} before, {_load()} after)"
-        + (
-            "; each against the same run at 4x its step rate"
-            if identity["reference"]
-            else "; no reference runs"
+        varied = "; ".join(f"{a.key} = " + ", ".join(f"{v:g}" for v in a.values) for a in axes)
+        scene = Path(args.config).name
+        note = (
+            f"Scene {scene}, {args.seconds:g} s simulated per run; varied: {varied}. "
+            f"{sum(len(t.points) for t in todo)} runs made now in {took:.1f} s wall "
+            f"on {where} (load average {load_before} before, {_load()} after)"
+            + (
+                "; no reference runs"
+                if args.no_reference
+                else "; each against the same run at 4x its step rate"
+            )
+            + f". Broken: NaN, tunnelling, sink over {args.sink_limit:g} mm in a "
+            f"lasting contact, or energy drift over {args.energy_limit:g}."
         )
-        + f". Broken: NaN, tunnelling, sink over {identity['limits']['sink_mm']:g} mm in a "
-        f"lasting contact, or energy drift over {identity['limits']['energy']:g}."
-    )
-    (out / results.SUMMARY_NAME).write_text(report.summary(table, args.measure, note), "utf-8")
-    if not args.no_picture:
-        report.picture(
-            table,
-            args.measure,
-            out / results.PICTURE_NAME,
-            f"{Path(args.config).name}: {args.measure}",
-        )
-    print(f"sweep: {total} runs in {out}; {took:.1f} s wall", file=sys.stderr)
-    return 0
+        summary = report.summary(table, args.measure, note)
+        (out / results.SUMMARY_NAME).write_text(summary, "utf-8")
+        if not args.no_picture:
+            path = out / results.PICTURE_NAME
+            report.picture(table, args.measure, path, f"{scene}: {args.measure}")
+        print(f"sweep: {total} runs in {out}; {took:.1f} s wall", file=sys.stderr)
+        return 0
 
 
 def _load() -> str:

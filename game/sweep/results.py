@@ -10,7 +10,6 @@ of a sweep. When the sweep completes, the CSV is rewritten in grid order.
 from __future__ import annotations
 
 import csv
-import hashlib
 import io
 import json
 import math
@@ -73,26 +72,6 @@ def cell(value: Any) -> str:
     if isinstance(value, bool):
         return "1" if value else "0"
     return str(value)
-
-
-def manifest(
-    scene: Path,
-    keys: list[str],
-    values: list[list[float]],
-    seconds: float,
-    reference: bool,
-    limits: dict[str, float],
-) -> dict[str, Any]:
-    """What identifies a sweep: the scene's bytes, the grid, the time run, the reference,
-    the limits a broken run is judged by."""
-    return {
-        "scene": str(scene),
-        "scene_sha256": hashlib.sha256(scene.read_bytes()).hexdigest(),
-        "vary": [{"key": k, "values": v} for k, v in zip(keys, values, strict=True)],
-        "seconds": seconds,
-        "reference": reference,
-        "limits": limits,
-    }
 
 
 def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
