@@ -15,6 +15,7 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -104,8 +105,13 @@ class App:
         self._shots = 0
         #: Every edit (keys, mouse, panel, drops) goes through this one editor.
         self.history, self.editor = editing(self.options.save_path, self._next_screenshot)
-        self.recorder = _recorder(self.options.record, world, clock)
-        if self.recorder is not None:
+        #: Records this session (the scene's bytes read now: exactly what the world was
+        #: built from); None when not recording.
+        self.recorder: Recorder | None = None
+        if self.options.record is not None:
+            data = world.source.read_bytes() if world.source is not None else b""
+            source = world.source or Path("")
+            self.recorder = Recorder(self.options.record, source, data, clock=clock)
             self.editor.listeners.append(self.recorder.on_outcome)
         self.set_world(world)  # its physics, input and history
         self.camera = CameraSystem()
@@ -182,7 +188,8 @@ class App:
         """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
         (and ImGui never sees it, so it cannot also act on it); other keys go to ImGui."""
         panel = self._shown_panel()
-        if self.document.on_key(_key_name(symbol), self._fire, typing=self.panel is None):
+        fire = partial(self.input.fire, self.world)
+        if self.document.on_key(_key_name(symbol), fire, typing=self.panel is None):
             return True  # an open question takes every key
         if panel is not None and panel.wants_keyboard:
             panel.feed_key(symbol, modifiers, True)
@@ -210,9 +217,6 @@ class App:
         ui = self.world.ui
         shown = ui.show_panel or ui.prompt is Prompt.UNSAVED
         return self.panel if self.panel is not None and shown else None
-
-    def _fire(self, action: str, value: object = None) -> object:
-        return self.input.fire(self.world, action, value)
 
     def on_mouse_motion(self, x: float, y: float, dx: float, dy: float) -> None:
         panel = self._shown_panel()
@@ -510,13 +514,3 @@ def _key_name(symbol: int) -> str:
     from pyglet.window import key
 
     return str(key.symbol_string(symbol))
-
-
-def _recorder(path: Path | None, world: World, clock: Callable[[], float]) -> Recorder | None:
-    """A recorder of this session into `path` (None: not recording); the scene's bytes are
-    read now, so the recording names exactly the scene the world was built from."""
-    if path is None:
-        return None
-    source = world.source
-    data = source.read_bytes() if source is not None else b""
-    return Recorder(path, source or Path(""), data, clock=clock)

@@ -147,10 +147,7 @@ class _Probe:
         angles = [array("d") for _ in self.pendulums]
         self.trace = Trace(world.simulation.step_hz, 0, array("d"), array("d"), angles, stride)
         self.step = self.respawns = 0
-        self.previous: tuple[float, float] | None = None
-        if self.ball is not None:
-            p = self.ball.position
-            self.previous = (p.x, p.y)
+        self.previous = None if self.ball is None else (self.ball.position.x, self.ball.position.y)
         self.conservative = conservative
         self.gravity = world.simulation.gravity
         self.e0 = self.energy() if conservative else 0.0
