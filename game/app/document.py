@@ -245,8 +245,7 @@ class Document:
             setattr(world.ui, name, getattr(old.ui, name))
         if self.recorder is not None:
             self.recorder.loaded(path, data, old)
-        self._set_world(world)
-        self.history.clear(world)
+        self._set_world(world)  # the history starts afresh with it
         self._follow(path)
         self._say(f"{verb} {path.name}")
 
