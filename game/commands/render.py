@@ -96,8 +96,8 @@ class Director:
 def run(args: argparse.Namespace) -> int:
     # A still may take a time of 0 and ignores --seconds and --fps; a video needs both.
     number("--time", args.time, above=False)
-    number("--seconds", args.seconds, above=args.video is None)
-    number("--fps", args.fps, above=args.video is None)
+    number("--seconds", args.seconds, above=args.video is not None)
+    number("--fps", args.fps, above=args.video is not None)
     number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))

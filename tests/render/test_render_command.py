@@ -74,6 +74,26 @@ def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
     assert needle in err and len(err.splitlines()) == 1
 
 
+@pytest.mark.parametrize(
+    "extra,needle",
+    [
+        (["--fps", "0"], "--fps: found 0, expected a number > 0"),
+        (["--seconds", "0"], "--seconds: found 0, expected a number > 0"),
+    ],
+)
+def test_a_video_needs_frames_and_a_still_ignores_them(tmp_path, capsys, extra, needle):
+    """A video of no frames per second or no seconds is one clear line (not a division by
+    zero); a still, which has no frame rate or length, takes the same values."""
+    clip = ["--video", str(tmp_path / "x.gif"), "--size", "32x32", "--seconds", "0.1", *extra]
+    assert main(["render", *clip]) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "x.gif").exists()
+    still = tmp_path / "still.png"
+    assert main(["render", "--size", "32x32", "--out", str(still), *extra]) == 0
+    assert Image.open(still).size == (32, 32)
+
+
 def test_mp4_falls_back_to_gif_when_ffmpeg_cannot_start(tmp_path, monkeypatch, capsys):
     import imageio_ffmpeg
 
