@@ -31,19 +31,14 @@ def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
     return str(resolved), info.st_mtime_ns, info.st_size
 
 
-def remember(cache: OrderedDict[K, V], key: K, value: V, limit: int) -> None:
-    """Insert as most recent, dropping the least recent entries beyond `limit`."""
-    cache[key] = value
-    while len(cache) > limit:
-        cache.popitem(last=False)
-
-
 def cached(cache: OrderedDict[K, V], key: K, make: Callable[[], V], limit: int) -> V:
-    """`cache[key]`, made by `make()` and remembered on a miss; a hit becomes the most recent."""
+    """`cache[key]`, made by `make()` and remembered on a miss; a hit becomes the most recent,
+    and the least recent entries beyond `limit` are dropped."""
     hit = cache.get(key)
     if hit is None:
-        hit = make()
-        remember(cache, key, hit, limit)
+        hit = cache[key] = make()
+        while len(cache) > limit:
+            cache.popitem(last=False)
     else:
         cache.move_to_end(key)
     return hit

@@ -10,9 +10,7 @@ reaches the user.
 from __future__ import annotations
 
 import math
-import os
 from collections import OrderedDict
-from contextlib import suppress
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +18,7 @@ import numpy as np
 from game.assets import SHIPPED_CASTERS, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
-from game.assets.filecache import cached, file_stamp, remember
+from game.assets.filecache import cached, file_stamp
 from game.assets.formats import SUFFIXES
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
@@ -51,8 +49,6 @@ DEFAULT_PLACEMENT = Placement()
 #: (stamp, scale, lod, placement), or ("board", scale, corner radius, lod) -> result.
 _RESULTS: OrderedDict[tuple[object, ...], MeshData] = OrderedDict()
 _PREPARED: OrderedDict[tuple[str, int, int], Prepared] = OrderedDict()
-#: (path as given, size as given, lod, placement) -> (mtime_ns, bytes, result): skips resolve().
-_QUICK: OrderedDict[tuple[str, object, str, Placement], tuple[int, int, MeshData]] = OrderedDict()
 
 
 def load_mesh(
@@ -64,11 +60,8 @@ def load_mesh(
     """Load `path`, turn it by `placement` (up axis, rotation), centre it on its bounding box
     and, if `size` is given, fit it to `size` (x, y, z) as `placement.fit` says: by default
     each axis is stretched to exactly `size`. `lod="caster"` gives a low-poly variant for
-    shadow passes (see `caster_mesh`). A repeated call costs one `stat` (a few microseconds)
-    and returns the same object until the file changes."""
-    quick = _quick_hit(path, size, lod, placement)
-    if quick is not None:
-        return quick
+    shadow passes (see `caster_mesh`). A repeated call returns the same object until the
+    file changes."""
     file = Path(path).expanduser()
     scale = _check_size(file, size)
     stamp = file_stamp(file, MESH_FILES)
@@ -77,15 +70,7 @@ def load_mesh(
         prepared = _prepared(file, stamp) if lod == "full" else _caster(file, stamp)
         return _finish(prepared, file, scale, lod, placement)
 
-    hit = cached(_RESULTS, (stamp, scale, lod, placement), make, CACHE_ENTRIES)
-    with suppress(TypeError):  # a size given as a list is unhashable: no quick path
-        remember(
-            _QUICK,
-            (os.fspath(path), size, lod, placement),
-            (stamp[1], stamp[2], hit),
-            CACHE_ENTRIES,
-        )
-    return hit
+    return cached(_RESULTS, (stamp, scale, lod, placement), make, CACHE_ENTRIES)
 
 
 def check_mesh(path: Path | str) -> tuple[str, ...]:
@@ -95,19 +80,6 @@ def check_mesh(path: Path | str) -> tuple[str, ...]:
     scene's meshes are validated at load without costing the renderer a second parse."""
     file = Path(path).expanduser()
     return _prepared(file, file_stamp(file, MESH_FILES)).notes
-
-
-def _quick_hit(path: Path | str, size: object, lod: str, placement: Placement) -> MeshData | None:
-    """The last result for exactly these arguments, if the file's stamp is unchanged."""
-    try:
-        entry = _QUICK.get((os.fspath(path), size, lod, placement))
-        if entry is None:
-            return None
-        info = os.stat(path)
-    except (OSError, TypeError):  # unhashable size, missing file: take the slow path
-        return None
-    mtime, length, result = entry
-    return result if (info.st_mtime_ns, info.st_size) == (mtime, length) else None
 
 
 def caster_mesh(
@@ -156,7 +128,6 @@ def clear_cache() -> None:
     """Forget every cached mesh (tests; a file edited within the clock's resolution)."""
     _RESULTS.clear()
     _PREPARED.clear()
-    _QUICK.clear()
 
 
 def _check_size(file: Path, size: Size | None) -> Size | None:
