@@ -11,11 +11,15 @@ import warnings
 from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from game.assets.filecache import cached, file_stamp
 from game.errors import AssetError
+
+if TYPE_CHECKING:
+    from PIL.Image import Image
 
 #: Images above this many pixels are refused before decoding (a 16k x 16k image).
 MAX_PIXELS = 16384 * 16384
@@ -48,71 +52,57 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     stamp = file_stamp(file, "an image file (.png, .jpg)")
     if stamp[2] == 0:
         raise AssetError(file, "file is empty (0 bytes)")
-    return cached(
-        _CACHE,
-        (*stamp, max_size),
-        lambda: _image_data(*_decode(file, max_size), file),
-        CACHE_ENTRIES,
-    )
+    return cached(_CACHE, (*stamp, max_size), lambda: _open(file, max_size), CACHE_ENTRIES)
 
 
-def image_from_pil(im: object, source: Path, max_size: int = 8192) -> ImageData:
+def image_from_pil(im: Image, source: Path, max_size: int = 8192) -> ImageData:
     """An already opened Pillow image (a texture embedded in a GLB) as `load_image` gives
     it; `source` names it in errors and notes. Raises AssetError naming `source` when the
     pixels cannot be decoded."""
-    try:
-        im.load()  # type: ignore[attr-defined]
-        w, h = im.size  # type: ignore[attr-defined]
-        if w < 1 or h < 1 or w * h > MAX_PIXELS:
-            raise AssetError(source, f"image is {w}x{h}, expected 1 to {MAX_PIXELS:,} pixels")
-        rgba = _to_rgba(im)
-    except AssetError:
-        raise
-    except MemoryError:
-        raise AssetError(source, "image is too large to load into memory") from None
-    except Exception:  # Pillow raises OSError/ValueError/... on corrupt data
-        raise AssetError(source, "corrupt or truncated image") from None
-    rgba, note = _fit(rgba, max_size)
-    return _image_data(rgba, note, source)
-
-
-def _image_data(rgba: np.ndarray, note: str | None, file: Path) -> ImageData:
-    rgba = np.ascontiguousarray(rgba[::-1])
-    rgba.setflags(write=False)
-    return ImageData(rgba, rgba.shape[1], rgba.shape[0], file, note)
+    return _image_data(im, source, max_size, upright=False)
 
 
 def clear_cache() -> None:
     _CACHE.clear()
 
 
-def _decode(file: Path, max_size: int) -> tuple[np.ndarray, str | None]:
-    from PIL import Image, ImageOps, UnidentifiedImageError
+def _open(file: Path, max_size: int) -> ImageData:
+    from PIL import Image, UnidentifiedImageError
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(file) as im:
-                w, h = im.size
-                if w < 1 or h < 1:
-                    raise AssetError(file, f"image has no pixels ({w}x{h})")
-                if w * h > MAX_PIXELS:
-                    raise AssetError(
-                        file, f"image is {w}x{h}, more than the {MAX_PIXELS:,} pixels allowed"
-                    )
-                im.load()
-                rgba = _to_rgba(ImageOps.exif_transpose(im))
-    except AssetError:
-        raise
+                return _image_data(im, file, max_size, upright=True)
     except UnidentifiedImageError:
         raise AssetError(file, "not an image Pillow can read (expected PNG or JPEG)") from None
     except (Image.DecompressionBombError, Image.DecompressionBombWarning):
         raise AssetError(file, "image is too large (decompression bomb guard)") from None
+
+
+def _image_data(im: Image, source: Path, max_size: int, upright: bool) -> ImageData:
+    """The opened image's pixels, row 0 at the bottom, fitted to `max_size`; `upright`
+    applies a file's EXIF orientation."""
+    from PIL import ImageOps
+
+    try:
+        w, h = im.size
+        if w < 1 or h < 1 or w * h > MAX_PIXELS:
+            raise AssetError(source, f"image is {w}x{h}, expected 1 to {MAX_PIXELS:,} pixels")
+        im.load()
+        rgba = _to_rgba(ImageOps.exif_transpose(im) if upright else im)
+    except AssetError:
+        raise
     except MemoryError:
-        raise AssetError(file, "image is too large to load into memory") from None
+        raise AssetError(source, "image is too large to load into memory") from None
     except Exception as exc:  # truncated or corrupt data: Pillow raises OSError/ValueError/...
-        raise AssetError(file, f"corrupt or truncated image: {type(exc).__name__}: {exc}") from None
-    return _fit(rgba, max_size)
+        raise AssetError(
+            source, f"corrupt or truncated image: {type(exc).__name__}: {exc}"
+        ) from None
+    rgba, note = _fit(rgba, max_size)
+    rgba = np.ascontiguousarray(rgba[::-1])
+    rgba.setflags(write=False)
+    return ImageData(rgba, rgba.shape[1], rgba.shape[0], source, note)
 
 
 def _fit(rgba: np.ndarray, max_size: int) -> tuple[np.ndarray, str | None]:
@@ -128,9 +118,9 @@ def _fit(rgba: np.ndarray, max_size: int) -> tuple[np.ndarray, str | None]:
     return rgba, f"downscaled from {w}x{h} to {nw}x{nh} (max_size {max_size})"
 
 
-def _to_rgba(im: object) -> np.ndarray:
+def _to_rgba(im: Image) -> np.ndarray:
     """Any Pillow mode to (H, W, 4) uint8; high-bit-depth grey is scaled, not clipped."""
-    mode = im.mode  # type: ignore[attr-defined]
+    mode = im.mode
     if mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F"):
         a = np.asarray(im, dtype=np.float64)
         peak = (
@@ -143,4 +133,4 @@ def _to_rgba(im: object) -> np.ndarray:
         out[..., :3] = grey[..., None]
         out[..., 3] = 255
         return out
-    return np.asarray(im.convert("RGBA"), dtype=np.uint8)  # type: ignore[attr-defined]
+    return np.asarray(im.convert("RGBA"), dtype=np.uint8)
