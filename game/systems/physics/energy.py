@@ -52,18 +52,9 @@ def one_swing_energy(s: SwingBody, g: float, angle: float, omega: float) -> floa
     return pendulum_energy(s, g, angle, omega) + s.cfg.mass * g * lowest_y
 
 
-def swing_energy(world: World) -> float:
-    """Rotational kinetic energy about the mount plus potential energy of every pendulum."""
-    g = world.simulation.gravity
-    total = 0.0
-    for entity in world.swings:
-        s = entity.swing
-        if s is None or not s.is_pendulum:
-            continue
-        total += one_swing_energy(s, g, s.angle, s.omega)
-    return total
-
-
 def total_energy(world: World) -> float:
-    """Ball plus swings, J."""
-    return ball_energy(world) + swing_energy(world)
+    """Ball plus every pendulum (rotational kinetic energy about the mount plus potential
+    energy), J."""
+    g = world.simulation.gravity
+    pendulums = [s for s in world.swing_bodies if s.is_pendulum]
+    return ball_energy(world) + sum(one_swing_energy(s, g, s.angle, s.omega) for s in pendulums)

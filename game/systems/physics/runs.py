@@ -45,9 +45,7 @@ def chain_bounds(world: World) -> ChainBounds:
     """The chain's box: boards at rest (a pendulum's reach) and the spawn, plus margins."""
     xs: list[float] = []
     ys: list[float] = []
-    for entity in world.swings:
-        s = entity.swing
-        assert s is not None
+    for s in world.swing_bodies:
         half = s.cfg.board[0] / 2
         if s.is_pendulum:
             reach = s.cfg.rod_length + half

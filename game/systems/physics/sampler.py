@@ -43,11 +43,10 @@ class PlotSampler:
         self.scene = scene
         entity = world.ball
         self.ball: BallBody | None = entity.ball if entity is not None else None
-        swings = [e.swing for e in world.swings if e.swing is not None]
         #: (row, swing, body) of each pendulum; a fixed board's row is its tilt and no energy,
         #: written into every slot once here.
         self.pendulums: list[tuple[int, SwingBody, pymunk.Body]] = []
-        for row, (swing, model) in enumerate(zip(swings, scene.swings, strict=True)):
+        for row, (swing, model) in enumerate(zip(world.swing_bodies, scene.swings, strict=True)):
             if swing.is_pendulum:
                 self.pendulums.append((row, swing, model.body))
             else:

@@ -51,7 +51,7 @@ class PhysicsScene:
 def scene_slop(world: World) -> float:
     """collision_slop in metres for this scene (from the ball's radius, or half its narrowest
     width, and the thinnest board collider)."""
-    sizes = [e.swing.thickness for e in world.swings if e.swing is not None]
+    sizes = [s.thickness for s in world.swing_bodies]
     ball = world.ball
     if ball is not None and ball.ball is not None:
         sizes.append(ball.ball.half_width)
@@ -62,7 +62,7 @@ def solver_iterations(world: World) -> int:
     """The configured iterations, raised for a ball much heavier than the lightest board."""
     iterations = world.simulation.iterations
     ball = world.ball
-    masses = [e.swing.cfg.mass for e in world.swings if e.swing is not None]
+    masses = [s.cfg.mass for s in world.swing_bodies]
     if ball is not None and ball.ball is not None and masses:
         ratio = ball.ball.cfg.mass / min(masses)
         iterations = max(iterations, math.ceil(ratio / MASS_RATIO_PER_ITERATION))
@@ -87,11 +87,10 @@ def build_space(world: World) -> PhysicsScene:
     space.collision_bias = COLLISION_BIAS
     board_filter = pymunk.ShapeFilter(group=BOARD_GROUP)
     swings: list[SwingModel] = []
-    for entity in world.swings:
-        assert entity.swing is not None
-        model = build_swing(entity.swing, space.static_body)
+    for swing in world.swing_bodies:
+        model = build_swing(swing, space.static_body)
         for board in model.shapes:
-            board.collision_type = SWING_TYPE if entity.swing.is_pendulum else BOARD_TYPE
+            board.collision_type = SWING_TYPE if swing.is_pendulum else BOARD_TYPE
             board.filter = board_filter
         space.add(*model.objects)
         swings.append(model)
@@ -103,9 +102,7 @@ def build_space(world: World) -> PhysicsScene:
         for shape in ball_shapes:
             shape.collision_type = BALL_TYPE
         space.add(ball_body, *ball_shapes)
-    thickness = min(
-        (e.swing.thickness for e in world.swings if e.swing is not None), default=float("inf")
-    )
+    thickness = min((s.thickness for s in world.swing_bodies), default=math.inf)
     hold = ContactHold(space.collision_slop, _hold_ball(world), _faces(world, swings))
     scene = PhysicsScene(space, ball_body, ball_shapes, swings, thickness, hold)
     configure_space(scene, world)
@@ -133,9 +130,8 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
     faces: dict[pymunk.Shape, Face] = {}
     ball = world.ball
     ball_friction = ball.ball.cfg.friction if ball is not None and ball.ball is not None else 0.0
-    for entity, model in zip(world.swings, swings, strict=True):
-        s = entity.swing
-        if s is None or not s.is_pendulum or s.collider is not None:
+    for s, model in zip(world.swing_bodies, swings, strict=True):
+        if not s.is_pendulum or s.collider is not None:
             continue
         length, thickness, _ = s.cfg.board
         faces[model.shape] = Face(

@@ -199,12 +199,8 @@ class PhysicsSystem:
         self._sampler = PlotSampler(world, self._scene)
         space = self._scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
-        if holds_contacts(world):
-            space.on_collision(
-                BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=self._scene.hold.post_solve
-            )
-        else:
-            space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin)
+        hold = self._scene.hold.post_solve if holds_contacts(world) else None
+        space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=hold)
 
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point."""
