@@ -160,22 +160,18 @@ def _file_normals(
     """(unit normals per vertex, zeros where none; whether each face has the file's)."""
     rows, usable = [], []
     for p in parts:
-        n = p.normals
-        if n is None or n.shape != p.positions.shape:
+        n, ok = p.normals, None
+        if n is not None and n.shape == p.positions.shape:
+            length = np.linalg.norm(n, axis=1)
+            ok = np.isfinite(length) & (length > 1e-6)
+            if not np.all(ok[p.faces.reshape(-1)]):  # a vertex a face uses has none
+                notes.append("some file normals were zero or NaN: recomputed them")
+                ok = None
+        if ok is None:
             rows.append(np.zeros((len(p.positions), 3)))
-            usable.append(False)
-            continue
-        length = np.linalg.norm(n, axis=1)
-        ok = np.isfinite(length) & (length > 1e-6)
-        used = np.zeros(len(n), dtype=bool)
-        used[p.faces.reshape(-1)] = True
-        if not np.all(ok[used]):
-            notes.append("some file normals were zero or NaN: recomputed them")
-            rows.append(np.zeros((len(p.positions), 3)))
-            usable.append(False)
-            continue
-        rows.append(np.where(ok[:, None], n / np.where(ok, length, 1.0)[:, None], 0.0))
-        usable.append(True)
+        else:
+            rows.append(np.where(ok[:, None], n / np.where(ok, length, 1.0)[:, None], 0.0))
+        usable.append(ok is not None)
     return np.concatenate(rows), np.asarray(usable)[owner]
 
 

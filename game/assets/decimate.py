@@ -53,11 +53,12 @@ def decimate(
             score = (over, worse, defects)
             if best is None or score < best[0]:
                 best = (score, out_pos, out_tri)
-            if over:  # a gentler pass removes less: only freeing the border can help
+            # Over: a gentler pass removes less, only freeing the border can help. Neither
+            # over nor worse: this is the best score so far, and good enough.
+            if over or not worse:
                 break
-            if not worse:
-                used, remap = unique1d(out_tri.reshape(-1), return_inverse=True)
-                return np.asarray(out_pos, dtype=np.float64)[used], remap.reshape(-1, 3)
+        if not (over or worse):
+            break
     assert best is not None
     _, out_pos, out_tri = best
     used, remap = unique1d(out_tri.reshape(-1), return_inverse=True)

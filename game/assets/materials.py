@@ -60,7 +60,7 @@ def read_mtl(mtl: Path, notes: list[str]) -> dict[str, Material]:
     """Materials by name from an MTL file; a missing or unreadable file or texture is noted
     in `notes` and leaves the materials it affects at their colour (or white)."""
     try:
-        text, _ = decode_text(mtl.read_bytes())
+        text = decode_text(mtl.read_bytes())
     except OSError:
         notes.append(f"material library {mtl.name} not found: parts keep the default look")
         return {}

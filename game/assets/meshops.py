@@ -112,9 +112,9 @@ def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.nda
         return np.zeros(0, dtype=np.int64)
     lo = positions.min(axis=0)
     diag = float(np.linalg.norm(positions.max(axis=0) - lo)) or 1.0
-    keys = pack_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
-    _, first, inverse = unique1d(keys, return_index=True, return_inverse=True)
-    return first[inverse.reshape(-1)]
+    first, inverse = group_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
+    ids: np.ndarray = first[inverse]  # numpy types fancy indexing as Any
+    return ids
 
 
 def pack_rows(cols: np.ndarray) -> np.ndarray:

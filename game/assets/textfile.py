@@ -11,14 +11,9 @@ from __future__ import annotations
 BOM = b"\xef\xbb\xbf"
 
 
-def decode_text(data: bytes) -> tuple[str, str | None]:
-    """(text with '\\n' line ends and no BOM, a note when it was not UTF-8)."""
-    data = _newlines(data.removeprefix(BOM))
-    try:
-        return data.decode("utf-8"), None
-    except UnicodeDecodeError:
-        # Latin-1 maps every byte to a character: names may read oddly, numbers never do.
-        return data.decode("latin-1"), "not UTF-8: names and comments read as Latin-1"
+def decode_text(data: bytes) -> str:
+    """The text with '\\n' line ends and no BOM."""
+    return _utf8_or_latin1(_newlines(data.removeprefix(BOM)))
 
 
 def clean_bytes(data: bytes) -> bytes:
@@ -43,13 +38,17 @@ def is_number(word: str | bytes) -> bool:
 
 def decode_name(raw: bytes) -> str:
     """A name (material, object, file) from an ASCII-compatible file in any encoding."""
+    return _utf8_or_latin1(raw).strip()
+
+
+def _utf8_or_latin1(data: bytes) -> str:
     try:
-        return raw.decode("utf-8").strip()
+        return data.decode("utf-8")
     except UnicodeDecodeError:
-        return raw.decode("latin-1").strip()
+        # Latin-1 maps every byte to a character: names may read oddly, numbers never do.
+        return data.decode("latin-1")
 
 
 def as_utf8(data: bytes) -> bytes:
     """The bytes re-encoded as clean UTF-8 text (for parsers that insist on UTF-8)."""
-    text, _ = decode_text(data)
-    return text.encode("utf-8")
+    return decode_text(data).encode("utf-8")
