@@ -44,24 +44,16 @@ class Face:
     flat: float
     #: The contact's friction coefficient (the product of ball and board values).
     friction: float
-    mass: float
-    moment: float
-
-
-@dataclass(frozen=True)
-class Ball:
-    radius: float
-    mass: float
-    moment: float
 
 
 class ContactHold:
     """The post-solve correction for the ball's contacts with swinging boards."""
 
-    def __init__(self, slop: float, ball: Ball, faces: dict[pymunk.Shape, Face]) -> None:
+    def __init__(self, slop: float, radius: float, faces: dict[pymunk.Shape, Face]) -> None:
         #: The depth (m) the ball is held at: half the space's collision slop.
         self.depth = slop / 2
-        self.ball = ball
+        #: The (round) ball's radius (m).
+        self.radius = radius
         self.faces = faces
         #: Gravity (m/s^2): set with the space's (space.configure_space).
         self.gravity = 0.0
@@ -91,7 +83,7 @@ class ContactHold:
         # n: out of the face the ball is on; t with n = perp(t), so n' = -w t and t' = w n.
         nx, ny = (-ty, tx) if out > 0.0 else (ty, -tx)
         tx, ty = ny, -nx
-        r = self.ball.radius
+        r = self.radius
         gap = abs(out) - face.half_thickness - r
         dt = space.current_time_step
         w = board.angular_velocity
@@ -106,8 +98,8 @@ class ContactHold:
         vn = vrx * nx + vry * ny
         vt = vrx * tx + vry * ty
         # The contact's inverse mass matrix for impulses along n and t.
-        ima, imb = 1.0 / self.ball.mass, 1.0 / face.mass
-        iia, iib = 1.0 / self.ball.moment, 1.0 / face.moment
+        ima, imb = 1.0 / ball.mass, 1.0 / board.mass
+        iia, iib = 1.0 / ball.moment, 1.0 / board.moment
         a_n, a_t = r1x * ny - r1y * nx, r1x * ty - r1y * tx
         b_n, b_t = r2x * ny - r2y * nx, r2x * ty - r2y * tx
         k_nn = ima + imb + a_n * a_n * iia + b_n * b_n * iib

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import pymunk
 
 from game.systems.physics.ball import build_ball
-from game.systems.physics.contact import Ball, ContactHold, Face
+from game.systems.physics.contact import ContactHold, Face
 from game.systems.physics.swing import SwingModel, build_swing
 from game.world.world import World
 
@@ -96,25 +96,19 @@ def build_space(world: World) -> PhysicsScene:
         swings.append(model)
     ball_body = None
     ball_shapes: list[pymunk.Shape] = []
+    radius = 1.0  # no ball, no contacts
     ball_entity = world.ball
     if ball_entity is not None and ball_entity.ball is not None:
+        radius = ball_entity.ball.cfg.radius
         ball_body, ball_shapes = build_ball(ball_entity.ball, ball_entity.transform.pose)
         for shape in ball_shapes:
             shape.collision_type = BALL_TYPE
         space.add(ball_body, *ball_shapes)
     thickness = min((s.thickness for s in world.swing_bodies), default=math.inf)
-    hold = ContactHold(space.collision_slop, _hold_ball(world), _faces(world, swings))
+    hold = ContactHold(space.collision_slop, radius, _faces(world, swings))
     scene = PhysicsScene(space, ball_body, ball_shapes, swings, thickness, hold)
     configure_space(scene, world)
     return scene
-
-
-def _hold_ball(world: World) -> Ball:
-    entity = world.ball
-    if entity is None or entity.ball is None:
-        return Ball(1.0, 1.0, 1.0)  # no ball, no contacts
-    b = entity.ball
-    return Ball(b.cfg.radius, b.cfg.mass, b.moment)
 
 
 def holds_contacts(world: World) -> bool:
@@ -140,7 +134,5 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
             half_thickness=thickness / 2,
             flat=length / 2 - model.shape.radius,
             friction=model.shape.friction * ball_friction,
-            mass=model.body.mass,
-            moment=model.body.moment,
         )
     return faces
