@@ -32,11 +32,11 @@ from typing import Any
 
 import pymunk
 
+from game.assets.meshgen import board_radius
 from game.config.schema import SceneConfig
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.checks import crosses_line, depth_into
 from game.systems.physics.energy import one_swing_energy
-from game.systems.physics.swing import board_vertices
 from game.world import build_world
 from game.world.components import SwingBody
 
@@ -251,7 +251,7 @@ class _Board:
 
     def __init__(self, s: SwingBody, shapes: list[pymunk.Shape]) -> None:
         length, thickness, _ = s.cfg.board
-        _, rc = board_vertices(length, thickness, s.cfg.corner_radius, (0.0, 0.0), 0.0)
+        rc = board_radius(s.cfg.board, s.cfg.corner_radius)
         self.shapes, self.pendulum = shapes, s.is_pendulum
         #: The mount (pendulum) or the centre (fixed board), m.
         self.x, self.y = s.cfg.mount if s.is_pendulum else s.cfg.center

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import pymunk
 from pymunk import Vec2d
 
+from game.assets.meshgen import board_radius
 from game.world.components import SwingBody
 
 #: The pinned body's mass is this multiple of the board's: the pin joint then carries all the
@@ -50,24 +51,6 @@ class SwingParams:
         self.weight_moment = self.mass * gravity * self.rod_length
         self.torque_per_sin = self.weight_moment / self.pivot_moment
         self.target_energy = self.weight_moment * (1.0 - math.cos(self.drive))
-
-
-def board_vertices(
-    length: float,
-    thickness: float,
-    corner_radius: float,
-    center: tuple[float, float],
-    rotation: float,
-) -> tuple[list[tuple[float, float]], float]:
-    """The inner box of a rounded board and its corner radius, in body coordinates.
-
-    pymunk grows a Poly by its radius, so the box is shrunk by it to keep the outer size.
-    """
-    radius = min(corner_radius, 0.49 * thickness, 0.49 * length)
-    hx, hy = length / 2 - radius, thickness / 2 - radius
-    c, s = math.cos(rotation), math.sin(rotation)
-    corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
-    return [(center[0] + x * c - y * s, center[1] + x * s + y * c) for x, y in corners], radius
 
 
 def make_velocity_func(params: SwingParams) -> Callable[[pymunk.Body, Vec2d, float, float], None]:
@@ -127,21 +110,24 @@ def _board_shapes(
     body: pymunk.Body, swing: SwingBody, center: tuple[float, float], rotation: float
 ) -> list[pymunk.Poly]:
     """The rounded box, or the outline's pieces, placed at `center` turned by `rotation`
-    in the body's coordinates."""
-    if swing.collider is None:
-        length, thickness, _ = swing.cfg.board
-        vertices, radius = board_vertices(
-            length, thickness, swing.cfg.corner_radius, center, rotation
-        )
-        shapes = [pymunk.Poly(body, vertices, radius=radius)]
+    in the body's coordinates. pymunk grows a Poly by its radius, so the box is the board
+    shrunk by its corner radius (`board_radius`)."""
+    if swing.collider is not None:
+        pieces, radius = swing.collider.pieces, 0.0
     else:
-        c, s = math.cos(rotation), math.sin(rotation)
-        shapes = [
-            pymunk.Poly(
-                body, [(center[0] + x * c - y * s, center[1] + x * s + y * c) for x, y in p]
-            )
-            for p in swing.collider.pieces
-        ]
+        length, thickness, _ = swing.cfg.board
+        radius = board_radius(swing.cfg.board, swing.cfg.corner_radius)
+        hx, hy = length / 2 - radius, thickness / 2 - radius
+        pieces = (((-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)),)
+    c, s = math.cos(rotation), math.sin(rotation)
+    shapes = [
+        pymunk.Poly(
+            body,
+            [(center[0] + x * c - y * s, center[1] + x * s + y * c) for x, y in p],
+            radius=radius,
+        )
+        for p in pieces
+    ]
     for shape in shapes:
         shape.friction = swing.cfg.friction
         shape.elasticity = swing.cfg.elasticity
