@@ -211,7 +211,7 @@ class MeshCache:
         return tuple(out)
 
     def _upload(self, data: MeshData, top_first: bool) -> GpuMesh:
-        verts = np.hstack([data.positions, data.normals, data.uvs]).astype("f4")
+        verts = data.interleaved()
         idx = np.ascontiguousarray(data.indices, dtype="u4")
         positions = np.asarray(data.positions, dtype=np.float64)
         top, boxed = 0, False
