@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from game.config.schema import SimulationConfig
 from game.world.components import RunStats
 from game.world.world import World
 
@@ -78,8 +79,6 @@ class RunTracker:
 
     bounds: ChainBounds
     last_swing: int
-    stall_speed: float
-    stall_seconds: float
     furthest: int = -1
     finished: bool = False
     stall_time: float = 0.0
@@ -112,21 +111,24 @@ class RunTracker:
             self.finished = True
             stats.runs_finished += 1
 
-    def check(self, x: float, y: float, speed: float, dt: float) -> str | None:
-        """Advance the run's clocks by one step; the reason it must end now, if any."""
+    def check(
+        self, x: float, y: float, speed: float, dt: float, sim: SimulationConfig
+    ) -> str | None:
+        """Advance the run's clocks by one step; the reason it must end now, if any (by the
+        stall settings of `sim`)."""
         if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(speed)):
             return "invalid"
         if not self.bounds.contains(x, y):
             return "fell" if y < self.bounds.y_min else "left"
-        if speed < self.stall_speed:
+        if speed < sim.stall_speed:
             self.stall_time += dt
-            if self.stall_time >= self.stall_seconds:
+            if self.stall_time >= sim.stall_seconds:
                 return "stalled"
         else:
             self.stall_time = 0.0
         if not self.finished:
             self.since_progress += dt
-            if self.since_progress >= PROGRESS_FACTOR * self.stall_seconds:
+            if self.since_progress >= PROGRESS_FACTOR * sim.stall_seconds:
                 return "no progress"
         return None
 

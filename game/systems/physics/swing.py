@@ -36,7 +36,6 @@ class SwingParams:
     drive: float
     #: The angle (rad) the centre of mass leads the rod by (0 for a box).
     phase: float = 0.0
-    gravity: float = 0.0
     #: m g R / I: the angular acceleration per unit sin(phi).
     torque_per_sin: float = 0.0
     #: m g R: the potential energy per unit (1 - cos(phi)).
@@ -47,7 +46,6 @@ class SwingParams:
     push_torque: float = 0.0
 
     def set_gravity(self, gravity: float) -> None:
-        self.gravity = gravity
         self.weight_moment = self.mass * gravity * self.rod_length
         self.torque_per_sin = self.weight_moment / self.pivot_moment
         self.target_energy = self.weight_moment * (1.0 - math.cos(self.drive))

@@ -205,10 +205,7 @@ class PhysicsSystem:
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point."""
         self._build(world)
-        sim = world.simulation
-        self._tracker = RunTracker(
-            chain_bounds(world), len(self._scene.swings) - 1, sim.stall_speed, sim.stall_seconds
-        )
+        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1)
         if self._scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
@@ -217,10 +214,9 @@ class PhysicsSystem:
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
         self._build(world)
-        tracker, sim = self._tracker, world.simulation
+        tracker = self._tracker
         tracker.bounds, tracker.last_swing = chain_bounds(world), len(self._scene.swings) - 1
         world.stats.failed_runs, world.stats.failed_at = 0, -1  # a new chain: count afresh
-        tracker.stall_speed, tracker.stall_seconds = sim.stall_speed, sim.stall_seconds
         if self._scene.ball is not None and world.ball is not None:
             self._clamp_ball()
             self._write_world(world, None)
@@ -249,8 +245,6 @@ class PhysicsSystem:
             configure_space(self._scene, world)
             self._derive_limits(world)
             self._sampler = PlotSampler(world, self._scene)
-            self._tracker.stall_speed = settings.stall_speed
-            self._tracker.stall_seconds = settings.stall_seconds
             self._clamp_ball()
         if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
@@ -347,7 +341,7 @@ class PhysicsSystem:
                     tracker.hold()
                     reason = None if math.isfinite(x) and math.isfinite(y) else "invalid"
                 else:
-                    reason = tracker.check(x, y, speed, dt)
+                    reason = tracker.check(x, y, speed, dt, world.simulation)
                 if reason is not None:
                     tracker.end(reason, stats)
                     self._launch(world)
