@@ -87,8 +87,6 @@ class PhysicsSystem:
     """Fixed-step pymunk simulation of the world's ball and swings."""
 
     def __init__(self, world: World) -> None:
-        self._stepper = FixedStepper()
-        self._ball_speed = world.simulation.ball_speed
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
         #: Called after every step, before the speed cap and run tracking: a checking
         #: tool's look at the bodies (game.sweep); None in the app.
@@ -146,8 +144,6 @@ class PhysicsSystem:
         vars(stats).update(vars(RunStats(last_event="reset")))  # every count from zero
         world.contacts = []
         self._sampler.buffer.clear()
-        self._stepper = FixedStepper()
-        self._ball_speed = world.simulation.ball_speed
         self._start(world)
 
     def scale_ball_speed(self, world: World, factor: float) -> None:
@@ -203,7 +199,10 @@ class PhysicsSystem:
         space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=hold)
 
     def _start(self, world: World) -> None:
-        """A space from the world's current state and a fresh run from the spawn point."""
+        """A space from the world's current state and a fresh run from the spawn point, at
+        the world's ball-speed multiplier, no time owed."""
+        self._stepper = FixedStepper()
+        self._ball_speed = world.simulation.ball_speed
         self._build(world)
         self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1)
         if self._scene.ball is not None:
