@@ -47,8 +47,6 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     (aspect kept, Lanczos) to fit, and `note` says so. Grey, grey+alpha, 16-bit, paletted,
     CMYK, RGB and RGBA inputs are all converted; JPEG EXIF orientation is applied."""
     file = Path(path).expanduser()
-    if max_size < 1:
-        raise AssetError(file, f"max_size must be at least 1, got {max_size}")
     stamp = file_stamp(file, "an image file (.png, .jpg)")
     if stamp[2] == 0:
         raise AssetError(file, "file is empty (0 bytes)")

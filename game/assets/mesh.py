@@ -107,8 +107,6 @@ def rounded_board(size: Size, corner_radius: float, lod: Lod = "full") -> MeshDa
     """
     source = Path(f"<rounded board r={corner_radius:g}>")
     scale = _check_size(source, size)
-    if not (math.isfinite(corner_radius) and corner_radius >= 0):
-        raise AssetError(source, "corner_radius must be a finite number >= 0")
     key = ("board", scale, float(corner_radius), lod)
     return cached(_RESULTS, key, lambda: _board(source, scale, corner_radius, lod), CACHE_ENTRIES)
 
