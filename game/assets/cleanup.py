@@ -116,14 +116,11 @@ def _shared(p: RawPart) -> RawPart:
     bits = np.ascontiguousarray(p.positions, dtype=np.float64).view(np.int64)
     if len(bits) == 0 or not np.all(np.isfinite(p.positions)):
         return p  # NaNs are refused later, with their vertex number
-    first, inverse = meshops.group_rows(bits)
+    first, group = meshops.group_rows(bits)
     faces = np.asarray(p.faces, dtype=np.int64)
-    if faces.min(initial=0) < 0 or faces.max(initial=0) >= len(inverse):
+    if faces.min(initial=0) < 0 or faces.max(initial=0) >= len(group):
         return p  # refused later, naming the bad index
-    lead = np.zeros(len(bits), dtype=bool)
-    lead[first] = True
-    rank = (np.cumsum(lead) - 1)[first][inverse]
-    return RawPart(p.positions[lead], rank[faces], None, None, p.material, p.name)
+    return RawPart(p.positions[first], group[faces], None, None, p.material, p.name)
 
 
 def _concatenate(file: Path, parts: list[RawPart]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

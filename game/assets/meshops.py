@@ -91,15 +91,18 @@ def _unique_dense(
 
 
 def group_rows(cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(first, inverse) over equal rows of an (n, k) integer array, as `unique1d` gives them
-    for a key that is equal exactly where rows are: one sort where `pack_rows` then
+    """(first, group) over equal rows of an (n, k) integer array: the first row of each
+    group, ascending, and each row's group, numbered in that order (the rows' own order,
+    no sort). One sort of a key equal exactly where rows are, where `pack_rows` then
     `unique1d` would take two."""
-    if float(np.prod(_spans(cols))) >= 2.0**62:
-        _, first, inverse = unique1d(_row_hash(cols), return_index=True, return_inverse=True)
-        if np.array_equal(cols[first[inverse]], cols):
-            return first, inverse
-    _, first, inverse = unique1d(pack_rows(cols), return_index=True, return_inverse=True)
-    return first, inverse
+    wide = float(np.prod(_spans(cols))) >= 2.0**62
+    key = _row_hash(cols) if wide else pack_rows(cols)
+    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
+    if wide and not np.array_equal(cols[first[inverse]], cols):  # a hash collision
+        _, first, inverse = unique1d(pack_rows(cols), return_index=True, return_inverse=True)
+    lead = np.zeros(len(cols), dtype=bool)
+    lead[first] = True
+    return np.flatnonzero(lead), (np.cumsum(lead) - 1)[first][inverse]
 
 
 def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.ndarray:
@@ -112,8 +115,8 @@ def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.nda
         return np.zeros(0, dtype=np.int64)
     lo = positions.min(axis=0)
     diag = float(np.linalg.norm(positions.max(axis=0) - lo)) or 1.0
-    first, inverse = group_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
-    ids: np.ndarray = first[inverse]  # numpy types fancy indexing as Any
+    first, group = group_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
+    ids: np.ndarray = first[group]  # numpy types fancy indexing as Any
     return ids
 
 
@@ -287,14 +290,10 @@ def dedupe_vertices(
     Vertices keep the input's order (the first of each merged group stands for it)."""
     used = unique1d(faces)
     rows = np.hstack([positions[used], normals[used], uvs[used]])
-    first, inverse = group_rows(np.round(rows * 1e7).astype(np.int64))
-    # Number the groups by where their first vertex is: the input's order, no sort.
-    lead = np.zeros(len(used), dtype=bool)
-    lead[first] = True
-    rank = np.cumsum(lead) - 1
+    first, group = group_rows(np.round(rows * 1e7).astype(np.int64))
     remap = np.full(len(positions), -1, dtype=np.int64)
-    remap[used] = rank[first][inverse]
-    kept = used[lead]
+    remap[used] = group
+    kept = used[first]
     return positions[kept], normals[kept], uvs[kept], remap[faces]
 
 
