@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import warnings
 from collections import OrderedDict
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -57,7 +59,8 @@ def image_from_pil(im: Image, source: Path, max_size: int = 8192) -> ImageData:
     """An already opened Pillow image (a texture embedded in a GLB) as `load_image` gives
     it; `source` names it in errors and notes. Raises AssetError naming `source` when the
     pixels cannot be decoded."""
-    return _image_data(im, source, max_size, upright=False)
+    with _decoding(source):
+        return _image_data(im, source, max_size, upright=False)
 
 
 def clear_cache() -> None:
@@ -65,17 +68,33 @@ def clear_cache() -> None:
 
 
 def _open(file: Path, max_size: int) -> ImageData:
+    from PIL import Image
+
+    with _decoding(file), warnings.catch_warnings():
+        warnings.simplefilter("error", Image.DecompressionBombWarning)
+        with Image.open(file) as im:
+            return _image_data(im, file, max_size, upright=True)
+
+
+@contextmanager
+def _decoding(source: Path) -> Iterator[None]:
+    """Pillow's failures to open or decode an image as AssetError naming `source`."""
     from PIL import Image, UnidentifiedImageError
 
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", Image.DecompressionBombWarning)
-            with Image.open(file) as im:
-                return _image_data(im, file, max_size, upright=True)
+        yield
+    except AssetError:
+        raise
     except UnidentifiedImageError:
-        raise AssetError(file, "not an image Pillow can read (expected PNG or JPEG)") from None
+        raise AssetError(source, "not an image Pillow can read (expected PNG or JPEG)") from None
     except (Image.DecompressionBombError, Image.DecompressionBombWarning):
-        raise AssetError(file, "image is too large (decompression bomb guard)") from None
+        raise AssetError(source, "image is too large (decompression bomb guard)") from None
+    except MemoryError:
+        raise AssetError(source, "image is too large to load into memory") from None
+    except Exception as exc:  # truncated or corrupt data: Pillow raises OSError/ValueError/...
+        raise AssetError(
+            source, f"corrupt or truncated image: {type(exc).__name__}: {exc}"
+        ) from None
 
 
 def _image_data(im: Image, source: Path, max_size: int, upright: bool) -> ImageData:
@@ -83,21 +102,11 @@ def _image_data(im: Image, source: Path, max_size: int, upright: bool) -> ImageD
     applies a file's EXIF orientation."""
     from PIL import ImageOps
 
-    try:
-        w, h = im.size
-        if w < 1 or h < 1 or w * h > MAX_PIXELS:
-            raise AssetError(source, f"image is {w}x{h}, expected 1 to {MAX_PIXELS:,} pixels")
-        im.load()
-        rgba = _to_rgba(ImageOps.exif_transpose(im) if upright else im)
-    except AssetError:
-        raise
-    except MemoryError:
-        raise AssetError(source, "image is too large to load into memory") from None
-    except Exception as exc:  # truncated or corrupt data: Pillow raises OSError/ValueError/...
-        raise AssetError(
-            source, f"corrupt or truncated image: {type(exc).__name__}: {exc}"
-        ) from None
-    rgba, note = _fit(rgba, max_size)
+    w, h = im.size
+    if w < 1 or h < 1 or w * h > MAX_PIXELS:
+        raise AssetError(source, f"image is {w}x{h}, expected 1 to {MAX_PIXELS:,} pixels")
+    im.load()
+    rgba, note = _fit(_to_rgba(ImageOps.exif_transpose(im) if upright else im), max_size)
     rgba = np.ascontiguousarray(rgba[::-1])
     rgba.setflags(write=False)
     return ImageData(rgba, rgba.shape[1], rgba.shape[0], source, note)
