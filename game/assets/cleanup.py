@@ -116,14 +116,11 @@ def _shared(p: RawPart) -> RawPart:
     bits = np.ascontiguousarray(p.positions, dtype=np.float64).view(np.int64)
     if len(bits) == 0 or not np.all(np.isfinite(p.positions)):
         return p  # NaNs are refused later, with their vertex number
-    first, inverse = meshops.group_rows(bits)
+    first, group = meshops.group_rows(bits)
     faces = np.asarray(p.faces, dtype=np.int64)
-    if faces.min(initial=0) < 0 or faces.max(initial=0) >= len(inverse):
+    if faces.min(initial=0) < 0 or faces.max(initial=0) >= len(group):
         return p  # refused later, naming the bad index
-    lead = np.zeros(len(bits), dtype=bool)
-    lead[first] = True
-    rank = (np.cumsum(lead) - 1)[first][inverse]
-    return RawPart(p.positions[lead], rank[faces], None, None, p.material, p.name)
+    return RawPart(p.positions[first], group[faces], None, None, p.material, p.name)
 
 
 def _concatenate(file: Path, parts: list[RawPart]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -160,22 +157,18 @@ def _file_normals(
     """(unit normals per vertex, zeros where none; whether each face has the file's)."""
     rows, usable = [], []
     for p in parts:
-        n = p.normals
-        if n is None or n.shape != p.positions.shape:
+        n, ok = p.normals, None
+        if n is not None and n.shape == p.positions.shape:
+            length = np.linalg.norm(n, axis=1)
+            ok = np.isfinite(length) & (length > 1e-6)
+            if not np.all(ok[p.faces.reshape(-1)]):  # a vertex a face uses has none
+                notes.append("some file normals were zero or NaN: recomputed them")
+                ok = None
+        if ok is None:
             rows.append(np.zeros((len(p.positions), 3)))
-            usable.append(False)
-            continue
-        length = np.linalg.norm(n, axis=1)
-        ok = np.isfinite(length) & (length > 1e-6)
-        used = np.zeros(len(n), dtype=bool)
-        used[p.faces.reshape(-1)] = True
-        if not np.all(ok[used]):
-            notes.append("some file normals were zero or NaN: recomputed them")
-            rows.append(np.zeros((len(p.positions), 3)))
-            usable.append(False)
-            continue
-        rows.append(np.where(ok[:, None], n / np.where(ok, length, 1.0)[:, None], 0.0))
-        usable.append(True)
+        else:
+            rows.append(np.where(ok[:, None], n / np.where(ok, length, 1.0)[:, None], 0.0))
+        usable.append(ok is not None)
     return np.concatenate(rows), np.asarray(usable)[owner]
 
 

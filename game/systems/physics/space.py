@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import pymunk
 
 from game.systems.physics.ball import build_ball
-from game.systems.physics.contact import Ball, ContactHold, Face
+from game.systems.physics.contact import ContactHold, Face
 from game.systems.physics.swing import SwingModel, build_swing
 from game.world.world import World
 
@@ -51,7 +51,7 @@ class PhysicsScene:
 def scene_slop(world: World) -> float:
     """collision_slop in metres for this scene (from the ball's radius, or half its narrowest
     width, and the thinnest board collider)."""
-    sizes = [e.swing.thickness for e in world.swings if e.swing is not None]
+    sizes = [s.thickness for s in world.swing_bodies]
     ball = world.ball
     if ball is not None and ball.ball is not None:
         sizes.append(ball.ball.half_width)
@@ -62,7 +62,7 @@ def solver_iterations(world: World) -> int:
     """The configured iterations, raised for a ball much heavier than the lightest board."""
     iterations = world.simulation.iterations
     ball = world.ball
-    masses = [e.swing.cfg.mass for e in world.swings if e.swing is not None]
+    masses = [s.cfg.mass for s in world.swing_bodies]
     if ball is not None and ball.ball is not None and masses:
         ratio = ball.ball.cfg.mass / min(masses)
         iterations = max(iterations, math.ceil(ratio / MASS_RATIO_PER_ITERATION))
@@ -87,37 +87,28 @@ def build_space(world: World) -> PhysicsScene:
     space.collision_bias = COLLISION_BIAS
     board_filter = pymunk.ShapeFilter(group=BOARD_GROUP)
     swings: list[SwingModel] = []
-    for entity in world.swings:
-        assert entity.swing is not None
-        model = build_swing(entity.swing, space.static_body)
+    for swing in world.swing_bodies:
+        model = build_swing(swing, space.static_body)
         for board in model.shapes:
-            board.collision_type = SWING_TYPE if entity.swing.is_pendulum else BOARD_TYPE
+            board.collision_type = SWING_TYPE if swing.is_pendulum else BOARD_TYPE
             board.filter = board_filter
         space.add(*model.objects)
         swings.append(model)
     ball_body = None
     ball_shapes: list[pymunk.Shape] = []
+    radius = 1.0  # no ball, no contacts
     ball_entity = world.ball
     if ball_entity is not None and ball_entity.ball is not None:
+        radius = ball_entity.ball.cfg.radius
         ball_body, ball_shapes = build_ball(ball_entity.ball, ball_entity.transform.pose)
         for shape in ball_shapes:
             shape.collision_type = BALL_TYPE
         space.add(ball_body, *ball_shapes)
-    thickness = min(
-        (e.swing.thickness for e in world.swings if e.swing is not None), default=float("inf")
-    )
-    hold = ContactHold(space.collision_slop, _hold_ball(world), _faces(world, swings))
+    thickness = min((s.thickness for s in world.swing_bodies), default=math.inf)
+    hold = ContactHold(space.collision_slop, radius, _faces(world, swings))
     scene = PhysicsScene(space, ball_body, ball_shapes, swings, thickness, hold)
     configure_space(scene, world)
     return scene
-
-
-def _hold_ball(world: World) -> Ball:
-    entity = world.ball
-    if entity is None or entity.ball is None:
-        return Ball(1.0, 1.0, 1.0)  # no ball, no contacts
-    b = entity.ball
-    return Ball(b.cfg.radius, b.cfg.mass, b.moment)
 
 
 def holds_contacts(world: World) -> bool:
@@ -133,9 +124,8 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
     faces: dict[pymunk.Shape, Face] = {}
     ball = world.ball
     ball_friction = ball.ball.cfg.friction if ball is not None and ball.ball is not None else 0.0
-    for entity, model in zip(world.swings, swings, strict=True):
-        s = entity.swing
-        if s is None or not s.is_pendulum or s.collider is not None:
+    for s, model in zip(world.swing_bodies, swings, strict=True):
+        if not s.is_pendulum or s.collider is not None:
             continue
         length, thickness, _ = s.cfg.board
         faces[model.shape] = Face(
@@ -144,7 +134,5 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
             half_thickness=thickness / 2,
             flat=length / 2 - model.shape.radius,
             friction=model.shape.friction * ball_friction,
-            mass=model.body.mass,
-            moment=model.body.moment,
         )
     return faces

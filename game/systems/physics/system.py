@@ -87,8 +87,6 @@ class PhysicsSystem:
     """Fixed-step pymunk simulation of the world's ball and swings."""
 
     def __init__(self, world: World) -> None:
-        self._stepper = FixedStepper()
-        self._ball_speed = world.simulation.ball_speed
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
         #: Called after every step, before the speed cap and run tracking: a checking
         #: tool's look at the bodies (game.sweep); None in the app.
@@ -146,8 +144,6 @@ class PhysicsSystem:
         vars(stats).update(vars(RunStats(last_event="reset")))  # every count from zero
         world.contacts = []
         self._sampler.buffer.clear()
-        self._stepper = FixedStepper()
-        self._ball_speed = world.simulation.ball_speed
         self._start(world)
 
     def scale_ball_speed(self, world: World, factor: float) -> None:
@@ -199,20 +195,16 @@ class PhysicsSystem:
         self._sampler = PlotSampler(world, self._scene)
         space = self._scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
-        if holds_contacts(world):
-            space.on_collision(
-                BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=self._scene.hold.post_solve
-            )
-        else:
-            space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin)
+        hold = self._scene.hold.post_solve if holds_contacts(world) else None
+        space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=hold)
 
     def _start(self, world: World) -> None:
-        """A space from the world's current state and a fresh run from the spawn point."""
+        """A space from the world's current state and a fresh run from the spawn point, at
+        the world's ball-speed multiplier, no time owed."""
+        self._stepper = FixedStepper()
+        self._ball_speed = world.simulation.ball_speed
         self._build(world)
-        sim = world.simulation
-        self._tracker = RunTracker(
-            chain_bounds(world), len(self._scene.swings) - 1, sim.stall_speed, sim.stall_seconds
-        )
+        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1)
         if self._scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
@@ -221,10 +213,9 @@ class PhysicsSystem:
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
         self._build(world)
-        tracker, sim = self._tracker, world.simulation
+        tracker = self._tracker
         tracker.bounds, tracker.last_swing = chain_bounds(world), len(self._scene.swings) - 1
         world.stats.failed_runs, world.stats.failed_at = 0, -1  # a new chain: count afresh
-        tracker.stall_speed, tracker.stall_seconds = sim.stall_speed, sim.stall_seconds
         if self._scene.ball is not None and world.ball is not None:
             self._clamp_ball()
             self._write_world(world, None)
@@ -253,8 +244,6 @@ class PhysicsSystem:
             configure_space(self._scene, world)
             self._derive_limits(world)
             self._sampler = PlotSampler(world, self._scene)
-            self._tracker.stall_speed = settings.stall_speed
-            self._tracker.stall_seconds = settings.stall_seconds
             self._clamp_ball()
         if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
@@ -351,7 +340,7 @@ class PhysicsSystem:
                     tracker.hold()
                     reason = None if math.isfinite(x) and math.isfinite(y) else "invalid"
                 else:
-                    reason = tracker.check(x, y, speed, dt)
+                    reason = tracker.check(x, y, speed, dt, world.simulation)
                 if reason is not None:
                     tracker.end(reason, stats)
                     self._launch(world)
