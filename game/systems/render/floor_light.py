@@ -35,7 +35,6 @@ from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
     MIN_DOWNWARD,
     CasterCache,
-    GpuBatch,
     fit_floor,
     light_directions,
 )
@@ -153,11 +152,13 @@ class FloorLight:
         # the prefilter's last blocks reach, then hold the lit margin too.
         self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
         if not casters.empty:
-            self._draw(casters.gpu, dirs, terms, floor)
+            self._draw(casters, dirs, terms, floor)
         self.prefilter(taps)
         return True
 
-    def _draw(self, gpu: GpuBatch, dirs: np.ndarray, terms: np.ndarray, floor: FloorPlane) -> None:
+    def _draw(
+        self, casters: CasterCache, dirs: np.ndarray, terms: np.ndarray, floor: FloorPlane
+    ) -> None:
         """Subtract each light's share where its casters fall (the bound map's viewport)."""
         ctx = self._res.ctx
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
@@ -176,15 +177,17 @@ class FloorLight:
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        if gpu.n_open:
+        if casters.n_open:
             # One draw keeps each texel's fragments in light order (see floor_light.vert);
             # open casters need both faces, so none are culled.
             ctx.disable(moderngl.CULL_FACE)
-            gpu.vao(prog).render(
-                moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3, instances=len(dirs)
+            casters.vao(prog).render(
+                moderngl.TRIANGLES,
+                vertices=(casters.n_closed + casters.n_open) * 3,
+                instances=len(dirs),
             )
         else:
-            gpu.draw(prog, True, len(dirs))
+            casters.draw(prog, True, len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA

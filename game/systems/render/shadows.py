@@ -76,22 +76,20 @@ def snap_extent(lo: float, hi: float, texel: float) -> tuple[float, int]:
     return start - MARGIN_TEXELS * texel, math.ceil((hi - start) / texel) + 2 * MARGIN_TEXELS
 
 
-def light_direction(light: DirectionalLight) -> np.ndarray:
-    """The unit travel direction (plain float maths: numpy.linalg calls in the frame loop
-    measured ~0.5 ms each while the rasterizer threads were busy)."""
-    x, y, z = (float(c) for c in light.direction)
-    n = math.sqrt(x * x + y * y + z * z)
-    return np.array([x / n, y / n, z / n]) if n > 0 else np.array([0.0, -1.0, 0.0])
-
-
 def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
-    """(L, 3): every light's `light_direction`, all at once with its float operations (the
-    same floats; a zero vector gives straight down)."""
+    """(L, 3): each light's unit travel direction (a zero vector gives straight down), in
+    plain float operations: numpy.linalg calls in the frame loop measured ~0.5 ms each
+    while the rasterizer threads were busy."""
     d = np.array([lt.direction for lt in lights], dtype=np.float64).reshape(-1, 3)
     n = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
     out = d / np.where(n > 0, n, 1.0)[:, None]
     out[n <= 0] = (0.0, -1.0, 0.0)
     return out
+
+
+def light_direction(light: DirectionalLight) -> np.ndarray:
+    """One light's unit travel direction (`light_directions`)."""
+    return light_directions([light])[0]
 
 
 @dataclass(frozen=True)
@@ -140,48 +138,6 @@ def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
     scale[:, 0, 0], scale[:, 1, 1] = used[:, 0] / size, used[:, 1] / size
     scale[:, 2, 2] = scale[:, 3, 3] = 1.0
     return scale @ NDC_TO_UNIT
-
-
-class GpuBatch:
-    """The caster batch's GPU buffers (closed casters' triangles first, then the open ones')
-    and its vertex arrays for the depth and floor passes."""
-
-    def __init__(self, res: Resources) -> None:
-        self._ctx = res.ctx
-        self._vertices = StreamBuffer(res, ("3f", "in_position"))
-        self._indices = StreamBuffer(res)
-        self.n_closed = 0
-        self.n_open = 0
-
-    def upload(self, positions: np.ndarray, closed: np.ndarray, open_: np.ndarray) -> None:
-        """World positions and the closed and the open casters' (T, 3) triangle indices."""
-        idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
-        if self._indices.write(idx.tobytes()):
-            self._vertices.drop_vaos()  # they name the index buffer just freed
-        self._vertices.write(np.ascontiguousarray(positions, dtype="f4").tobytes())
-        self.n_closed = len(closed)
-        self.n_open = len(open_)
-
-    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        return self._vertices.vao(prog, self._indices.buffer)
-
-    def draw(
-        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
-    ) -> None:
-        """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
-        faces of one orientation alone cover its whole projection), or the open ones' with
-        both faces; nothing where there are none."""
-        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
-        if not count:
-            return
-        if closed:
-            self._ctx.enable(moderngl.CULL_FACE)
-            self._ctx.cull_face = cull
-        else:
-            self._ctx.disable(moderngl.CULL_FACE)
-        self.vao(prog).render(
-            moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
-        )
 
 
 @dataclass
@@ -269,7 +225,6 @@ class ShadowMaps:
         maps and their matrices, neither cleared nor drawn. Returns how many textures were
         drawn."""
         ctx = self._res.ctx
-        gpu = casters.gpu
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
             self._textures.resize(0)
         self.layout = layout
@@ -327,8 +282,8 @@ class ShadowMaps:
             ctx.viewport = (col * size, row * size, *used)
             set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
             # Closed casters draw back faces only (front faces culled), open ones both.
-            gpu.draw(prog, True, cull="front")
-            gpu.draw(prog, False)
+            casters.draw(prog, True, cull="front")
+            casters.draw(prog, False)
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
         return len(todo)
@@ -418,12 +373,17 @@ def fit_floor(
 
 
 class CasterCache:
-    """The casters' triangles in world space in one batch on the GPU (`gpu`), rebuilt only
-    when a caster's mesh or model matrix changed since the last `update`. `version` counts
-    the rebuilds: the shadow passes key what they keep on it."""
+    """The casters' triangles in world space in one batch on the GPU (closed casters'
+    triangles first, then the open ones'), rebuilt only when a caster's mesh or model
+    matrix changed since the last `update`, with its vertex arrays for the depth and floor
+    passes. `version` counts the rebuilds: the shadow passes key what they keep on it."""
 
-    def __init__(self, gpu: GpuBatch) -> None:
-        self.gpu = gpu
+    def __init__(self, res: Resources) -> None:
+        self._ctx = res.ctx
+        self._vertices = StreamBuffer(res, ("3f", "in_position"))
+        self._indices = StreamBuffer(res)
+        self.n_closed = 0
+        self.n_open = 0
         #: World-space corners of each caster's bounding box (what light frusta are fitted to).
         self.corners = np.zeros((0, 3))
         #: No caster has a triangle.
@@ -459,10 +419,35 @@ class CasterCache:
         self.empty = len(closed) + len(open_) == 0
         self.box = None if self.empty else (self.corners.min(axis=0), self.corners.max(axis=0))
         if not self.empty:
-            self.gpu.upload(np.concatenate(pos), closed, open_)
+            idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
+            if self._indices.write(idx.tobytes()):
+                self._vertices.drop_vaos()  # they name the index buffer just freed
+            self._vertices.write(np.ascontiguousarray(np.concatenate(pos), dtype="f4").tobytes())
+            self.n_closed, self.n_open = len(closed), len(open_)
         self._meshes, self._models = meshes, models
         self.version += 1
         return True
+
+    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
+        return self._vertices.vao(prog, self._indices.buffer)
+
+    def draw(
+        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
+    ) -> None:
+        """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
+        faces of one orientation alone cover its whole projection), or the open ones' with
+        both faces; nothing where there are none."""
+        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
+        if not count:
+            return
+        if closed:
+            self._ctx.enable(moderngl.CULL_FACE)
+            self._ctx.cull_face = cull
+        else:
+            self._ctx.disable(moderngl.CULL_FACE)
+        self.vao(prog).render(
+            moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
+        )
 
 
 class FloorMasks:
@@ -492,7 +477,6 @@ class FloorMasks:
         """Fit and draw each group's mask (a mask whose lights, floor, size and casters are
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
-        gpu = casters.gpu
         self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
         plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
@@ -524,8 +508,8 @@ class FloorMasks:
             set_uniform(prog, "u_dirs", safe.astype("f4").tobytes())
             set_uniform(prog, "u_floor_y", floor.y)
             set_uniform(prog, "u_rect", group.rect)
-            gpu.draw(prog, True, len(dirs))
-            gpu.draw(prog, False, len(dirs))
+            casters.draw(prog, True, len(dirs))
+            casters.draw(prog, False, len(dirs))
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
         return len(todo)

@@ -45,7 +45,6 @@ from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, objec
 from game.systems.render.shadows import (
     CasterCache,
     FloorMasks,
-    GpuBatch,
     ShadowMaps,
 )
 from game.systems.render.sky import Sky
@@ -104,7 +103,7 @@ class RenderSystem:
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
-        self.casters = CasterCache(GpuBatch(self.res))
+        self.casters = CasterCache(self.res)
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = OffscreenTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
