@@ -32,7 +32,8 @@ def _dot_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.floa
 def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     """World -> view: the camera at `eye` looking at `target`, view space -z forward."""
     rows = np.asarray([eye, target], dtype=np.float64)
-    return _look_at_rows(rows[:1], rows[1:], up)[0]
+    view: np.ndarray = _look_at_rows(rows[:1], rows[1:], up)[0]
+    return view
 
 
 def look_from(directions: np.ndarray) -> np.ndarray:

@@ -226,6 +226,17 @@ class FloorLight:
         self._filtered_fbo = self._res.framebuffer([self.filtered])
         self.capacity = size
 
+    def attach(self, prog: moderngl.Program, unit: int) -> None:
+        """Bind the map the floor reads to texture unit `unit` and point `prog` at it."""
+        if self.sampled is not None:
+            self.sampled.use(unit)
+        set_uniform(prog, "u_floor_light", unit)
+        set_uniform(prog, "u_floor_rect", self.rect)
+        set_uniform(prog, "u_floor_uv_max", self.uv_max)
+        set_uniform(prog, "u_floor_unshadowed", self.unshadowed)
+        cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
+        set_uniform(prog, "u_floor_texel", (1.0 / cw, 1.0 / ch))
+
     def release(self) -> None:
         self._res.release(self._fbo, self.texture, self._depth, self._filtered_fbo, self.filtered)
         self._fbo = self.texture = self._depth = None

@@ -89,7 +89,8 @@ def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
 
 def light_direction(light: DirectionalLight) -> np.ndarray:
     """One light's unit travel direction (`light_directions`)."""
-    return light_directions([light])[0]
+    direction: np.ndarray = light_directions([light])[0]
+    return direction
 
 
 @dataclass(frozen=True)
@@ -179,6 +180,14 @@ class Target:
     rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
+def bind_units(targets: Sequence[Target], unit: int) -> bytes:
+    """Bind the targets' textures to texture units `unit`, `unit` + 1, ...; returns those
+    units as a sampler array uniform's bytes."""
+    for i, target in enumerate(targets):
+        target.texture.use(unit + i)
+    return np.arange(unit, unit + len(targets), dtype="i4").tobytes()
+
+
 class ShadowMaps:
     """Depth maps for the lights, laid out by a ShadowLayout (textures allocated as needed,
     freed when lights go or the size or layout changes)."""
@@ -196,17 +205,6 @@ class ShadowMaps:
     def size(self) -> int:
         """A map's side in texels (a shared texture is `layout.cols` maps wide)."""
         return self._textures.size
-
-    @property
-    def textures(self) -> list[moderngl.Texture]:
-        """The depth textures in the order the main pass binds them."""
-        return [t.texture for t in self._textures.items]
-
-    @property
-    def texel_uv(self) -> tuple[float, float]:
-        """One texel of a shadow texture in texture coordinates (u, v)."""
-        size = max(self.size, 1)
-        return (1.0 / (size * self.layout.cols), 1.0 / (size * self.layout.rows))
 
     def _new_texture(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.depth_texture((size * self.layout.cols, size * self.layout.rows))
@@ -298,6 +296,14 @@ class ShadowMaps:
                 clamps=np.array([ls.clamp for ls in maps]).reshape(-1, 4),
             )
         return self._matrices
+
+    def attach(self, prog: moderngl.Program, unit: int) -> None:
+        """Bind the depth textures from texture unit `unit` on and point `prog` at them."""
+        size = max(self.size, 1)
+        set_uniform(prog, "u_shadow", bind_units(self._textures.items, unit))
+        set_uniform(
+            prog, "u_shadow_texel", (1 / (size * self.layout.cols), 1 / (size * self.layout.rows))
+        )
 
     def release(self) -> None:
         self._textures.resize(0)
@@ -513,6 +519,13 @@ class FloorMasks:
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
         return len(todo)
+
+    def attach(self, prog: moderngl.Program, unit: int) -> None:
+        """Bind the masks from texture unit `unit` on and point `prog` at them."""
+        texel = 1.0 / max(self.size, 1)
+        set_uniform(prog, "u_mask", bind_units(self.groups, unit))
+        set_uniform(prog, "u_mask_rect", np.array([g.rect for g in self.groups], "f4").tobytes())
+        set_uniform(prog, "u_mask_texel", (texel, texel))
 
     def release(self) -> None:
         self._groups.resize(0)

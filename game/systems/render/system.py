@@ -38,7 +38,7 @@ from game.systems.render.limits import (
 from game.systems.render.meshes import GpuMesh, MeshCache
 from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
-from game.systems.render.programs import SceneKey, set_uniform
+from game.systems.render.programs import SceneKey
 from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale, clamp_scale, scaled_size
 from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
@@ -102,6 +102,13 @@ class RenderSystem:
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
+        #: The shadow textures each path reads, and the texture unit they are bound from
+        #: (the floor's after the most depth-map textures a shader takes).
+        self._sources: dict[ShadowPath, tuple[ShadowMaps | FloorMasks | FloorLight, int]] = {
+            ShadowPath.DEPTH_MAPS: (self.shadows, SHADOW_UNIT),
+            ShadowPath.FLOOR_MASKS: (self.masks, floor_unit(self.limits)),
+            ShadowPath.FLOOR_LIGHT: (self.light_map, floor_unit(self.limits)),
+        }
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
         self.casters = CasterCache(self.res)
         self.quad = ScreenQuad(self.res, programs)
@@ -115,8 +122,6 @@ class RenderSystem:
         self._auto_on = False
         #: Times the passes (`section`); disabled unless the app turns it on.
         self.profile = FrameProfile(ctx, enabled=False)
-        #: The floor's texture unit(s): after the most depth-map textures a shader takes.
-        self.floor_unit = floor_unit(self.limits)
         #: The casters' world box this frame (lo, hi), or None when there are none.
         self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
         #: Why the last frame drew fewer lights than the world has ("" when it drew all).
@@ -157,12 +162,10 @@ class RenderSystem:
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
         view = self.scene.view(world.camera, (0, 0, *size), vw / vh)
         # Shadow textures no pass of this frame reads go (floor_path is NONE unshadowed).
-        if not shadows:
-            self.shadows.release()
-        if floor_path is not ShadowPath.FLOOR_MASKS:
-            self.masks.release()
-        if floor_path is not ShadowPath.FLOOR_LIGHT:
-            self.light_map.release()
+        used = {floor_path, ShadowPath.DEPTH_MAPS if shadows else ShadowPath.NONE}
+        for path, (source, _) in self._sources.items():
+            if path not in used:
+                source.release()
         redraws = self._shadow_pass(items, floor, lights, rs, floor_path, layout, view, size)
 
         if scaled:
@@ -178,7 +181,6 @@ class RenderSystem:
         draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
-        self._bind_shadow_textures(shadows, floor_path)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
         terms = LightTerms.of(lights)
         packed = self.shadows.uniforms() if shadows else None
@@ -379,45 +381,13 @@ class RenderSystem:
         lo, hi = box.min(axis=0), box.max(axis=0)
         return bool((clo >= lo).all() and (chi[[0, 2]] <= hi[[0, 2]]).all())
 
-    def _bind_shadow_textures(self, shadows: bool, floor_path: ShadowPath) -> None:
-        if not shadows:
-            return
-        for i, texture in enumerate(self.shadows.textures):
-            texture.use(SHADOW_UNIT + i)
-        if floor_path is ShadowPath.FLOOR_MASKS:
-            for g, group in enumerate(self.masks.groups):
-                group.texture.use(self.floor_unit + g)
-        elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.sampled is not None:
-            self.light_map.sampled.use(self.floor_unit)
-
     def _frame_uniforms(
         self, view: View, world: World, prog: moderngl.Program, key: SceneKey
     ) -> None:
         self.scene.set_frame_uniforms(prog, view, world)
-        if key.lights == 0:
-            return
-        if key.shadow_path is ShadowPath.FLOOR_LIGHT:
-            fl = self.light_map
-            set_uniform(prog, "u_floor_light", self.floor_unit)
-            set_uniform(prog, "u_floor_rect", fl.rect)
-            set_uniform(prog, "u_floor_uv_max", fl.uv_max)
-            set_uniform(prog, "u_floor_unshadowed", fl.unshadowed)
-            set_uniform(
-                prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1), 1.0 / max(fl.capacity[1], 1))
-            )
-        elif key.shadow_path is ShadowPath.FLOOR_MASKS:
-            groups = self.masks.groups
-            units = np.arange(len(groups), dtype="i4") + self.floor_unit
-            set_uniform(prog, "u_mask", units.tobytes())
-            set_uniform(
-                prog, "u_mask_rect", np.array([g.rect for g in groups], dtype="f4").tobytes()
-            )
-            texel = 1.0 / max(self.masks.size, 1)
-            set_uniform(prog, "u_mask_texel", (texel, texel))
-        elif key.shadow_path is ShadowPath.DEPTH_MAPS:
-            units = np.arange(len(self.shadows.textures), dtype="i4") + SHADOW_UNIT
-            set_uniform(prog, "u_shadow", units.tobytes())
-            set_uniform(prog, "u_shadow_texel", self.shadows.texel_uv)
+        if key.lights and key.shadow_path in self._sources:
+            source, unit = self._sources[key.shadow_path]
+            source.attach(prog, unit)
 
     # Render scale -----------------------------------------------------------------------
     def auto_scaling(self, rs: RenderSettings) -> bool:
