@@ -28,7 +28,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.systems.render.frame import draw_screen
+from game.systems.render.frame import OffscreenTarget, draw_screen
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
@@ -72,12 +72,10 @@ class FloorLight:
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        self.texture: moderngl.Texture | None = None
-        self._depth: moderngl.Renderbuffer | None = None
-        self._fbo: moderngl.Framebuffer | None = None
-        #: The map prefiltered for the floor's taps (an even side of them), its target.
-        self.filtered: moderngl.Texture | None = None
-        self._filtered_fbo: moderngl.Framebuffer | None = None
+        #: The map (with a depth buffer: see floor_light.vert), and the map prefiltered for
+        #: the floor's taps (an even side of them).
+        self._map = OffscreenTarget(res)
+        self._filtered = OffscreenTarget(res)
         #: Whether `filtered` holds the current map prefiltered (the floor reads it).
         self.prefiltered = False
         #: The texture's size in texels (it is reused while the used part fits).
@@ -94,9 +92,14 @@ class FloorLight:
         self._drawn: tuple[object, ...] | None = None
 
     @property
+    def texture(self) -> moderngl.Texture | None:
+        """The map (None before the first `update` and after `release`)."""
+        return self._map.color
+
+    @property
     def sampled(self) -> moderngl.Texture | None:
         """The texture the floor reads: the prefiltered map where there is one."""
-        return self.filtered if self.prefiltered else self.texture
+        return self._filtered.color if self.prefiltered else self._map.color
 
     @property
     def uv_max(self) -> tuple[float, float]:
@@ -144,13 +147,14 @@ class FloorLight:
         cw, ch = self.capacity
         self.rect = (left, near, 1.0 / (cw * self.texel), 1.0 / (ch * self.texel))
         self._drawn = key
-        assert self._fbo is not None
-        self._fbo.use()
+        fbo = self._map.fbo
+        assert fbo is not None
+        fbo.use()
         ctx.viewport = (0, 0, *self.used)
         # The whole texture: llvmpipe clears a whole surface on a fast path and a part of
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.
-        self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
+        fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
         if not casters.empty:
             self._draw(casters, dirs, terms, floor)
         self.prefilter(taps)
@@ -193,16 +197,16 @@ class FloorLight:
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
 
     def prefilter(self, pcf: int) -> None:
-        """Fill `filtered` with the map prefiltered for `pcf` taps where their side is even
+        """Fill the second target with the map prefiltered for `pcf` taps where their side is even
         (shaders/floor_light_filter.frag), else leave the floor reading the map itself."""
         side = math.isqrt(pcf)
         self.prefiltered = side % 2 == 0
         if not self.prefiltered:
             return
-        assert self.texture is not None and self._filtered_fbo is not None
+        assert self.texture is not None and self._filtered.fbo is not None
         ctx = self._res.ctx
         prog = self._programs.get("floor_light_filter", {"PCF_K": str(side)}, vertex="screen")
-        self._filtered_fbo.use()
+        self._filtered.fbo.use()
         ctx.viewport = (0, 0, *self.used)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
@@ -219,11 +223,8 @@ class FloorLight:
             return
         size = (_granular(used[0]), _granular(used[1]))
         self.release()
-        self.texture = self._res.target_texture(size)
-        self._depth = self._res.depth_renderbuffer(size)
-        self._fbo = self._res.framebuffer([self.texture], self._depth)
-        self.filtered = self._res.target_texture(size)
-        self._filtered_fbo = self._res.framebuffer([self.filtered])
+        self._map.ensure(size)
+        self._filtered.ensure(size, depth=False)
         self.capacity = size
 
     def attach(self, prog: moderngl.Program, unit: int) -> None:
@@ -238,9 +239,8 @@ class FloorLight:
         set_uniform(prog, "u_floor_texel", (1.0 / cw, 1.0 / ch))
 
     def release(self) -> None:
-        self._res.release(self._fbo, self.texture, self._depth, self._filtered_fbo, self.filtered)
-        self._fbo = self.texture = self._depth = None
-        self._filtered_fbo = self.filtered = None
+        self._map.release()
+        self._filtered.release()
         self.prefiltered = False
         self.capacity = (0, 0)
         self._drawn = None

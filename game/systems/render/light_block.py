@@ -5,12 +5,14 @@ arrays set again on each program. Bound at LIGHTS_BINDING; pyglet's binding 0 is
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
 from game.systems.render.resources import Resources
-from game.systems.render.shadows import ShadowUniforms
+from game.systems.render.shadows import NORMAL_OFFSET_TEXELS, LightShadow
 
 #: The uniform-block binding point of the light block.
 LIGHTS_BINDING = 1
@@ -39,20 +41,21 @@ class LightBlock:
         self.uploads = 0
 
     def write(
-        self, to_light: np.ndarray, radiance: np.ndarray, shadows: ShadowUniforms | None = None
+        self, to_light: np.ndarray, radiance: np.ndarray, shadows: Sequence[LightShadow] = ()
     ) -> None:
-        """Pack (L, 3) vectors toward the lights, (L, 3) radiances and the depth maps'
-        `shadows`; upload them if they differ from the last upload. Entries beyond L are
-        zero."""
+        """Pack (L, 3) vectors toward the lights, (L, 3) radiances and the lights' depth
+        maps (one each, or none without shadows); upload them if they differ from the last
+        upload. Entries beyond L are zero."""
         d = self._data
         d[...] = 0
         n = len(to_light)
         d["to_light"][:n, :3] = to_light
         d["radiance"][:n, :3] = radiance
-        if shadows is not None:
-            d["to_light"][:n, 3] = shadows.normal_offsets
-            d["shadow_matrix"][:n] = np.asarray(shadows.matrices).transpose(0, 2, 1)
-            d["shadow_clamp"][:n] = shadows.clamps
+        if shadows:
+            # Receivers' offset along their normal, in metres.
+            d["to_light"][:n, 3] = [ls.texel * NORMAL_OFFSET_TEXELS for ls in shadows]
+            d["shadow_matrix"][:n] = np.array([ls.matrix.T for ls in shadows])
+            d["shadow_clamp"][:n] = [ls.clamp for ls in shadows]
         raw = d.tobytes()
         if raw != self._written:
             self.buffer.write(raw)

@@ -157,18 +157,6 @@ class LightShadow:
     clamp: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
-@dataclass(frozen=True)
-class ShadowUniforms:
-    """The lights' depth-map data as the main pass takes it (light_block.py)."""
-
-    #: (L, 4, 4) world -> (u, v, depth) of each light's texture.
-    matrices: np.ndarray
-    #: (L,) receivers' offset along their normal, in metres.
-    normal_offsets: np.ndarray
-    #: (L, 4) each light's look-up clamp in its texture (u0, v0, u1, v1).
-    clamps: np.ndarray
-
-
 @dataclass
 class Target:
     """A texture and its framebuffer: a depth texture holding one light's map or several as
@@ -199,7 +187,6 @@ class ShadowMaps:
         self._textures = TargetSet(res, self._new_texture)
         #: One per light drawn with shadows, in light order.
         self.lights: list[LightShadow] = []
-        self._matrices: ShadowUniforms | None = None
 
     @property
     def size(self) -> int:
@@ -236,14 +223,11 @@ class ShadowMaps:
                 for i in range(len(targets))
             ]
         )
-        if len(self.lights) != len(lights):
-            self._matrices = None
         del self.lights[len(lights) :]
         for i in range(len(self.lights), len(lights)):
             self.lights.append(LightShadow(targets[layout.tile(i)[0]].texture))
         if not todo:
             return 0
-        self._matrices = None
         cols, rows = layout.cols, layout.rows
         redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
         tiles = [layout.tile(i) for i in redraw]
@@ -286,17 +270,6 @@ class ShadowMaps:
         ctx.cull_face = "back"
         return len(todo)
 
-    def uniforms(self) -> ShadowUniforms:
-        """The main pass's per-light data for these maps, gathered once per change."""
-        if self._matrices is None:
-            maps = self.lights
-            self._matrices = ShadowUniforms(
-                matrices=np.array([ls.matrix for ls in maps]).reshape(-1, 4, 4),
-                normal_offsets=np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps]),
-                clamps=np.array([ls.clamp for ls in maps]).reshape(-1, 4),
-            )
-        return self._matrices
-
     def attach(self, prog: moderngl.Program, unit: int) -> None:
         """Bind the depth textures from texture unit `unit` on and point `prog` at them."""
         size = max(self.size, 1)
@@ -308,7 +281,6 @@ class ShadowMaps:
     def release(self) -> None:
         self._textures.resize(0)
         self.lights = []
-        self._matrices = None
 
 
 def tile_matrix(col: int, row: int, cols: int, rows: int) -> np.ndarray:

@@ -183,8 +183,8 @@ class RenderSystem:
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
         terms = LightTerms.of(lights)
-        packed = self.shadows.uniforms() if shadows else None
-        self.scene.lights.write(terms.to_light, terms.radiance, packed)
+        maps = self.shadows.lights if shadows else []
+        self.scene.lights.write(terms.to_light, terms.radiance, maps)
         prepare = partial(self._frame_uniforms, view, world)
         section = self.profile.section
         with self.profile.cpu("antialias edges"):
@@ -214,8 +214,7 @@ class RenderSystem:
         target.use()
         ctx.viewport = whole
         self.scene.end_frame()
-        maps = len(self.shadows.lights) if shadows else 0
-        stats = FrameStats.since(start, draws, tris, len(lights), maps, scale, (dvp[2], dvp[3]))
+        stats = FrameStats.since(start, draws, tris, len(lights), len(maps), scale, dvp[2:])
         stats.shadow_paths = dict(Counter(part.key.shadow_path for part in parts))
         stats.shadow_redraws = redraws
         stats.upscale = upscale
