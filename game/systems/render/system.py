@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from functools import partial
 
 import moderngl
-import numpy as np
 
 from game.config.schema import MAX_LIGHTS, ScaleMode, Upscale
 from game.systems.render.antialias import Antialiasing, edge_sources
@@ -35,11 +34,10 @@ from game.systems.render.limits import (
     floor_unit,
     shadow_layout,
 )
-from game.systems.render.meshes import GpuMesh, MeshCache
+from game.systems.render.meshes import GpuMesh
 from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey
-from game.systems.render.resources import Resources
 from game.systems.render.scale import AutoScale, clamp_scale, scaled_size
 from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
 from game.systems.render.shadows import (
@@ -98,6 +96,8 @@ class RenderSystem:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
         self.scene = SceneDrawer(ctx)
+        #: The registry every GL object of this renderer goes through, and the meshes.
+        self.res, self.meshes = self.scene.res, self.scene.meshes
         programs = self.scene.programs
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
@@ -122,19 +122,8 @@ class RenderSystem:
         self._auto_on = False
         #: Times the passes (`section`); disabled unless the app turns it on.
         self.profile = FrameProfile(ctx, enabled=False)
-        #: The casters' world box this frame (lo, hi), or None when there are none.
-        self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
         #: Why the last frame drew fewer lights than the world has ("" when it drew all).
         self._light_note = ""
-
-    @property
-    def res(self) -> Resources:
-        """The registry every GL object of this renderer goes through."""
-        return self.scene.res
-
-    @property
-    def meshes(self) -> MeshCache:
-        return self.scene.meshes
 
     # Public API ------------------------------------------------------------------------
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
@@ -206,13 +195,11 @@ class RenderSystem:
             with section("upscale"):
                 upscale = self.upscaler.draw(self.scaled.color, target, whole, rs.upscale)
             draws += 1
-        if rs.shadow_debug and shadows:
-            target.use()
-            ctx.viewport = whole
-            index = world.ui.light_index
-            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         target.use()
         ctx.viewport = whole
+        if rs.shadow_debug and shadows:
+            index = world.ui.light_index
+            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         self.scene.end_frame()
         stats = FrameStats.since(start, draws, tris, len(lights), len(maps), scale, dvp[2:])
         stats.shadow_paths = dict(Counter(part.key.shadow_path for part in parts))
@@ -274,7 +261,6 @@ class RenderSystem:
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
         )
-        self._caster_box = casters.box
         section = self.profile.section
         # The depth maps first: the objects, drawn first in the main pass, then wait only
         # for them while the floor's map (which only the floor, drawn last, reads) is still
@@ -373,10 +359,10 @@ class RenderSystem:
         picture, ~2 ms at 10 lights in the default scene."""
         if not mesh.sides_on_box:
             return False
-        if self._caster_box is None:
+        if self.casters.box is None:
             return True
         box = transform_points(item.model, mesh.corners)
-        clo, chi = self._caster_box
+        clo, chi = self.casters.box
         lo, hi = box.min(axis=0), box.max(axis=0)
         return bool((clo >= lo).all() and (chi[[0, 2]] <= hi[[0, 2]]).all())
 

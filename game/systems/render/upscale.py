@@ -41,9 +41,6 @@ class Upscaler:
         self._programs = programs
         self.software = cpu_rasterizer(res.ctx)
 
-    def filter(self, asked: Upscale) -> Upscale:
-        return resolve(asked, self.software)
-
     def draw(
         self,
         source: moderngl.Texture,
@@ -53,7 +50,7 @@ class Upscaler:
     ) -> Upscale:
         """Upscale `source` into `dest` within `viewport` (depth test and blending off);
         returns the filter used."""
-        method = self.filter(asked)
+        method = resolve(asked, self.software)
         prog = self._programs.get("upscale", _DEFINES[method], vertex="screen")
         ctx = self._res.ctx
         dest.use()
