@@ -138,7 +138,7 @@ class OffscreenTarget:
             self.release()
             res = self._res
             color = (
-                res.renderbuffer(size, 4, samples=samples)
+                res.track(res.ctx.renderbuffer(size, 4, samples=samples))
                 if samples
                 else res.target_texture(size, self._filtering)
             )

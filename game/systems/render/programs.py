@@ -140,7 +140,7 @@ class Programs:
             vs = source(f"{vertex}.vert", full, self._folder)
             fs = source(f"{name}.frag", full, self._folder)
             try:
-                prog = self._res.program(vs, fs)
+                prog = self._res.track(self._res.ctx.program(vertex_shader=vs, fragment_shader=fs))
             except moderngl.Error as exc:
                 raise RenderError(
                     f"shader {name} failed to compile with {dict(defines or {})}: {exc}"

@@ -77,11 +77,6 @@ class Resources:
     ) -> moderngl.Buffer:
         return self.track(self.ctx.buffer(data, reserve=reserve, dynamic=dynamic))
 
-    def program(self, vertex_shader: str, fragment_shader: str) -> moderngl.Program:
-        return self.track(
-            self.ctx.program(vertex_shader=vertex_shader, fragment_shader=fragment_shader)
-        )
-
     def vertex_array(
         self,
         program: moderngl.Program,
@@ -109,11 +104,6 @@ class Resources:
 
     def depth_texture(self, size: tuple[int, int]) -> moderngl.Texture:
         return self.track(self.ctx.depth_texture(size))
-
-    def renderbuffer(
-        self, size: tuple[int, int], components: int = 4, samples: int = 0
-    ) -> moderngl.Renderbuffer:
-        return self.track(self.ctx.renderbuffer(size, components, samples=samples))
 
     def depth_renderbuffer(self, size: tuple[int, int], samples: int = 0) -> moderngl.Renderbuffer:
         return self.track(self.ctx.depth_renderbuffer(size, samples=samples))
