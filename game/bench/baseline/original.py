@@ -154,7 +154,8 @@ class OriginalRenderer:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
         maps = len(self.maps) if shadows else 0
-        return FrameStats.since(start, draws, tris, len(lights), maps, 1.0, (vp[2], vp[3]))
+        ms = (time.perf_counter() - start) * 1000.0
+        return FrameStats(ms, draws, tris, len(lights), maps, 1.0, (vp[2], vp[3]))
 
     def problems(self) -> list[str]:
         return self.scene.problems()

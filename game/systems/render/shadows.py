@@ -240,32 +240,28 @@ class ShadowMaps:
         for index in todo:
             targets[index].fbo.use()
             targets[index].fbo.clear(depth=1.0)
-        if casters.empty:
-            ctx.polygon_offset = (0.0, 0.0)
-            ctx.cull_face = "back"
-            return len(todo)
-        fits = fit_lights(dirs[redraw], casters.corners, size)
-        prog = self._programs.get("shadow_depth")
-        matrices = sub_rects(fits.used, size) @ fits.view_proj
-        if per > 1:
-            matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices
-        # Every light's view-projection as the shader takes it, converted in one go.
-        vp_bytes = np.ascontiguousarray(fits.view_proj.transpose(0, 2, 1), dtype=np.float32)
-        for k, i in enumerate(redraw):
-            index, col, row = tiles[k]
-            target = targets[index]
-            used = fits.used[k]
-            ls = self.lights[i]
-            ls.texel = fits.texels[k]
-            ls.matrix = matrices[k]
+        if not casters.empty:
+            fits = fit_lights(dirs[redraw], casters.corners, size)
+            prog = self._programs.get("shadow_depth")
+            matrices = sub_rects(fits.used, size) @ fits.view_proj
             if per > 1:
-                ls.clamp = tile_clamp(col, row, used, size, cols, rows)
-            target.fbo.use()
-            ctx.viewport = (col * size, row * size, *used)
-            set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
-            # Closed casters draw back faces only (front faces culled), open ones both.
-            casters.draw(prog, True, cull="front")
-            casters.draw(prog, False)
+                matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices
+            # Every light's view-projection as the shader takes it, converted in one go.
+            vp_bytes = np.ascontiguousarray(fits.view_proj.transpose(0, 2, 1), dtype=np.float32)
+            for k, i in enumerate(redraw):
+                index, col, row = tiles[k]
+                used = fits.used[k]
+                ls = self.lights[i]
+                ls.texel = fits.texels[k]
+                ls.matrix = matrices[k]
+                if per > 1:
+                    ls.clamp = tile_clamp(col, row, used, size, cols, rows)
+                targets[index].fbo.use()
+                ctx.viewport = (col * size, row * size, *used)
+                set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
+                # Closed casters draw back faces only (front faces culled), open ones both.
+                casters.draw(prog, True, cull="front")
+                casters.draw(prog, False)
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
         return len(todo)

@@ -70,21 +70,6 @@ class FrameStats:
     #: The filter that upscaled the scene (None: drawn at full scale, nothing upscaled).
     upscale: Upscale | None = None
 
-    @classmethod
-    def since(
-        cls,
-        start: float,
-        draws: int,
-        triangles: int,
-        lights: int,
-        shadow_maps: int,
-        scale: float,
-        size: tuple[int, int],
-    ) -> FrameStats:
-        """A frame's stats, its issuing begun at `start` (a time.perf_counter reading)."""
-        ms = (time.perf_counter() - start) * 1000.0
-        return cls(ms, draws, triangles, lights, shadow_maps, scale, size)
-
 
 class RenderSystem:
     """Owns every GL object it creates; `release()` frees them all.
@@ -201,11 +186,11 @@ class RenderSystem:
             index = world.ui.light_index
             draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         self.scene.end_frame()
-        stats = FrameStats.since(start, draws, tris, len(lights), len(maps), scale, dvp[2:])
-        stats.shadow_paths = dict(Counter(part.key.shadow_path for part in parts))
-        stats.shadow_redraws = redraws
-        stats.upscale = upscale
-        return stats
+        ms = (time.perf_counter() - start) * 1000.0
+        paths = dict(Counter(part.key.shadow_path for part in parts))
+        return FrameStats(
+            ms, draws, tris, len(lights), len(maps), scale, size, paths, redraws, upscale
+        )
 
     def problems(self) -> list[str]:
         """Messages for mesh and texture files that could not be used (meshes so named are
