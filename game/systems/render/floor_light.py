@@ -125,14 +125,13 @@ class FloorLight:
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
-        plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         fit = fit_floor(dirs, casters, floor, min(RESOLUTION * size, MAX_TEXELS))
         taps = pcf if worth_prefiltering(pcf, floor_pixels, fit[1][0] * fit[1][1]) else 1
         key = (
             casters.version,
             size,
             taps,
-            plane,
+            floor,
             dirs.tobytes(),
             colours.tobytes(),
             powers.tobytes(),

@@ -51,7 +51,7 @@ class DrawItem:
     rounding: float | None = None
 
 
-@dataclass
+@dataclass(frozen=True)
 class FloorPlane:
     """The floor's top face: y and its rectangle in x and z."""
 

@@ -453,13 +453,12 @@ class FloorMasks:
         ctx = self._res.ctx
         self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
-        plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         group_dirs = [
             all_dirs[g * LIGHTS_PER_MASK : (g + 1) * LIGHTS_PER_MASK]
             for g in range(len(self.groups))
         ]
         todo = self._groups.stale(
-            [(casters.version, self.size, plane, dirs.tobytes()) for dirs in group_dirs]
+            [(casters.version, self.size, floor, dirs.tobytes()) for dirs in group_dirs]
         )
         if not todo:
             return 0
