@@ -74,26 +74,7 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
         z = entity.transform.z
         mesh_size = entity.mesh.size
         size = (float(mesh_size[0]), float(mesh_size[1]), float(mesh_size[2]))
-        if entity.kind is EntityKind.FLOOR:
-            items.append(
-                DrawItem(
-                    entity.mesh.path,
-                    size,
-                    model_matrix(pose.x, pose.y, z, 0.0),
-                    entity.material,
-                    caster=False,
-                    floor=True,
-                    entity_id=entity.id,
-                )
-            )
-            floor = FloorPlane(
-                pose.y + size[1] / 2,
-                pose.x - size[0] / 2,
-                pose.x + size[0] / 2,
-                z - size[2] / 2,
-                z + size[2] / 2,
-            )
-            continue
+        is_floor = entity.kind is EntityKind.FLOOR
         # The shipped board with the rounded-box collider: drawn as that box, generated.
         board = (
             entity.swing is not None
@@ -104,15 +85,24 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
             DrawItem(
                 entity.mesh.path,
                 size,
-                model_matrix(pose.x, pose.y, z, pose.angle),
+                model_matrix(pose.x, pose.y, z, 0.0 if is_floor else pose.angle),
                 entity.material,
-                caster=True,
+                caster=not is_floor,
+                floor=is_floor,
                 entity_id=entity.id,
                 placement=entity.mesh.placement,
                 rounding=float(entity.swing.cfg.corner_radius) if entity.swing and board else None,
             )
         )
-        if entity.swing is not None and entity.swing.is_pendulum:
+        if is_floor:
+            floor = FloorPlane(
+                pose.y + size[1] / 2,
+                pose.x - size[0] / 2,
+                pose.x + size[0] / 2,
+                z - size[2] / 2,
+                z + size[2] / 2,
+            )
+        elif entity.swing is not None and entity.swing.is_pendulum:
             items.extend(_hardware(entity, pose.x, pose.y, pose.angle, z))
     return items, floor
 
