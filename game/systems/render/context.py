@@ -41,17 +41,24 @@ class RenderError(UserError):
     """The GL context cannot run this renderer (names the missing capability)."""
 
 
-def required_features() -> tuple[str, ...]:
-    """Extra features asked for in SWINGBALL_GL_REQUIRE ("4.6,GL_ARB_bindless_texture")."""
-    text = os.environ.get(REQUIRE_ENV, "")
-    return tuple(item.strip() for item in text.split(",") if item.strip())
+def check_capabilities(
+    ctx: moderngl.Context, required: Sequence[str] | None = None, limits: GlLimits | None = None
+) -> GlLimits:
+    """Raise RenderError naming the first missing feature; when all is there, return the
+    limits checked.
 
-
-def check_required(ctx: moderngl.Context, features: Sequence[str]) -> None:
-    """RenderError naming the first of `features` (GL versions or extensions) ctx lacks."""
+    `required` adds GL versions or extension names (default: SWINGBALL_GL_REQUIRE,
+    comma-separated: "4.6,GL_ARB_bindless_texture"); `limits` replaces the context's own
+    (default: `read_limits(ctx)`)."""
     have = f"{ctx.version_code // 100}.{ctx.version_code // 10 % 10}"
     renderer = ctx.info.get("GL_RENDERER", "unknown renderer")
-    for feature in features:
+    if ctx.version_code < 330:
+        raise RenderError(f"OpenGL 3.3 core is required, this context offers {have} ({renderer})")
+    checked = read_limits(ctx) if limits is None else limits
+    check_limits(checked)
+    if required is None:
+        required = [f.strip() for f in os.environ.get(REQUIRE_ENV, "").split(",") if f.strip()]
+    for feature in required:
         version = re.fullmatch(r"(\d+)\.(\d)", feature)
         if version is not None:
             if ctx.version_code < int(version[1]) * 100 + int(version[2]) * 10:
@@ -64,24 +71,6 @@ def check_required(ctx: moderngl.Context, features: Sequence[str]) -> None:
                 f"the OpenGL extension {feature} is required ({REQUIRE_ENV}); "
                 f"this OpenGL {have} context ({renderer}) does not offer it"
             )
-
-
-def check_capabilities(
-    ctx: moderngl.Context, required: Sequence[str] | None = None, limits: GlLimits | None = None
-) -> GlLimits:
-    """Raise RenderError naming the first missing feature; when all is there, return the
-    limits checked.
-
-    `required` adds GL versions or extension names (default: SWINGBALL_GL_REQUIRE);
-    `limits` replaces the context's own (default: `read_limits(ctx)`)."""
-    if ctx.version_code < 330:
-        raise RenderError(
-            f"OpenGL 3.3 core is required, this context offers {ctx.version_code // 100}."
-            f"{ctx.version_code // 10 % 10} ({ctx.info.get('GL_RENDERER', 'unknown renderer')})"
-        )
-    checked = read_limits(ctx) if limits is None else limits
-    check_limits(checked)
-    check_required(ctx, required_features() if required is None else required)
     return checked
 
 
