@@ -18,7 +18,7 @@ import moderngl
 import numpy as np
 
 from game.assets.materials import display_rgb
-from game.assets.mesh import Lod, MeshData, MeshPart, load_mesh, rounded_board
+from game.assets.mesh import MeshData, MeshPart, load_mesh, rounded_board
 from game.assets.placement import Placement
 from game.errors import AssetError
 from game.systems.render.camera import box_corners
@@ -35,8 +35,6 @@ DEFAULT_PLACEMENT = Placement()
 #: Meshes no entity used for this many frames are freed.
 KEEP_FRAMES = 120
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
-#: game.assets.mesh's name for each level of detail.
-ASSET_LOD: dict[MeshDetail, Lod] = {MeshDetail.FULL: "full", MeshDetail.CASTER: "caster"}
 #: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
 #: and a generated board's corner radius (None for a mesh file).
 CacheKey = tuple[Path, Size, MeshDetail, bool, Placement, float | None]
@@ -170,19 +168,19 @@ class MeshCache:
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
         sized = size if type(size) is tuple else _floats(size)
-        mesh = self._meshes.get((path, sized, detail, top_first, placement, rounding))
+        key = (path, sized, detail, top_first, placement, rounding)
+        mesh = self._meshes.get(key)
         if mesh is None:
             sized = _floats(size)
             try:
                 if rounding is None:  # game.assets.mesh caches parsed files itself
-                    data = load_mesh(path, sized, lod=ASSET_LOD[detail], placement=placement)
+                    data = load_mesh(path, sized, lod=detail.value, placement=placement)
                 else:
-                    data = rounded_board(sized, rounding, ASSET_LOD[detail])
+                    data = rounded_board(sized, rounding, detail.value)
             except AssetError as exc:
                 self.failed[path] = str(exc)
                 raise
-            mesh = self._upload(data, top_first)
-            self._meshes[(path, sized, detail, top_first, placement, rounding)] = mesh
+            mesh = self._meshes[key] = self._upload(data, top_first)
         mesh.last_used = self._frame
         return mesh
 
