@@ -97,15 +97,14 @@ class FloorLight:
         return self._map.color
 
     @property
-    def sampled(self) -> moderngl.Texture | None:
-        """The texture the floor reads: the prefiltered map where there is one."""
-        return self._filtered.color if self.prefiltered else self._map.color
+    def filtered(self) -> moderngl.Texture | None:
+        """The map prefiltered for the floor's taps (an even side of them), once drawn."""
+        return self._filtered.color
 
     @property
-    def uv_max(self) -> tuple[float, float]:
-        """Lookups clamp here: the last texels of the used part are lit margin."""
-        cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
-        return ((self.used[0] - 1.5) / cw, (self.used[1] - 1.5) / ch)
+    def sampled(self) -> moderngl.Texture | None:
+        """The texture the floor reads: the prefiltered map where there is one."""
+        return self.filtered if self.prefiltered else self.texture
 
     def update(
         self,
@@ -232,9 +231,10 @@ class FloorLight:
             self.sampled.use(unit)
         set_uniform(prog, "u_floor_light", unit)
         set_uniform(prog, "u_floor_rect", self.rect)
-        set_uniform(prog, "u_floor_uv_max", self.uv_max)
         set_uniform(prog, "u_floor_unshadowed", self.unshadowed)
         cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
+        # Lookups clamp here: the last texels of the used part are lit margin.
+        set_uniform(prog, "u_floor_uv_max", ((self.used[0] - 1.5) / cw, (self.used[1] - 1.5) / ch))
         set_uniform(prog, "u_floor_texel", (1.0 / cw, 1.0 / ch))
 
     def release(self) -> None:

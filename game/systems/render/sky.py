@@ -71,8 +71,7 @@ class Sky:
     @staticmethod
     def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
         """The clear colour: the background (display values, shown as given)."""
-        bg = rs.background
-        return (float(bg[0]), float(bg[1]), float(bg[2]), 1.0)
+        return (*rs.background, 1.0)
 
     def draw(
         self,
