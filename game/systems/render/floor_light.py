@@ -153,7 +153,7 @@ class FloorLight:
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.
         fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
-        if not casters.empty:
+        if casters.box is not None:
             self._draw(casters, dirs, terms, floor)
         self.prefilter(taps)
         return True

@@ -240,7 +240,7 @@ class ShadowMaps:
         for index in todo:
             targets[index].fbo.use()
             targets[index].fbo.clear(depth=1.0)
-        if not casters.empty:
+        if casters.box is not None:
             fits = fit_lights(dirs[redraw], casters.corners, size)
             prog = self._programs.get("shadow_depth")
             matrices = sub_rects(fits.used, size) @ fits.view_proj
@@ -360,10 +360,8 @@ class CasterCache:
         self.n_open = 0
         #: World-space corners of each caster's bounding box (what light frusta are fitted to).
         self.corners = np.zeros((0, 3))
-        #: No caster has a triangle.
-        self.empty = True
         self.version = 0
-        #: The batch's world box (lo, hi), None when it is empty.
+        #: The batch's world box (lo, hi), None when no caster has a triangle.
         self.box: tuple[np.ndarray, np.ndarray] | None = None
         self._meshes: tuple[object, ...] = ()
         self._models: np.ndarray | None = None
@@ -390,9 +388,9 @@ class CasterCache:
             base += len(mesh.positions)
         self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
         open_, closed = (np.concatenate(t) if t else np.zeros((0, 3), dtype="u4") for t in tris)
-        self.empty = len(closed) + len(open_) == 0
-        self.box = None if self.empty else (self.corners.min(axis=0), self.corners.max(axis=0))
-        if not self.empty:
+        empty = len(closed) + len(open_) == 0
+        self.box = None if empty else (self.corners.min(axis=0), self.corners.max(axis=0))
+        if not empty:
             idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
             if self._indices.write(idx.tobytes()):
                 self._vertices.drop_vaos()  # they name the index buffer just freed
@@ -472,7 +470,7 @@ class FloorMasks:
             group.rect = (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
-            if casters.empty:
+            if casters.box is None:
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
             safe = np.zeros((LIGHTS_PER_MASK, 3))
