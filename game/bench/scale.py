@@ -89,6 +89,7 @@ def cases(scales: tuple[float, ...]) -> list[Case]:
 
 def run(args: argparse.Namespace) -> int:
     from game.systems.render import RenderSystem, create_headless, read_pixels
+    from game.systems.render.upscale import resolve
 
     load = os.getloadavg()[0]
     size = QUICK_SIZE if args.quick else SIZE
@@ -146,7 +147,7 @@ def run(args: argparse.Namespace) -> int:
                 f"{row.edge_error:5.2f} edges",
                 flush=True,
             )
-    auto = renderers[(counts[0], todo[0])].upscaler.filter(Upscale.AUTO).value
+    auto = resolve(Upscale.AUTO, renderers[(counts[0], todo[0])].upscaler.software).value
     for r in renderers.values():
         r.release()
     caption = (
