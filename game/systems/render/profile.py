@@ -110,14 +110,9 @@ class ProfileRing:
         if self.frame[slot] == frame:
             self.values[slot, col] = ms
 
-    def order(self) -> np.ndarray:
-        """The slots holding rows, oldest first."""
-        start = (self.head - self.count) % self.capacity
-        return (start + np.arange(self.count)) % self.capacity
-
     def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(frame numbers, frame ms, section ms (rows x len(names))), oldest first."""
-        idx = self.order()
+        idx = (self.head - self.count + np.arange(self.count)) % self.capacity
         return self.frame[idx], self.frame_ms[idx], self.values[idx][:, : len(self.names)]
 
     def medians(self) -> dict[str, float]:
