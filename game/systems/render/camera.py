@@ -19,45 +19,51 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
-def _unit_rows(a: np.ndarray) -> np.ndarray:
-    n = np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2])
-    safe = np.where(n > 0, n, 1.0)
-    return np.where((n > 0)[:, None], a / safe[:, None], a)
+def _floats(a: Vec3) -> Vec3:
+    return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def _dot_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+def _sub(a: Vec3, b: Vec3) -> Vec3:
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _cross(a: Vec3, b: Vec3) -> Vec3:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _unit(a: Vec3) -> Vec3:
+    n = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    return (a[0] / n, a[1] / n, a[2] / n) if n > 0 else a
 
 
 def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
-    """World -> view: the camera at `eye` looking at `target`, view space -z forward."""
-    rows = np.asarray([eye, target], dtype=np.float64)
-    view: np.ndarray = _look_at_rows(rows[:1], rows[1:], up)[0]
-    return view
+    """World -> view: the camera at `eye` looking at `target`, view space -z forward.
+
+    Plain float arithmetic: numpy's call overhead would dominate it (a look-at a light
+    in `look_from` costs less than the same arithmetic on arrays of up to MAX_LIGHTS rows).
+    """
+    e = _floats(eye)
+    f = _unit(_sub(_floats(target), e))
+    u0 = _unit(_floats(up))
+    if abs(f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2]) > 0.999:
+        # Looking straight along `up`: any perpendicular up works.
+        u0 = (0.0, 0.0, -1.0) if abs(f[1]) > 0.5 else (0.0, 1.0, 0.0)
+    s = _unit(_cross(f, u0))
+    u = _cross(s, f)
+    return np.array(
+        [
+            [s[0], s[1], s[2], -(s[0] * e[0] + s[1] * e[1] + s[2] * e[2])],
+            [u[0], u[1], u[2], -(u[0] * e[0] + u[1] * e[1] + u[2] * e[2])],
+            [-f[0], -f[1], -f[2], f[0] * e[0] + f[1] * e[1] + f[2] * e[2]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 def look_from(directions: np.ndarray) -> np.ndarray:
     """(L, 4, 4): `look_at(-d, origin)` for each row d of `directions` (a light's view)."""
-    e = -np.asarray(directions, dtype=np.float64).reshape(-1, 3)
-    return _look_at_rows(e, np.zeros_like(e), (0.0, 1.0, 0.0))
-
-
-def _look_at_rows(eyes: np.ndarray, targets: np.ndarray, up: Vec3) -> np.ndarray:
-    """(L, 4, 4): `look_at` for each row of `eyes` and `targets`, all with one `up`."""
-    f = _unit_rows(targets - eyes)
-    u0 = _unit_rows(np.asarray(up, dtype=np.float64).reshape(1, 3))
-    # Looking straight along `up`: any perpendicular up works.
-    along = (np.abs(_dot_rows(f, u0)) > 0.999)[:, None]
-    down = (np.abs(f[:, 1]) > 0.5)[:, None]
-    u0 = np.where(along, np.where(down, [[0.0, 0.0, -1.0]], [[0.0, 1.0, 0.0]]), u0)
-    s = _unit_rows(np.cross(f, u0))
-    u = np.cross(s, f)
-    out = np.zeros((len(eyes), 4, 4))
-    out[:, 0, :3], out[:, 0, 3] = s, -_dot_rows(s, eyes)
-    out[:, 1, :3], out[:, 1, 3] = u, -_dot_rows(u, eyes)
-    out[:, 2, :3], out[:, 2, 3] = -f, _dot_rows(f, eyes)
-    out[:, 3, 3] = 1.0
-    return out
+    rows = np.asarray(directions, dtype=np.float64).reshape(-1, 3).tolist()
+    return np.array([look_at((-x, -y, -z), (0.0, 0.0, 0.0)) for x, y, z in rows]).reshape(-1, 4, 4)
 
 
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
