@@ -43,7 +43,7 @@ def arrow_models(
 
 
 def draw_gizmos(
-    scene: SceneDrawer, lights: list[DirectionalLight], view: View, fov_y: float, aspect: float
+    scene: SceneDrawer, lights: list[DirectionalLight], view: View, fov_y: float
 ) -> int:
     """Draw the arrows over the picture (depth test off); returns the draw count."""
     if not lights:
@@ -55,7 +55,7 @@ def draw_gizmos(
     set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
     set_uniform(prog, "u_view_dir", tuple(float(v) for v in inv[:3, 2]))
     res.ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
-    for light, model in zip(lights, arrow_models(lights, inv, fov_y, aspect), strict=True):
+    for light, model in zip(lights, arrow_models(lights, inv, fov_y, view.aspect), strict=True):
         set_uniform(prog, "u_model", gl_bytes(model))
         set_uniform(prog, "u_color", tuple(float(c) for c in light.color))
         vao.render(moderngl.TRIANGLES)

@@ -170,8 +170,12 @@ class RenderSystem:
         with section("antialias"):
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
-        if rs.gizmos or rs.physics_debug:
-            draws += self._overlays(world, shown, view)
+        if rs.gizmos or rs.physics_debug:  # the light gizmos and the physics debug view
+            with section("overlays"):
+                if rs.gizmos:
+                    draws += draw_gizmos(self.scene, shown, view, world.camera.cfg.fov_y)
+                if rs.physics_debug:
+                    draws += self.overlay.draw(world, view.view_proj)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         upscale = None
@@ -271,21 +275,6 @@ class RenderSystem:
         if item is None:
             return 0.0
         return float(self.sky.floor_cover(item, view.view_proj).mean()) * size[0] * size[1]
-
-    def _overlays(
-        self,
-        world: World,
-        shown: list[DirectionalLight],
-        view: View,
-    ) -> int:
-        """The light gizmos and the physics debug view, over the scene."""
-        draws = 0
-        with self.profile.section("overlays"):
-            if world.render.gizmos:
-                draws += draw_gizmos(self.scene, shown, view, world.camera.cfg.fov_y, view.aspect)
-            if world.render.physics_debug:
-                draws += self.overlay.draw(world, view.view_proj)
-        return draws
 
     def _main_parts(
         self,
