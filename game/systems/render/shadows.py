@@ -178,22 +178,17 @@ def bind_units(targets: Sequence[Target], unit: int) -> bytes:
     return np.arange(unit, unit + len(targets), dtype="i4").tobytes()
 
 
-class ShadowMaps:
+class ShadowMaps(TargetSet[Target]):
     """Depth maps for the lights, laid out by a ShadowLayout (textures allocated as needed,
-    freed when lights go or the size or layout changes)."""
+    freed when lights go or the size or layout changes); `size` is a map's side in texels
+    (a shared texture is `layout.cols` maps wide)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
+        super().__init__(res, self._new_texture)
         self._programs = programs
         self.layout = ShadowLayout(0, 1, 1, 1)
-        self._textures = TargetSet(res, self._new_texture)
         #: One per light drawn with shadows, in light order.
         self.lights: list[LightShadow] = []
-
-    @property
-    def size(self) -> int:
-        """A map's side in texels (a shared texture is `layout.cols` maps wide)."""
-        return self._textures.size
 
     def _new_texture(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.depth_texture((size * self.layout.cols, size * self.layout.rows))
@@ -213,13 +208,13 @@ class ShadowMaps:
         drawn."""
         ctx = self._res.ctx
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
-            self._textures.resize(0)
+            self.resize(0)
         self.layout = layout
-        self._textures.ensure(layout.textures, size)
-        targets = self._textures.items
+        self.ensure(layout.textures, size)
+        targets = self.items
         per = layout.per_texture
         dirs = light_directions(lights)
-        todo = self._textures.stale(
+        todo = self.stale(
             [
                 (casters.version, size, layout, dirs[i * per : (i + 1) * per].tobytes())
                 for i in range(len(targets))
@@ -271,13 +266,13 @@ class ShadowMaps:
     def attach(self, prog: moderngl.Program, unit: int) -> None:
         """Bind the depth textures from texture unit `unit` on and point `prog` at them."""
         size = max(self.size, 1)
-        set_uniform(prog, "u_shadow", bind_units(self._textures.items, unit))
+        set_uniform(prog, "u_shadow", bind_units(self.items, unit))
         set_uniform(
             prog, "u_shadow_texel", (1 / (size * self.layout.cols), 1 / (size * self.layout.rows))
         )
 
     def release(self) -> None:
-        self._textures.resize(0)
+        self.resize(0)
         self.lights = []
 
 
@@ -424,21 +419,16 @@ class CasterCache:
         )
 
 
-class FloorMasks:
-    """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture."""
+class FloorMasks(TargetSet[Target]):
+    """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture (`groups`)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
+        super().__init__(res, self._new_group)
         self._programs = programs
-        self._groups = TargetSet(res, self._new_group)
-
-    @property
-    def size(self) -> int:
-        return self._groups.size
 
     @property
     def groups(self) -> list[Target]:
-        return self._groups.items
+        return self.items
 
     def _new_group(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.target_texture((size, size))
@@ -451,13 +441,13 @@ class FloorMasks:
         """Fit and draw each group's mask (a mask whose lights, floor, size and casters are
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
-        self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
+        self.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
         group_dirs = [
             all_dirs[g * LIGHTS_PER_MASK : (g + 1) * LIGHTS_PER_MASK]
             for g in range(len(self.groups))
         ]
-        todo = self._groups.stale(
+        todo = self.stale(
             [(casters.version, self.size, floor, dirs.tobytes()) for dirs in group_dirs]
         )
         if not todo:
@@ -495,4 +485,4 @@ class FloorMasks:
         set_uniform(prog, "u_mask_texel", (texel, texel))
 
     def release(self) -> None:
-        self._groups.resize(0)
+        self.resize(0)
