@@ -64,7 +64,7 @@ def edge_sources(parts: Sequence[Part[Any]]) -> list[EdgeSource]:
 
 
 class Antialiasing:
-    """Runs the frame's antialiasing method; owns its targets (`release()` frees them)."""
+    """Runs the frame's antialiasing method; its targets go with the registry `res`."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
@@ -153,11 +153,6 @@ class Antialiasing:
         if method is Antialias.GPAA:
             return self._draw_edges(dest, viewport, edges, view)
         return 0
-
-    def release(self) -> None:
-        self._target.release()
-        self._resolve.release()
-        self._lines.release()
 
     # ------------------------------------------------------------------------------------
     def _bind(self, dest: moderngl.Framebuffer, viewport: Viewport) -> None:

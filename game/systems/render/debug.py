@@ -138,6 +138,3 @@ class PhysicsOverlay:
         self._res.ctx.disable(moderngl.DEPTH_TEST)
         self._lines.vao(self._prog).render(moderngl.LINES, vertices=len(lines))
         return 1
-
-    def release(self) -> None:
-        self._lines.release()

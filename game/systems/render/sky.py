@@ -129,10 +129,6 @@ class Sky:
         self.textures.end_frame()
         return 1
 
-    def release(self) -> None:
-        self._res.release(self._vao, self._ibo)
-        self._vao = self._ibo = None
-
     def _grid(self, prog: moderngl.Program) -> moderngl.VertexArray:
         """GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
         frame holds only the cells the floor leaves uncovered."""
