@@ -118,9 +118,7 @@ def texture_anisotropy(ctx: moderngl.Context) -> float:
     return float(getattr(ctx, "max_anisotropy", 1.0) or 1.0)
 
 
-def create_headless(
-    size: tuple[int, int], samples: int = 0
-) -> tuple[moderngl.Context, moderngl.Framebuffer]:
+def create_headless(size: tuple[int, int]) -> tuple[moderngl.Context, moderngl.Framebuffer]:
     """A standalone context (no display needed) and an RGBA8 + depth framebuffer.
 
     EGL on Linux (no X server needed); elsewhere moderngl's default (CGL on macOS, a hidden
@@ -136,16 +134,14 @@ def create_headless(
             f"{exc}"
         ) from None
     check_capabilities(ctx)
-    return ctx, offscreen_framebuffer(ctx, size, samples)
+    return ctx, offscreen_framebuffer(ctx, size)
 
 
-def offscreen_framebuffer(
-    ctx: moderngl.Context, size: tuple[int, int], samples: int = 0
-) -> moderngl.Framebuffer:
+def offscreen_framebuffer(ctx: moderngl.Context, size: tuple[int, int]) -> moderngl.Framebuffer:
     """An RGBA8 colour + 24-bit depth framebuffer of `size` (width, height)."""
     w, h = int(size[0]), int(size[1])
     if w < 1 or h < 1:
         raise RenderError(f"framebuffer size {w}x{h} must be at least 1x1")
-    color = ctx.renderbuffer((w, h), 4, samples=samples)
-    depth = ctx.depth_renderbuffer((w, h), samples=samples)
+    color = ctx.renderbuffer((w, h), 4)
+    depth = ctx.depth_renderbuffer((w, h))
     return ctx.framebuffer(color_attachments=[color], depth_attachment=depth)

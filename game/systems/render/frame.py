@@ -29,12 +29,10 @@ def read_rgba(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np
     return np.frombuffer(raw, dtype=np.uint8).reshape(vp[3], vp[2], 4)[::-1]
 
 
-def read_pixels(
-    fbo: moderngl.Framebuffer, viewport: Viewport | None = None, components: int = 3
-) -> np.ndarray:
-    """The framebuffer's pixels as an (H, W, components) uint8 array, row 0 at the top: a
-    read-only view of `read_rgba` (no copy; `to_image` and `to_rgba` write it out fast)."""
-    return read_rgba(fbo, viewport)[..., :components]
+def read_pixels(fbo: moderngl.Framebuffer, viewport: Viewport | None = None) -> np.ndarray:
+    """The framebuffer's pixels as an (H, W, 3) uint8 array, row 0 at the top: a read-only
+    view of `read_rgba` (no copy; `to_image` and `to_rgba` write it out fast)."""
+    return read_rgba(fbo, viewport)[..., :3]
 
 
 def _rgba_rows(pixels: np.ndarray) -> np.ndarray | None:
