@@ -113,14 +113,8 @@ def _expand(path: Path, folder: Path, seen: tuple[Path, ...]) -> str:
 class Programs:
     """Compiles and caches programs: `get(name, defines)` uses name.vert + name.frag."""
 
-    def __init__(
-        self,
-        resources: Resources,
-        folder: Path = SHADERS_DIR,
-        defines: Mapping[str, str] | None = None,
-    ) -> None:
+    def __init__(self, resources: Resources, defines: Mapping[str, str] | None = None) -> None:
         self._res = resources
-        self._folder = folder
         #: Defines every program of this cache gets after the shared ones (the context's).
         self._defines = dict(defines or {})
         self._cache: dict[tuple[str, str, tuple[tuple[str, str], ...]], moderngl.Program] = {}
@@ -137,8 +131,8 @@ class Programs:
         prog = self._cache.get(key)
         if prog is None:
             full = {**shared_defines(), **self._defines, **(defines or {})}
-            vs = source(f"{vertex}.vert", full, self._folder)
-            fs = source(f"{name}.frag", full, self._folder)
+            vs = source(f"{vertex}.vert", full)
+            fs = source(f"{name}.frag", full)
             try:
                 prog = self._res.track(self._res.ctx.program(vertex_shader=vs, fragment_shader=fs))
             except moderngl.Error as exc:
