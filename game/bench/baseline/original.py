@@ -30,7 +30,7 @@ from game.systems.render.limits import SHADOW_UNIT, GlLimits
 from game.systems.render.modes import ShadowPath, mode_define
 from game.systems.render.programs import for_each, set_uniform
 from game.systems.render.resources import TargetSet
-from game.systems.render.scene import LightTerms, SceneDrawer, View, object_parts
+from game.systems.render.scene import SceneDrawer, View, object_parts
 from game.systems.render.shadows import light_direction
 from game.systems.render.sky import Sky
 from game.systems.render.system import FrameStats
@@ -141,8 +141,7 @@ class OriginalRenderer:
         if shadows:
             for i, m in enumerate(self.maps):
                 m.color.use(SHADOW_UNIT + i)
-        terms = LightTerms.of(lights)
-        self.scene.lights.write(terms.to_light, terms.radiance)
+        self.scene.lights.write(lights)
 
         def prepare(prog: moderngl.Program, key: OriginalKey) -> None:
             self._frame_uniforms(prog, key, view, world)

@@ -12,7 +12,8 @@ import numpy as np
 
 from game.config.schema import MAX_LIGHTS
 from game.systems.render.resources import Resources
-from game.systems.render.shadows import NORMAL_OFFSET_TEXELS, LightShadow
+from game.systems.render.shadows import NORMAL_OFFSET_TEXELS, LightShadow, light_directions
+from game.world.components import DirectionalLight
 
 #: The uniform-block binding point of the light block.
 LIGHTS_BINDING = 1
@@ -41,16 +42,19 @@ class LightBlock:
         self.uploads = 0
 
     def write(
-        self, to_light: np.ndarray, radiance: np.ndarray, shadows: Sequence[LightShadow] = ()
+        self, lights: Sequence[DirectionalLight], shadows: Sequence[LightShadow] = ()
     ) -> None:
-        """Pack (L, 3) vectors toward the lights, (L, 3) radiances and the lights' depth
-        maps (one each, or none without shadows); upload them if they differ from the last
-        upload. Entries beyond L are zero."""
+        """Pack the lights (colours in linear light) as the scene shaders take them: unit
+        vectors toward them and radiance (colour times power), with their depth maps (one
+        each, or none without shadows); upload them if they differ from the last upload.
+        Entries beyond the lights are zero."""
         d = self._data
         d[...] = 0
-        n = len(to_light)
-        d["to_light"][:n, :3] = to_light
-        d["radiance"][:n, :3] = radiance
+        n = len(lights)
+        colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
+        powers = np.array([lt.power for lt in lights], dtype=np.float64)
+        d["to_light"][:n, :3] = -light_directions(lights)
+        d["radiance"][:n, :3] = colours * powers[:, None]
         if shadows:
             # Receivers' offset along their normal, in metres.
             d["to_light"][:n, 3] = [ls.texel * NORMAL_OFFSET_TEXELS for ls in shadows]

@@ -38,9 +38,8 @@ from game.systems.render.meshes import GpuMesh, MeshCache, PartLook
 from game.systems.render.modes import MeshDetail
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
-from game.systems.render.shadows import light_directions
 from game.systems.render.textures import TextureCache
-from game.world.components import Camera, DirectionalLight
+from game.world.components import Camera
 from game.world.world import World
 
 NEAR = 0.05
@@ -78,21 +77,6 @@ class View:
     eye: np.ndarray
     pixels_per_radian: float
     aspect: float
-
-
-@dataclass(frozen=True)
-class LightTerms:
-    """The lights as the scene shaders take them: toward-light unit vectors and radiance."""
-
-    to_light: np.ndarray
-    radiance: np.ndarray
-
-    @classmethod
-    def of(cls, lights: Sequence[DirectionalLight]) -> LightTerms:
-        to_light = (-light_directions(lights)).astype("f4")
-        colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
-        powers = np.array([lt.power for lt in lights], dtype=np.float64)
-        return cls(to_light, (colours * powers[:, None]).astype("f4"))
 
 
 @dataclass(frozen=True)

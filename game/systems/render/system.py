@@ -39,7 +39,7 @@ from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey
 from game.systems.render.scale import AutoScale, clamp_scale, scaled_size
-from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
+from game.systems.render.scene import Part, SceneDrawer, View, object_parts
 from game.systems.render.shadows import (
     CasterCache,
     FloorMasks,
@@ -156,9 +156,8 @@ class RenderSystem:
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
-        terms = LightTerms.of(lights)
         maps = self.shadows.lights if shadows else []
-        self.scene.lights.write(terms.to_light, terms.radiance, maps)
+        self.scene.lights.write(lights, maps)
         prepare = partial(self._frame_uniforms, view, world)
         section = self.profile.section
         with self.profile.cpu("antialias edges"):
