@@ -115,6 +115,8 @@ class Programs:
 
     def __init__(self, resources: Resources, defines: Mapping[str, str] | None = None) -> None:
         self._res = resources
+        #: Where the shader files are read (the overhead bench points it at edited copies).
+        self._folder = SHADERS_DIR
         #: Defines every program of this cache gets after the shared ones (the context's).
         self._defines = dict(defines or {})
         self._cache: dict[tuple[str, str, tuple[tuple[str, str], ...]], moderngl.Program] = {}
@@ -131,8 +133,8 @@ class Programs:
         prog = self._cache.get(key)
         if prog is None:
             full = {**shared_defines(), **self._defines, **(defines or {})}
-            vs = source(f"{vertex}.vert", full)
-            fs = source(f"{name}.frag", full)
+            vs = source(f"{vertex}.vert", full, self._folder)
+            fs = source(f"{name}.frag", full, self._folder)
             try:
                 prog = self._res.track(self._res.ctx.program(vertex_shader=vs, fragment_shader=fs))
             except moderngl.Error as exc:
