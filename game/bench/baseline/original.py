@@ -30,7 +30,7 @@ from game.systems.render.limits import SHADOW_UNIT, GlLimits
 from game.systems.render.modes import ShadowPath, mode_define
 from game.systems.render.programs import for_each, set_uniform
 from game.systems.render.resources import TargetSet
-from game.systems.render.scene import LightTerms, SceneDrawer, View, object_parts
+from game.systems.render.scene import SceneDrawer, View, object_parts
 from game.systems.render.shadows import light_direction
 from game.systems.render.sky import Sky
 from game.systems.render.system import FrameStats
@@ -141,8 +141,7 @@ class OriginalRenderer:
         if shadows:
             for i, m in enumerate(self.maps):
                 m.color.use(SHADOW_UNIT + i)
-        terms = LightTerms.of(lights)
-        self.scene.lights.write(terms.to_light, terms.radiance)
+        self.scene.lights.write(lights)
 
         def prepare(prog: moderngl.Program, key: OriginalKey) -> None:
             self._frame_uniforms(prog, key, view, world)
@@ -154,7 +153,8 @@ class OriginalRenderer:
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         self.scene.end_frame()
         maps = len(self.maps) if shadows else 0
-        return FrameStats.since(start, draws, tris, len(lights), maps, 1.0, (vp[2], vp[3]))
+        ms = (time.perf_counter() - start) * 1000.0
+        return FrameStats(ms, draws, tris, len(lights), maps, 1.0, (vp[2], vp[3]))
 
     def problems(self) -> list[str]:
         return self.scene.problems()

@@ -39,8 +39,8 @@ def _unit(a: Vec3) -> Vec3:
 def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     """World -> view: the camera at `eye` looking at `target`, view space -z forward.
 
-    Plain float arithmetic: it runs once per light per frame, where numpy's call overhead
-    would dominate.
+    Plain float arithmetic: numpy's call overhead would dominate it (a look-at a light
+    in `look_from` costs less than the same arithmetic on arrays of up to MAX_LIGHTS rows).
     """
     e = _floats(eye)
     f = _unit(_sub(_floats(target), e))
@@ -60,36 +60,10 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     )
 
 
-def _unit_rows(a: np.ndarray) -> np.ndarray:
-    n = np.sqrt(a[:, 0] * a[:, 0] + a[:, 1] * a[:, 1] + a[:, 2] * a[:, 2])
-    safe = np.where(n > 0, n, 1.0)
-    return np.where((n > 0)[:, None], a / safe[:, None], a)
-
-
-def _dot_rows(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
-
-
 def look_from(directions: np.ndarray) -> np.ndarray:
-    """(L, 4, 4): `look_at(-d, origin)` for each row d of `directions` (a light's view),
-    all at once with look_at's own float operations in its order, so each matrix is
-    bit-for-bit the one look_at gives."""
-    e = -np.asarray(directions, dtype=np.float64).reshape(-1, 3)
-    f = _unit_rows(0.0 - e)
-    along = np.abs(f[:, 0] * 0.0 + f[:, 1] * 1.0 + f[:, 2] * 0.0) > 0.999
-    up = np.where(
-        (np.abs(f[:, 1]) > 0.5)[:, None] & along[:, None],
-        np.array([0.0, 0.0, -1.0]),
-        np.array([0.0, 1.0, 0.0]),
-    )
-    s = _unit_rows(np.cross(f, up))
-    u = np.cross(s, f)
-    out = np.zeros((len(e), 4, 4))
-    out[:, 0, :3], out[:, 0, 3] = s, -_dot_rows(s, e)
-    out[:, 1, :3], out[:, 1, 3] = u, -_dot_rows(u, e)
-    out[:, 2, :3], out[:, 2, 3] = -f, _dot_rows(f, e)
-    out[:, 3, 3] = 1.0
-    return out
+    """(L, 4, 4): `look_at(-d, origin)` for each row d of `directions` (a light's view)."""
+    rows = np.asarray(directions, dtype=np.float64).reshape(-1, 3).tolist()
+    return np.array([look_at((-x, -y, -z), (0.0, 0.0, 0.0)) for x, y, z in rows]).reshape(-1, 4, 4)
 
 
 def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:

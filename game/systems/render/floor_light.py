@@ -28,14 +28,13 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.systems.render.frame import draw_screen
+from game.systems.render.frame import OffscreenTarget, draw_screen
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
     MIN_DOWNWARD,
     CasterCache,
-    GpuBatch,
     fit_floor,
     light_directions,
 )
@@ -76,12 +75,10 @@ class FloorLight:
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
         self._programs = programs
-        self.texture: moderngl.Texture | None = None
-        self._depth: moderngl.Renderbuffer | None = None
-        self._fbo: moderngl.Framebuffer | None = None
-        #: The map prefiltered for the floor's taps (an even side of them), its target.
-        self.filtered: moderngl.Texture | None = None
-        self._filtered_fbo: moderngl.Framebuffer | None = None
+        #: The map (with a depth buffer: see floor_light.vert), and the map prefiltered for
+        #: the floor's taps (an even side of them).
+        self._map = OffscreenTarget(res)
+        self._filtered = OffscreenTarget(res)
         #: Whether `filtered` holds the current map prefiltered (the floor reads it).
         self.prefiltered = False
         #: The texture's size in texels (it is reused while the used part fits).
@@ -98,15 +95,19 @@ class FloorLight:
         self._drawn: tuple[object, ...] | None = None
 
     @property
+    def texture(self) -> moderngl.Texture | None:
+        """The map (None before the first `update` and after `release`)."""
+        return self._map.color
+
+    @property
+    def filtered(self) -> moderngl.Texture | None:
+        """The map prefiltered for the floor's taps (an even side of them), once drawn."""
+        return self._filtered.color
+
+    @property
     def sampled(self) -> moderngl.Texture | None:
         """The texture the floor reads: the prefiltered map where there is one."""
         return self.filtered if self.prefiltered else self.texture
-
-    @property
-    def uv_max(self) -> tuple[float, float]:
-        """Lookups clamp here: the last texels of the used part are lit margin."""
-        cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
-        return ((self.used[0] - 1.5) / cw, (self.used[1] - 1.5) / ch)
 
     def update(
         self,
@@ -126,7 +127,6 @@ class FloorLight:
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
-        plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         fit = fit_floor(dirs, casters, floor, min(RESOLUTION * size, MAX_TEXELS))
         # The pixel estimate moves with the camera: a band around the balance point keeps
         # the floor from swapping between one tap and K^2 taps from frame to frame.
@@ -137,7 +137,7 @@ class FloorLight:
             casters.version,
             size,
             taps,
-            plane,
+            floor,
             dirs.tobytes(),
             colours.tobytes(),
             powers.tobytes(),
@@ -152,19 +152,22 @@ class FloorLight:
         cw, ch = self.capacity
         self.rect = (left, near, 1.0 / (cw * self.texel), 1.0 / (ch * self.texel))
         self._drawn = key
-        assert self._fbo is not None
-        self._fbo.use()
+        fbo = self._map.fbo
+        assert fbo is not None
+        fbo.use()
         ctx.viewport = (0, 0, *self.used)
         # The whole texture: llvmpipe clears a whole surface on a fast path and a part of
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.
-        self._fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
-        if not casters.empty:
-            self._draw(casters.gpu, dirs, terms, floor)
+        fbo.clear(1.0, 1.0, 1.0, 0.0, depth=1.0)
+        if casters.box is not None:
+            self._draw(casters, dirs, terms, floor)
         self.prefilter(taps)
         return True
 
-    def _draw(self, gpu: GpuBatch, dirs: np.ndarray, terms: np.ndarray, floor: FloorPlane) -> None:
+    def _draw(
+        self, casters: CasterCache, dirs: np.ndarray, terms: np.ndarray, floor: FloorPlane
+    ) -> None:
         """Subtract each light's share where its casters fall (the bound map's viewport)."""
         ctx = self._res.ctx
         prog = self._programs.get("floor_light", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
@@ -183,30 +186,32 @@ class FloorLight:
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        if gpu.n_open:
+        if casters.n_open:
             # One draw keeps each texel's fragments in light order (see floor_light.vert);
             # open casters need both faces, so none are culled.
             ctx.disable(moderngl.CULL_FACE)
-            gpu.vao(prog).render(
-                moderngl.TRIANGLES, vertices=(gpu.n_closed + gpu.n_open) * 3, instances=len(dirs)
+            casters.vao(prog).render(
+                moderngl.TRIANGLES,
+                vertices=(casters.n_closed + casters.n_open) * 3,
+                instances=len(dirs),
             )
         else:
-            gpu.draw(prog, True, len(dirs))
+            casters.draw(prog, True, len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
 
     def prefilter(self, pcf: int) -> None:
-        """Fill `filtered` with the map prefiltered for `pcf` taps where their side is even
+        """Fill the second target with the map prefiltered for `pcf` taps where their side is even
         (shaders/floor_light_filter.frag), else leave the floor reading the map itself."""
         side = math.isqrt(pcf)
         self.prefiltered = side % 2 == 0
         if not self.prefiltered:
             return
-        assert self.texture is not None and self._filtered_fbo is not None
+        assert self.texture is not None and self._filtered.fbo is not None
         ctx = self._res.ctx
         prog = self._programs.get("floor_light_filter", {"PCF_K": str(side)}, vertex="screen")
-        self._filtered_fbo.use()
+        self._filtered.fbo.use()
         ctx.viewport = (0, 0, *self.used)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
         texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
@@ -223,17 +228,25 @@ class FloorLight:
             return
         size = (_granular(used[0]), _granular(used[1]))
         self.release()
-        self.texture = self._res.target_texture(size)
-        self._depth = self._res.depth_renderbuffer(size)
-        self._fbo = self._res.framebuffer([self.texture], self._depth)
-        self.filtered = self._res.target_texture(size)
-        self._filtered_fbo = self._res.framebuffer([self.filtered])
+        self._map.ensure(size)
+        self._filtered.ensure(size, depth=False)
         self.capacity = size
 
+    def attach(self, prog: moderngl.Program, unit: int) -> None:
+        """Bind the map the floor reads to texture unit `unit` and point `prog` at it."""
+        if self.sampled is not None:
+            self.sampled.use(unit)
+        set_uniform(prog, "u_floor_light", unit)
+        set_uniform(prog, "u_floor_rect", self.rect)
+        set_uniform(prog, "u_floor_unshadowed", self.unshadowed)
+        cw, ch = max(self.capacity[0], 1), max(self.capacity[1], 1)
+        # Lookups clamp here: the last texels of the used part are lit margin.
+        set_uniform(prog, "u_floor_uv_max", ((self.used[0] - 1.5) / cw, (self.used[1] - 1.5) / ch))
+        set_uniform(prog, "u_floor_texel", (1.0 / cw, 1.0 / ch))
+
     def release(self) -> None:
-        self._res.release(self._fbo, self.texture, self._depth, self._filtered_fbo, self.filtered)
-        self._fbo = self.texture = self._depth = None
-        self._filtered_fbo = self.filtered = None
+        self._map.release()
+        self._filtered.release()
         self.prefiltered = False
         self.capacity = (0, 0)
         self._drawn = None

@@ -113,14 +113,10 @@ def _expand(path: Path, folder: Path, seen: tuple[Path, ...]) -> str:
 class Programs:
     """Compiles and caches programs: `get(name, defines)` uses name.vert + name.frag."""
 
-    def __init__(
-        self,
-        resources: Resources,
-        folder: Path = SHADERS_DIR,
-        defines: Mapping[str, str] | None = None,
-    ) -> None:
+    def __init__(self, resources: Resources, defines: Mapping[str, str] | None = None) -> None:
         self._res = resources
-        self._folder = folder
+        #: Where the shader files are read (the overhead bench points it at edited copies).
+        self._folder = SHADERS_DIR
         #: Defines every program of this cache gets after the shared ones (the context's).
         self._defines = dict(defines or {})
         self._cache: dict[tuple[str, str, tuple[tuple[str, str], ...]], moderngl.Program] = {}
@@ -140,7 +136,7 @@ class Programs:
             vs = source(f"{vertex}.vert", full, self._folder)
             fs = source(f"{name}.frag", full, self._folder)
             try:
-                prog = self._res.program(vs, fs)
+                prog = self._res.track(self._res.ctx.program(vertex_shader=vs, fragment_shader=fs))
             except moderngl.Error as exc:
                 raise RenderError(
                     f"shader {name} failed to compile with {dict(defines or {})}: {exc}"

@@ -76,22 +76,23 @@ def snap_extent(lo: float, hi: float, texel: float) -> tuple[float, int]:
     return start - MARGIN_TEXELS * texel, math.ceil((hi - start) / texel) + 2 * MARGIN_TEXELS
 
 
-def light_direction(light: DirectionalLight) -> np.ndarray:
-    """The unit travel direction (plain float maths: numpy.linalg calls in the frame loop
-    measured ~0.5 ms each while the rasterizer threads were busy)."""
-    x, y, z = (float(c) for c in light.direction)
-    n = math.sqrt(x * x + y * y + z * z)
-    return np.array([x / n, y / n, z / n]) if n > 0 else np.array([0.0, -1.0, 0.0])
-
-
 def light_directions(lights: Sequence[DirectionalLight]) -> np.ndarray:
-    """(L, 3): every light's `light_direction`, all at once with its float operations (the
-    same floats; a zero vector gives straight down)."""
+    """(L, 3): each light's unit travel direction (a zero vector gives straight down), in
+    plain float operations: numpy.linalg calls in the frame loop measured ~0.5 ms each
+    while the rasterizer threads were busy."""
     d = np.array([lt.direction for lt in lights], dtype=np.float64).reshape(-1, 3)
     n = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
     out = d / np.where(n > 0, n, 1.0)[:, None]
     out[n <= 0] = (0.0, -1.0, 0.0)
     return out
+
+
+def light_direction(light: DirectionalLight) -> np.ndarray:
+    """One light's unit travel direction: `light_directions` of one light, in plain float
+    operations (ten times faster than on arrays for one light)."""
+    x, y, z = (float(c) for c in light.direction)
+    n = math.sqrt(x * x + y * y + z * z)
+    return np.array([x / n, y / n, z / n]) if n > 0 else np.array([0.0, -1.0, 0.0])
 
 
 @dataclass(frozen=True)
@@ -142,48 +143,6 @@ def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
     return scale @ NDC_TO_UNIT
 
 
-class GpuBatch:
-    """The caster batch's GPU buffers (closed casters' triangles first, then the open ones')
-    and its vertex arrays for the depth and floor passes."""
-
-    def __init__(self, res: Resources) -> None:
-        self._ctx = res.ctx
-        self._vertices = StreamBuffer(res, ("3f", "in_position"))
-        self._indices = StreamBuffer(res)
-        self.n_closed = 0
-        self.n_open = 0
-
-    def upload(self, positions: np.ndarray, closed: np.ndarray, open_: np.ndarray) -> None:
-        """World positions and the closed and the open casters' (T, 3) triangle indices."""
-        idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
-        if self._indices.write(idx.tobytes()):
-            self._vertices.drop_vaos()  # they name the index buffer just freed
-        self._vertices.write(np.ascontiguousarray(positions, dtype="f4").tobytes())
-        self.n_closed = len(closed)
-        self.n_open = len(open_)
-
-    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        return self._vertices.vao(prog, self._indices.buffer)
-
-    def draw(
-        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
-    ) -> None:
-        """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
-        faces of one orientation alone cover its whole projection), or the open ones' with
-        both faces; nothing where there are none."""
-        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
-        if not count:
-            return
-        if closed:
-            self._ctx.enable(moderngl.CULL_FACE)
-            self._ctx.cull_face = cull
-        else:
-            self._ctx.disable(moderngl.CULL_FACE)
-        self.vao(prog).render(
-            moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
-        )
-
-
 @dataclass
 class LightShadow:
     """One light's depth map: the texture it is in, and what the main pass needs."""
@@ -200,18 +159,6 @@ class LightShadow:
     clamp: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
-@dataclass(frozen=True)
-class ShadowUniforms:
-    """The lights' depth-map data as the main pass takes it (light_block.py)."""
-
-    #: (L, 4, 4) world -> (u, v, depth) of each light's texture.
-    matrices: np.ndarray
-    #: (L,) receivers' offset along their normal, in metres.
-    normal_offsets: np.ndarray
-    #: (L, 4) each light's look-up clamp in its texture (u0, v0, u1, v1).
-    clamps: np.ndarray
-
-
 @dataclass
 class Target:
     """A texture and its framebuffer: a depth texture holding one light's map or several as
@@ -223,34 +170,25 @@ class Target:
     rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
 
 
-class ShadowMaps:
+def bind_units(targets: Sequence[Target], unit: int) -> bytes:
+    """Bind the targets' textures to texture units `unit`, `unit` + 1, ...; returns those
+    units as a sampler array uniform's bytes."""
+    for i, target in enumerate(targets):
+        target.texture.use(unit + i)
+    return np.arange(unit, unit + len(targets), dtype="i4").tobytes()
+
+
+class ShadowMaps(TargetSet[Target]):
     """Depth maps for the lights, laid out by a ShadowLayout (textures allocated as needed,
-    freed when lights go or the size or layout changes)."""
+    freed when lights go or the size or layout changes); `size` is a map's side in texels
+    (a shared texture is `layout.cols` maps wide)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
+        super().__init__(res, self._new_texture)
         self._programs = programs
         self.layout = ShadowLayout(0, 1, 1, 1)
-        self._textures = TargetSet(res, self._new_texture)
         #: One per light drawn with shadows, in light order.
         self.lights: list[LightShadow] = []
-        self._matrices: ShadowUniforms | None = None
-
-    @property
-    def size(self) -> int:
-        """A map's side in texels (a shared texture is `layout.cols` maps wide)."""
-        return self._textures.size
-
-    @property
-    def textures(self) -> list[moderngl.Texture]:
-        """The depth textures in the order the main pass binds them."""
-        return [t.texture for t in self._textures.items]
-
-    @property
-    def texel_uv(self) -> tuple[float, float]:
-        """One texel of a shadow texture in texture coordinates (u, v)."""
-        size = max(self.size, 1)
-        return (1.0 / (size * self.layout.cols), 1.0 / (size * self.layout.rows))
 
     def _new_texture(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.depth_texture((size * self.layout.cols, size * self.layout.rows))
@@ -269,28 +207,24 @@ class ShadowMaps:
         maps and their matrices, neither cleared nor drawn. Returns how many textures were
         drawn."""
         ctx = self._res.ctx
-        gpu = casters.gpu
         if (layout.cols, layout.rows) != (self.layout.cols, self.layout.rows):
-            self._textures.resize(0)
+            self.resize(0)
         self.layout = layout
-        self._textures.ensure(layout.textures, size)
-        targets = self._textures.items
+        self.ensure(layout.textures, size)
+        targets = self.items
         per = layout.per_texture
         dirs = light_directions(lights)
-        todo = self._textures.stale(
+        todo = self.stale(
             [
                 (casters.version, size, layout, dirs[i * per : (i + 1) * per].tobytes())
                 for i in range(len(targets))
             ]
         )
-        if len(self.lights) != len(lights):
-            self._matrices = None
         del self.lights[len(lights) :]
         for i in range(len(self.lights), len(lights)):
             self.lights.append(LightShadow(targets[layout.tile(i)[0]].texture))
         if not todo:
             return 0
-        self._matrices = None
         cols, rows = layout.cols, layout.rows
         redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
         tiles = [layout.tile(i) for i in redraw]
@@ -303,51 +237,43 @@ class ShadowMaps:
         for index in todo:
             targets[index].fbo.use()
             targets[index].fbo.clear(depth=1.0)
-        if casters.empty:
-            ctx.polygon_offset = (0.0, 0.0)
-            ctx.cull_face = "back"
-            return len(todo)
-        fits = fit_lights(dirs[redraw], casters.corners, size)
-        prog = self._programs.get("shadow_depth")
-        matrices = sub_rects(fits.used, size) @ fits.view_proj
-        if per > 1:
-            matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices
-        # Every light's view-projection as the shader takes it, converted in one go.
-        vp_bytes = np.ascontiguousarray(fits.view_proj.transpose(0, 2, 1), dtype=np.float32)
-        for k, i in enumerate(redraw):
-            index, col, row = tiles[k]
-            target = targets[index]
-            used = fits.used[k]
-            ls = self.lights[i]
-            ls.texel = fits.texels[k]
-            ls.matrix = matrices[k]
+        if casters.box is not None:
+            fits = fit_lights(dirs[redraw], casters.corners, size)
+            prog = self._programs.get("shadow_depth")
+            matrices = sub_rects(fits.used, size) @ fits.view_proj
             if per > 1:
-                ls.clamp = tile_clamp(col, row, used, size, cols, rows)
-            target.fbo.use()
-            ctx.viewport = (col * size, row * size, *used)
-            set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
-            # Closed casters draw back faces only (front faces culled), open ones both.
-            gpu.draw(prog, True, cull="front")
-            gpu.draw(prog, False)
+                matrices = np.array([tile_matrix(c, r, cols, rows) for _, c, r in tiles]) @ matrices
+            # Every light's view-projection as the shader takes it, converted in one go.
+            vp_bytes = np.ascontiguousarray(fits.view_proj.transpose(0, 2, 1), dtype=np.float32)
+            for k, i in enumerate(redraw):
+                index, col, row = tiles[k]
+                used = fits.used[k]
+                ls = self.lights[i]
+                ls.texel = fits.texels[k]
+                ls.matrix = matrices[k]
+                if per > 1:
+                    ls.clamp = tile_clamp(col, row, used, size, cols, rows)
+                targets[index].fbo.use()
+                ctx.viewport = (col * size, row * size, *used)
+                set_uniform(prog, "u_light_view_proj", vp_bytes[k].tobytes())
+                # Closed casters draw back faces only (front faces culled), open ones both.
+                casters.draw(prog, True, cull="front")
+                casters.draw(prog, False)
         ctx.polygon_offset = (0.0, 0.0)
         ctx.cull_face = "back"
         return len(todo)
 
-    def uniforms(self) -> ShadowUniforms:
-        """The main pass's per-light data for these maps, gathered once per change."""
-        if self._matrices is None:
-            maps = self.lights
-            self._matrices = ShadowUniforms(
-                matrices=np.array([ls.matrix for ls in maps]).reshape(-1, 4, 4),
-                normal_offsets=np.array([ls.texel * NORMAL_OFFSET_TEXELS for ls in maps]),
-                clamps=np.array([ls.clamp for ls in maps]).reshape(-1, 4),
-            )
-        return self._matrices
+    def attach(self, prog: moderngl.Program, unit: int) -> None:
+        """Bind the depth textures from texture unit `unit` on and point `prog` at them."""
+        size = max(self.size, 1)
+        set_uniform(prog, "u_shadow", bind_units(self.items, unit))
+        set_uniform(
+            prog, "u_shadow_texel", (1 / (size * self.layout.cols), 1 / (size * self.layout.rows))
+        )
 
     def release(self) -> None:
-        self._textures.resize(0)
+        self.resize(0)
         self.lights = []
-        self._matrices = None
 
 
 def tile_matrix(col: int, row: int, cols: int, rows: int) -> np.ndarray:
@@ -418,18 +344,21 @@ def fit_floor(
 
 
 class CasterCache:
-    """The casters' triangles in world space in one batch on the GPU (`gpu`), rebuilt only
-    when a caster's mesh or model matrix changed since the last `update`. `version` counts
-    the rebuilds: the shadow passes key what they keep on it."""
+    """The casters' triangles in world space in one batch on the GPU (closed casters'
+    triangles first, then the open ones'), rebuilt only when a caster's mesh or model
+    matrix changed since the last `update`, with its vertex arrays for the depth and floor
+    passes. `version` counts the rebuilds: the shadow passes key what they keep on it."""
 
-    def __init__(self, gpu: GpuBatch) -> None:
-        self.gpu = gpu
+    def __init__(self, res: Resources) -> None:
+        self._ctx = res.ctx
+        self._vertices = StreamBuffer(res, ("3f", "in_position"))
+        self._indices = StreamBuffer(res)
+        self.n_closed = 0
+        self.n_open = 0
         #: World-space corners of each caster's bounding box (what light frusta are fitted to).
         self.corners = np.zeros((0, 3))
-        #: No caster has a triangle.
-        self.empty = True
         self.version = 0
-        #: The batch's world box (lo, hi), None when it is empty.
+        #: The batch's world box (lo, hi), None when no caster has a triangle.
         self.box: tuple[np.ndarray, np.ndarray] | None = None
         self._meshes: tuple[object, ...] = ()
         self._models: np.ndarray | None = None
@@ -456,30 +385,50 @@ class CasterCache:
             base += len(mesh.positions)
         self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
         open_, closed = (np.concatenate(t) if t else np.zeros((0, 3), dtype="u4") for t in tris)
-        self.empty = len(closed) + len(open_) == 0
-        self.box = None if self.empty else (self.corners.min(axis=0), self.corners.max(axis=0))
-        if not self.empty:
-            self.gpu.upload(np.concatenate(pos), closed, open_)
+        empty = len(closed) + len(open_) == 0
+        self.box = None if empty else (self.corners.min(axis=0), self.corners.max(axis=0))
+        if not empty:
+            idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
+            if self._indices.write(idx.tobytes()):
+                self._vertices.drop_vaos()  # they name the index buffer just freed
+            self._vertices.write(np.ascontiguousarray(np.concatenate(pos), dtype="f4").tobytes())
+            self.n_closed, self.n_open = len(closed), len(open_)
         self._meshes, self._models = meshes, models
         self.version += 1
         return True
 
+    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
+        return self._vertices.vao(prog, self._indices.buffer)
 
-class FloorMasks:
-    """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture."""
+    def draw(
+        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
+    ) -> None:
+        """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
+        faces of one orientation alone cover its whole projection), or the open ones' with
+        both faces; nothing where there are none."""
+        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
+        if not count:
+            return
+        if closed:
+            self._ctx.enable(moderngl.CULL_FACE)
+            self._ctx.cull_face = cull
+        else:
+            self._ctx.disable(moderngl.CULL_FACE)
+        self.vao(prog).render(
+            moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
+        )
+
+
+class FloorMasks(TargetSet[Target]):
+    """Floor-space visibility for up to LIGHTS_PER_MASK lights per RGBA8 texture (`groups`)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
+        super().__init__(res, self._new_group)
         self._programs = programs
-        self._groups = TargetSet(res, self._new_group)
-
-    @property
-    def size(self) -> int:
-        return self._groups.size
 
     @property
     def groups(self) -> list[Target]:
-        return self._groups.items
+        return self.items
 
     def _new_group(self, size: int) -> tuple[Target, tuple[object, ...]]:
         tex = self._res.target_texture((size, size))
@@ -492,16 +441,14 @@ class FloorMasks:
         """Fit and draw each group's mask (a mask whose lights, floor, size and casters are
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
-        gpu = casters.gpu
-        self._groups.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
+        self.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         all_dirs = light_directions(lights)
-        plane = (floor.y, floor.x0, floor.x1, floor.z0, floor.z1)
         group_dirs = [
             all_dirs[g * LIGHTS_PER_MASK : (g + 1) * LIGHTS_PER_MASK]
             for g in range(len(self.groups))
         ]
-        todo = self._groups.stale(
-            [(casters.version, self.size, plane, dirs.tobytes()) for dirs in group_dirs]
+        todo = self.stale(
+            [(casters.version, self.size, floor, dirs.tobytes()) for dirs in group_dirs]
         )
         if not todo:
             return 0
@@ -515,7 +462,7 @@ class FloorMasks:
             group.rect = (left, near, 1.0 / (self.size * texel), 1.0 / (self.size * texel))
             group.fbo.use()
             group.fbo.clear(1.0, 1.0, 1.0, 1.0)
-            if casters.empty:
+            if casters.box is None:
                 continue
             # The shader drops lights that travel upward or grazing (see floor_mask.vert).
             safe = np.zeros((LIGHTS_PER_MASK, 3))
@@ -524,11 +471,18 @@ class FloorMasks:
             set_uniform(prog, "u_dirs", safe.astype("f4").tobytes())
             set_uniform(prog, "u_floor_y", floor.y)
             set_uniform(prog, "u_rect", group.rect)
-            gpu.draw(prog, True, len(dirs))
-            gpu.draw(prog, False, len(dirs))
+            casters.draw(prog, True, len(dirs))
+            casters.draw(prog, False, len(dirs))
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.disable(moderngl.BLEND)
         return len(todo)
 
+    def attach(self, prog: moderngl.Program, unit: int) -> None:
+        """Bind the masks from texture unit `unit` on and point `prog` at them."""
+        texel = 1.0 / max(self.size, 1)
+        set_uniform(prog, "u_mask", bind_units(self.groups, unit))
+        set_uniform(prog, "u_mask_rect", np.array([g.rect for g in self.groups], "f4").tobytes())
+        set_uniform(prog, "u_mask_texel", (texel, texel))
+
     def release(self) -> None:
-        self._groups.resize(0)
+        self.resize(0)

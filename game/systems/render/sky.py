@@ -71,8 +71,7 @@ class Sky:
     @staticmethod
     def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
         """The clear colour: the background (display values, shown as given)."""
-        bg = rs.background
-        return (float(bg[0]), float(bg[1]), float(bg[2]), 1.0)
+        return (*rs.background, 1.0)
 
     def draw(
         self,
@@ -129,10 +128,6 @@ class Sky:
         ctx.depth_func = "<"
         self.textures.end_frame()
         return 1
-
-    def release(self) -> None:
-        self._res.release(self._vao, self._ibo)
-        self._vao = self._ibo = None
 
     def _grid(self, prog: moderngl.Program) -> moderngl.VertexArray:
         """GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each

@@ -16,7 +16,6 @@ from dataclasses import dataclass, field
 from functools import partial
 
 import moderngl
-import numpy as np
 
 from game.config.schema import MAX_LIGHTS, ScaleMode, Upscale
 from game.systems.render.antialias import Antialiasing, edge_sources
@@ -35,17 +34,15 @@ from game.systems.render.limits import (
     floor_unit,
     shadow_layout,
 )
-from game.systems.render.meshes import GpuMesh, MeshCache
+from game.systems.render.meshes import GpuMesh
 from game.systems.render.modes import MeshDetail, ShadowPath
 from game.systems.render.profile import FrameProfile
-from game.systems.render.programs import SceneKey, set_uniform
-from game.systems.render.resources import Resources
+from game.systems.render.programs import SceneKey
 from game.systems.render.scale import AutoScale, clamp_scale, scaled_size
-from game.systems.render.scene import LightTerms, Part, SceneDrawer, View, object_parts
+from game.systems.render.scene import Part, SceneDrawer, View, object_parts
 from game.systems.render.shadows import (
     CasterCache,
     FloorMasks,
-    GpuBatch,
     ShadowMaps,
 )
 from game.systems.render.sky import Sky
@@ -73,21 +70,6 @@ class FrameStats:
     #: The filter that upscaled the scene (None: drawn at full scale, nothing upscaled).
     upscale: Upscale | None = None
 
-    @classmethod
-    def since(
-        cls,
-        start: float,
-        draws: int,
-        triangles: int,
-        lights: int,
-        shadow_maps: int,
-        scale: float,
-        size: tuple[int, int],
-    ) -> FrameStats:
-        """A frame's stats, its issuing begun at `start` (a time.perf_counter reading)."""
-        ms = (time.perf_counter() - start) * 1000.0
-        return cls(ms, draws, triangles, lights, shadow_maps, scale, size)
-
 
 class RenderSystem:
     """Owns every GL object it creates; `release()` frees them all.
@@ -99,12 +81,21 @@ class RenderSystem:
         self.limits = check_capabilities(ctx, limits=limits)
         self.ctx = ctx
         self.scene = SceneDrawer(ctx)
+        #: The registry every GL object of this renderer goes through, and the meshes.
+        self.res, self.meshes = self.scene.res, self.scene.meshes
         programs = self.scene.programs
         self.shadows = ShadowMaps(self.res, programs)
         self.masks = FloorMasks(self.res, programs)
         self.light_map = FloorLight(self.res, programs)
+        #: The shadow textures each path reads, and the texture unit they are bound from
+        #: (the floor's after the most depth-map textures a shader takes).
+        self._sources: dict[ShadowPath, tuple[ShadowMaps | FloorMasks | FloorLight, int]] = {
+            ShadowPath.DEPTH_MAPS: (self.shadows, SHADOW_UNIT),
+            ShadowPath.FLOOR_MASKS: (self.masks, floor_unit(self.limits)),
+            ShadowPath.FLOOR_LIGHT: (self.light_map, floor_unit(self.limits)),
+        }
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
-        self.casters = CasterCache(GpuBatch(self.res))
+        self.casters = CasterCache(self.res)
         self.quad = ScreenQuad(self.res, programs)
         self.scaled = OffscreenTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
@@ -116,21 +107,8 @@ class RenderSystem:
         self._auto_on = False
         #: Times the passes (`section`); disabled unless the app turns it on.
         self.profile = FrameProfile(ctx, enabled=False)
-        #: The floor's texture unit(s): after the most depth-map textures a shader takes.
-        self.floor_unit = floor_unit(self.limits)
-        #: The casters' world box this frame (lo, hi), or None when there are none.
-        self._caster_box: tuple[np.ndarray, np.ndarray] | None = None
         #: Why the last frame drew fewer lights than the world has ("" when it drew all).
         self._light_note = ""
-
-    @property
-    def res(self) -> Resources:
-        """The registry every GL object of this renderer goes through."""
-        return self.scene.res
-
-    @property
-    def meshes(self) -> MeshCache:
-        return self.scene.meshes
 
     # Public API ------------------------------------------------------------------------
     def update(self, world: World, target: moderngl.Framebuffer, viewport: Viewport) -> FrameStats:
@@ -158,12 +136,10 @@ class RenderSystem:
         size = scaled_size((vw, vh), scale) if scaled else (vw, vh)
         view = self.scene.view(world.camera, (0, 0, *size), vw / vh)
         # Shadow textures no pass of this frame reads go (floor_path is NONE unshadowed).
-        if not shadows:
-            self.shadows.release()
-        if floor_path is not ShadowPath.FLOOR_MASKS:
-            self.masks.release()
-        if floor_path is not ShadowPath.FLOOR_LIGHT:
-            self.light_map.release()
+        used = {floor_path, ShadowPath.DEPTH_MAPS if shadows else ShadowPath.NONE}
+        for path, (source, _) in self._sources.items():
+            if path not in used:
+                source.release()
         redraws = self._shadow_pass(items, floor, lights, rs, floor_path, layout, view, size)
 
         if scaled:
@@ -179,11 +155,9 @@ class RenderSystem:
         draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
-        self._bind_shadow_textures(shadows, floor_path)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
-        terms = LightTerms.of(lights)
-        packed = self.shadows.uniforms() if shadows else None
-        self.scene.lights.write(terms.to_light, terms.radiance, packed)
+        maps = self.shadows.lights if shadows else []
+        self.scene.lights.write(lights, maps)
         prepare = partial(self._frame_uniforms, view, world)
         section = self.profile.section
         with self.profile.cpu("antialias edges"):
@@ -195,8 +169,12 @@ class RenderSystem:
         with section("antialias"):
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
-        if rs.gizmos or rs.physics_debug:
-            draws += self._overlays(world, shown, view)
+        if rs.gizmos or rs.physics_debug:  # the light gizmos and the physics debug view
+            with section("overlays"):
+                if rs.gizmos:
+                    draws += draw_gizmos(self.scene, shown, view, world.camera.cfg.fov_y)
+                if rs.physics_debug:
+                    draws += self.overlay.draw(world, view.view_proj)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
         upscale = None
@@ -205,20 +183,17 @@ class RenderSystem:
             with section("upscale"):
                 upscale = self.upscaler.draw(self.scaled.color, target, whole, rs.upscale)
             draws += 1
-        if rs.shadow_debug and shadows:
-            target.use()
-            ctx.viewport = whole
-            index = world.ui.light_index
-            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         target.use()
         ctx.viewport = whole
+        if rs.shadow_debug and shadows:
+            index = world.ui.light_index
+            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         self.scene.end_frame()
-        maps = len(self.shadows.lights) if shadows else 0
-        stats = FrameStats.since(start, draws, tris, len(lights), maps, scale, (dvp[2], dvp[3]))
-        stats.shadow_paths = dict(Counter(part.key.shadow_path for part in parts))
-        stats.shadow_redraws = redraws
-        stats.upscale = upscale
-        return stats
+        ms = (time.perf_counter() - start) * 1000.0
+        paths = dict(Counter(part.key.shadow_path for part in parts))
+        return FrameStats(
+            ms, draws, tris, len(lights), len(maps), scale, size, paths, redraws, upscale
+        )
 
     def problems(self) -> list[str]:
         """Messages for mesh and texture files that could not be used (meshes so named are
@@ -274,7 +249,6 @@ class RenderSystem:
         casters.update(
             [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
         )
-        self._caster_box = casters.box
         section = self.profile.section
         # The depth maps first: the objects, drawn first in the main pass, then wait only
         # for them while the floor's map (which only the floor, drawn last, reads) is still
@@ -300,21 +274,6 @@ class RenderSystem:
         if item is None:
             return 0.0
         return float(self.sky.floor_cover(item, view.view_proj).mean()) * size[0] * size[1]
-
-    def _overlays(
-        self,
-        world: World,
-        shown: list[DirectionalLight],
-        view: View,
-    ) -> int:
-        """The light gizmos and the physics debug view, over the scene."""
-        draws = 0
-        with self.profile.section("overlays"):
-            if world.render.gizmos:
-                draws += draw_gizmos(self.scene, shown, view, world.camera.cfg.fov_y, view.aspect)
-            if world.render.physics_debug:
-                draws += self.overlay.draw(world, view.view_proj)
-        return draws
 
     def _main_parts(
         self,
@@ -373,52 +332,20 @@ class RenderSystem:
         picture, ~2 ms at 10 lights in the default scene."""
         if not mesh.sides_on_box:
             return False
-        if self._caster_box is None:
+        if self.casters.box is None:
             return True
         box = transform_points(item.model, mesh.corners)
-        clo, chi = self._caster_box
+        clo, chi = self.casters.box
         lo, hi = box.min(axis=0), box.max(axis=0)
         return bool((clo >= lo).all() and (chi[[0, 2]] <= hi[[0, 2]]).all())
-
-    def _bind_shadow_textures(self, shadows: bool, floor_path: ShadowPath) -> None:
-        if not shadows:
-            return
-        for i, texture in enumerate(self.shadows.textures):
-            texture.use(SHADOW_UNIT + i)
-        if floor_path is ShadowPath.FLOOR_MASKS:
-            for g, group in enumerate(self.masks.groups):
-                group.texture.use(self.floor_unit + g)
-        elif floor_path is ShadowPath.FLOOR_LIGHT and self.light_map.sampled is not None:
-            self.light_map.sampled.use(self.floor_unit)
 
     def _frame_uniforms(
         self, view: View, world: World, prog: moderngl.Program, key: SceneKey
     ) -> None:
         self.scene.set_frame_uniforms(prog, view, world)
-        if key.lights == 0:
-            return
-        if key.shadow_path is ShadowPath.FLOOR_LIGHT:
-            fl = self.light_map
-            set_uniform(prog, "u_floor_light", self.floor_unit)
-            set_uniform(prog, "u_floor_rect", fl.rect)
-            set_uniform(prog, "u_floor_uv_max", fl.uv_max)
-            set_uniform(prog, "u_floor_unshadowed", fl.unshadowed)
-            set_uniform(
-                prog, "u_floor_texel", (1.0 / max(fl.capacity[0], 1), 1.0 / max(fl.capacity[1], 1))
-            )
-        elif key.shadow_path is ShadowPath.FLOOR_MASKS:
-            groups = self.masks.groups
-            units = np.arange(len(groups), dtype="i4") + self.floor_unit
-            set_uniform(prog, "u_mask", units.tobytes())
-            set_uniform(
-                prog, "u_mask_rect", np.array([g.rect for g in groups], dtype="f4").tobytes()
-            )
-            texel = 1.0 / max(self.masks.size, 1)
-            set_uniform(prog, "u_mask_texel", (texel, texel))
-        elif key.shadow_path is ShadowPath.DEPTH_MAPS:
-            units = np.arange(len(self.shadows.textures), dtype="i4") + SHADOW_UNIT
-            set_uniform(prog, "u_shadow", units.tobytes())
-            set_uniform(prog, "u_shadow_texel", self.shadows.texel_uv)
+        if key.lights and key.shadow_path in self._sources:
+            source, unit = self._sources[key.shadow_path]
+            source.attach(prog, unit)
 
     # Render scale -----------------------------------------------------------------------
     def auto_scaling(self, rs: RenderSettings) -> bool:
