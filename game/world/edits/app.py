@@ -6,13 +6,16 @@ from __future__ import annotations
 from collections.abc import Callable
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from game.config.actions import Action
 from game.world.components import Answer, HudMode, Prompt
-from game.world.edits.registry import Env, HistoryHooks, handles, key
+from game.world.edits.registry import Env, handles, key
 from game.world.selection import Refused
 from game.world.world import World
+
+if TYPE_CHECKING:
+    from game.world.history import History
 
 
 @key("help", "panel")
@@ -47,7 +50,7 @@ def _back(world: World, action: Action) -> str:
     return ""
 
 
-def history_of(env: Env) -> HistoryHooks:
+def history_of(env: Env) -> History:
     if env.history is None:
         raise Refused("there is no undo history here")
     return env.history

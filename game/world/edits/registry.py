@@ -12,24 +12,13 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.config.actions import ACTIONS, Action, Gesture
 from game.world.world import World
 
-
-class HistoryHooks(Protocol):
-    """What the undo, redo and record_view actions ask of the undo history
-    (`game.world.history.History`); each returns the HUD message or raises Refused."""
-
-    def undo(self, world: World, count: int) -> str: ...
-
-    def redo(self, world: World, count: int) -> str: ...
-
-    def record_view(self, world: World) -> str: ...
-
-    def seal(self) -> None:
-        """The gesture ended: the next edit starts a new entry."""
+if TYPE_CHECKING:  # the history imports the edits
+    from game.world.history import History
 
 
 @dataclass
@@ -44,7 +33,7 @@ class Env:
     check_image: Callable[[Path], object] = lambda path: None
     screenshot_path: Callable[[], Path] = lambda: Path("screenshot.png")
     save_path: Path = Path("saved_scene.toml")
-    history: HistoryHooks | None = None
+    history: History | None = None
 
 
 #: Does an action with its value: the HUD message; raises Refused if it cannot be done.
