@@ -147,8 +147,7 @@ def new_swing(world: World, after: int, gap: Gap = DEFAULT_GAP) -> SwingConfig:
         if prev is not None:
             base = replace(base, **{k: getattr(prev.cfg, k) for k in _BOARD_KEYS})
     rod = sum(s.cfg.rod_length for s in around) / len(around) if around else _ROD
-    tilts = [s.cfg.tilt for s in around]
-    tilt = sum(tilts) / len(tilts) if tilts else 0.0
+    tilt = sum(s.cfg.tilt for s in around) / len(around) if around else 0.0
     drive = base.drive
     direction = 1 if prev is None else travel(prev, nxt)
     if -direction * tilt < drive + 1e-9:  # not downhill beyond its swing: steepen it
@@ -193,7 +192,7 @@ def add_swing(world: World) -> str:
     gap = chain_gap(world.swing_bodies, after)
     cfg = new_swing(world, after, gap)
     chain = _chain(world)
-    new_id = world.next_id()
+    new_id = max((e.id for e in world.entities), default=0) + 1  # an id no entity has
     chain.insert(after + 1, (new_id, cfg))
     moved = _close_up(chain, after + 1, gap)
     if not all(_within(c) for _, c in chain):

@@ -44,14 +44,6 @@ class Pose:
     def copy(self) -> Pose:
         return Pose(self.x, self.y, self.angle)
 
-    def lerp(self, other: Pose, alpha: float) -> Pose:
-        """The pose a fraction `alpha` of the way from self to other."""
-        return Pose(
-            self.x + (other.x - self.x) * alpha,
-            self.y + (other.y - self.y) * alpha,
-            self.angle + (other.angle - self.angle) * alpha,
-        )
-
 
 @dataclass
 class Transform:
@@ -64,7 +56,12 @@ class Transform:
 
     def at(self, alpha: float) -> Pose:
         """The pose interpolated between the previous step (0) and the current one (1)."""
-        return self.previous.lerp(self.pose, alpha)
+        a, b = self.previous, self.pose
+        return Pose(
+            a.x + (b.x - a.x) * alpha,
+            a.y + (b.y - a.y) * alpha,
+            a.angle + (b.angle - a.angle) * alpha,
+        )
 
     def teleport(self, pose: Pose) -> None:
         """Move without interpolating across the jump (respawn, reset)."""

@@ -123,7 +123,7 @@ def _glide(
     """One step of the glide toward `rig.turn` / `rig.frame`: (distance, yaw, pitch, target)."""
     r, yaw, pitch = orbit
     goal_yaw, goal_pitch = rig.turn if rig.turn is not None else (yaw, pitch)
-    goal_yaw = yaw + smoothing.wrap_angle(goal_yaw - yaw)
+    goal_yaw = yaw + ((goal_yaw - yaw + math.pi) % math.tau - math.pi)  # the short way round
     goal_r, goal_target = r, target
     if rig.frame is not None:
         goal_target, goal_r = framing.fit_view(rig.frame, goal_yaw, goal_pitch, fov_y, aspect)

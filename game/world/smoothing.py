@@ -28,8 +28,3 @@ def follow3(x: Vec3, v: Vec3, goal: Vec3, omega: float, dt: float) -> tuple[Vec3
     """`follow` for each coordinate of a point."""
     out = [follow(x[i], v[i], goal[i], omega, dt) for i in range(3)]
     return (out[0][0], out[1][0], out[2][0]), (out[0][1], out[1][1], out[2][1])
-
-
-def wrap_angle(a: float) -> float:
-    """The same angle in -pi..pi (the short way round for a difference of angles)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi

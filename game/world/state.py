@@ -111,18 +111,6 @@ def _section(parent: Any, name: str | int) -> Any:
     return parent[name] if isinstance(name, int) else getattr(parent, name)
 
 
-def _put_key(parent: Any, name: str | int, key: str, value: Any) -> None:
-    """Set `key` of a section: a frozen one is replaced (`dataclasses.replace`), a plain
-    one set in place."""
-    section = _section(parent, name)
-    if not section.__dataclass_params__.frozen:
-        setattr(section, key, value)
-    elif isinstance(name, int):
-        parent[name] = replace(section, **{key: value})
-    else:
-        setattr(parent, name, replace(section, **{key: value}))
-
-
 def _values(cls: type[Any]) -> attrgetter[Any]:
     """The values of a table's fields, in field order."""
     return attrgetter(*(f.name for f in fields(cls)))
@@ -186,7 +174,13 @@ def put(world: World, path: str, value: Any) -> None:
         update_swing(entity, replace(parent.cfg, **{key: value}))
         world.revision += 1
         return
-    _put_key(parent, name, key, value)
+    section = _section(parent, name)  # a plain one is set in place, a frozen one replaced
+    if not section.__dataclass_params__.frozen:
+        setattr(section, key, value)
+    elif isinstance(name, int):
+        parent[name] = replace(section, **{key: value})
+    else:
+        setattr(parent, name, replace(section, **{key: value}))
 
 
 def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
@@ -223,7 +217,7 @@ def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
     a changed chain (a swing added or removed) one "swings" change."""
     resized = {
         LIGHTS: len(before[LIGHTS]) != len(after[LIGHTS]),
-        SWINGS: _ids(before) != _ids(after),
+        SWINGS: [row[0] for row in before[SWINGS]] != [row[0] for row in after[SWINGS]],
     }
     out = []
     for path in after.keys() | before.keys():
@@ -235,10 +229,6 @@ def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
         if old != new:
             out.append(Change(path, old, new))
     return tuple(sorted(out, key=lambda c: c.path))
-
-
-def _ids(snap: dict[str, Any]) -> tuple[int, ...]:
-    return tuple(row[0] for row in snap.get(SWINGS, ()))
 
 
 def restore(world: World, before: dict[str, Any]) -> None:

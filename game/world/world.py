@@ -96,7 +96,3 @@ class World:
             swing.name = f"swing {index}"
         self.entities[:] = [*others[:first], *swings, *others[first:]]
         self.revision += 1
-
-    def next_id(self) -> int:
-        """An entity id no entity has."""
-        return max((e.id for e in self.entities), default=0) + 1

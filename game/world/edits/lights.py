@@ -91,10 +91,9 @@ def aimed_direction(direction: Vec3) -> Vec3:
 def _aim_light(world: World, value: Any, env: Env) -> str:
     """Point light `value[0]` along `value[1]` (where a drag of its arrow ended)."""
     try:
-        index, raw = int(value[0]), tuple(float(c) for c in value[1])
-        if len(raw) != 3:
-            raise ValueError(raw)
-        direction = aimed_direction((raw[0], raw[1], raw[2]))
+        index = int(value[0])
+        x, y, z = (float(c) for c in value[1])  # ValueError for another count
+        direction = aimed_direction((x, y, z))
     except (TypeError, ValueError, IndexError):
         raise Refused(
             f"aim_light takes (light index, (x, y, z) not all 0), not {value!r}"
