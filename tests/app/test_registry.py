@@ -7,13 +7,13 @@ from typing import Any
 
 import pytest
 
-from game.config.actions import ACTIONS
+from game.config.actions import ACTIONS, Action
 from game.world.edits import Editor, Env, Refused
-from game.world.edits.registry import HANDLERS, STEPPERS, handles, key, stepping
+from game.world.edits.registry import HANDLERS, STEPPERS, handles, stepping
 from game.world.world import World
 
 
-def _noop(world: World, value: Any, env: Env) -> str:
+def _noop(world: World, action: Action, value: Any, env: Env) -> str:
     return ""
 
 
@@ -33,7 +33,7 @@ def test_a_second_handler_is_refused() -> None:
     with pytest.raises(AssertionError, match="two handlers for 'pause'"):
         handles("pause")(_noop)
     with pytest.raises(AssertionError, match="two handlers for 'ka_up'"):
-        key("ka_up")(lambda world, action: "")
+        handles("ka_up")(_noop)
     assert before == HANDLERS
 
 

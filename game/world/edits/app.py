@@ -4,13 +4,12 @@ watch, the unsaved-edits question, undo and redo, quitting."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from game.config.actions import Action
 from game.world.components import Answer, HudMode, Prompt
-from game.world.edits.registry import Env, handles, key
+from game.world.edits.registry import Env, handles
 from game.world.selection import Refused
 from game.world.world import World
 
@@ -18,23 +17,23 @@ if TYPE_CHECKING:
     from game.world.history import History
 
 
-@key("help", "panel")
-def _toggle_ui(world: World, action: Action) -> str:
+@handles("help", "panel")
+def _toggle_ui(world: World, action: Action, value: Any, env: Env) -> str:
     """Show or hide the overlay of the action's name (`UiState.show_help`, `show_panel`)."""
     attr = f"show_{action.name}"
     setattr(world.ui, attr, not getattr(world.ui, attr))
     return ""
 
 
-@key("hud")
-def _cycle_hud(world: World, action: Action) -> str:
+@handles("hud")
+def _cycle_hud(world: World, action: Action, value: Any, env: Env) -> str:
     modes = list(HudMode)
     world.ui.hud = modes[(modes.index(world.ui.hud) + 1) % len(modes)]
     return ""
 
 
-@key("back")
-def _back(world: World, action: Action) -> str:
+@handles("back")
+def _back(world: World, action: Action, value: Any, env: Env) -> str:
     """Close the innermost open thing: a question, the help, the panel; else ask to quit.
     (The app closes the panel's popups before this is fired.)"""
     ui = world.ui
@@ -71,20 +70,20 @@ def _scene_path(value: Any) -> Path:
     return Path(text).expanduser().resolve()
 
 
-@key("open")
-def _open(world: World, action: Action) -> str:
+@handles("open")
+def _open(world: World, action: Action, value: Any, env: Env) -> str:
     world.ui.prompt, world.ui.prompt_text = Prompt.OPEN, ""
     return ""
 
 
 @handles("watch")
-def _watch(world: World, value: Any, env: Env) -> str:
+def _watch(world: World, action: Action, value: Any, env: Env) -> str:
     world.ui.watch = bool(value)
     return "watching the scene file" if world.ui.watch else "not watching the scene file"
 
 
 @handles("answer")
-def _answer(world: World, value: Any, env: Env) -> str:
+def _answer(world: World, action: Action, value: Any, env: Env) -> str:
     """Save, discard or cancel: the app serves the first two and then does what was asked."""
     answer = Answer(value)
     if answer is Answer.CANCEL:
@@ -106,16 +105,15 @@ _REQUESTS: dict[str, tuple[str, Callable[[Any, Env], Any]]] = {
 }
 
 
-def _request(name: str, world: World, value: Any, env: Env) -> str:
-    field, make = _REQUESTS[name]
+@handles(*_REQUESTS)
+def _request(world: World, action: Action, value: Any, env: Env) -> str:
+    field, make = _REQUESTS[action.name]
     setattr(world.requests, field, make(value, env))
     if field == "open":
         world.ui.prompt, world.ui.prompt_text = None, ""
     return ""
 
 
-for _name in _REQUESTS:
-    handles(_name)(partial(_request, _name))
-handles("undo")(lambda world, value, env: history_of(env).undo(world, _count(value)))
-handles("redo")(lambda world, value, env: history_of(env).redo(world, _count(value)))
-handles("record_view")(lambda world, value, env: history_of(env).record_view(world))
+handles("undo")(lambda world, action, value, env: history_of(env).undo(world, _count(value)))
+handles("redo")(lambda world, action, value, env: history_of(env).redo(world, _count(value)))
+handles("record_view")(lambda world, action, value, env: history_of(env).record_view(world))

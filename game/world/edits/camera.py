@@ -11,7 +11,7 @@ from game.config.schema import PARAMS
 from game.world import framing, rig, state
 from game.world import view as cam
 from game.world.components import Camera, Target
-from game.world.edits.registry import Env, handles, key
+from game.world.edits.registry import Env, handles
 from game.world.edits.values import toggle
 from game.world.selection import Refused, describe
 from game.world.world import World
@@ -30,20 +30,20 @@ def _camera_move(world: World, move: Callable[[Camera], None]) -> str:
     return ""
 
 
-@key("view_reset")
-def _reset_view(world: World, action: Action) -> str:
+@handles("view_reset")
+def _reset_view(world: World, action: Action, value: Any, env: Env) -> str:
     world.camera = Camera.placed(world.config.camera)
     rig.cancel_glide(world.rig)
     return "view reset"
 
 
 @handles("orbit")
-def _orbit(world: World, value: Any, env: Env) -> str:
+def _orbit(world: World, action: Action, value: Any, env: Env) -> str:
     return _camera_move(world, lambda c: cam.orbit(c, value[0], value[1]))
 
 
 @handles("pan")
-def _pan(world: World, value: Any, env: Env) -> str:
+def _pan(world: World, action: Action, value: Any, env: Env) -> str:
     """Pan; the follow camera would pull the view straight back, so panning turns it off."""
     message = follow_off(world)
     _camera_move(world, lambda c: cam.pan(c, value[0], value[1], value[2]))
@@ -61,8 +61,8 @@ def follow_off(world: World) -> str:
     return "follow camera off"
 
 
-@key("follow")
-def _follow(world: World, action: Action) -> str:
+@handles("follow")
+def _follow(world: World, action: Action, value: Any, env: Env) -> str:
     if world.ball is None and not world.camera.cfg.follow:
         raise Refused("this scene has no ball to follow")
     return toggle(world, "camera.follow")
@@ -76,23 +76,23 @@ _PRESETS = {
 }
 
 
-@key(*_PRESETS)
-def _view_preset(world: World, action: Action) -> str:
+@handles(*_PRESETS)
+def _view_preset(world: World, action: Action, value: Any, env: Env) -> str:
     """Glide to a fixed orientation, keeping the distance (and the follow, if on)."""
     name, world.rig.turn = _PRESETS[action.name]
     return f"{name} view"
 
 
-@key("view_chain")
-def _view_chain(world: World, action: Action) -> str:
+@handles("view_chain")
+def _view_chain(world: World, action: Action, value: Any, env: Env) -> str:
     box = framing.chain_box(world)
     if box is None:
         raise Refused("this scene has nothing to view")
     return _glide_to(world, box, "whole chain", follow_off(world))
 
 
-@key("focus")
-def _focus(world: World, action: Action) -> str:
+@handles("focus")
+def _focus(world: World, action: Action, value: Any, env: Env) -> str:
     """Frame the selection; focusing the followed ball only brings the camera closer."""
     box = framing.selection_box(world)
     if box is None:
@@ -107,5 +107,6 @@ def _glide_to(world: World, box: framing.Box, what: str, follow_message: str) ->
     return what + (" (follow camera off)" if follow_message else "")
 
 
-handles("zoom")(lambda world, value, env: _zoom_by(world, float(value)))  # the wheel's clicks
-key("zoom_in", "zoom_out")(lambda world, action: _zoom_by(world, action.steps))
+# The wheel's clicks, or the keys' steps.
+handles("zoom")(lambda world, action, value, env: _zoom_by(world, float(value)))
+handles("zoom_in", "zoom_out")(lambda world, action, value, env: _zoom_by(world, action.steps))

@@ -6,6 +6,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from game.config.actions import ACTIONS
 from game.config.schema import Look
 from game.world import state
 from game.world.components import Color
@@ -52,7 +53,7 @@ class Editor:
             raise ValueError(f"no action named {action!r}")
         before = state.snapshot(world)
         try:
-            message = handler(world, value, self.env)
+            message = handler(world, ACTIONS[action], value, self.env)
         except Exception:  # a refusal, or a bad value: either way nothing stays changed
             state.restore(world, before)
             raise

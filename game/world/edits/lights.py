@@ -12,7 +12,7 @@ from game.world import state
 from game.world import view as cam
 from game.world.components import DirectionalLight, Vec3
 from game.world.edits.materials import LIGHT_PRESETS, next_preset
-from game.world.edits.registry import Env, handles, key, steps
+from game.world.edits.registry import Env, handles, steps
 from game.world.edits.values import clamp, stable_unit, step_paths
 from game.world.selection import Refused, selected_light_index
 from game.world.world import World
@@ -70,7 +70,7 @@ def _turn_key(world: World, action: Action, steps: float) -> str:
 
 
 @handles("turn_light")
-def _turn_drag(world: World, value: Any, env: Env) -> str:
+def _turn_drag(world: World, action: Action, value: Any, env: Env) -> str:
     dx, dy = value[0], value[1]
     per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
     return _turn(world, dx * per_pixel, dy * per_pixel)
@@ -88,7 +88,7 @@ def aimed_direction(direction: Vec3) -> Vec3:
 
 
 @handles("aim_light")
-def _aim_light(world: World, value: Any, env: Env) -> str:
+def _aim_light(world: World, action: Action, value: Any, env: Env) -> str:
     """Point light `value[0]` along `value[1]` (where a drag of its arrow ended)."""
     try:
         index = int(value[0])
@@ -113,7 +113,7 @@ def new_light(index: int) -> DirectionalLight:
 
 
 @handles("light_add")
-def _add_light(world: World, value: Any, env: Env) -> str:
+def _add_light(world: World, action: Action, value: Any, env: Env) -> str:
     if len(world.lights) >= MAX_LIGHTS:
         raise Refused(f"at most {MAX_LIGHTS} lights")
     world.replace_lights([*world.lights, new_light(len(world.lights))])
@@ -122,7 +122,7 @@ def _add_light(world: World, value: Any, env: Env) -> str:
 
 
 @handles("light_remove")
-def _remove_light(world: World, value: Any, env: Env) -> str:
+def _remove_light(world: World, action: Action, value: Any, env: Env) -> str:
     if not world.lights:
         raise Refused("no light to remove")
     index = selected_light_index(world) if value is None else _light_index(world, value)
@@ -131,8 +131,8 @@ def _remove_light(world: World, value: Any, env: Env) -> str:
     return f"removed light {index}"
 
 
-@key("light_next", "light_prev")
-def _cycle_light(world: World, action: Action) -> str:
+@handles("light_next", "light_prev")
+def _cycle_light(world: World, action: Action, value: Any, env: Env) -> str:
     step = int(action.steps)
     index = selected_light_index(world)
     world.ui.light_index = (index + step) % len(world.lights)
@@ -140,7 +140,7 @@ def _cycle_light(world: World, action: Action) -> str:
 
 
 @handles("light_select")
-def _select_light(world: World, value: Any, env: Env) -> str:
+def _select_light(world: World, action: Action, value: Any, env: Env) -> str:
     world.ui.light_index = _light_index(world, value)
     return ""
 
@@ -153,8 +153,8 @@ def _light_power(world: World, action: Action, steps: float) -> str:
     return f"light {index} {param.name} {param.format(power)}"
 
 
-@key("light_color")
-def _light_color(world: World, action: Action) -> str:
+@handles("light_color")
+def _light_color(world: World, action: Action, value: Any, env: Env) -> str:
     index = selected_light_index(world)
     path = f"light[{index}].color"
     name, color = next_preset(state.get(world, path), LIGHT_PRESETS, 1)

@@ -13,7 +13,7 @@ from game.config.schema import PARAMS
 from game.errors import AssetError, UserError
 from game.world import state
 from game.world.components import Color, Target
-from game.world.edits.registry import Env, handles, key, steps
+from game.world.edits.registry import Env, handles, steps
 from game.world.edits.values import clamp, step_paths
 from game.world.selection import Refused, color_paths, describe, material_paths
 from game.world.world import World
@@ -55,8 +55,8 @@ def next_preset(
     return presets[index]
 
 
-@key("color_next", "color_prev")
-def _preset_color(world: World, action: Action) -> str:
+@handles("color_next", "color_prev")
+def _preset_color(world: World, action: Action, value: Any, env: Env) -> str:
     step = int(action.steps)
     paths = color_paths(world)
     presets = LIGHT_PRESETS if world.ui.selected.target is Target.LIGHT else PRESETS
@@ -66,8 +66,8 @@ def _preset_color(world: World, action: Action) -> str:
     return f"{describe(world)}: {name}"
 
 
-@key("hue_up", "hue_down", "saturation_up", "saturation_down", "value_up", "value_down")
-def _hsv_step(world: World, action: Action) -> str:
+@handles("hue_up", "hue_down", "saturation_up", "saturation_down", "value_up", "value_down")
+def _hsv_step(world: World, action: Action, value: Any, env: Env) -> str:
     """Change hue (channel 0, wrapping), saturation (1) or value (2) of the selection's colour."""
     channel = ("hue", "saturation", "value").index(action.name.rpartition("_")[0])
     step = action.steps / (360.0 if channel == 0 else 1.0)
@@ -93,7 +93,6 @@ def _material_step(world: World, action: Action, steps: float) -> str:
     return f"{describe(world)}: {key} {param.format(value)}"
 
 
-@handles("texture")
 def apply_texture(world: World, value: Any, env: Env) -> str:
     """Set the selection's texture after checking the image loads; Refused otherwise."""
     paths = material_paths(world, "texture")
@@ -113,13 +112,13 @@ def apply_texture(world: World, value: Any, env: Env) -> str:
     return f"{describe(world)}: texture {path.name if path else 'none'}"
 
 
-def _cycle_texture(world: World, step: int, env: Env) -> str:
+@handles("texture_next", "texture_prev")
+def _cycle_texture(world: World, action: Action, value: Any, env: Env) -> str:
     paths = material_paths(world, "texture")
     options: list[Path | None] = [None, *[Path(p).resolve() for p in env.textures]]
     current = state.get(world, paths[0])
     index = options.index(current) if current in options else 0
-    return apply_texture(world, options[(index + step) % len(options)], env)
+    return apply_texture(world, options[(index + int(action.steps)) % len(options)], env)
 
 
-handles("texture_next")(lambda world, value, env: _cycle_texture(world, 1, env))
-handles("texture_prev")(lambda world, value, env: _cycle_texture(world, -1, env))
+handles("texture")(lambda world, action, value, env: apply_texture(world, value, env))

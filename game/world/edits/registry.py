@@ -1,10 +1,10 @@
 """Which handler does each action of `game.config.actions.ACTIONS`, and what handlers get.
 
-A handler registers on its action's name: `@handles`, or `@key` for an action that takes
-no value (either decorates a function or is called with a lambda). An action that steps a
-parameter (`Action.param` with `steps`, or the wheel on it) is done by that parameter's
-stepper (`@steps`), so it is never named here. `seal` checks that every action has exactly
-one handler. `Env` is what handlers need from outside the world.
+A handler registers on its actions' names with `@handles` (decorating a function, or
+called with a lambda); it gets the action as fired, so one handler serves several. An action
+that steps a parameter (`Action.param` with `steps`, or the wheel on it) is done by that
+parameter's stepper (`@steps`), so it is never named here. `seal` checks that every action
+has exactly one handler. `Env` is what handlers need from outside the world.
 """
 
 from __future__ import annotations
@@ -36,15 +36,13 @@ class Env:
     history: History | None = None
 
 
-#: Does an action with its value: the HUD message; raises Refused if it cannot be done.
-Handler = Callable[[World, Any, Env], str]
-#: Does an action that takes no value (the action says its steps).
-KeyHandler = Callable[[World, Action], str]
+#: Does an action: gets it as fired, its value (None for a key) and the env; returns the HUD
+#: message, raises Refused if it cannot be done.
+Handler = Callable[[World, Action, Any, Env], str]
 #: Moves a parameter by `steps` of its steps for `action`: the HUD message.
 Stepper = Callable[[World, Action, float], str]
 
 H = TypeVar("H", bound=Handler)
-K = TypeVar("K", bound=KeyHandler)
 S = TypeVar("S", bound=Stepper)
 
 #: Each action's handler by name.
@@ -72,22 +70,6 @@ def handles(*names: str) -> Callable[[H], H]:
     return register
 
 
-def key(*names: str) -> Callable[[K], K]:
-    """Register a handler of actions that take no value; it gets the fired action."""
-
-    def register(run: K) -> K:
-        for name in names:
-            _register(name, _keyed(run, name))
-        return run
-
-    return register
-
-
-def _keyed(run: KeyHandler, name: str) -> Handler:
-    action = ACTIONS.get(name, Action(name, ""))  # an unknown name is refused on registering
-    return lambda w, v, e: run(w, action)
-
-
 def steps(*params: str) -> Callable[[S], S]:
     """Register the stepper of the parameters `params` (declaring paths): the handler of
     every action that steps one of them."""
@@ -99,7 +81,7 @@ def steps(*params: str) -> Callable[[S], S]:
             STEPPERS[param] = stepper
         for action in ACTIONS.values():
             if stepping(action) and action.param in params:
-                _register(action.name, _stepped(stepper, action))
+                _register(action.name, _step)
         return stepper
 
     return register
@@ -110,11 +92,11 @@ def stepping(action: Action) -> bool:
     return action.param is not None and (action.steps != 0 or action.gesture is Gesture.WHEEL)
 
 
-def _stepped(stepper: Stepper, action: Action) -> Handler:
-    """Keys step by the action's steps, the wheel by its clicks."""
-    if action.gesture is Gesture.WHEEL:
-        return lambda w, v, e: stepper(w, action, float(v))
-    return lambda w, v, e: stepper(w, action, action.steps)
+def _step(world: World, action: Action, value: Any, env: Env) -> str:
+    """A stepping action: keys step by the action's steps, the wheel by its clicks."""
+    assert action.param is not None
+    steps = float(value) if action.gesture is Gesture.WHEEL else action.steps
+    return STEPPERS[action.param](world, action, steps)
 
 
 def seal() -> None:

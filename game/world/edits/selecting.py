@@ -6,19 +6,21 @@ from typing import Any
 
 from game.config.actions import Action
 from game.world.components import Selection, Target
-from game.world.edits.registry import Env, handles, key
+from game.world.edits.registry import Env, handles
 from game.world.selection import Refused, describe
 from game.world.world import World
 
 
-@key("select_ball", "select_swings", "select_background", "select_floor", "select_light")
-def _select_target(world: World, action: Action) -> str:
+@handles("select_ball", "select_swings", "select_background", "select_floor", "select_light")
+def _select_target(world: World, action: Action, value: Any, env: Env) -> str:
     """A "select_..." key picks the target of its name."""
-    return select(world, Selection(Target(action.name.removeprefix("select_"))))
+    return _select(world, Selection(Target(action.name.removeprefix("select_"))))
 
 
-@handles("pick", "select")
-def select(world: World, selection: Any, env: Env | None = None) -> str:
+handles("pick", "select")(lambda world, action, value, env: _select(world, value))
+
+
+def _select(world: World, selection: Any) -> str:
     if not isinstance(selection, Selection):
         raise TypeError(f"select takes a Selection, not {selection!r}")
     target = selection.target
@@ -34,11 +36,11 @@ def select(world: World, selection: Any, env: Env | None = None) -> str:
     return f"editing {describe(world)}"
 
 
-@key("select_swing")
-def _select_next_swing(world: World, action: Action) -> str:
+@handles("select_swing")
+def _select_next_swing(world: World, action: Action, value: Any, env: Env) -> str:
     count = len(world.swings)
     if count == 0:
         raise Refused("this scene has no swings")
     sel = world.ui.selected
     index = sel.index + 1 if sel.target is Target.SWING else 0
-    return select(world, Selection.swing(index % count))
+    return _select(world, Selection.swing(index % count))

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Any
 
 from game.config.actions import Action
 from game.config.schema import PARAMS, ShadingMode
 from game.world import state
-from game.world.edits.registry import key
+from game.world.edits.registry import Env, handles
 from game.world.world import World
 
 #: (shadow map size, PCF taps) from cheapest to finest; (512, 4) is the schema's default
@@ -15,8 +16,8 @@ from game.world.world import World
 SHADOW_QUALITY: tuple[tuple[int, int], ...] = ((512, 1), (512, 4), (1024, 4), (2048, 9))
 
 
-@key("shadow_quality")
-def _shadow_quality(world: World, action: Action) -> str:
+@handles("shadow_quality")
+def _shadow_quality(world: World, action: Action, value: Any, env: Env) -> str:
     r = world.render
     here = [i for i, q in enumerate(SHADOW_QUALITY) if q == (r.shadow_map_size, r.pcf)]
     index = (here[0] + 1) % len(SHADOW_QUALITY) if here else 0
@@ -25,36 +26,36 @@ def _shadow_quality(world: World, action: Action) -> str:
     return f"shadows {size}px, {pcf} taps"
 
 
-@key("shading")
-def _shading(world: World, action: Action) -> str:
+@handles("shading")
+def _shading(world: World, action: Action, value: Any, env: Env) -> str:
     modes = list(ShadingMode)
     current = world.render.shading
     world.render = replace(world.render, shading=modes[(modes.index(current) + 1) % len(modes)])
     return f"shading {world.render.shading}"
 
 
-@key("time_normal")
-def _time_normal(world: World, action: Action) -> str:
+@handles("time_normal")
+def _time_normal(world: World, action: Action, value: Any, env: Env) -> str:
     param = PARAMS["simulation.time_scale"]
     state.put(world, param.path, param.default)
     return f"{param.name} {param.format(param.default)}"
 
 
-@key("pause")
-def _pause(world: World, action: Action) -> str:
+@handles("pause")
+def _pause(world: World, action: Action, value: Any, env: Env) -> str:
     world.clock.paused = not world.clock.paused
     return "paused" if world.clock.paused else "running"
 
 
-@key("step")
-def _step_once(world: World, action: Action) -> str:
+@handles("step")
+def _step_once(world: World, action: Action, value: Any, env: Env) -> str:
     world.clock.paused = True
     world.requests.steps += 1
     return "step"
 
 
-@key("reset")
-def _reset(world: World, action: Action) -> str:
+@handles("reset")
+def _reset(world: World, action: Action, value: Any, env: Env) -> str:
     world.requests.reset = True
     world.revision += 1
     return "reset"

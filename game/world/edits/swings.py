@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from game.world import chain, hands
-from game.world.edits.registry import handles, key
+from game.world.edits.registry import handles
 
-key("swing_add")(lambda world, action: chain.add_swing(world))
-key("swing_remove")(lambda world, action: chain.remove_swing(world))
-handles("grab")(lambda world, value, env: hands.grab(world, value))
-handles("move")(lambda world, value, env: hands.move(world, value))
+handles("swing_add")(lambda world, action, value, env: chain.add_swing(world))
+handles("swing_remove")(lambda world, action, value, env: chain.remove_swing(world))
+handles("grab")(lambda world, action, value, env: hands.grab(world, value))
+handles("move")(lambda world, action, value, env: hands.move(world, value))

@@ -12,7 +12,7 @@ from game.config.params import Kind, Param
 from game.config.schema import PARAMS, param_at
 from game.world import chain, state
 from game.world.components import Vec3
-from game.world.edits.registry import Env, handles, key, steps
+from game.world.edits.registry import Env, handles, steps
 from game.world.world import World
 
 
@@ -77,7 +77,7 @@ def _checked(param: Param, value: Any) -> Any:
 
 
 @handles("set")
-def _set(world: World, value: Any, env: Env) -> str:
+def _set(world: World, action: Action, value: Any, env: Env) -> str:
     if not isinstance(value, Assign):
         raise TypeError(f"set takes an Assign, not {value!r}")
     for path in value.paths:
@@ -88,8 +88,8 @@ def _set(world: World, value: Any, env: Env) -> str:
     return ""
 
 
-@key("shadows", "gizmos", "shadow_debug", "physics_debug")
-def _switch(world: World, action: Action) -> str:
+@handles("shadows", "gizmos", "shadow_debug", "physics_debug")
+def _switch(world: World, action: Action, value: Any, env: Env) -> str:
     """A toggling key flips the render switch of its name."""
     return toggle(world, f"render.{action.name}")
 
