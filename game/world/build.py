@@ -22,6 +22,7 @@ from game.world.components import (
     Camera,
     Entity,
     EntityKind,
+    FloorBody,
     MeshRef,
     Pose,
     RenderSettings,
@@ -39,12 +40,9 @@ T = TypeVar("T", bound="DataclassInstance")
 FLOOR_THICKNESS = 0.04
 
 
-def _entity(
-    entity_id: int, name: str, kind: EntityKind, pose: Pose, cfg: Any, mesh: MeshRef, **body: Any
-) -> Entity:
-    """An entity of the table `cfg` standing still at `pose` (nothing to interpolate)."""
-    transform = Transform(pose.copy(), pose.copy())
-    return Entity(entity_id, name, kind, transform, cfg.material, mesh, **body)
+def _entity(entity_id: int, kind: EntityKind, pose: Pose, mesh: MeshRef, **body: Any) -> Entity:
+    """An entity of this body standing still at `pose` (nothing to interpolate)."""
+    return Entity(entity_id, kind, Transform(pose.copy(), pose.copy()), mesh, **body)
 
 
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
@@ -52,7 +50,7 @@ def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     pose = Pose(cfg.position[0], cfg.position[1], 0.0)
     mesh = mesh_ref(cfg.mesh, BALL_MESH, (d, d, d))
     body = BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg))
-    return _entity(entity_id, "ball", EntityKind.BALL, pose, cfg, mesh, ball=body)
+    return _entity(entity_id, EntityKind.BALL, pose, mesh, ball=body)
 
 
 def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
@@ -69,11 +67,11 @@ def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBo
     )
 
 
-def swing_entity(entity_id: int, index: int, cfg: SwingConfig) -> Entity:
+def swing_entity(entity_id: int, cfg: SwingConfig) -> Entity:
     body = swing_body(cfg)
     mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
     pose = body.board_pose()
-    return _entity(entity_id, f"swing {index}", EntityKind.SWING, pose, cfg, mesh, swing=body)
+    return _entity(entity_id, EntityKind.SWING, pose, mesh, swing=body)
 
 
 def update_swing(entity: Entity, cfg: SwingConfig) -> None:
@@ -96,7 +94,7 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
 def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     pose = Pose(center_x, cfg.y - FLOOR_THICKNESS / 2, 0.0)
     mesh = MeshRef(FLOOR_MESH, (cfg.size[0], FLOOR_THICKNESS, cfg.size[1]))
-    return _entity(entity_id, "floor", EntityKind.FLOOR, pose, cfg, mesh)
+    return _entity(entity_id, EntityKind.FLOOR, pose, mesh, floor=FloorBody(cfg))
 
 
 def _part(cls: type[T], merged: DataclassInstance) -> T:
@@ -118,8 +116,8 @@ def build_world(cfg: SceneConfig) -> World:
     entities: list[Entity] = []
     if cfg.floor is not None:
         entities.append(floor_entity(len(entities) + 1, cfg.floor, chain_center_x(cfg)))
-    for index, swing in enumerate(cfg.swings):
-        entities.append(swing_entity(len(entities) + 1, index, swing))
+    for swing in cfg.swings:
+        entities.append(swing_entity(len(entities) + 1, swing))
     if cfg.ball is not None:
         entities.append(ball_entity(len(entities) + 1, cfg.ball))
     return World(
@@ -148,37 +146,19 @@ def _camera_config(world: World) -> CameraConfig:
     return replace(saved, position=position, target=target)
 
 
-def _floor_table(table: FloorConfig | None, entity: Entity | None) -> FloorConfig | None:
-    """The floor's table with the entity's material (the table itself if that is its own:
-    documents share what did not change); None if either is missing."""
-    if table is None or entity is None:
-        return None
-    return table if table.material is entity.material else replace(table, material=entity.material)
-
-
-def world_to_config(
-    world: World, camera: CameraConfig | None = None, base: SceneConfig | None = None
-) -> SceneConfig:
-    """The scene a user would save: the initial layout with everything they edited (the
-    camera `camera`, or the camera's now). `base` is a scene of this world whose floor table
-    is shared where its material is the entity's (default: the loaded one).
-
-    The floor's physical values come from the config the world was built from; the ball's
-    table (its material as edited), the swings (the chain as edited), the floor's material,
-    lights, camera, speeds and render settings come from the world.
-    """
-    cfg = world.config
-    ball = world.ball.ball if world.ball is not None else None
-    floor = _floor_table((base or cfg).floor, world.floor)
-    swings = tuple(e.swing.cfg for e in world.swings if e.swing is not None)
+def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneConfig:
+    """The scene a user would save: the tables the world holds, as edited (the ball's, the
+    swings', the floor's, the lights, the speeds and render settings; documents share those
+    an edit did not replace), with the camera `camera`, or the camera's now."""
+    ball, floor = world.ball, world.floor
     return SceneConfig(
-        source=cfg.source,
+        source=world.config.source,
         simulation=world.simulation,
-        ball=None if ball is None else ball.cfg,
-        swings=swings,
+        ball=None if ball is None or ball.ball is None else ball.ball.cfg,
+        swings=tuple(e.swing.cfg for e in world.swings if e.swing is not None),
         lights=tuple(world.lights),
         camera=_camera_config(world) if camera is None else camera,
-        floor=floor,
+        floor=None if floor is None or floor.floor is None else floor.floor.cfg,
         scene=_part(SceneSettings, world.render),
         render=_part(RenderConfig, world.render),
     )

@@ -6,7 +6,7 @@ Angles here are radians (the config's degrees are converted when the world is bu
 from __future__ import annotations
 
 import math
-from dataclasses import InitVar, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from pathlib import Path
 
@@ -14,6 +14,7 @@ from game.assets.placement import Placement
 from game.config.schema import (
     BallConfig,
     CameraConfig,
+    FloorConfig,
     LightConfig,
     MaterialConfig,
     RenderConfig,
@@ -207,43 +208,41 @@ class SwingBody:
 
 
 @dataclass
+class FloorBody:
+    """The floor: its scene-file table (the floor stands still; only its material is edited)."""
+
+    cfg: FloorConfig
+
+
+@dataclass
 class Entity:
-    """Something in the scene. Which components it has says what it is."""
+    """Something in the scene. Which components it has says what it is; its body (ball,
+    swing or floor) holds its scene-file table."""
 
     id: int
-    name: str
     kind: EntityKind
     transform: Transform
-    #: The material it is made with; then `material`.
-    initial_material: InitVar[MaterialConfig]
     mesh: MeshRef | None = None
     ball: BallBody | None = None
     swing: SwingBody | None = None
-    _material: MaterialConfig | None = field(default=None, init=False, repr=False, compare=False)
-
-    def __post_init__(self, initial_material: MaterialConfig) -> None:
-        self.material = initial_material
+    floor: FloorBody | None = None
 
     @property
-    def _body(self) -> BallBody | SwingBody | None:
-        return self.ball if self.ball is not None else self.swing
+    def _body(self) -> BallBody | SwingBody | FloorBody:
+        body = self.ball or self.swing or self.floor
+        assert body is not None, f"entity {self.id} has no body"
+        return body
 
     @property
     def material(self) -> MaterialConfig:
-        """The scene file's material table for it, held as is (edits replace it): a ball's
-        or swing's is its table's (`cfg`), so the two never disagree."""
-        body = self._body
-        if body is not None:
-            return body.cfg.material
-        assert self._material is not None
-        return self._material
+        """The scene file's material table for it: its body's table's, held as is (edits
+        replace it), so the two never disagree."""
+        return self._body.cfg.material
 
     @material.setter
     def material(self, value: MaterialConfig) -> None:
         body = self._body
-        if body is None:
-            self._material = value
-        elif value is not body.cfg.material:
+        if value is not body.cfg.material:
             body.cfg = replace(body.cfg, material=value)
 
 

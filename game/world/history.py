@@ -52,10 +52,9 @@ class Snapshot:
     swing_ids: tuple[int, ...]
 
 
-def snapshot(world: World, view: CameraConfig, base: SceneConfig | None = None) -> Snapshot:
-    """The world's document with the camera `view`, sharing `base`'s tables it can."""
-    ids = tuple(e.id for e in world.swings)
-    return Snapshot(world_to_config(world, view, base), ids)
+def snapshot(world: World, view: CameraConfig) -> Snapshot:
+    """The world's document with the camera `view` (its tables the world's, shared)."""
+    return Snapshot(world_to_config(world, view), tuple(e.id for e in world.swings))
 
 
 def _fields(prefix: str, a: Any, b: Any) -> Iterator[tuple[str, Any]]:
@@ -174,7 +173,7 @@ class History:
         if self.base is None:  # never cleared: the history starts here
             self.clear(world)
         now = self.document
-        after = snapshot(world, now.scene.camera, now.scene)
+        after = snapshot(world, now.scene.camera)
         paths = tuple(sorted(path for path, _ in changes(now, after)))
         if not paths:
             return  # view state, or a camera move the user did not record

@@ -189,10 +189,10 @@ def set_chain(world: World, tables: Sequence[tuple[int, SwingConfig]]) -> None:
     removed."""
     by_id = {e.id: e for e in world.swings}
     swings: list[Entity] = []
-    for index, (entity_id, cfg) in enumerate(tables):
+    for entity_id, cfg in tables:
         entity = by_id.get(entity_id)
         if entity is None or entity.swing is None or entity.swing.cfg.kind != cfg.kind:
-            entity = swing_entity(entity_id, index, cfg)
+            entity = swing_entity(entity_id, cfg)
         else:
             update_swing(entity, cfg)
         swings.append(entity)

@@ -87,12 +87,10 @@ class World:
 
     def replace_swings(self, swings: list[Entity]) -> None:
         """Make these the chain's swings, in travel order, where the old ones were (before the
-        ball when there were none); each is named by its place in the chain."""
+        ball when there were none)."""
         kinds = [e.kind for e in self.entities]
         place = EntityKind.SWING if EntityKind.SWING in kinds else EntityKind.BALL
         first = kinds.index(place) if place in kinds else len(kinds)
         others = [e for e in self.entities if e.kind is not EntityKind.SWING]
-        for index, swing in enumerate(swings):
-            swing.name = f"swing {index}"
         self.entities[:] = [*others[:first], *swings, *others[first:]]
         self.revision += 1

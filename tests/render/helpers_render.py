@@ -16,6 +16,7 @@ from game.config.schema import (
     Antialias,
     BallConfig,
     CameraConfig,
+    FloorConfig,
     ScaleMode,
     SceneConfig,
     SimulationConfig,
@@ -34,6 +35,7 @@ from game.world.components import (
     DirectionalLight,
     Entity,
     EntityKind,
+    FloorBody,
     MeshRef,
     Pose,
     RenderSettings,
@@ -76,11 +78,10 @@ def floor_entity(eid: int, size=(4.0, 4.0), y: float = 0.0, mat: Material | None
     pose = Pose(0.0, y - FLOOR_THICKNESS / 2, 0.0)
     return Entity(
         eid,
-        "floor",
         EntityKind.FLOOR,
         Transform(pose.copy(), pose.copy()),
-        mat or material(),
         MeshRef(FLOOR_MESH, (size[0], FLOOR_THICKNESS, size[1])),
+        floor=FloorBody(FloorConfig(material=mat or material())),
     )
 
 
@@ -91,14 +92,13 @@ def board_entity(
     tilt: float = 0.0,
     mat: Material | None = None,
 ) -> Entity:
-    body = SwingBody(SwingConfig(kind=SwingKind.FIXED, board=board, center=center), tilt=tilt)
+    cfg = SwingConfig(kind=SwingKind.FIXED, board=board, center=center, material=mat or material())
+    body = SwingBody(cfg, tilt=tilt)
     pose = body.board_pose()
     return Entity(
         eid,
-        "board",
         EntityKind.SWING,
         Transform(pose.copy(), pose.copy()),
-        mat or material(),
         MeshRef(BOARD_MESH, board),
         swing=body,
     )
@@ -114,15 +114,19 @@ def pendulum_entity(
     mat: Material | None = None,
 ) -> Entity:
     """A swing hanging from `mount` (its rods and mount block are drawn with it)."""
-    cfg = SwingConfig(kind=SwingKind.PENDULUM, board=board, mount=mount, rod_length=rod_length)
+    cfg = SwingConfig(
+        kind=SwingKind.PENDULUM,
+        board=board,
+        mount=mount,
+        rod_length=rod_length,
+        material=mat or material(),
+    )
     body = SwingBody(cfg, tilt=tilt, angle=angle, initial_angle=angle)
     pose = body.board_pose()
     return Entity(
         eid,
-        "swing",
         EntityKind.SWING,
         Transform(pose.copy(), pose.copy()),
-        mat or material(),
         MeshRef(BOARD_MESH, board),
         swing=body,
     )
@@ -132,15 +136,20 @@ def ball_entity(
     eid: int, pos=(0.0, 1.0), radius: float = 0.2, z: float = 0.0, mat: Material | None = None
 ) -> Entity:
     pose = Pose(pos[0], pos[1], 0.0)
-    body = BallBody(BallConfig(radius=radius, mass=1.0, friction=0.9, elasticity=0.1, position=pos))
+    cfg = BallConfig(
+        radius=radius,
+        mass=1.0,
+        friction=0.9,
+        elasticity=0.1,
+        position=pos,
+        material=mat or material(color=(0.8, 0.2, 0.1)),
+    )
     return Entity(
         eid,
-        "ball",
         EntityKind.BALL,
         Transform(pose.copy(), pose.copy(), z),
-        mat or material(color=(0.8, 0.2, 0.1)),
         MeshRef(BALL_MESH, (2 * radius,) * 3),
-        ball=body,
+        ball=BallBody(cfg),
     )
 
 

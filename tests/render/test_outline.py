@@ -34,16 +34,18 @@ DISTANCE = 60.0
 
 def _board(board, corner_radius: float, tilt: float) -> Entity:
     cfg = SwingConfig(
-        kind=SwingKind.FIXED, board=board, corner_radius=corner_radius, center=(0.3, 1.1)
+        kind=SwingKind.FIXED,
+        board=board,
+        corner_radius=corner_radius,
+        center=(0.3, 1.1),
+        material=material(color=(0.9, 0.7, 0.5), ka=0.6, kd=0.4, ks=0.0),
     )
     body = SwingBody(cfg, tilt=tilt)
     pose = body.board_pose()
     return Entity(
         1,
-        "board",
         EntityKind.SWING,
         Transform(pose.copy(), pose.copy()),
-        material(color=(0.9, 0.7, 0.5), ka=0.6, kd=0.4, ks=0.0),
         MeshRef(BOARD_MESH, board),
         swing=body,
     )
