@@ -7,7 +7,8 @@ import math
 from typing import Any
 
 from game.config.actions import Action
-from game.config.schema import MAX_LIGHTS, PARAMS
+from game.config.params import Param
+from game.config.schema import MAX_LIGHTS
 from game.world import state
 from game.world import view as cam
 from game.world.components import DirectionalLight, Vec3
@@ -61,10 +62,9 @@ def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
 
 
 @steps("light.direction")
-def _turn_key(world: World, action: Action, steps: float) -> str:
-    step = PARAMS["light.direction"].step
-    assert step is not None
-    angle = math.radians(step) * steps
+def _turn_key(world: World, action: Action, param: Param, steps: float) -> str:
+    assert param.step is not None
+    angle = math.radians(param.step) * steps
     vertical = action.name in ("light_up", "light_down")
     return _turn(world, 0.0 if vertical else angle, angle if vertical else 0.0)
 
@@ -146,10 +146,9 @@ def _select_light(world: World, action: Action, value: Any, env: Env) -> str:
 
 
 @steps("light.power")
-def _light_power(world: World, action: Action, steps: float) -> str:
+def _light_power(world: World, action: Action, param: Param, steps: float) -> str:
     index = selected_light_index(world)
-    param = PARAMS["light.power"]
-    power = step_paths(world, param, [f"light[{index}].power"], steps)
+    power = step_paths(world, param, [f"light[{index}].{param.key}"], steps)
     return f"light {index} {param.name} {param.format(power)}"
 
 

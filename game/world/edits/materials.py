@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from game.config.actions import Action
-from game.config.schema import PARAMS
+from game.config.params import Param
 from game.errors import AssetError, UserError
 from game.world import state
 from game.world.components import Color, Target
@@ -84,13 +84,10 @@ def _hsv_step(world: World, action: Action, value: Any, env: Env) -> str:
 
 
 @steps("material.ka", "material.kd", "material.ks", "material.shininess")
-def _material_step(world: World, action: Action, steps: float) -> str:
+def _material_step(world: World, action: Action, param: Param, steps: float) -> str:
     """Move ka/kd/ks or shininess of the selection by `steps` of the parameter's step."""
-    assert action.param is not None
-    param = PARAMS[action.param]
-    key = param.path.removeprefix("material.")
-    value = step_paths(world, param, material_paths(world, key), steps)
-    return f"{describe(world)}: {key} {param.format(value)}"
+    value = step_paths(world, param, material_paths(world, param.key), steps)
+    return f"{describe(world)}: {param.key} {param.format(value)}"
 
 
 def apply_texture(world: World, value: Any, env: Env) -> str:

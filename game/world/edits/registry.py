@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.config.actions import ACTIONS, Action, Gesture
+from game.config.params import Param
+from game.config.schema import PARAMS
 from game.world.world import World
 
 if TYPE_CHECKING:  # the history imports the edits
@@ -39,8 +41,8 @@ class Env:
 #: Does an action: gets it as fired, its value (None for a key) and the env; returns the HUD
 #: message, raises Refused if it cannot be done.
 Handler = Callable[[World, Action, Any, Env], str]
-#: Moves a parameter by `steps` of its steps for `action`: the HUD message.
-Stepper = Callable[[World, Action, float], str]
+#: Moves the parameter `action` steps by `steps` of its steps: the HUD message.
+Stepper = Callable[[World, Action, Param, float], str]
 
 H = TypeVar("H", bound=Handler)
 S = TypeVar("S", bound=Stepper)
@@ -96,7 +98,7 @@ def _step(world: World, action: Action, value: Any, env: Env) -> str:
     """A stepping action: keys step by the action's steps, the wheel by its clicks."""
     assert action.param is not None
     steps = float(value) if action.gesture is Gesture.WHEEL else action.steps
-    return STEPPERS[action.param](world, action, steps)
+    return STEPPERS[action.param](world, action, PARAMS[action.param], steps)
 
 
 def seal() -> None:

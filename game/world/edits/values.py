@@ -47,11 +47,9 @@ def step_paths(world: World, param: Param, paths: Sequence[str], steps: float) -
 
 
 @steps("simulation.ball_speed", "simulation.time_scale")
-def _stepping(world: World, action: Action, steps: float) -> str:
+def _stepping(world: World, action: Action, param: Param, steps: float) -> str:
     """A stepping action on a value the world holds once (ball speed, time scale)."""
-    assert action.param is not None
-    param = PARAMS[action.param]
-    value = step_paths(world, param, [action.param], steps)
+    value = step_paths(world, param, [param.path], steps)
     return f"{param.name} {param.format(value)}"
 
 
