@@ -7,12 +7,13 @@ import math
 from typing import Any
 
 from game.config.actions import Action
-from game.config.schema import MAX_LIGHTS, PARAMS
+from game.config.params import Param
+from game.config.schema import MAX_LIGHTS
 from game.world import state
 from game.world import view as cam
 from game.world.components import DirectionalLight, Vec3
 from game.world.edits.materials import LIGHT_PRESETS, next_preset
-from game.world.edits.registry import Env, handles, key, steps
+from game.world.edits.registry import Env, handles, steps
 from game.world.edits.values import clamp, stable_unit, step_paths
 from game.world.selection import Refused, selected_light_index
 from game.world.world import World
@@ -61,16 +62,15 @@ def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
 
 
 @steps("light.direction")
-def _turn_key(world: World, action: Action, steps: float) -> str:
-    step = PARAMS["light.direction"].step
-    assert step is not None
-    angle = math.radians(step) * steps
+def _turn_key(world: World, action: Action, param: Param, steps: float) -> str:
+    assert param.step is not None
+    angle = math.radians(param.step) * steps
     vertical = action.name in ("light_up", "light_down")
     return _turn(world, 0.0 if vertical else angle, angle if vertical else 0.0)
 
 
 @handles("turn_light")
-def _turn_drag(world: World, value: Any, env: Env) -> str:
+def _turn_drag(world: World, action: Action, value: Any, env: Env) -> str:
     dx, dy = value[0], value[1]
     per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
     return _turn(world, dx * per_pixel, dy * per_pixel)
@@ -88,13 +88,12 @@ def aimed_direction(direction: Vec3) -> Vec3:
 
 
 @handles("aim_light")
-def _aim_light(world: World, value: Any, env: Env) -> str:
+def _aim_light(world: World, action: Action, value: Any, env: Env) -> str:
     """Point light `value[0]` along `value[1]` (where a drag of its arrow ended)."""
     try:
-        index, raw = int(value[0]), tuple(float(c) for c in value[1])
-        if len(raw) != 3:
-            raise ValueError(raw)
-        direction = aimed_direction((raw[0], raw[1], raw[2]))
+        index = int(value[0])
+        x, y, z = (float(c) for c in value[1])  # ValueError for another count
+        direction = aimed_direction((x, y, z))
     except (TypeError, ValueError, IndexError):
         raise Refused(
             f"aim_light takes (light index, (x, y, z) not all 0), not {value!r}"
@@ -114,7 +113,7 @@ def new_light(index: int) -> DirectionalLight:
 
 
 @handles("light_add")
-def _add_light(world: World, value: Any, env: Env) -> str:
+def _add_light(world: World, action: Action, value: Any, env: Env) -> str:
     if len(world.lights) >= MAX_LIGHTS:
         raise Refused(f"at most {MAX_LIGHTS} lights")
     world.replace_lights([*world.lights, new_light(len(world.lights))])
@@ -123,7 +122,7 @@ def _add_light(world: World, value: Any, env: Env) -> str:
 
 
 @handles("light_remove")
-def _remove_light(world: World, value: Any, env: Env) -> str:
+def _remove_light(world: World, action: Action, value: Any, env: Env) -> str:
     if not world.lights:
         raise Refused("no light to remove")
     index = selected_light_index(world) if value is None else _light_index(world, value)
@@ -132,8 +131,8 @@ def _remove_light(world: World, value: Any, env: Env) -> str:
     return f"removed light {index}"
 
 
-@key("light_next", "light_prev")
-def _cycle_light(world: World, action: Action) -> str:
+@handles("light_next", "light_prev")
+def _cycle_light(world: World, action: Action, value: Any, env: Env) -> str:
     step = int(action.steps)
     index = selected_light_index(world)
     world.ui.light_index = (index + step) % len(world.lights)
@@ -141,21 +140,20 @@ def _cycle_light(world: World, action: Action) -> str:
 
 
 @handles("light_select")
-def _select_light(world: World, value: Any, env: Env) -> str:
+def _select_light(world: World, action: Action, value: Any, env: Env) -> str:
     world.ui.light_index = _light_index(world, value)
     return ""
 
 
 @steps("light.power")
-def _light_power(world: World, action: Action, steps: float) -> str:
+def _light_power(world: World, action: Action, param: Param, steps: float) -> str:
     index = selected_light_index(world)
-    param = PARAMS["light.power"]
-    power = step_paths(world, param, [f"light[{index}].power"], steps)
+    power = step_paths(world, param, [f"light[{index}].{param.key}"], steps)
     return f"light {index} {param.name} {param.format(power)}"
 
 
-@key("light_color")
-def _light_color(world: World, action: Action) -> str:
+@handles("light_color")
+def _light_color(world: World, action: Action, value: Any, env: Env) -> str:
     index = selected_light_index(world)
     path = f"light[{index}].color"
     name, color = next_preset(state.get(world, path), LIGHT_PRESETS, 1)

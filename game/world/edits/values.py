@@ -12,7 +12,7 @@ from game.config.params import Kind, Param
 from game.config.schema import PARAMS, param_at
 from game.world import chain, state
 from game.world.components import Vec3
-from game.world.edits.registry import Env, handles, key, steps
+from game.world.edits.registry import Env, handles, steps
 from game.world.world import World
 
 
@@ -47,11 +47,9 @@ def step_paths(world: World, param: Param, paths: Sequence[str], steps: float) -
 
 
 @steps("simulation.ball_speed", "simulation.time_scale")
-def _stepping(world: World, action: Action, steps: float) -> str:
+def _stepping(world: World, action: Action, param: Param, steps: float) -> str:
     """A stepping action on a value the world holds once (ball speed, time scale)."""
-    assert action.param is not None
-    param = PARAMS[action.param]
-    value = step_paths(world, param, [action.param], steps)
+    value = step_paths(world, param, [param.path], steps)
     return f"{param.name} {param.format(value)}"
 
 
@@ -77,7 +75,7 @@ def _checked(param: Param, value: Any) -> Any:
 
 
 @handles("set")
-def _set(world: World, value: Any, env: Env) -> str:
+def _set(world: World, action: Action, value: Any, env: Env) -> str:
     if not isinstance(value, Assign):
         raise TypeError(f"set takes an Assign, not {value!r}")
     for path in value.paths:
@@ -88,8 +86,8 @@ def _set(world: World, value: Any, env: Env) -> str:
     return ""
 
 
-@key("shadows", "gizmos", "shadow_debug", "physics_debug")
-def _switch(world: World, action: Action) -> str:
+@handles("shadows", "gizmos", "shadow_debug", "physics_debug")
+def _switch(world: World, action: Action, value: Any, env: Env) -> str:
     """A toggling key flips the render switch of its name."""
     return toggle(world, f"render.{action.name}")
 
