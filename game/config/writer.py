@@ -60,39 +60,18 @@ def _vec(values: tuple[float, ...]) -> str:
     return "[" + ", ".join(_num(v) for v in values) + "]"
 
 
-def _written(p: Param, value: Any) -> Any:
-    """A number or vector at the precision `p` declares (a vector's digits counted from
-    its largest component)."""
-    if p.kind is Kind.NUMBER:
-        return p.written(float(value))
-    values = tuple(float(v) for v in value)
-    scale = max((abs(v) for v in values), default=0.0)
-    return tuple(p.written(v, scale) for v in values)
-
-
-def _raw_text(raw: Any) -> str | None:
-    """The TOML text of a number or list of numbers as a file held it (None: not one)."""
-    if isinstance(raw, bool):
-        return None
-    if isinstance(raw, int | float):
-        return _num(raw)
-    if isinstance(raw, list) and raw and all(_raw_text(v) is not None for v in raw):
-        return "[" + ", ".join(str(_raw_text(v)) for v in raw) + "]"
-    return None
-
-
 def _as_read(p: Param, raw: Any, value: Any) -> str | None:
-    """The source file's text of `p` if it loads to `value` (the user never changed it)."""
+    """The source file's text of `p` if it loads to `value` (the user never changed it):
+    the loader accepts only a number or a list of numbers for a numeric key."""
     from game.config.loader import read_param  # the loader reads through the writer's module
 
-    text = _raw_text(raw)
-    if text is None:
-        return None
     try:
         loaded = read_param(Table({p.key: raw}, Path("<source>")), p, p.default)
     except ConfigError:
         return None
-    return text if loaded == (tuple(value) if isinstance(value, list) else value) else None
+    if loaded != (tuple(value) if isinstance(value, list) else value):
+        return None
+    return _vec(raw) if isinstance(raw, list) else _num(raw)
 
 
 def _str(text: str) -> str:
@@ -117,9 +96,12 @@ def value_text(p: Param, value: Any, folder: Path) -> str:
     if p.kind is Kind.ASSET:
         return _path(value, folder)
     if p.kind in (Kind.VECTOR, Kind.COLOR, Kind.DIRECTION):
-        return _vec(_written(p, value))
+        # each component at the precision `p` declares, its digits counted from the largest
+        values = tuple(float(v) for v in value)
+        scale = max((abs(v) for v in values), default=0.0)
+        return _vec(tuple(p.written(v, scale) for v in values))
     if p.kind is Kind.NUMBER:
-        return _num(_written(p, value))
+        return _num(p.written(float(value)))
     return _num(value)
 
 
