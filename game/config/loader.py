@@ -199,9 +199,13 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
     raise AssertionError(p.kind)
 
 
-def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
-    """Every declared key of `section`, defaulting to the fields of `defaults`; a key of
-    the other kind of swing (`Param.only`) is refused."""
+def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
+    """One table: its declared keys (defaults: `defaults`, else the section's dataclass'; a
+    key of the other kind of swing, `Param.only`, refused), its mesh and material where its
+    config has them, then the rules across its keys (`_RULES`)."""
+    defaults = SECTIONS[section]() if defaults is None else defaults
+    if t is None:
+        return defaults
     values: dict[str, Any] = {}
     for p in section_params(section):
         if p.only is not None and p.only != values["kind"]:  # `kind` is read first
@@ -209,17 +213,6 @@ def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
                 raise t.error(p.key, t.data[p.key], _wrong_kind(values["kind"]))
             continue
         values[p.key] = read_param(t, p, getattr(defaults, p.key))
-    return values
-
-
-def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
-    """One table: its declared keys (defaults: `defaults`, else the section's dataclass'),
-    its mesh and material where its config has them, then the rules across its keys
-    (`_RULES`)."""
-    defaults = SECTIONS[section]() if defaults is None else defaults
-    if t is None:
-        return defaults
-    values = read_fields(t, section, defaults)
     if hasattr(defaults, "mesh"):
         values["mesh"] = _mesh(t, on_swing=section == "swing")
     if isinstance(getattr(defaults, "material", None), MaterialConfig):

@@ -78,7 +78,8 @@ class Table:
         if p.choices:
             what = "one of " + ", ".join(str(c) for c in p.choices)
         else:
-            what = _describe(p.lo, p.hi, p.positive, p.unit, whole)
+            what = "a whole number" if whole else "a finite number"
+            what += (" > 0" if p.positive else "") + _bounds(p.lo, p.hi, ">=", "<=") + _unit(p.unit)
         if not _is_number(value) or (whole and not isinstance(value, int)):
             raise self.error(p.key, value, what)
         number = value if whole else float(value)
@@ -184,14 +185,6 @@ def _within(x: float, minimum: float | None, maximum: float | None, positive: bo
     if not math.isfinite(x) or (positive and x <= 0):
         return False
     return (minimum is None or x >= minimum) and (maximum is None or x <= maximum)
-
-
-def _describe(
-    minimum: float | None, maximum: float | None, positive: bool, unit: str, whole: bool = False
-) -> str:
-    text = "a whole number" if whole else "a finite number"
-    text += " > 0" if positive else ""
-    return text + _bounds(minimum, maximum, ">=", "<=") + _unit(unit)
 
 
 def _bounds(minimum: float | None, maximum: float | None, at_least: str, at_most: str) -> str:
