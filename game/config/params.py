@@ -96,8 +96,8 @@ class Param:
 
     @property
     def name(self) -> str:
-        """What the HUD and panel call it: the label, else the key."""
-        return self.label or self.key
+        """What the HUD and panel call it: the label, else the key in words ("ball speed")."""
+        return self.label or self.key.replace("_", " ")
 
     @property
     def bounds(self) -> tuple[float, float]:

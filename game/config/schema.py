@@ -187,7 +187,7 @@ def _unit_interval(default: float, label: str, help: str) -> float:
     return _slider(default, "%.2f", lo=0.0, hi=1.0, step=0.05, decimals=6, label=label, help=help)
 
 
-def _color(default: Color, label: str, help: str, widget: Widget = Widget.COLOR) -> Color:
+def _color(default: Color, help: str, widget: Widget = Widget.COLOR, label: str = "") -> Color:
     """r, g, b, each 0..1, with a colour picker unless `widget` says otherwise."""
     return param(
         default, Kind.COLOR, lo=0.0, hi=1.0, unit="r, g, b", label=label, help=help, widget=widget
@@ -212,11 +212,9 @@ def _board_angle(default: float, lo: float, hi: float, help: str, **spec: Any) -
     return _degrees(default, lo, hi, help, fmt="%.1f deg", widget=Widget.SLIDER, **spec)
 
 
-def _render_scale(default: float, label: str, help: str) -> float:
+def _render_scale(default: float, help: str) -> float:
     """A fraction of the window's size, MIN_RENDER_SCALE..1 in steps of 0.05."""
-    return _slider(
-        default, "%.2f", lo=MIN_RENDER_SCALE, hi=1.0, step=0.05, decimals=2, label=label, help=help
-    )
+    return _slider(default, "%.2f", lo=MIN_RENDER_SCALE, hi=1.0, step=0.05, decimals=2, help=help)
 
 
 def _mass(default: float) -> float:
@@ -247,7 +245,7 @@ def _view(help: str, label: str = "") -> bool:
 class MaterialConfig:
     """Surface colour or texture plus the original's Phong coefficients."""
 
-    color: Color = _color((0.8, 0.8, 0.8), "colour", "colour")
+    color: Color = _color((0.8, 0.8, 0.8), "colour", label="colour")
     texture: Path | None = param(
         None, Kind.ASSET, asset="texture", help="a shipped texture's name or an image file"
     )
@@ -332,7 +330,6 @@ class SimulationConfig:
         hi=20.0,
         factor=1.25,
         decimals=6,
-        label="ball speed",
         help="multiplier on the ball's launch velocity",
     )
     time_scale: float = _slider(
@@ -342,7 +339,6 @@ class SimulationConfig:
         lo=0.01,
         hi=10.0,
         factor=2.0,
-        label="time scale",
         help="simulated seconds per wall second",
     )
     #: A ball slower than this (m/s) for `stall_seconds` counts as stalled and respawns.
@@ -389,7 +385,6 @@ class SwingConfig:
     rod_length: float = _length(
         1.0,
         "mount to board centre",
-        label="rod length",
         fmt="%.3f m",
         widget=Widget.LOG_SLIDER,
         only=_PENDULUM,
@@ -414,7 +409,6 @@ class SwingConfig:
         "board size",
         3,
         "length, thickness, depth in m",
-        label="board",
         fmt="%.3f",
         widget=Widget.LOG_SLIDER,
     )
@@ -452,7 +446,6 @@ class LightConfig:
         Kind.DIRECTION,
         step=5.0,
         unit="degrees",
-        label="direction",
         help="the way the light travels; edits turn it within 89 degrees of the horizon",
     )
     power: float = _slider(
@@ -465,7 +458,7 @@ class LightConfig:
         decimals=6,
         help="scale of the light's colour",
     )
-    color: Color = _color((1.0, 1.0, 1.0), "colour", "colour")
+    color: Color = _color((1.0, 1.0, 1.0), "colour", label="colour")
 
 
 @dataclass(frozen=True)
@@ -489,17 +482,15 @@ class FloorConfig:
 class SceneSettings:
     background: Color = _color(
         (0.3, 0.48, 0.72),
-        "background",
         "the sky's colour (at the zenith for a gradient sky; an edit moves the horizon with it)",
     )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
     #: Not in the panel: the background's edit moves it (`edits.following_horizon`).
     horizon: Color = _color(
-        (0.8, 0.85, 0.9), "horizon", "the gradient sky's colour at the horizon", Widget.NONE
+        (0.8, 0.85, 0.9), "the gradient sky's colour at the horizon", Widget.NONE
     )
     ground: Color = _color(
         (0.72, 0.7, 0.66),
-        "ground",
         "the ground plane's colour (times the floor's texture)",
         Widget.NONE,
     )
@@ -513,16 +504,14 @@ class RenderConfig:
     pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
     render_scale: float = _render_scale(
         1.0,
-        "render scale",
         "fraction of the window's width and height the 3D scene is drawn at (auto: the most)",
     )
     auto_scale: ScaleMode = _combo(
         ScaleMode.AUTO,
         "auto (on for a CPU rasterizer), on or off: lower the scale to hold target_fps",
-        label="auto scale",
         booleans=(ScaleMode.OFF.value, ScaleMode.ON.value),
     )
-    min_scale: float = _render_scale(0.5, "min scale", "the lowest scale auto scale goes to")
+    min_scale: float = _render_scale(0.5, "the lowest scale auto scale goes to")
     target_fps: float = _slider(
         60.0,
         "%.0f",
@@ -531,7 +520,6 @@ class RenderConfig:
         step=5.0,
         decimals=1,
         unit="frames/s",
-        label="target fps",
         help="the frame rate auto scale holds",
     )
     upscale: Upscale = _combo(
@@ -554,7 +542,6 @@ class RenderConfig:
     tone_map: ToneMap = _combo(
         ToneMap.NEUTRAL,
         "none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)",
-        label="tone map",
     )
     antialias: Antialias = _combo(
         Antialias.AUTO,
