@@ -118,14 +118,6 @@ class Bindings:
     mouse: dict[str, tuple[Chord, ...]]
     sources: tuple[Path, ...]
 
-    def key_chords(self) -> dict[Chord, str]:
-        return {chord: action for action, chords in self.keys.items() for chord in chords}
-
-    def mouse_chords(self) -> dict[Chord, str]:
-        """Chord -> action; where actions of several places share a chord, the last wins
-        (see `mouse_places` for all of them)."""
-        return {chord: action for action, chords in self.mouse.items() for chord in chords}
-
     def mouse_places(self) -> dict[Chord, dict[str, str]]:
         """Chord -> {place: action}: each mouse action under the place its press must land."""
         out: dict[Chord, dict[str, str]] = {}

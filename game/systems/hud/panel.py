@@ -22,6 +22,7 @@ from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_plots import PlotsSection
 from game.systems.hud.widgets import Section, Widgets
+from game.systems.input.keymap import MOD_BITS
 from game.world.edits import Editor
 from game.world.world import World
 
@@ -136,9 +137,8 @@ class Panel:
 
     def _feed_modifiers(self, modifiers: int) -> None:
         io = imgui.get_io()
-        io.add_key_event(imgui.Key.mod_shift, bool(modifiers & 1))
-        io.add_key_event(imgui.Key.mod_ctrl, bool(modifiers & 2))
-        io.add_key_event(imgui.Key.mod_alt, bool(modifiers & 4))
+        for name, bit in MOD_BITS.items():  # imgui.Key.mod_shift, mod_ctrl, mod_alt
+            io.add_key_event(getattr(imgui.Key, f"mod_{name.lower()}"), bool(modifiers & bit))
 
     def feed_text(self, text: str) -> bool:
         imgui.set_current_context(self.context)

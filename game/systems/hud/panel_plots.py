@@ -149,13 +149,10 @@ class PlotsSection:
         rest = [names.index(n) for n in names if n not in shown]
         if rest:
             layers.append(("rest", stack[:, rest].sum(axis=1)))
-        size = imgui.ImVec2(-1, PLOT_HEIGHT + PROFILE_LEGEND_ROW * (len(layers) + 1))
-        if not implot.begin_plot(f"{title}##profile", size):
-            return
-        implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
+        height = PLOT_HEIGHT + PROFILE_LEGEND_ROW * (len(layers) + 1)
         x0, x1 = float(xs[0]), max(float(xs[-1]), float(xs[0]) + 1.0)
-        implot.setup_axis_limits(implot.ImAxis_.x1, x0, x1, implot.Cond_.always)
-        implot.setup_legend(implot.Location_.south, implot.LegendFlags_.outside)
+        if not _begin_plot(f"{title}##profile", height, x0, x1, 0, implot.LegendFlags_.outside):
+            return
         lower = np.zeros(len(xs))
         for name, layer in layers:
             upper = lower + layer
@@ -180,17 +177,24 @@ class PlotsSection:
     ) -> None:
         flags = implot.Flags_.no_legend if len(lines) < 2 else 0
         height = PLOT_HEIGHT + (LEGEND_HEIGHT if len(lines) > 1 else 0)
-        if not implot.begin_plot(f"{title}##plot", imgui.ImVec2(-1, height), flags):
+        legend = implot.LegendFlags_.outside | implot.LegendFlags_.horizontal
+        # The time axis is the window's (seconds of simulated time).
+        if not _begin_plot(f"{title}##plot", height, t0, max(t1, t0 + 1e-6), flags, legend):
             return
-        # The time axis is the window's (seconds of simulated time), its label left out: the
-        # panel is narrow, and the title says what is plotted. The legend goes under it.
-        implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
-        implot.setup_axis_limits(implot.ImAxis_.x1, t0, max(t1, t0 + 1e-6), implot.Cond_.always)
-        implot.setup_legend(
-            implot.Location_.south, implot.LegendFlags_.outside | implot.LegendFlags_.horizontal
-        )
         for label, values in lines:
             ys = np.ascontiguousarray(values, dtype=np.float64)
             implot.plot_line(label, np.ascontiguousarray(times), ys)
             self.lines[f"{title}:{label}"] = len(ys)
         implot.end_plot()
+
+
+def _begin_plot(title: str, height: float, x0: float, x1: float, flags: int, legend: int) -> bool:
+    """Begin a plot as wide as the panel over x0..x1, its axes fitted to the data and their
+    labels left out (the panel is narrow, and the title says what is plotted), its legend
+    under it; False where nothing is to be drawn."""
+    if not implot.begin_plot(title, imgui.ImVec2(-1, height), flags):
+        return False
+    implot.setup_axes("", "", 0, implot.AxisFlags_.auto_fit)
+    implot.setup_axis_limits(implot.ImAxis_.x1, x0, x1, implot.Cond_.always)
+    implot.setup_legend(implot.Location_.south, legend)
+    return True

@@ -24,5 +24,6 @@ def key_table(bindings: Bindings) -> dict[tuple[int, frozenset[str]], str]:
     """(symbol, modifier names) -> action, for every key chord."""
     return {
         (symbol_of(chord.key), chord.modifiers): action
-        for chord, action in bindings.key_chords().items()
+        for action, chords in bindings.keys.items()
+        for chord in chords
     }

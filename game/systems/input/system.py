@@ -81,7 +81,8 @@ class InputSystem:
         self.editor = editor or Editor()
         self.clock = clock
         self._keys = key_table(bindings)
-        self._mouse = bindings.mouse_chords()
+        #: Mouse chord -> action, for clicks and the wheel (drags look theirs up by place).
+        self._mouse = {chord: a for a, chords in bindings.mouse.items() for chord in chords}
         self._places = bindings.mouse_places()
         self._press: _Press | None = None
         self._held: set[str] = set()
@@ -172,20 +173,17 @@ class InputSystem:
         """The scene drag this press's chord starts where it landed (the pointer now at plane
         point `point`), else the chord's action for anywhere (orbit, pan, ...), else None."""
         places, landing = press.places, press.landing
-        if places.get(Where.HANDLE.value) == "aim_light" and landing.handle is not None:
-            size = (int(viewport[2]), int(viewport[3]))
-            return SceneDrag.aim(world, landing.handle, size), None
         object_action = places.get(Where.OBJECT.value) if landing.entity is not None else None
-        if object_action == "grab":
+        drag = None
+        if places.get(Where.HANDLE.value) == "aim_light" and landing.handle is not None:
+            drag = SceneDrag.aim(world, landing.handle, (int(viewport[2]), int(viewport[3])))
+        elif object_action == "grab":
             drag = SceneDrag.hold(world, landing, point, self.fire)
-            if drag is not None:
-                return drag, None
         elif object_action == "move":
             drag = SceneDrag.move(world, landing)
-            if drag is not None:
-                return drag, None
-            self.say(world, "only a swing's mount or a fixed board's centre moves")
-        return None, places.get(Where.ANYWHERE.value)
+            if drag is None:
+                self.say(world, "only a swing's mount or a fixed board's centre moves")
+        return drag, None if drag is not None else places.get(Where.ANYWHERE.value)
 
     def on_mouse_drag(
         self, world: World, x: float, y: float, dx: float, dy: float, viewport: Rect
@@ -262,9 +260,8 @@ class InputSystem:
         if not paths:
             return False
         path = Path(paths[0])
-        if path.suffix.lower() == SCENE_SUFFIX:
-            return self.fire(world, "open_file", path)
-        return self.fire(world, "texture", path)
+        action = "open_file" if path.suffix.lower() == SCENE_SUFFIX else "texture"
+        return self.fire(world, action, path)
 
 
 def _inside(x: float, y: float, viewport: Rect) -> bool:
