@@ -159,29 +159,23 @@ class Param:
         return f"{self.step * steps:+g}{unit}"
 
 
+#: The kind of a parameter by its default's type, first match (a bool is also an int).
+_INFERRED = ((bool, Kind.BOOL), (Enum, Kind.CHOICE), (int, Kind.INTEGER), (float, Kind.NUMBER))
+
+
 def param(default: T, kind: Kind | None = None, **spec: Any) -> T:
     """A dataclass field with this default, declaring the key it is read from and written to.
 
     The kind is inferred from the default for numbers, whole numbers, booleans and enums.
     """
     if kind is None:
-        kind = _infer(default)
+        kind = next((k for t, k in _INFERRED if isinstance(default, t)), None)
+    if kind is None:
+        raise TypeError(f"give the kind of a parameter defaulting to {default!r}")
     if kind is Kind.CHOICE and "enum" not in spec:
         spec["enum"] = type(default)
     record = Param(kind=kind, default=default, **spec)
     return field(default=default, metadata={_META: record})
-
-
-def _infer(default: object) -> Kind:
-    if isinstance(default, bool):
-        return Kind.BOOL
-    if isinstance(default, Enum):
-        return Kind.CHOICE
-    if isinstance(default, int):
-        return Kind.INTEGER
-    if isinstance(default, float):
-        return Kind.NUMBER
-    raise TypeError(f"give the kind of a parameter defaulting to {default!r}")
 
 
 def params_of(cls: type, section: str) -> tuple[Param, ...]:

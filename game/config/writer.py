@@ -21,6 +21,7 @@ import math
 import os
 import stat
 import tempfile
+from collections.abc import Sequence
 from dataclasses import fields, replace
 from enum import Enum
 from pathlib import Path
@@ -56,7 +57,7 @@ def _num(value: float | int) -> str:
     return repr(float(value))  # shortest text that reads back to the same float
 
 
-def _vec(values: tuple[float, ...]) -> str:
+def _vec(values: Sequence[float]) -> str:
     return "[" + ", ".join(_num(v) for v in values) + "]"
 
 

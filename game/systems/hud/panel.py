@@ -38,18 +38,12 @@ _KEYS = (
 )
 
 
-def _key_map() -> dict[int, imgui.Key]:
-    """pyglet key symbol -> ImGui key, for the keys the panel's fields and lists use."""
-    from pyglet.window import key
-
-    pairs = (item.split(":") for item in _KEYS.split())
-    return {getattr(key, pyglet_name): getattr(imgui.Key, name) for pyglet_name, name in pairs}
-
-
 class Panel:
     """ImGui context, renderer and the widgets of the editing panel."""
 
     def __init__(self, ctx: moderngl.Context, editor: Editor, say: Callable[[str], None]) -> None:
+        from pyglet.window import key  # pyglet's window module, once a panel is made
+
         self.context = imgui.create_context()
         imgui.set_current_context(self.context)
         io = imgui.get_io()
@@ -63,7 +57,9 @@ class Panel:
         #: by name are its own.
         self.ui = Widgets(editor, say)
         self.rects = self.ui.rects
-        self._keys = _key_map()
+        #: pyglet key symbol -> ImGui key, for the keys the panel's fields and lists use.
+        pairs = (item.split(":") for item in _KEYS.split())
+        self._keys = {getattr(key, pyglet): getattr(imgui.Key, name) for pyglet, name in pairs}
         self._height = 1
         self._drawn = False
         self._down: set[int] = set()
