@@ -383,11 +383,7 @@ class SwingConfig:
     mount: Vec2 = _point((0.0, 2.0), 2, "where the rod hangs from", only=_PENDULUM)
     center: Vec2 = _point((0.0, 1.0), 2, "the fixed board's centre", only=_FIXED)
     rod_length: float = _length(
-        1.0,
-        "mount to board centre",
-        fmt="%.3f m",
-        widget=Widget.LOG_SLIDER,
-        only=_PENDULUM,
+        1.0, "mount to board centre", fmt="%.3f m", widget=Widget.LOG_SLIDER, only=_PENDULUM
     )
     angle: float = _degrees(0.0, -179.0, 179.0, "start angle from vertical", only=_PENDULUM)
     damping: float = _slider(
@@ -490,9 +486,7 @@ class SceneSettings:
         (0.8, 0.85, 0.9), "the gradient sky's colour at the horizon", Widget.NONE
     )
     ground: Color = _color(
-        (0.72, 0.7, 0.66),
-        "the ground plane's colour (times the floor's texture)",
-        Widget.NONE,
+        (0.72, 0.7, 0.66), "the ground plane's colour (times the floor's texture)", Widget.NONE
     )
 
 
@@ -503,8 +497,7 @@ class RenderConfig:
     shadow_map_size: int = param(512, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
     pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
     render_scale: float = _render_scale(
-        1.0,
-        "fraction of the window's width and height the 3D scene is drawn at (auto: the most)",
+        1.0, "fraction of the window's width and height the 3D scene is drawn at (auto: the most)"
     )
     auto_scale: ScaleMode = _combo(
         ScaleMode.AUTO,
@@ -540,8 +533,7 @@ class RenderConfig:
         help="stops of exposure: each +1 doubles the light before tone mapping",
     )
     tone_map: ToneMap = _combo(
-        ToneMap.NEUTRAL,
-        "none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)",
+        ToneMap.NEUTRAL, "none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)"
     )
     antialias: Antialias = _combo(
         Antialias.AUTO,
