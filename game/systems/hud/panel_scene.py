@@ -12,9 +12,8 @@ from pathlib import Path
 
 from imgui_bundle import imgui
 
-from game.config.params import Widget
-from game.config.schema import MATERIAL_TERMS, MAX_LIGHTS, PARAMS, section_params
-from game.systems.hud.widgets import SLIDERS, Widgets
+from game.config.schema import MATERIAL_TERMS, MAX_LIGHTS, PARAMS
+from game.systems.hud.widgets import Widgets
 from game.world.components import Selection, Target
 from game.world.edits import light_angles
 from game.world.selection import (
@@ -28,13 +27,7 @@ from game.world.selection import (
     selected_materials,
 )
 
-SIMULATION_SLIDERS = tuple(p for p in section_params("simulation") if p.widget in SLIDERS)
-RENDER_WIDGETS = tuple(
-    p for p in PARAMS.values() if p.section == "render" and p.widget is not Widget.NONE
-)
-PAUSED = PARAMS["clock.paused"]
 POWER = PARAMS["light.power"]
-FOLLOW = PARAMS["camera.follow"]
 #: The selection's radio buttons: (selection, label).
 SELECTIONS = ((BALL, "ball"), (SWINGS, "swings"), (FLOOR, "floor"), (BACKGROUND, "bg"))
 #: (button label, action), one row of buttons each.
@@ -124,9 +117,7 @@ class SimulationSection:
     def draw(self, ui: Widgets) -> None:
         if not ui.header("Simulation", default_open=True):
             return
-        for p in SIMULATION_SLIDERS:
-            ui.param(p, [p.path], p.key)
-        ui.param(PAUSED, [PAUSED.path], "paused")
+        ui.params("simulation", "clock")  # the sliders, then pause
         imgui.same_line()
         ui.button("step", "step", "step")
         imgui.same_line()
@@ -139,7 +130,7 @@ class ViewSection:
     def draw(self, ui: Widgets) -> None:
         if not ui.header("View", default_open=True):
             return
-        ui.param(FOLLOW, [FOLLOW.path], "follow")
+        ui.params("camera")  # follow
         for row in VIEW_BUTTONS:
             for i, (label, action) in enumerate(row):
                 if i:
@@ -184,5 +175,4 @@ class RenderSection:
     def draw(self, ui: Widgets) -> None:
         if not ui.header("Render", "render:header"):
             return
-        for p in RENDER_WIDGETS:
-            ui.param(p, [p.path], p.key)
+        ui.params("render")

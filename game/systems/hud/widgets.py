@@ -16,6 +16,7 @@ import numpy as np
 from imgui_bundle import imgui
 
 from game.config.params import Kind, Param, Widget
+from game.config.schema import PARAMS
 from game.world import state
 from game.world.edits import Assign, Editor
 from game.world.selection import Refused
@@ -154,6 +155,13 @@ class Widgets:
         self.seal_on_release()
         if changed:
             self.attempt("set", Assign(tuple(paths), new))
+
+    def params(self, *sections: str) -> None:
+        """The declared widget of every parameter of `sections` that has one, in declaration
+        order, each named by its key."""
+        for p in PARAMS.values():
+            if p.section in sections and p.widget is not Widget.NONE:
+                self.param(p, [p.path], p.key)
 
     def colour(self, label: str, paths: Sequence[str]) -> None:
         """A swatch that opens a colour picker editing every path in `paths`; a label
