@@ -17,16 +17,14 @@ from game.assets.formats import SUFFIXES
 from game.config.params import Kind, Param
 from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
-MESH_SUFFIXES = SUFFIXES
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
 #: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
 ASSETS = {
-    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
+    "mesh": (SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
     "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
 }
-_MISSING = object()
 #: A default that makes a key required ("nothing (the key is missing)" when absent).
-REQUIRED: Any = _MISSING
+REQUIRED: Any = object()
 
 
 class Table:
@@ -48,13 +46,13 @@ class Table:
     def has(self, name: str) -> bool:
         return name in self.data
 
-    def value(self, name: str, default: Any = _MISSING) -> Any:
+    def value(self, name: str, default: Any = REQUIRED) -> Any:
         """The raw value of a key (marked used); every typed read below starts here, and keys
         that take several forms are read with it."""
         self._used.add(name)
         if name in self.data:
             return self.data[name]
-        if default is _MISSING:
+        if default is REQUIRED:
             raise ConfigError(
                 self.file, self.key(name), "nothing (the key is missing)", "this required key"
             )
@@ -87,7 +85,7 @@ class Table:
             raise self.error(p.key, number, what)
         return number
 
-    def boolean(self, name: str, default: Any = _MISSING) -> bool:
+    def boolean(self, name: str, default: Any = REQUIRED) -> bool:
         value = self.value(name, default)
         if not isinstance(value, bool):
             raise self.error(name, value, "true or false")
