@@ -16,7 +16,7 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from game.systems.render.programs import source
+from game.systems.render.programs import set_uniform, source
 
 
 class ImGuiRenderer:
@@ -27,10 +27,6 @@ class ImGuiRenderer:
         self.program = ctx.program(
             vertex_shader=source("imgui.vert"), fragment_shader=source("imgui.frag")
         )
-        projection = self.program["projection"]
-        if not isinstance(projection, moderngl.Uniform):
-            raise TypeError("projection is not a uniform of the ImGui program")
-        self._projection = projection
         self._vbo = ctx.buffer(reserve=1 << 16, dynamic=True)
         self._ibo = ctx.buffer(reserve=1 << 15, dynamic=True)
         self.vao = ctx.vertex_array(
@@ -97,7 +93,7 @@ class ImGuiRenderer:
         # Display units (y down) to clip space, column-major: an orthographic projection.
         projection = np.diag([2 / dw, -2 / dh, -1.0, 1.0]).astype("f4")
         projection[3, :2] = (-1 - 2 * ox / dw, 1 + 2 * oy / dh)
-        self._projection.write(projection.tobytes())
+        set_uniform(self.program, "projection", projection.tobytes())
         for commands in draw_data.cmd_lists:
             vtx_bytes = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
             idx_bytes = commands.idx_buffer.size() * imgui.INDEX_SIZE

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import pyglet
 
+from game.systems.hud.marker import move
+
 FONT_SIZE = 12
 PAD = 14
 TEXT = (245, 245, 245, 255)
@@ -32,7 +34,6 @@ class PromptView:
         self.edge = pyglet.shapes.Rectangle(0, 0, 1, 1, color=EDGE)
         self.back = pyglet.shapes.Rectangle(0, 0, 1, 1, color=BACK)
         self.text = ""
-        self._box: tuple[int, int, int, int] | None = None
 
     def update(self, lines: list[str], size: tuple[int, int]) -> None:
         text = "\n".join(lines)
@@ -40,18 +41,15 @@ class PromptView:
             self.text = text
             self.label.text = text
             self.label.width = max(int(self.label.content_width) + 2, 1) if text else 1
-            self._box = None
         if not text:
             return
         w, h = size
         bw = min(int(self.label.content_width) + 2 * PAD, max(w - 8, 1))
         bh = min(int(self.label.content_height) + 2 * PAD, max(h - 8, 1))
-        box = ((w - bw) // 2, (h - bh) // 2, bw, bh)
-        if box != self._box:
-            self._box = box
-            x, y, bw, bh = box
-            self.edge.position, self.edge.width, self.edge.height = (x - 2, y - 2), bw + 4, bh + 4
-            self.back.position, self.back.width, self.back.height = (x, y), bw, bh
+        x, y = (w - bw) // 2, (h - bh) // 2
+        move(self.edge, (x - 2, y - 2, bw + 4, bh + 4))
+        move(self.back, (x, y, bw, bh))
+        if self.label.position[:2] != (w // 2, h // 2):
             self.label.position = (w // 2, h // 2, 0)
 
     def draw(self) -> None:
