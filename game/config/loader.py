@@ -194,9 +194,7 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
         if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
             norm = 1.0
         return tuple(c / norm for c in direction)
-    if p.kind is Kind.ASSET:
-        return t.asset(p, default)
-    raise AssertionError(p.kind)
+    return t.asset(p, default)  # Kind.ASSET, the one kind left
 
 
 def _section(t: Table | None, section: str, defaults: Any = None) -> Any:

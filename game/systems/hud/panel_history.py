@@ -51,7 +51,6 @@ class HistorySection:
             if here and moved:
                 imgui.set_scroll_here_y()
         imgui.end_child()
-        if target is not None and target < history.position:
-            ui.attempt("undo", history.position - target, say=True)
-        elif target is not None:
-            ui.attempt("redo", target - history.position, say=True)
+        if target is not None:  # that many undos, or redos
+            back = target < history.position
+            ui.attempt("undo" if back else "redo", abs(history.position - target), say=True)
