@@ -230,10 +230,8 @@ class Hud:
         self._status_mode: HudMode | None = None
         self._said: dict[str, str] = {}
         self._timing = ""
-        hint = [f"{self._chord('help')} help"]
-        if panel:
-            hint.append(f"{self._chord('panel')} panel")
-        self.hint.set_text(" · ".join(hint))
+        hinted = ("help", "panel") if panel else ("help",)  # each action shows its own name
+        self.hint.set_text(" · ".join(f"{self._chord(a)} {a}" for a in hinted))
 
     def _chord(self, action: str) -> str:
         chords = self.bindings.keys.get(action, ())

@@ -24,10 +24,7 @@ def ray_sphere(origin: Vec3, direction: Vec3, center: Vec3, radius: float) -> fl
     if disc < 0:
         return None
     root = math.sqrt(disc)
-    for t in (-b - root, -b + root):
-        if t >= 0:
-            return t
-    return None
+    return next((t for t in (-b - root, -b + root) if t >= 0), None)
 
 
 def ray_box(origin: Vec3, direction: Vec3, center: Vec3, half: Vec3, angle: float) -> float | None:
