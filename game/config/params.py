@@ -79,7 +79,7 @@ class Param:
     #: CHOICE: the values `false` and `true` stand for (a key that used to be a boolean,
     #: so files written then still load); empty: booleans are refused.
     booleans: tuple[str, str] | tuple[()] = ()
-    #: VECTOR: how many numbers.
+    #: VECTOR, COLOR, DIRECTION: how many numbers (its default's).
     size: int = 0
     #: ASSET: "mesh" or "texture".
     asset: str = ""
@@ -174,6 +174,8 @@ def param(default: T, kind: Kind | None = None, **spec: Any) -> T:
         raise TypeError(f"give the kind of a parameter defaulting to {default!r}")
     if kind is Kind.CHOICE and "enum" not in spec:
         spec["enum"] = type(default)
+    if isinstance(default, tuple):  # a vector, colour or direction: as many as its default
+        spec.setdefault("size", len(default))
     record = Param(kind=kind, default=default, **spec)
     return field(default=default, metadata={_META: record})
 

@@ -109,16 +109,15 @@ class Table:
         return p.enum(value)
 
     def vector(self, p: Param, default: Any) -> tuple[float, ...]:
-        """A list of `p.size` finite numbers in `p`'s range (3 for a colour); a direction's
-        x, y, z must not all be zero."""
+        """A list of `p.size` finite numbers in `p`'s range; a direction's x, y, z must not
+        all be zero."""
         nonzero = p.kind is Kind.DIRECTION
-        size = p.size if p.kind is Kind.VECTOR else 3
         value = self.value(p.key, default)
         adjective = " positive" if p.positive else ""
-        expected = f"a list of {size} finite{adjective} numbers"
+        expected = f"a list of {p.size} finite{adjective} numbers"
         expected += _bounds(p.lo, p.hi, "at least", "at most")
         expected += _unit("x, y, z") + ", not all zero" if nonzero else _unit(p.unit)
-        if not isinstance(value, list | tuple) or len(value) != size:
+        if not isinstance(value, list | tuple) or len(value) != p.size:
             raise self.error(p.key, value, expected)
         out = []
         for item in value:

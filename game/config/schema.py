@@ -23,6 +23,7 @@ Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 Color = tuple[float, float, float]
 T = TypeVar("T")
+V = TypeVar("V", bound=tuple[float, ...])
 
 
 class SwingKind(StrEnum):
@@ -178,8 +179,8 @@ def _checkbox(default: bool, help: str, **spec: Any) -> bool:
     return param(default, help=help, widget=Widget.CHECKBOX, **spec)
 
 
-def _vector(default: T, size: int, help: str, **spec: Any) -> T:
-    return param(default, Kind.VECTOR, size=size, help=help, **spec)
+def _vector(default: T, help: str, **spec: Any) -> T:
+    return param(default, Kind.VECTOR, help=help, **spec)
 
 
 def _unit_interval(default: float, label: str, help: str) -> float:
@@ -194,10 +195,10 @@ def _color(default: Color, help: str, widget: Widget = Widget.COLOR, label: str 
     )
 
 
-def _length(default: T, help: str, size: int = 0, unit: str = "m", **spec: Any) -> T:
+def _length(default: T, help: str, unit: str = "m", **spec: Any) -> T:
     """A size in metres, MIN_LENGTH..MAX_LENGTH unless `spec` says: a number, or a vector of
-    `size` of them."""
-    kind, spec = (Kind.VECTOR, spec | {"size": size}) if size else (Kind.NUMBER, spec)
+    them."""
+    kind = Kind.VECTOR if isinstance(default, tuple) else Kind.NUMBER
     bounds = {"lo": MIN_LENGTH, "hi": MAX_LENGTH, "positive": True, "decimals": METRE_DECIMALS}
     return param(default, kind, unit=unit, help=help, **bounds | spec)
 
@@ -229,11 +230,11 @@ def _elasticity(default: float) -> float:
     return param(default, lo=0.0, hi=1.0, help="restitution: 0 = no bounce, 1 = no loss")
 
 
-def _point(default: T, size: int, help: str, **spec: Any) -> T:
-    """A position: `size` coordinates within +-MAX_COORD."""
-    unit = "x, y in m" if size == 2 else "m"
+def _point(default: V, help: str, **spec: Any) -> V:
+    """A position: its coordinates within +-MAX_COORD."""
+    unit = "x, y in m" if len(default) == 2 else "m"
     bounds = {"lo": -MAX_COORD, "hi": MAX_COORD, "decimals": METRE_DECIMALS}
-    return _vector(default, size, help, unit=unit, **bounds | spec)
+    return _vector(default, help, unit=unit, **bounds | spec)
 
 
 def _view(help: str, label: str = "") -> bool:
@@ -306,7 +307,6 @@ class MeshConfig:
     up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
     rotate: Vec3 = _vector(
         (0.0, 0.0, 0.0),
-        3,
         "turn after `up`, before fitting",
         lo=-360.0,
         hi=360.0,
@@ -363,9 +363,9 @@ class BallConfig:
     mass: float = _mass(0.2)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
-    position: Vec2 = _point((0.0, 1.0), 2, "spawn point")
+    position: Vec2 = _point((0.0, 1.0), "spawn point")
     velocity: Vec2 = _vector(
-        (0.0, 0.0), 2, "launch velocity", lo=-MAX_SPEED, hi=MAX_SPEED, unit="vx, vy in m/s"
+        (0.0, 0.0), "launch velocity", lo=-MAX_SPEED, hi=MAX_SPEED, unit="vx, vy in m/s"
     )
     collider: BallCollider = param(
         BallCollider.SPHERE,
@@ -380,8 +380,8 @@ class BallConfig:
 @dataclass(frozen=True)
 class SwingConfig:
     kind: SwingKind = param(SwingKind.PENDULUM, help="pendulum or fixed")
-    mount: Vec2 = _point((0.0, 2.0), 2, "where the rod hangs from", only=_PENDULUM)
-    center: Vec2 = _point((0.0, 1.0), 2, "the fixed board's centre", only=_FIXED)
+    mount: Vec2 = _point((0.0, 2.0), "where the rod hangs from", only=_PENDULUM)
+    center: Vec2 = _point((0.0, 1.0), "the fixed board's centre", only=_FIXED)
     rod_length: float = _length(
         1.0, "mount to board centre", fmt="%.3f m", widget=Widget.LOG_SLIDER, only=_PENDULUM
     )
@@ -403,7 +403,6 @@ class SwingConfig:
     board: Vec3 = _length(
         (1.0, 0.05, 0.3),
         "board size",
-        3,
         "length, thickness, depth in m",
         fmt="%.3f",
         widget=Widget.LOG_SLIDER,
@@ -459,8 +458,8 @@ class LightConfig:
 
 @dataclass(frozen=True)
 class CameraConfig:
-    position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
-    target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
+    position: Vec3 = _point((0.0, 1.0, 5.0), "eye position")
+    target: Vec3 = _point((0.0, 1.0, 0.0), "point looked at")
     fov_y: float = _degrees(45.0, 5.0, 150.0, "vertical field of view")
     follow: bool = _checkbox(
         False, "keep the ball and the board it is on in view", label="follow camera"
@@ -470,7 +469,7 @@ class CameraConfig:
 @dataclass(frozen=True)
 class FloorConfig:
     y: float = _length(0.0, "height of the top", lo=-MAX_LENGTH, positive=False)
-    size: Vec2 = _length((12.0, 6.0), "extent", 2, "width, depth in m", lo=None, hi=10 * MAX_LENGTH)
+    size: Vec2 = _length((12.0, 6.0), "extent", "width, depth in m", lo=None, hi=10 * MAX_LENGTH)
     material: MaterialConfig = FLOOR_MATERIAL
 
 
