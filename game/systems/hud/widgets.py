@@ -139,19 +139,17 @@ class Widgets:
                 new = tuple(min(max(float(v), lo), hi) for v in values)
             else:
                 changed, new = imgui.slider_float(label, value, lo, hi, p.fmt, flags)
-                new = p.settle(edited(min(max(new, lo), hi)))
-            self.rect(name, frame_only=True)
+                new = p.settle(edited(new))
         elif p.widget is Widget.CHECKBOX:
             changed, new = imgui.checkbox(label, value)
-            self.rect(name)
         elif p.widget is Widget.COMBO:
             assert p.enum is not None
             members = list(p.enum)
             changed, index = imgui.combo(
                 label, members.index(value), [str(m.value) for m in members]
             )
-            self.rect(name)
             new = members[index]
+        self.rect(name, frame_only=p.widget in SLIDERS)
         self.seal_on_release()
         if changed:
             self.attempt("set", Assign(tuple(paths), new))
