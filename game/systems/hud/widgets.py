@@ -51,7 +51,6 @@ class Widgets:
         self.rects: dict[str, ItemRect] = {}
         #: Close the open popup this frame (Esc).
         self.closing_popups = False
-        self._item_width = 0.0
 
     def begin(self, world: World) -> None:
         """A new frame editing `world`."""
@@ -84,13 +83,13 @@ class Widgets:
             imgui.close_current_popup()
 
     # -- rectangles ----------------------------------------------------------------------
-    def rect(self, name: str, frame_only: bool = False, square: bool = False) -> None:
-        """Record the last item's rectangle without the label on its right: `frame_only` for a
+    def rect(self, name: str, width: float | None = None, square: bool = False) -> None:
+        """Record the last item's rectangle without the label on its right: `width` for a
         slider (its item width), `square` for a colour swatch."""
         lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         right = hi.x
-        if frame_only:
-            right = lo.x + self._item_width
+        if width is not None:
+            right = lo.x + width
         elif square:
             right = lo.x + (hi.y - lo.y)
         self.rects[name] = (lo.x, lo.y, right, hi.y)
@@ -130,10 +129,10 @@ class Widgets:
         label = p.name if label is None else label
         value = state.get(self.world, paths[0])
         changed, new = False, value
+        width = imgui.calc_item_width() if p.widget in SLIDERS else None  # the frame's, no label
         if p.widget in SLIDERS:
             lo, hi = p.bounds
             flags = imgui.SliderFlags_.logarithmic if p.widget is Widget.LOG_SLIDER else 0
-            self._item_width = imgui.calc_item_width()
             if p.kind is Kind.VECTOR:
                 changed, values = imgui.slider_float3(label, list(value), lo, hi, p.fmt, flags)
                 new = tuple(min(max(float(v), lo), hi) for v in values)
@@ -149,7 +148,7 @@ class Widgets:
                 label, members.index(value), [str(m.value) for m in members]
             )
             new = members[index]
-        self.rect(name, frame_only=p.widget in SLIDERS)
+        self.rect(name, width)
         self.seal_on_release()
         if changed:
             self.attempt("set", Assign(tuple(paths), new))
@@ -177,7 +176,6 @@ class Widgets:
         if not imgui.begin_popup(name):
             return
         imgui.text(label.lstrip("#"))
-        self._item_width = 0.0
         changed, value = imgui.color_picker3(
             f"##{name}:picker", list(color), imgui.ColorEditFlags_.no_side_preview
         )
