@@ -65,14 +65,13 @@ _NAMED = {
     "NUM_DECIMAL": "Num.",
     "NUM_ENTER": "NumEnter",
 }
-_NAMED_KEYS = tuple(_NAMED)
 #: Key names a chord may end with (pyglet's names; digits are written without underscore).
 KEY_NAMES: tuple[str, ...] = (
     tuple(string.ascii_uppercase)
     + tuple(string.digits)
     + tuple(f"F{i}" for i in range(1, 13))
     + tuple(f"NUM_{i}" for i in range(10))
-    + _NAMED_KEYS
+    + tuple(_NAMED)
 )
 GESTURES: tuple[str, ...] = (
     *(f"{button}_{kind}" for kind in ("DRAG", "CLICK") for button in ("LEFT", "RIGHT", "MIDDLE")),
@@ -83,7 +82,7 @@ _PRETTY |= {g: g.lower().replace("_", " ") for g in GESTURES}
 #: What a binding file's chords must look like, for its errors.
 _KEY_EXPECTED = (
     'a chord or list of chords like "P" or "CTRL+S" (modifiers SHIFT, CTRL, ALT; keys '
-    "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(_NAMED_KEYS[:12]) + ", ...)"
+    "A-Z, 0-9, F1-F12, NUM_0-NUM_9, " + ", ".join(list(_NAMED)[:12]) + ", ...)"
 )
 _GESTURE_EXPECTED = (
     'a gesture or list of gestures like "LEFT_DRAG" or "CTRL+WHEEL" (one of '
@@ -106,8 +105,7 @@ class Chord:
     def pretty(self) -> str:
         """How the help overlay writes it: "Ctrl+S", "]", "Shift+left drag"."""
         mods = [m.capitalize() for m in MODIFIERS if m in self.modifiers]
-        key = _PRETTY.get(self.key, self.key)
-        return "+".join([*mods, key])
+        return "+".join([*mods, _PRETTY.get(self.key, self.key)])
 
 
 @dataclass(frozen=True)
