@@ -16,6 +16,7 @@ framebuffer bound with depth test and culling off (the app does that).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pyglet
@@ -145,12 +146,7 @@ class _Help:
     """The help overlay's columns of (keys, what) labels for one font size and column count."""
 
     def __init__(
-        self,
-        rows: list[tuple[str, str]],
-        font: int,
-        columns: int,
-        fit: int,
-        width: float | None = None,
+        self, rows: list[tuple[str, str]], font: int, columns: int, fit: int, width: float | None
     ) -> None:
         """`fit` rows a column at most; with `width`, the columns share that width and rows
         too wide for their column are cut at the end."""
@@ -188,14 +184,12 @@ class _Help:
             x += keys.content_width + HELP_KEY_GAP + text.content_width + HELP_COLUMN_GAP
 
     def draw(self) -> None:
-        for keys, text in self.columns:
-            keys.draw()
-            text.draw()
+        for label in itertools.chain(*self.columns):
+            label.draw()
 
     def delete(self) -> None:
-        for keys, text in self.columns:
-            keys.delete()
-            text.delete()
+        for label in itertools.chain(*self.columns):
+            label.delete()
 
 
 def _line_height(font: int) -> float:
@@ -350,7 +344,7 @@ class Hud:
         choice.place(x, text_top)
         move(self.help_back, rect)
 
-    def _help_for(self, font: int, columns: int, fit: int, width: float | None = None) -> _Help:
+    def _help_for(self, font: int, columns: int, fit: int, width: float | None) -> _Help:
         if self._help is None or self._help.key != (font, columns, fit, width):
             if self._help is not None:
                 self._help.delete()
