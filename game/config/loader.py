@@ -52,13 +52,12 @@ def read_bytes(path: Path) -> bytes:
     try:
         return path.read_bytes()
     except FileNotFoundError:
-        raise ConfigError(path, "", "no such file", "a readable TOML file") from None
+        found = "no such file"
     except IsADirectoryError:
-        raise ConfigError(path, "", "a folder", "a readable TOML file") from None
+        found = "a folder"
     except OSError as exc:
-        raise ConfigError(
-            path, "", f"an unreadable file ({exc.strerror})", "a readable TOML file"
-        ) from None
+        found = f"an unreadable file ({exc.strerror})"
+    raise ConfigError(path, "", found, "a readable TOML file")
 
 
 def read_toml(path: Path, raw: bytes | None = None) -> dict[str, Any]:
