@@ -17,10 +17,11 @@ from game.assets.formats import SUFFIXES
 from game.config.params import Kind, Param
 from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
+MESH_SUFFIXES = SUFFIXES
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tga", ".webp")
 #: An asset key's file suffixes, shipped names and finder, by `Param.asset`.
 ASSETS = {
-    "mesh": (SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
+    "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
     "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
 }
 #: A default that makes a key required ("nothing (the key is missing)" when absent).

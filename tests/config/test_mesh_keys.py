@@ -11,9 +11,9 @@ import pytest
 
 from game import ROOT, assets
 from game.assets import meshfiles
-from game.assets.formats import SUFFIXES as MESH_SUFFIXES
 from game.assets.placement import Fit, Up
 from game.config import load_scene
+from game.config.reader import MESH_SUFFIXES
 from game.config.schema import Look, MeshConfig, default_fit
 from game.config.writer import save_scene, scene_to_toml
 from game.errors import AssetKeyError, ConfigError
