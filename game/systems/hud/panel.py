@@ -52,7 +52,6 @@ class Panel:
         # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
-        self.editor = editor
         #: The toolkit, saying refusals in the HUD with `say`; this frame's item rectangles
         #: by name are its own.
         self.ui = Widgets(editor, say)
