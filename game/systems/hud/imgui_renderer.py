@@ -81,14 +81,10 @@ class ImGuiRenderer:
         ctx = self.ctx
         ctx.viewport = (0, 0, fb_w, fb_h)
         ctx.enable_only(moderngl.BLEND)
-        # Separate colour and alpha factors; moderngl takes four, its type stub knows two.
-        separate: Any = (
-            moderngl.SRC_ALPHA,
-            moderngl.ONE_MINUS_SRC_ALPHA,
-            moderngl.ONE,
-            moderngl.ONE_MINUS_SRC_ALPHA,
-        )
-        ctx.blend_func = separate
+        # Separate factors for colour (DEFAULT_BLENDING: SRC_ALPHA, ONE_MINUS_SRC_ALPHA) and
+        # alpha; moderngl takes four, its type stub knows two (and DEFAULT_BLENDING as an int).
+        blending: Any = moderngl.DEFAULT_BLENDING
+        ctx.blend_func = (*blending, moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         # Display units (y down) to clip space, column-major: an orthographic projection.
         projection = np.diag([2 / dw, -2 / dh, -1.0, 1.0]).astype("f4")
