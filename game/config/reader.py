@@ -120,14 +120,12 @@ class Table:
         expected += _unit("x, y, z") + ", not all zero" if nonzero else _unit(p.unit)
         if not isinstance(value, list | tuple) or len(value) != p.size:
             raise self.error(p.key, value, expected)
-        out = []
-        for item in value:
-            if not _is_number(item) or not _within(float(item), p.lo, p.hi, p.positive):
-                raise self.error(p.key, value, expected)
-            out.append(float(item))
+        if not all(_is_number(v) and _within(float(v), p.lo, p.hi, p.positive) for v in value):
+            raise self.error(p.key, value, expected)
+        out = tuple(float(v) for v in value)
         if nonzero and math.hypot(*out) < 1e-9:
             raise self.error(p.key, value, expected)
-        return tuple(out)
+        return out
 
     def asset(self, p: Param, default: Any) -> Path | None:
         """A shipped asset's name or a path relative to the file's folder (`p.asset`: a mesh

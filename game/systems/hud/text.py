@@ -64,9 +64,7 @@ def short_lines(world: World, times: FrameTimes) -> list[str]:
     """The default HUD: fps, simulated time, the ball's speed; the selection, and what is
     not as the scene started (paused, slow motion, ball speed, follow off)."""
     c = world.clock
-    notes = []
-    if c.paused:
-        notes.append("PAUSED")
+    notes = ["PAUSED"] if c.paused else []
     for p in (_TIME, _BALL_SPEED):
         if (value := getattr(world.simulation, p.key)) != p.default:
             notes.append(f"{p.name} {p.format(value)}")
