@@ -52,13 +52,12 @@ def read_bytes(path: Path) -> bytes:
     try:
         return path.read_bytes()
     except FileNotFoundError:
-        raise ConfigError(path, "", "no such file", "a readable TOML file") from None
+        found = "no such file"
     except IsADirectoryError:
-        raise ConfigError(path, "", "a folder", "a readable TOML file") from None
+        found = "a folder"
     except OSError as exc:
-        raise ConfigError(
-            path, "", f"an unreadable file ({exc.strerror})", "a readable TOML file"
-        ) from None
+        found = f"an unreadable file ({exc.strerror})"
+    raise ConfigError(path, "", found, "a readable TOML file")
 
 
 def read_toml(path: Path, raw: bytes | None = None) -> dict[str, Any]:
@@ -194,14 +193,16 @@ def read_param(t: Table, p: Param, default: Any) -> Any:
         if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
             norm = 1.0
         return tuple(c / norm for c in direction)
-    if p.kind is Kind.ASSET:
-        return t.asset(p, default)
-    raise AssertionError(p.kind)
+    return t.asset(p, default)  # Kind.ASSET, the one kind left
 
 
-def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
-    """Every declared key of `section`, defaulting to the fields of `defaults`; a key of
-    the other kind of swing (`Param.only`) is refused."""
+def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
+    """One table: its declared keys (defaults: `defaults`, else the section's dataclass'; a
+    key of the other kind of swing, `Param.only`, refused), its mesh and material where its
+    config has them, then the rules across its keys (`_RULES`)."""
+    defaults = SECTIONS[section]() if defaults is None else defaults
+    if t is None:
+        return defaults
     values: dict[str, Any] = {}
     for p in section_params(section):
         if p.only is not None and p.only != values["kind"]:  # `kind` is read first
@@ -209,17 +210,6 @@ def read_fields(t: Table, section: str, defaults: object) -> dict[str, Any]:
                 raise t.error(p.key, t.data[p.key], _wrong_kind(values["kind"]))
             continue
         values[p.key] = read_param(t, p, getattr(defaults, p.key))
-    return values
-
-
-def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
-    """One table: its declared keys (defaults: `defaults`, else the section's dataclass'),
-    its mesh and material where its config has them, then the rules across its keys
-    (`_RULES`)."""
-    defaults = SECTIONS[section]() if defaults is None else defaults
-    if t is None:
-        return defaults
-    values = read_fields(t, section, defaults)
     if hasattr(defaults, "mesh"):
         values["mesh"] = _mesh(t, on_swing=section == "swing")
     if isinstance(getattr(defaults, "material", None), MaterialConfig):

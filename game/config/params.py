@@ -79,7 +79,7 @@ class Param:
     #: CHOICE: the values `false` and `true` stand for (a key that used to be a boolean,
     #: so files written then still load); empty: booleans are refused.
     booleans: tuple[str, str] | tuple[()] = ()
-    #: VECTOR: how many numbers.
+    #: VECTOR, COLOR, DIRECTION: how many numbers (its default's).
     size: int = 0
     #: ASSET: "mesh" or "texture".
     asset: str = ""
@@ -96,8 +96,8 @@ class Param:
 
     @property
     def name(self) -> str:
-        """What the HUD and panel call it: the label, else the key."""
-        return self.label or self.key
+        """What the HUD and panel call it: the label, else the key in words ("ball speed")."""
+        return self.label or self.key.replace("_", " ")
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -159,29 +159,25 @@ class Param:
         return f"{self.step * steps:+g}{unit}"
 
 
+#: The kind of a parameter by its default's type, first match (a bool is also an int).
+_INFERRED = ((bool, Kind.BOOL), (Enum, Kind.CHOICE), (int, Kind.INTEGER), (float, Kind.NUMBER))
+
+
 def param(default: T, kind: Kind | None = None, **spec: Any) -> T:
     """A dataclass field with this default, declaring the key it is read from and written to.
 
     The kind is inferred from the default for numbers, whole numbers, booleans and enums.
     """
     if kind is None:
-        kind = _infer(default)
+        kind = next((k for t, k in _INFERRED if isinstance(default, t)), None)
+    if kind is None:
+        raise TypeError(f"give the kind of a parameter defaulting to {default!r}")
     if kind is Kind.CHOICE and "enum" not in spec:
         spec["enum"] = type(default)
+    if isinstance(default, tuple):  # a vector, colour or direction: as many as its default
+        spec.setdefault("size", len(default))
     record = Param(kind=kind, default=default, **spec)
     return field(default=default, metadata={_META: record})
-
-
-def _infer(default: object) -> Kind:
-    if isinstance(default, bool):
-        return Kind.BOOL
-    if isinstance(default, Enum):
-        return Kind.CHOICE
-    if isinstance(default, int):
-        return Kind.INTEGER
-    if isinstance(default, float):
-        return Kind.NUMBER
-    raise TypeError(f"give the kind of a parameter defaulting to {default!r}")
 
 
 def params_of(cls: type, section: str) -> tuple[Param, ...]:

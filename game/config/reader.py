@@ -24,9 +24,8 @@ ASSETS = {
     "mesh": (MESH_SUFFIXES, finders.MESH_NAMES, finders.find_mesh),
     "texture": (IMAGE_SUFFIXES, finders.TEXTURE_NAMES, finders.find_texture),
 }
-_MISSING = object()
 #: A default that makes a key required ("nothing (the key is missing)" when absent).
-REQUIRED: Any = _MISSING
+REQUIRED: Any = object()
 
 
 class Table:
@@ -48,13 +47,13 @@ class Table:
     def has(self, name: str) -> bool:
         return name in self.data
 
-    def value(self, name: str, default: Any = _MISSING) -> Any:
+    def value(self, name: str, default: Any = REQUIRED) -> Any:
         """The raw value of a key (marked used); every typed read below starts here, and keys
         that take several forms are read with it."""
         self._used.add(name)
         if name in self.data:
             return self.data[name]
-        if default is _MISSING:
+        if default is REQUIRED:
             raise ConfigError(
                 self.file, self.key(name), "nothing (the key is missing)", "this required key"
             )
@@ -78,7 +77,8 @@ class Table:
         if p.choices:
             what = "one of " + ", ".join(str(c) for c in p.choices)
         else:
-            what = _describe(p.lo, p.hi, p.positive, p.unit, whole)
+            what = "a whole number" if whole else "a finite number"
+            what += (" > 0" if p.positive else "") + _bounds(p.lo, p.hi, ">=", "<=") + _unit(p.unit)
         if not _is_number(value) or (whole and not isinstance(value, int)):
             raise self.error(p.key, value, what)
         number = value if whole else float(value)
@@ -86,7 +86,7 @@ class Table:
             raise self.error(p.key, number, what)
         return number
 
-    def boolean(self, name: str, default: Any = _MISSING) -> bool:
+    def boolean(self, name: str, default: Any = REQUIRED) -> bool:
         value = self.value(name, default)
         if not isinstance(value, bool):
             raise self.error(name, value, "true or false")
@@ -110,25 +110,22 @@ class Table:
         return p.enum(value)
 
     def vector(self, p: Param, default: Any) -> tuple[float, ...]:
-        """A list of `p.size` finite numbers in `p`'s range (3 for a colour); a direction's
-        x, y, z must not all be zero."""
+        """A list of `p.size` finite numbers in `p`'s range; a direction's x, y, z must not
+        all be zero."""
         nonzero = p.kind is Kind.DIRECTION
-        size = p.size if p.kind is Kind.VECTOR else 3
         value = self.value(p.key, default)
         adjective = " positive" if p.positive else ""
-        expected = f"a list of {size} finite{adjective} numbers"
+        expected = f"a list of {p.size} finite{adjective} numbers"
         expected += _bounds(p.lo, p.hi, "at least", "at most")
         expected += _unit("x, y, z") + ", not all zero" if nonzero else _unit(p.unit)
-        if not isinstance(value, list | tuple) or len(value) != size:
+        if not isinstance(value, list | tuple) or len(value) != p.size:
             raise self.error(p.key, value, expected)
-        out = []
-        for item in value:
-            if not _is_number(item) or not _within(float(item), p.lo, p.hi, p.positive):
-                raise self.error(p.key, value, expected)
-            out.append(float(item))
+        if not all(_is_number(v) and _within(float(v), p.lo, p.hi, p.positive) for v in value):
+            raise self.error(p.key, value, expected)
+        out = tuple(float(v) for v in value)
         if nonzero and math.hypot(*out) < 1e-9:
             raise self.error(p.key, value, expected)
-        return tuple(out)
+        return out
 
     def asset(self, p: Param, default: Any) -> Path | None:
         """A shipped asset's name or a path relative to the file's folder (`p.asset`: a mesh
@@ -184,14 +181,6 @@ def _within(x: float, minimum: float | None, maximum: float | None, positive: bo
     if not math.isfinite(x) or (positive and x <= 0):
         return False
     return (minimum is None or x >= minimum) and (maximum is None or x <= maximum)
-
-
-def _describe(
-    minimum: float | None, maximum: float | None, positive: bool, unit: str, whole: bool = False
-) -> str:
-    text = "a whole number" if whole else "a finite number"
-    text += " > 0" if positive else ""
-    return text + _bounds(minimum, maximum, ">=", "<=") + _unit(unit)
 
 
 def _bounds(minimum: float | None, maximum: float | None, at_least: str, at_most: str) -> str:

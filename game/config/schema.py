@@ -23,6 +23,7 @@ Vec2 = tuple[float, float]
 Vec3 = tuple[float, float, float]
 Color = tuple[float, float, float]
 T = TypeVar("T")
+V = TypeVar("V", bound=tuple[float, ...])
 
 
 class SwingKind(StrEnum):
@@ -178,8 +179,8 @@ def _checkbox(default: bool, help: str, **spec: Any) -> bool:
     return param(default, help=help, widget=Widget.CHECKBOX, **spec)
 
 
-def _vector(default: T, size: int, help: str, **spec: Any) -> T:
-    return param(default, Kind.VECTOR, size=size, help=help, **spec)
+def _vector(default: T, help: str, **spec: Any) -> T:
+    return param(default, Kind.VECTOR, help=help, **spec)
 
 
 def _unit_interval(default: float, label: str, help: str) -> float:
@@ -187,17 +188,17 @@ def _unit_interval(default: float, label: str, help: str) -> float:
     return _slider(default, "%.2f", lo=0.0, hi=1.0, step=0.05, decimals=6, label=label, help=help)
 
 
-def _color(default: Color, label: str, help: str, widget: Widget = Widget.COLOR) -> Color:
+def _color(default: Color, help: str, widget: Widget = Widget.COLOR, label: str = "") -> Color:
     """r, g, b, each 0..1, with a colour picker unless `widget` says otherwise."""
     return param(
         default, Kind.COLOR, lo=0.0, hi=1.0, unit="r, g, b", label=label, help=help, widget=widget
     )
 
 
-def _length(default: T, help: str, size: int = 0, unit: str = "m", **spec: Any) -> T:
+def _length(default: T, help: str, unit: str = "m", **spec: Any) -> T:
     """A size in metres, MIN_LENGTH..MAX_LENGTH unless `spec` says: a number, or a vector of
-    `size` of them."""
-    kind, spec = (Kind.VECTOR, spec | {"size": size}) if size else (Kind.NUMBER, spec)
+    them."""
+    kind = Kind.VECTOR if isinstance(default, tuple) else Kind.NUMBER
     bounds = {"lo": MIN_LENGTH, "hi": MAX_LENGTH, "positive": True, "decimals": METRE_DECIMALS}
     return param(default, kind, unit=unit, help=help, **bounds | spec)
 
@@ -212,11 +213,9 @@ def _board_angle(default: float, lo: float, hi: float, help: str, **spec: Any) -
     return _degrees(default, lo, hi, help, fmt="%.1f deg", widget=Widget.SLIDER, **spec)
 
 
-def _render_scale(default: float, label: str, help: str) -> float:
+def _render_scale(default: float, help: str) -> float:
     """A fraction of the window's size, MIN_RENDER_SCALE..1 in steps of 0.05."""
-    return _slider(
-        default, "%.2f", lo=MIN_RENDER_SCALE, hi=1.0, step=0.05, decimals=2, label=label, help=help
-    )
+    return _slider(default, "%.2f", lo=MIN_RENDER_SCALE, hi=1.0, step=0.05, decimals=2, help=help)
 
 
 def _mass(default: float) -> float:
@@ -231,11 +230,11 @@ def _elasticity(default: float) -> float:
     return param(default, lo=0.0, hi=1.0, help="restitution: 0 = no bounce, 1 = no loss")
 
 
-def _point(default: T, size: int, help: str, **spec: Any) -> T:
-    """A position: `size` coordinates within +-MAX_COORD."""
-    unit = "x, y in m" if size == 2 else "m"
+def _point(default: V, help: str, **spec: Any) -> V:
+    """A position: its coordinates within +-MAX_COORD."""
+    unit = "x, y in m" if len(default) == 2 else "m"
     bounds = {"lo": -MAX_COORD, "hi": MAX_COORD, "decimals": METRE_DECIMALS}
-    return _vector(default, size, help, unit=unit, **bounds | spec)
+    return _vector(default, help, unit=unit, **bounds | spec)
 
 
 def _view(help: str, label: str = "") -> bool:
@@ -247,7 +246,7 @@ def _view(help: str, label: str = "") -> bool:
 class MaterialConfig:
     """Surface colour or texture plus the original's Phong coefficients."""
 
-    color: Color = _color((0.8, 0.8, 0.8), "colour", "colour")
+    color: Color = _color((0.8, 0.8, 0.8), "colour", label="colour")
     texture: Path | None = param(
         None, Kind.ASSET, asset="texture", help="a shipped texture's name or an image file"
     )
@@ -308,7 +307,6 @@ class MeshConfig:
     up: Up = param(Up.AUTO, help="the file's up axis: y, z, or auto (z for STL and 3MF, else y)")
     rotate: Vec3 = _vector(
         (0.0, 0.0, 0.0),
-        3,
         "turn after `up`, before fitting",
         lo=-360.0,
         hi=360.0,
@@ -332,7 +330,6 @@ class SimulationConfig:
         hi=20.0,
         factor=1.25,
         decimals=6,
-        label="ball speed",
         help="multiplier on the ball's launch velocity",
     )
     time_scale: float = _slider(
@@ -342,7 +339,6 @@ class SimulationConfig:
         lo=0.01,
         hi=10.0,
         factor=2.0,
-        label="time scale",
         help="simulated seconds per wall second",
     )
     #: A ball slower than this (m/s) for `stall_seconds` counts as stalled and respawns.
@@ -367,9 +363,9 @@ class BallConfig:
     mass: float = _mass(0.2)
     friction: float = _friction(0.9)
     elasticity: float = _elasticity(0.1)
-    position: Vec2 = _point((0.0, 1.0), 2, "spawn point")
+    position: Vec2 = _point((0.0, 1.0), "spawn point")
     velocity: Vec2 = _vector(
-        (0.0, 0.0), 2, "launch velocity", lo=-MAX_SPEED, hi=MAX_SPEED, unit="vx, vy in m/s"
+        (0.0, 0.0), "launch velocity", lo=-MAX_SPEED, hi=MAX_SPEED, unit="vx, vy in m/s"
     )
     collider: BallCollider = param(
         BallCollider.SPHERE,
@@ -384,15 +380,10 @@ class BallConfig:
 @dataclass(frozen=True)
 class SwingConfig:
     kind: SwingKind = param(SwingKind.PENDULUM, help="pendulum or fixed")
-    mount: Vec2 = _point((0.0, 2.0), 2, "where the rod hangs from", only=_PENDULUM)
-    center: Vec2 = _point((0.0, 1.0), 2, "the fixed board's centre", only=_FIXED)
+    mount: Vec2 = _point((0.0, 2.0), "where the rod hangs from", only=_PENDULUM)
+    center: Vec2 = _point((0.0, 1.0), "the fixed board's centre", only=_FIXED)
     rod_length: float = _length(
-        1.0,
-        "mount to board centre",
-        label="rod length",
-        fmt="%.3f m",
-        widget=Widget.LOG_SLIDER,
-        only=_PENDULUM,
+        1.0, "mount to board centre", fmt="%.3f m", widget=Widget.LOG_SLIDER, only=_PENDULUM
     )
     angle: float = _degrees(0.0, -179.0, 179.0, "start angle from vertical", only=_PENDULUM)
     damping: float = _slider(
@@ -412,9 +403,7 @@ class SwingConfig:
     board: Vec3 = _length(
         (1.0, 0.05, 0.3),
         "board size",
-        3,
         "length, thickness, depth in m",
-        label="board",
         fmt="%.3f",
         widget=Widget.LOG_SLIDER,
     )
@@ -452,7 +441,6 @@ class LightConfig:
         Kind.DIRECTION,
         step=5.0,
         unit="degrees",
-        label="direction",
         help="the way the light travels; edits turn it within 89 degrees of the horizon",
     )
     power: float = _slider(
@@ -465,13 +453,13 @@ class LightConfig:
         decimals=6,
         help="scale of the light's colour",
     )
-    color: Color = _color((1.0, 1.0, 1.0), "colour", "colour")
+    color: Color = _color((1.0, 1.0, 1.0), "colour", label="colour")
 
 
 @dataclass(frozen=True)
 class CameraConfig:
-    position: Vec3 = _point((0.0, 1.0, 5.0), 3, "eye position")
-    target: Vec3 = _point((0.0, 1.0, 0.0), 3, "point looked at")
+    position: Vec3 = _point((0.0, 1.0, 5.0), "eye position")
+    target: Vec3 = _point((0.0, 1.0, 0.0), "point looked at")
     fov_y: float = _degrees(45.0, 5.0, 150.0, "vertical field of view")
     follow: bool = _checkbox(
         False, "keep the ball and the board it is on in view", label="follow camera"
@@ -481,7 +469,7 @@ class CameraConfig:
 @dataclass(frozen=True)
 class FloorConfig:
     y: float = _length(0.0, "height of the top", lo=-MAX_LENGTH, positive=False)
-    size: Vec2 = _length((12.0, 6.0), "extent", 2, "width, depth in m", lo=None, hi=10 * MAX_LENGTH)
+    size: Vec2 = _length((12.0, 6.0), "extent", "width, depth in m", lo=None, hi=10 * MAX_LENGTH)
     material: MaterialConfig = FLOOR_MATERIAL
 
 
@@ -489,19 +477,15 @@ class FloorConfig:
 class SceneSettings:
     background: Color = _color(
         (0.3, 0.48, 0.72),
-        "background",
         "the sky's colour (at the zenith for a gradient sky; an edit moves the horizon with it)",
     )
     ambient: float = param(1.0, lo=0.0, hi=10.0, help="scale of the ambient term")
     #: Not in the panel: the background's edit moves it (`edits.following_horizon`).
     horizon: Color = _color(
-        (0.8, 0.85, 0.9), "horizon", "the gradient sky's colour at the horizon", Widget.NONE
+        (0.8, 0.85, 0.9), "the gradient sky's colour at the horizon", Widget.NONE
     )
     ground: Color = _color(
-        (0.72, 0.7, 0.66),
-        "ground",
-        "the ground plane's colour (times the floor's texture)",
-        Widget.NONE,
+        (0.72, 0.7, 0.66), "the ground plane's colour (times the floor's texture)", Widget.NONE
     )
 
 
@@ -512,17 +496,14 @@ class RenderConfig:
     shadow_map_size: int = param(512, choices=SHADOW_MAP_SIZES, unit="px", help="per light")
     pcf: int = param(4, choices=PCF_TAPS, help="shadow filter taps")
     render_scale: float = _render_scale(
-        1.0,
-        "render scale",
-        "fraction of the window's width and height the 3D scene is drawn at (auto: the most)",
+        1.0, "fraction of the window's width and height the 3D scene is drawn at (auto: the most)"
     )
     auto_scale: ScaleMode = _combo(
         ScaleMode.AUTO,
         "auto (on for a CPU rasterizer), on or off: lower the scale to hold target_fps",
-        label="auto scale",
         booleans=(ScaleMode.OFF.value, ScaleMode.ON.value),
     )
-    min_scale: float = _render_scale(0.5, "min scale", "the lowest scale auto scale goes to")
+    min_scale: float = _render_scale(0.5, "the lowest scale auto scale goes to")
     target_fps: float = _slider(
         60.0,
         "%.0f",
@@ -531,7 +512,6 @@ class RenderConfig:
         step=5.0,
         decimals=1,
         unit="frames/s",
-        label="target fps",
         help="the frame rate auto scale holds",
     )
     upscale: Upscale = _combo(
@@ -552,9 +532,7 @@ class RenderConfig:
         help="stops of exposure: each +1 doubles the light before tone mapping",
     )
     tone_map: ToneMap = _combo(
-        ToneMap.NEUTRAL,
-        "none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)",
-        label="tone map",
+        ToneMap.NEUTRAL, "none (clamp), neutral (Khronos PBR Neutral) or aces (ACES fitted)"
     )
     antialias: Antialias = _combo(
         Antialias.AUTO,

@@ -16,7 +16,7 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from game.systems.render.programs import source
+from game.systems.render.programs import set_uniform, source
 
 
 class ImGuiRenderer:
@@ -27,10 +27,6 @@ class ImGuiRenderer:
         self.program = ctx.program(
             vertex_shader=source("imgui.vert"), fragment_shader=source("imgui.frag")
         )
-        projection = self.program["projection"]
-        if not isinstance(projection, moderngl.Uniform):
-            raise TypeError("projection is not a uniform of the ImGui program")
-        self._projection = projection
         self._vbo = ctx.buffer(reserve=1 << 16, dynamic=True)
         self._ibo = ctx.buffer(reserve=1 << 15, dynamic=True)
         self.vao = ctx.vertex_array(
@@ -85,19 +81,15 @@ class ImGuiRenderer:
         ctx = self.ctx
         ctx.viewport = (0, 0, fb_w, fb_h)
         ctx.enable_only(moderngl.BLEND)
-        # Separate colour and alpha factors; moderngl takes four, its type stub knows two.
-        separate: Any = (
-            moderngl.SRC_ALPHA,
-            moderngl.ONE_MINUS_SRC_ALPHA,
-            moderngl.ONE,
-            moderngl.ONE_MINUS_SRC_ALPHA,
-        )
-        ctx.blend_func = separate
+        # Separate factors for colour (DEFAULT_BLENDING: SRC_ALPHA, ONE_MINUS_SRC_ALPHA) and
+        # alpha; moderngl takes four, its type stub knows two (and DEFAULT_BLENDING as an int).
+        blending: Any = moderngl.DEFAULT_BLENDING
+        ctx.blend_func = (*blending, moderngl.ONE, moderngl.ONE_MINUS_SRC_ALPHA)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         # Display units (y down) to clip space, column-major: an orthographic projection.
         projection = np.diag([2 / dw, -2 / dh, -1.0, 1.0]).astype("f4")
         projection[3, :2] = (-1 - 2 * ox / dw, 1 + 2 * oy / dh)
-        self._projection.write(projection.tobytes())
+        set_uniform(self.program, "projection", projection.tobytes())
         for commands in draw_data.cmd_lists:
             vtx_bytes = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
             idx_bytes = commands.idx_buffer.size() * imgui.INDEX_SIZE

@@ -22,6 +22,7 @@ from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_plots import PlotsSection
 from game.systems.hud.widgets import Section, Widgets
+from game.systems.input.keymap import MOD_BITS
 from game.world.edits import Editor
 from game.world.world import World
 
@@ -37,18 +38,12 @@ _KEYS = (
 )
 
 
-def _key_map() -> dict[int, imgui.Key]:
-    """pyglet key symbol -> ImGui key, for the keys the panel's fields and lists use."""
-    from pyglet.window import key
-
-    pairs = (item.split(":") for item in _KEYS.split())
-    return {getattr(key, pyglet_name): getattr(imgui.Key, name) for pyglet_name, name in pairs}
-
-
 class Panel:
     """ImGui context, renderer and the widgets of the editing panel."""
 
     def __init__(self, ctx: moderngl.Context, editor: Editor, say: Callable[[str], None]) -> None:
+        from pyglet.window import key  # pyglet's window module, once a panel is made
+
         self.context = imgui.create_context()
         imgui.set_current_context(self.context)
         io = imgui.get_io()
@@ -57,12 +52,13 @@ class Panel:
         # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
         self.renderer = ImGuiRenderer(ctx)
-        self.editor = editor
         #: The toolkit, saying refusals in the HUD with `say`; this frame's item rectangles
         #: by name are its own.
         self.ui = Widgets(editor, say)
         self.rects = self.ui.rects
-        self._keys = _key_map()
+        #: pyglet key symbol -> ImGui key, for the keys the panel's fields and lists use.
+        pairs = (item.split(":") for item in _KEYS.split())
+        self._keys = {getattr(key, pyglet): getattr(imgui.Key, name) for pyglet, name in pairs}
         self._height = 1
         self._drawn = False
         self._down: set[int] = set()
@@ -136,9 +132,8 @@ class Panel:
 
     def _feed_modifiers(self, modifiers: int) -> None:
         io = imgui.get_io()
-        io.add_key_event(imgui.Key.mod_shift, bool(modifiers & 1))
-        io.add_key_event(imgui.Key.mod_ctrl, bool(modifiers & 2))
-        io.add_key_event(imgui.Key.mod_alt, bool(modifiers & 4))
+        for name, bit in MOD_BITS.items():  # imgui.Key.mod_shift, mod_ctrl, mod_alt
+            io.add_key_event(getattr(imgui.Key, f"mod_{name.lower()}"), bool(modifiers & bit))
 
     def feed_text(self, text: str) -> bool:
         imgui.set_current_context(self.context)
