@@ -239,11 +239,17 @@ def _close_up(chain: list[tuple[int, SwingConfig]], placed: int, gap: Gap) -> in
 
 
 # -- one value, as the loader would take it --------------------------------------------------
-def _number(p: Param, value: Any) -> float:
+def finite(p: Param, value: Any) -> float:
+    """`value` as a float for `p`, or Refused if it is not a finite number."""
     number = float(value)
     if not math.isfinite(number):
         raise Refused(f"{p.name} must be a finite number, not {value!r}")
-    return p.settle(number)
+    return number
+
+
+def settled(p: Param, value: Any) -> float:
+    """A number for `p` as an edit stores it (`Param.settle`), or Refused if not finite."""
+    return p.settle(finite(p, value))
 
 
 def checked_value(world: World, path: str, value: Any) -> Any:
@@ -260,12 +266,12 @@ def checked_value(world: World, path: str, value: Any) -> Any:
         items = tuple(value)
         if len(items) != p.size:
             raise Refused(f"{p.name} takes {p.size} numbers ({p.unit}), not {len(items)}")
-        out = tuple(_number(p, v) for v in items)
+        out = tuple(settled(p, v) for v in items)
         if p.key == "board":
             thinnest = 2 * swing.cfg.corner_radius
             out = (out[0], max(out[1], thinnest), out[2])
         return out
-    number = _number(p, value)
+    number = settled(p, value)
     if p.key == "corner_radius":
         number = min(number, swing.cfg.board[1] / 2)
     return number

@@ -59,6 +59,27 @@ def test_the_chain_has_a_limit(world: World):
         editor.perform(world, "swing_remove")
 
 
+@pytest.mark.parametrize(
+    ("path", "bad"),
+    [
+        ("simulation.time_scale", math.nan),
+        ("ball.material.shininess", math.inf),
+        ("light[0].power", -math.inf),
+        ("ball.material.color", (0.5, math.nan, 0.5)),
+        ("scene.background", (math.inf, 0.0, 0.0)),
+    ],
+)
+def test_a_value_that_is_not_a_finite_number_is_refused_and_changes_nothing(
+    world: World, path: str, bad: object
+):
+    """The panel's typed numbers and a recording's puts reach "set": NaN or an infinity
+    there is refused (as the loader refuses it), not clamped through to the physics."""
+    before = state.snapshot(world)
+    with pytest.raises(Refused, match="must be a finite number"):
+        Editor().perform(world, "set", Assign((path,), bad))
+    assert state.snapshot(world) == before
+
+
 def test_a_swings_values_are_held_by_the_loaders_rules(world: World, tmp_path: Path):
     editor = Editor()
     with pytest.raises(Refused, match="swing 0 is a fixed board: it has no rod length"):

@@ -54,10 +54,11 @@ def _stepping(world: World, action: Action, param: Param, steps: float) -> str:
 
 
 def _checked(param: Param, value: Any) -> Any:
-    """A value for `param` as the loader would accept it (numbers held in range)."""
+    """A value for `param` as the loader would accept it (numbers held in range; not a
+    finite number: Refused)."""
     kind = param.kind
     if kind is Kind.NUMBER:
-        return param.settle(float(value))
+        return chain.settled(param, value)
     if kind is Kind.BOOL:
         return bool(value)
     if kind is Kind.CHOICE:
@@ -65,7 +66,7 @@ def _checked(param: Param, value: Any) -> Any:
         return param.enum(value)
     if kind is Kind.COLOR:
         lo, hi = param.bounds
-        return tuple(clamp(float(c), lo, hi) for c in value[:3])
+        return tuple(clamp(chain.finite(param, c), lo, hi) for c in value[:3])
     if kind is Kind.INTEGER and param.choices and value not in param.choices:
         raise ValueError(f"{param.path}: {value!r} is not one of {param.choices}")
     if kind is Kind.INTEGER:
