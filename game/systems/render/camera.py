@@ -11,7 +11,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-Vec3 = tuple[float, float, float]
+from game.world.components import Vec3
+from game.world.view import cross, sub
 
 
 def normalize(v: np.ndarray) -> np.ndarray:
@@ -21,14 +22,6 @@ def normalize(v: np.ndarray) -> np.ndarray:
 
 def _floats(a: Vec3) -> Vec3:
     return (float(a[0]), float(a[1]), float(a[2]))
-
-
-def _sub(a: Vec3, b: Vec3) -> Vec3:
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def _cross(a: Vec3, b: Vec3) -> Vec3:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def _unit(a: Vec3) -> Vec3:
@@ -43,13 +36,13 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     in `look_from` costs less than the same arithmetic on arrays of up to MAX_LIGHTS rows).
     """
     e = _floats(eye)
-    f = _unit(_sub(_floats(target), e))
+    f = _unit(sub(_floats(target), e))
     u0 = _unit(_floats(up))
     if abs(f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2]) > 0.999:
         # Looking straight along `up`: any perpendicular up works.
         u0 = (0.0, 0.0, -1.0) if abs(f[1]) > 0.5 else (0.0, 1.0, 0.0)
-    s = _unit(_cross(f, u0))
-    u = _cross(s, f)
+    s = _unit(cross(f, u0))
+    u = cross(s, f)
     return np.array(
         [
             [s[0], s[1], s[2], -(s[0] * e[0] + s[1] * e[1] + s[2] * e[2])],
