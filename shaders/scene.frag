@@ -11,7 +11,8 @@
 //   cover it projected along the light.
 // - FLOOR_LIGHT: the floor's top face (ks = 0) reads its shadowed diffuse irradiance from
 //   all lights at once from the floor light map (floor_light.vert), and loops over no light;
-//   for an even side of taps the map comes prefiltered and one tap reads them all.
+//   where the map comes prefiltered for an even side of taps (FLOOR_PREFILTERED) one tap
+//   reads them all, else it takes the PCF_TAPS taps itself.
 // - NONE: no look-ups (every visibility is 1).
 
 #include "lighting.glsl"
@@ -126,9 +127,9 @@ void main() {
     vec3 v = normalize(u_eye - v_world);
 #if SHADOW_PATH == SHADOW_PATH_FLOOR_LIGHT
     vec2 uv = min((v_world.xz - u_floor_rect.xy) * u_floor_rect.zw, u_floor_uv_max);
-#if PCF_TAPS == 4 || PCF_TAPS == 16
-    // The map is prefiltered for these taps (floor_light_filter.frag): one tap half a
-    // texel back reads their mean.
+#if FLOOR_PREFILTERED
+    // The map was prefiltered for these taps this frame (floor_light_filter.frag): one
+    // tap half a texel back reads their mean.
     vec3 lit = texture(u_floor_light, uv - 0.5 * u_floor_texel).rgb;
 #else
     vec3 lit = floor_pcf(u_floor_light, uv, u_floor_texel).rgb;

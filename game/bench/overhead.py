@@ -298,13 +298,9 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
 
     folder = Path(tempfile.mkdtemp(prefix="swingball-steps-"))
     try:
-        # The floor's taps on the map itself, not one tap of the prefiltered map.
-        taps = folder / "taps"
-        shutil.copytree(SHADERS_DIR, taps)
-        _replace(taps / "scene.frag", PREFILTERED_TAP, "#if 0")
-        # ... and the display transform's encode as pow().
+        # The display transform's encode as pow().
         pow_shaders = folder / "pow"
-        shutil.copytree(taps, pow_shaders)
+        shutil.copytree(SHADERS_DIR, pow_shaders)
         out = pow_shaders / "output.glsl"
         text, found = ENCODE.subn(POW_ENCODE, out.read_text(encoding="utf-8"), count=1)
         assert found == 1, "shaders/output.glsl has no srgb_encode to replace"
@@ -323,7 +319,7 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
                     setattr(scene_module, "cpu_rasterizer", real)  # noqa: B010
             else:
                 rs = RenderSystem(ctx)
-            rs.scene.programs._folder = taps
+            # Never prefiltered: the floor takes its taps on the map itself.
             light_map = rs.light_map
             setattr(light_map, "prefilter", lambda pcf: setattr(light_map, "prefiltered", False))  # noqa: B010
             return rs
@@ -360,16 +356,6 @@ def step_renderers(ctx: moderngl.Context) -> Iterator[list[Step]]:
         ]
     finally:
         shutil.rmtree(folder, ignore_errors=True)
-
-
-#: The line of shaders/scene.frag that picks the prefiltered map's one tap.
-PREFILTERED_TAP = "#if PCF_TAPS == 4 || PCF_TAPS == 16"
-
-
-def _replace(path: Path, old: str, new: str) -> None:
-    text = path.read_text(encoding="utf-8")
-    assert old in text, f"{path.name} has no {old!r} to replace"
-    path.write_text(text.replace(old, new), encoding="utf-8")
 
 
 class PassJobs:

@@ -366,3 +366,36 @@ def test_a_full_size_default_view_prefilters_and_a_small_one_does_not(ctx):
         finally:
             rs.release()
             free_target(ctx, fbo)
+
+
+@pytest.mark.parametrize("pcf", [4, 16])
+def test_the_floor_takes_its_taps_whether_or_not_the_map_is_prefiltered(ctx, pcf, monkeypatch):
+    """Prefiltering only moves where the floor's K x K taps are averaged (once a texel, not
+    once a pixel): the default view's picture with the raw map, read K^2 times a pixel, is
+    the prefiltered one's to an 8-bit rounding. (One tap of the raw map, which a small
+    frame read before, moved shadow edges by up to 62 levels.)"""
+    from game import DEFAULT_SCENE
+    from game.config.loader import load_scene
+    from game.systems.render.frame import read_rgba
+    from game.world.build import build_world
+
+    size = (320, 180)
+    world = build_world(load_scene(DEFAULT_SCENE))
+    world.render = replace(world.render, pcf=pcf)
+    fbo = offscreen_framebuffer(ctx, size)
+    shots = {}
+    try:
+        for worth in (True, False):
+            monkeypatch.setattr(floor_light, "worth_prefiltering", lambda p, n, t, w=worth: w)
+            rs = RenderSystem(ctx)
+            try:
+                rs.update(world, fbo, (0, 0, *size))
+                assert rs.light_map.prefiltered is worth
+                shots[worth] = read_rgba(fbo).astype(np.int16)
+            finally:
+                rs.release()
+    finally:
+        free_target(ctx, fbo)
+    assert np.abs(shots[True] - shots[False]).max() <= 2
+    # The shadows fell on the floor: the taps had edges to filter.
+    assert (shots[False][..., :3].max(axis=2) < 0.6 * shots[False][..., :3].max()).mean() > 0.01

@@ -57,6 +57,8 @@ class SceneKey:
     maps_per_texture: int = 1
     #: The display transform's tone map (shaders/output.glsl).
     tone_map: ToneMap = ToneMap.NONE
+    #: The floor light map was prefiltered for the taps this frame: the floor reads one.
+    floor_prefiltered: bool = False
 
 
 def scene_defines(key: SceneKey) -> dict[str, str]:
@@ -73,6 +75,7 @@ def scene_defines(key: SceneKey) -> dict[str, str]:
         "FOR_EACH_LIGHT(X)": for_each(key.lights),
         "FOR_EACH_GROUP(X)": for_each(mask_groups(key.lights)),
         "TONE_MAP": mode_define("TONE_MAP", ToneMap(key.tone_map)),
+        "FLOOR_PREFILTERED": "1" if key.floor_prefiltered else "0",
     }
 
 

@@ -296,7 +296,10 @@ class RenderSystem:
 
         def key(item: DrawItem, path: ShadowPath) -> SceneKey:
             per = layout.per_texture if path is ShadowPath.DEPTH_MAPS else 1
-            return SceneKey(n, rs.shading, path, rs.pcf, item.material.ks <= 0.0, per, rs.tone_map)
+            filtered = path is ShadowPath.FLOOR_LIGHT and self.light_map.prefiltered
+            return SceneKey(
+                n, rs.shading, path, rs.pcf, item.material.ks <= 0.0, per, rs.tone_map, filtered
+            )
 
         parts: list[Part[SceneKey]] = []
         floors: list[Part[SceneKey]] = []
