@@ -124,28 +124,21 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
     """One int64 per row of an (n, k) integer array, equal exactly where rows are equal.
 
     1-D `np.unique` is many times faster than `np.unique(axis=0)`; mixed-radix packing makes
-    row questions 1-D, compressing columns first when their product would overflow.
+    row questions 1-D, hashing the rows where their product would overflow.
     """
     ranges = _spans(cols)
     cols = cols - cols.min(axis=0)  # may wrap for huge values: the hash path handles them
     if float(np.prod(ranges)) < 2.0**62:
-        key = np.zeros(len(cols), dtype=np.int64)
-        for j in range(cols.shape[1]):
-            key = key * int(ranges[j]) + cols[:, j]
-        return key
+        key: np.ndarray = np.ravel_multi_index(tuple(cols.T), tuple(ranges.astype(np.int64)))
+        return key.astype(np.int64)
     # Too wide to pack: hash the rows, then check that rows sharing a hash are truly equal,
-    # falling back to exact compression if any collide.
+    # falling back to each row's rank in lexicographic order if any collide.
     key = _row_hash(cols)
     _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
     if np.array_equal(cols[first[inverse.reshape(-1)]], cols):
         return key
-    key = np.zeros(len(cols), dtype=np.int64)
-    for j in range(cols.shape[1]):
-        _, col = np.unique(cols[:, j], return_inverse=True)
-        key = key * (int(col.max()) + 1) + col.reshape(-1)
-        _, key = np.unique(key, return_inverse=True)
-        key = key.reshape(-1).astype(np.int64)
-    return key
+    exact: np.ndarray = np.unique(cols, axis=0, return_inverse=True)[1]  # rank of each row
+    return exact.reshape(-1).astype(np.int64)
 
 
 def _row_hash(cols: np.ndarray) -> np.ndarray:
