@@ -23,7 +23,6 @@ from typing import Any
 
 from game.assets import BALL_MESH, BOARD_MESH, finders
 from game.assets.placement import Placement
-from game.config.params import Kind, Param
 from game.config.reader import REQUIRED, Table
 from game.config.schema import (
     ARRAYS,
@@ -176,26 +175,6 @@ def load_scene(
 _OPTIONAL = ("ball", "floor")
 
 
-# -- one key, by its declaration -----------------------------------------------------------
-def read_param(t: Table, p: Param, default: Any) -> Any:
-    """The value of key `p.key` in `t` (or `default`), checked as `p` declares."""
-    if p.kind in (Kind.NUMBER, Kind.INTEGER):
-        return t.number(p, default)
-    if p.kind is Kind.BOOL:
-        return t.boolean(p.key, default)
-    if p.kind is Kind.CHOICE:
-        return t.choice(p, default)
-    if p.kind in (Kind.VECTOR, Kind.COLOR):
-        return t.vector(p, default)
-    if p.kind is Kind.DIRECTION:
-        direction = t.vector(p, default)
-        norm = math.sqrt(sum(c * c for c in direction))
-        if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
-            norm = 1.0
-        return tuple(c / norm for c in direction)
-    return t.asset(p, default)  # Kind.ASSET, the one kind left
-
-
 def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
     """One table: its declared keys (defaults: `defaults`, else the section's dataclass'; a
     key of the other kind of swing, `Param.only`, refused), its mesh and material where its
@@ -209,7 +188,7 @@ def _section(t: Table | None, section: str, defaults: Any = None) -> Any:
             if t.has(p.key):
                 raise t.error(p.key, t.data[p.key], _wrong_kind(values["kind"]))
             continue
-        values[p.key] = read_param(t, p, getattr(defaults, p.key))
+        values[p.key] = t.param(p, getattr(defaults, p.key))
     if hasattr(defaults, "mesh"):
         values["mesh"] = _mesh(t, on_swing=section == "swing")
     if isinstance(getattr(defaults, "material", None), MaterialConfig):
@@ -248,13 +227,13 @@ def _mesh(t: Table, on_swing: bool) -> MeshConfig | None:
     if isinstance(value, dict):
         sub = t.table("mesh")
         assert sub is not None
-        file = read_param(sub, _MESH_FILE, REQUIRED)
+        file = sub.param(_MESH_FILE, REQUIRED)
         cfg: MeshConfig = _section(
             sub, "mesh", MeshConfig(file=file, fit=default_fit(file, on_swing))
         )
         key = sub.key(_MESH_FILE.key)
     elif isinstance(value, str):
-        file = read_param(t, replace(_MESH_FILE, key="mesh"), None)
+        file = t.param(replace(_MESH_FILE, key="mesh"), None)
         cfg, key = MeshConfig(file=file, fit=default_fit(file, on_swing)), t.key("mesh")
     else:
         raise t.error("mesh", value, _MESH_FORMS)

@@ -69,6 +69,24 @@ class Table:
                 raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, f"one of: {known}{hint}")
 
     # -- values, as their declaration says ---------------------------------------------
+    def param(self, p: Param, default: Any) -> Any:
+        """The value of key `p.key` (or `default`), checked as `p` declares."""
+        if p.kind in (Kind.NUMBER, Kind.INTEGER):
+            return self.number(p, default)
+        if p.kind is Kind.BOOL:
+            return self.boolean(p.key, default)
+        if p.kind is Kind.CHOICE:
+            return self.choice(p, default)
+        if p.kind in (Kind.VECTOR, Kind.COLOR):
+            return self.vector(p, default)
+        if p.kind is Kind.DIRECTION:
+            direction = self.vector(p, default)
+            norm = math.sqrt(sum(c * c for c in direction))
+            if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
+                norm = 1.0
+            return tuple(c / norm for c in direction)
+        return self.asset(p, default)  # Kind.ASSET, the one kind left
+
     def number(self, p: Param, default: Any) -> Any:
         """A finite real number (an integer, kept an int, for `Kind.INTEGER`) in `p`'s range,
         or one of its `choices`."""

@@ -64,10 +64,8 @@ def _vec(values: Sequence[float]) -> str:
 def _as_read(p: Param, raw: Any, value: Any) -> str | None:
     """The source file's text of `p` if it loads to `value` (the user never changed it):
     the loader accepts only a number or a list of numbers for a numeric key."""
-    from game.config.loader import read_param  # the loader reads through the writer's module
-
     try:
-        loaded = read_param(Table({p.key: raw}, Path("<source>")), p, p.default)
+        loaded = Table({p.key: raw}, Path("<source>")).param(p, p.default)
     except ConfigError:
         return None
     if loaded != (tuple(value) if isinstance(value, list) else value):
