@@ -15,7 +15,6 @@ system turns them into pyglet symbols.
 
 from __future__ import annotations
 
-import difflib
 import string
 from collections.abc import Collection
 from dataclasses import dataclass
@@ -24,7 +23,7 @@ from pathlib import Path
 from game import DEFAULT_KEYS
 from game.config.actions import ACTIONS, KEY_ACTION_NAMES, MOUSE_ACTION_NAMES, Gesture
 from game.config.loader import read_toml
-from game.config.reader import Table
+from game.config.reader import Table, did_you_mean
 from game.errors import ConfigError
 
 MODIFIERS: tuple[str, ...] = ("SHIFT", "CTRL", "ALT")
@@ -182,8 +181,7 @@ def _section(
     owner: dict[tuple[Chord, str], str] = {}
     for name in t.data:
         if name not in actions:
-            close = difflib.get_close_matches(name, actions, n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            hint = did_you_mean(name, actions)
             raise t.error(name, "an unknown action", f"one of: {', '.join(actions)}{hint}")
     for action in actions:
         if not t.has(action):

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from enum import Enum
 from pathlib import Path
 from typing import Any
@@ -63,10 +63,9 @@ class Table:
         """Reject keys that were never read, suggesting the closest known one."""
         for name in self.data:
             if name not in self._used:
-                close = difflib.get_close_matches(name, sorted(self._used), n=1)
-                hint = f"; did you mean '{close[0]}'?" if close else ""
                 known = ", ".join(sorted(self._used)) or "none"
-                raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, f"one of: {known}{hint}")
+                expected = f"one of: {known}{did_you_mean(name, self._used)}"
+                raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, expected)
 
     # -- values, as their declaration says ---------------------------------------------
     def param(self, p: Param, default: Any) -> Any:
@@ -188,6 +187,13 @@ class Table:
             if not isinstance(item, dict):
                 raise ConfigError(self.file, key, item, "a table")
             yield Table(item, self.file, key)
+
+
+def did_you_mean(name: str, known: Iterable[str]) -> str:
+    """The hint "; did you mean 'x'?" naming the known name closest to `name`, or "" if none
+    is close."""
+    close = difflib.get_close_matches(name, list(known), n=1)
+    return f"; did you mean '{close[0]}'?" if close else ""
 
 
 def _is_number(value: object) -> bool:
