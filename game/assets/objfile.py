@@ -303,12 +303,7 @@ def _faces_slowly(file: Path, rec: _Records) -> _Corners:
                     f"line {rec.lines[i]}: face corner {decode_name(word)[:20]!r} is "
                     "not v, v/vt, v//vn or v/vt/vn (whole numbers)",
                 ) from None
-    return _Corners(
-        np.asarray(counts, dtype=np.int64),
-        np.asarray(vs, dtype=np.int64),
-        np.asarray(vts, dtype=np.int64),
-        np.asarray(vns, dtype=np.int64),
-    )
+    return _Corners(*(np.asarray(a, dtype=np.int64) for a in (counts, vs, vts, vns)))
 
 
 def _resolve(
