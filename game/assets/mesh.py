@@ -23,7 +23,7 @@ from game.assets.formats import SUFFIXES
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
 from game.assets.objfile import read_obj
-from game.assets.placement import Placement, fit_scale
+from game.assets.placement import Fit, Placement, fit_scale
 from game.errors import AssetError
 
 __all__ = ["Lod", "MeshData", "MeshPart"]  # the results, re-exported for the renderer
@@ -196,8 +196,7 @@ def _fit_box(
     """Map a stand-in's bounding box onto the full mesh's, so both share bounds exactly."""
     lo, hi = pos.min(axis=0), pos.max(axis=0)
     t_lo, t_hi = target.min(axis=0), target.max(axis=0)
-    span = hi - lo
-    factor = np.where(span > 0, (t_hi - t_lo) / np.where(span > 0, span, 1.0), 1.0)
+    factor = fit_scale(hi - lo, t_hi - t_lo, Fit.STRETCH)
     n = normals / np.where(factor > 0, factor, 1.0)
     return (
         (pos - (lo + hi) / 2) * factor + (t_lo + t_hi) / 2,

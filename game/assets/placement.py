@@ -101,7 +101,7 @@ def _axis_rotation(axis: int, degrees: float) -> np.ndarray:
     return m
 
 
-def fit_scale(extent: np.ndarray, size: Vec3 | None, fit: Fit) -> np.ndarray:
+def fit_scale(extent: np.ndarray, size: Vec3 | np.ndarray | None, fit: Fit) -> np.ndarray:
     """Per-axis factors mapping `extent` onto `size` (ones when size is None).
 
     A flat axis (zero extent, a plane) cannot be stretched: it keeps factor 1 under STRETCH
