@@ -134,19 +134,15 @@ def rotated_x(g: Geometry, sign: float = 1.0) -> Geometry:
 
 def _rounded_rect(ax: float, az: float, r: float, segments: int) -> tuple[np.ndarray, np.ndarray]:
     """Outline (x, z) points and outward unit normals of a rounded rectangle, CCW from +x."""
-    points, normals = [], []
-    for cx, cz, start in (
-        (ax - r, az - r, 0.0),
-        (-(ax - r), az - r, 0.5),
-        (-(ax - r), -(az - r), 1.0),
-        (ax - r, -(az - r), 1.5),
-    ):
-        for k in range(segments + 1):
-            a = math.pi * (start + 0.5 * k / segments)
-            d = (math.cos(a), math.sin(a))
-            points.append((cx + r * d[0], cz + r * d[1]))
-            normals.append(d)
-    return np.array(points), np.array(normals)
+    cx, cz = ax - r, az - r
+    centres = np.repeat([(cx, cz), (-cx, cz), (-cx, -cz), (cx, -cz)], segments + 1, axis=0)
+    angles = [
+        math.pi * (start + 0.5 * k / segments)
+        for start in (0.0, 0.5, 1.0, 1.5)
+        for k in range(segments + 1)
+    ]
+    normals = np.array([(math.cos(a), math.sin(a)) for a in angles])
+    return centres + r * normals, normals
 
 
 def oriented(g: Geometry) -> Geometry:
