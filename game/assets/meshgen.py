@@ -60,20 +60,18 @@ def rounded_box(
     k = n_out * np.arange(len(profile) - 1)[:, None]  # each band between two rings
     a, b, c2, d2 = k + ring, k + nxt, k + n_out + nxt, k + n_out + ring
     bands = np.stack([np.stack([a, b, c2], -1), np.stack([a, c2, d2], -1)], 1)
-    caps_pos, caps_nor, caps_faces = [], [], []
-    base = len(pos_a)
-    for y, sign in ((thickness / 2, 1.0), (-thickness / 2, -1.0)):
-        centre = base
-        ring_pts = np.column_stack([outline[:, 0], np.full(n_out, y), outline[:, 1]])
-        caps_pos += [np.array([[0.0, y, 0.0]]), ring_pts]
-        caps_nor.append(np.tile([0.0, sign, 0.0], (n_out + 1, 1)))
-        caps_faces.append(
-            np.stack([np.full(n_out, centre), centre + 1 + ring, centre + 1 + nxt], 1)
-        )
-        base += n_out + 1
-    positions = np.vstack([pos_a, *caps_pos])
-    normals = np.vstack([nor_a, *caps_nor])
-    all_faces = np.concatenate([bands.reshape(-1, 3), *caps_faces])
+    # The top and bottom caps: a centre and the outline each, fanned from the centre.
+    sign = np.array([1.0, -1.0])[:, None]
+    caps = np.zeros((2, n_out + 1, 3))
+    caps[:, :, 1] = sign * thickness / 2
+    caps[:, 1:, 0], caps[:, 1:, 2] = outline[:, 0], outline[:, 1]
+    caps_nor = np.zeros((2, n_out + 1, 3))
+    caps_nor[:, :, 1] = sign
+    centre = len(pos_a) + (n_out + 1) * np.arange(2)[:, None]
+    caps_faces = np.stack(np.broadcast_arrays(centre, centre + 1 + ring, centre + 1 + nxt), -1)
+    positions = np.vstack([pos_a, caps.reshape(-1, 3)])
+    normals = np.vstack([nor_a, caps_nor.reshape(-1, 3)])
+    all_faces = np.concatenate([bands.reshape(-1, 3), caps_faces.reshape(-1, 3)])
     g = oriented(Geometry(positions, normals, np.zeros((len(positions), 2)), all_faces))
     return box_projected(g, np.asarray(size, dtype=np.float64))
 
