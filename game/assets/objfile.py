@@ -93,7 +93,7 @@ def read_obj(file: Path, data: bytes, max_faces: int) -> RawMesh:
     v = _numbers(file, lines.v, "v", 3, 3)
     vt = _numbers(file, lines.vt, "vt", 1, 2)
     vn = _numbers(file, lines.vn, "vn", 3, 3)
-    corners = _faces(file, lines.f)
+    corners = _faces_fast(lines.f) or _faces_slowly(file, lines.f)
     materials = _materials(file, lines.mtllib, notes)
     parts = _parts(file, v, vt, vn, corners, lines, materials, notes)
     return RawMesh(parts, notes)
@@ -233,17 +233,15 @@ def _per_line(flags: np.ndarray, a: np.ndarray, rows: int) -> np.ndarray:
 # --- faces ---------------------------------------------------------------------------------
 
 
-def _faces(file: Path, rec: _Records) -> _Corners:
-    a = np.frombuffer(rec.blob, np.uint8)
-    plain = not rec.blob.translate(None, _FACE_BYTES)  # digits, '-', '/' and spaces only
-    fast = _faces_fast(a, rec.blob, rec.count) if plain else None
-    return fast if fast is not None else _faces_slowly(file, rec)
-
-
-def _faces_fast(a: np.ndarray, blob: bytes, rows: int) -> _Corners | None:
-    """All corners at once; None when any corner is malformed (the slow path names it)."""
+def _faces_fast(rec: _Records) -> _Corners | None:
+    """All corners at once; None when any corner is malformed (the slow path names it) or
+    a record holds anything but digits, '-', '/' and spaces."""
+    blob = rec.blob
+    if blob.translate(None, _FACE_BYTES):
+        return None
+    a = np.frombuffer(blob, np.uint8)
     first = _word_starts(a)
-    counts = _per_line(first, a, rows)
+    counts = _per_line(first, a, rec.count)
     if b"/" not in blob:  # v only: the common case for files without UVs or normals
         ints = _parse(blob, np.int64)
         if ints is None or len(ints) != int(counts.sum()) or (b"-" in blob and not _minus_ok(a)):
