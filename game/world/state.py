@@ -19,22 +19,25 @@ snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].m
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields, replace
-from operator import attrgetter
-from typing import Any
+from dataclasses import dataclass, fields, is_dataclass, replace
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.config.params import table_path
 from game.config.schema import (
     PARAMS,
+    SECTIONS,
     LightConfig,
-    MaterialConfig,
-    MeshConfig,
     SwingConfig,
     section_params,
 )
 from game.world.build import swing_entity, update_swing
 from game.world.components import Entity, RenderSettings, SwingBody, UiState
 from game.world.world import World
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar("T", bound="DataclassInstance")
 
 _SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
 _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
@@ -50,8 +53,6 @@ LIGHTS = "lights"
 SWINGS = "swings"
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
-#: A swing table's keys (its mesh and material tables aside), in field order.
-_TABLE_KEYS = tuple(p.key for p in section_params("swing"))
 
 
 @dataclass(frozen=True)
@@ -111,26 +112,32 @@ def _section(parent: Any, name: str | int) -> Any:
     return parent[name] if isinstance(name, int) else getattr(parent, name)
 
 
-def _values(cls: type[Any]) -> attrgetter[Any]:
-    """The values of a table's fields, in field order."""
-    return attrgetter(*(f.name for f in fields(cls)))
+def row(table: Any) -> tuple[Any, ...]:
+    """A table's values in field order, a nested table (a mesh, a material) a tuple of its
+    own."""
+    values = (getattr(table, f.name) for f in fields(table))
+    return tuple(row(v) if is_dataclass(v) else v for v in values)
 
 
-_swing_values, _mesh_values = _values(SwingConfig), _values(MeshConfig)
-_material_values, _light_values = _values(MaterialConfig), _values(LightConfig)
+def table(cls: type[T], values: Sequence[Any]) -> T:
+    """The table `row` made `values` from (a nested table's class is the schema's section
+    of its field's name)."""
+    items = zip(fields(cls), values, strict=True)
+    return cls(**{f.name: _nested(f.name, v) for f, v in items})
+
+
+def _nested(name: str, value: Any) -> Any:
+    return table(SECTIONS[name], value) if name in SECTIONS and value is not None else value
 
 
 def swing_row(entity_id: int, cfg: SwingConfig) -> tuple[Any, ...]:
-    """One row of a "swings" value: the entity id, then the table's values in field order,
-    its mesh and material (the last fields) a tuple each."""
-    *layout, mesh, material = _swing_values(cfg)
-    mesh_row = None if mesh is None else _mesh_values(mesh)
-    return (entity_id, *layout, mesh_row, _material_values(material))
+    """One row of a "swings" value: the entity id, then the table's `row`."""
+    return (entity_id, *row(cfg))
 
 
 def light_rows(lights: Sequence[LightConfig]) -> tuple[tuple[Any, ...], ...]:
     """The value of "lights" for these lights."""
-    return tuple(_light_values(light) for light in lights)
+    return tuple(map(row, lights))
 
 
 def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
@@ -152,21 +159,10 @@ def get(world: World, path: str) -> Any:
 def put(world: World, path: str, value: Any) -> None:
     """Set the value at `path` (the caller has checked it; see `Editor.perform`)."""
     if path == LIGHTS:
-        world.replace_lights([LightConfig(*row) for row in value])
+        world.replace_lights([table(LightConfig, values) for values in value])
         return
     if path == SWINGS:  # (entity id, file table) of every row
-        tables = [
-            (
-                int(entity_id),
-                SwingConfig(
-                    **dict(zip(_TABLE_KEYS, values, strict=True)),
-                    mesh=None if mesh is None else MeshConfig(*mesh),
-                    material=MaterialConfig(*material),
-                ),
-            )
-            for entity_id, *values, mesh, material in value
-        ]
-        set_chain(world, tables)
+        set_chain(world, [(int(i), table(SwingConfig, values)) for i, *values in value])
         return
     parent, name, key = _slot(world, path)
     if isinstance(parent, SwingBody):  # a layout: the body is derived again, the space rebuilt
