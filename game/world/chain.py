@@ -113,19 +113,20 @@ def _round(p: Vec2) -> Vec2:
     return (round(p[0], _DECIMALS), round(p[1], _DECIMALS))
 
 
-def _position_key(cfg: SwingConfig) -> str:
+def position_key(cfg: SwingConfig) -> str:
+    """The key of a swing's place in the plane: its mount, or a fixed board's centre."""
     return "mount" if cfg.kind is SwingKind.PENDULUM else "center"
 
 
 def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
-    key = _position_key(cfg)
+    key = position_key(cfg)
     x, y = getattr(cfg, key)
     moved: dict[str, Any] = {key: _round((x + delta[0], y + delta[1]))}
     return replace(cfg, **moved)
 
 
 def _within(cfg: SwingConfig) -> bool:
-    return all(abs(c) <= MAX_COORD for c in getattr(cfg, _position_key(cfg)))
+    return all(abs(c) <= MAX_COORD for c in getattr(cfg, position_key(cfg)))
 
 
 # -- the new swing ---------------------------------------------------------------------------

@@ -15,6 +15,7 @@ from typing import Any
 
 from game.config.schema import MAX_COORD, param_at
 from game.world import state
+from game.world.chain import position_key
 from game.world.components import Entity
 from game.world.grab import Grab, Held, max_force_for
 from game.world.selection import Refused
@@ -72,8 +73,7 @@ def position_path(world: World, index: int) -> str:
     swings = world.swing_bodies
     if not 0 <= index < len(swings):
         raise Refused(f"this scene has no swing {index}")
-    s = swings[index]
-    return f"swing[{index}].{'mount' if s.is_pendulum else 'center'}"
+    return f"swing[{index}].{position_key(swings[index].cfg)}"
 
 
 def settled_position(world: World, index: int, point: Any) -> Vec2:
@@ -106,6 +106,6 @@ def preview_position(entity: Entity, point: Vec2) -> None:
     (the world's revision is not bumped) until the drag's end makes the edit."""
     s = entity.swing
     assert s is not None
-    place: dict[str, Any] = {"mount" if s.is_pendulum else "center": point}
+    place: dict[str, Any] = {position_key(s.cfg): point}
     s.cfg = replace(s.cfg, **place)
     entity.transform.teleport(s.board_pose())
