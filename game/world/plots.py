@@ -61,27 +61,25 @@ class PlotBuffer:
         self.swing_energy = np.zeros((swings, capacity))
         #: Rod angle from hanging straight down (rad); a fixed board's tilt.
         self.angle = np.zeros((swings, capacity))
+        self.view = PlotView()
+        self.clear()
+
+    def fits(self, capacity: int, swings: int, stride: int) -> bool:
+        return (self.capacity, self.swings, self.stride) == (capacity, swings, stride)
+
+    def clear(self) -> None:
+        """Forget every sample (a reset: the clock starts again at 0)."""
         #: Where the next sample goes, and how many slots hold samples.
         self.head = 0
         self.count = 0
         #: Steps until the next sample (the physics counts it down).
-        self.countdown = stride
-        self.view = PlotView()
-
-    def fits(self, capacity: int, swings: int, stride: int) -> bool:
-        return (self.capacity, self.swings, self.stride) == (capacity, swings, stride)
+        self.countdown = self.stride
 
     def advance(self) -> None:
         """The slot at `head` has been written: move on (wrapping) and count it."""
         self.head = (self.head + 1) % self.capacity
         if self.count < self.capacity:
             self.count += 1
-        self.countdown = self.stride
-
-    def clear(self) -> None:
-        """Forget every sample (a reset: the clock starts again at 0)."""
-        self.head = 0
-        self.count = 0
         self.countdown = self.stride
 
     def window_slice(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
