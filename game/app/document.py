@@ -130,14 +130,10 @@ class Document:
         self._gone_said = False
 
     @property
-    def dirty(self) -> bool:
-        return self.history.dirty
-
-    @property
     def title(self) -> str:
         """The window title: the scene file's name, `*` while there are unsaved edits."""
         name = self.path.name if self.path is not None else "untitled"
-        return f"{name}{' *' if self.dirty else ''} - {APP_NAME}"
+        return f"{name}{' *' if self.history.dirty else ''} - {APP_NAME}"
 
     # -- requests --------------------------------------------------------------------------
     def serve(self) -> None:
@@ -172,7 +168,7 @@ class Document:
             target = self._read(self.path if what is Pending.RELOAD else path)
             if target is None:
                 return
-        if self.dirty:
+        if self.history.dirty:
             self.pending = (what, target)
             self._world().ui.prompt = Prompt.UNSAVED
         else:
@@ -272,7 +268,7 @@ class Document:
             self._gone_said = True
             return
         self._gone_said = False
-        if self.dirty:
+        if self.history.dirty:
             self._say(
                 f"{watch.path.name} changed on disk; reload (Ctrl+R) to take it "
                 "and drop the unsaved edits here"

@@ -451,7 +451,7 @@ class App:
         self.lost = True
         self._released = True  # the GL context went with the window: nothing to release
         self._finish_recording()
-        unsaved = "; unsaved edits were not saved" if self.document.dirty else ""
+        unsaved = "; unsaved edits were not saved" if self.history.dirty else ""
         print(f"swingball: the window was closed by the system{unsaved}", file=sys.stderr)
 
     def _finish_recording(self) -> None:
