@@ -23,7 +23,7 @@ from game.errors import UserError
 from game.systems.physics import PhysicsSystem
 from game.world import state
 from game.world.build import build_world
-from game.world.components import HudMode
+from game.world.components import HudMode, Requests
 from game.world.digest import state_hash
 from game.world.edits import Refused
 
@@ -151,9 +151,10 @@ class Replay:
                 self.edits += 1
             elif "do" in entry:
                 self.editor.perform(world, entry["do"], decode(entry.get("value")))
-                req = world.requests  # what the app would serve (files, quitting): not here
-                req.screenshot = req.save = req.open = req.answer = None
-                req.quit = req.reload = False
+                # What the app would serve (files, quitting) is not served here: only the
+                # physics' requests stay.
+                req = world.requests
+                world.requests = Requests(reset=req.reset, steps=req.steps)
                 self.edits += 1
             elif "load" in entry:
                 if "hash" in entry:
