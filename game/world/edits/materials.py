@@ -10,6 +10,7 @@ from typing import Any
 
 from game.config.actions import Action
 from game.config.params import Param
+from game.config.schema import MATERIAL_TERMS
 from game.errors import AssetError, UserError
 from game.world import state
 from game.world.components import Color, Target
@@ -83,7 +84,7 @@ def _hsv_step(world: World, action: Action, value: Any, env: Env) -> str:
     return f"{describe(world)}: hue {h * 360:.0f}, saturation {s:.2f}, value {v:.2f}"
 
 
-@steps("material.ka", "material.kd", "material.ks", "material.shininess")
+@steps(*(p.path for p in MATERIAL_TERMS))
 def _material_step(world: World, action: Action, param: Param, steps: float) -> str:
     """Move ka/kd/ks or shininess of the selection by `steps` of the parameter's step."""
     value = step_paths(world, param, material_paths(world, param.key), steps)
