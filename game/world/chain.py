@@ -24,11 +24,9 @@ from game.config.params import Kind, Param
 from game.config.schema import MAX_COORD, MAX_SWINGS, SwingConfig, SwingKind, param_at
 from game.world import state
 from game.world.build import swing_body
-from game.world.components import Selection, SwingBody, Target
+from game.world.components import Selection, SwingBody, Target, Vec2
 from game.world.selection import Refused
 from game.world.world import World
-
-Vec2 = tuple[float, float]
 
 #: The gap used when the chain has none to copy: the next board's entry end this far behind
 #: (m, against the travel) and below the previous board's exit end.

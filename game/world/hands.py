@@ -16,12 +16,10 @@ from typing import Any
 from game.config.schema import MAX_COORD, param_at
 from game.world import state
 from game.world.chain import position_key
-from game.world.components import Entity
+from game.world.components import Entity, Vec2
 from game.world.grab import Grab, Held, max_force_for
 from game.world.selection import Refused
 from game.world.world import World
-
-Vec2 = tuple[float, float]
 
 
 def _held_mass(world: World, grab: Grab) -> tuple[float, float]:
