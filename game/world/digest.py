@@ -24,7 +24,7 @@ from game.world.state import Change
 from game.world.world import World
 
 #: The camera's pose: view state, moved frame by frame by wall time (follow, view glides).
-CAMERA_POSE = ("camera.position", "camera.target")
+CAMERA_POSE = tuple(f"camera.{key}" for key in state.POSE_KEYS)
 
 
 def _text(value: Any) -> str:

@@ -44,8 +44,8 @@ _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
 _RENDER_KEYS = tuple(f.name for f in fields(RenderSettings) if f.name not in _SCENE_KEYS)
 #: The camera's pose, set on it in place (the rig moves it every frame); its other keys are
 #: its table's (`Camera.cfg`).
-_POSE_KEYS = ("position", "target")
-_CAMERA_KEYS = tuple(p.key for p in section_params("camera") if p.key not in _POSE_KEYS)
+POSE_KEYS = ("position", "target")
+_CAMERA_KEYS = tuple(p.key for p in section_params("camera") if p.key not in POSE_KEYS)
 _MATERIAL_KEYS = tuple(p.key for p in section_params("material"))
 _LIGHT_KEYS = tuple(p.key for p in section_params("light"))
 _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
@@ -82,7 +82,7 @@ def _sections(world: World) -> list[tuple[str, Slot]]:
         ("simulation", (world, "simulation", _SIMULATION_KEYS)),
         ("render", (world, "render", _RENDER_KEYS)),
         ("scene", (world, "render", _SCENE_KEYS)),
-        ("camera", (world, "camera", _POSE_KEYS)),
+        ("camera", (world, "camera", POSE_KEYS)),
         ("camera", (world.camera, "cfg", _CAMERA_KEYS)),
         ("ui", (world, "ui", _UI_KEYS)),
         ("clock", (world, "clock", ("paused",))),
