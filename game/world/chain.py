@@ -24,11 +24,9 @@ from game.config.params import Kind, Param
 from game.config.schema import MAX_COORD, MAX_SWINGS, SwingConfig, SwingKind, param_at
 from game.world import state
 from game.world.build import swing_body
-from game.world.components import Selection, SwingBody, Target
+from game.world.components import Selection, SwingBody, Target, Vec2
 from game.world.selection import Refused
 from game.world.world import World
-
-Vec2 = tuple[float, float]
 
 #: The gap used when the chain has none to copy: the next board's entry end this far behind
 #: (m, against the travel) and below the previous board's exit end.
@@ -113,19 +111,20 @@ def _round(p: Vec2) -> Vec2:
     return (round(p[0], _DECIMALS), round(p[1], _DECIMALS))
 
 
-def _position_key(cfg: SwingConfig) -> str:
+def position_key(cfg: SwingConfig) -> str:
+    """The key of a swing's place in the plane: its mount, or a fixed board's centre."""
     return "mount" if cfg.kind is SwingKind.PENDULUM else "center"
 
 
 def _shifted(cfg: SwingConfig, delta: Vec2) -> SwingConfig:
-    key = _position_key(cfg)
+    key = position_key(cfg)
     x, y = getattr(cfg, key)
     moved: dict[str, Any] = {key: _round((x + delta[0], y + delta[1]))}
     return replace(cfg, **moved)
 
 
 def _within(cfg: SwingConfig) -> bool:
-    return all(abs(c) <= MAX_COORD for c in getattr(cfg, _position_key(cfg)))
+    return all(abs(c) <= MAX_COORD for c in getattr(cfg, position_key(cfg)))
 
 
 # -- the new swing ---------------------------------------------------------------------------
