@@ -83,6 +83,13 @@ def _clamp(value: float, bounds: tuple[float, float]) -> float:
     return min(bounds[1], max(bounds[0], value))
 
 
+def _scale_motion(body: pymunk.Body, factor: float) -> None:
+    """The body's velocity and spin times `factor`."""
+    vx, vy = body.velocity
+    body.velocity = (vx * factor, vy * factor)
+    body.angular_velocity = body.angular_velocity * factor
+
+
 class PhysicsSystem:
     """Fixed-step pymunk simulation of the world's ball and swings."""
 
@@ -186,13 +193,11 @@ class PhysicsSystem:
         self._scene: PhysicsScene = build_space(world)
         self._revision = world.revision
         self._signature = physical_signature(world)
-        self._settings = _settings(world)
-        self._derive_limits(world)
+        self._configure(world)
         self._index_of: dict[pymunk.Shape, int] = {
             shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
         }
         self._world = world
-        self._sampler = PlotSampler(world, self._scene)
         space = self._scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
         hold = self._scene.hold.post_solve if holds_contacts(world) else None
@@ -220,8 +225,10 @@ class PhysicsSystem:
             self._clamp_ball()
             self._write_world(world, None)
 
-    def _derive_limits(self, world: World) -> None:
-        """The step and the ball's speed cap from the simulation settings."""
+    def _configure(self, world: World) -> None:
+        """What the simulation settings set: the step, the ball's speed cap, the sampler."""
+        self._settings = _settings(world)
+        self._sampler = PlotSampler(world, self._scene)
         s = world.simulation
         self._dt = 1.0 / s.step_hz
         ball = world.ball
@@ -238,12 +245,9 @@ class PhysicsSystem:
             self._revision = world.revision
             if physical_signature(world) != self._signature:
                 self._rebuild(world)
-        settings = _settings(world)
-        if settings != self._settings:
-            self._settings = settings
+        if _settings(world) != self._settings:
             configure_space(self._scene, world)
-            self._derive_limits(world)
-            self._sampler = PlotSampler(world, self._scene)
+            self._configure(world)
             self._clamp_ball()
         if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
@@ -257,10 +261,7 @@ class PhysicsSystem:
         ball = self._scene.ball
         if ball is None:  # the multipliers are in their declared range, above 0
             return
-        ratio = new / old
-        vx, vy = ball.velocity
-        ball.velocity = (vx * ratio, vy * ratio)
-        ball.angular_velocity = ball.angular_velocity * ratio
+        _scale_motion(ball, new / old)
         self._clamp_ball()
         self._write_ball(world)
 
@@ -273,9 +274,7 @@ class PhysicsSystem:
         speed = math.sqrt(vx * vx + vy * vy)
         limit = self._speed_limit
         if speed > limit:
-            factor = limit / speed
-            ball.velocity = (vx * factor, vy * factor)
-            ball.angular_velocity = ball.angular_velocity * factor
+            _scale_motion(ball, limit / speed)
         return speed
 
     def _launch(self, world: World) -> None:
