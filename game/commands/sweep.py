@@ -128,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
     results.prepare_folder(out, identity, bool(args.resume))
     with results.hold(out):
         keys = [a.key for a in axes]
-        header = results.columns(keys)
+        header = ["run", *keys, *results.MEASURES]
         values = grid.points(axes)
         done = results.read_done(out, header) if args.resume else {}
         todo = [

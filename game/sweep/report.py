@@ -72,21 +72,18 @@ def summary(table: Table, measure: str, note: str) -> str:
         f"({sum(int(r['tunnels']) > 0 for r in rows)} with tunnelling, {tunnels} events in "
         f"all; {invalid} gone NaN).",
         "",
-        "| measure | best / median / worst |",
-        "|---|---|",
     ]
+    ranges = []
     for name in (m for m in PLOTTABLE if m not in COUNTED):
         found = sorted(v for r in rows if (v := number(r[name])) is not None)
         if found:
             best, median, worst = found[0], found[len(found) // 2], found[-1]
-            lines.append(f"| {name} | {_fmt(best)} / {_fmt(median)} / {_fmt(worst)} |")
+            ranges.append([name, f"{_fmt(best)} / {_fmt(median)} / {_fmt(worst)}"])
+    lines += _table(["measure", "best / median / worst"], ranges)
     lines += ["", *grid_table(table, measure)]
     if broken:
         lines += ["", "Broken runs (first 20):", ""]
-        lines += [
-            "| run | " + " | ".join(table.keys) + " | why |",
-            "|---|" + "---|" * (len(table.keys) + 1),
-        ]
+        listed = []
         for r in broken[:20]:
             why = []
             if r["invalid"] == "1":
@@ -98,7 +95,8 @@ def summary(table: Table, measure: str, note: str) -> str:
             if r["energy_drift"]:
                 why.append(f"energy drift {_fmt(number(r['energy_drift']))}")
             cells = [_fmt(number(r[k]), "g") for k in table.keys]
-            lines.append(f"| {r['run']} | " + " | ".join(cells) + f" | {', '.join(why)} |")
+            listed.append([r["run"], *cells, ", ".join(why)])
+        lines += _table(["run", *table.keys, "why"], listed)
     return "\n".join(lines) + "\n"
 
 
@@ -118,19 +116,22 @@ def grid_table(table: Table, measure: str) -> list[str]:
         worst = v if old is None else (old if v is None else max(old, v))
         cells[(a, b)] = (worst, bad or r["broken"] == "1")
     over = " (worst over " + ", ".join(keys[2:]) + ")" if len(keys) > 2 else ""
-    head = [f"{measure}{over}; x: broken", ""]
-    if len(keys) > 1:
-        head.append(f"| {keys[0]} \\ {keys[1]} | " + " | ".join(_fmt(b) for b in second) + " |")
-    else:
-        head.append(f"| {keys[0]} | {measure} |")
-    head.append("|---|" + "---|" * len(second))
+    corner = f"{keys[0]} \\ {keys[1]}" if len(keys) > 1 else keys[0]
+    columns = [_fmt(b) for b in second] if len(keys) > 1 else [measure]
+    rows = []
     for a in first:
-        row = []
+        row = [_fmt(a)]
         for b in second:
             v, bad = cells.get((a, b), (None, False))
             row.append(_fmt(v) + (" x" if bad else ""))
-        head.append(f"| {_fmt(a)} | " + " | ".join(row) + " |")
-    return head
+        rows.append(row)
+    return [f"{measure}{over}; x: broken", "", *_table([corner, *columns], rows)]
+
+
+def _table(head: list[str], rows: list[list[str]]) -> list[str]:
+    """A Markdown table's lines: the head, the rule under it, the rows."""
+    lines = ["| " + " | ".join(cells) + " |" for cells in (head, *rows)]
+    return [lines[0], "|" + "---|" * len(head), *lines[1:]]
 
 
 @dataclass

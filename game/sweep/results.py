@@ -60,10 +60,6 @@ MEASURES = {
 PLOTTABLE = tuple(m for m, shown in MEASURES.items() if shown)
 
 
-def columns(keys: list[str]) -> list[str]:
-    return ["run", *keys, *MEASURES]
-
-
 def cell(value: Any) -> str:
     """One CSV cell: empty for None, 1/0 for booleans, else its text (a float's is its
     repr, the shortest text that reads back to it)."""
