@@ -36,7 +36,7 @@ from game.assets.meshgen import board_radius
 from game.config.schema import SceneConfig
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.checks import crosses_line, depth_into
-from game.systems.physics.energy import one_swing_energy
+from game.systems.physics.energy import one_swing_energy, resting_energy
 from game.world import build_world
 from game.world.components import SwingBody
 
@@ -151,9 +151,7 @@ class _Probe:
         self.conservative = conservative
         self.gravity = world.simulation.gravity
         self.e0 = self.energy() if conservative else 0.0
-        rest = sum(
-            s.cfg.mass * self.gravity * (s.cfg.mount[1] - s.arm_length) for s, _ in self.pendulums
-        )
+        rest = sum(resting_energy(s, self.gravity) for s, _ in self.pendulums)
         self.scale = self.e0 - rest
         self.worst = 0.0
 

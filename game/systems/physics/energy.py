@@ -46,10 +46,14 @@ def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float
     return kinetic + s.cfg.mass * g * s.arm_length * (1.0 - math.cos(angle))
 
 
+def resting_energy(s: SwingBody, g: float) -> float:
+    """A pendulum's potential energy at rest, its lowest point, measured from y = 0 (J)."""
+    return s.cfg.mass * g * (s.cfg.mount[1] - s.arm_length)
+
+
 def one_swing_energy(s: SwingBody, g: float, angle: float, omega: float) -> float:
     """A pendulum's energy with potential measured from y = 0, as in the total (J)."""
-    lowest_y = s.cfg.mount[1] - s.arm_length
-    return pendulum_energy(s, g, angle, omega) + s.cfg.mass * g * lowest_y
+    return pendulum_energy(s, g, angle, omega) + resting_energy(s, g)
 
 
 def total_energy(world: World) -> float:
