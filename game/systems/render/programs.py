@@ -159,6 +159,19 @@ class Programs:
         return list(self._cache.values())
 
 
+def uniform_bytes(
+    prog: moderngl.Program, data: Mapping[str, bytes]
+) -> list[tuple[moderngl.Uniform, bytes]]:
+    """The uniforms of `data` (name: its bytes) that the compiler kept in `prog`, paired
+    with their bytes (to be written with `Uniform.write`)."""
+    out = []
+    for name, value in data.items():
+        member = prog.get(name, None)
+        if isinstance(member, moderngl.Uniform):
+            out.append((member, value))
+    return out
+
+
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:
     """Set a uniform if the compiler kept it (unused uniforms are optimised away)."""
     member = prog.get(name, None)

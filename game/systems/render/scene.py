@@ -11,6 +11,7 @@ choice and shadow uniforms come in as arguments.
 from __future__ import annotations
 
 import math
+import struct
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
 from typing import Generic, TypeVar
@@ -24,7 +25,6 @@ from game.errors import AssetError, UserError
 from game.systems.render.camera import (
     gl_bytes,
     look_at,
-    normal_matrix,
     perspective,
     transform_points,
 )
@@ -36,7 +36,7 @@ from game.systems.render.light_block import LightBlock
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.meshes import GpuMesh, MeshCache, PartLook
 from game.systems.render.modes import MeshDetail
-from game.systems.render.programs import Programs, set_uniform
+from game.systems.render.programs import Programs, set_uniform, uniform_bytes
 from game.systems.render.resources import Resources
 from game.systems.render.textures import TextureCache
 from game.world.components import Camera
@@ -53,6 +53,8 @@ LOD_EDGE_PIXELS = 2.0
 LOD_SILHOUETTE_PIXELS = 1.0
 
 Key = TypeVar("Key", bound=Hashable)
+
+_FLOAT, _FLOAT2, _FLOAT3 = struct.Struct("f"), struct.Struct("2f"), struct.Struct("3f")
 
 
 def floor_uv_scale(size: tuple[float, float, float]) -> tuple[float, float]:
@@ -217,46 +219,69 @@ class SceneDrawer:
         prepare: Callable[[moderngl.Program, Key], None],
     ) -> tuple[int, int]:
         """Draw `parts` with depth test: `program(key)` gives each part's program and
-        `prepare(prog, key)` sets its per-frame uniforms before its first part. Returns
-        (draws, triangles)."""
+        `prepare(prog, key)` sets its per-frame uniforms. Returns (draws, triangles).
+
+        Every program's and part's uniforms are set or packed before the first draw call:
+        on a CPU rasterizer that call waits for the shadow maps still being drawn (it reads
+        them), so this thread's work overlaps them instead of following them."""
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
         self.lights.bind()
+        programs = [program(part.key) for part in parts]
         prepared: set[int] = set()
-        draws = tris = 0
-        for part in parts:
-            prog = program(part.key)
-            if prog.glo not in prepared:
+        for prog, part in zip(programs, parts, strict=True):
+            if prog.glo not in prepared:  # with its first part's key
                 prepare(prog, part.key)
                 prepared.add(prog.glo)
-            item, mesh, look = part.item, part.mesh, part.look
-            mat = item.material
-            if look is not None and look.own:
-                (look.texture or self.textures.white).use(ALBEDO_UNIT)
-                color = look.color
-            else:
-                self.textures.get(mat.texture).use(ALBEDO_UNIT)
-                color = mat.color
-            set_uniform(prog, "u_model", gl_bytes(item.model))
-            set_uniform(prog, "u_normal_matrix", gl_bytes(normal_matrix(item.model)))
-            set_uniform(prog, "u_color", linear_rgb(color))
-            set_uniform(prog, "u_ka", float(mat.ka))
-            set_uniform(prog, "u_kd", float(mat.kd))
-            set_uniform(prog, "u_ks", float(mat.ks))
-            set_uniform(prog, "u_shininess", max(float(mat.shininess), 1e-3))
-            set_uniform(prog, "u_uv_scale", floor_uv_scale(item.size) if item.floor else (1.0, 1.0))
-            if mesh.closed:
+        calls = self._calls(parts, programs)
+        tris = 0
+        for part, prog, (texture, values) in zip(parts, programs, calls, strict=True):
+            texture.use(ALBEDO_UNIT)
+            for member, data in values:
+                member.write(data)
+            if part.mesh.closed:
                 ctx.enable(moderngl.CULL_FACE)
                 ctx.cull_face = "back"
             else:
                 ctx.disable(moderngl.CULL_FACE)
-            mesh.vao(self.res, prog).render(
+            part.mesh.vao(self.res, prog).render(
                 moderngl.TRIANGLES, vertices=part.count * 3, first=part.first * 3
             )
-            draws += 1
             tris += part.count
-        return draws, tris
+        return len(parts), tris
+
+    def _calls(
+        self, parts: Sequence[Part[Key]], programs: Sequence[moderngl.Program]
+    ) -> list[tuple[moderngl.Texture, list[tuple[moderngl.Uniform, bytes]]]]:
+        """Each part's albedo texture and its uniforms' bytes (those its program kept):
+        the models' and normal matrices converted for all parts at once."""
+        if not parts:
+            return []
+        models = np.array([part.item.model for part in parts], dtype=np.float64)
+        normals = np.linalg.inv(models[:, :3, :3])  # transposed twice: GL reads columns
+        model_bytes = np.ascontiguousarray(models.transpose(0, 2, 1), dtype=np.float32)
+        normal_bytes = np.ascontiguousarray(normals, dtype=np.float32)
+        out = []
+        for k, (part, prog) in enumerate(zip(parts, programs, strict=True)):
+            item, look, mat = part.item, part.look, part.item.material
+            if look is not None and look.own:
+                texture, color = look.texture or self.textures.white, look.color
+            else:
+                texture, color = self.textures.get(mat.texture), mat.color
+            uv = floor_uv_scale(item.size) if item.floor else (1.0, 1.0)
+            data = {
+                "u_model": model_bytes[k].tobytes(),
+                "u_normal_matrix": normal_bytes[k].tobytes(),
+                "u_color": _FLOAT3.pack(*linear_rgb(color)),
+                "u_ka": _FLOAT.pack(float(mat.ka)),
+                "u_kd": _FLOAT.pack(float(mat.kd)),
+                "u_ks": _FLOAT.pack(float(mat.ks)),
+                "u_shininess": _FLOAT.pack(max(float(mat.shininess), 1e-3)),
+                "u_uv_scale": _FLOAT2.pack(*uv),
+            }
+            out.append((texture, uniform_bytes(prog, data)))
+        return out
 
     def end_frame(self) -> None:
         """Let the caches free what went unused, count the frame, and after the first one
