@@ -105,11 +105,6 @@ def model_matrix(
     return m
 
 
-def normal_matrix(model: np.ndarray) -> np.ndarray:
-    """The inverse transpose of the model's upper 3x3 (normals stay perpendicular)."""
-    return np.linalg.inv(model[:3, :3]).T
-
-
 #: Maps NDC (-1..1) to texture/depth space (0..1).
 NDC_TO_UNIT: NDArray[np.float64] = np.array(
     [[0.5, 0, 0, 0.5], [0, 0.5, 0, 0.5], [0, 0, 0.5, 0.5], [0, 0, 0, 1.0]], dtype=np.float64

@@ -259,7 +259,9 @@ class SceneDrawer:
         if not parts:
             return []
         models = np.array([part.item.model for part in parts], dtype=np.float64)
-        normals = np.linalg.inv(models[:, :3, :3])  # transposed twice: GL reads columns
+        # The normal matrix is the inverse transpose of the upper 3x3 (normals stay
+        # perpendicular); GL reads columns, so the inverse's rows are written as they are.
+        normals = np.linalg.inv(models[:, :3, :3])
         model_bytes = np.ascontiguousarray(models.transpose(0, 2, 1), dtype=np.float32)
         normal_bytes = np.ascontiguousarray(normals, dtype=np.float32)
         out = []
