@@ -159,23 +159,25 @@ class Programs:
         return list(self._cache.values())
 
 
+def kept_uniform(prog: moderngl.Program, name: str) -> moderngl.Uniform | None:
+    """The uniform `name` of `prog`, None where the compiler optimised it away (unused)."""
+    member = prog.get(name, None)
+    return member if isinstance(member, moderngl.Uniform) else None
+
+
 def uniform_bytes(
     prog: moderngl.Program, data: Mapping[str, bytes]
 ) -> list[tuple[moderngl.Uniform, bytes]]:
     """The uniforms of `data` (name: its bytes) that the compiler kept in `prog`, paired
     with their bytes (to be written with `Uniform.write`)."""
-    out = []
-    for name, value in data.items():
-        member = prog.get(name, None)
-        if isinstance(member, moderngl.Uniform):
-            out.append((member, value))
-    return out
+    kept = ((kept_uniform(prog, name), value) for name, value in data.items())
+    return [(member, value) for member, value in kept if member is not None]
 
 
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:
     """Set a uniform if the compiler kept it (unused uniforms are optimised away)."""
-    member = prog.get(name, None)
-    if not isinstance(member, moderngl.Uniform):
+    member = kept_uniform(prog, name)
+    if member is None:
         return
     if isinstance(value, bytes):
         member.write(value)
