@@ -1,6 +1,6 @@
 """From the parts a reader found to one clean indexed mesh, still in the file's units and axes.
 
-Drops degenerate triangles, orients faces (`orient`), keeps the file's normals where they are
+Drops degenerate triangles, orients faces (`orient`, below), keeps the file's normals where they are
 usable (turned to agree with the winding) and computes creased smooth ones elsewhere, keeps
 each part's UVs and box-projects them for parts without, then merges identical vertices.
 Every refusal is an AssetError naming the file.
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from game.assets import meshops, orient
+from game.assets import meshops
 from game.assets.meshdata import MeshPart, RawMesh, RawPart
 from game.errors import AssetError
 
@@ -66,7 +66,7 @@ def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
         notes.append(f"dropped {int((~good).sum())} degenerate triangles")
         faces, owner, fn = faces[good], owner[good], fn[good]
     welded = meshops.weld_ids(pos)
-    o = orient.orient(pos, faces, meshops.topology(welded[faces]))
+    o = orient(pos, faces, meshops.topology(welded[faces]))
     if o.rewound:
         notes.append(f"{o.rewound} faces wound against their neighbours: re-wound")
     if o.inverted:
@@ -177,7 +177,7 @@ def _agree(
     fn: np.ndarray,
     normals: np.ndarray,
     has_n: np.ndarray,
-    o: orient.Orientation,
+    o: Orientation,
     notes: list[str],
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Make the file's normals and the winding agree, part by part: a closed part's winding
@@ -244,3 +244,70 @@ def _smooth(
     """Creased smooth normals; vertices split at creases copy their UVs."""
     p, n, f, source = meshops.smooth_normals(pos, faces, CREASE_DEGREES, welded=welded, fn=fn)
     return p, n, uvs[source], f
+
+
+# --- orientation ---------------------------------------------------------------------------
+
+
+@dataclass
+class Orientation:
+    flip: np.ndarray  # (M,) bool: reverse this face's winding
+    component: np.ndarray  # (M,) int: connected part through manifold edges
+    closed: np.ndarray  # (K,) bool per component: watertight and orientable
+    rewound: int  # faces re-wound to agree with their neighbours
+    inverted: int  # closed components turned outward
+
+
+def orient(positions: np.ndarray, faces: np.ndarray, topo: meshops.Topology) -> Orientation:
+    """Flips that make every part consistently wound and every closed part face out.
+
+    Users' files come wound inside-out, with a few faces flipped, or with normals that point
+    one way and windings the other. The renderer culls back faces of closed meshes and turns
+    a normal around on back faces of open ones, so winding and normals must agree and closed
+    parts must face out. Per connected part: neighbours are made to agree (the fewer faces
+    re-wound the better); a closed part is turned so its volume is positive (`_agree` then
+    winds an open part with the file's normals to match them, and turns a closed one's
+    normals to match its outward winding).
+    """
+    from scipy.sparse import coo_matrix  # type: ignore[import-untyped]
+    from scipy.sparse.csgraph import connected_components  # type: ignore[import-untyped]
+
+    m = len(faces)
+    a, b = topo.pairs[:, 0], topo.pairs[:, 1]
+    flip = np.zeros(m, dtype=bool)
+    orientable = np.ones(m, dtype=bool)
+    rewound = 0
+    if np.all(topo.agree):
+        graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(m, m))
+        _, component = connected_components(graph, directed=False)
+    else:
+        # Double cover: node f is "f as wound", f + m is "f reversed". Agreeing neighbours
+        # link same to same, disagreeing ones same to reversed; a part's two orientations
+        # are then two components (one, if it cannot be oriented: a Moebius strip).
+        ok = topo.agree
+        rows = np.concatenate([a, a + m])
+        cols = np.concatenate([np.where(ok, b, b + m), np.where(ok, b + m, b)])
+        graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(2 * m, 2 * m))
+        _, label = connected_components(graph, directed=False)
+        keep, rev = label[:m], label[m:]
+        orientable = keep != rev
+        flip = orientable & (keep > rev)
+        component = np.minimum(keep, rev)
+        # Of a part's two orientations, take the one that re-winds fewer faces.
+        size = np.bincount(component)
+        flipped = np.bincount(component, weights=flip)
+        flip ^= (2 * flipped > size)[component]
+        rewound = int(flip.sum())
+        _, component = meshops.unique1d(component, return_inverse=True)  # labels 0..k-1
+    k = int(component.max(initial=-1)) + 1
+    closed = np.bincount(component, weights=topo.rim | ~orientable, minlength=k) == 0
+    inward = np.zeros(k, dtype=bool)
+    solid = np.flatnonzero(closed[component])
+    if len(solid):  # signed volume of each closed part (6x, from the origin)
+        f = faces[solid]
+        a, b, c = positions[f[:, 0]], positions[f[:, 1]], positions[f[:, 2]]
+        volume = np.einsum("ij,ij->i", a, np.cross(b, c))
+        volume = np.where(flip[solid], -volume, volume)
+        inward = closed & (np.bincount(component[solid], weights=volume, minlength=k) < 0)
+        flip ^= inward[component]
+    return Orientation(flip, component, closed, rewound, int(inward.sum()))
