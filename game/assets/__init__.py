@@ -4,7 +4,7 @@
 `meshgen` builds the boards fitted to a swing at run time, and
 `tools/make_assets.py` regenerates the shipped files. The mesh loader's steps each have a
 module: `meshfiles` (formats; OBJ in `objfile`, polygons in `polygons`, text in `textfile`),
-`cleanup` (with `orient`), `materials`, `placement` (fit, up, rotate), `decimate` (shadow
+`cleanup`, `materials`, `placement` (fit, up, rotate), `decimate` (shadow
 casters), `meshdata` (the parts read, and the result).
 """
 
@@ -42,6 +42,13 @@ BALL_TEXTURE = TEXTURES_DIR / "ball.png"
 FLOOR_TEXTURE = TEXTURES_DIR / "floor.png"
 MARBLE_TEXTURE = TEXTURES_DIR / "marble.png"
 METAL_TEXTURE = TEXTURES_DIR / "metal.png"
+
+#: The mesh file formats `game.assets.meshfiles.read_mesh` reads, by file suffix: here, so
+#: that the scene loader can name them without importing the mesh loader (which `simulate`
+#: needs only for a scene that names a mesh file).
+SUFFIXES = (".obj", ".stl", ".ply", ".off", ".glb", ".gltf", ".3mf")
+#: How errors name each format: its suffix in capitals (glTF as its authors write it).
+FORMAT_NAMES = {s: s[1:].upper() for s in SUFFIXES} | {".gltf": "glTF"}
 
 SHIPPED_TEXTURES: list[Path] = [
     WOOD_TEXTURE,

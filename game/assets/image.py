@@ -2,22 +2,22 @@
 
 Row 0 of `ImageData.rgba` is the image's BOTTOM row (OpenGL's texture origin), so UV (0, 0)
 samples the picture's bottom-left corner and `ctx.texture((w, h), 4, img.rgba.tobytes())`
-shows the image upright. Every failure becomes `AssetError(file, problem)`.
+shows the image upright. Every failure becomes `AssetError(file, problem)`. Also what the
+mesh and image loaders share: a file's cache stamp and a bounded LRU cache.
 """
 
 from __future__ import annotations
 
 import warnings
 from collections import OrderedDict
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar
 
 import numpy as np
 
-from game.assets.filecache import cached, file_stamp
 from game.errors import AssetError
 
 if TYPE_CHECKING:
@@ -26,6 +26,9 @@ if TYPE_CHECKING:
 #: Images above this many pixels are refused before decoding (a 16k x 16k image).
 MAX_PIXELS = 16384 * 16384
 CACHE_ENTRIES = 32
+
+K = TypeVar("K")
+V = TypeVar("V")
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,3 +144,37 @@ def _to_rgba(im: Image) -> np.ndarray:
         out[..., 3] = 255
         return out
     return np.asarray(im.convert("RGBA"), dtype=np.uint8)
+
+
+# --- what the mesh and image loaders share -------------------------------------------------
+
+
+def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
+    """(resolved path, mtime_ns, bytes): a cache key that changes when the file does.
+
+    A missing, unreadable or folder path raises AssetError naming `file`; `expected` is what
+    a folder is told it should have been (e.g. "an image file (.png, .jpg)").
+    """
+    try:
+        resolved = file.resolve()
+        info = resolved.stat()
+    except FileNotFoundError:
+        raise AssetError(file, "file not found") from None
+    except OSError as exc:
+        raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
+    if resolved.is_dir():
+        raise AssetError(file, f"is a folder, expected {expected}")
+    return str(resolved), info.st_mtime_ns, info.st_size
+
+
+def cached(cache: OrderedDict[K, V], key: K, make: Callable[[], V], limit: int) -> V:
+    """`cache[key]`, made by `make()` and remembered on a miss; a hit becomes the most recent,
+    and the least recent entries beyond `limit` are dropped."""
+    hit = cache.get(key)
+    if hit is None:
+        hit = cache[key] = make()
+        while len(cache) > limit:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(key)
+    return hit

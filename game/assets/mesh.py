@@ -15,11 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from game.assets import SHIPPED_CASTERS, meshgen, meshops
+from game.assets import SHIPPED_CASTERS, SUFFIXES, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
 from game.assets.decimate import decimate
-from game.assets.filecache import cached, file_stamp
-from game.assets.formats import SUFFIXES
+from game.assets.image import cached, file_stamp
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
 from game.assets.objfile import read_obj

@@ -19,8 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from game.assets import materials
-from game.assets.formats import FORMAT_NAMES, SUFFIXES
+from game.assets import FORMAT_NAMES, SUFFIXES, materials
 from game.assets.meshdata import RawMesh, RawPart
 from game.assets.objfile import read_obj
 from game.assets.textfile import as_utf8

@@ -12,8 +12,7 @@ from enum import Enum
 from pathlib import Path
 from typing import Any
 
-from game.assets import finders
-from game.assets.formats import SUFFIXES
+from game.assets import SUFFIXES, finders
 from game.config.params import Kind, Param
 from game.errors import UNKNOWN_KEY, AssetError, ConfigError
 
