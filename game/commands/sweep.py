@@ -27,7 +27,7 @@ from game.commands import add_options, float_option, number, value
 from game.commands.progress import Progress
 from game.config import load_scene
 from game.errors import UserError
-from game.sweep import execute, grid, report, results
+from game.sweep import execute, grid, results
 from game.sweep.run import Point, Task
 
 #: Longest run accepted (simulated seconds): an hour.
@@ -171,7 +171,7 @@ def run(args: argparse.Namespace) -> int:
             stream.close()
         took = time.perf_counter() - started
         results.write_rows(out / results.CSV_NAME, header, [done[i] for i in sorted(done)])
-        table = report.read_table(out, keys)
+        table = results.read_table(out, keys)
         used = max(1, min(workers, len(todo)))
         where = (
             f"Dask scheduler {args.scheduler}"
@@ -192,11 +192,11 @@ def run(args: argparse.Namespace) -> int:
             + f". Broken: NaN, tunnelling, sink over {args.sink_limit:g} mm in a "
             f"lasting contact, or energy drift over {args.energy_limit:g}."
         )
-        summary = report.summary(table, args.measure, note)
+        summary = results.summary(table, args.measure, note)
         (out / results.SUMMARY_NAME).write_text(summary, "utf-8")
         if not args.no_picture:
             path = out / results.PICTURE_NAME
-            report.picture(table, args.measure, path, f"{scene}: {args.measure}")
+            results.picture(table, args.measure, path, f"{scene}: {args.measure}")
         print(f"sweep: {total} runs in {out}; {took:.1f} s wall", file=sys.stderr)
         return 0
 

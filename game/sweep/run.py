@@ -155,11 +155,6 @@ class _Probe:
         self.scale = self.e0 - rest
         self.worst = 0.0
 
-    @property
-    def tunnels(self) -> int:
-        """Tunnelling events so far."""
-        return self.trace.tunnels
-
     def energy(self) -> float:
         """The pendulums' energy (a conservative scene has no ball)."""
         g = self.gravity

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from game.sweep.report import Table, grid_table, panels, picture, summary
-from game.sweep.results import MEASURES
+from game.sweep.results import MEASURES, Table, grid_table, panels, picture, summary
 
 
 def table(broken: set[int], keys: int = 2) -> Table:
@@ -29,7 +28,7 @@ def table(broken: set[int], keys: int = 2) -> Table:
                     row["c"] = repr(c)
                 rows.append(row)
                 n += 1
-    return Table(names, ["run", *names, *MEASURES], rows)
+    return Table(names, rows)
 
 
 def test_panels_hold_the_csv_values() -> None:
