@@ -140,7 +140,7 @@ def test_tunnelling_is_counted(capped: bool) -> None:
     probe = _Probe(physics, world, conservative=False)
     physics.probe = probe
     physics.advance(world, 30)
-    assert (probe.tunnels > 0) is not capped
+    assert (probe.trace.tunnels > 0) is not capped
 
 
 def test_crossing_a_mid_line() -> None:
