@@ -4,8 +4,8 @@
 `meshgen` builds the boards fitted to a swing at run time, and
 `tools/make_assets.py` regenerates the shipped files. The mesh loader's steps each have a
 module: `meshfiles` (formats; OBJ in `objfile`, polygons in `polygons`, text in `textfile`),
-`cleanup`, `materials`, `placement` (fit, up, rotate), `decimate` (shadow
-casters), `meshdata` (the parts read, and the result).
+`cleanup`, `materials`, `placement` (fit, up, rotate), `meshdata` (the parts read, and the
+result).
 """
 
 from __future__ import annotations

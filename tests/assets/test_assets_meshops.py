@@ -7,8 +7,7 @@ from meshcheck import volume_of
 
 import shipped_meshes
 from game.assets import finders, meshgen, meshops
-from game.assets.decimate import decimate
-from game.assets.mesh import caster_mesh, load_mesh, rounded_board
+from game.assets.mesh import caster_mesh, decimate, load_mesh, rounded_board
 
 
 def test_pack_rows_is_exact_for_narrow_and_wide_rows() -> None:
