@@ -72,7 +72,7 @@ def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
     if o.inverted:
         notes.append("faces wound inside-out: flipped")
     faces, fn = _flipped(faces, fn, o.flip)
-    normals, has_n = _file_normals(parts, owner, faces, notes)
+    normals, has_n = _file_normals(parts, owner, notes)
     if has_n.any():
         faces, fn, normals = _agree(faces, fn, normals, has_n, o, notes)
     uvs, has_uv = _file_uvs(parts, owner)
@@ -152,7 +152,7 @@ def _flipped(faces: np.ndarray, fn: np.ndarray, flip: np.ndarray) -> tuple[np.nd
 
 
 def _file_normals(
-    parts: list[RawPart], owner: np.ndarray, faces: np.ndarray, notes: list[str]
+    parts: list[RawPart], owner: np.ndarray, notes: list[str]
 ) -> tuple[np.ndarray, np.ndarray]:
     """(unit normals per vertex, zeros where none; whether each face has the file's)."""
     rows, usable = [], []
