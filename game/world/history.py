@@ -22,9 +22,7 @@ makes the scene dirty again, redoing back to it (or editing back to it) makes it
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from dataclasses import dataclass, field, fields, is_dataclass, replace
-from operator import attrgetter
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from game.config.actions import ACTIONS, Gesture
@@ -40,7 +38,6 @@ from game.world.world import World
 LIMIT = 500
 #: Actions that move in the history rather than make an entry.
 OWN_ACTIONS = frozenset({"undo", "redo", "record_view"})
-_SCENE_FIELDS = tuple(f.name for f in fields(SceneConfig))
 
 
 @dataclass(frozen=True)
@@ -57,44 +54,11 @@ def snapshot(world: World, view: CameraConfig) -> Snapshot:
     return Snapshot(world_to_config(world, view), tuple(e.id for e in world.swings))
 
 
-def _fields(prefix: str, a: Any, b: Any) -> Iterator[tuple[str, Any]]:
-    """(path, b's value) of every key where the tables `a` and `b` differ, nested tables
-    (a material) key by key."""
-    if a is b or a == b:
-        return
-    if not is_dataclass(a) or type(a) is not type(b):
-        yield prefix, b
-        return
-    for f in fields(a):
-        yield from _fields(f"{prefix}.{f.name}", getattr(a, f.name), getattr(b, f.name))
-
-
-def changes(a: Snapshot, b: Snapshot) -> Iterator[tuple[str, Any]]:
-    """The paths and values that make document `a` into `b`: a changed light count is one
-    "lights" value, a changed chain (a swing added, removed or given another shape) one
-    "swings" value; everything else key by key."""
-    for name in _SCENE_FIELDS:
-        x, y = getattr(a.scene, name), getattr(b.scene, name)
-        if x is y or x == y:
-            continue
-        if (name == "lights" and len(x) == len(y)) or (name == "swings" and _same_chain(a, b)):
-            for i, (s, t) in enumerate(zip(x, y, strict=True)):
-                yield from _fields(f"{name[:-1]}[{i}]", s, t)
-        elif name == "lights":
-            yield LIGHTS, state.light_rows(y)
-        elif name == "swings":
-            yield SWINGS, tuple(map(state.swing_row, b.swing_ids, y))
-        else:
-            yield from _fields(name, x, y)
-
-
-def _same_chain(a: Snapshot, b: Snapshot) -> bool:
-    """Whether two documents' swings are the same entities, each of the same shape (kind,
-    collider, mesh: what a swing's keys cannot change one by one)."""
-    shape = attrgetter("kind", "collider", "mesh")
-    return a.swing_ids == b.swing_ids and list(map(shape, a.scene.swings)) == list(
-        map(shape, b.scene.swings)
-    )
+def changes(a: Snapshot, b: Snapshot) -> list[tuple[str, Any]]:
+    """The paths and values that make document `a` into `b`, by path: `state.diff` of the
+    two documents' values (a changed light count is one "lights" value, and so on)."""
+    found = state.diff(state.values(a.scene, a.swing_ids), state.values(b.scene, b.swing_ids))
+    return [(c.path, c.new) for c in found]
 
 
 def _merges(action: str) -> bool:
@@ -174,7 +138,7 @@ class History:
             self.clear(world)
         now = self.document
         after = snapshot(world, now.scene.camera)
-        paths = tuple(sorted(path for path, _ in changes(now, after)))
+        paths = tuple(path for path, _ in changes(now, after))
         if not paths:
             return  # view state, or a camera move the user did not record
         merges = _merges(outcome.action) and LIGHTS not in paths

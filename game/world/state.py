@@ -20,13 +20,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, is_dataclass, replace
+from operator import itemgetter
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.config.params import table_path
 from game.config.schema import (
+    ARRAYS,
     PARAMS,
     SECTIONS,
     LightConfig,
+    SceneConfig,
     SwingConfig,
     section_params,
 )
@@ -53,6 +56,11 @@ LIGHTS = "lights"
 SWINGS = "swings"
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
+#: A "swings" row's entity id, kind, collider and mesh: what a swing's keys cannot change
+#: one by one (another of them makes the chain one change).
+_SHAPE = itemgetter(
+    0, *(1 + i for i, f in enumerate(fields(SwingConfig)) if f.name in ("kind", "collider", "mesh"))
+)
 
 
 @dataclass(frozen=True)
@@ -208,12 +216,38 @@ def snapshot(world: World) -> dict[str, Any]:
     return out
 
 
+def values(scene: SceneConfig, swing_ids: Sequence[int]) -> dict[str, Any]:
+    """Every value of a document by path, key by key (a material's too), and "lights" and
+    "swings" (the swings the entities `swing_ids`) whole: what `diff` compares documents by."""
+    out: dict[str, Any] = {
+        LIGHTS: light_rows(scene.lights),
+        SWINGS: tuple(map(swing_row, swing_ids, scene.swings)),
+    }
+    for f in fields(scene):
+        value = getattr(scene, f.name)
+        if f.name in ARRAYS:  # one table an item: "swing[2]", "light[0]"
+            for i, item in enumerate(value):
+                _leaves(f"{ARRAYS[f.name][0]}[{i}]", item, out)
+        else:
+            _leaves(f.name, value, out)
+    return out
+
+
+def _leaves(path: str, value: Any, out: dict[str, Any]) -> None:
+    if not is_dataclass(value):
+        out[path] = value
+        return
+    for f in fields(value):
+        _leaves(f"{path}.{f.name}", getattr(value, f.name), out)
+
+
 def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
-    """What changed between two snapshots; a changed light count is one "lights" change,
-    a changed chain (a swing added or removed) one "swings" change."""
+    """What changed between two snapshots (or two documents' `values`); a changed light
+    count is one "lights" change, a changed chain (a swing added, removed, or given another
+    kind, collider or mesh) one "swings" change."""
     resized = {
         LIGHTS: len(before[LIGHTS]) != len(after[LIGHTS]),
-        SWINGS: [row[0] for row in before[SWINGS]] != [row[0] for row in after[SWINGS]],
+        SWINGS: list(map(_SHAPE, before[SWINGS])) != list(map(_SHAPE, after[SWINGS])),
     }
     out = []
     for path in after.keys() | before.keys():

@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import pytest
 
+from game.config.schema import SwingConfig, SwingKind
 from game.world import state
 from game.world.build import world_to_config
 from game.world.components import Selection
@@ -122,6 +123,29 @@ def test_documents_share_the_tables_an_edit_did_not_change(world: World, editor:
     assert [path for path, _ in changes(h.at(0), h.document)] == [
         f"swing[{i}].material.kd" for i in range(len(world.swings))
     ]
+
+
+def test_a_swing_given_another_kind_is_one_change_of_the_chain_for_edits_and_history(
+    world: World, editor: Editor
+) -> None:
+    """The editor's snapshots and the history's documents find the same change: a swing that
+    keeps its entity but turns fixed (no key of its own says so) changes the chain whole."""
+    h = _history(editor)
+    before, document = state.snapshot(world), h.document
+    first, (second, *values), *rest = state.get(world, "swings")
+    pendulum = state.table(SwingConfig, values)
+    assert pendulum.kind is SwingKind.PENDULUM
+    fixed = replace(pendulum, kind=SwingKind.FIXED)
+    state.put(world, "swings", (first, state.swing_row(second, fixed), *rest))
+    swing = world.swings[1].swing
+    assert world.swings[1].id == second and swing is not None and not swing.is_pendulum
+    (change,) = state.diff(before, state.snapshot(world))
+    assert change.path == "swings" and change.old == before["swings"]
+    after = Snapshot(world_to_config(world, document.scene.camera), document.swing_ids)
+    assert changes(document, after) == [("swings", change.new)]
+    state.restore(world, before)
+    swing = world.swings[1].swing
+    assert swing is not None and swing.is_pendulum and state.snapshot(world) == before
 
 
 def test_a_swing_table_holds_the_material_the_entity_shows(world: World, editor: Editor) -> None:
