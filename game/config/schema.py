@@ -580,7 +580,9 @@ ARRAYS: dict[str, tuple[str, int]] = {
 
 
 @dataclass(frozen=True)
-class _RenderView:
+class RenderView:
+    """The renderer's debug views: edited in the app, saved nowhere."""
+
     shadow_debug: bool = _view("shadow-map debug view", "shadow-map view")
     physics_debug: bool = _view("2D physics debug overlay", "physics overlay")
 
@@ -591,7 +593,7 @@ class _ClockView:
 
 
 #: Values the app edits that scene files do not hold: view state, saved nowhere.
-VIEW_PARAMS = params_of(_RenderView, "render") + params_of(_ClockView, "clock")
+VIEW_PARAMS = params_of(RenderView, "render") + params_of(_ClockView, "clock")
 
 _SECTION_PARAMS = {section: params_of(cls, section) for section, cls in SECTIONS.items()}
 #: Every parameter by its declaring path ("simulation.time_scale", "material.ka").

@@ -18,6 +18,7 @@ from game.config.schema import (
     LightConfig,
     MaterialConfig,
     RenderConfig,
+    RenderView,
     SceneSettings,
     SwingConfig,
     SwingKind,
@@ -268,12 +269,9 @@ class Camera:
 
 
 @dataclass(frozen=True)
-class RenderSettings(SceneSettings, RenderConfig):
+class RenderSettings(RenderView, SceneSettings, RenderConfig):
     """What the renderer draws by: the scene file's [render] and [scene] tables as edited
-    (an edit replaces the whole), and two debug views that are not saved."""
-
-    shadow_debug: bool = False
-    physics_debug: bool = False
+    (an edit replaces the whole), and the debug views, which are not saved."""
 
 
 @dataclass

@@ -6,7 +6,7 @@ by its low-passed velocity times the spring's lag (2 / omega, so a rolling ball 
 the middle instead of trailing), pulled a little toward the centre of the board it is on
 (that board at rest, so a swaying board does not sway the view), and held so that the
 ball sits within GOAL_LIMIT of the view's middle. The target follows the goal critically
-damped (`game.world.smoothing`): a bounce's jitter does not pass and nothing overshoots.
+damped (`follow`): a bounce's jitter does not pass and nothing overshoots.
 Only if the ball would leave the middle HARD_LIMIT of the view (a fall, fast forward) is
 the target pushed along with it. A respawn, a reset or any teleport of the ball is a cut:
 the view starts afresh at the new goal in one frame, instead of lurching across the scene.
@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 
-from game.world import framing, smoothing, view
+from game.world import framing, view
 from game.world.components import CameraRig, Vec3
 from game.world.world import World
 
@@ -46,6 +46,27 @@ GOAL_LIMIT = 0.3
 JUMP = 1.0
 #: A glide is over when every part is this close (log distance, radians, metres x distance).
 SETTLED = 1e-3
+
+
+def follow(x: float, v: float, goal: float, omega: float, dt: float) -> tuple[float, float]:
+    """(value, rate) after `dt` seconds of following `goal` from value `x` at rate `v`,
+    critically damped: x'' = w^2 (goal - x) - 2 w x', a spring with exactly the damping that
+    stops it overshooting. The step is the exact solution for a goal held over it, so it is
+    stable for any frame time and lands the same after one long frame as after several
+    short ones; with `omega` w, the value covers 95 % of a jump in the goal in about
+    4.74 / w seconds and never passes it."""
+    if dt <= 0.0:
+        return x, v
+    e = x - goal
+    j = v + omega * e
+    decay = math.exp(-omega * dt)
+    return goal + (e + j * dt) * decay, (v - omega * j * dt) * decay
+
+
+def follow3(x: Vec3, v: Vec3, goal: Vec3, omega: float, dt: float) -> tuple[Vec3, Vec3]:
+    """`follow` for each coordinate of a point."""
+    out = [follow(x[i], v[i], goal[i], omega, dt) for i in range(3)]
+    return (out[0][0], out[1][0], out[2][0]), (out[0][1], out[1][1], out[2][1])
 
 
 def update(world: World, dt: float, aspect: float) -> None:
@@ -127,12 +148,10 @@ def _glide(
     goal_r, goal_target = r, target
     if rig.frame is not None:
         goal_target, goal_r = framing.fit_view(rig.frame, goal_yaw, goal_pitch, fov_y, aspect)
-    lr, r_rate = smoothing.follow(math.log(r), rig.orbit_rate[0], math.log(goal_r), GLIDE_OMEGA, dt)
-    yaw, yaw_rate = smoothing.follow(yaw, rig.orbit_rate[1], goal_yaw, GLIDE_OMEGA, dt)
-    pitch, pitch_rate = smoothing.follow(pitch, rig.orbit_rate[2], goal_pitch, GLIDE_OMEGA, dt)
-    target, rig.target_rate = smoothing.follow3(
-        target, rig.target_rate, goal_target, GLIDE_OMEGA, dt
-    )
+    lr, r_rate = follow(math.log(r), rig.orbit_rate[0], math.log(goal_r), GLIDE_OMEGA, dt)
+    yaw, yaw_rate = follow(yaw, rig.orbit_rate[1], goal_yaw, GLIDE_OMEGA, dt)
+    pitch, pitch_rate = follow(pitch, rig.orbit_rate[2], goal_pitch, GLIDE_OMEGA, dt)
+    target, rig.target_rate = follow3(target, rig.target_rate, goal_target, GLIDE_OMEGA, dt)
     rig.orbit_rate = (r_rate, yaw_rate, pitch_rate)
     r = math.exp(lr)
     settled = (
@@ -181,7 +200,7 @@ def _follow(
         look, rig.look_rate = goal, (0.0, 0.0, 0.0)
         rig.limit = (HARD_LIMIT, HARD_LIMIT)
     else:
-        look, rig.look_rate = smoothing.follow3(rig.look, rig.look_rate, goal, FOLLOW_OMEGA, dt)
+        look, rig.look_rate = follow3(rig.look, rig.look_rate, goal, FOLLOW_OMEGA, dt)
     rig.look, rig.limit = _keep_in_view(look, b, orbit, world.camera.cfg.fov_y, aspect, rig.limit)
     return rig.look
 

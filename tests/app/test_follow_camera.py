@@ -14,7 +14,7 @@ from game.bench import shadow_truth as truth
 from game.config.loader import load_scene
 from game.systems.camera import CameraSystem
 from game.systems.physics import PhysicsSystem
-from game.world import framing, smoothing, view
+from game.world import framing, rig, view
 from game.world.build import build_world
 from game.world.edits import Editor, Refused
 from game.world.selection import BACKGROUND, FLOOR, SWINGS
@@ -48,16 +48,16 @@ def _rk4(x: float, v: float, goal: float, omega: float, t: float, steps: int) ->
     ("x", "v", "goal", "omega", "t"), [(0, 0, 1, 5, 0.3), (2, -3, -1, 12, 0.7)]
 )
 def test_spring_step_is_the_exact_solution(x, v, goal, omega, t) -> None:
-    assert smoothing.follow(x, v, goal, omega, t)[0] == pytest.approx(
+    assert rig.follow(x, v, goal, omega, t)[0] == pytest.approx(
         _rk4(x, v, goal, omega, t, 4000), abs=1e-9
     )
 
 
 def test_spring_lands_the_same_in_one_step_or_many_and_never_overshoots() -> None:
-    one = smoothing.follow(0.0, 0.0, 1.0, 5.0, 0.6)
+    one = rig.follow(0.0, 0.0, 1.0, 5.0, 0.6)
     x, v, path = 0.0, 0.0, []
     for _ in range(60):
-        x, v = smoothing.follow(x, v, 1.0, 5.0, 0.01)
+        x, v = rig.follow(x, v, 1.0, 5.0, 0.01)
         path.append(x)
     assert (x, v) == pytest.approx(one, abs=1e-12)
     assert all(b >= a for a, b in zip(path, path[1:], strict=False)) and max(path) < 1.0
