@@ -19,7 +19,7 @@ snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].m
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields, is_dataclass, replace
+from dataclasses import dataclass, fields, replace
 from operator import itemgetter
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -54,6 +54,8 @@ _LIGHT_KEYS = tuple(p.key for p in section_params("light"))
 _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
 LIGHTS = "lights"
 SWINGS = "swings"
+#: The key names of each table a document holds.
+_KEYS = {cls: tuple(f.name for f in fields(cls)) for cls in SECTIONS.values()}
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
 #: A "swings" row's entity id, kind, collider and mesh: what a swing's keys cannot change
@@ -123,8 +125,8 @@ def _section(parent: Any, name: str | int) -> Any:
 def row(table: Any) -> tuple[Any, ...]:
     """A table's values in field order, a nested table (a mesh, a material) a tuple of its
     own."""
-    values = (getattr(table, f.name) for f in fields(table))
-    return tuple(row(v) if is_dataclass(v) else v for v in values)
+    values = (getattr(table, name) for name in _KEYS[type(table)])
+    return tuple(row(v) if type(v) in _KEYS else v for v in values)
 
 
 def table(cls: type[T], values: Sequence[Any]) -> T:
@@ -234,11 +236,12 @@ def values(scene: SceneConfig, swing_ids: Sequence[int]) -> dict[str, Any]:
 
 
 def _leaves(path: str, value: Any, out: dict[str, Any]) -> None:
-    if not is_dataclass(value):
+    names = _KEYS.get(type(value))
+    if names is None:
         out[path] = value
         return
-    for f in fields(value):
-        _leaves(f"{path}.{f.name}", getattr(value, f.name), out)
+    for name in names:
+        _leaves(f"{path}.{name}", getattr(value, name), out)
 
 
 def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
@@ -251,12 +254,12 @@ def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
     }
     out = []
     for path in after.keys() | before.keys():
+        old, new = before.get(path), after.get(path)
+        if old == new:
+            continue
         whole = LIGHTS if path.startswith("light") else SWINGS if path.startswith("swing") else None
         # A resized list is one change of the whole, else its items change one by one.
-        if whole is not None and resized[whole] != (path == whole):
-            continue
-        old, new = before.get(path), after.get(path)
-        if old != new:
+        if whole is None or resized[whole] == (path == whole):
             out.append(Change(path, old, new))
     return tuple(sorted(out, key=lambda c: c.path))
 
