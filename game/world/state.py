@@ -19,14 +19,17 @@ snapshot, and JSON-able for a recording). A swing's own layout keys ("swing[1].m
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, fields, is_dataclass, replace
+from dataclasses import dataclass, fields, replace
+from operator import itemgetter
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from game.config.params import table_path
 from game.config.schema import (
+    ARRAYS,
     PARAMS,
     SECTIONS,
     LightConfig,
+    SceneConfig,
     SwingConfig,
     section_params,
 )
@@ -51,8 +54,15 @@ _LIGHT_KEYS = tuple(p.key for p in section_params("light"))
 _UI_KEYS = tuple(f.name for f in fields(UiState) if f.name != "messages")
 LIGHTS = "lights"
 SWINGS = "swings"
+#: The key names of each table a document holds.
+_KEYS = {cls: tuple(f.name for f in fields(cls)) for cls in SECTIONS.values()}
 #: A swing's layout keys the app edits (its kind, collider and mesh are not edited in place).
 SWING_KEYS = tuple(p.key for p in section_params("swing") if p.key not in ("kind", "collider"))
+#: A "swings" row's entity id, kind, collider and mesh: what a swing's keys cannot change
+#: one by one (another of them makes the chain one change).
+_SHAPE = itemgetter(
+    0, *(1 + i for i, f in enumerate(fields(SwingConfig)) if f.name in ("kind", "collider", "mesh"))
+)
 
 
 @dataclass(frozen=True)
@@ -115,8 +125,8 @@ def _section(parent: Any, name: str | int) -> Any:
 def row(table: Any) -> tuple[Any, ...]:
     """A table's values in field order, a nested table (a mesh, a material) a tuple of its
     own."""
-    values = (getattr(table, f.name) for f in fields(table))
-    return tuple(row(v) if is_dataclass(v) else v for v in values)
+    values = (getattr(table, name) for name in _KEYS[type(table)])
+    return tuple(row(v) if type(v) in _KEYS else v for v in values)
 
 
 def table(cls: type[T], values: Sequence[Any]) -> T:
@@ -208,21 +218,48 @@ def snapshot(world: World) -> dict[str, Any]:
     return out
 
 
+def values(scene: SceneConfig, swing_ids: Sequence[int]) -> dict[str, Any]:
+    """Every value of a document by path, key by key (a material's too), and "lights" and
+    "swings" (the swings the entities `swing_ids`) whole: what `diff` compares documents by."""
+    out: dict[str, Any] = {
+        LIGHTS: light_rows(scene.lights),
+        SWINGS: tuple(map(swing_row, swing_ids, scene.swings)),
+    }
+    for f in fields(scene):
+        value = getattr(scene, f.name)
+        if f.name in ARRAYS:  # one table an item: "swing[2]", "light[0]"
+            for i, item in enumerate(value):
+                _leaves(f"{ARRAYS[f.name][0]}[{i}]", item, out)
+        else:
+            _leaves(f.name, value, out)
+    return out
+
+
+def _leaves(path: str, value: Any, out: dict[str, Any]) -> None:
+    names = _KEYS.get(type(value))
+    if names is None:
+        out[path] = value
+        return
+    for name in names:
+        _leaves(f"{path}.{name}", getattr(value, name), out)
+
+
 def diff(before: dict[str, Any], after: dict[str, Any]) -> tuple[Change, ...]:
-    """What changed between two snapshots; a changed light count is one "lights" change,
-    a changed chain (a swing added or removed) one "swings" change."""
+    """What changed between two snapshots (or two documents' `values`); a changed light
+    count is one "lights" change, a changed chain (a swing added, removed, or given another
+    kind, collider or mesh) one "swings" change."""
     resized = {
         LIGHTS: len(before[LIGHTS]) != len(after[LIGHTS]),
-        SWINGS: [row[0] for row in before[SWINGS]] != [row[0] for row in after[SWINGS]],
+        SWINGS: list(map(_SHAPE, before[SWINGS])) != list(map(_SHAPE, after[SWINGS])),
     }
     out = []
     for path in after.keys() | before.keys():
+        old, new = before.get(path), after.get(path)
+        if old == new:
+            continue
         whole = LIGHTS if path.startswith("light") else SWINGS if path.startswith("swing") else None
         # A resized list is one change of the whole, else its items change one by one.
-        if whole is not None and resized[whole] != (path == whole):
-            continue
-        old, new = before.get(path), after.get(path)
-        if old != new:
+        if whole is None or resized[whole] == (path == whole):
             out.append(Change(path, old, new))
     return tuple(sorted(out, key=lambda c: c.path))
 
