@@ -32,7 +32,7 @@ from game.world.history import History
 from game.world.world import World
 
 if TYPE_CHECKING:
-    from game.app.recording import Recorder
+    from game.app.loop import App
 
 #: How often a watched file is looked at (seconds).
 WATCH_PERIOD = 0.5
@@ -106,25 +106,12 @@ class FileWatch:
 class Document:
     """The running scene's file and history, and the requests that concern them."""
 
-    def __init__(
-        self,
-        path: Path | None,
-        history: History,
-        get_world: Callable[[], World],
-        set_world: Callable[[World], None],
-        say: Callable[[str], None],
-        close: Callable[[], None],
-        save_path: Callable[[], Path],
-        recorder: Recorder | None = None,
-    ) -> None:
-        self.path = path
-        self.history = history
-        self._world, self._set_world, self._say, self._close = get_world, set_world, say, close
-        self._save_path = save_path
-        self.recorder = recorder
+    def __init__(self, app: App) -> None:
+        self.app = app
+        self.path = app.world.source
         self.watch: FileWatch | None = None
-        if path is not None:
-            self._follow(path)
+        if self.path is not None:
+            self._follow(self.path)
         self.pending: tuple[Pending, Loaded | None] | None = None
         self.saved: list[Path] = []
         self._gone_said = False
@@ -133,12 +120,12 @@ class Document:
     def title(self) -> str:
         """The window title: the scene file's name, `*` while there are unsaved edits."""
         name = self.path.name if self.path is not None else "untitled"
-        return f"{name}{' *' if self.history.dirty else ''} - {APP_NAME}"
+        return f"{name}{' *' if self.app.history.dirty else ''} - {APP_NAME}"
 
     # -- requests --------------------------------------------------------------------------
     def serve(self) -> None:
         """Serve the file requests of `world.requests` (after the frame was drawn)."""
-        world = self._world()
+        world = self.app.world
         req = world.requests
         if req.save is not None:
             path, req.save = req.save, None
@@ -168,27 +155,27 @@ class Document:
             target = self._read(self.path if what is Pending.RELOAD else path)
             if target is None:
                 return
-        if self.history.dirty:
+        if self.app.history.dirty:
             self.pending = (what, target)
-            self._world().ui.prompt = Prompt.UNSAVED
+            self.app.world.ui.prompt = Prompt.UNSAVED
         else:
             self._go(what, target)
 
     def _go(self, what: Pending, target: Loaded | None) -> None:
         self.pending = None
         if what is Pending.QUIT:
-            self._close()
+            self.app.close()
         elif target is not None:
             self._install(target, "reloaded" if what is Pending.RELOAD else "opened")
 
     def _answer(self, answer: Answer) -> None:
-        world = self._world()
+        world = self.app.world
         pending, self.pending = self.pending, None
         world.ui.prompt = None
         if pending is None or answer is Answer.CANCEL:
             return
         if answer is Answer.SAVE:
-            if not self.save(self._save_path()):
+            if not self.save(self.app.editor.env.save_path):
                 return  # the save failed (said in the HUD): stay
             if pending[0] is Pending.RELOAD and self.path is not None:
                 self._reload(self.path)  # the file as it is after the save
@@ -198,16 +185,16 @@ class Document:
     # -- files -----------------------------------------------------------------------------
     def save(self, path: Path) -> bool:
         """Save the scene to `path`; it becomes the document's file. False if it failed."""
-        world = self._world()
+        world = self.app.world
         try:
             saved = save_scene(world_to_config(world), path)
         except UserError as exc:
-            self._say(str(exc))
+            self.app.say(str(exc))
             return False
         self.saved.append(saved)
-        self.history.mark_saved()
+        self.app.history.mark_saved()
         self._follow(saved)
-        self._say(f"saved scene to {saved}")
+        self.app.say(f"saved scene to {saved}")
         return True
 
     def _reload(self, path: Path) -> None:
@@ -221,29 +208,29 @@ class Document:
         """The scene in `path` as a fresh world (and the bytes it was built from), or None
         after saying why it cannot be used."""
         if path is None:
-            self._say("no scene file to reload")
+            self.app.say("no scene file to reload")
             return None
         path = Path(path).expanduser().resolve()
         try:
             data = read_bytes(path)
             return path, build_world(load_scene(path, data)), data
         except UserError as exc:
-            self._say(str(exc))
+            self.app.say(str(exc))
         except Exception as exc:  # noqa: BLE001 - a running app never crashes on a file
-            self._say(f"{path}: cannot open the scene ({type(exc).__name__}: {exc})")
+            self.app.say(f"{path}: cannot open the scene ({type(exc).__name__}: {exc})")
         return None
 
     def _install(self, target: Loaded, verb: str) -> None:
         """Swap the loaded world in, keeping what the user was looking at (panel, help)."""
         path, world, data = target
-        old = self._world()
+        old = self.app.world
         for name in KEPT_ON_LOAD:
             setattr(world.ui, name, getattr(old.ui, name))
-        if self.recorder is not None:
-            self.recorder.loaded(path, data, old)
-        self._set_world(world)  # the history starts afresh with it
+        if self.app.recorder is not None:
+            self.app.recorder.loaded(path, data, old)
+        self.app.set_world(world)  # the history starts afresh with it
         self._follow(path)
-        self._say(f"{verb} {path.name}")
+        self.app.say(f"{verb} {path.name}")
 
     def _follow(self, path: Path) -> None:
         """`path` is now the document's file (title, reload, watch)."""
@@ -256,7 +243,7 @@ class Document:
     # -- each frame ------------------------------------------------------------------------
     def update(self, now: float) -> None:
         """Drop a question that was closed (Esc), and poll a watched file."""
-        world = self._world()
+        world = self.app.world
         if self.pending is not None and world.ui.prompt is not Prompt.UNSAVED:
             self.pending = None
         watch = self.watch
@@ -264,12 +251,12 @@ class Document:
             return
         if watch.last is None:
             if not self._gone_said:
-                self._say(f"{watch.path.name} is gone from {watch.path.parent}")
+                self.app.say(f"{watch.path.name} is gone from {watch.path.parent}")
             self._gone_said = True
             return
         self._gone_said = False
-        if self.history.dirty:
-            self._say(
+        if self.app.history.dirty:
+            self.app.say(
                 f"{watch.path.name} changed on disk; reload (Ctrl+R) to take it "
                 "and drop the unsaved edits here"
             )
@@ -279,13 +266,13 @@ class Document:
     # -- prompts ---------------------------------------------------------------------------
     def prompt_lines(self) -> list[str]:
         """What the HUD prompt shows for the open question (empty: none)."""
-        ui = self._world().ui
+        ui = self.app.world.ui
         if ui.prompt is Prompt.UNSAVED:
             name = self.path.name if self.path is not None else "the scene"
             doing = self.pending[0].value if self.pending is not None else "going on"
             return [
                 f"{name} has unsaved edits ({doing} drops them).",
-                f"S: save to {self._save_path().name}   D: discard   Esc: cancel",
+                f"S: save to {self.app.editor.env.save_path.name}   D: discard   Esc: cancel",
             ]
         if ui.prompt is Prompt.OPEN:
             return [f"open scene: {ui.prompt_text}_", "Enter: open   Esc: cancel"]
@@ -295,7 +282,7 @@ class Document:
         """A key (pyglet's name for it) while a question is open; True if it was taken: all
         keys are, so none fires its binding behind the question. `typing`: the HUD's open
         line takes the keys (there is no panel field to type into)."""
-        ui = self._world().ui
+        ui = self.app.world.ui
         if ui.prompt is Prompt.UNSAVED:
             if key in UNSAVED_KEYS:
                 fire(*UNSAVED_KEYS[key])
@@ -312,7 +299,7 @@ class Document:
 
     def on_text(self, text: str, typing: bool) -> bool:
         """Typed text while the HUD's open line is shown goes into it."""
-        ui = self._world().ui
+        ui = self.app.world.ui
         if ui.prompt is Prompt.OPEN and typing:
             ui.prompt_text += "".join(ch for ch in text if ch.isprintable())
             return True

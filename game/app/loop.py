@@ -122,11 +122,9 @@ class App:
             except ImportError as exc:  # imgui-bundle has no wheel for this platform
                 self.options.messages.append(f"no editing panel: {exc}")
             else:
-                self.panel = Panel(self.ctx, self.editor, lambda t: self.input.say(self.world, t))
+                self.panel = Panel(self.ctx, self.editor, self.say)
         self.hud = Hud(bindings, panel=self.panel is not None)
         self.times = FrameTimes()
-        #: Per-frame (wall, physics, render, hud, panel build, panel draw) seconds, if set.
-        self.samples: list[tuple[float, ...]] | None = None
         self.closing = False
         #: The window was destroyed under the app.
         self.lost = False
@@ -136,23 +134,14 @@ class App:
         self._last = self.options.frame_clock()
         #: The last frame was drawn (its wall time is a frame the render scale can use).
         self._drew = False
-        self.document = Document(
-            world.source,
-            self.history,
-            lambda: self.world,
-            self.set_world,
-            lambda text: self.input.say(self.world, text),
-            self.close,
-            lambda: self.editor.env.save_path,
-            self.recorder,
-        )
+        self.document = Document(self)
         self.saved = self.document.saved
         self.prompt = PromptView()
         #: The window title (the scene file's name, `*` with unsaved edits).
         self.title = ""
         world.ui.watch = world.ui.watch or self.options.watch
         for text in self.options.messages:
-            self.input.say(world, text)
+            self.say(text)
         self.window.push_handlers(self)
         on_window_lost(self.window, self.window_lost, self._disconnected)
 
@@ -164,6 +153,10 @@ class App:
         self.physics = PhysicsSystem(world)
         self.input = InputSystem(self.bindings, self.editor, clock=self.clock)
         self.history.clear(world)
+
+    def say(self, text: str) -> None:
+        """Show `text` in the HUD for a few seconds (the running world's messages)."""
+        self.input.say(self.world, text)
 
     def _next_screenshot(self) -> Path:
         self._shots += 1
@@ -308,7 +301,7 @@ class App:
         profile.add("world update", t1 - tp)
         ctx = self.ctx
         if fw <= 0 or fh <= 0 or ww <= 0 or wh <= 0:  # minimised
-            self.times.add(wall, t1 - t0, 0.0, 0.0, 0.0)
+            self.times.add(wall, (t0, t1, t1, t1, t1, t1), drawn=False)
             self._serve_requests(drawn=False)
             return
         screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
@@ -354,10 +347,8 @@ class App:
         ctx.enable(moderngl.BLEND)  # pyglet leaves blending off behind moderngl's back
         self.gl.flush()
         t4 = time.perf_counter()
-        self.times.add(wall, t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+        self.times.add(wall, (t0, t1, t2, t3, t35, t4))
         self._drew = True
-        if self.samples is not None:
-            self.samples.append((wall, t1 - t0, t2 - t1, t3 - t2, t35 - t3, t4 - t35))
         self.frames += 1
         self._profile_wanted(shows_profile)
         self._report_new_problems()
@@ -383,13 +374,13 @@ class App:
         on = self.options.profile or shown
         if on and not self._profile_said and self.profile.note:
             self._profile_said = True
-            self.input.say(self.world, f"profile: {self.profile.note}")
+            self.say(f"profile: {self.profile.note}")
         self.profile.enabled = on
 
     def _report_new_problems(self) -> None:
         problems = set(self.render.problems()) | set(self.render.notices())
         for text in sorted(problems - self._problems):
-            self.input.say(self.world, text)
+            self.say(text)
         self._problems = problems
 
     # -- requests ------------------------------------------------------------------------
@@ -399,9 +390,9 @@ class App:
             path, req.screenshot = req.screenshot, None
             try:
                 self.screenshot(path)
-                self.input.say(self.world, f"screenshot {path}")
+                self.say(f"screenshot {path}")
             except (OSError, UserError) as exc:
-                self.input.say(self.world, f"screenshot failed: {exc}")
+                self.say(f"screenshot failed: {exc}")
         self.document.serve()
         self.document.update(self.clock())
         if self.document.title != self.title:

@@ -7,7 +7,6 @@ line and renders a short video headless instead.
 from __future__ import annotations
 
 import argparse
-import statistics
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -118,7 +117,7 @@ def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -
     import pyglet
 
     if args.frames is not None:
-        app.samples = []
+        app.times.history = []
         asked = [False]
 
         def stop_after(_dt: float) -> None:
@@ -139,13 +138,11 @@ def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -
 def _report(app: App, args: argparse.Namespace, what: str) -> None:
     """One line: frames run, size, and the median ms of each part of a frame; then with
     --profile the profile to its CSV and a line of its medians."""
-    recorded = app.samples or []
+    import numpy as np
+
+    recorded = app.times.history or []
     samples = recorded[1:] or recorded  # the first frame compiles shaders
-    med = (
-        [statistics.median(column) * 1000.0 for column in zip(*samples, strict=True)]
-        if samples
-        else [0.0] * 6
-    )
+    med = np.median(samples, axis=0) * 1000.0 if samples else [0.0] * 6
     fw, fh = app.window.get_framebuffer_size()
     rs = app.world.render
     how = "auto" if app.render.auto_scaling(rs) else "fixed"
@@ -163,7 +160,7 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
     """N frames of the same loop, then one line of medians (ms) of each part of a frame."""
     frames = args.frames or HEADLESS_FRAMES
     window = app.window
-    app.samples = []
+    app.times.history = []
     for i in range(frames):
         window.switch_to()
         window.dispatch_events()

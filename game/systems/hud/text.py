@@ -21,13 +21,14 @@ _BALL_SPEED = PARAMS["simulation.ball_speed"]
 #: The render switches the status line names when they are on.
 _SWITCHES = tuple(PARAMS[f"render.{k}"] for k in ("gizmos", "physics_debug", "shadow_debug"))
 _POWER = PARAMS["light.power"]
-#: The parts of a frame `FrameTimes` averages, in the order `add` takes them.
+#: The parts of a frame `FrameTimes` averages.
 _PARTS = ("frame", "physics", "render", "hud", "panel")
 
 
 @dataclass
 class FrameTimes:
-    """Smoothed per-frame wall times in seconds (exponential moving averages)."""
+    """The app's frame timings in seconds: smoothed (exponential moving averages) for the
+    HUD and, with `history` set, every drawn frame's parts as measured (`play`'s medians)."""
 
     frame: float = 0.0
     physics: float = 0.0
@@ -38,13 +39,19 @@ class FrameTimes:
     #: The render scale of the last frame, and whether auto scaling chose it.
     scale: float = 1.0
     auto_scale: bool = False
+    #: Each drawn frame's (frame, physics, render, hud, panel build, panel draw) times.
+    history: list[tuple[float, ...]] | None = None
 
-    def add(self, *times: float) -> None:
-        """One frame's frame, physics, render, HUD and panel times (s); the first is taken
-        as it is, later ones are averaged in."""
+    def add(self, frame: float, stamps: Sequence[float], drawn: bool = True) -> None:
+        """One frame: its wall time and the clock when its physics, world update, render,
+        HUD, panel build and panel draw began and ended (t0..t5; a frame not drawn repeats
+        t1). The first frame is taken as it is, later ones are averaged in."""
+        t0, t1, t2, t3, t4, t5 = stamps
         k = self.smoothing if self.frame > 0 else 1.0
-        for name, t in zip(_PARTS, times, strict=True):
+        for name, t in zip(_PARTS, (frame, t1 - t0, t2 - t1, t3 - t2, t5 - t3), strict=True):
             setattr(self, name, getattr(self, name) + k * (t - getattr(self, name)))
+        if drawn and self.history is not None:
+            self.history.append((frame, t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4))
 
     @property
     def fps(self) -> float:
