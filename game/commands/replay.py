@@ -23,7 +23,7 @@ from game.errors import UserError
 if TYPE_CHECKING:
     import numpy as np
 
-    from game.app.replay import Replay
+    from game.app.recording import Replay
 
 #: How long the window stays on the last frame before it closes (seconds).
 LINGER = 1.0
@@ -42,7 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from game.app.replay import Replay, read_recording, scene_for
+    from game.app.recording import Replay, read_recording, scene_for
 
     rec = read_recording(args.recording)
     scene = args.scene

@@ -19,7 +19,7 @@ from PIL import Image
 
 from game import DEFAULT_SCENE
 from game.app import recording
-from game.app.replay import Replay, read_recording, scene_for
+from game.app.recording import Replay, read_recording, scene_for
 from game.systems.input.keymap import symbol_of
 from game.world import view as cam
 from game.world.components import Selection, Target

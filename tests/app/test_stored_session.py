@@ -11,8 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from game.app.document import editing
-from game.app.recording import Recorder, decode
-from game.app.replay import Replay, read_recording, scene_for
+from game.app.recording import Recorder, Replay, decode, read_recording, scene_for
 from game.config.loader import load_scene
 from game.systems.physics import PhysicsSystem
 from game.world.build import build_world
