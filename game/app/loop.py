@@ -471,7 +471,7 @@ class App:
         except OSError as exc:
             raise UserError(f"--profile {path}: cannot write it: {exc.strerror or exc}") from None
         self._profile_written = True
-        med = profile.medians()
+        med = profile.ring.medians()
         parts = ", ".join(f"{n} {med[n]:.2f}" for n in profile.ring.names if med[n] == med[n])
         note = f" ({profile.note})" if profile.note else ""
         return f"swingball: profile ({profile.timing.value}{note}) median ms: {parts}; wrote {path}"

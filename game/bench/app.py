@@ -233,7 +233,7 @@ def run(args: argparse.Namespace) -> int:
         for config, app in apps.items():
             if not results[config].profiled_ms:  # a run too short to reach a profiled turn
                 results[config].profiled_ms += turn(app, chunk - 1, True)[0]
-            results[config].sections = app.profile.medians()
+            results[config].sections = app.profile.ring.medians()
             results[config].timing = app.profile.timing.value + (
                 f" ({app.profile.note})" if app.profile.note else ""
             )

@@ -208,7 +208,6 @@ def test_each_timing_fills_every_section_of_every_frame(
         if timing is not Timing.QUERIES:  # CPU-clocked sections lie inside the frame
             assert (values.sum(axis=1) <= frame_ms + 1e-6).all()
             assert profile.ring.names[-1] == OTHER
-        profile.release()
     finally:
         ctx.extra["home"].use()
         fbo.release()

@@ -139,7 +139,7 @@ class PlotsSection:
         if not len(frames):
             imgui.text_wrapped(f"{title}: starting")
             return
-        medians = profile.medians()
+        medians = profile.ring.medians()
         step = max(1, math.ceil(len(frames) / MAX_POINTS))
         xs = (frames[::step] - frames[-1]).astype(np.float64)
         stack = np.nan_to_num(values[::step], nan=0.0)

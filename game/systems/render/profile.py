@@ -260,9 +260,6 @@ class FrameProfile:
             self.add(name, self.clock() - t0)
 
     # -- reading -------------------------------------------------------------------------
-    def medians(self) -> dict[str, float]:
-        return self.ring.medians()
-
     def _close(self, now: float) -> None:
         if self._start is None:
             return
@@ -306,10 +303,3 @@ class FrameProfile:
             for k in range(len(frames)):
                 cells = [f"{v:.3f}" if math.isfinite(v) else "" for v in values[k]]
                 writer.writerow([int(frames[k]), f"{frame_ms[k]:.3f}", *cells])
-
-    def release(self) -> None:
-        """Free the timer queries (moderngl's Query has no release: they go with the
-        context; dropping them here lets them be collected)."""
-        self._pending.clear()
-        self._queries.clear()
-        self._free.clear()
