@@ -35,7 +35,7 @@ from game.systems.hud.text import FrameTimes
 from game.systems.input.system import InputSystem
 from game.systems.physics import PhysicsSystem
 from game.systems.render import RenderSystem, read_pixels, to_image
-from game.systems.render.profile import FrameProfile, Timing
+from game.systems.render.profile import CAPACITY, FrameProfile, Timing
 from game.world.components import Prompt
 from game.world.world import World
 
@@ -64,7 +64,7 @@ class AppOptions:
     #: the panel shows it.
     profile: bool = False
     #: Frames the profile keeps (its ring buffer's rows).
-    profile_frames: int = 600
+    profile_frames: int = CAPACITY
     #: How the profile times GPU passes (None: the context's best, see profile.Timing).
     profile_timing: Timing | None = None
     #: Write the profile here (CSV) when the app ends, if `write_profile` has not.
