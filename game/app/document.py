@@ -104,7 +104,8 @@ class FileWatch:
 
 
 class Document:
-    """The running scene's file and history, and the requests that concern them."""
+    """The running scene's file and history, and the requests that concern them: it acts
+    on its app (the world, the undo history, the recorder, the HUD's messages, closing)."""
 
     def __init__(self, app: App) -> None:
         self.app = app
