@@ -173,7 +173,7 @@ def measure_swing(step_hz: float, seconds: float) -> tuple[float, float, float, 
 
     angles, energies = [], []
     for _ in range(round(seconds * step_hz)):
-        physics.step(world)
+        physics.advance(world, 1)
         angles.append(swing.angle)
         energies.append(pendulum_energy(swing, g, swing.angle, swing.omega))
     ups = [
@@ -203,7 +203,7 @@ def measure_arrival(cfg: SceneConfig, limit: float = 60.0) -> float | None:
         return None
     physics = PhysicsSystem(world)
     for _ in range(round(limit * world.simulation.step_hz)):
-        physics.step(world)
+        physics.advance(world, 1)
         if world.stats.runs_finished:
             return world.clock.time
     return None
@@ -367,7 +367,7 @@ def measure_coupled(
         if abs(truth(2 * k)[1]) >= case.flat:
             window = k - 1
             break
-        physics.step(world)
+        physics.advance(world, 1)
         now = bodies()
         (x, y, *_), phi, _ = now
         s, height = model.on_board(phi, x, y)

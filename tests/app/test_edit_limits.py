@@ -174,7 +174,6 @@ def test_physics_clamps_to_the_declared_ranges() -> None:
     from game.systems.physics import system
 
     assert PARAMS["simulation.time_scale"].bounds == system.TIME_SCALE_RANGE
-    assert PARAMS["simulation.ball_speed"].bounds == system.BALL_SPEED_RANGE
 
 
 # -- every action at every limit ---------------------------------------------------------------

@@ -291,7 +291,7 @@ def test_rolling_radius_on_a_board_swinging_at_the_drive_amplitude(release: floa
     assert ball is not None and ball.ball is not None and swing is not None
     radii = []
     for _ in range(240 * 3):
-        physics.step(world)
+        physics.advance(world, 1)
         p, b = ball.transform.pose, ball.ball
         x, y = p.x - mx, p.y - my
         s, _ = model.on_board(swing.angle, x, y)

@@ -73,7 +73,7 @@ def test_a_held_ball_follows_the_spring_recurrence(world_from):
     h, g = world.simulation.dt, world.simulation.gravity
     expected = _free_ball_reference((0.0, 5.0), (0.0, 0.0), target, h, g, 480)
     for x, v in expected:
-        physics.step(world)
+        physics.advance(world, 1)
         pose, vel = world.ball.transform.pose, world.ball.ball.velocity
         assert pose.x == pytest.approx(x[0], abs=1e-12)
         assert pose.y == pytest.approx(x[1], abs=1e-12)
@@ -92,7 +92,7 @@ def test_the_spring_pulls_with_bounded_force_and_never_teleports(world_from):
     limit = MAX_FORCE_PER_WEIGHT * m * g
     assert world.grab.max_force == pytest.approx(limit)
     before = world.ball.ball.velocity
-    physics.step(world)
+    physics.advance(world, 1)
     after = world.ball.ball.velocity
     # The first step is the bound's full pull, along -(v + C k / (c + h k)): toward the
     # pointer, tipped up by what gravity adds to v over the step.
@@ -103,10 +103,10 @@ def test_the_spring_pulls_with_bounded_force_and_never_teleports(world_from):
     assert ay / ax == pytest.approx(g * h / (3.0 * feedback), rel=1e-9)
     # It moved by no more than one step at that speed: no jump to the pointer.
     assert world.ball.transform.pose.x < 1e-9  # positions move first, with v = 0
-    physics.step(world)
+    physics.advance(world, 1)
     assert world.ball.transform.pose.x == pytest.approx(h * after[0], rel=1e-12)
     for _ in range(239):
-        physics.step(world)
+        physics.advance(world, 1)
         v = world.ball.ball.velocity
         assert world.ball.ball.speed <= physics.speed_limit + 1e-12
     assert world.ball.transform.pose.x == pytest.approx(3.0, abs=0.02)
@@ -136,7 +136,7 @@ def test_release_throws_with_the_spring_velocity_held_under_the_cap(world_from):
         else:
             assert math.hypot(*v) == pytest.approx(cap, rel=1e-12)
             assert v[0] > 0.999 * cap
-        physics.step(world)  # let go: free flight from there, still held under the cap
+        physics.advance(world, 1)  # let go: free flight from there, still held under the cap
         after = world.ball.ball.velocity
         if speed < cap:
             assert after[0] == v[0] and after[1] == pytest.approx(v[1] - 9.81 / 240, rel=1e-12)
@@ -153,7 +153,7 @@ def test_an_off_centre_grab_turns_the_ball(world_from):
     physics.advance(world, 960)
     turned, far = 0.0, 0.0
     for _ in range(240):
-        physics.step(world)
+        physics.advance(world, 1)
         pose = world.ball.transform.pose
         edge = (pose.x + 0.05 * math.cos(pose.angle), pose.y + 0.05 * math.sin(pose.angle))
         far = max(far, math.dist(edge, (0.05, 5.5)))

@@ -6,6 +6,7 @@ import math
 from dataclasses import replace
 
 import pytest
+from speed_settings import set_time_scale
 
 from game import DEFAULT_SCENE
 from game.config import SceneConfig, load_scene
@@ -76,7 +77,7 @@ def test_extreme_scenes_stay_finite_and_in_the_scene(name):
 def test_time_scales_and_long_hitches(scale, hitch):
     world = build_world(load_scene(DEFAULT_SCENE))
     physics = PhysicsSystem(world)
-    physics.set_time_scale(world, scale)
+    set_time_scale(world, scale)
     cap = world.simulation.max_substeps * max(1, math.ceil(scale))
     for _ in range(40):
         report = physics.update(world, hitch)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
+from speed_settings import scale_ball_speed
 
 from game.systems.physics import PhysicsSystem
 from game.systems.physics.ball import pass_through_speed
@@ -40,7 +41,7 @@ BOARD_TOP = 1.025
 def lowest_ball_y(world, physics: PhysicsSystem, steps: int) -> float:
     low = math.inf
     for _ in range(steps):
-        physics.step(world)
+        physics.advance(world, 1)
         low = min(low, world.ball.transform.pose.y)
     return low
 
@@ -70,8 +71,8 @@ def test_without_the_clamp_the_same_throw_tunnels(world_from):
 def test_user_push_is_held_under_the_limit(world_from):
     world = world_from(drop_scene(240, vy=-1.0))
     physics = PhysicsSystem(world)
-    physics.step(world)
-    physics.scale_ball_speed(world, 20.0)
+    physics.advance(world, 1)
+    scale_ball_speed(physics, world, 20.0)
     assert world.simulation.ball_speed == 20.0
     assert world.ball.ball.speed <= physics.speed_limit
     assert lowest_ball_y(world, physics, 480) > BOARD_TOP

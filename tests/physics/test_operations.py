@@ -6,6 +6,7 @@ import math
 from dataclasses import replace
 
 import pytest
+from speed_settings import scale_ball_speed, set_time_scale
 
 from game.systems.physics import PhysicsSystem, StepReport, total_energy
 
@@ -43,7 +44,7 @@ def test_update_reports_steps_from_the_accumulator(rolling):
     total = 0
     for _ in range(90):
         report = physics.update(world, 1 / 60)
-        assert isinstance(report, StepReport) and report.wall_seconds >= 0.0
+        assert isinstance(report, StepReport)
         total += report.steps
     assert total == world.clock.steps == 360
     assert world.clock.time == pytest.approx(1.5, abs=1e-12)
@@ -58,7 +59,7 @@ def test_fractional_frames_leave_an_interpolation_alpha(rolling, world_from):
     assert world.clock.alpha == pytest.approx(0.5)
     # previous = the pose before the last step (after the first), pose = after it.
     one = world_from(ROLLING)
-    PhysicsSystem(one).step(one)
+    PhysicsSystem(one).advance(one, 1)
     for mine, after_one in zip(world.entities, one.entities, strict=True):
         assert mine.transform.previous == after_one.transform.pose
     assert world.swings[1].transform.previous != world.swings[1].transform.pose
@@ -79,7 +80,7 @@ def test_scale_ball_speed_scales_velocity_and_spin_now_and_for_respawns(rolling)
     physics.advance(world, 60)
     vx, vy = world.ball.ball.velocity
     omega = world.ball.ball.omega
-    physics.scale_ball_speed(world, 2.0)
+    scale_ball_speed(physics, world, 2.0)
     assert world.simulation.ball_speed == 2.0
     assert world.ball.ball.velocity == pytest.approx((2 * vx, 2 * vy))
     assert world.ball.ball.omega == pytest.approx(2 * omega)
@@ -99,11 +100,11 @@ def test_ball_speed_field_changed_directly_is_applied_on_update(rolling):
 def test_ball_speed_is_clamped_below_the_tunnelling_limit(rolling):
     world, physics = rolling
     for _ in range(10):
-        physics.scale_ball_speed(world, 10.0)
+        scale_ball_speed(physics, world, 10.0)
     assert world.simulation.ball_speed == 20.0  # the multiplier's own cap
     assert world.ball.ball.speed == pytest.approx(physics.speed_limit)
-    physics.scale_ball_speed(world, float("nan"))
-    physics.scale_ball_speed(world, -1.0)
+    scale_ball_speed(physics, world, float("nan"))
+    scale_ball_speed(physics, world, -1.0)
     assert world.simulation.ball_speed == 20.0
 
 
@@ -112,7 +113,7 @@ def test_ball_speed_is_clamped_below_the_tunnelling_limit(rolling):
 )
 def test_set_time_scale_clamps(rolling, value, expected):
     world, physics = rolling
-    physics.set_time_scale(world, value)
+    set_time_scale(world, value)
     assert world.simulation.time_scale == expected
 
 
@@ -121,7 +122,7 @@ def test_time_scale_multiplies_frame_time(rolling, scale):
     # At 240 Hz a 1/60 s frame is 4 steps; the cap of 8 grows with the scale (10x: 80), so
     # fast-forward is real and nothing is dropped.
     world, physics = rolling
-    physics.set_time_scale(world, scale)
+    set_time_scale(world, scale)
     for _ in range(120):
         physics.update(world, 1 / 60)
     assert world.clock.time == pytest.approx(2.0 * scale, abs=world.simulation.dt)
@@ -130,7 +131,7 @@ def test_time_scale_multiplies_frame_time(rolling, scale):
 
 def test_fast_forward_hitch_is_still_capped(rolling):
     world, physics = rolling
-    physics.set_time_scale(world, 10.0)
+    set_time_scale(world, 10.0)
     report = physics.update(world, 0.5)
     assert report.steps == 80
     assert report.dropped_time == pytest.approx(5.0 - 80 * world.simulation.dt)
@@ -154,7 +155,7 @@ def test_reset_request_restores_the_initial_state(rolling, world_from):
     world, physics = rolling
     fresh = world_from(ROLLING)
     physics.update(world, 0.1)
-    physics.scale_ball_speed(world, 1.0)
+    scale_ball_speed(physics, world, 1.0)
     world.requests.reset = True
     physics.update(world, 0.0)
     assert world.requests.reset is False
@@ -173,7 +174,7 @@ def test_reset_request_restores_the_initial_state(rolling, world_from):
 def test_respawn_at_the_start_when_the_ball_falls(rolling):
     world, physics = rolling
     physics._scene.ball.position = (10.0, 1.5)
-    physics.step(world)
+    physics.advance(world, 1)
     assert world.stats.respawns == 1 and world.stats.runs_started == 2
     assert world.stats.last_event == "left"
     pose = world.ball.transform

@@ -20,7 +20,7 @@ def record(world, physics: PhysicsSystem, seconds: float) -> tuple[list[float], 
     swing = world.swings[0].swing
     angles, energies = [], []
     for _ in range(round(seconds * world.simulation.step_hz)):
-        physics.step(world)
+        physics.advance(world, 1)
         angles.append(swing.angle)
         energies.append(total_energy(world))
     return angles, energies

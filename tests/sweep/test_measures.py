@@ -90,7 +90,7 @@ def test_crossing_time_is_the_step_the_ball_first_touches_the_last_board() -> No
     physics = PhysicsSystem(world)
     steps = 0
     while not world.stats.runs_finished:
-        physics.step(world)
+        physics.advance(world, 1)
         steps += 1
     assert row["crossed"] and row["cross_time_s"] == steps / scene.simulation.step_hz
 

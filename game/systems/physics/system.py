@@ -8,7 +8,6 @@ physics debug overlay is on) contact points back. It never imports GL or windowi
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
@@ -43,9 +42,8 @@ BOX = BoardCollider.BOX
 #: The ball's pose (None: no ball) and the swings' angles before the last step of an update
 #: (the renderer interpolates from them).
 _Poses = tuple[Pose | None, list[float]]
-#: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
+#: The declared range (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
-BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
 
 
 @dataclass
@@ -55,8 +53,6 @@ class StepReport:
     steps: int = 0
     #: Simulated seconds dropped by the substep cap during this update.
     dropped_time: float = 0.0
-    #: Wall-clock seconds the update took.
-    wall_seconds: float = 0.0
 
 
 def physical_signature(world: World) -> tuple[object, ...]:
@@ -77,10 +73,6 @@ def physical_signature(world: World) -> tuple[object, ...]:
 def _settings(world: World) -> SimulationConfig:
     """The simulation settings the space is configured by (those read live left out)."""
     return replace(world.simulation, max_substeps=1, time_scale=1.0, ball_speed=1.0)
-
-
-def _clamp(value: float, bounds: tuple[float, float]) -> float:
-    return min(bounds[1], max(bounds[0], value))
 
 
 def _scale_motion(body: pymunk.Body, factor: float) -> None:
@@ -106,7 +98,6 @@ class PhysicsSystem:
         """Advance by a frame's wall time (x time_scale), serving requests first; given
         `steps`, by exactly that many instead (a replayed update's, its requested single
         steps included), paused or not."""
-        start = time.perf_counter()
         self._sync(world)
         if world.requests.reset:
             world.requests.reset = False
@@ -115,7 +106,7 @@ class PhysicsSystem:
         world.requests.steps = 0
         taken, dropped = 0, 0.0
         if steps is None and not world.clock.paused:
-            scale = _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
+            scale = min(TIME_SCALE_RANGE[1], max(TIME_SCALE_RANGE[0], world.simulation.time_scale))
             # The cap is per frame at real time; fast-forward gets proportionally more, so
             # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
@@ -124,11 +115,7 @@ class PhysicsSystem:
         steps = (requested if steps is None else steps) + taken
         self._run(world, steps)
         world.clock.alpha = self._stepper.alpha(self._dt)
-        return StepReport(steps, dropped, time.perf_counter() - start)
-
-    def step(self, world: World) -> None:
-        """Exactly one fixed step, paused or not."""
-        self.advance(world, 1)
+        return StepReport(steps, dropped)
 
     def advance(self, world: World, steps: int) -> None:
         """Exactly `steps` fixed steps, paused or not (offline runs: simulate, tests)."""
@@ -152,19 +139,6 @@ class PhysicsSystem:
         world.contacts = []
         self._sampler.buffer.clear()
         self._start(world)
-
-    def scale_ball_speed(self, world: World, factor: float) -> None:
-        """Multiply the user's ball-speed setting (and the ball's motion now) by `factor`."""
-        if math.isfinite(factor) and factor > 0.0:
-            speed = _clamp(world.simulation.ball_speed * factor, BALL_SPEED_RANGE)
-            world.simulation = replace(world.simulation, ball_speed=speed)
-            self._apply_ball_speed(world)
-
-    def set_time_scale(self, world: World, value: float) -> None:
-        """Set the simulated seconds per wall second, clamped to TIME_SCALE_RANGE."""
-        if math.isfinite(value):
-            scale = _clamp(value, TIME_SCALE_RANGE)
-            world.simulation = replace(world.simulation, time_scale=scale)
 
     @property
     def scene(self) -> PhysicsScene:
@@ -193,7 +167,7 @@ class PhysicsSystem:
         self._scene: PhysicsScene = build_space(world)
         self._revision = world.revision
         self._signature = physical_signature(world)
-        self._configure(world)
+        self._configure(world, _settings(world))
         self._index_of: dict[pymunk.Shape, int] = {
             shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
         }
@@ -225,9 +199,10 @@ class PhysicsSystem:
             self._clamp_ball()
             self._write_world(world, None)
 
-    def _configure(self, world: World) -> None:
-        """What the simulation settings set: the step, the ball's speed cap, the sampler."""
-        self._settings = _settings(world)
+    def _configure(self, world: World, settings: SimulationConfig) -> None:
+        """What the simulation settings (`_settings` of the world) set: the step, the ball's
+        speed cap, the sampler."""
+        self._settings = settings
         self._sampler = PlotSampler(world, self._scene)
         s = world.simulation
         self._dt = 1.0 / s.step_hz
@@ -245,9 +220,10 @@ class PhysicsSystem:
             self._revision = world.revision
             if physical_signature(world) != self._signature:
                 self._rebuild(world)
-        if _settings(world) != self._settings:
+        settings = _settings(world)
+        if settings != self._settings:
             configure_space(self._scene, world)
-            self._configure(world)
+            self._configure(world, settings)
             self._clamp_ball()
         if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
