@@ -167,7 +167,7 @@ def test_a_throw_faster_than_the_tunnelling_limit_is_held_at_it(app):
 def test_a_swing_is_pushed_by_its_board_and_a_fixed_board_is_not(app, outcomes):
     w = app.world
     s = w.swings[3]
-    mount = app.physics._scene.swings[3].body.position
+    mount = app.physics.scene.swings[3].body.position
     pose = s.transform.at(w.clock.alpha)
     p = screen(app, pose.x, pose.y)
     press(app, p)
@@ -179,7 +179,7 @@ def test_a_swing_is_pushed_by_its_board_and_a_fixed_board_is_not(app, outcomes):
     assert angles[-1] > math.radians(15)  # pushed to the right, well past its 5 degree drive
     release(app, p)
     assert w.grab is None and [o.message for o in outcomes][-1] == "let go of swing 3"
-    assert tuple(app.physics._scene.swings[3].body.position) == pytest.approx(tuple(mount))
+    assert tuple(app.physics.scene.swings[3].body.position) == pytest.approx(tuple(mount))
     # The fixed ramp cannot be held: the same drag orbits the camera from there.
     before = w.camera.position
     ramp = w.swings[0].transform.pose
@@ -231,7 +231,7 @@ def test_a_swing_is_moved_in_the_plane_previewed_then_rebuilt(app, outcomes, ind
     s = w.swings[index]
     key = "mount" if s.swing.is_pendulum else "center"
     old = getattr(s.swing.cfg, key)
-    body = app.physics._scene.swings[index].body
+    body = app.physics.scene.swings[index].body
     origin = tuple(body.position)
     revision = w.revision
     saved_before = _saved(w)
@@ -249,7 +249,7 @@ def test_a_swing_is_moved_in_the_plane_previewed_then_rebuilt(app, outcomes, ind
     assert getattr(s.swing.cfg, key) == pytest.approx(moved, abs=1e-4)
     assert s.transform.pose.x == pytest.approx(s.swing.board_pose().x)
     assert not outcomes and w.revision == revision
-    assert tuple(app.physics._scene.swings[index].body.position) == origin
+    assert tuple(app.physics.scene.swings[index].body.position) == origin
     release(app, p, ALT)
     (outcome,) = outcomes
     path = f"swing[{index}].{key}"
@@ -257,11 +257,11 @@ def test_a_swing_is_moved_in_the_plane_previewed_then_rebuilt(app, outcomes, ind
     assert outcome.action == "move" and outcome.changes == (Change(path, old, new),)
     assert new == tuple(round(c, 4) for c in new) and new == pytest.approx(moved, abs=1e-4)
     app.frame()  # the space is built again around the new place
-    assert tuple(app.physics._scene.swings[index].body.position) == pytest.approx(new)
+    assert tuple(app.physics.scene.swings[index].body.position) == pytest.approx(new)
     state.put(w, path, old)  # undo: the file as it was, and the space too
     assert _saved(w) == saved_before
     app.frame()
-    assert tuple(app.physics._scene.swings[index].body.position) == pytest.approx(origin)
+    assert tuple(app.physics.scene.swings[index].body.position) == pytest.approx(origin)
 
 
 def test_a_drag_cut_short_by_losing_focus_leaves_the_scene_as_it_was(app, outcomes):

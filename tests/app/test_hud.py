@@ -110,10 +110,10 @@ def test_no_block_covers_another(app: App, mode: HudMode, panel: bool) -> None:
     app.frame()
     rects = _check_layout(app)
     assert set(rects) == {"hint", "messages", "help"}  # the help overlay hides the rest
-    for keys, text in hud.help_labels:
+    for keys, text in hud.help.columns:
         _label_inside(keys, rects["help"])
         _label_inside(text, rects["help"])
-    shown = [line for _, t in hud.help_labels for line in t.text.splitlines()]
+    shown = [line for _, t in hud.help.columns for line in t.text.splitlines()]
     assert len(shown) == len(hud._help_rows)  # every binding is listed, in order...
     for line, (_, what) in zip(shown, hud._help_rows, strict=True):
         assert line == what or (line.endswith("…") and what.startswith(line[:-1]))  # ...or cut
@@ -212,7 +212,7 @@ def test_text_contrast_on_any_background(app: App, background) -> None:
     }
     w.ui.show_help = True
     app.frame()
-    labels = [label for pair in app.hud.help_labels for label in pair]
+    labels = [label for pair in app.hud.help.columns for label in pair]
     shown, bare = _frames(app, labels)
     for i, label in enumerate(labels[:2]):  # the first column's keys and what they do
         rect = (label.x, label.y - label.content_height, label.content_width, label.content_height)

@@ -85,7 +85,7 @@ def test_the_chain_section_adds_removes_and_edits_the_selected_swing(app: App) -
     lo = PARAMS["swing.rod_length"].bounds[0]
     assert w.swings[1].swing.cfg.rod_length == pytest.approx(lo, rel=0.05)
     app.frame()
-    assert app.physics._scene.swings[1].params.rod_length == w.swings[1].swing.cfg.rod_length
+    assert app.physics.scene.swings[1].params.rod_length == w.swings[1].swing.cfg.rod_length
     # Linear sliders: a click a fraction along sets about that fraction of the range (within
     # 5 % of it: the slider's grab has a width), in the file's degrees.
     click(app, "chain:tilt", 0.75)  # -89..89

@@ -211,11 +211,11 @@ def test_hud_shows_values(app: App) -> None:
 
 
 def test_help_overlay_lists_every_binding(app: App) -> None:
-    text = app.hud.help_text_full()
+    text = "\n".join(f"{k}  {t}" for k, t in app.hud._help_rows)
     for action, chords in app.bindings.keys.items():
         for chord in chords:
             assert chord.pretty() in text, action
-    for label in app.hud.help_labels:
+    for label in app.hud.help.columns if app.hud.help is not None else []:
         for lb in label:
             assert lb.text
     press(app, app.bindings.keys["help"][0])

@@ -355,4 +355,4 @@ def test_a_ball_at_rest_on_a_hanging_swing_stays_put() -> None:
     pose = ball.transform.pose
     assert math.dist(start, (pose.x, pose.y)) < 1e-6
     assert abs(swing.angle) < 1e-9
-    assert physics._scene.hold.applied >= 2400
+    assert physics.scene.hold.applied >= 2400

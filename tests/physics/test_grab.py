@@ -221,7 +221,7 @@ def test_a_pushed_swing_follows_the_spring_and_settles_where_torques_balance(wor
     assert 0.25 < phi < math.atan2(0.3, 0.9) + 1e-9  # toward the pointer, short of it
     assert world.swings[0].swing.omega == pytest.approx(0.0, abs=1e-8)
     # The mount held where it is; let go, the swing swings freely from there.
-    body = physics._scene.swings[0].body
+    body = physics.scene.swings[0].body
     assert math.dist(tuple(body.position), (0.0, 3.0)) < 1e-9
     editor.perform(world, "grab", None)
     physics.advance(world, 120)

@@ -52,7 +52,7 @@ def assert_sane(world, physics: PhysicsSystem) -> None:
         s = entity.swing
         # (a 25 kg ball can throw a 2 kg swing past horizontal: physics, not a fault)
         assert math.isfinite(s.angle) and math.isfinite(s.omega) and abs(s.omega) < 50.0
-    for entity, model in zip(world.swings, physics._scene.swings, strict=True):
+    for entity, model in zip(world.swings, physics.scene.swings, strict=True):
         if entity.swing.is_pendulum:  # still pinned at its mount
             assert math.dist(model.body.position, entity.swing.cfg.mount) < 1e-6
 

@@ -63,8 +63,8 @@ def test_without_the_clamp_the_same_throw_tunnels(world_from):
     # The control: the clamp is what holds the ball, not luck in the geometry.
     world = world_from(drop_scene(240, vy=-60.0))
     physics = PhysicsSystem(world)
-    physics._speed_limit = math.inf
-    physics._scene.ball.velocity = (0.0, -60.0)
+    physics.speed_limit = math.inf
+    physics.scene.ball.velocity = (0.0, -60.0)
     assert lowest_ball_y(world, physics, 240) < 0.0
 
 

@@ -491,8 +491,8 @@ def test_the_contact_correction_holds_only_a_round_ball_on_a_box(tmp_path) -> No
     a box board and is not called for a ball of pieces or a board outline (pymunk's
     solver alone handles those)."""
     cube = f"collider = 'hull'\nmesh = '{CUBE}'"
-    held = _on_a_swing(tmp_path, "", "")._scene.hold
+    held = _on_a_swing(tmp_path, "", "").scene.hold
     assert held.applied > 0
-    assert _on_a_swing(tmp_path, cube, "")._scene.hold.applied == 0
-    outline = _on_a_swing(tmp_path, "", "collider = 'outline'")._scene.hold
+    assert _on_a_swing(tmp_path, cube, "").scene.hold.applied == 0
+    outline = _on_a_swing(tmp_path, "", "collider = 'outline'").scene.hold
     assert outline.applied == 0 and outline.skipped == 0

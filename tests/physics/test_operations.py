@@ -69,7 +69,7 @@ def test_pendulum_state_is_mirrored_into_the_world(rolling):
     world, physics = rolling
     physics.advance(world, 48)
     swing = world.swings[1].swing
-    body = physics._scene.swings[1].body
+    body = physics.scene.swings[1].body
     assert swing.angle == body.angle and swing.omega == body.angular_velocity
     assert swing.omega < 0.0  # released at +20 deg, swinging back
     assert world.swings[0].swing.angle == 0.0  # fixed boards never move
@@ -173,7 +173,7 @@ def test_reset_request_restores_the_initial_state(rolling, world_from):
 
 def test_respawn_at_the_start_when_the_ball_falls(rolling):
     world, physics = rolling
-    physics._scene.ball.position = (10.0, 1.5)
+    physics.scene.ball.position = (10.0, 1.5)
     physics.advance(world, 1)
     assert world.stats.respawns == 1 and world.stats.runs_started == 2
     assert world.stats.last_event == "left"
@@ -239,14 +239,14 @@ def test_a_material_edit_keeps_the_space(rolling, world_from):
     # a revision bump (a light added), must leave the space and the trajectory as they were.
     world, physics = rolling
     twin, other = _twin_run(world, physics, world_from)
-    space = physics._scene.space
+    space = physics.scene.space
     for entity in (world.ball, *world.swings):
         entity.material = replace(entity.material, ka=0.5, color=(0.1, 0.9, 0.2))
     assert world.ball.ball.cfg.material.ka == 0.5
     world.revision += 1
     physics.advance(world, 50)
     other.advance(twin, 50)
-    assert physics._scene.space is space
+    assert physics.scene.space is space
     assert world.ball.transform.pose == twin.ball.transform.pose
 
 
@@ -257,6 +257,6 @@ def test_removing_the_ball_rebuilds_a_ball_less_space(rolling):
     world.entities = [e for e in world.entities if e.ball is None]
     world.revision += 1
     physics.advance(world, 1)
-    assert physics._scene.ball is None
+    assert physics.scene.ball is None
     assert world.swings[1].swing.angle != angle  # swings carry on from where they were
     assert abs(world.swings[1].swing.angle - angle) < 0.01

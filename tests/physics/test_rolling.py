@@ -53,7 +53,7 @@ def test_ball_body_has_solid_sphere_moment(ball_board):
     world = ball_board(10.0)
     physics = PhysicsSystem(world)
     ball = world.ball.ball
-    assert physics._scene.ball.moment == pytest.approx(0.4 * ball.cfg.mass * ball.cfg.radius**2)
+    assert physics.scene.ball.moment == pytest.approx(0.4 * ball.cfg.mass * ball.cfg.radius**2)
 
 
 @pytest.mark.parametrize("theta_deg", [15.0, 19.0, 20.0, 25.0])

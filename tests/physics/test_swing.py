@@ -86,7 +86,7 @@ def test_board_stays_pinned_at_its_mount(swing_world):
     world = swing_world(120.0)
     physics = PhysicsSystem(world)
     physics.advance(world, 2400)
-    body = physics._scene.swings[0].body
+    body = physics.scene.swings[0].body
     assert math.dist(body.position, world.swings[0].swing.cfg.mount) < 1e-9
     swing = world.swings[0].swing
     pose = world.swings[0].transform.pose

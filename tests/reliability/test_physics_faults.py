@@ -84,8 +84,8 @@ def test_the_watcher_catches_a_real_tunnel(tmp_path: Path) -> None:
     guards every case above can fail."""
 
     def unclamp(world, physics) -> None:
-        physics._speed_limit = math.inf
-        physics._scene.ball.velocity = (0.0, -100.0)
+        physics.speed_limit = math.inf
+        physics.scene.ball.velocity = (0.0, -100.0)
 
     case = Case("unclamped falling ball", _falling_ball)
     result = run_case(case, 2.0, tmp_path, prepare=unclamp)

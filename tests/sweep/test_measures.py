@@ -133,7 +133,7 @@ def test_tunnelling_is_counted(capped: bool) -> None:
     world = build_world(thin_board_shot())
     physics = PhysicsSystem(world)
     if not capped:
-        physics._speed_limit = math.inf
+        physics.speed_limit = math.inf
         ball = physics.scene.ball
         assert ball is not None
         ball.velocity = (0.0, -15.0)

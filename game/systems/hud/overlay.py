@@ -213,7 +213,8 @@ class Hud:
             0, 0, 1, 1, color=(*BACKDROP, round(max(BACKDROP_ALPHA, 0.85) * 255))
         )
         self._help_rows = help_rows(bindings)
-        self._help: _Help | None = None
+        #: The help overlay's labels for the layout last shown (None: never shown yet).
+        self.help: _Help | None = None
         self._lines = {font: _line_height(font) for font, _ in HELP_LAYOUTS}
         self.gizmo_labels: list[_Block] = []
         self.marker = SelectionMarker()
@@ -345,11 +346,11 @@ class Hud:
         move(self.help_back, rect)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None) -> _Help:
-        if self._help is None or self._help.key != (font, columns, fit, width):
-            if self._help is not None:
-                self._help.delete()
-            self._help = _Help(self._help_rows, font, columns, fit, width)
-        return self._help
+        if self.help is None or self.help.key != (font, columns, fit, width):
+            if self.help is not None:
+                self.help.delete()
+            self.help = _Help(self._help_rows, font, columns, fit, width)
+        return self.help
 
     # -- drawing ---------------------------------------------------------------------------
     def draw(self, world: World) -> None:
@@ -359,25 +360,16 @@ class Hud:
             self.marker.draw()
         for block in blocks:
             block.draw_back()
-        if helping and self._help is not None:
+        if helping and self.help is not None:
             self.help_back.draw()
-            self._help.draw()
+            self.help.draw()
         for block in blocks:
             block.draw_text()
-
-    def help_text_full(self) -> str:
-        """Everything the help overlay lists, one 'keys  what' per line (for tests)."""
-        return "\n".join(f"{k}  {t}" for k, t in self._help_rows)
-
-    @property
-    def help_labels(self) -> list[tuple[pyglet.text.Label, pyglet.text.Label]]:
-        """The help overlay's (keys, what) label pairs, one per column (laid out once shown)."""
-        return self._help.columns if self._help is not None else []
 
     def release(self) -> None:
         for block in (self.status, self.lights, self.messages, self.hint, *self.gizmo_labels):
             block.delete()
-        if self._help is not None:
-            self._help.delete()
+        if self.help is not None:
+            self.help.delete()
         self.help_back.delete()
         self.marker.release()

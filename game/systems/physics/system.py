@@ -141,17 +141,6 @@ class PhysicsSystem:
         self._start(world)
 
     @property
-    def scene(self) -> PhysicsScene:
-        """The pymunk space and the handles to its bodies, for checking tools (game.bench.soak):
-        read them, or hook a body's position function; the system owns every change."""
-        return self._scene
-
-    @property
-    def speed_limit(self) -> float:
-        """The ball's speed cap (m/s): speed_safety x the pass-through speed."""
-        return self._speed_limit
-
-    @property
     def respawn_reasons(self) -> dict[str, int]:
         """How many runs ended for each reason ("fell", "left", "stalled", ...)."""
         return dict(self._tracker.reasons)
@@ -164,17 +153,20 @@ class PhysicsSystem:
     # ------------------------------------------------------------------------- building
 
     def _build(self, world: World) -> None:
-        self._scene: PhysicsScene = build_space(world)
+        #: The pymunk space and the handles to its bodies, for checking tools (game.sweep,
+        #: game.bench.soak): read them, or hook a body's position function; the system owns
+        #: every change.
+        self.scene: PhysicsScene = build_space(world)
         self._revision = world.revision
         self._signature = physical_signature(world)
         self._configure(world, _settings(world))
         self._index_of: dict[pymunk.Shape, int] = {
-            shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
+            shape: i for i, m in enumerate(self.scene.swings) for shape in m.shapes
         }
         self._world = world
-        space = self._scene.space
+        space = self.scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
-        hold = self._scene.hold.post_solve if holds_contacts(world) else None
+        hold = self.scene.hold.post_solve if holds_contacts(world) else None
         space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=hold)
 
     def _start(self, world: World) -> None:
@@ -183,8 +175,8 @@ class PhysicsSystem:
         self._stepper = FixedStepper()
         self._ball_speed = world.simulation.ball_speed
         self._build(world)
-        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1)
-        if self._scene.ball is not None:
+        self._tracker = RunTracker(chain_bounds(world), len(self.scene.swings) - 1)
+        if self.scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
         self._write_world(world, None)
@@ -193,9 +185,9 @@ class PhysicsSystem:
         """New space for changed entities, from their current state; the run goes on."""
         self._build(world)
         tracker = self._tracker
-        tracker.bounds, tracker.last_swing = chain_bounds(world), len(self._scene.swings) - 1
+        tracker.bounds, tracker.last_swing = chain_bounds(world), len(self.scene.swings) - 1
         world.stats.failed_runs, world.stats.failed_at = 0, -1  # a new chain: count afresh
-        if self._scene.ball is not None and world.ball is not None:
+        if self.scene.ball is not None and world.ball is not None:
             self._clamp_ball()
             self._write_world(world, None)
 
@@ -203,16 +195,16 @@ class PhysicsSystem:
         """What the simulation settings (`_settings` of the world) set: the step, the ball's
         speed cap, the sampler."""
         self._settings = settings
-        self._sampler = PlotSampler(world, self._scene)
+        self._sampler = PlotSampler(world, self.scene)
         s = world.simulation
         self._dt = 1.0 / s.step_hz
         ball = world.ball
+        #: The ball's speed cap (m/s): speed_safety x the pass-through speed.
+        self.speed_limit = math.inf
         if ball is not None and ball.ball is not None:
-            self._speed_limit = s.speed_safety * pass_through_speed(
-                ball.ball.half_width, self._scene.collider_thickness, self._dt
+            self.speed_limit = s.speed_safety * pass_through_speed(
+                ball.ball.half_width, self.scene.collider_thickness, self._dt
             )
-        else:
-            self._speed_limit = math.inf
 
     def _sync(self, world: World) -> None:
         """Notice live changes: entities, settings, the user's ball-speed multiplier."""
@@ -222,7 +214,7 @@ class PhysicsSystem:
                 self._rebuild(world)
         settings = _settings(world)
         if settings != self._settings:
-            configure_space(self._scene, world)
+            configure_space(self.scene, world)
             self._configure(world, settings)
             self._clamp_ball()
         if world.simulation.ball_speed != self._ball_speed:
@@ -234,7 +226,7 @@ class PhysicsSystem:
         """Scale the ball's motion by new/old multiplier, then hold it under the cap."""
         new, old = world.simulation.ball_speed, self._ball_speed
         self._ball_speed = new
-        ball = self._scene.ball
+        ball = self.scene.ball
         if ball is None:  # the multipliers are in their declared range, above 0
             return
         _scale_motion(ball, new / old)
@@ -243,19 +235,19 @@ class PhysicsSystem:
 
     def _clamp_ball(self) -> float:
         """Hold the ball under the speed cap, spin scaled alike; its speed before (m/s)."""
-        ball = self._scene.ball
+        ball = self.scene.ball
         if ball is None:
             return 0.0
         vx, vy = ball.velocity
         speed = math.sqrt(vx * vx + vy * vy)
-        limit = self._speed_limit
+        limit = self.speed_limit
         if speed > limit:
             _scale_motion(ball, limit / speed)
         return speed
 
     def _launch(self, world: World) -> None:
         """Put the ball at its spawn point with the spawn velocity x the user multiplier."""
-        ball = self._scene.ball
+        ball = self.scene.ball
         entity = world.ball
         assert ball is not None and entity is not None and entity.ball is not None
         spec = entity.ball
@@ -265,7 +257,7 @@ class PhysicsSystem:
         ball.velocity = (spec.cfg.velocity[0] * speed, spec.cfg.velocity[1] * speed)
         ball.angular_velocity = 0.0
         self._clamp_ball()
-        self._scene.space.reindex_shapes_for_body(ball)
+        self.scene.space.reindex_shapes_for_body(ball)
 
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         index = self._index_of.get(arbiter.shapes[1])
@@ -279,7 +271,7 @@ class PhysicsSystem:
         if steps <= 0:
             return
         self._world = world
-        scene = self._scene
+        scene = self.scene
         space, ball, dt = scene.space, scene.ball, self._dt
         tracker, stats, clock = self._tracker, world.stats, world.clock
         before: _Poses | None = None
@@ -333,12 +325,12 @@ class PhysicsSystem:
     # ------------------------------------------------------------------ world mirroring
 
     def _poses(self) -> _Poses:
-        ball = self._scene.ball
+        ball = self.scene.ball
         pose = None if ball is None else Pose(ball.position.x, ball.position.y, ball.angle)
-        return pose, [m.body.angle for m in self._scene.swings]
+        return pose, [m.body.angle for m in self.scene.swings]
 
     def _write_ball(self, world: World) -> None:
-        ball, entity = self._scene.ball, world.ball
+        ball, entity = self.scene.ball, world.ball
         if ball is None or entity is None or entity.ball is None:
             return
         entity.transform.pose = Pose(ball.position.x, ball.position.y, ball.angle)
@@ -354,7 +346,7 @@ class PhysicsSystem:
             entity.transform.previous = (
                 ball_before if ball_before is not None else entity.transform.pose.copy()
             )
-        for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings, strict=True)):
+        for index, (entity, model) in enumerate(zip(world.swings, self.scene.swings, strict=True)):
             s = entity.swing
             assert s is not None
             if not s.is_pendulum:
@@ -367,7 +359,7 @@ class PhysicsSystem:
         world.contacts = self._contacts() if world.render.physics_debug else []
 
     def _contacts(self) -> list[tuple[float, float, float, float]]:
-        ball = self._scene.ball
+        ball = self.scene.ball
         found: list[tuple[float, float, float, float]] = []
         if ball is None:
             return found
