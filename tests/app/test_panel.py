@@ -219,17 +219,17 @@ def test_hotkeys_never_reach_imgui(app: App) -> None:
 
 def test_texture_chooser_and_file_buttons(app: App) -> None:
     w = app.world
-    names = [p.name for p in app.input.env.textures]
+    names = [p.name for p in app.input.editor.env.textures]
     assert names  # the shipped textures
     click(app, "texture")
     click(app, f"texture:{names[1]}")
-    assert w.ball.material.texture == app.input.env.textures[1]
+    assert w.ball.material.texture == app.input.editor.env.textures[1]
     assert f"texture {names[1]}" in " ".join(m.text for m in w.ui.messages)
     click(app, "texture")
     click(app, "texture:none")
     assert w.ball.material.texture is None
     click(app, "save")
-    assert app.saved and app.saved[-1] == app.input.env.save_path.resolve()
+    assert app.saved and app.saved[-1] == app.input.editor.env.save_path.resolve()
     click(app, "screenshot")
     assert app.screenshots
 

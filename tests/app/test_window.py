@@ -75,7 +75,7 @@ def test_every_key_binding_does_what_its_help_line_says(app: App, action, chord)
     prepare(action, app.world, app.editor)
     before = snapshot(app.world)
     press(app, chord)
-    check(before, app.world, app.input.env)
+    check(before, app.world, app.input.editor.env)
     req = app.world.requests
     req.quit, req.save, req.screenshot = False, None, None
     app.frame()

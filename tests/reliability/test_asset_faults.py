@@ -452,7 +452,7 @@ def test_a_broken_texture_in_the_cycle_is_a_message_and_the_cycle_goes_on(
     broken, good = tmp_path / "broken.png", tmp_path / "good.png"
     BAD_IMAGES["corrupt"][1](broken)
     Image.new("RGB", (4, 4), (1, 2, 3)).save(good)
-    env = fresh_app.input.env
+    env = fresh_app.input.editor.env
     saved = env.textures
     env.textures = [broken, good]
     try:

@@ -2,7 +2,7 @@
 
 `Panel.feed_*` take pyglet events (window coordinates, y up) and report whether ImGui
 wants them, so the app can keep captured input from moving the camera or firing hotkeys.
-`Panel.frame` draws its sections (`Section`s, each drawing with the `Widgets` toolkit) in
+`Panel.frame` draws its sections (functions of the `Widgets` toolkit they draw with) in
 one window and `Panel.draw` renders them with `ImGuiRenderer`. Every change goes through
 `Editor.attempt`; item rectangles are recorded by name so tests can click them.
 """
@@ -17,11 +17,11 @@ from imgui_bundle import imgui
 from game.systems.hud import panel_scene as scene
 from game.systems.hud.imgui_renderer import ImGuiRenderer
 from game.systems.hud.layout import PANEL_MARGIN, PANEL_WIDTH
-from game.systems.hud.panel_chain import ChainSection
+from game.systems.hud.panel_chain import chain
 from game.systems.hud.panel_file import FileSection
 from game.systems.hud.panel_history import HistorySection
 from game.systems.hud.panel_plots import PlotsSection
-from game.systems.hud.widgets import Section, Widgets
+from game.systems.hud.widgets import Widgets
 from game.systems.input.keymap import MOD_BITS
 from game.world.edits import Editor
 from game.world.world import World
@@ -67,18 +67,18 @@ class Panel:
         self.file = FileSection()
         self.plots = PlotsSection()
         #: The Edit window's sections, top to bottom.
-        self.sections: list[Section] = [
-            scene.SelectionSection(),
-            scene.MaterialSection(),
-            scene.ColoursSection(),
-            scene.SimulationSection(),
-            scene.ViewSection(),
-            scene.LightsSection(),
-            scene.RenderSection(),
-            ChainSection(),
-            self.plots,
-            HistorySection(),
-            self.file,
+        self.sections: list[Callable[[Widgets], None]] = [
+            scene.selection,
+            scene.material,
+            scene.colours,
+            scene.simulation,
+            scene.view,
+            scene.lights,
+            scene.render,
+            chain,
+            self.plots.draw,
+            HistorySection().draw,
+            self.file.draw,
         ]
 
     # -- capture -------------------------------------------------------------------------
@@ -186,7 +186,7 @@ class Panel:
         pos, size = imgui.get_window_pos(), imgui.get_window_size()
         self.rects["window"] = (pos.x, pos.y, pos.x + size.x, pos.y + size.y)
         for section in self.sections:
-            section.draw(self.ui)
+            section(self.ui)
         imgui.pop_item_width()
         imgui.end()
 

@@ -21,26 +21,24 @@ SLIDERS = tuple(
 )
 
 
-class ChainSection:
-    """Draws the Chain section of the panel."""
-
-    def draw(self, ui: Widgets) -> None:
-        if not ui.header("Chain", "chain:header"):
-            return
-        swings = ui.world.swing_bodies
-        sel = ui.world.ui.selected
-        index = sel.index if sel.target is Target.SWING and sel.index < len(swings) else None
-        label = "add swing after this" if index is not None else "add swing at the end"
-        ui.button("chain:add", label, "swing_add", say=True, disabled=len(swings) >= MAX_SWINGS)
-        imgui.same_line()
-        ui.button("chain:remove", "remove", "swing_remove", say=True, disabled=index is None)
-        if index is None:
-            imgui.text_disabled(f"{len(swings)} swings; select one to edit it")
-            return
-        s = swings[index]
-        where = s.cfg.mount if s.is_pendulum else s.cfg.center
-        kind = "pendulum, mount" if s.is_pendulum else "fixed board, centre"
-        imgui.text(f"swing {index}: {kind} ({where[0]:.3f}, {where[1]:.3f})")
-        for p in SLIDERS:
-            if p.only is None or p.only == s.cfg.kind.value:
-                ui.param(p, [f"swing[{index}].{p.key}"], f"chain:{p.key}")
+def chain(ui: Widgets) -> None:
+    """The Chain section of the panel."""
+    if not ui.header("Chain", "chain:header"):
+        return
+    swings = ui.world.swing_bodies
+    sel = ui.world.ui.selected
+    index = sel.index if sel.target is Target.SWING and sel.index < len(swings) else None
+    label = "add swing after this" if index is not None else "add swing at the end"
+    ui.button("chain:add", label, "swing_add", say=True, disabled=len(swings) >= MAX_SWINGS)
+    imgui.same_line()
+    ui.button("chain:remove", "remove", "swing_remove", say=True, disabled=index is None)
+    if index is None:
+        imgui.text_disabled(f"{len(swings)} swings; select one to edit it")
+        return
+    s = swings[index]
+    where = s.cfg.mount if s.is_pendulum else s.cfg.center
+    kind = "pendulum, mount" if s.is_pendulum else "fixed board, centre"
+    imgui.text(f"swing {index}: {kind} ({where[0]:.3f}, {where[1]:.3f})")
+    for p in SLIDERS:
+        if p.only is None or p.only == s.cfg.kind.value:
+            ui.param(p, [f"swing[{index}].{p.key}"], f"chain:{p.key}")

@@ -4,13 +4,13 @@ A `Widgets` is bound to one `Editor`; each frame `begin` gives it the world to e
 controls perform their change with `attempt` (one `Editor.attempt`; refusals are said in
 the HUD) and record their rectangle in `rects` by name, so tests can click
 them. `param` draws the widget a parameter declares (`game.config.schema.PARAMS`) over its
-declared range and format. A panel section is any object with `draw(ui)`.
+declared range and format. A panel section is a function drawing with a `Widgets`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 from imgui_bundle import imgui
@@ -31,12 +31,6 @@ def edited(value: float) -> float:
     """A value as ImGui edited it: the shortest decimal of its single-precision float, so a
     slider's 0.89 is saved as 0.89, not 0.8899999856948853."""
     return float(str(np.float32(value)))
-
-
-class Section(Protocol):
-    """One collapsible part of the panel."""
-
-    def draw(self, ui: Widgets) -> None: ...
 
 
 class Widgets:

@@ -54,11 +54,7 @@ def _rotate(v: Vec3, axis: Vec3, angle: float) -> Vec3:
     c, s = math.cos(angle), math.sin(angle)
     k = camera.cross(axis, v)
     d = camera.dot(axis, v) * (1.0 - c)
-    return (
-        v[0] * c + k[0] * s + axis[0] * d,
-        v[1] * c + k[1] * s + axis[1] * d,
-        v[2] * c + k[2] * s + axis[2] * d,
-    )
+    return camera.add(camera.add(camera.scale(v, c), camera.scale(k, s)), camera.scale(axis, d))
 
 
 @dataclass

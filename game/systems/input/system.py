@@ -32,7 +32,7 @@ from game.systems.input.picking import (
 )
 from game.world import view as camera
 from game.world.components import EntityKind, Message
-from game.world.edits import Editor, Env, Outcome
+from game.world.edits import Editor, Outcome
 from game.world.world import World
 
 MESSAGE_SECONDS = 3.0
@@ -109,10 +109,6 @@ class InputSystem:
                     self.fire(world, action)
                 self._repeat[symbol] = (action, due + count / REPEAT_RATE)
         world.ui.messages[:] = [m for m in world.ui.messages if m.until > now]
-
-    @property
-    def env(self) -> Env:
-        return self.editor.env
 
     # -- actions -------------------------------------------------------------------------
     def fire(self, world: World, action: str, value: Any = None) -> bool:
@@ -223,8 +219,9 @@ class InputSystem:
         press, self._press = self._press, None
         if press is not None and press.scene is not None:
             press.scene.finish(world, self.fire)
-            if self.env.history is not None:  # one drag, one entry: the next edit is new
-                self.env.history.seal()
+            history = self.editor.env.history
+            if history is not None:  # one drag, one entry: the next edit is new
+                history.seal()
             return
         if press is None or press.travelled > CLICK_SLOP:
             return
