@@ -45,9 +45,7 @@ class Panel:
         from pyglet.window import key  # pyglet's window module, once a panel is made
 
         self.context = imgui.create_context()
-        imgui.set_current_context(self.context)
-        io = imgui.get_io()
-        io.set_ini_filename("")  # no imgui.ini files left in the user's folder
+        self._io().set_ini_filename("")  # no imgui.ini files left in the user's folder
         # No keyboard navigation: with it ImGui claims the keyboard whenever its window has
         # focus, and hotkeys would stop after any click on the panel.
         imgui.style_colors_dark()
@@ -81,23 +79,24 @@ class Panel:
             self.file.draw,
         ]
 
+    def _io(self) -> imgui.IO:
+        """The panel's ImGui context made the current one, and its IO."""
+        imgui.set_current_context(self.context)
+        return imgui.get_io()
+
     # -- capture -------------------------------------------------------------------------
     @property
     def wants_mouse(self) -> bool:
-        imgui.set_current_context(self.context)
-        return self._drawn and imgui.get_io().want_capture_mouse
+        return self._io().want_capture_mouse and self._drawn
 
     @property
     def wants_keyboard(self) -> bool:
-        imgui.set_current_context(self.context)
-        return self._drawn and (
-            imgui.get_io().want_capture_keyboard or imgui.get_io().want_text_input
-        )
+        io = self._io()
+        return (io.want_capture_keyboard or io.want_text_input) and self._drawn
 
     # -- events (pyglet coordinates: y up from the bottom) --------------------------------
     def feed_motion(self, x: float, y: float) -> bool:
-        imgui.set_current_context(self.context)
-        imgui.get_io().add_mouse_pos_event(x, self._height - y)
+        self._io().add_mouse_pos_event(x, self._height - y)
         return self.wants_mouse
 
     def feed_button(self, x: float, y: float, button: int, down: bool, modifiers: int = 0) -> bool:
@@ -109,13 +108,11 @@ class Panel:
         return wanted
 
     def feed_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> bool:
-        imgui.set_current_context(self.context)
-        imgui.get_io().add_mouse_wheel_event(scroll_x, scroll_y)
+        self._io().add_mouse_wheel_event(scroll_x, scroll_y)
         return self.wants_mouse
 
     def feed_key(self, symbol: int, modifiers: int, down: bool) -> bool:
-        imgui.set_current_context(self.context)
-        io = imgui.get_io()
+        io = self._io()
         self._feed_modifiers(modifiers)
         if symbol in self._keys:
             io.add_key_event(self._keys[symbol], down)
@@ -136,9 +133,9 @@ class Panel:
             io.add_key_event(getattr(imgui.Key, f"mod_{name.lower()}"), bool(modifiers & bit))
 
     def feed_text(self, text: str) -> bool:
-        imgui.set_current_context(self.context)
+        io = self._io()
         for ch in text:
-            imgui.get_io().add_input_character(ord(ch))
+            io.add_input_character(ord(ch))
         return self.wants_keyboard
 
     # -- frame ---------------------------------------------------------------------------
@@ -150,8 +147,7 @@ class Panel:
         framebuffer_size: tuple[int, int],
     ) -> None:
         """Build this frame's widgets; values the user changes are performed as edits."""
-        imgui.set_current_context(self.context)
-        io = imgui.get_io()
+        io = self._io()
         w, h = max(window_size[0], 1), max(window_size[1], 1)
         self._height = h
         io.display_size = imgui.ImVec2(w, h)
@@ -207,9 +203,9 @@ class Panel:
     def hide(self) -> None:
         """Stop capturing input while the panel is not shown, and forget held keys."""
         if self._drawn:
-            imgui.set_current_context(self.context)
-            imgui.get_io().clear_events_queue()
-            imgui.get_io().clear_input_keys()
+            io = self._io()
+            io.clear_events_queue()
+            io.clear_input_keys()
             self._down.clear()
         self._drawn = False
 
