@@ -92,7 +92,9 @@ def build_space(world: World) -> PhysicsScene:
         for board in model.shapes:
             board.collision_type = SWING_TYPE if swing.is_pendulum else BOARD_TYPE
             board.filter = board_filter
-        space.add(*model.objects)
+        space.add(model.body, *model.shapes)
+        if model.joint is not None:
+            space.add(model.joint)
         swings.append(model)
     ball_body = None
     ball_shapes: list[pymunk.Shape] = []
@@ -128,11 +130,12 @@ def _faces(world: World, swings: list[SwingModel]) -> dict[pymunk.Shape, Face]:
         if not s.is_pendulum or s.collider is not None:
             continue
         length, thickness, _ = s.cfg.board
-        faces[model.shape] = Face(
+        box = model.shapes[0]  # a rounded box is one shape
+        faces[box] = Face(
             tilt=s.tilt,
             centre=(0.0, -s.cfg.rod_length),
             half_thickness=thickness / 2,
-            flat=length / 2 - model.shape.radius,
-            friction=model.shape.friction * ball_friction,
+            flat=length / 2 - box.radius,
+            friction=box.friction * ball_friction,
         )
     return faces

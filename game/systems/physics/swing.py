@@ -91,18 +91,6 @@ class SwingModel:
     params: SwingParams | None
     joint: pymunk.PivotJoint | None
 
-    @property
-    def shape(self) -> pymunk.Poly:
-        """The first (for a box, the only) shape."""
-        return self.shapes[0]
-
-    @property
-    def objects(self) -> list[pymunk.Body | pymunk.Shape | pymunk.Constraint]:
-        items: list[pymunk.Body | pymunk.Shape | pymunk.Constraint] = [self.body, *self.shapes]
-        if self.joint is not None:
-            items.append(self.joint)
-        return items
-
 
 def _board_shapes(
     body: pymunk.Body, swing: SwingBody, center: tuple[float, float], rotation: float
