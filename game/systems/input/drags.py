@@ -63,16 +63,19 @@ class SceneDrag:
 
     kind: DragKind
     index: int
-    #: GRAB: the grab as last performed; MOVE: the swing and its place before the drag.
+    #: MOVE, AIM: the value before the drag (a place, a direction); `current` starts there.
+    original: Any = None
+    #: GRAB: the grab as last performed; MOVE: the swing and the pointer's start.
     grab: Grab | None = None
     entity: Entity | None = None
-    original: Any = None
-    current: Any = None
     start_point: Vec2 | None = None
     #: AIM: +1 when the arrow's tip pointed away from the viewer at the start, else -1;
     #: radians per pixel that keep the tip under the pointer.
     side: float = 1.0
     rate: float = 0.0
+
+    def __post_init__(self) -> None:
+        self.current = self.original
 
     # -- starting ------------------------------------------------------------------------
     @staticmethod
@@ -111,14 +114,7 @@ class SceneDrag:
         s = entity.swing
         index = next(i for i, e in enumerate(world.swings) if e is entity)
         original = s.cfg.mount if s.is_pendulum else s.cfg.center
-        return SceneDrag(
-            DragKind.MOVE,
-            index,
-            entity=entity,
-            original=original,
-            current=original,
-            start_point=landing.point,
-        )
+        return SceneDrag(DragKind.MOVE, index, original, entity=entity, start_point=landing.point)
 
     @staticmethod
     def aim(world: World, index: int, size: tuple[int, int]) -> SceneDrag:
@@ -127,14 +123,8 @@ class SceneDrag:
         forward, _, _ = camera.basis(world.camera)
         radius = max(handle_points(size[0], size[1], len(world.lights))[index][2], 1.0)
         side = 1.0 if camera.dot(direction, forward) >= 0.0 else -1.0
-        return SceneDrag(
-            DragKind.AIM,
-            index,
-            original=direction,
-            current=direction,
-            side=side,
-            rate=min(max(1.0 / radius, 0.002), 0.05),
-        )
+        rate = min(max(1.0 / radius, 0.002), 0.05)
+        return SceneDrag(DragKind.AIM, index, direction, side=side, rate=rate)
 
     # -- following -----------------------------------------------------------------------
     def follow(
