@@ -219,11 +219,11 @@ class Hud:
         self.gizmo_labels: list[_Block] = []
         self.marker = SelectionMarker()
         self.layout = HudLayout((0.0, 0.0, 1.0, 1.0))
-        #: Each block's text this frame, by name (for tests).
+        #: Each block's text this frame, by name (for tests): what the HUD says; a small
+        #: window shows less of it (`layout`).
         self.texts: dict[str, str] = {}
         self._status_at = -math.inf
         self._status_mode: HudMode | None = None
-        self._said: dict[str, str] = {}
         self._timing = ""
         hinted = ("help", "panel") if panel else ("help",)  # each action shows its own name
         self.hint.set_text(" · ".join(f"{self._chord(a)} {a}" for a in hinted))
@@ -252,11 +252,7 @@ class Hud:
             self._update_help()
         if mode is not HudMode.OFF and not helping:
             self.marker.update(world, view)
-        self.texts = {  # what the HUD says; a small window shows less of it (`layout`)
-            **self._said,
-            "messages": "\n".join(said),
-            "hint": self.hint.text,
-        }
+        self.texts.update(messages="\n".join(said), hint=self.hint.text)
 
     def _update_status(self, world: World, times: FrameTimes, now: float) -> None:
         mode, helping, lay = world.ui.hud, world.ui.show_help, self.layout
@@ -272,7 +268,7 @@ class Hud:
             status, lights = [self._timing, *short_lines(world, times)[1:]], []
         else:
             status, lights = [], []
-        self._said = {"status": "\n".join(status), "lights": "\n".join(lights)}
+        self.texts = {"status": "\n".join(status), "lights": "\n".join(lights)}
         if helping or mode is HudMode.OFF:
             status, lights = [], []
         # Above the bottom blocks, at most as wide as the view: long lines are cut, the status
