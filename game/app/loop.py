@@ -27,7 +27,6 @@ from game.app.recording import Recorder
 from game.app.window import GlWindow, on_window_lost, window_exists
 from game.config.keys import Bindings
 from game.errors import UserError
-from game.systems.camera import CameraSystem
 from game.systems.hud.layout import Rect, scene_rect, to_pixels
 from game.systems.hud.overlay import Hud
 from game.systems.hud.prompt import PromptView
@@ -36,6 +35,7 @@ from game.systems.input.system import InputSystem
 from game.systems.physics import PhysicsSystem
 from game.systems.render import RenderSystem, read_pixels, to_image
 from game.systems.render.profile import FrameProfile, Timing
+from game.world import rig
 from game.world.components import Prompt
 from game.world.world import World
 
@@ -114,7 +114,6 @@ class App:
             self.recorder = Recorder(self.options.record, source, data, clock=clock)
             self.editor.listeners.append(self.recorder.on_outcome)
         self.set_world(world)  # its physics, input and history
-        self.camera = CameraSystem()
         self.panel: Panel | None = None
         if self.options.panel:
             try:
@@ -303,7 +302,7 @@ class App:
         fw, fh = self.framebuffer_size()
         ww, wh = self.window_size()
         view = self.view_rect()
-        self.camera.update(world, dt, view[2] / max(view[3], 1.0))
+        rig.update(world, dt, view[2] / max(view[3], 1.0))
         t1 = time.perf_counter()
         profile.add("world update", t1 - tp)
         ctx = self.ctx

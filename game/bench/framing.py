@@ -3,7 +3,7 @@ renderer: figures measured side by side, in rotation, in one process.
 
     python -m game.bench.framing [--frames N]
 
-1. The camera rig (`CameraSystem.update`) over a minute of the default scene at 60 frames
+1. The camera rig (`game.world.rig.update`) over a minute of the default scene at 60 frames
    a second: median and 99th percentile microseconds a frame.
 2. The HUD (update + draw, then `ctx.finish()` so llvmpipe's rasterising counts) in a
    headless 1280x720 window, with the backdrops drawn and without, short and long HUD.
@@ -28,8 +28,8 @@ pyglet.options["headless"] = True
 from game import DEFAULT_KEYS, DEFAULT_SCENE  # noqa: E402
 from game.config.loader import load_scene  # noqa: E402
 from game.config.schema import CameraConfig  # noqa: E402
-from game.systems.camera import CameraSystem  # noqa: E402
 from game.systems.physics import PhysicsSystem  # noqa: E402
+from game.world import rig  # noqa: E402
 from game.world.build import build_world  # noqa: E402
 from game.world.components import Camera, HudMode  # noqa: E402
 
@@ -47,12 +47,12 @@ def _ms(samples: list[float]) -> str:
 
 def bench_rig() -> None:
     world = build_world(load_scene(DEFAULT_SCENE))
-    physics, camera = PhysicsSystem(world), CameraSystem()
+    physics = PhysicsSystem(world)
     costs = []
     for _ in range(3600):
         physics.update(world, 1 / 60)
         start = time.perf_counter()
-        camera.update(world, 1 / 60, SIZE[0] / SIZE[1])
+        rig.update(world, 1 / 60, SIZE[0] / SIZE[1])
         costs.append((time.perf_counter() - start) * 1e6)
     costs.sort()
     print(

@@ -23,6 +23,7 @@ from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
 from game.config.schema import ScaleMode
 from game.errors import UserError
+from game.world import rig
 from game.world.build import build_world
 from game.world.world import World
 
@@ -56,12 +57,10 @@ class Director:
     the physics alone."""
 
     def __init__(self, world: World, aspect: float) -> None:
-        from game.systems.camera import CameraSystem
         from game.systems.physics import PhysicsSystem
 
         self.world = world
         self.physics = PhysicsSystem(world)
-        self.camera = CameraSystem()
         self.aspect = aspect
         self.frames = -1
         self.time = 0.0
@@ -79,17 +78,17 @@ class Director:
     def advance(self, t: float) -> None:
         if self.frames < 0:  # the first frame: the camera settles on its start
             self.seek(0.0)
-            self.camera.update(self.world, 0.0, self.aspect)
+            rig.update(self.world, 0.0, self.aspect)
             self.frames = 0
         while (self.frames + 1) * CAMERA_STEP <= t + 1e-9:
             self.frames += 1
             now = self.frames * CAMERA_STEP
             self.seek(now)
-            self.camera.update(self.world, now - self.time, self.aspect)
+            rig.update(self.world, now - self.time, self.aspect)
             self.time = now
         self.seek(t)
         if t > self.time:
-            self.camera.update(self.world, t - self.time, self.aspect)
+            rig.update(self.world, t - self.time, self.aspect)
             self.time = t
 
 

@@ -82,16 +82,15 @@ def run(args: argparse.Namespace) -> int:
 def _video(replay: Replay, out: Path, size: tuple[int, int], fps: float) -> Path:
     """Render a frame every 1/fps s of recorded wall time into `out`."""
     from game.commands.render import Offscreen, write_video
-    from game.systems.camera import CameraSystem
+    from game.world import rig
 
     count = max(1, math.ceil(replay.rec.wall * fps) + 1)
-    camera = CameraSystem()
 
     def frames(screen: Offscreen) -> Iterator[np.ndarray]:
         for k in range(count):
             replay.advance_to(k / fps)
             replay.world.clock.alpha = 1.0
-            camera.update(replay.world, 0.0 if k == 0 else 1.0 / fps, size[0] / size[1])
+            rig.update(replay.world, 0.0 if k == 0 else 1.0 / fps, size[0] / size[1])
             yield screen.draw(replay.world)
 
     with Offscreen(size) as screen:
@@ -103,10 +102,9 @@ def _window(replay: Replay, size: tuple[int, int]) -> None:
     import pyglet
 
     from game.app.window import open_window
-    from game.systems.camera import CameraSystem
     from game.systems.render import RenderSystem
+    from game.world import rig
 
-    camera = CameraSystem()
     gl = open_window(size, headless=False, caption=f"{replay.rec.path.name} - SwingBall replay")
     window, ctx = gl.window, gl.ctx
     renderer = RenderSystem(ctx)
@@ -127,7 +125,7 @@ def _window(replay: Replay, size: tuple[int, int]) -> None:
             ended = now
         replay.world.clock.alpha = 1.0
         w, h = window.get_framebuffer_size()
-        camera.update(replay.world, now - drawn, w / max(h, 1))
+        rig.update(replay.world, now - drawn, w / max(h, 1))
         drawn = now
         screen = ctx.detect_framebuffer(0) if ctx.screen is None else ctx.screen
         renderer.update(replay.world, screen, (0, 0, w, h))

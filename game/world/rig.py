@@ -15,7 +15,7 @@ the view starts afresh at the new goal in one frame, instead of lurching across 
 chain, focus on the selection); the camera then moves there critically damped (distance
 in log scale, the short way round in yaw) and the goal is dropped once reached.
 
-`update(world, dt, aspect)` is pure data in, data out; `game.systems.camera` calls it with
+`update(world, dt, aspect)` is pure data in, data out; the app calls it once a frame with
 the frame's wall time and the viewport's aspect.
 """
 

@@ -12,9 +12,8 @@ import pytest
 from game import DEFAULT_SCENE
 from game.bench import shadow_truth as truth
 from game.config.loader import load_scene
-from game.systems.camera import CameraSystem
 from game.systems.physics import PhysicsSystem
-from game.world import framing, smoothing, view
+from game.world import framing, rig, smoothing, view
 from game.world.build import build_world
 from game.world.edits import Editor, Refused
 from game.world.selection import BACKGROUND, FLOOR, SWINGS
@@ -102,7 +101,7 @@ def _inside(world: World, point) -> bool:
 def minute() -> Minute:
     """60 s of the default scene at the app's frame step, camera moved each frame."""
     world = build_world(load_scene(DEFAULT_SCENE))
-    physics, camera = PhysicsSystem(world), CameraSystem()
+    physics = PhysicsSystem(world)
     light = world.lights[0].direction
     floor_top = world.floor.transform.pose.y + world.floor.mesh.size[1] / 2
     targets, balls, diameters, screen, cuts = [], [], [], [], []
@@ -110,7 +109,7 @@ def minute() -> Minute:
     respawns = world.stats.respawns
     for frame in range(round(60.0 / FRAME)):
         physics.update(world, FRAME)
-        camera.update(world, FRAME, ASPECT)
+        rig.update(world, FRAME, ASPECT)
         cam = world.camera
         b = world.ball.transform.at(world.clock.alpha)
         ball = (b.x, b.y, world.ball.transform.z)
@@ -207,9 +206,8 @@ def test_a_respawn_is_one_clean_cut(minute: Minute) -> None:
 
 # -- the views ----------------------------------------------------------------------------
 def _settle(world: World, seconds: float = 3.0) -> None:
-    camera = CameraSystem()
     for _ in range(round(seconds / FRAME)):
-        camera.update(world, FRAME, ASPECT)
+        rig.update(world, FRAME, ASPECT)
 
 
 @pytest.fixture
@@ -239,9 +237,9 @@ def test_views_turn_the_camera_and_keep_its_distance(world: World, action, yaw, 
 def test_a_glide_approaches_its_view_without_overshoot(world: World) -> None:
     world.camera.cfg = replace(world.camera.cfg, follow=False)
     Editor().perform(world, "view_front")
-    camera, yaws = CameraSystem(), []
+    yaws = []
     for _ in range(60):
-        camera.update(world, FRAME, ASPECT)
+        rig.update(world, FRAME, ASPECT)
         yaws.append(view.spherical(world.camera)[1])
     assert all(b >= a - 1e-12 for a, b in zip(yaws, yaws[1:], strict=False))  # from -25 to 0
     assert max(yaws) <= 1e-9
@@ -320,8 +318,7 @@ def test_follow_toggles_and_turning_it_on_glides_from_where_the_view_is(world: W
     _settle(world)
     start = np.array(world.camera.target)
     assert editor.perform(world, "follow").message == "follow camera on"
-    camera = CameraSystem()
-    camera.update(world, FRAME, ASPECT)
+    rig.update(world, FRAME, ASPECT)
     first = np.array(world.camera.target)
     assert 0 < np.linalg.norm(first - start) < 0.2  # a glide begins, no cut
     world.entities = [e for e in world.entities if e is not world.ball]
@@ -334,8 +331,7 @@ def test_a_still_camera_is_left_exactly_as_it_is(world: World) -> None:
     world.camera.cfg = replace(world.camera.cfg, follow=False)
     before = (world.camera.position, world.camera.target)
     physics = PhysicsSystem(world)
-    camera = CameraSystem()
     for _ in range(30):
         physics.update(world, FRAME)
-        camera.update(world, FRAME, ASPECT)
+        rig.update(world, FRAME, ASPECT)
     assert (world.camera.position, world.camera.target) == before
