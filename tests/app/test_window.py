@@ -75,7 +75,7 @@ def test_every_key_binding_does_what_its_help_line_says(app: App, action, chord)
     prepare(action, app.world, app.editor)
     before = snapshot(app.world)
     press(app, chord)
-    check(before, app.world, app.input.env)
+    check(before, app.world, app.input.editor.env)
     req = app.world.requests
     req.quit, req.save, req.screenshot = False, None, None
     app.frame()
@@ -211,11 +211,11 @@ def test_hud_shows_values(app: App) -> None:
 
 
 def test_help_overlay_lists_every_binding(app: App) -> None:
-    text = app.hud.help_text_full()
+    text = "\n".join(f"{k}  {t}" for k, t in app.hud._help_rows)
     for action, chords in app.bindings.keys.items():
         for chord in chords:
             assert chord.pretty() in text, action
-    for label in app.hud.help_labels:
+    for label in app.hud.help.columns if app.hud.help is not None else []:
         for lb in label:
             assert lb.text
     press(app, app.bindings.keys["help"][0])

@@ -291,7 +291,7 @@ def test_rolling_radius_on_a_board_swinging_at_the_drive_amplitude(release: floa
     assert ball is not None and ball.ball is not None and swing is not None
     radii = []
     for _ in range(240 * 3):
-        physics.step(world)
+        physics.advance(world, 1)
         p, b = ball.transform.pose, ball.ball
         x, y = p.x - mx, p.y - my
         s, _ = model.on_board(swing.angle, x, y)
@@ -355,4 +355,4 @@ def test_a_ball_at_rest_on_a_hanging_swing_stays_put() -> None:
     pose = ball.transform.pose
     assert math.dist(start, (pose.x, pose.y)) < 1e-6
     assert abs(swing.angle) < 1e-9
-    assert physics._scene.hold.applied >= 2400
+    assert physics.scene.hold.applied >= 2400

@@ -6,6 +6,7 @@ import math
 from dataclasses import replace
 
 import pytest
+from speed_settings import set_time_scale
 
 from game import DEFAULT_SCENE
 from game.config import SceneConfig, load_scene
@@ -51,7 +52,7 @@ def assert_sane(world, physics: PhysicsSystem) -> None:
         s = entity.swing
         # (a 25 kg ball can throw a 2 kg swing past horizontal: physics, not a fault)
         assert math.isfinite(s.angle) and math.isfinite(s.omega) and abs(s.omega) < 50.0
-    for entity, model in zip(world.swings, physics._scene.swings, strict=True):
+    for entity, model in zip(world.swings, physics.scene.swings, strict=True):
         if entity.swing.is_pendulum:  # still pinned at its mount
             assert math.dist(model.body.position, entity.swing.cfg.mount) < 1e-6
 
@@ -76,7 +77,7 @@ def test_extreme_scenes_stay_finite_and_in_the_scene(name):
 def test_time_scales_and_long_hitches(scale, hitch):
     world = build_world(load_scene(DEFAULT_SCENE))
     physics = PhysicsSystem(world)
-    physics.set_time_scale(world, scale)
+    set_time_scale(world, scale)
     cap = world.simulation.max_substeps * max(1, math.ceil(scale))
     for _ in range(40):
         report = physics.update(world, hitch)

@@ -90,7 +90,7 @@ def test_crossing_time_is_the_step_the_ball_first_touches_the_last_board() -> No
     physics = PhysicsSystem(world)
     steps = 0
     while not world.stats.runs_finished:
-        physics.step(world)
+        physics.advance(world, 1)
         steps += 1
     assert row["crossed"] and row["cross_time_s"] == steps / scene.simulation.step_hz
 
@@ -133,7 +133,7 @@ def test_tunnelling_is_counted(capped: bool) -> None:
     world = build_world(thin_board_shot())
     physics = PhysicsSystem(world)
     if not capped:
-        physics._speed_limit = math.inf
+        physics.speed_limit = math.inf
         ball = physics.scene.ball
         assert ball is not None
         ball.velocity = (0.0, -15.0)

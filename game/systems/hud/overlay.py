@@ -213,16 +213,17 @@ class Hud:
             0, 0, 1, 1, color=(*BACKDROP, round(max(BACKDROP_ALPHA, 0.85) * 255))
         )
         self._help_rows = help_rows(bindings)
-        self._help: _Help | None = None
+        #: The help overlay's labels for the layout last shown (None: never shown yet).
+        self.help: _Help | None = None
         self._lines = {font: _line_height(font) for font, _ in HELP_LAYOUTS}
         self.gizmo_labels: list[_Block] = []
         self.marker = SelectionMarker()
         self.layout = HudLayout((0.0, 0.0, 1.0, 1.0))
-        #: Each block's text this frame, by name (for tests).
+        #: Each block's text this frame, by name (for tests): what the HUD says; a small
+        #: window shows less of it (`layout`).
         self.texts: dict[str, str] = {}
         self._status_at = -math.inf
         self._status_mode: HudMode | None = None
-        self._said: dict[str, str] = {}
         self._timing = ""
         hinted = ("help", "panel") if panel else ("help",)  # each action shows its own name
         self.hint.set_text(" · ".join(f"{self._chord(a)} {a}" for a in hinted))
@@ -251,11 +252,7 @@ class Hud:
             self._update_help()
         if mode is not HudMode.OFF and not helping:
             self.marker.update(world, view)
-        self.texts = {  # what the HUD says; a small window shows less of it (`layout`)
-            **self._said,
-            "messages": "\n".join(said),
-            "hint": self.hint.text,
-        }
+        self.texts.update(messages="\n".join(said), hint=self.hint.text)
 
     def _update_status(self, world: World, times: FrameTimes, now: float) -> None:
         mode, helping, lay = world.ui.hud, world.ui.show_help, self.layout
@@ -271,7 +268,7 @@ class Hud:
             status, lights = [self._timing, *short_lines(world, times)[1:]], []
         else:
             status, lights = [], []
-        self._said = {"status": "\n".join(status), "lights": "\n".join(lights)}
+        self.texts = {"status": "\n".join(status), "lights": "\n".join(lights)}
         if helping or mode is HudMode.OFF:
             status, lights = [], []
         # Above the bottom blocks, at most as wide as the view: long lines are cut, the status
@@ -345,11 +342,11 @@ class Hud:
         move(self.help_back, rect)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None) -> _Help:
-        if self._help is None or self._help.key != (font, columns, fit, width):
-            if self._help is not None:
-                self._help.delete()
-            self._help = _Help(self._help_rows, font, columns, fit, width)
-        return self._help
+        if self.help is None or self.help.key != (font, columns, fit, width):
+            if self.help is not None:
+                self.help.delete()
+            self.help = _Help(self._help_rows, font, columns, fit, width)
+        return self.help
 
     # -- drawing ---------------------------------------------------------------------------
     def draw(self, world: World) -> None:
@@ -359,25 +356,16 @@ class Hud:
             self.marker.draw()
         for block in blocks:
             block.draw_back()
-        if helping and self._help is not None:
+        if helping and self.help is not None:
             self.help_back.draw()
-            self._help.draw()
+            self.help.draw()
         for block in blocks:
             block.draw_text()
-
-    def help_text_full(self) -> str:
-        """Everything the help overlay lists, one 'keys  what' per line (for tests)."""
-        return "\n".join(f"{k}  {t}" for k, t in self._help_rows)
-
-    @property
-    def help_labels(self) -> list[tuple[pyglet.text.Label, pyglet.text.Label]]:
-        """The help overlay's (keys, what) label pairs, one per column (laid out once shown)."""
-        return self._help.columns if self._help is not None else []
 
     def release(self) -> None:
         for block in (self.status, self.lights, self.messages, self.hint, *self.gizmo_labels):
             block.delete()
-        if self._help is not None:
-            self._help.delete()
+        if self.help is not None:
+            self.help.delete()
         self.help_back.delete()
         self.marker.release()

@@ -8,7 +8,6 @@ physics debug overlay is on) contact points back. It never imports GL or windowi
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
@@ -43,9 +42,8 @@ BOX = BoardCollider.BOX
 #: The ball's pose (None: no ball) and the swings' angles before the last step of an update
 #: (the renderer interpolates from them).
 _Poses = tuple[Pose | None, list[float]]
-#: The declared ranges (game/config/schema.py), the same the loader, edits and panel use.
+#: The declared range (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
-BALL_SPEED_RANGE = PARAMS["simulation.ball_speed"].bounds
 
 
 @dataclass
@@ -55,8 +53,6 @@ class StepReport:
     steps: int = 0
     #: Simulated seconds dropped by the substep cap during this update.
     dropped_time: float = 0.0
-    #: Wall-clock seconds the update took.
-    wall_seconds: float = 0.0
 
 
 def physical_signature(world: World) -> tuple[object, ...]:
@@ -77,10 +73,6 @@ def physical_signature(world: World) -> tuple[object, ...]:
 def _settings(world: World) -> SimulationConfig:
     """The simulation settings the space is configured by (those read live left out)."""
     return replace(world.simulation, max_substeps=1, time_scale=1.0, ball_speed=1.0)
-
-
-def _clamp(value: float, bounds: tuple[float, float]) -> float:
-    return min(bounds[1], max(bounds[0], value))
 
 
 def _scale_motion(body: pymunk.Body, factor: float) -> None:
@@ -106,7 +98,6 @@ class PhysicsSystem:
         """Advance by a frame's wall time (x time_scale), serving requests first; given
         `steps`, by exactly that many instead (a replayed update's, its requested single
         steps included), paused or not."""
-        start = time.perf_counter()
         self._sync(world)
         if world.requests.reset:
             world.requests.reset = False
@@ -115,7 +106,7 @@ class PhysicsSystem:
         world.requests.steps = 0
         taken, dropped = 0, 0.0
         if steps is None and not world.clock.paused:
-            scale = _clamp(world.simulation.time_scale, TIME_SCALE_RANGE)
+            scale = min(TIME_SCALE_RANGE[1], max(TIME_SCALE_RANGE[0], world.simulation.time_scale))
             # The cap is per frame at real time; fast-forward gets proportionally more, so
             # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
@@ -124,11 +115,7 @@ class PhysicsSystem:
         steps = (requested if steps is None else steps) + taken
         self._run(world, steps)
         world.clock.alpha = self._stepper.alpha(self._dt)
-        return StepReport(steps, dropped, time.perf_counter() - start)
-
-    def step(self, world: World) -> None:
-        """Exactly one fixed step, paused or not."""
-        self.advance(world, 1)
+        return StepReport(steps, dropped)
 
     def advance(self, world: World, steps: int) -> None:
         """Exactly `steps` fixed steps, paused or not (offline runs: simulate, tests)."""
@@ -153,30 +140,6 @@ class PhysicsSystem:
         self._sampler.buffer.clear()
         self._start(world)
 
-    def scale_ball_speed(self, world: World, factor: float) -> None:
-        """Multiply the user's ball-speed setting (and the ball's motion now) by `factor`."""
-        if math.isfinite(factor) and factor > 0.0:
-            speed = _clamp(world.simulation.ball_speed * factor, BALL_SPEED_RANGE)
-            world.simulation = replace(world.simulation, ball_speed=speed)
-            self._apply_ball_speed(world)
-
-    def set_time_scale(self, world: World, value: float) -> None:
-        """Set the simulated seconds per wall second, clamped to TIME_SCALE_RANGE."""
-        if math.isfinite(value):
-            scale = _clamp(value, TIME_SCALE_RANGE)
-            world.simulation = replace(world.simulation, time_scale=scale)
-
-    @property
-    def scene(self) -> PhysicsScene:
-        """The pymunk space and the handles to its bodies, for checking tools (game.bench.soak):
-        read them, or hook a body's position function; the system owns every change."""
-        return self._scene
-
-    @property
-    def speed_limit(self) -> float:
-        """The ball's speed cap (m/s): speed_safety x the pass-through speed."""
-        return self._speed_limit
-
     @property
     def respawn_reasons(self) -> dict[str, int]:
         """How many runs ended for each reason ("fell", "left", "stalled", ...)."""
@@ -190,17 +153,20 @@ class PhysicsSystem:
     # ------------------------------------------------------------------------- building
 
     def _build(self, world: World) -> None:
-        self._scene: PhysicsScene = build_space(world)
+        #: The pymunk space and the handles to its bodies, for checking tools (game.sweep,
+        #: game.bench.soak): read them, or hook a body's position function; the system owns
+        #: every change.
+        self.scene: PhysicsScene = build_space(world)
         self._revision = world.revision
         self._signature = physical_signature(world)
-        self._configure(world)
+        self._configure(world, _settings(world))
         self._index_of: dict[pymunk.Shape, int] = {
-            shape: i for i, m in enumerate(self._scene.swings) for shape in m.shapes
+            shape: i for i, m in enumerate(self.scene.swings) for shape in m.shapes
         }
         self._world = world
-        space = self._scene.space
+        space = self.scene.space
         space.on_collision(BALL_TYPE, BOARD_TYPE, begin=self._on_begin)
-        hold = self._scene.hold.post_solve if holds_contacts(world) else None
+        hold = self.scene.hold.post_solve if holds_contacts(world) else None
         space.on_collision(BALL_TYPE, SWING_TYPE, begin=self._on_begin, post_solve=hold)
 
     def _start(self, world: World) -> None:
@@ -209,8 +175,8 @@ class PhysicsSystem:
         self._stepper = FixedStepper()
         self._ball_speed = world.simulation.ball_speed
         self._build(world)
-        self._tracker = RunTracker(chain_bounds(world), len(self._scene.swings) - 1)
-        if self._scene.ball is not None:
+        self._tracker = RunTracker(chain_bounds(world), len(self.scene.swings) - 1)
+        if self.scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
         self._write_world(world, None)
@@ -219,25 +185,26 @@ class PhysicsSystem:
         """New space for changed entities, from their current state; the run goes on."""
         self._build(world)
         tracker = self._tracker
-        tracker.bounds, tracker.last_swing = chain_bounds(world), len(self._scene.swings) - 1
+        tracker.bounds, tracker.last_swing = chain_bounds(world), len(self.scene.swings) - 1
         world.stats.failed_runs, world.stats.failed_at = 0, -1  # a new chain: count afresh
-        if self._scene.ball is not None and world.ball is not None:
+        if self.scene.ball is not None and world.ball is not None:
             self._clamp_ball()
             self._write_world(world, None)
 
-    def _configure(self, world: World) -> None:
-        """What the simulation settings set: the step, the ball's speed cap, the sampler."""
-        self._settings = _settings(world)
-        self._sampler = PlotSampler(world, self._scene)
+    def _configure(self, world: World, settings: SimulationConfig) -> None:
+        """What the simulation settings (`_settings` of the world) set: the step, the ball's
+        speed cap, the sampler."""
+        self._settings = settings
+        self._sampler = PlotSampler(world, self.scene)
         s = world.simulation
         self._dt = 1.0 / s.step_hz
         ball = world.ball
+        #: The ball's speed cap (m/s): speed_safety x the pass-through speed.
+        self.speed_limit = math.inf
         if ball is not None and ball.ball is not None:
-            self._speed_limit = s.speed_safety * pass_through_speed(
-                ball.ball.half_width, self._scene.collider_thickness, self._dt
+            self.speed_limit = s.speed_safety * pass_through_speed(
+                ball.ball.half_width, self.scene.collider_thickness, self._dt
             )
-        else:
-            self._speed_limit = math.inf
 
     def _sync(self, world: World) -> None:
         """Notice live changes: entities, settings, the user's ball-speed multiplier."""
@@ -245,9 +212,10 @@ class PhysicsSystem:
             self._revision = world.revision
             if physical_signature(world) != self._signature:
                 self._rebuild(world)
-        if _settings(world) != self._settings:
-            configure_space(self._scene, world)
-            self._configure(world)
+        settings = _settings(world)
+        if settings != self._settings:
+            configure_space(self.scene, world)
+            self._configure(world, settings)
             self._clamp_ball()
         if world.simulation.ball_speed != self._ball_speed:
             self._apply_ball_speed(world)
@@ -258,7 +226,7 @@ class PhysicsSystem:
         """Scale the ball's motion by new/old multiplier, then hold it under the cap."""
         new, old = world.simulation.ball_speed, self._ball_speed
         self._ball_speed = new
-        ball = self._scene.ball
+        ball = self.scene.ball
         if ball is None:  # the multipliers are in their declared range, above 0
             return
         _scale_motion(ball, new / old)
@@ -267,19 +235,19 @@ class PhysicsSystem:
 
     def _clamp_ball(self) -> float:
         """Hold the ball under the speed cap, spin scaled alike; its speed before (m/s)."""
-        ball = self._scene.ball
+        ball = self.scene.ball
         if ball is None:
             return 0.0
         vx, vy = ball.velocity
         speed = math.sqrt(vx * vx + vy * vy)
-        limit = self._speed_limit
+        limit = self.speed_limit
         if speed > limit:
             _scale_motion(ball, limit / speed)
         return speed
 
     def _launch(self, world: World) -> None:
         """Put the ball at its spawn point with the spawn velocity x the user multiplier."""
-        ball = self._scene.ball
+        ball = self.scene.ball
         entity = world.ball
         assert ball is not None and entity is not None and entity.ball is not None
         spec = entity.ball
@@ -289,7 +257,7 @@ class PhysicsSystem:
         ball.velocity = (spec.cfg.velocity[0] * speed, spec.cfg.velocity[1] * speed)
         ball.angular_velocity = 0.0
         self._clamp_ball()
-        self._scene.space.reindex_shapes_for_body(ball)
+        self.scene.space.reindex_shapes_for_body(ball)
 
     def _on_begin(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         index = self._index_of.get(arbiter.shapes[1])
@@ -303,7 +271,7 @@ class PhysicsSystem:
         if steps <= 0:
             return
         self._world = world
-        scene = self._scene
+        scene = self.scene
         space, ball, dt = scene.space, scene.ball, self._dt
         tracker, stats, clock = self._tracker, world.stats, world.clock
         before: _Poses | None = None
@@ -357,12 +325,12 @@ class PhysicsSystem:
     # ------------------------------------------------------------------ world mirroring
 
     def _poses(self) -> _Poses:
-        ball = self._scene.ball
+        ball = self.scene.ball
         pose = None if ball is None else Pose(ball.position.x, ball.position.y, ball.angle)
-        return pose, [m.body.angle for m in self._scene.swings]
+        return pose, [m.body.angle for m in self.scene.swings]
 
     def _write_ball(self, world: World) -> None:
-        ball, entity = self._scene.ball, world.ball
+        ball, entity = self.scene.ball, world.ball
         if ball is None or entity is None or entity.ball is None:
             return
         entity.transform.pose = Pose(ball.position.x, ball.position.y, ball.angle)
@@ -378,7 +346,7 @@ class PhysicsSystem:
             entity.transform.previous = (
                 ball_before if ball_before is not None else entity.transform.pose.copy()
             )
-        for index, (entity, model) in enumerate(zip(world.swings, self._scene.swings, strict=True)):
+        for index, (entity, model) in enumerate(zip(world.swings, self.scene.swings, strict=True)):
             s = entity.swing
             assert s is not None
             if not s.is_pendulum:
@@ -391,7 +359,7 @@ class PhysicsSystem:
         world.contacts = self._contacts() if world.render.physics_debug else []
 
     def _contacts(self) -> list[tuple[float, float, float, float]]:
-        ball = self._scene.ball
+        ball = self.scene.ball
         found: list[tuple[float, float, float, float]] = []
         if ball is None:
             return found
