@@ -74,7 +74,6 @@ class View:
     projection's width over height."""
 
     view: np.ndarray
-    proj: np.ndarray
     view_proj: np.ndarray
     eye: np.ndarray
     pixels_per_radian: float
@@ -159,7 +158,6 @@ class SceneDrawer:
         proj = perspective(camera.cfg.fov_y, aspect, NEAR, FAR)
         return View(
             view,
-            proj,
             proj @ view,
             np.asarray(camera.position, dtype=np.float64),
             viewport[3] / 2 / math.tan(math.radians(camera.cfg.fov_y) / 2),
