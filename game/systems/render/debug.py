@@ -1,5 +1,6 @@
-"""Debug views: one light's shadow map (and its floor mask) on screen, and the physics
-overlay (collision outlines and contact points drawn over the picture)."""
+"""Overlays drawn over the picture: the light gizmos (one arrow per light, pointing the way
+its light travels, in its colour) and the debug views: one light's shadow map (and its floor
+mask) on screen, and the physics overlay (collision outlines and contact points)."""
 
 from __future__ import annotations
 
@@ -8,14 +9,17 @@ import math
 import moderngl
 import numpy as np
 
-from game.systems.render.camera import gl_bytes
+from game.assets import ARROW_MESH
+from game.systems.render.camera import gl_bytes, normalize
 from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import ScreenQuad
 from game.systems.render.limits import LIGHTS_PER_MASK
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
+from game.systems.render.scene import SceneDrawer, View
 from game.systems.render.shadows import FloorMasks, ShadowMaps
-from game.world.components import BallBody, Color, EntityKind
+from game.world.components import BallBody, Color, DirectionalLight, EntityKind
+from game.world.gizmo_row import ARROW_LENGTH, DISTANCE, HEIGHT, spacing_and_size
 from game.world.world import World
 
 #: Height of each debug panel as a fraction of the viewport height.
@@ -41,10 +45,12 @@ def draw_shadow_debug(
     w, h = viewport[2], viewport[3]
     ph = 2 * PANEL
     pw = ph * h / max(w, 1)
-    light = shadows.lights[index]
-    tex = light.texture
+    texture, col, row = shadows.layout.tile(index)
+    cols, rows = shadows.layout.cols, shadows.layout.rows
+    tex = shadows.items[texture].texture
     tex.compare_func = ""  # read raw depth, not comparisons
-    quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0, uv_rect=light.uv_rect)
+    uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
+    quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0, uv_rect=uv_rect)
     tex.compare_func = "<="
     group, channel = divmod(index, LIGHTS_PER_MASK)
     beside = (1.0 - 2 * pw - 0.01, -1.0, pw, ph)
@@ -138,3 +144,52 @@ class PhysicsOverlay:
         self._res.ctx.disable(moderngl.DEPTH_TEST)
         self._lines.vao(self._prog).render(moderngl.LINES, vertices=len(lines))
         return 1
+
+
+def arrow_rotation(direction: np.ndarray) -> np.ndarray:
+    """A rotation taking the arrow mesh's -z axis onto `direction`."""
+    f = normalize(np.asarray(direction, dtype=np.float64))
+    helper = np.array([0.0, 1.0, 0.0]) if abs(f[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    x = normalize(np.cross(helper, f))
+    y = np.cross(f, x)
+    return np.column_stack([x, y, -f])
+
+
+def arrow_models(
+    lights: list[DirectionalLight], inv: np.ndarray, fov_y: float, aspect: float
+) -> list[np.ndarray]:
+    """Model matrices of a row of arrows across the top of the view, one per light, so
+    they stay in sight wherever the camera looks; `inv` is the inverse view (view -> world)."""
+    eye, right, up, back = inv[:3, 3], inv[:3, 0], inv[:3, 1], inv[:3, 2]
+    height = 2 * DISTANCE * np.tan(np.radians(fov_y) / 2)
+    n = len(lights)
+    spacing, size = spacing_and_size(n, height, aspect)
+    anchor = eye - back * DISTANCE + up * (HEIGHT * height / 2)
+    out = []
+    for i, light in enumerate(lights):
+        m = np.eye(4)
+        # The mesh is 0.25 x 0.25 x 1: scale it uniformly.
+        m[:3, :3] = arrow_rotation(np.asarray(light.direction)) * (ARROW_LENGTH * height * size)
+        m[:3, 3] = anchor + right * ((i - (n - 1) / 2) * spacing)
+        out.append(m)
+    return out
+
+
+def draw_gizmos(
+    scene: SceneDrawer, lights: list[DirectionalLight], view: View, fov_y: float
+) -> int:
+    """Draw the arrows over the picture (depth test off); returns the draw count."""
+    if not lights:
+        return 0
+    res = scene.res
+    prog = scene.programs.get("unlit")
+    vao = scene.meshes.get(ARROW_MESH, (0.25, 0.25, 1.0)).vao(res, prog)
+    inv = np.linalg.inv(view.view)
+    set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
+    set_uniform(prog, "u_view_dir", tuple(float(v) for v in inv[:3, 2]))
+    res.ctx.disable(moderngl.CULL_FACE | moderngl.DEPTH_TEST)
+    for light, model in zip(lights, arrow_models(lights, inv, fov_y, view.aspect), strict=True):
+        set_uniform(prog, "u_model", gl_bytes(model))
+        set_uniform(prog, "u_color", tuple(float(c) for c in light.color))
+        vao.render(moderngl.TRIANGLES)
+    return len(lights)

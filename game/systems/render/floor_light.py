@@ -33,6 +33,7 @@ from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
+    MAX_TEXELS,
     MIN_DOWNWARD,
     CasterCache,
     fit_floor,
@@ -40,8 +41,6 @@ from game.systems.render.shadows import (
 )
 from game.world.components import DirectionalLight
 
-#: Largest light map side in texels (as for the masks; the texel grows beyond it).
-MAX_TEXELS = 4096
 #: The light map's texels along its longer side, per depth-map texel (`shadow_map_size`).
 #: The floor is most of the picture and the map is one texture for every light, so it
 #: pays to make it finer: at 512 texels the follow view's map had 17.5 mm texels, wider

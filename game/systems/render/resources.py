@@ -153,6 +153,9 @@ class TargetSet(Generic[T]):
             self._objects.append(objects)
             self._drawn.append(None)
 
+    def release(self) -> None:
+        self.resize(0)
+
     def stale(self, keys: list[object]) -> list[int]:
         """The targets whose key (what they are drawn from, one a target) differs from the
         one they were last drawn with; all are then taken as drawn with their keys."""

@@ -48,7 +48,7 @@ MARGIN_TEXELS = 3
 POLYGON_OFFSET = (1.5, 2.0)
 #: Receivers move this many shadow texels along their normal (scaled by 1 - N.L).
 NORMAL_OFFSET_TEXELS = 1.0
-#: Largest floor mask side in texels (beyond it the texel grows).
+#: Largest floor mask or floor light map side in texels (beyond it the texel grows).
 MAX_TEXELS = 4096
 #: Lights travelling more horizontally than this do not light the floor enough to matter.
 MIN_DOWNWARD = 0.02
@@ -145,15 +145,13 @@ def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
 
 @dataclass
 class LightShadow:
-    """One light's depth map: the texture it is in, and what the main pass needs."""
+    """What the main pass needs of one light's depth map (the texture and tile it is in
+    follow from `ShadowMaps.layout`)."""
 
-    texture: moderngl.Texture
     #: world -> (u, v, depth) in 0..1 of the texture
     matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     #: Texel size in metres.
     texel: float = 0.0
-    #: The light's part of the texture as (u, v, width, height) in 0..1.
-    uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
     #: (u0, v0, u1, v1): where look-ups are clamped in a shared texture (its tile's
     #: fitted extent less PCF_REACH_TEXELS, so they never read a neighbouring tile).
     clamp: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
@@ -221,16 +219,12 @@ class ShadowMaps(TargetSet[Target]):
             ]
         )
         del self.lights[len(lights) :]
-        for i in range(len(self.lights), len(lights)):
-            self.lights.append(LightShadow(targets[layout.tile(i)[0]].texture))
+        self.lights += [LightShadow() for _ in range(len(self.lights), len(lights))]
         if not todo:
             return 0
         cols, rows = layout.cols, layout.rows
         redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
         tiles = [layout.tile(i) for i in redraw]
-        for i, (index, col, row) in zip(redraw, tiles, strict=True):
-            self.lights[i].texture = targets[index].texture
-            self.lights[i].uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
         ctx.depth_func = "<"
         ctx.polygon_offset = POLYGON_OFFSET
@@ -272,7 +266,7 @@ class ShadowMaps(TargetSet[Target]):
         )
 
     def release(self) -> None:
-        self.resize(0)
+        super().release()
         self.lights = []
 
 
@@ -483,6 +477,3 @@ class FloorMasks(TargetSet[Target]):
         set_uniform(prog, "u_mask", bind_units(self.groups, unit))
         set_uniform(prog, "u_mask_rect", np.array([g.rect for g in self.groups], "f4").tobytes())
         set_uniform(prog, "u_mask_texel", (texel, texel))
-
-    def release(self) -> None:
-        self.resize(0)

@@ -25,7 +25,7 @@ from game.systems.render.context import cpu_rasterizer
 from game.systems.render.items import DrawItem
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.programs import Programs, set_uniform
-from game.systems.render.resources import Resources
+from game.systems.render.resources import Resources, StreamBuffer
 from game.systems.render.scene import View, exposure_scale
 from game.systems.render.shadows import light_direction
 from game.systems.render.textures import TextureCache
@@ -54,8 +54,10 @@ class Sky:
         #: CPU rasterizer, which filters within the nearer mip level as for the floor.
         cpu = cpu_rasterizer(res.ctx)
         self.textures = TextureCache(res, 1.0, srgb=False, trilinear=not cpu)
-        self._vao: moderngl.VertexArray | None = None
-        self._ibo: moderngl.Buffer | None = None
+        #: GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
+        #: frame holds only the cells the floor leaves uncovered.
+        self._grid = StreamBuffer(res, ("2f", "in_ndc"))
+        self._cells = StreamBuffer(res)
         #: The last `floor_cover`: its key (floor pose and size, view) and the cells.
         self._cover: tuple[bytes, np.ndarray] | None = None
 
@@ -92,10 +94,10 @@ class Sky:
             return 0  # the floor fills the picture: nothing left empty
         ctx = self._res.ctx
         prog = self._programs.get("sky")
-        if self._vao is None:
-            self._vao = self._grid(prog)
-        assert self._ibo is not None
-        self._ibo.write(cells.astype("u4").tobytes())
+        if self._grid.buffer is None:
+            self._grid.write(grid_points(*GRID).astype("f4").tobytes())
+        if self._cells.write(cells.astype("u4").tobytes()):
+            self._grid.drop_vaos()  # they name the index buffer just freed
         set_uniform(prog, "u_inv_view_proj", gl_bytes(np.linalg.inv(view.view_proj)))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_zenith", linear_rgb(rs.background))
@@ -124,17 +126,10 @@ class Sky:
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.depth_func = "<="
-        self._vao.render(moderngl.TRIANGLES, vertices=cells.size)
+        self._grid.vao(prog, self._cells.buffer).render(moderngl.TRIANGLES, vertices=cells.size)
         ctx.depth_func = "<"
         self.textures.end_frame()
         return 1
-
-    def _grid(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        """GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
-        frame holds only the cells the floor leaves uncovered."""
-        vbo = self._res.buffer(grid_points(*GRID).astype("f4").tobytes())
-        self._ibo = self._res.buffer(reserve=grid_cells(*GRID).size * 4, dynamic=True)
-        return self._res.vertex_array(prog, [(vbo, "2f", "in_ndc")], self._ibo)
 
 
 @cache

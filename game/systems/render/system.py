@@ -22,10 +22,9 @@ from game.systems.render.antialias import Antialiasing, edge_sources
 from game.systems.render.camera import transform_points
 from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
-from game.systems.render.debug import PhysicsOverlay, draw_shadow_debug
+from game.systems.render.debug import PhysicsOverlay, draw_gizmos, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
 from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport
-from game.systems.render.gizmos import draw_gizmos
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
     SHADOW_UNIT,
