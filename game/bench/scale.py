@@ -89,7 +89,7 @@ def cases(scales: tuple[float, ...]) -> list[Case]:
 
 def run(args: argparse.Namespace) -> int:
     from game.systems.render import RenderSystem, create_headless, read_pixels
-    from game.systems.render.upscale import resolve
+    from game.systems.render.frame import resolve
 
     load = os.getloadavg()[0]
     size = QUICK_SIZE if args.quick else SIZE

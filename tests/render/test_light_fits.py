@@ -10,7 +10,7 @@ import numpy as np
 
 from game.bench.baseline.original import ortho
 from game.systems.render.camera import NDC_TO_UNIT, look_at, look_from, transform_points
-from game.systems.render.light_block import LAYOUT
+from game.systems.render.scene import LAYOUT
 from game.systems.render.shadows import fit_lights, fitted_texel, footprints, snap_extent
 
 

@@ -17,8 +17,8 @@ from game.systems.render import RenderSystem, read_pixels
 from game.systems.render.camera import look_at, perspective
 from game.systems.render.context import is_software, offscreen_framebuffer
 from game.systems.render.debug import PANEL, overlay_lines
+from game.systems.render.frame import resolve
 from game.systems.render.scene import FAR, NEAR
-from game.systems.render.upscale import resolve
 from game.world.components import DirectionalLight
 
 SIZE = (160, 120)

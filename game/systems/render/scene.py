@@ -5,7 +5,10 @@ shadows.
 It holds the GL object registry, the shader programs, the mesh and texture caches; turns the
 world into draw items (dropping those whose mesh cannot be loaded) and picks each item's
 level of detail; and runs the main pass's draw loop, in which each renderer's own program
-choice and shadow uniforms come in as arguments.
+choice and shadow uniforms come in as arguments. The lights' uniforms are one buffer
+(`LightBlock`, shaders/lights.glsl): written once a frame (and only when a value changed) and
+read by every program, instead of each light's arrays set again on each program. Bound at
+LIGHTS_BINDING; pyglet's binding 0 is left alone.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ import moderngl
 import numpy as np
 
 from game.assets.meshgen import FLOOR_UV_TILES, board_radius
-from game.config.schema import Look
+from game.config.schema import MAX_LIGHTS, Look
 from game.errors import AssetError, UserError
 from game.systems.render.camera import (
     gl_bytes,
@@ -32,14 +35,14 @@ from game.systems.render.colour import linear_rgb
 from game.systems.render.context import cpu_rasterizer, texture_anisotropy
 from game.systems.render.frame import Viewport
 from game.systems.render.items import DrawItem, FloorPlane, build_items
-from game.systems.render.light_block import LightBlock
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.meshes import GpuMesh, MeshCache, PartLook
 from game.systems.render.modes import MeshDetail
 from game.systems.render.programs import Programs, set_uniform, uniform_bytes
 from game.systems.render.resources import Resources
+from game.systems.render.shadows import NORMAL_OFFSET_TEXELS, LightShadow, light_directions
 from game.systems.render.textures import TextureCache
-from game.world.components import Camera
+from game.world.components import Camera, DirectionalLight
 from game.world.world import World
 
 NEAR = 0.05
@@ -105,6 +108,71 @@ def object_parts(item: DrawItem, mesh: GpuMesh, key: Key) -> list[Part[Key]]:
     if not uses_file_look(item, mesh):
         return [Part(item, mesh, 0, mesh.triangles, key)]
     return [Part(item, mesh, lk.first, lk.count, key, lk) for lk in mesh.looks if lk.count > 0]
+
+
+#: The uniform-block binding point of the light block.
+LIGHTS_BINDING = 1
+#: The block's name in the shaders.
+BLOCK_NAME = "Lights"
+#: shaders/lights.glsl under std140: vec4 and mat4 arrays are tightly packed 16-byte rows.
+LAYOUT = np.dtype(
+    [
+        ("to_light", "<f4", (MAX_LIGHTS, 4)),
+        ("radiance", "<f4", (MAX_LIGHTS, 4)),
+        ("shadow_matrix", "<f4", (MAX_LIGHTS, 4, 4)),
+        ("shadow_clamp", "<f4", (MAX_LIGHTS, 4)),
+    ]
+)
+
+
+class LightBlock:
+    """The light block's buffer; `write` packs the lights, `attach` points a program at it."""
+
+    def __init__(self, res: Resources) -> None:
+        self.buffer = res.buffer(reserve=LAYOUT.itemsize, dynamic=True)
+        self._data = np.zeros((), dtype=LAYOUT)
+        self._written: bytes | None = None
+        self._attached: set[int] = set()
+        #: Uploads made (a frame whose lights did not change makes none).
+        self.uploads = 0
+
+    def write(
+        self, lights: Sequence[DirectionalLight], shadows: Sequence[LightShadow] = ()
+    ) -> None:
+        """Pack the lights (colours in linear light) as the scene shaders take them: unit
+        vectors toward them and radiance (colour times power), with their depth maps (one
+        each, or none without shadows); upload them if they differ from the last upload.
+        Entries beyond the lights are zero."""
+        d = self._data
+        d[...] = 0
+        n = len(lights)
+        colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
+        powers = np.array([lt.power for lt in lights], dtype=np.float64)
+        d["to_light"][:n, :3] = -light_directions(lights)
+        d["radiance"][:n, :3] = colours * powers[:, None]
+        if shadows:
+            # Receivers' offset along their normal, in metres.
+            d["to_light"][:n, 3] = [ls.texel * NORMAL_OFFSET_TEXELS for ls in shadows]
+            d["shadow_matrix"][:n] = np.array([ls.matrix.T for ls in shadows])
+            d["shadow_clamp"][:n] = [ls.clamp for ls in shadows]
+        raw = d.tobytes()
+        if raw != self._written:
+            self.buffer.write(raw)
+            self._written = raw
+            self.uploads += 1
+
+    def attach(self, prog: moderngl.Program) -> None:
+        """Point `prog`'s light block (if it kept one) at LIGHTS_BINDING, once per program."""
+        if prog.glo in self._attached:
+            return
+        self._attached.add(prog.glo)
+        block = prog.get(BLOCK_NAME, None)
+        if isinstance(block, moderngl.UniformBlock):
+            block.binding = LIGHTS_BINDING
+
+    def bind(self) -> None:
+        """Bind the buffer at LIGHTS_BINDING (before the programs that read it draw)."""
+        self.buffer.bind_to_uniform_block(LIGHTS_BINDING)
 
 
 class SceneDrawer:

@@ -24,7 +24,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_gizmos, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Upscaler, Viewport
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
     SHADOW_UNIT,
@@ -45,7 +45,6 @@ from game.systems.render.shadows import (
     ShadowMaps,
 )
 from game.systems.render.sky import Sky
-from game.systems.render.upscale import Upscaler
 from game.world.components import DirectionalLight, RenderSettings
 from game.world.world import World
 
