@@ -138,7 +138,28 @@ class RenderSystem:
         for path, (source, _) in self._sources.items():
             if path not in used:
                 source.release()
-        redraws = self._shadow_pass(items, floor, lights, rs, floor_path, layout, view, size)
+        # Bring the shadow textures this frame reads up to date: the depth maps first, as
+        # the objects, drawn first in the main pass, then wait only for them while the
+        # floor's map (which only the floor, drawn last, reads) is still being rasterized.
+        redraws = 0
+        section = self.profile.section
+        if floor_path is not ShadowPath.NONE:
+            casters = self.casters
+            casters.update(
+                [(self.meshes.of(it, MeshDetail.CASTER), it.model) for it in items if it.caster]
+            )
+            light_map = floor_path is ShadowPath.FLOOR_LIGHT
+            pixels = self._floor_pixels(items, view, size) if light_map else 0.0
+            with section("shadow maps"):
+                redraws = self.shadows.update(casters, lights, rs.shadow_map_size, layout)
+            if floor is not None:
+                with section("floor light map"):
+                    if floor_path is ShadowPath.FLOOR_MASKS:
+                        redraws += self.masks.update(casters, lights, floor, rs.shadow_map_size)
+                    else:
+                        redraws += self.light_map.update(
+                            casters, lights, floor, rs.shadow_map_size, rs.pcf, pixels
+                        )
 
         if scaled:
             dest = self.scaled.ensure(size)
@@ -157,7 +178,6 @@ class RenderSystem:
         maps = self.shadows.lights if shadows else []
         self.scene.lights.write(lights, maps)
         prepare = partial(self._frame_uniforms, view, world)
-        section = self.profile.section
         with self.profile.cpu("antialias edges"):
             edges = self.antialias.edges(method, edge_sources(parts), view)
         with section("main pass"):
@@ -227,43 +247,6 @@ class RenderSystem:
         if any(item.floor and item.material.ks > 0.0 for item in items):
             return ShadowPath.FLOOR_MASKS
         return ShadowPath.FLOOR_LIGHT
-
-    def _shadow_pass(
-        self,
-        items: list[DrawItem],
-        floor: FloorPlane | None,
-        lights: list[DirectionalLight],
-        rs: RenderSettings,
-        floor_path: ShadowPath,
-        layout: ShadowLayout,
-        view: View,
-        frame: tuple[int, int],
-    ) -> int:
-        """Bring the shadow textures this frame reads up to date (`frame`: the scene's size
-        in pixels); returns how many were drawn."""
-        if floor_path is ShadowPath.NONE:
-            return 0
-        casters = self.casters
-        casters.update(
-            [(self.meshes.of(item, MeshDetail.CASTER), item.model) for item in items if item.caster]
-        )
-        section = self.profile.section
-        # The depth maps first: the objects, drawn first in the main pass, then wait only
-        # for them while the floor's map (which only the floor, drawn last, reads) is still
-        # being rasterized.
-        size = rs.shadow_map_size
-        light_map = floor_path is ShadowPath.FLOOR_LIGHT
-        pixels = self._floor_pixels(items, view, frame) if light_map else 0.0
-        with section("shadow maps"):
-            drawn = self.shadows.update(casters, lights, size, layout)
-        if floor is None:
-            return drawn
-        with section("floor light map"):
-            if floor_path is ShadowPath.FLOOR_MASKS:
-                drawn += self.masks.update(casters, lights, floor, size)
-            else:
-                drawn += self.light_map.update(casters, lights, floor, size, rs.pcf, pixels)
-        return drawn
 
     def _floor_pixels(self, items: list[DrawItem], view: View, size: tuple[int, int]) -> float:
         """About how many of a `size` frame's pixels the floor's top face covers: the sky
