@@ -58,15 +58,12 @@ MIN_DOWNWARD = 0.02
 TEXEL_STEP = 2.0 ** (1.0 / 12.0)
 
 
-def snap_texel(texel: float) -> float:
-    """The smallest power of TEXEL_STEP at least `texel` (a stable texel size)."""
-    return TEXEL_STEP ** math.ceil(math.log(max(texel, 1e-9), TEXEL_STEP) - 1e-9)
-
-
 def fitted_texel(span: float, texels: int) -> float:
     """A stable texel for `span` metres in a map `texels` wide, leaving room for the margins
-    and for the up-to-one texel that starting on a whole texel adds."""
-    return snap_texel(span / max(texels - 2 * MARGIN_TEXELS - 1, 1))
+    and for the up-to-one texel that starting on a whole texel adds: the smallest power of
+    TEXEL_STEP at least that wide."""
+    texel = span / max(texels - 2 * MARGIN_TEXELS - 1, 1)
+    return TEXEL_STEP ** math.ceil(math.log(max(texel, 1e-9), TEXEL_STEP) - 1e-9)
 
 
 def snap_extent(lo: float, hi: float, texel: float) -> tuple[float, int]:
@@ -306,31 +303,23 @@ def footprints(
     return out
 
 
-def floor_area(
-    dirs: np.ndarray | Sequence[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
-) -> tuple[float, float, float, float]:
-    """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
-    the floor, clipped to it; the whole floor when none does."""
-    if len(dirs):
-        boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
-        near = np.maximum(boxes[:, :2], (floor.x0, floor.z0))
-        far = np.minimum(boxes[:, 2:], (floor.x1, floor.z1))
-        keep = (far > near).all(axis=1)  # NaN rows (lights that miss the floor) fail it
-        if keep.any():
-            x0, z0 = near[keep].min(axis=0).tolist()
-            x1, z1 = far[keep].max(axis=0).tolist()
-            return x0, z0, x1, z1
-    return floor.x0, floor.z0, floor.x1, floor.z1
-
-
 def fit_floor(
     dirs: np.ndarray, casters: CasterCache, floor: FloorPlane, texels: int
 ) -> tuple[tuple[float, float], tuple[int, int], float]:
-    """The floor area the lights' footprints of the casters' box cover (`floor_area`), at
-    most `texels` square texels along each side (stable ones, as for the depth maps): its
-    corner (x, z), its texels (nx, nz) and a texel's side."""
+    """The floor area the lights' footprints of the casters' box cover (their union that
+    lands on the floor, clipped to it; the whole floor when none does), at most `texels`
+    square texels along each side (stable ones, as for the depth maps): its corner (x, z),
+    its texels (nx, nz) and a texel's side."""
     lo, hi = casters.box or (np.zeros(3), np.zeros(3))
-    x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
+    x0, z0, x1, z1 = floor.x0, floor.z0, floor.x1, floor.z1
+    if len(dirs):
+        boxes = footprints(dirs, lo, hi, floor.y)
+        low = np.maximum(boxes[:, :2], (floor.x0, floor.z0))
+        high = np.minimum(boxes[:, 2:], (floor.x1, floor.z1))
+        keep = (high > low).all(axis=1)  # NaN rows (lights that miss the floor) fail it
+        if keep.any():
+            x0, z0 = low[keep].min(axis=0).tolist()
+            x1, z1 = high[keep].max(axis=0).tolist()
     texel = fitted_texel(max(x1 - x0, z1 - z0, 1e-3), texels)
     left, nx = snap_extent(x0, x1, texel)
     near, nz = snap_extent(z0, z1, texel)
