@@ -129,7 +129,7 @@ class OriginalRenderer:
         draw_to, svp = self.antialias.begin(method, target, vp)
         draw_to.use()
         ctx.viewport = svp
-        draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
+        draw_to.clear(*rs.background, 1.0, depth=1.0, viewport=svp)
         view = self.scene.view(world.camera, svp)
         parts = []
         for item in items:

@@ -20,7 +20,8 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
-def _floats(a: Vec3) -> Vec3:
+def floats3(a: Vec3) -> Vec3:
+    """`a` as a tuple of three Python floats."""
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
@@ -35,9 +36,9 @@ def look_at(eye: Vec3, target: Vec3, up: Vec3 = (0.0, 1.0, 0.0)) -> np.ndarray:
     Plain float arithmetic: numpy's call overhead would dominate it (a look-at a light
     in `look_from` costs less than the same arithmetic on arrays of up to MAX_LIGHTS rows).
     """
-    e = _floats(eye)
-    f = _unit(sub(_floats(target), e))
-    u0 = _unit(_floats(up))
+    e = floats3(eye)
+    f = _unit(sub(floats3(target), e))
+    u0 = _unit(floats3(up))
     if abs(f[0] * u0[0] + f[1] * u0[1] + f[2] * u0[2]) > 0.999:
         # Looking straight along `up`: any perpendicular up works.
         u0 = (0.0, 0.0, -1.0) if abs(f[1]) > 0.5 else (0.0, 1.0, 0.0)

@@ -67,13 +67,6 @@ def draw_shadow_debug(
         )
 
 
-def _circle(cx: float, cy: float, r: float, n: int = 32) -> list[tuple[float, float]]:
-    return [
-        (cx + r * math.cos(2 * math.pi * k / n), cy + r * math.sin(2 * math.pi * k / n))
-        for k in range(n)
-    ]
-
-
 def rounded_rect(
     length: float, thickness: float, radius: float, x: float, y: float, angle: float, n: int = 6
 ) -> list[tuple[float, float]]:
@@ -114,7 +107,8 @@ def overlay_lines(world: World) -> np.ndarray:
                 loop([(x + c * px - s * py, y + s * px + c * py) for px, py in piece], color)
         elif isinstance(body, BallBody):
             r = body.cfg.radius
-            loop(_circle(x, y, r), color)
+            turns = [2 * math.pi * k / 32 for k in range(32)]  # a 32-gon
+            loop([(x + r * math.cos(a), y + r * math.sin(a)) for a in turns], color)
             line((x, y), (x + r * c, y + r * s), color)
         else:
             length, thickness, _ = body.cfg.board

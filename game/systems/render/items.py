@@ -18,7 +18,7 @@ import numpy as np
 from game.assets import BOARD_MESH, MOUNT_MESH, ROD_MESH
 from game.assets.placement import Placement
 from game.config.schema import MaterialConfig as Material
-from game.systems.render.camera import model_matrix
+from game.systems.render.camera import floats3, model_matrix
 from game.world.components import Entity, EntityKind
 from game.world.world import World
 
@@ -72,8 +72,7 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
             continue
         pose = entity.transform.at(alpha)
         z = entity.transform.z
-        mesh_size = entity.mesh.size
-        size = (float(mesh_size[0]), float(mesh_size[1]), float(mesh_size[2]))
+        size = floats3(entity.mesh.size)
         is_floor = entity.kind is EntityKind.FLOOR
         # The shipped board with the rounded-box collider: drawn as that box, generated.
         board = (

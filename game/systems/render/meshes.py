@@ -21,7 +21,7 @@ from game.assets.materials import display_rgb
 from game.assets.mesh import MeshData, MeshPart, load_mesh, rounded_board
 from game.assets.placement import Placement
 from game.errors import AssetError
-from game.systems.render.camera import box_corners
+from game.systems.render.camera import box_corners, floats3
 from game.systems.render.edges import EdgeTable
 from game.systems.render.items import DrawItem
 from game.systems.render.modes import MeshDetail
@@ -167,11 +167,11 @@ class MeshCache:
         # Items carry Path objects and float tuples already; rebuilding them (Path() parses
         # its text) cost more than the rest of a frame's cache lookups together.
         path = path if isinstance(path, Path) else Path(path)
-        sized = size if type(size) is tuple else _floats(size)
+        sized = size if type(size) is tuple else floats3(size)
         key = (path, sized, detail, top_first, placement, rounding)
         mesh = self._meshes.get(key)
         if mesh is None:
-            sized = _floats(size)
+            sized = floats3(size)
             try:
                 if rounding is None:  # game.assets.mesh caches parsed files itself
                     data = load_mesh(path, sized, lod=detail.value, placement=placement)
@@ -240,7 +240,3 @@ class MeshCache:
 
     def __len__(self) -> int:
         return len(self._meshes)
-
-
-def _floats(size: Size) -> Size:
-    return (float(size[0]), float(size[1]), float(size[2]))

@@ -43,7 +43,8 @@ GRID = (32, 24)
 
 
 class Sky:
-    """Draws the backdrop; `clear_color` is what the frame is cleared to first."""
+    """Draws the backdrop; the frame is cleared to the background colour first (display
+    values, shown as given)."""
 
     def __init__(self, res: Resources, programs: Programs) -> None:
         self._res = res
@@ -69,11 +70,6 @@ class Sky:
         if self._cover is None or self._cover[0] != key:
             self._cover = (key, cells_under_floor(floor, view_proj))
         return self._cover[1]
-
-    @staticmethod
-    def clear_color(rs: RenderSettings) -> tuple[float, float, float, float]:
-        """The clear colour: the background (display values, shown as given)."""
-        return (*rs.background, 1.0)
 
     def draw(
         self,

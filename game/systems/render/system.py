@@ -171,7 +171,7 @@ class RenderSystem:
         draw_to, svp = self.antialias.begin(method, dest, dvp)
         draw_to.use()
         ctx.viewport = svp
-        draw_to.clear(*Sky.clear_color(rs), depth=1.0, viewport=svp)
+        draw_to.clear(*rs.background, 1.0, depth=1.0, viewport=svp)
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
