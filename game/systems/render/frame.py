@@ -105,7 +105,7 @@ def draw_screen(
     whole = {sampler: 0, "u_rect": (-1.0, -1.0, 2.0, 2.0), "u_uv_rect": (0.0, 0.0, 1.0, 1.0)}
     for name, value in {**whole, **uniforms}.items():
         set_uniform(prog, name, value)
-    res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP)
+    res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP, vertices=4)
 
 
 class ScreenQuad:

@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable
 from typing import Any, Generic, TypeVar
 
@@ -22,8 +23,7 @@ class Resources:
     def __init__(self, ctx: moderngl.Context) -> None:
         self.ctx = ctx
         self._live: dict[int, Any] = {}
-        self._quad: moderngl.Buffer | None = None
-        self._quads: dict[int, moderngl.VertexArray] = {}
+        self._quad = StreamBuffer(self, ("2f", "in_position"))
 
     def track(self, obj: T) -> T:
         self._live[id(obj)] = obj
@@ -43,18 +43,13 @@ class Resources:
 
     def kinds(self) -> dict[str, int]:
         """Live objects by moderngl type name ("Buffer", "Program", ...), for leak checks."""
-        counts: dict[str, int] = {}
-        for obj in self._live.values():
-            name = type(obj).__name__
-            counts[name] = counts.get(name, 0) + 1
-        return counts
+        return dict(Counter(type(obj).__name__ for obj in self._live.values()))
 
     def release_all(self) -> None:
         # Vertex arrays first: they reference buffers and programs.
         items = sorted(self._live.values(), key=lambda o: not isinstance(o, moderngl.VertexArray))
         self._live.clear()
-        self._quad = None
-        self._quads.clear()
+        self._quad = StreamBuffer(self, ("2f", "in_position"))
         for obj in items:
             obj.release()
 
@@ -62,14 +57,9 @@ class Resources:
         """`program` drawing the unit square (UNIT_QUAD, its `in_position`) as a triangle
         strip: one buffer for every screen-space pass, one vertex array a program, kept
         until `release_all` (callers do not release it)."""
-        if self._quad is None:
-            self._quad = self.buffer(UNIT_QUAD.tobytes())
-        vao = self._quads.get(program.glo)
-        if vao is None:
-            vao = self._quads[program.glo] = self.vertex_array(
-                program, [(self._quad, "2f", "in_position")]
-            )
-        return vao
+        if self._quad.buffer is None:
+            self._quad.write(UNIT_QUAD.tobytes())
+        return self._quad.vao(program)
 
     # Thin creators -------------------------------------------------------------------
     def buffer(
