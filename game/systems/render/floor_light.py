@@ -185,17 +185,9 @@ class FloorLight:
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        if casters.n_open:
-            # One draw keeps each texel's fragments in light order (see floor_light.vert);
-            # open casters need both faces, so none are culled.
-            ctx.disable(moderngl.CULL_FACE)
-            casters.vao(prog).render(
-                moderngl.TRIANGLES,
-                vertices=(casters.n_closed + casters.n_open) * 3,
-                instances=len(dirs),
-            )
-        else:
-            casters.draw(prog, True, len(dirs))
+        # With open casters, one draw keeps each texel's fragments in light order (see
+        # floor_light.vert); open casters need both faces, so none are culled.
+        casters.draw(prog, None if casters.n_open else True, len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA

@@ -380,16 +380,18 @@ class CasterCache:
         self.version += 1
         return True
 
-    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        return self._vertices.vao(prog, self._indices.buffer)
-
     def draw(
-        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
+        self, prog: moderngl.Program, closed: bool | None, instances: int = -1, cull: str = "back"
     ) -> None:
         """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
         faces of one orientation alone cover its whole projection), or the open ones' with
-        both faces; nothing where there are none."""
-        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
+        both faces, or (`closed` None) all of them in one draw with both faces; nothing where
+        there are none."""
+        count, first = {
+            True: (self.n_closed, 0),
+            False: (self.n_open, self.n_closed),
+            None: (self.n_closed + self.n_open, 0),
+        }[closed]
         if not count:
             return
         if closed:
@@ -397,7 +399,7 @@ class CasterCache:
             self._ctx.cull_face = cull
         else:
             self._ctx.disable(moderngl.CULL_FACE)
-        self.vao(prog).render(
+        self._vertices.vao(prog, self._indices.buffer).render(
             moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
         )
 
