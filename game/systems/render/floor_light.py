@@ -132,15 +132,7 @@ class FloorLight:
         band = 1.0 + PREFILTER_BAND if self.prefiltered else 1.0 / (1.0 + PREFILTER_BAND)
         worth = worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1])
         taps = pcf if worth else 1
-        key = (
-            casters.version,
-            size,
-            taps,
-            floor,
-            dirs.tobytes(),
-            colours.tobytes(),
-            powers.tobytes(),
-        )
+        key = (casters.version, size, taps, floor, np.c_[dirs, colours, powers].tobytes())
         if self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
