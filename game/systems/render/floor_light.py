@@ -33,6 +33,7 @@ from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import (
+    MAX_TEXELS,
     MIN_DOWNWARD,
     CasterCache,
     fit_floor,
@@ -40,8 +41,6 @@ from game.systems.render.shadows import (
 )
 from game.world.components import DirectionalLight
 
-#: Largest light map side in texels (as for the masks; the texel grows beyond it).
-MAX_TEXELS = 4096
 #: The light map's texels along its longer side, per depth-map texel (`shadow_map_size`).
 #: The floor is most of the picture and the map is one texture for every light, so it
 #: pays to make it finer: at 512 texels the follow view's map had 17.5 mm texels, wider
@@ -133,15 +132,7 @@ class FloorLight:
         band = 1.0 + PREFILTER_BAND if self.prefiltered else 1.0 / (1.0 + PREFILTER_BAND)
         worth = worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1])
         taps = pcf if worth else 1
-        key = (
-            casters.version,
-            size,
-            taps,
-            floor,
-            dirs.tobytes(),
-            colours.tobytes(),
-            powers.tobytes(),
-        )
+        key = (casters.version, size, taps, floor, np.c_[dirs, colours, powers].tobytes())
         if self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
@@ -186,17 +177,9 @@ class FloorLight:
         ctx.depth_func = "<"
         ctx.blend_equation = (moderngl.FUNC_REVERSE_SUBTRACT, moderngl.FUNC_REVERSE_SUBTRACT)
         ctx.blend_func = moderngl.ONE, moderngl.ONE
-        if casters.n_open:
-            # One draw keeps each texel's fragments in light order (see floor_light.vert);
-            # open casters need both faces, so none are culled.
-            ctx.disable(moderngl.CULL_FACE)
-            casters.vao(prog).render(
-                moderngl.TRIANGLES,
-                vertices=(casters.n_closed + casters.n_open) * 3,
-                instances=len(dirs),
-            )
-        else:
-            casters.draw(prog, True, len(dirs))
+        # With open casters, one draw keeps each texel's fragments in light order (see
+        # floor_light.vert); open casters need both faces, so none are culled.
+        casters.draw(prog, None if casters.n_open else True, len(dirs))
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.blend_equation = (moderngl.FUNC_ADD, moderngl.FUNC_ADD)
         ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA

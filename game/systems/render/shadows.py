@@ -48,7 +48,7 @@ MARGIN_TEXELS = 3
 POLYGON_OFFSET = (1.5, 2.0)
 #: Receivers move this many shadow texels along their normal (scaled by 1 - N.L).
 NORMAL_OFFSET_TEXELS = 1.0
-#: Largest floor mask side in texels (beyond it the texel grows).
+#: Largest floor mask or floor light map side in texels (beyond it the texel grows).
 MAX_TEXELS = 4096
 #: Lights travelling more horizontally than this do not light the floor enough to matter.
 MIN_DOWNWARD = 0.02
@@ -58,15 +58,12 @@ MIN_DOWNWARD = 0.02
 TEXEL_STEP = 2.0 ** (1.0 / 12.0)
 
 
-def snap_texel(texel: float) -> float:
-    """The smallest power of TEXEL_STEP at least `texel` (a stable texel size)."""
-    return TEXEL_STEP ** math.ceil(math.log(max(texel, 1e-9), TEXEL_STEP) - 1e-9)
-
-
 def fitted_texel(span: float, texels: int) -> float:
     """A stable texel for `span` metres in a map `texels` wide, leaving room for the margins
-    and for the up-to-one texel that starting on a whole texel adds."""
-    return snap_texel(span / max(texels - 2 * MARGIN_TEXELS - 1, 1))
+    and for the up-to-one texel that starting on a whole texel adds: the smallest power of
+    TEXEL_STEP at least that wide."""
+    texel = span / max(texels - 2 * MARGIN_TEXELS - 1, 1)
+    return TEXEL_STEP ** math.ceil(math.log(max(texel, 1e-9), TEXEL_STEP) - 1e-9)
 
 
 def snap_extent(lo: float, hi: float, texel: float) -> tuple[float, int]:
@@ -145,15 +142,13 @@ def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
 
 @dataclass
 class LightShadow:
-    """One light's depth map: the texture it is in, and what the main pass needs."""
+    """What the main pass needs of one light's depth map (the texture and tile it is in
+    follow from `ShadowMaps.layout`)."""
 
-    texture: moderngl.Texture
     #: world -> (u, v, depth) in 0..1 of the texture
     matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     #: Texel size in metres.
     texel: float = 0.0
-    #: The light's part of the texture as (u, v, width, height) in 0..1.
-    uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
     #: (u0, v0, u1, v1): where look-ups are clamped in a shared texture (its tile's
     #: fitted extent less PCF_REACH_TEXELS, so they never read a neighbouring tile).
     clamp: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0)
@@ -221,16 +216,12 @@ class ShadowMaps(TargetSet[Target]):
             ]
         )
         del self.lights[len(lights) :]
-        for i in range(len(self.lights), len(lights)):
-            self.lights.append(LightShadow(targets[layout.tile(i)[0]].texture))
+        self.lights += [LightShadow() for _ in range(len(self.lights), len(lights))]
         if not todo:
             return 0
         cols, rows = layout.cols, layout.rows
         redraw = [i for i in range(len(lights)) if layout.tile(i)[0] in todo]
         tiles = [layout.tile(i) for i in redraw]
-        for i, (index, col, row) in zip(redraw, tiles, strict=True):
-            self.lights[i].texture = targets[index].texture
-            self.lights[i].uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
         ctx.enable(moderngl.DEPTH_TEST)  # depth writes happen only with the test on
         ctx.depth_func = "<"
         ctx.polygon_offset = POLYGON_OFFSET
@@ -272,7 +263,7 @@ class ShadowMaps(TargetSet[Target]):
         )
 
     def release(self) -> None:
-        self.resize(0)
+        super().release()
         self.lights = []
 
 
@@ -312,31 +303,23 @@ def footprints(
     return out
 
 
-def floor_area(
-    dirs: np.ndarray | Sequence[np.ndarray], lo: np.ndarray, hi: np.ndarray, floor: FloorPlane
-) -> tuple[float, float, float, float]:
-    """(x0, z0, x1, z1): the union of the lights' footprints of the box lo..hi that land on
-    the floor, clipped to it; the whole floor when none does."""
-    if len(dirs):
-        boxes = footprints(np.asarray(dirs, dtype=np.float64), lo, hi, floor.y)
-        near = np.maximum(boxes[:, :2], (floor.x0, floor.z0))
-        far = np.minimum(boxes[:, 2:], (floor.x1, floor.z1))
-        keep = (far > near).all(axis=1)  # NaN rows (lights that miss the floor) fail it
-        if keep.any():
-            x0, z0 = near[keep].min(axis=0).tolist()
-            x1, z1 = far[keep].max(axis=0).tolist()
-            return x0, z0, x1, z1
-    return floor.x0, floor.z0, floor.x1, floor.z1
-
-
 def fit_floor(
     dirs: np.ndarray, casters: CasterCache, floor: FloorPlane, texels: int
 ) -> tuple[tuple[float, float], tuple[int, int], float]:
-    """The floor area the lights' footprints of the casters' box cover (`floor_area`), at
-    most `texels` square texels along each side (stable ones, as for the depth maps): its
-    corner (x, z), its texels (nx, nz) and a texel's side."""
+    """The floor area the lights' footprints of the casters' box cover (their union that
+    lands on the floor, clipped to it; the whole floor when none does), at most `texels`
+    square texels along each side (stable ones, as for the depth maps): its corner (x, z),
+    its texels (nx, nz) and a texel's side."""
     lo, hi = casters.box or (np.zeros(3), np.zeros(3))
-    x0, z0, x1, z1 = floor_area(dirs, lo, hi, floor)
+    x0, z0, x1, z1 = floor.x0, floor.z0, floor.x1, floor.z1
+    if len(dirs):
+        boxes = footprints(dirs, lo, hi, floor.y)
+        low = np.maximum(boxes[:, :2], (floor.x0, floor.z0))
+        high = np.minimum(boxes[:, 2:], (floor.x1, floor.z1))
+        keep = (high > low).all(axis=1)  # NaN rows (lights that miss the floor) fail it
+        if keep.any():
+            x0, z0 = low[keep].min(axis=0).tolist()
+            x1, z1 = high[keep].max(axis=0).tolist()
     texel = fitted_texel(max(x1 - x0, z1 - z0, 1e-3), texels)
     left, nx = snap_extent(x0, x1, texel)
     near, nz = snap_extent(z0, z1, texel)
@@ -397,16 +380,18 @@ class CasterCache:
         self.version += 1
         return True
 
-    def vao(self, prog: moderngl.Program) -> moderngl.VertexArray:
-        return self._vertices.vao(prog, self._indices.buffer)
-
     def draw(
-        self, prog: moderngl.Program, closed: bool, instances: int = -1, cull: str = "back"
+        self, prog: moderngl.Program, closed: bool | None, instances: int = -1, cull: str = "back"
     ) -> None:
         """Draw the closed casters' triangles with `cull` faces culled (a closed caster's
         faces of one orientation alone cover its whole projection), or the open ones' with
-        both faces; nothing where there are none."""
-        count, first = (self.n_closed, 0) if closed else (self.n_open, self.n_closed)
+        both faces, or (`closed` None) all of them in one draw with both faces; nothing where
+        there are none."""
+        count, first = {
+            True: (self.n_closed, 0),
+            False: (self.n_open, self.n_closed),
+            None: (self.n_closed + self.n_open, 0),
+        }[closed]
         if not count:
             return
         if closed:
@@ -414,7 +399,7 @@ class CasterCache:
             self._ctx.cull_face = cull
         else:
             self._ctx.disable(moderngl.CULL_FACE)
-        self.vao(prog).render(
+        self._vertices.vao(prog, self._indices.buffer).render(
             moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
         )
 
@@ -483,6 +468,3 @@ class FloorMasks(TargetSet[Target]):
         set_uniform(prog, "u_mask", bind_units(self.groups, unit))
         set_uniform(prog, "u_mask_rect", np.array([g.rect for g in self.groups], "f4").tobytes())
         set_uniform(prog, "u_mask_texel", (texel, texel))
-
-    def release(self) -> None:
-        self.resize(0)
