@@ -8,6 +8,7 @@ from dataclasses import replace
 import pytest
 from speed_settings import scale_ball_speed, set_time_scale
 
+from game.config.schema import PARAMS
 from game.systems.physics import PhysicsSystem, StepReport, total_energy
 
 ROLLING = """
@@ -103,9 +104,10 @@ def test_ball_speed_is_clamped_below_the_tunnelling_limit(rolling):
         scale_ball_speed(physics, world, 10.0)
     assert world.simulation.ball_speed == 20.0  # the multiplier's own cap
     assert world.ball.ball.speed == pytest.approx(physics.speed_limit)
-    scale_ball_speed(physics, world, float("nan"))
-    scale_ball_speed(physics, world, -1.0)
+    scale_ball_speed(physics, world, float("nan"))  # not a number: refused
     assert world.simulation.ball_speed == 20.0
+    scale_ball_speed(physics, world, -1.0)  # below the range: held at its least
+    assert world.simulation.ball_speed == PARAMS["simulation.ball_speed"].lo
 
 
 @pytest.mark.parametrize(
