@@ -132,11 +132,10 @@ def edge_mask(
         antialias=Antialias.OFF,
         shadows=False,
         sky=SkyMode.SOLID,
-        background=(0.0, 0.0, 0.0),
         tone_map=ToneMap.NONE,
         exposure=0.0,
-        ambient=1.0,
     )
+    flat.scene = replace(flat.scene, background=(0.0, 0.0, 0.0), ambient=1.0)
     flat.lights = []
     for i, entity in enumerate(flat.entities, start=1):
         entity.material = Material(

@@ -407,7 +407,7 @@ class ErrorProbe:
         eye = np.asarray(self.world.camera.position, dtype=np.float64)
         out = np.full(valid.shape, np.nan)
         rad = srgb_to_linear(self.light.color) * self.light.power
-        amb = self.world.render.ambient
+        amb = self.world.scene.ambient
         linear = srgb_to_linear(img / 255.0)
         for k, m in enumerate(mats):
             sel = valid & (mat_idx == k)

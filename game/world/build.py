@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 import math
-from dataclasses import fields, replace
-from typing import TYPE_CHECKING, Any, TypeVar
+from dataclasses import replace
+from typing import Any
 
 from game.assets import BALL_MESH, BOARD_MESH, FLOOR_MESH
 from game.config.schema import (
     BallConfig,
     CameraConfig,
     FloorConfig,
-    RenderConfig,
     SceneConfig,
-    SceneSettings,
     SwingConfig,
     SwingKind,
 )
@@ -25,17 +23,11 @@ from game.world.components import (
     FloorBody,
     MeshRef,
     Pose,
-    RenderSettings,
     SwingBody,
     Transform,
 )
 from game.world.meshes import ball_collider, board_collider, mesh_ref
 from game.world.world import World
-
-if TYPE_CHECKING:
-    from _typeshed import DataclassInstance
-
-T = TypeVar("T", bound="DataclassInstance")
 
 FLOOR_THICKNESS = 0.04
 
@@ -97,12 +89,6 @@ def floor_entity(entity_id: int, cfg: FloorConfig, center_x: float) -> Entity:
     return _entity(entity_id, EntityKind.FLOOR, pose, mesh, floor=FloorBody(cfg))
 
 
-def _part(cls: type[T], merged: DataclassInstance) -> T:
-    """The table `cls` of a value holding its fields (`RenderSettings`: the [render] and
-    [scene] tables)."""
-    return cls(**{f.name: getattr(merged, f.name) for f in fields(cls)})
-
-
 def chain_center_x(cfg: SceneConfig) -> float:
     """The x the floor is centred on: the middle of the swings' (and ball's) extent."""
     xs = [s.mount[0] if s.kind == SwingKind.PENDULUM else s.center[0] for s in cfg.swings]
@@ -124,7 +110,8 @@ def build_world(cfg: SceneConfig) -> World:
         entities=entities,
         lights=list(cfg.lights),
         camera=Camera.placed(cfg.camera),
-        render=RenderSettings(**vars(cfg.render), **vars(cfg.scene)),
+        render=cfg.render,
+        scene=cfg.scene,
         simulation=cfg.simulation,
         config=cfg,
     )
@@ -159,6 +146,6 @@ def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneCo
         lights=tuple(world.lights),
         camera=_camera_config(world) if camera is None else camera,
         floor=None if floor is None or floor.floor is None else floor.floor.cfg,
-        scene=_part(SceneSettings, world.render),
-        render=_part(RenderConfig, world.render),
+        scene=world.scene,
+        render=world.render,
     )

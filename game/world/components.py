@@ -17,9 +17,6 @@ from game.config.schema import (
     FloorConfig,
     LightConfig,
     MaterialConfig,
-    RenderConfig,
-    RenderView,
-    SceneSettings,
     SwingConfig,
     SwingKind,
 )
@@ -266,12 +263,6 @@ class Camera:
     def placed(cls, cfg: CameraConfig, up: Vec3 = (0.0, 1.0, 0.0)) -> Camera:
         """A camera where its table places it."""
         return cls(cfg, cfg.position, cfg.target, up)
-
-
-@dataclass(frozen=True)
-class RenderSettings(RenderView, SceneSettings, RenderConfig):
-    """What the renderer draws by: the scene file's [render] and [scene] tables as edited
-    (an edit replaces the whole), and the debug views, which are not saved."""
 
 
 @dataclass

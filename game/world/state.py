@@ -29,12 +29,13 @@ from game.config.schema import (
     PARAMS,
     SECTIONS,
     LightConfig,
+    RenderView,
     SceneConfig,
     SwingConfig,
     section_params,
 )
 from game.world.build import swing_entity, update_swing
-from game.world.components import Entity, RenderSettings, SwingBody, UiState
+from game.world.components import Entity, SwingBody, UiState
 from game.world.world import World
 
 if TYPE_CHECKING:
@@ -44,7 +45,8 @@ T = TypeVar("T", bound="DataclassInstance")
 
 _SIMULATION_KEYS = tuple(p.key for p in section_params("simulation"))
 _SCENE_KEYS = tuple(p.key for p in section_params("scene"))
-_RENDER_KEYS = tuple(f.name for f in fields(RenderSettings) if f.name not in _SCENE_KEYS)
+_RENDER_KEYS = tuple(p.key for p in section_params("render"))
+_VIEW_KEYS = tuple(f.name for f in fields(RenderView))
 #: The camera's pose, set on it in place (the rig moves it every frame); its other keys are
 #: its table's (`Camera.cfg`).
 POSE_KEYS = ("position", "target")
@@ -91,7 +93,8 @@ def _sections(world: World) -> list[tuple[str, Slot]]:
     out: list[tuple[str, Slot]] = [
         ("simulation", (world, "simulation", _SIMULATION_KEYS)),
         ("render", (world, "render", _RENDER_KEYS)),
-        ("scene", (world, "render", _SCENE_KEYS)),
+        ("render", (world, "view", _VIEW_KEYS)),
+        ("scene", (world, "scene", _SCENE_KEYS)),
         ("camera", (world, "camera", POSE_KEYS)),
         ("camera", (world.camera, "cfg", _CAMERA_KEYS)),
         ("ui", (world, "ui", _UI_KEYS)),

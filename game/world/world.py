@@ -5,7 +5,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from game.config.schema import SceneConfig, SimulationConfig
+from game.config.schema import (
+    RenderConfig,
+    RenderView,
+    SceneConfig,
+    SceneSettings,
+    SimulationConfig,
+)
 from game.world.components import (
     Camera,
     CameraRig,
@@ -13,7 +19,6 @@ from game.world.components import (
     DirectionalLight,
     Entity,
     EntityKind,
-    RenderSettings,
     Requests,
     RunStats,
     SwingBody,
@@ -30,7 +35,9 @@ class World:
     entities: list[Entity]
     lights: list[DirectionalLight]
     camera: Camera
-    render: RenderSettings
+    #: The scene file's [render] and [scene] tables as edited (an edit replaces the whole).
+    render: RenderConfig
+    scene: SceneSettings
     #: The scene's simulation table as edited (the user's ball-speed multiplier included).
     simulation: SimulationConfig
     #: The validated config the world was built from (for reset and for relative paths).
@@ -38,6 +45,8 @@ class World:
     clock: Clock = field(default_factory=Clock)
     stats: RunStats = field(default_factory=RunStats)
     ui: UiState = field(default_factory=UiState)
+    #: The renderer's debug views (`render.shadow_debug`, `render.physics_debug`); not saved.
+    view: RenderView = field(default_factory=RenderView)
     requests: Requests = field(default_factory=Requests)
     #: The follow camera's and view glides' state (`game.world.rig`); not saved.
     rig: CameraRig = field(default_factory=CameraRig)
@@ -46,7 +55,7 @@ class World:
     #: to look again. Editing a value in place (a material, a light's power) leaves it.
     revision: int = 0
     #: Contact points (x, y, normal_x, normal_y) from the last physics step, for the debug
-    #: overlay; physics fills it only while `render.physics_debug` is on.
+    #: overlay; physics fills it only while `view.physics_debug` is on.
     contacts: list[tuple[float, float, float, float]] = field(default_factory=list)
     #: What the mouse holds (a spring the physics applies each step), if anything.
     grab: Grab | None = None

@@ -200,7 +200,7 @@ def test_text_contrast_on_any_background(app: App, background) -> None:
     lit to white where they face a light): every block's text stays at 4.5:1 or more."""
     _busy(app, lights=16, messages=3)
     w = app.world
-    w.render = replace(w.render, background=background)
+    w.scene = replace(w.scene, background=background)
     for e in w.entities:
         e.material = replace(e.material, color=background)
     w.ui.hud = HudMode.LONG

@@ -131,20 +131,20 @@ def test_panel_widgets_edit_through_the_editor(app: App) -> None:
 
 def test_colour_swatch_opens_a_picker_that_edits_the_colour(app: App) -> None:
     w = app.world
-    before, horizon = w.render.background, w.render.horizon
+    before, horizon = w.scene.background, w.scene.horizon
     click(app, "colour:background")  # opens the colour popup
     # the picker's saturation/value square fills its left part: 30 % across is inside it
     click(app, "colour:background:picker", 0.3)
-    after = w.render.background
+    after = w.scene.background
     assert after != before and all(0.0 <= c <= 1.0 for c in after)
     # the whole sky moves with it: the horizon follows the zenith, as the keys move it
-    assert w.render.horizon == following_horizon(before, after, horizon) != horizon
+    assert w.scene.horizon == following_horizon(before, after, horizon) != horizon
     click(app, "colour:#light 1")  # the first click outside closes the open popup
     if "colour:#light 1:picker" not in app.panel.rects:
         click(app, "colour:#light 1")
     click(app, "colour:#light 1:picker", 0.2)
     assert w.lights[1].color != (0.6, 0.7, 1.0)
-    assert w.render.background == after
+    assert w.scene.background == after
 
 
 def test_captured_mouse_does_not_move_the_camera(app: App) -> None:

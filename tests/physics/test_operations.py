@@ -188,7 +188,7 @@ def test_contacts_are_reported_only_with_the_debug_overlay(rolling):
     world, physics = rolling
     physics.advance(world, 10)
     assert world.contacts == []
-    world.render = replace(world.render, physics_debug=True)
+    world.view = replace(world.view, physics_debug=True)
     physics.advance(world, 1)
     assert len(world.contacts) >= 1
     x, y, nx, ny = world.contacts[0]

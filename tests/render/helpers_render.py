@@ -5,7 +5,7 @@ transform (exposure, the published tone maps, the sRGB encode) and pixel unproje
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import moderngl
@@ -17,8 +17,11 @@ from game.config.schema import (
     BallConfig,
     CameraConfig,
     FloorConfig,
+    RenderConfig,
+    RenderView,
     ScaleMode,
     SceneConfig,
+    SceneSettings,
     SimulationConfig,
     SkyMode,
     SwingConfig,
@@ -38,14 +41,15 @@ from game.world.components import (
     FloorBody,
     MeshRef,
     Pose,
-    RenderSettings,
     SwingBody,
     Transform,
 )
 from game.world.world import World
 
 
-def settings(**kw: object) -> RenderSettings:
+def settings(**kw: object) -> tuple[RenderConfig, SceneSettings, RenderView]:
+    """The [render] and [scene] tables and the debug views of a test scene, `kw` overriding
+    any of their keys."""
     base = dict(
         shading="phong",
         shadows=True,
@@ -65,7 +69,14 @@ def settings(**kw: object) -> RenderSettings:
         sky=SkyMode.SOLID,
     )
     base.update(kw)
-    return RenderSettings(**base)  # type: ignore[arg-type]
+    tables = [RenderConfig, SceneSettings, RenderView]
+    known = {f.name for cls in tables for f in fields(cls)}
+    if unknown := base.keys() - known:
+        raise TypeError(f"no such render setting: {sorted(unknown)}")
+    render, scene, view = (
+        cls(**{f.name: base[f.name] for f in fields(cls) if f.name in base}) for cls in tables
+    )
+    return render, scene, view
 
 
 def material(
@@ -156,13 +167,16 @@ def ball_entity(
 def make_world(
     entities: list[Entity], lights: list[DirectionalLight], camera: Camera, **render: object
 ) -> World:
+    tables, scene, view = settings(**render)
     return World(
         entities=entities,
         lights=lights,
         camera=camera,
-        render=settings(**render),
+        render=tables,
+        scene=scene,
         simulation=SimulationConfig(),
         config=SceneConfig(),
+        view=view,
     )
 
 

@@ -126,22 +126,22 @@ def test_a_background_edit_changes_the_backdrop_the_default_view_shows(ctx):
     zenith, channel by channel, as it was). The backdrop is found independently: the
     pixels a solid magenta background leaves magenta (nothing drawn over them)."""
     world = default_world(DEFAULT_SCENE)
-    solid = dataclasses.replace(world.render, sky=SkyMode.SOLID, background=(1.0, 0.0, 1.0))
     probe = default_world(DEFAULT_SCENE)
-    probe.render = solid
+    probe.render = dataclasses.replace(world.render, sky=SkyMode.SOLID)
+    probe.scene = dataclasses.replace(world.scene, background=(1.0, 0.0, 1.0))
     img = _picture(ctx, probe)
     backdrop = np.all(img == (255, 0, 255), axis=2)
     assert 0.05 < backdrop.mean() < 0.5  # a strip above the floor's far edge
     before = _picture(ctx, world)
     editor = Editor()
     editor.perform(world, "select_background")
-    old = (world.render.background, world.render.horizon)
+    old = (world.scene.background, world.scene.horizon)
     outcome = editor.perform(world, "color_next")
     assert {c.path for c in outcome.changes} == {"scene.background", "scene.horizon"}
     after = _picture(ctx, world)
     changed = np.abs(after - before).max(axis=2) > 3
     assert changed[backdrop].mean() > 0.9, changed[backdrop].mean()
-    for z0, h0, z1, h1 in zip(*old, world.render.background, world.render.horizon, strict=True):
+    for z0, h0, z1, h1 in zip(*old, world.scene.background, world.scene.horizon, strict=True):
         assert (h1 >= z1) == (h0 >= z0)
 
 

@@ -129,7 +129,7 @@ class OriginalRenderer:
         draw_to, svp = self.antialias.begin(method, target, vp)
         draw_to.use()
         ctx.viewport = svp
-        draw_to.clear(*rs.background, 1.0, depth=1.0, viewport=svp)
+        draw_to.clear(*world.scene.background, 1.0, depth=1.0, viewport=svp)
         view = self.scene.view(world.camera, svp)
         parts = []
         for item in items:
@@ -147,7 +147,7 @@ class OriginalRenderer:
             self._frame_uniforms(prog, key, view, world)
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
-        draws += self.sky.draw(rs, view, items, lights)
+        draws += self.sky.draw(rs, world.scene, view, items, lights)
         edges = self.antialias.edges(method, edge_sources(parts), view)
         draws += self.antialias.end(method, target, vp, edges, view)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)

@@ -99,8 +99,9 @@ def timing_line(world: World, times: FrameTimes) -> str:
 
 def state_lines(world: World) -> list[str]:
     """Simulation state, render settings, the selection and its material."""
-    c, r = world.clock, world.render
-    switches = "".join(f"   {p.name}" for p in _SWITCHES if getattr(r, p.key))
+    c, r, v = world.clock, world.render, world.view
+    on = (r.gizmos, v.physics_debug, v.shadow_debug)
+    switches = "".join(f"   {p.name}" for p, shown in zip(_SWITCHES, on, strict=True) if shown)
     cam = world.camera
     return [
         f"{'PAUSED' if c.paused else 'running'}   time "
@@ -119,7 +120,7 @@ def state_lines(world: World) -> list[str]:
 def _selection_values(world: World) -> str:
     target = world.ui.selected.target
     if target is Target.BACKGROUND:
-        return f"colour {_rgb(world.render.background)}"
+        return f"colour {_rgb(world.scene.background)}"
     if target is Target.LIGHT:
         if not world.lights:
             return "no lights"

@@ -356,7 +356,7 @@ class PhysicsSystem:
             entity.transform.previous = (
                 s.board_pose(angles_before[index]) if angles_before is not None else s.board_pose()
             )
-        world.contacts = self._contacts() if world.render.physics_debug else []
+        world.contacts = self._contacts() if world.view.physics_debug else []
 
     def _contacts(self) -> list[tuple[float, float, float, float]]:
         ball = self.scene.ball

@@ -274,7 +274,7 @@ class SceneDrawer:
         set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
         set_uniform(prog, "u_exposure", exposure_scale(world.render.exposure))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
-        set_uniform(prog, "u_ambient", float(world.render.ambient))
+        set_uniform(prog, "u_ambient", float(world.scene.ambient))
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
         self.lights.attach(prog)
 

@@ -18,7 +18,7 @@ from functools import cache
 import moderngl
 import numpy as np
 
-from game.config.schema import SkyMode
+from game.config.schema import RenderConfig, SceneSettings, SkyMode
 from game.systems.render.camera import gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
 from game.systems.render.context import cpu_rasterizer
@@ -29,7 +29,7 @@ from game.systems.render.resources import Resources, StreamBuffer
 from game.systems.render.scene import View, exposure_scale
 from game.systems.render.shadows import light_direction
 from game.systems.render.textures import TextureCache
-from game.world.components import DirectionalLight, RenderSettings
+from game.world.components import DirectionalLight
 
 #: The ground plane without a floor: its height, material terms and texture scale.
 GROUND_Y = 0.0
@@ -73,7 +73,8 @@ class Sky:
 
     def draw(
         self,
-        rs: RenderSettings,
+        rs: RenderConfig,
+        scene: SceneSettings,
         view: View,
         items: Sequence[DrawItem],
         lights: Sequence[DirectionalLight],
@@ -96,8 +97,8 @@ class Sky:
             self._grid.drop_vaos()  # they name the index buffer just freed
         set_uniform(prog, "u_inv_view_proj", gl_bytes(np.linalg.inv(view.view_proj)))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
-        set_uniform(prog, "u_zenith", linear_rgb(rs.background))
-        set_uniform(prog, "u_horizon", linear_rgb(rs.horizon))
+        set_uniform(prog, "u_zenith", linear_rgb(scene.background))
+        set_uniform(prog, "u_horizon", linear_rgb(scene.horizon))
         glow_dir, glow = np.zeros(3), np.zeros(3)
         if lights:  # toward the first light
             glow_dir = -light_direction(lights[0])
@@ -114,7 +115,7 @@ class Sky:
         texture = self.textures.get(path)
         mean = self.textures.means.get(path) if path is not None else None
         set_uniform(prog, "u_ground_y", ground_y)
-        set_uniform(prog, "u_ground_tint", ground_tint(rs, lights, ka, kd, mean))
+        set_uniform(prog, "u_ground_tint", ground_tint(rs, scene, lights, ka, kd, mean))
         set_uniform(prog, "u_ground_uv", uv)
         set_uniform(prog, "u_fog", math.log2(math.e) / FOG_DISTANCE)
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
@@ -149,7 +150,8 @@ def grid_cells(nx: int, ny: int) -> np.ndarray:
 
 
 def ground_tint(
-    rs: RenderSettings,
+    rs: RenderConfig,
+    scene: SceneSettings,
     lights: Sequence[DirectionalLight],
     ka: float,
     kd: float,
@@ -163,7 +165,7 @@ def ground_tint(
     irradiance = np.zeros(3)
     for lt in lights:
         irradiance += np.asarray(lt.color) * lt.power * max(-float(light_direction(lt)[1]), 0.0)
-    light = (float(rs.ambient) * ka + kd * irradiance) * np.asarray(linear_rgb(rs.ground))
+    light = (float(scene.ambient) * ka + kd * irradiance) * np.asarray(linear_rgb(scene.ground))
     base = np.ones(3) if mean is None else np.clip(np.asarray(mean, dtype=np.float64), 1e-4, 1.0)
     shown = linear_to_srgb(tone_map(base * light * exposure_scale(rs.exposure), rs.tone_map))
     tint = shown / linear_to_srgb(base)

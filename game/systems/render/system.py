@@ -17,7 +17,7 @@ from functools import partial
 
 import moderngl
 
-from game.config.schema import MAX_LIGHTS, ScaleMode, Upscale
+from game.config.schema import MAX_LIGHTS, RenderConfig, ScaleMode, Upscale
 from game.systems.render.antialias import Antialiasing, edge_sources
 from game.systems.render.camera import transform_points
 from game.systems.render.colour import linear_light
@@ -45,7 +45,7 @@ from game.systems.render.shadows import (
     ShadowMaps,
 )
 from game.systems.render.sky import Sky
-from game.world.components import DirectionalLight, RenderSettings
+from game.world.components import DirectionalLight
 from game.world.world import World
 
 
@@ -171,7 +171,7 @@ class RenderSystem:
         draw_to, svp = self.antialias.begin(method, dest, dvp)
         draw_to.use()
         ctx.viewport = svp
-        draw_to.clear(*rs.background, 1.0, depth=1.0, viewport=svp)
+        draw_to.clear(*world.scene.background, 1.0, depth=1.0, viewport=svp)
 
         parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
@@ -183,15 +183,16 @@ class RenderSystem:
         with section("main pass"):
             draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
         with section("sky"):
-            draws += self.sky.draw(rs, view, items, lights)
+            draws += self.sky.draw(rs, world.scene, view, items, lights)
         with section("antialias"):
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
-        if rs.gizmos or rs.physics_debug:  # the light gizmos and the physics debug view
+        debug = world.view
+        if rs.gizmos or debug.physics_debug:  # the light gizmos and the physics debug view
             with section("overlays"):
                 if rs.gizmos:
                     draws += draw_gizmos(self.scene, shown, view, world.camera.cfg.fov_y)
-                if rs.physics_debug:
+                if debug.physics_debug:
                     draws += self.overlay.draw(world, view.view_proj)
 
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)
@@ -203,7 +204,7 @@ class RenderSystem:
             draws += 1
         target.use()
         ctx.viewport = whole
-        if rs.shadow_debug and shadows:
+        if debug.shadow_debug and shadows:
             index = world.ui.light_index
             draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
         self.scene.end_frame()
@@ -332,13 +333,13 @@ class RenderSystem:
             source.attach(prog, unit)
 
     # Render scale -----------------------------------------------------------------------
-    def auto_scaling(self, rs: RenderSettings) -> bool:
+    def auto_scaling(self, rs: RenderConfig) -> bool:
         """Whether the scale follows the frame time: `auto_scale` on, or auto on a CPU
         rasterizer (where the frame is fill: the scale is what moves it)."""
         mode = rs.auto_scale
         return mode is ScaleMode.ON or (mode is ScaleMode.AUTO and self.upscaler.software)
 
-    def scale_for(self, rs: RenderSettings) -> float:
+    def scale_for(self, rs: RenderConfig) -> float:
         """The scale the next frame is drawn at: `render_scale`, or with auto scaling the
         controller's, between `min_scale` and `render_scale` (auto starts at the latter)."""
         hi = clamp_scale(rs.render_scale)
@@ -350,7 +351,7 @@ class RenderSystem:
             self.auto_scale.reset(hi)
         return clamp_scale(self.auto_scale.scale, min(clamp_scale(rs.min_scale), hi), hi)
 
-    def observe_frame_time(self, ms: float, rs: RenderSettings) -> float:
+    def observe_frame_time(self, ms: float, rs: RenderConfig) -> float:
         """Feed the app's whole last frame (ms: physics, render, HUD, panel, swap) to the
         automatic scale; returns the scale the next frame is drawn at."""
         if self.auto_scaling(rs) and self._auto_on:
