@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from game.config.schema import MATERIAL_TERMS, MAX_LIGHTS, PARAMS
+from game.world import state
 from game.world.components import BLOCKED_AFTER, Target
 from game.world.edits import light_angles
 from game.world.selection import Refused, describe, selected_materials
@@ -99,9 +100,8 @@ def timing_line(world: World, times: FrameTimes) -> str:
 
 def state_lines(world: World) -> list[str]:
     """Simulation state, render settings, the selection and its material."""
-    c, r, v = world.clock, world.render, world.view
-    on = (r.gizmos, v.physics_debug, v.shadow_debug)
-    switches = "".join(f"   {p.name}" for p, shown in zip(_SWITCHES, on, strict=True) if shown)
+    c, r = world.clock, world.render
+    switches = "".join(f"   {p.name}" for p in _SWITCHES if state.get(world, p.path))
     cam = world.camera
     return [
         f"{'PAUSED' if c.paused else 'running'}   time "
