@@ -180,3 +180,31 @@ def test_max_lights_from_every_side_render_cleanly(ctx):
         free_target(ctx, fbo)
     assert stats.lights == stats.shadow_maps == MAX_LIGHTS  # the first MAX_LIGHTS are used
     assert np.isfinite(img).all() and img.max() > 0
+
+
+def test_a_stream_buffers_vertex_arrays_follow_the_index_buffer_they_name(ctx):
+    """An index StreamBuffer that outgrows its buffer makes a new one: the vertex arrays
+    over it are made anew with it, and the old ones are freed (none leaks, none names a
+    freed buffer)."""
+    from game.systems.render.resources import Resources, StreamBuffer
+
+    res = Resources(ctx)
+    prog = res.track(
+        ctx.program(
+            vertex_shader="#version 330\nin vec2 in_p;\n"
+            "void main() { gl_Position = vec4(in_p, 0, 1); }",
+            fragment_shader="#version 330\nout vec4 f;\nvoid main() { f = vec4(1.0); }",
+        )
+    )
+    vertices, indices = StreamBuffer(res, ("2f", "in_p")), StreamBuffer(res, minimum=16)
+    vertices.write(np.zeros((3, 2), "f4").tobytes())
+    indices.write(np.arange(3, dtype="u4").tobytes())
+    first = vertices.vao(prog, indices.buffer)
+    assert vertices.vao(prog, indices.buffer) is first
+    old = indices.buffer
+    assert indices.write(np.arange(30, dtype="u4").tobytes())  # outgrown: a new buffer
+    assert indices.buffer is not old
+    again = vertices.vao(prog, indices.buffer)
+    assert again is not first and again.index_buffer is indices.buffer
+    assert res.kinds()["VertexArray"] == 1
+    res.release_all()

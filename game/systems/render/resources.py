@@ -157,7 +157,8 @@ class TargetSet(Generic[T]):
 class StreamBuffer:
     """A dynamic buffer rewritten each frame, made anew (twice what is written, at least
     `minimum` bytes) when a write outgrows it, with its vertex array per program
-    (`content`: the format and attribute names; the arrays go with the buffer)."""
+    (`content`: the format and attribute names; the arrays go with the buffer, and with the
+    index buffer they were made with when another is given)."""
 
     def __init__(self, res: Resources, content: tuple[str, ...] = (), minimum: int = 4096) -> None:
         self._res = res
@@ -166,6 +167,9 @@ class StreamBuffer:
         self.buffer: moderngl.Buffer | None = None
         self._cap = 0
         self._vaos: dict[int, moderngl.VertexArray] = {}
+        #: The index buffer the vertex arrays name (another one, e.g. a grown StreamBuffer's
+        #: new buffer, makes them anew).
+        self._index: moderngl.Buffer | None = None
 
     def write(self, data: bytes) -> bool:
         """Write `data` from the start; returns whether the buffer was made anew."""
@@ -183,18 +187,21 @@ class StreamBuffer:
         self, prog: moderngl.Program, index: moderngl.Buffer | None = None
     ) -> moderngl.VertexArray:
         """The vertex array of `prog` over the buffer (and `index`), made on first use."""
+        if index is not self._index:
+            self._drop_vaos()
+            self._index = index
         vao = self._vaos.get(prog.glo)
         if vao is None:
             content = [(self.buffer, *self._content)]
             vao = self._vaos[prog.glo] = self._res.vertex_array(prog, content, index)
         return vao
 
-    def drop_vaos(self) -> None:
+    def _drop_vaos(self) -> None:
         self._res.release(*self._vaos.values())
         self._vaos.clear()
 
     def release(self) -> None:
-        self.drop_vaos()
+        self._drop_vaos()
         self._res.release(self.buffer)
         self.buffer = None
         self._cap = 0

@@ -372,8 +372,7 @@ class CasterCache:
         self.box = None if empty else (self.corners.min(axis=0), self.corners.max(axis=0))
         if not empty:
             idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
-            if self._indices.write(idx.tobytes()):
-                self._vertices.drop_vaos()  # they name the index buffer just freed
+            self._indices.write(idx.tobytes())
             self._vertices.write(np.ascontiguousarray(np.concatenate(pos), dtype="f4").tobytes())
             self.n_closed, self.n_open = len(closed), len(open_)
         self._meshes, self._models = meshes, models

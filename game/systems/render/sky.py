@@ -93,8 +93,7 @@ class Sky:
         prog = self._programs.get("sky")
         if self._grid.buffer is None:
             self._grid.write(grid_points(*GRID).astype("f4").tobytes())
-        if self._cells.write(cells.astype("u4").tobytes()):
-            self._grid.drop_vaos()  # they name the index buffer just freed
+        self._cells.write(cells.astype("u4").tobytes())
         set_uniform(prog, "u_inv_view_proj", gl_bytes(np.linalg.inv(view.view_proj)))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_zenith", linear_rgb(scene.background))
