@@ -3,12 +3,16 @@
 `swingball bench overhead` times these beside the renderers so each frame time can be
 read against the least work a frame of that picture needs on that machine: a trivial
 full-screen pass (clear and one write per pixel), one hardware-compare shadow tap per pixel
-(sampler2DShadow, LINEAR: 2x2 PCF), and one clear of a depth map.
+(sampler2DShadow, LINEAR: 2x2 PCF), one clear of a depth map, and the scene's shadow casters
+(the triangles every shadow-map method draws from each light) drawn once into a depth map,
+faces of one orientation culled: on a CPU rasterizer each triangle costs its vertex shading,
+setup and binning on the calling thread, whatever it covers.
 """
 
 from __future__ import annotations
 
 import moderngl
+import numpy as np
 
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
@@ -38,6 +42,27 @@ class FillRate:
             self.res.framebuffer(depth_attachment=self.res.depth_texture((map_size, map_size)))
             for _ in range(maps)
         ]
+        self._depth = programs.get("shadow_depth")
+        self._casters: moderngl.VertexArray | None = None
+        self._caster_viewport = (0, 0, map_size, map_size)
+        #: Triangles `caster_passes` draws into each map.
+        self.caster_triangles = 0
+
+    def set_casters(
+        self,
+        positions: np.ndarray,
+        triangles: np.ndarray,
+        view_proj: np.ndarray,
+        viewport: tuple[int, int],
+    ) -> None:
+        """The casters `caster_passes` draws: world-space `positions` (N, 3), `triangles`
+        (T, 3) into them, seen through one light's `view_proj` within `viewport` (w, h)."""
+        vbo = self.res.buffer(np.ascontiguousarray(positions, dtype="f4").tobytes())
+        ibo = self.res.buffer(np.ascontiguousarray(triangles, dtype="u4").tobytes())
+        self._casters = self.res.vertex_array(self._depth, [(vbo, "3f", "in_position")], ibo)
+        set_uniform(self._depth, "u_light_view_proj", np.asarray(view_proj, "f4").T.tobytes())
+        self._caster_viewport = (0, 0, *viewport)
+        self.caster_triangles = len(triangles)
 
     def screen(self, target: moderngl.Framebuffer) -> None:
         """Clear `target` and write every pixel once with a constant colour."""
@@ -57,6 +82,22 @@ class FillRate:
         for fbo in self._maps:
             fbo.use()
             fbo.clear(depth=1.0)
+        return len(self._maps)
+
+    def caster_passes(self) -> int:
+        """Clear each depth map and draw the casters into it (as `clear_depth`, plus one
+        depth pass of the casters per map); returns how many maps were drawn."""
+        ctx = self.ctx
+        assert self._casters is not None, "set_casters first"
+        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.cull_face = "front"
+        for fbo in self._maps:
+            fbo.use()
+            fbo.clear(depth=1.0)
+            ctx.viewport = self._caster_viewport
+            self._casters.render(moderngl.TRIANGLES)
+        ctx.cull_face = "back"
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         return len(self._maps)
 
     def _pass(self, target: moderngl.Framebuffer, prog: moderngl.Program) -> None:

@@ -11,7 +11,9 @@ is unchanged since the last frame is reused), and the original's method on the m
 The floor (`fill_rate.py`) is the least a frame of this picture needs on this machine: a
 trivial full-screen pass, plus one hardware-compare tap per PCF tap for every covered pixel
 (the floor's top reads one texture whatever the light count, every object pixel one per
-light), plus one depth-map clear per light. Each row's distance from it is frame / floor.
+light), plus per light one depth-map clear and one depth pass of the scene's casters (on a
+CPU rasterizer each triangle's setup costs the drawing thread, whatever it covers). Each
+row's distance from it is frame / floor.
 The read-back of a finished frame is timed the same way: RGB read and flip copy (the old
 read_pixels) against the RGBA read flipped by a view (read_pixels now).
 
@@ -95,10 +97,15 @@ class Floor:
     floor_pixels: int
     object_pixels: int
     pcf: int
+    #: One light's casters drawn once into a depth map, beyond its clear (ms), and their
+    #: triangles.
+    caster_ms: float = 0.0
+    caster_triangles: int = 0
 
     def ms(self, lights: int) -> float:
         taps = self.pcf * (self.floor_pixels + lights * self.object_pixels)
-        return self.screen_ms + taps * self.tap_ns * 1e-6 + lights * self.clear_ms
+        per_light = self.clear_ms + self.caster_ms
+        return self.screen_ms + taps * self.tap_ns * 1e-6 + lights * per_light
 
 
 @dataclass(frozen=True)
@@ -248,7 +255,7 @@ def measure(
 
         return go
 
-    probe = FloorProbe(ctx, fbo, world.render.shadow_map_size)
+    probe = FloorProbe(ctx, fbo, world)
     jobs: dict[object, Callable[[], object]] = {key: draw(key) for key in renderers}
     jobs.update(probe.jobs)
     if reads:
@@ -592,15 +599,18 @@ CLEARS = 16
 class FloorProbe:
     """The fill-rate passes as jobs for `time_frames`, and the floor they add up to."""
 
-    def __init__(self, ctx: moderngl.Context, fbo: moderngl.Framebuffer, map_size: int) -> None:
+    def __init__(self, ctx: moderngl.Context, fbo: moderngl.Framebuffer, world: World) -> None:
         from game.bench.fill_rate import FillRate
 
-        self.fill = FillRate(ctx, map_size, CLEARS)
+        size = world.render.shadow_map_size
+        self.fill = FillRate(ctx, size, CLEARS)
+        self.fill.set_casters(*caster_batch(ctx, world, size))
         self.fbo = fbo
         self.jobs: dict[object, Callable[[], object]] = {
             "floor: screen": lambda: self.fill.screen(fbo),
             "floor: tap": lambda: self.fill.tap(fbo),
             "floor: clears": lambda: self.fill.clear_depth(),
+            "floor: caster passes": lambda: self.fill.caster_passes(),
         }
 
     def floor(self, med: dict[object, float], world: World) -> Floor:
@@ -615,10 +625,39 @@ class FloorProbe:
             floor_pixels=floor_px,
             object_pixels=object_px,
             pcf=world.render.pcf,
+            caster_ms=max(med["floor: caster passes"] - med["floor: clears"], 0.0) / CLEARS,
+            caster_triangles=self.fill.caster_triangles,
         )
 
     def release(self) -> None:
         self.fill.release()
+
+
+def caster_batch(
+    ctx: moderngl.Context, world: World, size: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[int, int]]:
+    """The shadow passes' casters in `world` (their low-poly variants in world space, as
+    one batch: positions and triangles) and its first light's projection fitted to them
+    with the viewport it fills in a `size`-texel map."""
+    from game.systems.render import RenderSystem
+    from game.systems.render.camera import transform_points
+    from game.systems.render.modes import MeshDetail
+    from game.systems.render.shadows import fit_lights, light_directions
+
+    rs = RenderSystem(ctx)
+    try:
+        items, _ = rs.scene.items(world)
+        meshes = [(rs.meshes.of(it, MeshDetail.CASTER), it.model) for it in items if it.caster]
+    finally:
+        rs.release()
+    pos = [transform_points(model, mesh.positions) for mesh, model in meshes]
+    starts = np.cumsum([0] + [len(p) for p in pos])[:-1]
+    tris = np.concatenate(
+        [m.indices.reshape(-1, 3) + s for (m, _), s in zip(meshes, starts, strict=True)]
+    )
+    corners = np.concatenate([transform_points(model, m.corners) for m, model in meshes])
+    fit = fit_lights(light_directions(world.lights[:1]), corners, size)
+    return np.concatenate(pos), tris, fit.view_proj[0], fit.used[0]
 
 
 def covered_pixels(world: World, fbo: moderngl.Framebuffer) -> tuple[int, int]:
@@ -713,7 +752,8 @@ def summary_lines(
         fl = floors[size]
         lines.append(
             f"{tag}: floor parts: full-screen pass {fl.screen_ms:.3f} ms, one shadow tap "
-            f"{fl.tap_ns:.2f} ns a pixel, depth clear {fl.clear_ms:.3f} ms; "
+            f"{fl.tap_ns:.2f} ns a pixel, depth clear {fl.clear_ms:.3f} ms, casters' depth pass "
+            f"{fl.caster_ms:.3f} ms ({fl.caster_triangles} triangles); "
             f"{fl.floor_pixels} floor-top and {fl.object_pixels} object pixels, {fl.pcf} taps"
         )
     if reads:
@@ -745,8 +785,9 @@ def markdown(
         "ctx.finish() inside every timing. *Moving*: each frame the next pose of the swings "
         f"(precomputed physics, {START_S:g} s on, 1/60 s apart); *still*: the same pose every "
         "frame. Floor: full-screen pass + one shadow tap per PCF tap of every covered pixel "
-        "(floor top once, objects once per light) + one depth-map clear per light, each "
-        f"measured in the same run. {info.host}.",
+        "(floor top once, objects once per light) + per light one depth-map clear and one "
+        "depth pass of the scene's casters (the triangles any shadow-map method draws from "
+        f"each light), each measured in the same run. {info.host}.",
         "",
     ]
     for size in SIZES:

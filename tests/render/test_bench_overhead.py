@@ -23,7 +23,8 @@ pytestmark = pytest.mark.gl
 
 PARTS = re.compile(
     r"(\d+)x(\d+): floor parts: full-screen pass ([\d.]+) ms, one shadow tap ([\d.]+) ns a "
-    r"pixel, depth clear ([\d.]+) ms; (\d+) floor-top and (\d+) object pixels, (\d+) taps"
+    r"pixel, depth clear ([\d.]+) ms, casters' depth pass ([\d.]+) ms \((\d+) triangles\); "
+    r"(\d+) floor-top and (\d+) object pixels, (\d+) taps"
 )
 
 
@@ -50,6 +51,20 @@ def floor_top_hits(size: tuple[int, int]) -> int:
     return int(np.nansum(hit))
 
 
+def caster_triangles() -> int:
+    """The triangles the renderer's shadow passes draw for the default scene."""
+    from game.systems.render import RenderSystem, create_headless
+
+    ctx, fbo = create_headless((16, 16))
+    rs = RenderSystem(ctx)
+    try:
+        rs.update(build_world(load_scene(DEFAULT_SCENE)), fbo, (0, 0, 16, 16))
+        return rs.casters.n_closed + rs.casters.n_open
+    finally:
+        rs.release()
+        fbo.release()
+
+
 def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
     assert main(["bench", "overhead", "--quick", "--out-dir", str(tmp_path)]) == 0
     with (tmp_path / "overhead.csv").open() as f:
@@ -65,12 +80,14 @@ def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
     assert set(parts) == {(64, 36), (1280, 720)}
     for r in rows:
         m = parts[(int(r["width"]), int(r["height"]))]
-        screen, tap_ns, clear = float(m[3]), float(m[4]), float(m[5])
-        floor_px, object_px, taps = int(m[6]), int(m[7]), int(m[8])
+        screen, tap_ns, clear, casters = (float(m[k]) for k in (3, 4, 5, 6))
+        floor_px, object_px, taps = int(m[8]), int(m[9]), int(m[10])
         n = int(r["lights"])
         # The floor is its parts: the pass, a tap per PCF tap of every covered pixel (the
-        # floor top's once, each object pixel's once per light), a clear per light.
-        floor = screen + taps * (floor_px + n * object_px) * tap_ns * 1e-6 + n * clear
+        # floor top's once, each object pixel's once per light), per light a clear and a
+        # depth pass of the casters.
+        per_light = clear + casters
+        floor = screen + taps * (floor_px + n * object_px) * tap_ns * 1e-6 + n * per_light
         # (the parts are printed rounded: a tap's 0.005 ns over ~4 M taps is 0.02 ms)
         assert float(r["floor_ms"]) == pytest.approx(floor, rel=0.01, abs=0.03)
         for m_ in ("moving", "still", "original"):
@@ -83,7 +100,9 @@ def test_quick_overhead_bench_writes_rows_against_the_floor(tmp_path, capsys):
         # The depth buffer's floor-top pixels are the ray cast's hits less those an object
         # hides, so they lie between the hits less the object pixels and the hits (give or
         # take the pixels on the floor's outline, where either may round a centre).
-        floor_px, object_px = int(m[6]), int(m[7])
+        floor_px, object_px = int(m[8]), int(m[9])
+        # The probe's casters are the renderer's shadow batch, triangle for triangle.
+        assert int(m[7]) == caster_triangles()
         hits = floor_top_hits(size)
         edge = 2 * (size[0] + size[1]) // 8
         assert hits - object_px - edge <= floor_px <= hits + edge, (size, hits, floor_px)
