@@ -30,7 +30,7 @@ import numpy as np
 from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
 from game.systems.render.context import cpu_rasterizer
-from game.systems.render.edges import visible_edges
+from game.systems.render.edges import EdgeBatch
 from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport, draw_screen
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
@@ -76,6 +76,8 @@ class Antialiasing:
         self._fxaa = programs.get("fxaa", vertex="screen")
         self._gpaa = programs.get("gpaa")
         self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_other"), 1 << 16)
+        #: The last frame's meshes laid out for GPAA's edge search (kept while they stay).
+        self._edges: EdgeBatch | None = None
         #: The frame's offscreen target (MSAA, FXAA) or the copy GPAA samples.
         self._target = OffscreenTarget(res)
         #: Where an MSAA frame is resolved to when it cannot be blitted into place.
@@ -123,11 +125,13 @@ class Antialiasing:
         groups: dict[int, tuple[GpuMesh, list[np.ndarray]]] = {}
         for src in sources:
             groups.setdefault(id(src.mesh), (src.mesh, []))[1].append(src.model)
-        parts = [
-            visible_edges(mesh.edges, models, view.eye, mesh.closed)
-            for mesh, models in groups.values()
-        ]
-        return np.concatenate(parts) if parts else np.zeros((0, 2, 3))
+        tables = [mesh.edges for mesh, _ in groups.values()]
+        counts = [len(models) for _, models in groups.values()]
+        closed = [mesh.closed for mesh, _ in groups.values()]
+        if self._edges is None or not self._edges.fits(tables, counts, closed):
+            self._edges = EdgeBatch.of(tables, counts, closed)
+        models = [model for _, ms in groups.values() for model in ms]
+        return self._edges.visible(np.asarray(models).reshape(-1, 4, 4), view.eye)
 
     def end(
         self,

@@ -1,12 +1,14 @@
 """The edges a picture shows, for geometric antialiasing (GPAA, antialias.py).
 
 A mesh's edge table is built once (`EdgeTable.of`): each edge between welded vertices with
-the faces on either side. Per frame `visible_edges` picks, for every instance of a mesh,
-the edges whose two faces face opposite ways from the eye (silhouettes), the boundary edges
-of open meshes, and creases (faces meeting at more than CREASE_DEGREES) with a face toward
-the eye; smooth rounded surfaces shade continuously across their own edges and are left
-alone. The facing test is done in model space (a point's side of a plane survives any
-affine map), so scaled models need no normal matrix.
+the faces on either side. Per frame `EdgeBatch.visible` picks, for every instance of every
+mesh, the edges whose two faces face opposite ways from the eye (silhouettes), the boundary
+edges of open meshes, and creases (faces meeting at more than CREASE_DEGREES) with a face
+toward the eye; smooth rounded surfaces shade continuously across their own edges and are
+left alone. The facing test is done in model space (a point's side of a plane survives any
+affine map), so scaled models need no normal matrix. All the frame's meshes are searched in
+one go (every face and edge of every instance laid out in one array), as a search of one
+mesh costs tens of microseconds of fixed numpy work whatever its size.
 """
 
 from __future__ import annotations
@@ -66,25 +68,102 @@ class EdgeTable:
         return len(self.f0)
 
 
-def visible_edges(
-    table: EdgeTable, models: Sequence[np.ndarray], eye: np.ndarray, closed: bool
-) -> np.ndarray:
-    """World-space end points (K, 2, 3) of the edges that can show for each model matrix
-    (instances of the mesh) seen from `eye`: silhouettes, boundaries, creases."""
-    if not len(table) or not models:
-        return np.zeros((0, 2, 3))
-    m = np.asarray(models, dtype=np.float64)  # (N, 4, 4)
-    eye_h = np.append(np.asarray(eye, dtype=np.float64), 1.0)
-    eyes = np.linalg.solve(m, np.broadcast_to(eye_h, (len(m), 4))[..., None])[..., :3, 0]
-    facing = table.normals @ eyes.T > table.offsets[:, None]  # (F, N)
-    s0 = facing[table.f0]
-    boundary = table.f1 < 0
-    s1 = np.where(boundary[:, None], s0, facing[np.maximum(table.f1, 0)])
-    crease = table.crease[:, None]
-    shown = (s0 != s1) | boundary[:, None]
-    shown |= crease & ((s0 & s1) if closed else True)
-    edge, inst = np.nonzero(shown)
-    rot, move = m[inst, :3, :3], m[inst, :3, 3]
-    a = np.einsum("nij,nj->ni", rot, table.a[edge]) + move
-    b = np.einsum("nij,nj->ni", rot, table.b[edge]) + move
-    return np.stack([a, b], axis=1)
+@dataclass(frozen=True)
+class EdgeBatch:
+    """Meshes' edge tables, each with a number of instances, laid out for one search of all
+    of them (`visible`): a row for every (face, instance) and every (edge, instance), mesh
+    after mesh, edge-major within a mesh (the order `visible` gives its edges in)."""
+
+    tables: tuple[EdgeTable, ...]
+    counts: tuple[int, ...]
+    closed: tuple[bool, ...]
+    #: Per (face, instance): the face's plane and the instance's index among all models.
+    normals: np.ndarray
+    offsets: np.ndarray
+    face_instance: np.ndarray
+    #: Per (edge, instance): its faces' rows above (the same row twice on a boundary), the
+    #: instance, whether it shows whatever the facing (boundaries, open meshes' creases)
+    #: and whether it shows when both faces face the eye (closed meshes' creases).
+    f0: np.ndarray
+    f1: np.ndarray
+    edge_instance: np.ndarray
+    always: np.ndarray
+    front_crease: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
+
+    @classmethod
+    def of(
+        cls, tables: Sequence[EdgeTable], counts: Sequence[int], closed: Sequence[bool]
+    ) -> EdgeBatch:
+        normals, offsets, face_inst = [], [], []
+        f0, f1, edge_inst, always, front, a, b = [], [], [], [], [], [], []
+        rows = first = 0
+        for table, n, shut in zip(tables, counts, closed, strict=True):
+            faces = len(table.normals)
+            inst = first + np.arange(n)
+            normals.append(np.repeat(table.normals, n, axis=0))
+            offsets.append(np.repeat(table.offsets, n))
+            face_inst.append(np.tile(inst, faces))
+            boundary = table.f1 < 0
+            other = np.where(boundary, table.f0, table.f1)
+            f0.append(rows + (table.f0[:, None] * n + np.arange(n)).ravel())
+            f1.append(rows + (other[:, None] * n + np.arange(n)).ravel())
+            edge_inst.append(np.tile(inst, len(table)))
+            always.append(np.repeat(boundary | (table.crease & (not shut)), n))
+            front.append(np.repeat(table.crease & shut & ~boundary, n))
+            a.append(np.repeat(table.a, n, axis=0))
+            b.append(np.repeat(table.b, n, axis=0))
+            rows += faces * n
+            first += n
+
+        def cat(parts: list[np.ndarray], dtype: str, width: int = 0) -> np.ndarray:
+            empty = np.zeros((0, width) if width else 0, dtype=dtype)
+            return np.concatenate(parts).astype(dtype) if parts else empty
+
+        return cls(
+            tuple(tables),
+            tuple(counts),
+            tuple(closed),
+            cat(normals, "f8", 3),
+            cat(offsets, "f8"),
+            cat(face_inst, "i8"),
+            cat(f0, "i8"),
+            cat(f1, "i8"),
+            cat(edge_inst, "i8"),
+            cat(always, "?"),
+            cat(front, "?"),
+            cat(a, "f8", 3),
+            cat(b, "f8", 3),
+        )
+
+    def fits(
+        self, tables: Sequence[EdgeTable], counts: Sequence[int], closed: Sequence[bool]
+    ) -> bool:
+        """Whether this batch is the one `of` would lay out for these arguments."""
+        return (
+            len(tables) == len(self.tables)
+            and all(t is u for t, u in zip(tables, self.tables, strict=True))
+            and tuple(counts) == self.counts
+            and tuple(closed) == self.closed
+        )
+
+    def visible(self, models: np.ndarray, eye: np.ndarray) -> np.ndarray:
+        """World-space end points (K, 2, 3) of the edges that can show seen from `eye`
+        (silhouettes, boundaries, creases), for each mesh's instances' `models` (M, 4, 4:
+        the meshes' instances in the batch's order)."""
+        if not len(self.f0):
+            return np.zeros((0, 2, 3))
+        m = np.asarray(models, dtype=np.float64)
+        eye_h = np.append(np.asarray(eye, dtype=np.float64), 1.0)
+        eyes = np.linalg.solve(m, np.broadcast_to(eye_h, (len(m), 4))[..., None])[..., :3, 0]
+        e = eyes[self.face_instance]
+        n = self.normals
+        facing = n[:, 0] * e[:, 0] + n[:, 1] * e[:, 1] + n[:, 2] * e[:, 2] > self.offsets
+        s0, s1 = facing[self.f0], facing[self.f1]
+        k = np.flatnonzero((s0 != s1) | self.always | (self.front_crease & s0 & s1))
+        inst = self.edge_instance[k]
+        rot, move = m[inst, :3, :3], m[inst, :3, 3]
+        ends_a = np.einsum("nij,nj->ni", rot, self.a[k]) + move
+        ends_b = np.einsum("nij,nj->ni", rot, self.b[k]) + move
+        return np.stack([ends_a, ends_b], axis=1)
