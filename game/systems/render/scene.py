@@ -29,7 +29,6 @@ from game.systems.render.camera import (
     gl_bytes,
     look_at,
     perspective,
-    transform_points,
 )
 from game.systems.render.colour import linear_rgb
 from game.systems.render.context import cpu_rasterizer, texture_anisotropy
@@ -233,39 +232,65 @@ class SceneDrawer:
         )
 
     def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:
-        """The full mesh, or its low-poly variant for an object that covers few pixels or
-        whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU rasterizer
-        every triangle costs at least a 4x4 block of fragment shading, so a 2,000-triangle
-        ball 30 pixels wide shades ~30x its pixel count, and a board's rounded edges
-        (millimetre strips a few metres away) shade its outline many times. Textured
-        objects keep their full mesh (a file's low-poly variant has other UVs), except
-        generated boards, whose variants share one box projection. A mesh drawn in its
-        file's own materials keeps them (the stand-in has no parts)."""
-        full = self.meshes.of(item)
-        textured = item.material.texture is not None and item.rounding is None
-        if item.floor or textured or self.lod_pixels <= 0 or uses_file_look(item, full):
-            return full
-        box = transform_points(item.model, full.corners)
-        centre = box.mean(axis=0)
-        ext = box.max(axis=0) - box.min(axis=0)
-        radius = math.sqrt(float(ext @ ext)) / 2
-        off = centre - view.eye
-        dist = max(math.sqrt(float(off @ off)) - radius, 1e-3)
+        """`lod_meshes` of one item."""
+        return self.lod_meshes([item], view)[0]
+
+    def lod_meshes(self, items: Sequence[DrawItem], view: View) -> list[GpuMesh]:
+        """Each item's full mesh, or its low-poly variant for an object that covers few
+        pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
+        rasterizer every triangle costs at least a 4x4 block of fragment shading, so a
+        2,000-triangle ball 30 pixels wide shades ~30x its pixel count, and a board's
+        rounded edges (millimetre strips a few metres away) shade its outline many times.
+        Textured objects keep their full mesh (a file's low-poly variant has other UVs),
+        except generated boards, whose variants share one box projection. A mesh drawn in
+        its file's own materials keeps them (the stand-in has no parts). The bounding boxes
+        of all items are measured at once (a frame's per-item numpy calls cost more than
+        the arithmetic)."""
+        fulls = [self.meshes.of(item) for item in items]
+        out = list(fulls)
+        picks = [
+            k
+            for k, (item, full) in enumerate(zip(items, fulls, strict=True))
+            if not (
+                item.floor
+                or (item.material.texture is not None and item.rounding is None)
+                or self.lod_pixels <= 0
+                or uses_file_look(item, full)
+            )
+        ]
+        if not picks:
+            return out
+        models = np.array([items[k].model for k in picks], dtype=np.float64)
+        corners = np.array([fulls[k].corners for k in picks])
+        boxes = np.einsum("nij,nkj->nki", models[:, :3, :3], corners) + models[:, None, :3, 3]
+        centres = boxes.mean(axis=1)
+        ext = boxes.max(axis=1) - boxes.min(axis=1)
+        radii = np.sqrt(np.einsum("ni,ni->n", ext, ext)) / 2
+        offs = centres - view.eye
+        dists = np.maximum(np.sqrt(np.einsum("ni,ni->n", offs, offs)) - radii, 1e-3)
         ppr = view.pixels_per_radian / self.detail_scale
-        m = item.model[:3, :3]
-        scale = (math.hypot(*m[:, 0]), math.hypot(*m[:, 1]), math.hypot(*m[:, 2]))
-        if item.rounding is not None:
-            # The low-poly board cuts each rounded corner by a chord, (1 - cos 45 deg) of
-            # the radius inside the arc: keep the silhouette within a pixel of the collider.
-            sag = (1 - math.sqrt(0.5)) * board_radius(item.size, item.rounding)
-            if sag / dist * ppr > LOD_SILHOUETTE_PIXELS:
-                return full
-        if (
-            radius / dist * ppr < self.lod_pixels
-            or full.typical_edge(scale) / dist * ppr < LOD_EDGE_PIXELS
+        for k, radius, dist, cols in zip(
+            picks,
+            radii.tolist(),
+            dists.tolist(),
+            models[:, :3, :3].transpose(0, 2, 1).tolist(),
+            strict=True,
         ):
-            return self.meshes.of(item, MeshDetail.CASTER)
-        return full
+            item, full = items[k], fulls[k]
+            scale = (math.hypot(*cols[0]), math.hypot(*cols[1]), math.hypot(*cols[2]))
+            if item.rounding is not None:
+                # The low-poly board cuts each rounded corner by a chord, (1 - cos 45 deg)
+                # of the radius inside the arc: keep the silhouette within a pixel of the
+                # collider.
+                sag = (1 - math.sqrt(0.5)) * board_radius(item.size, item.rounding)
+                if sag / dist * ppr > LOD_SILHOUETTE_PIXELS:
+                    continue
+            if (
+                radius / dist * ppr < self.lod_pixels
+                or full.typical_edge(scale) / dist * ppr < LOD_EDGE_PIXELS
+            ):
+                out[k] = self.meshes.of(item, MeshDetail.CASTER)
+        return out
 
     def set_frame_uniforms(self, prog: moderngl.Program, view: View, world: World) -> None:
         """The uniforms every scene program takes once a frame: camera, ambient, exposure;

@@ -285,10 +285,10 @@ class RenderSystem:
 
         parts: list[Part[SceneKey]] = []
         floors: list[Part[SceneKey]] = []
+        lods = iter(self.scene.lod_meshes([it for it in items if not it.floor], view))
         for item in items:
             if not item.floor:
-                mesh = self.scene.lod_mesh(item, view)
-                parts.extend(object_parts(item, mesh, key(item, objects)))
+                parts.extend(object_parts(item, next(lods), key(item, objects)))
             elif floor_path is not ShadowPath.FLOOR_LIGHT:
                 mesh = self.meshes.of(item)
                 floors.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
