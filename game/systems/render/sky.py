@@ -139,6 +139,18 @@ def grid_points(nx: int, ny: int) -> np.ndarray:
 
 
 @cache
+def grid_rays(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
+    """The grid's vertices on the near and the far plane in homogeneous clip space (made
+    once per grid size, read-only)."""
+    ndc = grid_points(nx, ny)
+    ones = np.ones(len(ndc))
+    out = np.c_[ndc, -ones, ones], np.c_[ndc, ones, ones]
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+@cache
 def grid_cells(nx: int, ny: int) -> np.ndarray:
     """Each of the nx * ny cells' two triangles as 6 vertex indices into `grid_points`
     (made once per grid size, read-only)."""
@@ -182,16 +194,16 @@ def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
     nx, ny = GRID
     none = np.zeros(nx * ny, dtype=bool)
     m = np.asarray(floor.model, dtype=np.float64)
-    if not np.allclose(m[:3, :3], np.diag(np.diag(m[:3, :3]))):
-        return none
+    rows = m[:3, :3].tolist()
+    if any(abs(rows[i][j]) > 1e-8 for i in range(3) for j in range(3) if i != j):
+        return none  # (np.allclose to its diagonal, without its cost)
     cx, cy, cz = float(m[0, 3]), float(m[1, 3]), float(m[2, 3])
     sx, sy, sz = floor.size
     top = cy + sy / 2
     inv = np.linalg.inv(np.asarray(view_proj, dtype=np.float64))
-    ndc = grid_points(nx, ny)
-    ones = np.ones(len(ndc))
-    near = np.c_[ndc, -ones, ones] @ inv.T
-    far = np.c_[ndc, ones, ones] @ inv.T
+    near_h, far_h = grid_rays(nx, ny)
+    near = near_h @ inv.T
+    far = far_h @ inv.T
     near, far = near[:, :3] / near[:, 3:], far[:, :3] / far[:, 3:]
     if np.any(near[:, 1] <= top):
         return none  # the eye at or under the top face
