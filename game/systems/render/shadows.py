@@ -357,27 +357,35 @@ class CasterCache:
             and np.array_equal(models, self._models)
         ):
             return False
-        pos: list[np.ndarray] = []
-        corners: list[np.ndarray] = []
-        tris: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])  # open, closed
-        base = 0
-        for mesh, model in casters:
-            pos.append(transform_points(model, mesh.positions))
-            corners.append(transform_points(model, mesh.corners))
-            tris[mesh.closed].append(mesh.indices + base)
-            base += len(mesh.positions)
+        pos = [transform_points(model, mesh.positions) for mesh, model in casters]
+        corners = [transform_points(model, mesh.corners) for mesh, model in casters]
         self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
-        open_, closed = (np.concatenate(t) if t else np.zeros((0, 3), dtype="u4") for t in tris)
-        empty = len(closed) + len(open_) == 0
+        same_meshes = len(meshes) == len(self._meshes) and all(
+            a is b for a, b in zip(meshes, self._meshes, strict=True)
+        )
+        if not same_meshes:  # the triangles stay while the meshes do (only poses move)
+            self._write_indices(meshes)
+        empty = self.n_closed + self.n_open == 0
         self.box = None if empty else (self.corners.min(axis=0), self.corners.max(axis=0))
         if not empty:
-            idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
-            self._indices.write(idx.tobytes())
             self._vertices.write(np.ascontiguousarray(np.concatenate(pos), dtype="f4").tobytes())
-            self.n_closed, self.n_open = len(closed), len(open_)
         self._meshes, self._models = meshes, models
         self.version += 1
         return True
+
+    def _write_indices(self, meshes: Sequence[GpuMesh]) -> None:
+        """The batch's triangles for these meshes' vertices laid end to end: the closed
+        meshes' first, then the open ones'."""
+        tris: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])  # open, closed
+        base = 0
+        for mesh in meshes:
+            tris[mesh.closed].append(mesh.indices + base)
+            base += len(mesh.positions)
+        open_, closed = (np.concatenate(t) if t else np.zeros((0, 3), dtype="u4") for t in tris)
+        self.n_closed, self.n_open = len(closed), len(open_)
+        if len(closed) + len(open_):
+            idx = np.ascontiguousarray(np.concatenate([closed, open_]), dtype="u4")
+            self._indices.write(idx.tobytes())
 
     def draw(
         self, prog: moderngl.Program, closed: bool | None, instances: int = -1, cull: str = "back"
