@@ -99,11 +99,17 @@ def model_matrix(
 ) -> np.ndarray:
     """Translate(x, y, z) * RotateZ(angle) * Scale: a planar pose placed at depth z."""
     c, s = math.cos(angle), math.sin(angle)
-    m = np.eye(4)
-    m[0, 0], m[0, 1], m[1, 0], m[1, 1] = c, -s, s, c
-    m[:3, :3] = m[:3, :3] * np.asarray(scale, dtype=np.float64)[None, :]
-    m[:3, 3] = (x, y, z)
-    return m
+    sx, sy, sz = (float(v) for v in scale)
+    # Written out (the rotation's zeros scaled too, as a product with the scale would):
+    # one array from a list is a third of the time of filling an identity.
+    return np.array(
+        [
+            [c * sx, -s * sy, 0.0 * sz, float(x)],
+            [s * sx, c * sy, 0.0 * sz, float(y)],
+            [0.0 * sx, 0.0 * sy, 1.0 * sz, float(z)],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
 
 
 #: Maps NDC (-1..1) to texture/depth space (0..1).
