@@ -350,19 +350,14 @@ class CasterCache:
         """Take this frame's casters (mesh, model); returns whether the batch was rebuilt."""
         meshes = tuple(mesh for mesh, _ in casters)
         models = np.array([model for _, model in casters]).reshape(-1, 4, 4)
-        if (
-            self._models is not None
-            and len(meshes) == len(self._meshes)
-            and all(a is b for a, b in zip(meshes, self._meshes, strict=True))
-            and np.array_equal(models, self._models)
-        ):
+        same_meshes = len(meshes) == len(self._meshes) and all(
+            a is b for a, b in zip(meshes, self._meshes, strict=True)
+        )
+        if same_meshes and self._models is not None and np.array_equal(models, self._models):
             return False
         pos = [transform_points(model, mesh.positions) for mesh, model in casters]
         corners = [transform_points(model, mesh.corners) for mesh, model in casters]
         self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
-        same_meshes = len(meshes) == len(self._meshes) and all(
-            a is b for a, b in zip(meshes, self._meshes, strict=True)
-        )
         if not same_meshes:  # the triangles stay while the meshes do (only poses move)
             self._write_indices(meshes)
         empty = self.n_closed + self.n_open == 0
