@@ -5,17 +5,21 @@ read against the least work a frame of that picture needs on that machine: a tri
 full-screen pass (clear and one write per pixel), one hardware-compare shadow tap per pixel
 (sampler2DShadow, LINEAR: 2x2 PCF), one clear of a depth map, and the scene's shadow casters
 (the triangles every shadow-map method draws from each light) drawn once into a depth map,
-faces of one orientation culled: on a CPU rasterizer each triangle costs its vertex shading,
+as the depth maps draw them: on a CPU rasterizer each triangle costs its vertex shading,
 setup and binning on the calling thread, whatever it covers.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import moderngl
 import numpy as np
 
+from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
+from game.systems.render.shadows import CasterCache, fit_lights
 
 #: Texture unit the tap pass reads its depth map from.
 TAP_UNIT = 0
@@ -43,26 +47,28 @@ class FillRate:
             for _ in range(maps)
         ]
         self._depth = programs.get("shadow_depth")
-        self._casters: moderngl.VertexArray | None = None
+        #: What `caster_passes` draws: the renderer's own caster batch (`set_casters`).
+        self.casters = CasterCache(self.res)
         self._caster_viewport = (0, 0, map_size, map_size)
-        #: Triangles `caster_passes` draws into each map.
-        self.caster_triangles = 0
 
     def set_casters(
         self,
-        positions: np.ndarray,
-        triangles: np.ndarray,
-        view_proj: np.ndarray,
-        viewport: tuple[int, int],
+        casters: Sequence[tuple[GpuMesh, np.ndarray]],
+        direction: np.ndarray,
+        map_size: int,
     ) -> None:
-        """The casters `caster_passes` draws: world-space `positions` (N, 3), `triangles`
-        (T, 3) into them, seen through one light's `view_proj` within `viewport` (w, h)."""
-        vbo = self.res.buffer(np.ascontiguousarray(positions, dtype="f4").tobytes())
-        ibo = self.res.buffer(np.ascontiguousarray(triangles, dtype="u4").tobytes())
-        self._casters = self.res.vertex_array(self._depth, [(vbo, "3f", "in_position")], ibo)
-        set_uniform(self._depth, "u_light_view_proj", np.asarray(view_proj, "f4").T.tobytes())
-        self._caster_viewport = (0, 0, *viewport)
-        self.caster_triangles = len(triangles)
+        """The casters (mesh, model) `caster_passes` draws, seen along one light's travel
+        `direction` through the projection the renderer fits to them in a `map_size` map."""
+        self.casters.update(casters)
+        fit = fit_lights(np.reshape(direction, (1, 3)), self.casters.corners, map_size)
+        matrix = np.ascontiguousarray(fit.view_proj[0].T, dtype=np.float32)
+        set_uniform(self._depth, "u_light_view_proj", matrix.tobytes())
+        self._caster_viewport = (0, 0, *fit.used[0])
+
+    @property
+    def caster_triangles(self) -> int:
+        """Triangles `caster_passes` draws into each map."""
+        return self.casters.n_closed + self.casters.n_open
 
     def screen(self, target: moderngl.Framebuffer) -> None:
         """Clear `target` and write every pixel once with a constant colour."""
@@ -88,14 +94,14 @@ class FillRate:
         """Clear each depth map and draw the casters into it (as `clear_depth`, plus one
         depth pass of the casters per map); returns how many maps were drawn."""
         ctx = self.ctx
-        assert self._casters is not None, "set_casters first"
-        ctx.enable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        ctx.cull_face = "front"
+        ctx.enable(moderngl.DEPTH_TEST)
         for fbo in self._maps:
             fbo.use()
             fbo.clear(depth=1.0)
             ctx.viewport = self._caster_viewport
-            self._casters.render(moderngl.TRIANGLES)
+            # As the depth maps draw them: closed casters' back faces, open ones' both.
+            self.casters.draw(self._depth, True, cull="front")
+            self.casters.draw(self._depth, False)
         ctx.cull_face = "back"
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         return len(self._maps)

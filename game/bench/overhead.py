@@ -53,6 +53,7 @@ from game.world.world import World
 
 if TYPE_CHECKING:
     from game.systems.render import RenderSystem
+    from game.systems.render.meshes import GpuMesh
 
 SIZES = [(64, 36), (1280, 720)]
 LIGHTS = list(range(1, MAX_LIGHTS + 1))
@@ -601,10 +602,12 @@ class FloorProbe:
 
     def __init__(self, ctx: moderngl.Context, fbo: moderngl.Framebuffer, world: World) -> None:
         from game.bench.fill_rate import FillRate
+        from game.systems.render.shadows import light_directions
 
         size = world.render.shadow_map_size
         self.fill = FillRate(ctx, size, CLEARS)
-        self.fill.set_casters(*caster_batch(ctx, world, size))
+        first = light_directions(world.lights[:1])[0]
+        self.fill.set_casters(shadow_casters(ctx, world), first, size)
         self.fbo = fbo
         self.jobs: dict[object, Callable[[], object]] = {
             "floor: screen": lambda: self.fill.screen(fbo),
@@ -633,31 +636,18 @@ class FloorProbe:
         self.fill.release()
 
 
-def caster_batch(
-    ctx: moderngl.Context, world: World, size: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[int, int]]:
-    """The shadow passes' casters in `world` (their low-poly variants in world space, as
-    one batch: positions and triangles) and its first light's projection fitted to them
-    with the viewport it fills in a `size`-texel map."""
+def shadow_casters(ctx: moderngl.Context, world: World) -> list[tuple[GpuMesh, np.ndarray]]:
+    """The casters (mesh, model) the renderer's shadow passes draw for `world`: their
+    low-poly variants (CPU-side data, which outlives the renderer that loaded them)."""
     from game.systems.render import RenderSystem
-    from game.systems.render.camera import transform_points
     from game.systems.render.modes import MeshDetail
-    from game.systems.render.shadows import fit_lights, light_directions
 
     rs = RenderSystem(ctx)
     try:
         items, _ = rs.scene.items(world)
-        meshes = [(rs.meshes.of(it, MeshDetail.CASTER), it.model) for it in items if it.caster]
+        return [(rs.meshes.of(it, MeshDetail.CASTER), it.model) for it in items if it.caster]
     finally:
         rs.release()
-    pos = [transform_points(model, mesh.positions) for mesh, model in meshes]
-    starts = np.cumsum([0] + [len(p) for p in pos])[:-1]
-    tris = np.concatenate(
-        [m.indices.reshape(-1, 3) + s for (m, _), s in zip(meshes, starts, strict=True)]
-    )
-    corners = np.concatenate([transform_points(model, m.corners) for m, model in meshes])
-    fit = fit_lights(light_directions(world.lights[:1]), corners, size)
-    return np.concatenate(pos), tris, fit.view_proj[0], fit.used[0]
 
 
 def covered_pixels(world: World, fbo: moderngl.Framebuffer) -> tuple[int, int]:
