@@ -140,11 +140,14 @@ class Param:
             size = abs(value if scale is None else scale) or abs(value)
             places = self.significant - 1 - math.floor(math.log10(size))
         out = round(value, places) + 0.0  # no "-0.0"
-        if (self.lo is not None and out < self.lo) or (self.hi is not None and out > self.hi):
-            return value
-        if self.positive and not out > 0:
-            return value
-        return out
+        return out if self.admits(out) else value
+
+    def admits(self, x: float) -> bool:
+        """Whether `x` is a value the loader accepts: finite, in lo..hi where given, > 0 if
+        `positive`, and one of `choices` where there are any."""
+        if not math.isfinite(x) or (self.positive and x <= 0) or x not in (self.choices or (x,)):
+            return False
+        return (self.lo is None or x >= self.lo) and (self.hi is None or x <= self.hi)
 
     def format(self, value: object) -> str:
         return self.fmt % value

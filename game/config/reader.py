@@ -75,15 +75,9 @@ class Table:
             return self.boolean(p.key, default)
         if p.kind is Kind.CHOICE:
             return self.choice(p, default)
-        if p.kind in (Kind.VECTOR, Kind.COLOR):
-            return self.vector(p, default)
-        if p.kind is Kind.DIRECTION:
-            direction = self.vector(p, default)
-            norm = math.sqrt(sum(c * c for c in direction))
-            if abs(norm - 1.0) < 1e-12:  # already unit: keep it, so save-then-load does not drift
-                norm = 1.0
-            return tuple(c / norm for c in direction)
-        return self.asset(p, default)  # Kind.ASSET, the one kind left
+        if p.kind is Kind.ASSET:
+            return self.asset(p, default)
+        return self.vector(p, default)  # VECTOR, COLOR or DIRECTION, the kinds left
 
     def number(self, p: Param, default: Any) -> Any:
         """A finite real number (an integer, kept an int, for `Kind.INTEGER`) in `p`'s range,
@@ -98,7 +92,7 @@ class Table:
         if not _is_number(value) or (whole and not isinstance(value, int)):
             raise self.error(p.key, value, what)
         number = value if whole else float(value)
-        if not _within(number, p.lo, p.hi, p.positive) or number not in (p.choices or (number,)):
+        if not p.admits(number):
             raise self.error(p.key, number, what)
         return number
 
@@ -127,7 +121,8 @@ class Table:
 
     def vector(self, p: Param, default: Any) -> tuple[float, ...]:
         """A list of `p.size` finite numbers in `p`'s range; a direction's x, y, z must not
-        all be zero."""
+        all be zero, and it is normalised (kept as it is where already unit, so
+        save-then-load does not drift)."""
         nonzero = p.kind is Kind.DIRECTION
         value = self.value(p.key, default)
         adjective = " positive" if p.positive else ""
@@ -136,12 +131,15 @@ class Table:
         expected += _unit("x, y, z") + ", not all zero" if nonzero else _unit(p.unit)
         if not isinstance(value, list | tuple) or len(value) != p.size:
             raise self.error(p.key, value, expected)
-        if not all(_is_number(v) and _within(float(v), p.lo, p.hi, p.positive) for v in value):
+        if not all(_is_number(v) and p.admits(float(v)) for v in value):
             raise self.error(p.key, value, expected)
         out = tuple(float(v) for v in value)
-        if nonzero and math.hypot(*out) < 1e-9:
+        if not nonzero:
+            return out
+        if math.hypot(*out) < 1e-9:
             raise self.error(p.key, value, expected)
-        return out
+        norm = math.sqrt(sum(c * c for c in out))
+        return out if abs(norm - 1.0) < 1e-12 else tuple(c / norm for c in out)
 
     def asset(self, p: Param, default: Any) -> Path | None:
         """A shipped asset's name or a path relative to the file's folder (`p.asset`: a mesh
@@ -197,13 +195,6 @@ def did_you_mean(name: str, known: Iterable[str]) -> str:
 
 def _is_number(value: object) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
-
-
-def _within(x: float, minimum: float | None, maximum: float | None, positive: bool) -> bool:
-    """Whether `x` is finite, in minimum..maximum where given, and > 0 if `positive`."""
-    if not math.isfinite(x) or (positive and x <= 0):
-        return False
-    return (minimum is None or x >= minimum) and (maximum is None or x <= maximum)
 
 
 def _bounds(minimum: float | None, maximum: float | None, at_least: str, at_most: str) -> str:

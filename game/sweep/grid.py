@@ -170,10 +170,8 @@ def _values(key: str, spec: str, p: Param) -> tuple[float, ...]:
         values = [float(v) for v in dict.fromkeys(rounded)]
     if len(set(values)) != len(values):
         raise UserError(f"--vary: {key}: found {spec!r}, expected distinct values")
-    low = p.lo if p.lo is not None else -math.inf
-    high = p.hi if p.hi is not None else math.inf
     for v in values:
-        if v < low or v > high or (p.positive and v <= 0.0) or (p.choices and v not in p.choices):
+        if not p.admits(v):
             raise UserError(f"--vary: {key}: {v:g} is outside the declared range {limits_text(p)}")
     return tuple(values)
 
