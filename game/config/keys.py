@@ -113,7 +113,6 @@ class Bindings:
 
     keys: dict[str, tuple[Chord, ...]]
     mouse: dict[str, tuple[Chord, ...]]
-    sources: tuple[Path, ...]
 
     def mouse_places(self) -> dict[Chord, dict[str, str]]:
         """Chord -> {place: action}: each mouse action under the place its press must land."""
@@ -156,10 +155,8 @@ def load_bindings(path: Path | str, base: Bindings | None = None) -> Bindings:
     mouse = _section(root.table("mouse"), MOUSE_ACTION_NAMES, GESTURES, _GESTURE_EXPECTED)
     root.finish()
     if base is None:  # every action unbound, in the catalogue's order
-        base = Bindings(
-            dict.fromkeys(KEY_ACTION_NAMES, ()), dict.fromkeys(MOUSE_ACTION_NAMES, ()), ()
-        )
-    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse), (*base.sources, path))
+        base = Bindings(dict.fromkeys(KEY_ACTION_NAMES, ()), dict.fromkeys(MOUSE_ACTION_NAMES, ()))
+    return Bindings(_overlay(base.keys, keys), _overlay(base.mouse, mouse))
 
 
 #: What the chord of a mouse action of each gesture must end with.
@@ -206,9 +203,8 @@ def _section(
                     f"a chord not already bound ({chord} is bound to '{owner[slot]}' in this file)",
                 )
             owner[slot] = action
-            if chord not in chords:
-                chords.append(chord)
-        out[action] = tuple(chords)
+            chords.append(chord)
+        out[action] = tuple(dict.fromkeys(chords))
     return out
 
 
