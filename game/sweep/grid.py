@@ -52,12 +52,12 @@ def parse_vary(text: str, scene: SceneConfig) -> Axis:
     key, spec = key.strip(), spec.strip()
     if not sep or not key or not spec:
         raise UserError(f"--vary: found {text!r}, expected KEY={_FORMS}")
-    owner, swings, attribute, component, param = _resolve(key, scene)
-    values = _values(key, spec, param)
-    return Axis(key, values, param, owner, swings, attribute, component)
+    axis = _resolve(key, scene)
+    return replace(axis, values=_values(key, spec, axis.param))
 
 
-def _resolve(key: str, scene: SceneConfig) -> tuple[str, tuple[int, ...], str, int | None, Param]:
+def _resolve(key: str, scene: SceneConfig) -> Axis:
+    """The key's axis (its values still to come)."""
     match = _KEY.fullmatch(key)
     if match is None:
         raise UserError(
@@ -112,7 +112,7 @@ def _resolve(key: str, scene: SceneConfig) -> tuple[str, tuple[int, ...], str, i
                     f"{attribute} (only a {param.only} swing has)"
                 )
             swings = (i,)
-    return owner, swings, attribute, component, param
+    return Axis(key, (), param, owner, swings, attribute, component)
 
 
 def limits_text(p: Param) -> str:
@@ -135,11 +135,6 @@ def _number(key: str, word: str) -> float:
     return value
 
 
-def _tidy(value: float) -> float:
-    """A spaced value to 12 significant digits: 0.1, not 0.10000000000000002."""
-    return float(f"{value:.12g}")
-
-
 def _values(key: str, spec: str, p: Param) -> tuple[float, ...]:
     if ":" in spec:
         parts = spec.split(":")
@@ -159,7 +154,8 @@ def _values(key: str, spec: str, p: Param) -> tuple[float, ...]:
             raise UserError(f"--vary: {key}: a log range needs LO and HI above 0")
         a, b = (math.log10(lo), math.log10(hi)) if log else (lo, hi)
         spaced = [a + (b - a) * k / max(n - 1, 1) for k in range(n)]
-        values = [_tidy(10.0**v if log else v) for v in spaced]
+        # each to 12 significant digits: 0.1, not 0.10000000000000002
+        values = [float(f"{10.0**v if log else v:.12g}") for v in spaced]
         values[0], values[-1] = lo, hi
     else:
         values = [_number(key, w.strip()) for w in spec.split(",")]

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
+import numpy as np
+
 from game.config.writer import atomic_write
 from game.errors import UserError
 
@@ -160,9 +162,7 @@ class Stream:
 
 
 def number(text: str) -> float | None:
-    """A CSV cell as a number (None: empty)."""
-    if text == "":
-        return None
+    """A CSV cell as a number (None: empty, or not a number)."""
     try:
         value = float(text)
     except ValueError:
@@ -208,7 +208,6 @@ def summary(table: Table, measure: str, note: str) -> str:
     """The Markdown summary: what ran, how many crossed and broke, each measure's range,
     the chosen measure over the first two keys (worst over the others), the worst runs."""
     rows = table.rows
-    n = len(rows)
     broken = [r for r in rows if r["broken"] == "1"]
     crossed = sum(r["crossed"] == "1" for r in rows)
     tunnels = sum(int(r["tunnels"]) for r in rows)
@@ -218,7 +217,7 @@ def summary(table: Table, measure: str, note: str) -> str:
         "",
         note,
         "",
-        f"{n} runs; the ball crossed in {crossed}; {len(broken)} broken "
+        f"{len(rows)} runs; the ball crossed in {crossed}; {len(broken)} broken "
         f"({sum(int(r['tunnels']) > 0 for r in rows)} with tunnelling, {tunnels} events in "
         f"all; {invalid} gone NaN).",
         "",
@@ -361,14 +360,10 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
         constrained_layout=True,
     )
     cmap = plt.get_cmap("viridis").with_extremes(bad="0.82")
-    image = None
     label = len(xs) <= LABEL_CELLS and len(ys) <= LABEL_CELLS
     for n, panel in enumerate(shown):
         ax = axes[n // cols][n % cols]
-        cells = [
-            [max(v, min(positive)) if log and math.isfinite(v) else v for v in row]
-            for row in panel.cells
-        ]
+        cells = np.maximum(panel.cells, min(positive)) if log else np.array(panel.cells)
         image = ax.imshow(
             cells, origin="lower", aspect="auto", cmap=cmap, norm=norm, interpolation="nearest"
         )
@@ -399,8 +394,7 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
             )
     for n in range(len(shown), rows_n * cols):
         axes[n // cols][n % cols].axis("off")
-    if image is not None:
-        fig.colorbar(image, ax=axes, label=measure + (" (log)" if log else ""), shrink=0.9)
+    fig.colorbar(image, ax=axes, label=measure + (" (log)" if log else ""), shrink=0.9)
     fig.suptitle(title + "   (red x: broken; grey: no value)", fontsize=10)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -187,9 +187,7 @@ class _Probe:
                 if self.checks:
                     self._check_ball(x, y, angles)
         if self.conservative:
-            worst = abs(self.energy() - self.e0)
-            if worst > self.worst:
-                self.worst = worst
+            self.worst = max(self.worst, abs(self.energy() - self.e0))  # NaN: kept out
 
     def _check_ball(self, x: float, y: float, angles: list[float]) -> None:
         """Sink and tunnelling against every board within reach of the ball."""
@@ -325,12 +323,11 @@ class Comparison:
 
 def compare(run: Trace, ref: Trace, factor: int = REFERENCE_FACTOR) -> Comparison:
     """Sample k of the run (its step k) against sample factor k of the reference."""
-    n = run.steps
+    n = min(run.steps, ref.steps // factor)
     if run.first_end is not None:
         n = min(n, run.first_end - 1)
     if ref.first_end is not None:
         n = min(n, (ref.first_end - 1) // factor)
-    n = min(n, ref.steps // factor)
     position, at, rms = None, None, None
     if run.xs:
         worst, squares = 0.0, 0.0
