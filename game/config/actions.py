@@ -49,7 +49,6 @@ class Where(Enum):
 @dataclass(frozen=True)
 class Action:
     name: str
-    group: str
     #: Help line; `{step}` is the parameter's signed step ("+0.05", "x1.25"), `{amount}`
     #: the unsigned one with its unit ("5 degrees"), `{label}` the parameter's name.
     text: str = "{label} {step}"
@@ -79,26 +78,22 @@ class Action:
         return self.text.format(label=p.name, step=step, amount=amount, default=p.default)
 
 
-def _pair(
-    up: str, down: str, group: str, param: str, text: str = "{label} {step}", repeat: bool = True
-) -> tuple[Action, Action]:
+def _pair(up: str, down: str, param: str, text: str = "{label} {step}") -> tuple[Action, Action]:
     """An action that steps `param` up by one step and its twin that steps it down."""
     return (
-        Action(up, group, text, param=param, steps=1.0, repeat=repeat),
-        Action(down, group, text, param=param, steps=-1.0, repeat=repeat),
+        Action(up, text, param=param, steps=1.0, repeat=True),
+        Action(down, text, param=param, steps=-1.0, repeat=True),
     )
 
 
-def _step(name: str, group: str, text: str, param: str, steps: float = 1.0) -> Action:
+def _step(name: str, text: str, param: str, steps: float = 1.0) -> Action:
     """A key that moves `param` by `steps` of its steps, repeating while held."""
-    return Action(name, group, text, param=param, steps=steps, repeat=True)
+    return Action(name, text, param=param, steps=steps, repeat=True)
 
 
-def _value(
-    name: str, group: str, text: str, value: str, gesture: Gesture = Gesture.VALUE
-) -> Action:
+def _value(name: str, text: str, value: str, gesture: Gesture = Gesture.VALUE) -> Action:
     """An action fired with a value (`Action.value` says what it is)."""
-    return Action(name, group, text, gesture, value=value)
+    return Action(name, text, gesture, value=value)
 
 
 _KEY = Gesture.KEY
@@ -107,81 +102,77 @@ _TIME = "simulation.time_scale"
 _LIGHT = "light.direction"
 _SCENE_PATH = "a scene path"
 ALL_ACTIONS: tuple[Action, ...] = (
-    Action("help", "app", "show / hide this help"),
-    Action("panel", "app", "show / hide the editing panel"),
-    Action("hud", "app", "HUD: short / long / off"),
-    Action("screenshot", "app", "save a PNG screenshot"),
-    Action("save", "app", "save the scene to TOML (loads back with --config)"),
-    Action("open", "file", "open a scene file (type its path; or drop a .toml on the window)"),
-    Action("reload", "file", "load the scene file again (asks first if there are unsaved edits)"),
-    Action("undo", "history", "undo the last edit", repeat=True, value=_HOW_MANY),
-    Action("redo", "history", "redo the last undone edit", repeat=True, value=_HOW_MANY),
-    Action("back", "app", "close what is open (popup, question, help, panel), else quit"),
-    Action("quit", "app", "quit (asks first if there are unsaved edits)"),
-    Action("pause", "simulation", "pause / resume the simulation"),
-    Action("step", "simulation", "pause and advance one physics step", repeat=True),
-    Action("reset", "simulation", "reset the scene to its start"),
-    *_pair("ball_faster", "ball_slower", "simulation", "simulation.ball_speed"),
-    Action("time_faster", "simulation", "{label} {step} (fast forward)", param=_TIME, steps=1.0),
-    Action("time_slower", "simulation", "{label} {step} (slow motion)", param=_TIME, steps=-1.0),
-    Action("time_normal", "simulation", "{label} back to {default:g}", param=_TIME),
-    Action("select_ball", "select", "edit the ball"),
-    Action("select_swings", "select", "edit all swings"),
-    Action("select_swing", "select", "edit one swing (press again for the next)"),
-    Action("select_background", "select", "edit the background"),
-    Action("select_floor", "select", "edit the floor"),
-    Action("select_light", "select", "edit the selected light's colour"),
-    Action("color_next", "colour", "next colour preset for the selection", steps=1),
-    Action("color_prev", "colour", "previous colour preset for the selection", steps=-1),
-    Action("hue_up", "colour", "hue {amount:+g} degrees", steps=15.0, repeat=True),
-    Action("hue_down", "colour", "hue {amount:+g} degrees", steps=-15.0, repeat=True),
-    Action("saturation_up", "colour", "saturation {amount:+g}", steps=0.05, repeat=True),
-    Action("saturation_down", "colour", "saturation {amount:+g}", steps=-0.05, repeat=True),
-    Action("value_up", "colour", "value (brightness) {amount:+g}", steps=0.05, repeat=True),
-    Action("value_down", "colour", "value (brightness) {amount:+g}", steps=-0.05, repeat=True),
-    *(a for p in MATERIAL_TERMS for a in _pair(f"{p.key}_up", f"{p.key}_down", "material", p.path)),
-    Action("texture_next", "material", "next shipped texture (or none)", steps=1),
-    Action("texture_prev", "material", "previous shipped texture (or none)", steps=-1),
-    Action("light_add", "lights", "add a light (new direction and colour)"),
+    Action("help", "show / hide this help"),
+    Action("panel", "show / hide the editing panel"),
+    Action("hud", "HUD: short / long / off"),
+    Action("screenshot", "save a PNG screenshot"),
+    Action("save", "save the scene to TOML (loads back with --config)"),
+    Action("open", "open a scene file (type its path; or drop a .toml on the window)"),
+    Action("reload", "load the scene file again (asks first if there are unsaved edits)"),
+    Action("undo", "undo the last edit", repeat=True, value=_HOW_MANY),
+    Action("redo", "redo the last undone edit", repeat=True, value=_HOW_MANY),
+    Action("back", "close what is open (popup, question, help, panel), else quit"),
+    Action("quit", "quit (asks first if there are unsaved edits)"),
+    Action("pause", "pause / resume the simulation"),
+    Action("step", "pause and advance one physics step", repeat=True),
+    Action("reset", "reset the scene to its start"),
+    *_pair("ball_faster", "ball_slower", "simulation.ball_speed"),
+    Action("time_faster", "{label} {step} (fast forward)", param=_TIME, steps=1.0),
+    Action("time_slower", "{label} {step} (slow motion)", param=_TIME, steps=-1.0),
+    Action("time_normal", "{label} back to {default:g}", param=_TIME),
+    Action("select_ball", "edit the ball"),
+    Action("select_swings", "edit all swings"),
+    Action("select_swing", "edit one swing (press again for the next)"),
+    Action("select_background", "edit the background"),
+    Action("select_floor", "edit the floor"),
+    Action("select_light", "edit the selected light's colour"),
+    Action("color_next", "next colour preset for the selection", steps=1),
+    Action("color_prev", "previous colour preset for the selection", steps=-1),
+    Action("hue_up", "hue {amount:+g} degrees", steps=15.0, repeat=True),
+    Action("hue_down", "hue {amount:+g} degrees", steps=-15.0, repeat=True),
+    Action("saturation_up", "saturation {amount:+g}", steps=0.05, repeat=True),
+    Action("saturation_down", "saturation {amount:+g}", steps=-0.05, repeat=True),
+    Action("value_up", "value (brightness) {amount:+g}", steps=0.05, repeat=True),
+    Action("value_down", "value (brightness) {amount:+g}", steps=-0.05, repeat=True),
+    *(a for p in MATERIAL_TERMS for a in _pair(f"{p.key}_up", f"{p.key}_down", p.path)),
+    Action("texture_next", "next shipped texture (or none)", steps=1),
+    Action("texture_prev", "previous shipped texture (or none)", steps=-1),
+    Action("light_add", "add a light (new direction and colour)"),
     _value(
         "light_remove",
-        "lights",
         "remove the selected light",
         "None for the selected light, or a light's index (the panel)",
         _KEY,
     ),
-    Action("light_next", "lights", "select the next light", steps=1),
-    Action("light_prev", "lights", "select the previous light", steps=-1),
-    _step("light_left", "lights", "turn the selected light {amount} left", _LIGHT, -1.0),
-    _step("light_right", "lights", "turn the selected light {amount} right", _LIGHT),
-    _step("light_up", "lights", "raise the selected light {amount} (steeper)", _LIGHT),
-    _step("light_down", "lights", "lower the selected light {amount} (flatter)", _LIGHT, -1.0),
-    *_pair(
-        "light_brighter", "light_dimmer", "lights", "light.power", "selected light's power {step}"
-    ),
-    Action("light_color", "lights", "next colour preset for the selected light", steps=1),
-    Action("shading", "render", "next shading mode (flat / gouraud / phong)"),
-    Action("shadows", "render", "shadows on / off"),
-    Action("shadow_quality", "render", "next shadow quality (map size and PCF taps)"),
-    Action("gizmos", "render", "light gizmos on / off"),
-    Action("shadow_debug", "render", "shadow-map debug view on / off"),
-    Action("physics_debug", "render", "2D physics debug overlay on / off"),
-    Action("follow", "camera", "follow camera on / off"),
-    Action("view_chain", "camera", "view the whole chain (follow off)"),
-    Action("view_front", "camera", "front view"),
-    Action("view_side", "camera", "side view"),
-    Action("view_top", "camera", "top view"),
-    Action("focus", "camera", "frame the selection"),
-    Action("swing_add", "chain", "add a swing after the selected one"),
-    Action("swing_remove", "chain", "remove the selected swing"),
-    Action("view_reset", "camera", "reset the camera to the scene's view"),
-    Action("record_view", "camera", "put the camera view into the undo history"),
-    Action("zoom_in", "camera", "zoom in", steps=1.0, repeat=True),
-    Action("zoom_out", "camera", "zoom out", steps=-1.0, repeat=True),
+    Action("light_next", "select the next light", steps=1),
+    Action("light_prev", "select the previous light", steps=-1),
+    _step("light_left", "turn the selected light {amount} left", _LIGHT, -1.0),
+    _step("light_right", "turn the selected light {amount} right", _LIGHT),
+    _step("light_up", "raise the selected light {amount} (steeper)", _LIGHT),
+    _step("light_down", "lower the selected light {amount} (flatter)", _LIGHT, -1.0),
+    *_pair("light_brighter", "light_dimmer", "light.power", "selected light's power {step}"),
+    Action("light_color", "next colour preset for the selected light", steps=1),
+    Action("shading", "next shading mode (flat / gouraud / phong)"),
+    Action("shadows", "shadows on / off"),
+    Action("shadow_quality", "next shadow quality (map size and PCF taps)"),
+    Action("gizmos", "light gizmos on / off"),
+    Action("shadow_debug", "shadow-map debug view on / off"),
+    Action("physics_debug", "2D physics debug overlay on / off"),
+    Action("follow", "follow camera on / off"),
+    Action("view_chain", "view the whole chain (follow off)"),
+    Action("view_front", "front view"),
+    Action("view_side", "side view"),
+    Action("view_top", "top view"),
+    Action("focus", "frame the selection"),
+    Action("swing_add", "add a swing after the selected one"),
+    Action("swing_remove", "remove the selected swing"),
+    Action("view_reset", "reset the camera to the scene's view"),
+    Action("record_view", "put the camera view into the undo history"),
+    Action("zoom_in", "zoom in", steps=1.0, repeat=True),
+    Action("zoom_out", "zoom out", steps=-1.0, repeat=True),
     # -- the mouse -------------------------------------------------------------------------
     Action(
         "aim_light",
-        "lights",
         "on a light's arrow (F7): aim that light",
         Gesture.DRAG,
         value="(light index, direction): the direction the drag ended at",
@@ -189,7 +180,6 @@ ALL_ACTIONS: tuple[Action, ...] = (
     ),
     Action(
         "grab",
-        "hands",
         "on the ball: grab, let go to throw; a swing: push",
         Gesture.DRAG,
         value="a Grab (what is held, where, the pointer's point in the plane), None to let go",
@@ -197,47 +187,34 @@ ALL_ACTIONS: tuple[Action, ...] = (
     ),
     Action(
         "move",
-        "hands",
         "on a swing: move its mount (fixed: centre)",
         Gesture.DRAG,
         value="(swing index, (x, y)): the mount or centre the drag ended at",
         where=Where.OBJECT,
     ),
-    Action("orbit", "camera", "orbit the camera (from empty space)", Gesture.DRAG),
-    Action("pan", "camera", "pan the camera", Gesture.DRAG),
-    Action("zoom", "camera", "zoom the camera", Gesture.WHEEL),
-    Action("pick", "select", "select the object under the pointer", Gesture.CLICK),
-    Action("turn_light", "lights", "turn the selected light", Gesture.DRAG),
-    *(
-        Action(p.key, "material", f"{p.name} of the selection", Gesture.WHEEL, p.path)
-        for p in MATERIAL_TERMS
-    ),
+    Action("orbit", "orbit the camera (from empty space)", Gesture.DRAG),
+    Action("pan", "pan the camera", Gesture.DRAG),
+    Action("zoom", "zoom the camera", Gesture.WHEEL),
+    Action("pick", "select the object under the pointer", Gesture.CLICK),
+    Action("turn_light", "turn the selected light", Gesture.DRAG),
+    *(Action(p.key, f"{p.name} of the selection", Gesture.WHEEL, p.path) for p in MATERIAL_TERMS),
     # -- the panel and file drops ----------------------------------------------------------
-    _value("select", "select", "edit this", "a Selection"),
-    _value("light_select", "lights", "select this light", "a light index"),
+    _value("select", "edit this", "a Selection"),
+    _value("light_select", "select this light", "a light index"),
     _value(
         "set",
-        "edit",
         "set parameters to a value",
         "an Assign: concrete paths and the value, held in the parameter's range",
     ),
     _value(
-        "texture",
-        "material",
-        "texture the selection with this image",
-        "an image path, or None for no texture",
+        "texture", "texture the selection with this image", "an image path, or None for no texture"
     ),
-    _value("open_file", "file", "open this scene file", _SCENE_PATH),
-    _value("save_as", "file", "save the scene to this file", _SCENE_PATH),
+    _value("open_file", "open this scene file", _SCENE_PATH),
+    _value("save_as", "save the scene to this file", _SCENE_PATH),
     _value(
-        "watch",
-        "file",
-        "reload the scene file whenever it changes on disk",
-        "True to watch, False to stop",
+        "watch", "reload the scene file whenever it changes on disk", "True to watch, False to stop"
     ),
-    _value(
-        "answer", "file", "answer the unsaved-edits question", "an Answer (save, discard, cancel)"
-    ),
+    _value("answer", "answer the unsaved-edits question", "an Answer (save, discard, cancel)"),
 )
 
 #: Every action by name.
