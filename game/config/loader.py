@@ -162,8 +162,7 @@ def load_scene(
     for f in fields(SceneConfig)[1:]:  # in file order, after `source`
         if f.name in ARRAYS:
             section, most = ARRAYS[f.name]
-            items = root.tables(section, max_count=most)
-            values[f.name] = tuple(_section(t, section) for t in items)
+            values[f.name] = tuple(_section(t, section) for t in root.tables(section, most))
         else:
             t = root.table(f.name)
             values[f.name] = None if t is None and f.name in _OPTIONAL else _section(t, f.name)
