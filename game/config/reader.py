@@ -53,9 +53,7 @@ class Table:
         if name in self.data:
             return self.data[name]
         if default is REQUIRED:
-            raise ConfigError(
-                self.file, self.key(name), "nothing (the key is missing)", "this required key"
-            )
+            raise self.error(name, "nothing (the key is missing)", "this required key")
         return default
 
     def finish(self) -> None:
@@ -64,7 +62,7 @@ class Table:
             if name not in self._used:
                 known = ", ".join(sorted(self._used)) or "none"
                 expected = f"one of: {known}{did_you_mean(name, self._used)}"
-                raise ConfigError(self.file, self.key(name), UNKNOWN_KEY, expected)
+                raise self.error(name, UNKNOWN_KEY, expected)
 
     # -- values, as their declaration says ---------------------------------------------
     def param(self, p: Param, default: Any) -> Any:
@@ -111,13 +109,12 @@ class Table:
         choices = tuple(str(m.value) for m in p.enum)
         value = self.value(p.key, str(default.value))
         expected = "one of " + ", ".join(f'"{c}"' for c in choices)
-        if not isinstance(value, str) or value not in choices:
-            if isinstance(value, str):
-                close = difflib.get_close_matches(value, choices, n=1)
-                if close:
-                    expected += f' (did you mean "{close[0]}"?)'
-            raise self.error(p.key, value, expected)
-        return p.enum(value)
+        if isinstance(value, str) and value in choices:
+            return p.enum(value)
+        close = difflib.get_close_matches(value, choices, n=1) if isinstance(value, str) else []
+        if close:
+            expected += f' (did you mean "{close[0]}"?)'
+        raise self.error(p.key, value, expected)
 
     def vector(self, p: Param, default: Any) -> tuple[float, ...]:
         """A list of `p.size` finite numbers in `p`'s range; a direction's x, y, z must not
