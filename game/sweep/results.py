@@ -267,13 +267,8 @@ def grid_table(table: Table, measure: str) -> list[str]:
     over = " (worst over " + ", ".join(keys[2:]) + ")" if len(keys) > 2 else ""
     corner = f"{keys[0]} \\ {keys[1]}" if len(keys) > 1 else keys[0]
     columns = [_fmt(b) for b in second] if len(keys) > 1 else [measure]
-    rows = []
-    for a in first:
-        row = [_fmt(a)]
-        for b in second:
-            v, bad = cells.get((a, b), (None, False))
-            row.append(_fmt(v) + (" x" if bad else ""))
-        rows.append(row)
+    text = {ab: _fmt(v) + (" x" if bad else "") for ab, (v, bad) in cells.items()}
+    rows = [[_fmt(a), *(text.get((a, b), _fmt(None)) for b in second)] for a in first]
     return [f"{measure}{over}; x: broken", "", *_table([corner, *columns], rows)]
 
 
@@ -303,7 +298,7 @@ def panels(table: Table, measure: str) -> tuple[list[float], list[float], list[P
     index: dict[tuple[float, ...], dict[str, str]] = {}
     for r in table.rows:
         coords = tuple(number(r[k]) or 0.0 for k in keys[:4])
-        index[coords if len(keys) > 1 else (coords[0], 0.0, *coords[1:])] = r
+        index[coords if len(keys) > 1 else (coords[0], 0.0)] = r
     out = []
     for facet in facets:
         cells = [[math.nan] * len(xs) for _ in ys]
