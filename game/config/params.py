@@ -112,12 +112,10 @@ class Param:
     def stepped(self, value: float, steps: float) -> float:
         """`value` moved by `steps` edit steps, held in range and rounded to `decimals`."""
         if self.factor is not None:
-            moved = value * self.factor**steps
-        elif self.step is not None:
-            moved = value + self.step * steps
-        else:
-            raise ValueError(f"{self.path} has no edit step")
-        return self.settle(moved)
+            return self.settle(value * self.factor**steps)
+        if self.step is not None:
+            return self.settle(value + self.step * steps)
+        raise ValueError(f"{self.path} has no edit step")
 
     def settle(self, value: float) -> float:
         """A value as an edit stores it: clamped to the range and rounded."""

@@ -176,8 +176,7 @@ def check_axes(axes: list[Axis]) -> None:
     """No key varied twice (nor a swing's key both one by one and by swing[*])."""
     seen: dict[tuple[str, int | None, int | None], str] = {}
     for axis in axes:
-        targets = axis.swings if axis.owner == "swing" else (None,)
-        for t in targets:
+        for t in axis.swings or (None,):  # a swing key's axis has at least one swing
             slot = (f"{axis.owner}.{axis.attribute}", t, axis.component)
             if slot in seen:
                 raise UserError(f"--vary: {axis.key}: varied twice (also as {seen[slot]})")

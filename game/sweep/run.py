@@ -290,9 +290,8 @@ def run_scene(
         chunk = max(1, round(STOP_CHECK_SECONDS * world.simulation.step_hz))
         done = 0
         while done < steps and probe.trace.first_end is None:
-            n = min(chunk, steps - done)
-            physics.advance(world, n)
-            done += n
+            physics.advance(world, min(chunk, steps - done))
+            done = min(done + chunk, steps)
         steps = done
     trace, stats = probe.trace, world.stats
     trace.steps, trace.wall = steps, time.perf_counter() - start
@@ -378,9 +377,7 @@ def run_task(task: Task) -> list[dict[str, Any]]:
     for point in task.points:
         hz = point.scene.simulation.step_hz
         run = trace_at(point.scene, hz)
-        row = measures(run, task.seconds)
-        row["run"] = point.index
-        row["broken"] = broken(run, task)
+        row = measures(run, task.seconds) | {"run": point.index, "broken": broken(run, task)}
         if task.reference:
             ref = trace_at(point.scene, REFERENCE_FACTOR * hz, of=run)
             row.update(reference_measures(run, ref))
