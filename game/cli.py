@@ -14,16 +14,14 @@ from collections.abc import Sequence
 from game import DEFAULT_SCENE, native
 from game.errors import UserError
 
+#: Each command's help; its code is the module `game.commands.<name>`.
 COMMANDS = {
-    "play": ("game.commands.play", "open the interactive window (the default)"),
-    "simulate": ("game.commands.simulate", "run the physics alone and export a trajectory"),
-    "render": ("game.commands.render", "render a still image or a video headless"),
-    "replay": ("game.commands.replay", "play a recorded session back and check its end state"),
-    "bench": ("game.commands.bench", "benchmarks: speed against error"),
-    "sweep": (
-        "game.commands.sweep",
-        "run a scene over a grid of parameters: where the physics holds",
-    ),
+    "play": "open the interactive window (the default)",
+    "simulate": "run the physics alone and export a trajectory",
+    "render": "render a still image or a video headless",
+    "replay": "play a recorded session back and check its end state",
+    "bench": "benchmarks: speed against error",
+    "sweep": "run a scene over a grid of parameters: where the physics holds",
 }
 
 
@@ -33,7 +31,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="A ball rolling across a chain of swinging boards, in real-time 3D.",
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name, (module_name, help_text) in COMMANDS.items():
+    for name, help_text in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         p.add_argument(
             "--config",
@@ -41,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
             metavar="PATH",
             help=f"scene TOML file (default: {DEFAULT_SCENE.name})",
         )
-        module = importlib.import_module(module_name)
+        module = importlib.import_module(f"game.commands.{name}")
         module.add_arguments(p)
         p.set_defaults(_module=module)
     return parser
@@ -51,8 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
         argv.insert(0, "play")
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    args = build_parser().parse_args(argv)
     try:
         return int(args._module.run(args) or 0)
     except UserError as exc:
