@@ -49,8 +49,7 @@ def load_problem(library: Library) -> str | None:
     """Why `library` cannot be loaded (None when it can, or off Linux)."""
     if not sys.platform.startswith("linux"):
         return None
-    override = os.environ.get(library.variable) if library.variable else None
-    name = override or ctypes.util.find_library(library.name)
+    name = os.environ.get(library.variable) or ctypes.util.find_library(library.name)
     if not name:
         return f"lib{library.name}.so.* is not installed"
     try:
@@ -80,11 +79,8 @@ def explain_import_error(exc: ImportError) -> str | None:
     if found is None:
         return None
     library = BY_NAME.get(found[1])
-    if library is not None:
-        line = missing([library])
-        if line is not None:
-            return line
-    return (
+    line = missing([library]) if library is not None else None
+    return line or (
         f"pyglet cannot load the {found[1]} library (lib{found[1]}.so.*): install the "
         "package that provides it (see docs/install.md)"
     )
