@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from enum import Enum
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -80,29 +80,6 @@ def stamp(path: Path) -> Stamp:
     return (st.st_mtime_ns, st.st_size, st.st_ino)
 
 
-@dataclass
-class FileWatch:
-    """Notices a file changing on disk by polling `stamp`, at most every WATCH_PERIOD s."""
-
-    path: Path
-    last: Stamp = None
-    due: float = 0.0
-
-    def remember(self) -> None:
-        """The file is as the app last read or wrote it."""
-        self.last = stamp(self.path)
-
-    def changed(self, now: float) -> bool:
-        if now < self.due:
-            return False
-        self.due = now + WATCH_PERIOD
-        current = stamp(self.path)
-        if current == self.last:
-            return False
-        self.last = current
-        return True
-
-
 class Document:
     """The running scene's file and history, and the requests that concern them: it acts
     on its app (the world, the undo history, the recorder, the HUD's messages, closing)."""
@@ -110,12 +87,14 @@ class Document:
     def __init__(self, app: App) -> None:
         self.app = app
         self.path = app.world.source
-        self.watch: FileWatch | None = None
+        #: The file's `stamp` as the app last read, wrote or polled it, and when (the
+        #: frame clock) to poll it next, at most every WATCH_PERIOD s.
+        self._stamp: Stamp = None
+        self._due = 0.0
         if self.path is not None:
             self._follow(self.path)
         self.pending: tuple[Pending, Loaded | None] | None = None
         self.saved: list[Path] = []
-        self._gone_said = False
 
     @property
     def title(self) -> str:
@@ -126,8 +105,7 @@ class Document:
     # -- requests --------------------------------------------------------------------------
     def serve(self) -> None:
         """Serve the file requests of `world.requests` (after the frame was drawn)."""
-        world = self.app.world
-        req = world.requests
+        req = self.app.world.requests
         if req.save is not None:
             path, req.save = req.save, None
             self.save(path)
@@ -170,25 +148,22 @@ class Document:
             self._install(target, "reloaded" if what is Pending.RELOAD else "opened")
 
     def _answer(self, answer: Answer) -> None:
-        world = self.app.world
         pending, self.pending = self.pending, None
-        world.ui.prompt = None
+        self.app.world.ui.prompt = None
         if pending is None or answer is Answer.CANCEL:
             return
         if answer is Answer.SAVE:
             if not self.save(self.app.editor.env.save_path):
                 return  # the save failed (said in the HUD): stay
-            if pending[0] is Pending.RELOAD and self.path is not None:
-                self._reload(self.path)  # the file as it is after the save
-                return
+            if pending[0] is Pending.RELOAD:
+                pending = (Pending.RELOAD, self._read(self.path))  # the file as it is now
         self._go(*pending)
 
     # -- files -----------------------------------------------------------------------------
     def save(self, path: Path) -> bool:
         """Save the scene to `path`; it becomes the document's file. False if it failed."""
-        world = self.app.world
         try:
-            saved = save_scene(world_to_config(world), path)
+            saved = save_scene(world_to_config(self.app.world), path)
         except UserError as exc:
             self.app.say(str(exc))
             return False
@@ -197,13 +172,6 @@ class Document:
         self._follow(saved)
         self.app.say(f"saved scene to {saved}")
         return True
-
-    def _reload(self, path: Path) -> None:
-        """Replace the running scene by the one in `path`; on any problem keep the running
-        scene and say why (the loader's one-line error)."""
-        target = self._read(path)
-        if target is not None:
-            self._install(target, "reloaded")
 
     def _read(self, path: Path | None) -> Loaded | None:
         """The scene in `path` as a fresh world (and the bytes it was built from), or None
@@ -234,12 +202,11 @@ class Document:
         self.app.say(f"{verb} {path.name}")
 
     def _follow(self, path: Path) -> None:
-        """`path` is now the document's file (title, reload, watch)."""
+        """`path` is now the document's file (title, reload, watch), as it is on disk now."""
+        if path != self.path:
+            self._due = 0.0  # another file: poll it at once
         self.path = path
-        if self.watch is None or self.watch.path != path:
-            self.watch = FileWatch(path)
-        self.watch.remember()
-        self._gone_said = False
+        self._stamp = stamp(path)
 
     # -- each frame ------------------------------------------------------------------------
     def update(self, now: float) -> None:
@@ -247,22 +214,23 @@ class Document:
         world = self.app.world
         if self.pending is not None and world.ui.prompt is not Prompt.UNSAVED:
             self.pending = None
-        watch = self.watch
-        if not world.ui.watch or watch is None or not watch.changed(now):
+        path = self.path
+        if not world.ui.watch or path is None or now < self._due:
             return
-        if watch.last is None:
-            if not self._gone_said:
-                self.app.say(f"{watch.path.name} is gone from {watch.path.parent}")
-            self._gone_said = True
+        self._due = now + WATCH_PERIOD
+        current = stamp(path)
+        if current == self._stamp:
             return
-        self._gone_said = False
-        if self.app.history.dirty:
+        self._stamp = current
+        if current is None:  # said once: it stays None until the file is back
+            self.app.say(f"{path.name} is gone from {path.parent}")
+        elif self.app.history.dirty:
             self.app.say(
-                f"{watch.path.name} changed on disk; reload (Ctrl+R) to take it "
+                f"{path.name} changed on disk; reload (Ctrl+R) to take it "
                 "and drop the unsaved edits here"
             )
-            return
-        self._reload(watch.path)
+        elif (target := self._read(path)) is not None:  # else it said why
+            self._install(target, "reloaded")
 
     # -- prompts ---------------------------------------------------------------------------
     def prompt_lines(self) -> list[str]:
