@@ -38,7 +38,6 @@ import dataclasses
 import hashlib
 import json
 import os
-import time
 from collections.abc import Callable
 from enum import Enum
 from pathlib import Path
@@ -156,13 +155,7 @@ class Recorder:
     stops the recording (`problem` says why) instead of disturbing the session.
     """
 
-    def __init__(
-        self,
-        path: Path,
-        scene: Path,
-        data: bytes,
-        clock: Callable[[], float] = time.monotonic,
-    ) -> None:
+    def __init__(self, path: Path, scene: Path, data: bytes, clock: Callable[[], float]) -> None:
         self.path = Path(path).expanduser().resolve()
         _check_writable(self.path)
         self.clock = clock
@@ -171,22 +164,16 @@ class Recorder:
         self.steps = 0
         self.problem: str | None = None
         self.finished = False
-        self._run_open = False
-
-    def _add(self, entry: dict[str, Any]) -> None:
-        self.lines.append(entry)
-        self._run_open = False
 
     def ran(self, steps: int) -> None:
         """A physics update ran `steps` steps (merged into the last run if nothing came between)."""
         wall = round(self.clock() - self.start, 6)
-        if self._run_open:
-            last = self.lines[-1]
+        last = self.lines[-1]
+        if "run" in last:
             last["run"] += steps
             last["wall"] = wall
         else:
             self.lines.append({"run": steps, "wall": wall})
-            self._run_open = True
         self.steps += steps
 
     def on_outcome(self, world: World, outcome: Outcome) -> None:
@@ -195,10 +182,10 @@ class Recorder:
             return
         try:
             if outcome.action in BY_CHANGES:
-                put = [[c.path, encode(c.new)] for c in outcome.changes]
-                self._add({"do": outcome.action, "put": put, "at": self.steps})
+                what = {"put": [[c.path, encode(c.new)] for c in outcome.changes]}
             else:
-                self._add({"do": outcome.action, "value": encode(outcome.value), "at": self.steps})
+                what = {"value": encode(outcome.value)}
+            self.lines.append({"do": outcome.action, **what, "at": self.steps})
         except TypeError as exc:
             self.problem = f"recording stopped at '{outcome.action}': {exc}"
 
@@ -207,7 +194,7 @@ class Recorder:
         state hash is kept, so a replay is checked there too (not only at the end)."""
         text = data.decode("utf-8")
         entry = {"path": str(scene), "sha256": sha256(data), "text": text}
-        self._add({"load": entry, "at": self.steps, "hash": state_hash(before)})
+        self.lines.append({"load": entry, "at": self.steps, "hash": state_hash(before)})
 
     def finish(self, world: World) -> Path:
         """Write the recording with its final state hash; UserError if it cannot be written."""
@@ -266,9 +253,8 @@ def read_recording(path: Path | str) -> Recording:
         raise UserError(f"{path}: no such recording") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise UserError(f"{path}: cannot read the recording ({exc})") from None
-    lines = text.splitlines()
     entries: list[tuple[int, dict[str, Any]]] = []
-    for number, line in enumerate(lines, 1):
+    for number, line in enumerate(text.splitlines(), 1):
         try:
             entry = json.loads(line)
         except json.JSONDecodeError as exc:
@@ -326,8 +312,8 @@ class Replay:
         self.rec = rec
         self.history, self.editor = editing(Path("replay_not_saved.toml"))
         self._start(scene, data)
-        #: (line, whether the state matched) at each recorded checkpoint (scene loads).
-        self.checks: list[tuple[int, bool]] = []
+        #: The first recorded checkpoint (a scene load) whose state differed: its line.
+        self.diverged_at: int | None = None
         self.index = 0
         self.steps = 0
         self.edits = 0
@@ -369,8 +355,8 @@ class Replay:
                 world.requests = Requests(reset=req.reset, steps=req.steps)
                 self.edits += 1
             elif "load" in entry:
-                if "hash" in entry:
-                    self.checks.append((number, entry["hash"] == state_hash(world)))
+                if "hash" in entry and entry["hash"] != state_hash(world):
+                    self.diverged_at = self.diverged_at or number
                 load = entry["load"]
                 self._start(Path(load["path"]), str(load["text"]).encode("utf-8"))
             else:
@@ -416,11 +402,6 @@ class Replay:
             if "run" in entry and self._left == 0:  # an update of no steps still serves
                 self.physics.update(self.world, 0.0, 0)
                 self.wall = self._span[1]
-
-    @property
-    def diverged_at(self) -> int | None:
-        """The first checkpoint line whose state differed, if any."""
-        return next((line for line, ok in self.checks if not ok), None)
 
     def verdict(self) -> tuple[bool, str, str]:
         """(matches, recorded hash, replayed hash), after the replay reached the end; a
