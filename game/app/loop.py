@@ -11,6 +11,7 @@ at once (exit status 0, nothing saved).
 
 from __future__ import annotations
 
+import itertools
 import sys
 import time
 from collections.abc import Callable
@@ -102,7 +103,8 @@ class App:
         self._profile_said = False
         self._profile_written = False
         self.bindings = bindings
-        self._shots = 0
+        #: Numbers the session's screenshots 1, 2, ...
+        self._shots = itertools.count(1)
         #: Every edit (keys, mouse, panel, drops) goes through this one editor.
         self.history, self.editor = editing(self.options.save_path, self._next_screenshot)
         #: Records this session (the scene's bytes read now: exactly what the world was
@@ -158,9 +160,8 @@ class App:
         self.input.say(self.world, text)
 
     def _next_screenshot(self) -> Path:
-        self._shots += 1
         stamp = time.strftime("%Y%m%d-%H%M%S")
-        return self.options.screenshot_dir / f"swingball-{stamp}-{self._shots}.png"
+        return self.options.screenshot_dir / f"swingball-{stamp}-{next(self._shots)}.png"
 
     # -- sizes ---------------------------------------------------------------------------
     def window_size(self) -> tuple[int, int]:
@@ -179,9 +180,11 @@ class App:
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
         """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
         (and ImGui never sees it, so it cannot also act on it); other keys go to ImGui."""
+        from pyglet.window import key
+
         panel = self._shown_panel()
         fire = partial(self.input.fire, self.world)
-        if self.document.on_key(_key_name(symbol), fire, typing=self.panel is None):
+        if self.document.on_key(key.symbol_string(symbol), fire, typing=self.panel is None):
             return True  # an open question takes every key
         if panel is not None and panel.wants_keyboard:
             panel.feed_key(symbol, modifiers, True)
@@ -498,9 +501,3 @@ def _stop_event_loop() -> None:
 
     if pyglet.app.event_loop.is_running:
         pyglet.app.exit()
-
-
-def _key_name(symbol: int) -> str:
-    from pyglet.window import key
-
-    return str(key.symbol_string(symbol))

@@ -54,7 +54,6 @@ def _no_display_reason(exc: Exception) -> str:
 class GlWindow:
     window: Any  # pyglet.window.Window
     ctx: moderngl.Context
-    headless: bool
 
     def flush(self) -> None:
         """Hand the frame's commands to the GL now (glFlush): a CPU rasterizer then draws the
@@ -114,7 +113,7 @@ def open_window(
             native.missing(libraries)
             or f"cannot attach moderngl to the window's OpenGL context: {exc}"
         ) from None
-    return GlWindow(window, ctx, headless)
+    return GlWindow(window, ctx)
 
 
 def on_window_lost(
