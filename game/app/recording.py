@@ -220,9 +220,7 @@ def _check_writable(path: Path) -> None:
     """UserError now, not after the session, if the recording could not be written there."""
     if path.is_dir():
         raise UserError(f"--record {path}: is a folder, expected a file name")
-    folder = path.parent
-    while not folder.exists() and folder != folder.parent:
-        folder = folder.parent
+    folder = next(p for p in path.parents if p.exists())  # `path` is absolute: "/" exists
     if not folder.is_dir() or not os.access(folder, os.W_OK):
         raise UserError(f"--record {path}: cannot write there ({folder} is not a writable folder)")
 
@@ -232,12 +230,9 @@ class Recording:
     path: Path
     header: dict[str, Any]
     #: (line number, entry) for every line after the header, the "end" line last.
-    entries: list[tuple[int, dict[str, Any]]] = dataclasses.field(default_factory=list)
-
-    @property
-    def end(self) -> dict[str, Any]:
-        end: dict[str, Any] = self.entries[-1][1]["end"]  # checked when the file was read
-        return end
+    entries: list[tuple[int, dict[str, Any]]]
+    #: The last entry's "end": the steps, wall time and state hash the session ended with.
+    end: dict[str, Any]
 
     @property
     def wall(self) -> float:
@@ -271,7 +266,7 @@ def read_recording(path: Path | str) -> Recording:
         )
     if not entries or "end" not in entries[-1][1]:
         raise UserError(f"{path}: the recording has no end line (the session did not finish)")
-    return Recording(path, head, entries)
+    return Recording(path, head, entries, entries[-1][1]["end"])
 
 
 def scene_for(rec: Recording, scene: Path | str | None = None) -> tuple[Path, bytes]:
