@@ -234,9 +234,7 @@ class App:
     def on_mouse_drag(
         self, x: float, y: float, dx: float, dy: float, buttons: int, modifiers: int
     ) -> None:
-        panel = self._shown_panel()
-        if panel is not None:
-            panel.feed_motion(x, y)
+        self.on_mouse_motion(x, y, dx, dy)  # the panel sees a drag as a motion
         self.input.on_mouse_drag(self.world, x, y, dx, dy, self.view_rect())
 
     def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
@@ -253,10 +251,8 @@ class App:
         self.input.on_file_drop(self.world, paths)
 
     def on_draw(self) -> None:
-        if self.closing:
-            return
         try:
-            self.frame()
+            self.frame()  # nothing once closing
         except Exception:
             if window_exists(self.window):
                 raise
@@ -403,10 +399,8 @@ class App:
 
     def read_screen(self) -> np.ndarray:
         """The current back buffer as an (H, W, 3) uint8 array, row 0 at the top."""
-        fw, fh = self.framebuffer_size()
-        ctx = self.ctx
-        pixels = read_pixels(ctx.screen, (0, 0, fw, fh))
-        _ = ctx.error  # reading the default framebuffer queues an error pyglet would raise
+        pixels = read_pixels(self.ctx.screen, (0, 0, *self.framebuffer_size()))
+        _ = self.ctx.error  # reading the default framebuffer queues an error pyglet would raise
         return pixels
 
     def screenshot(self, path: Path) -> Path:
