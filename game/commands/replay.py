@@ -62,11 +62,10 @@ def run(args: argparse.Namespace) -> int:
         _window(replay, size)
     replay.advance_to(None)
     matches, recorded, replayed = replay.verdict()
-    seconds = replay.world.clock.time
     head = (
         f"replayed {rec.path.name}: {replay.steps} steps, {replay.edits} "
-        f"edit{'' if replay.edits == 1 else 's'} in "
-        f"{time.perf_counter() - start:.2f} s (scene {path.name}, {seconds:.2f} s simulated)"
+        f"edit{'' if replay.edits == 1 else 's'} in {time.perf_counter() - start:.2f} s "
+        f"(scene {path.name}, {replay.world.clock.time:.2f} s simulated)"
     )
     if matches:
         verdict = f"the final state matches the recording (sha256 {replayed[:16]})"

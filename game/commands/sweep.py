@@ -106,9 +106,8 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
     keys = [a.key for a in axes]
     grid.check_points(scene, axes, source)
     for index, values in enumerate(grid.points(axes)):
-        point_scene = grid.apply(scene, axes, values)
         others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
-        groups[others].append(Point(index, point_scene))
+        groups[others].append(Point(index, grid.apply(scene, axes, values)))
     tasks = [Task(tuple(g), seconds, reference, sink_limit, energy_limit) for g in groups.values()]
     identity = {
         "scene": str(source),
