@@ -192,8 +192,7 @@ class Recorder:
     def loaded(self, scene: Path, data: bytes, before: World) -> None:
         """The world `before` is being replaced by the scene `data` read from `scene`; its
         state hash is kept, so a replay is checked there too (not only at the end)."""
-        text = data.decode("utf-8")
-        entry = {"path": str(scene), "sha256": sha256(data), "text": text}
+        entry = {"path": str(scene), "sha256": sha256(data), "text": data.decode("utf-8")}
         self.lines.append({"load": entry, "at": self.steps, "hash": state_hash(before)})
 
     def finish(self, world: World) -> Path:
@@ -202,11 +201,8 @@ class Recorder:
         if self.problem is not None:
             raise UserError(f"{self.path}: {self.problem}")
         wall = round(self.clock() - self.start, 6)
-        lines = [
-            *self.lines,
-            {"end": {"steps": self.steps, "wall": wall, "hash": state_hash(world)}},
-        ]
-        text = "".join(json.dumps(line, ensure_ascii=False) + "\n" for line in lines)
+        end = {"end": {"steps": self.steps, "wall": wall, "hash": state_hash(world)}}
+        text = "".join(json.dumps(line, ensure_ascii=False) + "\n" for line in [*self.lines, end])
         path = self.path
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
