@@ -403,12 +403,11 @@ class App:
         _ = self.ctx.error  # reading the default framebuffer queues an error pyglet would raise
         return pixels
 
-    def screenshot(self, path: Path) -> Path:
+    def screenshot(self, path: Path) -> None:
         path = Path(path).expanduser()
         path.parent.mkdir(parents=True, exist_ok=True)
         to_image(self.read_screen()).save(path, compress_level=1)
         self.screenshots.append(path)
-        return path
 
     # -- closing -------------------------------------------------------------------------
     def close(self) -> None:
