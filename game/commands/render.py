@@ -76,10 +76,8 @@ class Director:
         self.world.clock.alpha = min(1.0, max(0.0, alpha))
 
     def advance(self, t: float) -> None:
-        if self.frames < 0:  # the first frame: the camera settles on its start
-            self.seek(0.0)
-            rig.update(self.world, 0.0, self.aspect)
-            self.frames = 0
+        """Bring physics and camera to `t` (>= 0); the first call starts with frame 0, where
+        the camera settles on its start (a step of 0 s)."""
         while (self.frames + 1) * CAMERA_STEP <= t + 1e-9:
             self.frames += 1
             now = self.frames * CAMERA_STEP
