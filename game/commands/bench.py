@@ -24,5 +24,4 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    module = importlib.import_module(f"game.bench.{args.suite}")
-    return int(module.run(args) or 0)
+    return int(importlib.import_module(f"game.bench.{args.suite}").run(args) or 0)

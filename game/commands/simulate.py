@@ -56,8 +56,7 @@ def run(args: argparse.Namespace) -> int:
             f"--sample-hz: found {args.sample_hz:g}, expected at most the scene's "
             f"step_hz ({step_hz:g})"
         )
-    physics = PhysicsSystem(world)
-    samples, summary = simulate(world, physics, seconds, sample_hz)
+    samples, summary = simulate(world, PhysicsSystem(world), seconds, sample_hz)
     if args.format == "json":
         run = {"step_hz": step_hz, "samples": samples, "summary": summary}
         text = json.dumps(run, allow_nan=False) + "\n"

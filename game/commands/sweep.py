@@ -191,8 +191,7 @@ def run(args: argparse.Namespace) -> int:
             + f". Broken: NaN, tunnelling, sink over {args.sink_limit:g} mm in a "
             f"lasting contact, or energy drift over {args.energy_limit:g}."
         )
-        summary = results.summary(table, args.measure, note)
-        (out / results.SUMMARY_NAME).write_text(summary, "utf-8")
+        (out / results.SUMMARY_NAME).write_text(results.summary(table, args.measure, note), "utf-8")
         if not args.no_picture:
             path = out / results.PICTURE_NAME
             results.picture(table, args.measure, path, f"{scene}: {args.measure}")
