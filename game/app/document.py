@@ -87,8 +87,8 @@ class Document:
     def __init__(self, app: App) -> None:
         self.app = app
         self.path = app.world.source
-        #: The file's `stamp` as the app last read, wrote or polled it, and when (the
-        #: frame clock) to poll it next, at most every WATCH_PERIOD s.
+        #: The file's `stamp` as the app last read, wrote or polled it, and when (on the
+        #: app's clock) to poll it next: at most every WATCH_PERIOD s.
         self._stamp: Stamp = None
         self._due = 0.0
         if self.path is not None:
