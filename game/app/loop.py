@@ -11,6 +11,7 @@ at once (exit status 0, nothing saved).
 
 from __future__ import annotations
 
+import itertools
 import sys
 import time
 from collections.abc import Callable
@@ -102,7 +103,8 @@ class App:
         self._profile_said = False
         self._profile_written = False
         self.bindings = bindings
-        self._shots = 0
+        #: Numbers the session's screenshots 1, 2, ...
+        self._shots = itertools.count(1)
         #: Every edit (keys, mouse, panel, drops) goes through this one editor.
         self.history, self.editor = editing(self.options.save_path, self._next_screenshot)
         #: Records this session (the scene's bytes read now: exactly what the world was
@@ -158,9 +160,8 @@ class App:
         self.input.say(self.world, text)
 
     def _next_screenshot(self) -> Path:
-        self._shots += 1
         stamp = time.strftime("%Y%m%d-%H%M%S")
-        return self.options.screenshot_dir / f"swingball-{stamp}-{self._shots}.png"
+        return self.options.screenshot_dir / f"swingball-{stamp}-{next(self._shots)}.png"
 
     # -- sizes ---------------------------------------------------------------------------
     def window_size(self) -> tuple[int, int]:
@@ -179,9 +180,11 @@ class App:
     def on_key_press(self, symbol: int, modifiers: int) -> bool:
         """A key ImGui is typing into goes to ImGui only; else a bound key fires its action
         (and ImGui never sees it, so it cannot also act on it); other keys go to ImGui."""
+        from pyglet.window import key
+
         panel = self._shown_panel()
         fire = partial(self.input.fire, self.world)
-        if self.document.on_key(_key_name(symbol), fire, typing=self.panel is None):
+        if self.document.on_key(key.symbol_string(symbol), fire, typing=self.panel is None):
             return True  # an open question takes every key
         if panel is not None and panel.wants_keyboard:
             panel.feed_key(symbol, modifiers, True)
@@ -231,9 +234,7 @@ class App:
     def on_mouse_drag(
         self, x: float, y: float, dx: float, dy: float, buttons: int, modifiers: int
     ) -> None:
-        panel = self._shown_panel()
-        if panel is not None:
-            panel.feed_motion(x, y)
+        self.on_mouse_motion(x, y, dx, dy)  # the panel sees a drag as a motion
         self.input.on_mouse_drag(self.world, x, y, dx, dy, self.view_rect())
 
     def on_mouse_scroll(self, x: float, y: float, scroll_x: float, scroll_y: float) -> None:
@@ -250,10 +251,8 @@ class App:
         self.input.on_file_drop(self.world, paths)
 
     def on_draw(self) -> None:
-        if self.closing:
-            return
         try:
-            self.frame()
+            self.frame()  # nothing once closing
         except Exception:
             if window_exists(self.window):
                 raise
@@ -400,18 +399,15 @@ class App:
 
     def read_screen(self) -> np.ndarray:
         """The current back buffer as an (H, W, 3) uint8 array, row 0 at the top."""
-        fw, fh = self.framebuffer_size()
-        ctx = self.ctx
-        pixels = read_pixels(ctx.screen, (0, 0, fw, fh))
-        _ = ctx.error  # reading the default framebuffer queues an error pyglet would raise
+        pixels = read_pixels(self.ctx.screen, (0, 0, *self.framebuffer_size()))
+        _ = self.ctx.error  # reading the default framebuffer queues an error pyglet would raise
         return pixels
 
-    def screenshot(self, path: Path) -> Path:
+    def screenshot(self, path: Path) -> None:
         path = Path(path).expanduser()
         path.parent.mkdir(parents=True, exist_ok=True)
         to_image(self.read_screen()).save(path, compress_level=1)
         self.screenshots.append(path)
-        return path
 
     # -- closing -------------------------------------------------------------------------
     def close(self) -> None:
@@ -498,9 +494,3 @@ def _stop_event_loop() -> None:
 
     if pyglet.app.event_loop.is_running:
         pyglet.app.exit()
-
-
-def _key_name(symbol: int) -> str:
-    from pyglet.window import key
-
-    return str(key.symbol_string(symbol))

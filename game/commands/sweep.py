@@ -106,9 +106,8 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
     keys = [a.key for a in axes]
     grid.check_points(scene, axes, source)
     for index, values in enumerate(grid.points(axes)):
-        point_scene = grid.apply(scene, axes, values)
         others = tuple(v for k, v in zip(keys, values, strict=True) if k != STEP_KEY)
-        groups[others].append(Point(index, point_scene))
+        groups[others].append(Point(index, grid.apply(scene, axes, values)))
     tasks = [Task(tuple(g), seconds, reference, sink_limit, energy_limit) for g in groups.values()]
     identity = {
         "scene": str(source),
@@ -192,8 +191,7 @@ def run(args: argparse.Namespace) -> int:
             + f". Broken: NaN, tunnelling, sink over {args.sink_limit:g} mm in a "
             f"lasting contact, or energy drift over {args.energy_limit:g}."
         )
-        summary = results.summary(table, args.measure, note)
-        (out / results.SUMMARY_NAME).write_text(summary, "utf-8")
+        (out / results.SUMMARY_NAME).write_text(results.summary(table, args.measure, note), "utf-8")
         if not args.no_picture:
             path = out / results.PICTURE_NAME
             results.picture(table, args.measure, path, f"{scene}: {args.measure}")
