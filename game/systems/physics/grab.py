@@ -31,22 +31,18 @@ import pymunk
 from game.systems.physics.swing import SwingModel
 from game.world.grab import Grab
 
+Vec2 = tuple[float, float]
+
 #: A swing's grab point closer to the mount than this (m) is taken at this distance, so the
 #: effective mass I / r^2 stays finite.
 MIN_LEVER = 0.01
 
 
 def _impulse(
-    grab: Grab,
-    h: float,
-    inv_mass: float,
-    inv_moment: float,
-    mass: float,
-    r: tuple[float, float],
-    c: tuple[float, float],
-    v: tuple[float, float],
-) -> tuple[float, float]:
-    """The soft constraint's impulse (N s) on the anchor point, held under max_force h."""
+    grab: Grab, h: float, inv_mass: float, inv_moment: float, mass: float, r: Vec2, p: Vec2, v: Vec2
+) -> Vec2:
+    """The soft constraint's impulse (N s) on the anchor point `r` from the centre, at `p`
+    moving at `v`, held under max_force h."""
     w = 2.0 * math.pi * grab.frequency
     k = mass * w * w
     damp = 2.0 * mass * grab.damping_ratio * w
@@ -56,7 +52,8 @@ def _impulse(
     k11 = inv_mass + inv_moment * ry * ry + gamma
     k12 = -inv_moment * rx * ry
     k22 = inv_mass + inv_moment * rx * rx + gamma
-    bx, by = v[0] + feedback * c[0], v[1] + feedback * c[1]
+    cx, cy = p[0] - grab.target[0], p[1] - grab.target[1]
+    bx, by = v[0] + feedback * cx, v[1] + feedback * cy
     det = k11 * k22 - k12 * k12
     lx = -(k22 * bx - k12 * by) / det
     ly = -(k11 * by - k12 * bx) / det
@@ -85,19 +82,9 @@ def pull_ball(body: pymunk.Body, grab: Grab, h: float, gravity: float) -> None:
     c, s = math.cos(angle), math.sin(angle)
     ax, ay = grab.anchor[0] - gx, grab.anchor[1] - gy
     rx, ry = c * ax - s * ay, s * ax + c * ay
-    px, py = x + rx, y + ry
     point_v = (vx - omega * ry, vy + omega * rx)
     mass, moment = body.mass, body.moment
-    lx, ly = _impulse(
-        grab,
-        h,
-        1.0 / mass,
-        1.0 / moment,
-        mass,
-        (rx, ry),
-        (px - grab.target[0], py - grab.target[1]),
-        point_v,
-    )
+    lx, ly = _impulse(grab, h, 1.0 / mass, 1.0 / moment, mass, (rx, ry), (x + rx, y + ry), point_v)
     body.force = (lx / h, ly / h)
     body.torque = (rx * ly - ry * lx) / h
 
@@ -120,14 +107,6 @@ def push_swing(model: SwingModel, grab: Grab, h: float) -> None:
         return
     mx, my = body.position
     moment = params.pivot_moment
-    lx, ly = _impulse(
-        grab,
-        h,
-        0.0,
-        1.0 / moment,
-        moment / (lever * lever),
-        (rx, ry),
-        (mx + rx - grab.target[0], my + ry - grab.target[1]),
-        (-omega * ry, omega * rx),
-    )
+    r, p, v = (rx, ry), (mx + rx, my + ry), (-omega * ry, omega * rx)
+    lx, ly = _impulse(grab, h, 0.0, 1.0 / moment, moment / (lever * lever), r, p, v)
     params.push_torque = (rx * ly - ry * lx) / h
