@@ -128,11 +128,7 @@ class SceneDrag:
 
     # -- following -----------------------------------------------------------------------
     def follow(
-        self,
-        world: World,
-        point: Vec2 | None,
-        delta: tuple[float, float],
-        perform: Perform,
+        self, world: World, point: Vec2 | None, delta: tuple[float, float], perform: Perform
     ) -> None:
         """The pointer moved to plane point `point` (None: off the plane) by `delta` pixels."""
         if self.kind is DragKind.GRAB:

@@ -24,12 +24,7 @@ from game.config.keys import Bindings, Chord
 from game.config.schema import Vec3
 from game.systems.input.drags import Landing, SceneDrag
 from game.systems.input.keymap import MOD_BITS, key_table, modifier_names, symbol_of
-from game.systems.input.picking import (
-    first_hit,
-    light_handle,
-    pick,
-    plane_point,
-)
+from game.systems.input.picking import first_hit, light_handle, pick, plane_point
 from game.world import view as camera
 from game.world.components import EntityKind, Message
 from game.world.edits import Editor, Outcome

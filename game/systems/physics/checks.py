@@ -11,14 +11,7 @@ import pymunk
 
 
 def crosses_line(
-    cx: float,
-    cy: float,
-    angle: float,
-    length: float,
-    x0: float,
-    y0: float,
-    x1: float,
-    y1: float,
+    cx: float, cy: float, angle: float, length: float, x0: float, y0: float, x1: float, y1: float
 ) -> bool:
     """Whether the move (x0, y0) -> (x1, y1) crosses the segment `length` long centred on
     (cx, cy) turned `angle` (a board's mid-line)."""
