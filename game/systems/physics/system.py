@@ -33,7 +33,7 @@ from game.systems.physics.space import (
     configure_space,
     holds_contacts,
 )
-from game.systems.physics.stepper import FixedStepper
+from game.systems.physics.stepper import take_steps
 from game.world.components import Pose, RunStats
 from game.world.grab import Held
 from game.world.world import World
@@ -110,11 +110,11 @@ class PhysicsSystem:
             # The cap is per frame at real time; fast-forward gets proportionally more, so
             # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
-            taken, dropped = self._stepper.take(frame_dt * scale, self._dt, cap)
+            taken, dropped, self._owed = take_steps(self._owed, frame_dt * scale, self._dt, cap)
             world.clock.dropped_time += dropped
         steps = (requested if steps is None else steps) + taken
         self._run(world, steps)
-        world.clock.alpha = self._stepper.alpha(self._dt)
+        world.clock.alpha = min(1.0, self._owed / self._dt)  # the leftover fraction of a step
         return StepReport(steps, dropped)
 
     def advance(self, world: World, steps: int) -> None:
@@ -172,7 +172,8 @@ class PhysicsSystem:
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point, at
         the world's ball-speed multiplier, no time owed."""
-        self._stepper = FixedStepper()
+        #: Simulated seconds owed to the simulation, less than one step after an update.
+        self._owed = 0.0
         self._ball_speed = world.simulation.ball_speed
         self._build(world)
         self._tracker = RunTracker(chain_bounds(world), len(self.scene.swings) - 1)
