@@ -316,30 +316,27 @@ class Hud:
         vx, _, vw, _ = lay.view
         room_w = vw - 2 * layout.MARGIN - 2 * layout.PAD
         room_h = top - bottom - 2 * layout.PAD
-        rows = len(self._help_rows)
-        choice = None
-        # The first layout whose rows fit whole, else the first with its widest rows cut to
-        # share the width.
-        for cut in (None, room_w):
-            for font, columns in HELP_LAYOUTS:
-                fit = int(room_h // self._lines[font])
-                if choice is None and fit * columns >= rows:
-                    candidate = self._help_for(font, columns, fit, cut)
-                    if cut is not None or candidate.size[0] <= room_w:
-                        choice = candidate
-        if choice is None:  # nothing fits whole: one column of the smallest font, cut to fit
-            font = min(f for f, _ in HELP_LAYOUTS)
-            fit = max(int(room_h // self._lines[font]), 1)
-            choice = self._help_for(font, 1, fit, room_w)
+        choice = self._choose_help(room_w, room_h)
         w, h = choice.size
         x = vx + max((vw - w) / 2, layout.MARGIN + layout.PAD)
-        text_top = min(
-            top - layout.PAD, bottom + layout.PAD + (top - bottom - 2 * layout.PAD + h) / 2
-        )
+        text_top = min(top - layout.PAD, bottom + layout.PAD + (room_h + h) / 2)
         rect = layout.backdrop(x, text_top, w, h)
         lay.rects["help"] = rect
         choice.place(x, text_top)
         move(self.help_back, rect)
+
+    def _choose_help(self, room_w: float, room_h: float) -> _Help:
+        """The first layout whose rows fit whole, else the first with its widest rows cut to
+        share the width, else one column of the smallest font, cut to fit."""
+        for cut in (None, room_w):
+            for font, columns in HELP_LAYOUTS:
+                fit = int(room_h // self._lines[font])
+                if fit * columns >= len(self._help_rows):
+                    candidate = self._help_for(font, columns, fit, cut)
+                    if cut is not None or candidate.size[0] <= room_w:
+                        return candidate
+        font = min(f for f, _ in HELP_LAYOUTS)
+        return self._help_for(font, 1, max(int(room_h // self._lines[font]), 1), room_w)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None) -> _Help:
         if self.help is None or self.help.key != (font, columns, fit, width):

@@ -165,8 +165,7 @@ def message_lines(world: World, now: float) -> list[str]:
     stats = world.stats
     if stats.failed_runs < BLOCKED_AFTER:
         return lines
+    where = f"the ball cannot get past swing {stats.failed_at}"
     if stats.failed_at < 0:
         where = "the ball cannot reach the first board"
-    else:
-        where = f"the ball cannot get past swing {stats.failed_at}"
     return [f"{where} ({stats.failed_runs} runs in a row): the chain is not passable there", *lines]
