@@ -40,8 +40,8 @@ from game.world.world import World
 
 BOX = BoardCollider.BOX
 #: The ball's pose (None: no ball) and the swings' angles before the last step of an update
-#: (the renderer interpolates from them).
-_Poses = tuple[Pose | None, list[float]]
+#: (the renderer interpolates from them); None for none (or no interpolation).
+_Poses = tuple[Pose | None, list[float] | None]
 #: The declared range (game/config/schema.py), the same the loader, edits and panel use.
 TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
 
@@ -84,6 +84,9 @@ def _scale_motion(body: pymunk.Body, factor: float) -> None:
 
 class PhysicsSystem:
     """Fixed-step pymunk simulation of the world's ball and swings."""
+
+    #: Simulated seconds owed to the simulation, less than one step after an update.
+    _owed: float
 
     def __init__(self, world: World) -> None:
         self._time_origin, self._steps_origin, self._time_dt = 0.0, 0, 0.0
@@ -172,7 +175,6 @@ class PhysicsSystem:
     def _start(self, world: World) -> None:
         """A space from the world's current state and a fresh run from the spawn point, at
         the world's ball-speed multiplier, no time owed."""
-        #: Simulated seconds owed to the simulation, less than one step after an update.
         self._owed = 0.0
         self._ball_speed = world.simulation.ball_speed
         self._build(world)
@@ -180,7 +182,7 @@ class PhysicsSystem:
         if self.scene.ball is not None:
             self._launch(world)
             self._tracker.start(world.stats)
-        self._write_world(world, None)
+        self._write_world(world)
 
     def _rebuild(self, world: World) -> None:
         """New space for changed entities, from their current state; the run goes on."""
@@ -190,7 +192,7 @@ class PhysicsSystem:
         world.stats.failed_runs, world.stats.failed_at = 0, -1  # a new chain: count afresh
         if self.scene.ball is not None and world.ball is not None:
             self._clamp_ball()
-            self._write_world(world, None)
+            self._write_world(world)
 
     def _configure(self, world: World, settings: SimulationConfig) -> None:
         """What the simulation settings (`_settings` of the world) set: the step, the ball's
@@ -275,8 +277,7 @@ class PhysicsSystem:
         scene = self.scene
         space, ball, dt = scene.space, scene.ball, self._dt
         tracker, stats, clock = self._tracker, world.stats, world.clock
-        before: _Poses | None = None
-        teleported = False
+        before: _Poses = (None, None)
         if clock.steps == 0 or dt != self._time_dt:
             self._time_origin, self._steps_origin, self._time_dt = clock.time, clock.steps, dt
         grab, gravity, sampler = world.grab, world.simulation.gravity, self._sampler
@@ -313,14 +314,13 @@ class PhysicsSystem:
                     tracker.end(reason, stats)
                     self._launch(world)
                     tracker.start(stats)
-                    teleported = i == steps - 1
+                    if i == steps - 1:
+                        before = (None, before[1])  # no interpolation across the jump
             if sampler.due():
                 sampler.sample(self._time_origin + (done + i + 1) * dt)
         clock.steps += steps
         # Time from a step count, not a running sum, so t = n dt exactly while dt holds.
         clock.time = self._time_origin + (clock.steps - self._steps_origin) * dt
-        if teleported and before is not None:
-            before = (None, before[1])  # no interpolation across the jump
         self._write_world(world, before)
 
     # ------------------------------------------------------------------ world mirroring
@@ -338,15 +338,13 @@ class PhysicsSystem:
         entity.ball.velocity = (ball.velocity.x, ball.velocity.y)
         entity.ball.omega = ball.angular_velocity
 
-    def _write_world(self, world: World, before: _Poses | None) -> None:
+    def _write_world(self, world: World, before: _Poses = (None, None)) -> None:
         """Poses after the last step (previous = `before` it), velocities, contacts."""
         self._write_ball(world)
-        ball_before, angles_before = before if before is not None else (None, None)
+        pose, angles = before
         entity = world.ball
         if entity is not None:
-            entity.transform.previous = (
-                ball_before if ball_before is not None else entity.transform.pose.copy()
-            )
+            entity.transform.previous = pose if pose is not None else entity.transform.pose.copy()
         for index, (entity, model) in enumerate(zip(world.swings, self.scene.swings, strict=True)):
             s = entity.swing
             assert s is not None
@@ -355,7 +353,7 @@ class PhysicsSystem:
             s.angle, s.omega = model.body.angle, model.body.angular_velocity
             entity.transform.pose = s.board_pose()
             entity.transform.previous = (
-                s.board_pose(angles_before[index]) if angles_before is not None else s.board_pose()
+                s.board_pose(angles[index]) if angles is not None else s.board_pose()
             )
         world.contacts = self._contacts() if world.view.physics_debug else []
 
