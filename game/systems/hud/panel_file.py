@@ -80,14 +80,13 @@ class FileSection:
         )
         if not opened:
             return
-        if not asking:  # answered, or closed with Esc
+        if asking:
+            for line in self.question:
+                imgui.text(line)
+            for answer in Answer:
+                if answer is not Answer.SAVE:
+                    imgui.same_line()
+                ui.button(f"answer:{answer.value}", answer.value, "answer", answer)
+        else:  # answered, or closed with Esc
             imgui.close_current_popup()
-            imgui.end_popup()
-            return
-        for line in self.question:
-            imgui.text(line)
-        for answer in Answer:
-            if answer is not Answer.SAVE:
-                imgui.same_line()
-            ui.button(f"answer:{answer.value}", answer.value, "answer", answer)
         imgui.end_popup()

@@ -23,9 +23,7 @@ class HistorySection:
 
     def draw(self, ui: Widgets) -> None:
         history = ui.editor.env.history
-        if not isinstance(history, History):
-            return
-        if not ui.header("History", default_open=True):
+        if not isinstance(history, History) or not ui.header("History", default_open=True):
             return
         ui.button("history:undo", "undo", "undo", say=True, disabled=not history.can_undo)
         imgui.same_line()

@@ -88,9 +88,7 @@ class PlotsSection:
         self.profile_lines.clear()
         self.profile_shown = False
         buffer = world.plots
-        if buffer is None:
-            return
-        if not ui.header("Plots", "plots:header"):
+        if buffer is None or not ui.header("Plots", "plots:header"):
             return
         implot.set_current_context(self.context)
         view = buffer.view

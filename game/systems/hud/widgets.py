@@ -81,12 +81,9 @@ class Widgets:
         """Record the last item's rectangle without the label on its right: `width` for a
         slider (its item width), `square` for a colour swatch."""
         lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-        right = hi.x
-        if width is not None:
-            right = lo.x + width
-        elif square:
-            right = lo.x + (hi.y - lo.y)
-        self.rects[name] = (lo.x, lo.y, right, hi.y)
+        if square:
+            width = hi.y - lo.y
+        self.rects[name] = (lo.x, lo.y, hi.x if width is None else lo.x + width, hi.y)
 
     # -- controls ------------------------------------------------------------------------
     def header(self, label: str, name: str | None = None, default_open: bool = False) -> bool:
