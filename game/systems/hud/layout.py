@@ -8,7 +8,6 @@ another (`HudLayout`).
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 Rect = tuple[float, float, float, float]
@@ -73,13 +72,12 @@ class HudLayout:
     view: Rect
     rects: dict[str, Rect] = field(default_factory=dict)
 
-    def place_top(self, name: str, size: tuple[float, float], below: Iterable[str] = ()) -> Rect:
-        """A block at the view's top left, under the blocks named in `below`."""
+    def place_top(self, name: str, size: tuple[float, float], below: str | None = None) -> Rect:
+        """A block at the view's top left, under block `below` if it is placed."""
         vx, vy, vw, vh = self.view
         top = vy + vh - MARGIN
-        for other in below:
-            if other in self.rects:
-                top = min(top, self.rects[other][1] - GAP)
+        if below in self.rects:
+            top = min(top, self.rects[below][1] - GAP)
         return self._put(name, backdrop(vx + MARGIN + PAD, top - PAD, *size))
 
     def place_bottom(self, name: str, size: tuple[float, float], right: bool = False) -> Rect:

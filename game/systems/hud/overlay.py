@@ -56,9 +56,11 @@ HELP_COLUMN_GAP = 24
 HELP_KEY_GAP = 12
 
 
-def _label(color: tuple[int, int, int, int], size: int = FONT_SIZE) -> pyglet.text.Label:
+def _label(
+    color: tuple[int, int, int, int], size: int = FONT_SIZE, text: str = ""
+) -> pyglet.text.Label:
     return pyglet.text.Label(
-        "", font_size=size, color=color, multiline=True, width=2000, anchor_y="top"
+        text, font_size=size, color=color, multiline=True, width=2000, anchor_y="top"
     )
 
 
@@ -164,10 +166,8 @@ class _Help:
                 probe.text = "\n".join(k for k, _ in part)
                 text_w = column_w - probe.content_width - HELP_KEY_GAP
                 part = [(k, _fit(probe, t, text_w, False)) for k, t in part]
-            keys, text = _label(HELP_KEY, font), _label(TEXT, font)
-            keys.text = "\n".join(k for k, _ in part)
-            text.text = "\n".join(t for _, t in part)
-            self.columns.append((keys, text))
+            keys = _label(HELP_KEY, font, "\n".join(k for k, _ in part))
+            self.columns.append((keys, _label(TEXT, font, "\n".join(t for _, t in part))))
         probe.delete()
 
     @property
@@ -193,8 +193,7 @@ class _Help:
 
 
 def _line_height(font: int) -> float:
-    probe = _label(TEXT, font)
-    probe.text = "Ag\nAg"
+    probe = _label(TEXT, font, "Ag\nAg")
     height = probe.content_height / 2
     probe.delete()
     return float(height)
@@ -284,7 +283,7 @@ class Hud:
         self.lights.set_lines(lights, width)
         self.status.show_at(lay.place_top("status", self.status.size) if status else None)
         self.lights.show_at(
-            lay.place_top("lights", self.lights.size, below=["status"]) if lights else None
+            lay.place_top("lights", self.lights.size, below="status") if lights else None
         )
 
     def _update_gizmo_labels(self, world: World, shown: bool) -> None:
