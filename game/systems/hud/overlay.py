@@ -64,6 +64,10 @@ def _label(
     )
 
 
+def _backdrop(alpha: float) -> pyglet.shapes.Rectangle:
+    return pyglet.shapes.Rectangle(0, 0, 1, 1, color=(*BACKDROP, round(alpha * 255)))
+
+
 def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True) -> str:
     """`line`, or as much of it as fits `width` with an ellipsis: in the middle (a path keeps
     its start and its file name) or at the end."""
@@ -87,9 +91,7 @@ class _Block:
 
     def __init__(self, color: tuple[int, int, int, int], size: int = FONT_SIZE) -> None:
         self.label = _label(color, size)
-        self.back = pyglet.shapes.Rectangle(
-            0, 0, 1, 1, color=(*BACKDROP, round(BACKDROP_ALPHA * 255))
-        )
+        self.back = _backdrop(BACKDROP_ALPHA)
         self.text = ""
         self.rect: Rect | None = None
         self._fitted: tuple[tuple[str, ...], int] | None = None
@@ -208,9 +210,7 @@ class Hud:
         self.lights = _Block(TEXT)
         self.messages = _Block(MESSAGE)
         self.hint = _Block(TEXT, HINT_FONT_SIZE)
-        self.help_back = pyglet.shapes.Rectangle(
-            0, 0, 1, 1, color=(*BACKDROP, round(max(BACKDROP_ALPHA, 0.85) * 255))
-        )
+        self.help_back = _backdrop(max(BACKDROP_ALPHA, 0.85))
         self._help_rows = help_rows(bindings)
         #: The help overlay's labels for the layout last shown (None: never shown yet).
         self.help: _Help | None = None

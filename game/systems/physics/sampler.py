@@ -68,14 +68,13 @@ class PlotSampler:
         slot = buffer.head
         buffer.time[slot] = time
         body, spec = self.scene.ball, self.ball
-        ball = 0.0
+        speed = ball = 0.0
         if body is not None and spec is not None:
             vx, vy = body.velocity
             y = body.position.y
-            buffer.speed[slot] = math.hypot(vx, vy)
+            speed = math.hypot(vx, vy)
             ball = ball_energy_at(spec, g, y, body.angle, vx, vy, body.angular_velocity)
-        else:
-            buffer.speed[slot] = 0.0
+        buffer.speed[slot] = speed
         buffer.ball_energy[slot] = ball
         swings = 0.0
         for row, swing, pendulum in self.pendulums:
