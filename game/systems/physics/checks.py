@@ -38,10 +38,8 @@ def depth_into(ball_shapes: list[pymunk.Shape], board_shapes: list[pymunk.Shape]
     for a in ball_shapes:
         if isinstance(a, pymunk.Circle) and a.body is not None:
             centre = a.body.local_to_world(a.offset)
-            for b in board_shapes:
-                depth = a.radius - b.point_query(centre).distance
-                if depth > deepest:
-                    deepest = depth
+            depths = (a.radius - b.point_query(centre).distance for b in board_shapes)
+            deepest = max([deepest, *depths])
             continue
         for b in board_shapes:
             if not a.bb.intersects(b.bb):
@@ -50,7 +48,5 @@ def depth_into(ball_shapes: list[pymunk.Shape], board_shapes: list[pymunk.Shape]
                 points = a.shapes_collide(b).points
             except AssertionError:  # no contact point
                 continue
-            for point in points:
-                if -point.distance > deepest:
-                    deepest = -point.distance
+            deepest = max([deepest, *(-point.distance for point in points)])
     return deepest
