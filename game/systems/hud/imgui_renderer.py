@@ -91,10 +91,8 @@ class ImGuiRenderer:
         projection[3, :2] = (-1 - 2 * ox / dw, 1 + 2 * oy / dh)
         set_uniform(self.program, "projection", projection.tobytes())
         for commands in draw_data.cmd_lists:
-            vtx_bytes = commands.vtx_buffer.size() * imgui.VERTEX_SIZE
-            idx_bytes = commands.idx_buffer.size() * imgui.INDEX_SIZE
-            self._write(self._vbo, commands.vtx_buffer.data_address(), vtx_bytes)
-            self._write(self._ibo, commands.idx_buffer.data_address(), idx_bytes)
+            self._write(self._vbo, commands.vtx_buffer, imgui.VERTEX_SIZE)
+            self._write(self._ibo, commands.idx_buffer, imgui.INDEX_SIZE)
             for cmd in commands.cmd_buffer:
                 x0, y0, x1, y1 = cmd.clip_rect.x, cmd.clip_rect.y, cmd.clip_rect.z, cmd.clip_rect.w
                 cx0, cy0 = max((x0 - ox) * sx, 0), max((y0 - oy) * sy, 0)
@@ -108,11 +106,13 @@ class ImGuiRenderer:
                 self.vao.render(moderngl.TRIANGLES, vertices=cmd.elem_count, first=cmd.idx_offset)
         ctx.scissor = None
 
-    def _write(self, buffer: moderngl.Buffer, address: int, size: int) -> None:
+    def _write(self, buffer: moderngl.Buffer, items: Any, item_size: int) -> None:
+        """Stream an ImVector of vertices or indices (`item_size` bytes each) into `buffer`."""
+        size = items.size() * item_size
         if size > buffer.size:
             buffer.orphan(max(size, buffer.size * 2))
         if size:
-            buffer.write(ctypes.string_at(address, size))
+            buffer.write(ctypes.string_at(items.data_address(), size))
 
     def release(self) -> None:
         for texture in self.textures.values():
