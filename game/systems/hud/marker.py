@@ -20,7 +20,7 @@ PAD = 4.0
 
 
 def screen_rect(
-    entity: Entity, world: World, view: tuple[float, float, float, float]
+    entity: Entity, world: World, view: Rect
 ) -> tuple[float, float, float, float] | None:
     """(x0, y0, x1, y1) in window units around the drawn object, or None if not in front;
     `view` is the 3D view's rectangle (x, y, width, height)."""
@@ -51,7 +51,7 @@ class SelectionMarker:
         self.boxes: list[pyglet.shapes.Box] = []
         self.rects: list[tuple[float, float, float, float]] = []
 
-    def update(self, world: World, view: tuple[float, float, float, float]) -> None:
+    def update(self, world: World, view: Rect) -> None:
         if world.ui.selected.target is Target.FLOOR:  # the floor fills the view: no frame
             self.rects = []
             return
