@@ -56,10 +56,16 @@ HELP_COLUMN_GAP = 24
 HELP_KEY_GAP = 12
 
 
-def _label(color: tuple[int, int, int, int], size: int = FONT_SIZE) -> pyglet.text.Label:
+def _label(
+    color: tuple[int, int, int, int], size: int = FONT_SIZE, text: str = ""
+) -> pyglet.text.Label:
     return pyglet.text.Label(
-        "", font_size=size, color=color, multiline=True, width=2000, anchor_y="top"
+        text, font_size=size, color=color, multiline=True, width=2000, anchor_y="top"
     )
+
+
+def _backdrop(alpha: float) -> pyglet.shapes.Rectangle:
+    return pyglet.shapes.Rectangle(0, 0, 1, 1, color=(*BACKDROP, round(alpha * 255)))
 
 
 def _fit(probe: pyglet.text.Label, line: str, width: float, middle: bool = True) -> str:
@@ -85,9 +91,7 @@ class _Block:
 
     def __init__(self, color: tuple[int, int, int, int], size: int = FONT_SIZE) -> None:
         self.label = _label(color, size)
-        self.back = pyglet.shapes.Rectangle(
-            0, 0, 1, 1, color=(*BACKDROP, round(BACKDROP_ALPHA * 255))
-        )
+        self.back = _backdrop(BACKDROP_ALPHA)
         self.text = ""
         self.rect: Rect | None = None
         self._fitted: tuple[tuple[str, ...], int] | None = None
@@ -164,10 +168,8 @@ class _Help:
                 probe.text = "\n".join(k for k, _ in part)
                 text_w = column_w - probe.content_width - HELP_KEY_GAP
                 part = [(k, _fit(probe, t, text_w, False)) for k, t in part]
-            keys, text = _label(HELP_KEY, font), _label(TEXT, font)
-            keys.text = "\n".join(k for k, _ in part)
-            text.text = "\n".join(t for _, t in part)
-            self.columns.append((keys, text))
+            keys = _label(HELP_KEY, font, "\n".join(k for k, _ in part))
+            self.columns.append((keys, _label(TEXT, font, "\n".join(t for _, t in part))))
         probe.delete()
 
     @property
@@ -193,8 +195,7 @@ class _Help:
 
 
 def _line_height(font: int) -> float:
-    probe = _label(TEXT, font)
-    probe.text = "Ag\nAg"
+    probe = _label(TEXT, font, "Ag\nAg")
     height = probe.content_height / 2
     probe.delete()
     return float(height)
@@ -209,9 +210,7 @@ class Hud:
         self.lights = _Block(TEXT)
         self.messages = _Block(MESSAGE)
         self.hint = _Block(TEXT, HINT_FONT_SIZE)
-        self.help_back = pyglet.shapes.Rectangle(
-            0, 0, 1, 1, color=(*BACKDROP, round(max(BACKDROP_ALPHA, 0.85) * 255))
-        )
+        self.help_back = _backdrop(max(BACKDROP_ALPHA, 0.85))
         self._help_rows = help_rows(bindings)
         #: The help overlay's labels for the layout last shown (None: never shown yet).
         self.help: _Help | None = None
@@ -284,7 +283,7 @@ class Hud:
         self.lights.set_lines(lights, width)
         self.status.show_at(lay.place_top("status", self.status.size) if status else None)
         self.lights.show_at(
-            lay.place_top("lights", self.lights.size, below=["status"]) if lights else None
+            lay.place_top("lights", self.lights.size, below="status") if lights else None
         )
 
     def _update_gizmo_labels(self, world: World, shown: bool) -> None:
@@ -316,30 +315,27 @@ class Hud:
         vx, _, vw, _ = lay.view
         room_w = vw - 2 * layout.MARGIN - 2 * layout.PAD
         room_h = top - bottom - 2 * layout.PAD
-        rows = len(self._help_rows)
-        choice = None
-        # The first layout whose rows fit whole, else the first with its widest rows cut to
-        # share the width.
-        for cut in (None, room_w):
-            for font, columns in HELP_LAYOUTS:
-                fit = int(room_h // self._lines[font])
-                if choice is None and fit * columns >= rows:
-                    candidate = self._help_for(font, columns, fit, cut)
-                    if cut is not None or candidate.size[0] <= room_w:
-                        choice = candidate
-        if choice is None:  # nothing fits whole: one column of the smallest font, cut to fit
-            font = min(f for f, _ in HELP_LAYOUTS)
-            fit = max(int(room_h // self._lines[font]), 1)
-            choice = self._help_for(font, 1, fit, room_w)
+        choice = self._choose_help(room_w, room_h)
         w, h = choice.size
         x = vx + max((vw - w) / 2, layout.MARGIN + layout.PAD)
-        text_top = min(
-            top - layout.PAD, bottom + layout.PAD + (top - bottom - 2 * layout.PAD + h) / 2
-        )
+        text_top = min(top - layout.PAD, bottom + layout.PAD + (room_h + h) / 2)
         rect = layout.backdrop(x, text_top, w, h)
         lay.rects["help"] = rect
         choice.place(x, text_top)
         move(self.help_back, rect)
+
+    def _choose_help(self, room_w: float, room_h: float) -> _Help:
+        """The first layout whose rows fit whole, else the first with its widest rows cut to
+        share the width, else one column of the smallest font, cut to fit."""
+        for cut in (None, room_w):
+            for font, columns in HELP_LAYOUTS:
+                fit = int(room_h // self._lines[font])
+                if fit * columns >= len(self._help_rows):
+                    candidate = self._help_for(font, columns, fit, cut)
+                    if cut is not None or candidate.size[0] <= room_w:
+                        return candidate
+        font = min(f for f, _ in HELP_LAYOUTS)
+        return self._help_for(font, 1, max(int(room_h // self._lines[font]), 1), room_w)
 
     def _help_for(self, font: int, columns: int, fit: int, width: float | None) -> _Help:
         if self.help is None or self.help.key != (font, columns, fit, width):
