@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from game.assets import polygons
 from game.assets.materials import Material, read_mtl
 from game.assets.meshdata import RawMesh, RawPart
-from game.assets.meshops import pack_rows, unique1d
+from game.assets.meshops import group_rows, pack_rows, unique1d
 from game.assets.textfile import clean_bytes, decode_name, is_number
 from game.errors import AssetError
 
@@ -240,11 +240,13 @@ def _faces_fast(rec: _Records) -> _Corners | None:
     if blob.translate(None, _FACE_BYTES):
         return None
     a = np.frombuffer(blob, np.uint8)
+    if b"-" in blob and not _minus_ok(a):
+        return None
     first = _word_starts(a)
     counts = _per_line(first, a, rec.count)
     if b"/" not in blob:  # v only: the common case for files without UVs or normals
         ints = _parse(blob, np.int64)
-        if ints is None or len(ints) != int(counts.sum()) or (b"-" in blob and not _minus_ok(a)):
+        if ints is None or len(ints) != int(counts.sum()):
             return None
         zero = np.zeros(len(ints), dtype=np.int64)
         return _Corners(counts, ints, zero, zero)
@@ -254,11 +256,7 @@ def _faces_fast(rec: _Records) -> _Corners | None:
     slashes = np.bincount(token, minlength=len(starts))
     double = np.zeros(len(starts), dtype=bool)
     double[token[:-1][np.diff(slash) == 1]] = True
-    if (
-        (b"-" in blob and not _minus_ok(a))
-        or np.any(slashes > 2)
-        or np.any(double & (slashes != 2))
-    ):
+    if np.any(slashes > 2) or np.any(double & (slashes != 2)):
         return None
     has_vt = (slashes >= 1) & ~double
     has_vn = slashes == 2
@@ -305,33 +303,23 @@ def _faces_slowly(file: Path, rec: _Records) -> _Corners:
 
 
 def _resolve(
-    file: Path,
-    raw: np.ndarray,
-    present: np.ndarray,
-    of: _Records,
-    kind: str,
-    counts: np.ndarray,
-    faces: _Records,
+    file: Path, raw: np.ndarray, present: np.ndarray, of: _Records, kind: str, line: np.ndarray
 ) -> np.ndarray:
     """0-based indices from OBJ's 1-based or negative (relative) ones; checked in range.
-    `counts` are the corners per face record (to find a corner's record and line)."""
+    `line` is each corner's line number (a negative index counts back from it)."""
     if not present.any():
         return np.full(len(raw), -1, dtype=np.int64)
     total = of.count
     idx = raw - 1
     negative = present & (raw < 0)
-    if np.any(negative):
-        record = np.repeat(np.arange(len(counts)), counts)
-        before = np.searchsorted(of.lines, faces.lines[record[negative]])
-        idx[negative] = before + raw[negative]
+    idx[negative] = np.searchsorted(of.lines, line[negative]) + raw[negative]
     bad = present & ((raw == 0) | (idx < 0) | (idx >= total))
     if np.any(bad):
         k = int(np.flatnonzero(bad)[0])
-        record = np.repeat(np.arange(len(counts)), counts)
         name, plural = _NAMES[kind]
         raise AssetError(
             file,
-            f"line {faces.lines[record[k]]}: a face refers to {name} {int(raw[k])}, "
+            f"line {line[k]}: a face refers to {name} {int(raw[k])}, "
             f"but the file has {total} {plural if total != 1 else name}",
         )
     return np.where(present, idx, -1)
@@ -371,9 +359,10 @@ def _parts(
         name = lines.usemtl[0][1] if lines.usemtl else ""
         material = _material(name, materials, notes)
         return [RawPart(v, c.v.reshape(-1, 3) - 1, material=material, name=name)]
-    vi = _resolve(file, c.v, np.ones(len(c.v), dtype=bool), lines.v, "v", c.counts, lines.f)
-    ti = _resolve(file, c.vt, c.vt != 0, lines.vt, "vt", c.counts, lines.f)
-    ni = _resolve(file, c.vn, c.vn != 0, lines.vn, "vn", c.counts, lines.f)
+    line = np.repeat(lines.f.lines, c.counts)  # each corner's
+    vi = _resolve(file, c.v, np.ones(len(c.v), dtype=bool), lines.v, "v", line)
+    ti = _resolve(file, c.vt, c.vt != 0, lines.vt, "vt", line)
+    ni = _resolve(file, c.vn, c.vn != 0, lines.vn, "vn", line)
     ok = c.counts >= 3
     if not np.all(ok):
         notes.append(f"skipped {int((~ok).sum())} faces with fewer than 3 corners")
@@ -393,15 +382,14 @@ def _parts(
     flags = np.column_stack([mtl_of + 1, has_uv, has_n])
     if np.all(flags == flags[0]):  # one part: no grouping needed
         first, which = np.zeros(1, dtype=np.int64), np.zeros(len(tri), dtype=np.int64)
-    else:
-        _, first, which = unique1d(pack_rows(flags[owner]), return_index=True, return_inverse=True)
+    else:  # parts in the order of their first triangle
+        first, which = group_rows(flags[owner])
     parts = []
-    for g in np.argsort(first, kind="stable"):
-        corners = tri[which == g]
-        name = names[mtl_of[owner[first[g]]]] if mtl_of[owner[first[g]]] >= 0 else ""
+    for g, poly in enumerate(owner[first]):
+        name = names[mtl_of[poly]] if mtl_of[poly] >= 0 else ""
         material = _material(name, materials, notes)
-        uv, normal = bool(has_uv[owner[first[g]]]), bool(has_n[owner[first[g]]])
-        parts.append(_part(v, vt, vn, vi, ti, ni, corners, uv, normal, material, name))
+        uv, normal = bool(has_uv[poly]), bool(has_n[poly])
+        parts.append(_part(v, vt, vn, vi, ti, ni, tri[which == g], uv, normal, material, name))
     return parts
 
 
@@ -461,12 +449,8 @@ def _check_tail(file: Path, data: bytes) -> None:
     need = {b"v": 4, b"vn": 4, b"vt": 2, b"f": 4}.get(last[0] if last else b"")
     if need is None:
         return
-    bad = len(last) < need
-    if last[0] == b"f":
-        bad = bad or not all(_corner(t) for t in last[1:])
-    else:
-        bad = bad or not all(is_number(t) for t in last[1:])
-    if bad:
+    valid = _corner if last[0] == b"f" else is_number
+    if len(last) < need or not all(valid(t) for t in last[1:]):
         text = decode_name(b" ".join(last))[:40]
         raise AssetError(file, f"truncated: the last line {text!r} is incomplete")
 
