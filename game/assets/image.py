@@ -139,10 +139,7 @@ def _to_rgba(im: Image) -> np.ndarray:
             else (255.0 if mode in ("I", "F") and a.max(initial=0) <= 255 else 65535.0)
         )
         grey = np.clip(np.round(a / peak * 255.0), 0, 255).astype(np.uint8)
-        out = np.empty(grey.shape + (4,), dtype=np.uint8)
-        out[..., :3] = grey[..., None]
-        out[..., 3] = 255
-        return out
+        return np.dstack([grey, grey, grey, np.full_like(grey, 255)])
     return np.asarray(im.convert("RGBA"), dtype=np.uint8)
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import SHIPPED_CASTERS, SUFFIXES, meshgen, meshops
-from game.assets.cleanup import CREASE_DEGREES, Prepared, prepare
+from game.assets.cleanup import CREASE_DEGREES, Arrays, Prepared, prepare
 from game.assets.image import cached, file_stamp
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
@@ -117,7 +117,7 @@ def _board(source: Path, scale: Size | None, corner_radius: float, lod: Lod) -> 
         g = meshgen.box_projected(meshgen.box(scale), np.asarray(scale))
     else:
         g = meshgen.profile_board(scale, r, *segments)
-    return _finish(_one_part(*g, (), "board", True), source, scale, lod, DEFAULT_PLACEMENT)
+    return _finish(_one_part(g, (), "board", True), source, scale, lod, DEFAULT_PLACEMENT)
 
 
 def clear_cache() -> None:
@@ -171,19 +171,13 @@ def _caster(file: Path, stamp: tuple[str, int, int]) -> Prepared:
         pos, normals, uvs, faces = meshops.dedupe_vertices(pos, normals, uvs, faces)
         note = f"caster: {len(full.faces)} -> {len(faces)} triangles by quadric decimation"
     pos, normals = _fit_box(pos, normals, full.positions)
-    return _one_part(pos, normals, uvs, faces, (*full.notes, note), "caster", False)
+    return _one_part((pos, normals, uvs, faces), (*full.notes, note), "caster", False)
 
 
-def _one_part(
-    pos: np.ndarray,
-    normals: np.ndarray,
-    uvs: np.ndarray,
-    faces: np.ndarray,
-    notes: tuple[str, ...],
-    name: str,
-    file_uvs: bool,
-) -> Prepared:
-    """A made mesh (a board, a stand-in) as one part, closed as its edges say."""
+def _one_part(mesh: Arrays, notes: tuple[str, ...], name: str, file_uvs: bool) -> Prepared:
+    """A made mesh (a board, a stand-in: positions, normals, uvs, faces) as one part, closed
+    as its edges say."""
+    pos, normals, uvs, faces = mesh
     part = MeshPart(0, len(faces), None, name, file_uvs)
     return Prepared(pos, normals, uvs, faces, meshops.is_closed(pos, faces), notes, (part,))
 
@@ -210,12 +204,9 @@ def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Pla
     if not placement.is_identity_turn(file.suffix):
         turn = placement.matrix(file.suffix)
         pos, normals = pos @ turn.T, normals @ turn.T
-    lo = pos.min(axis=0)
-    hi = pos.max(axis=0)
+    lo, hi = pos.min(axis=0), pos.max(axis=0)
     centre = (lo + hi) / 2
-    extent = hi - lo
-    scale = fit_scale(extent, size, placement.fit)
-    positions = (pos - centre) * scale
+    scale = fit_scale(hi - lo, size, placement.fit)
     normals = normals / scale  # inverse-transpose of a diagonal scale
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     bounds = (
@@ -223,7 +214,7 @@ def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Pla
         _frozen((hi - centre) * scale, np.float32),
     )
     return MeshData(
-        positions=_frozen(positions, np.float32),
+        positions=_frozen((pos - centre) * scale, np.float32),
         normals=_frozen(normals, np.float32),
         uvs=_frozen(p.uvs, np.float32),
         indices=_frozen(p.faces, np.uint32),

@@ -198,8 +198,7 @@ def _strip_faces(strips: list[NDArray[np.int64]]) -> NDArray[np.int64]:
     all keep the first triangle's winding; triangles with a repeated vertex are dropped."""
     out = []
     for strip in strips:
-        runs = np.split(strip, np.flatnonzero(strip < 0))
-        for run in runs:
+        for run in np.split(strip, np.flatnonzero(strip < 0)):
             run = run[run >= 0]
             if len(run) < 3:
                 continue

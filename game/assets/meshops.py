@@ -207,7 +207,8 @@ def smooth_normals(
         fn, _ = face_normals(positions, faces)
     if welded is None:
         welded = weld_ids(positions)
-    corner_group = welded[faces.reshape(-1)]
+    corners = faces.reshape(-1)
+    corner_group = welded[corners]
     corner_fn = np.repeat(fn, 3, axis=0)  # each corner's face normal
     contribution = corner_fn * corner_angles(positions, faces).reshape(-1)[:, None]
     group_sum = _sum_rows(corner_group, contribution, len(positions))
@@ -227,7 +228,7 @@ def smooth_normals(
             normals = summed / length[:, None]
         else:  # unused vertices, or faces that cancel: their own face's normal, or +y
             fallback = np.tile(np.array([0.0, 1.0, 0.0]), (len(positions), 1))
-            fallback[faces.reshape(-1)] = corner_fn
+            fallback[corners] = corner_fn
             normals = _unit_or(summed, fallback)
         return positions, normals, faces, np.arange(len(positions))
     summed = group_sum[corner_group]
@@ -238,13 +239,7 @@ def smooth_normals(
     agree = np.einsum("ij,ij->i", fn[a // 3], fn[b // 3]) >= np.cos(np.radians(crease_degrees))
     summed[sharp] = _sum_rows(a[agree], contribution[b[agree]], len(corner_group))[sharp]
     normals = _unit_or(summed, corner_fn)
-    corner_positions = positions[faces.reshape(-1)]
-    return (
-        corner_positions,
-        normals,
-        np.arange(len(corner_group)).reshape(-1, 3),
-        faces.reshape(-1),
-    )
+    return positions[corners], normals, np.arange(len(corners)).reshape(-1, 3), corners
 
 
 def _group_pairs(group: np.ndarray, max_pairs: int) -> tuple[np.ndarray, np.ndarray] | None:
@@ -316,16 +311,12 @@ def box_uvs(
     if fn is None:
         fn, _ = face_normals(positions, faces)
     axis = np.argmax(np.abs(fn), axis=1)
-    corner_vertex = faces.reshape(-1)
-    corner_axis = np.repeat(axis, 3)
-    key = corner_vertex * 3 + corner_axis
-    unique_key, inverse = unique1d(key, return_inverse=True)
-    vert, ax = np.divmod(unique_key, 3)
-    local = (positions[vert] - lo) / scale
+    # One vertex per (vertex, axis) pair the corners use.
+    key, inverse = unique1d(faces.reshape(-1) * 3 + np.repeat(axis, 3), return_inverse=True)
+    vert, ax = np.divmod(key, 3)
     uv_axes = np.array([[2, 1], [0, 2], [0, 1]])[ax]
-    uvs = np.take_along_axis(local, uv_axes, axis=1)
-    new_faces = inverse.reshape(-1, 3)
-    return positions[vert], normals[vert], uvs, new_faces
+    uvs = np.take_along_axis((positions[vert] - lo) / scale, uv_axes, axis=1)
+    return positions[vert], normals[vert], uvs, inverse.reshape(-1, 3)
 
 
 def is_closed(positions: np.ndarray, faces: np.ndarray) -> bool:
