@@ -36,18 +36,14 @@ def asset_name(path: Path) -> str | None:
 
 def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: str) -> Path:
     text = str(value).strip()
+    expected = f"expected one of {', '.join(sorted(names))} or a file path"
     if not text:
-        raise AssetError(
-            text, f"empty {kind} name, expected one of {_choices(names)} or a file path"
-        )
+        raise AssetError(text, f"empty {kind} name, {expected}")
     path = Path(text).expanduser()
     if isinstance(value, str) and path.suffix == "" and len(path.parts) == 1:
         shipped = names.get(text.lower())
         if shipped is None:
-            raise AssetError(
-                text,
-                f"no shipped {kind} of that name, expected one of {_choices(names)} or a file path",
-            )
+            raise AssetError(text, f"no shipped {kind} of that name, {expected}")
         return shipped
     if not path.is_absolute() and base is not None:
         path = base / path
@@ -55,7 +51,3 @@ def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: st
         problem = "is a folder, expected a file" if path.is_dir() else "file not found"
         raise AssetError(path, problem)
     return path.resolve()
-
-
-def _choices(names: dict[str, Path]) -> str:
-    return ", ".join(sorted(names))

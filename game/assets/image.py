@@ -53,8 +53,6 @@ def load_image(path: Path | str, max_size: int = 8192) -> ImageData:
     CMYK, RGB and RGBA inputs are all converted; JPEG EXIF orientation is applied."""
     file = Path(path).expanduser()
     stamp = file_stamp(file, "an image file (.png, .jpg)")
-    if stamp[2] == 0:
-        raise AssetError(file, "file is empty (0 bytes)")
     return cached(_CACHE, (*stamp, max_size), lambda: _open(file, max_size), CACHE_ENTRIES)
 
 
@@ -149,8 +147,8 @@ def _to_rgba(im: Image) -> np.ndarray:
 def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
     """(resolved path, mtime_ns, bytes): a cache key that changes when the file does.
 
-    A missing, unreadable or folder path raises AssetError naming `file`; `expected` is what
-    a folder is told it should have been (e.g. "an image file (.png, .jpg)").
+    A missing, unreadable, folder or empty path raises AssetError naming `file`; `expected`
+    is what a folder is told it should have been (e.g. "an image file (.png, .jpg)").
     """
     try:
         resolved = file.resolve()
@@ -161,6 +159,8 @@ def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
         raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
     if resolved.is_dir():
         raise AssetError(file, f"is a folder, expected {expected}")
+    if info.st_size == 0:
+        raise AssetError(file, "file is empty (0 bytes)")
     return str(resolved), info.st_mtime_ns, info.st_size
 
 

@@ -143,8 +143,6 @@ def _prepared(file: Path, stamp: tuple[str, int, int]) -> Prepared:
 
 
 def _prepare(file: Path, file_bytes: int) -> Prepared:
-    if file_bytes == 0:
-        raise AssetError(file, "file is empty (0 bytes)")
     if file_bytes > MAX_FILE_BYTES:
         raise AssetError(
             file,
