@@ -52,11 +52,11 @@ def newell_normals(ring: np.ndarray) -> np.ndarray:
     """(k, 3) area-weighted normals of (k, n, 3) polygons (Newell's method: robust for
     non-planar and non-convex polygons)."""
     nxt = np.roll(ring, -1, axis=1)
+    axes = ((1, 2), (2, 0), (0, 1))  # n_x sums (y - y') (z + z') over the edges, and so on
     return np.stack(
         [
-            ((ring[..., 1] - nxt[..., 1]) * (ring[..., 2] + nxt[..., 2])).sum(axis=1),
-            ((ring[..., 2] - nxt[..., 2]) * (ring[..., 0] + nxt[..., 0])).sum(axis=1),
-            ((ring[..., 0] - nxt[..., 0]) * (ring[..., 1] + nxt[..., 1])).sum(axis=1),
+            ((ring[..., i] - nxt[..., i]) * (ring[..., j] + nxt[..., j])).sum(axis=1)
+            for i, j in axes
         ],
         axis=1,
     )
