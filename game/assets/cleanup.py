@@ -223,12 +223,7 @@ def _redo(mesh: Arrays, subset: np.ndarray, fn: np.ndarray, make: Redo) -> Array
     p, n, u, f = make(pos[used], normals[used], uvs[used], local[faces[subset]], fn[subset])
     out = faces.copy()
     out[subset] = f + len(pos)
-    return (
-        np.concatenate([pos, p]),
-        np.concatenate([normals, n]),
-        np.concatenate([uvs, u]),
-        out,
-    )
+    return np.concatenate([pos, p]), np.concatenate([normals, n]), np.concatenate([uvs, u]), out
 
 
 def _smooth(

@@ -173,10 +173,9 @@ def _ply_lists(raw: dict[str, Any], element: str) -> list[NDArray[np.int64]] | N
         return None
     if lists is None:
         return None
-    if isinstance(lists, np.ndarray) and lists.dtype != object:
-        if lists.ndim == 2 and lists.shape[1] == 3 and element == "face":
-            return None  # all triangles: trimesh's faces are right as they are
-        return [np.asarray(r, dtype=np.int64) for r in lists.reshape(len(lists), -1)]
+    triangles = isinstance(lists, np.ndarray) and lists.dtype != object and lists.shape[1:] == (3,)
+    if triangles and element == "face":
+        return None  # all triangles: trimesh's faces are right as they are
     return [np.asarray(r, dtype=np.int64).reshape(-1) for r in lists]
 
 
