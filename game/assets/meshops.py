@@ -216,9 +216,8 @@ def smooth_normals(
         # A corner whose faces all lie within half the crease angle of one direction needs
         # no pairwise test (any two of them are within the crease angle): sum the group.
         centre = _unit_or(group_sum, np.tile([0.0, 1.0, 0.0], (len(positions), 1)))
-        near = np.einsum("ij,ij->i", corner_fn, centre[corner_group]) >= np.cos(
-            np.radians(crease_degrees / 2)
-        )
+        half = np.cos(np.radians(crease_degrees / 2))
+        near = np.einsum("ij,ij->i", corner_fn, centre[corner_group]) >= half
         sharp_group = np.bincount(corner_group[~near], minlength=len(positions)) > 0
         sharp = np.flatnonzero(sharp_group[corner_group])
     if crease_degrees is None or not len(sharp):  # one normal per vertex, no corner copies
