@@ -173,10 +173,9 @@ def _ply_lists(raw: dict[str, Any], element: str) -> list[NDArray[np.int64]] | N
         return None
     if lists is None:
         return None
-    if isinstance(lists, np.ndarray) and lists.dtype != object:
-        if lists.ndim == 2 and lists.shape[1] == 3 and element == "face":
-            return None  # all triangles: trimesh's faces are right as they are
-        return [np.asarray(r, dtype=np.int64) for r in lists.reshape(len(lists), -1)]
+    triangles = isinstance(lists, np.ndarray) and lists.dtype != object and lists.shape[1:] == (3,)
+    if triangles and element == "face":
+        return None  # all triangles: trimesh's faces are right as they are
     return [np.asarray(r, dtype=np.int64).reshape(-1) for r in lists]
 
 
@@ -198,8 +197,7 @@ def _strip_faces(strips: list[NDArray[np.int64]]) -> NDArray[np.int64]:
     all keep the first triangle's winding; triangles with a repeated vertex are dropped."""
     out = []
     for strip in strips:
-        runs = np.split(strip, np.flatnonzero(strip < 0))
-        for run in runs:
+        for run in np.split(strip, np.flatnonzero(strip < 0)):
             run = run[run >= 0]
             if len(run) < 3:
                 continue
