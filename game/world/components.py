@@ -260,9 +260,9 @@ class Camera:
     up: Vec3 = (0.0, 1.0, 0.0)
 
     @classmethod
-    def placed(cls, cfg: CameraConfig, up: Vec3 = (0.0, 1.0, 0.0)) -> Camera:
+    def placed(cls, cfg: CameraConfig) -> Camera:
         """A camera where its table places it."""
-        return cls(cfg, cfg.position, cfg.target, up)
+        return cls(cfg, cfg.position, cfg.target)
 
 
 @dataclass

@@ -55,8 +55,7 @@ def grab(world: World, value: Any) -> str:
     size = math.hypot(ax, ay)
     if size > reach:  # a point just off the silhouette: onto the body's edge
         ax, ay = ax * reach / size, ay * reach / size
-    lo, hi = -MAX_COORD, MAX_COORD
-    tx, ty = (min(hi, max(lo, c)) for c in value.target)
+    tx, ty = (min(MAX_COORD, max(-MAX_COORD, c)) for c in value.target)
     force = min(value.max_force, max_force_for(mass, world.simulation.gravity))
     was = world.grab
     started = was is None or (was.held, was.index) != (value.held, value.index)

@@ -144,15 +144,8 @@ class History:
         merges = _merges(outcome.action) and LIGHTS not in paths
         view = tuple(c for c in outcome.changes if not c.saved)
         label = outcome.message or describe(outcome.changes)
-        top = self.entries[-1] if self.entries else None
-        if (
-            merges
-            and top is not None
-            and top.merges
-            and top.paths == paths
-            and not self._sealed
-            and self.position == len(self.entries)
-        ):
+        top = self.entries[-1] if self.entries and self.position == len(self.entries) else None
+        if merges and not self._sealed and top is not None and top.merges and top.paths == paths:
             if after.scene == self.at(self.position - 1).scene:  # back where it started
                 self.entries.pop()
                 self.position -= 1
@@ -192,19 +185,18 @@ class History:
     # -- moving ----------------------------------------------------------------------------
     def undo(self, world: World, count: int = 1) -> str:
         """Undo `count` entries (as many as there are); Refused if there is none."""
-        if not self.can_undo:
-            raise Refused("nothing to undo")
-        return "undo: " + self._move(world, max(self.position - count, 0), "undo")
+        return self._move(world, max(self.position - count, 0), "undo")
 
     def redo(self, world: World, count: int = 1) -> str:
         """Redo `count` undone entries (as many as there are); Refused if there is none."""
-        if not self.can_redo:
-            raise Refused("nothing to redo")
-        return "redo: " + self._move(world, min(self.position + count, len(self.entries)), "redo")
+        return self._move(world, min(self.position + count, len(self.entries)), "redo")
 
     def _move(self, world: World, target: int, verb: str) -> str:
         """Put the world at the document of `target` (the paths where it differs from the
-        one here); the label of the entries passed."""
+        one here): "undo: " or "redo: " and the label of the entries passed; Refused when
+        `target` is here (nothing to undo or redo)."""
+        if target == self.position:
+            raise Refused(f"nothing to {verb}")
         passed = self.entries[min(self.position, target) : max(self.position, target)]
         first = passed[-1] if target < self.position else passed[0]
         try:
@@ -219,7 +211,7 @@ class History:
         except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
             raise Refused(f"cannot {verb} {first.label}: {exc}") from None
         self.position, self._sealed = target, True
-        return first.label if len(passed) == 1 else f"{len(passed)} edits"
+        return f"{verb}: " + (first.label if len(passed) == 1 else f"{len(passed)} edits")
 
     # -- the file --------------------------------------------------------------------------
     def mark_saved(self) -> None:

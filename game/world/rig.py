@@ -84,10 +84,9 @@ def update(world: World, dt: float, aspect: float) -> None:
             return  # a still camera is left exactly as it is
     r, yaw, pitch = view.spherical(camera)
     target = camera.target
-    offset: Vec3 | None = follow_offset(world)
+    offset = None if gliding else follow_offset(world)
     if gliding:
         r, yaw, pitch, target = _glide(rig, camera.cfg.fov_y, aspect, dt, (r, yaw, pitch), target)
-        offset = None
     if following:
         target = _follow(world, rig, dt, aspect, cut, (r, yaw, pitch))
     camera.target = target
@@ -120,15 +119,9 @@ def _teleported(world: World, rig: CameraRig) -> bool:
     if ball is not None:
         p = ball.transform.at(world.clock.alpha)
         pos = (p.x, p.y, ball.transform.z)
-    jumped = (
-        pos is not None and rig.ball is not None and view.length(view.sub(pos, rig.ball)) > JUMP
-    )
-    cut = (
-        rig.look is None
-        or world.stats.respawns != rig.respawns
-        or world.clock.time < rig.time
-        or jumped
-    )
+    cut = rig.look is None or world.stats.respawns != rig.respawns or world.clock.time < rig.time
+    if pos is not None and rig.ball is not None:
+        cut = cut or view.length(view.sub(pos, rig.ball)) > JUMP
     rig.ball, rig.respawns, rig.time = pos, world.stats.respawns, world.clock.time
     return cut
 
@@ -179,8 +172,7 @@ def _follow(
     assert ball is not None and ball.ball is not None
     p = ball.transform.at(world.clock.alpha)
     b = (p.x, p.y, ball.transform.z)
-    vx, vy = ball.ball.velocity
-    velocity = (vx, vy, 0.0)
+    velocity = (*ball.ball.velocity, 0.0)
     if cut:
         rig.lead = velocity
     else:

@@ -148,11 +148,6 @@ def swing_row(entity_id: int, cfg: SwingConfig) -> tuple[Any, ...]:
     return (entity_id, *row(cfg))
 
 
-def light_rows(lights: Sequence[LightConfig]) -> tuple[tuple[Any, ...], ...]:
-    """The value of "lights" for these lights."""
-    return tuple(map(row, lights))
-
-
 def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
     """The value of "swings": one row per swing, in travel order (the material the
     entity's)."""
@@ -162,7 +157,7 @@ def swing_chain(world: World) -> tuple[tuple[Any, ...], ...]:
 def get(world: World, path: str) -> Any:
     """The value at `path`."""
     if path == LIGHTS:
-        return light_rows(world.lights)
+        return tuple(map(row, world.lights))
     if path == SWINGS:
         return swing_chain(world)
     parent, name, key = _slot(world, path)
@@ -216,16 +211,14 @@ def snapshot(world: World) -> dict[str, Any]:
         for section in (_section(parent, name),)
         for key in keys
     }
-    out[LIGHTS] = get(world, LIGHTS)
-    out[SWINGS] = swing_chain(world)
-    return out
+    return out | {LIGHTS: get(world, LIGHTS), SWINGS: swing_chain(world)}
 
 
 def values(scene: SceneConfig, swing_ids: Sequence[int]) -> dict[str, Any]:
     """Every value of a document by path, key by key (a material's too), and "lights" and
     "swings" (the swings the entities `swing_ids`) whole: what `diff` compares documents by."""
     out: dict[str, Any] = {
-        LIGHTS: light_rows(scene.lights),
+        LIGHTS: tuple(map(row, scene.lights)),
         SWINGS: tuple(map(swing_row, swing_ids, scene.swings)),
     }
     for f in fields(scene):

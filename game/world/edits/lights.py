@@ -48,10 +48,8 @@ def _light_index(world: World, value: Any) -> int:
 def _aim(world: World, index: int, direction: Vec3) -> str:
     """Point light `index` along `direction`."""
     state.put(world, f"light[{index}].direction", direction)
-    az, el = light_angles(direction)
-    return (
-        f"light {index}: azimuth {math.degrees(az):.0f}, elevation {math.degrees(el):.0f} degrees"
-    )
+    az, el = map(math.degrees, light_angles(direction))
+    return f"light {index}: azimuth {az:.0f}, elevation {el:.0f} degrees"
 
 
 def _turn(world: World, d_azimuth: float, d_elevation: float) -> str:
@@ -133,9 +131,8 @@ def _remove_light(world: World, action: Action, value: Any, env: Env) -> str:
 
 @handles("light_next", "light_prev")
 def _cycle_light(world: World, action: Action, value: Any, env: Env) -> str:
-    step = int(action.steps)
     index = selected_light_index(world)
-    world.ui.light_index = (index + step) % len(world.lights)
+    world.ui.light_index = (index + int(action.steps)) % len(world.lights)
     return f"light {world.ui.light_index} selected"
 
 

@@ -75,9 +75,8 @@ def _hsv_step(world: World, action: Action, value: Any, env: Env) -> str:
     paths = color_paths(world)
     for path in paths:
         hsv = list(colorsys.rgb_to_hsv(*state.get(world, path)))
-        hsv[channel] = (
-            (hsv[channel] + step) % 1.0 if channel == 0 else clamp(hsv[channel] + step, 0.0, 1.0)
-        )
+        moved = hsv[channel] + step
+        hsv[channel] = moved % 1.0 if channel == 0 else clamp(moved, 0.0, 1.0)
         rgb = colorsys.hsv_to_rgb(*hsv)
         state.put(world, path, tuple(round(clamp(c, 0.0, 1.0), 6) for c in rgb))
     h, s, v = colorsys.rgb_to_hsv(*state.get(world, paths[0]))
