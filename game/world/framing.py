@@ -37,7 +37,8 @@ def union(*boxes: Box) -> Box:
 
 
 def centre(box: Box) -> Vec3:
-    return view.scale(view.add(*box), 0.5)
+    lo, hi = box
+    return ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2)
 
 
 def corners(box: Box) -> list[Vec3]:
