@@ -138,8 +138,8 @@ def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneCo
     swings', the floor's, the lights, the speeds and render settings; documents share those
     an edit did not replace), with the camera `camera`, or the camera's now."""
     ball, floor = world.ball, world.floor
-    return SceneConfig(
-        source=world.config.source,
+    return replace(
+        world.config,
         simulation=world.simulation,
         ball=None if ball is None or ball.ball is None else ball.ball.cfg,
         swings=tuple(e.swing.cfg for e in world.swings if e.swing is not None),

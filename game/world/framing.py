@@ -155,6 +155,7 @@ def support_index(world: World) -> int | None:
         return None
     alpha = world.clock.alpha
     b = ball.transform.at(alpha)
+    reach = ball.ball.cfg.radius + SUPPORT_GAP
     best, choice = math.inf, None
     for index, entity in enumerate(world.swings):
         swing = entity.swing
@@ -164,11 +165,9 @@ def support_index(world: World) -> int | None:
         c, s = math.cos(pose.angle), math.sin(pose.angle)
         dx, dy = b.x - pose.x, b.y - pose.y
         lx, ly = c * dx + s * dy, -s * dx + c * dy
-        above = ly - swing.cfg.board[1] / 2
-        over = (
-            abs(lx) <= swing.cfg.board[0] / 2 and 0.0 <= above <= ball.ball.cfg.radius + SUPPORT_GAP
-        )
-        if over and above < best:
+        length, thickness, _ = swing.cfg.board
+        above = ly - thickness / 2
+        if abs(lx) <= length / 2 and 0.0 <= above <= reach and above < best:
             best, choice = above, index
     return choice
 

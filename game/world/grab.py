@@ -58,12 +58,8 @@ class Grab:
     def finite(self) -> bool:
         """Whether every number is finite and the spring is a spring (frequency > 0)."""
         values = (*self.anchor, *self.target, self.frequency, self.damping_ratio)
-        return (
-            all(math.isfinite(v) for v in values)
-            and self.frequency > 0.0
-            and self.damping_ratio >= 0.0
-            and self.max_force > 0.0
-        )
+        spring = self.frequency > 0.0 and self.damping_ratio >= 0.0 and self.max_force > 0.0
+        return spring and all(math.isfinite(v) for v in values)
 
 
 def max_force_for(mass: float, gravity: float) -> float:

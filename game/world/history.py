@@ -197,17 +197,15 @@ class History:
         `target` is here (nothing to undo or redo)."""
         if target == self.position:
             raise Refused(f"nothing to {verb}")
+        back = target < self.position
         passed = self.entries[min(self.position, target) : max(self.position, target)]
-        first = passed[-1] if target < self.position else passed[0]
+        first = passed[-1] if back else passed[0]
+        views = [c for e in passed for c in e.view]  # undone last first
         try:
             for path, value in changes(self.document, self.at(target)):
                 state.put(world, path, value)
-            if target < self.position:
-                for change in (c for e in reversed(passed) for c in reversed(e.view)):
-                    state.put(world, change.path, change.old)
-            else:
-                for change in (c for e in passed for c in e.view):
-                    state.put(world, change.path, change.new)
+            for change in reversed(views) if back else views:
+                state.put(world, change.path, change.old if back else change.new)
         except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
             raise Refused(f"cannot {verb} {first.label}: {exc}") from None
         self.position, self._sealed = target, True
