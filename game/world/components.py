@@ -154,11 +154,8 @@ class SwingBody:
         if not self.is_pendulum:
             return Pose(self.cfg.center[0], self.cfg.center[1], self.tilt)
         phi = self.angle if angle is None else angle
-        return Pose(
-            self.cfg.mount[0] + self.cfg.rod_length * math.sin(phi),
-            self.cfg.mount[1] - self.cfg.rod_length * math.cos(phi),
-            phi + self.tilt,
-        )
+        (mx, my), rod = self.cfg.mount, self.cfg.rod_length
+        return Pose(mx + rod * math.sin(phi), my - rod * math.cos(phi), phi + self.tilt)
 
     @property
     def thickness(self) -> float:

@@ -70,11 +70,8 @@ def spherical(camera: Camera) -> tuple[float, float, float]:
 
 def offset(r: float, yaw: float, pitch: float) -> Vec3:
     """The point at spherical (r, yaw, pitch) about the origin."""
-    return (
-        r * math.cos(pitch) * math.sin(yaw),
-        r * math.sin(pitch),
-        r * math.cos(pitch) * math.cos(yaw),
-    )
+    flat = r * math.cos(pitch)  # the distance in the horizontal plane
+    return (flat * math.sin(yaw), r * math.sin(pitch), flat * math.cos(yaw))
 
 
 def place(camera: Camera, r: float, yaw: float, pitch: float) -> None:
