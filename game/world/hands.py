@@ -16,7 +16,7 @@ from typing import Any
 from game.config.schema import MAX_COORD, param_at
 from game.world import state
 from game.world.chain import position_key
-from game.world.components import Entity, Vec2
+from game.world.components import Entity, SwingBody, Vec2
 from game.world.grab import Grab, Held, max_force_for
 from game.world.selection import Refused
 from game.world.world import World
@@ -30,10 +30,7 @@ def _held_mass(world: World, grab: Grab) -> tuple[float, float]:
         if ball is None or ball.ball is None:
             raise Refused("this scene has no ball")
         return ball.ball.cfg.mass, ball.ball.cfg.radius
-    swings = world.swing_bodies
-    if not 0 <= grab.index < len(swings):
-        raise Refused(f"this scene has no swing {grab.index}")
-    s = swings[grab.index]
+    s = _swing(world, grab.index)
     if not s.is_pendulum:
         raise Refused(f"swing {grab.index} is a fixed board: nothing to push (Alt+drag moves it)")
     return s.cfg.mass, s.cfg.rod_length + math.hypot(s.cfg.board[0], s.cfg.board[1]) / 2
@@ -65,12 +62,17 @@ def grab(world: World, value: Any) -> str:
     return "holding the ball" if value.held is Held.BALL else f"pushing swing {value.index}"
 
 
-def position_path(world: World, index: int) -> str:
-    """The path of swing `index`'s place in the plane: its mount, or a fixed board's centre."""
+def _swing(world: World, index: int) -> SwingBody:
+    """Swing `index`'s body; Refused for a swing the scene does not have."""
     swings = world.swing_bodies
     if not 0 <= index < len(swings):
         raise Refused(f"this scene has no swing {index}")
-    return f"swing[{index}].{position_key(swings[index].cfg)}"
+    return swings[index]
+
+
+def position_path(world: World, index: int) -> str:
+    """The path of swing `index`'s place in the plane: its mount, or a fixed board's centre."""
+    return f"swing[{index}].{position_key(_swing(world, index).cfg)}"
 
 
 def settled_position(world: World, index: int, point: Any) -> Vec2:

@@ -47,13 +47,12 @@ LIGHT_PRESETS = _named_colors("""
 def next_preset(
     current: Color, presets: Sequence[tuple[str, Color]], step: int
 ) -> tuple[str, Color]:
-    here = [
-        i
-        for i, (_, c) in enumerate(presets)
-        if max(abs(a - b) for a, b in zip(c, current, strict=True)) < 1e-6
-    ]
-    index = (here[0] + step) % len(presets) if here else (0 if step > 0 else len(presets) - 1)
-    return presets[index]
+    """The preset `step` places after the first one `current` is (to 1e-6 a channel); from
+    none, the first stepping forward and the last stepping back."""
+    for i, (_, color) in enumerate(presets):
+        if max(abs(a - b) for a, b in zip(color, current, strict=True)) < 1e-6:
+            return presets[(i + step) % len(presets)]
+    return presets[0 if step > 0 else -1]
 
 
 @handles("color_next", "color_prev")
