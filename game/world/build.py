@@ -78,8 +78,7 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     keep = same and old.cfg.collider is cfg.collider
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
-    entity.swing = body
-    entity.mesh = mesh
+    entity.swing, entity.mesh = body, mesh
     entity.transform.teleport(body.board_pose())
 
 

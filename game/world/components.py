@@ -119,9 +119,7 @@ class BallBody:
     def half_width(self) -> float:
         """Half the ball's narrowest width (m): its radius, or half the collider's
         narrowest piece (what the tunnelling clamp and the collision slop use)."""
-        if self.collider is not None:
-            return self.collider.min_width / 2
-        return self.cfg.radius
+        return self.collider.min_width / 2 if self.collider is not None else self.cfg.radius
 
 
 @dataclass
@@ -161,9 +159,7 @@ class SwingBody:
     def thickness(self) -> float:
         """The board collider's thinnest part (m): the box's thickness, or the outline's
         narrowest piece (what the tunnelling clamp and the collision slop use)."""
-        if self.collider is not None:
-            return self.collider.min_width
-        return self.cfg.board[1]
+        return self.collider.min_width if self.collider is not None else self.cfg.board[1]
 
     @property
     def mass_arm(self) -> Vec2:
@@ -179,9 +175,7 @@ class SwingBody:
     @property
     def arm_length(self) -> float:
         """Distance (m) from the mount to the board's centre of mass."""
-        if self.collider is None:
-            return self.cfg.rod_length
-        return math.hypot(*self.mass_arm)
+        return self.cfg.rod_length if self.collider is None else math.hypot(*self.mass_arm)
 
     @property
     def arm_phase(self) -> float:
