@@ -168,10 +168,8 @@ def _follow(
     orbit: tuple[float, float, float],
 ) -> Vec3:
     """The follow camera's target this frame."""
-    ball = world.ball
-    assert ball is not None and ball.ball is not None
-    p = ball.transform.at(world.clock.alpha)
-    b = (p.x, p.y, ball.transform.z)
+    ball, b = world.ball, rig.ball  # b: where the ball is drawn this frame (`_teleported`)
+    assert ball is not None and ball.ball is not None and b is not None
     velocity = (*ball.ball.velocity, 0.0)
     if cut:
         rig.lead = velocity
