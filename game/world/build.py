@@ -15,6 +15,7 @@ from game.config.schema import (
     SwingConfig,
     SwingKind,
 )
+from game.world import view
 from game.world.components import (
     BallBody,
     Camera,
@@ -127,9 +128,7 @@ def _camera_config(world: World) -> CameraConfig:
     if not saved.follow:
         return saved
     target = world.config.camera.target
-    offset = follow_offset(world)
-    position = (target[0] + offset[0], target[1] + offset[1], target[2] + offset[2])
-    return replace(saved, position=position, target=target)
+    return replace(saved, position=view.add(target, follow_offset(world)), target=target)
 
 
 def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneConfig:
