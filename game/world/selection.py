@@ -81,6 +81,4 @@ def describe(world: World) -> str:
         return f"swing {sel.index}"
     if sel.target is Target.LIGHT:
         return f"light {world.ui.light_index}" if world.lights else "the light (none)"
-    if sel.target is Target.SWINGS:
-        return "all swings"
-    return f"the {sel.target.value}"
+    return "all swings" if sel.target is Target.SWINGS else f"the {sel.target.value}"
