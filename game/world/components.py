@@ -251,9 +251,9 @@ class Camera:
     up: Vec3 = (0.0, 1.0, 0.0)
 
     @classmethod
-    def placed(cls, cfg: CameraConfig) -> Camera:
+    def placed(cls, cfg: CameraConfig, up: Vec3 = (0.0, 1.0, 0.0)) -> Camera:
         """A camera where its table places it."""
-        return cls(cfg, cfg.position, cfg.target)
+        return cls(cfg, cfg.position, cfg.target, up)
 
 
 @dataclass
