@@ -15,6 +15,7 @@ from game.config.schema import (
     SwingConfig,
     SwingKind,
 )
+from game.world import view
 from game.world.components import (
     BallBody,
     Camera,
@@ -78,8 +79,7 @@ def update_swing(entity: Entity, cfg: SwingConfig) -> None:
     keep = same and old.cfg.collider is cfg.collider
     body = swing_body(cfg, old if keep else None)
     body.angle, body.omega = old.angle, old.omega
-    entity.swing = body
-    entity.mesh = mesh
+    entity.swing, entity.mesh = body, mesh
     entity.transform.teleport(body.board_pose())
 
 
@@ -128,9 +128,7 @@ def _camera_config(world: World) -> CameraConfig:
     if not saved.follow:
         return saved
     target = world.config.camera.target
-    offset = follow_offset(world)
-    position = (target[0] + offset[0], target[1] + offset[1], target[2] + offset[2])
-    return replace(saved, position=position, target=target)
+    return replace(saved, position=view.add(target, follow_offset(world)), target=target)
 
 
 def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneConfig:
@@ -138,8 +136,8 @@ def world_to_config(world: World, camera: CameraConfig | None = None) -> SceneCo
     swings', the floor's, the lights, the speeds and render settings; documents share those
     an edit did not replace), with the camera `camera`, or the camera's now."""
     ball, floor = world.ball, world.floor
-    return SceneConfig(
-        source=world.config.source,
+    return replace(
+        world.config,
         simulation=world.simulation,
         ball=None if ball is None or ball.ball is None else ball.ball.cfg,
         swings=tuple(e.swing.cfg for e in world.swings if e.swing is not None),
