@@ -73,16 +73,10 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.
     return m
 
 
-def orthos(
-    left: np.ndarray,
-    right: np.ndarray,
-    bottom: np.ndarray,
-    top: np.ndarray,
-    near: np.ndarray,
-    far: np.ndarray,
-) -> np.ndarray:
+def orthos(box: np.ndarray) -> np.ndarray:
     """(L, 4, 4): OpenGL's orthographic projection (view-space box -> NDC cube) for each
-    element of the arrays."""
+    column of `box` (6, L), whose rows are left, right, bottom, top, near and far."""
+    left, right, bottom, top, near, far = box
     m = np.zeros((len(left), 4, 4))
     m[:, 0, 0] = 2 / (right - left)
     m[:, 1, 1] = 2 / (top - bottom)

@@ -96,45 +96,38 @@ class EdgeBatch:
     def of(
         cls, tables: Sequence[EdgeTable], counts: Sequence[int], closed: Sequence[bool]
     ) -> EdgeBatch:
-        normals, offsets, face_inst = [], [], []
-        f0, f1, edge_inst, always, front, a, b = [], [], [], [], [], [], []
+        # One tuple of the fields below `closed` per table, in their order.
+        parts: list[tuple[np.ndarray, ...]] = []
         rows = first = 0
         for table, n, shut in zip(tables, counts, closed, strict=True):
             faces = len(table.normals)
             inst = first + np.arange(n)
-            normals.append(np.repeat(table.normals, n, axis=0))
-            offsets.append(np.repeat(table.offsets, n))
-            face_inst.append(np.tile(inst, faces))
             boundary = table.f1 < 0
             other = np.where(boundary, table.f0, table.f1)
-            f0.append(rows + (table.f0[:, None] * n + np.arange(n)).ravel())
-            f1.append(rows + (other[:, None] * n + np.arange(n)).ravel())
-            edge_inst.append(np.tile(inst, len(table)))
-            always.append(np.repeat(boundary | (table.crease & (not shut)), n))
-            front.append(np.repeat(table.crease & shut & ~boundary, n))
-            a.append(np.repeat(table.a, n, axis=0))
-            b.append(np.repeat(table.b, n, axis=0))
+            parts.append(
+                (
+                    np.repeat(table.normals, n, axis=0),
+                    np.repeat(table.offsets, n),
+                    np.tile(inst, faces),
+                    rows + (table.f0[:, None] * n + np.arange(n)).ravel(),
+                    rows + (other[:, None] * n + np.arange(n)).ravel(),
+                    np.tile(inst, len(table)),
+                    np.repeat(boundary | (table.crease & (not shut)), n),
+                    np.repeat(table.crease & shut & ~boundary, n),
+                    np.repeat(table.a, n, axis=0),
+                    np.repeat(table.b, n, axis=0),
+                )
+            )
             rows += faces * n
             first += n
-
-        def cat(parts: list[np.ndarray], dtype: str, width: int = 0) -> np.ndarray:
-            empty = np.zeros((0, width) if width else 0, dtype=dtype)
-            return np.concatenate(parts).astype(dtype) if parts else empty
-
+        dtypes = ("f8", "f8", "i8", "i8", "i8", "i8", "?", "?", "f8", "f8")
+        empty = [np.zeros((0, 3) if k in (0, 8, 9) else 0, dtype=d) for k, d in enumerate(dtypes)]
+        columns = [np.concatenate(c) for c in zip(*parts, strict=True)] if parts else empty
         return cls(
             tuple(tables),
             tuple(counts),
             tuple(closed),
-            cat(normals, "f8", 3),
-            cat(offsets, "f8"),
-            cat(face_inst, "i8"),
-            cat(f0, "i8"),
-            cat(f1, "i8"),
-            cat(edge_inst, "i8"),
-            cat(always, "?"),
-            cat(front, "?"),
-            cat(a, "f8", 3),
-            cat(b, "f8", 3),
+            *(c.astype(d) for c, d in zip(columns, dtypes, strict=True)),
         )
 
     def fits(

@@ -202,12 +202,8 @@ class FloorLight:
 
     def _ensure(self, used: tuple[int, int]) -> None:
         cw, ch = self.capacity
-        if (
-            self.texture is not None
-            and used[0] <= cw
-            and used[1] <= ch
-            and used[0] * used[1] * 4 > cw * ch
-        ):
+        fits = self.texture is not None and used[0] <= cw and used[1] <= ch
+        if fits and used[0] * used[1] * 4 > cw * ch:  # kept while the used part fills a 1/4
             return
         size = (_granular(used[0]), _granular(used[1]))
         self.release()

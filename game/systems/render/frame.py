@@ -86,9 +86,7 @@ def to_rgba(pixels: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(rows[::-1])
     if pixels.shape[2] == 4:
         return np.ascontiguousarray(pixels)
-    out = np.full((*pixels.shape[:2], 4), 255, dtype=np.uint8)
-    out[..., :3] = pixels
-    return out
+    return np.dstack([pixels, np.full(pixels.shape[:2], 255, dtype=np.uint8)])
 
 
 def draw_screen(

@@ -100,15 +100,10 @@ class GpuMesh:
         """The vertex array for `prog`, skipping attributes the compiler removed."""
         vao = self.vaos.get(prog.glo)
         if vao is None:
-            fmt, names = [], []
-            for name, n in ATTRIBUTES:
-                if prog.get(name, None) is not None:
-                    fmt.append(f"{n}f")
-                    names.append(name)
-                else:
-                    fmt.append(f"{4 * n}x")
-            vao = res.vertex_array(prog, [(self.vbo, " ".join(fmt), *names)], self.ibo)
-            self.vaos[prog.glo] = vao
+            kept = [(name, n, prog.get(name, None) is not None) for name, n in ATTRIBUTES]
+            fmt = " ".join(f"{n}f" if used else f"{4 * n}x" for _, n, used in kept)
+            names = [name for name, _, used in kept if used]
+            vao = self.vaos[prog.glo] = res.vertex_array(prog, [(self.vbo, fmt, *names)], self.ibo)
         return vao
 
 

@@ -97,10 +97,8 @@ class ProfileRing:
         slot = self.head
         self.frame[slot] = frame
         self.frame_ms[slot] = frame_ms
-        row = self.values[slot]
-        row[:] = np.nan
-        for col, ms in values.items():
-            row[col] = ms
+        self.values[slot] = np.nan
+        self.values[slot, list(values)] = list(values.values())
         self.head = (self.head + 1) % self.capacity
         self.count = min(self.count + 1, self.capacity)
         return slot
@@ -278,18 +276,15 @@ class FrameProfile:
 
     def _collect(self, block: bool) -> None:
         """Read the timer queries of frames at least LAG old (all of them if `block`)."""
-        keep = []
-        for frame, slot, queries in self._pending:
-            if not block and self._frame - frame < LAG:
-                keep.append((frame, slot, queries))
-                continue
+        due = [p for p in self._pending if block or self._frame - p[0] >= LAG]
+        self._pending = self._pending[len(due) :]  # oldest first: the due ones lead
+        for frame, slot, queries in due:
             sums: dict[int, float] = {}
             for col, query in queries:
                 sums[col] = sums.get(col, 0.0) + int(query.elapsed) / 1e6
                 self._free.append(query)
             for col, ms in sums.items():
                 self.ring.set(slot, frame, col, ms)
-        self._pending = keep
 
     def write_csv(self, path: Path) -> None:
         """One row per frame kept, one column per section (ms), after a comment line

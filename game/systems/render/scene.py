@@ -25,11 +25,7 @@ import numpy as np
 from game.assets.meshgen import FLOOR_UV_TILES, board_radius
 from game.config.schema import MAX_LIGHTS, Look
 from game.errors import AssetError, UserError
-from game.systems.render.camera import (
-    gl_bytes,
-    look_at,
-    perspective,
-)
+from game.systems.render.camera import gl_bytes, look_at, perspective
 from game.systems.render.colour import linear_rgb
 from game.systems.render.context import cpu_rasterizer, texture_anisotropy
 from game.systems.render.frame import Viewport
@@ -125,7 +121,8 @@ LAYOUT = np.dtype(
 
 
 class LightBlock:
-    """The light block's buffer; `write` packs the lights, `attach` points a program at it."""
+    """The light block's buffer (bound at LIGHTS_BINDING by `SceneDrawer.draw`); `write`
+    packs the lights, `attach` points a program at it."""
 
     def __init__(self, res: Resources) -> None:
         self.buffer = res.buffer(reserve=LAYOUT.itemsize, dynamic=True)
@@ -168,10 +165,6 @@ class LightBlock:
         block = prog.get(BLOCK_NAME, None)
         if isinstance(block, moderngl.UniformBlock):
             block.binding = LIGHTS_BINDING
-
-    def bind(self) -> None:
-        """Bind the buffer at LIGHTS_BINDING (before the programs that read it draw)."""
-        self.buffer.bind_to_uniform_block(LIGHTS_BINDING)
 
 
 class SceneDrawer:
@@ -318,7 +311,7 @@ class SceneDrawer:
         ctx = self.ctx
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<"
-        self.lights.bind()
+        self.lights.buffer.bind_to_uniform_block(LIGHTS_BINDING)
         programs = [program(part.key) for part in parts]
         prepared: set[int] = set()
         for prog, part in zip(programs, parts, strict=True):

@@ -23,20 +23,9 @@ from dataclasses import dataclass, field
 import moderngl
 import numpy as np
 
-from game.systems.render.camera import (
-    NDC_TO_UNIT,
-    box_corners,
-    look_from,
-    orthos,
-    transform_points,
-)
+from game.systems.render.camera import NDC_TO_UNIT, box_corners, look_from, orthos, transform_points
 from game.systems.render.items import FloorPlane
-from game.systems.render.limits import (
-    LIGHTS_PER_MASK,
-    PCF_REACH_TEXELS,
-    ShadowLayout,
-    mask_groups,
-)
+from game.systems.render.limits import LIGHTS_PER_MASK, PCF_REACH_TEXELS, ShadowLayout, mask_groups
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer, TargetSet
@@ -127,7 +116,7 @@ def fit_lights(directions: np.ndarray, points: np.ndarray, size: int) -> LightFi
         box[:, k] = (x0, x0 + nx * texel, y0, y0 + ny * texel, -high[2] - pad, -low[2] + pad)
         texels.append(texel)
         used.append((nx, ny))
-    return LightFits(np.matmul(orthos(*box), views), texels, used)
+    return LightFits(np.matmul(orthos(box), views), texels, used)
 
 
 def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:

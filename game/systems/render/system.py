@@ -39,11 +39,7 @@ from game.systems.render.profile import FrameProfile
 from game.systems.render.programs import SceneKey
 from game.systems.render.scale import AutoScale, clamp_scale, scaled_size
 from game.systems.render.scene import Part, SceneDrawer, View, object_parts
-from game.systems.render.shadows import (
-    CasterCache,
-    FloorMasks,
-    ShadowMaps,
-)
+from game.systems.render.shadows import CasterCache, FloorMasks, ShadowMaps
 from game.systems.render.sky import Sky
 from game.world.components import DirectionalLight
 from game.world.world import World
