@@ -42,9 +42,8 @@ def draw_shadow_debug(
     if not shadows.lights:
         return
     index = max(0, min(index, len(shadows.lights) - 1))
-    w, h = viewport[2], viewport[3]
     ph = 2 * PANEL
-    pw = ph * h / max(w, 1)
+    pw = ph * viewport[3] / max(viewport[2], 1)
     texture, col, row = shadows.layout.tile(index)
     cols, rows = shadows.layout.cols, shadows.layout.rows
     tex = shadows.items[texture].texture

@@ -74,12 +74,9 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
         z = entity.transform.z
         size = floats3(entity.mesh.size)
         is_floor = entity.kind is EntityKind.FLOOR
+        swing = entity.swing
         # The shipped board with the rounded-box collider: drawn as that box, generated.
-        board = (
-            entity.swing is not None
-            and entity.swing.collider is None
-            and entity.mesh.path == BOARD_MESH
-        )
+        board = swing is not None and swing.collider is None and entity.mesh.path == BOARD_MESH
         items.append(
             DrawItem(
                 entity.mesh.path,
@@ -90,18 +87,13 @@ def build_items(world: World) -> tuple[list[DrawItem], FloorPlane | None]:
                 floor=is_floor,
                 entity_id=entity.id,
                 placement=entity.mesh.placement,
-                rounding=float(entity.swing.cfg.corner_radius) if entity.swing and board else None,
+                rounding=float(swing.cfg.corner_radius) if swing and board else None,
             )
         )
         if is_floor:
-            floor = FloorPlane(
-                pose.y + size[1] / 2,
-                pose.x - size[0] / 2,
-                pose.x + size[0] / 2,
-                z - size[2] / 2,
-                z + size[2] / 2,
-            )
-        elif entity.swing is not None and entity.swing.is_pendulum:
+            hx, hz = size[0] / 2, size[2] / 2
+            floor = FloorPlane(pose.y + size[1] / 2, pose.x - hx, pose.x + hx, z - hz, z + hz)
+        elif swing is not None and swing.is_pendulum:
             items.extend(_hardware(entity, pose.x, pose.y, pose.angle, z))
     return items, floor
 

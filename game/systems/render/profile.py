@@ -169,14 +169,13 @@ class FrameProfile:
             self.note = "no GL context: CPU timers only"
             return Timing.CPU
         renderer = str(ctx.info.get("GL_RENDERER", ""))
-        if asked is None:
-            if is_software(renderer):
-                self.note = (
-                    f"{renderer.split(' (')[0]}'s timer queries time only command setup: "
-                    "passes timed on the CPU with glFinish at their ends"
-                )
-                return Timing.FINISH
-            asked = Timing.QUERIES
+        if asked is None and is_software(renderer):
+            self.note = (
+                f"{renderer.split(' (')[0]}'s timer queries time only command setup: "
+                "passes timed on the CPU with glFinish at their ends"
+            )
+            return Timing.FINISH
+        asked = asked or Timing.QUERIES
         if asked is Timing.QUERIES:
             try:
                 self._free.append(ctx.query(time=True))

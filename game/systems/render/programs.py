@@ -107,9 +107,8 @@ def _expand(path: Path, folder: Path, seen: tuple[Path, ...]) -> str:
             continue
         beside = path.parent / match.group(1)
         included = beside if beside.is_file() else folder / match.group(1)
-        out.append("#line 1")
-        out.append(_expand(included, folder, (*seen, path)))
-        out.append(f"#line {number + 1}")  # keep compiler messages on this file's lines
+        # The #line after it keeps compiler messages on this file's lines.
+        out += ["#line 1", _expand(included, folder, (*seen, path)), f"#line {number + 1}"]
     return "\n".join(out) + "\n"
 
 

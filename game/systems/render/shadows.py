@@ -418,11 +418,8 @@ class FloorMasks(TargetSet[Target]):
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
         self.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
-        all_dirs = light_directions(lights)
-        group_dirs = [
-            all_dirs[g * LIGHTS_PER_MASK : (g + 1) * LIGHTS_PER_MASK]
-            for g in range(len(self.groups))
-        ]
+        every = light_directions(lights)
+        group_dirs = [every[g : g + LIGHTS_PER_MASK] for g in range(0, len(every), LIGHTS_PER_MASK)]
         todo = self.stale(
             [(casters.version, self.size, floor, dirs.tobytes()) for dirs in group_dirs]
         )

@@ -169,7 +169,7 @@ class RenderSystem:
         ctx.viewport = svp
         draw_to.clear(*world.scene.background, 1.0, depth=1.0, viewport=svp)
 
-        parts = self._main_parts(items, view, world, lights, shadows, floor_path, layout)
+        parts = self._main_parts(items, view, world, lights, floor_path, layout)
         # Every light's uniforms (shaders/lights.glsl) in one upload for all programs.
         maps = self.shadows.lights if shadows else []
         self.scene.lights.write(lights, maps)
@@ -259,7 +259,6 @@ class RenderSystem:
         view: View,
         world: World,
         lights: list[DirectionalLight],
-        shadows: bool,
         floor_path: ShadowPath,
         layout: ShadowLayout,
     ) -> list[Part[SceneKey]]:
@@ -270,7 +269,8 @@ class RenderSystem:
         them (on a CPU rasterizer, 6 % of the pass at the default view)."""
         rs = world.render
         n = len(lights)
-        objects = ShadowPath.DEPTH_MAPS if shadows else ShadowPath.NONE
+        # Unshadowed (floor_path NONE), no draw reads shadows; else the objects the depth maps.
+        objects = ShadowPath.NONE if floor_path is ShadowPath.NONE else ShadowPath.DEPTH_MAPS
 
         def key(item: DrawItem, path: ShadowPath) -> SceneKey:
             per = layout.per_texture if path is ShadowPath.DEPTH_MAPS else 1
@@ -290,16 +290,10 @@ class RenderSystem:
                 floors.append(Part(item, mesh, 0, mesh.triangles, key(item, floor_path)))
             else:
                 mesh = self.meshes.get(item.mesh, item.size, top_first=True)
-                top = mesh.top_triangles
-                sides = (
-                    ShadowPath.NONE
-                    if self._sides_unshadowable(item, mesh)
-                    else ShadowPath.DEPTH_MAPS
-                )
-                for first, count, path in (
-                    (0, top, ShadowPath.FLOOR_LIGHT),
-                    (top, mesh.triangles - top, sides),
-                ):
+                top, rest = mesh.top_triangles, mesh.triangles - mesh.top_triangles
+                shadowed = not self._sides_unshadowable(item, mesh)
+                sides = ShadowPath.DEPTH_MAPS if shadowed else ShadowPath.NONE
+                for first, count, path in ((0, top, ShadowPath.FLOOR_LIGHT), (top, rest, sides)):
                     if count > 0:
                         floors.append(Part(item, mesh, first, count, key(item, path)))
         return parts + floors
