@@ -147,7 +147,7 @@ class OriginalRenderer:
             self._frame_uniforms(prog, key, view, world)
 
         draws, tris = self.scene.draw(parts, self._program, prepare)
-        draws += self.sky.draw(rs, world.scene, view, items, lights)
+        draws += self.sky.draw(world, view, items, lights)
         edges = self.antialias.edges(method, edge_sources(parts), view)
         draws += self.antialias.end(method, target, vp, edges, view)
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE | moderngl.BLEND)

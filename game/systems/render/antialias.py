@@ -31,7 +31,7 @@ from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.edges import EdgeBatch
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport, draw_screen
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport, bind, draw_screen
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
@@ -90,9 +90,7 @@ class Antialiasing:
         context's sample count."""
         self.note = ""
         if asked is Antialias.AUTO:
-            if self.software or self.max_samples < 4:
-                return Antialias.GPAA
-            return Antialias.MSAA4
+            return Antialias.GPAA if self.software or self.max_samples < 4 else Antialias.MSAA4
         samples = SAMPLES.get(asked)
         if samples is not None and samples > self.max_samples:
             usable = [m for m, n in SAMPLES.items() if n <= self.max_samples]
@@ -150,7 +148,7 @@ class Antialiasing:
         if method is Antialias.FXAA:
             color = self._target.color
             assert color is not None
-            self._bind(dest, viewport)
+            bind(ctx, dest, viewport)
             texel = (1.0 / viewport[2], 1.0 / viewport[3])
             draw_screen(self._res, self._fxaa, color, {"u_texel": texel})
             return 1
@@ -159,12 +157,6 @@ class Antialiasing:
         return 0
 
     # ------------------------------------------------------------------------------------
-    def _bind(self, dest: moderngl.Framebuffer, viewport: Viewport) -> None:
-        """Draw into `dest` within `viewport`, depth test off (how `end` leaves it)."""
-        dest.use()
-        self._res.ctx.viewport = viewport
-        self._res.ctx.disable(moderngl.DEPTH_TEST)
-
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:
         """Resolve the multisampled frame into `dest`: a blit when the viewport starts at
         the origin (the blit copies from (0, 0)), else through a texture and a quad."""
@@ -175,12 +167,12 @@ class Antialiasing:
         if vx == 0 and vy == 0:
             self._resolve.release()
             ctx.copy_framebuffer(dest, fbo)
-            self._bind(dest, viewport)
+            bind(ctx, dest, viewport)
             return 1
         ctx.copy_framebuffer(self._resolve.ensure((vw, vh), depth=False), fbo)
         resolved = self._resolve.color
         assert resolved is not None
-        self._bind(dest, viewport)
+        bind(ctx, dest, viewport)
         self._quad.draw(resolved)
         return 2
 
@@ -190,7 +182,7 @@ class Antialiasing:
         """GPAA: copy the frame, then draw the visible edges over it sampling the copy."""
         ctx = self._res.ctx
         if not len(lines):
-            self._bind(dest, viewport)
+            bind(ctx, dest, viewport)
             return 0
         vx, vy, vw, vh = viewport
         ctx.copy_framebuffer(self._target.ensure((vx + vw, vy + vh), depth=False), dest)

@@ -28,7 +28,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
-from game.systems.render.frame import OffscreenTarget, draw_screen
+from game.systems.render.frame import OffscreenTarget, bind, draw_screen
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources
@@ -192,11 +192,8 @@ class FloorLight:
         if not self.prefiltered:
             return
         assert self.texture is not None and self._filtered.fbo is not None
-        ctx = self._res.ctx
         prog = self._programs.get("floor_light_filter", {"PCF_K": str(side)}, vertex="screen")
-        self._filtered.fbo.use()
-        ctx.viewport = (0, 0, *self.used)
-        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        bind(self._res.ctx, self._filtered.fbo, (0, 0, *self.used))
         texel = (1.0 / self.capacity[0], 1.0 / self.capacity[1])
         draw_screen(self._res, prog, self.texture, {"u_texel": texel}, sampler="u_map")
 

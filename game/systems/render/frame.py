@@ -89,6 +89,13 @@ def to_rgba(pixels: np.ndarray) -> np.ndarray:
     return np.dstack([pixels, np.full(pixels.shape[:2], 255, dtype=np.uint8)])
 
 
+def bind(ctx: moderngl.Context, fbo: moderngl.Framebuffer, viewport: Viewport) -> None:
+    """Draw into `fbo` within `viewport`, depth test and blending off (the screen passes)."""
+    fbo.use()
+    ctx.viewport = viewport
+    ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+
+
 def draw_screen(
     res: Resources,
     prog: moderngl.Program,
@@ -195,10 +202,7 @@ class Upscaler:
         returns the filter used."""
         method = resolve(asked, self.software)
         prog = self._programs.get("upscale", _DEFINES[method], vertex="screen")
-        ctx = self._res.ctx
-        dest.use()
-        ctx.viewport = viewport
-        ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
+        bind(self._res.ctx, dest, viewport)
         step = (source.width / max(viewport[2], 1), source.height / max(viewport[3], 1))
         uniforms = {
             "u_source_size": (float(source.width), float(source.height)),

@@ -18,7 +18,7 @@ from functools import cache
 import moderngl
 import numpy as np
 
-from game.config.schema import RenderConfig, SceneSettings, SkyMode
+from game.config.schema import SkyMode
 from game.systems.render.camera import gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
 from game.systems.render.context import cpu_rasterizer
@@ -30,6 +30,7 @@ from game.systems.render.scene import View, exposure_scale
 from game.systems.render.shadows import light_direction
 from game.systems.render.textures import TextureCache
 from game.world.components import DirectionalLight
+from game.world.world import World
 
 #: The ground plane without a floor: its height, material terms and texture scale.
 GROUND_Y = 0.0
@@ -72,16 +73,13 @@ class Sky:
         return self._cover[1]
 
     def draw(
-        self,
-        rs: RenderConfig,
-        scene: SceneSettings,
-        view: View,
-        items: Sequence[DrawItem],
-        lights: Sequence[DirectionalLight],
+        self, world: World, view: View, items: list[DrawItem], lights: Sequence[DirectionalLight]
     ) -> int:
-        """Draw the sky and ground over the pixels the scene left empty (the bound target,
-        its depth buffer holding the scene). `lights` are linear. Returns the draw count."""
-        if rs.sky is not SkyMode.GRADIENT:
+        """Draw the sky and ground of `world`'s settings over the pixels the scene left empty
+        (the bound target, its depth buffer holding the scene). `lights` are linear. Returns
+        the draw count."""
+        scene = world.scene
+        if world.render.sky is not SkyMode.GRADIENT:
             return 0
         floor = next((it for it in items if it.floor), None)
         cells = grid_cells(*GRID)
@@ -114,7 +112,7 @@ class Sky:
         texture = self.textures.get(path)
         mean = self.textures.means.get(path) if path is not None else None
         set_uniform(prog, "u_ground_y", ground_y)
-        set_uniform(prog, "u_ground_tint", ground_tint(rs, scene, lights, ka, kd, mean))
+        set_uniform(prog, "u_ground_tint", ground_tint(world, lights, ka, kd, mean))
         set_uniform(prog, "u_ground_uv", uv)
         set_uniform(prog, "u_fog", math.log2(math.e) / FOG_DISTANCE)
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
@@ -161,12 +159,7 @@ def grid_cells(nx: int, ny: int) -> np.ndarray:
 
 
 def ground_tint(
-    rs: RenderConfig,
-    scene: SceneSettings,
-    lights: Sequence[DirectionalLight],
-    ka: float,
-    kd: float,
-    mean: np.ndarray | None,
+    world: World, lights: Sequence[DirectionalLight], ka: float, kd: float, mean: np.ndarray | None
 ) -> tuple[float, float, float]:
     """The display-value multiplier of the ground's texture: the display value of its mean
     colour lit like a matte floor with no shadows (ambient ka + kd times the lights'
@@ -176,6 +169,7 @@ def ground_tint(
     irradiance = np.zeros(3)
     for lt in lights:
         irradiance += np.asarray(lt.color) * lt.power * max(-float(light_direction(lt)[1]), 0.0)
+    rs, scene = world.render, world.scene
     light = (float(scene.ambient) * ka + kd * irradiance) * np.asarray(linear_rgb(scene.ground))
     base = np.ones(3) if mean is None else np.clip(np.asarray(mean, dtype=np.float64), 1e-4, 1.0)
     shown = linear_to_srgb(tone_map(base * light * exposure_scale(rs.exposure), rs.tone_map))

@@ -179,7 +179,7 @@ class RenderSystem:
         with section("main pass"):
             draws, tris = self.scene.draw(parts, self.scene.programs.scene, prepare)
         with section("sky"):
-            draws += self.sky.draw(rs, world.scene, view, items, lights)
+            draws += self.sky.draw(world, view, items, lights)
         with section("antialias"):
             draws += self.antialias.end(method, dest, dvp, edges, view)
 
