@@ -152,9 +152,7 @@ class Antialiasing:
             texel = (1.0 / viewport[2], 1.0 / viewport[3])
             draw_screen(self._res, self._fxaa, color, {"u_texel": texel})
             return 1
-        if method is Antialias.GPAA:
-            return self._draw_edges(dest, viewport, edges, view)
-        return 0
+        return self._draw_edges(dest, viewport, edges, view) if method is Antialias.GPAA else 0
 
     # ------------------------------------------------------------------------------------
     def _resolve_msaa(self, dest: moderngl.Framebuffer, viewport: Viewport) -> int:

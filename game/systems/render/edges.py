@@ -120,15 +120,12 @@ class EdgeBatch:
             )
             rows += faces * n
             first += n
+        if not parts:  # no tables: empty columns, the vectors (0, 3)
+            parts = [tuple(np.zeros((0, 3) if k in (0, 8, 9) else 0) for k in range(10))]
         dtypes = ("f8", "f8", "i8", "i8", "i8", "i8", "?", "?", "f8", "f8")
-        empty = [np.zeros((0, 3) if k in (0, 8, 9) else 0, dtype=d) for k, d in enumerate(dtypes)]
-        columns = [np.concatenate(c) for c in zip(*parts, strict=True)] if parts else empty
-        return cls(
-            tuple(tables),
-            tuple(counts),
-            tuple(closed),
-            *(c.astype(d) for c, d in zip(columns, dtypes, strict=True)),
-        )
+        columns = zip(*parts, strict=True)
+        arrays = (np.concatenate(c).astype(d) for c, d in zip(columns, dtypes, strict=True))
+        return cls(tuple(tables), tuple(counts), tuple(closed), *arrays)
 
     def fits(
         self, tables: Sequence[EdgeTable], counts: Sequence[int], closed: Sequence[bool]

@@ -209,9 +209,7 @@ class FrameProfile:
 
     def section(self, name: str) -> AbstractContextManager[None]:
         """Time the enclosed pass as `name` (how: `timing`); a no-op while disabled."""
-        if not self.enabled or self._start is None:
-            return self._null
-        return self._timed(name)
+        return self._null if not self.enabled or self._start is None else self._timed(name)
 
     @contextmanager
     def _timed(self, name: str) -> Iterator[None]:

@@ -420,9 +420,7 @@ class FloorMasks(TargetSet[Target]):
         self.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
         every = light_directions(lights)
         group_dirs = [every[g : g + LIGHTS_PER_MASK] for g in range(0, len(every), LIGHTS_PER_MASK)]
-        todo = self.stale(
-            [(casters.version, self.size, floor, dirs.tobytes()) for dirs in group_dirs]
-        )
+        todo = self.stale([(casters.version, self.size, floor, d.tobytes()) for d in group_dirs])
         if not todo:
             return 0
         prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
