@@ -114,7 +114,7 @@ class ShadowLayout:
 
     @property
     def textures(self) -> int:
-        return -(-self.lights // self.per_texture) if self.lights else 0
+        return -(-self.lights // self.per_texture)
 
     def tile(self, light: int) -> tuple[int, int, int]:
         """(texture, column, row) of light `light`'s map."""
