@@ -23,20 +23,9 @@ from dataclasses import dataclass, field
 import moderngl
 import numpy as np
 
-from game.systems.render.camera import (
-    NDC_TO_UNIT,
-    box_corners,
-    look_from,
-    orthos,
-    transform_points,
-)
+from game.systems.render.camera import NDC_TO_UNIT, box_corners, look_from, orthos, transform_points
 from game.systems.render.items import FloorPlane
-from game.systems.render.limits import (
-    LIGHTS_PER_MASK,
-    PCF_REACH_TEXELS,
-    ShadowLayout,
-    mask_groups,
-)
+from game.systems.render.limits import LIGHTS_PER_MASK, PCF_REACH_TEXELS, ShadowLayout, mask_groups
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer, TargetSet
@@ -127,7 +116,7 @@ def fit_lights(directions: np.ndarray, points: np.ndarray, size: int) -> LightFi
         box[:, k] = (x0, x0 + nx * texel, y0, y0 + ny * texel, -high[2] - pad, -low[2] + pad)
         texels.append(texel)
         used.append((nx, ny))
-    return LightFits(np.matmul(orthos(*box), views), texels, used)
+    return LightFits(np.matmul(orthos(box), views), texels, used)
 
 
 def sub_rects(viewports: Sequence[tuple[int, int]], size: int) -> np.ndarray:
@@ -429,14 +418,9 @@ class FloorMasks(TargetSet[Target]):
         unchanged is kept, as for ShadowMaps.update). Returns masks drawn."""
         ctx = self._res.ctx
         self.ensure(mask_groups(len(lights)), min(size, MAX_TEXELS))
-        all_dirs = light_directions(lights)
-        group_dirs = [
-            all_dirs[g * LIGHTS_PER_MASK : (g + 1) * LIGHTS_PER_MASK]
-            for g in range(len(self.groups))
-        ]
-        todo = self.stale(
-            [(casters.version, self.size, floor, dirs.tobytes()) for dirs in group_dirs]
-        )
+        every = light_directions(lights)
+        group_dirs = [every[g : g + LIGHTS_PER_MASK] for g in range(0, len(every), LIGHTS_PER_MASK)]
+        todo = self.stale([(casters.version, self.size, floor, d.tobytes()) for d in group_dirs])
         if not todo:
             return 0
         prog = self._programs.get("floor_mask", {"MIN_DOWNWARD": repr(MIN_DOWNWARD)})
