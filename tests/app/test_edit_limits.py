@@ -171,9 +171,22 @@ def test_the_issue_cases_fast_forward_and_slow_motion_keep_the_loaded_limit(
 
 
 def test_physics_clamps_to_the_declared_ranges() -> None:
-    from game.systems.physics import system
+    """A time scale beyond its declared range (set directly, not by an edit) runs as the
+    range's end: the same simulated time over the same frames."""
+    from game.systems.physics.system import PhysicsSystem
 
-    assert PARAMS["simulation.time_scale"].bounds == system.TIME_SCALE_RANGE
+    p = PARAMS["simulation.time_scale"]
+    assert p.lo is not None and p.hi is not None
+    for outside, end in ((p.hi * 4, p.hi), (p.lo / 4, p.lo)):
+        times = []
+        for scale in (outside, end):
+            world = build_world(load_scene(DEFAULT_SCENE))
+            world.simulation = replace(world.simulation, time_scale=scale)
+            physics = PhysicsSystem(world)
+            for _ in range(30):
+                physics.update(world, 1 / 60)
+            times.append(world.clock.time)
+        assert times[0] == times[1] > 0.0
 
 
 # -- every action at every limit ---------------------------------------------------------------

@@ -42,8 +42,8 @@ BOX = BoardCollider.BOX
 #: The ball's pose (None: no ball) and the swings' angles before the last step of an update
 #: (the renderer interpolates from them); None for none (or no interpolation).
 _Poses = tuple[Pose | None, list[float] | None]
-#: The declared range (game/config/schema.py), the same the loader, edits and panel use.
-TIME_SCALE_RANGE = PARAMS["simulation.time_scale"].bounds
+#: The time scale as declared (game/config/schema.py): the range the loader, edits and panel use.
+_TIME_SCALE = PARAMS["simulation.time_scale"]
 
 
 @dataclass
@@ -109,7 +109,7 @@ class PhysicsSystem:
         world.requests.steps = 0
         taken, dropped = 0, 0.0
         if steps is None and not world.clock.paused:
-            scale = min(TIME_SCALE_RANGE[1], max(TIME_SCALE_RANGE[0], world.simulation.time_scale))
+            scale = _TIME_SCALE.clamp(world.simulation.time_scale)
             # The cap is per frame at real time; fast-forward gets proportionally more, so
             # time scale 10 means 10x (a hitch still costs at most cap x scale steps).
             cap = world.simulation.max_substeps * max(1, math.ceil(scale))
