@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -180,13 +181,33 @@ def test_shipped_textures_load(path) -> None:
     assert img.rgba[..., :3].std() > 5, "a texture, not a flat colour"
 
 
+#: How far apart a fresh generation's numbers may be from the committed ones, in units in the
+#: last place: numpy's arctan2 and arcsin (the ball caster's UVs) take other SIMD paths on
+#: other CPUs (AVX2 against AVX-512), whose results differ in the last bit or two.
+ULPS = 2
+
+
+def _differing_numbers(fresh: str, stored: str) -> tuple[np.ndarray, np.ndarray]:
+    """The words in which two OBJ texts differ, as numbers; the texts must be the same but
+    for those (every keyword, index, comment and line break alike)."""
+    fresh_words, stored_words = re.split(r"(\s+)", fresh), re.split(r"(\s+)", stored)
+    assert len(fresh_words) == len(stored_words)
+    pairs = [(a, b) for a, b in zip(fresh_words, stored_words, strict=True) if a != b]
+    number = re.compile(r"-?\d+\.\d+(e-?\d+)?")
+    assert all(number.fullmatch(a) and number.fullmatch(b) for a, b in pairs), pairs[:3]
+    return np.array([float(a) for a, _ in pairs]), np.array([float(b) for _, b in pairs])
+
+
 def test_shipped_files_match_the_generator() -> None:
-    """The committed files are what tools/make_assets.py writes today."""
+    """The committed files are what tools/make_assets.py writes today, number for number up
+    to the CPU's last bits."""
     assert set(shipped_meshes.MESHES) == set(assets.SHIPPED_MESHES)
     assert set(shipped_meshes.CASTERS) == set(assets.SHIPPED_CASTERS.values())
     for path in [*shipped_meshes.MESHES, *shipped_meshes.CASTERS]:
         _, text = shipped_meshes.shipped(path)
-        assert text.encode("ascii") == path.read_bytes(), f"{path.name}: run `make assets`"
+        fresh, stored = _differing_numbers(text, path.read_text("ascii"))
+        gap = np.abs(fresh - stored) / np.spacing(np.maximum(np.abs(fresh), np.abs(stored)))
+        assert np.all(gap <= ULPS), f"{path.name}: run `make assets`"
 
 
 def test_shipped_textures_match_the_generator() -> None:
