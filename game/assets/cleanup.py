@@ -93,7 +93,7 @@ def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
     per_part = np.bincount(owner, minlength=len(parts))
     starts = np.cumsum(per_part) - per_part
     ranges = tuple(
-        MeshPart(int(s), int(c), p.material, p.name, p.uvs is not None)
+        MeshPart(s, c, p.material, p.name, p.uvs is not None)
         for s, c, p in zip(starts.tolist(), per_part.tolist(), parts, strict=True)
         if c
     )

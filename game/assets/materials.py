@@ -43,9 +43,8 @@ def display_rgb(material: Material) -> tuple[float, float, float]:
     0.5 looks as it does in glTF viewers (188 of 255), not darker; MTL's Kd is used as
     written. Alpha is dropped: meshes are drawn opaque."""
     r, g, b = material.color[:3]
-    if not material.linear:
-        return (float(r), float(g), float(b))
-    return (_srgb(r), _srgb(g), _srgb(b))
+    encode = _srgb if material.linear else float
+    return (encode(r), encode(g), encode(b))
 
 
 def _srgb(c: float) -> float:
@@ -136,8 +135,7 @@ def _texture_file(
     """The texture `name` (relative to `folder`, or absolute); tries the bare file name in
     `folder` too, since exporters often write the modeller's absolute paths."""
     written = Path(name)
-    candidates = [written if written.is_absolute() else folder / written, folder / written.name]
-    for path in candidates:
+    for path in (written if written.is_absolute() else folder / written, folder / written.name):
         if path.is_file():
             try:
                 return load_image(path), str(path)

@@ -207,17 +207,16 @@ def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Pla
     scale = fit_scale(hi - lo, size, placement.fit)
     normals = normals / scale  # inverse-transpose of a diagonal scale
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    bounds = (
-        _frozen((lo - centre) * scale, np.float32),
-        _frozen((hi - centre) * scale, np.float32),
-    )
     return MeshData(
         positions=_frozen((pos - centre) * scale, np.float32),
         normals=_frozen(normals, np.float32),
         uvs=_frozen(p.uvs, np.float32),
         indices=_frozen(p.faces, np.uint32),
         closed=p.closed,
-        bounds=bounds,
+        bounds=(
+            _frozen((lo - centre) * scale, np.float32),
+            _frozen((hi - centre) * scale, np.float32),
+        ),
         source=file,
         lod=lod,
         notes=p.notes,
@@ -255,8 +254,7 @@ def decimate(
     """
     import fast_simplification  # type: ignore[import-untyped]
 
-    ids = meshops.weld_ids(positions)
-    keep, compact = meshops.unique1d(ids, return_inverse=True)
+    keep, compact = meshops.unique1d(meshops.weld_ids(positions), return_inverse=True)
     pos = positions[keep]
     tri = compact.reshape(-1)[faces]
     tri = tri[(tri[:, 0] != tri[:, 1]) & (tri[:, 1] != tri[:, 2]) & (tri[:, 0] != tri[:, 2])]

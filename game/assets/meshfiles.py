@@ -42,8 +42,7 @@ def read_mesh(file: Path, max_triangles: int) -> RawMesh:
         raise AssetError(file, f"cannot be read ({exc.strerror or exc})") from None
     if suffix == ".obj":
         return read_obj(file, data, max_triangles)
-    reader = {".stl": _stl, ".ply": _ply, ".off": _off, ".3mf": _scene_file}
-    read = reader.get(suffix, _gltf)
+    read = {".stl": _stl, ".ply": _ply, ".off": _off, ".3mf": _scene_file}.get(suffix, _gltf)
     try:
         with _quiet():
             return read(file, data)

@@ -156,8 +156,7 @@ def oriented(g: Geometry) -> Geometry:
 def compacted(g: Geometry) -> Geometry:
     """Drop zero-area triangles and vertices no triangle uses."""
     _, area = meshops.face_normals(g.positions, g.faces)
-    faces = g.faces[area > 1e-14]
-    used, remap = np.unique(faces.reshape(-1), return_inverse=True)
+    used, remap = np.unique(g.faces[area > 1e-14].reshape(-1), return_inverse=True)
     return Geometry(g.positions[used], g.normals[used], g.uvs[used], remap.reshape(-1, 3))
 
 

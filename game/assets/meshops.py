@@ -168,8 +168,7 @@ def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, 
     tri = positions[faces]
     cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     length = np.linalg.norm(cross, axis=1)
-    unit = cross / np.where(length > 0, length, 1.0)[:, None]
-    return unit, 0.5 * length
+    return cross / np.where(length > 0, length, 1.0)[:, None], 0.5 * length
 
 
 def corner_angles(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -80,8 +80,7 @@ def read_obj(file: Path, data: bytes, max_faces: int) -> RawMesh:
             f"at least {face_records:,} faces, more than the {max_faces:,} triangles "
             "allowed: simplify it in your modelling program",
         )
-    if b"\\\n" in data:
-        data = data.replace(b"\\\n", b" ")
+    data = data.replace(b"\\\n", b" ")
     if data.startswith(b" ") or b"\n " in data:  # indented records
         data = re.sub(rb"(?m)^ +", b"", data)
     lines = _classify(data)

@@ -109,17 +109,13 @@ def convex_pieces(
         if polygon.geom_type != "Polygon" or polygon.is_empty or polygon.area <= tiny:
             continue
         outline = shapely.Polygon(polygon.exterior).simplify(FLAT * size)
-        ring = np.asarray(outline.exterior.coords, dtype=np.float64)[:-1]
-        if _signed_area(ring) < 0:
-            ring = ring[::-1]
+        ring = _ccw(np.asarray(outline.exterior.coords, dtype=np.float64)[:-1])
         loop = [tuple(p) for p in ring] + [tuple(ring[0])]
         for hull in autogeometry.convex_decomposition(loop, CONCAVITY * size):
             piece = np.asarray([tuple(p) for p in hull], dtype=np.float64)
             if len(piece) > 1 and np.array_equal(piece[0], piece[-1]):
                 piece = piece[:-1]
-            if _signed_area(piece) < 0:
-                piece = piece[::-1]
-            piece = _drop_flat(piece, FLAT * size)
+            piece = _drop_flat(_ccw(piece), FLAT * size)
             if len(piece) >= 3 and _signed_area(piece) > 0:
                 pieces.append(piece)
     return tuple(pieces)
@@ -132,21 +128,25 @@ def _signed_area(ring: np.ndarray) -> float:
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
+def _ccw(ring: np.ndarray) -> np.ndarray:
+    """The ring counter-clockwise: reversed if it runs clockwise."""
+    return ring[::-1] if _signed_area(ring) < 0 else ring
+
+
 def _drop_flat(ring: np.ndarray, tolerance: float) -> np.ndarray:
     """A convex ring without vertices closer than `tolerance` to the line of their
     neighbours (collinear points confuse nothing, but cost collision time)."""
     keep = list(range(len(ring)))
-    changed = True
-    while changed and len(keep) > 3:
-        changed = False
+    while len(keep) > 3:
         for k in range(len(keep)):
             a, b, c = ring[keep[k - 1]], ring[keep[k]], ring[keep[(k + 1) % len(keep)]]
             d = c - a
             length = math.hypot(d[0], d[1])
             if length == 0 or abs(d[0] * (b - a)[1] - d[1] * (b - a)[0]) / length < tolerance:
                 del keep[k]
-                changed = True
                 break
+        else:  # no vertex left to drop
+            break
     return ring[keep]
 
 

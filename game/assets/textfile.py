@@ -18,8 +18,7 @@ def decode_text(data: bytes) -> str:
 
 def clean_bytes(data: bytes) -> bytes:
     """ASCII-compatible bytes with the BOM removed, '\\n' line ends and tabs as spaces."""
-    data = _newlines(data.removeprefix(BOM))
-    return data.replace(b"\t", b" ") if b"\t" in data else data
+    return _newlines(data.removeprefix(BOM)).replace(b"\t", b" ")
 
 
 def _newlines(data: bytes) -> bytes:
