@@ -139,9 +139,7 @@ def _concatenate(file: Path, parts: list[RawPart]) -> tuple[np.ndarray, np.ndarr
 def _flipped(faces: np.ndarray, fn: np.ndarray, flip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if not flip.any():
         return faces, fn
-    faces = faces.copy()
-    faces[flip] = faces[flip][:, [0, 2, 1]]
-    return faces, np.where(flip[:, None], -fn, fn)
+    return np.where(flip[:, None], faces[:, [0, 2, 1]], faces), np.where(flip[:, None], -fn, fn)
 
 
 def _file_normals(

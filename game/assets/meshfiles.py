@@ -89,8 +89,7 @@ def _stl(file: Path, data: bytes) -> RawMesh:
 def _is_ascii_stl(data: bytes) -> bool:
     """ASCII STL starts with `solid` and says `facet`; binary files may start with `solid`
     too (a header is 80 free bytes), but their size then matches their triangle count."""
-    head = data[:1024].lstrip()
-    if head[:5].lower() != b"solid" or b"facet" not in data[:4096].lower():
+    if data[:1024].lstrip()[:5].lower() != b"solid" or b"facet" not in data[:4096].lower():
         return False
     return not (len(data) >= 84 and len(data) == 84 + 50 * _stl_count(data))
 

@@ -148,8 +148,7 @@ def oriented(g: Geometry) -> Geometry:
     fn, _ = meshops.face_normals(g.positions, g.faces)
     vn = g.normals[g.faces].sum(axis=1)
     flip = np.einsum("ij,ij->i", fn, vn) < 0
-    faces = g.faces.copy()
-    faces[flip] = faces[flip][:, [0, 2, 1]]
+    faces = np.where(flip[:, None], g.faces[:, [0, 2, 1]], g.faces)
     return Geometry(g.positions, g.normals, g.uvs, faces)
 
 

@@ -264,7 +264,7 @@ def _sum_rows(index: np.ndarray, rows: np.ndarray, count: int) -> np.ndarray:
 def _unit_or(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(vectors, axis=1)
     good = length > 1e-12
-    out = fallback.astype(np.float64).copy()
+    out = fallback.astype(np.float64)
     out[good] = vectors[good] / length[good, None]
     return out
 

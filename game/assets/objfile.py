@@ -272,8 +272,6 @@ def _faces_fast(rec: _Records) -> _Corners | None:
 def _minus_ok(a: np.ndarray) -> bool:
     """Every '-' starts a number: after a separator or '/', before a digit."""
     minus = np.flatnonzero(a == 45)
-    if not len(minus):
-        return True
     before = np.where(minus > 0, a[np.maximum(minus - 1, 0)], 32)
     after = a[np.minimum(minus + 1, len(a) - 1)]
     return bool(np.all(np.isin(before, (32, 10, 47))) and np.all((after >= 48) & (after <= 57)))
