@@ -136,7 +136,7 @@ def _ply(file: Path, data: bytes) -> RawMesh:
         raise AssetError(file, "not a PLY file: no 'ply ... end_header' header")
     notes: list[str] = []
     header = data[:end]
-    if any(b > 127 for b in header):  # trimesh decodes the header as UTF-8, line by line
+    if not header.isascii():  # trimesh decodes the header as UTF-8, line by line
         header = bytes(b if b < 128 else 63 for b in header)  # same length: offsets hold
         notes.append("not ASCII: header comments read with '?' for other characters")
     loaded = ply.load_ply(io.BytesIO(header + data[end:]), skip_materials=True)

@@ -441,8 +441,7 @@ def _part(
 
 def _check_tail(file: Path, data: bytes) -> None:
     """A file cut off mid-record leaves a partial last record: say so, not 'bad face'."""
-    tail = data[-4096:].rstrip(b" \n")
-    last = tail.rsplit(b"\n", 1)[-1].split()
+    last = data[-4096:].rstrip(b" \n").rsplit(b"\n", 1)[-1].split()
     need = {b"v": 4, b"vn": 4, b"vt": 2, b"f": 4}.get(last[0] if last else b"")
     if need is None:
         return

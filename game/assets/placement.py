@@ -92,7 +92,7 @@ def _axis_rotation(axis: int, degrees: float) -> np.ndarray:
     """Counter-clockwise rotation about x (0), y (1) or z (2); quarter turns are exact."""
     quarter = degrees / 90.0
     if quarter == round(quarter):
-        c, s = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)][int(round(quarter)) % 4]
+        c, s = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)][round(quarter) % 4]
     else:
         c, s = math.cos(math.radians(degrees)), math.sin(math.radians(degrees))
     i, j = [(1, 2), (2, 0), (0, 1)][axis]

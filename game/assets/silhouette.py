@@ -99,8 +99,7 @@ def convex_pieces(
     tri = xy[np.asarray(faces)]
     signed = _triangle_areas(tri)
     tiny = (GRID * size) ** 2
-    keep = signed > tiny if closed else np.abs(signed) > tiny  # edge-on ones cover nothing
-    tri = tri[keep]
+    tri = tri[signed > tiny if closed else np.abs(signed) > tiny]  # edge-on ones cover nothing
     if len(tri) == 0:
         return ()
     union = shapely.union_all(shapely.polygons(tri))
