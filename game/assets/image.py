@@ -3,7 +3,7 @@
 Row 0 of `ImageData.rgba` is the image's BOTTOM row (OpenGL's texture origin), so UV (0, 0)
 samples the picture's bottom-left corner and `ctx.texture((w, h), 4, img.rgba.tobytes())`
 shows the image upright. Every failure becomes `AssetError(file, problem)`. Also what the
-mesh and image loaders share: a file's cache stamp and a bounded LRU cache.
+mesh and image loaders share: a file's cache stamp, read-only arrays and a bounded LRU cache.
 """
 
 from __future__ import annotations
@@ -108,8 +108,7 @@ def _image_data(im: Image, source: Path, max_size: int, upright: bool) -> ImageD
         raise AssetError(source, f"image is {w}x{h}, expected 1 to {MAX_PIXELS:,} pixels")
     im.load()
     rgba, note = _fit(_to_rgba(ImageOps.exif_transpose(im) if upright else im), max_size)
-    rgba = np.ascontiguousarray(rgba[::-1])
-    rgba.setflags(write=False)
+    rgba = frozen(rgba[::-1], np.uint8)
     return ImageData(rgba, rgba.shape[1], rgba.shape[0], source, note)
 
 
@@ -162,6 +161,13 @@ def file_stamp(file: Path, expected: str) -> tuple[str, int, int]:
     if info.st_size == 0:
         raise AssetError(file, "file is empty (0 bytes)")
     return str(resolved), info.st_mtime_ns, info.st_size
+
+
+def frozen(a: np.ndarray, dtype: type) -> np.ndarray:
+    """`a` as a C-contiguous, read-only array of `dtype`."""
+    out: np.ndarray = np.ascontiguousarray(a, dtype=dtype)
+    out.setflags(write=False)
+    return out
 
 
 def cached(cache: OrderedDict[K, V], key: K, make: Callable[[], V], limit: int) -> V:

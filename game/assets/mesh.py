@@ -17,7 +17,7 @@ import numpy as np
 
 from game.assets import SHIPPED_CASTERS, SUFFIXES, meshgen, meshops
 from game.assets.cleanup import CREASE_DEGREES, Arrays, Prepared, prepare
-from game.assets.image import cached, file_stamp
+from game.assets.image import cached, file_stamp, frozen
 from game.assets.meshdata import Lod, MeshData, MeshPart
 from game.assets.meshfiles import read_mesh
 from game.assets.objfile import read_obj
@@ -165,8 +165,7 @@ def _caster(file: Path, stamp: tuple[str, int, int]) -> Prepared:
     else:
         pos, faces = decimate(full.positions, full.faces, CASTER_MAX_TRIANGLES)
         pos, normals, faces, _ = meshops.smooth_normals(pos, faces, CREASE_DEGREES)
-        pos, normals, uvs, faces = meshops.box_uvs(pos, normals, faces)
-        pos, normals, uvs, faces = meshops.dedupe_vertices(pos, normals, uvs, faces)
+        pos, normals, uvs, faces = meshops.dedupe_vertices(*meshops.box_uvs(pos, normals, faces))
         note = f"caster: {len(full.faces)} -> {len(faces)} triangles by quadric decimation"
     pos, normals = _fit_box(pos, normals, full.positions)
     return _one_part((pos, normals, uvs, faces), (*full.notes, note), "caster", False)
@@ -208,26 +207,20 @@ def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Pla
     normals = normals / scale  # inverse-transpose of a diagonal scale
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     return MeshData(
-        positions=_frozen((pos - centre) * scale, np.float32),
-        normals=_frozen(normals, np.float32),
-        uvs=_frozen(p.uvs, np.float32),
-        indices=_frozen(p.faces, np.uint32),
+        positions=frozen((pos - centre) * scale, np.float32),
+        normals=frozen(normals, np.float32),
+        uvs=frozen(p.uvs, np.float32),
+        indices=frozen(p.faces, np.uint32),
         closed=p.closed,
         bounds=(
-            _frozen((lo - centre) * scale, np.float32),
-            _frozen((hi - centre) * scale, np.float32),
+            frozen((lo - centre) * scale, np.float32),
+            frozen((hi - centre) * scale, np.float32),
         ),
         source=file,
         lod=lod,
         notes=p.notes,
         parts=p.parts,
     )
-
-
-def _frozen(a: np.ndarray, dtype: type) -> np.ndarray:
-    out: np.ndarray = np.ascontiguousarray(a, dtype=dtype)
-    out.setflags(write=False)
-    return out
 
 
 # --- shadow casters by quadric decimation --------------------------------------------------

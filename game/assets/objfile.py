@@ -94,8 +94,7 @@ def read_obj(file: Path, data: bytes, max_faces: int) -> RawMesh:
     vn = _numbers(file, lines.vn, "vn", 3, 3)
     corners = _faces_fast(lines.f) or _faces_slowly(file, lines.f)
     materials = _materials(file, lines.mtllib, notes)
-    parts = _parts(file, v, vt, vn, corners, lines, materials, notes)
-    return RawMesh(parts, notes)
+    return RawMesh(_parts(file, v, vt, vn, corners, lines, materials, notes), notes)
 
 
 # --- records -------------------------------------------------------------------------------
@@ -415,12 +414,12 @@ def _part(
     """Vertices for one part: one per distinct (position, uv, normal) index triple, in
     the file's vertex order. UVs and normals only when every corner of the part has them."""
     flat = corners.reshape(-1)
+    corner_v = vi[flat]
     if not (has_uv or has_normals):  # one vertex per position used: no sort needed
         used = np.zeros(len(v), dtype=bool)
-        used[vi[flat]] = True
+        used[corner_v] = True
         rank = np.cumsum(used) - 1
-        return RawPart(v[used], rank[vi[flat]].reshape(-1, 3), material=material, name=name)
-    corner_v = vi[flat]
+        return RawPart(v[used], rank[corner_v].reshape(-1, 3), material=material, name=name)
     others = [a[flat] for a, wanted in ((ti, has_uv), (ni, has_normals)) if wanted]
     # Files that give each position one UV and one normal (i/i/i, most exporters but
     # Blender): the position index alone is the key, and dense ids need no sort.

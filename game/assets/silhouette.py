@@ -68,8 +68,7 @@ def sheet_slab(positions: np.ndarray) -> np.ndarray | None:
     length = float(np.hypot(*(b - a)))
     if not length > 0:
         return None
-    up = np.array([-direction[1], direction[0]])  # the line's normal with y > 0
-    depth = up * SLAB * length
+    depth = np.array([-direction[1], direction[0]]) * SLAB * length  # along the normal, y > 0
     return np.array([a - depth, b - depth, b, a])
 
 
