@@ -56,10 +56,9 @@ def unique1d(
     flag[:1] = True
     np.not_equal(s[1:], s[:-1], out=flag[1:])
     out = s[flag]
-    if not extra:
+    if order is None:
         return out
     result = [out]
-    assert order is not None
     if return_index:
         result.append(order[flag])
     if return_inverse:
@@ -105,7 +104,7 @@ def group_rows(cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.flatnonzero(lead), (np.cumsum(lead) - 1)[first][inverse]
 
 
-def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.ndarray:
+def weld_ids(positions: np.ndarray) -> np.ndarray:
     """Map each vertex to the id of the first vertex at (almost) the same position.
 
     Files split vertices at UV seams and hard edges; topology questions (closed? which faces
@@ -115,7 +114,7 @@ def weld_ids(positions: np.ndarray, tolerance: float = WELD_TOLERANCE) -> np.nda
         return np.zeros(0, dtype=np.int64)
     lo = positions.min(axis=0)
     diag = float(np.linalg.norm(positions.max(axis=0) - lo)) or 1.0
-    first, group = group_rows(np.round((positions - lo) / (diag * tolerance)).astype(np.int64))
+    first, group = group_rows(np.round((positions - lo) / (diag * WELD_TOLERANCE)).astype(np.int64))
     ids: np.ndarray = first[group]  # numpy types fancy indexing as Any
     return ids
 
