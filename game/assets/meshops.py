@@ -299,9 +299,8 @@ def box_uvs(
     caller has them.
     """
     lo = positions.min(axis=0)
-    span = positions.max(axis=0) - lo
     scale = (
-        np.full(3, float(span.max()) or 1.0)
+        np.full(3, float(np.ptp(positions, axis=0).max()) or 1.0)
         if extents is None
         else np.where(extents > 0, extents, 1.0)
     )
