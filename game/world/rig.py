@@ -127,12 +127,7 @@ def _teleported(world: World, rig: CameraRig) -> bool:
 
 
 def _glide(
-    rig: CameraRig,
-    fov_y: float,
-    aspect: float,
-    dt: float,
-    orbit: tuple[float, float, float],
-    target: Vec3,
+    rig: CameraRig, fov_y: float, aspect: float, dt: float, orbit: view.Orbit, target: Vec3
 ) -> tuple[float, float, float, Vec3]:
     """One step of the glide toward `rig.turn` / `rig.frame`: (distance, yaw, pitch, target)."""
     r, yaw, pitch = orbit
@@ -160,12 +155,7 @@ def _glide(
 
 
 def _follow(
-    world: World,
-    rig: CameraRig,
-    dt: float,
-    aspect: float,
-    cut: bool,
-    orbit: tuple[float, float, float],
+    world: World, rig: CameraRig, dt: float, aspect: float, cut: bool, orbit: view.Orbit
 ) -> Vec3:
     """The follow camera's target this frame."""
     ball, b = world.ball, rig.ball  # b: where the ball is drawn this frame (`_teleported`)
@@ -198,7 +188,7 @@ def _follow(
 def _keep_in_view(
     look: Vec3,
     ball: Vec3,
-    orbit: tuple[float, float, float],
+    orbit: view.Orbit,
     fov_y: float,
     aspect: float,
     limit: tuple[float, float] | None,
@@ -214,10 +204,8 @@ def _keep_in_view(
     half_h = max(r + view.dot(rel, forward), 1e-6) * math.tan(math.radians(fov_y) / 2)
     shift: Vec3 = (0.0, 0.0, 0.0)
     out = []
-    for axis, half, was in (
-        (right, half_h * aspect, limit[0] if limit else math.inf),
-        (up, half_h, limit[1] if limit else math.inf),
-    ):
+    was_x, was_y = limit or (math.inf, math.inf)
+    for axis, half, was in ((right, half_h * aspect, was_x), (up, half_h, was_y)):
         along = view.dot(rel, axis)
         fraction = max(least, min(was, abs(along) / half))
         bound = fraction * half

@@ -15,6 +15,8 @@ MAX_PITCH = math.radians(85.0)
 ZOOM_PER_CLICK = 0.9
 MIN_DISTANCE = 0.3
 MAX_DISTANCE = 100.0
+#: (distance, yaw, pitch) of the camera's position about its target.
+Orbit = tuple[float, float, float]
 
 
 def sub(a: Vec3, b: Vec3) -> Vec3:
@@ -59,7 +61,7 @@ def basis(camera: Camera) -> tuple[Vec3, Vec3, Vec3]:
     return frame(normalize(sub(camera.target, camera.position)), camera.up)
 
 
-def spherical(camera: Camera) -> tuple[float, float, float]:
+def spherical(camera: Camera) -> Orbit:
     """(distance, yaw, pitch) of the camera's position about its target."""
     offset = sub(camera.position, camera.target)
     r = length(offset)
