@@ -52,7 +52,7 @@ _BOARD_KEYS = ("board", "corner_radius", "mass", "friction", "elasticity", "mate
 # -- geometry --------------------------------------------------------------------------------
 def _ends(swing: SwingBody) -> tuple[Vec2, Vec2]:
     """(left, right) ends of a board's centre line at rest (a pendulum hanging down)."""
-    pose = swing.board_pose(0.0 if swing.is_pendulum else None)
+    pose = swing.board_pose(0.0)
     half = swing.cfg.board[0] / 2
     c, s = math.cos(pose.angle), math.sin(pose.angle)
     return (pose.x - half * c, pose.y - half * s), (pose.x + half * c, pose.y + half * s)
@@ -61,7 +61,7 @@ def _ends(swing: SwingBody) -> tuple[Vec2, Vec2]:
 def travel(swing: SwingBody, following: SwingBody | None = None) -> int:
     """+1 if a ball runs off this board to the right (+x), -1 to the left: downhill at rest,
     or toward the following board for a level one."""
-    angle = swing.board_pose(0.0 if swing.is_pendulum else None).angle
+    angle = swing.board_pose(0.0).angle
     if abs(math.sin(angle)) > 1e-9:
         return 1 if math.sin(angle) < 0 else -1
     if following is not None:
@@ -231,8 +231,7 @@ def _close_up(chain: list[tuple[int, SwingConfig]], placed: int, gap: Gap) -> in
     wx, wy = next_entry(here, direction, gap)
     ex, ey = entry_end(after, direction)
     delta = (wx - ex, wy - ey)
-    for i in range(placed + 1, len(chain)):
-        entity_id, cfg = chain[i]
+    for i, (entity_id, cfg) in enumerate(chain[placed + 1 :], placed + 1):
         chain[i] = (entity_id, _shifted(cfg, delta))
     return len(chain) - placed - 1
 
