@@ -71,10 +71,7 @@ def _collider(ref: MeshRef, mass: float, hull: bool, sheet: bool = False) -> Col
             outline = caster_mesh(ref.path, ref.size, placement=ref.placement)
         pieces = sil.convex_pieces(outline.positions, outline.indices, outline.closed)
     area, centroid, polar = sil.mass_properties(pieces)
-    centre, moment = centroid, mass / area * polar if area > 0 else 0.0
-    solid = _solid(mesh, mass)
-    if solid is not None:
-        centre, moment = solid
+    centre, moment = _solid(mesh, mass) or (centroid, mass / area * polar if area > 0 else 0.0)
     return Collider(
         pieces=tuple(tuple((float(x), float(y)) for x, y in p) for p in pieces),
         center=(float(centre[0]), float(centre[1])),
@@ -90,10 +87,9 @@ def _solid(mesh: MeshData, mass: float) -> tuple[np.ndarray, float] | None:
         return None
     import trimesh
 
-    solid = trimesh.Trimesh(
+    props = trimesh.Trimesh(
         np.asarray(mesh.positions, dtype=np.float64), np.asarray(mesh.indices), process=False
-    )
-    props = solid.mass_properties
+    ).mass_properties
     volume = float(props["volume"])
     if not volume > 0:
         return None
