@@ -95,7 +95,6 @@ class History:
     base: Snapshot | None = None
     #: The scene last saved or loaded (its camera the view recorded then).
     saved: SceneConfig | None = None
-    limit: int = LIMIT
     _sealed: bool = field(default=False, repr=False)
 
     # -- questions -------------------------------------------------------------------------
@@ -161,7 +160,7 @@ class History:
         self.entries.append(entry)
         self.position += 1
         self._sealed = False
-        if len(self.entries) > self.limit:
+        if len(self.entries) > LIMIT:
             self.base = self.entries.pop(0).document
             self.position -= 1
 
