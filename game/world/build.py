@@ -40,10 +40,9 @@ def _entity(entity_id: int, kind: EntityKind, pose: Pose, mesh: MeshRef, **body:
 
 def ball_entity(entity_id: int, cfg: BallConfig) -> Entity:
     d = 2 * cfg.radius
-    pose = Pose(cfg.position[0], cfg.position[1], 0.0)
     mesh = mesh_ref(cfg.mesh, BALL_MESH, (d, d, d))
     body = BallBody(cfg, velocity=cfg.velocity, collider=ball_collider(cfg))
-    return _entity(entity_id, EntityKind.BALL, pose, mesh, ball=body)
+    return _entity(entity_id, EntityKind.BALL, Pose(*cfg.position, 0.0), mesh, ball=body)
 
 
 def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBody:
@@ -63,8 +62,7 @@ def swing_body(cfg: SwingConfig, same_shape: SwingBody | None = None) -> SwingBo
 def swing_entity(entity_id: int, cfg: SwingConfig) -> Entity:
     body = swing_body(cfg)
     mesh = mesh_ref(cfg.mesh, BOARD_MESH, cfg.board)
-    pose = body.board_pose()
-    return _entity(entity_id, EntityKind.SWING, pose, mesh, swing=body)
+    return _entity(entity_id, EntityKind.SWING, body.board_pose(), mesh, swing=body)
 
 
 def update_swing(entity: Entity, cfg: SwingConfig) -> None:
@@ -102,8 +100,7 @@ def build_world(cfg: SceneConfig) -> World:
     entities: list[Entity] = []
     if cfg.floor is not None:
         entities.append(floor_entity(len(entities) + 1, cfg.floor, chain_center_x(cfg)))
-    for swing in cfg.swings:
-        entities.append(swing_entity(len(entities) + 1, swing))
+    entities += [swing_entity(i, swing) for i, swing in enumerate(cfg.swings, len(entities) + 1)]
     if cfg.ball is not None:
         entities.append(ball_entity(len(entities) + 1, cfg.ball))
     return World(
