@@ -69,9 +69,8 @@ def _turn_key(world: World, action: Action, param: Param, steps: float) -> str:
 
 @handles("turn_light")
 def _turn_drag(world: World, action: Action, value: Any, env: Env) -> str:
-    dx, dy = value[0], value[1]
     per_pixel = cam.ORBIT_RADIANS_PER_PIXEL
-    return _turn(world, dx * per_pixel, dy * per_pixel)
+    return _turn(world, value[0] * per_pixel, value[1] * per_pixel)
 
 
 def aimed_direction(direction: Vec3) -> Vec3:
@@ -131,8 +130,7 @@ def _remove_light(world: World, action: Action, value: Any, env: Env) -> str:
 
 @handles("light_next", "light_prev")
 def _cycle_light(world: World, action: Action, value: Any, env: Env) -> str:
-    index = selected_light_index(world)
-    world.ui.light_index = (index + int(action.steps)) % len(world.lights)
+    world.ui.light_index = (selected_light_index(world) + int(action.steps)) % len(world.lights)
     return f"light {world.ui.light_index} selected"
 
 

@@ -57,10 +57,9 @@ def next_preset(
 
 @handles("color_next", "color_prev")
 def _preset_color(world: World, action: Action, value: Any, env: Env) -> str:
-    step = int(action.steps)
     paths = color_paths(world)
     presets = LIGHT_PRESETS if world.ui.selected.target is Target.LIGHT else PRESETS
-    name, color = next_preset(state.get(world, paths[0]), presets, step)
+    name, color = next_preset(state.get(world, paths[0]), presets, int(action.steps))
     for path in paths:
         state.put(world, path, color)
     return f"{describe(world)}: {name}"
