@@ -205,15 +205,13 @@ def add_swing(world: World) -> str:
 def remove_swing(world: World) -> str:
     """Take the selected swing out; the swings after it move up to close the gap."""
     sel = world.ui.selected
-    swings = world.swings
-    if sel.target is not Target.SWING or not 0 <= sel.index < len(swings):
+    if sel.target is not Target.SWING or not 0 <= sel.index < len(world.swings):
         raise Refused("select one swing to remove (3, or click it)")
     index = sel.index
-    bodies = world.swing_bodies
-    gap = chain_gap(bodies, index) if index < len(bodies) - 1 else DEFAULT_GAP
+    gap = chain_gap(world.swing_bodies, index)  # the last one removed: no swing after it moves
     chain = _chain(world)
     del chain[index]
-    moved = _close_up(chain, index - 1, gap) if index > 0 else 0
+    moved = _close_up(chain, index - 1, gap)  # the first one removed: the rest stay
     _apply(world, chain)
     left = len(chain)
     world.ui.selected = Selection.swing(min(index, left - 1)) if left else Selection(Target.BALL)
