@@ -11,7 +11,7 @@ import itertools
 import math
 
 from game.world import view
-from game.world.components import Entity, EntityKind, Target, Vec3
+from game.world.components import Entity, EntityKind, Vec3
 from game.world.selection import selected_entities
 from game.world.world import World
 
@@ -137,8 +137,6 @@ def chain_box(world: World) -> Box | None:
 def selection_box(world: World) -> Box | None:
     """What focus frames: the selected entities (all swings, one, the ball, the floor);
     None for the background or a light, which have no place in the scene."""
-    if world.ui.selected.target in (Target.BACKGROUND, Target.LIGHT):
-        return None
     boxes = [b for e in selected_entities(world) for b in [entity_box(e, world.clock.alpha)] if b]
     return padded(union(*boxes), FOCUS_MIN_SIZE) if boxes else None
 
