@@ -78,17 +78,17 @@ class Action:
         return self.text.format(label=p.name, step=step, amount=amount, default=p.default)
 
 
-def _pair(up: str, down: str, param: str, text: str = "{label} {step}") -> tuple[Action, Action]:
-    """An action that steps `param` up by one step and its twin that steps it down."""
-    return (
-        Action(up, text, param=param, steps=1.0, repeat=True),
-        Action(down, text, param=param, steps=-1.0, repeat=True),
-    )
-
-
-def _step(name: str, text: str, param: str, steps: float = 1.0) -> Action:
-    """A key that moves `param` by `steps` of its steps, repeating while held."""
+def _step(name: str, text: str, param: str | None, steps: float = 1.0) -> Action:
+    """A key that moves `param` by `steps` of its steps (no `param`: the action's own
+    amount), repeating while held."""
     return Action(name, text, param=param, steps=steps, repeat=True)
+
+
+def _pair(
+    up: str, down: str, param: str | None, text: str = "{label} {step}", steps: float = 1.0
+) -> tuple[Action, Action]:
+    """A key that moves `param` up by `steps` and its twin that moves it down as far."""
+    return _step(up, text, param, steps), _step(down, text, param, -steps)
 
 
 def _value(name: str, text: str, value: str, gesture: Gesture = Gesture.VALUE) -> Action:
@@ -128,12 +128,9 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("select_light", "edit the selected light's colour"),
     Action("color_next", "next colour preset for the selection", steps=1),
     Action("color_prev", "previous colour preset for the selection", steps=-1),
-    Action("hue_up", "hue {amount:+g} degrees", steps=15.0, repeat=True),
-    Action("hue_down", "hue {amount:+g} degrees", steps=-15.0, repeat=True),
-    Action("saturation_up", "saturation {amount:+g}", steps=0.05, repeat=True),
-    Action("saturation_down", "saturation {amount:+g}", steps=-0.05, repeat=True),
-    Action("value_up", "value (brightness) {amount:+g}", steps=0.05, repeat=True),
-    Action("value_down", "value (brightness) {amount:+g}", steps=-0.05, repeat=True),
+    *_pair("hue_up", "hue_down", None, "hue {amount:+g} degrees", 15.0),
+    *_pair("saturation_up", "saturation_down", None, "saturation {amount:+g}", 0.05),
+    *_pair("value_up", "value_down", None, "value (brightness) {amount:+g}", 0.05),
     *(a for p in MATERIAL_TERMS for a in _pair(f"{p.key}_up", f"{p.key}_down", p.path)),
     Action("texture_next", "next shipped texture (or none)", steps=1),
     Action("texture_prev", "previous shipped texture (or none)", steps=-1),
@@ -168,8 +165,8 @@ ALL_ACTIONS: tuple[Action, ...] = (
     Action("swing_remove", "remove the selected swing"),
     Action("view_reset", "reset the camera to the scene's view"),
     Action("record_view", "put the camera view into the undo history"),
-    Action("zoom_in", "zoom in", steps=1.0, repeat=True),
-    Action("zoom_out", "zoom out", steps=-1.0, repeat=True),
+    _step("zoom_in", "zoom in", None),
+    _step("zoom_out", "zoom out", None, -1.0),
     # -- the mouse -------------------------------------------------------------------------
     Action(
         "aim_light",
