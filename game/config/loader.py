@@ -87,25 +87,17 @@ BASE_EXPECTED = "the path of a scene file (relative to this file's folder) as a 
 def merge_tables(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     """`base` with `over` laid on it: tables merged key by key (recursively), every other
     value, arrays of tables ([[swing]], [[light]]) included, replaced whole."""
-    merged = dict(base)
-    for key, value in over.items():
-        below = merged.get(key)
-        if isinstance(value, dict) and isinstance(below, dict):
-            merged[key] = merge_tables(below, value)
-        else:
-            merged[key] = value
-    return merged
+    return base | {
+        key: merge_tables(base[key], value)
+        if isinstance(value, dict) and isinstance(base.get(key), dict)
+        else value
+        for key, value in over.items()
+    }
 
 
 #: The keys that name a file (a shipped asset's name or a path): a base's relative paths are
 #: taken against the base's folder, as they would be if it were loaded alone.
 PATH_KEYS = ("mesh", "texture", "file")
-
-
-def _is_path(text: str) -> bool:
-    """Whether a mesh or texture value is a path (`finders`: a suffix or a folder in it)."""
-    path = Path(text.strip()).expanduser()
-    return bool(text.strip()) and (path.suffix != "" or len(path.parts) > 1)
 
 
 def rebase_paths(data: Any, folder: Path) -> Any:
@@ -115,14 +107,17 @@ def rebase_paths(data: Any, folder: Path) -> Any:
         return [rebase_paths(v, folder) for v in data]
     if not isinstance(data, dict):
         return data
-    out = {}
-    for key, value in data.items():
-        if key in PATH_KEYS and isinstance(value, str) and _is_path(value):
-            path = Path(value.strip()).expanduser()
-            out[key] = value if path.is_absolute() else str(folder / path)
-        else:
-            out[key] = rebase_paths(value, folder)
-    return out
+    return {key: _rebased(key, value, folder) for key, value in data.items()}
+
+
+def _rebased(key: str, value: Any, folder: Path) -> Any:
+    """A mesh or texture value that is a relative path (`finders`: a suffix or a folder in
+    it) taken against `folder`; any other value through `rebase_paths`."""
+    if key not in PATH_KEYS or not isinstance(value, str):
+        return rebase_paths(value, folder)
+    path = Path(value.strip()).expanduser()
+    named = path.suffix == "" and len(path.parts) <= 1  # a shipped asset's name, or empty
+    return value if named or path.is_absolute() else str(folder / path)
 
 
 def read_scene_document(
