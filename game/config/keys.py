@@ -180,9 +180,7 @@ def _section(
         if name not in actions:
             hint = did_you_mean(name, actions)
             raise t.error(name, "an unknown action", f"one of: {', '.join(actions)}{hint}")
-    for action in actions:
-        if not t.has(action):
-            continue
+    for action in filter(t.has, actions):
         value = t.data[action]
         items = [value] if isinstance(value, str) else value
         if not isinstance(items, list) or not all(isinstance(i, str) for i in items):
