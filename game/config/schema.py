@@ -170,6 +170,13 @@ def _slider(default: T, fmt: str, *, log: bool = False, **spec: Any) -> T:
     return param(default, fmt=fmt, widget=Widget.LOG_SLIDER if log else Widget.SLIDER, **spec)
 
 
+def _scaled(
+    default: float, fmt: str, lo: float, hi: float, factor: float, help: str, **spec: Any
+) -> float:
+    """A number in lo..hi on a logarithmic slider; an edit step multiplies it by `factor`."""
+    return _slider(default, fmt, log=True, lo=lo, hi=hi, factor=factor, help=help, **spec)
+
+
 def _combo(default: T, help: str, **spec: Any) -> T:
     """A mode the panel picks from a list."""
     return param(default, help=help, widget=Widget.COMBO, **spec)
@@ -253,9 +260,7 @@ class MaterialConfig:
     ka: float = _unit_interval(0.2, "ambient ka", "ambient coefficient")
     kd: float = _unit_interval(0.7, "diffuse kd", "diffuse coefficient")
     ks: float = _unit_interval(0.3, "specular ks", "specular coefficient")
-    shininess: float = _slider(
-        32.0, "%.1f", log=True, lo=1.0, hi=1000.0, factor=1.25, decimals=3, help="Phong exponent"
-    )
+    shininess: float = _scaled(32.0, "%.1f", 1.0, 1000.0, 1.25, "Phong exponent", decimals=3)
     #: The loader's default is SCENE when the table sets `color` or `texture`, else MESH.
     look: Look = param(
         Look.MESH,
@@ -322,25 +327,10 @@ class SimulationConfig:
     max_substeps: int = param(8, lo=1, hi=1000, help="physics steps per frame at most")
     iterations: int = param(10, lo=1, hi=1000, help="pymunk solver iterations")
     #: Multiplier on the ball's launch velocity and live motion, set by the user.
-    ball_speed: float = _slider(
-        1.0,
-        "x%.2f",
-        log=True,
-        lo=0.05,
-        hi=20.0,
-        factor=1.25,
-        decimals=6,
-        help="multiplier on the ball's launch velocity",
+    ball_speed: float = _scaled(
+        1.0, "x%.2f", 0.05, 20.0, 1.25, "multiplier on the ball's launch velocity", decimals=6
     )
-    time_scale: float = _slider(
-        1.0,
-        "x%.4g",
-        log=True,
-        lo=0.01,
-        hi=10.0,
-        factor=2.0,
-        help="simulated seconds per wall second",
-    )
+    time_scale: float = _scaled(1.0, "x%.4g", 0.01, 10.0, 2.0, "simulated seconds per wall second")
     #: A ball slower than this (m/s) for `stall_seconds` counts as stalled and respawns.
     stall_speed: float = param(0.02, lo=0.0, hi=10.0, unit="m/s", help="stall speed")
     stall_seconds: float = param(
