@@ -197,10 +197,8 @@ def table_path(path: str) -> str:
     """The declaring path of a concrete one: "swing[2].material.ka" -> "material.ka",
     "ball.mesh.fit" -> "mesh.fit"."""
     plain = _INDEX.sub("", path)
-    for table in _SHARED_TABLES:
-        if f".{table}." in plain:
-            return f"{table}." + plain.rsplit(".", 1)[1]
-    return plain
+    key = plain.rsplit(".", 1)[-1]
+    return next((f"{table}.{key}" for table in _SHARED_TABLES if f".{table}." in plain), plain)
 
 
 #: Tables that several sections hold under the same name, declared once.
