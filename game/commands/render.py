@@ -120,10 +120,9 @@ def run(args: argparse.Namespace) -> int:
             save_png(frame(args.time), out)
             print(f"wrote {out} ({size[0]}x{size[1]}, t = {args.time:g} s)")
             return 0
-        out = Path(args.video)
         count = max(1, round(args.seconds * args.fps))
-        times = [args.time + k / args.fps for k in range(count)]
-        written = write_video((frame(t) for t in times), out, size, args.fps, count)
+        frames = (frame(args.time + k / args.fps) for k in range(count))
+        written = write_video(frames, Path(args.video), size, args.fps, count)
         print(f"wrote {written} ({count} frames, {size[0]}x{size[1]}, {args.fps:g} fps)")
         return 0
 
