@@ -120,9 +120,7 @@ class Param:
     def settle(self, value: float) -> float:
         """A value as an edit stores it: clamped to the range and rounded."""
         value = self.clamp(value)
-        if self.decimals is not None:
-            value = self.clamp(round(value, self.decimals))
-        return value
+        return value if self.decimals is None else self.clamp(round(value, self.decimals))
 
     def written(self, value: float, scale: float | None = None) -> float:
         """`value` at this parameter's precision, as a scene file holds it: rounded to
