@@ -102,10 +102,8 @@ def sample(world: World) -> dict[str, Any]:
         pose, b = entity.transform.pose, entity.ball
         values = (pose.x, pose.y, math.degrees(pose.angle), *b.velocity, b.omega)
         ball = dict(zip(BALL_KEYS, values, strict=True))
-    swings = []
-    for s in world.swing_bodies:
-        angle, omega = (s.angle, s.omega) if s.is_pendulum else (s.tilt, 0.0)
-        swings.append({"angle": math.degrees(angle), "omega": omega})
+    moving = [(s.angle, s.omega) if s.is_pendulum else (s.tilt, 0.0) for s in world.swing_bodies]
+    swings = [{"angle": math.degrees(angle), "omega": omega} for angle, omega in moving]
     return {"t": world.clock.time, "ball": ball, "swings": swings, "energy": total_energy(world)}
 
 
