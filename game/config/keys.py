@@ -98,8 +98,7 @@ class Chord:
     modifiers: frozenset[str] = frozenset()
 
     def __str__(self) -> str:
-        mods = [m for m in MODIFIERS if m in self.modifiers]
-        return "+".join([*mods, self.key])
+        return "+".join([*(m for m in MODIFIERS if m in self.modifiers), self.key])
 
     def pretty(self) -> str:
         """How the help overlay writes it: "Ctrl+S", "]", "Shift+left drag"."""
