@@ -116,9 +116,8 @@ def _fields(lines: list[str], section: str, cfg: object, folder: Path, source: A
             continue
         if section == "material" and p.key == "look" and value is Look.SCENE:
             continue  # implied: the table always has its colour (see `mesh_text`)
-        text = None
-        if isinstance(source, dict) and p.kind in _NUMERIC and p.key in source:
-            text = _as_read(p, source[p.key], value)
+        raw = _sub(source, p.key) if p.kind in _NUMERIC else None
+        text = None if raw is None else _as_read(p, raw, value)
         lines.append(f"{p.key} = {text or value_text(p, value, folder)}")
     mesh = getattr(cfg, "mesh", None)
     if isinstance(mesh, MeshConfig):
