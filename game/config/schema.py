@@ -244,6 +244,11 @@ def _point(default: V, help: str, **spec: Any) -> V:
     return _vector(default, help, unit=unit, **bounds | spec)
 
 
+def _asset(default: T, asset: str, help: str) -> T:
+    """A shipped asset's name or a file (`asset`: "mesh" or "texture")."""
+    return param(default, Kind.ASSET, asset=asset, help=help)
+
+
 def _view(help: str, label: str = "") -> bool:
     """A checkbox for view state: edited in the app, saved nowhere."""
     return _checkbox(False, help, label=label, saved=False)
@@ -254,9 +259,7 @@ class MaterialConfig:
     """Surface colour or texture plus the original's Phong coefficients."""
 
     color: Color = _color((0.8, 0.8, 0.8), "colour", label="colour")
-    texture: Path | None = param(
-        None, Kind.ASSET, asset="texture", help="a shipped texture's name or an image file"
-    )
+    texture: Path | None = _asset(None, "texture", "a shipped texture's name or an image file")
     ka: float = _unit_interval(0.2, "ambient ka", "ambient coefficient")
     kd: float = _unit_interval(0.7, "diffuse kd", "diffuse coefficient")
     ks: float = _unit_interval(0.3, "specular ks", "specular coefficient")
@@ -299,9 +302,7 @@ class MeshConfig:
     on the ball.
     """
 
-    file: Path = param(
-        Path(), Kind.ASSET, asset="mesh", help="a shipped mesh's name or a mesh file"
-    )
+    file: Path = _asset(Path(), "mesh", "a shipped mesh's name or a mesh file")
     fit: Fit = param(
         Fit.UNIFORM,
         help="uniform: the largest extent that fits the size, proportions kept; length: the "
