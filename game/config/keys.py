@@ -98,8 +98,7 @@ class Chord:
     modifiers: frozenset[str] = frozenset()
 
     def __str__(self) -> str:
-        mods = [m for m in MODIFIERS if m in self.modifiers]
-        return "+".join([*mods, self.key])
+        return "+".join([*(m for m in MODIFIERS if m in self.modifiers), self.key])
 
     def pretty(self) -> str:
         """How the help overlay writes it: "Ctrl+S", "]", "Shift+left drag"."""
@@ -180,9 +179,7 @@ def _section(
         if name not in actions:
             hint = did_you_mean(name, actions)
             raise t.error(name, "an unknown action", f"one of: {', '.join(actions)}{hint}")
-    for action in actions:
-        if not t.has(action):
-            continue
+    for action in filter(t.has, actions):
         value = t.data[action]
         items = [value] if isinstance(value, str) else value
         if not isinstance(items, list) or not all(isinstance(i, str) for i in items):

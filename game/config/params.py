@@ -120,9 +120,7 @@ class Param:
     def settle(self, value: float) -> float:
         """A value as an edit stores it: clamped to the range and rounded."""
         value = self.clamp(value)
-        if self.decimals is not None:
-            value = self.clamp(round(value, self.decimals))
-        return value
+        return value if self.decimals is None else self.clamp(round(value, self.decimals))
 
     def written(self, value: float, scale: float | None = None) -> float:
         """`value` at this parameter's precision, as a scene file holds it: rounded to
@@ -197,10 +195,8 @@ def table_path(path: str) -> str:
     """The declaring path of a concrete one: "swing[2].material.ka" -> "material.ka",
     "ball.mesh.fit" -> "mesh.fit"."""
     plain = _INDEX.sub("", path)
-    for table in _SHARED_TABLES:
-        if f".{table}." in plain:
-            return f"{table}." + plain.rsplit(".", 1)[1]
-    return plain
+    key = plain.rsplit(".", 1)[-1]
+    return next((f"{table}.{key}" for table in _SHARED_TABLES if f".{table}." in plain), plain)
 
 
 #: Tables that several sections hold under the same name, declared once.

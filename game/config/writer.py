@@ -16,6 +16,7 @@ read back to that.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -115,9 +116,8 @@ def _fields(lines: list[str], section: str, cfg: object, folder: Path, source: A
             continue
         if section == "material" and p.key == "look" and value is Look.SCENE:
             continue  # implied: the table always has its colour (see `mesh_text`)
-        text = None
-        if isinstance(source, dict) and p.kind in _NUMERIC and p.key in source:
-            text = _as_read(p, source[p.key], value)
+        raw = _sub(source, p.key) if p.kind in _NUMERIC else None
+        text = None if raw is None else _as_read(p, raw, value)
         lines.append(f"{p.key} = {text or value_text(p, value, folder)}")
     mesh = getattr(cfg, "mesh", None)
     if isinstance(mesh, MeshConfig):
@@ -240,16 +240,12 @@ def atomic_write(path: Path, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
-    try:  # make the rename itself durable
+    with contextlib.suppress(OSError):  # make the rename itself durable
         dir_fd = os.open(path.parent, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(dir_fd)
-    except OSError:
-        pass
-    finally:
-        os.close(dir_fd)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
 
 
 def save_scene(cfg: SceneConfig, path: Path | str) -> Path:
