@@ -96,9 +96,7 @@ def light_handle(world: World, x: float, y: float, size: tuple[float, float]) ->
     """The light whose gizmo arrow is under window point (x, y), while gizmos are shown."""
     if not world.render.gizmos or not world.lights:
         return None
-    best, found = math.inf, None  # within its reach of its centre; the nearest centre wins
-    for i, (cx, cy, radius) in enumerate(handle_points(size[0], size[1], len(world.lights))):
-        d = math.hypot(x - cx, y - cy)
-        if d <= radius and d < best:
-            best, found = d, i
-    return found
+    points = enumerate(handle_points(size[0], size[1], len(world.lights)))
+    # Within its reach of its centre; the nearest centre wins (the first of equals).
+    reached = [(d, i) for i, (cx, cy, r) in points if (d := math.hypot(x - cx, y - cy)) <= r]
+    return min(reached, default=(0.0, None))[1]
