@@ -18,14 +18,13 @@ from enum import Enum
 from typing import Any
 
 from game.world import view as camera
-from game.world.components import Entity, Pose, Vec3
+from game.world.components import Entity, Pose, Vec2, Vec3
 from game.world.edits import aimed_direction
 from game.world.gizmo_row import handle_points
 from game.world.grab import Grab, Held, max_force_for
 from game.world.hands import preview_position, settled_position
 from game.world.world import World
 
-Vec2 = tuple[float, float]
 #: Attempts an action and says its message in the HUD; True if it was done (not refused).
 Perform = Callable[[World, str, Any], bool]
 

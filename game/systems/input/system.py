@@ -13,7 +13,6 @@ moved past CLICK_SLOP, so a click still selects.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,12 +20,11 @@ from typing import Any
 
 from game.config.actions import REPEATING, Where
 from game.config.keys import Bindings, Chord
-from game.config.schema import Vec3
 from game.systems.input.drags import Landing, SceneDrag
 from game.systems.input.keymap import MOD_BITS, key_table, modifier_names, symbol_of
 from game.systems.input.picking import first_hit, light_handle, pick, plane_point
 from game.world import view as camera
-from game.world.components import EntityKind, Message
+from game.world.components import EntityKind, Message, Vec3
 from game.world.edits import Editor, Outcome
 from game.world.world import World
 
@@ -68,10 +66,7 @@ class InputSystem:
     """Turns key presses, drags, clicks, wheel turns and file drops into world changes."""
 
     def __init__(
-        self,
-        bindings: Bindings,
-        editor: Editor | None = None,
-        clock: Callable[[], float] = time.monotonic,
+        self, bindings: Bindings, editor: Editor | None = None, *, clock: Callable[[], float]
     ) -> None:
         self.editor = editor or Editor()
         self.clock = clock
