@@ -89,10 +89,8 @@ class Document:
         self.path = app.world.source
         #: The file's `stamp` as the app last read, wrote or polled it, and when (on the
         #: app's clock) to poll it next: at most every WATCH_PERIOD s.
-        self._stamp: Stamp = None
+        self._stamp: Stamp = None if self.path is None else stamp(self.path)
         self._due = 0.0
-        if self.path is not None:
-            self._follow(self.path)
         self.pending: tuple[Pending, Loaded | None] | None = None
         self.saved: list[Path] = []
 

@@ -210,8 +210,7 @@ class App:
     def _shown_panel(self) -> Panel | None:
         """The panel while it is shown, or shows a question (it gets input first), else None."""
         ui = self.world.ui
-        shown = ui.show_panel or ui.prompt is Prompt.UNSAVED
-        return self.panel if self.panel is not None and shown else None
+        return self.panel if ui.show_panel or ui.prompt is Prompt.UNSAVED else None
 
     def on_mouse_motion(self, x: float, y: float, dx: float, dy: float) -> None:
         panel = self._shown_panel()
