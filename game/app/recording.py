@@ -167,13 +167,10 @@ class Recorder:
 
     def ran(self, steps: int) -> None:
         """A physics update ran `steps` steps (merged into the last run if nothing came between)."""
-        wall = round(self.clock() - self.start, 6)
-        last = self.lines[-1]
-        if "run" in last:
-            last["run"] += steps
-            last["wall"] = wall
-        else:
-            self.lines.append({"run": steps, "wall": wall})
+        if "run" not in self.lines[-1]:
+            self.lines.append({"run": 0})
+        self.lines[-1]["run"] += steps
+        self.lines[-1]["wall"] = round(self.clock() - self.start, 6)
         self.steps += steps
 
     def on_outcome(self, world: World, outcome: Outcome) -> None:
