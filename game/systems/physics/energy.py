@@ -30,9 +30,8 @@ def ball_energy(world: World) -> float:
     if entity is None or entity.ball is None:
         return 0.0
     b = entity.ball
-    vx, vy = b.velocity  # of the centre of mass
     pose = entity.transform.pose
-    return ball_energy_at(b, world.simulation.gravity, pose.y, pose.angle, vx, vy, b.omega)
+    return ball_energy_at(b, world.simulation.gravity, pose.y, pose.angle, *b.velocity, b.omega)
 
 
 def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float:

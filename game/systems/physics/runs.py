@@ -88,13 +88,10 @@ class RunTracker:
     handled: bool = False
 
     def start(self, stats: RunStats) -> None:
-        """A new run begins at the spawn point."""
+        """A new run begins at the spawn point: the run's fields back to their defaults (the
+        box, the last swing and the reasons counted so far stay)."""
         stats.runs_started += 1
-        self.furthest = -1
-        self.finished = False
-        self.stall_time = 0.0
-        self.since_progress = 0.0
-        self.handled = False
+        vars(self).update(vars(RunTracker(self.bounds, self.last_swing, reasons=self.reasons)))
 
     def hold(self) -> None:
         """The hand holds the ball this step: no run ends, and its clocks start again."""
