@@ -40,8 +40,7 @@ class ImGuiRenderer:
         io.backend_flags |= imgui.BackendFlags_.renderer_has_textures
         size = int(ctx.info.get("GL_MAX_TEXTURE_SIZE", 4096))
         platform = imgui.get_platform_io()
-        platform.renderer_texture_max_width = size
-        platform.renderer_texture_max_height = size
+        platform.renderer_texture_max_width = platform.renderer_texture_max_height = size
 
     # -- textures ------------------------------------------------------------------------
     def _update_textures(self) -> None:

@@ -51,12 +51,9 @@ def overlap(a: Rect, b: Rect) -> bool:
 
 
 def inside(inner: Rect, outer: Rect) -> bool:
-    return (
-        inner[0] >= outer[0]
-        and inner[1] >= outer[1]
-        and inner[0] + inner[2] <= outer[0] + outer[2]
-        and inner[1] + inner[3] <= outer[1] + outer[3]
-    )
+    x, y, w, h = inner
+    ox, oy, ow, oh = outer
+    return x >= ox and y >= oy and x + w <= ox + ow and y + h <= oy + oh
 
 
 def backdrop(x: float, top: float, width: float, height: float) -> Rect:

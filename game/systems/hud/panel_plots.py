@@ -92,10 +92,9 @@ class PlotsSection:
             return
         implot.set_current_context(self.context)
         view = buffer.view
-        names = [f"{w:g} s" for w in plots.WINDOWS]
         current = plots.WINDOWS.index(view.window) if view.window in plots.WINDOWS else 0
         imgui.set_next_item_width(80)
-        changed, choice = imgui.combo("window", current, names)
+        changed, choice = imgui.combo("window", current, [f"{w:g} s" for w in plots.WINDOWS])
         ui.rect("plots:window")
         if changed:
             view.window = plots.WINDOWS[choice]

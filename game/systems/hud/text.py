@@ -88,13 +88,12 @@ def timing_line(world: World, times: FrameTimes) -> str:
     """fps, the frame's time split into physics / render (and the render scale) / HUD+panel,
     and simulated time."""
     ms = 1000.0
-    speed = _ball_speed(world)
     scale = f" at {times.scale:.2f}{' auto' if times.auto_scale else ''}"
     return (
         f"{times.fps:5.1f} fps   frame {times.frame * ms:5.1f} ms   physics "
         f"{times.physics * ms:4.1f}   render {times.render * ms:5.1f}{scale}   hud "
         f"{(times.hud + times.panel) * ms:4.1f} ms   t {world.clock.time:6.1f} s   ball "
-        f"{speed:4.2f} m/s"
+        f"{_ball_speed(world):4.2f} m/s"
     )
 
 
