@@ -352,21 +352,18 @@ class PhysicsSystem:
                 continue
             s.angle, s.omega = model.body.angle, model.body.angular_velocity
             entity.transform.pose = s.board_pose()
-            entity.transform.previous = (
-                s.board_pose(angles[index]) if angles is not None else s.board_pose()
-            )
+            entity.transform.previous = s.board_pose(None if angles is None else angles[index])
         world.contacts = self._contacts() if world.view.physics_debug else []
 
     def _contacts(self) -> list[tuple[float, float, float, float]]:
         ball = self.scene.ball
         found: list[tuple[float, float, float, float]] = []
-        if ball is None:
-            return found
 
         def collect(arbiter: pymunk.Arbiter) -> None:
             points = arbiter.contact_point_set
             for p in points.points:
                 found.append((p.point_a.x, p.point_a.y, points.normal.x, points.normal.y))
 
-        ball.each_arbiter(collect)
+        if ball is not None:
+            ball.each_arbiter(collect)
         return found
