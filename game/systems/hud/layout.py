@@ -93,11 +93,8 @@ class HudLayout:
     def free_band(self) -> tuple[float, float]:
         """(bottom, top) of the view between the bottom blocks and the view's top margin."""
         vx, vy, vw, vh = self.view
-        bottom = vy + MARGIN
-        for name in ("messages", "hint"):
-            if name in self.rects:
-                r = self.rects[name]
-                bottom = max(bottom, r[1] + r[3] + GAP)
+        below = [self.rects[name] for name in ("messages", "hint") if name in self.rects]
+        bottom = max([vy + MARGIN, *(r[1] + r[3] + GAP for r in below)])
         return bottom, vy + vh - MARGIN
 
     def place_if_free(self, name: str, rect: Rect) -> bool:
