@@ -237,8 +237,7 @@ class Hud:
         mode = world.ui.hud
         lay = HudLayout(view)
         self.layout = lay
-        lay.place_bottom("hint", self.hint.size, right=True)
-        self.hint.show_at(lay.rects["hint"])
+        self.hint.show_at(lay.place_bottom("hint", self.hint.size, right=True))
         said = message_lines(world, now)
         self.messages.set_lines(said, lay.width_left_of("hint"))
         self.messages.show_at(
