@@ -51,12 +51,9 @@ def overlap(a: Rect, b: Rect) -> bool:
 
 
 def inside(inner: Rect, outer: Rect) -> bool:
-    return (
-        inner[0] >= outer[0]
-        and inner[1] >= outer[1]
-        and inner[0] + inner[2] <= outer[0] + outer[2]
-        and inner[1] + inner[3] <= outer[1] + outer[3]
-    )
+    x, y, w, h = inner
+    ox, oy, ow, oh = outer
+    return x >= ox and y >= oy and x + w <= ox + ow and y + h <= oy + oh
 
 
 def backdrop(x: float, top: float, width: float, height: float) -> Rect:
@@ -96,11 +93,8 @@ class HudLayout:
     def free_band(self) -> tuple[float, float]:
         """(bottom, top) of the view between the bottom blocks and the view's top margin."""
         vx, vy, vw, vh = self.view
-        bottom = vy + MARGIN
-        for name in ("messages", "hint"):
-            if name in self.rects:
-                r = self.rects[name]
-                bottom = max(bottom, r[1] + r[3] + GAP)
+        below = [self.rects[name] for name in ("messages", "hint") if name in self.rects]
+        bottom = max([vy + MARGIN, *(r[1] + r[3] + GAP for r in below)])
         return bottom, vy + vh - MARGIN
 
     def place_if_free(self, name: str, rect: Rect) -> bool:
