@@ -20,7 +20,7 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / n if n > 0 else v
 
 
-def floats3(a: Vec3) -> Vec3:
+def floats3(a: Vec3 | np.ndarray) -> Vec3:
     """`a` as a tuple of three Python floats."""
     return (float(a[0]), float(a[1]), float(a[2]))
 

@@ -11,6 +11,7 @@ from functools import lru_cache
 import numpy as np
 
 from game.config.schema import ToneMap
+from game.systems.render.camera import floats3
 from game.world.components import DirectionalLight
 
 Rgb = tuple[float, float, float]
@@ -66,8 +67,7 @@ def linear_rgb(c: Sequence[float]) -> Rgb:
 
 @lru_cache(maxsize=1024)
 def _linear_rgb(c: Rgb) -> Rgb:
-    r, g, b = (float(v) for v in srgb_to_linear(c))
-    return (r, g, b)
+    return floats3(srgb_to_linear(c))
 
 
 def linear_light(light: DirectionalLight) -> DirectionalLight:

@@ -28,6 +28,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
+from game.systems.render.camera import floats3
 from game.systems.render.frame import OffscreenTarget, bind, draw_screen
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
@@ -136,8 +137,7 @@ class FloorLight:
         if self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
-        total = terms.sum(axis=0)
-        self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
+        self.unshadowed = floats3(terms.sum(axis=0))
         (left, near), self.used, self.texel = fit
         self._ensure(self.used)  # (may make a new texture, forgetting the key)
         cw, ch = self.capacity

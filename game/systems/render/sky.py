@@ -19,7 +19,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import SkyMode
-from game.systems.render.camera import gl_bytes
+from game.systems.render.camera import floats3, gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.items import DrawItem
@@ -172,8 +172,7 @@ def ground_tint(
     light = (float(scene.ambient) * ka + kd * irradiance) * np.asarray(linear_rgb(scene.ground))
     base = np.ones(3) if mean is None else np.clip(np.asarray(mean, dtype=np.float64), 1e-4, 1.0)
     shown = linear_to_srgb(tone_map(base * light * exposure_scale(rs.exposure), rs.tone_map))
-    tint = shown / linear_to_srgb(base)
-    return (float(tint[0]), float(tint[1]), float(tint[2]))
+    return floats3(shown / linear_to_srgb(base))
 
 
 def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
@@ -194,10 +193,8 @@ def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
     sx, sy, sz = floor.size
     top = cy + sy / 2
     inv = np.linalg.inv(np.asarray(view_proj, dtype=np.float64))
-    near_h, far_h = grid_rays(nx, ny)
-    near = near_h @ inv.T
-    far = far_h @ inv.T
-    near, far = near[:, :3] / near[:, 3:], far[:, :3] / far[:, 3:]
+    homogeneous = [rays @ inv.T for rays in grid_rays(nx, ny)]
+    near, far = (h[:, :3] / h[:, 3:] for h in homogeneous)
     if np.any(near[:, 1] <= top):
         return none  # the eye at or under the top face
     ray = far - near
