@@ -116,14 +116,13 @@ class RenderSystem:
         scale = self.scale_for(rs)
         items, floor = self.scene.items(world)
         shown = list(world.lights[:MAX_LIGHTS])
-        # Lighting is linear: the lights' colours decoded once here for every pass.
-        lights = [linear_light(lt) for lt in shown]
-        shadows = bool(rs.shadows and lights)
+        shadows = bool(rs.shadows and shown)
         layout = ShadowLayout(0, 1, 1, 1)
         if shadows:
-            layout = shadow_layout(len(lights), rs.shadow_map_size, self.limits)
-            lights = lights[: layout.lights]
+            layout = shadow_layout(len(shown), rs.shadow_map_size, self.limits)
             shown = shown[: layout.lights]
+        # Lighting is linear: the lights' colours decoded once here for every pass.
+        lights = [linear_light(lt) for lt in shown]
         self._light_note = layout.note
         floor_path = self._floor_path(items, floor, shadows)
         scaled = scale < 0.999
