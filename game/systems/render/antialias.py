@@ -53,14 +53,8 @@ class EdgeSource:
 
 def edge_sources(parts: Sequence[Part[Any]]) -> list[EdgeSource]:
     """Each drawn (mesh, item) once (the floor's top and sides are two parts)."""
-    seen: set[tuple[int, int]] = set()
-    out = []
-    for part in parts:
-        key = (id(part.mesh), id(part.item))
-        if key not in seen:
-            seen.add(key)
-            out.append(EdgeSource(part.mesh, part.item.model))
-    return out
+    unique = {(id(part.mesh), id(part.item)): part for part in parts}
+    return [EdgeSource(part.mesh, part.item.model) for part in unique.values()]
 
 
 class Antialiasing:
@@ -191,8 +185,7 @@ class Antialiasing:
         color = self._target.color
         assert color is not None
         prog = self._gpaa
-        dest.use()
-        ctx.viewport = viewport
+        bind(ctx, dest, viewport)
         color.use(0)
         set_uniform(prog, "u_frame", 0)
         set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
