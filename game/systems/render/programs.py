@@ -176,9 +176,7 @@ def uniform_bytes(
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:
     """Set a uniform if the compiler kept it (unused uniforms are optimised away)."""
     member = kept_uniform(prog, name)
-    if member is None:
-        return
-    if isinstance(value, bytes):
+    if member is not None and isinstance(value, bytes):
         member.write(value)
-    else:
+    elif member is not None:
         member.value = value

@@ -74,9 +74,8 @@ class AutoScale:
 
     def reset(self, scale: float) -> None:
         """Start again from `scale`, with nothing measured."""
-        self.scale = float(scale)
-        self._samples.clear()
-        self._skip = self._room = self._over = 0
+        self._change(float(scale))
+        self._skip = 0
 
     def observe(
         self, frame_ms: float, target_fps: float, lo: float = 0.5, hi: float = MAX_SCALE

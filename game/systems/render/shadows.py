@@ -335,15 +335,15 @@ class CasterCache:
         self._meshes: tuple[object, ...] = ()
         self._models: np.ndarray | None = None
 
-    def update(self, casters: Sequence[tuple[GpuMesh, np.ndarray]]) -> bool:
-        """Take this frame's casters (mesh, model); returns whether the batch was rebuilt."""
+    def update(self, casters: Sequence[tuple[GpuMesh, np.ndarray]]) -> None:
+        """Take this frame's casters (mesh, model), rebuilding the batch if they changed."""
         meshes = tuple(mesh for mesh, _ in casters)
         models = np.array([model for _, model in casters]).reshape(-1, 4, 4)
         same_meshes = len(meshes) == len(self._meshes) and all(
             a is b for a, b in zip(meshes, self._meshes, strict=True)
         )
         if same_meshes and self._models is not None and np.array_equal(models, self._models):
-            return False
+            return
         pos = [transform_points(model, mesh.positions) for mesh, model in casters]
         corners = [transform_points(model, mesh.corners) for mesh, model in casters]
         self.corners = np.concatenate(corners) if corners else np.zeros((0, 3))
@@ -355,7 +355,6 @@ class CasterCache:
             self._vertices.write(np.ascontiguousarray(np.concatenate(pos), dtype="f4").tobytes())
         self._meshes, self._models = meshes, models
         self.version += 1
-        return True
 
     def _write_indices(self, meshes: Sequence[GpuMesh]) -> None:
         """The batch's triangles for these meshes' vertices laid end to end: the closed
