@@ -26,14 +26,13 @@ from game.systems.render.edges import EdgeTable
 from game.systems.render.items import DrawItem
 from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
+from game.systems.render.textures import KEEP_FRAMES
 
 Size = tuple[float, float, float]
 Rgb = tuple[float, float, float]
 #: An RGBA8 image (rows bottom first) -> a texture made like `TextureCache.upload` makes one.
 TextureUpload = Callable[[np.ndarray], moderngl.Texture]
 DEFAULT_PLACEMENT = Placement()
-#: Meshes no entity used for this many frames are freed.
-KEEP_FRAMES = 120
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 #: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
 #: and a generated board's corner radius (None for a mesh file).

@@ -25,7 +25,7 @@ from game.systems.render.resources import Resources
 
 #: Anisotropic filtering is asked for up to this ratio (16x: where drivers' limits end).
 MAX_ANISOTROPY = 16.0
-#: Textures no entity used for this many frames are freed.
+#: Textures (and meshes.py's meshes) no entity used for this many frames are freed.
 KEEP_FRAMES = 120
 #: GL_SRGB8_ALPHA8: images hold sRGB-encoded colour; the GPU decodes texels to linear
 #: before filtering (and builds mipmaps in linear), so lighting sees linear albedo.
