@@ -144,8 +144,7 @@ def arrow_rotation(direction: np.ndarray) -> np.ndarray:
     f = normalize(np.asarray(direction, dtype=np.float64))
     helper = np.array([0.0, 1.0, 0.0]) if abs(f[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
     x = normalize(np.cross(helper, f))
-    y = np.cross(f, x)
-    return np.column_stack([x, y, -f])
+    return np.column_stack([x, np.cross(f, x), -f])
 
 
 def arrow_models(

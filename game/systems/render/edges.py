@@ -154,6 +154,5 @@ class EdgeBatch:
         k = np.flatnonzero((s0 != s1) | self.always | (self.front_crease & s0 & s1))
         inst = self.edge_instance[k]
         rot, move = m[inst, :3, :3], m[inst, :3, 3]
-        ends_a = np.einsum("nij,nj->ni", rot, self.a[k]) + move
-        ends_b = np.einsum("nij,nj->ni", rot, self.b[k]) + move
-        return np.stack([ends_a, ends_b], axis=1)
+        ends = [np.einsum("nij,nj->ni", rot, end[k]) + move for end in (self.a, self.b)]
+        return np.stack(ends, axis=1)

@@ -131,8 +131,7 @@ class FloorLight:
         # The pixel estimate moves with the camera: a band around the balance point keeps
         # the floor from swapping between one tap and K^2 taps from frame to frame.
         band = 1.0 + PREFILTER_BAND if self.prefiltered else 1.0 / (1.0 + PREFILTER_BAND)
-        worth = worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1])
-        taps = pcf if worth else 1
+        taps = pcf if worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1]) else 1
         key = (casters.version, size, taps, floor, np.c_[dirs, colours, powers].tobytes())
         if self.texture is not None and key == self._drawn:
             return False

@@ -145,8 +145,7 @@ def shadow_layout(lights: int, size: int, limits: GlLimits) -> ShadowLayout:
         )
         lights, per = kept, across * across
     cols = min(per, across)
-    rows = math.ceil(per / cols)
-    return ShadowLayout(lights, per, cols, rows, note)
+    return ShadowLayout(lights, per, cols, math.ceil(per / cols), note)
 
 
 def _tiles_across(size: int, limits: GlLimits) -> int:

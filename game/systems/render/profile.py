@@ -263,8 +263,7 @@ class FrameProfile:
         period = (now - self._start) * 1000.0
         values = dict(self._values)
         if self.timing is not Timing.QUERIES:
-            timed = sum(values.values())
-            values[self.ring.column(OTHER)] = max(period - timed, 0.0)
+            values[self.ring.column(OTHER)] = max(period - sum(values.values()), 0.0)
         slot = self.ring.push(self._frame, period, values)
         if self._queries:
             self._pending.append((self._frame, slot, self._queries))

@@ -215,10 +215,9 @@ class SceneDrawer:
         side apart, and the upscaled picture must not stretch."""
         aspect = viewport[2] / viewport[3] if aspect is None else aspect
         view = look_at(camera.position, camera.target, camera.up)
-        proj = perspective(camera.cfg.fov_y, aspect, NEAR, FAR)
         return View(
             view,
-            proj @ view,
+            perspective(camera.cfg.fov_y, aspect, NEAR, FAR) @ view,
             np.asarray(camera.position, dtype=np.float64),
             viewport[3] / 2 / math.tan(math.radians(camera.cfg.fov_y) / 2),
             aspect,

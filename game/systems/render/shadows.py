@@ -285,8 +285,7 @@ def footprints(
     corners = box_corners(lo, hi)
     down = d[:, 1] <= -MIN_DOWNWARD
     t = np.maximum(corners[:, 1] - floor_y, 0.0)[None, :] / np.where(down, -d[:, 1], 1.0)[:, None]
-    q = corners[None] + t[:, :, None] * d[:, None, :]
-    xz = q[:, :, [0, 2]]
+    xz = (corners[None] + t[:, :, None] * d[:, None, :])[:, :, [0, 2]]
     out = np.concatenate([xz.min(axis=1), xz.max(axis=1)], axis=1)
     out[~down] = np.nan
     return out

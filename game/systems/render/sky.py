@@ -54,8 +54,7 @@ class Sky:
         #: no anisotropy (of a plane seen to the horizon that costs a CPU rasterizer many
         #: times the frame, and the distance it would sharpen is haze), trilinear but on a
         #: CPU rasterizer, which filters within the nearer mip level as for the floor.
-        cpu = cpu_rasterizer(res.ctx)
-        self.textures = TextureCache(res, 1.0, srgb=False, trilinear=not cpu)
+        self.textures = TextureCache(res, 1.0, srgb=False, trilinear=not cpu_rasterizer(res.ctx))
         #: GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
         #: frame holds only the cells the floor leaves uncovered.
         self._grid = StreamBuffer(res, ("2f", "in_ndc"))
@@ -208,8 +207,7 @@ def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
             & (np.abs(hit[:, 0] - cx) <= sx / 2)
             & (np.abs(hit[:, 2] - cz) <= sz / 2)
         )
-    cells = grid_cells(nx, ny)
-    return np.asarray(on[cells].all(axis=1), dtype=bool)
+    return np.asarray(on[grid_cells(nx, ny)].all(axis=1), dtype=bool)
 
 
 def _floor_frame(floor: DrawItem) -> tuple[float, tuple[float, float, float, float]]:
