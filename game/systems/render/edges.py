@@ -58,9 +58,8 @@ class EdgeTable:
         counts = np.diff(np.r_[starts, len(key)])
         f0 = face[starts]
         f1 = np.where(counts == 2, face[np.minimum(starts + 1, len(face) - 1)], -1)
-        both = f1 >= 0
         cos = np.einsum("ij,ij->i", normals[f0], normals[np.maximum(f1, 0)])
-        crease = both & (cos < math.cos(math.radians(CREASE_DEGREES)))
+        crease = (f1 >= 0) & (cos < math.cos(math.radians(CREASE_DEGREES)))
         first = corner[starts]
         return cls(pos[first[:, 0]], pos[first[:, 1]], f0, f1, crease, normals, offsets)
 

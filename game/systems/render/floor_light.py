@@ -123,7 +123,6 @@ class FloorLight:
         kept as it is. `pcf` is the floor's taps (1, 4, 9 or 16) and `floor_pixels` about
         how many pixels the floor covers: the map is prefiltered for the taps where that is
         worth it (module docstring). Returns whether it was drawn."""
-        ctx = self._res.ctx
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
@@ -145,7 +144,7 @@ class FloorLight:
         fbo = self._map.fbo
         assert fbo is not None
         fbo.use()
-        ctx.viewport = (0, 0, *self.used)
+        self._res.ctx.viewport = (0, 0, *self.used)
         # The whole texture: llvmpipe clears a whole surface on a fast path and a part of
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.

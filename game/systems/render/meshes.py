@@ -203,7 +203,6 @@ class MeshCache:
         return tuple(out)
 
     def _upload(self, data: MeshData, top_first: bool) -> GpuMesh:
-        verts = data.interleaved()
         idx = np.ascontiguousarray(data.indices, dtype="u4")
         positions = np.asarray(data.positions, dtype=np.float64)
         top, boxed = 0, False
@@ -214,7 +213,7 @@ class MeshCache:
             positions,
             idx,
             bool(data.closed),
-            self._res.buffer(verts.tobytes()),
+            self._res.buffer(data.interleaved().tobytes()),
             self._res.buffer(idx.tobytes()),
             top_triangles=top,
             sides_on_box=boxed,

@@ -255,10 +255,9 @@ class SceneDrawer:
         models = np.array([items[k].model for k in picks], dtype=np.float64)
         corners = np.array([fulls[k].corners for k in picks])
         boxes = np.einsum("nij,nkj->nki", models[:, :3, :3], corners) + models[:, None, :3, 3]
-        centres = boxes.mean(axis=1)
         ext = boxes.max(axis=1) - boxes.min(axis=1)
         radii = np.sqrt(np.einsum("ni,ni->n", ext, ext)) / 2
-        offs = centres - view.eye
+        offs = boxes.mean(axis=1) - view.eye
         dists = np.maximum(np.sqrt(np.einsum("ni,ni->n", offs, offs)) - radii, 1e-3)
         ppr = view.pixels_per_radian / self.detail_scale
         for k, radius, dist, cols in zip(
@@ -344,9 +343,8 @@ class SceneDrawer:
         models = np.array([part.item.model for part in parts], dtype=np.float64)
         # The normal matrix is the inverse transpose of the upper 3x3 (normals stay
         # perpendicular); GL reads columns, so the inverse's rows are written as they are.
-        normals = np.linalg.inv(models[:, :3, :3])
+        normal_bytes = np.ascontiguousarray(np.linalg.inv(models[:, :3, :3]), dtype=np.float32)
         model_bytes = np.ascontiguousarray(models.transpose(0, 2, 1), dtype=np.float32)
-        normal_bytes = np.ascontiguousarray(normals, dtype=np.float32)
         out = []
         for k, (part, prog) in enumerate(zip(parts, programs, strict=True)):
             item, look, mat = part.item, part.look, part.item.material
