@@ -24,7 +24,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_gizmos, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Upscaler, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Upscaler, Viewport, bind
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
     SHADOW_UNIT,
@@ -197,8 +197,7 @@ class RenderSystem:
             with section("upscale"):
                 upscale = self.upscaler.draw(self.scaled.color, target, whole, rs.upscale)
             draws += 1
-        target.use()
-        ctx.viewport = whole
+        bind(ctx, target, whole)
         if debug.shadow_debug and shadows:
             index = world.ui.light_index
             draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
