@@ -58,9 +58,8 @@ class EdgeTable:
         counts = np.diff(np.r_[starts, len(key)])
         f0 = face[starts]
         f1 = np.where(counts == 2, face[np.minimum(starts + 1, len(face) - 1)], -1)
-        both = f1 >= 0
         cos = np.einsum("ij,ij->i", normals[f0], normals[np.maximum(f1, 0)])
-        crease = both & (cos < math.cos(math.radians(CREASE_DEGREES)))
+        crease = (f1 >= 0) & (cos < math.cos(math.radians(CREASE_DEGREES)))
         first = corner[starts]
         return cls(pos[first[:, 0]], pos[first[:, 1]], f0, f1, crease, normals, offsets)
 
@@ -154,6 +153,5 @@ class EdgeBatch:
         k = np.flatnonzero((s0 != s1) | self.always | (self.front_crease & s0 & s1))
         inst = self.edge_instance[k]
         rot, move = m[inst, :3, :3], m[inst, :3, 3]
-        ends_a = np.einsum("nij,nj->ni", rot, self.a[k]) + move
-        ends_b = np.einsum("nij,nj->ni", rot, self.b[k]) + move
-        return np.stack([ends_a, ends_b], axis=1)
+        ends = [np.einsum("nij,nj->ni", rot, end[k]) + move for end in (self.a, self.b)]
+        return np.stack(ends, axis=1)

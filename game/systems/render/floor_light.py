@@ -28,6 +28,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import MAX_LIGHTS
+from game.systems.render.camera import floats3
 from game.systems.render.frame import OffscreenTarget, bind, draw_screen
 from game.systems.render.items import FloorPlane
 from game.systems.render.programs import Programs, set_uniform
@@ -122,7 +123,6 @@ class FloorLight:
         kept as it is. `pcf` is the floor's taps (1, 4, 9 or 16) and `floor_pixels` about
         how many pixels the floor covers: the map is prefiltered for the taps where that is
         worth it (module docstring). Returns whether it was drawn."""
-        ctx = self._res.ctx
         dirs = light_directions(lights)
         colours = np.array([lt.color for lt in lights], dtype=np.float64).reshape(-1, 3)
         powers = np.array([lt.power for lt in lights], dtype=np.float64)
@@ -130,14 +130,12 @@ class FloorLight:
         # The pixel estimate moves with the camera: a band around the balance point keeps
         # the floor from swapping between one tap and K^2 taps from frame to frame.
         band = 1.0 + PREFILTER_BAND if self.prefiltered else 1.0 / (1.0 + PREFILTER_BAND)
-        worth = worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1])
-        taps = pcf if worth else 1
+        taps = pcf if worth_prefiltering(pcf, floor_pixels * band, fit[1][0] * fit[1][1]) else 1
         key = (casters.version, size, taps, floor, np.c_[dirs, colours, powers].tobytes())
         if self.texture is not None and key == self._drawn:
             return False
         terms = (colours * powers[:, None] * np.maximum(-dirs[:, 1], 0.0)[:, None]).astype("f4")
-        total = terms.sum(axis=0)
-        self.unshadowed = (float(total[0]), float(total[1]), float(total[2]))
+        self.unshadowed = floats3(terms.sum(axis=0))
         (left, near), self.used, self.texel = fit
         self._ensure(self.used)  # (may make a new texture, forgetting the key)
         cw, ch = self.capacity
@@ -146,7 +144,7 @@ class FloorLight:
         fbo = self._map.fbo
         assert fbo is not None
         fbo.use()
-        ctx.viewport = (0, 0, *self.used)
+        self._res.ctx.viewport = (0, 0, *self.used)
         # The whole texture: llvmpipe clears a whole surface on a fast path and a part of
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.

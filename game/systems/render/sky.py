@@ -19,7 +19,7 @@ import moderngl
 import numpy as np
 
 from game.config.schema import SkyMode
-from game.systems.render.camera import gl_bytes
+from game.systems.render.camera import floats3, gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.items import DrawItem
@@ -54,8 +54,7 @@ class Sky:
         #: no anisotropy (of a plane seen to the horizon that costs a CPU rasterizer many
         #: times the frame, and the distance it would sharpen is haze), trilinear but on a
         #: CPU rasterizer, which filters within the nearer mip level as for the floor.
-        cpu = cpu_rasterizer(res.ctx)
-        self.textures = TextureCache(res, 1.0, srgb=False, trilinear=not cpu)
+        self.textures = TextureCache(res, 1.0, srgb=False, trilinear=not cpu_rasterizer(res.ctx))
         #: GRID[0] x GRID[1] quads over NDC -1..1, drawn through an index buffer that each
         #: frame holds only the cells the floor leaves uncovered.
         self._grid = StreamBuffer(res, ("2f", "in_ndc"))
@@ -172,8 +171,7 @@ def ground_tint(
     light = (float(scene.ambient) * ka + kd * irradiance) * np.asarray(linear_rgb(scene.ground))
     base = np.ones(3) if mean is None else np.clip(np.asarray(mean, dtype=np.float64), 1e-4, 1.0)
     shown = linear_to_srgb(tone_map(base * light * exposure_scale(rs.exposure), rs.tone_map))
-    tint = shown / linear_to_srgb(base)
-    return (float(tint[0]), float(tint[1]), float(tint[2]))
+    return floats3(shown / linear_to_srgb(base))
 
 
 def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
@@ -194,10 +192,8 @@ def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
     sx, sy, sz = floor.size
     top = cy + sy / 2
     inv = np.linalg.inv(np.asarray(view_proj, dtype=np.float64))
-    near_h, far_h = grid_rays(nx, ny)
-    near = near_h @ inv.T
-    far = far_h @ inv.T
-    near, far = near[:, :3] / near[:, 3:], far[:, :3] / far[:, 3:]
+    homogeneous = [rays @ inv.T for rays in grid_rays(nx, ny)]
+    near, far = (h[:, :3] / h[:, 3:] for h in homogeneous)
     if np.any(near[:, 1] <= top):
         return none  # the eye at or under the top face
     ray = far - near
@@ -211,8 +207,7 @@ def cells_under_floor(floor: DrawItem, view_proj: np.ndarray) -> np.ndarray:
             & (np.abs(hit[:, 0] - cx) <= sx / 2)
             & (np.abs(hit[:, 2] - cz) <= sz / 2)
         )
-    cells = grid_cells(nx, ny)
-    return np.asarray(on[cells].all(axis=1), dtype=bool)
+    return np.asarray(on[grid_cells(nx, ny)].all(axis=1), dtype=bool)
 
 
 def _floor_frame(floor: DrawItem) -> tuple[float, tuple[float, float, float, float]]:

@@ -24,7 +24,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_gizmos, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Upscaler, Viewport
+from game.systems.render.frame import OffscreenTarget, ScreenQuad, Upscaler, Viewport, bind
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
     SHADOW_UNIT,
@@ -116,14 +116,13 @@ class RenderSystem:
         scale = self.scale_for(rs)
         items, floor = self.scene.items(world)
         shown = list(world.lights[:MAX_LIGHTS])
-        # Lighting is linear: the lights' colours decoded once here for every pass.
-        lights = [linear_light(lt) for lt in shown]
-        shadows = bool(rs.shadows and lights)
+        shadows = bool(rs.shadows and shown)
         layout = ShadowLayout(0, 1, 1, 1)
         if shadows:
-            layout = shadow_layout(len(lights), rs.shadow_map_size, self.limits)
-            lights = lights[: layout.lights]
+            layout = shadow_layout(len(shown), rs.shadow_map_size, self.limits)
             shown = shown[: layout.lights]
+        # Lighting is linear: the lights' colours decoded once here for every pass.
+        lights = [linear_light(lt) for lt in shown]
         self._light_note = layout.note
         floor_path = self._floor_path(items, floor, shadows)
         scaled = scale < 0.999
@@ -198,8 +197,7 @@ class RenderSystem:
             with section("upscale"):
                 upscale = self.upscaler.draw(self.scaled.color, target, whole, rs.upscale)
             draws += 1
-        target.use()
-        ctx.viewport = whole
+        bind(ctx, target, whole)
         if debug.shadow_debug and shadows:
             index = world.ui.light_index
             draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
