@@ -18,6 +18,7 @@ from functools import cache
 import moderngl
 import numpy as np
 
+from game.assets.image import frozen
 from game.config.schema import SkyMode
 from game.systems.render.camera import floats3, gl_bytes
 from game.systems.render.colour import linear_rgb, linear_to_srgb, tone_map
@@ -130,7 +131,7 @@ def grid_points(nx: int, ny: int) -> np.ndarray:
     """The grid's (ny + 1) * (nx + 1) vertices in NDC, row by row from the bottom (made
     once per grid size and read-only: the cull reads them every frame)."""
     x, y = np.meshgrid(np.linspace(-1, 1, nx + 1), np.linspace(-1, 1, ny + 1))
-    return _read_only(np.stack([x.ravel(), y.ravel()], axis=-1))
+    return frozen(np.stack([x.ravel(), y.ravel()], axis=-1), np.float64)
 
 
 @cache
@@ -139,7 +140,7 @@ def grid_rays(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
     once per grid size, read-only)."""
     ndc = grid_points(nx, ny)
     ones = np.ones(len(ndc))
-    return _read_only(np.c_[ndc, -ones, ones]), _read_only(np.c_[ndc, ones, ones])
+    return frozen(np.c_[ndc, -ones, ones], np.float64), frozen(np.c_[ndc, ones, ones], np.float64)
 
 
 @cache
@@ -147,13 +148,7 @@ def grid_cells(nx: int, ny: int) -> np.ndarray:
     """Each of the nx * ny cells' two triangles as 6 vertex indices into `grid_points`
     (made once per grid size, read-only)."""
     i = (np.arange(ny)[:, None] * (nx + 1) + np.arange(nx)[None, :]).ravel()
-    return _read_only(np.stack([i, i + 1, i + nx + 2, i, i + nx + 2, i + nx + 1], axis=-1))
-
-
-def _read_only(a: np.ndarray) -> np.ndarray:
-    """`a`, made read-only (the grids are cached and shared)."""
-    a.flags.writeable = False
-    return a
+    return frozen(np.stack([i, i + 1, i + nx + 2, i, i + nx + 2, i + nx + 1], axis=-1), np.int64)
 
 
 def ground_tint(
