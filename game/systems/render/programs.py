@@ -176,7 +176,9 @@ def uniform_bytes(
 def set_uniform(prog: moderngl.Program, name: str, value: object) -> None:
     """Set a uniform if the compiler kept it (unused uniforms are optimised away)."""
     member = kept_uniform(prog, name)
-    if member is not None and isinstance(value, bytes):
+    if member is None:
+        return
+    if isinstance(value, bytes):
         member.write(value)
-    elif member is not None:
+    else:
         member.value = value
