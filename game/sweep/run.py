@@ -290,8 +290,9 @@ def run_scene(
         chunk = max(1, round(STOP_CHECK_SECONDS * world.simulation.step_hz))
         done = 0
         while done < steps and probe.trace.first_end is None:
-            physics.advance(world, min(chunk, steps - done))
-            done = min(done + chunk, steps)
+            n = min(chunk, steps - done)
+            physics.advance(world, n)
+            done += n
         steps = done
     trace, stats = probe.trace, world.stats
     trace.steps, trace.wall = steps, time.perf_counter() - start
