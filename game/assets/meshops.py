@@ -92,13 +92,8 @@ def _unique_dense(
 def group_rows(cols: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(first, group) over equal rows of an (n, k) integer array: the first row of each
     group, ascending, and each row's group, numbered in that order (the rows' own order,
-    no sort). One sort of a key equal exactly where rows are, where `pack_rows` then
-    `unique1d` would take two."""
-    wide = float(np.prod(_spans(cols))) >= 2.0**62
-    key = _row_hash(cols) if wide else pack_rows(cols)
-    _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
-    if wide and not np.array_equal(cols[first[inverse]], cols):  # a hash collision
-        _, first, inverse = unique1d(pack_rows(cols), return_index=True, return_inverse=True)
+    no sort)."""
+    _, first, inverse = unique_rows(cols)
     lead = np.zeros(len(cols), dtype=bool)
     lead[first] = True
     return np.flatnonzero(lead), (np.cumsum(lead) - 1)[first][inverse]
@@ -125,19 +120,26 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
     1-D `np.unique` is many times faster than `np.unique(axis=0)`; mixed-radix packing makes
     row questions 1-D, hashing the rows where their product would overflow.
     """
+    return unique_rows(cols)[0]
+
+
+def unique_rows(cols: np.ndarray) -> tuple[np.ndarray, _Ints, _Ints]:
+    """(key, first, inverse): `pack_rows`'s key and `unique1d`'s first and inverse of it.
+    A hashed key needs that sort anyway (to check for collisions), so it is done once."""
     ranges = _spans(cols)
     cols = cols - cols.min(axis=0)  # may wrap for huge values: the hash path handles them
     if float(np.prod(ranges)) < 2.0**62:
-        key: np.ndarray = np.ravel_multi_index(tuple(cols.T), tuple(ranges.astype(np.int64)))
-        return key.astype(np.int64)
-    # Too wide to pack: hash the rows, then check that rows sharing a hash are truly equal,
-    # falling back to each row's rank in lexicographic order if any collide.
-    key = _row_hash(cols)
+        key = np.ravel_multi_index(tuple(cols.T), tuple(ranges.astype(np.int64))).astype(np.int64)
+    else:
+        # Too wide to pack: hash the rows, then check that rows sharing a hash are truly
+        # equal, falling back to each row's rank in lexicographic order if any collide.
+        key = _row_hash(cols)
+        _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
+        if np.array_equal(cols[first[inverse]], cols):
+            return key, first, inverse
+        key = np.unique(cols, axis=0, return_inverse=True)[1].reshape(-1).astype(np.int64)
     _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
-    if np.array_equal(cols[first[inverse.reshape(-1)]], cols):
-        return key
-    exact: np.ndarray = np.unique(cols, axis=0, return_inverse=True)[1]  # rank of each row
-    return exact.reshape(-1).astype(np.int64)
+    return key, first, inverse
 
 
 def _row_hash(cols: np.ndarray) -> np.ndarray:

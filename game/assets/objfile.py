@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from game.assets import polygons
 from game.assets.materials import Material, read_mtl
 from game.assets.meshdata import RawMesh, RawPart
-from game.assets.meshops import group_rows, pack_rows, unique1d
+from game.assets.meshops import group_rows, unique1d, unique_rows
 from game.assets.textfile import clean_bytes, decode_name, is_number
 from game.errors import AssetError
 
@@ -425,8 +425,7 @@ def _part(
     # Blender): the position index alone is the key, and dense ids need no sort.
     _, first, inverse = unique1d(corner_v, return_index=True, return_inverse=True)
     if not all(np.array_equal(o, o[first][inverse]) for o in others):
-        key = pack_rows(np.column_stack([corner_v, *others]))
-        _, first, inverse = unique1d(key, return_index=True, return_inverse=True)
+        _, first, inverse = unique_rows(np.column_stack([corner_v, *others]))
     source = flat[first]
     return RawPart(
         positions=v[vi[source]],
