@@ -215,10 +215,8 @@ def _redo(mesh: Arrays, subset: np.ndarray, fn: np.ndarray, make: Redo) -> Array
     pos, normals, uvs, faces = mesh
     if subset.all():
         return make(pos, normals, uvs, faces, fn)
-    used = meshops.unique1d(faces[subset])
-    local = np.full(len(pos), -1, dtype=np.int64)
-    local[used] = np.arange(len(used))
-    p, n, u, f = make(pos[used], normals[used], uvs[used], local[faces[subset]], fn[subset])
+    used, local = meshops.unique1d(faces[subset], return_inverse=True)
+    p, n, u, f = make(pos[used], normals[used], uvs[used], local.reshape(-1, 3), fn[subset])
     out = faces.copy()
     out[subset] = f + len(pos)
     return np.concatenate([pos, p]), np.concatenate([normals, n]), np.concatenate([uvs, u]), out
