@@ -126,8 +126,9 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
 def unique_rows(cols: np.ndarray) -> tuple[np.ndarray, _Ints, _Ints]:
     """(key, first, inverse): `pack_rows`'s key and `unique1d`'s first and inverse of it.
     A hashed key needs that sort anyway (to check for collisions), so it is done once."""
-    ranges = _spans(cols)
-    cols = cols - cols.min(axis=0)  # may wrap for huge values: the hash path handles them
+    lo = cols.min(axis=0)
+    ranges = cols.max(axis=0).astype(np.float64) - lo + 1  # in floating point: no overflow
+    cols = cols - lo  # may wrap for huge values: the hash path handles them
     if float(np.prod(ranges)) < 2.0**62:
         key = np.ravel_multi_index(tuple(cols.T), tuple(ranges.astype(np.int64))).astype(np.int64)
     else:
@@ -154,14 +155,6 @@ def _row_hash(cols: np.ndarray) -> np.ndarray:
             x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
             h = (h ^ (x ^ (x >> np.uint64(31)))) * np.uint64(0x100000001B3)
     return h.view(np.int64)
-
-
-def _spans(cols: np.ndarray) -> NDArray[np.float64]:
-    """max - min + 1 per column, in floating point (no integer overflow)."""
-    # numpy types a reduction along an axis as Any (array or scalar); per column it is an array.
-    hi: NDArray[np.float64] = cols.max(axis=0).astype(np.float64)
-    lo: NDArray[np.float64] = cols.min(axis=0).astype(np.float64)
-    return hi - lo + 1
 
 
 def face_normals(positions: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
