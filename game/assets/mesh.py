@@ -198,7 +198,7 @@ _SHIPPED_CASTERS = {full.resolve(): caster for full, caster in SHIPPED_CASTERS.i
 
 def _finish(p: Prepared, file: Path, size: Size | None, lod: Lod, placement: Placement) -> MeshData:
     pos, normals = p.positions, p.normals
-    if not placement.is_identity_turn(file.suffix):
+    if placement.z_up(file.suffix) or any(placement.rotate):
         turn = placement.matrix(file.suffix)
         pos, normals = pos @ turn.T, normals @ turn.T
     lo, hi = pos.min(axis=0), pos.max(axis=0)

@@ -69,10 +69,6 @@ class Placement:
             raise ValueError(f"Placement.rotate must be three finite angles, got {self.rotate!r}")
         object.__setattr__(self, "rotate", angles)
 
-    def is_identity_turn(self, suffix: str) -> bool:
-        """True when no rotation applies to a file with this suffix."""
-        return not self.z_up(suffix) and self.rotate == (0.0, 0.0, 0.0)
-
     def z_up(self, suffix: str) -> bool:
         """Whether a file with this suffix (".stl") is treated as z-up."""
         return self.up is Up.Z or (self.up is Up.AUTO and suffix.lower() in Z_UP_SUFFIXES)
