@@ -44,9 +44,6 @@ class _Records:
     def count(self) -> int:
         return len(self.lines)
 
-    def rows(self) -> list[bytes]:
-        return self.blob.split(b"\n") if self.count else []
-
 
 @dataclass
 class _Lines:
@@ -185,7 +182,7 @@ def _parse(blob: bytes, dtype: type[_Number]) -> NDArray[_Number] | None:
 def _numbers_slowly(file: Path, rec: _Records, kind: str, need: int, keep: int) -> np.ndarray:
     """One record at a time, to name the line that is wrong (trailing comments allowed)."""
     out = np.zeros((rec.count, keep))
-    for i, row in enumerate(rec.rows()):
+    for i, row in enumerate(rec.blob.split(b"\n")):
         words = row.split(b"#", 1)[0].split()
         try:
             values = [float(w) for w in words[:keep]]
@@ -278,7 +275,7 @@ def _minus_ok(a: np.ndarray) -> bool:
 
 def _faces_slowly(file: Path, rec: _Records) -> _Corners:
     counts, vs, vts, vns = [], [], [], []
-    for i, row in enumerate(rec.rows()):
+    for i, row in enumerate(rec.blob.split(b"\n")):
         words = row.split(b"#", 1)[0].split()
         counts.append(len(words))
         for word in words:
