@@ -284,18 +284,17 @@ class App:
         self._drew = False
         profile.begin_frame()
         t0 = time.perf_counter()
-        report = self.physics.update(world, dt)
-        tp = time.perf_counter()
-        profile.add("physics", tp - t0)
-        if self.recorder is not None:
-            self.recorder.ran(report.steps)
-        self.input.update(world)
-        fw, fh = self.framebuffer_size()
-        ww, wh = self.window_size()
-        view = self.view_rect()
-        rig.update(world, dt, view[2] / max(view[3], 1.0))
+        with profile.cpu("physics"):
+            report = self.physics.update(world, dt)
+        with profile.cpu("world update"):
+            if self.recorder is not None:
+                self.recorder.ran(report.steps)
+            self.input.update(world)
+            fw, fh = self.framebuffer_size()
+            ww, wh = self.window_size()
+            view = self.view_rect()
+            rig.update(world, dt, view[2] / max(view[3], 1.0))
         t1 = time.perf_counter()
-        profile.add("world update", t1 - tp)
         ctx = self.ctx
         if fw <= 0 or fh <= 0 or ww <= 0 or wh <= 0:  # minimised
             self.times.add(wall, (t0, t1, t1, t1, t1, t1), drawn=False)
