@@ -126,11 +126,12 @@ def pack_rows(cols: np.ndarray) -> np.ndarray:
 def unique_rows(cols: np.ndarray) -> tuple[np.ndarray, _Ints, _Ints]:
     """(key, first, inverse): `pack_rows`'s key and `unique1d`'s first and inverse of it.
     A hashed key needs that sort anyway (to check for collisions), so it is done once."""
-    lo = cols.min(axis=0)
-    ranges = cols.max(axis=0).astype(np.float64) - lo + 1  # in floating point: no overflow
+    lo, hi = cols.min(axis=0), cols.max(axis=0)
     cols = cols - lo  # may wrap for huge values: the hash path handles them
-    if float(np.prod(ranges)) < 2.0**62:
-        key = np.ravel_multi_index(tuple(cols.T), tuple(ranges.astype(np.int64))).astype(np.int64)
+    # The product of the spans in floating point (no overflow) says whether they pack; the
+    # spans themselves are then taken in int64 (exact: a float rounds a span past 2**53).
+    if float(np.prod(hi.astype(np.float64) - lo + 1)) < 2.0**62:
+        key = np.ravel_multi_index(tuple(cols.T), tuple(hi - lo + 1)).astype(np.int64)
     else:
         # Too wide to pack: hash the rows, then check that rows sharing a hash are truly
         # equal, falling back to each row's rank in lexicographic order if any collide.

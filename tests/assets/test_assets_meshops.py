@@ -21,6 +21,16 @@ def test_pack_rows_is_exact_for_narrow_and_wide_rows() -> None:
         assert len(first) == len(np.unique(rows, axis=0))
 
 
+def test_pack_rows_is_exact_where_a_span_is_too_big_for_a_float() -> None:
+    # One column spans 0.0 to 1.0's bit pattern (2**62 - 2**52 + 1 values, not a float64):
+    # the others span 1, so the rows still pack into one int64 and need the exact span.
+    one = int(np.array(1.0).view(np.int64))
+    rows = np.array([[0, 0, 0], [0, one, 0], [0, one, 0], [0, 0, 0]], dtype=np.int64)
+    first, group = meshops.group_rows(rows)
+    assert first.tolist() == [0, 1] and group.tolist() == [0, 1, 1, 0]
+    assert len(np.unique(meshops.pack_rows(rows))) == 2
+
+
 def test_weld_merges_only_near_coincident_points() -> None:
     p = np.array([[0, 0, 0], [1, 0, 0], [1 + 1e-9, 0, 0], [0, 1, 0], [1, 0.001, 0]], float)
     ids = meshops.weld_ids(p)
