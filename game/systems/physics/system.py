@@ -33,7 +33,6 @@ from game.systems.physics.space import (
     configure_space,
     holds_contacts,
 )
-from game.systems.physics.stepper import take_steps
 from game.world.components import Pose, RunStats
 from game.world.grab import Held
 from game.world.world import World
@@ -44,6 +43,8 @@ BOX = BoardCollider.BOX
 _Poses = tuple[Pose | None, list[float] | None]
 #: The time scale as declared (game/config/schema.py): the range the loader, edits and panel use.
 _TIME_SCALE = PARAMS["simulation.time_scale"]
+#: Slack so that an accumulator holding exactly k steps (up to rounding) yields k.
+_EPSILON = 1e-9
 
 
 @dataclass
@@ -53,6 +54,26 @@ class StepReport:
     steps: int = 0
     #: Simulated seconds dropped by the substep cap during this update.
     dropped_time: float = 0.0
+
+
+def take_steps(
+    owed: float, elapsed: float, dt: float, max_substeps: int
+) -> tuple[int, float, float]:
+    """The fixed-step accumulator: add `elapsed` simulated seconds to the `owed` ones; return
+    (steps to run now, seconds dropped, seconds still owed: less than one step).
+
+    A frame hitch never becomes one long step (which could tunnel the ball through a board);
+    beyond `max_substeps` per frame the remaining time is dropped and counted.
+    """
+    if not math.isfinite(elapsed) or elapsed < 0.0:
+        elapsed = 0.0
+    owed += elapsed
+    steps = int(owed / dt + _EPSILON)
+    dropped = 0.0
+    if steps > max_substeps:
+        dropped = (steps - max_substeps) * dt
+        steps = max_substeps
+    return steps, dropped, max(0.0, owed - steps * dt - dropped)
 
 
 def physical_signature(world: World) -> tuple[object, ...]:
