@@ -181,8 +181,6 @@ class SwingBody:
     def arm_phase(self) -> float:
         """The angle (rad) by which the centre of mass leads the rod: the board hangs at
         rest with the rod at -arm_phase (0 for a box, whose centre is on the rod)."""
-        if self.collider is None:
-            return 0.0
         ax, ay = self.mass_arm
         return math.atan2(ax, -ay)
 

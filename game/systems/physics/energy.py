@@ -40,9 +40,7 @@ def pendulum_energy(s: SwingBody, g: float, angle: float, omega: float) -> float
     `arm_length` from the mount, `arm_phase` ahead of the rod (the rod length and 0 for a
     box)."""
     kinetic = 0.5 * s.pivot_moment * omega * omega
-    if s.collider is not None:
-        angle += s.arm_phase
-    return kinetic + s.cfg.mass * g * s.arm_length * (1.0 - math.cos(angle))
+    return kinetic + s.cfg.mass * g * s.arm_length * (1.0 - math.cos(angle + s.arm_phase))
 
 
 def resting_energy(s: SwingBody, g: float) -> float:
