@@ -61,7 +61,8 @@ def prepare(file: Path, raw: RawMesh, max_triangles: int) -> Prepared:
         (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
     ) & (area > 1e-12 * diag * diag)
     if not np.any(good):
-        raise AssetError(file, f"all {len(faces)} triangles are degenerate (zero area)")
+        which = "its one triangle is" if len(faces) == 1 else f"all {len(faces)} triangles are"
+        raise AssetError(file, f"{which} degenerate (zero area)")
     if not np.all(good):
         notes.append(f"dropped {int((~good).sum())} degenerate triangles")
         faces, owner, fn = faces[good], owner[good], fn[good]

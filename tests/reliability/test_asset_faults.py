@@ -86,7 +86,7 @@ BAD_MESHES: dict[str, tuple[str, Callable[[Path], None], str]] = {
     "degenerate triangles": (
         "flat.obj",
         lambda p: p.write_text("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"),
-        "degenerate",
+        "its one triangle is degenerate (zero area)",
     ),
     "NaN vertex": (
         "nan.obj",
