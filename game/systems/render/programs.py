@@ -23,6 +23,10 @@ from game.systems.render.limits import LIGHTS_PER_MASK, PCF_REACH_TEXELS, mask_g
 from game.systems.render.modes import ShadowPath, enum_defines, mode_define
 from game.systems.render.resources import Resources
 
+#: The uniform-block binding point of the lights' block (shaders/lights.glsl, scene.LightBlock),
+#: and the block's name in the shaders.
+LIGHTS_BINDING = 1
+LIGHTS_BLOCK = "Lights"
 INCLUDE = re.compile(r'^\s*#include\s+"([^"/\\]+)"\s*$')
 
 
@@ -143,6 +147,10 @@ class Programs:
                 raise RenderError(
                     f"shader {name} failed to compile with {dict(defines or {})}: {exc}"
                 ) from None
+            # Programs that kept the lights' block read it from LIGHTS_BINDING.
+            block = prog.get(LIGHTS_BLOCK, None)
+            if isinstance(block, moderngl.UniformBlock):
+                block.binding = LIGHTS_BINDING
             self._cache[key] = prog
         return prog
 

@@ -8,7 +8,8 @@ level of detail; and runs the main pass's draw loop, in which each renderer's ow
 choice and shadow uniforms come in as arguments. The lights' uniforms are one buffer
 (`LightBlock`, shaders/lights.glsl): written once a frame (and only when a value changed) and
 read by every program, instead of each light's arrays set again on each program. Bound at
-LIGHTS_BINDING; pyglet's binding 0 is left alone.
+LIGHTS_BINDING (programs.py points each program's block there as it compiles it); pyglet's
+binding 0 is left alone.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.meshes import GpuMesh, MeshCache, PartLook
 from game.systems.render.modes import MeshDetail
-from game.systems.render.programs import Programs, set_uniform, uniform_bytes
+from game.systems.render.programs import LIGHTS_BINDING, Programs, set_uniform, uniform_bytes
 from game.systems.render.resources import Resources
 from game.systems.render.shadows import NORMAL_OFFSET_TEXELS, LightShadow, light_directions
 from game.systems.render.textures import TextureCache
@@ -105,10 +106,6 @@ def object_parts(item: DrawItem, mesh: GpuMesh, key: Key) -> list[Part[Key]]:
     return [Part(item, mesh, lk.first, lk.count, key, lk) for lk in mesh.looks if lk.count > 0]
 
 
-#: The uniform-block binding point of the light block.
-LIGHTS_BINDING = 1
-#: The block's name in the shaders.
-BLOCK_NAME = "Lights"
 #: shaders/lights.glsl under std140: vec4 and mat4 arrays are tightly packed 16-byte rows.
 LAYOUT = np.dtype(
     [
@@ -121,14 +118,13 @@ LAYOUT = np.dtype(
 
 
 class LightBlock:
-    """The light block's buffer (bound at LIGHTS_BINDING by `SceneDrawer.draw`); `write`
-    packs the lights, `attach` points a program at it."""
+    """The light block's buffer (bound at LIGHTS_BINDING by `SceneDrawer.draw`, where
+    `Programs` points every program's block); `write` packs the lights."""
 
     def __init__(self, res: Resources) -> None:
         self.buffer = res.buffer(reserve=LAYOUT.itemsize, dynamic=True)
         self._data = np.zeros((), dtype=LAYOUT)
         self._written: bytes | None = None
-        self._attached: set[int] = set()
         #: Uploads made (a frame whose lights did not change makes none).
         self.uploads = 0
 
@@ -156,15 +152,6 @@ class LightBlock:
             self.buffer.write(raw)
             self._written = raw
             self.uploads += 1
-
-    def attach(self, prog: moderngl.Program) -> None:
-        """Point `prog`'s light block (if it kept one) at LIGHTS_BINDING, once per program."""
-        if prog.glo in self._attached:
-            return
-        self._attached.add(prog.glo)
-        block = prog.get(BLOCK_NAME, None)
-        if isinstance(block, moderngl.UniformBlock):
-            block.binding = LIGHTS_BINDING
 
 
 class SceneDrawer:
@@ -284,15 +271,13 @@ class SceneDrawer:
         return out
 
     def set_frame_uniforms(self, prog: moderngl.Program, view: View, world: World) -> None:
-        """The uniforms every scene program takes once a frame: camera, ambient, exposure;
-        its light block is pointed at the lights (written, in linear light, by the renderer
-        before `draw`)."""
+        """The uniforms every scene program takes once a frame: camera, ambient, exposure (its
+        light block reads the lights, written in linear light by the renderer before `draw`)."""
         set_uniform(prog, "u_view_proj", gl_bytes(view.view_proj))
         set_uniform(prog, "u_exposure", exposure_scale(world.render.exposure))
         set_uniform(prog, "u_eye", tuple(float(v) for v in view.eye))
         set_uniform(prog, "u_ambient", float(world.scene.ambient))
         set_uniform(prog, "u_albedo", ALBEDO_UNIT)
-        self.lights.attach(prog)
 
     def draw(
         self,
