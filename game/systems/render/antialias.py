@@ -31,7 +31,7 @@ from game.config.schema import Antialias
 from game.systems.render.camera import gl_bytes
 from game.systems.render.context import cpu_rasterizer
 from game.systems.render.edges import EdgeBatch
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Viewport, bind, draw_screen
+from game.systems.render.frame import OffscreenTarget, Viewport, bind, draw_screen
 from game.systems.render.meshes import GpuMesh
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
@@ -66,7 +66,7 @@ class Antialiasing:
         ctx = res.ctx
         self.software = cpu_rasterizer(ctx)
         self.max_samples = int(ctx.max_samples)
-        self._quad = ScreenQuad(res, programs)
+        self._screen = programs.get("screen")
         self._fxaa = programs.get("fxaa", vertex="screen")
         self._gpaa = programs.get("gpaa")
         self._lines = StreamBuffer(res, ("3f 3f", "in_position", "in_other"), 1 << 16)
@@ -165,7 +165,7 @@ class Antialiasing:
         resolved = self._resolve.color
         assert resolved is not None
         bind(ctx, dest, viewport)
-        self._quad.draw(resolved)
+        draw_screen(self._res, self._screen, resolved, {"u_channel": -1})
         return 2
 
     def _draw_edges(

@@ -12,7 +12,7 @@ import numpy as np
 from game.assets import ARROW_MESH
 from game.systems.render.camera import gl_bytes, normalize
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import ScreenQuad
+from game.systems.render.frame import draw_screen
 from game.systems.render.limits import LIGHTS_PER_MASK
 from game.systems.render.programs import Programs, set_uniform
 from game.systems.render.resources import Resources, StreamBuffer
@@ -30,7 +30,7 @@ CONTACT_COLOR = (1.0, 0.2, 0.9)
 
 
 def draw_shadow_debug(
-    quad: ScreenQuad,
+    scene: SceneDrawer,
     shadows: ShadowMaps,
     masks: FloorMasks,
     floor_light: FloorLight,
@@ -38,9 +38,11 @@ def draw_shadow_debug(
     viewport: tuple[int, int, int, int],
 ) -> None:
     """Light `index`'s depth map (bottom right) and beside it its floor mask channel, or
-    the floor light map (all lights' shadowed floor irradiance) when that is in use."""
+    the floor light map (all lights' shadowed floor irradiance) when that is in use: each
+    a rectangle of shaders/screen.*, one channel as grey (`u_channel`) or the colour."""
     if not shadows.lights:
         return
+    res, prog = scene.res, scene.programs.get("screen")
     index = max(0, min(index, len(shadows.lights) - 1))
     ph = 2 * PANEL
     pw = ph * viewport[3] / max(viewport[2], 1)
@@ -49,21 +51,21 @@ def draw_shadow_debug(
     tex = shadows.items[texture].texture
     tex.compare_func = ""  # read raw depth, not comparisons
     uv_rect = (col / cols, row / rows, 1.0 / cols, 1.0 / rows)
-    quad.draw(tex, (1.0 - pw, -1.0, pw, ph), channel=0, uv_rect=uv_rect)
+    panel = (1.0 - pw, -1.0, pw, ph)
+    draw_screen(res, prog, tex, {"u_rect": panel, "u_uv_rect": uv_rect, "u_channel": 0})
     tex.compare_func = "<="
     group, channel = divmod(index, LIGHTS_PER_MASK)
     beside = (1.0 - 2 * pw - 0.01, -1.0, pw, ph)
     if group < len(masks.groups):
-        quad.draw(masks.groups[group].texture, beside, channel=channel)
+        mask = masks.groups[group].texture
+        draw_screen(res, prog, mask, {"u_rect": beside, "u_channel": channel})
     elif floor_light.texture is not None:
         # The part in use, its aspect kept within the panel (white: all light arrives).
         (cw, ch), (uw, uh) = floor_light.capacity, floor_light.used
         fx, fz = uw / max(uw, uh, 1), uh / max(uw, uh, 1)
-        quad.draw(
-            floor_light.texture,
-            (beside[0] + pw * (1 - fx), -1.0, pw * fx, ph * fz),
-            uv_rect=(0.0, 0.0, uw / cw, uh / ch),
-        )
+        rect = (beside[0] + pw * (1 - fx), -1.0, pw * fx, ph * fz)
+        uniforms = {"u_rect": rect, "u_uv_rect": (0.0, 0.0, uw / cw, uh / ch), "u_channel": -1}
+        draw_screen(res, prog, floor_light.texture, uniforms)
 
 
 def rounded_rect(

@@ -113,24 +113,6 @@ def draw_screen(
     res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP, vertices=4)
 
 
-class ScreenQuad:
-    """A unit quad drawn through shaders/screen.* into a rectangle of the bound viewport."""
-
-    def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
-        self.prog = programs.get("screen")
-
-    def draw(
-        self,
-        texture: moderngl.Texture,
-        rect: tuple[float, float, float, float] = (-1.0, -1.0, 2.0, 2.0),
-        channel: int = -1,
-        uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
-    ) -> None:
-        uniforms = {"u_rect": rect, "u_uv_rect": uv_rect, "u_channel": channel}
-        draw_screen(self._res, self.prog, texture, {**uniforms, "u_range": (0.0, 1.0)})
-
-
 class OffscreenTarget:
     """A framebuffer drawn into offscreen: a colour texture (sampled with `filtering`) or,
     multisampled, a colour renderbuffer, and a depth renderbuffer where asked; made anew

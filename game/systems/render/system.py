@@ -24,7 +24,7 @@ from game.systems.render.colour import linear_light
 from game.systems.render.context import check_capabilities
 from game.systems.render.debug import PhysicsOverlay, draw_gizmos, draw_shadow_debug
 from game.systems.render.floor_light import FloorLight
-from game.systems.render.frame import OffscreenTarget, ScreenQuad, Upscaler, Viewport, bind
+from game.systems.render.frame import OffscreenTarget, Upscaler, Viewport, bind
 from game.systems.render.items import DrawItem, FloorPlane
 from game.systems.render.limits import (
     SHADOW_UNIT,
@@ -90,7 +90,6 @@ class RenderSystem:
         }
         #: The casters' batch, rebuilt only when one of them moved or changed mesh.
         self.casters = CasterCache(self.res)
-        self.quad = ScreenQuad(self.res, programs)
         self.scaled = OffscreenTarget(self.res)
         self.upscaler = Upscaler(self.res, programs)
         self.overlay = PhysicsOverlay(self.res, programs)
@@ -200,7 +199,7 @@ class RenderSystem:
         bind(ctx, target, whole)
         if debug.shadow_debug and shadows:
             index = world.ui.light_index
-            draw_shadow_debug(self.quad, self.shadows, self.masks, self.light_map, index, whole)
+            draw_shadow_debug(self.scene, self.shadows, self.masks, self.light_map, index, whole)
         self.scene.end_frame()
         ms = (time.perf_counter() - start) * 1000.0
         paths = dict(Counter(part.key.shadow_path for part in parts))
