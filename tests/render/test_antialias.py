@@ -135,7 +135,8 @@ def test_edge_sources_draw_each_item_once(ctx):
         view = rs.scene.view(world.camera, (0, 0, *SIZE))
         from game.systems.render.scene import Part
 
-        parts = [Part(it, rs.scene.lod_mesh(it, view), 0, 1, None) for it in items for _ in (0, 1)]
+        pairs = zip(items, rs.scene.lod_meshes(items, view), strict=True)
+        parts = [Part(it, mesh, 0, 1, None) for it, mesh in pairs for _ in (0, 1)]
         sources = edge_sources(parts)
         assert len(sources) == len(items)
         assert all(isinstance(s, EdgeSource) for s in sources)

@@ -132,8 +132,7 @@ class OriginalRenderer:
         draw_to.clear(*world.scene.background, 1.0, depth=1.0, viewport=svp)
         view = self.scene.view(world.camera, svp)
         parts = []
-        for item in items:
-            mesh = self.scene.lod_mesh(item, view)
+        for item, mesh in zip(items, self.scene.lod_meshes(items, view), strict=True):
             key = OriginalKey(
                 len(lights), rs.shading, shadows, item.material.ks <= 0.0, rs.tone_map
             )

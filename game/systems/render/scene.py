@@ -210,10 +210,6 @@ class SceneDrawer:
             aspect,
         )
 
-    def lod_mesh(self, item: DrawItem, view: View) -> GpuMesh:
-        """`lod_meshes` of one item."""
-        return self.lod_meshes([item], view)[0]
-
     def lod_meshes(self, items: Sequence[DrawItem], view: View) -> list[GpuMesh]:
         """Each item's full mesh, or its low-poly variant for an object that covers few
         pixels or whose triangles are thinner than LOD_EDGE_PIXELS on screen: on a CPU
