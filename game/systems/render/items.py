@@ -16,20 +16,18 @@ from pathlib import Path
 import numpy as np
 
 from game.assets import BOARD_MESH, MOUNT_MESH, ROD_MESH
+from game.assets.mesh import DEFAULT_PLACEMENT, Size
 from game.assets.placement import Placement
 from game.config.schema import MaterialConfig as Material
 from game.systems.render.camera import floats3, model_matrix
 from game.world.components import Entity, EntityKind
 from game.world.world import World
 
-Size = tuple[float, float, float]
-
 ROD_DIAMETER = 0.016
 #: Rods sit this far inside the board's front and back edges.
 ROD_INSET = 0.035
 MOUNT_SIZE = (0.12, 0.07, 0.0)  # z is the board depth plus MOUNT_OVERHANG
 MOUNT_OVERHANG = 0.08
-_PLACED_AS_IS = Placement()
 HARDWARE = Material(color=(0.62, 0.63, 0.66), texture=None, ka=0.2, kd=0.6, ks=0.6, shininess=48.0)
 
 
@@ -45,7 +43,7 @@ class DrawItem:
     caster: bool
     floor: bool = False
     entity_id: int = 0
-    placement: Placement = _PLACED_AS_IS
+    placement: Placement = DEFAULT_PLACEMENT
     #: A board drawn as generated for its size and this corner radius (the physics
     #: collider's shape) rather than from the mesh file; None for every other mesh.
     rounding: float | None = None

@@ -18,21 +18,19 @@ import moderngl
 import numpy as np
 
 from game.assets.materials import display_rgb
-from game.assets.mesh import MeshData, MeshPart, load_mesh, rounded_board
+from game.assets.mesh import DEFAULT_PLACEMENT, MeshData, MeshPart, Size, load_mesh, rounded_board
 from game.assets.placement import Placement
 from game.errors import AssetError
 from game.systems.render.camera import box_corners, floats3
+from game.systems.render.colour import Rgb
 from game.systems.render.edges import EdgeTable
 from game.systems.render.items import DrawItem
 from game.systems.render.modes import MeshDetail
 from game.systems.render.resources import Resources
 from game.systems.render.textures import KEEP_FRAMES
 
-Size = tuple[float, float, float]
-Rgb = tuple[float, float, float]
 #: An RGBA8 image (rows bottom first) -> a texture made like `TextureCache.upload` makes one.
 TextureUpload = Callable[[np.ndarray], moderngl.Texture]
-DEFAULT_PLACEMENT = Placement()
 ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
 #: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
 #: and a generated board's corner radius (None for a mesh file).
