@@ -143,8 +143,7 @@ class FloorLight:
         self._drawn = key
         fbo = self._map.fbo
         assert fbo is not None
-        fbo.use()
-        self._res.ctx.viewport = (0, 0, *self.used)
+        bind(self._res.ctx, fbo, (0, 0, *self.used))
         # The whole texture: llvmpipe clears a whole surface on a fast path and a part of
         # one by drawing it (0.3 ms of a core here), and texels beyond the used part, which
         # the prefilter's last blocks reach, then hold the lit margin too.

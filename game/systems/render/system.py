@@ -163,8 +163,7 @@ class RenderSystem:
             dest, dvp = target, whole
         method = self.antialias.method(rs.antialias)
         draw_to, svp = self.antialias.begin(method, dest, dvp)
-        draw_to.use()
-        ctx.viewport = svp
+        bind(ctx, draw_to, svp)
         draw_to.clear(*world.scene.background, 1.0, depth=1.0, viewport=svp)
 
         parts = self._main_parts(items, view, world, lights, floor_path, layout)
