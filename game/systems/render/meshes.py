@@ -31,7 +31,8 @@ from game.systems.render.textures import KEEP_FRAMES
 
 #: An RGBA8 image (rows bottom first) -> a texture made like `TextureCache.upload` makes one.
 TextureUpload = Callable[[np.ndarray], moderngl.Texture]
-ATTRIBUTES = (("in_position", 3), ("in_normal", 3), ("in_uv", 2))
+#: The interleaved vertices' format and attributes (`MeshData.interleaved`).
+LAYOUT = ("3f 3f 2f", "in_position", "in_normal", "in_uv")
 #: A cached mesh: path, size, level of detail, whether the top face comes first, placement,
 #: and a generated board's corner radius (None for a mesh file).
 CacheKey = tuple[Path, Size, MeshDetail, bool, Placement, float | None]
@@ -94,13 +95,10 @@ class GpuMesh:
         return int(self.indices.shape[0])
 
     def vao(self, res: Resources, prog: moderngl.Program) -> moderngl.VertexArray:
-        """The vertex array for `prog`, skipping attributes the compiler removed."""
+        """The vertex array for `prog` (attributes the compiler removed are skipped)."""
         vao = self.vaos.get(prog.glo)
         if vao is None:
-            kept = [(name, n, prog.get(name, None) is not None) for name, n in ATTRIBUTES]
-            fmt = " ".join(f"{n}f" if used else f"{4 * n}x" for _, n, used in kept)
-            names = [name for name, _, used in kept if used]
-            vao = self.vaos[prog.glo] = res.vertex_array(prog, [(self.vbo, fmt, *names)], self.ibo)
+            vao = self.vaos[prog.glo] = res.vertex_array(prog, [(self.vbo, *LAYOUT)], self.ibo)
         return vao
 
 

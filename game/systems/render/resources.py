@@ -73,8 +73,12 @@ class Resources:
         content: list[tuple[Any, ...]],
         index_buffer: moderngl.Buffer | None = None,
     ) -> moderngl.VertexArray:
+        """`ctx.vertex_array` with 32-bit indices; attributes of `content` that `program`
+        lacks (the compiler removed them) are skipped, their bytes kept in the stride."""
         return self.track(
-            self.ctx.vertex_array(program, content, index_buffer, index_element_size=4)
+            self.ctx.vertex_array(
+                program, content, index_buffer, index_element_size=4, skip_errors=True
+            )
         )
 
     def texture(
