@@ -217,26 +217,26 @@ class FrameProfile:
             raise RuntimeError(f"profile section {name!r} inside {self._open!r}: they do not nest")
         col = self.ring.column(name)
         self._open = name
-        ctx = self.ctx
-        query = None
-        if self.timing is Timing.QUERIES:
-            assert ctx is not None
-            query = self._free.pop() if self._free else ctx.query(time=True)
-        elif self.timing is Timing.FINISH:
-            assert ctx is not None
-            ctx.finish()
-        t0 = self.clock()
         try:
-            with query if query is not None else self._null:
-                yield
-        finally:
-            if ctx is not None and self.timing is Timing.FINISH:
-                ctx.finish()
-            self._open = None
-            if query is not None:
+            if self.timing is Timing.QUERIES:
+                assert self.ctx is not None
+                query = self._free.pop() if self._free else self.ctx.query(time=True)
                 self._queries.append((col, query))
-            else:
-                self._values[col] = self._values.get(col, 0.0) + (self.clock() - t0) * 1000.0
+                with query:
+                    yield
+            else:  # the CPU clock (FINISH: the GPU waited for at both ends)
+                self._finish()
+                with self.cpu(name):
+                    yield
+                    self._finish()
+        finally:
+            self._open = None
+
+    def _finish(self) -> None:
+        """With FINISH timing, wait until the GPU has done all work issued so far."""
+        if self.timing is Timing.FINISH:
+            assert self.ctx is not None
+            self.ctx.finish()
 
     def add(self, name: str, seconds: float) -> None:
         """Hand in CPU time the caller measured itself (physics, world update, ...)."""
