@@ -96,6 +96,16 @@ def bind(ctx: moderngl.Context, fbo: moderngl.Framebuffer, viewport: Viewport) -
     ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
 
 
+def cull_faces(ctx: moderngl.Context, faces: str | None) -> None:
+    """Cull `faces` ("back" or "front": a closed mesh's faces of one orientation cover its
+    whole picture), or none (None: an open mesh shows both)."""
+    if faces is None:
+        ctx.disable(moderngl.CULL_FACE)
+    else:
+        ctx.enable(moderngl.CULL_FACE)
+        ctx.cull_face = faces
+
+
 def draw_screen(
     res: Resources,
     prog: moderngl.Program,

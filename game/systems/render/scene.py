@@ -29,7 +29,7 @@ from game.errors import AssetError, UserError
 from game.systems.render.camera import gl_bytes, look_at, perspective
 from game.systems.render.colour import linear_rgb
 from game.systems.render.context import cpu_rasterizer, texture_anisotropy
-from game.systems.render.frame import Viewport
+from game.systems.render.frame import Viewport, cull_faces
 from game.systems.render.items import DrawItem, FloorPlane, build_items
 from game.systems.render.limits import ALBEDO_UNIT
 from game.systems.render.meshes import GpuMesh, MeshCache, PartLook
@@ -303,11 +303,7 @@ class SceneDrawer:
             texture.use(ALBEDO_UNIT)
             for member, data in values:
                 member.write(data)
-            if part.mesh.closed:
-                ctx.enable(moderngl.CULL_FACE)
-                ctx.cull_face = "back"
-            else:
-                ctx.disable(moderngl.CULL_FACE)
+            cull_faces(ctx, "back" if part.mesh.closed else None)
             part.mesh.vao(self.res, prog).render(
                 moderngl.TRIANGLES, vertices=part.count * 3, first=part.first * 3
             )

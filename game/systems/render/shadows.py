@@ -24,6 +24,7 @@ import moderngl
 import numpy as np
 
 from game.systems.render.camera import NDC_TO_UNIT, box_corners, look_from, orthos, transform_points
+from game.systems.render.frame import cull_faces
 from game.systems.render.items import FloorPlane
 from game.systems.render.limits import LIGHTS_PER_MASK, PCF_REACH_TEXELS, ShadowLayout, mask_groups
 from game.systems.render.meshes import GpuMesh
@@ -383,11 +384,7 @@ class CasterCache:
         }[closed]
         if not count:
             return
-        if closed:
-            self._ctx.enable(moderngl.CULL_FACE)
-            self._ctx.cull_face = cull
-        else:
-            self._ctx.disable(moderngl.CULL_FACE)
+        cull_faces(self._ctx, cull if closed else None)
         self._vertices.vao(prog, self._indices.buffer).render(
             moderngl.TRIANGLES, vertices=count * 3, first=first * 3, instances=instances
         )
