@@ -49,7 +49,7 @@ class Resources:
         # Vertex arrays first: they reference buffers and programs.
         items = sorted(self._live.values(), key=lambda o: not isinstance(o, moderngl.VertexArray))
         self._live.clear()
-        self._quad = StreamBuffer(self, ("2f", "in_position"))
+        self._quad.release()  # its objects are among those freed below: it forgets them
         for obj in items:
             obj.release()
 
