@@ -96,6 +96,16 @@ def bind(ctx: moderngl.Context, fbo: moderngl.Framebuffer, viewport: Viewport) -
     ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
 
 
+def cull_faces(ctx: moderngl.Context, faces: str | None) -> None:
+    """Cull `faces` ("back" or "front": a closed mesh's faces of one orientation cover its
+    whole picture), or none (None: an open mesh shows both)."""
+    if faces is None:
+        ctx.disable(moderngl.CULL_FACE)
+    else:
+        ctx.enable(moderngl.CULL_FACE)
+        ctx.cull_face = faces
+
+
 def draw_screen(
     res: Resources,
     prog: moderngl.Program,
@@ -111,24 +121,6 @@ def draw_screen(
     for name, value in {**whole, **uniforms}.items():
         set_uniform(prog, name, value)
     res.unit_quad(prog).render(moderngl.TRIANGLE_STRIP, vertices=4)
-
-
-class ScreenQuad:
-    """A unit quad drawn through shaders/screen.* into a rectangle of the bound viewport."""
-
-    def __init__(self, res: Resources, programs: Programs) -> None:
-        self._res = res
-        self.prog = programs.get("screen")
-
-    def draw(
-        self,
-        texture: moderngl.Texture,
-        rect: tuple[float, float, float, float] = (-1.0, -1.0, 2.0, 2.0),
-        channel: int = -1,
-        uv_rect: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
-    ) -> None:
-        uniforms = {"u_rect": rect, "u_uv_rect": uv_rect, "u_channel": channel}
-        draw_screen(self._res, self.prog, texture, {**uniforms, "u_range": (0.0, 1.0)})
 
 
 class OffscreenTarget:

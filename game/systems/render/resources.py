@@ -49,7 +49,7 @@ class Resources:
         # Vertex arrays first: they reference buffers and programs.
         items = sorted(self._live.values(), key=lambda o: not isinstance(o, moderngl.VertexArray))
         self._live.clear()
-        self._quad = StreamBuffer(self, ("2f", "in_position"))
+        self._quad.release()  # its objects are among those freed below: it forgets them
         for obj in items:
             obj.release()
 
@@ -73,8 +73,12 @@ class Resources:
         content: list[tuple[Any, ...]],
         index_buffer: moderngl.Buffer | None = None,
     ) -> moderngl.VertexArray:
+        """`ctx.vertex_array` with 32-bit indices; attributes of `content` that `program`
+        lacks (the compiler removed them) are skipped, their bytes kept in the stride."""
         return self.track(
-            self.ctx.vertex_array(program, content, index_buffer, index_element_size=4)
+            self.ctx.vertex_array(
+                program, content, index_buffer, index_element_size=4, skip_errors=True
+            )
         )
 
     def texture(
