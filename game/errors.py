@@ -31,12 +31,9 @@ class AssetKeyError(ConfigError):
     config's voice, `scene.toml: ball.mesh: horse.ply: problem`."""
 
     def __init__(self, file: Path | str, key: str, problem: AssetError) -> None:
-        self.file = str(file)
-        self.key = key
-        self.found = problem.file
-        self.expected = "a usable file"
+        super().__init__(file, key, problem.file, "a usable file")
         self.problem = problem.problem
-        UserError.__init__(self, f"{self.file}: {key}: {problem}")
+        self.args = (f"{self.file}: {key}: {problem}",)  # the asset's words, not "found ..."
 
 
 class AssetError(UserError):
