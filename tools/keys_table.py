@@ -1,6 +1,6 @@
 """Write the key and mouse table into README.md between its BEGIN:keys / END:keys markers.
 
-The table comes from the action catalogue and config/keys.toml (`game.config.keyhelp`),
+The table comes from the action catalogue and config/keys.toml (`game.config.keys.markdown_table`),
 the same rows the help overlay and `swingball play --list-keys` show. `--check` only
 compares, exiting 1 when the README is out of date.
 """
@@ -11,8 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from game.config.keyhelp import markdown_table
-from game.config.keys import load_key_bindings
+from game.config.keys import load_key_bindings, markdown_table
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 #: The README's key table sits between these two lines.

@@ -65,12 +65,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from game.config.keys import load_key_bindings
+    from game.config.keys import load_key_bindings, markdown_table
 
     bindings = load_key_bindings(args.keys)
     if args.list_keys:
-        from game.config.keyhelp import markdown_table
-
         print(markdown_table(bindings), end="")
         return 0
     if args.frames is not None and args.frames < 1:

@@ -11,6 +11,10 @@ Errors are `ConfigError`s naming the file, the key path, what was found and what
 
 This module knows nothing of pyglet: key names are checked against `KEY_NAMES`, and the input
 system turns them into pyglet symbols.
+
+What each bound chord does is said by one function, `help_rows`, from the action catalogue
+and the bindings, so the window's help, `--list-keys` and the README's key table (checked by
+a test) say the same.
 """
 
 from __future__ import annotations
@@ -228,3 +232,25 @@ def check_complete(bindings: Bindings, file: Path) -> None:
                     "nothing (the action is unbound)",
                     "at least one chord for every action in the default bindings",
                 )
+
+
+def _chords(chords: tuple[Chord, ...], quote: str = "") -> str:
+    return ", ".join(f"{quote}{c.pretty()}{quote}" for c in chords) or "(unbound)"
+
+
+def help_rows(bindings: Bindings, quote: str = "") -> list[tuple[str, str]]:
+    """(chords, what it does) for every action, in catalogue order, keys then mouse; each
+    chord between `quote`s."""
+    tables = ((bindings.keys, KEY_ACTION_NAMES), (bindings.mouse, MOUSE_ACTION_NAMES))
+    return [(_chords(t.get(a, ()), quote), ACTIONS[a].help) for t, names in tables for a in names]
+
+
+def markdown_table(bindings: Bindings) -> str:
+    """The key and mouse table as Markdown (chords in backticks, pipes escaped)."""
+    lines = ["| keys | action |", "|---|---|"]
+    lines += [f"| {_cell(keys)} | {_cell(text)} |" for keys, text in help_rows(bindings, "`")]
+    return "\n".join(lines) + "\n"
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|")

@@ -13,8 +13,7 @@ from pathlib import Path
 import pytest
 
 from game.config.actions import ACTIONS, KEY_ACTIONS, REPEATING, Gesture
-from game.config.keyhelp import help_rows, markdown_table
-from game.config.keys import load_key_bindings
+from game.config.keys import help_rows, load_key_bindings, markdown_table
 from game.config.params import Kind
 from game.config.schema import PARAMS, SECTIONS, section_params
 from keys_table import readme_table, replace_readme_table

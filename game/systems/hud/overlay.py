@@ -21,8 +21,7 @@ import math
 
 import pyglet
 
-from game.config.keyhelp import help_rows
-from game.config.keys import Bindings
+from game.config.keys import Bindings, help_rows
 from game.systems.hud import layout
 from game.systems.hud.layout import HudLayout, Rect
 from game.systems.hud.marker import SelectionMarker, move
