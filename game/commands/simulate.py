@@ -128,10 +128,9 @@ def summary_of(world: World, physics: PhysicsSystem) -> dict[str, Any]:
 def to_csv(samples: list[dict[str, Any]]) -> str:
     """Flat columns: t, ball_*, swing<i>_angle, swing<i>_omega, energy (empty: no ball)."""
     rows = [_columns(s) for s in samples]
+    cells = (["" if v is None else repr(v) for v in row.values()] for row in rows)
     buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(rows[0])
-    writer.writerows(["" if v is None else repr(v) for v in row.values()] for row in rows)
+    csv.writer(buffer, lineterminator="\n").writerows([rows[0], *cells])  # the header first
     return buffer.getvalue()
 
 
