@@ -234,17 +234,15 @@ def summary(table: Table, measure: str, note: str) -> str:
         lines += ["", "Broken runs (first 20):", ""]
         listed = []
         for r in broken[:20]:
-            why = []
-            if r["invalid"] == "1":
-                why.append("NaN")
-            if int(r["tunnels"]):
-                why.append(f"{r['tunnels']} tunnelling")
-            if number(r["sink_um"]) is not None:
-                why.append(f"sink {_fmt(number(r['sink_um']))} um")
-            if r["energy_drift"]:
-                why.append(f"energy drift {_fmt(number(r['energy_drift']))}")
+            # each reason, and whether this run has it
+            why = {
+                "NaN": r["invalid"] == "1",
+                f"{r['tunnels']} tunnelling": int(r["tunnels"]) > 0,
+                f"sink {_fmt(number(r['sink_um']))} um": number(r["sink_um"]) is not None,
+                f"energy drift {_fmt(number(r['energy_drift']))}": r["energy_drift"] != "",
+            }
             cells = [_fmt(number(r[k]), "g") for k in table.keys]
-            listed.append([r["run"], *cells, ", ".join(why)])
+            listed.append([r["run"], *cells, ", ".join(w for w, has in why.items() if has)])
         lines += _table(["run", *table.keys, "why"], listed)
     return "\n".join(lines) + "\n"
 
