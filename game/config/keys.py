@@ -196,14 +196,10 @@ def _section(
             need = _GESTURE_ENDS.get(ACTIONS[action].gesture)
             if need and not chord.key.endswith(need):
                 raise t.error(action, value, f"a gesture ending in {need} for '{action}'")
-            slot = (chord, _place(action))
-            if slot in owner and owner[slot] != action:
-                raise t.error(
-                    action,
-                    value,
-                    f"a chord not already bound ({chord} is bound to '{owner[slot]}' in this file)",
-                )
-            owner[slot] = action
+            other = owner.setdefault((chord, _place(action)), action)
+            if other != action:
+                bound = f"{chord} is bound to '{other}' in this file"
+                raise t.error(action, value, f"a chord not already bound ({bound})")
             chords.append(chord)
         out[action] = tuple(dict.fromkeys(chords))
     return out
