@@ -20,8 +20,7 @@ import numpy as np
 from game.commands import FPS, add_options, float_option, number, parse_size, size_option, value
 from game.commands.progress import Progress
 from game.config.loader import load_scene
-from game.config.schema import MIN_RENDER_SCALE as MIN_SCALE
-from game.config.schema import ScaleMode
+from game.config.schema import MIN_RENDER_SCALE, ScaleMode
 from game.errors import UserError
 from game.world import rig
 from game.world.build import build_world
@@ -45,7 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         scale=float_option(
             1.0,
             "S",
-            f"render scale {MIN_SCALE:g}..1, upscaled with the scene's `upscale` filter "
+            f"render scale {MIN_RENDER_SCALE:g}..1, upscaled with the scene's `upscale` filter "
             "(default 1: every pixel drawn; the scene's automatic scale is not used offline)",
         ),
     )
@@ -95,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     number("--time", args.time, above=False)
     number("--seconds", args.seconds, above=args.video is not None)
     number("--fps", args.fps, above=args.video is not None)
-    number("--scale", args.scale, MIN_SCALE, 1.0, above=False)
+    number("--scale", args.scale, MIN_RENDER_SCALE, 1.0, above=False)
     size = parse_size(args.size)
     world = build_world(load_scene(Path(args.config)))
     world.render = replace(world.render, render_scale=args.scale, auto_scale=ScaleMode.OFF)
