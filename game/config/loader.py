@@ -62,8 +62,7 @@ def read_bytes(path: Path) -> bytes:
 def read_toml(path: Path, raw: bytes | None = None) -> dict[str, Any]:
     """Parse a TOML file (or `raw`, its bytes as already read), turning I/O, encoding and
     syntax problems into ConfigErrors."""
-    if raw is None:
-        raw = read_bytes(path)
+    raw = read_bytes(path) if raw is None else raw
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
