@@ -1,8 +1,9 @@
 """Write the key and mouse table into README.md between its BEGIN:keys / END:keys markers.
 
-The table comes from the action catalogue and config/keys.toml (`game.config.keys.markdown_table`),
-the same rows the help overlay and `swingball play --list-keys` show. `--check` only
-compares, exiting 1 when the README is out of date.
+The table comes from the action catalogue and config/keys.toml
+(`game.config.keys.markdown_table`), the same rows the help overlay and
+`swingball play --list-keys` show. `--check` only compares, exiting 1 when the README is
+out of date.
 """
 
 from __future__ import annotations
