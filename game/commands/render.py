@@ -96,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
     number("--fps", args.fps, above=args.video is not None)
     number("--scale", args.scale, MIN_RENDER_SCALE, 1.0, above=False)
     size = parse_size(args.size)
+    if args.video is not None:
+        size = video_size(Path(args.video), size)
     world = build_world(load_scene(Path(args.config)))
     world.render = replace(world.render, render_scale=args.scale, auto_scale=ScaleMode.OFF)
     director = Director(world, size[0] / size[1])
@@ -166,6 +168,14 @@ def save_png(image: np.ndarray, path: Path) -> None:
 def _parent(path: Path) -> None:
     if not path.parent.exists():
         raise UserError(f"{path}: folder {path.parent} does not exist")
+
+
+def video_size(out: Path, size: tuple[int, int]) -> tuple[int, int]:
+    """The size a video at `out` is drawn at: an MP4 (H.264, 4:2:0 colour) has even sides, so
+    an odd side is drawn one pixel wider rather than the frames stretched by the encoder."""
+    if out.suffix.lower() != ".mp4":
+        return size
+    return size[0] + size[0] % 2, size[1] + size[1] % 2
 
 
 def write_video(

@@ -55,6 +55,17 @@ def test_tiny_video(tmp_path, suffix):
     assert all(np.abs(a - b).max() > 8 for a, b in zip(frames, frames[1:], strict=False))
 
 
+def test_an_mp4_of_odd_size_is_drawn_one_pixel_wider_not_stretched(tmp_path, capfd):
+    out = tmp_path / "odd.mp4"
+    assert main(["render", "--size", "65x47", "--video", str(out), "--seconds", "0.1"]) == 0
+    said = capfd.readouterr()
+    assert "(3 frames, 66x48, 30 fps)" in said.out
+    assert "WARNING" not in said.err  # the encoder resized nothing
+    reader = imageio_ffmpeg.read_frames(str(out))
+    assert tuple(next(reader)["size"]) == (66, 48)
+    assert sum(1 for _ in reader) == 3
+
+
 @pytest.mark.parametrize(
     "args,needle",
     [
