@@ -22,9 +22,10 @@ MIN_SIDE = 16
 HEADLESS_FRAMES = 120
 #: Frames `--profile` keeps in a window run without --frames (the last ones are written).
 PROFILE_FRAMES = 3600
+#: The no-display video: this long unless --frames says how many frames (at `FALLBACK_FPS`).
 FALLBACK_SECONDS = 5.0
+FALLBACK_FPS = 30
 FALLBACK_VIDEO = "swingball.mp4"
-FALLBACK_SIZE = "1280x720"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
 
         problem = display_problem()
         if problem is not None:
-            return _fallback(args, problem)
+            return _fallback(args, problem, size)
     return _play(args, bindings, size)
 
 
@@ -174,20 +175,27 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
     return 0
 
 
-def _fallback(args: argparse.Namespace, problem: str) -> int:
-    """No display: one line saying so, then a short video rendered headless by `render`."""
+def _fallback(args: argparse.Namespace, problem: str, size: tuple[int, int]) -> int:
+    """No display: one line saying so, then a short video rendered headless by `render`, at
+    the window's --size, --frames frames long if given."""
     import contextlib
     import io
 
     from game.cli import build_parser
+    from game.commands.render import video_size
 
     out = Path(FALLBACK_VIDEO).resolve()
+    frames = args.frames or round(FALLBACK_SECONDS * FALLBACK_FPS)
+    length = f"{frames}-frame" if args.frames else f"{FALLBACK_SECONDS:g} s"
+    width, height = video_size(out, size)
+    wxh = f"{width}x{height}"
     print(
-        f"swingball: no display: {problem}; instead of a window, a {FALLBACK_SECONDS:g} s "
-        f"video rendered headless to {out}",
+        f"swingball: no display: {problem}; instead of a window, a {length} {wxh} video "
+        f"rendered headless to {out}",
         flush=True,
     )
-    argv = ["render", "--config", str(args.config), "--video", str(out), "--size", FALLBACK_SIZE]
-    render = build_parser().parse_args([*argv, "--seconds", f"{FALLBACK_SECONDS:g}"])
+    argv = ["render", "--config", str(args.config), "--video", str(out), "--size", wxh]
+    seconds = ["--seconds", repr(frames / FALLBACK_FPS), "--fps", str(FALLBACK_FPS)]
+    render = build_parser().parse_args([*argv, *seconds])
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         return int(render._module.run(render) or 0)

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import imageio_ffmpeg
 import pytest
 
 from game import DEFAULT_KEYS
@@ -29,6 +30,13 @@ def _run(
         text=True,
         timeout=timeout,
     )
+
+
+def video_frames(path: Path) -> tuple[int, tuple[int, int]]:
+    """How many frames ffmpeg decodes from the video at `path`, and their size."""
+    reader = imageio_ffmpeg.read_frames(str(path))
+    size = tuple(next(reader)["size"])
+    return sum(1 for _ in reader), (int(size[0]), int(size[1]))
 
 
 @pytest.mark.gl
@@ -64,7 +72,18 @@ def test_no_display_says_so_in_one_line_and_renders_a_video(tmp_path: Path) -> N
     lines = proc.stdout.strip().splitlines()
     video = tmp_path / "swingball.mp4"
     assert len(lines) == 1 and "no display" in lines[0] and str(video) in lines[0]
-    assert video.stat().st_size > 10_000
+    assert "a 5 s 1280x720 video" in lines[0]
+    # Decoded by ffmpeg: 5 s at 30 fps of the window's default size.
+    assert video_frames(video) == (150, (1280, 720))
+
+
+@pytest.mark.gl
+def test_no_display_video_takes_the_windows_size_and_frames(tmp_path: Path) -> None:
+    proc = _run(["play", "--frames", "4", "--size", "320x180"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    (line,) = proc.stdout.strip().splitlines()
+    assert "no display" in line and "a 4-frame 320x180 video" in line
+    assert video_frames(tmp_path / "swingball.mp4") == (4, (320, 180))
 
 
 def test_list_keys_prints_every_binding(tmp_path: Path) -> None:

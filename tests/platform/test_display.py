@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import imageio_ffmpeg
 import pytest
 
 ASK = "from game.app.window import display_problem; print(display_problem())"
@@ -60,10 +61,9 @@ def test_a_real_x_server_is_a_display(tmp_path: Path, xvfb_display: str) -> None
 
 
 @pytest.mark.gl
-@pytest.mark.slow
 def test_an_unreachable_display_falls_back_to_a_video_saying_why(tmp_path: Path) -> None:
     """The window command with a DISPLAY no server answers: one line naming it, then the
-    same short headless video as with no display at all."""
+    headless video as with no display at all (its --frames frames)."""
     proc = subprocess.run(
         [sys.executable, "-m", "game", "play", "--frames", "2"],
         cwd=tmp_path,
@@ -76,4 +76,7 @@ def test_an_unreachable_display_falls_back_to_a_video_saying_why(tmp_path: Path)
     (line,) = proc.stdout.strip().splitlines()
     video = tmp_path / "swingball.mp4"
     assert line.startswith("swingball: no display: no X server answers at DISPLAY=:4242;")
-    assert str(video) in line and video.stat().st_size > 10_000
+    assert str(video) in line and "a 2-frame 1280x720 video" in line
+    reader = imageio_ffmpeg.read_frames(str(video))
+    assert tuple(next(reader)["size"]) == (1280, 720)
+    assert sum(1 for _ in reader) == 2
