@@ -5,6 +5,8 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 # What `make test-fast` leaves out: see docs/testing.md.
 FAST := not slow and not xvfb
+# The tests run in one process per core, at most four (pytest-xdist); PARALLEL= runs one.
+PARALLEL ?= -n auto --maxprocesses 4
 
 .PHONY: run test test-fast typecheck lint bench clean assets hero docs
 
@@ -30,10 +32,10 @@ test: $(STAMP)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest $(PARALLEL)
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -m "$(FAST)"
+	$(BIN)/python -m pytest $(PARALLEL) -m "$(FAST)"
 
 typecheck: $(STAMP)
 	$(BIN)/mypy
