@@ -268,10 +268,18 @@ def dedupe_vertices(
     positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, faces: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Merge vertices whose position, normal and UV are all identical; drop unused ones.
-    Vertices keep the input's order (the first of each merged group stands for it)."""
+    Vertices keep the input's order (the first of each merged group stands for it).
+
+    Values are compared to 1e-7; positions to 1e-5 of the mesh's extent where that is finer
+    (under 1 cm in metres: `weld_ids`' tolerance; a part a micrometre across would otherwise
+    merge into one point), and coarser where 1e-7 steps of a coordinate overflow an int64."""
     used = unique1d(faces)
-    rows = np.hstack([positions[used], normals[used], uvs[used]])
-    first, group = group_rows(np.round(rows * 1e7).astype(np.int64))
+    pos = positions[used]
+    span, reach = float(np.ptp(pos, axis=0).max()), float(np.abs(pos).max())
+    per_unit = max(1e7, 1.0 / (WELD_TOLERANCE * span)) if span > 0 else 1e7
+    per_unit = min(per_unit, 2.0**60 / reach) if reach > 0 else per_unit
+    rows = np.hstack([pos * per_unit, normals[used] * 1e7, uvs[used] * 1e7])
+    first, group = group_rows(np.round(rows).astype(np.int64))
     remap = np.full(len(positions), -1, dtype=np.int64)
     remap[used] = group
     kept = used[first]

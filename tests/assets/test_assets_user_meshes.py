@@ -89,6 +89,23 @@ def test_degenerate_triangles_are_dropped(tmp_path) -> None:
     assert "dropped 2 degenerate triangles" in m.notes
 
 
+@pytest.mark.parametrize(("scale", "offset"), [(1e-8, 0.0), (1e-9, 0.0), (1e11, 1e12)])
+def test_a_box_of_any_scale_keeps_its_corners(tmp_path, scale, offset) -> None:
+    # Every corner shares one UV and one normal (a CAD export): only the positions tell
+    # the 8 corners apart, at 10 nm across or at 1e12 units from the origin alike.
+    corners = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+    lines = [f"v {x * scale + offset!r} {y * scale!r} {z * scale!r}" for x, y, z in corners]
+    quads = ((1, 2, 4, 3), (5, 7, 8, 6), (1, 5, 6, 2), (3, 4, 8, 7), (1, 3, 7, 5), (2, 6, 8, 4))
+    lines += ["vt 0 0", "vn 0 0 1", *("f " + " ".join(f"{i}/1/1" for i in q) for q in quads)]
+    path = tmp_path / "tiny_box.obj"
+    path.write_text("\n".join(lines) + "\n")
+    m = load_mesh(path, (1.0, 1.0, 1.0))
+    assert len(m.positions) == 8 and m.triangle_count == 12 and m.closed
+    np.testing.assert_allclose(m.bounds[0], (-0.5, -0.5, -0.5))
+    np.testing.assert_allclose(m.bounds[1], (0.5, 0.5, 0.5))
+    assert len(np.unique(m.positions, axis=0)) == 8
+
+
 def test_a_scene_with_several_objects_is_concatenated(tmp_path) -> None:
     first = _box_obj(1, 1, 1)
     second = _box_obj(1, 1, 1, offset=(3.0, 3.0, 3.0), first_index=9)
