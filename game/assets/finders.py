@@ -47,7 +47,19 @@ def _find(value: str | Path, base: Path | None, names: dict[str, Path], kind: st
         return shipped
     if not path.is_absolute() and base is not None:
         path = base / path
-    if not path.is_file():
-        problem = "is a folder, expected a file" if path.is_dir() else "file not found"
+    problem = file_problem(path)
+    if problem is not None:
         raise AssetError(path, problem)
     return path.resolve()
+
+
+def file_problem(path: Path) -> str | None:
+    """None where `path` is a file; else what it is instead: "file not found", "is a folder,
+    expected a file", or why it cannot even be looked at (a name longer than the file
+    system takes, a folder it may not enter), where `Path.is_file` raises."""
+    try:
+        if path.is_file():
+            return None
+        return "is a folder, expected a file" if path.is_dir() else "file not found"
+    except OSError as exc:
+        return f"cannot be read ({exc.strerror or exc})"

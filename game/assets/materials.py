@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from game.assets.finders import file_problem
 from game.assets.image import ImageData, image_from_pil, load_image
 from game.assets.textfile import decode_text, is_number
 from game.errors import AssetError
@@ -136,7 +137,7 @@ def _texture_file(
     `folder` too, since exporters often write the modeller's absolute paths."""
     written = Path(name)
     for path in (written if written.is_absolute() else folder / written, folder / written.name):
-        if path.is_file():
+        if file_problem(path) is None:  # a name too long to look up is not found either
             try:
                 return load_image(path), str(path)
             except AssetError as exc:

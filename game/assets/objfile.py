@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from game.assets import polygons
+from game.assets.finders import file_problem
 from game.assets.materials import Material, read_mtl
 from game.assets.meshdata import RawMesh, RawPart
 from game.assets.meshops import group_rows, unique1d, unique_rows
@@ -324,7 +325,7 @@ def _resolve(
 def _materials(file: Path, libraries: list[str], notes: list[str]) -> dict[str, Material]:
     found: dict[str, Material] = {}
     for name in libraries:
-        several = " " in name and not (file.parent / name).is_file()  # "mtllib a.mtl b.mtl"
+        several = " " in name and file_problem(file.parent / name) is not None  # "a.mtl b.mtl"
         for each in name.split() if several else [name]:
             found |= read_mtl(file.parent / each, notes)
     return found

@@ -136,7 +136,12 @@ def read_scene_document(
         raise ConfigError(
             path, BASE_KEY, f"{name!r}, which includes this file", "a base that does not"
         )
-    if not base.is_file():
+    try:
+        found = base.is_file()
+    except OSError as exc:  # a name longer than the file system takes, a folder it may not enter
+        expected = f"{BASE_EXPECTED}; this one cannot be read ({exc.strerror})"
+        raise ConfigError(path, BASE_KEY, name, expected) from None
+    if not found:
         raise ConfigError(path, BASE_KEY, f"{name!r} (no such file)", BASE_EXPECTED)
     load_scene(base, chain=(*chain, path))
     below = rebase_paths(read_scene_document(base, None, (*chain, path)), base.parent)

@@ -90,6 +90,18 @@ def test_a_missing_or_broken_texture_is_a_note_and_the_colour_stays(tmp_path: Pa
     assert any("material 'extra': texture" in n and "not an image" in n for n in m.notes)
 
 
+def test_a_texture_or_library_name_too_long_to_look_up_is_not_found(tmp_path: Path) -> None:
+    long = "t" * 300
+    obj = (CORPUS / "parts.obj").read_text().replace("mtllib parts.mtl", f"mtllib {long} b.mtl")
+    (tmp_path / "parts.obj").write_text(obj)
+    mtl = (CORPUS / "parts.mtl").read_text().replace("checker.png", f"{long}.png")
+    (tmp_path / "b.mtl").write_text(mtl)
+    m = load_mesh(tmp_path / "parts.obj")
+    assert f"material library {long} not found: parts keep the default look" in m.notes
+    assert f"material 'painted': texture {long}.png not found" in m.notes
+    assert m.parts[0].material is not None and m.parts[0].material.texture is None
+
+
 def test_an_absolute_texture_path_from_another_machine_is_found_beside_the_mtl(
     tmp_path: Path,
 ) -> None:

@@ -132,6 +132,15 @@ REJECTED = {
         MINIMAL_SWING + '[swing.material]\ntexture = "wood.png"\n',
         r"swing\[0\]\.material\.texture: .*wood\.png: file not found",
     ),
+    "mesh name too long to look up": (
+        f'[ball]\nmesh = "{"m" * 300}.obj"\n',
+        r"ball\.mesh: found 'm+\.\.\., expected a shipped mesh .*m\.obj: cannot be read "
+        r"\(File name too long\)$",
+    ),
+    "texture name too long to look up": (
+        MINIMAL_SWING + f'[swing.material]\ntexture = "{"t" * 300}.png"\n',
+        r"swing\[0\]\.material\.texture: .*t\.png: cannot be read \(File name too long\)$",
+    ),
     "unknown shipped texture": (
         MINIMAL_SWING + '[swing.material]\ntexture = "oak"\n',
         r"swing\[0\]\.material\.texture: found 'oak', expected a shipped texture \(ball, "

@@ -68,6 +68,12 @@ def test_a_base_can_have_a_base(tmp_path: Path) -> None:
         ("base = 3\n", "c.toml", r"c\.toml: base: found 3, expected the path of a scene file"),
         ('base = ""\n', "c.toml", r"c\.toml: base: .*expected the path of a scene file"),
         ('base = "nope.toml"\n', "c.toml", r"c\.toml: base: found .*nope\.toml.*no such file"),
+        (
+            f'base = "{"b" * 300}.toml"\n',
+            "c.toml",
+            r"c\.toml: base: found 'b+\.\.\., expected the path of a scene file .*; this one "
+            r"cannot be read \(File name too long\)$",
+        ),
         ('base = "c.toml"\n', "c.toml", r"c\.toml: base: .*includes this file"),
         ('base = "d.toml"\n', "d.toml", r"d\.toml: base: .*includes this file"),
         ('base = "bad.toml"\n', "bad.toml", r"bad\.toml: render\.pcf: found 3"),
