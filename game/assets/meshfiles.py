@@ -277,9 +277,13 @@ def _scene_file(file: Path, data: bytes) -> RawMesh:
     import trimesh
 
     resolver = trimesh.resolvers.FilePathResolver(str(file))
-    scene = trimesh.load_scene(
-        io.BytesIO(data), file_type=file.suffix.lower().lstrip("."), resolver=resolver
-    )
+    kind = file.suffix.lower().lstrip(".")
+    # Unprocessed (glTF's meshes are anyway): processing drops a NaN vertex and its faces
+    # without a word, where `prepare` names it; a 3MF with none is processed as before.
+    scene = trimesh.load_scene(io.BytesIO(data), file_type=kind, resolver=resolver, process=False)
+    for mesh in scene.geometry.values() if kind == "3mf" else ():
+        if isinstance(mesh, trimesh.Trimesh) and np.isfinite(mesh.vertices).all():
+            mesh.process()
     notes: list[str] = []
     metres = _metres_per_unit(scene, notes)
     order = {name: i for i, name in enumerate(scene.geometry)}  # the file's mesh order

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import re
 import struct
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -131,6 +133,18 @@ def _truncated_glb(path: Path) -> None:
     path.write_bytes(data[: len(data) // 2])
 
 
+def _3mf_with_a_nan(path: Path, value: str) -> None:
+    """The tower's 3MF with its third vertex's x written as `value`."""
+    with zipfile.ZipFile(CORPUS / "tower.3mf") as z:
+        parts = {name: z.read(name) for name in z.namelist()}
+    model = parts["3D/3dmodel.model"].decode()
+    at = [m.start() for m in re.finditer('<vertex x="', model)][2] + len('<vertex x="')
+    parts["3D/3dmodel.model"] = (model[:at] + value + model[model.index('"', at) :]).encode()
+    with zipfile.ZipFile(path, "w") as z:
+        for name, data in parts.items():
+            z.writestr(name, data)
+
+
 BAD = {
     "face past the vertex list (PLY)": (
         "dangling.ply",
@@ -171,6 +185,16 @@ BAD = {
         "STL",
     ),
     "PLY without a header": ("noise.ply", lambda p: p.write_bytes(b"\xff" * 64), "not a PLY"),
+    "NaN vertex (3MF)": (
+        "nan.3mf",
+        lambda p: _3mf_with_a_nan(p, "nan"),
+        "vertex 3 has a NaN or infinite coordinate",
+    ),
+    "infinite vertex (3MF)": (
+        "inf.3mf",
+        lambda p: _3mf_with_a_nan(p, "1e999"),
+        "vertex 3 has a NaN or infinite coordinate",
+    ),
     "3MF that is not a zip": ("noise.3mf", lambda p: p.write_bytes(b"\xe9" * 64), "3MF"),
 }
 
