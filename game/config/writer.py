@@ -121,20 +121,26 @@ def _fields(lines: list[str], section: str, cfg: object, folder: Path, source: A
         lines.append(f"{p.key} = {text or value_text(p, value, folder)}")
     mesh = getattr(cfg, "mesh", None)
     if isinstance(mesh, MeshConfig):
-        lines.append(f"mesh = {mesh_text(mesh, folder, on_swing=section == 'swing')}")
+        text = mesh_text(mesh, folder, section == "swing", _sub(source, "mesh"))
+        lines.append(f"mesh = {text}")
 
 
-def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False) -> str:
+def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False, source: Any = None) -> str:
     """`"file"` when the placement is the file's default, else an inline table with the
-    keys that differ from it. (A material table is always written with its `color`, which
-    makes `look = "scene"` the loader's default there, so only `look = "mesh"` is written.)"""
+    keys that differ from it; `source`: the mesh table it was read from, whose numbers are
+    kept as written where they still hold (as `_fields` keeps a table's). (A material table
+    is always written with its `color`, which makes `look = "scene"` the loader's default
+    there, so only `look = "mesh"` is written.)"""
     file = value_text(PARAMS["mesh.file"], mesh.file, folder)
     defaults = MeshConfig(file=mesh.file, fit=default_fit(mesh.file, on_swing))
-    extra = [
-        f"{p.key} = {value_text(p, getattr(mesh, p.key), folder)}"
-        for p in section_params("mesh")
-        if p.key != "file" and getattr(mesh, p.key) != getattr(defaults, p.key)
-    ]
+    extra = []
+    for p in section_params("mesh"):
+        value = getattr(mesh, p.key)
+        if p.key == "file" or value == getattr(defaults, p.key):
+            continue
+        raw = _sub(source, p.key) if p.kind in _NUMERIC else None
+        text = None if raw is None else _as_read(p, raw, value)
+        extra.append(f"{p.key} = {text or value_text(p, value, folder)}")
     return f"{{ file = {file}, {', '.join(extra)} }}" if extra else file
 
 

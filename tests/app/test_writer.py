@@ -150,6 +150,20 @@ def test_an_untouched_scene_saves_every_key_as_its_file_wrote_it(tmp_path: Path,
     assert not re.search(r"\d{7}", text), text  # no run of seven digits anywhere
 
 
+def test_a_mesh_table_saves_its_numbers_as_its_file_wrote_them(tmp_path: Path) -> None:
+    """A mesh's rotate, untouched, is written as the file wrote it, not rounded to the
+    degrees' 3 places (which would load back as another turn)."""
+    source = tmp_path / "turned.toml"
+    source.write_text(
+        '[ball]\nmesh = { file = "ball", fit = "uniform", rotate = [12.3456, 0, 90] }\n'
+    )
+    cfg = load_scene(source)
+    saved = save_scene(cfg, tmp_path / "saved.toml")
+    text = saved.read_text(encoding="utf-8")
+    assert 'mesh = { file = "ball", fit = "uniform", rotate = [12.3456, 0, 90] }' in text
+    assert _same(load_scene(saved), cfg)
+
+
 def test_a_light_turned_with_the_arrow_keys_saves_short_numbers(
     world: World, editor: Editor, tmp_path: Path
 ) -> None:
