@@ -136,6 +136,8 @@ class Table:
         if math.hypot(*out) < 1e-9:
             raise self.error(p.key, value, expected)
         norm = math.sqrt(sum(c * c for c in out))
+        if math.isinf(norm):  # squares past the float range ([1e200, -1e200, 0]): not zero
+            norm = math.hypot(*out)
         return out if abs(norm - 1.0) < 1e-12 else tuple(c / norm for c in out)
 
     def asset(self, p: Param, default: Any) -> Path | None:

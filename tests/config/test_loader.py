@@ -75,6 +75,17 @@ def test_an_existing_file_of_the_wrong_kind_is_rejected(write_scene) -> None:
         load_scene(path)
 
 
+@pytest.mark.parametrize(
+    ("written", "direction"),
+    [("[1e200, -1e200, 0]", (0.5**0.5, -(0.5**0.5), 0.0)), ("[0, 1e300, 0]", (0.0, 1.0, 0.0))],
+)
+def test_a_direction_of_huge_numbers_is_normalised_not_zeroed(
+    write_scene, written: str, direction: tuple[float, float, float]
+) -> None:
+    cfg = load_scene(write_scene(f"[[light]]\ndirection = {written}\n"))
+    assert cfg.lights[0].direction == pytest.approx(direction, abs=1e-15)
+
+
 def test_sixteen_lights_allowed_seventeen_rejected(write_scene) -> None:
     light = "[[light]]\ndirection = [0, -1, 0]\n"
     assert len(load_scene(write_scene(light * MAX_LIGHTS)).lights) == MAX_LIGHTS
