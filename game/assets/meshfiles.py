@@ -8,7 +8,9 @@ them, so the file's own normals survive (trimesh's scene flattening recomputes t
 
 from __future__ import annotations
 
+import functools
 import io
+import json
 import logging
 import struct
 from collections.abc import Iterator
@@ -276,15 +278,26 @@ def _scene_file(file: Path, data: bytes) -> RawMesh:
     """glTF, GLB or 3MF through trimesh's scene loader; transforms applied part by part."""
     import trimesh
 
-    resolver = trimesh.resolvers.FilePathResolver(str(file))
+    resolver = _resolver_type()(str(file))
     kind = file.suffix.lower().lstrip(".")
     # Unprocessed (glTF's meshes are anyway): processing drops a NaN vertex and its faces
     # without a word, where `prepare` names it; a 3MF with none is processed as before.
-    scene = trimesh.load_scene(io.BytesIO(data), file_type=kind, resolver=resolver, process=False)
+    try:
+        scene = trimesh.load_scene(
+            io.BytesIO(data), file_type=kind, resolver=resolver, process=False
+        )
+    except Exception:
+        # Buffers are read first: a file it names that is missing is one. (trimesh asks
+        # for a "model.gltf" when a .gltf is not JSON: that one is no file it names.)
+        if resolver.missing and (kind != "gltf" or _is_json(data)):
+            name, problem = resolver.missing[0]
+            raise AssetError(file, f"{name!r}, a file it names, is {problem}") from None
+        raise
     for mesh in scene.geometry.values() if kind == "3mf" else ():
         if isinstance(mesh, trimesh.Trimesh) and np.isfinite(mesh.vertices).all():
             mesh.process()
-    notes: list[str] = []
+    # Every buffer was read: what is missing is a texture.
+    notes = [f"texture {n!r} is {why}: its parts keep their colour" for n, why in resolver.missing]
     metres = _metres_per_unit(scene, notes)
     order = {name: i for i, name in enumerate(scene.geometry)}  # the file's mesh order
     nodes = sorted(scene.graph.nodes_geometry, key=lambda n: (order.get(scene.graph[n][1]), n))
@@ -299,6 +312,44 @@ def _scene_file(file: Path, data: bytes) -> RawMesh:
     if not parts:
         raise AssetError(file, "not a mesh: the file has no triangles")
     return RawMesh(parts, notes)
+
+
+def _is_json(data: bytes) -> bool:
+    try:
+        json.loads(data)
+    except ValueError:  # JSONDecodeError and UnicodeDecodeError both are
+        return False
+    return True
+
+
+@functools.cache
+def _resolver_type() -> type:
+    import trimesh
+
+    class Resolver(trimesh.resolvers.FilePathResolver):
+        """trimesh's resolver of the files a glTF names, keeping those it could not read
+        and why (trimesh fails on a missing buffer as if the .gltf were corrupt, and
+        leaves a missing texture out without a word)."""
+
+        def __init__(self, source: str) -> None:
+            super().__init__(source)
+            self.missing: list[tuple[str, str]] = []
+
+        def get(self, name: str) -> bytes:
+            try:
+                data: bytes = super().get(name)
+            except FileNotFoundError:
+                self.missing.append((name, f"not found in {self.parent}"))
+                raise
+            except ValueError:  # trimesh 5 reads nothing outside the file's folder
+                self.missing.append((name, f"outside {self.parent}, the only folder read"))
+                raise
+            except OSError as exc:
+                self.missing.append((name, f"unreadable ({exc.strerror or exc})"))
+                raise
+            return data
+
+    return Resolver
 
 
 def _metres_per_unit(scene: object, notes: list[str]) -> float:

@@ -10,6 +10,7 @@ import pytest
 from meshcheck import CORPUS
 
 from game.assets.mesh import MeshData, MeshPart, load_mesh
+from game.errors import AssetError
 
 RED, GREEN, BLUE, WHITE = (255, 0, 0, 255), (0, 255, 0, 255), (0, 0, 255, 255), (255,) * 4
 
@@ -74,6 +75,25 @@ def test_gltf_external_buffer_and_texture() -> None:
     _texture_is_the_checker(part)
     _uv_follows_position(m, part)
     assert part.material is not None
+    np.testing.assert_allclose(part.material.color, (1.0, 0.5, 0.5, 1.0), atol=1 / 255)
+
+
+def test_a_gltf_without_its_buffer_file_names_it(tmp_path: Path) -> None:
+    shutil.copy(CORPUS / "external.gltf", tmp_path / "external.gltf")
+    with pytest.raises(AssetError) as err:
+        load_mesh(tmp_path / "external.gltf")
+    assert err.value.problem == f"'external.bin', a file it names, is not found in {tmp_path}"
+
+
+def test_a_gltf_without_its_texture_file_says_so_and_keeps_its_colour(tmp_path: Path) -> None:
+    for name in ("external.gltf", "external.bin"):
+        shutil.copy(CORPUS / name, tmp_path / name)
+    m = load_mesh(tmp_path / "external.gltf")
+    assert m.notes == (
+        f"texture 'checker.png' is not found in {tmp_path}: its parts keep their colour",
+    )
+    (part,) = m.parts
+    assert part.material is not None and part.material.texture is None
     np.testing.assert_allclose(part.material.color, (1.0, 0.5, 0.5, 1.0), atol=1 / 255)
 
 
