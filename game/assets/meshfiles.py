@@ -141,13 +141,22 @@ def _ply(file: Path, data: bytes) -> RawMesh:
     if not header.isascii():  # trimesh decodes the header as UTF-8, line by line
         header = bytes(b if b < 128 else 63 for b in header)  # same length: offsets hold
         notes.append("not ASCII: header comments read with '?' for other characters")
-    loaded = ply.load_ply(io.BytesIO(header + data[end:]), skip_materials=True)
+    body = header + data[end:]
+    lists: dict[str, list[NDArray[np.int64]]] = {}
+    try:
+        loaded = ply.load_ply(io.BytesIO(body), skip_materials=True)
+    except ValueError:
+        split = _binary_ply_lists(body)  # trimesh reads lists of one length only
+        if split is None:
+            raise
+        body, lists = split
+        loaded = ply.load_ply(io.BytesIO(body), skip_materials=True)
     raw = loaded.get("metadata", {}).get("_ply_raw", {})
-    polygons = _ply_lists(raw, "face")
+    polygons = lists["face"] if "face" in lists else _ply_lists(raw, "face")
     if polygons is not None:
         loaded["faces"] = _polygon_faces(np.asarray(loaded["vertices"]), polygons)
     elif loaded.get("faces") is None or not len(loaded.get("faces", ())):
-        strips = _ply_lists(raw, "tristrips")
+        strips = lists["tristrips"] if "tristrips" in lists else _ply_lists(raw, "tristrips")
         if strips is None:
             vertices = len(loaded.get("vertices", ()))
             raise AssetError(file, f"no faces: {vertices} vertices but no triangles")
@@ -177,6 +186,113 @@ def _ply_lists(raw: dict[str, Any], element: str) -> list[NDArray[np.int64]] | N
     if triangles and element == "face":
         return None  # all triangles: trimesh's faces are right as they are
     return [np.asarray(r, dtype=np.int64).reshape(-1) for r in lists]
+
+
+#: PLY's scalar types as numpy's.
+_PLY_TYPES = {"char": "i1", "uchar": "u1", "short": "i2", "ushort": "u2", "int": "i4"}
+_PLY_TYPES |= {"uint": "u4", "float": "f4", "double": "f8", "int8": "i1", "uint8": "u1"}
+_PLY_TYPES |= {"int16": "i2", "uint16": "u2", "int32": "i4", "uint32": "u4"}
+_PLY_TYPES |= {"float32": "f4", "float64": "f8"}
+
+
+def _binary_ply_lists(body: bytes) -> tuple[bytes, dict[str, list[NDArray[np.int64]]]] | None:
+    """A binary PLY whose lists differ in length from item to item (quads and triangles
+    in one face element, as Blender writes them), which trimesh cannot read: the file
+    without its elements that hold lists, for trimesh, and those elements' vertex-index
+    lists (`_ply_lists`' pick of a list), read here. None where the file is no such
+    PLY, or its size does not match its header (truncated), or it reads as lists of
+    fewer than 3 vertices."""
+    start = body.find(b"\n", body.find(b"end_header")) + 1
+    lines = body[:start].decode("ascii", "replace").splitlines()
+    fmt = next((ln.split() for ln in lines if ln.startswith("format ")), [])
+    order = {"binary_little_endian": "<", "binary_big_endian": ">"}.get(fmt[1] if fmt[1:] else "")
+    elements: list[tuple[str, int, list[list[str]], list[str]]] = []
+    kept: list[str] = []
+    try:
+        for line in lines:
+            words = line.split()
+            if words[:1] == ["element"]:
+                elements.append((words[1], int(words[2]), [], [line]))
+            elif words[:1] == ["property"] and elements:
+                elements[-1][2].append(words[1:])
+                elements[-1][3].append(line)
+            elif not elements or words[:1] == ["end_header"]:
+                kept.append(line)
+        if order is None or start == 0:
+            return None
+        fixed, lists, at = [], {}, start
+        for name, count, props, text in elements:
+            if not any(p[0] == "list" for p in props):
+                size = (
+                    count
+                    * np.dtype(
+                        [(f"p{i}", order + _PLY_TYPES[p[0]]) for i, p in enumerate(props)]
+                    ).itemsize
+                )
+                fixed.append(body[at : at + size])
+                kept[-1:-1] = text
+                at += size
+                continue
+            if name not in ("face", "tristrips"):
+                return None
+            lists[name], at = _read_lists(body, at, count, props, order)
+    except (KeyError, IndexError, ValueError, TypeError, struct.error):
+        return None
+    if at != len(body):
+        return None
+    return ("\n".join(kept) + "\n").encode("ascii") + b"".join(fixed), lists
+
+
+def _read_lists(
+    body: bytes, at: int, count: int, props: list[list[str]], order: str
+) -> tuple[list[NDArray[np.int64]], int]:
+    """`count` items of a binary PLY element from offset `at`: the vertex-index lists (the
+    list named vertex_indices or vertex_index, else the first), and the offset after."""
+    names = [p[-1] for p in props]
+    pick = next((names.index(n) for n in ("vertex_indices", "vertex_index") if n in names), None)
+    if pick is None:
+        pick = next(i for i, p in enumerate(props) if p[0] == "list")
+    steps: list[tuple[struct.Struct | None, int]] = []  # (a list's count, item size)
+    for p in props:
+        if p[0] == "list":
+            length = struct.Struct(order + np.dtype(_PLY_TYPES[p[1]]).char)
+            steps.append((length, np.dtype(_PLY_TYPES[p[2]]).itemsize))
+        else:
+            steps.append((None, np.dtype(_PLY_TYPES[p[0]]).itemsize))
+    starts: list[int] = []
+    lengths: list[int] = []
+    only = steps[0][0] if len(steps) == 1 else None
+    if only is not None:  # the usual face element, its one list: the loop at its leanest
+        unpack, step, size = only.unpack_from, only.size, steps[0][1]
+        for _ in range(count):
+            (n,) = unpack(body, at)
+            starts.append(at + step)
+            lengths.append(n)
+            at += step + n * size
+    for _ in range(count if only is None else 0):
+        for i, (counter, size) in enumerate(steps):
+            if counter is None:
+                at += size
+                continue
+            (n,) = counter.unpack_from(body, at)
+            at += counter.size
+            if i == pick:
+                starts.append(at)
+                lengths.append(n)
+            at += n * size
+    # A list of fewer than 3 is no face or strip, but a sign of reading out of step (a
+    # header that lies about a count), as is running past the end.
+    if at > len(body) or min(lengths, default=3) < 3:
+        raise ValueError("truncated or out of step")
+    index = np.dtype(order + _PLY_TYPES[props[pick][2]])
+    runs = np.asarray(lengths, dtype=np.int64)
+    first = np.asarray(starts, dtype=np.int64)
+    edges = np.zeros(len(body) + 1, dtype=np.int8)  # +1 where a list's bytes start, -1 after
+    edges[first] = 1
+    edges[first + runs * index.itemsize] = -1  # never a start: a count comes before each
+    inside = np.cumsum(edges[:-1], dtype=np.int8).astype(bool)
+    flat = np.frombuffer(body, dtype=np.uint8)[inside].view(index).astype(np.int64)
+    return np.split(flat, np.cumsum(runs)[:-1]), at
 
 
 def _polygon_faces(vertices: np.ndarray, polygons: list[NDArray[np.int64]]) -> NDArray[np.int64]:

@@ -90,6 +90,42 @@ def test_triangle_strips_read_with_consistent_winding(make_test_meshes) -> None:
     assert nonmanifold == 0 and boundary == 2 * ((cols - 1) + (rows - 1))
 
 
+def _mixed_ply(order: str, vertices_said: int = 8) -> bytes:
+    """A unit cube as a binary PLY of three quads and six triangles, as Blender writes a
+    mesh of quads and triangles: its face lists differ in length."""
+    corners = [(x, y, z) for x in (0, 1) for y in (0, 1) for z in (0, 1)]
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1)]
+    triangles = [(2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
+    endian = {"<": "little", ">": "big"}[order]
+    header = (
+        f"ply\nformat binary_{endian}_endian 1.0\nelement vertex {vertices_said}\n"
+        "property float x\nproperty float y\nproperty float z\nelement face 9\n"
+        "property list uchar int vertex_indices\nend_header\n"
+    )
+    body = b"".join(struct.pack(order + "3f", *c) for c in corners)
+    body += b"".join(struct.pack(f"{order}B{len(f)}i", len(f), *f) for f in quads + triangles)
+    return header.encode() + body
+
+
+@pytest.mark.parametrize("order", ["<", ">"])
+def test_a_binary_ply_of_quads_and_triangles_is_read(tmp_path: Path, order: str) -> None:
+    path = tmp_path / "mixed.ply"
+    path.write_bytes(_mixed_ply(order))
+    m = load_mesh(path)
+    assert m.triangle_count == 12 and m.closed
+    assert signed_volume(m) == pytest.approx(1.0)
+
+
+def test_a_binary_ply_of_mixed_faces_that_lies_about_its_vertices_is_refused(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "lying.ply"
+    path.write_bytes(_mixed_ply("<", vertices_said=9))
+    with pytest.raises(AssetError) as err:
+        load_mesh(path)
+    assert err.value.problem == "cannot be read as PLY: the file is corrupt or truncated"
+
+
 # --- STL, 3MF, glTF ------------------------------------------------------------------------
 
 
