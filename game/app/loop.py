@@ -293,7 +293,8 @@ class App:
             fw, fh = self.framebuffer_size()
             ww, wh = self.window_size()
             view = self.view_rect()
-            rig.update(world, dt, view[2] / max(view[3], 1.0))
+            # A minimised window may be 0 wide as well as 0 high: the aspect stays finite.
+            rig.update(world, dt, max(view[2], 1.0) / max(view[3], 1.0))
         t1 = time.perf_counter()
         ctx = self.ctx
         if fw <= 0 or fh <= 0 or ww <= 0 or wh <= 0:  # minimised

@@ -6,6 +6,7 @@ at once (the window's own `dispatch_event` queues until the loop runs).
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -291,6 +292,26 @@ def test_zero_height_frame_survives(app: App, monkeypatch) -> None:
     for _ in range(3):
         app.frame()
     assert app.world.clock.steps > steps  # physics kept going while nothing was drawn
+    monkeypatch.undo()
+    dispatch(app.window, "on_resize", *SIZE)
+    app.frame()
+    assert app.ctx.error == "GL_NO_ERROR"
+
+
+@pytest.mark.parametrize("size", [(0, 0), (0, SIZE[1])])
+def test_zero_width_frame_survives_with_the_follow_camera(app: App, monkeypatch, size) -> None:
+    """A window minimised to 0 x 0 (or 0 wide): the follow camera's rig is given a finite
+    aspect, so the frame goes on instead of a ZeroDivisionError ending the app."""
+    assert app.world.camera.cfg.follow
+    dispatch(app.window, "on_resize", *size)
+    monkeypatch.setattr(app, "framebuffer_size", lambda: size)
+    monkeypatch.setattr(app, "window_size", lambda: size)
+    steps = app.world.clock.steps
+    for _ in range(3):
+        app.frame()
+    assert app.world.clock.steps > steps
+    c = app.world.camera
+    assert all(math.isfinite(v) for v in (*c.position, *c.target))
     monkeypatch.undo()
     dispatch(app.window, "on_resize", *SIZE)
     app.frame()
