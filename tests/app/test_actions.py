@@ -96,6 +96,22 @@ def test_unreadable_texture_is_refused(
     assert _scene(world) == before
 
 
+def test_dropped_folder_is_refused_as_a_folder(
+    world: World, bindings, editor: Editor, tmp_path: Path
+) -> None:
+    """A folder dropped on the window is named as one, not as a missing file."""
+    folder = tmp_path / "pictures"
+    folder.mkdir()
+    inp = _input(bindings, editor)
+    before = _scene(world)
+    assert not inp.on_file_drop(world, [str(folder)])
+    assert (
+        world.ui.messages[-1].text
+        == "cannot use pictures as a texture: a folder, not an image file"
+    )
+    assert _scene(world) == before
+
+
 @pytest.mark.gl
 def test_dropped_image_textures_the_selection(
     world: World, bindings, editor: Editor, env: Env

@@ -95,7 +95,9 @@ def apply_texture(world: World, value: Any, env: Env) -> str:
     if path is not None:
         try:
             if not path.is_file():
-                raise AssetError(path, "no such file")
+                raise AssetError(
+                    path, "a folder, not an image file" if path.is_dir() else "no such file"
+                )
             env.check_image(path)
         except UserError as exc:  # its problem, without the path the message names already
             why = str(getattr(exc, "problem", None) or exc)[:80]
