@@ -40,7 +40,7 @@ def selected_materials(world: World) -> list[MaterialConfig]:
     """Materials of the selection; Refused when it has none (background, light, missing)."""
     entities = selected_entities(world)
     if not entities:
-        raise Refused(f"{describe(world)} has no material")
+        raise _no_material(world)
     return [e.material for e in entities]
 
 
@@ -53,8 +53,20 @@ def material_paths(world: World, key: str) -> list[str]:
         for e in selected_entities(world)
     ]
     if not owners:
-        raise Refused(f"{describe(world)} has no material")
+        raise _no_material(world)
     return [f"{owner}.material.{key}" for owner in owners]
+
+
+def _no_material(world: World) -> Refused:
+    """Why the selection has no material: what it names is not in the scene (a scene with
+    no ball, no floor, no swings), else it is a thing without one (background, light)."""
+    sel = world.ui.selected
+    if sel.target is Target.SWING:
+        return Refused(f"this scene has no swing {sel.index}")
+    missing = {Target.BALL: "ball", Target.FLOOR: "floor", Target.SWINGS: "swings"}
+    if sel.target in missing:
+        return Refused(f"this scene has no {missing[sel.target]}")
+    return Refused(f"{describe(world)} has no material")
 
 
 def selected_light_index(world: World) -> int:

@@ -8,13 +8,15 @@ from pathlib import Path
 import pytest
 from app_expect import EXPECT, prepare, snapshot
 
+from game import DEFAULT_SCENE
 from game.config.actions import KEY_ACTION_NAMES
+from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS
 from game.systems.input.system import InputSystem
-from game.world.build import world_to_config
+from game.world.build import build_world, world_to_config
 from game.world.components import Selection
 from game.world.edits import Editor, Env
-from game.world.selection import BACKGROUND, SWINGS, Refused
+from game.world.selection import BACKGROUND, BALL, SWINGS, Refused
 from game.world.world import World
 
 
@@ -67,6 +69,23 @@ def test_add_past_the_maximum_is_refused(world: World, bindings, editor: Editor)
 def test_background_has_no_material(world: World, bindings, editor: Editor, action: str) -> None:
     world.ui.selected = BACKGROUND
     _refused(world, _input(bindings, editor), action, "has no material")
+
+
+@pytest.mark.parametrize("action", ["ka_up", "texture_next", "color_next"])
+def test_material_edits_in_a_scene_without_the_selected_thing_say_it_is_not_there(
+    bindings, editor: Editor, action: str
+) -> None:
+    """A scene with no ball (the selection starts on the ball), and a selection of swings
+    that are gone: the refusal says what the scene lacks, not that it "has no material"."""
+    world = build_world(replace(load_scene(DEFAULT_SCENE), ball=None))
+    inp = _input(bindings, editor)
+    assert world.ui.selected == BALL
+    _refused(world, inp, action, "this scene has no ball")
+    world.ui.selected = Selection.swing(len(world.swings))
+    _refused(world, inp, action, f"this scene has no swing {len(world.swings)}")
+    world.entities = [e for e in world.entities if e.swing is None]
+    world.ui.selected = SWINGS
+    _refused(world, inp, action, "this scene has no swings")
 
 
 @pytest.mark.gl
