@@ -30,6 +30,7 @@ from game.config.params import Kind, table_path
 from game.config.schema import PARAMS, CameraConfig, SceneConfig
 from game.world import state
 from game.world.build import world_to_config
+from game.world.components import Selection, Target
 from game.world.edits import Outcome, Refused
 from game.world.state import LIGHTS, SWINGS, Change
 from game.world.world import World
@@ -205,6 +206,7 @@ class History:
                 state.put(world, path, value)
             for change in reversed(views) if back else views:
                 state.put(world, change.path, change.old if back else change.new)
+            _keep_swing_selected(world)
         except (KeyError, IndexError, ValueError) as exc:  # the perform puts the world back
             raise Refused(f"cannot {verb} {first.label}: {exc}") from None
         self.position, self._sealed = target, True
@@ -226,6 +228,14 @@ class History:
         self.position, self._sealed = 0, False
         self.base = snapshot(world, view)
         self.saved = self.base.scene
+
+
+def _keep_swing_selected(world: World) -> None:
+    """A selected swing the undo or redo took away: the last one is selected instead (the
+    ball when none is left), as removing it would."""
+    sel, left = world.ui.selected, len(world.swings)
+    if sel.target is Target.SWING and sel.index >= left:
+        world.ui.selected = Selection.swing(left - 1) if left else Selection(Target.BALL)
 
 
 def _merged(first: tuple[Change, ...], then: tuple[Change, ...]) -> tuple[Change, ...]:

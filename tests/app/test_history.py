@@ -184,3 +184,19 @@ def test_undo_puts_back_the_selection_an_edit_made(world: World, editor: Editor)
     assert world.ui.light_index == last - 1
     editor.perform(world, "undo")
     assert world.ui.light_index == last and len(world.lights) == last + 1
+
+
+def test_a_redo_that_takes_the_selected_swing_away_selects_the_last_one(
+    world: World, editor: Editor
+) -> None:
+    """Redoing a swing removal while the last swing is selected: the selection moves to the
+    new last swing (as removing it would), not a swing the scene no longer has."""
+    count = len(world.swings)
+    editor.perform(world, "pick", Selection.swing(1))
+    editor.perform(world, "swing_remove")
+    editor.perform(world, "undo")
+    editor.perform(world, "pick", Selection.swing(count - 1))
+    editor.perform(world, "redo")
+    assert len(world.swings) == count - 1
+    assert world.ui.selected == Selection.swing(count - 2)
+    assert editor.perform(world, "ka_up").message.startswith(f"swing {count - 2}: ka")
