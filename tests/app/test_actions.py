@@ -8,13 +8,15 @@ from pathlib import Path
 import pytest
 from app_expect import EXPECT, prepare, snapshot
 
+from game import DEFAULT_SCENE
 from game.config.actions import KEY_ACTION_NAMES
+from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS
 from game.systems.input.system import InputSystem
-from game.world.build import world_to_config
+from game.world.build import build_world, world_to_config
 from game.world.components import Selection
 from game.world.edits import Editor, Env
-from game.world.selection import BACKGROUND, SWINGS, Refused
+from game.world.selection import BACKGROUND, BALL, SWINGS, Refused
 from game.world.world import World
 
 
@@ -69,6 +71,23 @@ def test_background_has_no_material(world: World, bindings, editor: Editor, acti
     _refused(world, _input(bindings, editor), action, "has no material")
 
 
+@pytest.mark.parametrize("action", ["ka_up", "texture_next", "color_next"])
+def test_material_edits_in_a_scene_without_the_selected_thing_say_it_is_not_there(
+    bindings, editor: Editor, action: str
+) -> None:
+    """A scene with no ball (the selection starts on the ball), and a selection of swings
+    that are gone: the refusal says what the scene lacks, not that it "has no material"."""
+    world = build_world(replace(load_scene(DEFAULT_SCENE), ball=None))
+    inp = _input(bindings, editor)
+    assert world.ui.selected == BALL
+    _refused(world, inp, action, "this scene has no ball")
+    world.ui.selected = Selection.swing(len(world.swings))
+    _refused(world, inp, action, f"this scene has no swing {len(world.swings)}")
+    world.entities = [e for e in world.entities if e.swing is None]
+    world.ui.selected = SWINGS
+    _refused(world, inp, action, "this scene has no swings")
+
+
 @pytest.mark.gl
 @pytest.mark.parametrize(
     "action", ["light_left", "light_brighter", "light_color", "light_next", "select_light"]
@@ -93,6 +112,22 @@ def test_unreadable_texture_is_refused(
     assert "broken.png" in world.ui.messages[-1].text
     assert not inp.on_file_drop(world, [str(tmp_path / "missing.png")])
     assert "no such file" in world.ui.messages[-1].text
+    assert _scene(world) == before
+
+
+def test_dropped_folder_is_refused_as_a_folder(
+    world: World, bindings, editor: Editor, tmp_path: Path
+) -> None:
+    """A folder dropped on the window is named as one, not as a missing file."""
+    folder = tmp_path / "pictures"
+    folder.mkdir()
+    inp = _input(bindings, editor)
+    before = _scene(world)
+    assert not inp.on_file_drop(world, [str(folder)])
+    assert (
+        world.ui.messages[-1].text
+        == "cannot use pictures as a texture: a folder, not an image file"
+    )
     assert _scene(world) == before
 
 
