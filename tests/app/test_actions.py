@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from pathlib import Path
 
@@ -12,6 +13,7 @@ from game import DEFAULT_SCENE
 from game.config.actions import KEY_ACTION_NAMES
 from game.config.loader import load_scene
 from game.config.schema import MAX_LIGHTS
+from game.systems.input.keymap import MOD_BITS
 from game.systems.input.system import InputSystem
 from game.world.build import build_world, world_to_config
 from game.world.components import Selection
@@ -210,3 +212,30 @@ def test_held_keys_repeat_until_released(world: World, bindings) -> None:
     now[0] += 2.0
     inp.update(world)
     assert world.clock.paused
+
+
+@pytest.mark.parametrize("clicks", [1e6, -1e6, float("inf"), float("nan")])
+def test_a_wheel_event_of_any_size_moves_a_value_at_most_to_its_end(
+    world: World, bindings, editor: Editor, clicks: float
+) -> None:
+    """One scroll event of a million clicks (a driver's or a device's bad report) saturates
+    the shininess and the zoom at their ends instead of overflowing `1.25 ** clicks`; a
+    value that is no number moves nothing."""
+    from game.config.schema import PARAMS
+
+    inp = _input(bindings, editor)
+    shininess, distance = world.ball.material.shininess, _distance(world)
+    inp.set_modifiers(MOD_BITS["SHIFT"])
+    inp.on_mouse_scroll(world, clicks)  # SHIFT+WHEEL: shininess
+    inp.set_modifiers(0)
+    inp.on_mouse_scroll(world, clicks)  # WHEEL: zoom
+    now = world.ball.material.shininess
+    if clicks != clicks:
+        assert (now, _distance(world)) == (shininess, distance)
+        return
+    assert now == PARAMS["material.shininess"].bounds[clicks > 0]
+    assert (_distance(world) < distance) == (clicks > 0) and math.isfinite(_distance(world))
+
+
+def _distance(world: World) -> float:
+    return math.dist(world.camera.position, world.camera.target)

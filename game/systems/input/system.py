@@ -13,6 +13,7 @@ moved past CLICK_SLOP, so a click still selects.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +35,9 @@ MAX_MESSAGES = 5
 CLICK_SLOP = 4.0
 #: Mouse-wheel material steps per wheel click.
 WHEEL_STEPS = 1.0
+#: The most clicks one wheel event moves: a value crosses its whole range in fewer, and a
+#: driver's report of thousands at once would overflow a step's `factor ** clicks`.
+MAX_WHEEL_CLICKS = 100.0
 BUTTONS = {1: "LEFT", 2: "MIDDLE", 4: "RIGHT"}  # pyglet.window.mouse bits
 #: A rectangle of the window (x, y, width, height), window units, y up from the bottom.
 Rect = tuple[float, float, float, float]
@@ -222,9 +226,10 @@ class InputSystem:
 
     def on_mouse_scroll(self, world: World, scroll_y: float) -> None:
         action = self._mouse.get(Chord("WHEEL", frozenset(self._held)))
-        if action is None or scroll_y == 0:
+        if action is None or scroll_y == 0 or math.isnan(scroll_y):
             return
-        self.fire(world, action, scroll_y if action == "zoom" else scroll_y * WHEEL_STEPS)
+        clicks = max(-MAX_WHEEL_CLICKS, min(MAX_WHEEL_CLICKS, scroll_y))
+        self.fire(world, action, clicks if action == "zoom" else clicks * WHEEL_STEPS)
 
     def release_all(self, world: World) -> None:
         """Forget held keys and buttons (the window lost focus); a drag of something in the
