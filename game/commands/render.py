@@ -9,9 +9,12 @@ GIF / WebP through Pillow (also the fallback when ffmpeg cannot run).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import os
 import sys
-from collections.abc import Iterable
+import tempfile
+from collections.abc import Iterable, Iterator
 from dataclasses import replace
 from pathlib import Path
 
@@ -21,6 +24,7 @@ from game.commands import FPS, add_options, float_option, number, parse_size, si
 from game.commands.progress import Progress
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE, ScaleMode
+from game.config.writer import file_mode
 from game.errors import UserError
 from game.world import rig
 from game.world.build import build_world
@@ -159,15 +163,48 @@ def save_png(image: np.ndarray, path: Path) -> None:
     from game.systems.render import to_image
 
     _parent(path)
-    try:
-        to_image(image).save(path, format="PNG", compress_level=1)
-    except OSError as exc:
-        raise UserError(f"{path}: cannot write the image ({exc.strerror or exc})") from None
+    with _replacing(path, "image") as tmp:
+        to_image(image).save(tmp, format="PNG", compress_level=1)
 
 
 def _parent(path: Path) -> None:
     if not path.parent.exists():
         raise UserError(f"{path}: folder {path.parent} does not exist")
+
+
+def _temporary(out: Path, what: str) -> Path:
+    """A new empty file beside `out`, of its suffix (the encoder's format) and the mode a
+    new `out` would get, to write into before it replaces `out` (`_replace`)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=out.suffix, dir=out.parent)
+        os.close(fd)
+        os.chmod(name, file_mode(out))
+    except OSError as exc:
+        raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
+    return Path(name)
+
+
+def _replace(tmp: Path, out: Path, what: str) -> None:
+    try:
+        os.replace(tmp, out)
+    except OSError as exc:
+        raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
+
+
+@contextlib.contextmanager
+def _replacing(out: Path, what: str) -> Iterator[Path]:
+    """A temporary file to write the whole of `out` into: it replaces `out` when the block
+    ends, and is removed if the block fails or is interrupted (Ctrl-C), so that `out` is the
+    old file or the new one, never part of one."""
+    tmp = _temporary(out, what)
+    try:
+        try:
+            yield tmp
+        except OSError as exc:
+            raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
+        _replace(tmp, out, what)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def video_size(out: Path, size: tuple[int, int]) -> tuple[int, int]:
@@ -191,11 +228,12 @@ def write_video(
         raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
     from game.systems.render import to_rgba
 
+    tmp = _temporary(out, "video")  # replaces `out` once every frame is in
     try:
         import imageio_ffmpeg
 
         writer = imageio_ffmpeg.write_frames(
-            str(out),
+            str(tmp),
             size,
             fps=fps,
             codec="libx264",
@@ -208,15 +246,20 @@ def write_video(
         )
         writer.send(None)
     except Exception as exc:  # no bundled binary for this platform, or it cannot start
+        tmp.unlink(missing_ok=True)
         fallback = out.with_suffix(".gif")
         print(f"swingball: ffmpeg unavailable ({exc}); writing {fallback} instead", file=sys.stderr)
         return _write_animated(frames, fallback, fps, progress)
     try:
-        for image in frames:
-            writer.send(to_rgba(image))
-            progress.add()
+        try:
+            for image in frames:
+                writer.send(to_rgba(image))
+                progress.add()
+        finally:
+            writer.close()
+        _replace(tmp, out, "video")
     finally:
-        writer.close()
+        tmp.unlink(missing_ok=True)
     return out
 
 
@@ -230,8 +273,6 @@ def _write_animated(
         images.append(to_image(image))
         progress.add()
     duration = max(1, round(1000.0 / fps))
-    try:
-        images[0].save(out, save_all=True, append_images=images[1:], duration=duration, loop=0)
-    except OSError as exc:
-        raise UserError(f"{out}: cannot write the animation ({exc.strerror or exc})") from None
+    with _replacing(out, "animation") as tmp:
+        images[0].save(tmp, save_all=True, append_images=images[1:], duration=duration, loop=0)
     return out

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import imageio_ffmpeg
 import numpy as np
 import pytest
@@ -144,3 +147,46 @@ def test_render_draws_every_pixel_unless_told_a_scale(tmp_path):
     half = shots["--scale 0.5"]
     assert not np.array_equal(half, shots["default"])
     assert np.abs(half - shots["default"]).mean() < 8
+
+
+@pytest.mark.parametrize("name", ["clip.mp4", "clip.gif", "frame.png"])
+def test_an_interrupted_render_leaves_the_old_file_whole_and_no_part(tmp_path, monkeypatch, name):
+    """Ctrl-C while a video is encoded (or a file saved) keeps the file already under that
+    name as it was: the new one is written beside it and replaces it only once complete."""
+    from PIL import Image as PILImage
+
+    from game.commands import render
+
+    out = tmp_path / name
+    out.write_bytes(b"the old file")
+    frame = np.zeros((32, 32, 4), np.uint8)
+
+    def frames():
+        yield from [frame] * 3
+        raise KeyboardInterrupt
+
+    if name != "clip.mp4":  # Pillow writes part of the file, then the interrupt comes
+
+        def save(self, fp, *args, **kwargs):
+            Path(fp).write_bytes(b"half a")
+            raise KeyboardInterrupt
+
+        monkeypatch.setattr(PILImage.Image, "save", save)
+    with pytest.raises(KeyboardInterrupt):
+        if name == "frame.png":
+            render.save_png(frame, out)
+        else:
+            render.write_video(
+                frames() if name == "clip.mp4" else [frame] * 3, out, (32, 32), 10, 3
+            )
+    assert out.read_bytes() == b"the old file"
+    assert [p.name for p in tmp_path.iterdir()] == [name]
+
+
+def test_a_finished_render_has_the_mode_of_a_new_file(tmp_path):
+    out = tmp_path / "frame.png"
+    assert main(["render", "--size", "32x32", "--out", str(out)]) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["frame.png"]
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask
