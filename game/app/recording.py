@@ -119,6 +119,8 @@ def decode(data: Any) -> Any:
         if "$enum" in data:
             return _type(data["$enum"])(data["value"])
         if "$type" in data:
+            if not isinstance(data["fields"], dict):
+                raise ValueError(f"a {data['$type']!r} whose fields are not an object")
             fields = {k: decode(v) for k, v in data["fields"].items()}
             return _type(data["$type"])(**fields)
         raise ValueError(f"an object with keys {sorted(data)}")
@@ -259,6 +261,11 @@ def read_recording(path: Path | str) -> Recording:
         )
     if not entries or "end" not in entries[-1][1]:
         raise UserError(f"{path}: the recording has no end line (the session did not finish)")
+    if not isinstance(entries[-1][1]["end"], dict):
+        raise UserError(
+            f"{path}:{entries[-1][0]}: a malformed end line (expected "
+            '{"end": {"steps": ..., "wall": ..., "hash": ...}})'
+        )
     return Recording(path, head, entries, entries[-1][1]["end"])
 
 
@@ -330,6 +337,11 @@ class Replay:
         try:
             if "run" in entry:
                 self._left = self._total = int(entry["run"])
+                end = self.rec.end.get("steps")
+                if isinstance(end, int) and self.steps + self._total > end:
+                    raise UserError(
+                        f"a run of {entry['run']!r} steps, past the recorded end ({end})"
+                    )
                 self._span = (self.wall, max(self.wall, float(entry.get("wall", self.wall))))
             elif "do" in entry and entry["do"] in BY_CHANGES:
                 for path, value in entry["put"]:
@@ -355,7 +367,7 @@ class Replay:
             ) from None
         except UserError as exc:
             raise self._fail(number, str(exc)) from None
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, OverflowError) as exc:
             raise self._fail(number, f"a malformed entry ({exc!s})") from None
 
     def _take(self, steps: int) -> None:

@@ -8,10 +8,14 @@ absolute, so it would tie the recording to one checkout)."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+
+import pytest
 
 from game.app.document import editing
 from game.app.recording import Recorder, Replay, decode, read_recording, scene_for
+from game.cli import main
 from game.config.loader import load_scene
 from game.systems.physics import PhysicsSystem
 from game.world.build import build_world
@@ -48,3 +52,31 @@ def test_its_actions_performed_again_record_the_same_session(tmp_path: Path) -> 
     assert done["undo"] >= 5 and done["redo"] >= 3
     lines = [entry for _, entry in read_recording(again.finish(world)).entries]
     assert lines == [entry for _, entry in rec.entries]
+
+
+@pytest.mark.parametrize(
+    ("line", "edit", "words"),
+    [
+        (-1, {"end": [True]}, ':59: a malformed end line (expected {"end": {"steps": ...'),
+        (37, {"run": float("inf"), "wall": 0.0}, ":38: a malformed entry (cannot convert float"),
+        (37, {"run": 1e300, "wall": 0.0}, ":38: a run of 1e+300 steps, past the recorded end"),
+        (37, {"run": 10**8, "wall": 0.0}, ":38: a run of 100000000 steps, past the recorded end"),
+        (
+            26,
+            {"do": "ka_up", "value": {"$type": "Assign", "fields": [1]}, "at": 400},
+            ":27: a malformed entry (a 'Assign' whose fields are not an object)",
+        ),
+    ],
+    ids=["end not an object", "infinite run", "run past the end", "long run", "fields a list"],
+)
+def test_a_recording_edited_by_hand_is_refused_in_one_line(
+    tmp_path: Path, capsys, line: int, edit: dict, words: str
+) -> None:
+    """Not a traceback (AttributeError, OverflowError) nor a replay that never ends."""
+    lines = RUN.read_text(encoding="utf-8").splitlines()
+    lines[line] = json.dumps(edit)
+    run = tmp_path / "edited.swb"
+    run.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    assert main(["replay", str(run), "--scene", str(SCENE)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"swingball: {run}{words}") and err.count("\n") == 1, err
