@@ -74,6 +74,8 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
+    if args.screenshot is not None:
+        _check_screenshot(Path(args.screenshot).expanduser())
     size = parse_size(args.size, MIN_SIDE)
     if not args.headless:
         from game.app.window import display_problem
@@ -82,6 +84,20 @@ def run(args: argparse.Namespace) -> int:
         if problem is not None:
             return _fallback(args, problem, size)
     return _play(args, bindings, size)
+
+
+def _check_screenshot(path: Path) -> None:
+    """UserError now, not a traceback after the frames, if `--screenshot` names no image
+    file Pillow can write (its format is the suffix's)."""
+    from PIL import Image
+
+    expected = "expected an image file name such as shot.png"
+    if path.is_dir():
+        raise UserError(f"--screenshot {path}: is a folder, {expected}")
+    Image.init()
+    if Image.registered_extensions().get(path.suffix.lower()) not in Image.SAVE:
+        found = repr(path.suffix) if path.suffix else "no suffix"
+        raise UserError(f"--screenshot {path}: {expected}, found {found}")
 
 
 def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -> int:

@@ -111,6 +111,27 @@ def test_bad_frame_count(tmp_path: Path) -> None:
     assert proc.returncode == 2 and "--frames 0" in proc.stderr
 
 
+@pytest.mark.parametrize(
+    ("name", "words"),
+    [
+        ("shots", "is a folder, expected an image file name such as shot.png"),
+        ("shot", "expected an image file name such as shot.png, found no suffix"),
+        ("shot.xyz", "expected an image file name such as shot.png, found '.xyz'"),
+    ],
+)
+def test_a_screenshot_name_that_is_no_image_is_refused_before_the_frames(
+    tmp_path: Path, capsys, name: str, words: str
+) -> None:
+    """Not a traceback from Pillow (unknown file extension) after every frame has run."""
+    from game.cli import main
+
+    (tmp_path / "shots").mkdir()
+    shot = tmp_path / name
+    assert main(["play", "--headless", "--frames", "2", "--screenshot", str(shot)]) == 2
+    assert capsys.readouterr().err == f"swingball: --screenshot {shot}: {words}\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["shots"]
+
+
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     from keys_table import readme_table
 
