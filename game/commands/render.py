@@ -31,6 +31,9 @@ from game.world.build import build_world
 from game.world.world import World
 
 ANIMATED_SUFFIXES = (".gif", ".webp")
+#: The frame rates a GIF can play: it holds each frame for a whole number of hundredths of
+#: a second, at most 65535, and browsers hold one of fewer than 2 for 10.
+GIF_FPS = (100.0 / 65535, 50.0)
 #: The camera moves in steps of the app's headless frame (1/60 s), so a still at T and a
 #: video's frame at T show what `swingball play --headless` shows T seconds in.
 CAMERA_STEP = 1.0 / 60.0
@@ -222,6 +225,12 @@ def write_video(
     _parent(out)
     progress = Progress(count, "frames", min_total=30)
     suffix = out.suffix.lower()
+    if suffix == ".gif" and not GIF_FPS[0] <= fps <= GIF_FPS[1]:
+        raise UserError(
+            f"--fps: found {fps:g}, expected {GIF_FPS[0]:.4g} to {GIF_FPS[1]:g} for a GIF "
+            "(it holds a frame for whole hundredths of a second, browsers for at least 2); "
+            "an .mp4 or .webp takes any rate"
+        )
     if suffix in ANIMATED_SUFFIXES:
         return _write_animated(frames, out, fps, progress)
     if suffix != ".mp4":

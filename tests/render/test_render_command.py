@@ -108,6 +108,21 @@ def test_a_video_needs_frames_and_a_still_ignores_them(tmp_path, capsys, extra, 
     assert Image.open(still).size == (32, 32)
 
 
+@pytest.mark.parametrize("fps", ["60", "0.0015"])
+def test_a_gif_at_a_rate_it_cannot_play_is_one_line(tmp_path, capsys, fps):
+    """Not a GIF of 60 fps whose frames are held 1/100 s (10/100 s in a browser), nor an
+    OverflowError traceback from Pillow for a frame held past 655.35 s."""
+    out = tmp_path / "x.gif"
+    args = ["--video", str(out), "--fps", fps, "--seconds", "1", "--size", "32x32"]
+    assert main(["render", *args]) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: --fps: found {fps}, expected 0.001526 to 50 for a GIF (it holds a frame "
+        "for whole hundredths of a second, browsers for at least 2); an .mp4 or .webp takes "
+        "any rate\n"
+    )
+    assert not out.exists()
+
+
 def test_mp4_falls_back_to_gif_when_ffmpeg_cannot_start(tmp_path, monkeypatch, capsys):
     import imageio_ffmpeg
 
