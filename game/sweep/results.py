@@ -88,6 +88,11 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
             old = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError) as exc:
             raise UserError(f"--resume: cannot read {path} ({exc})") from None
+        if not isinstance(old, dict):
+            raise UserError(
+                f"--resume: cannot read {path} (a JSON {type(old).__name__}, expected an "
+                "object: the manifest a sweep writes)"
+            )
         if old != identity:
             changed = sorted(k for k in identity if old.get(k) != identity.get(k))
             raise UserError(
@@ -128,8 +133,12 @@ def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:
     path = out / CSV_NAME
     if not path.exists():
         return {}
-    with path.open(newline="", encoding="utf-8") as handle:
-        rows = list(csv.reader(handle))
+    try:
+        with path.open(newline="", encoding="utf-8") as handle:
+            rows = list(csv.reader(handle))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise UserError(f"--resume: cannot read {path} ({why})") from None
     ours = bool(rows) and rows[0] == header
     done = {int(r[0]): r for r in rows[1:] if ours and len(r) == len(header) and r[0].isdigit()}
     write_rows(path, header, [done[i] for i in sorted(done)])

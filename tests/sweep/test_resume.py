@@ -73,6 +73,33 @@ def test_resume_refuses_another_sweep_and_a_fresh_sweep_an_old_folder(tmp_path: 
     only_message(nothing.stderr, "holds no sweep")
 
 
+@pytest.mark.parametrize(
+    ("name", "spoil", "words"),
+    [
+        (
+            "sweep.json",
+            lambda p: p.write_text("[]\n", encoding="utf-8"),
+            "sweep.json (a JSON list, expected an object: the manifest a sweep writes)",
+        ),
+        (
+            "sweep.csv",
+            lambda p: p.write_bytes(b"\xff\xfe run\n"),
+            "sweep.csv ('utf-8' codec can't decode byte 0xff in position 0",
+        ),
+        ("sweep.csv", lambda p: (p.unlink(), p.mkdir()), "sweep.csv (Is a directory)"),
+    ],
+    ids=["manifest a list", "csv not utf-8", "csv a folder"],
+)
+def test_resume_on_a_spoilt_folder_is_one_line(tmp_path: Path, name, spoil, words) -> None:
+    """Not an AttributeError, UnicodeDecodeError or IsADirectoryError traceback."""
+    out = tmp_path / "out"
+    assert sweep(*GRID, "--out", str(out)).code == 0
+    spoil(out / name)
+    again = sweep(*GRID, "--out", str(out), "--resume")
+    assert again.code == 2
+    assert only_message(again.stderr).startswith(f"swingball: --resume: cannot read {out / words}")
+
+
 def test_two_sweeps_never_write_one_folder_at_once(tmp_path: Path) -> None:
     from game.sweep import results
 
