@@ -93,7 +93,8 @@ def plan(args: argparse.Namespace) -> tuple[list[grid.Axis], list[Task], dict[st
         )
     source = Path(args.config).expanduser().resolve()
     scene = load_scene(source)
-    axes = [grid.parse_vary(v, scene) for v in args.vary]
+    most = None if args.yes else args.max_runs
+    axes = [grid.parse_vary(v, scene, most) for v in args.vary]
     grid.check_axes(axes)
     n = grid.count(axes)
     if n > args.max_runs and not args.yes:

@@ -46,14 +46,15 @@ class Axis:
     component: int | None
 
 
-def parse_vary(text: str, scene: SceneConfig) -> Axis:
-    """One `--vary KEY=SPEC`; UserError naming the key and what is allowed."""
+def parse_vary(text: str, scene: SceneConfig, most: int | None = None) -> Axis:
+    """One `--vary KEY=SPEC`; UserError naming the key and what is allowed (and, given
+    `most`, for a LO:HI:N of more than `most` values, before they are made)."""
     key, sep, spec = text.partition("=")
     key, spec = key.strip(), spec.strip()
     if not sep or not key or not spec:
         raise UserError(f"--vary: found {text!r}, expected KEY={_FORMS}")
     axis = _resolve(key, scene)
-    return replace(axis, values=_values(key, spec, axis.param))
+    return replace(axis, values=_values(key, spec, axis.param, most))
 
 
 def _resolve(key: str, scene: SceneConfig) -> Axis:
@@ -135,7 +136,7 @@ def _number(key: str, word: str) -> float:
     return value
 
 
-def _values(key: str, spec: str, p: Param) -> tuple[float, ...]:
+def _values(key: str, spec: str, p: Param, most: int | None = None) -> tuple[float, ...]:
     if ":" in spec:
         parts = spec.split(":")
         log = len(parts) == 4 and parts[3].strip() == "log"
@@ -150,6 +151,11 @@ def _values(key: str, spec: str, p: Param) -> tuple[float, ...]:
             ) from None
         if n < 1 or (n == 1 and lo != hi):
             raise UserError(f"--vary: {key}: found N = {n}, expected 2 or more (1 if LO = HI)")
+        if most is not None and n > most:
+            raise UserError(
+                f"--vary: {key}: found N = {n}, more than --max-runs {most}; "
+                "add --yes to run them all"
+            )
         if log and (lo <= 0.0 or hi <= 0.0):
             raise UserError(f"--vary: {key}: a log range needs LO and HI above 0")
         a, b = (math.log10(lo), math.log10(hi)) if log else (lo, hi)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 from pathlib import Path
 
 import pytest
@@ -131,6 +132,21 @@ def test_too_many_runs_need_yes(tmp_path: Path) -> None:
     outcome = sweep(*args, "--seconds", "1", "--out", str(out), "--max-runs", "99")
     assert outcome.code == 2
     only_message(outcome.stderr, "100 runs", "--max-runs 99", "--yes")
+    assert not out.exists()
+
+
+def test_a_range_of_too_many_values_is_refused_before_they_are_made(tmp_path: Path) -> None:
+    """One extra zero in N (10**9 values) is the same refusal at once, not minutes of making
+    values and gigabytes of memory before it."""
+    out = tmp_path / "out"
+    start = time.perf_counter()
+    outcome = sweep("--vary", "ball.mass=0.1:1:1000000000", "--seconds", "1", "--out", str(out))
+    assert time.perf_counter() - start < 10
+    assert outcome.code == 2
+    assert only_message(outcome.stderr) == (
+        "swingball: --vary: ball.mass: found N = 1000000000, more than --max-runs 1000; "
+        "add --yes to run them all"
+    )
     assert not out.exists()
 
 
