@@ -76,6 +76,7 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
     if args.screenshot is not None:
         _check_screenshot(Path(args.screenshot).expanduser())
+    _check_outputs(args)
     size = parse_size(args.size, MIN_SIDE)
     if not args.headless:
         from game.app.window import display_problem
@@ -98,6 +99,22 @@ def _check_screenshot(path: Path) -> None:
     if Image.registered_extensions().get(path.suffix.lower()) not in Image.SAVE:
         found = repr(path.suffix) if path.suffix else "no suffix"
         raise UserError(f"--screenshot {path}: {expected}, found {found}")
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """UserError if two of the files a session writes are one file: the one written last
+    would replace the other (a profile under the recording's name, then the recording)."""
+    named: dict[Path, str] = {}
+    for option in ("save", "record", "profile", "screenshot"):
+        value = getattr(args, option)
+        if value is None:
+            continue
+        path = Path(value).expanduser().resolve()
+        if path in named:
+            raise UserError(
+                f"--{option} {value}: the same file as --{named[path]}, expected another file"
+            )
+        named[path] = option
 
 
 def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -> int:

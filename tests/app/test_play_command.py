@@ -132,6 +132,25 @@ def test_a_screenshot_name_that_is_no_image_is_refused_before_the_frames(
     assert [p.name for p in tmp_path.iterdir()] == ["shots"]
 
 
+@pytest.mark.parametrize(
+    ("first", "second"), [("record", "profile"), ("save", "record"), ("profile", "screenshot")]
+)
+def test_two_outputs_of_one_name_are_refused_at_start(
+    tmp_path: Path, capsys, monkeypatch, first: str, second: str
+) -> None:
+    """Not a profile written under the recording's name and then replaced by it."""
+    from game.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    name = "out.png" if second == "screenshot" else "out.swb"
+    argv = ["play", "--headless", "--frames", "2", f"--{first}", name, f"--{second}", name]
+    assert main(argv) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: --{second} {name}: the same file as --{first}, expected another file\n"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     from keys_table import readme_table
 
