@@ -105,6 +105,8 @@ def run(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
     if args.video is not None:
         size = video_size(Path(args.video), size)
+    elif args.out is not None and Path(args.out).suffix.lower() != ".png":
+        raise UserError(f"--out {args.out}: expected a .png file name (a still is a PNG)")
     world = build_world(load_scene(Path(args.config)))
     world.render = replace(world.render, render_scale=args.scale, auto_scale=ScaleMode.OFF)
     director = Director(world, size[0] / size[1])

@@ -88,6 +88,18 @@ def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
     assert needle in err and len(err.splitlines()) == 1
 
 
+@pytest.mark.parametrize("name", ["still.jpg", "still.mp4", "still"])
+def test_a_still_named_as_another_format_is_one_line(tmp_path, capsys, name):
+    """Not PNG bytes written under a .jpg (or .mp4) name."""
+    out = tmp_path / name
+    assert main(["render", "--size", "32x32", "--out", str(out)]) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: --out {out}: expected a .png file name (a still is a PNG)\n"
+    )
+    assert not out.exists()
+    assert main(["render", "--size", "32x32", "--out", str(tmp_path / "STILL.PNG")]) == 0
+
+
 @pytest.mark.parametrize(
     "extra,needle",
     [
