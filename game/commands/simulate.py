@@ -23,6 +23,7 @@ from game.world import World, build_world
 
 #: Longest run accepted (simulated seconds): a day.
 MAX_SECONDS = 86400.0
+FORMATS = ("json", "csv")
 #: A sample's ball keys, in the JSON's and the CSV's order.
 BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")
 
@@ -35,9 +36,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
             60.0, "H", "samples per simulated second (default 60, at most step_hz)"
         ),
         format={
-            "choices": ("json", "csv"),
-            "default": "json",
-            "help": "output format (default json)",
+            "choices": FORMATS,
+            "help": "output format (default: csv for an --out FILE.csv, else json)",
         },
         out=value("FILE", "output file (default: standard output)", default="-"),
     )
@@ -49,6 +49,13 @@ def run(args: argparse.Namespace) -> int:
     out = None if args.out == "-" else Path(args.out)
     if out is not None and not out.parent.is_dir():
         raise UserError(f"--out: found {args.out}, expected a file in an existing folder")
+    named = None if out is None else out.suffix.lower().lstrip(".")
+    form = args.format or ("csv" if named == "csv" else "json")
+    if named in FORMATS and named != form:
+        raise UserError(
+            f"--format {form}: found --out {args.out}, a .{named} name; expected a "
+            f".{form} name (or --format {named})"
+        )
     world = build_world(load_scene(args.config))
     step_hz = world.simulation.step_hz
     if sample_hz > step_hz:
@@ -57,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
             f"step_hz ({step_hz:g})"
         )
     samples, summary = simulate(world, PhysicsSystem(world), seconds, sample_hz)
-    if args.format == "json":
+    if form == "json":
         run = {"step_hz": step_hz, "samples": samples, "summary": summary}
         text = json.dumps(run, allow_nan=False) + "\n"
     else:

@@ -118,6 +118,23 @@ def test_bad_arguments_are_clear_errors(capsys, args, message):
     assert message in err and "Traceback" not in err
 
 
+def test_the_out_name_sets_the_format_unless_told(capsys, tmp_path):
+    """An --out run.csv without --format is CSV, not JSON under a .csv name; a --format
+    that contradicts the name is one line, and writes nothing."""
+    csv_out, json_out = tmp_path / "run.csv", tmp_path / "run.JSON"
+    assert run_cli(capsys, "--seconds", "0.1", "--out", str(csv_out))[0] == 0
+    assert csv_out.read_text(encoding="utf-8").startswith("t,ball_x,")
+    assert run_cli(capsys, "--seconds", "0.1", "--out", str(json_out))[0] == 0
+    assert json.loads(json_out.read_text(encoding="utf-8"))["step_hz"] == 240.0
+    other = tmp_path / "other.csv"
+    code, out, err = run_cli(capsys, "--seconds", "0.1", "--format", "json", "--out", str(other))
+    assert (code, out) == (2, "") and not other.exists()
+    assert err == (
+        f"swingball: --format json: found --out {other}, a .csv name; expected a .json name "
+        "(or --format csv)\n"
+    )
+
+
 def test_bad_config_is_a_config_error(capsys, write_scene):
     path = write_scene("[ball]\nradius = -1\n")
     code, _, err = run_cli(capsys, "--config", str(path), "--seconds", "1")
