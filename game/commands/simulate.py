@@ -17,6 +17,7 @@ from typing import Any
 
 from game.commands import add_options, float_option, number, value
 from game.config import load_scene
+from game.config.writer import atomic_write
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem, total_energy
 from game.world import World, build_world
@@ -73,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(text)
     else:
         try:
-            out.write_text(text, encoding="utf-8")
+            atomic_write(out, text)
         except OSError as exc:
             raise UserError(f"--out: cannot write {out} ({exc.strerror})") from None
     return 0

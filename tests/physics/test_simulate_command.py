@@ -6,6 +6,8 @@ import csv
 import io
 import json
 import math
+import subprocess
+import sys
 
 import pytest
 
@@ -133,6 +135,34 @@ def test_the_out_name_sets_the_format_unless_told(capsys, tmp_path):
         f"swingball: --format json: found --out {other}, a .csv name; expected a .json name "
         "(or --format csv)\n"
     )
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="RLIMIT_FSIZE and SIGXFSZ as on Linux")
+def test_a_write_that_fails_midway_keeps_the_old_file(tmp_path):
+    """A disk that fills up as the series is written (here a file size limit of 4 kB) is
+    one line, and the file already under that name is kept whole, not cut to 4 kB."""
+    import resource
+    import signal
+
+    out = tmp_path / "run.json"
+    out.write_text("the old run\n", encoding="utf-8")
+
+    def limit() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past it fails with EFBIG
+        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "game", "simulate", "--seconds", "1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        preexec_fn=limit,
+        timeout=120,
+    )
+    assert proc.returncode == 2 and proc.stderr == (
+        f"swingball: --out: cannot write {out} (File too large)\n"
+    )
+    assert out.read_text(encoding="utf-8") == "the old run\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["run.json"]
 
 
 def test_bad_config_is_a_config_error(capsys, write_scene):
