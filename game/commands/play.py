@@ -103,13 +103,16 @@ def _check_screenshot(path: Path) -> None:
 
 def _check_outputs(args: argparse.Namespace) -> None:
     """UserError if two of the files a session writes are one file: the one written last
-    would replace the other (a profile under the recording's name, then the recording)."""
+    would replace the other (a profile under the recording's name, then the recording); or
+    if the save or the profile names a folder (found only when it is written, at the end)."""
     named: dict[Path, str] = {}
     for option in ("save", "record", "profile", "screenshot"):
         value = getattr(args, option)
         if value is None:
             continue
         path = Path(value).expanduser().resolve()
+        if option in ("save", "profile") and path.is_dir():  # --record and --screenshot: own
+            raise UserError(f"--{option} {value}: is a folder, expected a file name")
         if path in named:
             raise UserError(
                 f"--{option} {value}: the same file as --{named[path]}, expected another file"

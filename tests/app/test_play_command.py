@@ -151,6 +151,23 @@ def test_two_outputs_of_one_name_are_refused_at_start(
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("option", ["profile", "save"])
+def test_a_profile_or_save_that_is_a_folder_is_refused_at_start(
+    tmp_path: Path, capsys, option: str
+) -> None:
+    """Not every frame run and the profile lost at the end ('cannot write it: Is a
+    directory')."""
+    from game.cli import main
+
+    argv = ["play", "--headless", "--frames", "2", f"--{option}", str(tmp_path)]
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert (out, err) == (
+        "",
+        f"swingball: --{option} {tmp_path}: is a folder, expected a file name\n",
+    )
+
+
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     from keys_table import readme_table
 
