@@ -220,3 +220,30 @@ def test_the_timing_chosen_suits_the_context(ctx: moderngl.Context) -> None:
         assert profile.timing is Timing.FINISH and "timer queries" in profile.note
     else:
         assert profile.timing is Timing.QUERIES and profile.note == ""
+
+
+def test_a_csv_write_cut_short_keeps_the_old_file(tmp_path: Path, monkeypatch) -> None:
+    """Ctrl-C (or a full disk) while the rows are written leaves the old profile whole, and
+    the rows of a finished write are byte for byte what the csv module writes."""
+    clock = Clock()
+    profile = _cpu_profile(clock, capacity=4)
+    for _ in range(3):
+        profile.begin_frame()
+        clock.advance(1.0)
+    profile.finish()
+    out = tmp_path / "p.csv"
+    profile.write_csv(out)
+    whole = out.read_bytes()
+    assert whole.count(b"\r\n") == 4 and b"\nframe,frame_ms," in whole
+    calls, original = [], ProfileRing.rows
+
+    def rows(self) -> tuple:  # the third row's cells cannot be written
+        calls.append(1)
+        frames, frame_ms, values = original(self)
+        return frames, frame_ms, [*values[:2], None]
+
+    monkeypatch.setattr(ProfileRing, "rows", rows)
+    with pytest.raises(TypeError):
+        profile.write_csv(out)
+    assert calls and out.read_bytes() == whole
+    assert [p.name for p in tmp_path.iterdir()] == ["p.csv"]

@@ -24,6 +24,7 @@ into a `ProfileRing`, plain numpy arrays allocated once.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import time
 from collections.abc import Callable, Iterator
@@ -34,6 +35,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from game.config.writer import atomic_write
 from game.systems.render.context import is_software
 
 #: Frames between a query's frame and the frame its result is read in.
@@ -286,11 +288,12 @@ class FrameProfile:
         """One row per frame kept, one column per section (ms), after a comment line
         naming how passes were timed."""
         frames, frame_ms, values = self.ring.rows()
-        with Path(path).open("w", newline="", encoding="utf-8") as f:
-            f.write(f"# timing: {self.timing.value}" + (f"; {self.note}" if self.note else ""))
-            f.write("\n")
-            writer = csv.writer(f)
-            writer.writerow(["frame", "frame_ms", *(csv_name(n) for n in self.ring.names)])
-            for k in range(len(frames)):
-                cells = [f"{v:.3f}" if math.isfinite(v) else "" for v in values[k]]
-                writer.writerow([int(frames[k]), f"{frame_ms[k]:.3f}", *cells])
+        f = io.StringIO(newline="")
+        f.write(f"# timing: {self.timing.value}" + (f"; {self.note}" if self.note else ""))
+        f.write("\n")
+        writer = csv.writer(f)
+        writer.writerow(["frame", "frame_ms", *(csv_name(n) for n in self.ring.names)])
+        for k in range(len(frames)):
+            cells = [f"{v:.3f}" if math.isfinite(v) else "" for v in values[k]]
+            writer.writerow([int(frames[k]), f"{frame_ms[k]:.3f}", *cells])
+        atomic_write(Path(path), f.getvalue())  # the old file or the whole new one
