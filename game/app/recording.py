@@ -284,6 +284,11 @@ def scene_for(rec: Recording, scene: Path | str | None = None) -> tuple[Path, by
             "the physics would not repeat exactly"
         )
     recorded = head.get("scene") or {}
+    if not isinstance(recorded, dict):
+        raise UserError(
+            f"{where}:1: a malformed header (its scene is {recorded!r}, expected "
+            '{"path": ..., "sha256": ...})'
+        )
     path = Path(scene if scene is not None else str(recorded.get("path", ""))).expanduser()
     try:
         data = path.read_bytes()
@@ -345,6 +350,8 @@ class Replay:
                 self._span = (self.wall, max(self.wall, float(entry.get("wall", self.wall))))
             elif "do" in entry and entry["do"] in BY_CHANGES:
                 for path, value in entry["put"]:
+                    if not isinstance(path, str):
+                        raise ValueError(f"a change to {path!r}, expected a key path")
                     state.put(world, path, decode(value))
                 self.edits += 1
             elif "do" in entry:

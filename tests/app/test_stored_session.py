@@ -66,15 +66,33 @@ def test_its_actions_performed_again_record_the_same_session(tmp_path: Path) -> 
             {"do": "ka_up", "value": {"$type": "Assign", "fields": [1]}, "at": 400},
             ":27: a malformed entry (a 'Assign' whose fields are not an object)",
         ),
+        (
+            30,
+            {"do": "undo", "put": [[[], 0.75]], "at": 464},
+            ":31: a malformed entry (a change to [], expected a key path)",
+        ),
+        (
+            0,
+            lambda header: {**header, "scene": "x"},
+            ':1: a malformed header (its scene is \'x\', expected {"path": ..., "sha256": ...})',
+        ),
     ],
-    ids=["end not an object", "infinite run", "run past the end", "long run", "fields a list"],
+    ids=[
+        "end not an object",
+        "infinite run",
+        "run past the end",
+        "long run",
+        "fields a list",
+        "put to a list",
+        "scene a string",
+    ],
 )
 def test_a_recording_edited_by_hand_is_refused_in_one_line(
-    tmp_path: Path, capsys, line: int, edit: dict, words: str
+    tmp_path: Path, capsys, line: int, edit, words: str
 ) -> None:
     """Not a traceback (AttributeError, OverflowError) nor a replay that never ends."""
     lines = RUN.read_text(encoding="utf-8").splitlines()
-    lines[line] = json.dumps(edit)
+    lines[line] = json.dumps(edit(json.loads(lines[line])) if callable(edit) else edit)
     run = tmp_path / "edited.swb"
     run.write_text("\n".join(lines) + "\n", encoding="utf-8")
     assert main(["replay", str(run), "--scene", str(SCENE)]) == 2
