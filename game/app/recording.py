@@ -293,9 +293,11 @@ def scene_for(rec: Recording, scene: Path | str | None = None) -> tuple[Path, by
     try:
         data = path.read_bytes()
     except OSError as exc:
+        why = exc.strerror or exc
+        if scene is not None:  # the one given, not the recorded one: no hint to give it
+            raise UserError(f"{where}: the scene {path} cannot be read ({why})") from None
         raise UserError(
-            f"{where}: the recorded scene {path} cannot be read ({exc.strerror or exc}); "
-            "give it with --scene PATH"
+            f"{where}: the recorded scene {path} cannot be read ({why}); give it with --scene PATH"
         ) from None
     if sha256(data) != recorded.get("sha256"):
         raise UserError(

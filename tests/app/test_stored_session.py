@@ -98,3 +98,14 @@ def test_a_recording_edited_by_hand_is_refused_in_one_line(
     assert main(["replay", str(run), "--scene", str(SCENE)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"swingball: {run}{words}") and err.count("\n") == 1, err
+
+
+def test_a_scene_given_that_cannot_be_read_is_named_as_the_one_given(
+    tmp_path: Path, capsys
+) -> None:
+    """Not 'the recorded scene DIR cannot be read; give it with --scene PATH' to a user who
+    gave it with --scene."""
+    assert main(["replay", str(RUN), "--scene", str(tmp_path)]) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: {RUN}: the scene {tmp_path} cannot be read (Is a directory)\n"
+    )
