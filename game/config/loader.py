@@ -45,17 +45,27 @@ from game.config.schema import (
 )
 from game.errors import AssetError, AssetKeyError, ConfigError
 
+#: The largest file read as TOML: more is not a scene or key file (a video, /dev/zero), and
+#: is refused before it fills the memory.
+MAX_TOML_BYTES = 64 << 20
+
 
 def read_bytes(path: Path) -> bytes:
-    """A file's bytes, with I/O problems as ConfigErrors."""
+    """A file's bytes, with I/O problems (and a file over MAX_TOML_BYTES) as ConfigErrors."""
     try:
-        return path.read_bytes()
+        with path.open("rb") as f:
+            raw = f.read(MAX_TOML_BYTES + 1)
     except FileNotFoundError:
         found = "no such file"
     except IsADirectoryError:
         found = "a folder"
     except OSError as exc:
         found = f"an unreadable file ({exc.strerror})"
+    else:
+        if len(raw) <= MAX_TOML_BYTES:
+            return raw
+        most = f"{MAX_TOML_BYTES >> 20} MiB"
+        raise ConfigError(path, "", f"more than {most}", f"a TOML file of at most {most}")
     raise ConfigError(path, "", found, "a readable TOML file")
 
 

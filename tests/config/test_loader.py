@@ -192,3 +192,22 @@ def test_non_utf8_bytes_are_reported(tmp_path: Path) -> None:
 def test_missing_file_is_reported(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"no such file"):
         load_scene(tmp_path / "absent.toml")
+
+
+def test_a_file_too_big_for_a_scene_is_refused_before_it_fills_the_memory(
+    tmp_path: Path,
+) -> None:
+    """A --config naming a video or /dev/zero: one error after 64 MiB, not a MemoryError
+    (or the machine's OOM killer) after reading all of it."""
+    from game.config.loader import MAX_TOML_BYTES
+
+    big = tmp_path / "clip.toml"
+    with big.open("wb") as f:
+        f.truncate(MAX_TOML_BYTES + 1)  # sparse: no disk used
+    with pytest.raises(ConfigError) as err:
+        load_scene(big)
+    assert str(err.value) == (
+        f"{big}: found 'more than 64 MiB', expected a TOML file of at most 64 MiB"
+    )
+    big.write_bytes(b"# " + b"x" * (MAX_TOML_BYTES - 3) + b"\n")  # at the limit: read
+    assert isinstance(load_scene(big), SceneConfig)
