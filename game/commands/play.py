@@ -74,9 +74,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
+    _check_outputs(args)
     if args.screenshot is not None:
         _check_screenshot(Path(args.screenshot).expanduser())
-    _check_outputs(args)
     size = parse_size(args.size, MIN_SIDE)
     if not args.headless:
         from game.app.window import display_problem
@@ -111,7 +111,11 @@ def _check_outputs(args: argparse.Namespace) -> None:
         if value is None:
             continue
         path = Path(value).expanduser().resolve()
-        if option in ("save", "profile") and path.is_dir():  # --record and --screenshot: own
+        try:
+            folder = path.is_dir()
+        except OSError as exc:  # a name too long for the file system
+            raise UserError(f"--{option} {value}: cannot write there ({exc.strerror})") from None
+        if option in ("save", "profile") and folder:  # --record and --screenshot: their own
             raise UserError(f"--{option} {value}: is a folder, expected a file name")
         if path in named:
             raise UserError(

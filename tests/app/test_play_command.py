@@ -168,6 +168,20 @@ def test_a_profile_or_save_that_is_a_folder_is_refused_at_start(
     )
 
 
+@pytest.mark.parametrize("option", ["record", "profile", "screenshot", "save"])
+def test_an_output_name_too_long_is_one_line(tmp_path: Path, capsys, option: str) -> None:
+    """Not an OSError traceback (File name too long) from a check of the name."""
+    from game.cli import main
+
+    name = str(tmp_path / ("x" * 300 + ".png"))
+    assert main(["play", "--headless", "--frames", "2", f"--{option}", name]) == 2
+    out, err = capsys.readouterr()
+    assert (out, err) == (
+        "",
+        f"swingball: --{option} {name}: cannot write there (File name too long)\n",
+    )
+
+
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     from keys_table import readme_table
 
