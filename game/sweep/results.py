@@ -81,6 +81,11 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
     """Make `out` ready: a fresh sweep needs a folder without one; a resumed sweep the same
     manifest as the one that started it."""
     path = out / MANIFEST_NAME
+    try:
+        held = (out / CSV_NAME).exists() or path.exists()
+    except OSError as exc:  # a name too long for the file system
+        what = "read" if resume else "create"
+        raise UserError(f"--out: cannot {what} {out} ({exc.strerror})") from None
     if resume:
         if not path.is_file():
             raise UserError(f"--resume: {out} holds no sweep ({MANIFEST_NAME} missing)")
@@ -100,7 +105,7 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
                 "give the same --config, --vary, --seconds and reference as it was started with"
             )
         return
-    if (out / CSV_NAME).exists() or path.exists():
+    if held:
         raise UserError(
             f"--out: {out} already holds a sweep; --resume completes it, or choose another folder"
         )

@@ -100,6 +100,17 @@ def test_resume_on_a_spoilt_folder_is_one_line(tmp_path: Path, name, spoil, word
     assert only_message(again.stderr).startswith(f"swingball: --resume: cannot read {out / words}")
 
 
+@pytest.mark.parametrize("resume", [False, True])
+def test_an_out_name_too_long_is_one_line(tmp_path: Path, resume: bool) -> None:
+    """Not an OSError traceback (File name too long) from the check for an old sweep."""
+    out = tmp_path / ("x" * 300)
+    outcome = sweep(*GRID, "--out", str(out), *(["--resume"] if resume else []))
+    assert outcome.code == 2
+    assert only_message(outcome.stderr) == (
+        f"swingball: --out: cannot {'read' if resume else 'create'} {out} (File name too long)"
+    )
+
+
 def test_two_sweeps_never_write_one_folder_at_once(tmp_path: Path) -> None:
     from game.sweep import results
 
