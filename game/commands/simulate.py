@@ -90,7 +90,8 @@ def simulate(
     done, index = 0, 1
     while done < total:
         # The sample instant index / sample_hz, rounded to the nearest step.
-        target = min(total, max(done + 1, round(index * step_hz / sample_hz)))
+        # (Capped before rounding: a tiny --sample-hz makes it too big for an int.)
+        target = min(total, max(done + 1, round(min(index * step_hz / sample_hz, total))))
         physics.advance(world, target - done)
         done = target
         index += 1

@@ -165,6 +165,14 @@ def test_a_write_that_fails_midway_keeps_the_old_file(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["run.json"]
 
 
+def test_a_sample_rate_far_below_one_a_run_gives_its_two_ends(capsys):
+    """--sample-hz 1e-308: the first and the last instant, not an OverflowError traceback
+    (the next sample's step, infinity, rounded to an int)."""
+    code, out, err = run_cli(capsys, "--seconds", "1", "--sample-hz", "1e-308")
+    assert (code, err) == (0, "")
+    assert [s["t"] for s in json.loads(out)["samples"]] == [0.0, pytest.approx(1.0)]
+
+
 def test_bad_config_is_a_config_error(capsys, write_scene):
     path = write_scene("[ball]\nradius = -1\n")
     code, _, err = run_cli(capsys, "--config", str(path), "--seconds", "1")
