@@ -119,6 +119,8 @@ def decode(data: Any) -> Any:
         if "$enum" in data:
             return _type(data["$enum"])(data["value"])
         if "$type" in data:
+            if not isinstance(data["fields"], dict):
+                raise ValueError(f"a {data['$type']!r} whose fields are not an object")
             fields = {k: decode(v) for k, v in data["fields"].items()}
             return _type(data["$type"])(**fields)
         raise ValueError(f"an object with keys {sorted(data)}")
@@ -259,6 +261,11 @@ def read_recording(path: Path | str) -> Recording:
         )
     if not entries or "end" not in entries[-1][1]:
         raise UserError(f"{path}: the recording has no end line (the session did not finish)")
+    if not isinstance(entries[-1][1]["end"], dict):
+        raise UserError(
+            f"{path}:{entries[-1][0]}: a malformed end line (expected "
+            '{"end": {"steps": ..., "wall": ..., "hash": ...}})'
+        )
     return Recording(path, head, entries, entries[-1][1]["end"])
 
 
@@ -277,13 +284,20 @@ def scene_for(rec: Recording, scene: Path | str | None = None) -> tuple[Path, by
             "the physics would not repeat exactly"
         )
     recorded = head.get("scene") or {}
+    if not isinstance(recorded, dict):
+        raise UserError(
+            f"{where}:1: a malformed header (its scene is {recorded!r}, expected "
+            '{"path": ..., "sha256": ...})'
+        )
     path = Path(scene if scene is not None else str(recorded.get("path", ""))).expanduser()
     try:
         data = path.read_bytes()
     except OSError as exc:
+        why = exc.strerror or exc
+        if scene is not None:  # the one given, not the recorded one: no hint to give it
+            raise UserError(f"{where}: the scene {path} cannot be read ({why})") from None
         raise UserError(
-            f"{where}: the recorded scene {path} cannot be read ({exc.strerror or exc}); "
-            "give it with --scene PATH"
+            f"{where}: the recorded scene {path} cannot be read ({why}); give it with --scene PATH"
         ) from None
     if sha256(data) != recorded.get("sha256"):
         raise UserError(
@@ -330,9 +344,16 @@ class Replay:
         try:
             if "run" in entry:
                 self._left = self._total = int(entry["run"])
+                end = self.rec.end.get("steps")
+                if isinstance(end, int) and self.steps + self._total > end:
+                    raise UserError(
+                        f"a run of {entry['run']!r} steps, past the recorded end ({end})"
+                    )
                 self._span = (self.wall, max(self.wall, float(entry.get("wall", self.wall))))
             elif "do" in entry and entry["do"] in BY_CHANGES:
                 for path, value in entry["put"]:
+                    if not isinstance(path, str):
+                        raise ValueError(f"a change to {path!r}, expected a key path")
                     state.put(world, path, decode(value))
                 self.edits += 1
             elif "do" in entry:
@@ -355,7 +376,7 @@ class Replay:
             ) from None
         except UserError as exc:
             raise self._fail(number, str(exc)) from None
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, OverflowError) as exc:
             raise self._fail(number, f"a malformed entry ({exc!s})") from None
 
     def _take(self, steps: int) -> None:

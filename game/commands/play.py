@@ -74,6 +74,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.frames is not None and args.frames < 1:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
+    _check_outputs(args)
+    if args.screenshot is not None:
+        _check_screenshot(Path(args.screenshot).expanduser())
     size = parse_size(args.size, MIN_SIDE)
     if not args.headless:
         from game.app.window import display_problem
@@ -82,6 +85,43 @@ def run(args: argparse.Namespace) -> int:
         if problem is not None:
             return _fallback(args, problem, size)
     return _play(args, bindings, size)
+
+
+def _check_screenshot(path: Path) -> None:
+    """UserError now, not a traceback after the frames, if `--screenshot` names no image
+    file Pillow can write (its format is the suffix's)."""
+    from PIL import Image
+
+    expected = "expected an image file name such as shot.png"
+    if path.is_dir():
+        raise UserError(f"--screenshot {path}: is a folder, {expected}")
+    Image.init()
+    if Image.registered_extensions().get(path.suffix.lower()) not in Image.SAVE:
+        found = repr(path.suffix) if path.suffix else "no suffix"
+        raise UserError(f"--screenshot {path}: {expected}, found {found}")
+
+
+def _check_outputs(args: argparse.Namespace) -> None:
+    """UserError if two of the files a session writes are one file: the one written last
+    would replace the other (a profile under the recording's name, then the recording); or
+    if the save or the profile names a folder (found only when it is written, at the end)."""
+    named: dict[Path, str] = {}
+    for option in ("save", "record", "profile", "screenshot"):
+        value = getattr(args, option)
+        if value is None:
+            continue
+        path = Path(value).expanduser().resolve()
+        try:
+            folder = path.is_dir()
+        except OSError as exc:  # a name too long for the file system
+            raise UserError(f"--{option} {value}: cannot write there ({exc.strerror})") from None
+        if option in ("save", "profile") and folder:  # --record and --screenshot: their own
+            raise UserError(f"--{option} {value}: is a folder, expected a file name")
+        if path in named:
+            raise UserError(
+                f"--{option} {value}: the same file as --{named[path]}, expected another file"
+            )
+        named[path] = option
 
 
 def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -> int:

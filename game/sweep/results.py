@@ -81,6 +81,11 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
     """Make `out` ready: a fresh sweep needs a folder without one; a resumed sweep the same
     manifest as the one that started it."""
     path = out / MANIFEST_NAME
+    try:
+        held = (out / CSV_NAME).exists() or path.exists()
+    except OSError as exc:  # a name too long for the file system
+        what = "read" if resume else "create"
+        raise UserError(f"--out: cannot {what} {out} ({exc.strerror})") from None
     if resume:
         if not path.is_file():
             raise UserError(f"--resume: {out} holds no sweep ({MANIFEST_NAME} missing)")
@@ -88,6 +93,11 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
             old = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError) as exc:
             raise UserError(f"--resume: cannot read {path} ({exc})") from None
+        if not isinstance(old, dict):
+            raise UserError(
+                f"--resume: cannot read {path} (a JSON {type(old).__name__}, expected an "
+                "object: the manifest a sweep writes)"
+            )
         if old != identity:
             changed = sorted(k for k in identity if old.get(k) != identity.get(k))
             raise UserError(
@@ -95,7 +105,7 @@ def prepare_folder(out: Path, identity: dict[str, Any], resume: bool) -> None:
                 "give the same --config, --vary, --seconds and reference as it was started with"
             )
         return
-    if (out / CSV_NAME).exists() or path.exists():
+    if held:
         raise UserError(
             f"--out: {out} already holds a sweep; --resume completes it, or choose another folder"
         )
@@ -128,8 +138,12 @@ def read_done(out: Path, header: list[str]) -> dict[int, list[str]]:
     path = out / CSV_NAME
     if not path.exists():
         return {}
-    with path.open(newline="", encoding="utf-8") as handle:
-        rows = list(csv.reader(handle))
+    try:
+        with path.open(newline="", encoding="utf-8") as handle:
+            rows = list(csv.reader(handle))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        why = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise UserError(f"--resume: cannot read {path} ({why})") from None
     ours = bool(rows) and rows[0] == header
     done = {int(r[0]): r for r in rows[1:] if ours and len(r) == len(header) and r[0].isdigit()}
     write_rows(path, header, [done[i] for i in sorted(done)])

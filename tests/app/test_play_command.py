@@ -111,6 +111,77 @@ def test_bad_frame_count(tmp_path: Path) -> None:
     assert proc.returncode == 2 and "--frames 0" in proc.stderr
 
 
+@pytest.mark.parametrize(
+    ("name", "words"),
+    [
+        ("shots", "is a folder, expected an image file name such as shot.png"),
+        ("shot", "expected an image file name such as shot.png, found no suffix"),
+        ("shot.xyz", "expected an image file name such as shot.png, found '.xyz'"),
+    ],
+)
+def test_a_screenshot_name_that_is_no_image_is_refused_before_the_frames(
+    tmp_path: Path, capsys, name: str, words: str
+) -> None:
+    """Not a traceback from Pillow (unknown file extension) after every frame has run."""
+    from game.cli import main
+
+    (tmp_path / "shots").mkdir()
+    shot = tmp_path / name
+    assert main(["play", "--headless", "--frames", "2", "--screenshot", str(shot)]) == 2
+    assert capsys.readouterr().err == f"swingball: --screenshot {shot}: {words}\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["shots"]
+
+
+@pytest.mark.parametrize(
+    ("first", "second"), [("record", "profile"), ("save", "record"), ("profile", "screenshot")]
+)
+def test_two_outputs_of_one_name_are_refused_at_start(
+    tmp_path: Path, capsys, monkeypatch, first: str, second: str
+) -> None:
+    """Not a profile written under the recording's name and then replaced by it."""
+    from game.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    name = "out.png" if second == "screenshot" else "out.swb"
+    argv = ["play", "--headless", "--frames", "2", f"--{first}", name, f"--{second}", name]
+    assert main(argv) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: --{second} {name}: the same file as --{first}, expected another file\n"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("option", ["profile", "save"])
+def test_a_profile_or_save_that_is_a_folder_is_refused_at_start(
+    tmp_path: Path, capsys, option: str
+) -> None:
+    """Not every frame run and the profile lost at the end ('cannot write it: Is a
+    directory')."""
+    from game.cli import main
+
+    argv = ["play", "--headless", "--frames", "2", f"--{option}", str(tmp_path)]
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert (out, err) == (
+        "",
+        f"swingball: --{option} {tmp_path}: is a folder, expected a file name\n",
+    )
+
+
+@pytest.mark.parametrize("option", ["record", "profile", "screenshot", "save"])
+def test_an_output_name_too_long_is_one_line(tmp_path: Path, capsys, option: str) -> None:
+    """Not an OSError traceback (File name too long) from a check of the name."""
+    from game.cli import main
+
+    name = str(tmp_path / ("x" * 300 + ".png"))
+    assert main(["play", "--headless", "--frames", "2", f"--{option}", name]) == 2
+    out, err = capsys.readouterr()
+    assert (out, err) == (
+        "",
+        f"swingball: --{option} {name}: cannot write there (File name too long)\n",
+    )
+
+
 def test_readme_key_table_is_the_generated_one(tmp_path: Path) -> None:
     from keys_table import readme_table
 

@@ -6,6 +6,8 @@ import csv
 import io
 import json
 import math
+import subprocess
+import sys
 
 import pytest
 
@@ -116,6 +118,59 @@ def test_bad_arguments_are_clear_errors(capsys, args, message):
     code, out, err = run_cli(capsys, *args)
     assert code == 2 and out == ""
     assert message in err and "Traceback" not in err
+
+
+def test_the_out_name_sets_the_format_unless_told(capsys, tmp_path):
+    """An --out run.csv without --format is CSV, not JSON under a .csv name; a --format
+    that contradicts the name is one line, and writes nothing."""
+    csv_out, json_out = tmp_path / "run.csv", tmp_path / "run.JSON"
+    assert run_cli(capsys, "--seconds", "0.1", "--out", str(csv_out))[0] == 0
+    assert csv_out.read_text(encoding="utf-8").startswith("t,ball_x,")
+    assert run_cli(capsys, "--seconds", "0.1", "--out", str(json_out))[0] == 0
+    assert json.loads(json_out.read_text(encoding="utf-8"))["step_hz"] == 240.0
+    other = tmp_path / "other.csv"
+    code, out, err = run_cli(capsys, "--seconds", "0.1", "--format", "json", "--out", str(other))
+    assert (code, out) == (2, "") and not other.exists()
+    assert err == (
+        f"swingball: --format json: found --out {other}, a .csv name; expected a .json name "
+        "(or --format csv)\n"
+    )
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="RLIMIT_FSIZE and SIGXFSZ as on Linux")
+def test_a_write_that_fails_midway_keeps_the_old_file(tmp_path):
+    """A disk that fills up as the series is written (here a file size limit of 4 kB) is
+    one line, and the file already under that name is kept whole, not cut to 4 kB."""
+    import resource
+    import signal
+
+    out = tmp_path / "run.json"
+    out.write_text("the old run\n", encoding="utf-8")
+
+    def limit() -> None:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past it fails with EFBIG
+        resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096))
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "game", "simulate", "--seconds", "1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        preexec_fn=limit,
+        timeout=120,
+    )
+    assert proc.returncode == 2 and proc.stderr == (
+        f"swingball: --out: cannot write {out} (File too large)\n"
+    )
+    assert out.read_text(encoding="utf-8") == "the old run\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["run.json"]
+
+
+def test_a_sample_rate_far_below_one_a_run_gives_its_two_ends(capsys):
+    """--sample-hz 1e-308: the first and the last instant, not an OverflowError traceback
+    (the next sample's step, infinity, rounded to an int)."""
+    code, out, err = run_cli(capsys, "--seconds", "1", "--sample-hz", "1e-308")
+    assert (code, err) == (0, "")
+    assert [s["t"] for s in json.loads(out)["samples"]] == [0.0, pytest.approx(1.0)]
 
 
 def test_bad_config_is_a_config_error(capsys, write_scene):

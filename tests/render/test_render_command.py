@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import imageio_ffmpeg
 import numpy as np
 import pytest
@@ -85,6 +88,18 @@ def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
     assert needle in err and len(err.splitlines()) == 1
 
 
+@pytest.mark.parametrize("name", ["still.jpg", "still.mp4", "still"])
+def test_a_still_named_as_another_format_is_one_line(tmp_path, capsys, name):
+    """Not PNG bytes written under a .jpg (or .mp4) name."""
+    out = tmp_path / name
+    assert main(["render", "--size", "32x32", "--out", str(out)]) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: --out {out}: expected a .png file name (a still is a PNG)\n"
+    )
+    assert not out.exists()
+    assert main(["render", "--size", "32x32", "--out", str(tmp_path / "STILL.PNG")]) == 0
+
+
 @pytest.mark.parametrize(
     "extra,needle",
     [
@@ -103,6 +118,21 @@ def test_a_video_needs_frames_and_a_still_ignores_them(tmp_path, capsys, extra, 
     still = tmp_path / "still.png"
     assert main(["render", "--size", "32x32", "--out", str(still), *extra]) == 0
     assert Image.open(still).size == (32, 32)
+
+
+@pytest.mark.parametrize("fps", ["60", "0.0015"])
+def test_a_gif_at_a_rate_it_cannot_play_is_one_line(tmp_path, capsys, fps):
+    """Not a GIF of 60 fps whose frames are held 1/100 s (10/100 s in a browser), nor an
+    OverflowError traceback from Pillow for a frame held past 655.35 s."""
+    out = tmp_path / "x.gif"
+    args = ["--video", str(out), "--fps", fps, "--seconds", "1", "--size", "32x32"]
+    assert main(["render", *args]) == 2
+    assert capsys.readouterr().err == (
+        f"swingball: --fps: found {fps}, expected 0.001526 to 50 for a GIF (it holds a frame "
+        "for whole hundredths of a second, browsers for at least 2); an .mp4 or .webp takes "
+        "any rate\n"
+    )
+    assert not out.exists()
 
 
 def test_mp4_falls_back_to_gif_when_ffmpeg_cannot_start(tmp_path, monkeypatch, capsys):
@@ -144,3 +174,46 @@ def test_render_draws_every_pixel_unless_told_a_scale(tmp_path):
     half = shots["--scale 0.5"]
     assert not np.array_equal(half, shots["default"])
     assert np.abs(half - shots["default"]).mean() < 8
+
+
+@pytest.mark.parametrize("name", ["clip.mp4", "clip.gif", "frame.png"])
+def test_an_interrupted_render_leaves_the_old_file_whole_and_no_part(tmp_path, monkeypatch, name):
+    """Ctrl-C while a video is encoded (or a file saved) keeps the file already under that
+    name as it was: the new one is written beside it and replaces it only once complete."""
+    from PIL import Image as PILImage
+
+    from game.commands import render
+
+    out = tmp_path / name
+    out.write_bytes(b"the old file")
+    frame = np.zeros((32, 32, 4), np.uint8)
+
+    def frames():
+        yield from [frame] * 3
+        raise KeyboardInterrupt
+
+    if name != "clip.mp4":  # Pillow writes part of the file, then the interrupt comes
+
+        def save(self, fp, *args, **kwargs):
+            Path(fp).write_bytes(b"half a")
+            raise KeyboardInterrupt
+
+        monkeypatch.setattr(PILImage.Image, "save", save)
+    with pytest.raises(KeyboardInterrupt):
+        if name == "frame.png":
+            render.save_png(frame, out)
+        else:
+            render.write_video(
+                frames() if name == "clip.mp4" else [frame] * 3, out, (32, 32), 10, 3
+            )
+    assert out.read_bytes() == b"the old file"
+    assert [p.name for p in tmp_path.iterdir()] == [name]
+
+
+def test_a_finished_render_has_the_mode_of_a_new_file(tmp_path):
+    out = tmp_path / "frame.png"
+    assert main(["render", "--size", "32x32", "--out", str(out)]) == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["frame.png"]
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o666 & ~umask
