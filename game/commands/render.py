@@ -9,22 +9,27 @@ GIF / WebP through Pillow (also the fallback when ffmpeg cannot run).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
-import os
 import sys
-import tempfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from game.commands import FPS, add_options, float_option, number, parse_size, size_option, value
+from game.commands import (
+    FPS,
+    add_options,
+    float_option,
+    number,
+    parse_size,
+    size_option,
+    value,
+)
 from game.commands.progress import Progress
 from game.config.loader import load_scene
 from game.config.schema import MIN_RENDER_SCALE, ScaleMode
-from game.config.writer import file_mode
+from game.config.writer import replace_file, replacing, temporary_beside
 from game.errors import UserError
 from game.world import rig
 from game.world.build import build_world
@@ -168,48 +173,13 @@ def save_png(image: np.ndarray, path: Path) -> None:
     from game.systems.render import to_image
 
     _parent(path)
-    with _replacing(path, "image") as tmp:
+    with replacing(path, "image") as tmp:
         to_image(image).save(tmp, format="PNG", compress_level=1)
 
 
 def _parent(path: Path) -> None:
     if not path.parent.exists():
         raise UserError(f"{path}: folder {path.parent} does not exist")
-
-
-def _temporary(out: Path, what: str) -> Path:
-    """A new empty file beside `out`, of its suffix (the encoder's format) and the mode a
-    new `out` would get, to write into before it replaces `out` (`_replace`)."""
-    try:
-        fd, name = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=out.suffix, dir=out.parent)
-        os.close(fd)
-        os.chmod(name, file_mode(out))
-    except OSError as exc:
-        raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
-    return Path(name)
-
-
-def _replace(tmp: Path, out: Path, what: str) -> None:
-    try:
-        os.replace(tmp, out)
-    except OSError as exc:
-        raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
-
-
-@contextlib.contextmanager
-def _replacing(out: Path, what: str) -> Iterator[Path]:
-    """A temporary file to write the whole of `out` into: it replaces `out` when the block
-    ends, and is removed if the block fails or is interrupted (Ctrl-C), so that `out` is the
-    old file or the new one, never part of one."""
-    tmp = _temporary(out, what)
-    try:
-        try:
-            yield tmp
-        except OSError as exc:
-            raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
-        _replace(tmp, out, what)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def video_size(out: Path, size: tuple[int, int]) -> tuple[int, int]:
@@ -239,7 +209,7 @@ def write_video(
         raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
     from game.systems.render import to_rgba
 
-    tmp = _temporary(out, "video")  # replaces `out` once every frame is in
+    tmp = temporary_beside(out, "video")  # replaces `out` once every frame is in
     try:
         import imageio_ffmpeg
 
@@ -268,7 +238,7 @@ def write_video(
                 progress.add()
         finally:
             writer.close()
-        _replace(tmp, out, "video")
+        replace_file(tmp, out, "video")
     finally:
         tmp.unlink(missing_ok=True)
     return out
@@ -284,6 +254,6 @@ def _write_animated(
         images.append(to_image(image))
         progress.add()
     duration = max(1, round(1000.0 / fps))
-    with _replacing(out, "animation") as tmp:
+    with replacing(out, "animation") as tmp:
         images[0].save(tmp, save_all=True, append_images=images[1:], duration=duration, loop=0)
     return out

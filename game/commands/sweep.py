@@ -26,6 +26,7 @@ from typing import Any
 from game.commands import add_options, float_option, number, value
 from game.commands.progress import Progress
 from game.config import load_scene
+from game.config.writer import atomic_write
 from game.errors import UserError
 from game.sweep import execute, grid, results
 from game.sweep.run import Point, Task
@@ -192,7 +193,7 @@ def run(args: argparse.Namespace) -> int:
             + f". Broken: NaN, tunnelling, sink over {args.sink_limit:g} mm in a "
             f"lasting contact, or energy drift over {args.energy_limit:g}."
         )
-        (out / results.SUMMARY_NAME).write_text(results.summary(table, args.measure, note), "utf-8")
+        atomic_write(out / results.SUMMARY_NAME, results.summary(table, args.measure, note))
         if not args.no_picture:
             path = out / results.PICTURE_NAME
             results.picture(table, args.measure, path, f"{scene}: {args.measure}")

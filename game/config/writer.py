@@ -22,7 +22,7 @@ import math
 import os
 import stat
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import fields, replace
 from enum import Enum
 from pathlib import Path
@@ -252,6 +252,41 @@ def atomic_write(path: Path, text: str) -> None:
             os.fsync(dir_fd)
         finally:
             os.close(dir_fd)
+
+
+def temporary_beside(out: Path, what: str) -> Path:
+    """A new empty file beside `out`, of its suffix (the encoder's format) and the mode a
+    new `out` would get, to write into before it replaces `out` (`replace_file`)."""
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=out.suffix, dir=out.parent)
+        os.close(fd)
+        os.chmod(name, file_mode(out))
+    except OSError as exc:
+        raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
+    return Path(name)
+
+
+def replace_file(tmp: Path, out: Path, what: str) -> None:
+    try:
+        os.replace(tmp, out)
+    except OSError as exc:
+        raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
+
+
+@contextlib.contextmanager
+def replacing(out: Path, what: str) -> Iterator[Path]:
+    """A temporary file to write the whole of `out` into: it replaces `out` when the block
+    ends, and is removed if the block fails or is interrupted (Ctrl-C), so that `out` is the
+    old file or the new one, never part of one."""
+    tmp = temporary_beside(out, what)
+    try:
+        try:
+            yield tmp
+        except OSError as exc:
+            raise UserError(f"{out}: cannot write the {what} ({exc.strerror or exc})") from None
+        replace_file(tmp, out, what)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def save_scene(cfg: SceneConfig, path: Path | str) -> Path:

@@ -27,7 +27,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from game.config.writer import atomic_write
+from game.config.writer import atomic_write, replacing
 from game.errors import UserError
 
 CSV_NAME = "sweep.csv"
@@ -403,5 +403,6 @@ def picture(table: Table, measure: str, path: Path, title: str) -> None:
         axes[n // cols][n % cols].axis("off")
     fig.colorbar(image, ax=axes, label=measure + (" (log)" if log else ""), shrink=0.9)
     fig.suptitle(title + "   (red x: broken; grey: no value)", fontsize=10)
-    fig.savefig(path, dpi=110)
+    with replacing(path, "picture") as tmp:  # the old picture or the whole new one
+        fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)

@@ -71,3 +71,28 @@ def test_summary_counts_and_grid() -> None:
     lines = grid_table(table({5}), "ref_error_mm")
     assert lines[2] == "| a \\ b | 0.5 | 1 | 1.5 | 2 |"
     assert lines[5] == "| 2 | 20.5 | 21 x | 21.5 | 22 |"
+
+
+def test_an_interrupted_picture_keeps_the_old_one_whole(tmp_path: Path, monkeypatch) -> None:
+    """Ctrl-C while matplotlib writes the PNG leaves the picture of the last sweep as it was
+    and no part file beside it; a finished one replaces it."""
+    pytest.importorskip("matplotlib", reason="matplotlib is not installed (swingball[plot])")
+    from matplotlib.figure import Figure
+
+    out = tmp_path / "sweep.png"
+    out.write_bytes(b"the old picture")
+    real_savefig = Figure.savefig
+
+    def savefig(self, fname, *args, **kwargs):
+        Path(fname).write_bytes(b"half a")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Figure, "savefig", savefig)
+    with pytest.raises(KeyboardInterrupt):
+        picture(table(set()), "ref_error_mm", out, "interrupted")
+    assert out.read_bytes() == b"the old picture"
+    assert [p.name for p in tmp_path.iterdir()] == ["sweep.png"]
+    monkeypatch.setattr(Figure, "savefig", real_savefig)
+    picture(table(set()), "ref_error_mm", out, "finished")
+    assert Image.open(out).format == "PNG"
+    assert [p.name for p in tmp_path.iterdir()] == ["sweep.png"]
