@@ -40,6 +40,10 @@ def size_option(what: str) -> dict[str, Any]:
 
 
 FPS = float_option(30.0, "N", "video frames a second (default 30)")
+#: Longest simulated time a command accepts (seconds): a day.
+MAX_SECONDS = 86400.0
+#: Highest video frame rate a command accepts (frames a second).
+MAX_FPS = 1000.0
 
 
 def parse_size(text: str, least: int = 1) -> tuple[int, int]:

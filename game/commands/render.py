@@ -19,6 +19,8 @@ import numpy as np
 
 from game.commands import (
     FPS,
+    MAX_FPS,
+    MAX_SECONDS,
     add_options,
     float_option,
     number,
@@ -103,9 +105,9 @@ class Director:
 
 def run(args: argparse.Namespace) -> int:
     # A still may take a time of 0 and ignores --seconds and --fps; a video needs both.
-    number("--time", args.time, above=False)
-    number("--seconds", args.seconds, above=args.video is not None)
-    number("--fps", args.fps, above=args.video is not None)
+    number("--time", args.time, high=MAX_SECONDS, above=False)
+    number("--seconds", args.seconds, high=MAX_SECONDS, above=args.video is not None)
+    number("--fps", args.fps, high=MAX_FPS, above=args.video is not None)
     number("--scale", args.scale, MIN_RENDER_SCALE, 1.0, above=False)
     size = parse_size(args.size)
     if args.video is not None:

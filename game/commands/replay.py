@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from game import DEFAULT_SCENE
-from game.commands import FPS, add_options, number, parse_size, size_option, value
+from game.commands import FPS, MAX_FPS, add_options, number, parse_size, size_option, value
 from game.errors import UserError
 
 if TYPE_CHECKING:
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     path, data = scene_for(rec, scene)
     if args.video is not None and args.window:
         raise UserError("--video and --window: choose one")
-    number("--fps", args.fps)
+    number("--fps", args.fps, high=MAX_FPS)
     size = parse_size(args.size)
     replay = Replay(rec, path, data)
     start = time.perf_counter()

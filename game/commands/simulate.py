@@ -15,15 +15,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from game.commands import add_options, float_option, number, value
+from game.commands import MAX_SECONDS, add_options, float_option, number, value
 from game.config import load_scene
 from game.config.writer import atomic_write
 from game.errors import UserError
 from game.systems.physics import PhysicsSystem, total_energy
 from game.world import World, build_world
 
-#: Longest run accepted (simulated seconds): a day.
-MAX_SECONDS = 86400.0
 FORMATS = ("json", "csv")
 #: A sample's ball keys, in the JSON's and the CSV's order.
 BALL_KEYS = ("x", "y", "angle", "vx", "vy", "omega")

@@ -290,6 +290,9 @@ def test_broken_recordings_are_refused_in_one_line(session: dict, tmp_path: Path
         assert proc.returncode == 2 and words[name] in proc.stderr, (name, proc.stderr)
     proc = _replay(tmp_path / "absent.swb")
     assert proc.returncode == 2 and "no such recording" in proc.stderr
+    proc = _replay(session["run"], "--video", str(tmp_path / "r.gif"), "--fps", "1e300")
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr == "swingball: --fps: found 1e+300, expected a number in (0, 1000]\n"
 
 
 @pytest.mark.gl

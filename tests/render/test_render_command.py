@@ -78,6 +78,8 @@ def test_an_mp4_of_odd_size_is_drawn_one_pixel_wider_not_stretched(tmp_path, cap
         (["--video", "x.avi"], ".mp4, .gif or .webp"),
         (["--scale", "0.1"], "--scale: found 0.1, expected a number from 0.25 to 1"),
         (["--scale", "nan"], "--scale"),
+        # A day at most: not an hour-long hang stepping the physics to t = 1e300.
+        (["--time", "1e300"], "--time: found 1e+300, expected a number from 0 to 86400"),
     ],
 )
 def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
@@ -103,8 +105,8 @@ def test_a_still_named_as_another_format_is_one_line(tmp_path, capsys, name):
 @pytest.mark.parametrize(
     "extra,needle",
     [
-        (["--fps", "0"], "--fps: found 0, expected a number > 0"),
-        (["--seconds", "0"], "--seconds: found 0, expected a number > 0"),
+        (["--fps", "0"], "--fps: found 0, expected a number in (0, 1000]"),
+        (["--seconds", "0"], "--seconds: found 0, expected a number in (0, 86400]"),
     ],
 )
 def test_a_video_needs_frames_and_a_still_ignores_them(tmp_path, capsys, extra, needle):
@@ -118,6 +120,22 @@ def test_a_video_needs_frames_and_a_still_ignores_them(tmp_path, capsys, extra, 
     still = tmp_path / "still.png"
     assert main(["render", "--size", "32x32", "--out", str(still), *extra]) == 0
     assert Image.open(still).size == (32, 32)
+
+
+@pytest.mark.parametrize(
+    "extra,needle",
+    [
+        (["--fps", "1e300"], "--fps: found 1e+300, expected a number in (0, 1000]"),
+        (["--seconds", "1e300"], "--seconds: found 1e+300, expected a number in (0, 86400]"),
+    ],
+)
+def test_a_video_of_endless_frames_is_one_line(tmp_path, capsys, extra, needle):
+    """A rate or length no video could hold is refused at once, before any frame is drawn,
+    instead of a frame count of 1e300 (a hang, then an OverflowError)."""
+    clip = ["--video", str(tmp_path / "x.mp4"), "--size", "32x32", "--seconds", "0.1", *extra]
+    assert main(["render", *clip]) == 2
+    assert capsys.readouterr().err == f"swingball: {needle}\n"
+    assert not (tmp_path / "x.mp4").exists()
 
 
 @pytest.mark.parametrize("fps", ["60", "0.0015"])
