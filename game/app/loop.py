@@ -431,6 +431,19 @@ class App:
         self.closing = True
         _stop_event_loop()
 
+    def interrupted(self) -> None:
+        """Ctrl-C stopped the session: finish what was asked for (the recording, the profile)
+        and say whether edits went unsaved; nothing else is saved. The caller exits 130."""
+        if self.history.dirty:
+            print("swingball: unsaved edits were not saved", file=sys.stderr)
+        if self.lost:
+            return
+        try:
+            self.release()
+        except Exception as exc:  # noqa: BLE001 - GL interrupted mid-call: the exit stays clean
+            self._finish_recording()
+            print(f"swingball: could not release the renderer ({exc})", file=sys.stderr)
+
     def _disconnected(self) -> None:
         """Last words when the window or the display connection is gone (no GL, no X)."""
         self.lost = True

@@ -150,9 +150,16 @@ def _play(args: argparse.Namespace, bindings: Bindings, size: tuple[int, int]) -
     )
     gl = open_window(size, headless=args.headless, vsync=not args.no_vsync)
     app = App(gl, world, bindings, options)
-    app.start()
-    if args.headless:
-        return _headless_loop(app, args)
+    try:
+        app.start()
+        return _headless_loop(app, args) if args.headless else _window_loop(app, args)
+    except KeyboardInterrupt:  # Ctrl-C in the terminal: keep the recording and the profile
+        app.interrupted()
+        raise
+
+
+def _window_loop(app: App, args: argparse.Namespace) -> int:
+    """The window's event loop until the window closes (or `--frames` frames have run)."""
     import pyglet
 
     if args.frames is not None:

@@ -261,3 +261,54 @@ def test_headless_profile_writes_a_row_a_frame_with_every_pass(tmp_path: Path, t
         if "other_ms" in columns:  # CPU-clocked: the sections lie inside the frame
             assert sum(values) == pytest.approx(float(row["frame_ms"]), rel=1e-3, abs=0.01)
     assert "swingball: profile (" in proc.stdout and "main pass" in proc.stdout
+
+
+#: Runs `swingball play` with Ctrl-C arriving inside frame 8, after an edit at frame 4: what
+#: a terminal's SIGINT does, at a frame the test chooses rather than a moment it guesses.
+INTERRUPT_AT_FRAME = """
+import sys
+from game.app.loop import App
+from game.cli import main
+
+real_frame = App.frame
+
+def frame(self, *args, **kwargs):
+    if self.frames == 4:
+        self.input.fire(self.world, "ball_faster")
+    if self.frames == 8:
+        raise KeyboardInterrupt
+    return real_frame(self, *args, **kwargs)
+
+App.frame = frame
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.gl
+def test_ctrl_c_keeps_the_recording_and_the_profile(tmp_path: Path) -> None:
+    """Ctrl-C ends `play` with status 130 and keeps what was asked for: the recording, which
+    replays to the same end, and the profile of the frames run. Unsaved edits are named as
+    not saved, and no scene file is written that was not asked for."""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    args = ["play", "--headless", "--frames", "500", "--size", "160x120", "--record", "run.swb"]
+    proc = subprocess.run(
+        [sys.executable, "-c", INTERRUPT_AT_FRAME, *args, "--profile", "p.csv"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    assert proc.returncode == 130, proc.stderr
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.stderr.splitlines()[-2:] == [
+        "swingball: unsaved edits were not saved",
+        "swingball: interrupted",
+    ]
+    assert f"recorded the session to {tmp_path / 'run.swb'}" in proc.stdout
+    _, rows = _profile_rows(tmp_path / "p.csv")
+    assert 1 <= len(rows) <= 8  # the frames before the interrupt (the first one not profiled)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["p.csv", "run.swb"]
+    replay = _run(["replay", "run.swb"], tmp_path)
+    assert replay.returncode == 0, replay.stderr
+    assert "1 edit in" in replay.stdout and "matches the recording" in replay.stdout
