@@ -73,6 +73,7 @@ def test_background_has_no_material(world: World, bindings, editor: Editor, acti
     _refused(world, _input(bindings, editor), action, "has no material")
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("action", ["ka_up", "texture_next", "color_next"])
 def test_material_edits_in_a_scene_without_the_selected_thing_say_it_is_not_there(
     bindings, editor: Editor, action: str
@@ -117,6 +118,7 @@ def test_unreadable_texture_is_refused(
     assert _scene(world) == before
 
 
+@pytest.mark.gl
 def test_dropped_folder_is_refused_as_a_folder(
     world: World, bindings, editor: Editor, tmp_path: Path
 ) -> None:
@@ -214,6 +216,7 @@ def test_held_keys_repeat_until_released(world: World, bindings) -> None:
     assert world.clock.paused
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("clicks", [1e6, -1e6, float("inf"), float("nan")])
 def test_a_wheel_event_of_any_size_moves_a_value_at_most_to_its_end(
     world: World, bindings, editor: Editor, clicks: float
