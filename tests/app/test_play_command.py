@@ -16,14 +16,15 @@ from game.config.keys import load_key_bindings
 
 
 def _run(
-    args: list[str], cwd: Path, display: bool = False, timeout: float = 120
+    args: list[str], cwd: Path, display: bool = False, timeout: float = 120, code: str = ""
 ) -> subprocess.CompletedProcess:
+    """`swingball ARGS` in a fresh process (or `python -c CODE ARGS` when `code` is given)."""
     env = dict(os.environ)
     if not display:
         env.pop("DISPLAY", None)
         env.pop("WAYLAND_DISPLAY", None)
     return subprocess.run(
-        [sys.executable, "-m", "game", *args],
+        [sys.executable, *(["-c", code] if code else ["-m", "game"]), *args],
         cwd=cwd,
         env=env,
         capture_output=True,
@@ -289,16 +290,8 @@ def test_ctrl_c_keeps_the_recording_and_the_profile(tmp_path: Path) -> None:
     """Ctrl-C ends `play` with status 130 and keeps what was asked for: the recording, which
     replays to the same end, and the profile of the frames run. Unsaved edits are named as
     not saved, and no scene file is written that was not asked for."""
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     args = ["play", "--headless", "--frames", "500", "--size", "160x120", "--record", "run.swb"]
-    proc = subprocess.run(
-        [sys.executable, "-c", INTERRUPT_AT_FRAME, *args, "--profile", "p.csv"],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=180,
-    )
+    proc = _run([*args, "--profile", "p.csv"], tmp_path, timeout=180, code=INTERRUPT_AT_FRAME)
     assert proc.returncode == 130, proc.stderr
     assert "Traceback" not in proc.stderr, proc.stderr
     assert proc.stderr.splitlines()[-2:] == [
