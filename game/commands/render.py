@@ -9,6 +9,7 @@ GIF / WebP through Pillow (also the fallback when ffmpeg cannot run).
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 import sys
 from collections.abc import Iterable
@@ -255,7 +256,16 @@ def _write_animated(
     for image in frames:
         images.append(to_image(image))
         progress.add()
-    duration = max(1, round(1000.0 / fps))
+    durations = frame_durations(len(images), fps, 10 if out.suffix.lower() == ".gif" else 1)
     with replacing(out, "animation") as tmp:
-        images[0].save(tmp, save_all=True, append_images=images[1:], duration=duration, loop=0)
+        images[0].save(tmp, save_all=True, append_images=images[1:], duration=durations, loop=0)
     return out
+
+
+def frame_durations(count: int, fps: float, tick_ms: int) -> list[int]:
+    """How long (ms, whole `tick_ms`) each of `count` frames is held so that frame k starts
+    at k / fps to the nearest tick: a GIF counts hundredths of a second, so 30 fps holds
+    frames 30, 30 and 40 ms in turn rather than each 30 (a 33.3 fps clip, 10 % fast)."""
+    ticks = 1000.0 / (fps * tick_ms)
+    starts = [round(k * ticks) for k in range(count + 1)]
+    return [max(1, b - a) * tick_ms for a, b in itertools.pairwise(starts)]

@@ -235,3 +235,25 @@ def test_a_finished_render_has_the_mode_of_a_new_file(tmp_path):
     umask = os.umask(0)
     os.umask(umask)
     assert out.stat().st_mode & 0o777 == 0o666 & ~umask
+
+
+@pytest.mark.parametrize("name,fps,tick", [("x.gif", 30, 10), ("x.gif", 7, 10), ("x.webp", 30, 1)])
+def test_an_animation_keeps_the_frame_rate_asked_for(tmp_path, name, fps, tick):
+    """Frame k of a GIF or WebP starts at k / fps to the nearest tick its format counts
+    (GIF: 10 ms, WebP: 1 ms), read back from the file: 30 fps is not played at 33.3."""
+    from game.commands import render
+
+    count = 12
+    frames = [np.full((8, 8, 4), 20 * k, np.uint8) for k in range(count)]  # all different
+    out = render.write_video(frames, tmp_path / name, (8, 8), fps, count)
+    with Image.open(out) as clip:
+        held = []
+        for k in range(clip.n_frames):
+            clip.seek(k)
+            clip.load()  # WebP reads a frame's duration with its pixels
+            held.append(clip.info["duration"])
+    assert len(held) == count
+    starts = np.cumsum([0, *held])
+    wanted = np.arange(count + 1) * 1000.0 / fps
+    assert np.abs(starts - wanted).max() <= tick / 2 + 1e-9
+    assert sum(held) == pytest.approx(count * 1000.0 / fps, abs=tick / 2)
