@@ -152,9 +152,11 @@ def read_scene_document(
         expected = f"{BASE_EXPECTED}; this one cannot be read ({exc.strerror})"
         raise ConfigError(path, BASE_KEY, name, expected) from None
     if not found:
-        raise ConfigError(path, BASE_KEY, f"{name!r} (no such file)", BASE_EXPECTED)
-    load_scene(base, chain=(*chain, path))
-    below = rebase_paths(read_scene_document(base, None, (*chain, path)), base.parent)
+        what = "a folder" if base.is_dir() else "no such file"
+        raise ConfigError(path, BASE_KEY, f"{name!r} ({what})", BASE_EXPECTED)
+    data_below = read_bytes(base)  # read once: the bytes validated are the bytes merged
+    load_scene(base, data_below, (*chain, path))
+    below = rebase_paths(read_scene_document(base, data_below, (*chain, path)), base.parent)
     return merge_tables(below, data)
 
 

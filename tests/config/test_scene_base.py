@@ -69,6 +69,11 @@ def test_a_base_can_have_a_base(tmp_path: Path) -> None:
         ('base = ""\n', "c.toml", r"c\.toml: base: .*expected the path of a scene file"),
         ('base = "nope.toml"\n', "c.toml", r"c\.toml: base: found .*nope\.toml.*no such file"),
         (
+            'base = "."\n',
+            "c.toml",
+            r"c\.toml: base: found \"'\.' \(a folder\)\", expected the path",
+        ),
+        (
             f'base = "{"b" * 300}.toml"\n',
             "c.toml",
             r"c\.toml: base: found 'b+\.\.\., expected the path of a scene file .*; this one "
@@ -138,3 +143,23 @@ def test_a_bases_relative_paths_are_taken_from_its_own_folder(tmp_path: Path) ->
     assert cfg.ball.material.texture == (tmp_path / "lib" / "red.png").resolve()
     assert cfg.swings[0].material.texture == (tmp_path / "mine" / "green.png").resolve()
     assert Path(str(cfg.floor.material.texture)).name == "wood.png"
+
+
+def test_a_base_is_read_once(tmp_path: Path, monkeypatch) -> None:
+    """The base is validated and merged from one read of it, so a base rewritten while the
+    scene loads cannot be validated in one state and merged in another."""
+    from game.config import loader
+
+    reads: list[str] = []
+    real = loader.read_bytes
+
+    def counted(path: Path) -> bytes:
+        reads.append(Path(path).name)
+        return real(path)
+
+    monkeypatch.setattr(loader, "read_bytes", counted)
+    (tmp_path / "a.toml").write_text("[scene]\nambient = 2.0\n")
+    (tmp_path / "b.toml").write_text('base = "a.toml"\n[render]\npcf = 9\n')
+    cfg = load_scene(tmp_path / "b.toml")
+    assert (cfg.scene.ambient, cfg.render.pcf) == (2.0, 9)
+    assert sorted(reads) == ["a.toml", "b.toml"]
