@@ -112,6 +112,9 @@ def run(args: argparse.Namespace) -> int:
     number("--scale", args.scale, MIN_RENDER_SCALE, 1.0, above=False)
     size = parse_size(args.size)
     if args.video is not None:
+        check_video_name(Path(args.video))
+        if args.out is not None:
+            raise UserError("--out and --video: choose one (--out names a still, --video a video)")
         size = video_size(Path(args.video), size)
     elif args.out is not None and Path(args.out).suffix.lower() != ".png":
         raise UserError(f"--out {args.out}: expected a .png file name (a still is a PNG)")
@@ -185,6 +188,12 @@ def _parent(path: Path) -> None:
         raise UserError(f"{path}: folder {path.parent} does not exist")
 
 
+def check_video_name(out: Path) -> None:
+    """UserError unless `out` names a video this command writes (MP4, GIF or WebP)."""
+    if out.suffix.lower() not in (".mp4", *ANIMATED_SUFFIXES):
+        raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
+
+
 def video_size(out: Path, size: tuple[int, int]) -> tuple[int, int]:
     """The size a video at `out` is drawn at: an MP4 (H.264, 4:2:0 colour) has even sides, so
     an odd side is drawn one pixel wider rather than the frames stretched by the encoder."""
@@ -206,10 +215,9 @@ def write_video(
             "(it holds a frame for whole hundredths of a second, browsers for at least 2); "
             "an .mp4 or .webp takes any rate"
         )
+    check_video_name(out)
     if suffix in ANIMATED_SUFFIXES:
         return _write_animated(frames, out, fps, progress)
-    if suffix != ".mp4":
-        raise UserError(f"--video {out}: expected a .mp4, .gif or .webp file name")
     from game.systems.render import to_rgba
 
     tmp = temporary_beside(out, "video")  # replaces `out` once every frame is in

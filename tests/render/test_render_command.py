@@ -90,6 +90,17 @@ def test_bad_arguments_give_one_line(tmp_path, capsys, args, needle):
     assert needle in err and len(err.splitlines()) == 1
 
 
+def test_a_still_and_a_video_at_once_is_one_line(tmp_path, capsys):
+    """--out names a still and --video a video: given both, neither is silently dropped."""
+    out, clip = tmp_path / "f.png", tmp_path / "c.gif"
+    args = ["--out", str(out), "--video", str(clip), "--seconds", "0.1", "--size", "32x32"]
+    assert main(["render", *args]) == 2
+    assert capsys.readouterr().err == (
+        "swingball: --out and --video: choose one (--out names a still, --video a video)\n"
+    )
+    assert not out.exists() and not clip.exists()
+
+
 @pytest.mark.parametrize("name", ["still.jpg", "still.mp4", "still"])
 def test_a_still_named_as_another_format_is_one_line(tmp_path, capsys, name):
     """Not PNG bytes written under a .jpg (or .mp4) name."""
