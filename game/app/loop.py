@@ -27,6 +27,7 @@ from game.app.document import Document, editing
 from game.app.recording import Recorder
 from game.app.window import GlWindow, on_window_lost, window_exists
 from game.config.keys import Bindings
+from game.config.writer import replacing
 from game.errors import UserError
 from game.systems.hud.layout import Rect, scene_rect, to_pixels
 from game.systems.hud.overlay import Hud
@@ -132,6 +133,8 @@ class App:
         self._problems: set[str] = set()
         self.frames = 0
         self.screenshots: list[Path] = []
+        #: Why the last screenshot could not be written (None: none failed).
+        self.screenshot_error: str | None = None
         self._last = self.options.frame_clock()
         #: The last frame was drawn (its wall time is a frame the render scale can use).
         self._drew = False
@@ -389,6 +392,7 @@ class App:
                 self.screenshot(path)
                 self.say(f"screenshot {path}")
             except (OSError, UserError) as exc:
+                self.screenshot_error = str(exc)
                 self.say(f"screenshot failed: {exc}")
         self.document.serve()
         self.document.update(self.clock())
@@ -405,7 +409,8 @@ class App:
     def screenshot(self, path: Path) -> None:
         path = Path(path).expanduser()
         path.parent.mkdir(parents=True, exist_ok=True)
-        to_image(self.read_screen()).save(path, compress_level=1)
+        with replacing(path, "screenshot") as tmp:  # an old file of that name stays whole
+            to_image(self.read_screen()).save(tmp, compress_level=1)
         self.screenshots.append(path)
 
     # -- closing -------------------------------------------------------------------------

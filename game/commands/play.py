@@ -7,6 +7,7 @@ line and renders a short video headless instead.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -178,7 +179,16 @@ def _window_loop(app: App, args: argparse.Namespace) -> int:
     # With vsync the flip paces frames at the display's rate; the interval only caps a driver
     # that ignores vsync (Xvfb, some VMs) at 240 fps.
     pyglet.app.run(interval=0 if args.no_vsync else 1 / 240)
-    return 0
+    return _screenshot_status(app, args)
+
+
+def _screenshot_status(app: App, args: argparse.Namespace) -> int:
+    """0; or 1, after a line saying why, when `--screenshot` was asked for and not written."""
+    if not args.screenshot or app.screenshots:
+        return 0
+    why = app.screenshot_error or "the window closed before the frame it is taken from"
+    print(f"swingball: --screenshot {args.screenshot}: not written ({why})", file=sys.stderr)
+    return 1
 
 
 def _report(app: App, args: argparse.Namespace, what: str) -> None:
@@ -219,7 +229,7 @@ def _headless_loop(app: App, args: argparse.Namespace) -> int:
     _report(app, args, "headless frames")
     app.release()
     app.gl.close()
-    return 0
+    return _screenshot_status(app, args)
 
 
 def _fallback(args: argparse.Namespace, problem: str, size: tuple[int, int]) -> int:

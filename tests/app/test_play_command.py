@@ -305,3 +305,42 @@ def test_ctrl_c_keeps_the_recording_and_the_profile(tmp_path: Path) -> None:
     replay = _run(["replay", "run.swb"], tmp_path)
     assert replay.returncode == 0, replay.stderr
     assert "1 edit in" in replay.stdout and "matches the recording" in replay.stdout
+
+
+#: `swingball play` with every screenshot write failing as a full disk would.
+SCREENSHOT_FAILS = """
+import sys
+from game.app.loop import App
+from game.cli import main
+
+def screenshot(self, path):
+    raise OSError(28, "No space left on device")
+
+App.screenshot = screenshot
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.gl
+def test_a_screenshot_that_cannot_be_written_fails_the_run(tmp_path: Path) -> None:
+    """`--screenshot` is what the run was asked for: when it cannot be written the run says
+    why on stderr and exits 1, instead of a message in a HUD nobody sees and status 0."""
+    args = ["play", "--headless", "--frames", "3", "--size", "64x48", "--screenshot", "s.png"]
+    proc = _run(args, tmp_path, code=SCREENSHOT_FAILS)
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stderr.splitlines()[-1] == (
+        "swingball: --screenshot s.png: not written ([Errno 28] No space left on device)"
+    )
+    assert not (tmp_path / "s.png").exists()
+
+
+@pytest.mark.gl
+def test_a_screenshot_replaces_an_old_file_and_leaves_no_part_file(tmp_path: Path) -> None:
+    (tmp_path / "s.png").write_bytes(b"an old screenshot")
+    args = ["play", "--headless", "--frames", "3", "--size", "64x48", "--screenshot", "s.png"]
+    proc = _run(args, tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    from PIL import Image
+
+    assert Image.open(tmp_path / "s.png").size == (64, 48)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.png"]
