@@ -439,10 +439,10 @@ class App:
     def interrupted(self) -> None:
         """Ctrl-C stopped the session: finish what was asked for (the recording, the profile)
         and say whether edits went unsaved; nothing else is saved. The caller exits 130."""
+        if self.lost:  # the window went first, and said so (`_disconnected`)
+            return
         if self.history.dirty:
             print("swingball: unsaved edits were not saved", file=sys.stderr)
-        if self.lost:
-            return
         try:
             self.release()
         except Exception as exc:  # noqa: BLE001 - GL interrupted mid-call: the exit stays clean

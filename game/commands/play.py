@@ -77,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--frames {args.frames}: expected a whole number >= 1")
     _check_outputs(args)
     if args.screenshot is not None:
+        if not args.headless and args.frames is None:
+            raise UserError(
+                "--screenshot: in a window it saves the last of --frames N frames; "
+                "give --frames N (or --headless)"
+            )
         _check_screenshot(Path(args.screenshot).expanduser())
     size = parse_size(args.size, MIN_SIDE)
     if not args.headless:
@@ -184,7 +189,7 @@ def _window_loop(app: App, args: argparse.Namespace) -> int:
 
 def _screenshot_status(app: App, args: argparse.Namespace) -> int:
     """0; or 1, after a line saying why, when `--screenshot` was asked for and not written."""
-    if not args.screenshot or app.screenshots:
+    if not args.screenshot or Path(args.screenshot).expanduser() in app.screenshots:
         return 0
     why = app.screenshot_error or "the window closed before the frame it is taken from"
     print(f"swingball: --screenshot {args.screenshot}: not written ({why})", file=sys.stderr)

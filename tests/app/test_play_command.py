@@ -307,16 +307,27 @@ def test_ctrl_c_keeps_the_recording_and_the_profile(tmp_path: Path) -> None:
     assert "1 edit in" in replay.stdout and "matches the recording" in replay.stdout
 
 
-#: `swingball play` with every screenshot write failing as a full disk would.
+#: `swingball play` with a screenshot key's shot at frame 1 (key.png) written, and the
+#: write of `--screenshot s.png` failing as on a full disk.
 SCREENSHOT_FAILS = """
 import sys
+from pathlib import Path
 from game.app.loop import App
 from game.cli import main
 
-def screenshot(self, path):
-    raise OSError(28, "No space left on device")
+real_frame, real_screenshot = App.frame, App.screenshot
 
-App.screenshot = screenshot
+def frame(self, *args, **kwargs):
+    if self.frames == 1:
+        self.world.requests.screenshot = Path("key.png")
+    return real_frame(self, *args, **kwargs)
+
+def screenshot(self, path):
+    if Path(path).name == "s.png":
+        raise OSError(28, "No space left on device")
+    real_screenshot(self, path)
+
+App.frame, App.screenshot = frame, screenshot
 sys.exit(main(sys.argv[1:]))
 """
 
@@ -324,14 +335,28 @@ sys.exit(main(sys.argv[1:]))
 @pytest.mark.gl
 def test_a_screenshot_that_cannot_be_written_fails_the_run(tmp_path: Path) -> None:
     """`--screenshot` is what the run was asked for: when it cannot be written the run says
-    why on stderr and exits 1, instead of a message in a HUD nobody sees and status 0."""
-    args = ["play", "--headless", "--frames", "3", "--size", "64x48", "--screenshot", "s.png"]
+    why on stderr and exits 1, instead of a message in a HUD nobody sees and status 0; a
+    screenshot key's shot taken in the same run does not stand in for it."""
+    args = ["play", "--headless", "--frames", "4", "--size", "64x48", "--screenshot", "s.png"]
     proc = _run(args, tmp_path, code=SCREENSHOT_FAILS)
     assert proc.returncode == 1, proc.stderr
     assert proc.stderr.splitlines()[-1] == (
         "swingball: --screenshot s.png: not written ([Errno 28] No space left on device)"
     )
     assert not (tmp_path / "s.png").exists()
+    assert (tmp_path / "key.png").is_file()
+
+
+def test_a_screenshot_in_a_window_needs_a_frame_count(tmp_path: Path, capsys) -> None:
+    """In a window, `--screenshot` is the last of `--frames N` frames: without N there is
+    no last frame to take, so it is refused at start rather than never written."""
+    from game.cli import main
+
+    assert main(["play", "--screenshot", str(tmp_path / "s.png")]) == 2
+    assert capsys.readouterr().err == (
+        "swingball: --screenshot: in a window it saves the last of --frames N frames; "
+        "give --frames N (or --headless)\n"
+    )
 
 
 @pytest.mark.gl
