@@ -105,6 +105,14 @@ def value_text(p: Param, value: Any, folder: Path) -> str:
     return _num(value)
 
 
+def _key_line(p: Param, value: Any, folder: Path, source: Any) -> str:
+    """`key = value`; a number kept as `source` (the table it was read from) wrote it, where
+    that still reads back to `value`."""
+    raw = _sub(source, p.key) if p.kind in _NUMERIC else None
+    text = None if raw is None else _as_read(p, raw, value)
+    return f"{p.key} = {text or value_text(p, value, folder)}"
+
+
 def _fields(lines: list[str], section: str, cfg: object, folder: Path, source: Any) -> None:
     """`key = value` for every declared key of `section` (unset optional files, and keys of
     the other kind of swing, left out); `source`: the table the values were read from, whose
@@ -116,9 +124,7 @@ def _fields(lines: list[str], section: str, cfg: object, folder: Path, source: A
             continue
         if section == "material" and p.key == "look" and value is Look.SCENE:
             continue  # implied: the table always has its colour (see `mesh_text`)
-        raw = _sub(source, p.key) if p.kind in _NUMERIC else None
-        text = None if raw is None else _as_read(p, raw, value)
-        lines.append(f"{p.key} = {text or value_text(p, value, folder)}")
+        lines.append(_key_line(p, value, folder, source))
     mesh = getattr(cfg, "mesh", None)
     if isinstance(mesh, MeshConfig):
         text = mesh_text(mesh, folder, section == "swing", _sub(source, "mesh"))
@@ -138,9 +144,7 @@ def mesh_text(mesh: MeshConfig, folder: Path, on_swing: bool = False, source: An
         value = getattr(mesh, p.key)
         if p.key == "file" or value == getattr(defaults, p.key):
             continue
-        raw = _sub(source, p.key) if p.kind in _NUMERIC else None
-        text = None if raw is None else _as_read(p, raw, value)
-        extra.append(f"{p.key} = {text or value_text(p, value, folder)}")
+        extra.append(_key_line(p, value, folder, source))
     return f"{{ file = {file}, {', '.join(extra)} }}" if extra else file
 
 
