@@ -269,17 +269,18 @@ def _read_lists(
             starts.append(at + step)
             lengths.append(n)
             at += step + n * size
-    for _ in range(count if only is None else 0):
-        for i, (counter, size) in enumerate(steps):
-            if counter is None:
-                at += size
-                continue
-            (n,) = counter.unpack_from(body, at)
-            at += counter.size
-            if i == pick:
-                starts.append(at)
-                lengths.append(n)
-            at += n * size
+    else:  # each item's properties in turn
+        for _ in range(count):
+            for i, (counter, size) in enumerate(steps):
+                if counter is None:
+                    at += size
+                    continue
+                (n,) = counter.unpack_from(body, at)
+                at += counter.size
+                if i == pick:
+                    starts.append(at)
+                    lengths.append(n)
+                at += n * size
     # A list of fewer than 3 is no face or strip, but a sign of reading out of step (a
     # header that lies about a count), as is running past the end.
     if at > len(body) or min(lengths, default=3) < 3:
